@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.22)
+project(mapless VERSION 0.1.0 LANGUAGES CXX)
+
+# Mapless multi-robot exploration with deep reinforcement learning over DDS.
+# One library target per folder; thin executables; tests under BUILD_TESTING.
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+include(CTest)
+
+find_package(Protobuf REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(YAMLCPP REQUIRED IMPORTED_TARGET yaml-cpp)
+find_package(PNG REQUIRED)
+
+# Warnings for our own targets only (generated code is compiled without them).
+add_library(mapless_warnings INTERFACE)
+target_compile_options(mapless_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+add_subdirectory(idl)
+add_subdirectory(common)
+add_subdirectory(simulator)
+add_subdirectory(agent)
+add_subdirectory(trainer)
+add_subdirectory(cli)
+
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

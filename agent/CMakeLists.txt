@@ -1,0 +1,8 @@
+# mapless_agent: the exploration module (zones, trajectories, state) and the policies that act on it.
+add_library(mapless_agent STATIC
+  src/exploration_module.cpp
+  src/trajectory.cpp
+  src/zones.cpp
+)
+target_include_directories(mapless_agent PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(mapless_agent PUBLIC mapless_common PRIVATE mapless_warnings)

@@ -1,0 +1,66 @@
+#pragma once
+// The exploration module of one robot (section 5.2): zones, own trajectory, others' trajectories,
+// and the state vector the policy reads. Plain C++, no middleware.
+
+#include <span>
+#include <vector>
+
+#include "mapless/agent/trajectory.hpp"
+#include "mapless/agent/zones.hpp"
+#include "mapless/common/rng.hpp"
+#include "mapless/common/types.hpp"
+#include "mapless_config.pb.h"
+
+namespace mapless {
+
+/// Numbers in the state of a robot: 8 zones, 2k own trajectory, and 2 k_others for the others'
+/// trajectories when the team has more than one robot.
+constexpr int state_size(int trajectory_points, int others_points, int num_robots) {
+  return kNumZones + 2 * trajectory_points + (num_robots > 1 ? 2 * others_points : 0);
+}
+static_assert(state_size(50, 50, 1) == 108, "one robot, k = 50: 108 inputs (section 7.1.3)");
+static_assert(state_size(50, 50, 2) == 208, "two robots, k = 50: 208 inputs (section 7.1.3)");
+
+/// Turns scans, poses and received trajectories into the state vector of one robot.
+class ExplorationModule {
+ public:
+  /// Throws BuildError on an invalid config or robot index.
+  ExplorationModule(const config::ExplorationConfig& config, int num_robots, int robot_index);
+
+  /// Starts an episode from the first scan and pose; forgets the others' trajectories.
+  void reset(std::span<const float, kNumBeams> scan_m, const Pose& pose, std::uint64_t seed);
+  /// Takes the scan and pose after a step: re-encodes the zones and adds the pose to the trajectory.
+  void step(std::span<const float, kNumBeams> scan_m, const Pose& pose);
+  /// Stores the latest trajectory vector received from robot `robot` (not this one); a vector of
+  /// another size is cut or zero-padded. Robots never heard from contribute nothing.
+  void receive(int robot, std::span<const float> trajectory);
+
+  /// The state: zones (1..4) | own trajectory | others (if more than one robot).
+  std::span<const float> state();
+  int state_size() const { return static_cast<int>(state_.size()); }
+
+  const Zones& zones() const { return zones_; }
+  const Trajectory& trajectory() const { return trajectory_; }
+  int robot_index() const { return robot_index_; }
+  int num_robots() const { return num_robots_; }
+
+ private:
+  ZoneEncoder encoder_;
+  Trajectory trajectory_;
+  int num_robots_;
+  int robot_index_;
+  int others_points_;
+  Rng rng_;
+  Zones zones_{};
+  std::vector<std::vector<float>> received_;  // per robot, 2k numbers
+  std::vector<bool> heard_;
+  std::vector<std::span<const float>> others_view_;
+  std::vector<Point2> merge_scratch_;
+  std::vector<float> state_;
+};
+
+/// The random-walk baseline (section 6.3): a uniformly drawn move among those whose zone is not
+/// collision; any move if all are.
+Action random_walk_action(const Zones& zones, Rng& rng);
+
+}  // namespace mapless

@@ -1,0 +1,77 @@
+#include "mapless/agent/exploration_module.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include "mapless/common/config.hpp"
+#include "mapless/common/status.hpp"
+
+namespace mapless {
+
+ExplorationModule::ExplorationModule(const config::ExplorationConfig& config, int num_robots, int robot_index)
+    : encoder_(config.zones()),
+      trajectory_(config.trajectory_points(), config.trajectory_method()),
+      num_robots_(num_robots),
+      robot_index_(robot_index),
+      others_points_(others_points(config)) {
+  if (num_robots < 1) throw BuildError("exploration module: num_robots must be >= 1");
+  if (robot_index < 0 || robot_index >= num_robots) {
+    throw BuildError("exploration module: robot index " + std::to_string(robot_index) + " outside [0, " +
+                     std::to_string(num_robots) + ")");
+  }
+  received_.assign(static_cast<size_t>(num_robots), std::vector<float>(2 * static_cast<size_t>(config.trajectory_points()), 0.0f));
+  heard_.assign(static_cast<size_t>(num_robots), false);
+  others_view_.reserve(static_cast<size_t>(num_robots));
+  merge_scratch_.reserve(static_cast<size_t>(num_robots) * static_cast<size_t>(config.trajectory_points()));
+  state_.assign(static_cast<size_t>(mapless::state_size(config.trajectory_points(), others_points_, num_robots)), 0.0f);
+}
+
+void ExplorationModule::reset(std::span<const float, kNumBeams> scan, const Pose& pose, std::uint64_t seed) {
+  rng_.reseed(seed);
+  zones_ = encoder_.encode(scan);
+  trajectory_.reset({static_cast<float>(pose.x_m), static_cast<float>(pose.y_m)});
+  for (auto& r : received_) std::fill(r.begin(), r.end(), 0.0f);
+  std::fill(heard_.begin(), heard_.end(), false);
+}
+
+void ExplorationModule::step(std::span<const float, kNumBeams> scan, const Pose& pose) {
+  zones_ = encoder_.encode(scan);
+  trajectory_.push({static_cast<float>(pose.x_m), static_cast<float>(pose.y_m)}, rng_);
+}
+
+void ExplorationModule::receive(int robot, std::span<const float> trajectory) {
+  if (robot < 0 || robot >= num_robots_ || robot == robot_index_) return;
+  auto& r = received_[static_cast<size_t>(robot)];
+  std::fill(r.begin(), r.end(), 0.0f);
+  std::copy_n(trajectory.begin(), std::min(trajectory.size(), r.size()), r.begin());
+  heard_[static_cast<size_t>(robot)] = true;
+}
+
+std::span<const float> ExplorationModule::state() {
+  for (int z = 0; z < kNumZones; ++z) state_[static_cast<size_t>(z)] = static_cast<float>(zones_[static_cast<size_t>(z)]);
+  const auto own = trajectory_.values();
+  std::copy(own.begin(), own.end(), state_.begin() + kNumZones);
+  if (num_robots_ > 1) {
+    others_view_.clear();
+    for (int j = 0; j < num_robots_; ++j) {
+      if (j == robot_index_) continue;
+      // With two robots the other's vector goes in as is (zeros until heard from).
+      if (heard_[static_cast<size_t>(j)] || num_robots_ == 2) others_view_.emplace_back(received_[static_cast<size_t>(j)]);
+    }
+    const std::span<float> out(state_.data() + kNumZones + own.size(), 2 * static_cast<size_t>(others_points_));
+    merge_others(others_view_, others_points_, rng_, out, merge_scratch_);
+  }
+  return state_;
+}
+
+Action random_walk_action(const Zones& zones, Rng& rng) {
+  std::array<Action, kNumActions> open{};
+  std::uint32_t n = 0;
+  for (int a = 0; a < kNumActions; ++a) {
+    if (zones[static_cast<size_t>(kActionZone[a])] != ZoneStatus::kCollision) open[n++] = static_cast<Action>(a);
+  }
+  if (n == 0) return static_cast<Action>(rng.uniform_int(kNumActions));
+  return open[rng.uniform_int(n)];
+}
+
+}  // namespace mapless

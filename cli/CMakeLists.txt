@@ -1,0 +1,10 @@
+# The `mapless` command-line tool: subcommands in a library, a thin main.
+add_library(mapless_cli STATIC
+  args.cpp
+  random_walk_command.cpp
+)
+target_include_directories(mapless_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mapless_cli PUBLIC mapless_trainer PRIVATE mapless_warnings)
+
+add_executable(mapless main.cpp)
+target_link_libraries(mapless PRIVATE mapless_cli mapless_warnings)

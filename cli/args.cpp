@@ -1,0 +1,56 @@
+#include "args.hpp"
+
+#include <cerrno>
+#include <cstdlib>
+
+namespace mapless::cli {
+
+Result<Args> Args::parse(const std::vector<std::string>& argv, const std::map<std::string, bool>& options) {
+  Args args;
+  for (size_t i = 0; i < argv.size(); ++i) {
+    const std::string& a = argv[i];
+    if (a.rfind("--", 0) != 0) return Status::invalid_argument("unexpected argument '" + a + "'");
+    const auto it = options.find(a.substr(2));
+    if (it == options.end()) return Status::invalid_argument("unknown option '" + a + "'");
+    if (it->second) {
+      if (i + 1 >= argv.size()) return Status::invalid_argument("option '" + a + "' needs a value");
+      args.values_[it->first] = argv[++i];
+    } else {
+      args.values_[it->first] = "";
+    }
+  }
+  return args;
+}
+
+std::optional<std::string> Args::get(const std::string& name) const {
+  const auto it = values_.find(name);
+  if (it == values_.end()) return std::nullopt;
+  return it->second;
+}
+
+Result<std::int64_t> Args::get_int(const std::string& name, std::int64_t fallback, std::int64_t lo, std::int64_t hi) const {
+  const auto v = get(name);
+  if (!v) return fallback;
+  char* end = nullptr;
+  errno = 0;
+  const long long n = std::strtoll(v->c_str(), &end, 10);
+  if (v->empty() || *end != '\0' || errno == ERANGE || n < lo || n > hi) {
+    return Status::invalid_argument("option '--" + name + "' = '" + *v + "': expected an integer in [" +
+                                    std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+  return static_cast<std::int64_t>(n);
+}
+
+Result<std::uint64_t> Args::get_u64(const std::string& name, std::uint64_t fallback) const {
+  const auto v = get(name);
+  if (!v) return fallback;
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long long n = std::strtoull(v->c_str(), &end, 10);
+  if (v->empty() || (*v)[0] == '-' || *end != '\0' || errno == ERANGE) {
+    return Status::invalid_argument("option '--" + name + "' = '" + *v + "': expected an unsigned integer");
+  }
+  return static_cast<std::uint64_t>(n);
+}
+
+}  // namespace mapless::cli

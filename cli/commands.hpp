@@ -1,0 +1,12 @@
+#pragma once
+// The subcommands of the `mapless` tool. Each returns the process exit code.
+
+#include <string>
+#include <vector>
+
+namespace mapless::cli {
+
+/// `mapless random-walk --config FILE [--episodes N] [--seed S] [--map PATH] [--record OUT]`
+int random_walk_command(const std::vector<std::string>& args);
+
+}  // namespace mapless::cli

@@ -1,0 +1,36 @@
+// mapless: the command-line tool for in-process runs. Parses the subcommand and hands over.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+
+namespace {
+
+void usage(std::FILE* to) {
+  std::fputs(
+      "usage: mapless COMMAND [OPTIONS]\n"
+      "commands:\n"
+      "  random-walk --config FILE [--episodes N] [--seed S] [--map PATH] [--record OUT]\n"
+      "      run random-walk episodes in one process and print exploration rate and path length\n",
+      to);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    usage(stderr);
+    return 2;
+  }
+  const std::string command = argv[1];
+  const std::vector<std::string> rest(argv + 2, argv + argc);
+  if (command == "random-walk") return mapless::cli::random_walk_command(rest);
+  if (command == "--help" || command == "-h" || command == "help") {
+    usage(stdout);
+    return 0;
+  }
+  std::fprintf(stderr, "mapless: unknown command '%s'\n", command.c_str());
+  usage(stderr);
+  return 2;
+}

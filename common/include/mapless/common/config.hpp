@@ -1,0 +1,40 @@
+#pragma once
+// Loading and validating experiment files (Protobuf text format, schema idl/mapless_config.proto).
+
+#include <string>
+#include <vector>
+
+#include "mapless/common/status.hpp"
+#include "mapless_config.pb.h"
+
+namespace mapless {
+
+/// An experiment file after parsing, validation and resolution of its map paths.
+struct ExperimentFile {
+  config::Experiment config;
+  /// The file it was read from ("" when parsed from a string).
+  std::string path;
+  /// Every map file named by config.map, resolved against the file's folder and expanded
+  /// from folders (sorted), so that map i is the same file on every run.
+  std::vector<std::string> map_files;
+};
+
+/// Parses `text` (Protobuf text format) as an Experiment; `source` names it in errors.
+/// Unknown fields, wrong types and syntax errors are refused with line and column.
+Result<config::Experiment> parse_experiment(const std::string& text, const std::string& source);
+
+/// Checks every field's range and the fields' consistency; the error names `source`,
+/// each offending field, its value and the allowed range.
+Status validate_experiment(const config::Experiment& experiment, const std::string& source);
+
+/// Reads, parses, validates `path` and resolves its maps (relative to the file's folder).
+Result<ExperimentFile> load_experiment(const std::string& path);
+
+/// Expands map entries (files or folders of .txt/.yaml maps) relative to `base_dir`.
+Result<std::vector<std::string>> resolve_map_paths(const std::vector<std::string>& entries,
+                                                   const std::string& base_dir, const std::string& source);
+
+/// Points of the combined other-robots vector (others_points, or trajectory_points if 0).
+int others_points(const config::ExplorationConfig& exploration);
+
+}  // namespace mapless

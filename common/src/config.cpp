@@ -1,0 +1,205 @@
+#include "mapless/common/config.hpp"
+
+#include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/text_format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace mapless {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Collects the parser's messages with 1-based line and column.
+// Names the field being set where it can: the last `name:` before the error on its line.
+class CollectErrors : public google::protobuf::io::ErrorCollector {
+ public:
+  explicit CollectErrors(const std::string& text) : text_(text) {}
+  void AddError(int line, int column, const std::string& message) override {
+    errors_ += "line " + std::to_string(line + 1) + ", column " + std::to_string(column + 1) + ": " + message;
+    const std::string field = field_before(line, column);
+    if (!field.empty()) errors_ += " (field '" + field + "')";
+    errors_ += "\n";
+  }
+  const std::string& errors() const { return errors_; }
+
+ private:
+  std::string field_before(int line, int column) const {
+    size_t begin = 0;
+    for (int l = 0; l < line && begin != std::string::npos; ++l) {
+      begin = text_.find('\n', begin);
+      if (begin != std::string::npos) ++begin;
+    }
+    if (begin == std::string::npos) return "";
+    const std::string before = text_.substr(begin, static_cast<size_t>(std::max(column, 0)));
+    const size_t colon = before.rfind(':');
+    if (colon == std::string::npos) return "";
+    size_t end = colon;
+    while (end > 0 && before[end - 1] == ' ') --end;
+    size_t start = end;
+    while (start > 0 && (std::isalnum(static_cast<unsigned char>(before[start - 1])) || before[start - 1] == '_')) --start;
+    return before.substr(start, end - start);
+  }
+
+  const std::string& text_;
+  std::string errors_;
+};
+
+std::string format_number(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+// Accumulates range errors, each naming the field, its value and the allowed range.
+class RangeChecker {
+ public:
+  // Closed or open bounds: '[' / '(' for lo, ']' / ')' for hi.
+  void check(const std::string& field, double value, char lo_bracket, double lo, double hi, char hi_bracket) {
+    const bool lo_ok = lo_bracket == '[' ? value >= lo : value > lo;
+    const bool hi_ok = hi_bracket == ']' ? value <= hi : value < hi;
+    if (!std::isfinite(value) || !lo_ok || !hi_ok) {
+      errors_.push_back(field + " = " + format_number(value) + " is out of range " + lo_bracket + format_number(lo) +
+                        ", " + format_number(hi) + hi_bracket);
+    }
+  }
+  void fail(const std::string& message) { errors_.push_back(message); }
+  Status status(const std::string& source) const {
+    if (errors_.empty()) return Status::ok();
+    std::string message = source + ": invalid experiment:";
+    for (const auto& e : errors_) message += "\n  " + e;
+    return Status::invalid_argument(message);
+  }
+
+ private:
+  std::vector<std::string> errors_;
+};
+
+void check_exploration_reward(RangeChecker& c, const std::string& prefix, const config::ExplorationReward& r) {
+  c.check(prefix + ".collision", r.collision(), '[', -1e6, 0, ']');
+  c.check(prefix + ".success", r.success(), '[', 0, 1e6, ']');
+  c.check(prefix + ".new_cell", r.new_cell(), '[', -1e6, 1e6, ']');
+  c.check(prefix + ".new_position", r.new_position(), '[', -1e6, 1e6, ']');
+  c.check(prefix + ".old_position", r.old_position(), '[', -1e6, 1e6, ']');
+}
+
+}  // namespace
+
+Result<config::Experiment> parse_experiment(const std::string& text, const std::string& source) {
+  google::protobuf::TextFormat::Parser parser;
+  CollectErrors errors(text);
+  parser.RecordErrorsTo(&errors);
+  config::Experiment experiment;
+  if (!parser.ParseFromString(text, &experiment)) {
+    return Status::invalid_argument(source + ": cannot parse experiment:\n" + errors.errors());
+  }
+  return experiment;
+}
+
+Status validate_experiment(const config::Experiment& e, const std::string& source) {
+  RangeChecker c;
+  if (e.map_size() == 0) c.fail("map: at least one map file or folder is required");
+  const auto& w = e.world();
+  c.check("world.num_robots", w.num_robots(), '[', 1, 16, ']');
+  c.check("world.laser_range_m", w.laser_range_m(), '(', 0, 20, ']');
+  c.check("world.exploration_radius_m", w.exploration_radius_m(), '[', 0, w.laser_range_m(), ']');
+  c.check("world.range_noise_std_m", w.range_noise_std_m(), '[', 0, 1, ']');
+  c.check("world.beam_dropout", w.beam_dropout(), '[', 0, 1, ']');
+  c.check("world.success_rate", w.success_rate(), '(', 0, 1, ']');
+  c.check("world.max_episode_steps", w.max_episode_steps(), '[', 1, 1000000, ']');
+  c.check("world.max_path_m", w.max_path_m(), '[', 0, 100000, ']');
+
+  const auto& r = e.reward();
+  switch (r.preset_case()) {
+    case config::RewardConfig::kCollisionAvoidance:
+      c.check("reward.collision_avoidance.collision", r.collision_avoidance().collision(), '[', -1e6, 0, ']');
+      c.check("reward.collision_avoidance.survive", r.collision_avoidance().survive(), '[', 0, 1e6, ']');
+      c.check("reward.collision_avoidance.new_position", r.collision_avoidance().new_position(), '[', -1e6, 1e6, ']');
+      break;
+    case config::RewardConfig::kExploration:
+      check_exploration_reward(c, "reward.exploration", r.exploration());
+      break;
+    case config::RewardConfig::kCooperativeIndividual:
+      check_exploration_reward(c, "reward.cooperative_individual", r.cooperative_individual());
+      break;
+    case config::RewardConfig::kCooperativeTeam:
+      check_exploration_reward(c, "reward.cooperative_team", r.cooperative_team());
+      break;
+    case config::RewardConfig::PRESET_NOT_SET:
+      break;  // the exploration preset with its defaults
+  }
+
+  const auto& x = e.exploration();
+  const auto& z = x.zones();
+  c.check("exploration.zones.d1_m", z.d1_m(), '(', 0, z.d2_m(), ')');
+  c.check("exploration.zones.d2_m", z.d2_m(), '(', z.d1_m(), z.d3_m(), ')');
+  c.check("exploration.zones.d3_m", z.d3_m(), '(', z.d2_m(), w.laser_range_m(), ']');
+  c.check("exploration.zones.k_l", z.k_l(), '[', 1, 45, ']');
+  c.check("exploration.trajectory_points", x.trajectory_points(), '[', 2, 1000, ']');
+  c.check("exploration.others_points", x.others_points(), '[', 0, 1000, ']');
+  if (x.trajectory_method() == config::TRAJECTORY_METHOD_UNSPECIFIED) {
+    c.fail("exploration.trajectory_method = TRAJECTORY_METHOD_UNSPECIFIED: choose DROP_RANDOM, FIFO or MERGE_LAST");
+  }
+  return c.status(source);
+}
+
+Result<std::vector<std::string>> resolve_map_paths(const std::vector<std::string>& entries, const std::string& base_dir,
+                                                   const std::string& source) {
+  std::vector<std::string> files;
+  for (const auto& entry : entries) {
+    fs::path p(entry);
+    if (p.is_relative() && !base_dir.empty()) p = fs::path(base_dir) / p;
+    p = p.lexically_normal();
+    std::error_code ec;
+    if (fs::is_directory(p, ec)) {
+      std::vector<std::string> found;
+      for (const auto& f : fs::directory_iterator(p, ec)) {
+        const auto ext = f.path().extension().string();
+        if (f.is_regular_file() && (ext == ".txt" || ext == ".yaml" || ext == ".yml")) found.push_back(f.path().string());
+      }
+      if (ec) return Status::io_error(source + ": map folder '" + p.string() + "': " + ec.message());
+      if (found.empty()) {
+        return Status::not_found(source + ": map folder '" + p.string() + "' holds no .txt or .yaml map");
+      }
+      std::sort(found.begin(), found.end());
+      files.insert(files.end(), found.begin(), found.end());
+    } else if (fs::is_regular_file(p, ec)) {
+      files.push_back(p.string());
+    } else {
+      return Status::not_found(source + ": map '" + entry + "' (looked for '" + p.string() + "') does not exist");
+    }
+  }
+  return files;
+}
+
+Result<ExperimentFile> load_experiment(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Status::not_found(path + ": cannot open experiment file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) return Status::io_error(path + ": read error");
+
+  auto parsed = parse_experiment(text.str(), path);
+  if (!parsed.ok()) return parsed.status();
+  ExperimentFile file;
+  file.config = std::move(parsed).value();
+  file.path = path;
+  if (auto s = validate_experiment(file.config, path); !s.is_ok()) return s;
+
+  const std::vector<std::string> entries(file.config.map().begin(), file.config.map().end());
+  auto maps = resolve_map_paths(entries, fs::path(path).parent_path().string(), path);
+  if (!maps.ok()) return maps.status();
+  file.map_files = std::move(maps).value();
+  return file;
+}
+
+int others_points(const config::ExplorationConfig& exploration) {
+  return exploration.others_points() > 0 ? exploration.others_points() : exploration.trajectory_points();
+}
+
+}  // namespace mapless

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages mapless builds against, only those that are missing.
+# Idempotent; needs root (or sudo) only when something is missing.
+set -euo pipefail
+
+packages=(
+  cmake g++ ninja-build pkg-config
+  libfastrtps-dev libfastcdr-dev fastddsgen   # DDS middleware and its IDL code generator
+  libeigen3-dev                               # linear algebra for the MLP / PPO learner
+  libprotobuf-dev protobuf-compiler           # config, checkpoint and record schemas
+  libgtest-dev libgmock-dev                   # unit and behaviour tests
+  libbenchmark-dev                            # benchmarks
+  libpng-dev                                  # PNG maps and rendered pictures
+  libyaml-cpp-dev                             # ROS map_server YAML map files
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}"
+sudo_cmd=()
+if [ "$(id -u)" -ne 0 ]; then
+  command -v sudo >/dev/null || { echo "install-deps: need root or sudo to install: ${missing[*]}" >&2; exit 1; }
+  sudo_cmd=(sudo)
+fi
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -q
+"${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"

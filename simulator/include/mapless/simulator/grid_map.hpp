@@ -1,0 +1,51 @@
+#pragma once
+// Occupancy grids of 0.2 m cells and their loaders (ASCII grids and ROS map_server YAML).
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "mapless/common/status.hpp"
+#include "mapless/common/types.hpp"
+
+namespace mapless {
+
+/// Largest width or height accepted, in cells (a guard against absurd files).
+inline constexpr int kMaxMapSideCells = 4096;
+
+/// A grid of kCellSizeM cells; cell (x, y) has x the column and y the row from the bottom.
+struct GridMap {
+  int width = 0;
+  int height = 0;
+  /// 1 = obstacle, 0 = free; index y * width + x.
+  std::vector<std::uint8_t> occupied;
+  /// Where the map came from, for messages.
+  std::string source;
+
+  bool in_bounds(int x, int y) const { return x >= 0 && y >= 0 && x < width && y < height; }
+  /// Outside the map counts as obstacle.
+  bool is_free(int x, int y) const { return in_bounds(x, y) && occupied[index(x, y)] == 0; }
+  int index(int x, int y) const { return y * width + x; }
+  int num_cells() const { return width * height; }
+};
+
+/// Parses an ASCII grid: '#' obstacle, '.' free, one text line per row, the first line the top.
+/// Errors name `source`, the line and column, and what was expected.
+Result<GridMap> parse_ascii_map(std::string_view text, const std::string& source);
+
+/// Reads an ASCII grid file.
+Result<GridMap> load_ascii_map(const std::string& path);
+
+/// Reads a ROS map_server map: YAML (image, resolution, origin, negate, occupied_thresh,
+/// free_thresh, mode) and its PGM or PNG image. Pixels are grouped into kCellSizeM blocks; a cell
+/// is an obstacle if any pixel of its block is occupied or unknown (or outside the image).
+Result<GridMap> load_ros_map(const std::string& yaml_path);
+
+/// Loads either format, chosen by extension (.yaml/.yml: ROS map; anything else: ASCII).
+Result<GridMap> load_map(const std::string& path);
+
+/// Renders a grid back to ASCII ('#' and '.'), top row first; the inverse of parse_ascii_map.
+std::string to_ascii(const GridMap& map);
+
+}  // namespace mapless

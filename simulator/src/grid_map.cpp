@@ -1,0 +1,319 @@
+#include "mapless/simulator/grid_map.hpp"
+
+#include <png.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+namespace mapless {
+namespace {
+
+namespace fs = std::filesystem;
+
+Result<std::string> read_file(const std::string& path, const char* what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Status::not_found(path + ": cannot open " + what);
+  std::ostringstream os;
+  os << in.rdbuf();
+  if (in.bad()) return Status::io_error(path + ": read error");
+  return os.str();
+}
+
+// An 8-bit grey image, row 0 at the top.
+struct GreyImage {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> pixels;
+};
+
+Result<GreyImage> read_png(const std::string& path) {
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&image, path.c_str())) {
+    return Status::invalid_argument(path + ": not a readable PNG image (" + image.message + ")");
+  }
+  if (image.width == 0 || image.height == 0 || image.width > 1u << 16 || image.height > 1u << 16) {
+    png_image_free(&image);
+    return Status::invalid_argument(path + ": PNG size " + std::to_string(image.width) + " x " +
+                                    std::to_string(image.height) + " is outside 1..65536 pixels");
+  }
+  image.format = PNG_FORMAT_GRAY;
+  GreyImage out;
+  out.width = static_cast<int>(image.width);
+  out.height = static_cast<int>(image.height);
+  out.pixels.resize(PNG_IMAGE_SIZE(image));
+  const png_color background{255, 255, 255};  // transparent pixels read as white, i.e. free
+  if (!png_image_finish_read(&image, &background, out.pixels.data(), 0, nullptr)) {
+    std::string message = image.message;
+    png_image_free(&image);
+    return Status::invalid_argument(path + ": corrupt PNG image (" + message + ")");
+  }
+  return out;
+}
+
+// PGM P5 (binary) or P2 (text), maxval up to 65535 (scaled to 8 bits).
+Result<GreyImage> read_pgm(const std::string& path) {
+  auto data = read_file(path, "map image");
+  if (!data.ok()) return data.status();
+  const std::string& s = data.value();
+  size_t pos = 0;
+  auto skip_space_and_comments = [&] {
+    while (pos < s.size()) {
+      if (s[pos] == '#') {
+        while (pos < s.size() && s[pos] != '\n') ++pos;
+      } else if (std::isspace(static_cast<unsigned char>(s[pos]))) {
+        ++pos;
+      } else {
+        break;
+      }
+    }
+  };
+  auto read_int = [&](long& value) -> bool {
+    skip_space_and_comments();
+    if (pos >= s.size() || !std::isdigit(static_cast<unsigned char>(s[pos]))) return false;
+    value = 0;
+    while (pos < s.size() && std::isdigit(static_cast<unsigned char>(s[pos]))) {
+      value = value * 10 + (s[pos] - '0');
+      if (value > 1 << 20) return false;
+      ++pos;
+    }
+    return true;
+  };
+  if (s.size() < 2 || s[0] != 'P' || (s[1] != '5' && s[1] != '2')) {
+    return Status::invalid_argument(path + ": not a PGM image (expected magic P5 or P2)");
+  }
+  const bool binary = s[1] == '5';
+  pos = 2;
+  long w = 0, h = 0, maxval = 0;
+  if (!read_int(w) || !read_int(h) || !read_int(maxval)) {
+    return Status::invalid_argument(path + ": bad PGM header (expected width, height and maxval)");
+  }
+  if (w <= 0 || h <= 0 || w > 65536 || h > 65536) {
+    return Status::invalid_argument(path + ": PGM size " + std::to_string(w) + " x " + std::to_string(h) +
+                                    " is outside 1..65536 pixels");
+  }
+  if (maxval <= 0 || maxval > 65535) {
+    return Status::invalid_argument(path + ": PGM maxval " + std::to_string(maxval) + " is outside 1..65535");
+  }
+  GreyImage img;
+  img.width = static_cast<int>(w);
+  img.height = static_cast<int>(h);
+  const size_t n = static_cast<size_t>(w) * static_cast<size_t>(h);
+  img.pixels.resize(n);
+  auto scale = [&](long v) { return static_cast<std::uint8_t>((v * 255 + maxval / 2) / maxval); };
+  if (binary) {
+    ++pos;  // exactly one whitespace after maxval
+    const size_t bytes_per = maxval > 255 ? 2 : 1;
+    if (s.size() < pos + n * bytes_per) {
+      return Status::invalid_argument(path + ": PGM data truncated (expected " + std::to_string(n * bytes_per) +
+                                      " bytes of pixels, found " + std::to_string(s.size() > pos ? s.size() - pos : 0) +
+                                      ")");
+    }
+    for (size_t i = 0; i < n; ++i) {
+      long v = static_cast<unsigned char>(s[pos + i * bytes_per]);
+      if (bytes_per == 2) v = v * 256 + static_cast<unsigned char>(s[pos + i * 2 + 1]);
+      if (v > maxval) return Status::invalid_argument(path + ": PGM pixel value above maxval");
+      img.pixels[i] = scale(v);
+    }
+  } else {
+    for (size_t i = 0; i < n; ++i) {
+      long v = 0;
+      if (!read_int(v) || v > maxval) {
+        return Status::invalid_argument(path + ": PGM pixel " + std::to_string(i) + " missing or above maxval");
+      }
+      img.pixels[i] = scale(v);
+    }
+  }
+  return img;
+}
+
+Status yaml_error(const std::string& path, const std::string& field, const std::string& what) {
+  return Status::invalid_argument(path + ": field '" + field + "': " + what);
+}
+
+}  // namespace
+
+Result<GridMap> parse_ascii_map(std::string_view text, const std::string& source) {
+  std::vector<std::string_view> rows;
+  size_t start = 0;
+  while (start <= text.size()) {
+    size_t end = text.find('\n', start);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view line = text.substr(start, end - start);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    rows.push_back(line);
+    start = end + 1;
+  }
+  while (!rows.empty() && rows.back().empty()) rows.pop_back();  // trailing blank lines
+  if (rows.empty()) return Status::invalid_argument(source + ": empty map (expected rows of '#' and '.')");
+  const size_t width = rows.front().size();
+  if (width == 0) return Status::invalid_argument(source + ": line 1: empty row (expected '#' and '.')");
+  if (width > kMaxMapSideCells || rows.size() > kMaxMapSideCells) {
+    return Status::invalid_argument(source + ": map of " + std::to_string(width) + " x " + std::to_string(rows.size()) +
+                                    " cells is larger than " + std::to_string(kMaxMapSideCells) + " cells a side");
+  }
+  GridMap map;
+  map.width = static_cast<int>(width);
+  map.height = static_cast<int>(rows.size());
+  map.source = source;
+  map.occupied.assign(static_cast<size_t>(map.num_cells()), 1);
+  int free_cells = 0;
+  for (size_t r = 0; r < rows.size(); ++r) {
+    const auto& line = rows[r];
+    if (line.size() != width) {
+      return Status::invalid_argument(source + ": line " + std::to_string(r + 1) + ": ragged row of " +
+                                      std::to_string(line.size()) + " cells (expected " + std::to_string(width) +
+                                      ", the width of line 1)");
+    }
+    const int y = map.height - 1 - static_cast<int>(r);
+    for (size_t c = 0; c < width; ++c) {
+      const char ch = line[c];
+      if (ch == '.') {
+        map.occupied[static_cast<size_t>(map.index(static_cast<int>(c), y))] = 0;
+        ++free_cells;
+      } else if (ch != '#') {
+        std::string shown = std::isprint(static_cast<unsigned char>(ch)) ? std::string(1, ch) : "\\x" + [&] {
+          char buf[3];
+          std::snprintf(buf, sizeof buf, "%02x", static_cast<unsigned char>(ch));
+          return std::string(buf);
+        }();
+        return Status::invalid_argument(source + ": line " + std::to_string(r + 1) + ", column " +
+                                        std::to_string(c + 1) + ": unknown character '" + shown +
+                                        "' (expected '#' obstacle or '.' free)");
+      }
+    }
+  }
+  if (free_cells == 0) return Status::invalid_argument(source + ": no free cell ('.') in the map");
+  return map;
+}
+
+Result<GridMap> load_ascii_map(const std::string& path) {
+  auto text = read_file(path, "map file");
+  if (!text.ok()) return text.status();
+  return parse_ascii_map(text.value(), path);
+}
+
+Result<GridMap> load_ros_map(const std::string& yaml_path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(yaml_path);
+  } catch (const YAML::BadFile&) {
+    return Status::not_found(yaml_path + ": cannot open map YAML file");
+  } catch (const YAML::Exception& e) {
+    return Status::invalid_argument(yaml_path + ": line " + std::to_string(e.mark.line + 1) + ": bad YAML: " + e.msg);
+  }
+  if (!root.IsMap()) return Status::invalid_argument(yaml_path + ": expected a YAML mapping with image, resolution, origin");
+
+  std::string image;
+  double resolution = 0, occupied_thresh = 0.65, free_thresh = 0.196;
+  int negate = 0;
+  std::string mode = "trinary";
+  try {
+    if (!root["image"]) return yaml_error(yaml_path, "image", "missing (expected the image file name)");
+    image = root["image"].as<std::string>();
+    if (!root["resolution"]) return yaml_error(yaml_path, "resolution", "missing (expected metres per pixel)");
+    resolution = root["resolution"].as<double>();
+    if (!root["origin"]) return yaml_error(yaml_path, "origin", "missing (expected [x, y, yaw])");
+    const auto origin = root["origin"];
+    if (!origin.IsSequence() || origin.size() != 3) return yaml_error(yaml_path, "origin", "expected [x, y, yaw]");
+    for (const auto& v : origin) (void)v.as<double>();
+    if (root["negate"]) negate = root["negate"].as<int>();
+    if (root["occupied_thresh"]) occupied_thresh = root["occupied_thresh"].as<double>();
+    if (root["free_thresh"]) free_thresh = root["free_thresh"].as<double>();
+    if (root["mode"]) mode = root["mode"].as<std::string>();
+  } catch (const YAML::Exception& e) {
+    return Status::invalid_argument(yaml_path + ": line " + std::to_string(e.mark.line + 1) +
+                                    ": wrong type: " + e.msg);
+  }
+  if (!(resolution > 0) || !std::isfinite(resolution)) {
+    return yaml_error(yaml_path, "resolution", std::to_string(resolution) + " must be > 0");
+  }
+  const double ratio = kCellSizeM / resolution;
+  const long block = std::lround(ratio);
+  if (block < 1 || std::abs(ratio - static_cast<double>(block)) > 1e-6 * ratio) {
+    return yaml_error(yaml_path, "resolution",
+                      std::to_string(resolution) + " m does not divide the 0.2 m cell size into whole pixels");
+  }
+  if (negate != 0 && negate != 1) return yaml_error(yaml_path, "negate", "expected 0 or 1");
+  if (!(occupied_thresh >= 0 && occupied_thresh <= 1)) {
+    return yaml_error(yaml_path, "occupied_thresh", "expected a value in [0, 1]");
+  }
+  if (!(free_thresh >= 0 && free_thresh <= occupied_thresh)) {
+    return yaml_error(yaml_path, "free_thresh", "expected a value in [0, occupied_thresh]");
+  }
+  if (mode != "trinary" && mode != "scale") {
+    return yaml_error(yaml_path, "mode", "'" + mode + "' is not supported (expected trinary or scale)");
+  }
+
+  fs::path image_path(image);
+  if (image_path.is_relative()) image_path = fs::path(yaml_path).parent_path() / image_path;
+  std::error_code ec;
+  if (!fs::is_regular_file(image_path, ec)) {
+    return yaml_error(yaml_path, "image", "image file '" + image_path.string() + "' does not exist");
+  }
+  const auto ext = image_path.extension().string();
+  Result<GreyImage> img = (ext == ".png" || ext == ".PNG") ? read_png(image_path.string()) : read_pgm(image_path.string());
+  if (!img.ok()) return img.status().with_context(yaml_path);
+  const GreyImage& g = img.value();
+
+  const long cells_w = (g.width + block - 1) / block;
+  const long cells_h = (g.height + block - 1) / block;
+  if (cells_w > kMaxMapSideCells || cells_h > kMaxMapSideCells) {
+    return Status::invalid_argument(yaml_path + ": map of " + std::to_string(cells_w) + " x " + std::to_string(cells_h) +
+                                    " cells is larger than " + std::to_string(kMaxMapSideCells) + " cells a side");
+  }
+  GridMap map;
+  map.width = static_cast<int>(cells_w);
+  map.height = static_cast<int>(cells_h);
+  map.source = yaml_path;
+  map.occupied.assign(static_cast<size_t>(map.num_cells()), 0);
+  int free_cells = 0;
+  for (int cy = 0; cy < map.height; ++cy) {
+    for (int cx = 0; cx < map.width; ++cx) {
+      // Cell row cy counts from the bottom; image rows count from the top.
+      const long top_row = static_cast<long>(map.height - 1 - cy) * block;
+      bool blocked = false;
+      for (long py = top_row; py < top_row + block && !blocked; ++py) {
+        for (long px = static_cast<long>(cx) * block; px < static_cast<long>(cx + 1) * block; ++px) {
+          if (py >= g.height || px >= g.width) {
+            blocked = true;  // outside the image: unknown
+            break;
+          }
+          const double v = g.pixels[static_cast<size_t>(py * g.width + px)];
+          const double p = negate ? v / 255.0 : (255.0 - v) / 255.0;
+          if (!(p < free_thresh)) {  // occupied or unknown
+            blocked = true;
+            break;
+          }
+        }
+      }
+      map.occupied[static_cast<size_t>(map.index(cx, cy))] = blocked ? 1 : 0;
+      free_cells += blocked ? 0 : 1;
+    }
+  }
+  if (free_cells == 0) return Status::invalid_argument(yaml_path + ": no free cell in the map image");
+  return map;
+}
+
+Result<GridMap> load_map(const std::string& path) {
+  const auto ext = fs::path(path).extension().string();
+  if (ext == ".yaml" || ext == ".yml") return load_ros_map(path);
+  return load_ascii_map(path);
+}
+
+std::string to_ascii(const GridMap& map) {
+  std::string out;
+  out.reserve(static_cast<size_t>((map.width + 1) * map.height));
+  for (int y = map.height - 1; y >= 0; --y) {
+    for (int x = 0; x < map.width; ++x) out += map.is_free(x, y) ? '.' : '#';
+    out += '\n';
+  }
+  return out;
+}
+
+}  // namespace mapless

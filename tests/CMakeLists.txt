@@ -1,0 +1,33 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Test-only helpers.
+add_library(mapless_test_support STATIC support/test_maps.cpp)
+target_include_directories(mapless_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(mapless_test_support PUBLIC mapless_trainer GTest::gtest)
+target_compile_definitions(mapless_test_support PUBLIC
+  MAPLESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(mapless_unit_tests
+  unit/args_test.cpp
+  unit/config_test.cpp
+  unit/exploration_module_test.cpp
+  unit/grid_map_test.cpp
+  unit/map_model_test.cpp
+  unit/reward_test.cpp
+  unit/rng_test.cpp
+  unit/team_env_test.cpp
+  unit/trajectory_test.cpp
+  unit/world_test.cpp
+  unit/zones_test.cpp
+)
+target_link_libraries(mapless_unit_tests PRIVATE mapless_test_support mapless_cli GTest::gtest_main mapless_warnings PNG::PNG)
+gtest_discover_tests(mapless_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+# The command-line tool as a user runs it.
+add_test(NAME cli.random_walk_reference
+  COMMAND mapless random-walk --config ${PROJECT_SOURCE_DIR}/deploy/experiments/reference.pbtxt --episodes 3)
+set_tests_properties(cli.random_walk_reference PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "random walk over 3 episode\\(s\\): exploration rate 0\\.[0-9]+")
+add_test(NAME cli.rejects_bad_option COMMAND mapless random-walk --config)
+set_tests_properties(cli.rejects_bad_option PROPERTIES LABELS cli WILL_FAIL TRUE)

@@ -1,0 +1,107 @@
+#include "mapless/common/config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "test_maps.hpp"
+
+namespace mapless {
+namespace {
+
+using test::temp_dir;
+using test::write_file;
+
+bool contains(const std::string& haystack, const std::string& needle) { return haystack.find(needle) != std::string::npos; }
+
+TEST(Config, DefaultsLiveInTheSchema) {
+  config::Experiment e;
+  EXPECT_EQ(e.world().num_robots(), 1);
+  EXPECT_DOUBLE_EQ(e.world().laser_range_m(), 3.5);
+  EXPECT_DOUBLE_EQ(e.world().exploration_radius_m(), 2.0);
+  EXPECT_EQ(e.exploration().trajectory_points(), 50);
+  EXPECT_EQ(e.exploration().trajectory_method(), config::DROP_RANDOM);
+  EXPECT_EQ(others_points(e.exploration()), 50);
+  EXPECT_DOUBLE_EQ(e.reward().exploration().collision(), -100.0);
+}
+
+TEST(Config, UnknownFieldIsRefusedWithLine) {
+  auto r = parse_experiment("name: \"x\"\nworld { lazer_range_m: 3 }\n", "exp.pbtxt");
+  ASSERT_FALSE(r.ok());
+  EXPECT_TRUE(contains(r.status().message(), "exp.pbtxt")) << r.status().message();
+  EXPECT_TRUE(contains(r.status().message(), "line 2")) << r.status().message();
+  EXPECT_TRUE(contains(r.status().message(), "lazer_range_m")) << r.status().message();
+}
+
+TEST(Config, WrongTypeIsRefused) {
+  auto r = parse_experiment("world { num_robots: \"two\" }\n", "exp.pbtxt");
+  ASSERT_FALSE(r.ok());
+  EXPECT_TRUE(contains(r.status().message(), "line 1")) << r.status().message();
+  EXPECT_TRUE(contains(r.status().message(), "num_robots")) << r.status().message();
+  EXPECT_FALSE(parse_experiment("exploration { trajectory_method: SIDEWAYS }", "e").ok());
+}
+
+TEST(Config, OutOfRangeNamesFileFieldValueAndRange) {
+  auto e = test::default_experiment();
+  e.mutable_world()->set_laser_range_m(-1);
+  e.mutable_exploration()->mutable_zones()->set_k_l(46);
+  const auto s = validate_experiment(e, "exp.pbtxt");
+  ASSERT_FALSE(s.is_ok());
+  EXPECT_TRUE(contains(s.message(), "exp.pbtxt")) << s.message();
+  EXPECT_TRUE(contains(s.message(), "world.laser_range_m = -1 is out of range (0, 20]")) << s.message();
+  EXPECT_TRUE(contains(s.message(), "exploration.zones.k_l = 46 is out of range [1, 45]")) << s.message();
+}
+
+TEST(Config, ContradictorySettingsAreRefused) {
+  auto e = test::default_experiment();
+  e.mutable_world()->set_exploration_radius_m(4.0);  // beyond the 3.5 m laser
+  e.mutable_exploration()->mutable_zones()->set_d1_m(0.5);  // above d2
+  const auto s = validate_experiment(e, "exp.pbtxt");
+  ASSERT_FALSE(s.is_ok());
+  EXPECT_TRUE(contains(s.message(), "world.exploration_radius_m = 4 is out of range [0, 3.5]")) << s.message();
+  EXPECT_TRUE(contains(s.message(), "exploration.zones.d1_m = 0.5")) << s.message();
+}
+
+TEST(Config, NoMapIsRefused) {
+  config::Experiment e;
+  const auto s = validate_experiment(e, "exp.pbtxt");
+  EXPECT_TRUE(contains(s.message(), "map: at least one map")) << s.message();
+}
+
+TEST(Config, LoadResolvesMapsRelativeToTheFileAndExpandsFolders) {
+  const auto dir = temp_dir();
+  std::filesystem::create_directories(dir + "/maps/set");
+  write_file(dir + "/maps/a.txt", "###\n#.#\n###\n");
+  write_file(dir + "/maps/set/2.txt", "###\n#.#\n###\n");
+  write_file(dir + "/maps/set/1.txt", "###\n#.#\n###\n");
+  write_file(dir + "/maps/set/notes.md", "not a map");
+  write_file(dir + "/exp.pbtxt", "map: \"maps/a.txt\"\nmap: \"maps/set\"\n");
+  auto f = load_experiment(dir + "/exp.pbtxt");
+  ASSERT_TRUE(f.ok()) << f.status().message();
+  ASSERT_EQ(f->map_files.size(), 3u);
+  EXPECT_EQ(f->map_files[0], std::filesystem::path(dir + "/maps/a.txt").lexically_normal().string());
+  EXPECT_EQ(f->map_files[1], std::filesystem::path(dir + "/maps/set/1.txt").lexically_normal().string());
+  EXPECT_EQ(f->map_files[2], std::filesystem::path(dir + "/maps/set/2.txt").lexically_normal().string());
+}
+
+TEST(Config, MissingMapAndMissingFileAreNamed) {
+  const auto dir = temp_dir();
+  write_file(dir + "/exp.pbtxt", "map: \"nowhere.txt\"\n");
+  auto f = load_experiment(dir + "/exp.pbtxt");
+  ASSERT_FALSE(f.ok());
+  EXPECT_TRUE(contains(f.status().message(), "nowhere.txt")) << f.status().message();
+  auto g = load_experiment(dir + "/absent.pbtxt");
+  ASSERT_FALSE(g.ok());
+  EXPECT_TRUE(contains(g.status().message(), "absent.pbtxt"));
+}
+
+TEST(Config, ShippedExperimentsLoad) {
+  for (const auto& entry : std::filesystem::directory_iterator(test::source_path("deploy/experiments"))) {
+    if (entry.path().extension() != ".pbtxt") continue;
+    auto f = load_experiment(entry.path().string());
+    EXPECT_TRUE(f.ok()) << f.status().message();
+  }
+}
+
+}  // namespace
+}  // namespace mapless

@@ -1,0 +1,83 @@
+#include "mapless/agent/exploration_module.hpp"
+#include "mapless/common/status.hpp"
+
+#include <gtest/gtest.h>
+
+namespace mapless {
+namespace {
+
+LaserScan far_scan() {
+  LaserScan s;
+  s.fill(3.5f);
+  return s;
+}
+
+TEST(ExplorationModule, StateSizesMatchTheDissertation) {
+  config::ExplorationConfig c;
+  EXPECT_EQ(ExplorationModule(c, 1, 0).state_size(), 108);
+  EXPECT_EQ(ExplorationModule(c, 2, 1).state_size(), 208);
+  EXPECT_EQ(ExplorationModule(c, 8, 3).state_size(), 208);
+  c.set_trajectory_points(30);
+  EXPECT_EQ(ExplorationModule(c, 1, 0).state_size(), 68);
+}
+
+TEST(ExplorationModule, StateIsZonesThenOwnTrajectoryThenOthers) {
+  config::ExplorationConfig c;
+  c.set_trajectory_points(3);
+  ExplorationModule m(c, 2, 0);
+  auto scan = far_scan();
+  for (int b = 85; b <= 95; ++b) scan[static_cast<size_t>(b)] = 0.2f;  // wall north
+  m.reset(scan, {0.0, 0.0, 0.0}, 1);
+  m.step(far_scan(), {0.2, 0.0, 0.0});
+  const float other[] = {1.0f, 1.2f, 0.8f, 1.2f, 0.0f, 0.0f};
+  m.receive(1, other);
+  const auto s = m.state();
+  ASSERT_EQ(s.size(), 8u + 6u + 6u);
+  for (int z = 0; z < 8; ++z) EXPECT_EQ(s[static_cast<size_t>(z)], 1.0f);  // the wall is gone after the step
+  EXPECT_FLOAT_EQ(s[8], 0.2f);   // newest first
+  EXPECT_FLOAT_EQ(s[9], 0.0f);
+  EXPECT_FLOAT_EQ(s[10], 0.0f);  // the start
+  EXPECT_FLOAT_EQ(s[11], 0.0f);
+  for (int i = 0; i < 6; ++i) EXPECT_FLOAT_EQ(s[14 + static_cast<size_t>(i)], other[i]);
+}
+
+TEST(ExplorationModule, OthersAreZeroUntilHeardAndResetForgetsThem) {
+  config::ExplorationConfig c;
+  c.set_trajectory_points(2);
+  ExplorationModule m(c, 3, 2);
+  m.reset(far_scan(), {0.0, 0.0, 0.0}, 1);
+  auto s = m.state();
+  for (size_t i = 8 + 4; i < s.size(); ++i) EXPECT_EQ(s[i], 0.0f);
+  const float other[] = {1.0f, 1.0f, 0.4f, 0.4f};
+  m.receive(0, other);
+  m.receive(2, other);  // its own id: ignored
+  s = m.state();
+  EXPECT_FLOAT_EQ(s[12], 1.0f);
+  EXPECT_FLOAT_EQ(s[14], 0.4f);
+  m.reset(far_scan(), {0.0, 0.0, 0.0}, 1);
+  s = m.state();
+  for (size_t i = 12; i < s.size(); ++i) EXPECT_EQ(s[i], 0.0f);
+}
+
+TEST(ExplorationModule, BadRobotIndexThrows) {
+  config::ExplorationConfig c;
+  EXPECT_THROW(ExplorationModule(c, 2, 2), BuildError);
+  EXPECT_THROW(ExplorationModule(c, 0, 0), BuildError);
+}
+
+TEST(RandomWalk, NeverPicksAMoveIntoACollisionZone) {
+  Zones z;
+  z.fill(ZoneStatus::kSafe);
+  z[static_cast<size_t>(kActionZone[0])] = ZoneStatus::kCollision;
+  z[static_cast<size_t>(kActionZone[2])] = ZoneStatus::kCollision;
+  Rng rng(1);
+  int counts[4] = {};
+  for (int i = 0; i < 1000; ++i) ++counts[static_cast<int>(random_walk_action(z, rng))];
+  EXPECT_EQ(counts[0], 0);
+  EXPECT_EQ(counts[2], 0);
+  EXPECT_GT(counts[1], 400);
+  EXPECT_GT(counts[3], 400);
+}
+
+}  // namespace
+}  // namespace mapless

@@ -1,0 +1,129 @@
+#include "mapless/trainer/team_env.hpp"
+
+#include <google/protobuf/text_format.h>
+#include <google/protobuf/util/message_differencer.h>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "mapless/common/config.hpp"
+#include "test_maps.hpp"
+
+namespace mapless {
+namespace {
+
+struct Loaded {
+  ExperimentFile file;
+  std::vector<std::shared_ptr<const MapModel>> maps;
+};
+
+Loaded load(const std::string& experiment) {
+  auto f = load_experiment(test::source_path(experiment));
+  if (!f.ok()) throw std::runtime_error(f.status().message());
+  auto maps = load_map_models(f->map_files, f->config.world().laser_range_m(), f->config.world().exploration_radius_m());
+  if (!maps.ok()) throw std::runtime_error(maps.status().message());
+  return {std::move(f).value(), std::move(maps).value()};
+}
+
+record::Episode random_walk_record(TeamEnv& env, std::uint64_t seed) {
+  record::Episode rec;
+  auto s = run_episode(env, seed, random_walk_policy(seed, env.num_robots()), &rec);
+  EXPECT_TRUE(s.ok()) << s.status().message();
+  return rec;
+}
+
+TEST(TeamEnv, SameSeedGivesTheSameEpisodeStepForStep) {
+  auto l = load("deploy/experiments/reference.pbtxt");
+  TeamEnv a(l.maps, l.file.config), b(l.maps, l.file.config);
+  const auto ra = random_walk_record(a, 11), rb = random_walk_record(b, 11);
+  EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(ra, rb));
+  EXPECT_GT(ra.step_size(), 10);
+  const auto rc = random_walk_record(a, 12);
+  EXPECT_FALSE(google::protobuf::util::MessageDifferencer::Equals(ra, rc));
+}
+
+TEST(TeamEnv, RandomWalkOnTheReferenceMapUsesTheWholeBudget) {
+  auto l = load("deploy/experiments/reference.pbtxt");
+  TeamEnv env(l.maps, l.file.config);
+  for (std::uint64_t seed = 0; seed < 5; ++seed) {
+    auto s = run_episode(env, seed, random_walk_policy(seed, 1));
+    ASSERT_TRUE(s.ok());
+    EXPECT_FALSE(s->collided);  // random walk only takes collision-free moves
+    EXPECT_TRUE(s->success || std::abs(s->path_length_m[0] - 60.0) < 1e-6) << s->path_length_m[0];
+    EXPECT_GT(s->exploration_rate, 0.05);
+    EXPECT_LE(s->exploration_rate, 1.0);
+  }
+}
+
+TEST(TeamEnv, WorldsSteppedSideBySideMatchWorldsSteppedAlone) {
+  auto l = load("deploy/experiments/reference.pbtxt");
+  l.file.config.mutable_world()->set_num_robots(2);
+  constexpr int kEnvs = 4;
+  std::vector<TeamEnv> envs;
+  for (int i = 0; i < kEnvs; ++i) envs.emplace_back(l.maps, l.file.config);
+  std::vector<TeamPolicy> policies;
+  for (int i = 0; i < kEnvs; ++i) {
+    envs[static_cast<size_t>(i)].reset(100 + static_cast<std::uint64_t>(i));
+    policies.push_back(random_walk_policy(100 + static_cast<std::uint64_t>(i), 2));
+  }
+  std::vector<std::vector<std::vector<float>>> states(kEnvs);
+  std::vector<Action> actions(2);
+  for (int t = 0; t < 50; ++t) {
+    for (int i = 0; i < kEnvs; ++i) {
+      auto& env = envs[static_cast<size_t>(i)];
+      if (env.last().done) continue;
+      policies[static_cast<size_t>(i)](env, actions);
+      ASSERT_TRUE(env.step(actions).is_ok());
+      states[static_cast<size_t>(i)].emplace_back(env.state(0).begin(), env.state(0).end());
+    }
+  }
+  for (int i = 0; i < kEnvs; ++i) {
+    TeamEnv alone(l.maps, l.file.config);
+    alone.reset(100 + static_cast<std::uint64_t>(i));
+    auto policy = random_walk_policy(100 + static_cast<std::uint64_t>(i), 2);
+    for (const auto& expected : states[static_cast<size_t>(i)]) {
+      policy(alone, actions);
+      ASSERT_TRUE(alone.step(actions).is_ok());
+      EXPECT_EQ(std::vector<float>(alone.state(0).begin(), alone.state(0).end()), expected);
+    }
+  }
+}
+
+TEST(TeamEnv, TwoRobotsSeeEachOthersTrajectoryInTheirState) {
+  auto l = load("deploy/experiments/reference.pbtxt");
+  l.file.config.mutable_world()->set_num_robots(2);
+  TeamEnv env(l.maps, l.file.config);
+  env.reset(3);
+  ASSERT_EQ(env.state_size(0), 208);
+  const auto own1 = env.module(1).trajectory().values();
+  const auto s0 = env.state(0);
+  for (size_t i = 0; i < own1.size(); ++i) EXPECT_EQ(s0[8 + 100 + i], own1[i]);
+}
+
+// Golden record: the random walk on the reference map, seed 1. Any change to the world, the laser,
+// the coverage, the rewards or the random streams shows up here. After an intended change, run
+// with MAPLESS_UPDATE_GOLDEN=1 and review the diff of tests/golden/.
+TEST(Golden, RandomWalkOnTheReferenceMap) {
+  auto l = load("deploy/experiments/reference.pbtxt");
+  TeamEnv env(l.maps, l.file.config);
+  auto rec = random_walk_record(env, 1);
+  rec.set_map(std::filesystem::path(rec.map()).filename().string());
+  std::string text;
+  google::protobuf::TextFormat::PrintToString(rec, &text);
+  const auto path = test::source_path("tests/golden/random_walk_reference.pbtxt");
+  if (const char* u = std::getenv("MAPLESS_UPDATE_GOLDEN"); u && std::string(u) == "1") {
+    test::write_file(path, text);
+    GTEST_SKIP() << "golden record rewritten: " << path;
+  }
+  ASSERT_TRUE(std::filesystem::exists(path)) << path << " is missing; run with MAPLESS_UPDATE_GOLDEN=1";
+  record::Episode golden;
+  ASSERT_TRUE(google::protobuf::TextFormat::ParseFromString(test::read_file(path), &golden));
+  std::string diff;
+  google::protobuf::util::MessageDifferencer d;
+  d.ReportDifferencesToString(&diff);
+  EXPECT_TRUE(d.Compare(golden, rec)) << diff;
+}
+
+}  // namespace
+}  // namespace mapless

@@ -1,0 +1,65 @@
+#pragma once
+// A team in one process: the world plus one exploration module per robot, trajectories exchanged
+// after every step. This is the environment of in-process training and evaluation.
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "mapless/agent/exploration_module.hpp"
+#include "mapless/simulator/world.hpp"
+#include "mapless_config.pb.h"
+#include "mapless_record.pb.h"
+
+namespace mapless {
+
+/// World + exploration modules with perfect communication (every trajectory arrives each step).
+class TeamEnv {
+ public:
+  /// Throws BuildError on inconsistent maps or config.
+  TeamEnv(std::vector<std::shared_ptr<const MapModel>> maps, const config::Experiment& experiment);
+
+  /// Starts an episode; module r draws from hash_seed(seed, r).
+  void reset(std::uint64_t seed);
+  /// Steps every robot and refreshes their states; fails as World::step does.
+  Status step(std::span<const Action> actions);
+
+  /// State of robot r after the latest reset()/step().
+  std::span<const float> state(int robot) const { return states_[static_cast<size_t>(robot)]; }
+  int state_size(int robot) const { return modules_[static_cast<size_t>(robot)].state_size(); }
+  int num_robots() const { return world_.num_robots(); }
+  const StepResult& last() const { return world_.last(); }
+  const World& world() const { return world_; }
+  const ExplorationModule& module(int robot) const { return modules_[static_cast<size_t>(robot)]; }
+
+ private:
+  void exchange_and_assemble();
+
+  World world_;
+  std::vector<ExplorationModule> modules_;
+  std::vector<std::span<const float>> states_;
+};
+
+/// Chooses every robot's action from the env's current states.
+using TeamPolicy = std::function<void(const TeamEnv& env, std::span<Action> actions)>;
+
+/// Summary of one finished episode.
+struct EpisodeSummary {
+  double exploration_rate = 0.0;
+  std::vector<double> path_length_m;
+  int steps = 0;
+  bool success = false;
+  bool collided = false;
+  double total_reward = 0.0;  // summed over robots and steps
+};
+
+/// Runs one episode from reset(seed) to done with `policy`; fills `record` if given.
+Result<EpisodeSummary> run_episode(TeamEnv& env, std::uint64_t seed, const TeamPolicy& policy,
+                                   record::Episode* record = nullptr);
+
+/// The random-walk team policy: each robot draws from random_walk_action with its own stream.
+TeamPolicy random_walk_policy(std::uint64_t seed, int num_robots);
+
+}  // namespace mapless

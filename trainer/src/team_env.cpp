@@ -1,0 +1,109 @@
+#include "mapless/trainer/team_env.hpp"
+
+#include <memory>
+
+#include "mapless/common/rng.hpp"
+
+namespace mapless {
+
+TeamEnv::TeamEnv(std::vector<std::shared_ptr<const MapModel>> maps, const config::Experiment& experiment)
+    : world_(std::move(maps), experiment.world(), experiment.reward()) {
+  modules_.reserve(static_cast<size_t>(world_.num_robots()));
+  for (int r = 0; r < world_.num_robots(); ++r) modules_.emplace_back(experiment.exploration(), world_.num_robots(), r);
+  states_.resize(modules_.size());
+}
+
+void TeamEnv::reset(std::uint64_t seed) {
+  const StepResult& res = world_.reset(seed);
+  for (int r = 0; r < num_robots(); ++r) {
+    const auto& rs = res.robots[static_cast<size_t>(r)];
+    modules_[static_cast<size_t>(r)].reset(rs.scan, rs.pose, hash_seed(seed, static_cast<std::uint64_t>(r)));
+  }
+  exchange_and_assemble();
+}
+
+Status TeamEnv::step(std::span<const Action> actions) {
+  if (auto s = world_.step(actions); !s.is_ok()) return s;
+  const StepResult& res = world_.last();
+  for (int r = 0; r < num_robots(); ++r) {
+    const auto& rs = res.robots[static_cast<size_t>(r)];
+    modules_[static_cast<size_t>(r)].step(rs.scan, rs.pose);
+  }
+  exchange_and_assemble();
+  return Status::ok();
+}
+
+void TeamEnv::exchange_and_assemble() {
+  const int n = num_robots();
+  if (n > 1) {
+    for (int from = 0; from < n; ++from) {
+      const auto traj = modules_[static_cast<size_t>(from)].trajectory().values();
+      for (int to = 0; to < n; ++to) {
+        if (to != from) modules_[static_cast<size_t>(to)].receive(from, traj);
+      }
+    }
+  }
+  for (int r = 0; r < n; ++r) states_[static_cast<size_t>(r)] = modules_[static_cast<size_t>(r)].state();
+}
+
+Result<EpisodeSummary> run_episode(TeamEnv& env, std::uint64_t seed, const TeamPolicy& policy, record::Episode* record) {
+  env.reset(seed);
+  const int n = env.num_robots();
+  std::vector<Action> actions(static_cast<size_t>(n));
+  EpisodeSummary summary;
+  if (record) {
+    record->Clear();
+    record->set_map(env.world().map().grid().source);
+    record->set_seed(seed);
+    for (int r = 0; r < n; ++r) {
+      record->add_start_cell_xy(env.world().start_cell(r).x);
+      record->add_start_cell_xy(env.world().start_cell(r).y);
+    }
+  }
+  while (!env.last().done) {
+    policy(env, actions);
+    if (auto s = env.step(actions); !s.is_ok()) return s;
+    const StepResult& res = env.last();
+    for (const auto& rs : res.robots) {
+      summary.total_reward += rs.reward;
+      summary.collided = summary.collided || rs.collided;
+    }
+    if (record) {
+      auto* step = record->add_step();
+      for (int r = 0; r < n; ++r) {
+        const auto& rs = res.robots[static_cast<size_t>(r)];
+        auto* rr = step->add_robot();
+        rr->set_action(static_cast<int>(actions[static_cast<size_t>(r)]));
+        rr->set_cell_x(rs.cell.x);
+        rr->set_cell_y(rs.cell.y);
+        rr->set_reward(rs.reward);
+        rr->set_new_cells(rs.new_cells);
+        rr->set_collided(rs.collided);
+      }
+      step->set_team_exploration_rate(res.team_exploration_rate);
+      step->set_done(res.done);
+    }
+  }
+  const StepResult& res = env.last();
+  summary.exploration_rate = res.team_exploration_rate;
+  summary.steps = res.step;
+  summary.success = res.success;
+  for (const auto& rs : res.robots) summary.path_length_m.push_back(rs.path_length_m);
+  if (record) {
+    record->set_final_exploration_rate(summary.exploration_rate);
+    for (double p : summary.path_length_m) record->add_path_length_m(p);
+  }
+  return summary;
+}
+
+TeamPolicy random_walk_policy(std::uint64_t seed, int num_robots) {
+  auto rngs = std::make_shared<std::vector<Rng>>();
+  for (int r = 0; r < num_robots; ++r) rngs->emplace_back(hash_seed(seed, 0x52574c4bULL, static_cast<std::uint64_t>(r)));
+  return [rngs](const TeamEnv& env, std::span<Action> actions) {
+    for (int r = 0; r < env.num_robots(); ++r) {
+      actions[static_cast<size_t>(r)] = random_walk_action(env.module(r).zones(), (*rngs)[static_cast<size_t>(r)]);
+    }
+  };
+}
+
+}  // namespace mapless
