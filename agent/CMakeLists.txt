@@ -5,4 +5,5 @@ add_library(mapless_agent STATIC
   src/zones.cpp
 )
 target_include_directories(mapless_agent PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mapless_agent PUBLIC mapless_common PRIVATE mapless_warnings)
+find_package(Eigen3 REQUIRED NO_MODULE)
+target_link_libraries(mapless_agent PUBLIC mapless_common Eigen3::Eigen PRIVATE mapless_warnings)

@@ -3,6 +3,7 @@ add_library(mapless_proto STATIC)
 set(MAPLESS_PROTOS
   ${CMAKE_CURRENT_SOURCE_DIR}/mapless_config.proto
   ${CMAKE_CURRENT_SOURCE_DIR}/mapless_record.proto
+  ${CMAKE_CURRENT_SOURCE_DIR}/mapless_checkpoint.proto
 )
 target_sources(mapless_proto PRIVATE ${MAPLESS_PROTOS})
 protobuf_generate(TARGET mapless_proto

@@ -14,6 +14,8 @@ add_executable(mapless_unit_tests
   unit/exploration_module_test.cpp
   unit/grid_map_test.cpp
   unit/map_model_test.cpp
+  unit/ppo_test.cpp
+  unit/trainer_test.cpp
   unit/reward_test.cpp
   unit/rng_test.cpp
   unit/team_env_test.cpp

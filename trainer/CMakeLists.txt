@@ -1,6 +1,9 @@
-# mapless_trainer: the in-process team environment and episode runner (PPO joins here).
+# mapless_trainer: the in-process team environment, the episode runner and the PPO learner.
 add_library(mapless_trainer STATIC
+  src/checkpoint.cpp
+  src/ppo.cpp
   src/team_env.cpp
+  src/trainer.cpp
 )
 target_include_directories(mapless_trainer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mapless_trainer

@@ -8,12 +8,14 @@
 
 namespace mapless {
 
-ExplorationModule::ExplorationModule(const config::ExplorationConfig& config, int num_robots, int robot_index)
+ExplorationModule::ExplorationModule(const config::ExplorationConfig& config, int num_robots, int robot_index,
+                                     bool listen)
     : encoder_(config.zones()),
       trajectory_(config.trajectory_points(), config.trajectory_method()),
       num_robots_(num_robots),
       robot_index_(robot_index),
-      others_points_(others_points(config)) {
+      others_points_(others_points(config)),
+      listen_(listen && num_robots > 1) {
   if (num_robots < 1) throw BuildError("exploration module: num_robots must be >= 1");
   if (robot_index < 0 || robot_index >= num_robots) {
     throw BuildError("exploration module: robot index " + std::to_string(robot_index) + " outside [0, " +
@@ -23,7 +25,8 @@ ExplorationModule::ExplorationModule(const config::ExplorationConfig& config, in
   heard_.assign(static_cast<size_t>(num_robots), false);
   others_view_.reserve(static_cast<size_t>(num_robots));
   merge_scratch_.reserve(static_cast<size_t>(num_robots) * static_cast<size_t>(config.trajectory_points()));
-  state_.assign(static_cast<size_t>(mapless::state_size(config.trajectory_points(), others_points_, num_robots)), 0.0f);
+  state_.assign(static_cast<size_t>(mapless::state_size(config.trajectory_points(), others_points_, listen_ ? num_robots : 1)),
+                0.0f);
 }
 
 void ExplorationModule::reset(std::span<const float, kNumBeams> scan, const Pose& pose, std::uint64_t seed) {
@@ -51,7 +54,7 @@ std::span<const float> ExplorationModule::state() {
   for (int z = 0; z < kNumZones; ++z) state_[static_cast<size_t>(z)] = static_cast<float>(zones_[static_cast<size_t>(z)]);
   const auto own = trajectory_.values();
   std::copy(own.begin(), own.end(), state_.begin() + kNumZones);
-  if (num_robots_ > 1) {
+  if (listen_) {
     others_view_.clear();
     for (int j = 0; j < num_robots_; ++j) {
       if (j == robot_index_) continue;

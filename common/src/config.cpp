@@ -145,6 +145,32 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
   if (x.trajectory_method() == config::TRAJECTORY_METHOD_UNSPECIFIED) {
     c.fail("exploration.trajectory_method = TRAJECTORY_METHOD_UNSPECIFIED: choose DROP_RANDOM, FIFO or MERGE_LAST");
   }
+  const auto& p = e.ppo();
+  c.check("ppo.clip_coef", p.clip_coef(), '(', 0, 1, ')');
+  c.check("ppo.learning_rate", p.learning_rate(), '(', 0, 1, ']');
+  c.check("ppo.value_coef", p.value_coef(), '[', 0, 100, ']');
+  c.check("ppo.entropy_coef", p.entropy_coef(), '[', 0, 100, ']');
+  c.check("ppo.num_minibatches", p.num_minibatches(), '[', 1, 1024, ']');
+  c.check("ppo.rollout_steps", p.rollout_steps(), '[', 1, 100000, ']');
+  c.check("ppo.num_envs", p.num_envs(), '[', 1, 1024, ']');
+  c.check("ppo.update_epochs", p.update_epochs(), '[', 1, 100, ']');
+  c.check("ppo.gamma", p.gamma(), '[', 0, 1, ']');
+  c.check("ppo.gae_lambda", p.gae_lambda(), '[', 0, 1, ']');
+  c.check("ppo.adam_eps", p.adam_eps(), '(', 0, 1, ')');
+  c.check("ppo.max_grad_norm", p.max_grad_norm(), '[', 0, 1000, ']');
+  if ((static_cast<long>(p.rollout_steps()) * p.num_envs()) % p.num_minibatches() != 0) {
+    c.fail("ppo.num_minibatches = " + std::to_string(p.num_minibatches()) + " does not divide rollout_steps * num_envs = " +
+           std::to_string(static_cast<long>(p.rollout_steps()) * p.num_envs()));
+  }
+  if (p.network().hidden_size() > 8) c.fail("ppo.network.hidden: at most 8 hidden layers");
+  for (int i = 0; i < p.network().hidden_size(); ++i) {
+    c.check("ppo.network.hidden[" + std::to_string(i) + "]", p.network().hidden(i), '[', 1, 4096, ']');
+  }
+  if (e.robot_size() > w.num_robots()) {
+    c.fail("robot: " + std::to_string(e.robot_size()) + " entries for world.num_robots = " + std::to_string(w.num_robots()));
+  }
+  c.check("train.total_steps", static_cast<double>(e.train().total_steps()), '[', 1, 1e12, ']');
+  c.check("train.checkpoint_every_updates", e.train().checkpoint_every_updates(), '[', 1, 1e9, ']');
   return c.status(source);
 }
 
@@ -196,6 +222,10 @@ Result<ExperimentFile> load_experiment(const std::string& path) {
   if (!maps.ok()) return maps.status();
   file.map_files = std::move(maps).value();
   return file;
+}
+
+config::RobotConfig robot_config(const config::Experiment& experiment, int robot) {
+  return robot < experiment.robot_size() ? experiment.robot(robot) : config::RobotConfig{};
 }
 
 int others_points(const config::ExplorationConfig& exploration) {

@@ -2,6 +2,7 @@
 
 #include <memory>
 
+#include "mapless/common/config.hpp"
 #include "mapless/common/rng.hpp"
 
 namespace mapless {
@@ -9,7 +10,9 @@ namespace mapless {
 TeamEnv::TeamEnv(std::vector<std::shared_ptr<const MapModel>> maps, const config::Experiment& experiment)
     : world_(std::move(maps), experiment.world(), experiment.reward()) {
   modules_.reserve(static_cast<size_t>(world_.num_robots()));
-  for (int r = 0; r < world_.num_robots(); ++r) modules_.emplace_back(experiment.exploration(), world_.num_robots(), r);
+  for (int r = 0; r < world_.num_robots(); ++r) {
+    modules_.emplace_back(experiment.exploration(), world_.num_robots(), r, robot_config(experiment, r).listen());
+  }
   states_.resize(modules_.size());
 }
 

@@ -24,8 +24,9 @@ static_assert(state_size(50, 50, 2) == 208, "two robots, k = 50: 208 inputs (sec
 /// Turns scans, poses and received trajectories into the state vector of one robot.
 class ExplorationModule {
  public:
-  /// Throws BuildError on an invalid config or robot index.
-  ExplorationModule(const config::ExplorationConfig& config, int num_robots, int robot_index);
+  /// Throws BuildError on an invalid config or robot index. A module that does not `listen`
+  /// leaves the others' trajectories out of its state (the one-robot state).
+  ExplorationModule(const config::ExplorationConfig& config, int num_robots, int robot_index, bool listen = true);
 
   /// Starts an episode from the first scan and pose; forgets the others' trajectories.
   void reset(std::span<const float, kNumBeams> scan_m, const Pose& pose, std::uint64_t seed);
@@ -50,6 +51,7 @@ class ExplorationModule {
   int num_robots_;
   int robot_index_;
   int others_points_;
+  bool listen_;
   Rng rng_;
   Zones zones_{};
   std::vector<std::vector<float>> received_;  // per robot, 2k numbers

@@ -34,6 +34,9 @@ Result<ExperimentFile> load_experiment(const std::string& path);
 Result<std::vector<std::string>> resolve_map_paths(const std::vector<std::string>& entries,
                                                    const std::string& base_dir, const std::string& source);
 
+/// The configuration of robot `robot` (defaults when the experiment has no entry for it).
+config::RobotConfig robot_config(const config::Experiment& experiment, int robot);
+
 /// Points of the combined other-robots vector (others_points, or trajectory_points if 0).
 int others_points(const config::ExplorationConfig& exploration);
 

@@ -1,0 +1,208 @@
+#include "mapless/trainer/ppo.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace mapless {
+namespace {
+
+using MatrixD = Eigen::MatrixXd;
+using VectorD = Eigen::VectorXd;
+
+double rel_err(double a, double b) { return std::abs(a - b) / std::max({1e-8, std::abs(a), std::abs(b)}); }
+
+MatrixD random_matrix(int r, int c, Rng& rng) {
+  MatrixD m(r, c);
+  for (int j = 0; j < c; ++j) {
+    for (int i = 0; i < r; ++i) m(i, j) = rng.normal();
+  }
+  return m;
+}
+
+TEST(Mlp, BackwardMatchesCentralFiniteDifferences) {
+  Rng rng(1);
+  Mlp<double> mlp({5, 7, 6, 3});
+  mlp.init_orthogonal(rng, std::sqrt(2.0), 1.0);
+  for (int i = 0; i < mlp.num_params(); ++i) mlp.params()(i) += 0.1 * rng.normal();  // non-zero biases too
+  const MatrixD x = random_matrix(5, 4, rng);
+  const MatrixD w = random_matrix(3, 4, rng);  // loss = sum(w .* output)
+  Mlp<double>::Cache cache;
+  mlp.forward(x, cache);
+  VectorD grad;
+  mlp.backward(cache, w, grad);
+  const double h = 1e-6;
+  double worst = 0;
+  for (int i = 0; i < mlp.num_params(); ++i) {
+    const double keep = mlp.params()(i);
+    mlp.params()(i) = keep + h;
+    const double up = (mlp.forward(x, cache).array() * w.array()).sum();
+    mlp.params()(i) = keep - h;
+    const double down = (mlp.forward(x, cache).array() * w.array()).sum();
+    mlp.params()(i) = keep;
+    worst = std::max(worst, rel_err(grad(i), (up - down) / (2 * h)));
+  }
+  EXPECT_LT(worst, 1e-6);
+}
+
+TEST(Mlp, OrthogonalInitHasOrthonormalRowsOrColumnsScaledByGain) {
+  Rng rng(2);
+  Mlp<double> mlp({10, 4, 6});
+  mlp.init_orthogonal(rng, 2.0, 0.5);
+  const MatrixD w0 = mlp.weight(0);  // 4 x 10: orthonormal rows times 2
+  EXPECT_TRUE((w0 * w0.transpose()).isApprox(4.0 * MatrixD::Identity(4, 4), 1e-9));
+  const MatrixD w1 = mlp.weight(1);  // 6 x 4: orthonormal columns times 0.5
+  EXPECT_TRUE((w1.transpose() * w1).isApprox(0.25 * MatrixD::Identity(4, 4), 1e-9));
+  EXPECT_EQ(mlp.bias(0).norm(), 0.0);
+}
+
+TEST(Mlp, ForwardOneEqualsTheBatchedForward) {
+  Rng rng(3);
+  Mlp<float> mlp({6, 8, 8, 4});
+  mlp.init_orthogonal(rng, std::sqrt(2.0), 0.01);
+  Eigen::MatrixXf x = Eigen::MatrixXf::Random(6, 3);
+  Mlp<float>::Cache cache;
+  const Eigen::MatrixXf y = mlp.forward(x, cache);
+  Mlp<float>::Workspace ws;
+  std::vector<float> out(4);
+  for (int c = 0; c < 3; ++c) {
+    mlp.forward_one({x.data() + 6 * c, 6}, out, ws);
+    for (int i = 0; i < 4; ++i) EXPECT_NEAR(out[static_cast<size_t>(i)], y(i, c), 1e-6);
+  }
+}
+
+// Loss of the actor and critic on a fixed minibatch, as a function of their parameters.
+struct PpoProblem {
+  Mlp<double> actor{{6, 8, 8, 4}}, critic{{6, 8, 8, 1}};
+  MatrixD states;
+  std::vector<int> actions;
+  VectorD old_logprob, adv, ret, old_v;
+  config::PpoConfig cfg;
+
+  explicit PpoProblem(std::uint64_t seed, int n = 16) {
+    Rng rng(seed);
+    actor.init_orthogonal(rng, std::sqrt(2.0), 1.0);
+    critic.init_orthogonal(rng, std::sqrt(2.0), 1.0);
+    states = random_matrix(6, n, rng);
+    Mlp<double>::Cache c;
+    const MatrixD logp = log_softmax<double>(actor.forward(states, c));
+    const MatrixD v = critic.forward(states, c);
+    actions.resize(static_cast<size_t>(n));
+    old_logprob.resize(n);
+    adv.resize(n);
+    ret.resize(n);
+    old_v.resize(n);
+    for (int i = 0; i < n; ++i) {
+      actions[static_cast<size_t>(i)] = static_cast<int>(rng.uniform_int(4));
+      // Ratios spread over both sides of the clip range; keep away from the kinks at 1 +- 0.2.
+      double shift;
+      do {
+        shift = 0.25 * rng.normal();
+      } while (std::abs(std::abs(std::exp(-shift) - 1) - 0.2) < 0.02);  // sd 0.25: some clipped, most not
+      old_logprob(i) = logp(actions[static_cast<size_t>(i)], i) + shift;
+      adv(i) = rng.normal();
+      ret(i) = rng.normal();
+      double dv;
+      do {
+        dv = 0.4 * rng.normal();
+      } while (std::abs(std::abs(dv) - 0.2) < 0.02);
+      old_v(i) = v(0, i) - dv;
+    }
+  }
+  double loss() const {
+    Mlp<double>::Cache c;
+    const MatrixD logits = actor.forward(states, c);
+    const VectorD values = critic.forward(states, c).row(0).transpose();
+    return ppo_loss<double>(logits, values, actions, old_logprob, adv, ret, old_v, cfg).loss;
+  }
+};
+
+TEST(PpoLoss, GradientMatchesCentralFiniteDifferences) {
+  for (bool clip_vloss : {true, false}) {
+    PpoProblem p(4);
+    p.cfg.set_clip_vloss(clip_vloss);
+    Mlp<double>::Cache ca, cc;
+    const MatrixD logits = p.actor.forward(p.states, ca);
+    const VectorD values = p.critic.forward(p.states, cc).row(0).transpose();
+    const auto l = ppo_loss<double>(logits, values, p.actions, p.old_logprob, p.adv, p.ret, p.old_v, p.cfg);
+    EXPECT_GT(l.stats.clip_fraction, 0.1);  // both branches are exercised
+    EXPECT_LT(l.stats.clip_fraction, 0.9);
+    VectorD ga, gc;
+    p.actor.backward(ca, l.d_logits, ga);
+    p.critic.backward(cc, l.d_values.transpose(), gc);
+    const double h = 1e-6;
+    double worst = 0;
+    for (auto [net, grad] : {std::pair{&p.actor, &ga}, std::pair{&p.critic, &gc}}) {
+      for (int i = 0; i < net->num_params(); ++i) {
+        const double keep = net->params()(i);
+        net->params()(i) = keep + h;
+        const double up = p.loss();
+        net->params()(i) = keep - h;
+        const double down = p.loss();
+        net->params()(i) = keep;
+        worst = std::max(worst, rel_err((*grad)(i), (up - down) / (2 * h)));
+      }
+    }
+    EXPECT_LT(worst, 1e-6) << "clip_vloss " << clip_vloss;
+  }
+}
+
+TEST(PpoLoss, AtRatioOneThePolicyLossIsMinusTheMeanAdvantage) {
+  PpoProblem p(5);
+  Mlp<double>::Cache c;
+  const MatrixD logits = p.actor.forward(p.states, c);
+  const MatrixD logp = log_softmax<double>(logits);
+  for (int i = 0; i < p.states.cols(); ++i) p.old_logprob(i) = logp(p.actions[static_cast<size_t>(i)], i);
+  p.cfg.set_norm_adv(false);
+  const VectorD values = p.critic.forward(p.states, c).row(0).transpose();
+  const auto l = ppo_loss<double>(logits, values, p.actions, p.old_logprob, p.adv, p.ret, p.old_v, p.cfg);
+  EXPECT_NEAR(l.stats.policy_loss, -p.adv.mean(), 1e-12);
+  EXPECT_NEAR(l.stats.approx_kl, 0.0, 1e-12);
+  EXPECT_EQ(l.stats.clip_fraction, 0.0);
+  EXPECT_GT(l.stats.entropy, 0.0);
+  EXPECT_LE(l.stats.entropy, std::log(4.0) + 1e-12);
+}
+
+TEST(Gae, MatchesAHandComputedExample) {
+  // One env, 3 steps, gamma 0.9, lambda 0.8; the second transition ends its episode.
+  const float rewards[] = {1.0f, 0.0f, 2.0f};
+  const float values[] = {0.5f, 0.2f, 0.1f};
+  const std::uint8_t dones[] = {0, 1, 0};
+  const float last[] = {0.4f};
+  float adv[3], ret[3];
+  compute_gae(3, 1, rewards, values, dones, last, 0.9, 0.8, adv, ret);
+  // t=2: 2 + 0.9*0.4 - 0.1 = 2.26; t=1: -0.2 (terminal); t=0: 1 + 0.9*0.2 - 0.5 + 0.72*(-0.2) = 0.536.
+  EXPECT_NEAR(adv[2], 2.26, 1e-6);
+  EXPECT_NEAR(adv[1], -0.2, 1e-6);
+  EXPECT_NEAR(adv[0], 0.536, 1e-6);
+  EXPECT_NEAR(ret[0], 1.036, 1e-6);
+  EXPECT_NEAR(ret[1], 0.0, 1e-6);
+  EXPECT_NEAR(ret[2], 2.36, 1e-6);
+}
+
+TEST(Gae, EnvironmentsAreIndependentInStepMajorLayout) {
+  // Two envs interleaved: env 0 rewards 1 then 0, env 1 rewards 0 then 1, no dones, gamma 1, lambda 1.
+  const float rewards[] = {1, 0, 0, 1};
+  const float values[] = {0, 0, 0, 0};
+  const std::uint8_t dones[] = {0, 0, 0, 0};
+  const float last[] = {0, 0};
+  float adv[4], ret[4];
+  compute_gae(2, 2, rewards, values, dones, last, 1.0, 1.0, adv, ret);
+  EXPECT_FLOAT_EQ(adv[0], 1.0f);  // env 0, t 0
+  EXPECT_FLOAT_EQ(adv[2], 0.0f);  // env 0, t 1
+  EXPECT_FLOAT_EQ(adv[1], 1.0f);  // env 1, t 0
+  EXPECT_FLOAT_EQ(adv[3], 1.0f);  // env 1, t 1
+}
+
+TEST(Adam, FirstStepMovesEachParameterByTheLearningRate) {
+  Eigen::VectorXf p = Eigen::VectorXf::Zero(3), g(3);
+  g << 2.0f, -0.5f, 0.0f;
+  Adam adam(3, 1e-8);
+  adam.step(p, g, 0.1, 1);
+  EXPECT_NEAR(p(0), -0.1f, 1e-5);
+  EXPECT_NEAR(p(1), 0.1f, 1e-5);
+  EXPECT_EQ(p(2), 0.0f);
+}
+
+}  // namespace
+}  // namespace mapless

@@ -1,0 +1,147 @@
+#include "mapless/trainer/trainer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "mapless/trainer/checkpoint.hpp"
+#include "test_maps.hpp"
+
+namespace mapless {
+namespace {
+
+bool contains(const std::string& haystack, const std::string& needle) { return haystack.find(needle) != std::string::npos; }
+
+// A corridor of 6 cells that counts as explored only where the robot has stood: the robot must
+// learn to walk to one end and back to the other without touching a wall.
+ExperimentFile corridor_experiment() {
+  ExperimentFile f;
+  f.path = "";
+  auto& c = f.config;
+  c.add_map("corridor");
+  auto* w = c.mutable_world();
+  w->set_exploration_radius_m(0.0);
+  w->set_success_rate(1.0);
+  w->set_max_episode_steps(30);
+  c.mutable_exploration()->set_trajectory_points(8);
+  auto* p = c.mutable_ppo();
+  p->set_learning_rate(2e-3);
+  p->set_rollout_steps(64);
+  p->set_num_envs(4);
+  p->mutable_network()->add_hidden(32);
+  p->mutable_network()->add_hidden(32);
+  c.mutable_train()->set_total_steps(std::getenv("CORRIDOR_STEPS") ? std::atol(std::getenv("CORRIDOR_STEPS")) : 60000);
+  return f;
+}
+
+std::vector<std::shared_ptr<const MapModel>> corridor_map() { return {test::model_of("########\n#......#\n########\n", 3.5, 0.0)}; }
+
+TEST(Trainer, PpoSolvesAShortCorridorWithinAFixedBudget) {
+  TrainOptions opt;
+  opt.progress = std::getenv("CORRIDOR_STEPS") != nullptr;
+  if (opt.progress) opt.out_dir = "/tmp/corridor";
+  Trainer trainer(corridor_experiment(), corridor_map(), opt);
+  ASSERT_TRUE(trainer.run().is_ok());
+  EXPECT_EQ(trainer.env_steps(), 60000 / 256 * 256);
+  // Early on the robot hits walls; by the end it sweeps the corridor.
+  double early_success = 0;
+  for (int i = 0; i < 50; ++i) early_success += trainer.episodes()[static_cast<size_t>(i)].success ? 1.0 / 50 : 0.0;
+  EXPECT_LT(early_success, 0.5);
+  EXPECT_GE(trainer.recent_success_rate(100), 0.9) << "early " << early_success;
+}
+
+TEST(Trainer, SameSeedSameTraining) {
+  auto exp = corridor_experiment();
+  exp.config.mutable_train()->set_total_steps(2048);
+  TrainOptions opt;
+  opt.progress = false;
+  Trainer a(exp, corridor_map(), opt), b(exp, corridor_map(), opt);
+  ASSERT_TRUE(a.run().is_ok());
+  ASSERT_TRUE(b.run().is_ok());
+  EXPECT_EQ(a.learner(0).actor().params(), b.learner(0).actor().params());
+  EXPECT_EQ(a.episodes().size(), b.episodes().size());
+}
+
+TEST(Trainer, WritesCheckpointsAndMetricsThatLoadBack) {
+  auto exp = corridor_experiment();
+  exp.config.mutable_train()->set_total_steps(1024);
+  TrainOptions opt;
+  opt.progress = false;
+  opt.out_dir = test::temp_dir();
+  Trainer t(exp, corridor_map(), opt);
+  ASSERT_TRUE(t.run().is_ok());
+  const auto path = opt.out_dir + "/robot0.ckpt";
+  auto ckpt = load_checkpoint(path);
+  ASSERT_TRUE(ckpt.ok()) << ckpt.status().message();
+  EXPECT_EQ(ckpt->env_steps(), 1024);
+  EXPECT_EQ(ckpt->robot(), 0);
+  PpoLearner fresh(t.learner(0).actor().inputs(), exp.config.ppo(), 99);
+  ASSERT_TRUE(restore_learner(ckpt.value(), path, fresh).is_ok());
+  EXPECT_EQ(fresh.actor().params(), t.learner(0).actor().params());
+  EXPECT_EQ(fresh.critic().params(), t.learner(0).critic().params());
+  EXPECT_EQ(fresh.adam_steps(), t.learner(0).adam_steps());
+  const auto header = test::read_file(opt.out_dir + "/episodes.csv");
+  EXPECT_TRUE(contains(header, "env_steps,episode_length,exploration_rate")) << header;
+  EXPECT_TRUE(contains(test::read_file(opt.out_dir + "/updates.csv"), "policy_loss,value_loss,entropy,approx_kl"));
+  // Fine-tuning from it: the networks start where the checkpoint left them.
+  TrainOptions again = opt;
+  again.out_dir = "";
+  again.init[0] = path;
+  Trainer tuned(exp, corridor_map(), again);
+  EXPECT_EQ(tuned.learner(0).actor().params(), t.learner(0).actor().params());
+}
+
+TEST(Checkpoint, TruncatedWrongVersionAndWrongShapeAreRefused) {
+  const auto dir = test::temp_dir();
+  PpoLearner learner(20, config::PpoConfig{}, 1);
+  const auto ckpt = make_checkpoint(learner, 0, config::Experiment{}, 10, 1);
+  ASSERT_TRUE(save_checkpoint(ckpt, dir + "/ok.ckpt").is_ok());
+  std::string bytes = test::read_file(dir + "/ok.ckpt");
+  test::write_file(dir + "/cut.ckpt", bytes.substr(0, bytes.size() / 2));
+  auto cut = load_checkpoint(dir + "/cut.ckpt");
+  ASSERT_FALSE(cut.ok());
+  EXPECT_TRUE(contains(cut.status().message(), "cut.ckpt")) << cut.status().message();
+  auto v2 = ckpt;
+  v2.set_schema_version(2);
+  ASSERT_TRUE(save_checkpoint(v2, dir + "/v2.ckpt").is_ok());
+  EXPECT_TRUE(contains(load_checkpoint(dir + "/v2.ckpt").status().message(), "schema version 2"));
+  auto short_params = ckpt;
+  short_params.mutable_actor()->mutable_params()->RemoveLast();
+  ASSERT_TRUE(save_checkpoint(short_params, dir + "/short.ckpt").is_ok());
+  EXPECT_TRUE(contains(load_checkpoint(dir + "/short.ckpt").status().message(), "parameters"));
+  PpoLearner other(30, config::PpoConfig{}, 1);
+  const auto s = restore_learner(ckpt, dir + "/ok.ckpt", other);
+  ASSERT_FALSE(s.is_ok());
+  EXPECT_TRUE(contains(s.message(), "has shape 20-64-64-4, expected 30-64-64-4")) << s.message();
+  EXPECT_TRUE(contains(load_checkpoint(dir + "/none.ckpt").status().message(), "cannot open"));
+}
+
+TEST(Checkpoint, AtomicWriteLeavesNoTemporaryFile) {
+  const auto dir = test::temp_dir();
+  ASSERT_TRUE(write_file_atomically(dir + "/f", "one").is_ok());
+  ASSERT_TRUE(write_file_atomically(dir + "/f", "two").is_ok());
+  EXPECT_EQ(test::read_file(dir + "/f"), "two");
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) files += e.is_regular_file();
+  EXPECT_EQ(files, 1);
+  EXPECT_FALSE(write_file_atomically("/nonexistent/dir/f", "x").is_ok());
+}
+
+TEST(Trainer, AFixedRobotWithoutPolicyIsRefused) {
+  auto exp = corridor_experiment();
+  exp.config.mutable_world()->set_num_robots(2);
+  exp.config.add_robot();
+  exp.config.add_robot()->set_learn(false);
+  TrainOptions opt;
+  opt.progress = false;
+  try {
+    Trainer t(exp, corridor_map(), opt);
+    FAIL() << "expected BuildError";
+  } catch (const BuildError& e) {
+    EXPECT_TRUE(contains(e.what(), "robot 1 does not learn but has no policy")) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace mapless

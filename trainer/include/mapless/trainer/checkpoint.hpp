@@ -1,0 +1,35 @@
+#pragma once
+// Checkpoints of one robot's networks: Protobuf, written atomically, checked when read.
+
+#include <string>
+
+#include "mapless/common/status.hpp"
+#include "mapless/trainer/ppo.hpp"
+#include "mapless_checkpoint.pb.h"
+
+namespace mapless {
+
+/// Version written into every checkpoint; readers refuse any other.
+inline constexpr std::uint32_t kCheckpointSchemaVersion = 1;
+
+/// Writes `bytes` to `path` atomically: a temporary file in the same folder, fsync, rename,
+/// fsync of the folder. A crash leaves the old file or the new one, never a torn one.
+Status write_file_atomically(const std::string& path, const std::string& bytes);
+
+/// Builds the checkpoint of `learner` for robot `robot`.
+checkpoint::Checkpoint make_checkpoint(const PpoLearner& learner, int robot, const config::Experiment& experiment,
+                                       std::int64_t env_steps, std::int64_t updates);
+
+/// Saves a checkpoint atomically.
+Status save_checkpoint(const checkpoint::Checkpoint& ckpt, const std::string& path);
+
+/// Reads a checkpoint and checks its version and the consistency of its shapes.
+Result<checkpoint::Checkpoint> load_checkpoint(const std::string& path);
+
+/// Copies networks (and optimiser state if present) into `learner`; refuses another shape.
+Status restore_learner(const checkpoint::Checkpoint& ckpt, const std::string& path, PpoLearner& learner);
+
+/// Copies a network of the checkpoint into `mlp`; refuses another shape.
+Status restore_network(const checkpoint::Network& net, const std::string& what, Mlp<float>& mlp);
+
+}  // namespace mapless

@@ -1,0 +1,192 @@
+#pragma once
+// PPO (clipped surrogate, CleanRL-style details) over two Eigen MLPs: an actor giving logits of
+// the kNumActions moves and a critic giving the state value. Plain C++, no middleware.
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <span>
+#include <vector>
+
+#include "mapless/agent/mlp.hpp"
+#include "mapless/common/rng.hpp"
+#include "mapless_config.pb.h"
+
+namespace mapless {
+
+/// Hidden widths of config.network (two layers of 64 when none are given).
+std::vector<int> hidden_sizes(const config::PpoConfig& config);
+
+/// Figures of one PPO update, averaged over its minibatches.
+struct PpoStats {
+  double policy_loss = 0.0;
+  double value_loss = 0.0;
+  double entropy = 0.0;
+  double approx_kl = 0.0;  // mean of (ratio - 1) - log ratio
+  double clip_fraction = 0.0;
+  double learning_rate = 0.0;
+  double grad_norm = 0.0;  // before clipping
+};
+
+/// The PPO loss of a minibatch and its gradient with respect to the network outputs.
+template <class S>
+struct PpoLoss {
+  using Matrix = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
+  using Vector = Eigen::Matrix<S, Eigen::Dynamic, 1>;
+  S loss = 0;
+  PpoStats stats;
+  Matrix d_logits;  // actions x batch
+  Vector d_values;  // batch
+};
+
+/// Computes loss = policy_loss - entropy_coef * entropy + value_coef * value_loss for a
+/// minibatch: `logits` (actions x n) and `values` (n) from the current networks; the rest from
+/// the rollout. Advantages are normalised here if config.norm_adv().
+template <class S>
+PpoLoss<S> ppo_loss(const Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>& logits,
+                    const Eigen::Matrix<S, Eigen::Dynamic, 1>& values, std::span<const int> actions,
+                    const Eigen::Matrix<S, Eigen::Dynamic, 1>& old_logprob,
+                    const Eigen::Matrix<S, Eigen::Dynamic, 1>& advantages,
+                    const Eigen::Matrix<S, Eigen::Dynamic, 1>& returns,
+                    const Eigen::Matrix<S, Eigen::Dynamic, 1>& old_values, const config::PpoConfig& config) {
+  using Vector = Eigen::Matrix<S, Eigen::Dynamic, 1>;
+  const Eigen::Index n = logits.cols();
+  const S inv_n = S(1) / static_cast<S>(n);
+  const S clip = static_cast<S>(config.clip_coef());
+  PpoLoss<S> out;
+  out.d_logits.resize(logits.rows(), n);
+  out.d_values.resize(n);
+
+  Vector adv = advantages;
+  if (config.norm_adv() && n > 1) {
+    const S mean = adv.mean();
+    const S var = (adv.array() - mean).square().sum() / static_cast<S>(n - 1);  // unbiased, as torch.std
+    adv = (adv.array() - mean) / (std::sqrt(var) + S(1e-8));
+  }
+  const auto logp = log_softmax<S>(logits);
+  S pg = 0, ent = 0, vl = 0, kl = 0, clipped = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const int a = actions[static_cast<size_t>(i)];
+    const auto p = logp.col(i).array().exp();
+    const S h = -(p * logp.col(i).array()).sum();
+    ent += h;
+    const S log_ratio = logp(a, i) - old_logprob(i);
+    const S ratio = std::exp(log_ratio);
+    kl += (ratio - 1) - log_ratio;
+    if (std::abs(ratio - 1) > clip) clipped += 1;
+    const S unclipped_term = -adv(i) * ratio;
+    const S clipped_term = -adv(i) * std::clamp(ratio, 1 - clip, 1 + clip);
+    // d(policy term)/d(logp_a): the unclipped branch carries the gradient; the clipped one is flat.
+    S d_logp = 0;
+    if (unclipped_term >= clipped_term) {
+      pg += unclipped_term;
+      d_logp = -adv(i) * ratio * inv_n;
+    } else {
+      pg += clipped_term;
+    }
+    // d logp_a / d z_j = [j == a] - p_j ; d H / d z_j = -p_j (logp_j + H).
+    const S ec = static_cast<S>(config.entropy_coef());
+    for (Eigen::Index j = 0; j < logits.rows(); ++j) {
+      const S pj = p(j);
+      out.d_logits(j, i) = d_logp * ((j == a ? S(1) : S(0)) - pj) + ec * inv_n * pj * (logp(j, i) + h);
+    }
+    // Value loss 0.5 * max((v - R)^2, (v_old + clip(v - v_old) - R)^2), or 0.5 (v - R)^2.
+    const S v = values(i), r = returns(i);
+    const S u = (v - r) * (v - r);
+    S dv = (v - r);
+    S term = u;
+    if (config.clip_vloss()) {
+      const S vc = old_values(i) + std::clamp(v - old_values(i), -clip, clip);
+      const S c = (vc - r) * (vc - r);
+      if (c > u) {
+        term = c;
+        dv = std::abs(v - old_values(i)) < clip ? (vc - r) : S(0);
+      }
+    }
+    vl += S(0.5) * term;
+    out.d_values(i) = static_cast<S>(config.value_coef()) * dv * inv_n;
+  }
+  out.stats.policy_loss = static_cast<double>(pg * inv_n);
+  out.stats.entropy = static_cast<double>(ent * inv_n);
+  out.stats.value_loss = static_cast<double>(vl * inv_n);
+  out.stats.approx_kl = static_cast<double>(kl * inv_n);
+  out.stats.clip_fraction = static_cast<double>(clipped * inv_n);
+  out.loss = pg * inv_n - static_cast<S>(config.entropy_coef()) * ent * inv_n +
+             static_cast<S>(config.value_coef()) * vl * inv_n;
+  return out;
+}
+
+/// Generalised advantage estimation over `steps` x `envs` transitions stored step-major
+/// (index t * envs + e). done[t*envs+e] = the transition ended its episode (a time-limit cut
+/// should fold gamma * V(final state) into its reward). `last_values` = V of the states after
+/// the last step. Writes advantages and returns (= advantages + values).
+void compute_gae(int steps, int envs, std::span<const float> rewards, std::span<const float> values,
+                 std::span<const std::uint8_t> dones, std::span<const float> last_values, double gamma, double lambda,
+                 std::span<float> advantages, std::span<float> returns);
+
+/// Adam over one flat parameter vector.
+class Adam {
+ public:
+  Adam() = default;
+  Adam(int num_params, double eps) : m_(Eigen::VectorXf::Zero(num_params)), v_(Eigen::VectorXf::Zero(num_params)), eps_(eps) {}
+  /// One step with learning rate `lr` and step count `t` (>= 1, shared by every Adam of a learner).
+  void step(Eigen::VectorXf& params, const Eigen::VectorXf& grad, double lr, long t);
+  Eigen::VectorXf& m() { return m_; }
+  Eigen::VectorXf& v() { return v_; }
+  const Eigen::VectorXf& m() const { return m_; }
+  const Eigen::VectorXf& v() const { return v_; }
+
+ private:
+  Eigen::VectorXf m_, v_;
+  double eps_ = 1e-5;
+  double beta1_ = 0.9, beta2_ = 0.999;
+};
+
+/// One rollout of one robot: `size` transitions, states as columns.
+struct Rollout {
+  Eigen::MatrixXf states;  // state_size x size
+  std::vector<int> actions;
+  Eigen::VectorXf logprobs, values, advantages, returns;
+  void resize(int state_size, int size) {
+    states.resize(state_size, size);
+    actions.resize(static_cast<size_t>(size));
+    logprobs.resize(size);
+    values.resize(size);
+    advantages.resize(size);
+    returns.resize(size);
+  }
+  int size() const { return static_cast<int>(actions.size()); }
+};
+
+/// Actor, critic and their optimiser for one robot.
+class PpoLearner {
+ public:
+  /// Networks of state_size inputs; orthogonal init drawn from `seed`. Throws on bad sizes.
+  PpoLearner(int state_size, const config::PpoConfig& config, std::uint64_t seed);
+
+  Mlp<float>& actor() { return actor_; }
+  Mlp<float>& critic() { return critic_; }
+  const Mlp<float>& actor() const { return actor_; }
+  const Mlp<float>& critic() const { return critic_; }
+  Adam& actor_adam() { return actor_adam_; }
+  Adam& critic_adam() { return critic_adam_; }
+  const Adam& actor_adam() const { return actor_adam_; }
+  const Adam& critic_adam() const { return critic_adam_; }
+  long adam_steps() const { return adam_steps_; }
+  void set_adam_steps(long t) { adam_steps_ = t; }
+  const config::PpoConfig& config() const { return config_; }
+
+  /// update_epochs passes over shuffled minibatches of `rollout` with learning rate `lr`.
+  PpoStats update(const Rollout& rollout, double lr, Rng& rng);
+
+ private:
+  void clip_gradients(double global_norm);
+
+  config::PpoConfig config_;
+  Mlp<float> actor_, critic_;
+  Adam actor_adam_, critic_adam_;
+  long adam_steps_ = 0;
+  Mlp<float>::Cache actor_cache_, critic_cache_;
+  Eigen::VectorXf actor_grad_, critic_grad_;
+};
+
+}  // namespace mapless

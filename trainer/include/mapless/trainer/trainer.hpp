@@ -1,0 +1,79 @@
+#pragma once
+// In-process PPO training: vectorized TeamEnvs, one network per robot, robots learning or fixed.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mapless/common/config.hpp"
+#include "mapless/trainer/ppo.hpp"
+#include "mapless/trainer/team_env.hpp"
+
+namespace mapless {
+
+/// What `mapless train` was asked beyond the experiment file.
+struct TrainOptions {
+  /// Folder for checkpoints and metrics; "" writes nothing.
+  std::string out_dir;
+  /// Overrides train.total_steps when set.
+  std::optional<std::int64_t> total_steps;
+  /// Overrides the experiment's seed when set.
+  std::optional<std::uint64_t> seed;
+  /// Checkpoint to start robot r from, overriding robot[r].policy.
+  std::map<int, std::string> init;
+  /// Print a progress line.
+  bool progress = true;
+};
+
+/// One finished episode, as logged.
+struct EpisodeLog {
+  std::int64_t env_steps = 0;
+  double exploration_rate = 0.0;
+  std::vector<double> returns;  // per robot
+  std::vector<double> path_length_m;
+  int length = 0;
+  bool success = false;
+  bool collided = false;
+};
+
+/// Trains every learning robot's network with PPO in one process.
+class Trainer {
+ public:
+  /// Builds envs and learners, loads initial checkpoints; throws BuildError with context.
+  Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<const MapModel>> maps, TrainOptions options);
+
+  /// Runs until total_steps or until `stop` becomes true; writes checkpoints and metrics.
+  Status run(const std::atomic<bool>* stop = nullptr);
+
+  const PpoLearner& learner(int robot) const { return *learners_[static_cast<size_t>(robot)]; }
+  int num_robots() const { return static_cast<int>(learners_.size()); }
+  const std::vector<EpisodeLog>& episodes() const { return episodes_; }
+  std::int64_t env_steps() const { return env_steps_; }
+  /// Mean of the last `n` episodes' exploration rate and success (for progress and tests).
+  double recent_exploration_rate(int n) const;
+  double recent_success_rate(int n) const;
+
+ private:
+  Status write_checkpoints() const;
+
+  ExperimentFile experiment_;
+  TrainOptions options_;
+  std::uint64_t seed_;
+  std::int64_t total_steps_;
+  std::vector<TeamEnv> envs_;
+  std::vector<std::unique_ptr<PpoLearner>> learners_;
+  std::vector<bool> learns_;
+  std::vector<Rollout> rollouts_;
+  std::vector<std::int64_t> episode_counter_;
+  std::vector<EpisodeLog> episodes_;
+  std::int64_t env_steps_ = 0;
+  std::int64_t updates_ = 0;
+  Rng rng_;
+};
+
+}  // namespace mapless

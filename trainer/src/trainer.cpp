@@ -1,0 +1,251 @@
+#include "mapless/trainer/trainer.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "mapless/trainer/checkpoint.hpp"
+
+namespace mapless {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string resolve(const std::string& path, const std::string& experiment_path) {
+  fs::path p(path);
+  if (p.is_relative() && !experiment_path.empty()) p = fs::path(experiment_path).parent_path() / p;
+  return p.lexically_normal().string();
+}
+
+}  // namespace
+
+Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<const MapModel>> maps, TrainOptions options)
+    : experiment_(experiment), options_(std::move(options)) {
+  const auto& cfg = experiment_.config;
+  seed_ = options_.seed.value_or(cfg.seed());
+  total_steps_ = options_.total_steps.value_or(cfg.train().total_steps());
+  if (total_steps_ < 1) throw BuildError("--steps must be >= 1");
+  rng_.reseed(hash_seed(seed_, 0x7472616eULL));
+  const int num_envs = cfg.ppo().num_envs();
+  envs_.reserve(static_cast<size_t>(num_envs));
+  for (int e = 0; e < num_envs; ++e) envs_.emplace_back(maps, cfg);
+  const int robots = envs_[0].num_robots();
+  for (const auto& [robot, path] : options_.init) {
+    if (robot < 0 || robot >= robots) {
+      throw BuildError("--init " + std::to_string(robot) + "=" + path + ": robot index outside [0, " + std::to_string(robots) + ")");
+    }
+  }
+  for (int r = 0; r < robots; ++r) {
+    const auto rc = robot_config(cfg, r);
+    auto learner = std::make_unique<PpoLearner>(envs_[0].state_size(r), cfg.ppo(), hash_seed(seed_, 0x696e6974ULL, static_cast<std::uint64_t>(r)));
+    std::string init;
+    if (const auto it = options_.init.find(r); it != options_.init.end()) {
+      init = it->second;
+    } else if (!rc.policy().empty()) {
+      init = resolve(rc.policy(), experiment_.path);
+    }
+    if (!init.empty()) {
+      auto ckpt = load_checkpoint(init);
+      if (!ckpt.ok()) throw BuildError("robot " + std::to_string(r) + ": " + ckpt.status().message());
+      // Fine-tuning keeps the networks; a fresh optimiser starts with the new run.
+      if (auto s = restore_network(ckpt->actor(), init + ": actor", learner->actor()); !s.is_ok()) throw BuildError(s.message());
+      if (auto s = restore_network(ckpt->critic(), init + ": critic", learner->critic()); !s.is_ok()) throw BuildError(s.message());
+    }
+    if (!rc.learn() && init.empty()) {
+      throw BuildError("robot " + std::to_string(r) + " does not learn but has no policy (robot[" + std::to_string(r) +
+                       "].policy or --init " + std::to_string(r) + "=CHECKPOINT)");
+    }
+    learns_.push_back(rc.learn());
+    learners_.push_back(std::move(learner));
+  }
+  rollouts_.resize(static_cast<size_t>(robots));
+  const int batch = cfg.ppo().rollout_steps() * num_envs;
+  for (int r = 0; r < robots; ++r) rollouts_[static_cast<size_t>(r)].resize(envs_[0].state_size(r), batch);
+  episode_counter_.assign(static_cast<size_t>(num_envs), 0);
+  if (!options_.out_dir.empty()) {
+    std::error_code ec;
+    fs::create_directories(options_.out_dir, ec);
+    if (ec) throw BuildError("--out " + options_.out_dir + ": " + ec.message());
+  }
+}
+
+double Trainer::recent_exploration_rate(int n) const {
+  const int k = std::min<int>(n, static_cast<int>(episodes_.size()));
+  if (k == 0) return 0.0;
+  double s = 0;
+  for (int i = 0; i < k; ++i) s += episodes_[episodes_.size() - 1 - static_cast<size_t>(i)].exploration_rate;
+  return s / k;
+}
+
+double Trainer::recent_success_rate(int n) const {
+  const int k = std::min<int>(n, static_cast<int>(episodes_.size()));
+  if (k == 0) return 0.0;
+  double s = 0;
+  for (int i = 0; i < k; ++i) s += episodes_[episodes_.size() - 1 - static_cast<size_t>(i)].success ? 1.0 : 0.0;
+  return s / k;
+}
+
+Status Trainer::write_checkpoints() const {
+  if (options_.out_dir.empty()) return Status::ok();
+  for (int r = 0; r < num_robots(); ++r) {
+    if (!learns_[static_cast<size_t>(r)]) continue;
+    const auto ckpt = make_checkpoint(*learners_[static_cast<size_t>(r)], r, experiment_.config, env_steps_, updates_);
+    const auto path = (fs::path(options_.out_dir) / ("robot" + std::to_string(r) + ".ckpt")).string();
+    if (auto s = save_checkpoint(ckpt, path); !s.is_ok()) return s;
+  }
+  return Status::ok();
+}
+
+Status Trainer::run(const std::atomic<bool>* stop) {
+  const auto& ppo = experiment_.config.ppo();
+  const int num_envs = static_cast<int>(envs_.size());
+  const int robots = num_robots();
+  const int steps = ppo.rollout_steps();
+  const std::int64_t batch = static_cast<std::int64_t>(steps) * num_envs;
+  const std::int64_t total_updates = std::max<std::int64_t>(1, total_steps_ / batch);
+  const double gamma = ppo.gamma();
+
+  std::ofstream episodes_csv, updates_csv;
+  if (!options_.out_dir.empty()) {
+    episodes_csv.open(fs::path(options_.out_dir) / "episodes.csv");
+    updates_csv.open(fs::path(options_.out_dir) / "updates.csv");
+    if (!episodes_csv || !updates_csv) return Status::io_error(options_.out_dir + ": cannot write metrics CSV files");
+    episodes_csv << "env_steps,episode_length,exploration_rate,success,collided";
+    for (int r = 0; r < robots; ++r) episodes_csv << ",return_" << r << ",path_length_m_" << r;
+    episodes_csv << "\n";
+    updates_csv << "update,env_steps,robot,learning_rate,policy_loss,value_loss,entropy,approx_kl,clip_fraction,grad_norm,sps\n";
+  }
+
+  std::vector<std::vector<float>> rewards(static_cast<size_t>(robots), std::vector<float>(static_cast<size_t>(batch)));
+  std::vector<std::vector<std::uint8_t>> dones(static_cast<size_t>(robots), std::vector<std::uint8_t>(static_cast<size_t>(batch)));
+  std::vector<std::vector<double>> ep_return(static_cast<size_t>(num_envs), std::vector<double>(static_cast<size_t>(robots), 0.0));
+  std::vector<Eigen::MatrixXf> obs(static_cast<size_t>(robots));
+  Mlp<float>::Cache actor_cache, critic_cache;
+  Mlp<float>::Workspace ws;
+  std::vector<Action> actions(static_cast<size_t>(robots));
+  std::vector<std::vector<Action>> env_actions(static_cast<size_t>(num_envs), std::vector<Action>(static_cast<size_t>(robots)));
+  std::vector<float> value_out(1);
+
+  for (int e = 0; e < num_envs; ++e) envs_[static_cast<size_t>(e)].reset(hash_seed(seed_, static_cast<std::uint64_t>(e), 0));
+  const auto t0 = std::chrono::steady_clock::now();
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  auto last_print = t0;
+
+  for (std::int64_t update = 0; update < total_updates; ++update) {
+    if (stop && stop->load()) break;
+    const double lr = ppo.anneal_lr() ? (1.0 - static_cast<double>(update) / static_cast<double>(total_updates)) * ppo.learning_rate()
+                                      : ppo.learning_rate();
+    for (int t = 0; t < steps; ++t) {
+      for (int r = 0; r < robots; ++r) {
+        auto& o = obs[static_cast<size_t>(r)];
+        o.resize(envs_[0].state_size(r), num_envs);
+        for (int e = 0; e < num_envs; ++e) {
+          const auto s = envs_[static_cast<size_t>(e)].state(r);
+          o.col(e) = Eigen::Map<const Eigen::VectorXf>(s.data(), static_cast<Eigen::Index>(s.size()));
+        }
+        const auto& learner = *learners_[static_cast<size_t>(r)];
+        const Eigen::MatrixXf logits = learner.actor().forward(o, actor_cache);
+        const Eigen::MatrixXf logp = log_softmax<float>(logits);
+        Eigen::MatrixXf values;
+        if (learns_[static_cast<size_t>(r)]) values = learner.critic().forward(o, critic_cache);
+        for (int e = 0; e < num_envs; ++e) {
+          const std::span<const float> col(logits.data() + static_cast<Eigen::Index>(e) * logits.rows(), static_cast<size_t>(logits.rows()));
+          const int a = sample_categorical<float>(col, rng_);
+          env_actions[static_cast<size_t>(e)][static_cast<size_t>(r)] = static_cast<Action>(a);
+          if (learns_[static_cast<size_t>(r)]) {
+            auto& ro = rollouts_[static_cast<size_t>(r)];
+            const int i = t * num_envs + e;
+            ro.states.col(i) = o.col(e);
+            ro.actions[static_cast<size_t>(i)] = a;
+            ro.logprobs(i) = logp(a, e);
+            ro.values(i) = values(0, e);
+          }
+        }
+      }
+      for (int e = 0; e < num_envs; ++e) {
+        auto& env = envs_[static_cast<size_t>(e)];
+        if (auto s = env.step(env_actions[static_cast<size_t>(e)]); !s.is_ok()) return s;
+        ++env_steps_;
+        const StepResult& res = env.last();
+        const int i = t * num_envs + e;
+        for (int r = 0; r < robots; ++r) {
+          float reward = static_cast<float>(res.robots[static_cast<size_t>(r)].reward);
+          ep_return[static_cast<size_t>(e)][static_cast<size_t>(r)] += reward;
+          if (res.truncated && learns_[static_cast<size_t>(r)]) {
+            // A time limit is not a terminal state: bootstrap from the value of where it stopped.
+            learners_[static_cast<size_t>(r)]->critic().forward_one(env.state(r), value_out, ws);
+            reward += static_cast<float>(gamma * value_out[0]);
+          }
+          rewards[static_cast<size_t>(r)][static_cast<size_t>(i)] = reward;
+          dones[static_cast<size_t>(r)][static_cast<size_t>(i)] = res.done ? 1 : 0;
+        }
+        if (res.done) {
+          EpisodeLog log;
+          log.env_steps = env_steps_;
+          log.exploration_rate = res.team_exploration_rate;
+          log.returns = ep_return[static_cast<size_t>(e)];
+          log.length = res.step;
+          log.success = res.success;
+          for (const auto& rs : res.robots) {
+            log.path_length_m.push_back(rs.path_length_m);
+            log.collided = log.collided || rs.collided;
+          }
+          if (episodes_csv.is_open()) {
+            episodes_csv << log.env_steps << "," << log.length << "," << log.exploration_rate << "," << log.success << ","
+                         << log.collided;
+            for (int r = 0; r < robots; ++r) episodes_csv << "," << log.returns[static_cast<size_t>(r)] << "," << log.path_length_m[static_cast<size_t>(r)];
+            episodes_csv << "\n";
+          }
+          episodes_.push_back(std::move(log));
+          std::fill(ep_return[static_cast<size_t>(e)].begin(), ep_return[static_cast<size_t>(e)].end(), 0.0);
+          env.reset(hash_seed(seed_, static_cast<std::uint64_t>(e), static_cast<std::uint64_t>(++episode_counter_[static_cast<size_t>(e)])));
+        }
+      }
+    }
+    ++updates_;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double sps = static_cast<double>(env_steps_) / std::max(elapsed, 1e-9);
+    for (int r = 0; r < robots; ++r) {
+      if (!learns_[static_cast<size_t>(r)]) continue;
+      auto& learner = *learners_[static_cast<size_t>(r)];
+      auto& ro = rollouts_[static_cast<size_t>(r)];
+      auto& o = obs[static_cast<size_t>(r)];
+      for (int e = 0; e < num_envs; ++e) {
+        const auto s = envs_[static_cast<size_t>(e)].state(r);
+        o.col(e) = Eigen::Map<const Eigen::VectorXf>(s.data(), static_cast<Eigen::Index>(s.size()));
+      }
+      const Eigen::MatrixXf last_values = learner.critic().forward(o, critic_cache);
+      compute_gae(steps, num_envs, rewards[static_cast<size_t>(r)], {ro.values.data(), static_cast<size_t>(batch)},
+                  dones[static_cast<size_t>(r)], {last_values.data(), static_cast<size_t>(num_envs)}, gamma, ppo.gae_lambda(),
+                  {ro.advantages.data(), static_cast<size_t>(batch)}, {ro.returns.data(), static_cast<size_t>(batch)});
+      const PpoStats st = learner.update(ro, lr, rng_);
+      if (updates_csv.is_open()) {
+        updates_csv << updates_ << "," << env_steps_ << "," << r << "," << st.learning_rate << "," << st.policy_loss << ","
+                    << st.value_loss << "," << st.entropy << "," << st.approx_kl << "," << st.clip_fraction << ","
+                    << st.grad_norm << "," << sps << "\n";
+      }
+    }
+    if (updates_ % experiment_.config.train().checkpoint_every_updates() == 0) {
+      if (auto s = write_checkpoints(); !s.is_ok()) return s;
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (options_.progress && (std::chrono::duration<double>(now - last_print).count() > (tty ? 0.5 : 10.0) || update + 1 == total_updates)) {
+      last_print = now;
+      const double eta = (static_cast<double>(total_updates * batch) - static_cast<double>(env_steps_)) / std::max(sps, 1e-9);
+      double ret = 0;
+      const int k = std::min<int>(20, static_cast<int>(episodes_.size()));
+      for (int i = 0; i < k; ++i) ret += episodes_[episodes_.size() - 1 - static_cast<size_t>(i)].returns[0] / k;
+      std::fprintf(stderr, "%ssteps %lld/%lld  %.0f steps/s  ETA %.0f s  episodes %zu  return(20) %.1f  rate(20) %.3f  success(20) %.2f%s",
+                   tty ? "\r" : "", static_cast<long long>(env_steps_), static_cast<long long>(total_updates * batch), sps, eta,
+                   episodes_.size(), ret, recent_exploration_rate(20), recent_success_rate(20), tty ? "   " : "\n");
+      std::fflush(stderr);
+    }
+  }
+  if (options_.progress && tty) std::fputs("\n", stderr);
+  return write_checkpoints();
+}
+
+}  // namespace mapless
