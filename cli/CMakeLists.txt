@@ -2,6 +2,7 @@
 add_library(mapless_cli STATIC
   args.cpp
   random_walk_command.cpp
+  train_command.cpp
 )
 target_include_directories(mapless_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mapless_cli PUBLIC mapless_trainer PRIVATE mapless_warnings)

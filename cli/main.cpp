@@ -12,7 +12,9 @@ void usage(std::FILE* to) {
       "usage: mapless COMMAND [OPTIONS]\n"
       "commands:\n"
       "  random-walk --config FILE [--episodes N] [--seed S] [--map PATH] [--record OUT]\n"
-      "      run random-walk episodes in one process and print exploration rate and path length\n",
+      "      run random-walk episodes in one process and print exploration rate and path length\n"
+      "  train --config FILE [--out DIR] [--steps N] [--seed S] [--init ROBOT=CHECKPOINT]...\n"
+      "      train every learning robot's policy with PPO in one process; checkpoints and CSV metrics in DIR\n",
       to);
 }
 
@@ -26,6 +28,7 @@ int main(int argc, char** argv) {
   const std::string command = argv[1];
   const std::vector<std::string> rest(argv + 2, argv + argc);
   if (command == "random-walk") return mapless::cli::random_walk_command(rest);
+  if (command == "train") return mapless::cli::train_command(rest);
   if (command == "--help" || command == "-h" || command == "help") {
     usage(stdout);
     return 0;

@@ -33,3 +33,21 @@ set_tests_properties(cli.random_walk_reference PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "random walk over 3 episode\\(s\\): exploration rate 0\\.[0-9]+")
 add_test(NAME cli.rejects_bad_option COMMAND mapless random-walk --config)
 set_tests_properties(cli.rejects_bad_option PROPERTIES LABELS cli WILL_FAIL TRUE)
+add_test(NAME cli.train_writes_checkpoints
+  COMMAND mapless train --config ${PROJECT_SOURCE_DIR}/deploy/experiments/simple_maze.pbtxt --steps 1024
+          --out ${CMAKE_CURRENT_BINARY_DIR}/cli_train)
+set_tests_properties(cli.train_writes_checkpoints PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "trained 1024 env steps.*checkpoints in")
+add_test(NAME cli.train_fine_tunes_from_checkpoint
+  COMMAND mapless train --config ${PROJECT_SOURCE_DIR}/deploy/experiments/simple_maze.pbtxt --steps 512
+          --init 0=${CMAKE_CURRENT_BINARY_DIR}/cli_train/robot0.ckpt --out ${CMAKE_CURRENT_BINARY_DIR}/cli_train_tuned)
+set_tests_properties(cli.train_fine_tunes_from_checkpoint PROPERTIES LABELS cli DEPENDS cli.train_writes_checkpoints
+  PASS_REGULAR_EXPRESSION "trained 512 env steps")
+add_test(NAME cli.train_rejects_bad_init
+  COMMAND mapless train --config ${PROJECT_SOURCE_DIR}/deploy/experiments/simple_maze.pbtxt --init x=robot0.ckpt)
+set_tests_properties(cli.train_rejects_bad_init PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "expected ROBOT=CHECKPOINT")
+add_test(NAME cli.train_rejects_missing_checkpoint
+  COMMAND mapless train --config ${PROJECT_SOURCE_DIR}/deploy/experiments/simple_maze.pbtxt --init 0=/nonexistent.ckpt)
+set_tests_properties(cli.train_rejects_missing_checkpoint PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "robot 0: /nonexistent.ckpt: cannot open checkpoint")
