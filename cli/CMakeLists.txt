@@ -1,7 +1,7 @@
 # The `mapless` command-line tool: subcommands in a library, a thin main.
 add_library(mapless_cli STATIC
   args.cpp
-  random_walk_command.cpp
+  eval_command.cpp
   train_command.cpp
 )
 target_include_directories(mapless_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -6,8 +6,9 @@
 
 namespace mapless::cli {
 
-/// `mapless random-walk --config FILE [--episodes N] [--seed S] [--map PATH] [--record OUT]`
-int random_walk_command(const std::vector<std::string>& args);
+/// `mapless eval --config FILE [...]`; with `random_walk` the random-walk baseline, one line
+/// per episode (`mapless random-walk`).
+int eval_command(const std::vector<std::string>& args, bool random_walk);
 
 /// `mapless train --config FILE [--out DIR] [--steps N] [--seed S] [--init ROBOT=CHECKPOINT]...`
 int train_command(const std::vector<std::string>& args);

@@ -11,8 +11,11 @@ void usage(std::FILE* to) {
   std::fputs(
       "usage: mapless COMMAND [OPTIONS]\n"
       "commands:\n"
-      "  random-walk --config FILE [--episodes N] [--seed S] [--map PATH] [--record OUT]\n"
+      "  random-walk --config FILE [--episodes N] [--seed S] [--map PATH]\n"
       "      run random-walk episodes in one process and print exploration rate and path length\n"
+      "  eval --config FILE [--map PATH] [--episodes N] [--seed S] [--json OUT] [--baseline random]\n"
+      "       [--greedy] [--policy ROBOT=CHECKPOINT]... [--verbose]\n"
+      "      evaluate the experiment's policies (or a baseline) over N episodes and print the table\n"
       "  train --config FILE [--out DIR] [--steps N] [--seed S] [--init ROBOT=CHECKPOINT]...\n"
       "      train every learning robot's policy with PPO in one process; checkpoints and CSV metrics in DIR\n",
       to);
@@ -27,7 +30,8 @@ int main(int argc, char** argv) {
   }
   const std::string command = argv[1];
   const std::vector<std::string> rest(argv + 2, argv + argc);
-  if (command == "random-walk") return mapless::cli::random_walk_command(rest);
+  if (command == "random-walk") return mapless::cli::eval_command(rest, true);
+  if (command == "eval") return mapless::cli::eval_command(rest, false);
   if (command == "train") return mapless::cli::train_command(rest);
   if (command == "--help" || command == "-h" || command == "help") {
     usage(stdout);

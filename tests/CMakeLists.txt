@@ -11,6 +11,7 @@ target_compile_definitions(mapless_test_support PUBLIC
 add_executable(mapless_unit_tests
   unit/args_test.cpp
   unit/config_test.cpp
+  unit/evaluate_test.cpp
   unit/exploration_module_test.cpp
   unit/grid_map_test.cpp
   unit/map_model_test.cpp
@@ -51,3 +52,12 @@ add_test(NAME cli.train_rejects_missing_checkpoint
   COMMAND mapless train --config ${PROJECT_SOURCE_DIR}/deploy/experiments/simple_maze.pbtxt --init 0=/nonexistent.ckpt)
 set_tests_properties(cli.train_rejects_missing_checkpoint PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "robot 0: /nonexistent.ckpt: cannot open checkpoint")
+add_test(NAME cli.eval_trained_policy
+  COMMAND mapless eval --config ${PROJECT_SOURCE_DIR}/deploy/experiments/simple_maze.pbtxt --episodes 3
+          --policy 0=${CMAKE_CURRENT_BINARY_DIR}/cli_train/robot0.ckpt --json ${CMAKE_CURRENT_BINARY_DIR}/cli_eval.json)
+set_tests_properties(cli.eval_trained_policy PROPERTIES LABELS cli DEPENDS cli.train_writes_checkpoints
+  PASS_REGULAR_EXPRESSION "simple_maze: 1 robot\\(s\\), 3 episodes, policy, sampling.*\\| [01]\\.[0-9]+ \\|")
+add_test(NAME cli.eval_without_policy_is_refused
+  COMMAND mapless eval --config ${PROJECT_SOURCE_DIR}/deploy/experiments/simple_maze.pbtxt --episodes 1)
+set_tests_properties(cli.eval_without_policy_is_refused PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "robot 0 has no policy")

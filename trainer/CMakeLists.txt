@@ -1,6 +1,7 @@
 # mapless_trainer: the in-process team environment, the episode runner and the PPO learner.
 add_library(mapless_trainer STATIC
   src/checkpoint.cpp
+  src/evaluate.cpp
   src/ppo.cpp
   src/team_env.cpp
   src/trainer.cpp

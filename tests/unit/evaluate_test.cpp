@@ -1,0 +1,50 @@
+#include "mapless/trainer/evaluate.hpp"
+
+#include <gtest/gtest.h>
+
+#include "test_maps.hpp"
+
+namespace mapless {
+namespace {
+
+TEST(MeanStd, PopulationStatistics) {
+  const auto m = mean_std({1.0, 2.0, 3.0, 4.0});
+  EXPECT_DOUBLE_EQ(m.mean, 2.5);
+  EXPECT_DOUBLE_EQ(m.std, std::sqrt(1.25));
+  EXPECT_EQ(mean_std({}).mean, 0.0);
+}
+
+TEST(Evaluate, SummarisesEveryEpisodeAndRepeatsForASeed) {
+  auto e = test::default_experiment(1);
+  e.mutable_world()->set_max_path_m(4.0);
+  TeamEnv env({test::model_of(test::open_room(10, 8), 3.5, 1.0)}, e);
+  auto a = evaluate(env, random_walk_policy(3, 1), 7, 11);
+  ASSERT_TRUE(a.ok());
+  EXPECT_EQ(a->episodes, 7);
+  EXPECT_EQ(a->per_episode.size(), 7u);
+  EXPECT_EQ(a->collision_rate, 0.0);  // the random walk never collides
+  std::vector<double> rates;
+  for (const auto& ep : a->per_episode) rates.push_back(ep.exploration_rate);
+  EXPECT_DOUBLE_EQ(a->exploration_rate.mean, mean_std(rates).mean);
+  EXPECT_LE(a->path_length_m.mean, 4.0 + 1e-9);
+  auto b = evaluate(env, random_walk_policy(3, 1), 7, 11);
+  EXPECT_DOUBLE_EQ(a->exploration_rate.mean, b->exploration_rate.mean);
+  const auto json = to_json(a.value());
+  EXPECT_NE(json.find("\"exploration_rate\": {\"mean\": "), std::string::npos) << json;
+  EXPECT_NE(json.find("\"episodes\": 7, \"robots\": 1}"), std::string::npos) << json;
+}
+
+TEST(NetworkPolicy, GreedyTakesTheLargestLogit) {
+  auto e = test::default_experiment(1);
+  TeamEnv env({test::model_of(test::open_room(10, 8), 3.5, 1.0)}, e);
+  env.reset(1);
+  Mlp<float> actor({env.state_size(0), 4});
+  actor.bias(0) << 0.0f, 0.0f, 5.0f, 0.0f;  // weights zero: always +y
+  auto policy = network_policy({actor}, true, 1);
+  Action a[1];
+  policy(env, a);
+  EXPECT_EQ(a[0], Action::kPlusY);
+}
+
+}  // namespace
+}  // namespace mapless

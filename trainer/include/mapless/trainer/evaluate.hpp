@@ -1,0 +1,44 @@
+#pragma once
+// Evaluation: N episodes from random distinct starts, summarised as in tables 7.5 / 7.9.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "mapless/agent/mlp.hpp"
+#include "mapless/trainer/team_env.hpp"
+
+namespace mapless {
+
+struct MeanStd {
+  double mean = 0.0;
+  double std = 0.0;  // population standard deviation
+};
+
+/// Mean and population standard deviation of `v` (zeros when empty).
+MeanStd mean_std(const std::vector<double>& v);
+
+/// Figures of an evaluation.
+struct EvalSummary {
+  MeanStd exploration_rate;
+  /// Path length per robot in metres: each episode's mean over robots, then mean/std over episodes.
+  MeanStd path_length_m;
+  double success_rate = 0.0;
+  double collision_rate = 0.0;
+  int episodes = 0;
+  int robots = 0;
+  std::vector<EpisodeSummary> per_episode;
+};
+
+/// Runs `episodes` episodes with seeds hash_seed(seed, e) and summarises them.
+Result<EvalSummary> evaluate(TeamEnv& env, const TeamPolicy& policy, int episodes, std::uint64_t seed);
+
+/// A team policy from one actor network per robot: sampling from its categorical distribution
+/// (as in training) or, with `greedy`, the most likely move.
+TeamPolicy network_policy(std::vector<Mlp<float>> actors, bool greedy, std::uint64_t seed);
+
+/// The summary as JSON: {"exploration_rate": {"mean":..,"std":..}, "path_length_m": {...},
+/// "success_rate":.., "collision_rate":.., "episodes":.., "robots":..}.
+std::string to_json(const EvalSummary& summary);
+
+}  // namespace mapless

@@ -1,0 +1,74 @@
+#include "mapless/trainer/evaluate.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+namespace mapless {
+
+MeanStd mean_std(const std::vector<double>& v) {
+  MeanStd m;
+  if (v.empty()) return m;
+  for (double x : v) m.mean += x;
+  m.mean /= static_cast<double>(v.size());
+  for (double x : v) m.std += (x - m.mean) * (x - m.mean);
+  m.std = std::sqrt(m.std / static_cast<double>(v.size()));
+  return m;
+}
+
+Result<EvalSummary> evaluate(TeamEnv& env, const TeamPolicy& policy, int episodes, std::uint64_t seed) {
+  EvalSummary out;
+  out.episodes = episodes;
+  out.robots = env.num_robots();
+  std::vector<double> rates, paths;
+  int successes = 0, collisions = 0;
+  for (int e = 0; e < episodes; ++e) {
+    auto s = run_episode(env, hash_seed(seed, static_cast<std::uint64_t>(e)), policy);
+    if (!s.ok()) return s.status().with_context("episode " + std::to_string(e + 1));
+    rates.push_back(s->exploration_rate);
+    double path = 0.0;
+    for (double p : s->path_length_m) path += p / static_cast<double>(s->path_length_m.size());
+    paths.push_back(path);
+    successes += s->success;
+    collisions += s->collided;
+    out.per_episode.push_back(std::move(s).value());
+  }
+  out.exploration_rate = mean_std(rates);
+  out.path_length_m = mean_std(paths);
+  out.success_rate = episodes > 0 ? static_cast<double>(successes) / episodes : 0.0;
+  out.collision_rate = episodes > 0 ? static_cast<double>(collisions) / episodes : 0.0;
+  return out;
+}
+
+TeamPolicy network_policy(std::vector<Mlp<float>> actors, bool greedy, std::uint64_t seed) {
+  struct State {
+    std::vector<Mlp<float>> actors;
+    std::vector<Mlp<float>::Workspace> ws;
+    std::vector<Rng> rngs;
+    std::vector<float> logits = std::vector<float>(kNumActions);
+  };
+  auto st = std::make_shared<State>();
+  st->actors = std::move(actors);
+  st->ws.resize(st->actors.size());
+  for (size_t r = 0; r < st->actors.size(); ++r) st->rngs.emplace_back(hash_seed(seed, 0x706f6c69ULL, r));
+  return [st, greedy](const TeamEnv& env, std::span<Action> actions) {
+    for (int r = 0; r < env.num_robots(); ++r) {
+      const auto ur = static_cast<size_t>(r);
+      st->actors[ur].forward_one(env.state(r), st->logits, st->ws[ur]);
+      const int a = greedy ? argmax<float>(st->logits) : sample_categorical<float>(st->logits, st->rngs[ur]);
+      actions[ur] = static_cast<Action>(a);
+    }
+  };
+}
+
+std::string to_json(const EvalSummary& s) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "{\"exploration_rate\": {\"mean\": %.6f, \"std\": %.6f}, \"path_length_m\": {\"mean\": %.6f, \"std\": %.6f}, "
+                "\"success_rate\": %.6f, \"collision_rate\": %.6f, \"episodes\": %d, \"robots\": %d}\n",
+                s.exploration_rate.mean, s.exploration_rate.std, s.path_length_m.mean, s.path_length_m.std, s.success_rate,
+                s.collision_rate, s.episodes, s.robots);
+  return buf;
+}
+
+}  // namespace mapless
