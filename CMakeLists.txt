@@ -14,6 +14,18 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# Tuning for the CPU that builds (AVX2/AVX-512 and FMA for Eigen): about 2.5x faster training here.
+# Off for cross builds and for binaries meant to run on other machines.
+if(CMAKE_CROSSCOMPILING)
+  set(_mapless_native_default OFF)
+else()
+  set(_mapless_native_default ON)
+endif()
+option(MAPLESS_NATIVE "Compile for the building machine's CPU (-march=native)" ${_mapless_native_default})
+if(MAPLESS_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
 include(CTest)
 
 find_package(Protobuf REQUIRED)
@@ -23,7 +35,9 @@ find_package(PNG REQUIRED)
 
 # Warnings for our own targets only (generated code is compiled without them).
 add_library(mapless_warnings INTERFACE)
-target_compile_options(mapless_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# -Wno-maybe-uninitialized: GCC 12 false positives inside Eigen's AVX-512 kernels.
+target_compile_options(mapless_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  -Wno-maybe-uninitialized)
 
 add_subdirectory(idl)
 add_subdirectory(common)

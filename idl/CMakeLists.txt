@@ -4,6 +4,7 @@ set(MAPLESS_PROTOS
   ${CMAKE_CURRENT_SOURCE_DIR}/mapless_config.proto
   ${CMAKE_CURRENT_SOURCE_DIR}/mapless_record.proto
   ${CMAKE_CURRENT_SOURCE_DIR}/mapless_checkpoint.proto
+  ${CMAKE_CURRENT_SOURCE_DIR}/tensorboard_event.proto
 )
 target_sources(mapless_proto PRIVATE ${MAPLESS_PROTOS})
 protobuf_generate(TARGET mapless_proto

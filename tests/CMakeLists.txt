@@ -20,6 +20,7 @@ add_executable(mapless_unit_tests
   unit/reward_test.cpp
   unit/rng_test.cpp
   unit/team_env_test.cpp
+  unit/tensorboard_test.cpp
   unit/trajectory_test.cpp
   unit/world_test.cpp
   unit/zones_test.cpp

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "mapless/trainer/checkpoint.hpp"
+#include "mapless/trainer/tensorboard.hpp"
 #include "test_maps.hpp"
 
 namespace mapless {
@@ -84,6 +85,15 @@ TEST(Trainer, WritesCheckpointsAndMetricsThatLoadBack) {
   const auto header = test::read_file(opt.out_dir + "/episodes.csv");
   EXPECT_TRUE(contains(header, "env_steps,episode_length,exploration_rate")) << header;
   EXPECT_TRUE(contains(test::read_file(opt.out_dir + "/updates.csv"), "policy_loss,value_loss,entropy,approx_kl"));
+  int event_files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(opt.out_dir)) {
+    if (e.path().filename().string().rfind("events.out.tfevents.", 0) != 0) continue;
+    ++event_files;
+    auto records = read_tfrecords(e.path().string());
+    ASSERT_TRUE(records.ok()) << records.status().message();
+    EXPECT_GT(records->size(), 10u);  // file version, episodes and 4 updates of losses
+  }
+  EXPECT_EQ(event_files, 1);
   // Fine-tuning from it: the networks start where the checkpoint left them.
   TrainOptions again = opt;
   again.out_dir = "";

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "mapless/trainer/checkpoint.hpp"
+#include "mapless/trainer/tensorboard.hpp"
 
 namespace mapless {
 namespace {
@@ -118,6 +119,18 @@ Status Trainer::run(const std::atomic<bool>* stop) {
     episodes_csv << "\n";
     updates_csv << "update,env_steps,robot,learning_rate,policy_loss,value_loss,entropy,approx_kl,clip_fraction,grad_norm,sps\n";
   }
+  std::unique_ptr<TensorBoardWriter> tb;
+  if (!options_.out_dir.empty()) {
+    try {
+      tb = std::make_unique<TensorBoardWriter>(options_.out_dir);
+    } catch (const BuildError& e) {
+      return Status::io_error(e.what());
+    }
+  }
+  Status tb_status = Status::ok();
+  auto scalar = [&](const std::string& tag, double v) {
+    if (tb && tb_status.is_ok()) tb_status = tb->add_scalar(tag, v, env_steps_);
+  };
 
   std::vector<std::vector<float>> rewards(static_cast<size_t>(robots), std::vector<float>(static_cast<size_t>(batch)));
   std::vector<std::vector<std::uint8_t>> dones(static_cast<size_t>(robots), std::vector<std::uint8_t>(static_cast<size_t>(batch)));
@@ -199,6 +212,14 @@ Status Trainer::run(const std::atomic<bool>* stop) {
             for (int r = 0; r < robots; ++r) episodes_csv << "," << log.returns[static_cast<size_t>(r)] << "," << log.path_length_m[static_cast<size_t>(r)];
             episodes_csv << "\n";
           }
+          scalar("charts/exploration_rate", log.exploration_rate);
+          scalar("charts/episodic_length", log.length);
+          scalar("charts/success", log.success ? 1.0 : 0.0);
+          for (int r = 0; r < robots; ++r) {
+            const std::string p = "robot" + std::to_string(r) + "/";
+            scalar(p + "episodic_return", log.returns[static_cast<size_t>(r)]);
+            scalar(p + "path_length_m", log.path_length_m[static_cast<size_t>(r)]);
+          }
           episodes_.push_back(std::move(log));
           std::fill(ep_return[static_cast<size_t>(e)].begin(), ep_return[static_cast<size_t>(e)].end(), 0.0);
           env.reset(hash_seed(seed_, static_cast<std::uint64_t>(e), static_cast<std::uint64_t>(++episode_counter_[static_cast<size_t>(e)])));
@@ -227,6 +248,18 @@ Status Trainer::run(const std::atomic<bool>* stop) {
                     << st.value_loss << "," << st.entropy << "," << st.approx_kl << "," << st.clip_fraction << ","
                     << st.grad_norm << "," << sps << "\n";
       }
+      const std::string p = "robot" + std::to_string(r) + "/";
+      scalar(p + "policy_loss", st.policy_loss);
+      scalar(p + "value_loss", st.value_loss);
+      scalar(p + "entropy", st.entropy);
+      scalar(p + "approx_kl", st.approx_kl);
+      scalar(p + "clip_fraction", st.clip_fraction);
+      scalar(p + "learning_rate", st.learning_rate);
+    }
+    scalar("charts/steps_per_second", sps);
+    if (tb) {
+      if (!tb_status.is_ok()) return tb_status;
+      if (auto f = tb->flush(); !f.is_ok()) return f;
     }
     if (updates_ % experiment_.config.train().checkpoint_every_updates() == 0) {
       if (auto s = write_checkpoints(); !s.is_ok()) return s;
