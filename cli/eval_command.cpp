@@ -8,13 +8,14 @@
 #include "mapless/common/config.hpp"
 #include "mapless/trainer/checkpoint.hpp"
 #include "mapless/trainer/evaluate.hpp"
+#include "mapless/trainer/frontier.hpp"
 
 namespace mapless::cli {
 namespace {
 
 constexpr const char* kUsage =
     "usage: mapless eval --config FILE [--map PATH] [--episodes N] [--seed S] [--json OUT]\n"
-    "                    [--baseline random] [--greedy] [--policy ROBOT=CHECKPOINT]... [--verbose]\n";
+    "                    [--baseline random|frontier] [--greedy] [--policy ROBOT=CHECKPOINT]... [--verbose]\n";
 
 int fail(const std::string& message, int code) {
   std::cerr << "mapless eval: " << message << "\n";
@@ -61,8 +62,8 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
   const auto episodes = args->get_int("episodes", random_walk ? 1 : 50, 1, 1000000);
   if (!episodes.ok()) return fail(episodes.status().message(), 2);
   const std::string baseline = random_walk ? "random" : args->get("baseline").value_or("");
-  if (!baseline.empty() && baseline != "random") {
-    return fail("--baseline '" + baseline + "': expected random (the frontier baseline is not built yet)", 2);
+  if (!baseline.empty() && baseline != "random" && baseline != "frontier") {
+    return fail("--baseline '" + baseline + "': expected random or frontier", 2);
   }
   auto experiment = load_experiment(*args->get("config"));
   if (!experiment.ok()) return fail(experiment.status().message(), 1);
@@ -85,6 +86,9 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
     if (baseline == "random") {
       policy = random_walk_policy(*seed, n);
       method = "random walk";
+    } else if (baseline == "frontier") {
+      policy = frontier_policy(experiment->config.world(), *seed);
+      method = "frontier baseline";
     } else {
       std::vector<Mlp<float>> actors;
       for (int r = 0; r < n; ++r) {

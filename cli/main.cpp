@@ -13,7 +13,7 @@ void usage(std::FILE* to) {
       "commands:\n"
       "  random-walk --config FILE [--episodes N] [--seed S] [--map PATH]\n"
       "      run random-walk episodes in one process and print exploration rate and path length\n"
-      "  eval --config FILE [--map PATH] [--episodes N] [--seed S] [--json OUT] [--baseline random]\n"
+      "  eval --config FILE [--map PATH] [--episodes N] [--seed S] [--json OUT] [--baseline random|frontier]\n"
       "       [--greedy] [--policy ROBOT=CHECKPOINT]... [--verbose]\n"
       "      evaluate the experiment's policies (or a baseline) over N episodes and print the table\n"
       "  train --config FILE [--out DIR] [--steps N] [--seed S] [--init ROBOT=CHECKPOINT]...\n"

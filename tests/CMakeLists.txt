@@ -13,6 +13,7 @@ add_executable(mapless_unit_tests
   unit/config_test.cpp
   unit/evaluate_test.cpp
   unit/exploration_module_test.cpp
+  unit/frontier_test.cpp
   unit/grid_map_test.cpp
   unit/map_model_test.cpp
   unit/ppo_test.cpp

@@ -17,7 +17,18 @@ TeamEnv::TeamEnv(std::vector<std::shared_ptr<const MapModel>> maps, const config
 }
 
 void TeamEnv::reset(std::uint64_t seed) {
-  const StepResult& res = world_.reset(seed);
+  world_.reset(seed);
+  begin(seed);
+}
+
+Status TeamEnv::reset(std::uint64_t seed, int map_index, std::span<const Cell> starts) {
+  if (auto s = world_.reset(seed, map_index, starts); !s.is_ok()) return s;
+  begin(seed);
+  return Status::ok();
+}
+
+void TeamEnv::begin(std::uint64_t seed) {
+  const StepResult& res = world_.last();
   for (int r = 0; r < num_robots(); ++r) {
     const auto& rs = res.robots[static_cast<size_t>(r)];
     modules_[static_cast<size_t>(r)].reset(rs.scan, rs.pose, hash_seed(seed, static_cast<std::uint64_t>(r)));

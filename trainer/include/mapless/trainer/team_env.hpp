@@ -23,6 +23,8 @@ class TeamEnv {
 
   /// Starts an episode; module r draws from hash_seed(seed, r).
   void reset(std::uint64_t seed);
+  /// Starts an episode on map `map_index` from given start cells (see World::reset).
+  Status reset(std::uint64_t seed, int map_index, std::span<const Cell> starts);
   /// Steps every robot and refreshes their states; fails as World::step does.
   Status step(std::span<const Action> actions);
 
@@ -35,6 +37,7 @@ class TeamEnv {
   const ExplorationModule& module(int robot) const { return modules_[static_cast<size_t>(robot)]; }
 
  private:
+  void begin(std::uint64_t seed);
   void exchange_and_assemble();
 
   World world_;

@@ -1,0 +1,52 @@
+#pragma once
+// Frontier-based exploration (Yamauchi 1997), the classic map-based baseline: the team builds one
+// shared occupancy grid from its scans and poses, and each robot follows a shortest 4-connected
+// path through known free cells to the nearest frontier (a known free cell next to an unknown one)
+// that no robot before it has claimed.
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "mapless/simulator/map_model.hpp"
+#include "mapless/trainer/team_env.hpp"
+
+namespace mapless {
+
+/// The shared occupancy grid and planner of a frontier team.
+class FrontierPlanner {
+ public:
+  /// A grid of width x height cells (the map's size; nothing of its content), the laser range
+  /// and the radius within which a scanned cell counts as known (the exploration radius).
+  FrontierPlanner(int width, int height, double laser_range_m, double known_radius_m, int robots, std::uint64_t seed);
+
+  /// Forgets the map (at the start of an episode).
+  void reset();
+  /// Adds robot scans to the map and picks each robot's move.
+  void act(const StepResult& state, std::span<Action> actions);
+
+  enum : std::uint8_t { kUnknown = 0, kFree = 1, kOccupied = 2 };
+  std::uint8_t cell(int x, int y) const { return grid_[static_cast<size_t>(y * width_ + x)]; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+ private:
+  void integrate(const RobotStep& robot);
+  int index(int x, int y) const { return y * width_ + x; }
+  bool in(int x, int y) const { return x >= 0 && y >= 0 && x < width_ && y < height_; }
+  bool is_frontier(int i) const;
+
+  int width_, height_;
+  RayTable rays_;
+  float known_radius_m_;
+  Rng rng_;
+  std::vector<std::uint8_t> grid_;
+  std::vector<int> parent_, queue_, claimed_;
+  std::vector<std::uint32_t> seen_;
+  std::uint32_t epoch_ = 0;
+};
+
+/// A TeamPolicy running a FrontierPlanner, with a fresh grid of the map's size at each new episode.
+TeamPolicy frontier_policy(const config::WorldConfig& world, std::uint64_t seed);
+
+}  // namespace mapless

@@ -1,0 +1,137 @@
+#include "mapless/trainer/frontier.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "mapless/agent/zones.hpp"
+
+namespace mapless {
+
+FrontierPlanner::FrontierPlanner(int width, int height, double laser_range_m, double known_radius_m, int robots,
+                                 std::uint64_t seed)
+    : width_(width),
+      height_(height),
+      rays_(laser_range_m),
+      known_radius_m_(static_cast<float>(known_radius_m)),
+      rng_(seed),
+      grid_(static_cast<size_t>(width * height), kUnknown),
+      parent_(static_cast<size_t>(width * height), -1),
+      claimed_(static_cast<size_t>(robots), -1),
+      seen_(static_cast<size_t>(width * height), 0) {
+  queue_.reserve(static_cast<size_t>(width * height));
+}
+
+void FrontierPlanner::reset() { std::fill(grid_.begin(), grid_.end(), kUnknown); }
+
+void FrontierPlanner::integrate(const RobotStep& robot) {
+  const Cell c = robot.cell;
+  grid_[static_cast<size_t>(index(c.x, c.y))] = kFree;
+  for (int b = 0; b < kNumBeams; ++b) {
+    const float range = robot.scan[static_cast<size_t>(b)];
+    const bool hit = range < static_cast<float>(rays_.range_m()) - 1e-4f;
+    const auto offs = rays_.offsets(b);
+    const auto dist = rays_.distances_m(b);
+    for (size_t k = 0; k < offs.size(); ++k) {
+      const int x = c.x + offs[k].x, y = c.y + offs[k].y;
+      if (!in(x, y)) break;
+      auto& g = grid_[static_cast<size_t>(index(x, y))];
+      if (hit && dist[k] >= range - 1e-4f) {
+        // The cell that stopped the beam. Another robot also stops beams: it is only marked
+        // occupied if nothing saw it free before, and robots' cells are freed below.
+        if (g == kUnknown) g = kOccupied;
+        break;
+      }
+      if (dist[k] > known_radius_m_) break;
+      g = kFree;
+    }
+  }
+}
+
+bool FrontierPlanner::is_frontier(int i) const {
+  if (grid_[static_cast<size_t>(i)] != kFree) return false;
+  const int x = i % width_, y = i / width_;
+  for (int a = 0; a < kNumActions; ++a) {
+    const int nx = x + kActionDx[a], ny = y + kActionDy[a];
+    if (in(nx, ny) && grid_[static_cast<size_t>(index(nx, ny))] == kUnknown) return true;
+  }
+  return false;
+}
+
+void FrontierPlanner::act(const StepResult& state, std::span<Action> actions) {
+  const int n = static_cast<int>(state.robots.size());
+  for (const auto& r : state.robots) integrate(r);
+  for (const auto& r : state.robots) grid_[static_cast<size_t>(index(r.cell.x, r.cell.y))] = kFree;
+  std::fill(claimed_.begin(), claimed_.end(), -1);
+  for (int r = 0; r < n; ++r) {
+    const Cell c = state.robots[static_cast<size_t>(r)].cell;
+    const int start = index(c.x, c.y);
+    // Breadth-first search through known free cells, around the other robots.
+    ++epoch_;
+    queue_.clear();
+    queue_.push_back(start);
+    seen_[static_cast<size_t>(start)] = epoch_;
+    parent_[static_cast<size_t>(start)] = -1;
+    for (int o = 0; o < n; ++o) {
+      if (o != r) seen_[static_cast<size_t>(index(state.robots[static_cast<size_t>(o)].cell.x, state.robots[static_cast<size_t>(o)].cell.y))] = epoch_;
+    }
+    int goal = -1;
+    for (size_t q = 0; q < queue_.size() && goal < 0; ++q) {
+      const int i = queue_[q];
+      if (i != start && is_frontier(i)) {
+        bool taken = false;
+        for (int o = 0; o < r; ++o) {
+          const int t = claimed_[static_cast<size_t>(o)];
+          if (t < 0) continue;
+          const int dx = t % width_ - i % width_, dy = t / width_ - i / width_;
+          taken = taken || dx * dx + dy * dy <= 25;  // within 1 m of a frontier another robot took
+        }
+        if (!taken) {
+          goal = i;
+          break;
+        }
+      }
+      const int x = i % width_, y = i / width_;
+      for (int a = 0; a < kNumActions; ++a) {
+        const int nx = x + kActionDx[a], ny = y + kActionDy[a];
+        if (!in(nx, ny)) continue;
+        const int ni = index(nx, ny);
+        if (seen_[static_cast<size_t>(ni)] == epoch_ || grid_[static_cast<size_t>(ni)] != kFree) continue;
+        seen_[static_cast<size_t>(ni)] = epoch_;
+        parent_[static_cast<size_t>(ni)] = i;
+        queue_.push_back(ni);
+      }
+    }
+    claimed_[static_cast<size_t>(r)] = goal;
+    if (goal < 0) {
+      // Nothing left to reach: a move that does not hit anything the scan shows.
+      const ZoneEncoder enc(config::ZoneConfig{});
+      actions[static_cast<size_t>(r)] = random_walk_action(enc.encode(state.robots[static_cast<size_t>(r)].scan), rng_);
+      continue;
+    }
+    int step = goal;
+    while (parent_[static_cast<size_t>(step)] != start) step = parent_[static_cast<size_t>(step)];
+    const int dx = step % width_ - c.x, dy = step / width_ - c.y;
+    for (int a = 0; a < kNumActions; ++a) {
+      if (kActionDx[a] == dx && kActionDy[a] == dy) actions[static_cast<size_t>(r)] = static_cast<Action>(a);
+    }
+  }
+}
+
+TeamPolicy frontier_policy(const config::WorldConfig& world, std::uint64_t seed) {
+  auto planner = std::make_shared<std::unique_ptr<FrontierPlanner>>();
+  return [planner, world, seed](const TeamEnv& env, std::span<Action> actions) {
+    auto& p = *planner;
+    if (env.last().step == 0) {
+      // A new episode, perhaps on another map: a fresh grid of that map's size.
+      const GridMap& g = env.world().map().grid();
+      if (!p || p->width() != g.width || p->height() != g.height) {
+        p = std::make_unique<FrontierPlanner>(g.width, g.height, world.laser_range_m(), world.exploration_radius_m(),
+                                              world.num_robots(), seed);
+      }
+      p->reset();
+    }
+    p->act(env.last(), actions);
+  };
+}
+
+}  // namespace mapless
