@@ -155,3 +155,31 @@ TEST(Trainer, AFixedRobotWithoutPolicyIsRefused) {
 
 }  // namespace
 }  // namespace mapless
+
+namespace mapless {
+namespace {
+
+TEST(Checkpoint, AOneRobotPolicyWidensToAListeningRobotWithTheSameOutputs) {
+  PpoLearner single(108, config::PpoConfig{}, 3);
+  const auto ckpt = make_checkpoint(single, 0, config::Experiment{}, 0, 0);
+  PpoLearner wide(208, config::PpoConfig{}, 4);
+  ASSERT_TRUE(restore_network_widening(ckpt.actor(), "actor", wide.actor()).is_ok());
+  ASSERT_TRUE(restore_network_widening(ckpt.critic(), "critic", wide.critic()).is_ok());
+  Rng rng(1);
+  std::vector<float> x(208);
+  for (auto& v : x) v = static_cast<float>(rng.normal());
+  std::vector<float> a(4), b(4);
+  Mlp<float>::Workspace w1, w2;
+  single.actor().forward_one(std::span<const float>(x.data(), 108), a, w1);
+  wide.actor().forward_one(x, b, w2);
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(a[static_cast<size_t>(i)], b[static_cast<size_t>(i)], 1e-5);
+  PpoLearner other_hidden(208, [] {
+    config::PpoConfig c;
+    c.mutable_network()->add_hidden(32);
+    return c;
+  }(), 4);
+  EXPECT_FALSE(restore_network_widening(ckpt.actor(), "actor", other_hidden.actor()).is_ok());
+}
+
+}  // namespace
+}  // namespace mapless

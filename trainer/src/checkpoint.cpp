@@ -139,6 +139,25 @@ Status restore_network(const checkpoint::Network& net, const std::string& what, 
   return Status::ok();
 }
 
+Status restore_network_widening(const checkpoint::Network& net, const std::string& what, Mlp<float>& mlp) {
+  std::vector<int> sizes(net.sizes().begin(), net.sizes().end());
+  if (sizes.empty() || sizes.front() >= mlp.inputs()) return restore_network(net, what, mlp);
+  const int narrow = sizes.front();
+  sizes.front() = mlp.inputs();
+  if (sizes != mlp.sizes()) {
+    return Status::invalid_argument(what + " has shape " + sizes_text(net.sizes()) + ", expected " + sizes_text(mlp.sizes()));
+  }
+  Mlp<float> small(std::vector<int>(net.sizes().begin(), net.sizes().end()));
+  std::copy(net.params().begin(), net.params().end(), small.params().data());
+  mlp.params().setZero();
+  mlp.weight(0).leftCols(narrow) = small.weight(0);
+  for (int l = 0; l < mlp.num_layers(); ++l) {
+    if (l > 0) mlp.weight(l) = small.weight(l);
+    mlp.bias(l) = small.bias(l);
+  }
+  return Status::ok();
+}
+
 Status restore_learner(const checkpoint::Checkpoint& ckpt, const std::string& path, PpoLearner& learner) {
   if (auto s = restore_network(ckpt.actor(), path + ": actor", learner.actor()); !s.is_ok()) return s;
   if (auto s = restore_network(ckpt.critic(), path + ": critic", learner.critic()); !s.is_ok()) return s;

@@ -42,22 +42,25 @@ Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<c
   for (int r = 0; r < robots; ++r) {
     const auto rc = robot_config(cfg, r);
     auto learner = std::make_unique<PpoLearner>(envs_[0].state_size(r), cfg.ppo(), hash_seed(seed_, 0x696e6974ULL, static_cast<std::uint64_t>(r)));
+    // A learning robot starts from --init or robot[r].init; a fixed one runs --init or robot[r].policy.
     std::string init;
     if (const auto it = options_.init.find(r); it != options_.init.end()) {
       init = it->second;
-    } else if (!rc.policy().empty()) {
+    } else if (rc.learn() && !rc.init().empty()) {
+      init = resolve(rc.init(), experiment_.path);
+    } else if (!rc.learn() && !rc.policy().empty()) {
       init = resolve(rc.policy(), experiment_.path);
+    }
+    if (!rc.learn() && init.empty()) {
+      throw BuildError("robot " + std::to_string(r) + " does not learn but has no policy (robot[" + std::to_string(r) +
+                       "].policy or --init " + std::to_string(r) + "=CHECKPOINT)");
     }
     if (!init.empty()) {
       auto ckpt = load_checkpoint(init);
       if (!ckpt.ok()) throw BuildError("robot " + std::to_string(r) + ": " + ckpt.status().message());
       // Fine-tuning keeps the networks; a fresh optimiser starts with the new run.
-      if (auto s = restore_network(ckpt->actor(), init + ": actor", learner->actor()); !s.is_ok()) throw BuildError(s.message());
-      if (auto s = restore_network(ckpt->critic(), init + ": critic", learner->critic()); !s.is_ok()) throw BuildError(s.message());
-    }
-    if (!rc.learn() && init.empty()) {
-      throw BuildError("robot " + std::to_string(r) + " does not learn but has no policy (robot[" + std::to_string(r) +
-                       "].policy or --init " + std::to_string(r) + "=CHECKPOINT)");
+      throw_if_error(restore_network_widening(ckpt->actor(), init + ": actor", learner->actor()));
+      throw_if_error(restore_network_widening(ckpt->critic(), init + ": critic", learner->critic()));
     }
     learns_.push_back(rc.learn());
     learners_.push_back(std::move(learner));

@@ -32,4 +32,9 @@ Status restore_learner(const checkpoint::Checkpoint& ckpt, const std::string& pa
 /// Copies a network of the checkpoint into `mlp`; refuses another shape.
 Status restore_network(const checkpoint::Network& net, const std::string& what, Mlp<float>& mlp);
 
+/// As restore_network, but a network with fewer inputs than `mlp` (and otherwise the same
+/// shape) is accepted: its first-layer weights fill the first inputs and the others get zero
+/// weights, so the widened network computes the same outputs while the extra inputs start unused.
+Status restore_network_widening(const checkpoint::Network& net, const std::string& what, Mlp<float>& mlp);
+
 }  // namespace mapless
