@@ -77,7 +77,7 @@ int train_command(const std::vector<std::string>& argv) {
     options.seed = *seed;
   }
   const auto& world = experiment->config.world();
-  auto maps = load_map_models(experiment->map_files, world.laser_range_m(), world.exploration_radius_m());
+  auto maps = load_world_maps(experiment->map_files, world);
   if (!maps.ok()) {
     std::cerr << "mapless train: " << maps.status().message() << "\n";
     return 1;

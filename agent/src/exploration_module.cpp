@@ -15,7 +15,8 @@ ExplorationModule::ExplorationModule(const config::ExplorationConfig& config, in
       num_robots_(num_robots),
       robot_index_(robot_index),
       others_points_(others_points(config)),
-      listen_(listen && num_robots > 1) {
+      listen_(listen && num_robots > 1),
+      egocentric_(config.trajectory_frame() == config::TRAJECTORY_FRAME_EGOCENTRIC) {
   if (num_robots < 1) throw BuildError("exploration module: num_robots must be >= 1");
   if (robot_index < 0 || robot_index >= num_robots) {
     throw BuildError("exploration module: robot index " + std::to_string(robot_index) + " outside [0, " +
@@ -54,6 +55,14 @@ std::span<const float> ExplorationModule::state() {
   for (int z = 0; z < kNumZones; ++z) state_[static_cast<size_t>(z)] = static_cast<float>(zones_[static_cast<size_t>(z)]);
   const auto own = trajectory_.values();
   std::copy(own.begin(), own.end(), state_.begin() + kNumZones);
+  const Point2 here = trajectory_.point(0);
+  if (egocentric_) {
+    for (int i = 0; i < trajectory_.capacity(); ++i) {
+      if (!trajectory_.filled(i)) continue;
+      state_[kNumZones + 2 * static_cast<size_t>(i)] -= here.x;
+      state_[kNumZones + 2 * static_cast<size_t>(i) + 1] -= here.y;
+    }
+  }
   if (listen_) {
     others_view_.clear();
     for (int j = 0; j < num_robots_; ++j) {
@@ -63,6 +72,14 @@ std::span<const float> ExplorationModule::state() {
     }
     const std::span<float> out(state_.data() + kNumZones + own.size(), 2 * static_cast<size_t>(others_points_));
     merge_others(others_view_, others_points_, rng_, out, merge_scratch_);
+    if (egocentric_) {
+      // Received points carry no fill marks: exact zeros are the empty slots.
+      for (size_t i = 0; i + 1 < out.size(); i += 2) {
+        if (out[i] == 0.0f && out[i + 1] == 0.0f) continue;
+        out[i] -= here.x;
+        out[i + 1] -= here.y;
+      }
+    }
   }
   return state_;
 }

@@ -306,6 +306,25 @@ Result<GridMap> load_map(const std::string& path) {
   return load_ascii_map(path);
 }
 
+GridMap transformed(const GridMap& map, int symmetry) {
+  if (symmetry == 0) return map;
+  const bool swap = (symmetry & 4) != 0;
+  GridMap out;
+  out.width = swap ? map.height : map.width;
+  out.height = swap ? map.width : map.height;
+  out.source = map.source + " [symmetry " + std::to_string(symmetry) + "]";
+  out.occupied.assign(map.occupied.size(), 1);
+  for (int y = 0; y < map.height; ++y) {
+    for (int x = 0; x < map.width; ++x) {
+      int tx = swap ? y : x, ty = swap ? x : y;
+      if (symmetry & 1) tx = out.width - 1 - tx;
+      if (symmetry & 2) ty = out.height - 1 - ty;
+      out.occupied[static_cast<size_t>(out.index(tx, ty))] = map.occupied[static_cast<size_t>(map.index(x, y))];
+    }
+  }
+  return out;
+}
+
 std::string to_ascii(const GridMap& map) {
   std::string out;
   out.reserve(static_cast<size_t>((map.width + 1) * map.height));

@@ -162,7 +162,8 @@ MapModel::MapModel(GridMap grid, std::shared_ptr<const RayTable> rays, double ex
 
 Result<std::vector<std::shared_ptr<const MapModel>>> load_map_models(const std::vector<std::string>& paths,
                                                                       double laser_range_m,
-                                                                      double exploration_radius_m) {
+                                                                      double exploration_radius_m, int symmetry) {
+  const int copies = symmetry == config::MAP_SYMMETRY_ALL ? 8 : symmetry == config::MAP_SYMMETRY_FLIPS ? 4 : 1;
   if (paths.empty()) return Status::invalid_argument("no map given");
   std::shared_ptr<const RayTable> rays;
   std::vector<std::shared_ptr<const MapModel>> models;
@@ -171,12 +172,26 @@ Result<std::vector<std::shared_ptr<const MapModel>>> load_map_models(const std::
     for (const auto& path : paths) {
       auto grid = load_map(path);
       if (!grid.ok()) return grid.status();
-      models.push_back(std::make_shared<const MapModel>(std::move(grid).value(), rays, exploration_radius_m));
+      std::vector<GridMap> seen;
+      for (int k = 0; k < copies; ++k) {
+        GridMap g = transformed(grid.value(), k);
+        const bool duplicate = std::any_of(seen.begin(), seen.end(), [&](const GridMap& o) {
+          return o.width == g.width && o.height == g.height && o.occupied == g.occupied;
+        });
+        if (duplicate) continue;
+        seen.push_back(g);
+        models.push_back(std::make_shared<const MapModel>(std::move(g), rays, exploration_radius_m));
+      }
     }
   } catch (const BuildError& e) {
     return Status::invalid_argument(e.what());
   }
   return models;
+}
+
+Result<std::vector<std::shared_ptr<const MapModel>>> load_world_maps(const std::vector<std::string>& paths,
+                                                                      const config::WorldConfig& world) {
+  return load_map_models(paths, world.laser_range_m(), world.exploration_radius_m(), world.map_symmetry());
 }
 
 }  // namespace mapless

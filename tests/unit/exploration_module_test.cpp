@@ -81,3 +81,43 @@ TEST(RandomWalk, NeverPicksAMoveIntoACollisionZone) {
 
 }  // namespace
 }  // namespace mapless
+
+namespace mapless {
+namespace {
+
+TEST(ExplorationModule, EgocentricFrameGivesPointsRelativeToTheCurrentPosition) {
+  config::ExplorationConfig c;
+  c.set_trajectory_points(3);
+  c.set_trajectory_frame(config::TRAJECTORY_FRAME_EGOCENTRIC);
+  ExplorationModule m(c, 2, 0);
+  LaserScan far;
+  far.fill(3.5f);
+  m.reset(far, {0.0, 0.0, 0.0}, 1);
+  m.step(far, {0.2, 0.0, 0.0});
+  const float other[] = {1.0f, 1.2f, 0.0f, 0.0f, 0.0f, 0.0f};
+  m.receive(1, other);
+  const auto s = m.state();
+  EXPECT_FLOAT_EQ(s[8], 0.0f);    // here
+  EXPECT_FLOAT_EQ(s[10], -0.2f);  // the start, 0.2 m behind
+  EXPECT_FLOAT_EQ(s[12], 0.0f);   // empty slot stays zero
+  EXPECT_FLOAT_EQ(s[14], 0.8f);   // the other robot's point, from here
+  EXPECT_FLOAT_EQ(s[15], 1.2f);
+  EXPECT_FLOAT_EQ(s[16], 0.0f);   // its empty slots stay zero
+}
+
+TEST(Trajectory, FilledMarksPointsAndEmptySlots) {
+  Rng rng(1);
+  Trajectory t(10, config::MERGE_LAST);
+  t.reset({1, 1});
+  EXPECT_TRUE(t.filled(0));
+  EXPECT_FALSE(t.filled(1));
+  for (int i = 0; i < 10; ++i) t.push({static_cast<float>(i), 2}, rng);
+  // Past capacity and merged: slots 7, 8 are empty (see MergeLastKeepsFreshPointsAndStart...).
+  EXPECT_TRUE(t.filled(6));
+  EXPECT_FALSE(t.filled(7));
+  EXPECT_FALSE(t.filled(8));
+  EXPECT_TRUE(t.filled(9));
+}
+
+}  // namespace
+}  // namespace mapless

@@ -1,4 +1,5 @@
 #include "mapless/simulator/grid_map.hpp"
+#include "mapless/simulator/map_model.hpp"
 
 #include <gtest/gtest.h>
 #include <png.h>
@@ -199,6 +200,38 @@ TEST(ShippedMaps, EveryMapLoadsWithTheDocumentedSize) {
     }
   }
   EXPECT_EQ(dungeon, 96);
+}
+
+}  // namespace
+}  // namespace mapless
+
+namespace mapless {
+namespace {
+
+TEST(GridMapSymmetry, MirrorsAndTurnsKeepCellsAndFormEightCopies) {
+  auto m = parse_ascii_map("#####\n#..##\n#.###\n#####\n", "m");
+  ASSERT_TRUE(m.ok());
+  EXPECT_EQ(to_ascii(transformed(m.value(), 0)), to_ascii(m.value()));
+  EXPECT_EQ(to_ascii(transformed(m.value(), 1)), "#####\n##..#\n###.#\n#####\n");  // mirror x
+  EXPECT_EQ(to_ascii(transformed(m.value(), 2)), "#####\n#.###\n#..##\n#####\n");  // mirror y
+  const GridMap t = transformed(m.value(), 4);                                      // swap x and y
+  EXPECT_EQ(t.width, 4);
+  EXPECT_EQ(t.height, 5);
+  for (int y = 0; y < m->height; ++y) {
+    for (int x = 0; x < m->width; ++x) EXPECT_EQ(t.is_free(y, x), m->is_free(x, y));
+  }
+  auto models = load_map_models({test::source_path("simulator/maps/seed/reference.txt")}, 3.5, 2.0, config::MAP_SYMMETRY_ALL);
+  ASSERT_TRUE(models.ok());
+  EXPECT_EQ(models->size(), 8u);
+  for (const auto& mm : models.value()) EXPECT_EQ(mm->num_reachable(), models.value()[0]->num_reachable());
+  auto flips = load_map_models({test::source_path("simulator/maps/seed/reference.txt")}, 3.5, 2.0, config::MAP_SYMMETRY_FLIPS);
+  EXPECT_EQ(flips->size(), 4u);
+  // A map symmetric under a mirror is kept once per distinct copy.
+  auto sym = parse_ascii_map("#####\n#...#\n#####\n", "s");
+  const auto dir = test::temp_dir();
+  test::write_file(dir + "/s.txt", "#####\n#...#\n#####\n");
+  auto sym_models = load_map_models({dir + "/s.txt"}, 3.5, 2.0, config::MAP_SYMMETRY_ALL);
+  EXPECT_EQ(sym_models->size(), 2u);  // itself and its transpose
 }
 
 }  // namespace

@@ -36,7 +36,9 @@ class ExplorationModule {
   /// another size is cut or zero-padded. Robots never heard from contribute nothing.
   void receive(int robot, std::span<const float> trajectory);
 
-  /// The state: zones (1..4) | own trajectory | others (if more than one robot).
+  /// The state: zones (1..4) | own trajectory | others (if more than one robot), trajectory points
+  /// in the team frame or, with TRAJECTORY_FRAME_EGOCENTRIC, relative to the current position.
+  /// Draws random numbers (when merging many robots' trajectories): call it once per step.
   std::span<const float> state();
   int state_size() const { return static_cast<int>(state_.size()); }
 
@@ -52,6 +54,7 @@ class ExplorationModule {
   int robot_index_;
   int others_points_;
   bool listen_;
+  bool egocentric_;
   Rng rng_;
   Zones zones_{};
   std::vector<std::vector<float>> received_;  // per robot, 2k numbers

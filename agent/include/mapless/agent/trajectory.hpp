@@ -39,6 +39,13 @@ class Trajectory {
   Point2 point(int i) const { return {values_[2 * static_cast<size_t>(i)], values_[2 * static_cast<size_t>(i) + 1]}; }
   /// The 2k numbers x0, y0, x1, y1, ... newest first, zeros where empty.
   std::span<const float> values() const { return values_; }
+  /// Slot i holds a point (rather than an empty zero slot).
+  bool filled(int i) const {
+    if (i < 0 || i >= k_) return false;
+    if (size_ < k_) return i < size_;
+    if (method_ != config::MERGE_LAST || i < fresh_ || i == k_ - 1) return true;
+    return i < fresh_ + middle_;
+  }
 
  private:
   void set(int i, Point2 p) {

@@ -45,6 +45,10 @@ Result<GridMap> load_ros_map(const std::string& yaml_path);
 /// Loads either format, chosen by extension (.yaml/.yml: ROS map; anything else: ASCII).
 Result<GridMap> load_map(const std::string& path);
 
+/// One of the 8 symmetries of the square applied to `map`: bit 0 mirrors x, bit 1 mirrors y,
+/// bit 2 swaps x and y (applied first). 0 is the identity. The source gets a " [symmetry k]" suffix.
+GridMap transformed(const GridMap& map, int symmetry);
+
 /// Renders a grid back to ASCII ('#' and '.'), top row first; the inverse of parse_ascii_map.
 std::string to_ascii(const GridMap& map);
 

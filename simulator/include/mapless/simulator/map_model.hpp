@@ -12,6 +12,7 @@
 #include "mapless/common/status.hpp"
 #include "mapless/common/types.hpp"
 #include "mapless/simulator/grid_map.hpp"
+#include "mapless_config.pb.h"
 
 namespace mapless {
 
@@ -108,9 +109,15 @@ class MapModel {
   std::vector<MaskWord> coverage_;
 };
 
-/// Loads every map and builds its model with one shared ray table.
+/// Loads every map and builds its model with one shared ray table; `symmetry` adds each map's
+/// mirror images (and rotations), identical copies once.
 Result<std::vector<std::shared_ptr<const MapModel>>> load_map_models(const std::vector<std::string>& paths,
                                                                       double laser_range_m,
-                                                                      double exploration_radius_m);
+                                                                      double exploration_radius_m,
+                                                                      int symmetry = 0);
+
+/// Loads the maps of an experiment's world config (range, radius, symmetry) from `paths`.
+Result<std::vector<std::shared_ptr<const MapModel>>> load_world_maps(const std::vector<std::string>& paths,
+                                                                      const config::WorldConfig& world);
 
 }  // namespace mapless
