@@ -2,6 +2,7 @@
 add_library(mapless_cli STATIC
   args.cpp
   eval_command.cpp
+  optimum_command.cpp
   train_command.cpp
 )
 target_include_directories(mapless_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

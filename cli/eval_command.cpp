@@ -15,7 +15,8 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: mapless eval --config FILE [--map PATH] [--episodes N] [--seed S] [--json OUT]\n"
-    "                    [--baseline random|frontier] [--greedy] [--policy ROBOT=CHECKPOINT]... [--verbose]\n";
+    "                    [--baseline random|frontier] [--greedy] [--policy ROBOT=CHECKPOINT]... [--verbose]\n"
+    "                    [--row LABEL [--note TEXT]]\n";
 
 int fail(const std::string& message, int code) {
   std::cerr << "mapless eval: " << message << "\n";
@@ -56,7 +57,8 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
   std::string error;
   if (!take_policies(argv, rest, policies, error)) return fail(error, 2);
   auto args = Args::parse(rest, {{"config", true}, {"map", true}, {"episodes", true}, {"seed", true}, {"json", true},
-                                 {"baseline", true}, {"greedy", false}, {"verbose", false}});
+                                 {"baseline", true}, {"greedy", false}, {"verbose", false},
+                                 {"row", true}, {"note", true}});
   if (!args.ok()) return fail(args.status().message(), 2);
   if (!args->has("config")) return fail("--config FILE is required", 2);
   const auto episodes = args->get_int("episodes", random_walk ? 1 : 50, 1, 1000000);
@@ -132,7 +134,12 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
                     ep.exploration_rate, path, ep.steps, ep.success ? ", success" : (ep.collided ? ", collision" : ""));
       }
     }
-    if (random_walk) {
+    if (const auto row = args->get("row")) {
+      // One markdown row for deploy/results.sh: label | rate | path | success | collisions | note.
+      std::printf("| %s | %.3f ± %.3f | %.2f ± %.2f | %.2f | %.2f | %s |\n", row->c_str(), s.exploration_rate.mean,
+                  s.exploration_rate.std, s.path_length_m.mean, s.path_length_m.std, s.success_rate, s.collision_rate,
+                  args->get("note").value_or("").c_str());
+    } else if (random_walk) {
       std::printf("random walk over %d episode(s): exploration rate %.3f (std %.3f), path length per robot %.2f m (std %.2f)\n",
                   s.episodes, s.exploration_rate.mean, s.exploration_rate.std, s.path_length_m.mean, s.path_length_m.std);
     } else {

@@ -16,6 +16,7 @@ add_executable(mapless_unit_tests
   unit/frontier_test.cpp
   unit/grid_map_test.cpp
   unit/map_model_test.cpp
+  unit/optimal_test.cpp
   unit/ppo_test.cpp
   unit/trainer_test.cpp
   unit/reward_test.cpp

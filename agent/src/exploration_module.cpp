@@ -16,7 +16,8 @@ ExplorationModule::ExplorationModule(const config::ExplorationConfig& config, in
       robot_index_(robot_index),
       others_points_(others_points(config)),
       listen_(listen && num_robots > 1),
-      egocentric_(config.trajectory_frame() == config::TRAJECTORY_FRAME_EGOCENTRIC) {
+      egocentric_(config.trajectory_frame() == config::TRAJECTORY_FRAME_EGOCENTRIC),
+      mask_moves_(config.mask_collision_moves()) {
   if (num_robots < 1) throw BuildError("exploration module: num_robots must be >= 1");
   if (robot_index < 0 || robot_index >= num_robots) {
     throw BuildError("exploration module: robot index " + std::to_string(robot_index) + " outside [0, " +
@@ -82,6 +83,14 @@ std::span<const float> ExplorationModule::state() {
     }
   }
   return state_;
+}
+
+std::uint8_t allowed_moves(const Zones& zones) {
+  std::uint8_t allowed = 0;
+  for (int a = 0; a < kNumActions; ++a) {
+    if (zones[static_cast<size_t>(kActionZone[a])] != ZoneStatus::kCollision) allowed |= static_cast<std::uint8_t>(1u << a);
+  }
+  return allowed ? allowed : std::uint8_t{0xF};
 }
 
 Action random_walk_action(const Zones& zones, Rng& rng) {

@@ -1,4 +1,5 @@
 #include "mapless/agent/exploration_module.hpp"
+#include "mapless/agent/mlp.hpp"
 #include "mapless/common/status.hpp"
 
 #include <gtest/gtest.h>
@@ -117,6 +118,41 @@ TEST(Trajectory, FilledMarksPointsAndEmptySlots) {
   EXPECT_FALSE(t.filled(7));
   EXPECT_FALSE(t.filled(8));
   EXPECT_TRUE(t.filled(9));
+}
+
+}  // namespace
+}  // namespace mapless
+
+namespace mapless {
+namespace {
+
+TEST(ActionMask, CollisionZonesAreMaskedUnlessEveryMoveIsBlocked) {
+  Zones z;
+  z.fill(ZoneStatus::kRisk);
+  EXPECT_EQ(allowed_moves(z), 0xF);
+  z[static_cast<size_t>(kActionZone[1])] = ZoneStatus::kCollision;
+  EXPECT_EQ(allowed_moves(z), 0xF & ~(1u << 1));
+  z.fill(ZoneStatus::kCollision);
+  EXPECT_EQ(allowed_moves(z), 0xF);  // boxed in: nothing to prefer
+  float logits[4] = {0.0f, 3.0f, 0.0f, 0.0f};
+  mask_logits<float>(logits, 0xF & ~(1u << 1));
+  EXPECT_EQ(argmax<float>(logits), 0);
+  Rng rng(1);
+  for (int i = 0; i < 200; ++i) EXPECT_NE(sample_categorical<float>(logits, rng), 1);
+}
+
+TEST(ActionMask, TheModuleMasksOnlyWhenConfigured) {
+  config::ExplorationConfig c;
+  LaserScan s;
+  s.fill(3.5f);
+  for (int b = 0; b < 23; ++b) s[static_cast<size_t>(b)] = s[static_cast<size_t>(359 - b)] = 0.2f;  // wall at +x
+  ExplorationModule plain(c, 1, 0);
+  plain.reset(s, {}, 1);
+  EXPECT_EQ(plain.action_mask(), 0xF);
+  c.set_mask_collision_moves(true);
+  ExplorationModule masked(c, 1, 0);
+  masked.reset(s, {}, 1);
+  EXPECT_EQ(masked.action_mask(), 0xE);
 }
 
 }  // namespace

@@ -55,6 +55,7 @@ TeamPolicy network_policy(std::vector<Mlp<float>> actors, bool greedy, std::uint
     for (int r = 0; r < env.num_robots(); ++r) {
       const auto ur = static_cast<size_t>(r);
       st->actors[ur].forward_one(env.state(r), st->logits, st->ws[ur]);
+      mask_logits<float>(st->logits, env.module(r).action_mask());
       const int a = greedy ? argmax<float>(st->logits) : sample_categorical<float>(st->logits, st->rngs[ur]);
       actions[ur] = static_cast<Action>(a);
     }

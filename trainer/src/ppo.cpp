@@ -80,6 +80,8 @@ PpoStats PpoLearner::update(const Rollout& ro, double lr, Rng& rng) {
   Eigen::MatrixXf states;
   Eigen::VectorXf old_lp, adv, ret, old_v;
   std::vector<int> actions;
+  std::vector<std::uint8_t> masks;
+  Eigen::MatrixXf masked_logits;
   for (int epoch = 0; epoch < config_.update_epochs(); ++epoch) {
     for (int i = n - 1; i > 0; --i) std::swap(order[static_cast<size_t>(i)], order[rng.uniform_int(static_cast<std::uint32_t>(i + 1))]);
     for (int start = 0; start + mb <= n; start += mb) {
@@ -89,6 +91,7 @@ PpoStats PpoLearner::update(const Rollout& ro, double lr, Rng& rng) {
       ret.resize(mb);
       old_v.resize(mb);
       actions.resize(static_cast<size_t>(mb));
+      masks.resize(static_cast<size_t>(mb));
       for (int k = 0; k < mb; ++k) {
         const int j = order[static_cast<size_t>(start + k)];
         states.col(k) = ro.states.col(j);
@@ -97,8 +100,19 @@ PpoStats PpoLearner::update(const Rollout& ro, double lr, Rng& rng) {
         ret(k) = ro.returns(j);
         old_v(k) = ro.values(j);
         actions[static_cast<size_t>(k)] = ro.actions[static_cast<size_t>(j)];
+        masks[static_cast<size_t>(k)] = ro.masks[static_cast<size_t>(j)];
       }
-      const Eigen::MatrixXf& logits = actor_.forward(states, actor_cache_);
+      // Masked moves keep probability 0 in the loss as in the rollout; the gradient with respect
+      // to the masked logits is the gradient with respect to the logits.
+      masked_logits = actor_.forward(states, actor_cache_);
+      for (int k = 0; k < mb; ++k) {
+        if (masks[static_cast<size_t>(k)] != 0xF) {
+          mask_logits<float>({masked_logits.data() + static_cast<Eigen::Index>(k) * masked_logits.rows(),
+                              static_cast<size_t>(masked_logits.rows())},
+                             masks[static_cast<size_t>(k)]);
+        }
+      }
+      const Eigen::MatrixXf& logits = masked_logits;
       const Eigen::VectorXf values = critic_.forward(states, critic_cache_).row(0).transpose();
       const auto loss = ppo_loss<float>(logits, values, actions, old_lp, adv, ret, old_v, config_);
       actor_.backward(actor_cache_, loss.d_logits, actor_grad_);

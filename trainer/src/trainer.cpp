@@ -163,7 +163,12 @@ Status Trainer::run(const std::atomic<bool>* stop) {
           o.col(e) = Eigen::Map<const Eigen::VectorXf>(s.data(), static_cast<Eigen::Index>(s.size()));
         }
         const auto& learner = *learners_[static_cast<size_t>(r)];
-        const Eigen::MatrixXf logits = learner.actor().forward(o, actor_cache);
+        Eigen::MatrixXf logits = learner.actor().forward(o, actor_cache);
+        for (int e = 0; e < num_envs; ++e) {
+          const std::uint8_t allowed = envs_[static_cast<size_t>(e)].module(r).action_mask();
+          if (allowed != 0xF) mask_logits<float>({logits.data() + static_cast<Eigen::Index>(e) * logits.rows(), static_cast<size_t>(logits.rows())}, allowed);
+          if (learns_[static_cast<size_t>(r)]) rollouts_[static_cast<size_t>(r)].masks[static_cast<size_t>(t * num_envs + e)] = allowed;
+        }
         const Eigen::MatrixXf logp = log_softmax<float>(logits);
         Eigen::MatrixXf values;
         if (learns_[static_cast<size_t>(r)]) values = learner.critic().forward(o, critic_cache);

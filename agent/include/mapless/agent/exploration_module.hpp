@@ -21,6 +21,17 @@ constexpr int state_size(int trajectory_points, int others_points, int num_robot
 static_assert(state_size(50, 50, 1) == 108, "one robot, k = 50: 108 inputs (section 7.1.3)");
 static_assert(state_size(50, 50, 2) == 208, "two robots, k = 50: 208 inputs (section 7.1.3)");
 
+/// Bit a set when move a is allowed: its zone does not read collision (all four if every zone does).
+std::uint8_t allowed_moves(const Zones& zones);
+
+/// Adds a large negative number to the logits of moves not in `allowed`, so they get probability 0.
+template <class S>
+void mask_logits(std::span<S> logits, std::uint8_t allowed) {
+  for (size_t a = 0; a < logits.size(); ++a) {
+    if (!((allowed >> a) & 1u)) logits[a] -= S(1e8);
+  }
+}
+
 /// Turns scans, poses and received trajectories into the state vector of one robot.
 class ExplorationModule {
  public:
@@ -43,6 +54,8 @@ class ExplorationModule {
   int state_size() const { return static_cast<int>(state_.size()); }
 
   const Zones& zones() const { return zones_; }
+  /// Moves the policy may choose: allowed_moves(zones()) with mask_collision_moves, else all four.
+  std::uint8_t action_mask() const { return mask_moves_ ? allowed_moves(zones_) : std::uint8_t{0xF}; }
   const Trajectory& trajectory() const { return trajectory_; }
   int robot_index() const { return robot_index_; }
   int num_robots() const { return num_robots_; }
@@ -55,6 +68,7 @@ class ExplorationModule {
   int others_points_;
   bool listen_;
   bool egocentric_;
+  bool mask_moves_;
   Rng rng_;
   Zones zones_{};
   std::vector<std::vector<float>> received_;  // per robot, 2k numbers

@@ -7,6 +7,7 @@
 #include <span>
 #include <vector>
 
+#include "mapless/agent/exploration_module.hpp"
 #include "mapless/agent/mlp.hpp"
 #include "mapless/common/rng.hpp"
 #include "mapless_config.pb.h"
@@ -146,9 +147,12 @@ struct Rollout {
   Eigen::MatrixXf states;  // state_size x size
   std::vector<int> actions;
   Eigen::VectorXf logprobs, values, advantages, returns;
+  /// Allowed moves of each transition (bit a = move a); 0xF everywhere when nothing is masked.
+  std::vector<std::uint8_t> masks;
   void resize(int state_size, int size) {
     states.resize(state_size, size);
     actions.resize(static_cast<size_t>(size));
+    masks.assign(static_cast<size_t>(size), 0xF);
     logprobs.resize(size);
     values.resize(size);
     advantages.resize(size);
