@@ -61,6 +61,14 @@ add_test(NAME cli.eval_trained_policy
 set_tests_properties(cli.eval_trained_policy PROPERTIES LABELS cli DEPENDS cli.train_writes_checkpoints
   PASS_REGULAR_EXPRESSION "simple_maze: 1 robot\\(s\\), 3 episodes, policy, sampling.*\\| [01]\\.[0-9]+ \\|")
 add_test(NAME cli.eval_without_policy_is_refused
-  COMMAND mapless eval --config ${PROJECT_SOURCE_DIR}/deploy/experiments/simple_maze.pbtxt --episodes 1)
+  COMMAND mapless eval --config ${PROJECT_SOURCE_DIR}/tests/data/no_policy.pbtxt --episodes 1)
 set_tests_properties(cli.eval_without_policy_is_refused PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "robot 0 has no policy")
+add_test(NAME cli.eval_shipped_reference_policy
+  COMMAND mapless eval --config ${PROJECT_SOURCE_DIR}/deploy/experiments/reference.pbtxt --episodes 5 --greedy)
+set_tests_properties(cli.eval_shipped_reference_policy PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "reference: 1 robot\\(s\\), 5 episodes, policy, greedy")
+add_test(NAME cli.optimum_simple_maze
+  COMMAND mapless optimum --config ${PROJECT_SOURCE_DIR}/deploy/experiments/simple_maze.pbtxt)
+set_tests_properties(cli.optimum_simple_maze PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "over all 30 start cells: mean 4\\.96 m")
