@@ -1,5 +1,6 @@
 # mapless_agent: the exploration module (zones, trajectories, state) and the policies that act on it.
 add_library(mapless_agent STATIC
+  src/comm_module.cpp
   src/exploration_module.cpp
   src/trajectory.cpp
   src/zones.cpp

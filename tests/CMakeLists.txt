@@ -10,6 +10,7 @@ target_compile_definitions(mapless_test_support PUBLIC
 
 add_executable(mapless_unit_tests
   unit/args_test.cpp
+  unit/comm_module_test.cpp
   unit/config_test.cpp
   unit/evaluate_test.cpp
   unit/exploration_module_test.cpp

@@ -169,6 +169,17 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
   if (e.robot_size() > w.num_robots()) {
     c.fail("robot: " + std::to_string(e.robot_size()) + " entries for world.num_robots = " + std::to_string(w.num_robots()));
   }
+  const auto& cm = e.comm();
+  if (cm.has_bernoulli()) c.check("comm.bernoulli.p", cm.bernoulli().p(), '[', 0, 1, ']');
+  if (cm.has_gilbert_elliott()) {
+    const auto& g = cm.gilbert_elliott();
+    c.check("comm.gilbert_elliott.p_good_to_bad", g.p_good_to_bad(), '[', 0, 1, ']');
+    c.check("comm.gilbert_elliott.p_bad_to_good", g.p_bad_to_good(), '[', 0, 1, ']');
+    c.check("comm.gilbert_elliott.loss_good", g.loss_good(), '[', 0, 1, ']');
+    c.check("comm.gilbert_elliott.loss_bad", g.loss_bad(), '[', 0, 1, ']');
+  }
+  c.check("comm.max_range_m", cm.max_range_m(), '[', 0, 1000, ']');
+  c.check("comm.delay_ticks", cm.delay_ticks(), '[', 0, 1000, ']');
   c.check("train.total_steps", static_cast<double>(e.train().total_steps()), '[', 1, 1e12, ']');
   c.check("train.checkpoint_every_updates", e.train().checkpoint_every_updates(), '[', 1, 1e9, ']');
   return c.status(source);

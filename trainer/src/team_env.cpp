@@ -1,5 +1,6 @@
 #include "mapless/trainer/team_env.hpp"
 
+#include <cmath>
 #include <memory>
 
 #include "mapless/common/config.hpp"
@@ -12,6 +13,7 @@ TeamEnv::TeamEnv(std::vector<std::shared_ptr<const MapModel>> maps, const config
   modules_.reserve(static_cast<size_t>(world_.num_robots()));
   for (int r = 0; r < world_.num_robots(); ++r) {
     modules_.emplace_back(experiment.exploration(), world_.num_robots(), r, robot_config(experiment, r).listen());
+    comms_.emplace_back(experiment.comm(), experiment.seed(), world_.num_robots(), r);
   }
   states_.resize(modules_.size());
 }
@@ -28,6 +30,8 @@ Status TeamEnv::reset(std::uint64_t seed, int map_index, std::span<const Cell> s
 }
 
 void TeamEnv::begin(std::uint64_t seed) {
+  for (auto& c : comms_) c.reset(episode_);
+  ++episode_;
   const StepResult& res = world_.last();
   for (int r = 0; r < num_robots(); ++r) {
     const auto& rs = res.robots[static_cast<size_t>(r)];
@@ -50,11 +54,19 @@ Status TeamEnv::step(std::span<const Action> actions) {
 void TeamEnv::exchange_and_assemble() {
   const int n = num_robots();
   if (n > 1) {
-    for (int from = 0; from < n; ++from) {
-      const auto traj = modules_[static_cast<size_t>(from)].trajectory().values();
-      for (int to = 0; to < n; ++to) {
-        if (to != from) modules_[static_cast<size_t>(to)].receive(from, traj);
+    const StepResult& res = world_.last();
+    const auto tick = static_cast<std::uint64_t>(res.step);
+    for (int to = 0; to < n; ++to) {
+      auto& comm = comms_[static_cast<size_t>(to)];
+      const Pose& here = res.robots[static_cast<size_t>(to)].pose;
+      for (int from = 0; from < n; ++from) {
+        if (from == to) continue;
+        const Pose& there = res.robots[static_cast<size_t>(from)].pose;
+        if (comm.decide(from, tick, std::hypot(there.x_m - here.x_m, there.y_m - here.y_m))) {
+          comm.accept(from, tick, modules_[static_cast<size_t>(from)].trajectory().values());
+        }
       }
+      comm.release(tick, modules_[static_cast<size_t>(to)]);
     }
   }
   for (int r = 0; r < n; ++r) states_[static_cast<size_t>(r)] = modules_[static_cast<size_t>(r)].state();

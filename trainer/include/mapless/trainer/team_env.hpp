@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "mapless/agent/comm_module.hpp"
 #include "mapless/agent/exploration_module.hpp"
 #include "mapless/simulator/world.hpp"
 #include "mapless_config.pb.h"
@@ -15,7 +16,8 @@
 
 namespace mapless {
 
-/// World + exploration modules with perfect communication (every trajectory arrives each step).
+/// World + exploration modules, trajectories exchanged after every step through each robot's
+/// communication module (loss, range and delay of the experiment's `comm`; perfect by default).
 class TeamEnv {
  public:
   /// Throws BuildError on inconsistent maps or config.
@@ -35,6 +37,9 @@ class TeamEnv {
   const StepResult& last() const { return world_.last(); }
   const World& world() const { return world_; }
   const ExplorationModule& module(int robot) const { return modules_[static_cast<size_t>(robot)]; }
+  const CommModule& comm(int robot) const { return comms_[static_cast<size_t>(robot)]; }
+  /// Episodes started so far (the loss model's episode counter).
+  std::uint32_t episodes_started() const { return episode_; }
 
  private:
   void begin(std::uint64_t seed);
@@ -42,7 +47,9 @@ class TeamEnv {
 
   World world_;
   std::vector<ExplorationModule> modules_;
+  std::vector<CommModule> comms_;
   std::vector<std::span<const float>> states_;
+  std::uint32_t episode_ = 0;
 };
 
 /// Chooses every robot's action from the env's current states.

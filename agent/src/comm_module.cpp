@@ -1,0 +1,65 @@
+#include "mapless/agent/comm_module.hpp"
+
+#include <algorithm>
+
+namespace mapless {
+namespace {
+
+double unit(std::uint64_t h) { return static_cast<double>(h >> 11) * 0x1.0p-53; }
+
+}  // namespace
+
+LossModel::LossModel(const config::CommConfig& config, std::uint64_t seed, int num_robots)
+    : config_(config), seed_(config.seed() != 0 ? config.seed() : seed), n_(num_robots) {
+  bad_.assign(static_cast<size_t>(n_ * n_), 0);
+  decided_.assign(static_cast<size_t>(n_ * n_), 0);
+  delivered_.assign(static_cast<size_t>(n_ * n_), 0);
+}
+
+void LossModel::reset(std::uint32_t episode) {
+  episode_ = episode;
+  std::fill(bad_.begin(), bad_.end(), 0);
+}
+
+bool LossModel::delivered(int from, int to, std::uint64_t tick, double distance_m) {
+  const size_t l = link(from, to);
+  ++decided_[l];
+  const std::uint64_t key = (static_cast<std::uint64_t>(episode_) << 32) ^ tick;
+  bool ok = true;
+  if (config_.max_range_m() > 0.0 && distance_m > config_.max_range_m()) ok = false;
+  if (config_.has_bernoulli()) {
+    ok = ok && unit(hash_seed(seed_, l, key, 1)) >= config_.bernoulli().p();
+  } else if (config_.has_gilbert_elliott()) {
+    const auto& g = config_.gilbert_elliott();
+    const double flip = unit(hash_seed(seed_, l, key, 2));
+    bad_[l] = bad_[l] ? (flip < g.p_bad_to_good() ? 0 : 1) : (flip < g.p_good_to_bad() ? 1 : 0);
+    const double loss = bad_[l] ? g.loss_bad() : g.loss_good();
+    ok = ok && unit(hash_seed(seed_, l, key, 3)) >= loss;
+  }
+  delivered_[l] += ok;
+  return ok;
+}
+
+CommModule::CommModule(const config::CommConfig& config, std::uint64_t seed, int num_robots, int self)
+    : loss_(config, seed, num_robots), self_(self), delay_(config.delay_ticks()) {}
+
+void CommModule::reset(std::uint32_t episode) {
+  loss_.reset(episode);
+  pending_.clear();
+}
+
+bool CommModule::decide(int from, std::uint64_t tick, double distance_m) { return loss_.delivered(from, self_, tick, distance_m); }
+
+void CommModule::accept(int from, std::uint64_t tick, std::span<const float> trajectory) {
+  pending_.push_back({from, tick + static_cast<std::uint64_t>(delay_), {trajectory.begin(), trajectory.end()}});
+}
+
+void CommModule::release(std::uint64_t tick, ExplorationModule& module) {
+  // Messages arrive in send order, so the newest due message of each sender is applied last.
+  while (!pending_.empty() && pending_.front().due <= tick) {
+    module.receive(pending_.front().from, pending_.front().trajectory);
+    pending_.pop_front();
+  }
+}
+
+}  // namespace mapless
