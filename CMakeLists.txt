@@ -44,6 +44,7 @@ add_subdirectory(common)
 add_subdirectory(simulator)
 add_subdirectory(agent)
 add_subdirectory(trainer)
+add_subdirectory(dds)
 add_subdirectory(cli)
 
 if(BUILD_TESTING)

@@ -73,3 +73,8 @@ add_test(NAME cli.optimum_simple_maze
   COMMAND mapless optimum --config ${PROJECT_SOURCE_DIR}/deploy/experiments/simple_maze.pbtxt)
 set_tests_properties(cli.optimum_simple_maze PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "over all 30 start cells: mean 4\\.96 m")
+
+# DDS tests: real participants on the loopback UDP and shared-memory profiles.
+add_executable(mapless_dds_tests dds/participant_test.cpp)
+target_link_libraries(mapless_dds_tests PRIVATE mapless_dds GTest::gtest mapless_warnings)
+gtest_discover_tests(mapless_dds_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 60)

@@ -1,0 +1,30 @@
+# mapless_dds: the DDS shell. Types generated from idl/mapless_dds.idl by fastddsgen at build
+# time, the participant owner, QoS and profiles. The world and exploration cores never see it.
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
+find_program(FASTDDSGEN fastddsgen REQUIRED)
+
+set(MAPLESS_DDS_GEN ${CMAKE_CURRENT_BINARY_DIR}/generated)
+set(MAPLESS_DDS_IDL ${PROJECT_SOURCE_DIR}/idl/mapless_dds.idl)
+set(MAPLESS_DDS_GEN_SOURCES
+  ${MAPLESS_DDS_GEN}/mapless_dds.cxx
+  ${MAPLESS_DDS_GEN}/mapless_ddsPubSubTypes.cxx)
+add_custom_command(
+  OUTPUT ${MAPLESS_DDS_GEN_SOURCES} ${MAPLESS_DDS_GEN}/mapless_dds.h ${MAPLESS_DDS_GEN}/mapless_ddsPubSubTypes.h
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${MAPLESS_DDS_GEN}
+  COMMAND ${FASTDDSGEN} -replace -d ${MAPLESS_DDS_GEN} ${MAPLESS_DDS_IDL}
+  DEPENDS ${MAPLESS_DDS_IDL}
+  COMMENT "fastddsgen idl/mapless_dds.idl"
+  VERBATIM)
+
+add_library(mapless_dds_types STATIC ${MAPLESS_DDS_GEN_SOURCES})
+target_include_directories(mapless_dds_types PUBLIC ${MAPLESS_DDS_GEN})
+target_link_libraries(mapless_dds_types PUBLIC fastrtps fastcdr)
+
+add_library(mapless_dds STATIC
+  src/participant.cpp
+  src/qos.cpp
+)
+target_include_directories(mapless_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_definitions(mapless_dds PRIVATE MAPLESS_DEFAULT_PROFILE_DIR="${PROJECT_SOURCE_DIR}/deploy/profiles")
+target_link_libraries(mapless_dds PUBLIC mapless_common mapless_dds_types fastrtps PRIVATE mapless_warnings)

@@ -1,0 +1,88 @@
+#pragma once
+// The DDS shell's base: one owner per DomainParticipant (RAII), Fast DDS's two error styles
+// (ReturnCode_t and nullptr) folded into mapless::Status, and the profiles of deploy/profiles/.
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <map>
+#include <memory>
+#include <string>
+
+#include "mapless/common/status.hpp"
+
+namespace mapless::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+/// Status of a Fast DDS return code; `what` names the call.
+Status check(const eprosima::fastrtps::types::ReturnCode_t& rc, const std::string& what);
+
+/// The pointer, or an error naming `what` when Fast DDS returned nullptr.
+template <class T>
+Result<T*> check(T* p, const std::string& what) {
+  if (p == nullptr) return Status::internal(what + " failed (Fast DDS returned no entity)");
+  return p;
+}
+
+/// A profile file and the participant profile in it.
+struct Profile {
+  std::string file;
+  std::string name;
+};
+
+/// Resolves a transport choice: "udp_loopback" or "shm" (files of deploy/profiles/ in
+/// `profile_dir`, participant profiles mapless_<name>), or "FILE.xml:PROFILE" for a user's own.
+Result<Profile> resolve_profile(const std::string& choice, const std::string& profile_dir);
+
+/// Folder of the shipped profiles: $MAPLESS_PROFILES if set, else the source tree's deploy/profiles.
+std::string default_profile_dir();
+
+/// Turns Fast DDS's intra-process delivery off for this process, so that every sample crosses the
+/// transport (needed when loss is injected in the transport). Call before any participant exists.
+Status disable_intraprocess_delivery();
+
+/// Owns one DomainParticipant and everything created in it; deletes them all when destroyed.
+class Participant {
+ public:
+  /// Throws BuildError naming the domain, profile and the call that failed.
+  Participant(int domain_id, const Profile& profile, const std::string& name);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  /// The topic `name` of the type of PubSubType (registered once); throws BuildError.
+  template <class PubSubType>
+  fdds::Topic* topic(const std::string& name) {
+    fdds::TypeSupport type(new PubSubType());
+    const std::string type_name = type.get_type_name();
+    if (!registered_.count(type_name)) {
+      throw_if_error(check(type.register_type(participant_), "register_type " + type_name));
+      registered_[type_name] = true;
+    }
+    return value_or_throw(check(participant_->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT), "create_topic " + name));
+  }
+
+  /// A writer on `topic`; throws BuildError.
+  fdds::DataWriter* writer(fdds::Topic* topic, const fdds::DataWriterQos& qos);
+  /// A reader on `topic`, with an optional listener that must outlive the participant; throws.
+  fdds::DataReader* reader(fdds::Topic* topic, const fdds::DataReaderQos& qos, fdds::DataReaderListener* listener = nullptr);
+
+  fdds::DomainParticipant* get() { return participant_; }
+  int domain_id() const { return domain_id_; }
+
+ private:
+  int domain_id_;
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, bool> registered_;
+};
+
+}  // namespace mapless::dds

@@ -1,0 +1,25 @@
+#pragma once
+// The QoS of every mapless topic, in one place (the README's QoS table explains each choice).
+
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+namespace mapless::dds {
+
+/// The kinds of topic mapless publishes.
+enum class TopicKind { kScan, kPose, kFeedback, kAction, kTrajectory, kRollout, kPolicy, kSummary };
+
+/// Topic name of each kind ("mapless/scan", ...).
+const char* topic_name(TopicKind kind);
+
+/// Writer and reader QoS of each kind:
+/// - scans, poses, feedback, actions: reliable, volatile, keep-last 8 per key (the lockstep must not
+///   lose a tick, and a late reader gains nothing from old ticks);
+/// - trajectories: best-effort, keep-last 1 (a lost one is not resent: that is the experiment);
+/// - rollouts: reliable, keep-all (no update may be lost);
+/// - policy updates: reliable, transient-local, keep-last 1 (a late or restarted agent gets the latest);
+/// - episode summaries: reliable, transient-local, keep-last 64.
+eprosima::fastdds::dds::DataWriterQos writer_qos(TopicKind kind);
+eprosima::fastdds::dds::DataReaderQos reader_qos(TopicKind kind);
+
+}  // namespace mapless::dds

@@ -1,0 +1,63 @@
+#include "mapless/dds/qos.hpp"
+
+namespace mapless::dds {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+
+template <class Qos>
+void apply(Qos& q, TopicKind kind) {
+  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = 8;
+  switch (kind) {
+    case TopicKind::kTrajectory:
+      q.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+      q.history().depth = 1;
+      break;
+    case TopicKind::kRollout:
+      q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+      break;
+    case TopicKind::kPolicy:
+      q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+      q.history().depth = 1;
+      break;
+    case TopicKind::kSummary:
+      q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+      q.history().depth = 64;
+      break;
+    default:
+      break;
+  }
+}
+
+}  // namespace
+
+const char* topic_name(TopicKind kind) {
+  switch (kind) {
+    case TopicKind::kScan: return "mapless/scan";
+    case TopicKind::kPose: return "mapless/pose";
+    case TopicKind::kFeedback: return "mapless/feedback";
+    case TopicKind::kAction: return "mapless/action";
+    case TopicKind::kTrajectory: return "mapless/trajectory";
+    case TopicKind::kRollout: return "mapless/rollout";
+    case TopicKind::kPolicy: return "mapless/policy";
+    case TopicKind::kSummary: return "mapless/episode_summary";
+  }
+  return "mapless/unknown";
+}
+
+fdds::DataWriterQos writer_qos(TopicKind kind) {
+  fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
+  apply(q, kind);
+  return q;
+}
+
+fdds::DataReaderQos reader_qos(TopicKind kind) {
+  fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
+  apply(q, kind);
+  return q;
+}
+
+}  // namespace mapless::dds

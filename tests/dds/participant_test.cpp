@@ -1,0 +1,94 @@
+#include "mapless/dds/participant.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
+#include "mapless/dds/qos.hpp"
+#include "mapless_ddsPubSubTypes.h"
+
+namespace mapless::dds {
+namespace {
+
+// A domain of its own for each test process, so parallel runs do not meet.
+int test_domain() { return 100 + static_cast<int>(::getpid() % 100); }
+
+// Waits up to 5 s for a sample; true if one was taken.
+template <class T>
+bool take_within(fdds::DataReader* reader, T& sample) {
+  fdds::SampleInfo info;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK && info.valid_data) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return false;
+}
+
+class ProfileTest : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ProfileTest, TwoParticipantsExchangeATrajectory) {
+  auto profile = resolve_profile(GetParam(), default_profile_dir());
+  ASSERT_TRUE(profile.ok()) << profile.status().message();
+  Participant a(test_domain(), profile.value(), "test_a");
+  Participant b(test_domain(), profile.value(), "test_b");
+  auto* wt = a.topic<mapless::dds::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory));
+  auto* rt = b.topic<mapless::dds::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory));
+  auto* writer = a.writer(wt, writer_qos(TopicKind::kPolicy));  // reliable for the test
+  auto* reader = b.reader(rt, reader_qos(TopicKind::kPolicy));
+  mapless::dds::Trajectory sent;
+  sent.env_id(1);
+  sent.robot_id(3);
+  sent.tick(42);
+  sent.num_values(4);
+  sent.values_m()[0] = 0.2f;
+  sent.values_m()[3] = -1.4f;
+  // Discovery takes a moment: keep writing until the reader has it.
+  mapless::dds::Trajectory got;
+  bool received = false;
+  for (int i = 0; i < 50 && !received; ++i) {
+    ASSERT_EQ(writer->write(&sent), true);
+    fdds::SampleInfo info;
+    for (int k = 0; k < 20 && !received; ++k) {
+      received = reader->take_next_sample(&got, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK && info.valid_data;
+      if (!received) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  }
+  ASSERT_TRUE(received);
+  EXPECT_EQ(got.robot_id(), 3);
+  EXPECT_EQ(got.tick(), 42u);
+  EXPECT_FLOAT_EQ(got.values_m()[3], -1.4f);
+}
+
+INSTANTIATE_TEST_SUITE_P(Profiles, ProfileTest, ::testing::Values("udp_loopback", "shm"));
+
+TEST(Profile, UnknownChoicesAndMissingFilesAreNamed) {
+  EXPECT_NE(resolve_profile("lan", default_profile_dir()).status().message().find("expected udp_loopback, shm or FILE.xml:PROFILE"),
+            std::string::npos);
+  EXPECT_NE(resolve_profile("/nonexistent.xml:p", default_profile_dir()).status().message().find("/nonexistent.xml"),
+            std::string::npos);
+}
+
+TEST(Participant, AMissingParticipantProfileThrowsWithItsName) {
+  auto profile = resolve_profile("udp_loopback", default_profile_dir());
+  ASSERT_TRUE(profile.ok());
+  Profile wrong = profile.value();
+  wrong.name = "no_such_profile";
+  try {
+    Participant p(test_domain(), wrong, "test");
+    FAIL() << "expected BuildError";
+  } catch (const BuildError& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such_profile"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace mapless::dds
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  mapless::throw_if_error(mapless::dds::disable_intraprocess_delivery());
+  return RUN_ALL_TESTS();
+}
