@@ -8,3 +8,5 @@ add_library(mapless_agent STATIC
 target_include_directories(mapless_agent PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(Eigen3 REQUIRED NO_MODULE)
 target_link_libraries(mapless_agent PUBLIC mapless_common Eigen3::Eigen PRIVATE mapless_warnings)
+
+# agent/main.cpp (mapless-agent) is built in dds/CMakeLists.txt, after the DDS shell.

@@ -1,6 +1,5 @@
 # The `mapless` command-line tool: subcommands in a library, a thin main.
 add_library(mapless_cli STATIC
-  args.cpp
   eval_command.cpp
   optimum_command.cpp
   train_command.cpp

@@ -3,7 +3,7 @@
 #include <fstream>
 #include <iostream>
 
-#include "args.hpp"
+#include "mapless/common/args.hpp"
 #include "commands.hpp"
 #include "mapless/common/config.hpp"
 #include "mapless/trainer/checkpoint.hpp"
@@ -16,7 +16,7 @@ namespace {
 constexpr const char* kUsage =
     "usage: mapless eval --config FILE [--map PATH] [--episodes N] [--seed S] [--json OUT]\n"
     "                    [--baseline random|frontier] [--greedy] [--policy ROBOT=CHECKPOINT]... [--verbose]\n"
-    "                    [--row LABEL [--note TEXT]]\n";
+    "                    [--row LABEL [--note TEXT]] [--records DIR]\n";
 
 int fail(const std::string& message, int code) {
   std::cerr << "mapless eval: " << message << "\n";
@@ -58,7 +58,7 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
   if (!take_policies(argv, rest, policies, error)) return fail(error, 2);
   auto args = Args::parse(rest, {{"config", true}, {"map", true}, {"episodes", true}, {"seed", true}, {"json", true},
                                  {"baseline", true}, {"greedy", false}, {"verbose", false},
-                                 {"row", true}, {"note", true}});
+                                 {"row", true}, {"note", true}, {"records", true}});
   if (!args.ok()) return fail(args.status().message(), 2);
   if (!args->has("config")) return fail("--config FILE is required", 2);
   const auto episodes = args->get_int("episodes", random_walk ? 1 : 50, 1, 1000000);
@@ -106,23 +106,14 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
                           "].policy in the experiment or pass --policy " + std::to_string(r) + "=CHECKPOINT",
                       1);
         }
-        auto ckpt = load_checkpoint(path);
-        if (!ckpt.ok()) return fail("robot " + std::to_string(r) + ": " + ckpt.status().message(), 1);
-        std::vector<int> sizes(ckpt->actor().sizes().begin(), ckpt->actor().sizes().end());
-        if (sizes.front() != env.state_size(r)) {
-          return fail("robot " + std::to_string(r) + ": " + path + ": the policy takes " + std::to_string(sizes.front()) +
-                          " inputs, this experiment gives robot " + std::to_string(r) + " a state of " +
-                          std::to_string(env.state_size(r)),
-                      1);
-        }
-        Mlp<float> actor(sizes);
-        if (auto s = restore_network(ckpt->actor(), path + ": actor", actor); !s.is_ok()) return fail(s.message(), 1);
-        actors.push_back(std::move(actor));
+        auto actor = load_actor(path, env.state_size(r));
+        if (!actor.ok()) return fail("robot " + std::to_string(r) + ": " + actor.status().message(), 1);
+        actors.push_back(std::move(actor).value());
       }
       policy = network_policy(std::move(actors), args->has("greedy"), *seed);
       method = args->has("greedy") ? "policy, greedy" : "policy, sampling";
     }
-    auto summary = evaluate(env, policy, static_cast<int>(*episodes), *seed);
+    auto summary = evaluate(env, policy, static_cast<int>(*episodes), *seed, args->get("records").value_or(""));
     if (!summary.ok()) return fail(summary.status().message(), 1);
     const auto& s = summary.value();
     if (random_walk || args->has("verbose")) {

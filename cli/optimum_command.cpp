@@ -2,7 +2,7 @@
 #include <cstdio>
 #include <iostream>
 
-#include "args.hpp"
+#include "mapless/common/args.hpp"
 #include "commands.hpp"
 #include "mapless/common/config.hpp"
 #include "mapless/trainer/evaluate.hpp"

@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <iostream>
 
-#include "args.hpp"
+#include "mapless/common/args.hpp"
 #include "commands.hpp"
 #include "mapless/common/config.hpp"
 #include "mapless/trainer/trainer.hpp"

@@ -22,9 +22,18 @@ target_include_directories(mapless_dds_types PUBLIC ${MAPLESS_DDS_GEN})
 target_link_libraries(mapless_dds_types PUBLIC fastrtps fastcdr)
 
 add_library(mapless_dds STATIC
+  src/agent_app.cpp
   src/participant.cpp
+  src/process.cpp
   src/qos.cpp
+  src/sim_app.cpp
 )
 target_include_directories(mapless_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(mapless_dds PRIVATE MAPLESS_DEFAULT_PROFILE_DIR="${PROJECT_SOURCE_DIR}/deploy/profiles")
-target_link_libraries(mapless_dds PUBLIC mapless_common mapless_dds_types fastrtps PRIVATE mapless_warnings)
+target_link_libraries(mapless_dds PUBLIC mapless_trainer mapless_dds_types fastrtps PRIVATE mapless_warnings)
+
+# Thin mains of the processes live in their folders; targets are declared here, once the shell exists.
+add_executable(mapless-sim ${PROJECT_SOURCE_DIR}/simulator/main.cpp)
+target_link_libraries(mapless-sim PRIVATE mapless_dds mapless_warnings)
+add_executable(mapless-agent ${PROJECT_SOURCE_DIR}/agent/main.cpp)
+target_link_libraries(mapless-agent PRIVATE mapless_dds mapless_warnings)

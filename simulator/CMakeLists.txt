@@ -9,3 +9,5 @@ target_include_directories(mapless_simulator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(mapless_simulator
   PUBLIC mapless_common
   PRIVATE mapless_warnings PkgConfig::YAMLCPP PNG::PNG)
+
+# simulator/main.cpp (mapless-sim) is built in dds/CMakeLists.txt, after the DDS shell.

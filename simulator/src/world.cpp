@@ -242,9 +242,9 @@ Status World::step(std::span<const Action> actions) {
                                     " robots");
   }
   for (size_t i = 0; i < actions.size(); ++i) {
-    if (static_cast<int>(actions[i]) >= kNumActions) {
+    if (static_cast<int>(actions[i]) >= kNumActions && actions[i] != Action::kStay) {
       return Status::invalid_argument("action " + std::to_string(static_cast<int>(actions[i])) + " of robot " +
-                                      std::to_string(i) + " is outside [0, 4)");
+                                      std::to_string(i) + " is outside [0, 4) and is not stay (255)");
     }
   }
   const GridMap& g = map().grid();
@@ -254,13 +254,24 @@ Status World::step(std::span<const Action> actions) {
   // a robot collides if its target is blocked, is another robot's current cell (this covers
   // swaps), or is another robot's target.
   for (int i = 0; i < num_robots_; ++i) {
-    const auto a = static_cast<int>(actions[static_cast<size_t>(i)]);
-    targets_[static_cast<size_t>(i)] = {cells_[static_cast<size_t>(i)].x + kActionDx[a],
-                                        cells_[static_cast<size_t>(i)].y + kActionDy[a]};
+    const Action act = actions[static_cast<size_t>(i)];
+    const Cell c = cells_[static_cast<size_t>(i)];
+    if (act == Action::kStay) {
+      targets_[static_cast<size_t>(i)] = c;
+      continue;
+    }
+    const auto a = static_cast<int>(act);
+    targets_[static_cast<size_t>(i)] = {c.x + kActionDx[a], c.y + kActionDy[a]};
   }
   bool any_collided = false;
   for (int i = 0; i < num_robots_; ++i) {
     const Cell t = targets_[static_cast<size_t>(i)];
+    if (actions[static_cast<size_t>(i)] == Action::kStay) {
+      // Staying is not a move: it cannot collide, but another robot moving here does (its target
+      // is this robot's current cell).
+      result_.robots[static_cast<size_t>(i)].collided = false;
+      continue;
+    }
     bool hit = !g.is_free(t.x, t.y);
     for (int j = 0; j < num_robots_ && !hit; ++j) {
       if (j != i) hit = t == cells_[static_cast<size_t>(j)] || t == targets_[static_cast<size_t>(j)];
@@ -273,7 +284,7 @@ Status World::step(std::span<const Action> actions) {
     const auto ui = static_cast<size_t>(i);
     RobotStep& r = result_.robots[ui];
     r.new_position = false;
-    if (r.collided) continue;
+    if (r.collided || actions[ui] == Action::kStay) continue;
     cells_[ui] = targets_[ui];
     r.path_length_m += kCellSizeM;
     auto& v = visited_[ui][static_cast<size_t>(g.index(cells_[ui].x, cells_[ui].y))];

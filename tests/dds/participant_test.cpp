@@ -34,11 +34,11 @@ TEST_P(ProfileTest, TwoParticipantsExchangeATrajectory) {
   ASSERT_TRUE(profile.ok()) << profile.status().message();
   Participant a(test_domain(), profile.value(), "test_a");
   Participant b(test_domain(), profile.value(), "test_b");
-  auto* wt = a.topic<mapless::dds::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory));
-  auto* rt = b.topic<mapless::dds::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory));
+  auto* wt = a.topic<mapless::msg::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory));
+  auto* rt = b.topic<mapless::msg::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory));
   auto* writer = a.writer(wt, writer_qos(TopicKind::kPolicy));  // reliable for the test
   auto* reader = b.reader(rt, reader_qos(TopicKind::kPolicy));
-  mapless::dds::Trajectory sent;
+  mapless::msg::Trajectory sent;
   sent.env_id(1);
   sent.robot_id(3);
   sent.tick(42);
@@ -46,7 +46,7 @@ TEST_P(ProfileTest, TwoParticipantsExchangeATrajectory) {
   sent.values_m()[0] = 0.2f;
   sent.values_m()[3] = -1.4f;
   // Discovery takes a moment: keep writing until the reader has it.
-  mapless::dds::Trajectory got;
+  mapless::msg::Trajectory got;
   bool received = false;
   for (int i = 0; i < 50 && !received; ++i) {
     ASSERT_EQ(writer->write(&sent), true);

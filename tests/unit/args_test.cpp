@@ -1,8 +1,8 @@
-#include "args.hpp"
+#include "mapless/common/args.hpp"
 
 #include <gtest/gtest.h>
 
-namespace mapless::cli {
+namespace mapless {
 namespace {
 
 TEST(Args, ParsesValuesAndFlags) {
@@ -36,4 +36,4 @@ TEST(Args, IntegerOutOfRangeOrMalformedNamesTheOption) {
 }
 
 }  // namespace
-}  // namespace mapless::cli
+}  // namespace mapless

@@ -292,3 +292,23 @@ TEST(World, SameSeedSameEpisodeStepForStep) {
 
 }  // namespace
 }  // namespace mapless
+
+namespace mapless {
+namespace {
+
+TEST(World, AStayingRobotDoesNotMoveOrCollideButBlocksOthers) {
+  auto w = world_config(2, 0.0);
+  const auto m = test::model_of(test::open_room(6, 1), 3.5, 0.0);
+  World world({m}, w, {});
+  const Cell starts[] = {{1, 1}, {2, 1}};
+  ASSERT_TRUE(world.reset(1, 0, starts).is_ok());
+  const Action a[] = {Action::kPlusX, Action::kStay};
+  ASSERT_TRUE(world.step(a).is_ok());
+  EXPECT_TRUE(world.last().robots[0].collided);  // into the staying robot
+  EXPECT_FALSE(world.last().robots[1].collided);
+  EXPECT_EQ(world.cell(1), (Cell{2, 1}));
+  EXPECT_DOUBLE_EQ(world.last().robots[1].path_length_m, 0.0);
+}
+
+}  // namespace
+}  // namespace mapless

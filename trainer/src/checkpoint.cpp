@@ -176,4 +176,17 @@ Status restore_learner(const checkpoint::Checkpoint& ckpt, const std::string& pa
   return Status::ok();
 }
 
+Result<Mlp<float>> load_actor(const std::string& path, int state_size) {
+  auto ckpt = load_checkpoint(path);
+  if (!ckpt.ok()) return ckpt.status();
+  std::vector<int> sizes(ckpt->actor().sizes().begin(), ckpt->actor().sizes().end());
+  if (sizes.front() != state_size) {
+    return Status::invalid_argument(path + ": the policy takes " + std::to_string(sizes.front()) +
+                                    " inputs, the robot's state has " + std::to_string(state_size));
+  }
+  Mlp<float> actor(sizes);
+  if (auto s = restore_network(ckpt->actor(), path + ": actor", actor); !s.is_ok()) return s;
+  return actor;
+}
+
 }  // namespace mapless

@@ -1,6 +1,10 @@
 #include "mapless/trainer/evaluate.hpp"
 
+#include <google/protobuf/text_format.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <cstdio>
 #include <memory>
 
@@ -16,15 +20,35 @@ MeanStd mean_std(const std::vector<double>& v) {
   return m;
 }
 
-Result<EvalSummary> evaluate(TeamEnv& env, const TeamPolicy& policy, int episodes, std::uint64_t seed) {
+Status write_record(const record::Episode& record, const std::string& path) {
+  std::string text;
+  google::protobuf::TextFormat::PrintToString(record, &text);
+  std::ofstream out(path);
+  out << text;
+  if (!out) return Status::io_error("cannot write " + path);
+  return Status::ok();
+}
+
+Result<EvalSummary> evaluate(TeamEnv& env, const TeamPolicy& policy, int episodes, std::uint64_t seed,
+                             const std::string& records_dir) {
+  if (!records_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(records_dir, ec);
+    if (ec) return Status::io_error(records_dir + ": " + ec.message());
+  }
+  record::Episode record;
   EvalSummary out;
   out.episodes = episodes;
   out.robots = env.num_robots();
   std::vector<double> rates, paths;
   int successes = 0, collisions = 0;
   for (int e = 0; e < episodes; ++e) {
-    auto s = run_episode(env, hash_seed(seed, static_cast<std::uint64_t>(e)), policy);
+    auto s = run_episode(env, hash_seed(seed, static_cast<std::uint64_t>(e)), policy, records_dir.empty() ? nullptr : &record);
     if (!s.ok()) return s.status().with_context("episode " + std::to_string(e + 1));
+    if (!records_dir.empty()) {
+      const auto path = (std::filesystem::path(records_dir) / ("episode_" + std::to_string(e) + ".pbtxt")).string();
+      if (auto w = write_record(record, path); !w.is_ok()) return w;
+    }
     rates.push_back(s->exploration_rate);
     double path = 0.0;
     for (double p : s->path_length_m) path += p / static_cast<double>(s->path_length_m.size());

@@ -72,20 +72,43 @@ void TeamEnv::exchange_and_assemble() {
   for (int r = 0; r < n; ++r) states_[static_cast<size_t>(r)] = modules_[static_cast<size_t>(r)].state();
 }
 
+void record_start(record::Episode& record, const World& world, std::uint64_t seed) {
+  record.Clear();
+  record.set_map(world.map().grid().source);
+  record.set_seed(seed);
+  for (int r = 0; r < world.num_robots(); ++r) {
+    record.add_start_cell_xy(world.start_cell(r).x);
+    record.add_start_cell_xy(world.start_cell(r).y);
+  }
+}
+
+void record_step(record::Episode& record, const StepResult& res, std::span<const Action> actions) {
+  auto* step = record.add_step();
+  for (size_t r = 0; r < res.robots.size(); ++r) {
+    const auto& rs = res.robots[r];
+    auto* rr = step->add_robot();
+    rr->set_action(static_cast<int>(actions[r]));
+    rr->set_cell_x(rs.cell.x);
+    rr->set_cell_y(rs.cell.y);
+    rr->set_reward(rs.reward);
+    rr->set_new_cells(rs.new_cells);
+    rr->set_collided(rs.collided);
+  }
+  step->set_team_exploration_rate(res.team_exploration_rate);
+  step->set_done(res.done);
+}
+
+void record_finish(record::Episode& record, const StepResult& res) {
+  record.set_final_exploration_rate(res.team_exploration_rate);
+  for (const auto& rs : res.robots) record.add_path_length_m(rs.path_length_m);
+}
+
 Result<EpisodeSummary> run_episode(TeamEnv& env, std::uint64_t seed, const TeamPolicy& policy, record::Episode* record) {
   env.reset(seed);
   const int n = env.num_robots();
   std::vector<Action> actions(static_cast<size_t>(n));
   EpisodeSummary summary;
-  if (record) {
-    record->Clear();
-    record->set_map(env.world().map().grid().source);
-    record->set_seed(seed);
-    for (int r = 0; r < n; ++r) {
-      record->add_start_cell_xy(env.world().start_cell(r).x);
-      record->add_start_cell_xy(env.world().start_cell(r).y);
-    }
-  }
+  if (record) record_start(*record, env.world(), seed);
   while (!env.last().done) {
     policy(env, actions);
     if (auto s = env.step(actions); !s.is_ok()) return s;
@@ -94,31 +117,14 @@ Result<EpisodeSummary> run_episode(TeamEnv& env, std::uint64_t seed, const TeamP
       summary.total_reward += rs.reward;
       summary.collided = summary.collided || rs.collided;
     }
-    if (record) {
-      auto* step = record->add_step();
-      for (int r = 0; r < n; ++r) {
-        const auto& rs = res.robots[static_cast<size_t>(r)];
-        auto* rr = step->add_robot();
-        rr->set_action(static_cast<int>(actions[static_cast<size_t>(r)]));
-        rr->set_cell_x(rs.cell.x);
-        rr->set_cell_y(rs.cell.y);
-        rr->set_reward(rs.reward);
-        rr->set_new_cells(rs.new_cells);
-        rr->set_collided(rs.collided);
-      }
-      step->set_team_exploration_rate(res.team_exploration_rate);
-      step->set_done(res.done);
-    }
+    if (record) record_step(*record, res, actions);
   }
   const StepResult& res = env.last();
   summary.exploration_rate = res.team_exploration_rate;
   summary.steps = res.step;
   summary.success = res.success;
   for (const auto& rs : res.robots) summary.path_length_m.push_back(rs.path_length_m);
-  if (record) {
-    record->set_final_exploration_rate(summary.exploration_rate);
-    for (double p : summary.path_length_m) record->add_path_length_m(p);
-  }
+  if (record) record_finish(*record, res);
   return summary;
 }
 

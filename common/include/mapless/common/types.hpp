@@ -17,8 +17,9 @@ static_assert(kNumZones * kBeamsPerZone == kNumBeams, "zones must split the scan
 /// Discrete actions: move one cell along +x, -x, +y or -y without turning.
 inline constexpr int kNumActions = 4;
 
-/// The four moves. The values are the policy's output indices.
-enum class Action : std::uint8_t { kPlusX = 0, kMinusX = 1, kPlusY = 2, kMinusY = 3 };
+/// The four moves. The values are the policy's output indices. kStay is not a policy output: the
+/// simulator uses it for a robot whose action missed the deadline (it stays put, no collision).
+enum class Action : std::uint8_t { kPlusX = 0, kMinusX = 1, kPlusY = 2, kMinusY = 3, kStay = 255 };
 
 /// Cell displacement of each action, indexed by the action value.
 inline constexpr std::array<int, kNumActions> kActionDx = {1, -1, 0, 0};

@@ -37,4 +37,8 @@ Status restore_network(const checkpoint::Network& net, const std::string& what, 
 /// weights, so the widened network computes the same outputs while the extra inputs start unused.
 Status restore_network_widening(const checkpoint::Network& net, const std::string& what, Mlp<float>& mlp);
 
+/// Loads the actor of a checkpoint for a robot whose state has `state_size` numbers; refuses a
+/// policy of another input size, naming both sizes.
+Result<Mlp<float>> load_actor(const std::string& path, int state_size);
+
 }  // namespace mapless

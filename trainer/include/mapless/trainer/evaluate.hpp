@@ -30,8 +30,13 @@ struct EvalSummary {
   std::vector<EpisodeSummary> per_episode;
 };
 
-/// Runs `episodes` episodes with seeds hash_seed(seed, e) and summarises them.
-Result<EvalSummary> evaluate(TeamEnv& env, const TeamPolicy& policy, int episodes, std::uint64_t seed);
+/// Runs `episodes` episodes with seeds hash_seed(seed, e) and summarises them; with `records_dir`,
+/// writes episode_<e>.pbtxt (a record::Episode) per episode there, as mapless-sim --records does.
+Result<EvalSummary> evaluate(TeamEnv& env, const TeamPolicy& policy, int episodes, std::uint64_t seed,
+                             const std::string& records_dir = "");
+
+/// Writes a record as text to `path`.
+Status write_record(const record::Episode& record, const std::string& path);
 
 /// A team policy from one actor network per robot: sampling from its categorical distribution
 /// (as in training) or, with `greedy`, the most likely move.

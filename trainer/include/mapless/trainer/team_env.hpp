@@ -65,6 +65,13 @@ struct EpisodeSummary {
   double total_reward = 0.0;  // summed over robots and steps
 };
 
+/// Starts an episode record: map, seed and start cells of `world`'s current episode.
+void record_start(record::Episode& record, const World& world, std::uint64_t seed);
+/// Appends one step (the actions taken and what they gave) to a record.
+void record_step(record::Episode& record, const StepResult& result, std::span<const Action> actions);
+/// Closes a record with the final exploration rate and path lengths.
+void record_finish(record::Episode& record, const StepResult& result);
+
 /// Runs one episode from reset(seed) to done with `policy`; fills `record` if given.
 Result<EpisodeSummary> run_episode(TeamEnv& env, std::uint64_t seed, const TeamPolicy& policy,
                                    record::Episode* record = nullptr);

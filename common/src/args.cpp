@@ -1,9 +1,9 @@
-#include "args.hpp"
+#include "mapless/common/args.hpp"
 
 #include <cerrno>
 #include <cstdlib>
 
-namespace mapless::cli {
+namespace mapless {
 
 Result<Args> Args::parse(const std::vector<std::string>& argv, const std::map<std::string, bool>& options) {
   Args args;
@@ -53,4 +53,4 @@ Result<std::uint64_t> Args::get_u64(const std::string& name, std::uint64_t fallb
   return static_cast<std::uint64_t>(n);
 }
 
-}  // namespace mapless::cli
+}  // namespace mapless

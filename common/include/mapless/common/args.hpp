@@ -9,7 +9,7 @@
 
 #include "mapless/common/status.hpp"
 
-namespace mapless::cli {
+namespace mapless {
 
 /// Options given as --name value (or --flag); positional words are refused.
 class Args {
@@ -27,4 +27,4 @@ class Args {
   std::map<std::string, std::string> values_;
 };
 
-}  // namespace mapless::cli
+}  // namespace mapless

@@ -1,0 +1,60 @@
+// mapless-agent: parse, load the experiment and the policy, build the agent, run until the
+// simulator's last episode or a signal, exit non-zero on failure.
+#include <iostream>
+
+#include "mapless/dds/agent_app.hpp"
+#include "mapless/dds/process.hpp"
+
+int main(int argc, char** argv) {
+  using namespace mapless;
+  constexpr const char* kUsage =
+      "usage: mapless-agent --config FILE --robot-id K [--domain D] [--profile udp_loopback|shm|FILE.xml:PROFILE]\n"
+      "                     [--seed S] [--envs N] [--policy CHECKPOINT] [--greedy] [--exchange-timeout-ms MS] [--verbose]\n";
+  auto args = Args::parse({argv + 1, argv + argc}, mapless::dds::with_process_options({{"robot-id", true}, {"envs", true}, {"policy", true},
+                                                                               {"greedy", false}, {"exchange-timeout-ms", true},
+                                                                               {"verbose", false}}));
+  if (!args.ok()) {
+    std::cerr << "mapless-agent: " << args.status().message() << "\n" << kUsage;
+    return 2;
+  }
+  auto common = mapless::dds::read_process_options(args.value());
+  if (!common.ok()) {
+    std::cerr << "mapless-agent: " << common.status().message() << "\n";
+    return 2;
+  }
+  if (!args->has("robot-id")) {
+    std::cerr << "mapless-agent: --robot-id K is required\n" << kUsage;
+    return 2;
+  }
+  mapless::dds::AgentOptions o;
+  o.domain_id = common->domain_id;
+  o.profile = common->profile;
+  o.seed = common->seed;
+  const auto robot = args->get_int("robot-id", 0, 0, 1023);
+  const auto envs = args->get_int("envs", 1, 1, 1024);
+  const auto timeout = args->get_int("exchange-timeout-ms", 1000, 0, 600000);
+  for (const auto* r : {&robot, &envs, &timeout}) {
+    if (!r->ok()) {
+      std::cerr << "mapless-agent: " << r->status().message() << "\n";
+      return 2;
+    }
+  }
+  o.robot_id = static_cast<int>(*robot);
+  o.envs = static_cast<int>(*envs);
+  o.exchange_timeout_ms = static_cast<int>(*timeout);
+  o.policy = args->get("policy").value_or("");
+  o.greedy = args->has("greedy");
+  o.progress = args->has("verbose");
+  try {
+    mapless::dds::AgentApp app(common->experiment, o);
+    const auto& stop = mapless::dds::install_stop_handler();
+    if (auto s = app.run(stop); !s.is_ok()) {
+      std::cerr << "mapless-agent: " << s.message() << "\n";
+      return 1;
+    }
+    return 0;
+  } catch (const BuildError& e) {
+    std::cerr << "mapless-agent: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,57 @@
+#pragma once
+// mapless-agent: one robot's exploration module, communication module and policy behind DDS.
+// It takes its own scans and poses, publishes its trajectory each tick, receives the others'
+// through the communication module (which applies the loss model), assembles the state, runs
+// the policy and publishes the action.
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "mapless/common/config.hpp"
+#include "mapless/dds/participant.hpp"
+
+namespace mapless::dds {
+
+/// How an agent process runs.
+struct AgentOptions {
+  int domain_id = 0;
+  Profile profile;
+  int robot_id = 0;
+  /// Environments the simulator hosts; this agent serves robot_id in each.
+  int envs = 1;
+  /// Checkpoint of the policy; "" takes robot[robot_id].policy of the experiment.
+  std::string policy;
+  bool greedy = false;
+  /// Seed of the policy's sampling stream (the experiment's seed by default).
+  std::uint64_t seed = 1;
+  /// How long a tick waits for the other robots' trajectories that the loss model lets through.
+  int exchange_timeout_ms = 1000;
+  bool progress = false;
+};
+
+/// Counts an agent keeps.
+struct AgentStats {
+  std::uint64_t decisions = 0;
+  std::uint64_t rejected_samples = 0;     // malformed or out of range
+  std::uint64_t trajectories_missing = 0;  // let through by the loss model, never arrived in time
+};
+
+/// The agent process around ExplorationModule, CommModule and the actor network.
+class AgentApp {
+ public:
+  /// Loads the policy and builds the DDS entities; throws BuildError with context.
+  AgentApp(const ExperimentFile& experiment, AgentOptions options);
+  ~AgentApp();
+
+  /// Serves ticks until the simulator's last episode ends or `stop` is set.
+  Status run(const std::atomic<bool>& stop);
+  const AgentStats& stats() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mapless::dds

@@ -1,0 +1,76 @@
+#pragma once
+// mapless-sim: the clock. For each tick it publishes every robot's scan and pose, waits for every
+// live robot's action up to a deadline, steps the worlds (a robot that missed the deadline stays
+// put, and that is counted), and publishes feedback and episode summaries.
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mapless/common/config.hpp"
+#include "mapless/dds/participant.hpp"
+#include "mapless/simulator/world.hpp"
+#include "mapless_record.pb.h"
+
+namespace mapless::dds {
+
+/// How a simulator process runs.
+struct SimOptions {
+  int domain_id = 0;
+  Profile profile;
+  /// Environments hosted side by side.
+  int envs = 1;
+  /// Stop after this many finished episodes over all environments; 0 = never.
+  std::int64_t episodes = 0;
+  /// How long a tick waits for the actions of live robots, milliseconds.
+  int deadline_ms = 2000;
+  /// A robot that misses this many deadlines in a row is no longer waited for, until it acts again.
+  int dead_after_misses = 3;
+  /// Before the first tick, wait up to this long for every robot's agent to be matched (its
+  /// action writer and its scan reader), milliseconds; then start anyway.
+  int startup_timeout_ms = 30000;
+  /// Seed of the episodes: episode k (counted over all environments) starts from hash_seed(seed, k).
+  std::uint64_t seed = 1;
+  /// Folder for one record::Episode text file per finished episode; "" writes none.
+  std::string records_dir;
+  bool progress = true;
+};
+
+/// One finished episode as the simulator saw it.
+struct SimEpisode {
+  int env = 0;
+  std::uint32_t episode = 0;
+  std::uint64_t seed = 0;
+  int steps = 0;
+  double exploration_rate = 0.0;
+  bool success = false;
+  bool collided = false;
+  std::vector<double> path_length_m;
+  std::vector<std::uint32_t> missed_deadlines;
+};
+
+/// The simulator process around World.
+class SimApp {
+ public:
+  /// Builds the worlds and the DDS entities; throws BuildError with context.
+  SimApp(const ExperimentFile& experiment, std::vector<std::shared_ptr<const MapModel>> maps, SimOptions options);
+  ~SimApp();
+
+  /// Runs ticks until the episode count is reached or `stop` is set. Returns an error only when
+  /// the middleware fails.
+  Status run(const std::atomic<bool>& stop);
+
+  const std::vector<SimEpisode>& finished() const { return finished_; }
+  /// Samples dropped because they were malformed, out of range, or from another tick.
+  std::uint64_t rejected_samples() const { return rejected_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::vector<SimEpisode> finished_;
+  std::uint64_t rejected_ = 0;
+};
+
+}  // namespace mapless::dds

@@ -1,0 +1,282 @@
+#include "mapless/dds/agent_app.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+#include "mapless/agent/comm_module.hpp"
+#include "mapless/agent/exploration_module.hpp"
+#include "mapless/agent/mlp.hpp"
+#include "mapless/dds/qos.hpp"
+#include "mapless/trainer/checkpoint.hpp"
+#include "mapless_ddsPubSubTypes.h"
+
+namespace mapless::dds {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+namespace gen = mapless::msg;
+constexpr auto kOk = eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+
+bool all_finite(const float* v, size_t n) {
+  for (size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(v[i])) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+struct AgentApp::Impl {
+  // One environment's view of this robot.
+  struct Env {
+    ExplorationModule module;
+    CommModule comm;
+    bool has_scan = false, has_pose = false;
+    gen::LaserScan scan;
+    gen::Pose pose;
+    // The tick being served: its observations were taken and the trajectory published, and the
+    // others' trajectories are awaited until `exchange_deadline`.
+    bool awaiting = false;
+    std::uint32_t episode = 0;
+    std::uint64_t tick = 0;
+    bool served_any = false;
+    std::uint32_t served_episode = 0;
+    std::uint64_t served_tick = 0;
+    Clock::time_point exchange_deadline;
+    std::vector<bool> will_arrive;  // per other robot, decided once per tick
+    // Trajectories received from the others, by (episode, tick), per robot.
+    std::vector<std::map<std::pair<std::uint32_t, std::uint64_t>, std::vector<float>>> inbox;
+  };
+
+  ExperimentFile experiment;
+  AgentOptions options;
+  Participant participant;
+  fdds::DataReader* scan_reader;
+  fdds::DataReader* pose_reader;
+  fdds::DataReader* trajectory_reader;
+  fdds::DataReader* summary_reader;
+  fdds::DataWriter* trajectory_writer;
+  fdds::DataWriter* action_writer;
+  int robots;
+  std::vector<Env> envs;
+  Mlp<float> actor;
+  Mlp<float>::Workspace ws;
+  std::vector<float> logits = std::vector<float>(kNumActions);
+  Rng rng;
+  AgentStats stats;
+  bool finished = false;
+  gen::Trajectory traj_msg;
+  gen::Action action_msg;
+
+  Impl(const ExperimentFile& e, AgentOptions o)
+      : experiment(e),
+        options(std::move(o)),
+        participant(options.domain_id, options.profile, "mapless-agent-" + std::to_string(options.robot_id)),
+        robots(e.config.world().num_robots()) {
+    const int k = options.robot_id;
+    if (k < 0 || k >= robots) {
+      throw BuildError("--robot-id " + std::to_string(k) + " is outside [0, " + std::to_string(robots) + ") for world.num_robots = " +
+                       std::to_string(robots));
+    }
+    if (e.config.exploration().trajectory_points() * 2 > gen::kMaxTrajectoryValues) {
+      throw BuildError("exploration.trajectory_points = " + std::to_string(e.config.exploration().trajectory_points()) +
+                       ": the DDS trajectory message holds at most " + std::to_string(gen::kMaxTrajectoryValues / 2) + " points");
+    }
+    const auto rc = robot_config(e.config, k);
+    for (int i = 0; i < options.envs; ++i) {
+      envs.push_back(Env{ExplorationModule(e.config.exploration(), robots, k, rc.listen()), CommModule(e.config.comm(), e.config.seed(), robots, k)});
+      envs.back().will_arrive.assign(static_cast<size_t>(robots), false);
+      envs.back().inbox.resize(static_cast<size_t>(robots));
+    }
+    std::string path = options.policy;
+    if (path.empty()) {
+      if (rc.policy().empty()) {
+        throw BuildError("robot " + std::to_string(k) + " has no policy: set robot[" + std::to_string(k) +
+                         "].policy in the experiment or pass --policy CHECKPOINT");
+      }
+      path = (std::filesystem::path(e.path).parent_path() / rc.policy()).lexically_normal().string();
+    }
+    actor = value_or_throw(load_actor(path, envs[0].module.state_size()));
+    rng.reseed(hash_seed(options.seed, 0x706f6c69ULL, static_cast<std::uint64_t>(k)));
+
+    scan_reader = participant.reader(participant.topic<gen::LaserScanPubSubType>(topic_name(TopicKind::kScan)), reader_qos(TopicKind::kScan));
+    pose_reader = participant.reader(participant.topic<gen::PosePubSubType>(topic_name(TopicKind::kPose)), reader_qos(TopicKind::kPose));
+    auto* traj_topic = participant.topic<gen::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory));
+    trajectory_reader = participant.reader(traj_topic, reader_qos(TopicKind::kTrajectory));
+    summary_reader = participant.reader(participant.topic<gen::EpisodeSummaryPubSubType>(topic_name(TopicKind::kSummary)),
+                                        reader_qos(TopicKind::kSummary));
+    trajectory_writer = participant.writer(traj_topic, writer_qos(TopicKind::kTrajectory));
+    action_writer = participant.writer(participant.topic<gen::ActionPubSubType>(topic_name(TopicKind::kAction)), writer_qos(TopicKind::kAction));
+  }
+
+  bool mine(int env, int robot) const { return robot == options.robot_id && env < static_cast<int>(envs.size()); }
+
+  void drain() {
+    fdds::SampleInfo info;
+    gen::LaserScan scan;
+    while (scan_reader->take_next_sample(&scan, &info) == kOk) {
+      if (!info.valid_data) continue;
+      if (scan.env_id() >= envs.size() || scan.robot_id() >= robots || !all_finite(scan.ranges_m().data(), scan.ranges_m().size())) {
+        ++stats.rejected_samples;
+        continue;
+      }
+      if (!mine(scan.env_id(), scan.robot_id())) continue;
+      Env& env = envs[scan.env_id()];
+      env.scan = scan;
+      env.has_scan = true;
+    }
+    gen::Pose pose;
+    while (pose_reader->take_next_sample(&pose, &info) == kOk) {
+      if (!info.valid_data) continue;
+      if (pose.env_id() >= envs.size() || pose.robot_id() >= robots || !std::isfinite(pose.x_m()) || !std::isfinite(pose.y_m())) {
+        ++stats.rejected_samples;
+        continue;
+      }
+      if (!mine(pose.env_id(), pose.robot_id())) continue;
+      Env& env = envs[pose.env_id()];
+      env.pose = pose;
+      env.has_pose = true;
+    }
+    gen::Trajectory t;
+    while (trajectory_reader->take_next_sample(&t, &info) == kOk) {
+      if (!info.valid_data) continue;
+      if (t.env_id() >= envs.size() || t.robot_id() >= robots || t.num_values() > gen::kMaxTrajectoryValues ||
+          !all_finite(t.values_m().data(), t.num_values())) {
+        ++stats.rejected_samples;
+        continue;
+      }
+      if (t.robot_id() == options.robot_id) continue;  // our own
+      Env& env = envs[t.env_id()];
+      auto& box = env.inbox[t.robot_id()];
+      box[{t.episode(), t.tick()}] = std::vector<float>(t.values_m().begin(), t.values_m().begin() + t.num_values());
+      while (box.size() > 64) box.erase(box.begin());  // far behind: not needed any more
+    }
+    gen::EpisodeSummary summary;
+    while (summary_reader->take_next_sample(&summary, &info) == kOk) {
+      if (info.valid_data && summary.last()) finished = true;
+    }
+  }
+
+  // Starts serving a tick whose scan and pose are both in.
+  bool begin_tick(Env& env) {
+    if (!env.has_scan || !env.has_pose || env.awaiting) return false;
+    if (env.scan.episode() != env.pose.episode() || env.scan.tick() != env.pose.tick()) return false;
+    if (env.served_any && env.scan.episode() == env.served_episode && env.scan.tick() <= env.served_tick) return false;
+    env.episode = env.scan.episode();
+    env.tick = env.scan.tick();
+    const Pose pose{env.pose.x_m(), env.pose.y_m(), env.pose.theta_rad()};
+    std::span<const float, kNumBeams> ranges(env.scan.ranges_m().data(), kNumBeams);
+    if (env.tick == 0) {
+      env.module.reset(ranges, pose, hash_seed(env.scan.episode_seed(), static_cast<std::uint64_t>(options.robot_id)));
+      env.comm.reset(env.episode);
+      for (auto& box : env.inbox) {
+        for (auto it = box.begin(); it != box.end();) it = it->first.first < env.episode ? box.erase(it) : std::next(it);
+      }
+    } else {
+      env.module.step(ranges, pose);
+    }
+    const auto values = env.module.trajectory().values();
+    traj_msg.env_id(env.scan.env_id());
+    traj_msg.robot_id(static_cast<std::uint16_t>(options.robot_id));
+    traj_msg.episode(env.episode);
+    traj_msg.tick(env.tick);
+    traj_msg.seq(traj_msg.seq() + 1);
+    traj_msg.num_values(static_cast<std::uint16_t>(values.size()));
+    std::copy(values.begin(), values.end(), traj_msg.values_m().begin());
+    trajectory_writer->write(&traj_msg);
+    env.awaiting = true;
+    env.exchange_deadline = Clock::now() + std::chrono::milliseconds(options.exchange_timeout_ms);
+    const bool by_range = experiment.config.comm().max_range_m() > 0.0;
+    for (int j = 0; j < robots; ++j) {
+      if (j == options.robot_id || robots == 1) continue;
+      // Without a range limit the decision needs no message: wait only for what will arrive.
+      env.will_arrive[static_cast<size_t>(j)] = by_range ? true : env.comm.decide(j, env.tick, 0.0);
+    }
+    return true;
+  }
+
+  // Finishes a tick when every expected trajectory is in (or time is up): state, policy, action.
+  bool finish_tick(Env& env, int env_id) {
+    if (!env.awaiting) return false;
+    const auto key = std::make_pair(env.episode, env.tick);
+    bool complete = true;
+    for (int j = 0; j < robots && complete; ++j) {
+      if (j == options.robot_id || !env.will_arrive[static_cast<size_t>(j)]) continue;
+      complete = env.inbox[static_cast<size_t>(j)].count(key) > 0;
+    }
+    if (!complete && Clock::now() < env.exchange_deadline) return false;
+    const bool by_range = experiment.config.comm().max_range_m() > 0.0;
+    for (int j = 0; j < robots; ++j) {
+      if (j == options.robot_id) continue;
+      auto& box = env.inbox[static_cast<size_t>(j)];
+      const auto it = box.find(key);
+      bool deliver = env.will_arrive[static_cast<size_t>(j)];
+      if (by_range) {
+        double dist = 0.0;
+        if (it != box.end() && it->second.size() >= 2) dist = std::hypot(it->second[0] - env.pose.x_m(), it->second[1] - env.pose.y_m());
+        deliver = env.comm.decide(j, env.tick, dist);
+      }
+      if (!deliver) continue;
+      if (it == box.end()) {
+        ++stats.trajectories_missing;
+        continue;
+      }
+      env.comm.accept(j, env.tick, it->second);
+    }
+    env.comm.release(env.tick, env.module);
+    const auto state = env.module.state();
+    actor.forward_one(state, logits, ws);
+    mask_logits<float>(logits, env.module.action_mask());
+    const int a = options.greedy ? argmax<float>(logits) : sample_categorical<float>(logits, rng);
+    action_msg.env_id(static_cast<std::uint16_t>(env_id));
+    action_msg.robot_id(static_cast<std::uint16_t>(options.robot_id));
+    action_msg.episode(env.episode);
+    action_msg.tick(env.tick);
+    action_msg.action(static_cast<std::uint8_t>(a));
+    action_writer->write(&action_msg);
+    ++stats.decisions;
+    env.awaiting = false;
+    env.served_any = true;
+    env.served_episode = env.episode;
+    env.served_tick = env.tick;
+    return true;
+  }
+};
+
+AgentApp::AgentApp(const ExperimentFile& experiment, AgentOptions options)
+    : impl_(std::make_unique<Impl>(experiment, std::move(options))) {}
+
+AgentApp::~AgentApp() = default;
+
+const AgentStats& AgentApp::stats() const { return impl_->stats; }
+
+Status AgentApp::run(const std::atomic<bool>& stop) {
+  Impl& a = *impl_;
+  while (!stop.load() && !a.finished) {
+    a.drain();
+    bool progressed = false;
+    bool awaiting = false;
+    for (int e = 0; e < static_cast<int>(a.envs.size()); ++e) {
+      progressed = a.begin_tick(a.envs[static_cast<size_t>(e)]) || progressed;
+      progressed = a.finish_tick(a.envs[static_cast<size_t>(e)], e) || progressed;
+      awaiting = awaiting || a.envs[static_cast<size_t>(e)].awaiting;
+    }
+    if (progressed) continue;
+    // Nothing to do until a sample comes: the trajectories while a tick is open, else a scan.
+    bool pose_pending = false;
+    for (const auto& env : a.envs) pose_pending = pose_pending || (env.has_scan && !env.awaiting && env.pose.tick() != env.scan.tick());
+    const eprosima::fastrtps::Duration_t wait(0, 20'000'000);
+    (awaiting ? a.trajectory_reader : pose_pending ? a.pose_reader : a.scan_reader)->wait_for_unread_message(wait);
+  }
+  if (a.options.progress) {
+    std::fprintf(stderr, "mapless-agent %d: %llu decisions, %llu rejected samples, %llu trajectories missing\n", a.options.robot_id,
+                 static_cast<unsigned long long>(a.stats.decisions), static_cast<unsigned long long>(a.stats.rejected_samples),
+                 static_cast<unsigned long long>(a.stats.trajectories_missing));
+  }
+  return Status::ok();
+}
+
+}  // namespace mapless::dds

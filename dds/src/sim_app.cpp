@@ -1,0 +1,274 @@
+#include "mapless/dds/sim_app.hpp"
+
+#include <google/protobuf/text_format.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "mapless/dds/qos.hpp"
+#include "mapless/trainer/evaluate.hpp"
+#include "mapless/trainer/team_env.hpp"
+#include "mapless_ddsPubSubTypes.h"
+
+namespace mapless::dds {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+namespace gen = mapless::msg;  // the types generated from idl/mapless_dds.idl
+
+}  // namespace
+
+struct SimApp::Impl {
+  struct Env {
+    World world;
+    std::uint32_t episode = 0;
+    std::uint64_t seed = 0;
+    std::vector<mapless::Action> actions;
+    std::vector<bool> got;
+    record::Episode record;
+  };
+
+  ExperimentFile experiment;
+  SimOptions options;
+  Participant participant;
+  fdds::DataWriter* scan_writer;
+  fdds::DataWriter* pose_writer;
+  fdds::DataWriter* feedback_writer;
+  fdds::DataWriter* summary_writer;
+  fdds::DataReader* action_reader;
+  std::vector<Env> envs;
+  int robots;
+  std::uint32_t next_episode = 0;
+  std::uint64_t tick = 0;  // ticks of the current episode of each env are tracked by World::last().step
+  std::vector<std::vector<int>> misses_in_a_row;
+  std::vector<std::vector<std::uint32_t>> missed;
+  gen::LaserScan scan_msg;
+  gen::Pose pose_msg;
+  gen::StepFeedback feedback_msg;
+  gen::Action action_msg;
+
+  Impl(const ExperimentFile& e, std::vector<std::shared_ptr<const MapModel>> maps, SimOptions o)
+      : experiment(e),
+        options(std::move(o)),
+        participant(options.domain_id, options.profile, "mapless-sim"),
+        robots(e.config.world().num_robots()) {
+    scan_writer = participant.writer(participant.topic<gen::LaserScanPubSubType>(topic_name(TopicKind::kScan)), writer_qos(TopicKind::kScan));
+    pose_writer = participant.writer(participant.topic<gen::PosePubSubType>(topic_name(TopicKind::kPose)), writer_qos(TopicKind::kPose));
+    feedback_writer = participant.writer(participant.topic<gen::StepFeedbackPubSubType>(topic_name(TopicKind::kFeedback)),
+                                         writer_qos(TopicKind::kFeedback));
+    summary_writer = participant.writer(participant.topic<gen::EpisodeSummaryPubSubType>(topic_name(TopicKind::kSummary)),
+                                        writer_qos(TopicKind::kSummary));
+    action_reader = participant.reader(participant.topic<gen::ActionPubSubType>(topic_name(TopicKind::kAction)), reader_qos(TopicKind::kAction));
+    if (options.envs < 1 || options.envs > 1024) throw BuildError("--envs " + std::to_string(options.envs) + " is outside [1, 1024]");
+    for (int i = 0; i < options.envs; ++i) {
+      envs.push_back(Env{World(maps, e.config.world(), e.config.reward())});
+      envs.back().actions.assign(static_cast<size_t>(robots), mapless::Action::kStay);
+      envs.back().got.assign(static_cast<size_t>(robots), false);
+    }
+    misses_in_a_row.assign(envs.size(), std::vector<int>(static_cast<size_t>(robots), 0));
+    missed.assign(envs.size(), std::vector<std::uint32_t>(static_cast<size_t>(robots), 0));
+    if (!options.records_dir.empty()) {
+      std::error_code ec;
+      std::filesystem::create_directories(options.records_dir, ec);
+      if (ec) throw BuildError("--records " + options.records_dir + ": " + ec.message());
+    }
+  }
+
+  void start_episode(Env& env) {
+    env.episode = next_episode++;
+    env.seed = hash_seed(options.seed, env.episode);
+    env.world.reset(env.seed);
+    record_start(env.record, env.world, env.seed);
+  }
+
+  bool publish_observations(int e) {
+    Env& env = envs[static_cast<size_t>(e)];
+    const StepResult& res = env.world.last();
+    for (int r = 0; r < robots; ++r) {
+      const RobotStep& rs = res.robots[static_cast<size_t>(r)];
+      if (res.step > 0) {
+        feedback_msg.env_id(static_cast<std::uint16_t>(e));
+        feedback_msg.robot_id(static_cast<std::uint16_t>(r));
+        feedback_msg.episode(env.episode);
+        feedback_msg.tick(static_cast<std::uint64_t>(res.step));
+        feedback_msg.reward(static_cast<float>(rs.reward));
+        feedback_msg.done(res.done);
+        feedback_msg.truncated(res.truncated);
+        feedback_msg.collided(rs.collided);
+        feedback_msg.team_exploration_rate(static_cast<float>(res.team_exploration_rate));
+        if (!feedback_writer->write(&feedback_msg)) return false;
+      }
+      if (res.done) continue;  // the next episode's tick 0 follows
+      scan_msg.env_id(static_cast<std::uint16_t>(e));
+      scan_msg.robot_id(static_cast<std::uint16_t>(r));
+      scan_msg.episode(env.episode);
+      scan_msg.tick(static_cast<std::uint64_t>(res.step));
+      scan_msg.episode_seed(env.seed);
+      std::copy(rs.scan.begin(), rs.scan.end(), scan_msg.ranges_m().begin());
+      pose_msg.env_id(static_cast<std::uint16_t>(e));
+      pose_msg.robot_id(static_cast<std::uint16_t>(r));
+      pose_msg.episode(env.episode);
+      pose_msg.tick(static_cast<std::uint64_t>(res.step));
+      pose_msg.x_m(rs.pose.x_m);
+      pose_msg.y_m(rs.pose.y_m);
+      pose_msg.theta_rad(rs.pose.theta_rad);
+      // The pose goes first: an agent that has the scan then has both.
+      if (!pose_writer->write(&pose_msg) || !scan_writer->write(&scan_msg)) return false;
+    }
+    return true;
+  }
+
+  // Takes every action sample waiting; returns how many were for the current ticks.
+  int take_actions(std::uint64_t& rejected) {
+    int taken = 0;
+    fdds::SampleInfo info;
+    while (action_reader->take_next_sample(&action_msg, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      const int e = action_msg.env_id(), r = action_msg.robot_id();
+      if (e >= static_cast<int>(envs.size()) || r >= robots || action_msg.action() >= kNumActions) {
+        ++rejected;
+        continue;
+      }
+      Env& env = envs[static_cast<size_t>(e)];
+      if (action_msg.episode() != env.episode || action_msg.tick() != static_cast<std::uint64_t>(env.world.last().step)) {
+        ++rejected;  // late, or from an old episode
+        continue;
+      }
+      if (!env.got[static_cast<size_t>(r)]) ++taken;
+      env.got[static_cast<size_t>(r)] = true;
+      env.actions[static_cast<size_t>(r)] = static_cast<mapless::Action>(action_msg.action());
+      misses_in_a_row[static_cast<size_t>(e)][static_cast<size_t>(r)] = 0;
+    }
+    return taken;
+  }
+};
+
+SimApp::SimApp(const ExperimentFile& experiment, std::vector<std::shared_ptr<const MapModel>> maps, SimOptions options)
+    : impl_(std::make_unique<Impl>(experiment, std::move(maps), std::move(options))) {}
+
+SimApp::~SimApp() = default;
+
+Status SimApp::run(const std::atomic<bool>& stop) {
+  Impl& s = *impl_;
+  const int robots = s.robots;
+  // Ticking before the agents are matched would make them miss the first deadlines.
+  const auto startup_deadline = Clock::now() + std::chrono::milliseconds(s.options.startup_timeout_ms);
+  while (!stop.load() && Clock::now() < startup_deadline) {
+    fdds::SubscriptionMatchedStatus actions_matched;
+    fdds::PublicationMatchedStatus scans_matched, poses_matched;
+    s.action_reader->get_subscription_matched_status(actions_matched);
+    s.scan_writer->get_publication_matched_status(scans_matched);
+    s.pose_writer->get_publication_matched_status(poses_matched);
+    if (actions_matched.current_count >= robots && scans_matched.current_count >= robots && poses_matched.current_count >= robots) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  for (auto& env : s.envs) s.start_episode(env);
+  const auto t0 = Clock::now();
+  auto last_print = t0;
+  std::uint64_t ticks = 0;
+  while (!stop.load()) {
+    for (int e = 0; e < static_cast<int>(s.envs.size()); ++e) {
+      if (!s.publish_observations(e)) return Status::internal("mapless-sim: DDS write failed");
+    }
+    // Wait for the actions of every live robot, or the deadline.
+    int needed = 0;
+    for (size_t e = 0; e < s.envs.size(); ++e) {
+      std::fill(s.envs[e].got.begin(), s.envs[e].got.end(), false);
+      std::fill(s.envs[e].actions.begin(), s.envs[e].actions.end(), mapless::Action::kStay);
+      for (int r = 0; r < robots; ++r) needed += s.misses_in_a_row[e][static_cast<size_t>(r)] < s.options.dead_after_misses;
+    }
+    const auto deadline = Clock::now() + std::chrono::milliseconds(s.options.deadline_ms);
+    int have = 0;
+    while (!stop.load()) {
+      have += s.take_actions(rejected_);
+      int live_missing = 0;
+      for (size_t e = 0; e < s.envs.size(); ++e) {
+        for (int r = 0; r < robots; ++r) {
+          live_missing += !s.envs[e].got[static_cast<size_t>(r)] && s.misses_in_a_row[e][static_cast<size_t>(r)] < s.options.dead_after_misses;
+        }
+      }
+      if (live_missing == 0) break;
+      const auto now = Clock::now();
+      if (now >= deadline) break;
+      const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - now).count();
+      const auto wait_ns = std::min<long long>(left, 100'000'000LL);
+      s.action_reader->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, static_cast<std::uint32_t>(wait_ns)));
+    }
+    (void)needed;
+    (void)have;
+    for (size_t e = 0; e < s.envs.size(); ++e) {
+      auto& env = s.envs[e];
+      for (int r = 0; r < robots; ++r) {
+        if (!env.got[static_cast<size_t>(r)]) {
+          ++s.missed[e][static_cast<size_t>(r)];
+          ++s.misses_in_a_row[e][static_cast<size_t>(r)];
+        }
+      }
+      if (auto st = env.world.step(env.actions); !st.is_ok()) return st.with_context("mapless-sim");
+      record_step(env.record, env.world.last(), env.actions);
+    }
+    ++ticks;
+    // Feedback of this step (and, below, the next episode's first observations).
+    for (int e = 0; e < static_cast<int>(s.envs.size()); ++e) {
+      auto& env = s.envs[static_cast<size_t>(e)];
+      if (!env.world.last().done) continue;
+      if (!s.publish_observations(e)) return Status::internal("mapless-sim: DDS write failed");  // final feedback
+      const StepResult& res = env.world.last();
+      SimEpisode ep;
+      ep.env = e;
+      ep.episode = env.episode;
+      ep.seed = env.seed;
+      ep.steps = res.step;
+      ep.exploration_rate = res.team_exploration_rate;
+      ep.success = res.success;
+      for (const auto& rs : res.robots) {
+        ep.path_length_m.push_back(rs.path_length_m);
+        ep.collided = ep.collided || rs.collided;
+      }
+      ep.missed_deadlines = s.missed[static_cast<size_t>(e)];
+      std::fill(s.missed[static_cast<size_t>(e)].begin(), s.missed[static_cast<size_t>(e)].end(), 0);
+      record_finish(env.record, res);
+      if (!s.options.records_dir.empty()) {
+        const auto path = std::filesystem::path(s.options.records_dir) / ("episode_" + std::to_string(ep.episode) + ".pbtxt");
+        if (auto w = write_record(env.record, path.string()); !w.is_ok()) return w.with_context("mapless-sim");
+      }
+      finished_.push_back(ep);
+      const bool last = s.options.episodes > 0 && static_cast<std::int64_t>(finished_.size()) >= s.options.episodes;
+      gen::EpisodeSummary summary;
+      summary.env_id(static_cast<std::uint16_t>(e));
+      summary.episode(ep.episode);
+      summary.last(last);
+      summary.steps(static_cast<std::uint64_t>(ep.steps));
+      summary.exploration_rate(static_cast<float>(ep.exploration_rate));
+      summary.success(ep.success);
+      summary.collided(ep.collided);
+      for (double p : ep.path_length_m) summary.path_length_m().push_back(static_cast<float>(p));
+      for (auto m : ep.missed_deadlines) summary.missed_deadlines().push_back(m);
+      if (!s.summary_writer->write(&summary)) return Status::internal("mapless-sim: DDS write failed");
+      if (s.options.progress) {
+        double path = 0;
+        for (double p : ep.path_length_m) path += p / static_cast<double>(ep.path_length_m.size());
+        std::uint32_t missed_total = 0;
+        for (auto m : ep.missed_deadlines) missed_total += m;
+        std::fprintf(stderr, "mapless-sim: episode %u (env %d): exploration rate %.3f, path per robot %.2f m, %d steps%s, %u missed deadlines\n",
+                     ep.episode, e, ep.exploration_rate, path, ep.steps, ep.success ? ", success" : (ep.collided ? ", collision" : ""),
+                     missed_total);
+      }
+      if (last) return Status::ok();
+      s.start_episode(env);
+    }
+    const auto now = Clock::now();
+    if (s.options.progress && std::chrono::duration<double>(now - last_print).count() > 10.0) {
+      last_print = now;
+      std::fprintf(stderr, "mapless-sim: %llu ticks, %.0f ticks/s, %zu episodes\n", static_cast<unsigned long long>(ticks),
+                   static_cast<double>(ticks) / std::chrono::duration<double>(now - t0).count(), finished_.size());
+    }
+  }
+  return Status::ok();
+}
+
+}  // namespace mapless::dds
