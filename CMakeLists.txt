@@ -13,6 +13,8 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Every executable in build/bin, so that `mapless launch` finds mapless-sim and mapless-agent beside it.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 # Tuning for the CPU that builds (AVX2/AVX-512 and FMA for Eigen): about 2.5x faster training here.
 # Off for cross builds and for binaries meant to run on other machines.

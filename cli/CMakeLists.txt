@@ -1,6 +1,7 @@
 # The `mapless` command-line tool: subcommands in a library, a thin main.
 add_library(mapless_cli STATIC
   eval_command.cpp
+  launch_command.cpp
   optimum_command.cpp
   train_command.cpp
 )

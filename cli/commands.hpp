@@ -13,6 +13,9 @@ int eval_command(const std::vector<std::string>& args, bool random_walk);
 /// `mapless optimum --config FILE [--map PATH]`: the exact shortest exploration of a small map.
 int optimum_command(const std::vector<std::string>& args);
 
+/// `mapless launch --config FILE [...]`: simulator and agents as separate processes over DDS.
+int launch_command(const std::vector<std::string>& args);
+
 /// `mapless train --config FILE [--out DIR] [--steps N] [--seed S] [--init ROBOT=CHECKPOINT]...`
 int train_command(const std::vector<std::string>& args);
 

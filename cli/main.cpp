@@ -18,6 +18,8 @@ void usage(std::FILE* to) {
       "      evaluate the experiment's policies (or a baseline) over N episodes and print the table\n"
       "  train --config FILE [--out DIR] [--steps N] [--seed S] [--init ROBOT=CHECKPOINT]...\n"
       "      train every learning robot's policy with PPO in one process; checkpoints and CSV metrics in DIR\n"
+      "  launch --config FILE [--episodes N] [--out DIR] [--domain D] [--profile P] [--greedy] [--policy R=CKPT]...\n"
+      "      run the simulator and one agent per robot as separate processes over DDS (evaluation)\n"
       "  optimum --config FILE [--map PATH]\n"
       "      the shortest possible single-robot exploration of a small map (at most 64 cells), by exact search\n",
       to);
@@ -36,6 +38,7 @@ int main(int argc, char** argv) {
   if (command == "eval") return mapless::cli::eval_command(rest, false);
   if (command == "train") return mapless::cli::train_command(rest);
   if (command == "optimum") return mapless::cli::optimum_command(rest);
+  if (command == "launch") return mapless::cli::launch_command(rest);
   if (command == "--help" || command == "-h" || command == "help") {
     usage(stdout);
     return 0;

@@ -7,7 +7,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 "$MAPLESS_ROOT/deploy/install-deps.sh"
 mapless_build >/dev/null
 
-M="$MAPLESS_BUILD/cli/mapless"
+M="$MAPLESS_BUILD/bin/mapless"
 X="$MAPLESS_ROOT/deploy/experiments"
 MAPS="$MAPLESS_ROOT/simulator/maps"
 EPISODES="${EPISODES:-50}"

@@ -5,4 +5,4 @@ set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 "$MAPLESS_ROOT/deploy/install-deps.sh"
 mapless_build
-"$MAPLESS_BUILD/cli/mapless" random-walk --config "$MAPLESS_ROOT/deploy/experiments/reference.pbtxt" "$@"
+"$MAPLESS_BUILD/bin/mapless" random-walk --config "$MAPLESS_ROOT/deploy/experiments/reference.pbtxt" "$@"

@@ -78,3 +78,7 @@ set_tests_properties(cli.optimum_simple_maze PROPERTIES LABELS cli
 add_executable(mapless_dds_tests dds/participant_test.cpp)
 target_link_libraries(mapless_dds_tests PRIVATE mapless_dds GTest::gtest mapless_warnings)
 gtest_discover_tests(mapless_dds_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 60)
+add_test(NAME dds.parity_launch_vs_eval
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/parity_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} 4)
+set_tests_properties(dds.parity_launch_vs_eval PROPERTIES LABELS dds TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "parity: 4 episodes identical")

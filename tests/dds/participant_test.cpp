@@ -13,7 +13,7 @@ namespace mapless::dds {
 namespace {
 
 // A domain of its own for each test process, so parallel runs do not meet.
-int test_domain() { return 100 + static_cast<int>(::getpid() % 100); }
+int test_domain() { return 200 + static_cast<int>(::getpid() % 30); }
 
 // Waits up to 5 s for a sample; true if one was taken.
 template <class T>

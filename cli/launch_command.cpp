@@ -1,0 +1,232 @@
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <optional>
+#include <climits>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+#include "commands.hpp"
+#include "mapless/common/args.hpp"
+#include "mapless/common/config.hpp"
+
+extern char** environ;
+
+namespace mapless::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_launch_signal(int) { g_stop.store(true); }
+
+constexpr const char* kUsage =
+    "usage: mapless launch --config FILE [--episodes N] [--out DIR] [--domain D] [--profile P] [--seed S]\n"
+    "                      [--greedy] [--policy ROBOT=CHECKPOINT]... [--deadline-ms MS]\n";
+
+struct Child {
+  std::string name;
+  pid_t pid = -1;
+  int status = 0;
+  bool running = false;
+};
+
+fs::path self_dir() {
+  char buf[PATH_MAX];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return fs::current_path();
+  buf[n] = '\0';
+  return fs::path(buf).parent_path();
+}
+
+// Starts `argv` with stdout and stderr to `log`.
+Result<pid_t> spawn(const std::vector<std::string>& argv, const std::string& log) {
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
+  posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  std::vector<char*> cargv;
+  for (const auto& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));
+  cargv.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, argv[0].c_str(), &fa, nullptr, cargv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) return Status::io_error("cannot start " + argv[0] + ": " + std::strerror(rc));
+  return pid;
+}
+
+int count_episodes(const std::string& log) {
+  std::ifstream in(log);
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) n += line.rfind("mapless-sim: episode ", 0) == 0;
+  return n;
+}
+
+std::string describe(int status) {
+  if (WIFEXITED(status)) return "exit code " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) return std::string("signal ") + strsignal(WTERMSIG(status));
+  return "unknown status";
+}
+
+}  // namespace
+
+int launch_command(const std::vector<std::string>& argv) {
+  std::vector<std::string> rest, policies;
+  for (size_t i = 0; i < argv.size(); ++i) {
+    if (argv[i] == "--policy" && i + 1 < argv.size()) {
+      policies.push_back(argv[++i]);
+    } else {
+      rest.push_back(argv[i]);
+    }
+  }
+  auto args = Args::parse(rest, {{"config", true}, {"episodes", true}, {"out", true}, {"domain", true}, {"profile", true},
+                                 {"seed", true}, {"greedy", false}, {"deadline-ms", true}});
+  if (!args.ok() || !args->has("config")) {
+    std::cerr << "mapless launch: " << (args.ok() ? "--config FILE is required" : args.status().message()) << "\n" << kUsage;
+    return 2;
+  }
+  auto experiment = load_experiment(*args->get("config"));
+  if (!experiment.ok()) {
+    std::cerr << "mapless launch: " << experiment.status().message() << "\n";
+    return 1;
+  }
+  const auto episodes = args->get_int("episodes", 10, 1, 1000000000);
+  const auto domain = args->get_int("domain", 1 + static_cast<long>(::getpid()) % 200, 0, 232);
+  if (!episodes.ok() || !domain.ok()) {
+    std::cerr << "mapless launch: " << (episodes.ok() ? domain : episodes).status().message() << "\n";
+    return 2;
+  }
+  const int robots = experiment->config.world().num_robots();
+  std::map<int, std::string> policy_of;
+  for (const auto& p : policies) {
+    const auto eq = p.find('=');
+    char* end = nullptr;
+    const long r = eq == std::string::npos ? -1 : std::strtol(p.substr(0, eq).c_str(), &end, 10);
+    if (eq == std::string::npos || eq == 0 || *end != '\0' || r < 0 || r >= robots) {
+      std::cerr << "mapless launch: --policy '" << p << "': expected ROBOT=CHECKPOINT with ROBOT in [0, " << robots << ")\n";
+      return 2;
+    }
+    policy_of[static_cast<int>(r)] = p.substr(eq + 1);
+  }
+  const std::string name = experiment->config.name().empty() ? "run" : experiment->config.name();
+  const fs::path out = args->get("out").value_or("runs/" + name + "-launch");
+  std::error_code ec;
+  fs::create_directories(out / "records", ec);
+  if (ec) {
+    std::cerr << "mapless launch: --out " << out.string() << ": " << ec.message() << "\n";
+    return 1;
+  }
+  const fs::path bin = std::getenv("MAPLESS_BIN_DIR") ? fs::path(std::getenv("MAPLESS_BIN_DIR")) : self_dir();
+  std::vector<std::string> common = {"--config", fs::absolute(*args->get("config")).string(), "--domain", std::to_string(*domain)};
+  for (const char* opt : {"profile", "seed"}) {
+    if (const auto v = args->get(opt)) {
+      common.push_back(std::string("--") + opt);
+      common.push_back(*v);
+    }
+  }
+
+  std::signal(SIGINT, on_launch_signal);
+  std::signal(SIGTERM, on_launch_signal);
+  std::vector<Child> children;
+  auto start = [&](const std::string& child_name, std::vector<std::string> cmd) -> bool {
+    auto pid = spawn(cmd, (out / (child_name + ".log")).string());
+    if (!pid.ok()) {
+      std::cerr << "mapless launch: " << pid.status().message() << "\n";
+      return false;
+    }
+    children.push_back({child_name, pid.value(), 0, true});
+    return true;
+  };
+  bool ok = true;
+  for (int r = 0; r < robots && ok; ++r) {
+    std::vector<std::string> cmd = {(bin / "mapless-agent").string(), "--robot-id", std::to_string(r), "--verbose"};
+    cmd.insert(cmd.end(), common.begin(), common.end());
+    if (policy_of.count(r)) cmd.insert(cmd.end(), {"--policy", policy_of[r]});
+    if (args->has("greedy")) cmd.push_back("--greedy");
+    ok = start("agent" + std::to_string(r), cmd);
+  }
+  if (ok) {
+    std::vector<std::string> cmd = {(bin / "mapless-sim").string(), "--episodes", std::to_string(*episodes), "--records",
+                                    (out / "records").string()};
+    cmd.insert(cmd.end(), common.begin(), common.end());
+    if (const auto d = args->get("deadline-ms")) cmd.insert(cmd.end(), {"--deadline-ms", *d});
+    ok = start("sim", cmd);
+  }
+  std::fprintf(stderr, "mapless launch: %s: simulator and %d agent(s) in DDS domain %lld, logs in %s\n", name.c_str(), robots,
+               static_cast<long long>(*domain), out.string().c_str());
+
+  const auto sim_log = (out / "sim.log").string();
+  int last_shown = -1;
+  std::optional<std::chrono::steady_clock::time_point> sim_done_at;
+  bool failed = !ok;
+  while (true) {
+    int running = 0;
+    for (auto& c : children) {
+      if (!c.running) continue;
+      const pid_t w = ::waitpid(c.pid, &c.status, WNOHANG);
+      if (w == c.pid) {
+        c.running = false;
+        const bool clean = WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0;
+        if (!clean && !g_stop.load()) {
+          std::fprintf(stderr, "mapless launch: %s stopped with %s (see %s)\n", c.name.c_str(), describe(c.status).c_str(),
+                       (out / (c.name + ".log")).string().c_str());
+          failed = true;
+        }
+        if (c.name == "sim") sim_done_at = std::chrono::steady_clock::now();
+      } else {
+        ++running;
+      }
+    }
+    if (running == 0) break;
+    const int shown = count_episodes(sim_log);
+    if (shown != last_shown) {
+      std::fprintf(stderr, "mapless launch: %d/%lld episodes\n", shown, static_cast<long long>(*episodes));
+      last_shown = shown;
+    }
+    // Stop everything on a signal, on a failure, or when the agents outlive the simulator.
+    const bool linger = sim_done_at && std::chrono::steady_clock::now() - *sim_done_at > std::chrono::seconds(10);
+    if (g_stop.load() || failed || linger) {
+      for (auto& c : children) {
+        if (c.running) ::kill(c.pid, SIGTERM);
+      }
+      const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+      for (auto& c : children) {
+        while (c.running && std::chrono::steady_clock::now() < until) {
+          if (::waitpid(c.pid, &c.status, WNOHANG) == c.pid) c.running = false;
+          else std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        }
+        if (c.running) {
+          ::kill(c.pid, SIGKILL);
+          ::waitpid(c.pid, &c.status, 0);
+          c.running = false;
+        }
+      }
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  // The simulator's log ends with one line per episode; show them.
+  std::ifstream in(sim_log);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("mapless-sim: episode ", 0) == 0) std::printf("%s\n", line.c_str() + 13);
+  }
+  if (g_stop.load()) {
+    std::fprintf(stderr, "mapless launch: stopped by a signal\n");
+    return 130;
+  }
+  return failed ? 1 : 0;
+}
+
+}  // namespace mapless::cli
