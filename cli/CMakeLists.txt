@@ -3,6 +3,7 @@ add_library(mapless_cli STATIC
   eval_command.cpp
   launch_command.cpp
   optimum_command.cpp
+  render_command.cpp
   train_command.cpp
 )
 target_include_directories(mapless_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -4,6 +4,9 @@
 #include <string>
 #include <vector>
 
+#include "mapless/common/status.hpp"
+#include "mapless_config.pb.h"
+
 namespace mapless::cli {
 
 /// `mapless eval --config FILE [...]`; with `random_walk` the random-walk baseline, one line
@@ -15,6 +18,12 @@ int optimum_command(const std::vector<std::string>& args);
 
 /// `mapless launch --config FILE [...]`: simulator and agents as separate processes over DDS.
 int launch_command(const std::vector<std::string>& args);
+
+/// `mapless render --config FILE --record EPISODE --png OUT`: a picture of a recorded episode.
+int render_command(const std::vector<std::string>& args);
+
+/// Renders a record file to a PNG (used by render, eval --png and launch --png).
+Status render_record_file(const config::Experiment& experiment, const std::string& record_path, const std::string& png, int cell_px);
 
 /// `mapless train --config FILE [--out DIR] [--steps N] [--seed S] [--init ROBOT=CHECKPOINT]...`
 int train_command(const std::vector<std::string>& args);

@@ -1,3 +1,5 @@
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -16,7 +18,7 @@ namespace {
 constexpr const char* kUsage =
     "usage: mapless eval --config FILE [--map PATH] [--episodes N] [--seed S] [--json OUT]\n"
     "                    [--baseline random|frontier] [--greedy] [--policy ROBOT=CHECKPOINT]... [--verbose]\n"
-    "                    [--row LABEL [--note TEXT]] [--records DIR]\n";
+    "                    [--row LABEL [--note TEXT]] [--records DIR] [--png OUT]\n";
 
 int fail(const std::string& message, int code) {
   std::cerr << "mapless eval: " << message << "\n";
@@ -58,7 +60,7 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
   if (!take_policies(argv, rest, policies, error)) return fail(error, 2);
   auto args = Args::parse(rest, {{"config", true}, {"map", true}, {"episodes", true}, {"seed", true}, {"json", true},
                                  {"baseline", true}, {"greedy", false}, {"verbose", false},
-                                 {"row", true}, {"note", true}, {"records", true}});
+                                 {"row", true}, {"note", true}, {"records", true}, {"png", true}});
   if (!args.ok()) return fail(args.status().message(), 2);
   if (!args->has("config")) return fail("--config FILE is required", 2);
   const auto episodes = args->get_int("episodes", random_walk ? 1 : 50, 1, 1000000);
@@ -113,7 +115,20 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
       policy = network_policy(std::move(actors), args->has("greedy"), *seed);
       method = args->has("greedy") ? "policy, greedy" : "policy, sampling";
     }
-    auto summary = evaluate(env, policy, static_cast<int>(*episodes), *seed, args->get("records").value_or(""));
+    // A picture needs the first episode's record: keep records in a temporary folder if none was asked.
+    std::string records = args->get("records").value_or("");
+    std::filesystem::path tmp_records;
+    if (records.empty() && args->has("png")) {
+      tmp_records = std::filesystem::temp_directory_path() / ("mapless_eval_" + std::to_string(::getpid()));
+      records = tmp_records.string();
+    }
+    auto summary = evaluate(env, policy, static_cast<int>(*episodes), *seed, records);
+    if (summary.ok() && args->has("png")) {
+      const auto s = render_record_file(experiment->config, (std::filesystem::path(records) / "episode_0.pbtxt").string(),
+                                        *args->get("png"), 16);
+      if (!tmp_records.empty()) std::filesystem::remove_all(tmp_records);
+      if (!s.is_ok()) return fail(s.message(), 1);
+    }
     if (!summary.ok()) return fail(summary.status().message(), 1);
     const auto& s = summary.value();
     if (random_walk || args->has("verbose")) {

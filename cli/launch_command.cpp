@@ -31,7 +31,7 @@ extern "C" void on_launch_signal(int) { g_stop.store(true); }
 
 constexpr const char* kUsage =
     "usage: mapless launch --config FILE [--episodes N] [--out DIR] [--domain D] [--profile P] [--seed S]\n"
-    "                      [--greedy] [--policy ROBOT=CHECKPOINT]... [--deadline-ms MS]\n";
+    "                      [--greedy] [--policy ROBOT=CHECKPOINT]... [--deadline-ms MS] [--png OUT]\n";
 
 struct Child {
   std::string name;
@@ -91,7 +91,7 @@ int launch_command(const std::vector<std::string>& argv) {
     }
   }
   auto args = Args::parse(rest, {{"config", true}, {"episodes", true}, {"out", true}, {"domain", true}, {"profile", true},
-                                 {"seed", true}, {"greedy", false}, {"deadline-ms", true}});
+                                 {"seed", true}, {"greedy", false}, {"deadline-ms", true}, {"png", true}});
   if (!args.ok() || !args->has("config")) {
     std::cerr << "mapless launch: " << (args.ok() ? "--config FILE is required" : args.status().message()) << "\n" << kUsage;
     return 2;
@@ -225,6 +225,14 @@ int launch_command(const std::vector<std::string>& argv) {
   if (g_stop.load()) {
     std::fprintf(stderr, "mapless launch: stopped by a signal\n");
     return 130;
+  }
+  if (!failed) {
+    const std::string png = args->get("png").value_or((out / "episode_0.png").string());
+    if (auto s = render_record_file(experiment->config, (out / "records" / "episode_0.pbtxt").string(), png, 16); !s.is_ok()) {
+      std::fprintf(stderr, "mapless launch: picture: %s\n", s.message().c_str());
+      return 1;
+    }
+    std::printf("picture of episode 0: %s\n", png.c_str());
   }
   return failed ? 1 : 0;
 }

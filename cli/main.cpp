@@ -20,6 +20,8 @@ void usage(std::FILE* to) {
       "      train every learning robot's policy with PPO in one process; checkpoints and CSV metrics in DIR\n"
       "  launch --config FILE [--episodes N] [--out DIR] [--domain D] [--profile P] [--greedy] [--policy R=CKPT]...\n"
       "      run the simulator and one agent per robot as separate processes over DDS (evaluation)\n"
+      "  render --config FILE --record EPISODE.pbtxt --png OUT.png [--cell-px N]\n"
+      "      a picture of a recorded episode: obstacles, explored cells, each robot's path, 1 m scale bar\n"
       "  optimum --config FILE [--map PATH]\n"
       "      the shortest possible single-robot exploration of a small map (at most 64 cells), by exact search\n",
       to);
@@ -39,6 +41,7 @@ int main(int argc, char** argv) {
   if (command == "train") return mapless::cli::train_command(rest);
   if (command == "optimum") return mapless::cli::optimum_command(rest);
   if (command == "launch") return mapless::cli::launch_command(rest);
+  if (command == "render") return mapless::cli::render_command(rest);
   if (command == "--help" || command == "-h" || command == "help") {
     usage(stdout);
     return 0;

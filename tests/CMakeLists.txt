@@ -20,6 +20,7 @@ add_executable(mapless_unit_tests
   unit/optimal_test.cpp
   unit/ppo_test.cpp
   unit/trainer_test.cpp
+  unit/render_test.cpp
   unit/reward_test.cpp
   unit/rng_test.cpp
   unit/team_env_test.cpp
@@ -82,3 +83,6 @@ add_test(NAME dds.parity_launch_vs_eval
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/parity_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} 4)
 set_tests_properties(dds.parity_launch_vs_eval PROPERTIES LABELS dds TIMEOUT 300
   PASS_REGULAR_EXPRESSION "parity: 4 episodes identical")
+add_test(NAME cli.render_writes_a_png
+  COMMAND sh -c "$<TARGET_FILE:mapless> eval --config ${PROJECT_SOURCE_DIR}/deploy/experiments/simple_room.pbtxt --episodes 1 --png ${CMAKE_CURRENT_BINARY_DIR}/render_test.png && head -c 8 ${CMAKE_CURRENT_BINARY_DIR}/render_test.png | od -An -c")
+set_tests_properties(cli.render_writes_a_png PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "P   N   G")

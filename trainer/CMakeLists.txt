@@ -5,6 +5,7 @@ add_library(mapless_trainer STATIC
   src/frontier.cpp
   src/optimal.cpp
   src/ppo.cpp
+  src/render.cpp
   src/tensorboard.cpp
   src/team_env.cpp
   src/trainer.cpp
@@ -12,4 +13,4 @@ add_library(mapless_trainer STATIC
 target_include_directories(mapless_trainer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mapless_trainer
   PUBLIC mapless_simulator mapless_agent
-  PRIVATE mapless_warnings)
+  PRIVATE mapless_warnings PNG::PNG)

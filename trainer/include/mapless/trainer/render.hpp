@@ -1,0 +1,31 @@
+#pragma once
+// Pictures of episodes like the dissertation's figures 7.12-7.18: obstacles, explored cells, each
+// robot's path in its own colour, start (ring) and end (disc) marks, and a 1 m scale bar.
+
+#include <string>
+#include <vector>
+
+#include "mapless/common/status.hpp"
+#include "mapless/simulator/world.hpp"
+#include "mapless_config.pb.h"
+#include "mapless_record.pb.h"
+
+namespace mapless {
+
+/// An RGB image, row 0 at the top.
+struct Image {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> rgb;
+};
+
+/// Replays `record` in a world built from `maps` and `experiment` (the record's seed, map and start
+/// cells, then its actions) and draws the final state, `cell_px` pixels per cell. Fails if the
+/// record's map is not among `maps` or a replayed step differs from the recorded one.
+Result<Image> render_episode(const std::vector<std::shared_ptr<const MapModel>>& maps, const config::Experiment& experiment,
+                             const record::Episode& record, int cell_px = 16);
+
+/// Writes an image as PNG.
+Status write_png(const Image& image, const std::string& path);
+
+}  // namespace mapless
