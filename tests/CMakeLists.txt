@@ -86,3 +86,9 @@ set_tests_properties(dds.parity_launch_vs_eval PROPERTIES LABELS dds TIMEOUT 300
 add_test(NAME cli.render_writes_a_png
   COMMAND sh -c "$<TARGET_FILE:mapless> eval --config ${PROJECT_SOURCE_DIR}/deploy/experiments/simple_room.pbtxt --episodes 1 --png ${CMAKE_CURRENT_BINARY_DIR}/render_test.png && head -c 8 ${CMAKE_CURRENT_BINARY_DIR}/render_test.png | od -An -c")
 set_tests_properties(cli.render_writes_a_png PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "P   N   G")
+
+# Benchmarks: built with everything, run by deploy/bench.sh (never as timed tests).
+find_package(benchmark REQUIRED)
+add_executable(mapless_core_bench bench/core_bench.cpp)
+target_link_libraries(mapless_core_bench PRIVATE mapless_trainer benchmark::benchmark mapless_warnings)
+target_compile_definitions(mapless_core_bench PRIVATE MAPLESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -30,6 +30,7 @@ World::World(std::vector<std::shared_ptr<const MapModel>> maps, const config::Wo
   for (int b = 0; b < kNumBeams; ++b) max_ray_cells += maps_[0]->rays().offsets(b).size();
   scratch_cells_.reserve(max_ray_cells * static_cast<size_t>(num_robots_));
   stamp_.assign(max_cells, 0);
+  robot_here_.assign(max_cells, 0);
   explored_.reserve(static_cast<size_t>(std::max_element(maps_.begin(), maps_.end(), [](const auto& a, const auto& b) {
                                           return a->bitmap_words() < b->bitmap_words();
                                         })->get()->bitmap_words()));
@@ -124,6 +125,7 @@ void World::update_coverage() {
   const double radius_cells = m.exploration_radius_m() / kCellSizeM;
   const double near2 = radius_cells * radius_cells + 1e-9;
   scratch_cells_.clear();
+  for (const Cell& c : cells_) robot_here_[static_cast<size_t>(g.index(c.x, c.y))] = 1;
 
   // Phase 1: what each robot sees, and how much of it is new against the coverage before the step.
   for (int i = 0; i < num_robots_; ++i) {
@@ -156,12 +158,7 @@ void World::update_coverage() {
         const auto dist = m.rays().distances_m(b);
         for (size_t k = 0; k < offs.size() && dist[k] <= radius; ++k) {
           const int cx = c.x + offs[k].x, cy = c.y + offs[k].y;
-          if (!g.is_free(cx, cy)) break;
-          bool robot_here = false;
-          for (int j = 0; j < num_robots_; ++j) {
-            if (j != i && cells_[static_cast<size_t>(j)].x == cx && cells_[static_cast<size_t>(j)].y == cy) robot_here = true;
-          }
-          if (robot_here) break;
+          if (!g.is_free(cx, cy) || robot_here_[static_cast<size_t>(g.index(cx, cy))]) break;  // a wall or another robot
           see(cx, cy);
         }
       }
@@ -196,6 +193,7 @@ void World::update_coverage() {
       }
     }
   }
+  for (const Cell& c : cells_) robot_here_[static_cast<size_t>(g.index(c.x, c.y))] = 0;
   explored_count_ += team_new;
   result_.team_new_cells = team_new;
   result_.team_exploration_rate = static_cast<double>(explored_count_) / m.num_reachable();

@@ -1,0 +1,196 @@
+// In-process benchmarks of the cores: world step, laser, zones, trajectories, state, policy
+// forward, PPO update, end-to-end training. Run by deploy/bench.sh; figures in the README.
+#include <benchmark/benchmark.h>
+
+#include <memory>
+
+#include "mapless/agent/exploration_module.hpp"
+#include "mapless/common/config.hpp"
+#include "mapless/trainer/ppo.hpp"
+#include "mapless/trainer/team_env.hpp"
+#include "mapless/trainer/trainer.hpp"
+
+namespace mapless {
+namespace {
+
+std::string source(const std::string& rel) { return std::string(MAPLESS_SOURCE_DIR) + "/" + rel; }
+
+std::vector<std::shared_ptr<const MapModel>> reference_map(double radius = 2.0) {
+  return value_or_throw(load_map_models({source("simulator/maps/seed/reference.txt")}, 3.5, radius));
+}
+
+// An open room of w x h cells with a wall border and a few pillars, for the scaling runs.
+std::vector<std::shared_ptr<const MapModel>> room_map(int w, int h) {
+  std::string text(static_cast<size_t>(w), '#');
+  text += '\n';
+  for (int y = 1; y < h - 1; ++y) {
+    std::string row(static_cast<size_t>(w), '.');
+    row.front() = row.back() = '#';
+    for (int x = 5; x < w - 1; x += 10) {
+      if (y % 10 == 5) row[static_cast<size_t>(x)] = '#';
+    }
+    text += row + '\n';
+  }
+  text += std::string(static_cast<size_t>(w), '#') + '\n';
+  auto grid = value_or_throw(parse_ascii_map(text, "room"));
+  return {std::make_shared<const MapModel>(std::move(grid), std::make_shared<const RayTable>(3.5), 2.0)};
+}
+
+config::WorldConfig world_of(int robots) {
+  config::WorldConfig w;
+  w.set_num_robots(robots);
+  w.set_success_rate(1.0);
+  w.set_max_episode_steps(1000000);
+  return w;
+}
+
+// World step with N robots taking random-walk moves; counts robot-steps.
+void BM_WorldStep(benchmark::State& state, std::vector<std::shared_ptr<const MapModel>> maps) {
+  const int robots = static_cast<int>(state.range(0));
+  World world(maps, world_of(robots), {});
+  world.reset(1);
+  const ZoneEncoder enc(config::ZoneConfig{});
+  Rng rng(2);
+  std::vector<Action> actions(static_cast<size_t>(robots));
+  for (auto _ : state) {
+    for (int r = 0; r < robots; ++r) actions[static_cast<size_t>(r)] = random_walk_action(enc.encode(world.last().robots[static_cast<size_t>(r)].scan), rng);
+    if (!world.step(actions).is_ok() || world.last().done) world.reset(rng.next_u64());
+    benchmark::DoNotOptimize(world.last().team_exploration_rate);
+  }
+  state.SetItemsProcessed(state.iterations() * robots);
+  state.counters["robot_steps_per_s"] = benchmark::Counter(static_cast<double>(state.iterations() * robots), benchmark::Counter::kIsRate);
+}
+BENCHMARK_CAPTURE(BM_WorldStep, reference, reference_map())->Arg(1)->Arg(2)->Arg(8);
+BENCHMARK_CAPTURE(BM_WorldStep, room_40x25, room_map(40, 25))->Arg(1)->Arg(8);
+BENCHMARK_CAPTURE(BM_WorldStep, room_100x60, room_map(100, 60))->Arg(1)->Arg(8);
+BENCHMARK_CAPTURE(BM_WorldStep, room_400x250, room_map(400, 250))->Arg(1)->Arg(8);
+
+// The laser alone: 360 Bresenham rays walked from a cell (what the cache saves at each step).
+void BM_LaserCastUncached(benchmark::State& state) {
+  auto maps = reference_map();
+  const MapModel& m = *maps[0];
+  const auto cells = m.reachable_cells();
+  LaserScan scan;
+  size_t i = 0;
+  for (auto _ : state) {
+    const int c = cells[i++ % cells.size()];
+    const int x = c % m.grid().width, y = c / m.grid().width;
+    for (int b = 0; b < kNumBeams; ++b) {
+      const auto offs = m.rays().offsets(b);
+      const auto dist = m.rays().distances_m(b);
+      float r = 3.5f;
+      for (size_t k = 0; k < offs.size(); ++k) {
+        if (!m.grid().is_free(x + offs[k].x, y + offs[k].y)) {
+          r = dist[k];
+          break;
+        }
+      }
+      scan[static_cast<size_t>(b)] = r;
+    }
+    benchmark::DoNotOptimize(scan);
+  }
+}
+BENCHMARK(BM_LaserCastUncached);
+
+void BM_ZoneEncoding(benchmark::State& state) {
+  auto maps = reference_map();
+  const auto scan = maps[0]->static_scan(maps[0]->reachable_cells()[100]);
+  const ZoneEncoder enc(config::ZoneConfig{});
+  for (auto _ : state) benchmark::DoNotOptimize(enc.encode(scan));
+}
+BENCHMARK(BM_ZoneEncoding);
+
+void BM_TrajectoryPush(benchmark::State& state) {
+  const auto method = static_cast<config::TrajectoryMethod>(state.range(0));
+  Trajectory t(50, method);
+  t.reset({0, 0});
+  Rng rng(1);
+  float x = 0;
+  for (auto _ : state) {
+    t.push({x += 0.2f, 0.0f}, rng);
+    benchmark::DoNotOptimize(t.values().data());
+  }
+  state.SetLabel(config::TrajectoryMethod_Name(method));
+}
+BENCHMARK(BM_TrajectoryPush)->Arg(config::DROP_RANDOM)->Arg(config::FIFO)->Arg(config::MERGE_LAST);
+
+// State assembly of robot 0 with N robots (zones, own trajectory, the others merged).
+void BM_StateAssembly(benchmark::State& state) {
+  const int robots = static_cast<int>(state.range(0));
+  config::ExplorationConfig c;
+  ExplorationModule m(c, robots, 0);
+  LaserScan scan;
+  scan.fill(3.5f);
+  m.reset(scan, {}, 1);
+  std::vector<float> other(100);
+  Rng rng(1);
+  for (auto& v : other) v = static_cast<float>(rng.uniform01() * 8);
+  for (int j = 1; j < robots; ++j) m.receive(j, other);
+  for (auto _ : state) benchmark::DoNotOptimize(m.state().data());
+}
+BENCHMARK(BM_StateAssembly)->Arg(1)->Arg(2)->Arg(8);
+
+// Actor forward: 108 or 208 inputs, 64-64 hidden, 4 outputs; batch 1 (forward_one) or 512.
+void BM_PolicyForward(benchmark::State& state) {
+  const int inputs = static_cast<int>(state.range(0)), batch = static_cast<int>(state.range(1));
+  Mlp<float> actor({inputs, 64, 64, 4});
+  Rng rng(1);
+  actor.init_orthogonal(rng, std::sqrt(2.0), 0.01);
+  Eigen::MatrixXf x = Eigen::MatrixXf::Random(inputs, batch);
+  Mlp<float>::Cache cache;
+  Mlp<float>::Workspace ws;
+  std::vector<float> out(4);
+  for (auto _ : state) {
+    if (batch == 1) {
+      actor.forward_one({x.data(), static_cast<size_t>(inputs)}, out, ws);
+      benchmark::DoNotOptimize(out.data());
+    } else {
+      benchmark::DoNotOptimize(actor.forward(x, cache).data());
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * batch);
+}
+BENCHMARK(BM_PolicyForward)->Args({108, 1})->Args({208, 1})->Args({108, 512})->Args({208, 512});
+
+// One PPO update of a 512-transition rollout: 4 epochs x 4 minibatches of 128, actor and critic.
+void BM_PpoUpdate(benchmark::State& state) {
+  const int inputs = static_cast<int>(state.range(0));
+  config::PpoConfig cfg;
+  PpoLearner learner(inputs, cfg, 1);
+  Rollout ro;
+  ro.resize(inputs, 512);
+  ro.states = Eigen::MatrixXf::Random(inputs, 512);
+  Rng rng(2);
+  for (int i = 0; i < 512; ++i) {
+    ro.actions[static_cast<size_t>(i)] = static_cast<int>(rng.uniform_int(4));
+    ro.logprobs(i) = -1.386f;
+    ro.values(i) = 0.0f;
+    ro.advantages(i) = static_cast<float>(rng.normal());
+    ro.returns(i) = static_cast<float>(rng.normal());
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(learner.update(ro, 2.5e-4, rng).policy_loss);
+  state.SetItemsProcessed(state.iterations() * 512);
+}
+BENCHMARK(BM_PpoUpdate)->Arg(108)->Arg(208)->Unit(benchmark::kMillisecond);
+
+// End to end: in-process PPO training on the reference map (rollouts and updates), env steps.
+void BM_TrainReference(benchmark::State& state) {
+  auto file = value_or_throw(load_experiment(source("deploy/experiments/reference.pbtxt")));
+  file.config.clear_robot();
+  TrainOptions opt;
+  opt.progress = false;
+  opt.total_steps = 128 * 4 * 40;
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    Trainer t(file, reference_map(), opt);
+    benchmark::DoNotOptimize(t.run().is_ok());
+    steps += t.env_steps();
+  }
+  state.counters["env_steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_TrainReference)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+}  // namespace
+}  // namespace mapless
+
+BENCHMARK_MAIN();
