@@ -53,7 +53,9 @@ four() {  # four MAP-LABEL ROBOTS CONFIG MAP-ARG NOTE-POLICY NOTE-RANDOM
     row "$t | 1 | frontier (Yamauchi)" "" --config "$X/reference.pbtxt" --map "$MAPS/seed/$t.txt" --baseline frontier
   done
   row "reference, trained on reference + symmetries, egocentric | 1 | mapless, greedy" "" --config "$X/reference_general.pbtxt" --greedy
-  four "reference (r 2 m)" 2 "$X/reference_2robots.pbtxt" "" "0.89, 10.95 m" ""
+  four "reference (r 2 m), robot 0 fixed one-robot policy" 2 "$X/reference_2robots.pbtxt" "" "0.89, 10.95 m" ""
+  row "reference (r 2 m), both robots learning | 2 | mapless, greedy" "" --config "$X/reference_2robots_both.pbtxt" --greedy
+  row "reference (r 2 m), both robots learning | 2 | mapless, sampling" "" --config "$X/reference_2robots_both.pbtxt"
   four "dungeon/test, trained on dungeon/train" 1 "$X/dungeon.pbtxt" "$MAPS/dungeon/test" "none" ""
 } > "$out.tmp"
 mv "$out.tmp" "$out"
