@@ -92,3 +92,12 @@ find_package(benchmark REQUIRED)
 add_executable(mapless_core_bench bench/core_bench.cpp)
 target_link_libraries(mapless_core_bench PRIVATE mapless_trainer benchmark::benchmark mapless_warnings)
 target_compile_definitions(mapless_core_bench PRIVATE MAPLESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME dds.eight_agents_parity
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/parity_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} 3
+          ${PROJECT_SOURCE_DIR}/tests/data/eight_robots.pbtxt)
+set_tests_properties(dds.eight_agents_parity PROPERTIES LABELS dds TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "parity: 3 episodes identical")
+add_test(NAME dds.agent_killed_and_restarted
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/agent_fault_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(dds.agent_killed_and_restarted PROPERTIES LABELS dds TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "faults: simulator survived the killed agent")

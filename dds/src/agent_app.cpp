@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <thread>
 
 #include "mapless/agent/comm_module.hpp"
 #include "mapless/agent/exploration_module.hpp"
@@ -47,6 +48,7 @@ struct AgentApp::Impl {
     std::uint64_t served_tick = 0;
     Clock::time_point exchange_deadline;
     std::vector<bool> will_arrive;  // per other robot, decided once per tick
+    std::vector<bool> silent;       // per other robot: missed the last exchange, not waited for
     // Trajectories received from the others, by (episode, tick), per robot.
     std::vector<std::map<std::pair<std::uint32_t, std::uint64_t>, std::vector<float>>> inbox;
   };
@@ -59,7 +61,7 @@ struct AgentApp::Impl {
   fdds::DataReader* trajectory_reader;
   fdds::DataReader* summary_reader;
   fdds::DataWriter* trajectory_writer;
-  fdds::DataWriter* action_writer;
+  fdds::DataWriter* action_writer = nullptr;
   int robots;
   std::vector<Env> envs;
   Mlp<float> actor;
@@ -89,6 +91,7 @@ struct AgentApp::Impl {
     for (int i = 0; i < options.envs; ++i) {
       envs.push_back(Env{ExplorationModule(e.config.exploration(), robots, k, rc.listen()), CommModule(e.config.comm(), e.config.seed(), robots, k)});
       envs.back().will_arrive.assign(static_cast<size_t>(robots), false);
+      envs.back().silent.assign(static_cast<size_t>(robots), false);
       envs.back().inbox.resize(static_cast<size_t>(robots));
     }
     std::string path = options.policy;
@@ -109,7 +112,24 @@ struct AgentApp::Impl {
     summary_reader = participant.reader(participant.topic<gen::EpisodeSummaryPubSubType>(topic_name(TopicKind::kSummary)),
                                         reader_qos(TopicKind::kSummary));
     trajectory_writer = participant.writer(traj_topic, writer_qos(TopicKind::kTrajectory));
-    action_writer = participant.writer(participant.topic<gen::ActionPubSubType>(topic_name(TopicKind::kAction)), writer_qos(TopicKind::kAction));
+    // The action writer comes last, in run(): the simulator starts ticking once every agent's
+    // action writer is matched, and by then every agent must hear every other (see run()).
+  }
+
+  // Waits until this agent's trajectory reader and writer are matched with every other agent.
+  void wait_for_team(const std::atomic<bool>& stop) {
+    const auto until = Clock::now() + std::chrono::milliseconds(options.startup_timeout_ms);
+    while (!stop.load() && Clock::now() < until) {
+      fdds::SubscriptionMatchedStatus heard;
+      fdds::PublicationMatchedStatus heard_by;
+      trajectory_reader->get_subscription_matched_status(heard);
+      trajectory_writer->get_publication_matched_status(heard_by);
+      // Our own reader matches our own writer too.
+      if (heard.current_count >= robots && heard_by.current_count >= robots) return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    std::fprintf(stderr, "mapless-agent %d: not every other agent was discovered within %d ms; starting anyway\n",
+                 options.robot_id, options.startup_timeout_ms);
   }
 
   bool mine(int env, int robot) const { return robot == options.robot_id && env < static_cast<int>(envs.size()); }
@@ -150,6 +170,7 @@ struct AgentApp::Impl {
       }
       if (t.robot_id() == options.robot_id) continue;  // our own
       Env& env = envs[t.env_id()];
+      env.silent[t.robot_id()] = false;  // it speaks again
       auto& box = env.inbox[t.robot_id()];
       box[{t.episode(), t.tick()}] = std::vector<float>(t.values_m().begin(), t.values_m().begin() + t.num_values());
       while (box.size() > 64) box.erase(box.begin());  // far behind: not needed any more
@@ -169,7 +190,10 @@ struct AgentApp::Impl {
     env.tick = env.scan.tick();
     const Pose pose{env.pose.x_m(), env.pose.y_m(), env.pose.theta_rad()};
     std::span<const float, kNumBeams> ranges(env.scan.ranges_m().data(), kNumBeams);
-    if (env.tick == 0) {
+    // Tick 0 starts an episode; an agent that joins (or rejoins) mid-episode starts its trajectory
+    // where it finds itself.
+    const bool joining = env.tick > 0 && (!env.served_any || env.served_episode != env.episode);
+    if (env.tick == 0 || joining) {
       env.module.reset(ranges, pose, hash_seed(env.scan.episode_seed(), static_cast<std::uint64_t>(options.robot_id)));
       env.comm.reset(env.episode);
       for (auto& box : env.inbox) {
@@ -204,7 +228,7 @@ struct AgentApp::Impl {
     const auto key = std::make_pair(env.episode, env.tick);
     bool complete = true;
     for (int j = 0; j < robots && complete; ++j) {
-      if (j == options.robot_id || !env.will_arrive[static_cast<size_t>(j)]) continue;
+      if (j == options.robot_id || !env.will_arrive[static_cast<size_t>(j)] || env.silent[static_cast<size_t>(j)]) continue;
       complete = env.inbox[static_cast<size_t>(j)].count(key) > 0;
     }
     if (!complete && Clock::now() < env.exchange_deadline) return false;
@@ -221,7 +245,10 @@ struct AgentApp::Impl {
       }
       if (!deliver) continue;
       if (it == box.end()) {
+        // Let through by the loss model but not there in time: the sender is down or late. It is
+        // not waited for again until it is heard from.
         ++stats.trajectories_missing;
+        env.silent[static_cast<size_t>(j)] = true;
         continue;
       }
       env.comm.accept(j, env.tick, it->second);
@@ -255,6 +282,13 @@ const AgentStats& AgentApp::stats() const { return impl_->stats; }
 
 Status AgentApp::run(const std::atomic<bool>& stop) {
   Impl& a = *impl_;
+  if (a.robots > 1) a.wait_for_team(stop);
+  try {
+    a.action_writer = a.participant.writer(a.participant.topic<gen::ActionPubSubType>(topic_name(TopicKind::kAction)),
+                                           writer_qos(TopicKind::kAction));
+  } catch (const BuildError& e) {
+    return Status::internal(e.what());
+  }
   while (!stop.load() && !a.finished) {
     a.drain();
     bool progressed = false;

@@ -181,20 +181,29 @@ Status SimApp::run(const std::atomic<bool>& stop) {
       std::fill(s.envs[e].actions.begin(), s.envs[e].actions.end(), mapless::Action::kStay);
       for (int r = 0; r < robots; ++r) needed += s.misses_in_a_row[e][static_cast<size_t>(r)] < s.options.dead_after_misses;
     }
-    const auto deadline = Clock::now() + std::chrono::milliseconds(s.options.deadline_ms);
+    // Live robots are waited for up to the deadline; robots that stopped answering only for a short
+    // grace, so that a restarted agent can catch up with the clock again.
+    const auto tick_start = Clock::now();
+    const auto deadline = tick_start + std::chrono::milliseconds(s.options.deadline_ms);
+    const auto grace = tick_start + std::chrono::milliseconds(std::min(s.options.deadline_ms, s.options.dead_grace_ms));
     int have = 0;
     while (!stop.load()) {
       have += s.take_actions(rejected_);
-      int live_missing = 0;
+      int live_missing = 0, dead_missing = 0;
       for (size_t e = 0; e < s.envs.size(); ++e) {
         for (int r = 0; r < robots; ++r) {
-          live_missing += !s.envs[e].got[static_cast<size_t>(r)] && s.misses_in_a_row[e][static_cast<size_t>(r)] < s.options.dead_after_misses;
+          if (s.envs[e].got[static_cast<size_t>(r)]) continue;
+          if (s.misses_in_a_row[e][static_cast<size_t>(r)] < s.options.dead_after_misses) {
+            ++live_missing;
+          } else {
+            ++dead_missing;
+          }
         }
       }
-      if (live_missing == 0) break;
       const auto now = Clock::now();
-      if (now >= deadline) break;
-      const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - now).count();
+      const auto until = live_missing > 0 ? deadline : grace;
+      if ((live_missing == 0 && dead_missing == 0) || now >= until) break;
+      const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(until - now).count();
       const auto wait_ns = std::min<long long>(left, 100'000'000LL);
       s.action_reader->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, static_cast<std::uint32_t>(wait_ns)));
     }

@@ -7,9 +7,9 @@ set -euo pipefail
 bin="$1"
 src="$2"
 episodes="${3:-4}"
+cfg="${4:-$src/tests/data/parity_2robots_loss25.pbtxt}"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-cfg="$src/tests/data/parity_2robots_loss25.pbtxt"
 "$bin/mapless" eval --config "$cfg" --episodes "$episodes" --records "$work/eval" > "$work/eval.txt"
 "$bin/mapless" launch --config "$cfg" --episodes "$episodes" --out "$work/launch" > "$work/launch.txt" 2> "$work/launch.err" || {
   echo "mapless launch failed:"; cat "$work/launch.err"; tail -n 20 "$work/launch/"*.log; exit 1; }

@@ -28,6 +28,8 @@ struct AgentOptions {
   std::uint64_t seed = 1;
   /// How long a tick waits for the other robots' trajectories that the loss model lets through.
   int exchange_timeout_ms = 1000;
+  /// How long the start waits for every other agent to be discovered, milliseconds.
+  int startup_timeout_ms = 30000;
   bool progress = false;
 };
 

@@ -26,8 +26,10 @@ struct SimOptions {
   std::int64_t episodes = 0;
   /// How long a tick waits for the actions of live robots, milliseconds.
   int deadline_ms = 2000;
-  /// A robot that misses this many deadlines in a row is no longer waited for, until it acts again.
+  /// A robot that misses this many deadlines in a row is waited for only dead_grace_ms per tick,
+  /// until it acts in time again.
   int dead_after_misses = 3;
+  int dead_grace_ms = 5;
   /// Before the first tick, wait up to this long for every robot's agent to be matched (its
   /// action writer and its scan reader), milliseconds; then start anyway.
   int startup_timeout_ms = 30000;
