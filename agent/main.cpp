@@ -9,9 +9,9 @@ int main(int argc, char** argv) {
   using namespace mapless;
   constexpr const char* kUsage =
       "usage: mapless-agent --config FILE --robot-id K [--domain D] [--profile udp_loopback|shm|FILE.xml:PROFILE]\n"
-      "                     [--seed S] [--envs N] [--policy CHECKPOINT] [--greedy] [--exchange-timeout-ms MS] [--verbose]\n";
+      "                     [--seed S] [--envs N] [--policy CHECKPOINT] [--greedy] [--train] [--exchange-timeout-ms MS] [--verbose]\n";
   auto args = Args::parse({argv + 1, argv + argc}, mapless::dds::with_process_options({{"robot-id", true}, {"envs", true}, {"policy", true},
-                                                                               {"greedy", false}, {"exchange-timeout-ms", true},
+                                                                               {"greedy", false}, {"exchange-timeout-ms", true}, {"train", false},
                                                                                {"verbose", false}}));
   if (!args.ok()) {
     std::cerr << "mapless-agent: " << args.status().message() << "\n" << kUsage;
@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   o.exchange_timeout_ms = static_cast<int>(*timeout);
   o.policy = args->get("policy").value_or("");
   o.greedy = args->has("greedy");
+  o.train = args->has("train");
   o.progress = args->has("verbose");
   try {
     mapless::dds::AgentApp app(common->experiment, o);

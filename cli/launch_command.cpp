@@ -31,7 +31,8 @@ extern "C" void on_launch_signal(int) { g_stop.store(true); }
 
 constexpr const char* kUsage =
     "usage: mapless launch --config FILE [--episodes N] [--out DIR] [--domain D] [--profile P] [--seed S]\n"
-    "                      [--greedy] [--policy ROBOT=CHECKPOINT]... [--deadline-ms MS] [--png OUT]\n";
+    "                      [--greedy] [--policy ROBOT=CHECKPOINT]... [--deadline-ms MS] [--png OUT]\n"
+    "                      [--train [--envs N] [--steps N]]\n";
 
 struct Child {
   std::string name;
@@ -91,7 +92,8 @@ int launch_command(const std::vector<std::string>& argv) {
     }
   }
   auto args = Args::parse(rest, {{"config", true}, {"episodes", true}, {"out", true}, {"domain", true}, {"profile", true},
-                                 {"seed", true}, {"greedy", false}, {"deadline-ms", true}, {"png", true}});
+                                 {"seed", true}, {"greedy", false}, {"deadline-ms", true}, {"png", true},
+                                 {"train", false}, {"envs", true}, {"steps", true}});
   if (!args.ok() || !args->has("config")) {
     std::cerr << "mapless launch: " << (args.ok() ? "--config FILE is required" : args.status().message()) << "\n" << kUsage;
     return 2;
@@ -101,7 +103,13 @@ int launch_command(const std::vector<std::string>& argv) {
     std::cerr << "mapless launch: " << experiment.status().message() << "\n";
     return 1;
   }
+  const bool train = args->has("train");
   const auto episodes = args->get_int("episodes", 10, 1, 1000000000);
+  const auto envs = args->get_int("envs", train ? experiment->config.ppo().num_envs() : 1, 1, 1024);
+  if (!envs.ok()) {
+    std::cerr << "mapless launch: " << envs.status().message() << "\n";
+    return 2;
+  }
   const auto domain = args->get_int("domain", 1 + static_cast<long>(::getpid()) % 200, 0, 232);
   if (!episodes.ok() || !domain.ok()) {
     std::cerr << "mapless launch: " << (episodes.ok() ? domain : episodes).status().message() << "\n";
@@ -150,15 +158,25 @@ int launch_command(const std::vector<std::string>& argv) {
   };
   bool ok = true;
   for (int r = 0; r < robots && ok; ++r) {
-    std::vector<std::string> cmd = {(bin / "mapless-agent").string(), "--robot-id", std::to_string(r), "--verbose"};
+    std::vector<std::string> cmd = {(bin / "mapless-agent").string(), "--robot-id", std::to_string(r), "--verbose", "--envs",
+                                    std::to_string(*envs)};
     cmd.insert(cmd.end(), common.begin(), common.end());
+    if (train && robot_config(experiment->config, r).learn()) cmd.push_back("--train");
     if (policy_of.count(r)) cmd.insert(cmd.end(), {"--policy", policy_of[r]});
     if (args->has("greedy")) cmd.push_back("--greedy");
     ok = start("agent" + std::to_string(r), cmd);
   }
+  if (ok && train) {
+    std::vector<std::string> cmd = {(bin / "mapless-trainer").string(), "--envs", std::to_string(*envs), "--out", out.string()};
+    cmd.insert(cmd.end(), common.begin(), common.end());
+    if (const auto st = args->get("steps")) cmd.insert(cmd.end(), {"--steps", *st});
+    ok = start("trainer", cmd);
+  }
   if (ok) {
-    std::vector<std::string> cmd = {(bin / "mapless-sim").string(), "--episodes", std::to_string(*episodes), "--records",
-                                    (out / "records").string()};
+    // Training runs until the trainer is done; evaluation for a number of episodes.
+    std::vector<std::string> cmd = {(bin / "mapless-sim").string(), "--envs", std::to_string(*envs), "--episodes",
+                                    train ? "0" : std::to_string(*episodes), "--records", (out / "records").string()};
+    if (train) cmd = {(bin / "mapless-sim").string(), "--envs", std::to_string(*envs), "--episodes", "0", "--quiet"};
     cmd.insert(cmd.end(), common.begin(), common.end());
     if (const auto d = args->get("deadline-ms")) cmd.insert(cmd.end(), {"--deadline-ms", *d});
     ok = start("sim", cmd);
@@ -183,19 +201,20 @@ int launch_command(const std::vector<std::string>& argv) {
                        (out / (c.name + ".log")).string().c_str());
           failed = true;
         }
-        if (c.name == "sim") sim_done_at = std::chrono::steady_clock::now();
+        if (c.name == (train ? "trainer" : "sim")) sim_done_at = std::chrono::steady_clock::now();
       } else {
         ++running;
       }
     }
     if (running == 0) break;
-    const int shown = count_episodes(sim_log);
-    if (shown != last_shown) {
+    const int shown = train ? 0 : count_episodes(sim_log);
+    if (!train && shown != last_shown) {
       std::fprintf(stderr, "mapless launch: %d/%lld episodes\n", shown, static_cast<long long>(*episodes));
       last_shown = shown;
     }
     // Stop everything on a signal, on a failure, or when the agents outlive the simulator.
-    const bool linger = sim_done_at && std::chrono::steady_clock::now() - *sim_done_at > std::chrono::seconds(10);
+    // Training ends with the trainer: the simulator and the agents are then stopped at once.
+    const bool linger = sim_done_at && std::chrono::steady_clock::now() - *sim_done_at > std::chrono::seconds(train ? 0 : 10);
     if (g_stop.load() || failed || linger) {
       for (auto& c : children) {
         if (c.running) ::kill(c.pid, SIGTERM);
@@ -215,6 +234,17 @@ int launch_command(const std::vector<std::string>& argv) {
       break;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  if (train) {
+    // The trainer's summary: steps and the first and last returns of each learning robot.
+    std::ifstream tin(out / "trainer.log");
+    std::string tline;
+    while (std::getline(tin, tline)) {
+      if (tline.find("env steps;") != std::string::npos || tline.find("mean return") != std::string::npos) std::printf("%s\n", tline.c_str());
+    }
+    if (g_stop.load()) return 130;
+    if (!failed) std::printf("checkpoints and metrics in %s\n", out.string().c_str());
+    return failed ? 1 : 0;
   }
   // The simulator's log ends with one line per episode; show them.
   std::ifstream in(sim_log);

@@ -27,6 +27,7 @@ add_library(mapless_dds STATIC
   src/process.cpp
   src/qos.cpp
   src/sim_app.cpp
+  src/trainer_app.cpp
 )
 target_include_directories(mapless_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(mapless_dds PRIVATE MAPLESS_DEFAULT_PROFILE_DIR="${PROJECT_SOURCE_DIR}/deploy/profiles")
@@ -37,3 +38,5 @@ add_executable(mapless-sim ${PROJECT_SOURCE_DIR}/simulator/main.cpp)
 target_link_libraries(mapless-sim PRIVATE mapless_dds mapless_warnings)
 add_executable(mapless-agent ${PROJECT_SOURCE_DIR}/agent/main.cpp)
 target_link_libraries(mapless-agent PRIVATE mapless_dds mapless_warnings)
+add_executable(mapless-trainer ${PROJECT_SOURCE_DIR}/trainer/main.cpp)
+target_link_libraries(mapless-trainer PRIVATE mapless_dds mapless_warnings)

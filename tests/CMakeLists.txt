@@ -101,3 +101,7 @@ add_test(NAME dds.agent_killed_and_restarted
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/agent_fault_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(dds.agent_killed_and_restarted PROPERTIES LABELS dds TIMEOUT 300
   PASS_REGULAR_EXPRESSION "faults: simulator survived the killed agent")
+add_test(NAME dds.distributed_training_return_rises
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/train_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(dds.distributed_training_return_rises PROPERTIES LABELS dds TIMEOUT 600
+  PASS_REGULAR_EXPRESSION "distributed training: both robots' returns rose")

@@ -14,3 +14,5 @@ target_include_directories(mapless_trainer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/in
 target_link_libraries(mapless_trainer
   PUBLIC mapless_simulator mapless_agent
   PRIVATE mapless_warnings PNG::PNG)
+
+# trainer/main.cpp (mapless-trainer) is built in dds/CMakeLists.txt, after the DDS shell.

@@ -51,6 +51,15 @@ struct AgentApp::Impl {
     std::vector<bool> silent;       // per other robot: missed the last exchange, not waited for
     // Trajectories received from the others, by (episode, tick), per robot.
     std::vector<std::map<std::pair<std::uint32_t, std::uint64_t>, std::vector<float>>> inbox;
+    // Training: the transitions of the current rollout, and whether the last one still waits for
+    // its feedback (reward and done arrive with the next tick).
+    gen::Rollout rollout;
+    bool awaiting_feedback = false;
+    std::uint32_t feedback_episode = 0;
+    std::uint64_t feedback_tick = 0;
+    std::uint64_t rollouts_sent = 0;
+    bool state_ready = false;
+    std::vector<float> state_cache;
   };
 
   ExperimentFile experiment;
@@ -62,6 +71,14 @@ struct AgentApp::Impl {
   fdds::DataReader* summary_reader;
   fdds::DataWriter* trajectory_writer;
   fdds::DataWriter* action_writer = nullptr;
+  fdds::DataReader* feedback_reader = nullptr;
+  fdds::DataReader* policy_reader = nullptr;
+  fdds::DataWriter* rollout_writer = nullptr;
+  // Training: the version of the actor in use (-1 before the trainer's first), and the version the
+  // agent waits for after sending a rollout.
+  long policy_version = -1;
+  long waiting_for_version = -1;
+  int rollout_steps = 0;
   int robots;
   std::vector<Env> envs;
   Mlp<float> actor;
@@ -95,14 +112,24 @@ struct AgentApp::Impl {
       envs.back().inbox.resize(static_cast<size_t>(robots));
     }
     std::string path = options.policy;
-    if (path.empty()) {
+    if (path.empty() && options.train) {
+      // Training: the trainer's weights arrive as policy updates; start from a network of the right shape.
+      std::vector<int> sizes{envs[0].module.state_size()};
+      config::PpoConfig ppo = e.config.ppo();
+      for (int h : ppo.network().hidden_size() ? std::vector<int>(ppo.network().hidden().begin(), ppo.network().hidden().end())
+                                             : std::vector<int>{64, 64}) {
+        sizes.push_back(h);
+      }
+      sizes.push_back(kNumActions);
+      actor = Mlp<float>(sizes);
+    } else if (path.empty()) {
       if (rc.policy().empty()) {
         throw BuildError("robot " + std::to_string(k) + " has no policy: set robot[" + std::to_string(k) +
                          "].policy in the experiment or pass --policy CHECKPOINT");
       }
       path = (std::filesystem::path(e.path).parent_path() / rc.policy()).lexically_normal().string();
     }
-    actor = value_or_throw(load_actor(path, envs[0].module.state_size()));
+    if (!path.empty()) actor = value_or_throw(load_actor(path, envs[0].module.state_size()));
     rng.reseed(hash_seed(options.seed, 0x706f6c69ULL, static_cast<std::uint64_t>(k)));
 
     scan_reader = participant.reader(participant.topic<gen::LaserScanPubSubType>(topic_name(TopicKind::kScan)), reader_qos(TopicKind::kScan));
@@ -112,6 +139,16 @@ struct AgentApp::Impl {
     summary_reader = participant.reader(participant.topic<gen::EpisodeSummaryPubSubType>(topic_name(TopicKind::kSummary)),
                                         reader_qos(TopicKind::kSummary));
     trajectory_writer = participant.writer(traj_topic, writer_qos(TopicKind::kTrajectory));
+    if (options.train) {
+      feedback_reader = participant.reader(participant.topic<gen::StepFeedbackPubSubType>(topic_name(TopicKind::kFeedback)),
+                                           reader_qos(TopicKind::kFeedback));
+      policy_reader = participant.reader(participant.topic<gen::PolicyUpdatePubSubType>(topic_name(TopicKind::kPolicy)),
+                                         reader_qos(TopicKind::kPolicy));
+      rollout_writer = participant.writer(participant.topic<gen::RolloutPubSubType>(topic_name(TopicKind::kRollout)),
+                                          writer_qos(TopicKind::kRollout));
+      rollout_steps = e.config.ppo().rollout_steps();
+      waiting_for_version = 0;  // the trainer's initial weights
+    }
     // The action writer comes last, in run(): the simulator starts ticking once every agent's
     // action writer is matched, and by then every agent must hear every other (see run()).
   }
@@ -179,6 +216,54 @@ struct AgentApp::Impl {
     while (summary_reader->take_next_sample(&summary, &info) == kOk) {
       if (info.valid_data && summary.last()) finished = true;
     }
+    if (!options.train) return;
+    gen::StepFeedback fb;
+    while (feedback_reader->take_next_sample(&fb, &info) == kOk) {
+      if (!info.valid_data || !mine(fb.env_id(), fb.robot_id())) continue;
+      if (!std::isfinite(fb.reward())) {
+        ++stats.rejected_samples;
+        continue;
+      }
+      Env& env = envs[fb.env_id()];
+      if (!env.awaiting_feedback || fb.episode() != env.feedback_episode || fb.tick() != env.feedback_tick + 1) continue;
+      env.rollout.rewards().push_back(fb.reward());
+      // 2 marks a cut by the step limit or the path budget: the trainer bootstraps it.
+      env.rollout.dones().push_back(fb.truncated() ? 2 : fb.done() ? 1 : 0);
+      env.awaiting_feedback = false;
+    }
+    gen::PolicyUpdate update;
+    while (policy_reader->take_next_sample(&update, &info) == kOk) {
+      if (!info.valid_data || update.robot_id() != options.robot_id) continue;
+      if (static_cast<long>(update.version()) <= policy_version) continue;
+      const std::vector<int> sizes(update.sizes().begin(), update.sizes().end());
+      if (sizes != actor.sizes() || static_cast<int>(update.params().size()) != actor.num_params() ||
+          !all_finite(update.params().data(), update.params().size())) {
+        ++stats.rejected_samples;  // another robot's shape, or corrupt
+        continue;
+      }
+      std::copy(update.params().begin(), update.params().end(), actor.params().data());
+      policy_version = static_cast<long>(update.version());
+    }
+  }
+
+  // Sends the env's rollout (the state now is the one after its last transition).
+  void send_rollout(Env& env, int env_id, std::span<const float> next_state) {
+    auto& ro = env.rollout;
+    ro.env_id(static_cast<std::uint16_t>(env_id));
+    ro.robot_id(static_cast<std::uint16_t>(options.robot_id));
+    ro.seq(env.rollouts_sent++);
+    ro.policy_version(static_cast<std::uint32_t>(std::max(0L, policy_version)));
+    ro.state_size(static_cast<std::uint16_t>(next_state.size()));
+    ro.steps(static_cast<std::uint32_t>(ro.actions().size()));
+    ro.next_state().assign(next_state.begin(), next_state.end());
+    rollout_writer->write(&ro);
+    ro.states().clear();
+    ro.actions().clear();
+    ro.masks().clear();
+    ro.logprobs().clear();
+    ro.rewards().clear();
+    ro.dones().clear();
+    waiting_for_version = policy_version + 1;
   }
 
   // Starts serving a tick whose scan and pose are both in.
@@ -225,6 +310,14 @@ struct AgentApp::Impl {
   // Finishes a tick when every expected trajectory is in (or time is up): state, policy, action.
   bool finish_tick(Env& env, int env_id) {
     if (!env.awaiting) return false;
+    // Training: a state computed while the trainer was making a new policy acts once it is in.
+    if (env.state_ready) {
+      if (policy_version < waiting_for_version) return false;
+      env.state_ready = false;
+      return act(env, env_id, env.state_cache);
+    }
+    // Training: the last transition's feedback comes before the next decision.
+    if (options.train && env.awaiting_feedback) return false;
     const auto key = std::make_pair(env.episode, env.tick);
     bool complete = true;
     for (int j = 0; j < robots && complete; ++j) {
@@ -255,9 +348,34 @@ struct AgentApp::Impl {
     }
     env.comm.release(env.tick, env.module);
     const auto state = env.module.state();
+    if (options.train && static_cast<int>(env.rollout.actions().size()) == rollout_steps) send_rollout(env, env_id, state);
+    if (options.train && policy_version < waiting_for_version) {
+      env.state_cache.assign(state.begin(), state.end());
+      env.state_ready = true;  // still awaiting: act once the policy is in
+      return true;
+    }
+    return act(env, env_id, state);
+  }
+
+  // Runs the policy on `state` and publishes the action; in training, records the transition.
+  bool act(Env& env, int env_id, std::span<const float> state) {
     actor.forward_one(state, logits, ws);
-    mask_logits<float>(logits, env.module.action_mask());
+    const std::uint8_t mask = env.module.action_mask();
+    mask_logits<float>(logits, mask);
     const int a = options.greedy ? argmax<float>(logits) : sample_categorical<float>(logits, rng);
+    if (options.train) {
+      float m = logits[0];
+      for (float v : logits) m = std::max(m, v);
+      double z = 0;
+      for (float v : logits) z += std::exp(static_cast<double>(v - m));
+      env.rollout.states().insert(env.rollout.states().end(), state.begin(), state.end());
+      env.rollout.actions().push_back(static_cast<std::uint8_t>(a));
+      env.rollout.masks().push_back(mask);
+      env.rollout.logprobs().push_back(static_cast<float>(logits[static_cast<size_t>(a)] - m - std::log(z)));
+      env.awaiting_feedback = true;
+      env.feedback_episode = env.episode;
+      env.feedback_tick = env.tick;
+    }
     action_msg.env_id(static_cast<std::uint16_t>(env_id));
     action_msg.robot_id(static_cast<std::uint16_t>(options.robot_id));
     action_msg.episode(env.episode);

@@ -41,27 +41,8 @@ Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<c
   }
   for (int r = 0; r < robots; ++r) {
     const auto rc = robot_config(cfg, r);
-    auto learner = std::make_unique<PpoLearner>(envs_[0].state_size(r), cfg.ppo(), hash_seed(seed_, 0x696e6974ULL, static_cast<std::uint64_t>(r)));
-    // A learning robot starts from --init or robot[r].init; a fixed one runs --init or robot[r].policy.
-    std::string init;
-    if (const auto it = options_.init.find(r); it != options_.init.end()) {
-      init = it->second;
-    } else if (rc.learn() && !rc.init().empty()) {
-      init = resolve(rc.init(), experiment_.path);
-    } else if (!rc.learn() && !rc.policy().empty()) {
-      init = resolve(rc.policy(), experiment_.path);
-    }
-    if (!rc.learn() && init.empty()) {
-      throw BuildError("robot " + std::to_string(r) + " does not learn but has no policy (robot[" + std::to_string(r) +
-                       "].policy or --init " + std::to_string(r) + "=CHECKPOINT)");
-    }
-    if (!init.empty()) {
-      auto ckpt = load_checkpoint(init);
-      if (!ckpt.ok()) throw BuildError("robot " + std::to_string(r) + ": " + ckpt.status().message());
-      // Fine-tuning keeps the networks; a fresh optimiser starts with the new run.
-      throw_if_error(restore_network_widening(ckpt->actor(), init + ": actor", learner->actor()));
-      throw_if_error(restore_network_widening(ckpt->critic(), init + ": critic", learner->critic()));
-    }
+    const auto it = options_.init.find(r);
+    auto learner = build_learner(experiment_, r, envs_[0].state_size(r), seed_, it == options_.init.end() ? "" : it->second);
     learns_.push_back(rc.learn());
     learners_.push_back(std::move(learner));
   }
@@ -74,6 +55,28 @@ Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<c
     fs::create_directories(options_.out_dir, ec);
     if (ec) throw BuildError("--out " + options_.out_dir + ": " + ec.message());
   }
+}
+
+std::unique_ptr<PpoLearner> build_learner(const ExperimentFile& experiment, int robot, int state_size, std::uint64_t seed,
+                                          const std::string& init_override) {
+  const auto rc = robot_config(experiment.config, robot);
+  auto learner = std::make_unique<PpoLearner>(state_size, experiment.config.ppo(), hash_seed(seed, 0x696e6974ULL, static_cast<std::uint64_t>(robot)));
+  // A learning robot starts from the override or robot[r].init; a fixed one runs the override or robot[r].policy.
+  std::string init = init_override;
+  if (init.empty() && rc.learn() && !rc.init().empty()) init = resolve(rc.init(), experiment.path);
+  if (init.empty() && !rc.learn() && !rc.policy().empty()) init = resolve(rc.policy(), experiment.path);
+  if (!rc.learn() && init.empty()) {
+    throw BuildError("robot " + std::to_string(robot) + " does not learn but has no policy (robot[" + std::to_string(robot) +
+                     "].policy or --init " + std::to_string(robot) + "=CHECKPOINT)");
+  }
+  if (!init.empty()) {
+    auto ckpt = load_checkpoint(init);
+    if (!ckpt.ok()) throw BuildError("robot " + std::to_string(robot) + ": " + ckpt.status().message());
+    // Fine-tuning keeps the networks; a fresh optimiser starts with the new run.
+    throw_if_error(restore_network_widening(ckpt->actor(), init + ": actor", learner->actor()));
+    throw_if_error(restore_network_widening(ckpt->critic(), init + ": critic", learner->critic()));
+  }
+  return learner;
 }
 
 double Trainer::recent_exploration_rate(int n) const {

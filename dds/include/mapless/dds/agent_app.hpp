@@ -24,6 +24,9 @@ struct AgentOptions {
   /// Checkpoint of the policy; "" takes robot[robot_id].policy of the experiment.
   std::string policy;
   bool greedy = false;
+  /// Training: send a rollout every ppo.rollout_steps decisions per environment, act with the
+  /// weights the trainer publishes (waiting for each new version after a rollout).
+  bool train = false;
   /// Seed of the policy's sampling stream (the experiment's seed by default).
   std::uint64_t seed = 1;
   /// How long a tick waits for the other robots' trajectories that the loss model lets through.

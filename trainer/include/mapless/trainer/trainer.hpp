@@ -41,6 +41,11 @@ struct EpisodeLog {
   bool collided = false;
 };
 
+/// The learner of robot `robot`: fresh (seeded from `seed`) or started from `init_override`,
+/// robot[r].init (learning robots) or robot[r].policy (fixed robots); throws BuildError.
+std::unique_ptr<PpoLearner> build_learner(const ExperimentFile& experiment, int robot, int state_size, std::uint64_t seed,
+                                          const std::string& init_override);
+
 /// Trains every learning robot's network with PPO in one process.
 class Trainer {
  public:

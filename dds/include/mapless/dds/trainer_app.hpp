@@ -1,0 +1,56 @@
+#pragma once
+// mapless-trainer: collects every learning robot's rollouts over DDS, runs the PPO update of that
+// robot's network (the same PpoLearner as in-process training), publishes the new weights, and
+// writes checkpoints and metrics like `mapless train`.
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mapless/common/config.hpp"
+#include "mapless/dds/participant.hpp"
+
+namespace mapless::dds {
+
+/// How a trainer process runs.
+struct TrainerOptions {
+  int domain_id = 0;
+  Profile profile;
+  /// Environments the simulator hosts: one rollout per environment and robot makes an update.
+  int envs = 1;
+  /// Overrides train.total_steps (environment steps over all environments).
+  std::optional<std::int64_t> total_steps;
+  /// Folder for checkpoints and metrics; "" writes none.
+  std::string out_dir;
+  std::uint64_t seed = 1;
+  bool progress = true;
+};
+
+/// The trainer process around PpoLearner.
+class TrainerApp {
+ public:
+  /// Builds the learners (from scratch or robot[r].init) and the DDS entities; throws BuildError.
+  TrainerApp(const ExperimentFile& experiment, TrainerOptions options);
+  ~TrainerApp();
+
+  /// Updates until total steps or `stop`; writes the checkpoints at the end.
+  Status run(const std::atomic<bool>& stop);
+
+  std::int64_t env_steps() const;
+  /// Mean return of the last `n` finished episodes of robot `robot` (0 if none).
+  double recent_return(int robot, int n) const;
+  /// Mean return of the first `n` finished episodes of robot `robot` (0 if none).
+  double first_return(int robot, int n) const;
+  /// Robots that learn.
+  std::vector<int> learning_robots() const;
+  std::uint64_t rejected_samples() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mapless::dds

@@ -1,0 +1,283 @@
+#include "mapless/dds/trainer_app.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "mapless/agent/exploration_module.hpp"
+#include "mapless/dds/qos.hpp"
+#include "mapless/trainer/checkpoint.hpp"
+#include "mapless/trainer/tensorboard.hpp"
+#include "mapless/trainer/trainer.hpp"
+#include "mapless_ddsPubSubTypes.h"
+
+namespace mapless::dds {
+namespace {
+
+namespace gen = mapless::msg;
+namespace fs = std::filesystem;
+constexpr auto kOk = eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+
+bool finite(const std::vector<float>& v) {
+  for (float x : v) {
+    if (!std::isfinite(x)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+struct TrainerApp::Impl {
+  struct Robot {
+    std::unique_ptr<PpoLearner> learner;
+    int state_size = 0;
+    std::uint64_t round = 0;                 // rollouts per env consumed so far
+    std::map<int, gen::Rollout> pending;     // env -> rollout of the current round
+    std::vector<double> episode_return;      // per env, running
+    std::vector<double> finished_returns;
+  };
+
+  ExperimentFile experiment;
+  TrainerOptions options;
+  Participant participant;
+  fdds::DataWriter* policy_writer;
+  fdds::DataReader* rollout_reader;
+  std::map<int, Robot> robots;  // learning robots only
+  std::int64_t total_steps;
+  std::int64_t env_steps = 0;
+  std::int64_t updates = 0;
+  std::uint64_t rejected = 0;
+  Rng rng;
+
+  Impl(const ExperimentFile& e, TrainerOptions o)
+      : experiment(e), options(std::move(o)), participant(options.domain_id, options.profile, "mapless-trainer") {
+    const auto& cfg = e.config;
+    total_steps = options.total_steps.value_or(cfg.train().total_steps());
+    rng.reseed(hash_seed(options.seed, 0x7472616eULL));
+    const int n = cfg.world().num_robots();
+    for (int r = 0; r < n; ++r) {
+      const auto rc = robot_config(cfg, r);
+      if (!rc.learn()) continue;
+      Robot robot;
+      robot.state_size = state_size(cfg.exploration().trajectory_points(), others_points(cfg.exploration()), rc.listen() ? n : 1);
+      robot.learner = build_learner(e, r, robot.state_size, options.seed, "");
+      robot.episode_return.assign(static_cast<size_t>(options.envs), 0.0);
+      robots.emplace(r, std::move(robot));
+    }
+    if (robots.empty()) throw BuildError(e.path + ": no robot learns (every robot[r].learn is false)");
+    policy_writer = participant.writer(participant.topic<gen::PolicyUpdatePubSubType>(topic_name(TopicKind::kPolicy)),
+                                       writer_qos(TopicKind::kPolicy));
+    rollout_reader = participant.reader(participant.topic<gen::RolloutPubSubType>(topic_name(TopicKind::kRollout)),
+                                        reader_qos(TopicKind::kRollout));
+    if (!options.out_dir.empty()) {
+      std::error_code ec;
+      fs::create_directories(options.out_dir, ec);
+      if (ec) throw BuildError("--out " + options.out_dir + ": " + ec.message());
+    }
+  }
+
+  bool publish(int r, std::uint32_t version) {
+    const auto& actor = robots.at(r).learner->actor();
+    gen::PolicyUpdate u;
+    u.robot_id(static_cast<std::uint16_t>(r));
+    u.version(version);
+    u.sizes().assign(actor.sizes().begin(), actor.sizes().end());
+    u.params().assign(actor.params().data(), actor.params().data() + actor.num_params());
+    return policy_writer->write(&u);
+  }
+
+  // Checks a rollout against the experiment; false drops it.
+  bool valid(const gen::Rollout& ro) const {
+    const auto it = robots.find(ro.robot_id());
+    if (it == robots.end() || ro.env_id() >= options.envs) return false;
+    const size_t steps = ro.steps(), size = it->second.state_size;
+    return ro.state_size() == size && steps == static_cast<size_t>(experiment.config.ppo().rollout_steps()) &&
+           ro.states().size() == steps * size && ro.actions().size() == steps && ro.masks().size() == steps &&
+           ro.logprobs().size() == steps && ro.rewards().size() == steps && ro.dones().size() == steps &&
+           ro.next_state().size() == size && finite(ro.states()) && finite(ro.logprobs()) && finite(ro.rewards()) &&
+           finite(ro.next_state());
+  }
+
+  Status update(int r, Robot& robot, std::ofstream& updates_csv, TensorBoardWriter* tb) {
+    const auto& ppo = experiment.config.ppo();
+    const int envs = options.envs, steps = ppo.rollout_steps(), size = robot.state_size;
+    const int batch = envs * steps;
+    Rollout ro;
+    ro.resize(size, batch);
+    std::vector<float> rewards(static_cast<size_t>(batch));
+    std::vector<std::uint8_t> dones(static_cast<size_t>(batch));
+    Eigen::MatrixXf next(size, envs);
+    for (int e = 0; e < envs; ++e) {
+      const gen::Rollout& in = robot.pending.at(e);
+      for (int t = 0; t < steps; ++t) {
+        const int i = t * envs + e;  // step-major, as compute_gae expects
+        ro.states.col(i) = Eigen::Map<const Eigen::VectorXf>(in.states().data() + static_cast<size_t>(t) * size, size);
+        ro.actions[static_cast<size_t>(i)] = in.actions()[static_cast<size_t>(t)] % kNumActions;
+        ro.masks[static_cast<size_t>(i)] = in.masks()[static_cast<size_t>(t)];
+        ro.logprobs(i) = in.logprobs()[static_cast<size_t>(t)];
+        rewards[static_cast<size_t>(i)] = in.rewards()[static_cast<size_t>(t)];
+        dones[static_cast<size_t>(i)] = in.dones()[static_cast<size_t>(t)];
+        auto& ret = robot.episode_return[static_cast<size_t>(e)];
+        ret += rewards[static_cast<size_t>(i)];  // before any bootstrap: the return as earned
+        if (dones[static_cast<size_t>(i)]) {
+          robot.finished_returns.push_back(ret);
+          ret = 0.0;
+        }
+      }
+      next.col(e) = Eigen::Map<const Eigen::VectorXf>(in.next_state().data(), size);
+    }
+    // Values of the critic that was current while these transitions were taken.
+    Mlp<float>::Cache cache;
+    ro.values = robot.learner->critic().forward(ro.states, cache).row(0).transpose();
+    // A time limit is not a terminal state. The state where the cut happened never reached the
+    // agent (the simulator starts the next episode instead), so the bootstrap uses the value of the
+    // last state before it, one step earlier.
+    for (int i = 0; i < batch; ++i) {
+      if (dones[static_cast<size_t>(i)] == 2) {
+        rewards[static_cast<size_t>(i)] += static_cast<float>(ppo.gamma()) * ro.values(i);
+        dones[static_cast<size_t>(i)] = 1;
+      }
+    }
+    const Eigen::MatrixXf last = robot.learner->critic().forward(next, cache);
+    compute_gae(steps, envs, rewards, {ro.values.data(), static_cast<size_t>(batch)}, dones, {last.data(), static_cast<size_t>(envs)},
+                ppo.gamma(), ppo.gae_lambda(), {ro.advantages.data(), static_cast<size_t>(batch)},
+                {ro.returns.data(), static_cast<size_t>(batch)});
+    const std::int64_t total_updates = std::max<std::int64_t>(1, total_steps / batch);
+    const double lr = ppo.anneal_lr() ? (1.0 - static_cast<double>(robot.round) / static_cast<double>(total_updates)) * ppo.learning_rate()
+                                      : ppo.learning_rate();
+    const PpoStats st = robot.learner->update(ro, lr, rng);
+    robot.pending.clear();
+    ++robot.round;
+    if (!publish(r, static_cast<std::uint32_t>(robot.round))) return Status::internal("mapless-trainer: DDS write failed");
+    if (updates_csv.is_open()) {
+      updates_csv << robot.round << "," << env_steps << "," << r << "," << st.learning_rate << "," << st.policy_loss << ","
+                  << st.value_loss << "," << st.entropy << "," << st.approx_kl << "," << st.clip_fraction << "," << st.grad_norm << "\n";
+    }
+    if (tb) {
+      const std::string p = "robot" + std::to_string(r) + "/";
+      for (const auto& [tag, v] : {std::pair{"policy_loss", st.policy_loss}, {"value_loss", st.value_loss}, {"entropy", st.entropy},
+                                   {"approx_kl", st.approx_kl}, {"clip_fraction", st.clip_fraction}, {"learning_rate", st.learning_rate}}) {
+        if (auto s = tb->add_scalar(p + tag, v, env_steps); !s.is_ok()) return s;
+      }
+      if (!robot.finished_returns.empty()) {
+        if (auto s = tb->add_scalar(p + "episodic_return", robot.finished_returns.back(), env_steps); !s.is_ok()) return s;
+      }
+      if (auto s = tb->flush(); !s.is_ok()) return s;
+    }
+    return Status::ok();
+  }
+
+  Status checkpoints() {
+    if (options.out_dir.empty()) return Status::ok();
+    for (const auto& [r, robot] : robots) {
+      const auto ckpt = make_checkpoint(*robot.learner, r, experiment.config, env_steps, static_cast<std::int64_t>(robot.round));
+      if (auto s = save_checkpoint(ckpt, (fs::path(options.out_dir) / ("robot" + std::to_string(r) + ".ckpt")).string()); !s.is_ok()) return s;
+    }
+    return Status::ok();
+  }
+};
+
+TrainerApp::TrainerApp(const ExperimentFile& experiment, TrainerOptions options)
+    : impl_(std::make_unique<Impl>(experiment, std::move(options))) {}
+
+TrainerApp::~TrainerApp() = default;
+
+std::int64_t TrainerApp::env_steps() const { return impl_->env_steps; }
+std::uint64_t TrainerApp::rejected_samples() const { return impl_->rejected; }
+
+double TrainerApp::recent_return(int robot, int n) const {
+  const auto it = impl_->robots.find(robot);
+  if (it == impl_->robots.end() || it->second.finished_returns.empty()) return 0.0;
+  const auto& v = it->second.finished_returns;
+  const int k = std::min<int>(n, static_cast<int>(v.size()));
+  double s = 0;
+  for (int i = 0; i < k; ++i) s += v[v.size() - 1 - static_cast<size_t>(i)];
+  return s / k;
+}
+
+double TrainerApp::first_return(int robot, int n) const {
+  const auto it = impl_->robots.find(robot);
+  if (it == impl_->robots.end() || it->second.finished_returns.empty()) return 0.0;
+  const auto& v = it->second.finished_returns;
+  const int k = std::min<int>(n, static_cast<int>(v.size()));
+  double s = 0;
+  for (int i = 0; i < k; ++i) s += v[static_cast<size_t>(i)];
+  return s / k;
+}
+
+std::vector<int> TrainerApp::learning_robots() const {
+  std::vector<int> out;
+  for (const auto& [r, robot] : impl_->robots) out.push_back(r);
+  return out;
+}
+
+Status TrainerApp::run(const std::atomic<bool>& stop) {
+  Impl& t = *impl_;
+  const int batch = t.options.envs * t.experiment.config.ppo().rollout_steps();
+  const std::int64_t total_updates = std::max<std::int64_t>(1, t.total_steps / batch);
+  std::ofstream updates_csv;
+  std::unique_ptr<TensorBoardWriter> tb;
+  if (!t.options.out_dir.empty()) {
+    updates_csv.open(fs::path(t.options.out_dir) / "updates.csv");
+    if (!updates_csv) return Status::io_error(t.options.out_dir + ": cannot write updates.csv");
+    updates_csv << "update,env_steps,robot,learning_rate,policy_loss,value_loss,entropy,approx_kl,clip_fraction,grad_norm\n";
+    try {
+      tb = std::make_unique<TensorBoardWriter>(t.options.out_dir);
+    } catch (const BuildError& e) {
+      return Status::io_error(e.what());
+    }
+  }
+  for (const auto& [r, robot] : t.robots) {
+    if (!t.publish(r, 0)) return Status::internal("mapless-trainer: DDS write failed");
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  auto last_print = t0;
+  std::int64_t done_updates = 0;
+  gen::Rollout ro;
+  fdds::SampleInfo info;
+  while (!stop.load() && done_updates < total_updates) {
+    bool got = false;
+    while (t.rollout_reader->take_next_sample(&ro, &info) == kOk) {
+      if (!info.valid_data) continue;
+      got = true;
+      if (!t.valid(ro)) {
+        if (t.rejected++ == 0) std::fprintf(stderr, "mapless-trainer: dropped a malformed rollout (robot %u, env %u)\n", ro.robot_id(), ro.env_id());
+        continue;
+      }
+      auto& robot = t.robots.at(ro.robot_id());
+      if (ro.seq() != robot.round) {
+        ++t.rejected;  // a rollout of another round: the agents wait for each update, so this is stale
+        continue;
+      }
+      robot.pending[ro.env_id()] = ro;
+    }
+    bool all_ready = true;
+    for (auto& [r, robot] : t.robots) all_ready = all_ready && static_cast<int>(robot.pending.size()) == t.options.envs;
+    if (all_ready) {
+      t.env_steps += batch;
+      for (auto& [r, robot] : t.robots) {
+        if (auto s = t.update(r, robot, updates_csv, tb.get()); !s.is_ok()) return s;
+      }
+      ++done_updates;
+      if (done_updates % t.experiment.config.train().checkpoint_every_updates() == 0) {
+        if (auto s = t.checkpoints(); !s.is_ok()) return s;
+      }
+      const auto now = std::chrono::steady_clock::now();
+      if (t.options.progress && (std::chrono::duration<double>(now - last_print).count() > 5.0 || done_updates == total_updates)) {
+        last_print = now;
+        const double sps = static_cast<double>(t.env_steps) / std::chrono::duration<double>(now - t0).count();
+        std::fprintf(stderr, "mapless-trainer: update %lld/%lld, %lld env steps, %.0f steps/s, recent return of robot %d: %.1f\n",
+                     static_cast<long long>(done_updates), static_cast<long long>(total_updates), static_cast<long long>(t.env_steps), sps,
+                     t.robots.begin()->first, recent_return(t.robots.begin()->first, 20));
+      }
+      continue;
+    }
+    if (!got) t.rollout_reader->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, 100'000'000));
+  }
+  return t.checkpoints();
+}
+
+}  // namespace mapless::dds
