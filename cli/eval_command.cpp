@@ -26,38 +26,13 @@ int fail(const std::string& message, int code) {
   return code;
 }
 
-// Splits repeated `--policy R=PATH` out of argv.
-bool take_policies(const std::vector<std::string>& argv, std::vector<std::string>& rest, std::map<int, std::string>& out,
-                   std::string& error) {
-  for (size_t i = 0; i < argv.size(); ++i) {
-    if (argv[i] != "--policy") {
-      rest.push_back(argv[i]);
-      continue;
-    }
-    if (i + 1 >= argv.size()) {
-      error = "option '--policy' needs a value ROBOT=CHECKPOINT";
-      return false;
-    }
-    const std::string v = argv[++i];
-    const auto eq = v.find('=');
-    char* end = nullptr;
-    const long robot = eq == std::string::npos ? -1 : std::strtol(v.substr(0, eq).c_str(), &end, 10);
-    if (eq == std::string::npos || eq == 0 || *end != '\0' || robot < 0 || eq + 1 == v.size()) {
-      error = "--policy '" + v + "': expected ROBOT=CHECKPOINT with ROBOT a robot index";
-      return false;
-    }
-    out[static_cast<int>(robot)] = v.substr(eq + 1);
-  }
-  return true;
-}
-
 }  // namespace
 
 int eval_command(const std::vector<std::string>& argv, bool random_walk) {
   std::vector<std::string> rest;
-  std::map<int, std::string> policies;
-  std::string error;
-  if (!take_policies(argv, rest, policies, error)) return fail(error, 2);
+  auto taken = take_robot_paths(argv, "--policy", rest);
+  if (!taken.ok()) return fail(taken.status().message(), 2);
+  const std::map<int, std::string> policies = taken.value();
   auto args = Args::parse(rest, {{"config", true}, {"map", true}, {"episodes", true}, {"seed", true}, {"json", true},
                                  {"baseline", true}, {"greedy", false}, {"verbose", false},
                                  {"row", true}, {"note", true}, {"records", true}, {"png", true}});

@@ -83,13 +83,11 @@ std::string describe(int status) {
 }  // namespace
 
 int launch_command(const std::vector<std::string>& argv) {
-  std::vector<std::string> rest, policies;
-  for (size_t i = 0; i < argv.size(); ++i) {
-    if (argv[i] == "--policy" && i + 1 < argv.size()) {
-      policies.push_back(argv[++i]);
-    } else {
-      rest.push_back(argv[i]);
-    }
+  std::vector<std::string> rest;
+  auto policies = take_robot_paths(argv, "--policy", rest);
+  if (!policies.ok()) {
+    std::cerr << "mapless launch: " << policies.status().message() << "\n" << kUsage;
+    return 2;
   }
   auto args = Args::parse(rest, {{"config", true}, {"episodes", true}, {"out", true}, {"domain", true}, {"profile", true},
                                  {"seed", true}, {"greedy", false}, {"deadline-ms", true}, {"png", true},
@@ -116,16 +114,12 @@ int launch_command(const std::vector<std::string>& argv) {
     return 2;
   }
   const int robots = experiment->config.world().num_robots();
-  std::map<int, std::string> policy_of;
-  for (const auto& p : policies) {
-    const auto eq = p.find('=');
-    char* end = nullptr;
-    const long r = eq == std::string::npos ? -1 : std::strtol(p.substr(0, eq).c_str(), &end, 10);
-    if (eq == std::string::npos || eq == 0 || *end != '\0' || r < 0 || r >= robots) {
-      std::cerr << "mapless launch: --policy '" << p << "': expected ROBOT=CHECKPOINT with ROBOT in [0, " << robots << ")\n";
+  std::map<int, std::string> policy_of = policies.value();
+  for (const auto& [r, path] : policy_of) {
+    if (r >= robots) {
+      std::cerr << "mapless launch: --policy " << r << "=" << path << ": robot index outside [0, " << robots << ")\n";
       return 2;
     }
-    policy_of[static_cast<int>(r)] = p.substr(eq + 1);
   }
   const std::string name = experiment->config.name().empty() ? "run" : experiment->config.name();
   const fs::path out = args->get("out").value_or("runs/" + name + "-launch");

@@ -23,25 +23,10 @@ constexpr const char* kUsage =
 int train_command(const std::vector<std::string>& argv) {
   // --init may repeat: collect its values before the generic parser sees the rest.
   std::vector<std::string> rest;
-  std::map<int, std::string> init;
-  for (size_t i = 0; i < argv.size(); ++i) {
-    if (argv[i] != "--init") {
-      rest.push_back(argv[i]);
-      continue;
-    }
-    if (i + 1 >= argv.size()) {
-      std::cerr << "mapless train: option '--init' needs a value ROBOT=CHECKPOINT\n" << kUsage;
-      return 2;
-    }
-    const std::string v = argv[++i];
-    const auto eq = v.find('=');
-    char* end = nullptr;
-    const long robot = eq == std::string::npos ? -1 : std::strtol(v.substr(0, eq).c_str(), &end, 10);
-    if (eq == std::string::npos || eq == 0 || *end != '\0' || robot < 0 || eq + 1 == v.size()) {
-      std::cerr << "mapless train: --init '" << v << "': expected ROBOT=CHECKPOINT with ROBOT a robot index\n";
-      return 2;
-    }
-    init[static_cast<int>(robot)] = v.substr(eq + 1);
+  auto init = take_robot_paths(argv, "--init", rest);
+  if (!init.ok()) {
+    std::cerr << "mapless train: " << init.status().message() << "\n" << kUsage;
+    return 2;
   }
   auto args = Args::parse(rest, {{"config", true}, {"out", true}, {"steps", true}, {"seed", true}});
   if (!args.ok()) {
@@ -58,7 +43,7 @@ int train_command(const std::vector<std::string>& argv) {
     return 1;
   }
   TrainOptions options;
-  options.init = init;
+  options.init = init.value();
   options.out_dir = args->get("out").value_or("runs/" + (experiment->config.name().empty() ? std::string("train") : experiment->config.name()));
   if (args->has("steps")) {
     const auto steps = args->get_int("steps", 0, 1, 1000000000000LL);

@@ -5,6 +5,28 @@
 
 namespace mapless {
 
+Result<std::map<int, std::string>> take_robot_paths(const std::vector<std::string>& argv, const std::string& flag,
+                                                    std::vector<std::string>& rest) {
+  std::map<int, std::string> out;
+  rest.clear();
+  for (size_t i = 0; i < argv.size(); ++i) {
+    if (argv[i] != flag) {
+      rest.push_back(argv[i]);
+      continue;
+    }
+    if (i + 1 >= argv.size()) return Status::invalid_argument("option '" + flag + "' needs a value ROBOT=CHECKPOINT");
+    const std::string v = argv[++i];
+    const auto eq = v.find('=');
+    char* end = nullptr;
+    const long robot = eq == std::string::npos ? -1 : std::strtol(v.substr(0, eq).c_str(), &end, 10);
+    if (eq == std::string::npos || eq == 0 || *end != '\0' || robot < 0 || robot > 1023 || eq + 1 == v.size()) {
+      return Status::invalid_argument(flag + " '" + v + "': expected ROBOT=CHECKPOINT with ROBOT a robot index");
+    }
+    out[static_cast<int>(robot)] = v.substr(eq + 1);
+  }
+  return out;
+}
+
 Result<Args> Args::parse(const std::vector<std::string>& argv, const std::map<std::string, bool>& options) {
   Args args;
   for (size_t i = 0; i < argv.size(); ++i) {

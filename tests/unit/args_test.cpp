@@ -37,3 +37,24 @@ TEST(Args, IntegerOutOfRangeOrMalformedNamesTheOption) {
 
 }  // namespace
 }  // namespace mapless
+
+namespace mapless {
+namespace {
+
+TEST(Args, RobotPathsAreTakenOutAndMalformedOnesNamed) {
+  std::vector<std::string> rest;
+  auto p = take_robot_paths({"--config", "x", "--init", "1=a.ckpt", "--init", "0=b.ckpt"}, "--init", rest);
+  ASSERT_TRUE(p.ok()) << p.status().message();
+  EXPECT_EQ(p->at(0), "b.ckpt");
+  EXPECT_EQ(p->at(1), "a.ckpt");
+  EXPECT_EQ(rest, (std::vector<std::string>{"--config", "x"}));
+  for (const char* bad : {"x=a", "=a", "1=", "1", "-1=a"}) {
+    auto q = take_robot_paths({"--init", bad}, "--init", rest);
+    ASSERT_FALSE(q.ok()) << bad;
+    EXPECT_NE(q.status().message().find("expected ROBOT=CHECKPOINT"), std::string::npos) << q.status().message();
+  }
+  EXPECT_FALSE(take_robot_paths({"--init"}, "--init", rest).ok());
+}
+
+}  // namespace
+}  // namespace mapless

@@ -11,6 +11,11 @@
 
 namespace mapless {
 
+/// Takes every `flag ROBOT=PATH` pair out of `argv` (the flag may repeat), leaving the rest in
+/// `rest`. Errors name the flag and the malformed value.
+Result<std::map<int, std::string>> take_robot_paths(const std::vector<std::string>& argv, const std::string& flag,
+                                                    std::vector<std::string>& rest);
+
 /// Options given as --name value (or --flag); positional words are refused.
 class Args {
  public:
