@@ -240,11 +240,17 @@ int launch_command(const std::vector<std::string>& argv) {
     if (!failed) std::printf("checkpoints and metrics in %s\n", out.string().c_str());
     return failed ? 1 : 0;
   }
-  // The simulator's log ends with one line per episode; show them.
+  // The simulator's log ends with one line per episode; show them, then the loss of each link.
   std::ifstream in(sim_log);
   std::string line;
   while (std::getline(in, line)) {
     if (line.rfind("mapless-sim: episode ", 0) == 0) std::printf("%s\n", line.c_str() + 13);
+  }
+  for (int r = 0; r < robots; ++r) {
+    std::ifstream alog(out / ("agent" + std::to_string(r) + ".log"));
+    while (std::getline(alog, line)) {
+      if (line.find(": link ") != std::string::npos) std::printf("%s\n", line.c_str());
+    }
   }
   if (g_stop.load()) {
     std::fprintf(stderr, "mapless launch: stopped by a signal\n");

@@ -84,6 +84,12 @@ struct AgentApp::Impl {
   Mlp<float> actor;
   Mlp<float>::Workspace ws;
   std::vector<float> logits = std::vector<float>(kNumActions);
+  // Per sender: the trajectory sequence numbers seen over DDS (first, last, how many arrived).
+  struct LinkSeen {
+    bool any = false;
+    std::uint64_t first = 0, last = 0, arrived = 0;
+  };
+  std::vector<LinkSeen> seen;
   Rng rng;
   AgentStats stats;
   bool finished = false;
@@ -105,6 +111,7 @@ struct AgentApp::Impl {
                        ": the DDS trajectory message holds at most " + std::to_string(gen::kMaxTrajectoryValues / 2) + " points");
     }
     const auto rc = robot_config(e.config, k);
+    seen.resize(static_cast<size_t>(robots));
     for (int i = 0; i < options.envs; ++i) {
       envs.push_back(Env{ExplorationModule(e.config.exploration(), robots, k, rc.listen()), CommModule(e.config.comm(), e.config.seed(), robots, k)});
       envs.back().will_arrive.assign(static_cast<size_t>(robots), false);
@@ -206,6 +213,12 @@ struct AgentApp::Impl {
         continue;
       }
       if (t.robot_id() == options.robot_id) continue;  // our own
+      auto& link = seen[t.robot_id()];
+      if (!link.any) link.first = t.seq();
+      link.any = true;
+      link.first = std::min(link.first, t.seq());
+      link.last = std::max(link.last, t.seq());
+      ++link.arrived;
       Env& env = envs[t.env_id()];
       env.silent[t.robot_id()] = false;  // it speaks again
       auto& box = env.inbox[t.robot_id()];
@@ -424,6 +437,25 @@ Status AgentApp::run(const std::atomic<bool>& stop) {
     (awaiting ? a.trajectory_reader : pose_pending ? a.pose_reader : a.scan_reader)->wait_for_unread_message(wait);
   }
   if (a.options.progress) {
+    // Loss per incoming link: over DDS from the sender's sequence numbers, and after the
+    // communication module's loss model from its decisions.
+    for (int j = 0; j < a.robots; ++j) {
+      if (j == a.options.robot_id) continue;
+      const auto& l = a.seen[static_cast<size_t>(j)];
+      const std::uint64_t sent = l.any ? l.last - l.first + 1 : 0;
+      std::uint64_t decided = 0, delivered = 0;
+      for (const auto& env : a.envs) {
+        decided += env.comm.loss().decided(j, a.options.robot_id);
+        delivered += env.comm.loss().delivered_count(j, a.options.robot_id);
+      }
+      std::fprintf(stderr,
+                   "mapless-agent %d: link %d->%d: %llu sent, %llu arrived over DDS (%.2f %% lost), loss model let %llu of %llu "
+                   "through (%.2f %% lost)\n",
+                   a.options.robot_id, j, a.options.robot_id, static_cast<unsigned long long>(sent),
+                   static_cast<unsigned long long>(l.arrived), sent ? 100.0 * (1.0 - static_cast<double>(l.arrived) / static_cast<double>(sent)) : 0.0,
+                   static_cast<unsigned long long>(delivered), static_cast<unsigned long long>(decided),
+                   decided ? 100.0 * (1.0 - static_cast<double>(delivered) / static_cast<double>(decided)) : 0.0);
+    }
     std::fprintf(stderr, "mapless-agent %d: %llu decisions, %llu rejected samples, %llu trajectories missing\n", a.options.robot_id,
                  static_cast<unsigned long long>(a.stats.decisions), static_cast<unsigned long long>(a.stats.rejected_samples),
                  static_cast<unsigned long long>(a.stats.trajectories_missing));

@@ -57,6 +57,9 @@ fdds::DataWriterQos writer_qos(TopicKind kind) {
 fdds::DataReaderQos reader_qos(TopicKind kind) {
   fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
   apply(q, kind);
+  // A reader busy elsewhere must not lose a trajectory to the sender's next one: the writer keeps
+  // one, the reader a few per sender.
+  if (kind == TopicKind::kTrajectory) q.history().depth = 16;
   return q;
 }
 

@@ -15,7 +15,8 @@ const char* topic_name(TopicKind kind);
 /// Writer and reader QoS of each kind:
 /// - scans, poses, feedback, actions: reliable, volatile, keep-last 8 per key (the lockstep must not
 ///   lose a tick, and a late reader gains nothing from old ticks);
-/// - trajectories: best-effort, keep-last 1 (a lost one is not resent: that is the experiment);
+/// - trajectories: best-effort, writer keep-last 1 (a lost one is not resent: that is the
+///   experiment), reader keep-last 16 per sender (an unread one is not overwritten by the next);
 /// - rollouts: reliable, keep-all (no update may be lost);
 /// - policy updates: reliable, transient-local, keep-last 1 (a late or restarted agent gets the latest);
 /// - episode summaries: reliable, transient-local, keep-last 64.
