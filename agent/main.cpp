@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
   o.seed = common->seed;
   const auto robot = args->get_int("robot-id", 0, 0, 1023);
   const auto envs = args->get_int("envs", 1, 1, 1024);
-  const auto timeout = args->get_int("exchange-timeout-ms", 1000, 0, 600000);
+  const auto timeout = args->get_int("exchange-timeout-ms", common->experiment.config.comm().exchange_timeout_ms(), 0, 600000);
   for (const auto* r : {&robot, &envs, &timeout}) {
     if (!r->ok()) {
       std::cerr << "mapless-agent: " << r->status().message() << "\n";

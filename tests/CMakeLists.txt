@@ -106,6 +106,10 @@ add_test(NAME dds.distributed_training_return_rises
 set_tests_properties(dds.distributed_training_return_rises PROPERTIES LABELS dds TIMEOUT 600
   PASS_REGULAR_EXPRESSION "distributed training: both robots' returns rose")
 add_test(NAME dds.loss_measured_per_link
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/loss_measured_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/loss_measured_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} model 80)
 set_tests_properties(dds.loss_measured_per_link PROPERTIES LABELS dds TIMEOUT 600
-  PASS_REGULAR_EXPRESSION "loss per link: within 2 points")
+  PASS_REGULAR_EXPRESSION "loss per link \\(model\\): within 2 points")
+add_test(NAME dds.transport_loss_measured_per_link
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/loss_measured_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} transport 80)
+set_tests_properties(dds.transport_loss_measured_per_link PROPERTIES LABELS dds TIMEOUT 900
+  PASS_REGULAR_EXPRESSION "loss per link \\(transport\\): within 2 points")

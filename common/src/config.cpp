@@ -180,6 +180,8 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
   }
   c.check("comm.max_range_m", cm.max_range_m(), '[', 0, 1000, ']');
   c.check("comm.delay_ticks", cm.delay_ticks(), '[', 0, 1000, ']');
+  c.check("comm.transport_loss", cm.transport_loss(), '[', 0, 1, ']');
+  c.check("comm.exchange_timeout_ms", cm.exchange_timeout_ms(), '[', 0, 600000, ']');
   c.check("train.total_steps", static_cast<double>(e.train().total_steps()), '[', 1, 1e12, ']');
   c.check("train.checkpoint_every_updates", e.train().checkpoint_every_updates(), '[', 1, 1e9, ']');
   return c.status(source);

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <thread>
 
 #include "mapless/agent/comm_module.hpp"
@@ -29,6 +30,13 @@ bool all_finite(const float* v, size_t n) {
 }
 
 }  // namespace
+
+// The transport loss of the experiment for this agent, or none.
+std::optional<TransportLoss> transport_loss_of(const ExperimentFile& e, const AgentOptions& o) {
+  if (e.config.comm().transport_loss() <= 0.0) return std::nullopt;
+  if (o.profile.name == "mapless_shm") throw BuildError("comm.transport_loss needs a UDP profile, not shared memory");
+  return TransportLoss{e.config.comm().transport_loss(), hash_seed(e.config.seed(), 0x7472616e73ULL, static_cast<std::uint64_t>(o.robot_id))};
+}
 
 struct AgentApp::Impl {
   // One environment's view of this robot.
@@ -64,6 +72,7 @@ struct AgentApp::Impl {
 
   ExperimentFile experiment;
   AgentOptions options;
+  std::optional<TransportLoss> transport_loss;
   Participant participant;
   fdds::DataReader* scan_reader;
   fdds::DataReader* pose_reader;
@@ -99,7 +108,9 @@ struct AgentApp::Impl {
   Impl(const ExperimentFile& e, AgentOptions o)
       : experiment(e),
         options(std::move(o)),
-        participant(options.domain_id, options.profile, "mapless-agent-" + std::to_string(options.robot_id)),
+        transport_loss(transport_loss_of(e, options)),
+        participant(options.domain_id, options.profile, "mapless-agent-" + std::to_string(options.robot_id),
+                    transport_loss ? &*transport_loss : nullptr),
         robots(e.config.world().num_robots()) {
     const int k = options.robot_id;
     if (k < 0 || k >= robots) {
@@ -146,6 +157,7 @@ struct AgentApp::Impl {
     summary_reader = participant.reader(participant.topic<gen::EpisodeSummaryPubSubType>(topic_name(TopicKind::kSummary)),
                                         reader_qos(TopicKind::kSummary));
     trajectory_writer = participant.writer(traj_topic, writer_qos(TopicKind::kTrajectory));
+    participant.drop_data_of(trajectory_writer);  // a no-op without transport loss
     if (options.train) {
       feedback_reader = participant.reader(participant.topic<gen::StepFeedbackPubSubType>(topic_name(TopicKind::kFeedback)),
                                            reader_qos(TopicKind::kFeedback));
@@ -455,6 +467,11 @@ Status AgentApp::run(const std::atomic<bool>& stop) {
                    static_cast<unsigned long long>(l.arrived), sent ? 100.0 * (1.0 - static_cast<double>(l.arrived) / static_cast<double>(sent)) : 0.0,
                    static_cast<unsigned long long>(delivered), static_cast<unsigned long long>(decided),
                    decided ? 100.0 * (1.0 - static_cast<double>(delivered) / static_cast<double>(decided)) : 0.0);
+    }
+    if (a.experiment.config.comm().transport_loss() > 0.0) {
+      const auto d = a.participant.transport_dropped(), p = a.participant.transport_passed();
+      std::fprintf(stderr, "mapless-agent %d: transport dropped %llu of %llu outgoing trajectory datagrams (%.2f %%)\n", a.options.robot_id,
+                   static_cast<unsigned long long>(d), static_cast<unsigned long long>(d + p), d + p ? 100.0 * static_cast<double>(d) / static_cast<double>(d + p) : 0.0);
     }
     std::fprintf(stderr, "mapless-agent %d: %llu decisions, %llu rejected samples, %llu trajectories missing\n", a.options.robot_id,
                  static_cast<unsigned long long>(a.stats.decisions), static_cast<unsigned long long>(a.stats.rejected_samples),

@@ -1,8 +1,14 @@
 #include "mapless/dds/participant.hpp"
 
+#include "mapless/common/rng.hpp"
+
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
+#include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
+
+#include <array>
+#include <atomic>
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
@@ -41,7 +47,27 @@ Status disable_intraprocess_delivery() {
   return Status::ok();
 }
 
-Participant::Participant(int domain_id, const Profile& profile, const std::string& name) : domain_id_(domain_id) {
+struct Participant::LossState {
+  std::mutex mutex;
+  Rng rng;
+  double p = 0.0;
+  std::array<std::uint8_t, 4> entity{};
+  std::atomic<bool> armed{false};
+  std::atomic<std::uint64_t> dropped{0}, passed{0};
+};
+
+void Participant::drop_data_of(const fdds::DataWriter* writer) {
+  if (!loss_) return;
+  const auto& e = writer->guid().entityId;
+  for (size_t i = 0; i < 4; ++i) loss_->entity[i] = e.value[i];
+  loss_->armed.store(true);
+}
+
+std::uint64_t Participant::transport_dropped() const { return loss_ ? loss_->dropped.load() : 0; }
+std::uint64_t Participant::transport_passed() const { return loss_ ? loss_->passed.load() : 0; }
+
+Participant::Participant(int domain_id, const Profile& profile, const std::string& name, const TransportLoss* loss)
+    : domain_id_(domain_id) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   {
     // Loading the same file twice is harmless, but the factory is shared by every participant.
@@ -55,6 +81,31 @@ Participant::Participant(int domain_id, const Profile& profile, const std::strin
                        "participant profile '" + profile.name + "' in " + profile.file)
                      .with_context(name));
   qos.name(name);
+  if (loss) {
+    // The filter sees each DATA submessage about to be sent, positioned after its header:
+    // extraFlags (2), octetsToInlineQos (2), readerId (4), writerId (4).
+    loss_ = std::make_shared<LossState>();
+    loss_->p = loss->p;
+    loss_->rng.reseed(loss->seed);
+    auto test = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
+    test->interfaceWhiteList = {"127.0.0.1"};
+    test->maxInitialPeersRange = 40;
+    std::weak_ptr<LossState> weak = loss_;
+    test->drop_data_messages_filter_ = [weak](eprosima::fastrtps::rtps::CDRMessage_t& msg) {
+      auto st = weak.lock();
+      if (!st || !st->armed.load() || msg.pos + 12 > msg.length) return false;
+      for (size_t i = 0; i < 4; ++i) {
+        if (msg.buffer[msg.pos + 8 + i] != st->entity[i]) return false;
+      }
+      std::lock_guard<std::mutex> lock(st->mutex);
+      const bool drop = st->rng.bernoulli(st->p);
+      (drop ? st->dropped : st->passed).fetch_add(1);
+      return drop;
+    };
+    qos.transport().user_transports.clear();
+    qos.transport().user_transports.push_back(test);
+    qos.transport().use_builtin_transports = false;
+  }
   participant_ = value_or_throw(
       check(factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos), name + ": create_participant in domain " +
                                                                                             std::to_string(domain_id)));

@@ -12,6 +12,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include <map>
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -48,11 +49,25 @@ std::string default_profile_dir();
 /// transport (needed when loss is injected in the transport). Call before any participant exists.
 Status disable_intraprocess_delivery();
 
+/// Loss injected in the transport: the DATA submessages of one writer are dropped at random, per
+/// datagram (so per destination), with probability p, by Fast DDS's test UDP transport.
+struct TransportLoss {
+  double p = 0.0;
+  std::uint64_t seed = 1;
+};
+
 /// Owns one DomainParticipant and everything created in it; deletes them all when destroyed.
 class Participant {
  public:
-  /// Throws BuildError naming the domain, profile and the call that failed.
-  Participant(int domain_id, const Profile& profile, const std::string& name);
+  /// Throws BuildError naming the domain, profile and the call that failed. With `loss`, the
+  /// profile's UDP transport is replaced by the test UDP transport (same whitelist, loopback).
+  Participant(int domain_id, const Profile& profile, const std::string& name, const TransportLoss* loss = nullptr);
+
+  /// With a TransportLoss: from now on, drop the DATA of `writer` at random. Counts below.
+  void drop_data_of(const fdds::DataWriter* writer);
+  /// Datagrams of the armed writer dropped and let through so far.
+  std::uint64_t transport_dropped() const;
+  std::uint64_t transport_passed() const;
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
@@ -83,6 +98,8 @@ class Participant {
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, bool> registered_;
+  struct LossState;
+  std::shared_ptr<LossState> loss_;
 };
 
 }  // namespace mapless::dds
