@@ -113,3 +113,7 @@ add_test(NAME dds.transport_loss_measured_per_link
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/loss_measured_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} transport 80)
 set_tests_properties(dds.transport_loss_measured_per_link PROPERTIES LABELS dds TIMEOUT 900
   PASS_REGULAR_EXPRESSION "loss per link \\(transport\\): within 2 points")
+add_test(NAME dds.several_hosts_in_network_namespaces
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/netns_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(dds.several_hosts_in_network_namespaces PROPERTIES LABELS dds TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "several hosts: simulator and two agents|SKIPPED: cannot create network namespaces")
