@@ -117,3 +117,7 @@ add_test(NAME dds.several_hosts_in_network_namespaces
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/netns_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(dds.several_hosts_in_network_namespaces PROPERTIES LABELS dds TIMEOUT 300
   PASS_REGULAR_EXPRESSION "several hosts: simulator and two agents|SKIPPED: cannot create network namespaces")
+add_test(NAME dds.discovery_server_profile
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/discovery_server_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(dds.discovery_server_profile PROPERTIES LABELS dds TIMEOUT 300 RUN_SERIAL TRUE
+  PASS_REGULAR_EXPRESSION "discovery server: 3 episodes")
