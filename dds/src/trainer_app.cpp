@@ -248,8 +248,9 @@ Status TrainerApp::run(const std::atomic<bool>& stop) {
         continue;
       }
       auto& robot = t.robots.at(ro.robot_id());
-      if (ro.seq() != robot.round) {
-        ++t.rejected;  // a rollout of another round: the agents wait for each update, so this is stale
+      // A rollout belongs to the round of the policy that acted; one from an older policy is stale.
+      if (ro.policy_version() != robot.round) {
+        ++t.rejected;
         continue;
       }
       robot.pending[ro.env_id()] = ro;
