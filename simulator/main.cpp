@@ -1,5 +1,7 @@
 // mapless-sim: parse, load the experiment and its maps, build the simulator, run until done or a
 // signal, exit non-zero on failure.
+#include <algorithm>
+#include <cstdio>
 #include <iostream>
 
 #include "mapless/dds/process.hpp"
@@ -10,10 +12,10 @@ int main(int argc, char** argv) {
   constexpr const char* kUsage =
       "usage: mapless-sim --config FILE [--domain D] [--profile udp_loopback|shm|FILE.xml:PROFILE] [--seed S]\n"
       "                   [--envs N] [--episodes N] [--deadline-ms MS] [--startup-timeout-ms MS]\n"
-      "                   [--records DIR] [--quiet]\n";
+      "                   [--records DIR] [--ticks N] [--quiet]\n";
   auto args = Args::parse({argv + 1, argv + argc},
                           mapless::dds::with_process_options({{"envs", true}, {"episodes", true}, {"deadline-ms", true}, {"records", true}, {"quiet", false},
-                                                            {"startup-timeout-ms", true}}));
+                                                            {"startup-timeout-ms", true}, {"ticks", true}}));
   if (!args.ok()) {
     std::cerr << "mapless-sim: " << args.status().message() << "\n" << kUsage;
     return 2;
@@ -31,7 +33,8 @@ int main(int argc, char** argv) {
   const auto episodes = args->get_int("episodes", 0, 0, 1000000000);
   const auto deadline = args->get_int("deadline-ms", 2000, 1, 600000);
   const auto startup = args->get_int("startup-timeout-ms", 30000, 0, 3600000);
-  for (const auto* r : {&envs, &episodes, &deadline, &startup}) {
+  const auto ticks = args->get_int("ticks", 0, 0, 1000000000000LL);
+  for (const auto* r : {&envs, &episodes, &deadline, &startup, &ticks}) {
     if (!r->ok()) {
       std::cerr << "mapless-sim: " << r->status().message() << "\n";
       return 2;
@@ -41,6 +44,7 @@ int main(int argc, char** argv) {
   o.episodes = *episodes;
   o.deadline_ms = static_cast<int>(*deadline);
   o.startup_timeout_ms = static_cast<int>(*startup);
+  o.ticks = *ticks;
   o.records_dir = args->get("records").value_or("");
   o.progress = !args->has("quiet");
   try {
@@ -51,6 +55,15 @@ int main(int argc, char** argv) {
     if (auto s = app.run(stop); !s.is_ok()) {
       std::cerr << s.message() << "\n";
       return 1;
+    }
+    // Tick timing: what `mapless bench dds` reads.
+    std::vector<float> us = app.tick_us();
+    if (!us.empty()) {
+      double total = 0;
+      for (float v : us) total += v;
+      std::sort(us.begin(), us.end());
+      std::fprintf(stderr, "mapless-sim: %zu ticks, %.0f ticks/s, tick latency p50 %.1f us, p99 %.1f us\n", us.size(), 1e6 * us.size() / total,
+                   us[us.size() / 2], us[std::min(us.size() - 1, us.size() * 99 / 100)]);
     }
     return 0;
   } catch (const BuildError& e) {

@@ -443,8 +443,13 @@ Status AgentApp::run(const std::atomic<bool>& stop) {
     }
     if (progressed) continue;
     // Nothing to do until a sample comes: the trajectories while a tick is open, else a scan.
+    // Wait on the reader whose sample is behind: the pose when the scan is newer, else the scan.
     bool pose_pending = false;
-    for (const auto& env : a.envs) pose_pending = pose_pending || (env.has_scan && !env.awaiting && env.pose.tick() != env.scan.tick());
+    for (const auto& env : a.envs) {
+      const auto scan_at = std::make_pair(env.scan.episode(), env.scan.tick());
+      const auto pose_at = std::make_pair(env.pose.episode(), env.pose.tick());
+      pose_pending = pose_pending || (env.has_scan && !env.awaiting && (!env.has_pose || pose_at < scan_at));
+    }
     const eprosima::fastrtps::Duration_t wait(0, 20'000'000);
     (awaiting ? a.trajectory_reader : pose_pending ? a.pose_reader : a.scan_reader)->wait_for_unread_message(wait);
   }

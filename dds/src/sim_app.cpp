@@ -170,7 +170,8 @@ Status SimApp::run(const std::atomic<bool>& stop) {
   const auto t0 = Clock::now();
   auto last_print = t0;
   std::uint64_t ticks = 0;
-  while (!stop.load()) {
+  while (!stop.load() && (s.options.ticks == 0 || static_cast<std::int64_t>(ticks) < s.options.ticks)) {
+    const auto tick_t0 = Clock::now();
     for (int e = 0; e < static_cast<int>(s.envs.size()); ++e) {
       if (!s.publish_observations(e)) return Status::internal("mapless-sim: DDS write failed");
     }
@@ -221,6 +222,7 @@ Status SimApp::run(const std::atomic<bool>& stop) {
       record_step(env.record, env.world.last(), env.actions);
     }
     ++ticks;
+    tick_us_.push_back(static_cast<float>(std::chrono::duration<double, std::micro>(Clock::now() - tick_t0).count()));
     // Feedback of this step (and, below, the next episode's first observations).
     for (int e = 0; e < static_cast<int>(s.envs.size()); ++e) {
       auto& env = s.envs[static_cast<size_t>(e)];

@@ -24,6 +24,8 @@ struct SimOptions {
   int envs = 1;
   /// Stop after this many finished episodes over all environments; 0 = never.
   std::int64_t episodes = 0;
+  /// Stop after this many ticks; 0 = no limit.
+  std::int64_t ticks = 0;
   /// How long a tick waits for the actions of live robots, milliseconds.
   int deadline_ms = 2000;
   /// A robot that misses this many deadlines in a row is waited for only dead_grace_ms per tick,
@@ -67,12 +69,15 @@ class SimApp {
   const std::vector<SimEpisode>& finished() const { return finished_; }
   /// Samples dropped because they were malformed, out of range, or from another tick.
   std::uint64_t rejected_samples() const { return rejected_; }
+  /// Duration of every tick (publish observations, wait for actions, step), microseconds.
+  const std::vector<float>& tick_us() const { return tick_us_; }
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::vector<SimEpisode> finished_;
   std::uint64_t rejected_ = 0;
+  std::vector<float> tick_us_;
 };
 
 }  // namespace mapless::dds
