@@ -450,8 +450,24 @@ Status AgentApp::run(const std::atomic<bool>& stop) {
       const auto pose_at = std::make_pair(env.pose.episode(), env.pose.tick());
       pose_pending = pose_pending || (env.has_scan && !env.awaiting && (!env.has_pose || pose_at < scan_at));
     }
+    // In training, a tick may wait for its last transition's feedback or for the new policy.
+    bool feedback_pending = false, policy_pending = false;
+    for (const auto& env : a.envs) {
+      feedback_pending = feedback_pending || (env.awaiting && env.awaiting_feedback);
+      policy_pending = policy_pending || (env.awaiting && env.state_ready);
+    }
+    fdds::DataReader* reader = a.scan_reader;
+    if (a.options.train && policy_pending) {
+      reader = a.policy_reader;
+    } else if (a.options.train && feedback_pending) {
+      reader = a.feedback_reader;
+    } else if (awaiting) {
+      reader = a.trajectory_reader;
+    } else if (pose_pending) {
+      reader = a.pose_reader;
+    }
     const eprosima::fastrtps::Duration_t wait(0, 20'000'000);
-    (awaiting ? a.trajectory_reader : pose_pending ? a.pose_reader : a.scan_reader)->wait_for_unread_message(wait);
+    reader->wait_for_unread_message(wait);
   }
   if (a.options.progress) {
     // Loss per incoming link: over DDS from the sender's sequence numbers, and after the
