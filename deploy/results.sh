@@ -44,6 +44,8 @@ four() {  # four MAP-LABEL ROBOTS CONFIG MAP-ARG NOTE-POLICY NOTE-RANDOM
   "$M" optimum --config "$X/simple_maze.pbtxt" --row "simple_maze (r 0.2 m) | 1 | optimum (exact search)" --note "the best possible on our map"
   four "simple_room (r 0.8 m)" 1 "$X/simple_room.pbtxt" "" "0.98, 8.12 m" ""
   four "reference (r 2 m)" 1 "$X/reference.pbtxt" "" "0.94, 24.88 m" "0.36 at 60 m"
+  row "reference (r 2 m), collision moves masked | 1 | mapless, greedy" "" --config "$X/reference_masked.pbtxt" --greedy
+  row "reference (r 2 m), collision moves masked | 1 | mapless, sampling" "" --config "$X/reference_masked.pbtxt"
   for t in test1 test2; do
     note=$([ $t = test1 ] && echo "0.82, 30.4 m" || echo "0.81, 28.9 m")
     row "$t, trained on reference | 1 | mapless, greedy" "$note" --config "$X/reference.pbtxt" --map "$MAPS/seed/$t.txt" --greedy
