@@ -121,3 +121,7 @@ add_test(NAME dds.discovery_server_profile
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/discovery_server_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(dds.discovery_server_profile PROPERTIES LABELS dds TIMEOUT 300 RUN_SERIAL TRUE
   PASS_REGULAR_EXPRESSION "discovery server: 3 episodes")
+add_test(NAME dds.training_survives_a_killed_agent
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/train_fault_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(dds.training_survives_a_killed_agent PROPERTIES LABELS dds TIMEOUT 600
+  PASS_REGULAR_EXPRESSION "training faults: the restarted agent got the latest weights")

@@ -271,6 +271,18 @@ struct AgentApp::Impl {
     }
   }
 
+  // Forgets the last recorded transition, whose feedback will not come.
+  void drop_pending_transition(Env& env) {
+    auto& ro = env.rollout;
+    if (ro.actions().empty()) return;
+    ro.states().resize(ro.states().size() - static_cast<size_t>(env.module.state_size()));
+    ro.actions().pop_back();
+    ro.masks().pop_back();
+    ro.logprobs().pop_back();
+    env.awaiting_feedback = false;
+    ++stats.transitions_dropped;
+  }
+
   // Sends the env's rollout (the state now is the one after its last transition).
   void send_rollout(Env& env, int env_id, std::span<const float> next_state) {
     auto& ro = env.rollout;
@@ -341,8 +353,15 @@ struct AgentApp::Impl {
       env.state_ready = false;
       return act(env, env_id, env.state_cache);
     }
-    // Training: the last transition's feedback comes before the next decision.
-    if (options.train && env.awaiting_feedback) return false;
+    // Training: the last transition's feedback comes before the next decision. It is on its way
+    // if this is the tick right after it (or the first of the next episode); otherwise the
+    // simulator moved on without that action (a missed deadline) and the transition is dropped.
+    if (options.train && env.awaiting_feedback) {
+      const bool next = (env.episode == env.feedback_episode && env.tick == env.feedback_tick + 1) ||
+                        (env.episode == env.feedback_episode + 1 && env.tick == 0);
+      if (next) return false;
+      drop_pending_transition(env);
+    }
     const auto key = std::make_pair(env.episode, env.tick);
     bool complete = true;
     for (int j = 0; j < robots && complete; ++j) {
@@ -494,9 +513,13 @@ Status AgentApp::run(const std::atomic<bool>& stop) {
       std::fprintf(stderr, "mapless-agent %d: transport dropped %llu of %llu outgoing trajectory datagrams (%.2f %%)\n", a.options.robot_id,
                    static_cast<unsigned long long>(d), static_cast<unsigned long long>(d + p), d + p ? 100.0 * static_cast<double>(d) / static_cast<double>(d + p) : 0.0);
     }
-    std::fprintf(stderr, "mapless-agent %d: %llu decisions, %llu rejected samples, %llu trajectories missing\n", a.options.robot_id,
+    std::fprintf(stderr, "mapless-agent %d: %llu decisions, %llu rejected samples, %llu trajectories missing%s\n", a.options.robot_id,
                  static_cast<unsigned long long>(a.stats.decisions), static_cast<unsigned long long>(a.stats.rejected_samples),
-                 static_cast<unsigned long long>(a.stats.trajectories_missing));
+                 static_cast<unsigned long long>(a.stats.trajectories_missing),
+                 a.options.train ? (", " + std::to_string(a.stats.transitions_dropped) + " transitions dropped, policy version " +
+                                    std::to_string(a.policy_version))
+                                       .c_str()
+                                 : "");
   }
   return Status::ok();
 }

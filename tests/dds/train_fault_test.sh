@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Faults during training: an agent SIGKILLed mid-run and restarted gets the latest weights (the
+# policy topic is transient-local) and training goes on to the end; the surviving agent drops the
+# transitions the simulator never applied instead of waiting for their feedback forever.
+set -euo pipefail
+bin="$1"
+src="$2"
+work="$(mktemp -d)"
+domain=$((120 + $$ % 30))
+pids=()
+cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; rm -rf "$work"; }
+trap cleanup EXIT
+cfg="$src/tests/data/train_2robots_room.pbtxt"
+common=(--config "$cfg" --domain "$domain" --envs 2)
+"$bin/mapless-trainer" "${common[@]}" --steps 40000 --out "$work" > "$work/trainer.log" 2>&1 & trainer=$!; pids+=($trainer)
+"$bin/mapless-sim" "${common[@]}" --deadline-ms 200 --quiet > "$work/sim.log" 2>&1 & pids+=($!)
+"$bin/mapless-agent" "${common[@]}" --robot-id 0 --train --verbose > "$work/a0.log" 2>&1 & pids+=($!)
+"$bin/mapless-agent" "${common[@]}" --robot-id 1 --train --verbose > "$work/a1.log" 2>&1 & a1=$!; pids+=($a1)
+for _ in $(seq 300); do grep -q "update" "$work/trainer.log" && break; sleep 0.05; done
+sleep 1
+kill -9 "$a1"
+wait "$a1" 2>/dev/null || true
+sleep 1
+"$bin/mapless-agent" "${common[@]}" --robot-id 1 --train --verbose > "$work/a1b.log" 2>&1 & pids+=($!)
+if ! timeout 300 bash -c "while kill -0 $trainer 2>/dev/null; do sleep 0.1; done"; then echo "training did not finish"; cat "$work/trainer.log"; exit 1; fi
+wait "$trainer" || { echo "the trainer failed:"; cat "$work/trainer.log"; exit 1; }
+cat "$work/trainer.log" | tail -3
+grep -q "39936 env steps" "$work/trainer.log" || { echo "training stopped short"; exit 1; }
+for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
+sleep 1
+cat "$work/a0.log" "$work/a1b.log" | grep decisions || true
+version=$(sed -nE 's/.*policy version ([0-9]+).*/\1/p' "$work/a1b.log" | tail -1)
+[ "${version:-0}" -gt 1 ] || { echo "the restarted agent did not get new weights"; cat "$work/a1b.log"; exit 1; }
+echo "training faults: the restarted agent got the latest weights (version $version) and training finished"
