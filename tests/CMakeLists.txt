@@ -78,10 +78,11 @@ set_tests_properties(cli.optimum_simple_maze PROPERTIES LABELS cli
 # DDS tests: real participants on the loopback UDP and shared-memory profiles.
 add_executable(mapless_dds_tests dds/participant_test.cpp)
 target_link_libraries(mapless_dds_tests PRIVATE mapless_dds GTest::gtest mapless_warnings)
-gtest_discover_tests(mapless_dds_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 60)
+# Every DDS test has a domain of its own (MAPLESS_TEST_DOMAIN), so tests run side by side never meet.
+gtest_discover_tests(mapless_dds_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 60 ENVIRONMENT MAPLESS_TEST_DOMAIN=20)
 add_test(NAME dds.parity_launch_vs_eval
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/parity_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} 4)
-set_tests_properties(dds.parity_launch_vs_eval PROPERTIES LABELS dds TIMEOUT 300
+set_tests_properties(dds.parity_launch_vs_eval PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=10 TIMEOUT 300
   PASS_REGULAR_EXPRESSION "parity: 4 episodes identical")
 add_test(NAME cli.render_writes_a_png
   COMMAND sh -c "$<TARGET_FILE:mapless> eval --config ${PROJECT_SOURCE_DIR}/deploy/experiments/simple_room.pbtxt --episodes 1 --png ${CMAKE_CURRENT_BINARY_DIR}/render_test.png && head -c 8 ${CMAKE_CURRENT_BINARY_DIR}/render_test.png | od -An -c")
@@ -95,33 +96,33 @@ target_compile_definitions(mapless_core_bench PRIVATE MAPLESS_SOURCE_DIR="${PROJ
 add_test(NAME dds.eight_agents_parity
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/parity_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} 3
           ${PROJECT_SOURCE_DIR}/tests/data/eight_robots.pbtxt)
-set_tests_properties(dds.eight_agents_parity PROPERTIES LABELS dds TIMEOUT 300
+set_tests_properties(dds.eight_agents_parity PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=11 TIMEOUT 300
   PASS_REGULAR_EXPRESSION "parity: 3 episodes identical")
 add_test(NAME dds.agent_killed_and_restarted
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/agent_fault_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
-set_tests_properties(dds.agent_killed_and_restarted PROPERTIES LABELS dds TIMEOUT 300
+set_tests_properties(dds.agent_killed_and_restarted PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=12 TIMEOUT 300
   PASS_REGULAR_EXPRESSION "faults: simulator survived the killed agent")
 add_test(NAME dds.distributed_training_return_rises
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/train_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
-set_tests_properties(dds.distributed_training_return_rises PROPERTIES LABELS dds TIMEOUT 600
+set_tests_properties(dds.distributed_training_return_rises PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=13 TIMEOUT 600
   PASS_REGULAR_EXPRESSION "distributed training: both robots' returns rose")
 add_test(NAME dds.loss_measured_per_link
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/loss_measured_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} model 80)
-set_tests_properties(dds.loss_measured_per_link PROPERTIES LABELS dds TIMEOUT 600
+set_tests_properties(dds.loss_measured_per_link PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=14 TIMEOUT 600
   PASS_REGULAR_EXPRESSION "loss per link \\(model\\): within 2 points")
 add_test(NAME dds.transport_loss_measured_per_link
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/loss_measured_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} transport 80)
-set_tests_properties(dds.transport_loss_measured_per_link PROPERTIES LABELS dds TIMEOUT 900
+set_tests_properties(dds.transport_loss_measured_per_link PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=15 TIMEOUT 900
   PASS_REGULAR_EXPRESSION "loss per link \\(transport\\): within 2 points")
 add_test(NAME dds.several_hosts_in_network_namespaces
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/netns_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
-set_tests_properties(dds.several_hosts_in_network_namespaces PROPERTIES LABELS dds TIMEOUT 300
+set_tests_properties(dds.several_hosts_in_network_namespaces PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=16 TIMEOUT 300
   PASS_REGULAR_EXPRESSION "several hosts: simulator and two agents|SKIPPED: cannot create network namespaces")
 add_test(NAME dds.discovery_server_profile
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/discovery_server_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
-set_tests_properties(dds.discovery_server_profile PROPERTIES LABELS dds TIMEOUT 300 RUN_SERIAL TRUE
+set_tests_properties(dds.discovery_server_profile PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=17 TIMEOUT 300 RUN_SERIAL TRUE
   PASS_REGULAR_EXPRESSION "discovery server: 3 episodes")
 add_test(NAME dds.training_survives_a_killed_agent
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/train_fault_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
-set_tests_properties(dds.training_survives_a_killed_agent PROPERTIES LABELS dds TIMEOUT 600
+set_tests_properties(dds.training_survives_a_killed_agent PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=18 TIMEOUT 600
   PASS_REGULAR_EXPRESSION "training faults: the restarted agent got the latest weights")

@@ -5,7 +5,7 @@ set -euo pipefail
 bin="$1"
 src="$2"
 work="$(mktemp -d)"
-domain=$((150 + $$ % 40))
+domain="${MAPLESS_TEST_DOMAIN:-$((150 + $$ % 40))}"
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; [ -n "${KEEP:-}" ] || rm -rf "$work"; }
 trap cleanup EXIT

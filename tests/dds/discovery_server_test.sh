@@ -5,7 +5,7 @@ set -euo pipefail
 bin="$1"
 src="$2"
 work="$(mktemp -d)"
-domain=$((190 + $$ % 10))
+domain="${MAPLESS_TEST_DOMAIN:-$((190 + $$ % 10))}"
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; rm -rf "$work"; }
 trap cleanup EXIT

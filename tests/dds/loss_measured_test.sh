@@ -12,7 +12,7 @@ cfg="$src/tests/data/parity_2robots_loss25.pbtxt"
 [ "$mode" = transport ] && cfg="$src/tests/data/transport_loss25.pbtxt"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-"$bin/mapless" launch --config "$cfg" --episodes "$episodes" --out "$work/run" > "$work/out.txt" 2> "$work/err.txt" || {
+"$bin/mapless" launch ${MAPLESS_TEST_DOMAIN:+--domain "$MAPLESS_TEST_DOMAIN"} --config "$cfg" --episodes "$episodes" --out "$work/run" > "$work/out.txt" 2> "$work/err.txt" || {
   echo "mapless launch failed:"; cat "$work/err.txt"; exit 1; }
 grep ": link " "$work/out.txt"
 n=0

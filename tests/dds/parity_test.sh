@@ -11,7 +11,7 @@ cfg="${4:-$src/tests/data/parity_2robots_loss25.pbtxt}"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 "$bin/mapless" eval --config "$cfg" --episodes "$episodes" --records "$work/eval" > "$work/eval.txt"
-"$bin/mapless" launch --config "$cfg" --episodes "$episodes" --out "$work/launch" > "$work/launch.txt" 2> "$work/launch.err" || {
+"$bin/mapless" launch ${MAPLESS_TEST_DOMAIN:+--domain "$MAPLESS_TEST_DOMAIN"} --config "$cfg" --episodes "$episodes" --out "$work/launch" > "$work/launch.txt" 2> "$work/launch.err" || {
   echo "mapless launch failed:"; cat "$work/launch.err"; tail -n 20 "$work/launch/"*.log; exit 1; }
 n_eval=$(ls "$work/eval" | wc -l)
 n_launch=$(ls "$work/launch/records" | wc -l)

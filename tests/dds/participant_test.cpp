@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <thread>
 
 #include "mapless/dds/qos.hpp"
@@ -13,7 +14,11 @@ namespace mapless::dds {
 namespace {
 
 // A domain of its own for each test process, so parallel runs do not meet.
-int test_domain() { return 200 + static_cast<int>(::getpid() % 30); }
+int test_domain() {
+  // Its own domain (from CTest), offset by the process id: the tests of this file run side by side.
+  if (const char* d = std::getenv("MAPLESS_TEST_DOMAIN")) return std::atoi(d) + static_cast<int>(::getpid() % 10);
+  return 200 + static_cast<int>(::getpid() % 30);
+}
 
 // Waits up to 5 s for a sample; true if one was taken.
 template <class T>
