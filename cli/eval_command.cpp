@@ -75,9 +75,7 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
         if (const auto it = policies.find(r); it != policies.end()) {
           path = it->second;
         } else if (!robot_config(experiment->config, r).policy().empty()) {
-          path = (std::filesystem::path(*args->get("config")).parent_path() / robot_config(experiment->config, r).policy())
-                     .lexically_normal()
-                     .string();
+          path = resolve_experiment_path(experiment.value(), robot_config(experiment->config, r).policy());
         } else {
           return fail("robot " + std::to_string(r) + " has no policy: set robot[" + std::to_string(r) +
                           "].policy in the experiment or pass --policy " + std::to_string(r) + "=CHECKPOINT",

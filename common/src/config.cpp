@@ -237,6 +237,12 @@ Result<ExperimentFile> load_experiment(const std::string& path) {
   return file;
 }
 
+std::string resolve_experiment_path(const ExperimentFile& experiment, const std::string& path) {
+  fs::path p(path);
+  if (p.is_relative() && !experiment.path.empty()) p = fs::path(experiment.path).parent_path() / p;
+  return p.lexically_normal().string();
+}
+
 config::RobotConfig robot_config(const config::Experiment& experiment, int robot) {
   return robot < experiment.robot_size() ? experiment.robot(robot) : config::RobotConfig{};
 }

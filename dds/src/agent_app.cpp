@@ -145,7 +145,7 @@ struct AgentApp::Impl {
         throw BuildError("robot " + std::to_string(k) + " has no policy: set robot[" + std::to_string(k) +
                          "].policy in the experiment or pass --policy CHECKPOINT");
       }
-      path = (std::filesystem::path(e.path).parent_path() / rc.policy()).lexically_normal().string();
+      path = resolve_experiment_path(e, rc.policy());
     }
     if (!path.empty()) actor = value_or_throw(load_actor(path, envs[0].module.state_size()));
     rng.reseed(hash_seed(options.seed, 0x706f6c69ULL, static_cast<std::uint64_t>(k)));

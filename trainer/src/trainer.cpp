@@ -15,12 +15,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string resolve(const std::string& path, const std::string& experiment_path) {
-  fs::path p(path);
-  if (p.is_relative() && !experiment_path.empty()) p = fs::path(experiment_path).parent_path() / p;
-  return p.lexically_normal().string();
-}
-
 }  // namespace
 
 Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<const MapModel>> maps, TrainOptions options)
@@ -63,8 +57,8 @@ std::unique_ptr<PpoLearner> build_learner(const ExperimentFile& experiment, int 
   auto learner = std::make_unique<PpoLearner>(state_size, experiment.config.ppo(), hash_seed(seed, 0x696e6974ULL, static_cast<std::uint64_t>(robot)));
   // A learning robot starts from the override or robot[r].init; a fixed one runs the override or robot[r].policy.
   std::string init = init_override;
-  if (init.empty() && rc.learn() && !rc.init().empty()) init = resolve(rc.init(), experiment.path);
-  if (init.empty() && !rc.learn() && !rc.policy().empty()) init = resolve(rc.policy(), experiment.path);
+  if (init.empty() && rc.learn() && !rc.init().empty()) init = resolve_experiment_path(experiment, rc.init());
+  if (init.empty() && !rc.learn() && !rc.policy().empty()) init = resolve_experiment_path(experiment, rc.policy());
   if (!rc.learn() && init.empty()) {
     throw BuildError("robot " + std::to_string(robot) + " does not learn but has no policy (robot[" + std::to_string(robot) +
                      "].policy or --init " + std::to_string(robot) + "=CHECKPOINT)");

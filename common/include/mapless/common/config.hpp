@@ -34,6 +34,10 @@ Result<ExperimentFile> load_experiment(const std::string& path);
 Result<std::vector<std::string>> resolve_map_paths(const std::vector<std::string>& entries,
                                                    const std::string& base_dir, const std::string& source);
 
+/// A path named in an experiment file (a policy, a checkpoint), resolved against that file's folder;
+/// absolute paths stay as they are.
+std::string resolve_experiment_path(const ExperimentFile& experiment, const std::string& path);
+
 /// The configuration of robot `robot` (defaults when the experiment has no entry for it).
 config::RobotConfig robot_config(const config::Experiment& experiment, int robot);
 
