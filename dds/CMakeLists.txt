@@ -26,6 +26,7 @@ add_library(mapless_dds STATIC
   src/participant.cpp
   src/process.cpp
   src/qos.cpp
+  src/sample_check.cpp
   src/sim_app.cpp
   src/trainer_app.cpp
 )

@@ -56,6 +56,8 @@ int main(int argc, char** argv) {
       std::cerr << s.message() << "\n";
       return 1;
     }
+    std::fprintf(stderr, "mapless-sim: %llu late actions, %llu rejected samples%s%s\n", static_cast<unsigned long long>(app.late_actions()),
+                 static_cast<unsigned long long>(app.rejected_samples()), app.rejected_samples() ? ": " : "", app.rejected_summary().c_str());
     // Tick timing: what `mapless bench dds` reads.
     std::vector<float> us = app.tick_us();
     if (!us.empty()) {

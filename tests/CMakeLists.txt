@@ -76,10 +76,17 @@ set_tests_properties(cli.optimum_simple_maze PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "over all 30 start cells: mean 4\\.96 m")
 
 # DDS tests: real participants on the loopback UDP and shared-memory profiles.
-add_executable(mapless_dds_tests dds/participant_test.cpp)
+add_executable(mapless_dds_tests dds/participant_test.cpp dds/sample_check_test.cpp)
 target_link_libraries(mapless_dds_tests PRIVATE mapless_dds GTest::gtest mapless_warnings)
 # Every DDS test has a domain of its own (MAPLESS_TEST_DOMAIN), so tests run side by side never meet.
 gtest_discover_tests(mapless_dds_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 60 ENVIRONMENT MAPLESS_TEST_DOMAIN=20)
+# A publisher of malformed samples on every topic, for the bad-sample test.
+add_executable(mapless_inject dds/inject_main.cpp)
+target_link_libraries(mapless_inject PRIVATE mapless_dds mapless_warnings)
+add_test(NAME dds.bad_samples_dropped_counted_and_harmless
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/bad_samples_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(dds.bad_samples_dropped_counted_and_harmless PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=19 TIMEOUT 600
+  PASS_REGULAR_EXPRESSION "bad samples: all dropped")
 add_test(NAME dds.parity_launch_vs_eval
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/parity_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} 4)
 set_tests_properties(dds.parity_launch_vs_eval PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=10 TIMEOUT 300

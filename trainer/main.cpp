@@ -49,8 +49,9 @@ int main(int argc, char** argv) {
       std::cerr << s.message() << "\n";
       return 1;
     }
-    std::printf("mapless-trainer: %lld env steps; %llu rejected samples\n", static_cast<long long>(app.env_steps()),
-                static_cast<unsigned long long>(app.rejected_samples()));
+    std::printf("mapless-trainer: %lld env steps; %llu stale rollouts; %llu rejected samples%s%s\n", static_cast<long long>(app.env_steps()),
+                static_cast<unsigned long long>(app.stale_rollouts()), static_cast<unsigned long long>(app.rejected_samples()),
+                app.rejected_samples() ? ": " : "", app.rejected_summary().c_str());
     for (int r : app.learning_robots()) {
       std::printf("mapless-trainer: robot %d: mean return of the first 50 episodes %.2f, of the last 50 %.2f\n", r,
                   app.first_return(r, 50), app.recent_return(r, 50));

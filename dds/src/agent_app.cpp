@@ -1,5 +1,6 @@
 #include "mapless/dds/agent_app.hpp"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include "mapless/agent/exploration_module.hpp"
 #include "mapless/agent/mlp.hpp"
 #include "mapless/dds/qos.hpp"
+#include "mapless/dds/sample_check.hpp"
 #include "mapless/trainer/checkpoint.hpp"
 #include "mapless_ddsPubSubTypes.h"
 
@@ -22,12 +24,46 @@ using Clock = std::chrono::steady_clock;
 namespace gen = mapless::msg;
 constexpr auto kOk = eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
 
-bool all_finite(const float* v, size_t n) {
-  for (size_t i = 0; i < n; ++i) {
-    if (!std::isfinite(v[i])) return false;
+using TickKey = std::pair<std::uint32_t, std::uint64_t>;  // (episode, tick)
+
+// The last few scans (or poses) of one env, by (episode, tick). A tick begins with the newest one
+// that has both, so a stray sample (a far-future tick, a duplicate) cannot displace the real one.
+template <class T>
+struct Recent {
+  static constexpr size_t kSlots = 4;
+  std::array<T, kSlots> samples;
+  std::array<bool, kSlots> used{};
+
+  static TickKey key(const T& s) { return {s.episode(), s.tick()}; }
+  // Keeps `s`, in place of the same tick's sample, else of a free slot, else of the oldest.
+  void put(const T& s) {
+    const TickKey k = key(s);
+    size_t slot = kSlots;
+    for (size_t i = 0; i < kSlots && slot == kSlots; ++i) {
+      if (used[i] && key(samples[i]) == k) slot = i;
+    }
+    for (size_t i = 0; i < kSlots && slot == kSlots; ++i) {
+      if (!used[i]) slot = i;
+    }
+    if (slot == kSlots) {
+      slot = 0;
+      for (size_t i = 1; i < kSlots; ++i) {
+        if (key(samples[i]) < key(samples[slot])) slot = i;
+      }
+    }
+    samples[slot] = s;
+    used[slot] = true;
   }
-  return true;
-}
+  const T* at(const TickKey& k) const {
+    for (size_t i = 0; i < kSlots; ++i) {
+      if (used[i] && key(samples[i]) == k) return &samples[i];
+    }
+    return nullptr;
+  }
+  void forget_up_to(const TickKey& k) {
+    for (size_t i = 0; i < kSlots; ++i) used[i] = used[i] && key(samples[i]) > k;
+  }
+};
 
 }  // namespace
 
@@ -43,8 +79,9 @@ struct AgentApp::Impl {
   struct Env {
     ExplorationModule module;
     CommModule comm;
-    bool has_scan = false, has_pose = false;
-    gen::LaserScan scan;
+    Recent<gen::LaserScan> scans;
+    Recent<gen::Pose> poses;
+    gen::LaserScan scan;  // of the tick being served
     gen::Pose pose;
     // The tick being served: its observations were taken and the trajectory published, and the
     // others' trajectories are awaited until `exchange_deadline`.
@@ -101,6 +138,8 @@ struct AgentApp::Impl {
   std::vector<LinkSeen> seen;
   Rng rng;
   AgentStats stats;
+  SampleLimits limits;
+  SampleRejects rejects;
   bool finished = false;
   gen::Trajectory traj_msg;
   gen::Action action_msg;
@@ -111,7 +150,8 @@ struct AgentApp::Impl {
         transport_loss(transport_loss_of(e, options)),
         participant(options.domain_id, options.profile, "mapless-agent-" + std::to_string(options.robot_id),
                     transport_loss ? &*transport_loss : nullptr),
-        robots(e.config.world().num_robots()) {
+        robots(e.config.world().num_robots()),
+        rejects("mapless-agent " + std::to_string(options.robot_id)) {
     const int k = options.robot_id;
     if (k < 0 || k >= robots) {
       throw BuildError("--robot-id " + std::to_string(k) + " is outside [0, " + std::to_string(robots) + ") for world.num_robots = " +
@@ -149,6 +189,10 @@ struct AgentApp::Impl {
     }
     if (!path.empty()) actor = value_or_throw(load_actor(path, envs[0].module.state_size()));
     rng.reseed(hash_seed(options.seed, 0x706f6c69ULL, static_cast<std::uint64_t>(k)));
+    limits.robots = robots;
+    limits.envs = options.envs;
+    limits.trajectory_values = 2 * e.config.exploration().trajectory_points();
+    limits.max_tick = static_cast<std::uint64_t>(e.config.world().max_episode_steps());
 
     scan_reader = participant.reader(participant.topic<gen::LaserScanPubSubType>(topic_name(TopicKind::kScan)), reader_qos(TopicKind::kScan));
     pose_reader = participant.reader(participant.topic<gen::PosePubSubType>(topic_name(TopicKind::kPose)), reader_qos(TopicKind::kPose));
@@ -190,48 +234,53 @@ struct AgentApp::Impl {
 
   bool mine(int env, int robot) const { return robot == options.robot_id && env < static_cast<int>(envs.size()); }
 
+  // An env's scan or pose for (episode, tick) that is older than the tick served last, or further
+  // ahead than an episode can be, is refused.
+  SampleFault check_served(const Env& env, std::uint32_t episode, std::uint64_t tick) const {
+    if (!env.served_any) return SampleFault::kNone;
+    const auto f = check_time(episode, tick, env.served_episode, env.served_tick, limits);
+    // The tick served last may come again (a pose after its scan); only older ones are stale.
+    if (f == SampleFault::kStale && episode == env.served_episode && tick == env.served_tick) return SampleFault::kNone;
+    return f;
+  }
+
   void drain() {
     fdds::SampleInfo info;
     gen::LaserScan scan;
     while (scan_reader->take_next_sample(&scan, &info) == kOk) {
       if (!info.valid_data) continue;
-      if (scan.env_id() >= envs.size() || scan.robot_id() >= robots || !all_finite(scan.ranges_m().data(), scan.ranges_m().size())) {
-        ++stats.rejected_samples;
-        continue;
-      }
+      if (!rejects.ok(SampleTopic::kScan, check(scan, limits))) continue;
       if (!mine(scan.env_id(), scan.robot_id())) continue;
       Env& env = envs[scan.env_id()];
-      env.scan = scan;
-      env.has_scan = true;
+      if (!rejects.ok(SampleTopic::kScan, check_served(env, scan.episode(), scan.tick()))) continue;
+      env.scans.put(scan);
     }
     gen::Pose pose;
     while (pose_reader->take_next_sample(&pose, &info) == kOk) {
       if (!info.valid_data) continue;
-      if (pose.env_id() >= envs.size() || pose.robot_id() >= robots || !std::isfinite(pose.x_m()) || !std::isfinite(pose.y_m())) {
-        ++stats.rejected_samples;
-        continue;
-      }
+      if (!rejects.ok(SampleTopic::kPose, check(pose, limits))) continue;
       if (!mine(pose.env_id(), pose.robot_id())) continue;
       Env& env = envs[pose.env_id()];
-      env.pose = pose;
-      env.has_pose = true;
+      if (!rejects.ok(SampleTopic::kPose, check_served(env, pose.episode(), pose.tick()))) continue;
+      env.poses.put(pose);
     }
     gen::Trajectory t;
     while (trajectory_reader->take_next_sample(&t, &info) == kOk) {
       if (!info.valid_data) continue;
-      if (t.env_id() >= envs.size() || t.robot_id() >= robots || t.num_values() > gen::kMaxTrajectoryValues ||
-          !all_finite(t.values_m().data(), t.num_values())) {
-        ++stats.rejected_samples;
+      if (!rejects.ok(SampleTopic::kTrajectory, check(t, limits))) continue;
+      if (t.robot_id() == options.robot_id) continue;  // our own
+      Env& env = envs[t.env_id()];
+      // Late trajectories are normal (and the delay model wants them); only the far future is not.
+      if (env.served_any && check_time(t.episode(), t.tick(), env.served_episode, env.served_tick, limits) == SampleFault::kFuture) {
+        rejects.ok(SampleTopic::kTrajectory, SampleFault::kFuture);
         continue;
       }
-      if (t.robot_id() == options.robot_id) continue;  // our own
       auto& link = seen[t.robot_id()];
       if (!link.any) link.first = t.seq();
       link.any = true;
       link.first = std::min(link.first, t.seq());
       link.last = std::max(link.last, t.seq());
       ++link.arrived;
-      Env& env = envs[t.env_id()];
       env.silent[t.robot_id()] = false;  // it speaks again
       auto& box = env.inbox[t.robot_id()];
       box[{t.episode(), t.tick()}] = std::vector<float>(t.values_m().begin(), t.values_m().begin() + t.num_values());
@@ -244,11 +293,9 @@ struct AgentApp::Impl {
     if (!options.train) return;
     gen::StepFeedback fb;
     while (feedback_reader->take_next_sample(&fb, &info) == kOk) {
-      if (!info.valid_data || !mine(fb.env_id(), fb.robot_id())) continue;
-      if (!std::isfinite(fb.reward())) {
-        ++stats.rejected_samples;
-        continue;
-      }
+      if (!info.valid_data) continue;
+      if (!rejects.ok(SampleTopic::kFeedback, check(fb, limits))) continue;
+      if (!mine(fb.env_id(), fb.robot_id())) continue;
       Env& env = envs[fb.env_id()];
       if (!env.awaiting_feedback || fb.episode() != env.feedback_episode || fb.tick() != env.feedback_tick + 1) continue;
       env.rollout.rewards().push_back(fb.reward());
@@ -258,12 +305,15 @@ struct AgentApp::Impl {
     }
     gen::PolicyUpdate update;
     while (policy_reader->take_next_sample(&update, &info) == kOk) {
-      if (!info.valid_data || update.robot_id() != options.robot_id) continue;
-      if (static_cast<long>(update.version()) <= policy_version) continue;
-      const std::vector<int> sizes(update.sizes().begin(), update.sizes().end());
-      if (sizes != actor.sizes() || static_cast<int>(update.params().size()) != actor.num_params() ||
-          !all_finite(update.params().data(), update.params().size())) {
-        ++stats.rejected_samples;  // another robot's shape, or corrupt
+      if (!info.valid_data) continue;
+      if (!rejects.ok(SampleTopic::kPolicy, check(update, limits, {}))) continue;
+      if (update.robot_id() != options.robot_id) continue;
+      if (!rejects.ok(SampleTopic::kPolicy, check(update, limits, actor.sizes()),
+                      "expected the shape of robot " + std::to_string(options.robot_id) + "'s actor")) {
+        continue;
+      }
+      if (static_cast<long>(update.version()) <= policy_version) {
+        rejects.ok(SampleTopic::kPolicy, SampleFault::kStale, "version " + std::to_string(update.version()) + " after " + std::to_string(policy_version));
         continue;
       }
       std::copy(update.params().begin(), update.params().end(), actor.params().data());
@@ -305,9 +355,22 @@ struct AgentApp::Impl {
 
   // Starts serving a tick whose scan and pose are both in.
   bool begin_tick(Env& env) {
-    if (!env.has_scan || !env.has_pose || env.awaiting) return false;
-    if (env.scan.episode() != env.pose.episode() || env.scan.tick() != env.pose.tick()) return false;
-    if (env.served_any && env.scan.episode() == env.served_episode && env.scan.tick() <= env.served_tick) return false;
+    if (env.awaiting) return false;
+    const TickKey served{env.served_episode, env.served_tick};
+    const gen::LaserScan* newest = nullptr;
+    for (size_t i = 0; i < env.scans.kSlots; ++i) {
+      if (!env.scans.used[i]) continue;
+      const auto& s = env.scans.samples[i];
+      const TickKey k = env.scans.key(s);
+      if ((env.served_any && k <= served) || env.poses.at(k) == nullptr) continue;
+      if (newest == nullptr || k > env.scans.key(*newest)) newest = &s;
+    }
+    if (newest == nullptr) return false;
+    const TickKey at = env.scans.key(*newest);
+    env.scan = *newest;
+    env.pose = *env.poses.at(at);
+    env.scans.forget_up_to(at);
+    env.poses.forget_up_to(at);
     env.episode = env.scan.episode();
     env.tick = env.scan.tick();
     const Pose pose{env.pose.x_m(), env.pose.y_m(), env.pose.theta_rad()};
@@ -453,6 +516,7 @@ Status AgentApp::run(const std::atomic<bool>& stop) {
   }
   while (!stop.load() && !a.finished) {
     a.drain();
+    a.stats.rejected_samples = a.rejects.total();
     bool progressed = false;
     bool awaiting = false;
     for (int e = 0; e < static_cast<int>(a.envs.size()); ++e) {
@@ -465,9 +529,13 @@ Status AgentApp::run(const std::atomic<bool>& stop) {
     // Wait on the reader whose sample is behind: the pose when the scan is newer, else the scan.
     bool pose_pending = false;
     for (const auto& env : a.envs) {
-      const auto scan_at = std::make_pair(env.scan.episode(), env.scan.tick());
-      const auto pose_at = std::make_pair(env.pose.episode(), env.pose.tick());
-      pose_pending = pose_pending || (env.has_scan && !env.awaiting && (!env.has_pose || pose_at < scan_at));
+      if (env.awaiting) continue;
+      for (size_t i = 0; i < env.scans.kSlots; ++i) {
+        if (!env.scans.used[i]) continue;
+        const TickKey k = env.scans.key(env.scans.samples[i]);
+        const bool new_tick = !env.served_any || k > TickKey{env.served_episode, env.served_tick};
+        pose_pending = pose_pending || (new_tick && env.poses.at(k) == nullptr);
+      }
     }
     // In training, a tick may wait for its last transition's feedback or for the new policy.
     bool feedback_pending = false, policy_pending = false;
@@ -513,6 +581,8 @@ Status AgentApp::run(const std::atomic<bool>& stop) {
       std::fprintf(stderr, "mapless-agent %d: transport dropped %llu of %llu outgoing trajectory datagrams (%.2f %%)\n", a.options.robot_id,
                    static_cast<unsigned long long>(d), static_cast<unsigned long long>(d + p), d + p ? 100.0 * static_cast<double>(d) / static_cast<double>(d + p) : 0.0);
     }
+    a.stats.rejected_samples = a.rejects.total();
+    if (a.rejects.total() > 0) std::fprintf(stderr, "mapless-agent %d: dropped samples: %s\n", a.options.robot_id, a.rejects.summary().c_str());
     std::fprintf(stderr, "mapless-agent %d: %llu decisions, %llu rejected samples, %llu trajectories missing%s\n", a.options.robot_id,
                  static_cast<unsigned long long>(a.stats.decisions), static_cast<unsigned long long>(a.stats.rejected_samples),
                  static_cast<unsigned long long>(a.stats.trajectories_missing),

@@ -60,6 +60,9 @@ fdds::DataReaderQos reader_qos(TopicKind kind) {
   // A reader busy elsewhere must not lose a trajectory to the sender's next one: the writer keeps
   // one, the reader a few per sender.
   if (kind == TopicKind::kTrajectory) q.history().depth = 16;
+  // The writer keeps the last update for late joiners; the reader keeps several, so that a burst of
+  // other samples on the robot's key (a bad publisher) cannot push the real update out unread.
+  if (kind == TopicKind::kPolicy) q.history().depth = 8;
   return q;
 }
 

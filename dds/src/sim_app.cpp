@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "mapless/dds/qos.hpp"
+#include "mapless/dds/sample_check.hpp"
 #include "mapless/trainer/evaluate.hpp"
 #include "mapless/trainer/team_env.hpp"
 #include "mapless_ddsPubSubTypes.h"
@@ -50,6 +51,9 @@ struct SimApp::Impl {
   gen::Pose pose_msg;
   gen::StepFeedback feedback_msg;
   gen::Action action_msg;
+  SampleLimits limits;
+  SampleRejects rejects{"mapless-sim"};
+  std::uint64_t late_actions = 0;
 
   Impl(const ExperimentFile& e, std::vector<std::shared_ptr<const MapModel>> maps, SimOptions o)
       : experiment(e),
@@ -69,6 +73,9 @@ struct SimApp::Impl {
       envs.back().actions.assign(static_cast<size_t>(robots), mapless::Action::kStay);
       envs.back().got.assign(static_cast<size_t>(robots), false);
     }
+    limits.robots = robots;
+    limits.envs = options.envs;
+    limits.max_tick = static_cast<std::uint64_t>(e.config.world().max_episode_steps());
     misses_in_a_row.assign(envs.size(), std::vector<int>(static_cast<size_t>(robots), 0));
     missed.assign(envs.size(), std::vector<std::uint32_t>(static_cast<size_t>(robots), 0));
     if (!options.records_dir.empty()) {
@@ -123,21 +130,22 @@ struct SimApp::Impl {
   }
 
   // Takes every action sample waiting; returns how many were for the current ticks.
-  int take_actions(std::uint64_t& rejected) {
+  int take_actions() {
     int taken = 0;
     fdds::SampleInfo info;
     while (action_reader->take_next_sample(&action_msg, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      if (!rejects.ok(SampleTopic::kAction, check(action_msg, limits))) continue;
       const int e = action_msg.env_id(), r = action_msg.robot_id();
-      if (e >= static_cast<int>(envs.size()) || r >= robots || action_msg.action() >= kNumActions) {
-        ++rejected;
-        continue;
-      }
       Env& env = envs[static_cast<size_t>(e)];
-      if (action_msg.episode() != env.episode || action_msg.tick() != static_cast<std::uint64_t>(env.world.last().step)) {
-        ++rejected;  // late, or from an old episode
+      const auto now = static_cast<std::uint64_t>(env.world.last().step);
+      const auto when = check_time(action_msg.episode(), action_msg.tick(), env.episode, now, limits);
+      if (when == SampleFault::kStale) {
+        ++late_actions;  // after its deadline, or from an old episode: normal under load, not a fault
         continue;
       }
+      // An action for a tick not yet published cannot be real.
+      if (!rejects.ok(SampleTopic::kAction, when == SampleFault::kNone && action_msg.tick() != now ? SampleFault::kFuture : when)) continue;
       if (!env.got[static_cast<size_t>(r)]) ++taken;
       env.got[static_cast<size_t>(r)] = true;
       env.actions[static_cast<size_t>(r)] = static_cast<mapless::Action>(action_msg.action());
@@ -151,6 +159,10 @@ SimApp::SimApp(const ExperimentFile& experiment, std::vector<std::shared_ptr<con
     : impl_(std::make_unique<Impl>(experiment, std::move(maps), std::move(options))) {}
 
 SimApp::~SimApp() = default;
+
+std::uint64_t SimApp::rejected_samples() const { return impl_->rejects.total(); }
+std::uint64_t SimApp::late_actions() const { return impl_->late_actions; }
+std::string SimApp::rejected_summary() const { return impl_->rejects.summary(); }
 
 Status SimApp::run(const std::atomic<bool>& stop) {
   Impl& s = *impl_;
@@ -189,7 +201,7 @@ Status SimApp::run(const std::atomic<bool>& stop) {
     const auto grace = tick_start + std::chrono::milliseconds(std::min(s.options.deadline_ms, s.options.dead_grace_ms));
     int have = 0;
     while (!stop.load()) {
-      have += s.take_actions(rejected_);
+      have += s.take_actions();
       int live_missing = 0, dead_missing = 0;
       for (size_t e = 0; e < s.envs.size(); ++e) {
         for (int r = 0; r < robots; ++r) {

@@ -9,6 +9,7 @@
 
 #include "mapless/agent/exploration_module.hpp"
 #include "mapless/dds/qos.hpp"
+#include "mapless/dds/sample_check.hpp"
 #include "mapless/trainer/checkpoint.hpp"
 #include "mapless/trainer/tensorboard.hpp"
 #include "mapless/trainer/trainer.hpp"
@@ -20,13 +21,6 @@ namespace {
 namespace gen = mapless::msg;
 namespace fs = std::filesystem;
 constexpr auto kOk = eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
-
-bool finite(const std::vector<float>& v) {
-  for (float x : v) {
-    if (!std::isfinite(x)) return false;
-  }
-  return true;
-}
 
 }  // namespace
 
@@ -49,7 +43,9 @@ struct TrainerApp::Impl {
   std::int64_t total_steps;
   std::int64_t env_steps = 0;
   std::int64_t updates = 0;
-  std::uint64_t rejected = 0;
+  SampleLimits limits;
+  SampleRejects rejects{"mapless-trainer"};
+  std::uint64_t stale_rollouts = 0;
   Rng rng;
 
   Impl(const ExperimentFile& e, TrainerOptions o)
@@ -68,6 +64,8 @@ struct TrainerApp::Impl {
       robots.emplace(r, std::move(robot));
     }
     if (robots.empty()) throw BuildError(e.path + ": no robot learns (every robot[r].learn is false)");
+    limits.robots = n;
+    limits.envs = options.envs;
     policy_writer = participant.writer(participant.topic<gen::PolicyUpdatePubSubType>(topic_name(TopicKind::kPolicy)),
                                        writer_qos(TopicKind::kPolicy));
     rollout_reader = participant.reader(participant.topic<gen::RolloutPubSubType>(topic_name(TopicKind::kRollout)),
@@ -87,18 +85,6 @@ struct TrainerApp::Impl {
     u.sizes().assign(actor.sizes().begin(), actor.sizes().end());
     u.params().assign(actor.params().data(), actor.params().data() + actor.num_params());
     return policy_writer->write(&u);
-  }
-
-  // Checks a rollout against the experiment; false drops it.
-  bool valid(const gen::Rollout& ro) const {
-    const auto it = robots.find(ro.robot_id());
-    if (it == robots.end() || ro.env_id() >= options.envs) return false;
-    const size_t steps = ro.steps(), size = it->second.state_size;
-    return ro.state_size() == size && steps == static_cast<size_t>(experiment.config.ppo().rollout_steps()) &&
-           ro.states().size() == steps * size && ro.actions().size() == steps && ro.masks().size() == steps &&
-           ro.logprobs().size() == steps && ro.rewards().size() == steps && ro.dones().size() == steps &&
-           ro.next_state().size() == size && finite(ro.states()) && finite(ro.logprobs()) && finite(ro.rewards()) &&
-           finite(ro.next_state());
   }
 
   Status update(int r, Robot& robot, std::ofstream& updates_csv, TensorBoardWriter* tb) {
@@ -186,7 +172,9 @@ TrainerApp::TrainerApp(const ExperimentFile& experiment, TrainerOptions options)
 TrainerApp::~TrainerApp() = default;
 
 std::int64_t TrainerApp::env_steps() const { return impl_->env_steps; }
-std::uint64_t TrainerApp::rejected_samples() const { return impl_->rejected; }
+std::uint64_t TrainerApp::rejected_samples() const { return impl_->rejects.total(); }
+std::string TrainerApp::rejected_summary() const { return impl_->rejects.summary(); }
+std::uint64_t TrainerApp::stale_rollouts() const { return impl_->stale_rollouts; }
 
 double TrainerApp::recent_return(int robot, int n) const {
   const auto it = impl_->robots.find(robot);
@@ -243,14 +231,24 @@ Status TrainerApp::run(const std::atomic<bool>& stop) {
     while (t.rollout_reader->take_next_sample(&ro, &info) == kOk) {
       if (!info.valid_data) continue;
       got = true;
-      if (!t.valid(ro)) {
-        if (t.rejected++ == 0) std::fprintf(stderr, "mapless-trainer: dropped a malformed rollout (robot %u, env %u)\n", ro.robot_id(), ro.env_id());
+      const auto it = t.robots.find(ro.robot_id());
+      if (it == t.robots.end()) {
+        t.rejects.ok(SampleTopic::kRollout, SampleFault::kRobotId, "robot " + std::to_string(ro.robot_id()) + " is not one that learns");
         continue;
       }
-      auto& robot = t.robots.at(ro.robot_id());
-      // A rollout belongs to the round of the policy that acted; one from an older policy is stale.
-      if (ro.policy_version() != robot.round) {
-        ++t.rejected;
+      auto& robot = it->second;
+      if (!t.rejects.ok(SampleTopic::kRollout, check(ro, t.limits, robot.state_size, t.experiment.config.ppo().rollout_steps()),
+                        "robot " + std::to_string(ro.robot_id()) + ", env " + std::to_string(ro.env_id()))) {
+        continue;
+      }
+      // A rollout belongs to the round of the policy that acted; one from an older policy is stale
+      // (an agent that restarted, or one whose earlier rollout of this round was already taken).
+      if (ro.policy_version() < robot.round) {
+        ++t.stale_rollouts;
+        continue;
+      }
+      if (!t.rejects.ok(SampleTopic::kRollout, ro.policy_version() == robot.round ? SampleFault::kNone : SampleFault::kFuture,
+                        "policy version " + std::to_string(ro.policy_version()) + " while at " + std::to_string(robot.round))) {
         continue;
       }
       robot.pending[ro.env_id()] = ro;

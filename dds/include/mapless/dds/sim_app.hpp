@@ -67,8 +67,12 @@ class SimApp {
   Status run(const std::atomic<bool>& stop);
 
   const std::vector<SimEpisode>& finished() const { return finished_; }
-  /// Samples dropped because they were malformed, out of range, or from another tick.
-  std::uint64_t rejected_samples() const { return rejected_; }
+  /// Action samples dropped because they were malformed, out of range, or for a tick not published.
+  std::uint64_t rejected_samples() const;
+  /// What rejected_samples() counts, by topic and fault ("" when none).
+  std::string rejected_summary() const;
+  /// Actions that came after their tick's deadline (or from an old episode): not applied.
+  std::uint64_t late_actions() const;
   /// Duration of every tick (publish observations, wait for actions, step), microseconds.
   const std::vector<float>& tick_us() const { return tick_us_; }
 
@@ -76,7 +80,6 @@ class SimApp {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::vector<SimEpisode> finished_;
-  std::uint64_t rejected_ = 0;
   std::vector<float> tick_us_;
 };
 

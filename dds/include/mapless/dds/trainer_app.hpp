@@ -47,6 +47,10 @@ class TrainerApp {
   /// Robots that learn.
   std::vector<int> learning_robots() const;
   std::uint64_t rejected_samples() const;
+  /// What rejected_samples() counts, by topic and fault ("" when none).
+  std::string rejected_summary() const;
+  /// Rollouts acted by an older policy than the current round's: not used.
+  std::uint64_t stale_rollouts() const;
 
  private:
   struct Impl;

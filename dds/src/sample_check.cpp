@@ -1,0 +1,203 @@
+#include "mapless/dds/sample_check.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace mapless::dds {
+namespace {
+
+namespace gen = mapless::msg;
+
+template <typename It>
+bool all_finite(It begin, It end) {
+  for (It i = begin; i != end; ++i) {
+    if (!std::isfinite(*i)) return false;
+  }
+  return true;
+}
+
+template <typename C>
+bool all_finite(const C& c) {
+  return all_finite(c.begin(), c.end());
+}
+
+SampleFault ids(std::uint16_t env, std::uint16_t robot, const SampleLimits& l) {
+  if (env >= l.envs) return SampleFault::kEnvId;
+  if (robot >= l.robots) return SampleFault::kRobotId;
+  return SampleFault::kNone;
+}
+
+}  // namespace
+
+const char* to_string(SampleFault f) {
+  switch (f) {
+    case SampleFault::kNone:
+      return "none";
+    case SampleFault::kNonFinite:
+      return "non-finite value";
+    case SampleFault::kEnvId:
+      return "env id out of range";
+    case SampleFault::kRobotId:
+      return "robot id out of range";
+    case SampleFault::kStale:
+      return "stale (older than the current one)";
+    case SampleFault::kFuture:
+      return "too far in the future";
+    case SampleFault::kSize:
+      return "wrong size";
+    case SampleFault::kInconsistent:
+      return "inconsistent lengths";
+    case SampleFault::kValue:
+      return "value out of its domain";
+    case SampleFault::kCount:
+      break;
+  }
+  return "unknown";
+}
+
+const char* to_string(SampleTopic t) {
+  switch (t) {
+    case SampleTopic::kScan:
+      return "scan";
+    case SampleTopic::kPose:
+      return "pose";
+    case SampleTopic::kTrajectory:
+      return "trajectory";
+    case SampleTopic::kAction:
+      return "action";
+    case SampleTopic::kFeedback:
+      return "feedback";
+    case SampleTopic::kPolicy:
+      return "policy";
+    case SampleTopic::kRollout:
+      return "rollout";
+    case SampleTopic::kCount:
+      break;
+  }
+  return "unknown";
+}
+
+SampleFault check(const gen::LaserScan& s, const SampleLimits& l) {
+  if (auto f = ids(s.env_id(), s.robot_id(), l); f != SampleFault::kNone) return f;
+  // Ranges are metres from the robot: finite and not negative.
+  for (float r : s.ranges_m()) {
+    if (!std::isfinite(r)) return SampleFault::kNonFinite;
+    if (r < 0.0f) return SampleFault::kValue;
+  }
+  return SampleFault::kNone;
+}
+
+SampleFault check(const gen::Pose& s, const SampleLimits& l) {
+  if (auto f = ids(s.env_id(), s.robot_id(), l); f != SampleFault::kNone) return f;
+  if (!std::isfinite(s.x_m()) || !std::isfinite(s.y_m()) || !std::isfinite(s.theta_rad()))
+    return SampleFault::kNonFinite;
+  return SampleFault::kNone;
+}
+
+SampleFault check(const gen::Trajectory& s, const SampleLimits& l) {
+  if (auto f = ids(s.env_id(), s.robot_id(), l); f != SampleFault::kNone) return f;
+  if (s.num_values() > gen::kMaxTrajectoryValues || s.num_values() % 2 != 0 ||
+      (l.trajectory_values > 0 && s.num_values() != l.trajectory_values)) {
+    return SampleFault::kSize;
+  }
+  if (!all_finite(s.values_m().begin(), s.values_m().begin() + s.num_values())) return SampleFault::kNonFinite;
+  return SampleFault::kNone;
+}
+
+SampleFault check(const gen::Action& s, const SampleLimits& l) {
+  if (auto f = ids(s.env_id(), s.robot_id(), l); f != SampleFault::kNone) return f;
+  if (s.action() >= 4) return SampleFault::kValue;
+  return SampleFault::kNone;
+}
+
+SampleFault check(const gen::StepFeedback& s, const SampleLimits& l) {
+  if (auto f = ids(s.env_id(), s.robot_id(), l); f != SampleFault::kNone) return f;
+  if (!std::isfinite(s.reward()) || !std::isfinite(s.team_exploration_rate())) return SampleFault::kNonFinite;
+  return SampleFault::kNone;
+}
+
+SampleFault check(const gen::PolicyUpdate& s, const SampleLimits& l, const std::vector<int>& sizes) {
+  if (s.robot_id() >= l.robots) return SampleFault::kRobotId;
+  if (!sizes.empty()) {
+    if (s.sizes().size() != sizes.size()) return SampleFault::kSize;
+    size_t params = 0;
+    for (size_t i = 0; i < sizes.size(); ++i) {
+      if (s.sizes()[i] != sizes[i]) return SampleFault::kSize;
+      if (i > 0) params += static_cast<size_t>(sizes[i - 1] + 1) * static_cast<size_t>(sizes[i]);
+    }
+    if (s.params().size() != params) return SampleFault::kSize;
+  }
+  if (!all_finite(s.params())) return SampleFault::kNonFinite;
+  return SampleFault::kNone;
+}
+
+SampleFault check(const gen::Rollout& s, const SampleLimits& l, int state_size, int steps) {
+  if (auto f = ids(s.env_id(), s.robot_id(), l); f != SampleFault::kNone) return f;
+  if (s.state_size() != state_size || s.steps() != static_cast<std::uint32_t>(steps)) return SampleFault::kSize;
+  const size_t n = s.steps(), size = s.state_size();
+  if (s.states().size() != n * size || s.actions().size() != n || s.masks().size() != n || s.logprobs().size() != n ||
+      s.rewards().size() != n || s.dones().size() != n || s.next_state().size() != size) {
+    return SampleFault::kInconsistent;
+  }
+  for (auto a : s.actions()) {
+    if (a >= 4) return SampleFault::kValue;
+  }
+  for (auto d : s.dones()) {
+    if (d > 2) return SampleFault::kValue;
+  }
+  for (auto m : s.masks()) {
+    if (m > 15) return SampleFault::kValue;  // a bit per move
+  }
+  if (!all_finite(s.states()) || !all_finite(s.logprobs()) || !all_finite(s.rewards()) || !all_finite(s.next_state())) {
+    return SampleFault::kNonFinite;
+  }
+  for (float lp : s.logprobs()) {
+    if (lp > 0.0f) return SampleFault::kValue;  // a log-probability
+  }
+  return SampleFault::kNone;
+}
+
+SampleFault check_time(std::uint32_t episode, std::uint64_t tick, std::uint32_t now_episode, std::uint64_t now_tick,
+                       const SampleLimits& l) {
+  if (episode < now_episode || (episode == now_episode && tick < now_tick)) return SampleFault::kStale;
+  if (tick > l.max_tick || episode - now_episode > l.max_episodes_ahead)
+    return SampleFault::kFuture;  // episode >= now_episode
+  return SampleFault::kNone;
+}
+
+bool SampleRejects::ok(SampleTopic t, SampleFault f, const std::string& detail) {
+  if (f == SampleFault::kNone) return true;
+  auto& n = counts_[static_cast<size_t>(t)][static_cast<size_t>(f)];
+  if (n++ == 0) {
+    std::fprintf(stderr, "%s: dropped a bad %s sample: %s%s%s (further ones of this kind are counted, not logged)\n",
+                 who_.c_str(), to_string(t), to_string(f), detail.empty() ? "" : ", ", detail.c_str());
+  }
+  return false;
+}
+
+std::uint64_t SampleRejects::count(SampleTopic t, SampleFault f) const {
+  return counts_[static_cast<size_t>(t)][static_cast<size_t>(f)];
+}
+
+std::uint64_t SampleRejects::total() const {
+  std::uint64_t s = 0;
+  for (const auto& row : counts_) {
+    for (auto n : row) s += n;
+  }
+  return s;
+}
+
+std::string SampleRejects::summary() const {
+  std::string out;
+  for (size_t t = 0; t < counts_.size(); ++t) {
+    for (size_t f = 0; f < counts_[t].size(); ++f) {
+      if (counts_[t][f] == 0) continue;
+      if (!out.empty()) out += ", ";
+      out += std::string(to_string(static_cast<SampleTopic>(t))) + "/" + to_string(static_cast<SampleFault>(f)) + ": " +
+             std::to_string(counts_[t][f]);
+    }
+  }
+  return out;
+}
+
+}  // namespace mapless::dds

@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# Bad samples: while a publisher floods every mapless topic with malformed and out-of-range
+# samples (NaN ranges and weights, robot and env ids out of range, far-future ticks, wrong sizes,
+# rollouts whose lengths disagree), (1) an evaluation over DDS still gives exactly the episodes of
+# the in-process evaluation, and every process counts and logs what it dropped; (2) distributed
+# training still finishes, the trainer and the agents dropping the bad rollouts and updates.
+set -euo pipefail
+bin="$1"
+src="$2"
+work="$(mktemp -d)"
+inject_pid=""
+trap '[ -n "$inject_pid" ] && kill "$inject_pid" 2>/dev/null; rm -rf "$work"' EXIT
+domain=(${MAPLESS_TEST_DOMAIN:+--domain "$MAPLESS_TEST_DOMAIN"})
+cfg="$src/tests/data/parity_2robots_loss25.pbtxt"
+
+"$bin/mapless" eval --config "$cfg" --episodes 3 --records "$work/eval" > "$work/eval.txt"
+"$bin/mapless_inject" "${domain[@]}" --config "$cfg" --seconds 300 2> "$work/inject.err" &
+inject_pid=$!
+"$bin/mapless" launch "${domain[@]}" --config "$cfg" --episodes 3 --out "$work/launch" > "$work/launch.txt" 2> "$work/launch.err" || {
+  echo "mapless launch failed under bad samples:"; cat "$work/launch.err"; tail -n 20 "$work/launch/"*.log; exit 1; }
+if ! diff -r "$work/eval" "$work/launch/records" > "$work/diff.txt"; then
+  echo "bad samples changed the episodes:"; head -n 40 "$work/diff.txt"; exit 1
+fi
+expect() {  # expect LOG TEXT: the log names the dropped kind
+  grep -qF -- "$2" "$1" || { echo "$(basename "$1") does not report: $2"; echo "--- $1:"; cat "$1"; exit 1; }
+}
+for r in 0 1; do
+  log="$work/launch/agent$r.log"
+  expect "$log" "dropped a bad scan sample: non-finite value"
+  expect "$log" "dropped a bad scan sample: value out of its domain"
+  expect "$log" "dropped a bad scan sample: robot id out of range"
+  expect "$log" "dropped a bad scan sample: too far in the future"
+  expect "$log" "dropped a bad pose sample: non-finite value"
+  expect "$log" "dropped a bad pose sample: env id out of range"
+  expect "$log" "dropped a bad trajectory sample: non-finite value"
+  expect "$log" "dropped a bad trajectory sample: wrong size"
+  expect "$log" "dropped a bad trajectory sample: too far in the future"
+  expect "$log" "dropped samples: scan/non-finite value: "
+done
+expect "$work/launch/sim.log" "dropped a bad action sample: value out of its domain"
+expect "$work/launch/sim.log" "dropped a bad action sample: robot id out of range"
+expect "$work/launch/sim.log" "dropped a bad action sample: too far in the future"
+echo "evaluation under bad samples: 3 episodes identical to the in-process ones; every kind counted"
+
+"$bin/mapless" launch "${domain[@]}" --config "$src/tests/data/train_2robots_room.pbtxt" --train --steps 8192 --out "$work/train" \
+  > "$work/train.txt" 2> "$work/train.err" || {
+  echo "mapless launch --train failed under bad samples:"; cat "$work/train.err"; tail -n 20 "$work/train/"*.log; exit 1; }
+expect "$work/train/trainer.log" "dropped a bad rollout sample: wrong size"
+expect "$work/train/trainer.log" "dropped a bad rollout sample: robot id out of range"
+expect "$work/train/trainer.log" "8192 env steps"
+for r in 0 1; do
+  expect "$work/train/agent$r.log" "dropped a bad policy sample: wrong size"
+  expect "$work/train/agent$r.log" "dropped a bad policy sample: non-finite value"
+  expect "$work/train/agent$r.log" "dropped a bad feedback sample: non-finite value"
+done
+[ -s "$work/train/robot0.ckpt" ] && [ -s "$work/train/robot1.ckpt" ] || { echo "training under bad samples left no checkpoints"; exit 1; }
+kill "$inject_pid" 2>/dev/null || true
+wait "$inject_pid" 2>/dev/null || true
+inject_pid=""
+echo "bad samples: all dropped, counted and logged once per kind; evaluation unchanged, training finished"

@@ -1,0 +1,183 @@
+#include "mapless/dds/sample_check.hpp"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+namespace mapless::dds {
+namespace {
+
+namespace gen = mapless::msg;
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+SampleLimits limits() {
+  SampleLimits l;
+  l.robots = 2;
+  l.envs = 3;
+  l.trajectory_values = 10;
+  l.max_tick = 100;
+  l.max_episodes_ahead = 1000;
+  return l;
+}
+
+gen::Rollout good_rollout(int state_size, int steps) {
+  gen::Rollout r;
+  r.robot_id(1);
+  r.env_id(2);
+  r.state_size(static_cast<std::uint16_t>(state_size));
+  r.steps(static_cast<std::uint32_t>(steps));
+  r.states(std::vector<float>(static_cast<size_t>(state_size * steps), 0.5f));
+  r.actions(std::vector<std::uint8_t>(static_cast<size_t>(steps), 3));
+  r.masks(std::vector<std::uint8_t>(static_cast<size_t>(steps), 15));
+  r.logprobs(std::vector<float>(static_cast<size_t>(steps), -1.0f));
+  r.rewards(std::vector<float>(static_cast<size_t>(steps), 0.1f));
+  r.dones(std::vector<std::uint8_t>(static_cast<size_t>(steps), 0));
+  r.next_state(std::vector<float>(static_cast<size_t>(state_size), 0.0f));
+  return r;
+}
+
+TEST(SampleCheck, ScanIdsAndRanges) {
+  gen::LaserScan s;
+  s.ranges_m().fill(2.0f);
+  s.env_id(2);
+  s.robot_id(1);
+  EXPECT_EQ(check(s, limits()), SampleFault::kNone);
+  s.env_id(3);
+  EXPECT_EQ(check(s, limits()), SampleFault::kEnvId);
+  s.env_id(0);
+  s.robot_id(2);
+  EXPECT_EQ(check(s, limits()), SampleFault::kRobotId);
+  s.robot_id(0);
+  s.ranges_m()[359] = kNaN;
+  EXPECT_EQ(check(s, limits()), SampleFault::kNonFinite);
+  s.ranges_m()[359] = kInf;
+  EXPECT_EQ(check(s, limits()), SampleFault::kNonFinite);
+  s.ranges_m()[359] = -0.1f;
+  EXPECT_EQ(check(s, limits()), SampleFault::kValue);
+}
+
+TEST(SampleCheck, PoseCoordinatesMustBeFinite) {
+  gen::Pose p;
+  EXPECT_EQ(check(p, limits()), SampleFault::kNone);
+  p.theta_rad(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(check(p, limits()), SampleFault::kNonFinite);
+}
+
+TEST(SampleCheck, TrajectorySizeAndValues) {
+  gen::Trajectory t;
+  t.num_values(10);
+  EXPECT_EQ(check(t, limits()), SampleFault::kNone);
+  t.num_values(12);
+  EXPECT_EQ(check(t, limits()), SampleFault::kSize) << "not the experiment's size";
+  t.num_values(200);
+  EXPECT_EQ(check(t, limits()), SampleFault::kSize) << "beyond the wire array";
+  t.num_values(10);
+  t.values_m()[9] = kNaN;
+  EXPECT_EQ(check(t, limits()), SampleFault::kNonFinite);
+  t.values_m()[9] = 0.0f;
+  t.values_m()[10] = kNaN;  // past num_values: not used, not checked
+  EXPECT_EQ(check(t, limits()), SampleFault::kNone);
+}
+
+TEST(SampleCheck, ActionMustBeAMove) {
+  gen::Action a;
+  for (std::uint8_t m = 0; m < 4; ++m) {
+    a.action(m);
+    EXPECT_EQ(check(a, limits()), SampleFault::kNone);
+  }
+  a.action(4);
+  EXPECT_EQ(check(a, limits()), SampleFault::kValue);
+  a.action(255);
+  EXPECT_EQ(check(a, limits()), SampleFault::kValue) << "kStay is the simulator's own, never sent";
+}
+
+TEST(SampleCheck, FeedbackRewardMustBeFinite) {
+  gen::StepFeedback f;
+  EXPECT_EQ(check(f, limits()), SampleFault::kNone);
+  f.reward(-kInf);
+  EXPECT_EQ(check(f, limits()), SampleFault::kNonFinite);
+}
+
+TEST(SampleCheck, PolicyShapeAndWeights) {
+  const std::vector<int> sizes{3, 2, 4};  // (3+1)*2 + (2+1)*4 = 20 parameters
+  gen::PolicyUpdate u;
+  u.robot_id(1);
+  u.sizes({3, 2, 4});
+  u.params(std::vector<float>(20, 0.1f));
+  EXPECT_EQ(check(u, limits(), sizes), SampleFault::kNone);
+  EXPECT_EQ(check(u, limits(), {}), SampleFault::kNone);
+  u.params().pop_back();
+  EXPECT_EQ(check(u, limits(), sizes), SampleFault::kSize);
+  u.params().push_back(kNaN);
+  EXPECT_EQ(check(u, limits(), sizes), SampleFault::kNonFinite);
+  u.params().back() = 0.0f;
+  u.sizes({3, 4, 2});
+  EXPECT_EQ(check(u, limits(), sizes), SampleFault::kSize);
+  u.robot_id(5);
+  EXPECT_EQ(check(u, limits(), sizes), SampleFault::kRobotId);
+}
+
+TEST(SampleCheck, RolloutLengthsMustAgree) {
+  EXPECT_EQ(check(good_rollout(3, 4), limits(), 3, 4), SampleFault::kNone);
+  EXPECT_EQ(check(good_rollout(3, 4), limits(), 5, 4), SampleFault::kSize);
+  EXPECT_EQ(check(good_rollout(3, 4), limits(), 3, 8), SampleFault::kSize);
+  auto r = good_rollout(3, 4);
+  r.states().pop_back();
+  EXPECT_EQ(check(r, limits(), 3, 4), SampleFault::kInconsistent);
+  r = good_rollout(3, 4);
+  r.dones().push_back(0);
+  EXPECT_EQ(check(r, limits(), 3, 4), SampleFault::kInconsistent);
+  r = good_rollout(3, 4);
+  r.next_state().clear();
+  EXPECT_EQ(check(r, limits(), 3, 4), SampleFault::kInconsistent);
+  r = good_rollout(3, 4);
+  r.rewards()[2] = kNaN;
+  EXPECT_EQ(check(r, limits(), 3, 4), SampleFault::kNonFinite);
+  r = good_rollout(3, 4);
+  r.actions()[0] = 7;
+  EXPECT_EQ(check(r, limits(), 3, 4), SampleFault::kValue);
+  r = good_rollout(3, 4);
+  r.logprobs()[0] = 0.5f;
+  EXPECT_EQ(check(r, limits(), 3, 4), SampleFault::kValue) << "a log-probability above 0";
+  r = good_rollout(3, 4);
+  r.dones()[0] = 3;
+  EXPECT_EQ(check(r, limits(), 3, 4), SampleFault::kValue);
+  r = good_rollout(3, 4);
+  r.masks()[0] = 16;
+  EXPECT_EQ(check(r, limits(), 3, 4), SampleFault::kValue);
+}
+
+TEST(SampleCheck, TimeAgainstTheCurrentTick) {
+  const auto l = limits();
+  EXPECT_EQ(check_time(2, 10, 2, 10, l), SampleFault::kNone);
+  EXPECT_EQ(check_time(2, 9, 2, 10, l), SampleFault::kStale);
+  EXPECT_EQ(check_time(1, 500, 2, 10, l), SampleFault::kStale);
+  EXPECT_EQ(check_time(2, 100, 2, 10, l), SampleFault::kNone) << "the episode's last tick";
+  EXPECT_EQ(check_time(2, 101, 2, 10, l), SampleFault::kFuture) << "beyond the episode's length";
+  EXPECT_EQ(check_time(3, 0, 2, 10, l), SampleFault::kNone) << "the next episode";
+  EXPECT_EQ(check_time(900, 0, 2, 10, l), SampleFault::kNone) << "episodes of one env are not consecutive";
+  EXPECT_EQ(check_time(1003, 0, 2, 10, l), SampleFault::kFuture);
+  EXPECT_EQ(check_time(0xffffffffu, 0, 0xffffffffu - 1, 0, l), SampleFault::kNone) << "no overflow at the top";
+}
+
+TEST(SampleRejects, CountsByKindAndSummarises) {
+  SampleRejects r("test");
+  EXPECT_TRUE(r.ok(SampleTopic::kScan, SampleFault::kNone));
+  EXPECT_EQ(r.total(), 0u);
+  EXPECT_EQ(r.summary(), "");
+  testing::internal::CaptureStderr();
+  EXPECT_FALSE(r.ok(SampleTopic::kScan, SampleFault::kNonFinite, "beam 7"));
+  EXPECT_FALSE(r.ok(SampleTopic::kScan, SampleFault::kNonFinite));
+  EXPECT_FALSE(r.ok(SampleTopic::kAction, SampleFault::kValue));
+  const std::string log = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(r.count(SampleTopic::kScan, SampleFault::kNonFinite), 2u);
+  EXPECT_EQ(r.total(), 3u);
+  EXPECT_EQ(r.summary(), "scan/non-finite value: 2, action/value out of its domain: 1");
+  // Logged once per kind: two lines for three samples.
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 2) << log;
+  EXPECT_NE(log.find("test: dropped a bad scan sample: non-finite value, beam 7"), std::string::npos) << log;
+}
+
+}  // namespace
+}  // namespace mapless::dds
