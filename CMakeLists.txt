@@ -28,6 +28,21 @@ if(MAPLESS_NATIVE)
   add_compile_options(-march=native)
 endif()
 
+# Sanitizer builds (deploy/sanitize.sh): every target instrumented.
+set(MAPLESS_SANITIZE "" CACHE STRING "Sanitizers for every target: address,undefined or thread (empty: none)")
+if(MAPLESS_SANITIZE)
+  add_compile_options(-fsanitize=${MAPLESS_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all -g)
+  add_link_options(-fsanitize=${MAPLESS_SANITIZE})
+endif()
+# libFuzzer targets in tests/fuzz (clang only); the libraries get coverage instrumentation.
+option(MAPLESS_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+if(MAPLESS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MAPLESS_FUZZ needs clang (CXX=clang++-14); this is ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 include(CTest)
 
 find_package(Protobuf REQUIRED)
@@ -39,7 +54,7 @@ find_package(PNG REQUIRED)
 add_library(mapless_warnings INTERFACE)
 # -Wno-maybe-uninitialized: GCC 12 false positives inside Eigen's AVX-512 kernels.
 target_compile_options(mapless_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
-  -Wno-maybe-uninitialized)
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 
 add_subdirectory(idl)
 add_subdirectory(common)

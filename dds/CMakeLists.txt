@@ -21,18 +21,25 @@ add_library(mapless_dds_types STATIC ${MAPLESS_DDS_GEN_SOURCES})
 target_include_directories(mapless_dds_types PUBLIC ${MAPLESS_DDS_GEN})
 target_link_libraries(mapless_dds_types PUBLIC fastrtps fastcdr)
 
-add_library(mapless_dds STATIC
-  src/agent_app.cpp
+# The DDS base: participant owner, profiles, QoS, sample checks. Needs no core but common, so the
+# ThreadSanitizer build (deploy/sanitize.sh) is small.
+add_library(mapless_dds_core STATIC
   src/participant.cpp
-  src/process.cpp
   src/qos.cpp
   src/sample_check.cpp
+)
+target_include_directories(mapless_dds_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_definitions(mapless_dds_core PRIVATE MAPLESS_DEFAULT_PROFILE_DIR="${PROJECT_SOURCE_DIR}/deploy/profiles")
+target_link_libraries(mapless_dds_core PUBLIC mapless_common mapless_dds_types fastrtps PRIVATE mapless_warnings)
+
+# The processes' apps around the cores.
+add_library(mapless_dds STATIC
+  src/agent_app.cpp
+  src/process.cpp
   src/sim_app.cpp
   src/trainer_app.cpp
 )
-target_include_directories(mapless_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_compile_definitions(mapless_dds PRIVATE MAPLESS_DEFAULT_PROFILE_DIR="${PROJECT_SOURCE_DIR}/deploy/profiles")
-target_link_libraries(mapless_dds PUBLIC mapless_trainer mapless_dds_types fastrtps PRIVATE mapless_warnings)
+target_link_libraries(mapless_dds PUBLIC mapless_dds_core mapless_trainer PRIVATE mapless_warnings)
 
 # Thin mains of the processes live in their folders; targets are declared here, once the shell exists.
 add_executable(mapless-sim ${PROJECT_SOURCE_DIR}/simulator/main.cpp)

@@ -12,6 +12,8 @@ packages=(
   libbenchmark-dev                            # benchmarks
   libpng-dev                                  # PNG maps and rendered pictures
   libyaml-cpp-dev                             # ROS map_server YAML map files
+  clang-14 libclang-rt-14-dev                 # fuzz targets (libFuzzer) and sanitizer builds
+  openssl                                     # DDS Security certificates (deploy/security)
 )
 
 missing=()

@@ -77,7 +77,7 @@ set_tests_properties(cli.optimum_simple_maze PROPERTIES LABELS cli
 
 # DDS tests: real participants on the loopback UDP and shared-memory profiles.
 add_executable(mapless_dds_tests dds/participant_test.cpp dds/sample_check_test.cpp)
-target_link_libraries(mapless_dds_tests PRIVATE mapless_dds GTest::gtest mapless_warnings)
+target_link_libraries(mapless_dds_tests PRIVATE mapless_dds_core GTest::gtest mapless_warnings)
 # Every DDS test has a domain of its own (MAPLESS_TEST_DOMAIN), so tests run side by side never meet.
 gtest_discover_tests(mapless_dds_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 60 ENVIRONMENT MAPLESS_TEST_DOMAIN=20)
 # A publisher of malformed samples on every topic, for the bad-sample test.
@@ -87,6 +87,15 @@ add_test(NAME dds.bad_samples_dropped_counted_and_harmless
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/bad_samples_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(dds.bad_samples_dropped_counted_and_harmless PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=19 TIMEOUT 600
   PASS_REGULAR_EXPRESSION "bad samples: all dropped")
+add_test(NAME dds.signals_stop_cleanly_and_free_shared_memory
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/signal_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+# Serial: it compares /dev/shm before and after, which another shared-memory test would disturb.
+set_tests_properties(dds.signals_stop_cleanly_and_free_shared_memory PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=32
+  TIMEOUT 300 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "signals: 4 processes stopped cleanly")
+add_test(NAME dds.domains_do_not_see_each_other
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/domain_isolation_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(dds.domains_do_not_see_each_other PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=30 TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "domain isolation: runs in domains")
 add_test(NAME dds.parity_launch_vs_eval
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/parity_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} 4)
 set_tests_properties(dds.parity_launch_vs_eval PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=10 TIMEOUT 300
@@ -131,3 +140,7 @@ set_tests_properties(dds.discovery_server_profile PROPERTIES LABELS dds ENVIRONM
   PASS_REGULAR_EXPRESSION "discovery server: 3 episodes")
 # tests/dds/train_fault_test.sh (an agent killed during training) is not registered: it passed
 # alone but stalled once when run beside the other DDS tests (issue 4 note).
+
+if(MAPLESS_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -104,8 +104,12 @@ Result<checkpoint::Checkpoint> load_checkpoint(const std::string& path) {
   if (!in) return Status::not_found(path + ": cannot open checkpoint");
   std::ostringstream os;
   os << in.rdbuf();
+  return parse_checkpoint(os.str(), path);
+}
+
+Result<checkpoint::Checkpoint> parse_checkpoint(const std::string& bytes, const std::string& path) {
   checkpoint::Checkpoint c;
-  if (!c.ParseFromString(os.str())) return Status::invalid_argument(path + ": not a checkpoint, or truncated or corrupt");
+  if (!c.ParseFromString(bytes)) return Status::invalid_argument(path + ": not a checkpoint, or truncated or corrupt");
   if (!c.has_schema_version()) return Status::invalid_argument(path + ": not a mapless checkpoint (no schema version)");
   if (c.schema_version() != kCheckpointSchemaVersion) {
     return Status::invalid_argument(path + ": checkpoint schema version " + std::to_string(c.schema_version()) +
@@ -179,13 +183,17 @@ Status restore_learner(const checkpoint::Checkpoint& ckpt, const std::string& pa
 Result<Mlp<float>> load_actor(const std::string& path, int state_size) {
   auto ckpt = load_checkpoint(path);
   if (!ckpt.ok()) return ckpt.status();
-  std::vector<int> sizes(ckpt->actor().sizes().begin(), ckpt->actor().sizes().end());
+  return actor_of(ckpt.value(), path, state_size);
+}
+
+Result<Mlp<float>> actor_of(const checkpoint::Checkpoint& ckpt, const std::string& path, int state_size) {
+  const std::vector<int> sizes(ckpt.actor().sizes().begin(), ckpt.actor().sizes().end());
   if (sizes.front() != state_size) {
     return Status::invalid_argument(path + ": the policy takes " + std::to_string(sizes.front()) +
                                     " inputs, the robot's state has " + std::to_string(state_size));
   }
   Mlp<float> actor(sizes);
-  if (auto s = restore_network(ckpt->actor(), path + ": actor", actor); !s.is_ok()) return s;
+  if (auto s = restore_network(ckpt.actor(), path + ": actor", actor); !s.is_ok()) return s;
   return actor;
 }
 

@@ -25,6 +25,8 @@ Status save_checkpoint(const checkpoint::Checkpoint& ckpt, const std::string& pa
 
 /// Reads a checkpoint and checks its version and the consistency of its shapes.
 Result<checkpoint::Checkpoint> load_checkpoint(const std::string& path);
+/// The same checks on a checkpoint's bytes; errors name `path`.
+Result<checkpoint::Checkpoint> parse_checkpoint(const std::string& bytes, const std::string& path);
 
 /// Copies networks (and optimiser state if present) into `learner`; refuses another shape.
 Status restore_learner(const checkpoint::Checkpoint& ckpt, const std::string& path, PpoLearner& learner);
@@ -40,5 +42,7 @@ Status restore_network_widening(const checkpoint::Network& net, const std::strin
 /// Loads the actor of a checkpoint for a robot whose state has `state_size` numbers; refuses a
 /// policy of another input size, naming both sizes.
 Result<Mlp<float>> load_actor(const std::string& path, int state_size);
+/// The actor of a loaded checkpoint, with the same check as load_actor.
+Result<Mlp<float>> actor_of(const checkpoint::Checkpoint& ckpt, const std::string& path, int state_size);
 
 }  // namespace mapless

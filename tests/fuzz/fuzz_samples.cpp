@@ -1,0 +1,88 @@
+// libFuzzer target: DDS samples as they come off the wire. The first byte picks the type; the rest
+// is a CDR payload, deserialized by the generated type support and then checked by sample_check.
+// Whatever the bytes, neither may crash, and a sample that passes its check must be usable.
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+
+#include "mapless/dds/sample_check.hpp"
+#include "mapless_ddsPubSubTypes.h"
+
+namespace {
+
+namespace gen = mapless::msg;
+using namespace mapless::dds;
+
+template <class PubSub, class T>
+bool decode(const std::uint8_t* data, std::size_t size, T& out) {
+  PubSub type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(size));
+  std::memcpy(payload.data, data, size);
+  payload.length = static_cast<std::uint32_t>(size);
+  try {
+    return type.deserialize(&payload, &out);
+  } catch (...) {
+    return false;  // fastcdr throws on a short buffer; the DataReader drops such a sample
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size < 1 || size > (1u << 20)) return 0;
+  SampleLimits l;
+  l.robots = 4;
+  l.envs = 4;
+  l.trajectory_values = 32;
+  l.max_tick = 1000;
+  const std::uint8_t kind = data[0] % 7;
+  ++data;
+  --size;
+  switch (kind) {
+    case 0: {
+      gen::LaserScan s;
+      if (decode<gen::LaserScanPubSubType>(data, size, s) && check(s, l) == SampleFault::kNone) {
+        for (float r : s.ranges_m()) {
+          if (!std::isfinite(r) || r < 0) __builtin_trap();
+        }
+      }
+      break;
+    }
+    case 1: {
+      gen::Pose s;
+      if (decode<gen::PosePubSubType>(data, size, s) && check(s, l) == SampleFault::kNone && s.robot_id() >= l.robots) __builtin_trap();
+      break;
+    }
+    case 2: {
+      gen::Trajectory s;
+      if (decode<gen::TrajectoryPubSubType>(data, size, s) && check(s, l) == SampleFault::kNone && s.num_values() != 32) __builtin_trap();
+      break;
+    }
+    case 3: {
+      gen::Action s;
+      if (decode<gen::ActionPubSubType>(data, size, s) && check(s, l) == SampleFault::kNone && s.action() >= 4) __builtin_trap();
+      break;
+    }
+    case 4: {
+      gen::StepFeedback s;
+      if (decode<gen::StepFeedbackPubSubType>(data, size, s) && check(s, l) == SampleFault::kNone && !std::isfinite(s.reward())) __builtin_trap();
+      break;
+    }
+    case 5: {
+      gen::PolicyUpdate s;
+      if (decode<gen::PolicyUpdatePubSubType>(data, size, s) && check(s, l, {3, 2, 4}) == SampleFault::kNone && s.params().size() != 20) {
+        __builtin_trap();
+      }
+      break;
+    }
+    default: {
+      gen::Rollout s;
+      if (decode<gen::RolloutPubSubType>(data, size, s) && check(s, l, 3, 4) == SampleFault::kNone) {
+        if (s.states().size() != 12 || s.next_state().size() != 3) __builtin_trap();
+      }
+      break;
+    }
+  }
+  return 0;
+}
