@@ -9,7 +9,7 @@ int main(int argc, char** argv) {
   using namespace mapless;
   constexpr const char* kUsage =
       "usage: mapless-agent --config FILE --robot-id K [--domain D] [--profile udp_loopback|shm|FILE.xml:PROFILE]\n"
-      "                     [--seed S] [--envs N] [--policy CHECKPOINT] [--greedy] [--train] [--exchange-timeout-ms MS] [--verbose]\n";
+      "                     [--seed S] [--security DIR] [--envs N] [--policy CHECKPOINT] [--greedy] [--train] [--exchange-timeout-ms MS] [--verbose]\n";
   auto args = Args::parse({argv + 1, argv + argc}, mapless::dds::with_process_options({{"robot-id", true}, {"envs", true}, {"policy", true},
                                                                                {"greedy", false}, {"exchange-timeout-ms", true}, {"train", false},
                                                                                {"verbose", false}}));

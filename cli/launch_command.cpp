@@ -30,7 +30,7 @@ std::atomic<bool> g_stop{false};
 extern "C" void on_launch_signal(int) { g_stop.store(true); }
 
 constexpr const char* kUsage =
-    "usage: mapless launch --config FILE [--episodes N] [--out DIR] [--domain D] [--profile P] [--seed S]\n"
+    "usage: mapless launch --config FILE [--episodes N] [--out DIR] [--domain D] [--profile P] [--seed S] [--security DIR]\n"
     "                      [--greedy] [--policy ROBOT=CHECKPOINT]... [--deadline-ms MS] [--png OUT]\n"
     "                      [--train [--envs N] [--steps N]]\n";
 
@@ -89,7 +89,7 @@ int launch_command(const std::vector<std::string>& argv) {
     std::cerr << "mapless launch: " << policies.status().message() << "\n" << kUsage;
     return 2;
   }
-  auto args = Args::parse(rest, {{"config", true}, {"episodes", true}, {"out", true}, {"domain", true}, {"profile", true},
+  auto args = Args::parse(rest, {{"config", true}, {"episodes", true}, {"out", true}, {"domain", true}, {"profile", true}, {"security", true},
                                  {"seed", true}, {"greedy", false}, {"deadline-ms", true}, {"png", true},
                                  {"train", false}, {"envs", true}, {"steps", true}});
   if (!args.ok() || !args->has("config")) {
@@ -136,6 +136,10 @@ int launch_command(const std::vector<std::string>& argv) {
       common.push_back(std::string("--") + opt);
       common.push_back(*v);
     }
+  }
+  if (const auto v = args->get("security")) {
+    common.push_back("--security");
+    common.push_back(fs::absolute(*v).string());
   }
 
   std::signal(SIGINT, on_launch_signal);

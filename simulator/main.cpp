@@ -10,7 +10,7 @@
 int main(int argc, char** argv) {
   using namespace mapless;
   constexpr const char* kUsage =
-      "usage: mapless-sim --config FILE [--domain D] [--profile udp_loopback|shm|FILE.xml:PROFILE] [--seed S]\n"
+      "usage: mapless-sim --config FILE [--domain D] [--profile udp_loopback|shm|FILE.xml:PROFILE] [--seed S] [--security DIR]\n"
       "                   [--envs N] [--episodes N] [--deadline-ms MS] [--startup-timeout-ms MS]\n"
       "                   [--records DIR] [--ticks N] [--quiet]\n";
   auto args = Args::parse({argv + 1, argv + argc},

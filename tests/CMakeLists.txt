@@ -96,6 +96,14 @@ add_test(NAME dds.domains_do_not_see_each_other
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/domain_isolation_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(dds.domains_do_not_see_each_other PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=30 TIMEOUT 300
   PASS_REGULAR_EXPRESSION "domain isolation: runs in domains")
+add_test(NAME dds.trainer_killed_resumes_from_its_checkpoint
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/train_resume_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(dds.trainer_killed_resumes_from_its_checkpoint PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=33
+  TIMEOUT 600 PASS_REGULAR_EXPRESSION "trainer resume: killed after update 60")
+add_test(NAME dds.security_keeps_intruders_out
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/security_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(dds.security_keeps_intruders_out PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=34 TIMEOUT 600
+  PASS_REGULAR_EXPRESSION "security: intruders without a valid certificate read 0 trajectories")
 add_test(NAME dds.parity_launch_vs_eval
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/parity_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} 4)
 set_tests_properties(dds.parity_launch_vs_eval PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=10 TIMEOUT 300

@@ -9,10 +9,10 @@
 int main(int argc, char** argv) {
   using namespace mapless;
   constexpr const char* kUsage =
-      "usage: mapless-trainer --config FILE [--domain D] [--profile udp_loopback|shm|FILE.xml:PROFILE] [--seed S]\n"
-      "                       [--envs N] [--steps N] [--out DIR] [--quiet]\n";
+      "usage: mapless-trainer --config FILE [--domain D] [--profile udp_loopback|shm|FILE.xml:PROFILE] [--seed S] [--security DIR]\n"
+      "                       [--envs N] [--steps N] [--out DIR] [--resume] [--quiet]\n";
   auto args = Args::parse({argv + 1, argv + argc},
-                          mapless::dds::with_process_options({{"envs", true}, {"steps", true}, {"out", true}, {"quiet", false}}));
+                          mapless::dds::with_process_options({{"envs", true}, {"steps", true}, {"out", true}, {"quiet", false}, {"resume", false}}));
   if (!args.ok()) {
     std::cerr << "mapless-trainer: " << args.status().message() << "\n" << kUsage;
     return 2;
@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   }
   o.out_dir = args->get("out").value_or("");
   o.progress = !args->has("quiet");
+  o.resume = args->has("resume");
   try {
     mapless::dds::TrainerApp app(common->experiment, o);
     const auto& stop = mapless::dds::install_stop_handler();
@@ -49,6 +50,8 @@ int main(int argc, char** argv) {
       std::cerr << s.message() << "\n";
       return 1;
     }
+    std::printf("mapless-trainer: %llu rollouts received, %llu used, %llu stale\n", static_cast<unsigned long long>(app.rollouts_received()),
+                static_cast<unsigned long long>(app.rollouts_used()), static_cast<unsigned long long>(app.stale_rollouts()));
     std::printf("mapless-trainer: %lld env steps; %llu stale rollouts; %llu rejected samples%s%s\n", static_cast<long long>(app.env_steps()),
                 static_cast<unsigned long long>(app.stale_rollouts()), static_cast<unsigned long long>(app.rejected_samples()),
                 app.rejected_samples() ? ": " : "", app.rejected_summary().c_str());

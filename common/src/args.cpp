@@ -17,8 +17,10 @@ Result<std::map<int, std::string>> take_robot_paths(const std::vector<std::strin
     if (i + 1 >= argv.size()) return Status::invalid_argument("option '" + flag + "' needs a value ROBOT=CHECKPOINT");
     const std::string v = argv[++i];
     const auto eq = v.find('=');
+    // The index text must outlive `end`, which points into it.
+    const std::string index = eq == std::string::npos ? std::string() : v.substr(0, eq);
     char* end = nullptr;
-    const long robot = eq == std::string::npos ? -1 : std::strtol(v.substr(0, eq).c_str(), &end, 10);
+    const long robot = eq == std::string::npos ? -1 : std::strtol(index.c_str(), &end, 10);
     if (eq == std::string::npos || eq == 0 || *end != '\0' || robot < 0 || robot > 1023 || eq + 1 == v.size()) {
       return Status::invalid_argument(flag + " '" + v + "': expected ROBOT=CHECKPOINT with ROBOT a robot index");
     }

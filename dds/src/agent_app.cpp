@@ -103,6 +103,9 @@ struct AgentApp::Impl {
     std::uint32_t feedback_episode = 0;
     std::uint64_t feedback_tick = 0;
     std::uint64_t rollouts_sent = 0;
+    // The last rollout sent, kept until the trainer's next version shows it arrived.
+    gen::Rollout sent;
+    bool has_sent = false;
     bool state_ready = false;
     std::vector<float> state_cache;
   };
@@ -124,6 +127,11 @@ struct AgentApp::Impl {
   // agent waits for after sending a rollout.
   long policy_version = -1;
   long waiting_for_version = -1;
+  std::uint64_t policy_session = 0;
+  bool policy_session_known = false;
+  Clock::time_point last_send;
+  static constexpr int kResendAfterMs = 2000;
+  std::uint64_t rollouts_resent = 0;
   int rollout_steps = 0;
   int robots;
   std::vector<Env> envs;
@@ -312,13 +320,62 @@ struct AgentApp::Impl {
                       "expected the shape of robot " + std::to_string(options.robot_id) + "'s actor")) {
         continue;
       }
-      if (static_cast<long>(update.version()) <= policy_version) {
+      // A new trainer session (a restarted trainer, resumed from its checkpoint) sets the version
+      // afresh; within one session versions only grow.
+      const bool new_session = policy_session_known && update.session() != policy_session;
+      if (!new_session && static_cast<long>(update.version()) <= policy_version) {
         rejects.ok(SampleTopic::kPolicy, SampleFault::kStale, "version " + std::to_string(update.version()) + " after " + std::to_string(policy_version));
         continue;
       }
       std::copy(update.params().begin(), update.params().end(), actor.params().data());
       policy_version = static_cast<long>(update.version());
+      policy_session = update.session();
+      policy_session_known = true;
+      if (new_session) resync_with_trainer();
     }
+  }
+
+  // A restarted trainer waits for rollouts of the version it published: what was collected for the
+  // old one is dropped, and the agent acts with the new weights at once.
+  void resync_with_trainer() {
+    for (auto& env : envs) {
+      stats.transitions_dropped += env.rollout.actions().size();
+      env.rollout.states().clear();
+      env.rollout.actions().clear();
+      env.rollout.masks().clear();
+      env.rollout.logprobs().clear();
+      env.rollout.rewards().clear();
+      env.rollout.dones().clear();
+      env.awaiting_feedback = false;
+      env.has_sent = false;
+    }
+    waiting_for_version = policy_version;
+    std::fprintf(stderr, "mapless-agent %d: a new trainer session: now at policy version %ld\n", options.robot_id, policy_version);
+  }
+
+  // A rollout whose answer (the next policy version) is late is sent again: the trainer may have
+  // missed it (a restarted trainer whose reader was not matched yet). The trainer takes a repeat
+  // of a round's rollout in place of the first and counts a repeat of an old round as stale.
+  void resend_if_unanswered() {
+    if (!options.train || policy_version >= waiting_for_version || Clock::now() - last_send < std::chrono::milliseconds(kResendAfterMs)) return;
+    int again = 0;
+    for (auto& env : envs) {
+      if (!env.has_sent || static_cast<long>(env.sent.policy_version()) != policy_version) continue;
+      rollout_writer->write(&env.sent);
+      ++rollouts_resent;
+      ++again;
+    }
+    if (again > 0 && rollouts_resent == static_cast<std::uint64_t>(again)) {
+      std::fprintf(stderr, "mapless-agent %d: no policy version %ld after %d ms: sending the rollouts again (%d)\n", options.robot_id,
+                   waiting_for_version, kResendAfterMs, again);
+    }
+    last_send = Clock::now();
+  }
+
+  std::uint64_t rollouts_sent() const {
+    std::uint64_t n = 0;
+    for (const auto& env : envs) n += env.rollouts_sent;
+    return n;
   }
 
   // Forgets the last recorded transition, whose feedback will not come.
@@ -344,6 +401,9 @@ struct AgentApp::Impl {
     ro.steps(static_cast<std::uint32_t>(ro.actions().size()));
     ro.next_state().assign(next_state.begin(), next_state.end());
     rollout_writer->write(&ro);
+    env.sent = ro;
+    env.has_sent = true;
+    last_send = Clock::now();
     ro.states().clear();
     ro.actions().clear();
     ro.masks().clear();
@@ -525,6 +585,7 @@ Status AgentApp::run(const std::atomic<bool>& stop) {
       awaiting = awaiting || a.envs[static_cast<size_t>(e)].awaiting;
     }
     if (progressed) continue;
+    a.resend_if_unanswered();
     // Nothing to do until a sample comes: the trajectories while a tick is open, else a scan.
     // Wait on the reader whose sample is behind: the pose when the scan is newer, else the scan.
     bool pose_pending = false;
@@ -587,7 +648,7 @@ Status AgentApp::run(const std::atomic<bool>& stop) {
                  static_cast<unsigned long long>(a.stats.decisions), static_cast<unsigned long long>(a.stats.rejected_samples),
                  static_cast<unsigned long long>(a.stats.trajectories_missing),
                  a.options.train ? (", " + std::to_string(a.stats.transitions_dropped) + " transitions dropped, policy version " +
-                                    std::to_string(a.policy_version))
+                                    std::to_string(a.policy_version) + ", " + std::to_string(a.rollouts_sent()) + " rollouts sent, " + std::to_string(a.rollouts_resent) + " sent again")
                                        .c_str()
                                  : "");
   }

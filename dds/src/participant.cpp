@@ -20,6 +20,36 @@ Status check(const eprosima::fastrtps::types::ReturnCode_t& rc, const std::strin
   return Status::internal(what + " failed (Fast DDS return code " + std::to_string(rc()) + ")");
 }
 
+Result<std::vector<std::pair<std::string, std::string>>> security_properties(const std::string& dir, const std::string& name) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path base = fs::absolute(dir, ec);
+  if (ec || !fs::is_directory(base)) return Status::not_found("--security " + dir + ": not a folder (make one with deploy/security/make-certs.sh)");
+  auto file = [&](const std::string& f) -> Result<std::string> {
+    const fs::path p = base / f;
+    if (!fs::is_regular_file(p)) return Status::not_found("--security " + dir + ": no " + f + " (deploy/security/make-certs.sh makes it)");
+    return "file://" + p.string();
+  };
+  std::vector<std::pair<std::string, std::string>> out;
+  const std::pair<const char*, std::string> needed[] = {
+      {"dds.sec.auth.builtin.PKI-DH.identity_ca", "ca.cert.pem"},
+      {"dds.sec.auth.builtin.PKI-DH.identity_certificate", name + ".cert.pem"},
+      {"dds.sec.auth.builtin.PKI-DH.private_key", name + ".key.pem"},
+      {"dds.sec.access.builtin.Access-Permissions.permissions_ca", "ca.cert.pem"},
+      {"dds.sec.access.builtin.Access-Permissions.governance", "governance.p7s"},
+      {"dds.sec.access.builtin.Access-Permissions.permissions", "permissions.p7s"},
+  };
+  out.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  out.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  out.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  for (const auto& [key, f] : needed) {
+    auto uri = file(f);
+    if (!uri.ok()) return uri.status();
+    out.emplace_back(key, uri.value());
+  }
+  return out;
+}
+
 std::string default_profile_dir() {
   if (const char* d = std::getenv("MAPLESS_PROFILES")) return d;
   return MAPLESS_DEFAULT_PROFILE_DIR;
@@ -81,6 +111,11 @@ Participant::Participant(int domain_id, const Profile& profile, const std::strin
                        "participant profile '" + profile.name + "' in " + profile.file)
                      .with_context(name));
   qos.name(name);
+  if (!profile.security_dir.empty()) {
+    auto props = security_properties(profile.security_dir, name);
+    if (!props.ok()) throw BuildError(name + ": " + props.status().message());
+    for (auto& [k, v] : props.value()) qos.properties().properties().emplace_back(k, v);
+  }
   if (loss) {
     // The filter sees each DATA submessage about to be sent, positioned after its header:
     // extraFlags (2), octetsToInlineQos (2), readerId (4), writerId (4).

@@ -12,7 +12,7 @@ extern "C" void on_signal(int) { g_stop.store(true); }
 }  // namespace
 
 std::map<std::string, bool> with_process_options(std::map<std::string, bool> own) {
-  own.insert({{"config", true}, {"domain", true}, {"profile", true}, {"seed", true}});
+  own.insert({{"config", true}, {"domain", true}, {"profile", true}, {"seed", true}, {"security", true}});
   return own;
 }
 
@@ -29,6 +29,7 @@ Result<ProcessOptions> read_process_options(const Args& args) {
   auto profile = resolve_profile(args.get("profile").value_or("udp_loopback"), default_profile_dir());
   if (!profile.ok()) return profile.status();
   o.profile = profile.value();
+  o.profile.security_dir = args.get("security").value_or("");
   const auto seed = args.get_u64("seed", o.experiment.config.seed());
   if (!seed.ok()) return seed.status();
   o.seed = *seed;

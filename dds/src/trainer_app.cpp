@@ -6,6 +6,10 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
+#include <random>
+
+#include <unistd.h>
 
 #include "mapless/agent/exploration_module.hpp"
 #include "mapless/dds/qos.hpp"
@@ -46,6 +50,9 @@ struct TrainerApp::Impl {
   SampleLimits limits;
   SampleRejects rejects{"mapless-trainer"};
   std::uint64_t stale_rollouts = 0;
+  std::uint64_t rollouts_received = 0, rollouts_used = 0;
+  std::int64_t start_update = 0;
+  std::uint64_t session = 0;
   Rng rng;
 
   Impl(const ExperimentFile& e, TrainerOptions o)
@@ -66,6 +73,10 @@ struct TrainerApp::Impl {
     if (robots.empty()) throw BuildError(e.path + ": no robot learns (every robot[r].learn is false)");
     limits.robots = n;
     limits.envs = options.envs;
+    // A session id the agents have not seen: this start's, whatever the seed.
+    session = hash_seed(static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count()),
+                        static_cast<std::uint64_t>(::getpid()), std::random_device{}());
+    if (options.resume) resume();
     policy_writer = participant.writer(participant.topic<gen::PolicyUpdatePubSubType>(topic_name(TopicKind::kPolicy)),
                                        writer_qos(TopicKind::kPolicy));
     rollout_reader = participant.reader(participant.topic<gen::RolloutPubSubType>(topic_name(TopicKind::kRollout)),
@@ -77,10 +88,32 @@ struct TrainerApp::Impl {
     }
   }
 
+  // Restores every learning robot from out_dir/robot<r>.ckpt; throws BuildError naming the file.
+  void resume() {
+    if (options.out_dir.empty()) throw BuildError("--resume needs --out DIR, the folder of the checkpoints");
+    std::optional<std::int64_t> updates_at, steps_at;
+    for (auto& [r, robot] : robots) {
+      const std::string path = (fs::path(options.out_dir) / ("robot" + std::to_string(r) + ".ckpt")).string();
+      auto ckpt = value_or_throw(load_checkpoint(path));
+      throw_if_error(restore_learner(ckpt, path, *robot.learner));
+      if (updates_at && (*updates_at != ckpt.updates() || *steps_at != ckpt.env_steps())) {
+        throw BuildError(path + ": at update " + std::to_string(ckpt.updates()) + ", another robot's checkpoint at update " +
+                         std::to_string(*updates_at) + " (checkpoints of different runs?)");
+      }
+      updates_at = ckpt.updates();
+      steps_at = ckpt.env_steps();
+      robot.round = static_cast<std::uint64_t>(ckpt.updates());
+    }
+    start_update = *updates_at;
+    env_steps = *steps_at;
+    updates = start_update;
+  }
+
   bool publish(int r, std::uint32_t version) {
     const auto& actor = robots.at(r).learner->actor();
     gen::PolicyUpdate u;
     u.robot_id(static_cast<std::uint16_t>(r));
+    u.session(session);
     u.version(version);
     u.sizes().assign(actor.sizes().begin(), actor.sizes().end());
     u.params().assign(actor.params().data(), actor.params().data() + actor.num_params());
@@ -135,6 +168,7 @@ struct TrainerApp::Impl {
     const double lr = ppo.anneal_lr() ? (1.0 - static_cast<double>(robot.round) / static_cast<double>(total_updates)) * ppo.learning_rate()
                                       : ppo.learning_rate();
     const PpoStats st = robot.learner->update(ro, lr, rng);
+    rollouts_used += robot.pending.size();
     robot.pending.clear();
     ++robot.round;
     if (!publish(r, static_cast<std::uint32_t>(robot.round))) return Status::internal("mapless-trainer: DDS write failed");
@@ -175,6 +209,9 @@ std::int64_t TrainerApp::env_steps() const { return impl_->env_steps; }
 std::uint64_t TrainerApp::rejected_samples() const { return impl_->rejects.total(); }
 std::string TrainerApp::rejected_summary() const { return impl_->rejects.summary(); }
 std::uint64_t TrainerApp::stale_rollouts() const { return impl_->stale_rollouts; }
+std::uint64_t TrainerApp::rollouts_received() const { return impl_->rollouts_received; }
+std::uint64_t TrainerApp::rollouts_used() const { return impl_->rollouts_used; }
+std::int64_t TrainerApp::resumed_from_update() const { return impl_->start_update; }
 
 double TrainerApp::recent_return(int robot, int n) const {
   const auto it = impl_->robots.find(robot);
@@ -209,9 +246,11 @@ Status TrainerApp::run(const std::atomic<bool>& stop) {
   std::ofstream updates_csv;
   std::unique_ptr<TensorBoardWriter> tb;
   if (!t.options.out_dir.empty()) {
-    updates_csv.open(fs::path(t.options.out_dir) / "updates.csv");
+    const auto csv = fs::path(t.options.out_dir) / "updates.csv";
+    const bool append = t.options.resume && fs::exists(csv);
+    updates_csv.open(csv, append ? std::ios::app : std::ios::trunc);
     if (!updates_csv) return Status::io_error(t.options.out_dir + ": cannot write updates.csv");
-    updates_csv << "update,env_steps,robot,learning_rate,policy_loss,value_loss,entropy,approx_kl,clip_fraction,grad_norm\n";
+    if (!append) updates_csv << "update,env_steps,robot,learning_rate,policy_loss,value_loss,entropy,approx_kl,clip_fraction,grad_norm\n";
     try {
       tb = std::make_unique<TensorBoardWriter>(t.options.out_dir);
     } catch (const BuildError& e) {
@@ -219,11 +258,15 @@ Status TrainerApp::run(const std::atomic<bool>& stop) {
     }
   }
   for (const auto& [r, robot] : t.robots) {
-    if (!t.publish(r, 0)) return Status::internal("mapless-trainer: DDS write failed");
+    if (!t.publish(r, static_cast<std::uint32_t>(robot.round))) return Status::internal("mapless-trainer: DDS write failed");
+  }
+  if (t.start_update > 0) {
+    std::fprintf(stderr, "mapless-trainer: resumed from update %lld (%lld env steps) of %s\n", static_cast<long long>(t.start_update),
+                 static_cast<long long>(t.env_steps), t.options.out_dir.c_str());
   }
   const auto t0 = std::chrono::steady_clock::now();
   auto last_print = t0;
-  std::int64_t done_updates = 0;
+  std::int64_t done_updates = t.start_update;
   gen::Rollout ro;
   fdds::SampleInfo info;
   while (!stop.load() && done_updates < total_updates) {
@@ -241,6 +284,7 @@ Status TrainerApp::run(const std::atomic<bool>& stop) {
                         "robot " + std::to_string(ro.robot_id()) + ", env " + std::to_string(ro.env_id()))) {
         continue;
       }
+      ++t.rollouts_received;
       // A rollout belongs to the round of the policy that acted; one from an older policy is stale
       // (an agent that restarted, or one whose earlier rollout of this round was already taken).
       if (ro.policy_version() < robot.round) {

@@ -9,6 +9,7 @@
 
 #include "mapless/dds/process.hpp"
 #include "mapless/dds/qos.hpp"
+#include "mapless/dds/sample_check.hpp"
 #include "mapless_ddsPubSubTypes.h"
 
 namespace {
@@ -24,7 +25,7 @@ constexpr std::uint64_t kFarTick = 1'000'000'000'000ull;  // beyond any episode'
 
 int main(int argc, char** argv) {
   using namespace mapless;
-  auto args = Args::parse({argv + 1, argv + argc}, with_process_options({{"seconds", true}, {"period-ms", true}}));
+  auto args = Args::parse({argv + 1, argv + argc}, with_process_options({{"seconds", true}, {"period-ms", true}, {"name", true}, {"topics", true}, {"spy", false}}));
   if (!args.ok()) {
     std::cerr << "mapless_inject: " << args.status().message() << "\n";
     return 2;
@@ -41,21 +42,48 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    Participant p(common->domain_id, common->profile, "mapless-inject");
-    auto* scan =
-        p.writer(p.topic<gen::LaserScanPubSubType>(topic_name(TopicKind::kScan)), writer_qos(TopicKind::kScan));
-    auto* pose = p.writer(p.topic<gen::PosePubSubType>(topic_name(TopicKind::kPose)), writer_qos(TopicKind::kPose));
-    auto* traj = p.writer(p.topic<gen::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory)),
-                          writer_qos(TopicKind::kTrajectory));
-    auto* action =
-        p.writer(p.topic<gen::ActionPubSubType>(topic_name(TopicKind::kAction)), writer_qos(TopicKind::kAction));
-    auto* feedback = p.writer(p.topic<gen::StepFeedbackPubSubType>(topic_name(TopicKind::kFeedback)),
-                              writer_qos(TopicKind::kFeedback));
-    auto* policy =
-        p.writer(p.topic<gen::PolicyUpdatePubSubType>(topic_name(TopicKind::kPolicy)), writer_qos(TopicKind::kPolicy));
-    auto* rollout =
-        p.writer(p.topic<gen::RolloutPubSubType>(topic_name(TopicKind::kRollout)), writer_qos(TopicKind::kRollout));
+    // The participant's name picks its DDS Security identity (<name>.cert.pem).
+    Participant p(common->domain_id, common->profile, args->get("name").value_or("mapless-inject"));
     const auto& stop = install_stop_handler();
+    if (args->has("spy")) {
+      // Spy: counts the real trajectories it can read (not the bad ones of an injector beside it).
+      SampleLimits limits;
+      limits.robots = common->experiment.config.world().num_robots();
+      limits.trajectory_values = 2 * common->experiment.config.exploration().trajectory_points();
+      auto* reader = p.reader(p.topic<gen::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory)),
+                              reader_qos(TopicKind::kTrajectory));
+      const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(*seconds);
+      long n = 0;
+      gen::Trajectory t;
+      fdds::SampleInfo info;
+      while (!stop.load() && std::chrono::steady_clock::now() < until) {
+        while (reader->take_next_sample(&t, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+          const bool real = info.valid_data && check(t, limits) == SampleFault::kNone &&
+                            t.tick() <= static_cast<std::uint64_t>(common->experiment.config.world().max_episode_steps());
+          n += real ? 1 : 0;
+        }
+        reader->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, 50'000'000));
+      }
+      std::cout << "mapless_inject: received " << n << " trajectories" << std::endl;
+      return 0;
+    }
+    // Writers on the chosen topics only (--topics scan,policy,...; all by default).
+    const std::string only = args->get("topics").value_or("scan,pose,trajectory,action,feedback,policy,rollout");
+    auto wants = [&](const char* t) { return ("," + only + ",").find(std::string(",") + t + ",") != std::string::npos; };
+    auto make = [&](auto pubsub, TopicKind kind, const char* t) -> fdds::DataWriter* {
+      if (!wants(t)) return nullptr;
+      return p.writer(p.topic<decltype(pubsub)>(topic_name(kind)), writer_qos(kind));
+    };
+    auto* scan = make(gen::LaserScanPubSubType{}, TopicKind::kScan, "scan");
+    auto* pose = make(gen::PosePubSubType{}, TopicKind::kPose, "pose");
+    auto* traj = make(gen::TrajectoryPubSubType{}, TopicKind::kTrajectory, "trajectory");
+    auto* action = make(gen::ActionPubSubType{}, TopicKind::kAction, "action");
+    auto* feedback = make(gen::StepFeedbackPubSubType{}, TopicKind::kFeedback, "feedback");
+    auto* policy = make(gen::PolicyUpdatePubSubType{}, TopicKind::kPolicy, "policy");
+    auto* rollout = make(gen::RolloutPubSubType{}, TopicKind::kRollout, "rollout");
+    auto write = [](fdds::DataWriter* w, auto& sample) {
+      if (w) w->write(&sample);
+    };
     const auto t0 = std::chrono::steady_clock::now();
     const int robots = common->experiment.config.world().num_robots();
     const int values = 2 * common->experiment.config.exploration().trajectory_points();
@@ -67,63 +95,63 @@ int main(int argc, char** argv) {
         s.robot_id(robot);
         s.ranges_m().fill(1.0f);
         s.ranges_m()[7] = kNaN;
-        scan->write(&s);  // non-finite range
+        write(scan, s);  // non-finite range
         s.ranges_m()[7] = -1.0f;
-        scan->write(&s);  // negative range
+        write(scan, s);  // negative range
         s.ranges_m()[7] = 1.0f;
         s.robot_id(kBadId);
-        scan->write(&s);  // robot out of range
+        write(scan, s);  // robot out of range
         s.robot_id(robot);
         s.tick(kFarTick);
-        scan->write(&s);  // far future
+        write(scan, s);  // far future
         gen::Pose q;
         q.robot_id(robot);
         q.x_m(std::numeric_limits<double>::infinity());
-        pose->write(&q);  // non-finite coordinate
+        write(pose, q);  // non-finite coordinate
         q.x_m(0.0);
         q.env_id(kBadId);
-        pose->write(&q);  // env out of range
+        write(pose, q);  // env out of range
         gen::Trajectory t;
         t.robot_id(robot);
         t.num_values(static_cast<std::uint16_t>(values));
         t.values_m()[0] = kNaN;
-        traj->write(&t);  // non-finite point
+        write(traj, t);  // non-finite point
         t.values_m()[0] = 0.0f;
         t.num_values(static_cast<std::uint16_t>(values + 2));
-        traj->write(&t);  // wrong size
+        write(traj, t);  // wrong size
         t.num_values(static_cast<std::uint16_t>(values));
         t.tick(kFarTick);
-        traj->write(&t);  // far future
+        write(traj, t);  // far future
         gen::Action a;
         a.robot_id(robot);
         a.action(9);
-        action->write(&a);  // no such move
+        write(action, a);  // no such move
         a.action(0);
         a.robot_id(kBadId);
-        action->write(&a);  // robot out of range
+        write(action, a);  // robot out of range
         a.robot_id(robot);
         a.episode(kFarEpisode);
-        action->write(&a);  // far future
+        write(action, a);  // far future
         gen::StepFeedback f;
         f.robot_id(robot);
         f.reward(kNaN);
-        feedback->write(&f);  // non-finite reward
+        write(feedback, f);  // non-finite reward
         gen::PolicyUpdate u;
         u.robot_id(robot);
         u.version(kFarEpisode);
         u.sizes({3, 2});
         u.params(std::vector<float>(8, 0.0f));
-        policy->write(&u);  // wrong shape
+        write(policy, u);  // wrong shape
         u.params()[0] = kNaN;
-        policy->write(&u);  // non-finite weight
+        write(policy, u);  // non-finite weight
         gen::Rollout ro;
         ro.robot_id(robot);
         ro.steps(4);
         ro.state_size(3);
         ro.states(std::vector<float>(5, 0.0f));
-        rollout->write(&ro);  // lengths that disagree (or a size the experiment does not allow)
+        write(rollout, ro);  // lengths that disagree (or a size the experiment does not allow)
         ro.robot_id(kBadId);
-        rollout->write(&ro);  // robot out of range
+        write(rollout, ro);  // robot out of range
       }
       ++rounds;
       std::this_thread::sleep_for(std::chrono::milliseconds(*period));

@@ -15,6 +15,8 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "mapless/common/status.hpp"
 
@@ -32,11 +34,18 @@ Result<T*> check(T* p, const std::string& what) {
   return p;
 }
 
-/// A profile file and the participant profile in it.
+/// A profile file and the participant profile in it, and the DDS Security material to use.
 struct Profile {
   std::string file;
   std::string name;
+  /// DDS Security on when not empty: the folder deploy/security/make-certs.sh filled (ca.cert.pem,
+  /// governance.p7s, permissions.p7s, and <participant name>.cert.pem / .key.pem per process).
+  std::string security_dir;
 };
+
+/// The participant QoS properties that turn DDS Security on for participant `name` (PKI-DH
+/// authentication, permissions access control, AES-GCM encryption); an error names a missing file.
+Result<std::vector<std::pair<std::string, std::string>>> security_properties(const std::string& dir, const std::string& name);
 
 /// Resolves a transport choice: "udp_loopback" or "shm" (files of deploy/profiles/ in
 /// `profile_dir`, participant profiles mapless_<name>), or "FILE.xml:PROFILE" for a user's own.

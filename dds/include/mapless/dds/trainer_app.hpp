@@ -27,6 +27,9 @@ struct TrainerOptions {
   std::string out_dir;
   std::uint64_t seed = 1;
   bool progress = true;
+  /// Resume from the checkpoints in out_dir (robot<r>.ckpt): weights, optimiser, step and update
+  /// counts; metrics are appended.
+  bool resume = false;
 };
 
 /// The trainer process around PpoLearner.
@@ -51,6 +54,11 @@ class TrainerApp {
   std::string rejected_summary() const;
   /// Rollouts acted by an older policy than the current round's: not used.
   std::uint64_t stale_rollouts() const;
+  /// Well-formed rollouts received, and those of them used in an update.
+  std::uint64_t rollouts_received() const;
+  std::uint64_t rollouts_used() const;
+  /// The update the run started from (0, or the checkpoints' with resume).
+  std::int64_t resumed_from_update() const;
 
  private:
   struct Impl;
