@@ -2,7 +2,7 @@
 # Sanitizer and fuzz runs (part of deploy/test.sh):
 #  1. clang with AddressSanitizer + UndefinedBehaviorSanitizer (and libFuzzer coverage): the unit
 #     tests and the DDS sample-check tests, then every fuzz target for MAPLESS_FUZZ_SECONDS each;
-#  2. ThreadSanitizer: the DDS participant tests, where Fast DDS's threads call into our code
+#  2. ThreadSanitizer: the DDS participant and transport-loss tests, where Fast DDS's threads call into our code
 #     (the transport-loss filter, listeners).
 # Build trees: build-asan/ and build-tsan/ beside build/ (MAPLESS_BUILD's parent).
 set -euo pipefail
@@ -32,5 +32,5 @@ fi
 cmake --build "$tsan" -j "$jobs" --target mapless_dds_tests
 # Fast DDS is not instrumented: races inside it are its own; ours are reported.
 export TSAN_OPTIONS="halt_on_error=1 suppressions=$MAPLESS_ROOT/tests/tsan.supp"
-(cd "$tsan" && MAPLESS_TEST_DOMAIN=${MAPLESS_TSAN_DOMAIN:-40} ctest --output-on-failure -R "Profile|Participant|Sample")
+(cd "$tsan" && MAPLESS_TEST_DOMAIN=${MAPLESS_TSAN_DOMAIN:-40} ctest --output-on-failure -R "Profile|Participant|Sample|TransportLoss")
 echo "sanitize: ASan+UBSan unit tests, fuzz targets and TSan DDS tests passed"

@@ -104,6 +104,14 @@ add_test(NAME dds.security_keeps_intruders_out
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/security_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(dds.security_keeps_intruders_out PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=34 TIMEOUT 600
   PASS_REGULAR_EXPRESSION "security: intruders without a valid certificate read 0 trajectories")
+add_test(NAME dds.simulator_restarted_agents_follow
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/sim_restart_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(dds.simulator_restarted_agents_follow PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=36 TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "simulator restart: the agents followed")
+add_test(NAME dds.soak_memory_flat_counts_add_up
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/soak_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(dds.soak_memory_flat_counts_add_up PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=37 TIMEOUT 900
+  PASS_REGULAR_EXPRESSION "soak: [0-9]+ episodes")
 add_test(NAME dds.parity_launch_vs_eval
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/parity_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} 4)
 set_tests_properties(dds.parity_launch_vs_eval PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=10 TIMEOUT 300

@@ -71,7 +71,8 @@ struct Recent {
 std::optional<TransportLoss> transport_loss_of(const ExperimentFile& e, const AgentOptions& o) {
   if (e.config.comm().transport_loss() <= 0.0) return std::nullopt;
   if (o.profile.name == "mapless_shm") throw BuildError("comm.transport_loss needs a UDP profile, not shared memory");
-  return TransportLoss{e.config.comm().transport_loss(), hash_seed(e.config.seed(), 0x7472616e73ULL, static_cast<std::uint64_t>(o.robot_id))};
+  return TransportLoss{e.config.comm().transport_loss(),
+                       hash_seed(e.config.seed(), 0x7472616e73ULL, static_cast<std::uint64_t>(o.robot_id))};
 }
 
 struct AgentApp::Impl {
@@ -79,6 +80,8 @@ struct AgentApp::Impl {
   struct Env {
     ExplorationModule module;
     CommModule comm;
+    bool sim_known = false;
+    std::uint64_t sim_session = 0;
     Recent<gen::LaserScan> scans;
     Recent<gen::Pose> poses;
     gen::LaserScan scan;  // of the tick being served
@@ -131,6 +134,9 @@ struct AgentApp::Impl {
   bool policy_session_known = false;
   Clock::time_point last_send;
   static constexpr int kResendAfterMs = 2000;
+  std::uint64_t decisions_seen = 0;
+  Clock::time_point last_progress = Clock::now();
+  bool stuck_reported = false;
   std::uint64_t rollouts_resent = 0;
   int rollout_steps = 0;
   int robots;
@@ -162,17 +168,19 @@ struct AgentApp::Impl {
         rejects("mapless-agent " + std::to_string(options.robot_id)) {
     const int k = options.robot_id;
     if (k < 0 || k >= robots) {
-      throw BuildError("--robot-id " + std::to_string(k) + " is outside [0, " + std::to_string(robots) + ") for world.num_robots = " +
-                       std::to_string(robots));
+      throw BuildError("--robot-id " + std::to_string(k) + " is outside [0, " + std::to_string(robots) +
+                       ") for world.num_robots = " + std::to_string(robots));
     }
     if (e.config.exploration().trajectory_points() * 2 > gen::kMaxTrajectoryValues) {
       throw BuildError("exploration.trajectory_points = " + std::to_string(e.config.exploration().trajectory_points()) +
-                       ": the DDS trajectory message holds at most " + std::to_string(gen::kMaxTrajectoryValues / 2) + " points");
+                       ": the DDS trajectory message holds at most " + std::to_string(gen::kMaxTrajectoryValues / 2) +
+                       " points");
     }
     const auto rc = robot_config(e.config, k);
     seen.resize(static_cast<size_t>(robots));
     for (int i = 0; i < options.envs; ++i) {
-      envs.push_back(Env{ExplorationModule(e.config.exploration(), robots, k, rc.listen()), CommModule(e.config.comm(), e.config.seed(), robots, k)});
+      envs.push_back(Env{ExplorationModule(e.config.exploration(), robots, k, rc.listen()),
+                         CommModule(e.config.comm(), e.config.seed(), robots, k)});
       envs.back().will_arrive.assign(static_cast<size_t>(robots), false);
       envs.back().silent.assign(static_cast<size_t>(robots), false);
       envs.back().inbox.resize(static_cast<size_t>(robots));
@@ -182,8 +190,9 @@ struct AgentApp::Impl {
       // Training: the trainer's weights arrive as policy updates; start from a network of the right shape.
       std::vector<int> sizes{envs[0].module.state_size()};
       config::PpoConfig ppo = e.config.ppo();
-      for (int h : ppo.network().hidden_size() ? std::vector<int>(ppo.network().hidden().begin(), ppo.network().hidden().end())
-                                             : std::vector<int>{64, 64}) {
+      for (int h : ppo.network().hidden_size()
+                       ? std::vector<int>(ppo.network().hidden().begin(), ppo.network().hidden().end())
+                       : std::vector<int>{64, 64}) {
         sizes.push_back(h);
       }
       sizes.push_back(kNumActions);
@@ -202,17 +211,21 @@ struct AgentApp::Impl {
     limits.trajectory_values = 2 * e.config.exploration().trajectory_points();
     limits.max_tick = static_cast<std::uint64_t>(e.config.world().max_episode_steps());
 
-    scan_reader = participant.reader(participant.topic<gen::LaserScanPubSubType>(topic_name(TopicKind::kScan)), reader_qos(TopicKind::kScan));
-    pose_reader = participant.reader(participant.topic<gen::PosePubSubType>(topic_name(TopicKind::kPose)), reader_qos(TopicKind::kPose));
+    scan_reader = participant.reader(participant.topic<gen::LaserScanPubSubType>(topic_name(TopicKind::kScan)),
+                                     reader_qos(TopicKind::kScan));
+    pose_reader = participant.reader(participant.topic<gen::PosePubSubType>(topic_name(TopicKind::kPose)),
+                                     reader_qos(TopicKind::kPose));
     auto* traj_topic = participant.topic<gen::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory));
     trajectory_reader = participant.reader(traj_topic, reader_qos(TopicKind::kTrajectory));
-    summary_reader = participant.reader(participant.topic<gen::EpisodeSummaryPubSubType>(topic_name(TopicKind::kSummary)),
-                                        reader_qos(TopicKind::kSummary));
+    summary_reader =
+        participant.reader(participant.topic<gen::EpisodeSummaryPubSubType>(topic_name(TopicKind::kSummary)),
+                           reader_qos(TopicKind::kSummary));
     trajectory_writer = participant.writer(traj_topic, writer_qos(TopicKind::kTrajectory));
     participant.drop_data_of(trajectory_writer);  // a no-op without transport loss
     if (options.train) {
-      feedback_reader = participant.reader(participant.topic<gen::StepFeedbackPubSubType>(topic_name(TopicKind::kFeedback)),
-                                           reader_qos(TopicKind::kFeedback));
+      feedback_reader =
+          participant.reader(participant.topic<gen::StepFeedbackPubSubType>(topic_name(TopicKind::kFeedback)),
+                             reader_qos(TopicKind::kFeedback));
       policy_reader = participant.reader(participant.topic<gen::PolicyUpdatePubSubType>(topic_name(TopicKind::kPolicy)),
                                          reader_qos(TopicKind::kPolicy));
       rollout_writer = participant.writer(participant.topic<gen::RolloutPubSubType>(topic_name(TopicKind::kRollout)),
@@ -259,7 +272,22 @@ struct AgentApp::Impl {
       if (!info.valid_data) continue;
       if (!rejects.ok(SampleTopic::kScan, check(scan, limits))) continue;
       if (!mine(scan.env_id(), scan.robot_id())) continue;
+      if (scan.tick() > limits.max_tick) {
+        rejects.ok(SampleTopic::kScan, SampleFault::kFuture);  // beyond any episode, whatever the session
+        continue;
+      }
       Env& env = envs[scan.env_id()];
+      if (env.sim_known && scan.session() != env.sim_session) {
+        // A new simulator starts with tick 0 of its first episode; anything else of another
+        // session is a stray (the old simulator's last words, or a foreign publisher).
+        if (scan.tick() != 0) {
+          rejects.ok(SampleTopic::kScan, SampleFault::kSession);
+          continue;
+        }
+        new_simulator(env, scan.env_id(), scan.session());
+      }
+      env.sim_known = true;
+      env.sim_session = scan.session();
       if (!rejects.ok(SampleTopic::kScan, check_served(env, scan.episode(), scan.tick()))) continue;
       env.scans.put(scan);
     }
@@ -268,7 +296,16 @@ struct AgentApp::Impl {
       if (!info.valid_data) continue;
       if (!rejects.ok(SampleTopic::kPose, check(pose, limits))) continue;
       if (!mine(pose.env_id(), pose.robot_id())) continue;
+      if (pose.tick() > limits.max_tick) {
+        rejects.ok(SampleTopic::kPose, SampleFault::kFuture);
+        continue;
+      }
       Env& env = envs[pose.env_id()];
+      // Of the old simulator, or of a new one ahead of its first scan (it comes again with the scan's tick).
+      if (env.sim_known && pose.session() != env.sim_session && pose.tick() != 0) {
+        rejects.ok(SampleTopic::kPose, SampleFault::kSession);
+        continue;
+      }
       if (!rejects.ok(SampleTopic::kPose, check_served(env, pose.episode(), pose.tick()))) continue;
       env.poses.put(pose);
     }
@@ -279,7 +316,9 @@ struct AgentApp::Impl {
       if (t.robot_id() == options.robot_id) continue;  // our own
       Env& env = envs[t.env_id()];
       // Late trajectories are normal (and the delay model wants them); only the far future is not.
-      if (env.served_any && check_time(t.episode(), t.tick(), env.served_episode, env.served_tick, limits) == SampleFault::kFuture) {
+      if (t.tick() > limits.max_tick ||
+          (env.served_any &&
+           check_time(t.episode(), t.tick(), env.served_episode, env.served_tick, limits) == SampleFault::kFuture)) {
         rejects.ok(SampleTopic::kTrajectory, SampleFault::kFuture);
         continue;
       }
@@ -305,7 +344,8 @@ struct AgentApp::Impl {
       if (!rejects.ok(SampleTopic::kFeedback, check(fb, limits))) continue;
       if (!mine(fb.env_id(), fb.robot_id())) continue;
       Env& env = envs[fb.env_id()];
-      if (!env.awaiting_feedback || fb.episode() != env.feedback_episode || fb.tick() != env.feedback_tick + 1) continue;
+      if (!env.awaiting_feedback || fb.episode() != env.feedback_episode || fb.tick() != env.feedback_tick + 1)
+        continue;
       env.rollout.rewards().push_back(fb.reward());
       // 2 marks a cut by the step limit or the path budget: the trainer bootstraps it.
       env.rollout.dones().push_back(fb.truncated() ? 2 : fb.done() ? 1 : 0);
@@ -324,7 +364,8 @@ struct AgentApp::Impl {
       // afresh; within one session versions only grow.
       const bool new_session = policy_session_known && update.session() != policy_session;
       if (!new_session && static_cast<long>(update.version()) <= policy_version) {
-        rejects.ok(SampleTopic::kPolicy, SampleFault::kStale, "version " + std::to_string(update.version()) + " after " + std::to_string(policy_version));
+        rejects.ok(SampleTopic::kPolicy, SampleFault::kStale,
+                   "version " + std::to_string(update.version()) + " after " + std::to_string(policy_version));
         continue;
       }
       std::copy(update.params().begin(), update.params().end(), actor.params().data());
@@ -333,6 +374,33 @@ struct AgentApp::Impl {
       policy_session_known = true;
       if (new_session) resync_with_trainer();
     }
+  }
+
+  // A restarted simulator numbers its episodes from 0 again: the env forgets the old simulator's
+  // ticks, and (in training) the transitions whose feedback will not come.
+  void new_simulator(Env& env, int env_id, std::uint64_t session) {
+    env.served_any = false;
+    env.awaiting = false;
+    env.state_ready = false;
+    // The new simulator's pose of tick 0 comes before its scan: keep what is of the new session.
+    for (size_t i = 0; i < env.scans.kSlots; ++i) {
+      env.scans.used[i] = env.scans.used[i] && env.scans.samples[i].session() == session;
+      env.poses.used[i] = env.poses.used[i] && env.poses.samples[i].session() == session;
+    }
+    for (auto& box : env.inbox) box.clear();
+    std::fill(env.silent.begin(), env.silent.end(), false);
+    if (options.train) {
+      stats.transitions_dropped += env.rollout.actions().size();
+      env.rollout.states().clear();
+      env.rollout.actions().clear();
+      env.rollout.masks().clear();
+      env.rollout.logprobs().clear();
+      env.rollout.rewards().clear();
+      env.rollout.dones().clear();
+      env.awaiting_feedback = false;
+    }
+    finished = false;
+    std::fprintf(stderr, "mapless-agent %d: env %d: a new simulator session; following it\n", options.robot_id, env_id);
   }
 
   // A restarted trainer waits for rollouts of the version it published: what was collected for the
@@ -350,14 +418,17 @@ struct AgentApp::Impl {
       env.has_sent = false;
     }
     waiting_for_version = policy_version;
-    std::fprintf(stderr, "mapless-agent %d: a new trainer session: now at policy version %ld\n", options.robot_id, policy_version);
+    std::fprintf(stderr, "mapless-agent %d: a new trainer session: now at policy version %ld\n", options.robot_id,
+                 policy_version);
   }
 
   // A rollout whose answer (the next policy version) is late is sent again: the trainer may have
   // missed it (a restarted trainer whose reader was not matched yet). The trainer takes a repeat
   // of a round's rollout in place of the first and counts a repeat of an old round as stale.
   void resend_if_unanswered() {
-    if (!options.train || policy_version >= waiting_for_version || Clock::now() - last_send < std::chrono::milliseconds(kResendAfterMs)) return;
+    if (!options.train || policy_version >= waiting_for_version ||
+        Clock::now() - last_send < std::chrono::milliseconds(kResendAfterMs))
+      return;
     int again = 0;
     for (auto& env : envs) {
       if (!env.has_sent || static_cast<long>(env.sent.policy_version()) != policy_version) continue;
@@ -366,10 +437,33 @@ struct AgentApp::Impl {
       ++again;
     }
     if (again > 0 && rollouts_resent == static_cast<std::uint64_t>(again)) {
-      std::fprintf(stderr, "mapless-agent %d: no policy version %ld after %d ms: sending the rollouts again (%d)\n", options.robot_id,
-                   waiting_for_version, kResendAfterMs, again);
+      std::fprintf(stderr, "mapless-agent %d: no policy version %ld after %d ms: sending the rollouts again (%d)\n",
+                   options.robot_id, waiting_for_version, kResendAfterMs, again);
     }
     last_send = Clock::now();
+  }
+
+  // Says once what the agent waits for when it has not decided for a while (a stalled run).
+  void report_if_stuck() {
+    const auto now = Clock::now();
+    if (stats.decisions != decisions_seen) {
+      decisions_seen = stats.decisions;
+      last_progress = now;
+      stuck_reported = false;
+      return;
+    }
+    if (stuck_reported || now - last_progress < std::chrono::seconds(10)) return;
+    stuck_reported = true;
+    std::string envs_text;
+    for (size_t e = 0; e < envs.size(); ++e) {
+      const auto& env = envs[e];
+      envs_text += " env " + std::to_string(e) + ": tick " + std::to_string(env.episode) + "/" +
+                   std::to_string(env.tick) + (env.awaiting ? " open" : " closed") +
+                   (env.awaiting_feedback ? ", awaiting feedback" : "") + (env.state_ready ? ", awaiting policy" : "") +
+                   ", " + std::to_string(env.rollout.actions().size()) + " transitions;";
+    }
+    std::fprintf(stderr, "mapless-agent %d: no decision for 10 s (policy version %ld, waiting for %ld);%s\n",
+                 options.robot_id, policy_version, waiting_for_version, envs_text.c_str());
   }
 
   std::uint64_t rollouts_sent() const {
@@ -442,7 +536,8 @@ struct AgentApp::Impl {
       env.module.reset(ranges, pose, hash_seed(env.scan.episode_seed(), static_cast<std::uint64_t>(options.robot_id)));
       env.comm.reset(env.episode);
       for (auto& box : env.inbox) {
-        for (auto it = box.begin(); it != box.end();) it = it->first.first < env.episode ? box.erase(it) : std::next(it);
+        for (auto it = box.begin(); it != box.end();)
+          it = it->first.first < env.episode ? box.erase(it) : std::next(it);
       }
     } else {
       env.module.step(ranges, pose);
@@ -488,7 +583,8 @@ struct AgentApp::Impl {
     const auto key = std::make_pair(env.episode, env.tick);
     bool complete = true;
     for (int j = 0; j < robots && complete; ++j) {
-      if (j == options.robot_id || !env.will_arrive[static_cast<size_t>(j)] || env.silent[static_cast<size_t>(j)]) continue;
+      if (j == options.robot_id || !env.will_arrive[static_cast<size_t>(j)] || env.silent[static_cast<size_t>(j)])
+        continue;
       complete = env.inbox[static_cast<size_t>(j)].count(key) > 0;
     }
     if (!complete && Clock::now() < env.exchange_deadline) return false;
@@ -500,7 +596,8 @@ struct AgentApp::Impl {
       bool deliver = env.will_arrive[static_cast<size_t>(j)];
       if (by_range) {
         double dist = 0.0;
-        if (it != box.end() && it->second.size() >= 2) dist = std::hypot(it->second[0] - env.pose.x_m(), it->second[1] - env.pose.y_m());
+        if (it != box.end() && it->second.size() >= 2)
+          dist = std::hypot(it->second[0] - env.pose.x_m(), it->second[1] - env.pose.y_m());
         deliver = env.comm.decide(j, env.tick, dist);
       }
       if (!deliver) continue;
@@ -515,7 +612,8 @@ struct AgentApp::Impl {
     }
     env.comm.release(env.tick, env.module);
     const auto state = env.module.state();
-    if (options.train && static_cast<int>(env.rollout.actions().size()) == rollout_steps) send_rollout(env, env_id, state);
+    if (options.train && static_cast<int>(env.rollout.actions().size()) == rollout_steps)
+      send_rollout(env, env_id, state);
     if (options.train && policy_version < waiting_for_version) {
       env.state_cache.assign(state.begin(), state.end());
       env.state_ready = true;  // still awaiting: act once the policy is in
@@ -586,6 +684,7 @@ Status AgentApp::run(const std::atomic<bool>& stop) {
     }
     if (progressed) continue;
     a.resend_if_unanswered();
+    a.report_if_stuck();
     // Nothing to do until a sample comes: the trajectories while a tick is open, else a scan.
     // Wait on the reader whose sample is behind: the pose when the scan is newer, else the scan.
     bool pose_pending = false;
@@ -629,28 +728,35 @@ Status AgentApp::run(const std::atomic<bool>& stop) {
         decided += env.comm.loss().decided(j, a.options.robot_id);
         delivered += env.comm.loss().delivered_count(j, a.options.robot_id);
       }
-      std::fprintf(stderr,
-                   "mapless-agent %d: link %d->%d: %llu sent, %llu arrived over DDS (%.2f %% lost), loss model let %llu of %llu "
-                   "through (%.2f %% lost)\n",
-                   a.options.robot_id, j, a.options.robot_id, static_cast<unsigned long long>(sent),
-                   static_cast<unsigned long long>(l.arrived), sent ? 100.0 * (1.0 - static_cast<double>(l.arrived) / static_cast<double>(sent)) : 0.0,
-                   static_cast<unsigned long long>(delivered), static_cast<unsigned long long>(decided),
-                   decided ? 100.0 * (1.0 - static_cast<double>(delivered) / static_cast<double>(decided)) : 0.0);
+      std::fprintf(
+          stderr,
+          "mapless-agent %d: link %d->%d: %llu sent, %llu arrived over DDS (%.2f %% lost), loss model let %llu of %llu "
+          "through (%.2f %% lost)\n",
+          a.options.robot_id, j, a.options.robot_id, static_cast<unsigned long long>(sent),
+          static_cast<unsigned long long>(l.arrived),
+          sent ? 100.0 * (1.0 - static_cast<double>(l.arrived) / static_cast<double>(sent)) : 0.0,
+          static_cast<unsigned long long>(delivered), static_cast<unsigned long long>(decided),
+          decided ? 100.0 * (1.0 - static_cast<double>(delivered) / static_cast<double>(decided)) : 0.0);
     }
     if (a.experiment.config.comm().transport_loss() > 0.0) {
       const auto d = a.participant.transport_dropped(), p = a.participant.transport_passed();
-      std::fprintf(stderr, "mapless-agent %d: transport dropped %llu of %llu outgoing trajectory datagrams (%.2f %%)\n", a.options.robot_id,
-                   static_cast<unsigned long long>(d), static_cast<unsigned long long>(d + p), d + p ? 100.0 * static_cast<double>(d) / static_cast<double>(d + p) : 0.0);
+      std::fprintf(stderr, "mapless-agent %d: transport dropped %llu of %llu outgoing trajectory datagrams (%.2f %%)\n",
+                   a.options.robot_id, static_cast<unsigned long long>(d), static_cast<unsigned long long>(d + p),
+                   d + p ? 100.0 * static_cast<double>(d) / static_cast<double>(d + p) : 0.0);
     }
     a.stats.rejected_samples = a.rejects.total();
-    if (a.rejects.total() > 0) std::fprintf(stderr, "mapless-agent %d: dropped samples: %s\n", a.options.robot_id, a.rejects.summary().c_str());
-    std::fprintf(stderr, "mapless-agent %d: %llu decisions, %llu rejected samples, %llu trajectories missing%s\n", a.options.robot_id,
-                 static_cast<unsigned long long>(a.stats.decisions), static_cast<unsigned long long>(a.stats.rejected_samples),
+    if (a.rejects.total() > 0)
+      std::fprintf(stderr, "mapless-agent %d: dropped samples: %s\n", a.options.robot_id, a.rejects.summary().c_str());
+    std::fprintf(stderr, "mapless-agent %d: %llu decisions, %llu rejected samples, %llu trajectories missing%s\n",
+                 a.options.robot_id, static_cast<unsigned long long>(a.stats.decisions),
+                 static_cast<unsigned long long>(a.stats.rejected_samples),
                  static_cast<unsigned long long>(a.stats.trajectories_missing),
-                 a.options.train ? (", " + std::to_string(a.stats.transitions_dropped) + " transitions dropped, policy version " +
-                                    std::to_string(a.policy_version) + ", " + std::to_string(a.rollouts_sent()) + " rollouts sent, " + std::to_string(a.rollouts_resent) + " sent again")
-                                       .c_str()
-                                 : "");
+                 a.options.train
+                     ? (", " + std::to_string(a.stats.transitions_dropped) + " transitions dropped, policy version " +
+                        std::to_string(a.policy_version) + ", " + std::to_string(a.rollouts_sent()) +
+                        " rollouts sent, " + std::to_string(a.rollouts_resent) + " sent again")
+                           .c_str()
+                     : "");
   }
   return Status::ok();
 }

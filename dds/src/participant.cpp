@@ -1,17 +1,19 @@
 #include "mapless/dds/participant.hpp"
 
-#include "mapless/common/rng.hpp"
-
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastrtps/xmlparser/XMLProfileManager.h>
-
 #include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+#include <unistd.h>
 
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <cstdlib>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <filesystem>
 #include <mutex>
+#include <random>
+
+#include "mapless/common/rng.hpp"
 
 namespace mapless::dds {
 
@@ -20,14 +22,17 @@ Status check(const eprosima::fastrtps::types::ReturnCode_t& rc, const std::strin
   return Status::internal(what + " failed (Fast DDS return code " + std::to_string(rc()) + ")");
 }
 
-Result<std::vector<std::pair<std::string, std::string>>> security_properties(const std::string& dir, const std::string& name) {
+Result<std::vector<std::pair<std::string, std::string>>> security_properties(const std::string& dir,
+                                                                             const std::string& name) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::path base = fs::absolute(dir, ec);
-  if (ec || !fs::is_directory(base)) return Status::not_found("--security " + dir + ": not a folder (make one with deploy/security/make-certs.sh)");
+  if (ec || !fs::is_directory(base))
+    return Status::not_found("--security " + dir + ": not a folder (make one with deploy/security/make-certs.sh)");
   auto file = [&](const std::string& f) -> Result<std::string> {
     const fs::path p = base / f;
-    if (!fs::is_regular_file(p)) return Status::not_found("--security " + dir + ": no " + f + " (deploy/security/make-certs.sh makes it)");
+    if (!fs::is_regular_file(p))
+      return Status::not_found("--security " + dir + ": no " + f + " (deploy/security/make-certs.sh makes it)");
     return "file://" + p.string();
   };
   std::vector<std::pair<std::string, std::string>> out;
@@ -48,6 +53,11 @@ Result<std::vector<std::pair<std::string, std::string>>> security_properties(con
     out.emplace_back(key, uri.value());
   }
   return out;
+}
+
+std::uint64_t new_session_id() {
+  const auto t = static_cast<std::uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
+  return hash_seed(t, static_cast<std::uint64_t>(::getpid()), std::random_device{}());
 }
 
 std::string default_profile_dir() {
@@ -141,12 +151,13 @@ Participant::Participant(int domain_id, const Profile& profile, const std::strin
     qos.transport().user_transports.push_back(test);
     qos.transport().use_builtin_transports = false;
   }
-  participant_ = value_or_throw(
-      check(factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos), name + ": create_participant in domain " +
-                                                                                            std::to_string(domain_id)));
+  participant_ = value_or_throw(check(factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos),
+                                      name + ": create_participant in domain " + std::to_string(domain_id)));
   try {
-    publisher_ = value_or_throw(check(participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT), name + ": create_publisher"));
-    subscriber_ = value_or_throw(check(participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT), name + ": create_subscriber"));
+    publisher_ =
+        value_or_throw(check(participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT), name + ": create_publisher"));
+    subscriber_ = value_or_throw(
+        check(participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT), name + ": create_subscriber"));
   } catch (...) {
     participant_->delete_contained_entities();
     factory->delete_participant(participant_);
@@ -164,8 +175,10 @@ fdds::DataWriter* Participant::writer(fdds::Topic* topic, const fdds::DataWriter
   return value_or_throw(check(publisher_->create_datawriter(topic, qos), "create_datawriter on " + topic->get_name()));
 }
 
-fdds::DataReader* Participant::reader(fdds::Topic* topic, const fdds::DataReaderQos& qos, fdds::DataReaderListener* listener) {
-  return value_or_throw(check(subscriber_->create_datareader(topic, qos, listener), "create_datareader on " + topic->get_name()));
+fdds::DataReader* Participant::reader(fdds::Topic* topic, const fdds::DataReaderQos& qos,
+                                      fdds::DataReaderListener* listener) {
+  return value_or_throw(
+      check(subscriber_->create_datareader(topic, qos, listener), "create_datareader on " + topic->get_name()));
 }
 
 }  // namespace mapless::dds

@@ -49,6 +49,8 @@ const char* to_string(SampleFault f) {
       return "inconsistent lengths";
     case SampleFault::kValue:
       return "value out of its domain";
+    case SampleFault::kSession:
+      return "from another simulator session";
     case SampleFault::kCount:
       break;
   }

@@ -54,20 +54,27 @@ struct SimApp::Impl {
   SampleLimits limits;
   SampleRejects rejects{"mapless-sim"};
   std::uint64_t late_actions = 0;
+  std::uint64_t session = new_session_id();
 
   Impl(const ExperimentFile& e, std::vector<std::shared_ptr<const MapModel>> maps, SimOptions o)
       : experiment(e),
         options(std::move(o)),
         participant(options.domain_id, options.profile, "mapless-sim"),
         robots(e.config.world().num_robots()) {
-    scan_writer = participant.writer(participant.topic<gen::LaserScanPubSubType>(topic_name(TopicKind::kScan)), writer_qos(TopicKind::kScan));
-    pose_writer = participant.writer(participant.topic<gen::PosePubSubType>(topic_name(TopicKind::kPose)), writer_qos(TopicKind::kPose));
-    feedback_writer = participant.writer(participant.topic<gen::StepFeedbackPubSubType>(topic_name(TopicKind::kFeedback)),
-                                         writer_qos(TopicKind::kFeedback));
-    summary_writer = participant.writer(participant.topic<gen::EpisodeSummaryPubSubType>(topic_name(TopicKind::kSummary)),
-                                        writer_qos(TopicKind::kSummary));
-    action_reader = participant.reader(participant.topic<gen::ActionPubSubType>(topic_name(TopicKind::kAction)), reader_qos(TopicKind::kAction));
-    if (options.envs < 1 || options.envs > 1024) throw BuildError("--envs " + std::to_string(options.envs) + " is outside [1, 1024]");
+    scan_writer = participant.writer(participant.topic<gen::LaserScanPubSubType>(topic_name(TopicKind::kScan)),
+                                     writer_qos(TopicKind::kScan));
+    pose_writer = participant.writer(participant.topic<gen::PosePubSubType>(topic_name(TopicKind::kPose)),
+                                     writer_qos(TopicKind::kPose));
+    feedback_writer =
+        participant.writer(participant.topic<gen::StepFeedbackPubSubType>(topic_name(TopicKind::kFeedback)),
+                           writer_qos(TopicKind::kFeedback));
+    summary_writer =
+        participant.writer(participant.topic<gen::EpisodeSummaryPubSubType>(topic_name(TopicKind::kSummary)),
+                           writer_qos(TopicKind::kSummary));
+    action_reader = participant.reader(participant.topic<gen::ActionPubSubType>(topic_name(TopicKind::kAction)),
+                                       reader_qos(TopicKind::kAction));
+    if (options.envs < 1 || options.envs > 1024)
+      throw BuildError("--envs " + std::to_string(options.envs) + " is outside [1, 1024]");
     for (int i = 0; i < options.envs; ++i) {
       envs.push_back(Env{World(maps, e.config.world(), e.config.reward())});
       envs.back().actions.assign(static_cast<size_t>(robots), mapless::Action::kStay);
@@ -110,12 +117,14 @@ struct SimApp::Impl {
         if (!feedback_writer->write(&feedback_msg)) return false;
       }
       if (res.done) continue;  // the next episode's tick 0 follows
+      scan_msg.session(session);
       scan_msg.env_id(static_cast<std::uint16_t>(e));
       scan_msg.robot_id(static_cast<std::uint16_t>(r));
       scan_msg.episode(env.episode);
       scan_msg.tick(static_cast<std::uint64_t>(res.step));
       scan_msg.episode_seed(env.seed);
       std::copy(rs.scan.begin(), rs.scan.end(), scan_msg.ranges_m().begin());
+      pose_msg.session(session);
       pose_msg.env_id(static_cast<std::uint16_t>(e));
       pose_msg.robot_id(static_cast<std::uint16_t>(r));
       pose_msg.episode(env.episode);
@@ -145,7 +154,9 @@ struct SimApp::Impl {
         continue;
       }
       // An action for a tick not yet published cannot be real.
-      if (!rejects.ok(SampleTopic::kAction, when == SampleFault::kNone && action_msg.tick() != now ? SampleFault::kFuture : when)) continue;
+      if (!rejects.ok(SampleTopic::kAction,
+                      when == SampleFault::kNone && action_msg.tick() != now ? SampleFault::kFuture : when))
+        continue;
       if (!env.got[static_cast<size_t>(r)]) ++taken;
       env.got[static_cast<size_t>(r)] = true;
       env.actions[static_cast<size_t>(r)] = static_cast<mapless::Action>(action_msg.action());
@@ -175,7 +186,9 @@ Status SimApp::run(const std::atomic<bool>& stop) {
     s.action_reader->get_subscription_matched_status(actions_matched);
     s.scan_writer->get_publication_matched_status(scans_matched);
     s.pose_writer->get_publication_matched_status(poses_matched);
-    if (actions_matched.current_count >= robots && scans_matched.current_count >= robots && poses_matched.current_count >= robots) break;
+    if (actions_matched.current_count >= robots && scans_matched.current_count >= robots &&
+        poses_matched.current_count >= robots)
+      break;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   for (auto& env : s.envs) s.start_episode(env);
@@ -192,7 +205,8 @@ Status SimApp::run(const std::atomic<bool>& stop) {
     for (size_t e = 0; e < s.envs.size(); ++e) {
       std::fill(s.envs[e].got.begin(), s.envs[e].got.end(), false);
       std::fill(s.envs[e].actions.begin(), s.envs[e].actions.end(), mapless::Action::kStay);
-      for (int r = 0; r < robots; ++r) needed += s.misses_in_a_row[e][static_cast<size_t>(r)] < s.options.dead_after_misses;
+      for (int r = 0; r < robots; ++r)
+        needed += s.misses_in_a_row[e][static_cast<size_t>(r)] < s.options.dead_after_misses;
     }
     // Live robots are waited for up to the deadline; robots that stopped answering only for a short
     // grace, so that a restarted agent can catch up with the clock again.
@@ -256,7 +270,8 @@ Status SimApp::run(const std::atomic<bool>& stop) {
       std::fill(s.missed[static_cast<size_t>(e)].begin(), s.missed[static_cast<size_t>(e)].end(), 0);
       record_finish(env.record, res);
       if (!s.options.records_dir.empty()) {
-        const auto path = std::filesystem::path(s.options.records_dir) / ("episode_" + std::to_string(ep.episode) + ".pbtxt");
+        const auto path =
+            std::filesystem::path(s.options.records_dir) / ("episode_" + std::to_string(ep.episode) + ".pbtxt");
         if (auto w = write_record(env.record, path.string()); !w.is_ok()) return w.with_context("mapless-sim");
       }
       finished_.push_back(ep);
@@ -277,9 +292,11 @@ Status SimApp::run(const std::atomic<bool>& stop) {
         for (double p : ep.path_length_m) path += p / static_cast<double>(ep.path_length_m.size());
         std::uint32_t missed_total = 0;
         for (auto m : ep.missed_deadlines) missed_total += m;
-        std::fprintf(stderr, "mapless-sim: episode %u (env %d): exploration rate %.3f, path per robot %.2f m, %d steps%s, %u missed deadlines\n",
-                     ep.episode, e, ep.exploration_rate, path, ep.steps, ep.success ? ", success" : (ep.collided ? ", collision" : ""),
-                     missed_total);
+        std::fprintf(stderr,
+                     "mapless-sim: episode %u (env %d): exploration rate %.3f, path per robot %.2f m, %d steps%s, %u "
+                     "missed deadlines\n",
+                     ep.episode, e, ep.exploration_rate, path, ep.steps,
+                     ep.success ? ", success" : (ep.collided ? ", collision" : ""), missed_total);
       }
       if (last) return Status::ok();
       s.start_episode(env);
@@ -287,7 +304,8 @@ Status SimApp::run(const std::atomic<bool>& stop) {
     const auto now = Clock::now();
     if (s.options.progress && std::chrono::duration<double>(now - last_print).count() > 10.0) {
       last_print = now;
-      std::fprintf(stderr, "mapless-sim: %llu ticks, %.0f ticks/s, %zu episodes\n", static_cast<unsigned long long>(ticks),
+      std::fprintf(stderr, "mapless-sim: %llu ticks, %.0f ticks/s, %zu episodes\n",
+                   static_cast<unsigned long long>(ticks),
                    static_cast<double>(ticks) / std::chrono::duration<double>(now - t0).count(), finished_.size());
     }
   }

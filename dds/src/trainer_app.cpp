@@ -7,9 +7,6 @@
 #include <fstream>
 #include <map>
 #include <optional>
-#include <random>
-
-#include <unistd.h>
 
 #include "mapless/agent/exploration_module.hpp"
 #include "mapless/dds/qos.hpp"
@@ -32,9 +29,9 @@ struct TrainerApp::Impl {
   struct Robot {
     std::unique_ptr<PpoLearner> learner;
     int state_size = 0;
-    std::uint64_t round = 0;                 // rollouts per env consumed so far
-    std::map<int, gen::Rollout> pending;     // env -> rollout of the current round
-    std::vector<double> episode_return;      // per env, running
+    std::uint64_t round = 0;              // rollouts per env consumed so far
+    std::map<int, gen::Rollout> pending;  // env -> rollout of the current round
+    std::vector<double> episode_return;   // per env, running
     std::vector<double> finished_returns;
   };
 
@@ -65,7 +62,8 @@ struct TrainerApp::Impl {
       const auto rc = robot_config(cfg, r);
       if (!rc.learn()) continue;
       Robot robot;
-      robot.state_size = state_size(cfg.exploration().trajectory_points(), others_points(cfg.exploration()), rc.listen() ? n : 1);
+      robot.state_size =
+          state_size(cfg.exploration().trajectory_points(), others_points(cfg.exploration()), rc.listen() ? n : 1);
       robot.learner = build_learner(e, r, robot.state_size, options.seed, "");
       robot.episode_return.assign(static_cast<size_t>(options.envs), 0.0);
       robots.emplace(r, std::move(robot));
@@ -74,8 +72,7 @@ struct TrainerApp::Impl {
     limits.robots = n;
     limits.envs = options.envs;
     // A session id the agents have not seen: this start's, whatever the seed.
-    session = hash_seed(static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count()),
-                        static_cast<std::uint64_t>(::getpid()), std::random_device{}());
+    session = new_session_id();
     if (options.resume) resume();
     policy_writer = participant.writer(participant.topic<gen::PolicyUpdatePubSubType>(topic_name(TopicKind::kPolicy)),
                                        writer_qos(TopicKind::kPolicy));
@@ -97,8 +94,9 @@ struct TrainerApp::Impl {
       auto ckpt = value_or_throw(load_checkpoint(path));
       throw_if_error(restore_learner(ckpt, path, *robot.learner));
       if (updates_at && (*updates_at != ckpt.updates() || *steps_at != ckpt.env_steps())) {
-        throw BuildError(path + ": at update " + std::to_string(ckpt.updates()) + ", another robot's checkpoint at update " +
-                         std::to_string(*updates_at) + " (checkpoints of different runs?)");
+        throw BuildError(path + ": at update " + std::to_string(ckpt.updates()) +
+                         ", another robot's checkpoint at update " + std::to_string(*updates_at) +
+                         " (checkpoints of different runs?)");
       }
       updates_at = ckpt.updates();
       steps_at = ckpt.env_steps();
@@ -161,29 +159,37 @@ struct TrainerApp::Impl {
       }
     }
     const Eigen::MatrixXf last = robot.learner->critic().forward(next, cache);
-    compute_gae(steps, envs, rewards, {ro.values.data(), static_cast<size_t>(batch)}, dones, {last.data(), static_cast<size_t>(envs)},
-                ppo.gamma(), ppo.gae_lambda(), {ro.advantages.data(), static_cast<size_t>(batch)},
-                {ro.returns.data(), static_cast<size_t>(batch)});
+    compute_gae(steps, envs, rewards, {ro.values.data(), static_cast<size_t>(batch)}, dones,
+                {last.data(), static_cast<size_t>(envs)}, ppo.gamma(), ppo.gae_lambda(),
+                {ro.advantages.data(), static_cast<size_t>(batch)}, {ro.returns.data(), static_cast<size_t>(batch)});
     const std::int64_t total_updates = std::max<std::int64_t>(1, total_steps / batch);
-    const double lr = ppo.anneal_lr() ? (1.0 - static_cast<double>(robot.round) / static_cast<double>(total_updates)) * ppo.learning_rate()
+    const double lr = ppo.anneal_lr() ? (1.0 - static_cast<double>(robot.round) / static_cast<double>(total_updates)) *
+                                            ppo.learning_rate()
                                       : ppo.learning_rate();
     const PpoStats st = robot.learner->update(ro, lr, rng);
     rollouts_used += robot.pending.size();
     robot.pending.clear();
     ++robot.round;
-    if (!publish(r, static_cast<std::uint32_t>(robot.round))) return Status::internal("mapless-trainer: DDS write failed");
+    if (!publish(r, static_cast<std::uint32_t>(robot.round)))
+      return Status::internal("mapless-trainer: DDS write failed");
     if (updates_csv.is_open()) {
-      updates_csv << robot.round << "," << env_steps << "," << r << "," << st.learning_rate << "," << st.policy_loss << ","
-                  << st.value_loss << "," << st.entropy << "," << st.approx_kl << "," << st.clip_fraction << "," << st.grad_norm << "\n";
+      updates_csv << robot.round << "," << env_steps << "," << r << "," << st.learning_rate << "," << st.policy_loss
+                  << "," << st.value_loss << "," << st.entropy << "," << st.approx_kl << "," << st.clip_fraction << ","
+                  << st.grad_norm << "\n";
     }
     if (tb) {
       const std::string p = "robot" + std::to_string(r) + "/";
-      for (const auto& [tag, v] : {std::pair{"policy_loss", st.policy_loss}, {"value_loss", st.value_loss}, {"entropy", st.entropy},
-                                   {"approx_kl", st.approx_kl}, {"clip_fraction", st.clip_fraction}, {"learning_rate", st.learning_rate}}) {
+      for (const auto& [tag, v] : {std::pair{"policy_loss", st.policy_loss},
+                                   {"value_loss", st.value_loss},
+                                   {"entropy", st.entropy},
+                                   {"approx_kl", st.approx_kl},
+                                   {"clip_fraction", st.clip_fraction},
+                                   {"learning_rate", st.learning_rate}}) {
         if (auto s = tb->add_scalar(p + tag, v, env_steps); !s.is_ok()) return s;
       }
       if (!robot.finished_returns.empty()) {
-        if (auto s = tb->add_scalar(p + "episodic_return", robot.finished_returns.back(), env_steps); !s.is_ok()) return s;
+        if (auto s = tb->add_scalar(p + "episodic_return", robot.finished_returns.back(), env_steps); !s.is_ok())
+          return s;
       }
       if (auto s = tb->flush(); !s.is_ok()) return s;
     }
@@ -193,8 +199,12 @@ struct TrainerApp::Impl {
   Status checkpoints() {
     if (options.out_dir.empty()) return Status::ok();
     for (const auto& [r, robot] : robots) {
-      const auto ckpt = make_checkpoint(*robot.learner, r, experiment.config, env_steps, static_cast<std::int64_t>(robot.round));
-      if (auto s = save_checkpoint(ckpt, (fs::path(options.out_dir) / ("robot" + std::to_string(r) + ".ckpt")).string()); !s.is_ok()) return s;
+      const auto ckpt =
+          make_checkpoint(*robot.learner, r, experiment.config, env_steps, static_cast<std::int64_t>(robot.round));
+      if (auto s =
+              save_checkpoint(ckpt, (fs::path(options.out_dir) / ("robot" + std::to_string(r) + ".ckpt")).string());
+          !s.is_ok())
+        return s;
     }
     return Status::ok();
   }
@@ -250,7 +260,9 @@ Status TrainerApp::run(const std::atomic<bool>& stop) {
     const bool append = t.options.resume && fs::exists(csv);
     updates_csv.open(csv, append ? std::ios::app : std::ios::trunc);
     if (!updates_csv) return Status::io_error(t.options.out_dir + ": cannot write updates.csv");
-    if (!append) updates_csv << "update,env_steps,robot,learning_rate,policy_loss,value_loss,entropy,approx_kl,clip_fraction,grad_norm\n";
+    if (!append)
+      updates_csv
+          << "update,env_steps,robot,learning_rate,policy_loss,value_loss,entropy,approx_kl,clip_fraction,grad_norm\n";
     try {
       tb = std::make_unique<TensorBoardWriter>(t.options.out_dir);
     } catch (const BuildError& e) {
@@ -258,11 +270,13 @@ Status TrainerApp::run(const std::atomic<bool>& stop) {
     }
   }
   for (const auto& [r, robot] : t.robots) {
-    if (!t.publish(r, static_cast<std::uint32_t>(robot.round))) return Status::internal("mapless-trainer: DDS write failed");
+    if (!t.publish(r, static_cast<std::uint32_t>(robot.round)))
+      return Status::internal("mapless-trainer: DDS write failed");
   }
   if (t.start_update > 0) {
-    std::fprintf(stderr, "mapless-trainer: resumed from update %lld (%lld env steps) of %s\n", static_cast<long long>(t.start_update),
-                 static_cast<long long>(t.env_steps), t.options.out_dir.c_str());
+    std::fprintf(stderr, "mapless-trainer: resumed from update %lld (%lld env steps) of %s\n",
+                 static_cast<long long>(t.start_update), static_cast<long long>(t.env_steps),
+                 t.options.out_dir.c_str());
   }
   const auto t0 = std::chrono::steady_clock::now();
   auto last_print = t0;
@@ -276,11 +290,13 @@ Status TrainerApp::run(const std::atomic<bool>& stop) {
       got = true;
       const auto it = t.robots.find(ro.robot_id());
       if (it == t.robots.end()) {
-        t.rejects.ok(SampleTopic::kRollout, SampleFault::kRobotId, "robot " + std::to_string(ro.robot_id()) + " is not one that learns");
+        t.rejects.ok(SampleTopic::kRollout, SampleFault::kRobotId,
+                     "robot " + std::to_string(ro.robot_id()) + " is not one that learns");
         continue;
       }
       auto& robot = it->second;
-      if (!t.rejects.ok(SampleTopic::kRollout, check(ro, t.limits, robot.state_size, t.experiment.config.ppo().rollout_steps()),
+      if (!t.rejects.ok(SampleTopic::kRollout,
+                        check(ro, t.limits, robot.state_size, t.experiment.config.ppo().rollout_steps()),
                         "robot " + std::to_string(ro.robot_id()) + ", env " + std::to_string(ro.env_id()))) {
         continue;
       }
@@ -291,8 +307,9 @@ Status TrainerApp::run(const std::atomic<bool>& stop) {
         ++t.stale_rollouts;
         continue;
       }
-      if (!t.rejects.ok(SampleTopic::kRollout, ro.policy_version() == robot.round ? SampleFault::kNone : SampleFault::kFuture,
-                        "policy version " + std::to_string(ro.policy_version()) + " while at " + std::to_string(robot.round))) {
+      if (!t.rejects.ok(
+              SampleTopic::kRollout, ro.policy_version() == robot.round ? SampleFault::kNone : SampleFault::kFuture,
+              "policy version " + std::to_string(ro.policy_version()) + " while at " + std::to_string(robot.round))) {
         continue;
       }
       robot.pending[ro.env_id()] = ro;
@@ -309,12 +326,16 @@ Status TrainerApp::run(const std::atomic<bool>& stop) {
         if (auto s = t.checkpoints(); !s.is_ok()) return s;
       }
       const auto now = std::chrono::steady_clock::now();
-      if (t.options.progress && (std::chrono::duration<double>(now - last_print).count() > 5.0 || done_updates == total_updates)) {
+      if (t.options.progress &&
+          (std::chrono::duration<double>(now - last_print).count() > 5.0 || done_updates == total_updates)) {
         last_print = now;
         const double sps = static_cast<double>(t.env_steps) / std::chrono::duration<double>(now - t0).count();
-        std::fprintf(stderr, "mapless-trainer: update %lld/%lld, %lld env steps, %.0f steps/s, recent return of robot %d: %.1f\n",
-                     static_cast<long long>(done_updates), static_cast<long long>(total_updates), static_cast<long long>(t.env_steps), sps,
-                     t.robots.begin()->first, recent_return(t.robots.begin()->first, 20));
+        std::fprintf(
+            stderr,
+            "mapless-trainer: update %lld/%lld, %lld env steps, %.0f steps/s, recent return of robot %d: %.1f\n",
+            static_cast<long long>(done_updates), static_cast<long long>(total_updates),
+            static_cast<long long>(t.env_steps), sps, t.robots.begin()->first,
+            recent_return(t.robots.begin()->first, 20));
       }
       continue;
     }

@@ -25,7 +25,9 @@ constexpr std::uint64_t kFarTick = 1'000'000'000'000ull;  // beyond any episode'
 
 int main(int argc, char** argv) {
   using namespace mapless;
-  auto args = Args::parse({argv + 1, argv + argc}, with_process_options({{"seconds", true}, {"period-ms", true}, {"name", true}, {"topics", true}, {"spy", false}}));
+  auto args = Args::parse(
+      {argv + 1, argv + argc},
+      with_process_options({{"seconds", true}, {"period-ms", true}, {"name", true}, {"topics", true}, {"spy", false}}));
   if (!args.ok()) {
     std::cerr << "mapless_inject: " << args.status().message() << "\n";
     return 2;
@@ -58,8 +60,9 @@ int main(int argc, char** argv) {
       fdds::SampleInfo info;
       while (!stop.load() && std::chrono::steady_clock::now() < until) {
         while (reader->take_next_sample(&t, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-          const bool real = info.valid_data && check(t, limits) == SampleFault::kNone &&
-                            t.tick() <= static_cast<std::uint64_t>(common->experiment.config.world().max_episode_steps());
+          const bool real =
+              info.valid_data && check(t, limits) == SampleFault::kNone &&
+              t.tick() <= static_cast<std::uint64_t>(common->experiment.config.world().max_episode_steps());
           n += real ? 1 : 0;
         }
         reader->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, 50'000'000));
@@ -69,7 +72,9 @@ int main(int argc, char** argv) {
     }
     // Writers on the chosen topics only (--topics scan,policy,...; all by default).
     const std::string only = args->get("topics").value_or("scan,pose,trajectory,action,feedback,policy,rollout");
-    auto wants = [&](const char* t) { return ("," + only + ",").find(std::string(",") + t + ",") != std::string::npos; };
+    auto wants = [&](const char* t) {
+      return ("," + only + ",").find(std::string(",") + t + ",") != std::string::npos;
+    };
     auto make = [&](auto pubsub, TopicKind kind, const char* t) -> fdds::DataWriter* {
       if (!wants(t)) return nullptr;
       return p.writer(p.topic<decltype(pubsub)>(topic_name(kind)), writer_qos(kind));

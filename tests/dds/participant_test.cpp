@@ -26,7 +26,9 @@ bool take_within(fdds::DataReader* reader, T& sample) {
   fdds::SampleInfo info;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
   while (std::chrono::steady_clock::now() < deadline) {
-    if (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK && info.valid_data) return true;
+    if (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK &&
+        info.valid_data)
+      return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   return false;
@@ -57,7 +59,8 @@ TEST_P(ProfileTest, TwoParticipantsExchangeATrajectory) {
     ASSERT_EQ(writer->write(&sent), true);
     fdds::SampleInfo info;
     for (int k = 0; k < 20 && !received; ++k) {
-      received = reader->take_next_sample(&got, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK && info.valid_data;
+      received = reader->take_next_sample(&got, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK &&
+                 info.valid_data;
       if (!received) std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
   }
@@ -69,8 +72,52 @@ TEST_P(ProfileTest, TwoParticipantsExchangeATrajectory) {
 
 INSTANTIATE_TEST_SUITE_P(Profiles, ProfileTest, ::testing::Values("udp_loopback", "shm"));
 
+// The transport-loss filter runs on Fast DDS's sending path (its threads, under TSan in CI): with
+// p = 0.5 about half of 400 best-effort trajectories arrive, and its counts cover every datagram.
+TEST(TransportLoss, DropsAboutHalfAndCountsEveryDatagram) {
+  auto profile = resolve_profile("udp_loopback", default_profile_dir());
+  ASSERT_TRUE(profile.ok());
+  const TransportLoss loss{0.5, 7};
+  Participant a(test_domain(), profile.value(), "test_lossy", &loss);
+  Participant b(test_domain(), profile.value(), "test_b");
+  auto* writer = a.writer(a.topic<mapless::msg::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory)),
+                          writer_qos(TopicKind::kTrajectory));
+  auto* reader = b.reader(b.topic<mapless::msg::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory)),
+                          reader_qos(TopicKind::kTrajectory));
+  // Matched before the count starts.
+  for (int i = 0; i < 500; ++i) {
+    fdds::PublicationMatchedStatus st;
+    writer->get_publication_matched_status(st);
+    if (st.current_count > 0) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  a.drop_data_of(writer);
+  mapless::msg::Trajectory t;
+  t.num_values(2);
+  int got = 0;
+  fdds::SampleInfo info;
+  for (int i = 0; i < 400; ++i) {
+    t.seq(static_cast<std::uint64_t>(i));
+    ASSERT_TRUE(writer->write(&t));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    while (reader->take_next_sample(&t, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+      got += info.valid_data ? 1 : 0;
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  while (reader->take_next_sample(&t, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+    got += info.valid_data ? 1 : 0;
+  const auto dropped = a.transport_dropped(), passed = a.transport_passed();
+  EXPECT_GE(dropped + passed, 400u) << "every DATA datagram went through the filter";
+  EXPECT_GT(got, 140);
+  EXPECT_LT(got, 260);
+  EXPECT_LE(static_cast<std::uint64_t>(got), passed) << "nothing arrived that the filter dropped";
+}
+
 TEST(Profile, UnknownChoicesAndMissingFilesAreNamed) {
-  EXPECT_NE(resolve_profile("lan", default_profile_dir()).status().message().find("expected udp_loopback, shm or FILE.xml:PROFILE"),
+  EXPECT_NE(resolve_profile("lan", default_profile_dir())
+                .status()
+                .message()
+                .find("expected udp_loopback, shm or FILE.xml:PROFILE"),
             std::string::npos);
   EXPECT_NE(resolve_profile("/nonexistent.xml:p", default_profile_dir()).status().message().find("/nonexistent.xml"),
             std::string::npos);

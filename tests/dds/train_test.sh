@@ -16,6 +16,20 @@ for r in 0 1; do
   awk -v f="$first" -v l="$last" 'BEGIN { exit !(l > f + 0.5) }' || { echo "robot $r: return did not rise ($first -> $last)"; exit 1; }
   [ -s "$work/run/robot$r.ckpt" ] || { echo "no checkpoint for robot $r"; exit 1; }
 done
+# Rollouts end to end: every rollout the agents sent was received, but for at most one per env and
+# robot sent after the trainer's last update (2 robots x 2 envs here); repeats are counted apart.
+sent=0; again=0
+for r in 0 1; do
+  line=$(grep "mapless-agent $r: .* rollouts sent" "$work/run/agent$r.log") || { echo "agent $r reports no rollouts"; exit 1; }
+  sent=$((sent + $(echo "$line" | sed -E 's/.* ([0-9]+) rollouts sent.*/\1/')))
+  again=$((again + $(echo "$line" | sed -E 's/.* ([0-9]+) sent again.*/\1/')))
+done
+received=$(sed -nE 's/^mapless-trainer: ([0-9]+) rollouts received.*/\1/p' "$work/out.txt" "$work/run/trainer.log" | head -n 1)
+[ -n "$received" ] || { echo "the trainer reports no rollouts received"; exit 1; }
+if [ "$received" -gt $((sent + again)) ] || [ $((sent - received)) -gt 4 ]; then
+  echo "rollouts: $sent sent ($again again), $received received: some were lost"; exit 1
+fi
+echo "rollouts: $sent sent ($again again), $received received"
 "$bin/mapless" eval --config "$src/tests/data/train_2robots_room.pbtxt" --episodes 3 \
   --policy 0="$work/run/robot0.ckpt" --policy 1="$work/run/robot1.ckpt" > /dev/null
 echo "distributed training: both robots' returns rose; checkpoints evaluate"

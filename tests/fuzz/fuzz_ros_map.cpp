@@ -26,7 +26,8 @@ void write(const std::string& name, const std::string& bytes) {
   std::ofstream(dir() + "/" + name, std::ios::binary | std::ios::trunc) << bytes;
 }
 
-constexpr const char* kYaml = "image: map.pgm\nresolution: 0.2\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+constexpr const char* kYaml =
+    "image: map.pgm\nresolution: 0.2\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
 
 std::string pgm() {
   std::string s = "P5\n4 3\n255\n";

@@ -30,7 +30,7 @@ bool decode(const std::uint8_t* data, std::size_t size, T& out) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  if (size < 1 || size > (1u << 20)) return 0;
+  if (size < 2 || size > (1u << 20)) return 0;  // a kind byte and a payload: the reader never gets an empty one
   SampleLimits l;
   l.robots = 4;
   l.envs = 4;
@@ -51,27 +51,33 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     case 1: {
       gen::Pose s;
-      if (decode<gen::PosePubSubType>(data, size, s) && check(s, l) == SampleFault::kNone && s.robot_id() >= l.robots) __builtin_trap();
+      if (decode<gen::PosePubSubType>(data, size, s) && check(s, l) == SampleFault::kNone && s.robot_id() >= l.robots)
+        __builtin_trap();
       break;
     }
     case 2: {
       gen::Trajectory s;
-      if (decode<gen::TrajectoryPubSubType>(data, size, s) && check(s, l) == SampleFault::kNone && s.num_values() != 32) __builtin_trap();
+      if (decode<gen::TrajectoryPubSubType>(data, size, s) && check(s, l) == SampleFault::kNone && s.num_values() != 32)
+        __builtin_trap();
       break;
     }
     case 3: {
       gen::Action s;
-      if (decode<gen::ActionPubSubType>(data, size, s) && check(s, l) == SampleFault::kNone && s.action() >= 4) __builtin_trap();
+      if (decode<gen::ActionPubSubType>(data, size, s) && check(s, l) == SampleFault::kNone && s.action() >= 4)
+        __builtin_trap();
       break;
     }
     case 4: {
       gen::StepFeedback s;
-      if (decode<gen::StepFeedbackPubSubType>(data, size, s) && check(s, l) == SampleFault::kNone && !std::isfinite(s.reward())) __builtin_trap();
+      if (decode<gen::StepFeedbackPubSubType>(data, size, s) && check(s, l) == SampleFault::kNone &&
+          !std::isfinite(s.reward()))
+        __builtin_trap();
       break;
     }
     case 5: {
       gen::PolicyUpdate s;
-      if (decode<gen::PolicyUpdatePubSubType>(data, size, s) && check(s, l, {3, 2, 4}) == SampleFault::kNone && s.params().size() != 20) {
+      if (decode<gen::PolicyUpdatePubSubType>(data, size, s) && check(s, l, {3, 2, 4}) == SampleFault::kNone &&
+          s.params().size() != 20) {
         __builtin_trap();
       }
       break;

@@ -51,6 +51,10 @@ Result<std::vector<std::pair<std::string, std::string>>> security_properties(con
 /// `profile_dir`, participant profiles mapless_<name>), or "FILE.xml:PROFILE" for a user's own.
 Result<Profile> resolve_profile(const std::string& choice, const std::string& profile_dir);
 
+/// A number that differs between process starts (time, process id, random device): the session
+/// id a simulator or trainer puts in its samples, so that peers notice a restart.
+std::uint64_t new_session_id();
+
 /// Folder of the shipped profiles: $MAPLESS_PROFILES if set, else the source tree's deploy/profiles.
 std::string default_profile_dir();
 

@@ -22,6 +22,7 @@ enum class SampleFault : std::uint8_t {
   kSize,          // a length the experiment does not allow (trajectory, network shape)
   kInconsistent,  // lengths inside one sample that disagree (rollouts)
   kValue,         // a value outside its domain (an action that is no move)
+  kSession,       // from another simulator session than the one followed, and not a start of one
   kCount
 };
 
