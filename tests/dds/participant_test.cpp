@@ -80,10 +80,10 @@ TEST(TransportLoss, DropsAboutHalfAndCountsEveryDatagram) {
   const TransportLoss loss{0.5, 7};
   Participant a(test_domain(), profile.value(), "test_lossy", &loss);
   Participant b(test_domain(), profile.value(), "test_b");
-  auto* writer = a.writer(a.topic<mapless::msg::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory)),
-                          writer_qos(TopicKind::kTrajectory));
-  auto* reader = b.reader(b.topic<mapless::msg::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory)),
-                          reader_qos(TopicKind::kTrajectory));
+  // A topic of its own: another test process in the same domain must not add readers or samples.
+  const std::string topic = "mapless_test/transport_loss";
+  auto* writer = a.writer(a.topic<mapless::msg::TrajectoryPubSubType>(topic), writer_qos(TopicKind::kTrajectory));
+  auto* reader = b.reader(b.topic<mapless::msg::TrajectoryPubSubType>(topic), reader_qos(TopicKind::kTrajectory));
   // Matched before the count starts.
   for (int i = 0; i < 500; ++i) {
     fdds::PublicationMatchedStatus st;
@@ -107,7 +107,7 @@ TEST(TransportLoss, DropsAboutHalfAndCountsEveryDatagram) {
   while (reader->take_next_sample(&t, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
     got += info.valid_data ? 1 : 0;
   const auto dropped = a.transport_dropped(), passed = a.transport_passed();
-  EXPECT_GE(dropped + passed, 400u) << "every DATA datagram went through the filter";
+  EXPECT_EQ(dropped + passed, 400u) << "every DATA datagram went through the filter, once (one reader)";
   EXPECT_GT(got, 140);
   EXPECT_LT(got, 260);
   EXPECT_LE(static_cast<std::uint64_t>(got), passed) << "nothing arrived that the filter dropped";
