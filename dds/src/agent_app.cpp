@@ -82,6 +82,15 @@ struct AgentApp::Impl {
     CommModule comm;
     bool sim_known = false;
     std::uint64_t sim_session = 0;
+    std::array<std::uint64_t, 4> retired_sessions{};  // the last simulators left, newest last
+    size_t retired_count = 0;
+    bool retired(std::uint64_t s) const {
+      for (size_t i = 0; i < std::min(retired_count, retired_sessions.size()); ++i) {
+        if (retired_sessions[i] == s) return true;
+      }
+      return false;
+    }
+    void retire(std::uint64_t s) { retired_sessions[retired_count++ % retired_sessions.size()] = s; }
     Recent<gen::LaserScan> scans;
     Recent<gen::Pose> poses;
     gen::LaserScan scan;  // of the tick being served
@@ -106,6 +115,10 @@ struct AgentApp::Impl {
     std::uint32_t feedback_episode = 0;
     std::uint64_t feedback_tick = 0;
     std::uint64_t rollouts_sent = 0;
+    // Training: the policy version this env waits for before it acts again (one past the version
+    // of the rollout it sent). Per env: envs whose transitions were dropped fill their rollouts
+    // later, and must go on acting until they do.
+    long wait_version = -1;
     // The last rollout sent, kept until the trainer's next version shows it arrived.
     gen::Rollout sent;
     bool has_sent = false;
@@ -119,7 +132,7 @@ struct AgentApp::Impl {
   Participant participant;
   fdds::DataReader* scan_reader;
   fdds::DataReader* pose_reader;
-  fdds::DataReader* trajectory_reader;
+  std::vector<fdds::DataReader*> trajectory_readers;  // per other robot (nullptr for this one)
   fdds::DataReader* summary_reader;
   fdds::DataWriter* trajectory_writer;
   fdds::DataWriter* action_writer = nullptr;
@@ -129,7 +142,6 @@ struct AgentApp::Impl {
   // Training: the version of the actor in use (-1 before the trainer's first), and the version the
   // agent waits for after sending a rollout.
   long policy_version = -1;
-  long waiting_for_version = -1;
   std::uint64_t policy_session = 0;
   bool policy_session_known = false;
   Clock::time_point last_send;
@@ -215,12 +227,19 @@ struct AgentApp::Impl {
                                      reader_qos(TopicKind::kScan));
     pose_reader = participant.reader(participant.topic<gen::PosePubSubType>(topic_name(TopicKind::kPose)),
                                      reader_qos(TopicKind::kPose));
-    auto* traj_topic = participant.topic<gen::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory));
-    trajectory_reader = participant.reader(traj_topic, reader_qos(TopicKind::kTrajectory));
+    trajectory_readers.assign(static_cast<size_t>(robots), nullptr);
+    for (int j = 0; j < robots; ++j) {
+      if (j == k) continue;
+      trajectory_readers[static_cast<size_t>(j)] =
+          participant.reader(participant.topic<gen::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory, j)),
+                             reader_qos(TopicKind::kTrajectory));
+    }
     summary_reader =
         participant.reader(participant.topic<gen::EpisodeSummaryPubSubType>(topic_name(TopicKind::kSummary)),
                            reader_qos(TopicKind::kSummary));
-    trajectory_writer = participant.writer(traj_topic, writer_qos(TopicKind::kTrajectory));
+    trajectory_writer =
+        participant.writer(participant.topic<gen::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory, k)),
+                           writer_qos(TopicKind::kTrajectory));
     participant.drop_data_of(trajectory_writer);  // a no-op without transport loss
     if (options.train) {
       feedback_reader =
@@ -228,10 +247,10 @@ struct AgentApp::Impl {
                              reader_qos(TopicKind::kFeedback));
       policy_reader = participant.reader(participant.topic<gen::PolicyUpdatePubSubType>(topic_name(TopicKind::kPolicy)),
                                          reader_qos(TopicKind::kPolicy));
-      rollout_writer = participant.writer(participant.topic<gen::RolloutPubSubType>(topic_name(TopicKind::kRollout)),
+      rollout_writer = participant.writer(participant.topic<gen::RolloutPubSubType>(topic_name(TopicKind::kRollout, k)),
                                           writer_qos(TopicKind::kRollout));
       rollout_steps = e.config.ppo().rollout_steps();
-      waiting_for_version = 0;  // the trainer's initial weights
+      for (auto& env : envs) env.wait_version = 0;  // the trainer's initial weights
     }
     // The action writer comes last, in run(): the simulator starts ticking once every agent's
     // action writer is matched, and by then every agent must hear every other (see run()).
@@ -241,12 +260,16 @@ struct AgentApp::Impl {
   void wait_for_team(const std::atomic<bool>& stop) {
     const auto until = Clock::now() + std::chrono::milliseconds(options.startup_timeout_ms);
     while (!stop.load() && Clock::now() < until) {
-      fdds::SubscriptionMatchedStatus heard;
+      bool all = true;
+      for (auto* reader : trajectory_readers) {
+        if (reader == nullptr) continue;
+        fdds::SubscriptionMatchedStatus heard;
+        reader->get_subscription_matched_status(heard);
+        all = all && heard.current_count >= 1;
+      }
       fdds::PublicationMatchedStatus heard_by;
-      trajectory_reader->get_subscription_matched_status(heard);
       trajectory_writer->get_publication_matched_status(heard_by);
-      // Our own reader matches our own writer too.
-      if (heard.current_count >= robots && heard_by.current_count >= robots) return;
+      if (all && heard_by.current_count >= robots - 1) return;
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     std::fprintf(stderr, "mapless-agent %d: not every other agent was discovered within %d ms; starting anyway\n",
@@ -278,12 +301,13 @@ struct AgentApp::Impl {
       }
       Env& env = envs[scan.env_id()];
       if (env.sim_known && scan.session() != env.sim_session) {
-        // A new simulator starts with tick 0 of its first episode; anything else of another
-        // session is a stray (the old simulator's last words, or a foreign publisher).
-        if (scan.tick() != 0) {
+        // Another simulator: followed from its first scan seen, unless it is one left before (the
+        // old simulator's last samples in flight must not switch the env back).
+        if (env.retired(scan.session())) {
           rejects.ok(SampleTopic::kScan, SampleFault::kSession);
           continue;
         }
+        env.retire(env.sim_session);
         new_simulator(env, scan.env_id(), scan.session());
       }
       env.sim_known = true;
@@ -301,8 +325,8 @@ struct AgentApp::Impl {
         continue;
       }
       Env& env = envs[pose.env_id()];
-      // Of the old simulator, or of a new one ahead of its first scan (it comes again with the scan's tick).
-      if (env.sim_known && pose.session() != env.sim_session && pose.tick() != 0) {
+      // Of a simulator left before; a new one's pose may come ahead of its first scan.
+      if (env.sim_known && pose.session() != env.sim_session && env.retired(pose.session())) {
         rejects.ok(SampleTopic::kPose, SampleFault::kSession);
         continue;
       }
@@ -310,28 +334,36 @@ struct AgentApp::Impl {
       env.poses.put(pose);
     }
     gen::Trajectory t;
-    while (trajectory_reader->take_next_sample(&t, &info) == kOk) {
-      if (!info.valid_data) continue;
-      if (!rejects.ok(SampleTopic::kTrajectory, check(t, limits))) continue;
-      if (t.robot_id() == options.robot_id) continue;  // our own
-      Env& env = envs[t.env_id()];
-      // Late trajectories are normal (and the delay model wants them); only the far future is not.
-      if (t.tick() > limits.max_tick ||
-          (env.served_any &&
-           check_time(t.episode(), t.tick(), env.served_episode, env.served_tick, limits) == SampleFault::kFuture)) {
-        rejects.ok(SampleTopic::kTrajectory, SampleFault::kFuture);
-        continue;
+    for (int j = 0; j < robots; ++j) {
+      auto* reader = trajectory_readers[static_cast<size_t>(j)];
+      if (reader == nullptr) continue;
+      while (reader->take_next_sample(&t, &info) == kOk) {
+        if (!info.valid_data) continue;
+        if (!rejects.ok(SampleTopic::kTrajectory, check(t, limits))) continue;
+        if (t.robot_id() != j) {
+          rejects.ok(SampleTopic::kTrajectory, SampleFault::kRobotId,
+                     "robot " + std::to_string(t.robot_id()) + " on robot " + std::to_string(j) + "'s topic");
+          continue;
+        }
+        Env& env = envs[t.env_id()];
+        // Late trajectories are normal (and the delay model wants them); only the far future is not.
+        if (t.tick() > limits.max_tick ||
+            (env.served_any &&
+             check_time(t.episode(), t.tick(), env.served_episode, env.served_tick, limits) == SampleFault::kFuture)) {
+          rejects.ok(SampleTopic::kTrajectory, SampleFault::kFuture);
+          continue;
+        }
+        auto& link = seen[t.robot_id()];
+        if (!link.any) link.first = t.seq();
+        link.any = true;
+        link.first = std::min(link.first, t.seq());
+        link.last = std::max(link.last, t.seq());
+        ++link.arrived;
+        env.silent[t.robot_id()] = false;  // it speaks again
+        auto& box = env.inbox[t.robot_id()];
+        box[{t.episode(), t.tick()}] = std::vector<float>(t.values_m().begin(), t.values_m().begin() + t.num_values());
+        while (box.size() > 64) box.erase(box.begin());  // far behind: not needed any more
       }
-      auto& link = seen[t.robot_id()];
-      if (!link.any) link.first = t.seq();
-      link.any = true;
-      link.first = std::min(link.first, t.seq());
-      link.last = std::max(link.last, t.seq());
-      ++link.arrived;
-      env.silent[t.robot_id()] = false;  // it speaks again
-      auto& box = env.inbox[t.robot_id()];
-      box[{t.episode(), t.tick()}] = std::vector<float>(t.values_m().begin(), t.values_m().begin() + t.num_values());
-      while (box.size() > 64) box.erase(box.begin());  // far behind: not needed any more
     }
     gen::EpisodeSummary summary;
     while (summary_reader->take_next_sample(&summary, &info) == kOk) {
@@ -417,7 +449,7 @@ struct AgentApp::Impl {
       env.awaiting_feedback = false;
       env.has_sent = false;
     }
-    waiting_for_version = policy_version;
+    for (auto& env : envs) env.wait_version = policy_version;
     std::fprintf(stderr, "mapless-agent %d: a new trainer session: now at policy version %ld\n", options.robot_id,
                  policy_version);
   }
@@ -426,19 +458,19 @@ struct AgentApp::Impl {
   // missed it (a restarted trainer whose reader was not matched yet). The trainer takes a repeat
   // of a round's rollout in place of the first and counts a repeat of an old round as stale.
   void resend_if_unanswered() {
-    if (!options.train || policy_version >= waiting_for_version ||
-        Clock::now() - last_send < std::chrono::milliseconds(kResendAfterMs))
-      return;
+    if (!options.train || Clock::now() - last_send < std::chrono::milliseconds(kResendAfterMs)) return;
     int again = 0;
     for (auto& env : envs) {
-      if (!env.has_sent || static_cast<long>(env.sent.policy_version()) != policy_version) continue;
+      if (policy_version >= env.wait_version || !env.has_sent ||
+          static_cast<long>(env.sent.policy_version()) != policy_version)
+        continue;
       rollout_writer->write(&env.sent);
       ++rollouts_resent;
       ++again;
     }
     if (again > 0 && rollouts_resent == static_cast<std::uint64_t>(again)) {
       std::fprintf(stderr, "mapless-agent %d: no policy version %ld after %d ms: sending the rollouts again (%d)\n",
-                   options.robot_id, waiting_for_version, kResendAfterMs, again);
+                   options.robot_id, policy_version + 1, kResendAfterMs, again);
     }
     last_send = Clock::now();
   }
@@ -459,11 +491,11 @@ struct AgentApp::Impl {
       const auto& env = envs[e];
       envs_text += " env " + std::to_string(e) + ": tick " + std::to_string(env.episode) + "/" +
                    std::to_string(env.tick) + (env.awaiting ? " open" : " closed") +
-                   (env.awaiting_feedback ? ", awaiting feedback" : "") + (env.state_ready ? ", awaiting policy" : "") +
+                   (env.awaiting_feedback ? ", awaiting feedback" : "") + (env.state_ready ? ", awaiting policy " + std::to_string(env.wait_version) : "") +
                    ", " + std::to_string(env.rollout.actions().size()) + " transitions;";
     }
-    std::fprintf(stderr, "mapless-agent %d: no decision for 10 s (policy version %ld, waiting for %ld);%s\n",
-                 options.robot_id, policy_version, waiting_for_version, envs_text.c_str());
+    std::fprintf(stderr, "mapless-agent %d: no decision for 10 s (policy version %ld);%s\n", options.robot_id, policy_version,
+                 envs_text.c_str());
   }
 
   std::uint64_t rollouts_sent() const {
@@ -504,7 +536,7 @@ struct AgentApp::Impl {
     ro.logprobs().clear();
     ro.rewards().clear();
     ro.dones().clear();
-    waiting_for_version = policy_version + 1;
+    env.wait_version = policy_version + 1;
   }
 
   // Starts serving a tick whose scan and pose are both in.
@@ -567,7 +599,7 @@ struct AgentApp::Impl {
     if (!env.awaiting) return false;
     // Training: a state computed while the trainer was making a new policy acts once it is in.
     if (env.state_ready) {
-      if (policy_version < waiting_for_version) return false;
+      if (policy_version < env.wait_version) return false;
       env.state_ready = false;
       return act(env, env_id, env.state_cache);
     }
@@ -614,7 +646,7 @@ struct AgentApp::Impl {
     const auto state = env.module.state();
     if (options.train && static_cast<int>(env.rollout.actions().size()) == rollout_steps)
       send_rollout(env, env_id, state);
-    if (options.train && policy_version < waiting_for_version) {
+    if (options.train && policy_version < env.wait_version) {
       env.state_cache.assign(state.begin(), state.end());
       env.state_ready = true;  // still awaiting: act once the policy is in
       return true;
@@ -667,8 +699,9 @@ Status AgentApp::run(const std::atomic<bool>& stop) {
   Impl& a = *impl_;
   if (a.robots > 1) a.wait_for_team(stop);
   try {
-    a.action_writer = a.participant.writer(a.participant.topic<gen::ActionPubSubType>(topic_name(TopicKind::kAction)),
-                                           writer_qos(TopicKind::kAction));
+    a.action_writer = a.participant.writer(
+        a.participant.topic<gen::ActionPubSubType>(topic_name(TopicKind::kAction, a.options.robot_id)),
+        writer_qos(TopicKind::kAction));
   } catch (const BuildError& e) {
     return Status::internal(e.what());
   }
@@ -709,7 +742,13 @@ Status AgentApp::run(const std::atomic<bool>& stop) {
     } else if (a.options.train && feedback_pending) {
       reader = a.feedback_reader;
     } else if (awaiting) {
-      reader = a.trajectory_reader;
+      // The reader of the first robot whose trajectory the open ticks still wait for.
+      for (auto* r : a.trajectory_readers) {
+        if (r != nullptr) {
+          reader = r;
+          break;
+        }
+      }
     } else if (pose_pending) {
       reader = a.pose_reader;
     }

@@ -36,16 +36,33 @@ void apply(Qos& q, TopicKind kind) {
 
 const char* topic_name(TopicKind kind) {
   switch (kind) {
-    case TopicKind::kScan: return "mapless/scan";
-    case TopicKind::kPose: return "mapless/pose";
-    case TopicKind::kFeedback: return "mapless/feedback";
-    case TopicKind::kAction: return "mapless/action";
-    case TopicKind::kTrajectory: return "mapless/trajectory";
-    case TopicKind::kRollout: return "mapless/rollout";
-    case TopicKind::kPolicy: return "mapless/policy";
-    case TopicKind::kSummary: return "mapless/episode_summary";
+    case TopicKind::kScan:
+      return "mapless/scan";
+    case TopicKind::kPose:
+      return "mapless/pose";
+    case TopicKind::kFeedback:
+      return "mapless/feedback";
+    case TopicKind::kAction:
+      return "mapless/action";
+    case TopicKind::kTrajectory:
+      return "mapless/trajectory";
+    case TopicKind::kRollout:
+      return "mapless/rollout";
+    case TopicKind::kPolicy:
+      return "mapless/policy";
+    case TopicKind::kSummary:
+      return "mapless/episode_summary";
   }
   return "mapless/unknown";
+}
+
+bool per_robot(TopicKind kind) {
+  return kind == TopicKind::kTrajectory || kind == TopicKind::kAction || kind == TopicKind::kRollout;
+}
+
+std::string topic_name(TopicKind kind, int robot) {
+  if (!per_robot(kind)) return topic_name(kind);
+  return std::string(topic_name(kind)) + "/" + std::to_string(robot);
 }
 
 fdds::DataWriterQos writer_qos(TopicKind kind) {

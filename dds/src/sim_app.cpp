@@ -40,7 +40,7 @@ struct SimApp::Impl {
   fdds::DataWriter* pose_writer;
   fdds::DataWriter* feedback_writer;
   fdds::DataWriter* summary_writer;
-  fdds::DataReader* action_reader;
+  std::vector<fdds::DataReader*> action_readers;  // per robot
   std::vector<Env> envs;
   int robots;
   std::uint32_t next_episode = 0;
@@ -71,8 +71,10 @@ struct SimApp::Impl {
     summary_writer =
         participant.writer(participant.topic<gen::EpisodeSummaryPubSubType>(topic_name(TopicKind::kSummary)),
                            writer_qos(TopicKind::kSummary));
-    action_reader = participant.reader(participant.topic<gen::ActionPubSubType>(topic_name(TopicKind::kAction)),
-                                       reader_qos(TopicKind::kAction));
+    for (int r = 0; r < robots; ++r) {
+      action_readers.push_back(participant.reader(
+          participant.topic<gen::ActionPubSubType>(topic_name(TopicKind::kAction, r)), reader_qos(TopicKind::kAction)));
+    }
     if (options.envs < 1 || options.envs > 1024)
       throw BuildError("--envs " + std::to_string(options.envs) + " is outside [1, 1024]");
     for (int i = 0; i < options.envs; ++i) {
@@ -142,25 +144,34 @@ struct SimApp::Impl {
   int take_actions() {
     int taken = 0;
     fdds::SampleInfo info;
-    while (action_reader->take_next_sample(&action_msg, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      if (!rejects.ok(SampleTopic::kAction, check(action_msg, limits))) continue;
-      const int e = action_msg.env_id(), r = action_msg.robot_id();
-      Env& env = envs[static_cast<size_t>(e)];
-      const auto now = static_cast<std::uint64_t>(env.world.last().step);
-      const auto when = check_time(action_msg.episode(), action_msg.tick(), env.episode, now, limits);
-      if (when == SampleFault::kStale) {
-        ++late_actions;  // after its deadline, or from an old episode: normal under load, not a fault
-        continue;
+    for (int from = 0; from < robots; ++from) {
+      while (action_readers[static_cast<size_t>(from)]->take_next_sample(&action_msg, &info) ==
+             eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        if (!rejects.ok(SampleTopic::kAction, check(action_msg, limits))) continue;
+        if (action_msg.robot_id() != from) {
+          rejects.ok(
+              SampleTopic::kAction, SampleFault::kRobotId,
+              "robot " + std::to_string(action_msg.robot_id()) + " on robot " + std::to_string(from) + "'s topic");
+          continue;
+        }
+        const int e = action_msg.env_id(), r = action_msg.robot_id();
+        Env& env = envs[static_cast<size_t>(e)];
+        const auto now = static_cast<std::uint64_t>(env.world.last().step);
+        const auto when = check_time(action_msg.episode(), action_msg.tick(), env.episode, now, limits);
+        if (when == SampleFault::kStale) {
+          ++late_actions;  // after its deadline, or from an old episode: normal under load, not a fault
+          continue;
+        }
+        // An action for a tick not yet published cannot be real.
+        if (!rejects.ok(SampleTopic::kAction,
+                        when == SampleFault::kNone && action_msg.tick() != now ? SampleFault::kFuture : when))
+          continue;
+        if (!env.got[static_cast<size_t>(r)]) ++taken;
+        env.got[static_cast<size_t>(r)] = true;
+        env.actions[static_cast<size_t>(r)] = static_cast<mapless::Action>(action_msg.action());
+        misses_in_a_row[static_cast<size_t>(e)][static_cast<size_t>(r)] = 0;
       }
-      // An action for a tick not yet published cannot be real.
-      if (!rejects.ok(SampleTopic::kAction,
-                      when == SampleFault::kNone && action_msg.tick() != now ? SampleFault::kFuture : when))
-        continue;
-      if (!env.got[static_cast<size_t>(r)]) ++taken;
-      env.got[static_cast<size_t>(r)] = true;
-      env.actions[static_cast<size_t>(r)] = static_cast<mapless::Action>(action_msg.action());
-      misses_in_a_row[static_cast<size_t>(e)][static_cast<size_t>(r)] = 0;
     }
     return taken;
   }
@@ -181,13 +192,16 @@ Status SimApp::run(const std::atomic<bool>& stop) {
   // Ticking before the agents are matched would make them miss the first deadlines.
   const auto startup_deadline = Clock::now() + std::chrono::milliseconds(s.options.startup_timeout_ms);
   while (!stop.load() && Clock::now() < startup_deadline) {
-    fdds::SubscriptionMatchedStatus actions_matched;
+    int actions_matched = 0;
+    for (auto* reader : s.action_readers) {
+      fdds::SubscriptionMatchedStatus m;
+      reader->get_subscription_matched_status(m);
+      actions_matched += m.current_count >= 1 ? 1 : 0;
+    }
     fdds::PublicationMatchedStatus scans_matched, poses_matched;
-    s.action_reader->get_subscription_matched_status(actions_matched);
     s.scan_writer->get_publication_matched_status(scans_matched);
     s.pose_writer->get_publication_matched_status(poses_matched);
-    if (actions_matched.current_count >= robots && scans_matched.current_count >= robots &&
-        poses_matched.current_count >= robots)
+    if (actions_matched >= robots && scans_matched.current_count >= robots && poses_matched.current_count >= robots)
       break;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
@@ -232,7 +246,17 @@ Status SimApp::run(const std::atomic<bool>& stop) {
       if ((live_missing == 0 && dead_missing == 0) || now >= until) break;
       const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(until - now).count();
       const auto wait_ns = std::min<long long>(left, 100'000'000LL);
-      s.action_reader->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, static_cast<std::uint32_t>(wait_ns)));
+      // Wait on the reader of the first live robot still missing (any will do: the loop takes all).
+      fdds::DataReader* reader = s.action_readers.front();
+      for (size_t e = 0; e < s.envs.size() && reader == s.action_readers.front(); ++e) {
+        for (int r = 0; r < robots; ++r) {
+          if (!s.envs[e].got[static_cast<size_t>(r)]) {
+            reader = s.action_readers[static_cast<size_t>(r)];
+            break;
+          }
+        }
+      }
+      reader->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, static_cast<std::uint32_t>(wait_ns)));
     }
     (void)needed;
     (void)have;

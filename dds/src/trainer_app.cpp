@@ -39,8 +39,8 @@ struct TrainerApp::Impl {
   TrainerOptions options;
   Participant participant;
   fdds::DataWriter* policy_writer;
-  fdds::DataReader* rollout_reader;
-  std::map<int, Robot> robots;  // learning robots only
+  std::map<int, fdds::DataReader*> rollout_readers;  // per learning robot
+  std::map<int, Robot> robots;                       // learning robots only
   std::int64_t total_steps;
   std::int64_t env_steps = 0;
   std::int64_t updates = 0;
@@ -76,8 +76,11 @@ struct TrainerApp::Impl {
     if (options.resume) resume();
     policy_writer = participant.writer(participant.topic<gen::PolicyUpdatePubSubType>(topic_name(TopicKind::kPolicy)),
                                        writer_qos(TopicKind::kPolicy));
-    rollout_reader = participant.reader(participant.topic<gen::RolloutPubSubType>(topic_name(TopicKind::kRollout)),
-                                        reader_qos(TopicKind::kRollout));
+    for (const auto& [r, robot] : robots) {
+      rollout_readers[r] =
+          participant.reader(participant.topic<gen::RolloutPubSubType>(topic_name(TopicKind::kRollout, r)),
+                             reader_qos(TopicKind::kRollout));
+    }
     if (!options.out_dir.empty()) {
       std::error_code ec;
       fs::create_directories(options.out_dir, ec);
@@ -285,34 +288,41 @@ Status TrainerApp::run(const std::atomic<bool>& stop) {
   fdds::SampleInfo info;
   while (!stop.load() && done_updates < total_updates) {
     bool got = false;
-    while (t.rollout_reader->take_next_sample(&ro, &info) == kOk) {
-      if (!info.valid_data) continue;
-      got = true;
-      const auto it = t.robots.find(ro.robot_id());
-      if (it == t.robots.end()) {
-        t.rejects.ok(SampleTopic::kRollout, SampleFault::kRobotId,
-                     "robot " + std::to_string(ro.robot_id()) + " is not one that learns");
-        continue;
+    for (auto& [from, reader] : t.rollout_readers) {
+      while (reader->take_next_sample(&ro, &info) == kOk) {
+        if (!info.valid_data) continue;
+        got = true;
+        if (ro.robot_id() != from) {
+          t.rejects.ok(SampleTopic::kRollout, SampleFault::kRobotId,
+                       "robot " + std::to_string(ro.robot_id()) + " on robot " + std::to_string(from) + "'s topic");
+          continue;
+        }
+        const auto it = t.robots.find(ro.robot_id());
+        if (it == t.robots.end()) {
+          t.rejects.ok(SampleTopic::kRollout, SampleFault::kRobotId,
+                       "robot " + std::to_string(ro.robot_id()) + " is not one that learns");
+          continue;
+        }
+        auto& robot = it->second;
+        if (!t.rejects.ok(SampleTopic::kRollout,
+                          check(ro, t.limits, robot.state_size, t.experiment.config.ppo().rollout_steps()),
+                          "robot " + std::to_string(ro.robot_id()) + ", env " + std::to_string(ro.env_id()))) {
+          continue;
+        }
+        ++t.rollouts_received;
+        // A rollout belongs to the round of the policy that acted; one from an older policy is stale
+        // (an agent that restarted, or one whose earlier rollout of this round was already taken).
+        if (ro.policy_version() < robot.round) {
+          ++t.stale_rollouts;
+          continue;
+        }
+        if (!t.rejects.ok(
+                SampleTopic::kRollout, ro.policy_version() == robot.round ? SampleFault::kNone : SampleFault::kFuture,
+                "policy version " + std::to_string(ro.policy_version()) + " while at " + std::to_string(robot.round))) {
+          continue;
+        }
+        robot.pending[ro.env_id()] = ro;
       }
-      auto& robot = it->second;
-      if (!t.rejects.ok(SampleTopic::kRollout,
-                        check(ro, t.limits, robot.state_size, t.experiment.config.ppo().rollout_steps()),
-                        "robot " + std::to_string(ro.robot_id()) + ", env " + std::to_string(ro.env_id()))) {
-        continue;
-      }
-      ++t.rollouts_received;
-      // A rollout belongs to the round of the policy that acted; one from an older policy is stale
-      // (an agent that restarted, or one whose earlier rollout of this round was already taken).
-      if (ro.policy_version() < robot.round) {
-        ++t.stale_rollouts;
-        continue;
-      }
-      if (!t.rejects.ok(
-              SampleTopic::kRollout, ro.policy_version() == robot.round ? SampleFault::kNone : SampleFault::kFuture,
-              "policy version " + std::to_string(ro.policy_version()) + " while at " + std::to_string(robot.round))) {
-        continue;
-      }
-      robot.pending[ro.env_id()] = ro;
     }
     bool all_ready = true;
     for (auto& [r, robot] : t.robots) all_ready = all_ready && static_cast<int>(robot.pending.size()) == t.options.envs;
@@ -339,7 +349,17 @@ Status TrainerApp::run(const std::atomic<bool>& stop) {
       }
       continue;
     }
-    if (!got) t.rollout_reader->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, 100'000'000));
+    if (!got) {
+      // The reader of the first robot whose round is not complete.
+      fdds::DataReader* reader = t.rollout_readers.begin()->second;
+      for (auto& [r, robot] : t.robots) {
+        if (static_cast<int>(robot.pending.size()) < t.options.envs) {
+          reader = t.rollout_readers.at(r);
+          break;
+        }
+      }
+      reader->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, 100'000'000));
+    }
   }
   return t.checkpoints();
 }

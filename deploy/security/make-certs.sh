@@ -29,7 +29,7 @@ command -v openssl > /dev/null || { echo "make-certs.sh: openssl is not installe
 mkdir -p "$out"
 cd "$out"
 days=3650
-now="$(date -u +%Y-%m-%dT%H:%M:%S)"
+now="$(date -u -d "-1 day" +%Y-%m-%dT%H:%M:%S)"  # a day of slack for robots whose clocks lag
 until="$(date -u -d "+$days days" +%Y-%m-%dT%H:%M:%S)"
 
 openssl ecparam -name prime256v1 -genkey -noout -out ca.key.pem 2> /dev/null
@@ -75,7 +75,11 @@ cat > governance.xml <<XML
 </dds>
 XML
 
-topics() { for t in "$@"; do printf '          <topic>mapless/%s</topic>\n' "$t"; done; }
+topics() {  # topics "A B/* C": one <topic> each, patterns left unexpanded
+  local -a list
+  read -r -a list <<< "$1"
+  for t in "${list[@]}"; do printf '          <topic>mapless/%s</topic>\n' "$t"; done
+}
 grant() {  # grant NAME "PUBLISHED TOPICS" "SUBSCRIBED TOPICS"
   cat <<XML
     <grant name="$1">
@@ -84,10 +88,10 @@ grant() {  # grant NAME "PUBLISHED TOPICS" "SUBSCRIBED TOPICS"
       <allow_rule>
         <domains><id_range><min>$dmin</min><max>$dmax</max></id_range></domains>
         <publish><topics>
-$(topics $2)
+$(topics "$2")
         </topics></publish>
         <subscribe><topics>
-$(topics $3)
+$(topics "$3")
         </topics></subscribe>
       </allow_rule>
       <default>DENY</default>
@@ -100,10 +104,11 @@ XML
   echo '  <permissions>'
   # The simulator owns the world's outputs; agents act and share trajectories; only the trainer
   # publishes weights. Extra identities may only listen to episode summaries.
-  grant mapless-sim "scan pose feedback episode_summary" "action"
-  grant mapless-trainer "policy" "rollout"
+  # Robots publish on topics of their own (mapless/trajectory/<k>, ...): a robot may write only its own.
+  grant mapless-sim "scan pose feedback episode_summary" "action/*"
+  grant mapless-trainer "policy" "rollout/*"
   for ((k = 0; k < robots; k++)); do
-    grant "mapless-agent-$k" "trajectory action rollout" "scan pose feedback episode_summary trajectory policy"
+    grant "mapless-agent-$k" "trajectory/$k action/$k rollout/$k" "scan pose feedback episode_summary trajectory/* policy"
   done
   for n in "${extra[@]}"; do grant "$n" "episode_summary" "episode_summary"; done
   echo '  </permissions>'

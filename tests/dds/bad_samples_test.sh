@@ -35,6 +35,7 @@ for r in 0 1; do
   expect "$log" "dropped a bad trajectory sample: non-finite value"
   expect "$log" "dropped a bad trajectory sample: wrong size"
   expect "$log" "dropped a bad trajectory sample: too far in the future"
+  expect "$log" "dropped a bad trajectory sample: robot id out of range"
   expect "$log" "dropped samples: scan/non-finite value: "
 done
 expect "$work/launch/sim.log" "dropped a bad action sample: value out of its domain"

@@ -25,9 +25,12 @@ constexpr std::uint64_t kFarTick = 1'000'000'000'000ull;  // beyond any episode'
 
 int main(int argc, char** argv) {
   using namespace mapless;
-  auto args = Args::parse(
-      {argv + 1, argv + argc},
-      with_process_options({{"seconds", true}, {"period-ms", true}, {"name", true}, {"topics", true}, {"spy", false}}));
+  auto args = Args::parse({argv + 1, argv + argc}, with_process_options({{"seconds", true},
+                                                                         {"period-ms", true},
+                                                                         {"name", true},
+                                                                         {"topics", true},
+                                                                         {"spy", false},
+                                                                         {"as-robot", true}}));
   if (!args.ok()) {
     std::cerr << "mapless_inject: " << args.status().message() << "\n";
     return 2;
@@ -52,20 +55,26 @@ int main(int argc, char** argv) {
       SampleLimits limits;
       limits.robots = common->experiment.config.world().num_robots();
       limits.trajectory_values = 2 * common->experiment.config.exploration().trajectory_points();
-      auto* reader = p.reader(p.topic<gen::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory)),
-                              reader_qos(TopicKind::kTrajectory));
+      std::vector<fdds::DataReader*> readers;
+      for (int r = 0; r < limits.robots; ++r) {
+        readers.push_back(p.reader(p.topic<gen::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory, r)),
+                                   reader_qos(TopicKind::kTrajectory)));
+      }
       const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(*seconds);
       long n = 0;
       gen::Trajectory t;
       fdds::SampleInfo info;
       while (!stop.load() && std::chrono::steady_clock::now() < until) {
-        while (reader->take_next_sample(&t, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-          const bool real =
-              info.valid_data && check(t, limits) == SampleFault::kNone &&
-              t.tick() <= static_cast<std::uint64_t>(common->experiment.config.world().max_episode_steps());
-          n += real ? 1 : 0;
+        for (int r = 0; r < limits.robots; ++r) {
+          while (readers[static_cast<size_t>(r)]->take_next_sample(&t, &info) ==
+                 eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+            const bool real =
+                info.valid_data && check(t, limits) == SampleFault::kNone && t.robot_id() == r &&
+                t.tick() <= static_cast<std::uint64_t>(common->experiment.config.world().max_episode_steps());
+            n += real ? 1 : 0;
+          }
         }
-        reader->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, 50'000'000));
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
       }
       std::cout << "mapless_inject: received " << n << " trajectories" << std::endl;
       return 0;
@@ -75,26 +84,46 @@ int main(int argc, char** argv) {
     auto wants = [&](const char* t) {
       return ("," + only + ",").find(std::string(",") + t + ",") != std::string::npos;
     };
-    auto make = [&](auto pubsub, TopicKind kind, const char* t) -> fdds::DataWriter* {
-      if (!wants(t)) return nullptr;
-      return p.writer(p.topic<decltype(pubsub)>(topic_name(kind)), writer_qos(kind));
+    const int robots = common->experiment.config.world().num_robots();
+    // Per-robot topics: a writer for each robot, or for --as-robot K only (an identity that may
+    // write only its own robot's topics).
+    const auto as_robot = args->get_int("as-robot", -1, -1, robots - 1);
+    if (!as_robot.ok()) {
+      std::cerr << "mapless_inject: " << as_robot.status().message() << "\n";
+      return 2;
+    }
+    using Writers = std::vector<fdds::DataWriter*>;
+    auto make = [&](auto pubsub, TopicKind kind, const char* t) -> Writers {
+      Writers out(static_cast<size_t>(robots), nullptr);
+      if (!wants(t)) return out;
+      if (!per_robot(kind)) {
+        out.assign(static_cast<size_t>(robots),
+                   p.writer(p.topic<decltype(pubsub)>(topic_name(kind)), writer_qos(kind)));
+        return out;
+      }
+      for (int r = 0; r < robots; ++r) {
+        if (*as_robot >= 0 && r != *as_robot) continue;
+        out[static_cast<size_t>(r)] = p.writer(p.topic<decltype(pubsub)>(topic_name(kind, r)), writer_qos(kind));
+      }
+      return out;
     };
-    auto* scan = make(gen::LaserScanPubSubType{}, TopicKind::kScan, "scan");
-    auto* pose = make(gen::PosePubSubType{}, TopicKind::kPose, "pose");
-    auto* traj = make(gen::TrajectoryPubSubType{}, TopicKind::kTrajectory, "trajectory");
-    auto* action = make(gen::ActionPubSubType{}, TopicKind::kAction, "action");
-    auto* feedback = make(gen::StepFeedbackPubSubType{}, TopicKind::kFeedback, "feedback");
-    auto* policy = make(gen::PolicyUpdatePubSubType{}, TopicKind::kPolicy, "policy");
-    auto* rollout = make(gen::RolloutPubSubType{}, TopicKind::kRollout, "rollout");
-    auto write = [](fdds::DataWriter* w, auto& sample) {
-      if (w) w->write(&sample);
+    const Writers scan = make(gen::LaserScanPubSubType{}, TopicKind::kScan, "scan");
+    const Writers pose = make(gen::PosePubSubType{}, TopicKind::kPose, "pose");
+    const Writers traj = make(gen::TrajectoryPubSubType{}, TopicKind::kTrajectory, "trajectory");
+    const Writers action = make(gen::ActionPubSubType{}, TopicKind::kAction, "action");
+    const Writers feedback = make(gen::StepFeedbackPubSubType{}, TopicKind::kFeedback, "feedback");
+    const Writers policy = make(gen::PolicyUpdatePubSubType{}, TopicKind::kPolicy, "policy");
+    const Writers rollout = make(gen::RolloutPubSubType{}, TopicKind::kRollout, "rollout");
+    int round_robot = 0;  // the robot whose topics this round's samples go to
+    auto write = [&](const Writers& w, auto& sample) {
+      if (auto* x = w[static_cast<size_t>(round_robot)]) x->write(&sample);
     };
     const auto t0 = std::chrono::steady_clock::now();
-    const int robots = common->experiment.config.world().num_robots();
     const int values = 2 * common->experiment.config.exploration().trajectory_points();
     long rounds = 0;
     while (!stop.load() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(*seconds)) {
       for (int r = 0; r < robots; ++r) {
+        round_robot = r;
         const auto robot = static_cast<std::uint16_t>(r);
         gen::LaserScan s;
         s.robot_id(robot);
@@ -127,6 +156,12 @@ int main(int argc, char** argv) {
         t.num_values(static_cast<std::uint16_t>(values));
         t.tick(kFarTick);
         write(traj, t);  // far future
+        if (robots > 1) {
+          t.tick(1);
+          t.robot_id(static_cast<std::uint16_t>((r + 1) % robots));
+          write(traj, t);  // another robot's id on this robot's topic
+          t.robot_id(robot);
+        }
         gen::Action a;
         a.robot_id(robot);
         a.action(9);

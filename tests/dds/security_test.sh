@@ -7,7 +7,8 @@
 #  - the same two cannot read the trajectories (they receive none), while a participant with a
 #    valid robot identity can (the control that shows the spy works);
 #  - a valid identity that may not publish a topic cannot create a writer on it: a robot cannot
-#    publish policy updates or scans, an extra identity cannot read trajectories.
+#    publish policy updates or scans, nor another robot's trajectories (robots publish on topics of
+#    their own), and an extra identity cannot read trajectories.
 set -euo pipefail
 bin="$1"
 src="$2"
@@ -26,6 +27,11 @@ if "$bin/mapless_inject" "${d[@]}" --security "$work/certs" --name mapless-agent
   echo "a robot identity created a policy writer"; exit 1
 fi
 grep -q "mapless/policy" "$work/deny1.err" || { echo "the refusal does not name the topic:"; cat "$work/deny1.err"; exit 1; }
+# A robot cannot publish as another robot: robot 0's identity may not write robot 1's trajectories.
+if "$bin/mapless_inject" "${d[@]}" --security "$work/certs" --name mapless-agent-0 --as-robot 1 --topics trajectory --seconds 1 > "$work/deny4.err" 2>&1; then
+  echo "robot 0's identity created a writer on robot 1's trajectory topic"; exit 1
+fi
+grep -q "mapless/trajectory/1" "$work/deny4.err" || { echo "the refusal does not name the topic:"; cat "$work/deny4.err"; exit 1; }
 if "$bin/mapless_inject" "${d[@]}" --security "$work/certs" --name mapless-agent-1 --topics scan --seconds 1 > "$work/deny2.err" 2>&1; then
   echo "a robot identity created a scan writer"; exit 1
 fi
@@ -40,7 +46,7 @@ grep -q "nowhere" "$work/nodir.err" || { echo "the error does not name the folde
 # Intruders and spies, started before the run and alive through it.
 "$bin/mapless_inject" "${d[@]}" --seconds 120 2> /dev/null & pids+=($!)
 "$bin/mapless_inject" "${d[@]}" --security "$work/rogue" --name mapless-trainer --topics policy --seconds 120 2> /dev/null & pids+=($!)
-"$bin/mapless_inject" "${d[@]}" --security "$work/rogue" --name mapless-agent-0 --topics trajectory,action,rollout --seconds 120 2> /dev/null & pids+=($!)
+"$bin/mapless_inject" "${d[@]}" --security "$work/rogue" --name mapless-agent-0 --as-robot 0 --topics trajectory,action,rollout --seconds 120 2> /dev/null & pids+=($!)
 "$bin/mapless_inject" "${d[@]}" --spy --seconds 25 > "$work/spy_plain.txt" 2> /dev/null & spy1=$!; pids+=($spy1)
 "$bin/mapless_inject" "${d[@]}" --security "$work/rogue" --name mapless-agent-0 --spy --seconds 25 > "$work/spy_rogue.txt" 2> /dev/null & spy2=$!; pids+=($spy2)
 "$bin/mapless_inject" "${d[@]}" --security "$work/certs" --name mapless-agent-1 --spy --seconds 25 > "$work/spy_valid.txt" 2> /dev/null & spy3=$!; pids+=($spy3)
@@ -55,4 +61,4 @@ rogue=$(sed -nE 's/.*received ([0-9]+) trajectories/\1/p' "$work/spy_rogue.txt")
 valid=$(sed -nE 's/.*received ([0-9]+) trajectories/\1/p' "$work/spy_valid.txt")
 [ "$plain" = 0 ] && [ "$rogue" = 0 ] || { echo "spies read trajectories: unauthenticated $plain, other CA $rogue"; exit 1; }
 [ "${valid:-0}" -gt 0 ] || { echo "the control spy with a valid identity read nothing: the test proves nothing"; exit 1; }
-echo "security: intruders without a valid certificate read 0 trajectories (a valid identity read $valid) and injected nothing; permissions refused 3 writers/readers; the secure run matched the in-process episodes"
+echo "security: intruders without a valid certificate read 0 trajectories (a valid identity read $valid) and injected nothing; permissions refused 4 writers/readers; the secure run matched the in-process episodes"

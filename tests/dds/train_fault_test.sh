@@ -8,7 +8,7 @@ src="$2"
 work="$(mktemp -d)"
 domain="${MAPLESS_TEST_DOMAIN:-$((120 + $$ % 30))}"
 pids=()
-cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; rm -rf "$work"; }
+cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; [ -n "${KEEP:-}" ] || rm -rf "$work"; }
 trap cleanup EXIT
 cfg="$src/tests/data/train_2robots_room.pbtxt"
 common=(--config "$cfg" --domain "$domain" --envs 2)

@@ -4,6 +4,8 @@
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
+#include <string>
+
 namespace mapless::dds {
 
 /// The kinds of topic mapless publishes.
@@ -11,6 +13,13 @@ enum class TopicKind { kScan, kPose, kFeedback, kAction, kTrajectory, kRollout, 
 
 /// Topic name of each kind ("mapless/scan", ...).
 const char* topic_name(TopicKind kind);
+
+/// The topics a robot publishes (trajectories, actions, rollouts) are one per robot
+/// ("mapless/trajectory/3"), so that DDS Security permissions can say which robot may write which,
+/// and a receiver knows whose samples a reader gets; the other kinds ignore `robot`.
+std::string topic_name(TopicKind kind, int robot);
+/// True for the kinds that have a topic per robot.
+bool per_robot(TopicKind kind);
 
 /// Writer and reader QoS of each kind:
 /// - scans, poses, feedback, actions: reliable, volatile, keep-last 8 per key (the lockstep must not
