@@ -124,6 +124,9 @@ struct AgentApp::Impl {
     bool has_sent = false;
     bool state_ready = false;
     std::vector<float> state_cache;
+    // Training: the latest step feedback received (see take_feedback()).
+    gen::StepFeedback fb_last;
+    bool fb_buffered = false;
   };
 
   ExperimentFile experiment;
@@ -376,12 +379,11 @@ struct AgentApp::Impl {
       if (!rejects.ok(SampleTopic::kFeedback, check(fb, limits))) continue;
       if (!mine(fb.env_id(), fb.robot_id())) continue;
       Env& env = envs[fb.env_id()];
-      if (!env.awaiting_feedback || fb.episode() != env.feedback_episode || fb.tick() != env.feedback_tick + 1)
-        continue;
-      env.rollout.rewards().push_back(fb.reward());
-      // 2 marks a cut by the step limit or the path budget: the trainer bootstraps it.
-      env.rollout.dones().push_back(fb.truncated() ? 2 : fb.done() ? 1 : 0);
-      env.awaiting_feedback = false;
+      // Kept even when no transition waits for it yet: an action taken late (after a wait for the
+      // policy) is recorded after the simulator already sent that step's feedback.
+      env.fb_last = fb;
+      env.fb_buffered = true;
+      take_feedback(env);
     }
     gen::PolicyUpdate update;
     while (policy_reader->take_next_sample(&update, &info) == kOk) {
@@ -406,6 +408,27 @@ struct AgentApp::Impl {
       policy_session_known = true;
       if (new_session) resync_with_trainer();
     }
+  }
+
+  // Completes the env's last transition with the feedback kept for it, if it is there.
+  void take_feedback(Env& env) {
+    if (!env.awaiting_feedback || !env.fb_buffered) return;
+    const auto& fb = env.fb_last;
+    if (fb.episode() != env.feedback_episode || fb.tick() != env.feedback_tick + 1) return;
+    env.rollout.rewards().push_back(fb.reward());
+    // 2 marks a cut by the step limit or the path budget: the trainer bootstraps it.
+    env.rollout.dones().push_back(fb.truncated() ? 2 : fb.done() ? 1 : 0);
+    env.awaiting_feedback = false;
+    env.fb_buffered = false;
+  }
+
+  // True when a scan of a later tick than the open one is in: the simulator has moved on.
+  bool moved_on(const Env& env) const {
+    const TickKey open{env.episode, env.tick};
+    for (size_t i = 0; i < env.scans.kSlots; ++i) {
+      if (env.scans.used[i] && env.scans.key(env.scans.samples[i]) > open) return true;
+    }
+    return false;
   }
 
   // A restarted simulator numbers its episodes from 0 again: the env forgets the old simulator's
@@ -491,11 +514,12 @@ struct AgentApp::Impl {
       const auto& env = envs[e];
       envs_text += " env " + std::to_string(e) + ": tick " + std::to_string(env.episode) + "/" +
                    std::to_string(env.tick) + (env.awaiting ? " open" : " closed") +
-                   (env.awaiting_feedback ? ", awaiting feedback" : "") + (env.state_ready ? ", awaiting policy " + std::to_string(env.wait_version) : "") +
-                   ", " + std::to_string(env.rollout.actions().size()) + " transitions;";
+                   (env.awaiting_feedback ? ", awaiting feedback" : "") +
+                   (env.state_ready ? ", awaiting policy " + std::to_string(env.wait_version) : "") + ", " +
+                   std::to_string(env.rollout.actions().size()) + " transitions;";
     }
-    std::fprintf(stderr, "mapless-agent %d: no decision for 10 s (policy version %ld);%s\n", options.robot_id, policy_version,
-                 envs_text.c_str());
+    std::fprintf(stderr, "mapless-agent %d: no decision for 10 s (policy version %ld);%s\n", options.robot_id,
+                 policy_version, envs_text.c_str());
   }
 
   std::uint64_t rollouts_sent() const {
@@ -601,6 +625,13 @@ struct AgentApp::Impl {
     if (env.state_ready) {
       if (policy_version < env.wait_version) return false;
       env.state_ready = false;
+      if (moved_on(env)) {
+        // Too late: the simulator applied "stay" for this tick. Acting now would record a move
+        // that never happened; the next tick is served instead.
+        env.awaiting = false;
+        ++stats.ticks_skipped;
+        return true;
+      }
       return act(env, env_id, env.state_cache);
     }
     // Training: the last transition's feedback comes before the next decision. It is on its way
@@ -651,6 +682,11 @@ struct AgentApp::Impl {
       env.state_ready = true;  // still awaiting: act once the policy is in
       return true;
     }
+    if (options.train && moved_on(env)) {
+      env.awaiting = false;  // the exchange outlasted the simulator's deadline: see above
+      ++stats.ticks_skipped;
+      return true;
+    }
     return act(env, env_id, state);
   }
 
@@ -672,6 +708,7 @@ struct AgentApp::Impl {
       env.awaiting_feedback = true;
       env.feedback_episode = env.episode;
       env.feedback_tick = env.tick;
+      take_feedback(env);  // already in when the simulator moved on before its scan came
     }
     action_msg.env_id(static_cast<std::uint16_t>(env_id));
     action_msg.robot_id(static_cast<std::uint16_t>(options.robot_id));
@@ -790,12 +827,12 @@ Status AgentApp::run(const std::atomic<bool>& stop) {
                  a.options.robot_id, static_cast<unsigned long long>(a.stats.decisions),
                  static_cast<unsigned long long>(a.stats.rejected_samples),
                  static_cast<unsigned long long>(a.stats.trajectories_missing),
-                 a.options.train
-                     ? (", " + std::to_string(a.stats.transitions_dropped) + " transitions dropped, policy version " +
-                        std::to_string(a.policy_version) + ", " + std::to_string(a.rollouts_sent()) +
-                        " rollouts sent, " + std::to_string(a.rollouts_resent) + " sent again")
-                           .c_str()
-                     : "");
+                 a.options.train ? (", " + std::to_string(a.stats.transitions_dropped) + " transitions dropped, " +
+                                    std::to_string(a.stats.ticks_skipped) + " ticks skipped, policy version " +
+                                    std::to_string(a.policy_version) + ", " + std::to_string(a.rollouts_sent()) +
+                                    " rollouts sent, " + std::to_string(a.rollouts_resent) + " sent again")
+                                       .c_str()
+                                 : "");
   }
   return Status::ok();
 }

@@ -30,6 +30,9 @@ Result<ProcessOptions> read_process_options(const Args& args) {
   if (!profile.ok()) return profile.status();
   o.profile = profile.value();
   o.profile.security_dir = args.get("security").value_or("");
+  if (o.profile.security_dir.empty() && !o.experiment.config.security_dir().empty()) {
+    o.profile.security_dir = resolve_experiment_path(o.experiment, o.experiment.config.security_dir());
+  }
   const auto seed = args.get_u64("seed", o.experiment.config.seed());
   if (!seed.ok()) return seed.status();
   o.seed = *seed;

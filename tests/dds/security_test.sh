@@ -42,6 +42,19 @@ grep -q "mapless/trajectory" "$work/deny3.err" || { echo "the refusal does not n
 if "$bin/mapless-agent" "${d[@]}" --robot-id 0 --security "$work/nowhere" > "$work/nodir.err" 2>&1; then echo "a missing security folder was accepted"; exit 1; fi
 grep -q "nowhere" "$work/nodir.err" || { echo "the error does not name the folder:"; cat "$work/nodir.err"; exit 1; }
 
+# The experiment file's security_dir turns security on too (relative to the file): a missing folder
+# named there is refused by name, a valid one runs an episode.
+mkdir -p "$work/exp"
+sed -e "s|\"\.\./\.\./|\"$src/|g" "$cfg" > "$work/exp/secure.pbtxt"
+echo 'security_dir: "../certs"' >> "$work/exp/secure.pbtxt"
+sed -e 's|security_dir: "../certs"|security_dir: "../no_certs_here"|' "$work/exp/secure.pbtxt" > "$work/exp/insecure.pbtxt"
+if "$bin/mapless-agent" --config "$work/exp/insecure.pbtxt" --domain "$domain" --robot-id 0 > "$work/nocerts.err" 2>&1; then
+  echo "an experiment naming a missing security folder was accepted"; exit 1
+fi
+grep -q "no_certs_here" "$work/nocerts.err" || { echo "the error does not name the folder:"; cat "$work/nocerts.err"; exit 1; }
+"$bin/mapless" launch --config "$work/exp/secure.pbtxt" --domain "$domain" --episodes 1 --out "$work/by_config" > /dev/null 2>&1 || {
+  echo "a run secured by the experiment file failed"; tail -n 5 "$work/by_config/"*.log; exit 1; }
+
 "$bin/mapless" eval --config "$cfg" --episodes 3 --records "$work/eval" > /dev/null
 # Intruders and spies, started before the run and alive through it.
 "$bin/mapless_inject" "${d[@]}" --seconds 120 2> /dev/null & pids+=($!)

@@ -42,6 +42,7 @@ struct AgentStats {
   std::uint64_t rejected_samples = 0;     // malformed or out of range
   std::uint64_t trajectories_missing = 0;  // let through by the loss model, never arrived in time
   std::uint64_t transitions_dropped = 0;   // training: actions the simulator never applied
+  std::uint64_t ticks_skipped = 0;         // training: ticks the simulator left while the policy was awaited
 };
 
 /// The agent process around ExplorationModule, CommModule and the actor network.
