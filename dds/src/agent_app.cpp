@@ -410,6 +410,20 @@ struct AgentApp::Impl {
     }
   }
 
+  // The first other robot whose trajectory an open tick waits for, or -1.
+  int first_missing_sender() const {
+    for (const auto& env : envs) {
+      if (!env.awaiting || env.state_ready) continue;
+      const auto key = std::make_pair(env.episode, env.tick);
+      for (int j = 0; j < robots; ++j) {
+        const auto u = static_cast<size_t>(j);
+        if (j == options.robot_id || !env.will_arrive[u] || env.silent[u]) continue;
+        if (env.inbox[u].count(key) == 0) return j;
+      }
+    }
+    return -1;
+  }
+
   // Completes the env's last transition with the feedback kept for it, if it is there.
   void take_feedback(Env& env) {
     if (!env.awaiting_feedback || !env.fb_buffered) return;
@@ -779,13 +793,10 @@ Status AgentApp::run(const std::atomic<bool>& stop) {
     } else if (a.options.train && feedback_pending) {
       reader = a.feedback_reader;
     } else if (awaiting) {
-      // The reader of the first robot whose trajectory the open ticks still wait for.
-      for (auto* r : a.trajectory_readers) {
-        if (r != nullptr) {
-          reader = r;
-          break;
-        }
-      }
+      // The reader of the first robot whose trajectory an open tick still waits for (waiting on
+      // another robot's reader would sleep through this one's sample).
+      const int j = a.first_missing_sender();
+      if (j >= 0) reader = a.trajectory_readers[static_cast<size_t>(j)];
     } else if (pose_pending) {
       reader = a.pose_reader;
     }
