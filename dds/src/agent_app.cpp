@@ -26,6 +26,16 @@ constexpr auto kOk = eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
 
 using TickKey = std::pair<std::uint32_t, std::uint64_t>;  // (episode, tick)
 
+// Empties a rollout's transitions (its capacity stays).
+void clear_transitions(gen::Rollout& ro) {
+  ro.states().clear();
+  ro.actions().clear();
+  ro.masks().clear();
+  ro.logprobs().clear();
+  ro.rewards().clear();
+  ro.dones().clear();
+}
+
 // The last few scans (or poses) of one env, by (episode, tick). A tick begins with the newest one
 // that has both, so a stray sample (a far-future tick, a duplicate) cannot displace the real one.
 template <class T>
@@ -445,6 +455,13 @@ struct AgentApp::Impl {
     return false;
   }
 
+  // Drops the transitions the env collected (counted), and the wait for the last one's feedback.
+  void drop_collected(Env& env) {
+    stats.transitions_dropped += env.rollout.actions().size();
+    clear_transitions(env.rollout);
+    env.awaiting_feedback = false;
+  }
+
   // A restarted simulator numbers its episodes from 0 again: the env forgets the old simulator's
   // ticks, and (in training) the transitions whose feedback will not come.
   void new_simulator(Env& env, int env_id, std::uint64_t session) {
@@ -458,16 +475,7 @@ struct AgentApp::Impl {
     }
     for (auto& box : env.inbox) box.clear();
     std::fill(env.silent.begin(), env.silent.end(), false);
-    if (options.train) {
-      stats.transitions_dropped += env.rollout.actions().size();
-      env.rollout.states().clear();
-      env.rollout.actions().clear();
-      env.rollout.masks().clear();
-      env.rollout.logprobs().clear();
-      env.rollout.rewards().clear();
-      env.rollout.dones().clear();
-      env.awaiting_feedback = false;
-    }
+    if (options.train) drop_collected(env);
     finished = false;
     std::fprintf(stderr, "mapless-agent %d: env %d: a new simulator session; following it\n", options.robot_id, env_id);
   }
@@ -476,14 +484,7 @@ struct AgentApp::Impl {
   // old one is dropped, and the agent acts with the new weights at once.
   void resync_with_trainer() {
     for (auto& env : envs) {
-      stats.transitions_dropped += env.rollout.actions().size();
-      env.rollout.states().clear();
-      env.rollout.actions().clear();
-      env.rollout.masks().clear();
-      env.rollout.logprobs().clear();
-      env.rollout.rewards().clear();
-      env.rollout.dones().clear();
-      env.awaiting_feedback = false;
+      drop_collected(env);
       env.has_sent = false;
     }
     for (auto& env : envs) env.wait_version = policy_version;
@@ -568,12 +569,7 @@ struct AgentApp::Impl {
     env.sent = ro;
     env.has_sent = true;
     last_send = Clock::now();
-    ro.states().clear();
-    ro.actions().clear();
-    ro.masks().clear();
-    ro.logprobs().clear();
-    ro.rewards().clear();
-    ro.dones().clear();
+    clear_transitions(ro);
     env.wait_version = policy_version + 1;
   }
 

@@ -225,7 +225,10 @@ Status SimApp::run(const std::atomic<bool>& stop) {
     // Live robots are waited for up to the deadline; robots that stopped answering only for a short
     // grace, so that a restarted agent can catch up with the clock again.
     const auto tick_start = Clock::now();
-    const auto deadline = tick_start + std::chrono::milliseconds(s.options.deadline_ms);
+    // The first tick waits as long as the start does: matched action readers do not prove every
+    // agent is ready (another participant's writer matches them too), its first action does.
+    const auto deadline = tick_start + std::chrono::milliseconds(ticks == 0 ? std::max(s.options.deadline_ms, s.options.startup_timeout_ms)
+                                                                            : s.options.deadline_ms);
     const auto grace = tick_start + std::chrono::milliseconds(std::min(s.options.deadline_ms, s.options.dead_grace_ms));
     int have = 0;
     while (!stop.load()) {

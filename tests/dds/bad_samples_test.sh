@@ -9,14 +9,15 @@ bin="$1"
 src="$2"
 work="$(mktemp -d)"
 inject_pid=""
-trap '[ -n "$inject_pid" ] && kill "$inject_pid" 2>/dev/null; rm -rf "$work"' EXIT
+trap '[ -n "$inject_pid" ] && kill "$inject_pid" 2>/dev/null; [ -n "${KEEP:-}" ] || rm -rf "$work"' EXIT
 domain=(${MAPLESS_TEST_DOMAIN:+--domain "$MAPLESS_TEST_DOMAIN"})
 cfg="$src/tests/data/parity_2robots_loss25.pbtxt"
 
-"$bin/mapless" eval --config "$cfg" --episodes 3 --records "$work/eval" > "$work/eval.txt"
+"$bin/mapless" eval --config "$cfg" --episodes 150 --records "$work/eval" > "$work/eval.txt"
 "$bin/mapless_inject" "${domain[@]}" --config "$cfg" --seconds 300 2> "$work/inject.err" &
 inject_pid=$!
-"$bin/mapless" launch "${domain[@]}" --config "$cfg" --episodes 3 --out "$work/launch" > "$work/launch.txt" 2> "$work/launch.err" || {
+sleep 1  # discovered by the agents before the run starts; the simulator (started last) may take a moment: a long run
+"$bin/mapless" launch "${domain[@]}" --config "$cfg" --episodes 150 --out "$work/launch" > "$work/launch.txt" 2> "$work/launch.err" || {
   echo "mapless launch failed under bad samples:"; cat "$work/launch.err"; tail -n 20 "$work/launch/"*.log; exit 1; }
 if ! diff -r "$work/eval" "$work/launch/records" > "$work/diff.txt"; then
   echo "bad samples changed the episodes:"; head -n 40 "$work/diff.txt"; exit 1
@@ -41,7 +42,7 @@ done
 expect "$work/launch/sim.log" "dropped a bad action sample: value out of its domain"
 expect "$work/launch/sim.log" "dropped a bad action sample: robot id out of range"
 expect "$work/launch/sim.log" "dropped a bad action sample: too far in the future"
-echo "evaluation under bad samples: 3 episodes identical to the in-process ones; every kind counted"
+echo "evaluation under bad samples: 150 episodes identical to the in-process ones; every kind counted"
 
 "$bin/mapless" launch "${domain[@]}" --config "$src/tests/data/train_2robots_room.pbtxt" --train --steps 8192 --out "$work/train" \
   > "$work/train.txt" 2> "$work/train.err" || {
