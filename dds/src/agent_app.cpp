@@ -308,10 +308,6 @@ struct AgentApp::Impl {
       if (!info.valid_data) continue;
       if (!rejects.ok(SampleTopic::kScan, check(scan, limits))) continue;
       if (!mine(scan.env_id(), scan.robot_id())) continue;
-      if (scan.tick() > limits.max_tick) {
-        rejects.ok(SampleTopic::kScan, SampleFault::kFuture);  // beyond any episode, whatever the session
-        continue;
-      }
       Env& env = envs[scan.env_id()];
       if (env.sim_known && scan.session() != env.sim_session) {
         // Another simulator: followed from its first scan seen, unless it is one left before (the
@@ -333,10 +329,6 @@ struct AgentApp::Impl {
       if (!info.valid_data) continue;
       if (!rejects.ok(SampleTopic::kPose, check(pose, limits))) continue;
       if (!mine(pose.env_id(), pose.robot_id())) continue;
-      if (pose.tick() > limits.max_tick) {
-        rejects.ok(SampleTopic::kPose, SampleFault::kFuture);
-        continue;
-      }
       Env& env = envs[pose.env_id()];
       // Of a simulator left before; a new one's pose may come ahead of its first scan.
       if (env.sim_known && pose.session() != env.sim_session && env.retired(pose.session())) {
@@ -360,9 +352,8 @@ struct AgentApp::Impl {
         }
         Env& env = envs[t.env_id()];
         // Late trajectories are normal (and the delay model wants them); only the far future is not.
-        if (t.tick() > limits.max_tick ||
-            (env.served_any &&
-             check_time(t.episode(), t.tick(), env.served_episode, env.served_tick, limits) == SampleFault::kFuture)) {
+        if (env.served_any &&
+            check_time(t.episode(), t.tick(), env.served_episode, env.served_tick, limits) == SampleFault::kFuture) {
           rejects.ok(SampleTopic::kTrajectory, SampleFault::kFuture);
           continue;
         }
@@ -486,8 +477,8 @@ struct AgentApp::Impl {
     for (auto& env : envs) {
       drop_collected(env);
       env.has_sent = false;
+      env.wait_version = policy_version;
     }
-    for (auto& env : envs) env.wait_version = policy_version;
     std::fprintf(stderr, "mapless-agent %d: a new trainer session: now at policy version %ld\n", options.robot_id,
                  policy_version);
   }
@@ -751,6 +742,14 @@ Status AgentApp::run(const std::atomic<bool>& stop) {
         writer_qos(TopicKind::kAction));
   } catch (const BuildError& e) {
     return Status::internal(e.what());
+  }
+  // An action written before this writer has matched the simulator's reader is lost (volatile):
+  // wait for the match before the first decision.
+  const auto until = Clock::now() + std::chrono::milliseconds(a.options.startup_timeout_ms);
+  for (fdds::PublicationMatchedStatus m; !stop.load() && Clock::now() < until;) {
+    a.action_writer->get_publication_matched_status(m);
+    if (m.current_count >= 1) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   while (!stop.load() && !a.finished) {
     a.drain();

@@ -86,6 +86,7 @@ SampleFault check(const gen::LaserScan& s, const SampleLimits& l) {
     if (!std::isfinite(r)) return SampleFault::kNonFinite;
     if (r < 0.0f) return SampleFault::kValue;
   }
+  if (s.tick() > l.max_tick) return SampleFault::kFuture;  // beyond any episode
   return SampleFault::kNone;
 }
 
@@ -93,6 +94,7 @@ SampleFault check(const gen::Pose& s, const SampleLimits& l) {
   if (auto f = ids(s.env_id(), s.robot_id(), l); f != SampleFault::kNone) return f;
   if (!std::isfinite(s.x_m()) || !std::isfinite(s.y_m()) || !std::isfinite(s.theta_rad()))
     return SampleFault::kNonFinite;
+  if (s.tick() > l.max_tick) return SampleFault::kFuture;  // beyond any episode
   return SampleFault::kNone;
 }
 
@@ -103,6 +105,7 @@ SampleFault check(const gen::Trajectory& s, const SampleLimits& l) {
     return SampleFault::kSize;
   }
   if (!all_finite(s.values_m().begin(), s.values_m().begin() + s.num_values())) return SampleFault::kNonFinite;
+  if (s.tick() > l.max_tick) return SampleFault::kFuture;  // beyond any episode
   return SampleFault::kNone;
 }
 
@@ -115,6 +118,7 @@ SampleFault check(const gen::Action& s, const SampleLimits& l) {
 SampleFault check(const gen::StepFeedback& s, const SampleLimits& l) {
   if (auto f = ids(s.env_id(), s.robot_id(), l); f != SampleFault::kNone) return f;
   if (!std::isfinite(s.reward()) || !std::isfinite(s.team_exploration_rate())) return SampleFault::kNonFinite;
+  if (s.tick() > l.max_tick) return SampleFault::kFuture;  // beyond any episode
   return SampleFault::kNone;
 }
 

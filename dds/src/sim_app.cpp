@@ -140,6 +140,16 @@ struct SimApp::Impl {
     return true;
   }
 
+  // The first robot whose action some env still lacks this tick, or -1.
+  int first_missing_robot() const {
+    for (const auto& env : envs) {
+      for (int r = 0; r < robots; ++r) {
+        if (!env.got[static_cast<size_t>(r)]) return r;
+      }
+    }
+    return -1;
+  }
+
   // Takes every action sample waiting; returns how many were for the current ticks.
   int take_actions() {
     int taken = 0;
@@ -225,10 +235,7 @@ Status SimApp::run(const std::atomic<bool>& stop) {
     // Live robots are waited for up to the deadline; robots that stopped answering only for a short
     // grace, so that a restarted agent can catch up with the clock again.
     const auto tick_start = Clock::now();
-    // The first tick waits as long as the start does: matched action readers do not prove every
-    // agent is ready (another participant's writer matches them too), its first action does.
-    const auto deadline = tick_start + std::chrono::milliseconds(ticks == 0 ? std::max(s.options.deadline_ms, s.options.startup_timeout_ms)
-                                                                            : s.options.deadline_ms);
+    const auto deadline = tick_start + std::chrono::milliseconds(s.options.deadline_ms);
     const auto grace = tick_start + std::chrono::milliseconds(std::min(s.options.deadline_ms, s.options.dead_grace_ms));
     int have = 0;
     while (!stop.load()) {
@@ -249,16 +256,8 @@ Status SimApp::run(const std::atomic<bool>& stop) {
       if ((live_missing == 0 && dead_missing == 0) || now >= until) break;
       const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(until - now).count();
       const auto wait_ns = std::min<long long>(left, 100'000'000LL);
-      // Wait on the reader of the first live robot still missing (any will do: the loop takes all).
-      fdds::DataReader* reader = s.action_readers.front();
-      for (size_t e = 0; e < s.envs.size() && reader == s.action_readers.front(); ++e) {
-        for (int r = 0; r < robots; ++r) {
-          if (!s.envs[e].got[static_cast<size_t>(r)]) {
-            reader = s.action_readers[static_cast<size_t>(r)];
-            break;
-          }
-        }
-      }
+      // Wait on the reader of a robot still missing (the loop above takes from all readers).
+      fdds::DataReader* reader = s.action_readers[static_cast<size_t>(std::max(0, s.first_missing_robot()))];
       reader->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, static_cast<std::uint32_t>(wait_ns)));
     }
     (void)needed;
@@ -325,7 +324,14 @@ Status SimApp::run(const std::atomic<bool>& stop) {
                      ep.episode, e, ep.exploration_rate, path, ep.steps,
                      ep.success ? ", success" : (ep.collided ? ", collision" : ""), missed_total);
       }
-      if (last) return Status::ok();
+      if (last) {
+        // The last summary is what lets the agents stop: it must reach them before this writer goes.
+        if (s.summary_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0)) !=
+            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+          std::fprintf(stderr, "mapless-sim: not every agent acknowledged the last episode summary within 2 s\n");
+        }
+        return Status::ok();
+      }
       s.start_episode(env);
     }
     const auto now = Clock::now();

@@ -55,6 +55,7 @@ int main(int argc, char** argv) {
       SampleLimits limits;
       limits.robots = common->experiment.config.world().num_robots();
       limits.trajectory_values = 2 * common->experiment.config.exploration().trajectory_points();
+      limits.max_tick = static_cast<std::uint64_t>(common->experiment.config.world().max_episode_steps());
       std::vector<fdds::DataReader*> readers;
       for (int r = 0; r < limits.robots; ++r) {
         readers.push_back(p.reader(p.topic<gen::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory, r)),
@@ -68,9 +69,7 @@ int main(int argc, char** argv) {
         for (int r = 0; r < limits.robots; ++r) {
           while (readers[static_cast<size_t>(r)]->take_next_sample(&t, &info) ==
                  eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-            const bool real =
-                info.valid_data && check(t, limits) == SampleFault::kNone && t.robot_id() == r &&
-                t.tick() <= static_cast<std::uint64_t>(common->experiment.config.world().max_episode_steps());
+            const bool real = info.valid_data && check(t, limits) == SampleFault::kNone && t.robot_id() == r;
             n += real ? 1 : 0;
           }
         }

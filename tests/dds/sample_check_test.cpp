@@ -78,6 +78,8 @@ TEST(SampleCheck, TrajectorySizeAndValues) {
   t.values_m()[9] = 0.0f;
   t.values_m()[10] = kNaN;  // past num_values: not used, not checked
   EXPECT_EQ(check(t, limits()), SampleFault::kNone);
+  t.tick(101);
+  EXPECT_EQ(check(t, limits()), SampleFault::kFuture) << "beyond any episode (max_tick 100)";
 }
 
 TEST(SampleCheck, ActionMustBeAMove) {

@@ -50,7 +50,8 @@ struct SampleLimits {
 };
 
 /// Checks of each sample kind; kNone means the sample may be used. They look only at the sample
-/// and the limits; what the receiver knows of time (the current tick) is checked by it.
+/// and the limits (a tick beyond max_tick is kFuture); what the receiver knows of time (the
+/// current tick) is checked by it with check_time().
 SampleFault check(const mapless::msg::LaserScan& s, const SampleLimits& l);
 SampleFault check(const mapless::msg::Pose& s, const SampleLimits& l);
 SampleFault check(const mapless::msg::Trajectory& s, const SampleLimits& l);
