@@ -398,7 +398,9 @@ struct AgentApp::Impl {
       // A new trainer session (a restarted trainer, resumed from its checkpoint) sets the version
       // afresh; within one session versions only grow.
       const bool new_session = policy_session_known && update.session() != policy_session;
-      if (!new_session && static_cast<long>(update.version()) <= policy_version) {
+      // The trainer sends its current version again while it waits (see kRepublishMs).
+      if (!new_session && static_cast<long>(update.version()) == policy_version) continue;
+      if (!new_session && static_cast<long>(update.version()) < policy_version) {
         rejects.ok(SampleTopic::kPolicy, SampleFault::kStale,
                    "version " + std::to_string(update.version()) + " after " + std::to_string(policy_version));
         continue;

@@ -22,6 +22,8 @@ namespace {
 namespace gen = mapless::msg;
 namespace fs = std::filesystem;
 constexpr auto kOk = eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+// While a round waits for rollouts, the current policy is sent again this often (ms).
+constexpr int kRepublishMs = 2000;
 
 }  // namespace
 
@@ -33,6 +35,7 @@ struct TrainerApp::Impl {
     std::map<int, gen::Rollout> pending;  // env -> rollout of the current round
     std::vector<double> episode_return;   // per env, running
     std::vector<double> finished_returns;
+    std::chrono::steady_clock::time_point published_at{};  // of the current version
   };
 
   ExperimentFile experiment;
@@ -110,7 +113,9 @@ struct TrainerApp::Impl {
     updates = start_update;
   }
 
+  // Publishes robot r's actor as `version` (again, if it is the current one).
   bool publish(int r, std::uint32_t version) {
+    robots.at(r).published_at = std::chrono::steady_clock::now();
     const auto& actor = robots.at(r).learner->actor();
     gen::PolicyUpdate u;
     u.robot_id(static_cast<std::uint16_t>(r));
@@ -350,6 +355,18 @@ Status TrainerApp::run(const std::atomic<bool>& stop) {
       continue;
     }
     if (!got) {
+      // Transient-local keeps the current version for a late reader, but a reader whose history a
+      // flood of other samples filled may have lost it before taking it; the agent is then waiting
+      // for this version while the trainer waits for its rollouts. Sent again every kRepublishMs
+      // while a round is incomplete; an agent takes an equal version as a duplicate.
+      const auto now = std::chrono::steady_clock::now();
+      for (auto& [r, robot] : t.robots) {
+        if (static_cast<int>(robot.pending.size()) < t.options.envs &&
+            now - robot.published_at > std::chrono::milliseconds(kRepublishMs)) {
+          if (!t.publish(r, static_cast<std::uint32_t>(robot.round)))
+            return Status::internal("mapless-trainer: DDS write failed");
+        }
+      }
       // The reader of the first robot whose round is not complete.
       fdds::DataReader* reader = t.rollout_readers.begin()->second;
       for (auto& [r, robot] : t.robots) {
