@@ -43,12 +43,18 @@ if(MAPLESS_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
+# The agent alone, for inference on a robot's board (deploy/build-aarch64.sh): the exploration
+# module, the policy and the DDS agent; no simulator, trainer, CLI, benchmark or DDS test tools.
+option(MAPLESS_AGENT_ONLY "Build only mapless-agent and its unit tests" OFF)
+
 include(CTest)
 
 find_package(Protobuf REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(YAMLCPP REQUIRED IMPORTED_TARGET yaml-cpp)
-find_package(PNG REQUIRED)
+if(NOT MAPLESS_AGENT_ONLY)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(YAMLCPP REQUIRED IMPORTED_TARGET yaml-cpp)
+  find_package(PNG REQUIRED)
+endif()
 
 # Warnings for our own targets only (generated code is compiled without them).
 add_library(mapless_warnings INTERFACE)
@@ -58,12 +64,22 @@ target_compile_options(mapless_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
 
 add_subdirectory(idl)
 add_subdirectory(common)
-add_subdirectory(simulator)
 add_subdirectory(agent)
-add_subdirectory(trainer)
+if(NOT MAPLESS_AGENT_ONLY)
+  add_subdirectory(simulator)
+  add_subdirectory(trainer)
+endif()
 add_subdirectory(dds)
-add_subdirectory(cli)
+if(NOT MAPLESS_AGENT_ONLY)
+  add_subdirectory(cli)
+endif()
 
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
+
+# `cmake --install`: the agent, its profiles and the deploy assets for a robot (deploy/robot/).
+include(GNUInstallDirs)
+install(TARGETS mapless-agent RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY deploy/profiles/ DESTINATION ${CMAKE_INSTALL_DATADIR}/mapless/profiles)
+install(DIRECTORY deploy/robot/ DESTINATION ${CMAKE_INSTALL_DATADIR}/mapless/robot)

@@ -2,6 +2,7 @@
 add_library(mapless_agent STATIC
   src/comm_module.cpp
   src/exploration_module.cpp
+  src/policy_file.cpp
   src/trajectory.cpp
   src/zones.cpp
 )

@@ -32,19 +32,27 @@ target_include_directories(mapless_dds_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/i
 target_compile_definitions(mapless_dds_core PRIVATE MAPLESS_DEFAULT_PROFILE_DIR="${PROJECT_SOURCE_DIR}/deploy/profiles")
 target_link_libraries(mapless_dds_core PUBLIC mapless_common mapless_dds_types fastrtps PRIVATE mapless_warnings)
 
-# The processes' apps around the cores.
-add_library(mapless_dds STATIC
+# The agent process's app: the exploration module and a policy over DDS. Needs neither the
+# simulator nor the trainer, so that an inference-only build for a board (MAPLESS_AGENT_ONLY) is small.
+add_library(mapless_dds_agent STATIC
   src/agent_app.cpp
   src/process.cpp
-  src/sim_app.cpp
-  src/trainer_app.cpp
 )
-target_link_libraries(mapless_dds PUBLIC mapless_dds_core mapless_trainer PRIVATE mapless_warnings)
+target_link_libraries(mapless_dds_agent PUBLIC mapless_dds_core mapless_agent PRIVATE mapless_warnings)
 
 # Thin mains of the processes live in their folders; targets are declared here, once the shell exists.
-add_executable(mapless-sim ${PROJECT_SOURCE_DIR}/simulator/main.cpp)
-target_link_libraries(mapless-sim PRIVATE mapless_dds mapless_warnings)
 add_executable(mapless-agent ${PROJECT_SOURCE_DIR}/agent/main.cpp)
-target_link_libraries(mapless-agent PRIVATE mapless_dds mapless_warnings)
-add_executable(mapless-trainer ${PROJECT_SOURCE_DIR}/trainer/main.cpp)
-target_link_libraries(mapless-trainer PRIVATE mapless_dds mapless_warnings)
+target_link_libraries(mapless-agent PRIVATE mapless_dds_agent mapless_warnings)
+
+if(NOT MAPLESS_AGENT_ONLY)
+  # The simulator's and the trainer's apps around their cores.
+  add_library(mapless_dds STATIC
+    src/sim_app.cpp
+    src/trainer_app.cpp
+  )
+  target_link_libraries(mapless_dds PUBLIC mapless_dds_agent mapless_trainer PRIVATE mapless_warnings)
+  add_executable(mapless-sim ${PROJECT_SOURCE_DIR}/simulator/main.cpp)
+  target_link_libraries(mapless-sim PRIVATE mapless_dds mapless_warnings)
+  add_executable(mapless-trainer ${PROJECT_SOURCE_DIR}/trainer/main.cpp)
+  target_link_libraries(mapless-trainer PRIVATE mapless_dds mapless_warnings)
+endif()

@@ -17,7 +17,7 @@ if [ ! -f "$asan/CMakeCache.txt" ]; then
   CXX=clang++-14 cmake -S "$MAPLESS_ROOT" -B "$asan" "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DMAPLESS_SANITIZE=address,undefined -DMAPLESS_FUZZ=ON > "$asan.configure.log" || { cat "$asan.configure.log"; exit 1; }
 fi
-cmake --build "$asan" -j "$jobs" --target mapless_unit_tests mapless_dds_tests \
+cmake --build "$asan" -j "$jobs" --target mapless_unit_tests mapless_agent_tests mapless_dds_tests \
   fuzz_ascii_map fuzz_ros_map fuzz_experiment fuzz_checkpoint fuzz_samples
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1

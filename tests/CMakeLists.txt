@@ -1,6 +1,35 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The agent's own unit tests: all that an inference-only build (MAPLESS_AGENT_ONLY) has, and what
+# the aarch64 cross build runs under qemu-aarch64-static (CMAKE_CROSSCOMPILING_EMULATOR).
+add_executable(mapless_agent_tests
+  unit/args_test.cpp
+  unit/exploration_module_test.cpp
+  unit/policy_file_test.cpp
+  unit/rng_test.cpp
+  unit/trajectory_test.cpp
+  unit/zones_test.cpp
+)
+target_link_libraries(mapless_agent_tests PRIVATE mapless_agent GTest::gtest_main mapless_warnings)
+target_compile_definitions(mapless_agent_tests PRIVATE MAPLESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(mapless_agent_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS unit)
+
+# The decision loop allocates nothing after start-up: malloc counted per thread. Not in sanitizer
+# builds, whose runtimes own malloc.
+if(NOT MAPLESS_SANITIZE)
+  add_library(mapless_alloc_counter STATIC support/counting_allocator.cpp)
+  target_include_directories(mapless_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  add_executable(mapless_alloc_tests alloc/decision_alloc_test.cpp)
+  target_link_libraries(mapless_alloc_tests PRIVATE mapless_alloc_counter mapless_agent GTest::gtest_main mapless_warnings)
+  target_compile_definitions(mapless_alloc_tests PRIVATE MAPLESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(mapless_alloc_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS unit)
+endif()
+
+if(MAPLESS_AGENT_ONLY)
+  return()
+endif()
+
 # Test-only helpers.
 add_library(mapless_test_support STATIC support/test_maps.cpp)
 target_include_directories(mapless_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
@@ -9,11 +38,9 @@ target_compile_definitions(mapless_test_support PUBLIC
   MAPLESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(mapless_unit_tests
-  unit/args_test.cpp
   unit/comm_module_test.cpp
   unit/config_test.cpp
   unit/evaluate_test.cpp
-  unit/exploration_module_test.cpp
   unit/frontier_test.cpp
   unit/grid_map_test.cpp
   unit/map_model_test.cpp
@@ -22,12 +49,9 @@ add_executable(mapless_unit_tests
   unit/trainer_test.cpp
   unit/render_test.cpp
   unit/reward_test.cpp
-  unit/rng_test.cpp
   unit/team_env_test.cpp
   unit/tensorboard_test.cpp
-  unit/trajectory_test.cpp
   unit/world_test.cpp
-  unit/zones_test.cpp
 )
 target_link_libraries(mapless_unit_tests PRIVATE mapless_test_support mapless_cli GTest::gtest_main mapless_warnings PNG::PNG)
 gtest_discover_tests(mapless_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

@@ -41,24 +41,39 @@ bool LossModel::delivered(int from, int to, std::uint64_t tick, double distance_
 }
 
 CommModule::CommModule(const config::CommConfig& config, std::uint64_t seed, int num_robots, int self)
-    : loss_(config, seed, num_robots), self_(self), delay_(config.delay_ticks()) {}
+    : loss_(config, seed, num_robots), self_(self), delay_(config.delay_ticks()) {
+  // At most one message per sender and tick, each held delay_ticks: this many are ever in flight.
+  ring_.resize(static_cast<size_t>(delay_ + 1) * static_cast<size_t>(std::max(1, num_robots - 1)));
+}
 
 void CommModule::reset(std::uint32_t episode) {
   loss_.reset(episode);
-  pending_.clear();
+  head_ = 0;
+  count_ = 0;
 }
 
 bool CommModule::decide(int from, std::uint64_t tick, double distance_m) { return loss_.delivered(from, self_, tick, distance_m); }
 
 void CommModule::accept(int from, std::uint64_t tick, std::span<const float> trajectory) {
-  pending_.push_back({from, tick + static_cast<std::uint64_t>(delay_), {trajectory.begin(), trajectory.end()}});
+  if (count_ == ring_.size()) {
+    // More in flight than the bound above (a sender heard twice in a tick): grow, oldest first.
+    std::rotate(ring_.begin(), ring_.begin() + static_cast<std::ptrdiff_t>(head_), ring_.end());
+    head_ = 0;
+    ring_.resize(std::max<size_t>(1, 2 * ring_.size()));
+  }
+  Pending& slot = ring_[(head_ + count_) % ring_.size()];
+  slot.from = from;
+  slot.due = tick + static_cast<std::uint64_t>(delay_);
+  slot.trajectory.assign(trajectory.begin(), trajectory.end());
+  ++count_;
 }
 
 void CommModule::release(std::uint64_t tick, ExplorationModule& module) {
   // Messages arrive in send order, so the newest due message of each sender is applied last.
-  while (!pending_.empty() && pending_.front().due <= tick) {
-    module.receive(pending_.front().from, pending_.front().trajectory);
-    pending_.pop_front();
+  while (count_ > 0 && ring_[head_].due <= tick) {
+    module.receive(ring_[head_].from, ring_[head_].trajectory);
+    head_ = (head_ + 1) % ring_.size();
+    --count_;
   }
 }
 

@@ -14,7 +14,7 @@
 #include "mapless/agent/mlp.hpp"
 #include "mapless/dds/qos.hpp"
 #include "mapless/dds/sample_check.hpp"
-#include "mapless/trainer/checkpoint.hpp"
+#include "mapless/agent/policy_file.hpp"
 #include "mapless_ddsPubSubTypes.h"
 
 namespace mapless::dds {

@@ -3,7 +3,6 @@
 // through a configurable loss model. Plain C++: the same module runs in one process and behind DDS.
 
 #include <cstdint>
-#include <deque>
 #include <span>
 #include <vector>
 
@@ -57,14 +56,18 @@ class CommModule {
 
  private:
   struct Pending {
-    int from;
-    std::uint64_t due;
-    std::vector<float> trajectory;
+    int from = 0;
+    std::uint64_t due = 0;
+    std::vector<float> trajectory;  // its capacity is kept when the slot is reused
   };
   LossModel loss_;
   int self_;
   int delay_;
-  std::deque<Pending> pending_;
+  // Messages in flight, oldest at head_: a ring whose slots are reused, so that once every slot
+  // has held a message, accept() and release() allocate nothing (the agent's decision loop).
+  std::vector<Pending> ring_;
+  size_t head_ = 0;
+  size_t count_ = 0;
 };
 
 }  // namespace mapless

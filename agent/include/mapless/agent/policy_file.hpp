@@ -1,0 +1,35 @@
+#pragma once
+// Policy files: reading a checkpoint (Protobuf) back, with its version and shapes checked, and
+// the networks it holds. All an inference-only agent needs; writing is in the trainer.
+
+#include <string>
+
+#include "mapless/agent/mlp.hpp"
+#include "mapless/common/status.hpp"
+#include "mapless_checkpoint.pb.h"
+
+namespace mapless {
+
+/// Version written into every checkpoint; readers refuse any other.
+inline constexpr std::uint32_t kCheckpointSchemaVersion = 1;
+
+/// Reads a checkpoint and checks its version and the consistency of its shapes.
+Result<checkpoint::Checkpoint> load_checkpoint(const std::string& path);
+/// The same checks on a checkpoint's bytes; errors name `path`.
+Result<checkpoint::Checkpoint> parse_checkpoint(const std::string& bytes, const std::string& path);
+
+/// Copies a network of the checkpoint into `mlp`; refuses another shape.
+Status restore_network(const checkpoint::Network& net, const std::string& what, Mlp<float>& mlp);
+
+/// As restore_network, but a network with fewer inputs than `mlp` (and otherwise the same
+/// shape) is accepted: its first-layer weights fill the first inputs and the others get zero
+/// weights, so the widened network computes the same outputs while the extra inputs start unused.
+Status restore_network_widening(const checkpoint::Network& net, const std::string& what, Mlp<float>& mlp);
+
+/// Loads the actor of a checkpoint for a robot whose state has `state_size` numbers; refuses a
+/// policy of another input size, naming both sizes.
+Result<Mlp<float>> load_actor(const std::string& path, int state_size);
+/// The actor of a loaded checkpoint, with the same check as load_actor.
+Result<Mlp<float>> actor_of(const checkpoint::Checkpoint& ckpt, const std::string& path, int state_size);
+
+}  // namespace mapless

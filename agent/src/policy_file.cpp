@@ -1,0 +1,103 @@
+#include "mapless/agent/policy_file.hpp"
+
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace mapless {
+namespace {
+
+template <class Sizes>
+std::string sizes_text(const Sizes& sizes) {
+  std::string s;
+  for (int v : sizes) {
+    if (!s.empty()) s += '-';
+    s += std::to_string(v);
+  }
+  return s;
+}
+
+}  // namespace
+
+Result<checkpoint::Checkpoint> load_checkpoint(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Status::not_found(path + ": cannot open checkpoint");
+  std::ostringstream os;
+  os << in.rdbuf();
+  return parse_checkpoint(os.str(), path);
+}
+
+Result<checkpoint::Checkpoint> parse_checkpoint(const std::string& bytes, const std::string& path) {
+  checkpoint::Checkpoint c;
+  if (!c.ParseFromString(bytes)) return Status::invalid_argument(path + ": not a checkpoint, or truncated or corrupt");
+  if (!c.has_schema_version()) return Status::invalid_argument(path + ": not a mapless checkpoint (no schema version)");
+  if (c.schema_version() != kCheckpointSchemaVersion) {
+    return Status::invalid_argument(path + ": checkpoint schema version " + std::to_string(c.schema_version()) +
+                                    ", this build reads version " + std::to_string(kCheckpointSchemaVersion));
+  }
+  for (const auto* net : {&c.actor(), &c.critic()}) {
+    const char* which = net == &c.actor() ? "actor" : "critic";
+    if (net->sizes_size() < 2) return Status::invalid_argument(path + ": " + which + " has no layer sizes");
+    long expected = 0;
+    for (int l = 0; l + 1 < net->sizes_size(); ++l) {
+      if (net->sizes(l) < 1 || net->sizes(l + 1) < 1 || net->sizes(l) > 1 << 20) {
+        return Status::invalid_argument(path + ": " + which + " layer sizes " + sizes_text(net->sizes()) + " are not valid");
+      }
+      expected += static_cast<long>(net->sizes(l + 1)) * (net->sizes(l) + 1);
+    }
+    if (net->params_size() != expected) {
+      return Status::invalid_argument(path + ": " + which + " " + sizes_text(net->sizes()) + " needs " +
+                                      std::to_string(expected) + " parameters, the file has " +
+                                      std::to_string(net->params_size()) + " (truncated or corrupt)");
+    }
+  }
+  return c;
+}
+
+Status restore_network(const checkpoint::Network& net, const std::string& what, Mlp<float>& mlp) {
+  const std::vector<int> sizes(net.sizes().begin(), net.sizes().end());
+  if (sizes != mlp.sizes()) {
+    return Status::invalid_argument(what + " has shape " + sizes_text(sizes) + ", expected " + sizes_text(mlp.sizes()));
+  }
+  std::copy(net.params().begin(), net.params().end(), mlp.params().data());
+  return Status::ok();
+}
+
+Status restore_network_widening(const checkpoint::Network& net, const std::string& what, Mlp<float>& mlp) {
+  std::vector<int> sizes(net.sizes().begin(), net.sizes().end());
+  if (sizes.empty() || sizes.front() >= mlp.inputs()) return restore_network(net, what, mlp);
+  const int narrow = sizes.front();
+  sizes.front() = mlp.inputs();
+  if (sizes != mlp.sizes()) {
+    return Status::invalid_argument(what + " has shape " + sizes_text(net.sizes()) + ", expected " + sizes_text(mlp.sizes()));
+  }
+  Mlp<float> small(std::vector<int>(net.sizes().begin(), net.sizes().end()));
+  std::copy(net.params().begin(), net.params().end(), small.params().data());
+  mlp.params().setZero();
+  mlp.weight(0).leftCols(narrow) = small.weight(0);
+  for (int l = 0; l < mlp.num_layers(); ++l) {
+    if (l > 0) mlp.weight(l) = small.weight(l);
+    mlp.bias(l) = small.bias(l);
+  }
+  return Status::ok();
+}
+
+Result<Mlp<float>> load_actor(const std::string& path, int state_size) {
+  auto ckpt = load_checkpoint(path);
+  if (!ckpt.ok()) return ckpt.status();
+  return actor_of(ckpt.value(), path, state_size);
+}
+
+Result<Mlp<float>> actor_of(const checkpoint::Checkpoint& ckpt, const std::string& path, int state_size) {
+  const std::vector<int> sizes(ckpt.actor().sizes().begin(), ckpt.actor().sizes().end());
+  if (sizes.front() != state_size) {
+    return Status::invalid_argument(path + ": the policy takes " + std::to_string(sizes.front()) +
+                                    " inputs, the robot's state has " + std::to_string(state_size));
+  }
+  Mlp<float> actor(sizes);
+  if (auto s = restore_network(ckpt.actor(), path + ": actor", actor); !s.is_ok()) return s;
+  return actor;
+}
+
+}  // namespace mapless
