@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages mapless builds against, only those that are missing.
 # Idempotent; needs root (or sudo) only when something is missing.
+# --aarch64: also the cross compiler, qemu-user and the arm64 libraries of the agent
+# (deploy/build-aarch64.sh), with arm64 added to dpkg's architectures.
 set -euo pipefail
 
 packages=(
@@ -14,7 +16,17 @@ packages=(
   libyaml-cpp-dev                             # ROS map_server YAML map files
   clang-14 libclang-rt-14-dev                 # fuzz targets (libFuzzer) and sanitizer builds
   openssl                                     # DDS Security certificates (deploy/security)
+  systemd                                     # systemd-analyze verify of the robot's unit file
 )
+cross=no
+if [ "${1:-}" = "--aarch64" ]; then
+  cross=yes
+  packages+=(
+    g++-aarch64-linux-gnu qemu-user-static      # cross compiler; user-mode emulation for the tests
+    libfastrtps-dev:arm64 libfastcdr-dev:arm64 libprotobuf-dev:arm64
+    libgtest-dev:arm64 libgmock-dev:arm64       # the agent's tests, cross-built
+  )
+fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -35,5 +47,8 @@ if [ "$(id -u)" -ne 0 ]; then
   sudo_cmd=(sudo)
 fi
 export DEBIAN_FRONTEND=noninteractive
+if [ "$cross" = yes ] && ! dpkg --print-foreign-architectures | grep -qx arm64; then
+  "${sudo_cmd[@]}" dpkg --add-architecture arm64
+fi
 "${sudo_cmd[@]}" apt-get update -q
 "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"

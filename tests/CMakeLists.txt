@@ -26,6 +26,21 @@ if(NOT MAPLESS_SANITIZE)
   gtest_discover_tests(mapless_alloc_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS unit)
 endif()
 
+# Cross builds: an x86 simulator and agent (the build machine's, MAPLESS_HOST_BIN) and this
+# build's aarch64 agent under qemu-user play the same episodes as one process.
+if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
+  add_library(mapless_qemu_shim SHARED support/qemu_sockopt_shim.cpp)
+  target_link_libraries(mapless_qemu_shim PRIVATE dl)
+  set(MAPLESS_HOST_BIN "" CACHE PATH "bin folder of a native build, for the cross DDS test")
+  if(MAPLESS_HOST_BIN)
+    add_test(NAME dds.aarch64_agent_under_qemu
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/qemu_agent_test.sh ${MAPLESS_HOST_BIN} ${PROJECT_SOURCE_DIR}
+              ${CMAKE_BINARY_DIR}/bin/mapless-agent $<TARGET_FILE:mapless_qemu_shim> "${CMAKE_CROSSCOMPILING_EMULATOR}")
+    set_tests_properties(dds.aarch64_agent_under_qemu PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=41
+      TIMEOUT 300 PASS_REGULAR_EXPRESSION "qemu: [0-9]+ episodes identical")
+  endif()
+endif()
+
 if(MAPLESS_AGENT_ONLY)
   return()
 endif()

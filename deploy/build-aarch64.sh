@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Cross-builds the agent alone (MAPLESS_AGENT_ONLY: no simulator, trainer, benchmarks or test
+# tools) for a 64-bit Arm board, from a fresh Debian 12: installs the cross packages, configures
+# build-aarch64/ beside build/ with deploy/toolchains/aarch64-linux-gnu.cmake, builds, and writes
+# a stripped bin/mapless-agent.stripped.
+#   --test   then runs the cross-built tests under qemu-aarch64-static: the agent's unit tests,
+#            and, when build/ has a native build, an episode with the aarch64 agent in the team.
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+run_tests=no
+for a in "$@"; do
+  case "$a" in
+    --test) run_tests=yes ;;
+    *) echo "build-aarch64: unknown option '$a' (usage: build-aarch64.sh [--test])" >&2; exit 2 ;;
+  esac
+done
+"$MAPLESS_ROOT/deploy/install-deps.sh" --aarch64
+xbuild="${MAPLESS_AARCH64_BUILD:-$(dirname "$MAPLESS_BUILD")/build-aarch64}"
+generator=()
+if command -v ninja >/dev/null 2>&1; then generator=(-G Ninja); fi
+host_bin=()
+if [ -x "$MAPLESS_BUILD/bin/mapless-sim" ]; then host_bin=(-DMAPLESS_HOST_BIN="$MAPLESS_BUILD/bin"); fi
+cmake -S "$MAPLESS_ROOT" -B "$xbuild" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_TOOLCHAIN_FILE="$MAPLESS_ROOT/deploy/toolchains/aarch64-linux-gnu.cmake" -DMAPLESS_AGENT_ONLY=ON \
+  "${host_bin[@]}" > "$xbuild.configure.log" || { cat "$xbuild.configure.log"; exit 1; }
+cmake --build "$xbuild" -j "$(nproc)"
+aarch64-linux-gnu-strip -o "$xbuild/bin/mapless-agent.stripped" "$xbuild/bin/mapless-agent"
+echo "build-aarch64: $(file -b "$xbuild/bin/mapless-agent" | cut -d, -f1-2)"
+echo "build-aarch64: mapless-agent $(stat -c %s "$xbuild/bin/mapless-agent.stripped") bytes stripped, in $xbuild/bin"
+if [ "$run_tests" = yes ]; then
+  (cd "$xbuild" && ctest --output-on-failure -j "$(nproc)")
+  echo "build-aarch64: the cross-built tests passed under qemu-aarch64-static"
+fi
