@@ -6,6 +6,7 @@ include(GoogleTest)
 add_executable(mapless_agent_tests
   unit/args_test.cpp
   unit/exploration_module_test.cpp
+  unit/latency_test.cpp
   unit/policy_file_test.cpp
   unit/rng_test.cpp
   unit/trajectory_test.cpp

@@ -133,6 +133,10 @@ struct AgentApp::Impl {
     gen::Rollout sent;
     bool has_sent = false;
     bool state_ready = false;
+    // Reception times (system clock, ns) of the newest scan or pose taken, and of the newest input
+    // of the tick being served: the start of its decision latency.
+    std::int64_t last_input_ns = 0;
+    std::int64_t inputs_ns = 0;
     std::vector<float> state_cache;
     // Training: the latest step feedback received (see take_feedback()).
     gen::StepFeedback fb_last;
@@ -323,6 +327,7 @@ struct AgentApp::Impl {
       env.sim_session = scan.session();
       if (!rejects.ok(SampleTopic::kScan, check_served(env, scan.episode(), scan.tick()))) continue;
       env.scans.put(scan);
+      env.last_input_ns = std::max(env.last_input_ns, info.reception_timestamp.to_ns());
     }
     gen::Pose pose;
     while (pose_reader->take_next_sample(&pose, &info) == kOk) {
@@ -337,6 +342,7 @@ struct AgentApp::Impl {
       }
       if (!rejects.ok(SampleTopic::kPose, check_served(env, pose.episode(), pose.tick()))) continue;
       env.poses.put(pose);
+      env.last_input_ns = std::max(env.last_input_ns, info.reception_timestamp.to_ns());
     }
     gen::Trajectory t;
     for (int j = 0; j < robots; ++j) {
@@ -364,6 +370,8 @@ struct AgentApp::Impl {
         link.last = std::max(link.last, t.seq());
         ++link.arrived;
         env.silent[t.robot_id()] = false;  // it speaks again
+        if (env.awaiting && t.episode() == env.episode && t.tick() == env.tick)
+          env.inputs_ns = std::max(env.inputs_ns, info.reception_timestamp.to_ns());
         auto& box = env.inbox[t.robot_id()];
         box[{t.episode(), t.tick()}] = std::vector<float>(t.values_m().begin(), t.values_m().begin() + t.num_values());
         while (box.size() > 64) box.erase(box.begin());  // far behind: not needed any more
@@ -586,6 +594,7 @@ struct AgentApp::Impl {
     env.poses.forget_up_to(at);
     env.episode = env.scan.episode();
     env.tick = env.scan.tick();
+    env.inputs_ns = env.last_input_ns;
     const Pose pose{env.pose.x_m(), env.pose.y_m(), env.pose.theta_rad()};
     std::span<const float, kNumBeams> ranges(env.scan.ranges_m().data(), kNumBeams);
     // Tick 0 starts an episode; an agent that joins (or rejoins) mid-episode starts its trajectory
@@ -719,6 +728,9 @@ struct AgentApp::Impl {
     action_msg.tick(env.tick);
     action_msg.action(static_cast<std::uint8_t>(a));
     action_writer->write(&action_msg);
+    eprosima::fastrtps::rtps::Time_t now;
+    eprosima::fastrtps::rtps::Time_t::now(now);
+    stats.decision_latency_us.add(static_cast<double>(now.to_ns() - env.inputs_ns) * 1e-3);
     ++stats.decisions;
     env.awaiting = false;
     env.served_any = true;
@@ -831,6 +843,8 @@ Status AgentApp::run(const std::atomic<bool>& stop) {
     a.stats.rejected_samples = a.rejects.total();
     if (a.rejects.total() > 0)
       std::fprintf(stderr, "mapless-agent %d: dropped samples: %s\n", a.options.robot_id, a.rejects.summary().c_str());
+    std::fprintf(stderr, "mapless-agent %d: decision latency (last input in to action out) p50 %.1f us, p99 %.1f us\n",
+                 a.options.robot_id, a.stats.decision_latency_us.quantile(0.5), a.stats.decision_latency_us.quantile(0.99));
     std::fprintf(stderr, "mapless-agent %d: %llu decisions, %llu rejected samples, %llu trajectories missing%s\n",
                  a.options.robot_id, static_cast<unsigned long long>(a.stats.decisions),
                  static_cast<unsigned long long>(a.stats.rejected_samples),

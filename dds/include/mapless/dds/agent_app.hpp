@@ -10,6 +10,7 @@
 #include <string>
 
 #include "mapless/common/config.hpp"
+#include "mapless/common/latency.hpp"
 #include "mapless/dds/participant.hpp"
 
 namespace mapless::dds {
@@ -43,6 +44,9 @@ struct AgentStats {
   std::uint64_t trajectories_missing = 0;  // let through by the loss model, never arrived in time
   std::uint64_t transitions_dropped = 0;   // training: actions the simulator never applied
   std::uint64_t ticks_skipped = 0;         // training: ticks the simulator left while the policy was awaited
+  /// From the reception of the last input a decision needed (scan, pose or another robot's
+  /// trajectory) to its action written, microseconds.
+  LatencyHistogram decision_latency_us;
 };
 
 /// The agent process around ExplorationModule, CommModule and the actor network.
