@@ -17,7 +17,8 @@ int main(int argc, char** argv) {
     std::cerr << "mapless-agent: " << args.status().message() << "\n" << kUsage;
     return 2;
   }
-  auto common = mapless::dds::read_process_options(args.value());
+  // An agent reads no map (a robot has none): the experiment's map files need not exist here.
+  auto common = mapless::dds::read_process_options(args.value(), MapFiles::kIgnore);
   if (!common.ok()) {
     std::cerr << "mapless-agent: " << common.status().message() << "\n";
     return 2;

@@ -156,6 +156,10 @@ add_test(NAME dds.agent_killed_mid_training_rejoins
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/train_fault_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(dds.agent_killed_mid_training_rejoins PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=38 TIMEOUT 600
   PASS_REGULAR_EXPRESSION "training faults: the restarted agent got the latest weights")
+add_test(NAME deploy.robot_unit_runs_an_agent
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deploy/robot_unit_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(deploy.robot_unit_runs_an_agent PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=42 TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "robot unit: .*played 3 episodes|SKIPPED")
 add_test(NAME dds.parity_launch_vs_eval
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/parity_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} 4)
 set_tests_properties(dds.parity_launch_vs_eval PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=10 TIMEOUT 300

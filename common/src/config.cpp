@@ -216,7 +216,7 @@ Result<std::vector<std::string>> resolve_map_paths(const std::vector<std::string
   return files;
 }
 
-Result<ExperimentFile> load_experiment(const std::string& path) {
+Result<ExperimentFile> load_experiment(const std::string& path, MapFiles map_files) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return Status::not_found(path + ": cannot open experiment file");
   std::ostringstream text;
@@ -229,6 +229,7 @@ Result<ExperimentFile> load_experiment(const std::string& path) {
   file.config = std::move(parsed).value();
   file.path = path;
   if (auto s = validate_experiment(file.config, path); !s.is_ok()) return s;
+  if (map_files == MapFiles::kIgnore) return file;
 
   const std::vector<std::string> entries(file.config.map().begin(), file.config.map().end());
   auto maps = resolve_map_paths(entries, fs::path(path).parent_path().string(), path);

@@ -16,11 +16,11 @@ std::map<std::string, bool> with_process_options(std::map<std::string, bool> own
   return own;
 }
 
-Result<ProcessOptions> read_process_options(const Args& args) {
+Result<ProcessOptions> read_process_options(const Args& args, MapFiles maps) {
   ProcessOptions o;
   const auto config = args.get("config");
   if (!config) return Status::invalid_argument("--config FILE is required");
-  auto experiment = load_experiment(*config);
+  auto experiment = load_experiment(*config, maps);
   if (!experiment.ok()) return experiment.status();
   o.experiment = std::move(experiment).value();
   const auto domain = args.get_int("domain", 0, 0, 232);

@@ -95,6 +95,19 @@ TEST(Config, MissingMapAndMissingFileAreNamed) {
   EXPECT_TRUE(contains(g.status().message(), "absent.pbtxt"));
 }
 
+TEST(Config, AProcessWithoutMapsDoesNotNeedTheMapFiles) {
+  // Given an experiment whose map is not on this machine (a robot's board)
+  const auto dir = temp_dir();
+  write_file(dir + "/exp.pbtxt", "map: \"nowhere.txt\"\nworld { num_robots: 2 }\n");
+  // when it is loaded without maps, then it loads, with no map files, and is still validated
+  auto f = load_experiment(dir + "/exp.pbtxt", MapFiles::kIgnore);
+  ASSERT_TRUE(f.ok()) << f.status().message();
+  EXPECT_TRUE(f->map_files.empty());
+  EXPECT_EQ(f->config.world().num_robots(), 2);
+  write_file(dir + "/bad.pbtxt", "map: \"nowhere.txt\"\nworld { num_robots: 0 }\n");
+  EXPECT_FALSE(load_experiment(dir + "/bad.pbtxt", MapFiles::kIgnore).ok());
+}
+
 TEST(Config, ShippedExperimentsLoad) {
   for (const auto& entry : std::filesystem::directory_iterator(test::source_path("deploy/experiments"))) {
     if (entry.path().extension() != ".pbtxt") continue;

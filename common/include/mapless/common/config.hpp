@@ -27,8 +27,12 @@ Result<config::Experiment> parse_experiment(const std::string& text, const std::
 /// each offending field, its value and the allowed range.
 Status validate_experiment(const config::Experiment& experiment, const std::string& source);
 
+/// Whether load_experiment resolves the maps: a process that never reads a map (an agent on a
+/// robot, which has none) leaves map_files empty and does not need the files.
+enum class MapFiles { kResolve, kIgnore };
+
 /// Reads, parses, validates `path` and resolves its maps (relative to the file's folder).
-Result<ExperimentFile> load_experiment(const std::string& path);
+Result<ExperimentFile> load_experiment(const std::string& path, MapFiles maps = MapFiles::kResolve);
 
 /// Expands map entries (files or folders of .txt/.yaml maps) relative to `base_dir`.
 Result<std::vector<std::string>> resolve_map_paths(const std::vector<std::string>& entries,

@@ -25,8 +25,9 @@ struct ProcessOptions {
 /// The options every DDS process takes, added to a process's own.
 std::map<std::string, bool> with_process_options(std::map<std::string, bool> own);
 
-/// Reads the shared options from parsed arguments (the experiment is loaded and validated).
-Result<ProcessOptions> read_process_options(const Args& args);
+/// Reads the shared options from parsed arguments (the experiment is loaded and validated; its
+/// maps resolved unless `maps` says a process never reads them).
+Result<ProcessOptions> read_process_options(const Args& args, MapFiles maps = MapFiles::kResolve);
 
 /// Installs SIGINT and SIGTERM handlers that set the returned flag, and nothing else.
 const std::atomic<bool>& install_stop_handler();
