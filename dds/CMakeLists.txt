@@ -36,6 +36,7 @@ target_link_libraries(mapless_dds_core PUBLIC mapless_common mapless_dds_types f
 # simulator nor the trainer, so that an inference-only build for a board (MAPLESS_AGENT_ONLY) is small.
 add_library(mapless_dds_agent STATIC
   src/agent_app.cpp
+  src/agent_main.cpp
   src/process.cpp
 )
 target_link_libraries(mapless_dds_agent PUBLIC mapless_dds_core mapless_agent PRIVATE mapless_warnings)

@@ -23,8 +23,18 @@ if(NOT MAPLESS_SANITIZE)
   target_include_directories(mapless_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
   add_executable(mapless_alloc_tests alloc/decision_alloc_test.cpp)
   target_link_libraries(mapless_alloc_tests PRIVATE mapless_alloc_counter mapless_agent GTest::gtest_main mapless_warnings)
+  target_link_libraries(mapless_alloc_counter PRIVATE dl)
   target_compile_definitions(mapless_alloc_tests PRIVATE MAPLESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(mapless_alloc_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS unit)
+  # The whole agent process with its decision thread counted (tests/alloc/agent_alloc_test.sh).
+  add_executable(mapless_agent_counted alloc/counted_agent_main.cpp)
+  target_link_libraries(mapless_agent_counted PRIVATE mapless_alloc_counter mapless_dds_agent mapless_warnings)
+  if(NOT MAPLESS_AGENT_ONLY)
+    add_test(NAME dds.agent_decision_loop_allocates_nothing
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/alloc/agent_alloc_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+    set_tests_properties(dds.agent_decision_loop_allocates_nothing PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=43
+      TIMEOUT 300 PASS_REGULAR_EXPRESSION "allocations: the decision loop of mapless-agent allocates nothing of its own")
+  endif()
 endif()
 
 # Cross builds: an x86 simulator and agent (the build machine's, MAPLESS_HOST_BIN) and this

@@ -38,9 +38,9 @@ void clear_transitions(gen::Rollout& ro) {
 
 // The last few scans (or poses) of one env, by (episode, tick). A tick begins with the newest one
 // that has both, so a stray sample (a far-future tick, a duplicate) cannot displace the real one.
-template <class T>
+template <class T, size_t Slots = 4>
 struct Recent {
-  static constexpr size_t kSlots = 4;
+  static constexpr size_t kSlots = Slots;
   std::array<T, kSlots> samples;
   std::array<bool, kSlots> used{};
 
@@ -73,7 +73,15 @@ struct Recent {
   void forget_up_to(const TickKey& k) {
     for (size_t i = 0; i < kSlots; ++i) used[i] = used[i] && key(samples[i]) > k;
   }
+  void forget_before_episode(std::uint32_t episode) {
+    for (size_t i = 0; i < kSlots; ++i) used[i] = used[i] && samples[i].episode() >= episode;
+  }
+  void clear() { used.fill(false); }
 };
+
+// Another robot's trajectories by tick: 64 ticks kept (a delay model may want old ones; older
+// than that is far behind), in fixed slots, so that receiving allocates nothing.
+using Inbox = Recent<gen::Trajectory, 64>;
 
 }  // namespace
 
@@ -117,7 +125,7 @@ struct AgentApp::Impl {
     std::vector<bool> will_arrive;  // per other robot, decided once per tick
     std::vector<bool> silent;       // per other robot: missed the last exchange, not waited for
     // Trajectories received from the others, by (episode, tick), per robot.
-    std::vector<std::map<std::pair<std::uint32_t, std::uint64_t>, std::vector<float>>> inbox;
+    std::vector<Inbox> inbox;  // per sender
     // Training: the transitions of the current rollout, and whether the last one still waits for
     // its feedback (reward and done arrive with the next tick).
     gen::Rollout rollout;
@@ -305,9 +313,18 @@ struct AgentApp::Impl {
     return f;
   }
 
+  // Samples are taken into these, kept across drains so that their sequences keep their capacity
+  // (a fresh local would allocate for each sample of a type with a sequence).
+  gen::LaserScan rx_scan;
+  gen::Pose rx_pose;
+  gen::Trajectory rx_trajectory;
+  gen::EpisodeSummary rx_summary;
+  gen::StepFeedback rx_feedback;
+  gen::PolicyUpdate rx_policy;
+
   void drain() {
     fdds::SampleInfo info;
-    gen::LaserScan scan;
+    gen::LaserScan& scan = rx_scan;
     while (scan_reader->take_next_sample(&scan, &info) == kOk) {
       if (!info.valid_data) continue;
       if (!rejects.ok(SampleTopic::kScan, check(scan, limits))) continue;
@@ -329,7 +346,7 @@ struct AgentApp::Impl {
       env.scans.put(scan);
       env.last_input_ns = std::max(env.last_input_ns, info.reception_timestamp.to_ns());
     }
-    gen::Pose pose;
+    gen::Pose& pose = rx_pose;
     while (pose_reader->take_next_sample(&pose, &info) == kOk) {
       if (!info.valid_data) continue;
       if (!rejects.ok(SampleTopic::kPose, check(pose, limits))) continue;
@@ -344,7 +361,7 @@ struct AgentApp::Impl {
       env.poses.put(pose);
       env.last_input_ns = std::max(env.last_input_ns, info.reception_timestamp.to_ns());
     }
-    gen::Trajectory t;
+    gen::Trajectory& t = rx_trajectory;
     for (int j = 0; j < robots; ++j) {
       auto* reader = trajectory_readers[static_cast<size_t>(j)];
       if (reader == nullptr) continue;
@@ -372,17 +389,15 @@ struct AgentApp::Impl {
         env.silent[t.robot_id()] = false;  // it speaks again
         if (env.awaiting && t.episode() == env.episode && t.tick() == env.tick)
           env.inputs_ns = std::max(env.inputs_ns, info.reception_timestamp.to_ns());
-        auto& box = env.inbox[t.robot_id()];
-        box[{t.episode(), t.tick()}] = std::vector<float>(t.values_m().begin(), t.values_m().begin() + t.num_values());
-        while (box.size() > 64) box.erase(box.begin());  // far behind: not needed any more
+        env.inbox[t.robot_id()].put(t);
       }
     }
-    gen::EpisodeSummary summary;
+    gen::EpisodeSummary& summary = rx_summary;
     while (summary_reader->take_next_sample(&summary, &info) == kOk) {
       if (info.valid_data && summary.last()) finished = true;
     }
     if (!options.train) return;
-    gen::StepFeedback fb;
+    gen::StepFeedback& fb = rx_feedback;
     while (feedback_reader->take_next_sample(&fb, &info) == kOk) {
       if (!info.valid_data) continue;
       if (!rejects.ok(SampleTopic::kFeedback, check(fb, limits))) continue;
@@ -394,7 +409,7 @@ struct AgentApp::Impl {
       env.fb_buffered = true;
       take_feedback(env);
     }
-    gen::PolicyUpdate update;
+    gen::PolicyUpdate& update = rx_policy;
     while (policy_reader->take_next_sample(&update, &info) == kOk) {
       if (!info.valid_data) continue;
       if (!rejects.ok(SampleTopic::kPolicy, check(update, limits, {}))) continue;
@@ -429,7 +444,7 @@ struct AgentApp::Impl {
       for (int j = 0; j < robots; ++j) {
         const auto u = static_cast<size_t>(j);
         if (j == options.robot_id || !env.will_arrive[u] || env.silent[u]) continue;
-        if (env.inbox[u].count(key) == 0) return j;
+        if (env.inbox[u].at(key) == nullptr) return j;
       }
     }
     return -1;
@@ -603,10 +618,7 @@ struct AgentApp::Impl {
     if (env.tick == 0 || joining) {
       env.module.reset(ranges, pose, hash_seed(env.scan.episode_seed(), static_cast<std::uint64_t>(options.robot_id)));
       env.comm.reset(env.episode);
-      for (auto& box : env.inbox) {
-        for (auto it = box.begin(); it != box.end();)
-          it = it->first.first < env.episode ? box.erase(it) : std::next(it);
-      }
+      for (auto& box : env.inbox) box.forget_before_episode(env.episode);
     } else {
       env.module.step(ranges, pose);
     }
@@ -660,30 +672,29 @@ struct AgentApp::Impl {
     for (int j = 0; j < robots && complete; ++j) {
       if (j == options.robot_id || !env.will_arrive[static_cast<size_t>(j)] || env.silent[static_cast<size_t>(j)])
         continue;
-      complete = env.inbox[static_cast<size_t>(j)].count(key) > 0;
+      complete = env.inbox[static_cast<size_t>(j)].at(key) != nullptr;
     }
     if (!complete && Clock::now() < env.exchange_deadline) return false;
     const bool by_range = experiment.config.comm().max_range_m() > 0.0;
     for (int j = 0; j < robots; ++j) {
       if (j == options.robot_id) continue;
-      auto& box = env.inbox[static_cast<size_t>(j)];
-      const auto it = box.find(key);
+      const gen::Trajectory* it = env.inbox[static_cast<size_t>(j)].at(key);
       bool deliver = env.will_arrive[static_cast<size_t>(j)];
       if (by_range) {
         double dist = 0.0;
-        if (it != box.end() && it->second.size() >= 2)
-          dist = std::hypot(it->second[0] - env.pose.x_m(), it->second[1] - env.pose.y_m());
+        if (it != nullptr && it->num_values() >= 2)
+          dist = std::hypot(it->values_m()[0] - env.pose.x_m(), it->values_m()[1] - env.pose.y_m());
         deliver = env.comm.decide(j, env.tick, dist);
       }
       if (!deliver) continue;
-      if (it == box.end()) {
+      if (it == nullptr) {
         // Let through by the loss model but not there in time: the sender is down or late. It is
         // not waited for again until it is heard from.
         ++stats.trajectories_missing;
         env.silent[static_cast<size_t>(j)] = true;
         continue;
       }
-      env.comm.accept(j, env.tick, it->second);
+      env.comm.accept(j, env.tick, std::span<const float>(it->values_m().data(), it->num_values()));
     }
     env.comm.release(env.tick, env.module);
     const auto state = env.module.state();
@@ -732,6 +743,7 @@ struct AgentApp::Impl {
     eprosima::fastrtps::rtps::Time_t::now(now);
     stats.decision_latency_us.add(static_cast<double>(now.to_ns() - env.inputs_ns) * 1e-3);
     ++stats.decisions;
+    if (options.after_decision) options.after_decision(stats.decisions);
     env.awaiting = false;
     env.served_any = true;
     env.served_episode = env.episode;

@@ -94,20 +94,27 @@ TEST(DecisionLoop, AllocatesNothingAfterStartUp) {
     int moves = 0;
     for (std::uint32_t e = 1; e <= 3; ++e) moves += d.episode(e, 400);
     const auto allocations = test::stop_counting_allocations();
-    EXPECT_EQ(allocations, 0u) << "allocations in 1,200 decisions";
+    EXPECT_EQ(allocations.total(), 0u) << "allocations in 1,200 decisions: " << allocations.own << " own, "
+                                       << allocations.other << " by other libraries";
     EXPECT_GT(moves, 0);
   }
 }
 
-TEST(DecisionLoop, CounterSeesAllocations) {
-  // The counter itself works: a vector, an Eigen matrix and a string are counted.
+TEST(DecisionLoop, CounterSeesAndAttributesAllocations) {
+  // The counter itself works: a vector, an Eigen matrix and a string are this executable's; a
+  // Protobuf string field is set inside libprotobuf.
   test::start_counting_allocations();
   std::vector<int> v(100, 1);
   Eigen::MatrixXf m = Eigen::MatrixXf::Ones(30, 30);
   std::string s(100, 'x');
+  const auto own = test::counted_allocations();
+  config::Experiment e;
+  e.set_name("a name too long for the small-string buffer of std::string");
   const auto n = test::stop_counting_allocations();
-  EXPECT_EQ(n, 3u);
-  EXPECT_EQ(v[0] + static_cast<int>(m(0, 0)) + (s[0] == 'x'), 3);
+  EXPECT_EQ(own.own, 3u);
+  EXPECT_EQ(own.middleware + own.other, 0u);
+  EXPECT_GE(n.other, 1u);  // the name's string, allocated inside libprotobuf
+  EXPECT_EQ(v[0] + static_cast<int>(m(0, 0)) + (s[0] == 'x') + static_cast<int>(e.name().size() > 20), 4);
 }
 
 }  // namespace

@@ -69,13 +69,15 @@ sed -e "s|^MAPLESS_CONFIG=.*|MAPLESS_CONFIG=$work/etc/experiment.pbtxt|" \
     -e "s|^MAPLESS_PROFILE=.*|MAPLESS_PROFILE=$work/etc/board.xml:mapless_udp_hosts|" \
     "$src/deploy/robot/agent.env" > "$work/etc/agent-0.env"
 
-# 4. The agent as the unit starts it: its ExecStart line, %i = 0, the environment file, LimitSTACK.
+# 4. The agent as the unit starts it: its ExecStart line, %i = 0, its Environment= lines, the
+# environment file, LimitSTACK.
 exec_start="$(sed -n 's/^ExecStart=//p' "$unit")"
 exec_start="${exec_start//%i/0}"
 exec_start="${exec_start//\/usr\/local\/bin\/mapless-agent/$bin/mapless-agent}"
 stack_kib=$(( $(sed -n 's/^LimitSTACK=\([0-9]*\)M$/\1/p' "$unit") * 1024 ))
 [ "$stack_kib" -gt 0 ] || { echo "no LimitSTACK=NM in $unit"; exit 1; }
 (
+  while IFS= read -r kv; do export "${kv?}"; done < <(sed -n 's/^Environment=//p' "$unit")
   set -a
   source "$work/etc/agent-0.env"
   set +a

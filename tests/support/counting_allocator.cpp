@@ -1,7 +1,14 @@
 #include "counting_allocator.hpp"
 
+#include <dlfcn.h>
+#include <execinfo.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstddef>
+#include <cstdlib>
+#include <cstring>
+#include <initializer_list>
 
 // glibc's own allocator, under the names it exports beside malloc.
 extern "C" {
@@ -17,22 +24,73 @@ namespace {
 
 // Plain thread-locals of trivial type: no allocation on first use (that would recurse).
 thread_local bool counting = false;
-thread_local std::uint64_t allocations = 0;
+thread_local bool inside = false;  // attributing: backtrace and dladdr may allocate themselves
+thread_local AllocationCounts counts;
+const void* own_base = nullptr;    // load address of this executable
+int trace_left = 0;                // MAPLESS_ALLOC_TRACE=N: stacks of the first N counted allocations
+
+bool is_allocator(const char* name) {
+  for (const char* a : {"malloc", "calloc", "realloc", "memalign", "aligned_alloc", "posix_memalign"}) {
+    if (std::strcmp(name, a) == 0) return true;
+  }
+  return false;
+}
+
+bool is_runtime(const char* file) { return std::strstr(file, "/libc.so") || std::strstr(file, "/libstdc++.so"); }
+
+bool is_middleware(const char* file) { return std::strstr(file, "/libfastrtps.so") || std::strstr(file, "/libfastcdr.so"); }
+
+void attribute() {
+  void* frames[32];
+  const int n = backtrace(frames, 32);
+  // Past the allocator entry point (an exported symbol of this executable), then past libc and
+  // libstdc++ (operator new, std internals): the caller whose code asked for the memory.
+  int i = 0;
+  Dl_info info;
+  while (i < n && !(dladdr(frames[i], &info) && info.dli_sname && is_allocator(info.dli_sname))) ++i;
+  ++i;
+  while (i < n && dladdr(frames[i], &info) && info.dli_fname && is_runtime(info.dli_fname)) ++i;
+  if (i >= n || !dladdr(frames[i], &info) || !info.dli_fname) {
+    ++counts.other;
+  } else if (info.dli_fbase == own_base) {
+    ++counts.own;
+  } else if (is_middleware(info.dli_fname)) {
+    ++counts.middleware;
+  } else {
+    ++counts.other;
+  }
+  if (trace_left > 0) {
+    --trace_left;
+    static const char kSep[] = "--- counted allocation\n";
+    (void)!write(2, kSep, sizeof kSep - 1);
+    backtrace_symbols_fd(frames, n, 2);
+  }
+}
+
+void count_one() {
+  if (!counting || inside) return;
+  inside = true;
+  attribute();
+  inside = false;
+}
 
 }  // namespace
 
 void start_counting_allocations() {
-  allocations = 0;
+  if (const char* t = std::getenv("MAPLESS_ALLOC_TRACE")) trace_left = std::atoi(t);
+  Dl_info info;
+  if (dladdr(reinterpret_cast<void*>(&start_counting_allocations), &info)) own_base = info.dli_fbase;
+  void* warm[2];
+  backtrace(warm, 2);  // loads what backtrace needs before counting starts
+  counts = {};
   counting = true;
 }
 
-std::uint64_t stop_counting_allocations() {
-  counting = false;
-  return allocations;
-}
+AllocationCounts counted_allocations() { return counts; }
 
-void count_one() {
-  if (counting) ++allocations;
+AllocationCounts stop_counting_allocations() {
+  counting = false;
+  return counts;
 }
 
 }  // namespace mapless::test

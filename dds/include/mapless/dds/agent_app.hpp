@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -35,6 +36,9 @@ struct AgentOptions {
   /// How long the start waits for every other agent to be discovered, milliseconds.
   int startup_timeout_ms = 30000;
   bool progress = false;
+  /// Called on the decision thread after each action is written, with the number of decisions so
+  /// far (tests observe the loop through it; empty in the product).
+  std::function<void(std::uint64_t decisions)> after_decision;
 };
 
 /// Counts an agent keeps.

@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# Footprint of the agent, for the README's "Running an agent on a robot" table: stripped binary
+# sizes (x86-64 and the aarch64 cross build), policy file sizes, resident and virtual memory
+# during a 1-robot run (with the default stack limit and with the unit's LimitSTACK=1M), and
+# decision latency (last input in to action out) natively and, for aarch64, under qemu-user.
+# An emulated agent's memory figures include qemu's own; its latency is the emulator's, not a board's.
+# Needs build/ (deploy/test.sh or mapless_build) and build-aarch64/ (deploy/build-aarch64.sh).
+# usage: footprint.sh [EPISODES]   (default 20)
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+episodes="${1:-20}"
+bin="$MAPLESS_BUILD/bin"
+xbuild="${MAPLESS_AARCH64_BUILD:-$(dirname "$MAPLESS_BUILD")/build-aarch64}"
+[ -x "$bin/mapless-sim" ] || { echo "footprint: no native build in $MAPLESS_BUILD (run deploy/test.sh or deploy/bench.sh first)" >&2; exit 1; }
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+cfg="$MAPLESS_ROOT/deploy/experiments/reference.pbtxt"
+domain=$((100 + $$ % 50))
+
+strip -o "$work/agent.x86" "$bin/mapless-agent"
+echo "| what | value |"
+echo "|---|---|"
+echo "| mapless-agent stripped, x86-64 | $(( $(stat -c %s "$work/agent.x86") / 1024 )) KiB |"
+if [ -x "$xbuild/bin/mapless-agent" ]; then
+  aarch64-linux-gnu-strip -o "$work/agent.arm" "$xbuild/bin/mapless-agent"
+  echo "| mapless-agent stripped, aarch64 (MAPLESS_AGENT_ONLY) | $(( $(stat -c %s "$work/agent.arm") / 1024 )) KiB |"
+fi
+libs=$(ldd "$bin/mapless-agent" | awk '/=>/ {print $3}' | xargs stat -L -c %s | awk '{s += $1} END {printf "%d", s / 1048576}')
+echo "| shared libraries it loads (Fast DDS, Protobuf, libstdc++, ...), x86-64 | $libs MiB |"
+for p in reference/robot0.ckpt reference_2robots/robot1.ckpt; do
+  echo "| policy file $p | $(( $(stat -c %s "$MAPLESS_ROOT/deploy/policies/$p") / 1024 )) KiB |"
+done
+
+# One run: the agent's peak RSS and virtual size (sampled every 20 ms) and its latency line.
+run() {  # run LABEL STACK_KIB MALLOC_ARENA_MAX('' = glibc's default) AGENT_COMMAND...
+  local label="$1" stack="$2" arenas="$3"; shift 3
+  (ulimit -s "$stack"; if [ -n "$arenas" ]; then export MALLOC_ARENA_MAX="$arenas"; fi; exec "$@" --config "$cfg" --domain "$domain" --robot-id 0 --greedy --verbose) > "$work/agent.log" 2>&1 &
+  local agent=$!
+  "$bin/mapless-sim" --config "$cfg" --domain "$domain" --episodes "$episodes" > "$work/sim.log" 2>&1 &
+  local sim=$! rss=0 vsz=0 threads=0
+  while kill -0 "$agent" 2>/dev/null; do
+    if [ -r "/proc/$agent/status" ]; then
+      read -r r v t < <(awk '/^VmRSS/ {r=$2} /^VmSize/ {v=$2} /^Threads/ {t=$2} END {print r+0, v+0, t+0}' "/proc/$agent/status" 2>/dev/null || echo "0 0 0")
+      [ "$r" -gt "$rss" ] && rss=$r
+      [ "$v" -gt "$vsz" ] && vsz=$v
+      [ "$t" -gt "$threads" ] && threads=$t
+    fi
+    sleep 0.02
+  done
+  wait "$sim" || { echo "footprint: the simulator failed:"; cat "$work/sim.log"; exit 1; }
+  local lat
+  lat=$(sed -n 's/.*decision latency (last input in to action out) p50 \([0-9.]*\) us, p99 \([0-9.]*\) us/p50 \1 us, p99 \2 us/p' "$work/agent.log")
+  [ -n "$lat" ] || { echo "footprint: no latency line from the agent:"; cat "$work/agent.log"; exit 1; }
+  echo "| $label: peak resident memory | $((rss / 1024)) MiB ($rss KiB) |"
+  echo "| $label: peak virtual size, threads | $((vsz / 1024)) MiB, $threads threads |"
+  echo "| $label: decision latency | $lat |"
+  domain=$((domain + 1))
+}
+run "x86-64, glibc defaults (8 MiB stacks, malloc arenas per thread)" 8192 "" "$bin/mapless-agent"
+run "x86-64, the unit's LimitSTACK=1M and MALLOC_ARENA_MAX=1" 1024 1 "$bin/mapless-agent"
+if [ -x "$xbuild/bin/mapless-agent" ] && [ -f "$xbuild/tests/libmapless_qemu_shim.so" ]; then
+  # Emulated: the latency is qemu's, not a board's; the memory figures include the emulator.
+  run "aarch64 under qemu-user (emulated)" 1024 1 qemu-aarch64-static -E "LD_PRELOAD=$xbuild/tests/libmapless_qemu_shim.so" "$xbuild/bin/mapless-agent"
+fi
+echo
+echo "footprint: $episodes episodes of the 1-robot reference run per row, $(nproc) cores, $(uname -m), $(date -u +%Y-%m-%d)"

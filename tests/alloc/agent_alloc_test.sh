@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# The agent process's decision loop allocates nothing of its own after start-up: a counted agent
+# (malloc interposed, tests/support/counting_allocator.cpp) serves the 1-robot reference run and
+# robot 1 of a 2-robot run with 25 % loss; after its first 200 decisions, no allocation on the
+# decision thread comes from mapless code (nor from a library other than Fast DDS). What Fast DDS's
+# own DataWriter::write allocates is printed (it is the middleware's, not ours to remove).
+set -euo pipefail
+bin="$1"
+src="$2"
+work="$(mktemp -d)"
+domain="${MAPLESS_TEST_DOMAIN:-43}"
+pids=()
+cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; [ -n "${KEEP:-}" ] || rm -rf "$work"; }
+trap cleanup EXIT
+check() {  # check LOG LABEL
+  local line
+  line=$(grep "^decision thread:" "$1" || true)
+  [ -n "$line" ] || { echo "$2: no count from the counted agent:"; cat "$1"; exit 1; }
+  echo "$2: $line"
+  echo "$line" | grep -q " 0 own allocations," || { echo "$2: mapless code allocated in the decision loop"; exit 1; }
+  echo "$line" | grep -q ", 0 in other libraries" || { echo "$2: another library allocated in the decision loop"; exit 1; }
+  local n
+  n=$(echo "$line" | sed -n 's/^decision thread: \([0-9]*\) decisions.*/\1/p')
+  [ "$n" -ge 500 ] || { echo "$2: only $n decisions counted"; exit 1; }
+}
+# 1 robot.
+cfg="$src/deploy/experiments/reference.pbtxt"
+"$bin/mapless_agent_counted" --config "$cfg" --domain "$domain" --robot-id 0 --greedy > "$work/one.log" 2>&1 & a=$!; pids+=($a)
+timeout 120 "$bin/mapless-sim" --config "$cfg" --domain "$domain" --episodes 10 > "$work/sim1.log" 2>&1 || { cat "$work/sim1.log"; exit 1; }
+wait "$a" || { echo "the counted agent failed:"; cat "$work/one.log"; exit 1; }
+check "$work/one.log" "1 robot"
+# 2 robots, 25 % loss in the communication module: robot 1 counted.
+cfg="$src/tests/data/parity_2robots_loss25.pbtxt"
+"$bin/mapless-agent" --config "$cfg" --domain "$domain" --robot-id 0 > "$work/a0.log" 2>&1 & pids+=($!)
+"$bin/mapless_agent_counted" --config "$cfg" --domain "$domain" --robot-id 1 > "$work/two.log" 2>&1 & a=$!; pids+=($a)
+timeout 120 "$bin/mapless-sim" --config "$cfg" --domain "$domain" --episodes 10 > "$work/sim2.log" 2>&1 || { cat "$work/sim2.log"; exit 1; }
+wait "$a" || { echo "the counted agent failed:"; cat "$work/two.log"; exit 1; }
+check "$work/two.log" "2 robots, 25 % loss"
+echo "allocations: the decision loop of mapless-agent allocates nothing of its own after start-up"
