@@ -200,6 +200,41 @@ TEST(ShippedMaps, EveryMapLoadsWithTheDocumentedSize) {
     }
   }
   EXPECT_EQ(dungeon, 96);
+  // The large office of the robot-count experiment: 100 x 60, one connected free space (every
+  // free cell reachable from every other, or a team could be split by a wall).
+  auto office = load_map(test::source_path("simulator/maps/large/office_100x60.txt"));
+  ASSERT_TRUE(office.ok()) << office.status().message();
+  EXPECT_EQ(office->width, 100);
+  EXPECT_EQ(office->height, 60);
+  std::vector<char> seen(static_cast<size_t>(office->width * office->height), 0);
+  int free_cells = 0, start = -1;
+  for (int y = 0; y < office->height; ++y) {
+    for (int x = 0; x < office->width; ++x) {
+      if (office->is_free(x, y)) {
+        ++free_cells;
+        if (start < 0) start = y * office->width + x;
+      }
+    }
+  }
+  std::vector<int> stack{start};
+  seen[static_cast<size_t>(start)] = 1;
+  int reached = 0;
+  while (!stack.empty()) {
+    const int c = stack.back();
+    stack.pop_back();
+    ++reached;
+    const int x = c % office->width, y = c / office->width;
+    for (const auto& [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+      const int nx = x + dx, ny = y + dy;
+      if (!office->is_free(nx, ny)) continue;
+      const auto i = static_cast<size_t>(office->index(nx, ny));
+      if (!seen[i]) {
+        seen[i] = 1;
+        stack.push_back(static_cast<int>(i));
+      }
+    }
+  }
+  EXPECT_EQ(reached, free_cells);
 }
 
 }  // namespace

@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# More robots (issue 5, experiment 3): teams of 1, 2, 4 and 8 robots on the reference map, the
+# dungeon test maps and a 100 x 60-cell office (simulator/maps/large/office_100x60.txt), each team
+# beside the frontier and random-walk baselines on the same maps, starts and budget. Every robot of
+# a team runs the same shipped policy: 1 robot the masked one-robot reference policy, 2 or more the
+# listening two-robot one (reference_2robots_both, robot 1; the others' trajectories merged into
+# its 50 points). In one process (`mapless eval`, the same system as over DDS: the parity tests).
+# Writes docs/results/robots.md and the README's section between the robots markers.
+# Usage: deploy/sweeps/robots.sh [EPISODES]   (default 20)
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/../common.sh"
+"$MAPLESS_ROOT/deploy/install-deps.sh" >/dev/null
+mapless_build >/dev/null
+episodes="${1:-20}"
+M="$MAPLESS_BUILD/bin/mapless"
+P="$MAPLESS_ROOT/deploy/policies"
+MAPS="$MAPLESS_ROOT/simulator/maps"
+out="$MAPLESS_ROOT/docs/results/robots.md"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+mkdir -p "$(dirname "$out")"
+
+config() {  # config N MAP STEPS MAX_PATH_M > file
+  local n="$1" map="$2" steps="$3" path="$4" policy
+  policy="$P/reference_2robots_both/robot1.ckpt"
+  [ "$n" -eq 1 ] && policy="$P/reference_masked/robot0.ckpt"
+  cat <<CFG
+name: "robots_$n"
+map: "$map"
+world {
+  num_robots: $n
+  exploration_radius_m: 2.0
+  success_rate: 0.93
+  max_episode_steps: $steps
+  max_path_m: $path
+}
+reward { cooperative_individual {} }
+exploration {
+  trajectory_points: 50
+  trajectory_method: DROP_RANDOM
+  mask_collision_moves: true
+}
+seed: 1
+CFG
+  for _ in $(seq "$n"); do echo "robot { policy: \"$policy\" }"; done
+}
+
+{
+  echo "Measured by \`deploy/sweeps/robots.sh $episodes\` ($episodes episodes per row, seed 1) on $(nproc) cores of"
+  echo "\"$(lscpu | sed -n 's/^Model name: *//p' | head -1)\", $(date -u +%Y-%m-%d). Mean ± standard deviation over"
+  echo "episodes; team exploration rate; path length per robot in metres; success = the team reached 93 % of"
+  echo "the map; collisions = the episode ended in a collision. Budget per episode: reference and dungeon"
+  echo "1,000 steps and 60 m per robot, office 3,000 steps and 200 m per robot."
+  echo
+  echo "| map | robots | method | exploration rate | path per robot (m) | success | collisions | note |"
+  echo "|---|---|---|---|---|---|---|---|"
+  for spec in "reference|$MAPS/seed/reference.txt|1000|60" "dungeon/test ($(ls "$MAPS"/dungeon/test/*.yaml | wc -l) maps)|$MAPS/dungeon/test|1000|60" \
+              "office 100 x 60|$MAPS/large/office_100x60.txt|3000|200"; do
+    IFS='|' read -r label map steps path <<< "$spec"
+    for n in 1 2 4 8; do
+      cfg="$work/robots_$n.pbtxt"
+      config "$n" "$map" "$steps" "$path" > "$cfg"
+      echo "  $label, $n robot(s)" >&2
+      "$M" eval --config "$cfg" --episodes "$episodes" --greedy --row "$label | $n | mapless, greedy" --note ""
+      "$M" eval --config "$cfg" --episodes "$episodes" --baseline frontier --row "$label | $n | frontier (Yamauchi)" --note ""
+      "$M" eval --config "$cfg" --episodes "$episodes" --baseline random --row "$label | $n | random walk" --note ""
+    done
+  done
+} > "$out.tmp"
+mv "$out.tmp" "$out"
+readme="$MAPLESS_ROOT/README.md"
+awk -v file="$out" '
+  /<!-- robots:begin -->/ { print; while ((getline line < file) > 0) print line; skip = 1; next }
+  /<!-- robots:end -->/ { skip = 0 }
+  !skip { print }
+' "$readme" > "$readme.tmp"
+mv "$readme.tmp" "$readme"
+echo "wrote $out and the README's robots section" >&2
