@@ -110,6 +110,7 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
   c.check("world.exploration_radius_m", w.exploration_radius_m(), '[', 0, w.laser_range_m(), ']');
   c.check("world.range_noise_std_m", w.range_noise_std_m(), '[', 0, 1, ']');
   c.check("world.beam_dropout", w.beam_dropout(), '[', 0, 1, ']');
+  c.check("world.pose_drift_std_m", w.pose_drift_std_m(), '[', 0, 1, ']');
   c.check("world.success_rate", w.success_rate(), '(', 0, 1, ']');
   c.check("world.max_episode_steps", w.max_episode_steps(), '[', 1, 1000000, ']');
   c.check("world.max_path_m", w.max_path_m(), '[', 0, 100000, ']');

@@ -38,6 +38,7 @@ World::World(std::vector<std::shared_ptr<const MapModel>> maps, const config::Wo
   starts_.resize(static_cast<size_t>(num_robots_));
   cells_.resize(static_cast<size_t>(num_robots_));
   targets_.resize(static_cast<size_t>(num_robots_));
+  drift_.resize(static_cast<size_t>(num_robots_));
   seen_begin_.resize(static_cast<size_t>(num_robots_));
   seen_end_.resize(static_cast<size_t>(num_robots_));
   seen_slow_.resize(static_cast<size_t>(num_robots_));
@@ -98,6 +99,7 @@ void World::begin_episode(std::uint64_t /*seed*/, int map_index, std::span<const
   for (int i = 0; i < num_robots_; ++i) {
     const auto ui = static_cast<size_t>(i);
     starts_[ui] = cells_[ui] = starts[ui];
+    drift_[ui] = {};
     std::fill(visited_[ui].begin(), visited_[ui].begin() + m.grid().num_cells(), 0);
     visited_[ui][static_cast<size_t>(m.grid().index(starts[ui].x, starts[ui].y))] = 1;
     RobotStep& r = result_.robots[ui];
@@ -210,7 +212,8 @@ void World::sense() {
     RobotStep& r = result_.robots[static_cast<size_t>(i)];
     const Cell c = cells_[static_cast<size_t>(i)];
     r.cell = c;
-    r.pose = {(c.x - origin.x) * kCellSizeM, (c.y - origin.y) * kCellSizeM, 0.0};
+    const Pose& d = drift_[static_cast<size_t>(i)];
+    r.pose = {(c.x - origin.x) * kCellSizeM + d.x_m, (c.y - origin.y) * kCellSizeM + d.y_m, 0.0};
     const auto scan = m.static_scan(g.index(c.x, c.y));
     std::copy(scan.begin(), scan.end(), r.scan.begin());
     for (int j = 0; j < num_robots_; ++j) {
@@ -285,6 +288,12 @@ Status World::step(std::span<const Action> actions) {
     if (r.collided || actions[ui] == Action::kStay) continue;
     cells_[ui] = targets_[ui];
     r.path_length_m += kCellSizeM;
+    if (world_config_.pose_drift_std_m() > 0.0) {
+      // A random walk per move of kCellSizeM: variance drift^2 per metre, per axis.
+      const double s = world_config_.pose_drift_std_m() * std::sqrt(kCellSizeM);
+      drift_[ui].x_m += s * rng_.normal();
+      drift_[ui].y_m += s * rng_.normal();
+    }
     auto& v = visited_[ui][static_cast<size_t>(g.index(cells_[ui].x, cells_[ui].y))];
     r.new_position = v == 0;
     v = 1;

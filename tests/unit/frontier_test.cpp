@@ -23,6 +23,25 @@ TEST(Frontier, GivenAKnownDeadEndWhenAFrontierLiesBehindThenTheRobotTurnsToIt) {
   EXPECT_EQ(planner.cell(5, 1), FrontierPlanner::kUnknown);   // beyond the known radius
 }
 
+TEST(Frontier, MapsWhereTheGivenPoseSaysNotWhereTheRobotIs) {
+  // Given a robot whose pose drifted 1 m east while it stayed in its cell
+  auto e = test::default_experiment(1);
+  e.mutable_world()->set_exploration_radius_m(0.2);
+  TeamEnv env({test::model_of(test::open_room(12, 1), 3.5, 0.2)}, e);
+  const Cell start{1, 1};
+  ASSERT_TRUE(env.reset(1, 0, std::span(&start, 1)).is_ok());
+  FrontierPlanner planner(14, 3, 3.5, 0.2, 1, 1);
+  Action a[1];
+  planner.act(env.world().last(), a);  // at the start: pose 0, the origin is this cell
+  EXPECT_EQ(planner.cell(6, 1), FrontierPlanner::kUnknown);
+  StepResult drifted = env.world().last();
+  drifted.robots[0].pose.x_m += 1.0;
+  // when it plans again, then its scan is put where it believes it is (5 cells east)
+  planner.act(drifted, a);
+  EXPECT_EQ(planner.cell(6, 1), FrontierPlanner::kFree);
+  EXPECT_EQ(planner.cell(7, 1), FrontierPlanner::kFree);  // 0.2 m beyond the believed cell
+}
+
 TEST(Frontier, ExploresTheReferenceMapWithoutCollisions) {
   auto e = test::default_experiment(1);
   e.clear_map();

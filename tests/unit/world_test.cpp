@@ -268,6 +268,49 @@ TEST(World, NoiseAndDropoutAreSeededAndBounded) {
   EXPECT_GT(changed, 300);
 }
 
+TEST(World, PoseDriftGrowsWithTheSquareRootOfDistanceAndOnlyWhenMoving) {
+  // Given a robot going east and west in an open room with 5 cm of drift after each metre
+  auto w = world_config(1, 0.0);  // radius 0 and success at 100 %: the episode never ends early
+  w.set_success_rate(1.0);
+  w.set_pose_drift_std_m(0.05);
+  w.set_max_episode_steps(1000);
+  Fixture f(test::open_room(12, 6), 1, 0.0, w);
+  const Cell start{2, 3};
+  double sum_sq = 0.0;
+  const int episodes = 400, moves = 50;  // 10 m each
+  for (int e = 0; e < episodes; ++e) {
+    ASSERT_TRUE(f.world.reset(static_cast<std::uint64_t>(e), 0, std::span(&start, 1)).is_ok());
+    EXPECT_EQ(f.world.last().robots[0].pose.x_m, 0.0);  // no drift before the first move
+    for (int t = 0; t < moves; ++t) {
+      const Action a = (t / 5) % 2 == 0 ? kE : kW;
+      ASSERT_TRUE(f.world.step(std::span(&a, 1)).is_ok());
+    }
+    // Staying does not drift.
+    const Pose before = f.world.last().robots[0].pose;
+    const Action stay = Action::kStay;
+    ASSERT_TRUE(f.world.step(std::span(&stay, 1)).is_ok());
+    EXPECT_EQ(f.world.last().robots[0].pose.x_m, before.x_m);
+    EXPECT_EQ(f.world.last().robots[0].pose.y_m, before.y_m);
+    // The true cell is where the moves took it; the pose is off by the drift.
+    const Cell c = f.world.cell(0);
+    const double ex = f.world.last().robots[0].pose.x_m - (c.x - start.x) * kCellSizeM;
+    const double ey = f.world.last().robots[0].pose.y_m - (c.y - start.y) * kCellSizeM;
+    sum_sq += ex * ex + ey * ey;
+  }
+  // then each axis's error after 10 m has standard deviation 0.05 * sqrt(10) = 0.158 m
+  const double std_per_axis = std::sqrt(sum_sq / (2.0 * episodes));
+  EXPECT_NEAR(std_per_axis, 0.05 * std::sqrt(10.0), 0.05 * std::sqrt(10.0) * 0.1);
+  // and the same seed drifts the same way.
+  Fixture g(test::open_room(12, 6), 1, 0.0, w);
+  ASSERT_TRUE(f.world.reset(3, 0, std::span(&start, 1)).is_ok());
+  ASSERT_TRUE(g.world.reset(3, 0, std::span(&start, 1)).is_ok());
+  const Action a = kE;
+  ASSERT_TRUE(f.world.step(std::span(&a, 1)).is_ok());
+  ASSERT_TRUE(g.world.step(std::span(&a, 1)).is_ok());
+  EXPECT_EQ(f.world.last().robots[0].pose.x_m, g.world.last().robots[0].pose.x_m);
+  EXPECT_NE(f.world.last().robots[0].pose.x_m, 0.2);
+}
+
 TEST(World, SameSeedSameEpisodeStepForStep) {
   const auto m = test::model_of(test::open_room(12, 9), 3.5, 1.0);
   auto w = world_config(2, 1.0);

@@ -21,10 +21,20 @@ FrontierPlanner::FrontierPlanner(int width, int height, double laser_range_m, do
   queue_.reserve(static_cast<size_t>(width * height));
 }
 
-void FrontierPlanner::reset() { std::fill(grid_.begin(), grid_.end(), kUnknown); }
+void FrontierPlanner::reset() {
+  std::fill(grid_.begin(), grid_.end(), kUnknown);
+  origin_known_ = false;
+}
 
-void FrontierPlanner::integrate(const RobotStep& robot) {
-  const Cell c = robot.cell;
+Cell FrontierPlanner::believed_cell(const RobotStep& robot) const {
+  // The planner localises by the pose it is given, as the agents do; with pose drift its map and
+  // its moves are those of a robot that thinks it is elsewhere.
+  const int x = origin_.x + static_cast<int>(std::lround(robot.pose.x_m / kCellSizeM));
+  const int y = origin_.y + static_cast<int>(std::lround(robot.pose.y_m / kCellSizeM));
+  return {std::clamp(x, 0, width_ - 1), std::clamp(y, 0, height_ - 1)};
+}
+
+void FrontierPlanner::integrate(const RobotStep& robot, Cell c) {
   grid_[static_cast<size_t>(index(c.x, c.y))] = kFree;
   for (int b = 0; b < kNumBeams; ++b) {
     const float range = robot.scan[static_cast<size_t>(b)];
@@ -59,11 +69,20 @@ bool FrontierPlanner::is_frontier(int i) const {
 
 void FrontierPlanner::act(const StepResult& state, std::span<Action> actions) {
   const int n = static_cast<int>(state.robots.size());
-  for (const auto& r : state.robots) integrate(r);
-  for (const auto& r : state.robots) grid_[static_cast<size_t>(index(r.cell.x, r.cell.y))] = kFree;
+  if (!origin_known_) {
+    // The team frame's origin: robot 0's cell at the start, where its pose is 0 (no drift yet).
+    const RobotStep& r0 = state.robots.front();
+    origin_ = {r0.cell.x - static_cast<int>(std::lround(r0.pose.x_m / kCellSizeM)),
+               r0.cell.y - static_cast<int>(std::lround(r0.pose.y_m / kCellSizeM))};
+    origin_known_ = true;
+  }
+  believed_.resize(static_cast<size_t>(n));
+  for (int r = 0; r < n; ++r) believed_[static_cast<size_t>(r)] = believed_cell(state.robots[static_cast<size_t>(r)]);
+  for (int r = 0; r < n; ++r) integrate(state.robots[static_cast<size_t>(r)], believed_[static_cast<size_t>(r)]);
+  for (const Cell& b : believed_) grid_[static_cast<size_t>(index(b.x, b.y))] = kFree;
   std::fill(claimed_.begin(), claimed_.end(), -1);
   for (int r = 0; r < n; ++r) {
-    const Cell c = state.robots[static_cast<size_t>(r)].cell;
+    const Cell c = believed_[static_cast<size_t>(r)];
     const int start = index(c.x, c.y);
     // Breadth-first search through known free cells, around the other robots.
     ++epoch_;
@@ -72,7 +91,7 @@ void FrontierPlanner::act(const StepResult& state, std::span<Action> actions) {
     seen_[static_cast<size_t>(start)] = epoch_;
     parent_[static_cast<size_t>(start)] = -1;
     for (int o = 0; o < n; ++o) {
-      if (o != r) seen_[static_cast<size_t>(index(state.robots[static_cast<size_t>(o)].cell.x, state.robots[static_cast<size_t>(o)].cell.y))] = epoch_;
+      if (o != r) seen_[static_cast<size_t>(index(believed_[static_cast<size_t>(o)].x, believed_[static_cast<size_t>(o)].y))] = epoch_;
     }
     int goal = -1;
     for (size_t q = 0; q < queue_.size() && goal < 0; ++q) {

@@ -19,7 +19,8 @@ namespace mapless {
 struct RobotStep {
   /// Ranges in metres; walls and other robots stop a beam.
   LaserScan scan{};
-  /// Pose in the team frame (origin at robot 0's start cell), metres.
+  /// Pose in the team frame (origin at robot 0's start cell), metres: what the robot is given,
+  /// which drifts from `cell` with world.pose_drift_std_m (dead reckoning).
   Pose pose;
   Cell cell;
   double reward = 0.0;
@@ -97,6 +98,7 @@ class World {
   std::vector<Cell> starts_;
   std::vector<Cell> cells_;
   std::vector<Cell> targets_;
+  std::vector<Pose> drift_;  // per robot: the given pose minus the true one, metres
   std::vector<std::uint64_t> explored_;
   int explored_count_ = 0;
   std::vector<std::vector<std::uint8_t>> visited_;  // per robot, per grid cell

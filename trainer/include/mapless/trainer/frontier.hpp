@@ -31,7 +31,9 @@ class FrontierPlanner {
   int height() const { return height_; }
 
  private:
-  void integrate(const RobotStep& robot);
+  void integrate(const RobotStep& robot, Cell at);
+  // Where a robot thinks it is: the team frame's origin plus its given pose, in cells.
+  Cell believed_cell(const RobotStep& robot) const;
   int index(int x, int y) const { return y * width_ + x; }
   bool in(int x, int y) const { return x >= 0 && y >= 0 && x < width_ && y < height_; }
   bool is_frontier(int i) const;
@@ -42,6 +44,9 @@ class FrontierPlanner {
   Rng rng_;
   std::vector<std::uint8_t> grid_;
   std::vector<int> parent_, queue_, claimed_;
+  std::vector<Cell> believed_;  // per robot, this step
+  Cell origin_{};
+  bool origin_known_ = false;
   std::vector<std::uint32_t> seen_;
   std::uint32_t epoch_ = 0;
 };
