@@ -23,6 +23,26 @@ TEST(Frontier, GivenAKnownDeadEndWhenAFrontierLiesBehindThenTheRobotTurnsToIt) {
   EXPECT_EQ(planner.cell(5, 1), FrontierPlanner::kUnknown);   // beyond the known radius
 }
 
+TEST(Frontier, NoisyAndDroppedBeamsDoNotClearWalls) {
+  // Given a noisy laser (5 cm, 25 % of beams dropped): a grid that trusted every beam marked walls
+  // free where a long or dropped beam seemed to pass them, and walked into them in every episode.
+  auto e = test::default_experiment(1);
+  e.clear_map();
+  e.mutable_world()->set_success_rate(0.93);
+  e.mutable_world()->set_max_path_m(60);
+  e.mutable_world()->set_range_noise_std_m(0.05);
+  e.mutable_world()->set_beam_dropout(0.25);
+  auto maps = load_map_models({test::source_path("simulator/maps/seed/reference.txt")}, 3.5, 2.0);
+  ASSERT_TRUE(maps.ok());
+  TeamEnv env(maps.value(), e);
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    auto s = run_episode(env, seed, frontier_policy(e.world(), seed));
+    ASSERT_TRUE(s.ok());
+    EXPECT_FALSE(s->collided) << "seed " << seed;
+    EXPECT_GT(s->exploration_rate, 0.8) << "seed " << seed;
+  }
+}
+
 TEST(Frontier, MapsWhereTheGivenPoseSaysNotWhereTheRobotIs) {
   // Given a robot whose pose drifted 1 m east while it stayed in its cell
   auto e = test::default_experiment(1);

@@ -15,6 +15,7 @@ FrontierPlanner::FrontierPlanner(int width, int height, double laser_range_m, do
       known_radius_m_(static_cast<float>(known_radius_m)),
       rng_(seed),
       grid_(static_cast<size_t>(width * height), kUnknown),
+      evidence_(static_cast<size_t>(width * height), 0),
       parent_(static_cast<size_t>(width * height), -1),
       claimed_(static_cast<size_t>(robots), -1),
       seen_(static_cast<size_t>(width * height), 0) {
@@ -23,6 +24,7 @@ FrontierPlanner::FrontierPlanner(int width, int height, double laser_range_m, do
 
 void FrontierPlanner::reset() {
   std::fill(grid_.begin(), grid_.end(), kUnknown);
+  std::fill(evidence_.begin(), evidence_.end(), std::int8_t{0});
   origin_known_ = false;
 }
 
@@ -34,25 +36,36 @@ Cell FrontierPlanner::believed_cell(const RobotStep& robot) const {
   return {std::clamp(x, 0, width_ - 1), std::clamp(y, 0, height_ - 1)};
 }
 
+void FrontierPlanner::mark(int i, int evidence) {
+  auto& e = evidence_[static_cast<size_t>(i)];
+  e = static_cast<std::int8_t>(std::clamp(e + evidence, -kEvidenceMax, kEvidenceMax));
+  grid_[static_cast<size_t>(i)] = e > 0 ? kOccupied : kFree;
+}
+
 void FrontierPlanner::integrate(const RobotStep& robot, Cell c) {
-  grid_[static_cast<size_t>(index(c.x, c.y))] = kFree;
+  // An occupancy grid by evidence, as a frontier explorer on a real laser keeps one: a beam's end
+  // adds kHitEvidence to its cell, each cell it crossed loses 1; a cell is occupied while its
+  // evidence is positive. A noisy or dropped beam that seems to pass a wall clears it by 1 only,
+  // while the beams that hit it keep it occupied; the cells within kHitMarginM before a hit are
+  // left alone (the hit may be short). Another robot stops beams too: its cell is cleared by the
+  // beams that cross it once it has moved on.
+  mark(index(c.x, c.y), -kEvidenceMax);
   for (int b = 0; b < kNumBeams; ++b) {
     const float range = robot.scan[static_cast<size_t>(b)];
-    const bool hit = range < static_cast<float>(rays_.range_m()) - 1e-4f;
+    // A reading within kHitMarginM of the maximum is no hit: noise pulls "nothing there" below it.
+    const bool hit = range < static_cast<float>(rays_.range_m()) - kHitMarginM;
     const auto offs = rays_.offsets(b);
     const auto dist = rays_.distances_m(b);
     for (size_t k = 0; k < offs.size(); ++k) {
       const int x = c.x + offs[k].x, y = c.y + offs[k].y;
       if (!in(x, y)) break;
-      auto& g = grid_[static_cast<size_t>(index(x, y))];
       if (hit && dist[k] >= range - 1e-4f) {
-        // The cell that stopped the beam. Another robot also stops beams: it is only marked
-        // occupied if nothing saw it free before, and robots' cells are freed below.
-        if (g == kUnknown) g = kOccupied;
+        mark(index(x, y), kHitEvidence);
         break;
       }
       if (dist[k] > known_radius_m_) break;
-      g = kFree;
+      if (hit && dist[k] >= range - kHitMarginM) continue;
+      mark(index(x, y), -1);
     }
   }
 }
@@ -79,7 +92,7 @@ void FrontierPlanner::act(const StepResult& state, std::span<Action> actions) {
   believed_.resize(static_cast<size_t>(n));
   for (int r = 0; r < n; ++r) believed_[static_cast<size_t>(r)] = believed_cell(state.robots[static_cast<size_t>(r)]);
   for (int r = 0; r < n; ++r) integrate(state.robots[static_cast<size_t>(r)], believed_[static_cast<size_t>(r)]);
-  for (const Cell& b : believed_) grid_[static_cast<size_t>(index(b.x, b.y))] = kFree;
+  for (const Cell& b : believed_) mark(index(b.x, b.y), -kEvidenceMax);
   std::fill(claimed_.begin(), claimed_.end(), -1);
   for (int r = 0; r < n; ++r) {
     const Cell c = believed_[static_cast<size_t>(r)];

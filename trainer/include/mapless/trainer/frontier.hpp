@@ -32,6 +32,11 @@ class FrontierPlanner {
 
  private:
   void integrate(const RobotStep& robot, Cell at);
+  // Adds evidence (+ occupied, - free) to cell i and updates its state.
+  void mark(int i, int evidence);
+  static constexpr int kEvidenceMax = 20;
+  static constexpr int kHitEvidence = 3;
+  static constexpr float kHitMarginM = 0.1f;
   // Where a robot thinks it is: the team frame's origin plus its given pose, in cells.
   Cell believed_cell(const RobotStep& robot) const;
   int index(int x, int y) const { return y * width_ + x; }
@@ -43,6 +48,7 @@ class FrontierPlanner {
   float known_radius_m_;
   Rng rng_;
   std::vector<std::uint8_t> grid_;
+  std::vector<std::int8_t> evidence_;  // per cell, see integrate()
   std::vector<int> parent_, queue_, claimed_;
   std::vector<Cell> believed_;  // per robot, this step
   Cell origin_{};
