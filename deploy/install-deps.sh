@@ -17,6 +17,7 @@ packages=(
   clang-14 libclang-rt-14-dev                 # fuzz targets (libFuzzer) and sanitizer builds
   openssl                                     # DDS Security certificates (deploy/security)
   systemd                                     # systemd-analyze verify of the robot's unit file
+  gnuplot-nox                                 # plots of the measured results (deploy/plots.sh)
 )
 cross=no
 if [ "${1:-}" = "--aarch64" ]; then

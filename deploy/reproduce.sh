@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Runs the experiments and regenerates the README's measured tables and the plots under
+# docs/results/ (nothing in them is typed by hand):
+#   results   the shipped policies and the baselines on every map (deploy/results.sh)
+#   loss      lossy communication through the real processes (deploy/sweeps/loss.sh)
+#   robots    teams of 1 to 8 robots on three kinds of map (deploy/sweeps/robots.sh)
+#   noise     laser noise, beam dropout and pose drift (deploy/sweeps/noise.sh)
+#   plots     the PNGs (deploy/plots.sh)
+# Usage: deploy/reproduce.sh [--quick] [EXPERIMENT...]   (default: all; --quick: few episodes,
+# for a look in about a minute; its figures are noisier than the README's).
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+quick=no
+chosen=()
+for a in "$@"; do
+  case "$a" in
+    --quick) quick=yes ;;
+    results|loss|robots|noise|plots) chosen+=("$a") ;;
+    *) echo "reproduce: unknown argument '$a' (experiments: results loss robots noise plots; option --quick)" >&2; exit 2 ;;
+  esac
+done
+[ ${#chosen[@]} -gt 0 ] || chosen=(results loss robots noise plots)
+"$MAPLESS_ROOT/deploy/install-deps.sh" > /dev/null
+echo "reproduce: building" >&2
+mapless_build > /dev/null
+S="$MAPLESS_ROOT/deploy"
+t0=$SECONDS
+i=0
+for e in "${chosen[@]}"; do
+  i=$((i + 1))
+  echo "reproduce: [$i/${#chosen[@]}] $e (elapsed $((SECONDS - t0)) s)" >&2
+  case "$e" in
+    results) if [ $quick = yes ]; then EPISODES=5 "$S/results.sh"; else "$S/results.sh"; fi ;;
+    loss) "$S/sweeps/loss.sh" "$([ $quick = yes ] && echo 5 || echo 30)" ;;
+    robots) "$S/sweeps/robots.sh" "$([ $quick = yes ] && echo 5 || echo 20)" ;;
+    noise) "$S/sweeps/noise.sh" "$([ $quick = yes ] && echo 5 || echo 20)" ;;
+    plots) "$S/plots.sh" ;;
+  esac
+done
+echo "reproduce: done in $((SECONDS - t0)) s; the README and docs/results/ are regenerated (see git diff)" >&2
