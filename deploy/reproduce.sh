@@ -5,6 +5,7 @@
 #   loss      lossy communication through the real processes (deploy/sweeps/loss.sh)
 #   robots    teams of 1 to 8 robots on three kinds of map (deploy/sweeps/robots.sh)
 #   noise     laser noise, beam dropout and pose drift (deploy/sweeps/noise.sh)
+#   generalization  one-robot policies on maps seen and unseen (deploy/sweeps/generalization.sh)
 #   plots     the PNGs (deploy/plots.sh)
 # Usage: deploy/reproduce.sh [--quick] [EXPERIMENT...]   (default: all; --quick: few episodes,
 # for a look in about a minute; its figures are noisier than the README's).
@@ -15,11 +16,11 @@ chosen=()
 for a in "$@"; do
   case "$a" in
     --quick) quick=yes ;;
-    results|loss|robots|noise|plots) chosen+=("$a") ;;
-    *) echo "reproduce: unknown argument '$a' (experiments: results loss robots noise plots; option --quick)" >&2; exit 2 ;;
+    results|loss|robots|noise|generalization|plots) chosen+=("$a") ;;
+    *) echo "reproduce: unknown argument '$a' (experiments: results loss robots noise generalization plots; option --quick)" >&2; exit 2 ;;
   esac
 done
-[ ${#chosen[@]} -gt 0 ] || chosen=(results loss robots noise plots)
+[ ${#chosen[@]} -gt 0 ] || chosen=(results loss robots noise generalization plots)
 "$MAPLESS_ROOT/deploy/install-deps.sh" > /dev/null
 echo "reproduce: building" >&2
 mapless_build > /dev/null
@@ -34,6 +35,7 @@ for e in "${chosen[@]}"; do
     loss) "$S/sweeps/loss.sh" "$([ $quick = yes ] && echo 5 || echo 30)" ;;
     robots) "$S/sweeps/robots.sh" "$([ $quick = yes ] && echo 5 || echo 20)" ;;
     noise) "$S/sweeps/noise.sh" "$([ $quick = yes ] && echo 5 || echo 20)" ;;
+    generalization) "$S/sweeps/generalization.sh" "$([ $quick = yes ] && echo 5 || echo 50)" ;;
     plots) "$S/plots.sh" ;;
   esac
 done
