@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Plots (PNG, gnuplot) of the measured tables and of a training run, into docs/results/:
 #   loss.png      exploration rate and path per robot against message loss (deploy/sweeps/loss.sh)
+#   dropout.png   the same for policies trained with and without message dropout (deploy/sweeps/dropout.sh)
 #   robots.png    path per robot and exploration rate against team size (deploy/sweeps/robots.sh)
 #   noise.png     path per robot against range noise, beam dropout and pose drift (deploy/sweeps/noise.sh)
 #   training.png  exploration rate, return, path length and entropy of a training run's CSV files
@@ -38,6 +39,25 @@ plot for [f in "2_module 2_middleware 4_module 4_middleware"] "$work/loss_".f.".
 unset multiplot
 GP
   echo "plots: $R/loss.png" >&2
+fi
+
+if [ -f "$R/dropout.md" ]; then
+  cells "$R/dropout.md" | awk -F'\t' -v OFS='\t' -v d="$work" '{
+      f = ($1 ~ /with 50/) ? "dropout" : "plain"; r = $4; sub(/ .*/, "", r); p = $5; sub(/ .*/, "", p)
+      print $2 * 100, r, p > (d "/dropout_" f ".tsv") }'
+  gnuplot <<GP
+$style
+set output "$R/dropout.png"
+set multiplot layout 1,2 title "Two robots under message loss, trained without and with 50 % message dropout (deploy/sweeps/dropout.sh)"
+set xlabel "messages lost (%)"; set ylabel "team exploration rate"; set yrange [0.85:0.96]
+plot "$work/dropout_plain.tsv" using 1:2 with linespoints lw 2 title "trained without dropout", \
+     "$work/dropout_dropout.tsv" using 1:2 with linespoints lw 2 title "with dropout"
+set ylabel "path per robot (m)"; set yrange [0:*]
+plot "$work/dropout_plain.tsv" using 1:3 with linespoints lw 2 title "trained without dropout", \
+     "$work/dropout_dropout.tsv" using 1:3 with linespoints lw 2 title "with dropout"
+unset multiplot
+GP
+  echo "plots: $R/dropout.png" >&2
 fi
 
 if [ -f "$R/robots.md" ]; then

@@ -3,6 +3,7 @@
 # docs/results/ (nothing in them is typed by hand):
 #   results   the shipped policies and the baselines on every map (deploy/results.sh)
 #   loss      lossy communication through the real processes (deploy/sweeps/loss.sh)
+#   dropout   two robots trained with and without message dropout, under loss (deploy/sweeps/dropout.sh)
 #   robots    teams of 1 to 8 robots on three kinds of map (deploy/sweeps/robots.sh)
 #   noise     laser noise, beam dropout and pose drift (deploy/sweeps/noise.sh)
 #   generalization  one-robot policies on maps seen and unseen (deploy/sweeps/generalization.sh)
@@ -16,11 +17,11 @@ chosen=()
 for a in "$@"; do
   case "$a" in
     --quick) quick=yes ;;
-    results|loss|robots|noise|generalization|plots) chosen+=("$a") ;;
-    *) echo "reproduce: unknown argument '$a' (experiments: results loss robots noise generalization plots; option --quick)" >&2; exit 2 ;;
+    results|loss|dropout|robots|noise|generalization|plots) chosen+=("$a") ;;
+    *) echo "reproduce: unknown argument '$a' (experiments: results loss dropout robots noise generalization plots; option --quick)" >&2; exit 2 ;;
   esac
 done
-[ ${#chosen[@]} -gt 0 ] || chosen=(results loss robots noise generalization plots)
+[ ${#chosen[@]} -gt 0 ] || chosen=(results loss dropout robots noise generalization plots)
 "$MAPLESS_ROOT/deploy/install-deps.sh" > /dev/null
 echo "reproduce: building" >&2
 mapless_build > /dev/null
@@ -33,6 +34,7 @@ for e in "${chosen[@]}"; do
   case "$e" in
     results) if [ $quick = yes ]; then EPISODES=5 "$S/results.sh"; else "$S/results.sh"; fi ;;
     loss) "$S/sweeps/loss.sh" "$([ $quick = yes ] && echo 5 || echo 30)" ;;
+    dropout) "$S/sweeps/dropout.sh" "$([ $quick = yes ] && echo 5 || echo 50)" ;;
     robots) "$S/sweeps/robots.sh" "$([ $quick = yes ] && echo 5 || echo 20)" ;;
     noise) "$S/sweeps/noise.sh" "$([ $quick = yes ] && echo 5 || echo 20)" ;;
     generalization) "$S/sweeps/generalization.sh" "$([ $quick = yes ] && echo 5 || echo 50)" ;;
