@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Pictures of episodes (like the dissertation's figures 7.12 to 7.18), into docs/results/: the
+# first episode of each setting below, rendered by `mapless eval --png` (obstacles, explored cells,
+# each robot's path in its own colour, start and end marks, a scale bar).
+# Usage: deploy/pictures.sh
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+"$MAPLESS_ROOT/deploy/install-deps.sh" >/dev/null
+mapless_build >/dev/null
+M="$MAPLESS_BUILD/bin/mapless"
+X="$MAPLESS_ROOT/deploy/experiments"
+R="$MAPLESS_ROOT/docs/results"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+abs() { sed -e "s|\"\.\./\.\./|\"$MAPLESS_ROOT/|g" -e "s|\"\.\./policies|\"$MAPLESS_ROOT/deploy/policies|g" -e '/map_symmetry:/d' "$1"; }
+picture() {  # picture NAME CONFIG [EVAL ARGS...]
+  local name="$1" cfg="$2"; shift 2
+  "$M" eval --config "$cfg" --episodes 1 --png "$R/episode_$name.png" "$@" > "$work/$name.txt"
+  tail -1 "$work/$name.txt" | awk -F'|' -v n="$name" '{ printf "  %s: exploration rate %s, path per robot %s m\n", n, $2, $4 }' >&2
+}
+abs "$X/reference_masked.pbtxt" > "$work/ref1.pbtxt"
+picture reference_1robot "$work/ref1.pbtxt" --greedy
+abs "$X/reference_2robots_both.pbtxt" > "$work/ref2.pbtxt"
+picture reference_2robots "$work/ref2.pbtxt" --greedy
+{ abs "$X/reference_2robots_both.pbtxt"; echo "comm { bernoulli { p: 1.0 } }"; } > "$work/ref2_lost.pbtxt"
+picture reference_2robots_all_lost "$work/ref2_lost.pbtxt" --greedy
+picture reference_2robots_frontier "$work/ref2.pbtxt" --baseline frontier
+abs "$X/reference_general.pbtxt" > "$work/general.pbtxt"
+picture test1_general "$work/general.pbtxt" --greedy --map "$MAPLESS_ROOT/simulator/maps/seed/test1.txt"
+echo "pictures: docs/results/episode_*.png" >&2
