@@ -19,6 +19,9 @@ int optimum_command(const std::vector<std::string>& args);
 /// `mapless launch --config FILE [...]`: simulator and agents as separate processes over DDS.
 int launch_command(const std::vector<std::string>& args);
 
+/// `mapless bench dds --config FILE [--agents N,...] [--ticks T] [...]`: the DDS lockstep benchmark.
+int bench_command(const std::vector<std::string>& args);
+
 /// `mapless render --config FILE --record EPISODE --png OUT`: a picture of a recorded episode.
 int render_command(const std::vector<std::string>& args);
 

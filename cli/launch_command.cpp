@@ -16,10 +16,9 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "process_util.hpp"
 #include "mapless/common/args.hpp"
 #include "mapless/common/config.hpp"
-
-extern char** environ;
 
 namespace mapless::cli {
 namespace {
@@ -34,50 +33,12 @@ constexpr const char* kUsage =
     "                      [--greedy] [--policy ROBOT=CHECKPOINT]... [--deadline-ms MS] [--png OUT]\n"
     "                      [--train [--envs N] [--steps N]]\n";
 
-struct Child {
-  std::string name;
-  pid_t pid = -1;
-  int status = 0;
-  bool running = false;
-};
-
-fs::path self_dir() {
-  char buf[PATH_MAX];
-  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) return fs::current_path();
-  buf[n] = '\0';
-  return fs::path(buf).parent_path();
-}
-
-// Starts `argv` with stdout and stderr to `log`.
-Result<pid_t> spawn(const std::vector<std::string>& argv, const std::string& log) {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
-  posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  std::vector<char*> cargv;
-  for (const auto& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));
-  cargv.push_back(nullptr);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0].c_str(), &fa, nullptr, cargv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) return Status::io_error("cannot start " + argv[0] + ": " + std::strerror(rc));
-  return pid;
-}
-
 int count_episodes(const std::string& log) {
   std::ifstream in(log);
   std::string line;
   int n = 0;
   while (std::getline(in, line)) n += line.rfind("mapless-sim: episode ", 0) == 0;
   return n;
-}
-
-std::string describe(int status) {
-  if (WIFEXITED(status)) return "exit code " + std::to_string(WEXITSTATUS(status));
-  if (WIFSIGNALED(status)) return std::string("signal ") + strsignal(WTERMSIG(status));
-  return "unknown status";
 }
 
 }  // namespace
@@ -129,7 +90,7 @@ int launch_command(const std::vector<std::string>& argv) {
     std::cerr << "mapless launch: --out " << out.string() << ": " << ec.message() << "\n";
     return 1;
   }
-  const fs::path bin = std::getenv("MAPLESS_BIN_DIR") ? fs::path(std::getenv("MAPLESS_BIN_DIR")) : self_dir();
+  const fs::path bin = bin_dir();
   std::vector<std::string> common = {"--config", fs::absolute(*args->get("config")).string(), "--domain", std::to_string(*domain)};
   for (const char* opt : {"profile", "seed"}) {
     if (const auto v = args->get(opt)) {
@@ -214,21 +175,7 @@ int launch_command(const std::vector<std::string>& argv) {
     // Training ends with the trainer: the simulator and the agents are then stopped at once.
     const bool linger = sim_done_at && std::chrono::steady_clock::now() - *sim_done_at > std::chrono::seconds(train ? 0 : 10);
     if (g_stop.load() || failed || linger) {
-      for (auto& c : children) {
-        if (c.running) ::kill(c.pid, SIGTERM);
-      }
-      const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
-      for (auto& c : children) {
-        while (c.running && std::chrono::steady_clock::now() < until) {
-          if (::waitpid(c.pid, &c.status, WNOHANG) == c.pid) c.running = false;
-          else std::this_thread::sleep_for(std::chrono::milliseconds(20));
-        }
-        if (c.running) {
-          ::kill(c.pid, SIGKILL);
-          ::waitpid(c.pid, &c.status, 0);
-          c.running = false;
-        }
-      }
+      stop_all(children, 5000);
       break;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));

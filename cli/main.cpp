@@ -20,6 +20,8 @@ void usage(std::FILE* to) {
       "      train every learning robot's policy with PPO in one process; checkpoints and CSV metrics in DIR\n"
       "  launch --config FILE [--episodes N] [--out DIR] [--domain D] [--profile P] [--greedy] [--policy R=CKPT]...\n"
       "      run the simulator and one agent per robot as separate processes over DDS (evaluation)\n"
+      "  bench dds --config FILE [--agents 1,2,4,8] [--ticks T] [--profiles shm,udp_loopback] [--one-robot-policy CKPT]\n"
+      "      the DDS lockstep benchmark: a simulator and N agent processes for T ticks; ticks/s and tick latency\n"
       "  render --config FILE --record EPISODE.pbtxt --png OUT.png [--cell-px N]\n"
       "      a picture of a recorded episode: obstacles, explored cells, each robot's path, 1 m scale bar\n"
       "  optimum --config FILE [--map PATH]\n"
@@ -42,6 +44,7 @@ int main(int argc, char** argv) {
   if (command == "optimum") return mapless::cli::optimum_command(rest);
   if (command == "launch") return mapless::cli::launch_command(rest);
   if (command == "render") return mapless::cli::render_command(rest);
+  if (command == "bench") return mapless::cli::bench_command(rest);
   if (command == "--help" || command == "-h" || command == "help") {
     usage(stdout);
     return 0;

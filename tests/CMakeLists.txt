@@ -174,6 +174,17 @@ add_test(NAME dds.parity_launch_vs_eval
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/parity_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} 4)
 set_tests_properties(dds.parity_launch_vs_eval PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=10 TIMEOUT 300
   PASS_REGULAR_EXPRESSION "parity: 4 episodes identical")
+add_test(NAME cli.bench_dds_measures_the_lockstep
+  COMMAND mapless bench dds --config ${PROJECT_SOURCE_DIR}/tests/data/eight_robots.pbtxt --agents 1,2 --ticks 300
+          --profiles udp_loopback --one-robot-policy ${PROJECT_SOURCE_DIR}/deploy/policies/reference/robot0.ckpt
+          --out ${CMAKE_CURRENT_BINARY_DIR}/bench_dds --json ${CMAKE_CURRENT_BINARY_DIR}/bench_dds/dds.json)
+set_tests_properties(cli.bench_dds_measures_the_lockstep PROPERTIES LABELS dds TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "\\| 1 \\| udp_loopback \\| 300 \\| [0-9]+ \\| [0-9.]+ \\| [0-9.]+ \\|.*\\| 2 \\| udp_loopback \\| 300 \\| [0-9]+ \\|")
+# With one robot the 208-input policy is refused by the agent: the table says so and the exit code is 1.
+add_test(NAME cli.bench_dds_reports_a_failing_agent
+  COMMAND sh -c "$<TARGET_FILE:mapless> bench dds --config ${PROJECT_SOURCE_DIR}/tests/data/eight_robots.pbtxt --agents 1 --ticks 100 --profiles udp_loopback --out ${CMAKE_CURRENT_BINARY_DIR}/bench_dds_fail; echo exit=$?")
+set_tests_properties(cli.bench_dds_reports_a_failing_agent PROPERTIES LABELS dds TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "failed: agent0 stopped with exit code 1: .*takes 208 inputs, the robot's state has 108.*exit=1")
 add_test(NAME cli.render_writes_a_png
   COMMAND sh -c "$<TARGET_FILE:mapless> eval --config ${PROJECT_SOURCE_DIR}/deploy/experiments/simple_room.pbtxt --episodes 1 --png ${CMAKE_CURRENT_BINARY_DIR}/render_test.png && head -c 8 ${CMAKE_CURRENT_BINARY_DIR}/render_test.png | od -An -c")
 set_tests_properties(cli.render_writes_a_png PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "P   N   G")

@@ -1,0 +1,243 @@
+// `mapless bench dds`: the DDS lockstep benchmark. For each agent count and profile it writes the
+// experiment with that many robots, starts a simulator and the agents as processes over DDS for a
+// number of ticks, and reports the ticks per second and the tick latency the simulator measured
+// (publish observations, wait for every action, step).
+#include <google/protobuf/text_format.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "commands.hpp"
+#include "mapless/common/args.hpp"
+#include "mapless/common/config.hpp"
+#include "process_util.hpp"
+
+namespace mapless::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kUsage =
+    "usage: mapless bench dds --config FILE [--agents 1,2,4,8] [--ticks 3000] [--profiles shm,udp_loopback]\n"
+    "                         [--one-robot-policy CHECKPOINT] [--episode-steps N] [--out DIR] [--json OUT]\n"
+    "  Every robot k of an N-robot run takes robot k mod R of FILE's R robots (policy paths resolved);\n"
+    "  with one robot the state has 108 inputs: --one-robot-policy names a policy for it.\n"
+    "  --episode-steps overrides world.max_episode_steps (episodes roll over during the run).\n";
+
+struct Run {
+  int agents = 0;
+  std::string profile;
+  long ticks = 0;
+  double ticks_per_s = 0, p50_us = 0, p99_us = 0;
+  std::string error;
+};
+
+// Comma-separated positive integers.
+Result<std::vector<int>> int_list(const std::string& text, const std::string& what) {
+  std::vector<int> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    char* end = nullptr;
+    const long v = std::strtol(item.c_str(), &end, 10);
+    if (item.empty() || *end != '\0' || v < 1 || v > 16)
+      return Status::invalid_argument("--" + what + " " + text + ": '" + item + "' is not a count in [1, 16]");
+    out.push_back(static_cast<int>(v));
+  }
+  if (out.empty()) return Status::invalid_argument("--" + what + " is empty");
+  return out;
+}
+
+// The experiment with `n` robots, every path in it absolute, as text.
+std::string experiment_with(const ExperimentFile& e, int n, const std::string& one_robot_policy, long episode_steps) {
+  config::Experiment c = e.config;
+  c.mutable_world()->set_num_robots(n);
+  if (episode_steps > 0) c.mutable_world()->set_max_episode_steps(static_cast<int>(episode_steps));
+  c.clear_map();
+  for (const auto& m : e.map_files) c.add_map(fs::absolute(m).string());
+  if (!c.security_dir().empty()) c.set_security_dir(fs::absolute(resolve_experiment_path(e, c.security_dir())).string());
+  c.clear_robot();
+  const int r = e.config.robot_size();
+  for (int k = 0; k < n; ++k) {
+    config::RobotConfig robot = r > 0 ? e.config.robot(k % r) : config::RobotConfig{};
+    robot.clear_init();
+    robot.set_learn(false);
+    if (!robot.policy().empty()) robot.set_policy(fs::absolute(resolve_experiment_path(e, robot.policy())).string());
+    if (n == 1 && !one_robot_policy.empty()) robot.set_policy(fs::absolute(one_robot_policy).string());
+    *c.add_robot() = robot;
+  }
+  std::string text;
+  google::protobuf::TextFormat::PrintToString(c, &text);
+  return text;
+}
+
+// The simulator's last line: "mapless-sim: N ticks, X ticks/s, tick latency p50 Y us, p99 Z us".
+bool parse_sim_log(const std::string& path, Run& run) {
+  std::ifstream in(path);
+  std::string line, last;
+  while (std::getline(in, line)) {
+    if (line.find("ticks/s, tick latency") != std::string::npos) last = line;
+  }
+  return !last.empty() && std::sscanf(last.c_str(), "mapless-sim: %ld ticks, %lf ticks/s, tick latency p50 %lf us, p99 %lf us",
+                                      &run.ticks, &run.ticks_per_s, &run.p50_us, &run.p99_us) == 4;
+}
+
+// The first line of a log that says what failed, for the table.
+std::string first_error(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.find("error") != std::string::npos || line.find("refused") != std::string::npos ||
+        line.find("inputs") != std::string::npos || line.find("cannot") != std::string::npos)
+      return line;
+  }
+  return "see " + path;
+}
+
+}  // namespace
+
+int bench_command(const std::vector<std::string>& argv) {
+  if (argv.empty() || argv[0] != "dds") {
+    std::cerr << "mapless bench: the benchmark to run is missing or unknown (only 'dds'; the core benchmarks are "
+                 "build/bin/mapless_core_bench, run by deploy/bench.sh)\n"
+              << kUsage;
+    return 2;
+  }
+  const std::vector<std::string> rest(argv.begin() + 1, argv.end());
+  auto args = Args::parse(rest, {{"config", true}, {"agents", true}, {"ticks", true}, {"profiles", true},
+                                 {"one-robot-policy", true}, {"episode-steps", true}, {"out", true}, {"json", true}});
+  if (!args.ok() || !args->has("config")) {
+    std::cerr << "mapless bench dds: " << (args.ok() ? "--config FILE is required" : args.status().message()) << "\n" << kUsage;
+    return 2;
+  }
+  auto experiment = load_experiment(*args->get("config"));
+  if (!experiment.ok()) {
+    std::cerr << "mapless bench dds: " << experiment.status().message() << "\n";
+    return 1;
+  }
+  auto agents = int_list(args->get("agents").value_or("1,2,4,8"), "agents");
+  const auto ticks = args->get_int("ticks", 3000, 10, 100000000);
+  const auto episode_steps = args->get_int("episode-steps", 0, 1, 1000000);
+  if (!agents.ok() || !ticks.ok() || (args->has("episode-steps") && !episode_steps.ok())) {
+    const Status s = !agents.ok() ? agents.status() : !ticks.ok() ? ticks.status() : episode_steps.status();
+    std::cerr << "mapless bench dds: " << s.message() << "\n";
+    return 2;
+  }
+  std::vector<std::string> profiles;
+  {
+    std::stringstream ss(args->get("profiles").value_or("shm,udp_loopback"));
+    for (std::string p; std::getline(ss, p, ',');) {
+      if (!p.empty()) profiles.push_back(p);
+    }
+  }
+  if (profiles.empty()) {
+    std::cerr << "mapless bench dds: --profiles is empty\n";
+    return 2;
+  }
+  const std::string one_robot_policy = args->get("one-robot-policy").value_or("");
+  if (!one_robot_policy.empty() && !fs::exists(one_robot_policy)) {
+    std::cerr << "mapless bench dds: --one-robot-policy " << one_robot_policy << ": no such file\n";
+    return 2;
+  }
+  const fs::path out = args->get("out").value_or("runs/bench-dds");
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) {
+    std::cerr << "mapless bench dds: --out " << out.string() << ": " << ec.message() << "\n";
+    return 1;
+  }
+  const fs::path bin = bin_dir();
+  std::vector<Run> runs;
+  int domain = 100 + static_cast<int>(::getpid() % 100);
+  bool failed = false;
+  for (const int n : agents.value()) {
+    const fs::path cfg = out / ("bench_" + std::to_string(n) + ".pbtxt");
+    {
+      std::ofstream f(cfg);
+      f << "# Written by mapless bench dds from " << experiment->path << "\n" << experiment_with(*experiment, n, one_robot_policy, args->has("episode-steps") ? *episode_steps : 0);
+      if (!f) {
+        std::cerr << "mapless bench dds: cannot write " << cfg.string() << "\n";
+        return 1;
+      }
+    }
+    for (const auto& profile : profiles) {
+      Run run;
+      run.agents = n;
+      run.profile = profile;
+      std::fprintf(stderr, "mapless bench dds: %d agent(s), %s, %lld ticks\n", n, profile.c_str(), static_cast<long long>(*ticks));
+      const std::string tag = std::to_string(n) + "_" + fs::path(profile).stem().string();
+      const std::vector<std::string> common = {"--config", cfg.string(), "--domain", std::to_string(domain++), "--profile", profile};
+      std::vector<Child> children;
+      for (int r = 0; r < n; ++r) {
+        std::vector<std::string> cmd = {(bin / "mapless-agent").string(), "--robot-id", std::to_string(r), "--greedy"};
+        cmd.insert(cmd.end(), common.begin(), common.end());
+        const std::string log = (out / ("agent" + std::to_string(r) + "_" + tag + ".log")).string();
+        auto pid = spawn(cmd, log);
+        if (!pid.ok()) {
+          std::cerr << "mapless bench dds: " << pid.status().message() << "\n";
+          stop_all(children, 2000);
+          return 1;
+        }
+        children.push_back({"agent" + std::to_string(r), *pid, 0, true});
+      }
+      std::vector<std::string> cmd = {(bin / "mapless-sim").string(), "--ticks", std::to_string(*ticks), "--quiet"};
+      cmd.insert(cmd.end(), common.begin(), common.end());
+      const std::string sim_log = (out / ("sim_" + tag + ".log")).string();
+      auto sim = spawn(cmd, sim_log);
+      if (!sim.ok()) {
+        std::cerr << "mapless bench dds: " << sim.status().message() << "\n";
+        stop_all(children, 2000);
+        return 1;
+      }
+      std::vector<Child> sim_child = {{"sim", *sim, 0, true}};
+      // Until the simulator ends; an agent that ends first has failed (it is reported).
+      while (reap(sim_child) > 0) {
+        if (reap(children) < n) break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+      for (const auto& c : children) {
+        if (!c.running && run.error.empty()) {
+          run.error = c.name + " stopped with " + describe(c.status) + ": " +
+                      first_error((out / (c.name + "_" + tag + ".log")).string());
+        }
+      }
+      stop_all(sim_child, 5000);
+      stop_all(children, 5000);
+      if (run.error.empty() && !parse_sim_log(sim_log, run)) run.error = "no tick figures in " + sim_log;
+      if (!run.error.empty()) failed = true;
+      runs.push_back(run);
+    }
+  }
+  std::printf("| agents | profile | ticks | ticks/s | tick p50 (us) | tick p99 (us) |\n|---|---|---|---|---|---|\n");
+  for (const auto& r : runs) {
+    if (r.error.empty()) {
+      std::printf("| %d | %s | %ld | %.0f | %.1f | %.1f |\n", r.agents, r.profile.c_str(), r.ticks, r.ticks_per_s, r.p50_us, r.p99_us);
+    } else {
+      std::printf("| %d | %s | failed: %s | | | |\n", r.agents, r.profile.c_str(), r.error.c_str());
+    }
+  }
+  if (const auto json = args->get("json")) {
+    std::ofstream j(*json);
+    j << "[\n";
+    for (size_t i = 0; i < runs.size(); ++i) {
+      const auto& r = runs[i];
+      j << "  {\"agents\": " << r.agents << ", \"profile\": \"" << r.profile << "\", \"ticks\": " << r.ticks
+        << ", \"ticks_per_s\": " << r.ticks_per_s << ", \"tick_p50_us\": " << r.p50_us << ", \"tick_p99_us\": " << r.p99_us
+        << ", \"ok\": " << (r.error.empty() ? "true" : "false") << "}" << (i + 1 < runs.size() ? "," : "") << "\n";
+    }
+    j << "]\n";
+    if (!j) {
+      std::cerr << "mapless bench dds: cannot write " << *json << "\n";
+      return 1;
+    }
+  }
+  return failed ? 1 : 0;
+}
+
+}  // namespace mapless::cli

@@ -1,0 +1,38 @@
+#pragma once
+// Starting and stopping the DDS processes from the `mapless` tool (launch, bench dds).
+
+#include <sys/types.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "mapless/common/status.hpp"
+
+namespace mapless::cli {
+
+/// A process the tool started.
+struct Child {
+  std::string name;
+  pid_t pid = -1;
+  int status = 0;  // from waitpid, once it has ended
+  bool running = false;
+};
+
+/// The folder of the running executable (where mapless-sim and mapless-agent are built), or
+/// MAPLESS_BIN_DIR when set.
+std::filesystem::path bin_dir();
+
+/// Starts `argv` with stdout and stderr to the file `log` and stdin from /dev/null.
+Result<pid_t> spawn(const std::vector<std::string>& argv, const std::string& log);
+
+/// "exit code N" or "signal NAME" for a waitpid status.
+std::string describe(int status);
+
+/// Reaps the children that have ended; returns how many still run.
+int reap(std::vector<Child>& children);
+
+/// Sends SIGTERM to every running child, waits up to `grace_ms`, then SIGKILLs what is left.
+void stop_all(std::vector<Child>& children, int grace_ms);
+
+}  // namespace mapless::cli
