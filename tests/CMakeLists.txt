@@ -194,6 +194,11 @@ find_package(benchmark REQUIRED)
 add_executable(mapless_core_bench bench/core_bench.cpp)
 target_link_libraries(mapless_core_bench PRIVATE mapless_trainer benchmark::benchmark mapless_warnings)
 target_compile_definitions(mapless_core_bench PRIVATE MAPLESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME dds.parity_line_of_sight
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/parity_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} 4
+          ${PROJECT_SOURCE_DIR}/tests/data/parity_2robots_los.pbtxt)
+set_tests_properties(dds.parity_line_of_sight PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=44 TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "parity: 4 episodes identical")
 add_test(NAME dds.eight_agents_parity
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/parity_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} 3
           ${PROJECT_SOURCE_DIR}/tests/data/eight_robots.pbtxt)

@@ -21,12 +21,13 @@ void LossModel::reset(std::uint32_t episode) {
   std::fill(bad_.begin(), bad_.end(), 0);
 }
 
-bool LossModel::delivered(int from, int to, std::uint64_t tick, double distance_m) {
+bool LossModel::delivered(int from, int to, std::uint64_t tick, double distance_m, bool in_sight) {
   const size_t l = link(from, to);
   ++decided_[l];
   const std::uint64_t key = (static_cast<std::uint64_t>(episode_) << 32) ^ tick;
   bool ok = true;
   if (config_.max_range_m() > 0.0 && distance_m > config_.max_range_m()) ok = false;
+  if (config_.line_of_sight() && !in_sight) ok = false;
   if (config_.has_bernoulli()) {
     ok = ok && unit(hash_seed(seed_, l, key, 1)) >= config_.bernoulli().p();
   } else if (config_.has_gilbert_elliott()) {
@@ -52,7 +53,9 @@ void CommModule::reset(std::uint32_t episode) {
   count_ = 0;
 }
 
-bool CommModule::decide(int from, std::uint64_t tick, double distance_m) { return loss_.delivered(from, self_, tick, distance_m); }
+bool CommModule::decide(int from, std::uint64_t tick, double distance_m, bool in_sight) {
+  return loss_.delivered(from, self_, tick, distance_m, in_sight);
+}
 
 void CommModule::accept(int from, std::uint64_t tick, std::span<const float> trajectory) {
   if (count_ == ring_.size()) {

@@ -637,10 +637,13 @@ struct AgentApp::Impl {
     for (int j = 0; j < robots; ++j) {
       if (j == options.robot_id || robots == 1) continue;
       // Without a range limit the decision needs no message: wait only for what will arrive.
-      env.will_arrive[static_cast<size_t>(j)] = by_range ? true : env.comm.decide(j, env.tick, 0.0);
+      env.will_arrive[static_cast<size_t>(j)] = by_range ? true : env.comm.decide(j, env.tick, 0.0, in_sight(env, j));
     }
     return true;
   }
+
+  // Whether robot j is in line of sight at the tick being served (from the simulator's pose).
+  static bool in_sight(const Env& env, int j) { return ((env.pose.in_sight() >> j) & 1u) != 0; }
 
   // Finishes a tick when every expected trajectory is in (or time is up): state, policy, action.
   bool finish_tick(Env& env, int env_id) {
@@ -684,7 +687,7 @@ struct AgentApp::Impl {
         double dist = 0.0;
         if (it != nullptr && it->num_values() >= 2)
           dist = std::hypot(it->values_m()[0] - env.pose.x_m(), it->values_m()[1] - env.pose.y_m());
-        deliver = env.comm.decide(j, env.tick, dist);
+        deliver = env.comm.decide(j, env.tick, dist, in_sight(env, j));
       }
       if (!deliver) continue;
       if (it == nullptr) {

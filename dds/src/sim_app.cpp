@@ -134,6 +134,8 @@ struct SimApp::Impl {
       pose_msg.x_m(rs.pose.x_m);
       pose_msg.y_m(rs.pose.y_m);
       pose_msg.theta_rad(rs.pose.theta_rad);
+      // Who this robot can reach by radio: the map decides, and only the simulator has it.
+      pose_msg.in_sight(experiment.config.comm().line_of_sight() ? env.world.in_sight_mask(r) : 0);
       // The pose goes first: an agent that has the scan then has both.
       if (!pose_writer->write(&pose_msg) || !scan_writer->write(&scan_msg)) return false;
     }

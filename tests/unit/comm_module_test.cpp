@@ -71,6 +71,17 @@ TEST(LossModel, RangeLimitDropsFarMessages) {
   EXPECT_FALSE(m.delivered(0, 1, 1, 2.01));
 }
 
+TEST(LossModel, LineOfSightDropsMessagesThroughWalls) {
+  config::CommConfig c;
+  c.set_line_of_sight(true);
+  LossModel m(c, 1, 2);
+  EXPECT_TRUE(m.delivered(0, 1, 0, 5.0, true));
+  EXPECT_FALSE(m.delivered(0, 1, 1, 5.0, false));
+  c.set_line_of_sight(false);  // off: sight is not asked
+  LossModel off(c, 1, 2);
+  EXPECT_TRUE(off.delivered(0, 1, 1, 5.0, false));
+}
+
 TEST(CommModule, DelayHandsMessagesOverLater) {
   config::CommConfig c;
   c.set_delay_ticks(2);
@@ -113,6 +124,39 @@ TEST(TeamEnv, WithAllMessagesLostTheOthersPartOfTheStateStaysEmpty) {
   EXPECT_TRUE(perfect_has_other);
   EXPECT_EQ(lossy.comm(0).loss().delivered_count(1, 0), 0u);
   EXPECT_GT(lossy.comm(0).loss().decided(1, 0), 0u);
+}
+
+TEST(TeamEnv, WithLineOfSightRobotsOnEitherSideOfAWallDoNotHearEachOther) {
+  // Given two rooms joined by a door at the top, robots in different rooms below the door
+  const std::string map =
+      "###########\n"
+      "#....#....#\n"
+      "#.........#\n"
+      "#....#....#\n"
+      "#....#....#\n"
+      "###########\n";
+  auto e = test::default_experiment(2);
+  e.mutable_comm()->set_line_of_sight(true);
+  e.mutable_world()->set_exploration_radius_m(0.2);  // the episode must not end by success
+  e.mutable_world()->set_success_rate(1.0);
+  TeamEnv env({test::model_of(map, 3.5, 0.2)}, e);
+  const Cell starts[2] = {{2, 1}, {8, 1}};  // row 1 from the bottom: the wall is between them
+  ASSERT_TRUE(env.reset(1, 0, starts).is_ok());
+  EXPECT_FALSE(env.world().line_of_sight(0, 1));
+  EXPECT_FALSE(env.world().line_of_sight(1, 0));
+  EXPECT_TRUE(env.world().line_of_sight(0, 0));
+  EXPECT_EQ(env.world().in_sight_mask(0), 1u);
+  const Action stay[2] = {Action::kStay, Action::kStay};
+  ASSERT_TRUE(env.step(stay).is_ok());
+  // then nothing is delivered; and once both stand in the door's row, they hear each other.
+  EXPECT_EQ(env.comm(0).loss().delivered_count(1, 0), 0u);
+  EXPECT_GT(env.comm(0).loss().decided(1, 0), 0u);
+  const Action up[2] = {Action::kPlusY, Action::kPlusY};
+  for (int t = 0; t < 2; ++t) ASSERT_TRUE(env.step(up).is_ok());
+  EXPECT_EQ(env.world().cell(0).y, 3);
+  EXPECT_TRUE(env.world().line_of_sight(0, 1));
+  EXPECT_EQ(env.world().in_sight_mask(1), 3u);
+  EXPECT_GT(env.comm(0).loss().delivered_count(1, 0), 0u);
 }
 
 }  // namespace

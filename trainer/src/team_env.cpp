@@ -9,7 +9,7 @@
 namespace mapless {
 
 TeamEnv::TeamEnv(std::vector<std::shared_ptr<const MapModel>> maps, const config::Experiment& experiment)
-    : world_(std::move(maps), experiment.world(), experiment.reward()) {
+    : world_(std::move(maps), experiment.world(), experiment.reward()), line_of_sight_(experiment.comm().line_of_sight()) {
   modules_.reserve(static_cast<size_t>(world_.num_robots()));
   for (int r = 0; r < world_.num_robots(); ++r) {
     modules_.emplace_back(experiment.exploration(), world_.num_robots(), r, robot_config(experiment, r).listen());
@@ -62,7 +62,8 @@ void TeamEnv::exchange_and_assemble() {
       for (int from = 0; from < n; ++from) {
         if (from == to) continue;
         const Pose& there = res.robots[static_cast<size_t>(from)].pose;
-        if (comm.decide(from, tick, std::hypot(there.x_m - here.x_m, there.y_m - here.y_m))) {
+        const bool sight = !line_of_sight_ || world_.line_of_sight(to, from);
+        if (comm.decide(from, tick, std::hypot(there.x_m - here.x_m, there.y_m - here.y_m), sight)) {
           comm.accept(from, tick, modules_[static_cast<size_t>(from)].trajectory().values());
         }
       }

@@ -20,8 +20,9 @@ class LossModel {
 
   /// Starts an episode: Gilbert-Elliott links start in the good state.
   void reset(std::uint32_t episode);
-  /// Whether the message `from` sends at `tick` reaches `to`, given their distance in metres.
-  bool delivered(int from, int to, std::uint64_t tick, double distance_m);
+  /// Whether the message `from` sends at `tick` reaches `to`, given their distance in metres and
+  /// whether they see each other (used with line_of_sight).
+  bool delivered(int from, int to, std::uint64_t tick, double distance_m, bool in_sight = true);
 
   /// Messages decided and delivered on the link from -> to since construction.
   std::uint64_t decided(int from, int to) const { return decided_[link(from, to)]; }
@@ -45,7 +46,7 @@ class CommModule {
 
   void reset(std::uint32_t episode);
   /// Whether the message robot `from` sends at `tick` will arrive (decided once per from and tick).
-  bool decide(int from, std::uint64_t tick, double distance_m);
+  bool decide(int from, std::uint64_t tick, double distance_m, bool in_sight = true);
   /// Takes a message that decide() let through; it reaches the module after delay_ticks.
   void accept(int from, std::uint64_t tick, std::span<const float> trajectory);
   /// Gives the exploration module every accepted message due by `tick`.

@@ -81,6 +81,12 @@ class World {
   std::span<const std::uint64_t> explored_bitmap() const { return explored_; }
   int explored_cells() const { return explored_count_; }
   bool is_explored(Cell c) const;
+  /// Whether robots a and b see each other: no obstacle cell on the Bresenham line between their
+  /// cells (the cells themselves excluded). Symmetric; a robot sees itself. For radios that do not
+  /// pass walls (comm.line_of_sight).
+  bool line_of_sight(int a, int b) const;
+  /// Bit j set when robot j is in line of sight of robot `robot`.
+  std::uint32_t in_sight_mask(int robot) const;
   const config::WorldConfig& world_config() const { return world_config_; }
   const config::RewardConfig& reward_config() const { return reward_config_; }
 

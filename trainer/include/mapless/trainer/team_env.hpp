@@ -50,6 +50,7 @@ class TeamEnv {
   std::vector<CommModule> comms_;
   std::vector<std::span<const float>> states_;
   std::uint32_t episode_ = 0;
+  bool line_of_sight_ = false;  // comm.line_of_sight: the world decides who sees whom
 };
 
 /// Chooses every robot's action from the env's current states.
