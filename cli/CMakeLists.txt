@@ -3,6 +3,7 @@ add_library(mapless_cli STATIC
   eval_command.cpp
   launch_command.cpp
   bench_command.cpp
+  export_command.cpp
   optimum_command.cpp
   process_util.cpp
   render_command.cpp

@@ -22,6 +22,8 @@ void usage(std::FILE* to) {
       "      run the simulator and one agent per robot as separate processes over DDS (evaluation)\n"
       "  bench dds --config FILE [--agents 1,2,4,8] [--ticks T] [--profiles shm,udp_loopback] [--one-robot-policy CKPT]\n"
       "      the DDS lockstep benchmark: a simulator and N agent processes for T ticks; ticks/s and tick latency\n"
+      "  export-policy --in CHECKPOINT --out POLICY\n"
+      "      the actor alone (no critic, no optimiser state), for an agent on a robot's board\n"
       "  render --config FILE --record EPISODE.pbtxt --png OUT.png [--cell-px N]\n"
       "      a picture of a recorded episode: obstacles, explored cells, each robot's path, 1 m scale bar\n"
       "  optimum --config FILE [--map PATH]\n"
@@ -45,6 +47,7 @@ int main(int argc, char** argv) {
   if (command == "launch") return mapless::cli::launch_command(rest);
   if (command == "render") return mapless::cli::render_command(rest);
   if (command == "bench") return mapless::cli::bench_command(rest);
+  if (command == "export-policy") return mapless::cli::export_command(rest);
   if (command == "--help" || command == "-h" || command == "help") {
     usage(stdout);
     return 0;

@@ -28,7 +28,9 @@ fi
 libs=$(ldd "$bin/mapless-agent" | awk '/=>/ {print $3}' | xargs stat -L -c %s | awk '{s += $1} END {printf "%d", s / 1048576}')
 echo "| shared libraries it loads (Fast DDS, Protobuf, libstdc++, ...), x86-64 | $libs MiB |"
 for p in reference/robot0.ckpt reference_2robots/robot1.ckpt; do
-  echo "| policy file $p | $(( $(stat -c %s "$MAPLESS_ROOT/deploy/policies/$p") / 1024 )) KiB |"
+  echo "| policy file $p (training checkpoint) | $(( $(stat -c %s "$MAPLESS_ROOT/deploy/policies/$p") / 1024 )) KiB |"
+  "$bin/mapless" export-policy --in "$MAPLESS_ROOT/deploy/policies/$p" --out "$work/actor.policy" > /dev/null
+  echo "| the same, actor only (\`mapless export-policy\`) | $(( $(stat -c %s "$work/actor.policy") / 1024 )) KiB |"
 done
 
 # One run: the agent's peak RSS and virtual size (sampled every 20 ms) and its latency line.

@@ -185,6 +185,15 @@ add_test(NAME cli.bench_dds_reports_a_failing_agent
   COMMAND sh -c "$<TARGET_FILE:mapless> bench dds --config ${PROJECT_SOURCE_DIR}/tests/data/eight_robots.pbtxt --agents 1 --ticks 100 --profiles udp_loopback --out ${CMAKE_CURRENT_BINARY_DIR}/bench_dds_fail; echo exit=$?")
 set_tests_properties(cli.bench_dds_reports_a_failing_agent PROPERTIES LABELS dds TIMEOUT 120
   PASS_REGULAR_EXPRESSION "failed: agent0 stopped with exit code 1: .*takes 208 inputs, the robot's state has 108.*exit=1")
+add_test(NAME cli.export_policy_acts_like_the_checkpoint
+  COMMAND sh -c "$<TARGET_FILE:mapless> export-policy --in ${PROJECT_SOURCE_DIR}/deploy/policies/reference/robot0.ckpt --out ${CMAKE_CURRENT_BINARY_DIR}/reference_actor.policy && $<TARGET_FILE:mapless> eval --config ${PROJECT_SOURCE_DIR}/deploy/experiments/reference.pbtxt --episodes 3 --greedy --policy 0=${CMAKE_CURRENT_BINARY_DIR}/reference_actor.policy --json ${CMAKE_CURRENT_BINARY_DIR}/actor.json && $<TARGET_FILE:mapless> eval --config ${PROJECT_SOURCE_DIR}/deploy/experiments/reference.pbtxt --episodes 3 --greedy --json ${CMAKE_CURRENT_BINARY_DIR}/full.json && cmp ${CMAKE_CURRENT_BINARY_DIR}/actor.json ${CMAKE_CURRENT_BINARY_DIR}/full.json && echo same-episodes")
+set_tests_properties(cli.export_policy_acts_like_the_checkpoint PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "wrote .*reference_actor.policy: the actor of .*same-episodes")
+add_test(NAME cli.train_refuses_an_inference_policy
+  COMMAND mapless train --config ${PROJECT_SOURCE_DIR}/deploy/experiments/reference.pbtxt --steps 512
+          --init 0=${CMAKE_CURRENT_BINARY_DIR}/reference_actor.policy --out ${CMAKE_CURRENT_BINARY_DIR}/train_from_actor)
+set_tests_properties(cli.train_refuses_an_inference_policy PROPERTIES LABELS cli DEPENDS cli.export_policy_acts_like_the_checkpoint
+  PASS_REGULAR_EXPRESSION "an inference-only policy")
 add_test(NAME cli.render_writes_a_png
   COMMAND sh -c "$<TARGET_FILE:mapless> eval --config ${PROJECT_SOURCE_DIR}/deploy/experiments/simple_room.pbtxt --episodes 1 --png ${CMAKE_CURRENT_BINARY_DIR}/render_test.png && head -c 8 ${CMAKE_CURRENT_BINARY_DIR}/render_test.png | od -An -c")
 set_tests_properties(cli.render_writes_a_png PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "P   N   G")

@@ -36,8 +36,10 @@ Result<checkpoint::Checkpoint> parse_checkpoint(const std::string& bytes, const 
     return Status::invalid_argument(path + ": checkpoint schema version " + std::to_string(c.schema_version()) +
                                     ", this build reads version " + std::to_string(kCheckpointSchemaVersion));
   }
+  if (!c.has_actor()) return Status::invalid_argument(path + ": the checkpoint holds no actor");
   for (const auto* net : {&c.actor(), &c.critic()}) {
     const char* which = net == &c.actor() ? "actor" : "critic";
+    if (net == &c.critic() && !c.has_critic()) continue;  // an inference-only policy (actor_only())
     if (net->sizes_size() < 2) return Status::invalid_argument(path + ": " + which + " has no layer sizes");
     long expected = 0;
     for (int l = 0; l + 1 < net->sizes_size(); ++l) {
@@ -53,6 +55,17 @@ Result<checkpoint::Checkpoint> parse_checkpoint(const std::string& bytes, const 
     }
   }
   return c;
+}
+
+checkpoint::Checkpoint actor_only(const checkpoint::Checkpoint& ckpt) {
+  checkpoint::Checkpoint out;
+  out.set_schema_version(ckpt.schema_version());
+  out.set_robot(ckpt.robot());
+  *out.mutable_actor() = ckpt.actor();
+  if (ckpt.has_experiment()) *out.mutable_experiment() = ckpt.experiment();
+  out.set_env_steps(ckpt.env_steps());
+  out.set_updates(ckpt.updates());
+  return out;
 }
 
 Status restore_network(const checkpoint::Network& net, const std::string& what, Mlp<float>& mlp) {

@@ -79,5 +79,23 @@ TEST(PolicyFile, WideningKeepsTheOutputsForZeroExtraInputs) {
   EXPECT_FALSE(restore_network(c->actor(), "actor", other).is_ok());
 }
 
+TEST(PolicyFile, TheActorAloneActsTheSameInASixthOfTheBytes) {
+  auto c = load_checkpoint(kReference);
+  ASSERT_TRUE(c.ok());
+  const auto slim = actor_only(c.value());
+  EXPECT_FALSE(slim.has_critic());
+  EXPECT_FALSE(slim.has_actor_adam());
+  const std::string bytes = slim.SerializeAsString();
+  EXPECT_LT(bytes.size() * 4, c->SerializeAsString().size());
+  auto back = parse_checkpoint(bytes, "slim.ckpt");
+  ASSERT_TRUE(back.ok()) << back.status().message();
+  auto a = actor_of(c.value(), kReference, 108), b = actor_of(back.value(), "slim.ckpt", 108);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(a->params(), b->params());
+  checkpoint::Checkpoint none = slim;
+  none.clear_actor();
+  EXPECT_TRUE(contains(parse_checkpoint(none.SerializeAsString(), "none.ckpt").status().message(), "no actor"));
+}
+
 }  // namespace
 }  // namespace mapless

@@ -90,6 +90,10 @@ Status save_checkpoint(const checkpoint::Checkpoint& ckpt, const std::string& pa
 }
 
 Status restore_learner(const checkpoint::Checkpoint& ckpt, const std::string& path, PpoLearner& learner) {
+  if (!ckpt.has_critic()) {
+    return Status::invalid_argument(path + ": an inference-only policy (the actor alone, no critic or optimiser state): "
+                                           "it can act, but training cannot start from it");
+  }
   if (auto s = restore_network(ckpt.actor(), path + ": actor", learner.actor()); !s.is_ok()) return s;
   if (auto s = restore_network(ckpt.critic(), path + ": critic", learner.critic()); !s.is_ok()) return s;
   auto restore_adam = [](const checkpoint::AdamState& st, Adam& adam) {

@@ -68,7 +68,12 @@ std::unique_ptr<PpoLearner> build_learner(const ExperimentFile& experiment, int 
     if (!ckpt.ok()) throw BuildError("robot " + std::to_string(robot) + ": " + ckpt.status().message());
     // Fine-tuning keeps the networks; a fresh optimiser starts with the new run.
     throw_if_error(restore_network_widening(ckpt->actor(), init + ": actor", learner->actor()));
-    throw_if_error(restore_network_widening(ckpt->critic(), init + ": critic", learner->critic()));
+    if (ckpt->has_critic()) {
+      throw_if_error(restore_network_widening(ckpt->critic(), init + ": critic", learner->critic()));
+    } else if (rc.learn()) {
+      throw BuildError("robot " + std::to_string(robot) + ": " + init +
+                       ": an inference-only policy (the actor alone): a learning robot needs a checkpoint with its critic");
+    }
   }
   return learner;
 }

@@ -13,10 +13,15 @@ namespace mapless {
 /// Version written into every checkpoint; readers refuse any other.
 inline constexpr std::uint32_t kCheckpointSchemaVersion = 1;
 
-/// Reads a checkpoint and checks its version and the consistency of its shapes.
+/// Reads a checkpoint and checks its version and the consistency of its shapes. A checkpoint
+/// without a critic is an inference-only policy (see actor_only()): it acts, it cannot be trained on.
 Result<checkpoint::Checkpoint> load_checkpoint(const std::string& path);
 /// The same checks on a checkpoint's bytes; errors name `path`.
 Result<checkpoint::Checkpoint> parse_checkpoint(const std::string& bytes, const std::string& path);
+
+/// The inference-only policy of a checkpoint, for a robot's board: the actor, the experiment and
+/// the counts; no critic and no optimiser state (about a sixth of the bytes).
+checkpoint::Checkpoint actor_only(const checkpoint::Checkpoint& ckpt);
 
 /// Copies a network of the checkpoint into `mlp`; refuses another shape.
 Status restore_network(const checkpoint::Network& net, const std::string& what, Mlp<float>& mlp);
