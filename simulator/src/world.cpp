@@ -42,6 +42,8 @@ World::World(std::vector<std::shared_ptr<const MapModel>> maps, const config::Wo
   seen_begin_.resize(static_cast<size_t>(num_robots_));
   seen_end_.resize(static_cast<size_t>(num_robots_));
   seen_slow_.resize(static_cast<size_t>(num_robots_));
+  cut_.fill(kNoCut);
+  cut_beams_.reserve(kNumBeams);
   result_.robots.resize(static_cast<size_t>(num_robots_));
 }
 
@@ -176,24 +178,47 @@ void World::update_coverage() {
     if (!near_robot) {
       for (const MaskWord& mw : m.coverage(g.index(c.x, c.y))) fresh += std::popcount(mw.bits & ~explored_[static_cast<size_t>(mw.word)]);
     } else {
-      // Another robot is close enough to stop rays inside the radius: walk the rays.
-      ++epoch_;
+      // Another robot is close enough to stop rays inside the radius. What the robot sees is its
+      // cached coverage less what the others hide: a cell on a beam beyond a robot is hidden
+      // unless another beam reaches it before any robot and before the wall.
+      epoch_ += 2;  // epoch_ - 1: considered; epoch_: hidden
       seen_begin_[ui] = scratch_cells_.size();
-      auto see = [&](int cx, int cy) {
-        const int idx = g.index(cx, cy);
-        if (!m.is_reachable(idx) || stamp_[static_cast<size_t>(idx)] == epoch_) return;
-        stamp_[static_cast<size_t>(idx)] = epoch_;
-        scratch_cells_.push_back(idx);
-      };
-      see(c.x, c.y);
+      const auto scan = m.static_scan(g.index(c.x, c.y));
+      for (int j = 0; j < num_robots_; ++j) {
+        if (j == i) continue;
+        const Cell o = cells_[static_cast<size_t>(j)];
+        for (const auto& cr : m.rays().crossings(o.x - c.x, o.y - c.y)) {
+          if (cut_[cr.beam] == kNoCut) cut_beams_.push_back(cr.beam);
+          cut_[cr.beam] = std::min(cut_[cr.beam], cr.step);
+        }
+      }
       const float radius = static_cast<float>(m.exploration_radius_m());
-      for (int b = 0; b < kNumBeams; ++b) {
+      for (const int b : cut_beams_) {
         const auto offs = m.rays().offsets(b);
         const auto dist = m.rays().distances_m(b);
-        for (size_t k = 0; k < offs.size() && dist[k] <= radius; ++k) {
+        for (size_t k = cut_[static_cast<size_t>(b)]; k < offs.size() && dist[k] <= radius; ++k) {
           const int cx = c.x + offs[k].x, cy = c.y + offs[k].y;
-          if (!g.is_free(cx, cy) || robot_here_[static_cast<size_t>(g.index(cx, cy))]) break;  // a wall or another robot
-          see(cx, cy);
+          if (!g.is_free(cx, cy)) break;  // the wall ends the beam for every robot
+          auto& st = stamp_[static_cast<size_t>(g.index(cx, cy))];
+          if (st >= epoch_ - 1) continue;
+          st = epoch_ - 1;
+          bool visible = false;
+          for (const auto& other : m.rays().crossings(offs[k].x, offs[k].y)) {
+            if (other.step < cut_[other.beam] && m.rays().distances_m(other.beam)[other.step] < scan[other.beam]) {
+              visible = true;
+              break;
+            }
+          }
+          if (!visible) st = epoch_;
+        }
+      }
+      for (const int b : cut_beams_) cut_[static_cast<size_t>(b)] = kNoCut;
+      cut_beams_.clear();
+      for (const MaskWord& mw : m.coverage(g.index(c.x, c.y))) {
+        const int row = mw.word / m.words_per_row(), x0 = (mw.word % m.words_per_row()) * 64;
+        for (std::uint64_t bits = mw.bits; bits != 0; bits &= bits - 1) {
+          const int idx = row * g.width + x0 + std::countr_zero(bits);
+          if (stamp_[static_cast<size_t>(idx)] != epoch_) scratch_cells_.push_back(idx);
         }
       }
       seen_end_[ui] = scratch_cells_.size();

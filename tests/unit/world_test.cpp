@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include "mapless/agent/exploration_module.hpp"
+#include "mapless/agent/zones.hpp"
+
 #include <cmath>
 
 #include "test_maps.hpp"
@@ -309,6 +312,109 @@ TEST(World, PoseDriftGrowsWithTheSquareRootOfDistanceAndOnlyWhenMoving) {
   ASSERT_TRUE(g.world.step(std::span(&a, 1)).is_ok());
   EXPECT_EQ(f.world.last().robots[0].pose.x_m, g.world.last().robots[0].pose.x_m);
   EXPECT_NE(f.world.last().robots[0].pose.x_m, 0.2);
+}
+
+// The cells robot i sees, by walking every ray from its cell up to a wall or another robot
+// within the exploration radius: the definition the world's cached computation must match.
+std::vector<int> seen_by_walking(const World& w, int i) {
+  const MapModel& m = w.map();
+  const GridMap& g = m.grid();
+  std::vector<char> robot(static_cast<size_t>(g.num_cells()), 0), seen(static_cast<size_t>(g.num_cells()), 0);
+  for (int j = 0; j < w.num_robots(); ++j) robot[static_cast<size_t>(g.index(w.cell(j).x, w.cell(j).y))] = j != i;
+  const Cell c = w.cell(i);
+  std::vector<int> out;
+  auto see = [&](int x, int y) {
+    const int idx = g.index(x, y);
+    if (!m.is_reachable(idx) || seen[static_cast<size_t>(idx)]) return;
+    seen[static_cast<size_t>(idx)] = 1;
+    out.push_back(idx);
+  };
+  see(c.x, c.y);
+  for (int b = 0; b < kNumBeams; ++b) {
+    const auto offs = m.rays().offsets(b);
+    const auto dist = m.rays().distances_m(b);
+    for (size_t k = 0; k < offs.size() && dist[k] <= static_cast<float>(m.exploration_radius_m()); ++k) {
+      const int x = c.x + offs[k].x, y = c.y + offs[k].y;
+      if (!g.is_free(x, y) || robot[static_cast<size_t>(g.index(x, y))]) break;
+      see(x, y);
+    }
+  }
+  return out;
+}
+
+TEST(World, CoverageWithRobotsCloseByEqualsWalkingEveryRay) {
+  // Given 8 robots moving at random (often near each other), on a map with walls and in a room
+  for (const char* map : {"reference", "room"}) {
+    SCOPED_TRACE(map);
+    const bool reference = std::string(map) == "reference";
+    const double radius = reference ? 2.0 : 1.0;  // the room is large enough not to be seen at once
+    auto models = reference ? load_map_models({test::source_path("simulator/maps/seed/reference.txt")}, 3.5, radius).value()
+                            : std::vector<std::shared_ptr<const MapModel>>{test::model_of(test::open_room(30, 20), 3.5, radius)};
+    auto wc = world_config(8, radius);
+    wc.set_success_rate(1.0);
+    wc.set_max_episode_steps(400);
+    World w(models, wc, {});
+    Rng pick(11);
+    int compared = 0;
+    for (std::uint64_t episode = 0; episode < 20; ++episode) {
+      w.reset(episode);
+      std::vector<std::uint64_t> before(w.explored_bitmap().begin(), w.explored_bitmap().end());
+      for (int t = 0; t < 400 && !w.last().done; ++t) {
+        // One robot moves per step, by the random walk (no move into what its laser shows), so
+        // episodes run long and robots crowd each other.
+        Action act[8];
+        for (auto& a : act) a = Action::kStay;
+        const ZoneEncoder enc(config::ZoneConfig{});
+        act[t % 8] = random_walk_action(enc.encode(w.last().robots[static_cast<size_t>(t % 8)].scan), pick);
+        before.assign(w.explored_bitmap().begin(), w.explored_bitmap().end());
+        ASSERT_TRUE(w.step(act).is_ok());
+        // when it steps, then each robot's new cells and the team's coverage are those of the walk
+        const MapModel& m = w.map();
+        std::vector<std::uint64_t> expected = before;
+        for (int i = 0; i < 8; ++i) {
+          int fresh = 0;
+          for (const int idx : seen_by_walking(w, i)) {
+            const int x = idx % m.grid().width, y = idx / m.grid().width;
+            const auto word = static_cast<size_t>(y * m.words_per_row() + x / 64);
+            const std::uint64_t bit = std::uint64_t{1} << (x % 64);
+            fresh += (before[word] & bit) == 0;
+            expected[word] |= bit;
+          }
+          ASSERT_EQ(w.last().robots[static_cast<size_t>(i)].new_cells, fresh) << "episode " << episode << " step " << t << " robot " << i;
+        }
+        ASSERT_TRUE(std::equal(expected.begin(), expected.end(), w.explored_bitmap().begin())) << "episode " << episode << " step " << t;
+        ++compared;
+      }
+    }
+    EXPECT_GT(compared, 1000);
+    // and so with robots packed around robot 0 (adjacent ones hide the most, and some cells
+    // behind them are still seen past their corners), right after a reset.
+    const MapModel& m = *models[0];
+    int placed = 0;
+    for (int trial = 0; trial < 3000 && placed < 500; ++trial) {
+      std::vector<Cell> starts;
+      const int c0 = m.reachable_cells()[pick.uniform_int(static_cast<std::uint32_t>(m.num_reachable()))];
+      starts.push_back({c0 % m.grid().width, c0 / m.grid().width});
+      for (int tries = 0; tries < 200 && starts.size() < 8; ++tries) {
+        const Cell c{starts[0].x + static_cast<int>(pick.uniform_int(7)) - 3, starts[0].y + static_cast<int>(pick.uniform_int(7)) - 3};
+        if (!m.grid().in_bounds(c.x, c.y) || !m.is_reachable(m.grid().index(c.x, c.y))) continue;
+        if (std::find(starts.begin(), starts.end(), c) != starts.end()) continue;
+        starts.push_back(c);
+      }
+      if (starts.size() < 8) continue;
+      ASSERT_TRUE(w.reset(static_cast<std::uint64_t>(trial), 0, starts).is_ok());
+      std::vector<std::uint64_t> expected(w.explored_bitmap().size(), 0);
+      for (int i = 0; i < 8; ++i) {
+        for (const int idx : seen_by_walking(w, i)) {
+          const int x = idx % m.grid().width, y = idx / m.grid().width;
+          expected[static_cast<size_t>(y * m.words_per_row() + x / 64)] |= std::uint64_t{1} << (x % 64);
+        }
+      }
+      ASSERT_TRUE(std::equal(expected.begin(), expected.end(), w.explored_bitmap().begin())) << "placement " << trial;
+      ++placed;
+    }
+    EXPECT_EQ(placed, 500);
+  }
 }
 
 TEST(World, SameSeedSameEpisodeStepForStep) {

@@ -2,6 +2,7 @@
 // The grid world: robots on 0.2 m cells, moving one cell along +x, -x, +y or -y, sensing with a
 // 360-beam Bresenham laser. Plain C++, no middleware: the simulator process is a shell around it.
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -116,6 +117,10 @@ class World {
   std::uint32_t epoch_ = 0;
   std::vector<std::size_t> seen_begin_, seen_end_;  // per robot range in scratch_cells_, or empty
   std::vector<bool> seen_slow_;
+  // Per beam, the first step at which another robot cuts it (kNoCut: none); the beams touched.
+  static constexpr std::uint16_t kNoCut = 0xFFFF;
+  std::array<std::uint16_t, kNumBeams> cut_;
+  std::vector<int> cut_beams_;
   StepResult result_;
 };
 
