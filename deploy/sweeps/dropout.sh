@@ -8,6 +8,7 @@
 # Usage: deploy/sweeps/dropout.sh [EPISODES]   (default 50)
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/../common.sh"
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 "$MAPLESS_ROOT/deploy/install-deps.sh" >/dev/null
 mapless_build >/dev/null
 episodes="${1:-50}"
@@ -18,28 +19,19 @@ work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 mkdir -p "$(dirname "$out")"
 {
-  echo "Measured by \`deploy/sweeps/dropout.sh $episodes\` ($episodes episodes per row, greedy, seed 1) on $(nproc) cores of"
-  echo "\"$(lscpu | sed -n 's/^Model name: *//p' | head -1)\", $(date -u +%Y-%m-%d). Two robots, reference map, 1,000 steps and 60 m."
+  echo "Measured by \`deploy/sweeps/dropout.sh $episodes\` ($episodes episodes per row, greedy, seed 1) on $(sweep_machine)."
+  echo "Two robots, reference map, 1,000 steps and 60 m."
   echo
   echo "| trained | loss | method | exploration rate | path per robot (m) | success | collisions | note |"
   echo "|---|---|---|---|---|---|---|---|"
   for t in "without dropout|reference_2robots_both" "with 50 % message dropout|reference_2robots_dropout"; do
     IFS='|' read -r label exp <<< "$t"
     for p in 0 0.1 0.25 0.5 0.75 0.9 1.0; do
-      sed -e "s|\"\.\./\.\./|\"$MAPLESS_ROOT/|g" -e "s|\"\.\./policies|\"$MAPLESS_ROOT/deploy/policies|g" -e '/^comm {/d' \
-        "$X/$exp.pbtxt" > "$work/exp.pbtxt"
+      sweep_experiment "$X/$exp.pbtxt" | sed '/^comm {/d' > "$work/exp.pbtxt"
       echo "comm { bernoulli { p: $p } }" >> "$work/exp.pbtxt"
       echo "  $label, loss $p" >&2
       "$M" eval --config "$work/exp.pbtxt" --episodes "$episodes" --greedy --row "$label | $p | mapless, greedy" --note ""
     done
   done
 } > "$out.tmp"
-mv "$out.tmp" "$out"
-readme="$MAPLESS_ROOT/README.md"
-awk -v file="$out" '
-  /<!-- dropout:begin -->/ { print; while ((getline line < file) > 0) print line; skip = 1; next }
-  /<!-- dropout:end -->/ { skip = 0 }
-  !skip { print }
-' "$readme" > "$readme.tmp"
-mv "$readme.tmp" "$readme"
-echo "wrote $out and the README's dropout section" >&2
+sweep_publish dropout "$out"

@@ -7,6 +7,7 @@
 # Usage: deploy/sweeps/generalization.sh [EPISODES]   (default 50)
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/../common.sh"
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 "$MAPLESS_ROOT/deploy/install-deps.sh" >/dev/null
 mapless_build >/dev/null
 episodes="${1:-50}"
@@ -17,12 +18,10 @@ out="$MAPLESS_ROOT/docs/results/generalization.md"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 mkdir -p "$(dirname "$out")"
-plain() {  # plain EXPERIMENT > the same without map symmetries, paths absolute
-  sed -e "s|\"\.\./\.\./|\"$MAPLESS_ROOT/|g" -e "s|\"\.\./policies|\"$MAPLESS_ROOT/deploy/policies|g" -e '/map_symmetry:/d' "$1"
-}
+plain() { sweep_experiment "$1" plain; }  # without map symmetries, paths absolute
 {
-  echo "Measured by \`deploy/sweeps/generalization.sh $episodes\` ($episodes episodes per row, greedy, each experiment's seed) on"
-  echo "$(nproc) cores of \"$(lscpu | sed -n 's/^Model name: *//p' | head -1)\", $(date -u +%Y-%m-%d). One robot; 1,000 steps and 60 m."
+  echo "Measured by \`deploy/sweeps/generalization.sh $episodes\` ($episodes episodes per row, greedy, each experiment's seed) on $(sweep_machine)."
+  echo "One robot; 1,000 steps and 60 m."
   echo
   echo "| map | trained on | method | exploration rate | path per robot (m) | success | collisions | note |"
   echo "|---|---|---|---|---|---|---|---|"
@@ -41,12 +40,4 @@ plain() {  # plain EXPERIMENT > the same without map symmetries, paths absolute
     "$M" eval --config "$work/base.pbtxt" --map "$path" --episodes "$episodes" --baseline random --row "$map | - | random walk" --note ""
   done
 } > "$out.tmp"
-mv "$out.tmp" "$out"
-readme="$MAPLESS_ROOT/README.md"
-awk -v file="$out" '
-  /<!-- generalization:begin -->/ { print; while ((getline line < file) > 0) print line; skip = 1; next }
-  /<!-- generalization:end -->/ { skip = 0 }
-  !skip { print }
-' "$readme" > "$readme.tmp"
-mv "$readme.tmp" "$readme"
-echo "wrote $out and the README's generalization section" >&2
+sweep_publish generalization "$out"

@@ -11,6 +11,7 @@
 # Usage: deploy/sweeps/loss.sh [EPISODES]   (default 30)
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/../common.sh"
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 "$MAPLESS_ROOT/deploy/install-deps.sh" >/dev/null
 mapless_build >/dev/null
 episodes="${1:-30}"
@@ -22,8 +23,7 @@ mkdir -p "$(dirname "$out")"
 
 team() {  # team N > experiment file with N robots, paths absolute
   local n="$1"
-  sed -e "s|\"\.\./\.\./|\"$MAPLESS_ROOT/|g" -e "s|\"\.\./policies|\"$MAPLESS_ROOT/deploy/policies|g" \
-      -e "s|num_robots: 2|num_robots: $n|" "$base" | awk '/^robot \{/ { skip = 1 } !skip { print } skip && /^\}/ { skip = 0 }'
+  sweep_experiment "$base" | sed -e "s|num_robots: 2|num_robots: $n|" | awk '/^robot \{/ { skip = 1 } !skip { print } skip && /^\}/ { skip = 0 }'
   for r in $(seq 0 $((n - 1))); do
     echo "robot { listen: true policy: \"$MAPLESS_ROOT/deploy/policies/reference_2robots_both/robot$((r % 2)).ckpt\" }"
   done
@@ -52,8 +52,8 @@ run() {  # run ROBOTS WHERE LABEL COMM-BLOCK
 }
 
 {
-  echo "Measured by \`deploy/sweeps/loss.sh $episodes\` ($episodes episodes per row, greedy, seed 1) on $(nproc) cores of"
-  echo "\"$(lscpu | sed -n 's/^Model name: *//p' | head -1)\", $(date -u +%Y-%m-%d). Reference map; mean team exploration"
+  echo "Measured by \`deploy/sweeps/loss.sh $episodes\` ($episodes episodes per row, greedy, seed 1) on $(sweep_machine)."
+  echo "Reference map; mean team exploration"
   echo "rate, mean path per robot (m), share of episodes that reached 93 %; measured loss averaged over the links."
   echo
   echo "| robots | where | loss | measured loss (%) | exploration rate | path per robot (m) | success |"
@@ -68,12 +68,4 @@ run() {  # run ROBOTS WHERE LABEL COMM-BLOCK
     done
   done
 } > "$out.tmp"
-mv "$out.tmp" "$out"
-readme="$MAPLESS_ROOT/README.md"
-awk -v file="$out" '
-  /<!-- loss:begin -->/ { print; while ((getline line < file) > 0) print line; skip = 1; next }
-  /<!-- loss:end -->/ { skip = 0 }
-  !skip { print }
-' "$readme" > "$readme.tmp"
-mv "$readme.tmp" "$readme"
-echo "wrote $out and the README's loss section" >&2
+sweep_publish loss "$out"

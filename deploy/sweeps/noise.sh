@@ -8,6 +8,7 @@
 # Usage: deploy/sweeps/noise.sh [EPISODES]   (default 20)
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/../common.sh"
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 "$MAPLESS_ROOT/deploy/install-deps.sh" >/dev/null
 mapless_build >/dev/null
 episodes="${1:-20}"
@@ -20,13 +21,12 @@ mkdir -p "$(dirname "$out")"
 
 # An experiment file with `setting` added to its world block, paths made absolute.
 variant() {  # variant BASE SETTING > file
-  sed -e "s|\"\.\./\.\./|\"$MAPLESS_ROOT/|g" -e "s|\"\.\./policies|\"$MAPLESS_ROOT/deploy/policies|g" \
-      -e "s|^world {|world {\n  $2|" "$1"
+  sweep_experiment "$1" | sed -e "s|^world {|world {\n  $2|"
 }
 
 {
-  echo "Measured by \`deploy/sweeps/noise.sh $episodes\` ($episodes episodes per row, each experiment's seed) on $(nproc) cores of"
-  echo "\"$(lscpu | sed -n 's/^Model name: *//p' | head -1)\", $(date -u +%Y-%m-%d). Reference map, 1,000 steps and 60 m per"
+  echo "Measured by \`deploy/sweeps/noise.sh $episodes\` ($episodes episodes per row, each experiment's seed) on $(sweep_machine)."
+  echo "Reference map, 1,000 steps and 60 m per"
   echo "robot. Range noise: Gaussian, std in metres, on every beam; dropout: the probability a beam reads"
   echo "nothing (the maximum range); pose drift: each axis's error after 1 m travelled, growing with the"
   echo "square root of the distance (so about 3 x that after a 10 m path)."
@@ -51,12 +51,4 @@ variant() {  # variant BASE SETTING > file
     done
   done
 } > "$out.tmp"
-mv "$out.tmp" "$out"
-readme="$MAPLESS_ROOT/README.md"
-awk -v file="$out" '
-  /<!-- noise:begin -->/ { print; while ((getline line < file) > 0) print line; skip = 1; next }
-  /<!-- noise:end -->/ { skip = 0 }
-  !skip { print }
-' "$readme" > "$readme.tmp"
-mv "$readme.tmp" "$readme"
-echo "wrote $out and the README's noise section" >&2
+sweep_publish noise "$out"

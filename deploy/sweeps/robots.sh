@@ -9,6 +9,7 @@
 # Usage: deploy/sweeps/robots.sh [EPISODES]   (default 20)
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/../common.sh"
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 "$MAPLESS_ROOT/deploy/install-deps.sh" >/dev/null
 mapless_build >/dev/null
 episodes="${1:-20}"
@@ -46,8 +47,8 @@ CFG
 }
 
 {
-  echo "Measured by \`deploy/sweeps/robots.sh $episodes\` ($episodes episodes per row, seed 1) on $(nproc) cores of"
-  echo "\"$(lscpu | sed -n 's/^Model name: *//p' | head -1)\", $(date -u +%Y-%m-%d). Mean ± standard deviation over"
+  echo "Measured by \`deploy/sweeps/robots.sh $episodes\` ($episodes episodes per row, seed 1) on $(sweep_machine)."
+  echo "Mean ± standard deviation over"
   echo "episodes; team exploration rate; path length per robot in metres; success = the team reached 93 % of"
   echo "the map; collisions = the episode ended in a collision. Budget per episode: reference and dungeon"
   echo "1,000 steps and 60 m per robot, office 3,000 steps and 200 m per robot."
@@ -67,12 +68,4 @@ CFG
     done
   done
 } > "$out.tmp"
-mv "$out.tmp" "$out"
-readme="$MAPLESS_ROOT/README.md"
-awk -v file="$out" '
-  /<!-- robots:begin -->/ { print; while ((getline line < file) > 0) print line; skip = 1; next }
-  /<!-- robots:end -->/ { skip = 0 }
-  !skip { print }
-' "$readme" > "$readme.tmp"
-mv "$readme.tmp" "$readme"
-echo "wrote $out and the README's robots section" >&2
+sweep_publish robots "$out"

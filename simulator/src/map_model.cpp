@@ -1,5 +1,7 @@
 #include "mapless/simulator/map_model.hpp"
 
+#include "mapless/simulator/bresenham.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -11,22 +13,10 @@ namespace {
 // Cells of the Bresenham line from (0, 0) to (x1, y1), the start excluded.
 std::vector<Cell> bresenham(int x1, int y1) {
   std::vector<Cell> cells;
-  int x = 0, y = 0;
-  const int dx = std::abs(x1), dy = -std::abs(y1);
-  const int sx = x1 >= 0 ? 1 : -1, sy = y1 >= 0 ? 1 : -1;
-  int err = dx + dy;
-  while (x != x1 || y != y1) {
-    const int e2 = 2 * err;
-    if (e2 >= dy) {
-      err += dy;
-      x += sx;
-    }
-    if (e2 <= dx) {
-      err += dx;
-      y += sy;
-    }
-    cells.push_back({x, y});
-  }
+  for_each_line_cell(x1, y1, [&](Cell c) {
+    cells.push_back(c);
+    return true;
+  });
   return cells;
 }
 

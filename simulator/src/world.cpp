@@ -1,5 +1,7 @@
 #include "mapless/simulator/world.hpp"
 
+#include "mapless/simulator/bresenham.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -119,25 +121,13 @@ void World::begin_episode(std::uint64_t /*seed*/, int map_index, std::span<const
 bool World::line_of_sight(int a, int b) const {
   const GridMap& g = map().grid();
   const Cell p = cells_[static_cast<size_t>(a)], q = cells_[static_cast<size_t>(b)];
-  // Bresenham from p to q, symmetric: the line is walked from the lower endpoint of the pair.
+  // Walked from the lower endpoint of the pair, so that a to b and b to a are the same line.
   Cell from = p, to = q;
   if (q.x < p.x || (q.x == p.x && q.y < p.y)) std::swap(from, to);
-  const int dx = std::abs(to.x - from.x), dy = -std::abs(to.y - from.y);
-  const int sx = from.x < to.x ? 1 : -1, sy = from.y < to.y ? 1 : -1;
-  int err = dx + dy, x = from.x, y = from.y;
-  while (true) {
-    if (!(x == from.x && y == from.y) && !(x == to.x && y == to.y) && !g.is_free(x, y)) return false;
-    if (x == to.x && y == to.y) return true;
-    const int e2 = 2 * err;
-    if (e2 >= dy) {
-      err += dy;
-      x += sx;
-    }
-    if (e2 <= dx) {
-      err += dx;
-      y += sy;
-    }
-  }
+  return for_each_line_cell(to.x - from.x, to.y - from.y, [&](Cell o) {
+    const int x = from.x + o.x, y = from.y + o.y;
+    return (x == to.x && y == to.y) || g.is_free(x, y);
+  });
 }
 
 std::uint32_t World::in_sight_mask(int robot) const {

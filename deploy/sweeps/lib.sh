@@ -1,0 +1,27 @@
+# Shared by deploy/sweeps/*.sh (sourced after deploy/common.sh): the machine line of a table, an
+# experiment file with its paths made absolute, and writing a table into docs/results/ and into
+# the README between its markers.
+
+# "on N cores of "CPU", DATE" for a table's first lines.
+sweep_machine() { echo "$(nproc) cores of \"$(lscpu | sed -n 's/^Model name: *//p' | head -1)\", $(date -u +%Y-%m-%d)"; }
+
+# An experiment file of deploy/experiments/ with its map and policy paths absolute (so that it can
+# be written elsewhere); map symmetries left out when the second argument is "plain".
+sweep_experiment() {  # sweep_experiment FILE [plain]
+  local drop='/^$^/d'
+  [ "${2:-}" = plain ] && drop='/map_symmetry:/d'
+  sed -e "s|\"\.\./\.\./|\"$MAPLESS_ROOT/|g" -e "s|\"\.\./policies|\"$MAPLESS_ROOT/deploy/policies|g" -e "$drop" "$1"
+}
+
+# Moves OUT.tmp to OUT and puts OUT between <!-- NAME:begin --> and <!-- NAME:end --> in the README.
+sweep_publish() {  # sweep_publish NAME OUT
+  local name="$1" out="$2" readme="$MAPLESS_ROOT/README.md"
+  mv "$out.tmp" "$out"
+  awk -v file="$out" -v b="<!-- $name:begin -->" -v e="<!-- $name:end -->" '
+    $0 == b { print; while ((getline line < file) > 0) print line; skip = 1; next }
+    $0 == e { skip = 0 }
+    !skip { print }
+  ' "$readme" > "$readme.tmp"
+  mv "$readme.tmp" "$readme"
+  echo "wrote $out and the README's $name section" >&2
+}
