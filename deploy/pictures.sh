@@ -5,6 +5,7 @@
 # Usage: deploy/pictures.sh
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+source "$(dirname "${BASH_SOURCE[0]}")/sweeps/lib.sh"
 "$MAPLESS_ROOT/deploy/install-deps.sh" >/dev/null
 mapless_build >/dev/null
 M="$MAPLESS_BUILD/bin/mapless"
@@ -12,7 +13,7 @@ X="$MAPLESS_ROOT/deploy/experiments"
 R="$MAPLESS_ROOT/docs/results"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-abs() { sed -e "s|\"\.\./\.\./|\"$MAPLESS_ROOT/|g" -e "s|\"\.\./policies|\"$MAPLESS_ROOT/deploy/policies|g" -e '/map_symmetry:/d' "$1"; }
+abs() { sweep_experiment "$1" plain; }
 picture() {  # picture NAME CONFIG [EVAL ARGS...]
   local name="$1" cfg="$2"; shift 2
   "$M" eval --config "$cfg" --episodes 1 --png "$R/episode_$name.png" "$@" > "$work/$name.txt"

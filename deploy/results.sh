@@ -4,6 +4,7 @@
 # Nothing in those tables is typed by hand but the dissertation's own figures, quoted beside ours.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+source "$(dirname "${BASH_SOURCE[0]}")/sweeps/lib.sh"
 "$MAPLESS_ROOT/deploy/install-deps.sh"
 mapless_build >/dev/null
 
@@ -60,14 +61,4 @@ four() {  # four MAP-LABEL ROBOTS CONFIG MAP-ARG NOTE-POLICY NOTE-RANDOM
   row "reference (r 2 m), both robots learning | 2 | mapless, sampling" "" --config "$X/reference_2robots_both.pbtxt"
   four "dungeon/test, trained on dungeon/train" 1 "$X/dungeon.pbtxt" "$MAPS/dungeon/test" "none" ""
 } > "$out.tmp"
-mv "$out.tmp" "$out"
-
-# Replace the README's section between the markers with the file.
-readme="$MAPLESS_ROOT/README.md"
-awk -v file="$out" '
-  /<!-- results:begin -->/ { print; while ((getline line < file) > 0) print line; skip = 1; next }
-  /<!-- results:end -->/ { skip = 0 }
-  !skip { print }
-' "$readme" > "$readme.tmp"
-mv "$readme.tmp" "$readme"
-echo "wrote $out and the README's results section" >&2
+sweep_publish results "$out"

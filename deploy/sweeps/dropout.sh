@@ -9,15 +9,7 @@
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/../common.sh"
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
-"$MAPLESS_ROOT/deploy/install-deps.sh" >/dev/null
-mapless_build >/dev/null
-episodes="${1:-50}"
-M="$MAPLESS_BUILD/bin/mapless"
-X="$MAPLESS_ROOT/deploy/experiments"
-out="$MAPLESS_ROOT/docs/results/dropout.md"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-mkdir -p "$(dirname "$out")"
+sweep_begin dropout 50 "$@"
 {
   echo "Measured by \`deploy/sweeps/dropout.sh $episodes\` ($episodes episodes per row, greedy, seed 1) on $(sweep_machine)."
   echo "Two robots, reference map, 1,000 steps and 60 m."

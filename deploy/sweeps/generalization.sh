@@ -8,16 +8,7 @@
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/../common.sh"
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
-"$MAPLESS_ROOT/deploy/install-deps.sh" >/dev/null
-mapless_build >/dev/null
-episodes="${1:-50}"
-M="$MAPLESS_BUILD/bin/mapless"
-X="$MAPLESS_ROOT/deploy/experiments"
-MAPS="$MAPLESS_ROOT/simulator/maps"
-out="$MAPLESS_ROOT/docs/results/generalization.md"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-mkdir -p "$(dirname "$out")"
+sweep_begin generalization 50 "$@"
 plain() { sweep_experiment "$1" plain; }  # without map symmetries, paths absolute
 {
   echo "Measured by \`deploy/sweeps/generalization.sh $episodes\` ($episodes episodes per row, greedy, each experiment's seed) on $(sweep_machine)."

@@ -2,6 +2,22 @@
 # experiment file with its paths made absolute, and writing a table into docs/results/ and into
 # the README between its markers.
 
+# The start of every sweep: installs what is missing, builds, and sets episodes (the first
+# argument, else DEFAULT), M (the mapless tool), X (the experiment files), MAPS, out (its table
+# docs/results/NAME.md) and work (a temporary folder removed on exit).
+sweep_begin() {  # sweep_begin NAME DEFAULT_EPISODES [EPISODES]
+  "$MAPLESS_ROOT/deploy/install-deps.sh" >/dev/null
+  mapless_build >/dev/null
+  episodes="${3:-$2}"
+  M="$MAPLESS_BUILD/bin/mapless"
+  X="$MAPLESS_ROOT/deploy/experiments"
+  MAPS="$MAPLESS_ROOT/simulator/maps"
+  out="$MAPLESS_ROOT/docs/results/$1.md"
+  work="$(mktemp -d)"
+  trap 'rm -rf "$work"' EXIT
+  mkdir -p "$(dirname "$out")"
+}
+
 # "on N cores of "CPU", DATE" for a table's first lines.
 sweep_machine() { echo "$(nproc) cores of \"$(lscpu | sed -n 's/^Model name: *//p' | head -1)\", $(date -u +%Y-%m-%d)"; }
 

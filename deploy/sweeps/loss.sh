@@ -12,14 +12,8 @@
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/../common.sh"
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
-"$MAPLESS_ROOT/deploy/install-deps.sh" >/dev/null
-mapless_build >/dev/null
-episodes="${1:-30}"
+sweep_begin loss 30 "$@"
 base="$MAPLESS_ROOT/deploy/experiments/reference_2robots_both.pbtxt"
-out="$MAPLESS_ROOT/docs/results/loss.md"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-mkdir -p "$(dirname "$out")"
 
 team() {  # team N > experiment file with N robots, paths absolute
   local n="$1"

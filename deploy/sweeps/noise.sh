@@ -9,15 +9,7 @@
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/../common.sh"
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
-"$MAPLESS_ROOT/deploy/install-deps.sh" >/dev/null
-mapless_build >/dev/null
-episodes="${1:-20}"
-M="$MAPLESS_BUILD/bin/mapless"
-X="$MAPLESS_ROOT/deploy/experiments"
-out="$MAPLESS_ROOT/docs/results/noise.md"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-mkdir -p "$(dirname "$out")"
+sweep_begin noise 20 "$@"
 
 # An experiment file with `setting` added to its world block, paths made absolute.
 variant() {  # variant BASE SETTING > file

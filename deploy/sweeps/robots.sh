@@ -10,16 +10,8 @@
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/../common.sh"
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
-"$MAPLESS_ROOT/deploy/install-deps.sh" >/dev/null
-mapless_build >/dev/null
-episodes="${1:-20}"
-M="$MAPLESS_BUILD/bin/mapless"
+sweep_begin robots 20 "$@"
 P="$MAPLESS_ROOT/deploy/policies"
-MAPS="$MAPLESS_ROOT/simulator/maps"
-out="$MAPLESS_ROOT/docs/results/robots.md"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-mkdir -p "$(dirname "$out")"
 
 config() {  # config N MAP STEPS MAX_PATH_M > file
   local n="$1" map="$2" steps="$3" path="$4" policy

@@ -32,7 +32,6 @@ World::World(std::vector<std::shared_ptr<const MapModel>> maps, const config::Wo
   for (int b = 0; b < kNumBeams; ++b) max_ray_cells += maps_[0]->rays().offsets(b).size();
   scratch_cells_.reserve(max_ray_cells * static_cast<size_t>(num_robots_));
   stamp_.assign(max_cells, 0);
-  robot_here_.assign(max_cells, 0);
   explored_.reserve(static_cast<size_t>(std::max_element(maps_.begin(), maps_.end(), [](const auto& a, const auto& b) {
                                           return a->bitmap_words() < b->bitmap_words();
                                         })->get()->bitmap_words()));
@@ -151,7 +150,6 @@ void World::update_coverage() {
   const double radius_cells = m.exploration_radius_m() / kCellSizeM;
   const double near2 = radius_cells * radius_cells + 1e-9;
   scratch_cells_.clear();
-  for (const Cell& c : cells_) robot_here_[static_cast<size_t>(g.index(c.x, c.y))] = 1;
 
   // Phase 1: what each robot sees, and how much of it is new against the coverage before the step.
   for (int i = 0; i < num_robots_; ++i) {
@@ -242,7 +240,6 @@ void World::update_coverage() {
       }
     }
   }
-  for (const Cell& c : cells_) robot_here_[static_cast<size_t>(g.index(c.x, c.y))] = 0;
   explored_count_ += team_new;
   result_.team_new_cells = team_new;
   result_.team_exploration_rate = static_cast<double>(explored_count_) / m.num_reachable();

@@ -7,6 +7,29 @@
 namespace mapless {
 namespace {
 
+// One robot on the reference map, the budget of the reference experiment.
+config::Experiment reference_experiment() {
+  auto e = test::default_experiment(1);
+  e.clear_map();
+  e.mutable_world()->set_success_rate(0.93);
+  e.mutable_world()->set_max_path_m(60);
+  return e;
+}
+
+// The frontier explorer's episodes of seeds 0 to 9 on the reference map under `e`, by seed.
+std::vector<std::pair<std::uint64_t, EpisodeSummary>> frontier_on_reference(const config::Experiment& e) {
+  auto maps = load_map_models({test::source_path("simulator/maps/seed/reference.txt")}, 3.5, 2.0);
+  if (!maps.ok()) throw std::runtime_error(maps.status().message());
+  TeamEnv env(maps.value(), e);
+  std::vector<std::pair<std::uint64_t, EpisodeSummary>> out;
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    auto s = run_episode(env, seed, frontier_policy(e.world(), seed));
+    if (!s.ok()) throw std::runtime_error(s.status().message());
+    out.emplace_back(seed, s.value());
+  }
+  return out;
+}
+
 TEST(Frontier, GivenAKnownDeadEndWhenAFrontierLiesBehindThenTheRobotTurnsToIt) {
   // Corridor 1 cell high; radius 0.2 m: the robot at x = 1 (west end) knows x = 1, 2; the frontier is east.
   auto e = test::default_experiment(1);
@@ -26,20 +49,12 @@ TEST(Frontier, GivenAKnownDeadEndWhenAFrontierLiesBehindThenTheRobotTurnsToIt) {
 TEST(Frontier, NoisyAndDroppedBeamsDoNotClearWalls) {
   // Given a noisy laser (5 cm, 25 % of beams dropped): a grid that trusted every beam marked walls
   // free where a long or dropped beam seemed to pass them, and walked into them in every episode.
-  auto e = test::default_experiment(1);
-  e.clear_map();
-  e.mutable_world()->set_success_rate(0.93);
-  e.mutable_world()->set_max_path_m(60);
+  auto e = reference_experiment();
   e.mutable_world()->set_range_noise_std_m(0.05);
   e.mutable_world()->set_beam_dropout(0.25);
-  auto maps = load_map_models({test::source_path("simulator/maps/seed/reference.txt")}, 3.5, 2.0);
-  ASSERT_TRUE(maps.ok());
-  TeamEnv env(maps.value(), e);
-  for (std::uint64_t seed = 0; seed < 10; ++seed) {
-    auto s = run_episode(env, seed, frontier_policy(e.world(), seed));
-    ASSERT_TRUE(s.ok());
-    EXPECT_FALSE(s->collided) << "seed " << seed;
-    EXPECT_GT(s->exploration_rate, 0.8) << "seed " << seed;
+  for (const auto& [seed, s] : frontier_on_reference(e)) {
+    EXPECT_FALSE(s.collided) << "seed " << seed;
+    EXPECT_GT(s.exploration_rate, 0.8) << "seed " << seed;
   }
 }
 
@@ -63,19 +78,10 @@ TEST(Frontier, MapsWhereTheGivenPoseSaysNotWhereTheRobotIs) {
 }
 
 TEST(Frontier, ExploresTheReferenceMapWithoutCollisions) {
-  auto e = test::default_experiment(1);
-  e.clear_map();
-  e.mutable_world()->set_success_rate(0.93);
-  e.mutable_world()->set_max_path_m(60);
-  auto maps = load_map_models({test::source_path("simulator/maps/seed/reference.txt")}, 3.5, 2.0);
-  ASSERT_TRUE(maps.ok());
-  TeamEnv env(maps.value(), e);
-  for (std::uint64_t seed = 0; seed < 10; ++seed) {
-    auto s = run_episode(env, seed, frontier_policy(e.world(), seed));
-    ASSERT_TRUE(s.ok());
-    EXPECT_FALSE(s->collided);
-    EXPECT_TRUE(s->success) << "seed " << seed << " rate " << s->exploration_rate;
-    EXPECT_LT(s->path_length_m[0], 40.0);
+  for (const auto& [seed, s] : frontier_on_reference(reference_experiment())) {
+    EXPECT_FALSE(s.collided);
+    EXPECT_TRUE(s.success) << "seed " << seed << " rate " << s.exploration_rate;
+    EXPECT_LT(s.path_length_m[0], 40.0);
   }
 }
 

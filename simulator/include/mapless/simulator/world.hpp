@@ -112,7 +112,6 @@ class World {
   // Scratch for coverage near other robots (their cells stop rays): cells seen, and a stamp
   // per grid cell so each is counted once per robot.
   std::vector<int> scratch_cells_;
-  std::vector<std::uint8_t> robot_here_;  // per grid cell: 1 where a robot stands
   std::vector<std::uint32_t> stamp_;
   std::uint32_t epoch_ = 0;
   std::vector<std::size_t> seen_begin_, seen_end_;  // per robot range in scratch_cells_, or empty
