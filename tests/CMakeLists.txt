@@ -26,7 +26,7 @@ if(NOT MAPLESS_SANITIZE)
   target_link_libraries(mapless_alloc_counter PRIVATE dl)
   target_compile_definitions(mapless_alloc_tests PRIVATE MAPLESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(mapless_alloc_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS unit)
-  # The whole agent process with its decision thread counted (tests/alloc/agent_alloc_test.sh).
+  # The whole agent process with all its threads counted (tests/alloc/agent_alloc_test.sh).
   add_executable(mapless_agent_counted alloc/counted_agent_main.cpp)
   target_link_libraries(mapless_agent_counted PRIVATE mapless_alloc_counter mapless_dds_agent mapless_warnings)
   if(NOT MAPLESS_AGENT_ONLY)

@@ -2,10 +2,13 @@
 
 #include <array>
 #include <chrono>
+#include <condition_variable>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <deque>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <thread>
 
@@ -154,6 +157,22 @@ struct AgentApp::Impl {
   ExperimentFile experiment;
   AgentOptions options;
   std::optional<TransportLoss> transport_loss;
+  // Samples are handled where they arrive, on Fast DDS's receive threads (one thread hand-off per
+  // hop instead of two), under `mutex`; the run() thread only keeps the deadlines. Declared ahead
+  // of the participant: its readers may call the listener until they are deleted.
+  enum class Source { kScan, kPose, kTrajectory, kSummary, kFeedback, kPolicy };
+  struct Listener : fdds::DataReaderListener {
+    Listener(Impl* i, Source s, int f) : impl(i), source(s), from(f) {}
+    Impl* impl;
+    Source source;
+    int from;  // the sender, for trajectories
+    void on_data_available(fdds::DataReader* reader) override { impl->on_data(source, from, reader); }
+  };
+  std::mutex mutex;
+  std::condition_variable woken;  // run() waits on it: finished, or a deadline moved
+  bool running = false;  // decisions are taken (set by run() once the action writer is matched)
+  bool closing = false;  // samples are left alone (run() returned, or the app is being deleted)
+  std::deque<Listener> listeners;  // addresses stay put as listeners are added
   Participant participant;
   fdds::DataReader* scan_reader;
   fdds::DataReader* pose_reader;
@@ -247,21 +266,26 @@ struct AgentApp::Impl {
     limits.envs = options.envs;
     limits.trajectory_values = 2 * e.config.exploration().trajectory_points();
     limits.max_tick = static_cast<std::uint64_t>(e.config.world().max_episode_steps());
+    if (options.train) {
+      rollout_steps = e.config.ppo().rollout_steps();
+      for (auto& env : envs) env.wait_version = 0;  // the trainer's initial weights
+    }
+    // Everything a listener touches is set from here on: the readers deliver from their creation.
 
     scan_reader = participant.reader(participant.topic<gen::LaserScanPubSubType>(topic_name(TopicKind::kScan)),
-                                     reader_qos(TopicKind::kScan));
+                                     reader_qos(TopicKind::kScan), listen(Source::kScan));
     pose_reader = participant.reader(participant.topic<gen::PosePubSubType>(topic_name(TopicKind::kPose)),
-                                     reader_qos(TopicKind::kPose));
+                                     reader_qos(TopicKind::kPose), listen(Source::kPose));
     trajectory_readers.assign(static_cast<size_t>(robots), nullptr);
     for (int j = 0; j < robots; ++j) {
       if (j == k) continue;
       trajectory_readers[static_cast<size_t>(j)] =
           participant.reader(participant.topic<gen::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory, j)),
-                             reader_qos(TopicKind::kTrajectory));
+                             reader_qos(TopicKind::kTrajectory), listen(Source::kTrajectory, j));
     }
     summary_reader =
         participant.reader(participant.topic<gen::EpisodeSummaryPubSubType>(topic_name(TopicKind::kSummary)),
-                           reader_qos(TopicKind::kSummary));
+                           reader_qos(TopicKind::kSummary), listen(Source::kSummary));
     trajectory_writer =
         participant.writer(participant.topic<gen::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory, k)),
                            writer_qos(TopicKind::kTrajectory));
@@ -269,16 +293,46 @@ struct AgentApp::Impl {
     if (options.train) {
       feedback_reader =
           participant.reader(participant.topic<gen::StepFeedbackPubSubType>(topic_name(TopicKind::kFeedback)),
-                             reader_qos(TopicKind::kFeedback));
+                             reader_qos(TopicKind::kFeedback), listen(Source::kFeedback));
       policy_reader = participant.reader(participant.topic<gen::PolicyUpdatePubSubType>(topic_name(TopicKind::kPolicy)),
-                                         reader_qos(TopicKind::kPolicy));
+                                         reader_qos(TopicKind::kPolicy), listen(Source::kPolicy));
       rollout_writer = participant.writer(participant.topic<gen::RolloutPubSubType>(topic_name(TopicKind::kRollout, k)),
                                           writer_qos(TopicKind::kRollout));
-      rollout_steps = e.config.ppo().rollout_steps();
-      for (auto& env : envs) env.wait_version = 0;  // the trainer's initial weights
     }
     // The action writer comes last, in run(): the simulator starts ticking once every agent's
     // action writer is matched, and by then every agent must hear every other (see run()).
+  }
+
+  ~Impl() {
+    std::lock_guard<std::mutex> lock(mutex);
+    closing = true;  // the members below the participant go first; its readers must leave them be
+  }
+
+  // A new listener for a reader of `source` (from robot `from`), owned here.
+  Listener* listen(Source source, int from = -1) { return &listeners.emplace_back(this, source, from); }
+
+  // A reader's samples, on its receive thread: taken, and the ticks they complete served at once.
+  void on_data(Source source, int from, fdds::DataReader* reader) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (closing) return;
+    take_from(source, from, reader);
+    stats.rejected_samples = rejects.total();
+    if (running) advance();
+    if (finished) woken.notify_all();
+  }
+
+  // Begins and finishes every tick the samples in allow; true when any moved.
+  bool advance() {
+    bool any = false;
+    for (bool progressed = true; progressed;) {
+      progressed = false;
+      for (int e = 0; e < static_cast<int>(envs.size()); ++e) {
+        progressed = begin_tick(envs[static_cast<size_t>(e)]) || progressed;
+        progressed = finish_tick(envs[static_cast<size_t>(e)], e) || progressed;
+      }
+      any = any || progressed;
+    }
+    return any;
   }
 
   // Waits until this agent's trajectory reader and writer are matched with every other agent.
@@ -322,10 +376,24 @@ struct AgentApp::Impl {
   gen::StepFeedback rx_feedback;
   gen::PolicyUpdate rx_policy;
 
-  void drain() {
+  // Takes every sample waiting in `reader` (of kind `source`; of robot `from`'s trajectories).
+  // Called by that reader's listener only: taking from another reader while holding `mutex` could
+  // deadlock with that reader's receive thread, which holds the reader's lock while it calls us.
+  void take_from(Source source, int from, fdds::DataReader* reader) {
+    switch (source) {
+      case Source::kScan: return take_scans(reader);
+      case Source::kPose: return take_poses(reader);
+      case Source::kTrajectory: return take_trajectories(from, reader);
+      case Source::kSummary: return take_summaries(reader);
+      case Source::kFeedback: return take_feedback_samples(reader);
+      case Source::kPolicy: return take_policies(reader);
+    }
+  }
+
+  void take_scans(fdds::DataReader* reader) {
     fdds::SampleInfo info;
     gen::LaserScan& scan = rx_scan;
-    while (scan_reader->take_next_sample(&scan, &info) == kOk) {
+    while (reader->take_next_sample(&scan, &info) == kOk) {
       if (!info.valid_data) continue;
       if (!rejects.ok(SampleTopic::kScan, check(scan, limits))) continue;
       if (!mine(scan.env_id(), scan.robot_id())) continue;
@@ -346,8 +414,12 @@ struct AgentApp::Impl {
       env.scans.put(scan);
       env.last_input_ns = std::max(env.last_input_ns, info.reception_timestamp.to_ns());
     }
+  }
+
+  void take_poses(fdds::DataReader* reader) {
+    fdds::SampleInfo info;
     gen::Pose& pose = rx_pose;
-    while (pose_reader->take_next_sample(&pose, &info) == kOk) {
+    while (reader->take_next_sample(&pose, &info) == kOk) {
       if (!info.valid_data) continue;
       if (!rejects.ok(SampleTopic::kPose, check(pose, limits))) continue;
       if (!mine(pose.env_id(), pose.robot_id())) continue;
@@ -361,10 +433,12 @@ struct AgentApp::Impl {
       env.poses.put(pose);
       env.last_input_ns = std::max(env.last_input_ns, info.reception_timestamp.to_ns());
     }
+  }
+
+  void take_trajectories(int j, fdds::DataReader* reader) {
+    fdds::SampleInfo info;
     gen::Trajectory& t = rx_trajectory;
-    for (int j = 0; j < robots; ++j) {
-      auto* reader = trajectory_readers[static_cast<size_t>(j)];
-      if (reader == nullptr) continue;
+    {
       while (reader->take_next_sample(&t, &info) == kOk) {
         if (!info.valid_data) continue;
         if (!rejects.ok(SampleTopic::kTrajectory, check(t, limits))) continue;
@@ -392,13 +466,20 @@ struct AgentApp::Impl {
         env.inbox[t.robot_id()].put(t);
       }
     }
+  }
+
+  void take_summaries(fdds::DataReader* reader) {
+    fdds::SampleInfo info;
     gen::EpisodeSummary& summary = rx_summary;
-    while (summary_reader->take_next_sample(&summary, &info) == kOk) {
+    while (reader->take_next_sample(&summary, &info) == kOk) {
       if (info.valid_data && summary.last()) finished = true;
     }
-    if (!options.train) return;
+  }
+
+  void take_feedback_samples(fdds::DataReader* reader) {
+    fdds::SampleInfo info;
     gen::StepFeedback& fb = rx_feedback;
-    while (feedback_reader->take_next_sample(&fb, &info) == kOk) {
+    while (reader->take_next_sample(&fb, &info) == kOk) {
       if (!info.valid_data) continue;
       if (!rejects.ok(SampleTopic::kFeedback, check(fb, limits))) continue;
       if (!mine(fb.env_id(), fb.robot_id())) continue;
@@ -409,8 +490,12 @@ struct AgentApp::Impl {
       env.fb_buffered = true;
       take_feedback(env);
     }
+  }
+
+  void take_policies(fdds::DataReader* reader) {
+    fdds::SampleInfo info;
     gen::PolicyUpdate& update = rx_policy;
-    while (policy_reader->take_next_sample(&update, &info) == kOk) {
+    while (reader->take_next_sample(&update, &info) == kOk) {
       if (!info.valid_data) continue;
       if (!rejects.ok(SampleTopic::kPolicy, check(update, limits, {}))) continue;
       if (update.robot_id() != options.robot_id) continue;
@@ -434,20 +519,6 @@ struct AgentApp::Impl {
       policy_session_known = true;
       if (new_session) resync_with_trainer();
     }
-  }
-
-  // The first other robot whose trajectory an open tick waits for, or -1.
-  int first_missing_sender() const {
-    for (const auto& env : envs) {
-      if (!env.awaiting || env.state_ready) continue;
-      const auto key = std::make_pair(env.episode, env.tick);
-      for (int j = 0; j < robots; ++j) {
-        const auto u = static_cast<size_t>(j);
-        if (j == options.robot_id || !env.will_arrive[u] || env.silent[u]) continue;
-        if (env.inbox[u].at(key) == nullptr) return j;
-      }
-    }
-    return -1;
   }
 
   // Completes the env's last transition with the feedback kept for it, if it is there.
@@ -780,52 +851,24 @@ Status AgentApp::run(const std::atomic<bool>& stop) {
     if (m.current_count >= 1) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  while (!stop.load() && !a.finished) {
-    a.drain();
-    a.stats.rejected_samples = a.rejects.total();
-    bool progressed = false;
-    bool awaiting = false;
-    for (int e = 0; e < static_cast<int>(a.envs.size()); ++e) {
-      progressed = a.begin_tick(a.envs[static_cast<size_t>(e)]) || progressed;
-      progressed = a.finish_tick(a.envs[static_cast<size_t>(e)], e) || progressed;
-      awaiting = awaiting || a.envs[static_cast<size_t>(e)].awaiting;
-    }
-    if (progressed) continue;
-    a.resend_if_unanswered();
-    a.report_if_stuck();
-    // Nothing to do until a sample comes: the trajectories while a tick is open, else a scan.
-    // Wait on the reader whose sample is behind: the pose when the scan is newer, else the scan.
-    bool pose_pending = false;
-    for (const auto& env : a.envs) {
-      if (env.awaiting) continue;
-      for (size_t i = 0; i < env.scans.kSlots; ++i) {
-        if (!env.scans.used[i]) continue;
-        const TickKey k = env.scans.key(env.scans.samples[i]);
-        const bool new_tick = !env.served_any || k > TickKey{env.served_episode, env.served_tick};
-        pose_pending = pose_pending || (new_tick && env.poses.at(k) == nullptr);
+  {
+    // From here the listeners decide; this thread keeps the deadlines of the exchange (a robot's
+    // trajectory that never comes) and the training round's resends, and notices a stop.
+    std::unique_lock<std::mutex> lock(a.mutex);
+    a.running = true;
+    a.advance();  // what came in before
+    while (!stop.load() && !a.finished) {
+      auto wake = Clock::now() + std::chrono::milliseconds(20);
+      for (const auto& env : a.envs) {
+        if (env.awaiting && !env.state_ready) wake = std::min(wake, env.exchange_deadline);
       }
+      a.woken.wait_until(lock, wake);
+      a.advance();
+      a.resend_if_unanswered();
+      a.report_if_stuck();
     }
-    // In training, a tick may wait for its last transition's feedback or for the new policy.
-    bool feedback_pending = false, policy_pending = false;
-    for (const auto& env : a.envs) {
-      feedback_pending = feedback_pending || (env.awaiting && env.awaiting_feedback);
-      policy_pending = policy_pending || (env.awaiting && env.state_ready);
-    }
-    fdds::DataReader* reader = a.scan_reader;
-    if (a.options.train && policy_pending) {
-      reader = a.policy_reader;
-    } else if (a.options.train && feedback_pending) {
-      reader = a.feedback_reader;
-    } else if (awaiting) {
-      // The reader of the first robot whose trajectory an open tick still waits for (waiting on
-      // another robot's reader would sleep through this one's sample).
-      const int j = a.first_missing_sender();
-      if (j >= 0) reader = a.trajectory_readers[static_cast<size_t>(j)];
-    } else if (pose_pending) {
-      reader = a.pose_reader;
-    }
-    const eprosima::fastrtps::Duration_t wait(0, 20'000'000);
-    reader->wait_for_unread_message(wait);
+    a.running = false;
+    a.closing = true;  // the counts below stay as they are
   }
   if (a.options.progress) {
     // Loss per incoming link: over DDS from the sender's sequence numbers, and after the

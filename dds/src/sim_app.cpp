@@ -3,10 +3,13 @@
 #include <google/protobuf/text_format.h>
 
 #include <chrono>
+#include <condition_variable>
+#include <deque>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <thread>
 
 #include "mapless/dds/qos.hpp"
@@ -35,6 +38,20 @@ struct SimApp::Impl {
 
   ExperimentFile experiment;
   SimOptions options;
+  // Actions are taken where they arrive, on Fast DDS's receive threads, and the tick whose last
+  // action that was is stepped there at once (one thread hand-off less per tick); the run() thread
+  // keeps the deadlines. All of it under `mutex`. Declared ahead of the participant, whose readers
+  // may call the listeners until they are deleted.
+  struct Listener : fdds::DataReaderListener {
+    Listener(Impl* i, int r) : impl(i), robot(r) {}
+    Impl* impl;
+    int robot;
+    void on_data_available(fdds::DataReader* reader) override { impl->on_actions(robot, reader); }
+  };
+  std::mutex mutex;
+  std::condition_variable woken;  // run() waits on it: the run ended, or failed
+  bool closing = false;           // actions are left alone (run() returned, or the app is being deleted)
+  std::deque<Listener> listeners;
   Participant participant;
   fdds::DataWriter* scan_writer;
   fdds::DataWriter* pose_writer;
@@ -72,11 +89,14 @@ struct SimApp::Impl {
         participant.writer(participant.topic<gen::EpisodeSummaryPubSubType>(topic_name(TopicKind::kSummary)),
                            writer_qos(TopicKind::kSummary));
     for (int r = 0; r < robots; ++r) {
+      // Created before the worlds exist: no actions are taken until ticking starts (see on_actions).
       action_readers.push_back(participant.reader(
-          participant.topic<gen::ActionPubSubType>(topic_name(TopicKind::kAction, r)), reader_qos(TopicKind::kAction)));
+          participant.topic<gen::ActionPubSubType>(topic_name(TopicKind::kAction, r)), reader_qos(TopicKind::kAction),
+          &listeners.emplace_back(this, r)));
     }
     if (options.envs < 1 || options.envs > 1024)
       throw BuildError("--envs " + std::to_string(options.envs) + " is outside [1, 1024]");
+    std::lock_guard<std::mutex> lock(mutex);
     for (int i = 0; i < options.envs; ++i) {
       envs.push_back(Env{World(maps, e.config.world(), e.config.reward())});
       envs.back().actions.assign(static_cast<size_t>(robots), mapless::Action::kStay);
@@ -152,14 +172,19 @@ struct SimApp::Impl {
     return -1;
   }
 
-  // Takes every action sample waiting; returns how many were for the current ticks.
-  int take_actions() {
+  // Takes every action sample waiting in robot `from`'s reader; returns how many were for the
+  // current ticks. Only from that reader's listener: taking from another reader while holding
+  // `mutex` could deadlock with its receive thread, which holds the reader's lock while calling us.
+  int take_actions(int from, fdds::DataReader* reader) {
     int taken = 0;
     fdds::SampleInfo info;
-    for (int from = 0; from < robots; ++from) {
-      while (action_readers[static_cast<size_t>(from)]->take_next_sample(&action_msg, &info) ==
-             eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    {
+      while (reader->take_next_sample(&action_msg, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;
+        if (!tick_open) {
+          ++late_actions;  // between ticks, or before the first: no tick can take it
+          continue;
+        }
         if (!rejects.ok(SampleTopic::kAction, check(action_msg, limits))) continue;
         if (action_msg.robot_id() != from) {
           rejects.ok(
@@ -187,6 +212,172 @@ struct SimApp::Impl {
     }
     return taken;
   }
+
+  // The run's state, kept by open_tick() and close_tick() under `mutex`.
+  bool tick_open = false;  // observations published, actions awaited
+  bool done = false;       // the episode or tick count is reached (or stepping failed)
+  Status failure = Status::ok();
+  Clock::time_point tick_t0, deadline, grace, t0, last_print;
+  std::uint64_t ticks = 0;
+  std::vector<SimEpisode> finished;
+  std::vector<float> tick_us;
+  // The summary of the run's last episode was written: run() waits for the agents to have it.
+  bool last_summary_written = false;
+
+  ~Impl() {
+    std::lock_guard<std::mutex> lock(mutex);
+    closing = true;  // the members below the participant go first; its readers must leave them be
+  }
+
+  // Robot `robot`'s actions, on its reader's receive thread; the tick steps as soon as it has all.
+  void on_actions(int robot, fdds::DataReader* reader) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (closing) return;
+    take_actions(robot, reader);
+    if (tick_open && missing().first + missing().second == 0) advance_tick();
+  }
+
+  // How many live and how many dead robots' actions the open tick still lacks.
+  std::pair<int, int> missing() const {
+    int live = 0, dead = 0;
+    for (size_t e = 0; e < envs.size(); ++e) {
+      for (int r = 0; r < robots; ++r) {
+        if (envs[e].got[static_cast<size_t>(r)]) continue;
+        (misses_in_a_row[e][static_cast<size_t>(r)] < options.dead_after_misses ? live : dead) += 1;
+      }
+    }
+    return {live, dead};
+  }
+
+  // Closes the open tick and opens the next, unless the run is done; a failure ends the run.
+  void advance_tick() {
+    if (auto st = close_tick(); !st.is_ok()) {
+      failure = st;
+      done = true;
+    }
+    if (!done && options.ticks > 0 && static_cast<std::int64_t>(ticks) >= options.ticks) done = true;
+    if (!done) {
+      if (auto st = open_tick(); !st.is_ok()) {
+        failure = st;
+        done = true;
+      }
+    }
+    if (done) woken.notify_all();
+  }
+
+  // Publishes every env's observations and starts waiting for the actions.
+  Status open_tick() {
+    tick_t0 = Clock::now();
+    for (int e = 0; e < static_cast<int>(envs.size()); ++e) {
+      if (!publish_observations(e)) return Status::internal("mapless-sim: DDS write failed");
+    }
+    for (auto& env : envs) {
+      std::fill(env.got.begin(), env.got.end(), false);
+      std::fill(env.actions.begin(), env.actions.end(), mapless::Action::kStay);
+    }
+    // Live robots are waited for up to the deadline; robots that stopped answering only for a
+    // short grace, so that a restarted agent can catch up with the clock again.
+    const auto start = Clock::now();
+    deadline = start + std::chrono::milliseconds(options.deadline_ms);
+    grace = start + std::chrono::milliseconds(std::min(options.deadline_ms, options.dead_grace_ms));
+    tick_open = true;
+    // run() sleeps until the last deadline it saw (at most 100 ms): a shorter wait of this tick
+    // must wake it. Not in the common case: each wake-up costs a thread hand-off.
+    bool short_wait = options.deadline_ms < 100;
+    for (const auto& row : misses_in_a_row) {
+      for (int m : row) short_wait = short_wait || m >= options.dead_after_misses;
+    }
+    if (short_wait) woken.notify_all();
+    return Status::ok();
+  }
+
+  // Steps every world with the actions in (a robot without one stays, counted as a miss), then
+  // publishes the feedback, and for each finished episode its summary and the next one's start.
+  Status close_tick() {
+    tick_open = false;
+    for (size_t e = 0; e < envs.size(); ++e) {
+      auto& env = envs[e];
+      for (int r = 0; r < robots; ++r) {
+        if (!env.got[static_cast<size_t>(r)]) {
+          ++missed[e][static_cast<size_t>(r)];
+          ++misses_in_a_row[e][static_cast<size_t>(r)];
+        }
+      }
+      if (auto st = env.world.step(env.actions); !st.is_ok()) return st.with_context("mapless-sim");
+      record_step(env.record, env.world.last(), env.actions);
+    }
+    ++ticks;
+    tick_us.push_back(static_cast<float>(std::chrono::duration<double, std::micro>(Clock::now() - tick_t0).count()));
+    // Feedback of this step (and, below, the next episode's first observations).
+    for (int e = 0; e < static_cast<int>(envs.size()); ++e) {
+      auto& env = envs[static_cast<size_t>(e)];
+      if (!env.world.last().done) continue;
+      if (!publish_observations(e)) return Status::internal("mapless-sim: DDS write failed");  // final feedback
+      if (auto st = finish_episode(e); !st.is_ok()) return st;
+      if (done) return Status::ok();
+      start_episode(env);
+    }
+    const auto now = Clock::now();
+    if (options.progress && std::chrono::duration<double>(now - last_print).count() > 10.0) {
+      last_print = now;
+      std::fprintf(stderr, "mapless-sim: %llu ticks, %.0f ticks/s, %zu episodes\n", static_cast<unsigned long long>(ticks),
+                   static_cast<double>(ticks) / std::chrono::duration<double>(now - t0).count(), finished.size());
+    }
+    return Status::ok();
+  }
+
+  // Records env e's finished episode and publishes its summary; the last one ends the run.
+  Status finish_episode(int e) {
+    auto& env = envs[static_cast<size_t>(e)];
+    const StepResult& res = env.world.last();
+    SimEpisode ep;
+    ep.env = e;
+    ep.episode = env.episode;
+    ep.seed = env.seed;
+    ep.steps = res.step;
+    ep.exploration_rate = res.team_exploration_rate;
+    ep.success = res.success;
+    for (const auto& rs : res.robots) {
+      ep.path_length_m.push_back(rs.path_length_m);
+      ep.collided = ep.collided || rs.collided;
+    }
+    ep.missed_deadlines = missed[static_cast<size_t>(e)];
+    std::fill(missed[static_cast<size_t>(e)].begin(), missed[static_cast<size_t>(e)].end(), 0);
+    record_finish(env.record, res);
+    if (!options.records_dir.empty()) {
+      const auto path = std::filesystem::path(options.records_dir) / ("episode_" + std::to_string(ep.episode) + ".pbtxt");
+      if (auto w = write_record(env.record, path.string()); !w.is_ok()) return w.with_context("mapless-sim");
+    }
+    finished.push_back(ep);
+    const bool last = options.episodes > 0 && static_cast<std::int64_t>(finished.size()) >= options.episodes;
+    gen::EpisodeSummary summary;
+    summary.env_id(static_cast<std::uint16_t>(e));
+    summary.episode(ep.episode);
+    summary.last(last);
+    summary.steps(static_cast<std::uint64_t>(ep.steps));
+    summary.exploration_rate(static_cast<float>(ep.exploration_rate));
+    summary.success(ep.success);
+    summary.collided(ep.collided);
+    for (double p : ep.path_length_m) summary.path_length_m().push_back(static_cast<float>(p));
+    for (auto m : ep.missed_deadlines) summary.missed_deadlines().push_back(m);
+    if (!summary_writer->write(&summary)) return Status::internal("mapless-sim: DDS write failed");
+    if (options.progress) {
+      double path = 0;
+      for (double p : ep.path_length_m) path += p / static_cast<double>(ep.path_length_m.size());
+      std::uint32_t missed_total = 0;
+      for (auto m : ep.missed_deadlines) missed_total += m;
+      std::fprintf(stderr,
+                   "mapless-sim: episode %u (env %d): exploration rate %.3f, path per robot %.2f m, %d steps%s, %u "
+                   "missed deadlines\n",
+                   ep.episode, e, ep.exploration_rate, path, ep.steps,
+                   ep.success ? ", success" : (ep.collided ? ", collision" : ""), missed_total);
+    }
+    if (last) {
+      done = true;
+      last_summary_written = true;
+    }
+    return Status::ok();
+  }
 };
 
 SimApp::SimApp(const ExperimentFile& experiment, std::vector<std::shared_ptr<const MapModel>> maps, SimOptions options)
@@ -197,6 +388,9 @@ SimApp::~SimApp() = default;
 std::uint64_t SimApp::rejected_samples() const { return impl_->rejects.total(); }
 std::uint64_t SimApp::late_actions() const { return impl_->late_actions; }
 std::string SimApp::rejected_summary() const { return impl_->rejects.summary(); }
+
+const std::vector<SimEpisode>& SimApp::finished() const { return impl_->finished; }
+const std::vector<float>& SimApp::tick_us() const { return impl_->tick_us; }
 
 Status SimApp::run(const std::atomic<bool>& stop) {
   Impl& s = *impl_;
@@ -217,131 +411,29 @@ Status SimApp::run(const std::atomic<bool>& stop) {
       break;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
+  std::unique_lock<std::mutex> lock(s.mutex);
   for (auto& env : s.envs) s.start_episode(env);
-  const auto t0 = Clock::now();
-  auto last_print = t0;
-  std::uint64_t ticks = 0;
-  while (!stop.load() && (s.options.ticks == 0 || static_cast<std::int64_t>(ticks) < s.options.ticks)) {
-    const auto tick_t0 = Clock::now();
-    for (int e = 0; e < static_cast<int>(s.envs.size()); ++e) {
-      if (!s.publish_observations(e)) return Status::internal("mapless-sim: DDS write failed");
+  s.t0 = s.last_print = Clock::now();
+  if (auto st = s.open_tick(); !st.is_ok()) return st;
+  // The listeners step the ticks whose actions are all in; this thread steps those whose deadline
+  // passed first, and notices a stop.
+  while (!stop.load() && !s.done) {
+    const auto [live, dead] = s.missing();
+    const auto until = live > 0 ? s.deadline : s.grace;
+    if (s.tick_open && (live + dead == 0 || Clock::now() >= until)) {
+      s.advance_tick();
+      continue;
     }
-    // Wait for the actions of every live robot, or the deadline.
-    int needed = 0;
-    for (size_t e = 0; e < s.envs.size(); ++e) {
-      std::fill(s.envs[e].got.begin(), s.envs[e].got.end(), false);
-      std::fill(s.envs[e].actions.begin(), s.envs[e].actions.end(), mapless::Action::kStay);
-      for (int r = 0; r < robots; ++r)
-        needed += s.misses_in_a_row[e][static_cast<size_t>(r)] < s.options.dead_after_misses;
-    }
-    // Live robots are waited for up to the deadline; robots that stopped answering only for a short
-    // grace, so that a restarted agent can catch up with the clock again.
-    const auto tick_start = Clock::now();
-    const auto deadline = tick_start + std::chrono::milliseconds(s.options.deadline_ms);
-    const auto grace = tick_start + std::chrono::milliseconds(std::min(s.options.deadline_ms, s.options.dead_grace_ms));
-    int have = 0;
-    while (!stop.load()) {
-      have += s.take_actions();
-      int live_missing = 0, dead_missing = 0;
-      for (size_t e = 0; e < s.envs.size(); ++e) {
-        for (int r = 0; r < robots; ++r) {
-          if (s.envs[e].got[static_cast<size_t>(r)]) continue;
-          if (s.misses_in_a_row[e][static_cast<size_t>(r)] < s.options.dead_after_misses) {
-            ++live_missing;
-          } else {
-            ++dead_missing;
-          }
-        }
-      }
-      const auto now = Clock::now();
-      const auto until = live_missing > 0 ? deadline : grace;
-      if ((live_missing == 0 && dead_missing == 0) || now >= until) break;
-      const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(until - now).count();
-      const auto wait_ns = std::min<long long>(left, 100'000'000LL);
-      // Wait on the reader of a robot still missing (the loop above takes from all readers).
-      fdds::DataReader* reader = s.action_readers[static_cast<size_t>(std::max(0, s.first_missing_robot()))];
-      reader->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, static_cast<std::uint32_t>(wait_ns)));
-    }
-    (void)needed;
-    (void)have;
-    for (size_t e = 0; e < s.envs.size(); ++e) {
-      auto& env = s.envs[e];
-      for (int r = 0; r < robots; ++r) {
-        if (!env.got[static_cast<size_t>(r)]) {
-          ++s.missed[e][static_cast<size_t>(r)];
-          ++s.misses_in_a_row[e][static_cast<size_t>(r)];
-        }
-      }
-      if (auto st = env.world.step(env.actions); !st.is_ok()) return st.with_context("mapless-sim");
-      record_step(env.record, env.world.last(), env.actions);
-    }
-    ++ticks;
-    tick_us_.push_back(static_cast<float>(std::chrono::duration<double, std::micro>(Clock::now() - tick_t0).count()));
-    // Feedback of this step (and, below, the next episode's first observations).
-    for (int e = 0; e < static_cast<int>(s.envs.size()); ++e) {
-      auto& env = s.envs[static_cast<size_t>(e)];
-      if (!env.world.last().done) continue;
-      if (!s.publish_observations(e)) return Status::internal("mapless-sim: DDS write failed");  // final feedback
-      const StepResult& res = env.world.last();
-      SimEpisode ep;
-      ep.env = e;
-      ep.episode = env.episode;
-      ep.seed = env.seed;
-      ep.steps = res.step;
-      ep.exploration_rate = res.team_exploration_rate;
-      ep.success = res.success;
-      for (const auto& rs : res.robots) {
-        ep.path_length_m.push_back(rs.path_length_m);
-        ep.collided = ep.collided || rs.collided;
-      }
-      ep.missed_deadlines = s.missed[static_cast<size_t>(e)];
-      std::fill(s.missed[static_cast<size_t>(e)].begin(), s.missed[static_cast<size_t>(e)].end(), 0);
-      record_finish(env.record, res);
-      if (!s.options.records_dir.empty()) {
-        const auto path =
-            std::filesystem::path(s.options.records_dir) / ("episode_" + std::to_string(ep.episode) + ".pbtxt");
-        if (auto w = write_record(env.record, path.string()); !w.is_ok()) return w.with_context("mapless-sim");
-      }
-      finished_.push_back(ep);
-      const bool last = s.options.episodes > 0 && static_cast<std::int64_t>(finished_.size()) >= s.options.episodes;
-      gen::EpisodeSummary summary;
-      summary.env_id(static_cast<std::uint16_t>(e));
-      summary.episode(ep.episode);
-      summary.last(last);
-      summary.steps(static_cast<std::uint64_t>(ep.steps));
-      summary.exploration_rate(static_cast<float>(ep.exploration_rate));
-      summary.success(ep.success);
-      summary.collided(ep.collided);
-      for (double p : ep.path_length_m) summary.path_length_m().push_back(static_cast<float>(p));
-      for (auto m : ep.missed_deadlines) summary.missed_deadlines().push_back(m);
-      if (!s.summary_writer->write(&summary)) return Status::internal("mapless-sim: DDS write failed");
-      if (s.options.progress) {
-        double path = 0;
-        for (double p : ep.path_length_m) path += p / static_cast<double>(ep.path_length_m.size());
-        std::uint32_t missed_total = 0;
-        for (auto m : ep.missed_deadlines) missed_total += m;
-        std::fprintf(stderr,
-                     "mapless-sim: episode %u (env %d): exploration rate %.3f, path per robot %.2f m, %d steps%s, %u "
-                     "missed deadlines\n",
-                     ep.episode, e, ep.exploration_rate, path, ep.steps,
-                     ep.success ? ", success" : (ep.collided ? ", collision" : ""), missed_total);
-      }
-      if (last) {
-        // The last summary is what lets the agents stop: it must reach them before this writer goes.
-        if (s.summary_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0)) !=
-            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-          std::fprintf(stderr, "mapless-sim: not every agent acknowledged the last episode summary within 2 s\n");
-        }
-        return Status::ok();
-      }
-      s.start_episode(env);
-    }
-    const auto now = Clock::now();
-    if (s.options.progress && std::chrono::duration<double>(now - last_print).count() > 10.0) {
-      last_print = now;
-      std::fprintf(stderr, "mapless-sim: %llu ticks, %.0f ticks/s, %zu episodes\n",
-                   static_cast<unsigned long long>(ticks),
-                   static_cast<double>(ticks) / std::chrono::duration<double>(now - t0).count(), finished_.size());
+    s.woken.wait_until(lock, std::min(until, Clock::now() + std::chrono::milliseconds(100)));
+  }
+  s.closing = true;  // what the run counted stays as it is
+  if (!s.failure.is_ok()) return s.failure;
+  if (s.last_summary_written) {
+    lock.unlock();
+    // The last summary is what lets the agents stop: it must reach them before this writer goes.
+    if (s.summary_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0)) !=
+        eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      std::fprintf(stderr, "mapless-sim: not every agent acknowledged the last episode summary within 2 s\n");
     }
   }
   return Status::ok();

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The agent process's decision loop allocates nothing of its own after start-up: a counted agent
 # (malloc interposed, tests/support/counting_allocator.cpp) serves the 1-robot reference run and
-# robot 1 of a 2-robot run with 25 % loss; after its first 200 decisions, no allocation on the
-# decision thread comes from mapless code (nor from a library other than Fast DDS). What Fast DDS's
-# own DataWriter::write allocates is printed (it is the middleware's, not ours to remove).
+# robot 1 of a 2-robot run with 25 % loss; after its first 200 decisions, no allocation in any of
+# its threads (decisions are taken on Fast DDS's receive threads) comes from mapless code (nor from
+# a library other than Fast DDS). What Fast DDS allocates receiving and writing is printed (it is
+# the middleware's, not ours to remove).
 set -euo pipefail
 bin="$1"
 src="$2"
@@ -14,13 +15,13 @@ cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; [ -n 
 trap cleanup EXIT
 check() {  # check LOG LABEL
   local line
-  line=$(grep "^decision thread:" "$1" || true)
+  line=$(grep "^agent process:" "$1" || true)
   [ -n "$line" ] || { echo "$2: no count from the counted agent:"; cat "$1"; exit 1; }
   echo "$2: $line"
   echo "$line" | grep -q " 0 own allocations," || { echo "$2: mapless code allocated in the decision loop"; exit 1; }
   echo "$line" | grep -q ", 0 in other libraries" || { echo "$2: another library allocated in the decision loop"; exit 1; }
   local n
-  n=$(echo "$line" | sed -n 's/^decision thread: \([0-9]*\) decisions.*/\1/p')
+  n=$(echo "$line" | sed -n 's/^agent process: \([0-9]*\) decisions.*/\1/p')
   [ "$n" -ge 500 ] || { echo "$2: only $n decisions counted"; exit 1; }
 }
 # 1 robot.

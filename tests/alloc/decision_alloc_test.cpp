@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "counting_allocator.hpp"
@@ -115,6 +116,21 @@ TEST(DecisionLoop, CounterSeesAndAttributesAllocations) {
   EXPECT_EQ(own.middleware + own.other, 0u);
   EXPECT_GE(n.other, 1u);  // the name's string, allocated inside libprotobuf
   EXPECT_EQ(v[0] + static_cast<int>(m(0, 0)) + (s[0] == 'x') + static_cast<int>(e.name().size() > 20), 4);
+}
+
+TEST(DecisionLoop, CounterEverywhereSeesOtherThreads) {
+  // Counting in every thread: an allocation on a thread started later is counted (the agent decides
+  // on Fast DDS's receive threads), and nothing after the stop is.
+  test::start_counting_allocations_everywhere();
+  std::vector<int> seen;
+  std::thread t([&seen] { seen.assign(64, 7); });
+  t.join();
+  const auto during = test::stop_counting_allocations_everywhere();
+  std::vector<int> after(64, 1);
+  const auto n = test::counted_allocations_everywhere();
+  EXPECT_GE(during.own, 1u);  // the vector's buffer (std::thread's own state is libstdc++'s or ours)
+  EXPECT_EQ(n.own, during.own);
+  EXPECT_EQ(seen[0] + after[0], 8);
 }
 
 }  // namespace

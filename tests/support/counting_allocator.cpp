@@ -4,6 +4,7 @@
 #include <execinfo.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstddef>
 #include <cstdlib>
@@ -26,8 +27,11 @@ namespace {
 thread_local bool counting = false;
 thread_local bool inside = false;  // attributing: backtrace and dladdr may allocate themselves
 thread_local AllocationCounts counts;
+// Counting in every thread of the process, into shared counters.
+std::atomic<bool> counting_everywhere{false};
+std::atomic<std::uint64_t> everywhere_own{0}, everywhere_middleware{0}, everywhere_other{0};
 const void* own_base = nullptr;    // load address of this executable
-int trace_left = 0;                // MAPLESS_ALLOC_TRACE=N: stacks of the first N counted allocations
+std::atomic<int> trace_left{0};    // MAPLESS_ALLOC_TRACE=N: stacks of the first N counted allocations
 
 bool is_allocator(const char* name) {
   for (const char* a : {"malloc", "calloc", "realloc", "memalign", "aligned_alloc", "posix_memalign"}) {
@@ -50,17 +54,17 @@ void attribute() {
   while (i < n && !(dladdr(frames[i], &info) && info.dli_sname && is_allocator(info.dli_sname))) ++i;
   ++i;
   while (i < n && dladdr(frames[i], &info) && info.dli_fname && is_runtime(info.dli_fname)) ++i;
+  const bool here = counting;  // this thread's own count, else the process-wide one
   if (i >= n || !dladdr(frames[i], &info) || !info.dli_fname) {
-    ++counts.other;
+    here ? ++counts.other : ++everywhere_other;
   } else if (info.dli_fbase == own_base) {
-    ++counts.own;
+    here ? ++counts.own : ++everywhere_own;
   } else if (is_middleware(info.dli_fname)) {
-    ++counts.middleware;
+    here ? ++counts.middleware : ++everywhere_middleware;
   } else {
-    ++counts.other;
+    here ? ++counts.other : ++everywhere_other;
   }
-  if (trace_left > 0) {
-    --trace_left;
+  if (trace_left.fetch_sub(1) > 0) {
     static const char kSep[] = "--- counted allocation\n";
     (void)!write(2, kSep, sizeof kSep - 1);
     backtrace_symbols_fd(frames, n, 2);
@@ -68,7 +72,7 @@ void attribute() {
 }
 
 void count_one() {
-  if (!counting || inside) return;
+  if ((!counting && !counting_everywhere.load(std::memory_order_relaxed)) || inside) return;
   inside = true;
   attribute();
   inside = false;
@@ -76,14 +80,36 @@ void count_one() {
 
 }  // namespace
 
-void start_counting_allocations() {
+namespace {
+void prepare_counting() {
+  trace_left = 0;
   if (const char* t = std::getenv("MAPLESS_ALLOC_TRACE")) trace_left = std::atoi(t);
   Dl_info info;
   if (dladdr(reinterpret_cast<void*>(&start_counting_allocations), &info)) own_base = info.dli_fbase;
   void* warm[2];
   backtrace(warm, 2);  // loads what backtrace needs before counting starts
+}
+}  // namespace
+
+void start_counting_allocations() {
+  prepare_counting();
   counts = {};
   counting = true;
+}
+
+void start_counting_allocations_everywhere() {
+  prepare_counting();
+  everywhere_own = everywhere_middleware = everywhere_other = 0;
+  counting_everywhere = true;
+}
+
+AllocationCounts counted_allocations_everywhere() {
+  return {everywhere_own.load(), everywhere_middleware.load(), everywhere_other.load()};
+}
+
+AllocationCounts stop_counting_allocations_everywhere() {
+  counting_everywhere = false;
+  return counted_allocations_everywhere();
 }
 
 AllocationCounts counted_allocations() { return counts; }

@@ -66,7 +66,7 @@ class SimApp {
   /// the middleware fails.
   Status run(const std::atomic<bool>& stop);
 
-  const std::vector<SimEpisode>& finished() const { return finished_; }
+  const std::vector<SimEpisode>& finished() const;
   /// Action samples dropped because they were malformed, out of range, or for a tick not published.
   std::uint64_t rejected_samples() const;
   /// What rejected_samples() counts, by topic and fault ("" when none).
@@ -74,13 +74,11 @@ class SimApp {
   /// Actions that came after their tick's deadline (or from an old episode): not applied.
   std::uint64_t late_actions() const;
   /// Duration of every tick (publish observations, wait for actions, step), microseconds.
-  const std::vector<float>& tick_us() const { return tick_us_; }
+  const std::vector<float>& tick_us() const;
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
-  std::vector<SimEpisode> finished_;
-  std::vector<float> tick_us_;
 };
 
 }  // namespace mapless::dds
