@@ -39,8 +39,8 @@ void clear_transitions(gen::Rollout& ro) {
   ro.dones().clear();
 }
 
-// The last few scans (or poses) of one env, by (episode, tick). A tick begins with the newest one
-// that has both, so a stray sample (a far-future tick, a duplicate) cannot displace the real one.
+// The last few samples of one kind (scans; another robot's trajectories) of one env, by (episode,
+// tick), so that a stray sample (a far-future tick, a duplicate) cannot displace the real one.
 template <class T, size_t Slots = 4>
 struct Recent {
   static constexpr size_t kSlots = Slots;
@@ -113,9 +113,7 @@ struct AgentApp::Impl {
     }
     void retire(std::uint64_t s) { retired_sessions[retired_count++ % retired_sessions.size()] = s; }
     Recent<gen::LaserScan> scans;
-    Recent<gen::Pose> poses;
     gen::LaserScan scan;  // of the tick being served
-    gen::Pose pose;
     // The tick being served: its observations were taken and the trajectory published, and the
     // others' trajectories are awaited until `exchange_deadline`.
     bool awaiting = false;
@@ -144,7 +142,7 @@ struct AgentApp::Impl {
     gen::Rollout sent;
     bool has_sent = false;
     bool state_ready = false;
-    // Reception times (system clock, ns) of the newest scan or pose taken, and of the newest input
+    // Reception times (system clock, ns) of the newest scan taken, and of the newest input
     // of the tick being served: the start of its decision latency.
     std::int64_t last_input_ns = 0;
     std::int64_t inputs_ns = 0;
@@ -160,7 +158,7 @@ struct AgentApp::Impl {
   // Samples are handled where they arrive, on Fast DDS's receive threads (one thread hand-off per
   // hop instead of two), under `mutex`; the run() thread only keeps the deadlines. Declared ahead
   // of the participant: its readers may call the listener until they are deleted.
-  enum class Source { kScan, kPose, kTrajectory, kSummary, kFeedback, kPolicy };
+  enum class Source { kScan, kTrajectory, kSummary, kFeedback, kPolicy };
   struct Listener : fdds::DataReaderListener {
     Listener(Impl* i, Source s, int f) : impl(i), source(s), from(f) {}
     Impl* impl;
@@ -175,7 +173,6 @@ struct AgentApp::Impl {
   std::deque<Listener> listeners;  // addresses stay put as listeners are added
   Participant participant;
   fdds::DataReader* scan_reader;
-  fdds::DataReader* pose_reader;
   std::vector<fdds::DataReader*> trajectory_readers;  // per other robot (nullptr for this one)
   fdds::DataReader* summary_reader;
   fdds::DataWriter* trajectory_writer;
@@ -274,8 +271,6 @@ struct AgentApp::Impl {
 
     scan_reader = participant.reader(participant.topic<gen::LaserScanPubSubType>(topic_name(TopicKind::kScan)),
                                      reader_qos(TopicKind::kScan), listen(Source::kScan));
-    pose_reader = participant.reader(participant.topic<gen::PosePubSubType>(topic_name(TopicKind::kPose)),
-                                     reader_qos(TopicKind::kPose), listen(Source::kPose));
     trajectory_readers.assign(static_cast<size_t>(robots), nullptr);
     for (int j = 0; j < robots; ++j) {
       if (j == k) continue;
@@ -357,12 +352,12 @@ struct AgentApp::Impl {
 
   bool mine(int env, int robot) const { return robot == options.robot_id && env < static_cast<int>(envs.size()); }
 
-  // An env's scan or pose for (episode, tick) that is older than the tick served last, or further
-  // ahead than an episode can be, is refused.
+  // An env's scan for (episode, tick) that is older than the tick served last, or further ahead
+  // than an episode can be, is refused.
   SampleFault check_served(const Env& env, std::uint32_t episode, std::uint64_t tick) const {
     if (!env.served_any) return SampleFault::kNone;
     const auto f = check_time(episode, tick, env.served_episode, env.served_tick, limits);
-    // The tick served last may come again (a pose after its scan); only older ones are stale.
+    // A repeat of the tick served last is harmless (begin_tick() skips it); only older ones are stale.
     if (f == SampleFault::kStale && episode == env.served_episode && tick == env.served_tick) return SampleFault::kNone;
     return f;
   }
@@ -370,7 +365,6 @@ struct AgentApp::Impl {
   // Samples are taken into these, kept across drains so that their sequences keep their capacity
   // (a fresh local would allocate for each sample of a type with a sequence).
   gen::LaserScan rx_scan;
-  gen::Pose rx_pose;
   gen::Trajectory rx_trajectory;
   gen::EpisodeSummary rx_summary;
   gen::StepFeedback rx_feedback;
@@ -382,7 +376,6 @@ struct AgentApp::Impl {
   void take_from(Source source, int from, fdds::DataReader* reader) {
     switch (source) {
       case Source::kScan: return take_scans(reader);
-      case Source::kPose: return take_poses(reader);
       case Source::kTrajectory: return take_trajectories(from, reader);
       case Source::kSummary: return take_summaries(reader);
       case Source::kFeedback: return take_feedback_samples(reader);
@@ -412,25 +405,6 @@ struct AgentApp::Impl {
       env.sim_session = scan.session();
       if (!rejects.ok(SampleTopic::kScan, check_served(env, scan.episode(), scan.tick()))) continue;
       env.scans.put(scan);
-      env.last_input_ns = std::max(env.last_input_ns, info.reception_timestamp.to_ns());
-    }
-  }
-
-  void take_poses(fdds::DataReader* reader) {
-    fdds::SampleInfo info;
-    gen::Pose& pose = rx_pose;
-    while (reader->take_next_sample(&pose, &info) == kOk) {
-      if (!info.valid_data) continue;
-      if (!rejects.ok(SampleTopic::kPose, check(pose, limits))) continue;
-      if (!mine(pose.env_id(), pose.robot_id())) continue;
-      Env& env = envs[pose.env_id()];
-      // Of a simulator left before; a new one's pose may come ahead of its first scan.
-      if (env.sim_known && pose.session() != env.sim_session && env.retired(pose.session())) {
-        rejects.ok(SampleTopic::kPose, SampleFault::kSession);
-        continue;
-      }
-      if (!rejects.ok(SampleTopic::kPose, check_served(env, pose.episode(), pose.tick()))) continue;
-      env.poses.put(pose);
       env.last_input_ns = std::max(env.last_input_ns, info.reception_timestamp.to_ns());
     }
   }
@@ -555,10 +529,8 @@ struct AgentApp::Impl {
     env.served_any = false;
     env.awaiting = false;
     env.state_ready = false;
-    // The new simulator's pose of tick 0 comes before its scan: keep what is of the new session.
     for (size_t i = 0; i < env.scans.kSlots; ++i) {
       env.scans.used[i] = env.scans.used[i] && env.scans.samples[i].session() == session;
-      env.poses.used[i] = env.poses.used[i] && env.poses.samples[i].session() == session;
     }
     for (auto& box : env.inbox) box.clear();
     std::fill(env.silent.begin(), env.silent.end(), false);
@@ -660,7 +632,7 @@ struct AgentApp::Impl {
     env.wait_version = policy_version + 1;
   }
 
-  // Starts serving a tick whose scan and pose are both in.
+  // Starts serving the newest tick whose scan (with its pose) is in.
   bool begin_tick(Env& env) {
     if (env.awaiting) return false;
     const TickKey served{env.served_episode, env.served_tick};
@@ -669,19 +641,17 @@ struct AgentApp::Impl {
       if (!env.scans.used[i]) continue;
       const auto& s = env.scans.samples[i];
       const TickKey k = env.scans.key(s);
-      if ((env.served_any && k <= served) || env.poses.at(k) == nullptr) continue;
+      if (env.served_any && k <= served) continue;
       if (newest == nullptr || k > env.scans.key(*newest)) newest = &s;
     }
     if (newest == nullptr) return false;
     const TickKey at = env.scans.key(*newest);
     env.scan = *newest;
-    env.pose = *env.poses.at(at);
     env.scans.forget_up_to(at);
-    env.poses.forget_up_to(at);
     env.episode = env.scan.episode();
     env.tick = env.scan.tick();
     env.inputs_ns = env.last_input_ns;
-    const Pose pose{env.pose.x_m(), env.pose.y_m(), env.pose.theta_rad()};
+    const Pose pose{env.scan.x_m(), env.scan.y_m(), env.scan.theta_rad()};
     std::span<const float, kNumBeams> ranges(env.scan.ranges_m().data(), kNumBeams);
     // Tick 0 starts an episode; an agent that joins (or rejoins) mid-episode starts its trajectory
     // where it finds itself.
@@ -713,8 +683,8 @@ struct AgentApp::Impl {
     return true;
   }
 
-  // Whether robot j is in line of sight at the tick being served (from the simulator's pose).
-  static bool in_sight(const Env& env, int j) { return ((env.pose.in_sight() >> j) & 1u) != 0; }
+  // Whether robot j is in line of sight at the tick being served (the simulator's bits in the scan).
+  static bool in_sight(const Env& env, int j) { return ((env.scan.in_sight() >> j) & 1u) != 0; }
 
   // Finishes a tick when every expected trajectory is in (or time is up): state, policy, action.
   bool finish_tick(Env& env, int env_id) {
@@ -757,7 +727,7 @@ struct AgentApp::Impl {
       if (by_range) {
         double dist = 0.0;
         if (it != nullptr && it->num_values() >= 2)
-          dist = std::hypot(it->values_m()[0] - env.pose.x_m(), it->values_m()[1] - env.pose.y_m());
+          dist = std::hypot(it->values_m()[0] - env.scan.x_m(), it->values_m()[1] - env.scan.y_m());
         deliver = env.comm.decide(j, env.tick, dist, in_sight(env, j));
       }
       if (!deliver) continue;

@@ -86,6 +86,8 @@ SampleFault check(const gen::LaserScan& s, const SampleLimits& l) {
     if (!std::isfinite(r)) return SampleFault::kNonFinite;
     if (r < 0.0f) return SampleFault::kValue;
   }
+  if (!std::isfinite(s.x_m()) || !std::isfinite(s.y_m()) || !std::isfinite(s.theta_rad()))
+    return SampleFault::kNonFinite;
   if (s.tick() > l.max_tick) return SampleFault::kFuture;  // beyond any episode
   return SampleFault::kNone;
 }

@@ -146,6 +146,11 @@ struct SimApp::Impl {
       scan_msg.tick(static_cast<std::uint64_t>(res.step));
       scan_msg.episode_seed(env.seed);
       std::copy(rs.scan.begin(), rs.scan.end(), scan_msg.ranges_m().begin());
+      scan_msg.x_m(rs.pose.x_m);
+      scan_msg.y_m(rs.pose.y_m);
+      scan_msg.theta_rad(rs.pose.theta_rad);
+      // Who this robot can reach by radio: the map decides, and only the simulator has it.
+      scan_msg.in_sight(experiment.config.comm().line_of_sight() ? env.world.in_sight_mask(r) : 0);
       pose_msg.session(session);
       pose_msg.env_id(static_cast<std::uint16_t>(e));
       pose_msg.robot_id(static_cast<std::uint16_t>(r));
@@ -154,10 +159,9 @@ struct SimApp::Impl {
       pose_msg.x_m(rs.pose.x_m);
       pose_msg.y_m(rs.pose.y_m);
       pose_msg.theta_rad(rs.pose.theta_rad);
-      // Who this robot can reach by radio: the map decides, and only the simulator has it.
-      pose_msg.in_sight(experiment.config.comm().line_of_sight() ? env.world.in_sight_mask(r) : 0);
-      // The pose goes first: an agent that has the scan then has both.
-      if (!pose_writer->write(&pose_msg) || !scan_writer->write(&scan_msg)) return false;
+      pose_msg.in_sight(scan_msg.in_sight());
+      // The scan first: it is what the agent waits for (the pose is for observers).
+      if (!scan_writer->write(&scan_msg) || !pose_writer->write(&pose_msg)) return false;
     }
     return true;
   }
@@ -404,11 +408,9 @@ Status SimApp::run(const std::atomic<bool>& stop) {
       reader->get_subscription_matched_status(m);
       actions_matched += m.current_count >= 1 ? 1 : 0;
     }
-    fdds::PublicationMatchedStatus scans_matched, poses_matched;
+    fdds::PublicationMatchedStatus scans_matched;
     s.scan_writer->get_publication_matched_status(scans_matched);
-    s.pose_writer->get_publication_matched_status(poses_matched);
-    if (actions_matched >= robots && scans_matched.current_count >= robots && poses_matched.current_count >= robots)
-      break;
+    if (actions_matched >= robots && scans_matched.current_count >= robots) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   std::unique_lock<std::mutex> lock(s.mutex);

@@ -31,8 +31,6 @@ for r in 0 1; do
   expect "$log" "dropped a bad scan sample: value out of its domain"
   expect "$log" "dropped a bad scan sample: robot id out of range"
   expect "$log" "dropped a bad scan sample: too far in the future"
-  expect "$log" "dropped a bad pose sample: non-finite value"
-  expect "$log" "dropped a bad pose sample: env id out of range"
   expect "$log" "dropped a bad trajectory sample: non-finite value"
   expect "$log" "dropped a bad trajectory sample: wrong size"
   expect "$log" "dropped a bad trajectory sample: too far in the future"
@@ -44,12 +42,14 @@ expect "$work/launch/sim.log" "dropped a bad action sample: robot id out of rang
 expect "$work/launch/sim.log" "dropped a bad action sample: too far in the future"
 echo "evaluation under bad samples: 150 episodes identical to the in-process ones; every kind counted"
 
-"$bin/mapless" launch "${domain[@]}" --config "$src/tests/data/train_2robots_room.pbtxt" --train --steps 8192 --out "$work/train" \
+# Long enough (about 6 s here) for the new trainer and agents to discover the injector and take
+# its samples: at 8,192 steps training could end before (it runs at 4,000 steps/s and more).
+"$bin/mapless" launch "${domain[@]}" --config "$src/tests/data/train_2robots_room.pbtxt" --train --steps 24576 --out "$work/train" \
   > "$work/train.txt" 2> "$work/train.err" || {
   echo "mapless launch --train failed under bad samples:"; cat "$work/train.err"; tail -n 20 "$work/train/"*.log; exit 1; }
 expect "$work/train/trainer.log" "dropped a bad rollout sample: wrong size"
 expect "$work/train/trainer.log" "dropped a bad rollout sample: robot id out of range"
-expect "$work/train/trainer.log" "8192 env steps"
+expect "$work/train/trainer.log" "24576 env steps"
 for r in 0 1; do
   expect "$work/train/agent$r.log" "dropped a bad policy sample: wrong size"
   expect "$work/train/agent$r.log" "dropped a bad policy sample: non-finite value"

@@ -137,6 +137,10 @@ int main(int argc, char** argv) {
         s.robot_id(robot);
         s.tick(kFarTick);
         write(scan, s);  // far future
+        s.tick(0);
+        s.y_m(kNaN);
+        write(scan, s);  // non-finite pose
+        s.y_m(0.0);
         gen::Pose q;
         q.robot_id(robot);
         q.x_m(std::numeric_limits<double>::infinity());

@@ -57,6 +57,20 @@ TEST(SampleCheck, ScanIdsAndRanges) {
   EXPECT_EQ(check(s, limits()), SampleFault::kValue);
 }
 
+TEST(SampleCheck, ScanPoseMustBeFinite) {
+  // The scan carries the pose it was taken from; the agent steps its trajectory with it.
+  gen::LaserScan s;
+  s.ranges_m().fill(2.0f);
+  s.x_m(-3.0);
+  s.theta_rad(7.0);
+  EXPECT_EQ(check(s, limits()), SampleFault::kNone);
+  s.y_m(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(check(s, limits()), SampleFault::kNonFinite);
+  s.y_m(0.0);
+  s.theta_rad(std::numeric_limits<double>::infinity());
+  EXPECT_EQ(check(s, limits()), SampleFault::kNonFinite);
+}
+
 TEST(SampleCheck, PoseCoordinatesMustBeFinite) {
   gen::Pose p;
   EXPECT_EQ(check(p, limits()), SampleFault::kNone);
