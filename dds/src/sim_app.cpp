@@ -65,6 +65,7 @@ struct SimApp::Impl {
   std::vector<std::vector<int>> misses_in_a_row;
   std::vector<std::vector<std::uint32_t>> missed;
   gen::LaserScan scan_msg;
+  std::vector<std::uint32_t> in_sight;  // per robot, of the observations being published
   gen::Pose pose_msg;
   gen::StepFeedback feedback_msg;
   gen::Action action_msg;
@@ -102,6 +103,7 @@ struct SimApp::Impl {
       envs.back().actions.assign(static_cast<size_t>(robots), mapless::Action::kStay);
       envs.back().got.assign(static_cast<size_t>(robots), false);
     }
+    in_sight.assign(static_cast<size_t>(robots), 0);
     limits.robots = robots;
     limits.envs = options.envs;
     limits.max_tick = static_cast<std::uint64_t>(e.config.world().max_episode_steps());
@@ -121,12 +123,32 @@ struct SimApp::Impl {
     record_start(env.record, env.world, env.seed);
   }
 
+  // Writes env e's scans (what the agents wait for: all of them first), then each robot's step
+  // feedback and pose. After the last step of an episode only the feedback.
   bool publish_observations(int e) {
     Env& env = envs[static_cast<size_t>(e)];
     const StepResult& res = env.world.last();
+    for (int r = 0; r < robots && !res.done; ++r) {
+      const RobotStep& rs = res.robots[static_cast<size_t>(r)];
+      scan_msg.session(session);
+      scan_msg.env_id(static_cast<std::uint16_t>(e));
+      scan_msg.robot_id(static_cast<std::uint16_t>(r));
+      scan_msg.episode(env.episode);
+      scan_msg.tick(static_cast<std::uint64_t>(res.step));
+      scan_msg.episode_seed(env.seed);
+      std::copy(rs.scan.begin(), rs.scan.end(), scan_msg.ranges_m().begin());
+      scan_msg.x_m(rs.pose.x_m);
+      scan_msg.y_m(rs.pose.y_m);
+      scan_msg.theta_rad(rs.pose.theta_rad);
+      // Who this robot can reach by radio: the map decides, and only the simulator has it.
+      in_sight[static_cast<size_t>(r)] = experiment.config.comm().line_of_sight() ? env.world.in_sight_mask(r) : 0;
+      scan_msg.in_sight(in_sight[static_cast<size_t>(r)]);
+      if (!scan_writer->write(&scan_msg)) return false;
+    }
     for (int r = 0; r < robots; ++r) {
       const RobotStep& rs = res.robots[static_cast<size_t>(r)];
       if (res.step > 0) {
+        // A training agent that has its scan waits for this before it decides.
         feedback_msg.env_id(static_cast<std::uint16_t>(e));
         feedback_msg.robot_id(static_cast<std::uint16_t>(r));
         feedback_msg.episode(env.episode);
@@ -139,18 +161,6 @@ struct SimApp::Impl {
         if (!feedback_writer->write(&feedback_msg)) return false;
       }
       if (res.done) continue;  // the next episode's tick 0 follows
-      scan_msg.session(session);
-      scan_msg.env_id(static_cast<std::uint16_t>(e));
-      scan_msg.robot_id(static_cast<std::uint16_t>(r));
-      scan_msg.episode(env.episode);
-      scan_msg.tick(static_cast<std::uint64_t>(res.step));
-      scan_msg.episode_seed(env.seed);
-      std::copy(rs.scan.begin(), rs.scan.end(), scan_msg.ranges_m().begin());
-      scan_msg.x_m(rs.pose.x_m);
-      scan_msg.y_m(rs.pose.y_m);
-      scan_msg.theta_rad(rs.pose.theta_rad);
-      // Who this robot can reach by radio: the map decides, and only the simulator has it.
-      scan_msg.in_sight(experiment.config.comm().line_of_sight() ? env.world.in_sight_mask(r) : 0);
       pose_msg.session(session);
       pose_msg.env_id(static_cast<std::uint16_t>(e));
       pose_msg.robot_id(static_cast<std::uint16_t>(r));
@@ -159,9 +169,8 @@ struct SimApp::Impl {
       pose_msg.x_m(rs.pose.x_m);
       pose_msg.y_m(rs.pose.y_m);
       pose_msg.theta_rad(rs.pose.theta_rad);
-      pose_msg.in_sight(scan_msg.in_sight());
-      // The scan first: it is what the agent waits for (the pose is for observers).
-      if (!scan_writer->write(&scan_msg) || !pose_writer->write(&pose_msg)) return false;
+      pose_msg.in_sight(in_sight[static_cast<size_t>(r)]);
+      if (!pose_writer->write(&pose_msg)) return false;
     }
     return true;
   }
