@@ -269,7 +269,7 @@ struct AgentApp::Impl {
     }
     // Everything a listener touches is set from here on: the readers deliver from their creation.
 
-    scan_reader = participant.reader(participant.topic<gen::LaserScanPubSubType>(topic_name(TopicKind::kScan)),
+    scan_reader = participant.reader(participant.topic<gen::LaserScanPubSubType>(topic_name(TopicKind::kScan, k)),
                                      reader_qos(TopicKind::kScan), listen(Source::kScan));
     trajectory_readers.assign(static_cast<size_t>(robots), nullptr);
     for (int j = 0; j < robots; ++j) {
@@ -287,7 +287,7 @@ struct AgentApp::Impl {
     participant.drop_data_of(trajectory_writer);  // a no-op without transport loss
     if (options.train) {
       feedback_reader =
-          participant.reader(participant.topic<gen::StepFeedbackPubSubType>(topic_name(TopicKind::kFeedback)),
+          participant.reader(participant.topic<gen::StepFeedbackPubSubType>(topic_name(TopicKind::kFeedback, k)),
                              reader_qos(TopicKind::kFeedback), listen(Source::kFeedback));
       policy_reader = participant.reader(participant.topic<gen::PolicyUpdatePubSubType>(topic_name(TopicKind::kPolicy)),
                                          reader_qos(TopicKind::kPolicy), listen(Source::kPolicy));
@@ -350,7 +350,13 @@ struct AgentApp::Impl {
                  options.robot_id, options.startup_timeout_ms);
   }
 
-  bool mine(int env, int robot) const { return robot == options.robot_id && env < static_cast<int>(envs.size()); }
+  // A sample on this robot's topic (scan, feedback) for another robot is refused.
+  bool mine(SampleTopic topic, int robot) {
+    if (robot == options.robot_id) return true;
+    rejects.ok(topic, SampleFault::kRobotId,
+               "robot " + std::to_string(robot) + " on robot " + std::to_string(options.robot_id) + "'s topic");
+    return false;
+  }
 
   // An env's scan for (episode, tick) that is older than the tick served last, or further ahead
   // than an episode can be, is refused.
@@ -389,7 +395,7 @@ struct AgentApp::Impl {
     while (reader->take_next_sample(&scan, &info) == kOk) {
       if (!info.valid_data) continue;
       if (!rejects.ok(SampleTopic::kScan, check(scan, limits))) continue;
-      if (!mine(scan.env_id(), scan.robot_id())) continue;
+      if (!mine(SampleTopic::kScan, scan.robot_id())) continue;
       Env& env = envs[scan.env_id()];
       if (env.sim_known && scan.session() != env.sim_session) {
         // Another simulator: followed from its first scan seen, unless it is one left before (the
@@ -456,7 +462,7 @@ struct AgentApp::Impl {
     while (reader->take_next_sample(&fb, &info) == kOk) {
       if (!info.valid_data) continue;
       if (!rejects.ok(SampleTopic::kFeedback, check(fb, limits))) continue;
-      if (!mine(fb.env_id(), fb.robot_id())) continue;
+      if (!mine(SampleTopic::kFeedback, fb.robot_id())) continue;
       Env& env = envs[fb.env_id()];
       // Kept even when no transition waits for it yet: an action taken late (after a wait for the
       // policy) is recorded after the simulator already sent that step's feedback.

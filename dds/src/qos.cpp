@@ -57,7 +57,8 @@ const char* topic_name(TopicKind kind) {
 }
 
 bool per_robot(TopicKind kind) {
-  return kind == TopicKind::kTrajectory || kind == TopicKind::kAction || kind == TopicKind::kRollout;
+  return kind == TopicKind::kTrajectory || kind == TopicKind::kAction || kind == TopicKind::kRollout ||
+         kind == TopicKind::kScan || kind == TopicKind::kFeedback;
 }
 
 std::string topic_name(TopicKind kind, int robot) {

@@ -53,9 +53,9 @@ struct SimApp::Impl {
   bool closing = false;           // actions are left alone (run() returned, or the app is being deleted)
   std::deque<Listener> listeners;
   Participant participant;
-  fdds::DataWriter* scan_writer;
+  std::vector<fdds::DataWriter*> scan_writers;  // per robot
   fdds::DataWriter* pose_writer;
-  fdds::DataWriter* feedback_writer;
+  std::vector<fdds::DataWriter*> feedback_writers;  // per robot
   fdds::DataWriter* summary_writer;
   std::vector<fdds::DataReader*> action_readers;  // per robot
   std::vector<Env> envs;
@@ -79,13 +79,16 @@ struct SimApp::Impl {
         options(std::move(o)),
         participant(options.domain_id, options.profile, "mapless-sim"),
         robots(e.config.world().num_robots()) {
-    scan_writer = participant.writer(participant.topic<gen::LaserScanPubSubType>(topic_name(TopicKind::kScan)),
-                                     writer_qos(TopicKind::kScan));
+    // A robot's scans and feedback on topics of its own: each agent receives only its robot's.
+    for (int r = 0; r < robots; ++r) {
+      scan_writers.push_back(participant.writer(
+          participant.topic<gen::LaserScanPubSubType>(topic_name(TopicKind::kScan, r)), writer_qos(TopicKind::kScan)));
+      feedback_writers.push_back(
+          participant.writer(participant.topic<gen::StepFeedbackPubSubType>(topic_name(TopicKind::kFeedback, r)),
+                             writer_qos(TopicKind::kFeedback)));
+    }
     pose_writer = participant.writer(participant.topic<gen::PosePubSubType>(topic_name(TopicKind::kPose)),
                                      writer_qos(TopicKind::kPose));
-    feedback_writer =
-        participant.writer(participant.topic<gen::StepFeedbackPubSubType>(topic_name(TopicKind::kFeedback)),
-                           writer_qos(TopicKind::kFeedback));
     summary_writer =
         participant.writer(participant.topic<gen::EpisodeSummaryPubSubType>(topic_name(TopicKind::kSummary)),
                            writer_qos(TopicKind::kSummary));
@@ -143,7 +146,7 @@ struct SimApp::Impl {
       // Who this robot can reach by radio: the map decides, and only the simulator has it.
       in_sight[static_cast<size_t>(r)] = experiment.config.comm().line_of_sight() ? env.world.in_sight_mask(r) : 0;
       scan_msg.in_sight(in_sight[static_cast<size_t>(r)]);
-      if (!scan_writer->write(&scan_msg)) return false;
+      if (!scan_writers[static_cast<size_t>(r)]->write(&scan_msg)) return false;
     }
     for (int r = 0; r < robots; ++r) {
       const RobotStep& rs = res.robots[static_cast<size_t>(r)];
@@ -158,7 +161,7 @@ struct SimApp::Impl {
         feedback_msg.truncated(res.truncated);
         feedback_msg.collided(rs.collided);
         feedback_msg.team_exploration_rate(static_cast<float>(res.team_exploration_rate));
-        if (!feedback_writer->write(&feedback_msg)) return false;
+        if (!feedback_writers[static_cast<size_t>(r)]->write(&feedback_msg)) return false;
       }
       if (res.done) continue;  // the next episode's tick 0 follows
       pose_msg.session(session);
@@ -417,9 +420,13 @@ Status SimApp::run(const std::atomic<bool>& stop) {
       reader->get_subscription_matched_status(m);
       actions_matched += m.current_count >= 1 ? 1 : 0;
     }
-    fdds::PublicationMatchedStatus scans_matched;
-    s.scan_writer->get_publication_matched_status(scans_matched);
-    if (actions_matched >= robots && scans_matched.current_count >= robots) break;
+    int scans_matched = 0;
+    for (auto* writer : s.scan_writers) {
+      fdds::PublicationMatchedStatus m;
+      writer->get_publication_matched_status(m);
+      scans_matched += m.current_count >= 1 ? 1 : 0;
+    }
+    if (actions_matched >= robots && scans_matched >= robots) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   std::unique_lock<std::mutex> lock(s.mutex);

@@ -104,11 +104,12 @@ XML
   echo '  <permissions>'
   # The simulator owns the world's outputs; agents act and share trajectories; only the trainer
   # publishes weights. Extra identities may only listen to episode summaries.
-  # Robots publish on topics of their own (mapless/trajectory/<k>, ...): a robot may write only its own.
-  grant mapless-sim "scan pose feedback episode_summary" "action/*"
+  # Robots publish on topics of their own (mapless/trajectory/<k>, ...): a robot may write only its
+  # own; its scans and feedback come on its own topics too (mapless/scan/<k>, ...), read by it alone.
+  grant mapless-sim "scan/* pose feedback/* episode_summary" "action/*"
   grant mapless-trainer "policy" "rollout/*"
   for ((k = 0; k < robots; k++)); do
-    grant "mapless-agent-$k" "trajectory/$k action/$k rollout/$k" "scan pose feedback episode_summary trajectory/* policy"
+    grant "mapless-agent-$k" "trajectory/$k action/$k rollout/$k" "scan/$k feedback/$k episode_summary trajectory/* policy"
   done
   for n in "${extra[@]}"; do grant "$n" "episode_summary" "episode_summary"; done
   echo '  </permissions>'

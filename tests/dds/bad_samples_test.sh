@@ -13,11 +13,12 @@ trap '[ -n "$inject_pid" ] && kill "$inject_pid" 2>/dev/null; [ -n "${KEEP:-}" ]
 domain=(${MAPLESS_TEST_DOMAIN:+--domain "$MAPLESS_TEST_DOMAIN"})
 cfg="$src/tests/data/parity_2robots_loss25.pbtxt"
 
-"$bin/mapless" eval --config "$cfg" --episodes 150 --records "$work/eval" > "$work/eval.txt"
+"$bin/mapless" eval --config "$cfg" --episodes 500 --records "$work/eval" > "$work/eval.txt"
 "$bin/mapless_inject" "${domain[@]}" --config "$cfg" --seconds 300 2> "$work/inject.err" &
 inject_pid=$!
-sleep 1  # discovered by the agents before the run starts; the simulator (started last) may take a moment: a long run
-"$bin/mapless" launch "${domain[@]}" --config "$cfg" --episodes 150 --out "$work/launch" > "$work/launch.txt" 2> "$work/launch.err" || {
+sleep 1  # discovered by the agents before the run starts; the simulator (started last) may take a
+# moment: a run long enough (500 episodes, several seconds even at 5,000 ticks/s) to meet it
+"$bin/mapless" launch "${domain[@]}" --config "$cfg" --episodes 500 --out "$work/launch" > "$work/launch.txt" 2> "$work/launch.err" || {
   echo "mapless launch failed under bad samples:"; cat "$work/launch.err"; tail -n 20 "$work/launch/"*.log; exit 1; }
 if ! diff -r "$work/eval" "$work/launch/records" > "$work/diff.txt"; then
   echo "bad samples changed the episodes:"; head -n 40 "$work/diff.txt"; exit 1
@@ -40,7 +41,7 @@ done
 expect "$work/launch/sim.log" "dropped a bad action sample: value out of its domain"
 expect "$work/launch/sim.log" "dropped a bad action sample: robot id out of range"
 expect "$work/launch/sim.log" "dropped a bad action sample: too far in the future"
-echo "evaluation under bad samples: 150 episodes identical to the in-process ones; every kind counted"
+echo "evaluation under bad samples: 500 episodes identical to the in-process ones; every kind counted"
 
 # Long enough (about 6 s here) for the new trainer and agents to discover the injector and take
 # its samples: at 8,192 steps training could end before (it runs at 4,000 steps/s and more).
