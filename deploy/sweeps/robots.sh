@@ -4,7 +4,9 @@
 # beside the frontier and random-walk baselines on the same maps, starts and budget. Every robot of
 # a team runs the same shipped policy: 1 robot the masked one-robot reference policy, 2 or more the
 # listening two-robot one (reference_2robots_both, robot 1; the others' trajectories merged into
-# its 50 points). In one process (`mapless eval`, the same system as over DDS: the parity tests).
+# its 50 points). On the office, teams of 4 and 8 also run the policies trained there for 4 robots
+# (deploy/experiments/office_4robots.pbtxt; 8 robots: each of the 4 networks twice).
+# In one process (`mapless eval`, the same system as over DDS: the parity tests).
 # Writes docs/results/robots.md and the README's section between the robots markers.
 # Usage: deploy/sweeps/robots.sh [EPISODES]   (default 20)
 set -euo pipefail
@@ -13,8 +15,8 @@ source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 sweep_begin robots 20 "$@"
 P="$MAPLESS_ROOT/deploy/policies"
 
-config() {  # config N MAP STEPS MAX_PATH_M > file
-  local n="$1" map="$2" steps="$3" path="$4" policy
+config() {  # config N MAP STEPS MAX_PATH_M [POLICY_DIR] > file: POLICY_DIR's robot<i mod 4>.ckpt if given
+  local n="$1" map="$2" steps="$3" path="$4" dir="${5:-}" policy
   policy="$P/reference_2robots_both/robot1.ckpt"
   [ "$n" -eq 1 ] && policy="$P/reference_masked/robot0.ckpt"
   cat <<CFG
@@ -35,7 +37,10 @@ exploration {
 }
 seed: 1
 CFG
-  for _ in $(seq "$n"); do echo "robot { policy: \"$policy\" }"; done
+  for ((i = 0; i < n; i++)); do
+    [ -n "$dir" ] && policy="$dir/robot$((i % 4)).ckpt"
+    echo "robot { policy: \"$policy\" }"
+  done
 }
 
 {
@@ -57,6 +62,11 @@ CFG
       "$M" eval --config "$cfg" --episodes "$episodes" --greedy --row "$label | $n | mapless, greedy" --note ""
       "$M" eval --config "$cfg" --episodes "$episodes" --baseline frontier --row "$label | $n | frontier (Yamauchi)" --note ""
       "$M" eval --config "$cfg" --episodes "$episodes" --baseline random --row "$label | $n | random walk" --note ""
+      if [[ "$label" == office* && "$n" -ge 4 ]]; then
+        config "$n" "$map" "$steps" "$path" "$P/office_4robots" > "$cfg"
+        "$M" eval --config "$cfg" --episodes "$episodes" --greedy --row "$label | $n | office-trained mapless (4 robots), greedy" \
+          --note "office_4robots"
+      fi
     done
   done
 } > "$out.tmp"
