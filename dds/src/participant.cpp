@@ -171,8 +171,10 @@ Participant::~Participant() {
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }
 
-fdds::DataWriter* Participant::writer(fdds::Topic* topic, const fdds::DataWriterQos& qos) {
-  return value_or_throw(check(publisher_->create_datawriter(topic, qos), "create_datawriter on " + topic->get_name()));
+fdds::DataWriter* Participant::writer(fdds::Topic* topic, const fdds::DataWriterQos& qos,
+                                      fdds::DataWriterListener* listener) {
+  return value_or_throw(
+      check(publisher_->create_datawriter(topic, qos, listener), "create_datawriter on " + topic->get_name()));
 }
 
 fdds::DataReader* Participant::reader(fdds::Topic* topic, const fdds::DataReaderQos& qos,

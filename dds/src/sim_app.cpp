@@ -2,6 +2,7 @@
 
 #include <google/protobuf/text_format.h>
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -52,6 +53,19 @@ struct SimApp::Impl {
   std::condition_variable woken;  // run() waits on it: the run ended, or failed
   bool closing = false;           // actions are left alone (run() returned, or the app is being deleted)
   std::deque<Listener> listeners;
+  // How many readers a writer has, kept by its listener (on Fast DDS's discovery thread): the
+  // poses and the step feedback are written only when someone reads them (the agents read the
+  // feedback in training only; the poses are for observers). Both topics are volatile, so a
+  // sample written with no reader matched would reach no one anyway.
+  struct Readers : fdds::DataWriterListener {
+    std::atomic<int> matched{0};
+    void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
+      matched.store(s.current_count, std::memory_order_relaxed);
+    }
+    bool any() const { return matched.load(std::memory_order_relaxed) > 0; }
+  };
+  std::deque<Readers> feedback_readers;  // per robot
+  Readers pose_readers;
   Participant participant;
   std::vector<fdds::DataWriter*> scan_writers;  // per robot
   fdds::DataWriter* pose_writer;
@@ -85,10 +99,10 @@ struct SimApp::Impl {
           participant.topic<gen::LaserScanPubSubType>(topic_name(TopicKind::kScan, r)), writer_qos(TopicKind::kScan)));
       feedback_writers.push_back(
           participant.writer(participant.topic<gen::StepFeedbackPubSubType>(topic_name(TopicKind::kFeedback, r)),
-                             writer_qos(TopicKind::kFeedback)));
+                             writer_qos(TopicKind::kFeedback), &feedback_readers.emplace_back()));
     }
     pose_writer = participant.writer(participant.topic<gen::PosePubSubType>(topic_name(TopicKind::kPose)),
-                                     writer_qos(TopicKind::kPose));
+                                     writer_qos(TopicKind::kPose), &pose_readers);
     summary_writer =
         participant.writer(participant.topic<gen::EpisodeSummaryPubSubType>(topic_name(TopicKind::kSummary)),
                            writer_qos(TopicKind::kSummary));
@@ -150,7 +164,7 @@ struct SimApp::Impl {
     }
     for (int r = 0; r < robots; ++r) {
       const RobotStep& rs = res.robots[static_cast<size_t>(r)];
-      if (res.step > 0) {
+      if (res.step > 0 && feedback_readers[static_cast<size_t>(r)].any()) {
         // A training agent that has its scan waits for this before it decides.
         feedback_msg.env_id(static_cast<std::uint16_t>(e));
         feedback_msg.robot_id(static_cast<std::uint16_t>(r));
@@ -163,7 +177,7 @@ struct SimApp::Impl {
         feedback_msg.team_exploration_rate(static_cast<float>(res.team_exploration_rate));
         if (!feedback_writers[static_cast<size_t>(r)]->write(&feedback_msg)) return false;
       }
-      if (res.done) continue;  // the next episode's tick 0 follows
+      if (res.done || !pose_readers.any()) continue;  // the next episode's tick 0 follows
       pose_msg.session(session);
       pose_msg.env_id(static_cast<std::uint16_t>(e));
       pose_msg.robot_id(static_cast<std::uint16_t>(r));

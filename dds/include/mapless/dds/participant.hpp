@@ -4,6 +4,7 @@
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -97,8 +98,8 @@ class Participant {
     return value_or_throw(check(participant_->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT), "create_topic " + name));
   }
 
-  /// A writer on `topic`; throws BuildError.
-  fdds::DataWriter* writer(fdds::Topic* topic, const fdds::DataWriterQos& qos);
+  /// A writer on `topic`, with an optional listener that must outlive the participant; throws.
+  fdds::DataWriter* writer(fdds::Topic* topic, const fdds::DataWriterQos& qos, fdds::DataWriterListener* listener = nullptr);
   /// A reader on `topic`, with an optional listener that must outlive the participant; throws.
   fdds::DataReader* reader(fdds::Topic* topic, const fdds::DataReaderQos& qos, fdds::DataReaderListener* listener = nullptr);
 
