@@ -55,7 +55,9 @@ grep -q "no_certs_here" "$work/nocerts.err" || { echo "the error does not name t
 "$bin/mapless" launch --config "$work/exp/secure.pbtxt" --domain "$domain" --episodes 1 --out "$work/by_config" > /dev/null 2>&1 || {
   echo "a run secured by the experiment file failed"; tail -n 5 "$work/by_config/"*.log; exit 1; }
 
-"$bin/mapless" eval --config "$cfg" --episodes 3 --records "$work/eval" > /dev/null
+# 100 episodes: long enough (a few seconds) for the spies' secure handshakes to finish while the
+# run goes on; 3 episodes ended before the control spy was matched once the lockstep got faster.
+"$bin/mapless" eval --config "$cfg" --episodes 100 --records "$work/eval" > /dev/null
 # Intruders and spies, started before the run and alive through it.
 "$bin/mapless_inject" "${d[@]}" --seconds 120 2> /dev/null & pids+=($!)
 "$bin/mapless_inject" "${d[@]}" --security "$work/rogue" --name mapless-trainer --topics policy --seconds 120 2> /dev/null & pids+=($!)
@@ -64,7 +66,7 @@ grep -q "no_certs_here" "$work/nocerts.err" || { echo "the error does not name t
 "$bin/mapless_inject" "${d[@]}" --security "$work/rogue" --name mapless-agent-0 --spy --seconds 25 > "$work/spy_rogue.txt" 2> /dev/null & spy2=$!; pids+=($spy2)
 "$bin/mapless_inject" "${d[@]}" --security "$work/certs" --name mapless-agent-1 --spy --seconds 25 > "$work/spy_valid.txt" 2> /dev/null & spy3=$!; pids+=($spy3)
 sleep 1
-"$bin/mapless" launch "${d[@]}" --security "$work/certs" --episodes 3 --out "$work/launch" > "$work/launch.txt" 2> "$work/launch.err" || {
+"$bin/mapless" launch "${d[@]}" --security "$work/certs" --episodes 100 --out "$work/launch" > "$work/launch.txt" 2> "$work/launch.err" || {
   echo "the secure run failed:"; cat "$work/launch.err"; tail -n 20 "$work/launch/"*.log; exit 1; }
 diff -r "$work/eval" "$work/launch/records" > "$work/diff.txt" || { echo "the secure run differs from the in-process one:"; head -n 20 "$work/diff.txt"; exit 1; }
 if grep -h "dropped a bad" "$work/launch/"*.log; then echo "an intruder's samples reached a process"; exit 1; fi
