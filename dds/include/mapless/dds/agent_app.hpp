@@ -36,7 +36,8 @@ struct AgentOptions {
   /// How long the start waits for every other agent to be discovered, milliseconds.
   int startup_timeout_ms = 30000;
   bool progress = false;
-  /// Called on the decision thread after each action is written, with the number of decisions so
+  /// Called where the decision was taken (a Fast DDS receive thread, or the thread in run() for a
+  /// deadline) after each action is written, with the number of decisions so
   /// far (tests observe the loop through it; empty in the product).
   std::function<void(std::uint64_t decisions)> after_decision;
 };
@@ -48,7 +49,7 @@ struct AgentStats {
   std::uint64_t trajectories_missing = 0;  // let through by the loss model, never arrived in time
   std::uint64_t transitions_dropped = 0;   // training: actions the simulator never applied
   std::uint64_t ticks_skipped = 0;         // training: ticks the simulator left while the policy was awaited
-  /// From the reception of the last input a decision needed (scan, pose or another robot's
+  /// From the reception of the last input a decision needed (its scan or another robot's
   /// trajectory) to its action written, microseconds.
   LatencyHistogram decision_latency_us;
 };
