@@ -172,13 +172,9 @@ struct AgentApp::Impl {
   bool closing = false;  // samples are left alone (run() returned, or the app is being deleted)
   std::deque<Listener> listeners;  // addresses stay put as listeners are added
   Participant participant;
-  fdds::DataReader* scan_reader;
   std::vector<fdds::DataReader*> trajectory_readers;  // per other robot (nullptr for this one)
-  fdds::DataReader* summary_reader;
   fdds::DataWriter* trajectory_writer;
   fdds::DataWriter* action_writer = nullptr;
-  fdds::DataReader* feedback_reader = nullptr;
-  fdds::DataReader* policy_reader = nullptr;
   fdds::DataWriter* rollout_writer = nullptr;
   // Training: the version of the actor in use (-1 before the trainer's first), and the version the
   // agent waits for after sending a rollout.
@@ -267,10 +263,10 @@ struct AgentApp::Impl {
       rollout_steps = e.config.ppo().rollout_steps();
       for (auto& env : envs) env.wait_version = 0;  // the trainer's initial weights
     }
-    // Everything a listener touches is set from here on: the readers deliver from their creation.
-
-    scan_reader = participant.reader(participant.topic<gen::LaserScanPubSubType>(topic_name(TopicKind::kScan, k)),
-                                     reader_qos(TopicKind::kScan), listen(Source::kScan));
+    // Everything a listener touches is set from here on: the readers deliver to their listeners
+    // (on_data) from their creation. The participant owns them.
+    participant.reader(participant.topic<gen::LaserScanPubSubType>(topic_name(TopicKind::kScan, k)),
+                       reader_qos(TopicKind::kScan), listen(Source::kScan));
     trajectory_readers.assign(static_cast<size_t>(robots), nullptr);
     for (int j = 0; j < robots; ++j) {
       if (j == k) continue;
@@ -278,19 +274,17 @@ struct AgentApp::Impl {
           participant.reader(participant.topic<gen::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory, j)),
                              reader_qos(TopicKind::kTrajectory), listen(Source::kTrajectory, j));
     }
-    summary_reader =
-        participant.reader(participant.topic<gen::EpisodeSummaryPubSubType>(topic_name(TopicKind::kSummary)),
-                           reader_qos(TopicKind::kSummary), listen(Source::kSummary));
+    participant.reader(participant.topic<gen::EpisodeSummaryPubSubType>(topic_name(TopicKind::kSummary)),
+                       reader_qos(TopicKind::kSummary), listen(Source::kSummary));
     trajectory_writer =
         participant.writer(participant.topic<gen::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory, k)),
                            writer_qos(TopicKind::kTrajectory));
     participant.drop_data_of(trajectory_writer);  // a no-op without transport loss
     if (options.train) {
-      feedback_reader =
-          participant.reader(participant.topic<gen::StepFeedbackPubSubType>(topic_name(TopicKind::kFeedback, k)),
-                             reader_qos(TopicKind::kFeedback), listen(Source::kFeedback));
-      policy_reader = participant.reader(participant.topic<gen::PolicyUpdatePubSubType>(topic_name(TopicKind::kPolicy)),
-                                         reader_qos(TopicKind::kPolicy), listen(Source::kPolicy));
+      participant.reader(participant.topic<gen::StepFeedbackPubSubType>(topic_name(TopicKind::kFeedback, k)),
+                         reader_qos(TopicKind::kFeedback), listen(Source::kFeedback));
+      participant.reader(participant.topic<gen::PolicyUpdatePubSubType>(topic_name(TopicKind::kPolicy)),
+                         reader_qos(TopicKind::kPolicy), listen(Source::kPolicy));
       rollout_writer = participant.writer(participant.topic<gen::RolloutPubSubType>(topic_name(TopicKind::kRollout, k)),
                                           writer_qos(TopicKind::kRollout));
     }
@@ -350,13 +344,6 @@ struct AgentApp::Impl {
                  options.robot_id, options.startup_timeout_ms);
   }
 
-  // A sample on this robot's topic (scan, feedback) for another robot is refused.
-  bool mine(SampleTopic topic, int robot) {
-    if (robot == options.robot_id) return true;
-    rejects.ok(topic, SampleFault::kRobotId,
-               "robot " + std::to_string(robot) + " on robot " + std::to_string(options.robot_id) + "'s topic");
-    return false;
-  }
 
   // An env's scan for (episode, tick) that is older than the tick served last, or further ahead
   // than an episode can be, is refused.
@@ -395,7 +382,7 @@ struct AgentApp::Impl {
     while (reader->take_next_sample(&scan, &info) == kOk) {
       if (!info.valid_data) continue;
       if (!rejects.ok(SampleTopic::kScan, check(scan, limits))) continue;
-      if (!mine(SampleTopic::kScan, scan.robot_id())) continue;
+      if (!rejects.on_own_topic(SampleTopic::kScan, scan.robot_id(), options.robot_id)) continue;
       Env& env = envs[scan.env_id()];
       if (env.sim_known && scan.session() != env.sim_session) {
         // Another simulator: followed from its first scan seen, unless it is one left before (the
@@ -418,33 +405,27 @@ struct AgentApp::Impl {
   void take_trajectories(int j, fdds::DataReader* reader) {
     fdds::SampleInfo info;
     gen::Trajectory& t = rx_trajectory;
-    {
-      while (reader->take_next_sample(&t, &info) == kOk) {
-        if (!info.valid_data) continue;
-        if (!rejects.ok(SampleTopic::kTrajectory, check(t, limits))) continue;
-        if (t.robot_id() != j) {
-          rejects.ok(SampleTopic::kTrajectory, SampleFault::kRobotId,
-                     "robot " + std::to_string(t.robot_id()) + " on robot " + std::to_string(j) + "'s topic");
-          continue;
-        }
-        Env& env = envs[t.env_id()];
-        // Late trajectories are normal (and the delay model wants them); only the far future is not.
-        if (env.served_any &&
-            check_time(t.episode(), t.tick(), env.served_episode, env.served_tick, limits) == SampleFault::kFuture) {
-          rejects.ok(SampleTopic::kTrajectory, SampleFault::kFuture);
-          continue;
-        }
-        auto& link = seen[t.robot_id()];
-        if (!link.any) link.first = t.seq();
-        link.any = true;
-        link.first = std::min(link.first, t.seq());
-        link.last = std::max(link.last, t.seq());
-        ++link.arrived;
-        env.silent[t.robot_id()] = false;  // it speaks again
-        if (env.awaiting && t.episode() == env.episode && t.tick() == env.tick)
-          env.inputs_ns = std::max(env.inputs_ns, info.reception_timestamp.to_ns());
-        env.inbox[t.robot_id()].put(t);
+    while (reader->take_next_sample(&t, &info) == kOk) {
+      if (!info.valid_data) continue;
+      if (!rejects.ok(SampleTopic::kTrajectory, check(t, limits))) continue;
+      if (!rejects.on_own_topic(SampleTopic::kTrajectory, t.robot_id(), j)) continue;
+      Env& env = envs[t.env_id()];
+      // Late trajectories are normal (and the delay model wants them); only the far future is not.
+      if (env.served_any &&
+          check_time(t.episode(), t.tick(), env.served_episode, env.served_tick, limits) == SampleFault::kFuture) {
+        rejects.ok(SampleTopic::kTrajectory, SampleFault::kFuture);
+        continue;
       }
+      auto& link = seen[t.robot_id()];
+      if (!link.any) link.first = t.seq();
+      link.any = true;
+      link.first = std::min(link.first, t.seq());
+      link.last = std::max(link.last, t.seq());
+      ++link.arrived;
+      env.silent[t.robot_id()] = false;  // it speaks again
+      if (env.awaiting && t.episode() == env.episode && t.tick() == env.tick)
+        env.inputs_ns = std::max(env.inputs_ns, info.reception_timestamp.to_ns());
+      env.inbox[t.robot_id()].put(t);
     }
   }
 
@@ -462,7 +443,7 @@ struct AgentApp::Impl {
     while (reader->take_next_sample(&fb, &info) == kOk) {
       if (!info.valid_data) continue;
       if (!rejects.ok(SampleTopic::kFeedback, check(fb, limits))) continue;
-      if (!mine(SampleTopic::kFeedback, fb.robot_id())) continue;
+      if (!rejects.on_own_topic(SampleTopic::kFeedback, fb.robot_id(), options.robot_id)) continue;
       Env& env = envs[fb.env_id()];
       // Kept even when no transition waits for it yet: an action taken late (after a wait for the
       // policy) is recorded after the simulator already sent that step's feedback.

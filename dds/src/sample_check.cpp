@@ -183,6 +183,12 @@ bool SampleRejects::ok(SampleTopic t, SampleFault f, const std::string& detail) 
   return false;
 }
 
+bool SampleRejects::on_own_topic(SampleTopic t, int robot_id, int topic_robot) {
+  if (robot_id == topic_robot) return true;
+  return ok(t, SampleFault::kRobotId,
+            "robot " + std::to_string(robot_id) + " on robot " + std::to_string(topic_robot) + "'s topic");
+}
+
 std::uint64_t SampleRejects::count(SampleTopic t, SampleFault f) const {
   return counts_[static_cast<size_t>(t)][static_cast<size_t>(f)];
 }

@@ -75,7 +75,6 @@ struct SimApp::Impl {
   std::vector<Env> envs;
   int robots;
   std::uint32_t next_episode = 0;
-  std::uint64_t tick = 0;  // ticks of the current episode of each env are tracked by World::last().step
   std::vector<std::vector<int>> misses_in_a_row;
   std::vector<std::vector<std::uint32_t>> missed;
   gen::LaserScan scan_msg;
@@ -192,55 +191,35 @@ struct SimApp::Impl {
     return true;
   }
 
-  // The first robot whose action some env still lacks this tick, or -1.
-  int first_missing_robot() const {
-    for (const auto& env : envs) {
-      for (int r = 0; r < robots; ++r) {
-        if (!env.got[static_cast<size_t>(r)]) return r;
-      }
-    }
-    return -1;
-  }
-
-  // Takes every action sample waiting in robot `from`'s reader; returns how many were for the
-  // current ticks. Only from that reader's listener: taking from another reader while holding
-  // `mutex` could deadlock with its receive thread, which holds the reader's lock while calling us.
-  int take_actions(int from, fdds::DataReader* reader) {
-    int taken = 0;
+  // Takes every action sample waiting in robot `from`'s reader into the open tick. Only from that
+  // reader's listener: taking from another reader while holding `mutex` could deadlock with its
+  // receive thread, which holds the reader's lock while calling us.
+  void take_actions(int from, fdds::DataReader* reader) {
     fdds::SampleInfo info;
-    {
-      while (reader->take_next_sample(&action_msg, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data) continue;
-        if (!tick_open) {
-          ++late_actions;  // between ticks, or before the first: no tick can take it
-          continue;
-        }
-        if (!rejects.ok(SampleTopic::kAction, check(action_msg, limits))) continue;
-        if (action_msg.robot_id() != from) {
-          rejects.ok(
-              SampleTopic::kAction, SampleFault::kRobotId,
-              "robot " + std::to_string(action_msg.robot_id()) + " on robot " + std::to_string(from) + "'s topic");
-          continue;
-        }
-        const int e = action_msg.env_id(), r = action_msg.robot_id();
-        Env& env = envs[static_cast<size_t>(e)];
-        const auto now = static_cast<std::uint64_t>(env.world.last().step);
-        const auto when = check_time(action_msg.episode(), action_msg.tick(), env.episode, now, limits);
-        if (when == SampleFault::kStale) {
-          ++late_actions;  // after its deadline, or from an old episode: normal under load, not a fault
-          continue;
-        }
-        // An action for a tick not yet published cannot be real.
-        if (!rejects.ok(SampleTopic::kAction,
-                        when == SampleFault::kNone && action_msg.tick() != now ? SampleFault::kFuture : when))
-          continue;
-        if (!env.got[static_cast<size_t>(r)]) ++taken;
-        env.got[static_cast<size_t>(r)] = true;
-        env.actions[static_cast<size_t>(r)] = static_cast<mapless::Action>(action_msg.action());
-        misses_in_a_row[static_cast<size_t>(e)][static_cast<size_t>(r)] = 0;
+    while (reader->take_next_sample(&action_msg, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      if (!tick_open) {
+        ++late_actions;  // between ticks, or before the first: no tick can take it
+        continue;
       }
+      if (!rejects.ok(SampleTopic::kAction, check(action_msg, limits))) continue;
+      if (!rejects.on_own_topic(SampleTopic::kAction, action_msg.robot_id(), from)) continue;
+      const int e = action_msg.env_id(), r = action_msg.robot_id();
+      Env& env = envs[static_cast<size_t>(e)];
+      const auto now = static_cast<std::uint64_t>(env.world.last().step);
+      const auto when = check_time(action_msg.episode(), action_msg.tick(), env.episode, now, limits);
+      if (when == SampleFault::kStale) {
+        ++late_actions;  // after its deadline, or from an old episode: normal under load, not a fault
+        continue;
+      }
+      // An action for a tick not yet published cannot be real.
+      if (!rejects.ok(SampleTopic::kAction,
+                      when == SampleFault::kNone && action_msg.tick() != now ? SampleFault::kFuture : when))
+        continue;
+      env.got[static_cast<size_t>(r)] = true;
+      env.actions[static_cast<size_t>(r)] = static_cast<mapless::Action>(action_msg.action());
+      misses_in_a_row[static_cast<size_t>(e)][static_cast<size_t>(r)] = 0;
     }
-    return taken;
   }
 
   // The run's state, kept by open_tick() and close_tick() under `mutex`.
@@ -264,7 +243,9 @@ struct SimApp::Impl {
     std::lock_guard<std::mutex> lock(mutex);
     if (closing) return;
     take_actions(robot, reader);
-    if (tick_open && missing().first + missing().second == 0) advance_tick();
+    if (!tick_open) return;
+    const auto [live, dead] = missing();
+    if (live + dead == 0) advance_tick();
   }
 
   // How many live and how many dead robots' actions the open tick still lacks.

@@ -297,11 +297,7 @@ Status TrainerApp::run(const std::atomic<bool>& stop) {
       while (reader->take_next_sample(&ro, &info) == kOk) {
         if (!info.valid_data) continue;
         got = true;
-        if (ro.robot_id() != from) {
-          t.rejects.ok(SampleTopic::kRollout, SampleFault::kRobotId,
-                       "robot " + std::to_string(ro.robot_id()) + " on robot " + std::to_string(from) + "'s topic");
-          continue;
-        }
+        if (!t.rejects.on_own_topic(SampleTopic::kRollout, ro.robot_id(), from)) continue;
         const auto it = t.robots.find(ro.robot_id());
         if (it == t.robots.end()) {
           t.rejects.ok(SampleTopic::kRollout, SampleFault::kRobotId,

@@ -75,6 +75,9 @@ class SampleRejects {
   /// Counts one dropped sample (f != kNone) and logs it if it is the first of its kind; returns
   /// true when f is kNone (the sample may be used), so that `if (!rejects.ok(t, check(s)))` drops.
   bool ok(SampleTopic t, SampleFault f, const std::string& detail = "");
+  /// For a topic of one robot's (mapless/trajectory/<k>, ...): true when the sample's robot id is
+  /// the topic's, else counts and logs a kRobotId fault naming both.
+  bool on_own_topic(SampleTopic t, int robot_id, int topic_robot);
   std::uint64_t count(SampleTopic t, SampleFault f) const;
   std::uint64_t total() const;
   /// "trajectory/non-finite value: 3, action/stale: 1" (empty when none was dropped).
