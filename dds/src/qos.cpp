@@ -66,9 +66,26 @@ std::string topic_name(TopicKind kind, int robot) {
   return std::string(topic_name(kind)) + "/" + std::to_string(robot);
 }
 
+bool lockstep(TopicKind kind) {
+  return kind == TopicKind::kScan || kind == TopicKind::kPose || kind == TopicKind::kFeedback ||
+         kind == TopicKind::kAction;
+}
+
 fdds::DataWriterQos writer_qos(TopicKind kind) {
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
   apply(q, kind);
+  if (lockstep(kind)) {
+    // Fast DDS's defaults wake the participant's event thread for nearly every write of a reliable
+    // keep-last writer: a heartbeat rides on each write once the history has moved past the last
+    // acknowledged sample, each answered by an ACKNACK after 5 ms, and a zero NACK suppression
+    // restarts a timer per write. At hundreds to thousands of writes a second that was a context
+    // switch and a message per write. Heartbeats every 50 ms instead still repair a lost sample
+    // within 50 ms; 10 ms of NACK suppression only ignores NACKs for what was sent within 10 ms.
+    auto& reliable = q.reliable_writer_qos();
+    reliable.disable_heartbeat_piggyback = true;
+    reliable.times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, kLockstepHeartbeatMs * 1000000u);
+    reliable.times.nackSupressionDuration = eprosima::fastrtps::Duration_t(0, kLockstepNackSuppressionMs * 1000000u);
+  }
   return q;
 }
 

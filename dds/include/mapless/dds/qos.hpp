@@ -20,6 +20,13 @@ const char* topic_name(TopicKind kind);
 std::string topic_name(TopicKind kind, int robot);
 /// True for the kinds that have a topic per robot.
 bool per_robot(TopicKind kind);
+/// True for the topics of the simulator's tick: scans, poses, feedback, actions.
+bool lockstep(TopicKind kind);
+
+/// Heartbeat period of the lockstep topics' writers (ms): the longest a lost sample waits for repair.
+inline constexpr unsigned kLockstepHeartbeatMs = 50;
+/// How long the lockstep writers ignore a NACK for a sample just sent (ms).
+inline constexpr unsigned kLockstepNackSuppressionMs = 10;
 
 /// Writer and reader QoS of each kind:
 /// - scans, poses, feedback, actions: reliable, volatile, keep-last 8 per key (the lockstep must not
@@ -29,6 +36,9 @@ bool per_robot(TopicKind kind);
 /// - rollouts: reliable, keep-all (no update may be lost);
 /// - policy updates: reliable, transient-local, keep-last 1 (a late or restarted agent gets the latest);
 /// - episode summaries: reliable, transient-local, keep-last 64.
+/// The lockstep topics (scans, poses, feedback, actions) also heartbeat every
+/// kLockstepHeartbeatMs instead of on nearly every write, and suppress NACKs for
+/// kLockstepNackSuppressionMs after a send (see qos.cpp: each default wakes the event thread per write).
 eprosima::fastdds::dds::DataWriterQos writer_qos(TopicKind kind);
 eprosima::fastdds::dds::DataReaderQos reader_qos(TopicKind kind);
 
