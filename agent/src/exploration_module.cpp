@@ -26,7 +26,9 @@ ExplorationModule::ExplorationModule(const config::ExplorationConfig& config, in
   received_.assign(static_cast<size_t>(num_robots), std::vector<float>(2 * static_cast<size_t>(config.trajectory_points()), 0.0f));
   heard_.assign(static_cast<size_t>(num_robots), false);
   others_view_.reserve(static_cast<size_t>(num_robots));
-  merge_scratch_.reserve(static_cast<size_t>(num_robots) * static_cast<size_t>(config.trajectory_points()));
+  const size_t most_points = static_cast<size_t>(num_robots) * static_cast<size_t>(config.trajectory_points());
+  merge_scratch_.points.reserve(most_points);
+  merge_scratch_.table.reserve(std::max<size_t>(16, 4 * most_points));
   state_.assign(static_cast<size_t>(mapless::state_size(config.trajectory_points(), others_points_, listen_ ? num_robots : 1)),
                 0.0f);
 }

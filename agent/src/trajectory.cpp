@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <string>
 
 #include "mapless/common/status.hpp"
@@ -69,8 +71,28 @@ void Trajectory::push(Point2 p, Rng& rng) {
   }
 }
 
+namespace {
+
+// Bits of a coordinate for hashing, with -0 as +0 (they compare equal).
+std::uint32_t coordinate_bits(float v) {
+  v += 0.0f;
+  std::uint32_t b;
+  std::memcpy(&b, &v, sizeof b);
+  return b;
+}
+
+std::uint32_t point_hash(Point2 p) {
+  std::uint64_t h = (static_cast<std::uint64_t>(coordinate_bits(p.x)) << 32) | coordinate_bits(p.y);
+  h ^= h >> 33;
+  h *= 0xff51afd7ed558ccdULL;
+  h ^= h >> 33;
+  return static_cast<std::uint32_t>(h);
+}
+
+}  // namespace
+
 void merge_others(std::span<const std::span<const float>> others, int k_out, Rng& rng, std::span<float> out,
-                  std::vector<Point2>& scratch) {
+                  MergeScratch& scratch) {
   std::fill(out.begin(), out.end(), 0.0f);
   const size_t want = std::min(out.size(), 2 * static_cast<size_t>(k_out));
   if (others.size() == 1) {
@@ -78,23 +100,44 @@ void merge_others(std::span<const std::span<const float>> others, int k_out, Rng
     std::copy_n(v.begin(), std::min(v.size(), want), out.begin());
     return;
   }
-  scratch.clear();
+  // Duplicates are found with an open-addressing table of indices into `points` (0 = empty), at
+  // most half full: linear in the points, where comparing each with those kept was quadratic (4 %
+  // of all CPU time with 8 agents).
+  size_t total = 0;
+  for (const auto& v : others) total += v.size() / 2;
+  size_t slots = 16;
+  while (slots < 2 * total) slots *= 2;
+  auto& table = scratch.table;
+  table.assign(slots, 0);
+  auto& points = scratch.points;
+  points.clear();
   for (const auto& v : others) {
     for (size_t i = 0; i + 1 < v.size(); i += 2) {
       const Point2 p{v[i], v[i + 1]};
       if (p.x == 0.0f && p.y == 0.0f) continue;  // empty slot
-      if (std::find(scratch.begin(), scratch.end(), p) == scratch.end()) scratch.push_back(p);
+      if (std::isnan(p.x) || std::isnan(p.y)) {  // equal to nothing, as with ==
+        points.push_back(p);
+        continue;
+      }
+      for (size_t h = point_hash(p) & (slots - 1);; h = (h + 1) & (slots - 1)) {
+        if (table[h] == 0) {
+          points.push_back(p);
+          table[h] = static_cast<std::uint32_t>(points.size());
+          break;
+        }
+        if (points[table[h] - 1] == p) break;
+      }
     }
   }
   // Keep a uniform random subset of k_out points in their order (selection sampling).
-  const size_t n = scratch.size();
+  const size_t n = points.size();
   size_t needed = std::min(n, static_cast<size_t>(k_out));
   size_t written = 0;
   for (size_t i = 0; i < n && needed > 0; ++i) {
     const size_t remaining = n - i;
     if (rng.uniform_int(static_cast<std::uint32_t>(remaining)) < needed) {
-      out[2 * written] = scratch[i].x;
-      out[2 * written + 1] = scratch[i].y;
+      out[2 * written] = points[i].x;
+      out[2 * written + 1] = points[i].y;
       ++written;
       --needed;
     }

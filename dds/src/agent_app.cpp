@@ -45,39 +45,42 @@ template <class T, size_t Slots = 4>
 struct Recent {
   static constexpr size_t kSlots = Slots;
   std::array<T, kSlots> samples;
+  // Each slot's (episode, tick), kept beside the samples: the generated accessors are calls, and
+  // scanning 64 slots of 7 senders through them was 1.5 % of an 8-agent run.
+  std::array<TickKey, kSlots> keys{};
   std::array<bool, kSlots> used{};
 
   static TickKey key(const T& s) { return {s.episode(), s.tick()}; }
   // Keeps `s`, in place of the same tick's sample, else of a free slot, else of the oldest.
   void put(const T& s) {
     const TickKey k = key(s);
-    size_t slot = kSlots;
-    for (size_t i = 0; i < kSlots && slot == kSlots; ++i) {
-      if (used[i] && key(samples[i]) == k) slot = i;
-    }
-    for (size_t i = 0; i < kSlots && slot == kSlots; ++i) {
-      if (!used[i]) slot = i;
-    }
-    if (slot == kSlots) {
-      slot = 0;
-      for (size_t i = 1; i < kSlots; ++i) {
-        if (key(samples[i]) < key(samples[slot])) slot = i;
+    size_t same = kSlots, free = kSlots, oldest = kSlots;
+    for (size_t i = 0; i < kSlots; ++i) {
+      if (!used[i]) {
+        if (free == kSlots) free = i;
+      } else if (keys[i] == k) {
+        same = i;
+        break;
+      } else if (oldest == kSlots || keys[i] < keys[oldest]) {
+        oldest = i;
       }
     }
+    const size_t slot = same != kSlots ? same : free != kSlots ? free : oldest;
     samples[slot] = s;
+    keys[slot] = k;
     used[slot] = true;
   }
   const T* at(const TickKey& k) const {
     for (size_t i = 0; i < kSlots; ++i) {
-      if (used[i] && key(samples[i]) == k) return &samples[i];
+      if (used[i] && keys[i] == k) return &samples[i];
     }
     return nullptr;
   }
   void forget_up_to(const TickKey& k) {
-    for (size_t i = 0; i < kSlots; ++i) used[i] = used[i] && key(samples[i]) > k;
+    for (size_t i = 0; i < kSlots; ++i) used[i] = used[i] && keys[i] > k;
   }
   void forget_before_episode(std::uint32_t episode) {
-    for (size_t i = 0; i < kSlots; ++i) used[i] = used[i] && samples[i].episode() >= episode;
+    for (size_t i = 0; i < kSlots; ++i) used[i] = used[i] && keys[i].first >= episode;
   }
   void clear() { used.fill(false); }
 };
@@ -498,7 +501,7 @@ struct AgentApp::Impl {
   bool moved_on(const Env& env) const {
     const TickKey open{env.episode, env.tick};
     for (size_t i = 0; i < env.scans.kSlots; ++i) {
-      if (env.scans.used[i] && env.scans.key(env.scans.samples[i]) > open) return true;
+      if (env.scans.used[i] && env.scans.keys[i] > open) return true;
     }
     return false;
   }

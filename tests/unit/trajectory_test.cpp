@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <set>
 
 namespace mapless {
@@ -107,7 +109,7 @@ TEST(MergeOthers, WithOneOtherRobotItsVectorGoesInAsIs) {
   const std::vector<float> other = {1, 2, 3, 4, 0, 0};
   const std::span<const float> views[] = {other};
   std::vector<float> out(6, -1.0f);
-  std::vector<Point2> scratch;
+  MergeScratch scratch;
   Rng rng(1);
   merge_others(views, 3, rng, out, scratch);
   EXPECT_EQ(out, other);
@@ -115,7 +117,7 @@ TEST(MergeOthers, WithOneOtherRobotItsVectorGoesInAsIs) {
 
 TEST(MergeOthers, NothingHeardGivesZeros) {
   std::vector<float> out(6, -1.0f);
-  std::vector<Point2> scratch;
+  MergeScratch scratch;
   Rng rng(1);
   merge_others({}, 3, rng, out, scratch);
   EXPECT_EQ(out, std::vector<float>(6, 0.0f));
@@ -124,7 +126,7 @@ TEST(MergeOthers, NothingHeardGivesZeros) {
 TEST(MergeOthers, ManyRobotsDeduplicateAndDropRandomPointsDownToSize) {
   const std::vector<float> a = {1, 1, 2, 2}, b = {2, 2, 3, 3}, c = {0, 0, 4, 4};
   const std::span<const float> views[] = {a, b, c};
-  std::vector<Point2> scratch;
+  MergeScratch scratch;
   {
     std::vector<float> out(10, -1.0f);
     Rng rng(1);
@@ -152,6 +154,74 @@ TEST(MergeOthers, ManyRobotsDeduplicateAndDropRandomPointsDownToSize) {
     }
   }
   EXPECT_EQ(dropped_ever, (std::set<float>{1, 2, 3, 4}));
+}
+
+// The definition merge_others() implements, written the plain way: keep each non-zero point not
+// equal (==) to one kept before, then draw as merge_others does.
+std::vector<float> merged_by_definition(std::span<const std::span<const float>> others, int k_out, Rng& rng) {
+  std::vector<float> out(2 * static_cast<size_t>(k_out), 0.0f);
+  std::vector<Point2> kept;
+  for (const auto& v : others) {
+    for (size_t i = 0; i + 1 < v.size(); i += 2) {
+      const Point2 q{v[i], v[i + 1]};
+      if (q.x == 0.0f && q.y == 0.0f) continue;
+      if (std::find(kept.begin(), kept.end(), q) == kept.end()) kept.push_back(q);
+    }
+  }
+  size_t needed = std::min(kept.size(), static_cast<size_t>(k_out)), written = 0;
+  for (size_t i = 0; i < kept.size() && needed > 0; ++i) {
+    if (rng.uniform_int(static_cast<std::uint32_t>(kept.size() - i)) < needed) {
+      out[2 * written] = kept[i].x;
+      out[2 * written + 1] = kept[i].y;
+      ++written;
+      --needed;
+    }
+  }
+  return out;
+}
+
+TEST(MergeOthers, SameResultAndDrawsAsTheDefinitionOnCrowdedGrids) {
+  // Given 8 robots whose 50-point trajectories overlap heavily on a 0.2 m grid (with -0 and +0,
+  // which are equal, and empty slots), when merged again and again with one scratch, then every
+  // result and every draw of the generator are the definition's.
+  MergeScratch scratch;
+  Rng gen(7);
+  for (int round = 0; round < 200; ++round) {
+    std::vector<std::vector<float>> vectors(8, std::vector<float>(100, 0.0f));
+    for (auto& v : vectors) {
+      const int used = static_cast<int>(gen.uniform_int(51));
+      for (int i = 0; i < used; ++i) {
+        const float x = 0.2f * static_cast<float>(static_cast<int>(gen.uniform_int(9)) - 4);
+        const float y = 0.2f * static_cast<float>(static_cast<int>(gen.uniform_int(9)) - 4);
+        v[2 * static_cast<size_t>(i)] = (x == 0.0f && gen.uniform_int(2) == 0) ? -0.0f : x;
+        v[2 * static_cast<size_t>(i) + 1] = y;
+      }
+    }
+    std::vector<std::span<const float>> views(vectors.begin(), vectors.end());
+    const int k_out = 1 + static_cast<int>(gen.uniform_int(60));
+    Rng a(static_cast<std::uint64_t>(round)), b(static_cast<std::uint64_t>(round));
+    std::vector<float> out(2 * static_cast<size_t>(k_out), -1.0f);
+    merge_others(views, k_out, a, out, scratch);
+    ASSERT_EQ(out, merged_by_definition(views, k_out, b)) << "round " << round;
+    ASSERT_EQ(a.uniform_int(1000000), b.uniform_int(1000000)) << "round " << round;
+  }
+}
+
+TEST(MergeOthers, NotANumberEqualsNothingAsInTheDefinition) {
+  const float nan = std::nanf("");
+  const std::vector<float> a = {nan, 1, 2, 2}, b = {nan, 1, 2, 2};
+  const std::span<const float> views[] = {a, b};
+  MergeScratch scratch;
+  Rng rng(3);
+  std::vector<float> out(6, -1.0f);
+  merge_others(views, 3, rng, out, scratch);
+  // (nan, 1) twice, (2, 2) once: three distinct points, in order.
+  EXPECT_TRUE(std::isnan(out[0]));
+  EXPECT_EQ(out[1], 1.0f);
+  EXPECT_EQ(out[2], 2.0f);
+  EXPECT_EQ(out[3], 2.0f);
+  EXPECT_TRUE(std::isnan(out[4]));
+  EXPECT_EQ(out[5], 1.0f);
 }
 
 }  // namespace

@@ -74,7 +74,7 @@ class ExplorationModule {
   std::vector<std::vector<float>> received_;  // per robot, 2k numbers
   std::vector<bool> heard_;
   std::vector<std::span<const float>> others_view_;
-  std::vector<Point2> merge_scratch_;
+  MergeScratch merge_scratch_;
   std::vector<float> state_;
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 // Fixed-size trajectory vectors (section 5.2.1): the robot's own path and the others' combined.
 
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -63,12 +64,18 @@ class Trajectory {
   std::vector<float> values_;
 };
 
+/// Working memory of merge_others(), kept between calls so that merging allocates nothing once warm.
+struct MergeScratch {
+  std::vector<Point2> points;         // the distinct points, in order
+  std::vector<std::uint32_t> table;   // hash table of 1 + index into `points`, 0 = empty
+};
+
 /// Combines the other robots' trajectory vectors into one of `k_out` points (2 k_out numbers):
 /// with one other robot its vector as is (cut or zero-padded to size); with more, the non-zero
 /// points of all of them in robot order, duplicates removed, then uniformly drawn points dropped
 /// until k_out remain. A robot not yet heard from is an empty span. Writes `out` (2 k_out numbers).
-/// `scratch` is reused to avoid allocation.
+/// `scratch` is reused to avoid allocation. Linear in the number of points.
 void merge_others(std::span<const std::span<const float>> others, int k_out, Rng& rng, std::span<float> out,
-                  std::vector<Point2>& scratch);
+                  MergeScratch& scratch);
 
 }  // namespace mapless
