@@ -2,13 +2,7 @@
 # Faults: an agent killed mid-episode leaves the simulator running (that robot stays put at each
 # deadline, and the misses are reported); the same agent restarted rejoins and acts again.
 set -euo pipefail
-bin="$1"
-src="$2"
-work="$(mktemp -d)"
-domain="${MAPLESS_TEST_DOMAIN:-$((150 + $$ % 40))}"
-pids=()
-cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; [ -n "${KEEP:-}" ] || rm -rf "$work"; }
-trap cleanup EXIT
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
 cfg="$src/tests/data/parity_2robots_loss25.pbtxt"
 common=(--config "$cfg" --domain "$domain")
 "$bin/mapless-agent" "${common[@]}" --robot-id 0 --verbose > "$work/a0.log" 2>&1 & pids+=($!)

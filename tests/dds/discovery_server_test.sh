@@ -2,13 +2,8 @@
 # The discovery-server profile: the simulator is the server, the agents its clients; they find
 # each other through it (the agents exchange trajectories) and finish their episodes.
 set -euo pipefail
-bin="$1"
-src="$2"
-work="$(mktemp -d)"
-domain="${MAPLESS_TEST_DOMAIN:-$((190 + $$ % 10))}"
-pids=()
-cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; rm -rf "$work"; }
-trap cleanup EXIT
+default_domain="$((190 + $$ % 10))"
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
 profile="$src/deploy/profiles/discovery_server.xml"
 cfg="$src/tests/data/parity_2robots_loss25.pbtxt"
 for r in 0 1; do

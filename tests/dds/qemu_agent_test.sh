@@ -5,18 +5,12 @@
 # qemu-user refuses setsockopt(IP_MULTICAST_IF), which Fast DDS needs (tests/support/qemu_sockopt_shim.cpp).
 # usage: qemu_agent_test.sh HOST_BIN SOURCE_DIR AARCH64_AGENT SHIM.so EMULATOR
 set -euo pipefail
-bin="$1"
-src="$2"
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
 xagent="$3"
 shim="$4"
 emulator="$5"
 episodes=3
 cfg="$src/tests/data/parity_2robots_loss25.pbtxt"
-work="$(mktemp -d)"
-domain="${MAPLESS_TEST_DOMAIN:-$((150 + $$ % 40))}"
-pids=()
-cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; [ -n "${KEEP:-}" ] || rm -rf "$work"; }
-trap cleanup EXIT
 
 # 1. The cause, as the emulator reports it (in a domain of its own, for a few seconds).
 timeout 6 "$emulator" -strace "$xagent" --config "$cfg" --domain "$((domain + 1))" --robot-id 1 > "$work/strace.log" 2>&1 || true

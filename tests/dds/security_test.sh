@@ -10,13 +10,8 @@
 #    publish policy updates or scans, nor another robot's trajectories (robots publish on topics of
 #    their own), and an extra identity cannot read trajectories.
 set -euo pipefail
-bin="$1"
-src="$2"
-work="$(mktemp -d)"
-domain="${MAPLESS_TEST_DOMAIN:-34}"
-pids=()
-cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; [ -n "${KEEP:-}" ] || rm -rf "$work"; }
-trap cleanup EXIT
+default_domain="34"
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
 cfg="$src/tests/data/parity_2robots_loss25.pbtxt"
 "$src/deploy/security/make-certs.sh" "$work/certs" --robots 2 --extra observer > /dev/null
 "$src/deploy/security/make-certs.sh" "$work/rogue" --robots 2 > /dev/null  # another CA, same names

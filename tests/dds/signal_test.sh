@@ -3,13 +3,7 @@
 # by a signal mid-run, each exit 0 within 10 s, the trainer writes its checkpoints on the way out,
 # and no shared-memory segment or lock of theirs is left in /dev/shm.
 set -euo pipefail
-bin="$1"
-src="$2"
-work="$(mktemp -d)"
-domain="${MAPLESS_TEST_DOMAIN:-$((150 + $$ % 40))}"
-pids=()
-cleanup() { for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done; rm -rf "$work"; }
-trap cleanup EXIT
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
 shm_list() { ls /dev/shm 2>/dev/null | grep -E '^fast' | sort || true; }
 shm_list > "$work/shm.before"
 cfg="$src/tests/data/train_2robots_room.pbtxt"

@@ -3,13 +3,7 @@
 # not restarted, notice the new simulator session, forget the old episodes, and serve the new
 # simulator's episodes to the end, after which they exit 0 like after any last episode.
 set -euo pipefail
-bin="$1"
-src="$2"
-work="$(mktemp -d)"
-domain="${MAPLESS_TEST_DOMAIN:-$((150 + $$ % 40))}"
-pids=()
-cleanup() { for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done; [ -n "${KEEP:-}" ] || rm -rf "$work"; }
-trap cleanup EXIT
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
 cfg="$src/tests/data/parity_2robots_loss25.pbtxt"
 common=(--config "$cfg" --domain "$domain")
 "$bin/mapless-agent" "${common[@]}" --robot-id 0 --verbose > "$work/a0.log" 2>&1 & a0=$!; pids+=($a0)

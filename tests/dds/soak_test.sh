@@ -7,14 +7,8 @@
 # let through plus what it dropped is what it decided, nothing arrived that was not sent, and a
 # trajectory missing at its tick was one lost on the way.
 set -euo pipefail
-bin="$1"
-src="$2"
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
 episodes="${SOAK_EPISODES:-2000}"
-work="$(mktemp -d)"
-domain="${MAPLESS_TEST_DOMAIN:-$((150 + $$ % 40))}"
-pids=()
-cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; [ -n "${KEEP:-}" ] || rm -rf "$work"; }
-trap cleanup EXIT
 cfg="$src/tests/data/parity_2robots_loss25.pbtxt"
 common=(--config "$cfg" --domain "$domain")
 "$bin/mapless-agent" "${common[@]}" --robot-id 0 --verbose > "$work/a0.log" 2>&1 & a0=$!; pids+=($a0)

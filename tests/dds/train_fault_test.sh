@@ -3,13 +3,8 @@
 # policy topic is transient-local) and training goes on to the end; the surviving agent drops the
 # transitions the simulator never applied instead of waiting for their feedback forever.
 set -euo pipefail
-bin="$1"
-src="$2"
-work="$(mktemp -d)"
-domain="${MAPLESS_TEST_DOMAIN:-$((120 + $$ % 30))}"
-pids=()
-cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; [ -n "${KEEP:-}" ] || rm -rf "$work"; }
-trap cleanup EXIT
+default_domain="$((120 + $$ % 30))"
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
 cfg="$src/tests/data/train_2robots_room.pbtxt"
 common=(--config "$cfg" --domain "$domain" --envs 2)
 "$bin/mapless-trainer" "${common[@]}" --steps 40000 --out "$work" > "$work/trainer.log" 2>&1 & trainer=$!; pids+=($trainer)

@@ -4,13 +4,7 @@
 # the running agents take them and drop what they had collected for the dead trainer, and
 # training goes on to the total step count. Nothing is restarted but the trainer.
 set -euo pipefail
-bin="$1"
-src="$2"
-work="$(mktemp -d)"
-domain="${MAPLESS_TEST_DOMAIN:-$((150 + $$ % 40))}"
-pids=()
-cleanup() { for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done; [ -n "${KEEP:-}" ] || rm -rf "$work"; }
-trap cleanup EXIT
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
 cfg="$src/tests/data/train_2robots_room.pbtxt"
 common=(--config "$cfg" --domain "$domain" --envs 2)
 steps=20000  # 156 updates of 2 envs x 64 steps; checkpoints every 50

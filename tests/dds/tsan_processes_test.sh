@@ -8,13 +8,8 @@
 # Run by deploy/sanitize.sh.
 # Usage: tests/dds/tsan_processes_test.sh TSAN_BIN_DIR SOURCE_DIR
 set -euo pipefail
-bin="$1"
-src="$2"
-work="$(mktemp -d)"
-domain="${MAPLESS_TEST_DOMAIN:-41}"
-pids=()
-cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; [ -n "${KEEP:-}" ] || rm -rf "$work"; }
-trap cleanup EXIT
+default_domain="41"
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
 export TSAN_OPTIONS="halt_on_error=0 exitcode=66 suppressions=$src/tests/tsan_processes.supp log_path=$work/tsan"
 export MAPLESS_PROFILES="$src/deploy/profiles"
 
