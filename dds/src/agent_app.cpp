@@ -11,6 +11,7 @@
 #include <mutex>
 #include <optional>
 #include <thread>
+#include <utility>
 
 #include "mapless/agent/comm_module.hpp"
 #include "mapless/agent/exploration_module.hpp"
@@ -102,6 +103,7 @@ std::optional<TransportLoss> transport_loss_of(const ExperimentFile& e, const Ag
 struct AgentApp::Impl {
   // One environment's view of this robot.
   struct Env {
+    Env(ExplorationModule m, CommModule c) : module(std::move(m)), comm(std::move(c)) {}
     ExplorationModule module;
     CommModule comm;
     bool sim_known = false;
@@ -231,8 +233,8 @@ struct AgentApp::Impl {
     const auto rc = robot_config(e.config, k);
     seen.resize(static_cast<size_t>(robots));
     for (int i = 0; i < options.envs; ++i) {
-      envs.push_back(Env{ExplorationModule(e.config.exploration(), robots, k, rc.listen()),
-                         CommModule(e.config.comm(), e.config.seed(), robots, k)});
+      envs.emplace_back(ExplorationModule(e.config.exploration(), robots, k, rc.listen()),
+                        CommModule(e.config.comm(), e.config.seed(), robots, k));
       envs.back().will_arrive.assign(static_cast<size_t>(robots), false);
       envs.back().silent.assign(static_cast<size_t>(robots), false);
       envs.back().inbox.resize(static_cast<size_t>(robots));

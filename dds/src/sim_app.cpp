@@ -12,6 +12,7 @@
 #include <fstream>
 #include <mutex>
 #include <thread>
+#include <utility>
 
 #include "mapless/dds/qos.hpp"
 #include "mapless/dds/sample_check.hpp"
@@ -29,6 +30,7 @@ namespace gen = mapless::msg;  // the types generated from idl/mapless_dds.idl
 
 struct SimApp::Impl {
   struct Env {
+    explicit Env(World w) : world(std::move(w)) {}
     World world;
     std::uint32_t episode = 0;
     std::uint64_t seed = 0;
@@ -115,7 +117,7 @@ struct SimApp::Impl {
       throw BuildError("--envs " + std::to_string(options.envs) + " is outside [1, 1024]");
     std::lock_guard<std::mutex> lock(mutex);
     for (int i = 0; i < options.envs; ++i) {
-      envs.push_back(Env{World(maps, e.config.world(), e.config.reward())});
+      envs.emplace_back(World(maps, e.config.world(), e.config.reward()));
       envs.back().actions.assign(static_cast<size_t>(robots), mapless::Action::kStay);
       envs.back().got.assign(static_cast<size_t>(robots), false);
     }
