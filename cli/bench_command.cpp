@@ -1,10 +1,12 @@
 // `mapless bench dds`: the DDS lockstep benchmark. For each agent count and profile it writes the
 // experiment with that many robots, starts a simulator and the agents as processes over DDS for a
 // number of ticks, and reports the ticks per second and the tick latency the simulator measured
-// (publish observations, wait for every action, step).
+// (publish observations, wait for every action, step), and the CPU they all used: how many cores
+// busy on average, and CPU time per tick (which tells a CPU-bound run from a latency-bound one).
 #include <google/protobuf/text_format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -35,6 +37,9 @@ struct Run {
   std::string profile;
   long ticks = 0;
   double ticks_per_s = 0, p50_us = 0, p99_us = 0;
+  // CPU of the simulator and the agents together over the middle of the run: cores kept busy on
+  // average, and CPU time per tick (negative when not measured).
+  double busy_cores = -1, cpu_per_tick_us = -1;
   std::string error;
 };
 
@@ -196,8 +201,19 @@ int bench_command(const std::vector<std::string>& argv) {
         return 1;
       }
       std::vector<Child> sim_child = {{"sim", *sim, 0, true}};
-      // Until the simulator ends; an agent that ends first has failed (it is reported).
-      while (reap(sim_child) > 0) {
+      // Until the simulator ends; an agent that ends first has failed (it is reported). The CPU
+      // time of all of them is sampled as they run; the sample taken after the simulator may have
+      // ended is dropped.
+      std::vector<CpuSample> cpu;
+      const auto start = std::chrono::steady_clock::now();
+      for (;;) {
+        CpuSample sample;
+        sample.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        for (const auto* group : {&sim_child, &children}) {
+          for (const auto& c : *group) sample.cpu_s += std::max(0.0, cpu_seconds(c.pid));
+        }
+        if (reap(sim_child) == 0) break;
+        cpu.push_back(sample);
         if (reap(children) < n) break;
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
       }
@@ -210,16 +226,26 @@ int bench_command(const std::vector<std::string>& argv) {
       stop_all(sim_child, 5000);
       stop_all(children, 5000);
       if (run.error.empty() && !parse_sim_log(sim_log, run)) run.error = "no tick figures in " + sim_log;
+      if (run.error.empty() && run.ticks_per_s > 0) {
+        run.busy_cores = busy_cores(cpu, static_cast<double>(run.ticks) / run.ticks_per_s);
+        if (run.busy_cores >= 0) run.cpu_per_tick_us = run.busy_cores / run.ticks_per_s * 1e6;
+      }
       if (!run.error.empty()) failed = true;
       runs.push_back(run);
     }
   }
-  std::printf("| agents | profile | ticks | ticks/s | tick p50 (us) | tick p99 (us) |\n|---|---|---|---|---|---|\n");
+  std::printf("| agents | profile | ticks | ticks/s | tick p50 (us) | tick p99 (us) | cores busy | CPU per tick (us) |\n"
+              "|---|---|---|---|---|---|---|---|\n");
   for (const auto& r : runs) {
     if (r.error.empty()) {
-      std::printf("| %d | %s | %ld | %.0f | %.1f | %.1f |\n", r.agents, r.profile.c_str(), r.ticks, r.ticks_per_s, r.p50_us, r.p99_us);
+      std::printf("| %d | %s | %ld | %.0f | %.1f | %.1f | ", r.agents, r.profile.c_str(), r.ticks, r.ticks_per_s, r.p50_us, r.p99_us);
+      if (r.busy_cores >= 0) {
+        std::printf("%.2f | %.0f |\n", r.busy_cores, r.cpu_per_tick_us);
+      } else {
+        std::printf("run too short to measure | |\n");
+      }
     } else {
-      std::printf("| %d | %s | failed: %s | | | |\n", r.agents, r.profile.c_str(), r.error.c_str());
+      std::printf("| %d | %s | failed: %s | | | | | |\n", r.agents, r.profile.c_str(), r.error.c_str());
     }
   }
   if (const auto json = args->get("json")) {
@@ -229,6 +255,7 @@ int bench_command(const std::vector<std::string>& argv) {
       const auto& r = runs[i];
       j << "  {\"agents\": " << r.agents << ", \"profile\": \"" << r.profile << "\", \"ticks\": " << r.ticks
         << ", \"ticks_per_s\": " << r.ticks_per_s << ", \"tick_p50_us\": " << r.p50_us << ", \"tick_p99_us\": " << r.p99_us
+        << ", \"busy_cores\": " << r.busy_cores << ", \"cpu_per_tick_us\": " << r.cpu_per_tick_us
         << ", \"ok\": " << (r.error.empty() ? "true" : "false") << "}" << (i + 1 < runs.size() ? "," : "") << "\n";
     }
     j << "]\n";

@@ -10,6 +10,9 @@
 #include <climits>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
 #include <thread>
 
 extern char** environ;
@@ -79,6 +82,37 @@ void stop_all(std::vector<Child>& children, int grace_ms) {
       c.running = false;
     }
   }
+}
+
+double cpu_seconds(pid_t pid) {
+  std::error_code ec;
+  const std::filesystem::path tasks = "/proc/" + std::to_string(pid) + "/task";
+  double total_ns = 0;
+  bool any = false;
+  for (const auto& t : std::filesystem::directory_iterator(tasks, ec)) {
+    std::ifstream in(t.path() / "schedstat");
+    double run_ns = 0;
+    if (in >> run_ns) {
+      total_ns += run_ns;
+      any = true;
+    }
+  }
+  return any ? total_ns * 1e-9 : -1.0;
+}
+
+double busy_cores(const std::vector<CpuSample>& samples, double run_s) {
+  if (samples.size() < 2 || run_s <= 0) return -1.0;
+  const double end = samples.back().wall_s;
+  const double from = end - 0.8 * run_s, to = end - 0.2 * run_s;
+  const CpuSample* first = nullptr;
+  const CpuSample* last = nullptr;
+  for (const auto& s : samples) {
+    if (s.wall_s < from || s.wall_s > to) continue;
+    if (!first) first = &s;
+    last = &s;
+  }
+  if (!first || last == first || last->wall_s <= first->wall_s) return -1.0;
+  return (last->cpu_s - first->cpu_s) / (last->wall_s - first->wall_s);
 }
 
 }  // namespace mapless::cli

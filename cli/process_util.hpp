@@ -35,4 +35,20 @@ int reap(std::vector<Child>& children);
 /// Sends SIGTERM to every running child, waits up to `grace_ms`, then SIGKILLs what is left.
 void stop_all(std::vector<Child>& children, int grace_ms);
 
+/// CPU time (s) process `pid` has used so far, all its threads (the sum of
+/// /proc/PID/task/*/schedstat, nanosecond resolution), or a negative number when it cannot be read.
+double cpu_seconds(pid_t pid);
+
+/// The total CPU time (s) of a set of processes at one moment (wall time in s).
+struct CpuSample {
+  double wall_s = 0;
+  double cpu_s = 0;
+};
+
+/// From samples of a run that ended by the last sample and lasted `run_s` seconds, how many
+/// cores it kept busy on average over the middle of the run (the window from 80 % to 20 % of
+/// `run_s` before the last sample, away from start-up and shut-down), or a negative number when
+/// fewer than two samples fall in that window.
+double busy_cores(const std::vector<CpuSample>& samples, double run_s);
+
 }  // namespace mapless::cli

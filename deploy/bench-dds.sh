@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # DDS lockstep benchmark: `mapless bench dds` with the eight-robot test experiment (every robot the
 # shipped listening policy on the reference map; the one-robot policy when alone), 200-step
-# episodes, on shared memory and on loopback UDP. Prints a table of ticks/s and the p50/p99 tick
-# latency the simulator measured (publish observations, wait for every action, step); JSON in
+# episodes, on shared memory and on loopback UDP. Prints a table of ticks/s, the p50/p99 tick
+# latency the simulator measured (publish observations, wait for every action, step), the cores the
+# processes kept busy and their CPU time per tick; JSON in
 # build/bench/dds.json, logs in build/bench/dds/.
 # Usage: deploy/bench-dds.sh [TICKS] [N...]   (default 3000 ticks, N = 1 2 4 8)
 set -euo pipefail

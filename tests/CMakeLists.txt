@@ -72,6 +72,7 @@ add_executable(mapless_unit_tests
   unit/map_model_test.cpp
   unit/optimal_test.cpp
   unit/ppo_test.cpp
+  unit/process_util_test.cpp
   unit/trainer_test.cpp
   unit/render_test.cpp
   unit/reward_test.cpp

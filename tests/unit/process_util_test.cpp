@@ -1,0 +1,54 @@
+#include "process_util.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <vector>
+
+namespace mapless::cli {
+namespace {
+
+// Samples every 20 ms of processes that burn `startup_cores` for the first `startup_s`, then
+// `steady_cores`, then nearly nothing for the last `tail_s` (shutting down).
+std::vector<CpuSample> samples(double total_s, double startup_s, double startup_cores, double steady_cores,
+                               double tail_s) {
+  std::vector<CpuSample> out;
+  double cpu = 0;
+  for (double t = 0; t <= total_s + 1e-9; t += 0.02) {
+    out.push_back({t, cpu});
+    const double rate = t < startup_s ? startup_cores : t < total_s - tail_s ? steady_cores : 0.01;
+    cpu += rate * 0.02;
+  }
+  return out;
+}
+
+TEST(BusyCores, MeasuresTheMiddleOfTheRunNotItsStartOrEnd) {
+  // Given 0.5 s of start-up at 2 cores, a 3 s run at 1.5 cores and 0.1 s of shutting down,
+  // when the run's length is known, then the cores busy are the run's, not the start-up's.
+  const auto s = samples(3.6, 0.5, 2.0, 1.5, 0.1);
+  EXPECT_NEAR(busy_cores(s, 3.0), 1.5, 0.01);
+}
+
+TEST(BusyCores, TooShortARunIsNotMeasured) {
+  const auto s = samples(0.05, 0.0, 1.0, 1.0, 0.0);  // 3 samples, a 40 ms run: one in the window
+  EXPECT_LT(busy_cores(s, 0.04), 0.0);
+  EXPECT_LT(busy_cores({}, 1.0), 0.0);
+  EXPECT_LT(busy_cores(samples(1.0, 0, 1, 1, 0), 0.0), 0.0);
+}
+
+TEST(CpuSeconds, CountsThisProcessAndRefusesAMissingOne) {
+  const double before = cpu_seconds(::getpid());
+  ASSERT_GE(before, 0.0);
+  // Busy for about 50 ms of CPU.
+  volatile double x = 0;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(50);
+  while (std::chrono::steady_clock::now() < until) x = x + std::sqrt(x + 1.0);
+  const double after = cpu_seconds(::getpid());
+  EXPECT_GT(after - before, 0.02);
+  EXPECT_LT(cpu_seconds(-1), 0.0);
+}
+
+}  // namespace
+}  // namespace mapless::cli
