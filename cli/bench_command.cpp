@@ -1,8 +1,8 @@
 // `mapless bench dds`: the DDS lockstep benchmark. For each agent count and profile it writes the
 // experiment with that many robots, starts a simulator and the agents as processes over DDS for a
 // number of ticks, and reports the ticks per second and the tick latency the simulator measured
-// (publish observations, wait for every action, step), and the CPU they all used: how many cores
-// busy on average, and CPU time per tick (which tells a CPU-bound run from a latency-bound one).
+// (publish observations, wait for every action, step), and the CPU they all used while it ticked:
+// cores busy on average and CPU time per tick (which tells a CPU-bound run from a latency-bound one).
 #include <google/protobuf/text_format.h>
 #include <unistd.h>
 
@@ -37,8 +37,9 @@ struct Run {
   std::string profile;
   long ticks = 0;
   double ticks_per_s = 0, p50_us = 0, p99_us = 0;
-  // CPU of the simulator and the agents together over the middle of the run: cores kept busy on
-  // average, and CPU time per tick (negative when not measured).
+  // When the simulator ticked (steady clock, s); the CPU of the simulator and the agents together
+  // over that time: cores kept busy on average, and CPU time per tick (negative when not measured).
+  double ticking_from_s = 0, ticking_to_s = 0;
   double busy_cores = -1, cpu_per_tick_us = -1;
   std::string error;
 };
@@ -89,8 +90,15 @@ bool parse_sim_log(const std::string& path, Run& run) {
   while (std::getline(in, line)) {
     if (line.find("ticks/s, tick latency") != std::string::npos) last = line;
   }
-  return !last.empty() && std::sscanf(last.c_str(), "mapless-sim: %ld ticks, %lf ticks/s, tick latency p50 %lf us, p99 %lf us",
-                                      &run.ticks, &run.ticks_per_s, &run.p50_us, &run.p99_us) == 4;
+  if (last.empty() || std::sscanf(last.c_str(), "mapless-sim: %ld ticks, %lf ticks/s, tick latency p50 %lf us, p99 %lf us",
+                                  &run.ticks, &run.ticks_per_s, &run.p50_us, &run.p99_us) != 4)
+    return false;
+  in.clear();
+  in.seekg(0);
+  while (std::getline(in, line)) {
+    std::sscanf(line.c_str(), "mapless-sim: ticking from %lf s to %lf s", &run.ticking_from_s, &run.ticking_to_s);
+  }
+  return true;
 }
 
 // The first line of a log that says what failed, for the table.
@@ -201,18 +209,18 @@ int bench_command(const std::vector<std::string>& argv) {
         return 1;
       }
       std::vector<Child> sim_child = {{"sim", *sim, 0, true}};
-      // Until the simulator ends; an agent that ends first has failed (it is reported). The CPU
-      // time of all of them is sampled as they run; the sample taken after the simulator may have
-      // ended is dropped.
+      // Until the simulator ends; an agent that ends first has failed (it is reported). Meanwhile
+      // the CPU time of them all, every 20 ms, on the clock the simulator stamps its ticking span
+      // with; a process that has ended keeps its last reading.
       std::vector<CpuSample> cpu;
-      const auto start = std::chrono::steady_clock::now();
-      for (;;) {
+      std::vector<double> last_cpu(static_cast<size_t>(n) + 1, 0.0);
+      while (reap(sim_child) > 0) {
         CpuSample sample;
-        sample.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        for (const auto* group : {&sim_child, &children}) {
-          for (const auto& c : *group) sample.cpu_s += std::max(0.0, cpu_seconds(c.pid));
+        sample.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+        for (size_t i = 0; i < last_cpu.size(); ++i) {
+          last_cpu[i] = std::max(last_cpu[i], cpu_seconds(i == 0 ? sim_child[0].pid : children[i - 1].pid));
+          sample.cpu_s += last_cpu[i];
         }
-        if (reap(sim_child) == 0) break;
         cpu.push_back(sample);
         if (reap(children) < n) break;
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -227,8 +235,11 @@ int bench_command(const std::vector<std::string>& argv) {
       stop_all(children, 5000);
       if (run.error.empty() && !parse_sim_log(sim_log, run)) run.error = "no tick figures in " + sim_log;
       if (run.error.empty() && run.ticks_per_s > 0) {
-        run.busy_cores = busy_cores(cpu, static_cast<double>(run.ticks) / run.ticks_per_s);
-        if (run.busy_cores >= 0) run.cpu_per_tick_us = run.busy_cores / run.ticks_per_s * 1e6;
+        run.busy_cores = busy_cores(cpu, run.ticking_from_s, run.ticking_to_s);
+        // Per tick of wall time over the span (ticks_per_s is over the ticks' own durations).
+        const double span_s = run.ticking_to_s - run.ticking_from_s;
+        if (run.busy_cores >= 0 && span_s > 0)
+          run.cpu_per_tick_us = run.busy_cores * span_s / static_cast<double>(run.ticks) * 1e6;
       }
       if (!run.error.empty()) failed = true;
       runs.push_back(run);
@@ -242,7 +253,7 @@ int bench_command(const std::vector<std::string>& argv) {
       if (r.busy_cores >= 0) {
         std::printf("%.2f | %.0f |\n", r.busy_cores, r.cpu_per_tick_us);
       } else {
-        std::printf("run too short to measure | |\n");
+        std::printf("too short to measure | |\n");
       }
     } else {
       std::printf("| %d | %s | failed: %s | | | | | |\n", r.agents, r.profile.c_str(), r.error.c_str());

@@ -100,10 +100,10 @@ double cpu_seconds(pid_t pid) {
   return any ? total_ns * 1e-9 : -1.0;
 }
 
-double busy_cores(const std::vector<CpuSample>& samples, double run_s) {
-  if (samples.size() < 2 || run_s <= 0) return -1.0;
-  const double end = samples.back().wall_s;
-  const double from = end - 0.8 * run_s, to = end - 0.2 * run_s;
+double busy_cores(const std::vector<CpuSample>& samples, double from_s, double to_s) {
+  if (samples.size() < 2 || to_s <= from_s) return -1.0;
+  const double margin = 0.1 * (to_s - from_s);
+  const double from = from_s + margin, to = to_s - margin;
   const CpuSample* first = nullptr;
   const CpuSample* last = nullptr;
   for (const auto& s : samples) {

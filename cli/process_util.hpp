@@ -39,16 +39,15 @@ void stop_all(std::vector<Child>& children, int grace_ms);
 /// /proc/PID/task/*/schedstat, nanosecond resolution), or a negative number when it cannot be read.
 double cpu_seconds(pid_t pid);
 
-/// The total CPU time (s) of a set of processes at one moment (wall time in s).
+/// The total CPU time (s) of a set of processes at one moment (steady clock, s).
 struct CpuSample {
   double wall_s = 0;
   double cpu_s = 0;
 };
 
-/// From samples of a run that ended by the last sample and lasted `run_s` seconds, how many
-/// cores it kept busy on average over the middle of the run (the window from 80 % to 20 % of
-/// `run_s` before the last sample, away from start-up and shut-down), or a negative number when
-/// fewer than two samples fall in that window.
-double busy_cores(const std::vector<CpuSample>& samples, double run_s);
+/// How many cores a set of processes kept busy on average from `from_s` to `to_s` (steady clock,
+/// s), measured between the first and the last sample of the middle 80 % of that span (away from
+/// whatever happens at its ends), or a negative number when fewer than two samples fall there.
+double busy_cores(const std::vector<CpuSample>& samples, double from_s, double to_s);
 
 }  // namespace mapless::cli

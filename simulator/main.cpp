@@ -64,8 +64,10 @@ int main(int argc, char** argv) {
       double total = 0;
       for (float v : us) total += v;
       std::sort(us.begin(), us.end());
-      std::fprintf(stderr, "mapless-sim: %zu ticks, %.0f ticks/s, tick latency p50 %.1f us, p99 %.1f us\n", us.size(), 1e6 * us.size() / total,
+      std::fprintf(stderr, "mapless-sim: %zu ticks, %.0f ticks/s, tick latency p50 %.1f us, p99 %.1f us\n", us.size(), 1e6 * static_cast<double>(us.size()) / total,
                    us[us.size() / 2], us[std::min(us.size() - 1, us.size() * 99 / 100)]);
+      const auto [from_s, to_s] = app.ticking_s();
+      std::fprintf(stderr, "mapless-sim: ticking from %.6f s to %.6f s of the steady clock\n", from_s, to_s);
     }
     return 0;
   } catch (const BuildError& e) {

@@ -228,7 +228,7 @@ struct SimApp::Impl {
   bool tick_open = false;  // observations published, actions awaited
   bool done = false;       // the episode or tick count is reached (or stepping failed)
   Status failure = Status::ok();
-  Clock::time_point tick_t0, deadline, grace, t0, last_print;
+  Clock::time_point tick_t0, deadline, grace, t0, last_print, last_tick_end;
   std::uint64_t ticks = 0;
   std::vector<SimEpisode> finished;
   std::vector<float> tick_us;
@@ -320,7 +320,8 @@ struct SimApp::Impl {
       record_step(env.record, env.world.last(), env.actions);
     }
     ++ticks;
-    tick_us.push_back(static_cast<float>(std::chrono::duration<double, std::micro>(Clock::now() - tick_t0).count()));
+    last_tick_end = Clock::now();
+    tick_us.push_back(static_cast<float>(std::chrono::duration<double, std::micro>(last_tick_end - tick_t0).count()));
     // Feedback of this step (and, below, the next episode's first observations).
     for (int e = 0; e < static_cast<int>(envs.size()); ++e) {
       auto& env = envs[static_cast<size_t>(e)];
@@ -404,6 +405,11 @@ std::string SimApp::rejected_summary() const { return impl_->rejects.summary(); 
 
 const std::vector<SimEpisode>& SimApp::finished() const { return impl_->finished; }
 const std::vector<float>& SimApp::tick_us() const { return impl_->tick_us; }
+std::pair<double, double> SimApp::ticking_s() const {
+  if (impl_->ticks == 0) return {0.0, 0.0};
+  const auto s = [](Clock::time_point t) { return std::chrono::duration<double>(t.time_since_epoch()).count(); };
+  return {s(impl_->t0), s(impl_->last_tick_end)};
+}
 
 Status SimApp::run(const std::atomic<bool>& stop) {
   Impl& s = *impl_;

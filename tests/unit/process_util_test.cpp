@@ -24,18 +24,20 @@ std::vector<CpuSample> samples(double total_s, double startup_s, double startup_
   return out;
 }
 
-TEST(BusyCores, MeasuresTheMiddleOfTheRunNotItsStartOrEnd) {
-  // Given 0.5 s of start-up at 2 cores, a 3 s run at 1.5 cores and 0.1 s of shutting down,
-  // when the run's length is known, then the cores busy are the run's, not the start-up's.
+TEST(BusyCores, MeasuresTheRunNotItsStartOrEnd) {
+  // Given 0.5 s of start-up at 2 cores, a run at 1.5 cores until 3.5 s and shutting down after,
+  // when the run's span is given, then the cores busy are the run's, not the start-up's.
   const auto s = samples(3.6, 0.5, 2.0, 1.5, 0.1);
-  EXPECT_NEAR(busy_cores(s, 3.0), 1.5, 0.01);
+  EXPECT_NEAR(busy_cores(s, 0.5, 3.5), 1.5, 0.01);
+  // A span that takes in the start-up says so.
+  EXPECT_GT(busy_cores(s, 0.0, 1.0), 1.6);
 }
 
 TEST(BusyCores, TooShortARunIsNotMeasured) {
-  const auto s = samples(0.05, 0.0, 1.0, 1.0, 0.0);  // 3 samples, a 40 ms run: one in the window
-  EXPECT_LT(busy_cores(s, 0.04), 0.0);
-  EXPECT_LT(busy_cores({}, 1.0), 0.0);
-  EXPECT_LT(busy_cores(samples(1.0, 0, 1, 1, 0), 0.0), 0.0);
+  const auto s = samples(1.0, 0.0, 1.0, 1.0, 0.0);
+  EXPECT_LT(busy_cores(s, 0.5, 0.52), 0.0);  // no two samples in the middle of 20 ms
+  EXPECT_LT(busy_cores({}, 0.0, 1.0), 0.0);
+  EXPECT_LT(busy_cores(s, 0.5, 0.5), 0.0);
 }
 
 TEST(CpuSeconds, CountsThisProcessAndRefusesAMissingOne) {

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mapless/common/config.hpp"
@@ -75,6 +76,10 @@ class SimApp {
   std::uint64_t late_actions() const;
   /// Duration of every tick (publish observations, wait for actions, step), microseconds.
   const std::vector<float>& tick_us() const;
+  /// When the first tick opened and the last one closed, in seconds of the steady clock
+  /// (CLOCK_MONOTONIC, the same in every process of the host): what `mapless bench dds` measures
+  /// the processes' CPU over. Both 0 before the first tick.
+  std::pair<double, double> ticking_s() const;
 
  private:
   struct Impl;
