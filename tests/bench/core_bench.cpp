@@ -173,10 +173,13 @@ void BM_PpoUpdate(benchmark::State& state) {
 }
 BENCHMARK(BM_PpoUpdate)->Arg(108)->Arg(208)->Unit(benchmark::kMillisecond);
 
-// End to end: in-process PPO training on the reference map (rollouts and updates), env steps.
+// End to end: in-process PPO training on the reference map (rollouts and updates), env steps,
+// against the number of environments stepped between updates (ppo.num_envs; the shipped
+// experiments use 4). The same 20,480 env steps each time: fewer, larger updates with more envs.
 void BM_TrainReference(benchmark::State& state) {
   auto file = value_or_throw(load_experiment(source("deploy/experiments/reference.pbtxt")));
   file.config.clear_robot();
+  file.config.mutable_ppo()->set_num_envs(static_cast<int>(state.range(0)));
   TrainOptions opt;
   opt.progress = false;
   opt.total_steps = 128 * 4 * 40;
@@ -188,7 +191,7 @@ void BM_TrainReference(benchmark::State& state) {
   }
   state.counters["env_steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_TrainReference)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_TrainReference)->ArgName("envs")->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace
 }  // namespace mapless
