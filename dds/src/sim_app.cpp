@@ -247,7 +247,17 @@ struct SimApp::Impl {
     take_actions(robot, reader);
     if (!tick_open) return;
     const auto [live, dead] = missing();
-    if (live + dead == 0) advance_tick();
+    if (live + dead == 0) {
+      advance_tick();
+    } else if (live == 0) {
+      // Only robots that stopped answering are left: they get the short grace, not the deadline
+      // run() is sleeping towards for the live robots it was waiting for.
+      if (Clock::now() >= grace) {
+        advance_tick();
+      } else {
+        woken.notify_all();
+      }
+    }
   }
 
   // How many live and how many dead robots' actions the open tick still lacks.

@@ -12,8 +12,9 @@ common=(--config "$cfg" --domain "$domain")
 for _ in $(seq 200); do grep -q "episode 0 " "$work/sim.log" && break; sleep 0.05; done
 kill -9 "$a1"
 wait "$a1" 2>/dev/null || true
-# The simulator goes on: robot 1 misses its deadlines, which the episode summaries report.
-for _ in $(seq 400); do grep -E "episode [0-9]+ .*[1-9][0-9]* missed deadlines" "$work/sim.log" > /dev/null && break; sleep 0.05; done
+# The simulator goes on: robot 1 misses its deadlines, which the episode summaries report. The
+# episode may last its 1,000 steps with robot 1 standing still (up to 60 s here under load).
+for _ in $(seq 1200); do grep -E "episode [0-9]+ .*[1-9][0-9]* missed deadlines" "$work/sim.log" > /dev/null && break; sleep 0.05; done
 kill -0 "$sim" || { echo "the simulator died with the agent"; cat "$work/sim.log"; exit 1; }
 grep -E "[1-9][0-9]* missed deadlines" "$work/sim.log" > /dev/null || { echo "no missed deadline was reported"; cat "$work/sim.log"; exit 1; }
 # Restart agent 1: it rejoins, and episodes end again with no missed deadline.
