@@ -5,6 +5,7 @@ add_library(mapless_trainer STATIC
   src/frontier.cpp
   src/optimal.cpp
   src/ppo.cpp
+  src/task_pair.cpp
   src/render.cpp
   src/tensorboard.cpp
   src/team_env.cpp

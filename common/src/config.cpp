@@ -155,6 +155,7 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
   c.check("ppo.rollout_steps", p.rollout_steps(), '[', 1, 100000, ']');
   c.check("ppo.num_envs", p.num_envs(), '[', 1, 1024, ']');
   c.check("ppo.update_epochs", p.update_epochs(), '[', 1, 100, ']');
+  c.check("ppo.learner_threads", p.learner_threads(), '[', 0, 2, ']');
   c.check("ppo.gamma", p.gamma(), '[', 0, 1, ']');
   c.check("ppo.gae_lambda", p.gae_lambda(), '[', 0, 1, ']');
   c.check("ppo.adam_eps", p.adam_eps(), '(', 0, 1, ')');

@@ -264,8 +264,8 @@ void World::sense() {
       if (j == i) continue;
       const Cell o = cells_[static_cast<size_t>(j)];
       for (const auto& crossing : m.rays().crossings(o.x - c.x, o.y - c.y)) {
-        const float d = m.rays().distances_m(crossing.beam)[crossing.step];
-        if (d < r.scan[crossing.beam]) r.scan[crossing.beam] = d;
+        const float to_robot_m = m.rays().distances_m(crossing.beam)[crossing.step];
+        if (to_robot_m < r.scan[crossing.beam]) r.scan[crossing.beam] = to_robot_m;
       }
     }
     if (noise > 0.0 || dropout > 0.0) {

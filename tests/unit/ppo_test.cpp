@@ -3,6 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <thread>
+#include <vector>
+
+#include "mapless/trainer/task_pair.hpp"
 
 namespace mapless {
 namespace {
@@ -202,6 +206,76 @@ TEST(Adam, FirstStepMovesEachParameterByTheLearningRate) {
   EXPECT_NEAR(p(0), -0.1f, 1e-5);
   EXPECT_NEAR(p(1), 0.1f, 1e-5);
   EXPECT_EQ(p(2), 0.0f);
+}
+
+// A rollout of `n` random transitions, some with masked moves.
+Rollout random_rollout(int state_size, int n, Rng& rng) {
+  Rollout ro;
+  ro.resize(state_size, n);
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < state_size; ++i) ro.states(i, j) = static_cast<float>(rng.normal());
+    ro.actions[static_cast<size_t>(j)] = static_cast<int>(rng.uniform_int(4));
+    ro.masks[static_cast<size_t>(j)] = j % 3 == 0 ? static_cast<std::uint8_t>(0x1 | (1u << ro.actions[static_cast<size_t>(j)])) : 0xF;
+    ro.logprobs(j) = static_cast<float>(-1.4 + 0.3 * rng.normal());
+    ro.values(j) = static_cast<float>(rng.normal());
+    ro.advantages(j) = static_cast<float>(rng.normal());
+    ro.returns(j) = static_cast<float>(5.0 * rng.normal());
+  }
+  return ro;
+}
+
+TEST(PpoLearner, TwoLearnerThreadsGiveExactlyTheWeightsOfOne) {
+  // Given two learners from the same seed, one updating on one thread and one on two, when both
+  // make the same updates, then every weight, every Adam moment and every statistic is the same
+  // to the bit.
+  config::PpoConfig one, two;
+  one.set_learner_threads(1);
+  two.set_learner_threads(2);
+  PpoLearner a(108, one, 11), b(108, two, 11);
+  Rng data(5);
+  for (int u = 0; u < 3; ++u) {
+    const Rollout ro = random_rollout(108, 512, data);
+    Rng ra(100 + static_cast<std::uint64_t>(u)), rb(100 + static_cast<std::uint64_t>(u));
+    const PpoStats sa = a.update(ro, 2.5e-4, ra), sb = b.update(ro, 2.5e-4, rb);
+    EXPECT_EQ(sa.policy_loss, sb.policy_loss);
+    EXPECT_EQ(sa.value_loss, sb.value_loss);
+    EXPECT_EQ(sa.grad_norm, sb.grad_norm);
+    EXPECT_EQ(sa.approx_kl, sb.approx_kl);
+  }
+  EXPECT_TRUE(a.actor().params() == b.actor().params());
+  EXPECT_TRUE(a.critic().params() == b.critic().params());
+  EXPECT_TRUE(a.actor_adam().m() == b.actor_adam().m());
+  EXPECT_TRUE(a.critic_adam().v() == b.critic_adam().v());
+  EXPECT_EQ(a.adam_steps(), b.adam_steps());
+  EXPECT_GT((a.actor().params() - PpoLearner(108, one, 11).actor().params()).norm(), 0.0f);  // it learned
+}
+
+TEST(TaskPair, RunsBothTasksEveryTimeOnTwoThreadsOrInOrderOnOne) {
+  for (int threads : {1, 2}) {
+    TaskPair pair(threads);
+    EXPECT_EQ(pair.threads(), threads);
+    long first = 0, second = 0;
+    std::thread::id first_on, second_on;
+    std::vector<int> order;
+    for (int i = 0; i < 10000; ++i) {
+      pair.run([&] { ++first; first_on = std::this_thread::get_id(); },
+               [&] { ++second; second_on = std::this_thread::get_id(); });
+      ASSERT_EQ(first, second);  // both done when run() returns
+    }
+    EXPECT_EQ(first, 10000);
+    EXPECT_EQ(second_on, std::this_thread::get_id());
+    EXPECT_EQ(first_on == std::this_thread::get_id(), threads == 1);
+    if (threads == 1) {
+      pair.run([&] { order.push_back(1); }, [&] { order.push_back(2); });
+      EXPECT_EQ(order, (std::vector<int>{1, 2}));
+    }
+  }
+}
+
+TEST(TaskPair, LearnerThreadsZeroMeansTwoOnAMachineWithTwoCores) {
+  EXPECT_EQ(resolve_learner_threads(1), 1);
+  EXPECT_EQ(resolve_learner_threads(2), 2);
+  EXPECT_EQ(resolve_learner_threads(0), std::thread::hardware_concurrency() >= 2 ? 2 : 1);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <numeric>
 
 #include "mapless/common/types.hpp"
+#include "mapless/trainer/task_pair.hpp"
 
 namespace mapless {
 
@@ -82,6 +83,8 @@ PpoStats PpoLearner::update(const Rollout& ro, double lr, Rng& rng) {
   std::vector<int> actions;
   std::vector<std::uint8_t> masks;
   Eigen::MatrixXf masked_logits;
+  Eigen::VectorXf values;
+  TaskPair pair(resolve_learner_threads(config_.learner_threads()));
   for (int epoch = 0; epoch < config_.update_epochs(); ++epoch) {
     for (int i = n - 1; i > 0; --i) std::swap(order[static_cast<size_t>(i)], order[rng.uniform_int(static_cast<std::uint32_t>(i + 1))]);
     for (int start = 0; start + mb <= n; start += mb) {
@@ -102,26 +105,39 @@ PpoStats PpoLearner::update(const Rollout& ro, double lr, Rng& rng) {
         actions[static_cast<size_t>(k)] = ro.actions[static_cast<size_t>(j)];
         masks[static_cast<size_t>(k)] = ro.masks[static_cast<size_t>(j)];
       }
-      // Masked moves keep probability 0 in the loss as in the rollout; the gradient with respect
-      // to the masked logits is the gradient with respect to the logits.
-      masked_logits = actor_.forward(states, actor_cache_);
-      for (int k = 0; k < mb; ++k) {
-        if (masks[static_cast<size_t>(k)] != 0xF) {
-          mask_logits<float>({masked_logits.data() + static_cast<Eigen::Index>(k) * masked_logits.rows(),
-                              static_cast<size_t>(masked_logits.rows())},
-                             masks[static_cast<size_t>(k)]);
-        }
-      }
+      // The actor's and the critic's passes are independent but for the loss and the joint
+      // gradient norm between them: side by side on two threads where there are two.
+      pair.run(
+          [&] {
+            // Masked moves keep probability 0 in the loss as in the rollout; the gradient with
+            // respect to the masked logits is the gradient with respect to the logits.
+            masked_logits = actor_.forward(states, actor_cache_);
+            for (int k = 0; k < mb; ++k) {
+              if (masks[static_cast<size_t>(k)] != 0xF) {
+                mask_logits<float>({masked_logits.data() + static_cast<Eigen::Index>(k) * masked_logits.rows(),
+                                    static_cast<size_t>(masked_logits.rows())},
+                                   masks[static_cast<size_t>(k)]);
+              }
+            }
+          },
+          [&] { values = critic_.forward(states, critic_cache_).row(0).transpose(); });
       const Eigen::MatrixXf& logits = masked_logits;
-      const Eigen::VectorXf values = critic_.forward(states, critic_cache_).row(0).transpose();
       const auto loss = ppo_loss<float>(logits, values, actions, old_lp, adv, ret, old_v, config_);
-      actor_.backward(actor_cache_, loss.d_logits, actor_grad_);
-      critic_.backward(critic_cache_, loss.d_values.transpose(), critic_grad_);
-      const double norm = std::sqrt(static_cast<double>(actor_grad_.squaredNorm() + critic_grad_.squaredNorm()));
+      float actor_sq = 0, critic_sq = 0;
+      pair.run(
+          [&] {
+            actor_.backward(actor_cache_, loss.d_logits, actor_grad_);
+            actor_sq = actor_grad_.squaredNorm();
+          },
+          [&] {
+            critic_.backward(critic_cache_, loss.d_values.transpose(), critic_grad_);
+            critic_sq = critic_grad_.squaredNorm();
+          });
+      const double norm = std::sqrt(static_cast<double>(actor_sq + critic_sq));
       clip_gradients(norm);
       ++adam_steps_;
-      actor_adam_.step(actor_.params(), actor_grad_, lr, adam_steps_);
-      critic_adam_.step(critic_.params(), critic_grad_, lr, adam_steps_);
+      pair.run([&] { actor_adam_.step(actor_.params(), actor_grad_, lr, adam_steps_); },
+               [&] { critic_adam_.step(critic_.params(), critic_grad_, lr, adam_steps_); });
       total.policy_loss += loss.stats.policy_loss;
       total.value_loss += loss.stats.value_loss;
       total.entropy += loss.stats.entropy;
