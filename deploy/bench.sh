@@ -1,6 +1,10 @@
 #!/usr/bin/env bash
-# Builds and runs the benchmark suite; prints one table and writes JSON to build/bench/.
-# Pass Google Benchmark options through, e.g. --benchmark_filter=WorldStep.
+# The benchmark suite: the in-process benchmarks (Google Benchmark, tests/bench/core_bench.cpp;
+# JSON in build/bench/core.json), then the DDS lockstep (deploy/bench-dds.sh: 1, 2, 4 and 8 agents
+# on shared memory and loopback UDP; JSON in build/bench/dds.json), then one table of issue 7's
+# targets beside what was measured (deploy/bench-targets.sh).
+# Pass Google Benchmark options through, e.g. --benchmark_filter=WorldStep; DDS_TICKS sets the
+# DDS run length (default 3000), DDS=0 skips it.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 "$MAPLESS_ROOT/deploy/install-deps.sh"
@@ -11,3 +15,12 @@ echo "machine: $(nproc) cores, $(lscpu | sed -n 's/^Model name: *//p' | head -1)
 "$MAPLESS_BUILD/bin/mapless_core_bench" --benchmark_out="$out" --benchmark_out_format=json \
   --benchmark_repetitions="${REPETITIONS:-3}" --benchmark_report_aggregates_only=true "$@"
 echo "JSON: $out" >&2
+dds_json="$MAPLESS_BUILD/bench/dds.json"
+if [ "${DDS:-1}" != 0 ]; then
+  "$MAPLESS_ROOT/deploy/bench-dds.sh" "${DDS_TICKS:-3000}"
+  echo "JSON: $dds_json" >&2
+else
+  dds_json="(skipped: DDS=0)"  # not an older run's file
+fi
+echo
+"$MAPLESS_ROOT/deploy/bench-targets.sh" "$out" "$dds_json"
