@@ -50,32 +50,57 @@ int main(int argc, char** argv) {
     // The participant's name picks its DDS Security identity (<name>.cert.pem).
     Participant p(common->domain_id, common->profile, args->get("name").value_or("mapless-inject"));
     const auto& stop = install_stop_handler();
+    const int robots = common->experiment.config.world().num_robots();
+    // Per-robot topics: every robot's, or --as-robot K's only (an identity that may touch only its
+    // own robot's topics).
+    const auto as_robot = args->get_int("as-robot", -1, -1, robots - 1);
+    if (!as_robot.ok()) {
+      std::cerr << "mapless_inject: " << as_robot.status().message() << "\n";
+      return 2;
+    }
     if (args->has("spy")) {
-      // Spy: counts the real trajectories it can read (not the bad ones of an injector beside it).
+      // Spy: counts the real samples it can read (not the bad ones of an injector beside it) on
+      // the trajectory topics (default) or, with --topics scan, the scan topics.
       SampleLimits limits;
-      limits.robots = common->experiment.config.world().num_robots();
+      limits.robots = robots;
       limits.trajectory_values = 2 * common->experiment.config.exploration().trajectory_points();
       limits.max_tick = static_cast<std::uint64_t>(common->experiment.config.world().max_episode_steps());
-      std::vector<fdds::DataReader*> readers;
-      for (int r = 0; r < limits.robots; ++r) {
-        readers.push_back(p.reader(p.topic<gen::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory, r)),
-                                   reader_qos(TopicKind::kTrajectory)));
+      const std::string what = args->get("topics").value_or("trajectory");
+      if (what != "trajectory" && what != "scan") {
+        std::cerr << "mapless_inject: --spy reads --topics trajectory or scan, not " << what << "\n";
+        return 2;
+      }
+      const TopicKind kind = what == "scan" ? TopicKind::kScan : TopicKind::kTrajectory;
+      std::vector<std::pair<int, fdds::DataReader*>> readers;
+      for (int r = 0; r < robots; ++r) {
+        if (*as_robot >= 0 && r != *as_robot) continue;
+        fdds::DataReader* reader =
+            kind == TopicKind::kScan
+                ? p.reader(p.topic<gen::LaserScanPubSubType>(topic_name(kind, r)), reader_qos(kind))
+                : p.reader(p.topic<gen::TrajectoryPubSubType>(topic_name(kind, r)), reader_qos(kind));
+        readers.emplace_back(r, reader);
       }
       const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(*seconds);
       long n = 0;
       gen::Trajectory t;
+      gen::LaserScan scan;
       fdds::SampleInfo info;
+      const auto ok = eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
       while (!stop.load() && std::chrono::steady_clock::now() < until) {
-        for (int r = 0; r < limits.robots; ++r) {
-          while (readers[static_cast<size_t>(r)]->take_next_sample(&t, &info) ==
-                 eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-            const bool real = info.valid_data && check(t, limits) == SampleFault::kNone && t.robot_id() == r;
-            n += real ? 1 : 0;
+        for (const auto& [r, reader] : readers) {
+          if (kind == TopicKind::kScan) {
+            while (reader->take_next_sample(&scan, &info) == ok) {
+              n += info.valid_data && check(scan, limits) == SampleFault::kNone && scan.robot_id() == r ? 1 : 0;
+            }
+          } else {
+            while (reader->take_next_sample(&t, &info) == ok) {
+              n += info.valid_data && check(t, limits) == SampleFault::kNone && t.robot_id() == r ? 1 : 0;
+            }
           }
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
       }
-      std::cout << "mapless_inject: received " << n << " trajectories" << std::endl;
+      std::cout << "mapless_inject: received " << n << (kind == TopicKind::kScan ? " scans" : " trajectories") << std::endl;
       return 0;
     }
     // Writers on the chosen topics only (--topics scan,policy,...; all by default).
@@ -83,14 +108,6 @@ int main(int argc, char** argv) {
     auto wants = [&](const char* t) {
       return ("," + only + ",").find(std::string(",") + t + ",") != std::string::npos;
     };
-    const int robots = common->experiment.config.world().num_robots();
-    // Per-robot topics: a writer for each robot, or for --as-robot K only (an identity that may
-    // write only its own robot's topics).
-    const auto as_robot = args->get_int("as-robot", -1, -1, robots - 1);
-    if (!as_robot.ok()) {
-      std::cerr << "mapless_inject: " << as_robot.status().message() << "\n";
-      return 2;
-    }
     using Writers = std::vector<fdds::DataWriter*>;
     auto make = [&](auto pubsub, TopicKind kind, const char* t) -> Writers {
       Writers out(static_cast<size_t>(robots), nullptr);

@@ -8,7 +8,8 @@
 #    valid robot identity can (the control that shows the spy works);
 #  - a valid identity that may not publish a topic cannot create a writer on it: a robot cannot
 #    publish policy updates or scans, nor another robot's trajectories (robots publish on topics of
-#    their own), and an extra identity cannot read trajectories.
+#    their own), an extra identity cannot read trajectories, and a robot cannot read another
+#    robot's scans.
 set -euo pipefail
 default_domain="34"
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
@@ -34,6 +35,14 @@ if "$bin/mapless_inject" "${d[@]}" --security "$work/certs" --name observer --sp
   echo "an identity without the right read trajectories"; exit 1
 fi
 grep -q "mapless/trajectory" "$work/deny3.err" || { echo "the refusal does not name the topic:"; cat "$work/deny3.err"; exit 1; }
+# An agent's identity reads only its own robot's scans: robot 1's may not read robot 0's (the
+# control: robot 0's may).
+if "$bin/mapless_inject" "${d[@]}" --security "$work/certs" --name mapless-agent-1 --spy --topics scan --as-robot 0 --seconds 1 > "$work/deny5.err" 2>&1; then
+  echo "robot 1's identity read robot 0's scans"; exit 1
+fi
+grep -q "mapless/scan/0" "$work/deny5.err" || { echo "the refusal does not name the topic:"; cat "$work/deny5.err"; exit 1; }
+"$bin/mapless_inject" "${d[@]}" --security "$work/certs" --name mapless-agent-0 --spy --topics scan --as-robot 0 --seconds 1 > "$work/allow5.txt" 2>&1 || {
+  echo "robot 0's identity could not read its own scans:"; cat "$work/allow5.txt"; exit 1; }
 if "$bin/mapless-agent" "${d[@]}" --robot-id 0 --security "$work/nowhere" > "$work/nodir.err" 2>&1; then echo "a missing security folder was accepted"; exit 1; fi
 grep -q "nowhere" "$work/nodir.err" || { echo "the error does not name the folder:"; cat "$work/nodir.err"; exit 1; }
 
