@@ -1,6 +1,14 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# A multi-process test script run as SCRIPT BIN SRC [ARGS...] in a DDS domain of its own
+# (MAPLESS_TEST_DOMAIN), label dds, passing when its output matches PASS within TIMEOUT seconds.
+function(mapless_script_test name script domain timeout pass)
+  add_test(NAME ${name} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/${script} ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} ${ARGN})
+  set_tests_properties(${name} PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=${domain} TIMEOUT ${timeout}
+    PASS_REGULAR_EXPRESSION "${pass}")
+endfunction()
+
 # The agent's own unit tests: all that an inference-only build (MAPLESS_AGENT_ONLY) has, and what
 # the aarch64 cross build runs under qemu-aarch64-static (CMAKE_CROSSCOMPILING_EMULATOR).
 add_executable(mapless_agent_tests
@@ -134,47 +142,18 @@ gtest_discover_tests(mapless_dds_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dd
 # A publisher of malformed samples on every topic, for the bad-sample test.
 add_executable(mapless_inject dds/inject_main.cpp)
 target_link_libraries(mapless_inject PRIVATE mapless_dds mapless_warnings)
-add_test(NAME dds.bad_samples_dropped_counted_and_harmless
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/bad_samples_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
-set_tests_properties(dds.bad_samples_dropped_counted_and_harmless PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=19 TIMEOUT 600
-  PASS_REGULAR_EXPRESSION "bad samples: all dropped")
-add_test(NAME dds.signals_stop_cleanly_and_free_shared_memory
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/signal_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+mapless_script_test(dds.bad_samples_dropped_counted_and_harmless dds/bad_samples_test.sh 19 600 "bad samples: all dropped")
 # Serial: it compares /dev/shm before and after, which another shared-memory test would disturb.
-set_tests_properties(dds.signals_stop_cleanly_and_free_shared_memory PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=32
-  TIMEOUT 300 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "signals: 4 processes stopped cleanly")
-add_test(NAME dds.domains_do_not_see_each_other
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/domain_isolation_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
-set_tests_properties(dds.domains_do_not_see_each_other PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=30 TIMEOUT 300
-  PASS_REGULAR_EXPRESSION "domain isolation: runs in domains")
-add_test(NAME dds.trainer_killed_resumes_from_its_checkpoint
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/train_resume_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
-set_tests_properties(dds.trainer_killed_resumes_from_its_checkpoint PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=33
-  TIMEOUT 600 PASS_REGULAR_EXPRESSION "trainer resume: killed after update 60")
-add_test(NAME dds.security_keeps_intruders_out
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/security_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
-set_tests_properties(dds.security_keeps_intruders_out PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=34 TIMEOUT 600
-  PASS_REGULAR_EXPRESSION "security: intruders without a valid certificate read 0 trajectories")
-add_test(NAME dds.simulator_restarted_agents_follow
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/sim_restart_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
-set_tests_properties(dds.simulator_restarted_agents_follow PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=36 TIMEOUT 300
-  PASS_REGULAR_EXPRESSION "simulator restart: the agents followed")
-add_test(NAME dds.soak_memory_flat_counts_add_up
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/soak_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
-set_tests_properties(dds.soak_memory_flat_counts_add_up PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=37 TIMEOUT 900
-  PASS_REGULAR_EXPRESSION "soak: [0-9]+ episodes")
-add_test(NAME dds.agent_killed_mid_training_rejoins
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/train_fault_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
-set_tests_properties(dds.agent_killed_mid_training_rejoins PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=38 TIMEOUT 600
-  PASS_REGULAR_EXPRESSION "training faults: the restarted agent got the latest weights")
-add_test(NAME deploy.robot_unit_runs_an_agent
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deploy/robot_unit_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
-set_tests_properties(deploy.robot_unit_runs_an_agent PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=42 TIMEOUT 300
-  PASS_REGULAR_EXPRESSION "robot unit: .*played 3 episodes|SKIPPED")
-add_test(NAME dds.parity_launch_vs_eval
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/parity_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} 4)
-set_tests_properties(dds.parity_launch_vs_eval PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=10 TIMEOUT 300
-  PASS_REGULAR_EXPRESSION "parity: 4 episodes identical")
+mapless_script_test(dds.signals_stop_cleanly_and_free_shared_memory dds/signal_test.sh 32 300 "signals: 4 processes stopped cleanly")
+set_tests_properties(dds.signals_stop_cleanly_and_free_shared_memory PROPERTIES RUN_SERIAL TRUE)
+mapless_script_test(dds.domains_do_not_see_each_other dds/domain_isolation_test.sh 30 300 "domain isolation: runs in domains")
+mapless_script_test(dds.trainer_killed_resumes_from_its_checkpoint dds/train_resume_test.sh 33 600 "trainer resume: killed after update 60")
+mapless_script_test(dds.security_keeps_intruders_out dds/security_test.sh 34 600 "security: intruders without a valid certificate read 0 trajectories")
+mapless_script_test(dds.simulator_restarted_agents_follow dds/sim_restart_test.sh 36 300 "simulator restart: the agents followed")
+mapless_script_test(dds.soak_memory_flat_counts_add_up dds/soak_test.sh 37 900 "soak: [0-9]+ episodes")
+mapless_script_test(dds.agent_killed_mid_training_rejoins dds/train_fault_test.sh 38 600 "training faults: the restarted agent got the latest weights")
+mapless_script_test(deploy.robot_unit_runs_an_agent deploy/robot_unit_test.sh 42 300 "robot unit: .*played 3 episodes|SKIPPED")
+mapless_script_test(dds.parity_launch_vs_eval dds/parity_test.sh 10 300 "parity: 4 episodes identical" 4)
 add_test(NAME cli.bench_dds_measures_the_lockstep
   COMMAND mapless bench dds --config ${PROJECT_SOURCE_DIR}/tests/data/eight_robots.pbtxt --agents 1,2 --ticks 300
           --profiles udp_loopback --one-robot-policy ${PROJECT_SOURCE_DIR}/deploy/policies/reference/robot0.ckpt
@@ -204,42 +183,19 @@ find_package(benchmark REQUIRED)
 add_executable(mapless_core_bench bench/core_bench.cpp)
 target_link_libraries(mapless_core_bench PRIVATE mapless_trainer benchmark::benchmark mapless_warnings)
 target_compile_definitions(mapless_core_bench PRIVATE MAPLESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_test(NAME dds.parity_line_of_sight
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/parity_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} 4
-          ${PROJECT_SOURCE_DIR}/tests/data/parity_2robots_los.pbtxt)
-set_tests_properties(dds.parity_line_of_sight PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=44 TIMEOUT 300
-  PASS_REGULAR_EXPRESSION "parity: 4 episodes identical")
-add_test(NAME dds.eight_agents_parity
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/parity_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} 3
-          ${PROJECT_SOURCE_DIR}/tests/data/eight_robots.pbtxt)
-set_tests_properties(dds.eight_agents_parity PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=11 TIMEOUT 300
-  PASS_REGULAR_EXPRESSION "parity: 3 episodes identical")
-add_test(NAME dds.agent_killed_and_restarted
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/agent_fault_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
-set_tests_properties(dds.agent_killed_and_restarted PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=12 TIMEOUT 300
-  PASS_REGULAR_EXPRESSION "faults: simulator survived the killed agent")
-add_test(NAME dds.distributed_training_return_rises
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/train_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
-set_tests_properties(dds.distributed_training_return_rises PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=13 TIMEOUT 600
-  PASS_REGULAR_EXPRESSION "distributed training: both robots' returns rose")
-add_test(NAME dds.loss_measured_per_link
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/loss_measured_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} model 80)
-set_tests_properties(dds.loss_measured_per_link PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=14 TIMEOUT 600
-  PASS_REGULAR_EXPRESSION "loss per link \\(model\\): within 2 points")
-add_test(NAME dds.transport_loss_measured_per_link
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/loss_measured_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} transport 80)
-set_tests_properties(dds.transport_loss_measured_per_link PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=15 TIMEOUT 900
-  PASS_REGULAR_EXPRESSION "loss per link \\(transport\\): within 2 points")
-add_test(NAME dds.several_hosts_in_network_namespaces
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/netns_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
-set_tests_properties(dds.several_hosts_in_network_namespaces PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=16 TIMEOUT 300
-  PASS_REGULAR_EXPRESSION "several hosts: simulator and two agents|SKIPPED: cannot create network namespaces")
-add_test(NAME dds.discovery_server_profile
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/discovery_server_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
-set_tests_properties(dds.discovery_server_profile PROPERTIES LABELS dds ENVIRONMENT MAPLESS_TEST_DOMAIN=17 TIMEOUT 300 RUN_SERIAL TRUE
-  PASS_REGULAR_EXPRESSION "discovery server: 3 episodes")
-# tests/dds/train_fault_test.sh (an agent killed during training) is not registered: it passed
-# alone but stalled once when run beside the other DDS tests (issue 4 note).
+mapless_script_test(dds.parity_line_of_sight dds/parity_test.sh 44 300 "parity: 4 episodes identical"
+  4 ${PROJECT_SOURCE_DIR}/tests/data/parity_2robots_los.pbtxt)
+mapless_script_test(dds.eight_agents_parity dds/parity_test.sh 11 300 "parity: 3 episodes identical"
+  3 ${PROJECT_SOURCE_DIR}/tests/data/eight_robots.pbtxt)
+mapless_script_test(dds.agent_killed_and_restarted dds/agent_fault_test.sh 12 300 "faults: simulator survived the killed agent")
+mapless_script_test(dds.distributed_training_return_rises dds/train_test.sh 13 600 "distributed training: both robots' returns rose")
+mapless_script_test(dds.loss_measured_per_link dds/loss_measured_test.sh 14 600 "loss per link \\(model\\): within 2 points"
+  model 80)
+mapless_script_test(dds.transport_loss_measured_per_link dds/loss_measured_test.sh 15 900 "loss per link \\(transport\\): within 2 points"
+  transport 80)
+mapless_script_test(dds.several_hosts_in_network_namespaces dds/netns_test.sh 16 300 "several hosts: simulator and two agents|SKIPPED: cannot create network namespaces")
+mapless_script_test(dds.discovery_server_profile dds/discovery_server_test.sh 17 300 "discovery server: 3 episodes")
+set_tests_properties(dds.discovery_server_profile PROPERTIES RUN_SERIAL TRUE)
 
 if(MAPLESS_FUZZ)
   add_subdirectory(fuzz)
