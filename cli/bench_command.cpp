@@ -89,16 +89,10 @@ bool parse_sim_log(const std::string& path, Run& run) {
   std::string line, last;
   while (std::getline(in, line)) {
     if (line.find("ticks/s, tick latency") != std::string::npos) last = line;
-  }
-  if (last.empty() || std::sscanf(last.c_str(), "mapless-sim: %ld ticks, %lf ticks/s, tick latency p50 %lf us, p99 %lf us",
-                                  &run.ticks, &run.ticks_per_s, &run.p50_us, &run.p99_us) != 4)
-    return false;
-  in.clear();
-  in.seekg(0);
-  while (std::getline(in, line)) {
     std::sscanf(line.c_str(), "mapless-sim: ticking from %lf s to %lf s", &run.ticking_from_s, &run.ticking_to_s);
   }
-  return true;
+  return !last.empty() && std::sscanf(last.c_str(), "mapless-sim: %ld ticks, %lf ticks/s, tick latency p50 %lf us, p99 %lf us",
+                                      &run.ticks, &run.ticks_per_s, &run.p50_us, &run.p99_us) == 4;
 }
 
 // The first line of a log that says what failed, for the table.

@@ -628,17 +628,16 @@ struct AgentApp::Impl {
   bool begin_tick(Env& env) {
     if (env.awaiting) return false;
     const TickKey served{env.served_episode, env.served_tick};
-    const gen::LaserScan* newest = nullptr;
+    size_t newest = env.scans.kSlots;
     for (size_t i = 0; i < env.scans.kSlots; ++i) {
       if (!env.scans.used[i]) continue;
-      const auto& s = env.scans.samples[i];
-      const TickKey k = env.scans.key(s);
+      const TickKey k = env.scans.keys[i];
       if (env.served_any && k <= served) continue;
-      if (newest == nullptr || k > env.scans.key(*newest)) newest = &s;
+      if (newest == env.scans.kSlots || k > env.scans.keys[newest]) newest = i;
     }
-    if (newest == nullptr) return false;
-    const TickKey at = env.scans.key(*newest);
-    env.scan = *newest;
+    if (newest == env.scans.kSlots) return false;
+    const TickKey at = env.scans.keys[newest];
+    env.scan = env.scans.samples[newest];
     env.scans.forget_up_to(at);
     env.episode = env.scan.episode();
     env.tick = env.scan.tick();

@@ -250,13 +250,9 @@ struct SimApp::Impl {
     if (live + dead == 0) {
       advance_tick();
     } else if (live == 0) {
-      // Only robots that stopped answering are left: they get the short grace, not the deadline
-      // run() is sleeping towards for the live robots it was waiting for.
-      if (Clock::now() >= grace) {
-        advance_tick();
-      } else {
-        woken.notify_all();
-      }
+      // Only robots that stopped answering are left: run() sleeps towards the live robots'
+      // deadline and must wait only their short grace now.
+      woken.notify_all();
     }
   }
 

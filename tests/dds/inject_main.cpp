@@ -85,17 +85,18 @@ int main(int argc, char** argv) {
       gen::Trajectory t;
       gen::LaserScan scan;
       fdds::SampleInfo info;
-      const auto ok = eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+      // Counts the samples of robot r's reader that are real: valid, well-formed, robot r's.
+      auto drain = [&](auto& sample, fdds::DataReader* reader, int r) {
+        while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+          n += info.valid_data && check(sample, limits) == SampleFault::kNone && sample.robot_id() == r ? 1 : 0;
+        }
+      };
       while (!stop.load() && std::chrono::steady_clock::now() < until) {
         for (const auto& [r, reader] : readers) {
           if (kind == TopicKind::kScan) {
-            while (reader->take_next_sample(&scan, &info) == ok) {
-              n += info.valid_data && check(scan, limits) == SampleFault::kNone && scan.robot_id() == r ? 1 : 0;
-            }
+            drain(scan, reader, r);
           } else {
-            while (reader->take_next_sample(&t, &info) == ok) {
-              n += info.valid_data && check(t, limits) == SampleFault::kNone && t.robot_id() == r ? 1 : 0;
-            }
+            drain(t, reader, r);
           }
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
