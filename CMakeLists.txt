@@ -50,10 +50,15 @@ option(MAPLESS_AGENT_ONLY "Build only mapless-agent and its unit tests" OFF)
 include(CTest)
 
 find_package(Protobuf REQUIRED)
+# CLI11 (command lines) is header-only: found by its header, which serves the cross build too.
+find_path(MAPLESS_CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+add_library(mapless_cli11 INTERFACE)
+target_include_directories(mapless_cli11 SYSTEM INTERFACE ${MAPLESS_CLI11_INCLUDE_DIR})
 if(NOT MAPLESS_AGENT_ONLY)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(YAMLCPP REQUIRED IMPORTED_TARGET yaml-cpp)
   find_package(PNG REQUIRED)
+  find_package(nlohmann_json 3.10 REQUIRED)  # JSON written and read by the CLI and the benchmarks
 endif()
 
 # Warnings for our own targets only (generated code is compiled without them).

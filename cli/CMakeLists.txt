@@ -3,6 +3,8 @@ add_library(mapless_cli STATIC
   eval_command.cpp
   launch_command.cpp
   bench_command.cpp
+  bench_targets_command.cpp
+  json_file.cpp
   export_command.cpp
   optimum_command.cpp
   process_util.cpp
@@ -10,7 +12,7 @@ add_library(mapless_cli STATIC
   train_command.cpp
 )
 target_include_directories(mapless_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mapless_cli PUBLIC mapless_trainer PRIVATE mapless_warnings)
+target_link_libraries(mapless_cli PUBLIC mapless_trainer nlohmann_json::nlohmann_json PRIVATE mapless_warnings)
 
 add_executable(mapless main.cpp)
 target_link_libraries(mapless PRIVATE mapless_cli mapless_warnings)

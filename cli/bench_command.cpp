@@ -4,6 +4,7 @@
 // (publish observations, wait for every action, step), and the CPU they all used while it ticked:
 // cores busy on average and CPU time per tick (which tells a CPU-bound run from a latency-bound one).
 #include <google/protobuf/text_format.h>
+#include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include <algorithm>
@@ -16,7 +17,8 @@
 #include <thread>
 
 #include "commands.hpp"
-#include "mapless/common/args.hpp"
+#include "json_file.hpp"
+#include "mapless/common/command_line.hpp"
 #include "mapless/common/config.hpp"
 #include "process_util.hpp"
 
@@ -24,13 +26,6 @@ namespace mapless::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-constexpr const char* kUsage =
-    "usage: mapless bench dds --config FILE [--agents 1,2,4,8] [--ticks 3000] [--profiles shm,udp_loopback]\n"
-    "                         [--one-robot-policy CHECKPOINT] [--episode-steps N] [--out DIR] [--json OUT]\n"
-    "  Every robot k of an N-robot run takes robot k mod R of FILE's R robots (policy paths resolved);\n"
-    "  with one robot the state has 108 inputs: --one-robot-policy names a policy for it.\n"
-    "  --episode-steps overrides world.max_episode_steps (episodes roll over during the run).\n";
 
 struct Run {
   int agents = 0;
@@ -110,35 +105,50 @@ std::string first_error(const std::string& path) {
 }  // namespace
 
 int bench_command(const std::vector<std::string>& argv) {
+  if (!argv.empty() && argv[0] == "targets") return bench_targets_command({argv.begin() + 1, argv.end()});
   if (argv.empty() || argv[0] != "dds") {
-    std::cerr << "mapless bench: the benchmark to run is missing or unknown (only 'dds'; the core benchmarks are "
-                 "build/bin/mapless_core_bench, run by deploy/bench.sh)\n"
-              << kUsage;
-    return 2;
+    const bool help = !argv.empty() && (argv[0] == "--help" || argv[0] == "-h");
+    (help ? std::cout : std::cerr)
+        << (help ? "" : "mapless bench: the benchmark to run is missing or unknown\n")
+        << "usage: mapless bench dds|targets [OPTIONS]   (mapless bench dds --help for its options)\n"
+           "  dds      the DDS lockstep benchmark: a simulator and N agent processes for T ticks\n"
+           "  targets  the benchmark suite's targets beside what a run measured (its JSON files)\n"
+           "The in-process benchmarks are build/bin/mapless_core_bench, run by deploy/bench.sh.\n";
+    return help ? 0 : 2;
   }
-  const std::vector<std::string> rest(argv.begin() + 1, argv.end());
-  auto args = Args::parse(rest, {{"config", true}, {"agents", true}, {"ticks", true}, {"profiles", true},
-                                 {"one-robot-policy", true}, {"episode-steps", true}, {"out", true}, {"json", true}});
-  if (!args.ok() || !args->has("config")) {
-    std::cerr << "mapless bench dds: " << (args.ok() ? "--config FILE is required" : args.status().message()) << "\n" << kUsage;
-    return 2;
-  }
-  auto experiment = load_experiment(*args->get("config"));
+  CLI::App cli("The DDS lockstep benchmark. For each agent count and profile: a simulator and N agent processes for "
+               "T ticks; ticks/s, tick latency and the CPU they used. Every robot k of an N-robot run takes robot "
+               "k mod R of FILE's R robots (policy paths resolved); with one robot the state has 108 inputs, so "
+               "--one-robot-policy names a policy for it.",
+               "mapless bench dds");
+  std::string config, agents_arg = "1,2,4,8", profiles_arg = "shm,udp_loopback", one_robot_policy, out_arg = "runs/bench-dds", json;
+  int ticks = 3000, episode_steps = 0;
+  cli.add_option("--config", config, "experiment file (Protobuf text format)")->required()->type_name("FILE");
+  cli.add_option("--agents", agents_arg, "agent counts to run, comma-separated, each in [1, 16]")->capture_default_str();
+  cli.add_option("--ticks", ticks, "ticks per run")->check(integer_in(10, 100000000))->capture_default_str();
+  cli.add_option("--profiles", profiles_arg, "transport profiles to run, comma-separated")->capture_default_str();
+  cli.add_option("--one-robot-policy", one_robot_policy, "policy for the 1-agent run (108 inputs)")
+      ->check(CLI::ExistingFile)
+      ->type_name("CHECKPOINT");
+  cli.add_option("--episode-steps", episode_steps, "overrides world.max_episode_steps (episodes roll over during the run)")
+      ->check(integer_in(1, 1000000))
+      ->type_name("N");
+  cli.add_option("--out", out_arg, "folder of the runs' experiment files and logs")->capture_default_str()->type_name("DIR");
+  cli.add_option("--json", json, "also write the runs as JSON (schema: docs/json.md)")->type_name("OUT");
+  if (auto code = parse_command_line(cli, {argv.begin() + 1, argv.end()})) return *code;
+  auto experiment = load_experiment(config);
   if (!experiment.ok()) {
     std::cerr << "mapless bench dds: " << experiment.status().message() << "\n";
     return 1;
   }
-  auto agents = int_list(args->get("agents").value_or("1,2,4,8"), "agents");
-  const auto ticks = args->get_int("ticks", 3000, 10, 100000000);
-  const auto episode_steps = args->get_int("episode-steps", 0, 1, 1000000);
-  if (!agents.ok() || !ticks.ok() || (args->has("episode-steps") && !episode_steps.ok())) {
-    const Status s = !agents.ok() ? agents.status() : !ticks.ok() ? ticks.status() : episode_steps.status();
-    std::cerr << "mapless bench dds: " << s.message() << "\n";
+  auto agents = int_list(agents_arg, "agents");
+  if (!agents.ok()) {
+    std::cerr << "mapless bench dds: " << agents.status().message() << "\n";
     return 2;
   }
   std::vector<std::string> profiles;
   {
-    std::stringstream ss(args->get("profiles").value_or("shm,udp_loopback"));
+    std::stringstream ss(profiles_arg);
     for (std::string p; std::getline(ss, p, ',');) {
       if (!p.empty()) profiles.push_back(p);
     }
@@ -147,12 +157,7 @@ int bench_command(const std::vector<std::string>& argv) {
     std::cerr << "mapless bench dds: --profiles is empty\n";
     return 2;
   }
-  const std::string one_robot_policy = args->get("one-robot-policy").value_or("");
-  if (!one_robot_policy.empty() && !fs::exists(one_robot_policy)) {
-    std::cerr << "mapless bench dds: --one-robot-policy " << one_robot_policy << ": no such file\n";
-    return 2;
-  }
-  const fs::path out = args->get("out").value_or("runs/bench-dds");
+  const fs::path out = out_arg;
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) {
@@ -167,7 +172,7 @@ int bench_command(const std::vector<std::string>& argv) {
     const fs::path cfg = out / ("bench_" + std::to_string(n) + ".pbtxt");
     {
       std::ofstream f(cfg);
-      f << "# Written by mapless bench dds from " << experiment->path << "\n" << experiment_with(*experiment, n, one_robot_policy, args->has("episode-steps") ? *episode_steps : 0);
+      f << "# Written by mapless bench dds from " << experiment->path << "\n" << experiment_with(*experiment, n, one_robot_policy, episode_steps);
       if (!f) {
         std::cerr << "mapless bench dds: cannot write " << cfg.string() << "\n";
         return 1;
@@ -177,7 +182,7 @@ int bench_command(const std::vector<std::string>& argv) {
       Run run;
       run.agents = n;
       run.profile = profile;
-      std::fprintf(stderr, "mapless bench dds: %d agent(s), %s, %lld ticks\n", n, profile.c_str(), static_cast<long long>(*ticks));
+      std::fprintf(stderr, "mapless bench dds: %d agent(s), %s, %lld ticks\n", n, profile.c_str(), static_cast<long long>(ticks));
       const std::string tag = std::to_string(n) + "_" + fs::path(profile).stem().string();
       const std::vector<std::string> common = {"--config", cfg.string(), "--domain", std::to_string(domain++), "--profile", profile};
       std::vector<Child> children;
@@ -193,7 +198,7 @@ int bench_command(const std::vector<std::string>& argv) {
         }
         children.push_back({"agent" + std::to_string(r), *pid, 0, true});
       }
-      std::vector<std::string> cmd = {(bin / "mapless-sim").string(), "--ticks", std::to_string(*ticks), "--quiet"};
+      std::vector<std::string> cmd = {(bin / "mapless-sim").string(), "--ticks", std::to_string(ticks), "--quiet"};
       cmd.insert(cmd.end(), common.begin(), common.end());
       const std::string sim_log = (out / ("sim_" + tag + ".log")).string();
       auto sim = spawn(cmd, sim_log);
@@ -253,19 +258,21 @@ int bench_command(const std::vector<std::string>& argv) {
       std::printf("| %d | %s | failed: %s | | | | | |\n", r.agents, r.profile.c_str(), r.error.c_str());
     }
   }
-  if (const auto json = args->get("json")) {
-    std::ofstream j(*json);
-    j << "[\n";
-    for (size_t i = 0; i < runs.size(); ++i) {
-      const auto& r = runs[i];
-      j << "  {\"agents\": " << r.agents << ", \"profile\": \"" << r.profile << "\", \"ticks\": " << r.ticks
-        << ", \"ticks_per_s\": " << r.ticks_per_s << ", \"tick_p50_us\": " << r.p50_us << ", \"tick_p99_us\": " << r.p99_us
-        << ", \"busy_cores\": " << r.busy_cores << ", \"cpu_per_tick_us\": " << r.cpu_per_tick_us
-        << ", \"ok\": " << (r.error.empty() ? "true" : "false") << "}" << (i + 1 < runs.size() ? "," : "") << "\n";
+  if (!json.empty()) {
+    nlohmann::json j = nlohmann::json::array();
+    for (const auto& r : runs) {
+      nlohmann::json run = {{"agents", r.agents}, {"profile", r.profile}, {"ok", r.error.empty()}};
+      if (r.error.empty()) {
+        run.update({{"ticks", r.ticks}, {"ticks_per_s", r.ticks_per_s}, {"tick_p50_us", r.p50_us}, {"tick_p99_us", r.p99_us}});
+        // Negative: the run was too short to sample the CPU.
+        if (r.busy_cores >= 0) run.update({{"busy_cores", r.busy_cores}, {"cpu_per_tick_us", r.cpu_per_tick_us}});
+      } else {
+        run["error"] = r.error;
+      }
+      j.push_back(std::move(run));
     }
-    j << "]\n";
-    if (!j) {
-      std::cerr << "mapless bench dds: cannot write " << *json << "\n";
+    if (auto s = write_json_file(json, j); !s.is_ok()) {
+      std::cerr << "mapless bench dds: " << s.message() << "\n";
       return 1;
     }
   }

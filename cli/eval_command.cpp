@@ -5,8 +5,9 @@
 #include <fstream>
 #include <iostream>
 
-#include "mapless/common/args.hpp"
 #include "commands.hpp"
+#include "json_file.hpp"
+#include "mapless/common/command_line.hpp"
 #include "mapless/common/config.hpp"
 #include "mapless/trainer/checkpoint.hpp"
 #include "mapless/trainer/evaluate.hpp"
@@ -15,48 +16,53 @@
 namespace mapless::cli {
 namespace {
 
-constexpr const char* kUsage =
-    "usage: mapless eval --config FILE [--map PATH] [--episodes N] [--seed S] [--json OUT]\n"
-    "                    [--baseline random|frontier] [--greedy] [--policy ROBOT=CHECKPOINT]... [--verbose]\n"
-    "                    [--row LABEL [--note TEXT]] [--records DIR] [--png OUT]\n";
-
-int fail(const std::string& message, int code) {
-  std::cerr << "mapless eval: " << message << "\n";
-  if (code == 2) std::cerr << kUsage;
+int fail(const std::string& command, const std::string& message, int code) {
+  std::cerr << command << ": " << message << "\n";
   return code;
 }
 
 }  // namespace
 
 int eval_command(const std::vector<std::string>& argv, bool random_walk) {
-  std::vector<std::string> rest;
-  auto taken = take_robot_paths(argv, "--policy", rest);
-  if (!taken.ok()) return fail(taken.status().message(), 2);
-  const std::map<int, std::string> policies = taken.value();
-  auto args = Args::parse(rest, {{"config", true}, {"map", true}, {"episodes", true}, {"seed", true}, {"json", true},
-                                 {"baseline", true}, {"greedy", false}, {"verbose", false},
-                                 {"row", true}, {"note", true}, {"records", true}, {"png", true}});
-  if (!args.ok()) return fail(args.status().message(), 2);
-  if (!args->has("config")) return fail("--config FILE is required", 2);
-  const auto episodes = args->get_int("episodes", random_walk ? 1 : 50, 1, 1000000);
-  if (!episodes.ok()) return fail(episodes.status().message(), 2);
-  const std::string baseline = random_walk ? "random" : args->get("baseline").value_or("");
-  if (!baseline.empty() && baseline != "random" && baseline != "frontier") {
-    return fail("--baseline '" + baseline + "': expected random or frontier", 2);
+  const std::string command = random_walk ? "mapless random-walk" : "mapless eval";
+  CLI::App cli(random_walk ? "Runs random-walk episodes in one process and prints each episode's exploration rate and path length."
+                           : "Evaluates the experiment's policies (or a baseline) over N episodes in one process and prints "
+                             "the table: exploration rate, path length per robot, success and collision rates.",
+               command);
+  std::string config, map, seed_arg, json, baseline, row, note, records, png;
+  int episodes = random_walk ? 1 : 50;
+  bool greedy = false, verbose = false;
+  std::map<int, std::string> policies;
+  cli.add_option("--config", config, "experiment file (Protobuf text format)")->required()->type_name("FILE");
+  cli.add_option("--map", map, "map file or folder of maps instead of the experiment's")->type_name("PATH");
+  cli.add_option("--episodes", episodes, "episodes to run")->check(integer_in(1, 1000000))->capture_default_str();
+  cli.add_option("--seed", seed_arg, "random seed (default: the experiment's)")->check(unsigned_integer())->type_name("S");
+  cli.add_option("--records", records, "write every episode's record (Protobuf text) into this folder")->type_name("DIR");
+  cli.add_option("--png", png, "write a picture of the first episode")->type_name("OUT.png");
+  cli.add_option("--row", row, "print one markdown row labelled LABEL instead of the table (deploy/results.sh)")->type_name("LABEL");
+  cli.add_option("--note", note, "with --row: the row's note column")->type_name("TEXT");
+  if (!random_walk) {
+    cli.add_option("--json", json, "also write the summary as JSON (schema: docs/json.md)")->type_name("OUT");
+    cli.add_option("--baseline", baseline, "a baseline instead of the policies")->check(CLI::IsMember({"random", "frontier"}));
+    cli.add_flag("--greedy", greedy, "take the most likely move instead of sampling");
+    add_robot_paths(cli, "--policy", policies, "policy of robot ROBOT instead of the experiment's (repeatable)");
+    cli.add_flag("--verbose", verbose, "one line per episode too");
   }
-  auto experiment = load_experiment(*args->get("config"));
-  if (!experiment.ok()) return fail(experiment.status().message(), 1);
-  const auto seed = args->get_u64("seed", experiment->config.seed());
-  if (!seed.ok()) return fail(seed.status().message(), 2);
+  if (auto code = parse_command_line(cli, argv)) return *code;
+  if (random_walk) baseline = "random";
+  auto experiment = load_experiment(config);
+  if (!experiment.ok()) return fail(command, experiment.status().message(), 1);
+  const std::uint64_t seed_value = seed_arg.empty() ? experiment->config.seed() : std::stoull(seed_arg);
+  const std::uint64_t* seed = &seed_value;
   std::vector<std::string> maps = experiment->map_files;
-  if (const auto m = args->get("map")) {
-    auto resolved = resolve_map_paths({*m}, "", "--map");
-    if (!resolved.ok()) return fail(resolved.status().message(), 1);
+  if (!map.empty()) {
+    auto resolved = resolve_map_paths({map}, "", "--map");
+    if (!resolved.ok()) return fail(command, resolved.status().message(), 1);
     maps = std::move(resolved).value();
   }
   const auto& world = experiment->config.world();
   auto models = load_map_models(maps, world.laser_range_m(), world.exploration_radius_m());
-  if (!models.ok()) return fail(models.status().message(), 1);
+  if (!models.ok()) return fail(command, models.status().message(), 1);
   try {
     TeamEnv env(std::move(models).value(), experiment->config);
     const int n = env.num_robots();
@@ -77,34 +83,32 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
         } else if (!robot_config(experiment->config, r).policy().empty()) {
           path = resolve_experiment_path(experiment.value(), robot_config(experiment->config, r).policy());
         } else {
-          return fail("robot " + std::to_string(r) + " has no policy: set robot[" + std::to_string(r) +
+          return fail(command, "robot " + std::to_string(r) + " has no policy: set robot[" + std::to_string(r) +
                           "].policy in the experiment or pass --policy " + std::to_string(r) + "=CHECKPOINT",
                       1);
         }
         auto actor = load_actor(path, env.state_size(r));
-        if (!actor.ok()) return fail("robot " + std::to_string(r) + ": " + actor.status().message(), 1);
+        if (!actor.ok()) return fail(command, "robot " + std::to_string(r) + ": " + actor.status().message(), 1);
         actors.push_back(std::move(actor).value());
       }
-      policy = network_policy(std::move(actors), args->has("greedy"), *seed);
-      method = args->has("greedy") ? "policy, greedy" : "policy, sampling";
+      policy = network_policy(std::move(actors), greedy, *seed);
+      method = greedy ? "policy, greedy" : "policy, sampling";
     }
     // A picture needs the first episode's record: keep records in a temporary folder if none was asked.
-    std::string records = args->get("records").value_or("");
     std::filesystem::path tmp_records;
-    if (records.empty() && args->has("png")) {
+    if (records.empty() && !png.empty()) {
       tmp_records = std::filesystem::temp_directory_path() / ("mapless_eval_" + std::to_string(::getpid()));
       records = tmp_records.string();
     }
-    auto summary = evaluate(env, policy, static_cast<int>(*episodes), *seed, records);
-    if (summary.ok() && args->has("png")) {
-      const auto s = render_record_file(experiment->config, (std::filesystem::path(records) / "episode_0.pbtxt").string(),
-                                        *args->get("png"), 16);
+    auto summary = evaluate(env, policy, episodes, *seed, records);
+    if (summary.ok() && !png.empty()) {
+      const auto s = render_record_file(experiment->config, (std::filesystem::path(records) / "episode_0.pbtxt").string(), png, 16);
       if (!tmp_records.empty()) std::filesystem::remove_all(tmp_records);
-      if (!s.is_ok()) return fail(s.message(), 1);
+      if (!s.is_ok()) return fail(command, s.message(), 1);
     }
-    if (!summary.ok()) return fail(summary.status().message(), 1);
+    if (!summary.ok()) return fail(command, summary.status().message(), 1);
     const auto& s = summary.value();
-    if (random_walk || args->has("verbose")) {
+    if (random_walk || verbose) {
       for (size_t e = 0; e < s.per_episode.size(); ++e) {
         const auto& ep = s.per_episode[e];
         double path = 0;
@@ -113,11 +117,11 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
                     ep.exploration_rate, path, ep.steps, ep.success ? ", success" : (ep.collided ? ", collision" : ""));
       }
     }
-    if (const auto row = args->get("row")) {
+    if (!row.empty()) {
       // One markdown row for deploy/results.sh: label | rate | path | success | collisions | note.
-      std::printf("| %s | %.3f ± %.3f | %.2f ± %.2f | %.2f | %.2f | %s |\n", row->c_str(), s.exploration_rate.mean,
+      std::printf("| %s | %.3f ± %.3f | %.2f ± %.2f | %.2f | %.2f | %s |\n", row.c_str(), s.exploration_rate.mean,
                   s.exploration_rate.std, s.path_length_m.mean, s.path_length_m.std, s.success_rate, s.collision_rate,
-                  args->get("note").value_or("").c_str());
+                  note.c_str());
     } else if (random_walk) {
       std::printf("random walk over %d episode(s): exploration rate %.3f (std %.3f), path length per robot %.2f m (std %.2f)\n",
                   s.episodes, s.exploration_rate.mean, s.exploration_rate.std, s.path_length_m.mean, s.path_length_m.std);
@@ -129,13 +133,11 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
       std::printf("| %.3f | %.3f | %.2f | %.2f | %.2f | %.2f |\n", s.exploration_rate.mean, s.exploration_rate.std,
                   s.path_length_m.mean, s.path_length_m.std, s.success_rate, s.collision_rate);
     }
-    if (const auto json = args->get("json")) {
-      std::ofstream out(*json);
-      out << to_json(s);
-      if (!out) return fail("cannot write " + *json, 1);
+    if (!json.empty()) {
+      if (auto w = write_json_file(json, to_json(s)); !w.is_ok()) return fail(command, w.message(), 1);
     }
   } catch (const BuildError& e) {
-    return fail(e.what(), 1);
+    return fail(command, e.what(), 1);
   }
   return 0;
 }

@@ -4,20 +4,19 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "mapless/common/args.hpp"
+#include "mapless/common/command_line.hpp"
 #include "mapless/trainer/checkpoint.hpp"
 
 namespace mapless::cli {
 
 int export_command(const std::vector<std::string>& argv) {
-  constexpr const char* kUsage = "usage: mapless export-policy --in CHECKPOINT --out POLICY\n";
-  auto args = Args::parse(argv, {{"in", true}, {"out", true}});
-  if (!args.ok() || !args->has("in") || !args->has("out")) {
-    std::cerr << "mapless export-policy: " << (args.ok() ? "--in and --out are required" : args.status().message()) << "\n"
-              << kUsage;
-    return 2;
-  }
-  const std::string in = *args->get("in"), out = *args->get("out");
+  CLI::App cli("Writes the actor of a checkpoint alone (no critic, no optimiser state): the policy file for an "
+               "agent on a robot's board.",
+               "mapless export-policy");
+  std::string in, out;
+  cli.add_option("--in", in, "training checkpoint")->required()->type_name("CHECKPOINT");
+  cli.add_option("--out", out, "policy file to write")->required()->type_name("POLICY");
+  if (auto code = parse_command_line(cli, argv)) return *code;
   auto ckpt = load_checkpoint(in);
   if (!ckpt.ok()) {
     std::cerr << "mapless export-policy: " << ckpt.status().message() << "\n";

@@ -17,7 +17,7 @@
 
 #include "commands.hpp"
 #include "process_util.hpp"
-#include "mapless/common/args.hpp"
+#include "mapless/common/command_line.hpp"
 #include "mapless/common/config.hpp"
 
 namespace mapless::cli {
@@ -27,11 +27,6 @@ namespace fs = std::filesystem;
 
 std::atomic<bool> g_stop{false};
 extern "C" void on_launch_signal(int) { g_stop.store(true); }
-
-constexpr const char* kUsage =
-    "usage: mapless launch --config FILE [--episodes N] [--out DIR] [--domain D] [--profile P] [--seed S] [--security DIR]\n"
-    "                      [--greedy] [--policy ROBOT=CHECKPOINT]... [--deadline-ms MS] [--png OUT]\n"
-    "                      [--train [--envs N] [--steps N]]\n";
 
 int count_episodes(const std::string& log) {
   std::ifstream in(log);
@@ -44,38 +39,40 @@ int count_episodes(const std::string& log) {
 }  // namespace
 
 int launch_command(const std::vector<std::string>& argv) {
-  std::vector<std::string> rest;
-  auto policies = take_robot_paths(argv, "--policy", rest);
-  if (!policies.ok()) {
-    std::cerr << "mapless launch: " << policies.status().message() << "\n" << kUsage;
-    return 2;
-  }
-  auto args = Args::parse(rest, {{"config", true}, {"episodes", true}, {"out", true}, {"domain", true}, {"profile", true}, {"security", true},
-                                 {"seed", true}, {"greedy", false}, {"deadline-ms", true}, {"png", true},
-                                 {"train", false}, {"envs", true}, {"steps", true}});
-  if (!args.ok() || !args->has("config")) {
-    std::cerr << "mapless launch: " << (args.ok() ? "--config FILE is required" : args.status().message()) << "\n" << kUsage;
-    return 2;
-  }
-  auto experiment = load_experiment(*args->get("config"));
+  CLI::App cli("Runs the simulator and one agent process per robot (and, with --train, the trainer) over DDS, "
+               "shows progress, and prints each episode's figures and each link's loss.",
+               "mapless launch");
+  std::string config, out_arg, profile, security, seed, deadline, png, steps;
+  int episodes = 10, envs_arg = 0, domain = 1 + static_cast<int>(::getpid() % 200);
+  bool greedy = false, train = false;
+  std::map<int, std::string> policy_of;
+  cli.add_option("--config", config, "experiment file (Protobuf text format)")->required()->type_name("FILE");
+  cli.add_option("--episodes", episodes, "episodes to run (evaluation)")->check(integer_in(1, 1000000000))->capture_default_str();
+  cli.add_option("--out", out_arg, "folder of the logs, records and picture (default: runs/NAME-launch)")->type_name("DIR");
+  cli.add_option("--domain", domain, "DDS domain id (default: one drawn from the process id)")->check(integer_in(0, 232));
+  cli.add_option("--profile", profile, "transport profile: udp_loopback (default), shm, or FILE.xml:PROFILE")->type_name("P");
+  cli.add_option("--security", security, "DDS Security folder (deploy/security/make-certs.sh)")->type_name("DIR");
+  cli.add_option("--seed", seed, "random seed (default: the experiment's)")->check(unsigned_integer())->type_name("S");
+  cli.add_flag("--greedy", greedy, "the agents take the most likely move instead of sampling");
+  add_robot_paths(cli, "--policy", policy_of, "policy of robot ROBOT instead of the experiment's (repeatable)");
+  cli.add_option("--deadline-ms", deadline, "how long a tick waits for the agents' actions, in ms (default 2000)")
+      ->check(integer_in(1, 600000))
+      ->type_name("MS");
+  cli.add_option("--png", png, "where to write the picture of episode 0 (default: OUT/episode_0.png)")->type_name("OUT.png");
+  cli.add_flag("--train", train, "train instead: the agents collect rollouts, mapless-trainer updates the networks");
+  cli.add_option("--envs", envs_arg, "environments the simulator hosts (default: 1; with --train ppo.num_envs)")
+      ->check(integer_in(1, 1024));
+  cli.add_option("--steps", steps, "with --train: environment steps to train for (default: train.total_steps)")
+      ->check(integer_in(1, 1000000000000LL))
+      ->type_name("N");
+  if (auto code = parse_command_line(cli, argv)) return *code;
+  auto experiment = load_experiment(config);
   if (!experiment.ok()) {
     std::cerr << "mapless launch: " << experiment.status().message() << "\n";
     return 1;
   }
-  const bool train = args->has("train");
-  const auto episodes = args->get_int("episodes", 10, 1, 1000000000);
-  const auto envs = args->get_int("envs", train ? experiment->config.ppo().num_envs() : 1, 1, 1024);
-  if (!envs.ok()) {
-    std::cerr << "mapless launch: " << envs.status().message() << "\n";
-    return 2;
-  }
-  const auto domain = args->get_int("domain", 1 + static_cast<long>(::getpid()) % 200, 0, 232);
-  if (!episodes.ok() || !domain.ok()) {
-    std::cerr << "mapless launch: " << (episodes.ok() ? domain : episodes).status().message() << "\n";
-    return 2;
-  }
+  const int envs = envs_arg > 0 ? envs_arg : train ? experiment->config.ppo().num_envs() : 1;
   const int robots = experiment->config.world().num_robots();
-  std::map<int, std::string> policy_of = policies.value();
   for (const auto& [r, path] : policy_of) {
     if (r >= robots) {
       std::cerr << "mapless launch: --policy " << r << "=" << path << ": robot index outside [0, " << robots << ")\n";
@@ -83,7 +80,7 @@ int launch_command(const std::vector<std::string>& argv) {
     }
   }
   const std::string name = experiment->config.name().empty() ? "run" : experiment->config.name();
-  const fs::path out = args->get("out").value_or("runs/" + name + "-launch");
+  const fs::path out = out_arg.empty() ? fs::path("runs/" + name + "-launch") : fs::path(out_arg);
   std::error_code ec;
   fs::create_directories(out / "records", ec);
   if (ec) {
@@ -91,17 +88,10 @@ int launch_command(const std::vector<std::string>& argv) {
     return 1;
   }
   const fs::path bin = bin_dir();
-  std::vector<std::string> common = {"--config", fs::absolute(*args->get("config")).string(), "--domain", std::to_string(*domain)};
-  for (const char* opt : {"profile", "seed"}) {
-    if (const auto v = args->get(opt)) {
-      common.push_back(std::string("--") + opt);
-      common.push_back(*v);
-    }
-  }
-  if (const auto v = args->get("security")) {
-    common.push_back("--security");
-    common.push_back(fs::absolute(*v).string());
-  }
+  std::vector<std::string> common = {"--config", fs::absolute(config).string(), "--domain", std::to_string(domain)};
+  if (!profile.empty()) common.insert(common.end(), {"--profile", profile});
+  if (!seed.empty()) common.insert(common.end(), {"--seed", seed});
+  if (!security.empty()) common.insert(common.end(), {"--security", fs::absolute(security).string()});
 
   std::signal(SIGINT, on_launch_signal);
   std::signal(SIGTERM, on_launch_signal);
@@ -118,30 +108,30 @@ int launch_command(const std::vector<std::string>& argv) {
   bool ok = true;
   for (int r = 0; r < robots && ok; ++r) {
     std::vector<std::string> cmd = {(bin / "mapless-agent").string(), "--robot-id", std::to_string(r), "--verbose", "--envs",
-                                    std::to_string(*envs)};
+                                    std::to_string(envs)};
     cmd.insert(cmd.end(), common.begin(), common.end());
     if (train && robot_config(experiment->config, r).learn()) cmd.push_back("--train");
     if (policy_of.count(r)) cmd.insert(cmd.end(), {"--policy", policy_of[r]});
-    if (args->has("greedy")) cmd.push_back("--greedy");
+    if (greedy) cmd.push_back("--greedy");
     ok = start("agent" + std::to_string(r), cmd);
   }
   if (ok && train) {
-    std::vector<std::string> cmd = {(bin / "mapless-trainer").string(), "--envs", std::to_string(*envs), "--out", out.string()};
+    std::vector<std::string> cmd = {(bin / "mapless-trainer").string(), "--envs", std::to_string(envs), "--out", out.string()};
     cmd.insert(cmd.end(), common.begin(), common.end());
-    if (const auto st = args->get("steps")) cmd.insert(cmd.end(), {"--steps", *st});
+    if (!steps.empty()) cmd.insert(cmd.end(), {"--steps", steps});
     ok = start("trainer", cmd);
   }
   if (ok) {
     // Training runs until the trainer is done; evaluation for a number of episodes.
-    std::vector<std::string> cmd = {(bin / "mapless-sim").string(), "--envs", std::to_string(*envs), "--episodes",
-                                    train ? "0" : std::to_string(*episodes), "--records", (out / "records").string()};
-    if (train) cmd = {(bin / "mapless-sim").string(), "--envs", std::to_string(*envs), "--episodes", "0", "--quiet"};
+    std::vector<std::string> cmd = {(bin / "mapless-sim").string(), "--envs", std::to_string(envs), "--episodes",
+                                    train ? "0" : std::to_string(episodes), "--records", (out / "records").string()};
+    if (train) cmd = {(bin / "mapless-sim").string(), "--envs", std::to_string(envs), "--episodes", "0", "--quiet"};
     cmd.insert(cmd.end(), common.begin(), common.end());
-    if (const auto d = args->get("deadline-ms")) cmd.insert(cmd.end(), {"--deadline-ms", *d});
+    if (!deadline.empty()) cmd.insert(cmd.end(), {"--deadline-ms", deadline});
     ok = start("sim", cmd);
   }
   std::fprintf(stderr, "mapless launch: %s: simulator and %d agent(s) in DDS domain %lld, logs in %s\n", name.c_str(), robots,
-               static_cast<long long>(*domain), out.string().c_str());
+               static_cast<long long>(domain), out.string().c_str());
 
   const auto sim_log = (out / "sim.log").string();
   int last_shown = -1;
@@ -168,7 +158,7 @@ int launch_command(const std::vector<std::string>& argv) {
     if (running == 0) break;
     const int shown = train ? 0 : count_episodes(sim_log);
     if (!train && shown != last_shown) {
-      std::fprintf(stderr, "mapless launch: %d/%lld episodes\n", shown, static_cast<long long>(*episodes));
+      std::fprintf(stderr, "mapless launch: %d/%lld episodes\n", shown, static_cast<long long>(episodes));
       last_shown = shown;
     }
     // Stop everything on a signal, on a failure, or when the agents outlive the simulator.
@@ -208,7 +198,7 @@ int launch_command(const std::vector<std::string>& argv) {
     return 130;
   }
   if (!failed) {
-    const std::string png = args->get("png").value_or((out / "episode_0.png").string());
+    if (png.empty()) png = (out / "episode_0.png").string();
     if (auto s = render_record_file(experiment->config, (out / "records" / "episode_0.pbtxt").string(), png, 16); !s.is_ok()) {
       std::fprintf(stderr, "mapless launch: picture: %s\n", s.message().c_str());
       return 1;

@@ -1,5 +1,7 @@
-// mapless: the command-line tool for in-process runs. Parses the subcommand and hands over.
+// mapless: the command-line tool for in-process runs. Picks the subcommand and hands over; each
+// subcommand parses its own options (CLI11) and has its own --help.
 #include <cstdio>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -7,50 +9,49 @@
 
 namespace {
 
+struct Command {
+  const char* name;
+  int (*run)(const std::vector<std::string>&);
+  const char* what;
+};
+
+int random_walk(const std::vector<std::string>& a) { return mapless::cli::eval_command(a, true); }
+int eval(const std::vector<std::string>& a) { return mapless::cli::eval_command(a, false); }
+
+constexpr Command kCommands[] = {
+    {"train", mapless::cli::train_command, "train every learning robot's policy with PPO in one process"},
+    {"eval", eval, "evaluate the experiment's policies (or a baseline) and print the table"},
+    {"random-walk", random_walk, "random-walk episodes in one process, one line each"},
+    {"launch", mapless::cli::launch_command, "run the simulator, the agents (and the trainer) as processes over DDS"},
+    {"bench", mapless::cli::bench_command, "bench dds: the DDS lockstep benchmark; bench targets: the targets table"},
+    {"export-policy", mapless::cli::export_command, "the actor of a checkpoint alone, for an agent on a robot's board"},
+    {"render", mapless::cli::render_command, "a picture of a recorded episode"},
+    {"optimum", mapless::cli::optimum_command, "the shortest exploration of a small map, by exact search"},
+};
+
 void usage(std::FILE* to) {
-  std::fputs(
-      "usage: mapless COMMAND [OPTIONS]\n"
-      "commands:\n"
-      "  random-walk --config FILE [--episodes N] [--seed S] [--map PATH]\n"
-      "      run random-walk episodes in one process and print exploration rate and path length\n"
-      "  eval --config FILE [--map PATH] [--episodes N] [--seed S] [--json OUT] [--baseline random|frontier]\n"
-      "       [--greedy] [--policy ROBOT=CHECKPOINT]... [--verbose]\n"
-      "      evaluate the experiment's policies (or a baseline) over N episodes and print the table\n"
-      "  train --config FILE [--out DIR] [--steps N] [--seed S] [--init ROBOT=CHECKPOINT]...\n"
-      "      train every learning robot's policy with PPO in one process; checkpoints and CSV metrics in DIR\n"
-      "  launch --config FILE [--episodes N] [--out DIR] [--domain D] [--profile P] [--greedy] [--policy R=CKPT]...\n"
-      "      run the simulator and one agent per robot as separate processes over DDS (evaluation)\n"
-      "  bench dds --config FILE [--agents 1,2,4,8] [--ticks T] [--profiles shm,udp_loopback] [--one-robot-policy CKPT]\n"
-      "      the DDS lockstep benchmark: a simulator and N agent processes for T ticks; ticks/s and tick latency\n"
-      "  export-policy --in CHECKPOINT --out POLICY\n"
-      "      the actor alone (no critic, no optimiser state), for an agent on a robot's board\n"
-      "  render --config FILE --record EPISODE.pbtxt --png OUT.png [--cell-px N]\n"
-      "      a picture of a recorded episode: obstacles, explored cells, each robot's path, 1 m scale bar\n"
-      "  optimum --config FILE [--map PATH]\n"
-      "      the shortest possible single-robot exploration of a small map (at most 64 cells), by exact search\n",
-      to);
+  std::fputs("mapless: mapless multi-robot exploration with deep reinforcement learning\n"
+             "usage: mapless COMMAND [OPTIONS]   (mapless COMMAND --help lists a command's options)\n"
+             "commands:\n",
+             to);
+  for (const auto& c : kCommands) std::fprintf(to, "  %-14s %s\n", c.name, c.what);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 2) {
+    std::fputs("mapless: a command is required\n", stderr);
     usage(stderr);
     return 2;
   }
   const std::string command = argv[1];
-  const std::vector<std::string> rest(argv + 2, argv + argc);
-  if (command == "random-walk") return mapless::cli::eval_command(rest, true);
-  if (command == "eval") return mapless::cli::eval_command(rest, false);
-  if (command == "train") return mapless::cli::train_command(rest);
-  if (command == "optimum") return mapless::cli::optimum_command(rest);
-  if (command == "launch") return mapless::cli::launch_command(rest);
-  if (command == "render") return mapless::cli::render_command(rest);
-  if (command == "bench") return mapless::cli::bench_command(rest);
-  if (command == "export-policy") return mapless::cli::export_command(rest);
   if (command == "--help" || command == "-h" || command == "help") {
     usage(stdout);
     return 0;
+  }
+  for (const auto& c : kCommands) {
+    if (command == c.name) return c.run(std::vector<std::string>(argv + 2, argv + argc));
   }
   std::fprintf(stderr, "mapless: unknown command '%s'\n", command.c_str());
   usage(stderr);

@@ -2,7 +2,7 @@
 #include <cstdio>
 #include <iostream>
 
-#include "mapless/common/args.hpp"
+#include "mapless/common/command_line.hpp"
 #include "commands.hpp"
 #include "mapless/common/config.hpp"
 #include "mapless/trainer/evaluate.hpp"
@@ -11,19 +11,22 @@
 namespace mapless::cli {
 
 int optimum_command(const std::vector<std::string>& argv) {
-  auto args = Args::parse(argv, {{"config", true}, {"map", true}, {"row", true}, {"note", true}});
-  if (!args.ok() || !args->has("config")) {
-    std::cerr << "mapless optimum: " << (args.ok() ? "--config FILE is required" : args.status().message())
-              << "\nusage: mapless optimum --config FILE [--map PATH] [--row LABEL [--note TEXT]]\n";
-    return 2;
-  }
-  auto experiment = load_experiment(*args->get("config"));
+  CLI::App cli("The shortest possible single-robot exploration of a small map (at most 64 cells), by exact "
+               "search over every start cell.",
+               "mapless optimum");
+  std::string config, map, row, note;
+  cli.add_option("--config", config, "experiment file (its success_rate and laser)")->required()->type_name("FILE");
+  cli.add_option("--map", map, "map file instead of the experiment's first")->type_name("PATH");
+  cli.add_option("--row", row, "print one markdown row labelled LABEL (deploy/results.sh)")->type_name("LABEL");
+  cli.add_option("--note", note, "with --row: the row's note column")->type_name("TEXT");
+  if (auto code = parse_command_line(cli, argv)) return *code;
+  auto experiment = load_experiment(config);
   if (!experiment.ok()) {
     std::cerr << "mapless optimum: " << experiment.status().message() << "\n";
     return 1;
   }
   std::vector<std::string> maps = experiment->map_files;
-  if (const auto m = args->get("map")) maps = {*m};
+  if (!map.empty()) maps = {map};
   const auto& world = experiment->config.world();
   auto models = load_map_models(maps, world.laser_range_m(), world.exploration_radius_m());
   if (!models.ok()) {
@@ -39,9 +42,9 @@ int optimum_command(const std::vector<std::string>& argv) {
   std::vector<double> metres;
   for (int s : steps.value()) metres.push_back(s * kCellSizeM);
   const auto ms = mean_std(metres);
-  if (const auto row = args->get("row")) {
-    std::printf("| %s | %.3f | %.2f ± %.2f | 1.00 | 0.00 | %s |\n", row->c_str(), world.success_rate(), ms.mean, ms.std,
-                args->get("note").value_or("").c_str());
+  if (!row.empty()) {
+    std::printf("| %s | %.3f | %.2f ± %.2f | 1.00 | 0.00 | %s |\n", row.c_str(), world.success_rate(), ms.mean, ms.std,
+                note.c_str());
   } else {
     std::printf("%s: the shortest path reaching exploration rate %.2f, over all %zu start cells: mean %.2f m (std %.2f), "
                 "min %.2f m, max %.2f m\n",

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "mapless/common/args.hpp"
+#include "mapless/common/command_line.hpp"
 #include "mapless/common/config.hpp"
 #include "mapless/trainer/render.hpp"
 
@@ -30,28 +30,24 @@ Status render_record_file(const config::Experiment& experiment, const std::strin
 }
 
 int render_command(const std::vector<std::string>& argv) {
-  auto args = Args::parse(argv, {{"config", true}, {"record", true}, {"png", true}, {"cell-px", true}});
-  if (!args.ok() || !args->has("config") || !args->has("record") || !args->has("png")) {
-    std::cerr << "mapless render: " << (args.ok() ? "--config, --record and --png are required" : args.status().message())
-              << "\nusage: mapless render --config FILE --record EPISODE.pbtxt --png OUT.png [--cell-px N]\n";
-    return 2;
-  }
-  const auto px = args->get_int("cell-px", 16, 2, 64);
-  if (!px.ok()) {
-    std::cerr << "mapless render: " << px.status().message() << "\n";
-    return 2;
-  }
-  auto experiment = load_experiment(*args->get("config"));
+  CLI::App cli("Draws a recorded episode: obstacles, explored cells, each robot's path, a 1 m scale bar.", "mapless render");
+  std::string config, record, png;
+  int cell_px = 16;
+  cli.add_option("--config", config, "experiment file of the run")->required()->type_name("FILE");
+  cli.add_option("--record", record, "episode record (from --records)")->required()->type_name("EPISODE.pbtxt");
+  cli.add_option("--png", png, "picture to write")->required()->type_name("OUT.png");
+  cli.add_option("--cell-px", cell_px, "pixels per 0.2 m cell")->check(integer_in(2, 64))->capture_default_str();
+  if (auto code = parse_command_line(cli, argv)) return *code;
+  auto experiment = load_experiment(config);
   if (!experiment.ok()) {
     std::cerr << "mapless render: " << experiment.status().message() << "\n";
     return 1;
   }
-  if (auto s = render_record_file(experiment->config, *args->get("record"), *args->get("png"), static_cast<int>(*px)); !s.is_ok()) {
+  if (auto s = render_record_file(experiment->config, record, png, cell_px); !s.is_ok()) {
     std::cerr << "mapless render: " << s.message() << "\n";
     return 1;
   }
-  std::printf("wrote %s\n", args->get("png")->c_str());
+  std::printf("wrote %s\n", png.c_str());
   return 0;
 }
-
 }  // namespace mapless::cli

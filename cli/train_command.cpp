@@ -3,8 +3,8 @@
 #include <cstdio>
 #include <iostream>
 
-#include "mapless/common/args.hpp"
 #include "commands.hpp"
+#include "mapless/common/command_line.hpp"
 #include "mapless/common/config.hpp"
 #include "mapless/trainer/trainer.hpp"
 
@@ -15,52 +15,33 @@ std::atomic<bool> g_stop{false};
 
 extern "C" void request_stop(int) { g_stop.store(true); }
 
-constexpr const char* kUsage =
-    "usage: mapless train --config FILE [--out DIR] [--steps N] [--seed S] [--init ROBOT=CHECKPOINT]...\n";
-
 }  // namespace
 
 int train_command(const std::vector<std::string>& argv) {
-  // --init may repeat: collect its values before the generic parser sees the rest.
-  std::vector<std::string> rest;
-  auto init = take_robot_paths(argv, "--init", rest);
-  if (!init.ok()) {
-    std::cerr << "mapless train: " << init.status().message() << "\n" << kUsage;
-    return 2;
-  }
-  auto args = Args::parse(rest, {{"config", true}, {"out", true}, {"steps", true}, {"seed", true}});
-  if (!args.ok()) {
-    std::cerr << "mapless train: " << args.status().message() << "\n" << kUsage;
-    return 2;
-  }
-  if (!args->has("config")) {
-    std::cerr << "mapless train: --config FILE is required\n" << kUsage;
-    return 2;
-  }
-  auto experiment = load_experiment(*args->get("config"));
+  CLI::App cli("Trains every learning robot's policy with PPO in one process; writes checkpoints, CSV metrics "
+               "and TensorBoard files into --out.",
+               "mapless train");
+  std::string config, seed;
+  TrainOptions options;
+  std::int64_t steps = 0;
+  cli.add_option("--config", config, "experiment file (Protobuf text format)")->required()->type_name("FILE");
+  cli.add_option("--out", options.out_dir, "folder of the checkpoints and metrics (default: runs/NAME)")->type_name("DIR");
+  auto* steps_opt = cli.add_option("--steps", steps, "environment steps to train for (default: train.total_steps)")
+                        ->check(integer_in(1, 1000000000000LL))
+                        ->type_name("N");
+  cli.add_option("--seed", seed, "random seed (default: the experiment's)")->check(unsigned_integer())->type_name("S");
+  add_robot_paths(cli, "--init", options.init, "start robot ROBOT from this checkpoint (fine-tuning; repeatable)");
+  if (auto code = parse_command_line(cli, argv)) return *code;
+  auto experiment = load_experiment(config);
   if (!experiment.ok()) {
     std::cerr << "mapless train: " << experiment.status().message() << "\n";
     return 1;
   }
-  TrainOptions options;
-  options.init = init.value();
-  options.out_dir = args->get("out").value_or("runs/" + (experiment->config.name().empty() ? std::string("train") : experiment->config.name()));
-  if (args->has("steps")) {
-    const auto steps = args->get_int("steps", 0, 1, 1000000000000LL);
-    if (!steps.ok()) {
-      std::cerr << "mapless train: " << steps.status().message() << "\n";
-      return 2;
-    }
-    options.total_steps = *steps;
+  if (options.out_dir.empty()) {
+    options.out_dir = "runs/" + (experiment->config.name().empty() ? std::string("train") : experiment->config.name());
   }
-  if (args->has("seed")) {
-    const auto seed = args->get_u64("seed", 0);
-    if (!seed.ok()) {
-      std::cerr << "mapless train: " << seed.status().message() << "\n";
-      return 2;
-    }
-    options.seed = *seed;
-  }
+  if (steps_opt->count() > 0) options.total_steps = steps;
+  if (!seed.empty()) options.seed = std::stoull(seed);
   const auto& world = experiment->config.world();
   auto maps = load_world_maps(experiment->map_files, world);
   if (!maps.ok()) {

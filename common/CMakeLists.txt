@@ -1,7 +1,7 @@
-# mapless_common: status and error policy, random numbers, shared sizes, experiment config.
+# mapless_common: status and error policy, random numbers, shared sizes, experiment config, command lines.
 add_library(mapless_common STATIC
-  src/args.cpp
+  src/command_line.cpp
   src/config.cpp
 )
 target_include_directories(mapless_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mapless_common PUBLIC mapless_proto PRIVATE mapless_warnings)
+target_link_libraries(mapless_common PUBLIC mapless_proto mapless_cli11 PRIVATE mapless_warnings)

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The benchmark suite: the in-process benchmarks (Google Benchmark, tests/bench/core_bench.cpp;
 # JSON in build/bench/core.json), then the DDS lockstep (deploy/bench-dds.sh: 1, 2, 4 and 8 agents
-# on shared memory and loopback UDP; JSON in build/bench/dds.json), then one table of issue 7's
-# targets beside what was measured (deploy/bench-targets.sh).
+# on shared memory and loopback UDP; JSON in build/bench/dds.json), then one table of the
+# suite's targets beside what was measured (mapless bench targets, which reads the two JSON files).
 # Pass Google Benchmark options through, e.g. --benchmark_filter=WorldStep; DDS_TICKS sets the
 # DDS run length (default 3000), DDS=0 skips it.
 set -euo pipefail
@@ -23,4 +23,4 @@ else
   dds_json="(skipped: DDS=0)"  # not an older run's file
 fi
 echo
-"$MAPLESS_ROOT/deploy/bench-targets.sh" "$out" "$dds_json"
+"$MAPLESS_BUILD/bin/mapless" bench targets --core "$out" --dds "$dds_json"

@@ -14,10 +14,13 @@ packages=(
   libbenchmark-dev                            # benchmarks
   libpng-dev                                  # PNG maps and rendered pictures
   libyaml-cpp-dev                             # ROS map_server YAML map files
+  libcli11-dev                                # command lines (header-only)
+  nlohmann-json3-dev                          # JSON written and read by the CLI and the benchmarks
   clang-14 libclang-rt-14-dev                 # fuzz targets (libFuzzer) and sanitizer builds
   openssl                                     # DDS Security certificates (deploy/security)
   systemd                                     # systemd-analyze verify of the robot's unit file
   gnuplot-nox                                 # plots of the measured results (deploy/plots.sh)
+  nodejs                                      # tests with readers we did not write (JSON.parse)
 )
 cross=no
 if [ "${1:-}" = "--aarch64" ]; then

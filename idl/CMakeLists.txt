@@ -1,4 +1,4 @@
-# Schemas: Protobuf (config, checkpoints, records). DDS .idl files join later.
+# Schemas: Protobuf (config, checkpoints, records) and the DDS types (mapless_dds.idl, built in dds/).
 add_library(mapless_proto STATIC)
 set(MAPLESS_PROTOS
   ${CMAKE_CURRENT_SOURCE_DIR}/mapless_config.proto
@@ -13,3 +13,16 @@ protobuf_generate(TARGET mapless_proto
   PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
 target_include_directories(mapless_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(mapless_proto PUBLIC protobuf::libprotobuf)
+
+# The configuration reference (docs/configuration.md) is generated from the schema's comments:
+# protoc keeps them in a descriptor set with source info, mapless_config_doc writes the page.
+if(NOT MAPLESS_AGENT_ONLY)
+  set(MAPLESS_CONFIG_DESC ${CMAKE_CURRENT_BINARY_DIR}/mapless_config.desc)
+  add_custom_command(OUTPUT ${MAPLESS_CONFIG_DESC}
+    COMMAND protobuf::protoc --include_source_info --descriptor_set_out=${MAPLESS_CONFIG_DESC}
+            -I${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/mapless_config.proto
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mapless_config.proto
+    COMMENT "Descriptor set of mapless_config.proto with its comments")
+  add_executable(mapless_config_doc config_doc.cpp ${MAPLESS_CONFIG_DESC})
+  target_link_libraries(mapless_config_doc PRIVATE protobuf::libprotobuf mapless_warnings)
+endif()

@@ -9,44 +9,36 @@
 
 int main(int argc, char** argv) {
   using namespace mapless;
-  constexpr const char* kUsage =
-      "usage: mapless-sim --config FILE [--domain D] [--profile udp_loopback|shm|FILE.xml:PROFILE] [--seed S] [--security DIR]\n"
-      "                   [--envs N] [--episodes N] [--deadline-ms MS] [--startup-timeout-ms MS]\n"
-      "                   [--records DIR] [--ticks N] [--quiet]\n";
-  auto args = Args::parse({argv + 1, argv + argc},
-                          mapless::dds::with_process_options({{"envs", true}, {"episodes", true}, {"deadline-ms", true}, {"records", true}, {"quiet", false},
-                                                            {"startup-timeout-ms", true}, {"ticks", true}}));
-  if (!args.ok()) {
-    std::cerr << "mapless-sim: " << args.status().message() << "\n" << kUsage;
-    return 2;
-  }
-  auto common = mapless::dds::read_process_options(args.value());
+  CLI::App cli("The simulator process: owns the grid worlds, publishes each robot's scan, pose and step "
+               "feedback over DDS tick by tick, and steps the worlds on the agents' moves.",
+               "mapless-sim");
+  mapless::dds::ProcessArgs process;
+  mapless::dds::add_process_options(cli, process);
+  mapless::dds::SimOptions o;
+  bool quiet = false;
+  cli.add_option("--envs", o.envs, "environments stepped side by side")->check(integer_in(1, 1024))->capture_default_str();
+  cli.add_option("--episodes", o.episodes, "stop after this many finished episodes over all environments; 0: never")
+      ->check(integer_in(0, 1000000000))
+      ->capture_default_str();
+  cli.add_option("--deadline-ms", o.deadline_ms, "how long a tick waits for every live robot's action, in ms")
+      ->check(integer_in(1, 600000))
+      ->capture_default_str();
+  cli.add_option("--startup-timeout-ms", o.startup_timeout_ms, "how long to wait for the agents to be discovered, in ms")
+      ->check(integer_in(0, 3600000))
+      ->capture_default_str();
+  cli.add_option("--ticks", o.ticks, "stop after this many ticks; 0: no limit")->check(integer_in(0, 1000000000000LL))->capture_default_str();
+  cli.add_option("--records", o.records_dir, "write every episode's record (Protobuf text) into this folder")->type_name("DIR");
+  cli.add_flag("--quiet", quiet, "no progress line per episode");
+  if (auto code = parse_command_line(cli, argc, argv)) return *code;
+  auto common = mapless::dds::read_process_options(process);
   if (!common.ok()) {
     std::cerr << "mapless-sim: " << common.status().message() << "\n";
     return 2;
   }
-  mapless::dds::SimOptions o;
   o.domain_id = common->domain_id;
   o.profile = common->profile;
   o.seed = common->seed;
-  const auto envs = args->get_int("envs", 1, 1, 1024);
-  const auto episodes = args->get_int("episodes", 0, 0, 1000000000);
-  const auto deadline = args->get_int("deadline-ms", 2000, 1, 600000);
-  const auto startup = args->get_int("startup-timeout-ms", 30000, 0, 3600000);
-  const auto ticks = args->get_int("ticks", 0, 0, 1000000000000LL);
-  for (const auto* r : {&envs, &episodes, &deadline, &startup, &ticks}) {
-    if (!r->ok()) {
-      std::cerr << "mapless-sim: " << r->status().message() << "\n";
-      return 2;
-    }
-  }
-  o.envs = static_cast<int>(*envs);
-  o.episodes = *episodes;
-  o.deadline_ms = static_cast<int>(*deadline);
-  o.startup_timeout_ms = static_cast<int>(*startup);
-  o.ticks = *ticks;
-  o.records_dir = args->get("records").value_or("");
-  o.progress = !args->has("quiet");
+  o.progress = !quiet;
   try {
     const auto& world = common->experiment.config.world();
     auto maps = value_or_throw(load_map_models(common->experiment.map_files, world.laser_range_m(), world.exploration_radius_m()));

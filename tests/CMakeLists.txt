@@ -12,7 +12,7 @@ endfunction()
 # The agent's own unit tests: all that an inference-only build (MAPLESS_AGENT_ONLY) has, and what
 # the aarch64 cross build runs under qemu-aarch64-static (CMAKE_CROSSCOMPILING_EMULATOR).
 add_executable(mapless_agent_tests
-  unit/args_test.cpp
+  unit/command_line_test.cpp
   unit/exploration_module_test.cpp
   unit/latency_test.cpp
   unit/policy_file_test.cpp
@@ -177,6 +177,21 @@ set_tests_properties(cli.train_refuses_an_inference_policy PROPERTIES LABELS cli
 add_test(NAME cli.render_writes_a_png
   COMMAND sh -c "$<TARGET_FILE:mapless> eval --config ${PROJECT_SOURCE_DIR}/deploy/experiments/simple_room.pbtxt --episodes 1 --png ${CMAKE_CURRENT_BINARY_DIR}/render_test.png && head -c 8 ${CMAKE_CURRENT_BINARY_DIR}/render_test.png | od -An -c")
 set_tests_properties(cli.render_writes_a_png PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "P   N   G")
+
+# Every command and subcommand has --help; usage errors read the same everywhere.
+add_test(NAME cli.help_on_every_command COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/help_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(cli.help_on_every_command PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "help: every command and subcommand lists its options")
+# docs/configuration.md is what the schema's comments give (deploy/config-doc.sh regenerates it).
+add_test(NAME cli.configuration_reference_is_current
+  COMMAND mapless_config_doc --desc ${CMAKE_BINARY_DIR}/idl/mapless_config.desc --check ${PROJECT_SOURCE_DIR}/docs/configuration.md)
+set_tests_properties(cli.configuration_reference_is_current PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "matches idl/mapless_config.proto")
+# The JSON files read back by Node.js and by mapless bench targets (DDS processes on loopback).
+add_test(NAME cli.json_read_by_an_independent_reader
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/json_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/json_test)
+set_tests_properties(cli.json_read_by_an_independent_reader PROPERTIES LABELS dds TIMEOUT 180
+  ENVIRONMENT MAPLESS_TEST_DOMAIN=45 PASS_REGULAR_EXPRESSION "json: eval and bench dds files read by Node.js, bench targets read both")
 
 # Benchmarks: built with everything, run by deploy/bench.sh (never as timed tests).
 find_package(benchmark REQUIRED)

@@ -13,7 +13,7 @@ add_library(mapless_trainer STATIC
 )
 target_include_directories(mapless_trainer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mapless_trainer
-  PUBLIC mapless_simulator mapless_agent
+  PUBLIC mapless_simulator mapless_agent nlohmann_json::nlohmann_json
   PRIVATE mapless_warnings PNG::PNG)
 
 # trainer/main.cpp (mapless-trainer) is built in dds/CMakeLists.txt, after the DDS shell.

@@ -8,41 +8,32 @@
 
 int main(int argc, char** argv) {
   using namespace mapless;
-  constexpr const char* kUsage =
-      "usage: mapless-trainer --config FILE [--domain D] [--profile udp_loopback|shm|FILE.xml:PROFILE] [--seed S] [--security DIR]\n"
-      "                       [--envs N] [--steps N] [--out DIR] [--resume] [--quiet]\n";
-  auto args = Args::parse({argv + 1, argv + argc},
-                          mapless::dds::with_process_options({{"envs", true}, {"steps", true}, {"out", true}, {"quiet", false}, {"resume", false}}));
-  if (!args.ok()) {
-    std::cerr << "mapless-trainer: " << args.status().message() << "\n" << kUsage;
-    return 2;
-  }
-  auto common = mapless::dds::read_process_options(args.value());
+  CLI::App cli("The trainer process: collects the agents' rollouts over DDS, updates the learning robots' "
+               "networks with PPO and publishes the new weights.",
+               "mapless-trainer");
+  mapless::dds::ProcessArgs process;
+  mapless::dds::add_process_options(cli, process);
+  mapless::dds::TrainerOptions o;
+  std::int64_t steps = 0;
+  bool quiet = false;
+  cli.add_option("--envs", o.envs, "environments the simulator hosts")->check(integer_in(1, 1024))->capture_default_str();
+  auto* steps_opt = cli.add_option("--steps", steps, "environment steps to train for (default: train.total_steps)")
+                        ->check(integer_in(1, 1000000000000LL))
+                        ->type_name("N");
+  cli.add_option("--out", o.out_dir, "folder of the checkpoints and metrics")->type_name("DIR");
+  cli.add_flag("--resume", o.resume, "resume from the checkpoints in --out (weights, optimiser state, step)");
+  cli.add_flag("--quiet", quiet, "no progress lines");
+  if (auto code = parse_command_line(cli, argc, argv)) return *code;
+  auto common = mapless::dds::read_process_options(process);
   if (!common.ok()) {
     std::cerr << "mapless-trainer: " << common.status().message() << "\n";
     return 2;
   }
-  mapless::dds::TrainerOptions o;
   o.domain_id = common->domain_id;
   o.profile = common->profile;
   o.seed = common->seed;
-  const auto envs = args->get_int("envs", 1, 1, 1024);
-  if (!envs.ok()) {
-    std::cerr << "mapless-trainer: " << envs.status().message() << "\n";
-    return 2;
-  }
-  o.envs = static_cast<int>(*envs);
-  if (args->has("steps")) {
-    const auto steps = args->get_int("steps", 0, 1, 1000000000000LL);
-    if (!steps.ok()) {
-      std::cerr << "mapless-trainer: " << steps.status().message() << "\n";
-      return 2;
-    }
-    o.total_steps = *steps;
-  }
-  o.out_dir = args->get("out").value_or("");
-  o.progress = !args->has("quiet");
-  o.resume = args->has("resume");
+  if (steps_opt->count() > 0) o.total_steps = steps;
+  o.progress = !quiet;
   try {
     mapless::dds::TrainerApp app(common->experiment, o);
     const auto& stop = mapless::dds::install_stop_handler();

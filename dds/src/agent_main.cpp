@@ -9,52 +9,37 @@
 namespace mapless::dds {
 
 int agent_main(int argc, char** argv, std::function<void(std::uint64_t)> after_decision) {
-  constexpr const char* kUsage =
-      "usage: mapless-agent --config FILE --robot-id K [--domain D] [--profile udp_loopback|shm|FILE.xml:PROFILE]\n"
-      "                     [--seed S] [--security DIR] [--envs N] [--policy CHECKPOINT] [--greedy] [--train] [--exchange-timeout-ms MS] [--verbose]\n";
-  for (int i = 1; i < argc; ++i) {
-    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
-      std::cout << kUsage;
-      return 0;
-    }
-  }
-  auto args = Args::parse({argv + 1, argv + argc}, with_process_options({{"robot-id", true}, {"envs", true}, {"policy", true},
-                                                                               {"greedy", false}, {"exchange-timeout-ms", true}, {"train", false},
-                                                                               {"verbose", false}}));
-  if (!args.ok()) {
-    std::cerr << "mapless-agent: " << args.status().message() << "\n" << kUsage;
-    return 2;
-  }
+  CLI::App cli("One robot's agent process: takes its scans over DDS, exchanges trajectories with the "
+               "other robots through its communication module, and publishes its moves.",
+               "mapless-agent");
+  ProcessArgs process;
+  add_process_options(cli, process);
+  AgentOptions o;
+  std::string timeout;
+  cli.add_option("--robot-id", o.robot_id, "the robot this agent drives")->required()->check(integer_in(0, 1023))->type_name("K");
+  cli.add_option("--envs", o.envs, "environments the simulator hosts (one decision each per tick)")
+      ->check(integer_in(1, 1024))
+      ->capture_default_str();
+  cli.add_option("--policy", o.policy, "checkpoint or exported policy (default: the robot's policy in the experiment)")
+      ->type_name("CHECKPOINT");
+  cli.add_flag("--greedy", o.greedy, "take the most likely move instead of sampling");
+  cli.add_flag("--train", o.train, "collect rollouts for mapless-trainer and take its weights");
+  cli.add_option("--exchange-timeout-ms", timeout,
+                 "longest wait for the other robots' trajectories in a tick, in ms (default: comm.exchange_timeout_ms)")
+      ->check(integer_in(0, 600000))
+      ->type_name("MS");
+  cli.add_flag("--verbose", o.progress, "print each episode's summary");
+  if (auto code = parse_command_line(cli, argc, argv)) return *code;
   // An agent reads no map (a robot has none): the experiment's map files need not exist here.
-  auto common = read_process_options(args.value(), MapFiles::kIgnore);
+  auto common = read_process_options(process, MapFiles::kIgnore);
   if (!common.ok()) {
     std::cerr << "mapless-agent: " << common.status().message() << "\n";
     return 2;
   }
-  if (!args->has("robot-id")) {
-    std::cerr << "mapless-agent: --robot-id K is required\n" << kUsage;
-    return 2;
-  }
-  AgentOptions o;
   o.domain_id = common->domain_id;
   o.profile = common->profile;
   o.seed = common->seed;
-  const auto robot = args->get_int("robot-id", 0, 0, 1023);
-  const auto envs = args->get_int("envs", 1, 1, 1024);
-  const auto timeout = args->get_int("exchange-timeout-ms", common->experiment.config.comm().exchange_timeout_ms(), 0, 600000);
-  for (const auto* r : {&robot, &envs, &timeout}) {
-    if (!r->ok()) {
-      std::cerr << "mapless-agent: " << r->status().message() << "\n";
-      return 2;
-    }
-  }
-  o.robot_id = static_cast<int>(*robot);
-  o.envs = static_cast<int>(*envs);
-  o.exchange_timeout_ms = static_cast<int>(*timeout);
-  o.policy = args->get("policy").value_or("");
-  o.greedy = args->has("greedy");
-  o.train = args->has("train");
-  o.progress = args->has("verbose");
+  o.exchange_timeout_ms = timeout.empty() ? common->experiment.config.comm().exchange_timeout_ms() : std::stoi(timeout);
   o.after_decision = std::move(after_decision);
   try {
     AgentApp app(common->experiment, o);

@@ -11,31 +11,34 @@ extern "C" void on_signal(int) { g_stop.store(true); }
 
 }  // namespace
 
-std::map<std::string, bool> with_process_options(std::map<std::string, bool> own) {
-  own.insert({{"config", true}, {"domain", true}, {"profile", true}, {"seed", true}, {"security", true}});
-  return own;
+void add_process_options(CLI::App& app, ProcessArgs& args) {
+  app.add_option("--config", args.config, "experiment file (Protobuf text format)")->required()->type_name("FILE");
+  app.add_option("--domain", args.domain, "DDS domain id")->check(integer_in(0, 232))->capture_default_str();
+  app.add_option("--profile", args.profile,
+                 "transport profile: udp_loopback, shm, or FILE.xml:PROFILE (a Fast DDS XML profile)")
+      ->capture_default_str()
+      ->type_name("P");
+  app.add_option("--seed", args.seed, "random seed (default: the experiment's seed)")->check(unsigned_integer())->type_name("S");
+  app.add_option("--security", args.security,
+                 "DDS Security folder of certificates and signed documents (default: the experiment's security_dir; "
+                 "none: no security)")
+      ->type_name("DIR");
 }
 
-Result<ProcessOptions> read_process_options(const Args& args, MapFiles maps) {
+Result<ProcessOptions> read_process_options(const ProcessArgs& args, MapFiles maps) {
   ProcessOptions o;
-  const auto config = args.get("config");
-  if (!config) return Status::invalid_argument("--config FILE is required");
-  auto experiment = load_experiment(*config, maps);
+  auto experiment = load_experiment(args.config, maps);
   if (!experiment.ok()) return experiment.status();
   o.experiment = std::move(experiment).value();
-  const auto domain = args.get_int("domain", 0, 0, 232);
-  if (!domain.ok()) return domain.status();
-  o.domain_id = static_cast<int>(*domain);
-  auto profile = resolve_profile(args.get("profile").value_or("udp_loopback"), default_profile_dir());
+  o.domain_id = args.domain;
+  auto profile = resolve_profile(args.profile, default_profile_dir());
   if (!profile.ok()) return profile.status();
   o.profile = profile.value();
-  o.profile.security_dir = args.get("security").value_or("");
+  o.profile.security_dir = args.security;
   if (o.profile.security_dir.empty() && !o.experiment.config.security_dir().empty()) {
     o.profile.security_dir = resolve_experiment_path(o.experiment, o.experiment.config.security_dir());
   }
-  const auto seed = args.get_u64("seed", o.experiment.config.seed());
-  if (!seed.ok()) return seed.status();
-  o.seed = *seed;
+  o.seed = args.seed.empty() ? o.experiment.config.seed() : std::stoull(args.seed);
   return o;
 }
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Training for robustness (issue 5, experiment 2): the two-robot team's degradation under message
+# Training for robustness: the two-robot team's degradation under message
 # loss, for the shipped both-learning policies and for the same policies fine-tuned with message
 # dropout (deploy/experiments/reference_2robots_dropout.pbtxt: 20 M more env steps with half of the
 # trajectory messages lost). Bernoulli loss in the communication module at 0 to 100 %, greedy, in

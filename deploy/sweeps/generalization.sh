@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Generalization (issue 5, experiment 5): each shipped one-robot policy on maps it was and was not
+# Generalization: each shipped one-robot policy on maps it was and was not
 # trained on (the reference map, test1, test2 and the 32 dungeon test maps), greedy, beside the
 # frontier and random-walk baselines on the same maps, starts and budget (1,000 steps, 60 m).
 # Map symmetries used in training are off here: each map is evaluated as it is.

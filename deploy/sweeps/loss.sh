@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Lossy communication (issue 5, experiment 1): teams of 2 and 4 robots with the shipped both-learning
+# Lossy communication: teams of 2 and 4 robots with the shipped both-learning
 # two-robot policies (deploy/experiments/reference_2robots_both.pbtxt; with 4 robots, robots 0 and
 # 2 run its robot 0, robots 1 and 3 its robot 1, each hearing the others merged) through the real
 # distributed processes (`mapless launch`: a simulator and one agent process per robot over loopback

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Sensor and pose uncertainty (issue 5, experiment 4): the reference map with 1 robot (the masked
+# Sensor and pose uncertainty: the reference map with 1 robot (the masked
 # one-robot policy) and 2 robots (both-learning policies), as laser range noise, beam dropout and
 # pose drift (dead reckoning) grow; the frontier baseline beside each row, with the same noise
 # (it maps from the noisy scans and plans from the drifting pose, as the agents act on them).

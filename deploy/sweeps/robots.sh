@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# More robots (issue 5, experiment 3): teams of 1, 2, 4 and 8 robots on the reference map, the
+# More robots: teams of 1, 2, 4 and 8 robots on the reference map, the
 # dungeon test maps and a 100 x 60-cell office (simulator/maps/large/office_100x60.txt), each team
 # beside the frontier and random-walk baselines on the same maps, starts and budget. Every robot of
 # a team runs the same shipped policy: 1 robot the masked one-robot reference policy, 2 or more the

@@ -25,47 +25,45 @@ constexpr std::uint64_t kFarTick = 1'000'000'000'000ull;  // beyond any episode'
 
 int main(int argc, char** argv) {
   using namespace mapless;
-  auto args = Args::parse({argv + 1, argv + argc}, with_process_options({{"seconds", true},
-                                                                         {"period-ms", true},
-                                                                         {"name", true},
-                                                                         {"topics", true},
-                                                                         {"spy", false},
-                                                                         {"as-robot", true}}));
-  if (!args.ok()) {
-    std::cerr << "mapless_inject: " << args.status().message() << "\n";
-    return 2;
-  }
-  auto common = read_process_options(args.value());
+  CLI::App cli("Test only: publishes malformed and out-of-range samples on every mapless topic, or spies on them.",
+               "mapless_inject");
+  ProcessArgs process;
+  add_process_options(cli, process);
+  int seconds = 30, period_ms = 20, as_robot_arg = -1;
+  std::string name = "mapless-inject", topics;
+  bool spy = false;
+  cli.add_option("--seconds", seconds, "how long to run, in s")->check(integer_in(1, 3600))->capture_default_str();
+  cli.add_option("--period-ms", period_ms, "time between rounds, in ms")->check(integer_in(1, 10000))->capture_default_str();
+  cli.add_option("--name", name, "participant name (picks the DDS Security identity)")->capture_default_str();
+  cli.add_option("--topics", topics, "topics to send on (or, with --spy, to read: trajectory or scan)");
+  cli.add_flag("--spy", spy, "read instead of writing, and count what was read");
+  cli.add_option("--as-robot", as_robot_arg, "only robot K's per-robot topics (-1: every robot's)")->check(integer_in(-1, 1023));
+  if (auto code = parse_command_line(cli, argc, argv)) return *code;
+  auto common = read_process_options(process);
   if (!common.ok()) {
     std::cerr << "mapless_inject: " << common.status().message() << "\n";
     return 2;
   }
-  const auto seconds = args->get_int("seconds", 30, 1, 3600);
-  const auto period = args->get_int("period-ms", 20, 1, 10000);
-  if (!seconds.ok() || !period.ok()) {
-    std::cerr << "mapless_inject: bad --seconds or --period-ms\n";
-    return 2;
-  }
   try {
     // The participant's name picks its DDS Security identity (<name>.cert.pem).
-    Participant p(common->domain_id, common->profile, args->get("name").value_or("mapless-inject"));
+    Participant p(common->domain_id, common->profile, name);
     const auto& stop = install_stop_handler();
     const int robots = common->experiment.config.world().num_robots();
     // Per-robot topics: every robot's, or --as-robot K's only (an identity that may touch only its
     // own robot's topics).
-    const auto as_robot = args->get_int("as-robot", -1, -1, robots - 1);
-    if (!as_robot.ok()) {
-      std::cerr << "mapless_inject: " << as_robot.status().message() << "\n";
+    if (as_robot_arg >= robots) {
+      std::cerr << "mapless_inject: --as-robot " << as_robot_arg << ": outside [-1, " << robots - 1 << "]\n";
       return 2;
     }
-    if (args->has("spy")) {
+    const int as_robot = as_robot_arg;
+    if (spy) {
       // Spy: counts the real samples it can read (not the bad ones of an injector beside it) on
       // the trajectory topics (default) or, with --topics scan, the scan topics.
       SampleLimits limits;
       limits.robots = robots;
       limits.trajectory_values = 2 * common->experiment.config.exploration().trajectory_points();
       limits.max_tick = static_cast<std::uint64_t>(common->experiment.config.world().max_episode_steps());
-      const std::string what = args->get("topics").value_or("trajectory");
+      const std::string what = (topics.empty() ? std::string("trajectory") : topics);
       if (what != "trajectory" && what != "scan") {
         std::cerr << "mapless_inject: --spy reads --topics trajectory or scan, not " << what << "\n";
         return 2;
@@ -73,14 +71,14 @@ int main(int argc, char** argv) {
       const TopicKind kind = what == "scan" ? TopicKind::kScan : TopicKind::kTrajectory;
       std::vector<std::pair<int, fdds::DataReader*>> readers;
       for (int r = 0; r < robots; ++r) {
-        if (*as_robot >= 0 && r != *as_robot) continue;
+        if (as_robot >= 0 && r != as_robot) continue;
         fdds::DataReader* reader =
             kind == TopicKind::kScan
                 ? p.reader(p.topic<gen::LaserScanPubSubType>(topic_name(kind, r)), reader_qos(kind))
                 : p.reader(p.topic<gen::TrajectoryPubSubType>(topic_name(kind, r)), reader_qos(kind));
         readers.emplace_back(r, reader);
       }
-      const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(*seconds);
+      const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
       long n = 0;
       gen::Trajectory t;
       gen::LaserScan scan;
@@ -105,7 +103,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     // Writers on the chosen topics only (--topics scan,policy,...; all by default).
-    const std::string only = args->get("topics").value_or("scan,pose,trajectory,action,feedback,policy,rollout");
+    const std::string only = (topics.empty() ? std::string("scan,pose,trajectory,action,feedback,policy,rollout") : topics);
     auto wants = [&](const char* t) {
       return ("," + only + ",").find(std::string(",") + t + ",") != std::string::npos;
     };
@@ -119,7 +117,7 @@ int main(int argc, char** argv) {
         return out;
       }
       for (int r = 0; r < robots; ++r) {
-        if (*as_robot >= 0 && r != *as_robot) continue;
+        if (as_robot >= 0 && r != as_robot) continue;
         out[static_cast<size_t>(r)] = p.writer(p.topic<decltype(pubsub)>(topic_name(kind, r)), writer_qos(kind));
       }
       return out;
@@ -138,7 +136,7 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     const int values = 2 * common->experiment.config.exploration().trajectory_points();
     long rounds = 0;
-    while (!stop.load() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(*seconds)) {
+    while (!stop.load() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(seconds)) {
       for (int r = 0; r < robots; ++r) {
         round_robot = r;
         const auto robot = static_cast<std::uint16_t>(r);
@@ -215,7 +213,7 @@ int main(int argc, char** argv) {
         write(rollout, ro);  // robot out of range
       }
       ++rounds;
-      std::this_thread::sleep_for(std::chrono::milliseconds(*period));
+      std::this_thread::sleep_for(std::chrono::milliseconds(period_ms));
     }
     std::cerr << "mapless_inject: " << rounds << " rounds of bad samples sent\n";
     return 0;

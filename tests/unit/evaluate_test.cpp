@@ -29,9 +29,14 @@ TEST(Evaluate, SummarisesEveryEpisodeAndRepeatsForASeed) {
   EXPECT_LE(a->path_length_m.mean, 4.0 + 1e-9);
   auto b = evaluate(env, random_walk_policy(3, 1), 7, 11);
   EXPECT_DOUBLE_EQ(a->exploration_rate.mean, b->exploration_rate.mean);
-  const auto json = to_json(a.value());
-  EXPECT_NE(json.find("\"exploration_rate\": {\"mean\": "), std::string::npos) << json;
-  EXPECT_NE(json.find("\"episodes\": 7, \"robots\": 1}"), std::string::npos) << json;
+  // Through text and back, as a reader of the file sees it.
+  const auto json = nlohmann::json::parse(to_json(a.value()).dump());
+  EXPECT_DOUBLE_EQ(json["exploration_rate"]["mean"].get<double>(), a->exploration_rate.mean);
+  EXPECT_DOUBLE_EQ(json["exploration_rate"]["std"].get<double>(), a->exploration_rate.std);
+  EXPECT_DOUBLE_EQ(json["path_length_m"]["mean"].get<double>(), a->path_length_m.mean);
+  EXPECT_EQ(json["collision_rate"].get<double>(), 0.0);
+  EXPECT_EQ(json["episodes"].get<int>(), 7);
+  EXPECT_EQ(json["robots"].get<int>(), 1);
 }
 
 TEST(NetworkPolicy, GreedyTakesTheLargestLogit) {

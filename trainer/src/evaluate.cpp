@@ -86,14 +86,15 @@ TeamPolicy network_policy(std::vector<Mlp<float>> actors, bool greedy, std::uint
   };
 }
 
-std::string to_json(const EvalSummary& s) {
-  char buf[512];
-  std::snprintf(buf, sizeof buf,
-                "{\"exploration_rate\": {\"mean\": %.6f, \"std\": %.6f}, \"path_length_m\": {\"mean\": %.6f, \"std\": %.6f}, "
-                "\"success_rate\": %.6f, \"collision_rate\": %.6f, \"episodes\": %d, \"robots\": %d}\n",
-                s.exploration_rate.mean, s.exploration_rate.std, s.path_length_m.mean, s.path_length_m.std, s.success_rate,
-                s.collision_rate, s.episodes, s.robots);
-  return buf;
+nlohmann::json to_json(const EvalSummary& s) {
+  return {
+      {"exploration_rate", {{"mean", s.exploration_rate.mean}, {"std", s.exploration_rate.std}}},
+      {"path_length_m", {{"mean", s.path_length_m.mean}, {"std", s.path_length_m.std}}},
+      {"success_rate", s.success_rate},
+      {"collision_rate", s.collision_rate},
+      {"episodes", s.episodes},
+      {"robots", s.robots},
+  };
 }
 
 }  // namespace mapless

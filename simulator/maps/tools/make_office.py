@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Writes simulator/maps/large/office_100x60.txt: a 20 m x 12 m office of 100 x 60 cells (0.2 m),
-for the robot-count experiment (issue 5: a map of 80 x 50 cells or more). Two corridors cross in
+for the robot-count experiment (a map of 80 x 50 cells or more). Two corridors cross in
 the middle; 16 rooms open onto them through 0.6 m doors; tables stand in some rooms. Deterministic:
 the same file every run (no randomness). Usage: make_office.py [OUT]"""
 import sys

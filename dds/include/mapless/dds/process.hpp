@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "mapless/common/args.hpp"
+#include "mapless/common/command_line.hpp"
 #include "mapless/common/config.hpp"
 #include "mapless/dds/participant.hpp"
 
@@ -22,12 +22,21 @@ struct ProcessOptions {
   std::uint64_t seed = 1;
 };
 
-/// The options every DDS process takes, added to a process's own.
-std::map<std::string, bool> with_process_options(std::map<std::string, bool> own);
+/// The command-line words of the options every DDS process takes, as parsed.
+struct ProcessArgs {
+  std::string config;
+  int domain = 0;
+  std::string profile = "udp_loopback";
+  std::string security;
+  std::string seed;  // empty: the experiment's seed
+};
 
-/// Reads the shared options from parsed arguments (the experiment is loaded and validated; its
+/// Adds --config, --domain, --profile, --seed and --security to a process's command line.
+void add_process_options(CLI::App& app, ProcessArgs& args);
+
+/// Loads and checks what the shared options name (the experiment is loaded and validated; its
 /// maps resolved unless `maps` says a process never reads them).
-Result<ProcessOptions> read_process_options(const Args& args, MapFiles maps = MapFiles::kResolve);
+Result<ProcessOptions> read_process_options(const ProcessArgs& args, MapFiles maps = MapFiles::kResolve);
 
 /// Installs SIGINT and SIGTERM handlers that set the returned flag, and nothing else.
 const std::atomic<bool>& install_stop_handler();

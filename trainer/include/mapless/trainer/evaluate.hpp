@@ -1,6 +1,7 @@
 #pragma once
 // Evaluation: N episodes from random distinct starts, summarised as in tables 7.5 / 7.9.
 
+#include <nlohmann/json.hpp>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -43,7 +44,7 @@ Status write_record(const record::Episode& record, const std::string& path);
 TeamPolicy network_policy(std::vector<Mlp<float>> actors, bool greedy, std::uint64_t seed);
 
 /// The summary as JSON: {"exploration_rate": {"mean":..,"std":..}, "path_length_m": {...},
-/// "success_rate":.., "collision_rate":.., "episodes":.., "robots":..}.
-std::string to_json(const EvalSummary& summary);
+/// "success_rate":.., "collision_rate":.., "episodes":.., "robots":..} (docs/json.md).
+nlohmann::json to_json(const EvalSummary& summary);
 
 }  // namespace mapless

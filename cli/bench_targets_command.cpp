@@ -1,0 +1,118 @@
+// `mapless bench targets`: the benchmark suite's targets beside what one run measured, from the
+// JSON files of that run (Google Benchmark's --benchmark_out of mapless_core_bench, and
+// `mapless bench dds --json`). A target whose benchmark is not in the files says so.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <optional>
+
+#include "commands.hpp"
+#include "json_file.hpp"
+#include "mapless/common/command_line.hpp"
+
+namespace mapless::cli {
+namespace {
+
+// Each benchmark's fields by run name: its median when it has repetitions, else its only run.
+std::map<std::string, nlohmann::json> core_runs(const nlohmann::json& core) {
+  std::map<std::string, nlohmann::json> runs;
+  if (!core.contains("benchmarks") || !core["benchmarks"].is_array()) return runs;
+  for (const auto& b : core["benchmarks"]) {
+    const std::string name = b.value("run_name", b.value("name", ""));
+    const bool aggregate = b.value("run_type", "iteration") == "aggregate";
+    if (aggregate && b.value("aggregate_name", "") != "median") continue;
+    if (aggregate || runs.count(name) == 0) runs[name] = b;
+  }
+  return runs;
+}
+
+std::optional<double> number(const std::map<std::string, nlohmann::json>& runs, const std::string& name, const std::string& key) {
+  const auto it = runs.find(name);
+  if (it == runs.end() || !it->second.contains(key) || !it->second[key].is_number()) return std::nullopt;
+  return it->second[key].get<double>();
+}
+
+// Nanoseconds per unit of Google Benchmark's time_unit.
+double ns_per(const std::string& unit) { return unit == "us" ? 1e3 : unit == "ms" ? 1e6 : unit == "s" ? 1e9 : 1.0; }
+
+void row(const std::string& what, const std::string& measured, const std::string& target, const std::string& met) {
+  std::printf("| %s | %s | %s | %s |\n", what.c_str(), measured.c_str(), target.c_str(), met.c_str());
+}
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+}  // namespace
+
+int bench_targets_command(const std::vector<std::string>& argv) {
+  CLI::App cli("Prints the benchmark suite's targets beside what one run measured (deploy/bench.sh calls it).",
+               "mapless bench targets");
+  std::string core_path = "build/bench/core.json", dds_path = "build/bench/dds.json";
+  cli.add_option("--core", core_path, "Google Benchmark JSON of mapless_core_bench (--benchmark_out)")->capture_default_str();
+  cli.add_option("--dds", dds_path, "JSON of mapless bench dds --json")->capture_default_str();
+  if (auto code = parse_command_line(cli, argv)) return *code;
+  // A missing file leaves its rows "not measured"; a file that is there but unreadable is an error.
+  nlohmann::json core = nlohmann::json::object(), dds = nlohmann::json::array();
+  for (auto [path, into] : {std::pair{&core_path, &core}, std::pair{&dds_path, &dds}}) {
+    if (!std::filesystem::exists(*path)) {
+      std::cerr << "mapless bench targets: " << *path << " does not exist (its rows say not measured)\n";
+      continue;
+    }
+    auto j = read_json_file(*path);
+    if (!j.ok()) {
+      std::cerr << "mapless bench targets: " << j.status().message() << "\n";
+      return 1;
+    }
+    *into = std::move(j).value();
+  }
+  if (!dds.is_array()) {
+    std::cerr << "mapless bench targets: " << dds_path << ": expected an array of runs\n";
+    return 1;
+  }
+  const auto runs = core_runs(core);
+  std::printf("| what | measured | target | met |\n|---|---|---|---|\n");
+  auto at_least = [&](const std::string& what, const std::string& name, const std::string& key, double scale,
+                      const std::string& unit, double target) {
+    const auto v = number(runs, name, key);
+    const std::string t = ">= " + fmt("%g", target) + " " + unit;
+    if (!v) return row(what, "not measured", t, "");
+    row(what, fmt("%.2f", *v / scale) + " " + unit, t, *v / scale >= target ? "yes" : "**no**");
+  };
+  at_least("world step, 1 robot, 360 beams (reference map)", "BM_WorldStep/reference/1", "robot_steps_per_s", 1e6,
+           "M robot-steps/s", 1.5);
+  {
+    const std::string name = "BM_PolicyForward/208/1";
+    const auto t = number(runs, name, "real_time");
+    if (!t) {
+      row("policy forward, 208 inputs, batch 1", "not measured", "<= 2 us", "");
+    } else {
+      const double us = *t * ns_per(runs.at(name).value("time_unit", "ns")) / 1e3;
+      row("policy forward, 208 inputs, batch 1", fmt("%.2f us", us), "<= 2 us", us <= 2 ? "yes" : "**no**");
+    }
+  }
+  at_least("in-process PPO training, end to end (4 envs)", "BM_TrainReference/envs:4/iterations:3", "env_steps_per_s", 1e3,
+           "k env-steps/s", 100);
+  for (const auto& [agents, target] : {std::pair{2, 5000.0}, std::pair{8, 1500.0}}) {
+    const std::string what = "DDS lockstep, " + std::to_string(agents) + " agents, shared memory";
+    const std::string t = ">= " + fmt("%.0f", target) + " ticks/s";
+    const nlohmann::json* found = nullptr;
+    for (const auto& r : dds) {
+      if (r.value("agents", 0) == agents && r.value("profile", "") == "shm") found = &r;
+    }
+    if (!found) {
+      row(what, "not measured", t, "");
+    } else if (!found->value("ok", false)) {
+      row(what, "failed (see the DDS table)", t, "**no**");
+    } else {
+      const double tps = found->value("ticks_per_s", 0.0);
+      row(what, fmt("%.0f ticks/s", tps), t, tps >= target ? "yes" : "**no**");
+    }
+  }
+  return 0;
+}
+
+}  // namespace mapless::cli

@@ -1,0 +1,44 @@
+// Reads a JSON file that mapless wrote with Node.js's own parser and checks it against the schema
+// of docs/json.md. usage: node check_json.js eval FILE "TABLE ROW" | dds FILE AGENTS ok|failed | core FILE
+'use strict';
+const fs = require('fs');
+const [kind, file, ...rest] = process.argv.slice(2);
+const j = JSON.parse(fs.readFileSync(file, 'utf8'));
+function fail(msg) { console.error(`json: ${file}: ${msg}`); process.exit(1); }
+function num(o, k) { if (typeof o[k] !== 'number' || !Number.isFinite(o[k])) fail(`"${k}" is not a number: ${JSON.stringify(o[k])}`); return o[k]; }
+function keys(o, want) {
+  const have = Object.keys(o).sort().join(','), w = [...want].sort().join(',');
+  if (have !== w) fail(`keys ${have}, expected ${w}`);
+}
+if (kind === 'eval') {
+  keys(j, ['exploration_rate', 'path_length_m', 'success_rate', 'collision_rate', 'episodes', 'robots']);
+  keys(j.exploration_rate, ['mean', 'std']);
+  keys(j.path_length_m, ['mean', 'std']);
+  // The printed row: | rate mean | std | path mean | std | success | collisions |
+  const cells = rest[0].split('|').map(s => s.trim()).filter(s => s.length);
+  const want = [[num(j.exploration_rate, 'mean'), 3], [num(j.exploration_rate, 'std'), 3], [num(j.path_length_m, 'mean'), 2],
+                [num(j.path_length_m, 'std'), 2], [num(j, 'success_rate'), 2], [num(j, 'collision_rate'), 2]];
+  want.forEach(([v, d], i) => { if (v.toFixed(d) !== cells[i]) fail(`column ${i}: file ${v.toFixed(d)}, table ${cells[i]}`); });
+  if (!Number.isInteger(j.episodes) || j.episodes !== 4) fail(`episodes ${j.episodes}, expected 4`);
+  if (j.robots !== 1) fail(`robots ${j.robots}`);
+} else if (kind === 'dds') {
+  if (!Array.isArray(j) || j.length !== 1) fail('expected an array of one run');
+  const r = j[0];
+  if (r.agents !== Number(rest[0]) || r.profile !== 'udp_loopback') fail(`run ${JSON.stringify(r)}`);
+  if (rest[1] === 'ok') {
+    if (r.ok !== true) fail('run not ok');
+    for (const k of ['ticks', 'ticks_per_s', 'tick_p50_us', 'tick_p99_us']) if (num(r, k) <= 0) fail(`${k} <= 0`);
+    if (r.tick_p99_us < r.tick_p50_us) fail('p99 below p50');
+    if ('busy_cores' in r && num(r, 'busy_cores') < 0) fail('busy_cores < 0');
+  } else {
+    if (r.ok !== false || typeof r.error !== 'string' || !r.error.includes('agent0 stopped')) fail(`expected a failed run: ${JSON.stringify(r)}`);
+    if ('ticks_per_s' in r) fail('a failed run has figures');
+  }
+} else if (kind === 'core') {
+  const b = (j.benchmarks || []).find(b => b.name.startsWith('BM_PolicyForward/208/1'));
+  if (!b) fail('no BM_PolicyForward/208/1');
+  num(b, 'real_time');
+} else {
+  fail(`unknown kind ${kind}`);
+}
+console.log(`json: ${file} (${kind}) read by Node.js ${process.version}: as documented`);

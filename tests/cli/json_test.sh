@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# The JSON that mapless writes (eval --json, bench dds --json) read back by a reader we did not
+# write (Node.js's JSON.parse, in check_json.js), checked against the schema of docs/json.md and
+# against the figures the same commands print; then `mapless bench targets` reads both kinds of
+# benchmark JSON and a corrupt file is refused with its name.
+# usage: json_test.sh BIN SRC WORK
+set -euo pipefail
+bin="$1" src="$2" work="$3"
+rm -rf "$work" && mkdir -p "$work"
+command -v node >/dev/null || { echo "json: node is missing (deploy/install-deps.sh installs nodejs)"; exit 1; }
+check() { node "$src/tests/cli/check_json.js" "$@"; }
+
+# eval: the table's figures and the file's are the same numbers.
+"$bin/mapless" eval --config "$src/deploy/experiments/reference.pbtxt" --episodes 4 --greedy --json "$work/eval.json" > "$work/eval.txt"
+row="$(grep -E '^\| [0-9.]+ \|' "$work/eval.txt")"
+check eval "$work/eval.json" "$row"
+
+# bench dds: two runs over loopback, one of which fails (a 208-input policy for one robot).
+"$bin/mapless" bench dds --config "$src/tests/data/eight_robots.pbtxt" --agents 2 --ticks 200 --profiles udp_loopback \
+  --out "$work/dds" --json "$work/dds_ok.json" > "$work/dds.txt"
+check dds "$work/dds_ok.json" 2 ok
+"$bin/mapless" bench dds --config "$src/tests/data/eight_robots.pbtxt" --agents 1 --ticks 100 --profiles udp_loopback \
+  --out "$work/dds_fail" --json "$work/dds_fail.json" > /dev/null || true
+check dds "$work/dds_fail.json" 1 failed
+
+# bench targets on Google Benchmark's JSON (one quick benchmark) and ours.
+"$bin/mapless_core_bench" --benchmark_filter='BM_PolicyForward/208/1$' --benchmark_min_time=0.05 \
+  --benchmark_out="$work/core.json" --benchmark_out_format=json > /dev/null
+check core "$work/core.json"
+"$bin/mapless" bench targets --core "$work/core.json" --dds "$work/dds_ok.json" > "$work/targets.txt"
+grep -E '^\| policy forward, 208 inputs, batch 1 \| [0-9.]+ us \| <= 2 us \| (yes|\*\*no\*\*) \|$' "$work/targets.txt"
+grep -E '^\| world step, 1 robot.* \| not measured \|' "$work/targets.txt"
+grep -E '^\| DDS lockstep, 8 agents, shared memory \| not measured \|' "$work/targets.txt"
+head -c 40 "$work/core.json" > "$work/truncated.json"
+if "$bin/mapless" bench targets --core "$work/truncated.json" --dds "$work/dds_ok.json" 2> "$work/err.txt"; then
+  echo "json: a truncated file was taken as valid"; exit 1
+fi
+grep -F "truncated.json: not JSON" "$work/err.txt"
+echo "json: eval and bench dds files read by Node.js, bench targets read both"
