@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Footprint of the agent, for the README's "Running an agent on a robot" table: stripped binary
+# Footprint of the agent, for the table of docs/robots.md: stripped binary
 # sizes (x86-64 and the aarch64 cross build), policy file sizes, resident and virtual memory
 # during a 1-robot run (with the default stack limit and with the unit's LimitSTACK=1M), and
 # decision latency (last input in to action out) natively and, for aarch64, under qemu-user.

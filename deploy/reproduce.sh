@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs the experiments and regenerates the README's measured tables and the plots under
+# Runs the experiments and regenerates the measured tables (README, docs/) and the plots under
 # docs/results/ (nothing in them is typed by hand):
 #   results   the shipped policies and the baselines on every map (deploy/results.sh)
 #   loss      lossy communication through the real processes (deploy/sweeps/loss.sh)
@@ -10,7 +10,7 @@
 #   pictures  episode pictures (deploy/pictures.sh)
 #   plots     the PNGs (deploy/plots.sh)
 # Usage: deploy/reproduce.sh [--quick] [EXPERIMENT...]   (default: all; --quick: few episodes,
-# for a look in about a minute; its figures are noisier than the README's).
+# for a look in about a minute; its figures are noisier than the published ones).
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 quick=no
@@ -43,4 +43,4 @@ for e in "${chosen[@]}"; do
     plots) "$S/plots.sh" ;;
   esac
 done
-echo "reproduce: done in $((SECONDS - t0)) s; the README and docs/results/ are regenerated (see git diff)" >&2
+echo "reproduce: done in $((SECONDS - t0)) s; the README, docs/ and docs/results/ are regenerated (see git diff)" >&2

@@ -1,10 +1,56 @@
 #!/usr/bin/env bash
 # Evaluates the shipped policies and the baselines, 50 episodes each (EPISODES=N to change), and
-# regenerates docs/results/results.md and the README's results section from the measured rows.
-# Nothing in those tables is typed by hand but the dissertation's own figures, quoted beside ours.
+# regenerates docs/results/results.md and the results section of docs/evaluation.md from the
+# measured rows, then the README's headline table from those rows (--headline: only that, from the
+# rows already in docs/results/results.md). Nothing in those tables is typed by hand but the
+# dissertation's own figures, quoted beside ours.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 source "$(dirname "${BASH_SOURCE[0]}")/sweeps/lib.sh"
+out="$MAPLESS_ROOT/docs/results/results.md"
+
+# The README's headline: per setting, the dissertation, the mapless policy (greedy) and the
+# frontier explorer, taken from the rows of the full table.
+headline() {
+  awk -F'|' '
+    function trim(s) { gsub(/^ +| +$/, "", s); return s }
+    function cell(key,   v) {
+      if (!(key in rate)) { print "results: no row \"" key "\" in docs/results/results.md" > "/dev/stderr"; exit 1 }
+      v = rate[key]; sub(/ ±.*/, "", v)
+      p = path[key]; sub(/ ±.*/, "", p)
+      return v ", " p " m, " succ[key]
+    }
+    function line(setting, robots, diss, mapless, frontier) {
+      printf "| %s | %s | %s | %s | %s |\n", setting, robots, diss, cell(mapless), cell(frontier)
+    }
+    NF >= 9 && $2 !~ /map|---/ {
+      key = trim($2) "|" trim($3) "|" trim($4)
+      rate[key] = trim($5); path[key] = trim($6); succ[key] = trim($7)
+      next
+    }
+    FNR <= 2 { head = head (FNR == 2 ? " " : "") $0; next }
+    END {
+      print head
+      print "Each cell: exploration rate, path length per robot, success rate (means); the full table, with"
+      print "sampling and the random walk, is in [docs/evaluation.md](docs/evaluation.md#results)."
+      print ""
+      print "| setting | robots | dissertation | mapless (greedy) | frontier explorer (builds a map) |"
+      print "|---|---|---|---|---|"
+      line("simple maze", 1, "0.99, 2.49 m", "simple_maze (r 0.2 m)|1|mapless, greedy", "simple_maze (r 0.2 m)|1|frontier (Yamauchi)")
+      line("simple room", 1, "0.98, 8.12 m", "simple_room (r 0.8 m)|1|mapless, greedy", "simple_room (r 0.8 m)|1|frontier (Yamauchi)")
+      line("reference map", 1, "0.94, 24.88 m", "reference (r 2 m)|1|mapless, greedy", "reference (r 2 m)|1|frontier (Yamauchi)")
+      line("test map 1, never trained on", 1, "0.82, 30.4 m", "test1, trained on reference + symmetries, egocentric|1|mapless, greedy", "test1|1|frontier (Yamauchi)")
+      line("test map 2, never trained on", 1, "0.81, 28.9 m", "test2, trained on reference + symmetries, egocentric|1|mapless, greedy", "test2|1|frontier (Yamauchi)")
+      line("reference map", 2, "0.89, 10.95 m", "reference (r 2 m), both robots learning|2|mapless, greedy", "reference (r 2 m), robot 0 fixed one-robot policy|2|frontier (Yamauchi)")
+      line("dungeon test maps, never trained on", 1, "none", "dungeon/test, trained on dungeon/train|1|mapless, greedy", "dungeon/test, trained on dungeon/train|1|frontier (Yamauchi)")
+    }' "$out" > "$MAPLESS_ROOT/docs/results/headline.md.tmp"
+  sweep_publish headline "$MAPLESS_ROOT/docs/results/headline.md"
+}
+if [ "${1:-}" = --headline ]; then
+  headline
+  exit 0
+fi
+
 "$MAPLESS_ROOT/deploy/install-deps.sh"
 mapless_build >/dev/null
 
@@ -12,7 +58,6 @@ M="$MAPLESS_BUILD/bin/mapless"
 X="$MAPLESS_ROOT/deploy/experiments"
 MAPS="$MAPLESS_ROOT/simulator/maps"
 EPISODES="${EPISODES:-50}"
-out="$MAPLESS_ROOT/docs/results/results.md"
 mkdir -p "$(dirname "$out")"
 
 row() {  # row LABEL NOTE EVAL-ARGS...
@@ -62,3 +107,4 @@ four() {  # four MAP-LABEL ROBOTS CONFIG MAP-ARG NOTE-POLICY NOTE-RANDOM
   four "dungeon/test, trained on dungeon/train" 1 "$X/dungeon.pbtxt" "$MAPS/dungeon/test" "none" ""
 } > "$out.tmp"
 sweep_publish results "$out"
+headline

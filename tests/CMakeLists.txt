@@ -193,6 +193,13 @@ add_test(NAME cli.json_read_by_an_independent_reader
 set_tests_properties(cli.json_read_by_an_independent_reader PROPERTIES LABELS dds TIMEOUT 180
   ENVIRONMENT MAPLESS_TEST_DOMAIN=45 PASS_REGULAR_EXPRESSION "json: eval and bench dds files read by Node.js, bench targets read both")
 
+# The README's and the manual's runnable command blocks, as written, on short settings (DDS
+# processes on loopback and shared memory among them).
+add_test(NAME cli.docs_commands_run_as_written
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/docs_commands_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/docs_commands)
+set_tests_properties(cli.docs_commands_run_as_written PROPERTIES LABELS dds TIMEOUT 600
+  PASS_REGULAR_EXPRESSION "docs: [0-9]+ commands of [0-9]+ runnable blocks ran as written")
+
 # Benchmarks: built with everything, run by deploy/bench.sh (never as timed tests).
 find_package(benchmark REQUIRED)
 add_executable(mapless_core_bench bench/core_bench.cpp)

@@ -4,7 +4,7 @@
 # dropout (deploy/experiments/reference_2robots_dropout.pbtxt: 20 M more env steps with half of the
 # trajectory messages lost). Bernoulli loss in the communication module at 0 to 100 %, greedy, in
 # one process (`mapless eval`; the distributed processes give the same episodes: the parity tests).
-# Writes docs/results/dropout.md and the README's section between the dropout markers.
+# Writes docs/results/dropout.md and the section of docs/experiments.md between the dropout markers.
 # Usage: deploy/sweeps/dropout.sh [EPISODES]   (default 50)
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/../common.sh"

@@ -3,7 +3,7 @@
 # trained on (the reference map, test1, test2 and the 32 dungeon test maps), greedy, beside the
 # frontier and random-walk baselines on the same maps, starts and budget (1,000 steps, 60 m).
 # Map symmetries used in training are off here: each map is evaluated as it is.
-# Writes docs/results/generalization.md and the README's section between the generalization markers.
+# Writes docs/results/generalization.md and the section of docs/experiments.md between the generalization markers.
 # Usage: deploy/sweeps/generalization.sh [EPISODES]   (default 50)
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/../common.sh"

@@ -1,6 +1,6 @@
 # Shared by deploy/sweeps/*.sh (sourced after deploy/common.sh): the machine line of a table, an
 # experiment file with its paths made absolute, and writing a table into docs/results/ and into
-# the README between its markers.
+# the pages (README, docs/) between its markers.
 
 # The start of every sweep: installs what is missing, builds, and sets episodes (the first
 # argument, else DEFAULT), M (the mapless tool), X (the experiment files), MAPS, out (its table
@@ -29,15 +29,21 @@ sweep_experiment() {  # sweep_experiment FILE [plain]
   sed -e "s|\"\.\./\.\./|\"$MAPLESS_ROOT/|g" -e "s|\"\.\./policies|\"$MAPLESS_ROOT/deploy/policies|g" -e "$drop" "$1"
 }
 
-# Moves OUT.tmp to OUT and puts OUT between <!-- NAME:begin --> and <!-- NAME:end --> in the README.
+# Moves OUT.tmp to OUT and puts OUT between <!-- NAME:begin --> and <!-- NAME:end --> in every
+# page that has those markers (the README and the manual in docs/).
 sweep_publish() {  # sweep_publish NAME OUT
-  local name="$1" out="$2" readme="$MAPLESS_ROOT/README.md"
+  local name="$1" out="$2" page found=0
   mv "$out.tmp" "$out"
-  awk -v file="$out" -v b="<!-- $name:begin -->" -v e="<!-- $name:end -->" '
-    $0 == b { print; while ((getline line < file) > 0) print line; skip = 1; next }
-    $0 == e { skip = 0 }
-    !skip { print }
-  ' "$readme" > "$readme.tmp"
-  mv "$readme.tmp" "$readme"
-  echo "wrote $out and the README's $name section" >&2
+  for page in "$MAPLESS_ROOT/README.md" "$MAPLESS_ROOT"/docs/*.md; do
+    grep -qxF "<!-- $name:begin -->" "$page" || continue
+    found=1
+    awk -v file="$out" -v b="<!-- $name:begin -->" -v e="<!-- $name:end -->" '
+      $0 == b { print; while ((getline line < file) > 0) print line; close(file); skip = 1; next }
+      $0 == e { skip = 0 }
+      !skip { print }
+    ' "$page" > "$page.tmp"
+    mv "$page.tmp" "$page"
+    echo "wrote $out into ${page#"$MAPLESS_ROOT"/}'s $name section" >&2
+  done
+  [ $found = 1 ] || { echo "sweep_publish: no page has the markers <!-- $name:begin -->" >&2; return 1; }
 }

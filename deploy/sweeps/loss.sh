@@ -7,7 +7,7 @@
 # bursty Gilbert-Elliott) and (b) in the middleware (Fast DDS's test UDP transport drops that share
 # of the agents' outgoing trajectory datagrams; a receiver waits 10 ms, then goes on without).
 # "Measured loss" is what the agents reported: per link, what the module let through; per sender,
-# the datagrams its transport dropped. Writes docs/results/loss.md and the README's section between the loss markers.
+# the datagrams its transport dropped. Writes docs/results/loss.md and the section of docs/experiments.md between the loss markers.
 # Usage: deploy/sweeps/loss.sh [EPISODES]   (default 30)
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/../common.sh"

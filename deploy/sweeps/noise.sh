@@ -4,7 +4,7 @@
 # pose drift (dead reckoning) grow; the frontier baseline beside each row, with the same noise
 # (it maps from the noisy scans and plans from the drifting pose, as the agents act on them).
 # None of the policies saw noise in training. In one process (`mapless eval`).
-# Writes docs/results/noise.md and the README's section between the noise markers.
+# Writes docs/results/noise.md and the section of docs/experiments.md between the noise markers.
 # Usage: deploy/sweeps/noise.sh [EPISODES]   (default 20)
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/../common.sh"

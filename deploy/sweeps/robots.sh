@@ -7,7 +7,7 @@
 # its 50 points). On the office, teams of 4 and 8 also run the policies trained there for 4 robots
 # (deploy/experiments/office_4robots.pbtxt; 8 robots: each of the 4 networks twice).
 # In one process (`mapless eval`, the same system as over DDS: the parity tests).
-# Writes docs/results/robots.md and the README's section between the robots markers.
+# Writes docs/results/robots.md and the section of docs/experiments.md between the robots markers.
 # Usage: deploy/sweeps/robots.sh [EPISODES]   (default 20)
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/../common.sh"

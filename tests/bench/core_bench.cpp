@@ -1,5 +1,5 @@
 // In-process benchmarks of the cores: world step, laser, zones, trajectories, state, policy
-// forward, PPO update, end-to-end training. Run by deploy/bench.sh; figures in the README.
+// forward, PPO update, end-to-end training. Run by deploy/bench.sh; figures in docs/performance.md.
 #include <benchmark/benchmark.h>
 
 #include <memory>

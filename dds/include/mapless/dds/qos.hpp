@@ -1,5 +1,5 @@
 #pragma once
-// The QoS of every mapless topic, in one place (the README's QoS table explains each choice).
+// The QoS of every mapless topic, in one place (the QoS table of docs/distributed.md explains each choice).
 
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
