@@ -53,7 +53,7 @@ find_package(Protobuf REQUIRED)
 # CLI11 (command lines) is header-only: found by its header, which serves the cross build too.
 find_path(MAPLESS_CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 add_library(mapless_cli11 INTERFACE)
-target_include_directories(mapless_cli11 SYSTEM INTERFACE ${MAPLESS_CLI11_INCLUDE_DIR})
+target_include_directories(mapless_cli11 SYSTEM INTERFACE $<BUILD_INTERFACE:${MAPLESS_CLI11_INCLUDE_DIR}>)
 if(NOT MAPLESS_AGENT_ONLY)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(YAMLCPP REQUIRED IMPORTED_TARGET yaml-cpp)
@@ -78,6 +78,8 @@ add_subdirectory(dds)
 if(NOT MAPLESS_AGENT_ONLY)
   add_subdirectory(cli)
 endif()
+
+include(cmake/MaplessInstall.cmake)
 
 if(BUILD_TESTING)
   add_subdirectory(tests)

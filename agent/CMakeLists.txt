@@ -6,7 +6,7 @@ add_library(mapless_agent STATIC
   src/trajectory.cpp
   src/zones.cpp
 )
-target_include_directories(mapless_agent PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(mapless_agent PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 find_package(Eigen3 REQUIRED NO_MODULE)
 target_link_libraries(mapless_agent PUBLIC mapless_common Eigen3::Eigen PRIVATE mapless_warnings)
 

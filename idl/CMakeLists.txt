@@ -11,7 +11,7 @@ protobuf_generate(TARGET mapless_proto
   PROTOS ${MAPLESS_PROTOS}
   IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
   PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
-target_include_directories(mapless_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+target_include_directories(mapless_proto PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}> $<INSTALL_INTERFACE:include/mapless/proto>)
 target_link_libraries(mapless_proto PUBLIC protobuf::libprotobuf)
 
 # The configuration reference (docs/configuration.md) is generated from the schema's comments:

@@ -5,7 +5,7 @@ add_library(mapless_simulator STATIC
   src/reward.cpp
   src/world.cpp
 )
-target_include_directories(mapless_simulator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(mapless_simulator PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(mapless_simulator
   PUBLIC mapless_common
   PRIVATE mapless_warnings PkgConfig::YAMLCPP PNG::PNG)

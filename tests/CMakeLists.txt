@@ -200,6 +200,23 @@ add_test(NAME cli.docs_commands_run_as_written
 set_tests_properties(cli.docs_commands_run_as_written PROPERTIES LABELS dds TIMEOUT 600
   PASS_REGULAR_EXPRESSION "docs: [0-9]+ commands of [0-9]+ runnable blocks ran as written")
 
+# The Debian packages of this build tree (cpack) and the install: contents, the agent package
+# unpacked and run, an outside project that finds the installed package (deploy/package.sh makes
+# the portable ones).
+set(_mapless_pkg_args ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/package)
+add_test(NAME package.built COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/package_test.sh build ${_mapless_pkg_args})
+set_tests_properties(package.built PROPERTIES LABELS cli TIMEOUT 300 FIXTURES_SETUP mapless_packages
+  PASS_REGULAR_EXPRESSION "package: built 2 packages")
+add_test(NAME package.contents_listed_and_checked COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/package_test.sh contents ${_mapless_pkg_args})
+set_tests_properties(package.contents_listed_and_checked PROPERTIES LABELS cli FIXTURES_REQUIRED mapless_packages
+  PASS_REGULAR_EXPRESSION "package: contents as listed")
+add_test(NAME package.agent_deb_unpacked_runs_an_episode COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/package_test.sh agent ${_mapless_pkg_args})
+set_tests_properties(package.agent_deb_unpacked_runs_an_episode PROPERTIES LABELS dds TIMEOUT 120 FIXTURES_REQUIRED mapless_packages
+  ENVIRONMENT MAPLESS_TEST_DOMAIN=46 PASS_REGULAR_EXPRESSION "package: the unpacked mapless-agent played an episode")
+add_test(NAME package.outside_project_links_the_world COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/package_test.sh consumer ${_mapless_pkg_args})
+set_tests_properties(package.outside_project_links_the_world PROPERTIES LABELS cli TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "package: an outside project found mapless in .* and ran the world library")
+
 # Benchmarks: built with everything, run by deploy/bench.sh (never as timed tests).
 find_package(benchmark REQUIRED)
 add_executable(mapless_core_bench bench/core_bench.cpp)

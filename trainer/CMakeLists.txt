@@ -11,7 +11,7 @@ add_library(mapless_trainer STATIC
   src/team_env.cpp
   src/trainer.cpp
 )
-target_include_directories(mapless_trainer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(mapless_trainer PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(mapless_trainer
   PUBLIC mapless_simulator mapless_agent nlohmann_json::nlohmann_json
   PRIVATE mapless_warnings PNG::PNG)

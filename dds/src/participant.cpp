@@ -62,6 +62,14 @@ std::uint64_t new_session_id() {
 
 std::string default_profile_dir() {
   if (const char* d = std::getenv("MAPLESS_PROFILES")) return d;
+  // An installed program (bin/ beside share/mapless/) takes the installed profiles; one in the
+  // build tree the source tree's.
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const auto installed = exe.parent_path().parent_path() / "share/mapless/deploy/profiles";
+    if (std::filesystem::exists(installed / "udp_loopback.xml", ec)) return installed.string();
+  }
   return MAPLESS_DEFAULT_PROFILE_DIR;
 }
 

@@ -56,7 +56,8 @@ Result<Profile> resolve_profile(const std::string& choice, const std::string& pr
 /// id a simulator or trainer puts in its samples, so that peers notice a restart.
 std::uint64_t new_session_id();
 
-/// Folder of the shipped profiles: $MAPLESS_PROFILES if set, else the source tree's deploy/profiles.
+/// Folder of the shipped profiles: $MAPLESS_PROFILES if set, else share/mapless/deploy/profiles
+/// beside an installed program's bin/, else the source tree's deploy/profiles.
 std::string default_profile_dir();
 
 /// Turns Fast DDS's intra-process delivery off for this process, so that every sample crosses the
