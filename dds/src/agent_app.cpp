@@ -1,4 +1,5 @@
 #include "mapless/dds/agent_app.hpp"
+#include "mapless/dds/sample_inbox.hpp"
 
 #include <array>
 #include <chrono>
@@ -28,8 +29,6 @@ using Clock = std::chrono::steady_clock;
 namespace gen = mapless::msg;
 constexpr auto kOk = eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
 
-using TickKey = std::pair<std::uint32_t, std::uint64_t>;  // (episode, tick)
-
 // Empties a rollout's transitions (its capacity stays).
 void clear_transitions(gen::Rollout& ro) {
   ro.states().clear();
@@ -40,51 +39,8 @@ void clear_transitions(gen::Rollout& ro) {
   ro.dones().clear();
 }
 
-// The last few samples of one kind (scans; another robot's trajectories) of one env, by (episode,
-// tick), so that a stray sample (a far-future tick, a duplicate) cannot displace the real one.
 template <class T, size_t Slots = 4>
-struct Recent {
-  static constexpr size_t kSlots = Slots;
-  std::array<T, kSlots> samples;
-  // Each slot's (episode, tick), kept beside the samples: the generated accessors are calls, and
-  // scanning 64 slots of 7 senders through them was 1.5 % of an 8-agent run.
-  std::array<TickKey, kSlots> keys{};
-  std::array<bool, kSlots> used{};
-
-  static TickKey key(const T& s) { return {s.episode(), s.tick()}; }
-  // Keeps `s`, in place of the same tick's sample, else of a free slot, else of the oldest.
-  void put(const T& s) {
-    const TickKey k = key(s);
-    size_t same = kSlots, free = kSlots, oldest = kSlots;
-    for (size_t i = 0; i < kSlots; ++i) {
-      if (!used[i]) {
-        if (free == kSlots) free = i;
-      } else if (keys[i] == k) {
-        same = i;
-        break;
-      } else if (oldest == kSlots || keys[i] < keys[oldest]) {
-        oldest = i;
-      }
-    }
-    const size_t slot = same != kSlots ? same : free != kSlots ? free : oldest;
-    samples[slot] = s;
-    keys[slot] = k;
-    used[slot] = true;
-  }
-  const T* at(const TickKey& k) const {
-    for (size_t i = 0; i < kSlots; ++i) {
-      if (used[i] && keys[i] == k) return &samples[i];
-    }
-    return nullptr;
-  }
-  void forget_up_to(const TickKey& k) {
-    for (size_t i = 0; i < kSlots; ++i) used[i] = used[i] && keys[i] > k;
-  }
-  void forget_before_episode(std::uint32_t episode) {
-    for (size_t i = 0; i < kSlots; ++i) used[i] = used[i] && keys[i].first >= episode;
-  }
-  void clear() { used.fill(false); }
-};
+using Recent = RecentSamples<T, Slots>;
 
 // Another robot's trajectories by tick: 64 ticks kept (a delay model may want old ones; older
 // than that is far behind), in fixed slots, so that receiving allocates nothing.

@@ -5,20 +5,17 @@
 # the in-process evaluation, and every process counts and logs what it dropped; (2) distributed
 # training still finishes, the trainer and the agents dropping the bad rollouts and updates.
 set -euo pipefail
-bin="$1"
-src="$2"
-work="$(mktemp -d)"
-inject_pid=""
-trap '[ -n "$inject_pid" ] && kill "$inject_pid" 2>/dev/null; [ -n "${KEEP:-}" ] || rm -rf "$work"' EXIT
-domain=(${MAPLESS_TEST_DOMAIN:+--domain "$MAPLESS_TEST_DOMAIN"})
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
+domain_args=(--domain "$domain")
 cfg="$src/tests/data/parity_2robots_loss25.pbtxt"
 
 "$bin/mapless" eval --config "$cfg" --episodes 500 --records "$work/eval" > "$work/eval.txt"
-"$bin/mapless_inject" "${domain[@]}" --config "$cfg" --seconds 300 2> "$work/inject.err" &
+"$bin/mapless_inject" "${domain_args[@]}" --config "$cfg" --seconds 300 2> "$work/inject.err" &
 inject_pid=$!
+pids+=("$inject_pid")
 sleep 1  # discovered by the agents before the run starts; the simulator (started last) may take a
 # moment: a run long enough (500 episodes, several seconds even at 5,000 ticks/s) to meet it
-"$bin/mapless" launch "${domain[@]}" --config "$cfg" --episodes 500 --out "$work/launch" > "$work/launch.txt" 2> "$work/launch.err" || {
+"$bin/mapless" launch "${domain_args[@]}" --config "$cfg" --episodes 500 --out "$work/launch" > "$work/launch.txt" 2> "$work/launch.err" || {
   echo "mapless launch failed under bad samples:"; cat "$work/launch.err"; tail -n 20 "$work/launch/"*.log; exit 1; }
 if ! diff -r "$work/eval" "$work/launch/records" > "$work/diff.txt"; then
   echo "bad samples changed the episodes:"; head -n 40 "$work/diff.txt"; exit 1
@@ -45,7 +42,7 @@ echo "evaluation under bad samples: 500 episodes identical to the in-process one
 
 # Long enough (about 6 s here) for the new trainer and agents to discover the injector and take
 # its samples: at 8,192 steps training could end before (it runs at 4,000 steps/s and more).
-"$bin/mapless" launch "${domain[@]}" --config "$src/tests/data/train_2robots_room.pbtxt" --train --steps 24576 --out "$work/train" \
+"$bin/mapless" launch "${domain_args[@]}" --config "$src/tests/data/train_2robots_room.pbtxt" --train --steps 24576 --out "$work/train" \
   > "$work/train.txt" 2> "$work/train.err" || {
   echo "mapless launch --train failed under bad samples:"; cat "$work/train.err"; tail -n 20 "$work/train/"*.log; exit 1; }
 expect "$work/train/trainer.log" "dropped a bad rollout sample: wrong size"

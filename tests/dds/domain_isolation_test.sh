@@ -5,13 +5,13 @@
 # both give the in-process episodes exactly (tests/dds/parity_test.sh checks that, with no
 # missed deadline).
 set -euo pipefail
-bin="$1"
-src="$2"
-d="${MAPLESS_TEST_DOMAIN:-30}"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
+default_domain=30
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
+d="$domain"
 MAPLESS_TEST_DOMAIN="$d" "$src/tests/dds/parity_test.sh" "$bin" "$src" 6 > "$work/a.txt" 2>&1 & a=$!
+pids+=("$a")
 MAPLESS_TEST_DOMAIN="$((d + 1))" "$src/tests/dds/parity_test.sh" "$bin" "$src" 6 > "$work/b.txt" 2>&1 & b=$!
+pids+=("$b")
 ra=0; wait "$a" || ra=$?
 rb=0; wait "$b" || rb=$?
 if [ "$ra" != 0 ] || [ "$rb" != 0 ]; then

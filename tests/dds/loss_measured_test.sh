@@ -4,15 +4,12 @@
 # the communication module, measured from its decisions, and every message crossed DDS (loopback
 # UDP loses none). Mode `transport`: loss in the middleware, measured from sequence numbers.
 set -euo pipefail
-bin="$1"
-src="$2"
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
 mode="${3:-model}"
 episodes="${4:-80}"
 cfg="$src/tests/data/parity_2robots_loss25.pbtxt"
 [ "$mode" = transport ] && cfg="$src/tests/data/transport_loss25.pbtxt"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-"$bin/mapless" launch ${MAPLESS_TEST_DOMAIN:+--domain "$MAPLESS_TEST_DOMAIN"} --config "$cfg" --episodes "$episodes" --out "$work/run" > "$work/out.txt" 2> "$work/err.txt" || {
+"$bin/mapless" launch --domain "$domain" --config "$cfg" --episodes "$episodes" --out "$work/run" > "$work/out.txt" 2> "$work/err.txt" || {
   echo "mapless launch failed:"; cat "$work/err.txt"; exit 1; }
 grep ": link " "$work/out.txt"
 n=0

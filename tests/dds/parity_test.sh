@@ -4,14 +4,11 @@
 # step, as `mapless eval` in one process. This is the test that the distributed system is the
 # same system.
 set -euo pipefail
-bin="$1"
-src="$2"
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
 episodes="${3:-4}"
 cfg="${4:-$src/tests/data/parity_2robots_loss25.pbtxt}"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
 "$bin/mapless" eval --config "$cfg" --episodes "$episodes" --records "$work/eval" > "$work/eval.txt"
-"$bin/mapless" launch ${MAPLESS_TEST_DOMAIN:+--domain "$MAPLESS_TEST_DOMAIN"} --config "$cfg" --episodes "$episodes" --out "$work/launch" > "$work/launch.txt" 2> "$work/launch.err" || {
+"$bin/mapless" launch --domain "$domain" --config "$cfg" --episodes "$episodes" --out "$work/launch" > "$work/launch.txt" 2> "$work/launch.err" || {
   echo "mapless launch failed:"; cat "$work/launch.err"; tail -n 20 "$work/launch/"*.log; exit 1; }
 n_eval=$(ls "$work/eval" | wc -l)
 n_launch=$(ls "$work/launch/records" | wc -l)

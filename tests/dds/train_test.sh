@@ -2,11 +2,8 @@
 # Distributed training: a simulator, two agents and the trainer, as separate processes over DDS,
 # make both robots' returns rise (first 50 episodes against the last 50) and leave checkpoints.
 set -euo pipefail
-bin="$1"
-src="$2"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-"$bin/mapless" launch ${MAPLESS_TEST_DOMAIN:+--domain "$MAPLESS_TEST_DOMAIN"} --config "$src/tests/data/train_2robots_room.pbtxt" --train --out "$work/run" > "$work/out.txt" 2> "$work/err.txt" || {
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
+"$bin/mapless" launch --domain "$domain" --config "$src/tests/data/train_2robots_room.pbtxt" --train --out "$work/run" > "$work/out.txt" 2> "$work/err.txt" || {
   echo "mapless launch --train failed:"; cat "$work/err.txt"; tail -n 20 "$work/run/"*.log; exit 1; }
 cat "$work/out.txt"
 for r in 0 1; do

@@ -1,0 +1,71 @@
+#pragma once
+// The inbox of received samples: the last few samples of one kind (an env's scans; another
+// robot's trajectories) by (episode, tick), in fixed slots, so that receiving allocates nothing and
+// a stray sample (a far-future tick, a duplicate) cannot displace the one a tick waits for.
+// Plain C++: works on any type with episode() and tick() accessors (the generated DDS types).
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <utility>
+
+namespace mapless::dds {
+
+/// (episode, tick) of a sample; ordered by episode, then tick.
+using TickKey = std::pair<std::uint32_t, std::uint64_t>;
+
+/// The last `Slots` samples of type `T` by (episode, tick).
+template <class T, std::size_t Slots = 4>
+struct RecentSamples {
+  static constexpr std::size_t kSlots = Slots;
+  std::array<T, kSlots> samples;
+  // Each slot's (episode, tick), kept beside the samples: the generated accessors are calls, and
+  // scanning 64 slots of 7 senders through them was 1.5 % of an 8-agent run.
+  std::array<TickKey, kSlots> keys{};
+  std::array<bool, kSlots> used{};
+
+  static TickKey key(const T& s) { return {s.episode(), s.tick()}; }
+
+  /// Keeps `s`, in place of the same tick's sample, else of a free slot, else of the oldest.
+  void put(const T& s) {
+    const TickKey k = key(s);
+    std::size_t same = kSlots, free = kSlots, oldest = kSlots;
+    for (std::size_t i = 0; i < kSlots; ++i) {
+      if (!used[i]) {
+        if (free == kSlots) free = i;
+      } else if (keys[i] == k) {
+        same = i;
+        break;
+      } else if (oldest == kSlots || keys[i] < keys[oldest]) {
+        oldest = i;
+      }
+    }
+    const std::size_t slot = same != kSlots ? same : free != kSlots ? free : oldest;
+    samples[slot] = s;
+    keys[slot] = k;
+    used[slot] = true;
+  }
+
+  /// The sample of (episode, tick) `k`, or nullptr.
+  const T* at(const TickKey& k) const {
+    for (std::size_t i = 0; i < kSlots; ++i) {
+      if (used[i] && keys[i] == k) return &samples[i];
+    }
+    return nullptr;
+  }
+
+  /// Forgets every sample up to and including `k`.
+  void forget_up_to(const TickKey& k) {
+    for (std::size_t i = 0; i < kSlots; ++i) used[i] = used[i] && keys[i] > k;
+  }
+
+  /// Forgets every sample of an episode before `episode`.
+  void forget_before_episode(std::uint32_t episode) {
+    for (std::size_t i = 0; i < kSlots; ++i) used[i] = used[i] && keys[i].first >= episode;
+  }
+
+  /// Forgets everything.
+  void clear() { used.fill(false); }
+};
+
+}  // namespace mapless::dds
