@@ -14,23 +14,50 @@
 namespace mapless::cli {
 namespace {
 
-// Each benchmark's fields by run name: its median when it has repetitions, else its only run.
-std::map<std::string, nlohmann::json> core_runs(const nlohmann::json& core) {
-  std::map<std::string, nlohmann::json> runs;
+// One benchmark's numeric fields (real_time, counters) and its time unit.
+struct CoreRun {
+  std::map<std::string, double> numbers;
+  std::string time_unit = "ns";
+};
+
+// Each benchmark by run name: its median when it has repetitions, else its only run. Throws
+// nlohmann::json::exception on a layout that is not Google Benchmark's.
+std::map<std::string, CoreRun> core_runs(const nlohmann::json& core) {
+  std::map<std::string, CoreRun> runs;
   if (!core.contains("benchmarks") || !core["benchmarks"].is_array()) return runs;
   for (const auto& b : core["benchmarks"]) {
     const std::string name = b.value("run_name", b.value("name", ""));
     const bool aggregate = b.value("run_type", "iteration") == "aggregate";
     if (aggregate && b.value("aggregate_name", "") != "median") continue;
-    if (aggregate || runs.count(name) == 0) runs[name] = b;
+    if (!aggregate && runs.count(name) > 0) continue;
+    CoreRun run;
+    for (const auto& [key, value] : b.items()) {
+      if (value.is_number()) run.numbers[key] = value.get<double>();
+    }
+    run.time_unit = b.value("time_unit", "ns");
+    runs[name] = std::move(run);
   }
   return runs;
 }
 
-std::optional<double> number(const std::map<std::string, nlohmann::json>& runs, const std::string& name, const std::string& key) {
+// The ticks/s of each DDS run by (agents, profile); nullopt for a run that failed. Throws
+// nlohmann::json::exception on a layout that is not `mapless bench dds --json`'s.
+std::map<std::pair<int, std::string>, std::optional<double>> dds_runs(const nlohmann::json& dds) {
+  std::map<std::pair<int, std::string>, std::optional<double>> runs;
+  if (!dds.is_array()) throw nlohmann::json::type_error::create(302, "expected an array of runs", &dds);
+  for (const auto& r : dds) {
+    const std::pair<int, std::string> key{r.at("agents").get<int>(), r.at("profile").get<std::string>()};
+    runs[key] = r.value("ok", false) ? std::optional<double>(r.value("ticks_per_s", 0.0)) : std::nullopt;
+  }
+  return runs;
+}
+
+std::optional<double> number(const std::map<std::string, CoreRun>& runs, const std::string& name, const std::string& key) {
   const auto it = runs.find(name);
-  if (it == runs.end() || !it->second.contains(key) || !it->second[key].is_number()) return std::nullopt;
-  return it->second[key].get<double>();
+  if (it == runs.end()) return std::nullopt;
+  const auto n = it->second.numbers.find(key);
+  if (n == it->second.numbers.end()) return std::nullopt;
+  return n->second;
 }
 
 // Nanoseconds per unit of Google Benchmark's time_unit.
@@ -69,11 +96,18 @@ int bench_targets_command(const std::vector<std::string>& argv) {
     }
     *into = std::move(j).value();
   }
-  if (!dds.is_array()) {
-    std::cerr << "mapless bench targets: " << dds_path << ": expected an array of runs\n";
+  // Both files are read into plain tables before anything is printed: a layout error names its file.
+  std::map<std::string, CoreRun> runs;
+  std::map<std::pair<int, std::string>, std::optional<double>> dds_table;
+  const std::string* reading = &core_path;
+  try {
+    runs = core_runs(core);
+    reading = &dds_path;
+    dds_table = dds_runs(dds);
+  } catch (const nlohmann::json::exception& e) {
+    std::cerr << "mapless bench targets: " << *reading << ": unexpected layout: " << e.what() << "\n";
     return 1;
   }
-  const auto runs = core_runs(core);
   std::printf("| what | measured | target | met |\n|---|---|---|---|\n");
   auto at_least = [&](const std::string& what, const std::string& name, const std::string& key, double scale,
                       const std::string& unit, double target) {
@@ -90,7 +124,7 @@ int bench_targets_command(const std::vector<std::string>& argv) {
     if (!t) {
       row("policy forward, 208 inputs, batch 1", "not measured", "<= 2 us", "");
     } else {
-      const double us = *t * ns_per(runs.at(name).value("time_unit", "ns")) / 1e3;
+      const double us = *t * ns_per(runs.at(name).time_unit) / 1e3;
       row("policy forward, 208 inputs, batch 1", fmt("%.2f us", us), "<= 2 us", us <= 2 ? "yes" : "**no**");
     }
   }
@@ -99,16 +133,13 @@ int bench_targets_command(const std::vector<std::string>& argv) {
   for (const auto& [agents, target] : {std::pair{2, 5000.0}, std::pair{8, 1500.0}}) {
     const std::string what = "DDS lockstep, " + std::to_string(agents) + " agents, shared memory";
     const std::string t = ">= " + fmt("%.0f", target) + " ticks/s";
-    const nlohmann::json* found = nullptr;
-    for (const auto& r : dds) {
-      if (r.value("agents", 0) == agents && r.value("profile", "") == "shm") found = &r;
-    }
-    if (!found) {
+    const auto found = dds_table.find({agents, "shm"});
+    if (found == dds_table.end()) {
       row(what, "not measured", t, "");
-    } else if (!found->value("ok", false)) {
+    } else if (!found->second) {
       row(what, "failed (see the DDS table)", t, "**no**");
     } else {
-      const double tps = found->value("ticks_per_s", 0.0);
+      const double tps = *found->second;
       row(what, fmt("%.0f ticks/s", tps), t, tps >= target ? "yes" : "**no**");
     }
   }

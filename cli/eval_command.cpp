@@ -52,8 +52,7 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
   if (random_walk) baseline = "random";
   auto experiment = load_experiment(config);
   if (!experiment.ok()) return fail(command, experiment.status().message(), 1);
-  const std::uint64_t seed_value = seed_arg.empty() ? experiment->config.seed() : std::stoull(seed_arg);
-  const std::uint64_t* seed = &seed_value;
+  const std::uint64_t seed = seed_arg.empty() ? experiment->config.seed() : std::stoull(seed_arg);
   std::vector<std::string> maps = experiment->map_files;
   if (!map.empty()) {
     auto resolved = resolve_map_paths({map}, "", "--map");
@@ -69,10 +68,10 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
     TeamPolicy policy;
     std::string method;
     if (baseline == "random") {
-      policy = random_walk_policy(*seed, n);
+      policy = random_walk_policy(seed, n);
       method = "random walk";
     } else if (baseline == "frontier") {
-      policy = frontier_policy(experiment->config.world(), *seed);
+      policy = frontier_policy(experiment->config.world(), seed);
       method = "frontier baseline";
     } else {
       std::vector<Mlp<float>> actors;
@@ -91,7 +90,7 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
         if (!actor.ok()) return fail(command, "robot " + std::to_string(r) + ": " + actor.status().message(), 1);
         actors.push_back(std::move(actor).value());
       }
-      policy = network_policy(std::move(actors), greedy, *seed);
+      policy = network_policy(std::move(actors), greedy, seed);
       method = greedy ? "policy, greedy" : "policy, sampling";
     }
     // A picture needs the first episode's record: keep records in a temporary folder if none was asked.
@@ -100,7 +99,7 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
       tmp_records = std::filesystem::temp_directory_path() / ("mapless_eval_" + std::to_string(::getpid()));
       records = tmp_records.string();
     }
-    auto summary = evaluate(env, policy, episodes, *seed, records);
+    auto summary = evaluate(env, policy, episodes, seed, records);
     if (summary.ok() && !png.empty()) {
       const auto s = render_record_file(experiment->config, (std::filesystem::path(records) / "episode_0.pbtxt").string(), png, 16);
       if (!tmp_records.empty()) std::filesystem::remove_all(tmp_records);
@@ -127,7 +126,7 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
                   s.episodes, s.exploration_rate.mean, s.exploration_rate.std, s.path_length_m.mean, s.path_length_m.std);
     } else {
       std::printf("%s: %d robot(s), %d episodes, %s, seed %llu\n", experiment->config.name().c_str(), n, s.episodes,
-                  method.c_str(), static_cast<unsigned long long>(*seed));
+                  method.c_str(), static_cast<unsigned long long>(seed));
       std::printf("| exploration rate mean | std | path length per robot (m) mean | std | success | collisions |\n");
       std::printf("|---|---|---|---|---|---|\n");
       std::printf("| %.3f | %.3f | %.2f | %.2f | %.2f | %.2f |\n", s.exploration_rate.mean, s.exploration_rate.std,

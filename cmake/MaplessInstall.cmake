@@ -13,9 +13,11 @@ set(MAPLESS_UNIT_DIR lib/systemd/system)
 set(_mapless_unit_code "
   file(READ \"${PROJECT_SOURCE_DIR}/deploy/robot/mapless-agent@.service\" unit)
   string(REPLACE \"/usr/local/bin/mapless-agent\" \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}/mapless-agent\" unit \"\${unit}\")
-  file(WRITE \"${CMAKE_BINARY_DIR}/install/unit/mapless-agent@.service\" \"\${unit}\")
+  # One staging file per destination: installs into other prefixes may run side by side.
+  string(MD5 where \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}\")
+  file(WRITE \"${CMAKE_BINARY_DIR}/install/unit/\${where}/mapless-agent@.service\" \"\${unit}\")
   file(INSTALL DESTINATION \"\${CMAKE_INSTALL_PREFIX}/${MAPLESS_UNIT_DIR}\" TYPE FILE
-       FILES \"${CMAKE_BINARY_DIR}/install/unit/mapless-agent@.service\")")
+       FILES \"${CMAKE_BINARY_DIR}/install/unit/\${where}/mapless-agent@.service\")")
 
 # What both packages have: the agent, its profiles, its unit and environment file.
 foreach(component agent full)

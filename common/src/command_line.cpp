@@ -55,8 +55,7 @@ CLI::Validator unsigned_integer() {
       [](std::string& v) -> std::string {
         char* end = nullptr;
         errno = 0;
-        const unsigned long long n = std::strtoull(v.c_str(), &end, 10);
-        (void)n;
+        static_cast<void>(std::strtoull(v.c_str(), &end, 10));  // only errno and end are wanted
         if (v.empty() || v[0] == '-' || v[0] == '+' || *end != '\0' || errno == ERANGE) {
           return "'" + v + "': expected an unsigned 64-bit integer";
         }

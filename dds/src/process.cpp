@@ -21,7 +21,7 @@ void add_process_options(CLI::App& app, ProcessArgs& args) {
   app.add_option("--seed", args.seed, "random seed (default: the experiment's seed)")->check(unsigned_integer())->type_name("S");
   app.add_option("--security", args.security,
                  "DDS Security folder of certificates and signed documents (default: the experiment's security_dir; "
-                 "none: no security)")
+                 "neither: security off)")
       ->type_name("DIR");
 }
 

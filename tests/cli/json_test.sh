@@ -36,4 +36,11 @@ if "$bin/mapless" bench targets --core "$work/truncated.json" --dds "$work/dds_o
   echo "json: a truncated file was taken as valid"; exit 1
 fi
 grep -F "truncated.json: not JSON" "$work/err.txt"
+# JSON of another layout: refused with the file named, nothing printed.
+echo '[{"agents": "two", "profile": "shm"}]' > "$work/layout.json"
+if "$bin/mapless" bench targets --core "$work/core.json" --dds "$work/layout.json" > "$work/layout.txt" 2> "$work/err.txt"; then
+  echo "json: a run with a text agent count was taken"; exit 1
+fi
+grep -F "layout.json: unexpected layout" "$work/err.txt"
+[ ! -s "$work/layout.txt" ] || { echo "json: a table was printed from a bad file"; exit 1; }
 echo "json: eval and bench dds files read by Node.js, bench targets read both"
