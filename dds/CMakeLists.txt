@@ -37,7 +37,10 @@ target_link_libraries(mapless_dds_core PUBLIC mapless_common mapless_dds_types f
 add_library(mapless_dds_agent STATIC
   src/agent_app.cpp
   src/agent_main.cpp
+  src/agent_receive.cpp
+  src/agent_tick.cpp
   src/process.cpp
+  src/rollout_builder.cpp
 )
 target_link_libraries(mapless_dds_agent PUBLIC mapless_dds_core mapless_agent PRIVATE mapless_warnings)
 

@@ -135,8 +135,8 @@ set_tests_properties(cli.optimum_simple_maze PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "over all 30 start cells: mean 4\\.96 m")
 
 # DDS tests: real participants on the loopback UDP and shared-memory profiles.
-add_executable(mapless_dds_tests dds/participant_test.cpp dds/sample_check_test.cpp dds/sample_inbox_test.cpp)
-target_link_libraries(mapless_dds_tests PRIVATE mapless_dds_core GTest::gtest mapless_warnings)
+add_executable(mapless_dds_tests dds/participant_test.cpp dds/sample_check_test.cpp dds/sample_inbox_test.cpp dds/agent_parts_test.cpp)
+target_link_libraries(mapless_dds_tests PRIVATE mapless_dds_agent GTest::gtest mapless_warnings)
 # Every DDS test has a domain of its own (MAPLESS_TEST_DOMAIN), so tests run side by side never meet.
 gtest_discover_tests(mapless_dds_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dds TIMEOUT 60 ENVIRONMENT MAPLESS_TEST_DOMAIN=20)
 # A publisher of malformed samples on every topic, for the bad-sample test.

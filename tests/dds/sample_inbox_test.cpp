@@ -79,5 +79,23 @@ TEST(RecentSamples, EpisodesOrderBeforeTicks) {
   EXPECT_EQ(inbox.at({1, 0})->payload, 1);
 }
 
+TEST(RecentSamples, NewestAfterATickSkipsWhatWasServed) {
+  RecentSamples<Fake, 4> inbox;
+  EXPECT_EQ(inbox.newest_after(nullptr), inbox.kSlots);
+  inbox.put(at(0, 3, 3));
+  inbox.put(at(0, 5, 5));
+  inbox.put(at(0, 4, 4));
+  const auto newest = inbox.newest_after(nullptr);
+  ASSERT_NE(newest, inbox.kSlots);
+  EXPECT_EQ(inbox.samples[newest].payload, 5);
+  const TickKey served{0, 4};
+  EXPECT_EQ(inbox.samples[inbox.newest_after(&served)].payload, 5);
+  EXPECT_TRUE(inbox.any_after(served));
+  const TickKey last{0, 5};
+  EXPECT_EQ(inbox.newest_after(&last), inbox.kSlots);
+  EXPECT_FALSE(inbox.any_after(last));
+  EXPECT_TRUE(inbox.any_after({0, 2}));
+}
+
 }  // namespace
 }  // namespace mapless::dds

@@ -54,6 +54,20 @@ struct RecentSamples {
     return nullptr;
   }
 
+  /// The slot of the newest sample later than `after` (of any sample when `after` is null), or
+  /// kSlots when there is none.
+  std::size_t newest_after(const TickKey* after) const {
+    std::size_t newest = kSlots;
+    for (std::size_t i = 0; i < kSlots; ++i) {
+      if (!used[i] || (after != nullptr && keys[i] <= *after)) continue;
+      if (newest == kSlots || keys[i] > keys[newest]) newest = i;
+    }
+    return newest;
+  }
+
+  /// True when a sample later than `k` is in.
+  bool any_after(const TickKey& k) const { return newest_after(&k) != kSlots; }
+
   /// Forgets every sample up to and including `k`.
   void forget_up_to(const TickKey& k) {
     for (std::size_t i = 0; i < kSlots; ++i) used[i] = used[i] && keys[i] > k;

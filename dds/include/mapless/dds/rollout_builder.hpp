@@ -1,0 +1,76 @@
+#pragma once
+// Rollout collection of a training agent, for one environment: the transitions it records (state,
+// action, mask, log-probability), each completed by the simulator's step feedback (reward, done),
+// and the rollout it sends to the trainer every ppo.rollout_steps decisions. No DDS entity here:
+// the agent writes what finish() returns.
+
+#include <cstdint>
+#include <span>
+
+#include "mapless_dds.h"
+
+namespace mapless::dds {
+
+/// The transitions of one environment's current rollout, and the last rollout sent.
+class RolloutBuilder {
+ public:
+  /// Records a transition taken at (episode, tick); it waits for that step's feedback, which may
+  /// already be in (offer_feedback() before record()).
+  void record(std::span<const float> state, std::uint8_t action, std::uint8_t mask, float logprob, std::uint32_t episode,
+              std::uint64_t tick);
+
+  /// Keeps the latest feedback of the simulator and completes the waiting transition with it if
+  /// it is that transition's (the feedback of tick t arrives with tick t + 1).
+  void offer_feedback(const msg::StepFeedback& feedback);
+
+  /// True while the last transition waits for its feedback.
+  bool awaiting_feedback() const { return awaiting_feedback_; }
+
+  /// True when (episode, tick) is the tick whose feedback completes the waiting transition: the
+  /// next tick of its episode, or the first of the next episode.
+  bool feedback_comes_with(std::uint32_t episode, std::uint64_t tick) const;
+
+  /// Transitions recorded in the current rollout.
+  std::size_t size() const { return rollout_.actions().size(); }
+
+  /// Forgets the waiting transition (its feedback will not come); returns how many were dropped
+  /// (0 or 1). `state_size` is the length of each recorded state.
+  std::size_t drop_pending(std::size_t state_size);
+
+  /// Forgets every transition of the current rollout; returns how many.
+  std::size_t drop_all();
+
+  /// Closes the current rollout (the state after its last transition is `next_state`) and returns
+  /// it (to be written: DDS writers take a mutable sample), numbered with this environment's next
+  /// sequence number; it is kept as the last sent, and the next rollout starts empty.
+  msg::Rollout& finish(std::uint16_t env_id, std::uint16_t robot_id, std::uint32_t policy_version,
+                             std::span<const float> next_state);
+
+  /// The last rollout finish() returned, to send again; nullptr when there is none (or it was
+  /// forgotten).
+  msg::Rollout* last_sent() { return has_sent_ ? &sent_ : nullptr; }
+  const msg::Rollout* last_sent() const { return has_sent_ ? &sent_ : nullptr; }
+  void forget_sent() { has_sent_ = false; }
+
+  /// Rollouts finished so far.
+  std::uint64_t rollouts_finished() const { return rollouts_finished_; }
+
+  /// The current rollout (read only).
+  const msg::Rollout& current() const { return rollout_; }
+
+ private:
+  void complete();
+  void clear_transitions();
+
+  msg::Rollout rollout_;
+  bool awaiting_feedback_ = false;
+  std::uint32_t feedback_episode_ = 0;
+  std::uint64_t feedback_tick_ = 0;
+  msg::StepFeedback feedback_;
+  bool feedback_buffered_ = false;
+  std::uint64_t rollouts_finished_ = 0;
+  msg::Rollout sent_;
+  bool has_sent_ = false;
+};
+
+}  // namespace mapless::dds

@@ -1,0 +1,238 @@
+#pragma once
+// The agent process's inside (private to dds/src): one environment's view of the robot, the DDS
+// entities, and the steps of a tick. Split by concern over the sources of dds/src/:
+//   agent_app.cpp      building the entities, the run() loop, resends, the end-of-run summary;
+//   agent_receive.cpp  taking samples from the readers (scans, trajectories, feedback, policies);
+//   agent_tick.cpp     the tick: begin (own scan in), finish (the others' trajectories in), act.
+// The plain pieces they use are unit-tested on their own: RecentSamples (the inbox of received
+// samples), RolloutBuilder (rollout collection) and PolicyVersions (policy updates).
+
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <mutex>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "mapless/agent/comm_module.hpp"
+#include "mapless/agent/exploration_module.hpp"
+#include "mapless/agent/mlp.hpp"
+#include "mapless/dds/agent_app.hpp"
+#include "mapless/dds/policy_versions.hpp"
+#include "mapless/dds/rollout_builder.hpp"
+#include "mapless/dds/sample_check.hpp"
+#include "mapless/dds/sample_inbox.hpp"
+#include "mapless_ddsPubSubTypes.h"
+
+namespace mapless::dds {
+
+namespace gen = mapless::msg;
+using AgentClock = std::chrono::steady_clock;
+
+/// Another robot's trajectories by tick: 64 ticks kept (a delay model may want old ones; older
+/// than that is far behind), in fixed slots, so that receiving allocates nothing.
+using Inbox = RecentSamples<gen::Trajectory, 64>;
+
+/// The transport loss of the experiment for this agent, or none; throws BuildError for loss in the
+/// middleware on a shared-memory profile.
+std::optional<TransportLoss> transport_loss_of(const ExperimentFile& e, const AgentOptions& o);
+
+struct AgentApp::Impl {
+  // One environment's view of this robot.
+  struct Env {
+    Env(ExplorationModule m, CommModule c) : module(std::move(m)), comm(std::move(c)) {}
+    ExplorationModule module;
+    CommModule comm;
+    bool sim_known = false;
+    std::uint64_t sim_session = 0;
+    std::array<std::uint64_t, 4> retired_sessions{};  // the last simulators left, newest last
+    size_t retired_count = 0;
+    bool retired(std::uint64_t s) const {
+      for (size_t i = 0; i < std::min(retired_count, retired_sessions.size()); ++i) {
+        if (retired_sessions[i] == s) return true;
+      }
+      return false;
+    }
+    void retire(std::uint64_t s) { retired_sessions[retired_count++ % retired_sessions.size()] = s; }
+    RecentSamples<gen::LaserScan> scans;
+    gen::LaserScan scan;  // of the tick being served
+    // The tick being served: its observations were taken and the trajectory published, and the
+    // others' trajectories are awaited until `exchange_deadline`.
+    bool awaiting = false;
+    std::uint32_t episode = 0;
+    std::uint64_t tick = 0;
+    bool served_any = false;
+    std::uint32_t served_episode = 0;
+    std::uint64_t served_tick = 0;
+    AgentClock::time_point exchange_deadline;
+    std::vector<bool> will_arrive;  // per other robot, decided once per tick
+    std::vector<bool> silent;       // per other robot: missed the last exchange, not waited for
+    // Trajectories received from the others, by (episode, tick), per robot.
+    std::vector<Inbox> inbox;  // per sender
+    // Training: the transitions of the current rollout (each completed by the next tick's step
+    // feedback) and the last rollout sent, kept until the trainer's next version shows it arrived.
+    RolloutBuilder rollout;
+    // Training: the policy version this env waits for before it acts again (one past the version
+    // of the rollout it sent). Per env: envs whose transitions were dropped fill their rollouts
+    // later, and must go on acting until they do.
+    long wait_version = -1;
+    bool state_ready = false;
+    // Reception times (system clock, ns) of the newest scan taken, and of the newest input
+    // of the tick being served: the start of its decision latency.
+    std::int64_t last_input_ns = 0;
+    std::int64_t inputs_ns = 0;
+    std::vector<float> state_cache;
+  };
+
+  ExperimentFile experiment;
+  AgentOptions options;
+  std::optional<TransportLoss> transport_loss;
+  // Samples are handled where they arrive, on Fast DDS's receive threads (one thread hand-off per
+  // hop instead of two), under `mutex`; the run() thread only keeps the deadlines. Declared ahead
+  // of the participant: its readers may call the listener until they are deleted.
+  enum class Source { kScan, kTrajectory, kSummary, kFeedback, kPolicy };
+  struct Listener : fdds::DataReaderListener {
+    Listener(Impl* i, Source s, int f) : impl(i), source(s), from(f) {}
+    Impl* impl;
+    Source source;
+    int from;  // the sender, for trajectories
+    void on_data_available(fdds::DataReader* reader) override { impl->on_data(source, from, reader); }
+  };
+  std::mutex mutex;
+  std::condition_variable woken;  // run() waits on it: finished, or a deadline moved
+  bool running = false;  // decisions are taken (set by run() once the action writer is matched)
+  bool closing = false;  // samples are left alone (run() returned, or the app is being deleted)
+  std::deque<Listener> listeners;  // addresses stay put as listeners are added
+  Participant participant;
+  std::vector<fdds::DataReader*> trajectory_readers;  // per other robot (nullptr for this one)
+  fdds::DataWriter* trajectory_writer;
+  fdds::DataWriter* action_writer = nullptr;
+  fdds::DataWriter* rollout_writer = nullptr;
+  // Training: the version of the actor in use (-1 before the trainer's first) and its trainer session.
+  PolicyVersions policy;
+  AgentClock::time_point last_send;
+  static constexpr int kResendAfterMs = 2000;
+  std::uint64_t decisions_seen = 0;
+  AgentClock::time_point last_progress = AgentClock::now();
+  bool stuck_reported = false;
+  std::uint64_t rollouts_resent = 0;
+  int rollout_steps = 0;
+  int robots;
+  std::vector<Env> envs;
+  Mlp<float> actor;
+  Mlp<float>::Workspace ws;
+  std::vector<float> logits = std::vector<float>(kNumActions);
+  // Per sender: the trajectory sequence numbers seen over DDS (first, last, how many arrived).
+  struct LinkSeen {
+    bool any = false;
+    std::uint64_t first = 0, last = 0, arrived = 0;
+  };
+  std::vector<LinkSeen> seen;
+  Rng rng;
+  AgentStats stats;
+  SampleLimits limits;
+  SampleRejects rejects;
+  bool finished = false;
+  gen::Trajectory traj_msg;
+  gen::Action action_msg;
+
+  Impl(const ExperimentFile& e, AgentOptions o);
+
+  ~Impl() {
+    std::lock_guard<std::mutex> lock(mutex);
+    closing = true;  // the members below the participant go first; its readers must leave them be
+  }
+
+
+  // A new listener for a reader of `source` (from robot `from`), owned here.
+  Listener* listen(Source source, int from = -1) { return &listeners.emplace_back(this, source, from); }
+
+  // Whether robot j is in line of sight at the tick being served (the simulator's bits in the scan).
+  static bool in_sight(const Env& env, int j) { return ((env.scan.in_sight() >> j) & 1u) != 0; }
+
+  // True when a scan of a later tick than the open one is in: the simulator has moved on.
+  static bool moved_on(const Env& env) { return env.scans.any_after({env.episode, env.tick}); }
+
+  std::uint64_t rollouts_sent() const {
+    std::uint64_t n = 0;
+    for (const auto& env : envs) n += env.rollout.rollouts_finished();
+    return n;
+  }
+
+  // Samples are taken into these, kept across drains so that their sequences keep their capacity
+  // (a fresh local would allocate for each sample of a type with a sequence).
+  gen::LaserScan rx_scan;
+  gen::Trajectory rx_trajectory;
+  gen::EpisodeSummary rx_summary;
+  gen::StepFeedback rx_feedback;
+  gen::PolicyUpdate rx_policy;
+
+  // A reader's samples, on its receive thread: taken, and the ticks they complete served at once.
+  void on_data(Source source, int from, fdds::DataReader* reader);
+
+  // Waits until this agent's trajectory reader and writer are matched with every other agent.
+  void wait_for_team(const std::atomic<bool>& stop);
+
+  // A rollout whose answer (the next policy version) is late is sent again: the trainer may have
+  // missed it (a restarted trainer whose reader was not matched yet). The trainer takes a repeat
+  // of a round's rollout in place of the first and counts a repeat of an old round as stale.
+  void resend_if_unanswered();
+
+  // Says once what the agent waits for when it has not decided for a while (a stalled run).
+  void report_if_stuck();
+
+  // Takes every sample waiting in `reader` (of kind `source`; of robot `from`'s trajectories).
+  // Called by that reader's listener only: taking from another reader while holding `mutex` could
+  // deadlock with that reader's receive thread, which holds the reader's lock while it calls us.
+  void take_from(Source source, int from, fdds::DataReader* reader);
+
+  void take_scans(fdds::DataReader* reader);
+
+  void take_trajectories(int j, fdds::DataReader* reader);
+
+  void take_summaries(fdds::DataReader* reader);
+
+  void take_feedback_samples(fdds::DataReader* reader);
+
+  void take_policies(fdds::DataReader* reader);
+
+  // A restarted simulator numbers its episodes from 0 again: the env forgets the old simulator's
+  // ticks, and (in training) the transitions whose feedback will not come.
+  void new_simulator(Env& env, int env_id, std::uint64_t session);
+
+  // A restarted trainer waits for rollouts of the version it published: what was collected for the
+  // old one is dropped, and the agent acts with the new weights at once.
+  void resync_with_trainer();
+
+  // An env's scan for (episode, tick) that is older than the tick served last, or further ahead
+  // than an episode can be, is refused.
+  SampleFault check_served(const Env& env, std::uint32_t episode, std::uint64_t tick) const;
+
+  // Begins and finishes every tick the samples in allow; true when any moved.
+  bool advance();
+
+  // Starts serving the newest tick whose scan (with its pose) is in.
+  bool begin_tick(Env& env);
+
+  // Finishes a tick when every expected trajectory is in (or time is up): state, policy, action.
+  bool finish_tick(Env& env, int env_id);
+
+  // Runs the policy on `state` and publishes the action; in training, records the transition.
+  bool act(Env& env, int env_id, std::span<const float> state);
+
+  // Sends the env's rollout (the state now is the one after its last transition).
+  void send_rollout(Env& env, int env_id, std::span<const float> next_state);
+
+  // Forgets the last recorded transition, whose feedback will not come.
+  void drop_pending_transition(Env& env);
+
+  // Drops the transitions the env collected (counted), and the wait for the last one's feedback.
+  void drop_collected(Env& env);
+};
+
+}  // namespace mapless::dds

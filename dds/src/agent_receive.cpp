@@ -1,0 +1,167 @@
+// The agent's receiving side: every sample a reader delivers is checked, counted when refused, and
+// kept where the tick will look for it (see agent_app_impl.hpp).
+#include <algorithm>
+#include <cstdio>
+
+#include "agent_app_impl.hpp"
+#include "mapless/dds/qos.hpp"
+
+namespace mapless::dds {
+namespace {
+
+constexpr auto kOk = eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+
+}  // namespace
+
+// Takes every sample waiting in `reader` (of kind `source`; of robot `from`'s trajectories).
+// Called by that reader's listener only: taking from another reader while holding `mutex` could
+// deadlock with that reader's receive thread, which holds the reader's lock while it calls us.
+void AgentApp::Impl::take_from(Source source, int from, fdds::DataReader* reader) {
+  switch (source) {
+    case Source::kScan: return take_scans(reader);
+    case Source::kTrajectory: return take_trajectories(from, reader);
+    case Source::kSummary: return take_summaries(reader);
+    case Source::kFeedback: return take_feedback_samples(reader);
+    case Source::kPolicy: return take_policies(reader);
+  }
+}
+
+void AgentApp::Impl::take_scans(fdds::DataReader* reader) {
+  fdds::SampleInfo info;
+  gen::LaserScan& scan = rx_scan;
+  while (reader->take_next_sample(&scan, &info) == kOk) {
+    if (!info.valid_data) continue;
+    if (!rejects.ok(SampleTopic::kScan, check(scan, limits))) continue;
+    if (!rejects.on_own_topic(SampleTopic::kScan, scan.robot_id(), options.robot_id)) continue;
+    Env& env = envs[scan.env_id()];
+    if (env.sim_known && scan.session() != env.sim_session) {
+      // Another simulator: followed from its first scan seen, unless it is one left before (the
+      // old simulator's last samples in flight must not switch the env back).
+      if (env.retired(scan.session())) {
+        rejects.ok(SampleTopic::kScan, SampleFault::kSession);
+        continue;
+      }
+      env.retire(env.sim_session);
+      new_simulator(env, scan.env_id(), scan.session());
+    }
+    env.sim_known = true;
+    env.sim_session = scan.session();
+    if (!rejects.ok(SampleTopic::kScan, check_served(env, scan.episode(), scan.tick()))) continue;
+    env.scans.put(scan);
+    env.last_input_ns = std::max(env.last_input_ns, info.reception_timestamp.to_ns());
+  }
+}
+
+void AgentApp::Impl::take_trajectories(int j, fdds::DataReader* reader) {
+  fdds::SampleInfo info;
+  gen::Trajectory& t = rx_trajectory;
+  while (reader->take_next_sample(&t, &info) == kOk) {
+    if (!info.valid_data) continue;
+    if (!rejects.ok(SampleTopic::kTrajectory, check(t, limits))) continue;
+    if (!rejects.on_own_topic(SampleTopic::kTrajectory, t.robot_id(), j)) continue;
+    Env& env = envs[t.env_id()];
+    // Late trajectories are normal (and the delay model wants them); only the far future is not.
+    if (env.served_any &&
+        check_time(t.episode(), t.tick(), env.served_episode, env.served_tick, limits) == SampleFault::kFuture) {
+      rejects.ok(SampleTopic::kTrajectory, SampleFault::kFuture);
+      continue;
+    }
+    auto& link = seen[t.robot_id()];
+    if (!link.any) link.first = t.seq();
+    link.any = true;
+    link.first = std::min(link.first, t.seq());
+    link.last = std::max(link.last, t.seq());
+    ++link.arrived;
+    env.silent[t.robot_id()] = false;  // it speaks again
+    if (env.awaiting && t.episode() == env.episode && t.tick() == env.tick)
+      env.inputs_ns = std::max(env.inputs_ns, info.reception_timestamp.to_ns());
+    env.inbox[t.robot_id()].put(t);
+  }
+}
+
+void AgentApp::Impl::take_summaries(fdds::DataReader* reader) {
+  fdds::SampleInfo info;
+  gen::EpisodeSummary& summary = rx_summary;
+  while (reader->take_next_sample(&summary, &info) == kOk) {
+    if (info.valid_data && summary.last()) finished = true;
+  }
+}
+
+void AgentApp::Impl::take_feedback_samples(fdds::DataReader* reader) {
+  fdds::SampleInfo info;
+  gen::StepFeedback& fb = rx_feedback;
+  while (reader->take_next_sample(&fb, &info) == kOk) {
+    if (!info.valid_data) continue;
+    if (!rejects.ok(SampleTopic::kFeedback, check(fb, limits))) continue;
+    if (!rejects.on_own_topic(SampleTopic::kFeedback, fb.robot_id(), options.robot_id)) continue;
+    Env& env = envs[fb.env_id()];
+    env.rollout.offer_feedback(fb);
+  }
+}
+
+void AgentApp::Impl::take_policies(fdds::DataReader* reader) {
+  fdds::SampleInfo info;
+  gen::PolicyUpdate& update = rx_policy;
+  while (reader->take_next_sample(&update, &info) == kOk) {
+    if (!info.valid_data) continue;
+    if (!rejects.ok(SampleTopic::kPolicy, check(update, limits, {}))) continue;
+    if (update.robot_id() != options.robot_id) continue;
+    if (!rejects.ok(SampleTopic::kPolicy, check(update, limits, actor.sizes()),
+                    "expected the shape of robot " + std::to_string(options.robot_id) + "'s actor")) {
+      continue;
+    }
+    // A new trainer session (a restarted trainer, resumed from its checkpoint) sets the version
+    // afresh; within one session versions only grow. The trainer sends its current version again
+    // while it waits (see kRepublishMs).
+    const long in_use = policy.version();
+    const auto verdict = policy.offer(update.session(), update.version());
+    if (verdict == PolicyVersions::Verdict::kRepeat) continue;
+    if (verdict == PolicyVersions::Verdict::kStale) {
+      rejects.ok(SampleTopic::kPolicy, SampleFault::kStale,
+                 "version " + std::to_string(update.version()) + " after " + std::to_string(in_use));
+      continue;
+    }
+    std::copy(update.params().begin(), update.params().end(), actor.params().data());
+    if (verdict == PolicyVersions::Verdict::kNewSession) resync_with_trainer();
+  }
+}
+
+// A restarted simulator numbers its episodes from 0 again: the env forgets the old simulator's
+// ticks, and (in training) the transitions whose feedback will not come.
+void AgentApp::Impl::new_simulator(Env& env, int env_id, std::uint64_t session) {
+  env.served_any = false;
+  env.awaiting = false;
+  env.state_ready = false;
+  for (size_t i = 0; i < env.scans.kSlots; ++i) {
+    env.scans.used[i] = env.scans.used[i] && env.scans.samples[i].session() == session;
+  }
+  for (auto& box : env.inbox) box.clear();
+  std::fill(env.silent.begin(), env.silent.end(), false);
+  if (options.train) drop_collected(env);
+  finished = false;
+  std::fprintf(stderr, "mapless-agent %d: env %d: a new simulator session; following it\n", options.robot_id, env_id);
+}
+
+// A restarted trainer waits for rollouts of the version it published: what was collected for the
+// old one is dropped, and the agent acts with the new weights at once.
+void AgentApp::Impl::resync_with_trainer() {
+  for (auto& env : envs) {
+    drop_collected(env);
+    env.rollout.forget_sent();
+    env.wait_version = policy.version();
+  }
+  std::fprintf(stderr, "mapless-agent %d: a new trainer session: now at policy version %ld\n", options.robot_id,
+               policy.version());
+}
+
+// An env's scan for (episode, tick) that is older than the tick served last, or further ahead
+// than an episode can be, is refused.
+SampleFault AgentApp::Impl::check_served(const Env& env, std::uint32_t episode, std::uint64_t tick) const {
+  if (!env.served_any) return SampleFault::kNone;
+  const auto f = check_time(episode, tick, env.served_episode, env.served_tick, limits);
+  // A repeat of the tick served last is harmless (begin_tick() skips it); only older ones are stale.
+  if (f == SampleFault::kStale && episode == env.served_episode && tick == env.served_tick) return SampleFault::kNone;
+  return f;
+}
+
+}  // namespace mapless::dds

@@ -1,0 +1,190 @@
+// The agent's tick, for each environment: begin it when the robot's own scan is in (step the
+// exploration module, publish the trajectory, decide which others' trajectories will arrive),
+// finish it when those are in or the exchange times out (state, policy, action), and, in training,
+// record the transition and send the rollout (see agent_app_impl.hpp).
+#include <algorithm>
+#include <cmath>
+
+#include "agent_app_impl.hpp"
+
+namespace mapless::dds {
+
+// Begins and finishes every tick the samples in allow; true when any moved.
+bool AgentApp::Impl::advance() {
+  bool any = false;
+  for (bool progressed = true; progressed;) {
+    progressed = false;
+    for (int e = 0; e < static_cast<int>(envs.size()); ++e) {
+      progressed = begin_tick(envs[static_cast<size_t>(e)]) || progressed;
+      progressed = finish_tick(envs[static_cast<size_t>(e)], e) || progressed;
+    }
+    any = any || progressed;
+  }
+  return any;
+}
+
+// Starts serving the newest tick whose scan (with its pose) is in.
+bool AgentApp::Impl::begin_tick(Env& env) {
+  if (env.awaiting) return false;
+  const TickKey served{env.served_episode, env.served_tick};
+  const size_t newest = env.scans.newest_after(env.served_any ? &served : nullptr);
+  if (newest == env.scans.kSlots) return false;
+  const TickKey at = env.scans.keys[newest];
+  env.scan = env.scans.samples[newest];
+  env.scans.forget_up_to(at);
+  env.episode = env.scan.episode();
+  env.tick = env.scan.tick();
+  env.inputs_ns = env.last_input_ns;
+  const Pose pose{env.scan.x_m(), env.scan.y_m(), env.scan.theta_rad()};
+  std::span<const float, kNumBeams> ranges(env.scan.ranges_m().data(), kNumBeams);
+  // Tick 0 starts an episode; an agent that joins (or rejoins) mid-episode starts its trajectory
+  // where it finds itself.
+  const bool joining = env.tick > 0 && (!env.served_any || env.served_episode != env.episode);
+  if (env.tick == 0 || joining) {
+    env.module.reset(ranges, pose, hash_seed(env.scan.episode_seed(), static_cast<std::uint64_t>(options.robot_id)));
+    env.comm.reset(env.episode);
+    for (auto& box : env.inbox) box.forget_before_episode(env.episode);
+  } else {
+    env.module.step(ranges, pose);
+  }
+  const auto values = env.module.trajectory().values();
+  traj_msg.env_id(env.scan.env_id());
+  traj_msg.robot_id(static_cast<std::uint16_t>(options.robot_id));
+  traj_msg.episode(env.episode);
+  traj_msg.tick(env.tick);
+  traj_msg.seq(traj_msg.seq() + 1);
+  traj_msg.num_values(static_cast<std::uint16_t>(values.size()));
+  std::copy(values.begin(), values.end(), traj_msg.values_m().begin());
+  trajectory_writer->write(&traj_msg);
+  env.awaiting = true;
+  env.exchange_deadline = AgentClock::now() + std::chrono::milliseconds(options.exchange_timeout_ms);
+  const bool by_range = experiment.config.comm().max_range_m() > 0.0;
+  for (int j = 0; j < robots; ++j) {
+    if (j == options.robot_id || robots == 1) continue;
+    // Without a range limit the decision needs no message: wait only for what will arrive.
+    env.will_arrive[static_cast<size_t>(j)] = by_range ? true : env.comm.decide(j, env.tick, 0.0, in_sight(env, j));
+  }
+  return true;
+}
+
+// Finishes a tick when every expected trajectory is in (or time is up): state, policy, action.
+bool AgentApp::Impl::finish_tick(Env& env, int env_id) {
+  if (!env.awaiting) return false;
+  // Training: a state computed while the trainer was making a new policy acts once it is in.
+  if (env.state_ready) {
+    if (policy.version() < env.wait_version) return false;
+    env.state_ready = false;
+    if (moved_on(env)) {
+      // Too late: the simulator applied "stay" for this tick. Acting now would record a move
+      // that never happened; the next tick is served instead.
+      env.awaiting = false;
+      ++stats.ticks_skipped;
+      return true;
+    }
+    return act(env, env_id, env.state_cache);
+  }
+  // Training: the last transition's feedback comes before the next decision. It is on its way
+  // if this is the tick right after it (or the first of the next episode); otherwise the
+  // simulator moved on without that action (a missed deadline) and the transition is dropped.
+  if (options.train && env.rollout.awaiting_feedback()) {
+    if (env.rollout.feedback_comes_with(env.episode, env.tick)) return false;
+    drop_pending_transition(env);
+  }
+  const auto key = std::make_pair(env.episode, env.tick);
+  bool complete = true;
+  for (int j = 0; j < robots && complete; ++j) {
+    if (j == options.robot_id || !env.will_arrive[static_cast<size_t>(j)] || env.silent[static_cast<size_t>(j)])
+      continue;
+    complete = env.inbox[static_cast<size_t>(j)].at(key) != nullptr;
+  }
+  if (!complete && AgentClock::now() < env.exchange_deadline) return false;
+  const bool by_range = experiment.config.comm().max_range_m() > 0.0;
+  for (int j = 0; j < robots; ++j) {
+    if (j == options.robot_id) continue;
+    const gen::Trajectory* it = env.inbox[static_cast<size_t>(j)].at(key);
+    bool deliver = env.will_arrive[static_cast<size_t>(j)];
+    if (by_range) {
+      double dist = 0.0;
+      if (it != nullptr && it->num_values() >= 2)
+        dist = std::hypot(it->values_m()[0] - env.scan.x_m(), it->values_m()[1] - env.scan.y_m());
+      deliver = env.comm.decide(j, env.tick, dist, in_sight(env, j));
+    }
+    if (!deliver) continue;
+    if (it == nullptr) {
+      // Let through by the loss model but not there in time: the sender is down or late. It is
+      // not waited for again until it is heard from.
+      ++stats.trajectories_missing;
+      env.silent[static_cast<size_t>(j)] = true;
+      continue;
+    }
+    env.comm.accept(j, env.tick, std::span<const float>(it->values_m().data(), it->num_values()));
+  }
+  env.comm.release(env.tick, env.module);
+  const auto state = env.module.state();
+  if (options.train && static_cast<int>(env.rollout.size()) == rollout_steps)
+    send_rollout(env, env_id, state);
+  if (options.train && policy.version() < env.wait_version) {
+    env.state_cache.assign(state.begin(), state.end());
+    env.state_ready = true;  // still awaiting: act once the policy is in
+    return true;
+  }
+  if (options.train && moved_on(env)) {
+    env.awaiting = false;  // the exchange outlasted the simulator's deadline: see above
+    ++stats.ticks_skipped;
+    return true;
+  }
+  return act(env, env_id, state);
+}
+
+// Runs the policy on `state` and publishes the action; in training, records the transition.
+bool AgentApp::Impl::act(Env& env, int env_id, std::span<const float> state) {
+  actor.forward_one(state, logits, ws);
+  const std::uint8_t mask = env.module.action_mask();
+  mask_logits<float>(logits, mask);
+  const int a = options.greedy ? argmax<float>(logits) : sample_categorical<float>(logits, rng);
+  if (options.train) {
+    float m = logits[0];
+    for (float v : logits) m = std::max(m, v);
+    double z = 0;
+    for (float v : logits) z += std::exp(static_cast<double>(v - m));
+    env.rollout.record(state, static_cast<std::uint8_t>(a), mask,
+                       static_cast<float>(logits[static_cast<size_t>(a)] - m - std::log(z)), env.episode, env.tick);
+  }
+  action_msg.env_id(static_cast<std::uint16_t>(env_id));
+  action_msg.robot_id(static_cast<std::uint16_t>(options.robot_id));
+  action_msg.episode(env.episode);
+  action_msg.tick(env.tick);
+  action_msg.action(static_cast<std::uint8_t>(a));
+  action_writer->write(&action_msg);
+  eprosima::fastrtps::rtps::Time_t now;
+  eprosima::fastrtps::rtps::Time_t::now(now);
+  stats.decision_latency_us.add(static_cast<double>(now.to_ns() - env.inputs_ns) * 1e-3);
+  ++stats.decisions;
+  if (options.after_decision) options.after_decision(stats.decisions);
+  env.awaiting = false;
+  env.served_any = true;
+  env.served_episode = env.episode;
+  env.served_tick = env.tick;
+  return true;
+}
+
+// Sends the env's rollout (the state now is the one after its last transition).
+void AgentApp::Impl::send_rollout(Env& env, int env_id, std::span<const float> next_state) {
+  auto& ro = env.rollout.finish(static_cast<std::uint16_t>(env_id), static_cast<std::uint16_t>(options.robot_id),
+                                static_cast<std::uint32_t>(std::max(0L, policy.version())), next_state);
+  rollout_writer->write(&ro);
+  last_send = AgentClock::now();
+  env.wait_version = policy.version() + 1;
+}
+
+// Forgets the last recorded transition, whose feedback will not come.
+void AgentApp::Impl::drop_pending_transition(Env& env) {
+  stats.transitions_dropped += env.rollout.drop_pending(static_cast<size_t>(env.module.state_size()));
+}
+
+// Drops the transitions the env collected (counted), and the wait for the last one's feedback.
+void AgentApp::Impl::drop_collected(Env& env) {
+  stats.transitions_dropped += env.rollout.drop_all();
+}
+
+}  // namespace mapless::dds

@@ -1,0 +1,81 @@
+#include "mapless/dds/rollout_builder.hpp"
+
+namespace mapless::dds {
+
+void RolloutBuilder::record(std::span<const float> state, std::uint8_t action, std::uint8_t mask, float logprob,
+                            std::uint32_t episode, std::uint64_t tick) {
+  rollout_.states().insert(rollout_.states().end(), state.begin(), state.end());
+  rollout_.actions().push_back(action);
+  rollout_.masks().push_back(mask);
+  rollout_.logprobs().push_back(logprob);
+  awaiting_feedback_ = true;
+  feedback_episode_ = episode;
+  feedback_tick_ = tick;
+  complete();  // already in when the simulator moved on before this tick's scan came
+}
+
+void RolloutBuilder::offer_feedback(const msg::StepFeedback& feedback) {
+  // Kept even when no transition waits for it yet: an action taken late (after a wait for the
+  // policy) is recorded after the simulator already sent that step's feedback.
+  feedback_ = feedback;
+  feedback_buffered_ = true;
+  complete();
+}
+
+bool RolloutBuilder::feedback_comes_with(std::uint32_t episode, std::uint64_t tick) const {
+  return (episode == feedback_episode_ && tick == feedback_tick_ + 1) || (episode == feedback_episode_ + 1 && tick == 0);
+}
+
+void RolloutBuilder::complete() {
+  if (!awaiting_feedback_ || !feedback_buffered_) return;
+  if (feedback_.episode() != feedback_episode_ || feedback_.tick() != feedback_tick_ + 1) return;
+  rollout_.rewards().push_back(feedback_.reward());
+  // 2 marks a cut by the step limit or the path budget: the trainer bootstraps it.
+  rollout_.dones().push_back(feedback_.truncated() ? 2 : feedback_.done() ? 1 : 0);
+  awaiting_feedback_ = false;
+  feedback_buffered_ = false;
+}
+
+std::size_t RolloutBuilder::drop_pending(std::size_t state_size) {
+  if (rollout_.actions().empty() || !awaiting_feedback_) return 0;
+  rollout_.states().resize(rollout_.states().size() - state_size);
+  rollout_.actions().pop_back();
+  rollout_.masks().pop_back();
+  rollout_.logprobs().pop_back();
+  awaiting_feedback_ = false;
+  return 1;
+}
+
+std::size_t RolloutBuilder::drop_all() {
+  const std::size_t n = rollout_.actions().size();
+  clear_transitions();
+  awaiting_feedback_ = false;
+  return n;
+}
+
+msg::Rollout& RolloutBuilder::finish(std::uint16_t env_id, std::uint16_t robot_id, std::uint32_t policy_version,
+                                           std::span<const float> next_state) {
+  rollout_.env_id(env_id);
+  rollout_.robot_id(robot_id);
+  rollout_.seq(rollouts_finished_++);
+  rollout_.policy_version(policy_version);
+  rollout_.state_size(static_cast<std::uint16_t>(next_state.size()));
+  rollout_.steps(static_cast<std::uint32_t>(rollout_.actions().size()));
+  rollout_.next_state().assign(next_state.begin(), next_state.end());
+  sent_ = rollout_;
+  has_sent_ = true;
+  clear_transitions();
+  return sent_;
+}
+
+void RolloutBuilder::clear_transitions() {
+  // Their capacity stays: the next rollout fills them again without allocating.
+  rollout_.states().clear();
+  rollout_.actions().clear();
+  rollout_.masks().clear();
+  rollout_.logprobs().clear();
+  rollout_.rewards().clear();
+  rollout_.dones().clear();
+}
+
+}  // namespace mapless::dds

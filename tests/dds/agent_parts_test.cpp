@@ -1,0 +1,136 @@
+// The plain pieces of the agent process, without participants: rollout collection and the choice
+// of policy updates.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "mapless/dds/policy_versions.hpp"
+#include "mapless/dds/rollout_builder.hpp"
+
+namespace mapless::dds {
+namespace {
+
+msg::StepFeedback feedback(std::uint32_t episode, std::uint64_t tick, float reward, bool done = false, bool truncated = false) {
+  msg::StepFeedback f;
+  f.episode(episode);
+  f.tick(tick);
+  f.reward(reward);
+  f.done(done);
+  f.truncated(truncated);
+  return f;
+}
+
+const std::vector<float> kState = {1.f, 2.f, 3.f};
+
+TEST(RolloutBuilder, GivenATransitionWhenTheNextTicksFeedbackArrivesThenItIsCompleted) {
+  RolloutBuilder b;
+  b.record(kState, 2, 0b1011, -0.7f, 4, 10);
+  EXPECT_TRUE(b.awaiting_feedback());
+  b.offer_feedback(feedback(4, 10, 9.f));  // the same tick's: not this transition's
+  EXPECT_TRUE(b.awaiting_feedback());
+  EXPECT_TRUE(b.current().rewards().empty());
+  b.offer_feedback(feedback(4, 11, 1.5f));
+  EXPECT_FALSE(b.awaiting_feedback());
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_EQ(b.current().states(), kState);
+  EXPECT_EQ(b.current().actions()[0], 2);
+  EXPECT_EQ(b.current().masks()[0], 0b1011);
+  EXPECT_FLOAT_EQ(b.current().logprobs()[0], -0.7f);
+  EXPECT_EQ(b.current().rewards(), std::vector<float>{1.5f});
+  EXPECT_EQ(b.current().dones(), std::vector<std::uint8_t>{0});
+}
+
+TEST(RolloutBuilder, FeedbackThatCameFirstCompletesTheTransitionRecordedLate) {
+  RolloutBuilder b;
+  b.offer_feedback(feedback(0, 6, 2.f, true));  // the simulator moved on before the action was taken
+  b.record(kState, 1, 0xf, -1.f, 0, 5);
+  EXPECT_FALSE(b.awaiting_feedback());
+  EXPECT_EQ(b.current().dones(), std::vector<std::uint8_t>{1});
+  // Used once: the next transition waits for its own.
+  b.record(kState, 1, 0xf, -1.f, 0, 6);
+  EXPECT_TRUE(b.awaiting_feedback());
+}
+
+TEST(RolloutBuilder, ACutByTheStepLimitIsMarkedForBootstrapping) {
+  RolloutBuilder b;
+  b.record(kState, 0, 0xf, -1.f, 1, 999);
+  b.offer_feedback(feedback(1, 1000, 0.f, true, true));
+  EXPECT_EQ(b.current().dones(), std::vector<std::uint8_t>{2});
+}
+
+TEST(RolloutBuilder, FeedbackComesWithTheNextTickOrTheNextEpisodesFirst) {
+  RolloutBuilder b;
+  b.record(kState, 0, 0xf, -1.f, 3, 7);
+  EXPECT_TRUE(b.feedback_comes_with(3, 8));
+  EXPECT_TRUE(b.feedback_comes_with(4, 0));
+  EXPECT_FALSE(b.feedback_comes_with(3, 9));
+  EXPECT_FALSE(b.feedback_comes_with(4, 1));
+  EXPECT_FALSE(b.feedback_comes_with(3, 7));
+}
+
+TEST(RolloutBuilder, DroppingThePendingTransitionOrAll) {
+  RolloutBuilder b;
+  b.record(kState, 0, 0xf, -1.f, 0, 0);
+  b.offer_feedback(feedback(0, 1, 1.f));
+  const std::vector<float> second = {4.f, 5.f, 6.f};
+  b.record(second, 3, 0xf, -2.f, 0, 1);
+  EXPECT_EQ(b.drop_pending(kState.size()), 1u);
+  EXPECT_FALSE(b.awaiting_feedback());
+  EXPECT_EQ(b.size(), 1u);
+  EXPECT_EQ(b.current().states(), kState);  // the second state went with its transition
+  EXPECT_EQ(b.drop_pending(kState.size()), 0u);  // nothing waits
+  b.record(kState, 0, 0xf, -1.f, 0, 2);
+  EXPECT_EQ(b.drop_all(), 2u);
+  EXPECT_EQ(b.size(), 0u);
+  EXPECT_FALSE(b.awaiting_feedback());
+  EXPECT_TRUE(b.current().states().empty());
+  EXPECT_TRUE(b.current().rewards().empty());
+}
+
+TEST(RolloutBuilder, FinishNumbersTheRolloutKeepsItAndStartsAfresh) {
+  RolloutBuilder b;
+  EXPECT_EQ(b.last_sent(), nullptr);
+  for (std::uint64_t t = 0; t < 2; ++t) {
+    b.record(kState, 1, 0xf, -1.f, 0, t);
+    b.offer_feedback(feedback(0, t + 1, 0.5f));
+  }
+  const std::vector<float> next = {7.f, 8.f, 9.f};
+  const auto& ro = b.finish(3, 1, 12, next);
+  EXPECT_EQ(ro.env_id(), 3);
+  EXPECT_EQ(ro.robot_id(), 1);
+  EXPECT_EQ(ro.seq(), 0u);
+  EXPECT_EQ(ro.policy_version(), 12u);
+  EXPECT_EQ(ro.state_size(), 3);
+  EXPECT_EQ(ro.steps(), 2u);
+  EXPECT_EQ(ro.next_state(), next);
+  EXPECT_EQ(ro.actions().size(), 2u);
+  ASSERT_NE(b.last_sent(), nullptr);
+  EXPECT_EQ(b.last_sent()->steps(), 2u);
+  EXPECT_EQ(b.size(), 0u);
+  EXPECT_EQ(b.rollouts_finished(), 1u);
+  b.record(kState, 1, 0xf, -1.f, 0, 2);
+  b.offer_feedback(feedback(0, 3, 0.5f));
+  EXPECT_EQ(b.finish(3, 1, 13, next).seq(), 1u);
+  EXPECT_EQ(b.last_sent()->steps(), 1u);
+  b.forget_sent();
+  EXPECT_EQ(b.last_sent(), nullptr);
+}
+
+TEST(PolicyVersions, VersionsGrowWithinASessionAndANewSessionIsTakenWhateverItsNumber) {
+  using V = PolicyVersions::Verdict;
+  PolicyVersions p;
+  EXPECT_EQ(p.version(), -1);
+  EXPECT_EQ(p.offer(7, 0), V::kTake);  // the first update, version 0
+  EXPECT_EQ(p.version(), 0);
+  EXPECT_EQ(p.offer(7, 0), V::kRepeat);
+  EXPECT_EQ(p.offer(7, 3), V::kTake);
+  EXPECT_EQ(p.offer(7, 2), V::kStale);
+  EXPECT_EQ(p.version(), 3);
+  EXPECT_EQ(p.offer(9, 1), V::kNewSession);  // a restarted trainer resumed at version 1
+  EXPECT_EQ(p.version(), 1);
+  EXPECT_EQ(p.offer(9, 1), V::kRepeat);
+  EXPECT_EQ(p.offer(7, 4), V::kNewSession);  // sessions are told apart by id, not by order
+}
+
+}  // namespace
+}  // namespace mapless::dds
