@@ -31,6 +31,10 @@ int train_command(const std::vector<std::string>& argv) {
                         ->type_name("N");
   cli.add_option("--seed", seed, "random seed (default: the experiment's)")->check(unsigned_integer())->type_name("S");
   add_robot_paths(cli, "--init", options.init, "start robot ROBOT from this checkpoint (fine-tuning; repeatable)");
+  int threads = 0;
+  auto* threads_opt = cli.add_option("--threads", threads, "threads collecting the rollouts; 0: every core (default: train.threads)")
+                          ->check(integer_in(0, 64))
+                          ->type_name("N");
   if (auto code = parse_command_line(cli, argv)) return *code;
   auto experiment = load_experiment(config);
   if (!experiment.ok()) {
@@ -42,6 +46,7 @@ int train_command(const std::vector<std::string>& argv) {
   }
   if (steps_opt->count() > 0) options.total_steps = steps;
   if (!seed.empty()) options.seed = std::stoull(seed);
+  if (threads_opt->count() > 0) options.threads = threads;
   const auto& world = experiment->config.world();
   auto maps = load_world_maps(experiment->map_files, world);
   if (!maps.ok()) {
@@ -52,8 +57,8 @@ int train_command(const std::vector<std::string>& argv) {
     Trainer trainer(experiment.value(), std::move(maps).value(), options);
     std::signal(SIGINT, request_stop);
     std::signal(SIGTERM, request_stop);
-    std::fprintf(stderr, "mapless train: %s, %d robot(s), writing to %s\n", experiment->config.name().c_str(),
-                 trainer.num_robots(), options.out_dir.c_str());
+    std::fprintf(stderr, "mapless train: %s, %d robot(s), %d thread(s), writing to %s\n", experiment->config.name().c_str(),
+                 trainer.num_robots(), trainer.threads(), options.out_dir.c_str());
     const Status s = trainer.run(&g_stop);
     if (!s.is_ok()) {
       std::cerr << "mapless train: " << s.message() << "\n";

@@ -5,7 +5,7 @@ add_library(mapless_trainer STATIC
   src/frontier.cpp
   src/optimal.cpp
   src/ppo.cpp
-  src/task_pair.cpp
+  src/worker_pool.cpp
   src/render.cpp
   src/tensorboard.cpp
   src/team_env.cpp

@@ -152,9 +152,11 @@ void BM_PolicyForward(benchmark::State& state) {
 }
 BENCHMARK(BM_PolicyForward)->Args({108, 1})->Args({208, 1})->Args({108, 512})->Args({208, 512});
 
-// One PPO update of a 512-transition rollout: 4 epochs x 4 minibatches of 128, actor and critic.
+// One PPO update of a 512-transition rollout: 4 epochs x 4 minibatches of 128, actor and critic,
+// each minibatch in one shard per thread.
 void BM_PpoUpdate(benchmark::State& state) {
   const int inputs = static_cast<int>(state.range(0));
+  WorkerPool pool(static_cast<int>(state.range(1)));
   config::PpoConfig cfg;
   PpoLearner learner(inputs, cfg, 1);
   Rollout ro;
@@ -168,10 +170,10 @@ void BM_PpoUpdate(benchmark::State& state) {
     ro.advantages(i) = static_cast<float>(rng.normal());
     ro.returns(i) = static_cast<float>(rng.normal());
   }
-  for (auto _ : state) benchmark::DoNotOptimize(learner.update(ro, 2.5e-4, rng).policy_loss);
+  for (auto _ : state) benchmark::DoNotOptimize(learner.update(ro, 2.5e-4, rng, &pool).policy_loss);
   state.SetItemsProcessed(state.iterations() * 512);
 }
-BENCHMARK(BM_PpoUpdate)->Arg(108)->Arg(208)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PpoUpdate)->ArgNames({"inputs", "threads"})->Args({108, 1})->Args({108, 2})->Args({208, 1})->Args({208, 2})->Unit(benchmark::kMillisecond);
 
 // End to end: in-process PPO training on the reference map (rollouts and updates), env steps,
 // against the number of environments stepped between updates (ppo.num_envs; the shipped
@@ -182,6 +184,7 @@ void BM_TrainReference(benchmark::State& state) {
   file.config.mutable_ppo()->set_num_envs(static_cast<int>(state.range(0)));
   TrainOptions opt;
   opt.progress = false;
+  opt.threads = static_cast<int>(state.range(1));
   opt.total_steps = 128 * 4 * 40;
   std::int64_t steps = 0;
   for (auto _ : state) {
@@ -191,7 +194,12 @@ void BM_TrainReference(benchmark::State& state) {
   }
   state.counters["env_steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_TrainReference)->ArgName("envs")->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_TrainReference)
+    ->ArgNames({"envs", "threads"})
+    ->Args({1, 1})->Args({2, 1})->Args({4, 1})->Args({8, 1})->Args({16, 1})
+    ->Args({4, 2})->Args({8, 2})->Args({16, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 
 }  // namespace
 }  // namespace mapless

@@ -6,7 +6,7 @@
 #include <thread>
 #include <vector>
 
-#include "mapless/trainer/task_pair.hpp"
+#include "mapless/trainer/worker_pool.hpp"
 
 namespace mapless {
 namespace {
@@ -224,35 +224,65 @@ Rollout random_rollout(int state_size, int n, Rng& rng) {
   return ro;
 }
 
-TEST(PpoLearner, TwoLearnerThreadsGiveExactlyTheWeightsOfOne) {
-  // Given two learners from the same seed, one updating on one thread and one on two, when both
-  // make the same updates, then every weight, every Adam moment and every statistic is the same
-  // to the bit.
-  config::PpoConfig one, two;
-  one.set_learner_threads(1);
-  two.set_learner_threads(2);
-  PpoLearner a(108, one, 11), b(108, two, 11);
-  Rng data(5);
-  for (int u = 0; u < 3; ++u) {
-    const Rollout ro = random_rollout(108, 512, data);
-    Rng ra(100 + static_cast<std::uint64_t>(u)), rb(100 + static_cast<std::uint64_t>(u));
-    const PpoStats sa = a.update(ro, 2.5e-4, ra), sb = b.update(ro, 2.5e-4, rb);
-    EXPECT_EQ(sa.policy_loss, sb.policy_loss);
-    EXPECT_EQ(sa.value_loss, sb.value_loss);
-    EXPECT_EQ(sa.grad_norm, sb.grad_norm);
-    EXPECT_EQ(sa.approx_kl, sb.approx_kl);
+TEST(PpoLearner, TheSameThreadCountGivesTheSameWeightsToTheBit) {
+  // Given two learners from the same seed, when both make the same updates with their minibatches
+  // split over the same number of threads, then every weight, Adam moment and statistic is equal.
+  for (int threads : {1, 2, 3}) {
+    config::PpoConfig c;
+    PpoLearner a(108, c, 11), b(108, c, 11);
+    WorkerPool pa(threads), pb(threads);
+    Rng data(5);
+    for (int u = 0; u < 3; ++u) {
+      const Rollout ro = random_rollout(108, 512, data);
+      Rng ra(100 + static_cast<std::uint64_t>(u)), rb(100 + static_cast<std::uint64_t>(u));
+      const PpoStats sa = a.update(ro, 2.5e-4, ra, &pa), sb = b.update(ro, 2.5e-4, rb, &pb);
+      EXPECT_EQ(sa.policy_loss, sb.policy_loss);
+      EXPECT_EQ(sa.value_loss, sb.value_loss);
+      EXPECT_EQ(sa.grad_norm, sb.grad_norm);
+      EXPECT_EQ(sa.approx_kl, sb.approx_kl);
+    }
+    EXPECT_TRUE(a.actor().params() == b.actor().params()) << threads;
+    EXPECT_TRUE(a.critic().params() == b.critic().params()) << threads;
+    EXPECT_TRUE(a.actor_adam().m() == b.actor_adam().m()) << threads;
+    EXPECT_TRUE(a.critic_adam().v() == b.critic_adam().v()) << threads;
+    EXPECT_GT((a.actor().params() - PpoLearner(108, c, 11).actor().params()).norm(), 0.0f);  // it learned
   }
-  EXPECT_TRUE(a.actor().params() == b.actor().params());
-  EXPECT_TRUE(a.critic().params() == b.critic().params());
-  EXPECT_TRUE(a.actor_adam().m() == b.actor_adam().m());
-  EXPECT_TRUE(a.critic_adam().v() == b.critic_adam().v());
-  EXPECT_EQ(a.adam_steps(), b.adam_steps());
-  EXPECT_GT((a.actor().params() - PpoLearner(108, one, 11).actor().params()).norm(), 0.0f);  // it learned
 }
 
-TEST(TaskPair, RunsBothTasksEveryTimeOnTwoThreadsOrInOrderOnOne) {
+TEST(PpoLearner, ShardsOverThreadsComputeTheUpdateOfOneThread) {
+  // Given the same learner and rollout, when the minibatches are split into 2 or 3 shards instead
+  // of 1, then the statistics and the weights after the update agree to float rounding: the shards'
+  // gradients sum to the minibatch's (only the order of the sums differs).
+  config::PpoConfig c;
+  Rng data(5);
+  const Rollout ro = random_rollout(108, 512, data);
+  PpoLearner one(108, c, 11);
+  WorkerPool p1(1);
+  Rng r1(100);
+  const PpoStats s1 = one.update(ro, 2.5e-4, r1, &p1);
+  const Eigen::VectorXf start = PpoLearner(108, c, 11).actor().params();
+  for (int threads : {2, 3}) {
+    PpoLearner many(108, c, 11);
+    WorkerPool pn(threads);
+    Rng rn(100);
+    const PpoStats sn = many.update(ro, 2.5e-4, rn, &pn);
+    EXPECT_NEAR(sn.policy_loss, s1.policy_loss, 1e-5 * std::abs(s1.policy_loss) + 1e-7);
+    EXPECT_NEAR(sn.value_loss, s1.value_loss, 1e-5 * s1.value_loss);
+    EXPECT_NEAR(sn.entropy, s1.entropy, 1e-5 * s1.entropy);
+    EXPECT_NEAR(sn.grad_norm, s1.grad_norm, 1e-4 * s1.grad_norm);
+    // The update moved the weights; the two moves agree far below their size.
+    const double moved = (one.actor().params() - start).norm();
+    EXPECT_GT(moved, 0.0);
+    EXPECT_LT((many.actor().params() - one.actor().params()).norm(), 1e-3 * moved) << threads;
+    EXPECT_LT((many.critic().params() - one.critic().params()).norm(),
+              1e-3 * (one.critic().params() - PpoLearner(108, c, 11).critic().params()).norm())
+        << threads;
+  }
+}
+
+TEST(WorkerPool, RunsBothTasksEveryTimeOnTwoThreadsOrInOrderOnOne) {
   for (int threads : {1, 2}) {
-    TaskPair pair(threads);
+    WorkerPool pair(threads);
     EXPECT_EQ(pair.threads(), threads);
     long first = 0, second = 0;
     std::thread::id first_on, second_on;
@@ -272,10 +302,37 @@ TEST(TaskPair, RunsBothTasksEveryTimeOnTwoThreadsOrInOrderOnOne) {
   }
 }
 
-TEST(TaskPair, LearnerThreadsZeroMeansTwoOnAMachineWithTwoCores) {
+TEST(WorkerPool, RunEachRunsTaskIOnItsOwnThreadEveryTime) {
+  for (int threads : {1, 2, 3}) {
+    WorkerPool pool(threads);
+    EXPECT_EQ(pool.threads(), threads);
+    std::vector<long> count(static_cast<size_t>(threads), 0);
+    std::vector<std::thread::id> on(static_cast<size_t>(threads));
+    for (int round = 0; round < 5000; ++round) {
+      pool.run_each([&](int i) {
+        ++count[static_cast<size_t>(i)];
+        const auto id = std::this_thread::get_id();
+        if (round > 0) {
+          EXPECT_EQ(on[static_cast<size_t>(i)], id);  // the same thread every time
+        }
+        on[static_cast<size_t>(i)] = id;
+      });
+      for (int i = 0; i < threads; ++i) ASSERT_EQ(count[static_cast<size_t>(i)], round + 1);  // all done on return
+    }
+    EXPECT_EQ(on[0], std::this_thread::get_id());
+    for (int i = 1; i < threads; ++i) {
+      EXPECT_NE(on[static_cast<size_t>(i)], std::this_thread::get_id());
+      for (int j = 0; j < i; ++j) EXPECT_NE(on[static_cast<size_t>(i)], on[static_cast<size_t>(j)]);
+    }
+  }
+}
+
+TEST(WorkerPool, LearnerThreadsZeroMeansTwoOnAMachineWithTwoCoresTrainThreadsZeroEveryCore) {
   EXPECT_EQ(resolve_learner_threads(1), 1);
   EXPECT_EQ(resolve_learner_threads(2), 2);
   EXPECT_EQ(resolve_learner_threads(0), std::thread::hardware_concurrency() >= 2 ? 2 : 1);
+  EXPECT_EQ(resolve_train_threads(3), 3);
+  EXPECT_EQ(resolve_train_threads(0), static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
 }
 
 }  // namespace

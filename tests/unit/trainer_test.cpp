@@ -64,6 +64,48 @@ TEST(Trainer, SameSeedSameTraining) {
   EXPECT_EQ(a.episodes().size(), b.episodes().size());
 }
 
+TEST(Trainer, SameSeedAndThreadCountGiveIdenticalCheckpoints) {
+  // Given the same experiment and seed, when trained twice on 1, 2 and 3 threads (the
+  // environments in as many chunks, each minibatch in as many shards), then each pair's
+  // weights, Adam moments and episode logs are the same to the bit.
+  auto exp = corridor_experiment();
+  exp.config.mutable_train()->set_total_steps(4096);
+  exp.config.mutable_ppo()->set_num_envs(4);
+  for (int threads : {1, 2, 3}) {
+    TrainOptions opt;
+    opt.progress = false;
+    opt.threads = threads;
+    Trainer a(exp, corridor_map(), opt), b(exp, corridor_map(), opt);
+    EXPECT_EQ(a.threads(), threads);
+    ASSERT_TRUE(a.run().is_ok());
+    ASSERT_TRUE(b.run().is_ok());
+    EXPECT_TRUE(a.learner(0).actor().params() == b.learner(0).actor().params()) << threads;
+    EXPECT_TRUE(a.learner(0).critic().params() == b.learner(0).critic().params()) << threads;
+    EXPECT_TRUE(a.learner(0).actor_adam().v() == b.learner(0).actor_adam().v()) << threads;
+    ASSERT_EQ(a.episodes().size(), b.episodes().size()) << threads;
+    for (size_t i = 0; i < a.episodes().size(); ++i) {
+      EXPECT_EQ(a.episodes()[i].env_steps, b.episodes()[i].env_steps);
+      EXPECT_EQ(a.episodes()[i].returns, b.episodes()[i].returns);
+    }
+    EXPECT_EQ(a.env_steps(), 4096);
+  }
+}
+
+TEST(Trainer, EpisodesAreLoggedInStepOrderWhateverTheThreads) {
+  // Given 4 environments on 2 threads, when training, then the logged episodes come in the order
+  // of their last step (env_steps strictly increasing), as a single thread would log them.
+  auto exp = corridor_experiment();
+  exp.config.mutable_train()->set_total_steps(4096);
+  exp.config.mutable_ppo()->set_num_envs(4);
+  TrainOptions opt;
+  opt.progress = false;
+  opt.threads = 2;
+  Trainer t(exp, corridor_map(), opt);
+  ASSERT_TRUE(t.run().is_ok());
+  ASSERT_GT(t.episodes().size(), 10u);
+  for (size_t i = 1; i < t.episodes().size(); ++i) EXPECT_LT(t.episodes()[i - 1].env_steps, t.episodes()[i].env_steps);
+}
+
 TEST(Trainer, WritesCheckpointsAndMetricsThatLoadBack) {
   auto exp = corridor_experiment();
   exp.config.mutable_train()->set_total_steps(1024);

@@ -1,10 +1,10 @@
 #include "mapless/trainer/ppo.hpp"
 
 #include <algorithm>
+#include <memory>
 #include <numeric>
 
 #include "mapless/common/types.hpp"
-#include "mapless/trainer/task_pair.hpp"
 
 namespace mapless {
 
@@ -71,78 +71,86 @@ void PpoLearner::clip_gradients(double global_norm) {
   }
 }
 
-PpoStats PpoLearner::update(const Rollout& ro, double lr, Rng& rng) {
+PpoStats PpoLearner::update(const Rollout& ro, double lr, Rng& rng, WorkerPool* pool) {
   const int n = ro.size();
   const int mb = std::max(1, n / config_.num_minibatches());
   std::vector<int> order(static_cast<size_t>(n));
   std::iota(order.begin(), order.end(), 0);
   PpoStats total;
   int batches = 0;
-  Eigen::MatrixXf states;
-  Eigen::VectorXf old_lp, adv, ret, old_v;
-  std::vector<int> actions;
-  std::vector<std::uint8_t> masks;
-  Eigen::MatrixXf masked_logits;
-  Eigen::VectorXf values;
-  TaskPair pair(resolve_learner_threads(config_.learner_threads()));
+  Eigen::VectorXf adv;
+  std::unique_ptr<WorkerPool> own_pool;
+  if (pool == nullptr) {
+    own_pool = std::make_unique<WorkerPool>(resolve_learner_threads(config_.learner_threads()));
+    pool = own_pool.get();
+  }
+  const int num_shards = std::min(pool->threads(), mb);
+  shards_.resize(static_cast<size_t>(num_shards));
+  // The shards see advantages normalised over the whole minibatch.
+  config::PpoConfig shard_config = config_;
+  shard_config.set_norm_adv(false);
   for (int epoch = 0; epoch < config_.update_epochs(); ++epoch) {
     for (int i = n - 1; i > 0; --i) std::swap(order[static_cast<size_t>(i)], order[rng.uniform_int(static_cast<std::uint32_t>(i + 1))]);
     for (int start = 0; start + mb <= n; start += mb) {
-      states.resize(ro.states.rows(), mb);
-      old_lp.resize(mb);
       adv.resize(mb);
-      ret.resize(mb);
-      old_v.resize(mb);
-      actions.resize(static_cast<size_t>(mb));
-      masks.resize(static_cast<size_t>(mb));
-      for (int k = 0; k < mb; ++k) {
-        const int j = order[static_cast<size_t>(start + k)];
-        states.col(k) = ro.states.col(j);
-        old_lp(k) = ro.logprobs(j);
-        adv(k) = ro.advantages(j);
-        ret(k) = ro.returns(j);
-        old_v(k) = ro.values(j);
-        actions[static_cast<size_t>(k)] = ro.actions[static_cast<size_t>(j)];
-        masks[static_cast<size_t>(k)] = ro.masks[static_cast<size_t>(j)];
+      for (int k = 0; k < mb; ++k) adv(k) = ro.advantages(order[static_cast<size_t>(start + k)]);
+      if (config_.norm_adv()) normalize_advantages<float>(adv);
+      // Each shard gathers its samples of the minibatch, runs both networks, the loss and both
+      // backward passes; the caller waits only for the slowest shard.
+      pool->run_each([&](int s) {
+        if (s >= num_shards) return;
+        Shard& sh = shards_[static_cast<size_t>(s)];
+        const int c0 = mb * s / num_shards, cols = mb * (s + 1) / num_shards - c0;
+        sh.states.resize(ro.states.rows(), cols);
+        sh.old_lp.resize(cols);
+        sh.adv = adv.segment(c0, cols);
+        sh.ret.resize(cols);
+        sh.old_v.resize(cols);
+        sh.actions.resize(static_cast<size_t>(cols));
+        for (int k = 0; k < cols; ++k) {
+          const int j = order[static_cast<size_t>(start + c0 + k)];
+          sh.states.col(k) = ro.states.col(j);
+          sh.old_lp(k) = ro.logprobs(j);
+          sh.ret(k) = ro.returns(j);
+          sh.old_v(k) = ro.values(j);
+          sh.actions[static_cast<size_t>(k)] = ro.actions[static_cast<size_t>(j)];
+        }
+        // Masked moves keep probability 0 in the loss as in the rollout; the gradient with respect
+        // to the masked logits is the gradient with respect to the logits.
+        sh.logits = actor_.forward(sh.states, sh.actor_cache);
+        for (int k = 0; k < cols; ++k) {
+          const std::uint8_t allowed = ro.masks[static_cast<size_t>(order[static_cast<size_t>(start + c0 + k)])];
+          if (allowed != 0xF) {
+            mask_logits<float>({sh.logits.data() + static_cast<Eigen::Index>(k) * sh.logits.rows(), static_cast<size_t>(sh.logits.rows())},
+                               allowed);
+          }
+        }
+        sh.values = critic_.forward(sh.states, sh.critic_cache).row(0).transpose();
+        const auto loss = ppo_loss<float>(sh.logits, sh.values, sh.actions, sh.old_lp, sh.adv, sh.ret, sh.old_v, shard_config, mb);
+        actor_.backward(sh.actor_cache, loss.d_logits, sh.actor_grad);
+        critic_.backward(sh.critic_cache, loss.d_values.transpose(), sh.critic_grad);
+        sh.stats = loss.stats;
+      });
+      // The minibatch's gradient: the shards' summed in shard order. The rest is short and stays
+      // on this thread, so that the helpers are still spinning when the next minibatch comes.
+      actor_grad_ = shards_[0].actor_grad;
+      critic_grad_ = shards_[0].critic_grad;
+      for (int s = 1; s < num_shards; ++s) {
+        actor_grad_ += shards_[static_cast<size_t>(s)].actor_grad;
+        critic_grad_ += shards_[static_cast<size_t>(s)].critic_grad;
       }
-      // The actor's and the critic's passes are independent but for the loss and the joint
-      // gradient norm between them: side by side on two threads where there are two.
-      pair.run(
-          [&] {
-            // Masked moves keep probability 0 in the loss as in the rollout; the gradient with
-            // respect to the masked logits is the gradient with respect to the logits.
-            masked_logits = actor_.forward(states, actor_cache_);
-            for (int k = 0; k < mb; ++k) {
-              if (masks[static_cast<size_t>(k)] != 0xF) {
-                mask_logits<float>({masked_logits.data() + static_cast<Eigen::Index>(k) * masked_logits.rows(),
-                                    static_cast<size_t>(masked_logits.rows())},
-                                   masks[static_cast<size_t>(k)]);
-              }
-            }
-          },
-          [&] { values = critic_.forward(states, critic_cache_).row(0).transpose(); });
-      const Eigen::MatrixXf& logits = masked_logits;
-      const auto loss = ppo_loss<float>(logits, values, actions, old_lp, adv, ret, old_v, config_);
-      float actor_sq = 0, critic_sq = 0;
-      pair.run(
-          [&] {
-            actor_.backward(actor_cache_, loss.d_logits, actor_grad_);
-            actor_sq = actor_grad_.squaredNorm();
-          },
-          [&] {
-            critic_.backward(critic_cache_, loss.d_values.transpose(), critic_grad_);
-            critic_sq = critic_grad_.squaredNorm();
-          });
-      const double norm = std::sqrt(static_cast<double>(actor_sq + critic_sq));
+      const double norm = std::sqrt(static_cast<double>(actor_grad_.squaredNorm() + critic_grad_.squaredNorm()));
       clip_gradients(norm);
       ++adam_steps_;
-      pair.run([&] { actor_adam_.step(actor_.params(), actor_grad_, lr, adam_steps_); },
-               [&] { critic_adam_.step(critic_.params(), critic_grad_, lr, adam_steps_); });
-      total.policy_loss += loss.stats.policy_loss;
-      total.value_loss += loss.stats.value_loss;
-      total.entropy += loss.stats.entropy;
-      total.approx_kl += loss.stats.approx_kl;
-      total.clip_fraction += loss.stats.clip_fraction;
+      actor_adam_.step(actor_.params(), actor_grad_, lr, adam_steps_);
+      critic_adam_.step(critic_.params(), critic_grad_, lr, adam_steps_);
+      for (const auto& sh : shards_) {
+        total.policy_loss += sh.stats.policy_loss;
+        total.value_loss += sh.stats.value_loss;
+        total.entropy += sh.stats.entropy;
+        total.approx_kl += sh.stats.approx_kl;
+        total.clip_fraction += sh.stats.clip_fraction;
+      }
       total.grad_norm += norm;
       ++batches;
     }

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -17,8 +18,33 @@ namespace fs = std::filesystem;
 
 }  // namespace
 
+// An episode that ended during a rollout, logged once the rollout is in (in step, then environment
+// order: what a single thread would have logged as it went).
+struct Trainer::FinishedEpisode {
+  int t = 0;  // step of the rollout
+  int env = 0;
+  EpisodeLog log;
+};
+
+// What one thread needs to collect its environments' part of a rollout, sized once: the step loop
+// allocates nothing after the first rollout.
+struct Trainer::Chunk {
+  int begin = 0, end = 0;  // its environments
+  std::vector<Eigen::MatrixXf> obs, logits, logp;  // per robot: state x envs, actions x envs
+  std::vector<Mlp<float>::Cache> actor_cache, critic_cache;  // per robot
+  Mlp<float>::Workspace ws;
+  std::vector<float> value_out = std::vector<float>(1);
+  std::vector<std::vector<Action>> actions;  // per environment of the chunk
+  std::vector<FinishedEpisode> finished;
+  Status status = Status::ok();
+};
+
+Trainer::~Trainer() = default;
+
 Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<const MapModel>> maps, TrainOptions options)
     : experiment_(experiment), options_(std::move(options)) {
+  const int threads = resolve_train_threads(options_.threads.value_or(experiment_.config.train().threads()));
+  if (threads < 1 || threads > 64) throw BuildError("--threads " + std::to_string(threads) + ": expected [0, 64]");
   const auto& cfg = experiment_.config;
   seed_ = options_.seed.value_or(cfg.seed());
   total_steps_ = options_.total_steps.value_or(cfg.train().total_steps());
@@ -44,6 +70,27 @@ Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<c
   const int batch = cfg.ppo().rollout_steps() * num_envs;
   for (int r = 0; r < robots; ++r) rollouts_[static_cast<size_t>(r)].resize(envs_[0].state_size(r), batch);
   episode_counter_.assign(static_cast<size_t>(num_envs), 0);
+  env_rngs_.resize(static_cast<size_t>(num_envs));
+  for (int e = 0; e < num_envs; ++e) env_rngs_[static_cast<size_t>(e)].reseed(hash_seed(seed_, 0x73616d70ULL, static_cast<std::uint64_t>(e)));
+  ep_return_.assign(static_cast<size_t>(num_envs), std::vector<double>(static_cast<size_t>(robots), 0.0));
+  rewards_.assign(static_cast<size_t>(robots), std::vector<float>(static_cast<size_t>(batch)));
+  dones_.assign(static_cast<size_t>(robots), std::vector<std::uint8_t>(static_cast<size_t>(batch)));
+  // Contiguous chunks of environments, as even as they divide, one per thread.
+  const int chunks = std::min(threads, num_envs);
+  for (int c = 0; c < chunks; ++c) {
+    auto chunk = std::make_unique<Chunk>();
+    chunk->begin = num_envs * c / chunks;
+    chunk->end = num_envs * (c + 1) / chunks;
+    chunk->obs.resize(static_cast<size_t>(robots));
+    chunk->logits.resize(static_cast<size_t>(robots));
+    chunk->logp.resize(static_cast<size_t>(robots));
+    chunk->actor_cache.resize(static_cast<size_t>(robots));
+    chunk->critic_cache.resize(static_cast<size_t>(robots));
+    chunk->actions.assign(static_cast<size_t>(chunk->end - chunk->begin), std::vector<Action>(static_cast<size_t>(robots)));
+    chunks_.push_back(std::move(chunk));
+  }
+  // The same threads run the updates, a shard of each minibatch on each.
+  pool_ = std::make_unique<WorkerPool>(threads);
   if (!options_.out_dir.empty()) {
     std::error_code ec;
     fs::create_directories(options_.out_dir, ec);
@@ -133,19 +180,13 @@ Status Trainer::run(const std::atomic<bool>* stop) {
     }
   }
   Status tb_status = Status::ok();
-  auto scalar = [&](const std::string& tag, double v) {
-    if (tb && tb_status.is_ok()) tb_status = tb->add_scalar(tag, v, env_steps_);
+  auto scalar = [&](const std::string& tag, double v, std::int64_t step) {
+    if (tb && tb_status.is_ok()) tb_status = tb->add_scalar(tag, v, step);
   };
+  std::vector<FinishedEpisode> finished;
 
-  std::vector<std::vector<float>> rewards(static_cast<size_t>(robots), std::vector<float>(static_cast<size_t>(batch)));
-  std::vector<std::vector<std::uint8_t>> dones(static_cast<size_t>(robots), std::vector<std::uint8_t>(static_cast<size_t>(batch)));
-  std::vector<std::vector<double>> ep_return(static_cast<size_t>(num_envs), std::vector<double>(static_cast<size_t>(robots), 0.0));
   std::vector<Eigen::MatrixXf> obs(static_cast<size_t>(robots));
-  Mlp<float>::Cache actor_cache, critic_cache;
-  Mlp<float>::Workspace ws;
-  std::vector<Action> actions(static_cast<size_t>(robots));
-  std::vector<std::vector<Action>> env_actions(static_cast<size_t>(num_envs), std::vector<Action>(static_cast<size_t>(robots)));
-  std::vector<float> value_out(1);
+  Mlp<float>::Cache critic_cache;
 
   for (int e = 0; e < num_envs; ++e) envs_[static_cast<size_t>(e)].reset(hash_seed(seed_, static_cast<std::uint64_t>(e), 0));
   const auto t0 = std::chrono::steady_clock::now();
@@ -156,85 +197,42 @@ Status Trainer::run(const std::atomic<bool>* stop) {
     if (stop && stop->load()) break;
     const double lr = ppo.anneal_lr() ? (1.0 - static_cast<double>(update) / static_cast<double>(total_updates)) * ppo.learning_rate()
                                       : ppo.learning_rate();
-    for (int t = 0; t < steps; ++t) {
+    // Each chunk of environments collects its part of the rollout on a thread of its own: the
+    // environments are independent and the networks are only read until the update.
+    const std::int64_t base = env_steps_;
+    pool_->run_each([&](int c) {
+      if (c < static_cast<int>(chunks_.size())) collect(*chunks_[static_cast<size_t>(c)], steps);
+    });
+    env_steps_ = base + batch;
+    for (const auto& chunk : chunks_) {
+      if (!chunk->status.is_ok()) return chunk->status;
+    }
+    // The episodes that ended, logged in step, then environment order.
+    finished.clear();
+    for (auto& chunk : chunks_) {
+      for (auto& f : chunk->finished) finished.push_back(std::move(f));
+      chunk->finished.clear();
+    }
+    std::stable_sort(finished.begin(), finished.end(),
+                     [](const FinishedEpisode& x, const FinishedEpisode& y) { return x.t != y.t ? x.t < y.t : x.env < y.env; });
+    for (auto& f : finished) {
+      EpisodeLog& log = f.log;
+      log.env_steps = base + static_cast<std::int64_t>(f.t) * num_envs + f.env + 1;
+      if (episodes_csv.is_open()) {
+        episodes_csv << log.env_steps << "," << log.length << "," << log.exploration_rate << "," << log.success << ","
+                     << log.collided;
+        for (int r = 0; r < robots; ++r) episodes_csv << "," << log.returns[static_cast<size_t>(r)] << "," << log.path_length_m[static_cast<size_t>(r)];
+        episodes_csv << "\n";
+      }
+      scalar("charts/exploration_rate", log.exploration_rate, log.env_steps);
+      scalar("charts/episodic_length", log.length, log.env_steps);
+      scalar("charts/success", log.success ? 1.0 : 0.0, log.env_steps);
       for (int r = 0; r < robots; ++r) {
-        auto& o = obs[static_cast<size_t>(r)];
-        o.resize(envs_[0].state_size(r), num_envs);
-        for (int e = 0; e < num_envs; ++e) {
-          const auto s = envs_[static_cast<size_t>(e)].state(r);
-          o.col(e) = Eigen::Map<const Eigen::VectorXf>(s.data(), static_cast<Eigen::Index>(s.size()));
-        }
-        const auto& learner = *learners_[static_cast<size_t>(r)];
-        Eigen::MatrixXf logits = learner.actor().forward(o, actor_cache);
-        for (int e = 0; e < num_envs; ++e) {
-          const std::uint8_t allowed = envs_[static_cast<size_t>(e)].module(r).action_mask();
-          if (allowed != 0xF) mask_logits<float>({logits.data() + static_cast<Eigen::Index>(e) * logits.rows(), static_cast<size_t>(logits.rows())}, allowed);
-          if (learns_[static_cast<size_t>(r)]) rollouts_[static_cast<size_t>(r)].masks[static_cast<size_t>(t * num_envs + e)] = allowed;
-        }
-        const Eigen::MatrixXf logp = log_softmax<float>(logits);
-        Eigen::MatrixXf values;
-        if (learns_[static_cast<size_t>(r)]) values = learner.critic().forward(o, critic_cache);
-        for (int e = 0; e < num_envs; ++e) {
-          const std::span<const float> col(logits.data() + static_cast<Eigen::Index>(e) * logits.rows(), static_cast<size_t>(logits.rows()));
-          const int a = sample_categorical<float>(col, rng_);
-          env_actions[static_cast<size_t>(e)][static_cast<size_t>(r)] = static_cast<Action>(a);
-          if (learns_[static_cast<size_t>(r)]) {
-            auto& ro = rollouts_[static_cast<size_t>(r)];
-            const int i = t * num_envs + e;
-            ro.states.col(i) = o.col(e);
-            ro.actions[static_cast<size_t>(i)] = a;
-            ro.logprobs(i) = logp(a, e);
-            ro.values(i) = values(0, e);
-          }
-        }
+        const std::string p = "robot" + std::to_string(r) + "/";
+        scalar(p + "episodic_return", log.returns[static_cast<size_t>(r)], log.env_steps);
+        scalar(p + "path_length_m", log.path_length_m[static_cast<size_t>(r)], log.env_steps);
       }
-      for (int e = 0; e < num_envs; ++e) {
-        auto& env = envs_[static_cast<size_t>(e)];
-        if (auto s = env.step(env_actions[static_cast<size_t>(e)]); !s.is_ok()) return s;
-        ++env_steps_;
-        const StepResult& res = env.last();
-        const int i = t * num_envs + e;
-        for (int r = 0; r < robots; ++r) {
-          float reward = static_cast<float>(res.robots[static_cast<size_t>(r)].reward);
-          ep_return[static_cast<size_t>(e)][static_cast<size_t>(r)] += reward;
-          if (res.truncated && learns_[static_cast<size_t>(r)]) {
-            // A time limit is not a terminal state: bootstrap from the value of where it stopped.
-            learners_[static_cast<size_t>(r)]->critic().forward_one(env.state(r), value_out, ws);
-            reward += static_cast<float>(gamma * value_out[0]);
-          }
-          rewards[static_cast<size_t>(r)][static_cast<size_t>(i)] = reward;
-          dones[static_cast<size_t>(r)][static_cast<size_t>(i)] = res.done ? 1 : 0;
-        }
-        if (res.done) {
-          EpisodeLog log;
-          log.env_steps = env_steps_;
-          log.exploration_rate = res.team_exploration_rate;
-          log.returns = ep_return[static_cast<size_t>(e)];
-          log.length = res.step;
-          log.success = res.success;
-          for (const auto& rs : res.robots) {
-            log.path_length_m.push_back(rs.path_length_m);
-            log.collided = log.collided || rs.collided;
-          }
-          if (episodes_csv.is_open()) {
-            episodes_csv << log.env_steps << "," << log.length << "," << log.exploration_rate << "," << log.success << ","
-                         << log.collided;
-            for (int r = 0; r < robots; ++r) episodes_csv << "," << log.returns[static_cast<size_t>(r)] << "," << log.path_length_m[static_cast<size_t>(r)];
-            episodes_csv << "\n";
-          }
-          scalar("charts/exploration_rate", log.exploration_rate);
-          scalar("charts/episodic_length", log.length);
-          scalar("charts/success", log.success ? 1.0 : 0.0);
-          for (int r = 0; r < robots; ++r) {
-            const std::string p = "robot" + std::to_string(r) + "/";
-            scalar(p + "episodic_return", log.returns[static_cast<size_t>(r)]);
-            scalar(p + "path_length_m", log.path_length_m[static_cast<size_t>(r)]);
-          }
-          episodes_.push_back(std::move(log));
-          std::fill(ep_return[static_cast<size_t>(e)].begin(), ep_return[static_cast<size_t>(e)].end(), 0.0);
-          env.reset(hash_seed(seed_, static_cast<std::uint64_t>(e), static_cast<std::uint64_t>(++episode_counter_[static_cast<size_t>(e)])));
-        }
-      }
+      episodes_.push_back(std::move(log));
     }
     ++updates_;
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -244,29 +242,30 @@ Status Trainer::run(const std::atomic<bool>* stop) {
       auto& learner = *learners_[static_cast<size_t>(r)];
       auto& ro = rollouts_[static_cast<size_t>(r)];
       auto& o = obs[static_cast<size_t>(r)];
+      o.resize(envs_[0].state_size(r), num_envs);
       for (int e = 0; e < num_envs; ++e) {
         const auto s = envs_[static_cast<size_t>(e)].state(r);
         o.col(e) = Eigen::Map<const Eigen::VectorXf>(s.data(), static_cast<Eigen::Index>(s.size()));
       }
       const Eigen::MatrixXf last_values = learner.critic().forward(o, critic_cache);
-      compute_gae(steps, num_envs, rewards[static_cast<size_t>(r)], {ro.values.data(), static_cast<size_t>(batch)},
-                  dones[static_cast<size_t>(r)], {last_values.data(), static_cast<size_t>(num_envs)}, gamma, ppo.gae_lambda(),
+      compute_gae(steps, num_envs, rewards_[static_cast<size_t>(r)], {ro.values.data(), static_cast<size_t>(batch)},
+                  dones_[static_cast<size_t>(r)], {last_values.data(), static_cast<size_t>(num_envs)}, gamma, ppo.gae_lambda(),
                   {ro.advantages.data(), static_cast<size_t>(batch)}, {ro.returns.data(), static_cast<size_t>(batch)});
-      const PpoStats st = learner.update(ro, lr, rng_);
+      const PpoStats st = learner.update(ro, lr, rng_, pool_.get());
       if (updates_csv.is_open()) {
         updates_csv << updates_ << "," << env_steps_ << "," << r << "," << st.learning_rate << "," << st.policy_loss << ","
                     << st.value_loss << "," << st.entropy << "," << st.approx_kl << "," << st.clip_fraction << ","
                     << st.grad_norm << "," << sps << "\n";
       }
       const std::string p = "robot" + std::to_string(r) + "/";
-      scalar(p + "policy_loss", st.policy_loss);
-      scalar(p + "value_loss", st.value_loss);
-      scalar(p + "entropy", st.entropy);
-      scalar(p + "approx_kl", st.approx_kl);
-      scalar(p + "clip_fraction", st.clip_fraction);
-      scalar(p + "learning_rate", st.learning_rate);
+      scalar(p + "policy_loss", st.policy_loss, env_steps_);
+      scalar(p + "value_loss", st.value_loss, env_steps_);
+      scalar(p + "entropy", st.entropy, env_steps_);
+      scalar(p + "approx_kl", st.approx_kl, env_steps_);
+      scalar(p + "clip_fraction", st.clip_fraction, env_steps_);
+      scalar(p + "learning_rate", st.learning_rate, env_steps_);
     }
-    scalar("charts/steps_per_second", sps);
+    scalar("charts/steps_per_second", sps, env_steps_);
     if (tb) {
       if (!tb_status.is_ok()) return tb_status;
       if (auto f = tb->flush(); !f.is_ok()) return f;
@@ -289,6 +288,88 @@ Status Trainer::run(const std::atomic<bool>* stop) {
   }
   if (options_.progress && tty) std::fputs("\n", stderr);
   return write_checkpoints();
+}
+
+void Trainer::collect(Chunk& chunk, int steps) {
+  const int num_envs = static_cast<int>(envs_.size());
+  const int robots = num_robots();
+  const int n = chunk.end - chunk.begin;
+  const double gamma = experiment_.config.ppo().gamma();
+  for (int t = 0; t < steps; ++t) {
+    for (int r = 0; r < robots; ++r) {
+      const auto ur = static_cast<size_t>(r);
+      auto& o = chunk.obs[ur];
+      o.resize(envs_[0].state_size(r), n);
+      for (int k = 0; k < n; ++k) {
+        const auto s = envs_[static_cast<size_t>(chunk.begin + k)].state(r);
+        o.col(k) = Eigen::Map<const Eigen::VectorXf>(s.data(), static_cast<Eigen::Index>(s.size()));
+      }
+      const auto& learner = *learners_[ur];
+      Eigen::MatrixXf& logits = chunk.logits[ur];
+      logits = learner.actor().forward(o, chunk.actor_cache[ur]);
+      for (int k = 0; k < n; ++k) {
+        const int e = chunk.begin + k;
+        const std::uint8_t allowed = envs_[static_cast<size_t>(e)].module(r).action_mask();
+        if (allowed != 0xF) mask_logits<float>({logits.data() + static_cast<Eigen::Index>(k) * logits.rows(), static_cast<size_t>(logits.rows())}, allowed);
+        if (learns_[ur]) rollouts_[ur].masks[static_cast<size_t>(t * num_envs + e)] = allowed;
+      }
+      log_softmax_into<float>(logits, chunk.logp[ur]);
+      const Eigen::MatrixXf* values = learns_[ur] ? &learner.critic().forward(o, chunk.critic_cache[ur]) : nullptr;
+      for (int k = 0; k < n; ++k) {
+        const int e = chunk.begin + k;
+        const std::span<const float> col(logits.data() + static_cast<Eigen::Index>(k) * logits.rows(), static_cast<size_t>(logits.rows()));
+        const int a = sample_categorical<float>(col, env_rngs_[static_cast<size_t>(e)]);
+        chunk.actions[static_cast<size_t>(k)][ur] = static_cast<Action>(a);
+        if (learns_[ur]) {
+          auto& ro = rollouts_[ur];
+          const int i = t * num_envs + e;
+          ro.states.col(i) = o.col(k);
+          ro.actions[static_cast<size_t>(i)] = a;
+          ro.logprobs(i) = chunk.logp[ur](a, k);
+          ro.values(i) = (*values)(0, k);
+        }
+      }
+    }
+    for (int k = 0; k < n; ++k) {
+      const int e = chunk.begin + k;
+      const auto ue = static_cast<size_t>(e);
+      auto& env = envs_[ue];
+      if (auto s = env.step(chunk.actions[static_cast<size_t>(k)]); !s.is_ok()) {
+        chunk.status = s;
+        return;
+      }
+      const StepResult& res = env.last();
+      const int i = t * num_envs + e;
+      for (int r = 0; r < robots; ++r) {
+        const auto ur = static_cast<size_t>(r);
+        float reward = static_cast<float>(res.robots[ur].reward);
+        ep_return_[ue][ur] += reward;
+        if (res.truncated && learns_[ur]) {
+          // A time limit is not a terminal state: bootstrap from the value of where it stopped.
+          learners_[ur]->critic().forward_one(env.state(r), chunk.value_out, chunk.ws);
+          reward += static_cast<float>(gamma * chunk.value_out[0]);
+        }
+        rewards_[ur][static_cast<size_t>(i)] = reward;
+        dones_[ur][static_cast<size_t>(i)] = res.done ? 1 : 0;
+      }
+      if (res.done) {
+        FinishedEpisode f;
+        f.t = t;
+        f.env = e;
+        f.log.exploration_rate = res.team_exploration_rate;
+        f.log.returns = ep_return_[ue];
+        f.log.length = res.step;
+        f.log.success = res.success;
+        for (const auto& rs : res.robots) {
+          f.log.path_length_m.push_back(rs.path_length_m);
+          f.log.collided = f.log.collided || rs.collided;
+        }
+        chunk.finished.push_back(std::move(f));
+        std::fill(ep_return_[ue].begin(), ep_return_[ue].end(), 0.0);
+        env.reset(hash_seed(seed_, static_cast<std::uint64_t>(e), static_cast<std::uint64_t>(++episode_counter_[ue])));
+      }
+    }
+  }
 }
 
 }  // namespace mapless

@@ -139,15 +139,24 @@ class Mlp {
   Vector params_;
 };
 
-/// Log-softmax of each column of `logits` (actions x batch).
+/// Log-softmax of each column of `logits` (actions x batch) into `out`, resized to match
+/// (allocation-free once it has that size).
 template <class S>
-Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> log_softmax(const Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>& logits) {
-  Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> out(logits.rows(), logits.cols());
+void log_softmax_into(const Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>& logits,
+                      Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>& out) {
+  out.resize(logits.rows(), logits.cols());
   for (Eigen::Index j = 0; j < logits.cols(); ++j) {
     const S m = logits.col(j).maxCoeff();
     const S lse = m + std::log((logits.col(j).array() - m).exp().sum());
     out.col(j) = logits.col(j).array() - lse;
   }
+}
+
+/// Log-softmax of each column of `logits` (actions x batch).
+template <class S>
+Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> log_softmax(const Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>& logits) {
+  Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> out;
+  log_softmax_into<S>(logits, out);
   return out;
 }
 

@@ -10,6 +10,7 @@
 #include "mapless/agent/exploration_module.hpp"
 #include "mapless/agent/mlp.hpp"
 #include "mapless/common/rng.hpp"
+#include "mapless/trainer/worker_pool.hpp"
 #include "mapless_config.pb.h"
 
 namespace mapless {
@@ -39,30 +40,40 @@ struct PpoLoss {
   Vector d_values;  // batch
 };
 
+/// Normalises advantages to mean 0 and (unbiased, as torch.std) standard deviation 1; a single one
+/// is left as it is.
+template <class S>
+void normalize_advantages(Eigen::Matrix<S, Eigen::Dynamic, 1>& adv) {
+  const Eigen::Index n = adv.size();
+  if (n <= 1) return;
+  const S mean = adv.mean();
+  const S var = (adv.array() - mean).square().sum() / static_cast<S>(n - 1);
+  adv = (adv.array() - mean) / (std::sqrt(var) + S(1e-8));
+}
+
 /// Computes loss = policy_loss - entropy_coef * entropy + value_coef * value_loss for a
 /// minibatch: `logits` (actions x n) and `values` (n) from the current networks; the rest from
-/// the rollout. Advantages are normalised here if config.norm_adv().
+/// the rollout. Advantages are normalised here if config.norm_adv(). With `batch_n` > 0 the n
+/// samples are a shard of a minibatch of batch_n: means, statistics and gradients are then its
+/// share of the minibatch's (sum the shards' to get the minibatch's).
 template <class S>
 PpoLoss<S> ppo_loss(const Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>& logits,
                     const Eigen::Matrix<S, Eigen::Dynamic, 1>& values, std::span<const int> actions,
                     const Eigen::Matrix<S, Eigen::Dynamic, 1>& old_logprob,
                     const Eigen::Matrix<S, Eigen::Dynamic, 1>& advantages,
                     const Eigen::Matrix<S, Eigen::Dynamic, 1>& returns,
-                    const Eigen::Matrix<S, Eigen::Dynamic, 1>& old_values, const config::PpoConfig& config) {
+                    const Eigen::Matrix<S, Eigen::Dynamic, 1>& old_values, const config::PpoConfig& config,
+                    Eigen::Index batch_n = 0) {
   using Vector = Eigen::Matrix<S, Eigen::Dynamic, 1>;
   const Eigen::Index n = logits.cols();
-  const S inv_n = S(1) / static_cast<S>(n);
+  const S inv_n = S(1) / static_cast<S>(batch_n > 0 ? batch_n : n);
   const S clip = static_cast<S>(config.clip_coef());
   PpoLoss<S> out;
   out.d_logits.resize(logits.rows(), n);
   out.d_values.resize(n);
 
   Vector adv = advantages;
-  if (config.norm_adv() && n > 1) {
-    const S mean = adv.mean();
-    const S var = (adv.array() - mean).square().sum() / static_cast<S>(n - 1);  // unbiased, as torch.std
-    adv = (adv.array() - mean) / (std::sqrt(var) + S(1e-8));
-  }
+  if (config.norm_adv()) normalize_advantages<S>(adv);
   const auto logp = log_softmax<S>(logits);
   S pg = 0, ent = 0, vl = 0, kl = 0, clipped = 0;
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -179,17 +190,32 @@ class PpoLearner {
   void set_adam_steps(long t) { adam_steps_ = t; }
   const config::PpoConfig& config() const { return config_; }
 
-  /// update_epochs passes over shuffled minibatches of `rollout` with learning rate `lr`.
-  PpoStats update(const Rollout& rollout, double lr, Rng& rng);
+  /// update_epochs passes over shuffled minibatches of `rollout` with learning rate `lr`. Each
+  /// minibatch is split into one shard per thread of `pool` (or of a pool of ppo.learner_threads
+  /// made for the update when none is given): forward, loss and backward of both networks per
+  /// shard, side by side, then the shards' gradients summed in shard order, clipped, and one Adam
+  /// step. The same thread count gives the same result to the bit; another count sums in another
+  /// order (and multiplies smaller matrices), so its weights differ in the last bits.
+  PpoStats update(const Rollout& rollout, double lr, Rng& rng, WorkerPool* pool = nullptr);
 
  private:
   void clip_gradients(double global_norm);
+  // One shard's share of a minibatch: its networks' passes, loss and gradients.
+  struct Shard {
+    Eigen::MatrixXf states;
+    Eigen::VectorXf old_lp, adv, ret, old_v;
+    std::vector<int> actions;
+    Mlp<float>::Cache actor_cache, critic_cache;
+    Eigen::MatrixXf logits;
+    Eigen::VectorXf values, actor_grad, critic_grad;
+    PpoStats stats;
+  };
 
   config::PpoConfig config_;
   Mlp<float> actor_, critic_;
   Adam actor_adam_, critic_adam_;
   long adam_steps_ = 0;
-  Mlp<float>::Cache actor_cache_, critic_cache_;
+  std::vector<Shard> shards_;
   Eigen::VectorXf actor_grad_, critic_grad_;
 };
 

@@ -13,6 +13,7 @@
 #include "mapless/common/config.hpp"
 #include "mapless/trainer/ppo.hpp"
 #include "mapless/trainer/team_env.hpp"
+#include "mapless/trainer/worker_pool.hpp"
 
 namespace mapless {
 
@@ -26,6 +27,8 @@ struct TrainOptions {
   std::optional<std::uint64_t> seed;
   /// Checkpoint to start robot r from, overriding robot[r].policy.
   std::map<int, std::string> init;
+  /// Overrides train.threads when set (0 = every core).
+  std::optional<int> threads;
   /// Print a progress line.
   bool progress = true;
 };
@@ -51,6 +54,7 @@ class Trainer {
  public:
   /// Builds envs and learners, loads initial checkpoints; throws BuildError with context.
   Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<const MapModel>> maps, TrainOptions options);
+  ~Trainer();
 
   /// Runs until total_steps or until `stop` becomes true; writes checkpoints and metrics.
   Status run(const std::atomic<bool>* stop = nullptr);
@@ -62,9 +66,16 @@ class Trainer {
   /// Mean of the last `n` episodes' exploration rate and success (for progress and tests).
   double recent_exploration_rate(int n) const;
   double recent_success_rate(int n) const;
+  /// Threads collecting the rollouts (at most one per environment) and running the updates
+  /// (train.threads resolved).
+  int threads() const { return pool_->threads(); }
 
  private:
+  struct Chunk;
+  struct FinishedEpisode;
   Status write_checkpoints() const;
+  /// Collects `steps` steps of the chunk's environments into the rollouts (on the chunk's thread).
+  void collect(Chunk& chunk, int steps);
 
   ExperimentFile experiment_;
   TrainOptions options_;
@@ -78,7 +89,16 @@ class Trainer {
   std::vector<EpisodeLog> episodes_;
   std::int64_t env_steps_ = 0;
   std::int64_t updates_ = 0;
-  Rng rng_;
+  Rng rng_;  // the updates' minibatch shuffles
+  // Per environment: its sampling stream (so that a rollout does not depend on how the
+  // environments are split over threads), and its robots' running episode returns.
+  std::vector<Rng> env_rngs_;
+  std::vector<std::vector<double>> ep_return_;
+  // Per robot, step-major (t * envs + e): the rewards (time-limit cuts bootstrapped) and dones.
+  std::vector<std::vector<float>> rewards_;
+  std::vector<std::vector<std::uint8_t>> dones_;
+  std::vector<std::unique_ptr<Chunk>> chunks_;  // one per thread, contiguous environments
+  std::unique_ptr<WorkerPool> pool_;
 };
 
 }  // namespace mapless

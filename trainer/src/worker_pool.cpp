@@ -1,5 +1,6 @@
-#include "mapless/trainer/task_pair.hpp"
+#include "mapless/trainer/worker_pool.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 namespace mapless {
@@ -34,47 +35,60 @@ void await_change(const std::atomic<std::uint64_t>& value, std::uint64_t old) {
 
 }  // namespace
 
-TaskPair::TaskPair(int threads) {
-  if (threads >= 2) helper_ = std::thread([this] { loop(); });
-}
-
-TaskPair::~TaskPair() {
-  if (!helper_.joinable()) return;
-  stop_.store(true, std::memory_order_release);
-  posted_.fetch_add(1, std::memory_order_release);  // wakes the helper to see stop_
-  posted_.notify_one();
-  helper_.join();
-}
-
-void TaskPair::post(void (*fn)(void*), void* arg) {
-  fn_ = fn;
-  arg_ = arg;
-  posted_.fetch_add(1, std::memory_order_release);
-  posted_.notify_one();
-}
-
-void TaskPair::wait() {
-  const std::uint64_t want = posted_.load(std::memory_order_relaxed);
-  for (std::uint64_t now = done_.load(std::memory_order_acquire); now != want; now = done_.load(std::memory_order_acquire)) {
-    await_change(done_, now);
+WorkerPool::WorkerPool(int threads) {
+  for (int i = 1; i < threads; ++i) {
+    Helper& h = helpers_.emplace_back();
+    h.index = i;
+    h.thread = std::thread([this, &h] { loop(h); });
   }
 }
 
-void TaskPair::loop() {
+WorkerPool::~WorkerPool() {
+  stop_.store(true, std::memory_order_release);
+  for (auto& h : helpers_) {
+    h.posted.fetch_add(1, std::memory_order_release);  // wakes the helper to see stop_
+    h.posted.notify_one();
+  }
+  for (auto& h : helpers_) h.thread.join();
+}
+
+void WorkerPool::post(int helper, void (*fn)(void*, int), void* arg) {
+  Helper& h = helpers_[static_cast<size_t>(helper)];
+  h.fn = fn;
+  h.arg = arg;
+  h.posted.fetch_add(1, std::memory_order_release);
+  h.posted.notify_one();
+}
+
+void WorkerPool::wait_all() {
+  for (auto& h : helpers_) {
+    const std::uint64_t want = h.posted.load(std::memory_order_relaxed);
+    for (std::uint64_t now = h.done.load(std::memory_order_acquire); now != want; now = h.done.load(std::memory_order_acquire)) {
+      await_change(h.done, now);
+    }
+  }
+}
+
+void WorkerPool::loop(Helper& h) {
   std::uint64_t seen = 0;
   for (;;) {
-    await_change(posted_, seen);
-    seen = posted_.load(std::memory_order_acquire);
+    await_change(h.posted, seen);
+    seen = h.posted.load(std::memory_order_acquire);
     if (stop_.load(std::memory_order_acquire)) return;
-    fn_(arg_);
-    done_.store(seen, std::memory_order_release);
-    done_.notify_one();
+    h.fn(h.arg, h.index);
+    h.done.store(seen, std::memory_order_release);
+    h.done.notify_one();
   }
 }
 
 int resolve_learner_threads(int configured) {
   if (configured > 0) return configured;
   return std::thread::hardware_concurrency() >= 2 ? 2 : 1;
+}
+
+int resolve_train_threads(int configured) {
+  if (configured > 0) return configured;
+  return std::max(1u, std::thread::hardware_concurrency());
 }
 
 }  // namespace mapless
