@@ -52,6 +52,24 @@ std::map<std::pair<int, std::string>, std::optional<double>> dds_runs(const nloh
   return runs;
 }
 
+// A training run's figures (`mapless train --json`); nullopt when the file was not there. Throws
+// nlohmann::json::exception on another layout.
+struct TrainRun {
+  std::string experiment;
+  std::int64_t env_steps = 0;
+  double wall_s = 0;
+  int threads = 0;
+};
+std::optional<TrainRun> train_of(const nlohmann::json& train) {
+  if (train.is_object() && train.empty()) return std::nullopt;
+  TrainRun t;
+  t.experiment = train.at("experiment").get<std::string>();
+  t.env_steps = train.at("env_steps").get<std::int64_t>();
+  t.wall_s = train.at("wall_s").get<double>();
+  t.threads = train.at("threads").get<int>();
+  return t;
+}
+
 std::optional<double> number(const std::map<std::string, CoreRun>& runs, const std::string& name, const std::string& key) {
   const auto it = runs.find(name);
   if (it == runs.end()) return std::nullopt;
@@ -78,13 +96,14 @@ std::string fmt(const char* f, double v) {
 int bench_targets_command(const std::vector<std::string>& argv) {
   CLI::App cli("Prints the benchmark suite's targets beside what one run measured (deploy/bench.sh calls it).",
                "mapless bench targets");
-  std::string core_path = "build/bench/core.json", dds_path = "build/bench/dds.json";
+  std::string core_path = "build/bench/core.json", dds_path = "build/bench/dds.json", train_path = "build/bench/train.json";
   cli.add_option("--core", core_path, "Google Benchmark JSON of mapless_core_bench (--benchmark_out)")->capture_default_str();
   cli.add_option("--dds", dds_path, "JSON of mapless bench dds --json")->capture_default_str();
+  cli.add_option("--train", train_path, "JSON of mapless train --json (a run of at least 10 M env steps)")->capture_default_str();
   if (auto code = parse_command_line(cli, argv)) return *code;
   // A missing file leaves its rows "not measured"; a file that is there but unreadable is an error.
-  nlohmann::json core = nlohmann::json::object(), dds = nlohmann::json::array();
-  for (auto [path, into] : {std::pair{&core_path, &core}, std::pair{&dds_path, &dds}}) {
+  nlohmann::json core = nlohmann::json::object(), dds = nlohmann::json::array(), train = nlohmann::json::object();
+  for (auto [path, into] : {std::pair{&core_path, &core}, std::pair{&dds_path, &dds}, std::pair{&train_path, &train}}) {
     if (!std::filesystem::exists(*path)) {
       std::cerr << "mapless bench targets: " << *path << " does not exist (its rows say not measured)\n";
       continue;
@@ -99,11 +118,14 @@ int bench_targets_command(const std::vector<std::string>& argv) {
   // Both files are read into plain tables before anything is printed: a layout error names its file.
   std::map<std::string, CoreRun> runs;
   std::map<std::pair<int, std::string>, std::optional<double>> dds_table;
+  std::optional<TrainRun> train_run;
   const std::string* reading = &core_path;
   try {
     runs = core_runs(core);
     reading = &dds_path;
     dds_table = dds_runs(dds);
+    reading = &train_path;
+    train_run = train_of(train);
   } catch (const nlohmann::json::exception& e) {
     std::cerr << "mapless bench targets: " << *reading << ": unexpected layout: " << e.what() << "\n";
     return 1;
@@ -128,8 +150,33 @@ int bench_targets_command(const std::vector<std::string>& argv) {
       row("policy forward, 208 inputs, batch 1", fmt("%.2f us", us), "<= 2 us", us <= 2 ? "yes" : "**no**");
     }
   }
-  at_least("in-process PPO training, end to end (4 envs)", "BM_TrainReference/envs:4/iterations:3", "env_steps_per_s", 1e3,
-           "k env-steps/s", 100);
+  at_least("in-process PPO training, end to end (4 envs, 1 thread)", "BM_TrainReference/envs:4/threads:1/iterations:3",
+           "env_steps_per_s", 1e3, "k env-steps/s", 100);
+  {
+    // Measured in the same run: the ratio says more than either figure on a machine of its own.
+    const std::string what = "in-process training, reference experiment (4 envs), 2 threads against 1";
+    const auto one = number(runs, "BM_TrainReference/envs:4/threads:1/iterations:3", "env_steps_per_s");
+    const auto two = number(runs, "BM_TrainReference/envs:4/threads:2/iterations:3", "env_steps_per_s");
+    if (!one || !two || *one <= 0) {
+      row(what, "not measured", ">= 1.8 x", "");
+    } else {
+      const double ratio = *two / *one;
+      row(what, fmt("%.2f x", ratio) + " (" + fmt("%.0f", *one / 1e3) + " k -> " + fmt("%.0f", *two / 1e3) + " k env-steps/s)",
+          ">= 1.8 x", ratio >= 1.8 ? "yes" : "**no**");
+    }
+  }
+  {
+    const std::string what = "100 M env steps of in-process training (projected)";
+    if (!train_run || train_run->env_steps < 10'000'000) {
+      row(what, train_run ? "not measured (the run had fewer than 10 M steps)" : "not measured", "<= 10 min", "");
+    } else {
+      const double minutes = train_run->wall_s * (1e8 / static_cast<double>(train_run->env_steps)) / 60.0;
+      row(what,
+          fmt("%.1f min", minutes) + " (from " + fmt("%.0f", static_cast<double>(train_run->env_steps) / 1e6) + " M steps in " +
+              fmt("%.0f s", train_run->wall_s) + ", " + std::to_string(train_run->threads) + " threads, " + train_run->experiment + ")",
+          "<= 10 min", minutes <= 10.0 ? "yes" : "**no**");
+    }
+  }
   for (const auto& [agents, target] : {std::pair{2, 5000.0}, std::pair{8, 1500.0}}) {
     const std::string what = "DDS lockstep, " + std::to_string(agents) + " agents, shared memory";
     const std::string t = ">= " + fmt("%.0f", target) + " ticks/s";

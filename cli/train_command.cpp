@@ -1,9 +1,12 @@
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
 
 #include "commands.hpp"
+#include "json_file.hpp"
 #include "mapless/common/command_line.hpp"
 #include "mapless/common/config.hpp"
 #include "mapless/trainer/trainer.hpp"
@@ -31,6 +34,8 @@ int train_command(const std::vector<std::string>& argv) {
                         ->type_name("N");
   cli.add_option("--seed", seed, "random seed (default: the experiment's)")->check(unsigned_integer())->type_name("S");
   add_robot_paths(cli, "--init", options.init, "start robot ROBOT from this checkpoint (fine-tuning; repeatable)");
+  std::string json;
+  cli.add_option("--json", json, "also write a summary of the run as JSON (schema: docs/json.md)")->type_name("OUT");
   int threads = 0;
   auto* threads_opt = cli.add_option("--threads", threads, "threads collecting the rollouts; 0: every core (default: train.threads)")
                           ->check(integer_in(0, 64))
@@ -59,7 +64,9 @@ int train_command(const std::vector<std::string>& argv) {
     std::signal(SIGTERM, request_stop);
     std::fprintf(stderr, "mapless train: %s, %d robot(s), %d thread(s), writing to %s\n", experiment->config.name().c_str(),
                  trainer.num_robots(), trainer.threads(), options.out_dir.c_str());
+    const auto t0 = std::chrono::steady_clock::now();
     const Status s = trainer.run(&g_stop);
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!s.is_ok()) {
       std::cerr << "mapless train: " << s.message() << "\n";
       return 1;
@@ -67,6 +74,21 @@ int train_command(const std::vector<std::string>& argv) {
     std::printf("trained %lld env steps, %zu episodes; last 100 episodes: exploration rate %.3f, success %.2f; checkpoints in %s\n",
                 static_cast<long long>(trainer.env_steps()), trainer.episodes().size(), trainer.recent_exploration_rate(100),
                 trainer.recent_success_rate(100), options.out_dir.c_str());
+    if (!json.empty()) {
+      const nlohmann::json j = {{"experiment", experiment->config.name()},
+                                {"env_steps", trainer.env_steps()},
+                                {"episodes", trainer.episodes().size()},
+                                {"threads", trainer.threads()},
+                                {"wall_s", wall_s},
+                                {"env_steps_per_s", static_cast<double>(trainer.env_steps()) / std::max(wall_s, 1e-9)},
+                                {"exploration_rate_last_100", trainer.recent_exploration_rate(100)},
+                                {"success_rate_last_100", trainer.recent_success_rate(100)},
+                                {"stopped", g_stop.load()}};
+      if (auto w = write_json_file(json, j); !w.is_ok()) {
+        std::cerr << "mapless train: " << w.message() << "\n";
+        return 1;
+      }
+    }
     return g_stop.load() ? 130 : 0;
   } catch (const BuildError& e) {
     std::cerr << "mapless train: " << e.what() << "\n";

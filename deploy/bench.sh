@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The benchmark suite: the in-process benchmarks (Google Benchmark, tests/bench/core_bench.cpp;
 # JSON in build/bench/core.json), then the DDS lockstep (deploy/bench-dds.sh: 1, 2, 4 and 8 agents
-# on shared memory and loopback UDP; JSON in build/bench/dds.json), then one table of the
-# suite's targets beside what was measured (mapless bench targets, which reads the two JSON files).
+# on shared memory and loopback UDP; JSON in build/bench/dds.json), then a training run of the
+# reference experiment on every core (TRAIN_STEPS env steps, default 10 M, about a minute here;
+# JSON in build/bench/train.json; TRAIN=0 skips it), then one table of the suite's targets beside
+# what was measured (mapless bench targets, which reads the three JSON files).
 # Pass Google Benchmark options through, e.g. --benchmark_filter=WorldStep; DDS_TICKS sets the
 # DDS run length (default 3000), DDS=0 skips it.
 set -euo pipefail
@@ -22,5 +24,15 @@ if [ "${DDS:-1}" != 0 ]; then
 else
   dds_json="(skipped: DDS=0)"  # not an older run's file
 fi
+train_json="$MAPLESS_BUILD/bench/train.json"
+if [ "${TRAIN:-1}" != 0 ]; then
+  train_out="$(mktemp -d)"
+  "$MAPLESS_BUILD/bin/mapless" train --config "$MAPLESS_ROOT/deploy/experiments/reference.pbtxt" \
+    --steps "${TRAIN_STEPS:-10000000}" --out "$train_out" --json "$train_json" >&2
+  rm -rf "$train_out"
+  echo "JSON: $train_json" >&2
+else
+  train_json="(skipped: TRAIN=0)"
+fi
 echo
-"$MAPLESS_BUILD/bin/mapless" bench targets --core "$out" --dds "$dds_json"
+"$MAPLESS_BUILD/bin/mapless" bench targets --core "$out" --dds "$dds_json" --train "$train_json"

@@ -1,5 +1,5 @@
 // Reads a JSON file that mapless wrote with Node.js's own parser and checks it against the schema
-// of docs/json.md. usage: node check_json.js eval FILE "TABLE ROW" | dds FILE AGENTS ok|failed | core FILE
+// of docs/json.md. usage: node check_json.js eval FILE "TABLE ROW" | dds FILE AGENTS ok|failed | train FILE "LINE" | core FILE
 'use strict';
 const fs = require('fs');
 const [kind, file, ...rest] = process.argv.slice(2);
@@ -34,6 +34,16 @@ if (kind === 'eval') {
     if (r.ok !== false || typeof r.error !== 'string' || !r.error.includes('agent0 stopped')) fail(`expected a failed run: ${JSON.stringify(r)}`);
     if ('ticks_per_s' in r) fail('a failed run has figures');
   }
+} else if (kind === 'train') {
+  keys(j, ['experiment', 'env_steps', 'episodes', 'threads', 'wall_s', 'env_steps_per_s', 'exploration_rate_last_100',
+           'success_rate_last_100', 'stopped']);
+  // The printed line: "trained N env steps, M episodes; last 100 episodes: exploration rate R, success S; ..."
+  const m = /^trained (\d+) env steps, (\d+) episodes; last 100 episodes: exploration rate ([0-9.]+), success ([0-9.]+);/.exec(rest[0]);
+  if (!m) fail(`no summary line: ${rest[0]}`);
+  if (j.env_steps !== Number(m[1]) || j.episodes !== Number(m[2])) fail(`steps/episodes ${j.env_steps}/${j.episodes}, printed ${m[1]}/${m[2]}`);
+  if (num(j, 'exploration_rate_last_100').toFixed(3) !== m[3]) fail('exploration rate differs from the printed one');
+  if (j.threads !== 2 || j.stopped !== false || j.experiment !== 'simple_maze') fail(`run ${JSON.stringify(j)}`);
+  if (!(num(j, 'wall_s') > 0) || Math.abs(j.env_steps_per_s - j.env_steps / j.wall_s) > 1e-6 * j.env_steps_per_s) fail('rate is not steps / wall time');
 } else if (kind === 'core') {
   const b = (j.benchmarks || []).find(b => b.name.startsWith('BM_PolicyForward/208/1'));
   if (!b) fail('no BM_PolicyForward/208/1');

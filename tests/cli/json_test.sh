@@ -23,14 +23,20 @@ check dds "$work/dds_ok.json" 2 ok
   --out "$work/dds_fail" --json "$work/dds_fail.json" > /dev/null || true
 check dds "$work/dds_fail.json" 1 failed
 
+# train --json: a short run's summary.
+"$bin/mapless" train --config "$src/deploy/experiments/simple_maze.pbtxt" --steps 2048 --threads 2 --out "$work/train" \
+  --json "$work/train.json" > "$work/train.txt" 2>&1
+check train "$work/train.json" "$(grep -E '^trained ' "$work/train.txt")"
+
 # bench targets on Google Benchmark's JSON (one quick benchmark) and ours.
 "$bin/mapless_core_bench" --benchmark_filter='BM_PolicyForward/208/1$' --benchmark_min_time=0.05 \
   --benchmark_out="$work/core.json" --benchmark_out_format=json > /dev/null
 check core "$work/core.json"
-"$bin/mapless" bench targets --core "$work/core.json" --dds "$work/dds_ok.json" > "$work/targets.txt"
+"$bin/mapless" bench targets --core "$work/core.json" --dds "$work/dds_ok.json" --train "$work/train.json" > "$work/targets.txt"
 grep -E '^\| policy forward, 208 inputs, batch 1 \| [0-9.]+ us \| <= 2 us \| (yes|\*\*no\*\*) \|$' "$work/targets.txt"
 grep -E '^\| world step, 1 robot.* \| not measured \|' "$work/targets.txt"
 grep -E '^\| DDS lockstep, 8 agents, shared memory \| not measured \|' "$work/targets.txt"
+grep -E '^\| 100 M env steps .* \| not measured \(the run had fewer than 10 M steps\) \|' "$work/targets.txt"
 head -c 40 "$work/core.json" > "$work/truncated.json"
 if "$bin/mapless" bench targets --core "$work/truncated.json" --dds "$work/dds_ok.json" 2> "$work/err.txt"; then
   echo "json: a truncated file was taken as valid"; exit 1
