@@ -2,7 +2,7 @@
 # The benchmark suite: the in-process benchmarks (Google Benchmark, tests/bench/core_bench.cpp;
 # JSON in build/bench/core.json), then the DDS lockstep (deploy/bench-dds.sh: 1, 2, 4 and 8 agents
 # on shared memory and loopback UDP; JSON in build/bench/dds.json), then a training run of the
-# reference experiment on every core (TRAIN_STEPS env steps, default 10 M, about a minute here;
+# reference experiment on every core (TRAIN_STEPS env steps, default 10,240,000 (20,000 updates of 512), about a minute here;
 # JSON in build/bench/train.json; TRAIN=0 skips it), then one table of the suite's targets beside
 # what was measured (mapless bench targets, which reads the three JSON files).
 # Pass Google Benchmark options through, e.g. --benchmark_filter=WorldStep; DDS_TICKS sets the
@@ -28,7 +28,7 @@ train_json="$MAPLESS_BUILD/bench/train.json"
 if [ "${TRAIN:-1}" != 0 ]; then
   train_out="$(mktemp -d)"
   "$MAPLESS_BUILD/bin/mapless" train --config "$MAPLESS_ROOT/deploy/experiments/reference.pbtxt" \
-    --steps "${TRAIN_STEPS:-10000000}" --out "$train_out" --json "$train_json" >&2
+    --steps "${TRAIN_STEPS:-10240000}" --out "$train_out" --json "$train_json" >&2
   rm -rf "$train_out"
   echo "JSON: $train_json" >&2
 else

@@ -224,6 +224,26 @@ Rollout random_rollout(int state_size, int n, Rng& rng) {
   return ro;
 }
 
+TEST(Adam, SlicesOfAStepGiveTheWholeStepToTheBit) {
+  Rng rng(3);
+  Eigen::VectorXf p0(1001), g(1001);
+  for (Eigen::Index i = 0; i < p0.size(); ++i) {
+    p0(i) = static_cast<float>(rng.normal());
+    g(i) = static_cast<float>(rng.normal());
+  }
+  Adam whole(1001, 1e-5), sliced(1001, 1e-5);
+  Eigen::VectorXf pw = p0, ps = p0;
+  for (long t = 1; t <= 3; ++t) {
+    whole.step(pw, g, 1e-3, t);
+    sliced.step(ps, g, 1e-3, t, 0, 400);
+    sliced.step(ps, g, 1e-3, t, 400, 601);
+  }
+  EXPECT_TRUE(pw == ps);
+  EXPECT_TRUE(whole.m() == sliced.m());
+  EXPECT_TRUE(whole.v() == sliced.v());
+  EXPECT_FALSE(pw == p0);
+}
+
 TEST(PpoLearner, TheSameThreadCountGivesTheSameWeightsToTheBit) {
   // Given two learners from the same seed, when both make the same updates with their minibatches
   // split over the same number of threads, then every weight, Adam moment and statistic is equal.

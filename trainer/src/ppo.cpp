@@ -31,14 +31,20 @@ void compute_gae(int steps, int envs, std::span<const float> rewards, std::span<
 }
 
 void Adam::step(Eigen::VectorXf& params, const Eigen::VectorXf& grad, double lr, long t) {
+  step(params, grad, lr, t, 0, params.size());
+}
+
+void Adam::step(Eigen::VectorXf& params, const Eigen::VectorXf& grad, double lr, long t, Eigen::Index begin, Eigen::Index size) {
   const auto b1 = static_cast<float>(beta1_), b2 = static_cast<float>(beta2_);
-  m_ = b1 * m_ + (1.0f - b1) * grad;
-  v_ = b2 * v_ + (1.0f - b2) * grad.cwiseProduct(grad);
+  auto m = m_.segment(begin, size), v = v_.segment(begin, size);
+  const auto g = grad.segment(begin, size);
+  m = b1 * m + (1.0f - b1) * g;
+  v = b2 * v + (1.0f - b2) * g.cwiseProduct(g);
   const double bc1 = 1.0 - std::pow(beta1_, static_cast<double>(t));
   const double bc2 = 1.0 - std::pow(beta2_, static_cast<double>(t));
   const auto step_size = static_cast<float>(lr / bc1);
   const auto denom_scale = static_cast<float>(1.0 / std::sqrt(bc2));
-  params.array() -= step_size * m_.array() / (v_.array().sqrt() * denom_scale + static_cast<float>(eps_));
+  params.segment(begin, size).array() -= step_size * m.array() / (v.array().sqrt() * denom_scale + static_cast<float>(eps_));
 }
 
 PpoLearner::PpoLearner(int state_size, const config::PpoConfig& config, std::uint64_t seed) : config_(config) {
@@ -56,19 +62,13 @@ PpoLearner::PpoLearner(int state_size, const config::PpoConfig& config, std::uin
   critic_adam_ = Adam(critic_.num_params(), config.adam_eps());
 }
 
-void PpoLearner::clip_gradients(double global_norm) {
+std::pair<float, float> PpoLearner::clip_scales(float actor_sq, float critic_sq) const {
   const double limit = config_.max_grad_norm();
-  if (limit <= 0) return;
-  auto clip = [limit](Eigen::VectorXf& g, double norm) {
-    if (norm > limit) g *= static_cast<float>(limit / (norm + 1e-6));
-  };
-  if (config_.clip_grad_per_network()) {
-    clip(actor_grad_, actor_grad_.norm());
-    clip(critic_grad_, critic_grad_.norm());
-  } else if (global_norm > limit) {
-    clip(actor_grad_, global_norm);
-    clip(critic_grad_, global_norm);
-  }
+  if (limit <= 0) return {1.0f, 1.0f};
+  auto scale = [limit](double norm) { return norm > limit ? static_cast<float>(limit / (norm + 1e-6)) : 1.0f; };
+  if (config_.clip_grad_per_network()) return {scale(std::sqrt(actor_sq)), scale(std::sqrt(critic_sq))};
+  const double global = std::sqrt(static_cast<double>(actor_sq + critic_sq));
+  return {scale(global), scale(global)};
 }
 
 PpoStats PpoLearner::update(const Rollout& ro, double lr, Rng& rng, WorkerPool* pool) {
@@ -131,19 +131,42 @@ PpoStats PpoLearner::update(const Rollout& ro, double lr, Rng& rng, WorkerPool* 
         critic_.backward(sh.critic_cache, loss.d_values.transpose(), sh.critic_grad);
         sh.stats = loss.stats;
       });
-      // The minibatch's gradient: the shards' summed in shard order. The rest is short and stays
-      // on this thread, so that the helpers are still spinning when the next minibatch comes.
-      actor_grad_ = shards_[0].actor_grad;
-      critic_grad_ = shards_[0].critic_grad;
-      for (int s = 1; s < num_shards; ++s) {
-        actor_grad_ += shards_[static_cast<size_t>(s)].actor_grad;
-        critic_grad_ += shards_[static_cast<size_t>(s)].critic_grad;
+      // The minibatch's gradient, slice by slice of the parameters: the shards' summed in shard
+      // order, clipped, and the Adam step, each thread on its slice.
+      const int slices = pool->threads();
+      const Eigen::Index na = actor_.num_params(), nc = critic_.num_params();
+      actor_grad_.resize(na);
+      critic_grad_.resize(nc);
+      slice_sq_.assign(static_cast<size_t>(slices), {0.0f, 0.0f});
+      pool->run_each([&](int s) {
+        const Eigen::Index a0 = na * s / slices, an = na * (s + 1) / slices - a0;
+        const Eigen::Index c0 = nc * s / slices, cn = nc * (s + 1) / slices - c0;
+        auto ga = actor_grad_.segment(a0, an);
+        auto gc = critic_grad_.segment(c0, cn);
+        ga = shards_[0].actor_grad.segment(a0, an);
+        gc = shards_[0].critic_grad.segment(c0, cn);
+        for (int k = 1; k < num_shards; ++k) {
+          ga += shards_[static_cast<size_t>(k)].actor_grad.segment(a0, an);
+          gc += shards_[static_cast<size_t>(k)].critic_grad.segment(c0, cn);
+        }
+        slice_sq_[static_cast<size_t>(s)] = {ga.squaredNorm(), gc.squaredNorm()};
+      });
+      float actor_sq = 0, critic_sq = 0;
+      for (const auto& [a, c] : slice_sq_) {
+        actor_sq += a;
+        critic_sq += c;
       }
-      const double norm = std::sqrt(static_cast<double>(actor_grad_.squaredNorm() + critic_grad_.squaredNorm()));
-      clip_gradients(norm);
+      const double norm = std::sqrt(static_cast<double>(actor_sq + critic_sq));
+      const auto [actor_scale, critic_scale] = clip_scales(actor_sq, critic_sq);
       ++adam_steps_;
-      actor_adam_.step(actor_.params(), actor_grad_, lr, adam_steps_);
-      critic_adam_.step(critic_.params(), critic_grad_, lr, adam_steps_);
+      pool->run_each([&](int s) {
+        const Eigen::Index a0 = na * s / slices, an = na * (s + 1) / slices - a0;
+        const Eigen::Index c0 = nc * s / slices, cn = nc * (s + 1) / slices - c0;
+        if (actor_scale != 1.0f) actor_grad_.segment(a0, an) *= actor_scale;
+        if (critic_scale != 1.0f) critic_grad_.segment(c0, cn) *= critic_scale;
+        actor_adam_.step(actor_.params(), actor_grad_, lr, adam_steps_, a0, an);
+        critic_adam_.step(critic_.params(), critic_grad_, lr, adam_steps_, c0, cn);
+      });
       for (const auto& sh : shards_) {
         total.policy_loss += sh.stats.policy_loss;
         total.value_loss += sh.stats.value_loss;

@@ -86,13 +86,22 @@ class Mlp {
     }
   }
 
+  /// Batches of at most this many columns are multiplied without blocking (see forward()).
+  static constexpr Eigen::Index kFewColumns = 16;
+
   /// Forward pass of a batch (inputs x batch); returns outputs x batch, kept in `cache`.
   const Matrix& forward(const Eigen::Ref<const Matrix>& x, Cache& cache) const {
     cache.a.resize(static_cast<size_t>(num_layers()) + 1);
     cache.a[0] = x;
     for (int l = 0; l < num_layers(); ++l) {
       Matrix& out = cache.a[static_cast<size_t>(l) + 1];
-      out.noalias() = weight(l) * cache.a[static_cast<size_t>(l)];
+      // A few columns (a rollout's step over a chunk of environments): dot products straight from
+      // the weights; packing the weights for a blocked product would cost more than it saves.
+      if (x.cols() <= kFewColumns) {
+        out.noalias() = weight(l).lazyProduct(cache.a[static_cast<size_t>(l)]);
+      } else {
+        out.noalias() = weight(l) * cache.a[static_cast<size_t>(l)];
+      }
       out.colwise() += bias(l);
       if (l + 1 < num_layers()) out = out.array().tanh().matrix();
     }

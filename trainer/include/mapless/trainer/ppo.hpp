@@ -142,6 +142,9 @@ class Adam {
   Adam(int num_params, double eps) : m_(Eigen::VectorXf::Zero(num_params)), v_(Eigen::VectorXf::Zero(num_params)), eps_(eps) {}
   /// One step with learning rate `lr` and step count `t` (>= 1, shared by every Adam of a learner).
   void step(Eigen::VectorXf& params, const Eigen::VectorXf& grad, double lr, long t);
+  /// The same for the parameters [begin, begin + size) alone (the rest untouched): slices of one
+  /// step, done apart, give the whole step's values.
+  void step(Eigen::VectorXf& params, const Eigen::VectorXf& grad, double lr, long t, Eigen::Index begin, Eigen::Index size);
   Eigen::VectorXf& m() { return m_; }
   Eigen::VectorXf& v() { return v_; }
   const Eigen::VectorXf& m() const { return m_; }
@@ -199,7 +202,9 @@ class PpoLearner {
   PpoStats update(const Rollout& rollout, double lr, Rng& rng, WorkerPool* pool = nullptr);
 
  private:
-  void clip_gradients(double global_norm);
+  // The factors (actor, critic) that clip the gradients of these squared norms to max_grad_norm:
+  // per network, or by their joint norm (clip_grad_per_network false).
+  std::pair<float, float> clip_scales(float actor_sq, float critic_sq) const;
   // One shard's share of a minibatch: its networks' passes, loss and gradients.
   struct Shard {
     Eigen::MatrixXf states;
@@ -216,6 +221,7 @@ class PpoLearner {
   Adam actor_adam_, critic_adam_;
   long adam_steps_ = 0;
   std::vector<Shard> shards_;
+  std::vector<std::pair<float, float>> slice_sq_;  // per parameter slice: squared gradient norms
   Eigen::VectorXf actor_grad_, critic_grad_;
 };
 
