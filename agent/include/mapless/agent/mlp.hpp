@@ -95,10 +95,11 @@ class Mlp {
     cache.a[0] = x;
     for (int l = 0; l < num_layers(); ++l) {
       Matrix& out = cache.a[static_cast<size_t>(l) + 1];
-      // A few columns (a rollout's step over a chunk of environments): dot products straight from
-      // the weights; packing the weights for a blocked product would cost more than it saves.
+      // A few columns (a rollout's step over a chunk of environments): a matrix-vector product
+      // per column; packing the weights for a blocked product would cost more than it saves.
       if (x.cols() <= kFewColumns) {
-        out.noalias() = weight(l).lazyProduct(cache.a[static_cast<size_t>(l)]);
+        out.resize(sizes_[l + 1], x.cols());
+        for (Eigen::Index j = 0; j < x.cols(); ++j) out.col(j).noalias() = weight(l) * cache.a[static_cast<size_t>(l)].col(j);
       } else {
         out.noalias() = weight(l) * cache.a[static_cast<size_t>(l)];
       }
