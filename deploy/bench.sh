@@ -5,6 +5,8 @@
 # reference experiment on every core (TRAIN_STEPS env steps, default 10,240,000 (20,000 updates of 512), about a minute here;
 # JSON in build/bench/train.json; TRAIN=0 skips it), then one table of the suite's targets beside
 # what was measured (mapless bench targets, which reads the three JSON files).
+# The repetitions of the in-process benchmarks are interleaved at random, so that a slow spell of
+# this shared machine does not fall on one benchmark alone (the thread ratio compares two).
 # Pass Google Benchmark options through, e.g. --benchmark_filter=WorldStep; DDS_TICKS sets the
 # DDS run length (default 3000), DDS=0 skips it.
 set -euo pipefail
@@ -15,7 +17,8 @@ mkdir -p "$MAPLESS_BUILD/bench"
 out="$MAPLESS_BUILD/bench/core.json"
 echo "machine: $(nproc) cores, $(lscpu | sed -n 's/^Model name: *//p' | head -1)" >&2
 "$MAPLESS_BUILD/bin/mapless_core_bench" --benchmark_out="$out" --benchmark_out_format=json \
-  --benchmark_repetitions="${REPETITIONS:-3}" --benchmark_report_aggregates_only=true "$@"
+  --benchmark_repetitions="${REPETITIONS:-3}" --benchmark_report_aggregates_only=true \
+  --benchmark_enable_random_interleaving=true "$@"
 echo "JSON: $out" >&2
 dds_json="$MAPLESS_BUILD/bench/dds.json"
 if [ "${DDS:-1}" != 0 ]; then

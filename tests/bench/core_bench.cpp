@@ -177,7 +177,8 @@ BENCHMARK(BM_PpoUpdate)->ArgNames({"inputs", "threads"})->Args({108, 1})->Args({
 
 // End to end: in-process PPO training on the reference map (rollouts and updates), env steps,
 // against the number of environments stepped between updates (ppo.num_envs; the shipped
-// experiments use 4). The same 20,480 env steps each time: fewer, larger updates with more envs.
+// experiments use 4), and against threads (train.threads). The same 51,200 env steps each time:
+// fewer, larger updates with more envs.
 void BM_TrainReference(benchmark::State& state) {
   auto file = value_or_throw(load_experiment(source("deploy/experiments/reference.pbtxt")));
   file.config.clear_robot();
@@ -185,7 +186,7 @@ void BM_TrainReference(benchmark::State& state) {
   TrainOptions opt;
   opt.progress = false;
   opt.threads = static_cast<int>(state.range(1));
-  opt.total_steps = 128 * 4 * 40;
+  opt.total_steps = 128 * 4 * 100;
   std::int64_t steps = 0;
   for (auto _ : state) {
     Trainer t(file, reference_map(), opt);

@@ -91,6 +91,35 @@ TEST(Trainer, SameSeedAndThreadCountGiveIdenticalCheckpoints) {
   }
 }
 
+TEST(Trainer, TheFirstRolloutDoesNotDependOnTheThreadCount) {
+  // Given 4 environments, when one rollout is collected on 1, 2 or 4 threads (chunks of 4, 2 and 1
+  // environments), then the episodes it ends are the same: each environment samples from its own
+  // stream and the policy's forward pass treats each environment's column alone. (The updates
+  // that follow differ in their last bits between thread counts: see
+  // PpoLearner.ShardsOverThreadsComputeTheUpdateOfOneThread.)
+  auto exp = corridor_experiment();
+  exp.config.mutable_ppo()->set_num_envs(4);
+  exp.config.mutable_train()->set_total_steps(static_cast<std::int64_t>(exp.config.ppo().rollout_steps()) * 4);
+  std::vector<std::vector<EpisodeLog>> runs;
+  for (int threads : {1, 2, 4}) {
+    TrainOptions opt;
+    opt.progress = false;
+    opt.threads = threads;
+    Trainer t(exp, corridor_map(), opt);
+    ASSERT_TRUE(t.run().is_ok());
+    runs.push_back(t.episodes());
+  }
+  ASSERT_GT(runs[0].size(), 3u);
+  for (size_t k = 1; k < runs.size(); ++k) {
+    ASSERT_EQ(runs[k].size(), runs[0].size());
+    for (size_t i = 0; i < runs[0].size(); ++i) {
+      EXPECT_EQ(runs[k][i].env_steps, runs[0][i].env_steps);
+      EXPECT_EQ(runs[k][i].returns, runs[0][i].returns);
+      EXPECT_EQ(runs[k][i].length, runs[0][i].length);
+    }
+  }
+}
+
 TEST(Trainer, EpisodesAreLoggedInStepOrderWhateverTheThreads) {
   // Given 4 environments on 2 threads, when training, then the logged episodes come in the order
   // of their last step (env_steps strictly increasing), as a single thread would log them.
