@@ -157,7 +157,8 @@ PpoStats PpoLearner::update(const Rollout& ro, double lr, Rng& rng, WorkerPool* 
         critic_sq += c;
       }
       const double norm = std::sqrt(static_cast<double>(actor_sq + critic_sq));
-      const auto [actor_scale, critic_scale] = clip_scales(actor_sq, critic_sq);
+      const std::pair<float, float> scales = clip_scales(actor_sq, critic_sq);
+      const float actor_scale = scales.first, critic_scale = scales.second;
       ++adam_steps_;
       pool->run_each([&](int s) {
         const Eigen::Index a0 = na * s / slices, an = na * (s + 1) / slices - a0;
