@@ -12,7 +12,7 @@ add_library(mapless_cli STATIC
   train_command.cpp
 )
 target_include_directories(mapless_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mapless_cli PUBLIC mapless_trainer nlohmann_json::nlohmann_json PRIVATE mapless_warnings)
+target_link_libraries(mapless_cli PUBLIC mapless_trainer mapless_view nlohmann_json::nlohmann_json PRIVATE mapless_warnings)
 
 add_executable(mapless main.cpp)
 target_link_libraries(mapless PRIVATE mapless_cli mapless_warnings)

@@ -12,6 +12,8 @@
 #include "mapless/trainer/checkpoint.hpp"
 #include "mapless/trainer/evaluate.hpp"
 #include "mapless/trainer/frontier.hpp"
+#include "mapless/view/mcap_writer.hpp"
+#include "mapless/view/scene.hpp"
 
 namespace mapless::cli {
 namespace {
@@ -21,6 +23,58 @@ int fail(const std::string& command, const std::string& message, int code) {
   return code;
 }
 
+// Simulated time in a recording: one step every 100 ms, episodes one after the other.
+constexpr std::uint64_t kStepNs = 100'000'000;
+
+// Records an evaluation into an MCAP file: every step's frame (with each robot's own trajectory
+// vector, what it broadcasts), each episode's summary and the links' figures after it.
+struct EvalRecording {
+  view::SceneEncoder encoder;
+  view::McapWriter writer;
+  std::uint64_t steps = 0;
+  Status status;
+  std::vector<view::EncodedMessage> messages;
+
+  EvalRecording(int robots, const std::string& path) : encoder(robots, -1), writer(path) {
+    view::add_channels(writer, encoder.channels());
+  }
+
+  void observe(const TeamEnv& env, int episode, const EpisodeSummary* finished) {
+    if (!status.is_ok()) return;
+    messages.clear();
+    const auto e = static_cast<std::uint32_t>(episode);
+    if (finished == nullptr) {
+      view::Frame frame = view::world_frame(env.world(), 0, e, ++steps * kStepNs);
+      for (int r = 0; r < env.num_robots(); ++r) {
+        const auto& traj = env.module(r).trajectory();
+        frame.robots[static_cast<size_t>(r)].trajectory_m = traj.values().first(2 * static_cast<size_t>(traj.size()));
+      }
+      encoder.encode(frame, messages);
+    } else {
+      encoder.encode_episode({{"env", 0},
+                              {"episode", episode},
+                              {"steps", finished->steps},
+                              {"exploration_rate", finished->exploration_rate},
+                              {"success", finished->success},
+                              {"collided", finished->collided},
+                              {"path_length_m", finished->path_length_m}},
+                             steps * kStepNs, messages);
+      nlohmann::json links = nlohmann::json::array();
+      for (int to = 0; to < env.num_robots(); ++to) {
+        for (int from = 0; from < env.num_robots(); ++from) {
+          if (from == to) continue;
+          const auto& loss = env.comm(to).loss();
+          // In one process every trajectory sent arrives; the loss model decides the rest.
+          links.push_back({{"from", from}, {"to", to}, {"sent", loss.decided(from, to)}, {"arrived", loss.decided(from, to)},
+                           {"decided", loss.decided(from, to)}, {"let_through", loss.delivered_count(from, to)}});
+        }
+      }
+      encoder.encode_links({{"episode", episode}, {"links", links}}, steps * kStepNs, messages);
+    }
+    status = view::write_messages(writer, messages);
+  }
+};
+
 }  // namespace
 
 int eval_command(const std::vector<std::string>& argv, bool random_walk) {
@@ -29,7 +83,7 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
                            : "Evaluates the experiment's policies (or a baseline) over N episodes in one process and prints "
                              "the table: exploration rate, path length per robot, success and collision rates.",
                command);
-  std::string config, map, seed_arg, json, baseline, row, note, records, png;
+  std::string config, map, seed_arg, json, baseline, row, note, records, png, mcap;
   int episodes = random_walk ? 1 : 50;
   bool greedy = false, verbose = false;
   std::map<int, std::string> policies;
@@ -39,6 +93,7 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
   cli.add_option("--seed", seed_arg, "random seed (default: the experiment's)")->check(unsigned_integer())->type_name("S");
   cli.add_option("--records", records, "write every episode's record (Protobuf text) into this folder")->type_name("DIR");
   cli.add_option("--png", png, "write a picture of the first episode")->type_name("OUT.png");
+  cli.add_option("--mcap", mcap, "record every episode, step by step, into an MCAP file (docs/watching.md)")->type_name("OUT.mcap");
   cli.add_option("--row", row, "print one markdown row labelled LABEL instead of the table (deploy/results.sh)")->type_name("LABEL");
   cli.add_option("--note", note, "with --row: the row's note column")->type_name("TEXT");
   if (!random_walk) {
@@ -99,7 +154,22 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
       tmp_records = std::filesystem::temp_directory_path() / ("mapless_eval_" + std::to_string(::getpid()));
       records = tmp_records.string();
     }
-    auto summary = evaluate(env, policy, episodes, seed, records);
+    std::unique_ptr<EvalRecording> recording;
+    EvalObserver observer;
+    if (!mcap.empty()) {
+      recording = std::make_unique<EvalRecording>(n, mcap);
+      observer = [&recording](const TeamEnv& watched, int e, const EpisodeSummary* finished) {
+        recording->observe(watched, e, finished);
+      };
+    }
+    auto summary = evaluate(env, policy, episodes, seed, records, observer);
+    if (recording) {
+      Status closed = recording->status.is_ok() ? recording->writer.close() : recording->status;
+      if (!closed.is_ok()) return fail(command, "--mcap: " + closed.message(), 1);
+      if (summary.ok())
+        std::fprintf(stderr, "%s: recorded %llu messages of %d episode(s) into %s\n", command.c_str(),
+                     static_cast<unsigned long long>(recording->writer.message_count()), episodes, mcap.c_str());
+    }
     if (summary.ok() && !png.empty()) {
       const auto s = render_record_file(experiment->config, (std::filesystem::path(records) / "episode_0.pbtxt").string(), png, 16);
       if (!tmp_records.empty()) std::filesystem::remove_all(tmp_records);

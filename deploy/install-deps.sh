@@ -20,7 +20,10 @@ packages=(
   openssl                                     # DDS Security certificates (deploy/security)
   systemd                                     # systemd-analyze verify of the robot's unit file
   gnuplot-nox                                 # plots of the measured results (deploy/plots.sh)
-  nodejs                                      # tests with readers we did not write (JSON.parse)
+  nodejs                                      # tests with readers and clients we did not write (tests/node)
+  libwebsocketpp-dev libasio-dev              # mapless-view's WebSocket and HTTP server (header-only)
+  zlib1g-dev                                  # CRC32 of MCAP recordings
+  chromium                                    # the view's page tested in a headless browser
 )
 cross=no
 if [ "${1:-}" = "--aarch64" ]; then
@@ -39,20 +42,32 @@ for p in "${packages[@]}"; do
   fi
 done
 
+# npm comes with some Node.js packages (NodeSource's) and separately with Debian's.
+command -v npm >/dev/null || missing+=(npm)
+
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages present"
-  exit 0
+else
+  echo "install-deps: installing ${missing[*]}"
+  sudo_cmd=()
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null || { echo "install-deps: need root or sudo to install: ${missing[*]}" >&2; exit 1; }
+    sudo_cmd=(sudo)
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  if [ "$cross" = yes ] && ! dpkg --print-foreign-architectures | grep -qx arm64; then
+    "${sudo_cmd[@]}" dpkg --add-architecture arm64
+  fi
+  "${sudo_cmd[@]}" apt-get update -q
+  "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 
-echo "install-deps: installing ${missing[*]}"
-sudo_cmd=()
-if [ "$(id -u)" -ne 0 ]; then
-  command -v sudo >/dev/null || { echo "install-deps: need root or sudo to install: ${missing[*]}" >&2; exit 1; }
-  sudo_cmd=(sudo)
+# The Node.js test clients (tests/node): the versions pinned by package-lock.json, installed again
+# only when the lock file changed since the last install.
+node_dir="$(cd "$(dirname "$0")/.." && pwd)/tests/node"
+if [ ! -f "$node_dir/node_modules/.package-lock.json" ] || [ "$node_dir/package-lock.json" -nt "$node_dir/node_modules/.package-lock.json" ]; then
+  echo "install-deps: npm ci in tests/node"
+  (cd "$node_dir" && npm ci --no-audit --no-fund --loglevel=error)
+else
+  echo "install-deps: tests/node modules present"
 fi
-export DEBIAN_FRONTEND=noninteractive
-if [ "$cross" = yes ] && ! dpkg --print-foreign-architectures | grep -qx arm64; then
-  "${sudo_cmd[@]}" dpkg --add-architecture arm64
-fi
-"${sudo_cmd[@]}" apt-get update -q
-"${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"

@@ -26,3 +26,22 @@ if(NOT MAPLESS_AGENT_ONLY)
   add_executable(mapless_config_doc config_doc.cpp ${MAPLESS_CONFIG_DESC})
   target_link_libraries(mapless_config_doc PRIVATE protobuf::libprotobuf mapless_warnings)
 endif()
+
+# Foxglove's well-known message schemas (idl/foxglove/), for the views of a run (view/).
+if(NOT MAPLESS_AGENT_ONLY)
+  add_library(mapless_foxglove_proto STATIC)
+  set(MAPLESS_FOXGLOVE_PROTOS
+    ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/geometry.proto
+    ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/Grid.proto
+    ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/LaserScan.proto
+    ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/FrameTransform.proto
+    ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/SceneUpdate.proto
+  )
+  target_sources(mapless_foxglove_proto PRIVATE ${MAPLESS_FOXGLOVE_PROTOS})
+  protobuf_generate(TARGET mapless_foxglove_proto
+    PROTOS ${MAPLESS_FOXGLOVE_PROTOS}
+    IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
+    PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
+  target_include_directories(mapless_foxglove_proto PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>)
+  target_link_libraries(mapless_foxglove_proto PUBLIC protobuf::libprotobuf)
+endif()

@@ -87,6 +87,8 @@ add_executable(mapless_unit_tests
   unit/team_env_test.cpp
   unit/tensorboard_test.cpp
   unit/world_test.cpp
+  unit/mcap_writer_test.cpp
+  unit/scene_test.cpp
 )
 target_link_libraries(mapless_unit_tests PRIVATE mapless_test_support mapless_cli GTest::gtest_main mapless_warnings PNG::PNG)
 gtest_discover_tests(mapless_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
@@ -192,6 +194,12 @@ add_test(NAME cli.json_read_by_an_independent_reader
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/json_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/json_test)
 set_tests_properties(cli.json_read_by_an_independent_reader PROPERTIES LABELS dds TIMEOUT 180
   ENVIRONMENT MAPLESS_TEST_DOMAIN=45 PASS_REGULAR_EXPRESSION "json: eval and bench dds files read by Node.js, bench targets read both")
+
+# Recordings and live views read by clients we did not write (tests/node, pinned npm packages).
+add_test(NAME view.eval_mcap_read_by_mcap_core
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/view/mcap_eval_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/view_mcap_eval)
+set_tests_properties(view.eval_mcap_read_by_mcap_core PROPERTIES LABELS view TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "mcap check: [0-9]+ chunks, 3 episodes, [0-9]+ ticks match the records.*truncated copy refused")
 
 # The README's and the manual's runnable command blocks, as written, on short settings (DDS
 # processes on loopback and shared memory among them).

@@ -30,7 +30,7 @@ Status write_record(const record::Episode& record, const std::string& path) {
 }
 
 Result<EvalSummary> evaluate(TeamEnv& env, const TeamPolicy& policy, int episodes, std::uint64_t seed,
-                             const std::string& records_dir) {
+                             const std::string& records_dir, const EvalObserver& observer) {
   if (!records_dir.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(records_dir, ec);
@@ -43,8 +43,12 @@ Result<EvalSummary> evaluate(TeamEnv& env, const TeamPolicy& policy, int episode
   std::vector<double> rates, paths;
   int successes = 0, collisions = 0;
   for (int e = 0; e < episodes; ++e) {
-    auto s = run_episode(env, hash_seed(seed, static_cast<std::uint64_t>(e)), policy, records_dir.empty() ? nullptr : &record);
+    StepObserver on_step;
+    if (observer) on_step = [&observer, e](const TeamEnv& watched) { observer(watched, e, nullptr); };
+    auto s = run_episode(env, hash_seed(seed, static_cast<std::uint64_t>(e)), policy, records_dir.empty() ? nullptr : &record,
+                         on_step);
     if (!s.ok()) return s.status().with_context("episode " + std::to_string(e + 1));
+    if (observer) observer(env, e, &s.value());
     if (!records_dir.empty()) {
       const auto path = (std::filesystem::path(records_dir) / ("episode_" + std::to_string(e) + ".pbtxt")).string();
       if (auto w = write_record(record, path); !w.is_ok()) return w;

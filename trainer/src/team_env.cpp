@@ -104,8 +104,10 @@ void record_finish(record::Episode& record, const StepResult& res) {
   for (const auto& rs : res.robots) record.add_path_length_m(rs.path_length_m);
 }
 
-Result<EpisodeSummary> run_episode(TeamEnv& env, std::uint64_t seed, const TeamPolicy& policy, record::Episode* record) {
+Result<EpisodeSummary> run_episode(TeamEnv& env, std::uint64_t seed, const TeamPolicy& policy, record::Episode* record,
+                                   const StepObserver& observer) {
   env.reset(seed);
+  if (observer) observer(env);
   const int n = env.num_robots();
   std::vector<Action> actions(static_cast<size_t>(n));
   EpisodeSummary summary;
@@ -119,6 +121,7 @@ Result<EpisodeSummary> run_episode(TeamEnv& env, std::uint64_t seed, const TeamP
       summary.collided = summary.collided || rs.collided;
     }
     if (record) record_step(*record, res, actions);
+    if (observer) observer(env);
   }
   const StepResult& res = env.last();
   summary.exploration_rate = res.team_exploration_rate;

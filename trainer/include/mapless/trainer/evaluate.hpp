@@ -31,10 +31,14 @@ struct EvalSummary {
   std::vector<EpisodeSummary> per_episode;
 };
 
+/// Watches an evaluation: after the reset and every step of episode `episode` (from 0), and once
+/// more with `finished` set when it ends.
+using EvalObserver = std::function<void(const TeamEnv& env, int episode, const EpisodeSummary* finished)>;
+
 /// Runs `episodes` episodes with seeds hash_seed(seed, e) and summarises them; with `records_dir`,
 /// writes episode_<e>.pbtxt (a record::Episode) per episode there, as mapless-sim --records does.
 Result<EvalSummary> evaluate(TeamEnv& env, const TeamPolicy& policy, int episodes, std::uint64_t seed,
-                             const std::string& records_dir = "");
+                             const std::string& records_dir = "", const EvalObserver& observer = {});
 
 /// Writes a record as text to `path`.
 Status write_record(const record::Episode& record, const std::string& path);

@@ -73,9 +73,13 @@ void record_step(record::Episode& record, const StepResult& result, std::span<co
 /// Closes a record with the final exploration rate and path lengths.
 void record_finish(record::Episode& record, const StepResult& result);
 
-/// Runs one episode from reset(seed) to done with `policy`; fills `record` if given.
+/// Called after the reset and after every step of an episode (a viewer or recorder watching it).
+using StepObserver = std::function<void(const TeamEnv& env)>;
+
+/// Runs one episode from reset(seed) to done with `policy`; fills `record` if given and calls
+/// `observer` (if set) after the reset and after every step.
 Result<EpisodeSummary> run_episode(TeamEnv& env, std::uint64_t seed, const TeamPolicy& policy,
-                                   record::Episode* record = nullptr);
+                                   record::Episode* record = nullptr, const StepObserver& observer = {});
 
 /// The random-walk team policy: each robot draws from random_walk_action with its own stream.
 TeamPolicy random_walk_policy(std::uint64_t seed, int num_robots);
