@@ -42,7 +42,8 @@ int launch_command(const std::vector<std::string>& argv) {
   CLI::App cli("Runs the simulator and one agent process per robot (and, with --train, the trainer) over DDS, "
                "shows progress, and prints each episode's figures and each link's loss.",
                "mapless launch");
-  std::string config, out_arg, profile, security, seed, deadline, png, steps;
+  std::string config, out_arg, profile, security, seed, deadline, png, steps, mcap, tick_ms;
+  int view_port = -1;
   int episodes = 10, envs_arg = 0, domain = 1 + static_cast<int>(::getpid() % 200);
   bool greedy = false, train = false;
   std::map<int, std::string> policy_of;
@@ -59,6 +60,13 @@ int launch_command(const std::vector<std::string>& argv) {
       ->check(integer_in(1, 600000))
       ->type_name("MS");
   cli.add_option("--png", png, "where to write the picture of episode 0 (default: OUT/episode_0.png)")->type_name("OUT.png");
+  cli.add_option("--view", view_port, "also start mapless-view serving the run on this port (0: a free one); it prints the URL")
+      ->check(integer_in(0, 65535))
+      ->type_name("PORT");
+  cli.add_option("--mcap", mcap, "also record environment 0 into this MCAP file (through mapless-view)")->type_name("OUT.mcap");
+  cli.add_option("--tick-ms", tick_ms, "each tick lasts at least this long, in ms: a run slowed down to be watched")
+      ->check(integer_in(0, 60000))
+      ->type_name("MS");
   cli.add_flag("--train", train, "train instead: the agents collect rollouts, mapless-trainer updates the networks");
   cli.add_option("--envs", envs_arg, "environments the simulator hosts (default: 1; with --train ppo.num_envs)")
       ->check(integer_in(1, 1024));
@@ -106,6 +114,34 @@ int launch_command(const std::vector<std::string>& argv) {
     return true;
   };
   bool ok = true;
+  // The viewer first: the simulator waits for it (--observers) so that it sees the run from tick 0.
+  const bool view = view_port >= 0 || !mcap.empty();
+  if (view) {
+    std::vector<std::string> cmd = {(bin / "mapless-view").string(), "--envs", std::to_string(envs)};
+    if (view_port >= 0) {
+      cmd.insert(cmd.end(), {"--port", std::to_string(view_port)});
+    } else {
+      cmd.push_back("--no-server");
+    }
+    if (!mcap.empty()) cmd.insert(cmd.end(), {"--mcap", fs::absolute(mcap).string()});
+    cmd.insert(cmd.end(), common.begin(), common.end());
+    ok = start("view", cmd);
+    // Its first line names the address to open.
+    const auto view_log = (out / "view.log").string();
+    for (int i = 0; ok && view_port >= 0 && i < 200; ++i) {
+      std::ifstream vin(view_log);
+      std::string vline;
+      bool shown = false;
+      while (std::getline(vin, vline)) {
+        if (const auto at = vline.find("open http://"); at != std::string::npos) {
+          std::fprintf(stderr, "mapless launch: watch the run: %s\n", vline.c_str() + at);
+          shown = true;
+        }
+      }
+      if (shown) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  }
   for (int r = 0; r < robots && ok; ++r) {
     std::vector<std::string> cmd = {(bin / "mapless-agent").string(), "--robot-id", std::to_string(r), "--verbose", "--envs",
                                     std::to_string(envs)};
@@ -128,6 +164,8 @@ int launch_command(const std::vector<std::string>& argv) {
     if (train) cmd = {(bin / "mapless-sim").string(), "--envs", std::to_string(envs), "--episodes", "0", "--quiet"};
     cmd.insert(cmd.end(), common.begin(), common.end());
     if (!deadline.empty()) cmd.insert(cmd.end(), {"--deadline-ms", deadline});
+    if (view) cmd.insert(cmd.end(), {"--observers", "1"});
+    if (!tick_ms.empty()) cmd.insert(cmd.end(), {"--tick-ms", tick_ms});
     ok = start("sim", cmd);
   }
   std::fprintf(stderr, "mapless launch: %s: simulator and %d agent(s) in DDS domain %lld, logs in %s\n", name.c_str(), robots,
@@ -191,6 +229,12 @@ int launch_command(const std::vector<std::string>& argv) {
     std::ifstream alog(out / ("agent" + std::to_string(r) + ".log"));
     while (std::getline(alog, line)) {
       if (line.find(": link ") != std::string::npos) std::printf("%s\n", line.c_str());
+    }
+  }
+  if (view) {
+    std::ifstream vlog(out / "view.log");
+    while (std::getline(vlog, line)) {
+      if (line.find("ticks and") != std::string::npos || line.find("recorded ") != std::string::npos) std::printf("%s\n", line.c_str());
     }
   }
   if (g_stop.load()) {

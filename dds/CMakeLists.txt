@@ -21,10 +21,11 @@ add_library(mapless_dds_types STATIC ${MAPLESS_DDS_GEN_SOURCES})
 target_include_directories(mapless_dds_types PUBLIC ${MAPLESS_DDS_GEN})
 target_link_libraries(mapless_dds_types PUBLIC fastrtps fastcdr)
 
-# The DDS base: participant owner, profiles, QoS, sample checks. Needs no core but common, so the
+# The DDS base: participant owner, profiles, QoS, sample checks, the options every process takes. Needs no core but common, so the
 # ThreadSanitizer build (deploy/sanitize.sh) is small.
 add_library(mapless_dds_core STATIC
   src/participant.cpp
+  src/process.cpp
   src/qos.cpp
   src/sample_check.cpp
 )
@@ -39,7 +40,6 @@ add_library(mapless_dds_agent STATIC
   src/agent_main.cpp
   src/agent_receive.cpp
   src/agent_tick.cpp
-  src/process.cpp
   src/rollout_builder.cpp
 )
 target_link_libraries(mapless_dds_agent PUBLIC mapless_dds_core mapless_agent PRIVATE mapless_warnings)
@@ -59,4 +59,9 @@ if(NOT MAPLESS_AGENT_ONLY)
   target_link_libraries(mapless-sim PRIVATE mapless_dds mapless_warnings)
   add_executable(mapless-trainer ${PROJECT_SOURCE_DIR}/trainer/main.cpp)
   target_link_libraries(mapless-trainer PRIVATE mapless_dds mapless_warnings)
+  # The viewer's app: DDS readers around the view library (scene, MCAP, Foxglove WebSocket server).
+  add_library(mapless_dds_view STATIC src/view_app.cpp)
+  target_link_libraries(mapless_dds_view PUBLIC mapless_dds_core mapless_view PRIVATE mapless_warnings)
+  add_executable(mapless-view ${PROJECT_SOURCE_DIR}/view/main.cpp)
+  target_link_libraries(mapless-view PRIVATE mapless_dds_view mapless_warnings)
 endif()

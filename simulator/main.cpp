@@ -26,6 +26,12 @@ int main(int argc, char** argv) {
   cli.add_option("--startup-timeout-ms", o.startup_timeout_ms, "how long to wait for the agents to be discovered, in ms")
       ->check(integer_in(0, 3600000))
       ->capture_default_str();
+  cli.add_option("--observers", o.observers, "viewers (mapless-view) to wait for before the first tick, besides the agents")
+      ->check(integer_in(0, 64))
+      ->capture_default_str();
+  cli.add_option("--tick-ms", o.tick_period_ms, "each tick lasts at least this long, in ms (0: as fast as the agents answer)")
+      ->check(integer_in(0, 60000))
+      ->capture_default_str();
   cli.add_option("--ticks", o.ticks, "stop after this many ticks; 0: no limit")->check(integer_in(0, 1000000000000LL))->capture_default_str();
   cli.add_option("--records", o.records_dir, "write every episode's record (Protobuf text) into this folder")->type_name("DIR");
   cli.add_flag("--quiet", quiet, "no progress line per episode");

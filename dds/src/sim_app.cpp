@@ -226,6 +226,9 @@ struct SimApp::Impl {
 
   // The run's state, kept by open_tick() and close_tick() under `mutex`.
   bool tick_open = false;  // observations published, actions awaited
+  // With a tick period: the next tick is opened by run() at open_at instead of at once.
+  bool open_pending = false;
+  Clock::time_point open_at{};
   bool done = false;       // the episode or tick count is reached (or stepping failed)
   Status failure = Status::ok();
   Clock::time_point tick_t0, deadline, grace, t0, last_print, last_tick_end;
@@ -275,6 +278,12 @@ struct SimApp::Impl {
       done = true;
     }
     if (!done && options.ticks > 0 && static_cast<std::int64_t>(ticks) >= options.ticks) done = true;
+    if (!done && options.tick_period_ms > 0) {
+      open_pending = true;
+      open_at = tick_t0 + std::chrono::milliseconds(options.tick_period_ms);
+      woken.notify_all();
+      return;
+    }
     if (!done) {
       if (auto st = open_tick(); !st.is_ok()) {
         failure = st;
@@ -433,7 +442,7 @@ Status SimApp::run(const std::atomic<bool>& stop) {
     for (auto* writer : s.scan_writers) {
       fdds::PublicationMatchedStatus m;
       writer->get_publication_matched_status(m);
-      scans_matched += m.current_count >= 1 ? 1 : 0;
+      scans_matched += m.current_count >= 1 + s.options.observers ? 1 : 0;
     }
     if (actions_matched >= robots && scans_matched >= robots) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -445,6 +454,18 @@ Status SimApp::run(const std::atomic<bool>& stop) {
   // The listeners step the ticks whose actions are all in; this thread steps those whose deadline
   // passed first, and notices a stop.
   while (!stop.load() && !s.done) {
+    if (s.open_pending) {
+      if (Clock::now() < s.open_at) {
+        s.woken.wait_until(lock, std::min(s.open_at, Clock::now() + std::chrono::milliseconds(100)));
+        continue;
+      }
+      s.open_pending = false;
+      if (auto st = s.open_tick(); !st.is_ok()) {
+        s.failure = st;
+        s.done = true;
+      }
+      continue;
+    }
     const auto [live, dead] = s.missing();
     const auto until = live > 0 ? s.deadline : s.grace;
     if (s.tick_open && (live + dead == 0 || Clock::now() >= until)) {

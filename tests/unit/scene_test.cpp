@@ -115,9 +115,13 @@ TEST_F(SceneTest, RobotsPathsScansAndFramesFollowTheWorld) {
   for (int b = 0; b < kNumBeams; ++b) EXPECT_FLOAT_EQ(static_cast<float>(scan.ranges(b)), world_.last().robots[1].scan[static_cast<size_t>(b)]);
   EXPECT_EQ(scan.frame_id(), "robot_1");
   const auto tfs = on(out, SceneEncoder::kTf);
-  ASSERT_EQ(tfs.size(), 2u) << "team -> robot_i for each robot (map -> team only with a new episode)";
+  ASSERT_EQ(tfs.size(), 3u) << "map -> team, then team -> robot_i for each robot";
   foxglove::FrameTransform tf;
-  ASSERT_TRUE(tf.ParseFromString(tfs[1].data));
+  ASSERT_TRUE(tf.ParseFromString(tfs[0].data));
+  EXPECT_EQ(tf.parent_frame_id(), "map");
+  EXPECT_EQ(tf.child_frame_id(), "team");
+  EXPECT_DOUBLE_EQ(tf.translation().x(), (world_.start_cell(0).x + 0.5) * kCellSizeM);
+  ASSERT_TRUE(tf.ParseFromString(tfs[2].data));
   EXPECT_EQ(tf.parent_frame_id(), "team");
   EXPECT_EQ(tf.child_frame_id(), "robot_1");
 }

@@ -140,6 +140,9 @@ void SceneEncoder::encode(const Frame& frame, std::vector<EncodedMessage>& out) 
     for (int i = 0; i < grid.num_cells(); ++i) data[static_cast<size_t>(i)] = static_cast<char>(grid.occupied[static_cast<size_t>(i)] ? 100 : 0);
     g.set_data(std::move(data));
     out.push_back({kMap, t, g.SerializeAsString()});
+  }
+  {
+    // map -> team in every frame, so that a client that joins late has every frame of the tree.
     foxglove::FrameTransform tf;
     set_time(tf.mutable_timestamp(), t);
     tf.set_parent_frame_id("map");

@@ -52,6 +52,7 @@ struct FoxgloveServer::Impl {
   std::unique_ptr<asio::steady_timer> pump_timer;
   std::thread thread;
   std::map<Hdl, Client, std::owner_less<Hdl>> clients;  // server thread only
+  std::map<std::uint16_t, EncodedMessage> latched;       // server thread only
   std::uint64_t next_client = 1;
   int port = 0;
   std::atomic<bool> stopped{false};
@@ -127,7 +128,10 @@ struct FoxgloveServer::Impl {
           return;
         }
         c.subscriptions[static_cast<std::uint32_t>(id)] = static_cast<std::uint16_t>(channel);
+        if (const auto it = latched.find(static_cast<std::uint16_t>(channel)); it != latched.end())
+          enqueue(c, static_cast<std::uint32_t>(id), it->second);
       }
+      pump();
     } else if (op == "unsubscribe") {
       if (!j.contains("subscriptionIds") || !j["subscriptionIds"].is_array()) {
         drop(hdl, c, websocketpp::close::status::protocol_error, "unsubscribe without a \"subscriptionIds\" array");
@@ -171,23 +175,31 @@ struct FoxgloveServer::Impl {
     });
   }
 
+  // Queues a Message Data frame (opcode 1, subscription id, receive time, payload) for a client;
+  // returns 1 when the queue was full and its oldest message was dropped.
+  int enqueue(Client& c, std::uint32_t sub, const EncodedMessage& m) {
+    std::string frame(1 + 4 + 8, '\0');
+    frame[0] = 0x01;
+    for (int i = 0; i < 4; ++i) frame[1 + static_cast<size_t>(i)] = static_cast<char>((sub >> (8 * i)) & 0xFF);
+    for (int i = 0; i < 8; ++i) frame[5 + static_cast<size_t>(i)] = static_cast<char>((m.time_ns >> (8 * i)) & 0xFF);
+    frame += m.data;
+    c.queue.push_back(std::move(frame));
+    if (c.queue.size() <= options.queue_messages) return 0;
+    c.queue.pop_front();
+    ++c.dropped;
+    return 1;
+  }
+
   void deliver(const std::vector<EncodedMessage>& messages) {
     std::uint64_t dropped = 0;
+    for (const auto& m : messages) {
+      for (const auto ch : options.latched_channels)
+        if (ch == m.channel) latched[ch] = m;
+    }
     for (auto& [hdl, c] : clients) {
       for (const auto& m : messages) {
         for (const auto& [sub, channel] : c.subscriptions) {
-          if (channel != m.channel) continue;
-          std::string frame(1 + 4 + 8, '\0');
-          frame[0] = 0x01;
-          for (int i = 0; i < 4; ++i) frame[1 + i] = static_cast<char>((sub >> (8 * i)) & 0xFF);
-          for (int i = 0; i < 8; ++i) frame[5 + i] = static_cast<char>((m.time_ns >> (8 * i)) & 0xFF);
-          frame += m.data;
-          c.queue.push_back(std::move(frame));
-          if (c.queue.size() > options.queue_messages) {
-            c.queue.pop_front();
-            ++c.dropped;
-            ++dropped;
-          }
+          if (channel == m.channel) dropped += static_cast<std::uint64_t>(enqueue(c, sub, m));
         }
       }
     }
@@ -259,6 +271,7 @@ FoxgloveServer::FoxgloveServer(std::vector<ChannelInfo> channels, ServerOptions 
     --s.stats.clients_open;
   });
   s.server.set_fail_handler([&s](Hdl hdl) {
+    if (s.stopped.load()) return;  // connections cut by stop()
     auto con = s.server.get_con_from_hdl(hdl);
     if (con->get_ec()) s.log("a connection from " + con->get_remote_endpoint() + " failed: " + con->get_ec().message());
   });

@@ -36,6 +36,12 @@ struct SimOptions {
   /// Before the first tick, wait up to this long for every robot's agent to be matched (its
   /// action writer and its scan reader), milliseconds; then start anyway.
   int startup_timeout_ms = 30000;
+  /// Readers beyond the agents (viewers: mapless-view) that each robot's scans must have before the
+  /// first tick, within the same startup timeout: so that a viewer started with the run sees it all.
+  int observers = 0;
+  /// Each tick lasts at least this long, milliseconds (0: as fast as the agents answer): a run
+  /// slowed down to be watched.
+  int tick_period_ms = 0;
   /// Seed of the episodes: episode k (counted over all environments) starts from hash_seed(seed, k).
   std::uint64_t seed = 1;
   /// Folder for one record::Episode text file per finished episode; "" writes none.

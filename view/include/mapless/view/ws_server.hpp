@@ -35,6 +35,8 @@ struct ServerOptions {
   std::string name = "mapless-view";
   /// Where log lines go (default: stderr).
   std::function<void(const std::string&)> log;
+  /// Channels whose latest message a new subscriber gets at once (the map: sent once per episode).
+  std::vector<std::uint16_t> latched_channels;
   /// Extra figures for GET /status (JSON), called on the server's thread.
   std::function<nlohmann::json()> status;
 };

@@ -1,0 +1,453 @@
+// The viewer process: DDS readers that only take samples into an inbox, and a loop that follows the
+// shown environment's episode with a world of its own and turns each tick into Foxglove messages
+// for the live server and the MCAP recording (view/).
+#include "mapless/dds/view_app.hpp"
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <variant>
+
+#include "mapless/dds/qos.hpp"
+#include "mapless/dds/sample_check.hpp"
+#include "mapless/view/mcap_writer.hpp"
+#include "mapless/view/scene.hpp"
+#include "mapless/view/ws_server.hpp"
+#include "mapless_ddsPubSubTypes.h"
+
+namespace mapless::dds {
+namespace {
+
+namespace gen = mapless::msg;
+using Clock = std::chrono::steady_clock;
+constexpr auto kOk = eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+// Samples waiting for the loop; past this the viewer is too slow for the run and stops following
+// (counted), rather than growing without bound.
+constexpr std::size_t kMaxInbox = 200000;
+// A robot whose action for a tick has not come this long after the next tick's scan did missed
+// its deadline: the simulator moved on with it staying put.
+constexpr auto kStayGrace = std::chrono::milliseconds(100);
+
+struct ScanEvent {
+  int robot;
+  std::uint64_t session;
+  std::uint32_t episode;
+  std::uint64_t tick;
+  std::uint64_t seed;
+  Pose pose;
+};
+struct ActionEvent {
+  int robot;
+  std::uint32_t episode;
+  std::uint64_t tick;
+  Action action;
+};
+struct TrajectoryEvent {
+  int robot;
+  int env;
+  std::uint32_t episode;
+  std::uint64_t seq;
+  std::vector<float> values;
+};
+struct SummaryEvent {
+  int env;
+  std::uint32_t episode;
+  bool last;
+  std::uint64_t steps;
+  double exploration_rate;
+  bool success, collided;
+  std::vector<double> path_length_m;
+  std::vector<std::uint32_t> missed_deadlines;
+};
+using Event = std::variant<ScanEvent, ActionEvent, TrajectoryEvent, SummaryEvent>;
+
+std::uint64_t wall_ns() {
+  return static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+}
+
+}  // namespace
+
+struct ViewApp::Impl {
+  enum class Source { kScan, kAction, kTrajectory, kSummary };
+  struct Listener : fdds::DataReaderListener {
+    Listener(Impl* i, Source s, int r) : impl(i), source(s), robot(r) {}
+    Impl* impl;
+    Source source;
+    int robot;
+    void on_data_available(fdds::DataReader* reader) override { impl->take(source, robot, reader); }
+  };
+
+  ExperimentFile experiment;
+  ViewOptions options;
+  int robots;
+  World world;
+  view::SceneEncoder encoder;
+  std::unique_ptr<view::McapWriter> recorder;
+  std::unique_ptr<view::FoxgloveServer> server;
+  SampleLimits limits;
+
+  std::mutex mutex;  // guards inbox, rejects, overflowed
+  std::condition_variable woken;
+  std::deque<Event> inbox;
+  bool overflowed = false;
+  SampleRejects rejects{"mapless-view"};
+
+  // The loop's state of the shown environment.
+  bool following = false;
+  std::uint64_t session = 0;
+  std::uint32_t episode = 0;
+  std::uint64_t tick = 0;
+  std::map<std::uint64_t, std::vector<std::optional<Action>>> actions;  // by tick
+  std::map<std::uint64_t, std::vector<std::optional<Pose>>> scan_poses;  // by tick, for the check
+  std::optional<Clock::time_point> next_scan_at;
+  std::vector<std::vector<float>> trajectories;  // latest broadcast of each robot in this episode
+  struct Link {
+    bool any = false;
+    std::uint64_t first = 0, last = 0, arrived = 0;
+  };
+  std::vector<Link> links;  // per sender, as this viewer receives them
+  Clock::time_point last_live{};
+  std::vector<view::EncodedMessage> messages;
+  Status record_status;
+  bool finished = false;
+  ViewStats stats;
+  std::uint64_t stays_assumed = 0;
+  // What GET /status reads from the server's thread.
+  std::atomic<std::uint64_t> status_ticks{0}, status_episodes{0}, status_lost{0};
+
+  std::deque<Listener> listeners;
+  std::unique_ptr<Participant> participant;  // last: destroyed first, so no listener outlives the rest
+
+  Impl(const ExperimentFile& e, std::vector<std::shared_ptr<const MapModel>> maps, ViewOptions o)
+      : experiment(e),
+        options(std::move(o)),
+        robots(e.config.world().num_robots()),
+        world(std::move(maps), e.config.world(), e.config.reward()),
+        encoder(robots, options.env) {
+    if (options.env < 0 || options.env >= options.envs)
+      throw BuildError("--env " + std::to_string(options.env) + " is outside [0, " + std::to_string(options.envs) + ") for --envs " +
+                       std::to_string(options.envs));
+    if (options.max_rate_hz <= 0) throw BuildError("--max-rate must be > 0 frames per second");
+    limits.robots = robots;
+    limits.envs = options.envs;
+    limits.trajectory_values = 2 * e.config.exploration().trajectory_points();
+    limits.max_tick = static_cast<std::uint64_t>(e.config.world().max_episode_steps());
+    trajectories.resize(static_cast<size_t>(robots));
+    links.resize(static_cast<size_t>(robots));
+    if (!options.mcap.empty()) {
+      recorder = std::make_unique<view::McapWriter>(options.mcap);
+      view::add_channels(*recorder, encoder.channels());
+    }
+    if (options.port >= 0) {
+      view::ServerOptions so;
+      so.bind = options.bind;
+      so.port = options.port;
+      so.latched_channels = {view::SceneEncoder::kMap};
+      so.status = [this] {
+        return nlohmann::json{{"env", options.env}, {"ticks", status_ticks.load()}, {"episodes", status_episodes.load()},
+                              {"lost_episodes", status_lost.load()}};
+      };
+      server = std::make_unique<view::FoxgloveServer>(encoder.channels(), so);
+    }
+    participant = std::make_unique<Participant>(options.domain_id, options.profile, "mapless-view");
+    for (int r = 0; r < robots; ++r) {
+      participant->reader(participant->topic<gen::LaserScanPubSubType>(topic_name(TopicKind::kScan, r)), reader_qos(TopicKind::kScan),
+                          &listeners.emplace_back(this, Source::kScan, r));
+      participant->reader(participant->topic<gen::ActionPubSubType>(topic_name(TopicKind::kAction, r)), reader_qos(TopicKind::kAction),
+                          &listeners.emplace_back(this, Source::kAction, r));
+      participant->reader(participant->topic<gen::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory, r)),
+                          reader_qos(TopicKind::kTrajectory), &listeners.emplace_back(this, Source::kTrajectory, r));
+    }
+    participant->reader(participant->topic<gen::EpisodeSummaryPubSubType>(topic_name(TopicKind::kSummary)),
+                        reader_qos(TopicKind::kSummary), &listeners.emplace_back(this, Source::kSummary, -1));
+  }
+
+  void push(Event e) {
+    if (inbox.size() >= kMaxInbox) {
+      overflowed = true;
+      return;
+    }
+    inbox.push_back(std::move(e));
+  }
+
+  // Listener threads: check, keep what concerns the shown environment, wake the loop.
+  void take(Source source, int robot, fdds::DataReader* reader) {
+    fdds::SampleInfo info;
+    switch (source) {
+      case Source::kScan: {
+        gen::LaserScan s;
+        while (reader->take_next_sample(&s, &info) == kOk) {
+          if (!info.valid_data) continue;
+          std::lock_guard<std::mutex> lock(mutex);
+          if (!rejects.ok(SampleTopic::kScan, check(s, limits)) || !rejects.on_own_topic(SampleTopic::kScan, s.robot_id(), robot)) continue;
+          if (s.env_id() != options.env) continue;
+          push(ScanEvent{robot, s.session(), s.episode(), s.tick(), s.episode_seed(), {s.x_m(), s.y_m(), s.theta_rad()}});
+        }
+        break;
+      }
+      case Source::kAction: {
+        gen::Action a;
+        while (reader->take_next_sample(&a, &info) == kOk) {
+          if (!info.valid_data) continue;
+          std::lock_guard<std::mutex> lock(mutex);
+          if (!rejects.ok(SampleTopic::kAction, check(a, limits)) || !rejects.on_own_topic(SampleTopic::kAction, a.robot_id(), robot))
+            continue;
+          if (a.env_id() != options.env) continue;
+          push(ActionEvent{robot, a.episode(), a.tick(), static_cast<Action>(a.action())});
+        }
+        break;
+      }
+      case Source::kTrajectory: {
+        gen::Trajectory t;
+        while (reader->take_next_sample(&t, &info) == kOk) {
+          if (!info.valid_data) continue;
+          std::lock_guard<std::mutex> lock(mutex);
+          if (!rejects.ok(SampleTopic::kTrajectory, check(t, limits)) ||
+              !rejects.on_own_topic(SampleTopic::kTrajectory, t.robot_id(), robot))
+            continue;
+          push(TrajectoryEvent{robot, t.env_id(), t.episode(), t.seq(),
+                               std::vector<float>(t.values_m().begin(), t.values_m().begin() + t.num_values())});
+        }
+        break;
+      }
+      case Source::kSummary: {
+        gen::EpisodeSummary s;
+        while (reader->take_next_sample(&s, &info) == kOk) {
+          if (!info.valid_data) continue;
+          std::lock_guard<std::mutex> lock(mutex);
+          if (s.env_id() >= options.envs) {
+            rejects.ok(SampleTopic::kScan, SampleFault::kEnvId, "episode summary of env " + std::to_string(s.env_id()));
+            continue;
+          }
+          push(SummaryEvent{s.env_id(), s.episode(), s.last(), s.steps(), s.exploration_rate(), s.success(), s.collided(),
+                            std::vector<double>(s.path_length_m().begin(), s.path_length_m().end()),
+                            std::vector<std::uint32_t>(s.missed_deadlines().begin(), s.missed_deadlines().end())});
+        }
+        break;
+      }
+    }
+    woken.notify_one();
+  }
+
+  void lose(const std::string& why) {
+    if (following) status_lost = ++stats.lost_episodes;
+    following = false;
+    actions.clear();
+    scan_poses.clear();
+    std::fprintf(stderr, "mapless-view: stopped following env %d episode %u at tick %llu: %s; it resumes at the next episode\n",
+                 options.env, episode, static_cast<unsigned long long>(tick), why.c_str());
+  }
+
+  static bool same(const Pose& a, const Pose& b) { return a.x_m == b.x_m && a.y_m == b.y_m && a.theta_rad == b.theta_rad; }
+
+  // Checks the scans' poses of the current tick against the world's.
+  bool verify() {
+    auto it = scan_poses.find(tick);
+    if (it == scan_poses.end()) return true;
+    for (int r = 0; r < robots; ++r) {
+      const auto& p = it->second[static_cast<size_t>(r)];
+      if (p && !same(*p, world.last().robots[static_cast<size_t>(r)].pose)) {
+        lose("robot " + std::to_string(r) + "'s pose differs from the simulator's (a move it did not see)");
+        return false;
+      }
+    }
+    return true;
+  }
+
+  void on(const ScanEvent& s) {
+    if (s.tick == 0 && (!following || s.session != session || s.episode != episode)) {
+      if (following && !world.last().done) lose("a new episode began before this one ended");
+      world.reset(s.seed);
+      following = true;
+      session = s.session;
+      episode = s.episode;
+      tick = 0;
+      actions.clear();
+      scan_poses.clear();
+      next_scan_at.reset();
+      for (auto& t : trajectories) t.clear();
+      emit();
+    }
+    if (!following || s.session != session || s.episode != episode || s.tick < tick) return;
+    auto& poses = scan_poses[s.tick];
+    poses.resize(static_cast<size_t>(robots));
+    poses[static_cast<size_t>(s.robot)] = s.pose;
+    if (s.tick == tick) {
+      if (tick == 0 && !same(s.pose, world.last().robots[static_cast<size_t>(s.robot)].pose)) {
+        lose("its world starts elsewhere than the simulator's: check that both read the same experiment and maps");
+        return;
+      }
+      verify();
+    }
+    if (s.tick == tick + 1 && !next_scan_at) next_scan_at = Clock::now();
+  }
+
+  void on(const ActionEvent& a) {
+    if (!following || a.episode != episode || a.tick < tick) return;
+    auto& acts = actions[a.tick];
+    acts.resize(static_cast<size_t>(robots));
+    acts[static_cast<size_t>(a.robot)] = a.action;
+  }
+
+  void on(const TrajectoryEvent& t) {
+    auto& l = links[static_cast<size_t>(t.robot)];
+    if (!l.any) l.first = l.last = t.seq;
+    l.any = true;
+    l.first = std::min(l.first, t.seq);
+    l.last = std::max(l.last, t.seq);
+    ++l.arrived;
+    if (t.env == options.env && following && t.episode == episode) trajectories[static_cast<size_t>(t.robot)] = t.values;
+  }
+
+  void on(const SummaryEvent& s) {
+    if (s.env != options.env) return;
+    status_episodes = ++stats.episodes;
+    messages.clear();
+    const std::uint64_t now = wall_ns();
+    encoder.encode_episode({{"env", s.env},
+                            {"episode", s.episode},
+                            {"steps", s.steps},
+                            {"exploration_rate", s.exploration_rate},
+                            {"success", s.success},
+                            {"collided", s.collided},
+                            {"path_length_m", s.path_length_m},
+                            {"missed_deadlines", s.missed_deadlines}},
+                           now, messages);
+    nlohmann::json list = nlohmann::json::array();
+    for (int r = 0; r < robots; ++r) {
+      const auto& l = links[static_cast<size_t>(r)];
+      // What the viewer sees of each robot's broadcasts: sent (from the sequence numbers) and
+      // arrived here. The receiving agents' loss models are theirs (their logs report them).
+      list.push_back({{"from", r}, {"to", "view"}, {"sent", l.any ? l.last - l.first + 1 : 0}, {"arrived", l.arrived}});
+    }
+    encoder.encode_links({{"episode", s.episode}, {"links", list}}, now, messages);
+    publish(true);
+    if (options.progress)
+      std::fprintf(stderr, "mapless-view: env %d episode %u: %llu steps, exploration rate %.3f%s\n", s.env, s.episode,
+                   static_cast<unsigned long long>(s.steps), s.exploration_rate,
+                   s.success ? ", success" : (s.collided ? ", collision" : ""));
+    if ((options.episodes > 0 && static_cast<std::int64_t>(stats.episodes) >= options.episodes) || (s.last && options.stop_after_last))
+      finished = true;
+  }
+
+  void publish(bool live) {
+    if (recorder && record_status.is_ok()) {
+      record_status = view::write_messages(*recorder, messages);
+      if (record_status.is_ok()) stats.recorded_messages = recorder->message_count();
+    }
+    if (server && live) server->publish(messages);
+  }
+
+  // The frame of the world's current state, to the recording, and live when it is due.
+  void emit() {
+    status_ticks = ++stats.ticks;
+    messages.clear();
+    view::Frame f = view::world_frame(world, options.env, episode, wall_ns());
+    for (int r = 0; r < robots; ++r) f.robots[static_cast<size_t>(r)].trajectory_m = trajectories[static_cast<size_t>(r)];
+    encoder.encode(f, messages);
+    const auto now = Clock::now();
+    const bool due = tick == 0 || world.last().done ||
+                     now - last_live >= std::chrono::duration<double>(1.0 / options.max_rate_hz);
+    if (due && server) {
+      last_live = now;
+      ++stats.live_frames;
+    }
+    publish(due);
+  }
+
+  // Steps the world while every robot's action for the current tick is known.
+  void advance() {
+    while (following && !world.last().done) {
+      auto& acts = actions[tick];
+      acts.resize(static_cast<size_t>(robots));
+      bool all = true;
+      for (const auto& a : acts) all = all && a.has_value();
+      if (!all) {
+        if (!next_scan_at || Clock::now() - *next_scan_at < kStayGrace) return;
+        for (auto& a : acts)
+          if (!a) {
+            a = Action::kStay;
+            ++stays_assumed;
+          }
+      }
+      std::vector<Action> step(static_cast<size_t>(robots));
+      for (int r = 0; r < robots; ++r) step[static_cast<size_t>(r)] = *acts[static_cast<size_t>(r)];
+      if (auto s = world.step(step); !s.is_ok()) {
+        lose(s.message());
+        return;
+      }
+      actions.erase(tick);
+      scan_poses.erase(tick);
+      ++tick;
+      next_scan_at.reset();
+      if (scan_poses.count(tick + 1)) next_scan_at = Clock::now();
+      if (!verify()) return;
+      emit();
+    }
+  }
+};
+
+ViewApp::ViewApp(const ExperimentFile& experiment, std::vector<std::shared_ptr<const MapModel>> maps, ViewOptions options)
+    : impl_(std::make_unique<Impl>(experiment, std::move(maps), std::move(options))) {}
+
+ViewApp::~ViewApp() = default;
+
+int ViewApp::port() const { return impl_->server ? impl_->server->port() : -1; }
+
+Status ViewApp::run(const std::atomic<bool>& stop) {
+  Impl& s = *impl_;
+  std::deque<Event> batch;
+  while (!stop.load() && !s.finished) {
+    {
+      std::unique_lock<std::mutex> lock(s.mutex);
+      s.woken.wait_for(lock, std::chrono::milliseconds(20), [&] { return !s.inbox.empty() || stop.load(); });
+      batch.swap(s.inbox);
+      if (s.overflowed) {
+        s.overflowed = false;
+        lock.unlock();
+        s.lose("more samples waited than it could take (the viewer is too slow for this run)");
+      }
+    }
+    for (const auto& e : batch) {
+      std::visit([&](const auto& ev) { s.on(ev); }, e);
+      s.advance();
+      if (s.finished) break;
+    }
+    batch.clear();
+    s.advance();  // a missing action may have timed out
+    if (!s.record_status.is_ok()) break;
+  }
+  Status closed = s.recorder ? s.recorder->close() : Status::ok();
+  if (s.server) {
+    const auto st = s.server->stats();
+    s.stats.dropped_client_messages = st.messages_dropped;
+    s.stats.dropped_clients = st.clients_dropped;
+    s.server->stop();
+  }
+  if (!s.record_status.is_ok()) return s.record_status;
+  return closed;
+}
+
+ViewStats ViewApp::stats() const {
+  ViewStats out = impl_->stats;
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  out.rejected_samples = impl_->rejects.total();
+  if (impl_->server) {
+    const auto st = impl_->server->stats();
+    out.dropped_client_messages = st.messages_dropped;
+    out.dropped_clients = st.clients_dropped;
+  }
+  return out;
+}
+
+std::string ViewApp::rejected_summary() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->rejects.summary();
+}
+
+}  // namespace mapless::dds
