@@ -200,6 +200,19 @@ add_test(NAME view.eval_mcap_read_by_mcap_core
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/view/mcap_eval_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/view_mcap_eval)
 set_tests_properties(view.eval_mcap_read_by_mcap_core PROPERTIES LABELS view TIMEOUT 120
   PASS_REGULAR_EXPRESSION "mcap check: [0-9]+ chunks, 3 episodes, [0-9]+ ticks match the records.*truncated copy refused")
+# Live runs (DDS processes on loopback) watched by a Foxglove WebSocket client, by headless
+# Chromium, and by clients that break the protocol.
+function(mapless_view_test name mode domain pass)
+  add_test(NAME ${name} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/view/live_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} ${mode} ${ARGN})
+  set_tests_properties(${name} PROPERTIES LABELS "view;dds" ENVIRONMENT MAPLESS_TEST_DOMAIN=${domain} TIMEOUT 180
+    PASS_REGULAR_EXPRESSION "${pass}")
+endfunction()
+mapless_view_test(view.launch_view_watched_by_foxglove_client ws 50
+  "ws check: mapless-view: [0-9]+ scene updates over [0-9]+ episodes match the simulator's records")
+mapless_view_test(view.page_in_headless_chromium page 51 "page check: 2 robots drawn on a 40 x 25 map, episodes finished"
+  ${CMAKE_CURRENT_BINARY_DIR}/view_page.png)
+mapless_view_test(view.bad_clients_dropped_others_keep_receiving bad 52
+  "bad clients: 8 dropped .*stalled client: [0-9]+ oldest messages dropped.*the viewer logged 8 dropped clients")
 
 # The README's and the manual's runnable command blocks, as written, on short settings (DDS
 # processes on loopback and shared memory among them).

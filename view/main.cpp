@@ -22,6 +22,9 @@ int main(int argc, char** argv) {
   cli.add_option("--bind", o.bind, "address to listen on (another than loopback lets other machines watch)")->capture_default_str();
   cli.add_flag("--no-server", no_server, "serve nothing (with --mcap: only record)");
   cli.add_option("--mcap", o.mcap, "record the environment into this MCAP file")->type_name("OUT.mcap");
+  cli.add_option("--client-queue", o.client_queue, "messages queued per live client; past it, its oldest are dropped")
+      ->check(integer_in(1, 1000000))
+      ->capture_default_str();
   cli.add_option("--envs", o.envs, "environments the simulator hosts (its --envs)")->check(integer_in(1, 1024))->capture_default_str();
   cli.add_option("--env", o.env, "the environment shown")->check(integer_in(0, 1023))->capture_default_str();
   cli.add_option("--max-rate", o.max_rate_hz, "live frames per second at most")->check(CLI::Range(0.1, 1000.0))->capture_default_str();

@@ -147,6 +147,7 @@ struct ViewApp::Impl {
       view::ServerOptions so;
       so.bind = options.bind;
       so.port = options.port;
+      so.queue_messages = static_cast<std::size_t>(options.client_queue);
       so.latched_channels = {view::SceneEncoder::kMap};
       so.status = [this] {
         return nlohmann::json{{"env", options.env}, {"ticks", status_ticks.load()}, {"episodes", status_episodes.load()},

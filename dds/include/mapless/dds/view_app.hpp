@@ -32,6 +32,8 @@ struct ViewOptions {
   int port = 8765;
   /// Record into this MCAP file ("" = none).
   std::string mcap;
+  /// Messages queued per live client before its oldest are dropped.
+  int client_queue = 512;
   /// Live frames per second at most (episode starts and ends are always sent).
   double max_rate_hz = 30.0;
   /// Stop after this many episode summaries of the shown environment (0 = when stopped).
