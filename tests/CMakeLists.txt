@@ -211,6 +211,8 @@ mapless_view_test(view.launch_view_watched_by_foxglove_client ws 50
   "ws check: mapless-view: [0-9]+ scene updates over [0-9]+ episodes match the simulator's records")
 mapless_view_test(view.page_in_headless_chromium page 51 "page check: 2 robots drawn on a 40 x 25 map, episodes finished"
   ${CMAKE_CURRENT_BINARY_DIR}/view_page.png)
+mapless_view_test(view.launch_mcap_read_by_mcap_core mcap 53
+  "mcap check: [0-9]+ chunks, 3 episodes, [0-9]+ ticks match the records.*2 links' figures match the agents' logs.*truncated copy refused")
 mapless_view_test(view.bad_clients_dropped_others_keep_receiving bad 52
   "bad clients: 8 dropped .*stalled client: [0-9]+ oldest messages dropped.*the viewer logged 8 dropped clients")
 

@@ -92,6 +92,8 @@ AgentApp::Impl::Impl(const ExperimentFile& e, AgentOptions o)
       participant.writer(participant.topic<gen::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory, k)),
                          writer_qos(TopicKind::kTrajectory));
   participant.drop_data_of(trajectory_writer);  // a no-op without transport loss
+  links_writer = participant.writer(participant.topic<gen::LinkStatsPubSubType>(topic_name(TopicKind::kLinks, k)),
+                                    writer_qos(TopicKind::kLinks));
   if (options.train) {
     participant.reader(participant.topic<gen::StepFeedbackPubSubType>(topic_name(TopicKind::kFeedback, k)),
                        reader_qos(TopicKind::kFeedback), listen(Source::kFeedback));

@@ -113,6 +113,8 @@ struct AgentApp::Impl {
   fdds::DataWriter* trajectory_writer;
   fdds::DataWriter* action_writer = nullptr;
   fdds::DataWriter* rollout_writer = nullptr;
+  fdds::DataWriter* links_writer = nullptr;
+  gen::LinkStats tx_links;
   // Training: the version of the actor in use (-1 before the trainer's first) and its trainer session.
   PolicyVersions policy;
   AgentClock::time_point last_send;
@@ -174,6 +176,8 @@ struct AgentApp::Impl {
 
   // A reader's samples, on its receive thread: taken, and the ticks they complete served at once.
   void on_data(Source source, int from, fdds::DataReader* reader);
+  /// Writes this robot's figures of each incoming link (after an episode summary).
+  void publish_link_stats(std::uint32_t episode);
 
   // Waits until this agent's trajectory reader and writer are matched with every other agent.
   void wait_for_team(const std::atomic<bool>& stop);

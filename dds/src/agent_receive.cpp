@@ -83,7 +83,9 @@ void AgentApp::Impl::take_summaries(fdds::DataReader* reader) {
   fdds::SampleInfo info;
   gen::EpisodeSummary& summary = rx_summary;
   while (reader->take_next_sample(&summary, &info) == kOk) {
-    if (info.valid_data && summary.last()) finished = true;
+    if (!info.valid_data) continue;
+    if (summary.last()) finished = true;
+    publish_link_stats(summary.episode());
   }
 }
 
@@ -162,6 +164,27 @@ SampleFault AgentApp::Impl::check_served(const Env& env, std::uint32_t episode, 
   // A repeat of the tick served last is harmless (begin_tick() skips it); only older ones are stale.
   if (f == SampleFault::kStale && episode == env.served_episode && tick == env.served_tick) return SampleFault::kNone;
   return f;
+}
+
+void AgentApp::Impl::publish_link_stats(std::uint32_t episode) {
+  const int k = options.robot_id;
+  for (int j = 0; j < robots; ++j) {
+    if (j == k) continue;
+    const auto& l = seen[static_cast<size_t>(j)];
+    std::uint64_t decided = 0, delivered = 0;
+    for (const auto& env : envs) {
+      decided += env.comm.loss().decided(j, k);
+      delivered += env.comm.loss().delivered_count(j, k);
+    }
+    tx_links.robot_id(static_cast<std::uint16_t>(k));
+    tx_links.sender(static_cast<std::uint16_t>(j));
+    tx_links.episode(episode);
+    tx_links.sent(l.any ? l.last - l.first + 1 : 0);
+    tx_links.arrived(l.arrived);
+    tx_links.decided(decided);
+    tx_links.let_through(delivered);
+    links_writer->write(&tx_links);  // for observers only: a failed write costs the run nothing
+  }
 }
 
 }  // namespace mapless::dds

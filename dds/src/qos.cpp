@@ -27,6 +27,10 @@ void apply(Qos& q, TopicKind kind) {
       q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
       q.history().depth = 64;
       break;
+    case TopicKind::kLinks:
+      q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+      q.history().depth = 1;
+      break;
     default:
       break;
   }
@@ -52,12 +56,14 @@ const char* topic_name(TopicKind kind) {
       return "mapless/policy";
     case TopicKind::kSummary:
       return "mapless/episode_summary";
+    case TopicKind::kLinks:
+      return "mapless/links";
   }
   return "mapless/unknown";
 }
 
 bool per_robot(TopicKind kind) {
-  return kind == TopicKind::kTrajectory || kind == TopicKind::kAction || kind == TopicKind::kRollout ||
+  return kind == TopicKind::kTrajectory || kind == TopicKind::kAction || kind == TopicKind::kRollout || kind == TopicKind::kLinks ||
          kind == TopicKind::kScan || kind == TopicKind::kFeedback;
 }
 

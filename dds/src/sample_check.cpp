@@ -73,6 +73,10 @@ const char* to_string(SampleTopic t) {
       return "policy";
     case SampleTopic::kRollout:
       return "rollout";
+    case SampleTopic::kLinks:
+      return "links";
+    case SampleTopic::kSummary:
+      return "episode_summary";
     case SampleTopic::kCount:
       break;
   }
@@ -114,6 +118,23 @@ SampleFault check(const gen::Trajectory& s, const SampleLimits& l) {
 SampleFault check(const gen::Action& s, const SampleLimits& l) {
   if (auto f = ids(s.env_id(), s.robot_id(), l); f != SampleFault::kNone) return f;
   if (s.action() >= 4) return SampleFault::kValue;
+  return SampleFault::kNone;
+}
+
+SampleFault check(const gen::LinkStats& s, const SampleLimits& l) {
+  if (s.robot_id() >= l.robots || s.sender() >= l.robots || s.robot_id() == s.sender()) return SampleFault::kRobotId;
+  if (s.let_through() > s.decided() || s.arrived() > s.sent()) return SampleFault::kInconsistent;
+  return SampleFault::kNone;
+}
+
+SampleFault check(const gen::EpisodeSummary& s, const SampleLimits& l) {
+  if (s.env_id() >= l.envs) return SampleFault::kEnvId;
+  if (s.path_length_m().size() != static_cast<size_t>(l.robots) || s.missed_deadlines().size() != static_cast<size_t>(l.robots))
+    return SampleFault::kSize;
+  for (float p : s.path_length_m())
+    if (!std::isfinite(p)) return SampleFault::kNonFinite;
+  if (!std::isfinite(s.exploration_rate())) return SampleFault::kNonFinite;
+  if (s.steps() > l.max_tick) return SampleFault::kFuture;
   return SampleFault::kNone;
 }
 

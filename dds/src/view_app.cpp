@@ -63,7 +63,12 @@ struct SummaryEvent {
   std::vector<double> path_length_m;
   std::vector<std::uint32_t> missed_deadlines;
 };
-using Event = std::variant<ScanEvent, ActionEvent, TrajectoryEvent, SummaryEvent>;
+struct LinkEvent {
+  int to, from;
+  std::uint32_t episode;
+  std::uint64_t sent, arrived, decided, let_through;
+};
+using Event = std::variant<ScanEvent, ActionEvent, TrajectoryEvent, SummaryEvent, LinkEvent>;
 
 std::uint64_t wall_ns() {
   return static_cast<std::uint64_t>(
@@ -73,7 +78,7 @@ std::uint64_t wall_ns() {
 }  // namespace
 
 struct ViewApp::Impl {
-  enum class Source { kScan, kAction, kTrajectory, kSummary };
+  enum class Source { kScan, kAction, kTrajectory, kSummary, kLinks };
   struct Listener : fdds::DataReaderListener {
     Listener(Impl* i, Source s, int r) : impl(i), source(s), robot(r) {}
     Impl* impl;
@@ -111,6 +116,8 @@ struct ViewApp::Impl {
     std::uint64_t first = 0, last = 0, arrived = 0;
   };
   std::vector<Link> links;  // per sender, as this viewer receives them
+  std::map<std::pair<int, int>, LinkEvent> agent_links;  // (to, from): the receiving agent's figures
+  bool links_dirty = false;
   Clock::time_point last_live{};
   std::vector<view::EncodedMessage> messages;
   Status record_status;
@@ -163,6 +170,8 @@ struct ViewApp::Impl {
                           &listeners.emplace_back(this, Source::kAction, r));
       participant->reader(participant->topic<gen::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory, r)),
                           reader_qos(TopicKind::kTrajectory), &listeners.emplace_back(this, Source::kTrajectory, r));
+      participant->reader(participant->topic<gen::LinkStatsPubSubType>(topic_name(TopicKind::kLinks, r)), reader_qos(TopicKind::kLinks),
+                          &listeners.emplace_back(this, Source::kLinks, r));
     }
     participant->reader(participant->topic<gen::EpisodeSummaryPubSubType>(topic_name(TopicKind::kSummary)),
                         reader_qos(TopicKind::kSummary), &listeners.emplace_back(this, Source::kSummary, -1));
@@ -221,13 +230,21 @@ struct ViewApp::Impl {
         while (reader->take_next_sample(&s, &info) == kOk) {
           if (!info.valid_data) continue;
           std::lock_guard<std::mutex> lock(mutex);
-          if (s.env_id() >= options.envs) {
-            rejects.ok(SampleTopic::kScan, SampleFault::kEnvId, "episode summary of env " + std::to_string(s.env_id()));
-            continue;
-          }
+          if (!rejects.ok(SampleTopic::kSummary, check(s, limits))) continue;
           push(SummaryEvent{s.env_id(), s.episode(), s.last(), s.steps(), s.exploration_rate(), s.success(), s.collided(),
                             std::vector<double>(s.path_length_m().begin(), s.path_length_m().end()),
                             std::vector<std::uint32_t>(s.missed_deadlines().begin(), s.missed_deadlines().end())});
+        }
+        break;
+      }
+      case Source::kLinks: {
+        gen::LinkStats l;
+        while (reader->take_next_sample(&l, &info) == kOk) {
+          if (!info.valid_data) continue;
+          std::lock_guard<std::mutex> lock(mutex);
+          if (!rejects.ok(SampleTopic::kLinks, check(l, limits)) || !rejects.on_own_topic(SampleTopic::kLinks, l.robot_id(), robot))
+            continue;
+          push(LinkEvent{l.robot_id(), l.sender(), l.episode(), l.sent(), l.arrived(), l.decided(), l.let_through()});
         }
         break;
       }
@@ -261,6 +278,7 @@ struct ViewApp::Impl {
   }
 
   void on(const ScanEvent& s) {
+    if (finished) return;  // only the last figures of the links are still taken
     if (s.tick == 0 && (!following || s.session != session || s.episode != episode)) {
       if (following && !world.last().done) lose("a new episode began before this one ended");
       world.reset(s.seed);
@@ -289,6 +307,7 @@ struct ViewApp::Impl {
   }
 
   void on(const ActionEvent& a) {
+    if (finished) return;  // only the last figures of the links are still taken
     if (!following || a.episode != episode || a.tick < tick) return;
     auto& acts = actions[a.tick];
     acts.resize(static_cast<size_t>(robots));
@@ -305,7 +324,35 @@ struct ViewApp::Impl {
     if (t.env == options.env && following && t.episode == episode) trajectories[static_cast<size_t>(t.robot)] = t.values;
   }
 
+  void on(const LinkEvent& l) {
+    agent_links[{l.to, l.from}] = l;
+    links_dirty = true;
+  }
+
+  // The links' figures, once per batch of samples that changed them: each link as its receiving
+  // agent counts it (the latest it published, after an episode), and each robot's broadcasts as
+  // this viewer receives them.
+  void emit_links() {
+    if (!links_dirty) return;
+    links_dirty = false;
+    messages.clear();
+    nlohmann::json list = nlohmann::json::array(), seen = nlohmann::json::array();
+    std::uint32_t after = 0;
+    for (const auto& [key, l] : agent_links) {
+      list.push_back({{"from", l.from}, {"to", l.to}, {"sent", l.sent}, {"arrived", l.arrived}, {"decided", l.decided},
+                      {"let_through", l.let_through}});
+      after = std::max(after, l.episode);
+    }
+    for (int r = 0; r < robots; ++r) {
+      const auto& l = links[static_cast<size_t>(r)];
+      seen.push_back({{"from", r}, {"sent", l.any ? l.last - l.first + 1 : 0}, {"arrived", l.arrived}});
+    }
+    encoder.encode_links({{"episode", after}, {"links", list}, {"seen_by_view", seen}}, wall_ns(), messages);
+    publish(true);
+  }
+
   void on(const SummaryEvent& s) {
+    if (finished) return;  // only the last figures of the links are still taken
     if (s.env != options.env) return;
     status_episodes = ++stats.episodes;
     messages.clear();
@@ -319,14 +366,6 @@ struct ViewApp::Impl {
                             {"path_length_m", s.path_length_m},
                             {"missed_deadlines", s.missed_deadlines}},
                            now, messages);
-    nlohmann::json list = nlohmann::json::array();
-    for (int r = 0; r < robots; ++r) {
-      const auto& l = links[static_cast<size_t>(r)];
-      // What the viewer sees of each robot's broadcasts: sent (from the sequence numbers) and
-      // arrived here. The receiving agents' loss models are theirs (their logs report them).
-      list.push_back({{"from", r}, {"to", "view"}, {"sent", l.any ? l.last - l.first + 1 : 0}, {"arrived", l.arrived}});
-    }
-    encoder.encode_links({{"episode", s.episode}, {"links", list}}, now, messages);
     publish(true);
     if (options.progress)
       std::fprintf(stderr, "mapless-view: env %d episode %u: %llu steps, exploration rate %.3f%s\n", s.env, s.episode,
@@ -403,7 +442,10 @@ int ViewApp::port() const { return impl_->server ? impl_->server->port() : -1; }
 Status ViewApp::run(const std::atomic<bool>& stop) {
   Impl& s = *impl_;
   std::deque<Event> batch;
-  while (!stop.load() && !s.finished) {
+  // After the last episode, the agents' figures of it are still on their way: a moment for them.
+  std::optional<Clock::time_point> finish_at;
+  while (!stop.load() && !(finish_at && Clock::now() >= *finish_at)) {
+    if (s.finished && !finish_at) finish_at = Clock::now() + std::chrono::milliseconds(500);
     {
       std::unique_lock<std::mutex> lock(s.mutex);
       s.woken.wait_for(lock, std::chrono::milliseconds(20), [&] { return !s.inbox.empty() || stop.load(); });
@@ -417,9 +459,9 @@ Status ViewApp::run(const std::atomic<bool>& stop) {
     for (const auto& e : batch) {
       std::visit([&](const auto& ev) { s.on(ev); }, e);
       s.advance();
-      if (s.finished) break;
     }
     batch.clear();
+    s.emit_links();
     s.advance();  // a missing action may have timed out
     if (!s.record_status.is_ok()) break;
   }

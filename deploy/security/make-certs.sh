@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Makes the DDS Security material of a mapless deployment with openssl:
 #   ca.cert.pem / ca.key.pem      a certificate authority (ECDSA P-256), for identities and permissions
-#   <name>.cert.pem / .key.pem    one identity per process: mapless-sim, mapless-trainer,
+#   <name>.cert.pem / .key.pem    one identity per process: mapless-sim, mapless-trainer, mapless-view,
 #                                 mapless-agent-0 .. mapless-agent-(N-1), plus any --extra NAME
 #   governance.p7s                the domain rules, signed: no unauthenticated participant, join
 #                                 access control, discovery, liveliness and data encrypted
@@ -42,7 +42,7 @@ identity() {  # identity NAME: a key and a certificate signed by the CA, subject
   rm -f "$1.csr"
 }
 
-names=(mapless-sim mapless-trainer)
+names=(mapless-sim mapless-trainer mapless-view)
 for ((k = 0; k < robots; k++)); do names+=("mapless-agent-$k"); done
 names+=("${extra[@]}")
 for n in "${names[@]}"; do identity "$n"; done
@@ -80,16 +80,18 @@ topics() {  # topics "A B/* C": one <topic> each, patterns left unexpanded
   read -r -a list <<< "$1"
   for t in "${list[@]}"; do printf '          <topic>mapless/%s</topic>\n' "$t"; done
 }
-grant() {  # grant NAME "PUBLISHED TOPICS" "SUBSCRIBED TOPICS"
+grant() {  # grant NAME "PUBLISHED TOPICS" "SUBSCRIBED TOPICS" (no published topics: a reader only)
+  local publish=""
+  [ -n "$2" ] && publish="        <publish><topics>
+$(topics "$2")
+        </topics></publish>"
   cat <<XML
     <grant name="$1">
       <subject_name>CN=$1</subject_name>
       <validity><not_before>$now</not_before><not_after>$until</not_after></validity>
       <allow_rule>
         <domains><id_range><min>$dmin</min><max>$dmax</max></id_range></domains>
-        <publish><topics>
-$(topics "$2")
-        </topics></publish>
+$publish
         <subscribe><topics>
 $(topics "$3")
         </topics></subscribe>
@@ -109,8 +111,10 @@ XML
   grant mapless-sim "scan/* pose feedback/* episode_summary" "action/*"
   grant mapless-trainer "policy" "rollout/*"
   for ((k = 0; k < robots; k++)); do
-    grant "mapless-agent-$k" "trajectory/$k action/$k rollout/$k" "scan/$k feedback/$k episode_summary trajectory/* policy"
+    grant "mapless-agent-$k" "trajectory/$k action/$k rollout/$k links/$k" "scan/$k feedback/$k episode_summary trajectory/* policy"
   done
+  # The viewer only reads.
+  grant mapless-view "" "scan/* action/* trajectory/* links/* episode_summary"
   for n in "${extra[@]}"; do grant "$n" "episode_summary" "episode_summary"; done
   echo '  </permissions>'
   echo '</dds>'

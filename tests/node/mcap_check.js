@@ -1,6 +1,7 @@
 // Reads an MCAP file of `mapless eval --mcap` with @mcap/core's indexed reader, decodes every
-// message of every channel with its schema, and checks it against the run's episode records:
-// usage: node mcap_check.js FILE.mcap RECORDS_DIR. Then checks that a truncated copy is refused.
+// message of every channel with its schema, and checks it against the run's episode records
+// and (with LOGS_DIR, a `mapless launch` folder) the last link figures against the agents' logs:
+// usage: node mcap_check.js FILE.mcap RECORDS_DIR [LOGS_DIR]. Then checks that a truncated copy is refused.
 "use strict";
 const fs = require("fs");
 const os = require("os");
@@ -27,7 +28,7 @@ function fail(message) {
 }
 
 async function main() {
-  const [file, recordsDir] = process.argv.slice(2);
+  const [file, recordsDir, logsDir] = process.argv.slice(2);
   if (!file || !recordsDir) fail("usage: node mcap_check.js FILE.mcap RECORDS_DIR");
   const records = readRecords(recordsDir);
   if (records.size === 0) fail(`no episode records in ${recordsDir}`);
@@ -43,6 +44,7 @@ async function main() {
   const counts = new Map();
   const robotsByEpisode = new Map();  // episode -> [ {tick, cells} ]
   const episodes = [];
+  let lastLinks = null;
   let previousTime = -1n;
   for await (const msg of reader.readMessages()) {
     const topic = byTopic.get(msg.channelId);
@@ -60,6 +62,8 @@ async function main() {
       robotsByEpisode.get(ep).push({ tick: Number(m.tick), cells });
     } else if (topic === "/episodes") {
       episodes.push(decoded);
+    } else if (topic === "/links") {
+      lastLinks = decoded;
     } else if (topic === "/map" || topic === "/explored") {
       if (decoded.cell_stride !== 1 || decoded.row_stride !== decoded.column_count || decoded.data.length % decoded.row_stride !== 0)
         fail(`${topic}: a grid of ${decoded.data.length} bytes does not fit ${decoded.column_count} columns`);
@@ -87,6 +91,23 @@ async function main() {
     if (!summary || summary.steps !== rec.steps.length) fail(`episode ${e}: summary steps differ from the record`);
   }
   if ((counts.get("/explored") || 0) !== ticks) fail("one explored grid per tick expected");
+  let linksChecked = 0;
+  if (logsDir) {
+    // "mapless-agent 1: link 0->1: 131 sent, 131 arrived over DDS (...), loss model let 93 of 131 through (...)"
+    for (const name of fs.readdirSync(logsDir).filter((n) => /^agent\d+\.log$/.test(n))) {
+      const text = fs.readFileSync(path.join(logsDir, name), "utf8");
+      for (const m of text.matchAll(/link (\d+)->(\d+): (\d+) sent, (\d+) arrived over DDS .*loss model let (\d+) of (\d+) through/g)) {
+        const [from, to, sent, arrived, let_through, decided] = m.slice(1).map(Number);
+        const got = lastLinks && lastLinks.links.find((l) => l.from === from && l.to === to);
+        if (!got) fail(`link ${from}->${to}: not in the last /links message`);
+        const want = { sent, arrived, decided, let_through };
+        for (const k of Object.keys(want))
+          if (got[k] !== want[k]) fail(`link ${from}->${to}: ${k} ${got[k]} in the recording, ${want[k]} in ${name}`);
+        ++linksChecked;
+      }
+    }
+    if (linksChecked === 0) fail(`no link lines in the agents' logs of ${logsDir}`);
+  }
   // A truncated copy must be refused, not read as valid.
   const cut = path.join(os.tmpdir(), `mapless_truncated_${process.pid}.mcap`);
   const bytes = fs.readFileSync(file);
@@ -101,6 +122,7 @@ async function main() {
   if (refused === null) fail("a truncated copy was opened as a valid file");
   const summary = [...counts].map(([t, n]) => `${t} ${n}`).join(", ");
   console.log(`mcap check: ${reader.chunkIndexes.length} chunks, ${records.size} episodes, ${ticks} ticks match the records; ${summary}`);
+  if (logsDir) console.log(`mcap check: ${linksChecked} links' figures match the agents' logs`);
   console.log(`mcap check: truncated copy refused (${refused})`);
 }
 

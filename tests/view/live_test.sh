@@ -4,6 +4,8 @@
 #         the robot poses it receives match the simulator's records of those ticks;
 #   page: the same run's page opened in headless Chromium: robots drawn, episode count rising;
 #         the screenshot goes to OUT (default: the work folder);
+#   mcap: `mapless launch --mcap` (the viewer records without serving): @mcap/core reads the file,
+#         every tick matches the simulator's records, the links' figures the agents' logs;
 #   bad:  clients that break the protocol, and one that stalls, against mapless-view: each bad one
 #         is dropped with a log line, the stalled one's oldest messages are dropped and counted,
 #         a well-behaved client keeps receiving.
@@ -42,6 +44,13 @@ case "$mode" in
     fi
     wait "$launch" || { echo "mapless launch failed:"; cat "$work/launch.err"; exit 1; }
     grep "ticks and" "$work/launch.out"
+    ;;
+  mcap)
+    "$bin/mapless" launch --config "$src/tests/data/parity_2robots_loss25.pbtxt" --domain "$domain" --episodes 3 \
+      --mcap "$work/run/run.mcap" --out "$work/run" >"$work/launch.out" 2>"$work/launch.err" ||
+      { echo "mapless launch failed:"; cat "$work/launch.err"; exit 1; }
+    test ! -e "$work/run/run.mcap.partial" || { echo "a .partial file was left behind"; exit 1; }
+    node "$node_dir/mcap_check.js" "$work/run/run.mcap" "$work/run/records" "$work/run"
     ;;
   bad)
     "$bin/mapless-view" --config "$experiment" --domain "$domain" --port 0 --max-rate 1000 --client-queue 64 \

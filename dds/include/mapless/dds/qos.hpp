@@ -9,7 +9,7 @@
 namespace mapless::dds {
 
 /// The kinds of topic mapless publishes.
-enum class TopicKind { kScan, kPose, kFeedback, kAction, kTrajectory, kRollout, kPolicy, kSummary };
+enum class TopicKind { kScan, kPose, kFeedback, kAction, kTrajectory, kRollout, kPolicy, kSummary, kLinks };
 
 /// Topic name of each kind ("mapless/scan", ...).
 const char* topic_name(TopicKind kind);
@@ -35,7 +35,8 @@ inline constexpr unsigned kLockstepNackSuppressionMs = 10;
 ///   experiment), reader keep-last 16 per sender (an unread one is not overwritten by the next);
 /// - rollouts: reliable, keep-all (no update may be lost);
 /// - policy updates: reliable, transient-local, keep-last 1 (a late or restarted agent gets the latest);
-/// - episode summaries: reliable, transient-local, keep-last 64.
+/// - episode summaries: reliable, transient-local, keep-last 64;
+/// - link figures: reliable, transient-local, keep-last 1 per link (an observer wants the latest).
 /// The lockstep topics (scans, poses, feedback, actions) also heartbeat every
 /// kLockstepHeartbeatMs instead of on nearly every write, and suppress NACKs for
 /// kLockstepNackSuppressionMs after a send (see qos.cpp: each default wakes the event thread per write).

@@ -30,7 +30,7 @@ enum class SampleFault : std::uint8_t {
 const char* to_string(SampleFault f);
 
 /// The topics whose samples are checked.
-enum class SampleTopic : std::uint8_t { kScan = 0, kPose, kTrajectory, kAction, kFeedback, kPolicy, kRollout, kCount };
+enum class SampleTopic : std::uint8_t { kScan = 0, kPose, kTrajectory, kAction, kFeedback, kPolicy, kRollout, kLinks, kSummary, kCount };
 
 /// The topic's DDS name part ("scan", "pose", ...).
 const char* to_string(SampleTopic t);
@@ -57,6 +57,10 @@ SampleFault check(const mapless::msg::Pose& s, const SampleLimits& l);
 SampleFault check(const mapless::msg::Trajectory& s, const SampleLimits& l);
 SampleFault check(const mapless::msg::Action& s, const SampleLimits& l);
 SampleFault check(const mapless::msg::StepFeedback& s, const SampleLimits& l);
+/// Link figures: both robots in range and distinct, let_through <= decided, arrived <= sent.
+SampleFault check(const mapless::msg::LinkStats& s, const SampleLimits& l);
+/// An episode summary: env in range, one path length (finite) and one missed-deadline count per robot.
+SampleFault check(const mapless::msg::EpisodeSummary& s, const SampleLimits& l);
 /// A policy update for one of the robots, with the shape `sizes` it must have (empty: any).
 SampleFault check(const mapless::msg::PolicyUpdate& s, const SampleLimits& l, const std::vector<int>& sizes);
 /// A rollout of `steps` transitions of states of `state_size` numbers.
