@@ -14,6 +14,9 @@ R="$MAPLESS_ROOT/docs/results"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 abs() { sweep_experiment "$1" plain; }
+# The live view's page in headless Chromium during a run (the README's screenshot).
+MAPLESS_TEST_DOMAIN=${MAPLESS_TEST_DOMAIN:-60} "$MAPLESS_ROOT/tests/view/live_test.sh" "$MAPLESS_BUILD/bin" "$MAPLESS_ROOT" page \
+  "$R/view_page.png" >&2
 picture() {  # picture NAME CONFIG [EVAL ARGS...]
   local name="$1" cfg="$2"; shift 2
   "$M" eval --config "$cfg" --episodes 1 --png "$R/episode_$name.png" "$@" > "$work/$name.txt"

@@ -226,6 +226,9 @@ Status AgentApp::run(const std::atomic<bool>& stop) {
     a.running = false;
     a.closing = true;  // the counts below stay as they are
   }
+  // The link figures written after the last summary are for observers: let them arrive before
+  // this writer goes (bounded: a viewer that left must not hold the agent).
+  (void)a.links_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
   if (a.options.progress) {
     // Loss per incoming link: over DDS from the sender's sequence numbers, and after the
     // communication module's loss model from its decisions.

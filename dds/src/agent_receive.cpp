@@ -84,6 +84,7 @@ void AgentApp::Impl::take_summaries(fdds::DataReader* reader) {
   gen::EpisodeSummary& summary = rx_summary;
   while (reader->take_next_sample(&summary, &info) == kOk) {
     if (!info.valid_data) continue;
+    if (!rejects.ok(SampleTopic::kSummary, check(summary, limits))) continue;
     if (summary.last()) finished = true;
     publish_link_stats(summary.episode());
   }

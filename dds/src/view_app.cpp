@@ -30,7 +30,9 @@ constexpr auto kOk = eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
 constexpr std::size_t kMaxInbox = 200000;
 // A robot whose action for a tick has not come this long after the next tick's scan did missed
 // its deadline: the simulator moved on with it staying put.
-constexpr auto kStayGrace = std::chrono::milliseconds(100);
+constexpr auto kStayGrace = std::chrono::milliseconds(300);
+// How long the current episode may wait for its last moves once the next one has begun.
+constexpr auto kNextEpisodeGrace = std::chrono::milliseconds(1000);
 
 struct ScanEvent {
   int robot;
@@ -107,8 +109,17 @@ struct ViewApp::Impl {
   std::uint64_t session = 0;
   std::uint32_t episode = 0;
   std::uint64_t tick = 0;
-  std::map<std::uint64_t, std::vector<std::optional<Action>>> actions;  // by tick
-  std::map<std::uint64_t, std::vector<std::optional<Pose>>> scan_poses;  // by tick, for the check
+  // An episode's start (its tick-0 scan), kept while the current episode is still being finished.
+  struct Start {
+    std::uint64_t session;
+    std::uint32_t episode;
+    std::uint64_t seed;
+    Clock::time_point seen;
+  };
+  std::optional<Start> pending;
+  using Key = std::pair<std::uint32_t, std::uint64_t>;  // episode, tick
+  std::map<Key, std::vector<std::optional<Action>>> actions;
+  std::map<Key, std::vector<std::optional<Pose>>> scan_poses;  // for the check
   std::optional<Clock::time_point> next_scan_at;
   std::vector<std::vector<float>> trajectories;  // latest broadcast of each robot in this episode
   struct Link {
@@ -253,10 +264,8 @@ struct ViewApp::Impl {
   }
 
   void lose(const std::string& why) {
-    if (following) status_lost = ++stats.lost_episodes;
+    if (following && !world.last().done) status_lost = ++stats.lost_episodes;
     following = false;
-    actions.clear();
-    scan_poses.clear();
     std::fprintf(stderr, "mapless-view: stopped following env %d episode %u at tick %llu: %s; it resumes at the next episode\n",
                  options.env, episode, static_cast<unsigned long long>(tick), why.c_str());
   }
@@ -265,51 +274,59 @@ struct ViewApp::Impl {
 
   // Checks the scans' poses of the current tick against the world's.
   bool verify() {
-    auto it = scan_poses.find(tick);
+    auto it = scan_poses.find({episode, tick});
     if (it == scan_poses.end()) return true;
     for (int r = 0; r < robots; ++r) {
       const auto& p = it->second[static_cast<size_t>(r)];
       if (p && !same(*p, world.last().robots[static_cast<size_t>(r)].pose)) {
-        lose("robot " + std::to_string(r) + "'s pose differs from the simulator's (a move it did not see)");
+        lose(tick == 0 ? "its world starts elsewhere than the simulator's: check that both read the same experiment and maps"
+                       : "robot " + std::to_string(r) + "'s pose differs from the simulator's (a move it did not see)");
         return false;
       }
     }
     return true;
   }
 
+  bool current(std::uint64_t s, std::uint32_t e) const { return following && s == session && e == episode; }
+  bool upcoming(std::uint64_t s, std::uint32_t e) const { return pending && s == pending->session && e == pending->episode; }
+
+  // Starts following an episode from its seed; what was kept of other episodes goes.
+  void begin(const Start& start) {
+    world.reset(start.seed);
+    following = true;
+    session = start.session;
+    episode = start.episode;
+    tick = 0;
+    std::erase_if(actions, [&](const auto& kv) { return kv.first.first != episode; });
+    std::erase_if(scan_poses, [&](const auto& kv) { return kv.first.first != episode; });
+    next_scan_at.reset();
+    if (scan_poses.count({episode, 1})) next_scan_at = Clock::now();
+    for (auto& t : trajectories) t.clear();
+    if (verify()) emit();
+  }
+
   void on(const ScanEvent& s) {
     if (finished) return;  // only the last figures of the links are still taken
-    if (s.tick == 0 && (!following || s.session != session || s.episode != episode)) {
-      if (following && !world.last().done) lose("a new episode began before this one ended");
-      world.reset(s.seed);
-      following = true;
-      session = s.session;
-      episode = s.episode;
-      tick = 0;
-      actions.clear();
-      scan_poses.clear();
-      next_scan_at.reset();
-      for (auto& t : trajectories) t.clear();
-      emit();
+    if (s.tick == 0 && !current(s.session, s.episode) && !upcoming(s.session, s.episode)) {
+      // A new episode. The current one may still lack samples that are on their way (a repaired
+      // action comes up to a heartbeat later than the simulator's next scan): finish it first.
+      pending = Start{s.session, s.episode, s.seed, Clock::now()};
     }
-    if (!following || s.session != session || s.episode != episode || s.tick < tick) return;
-    auto& poses = scan_poses[s.tick];
+    if (!(current(s.session, s.episode) && s.tick >= tick) && !upcoming(s.session, s.episode)) return;
+    auto& poses = scan_poses[{s.episode, s.tick}];
     poses.resize(static_cast<size_t>(robots));
     poses[static_cast<size_t>(s.robot)] = s.pose;
-    if (s.tick == tick) {
-      if (tick == 0 && !same(s.pose, world.last().robots[static_cast<size_t>(s.robot)].pose)) {
-        lose("its world starts elsewhere than the simulator's: check that both read the same experiment and maps");
-        return;
-      }
-      verify();
+    if (current(s.session, s.episode)) {
+      if (s.tick == tick) verify();
+      if (s.tick == tick + 1 && !next_scan_at) next_scan_at = Clock::now();
     }
-    if (s.tick == tick + 1 && !next_scan_at) next_scan_at = Clock::now();
   }
 
   void on(const ActionEvent& a) {
-    if (finished) return;  // only the last figures of the links are still taken
-    if (!following || a.episode != episode || a.tick < tick) return;
-    auto& acts = actions[a.tick];
+    if (finished) return;
+    const bool now = following && a.episode == episode && a.tick >= tick;
+    if (!now && !(pending && a.episode == pending->episode)) return;
+    auto& acts = actions[{a.episode, a.tick}];
     acts.resize(static_cast<size_t>(robots));
     acts[static_cast<size_t>(a.robot)] = a.action;
   }
@@ -400,14 +417,27 @@ struct ViewApp::Impl {
     publish(due);
   }
 
-  // Steps the world while every robot's action for the current tick is known.
+  // Steps the world while every robot's action for the current tick is known; moves on to the
+  // next episode once this one is done (or given up on).
   void advance() {
-    while (following && !world.last().done) {
-      auto& acts = actions[tick];
+    for (;;) {
+      const bool open = following && !world.last().done;
+      if (!open) {
+        if (!pending) return;
+        const Start start = *pending;
+        pending.reset();
+        begin(start);
+        continue;
+      }
+      auto& acts = actions[{episode, tick}];
       acts.resize(static_cast<size_t>(robots));
       bool all = true;
       for (const auto& a : acts) all = all && a.has_value();
       if (!all) {
+        if (pending && Clock::now() - pending->seen > kNextEpisodeGrace) {
+          lose("the next episode began and this one's moves did not all come");
+          continue;
+        }
         if (!next_scan_at || Clock::now() - *next_scan_at < kStayGrace) return;
         for (auto& a : acts)
           if (!a) {
@@ -417,16 +447,16 @@ struct ViewApp::Impl {
       }
       std::vector<Action> step(static_cast<size_t>(robots));
       for (int r = 0; r < robots; ++r) step[static_cast<size_t>(r)] = *acts[static_cast<size_t>(r)];
-      if (auto s = world.step(step); !s.is_ok()) {
-        lose(s.message());
-        return;
+      if (auto st = world.step(step); !st.is_ok()) {
+        lose(st.message());
+        continue;
       }
-      actions.erase(tick);
-      scan_poses.erase(tick);
+      actions.erase({episode, tick});
+      scan_poses.erase({episode, tick});
       ++tick;
       next_scan_at.reset();
-      if (scan_poses.count(tick + 1)) next_scan_at = Clock::now();
-      if (!verify()) return;
+      if (scan_poses.count({episode, tick + 1})) next_scan_at = Clock::now();
+      if (!verify()) continue;
       emit();
     }
   }

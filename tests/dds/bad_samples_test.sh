@@ -15,7 +15,7 @@ inject_pid=$!
 pids+=("$inject_pid")
 sleep 1  # discovered by the agents before the run starts; the simulator (started last) may take a
 # moment: a run long enough (500 episodes, several seconds even at 5,000 ticks/s) to meet it
-"$bin/mapless" launch "${domain_args[@]}" --config "$cfg" --episodes 500 --out "$work/launch" > "$work/launch.txt" 2> "$work/launch.err" || {
+"$bin/mapless" launch "${domain_args[@]}" --config "$cfg" --episodes 500 --mcap "$work/launch/run.mcap" --out "$work/launch" > "$work/launch.txt" 2> "$work/launch.err" || {
   echo "mapless launch failed under bad samples:"; cat "$work/launch.err"; tail -n 20 "$work/launch/"*.log; exit 1; }
 if ! diff -r "$work/eval" "$work/launch/records" > "$work/diff.txt"; then
   echo "bad samples changed the episodes:"; head -n 40 "$work/diff.txt"; exit 1
@@ -34,7 +34,17 @@ for r in 0 1; do
   expect "$log" "dropped a bad trajectory sample: too far in the future"
   expect "$log" "dropped a bad trajectory sample: robot id out of range"
   expect "$log" "dropped samples: scan/non-finite value: "
+  expect "$log" "dropped a bad episode_summary sample: wrong size"
+  expect "$log" "dropped a bad episode_summary sample: env id out of range"
 done
+# The viewer (recording the run) drops what it reads of them, and followed every episode.
+expect "$work/launch/view.log" "dropped a bad scan sample: non-finite value"
+expect "$work/launch/view.log" "dropped a bad trajectory sample: wrong size"
+expect "$work/launch/view.log" "dropped a bad action sample: value out of its domain"
+expect "$work/launch/view.log" "dropped a bad links sample: robot id out of range"
+expect "$work/launch/view.log" "dropped a bad links sample: inconsistent lengths"
+expect "$work/launch/view.log" "dropped a bad episode_summary sample: wrong size"
+expect "$work/launch/view.log" "500 episodes seen, 0 episodes lost"
 expect "$work/launch/sim.log" "dropped a bad action sample: value out of its domain"
 expect "$work/launch/sim.log" "dropped a bad action sample: robot id out of range"
 expect "$work/launch/sim.log" "dropped a bad action sample: too far in the future"

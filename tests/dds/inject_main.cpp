@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     // Writers on the chosen topics only (--topics scan,policy,...; all by default).
-    const std::string only = (topics.empty() ? std::string("scan,pose,trajectory,action,feedback,policy,rollout") : topics);
+    const std::string only = (topics.empty() ? std::string("scan,pose,trajectory,action,feedback,policy,rollout,links,summary") : topics);
     auto wants = [&](const char* t) {
       return ("," + only + ",").find(std::string(",") + t + ",") != std::string::npos;
     };
@@ -129,6 +129,8 @@ int main(int argc, char** argv) {
     const Writers feedback = make(gen::StepFeedbackPubSubType{}, TopicKind::kFeedback, "feedback");
     const Writers policy = make(gen::PolicyUpdatePubSubType{}, TopicKind::kPolicy, "policy");
     const Writers rollout = make(gen::RolloutPubSubType{}, TopicKind::kRollout, "rollout");
+    const Writers links = make(gen::LinkStatsPubSubType{}, TopicKind::kLinks, "links");
+    const Writers summary = make(gen::EpisodeSummaryPubSubType{}, TopicKind::kSummary, "summary");
     int round_robot = 0;  // the robot whose topics this round's samples go to
     auto write = [&](const Writers& w, auto& sample) {
       if (auto* x = w[static_cast<size_t>(round_robot)]) x->write(&sample);
@@ -211,6 +213,22 @@ int main(int argc, char** argv) {
         write(rollout, ro);  // lengths that disagree (or a size the experiment does not allow)
         ro.robot_id(kBadId);
         write(rollout, ro);  // robot out of range
+        gen::LinkStats l;
+        l.robot_id(robot);
+        l.sender(robot);
+        write(links, l);  // a link from a robot to itself
+        l.sender(static_cast<std::uint16_t>((r + 1) % robots));
+        l.decided(1);
+        l.let_through(2);
+        write(links, l);  // more let through than decided
+        // Summaries that say "last": a receiver that took one would stop the run.
+        gen::EpisodeSummary es;
+        es.last(true);
+        es.path_length_m({1.0f});
+        es.missed_deadlines({0});
+        write(summary, es);  // not one path length per robot (for a team)
+        es.env_id(kBadId);
+        write(summary, es);  // env out of range
       }
       ++rounds;
       std::this_thread::sleep_for(std::chrono::milliseconds(period_ms));

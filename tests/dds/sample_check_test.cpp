@@ -164,6 +164,50 @@ TEST(SampleCheck, RolloutLengthsMustAgree) {
   EXPECT_EQ(check(r, limits(), 3, 4), SampleFault::kValue);
 }
 
+TEST(SampleCheck, LinkFiguresMustAddUp) {
+  gen::LinkStats s;
+  s.robot_id(0);
+  s.sender(1);
+  s.sent(10);
+  s.arrived(9);
+  s.decided(9);
+  s.let_through(7);
+  EXPECT_EQ(check(s, limits()), SampleFault::kNone);
+  s.sender(0);
+  EXPECT_EQ(check(s, limits()), SampleFault::kRobotId) << "a link from a robot to itself";
+  s.sender(2);
+  EXPECT_EQ(check(s, limits()), SampleFault::kRobotId);
+  s.sender(1);
+  s.let_through(10);
+  EXPECT_EQ(check(s, limits()), SampleFault::kInconsistent) << "more let through than decided";
+  s.let_through(7);
+  s.arrived(11);
+  EXPECT_EQ(check(s, limits()), SampleFault::kInconsistent) << "more arrived than sent";
+}
+
+TEST(SampleCheck, EpisodeSummaryShapeAndValues) {
+  gen::EpisodeSummary s;
+  s.env_id(2);
+  s.steps(50);
+  s.exploration_rate(0.9f);
+  s.path_length_m({1.0f, 2.0f});
+  s.missed_deadlines({0, 0});
+  EXPECT_EQ(check(s, limits()), SampleFault::kNone);
+  s.env_id(3);
+  EXPECT_EQ(check(s, limits()), SampleFault::kEnvId);
+  s.env_id(0);
+  s.path_length_m({1.0f});
+  EXPECT_EQ(check(s, limits()), SampleFault::kSize) << "one path length per robot";
+  s.path_length_m({1.0f, kInf});
+  EXPECT_EQ(check(s, limits()), SampleFault::kNonFinite);
+  s.path_length_m({1.0f, 2.0f});
+  s.exploration_rate(kNaN);
+  EXPECT_EQ(check(s, limits()), SampleFault::kNonFinite);
+  s.exploration_rate(0.5f);
+  s.steps(101);
+  EXPECT_EQ(check(s, limits()), SampleFault::kFuture);
+}
+
 TEST(SampleCheck, TimeAgainstTheCurrentTick) {
   const auto l = limits();
   EXPECT_EQ(check_time(2, 10, 2, 10, l), SampleFault::kNone);

@@ -194,6 +194,7 @@ void SceneEncoder::encode(const Frame& frame, std::vector<EncodedMessage>& out) 
     meta(robot, "robot", id);
     meta(robot, "cell_x", std::to_string(rf.cell.x));
     meta(robot, "cell_y", std::to_string(rf.cell.y));
+    meta(robot, "team_exploration_rate", std::to_string(frame.exploration_rate));
     auto* body = robot->add_cylinders();
     body->mutable_pose()->mutable_position()->set_x(rf.pose.x_m);
     body->mutable_pose()->mutable_position()->set_y(rf.pose.y_m);
