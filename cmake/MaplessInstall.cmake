@@ -31,7 +31,7 @@ if(MAPLESS_AGENT_ONLY)
   set(MAPLESS_PACKAGE_COMPONENTS agent)
 else()
   set(MAPLESS_PACKAGE_COMPONENTS agent full)
-  install(TARGETS mapless mapless-sim mapless-trainer RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT full)
+  install(TARGETS mapless mapless-sim mapless-trainer mapless-view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT full)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/deploy/experiments ${PROJECT_SOURCE_DIR}/deploy/policies
           DESTINATION ${MAPLESS_SHARE}/deploy COMPONENT full
           PATTERN "*.csv" EXCLUDE PATTERN "events.out.tfevents.*" EXCLUDE)
@@ -82,7 +82,7 @@ set(CPACK_DEBIAN_AGENT_PACKAGE_NAME mapless-agent)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(_mapless_agent_depends "libfastrtps2.9, libfastcdr1, libprotobuf32, libstdc++6, libc6")
 set(CPACK_DEBIAN_AGENT_PACKAGE_DEPENDS "${_mapless_agent_depends}")
-set(CPACK_DEBIAN_FULL_PACKAGE_DEPENDS "${_mapless_agent_depends}, libpng16-16, libyaml-cpp0.7")
+set(CPACK_DEBIAN_FULL_PACKAGE_DEPENDS "${_mapless_agent_depends}, libpng16-16, libyaml-cpp0.7, zlib1g")
 # The full package has the agent's files too: it takes the agent package's place.
 set(CPACK_DEBIAN_FULL_PACKAGE_CONFLICTS mapless-agent)
 set(CPACK_DEBIAN_FULL_PACKAGE_REPLACES mapless-agent)

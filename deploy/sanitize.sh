@@ -30,7 +30,7 @@ if [ ! -f "$tsan/CMakeCache.txt" ]; then
   CXX=clang++-14 cmake -S "$MAPLESS_ROOT" -B "$tsan" "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DMAPLESS_SANITIZE=thread > "$tsan.configure.log" || { cat "$tsan.configure.log"; exit 1; }
 fi
-cmake --build "$tsan" -j "$jobs" --target mapless_dds_tests mapless-sim mapless-agent mapless-trainer
+cmake --build "$tsan" -j "$jobs" --target mapless_dds_tests mapless-sim mapless-agent mapless-trainer mapless-view
 # Fast DDS is not instrumented: races inside it are its own; ours are reported.
 export TSAN_OPTIONS="halt_on_error=1 suppressions=$MAPLESS_ROOT/tests/tsan.supp"
 (cd "$tsan" && MAPLESS_TEST_DOMAIN=${MAPLESS_TSAN_DOMAIN:-40} ctest --output-on-failure -R "Profile|Participant|Sample|TransportLoss")

@@ -19,18 +19,19 @@ check() {  # check "PROGRAM WORDS" EXPECTED...
 }
 check "mapless" train eval launch bench export-policy render optimum random-walk
 check "mapless train" --config --steps --out --seed --init
-check "mapless eval" --config --episodes "50" --baseline --greedy --policy --json --map
+check "mapless eval" --config --episodes "50" --baseline --greedy --policy --json --map --mcap
 check "mapless random-walk" --config --episodes
-check "mapless launch" --config --episodes "10" --train --envs --profile --policy
+check "mapless launch" --config --episodes "10" --train --envs --profile --policy --view --mcap --tick-ms
 check "mapless bench dds" --config --agents "1,2,4,8" --ticks "3000" --profiles --json
 check "mapless bench targets" --core --dds
 check "mapless bench" dds targets
 check "mapless export-policy" --in --out
 check "mapless render" --config --record --png --cell-px "16"
 check "mapless optimum" --config --map
-check "mapless-sim" --config --envs --episodes --deadline-ms "2000" --records --domain --profile "udp_loopback"
+check "mapless-sim" --config --envs --episodes --deadline-ms "2000" --records --domain --profile "udp_loopback" --observers --tick-ms
 check "mapless-agent" --config --robot-id --policy --greedy --train --exchange-timeout-ms
 check "mapless-trainer" --config --envs --steps --out --resume
+check "mapless-view" --config --port "8765" --bind "127.0.0.1" --mcap --env --max-rate --client-queue --no-server --keep-going
 # Usage errors: exit 2, the program and the option named, on stderr.
 usage_error() {  # usage_error EXPECTED PROGRAM ARGS...
   local expected="$1"
@@ -51,6 +52,7 @@ usage_error "mapless: unknown command 'nope'" mapless nope
 usage_error "mapless-sim: --envs: '0': expected an integer in [1, 1024]" mapless-sim --config x --envs 0
 usage_error "mapless-agent: --robot-id is required" mapless-agent --config x
 usage_error "mapless-trainer: The following argument was not expected: stray" mapless-trainer --config x stray
+usage_error "mapless-view: --port: '70000': expected an integer in [0, 65535]" mapless-view --config x --port 70000
 usage_error "mapless launch: --policy: 'zero=a': expected ROBOT=CHECKPOINT" mapless launch --config x --policy zero=a
 usage_error "mapless bench: the benchmark to run is missing or unknown" mapless bench nope
 if [ $fail -ne 0 ]; then exit 1; fi

@@ -30,11 +30,29 @@ waited() {
 cfg="$src/tests/data/parity_2robots_loss25.pbtxt"
 for profile in udp_loopback shm; do
   common=(--config "$cfg" --domain "$domain" --profile "$profile")
+  # Over UDP, the viewer watches too (its DDS listeners, its loop, its WebSocket server and a
+  # Foxglove client: four threads on shared state), and the simulator waits for it.
+  sim_extra=()
+  if [ "$profile" = udp_loopback ]; then
+    "$bin/mapless-view" "${common[@]}" --port 0 --mcap "$work/view.mcap" > "$work/view.log" 2>&1 & v=$!; pids+=($v)
+    sim_extra=(--observers 1 --tick-ms 5 --records "$work/records")
+  fi
   "$bin/mapless-agent" "${common[@]}" --robot-id 0 > "$work/a0.log" 2>&1 & a0=$!; pids+=($a0)
   "$bin/mapless-agent" "${common[@]}" --robot-id 1 > "$work/a1.log" 2>&1 & a1=$!; pids+=($a1)
-  timeout 300 "$bin/mapless-sim" "${common[@]}" --episodes 3 > "$work/sim.log" 2>&1 || fail "$profile: the simulator failed"
+  if [ "$profile" = udp_loopback ]; then
+    for _ in $(seq 300); do grep -q "open http://" "$work/view.log" && break; sleep 0.1; done
+    url=$(grep -o "ws://[0-9.]*:[0-9]*" "$work/view.log" | head -1)
+    [ -n "$url" ] || fail "the viewer printed no address"
+    node "$src/tests/node/ws_check.js" "$url" "$work/records" 2 > "$work/ws.log" 2>&1 & w=$!; pids+=($w)
+  fi
+  timeout 300 "$bin/mapless-sim" "${common[@]}" --episodes 3 "${sim_extra[@]}" > "$work/sim.log" 2>&1 || fail "$profile: the simulator failed"
   waited "$a0" "$profile: agent 0"
   waited "$a1" "$profile: agent 1"
+  if [ "$profile" = udp_loopback ]; then
+    waited "$v" "the viewer"
+    waited "$w" "the Foxglove client"
+    grep "ws check" "$work/ws.log"
+  fi
   pids=()
   ls "$work"/tsan.* > /dev/null 2>&1 && fail "$profile: ThreadSanitizer reports:"
   episodes=$(grep -c "mapless-sim: episode" "$work/sim.log" || true)

@@ -26,7 +26,7 @@ contents)
     local list="$1"; shift
     for p in "$@"; do grep -qxF "$p" "$work/$list.txt" || { echo "FAIL: $list package lacks $p"; fail=1; }; done
   }
-  has full /usr/bin/mapless /usr/bin/mapless-sim /usr/bin/mapless-agent /usr/bin/mapless-trainer \
+  has full /usr/bin/mapless /usr/bin/mapless-sim /usr/bin/mapless-agent /usr/bin/mapless-trainer /usr/bin/mapless-view \
     /usr/share/mapless/deploy/profiles/udp_loopback.xml /usr/share/mapless/deploy/profiles/shm.xml \
     /usr/share/mapless/deploy/experiments/reference.pbtxt /usr/share/mapless/deploy/policies/reference/robot0.ckpt \
     /usr/share/mapless/simulator/maps/seed/reference.txt /usr/lib/systemd/system/mapless-agent@.service \
