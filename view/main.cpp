@@ -54,10 +54,11 @@ int main(int argc, char** argv) {
     const Status s = app.run(stop);
     const auto st = app.stats();
     std::fprintf(stderr,
-                 "mapless-view: %llu ticks and %llu episodes seen, %llu episodes lost, %llu live frames, %llu messages recorded, "
+                 "mapless-view: %llu ticks and %llu episodes seen, %llu episodes lost, %llu moves inferred, %llu live frames, %llu messages recorded, "
                  "%llu rejected samples%s%s, %llu client messages dropped, %llu clients dropped\n",
                  static_cast<unsigned long long>(st.ticks), static_cast<unsigned long long>(st.episodes),
-                 static_cast<unsigned long long>(st.lost_episodes), static_cast<unsigned long long>(st.live_frames),
+                 static_cast<unsigned long long>(st.lost_episodes), static_cast<unsigned long long>(st.inferred_moves),
+                 static_cast<unsigned long long>(st.live_frames),
                  static_cast<unsigned long long>(st.recorded_messages), static_cast<unsigned long long>(st.rejected_samples),
                  st.rejected_samples ? ": " : "", app.rejected_summary().c_str(),
                  static_cast<unsigned long long>(st.dropped_client_messages), static_cast<unsigned long long>(st.dropped_clients));

@@ -10,6 +10,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <thread>
 #include <variant>
 
 #include "mapless/dds/qos.hpp"
@@ -33,6 +34,8 @@ constexpr std::size_t kMaxInbox = 200000;
 constexpr auto kStayGrace = std::chrono::milliseconds(300);
 // How long the current episode may wait for its last moves once the next one has begun.
 constexpr auto kNextEpisodeGrace = std::chrono::milliseconds(1000);
+// Ticks of moves kept ahead of the episode followed, at most.
+constexpr std::size_t kMaxKeptTicks = 100000;
 
 struct ScanEvent {
   int robot;
@@ -120,7 +123,10 @@ struct ViewApp::Impl {
   using Key = std::pair<std::uint32_t, std::uint64_t>;  // episode, tick
   std::map<Key, std::vector<std::optional<Action>>> actions;
   std::map<Key, std::vector<std::optional<Pose>>> scan_poses;  // for the check
-  std::optional<Clock::time_point> next_scan_at;
+  // When a scan of a later tick of this episode first arrived: the simulator has moved on, and
+  // a move still missing for the current tick is late, lost to the viewer, or was never made.
+  std::optional<Clock::time_point> later_seen_at;
+  std::uint64_t inferred_moves = 0;
   std::vector<std::vector<float>> trajectories;  // latest broadcast of each robot in this episode
   struct Link {
     bool any = false;
@@ -134,10 +140,10 @@ struct ViewApp::Impl {
   Status record_status;
   bool finished = false;
   ViewStats stats;
-  std::uint64_t stays_assumed = 0;
   // What GET /status reads from the server's thread.
   std::atomic<std::uint64_t> status_ticks{0}, status_episodes{0}, status_lost{0};
 
+  std::vector<fdds::DataReader*> action_readers;
   std::deque<Listener> listeners;
   std::unique_ptr<Participant> participant;  // last: destroyed first, so no listener outlives the rest
 
@@ -174,11 +180,10 @@ struct ViewApp::Impl {
       server = std::make_unique<view::FoxgloveServer>(encoder.channels(), so);
     }
     participant = std::make_unique<Participant>(options.domain_id, options.profile, "mapless-view");
+    // The scan readers come last, in run(): see open_scans().
     for (int r = 0; r < robots; ++r) {
-      participant->reader(participant->topic<gen::LaserScanPubSubType>(topic_name(TopicKind::kScan, r)), reader_qos(TopicKind::kScan),
-                          &listeners.emplace_back(this, Source::kScan, r));
-      participant->reader(participant->topic<gen::ActionPubSubType>(topic_name(TopicKind::kAction, r)), reader_qos(TopicKind::kAction),
-                          &listeners.emplace_back(this, Source::kAction, r));
+      action_readers.push_back(participant->reader(participant->topic<gen::ActionPubSubType>(topic_name(TopicKind::kAction, r)),
+                                                   reader_qos(TopicKind::kAction), &listeners.emplace_back(this, Source::kAction, r)));
       participant->reader(participant->topic<gen::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory, r)),
                           reader_qos(TopicKind::kTrajectory), &listeners.emplace_back(this, Source::kTrajectory, r));
       participant->reader(participant->topic<gen::LinkStatsPubSubType>(topic_name(TopicKind::kLinks, r)), reader_qos(TopicKind::kLinks),
@@ -186,6 +191,30 @@ struct ViewApp::Impl {
     }
     participant->reader(participant->topic<gen::EpisodeSummaryPubSubType>(topic_name(TopicKind::kSummary)),
                         reader_qos(TopicKind::kSummary), &listeners.emplace_back(this, Source::kSummary, -1));
+  }
+
+  // A simulator started with --observers ticks once it sees the viewer's scan readers: they are
+  // made only when every robot's action writer is matched (and a moment more, for the agents to
+  // match this side), so that no move of the first tick is missed. A run already going is joined
+  // at its next episode.
+  void open_scans(const std::atomic<bool>& stop) {
+    const auto until = Clock::now() + std::chrono::milliseconds(options.startup_timeout_ms);
+    bool all = false;
+    while (!stop.load() && Clock::now() < until && !all) {
+      all = true;
+      for (auto* reader : action_readers) {
+        fdds::SubscriptionMatchedStatus m;
+        reader->get_subscription_matched_status(m);
+        all = all && m.current_count >= 1;
+      }
+      if (!all) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    if (!all && !stop.load())
+      std::fprintf(stderr, "mapless-view: not every agent was discovered within %d ms; watching anyway\n", options.startup_timeout_ms);
+    std::this_thread::sleep_for(std::chrono::milliseconds(250));
+    for (int r = 0; r < robots; ++r)
+      participant->reader(participant->topic<gen::LaserScanPubSubType>(topic_name(TopicKind::kScan, r)), reader_qos(TopicKind::kScan),
+                          &listeners.emplace_back(this, Source::kScan, r));
   }
 
   void push(Event e) {
@@ -299,15 +328,16 @@ struct ViewApp::Impl {
     tick = 0;
     std::erase_if(actions, [&](const auto& kv) { return kv.first.first != episode; });
     std::erase_if(scan_poses, [&](const auto& kv) { return kv.first.first != episode; });
-    next_scan_at.reset();
-    if (scan_poses.count({episode, 1})) next_scan_at = Clock::now();
+    later_seen_at.reset();
+    if (scan_poses.lower_bound({episode, 1}) != scan_poses.end() && scan_poses.lower_bound({episode, 1})->first.first == episode)
+      later_seen_at = Clock::now();
     for (auto& t : trajectories) t.clear();
     if (verify()) emit();
   }
 
   void on(const ScanEvent& s) {
-    if (finished) return;  // only the last figures of the links are still taken
-    if (s.tick == 0 && !current(s.session, s.episode) && !upcoming(s.session, s.episode)) {
+    // Once done, no new episode is begun; the one being followed is still finished.
+    if (s.tick == 0 && !finished && !current(s.session, s.episode) && !upcoming(s.session, s.episode)) {
       // A new episode. The current one may still lack samples that are on their way (a repaired
       // action comes up to a heartbeat later than the simulator's next scan): finish it first.
       pending = Start{s.session, s.episode, s.seed, Clock::now()};
@@ -318,14 +348,15 @@ struct ViewApp::Impl {
     poses[static_cast<size_t>(s.robot)] = s.pose;
     if (current(s.session, s.episode)) {
       if (s.tick == tick) verify();
-      if (s.tick == tick + 1 && !next_scan_at) next_scan_at = Clock::now();
+      if (s.tick > tick && !later_seen_at) later_seen_at = Clock::now();
     }
   }
 
   void on(const ActionEvent& a) {
-    if (finished) return;
-    const bool now = following && a.episode == episode && a.tick >= tick;
-    if (!now && !(pending && a.episode == pending->episode)) return;
+    // Kept for the current episode and any later one: an agent's move can arrive before the
+    // simulator's scan that starts its episode (they come by different paths). begin() prunes.
+    if (following && (a.episode < episode || (a.episode == episode && a.tick < tick))) return;
+    if (actions.size() >= kMaxKeptTicks) actions.erase(actions.begin());
     auto& acts = actions[{a.episode, a.tick}];
     acts.resize(static_cast<size_t>(robots));
     acts[static_cast<size_t>(a.robot)] = a.action;
@@ -417,6 +448,43 @@ struct ViewApp::Impl {
     publish(due);
   }
 
+  // The moves of the current tick that never came, found from the simulator's scans of the next
+  // tick: every combination of the four moves and staying put (a robot that missed its deadline
+  // stays) for the robots without a move, the one that gives every robot the pose it was scanned
+  // at. False when the next scans are not all here or no combination (or too many) fits.
+  bool infer_missing(std::vector<std::optional<Action>>& acts) {
+    const auto next = scan_poses.find({episode, tick + 1});
+    if (next == scan_poses.end()) return false;
+    for (const auto& p : next->second)
+      if (!p) return false;
+    std::vector<int> unknown;
+    for (int r = 0; r < robots; ++r)
+      if (!acts[static_cast<size_t>(r)]) unknown.push_back(r);
+    if (unknown.size() > 4) return false;  // 5^4 worlds stepped at most
+    constexpr Action kChoices[] = {Action::kPlusX, Action::kMinusX, Action::kPlusY, Action::kMinusY, Action::kStay};
+    std::vector<Action> step(static_cast<size_t>(robots));
+    for (int r = 0; r < robots; ++r)
+      if (acts[static_cast<size_t>(r)]) step[static_cast<size_t>(r)] = *acts[static_cast<size_t>(r)];
+    int combos = 1;
+    for (size_t i = 0; i < unknown.size(); ++i) combos *= 5;
+    for (int c = 0; c < combos; ++c) {
+      int code = c;
+      for (int r : unknown) {
+        step[static_cast<size_t>(r)] = kChoices[code % 5];
+        code /= 5;
+      }
+      World trial = world;
+      if (!trial.step(step).is_ok() || trial.last().done) continue;  // scans of the next tick: it went on
+      bool fits = true;
+      for (int r = 0; r < robots && fits; ++r) fits = same(*next->second[static_cast<size_t>(r)], trial.last().robots[static_cast<size_t>(r)].pose);
+      if (!fits) continue;
+      for (int r : unknown) acts[static_cast<size_t>(r)] = step[static_cast<size_t>(r)];
+      inferred_moves += unknown.size();
+      return true;
+    }
+    return false;
+  }
+
   // Steps the world while every robot's action for the current tick is known; moves on to the
   // next episode once this one is done (or given up on).
   void advance() {
@@ -438,12 +506,12 @@ struct ViewApp::Impl {
           lose("the next episode began and this one's moves did not all come");
           continue;
         }
-        if (!next_scan_at || Clock::now() - *next_scan_at < kStayGrace) return;
-        for (auto& a : acts)
-          if (!a) {
-            a = Action::kStay;
-            ++stays_assumed;
-          }
+        if (!later_seen_at || Clock::now() - *later_seen_at < kStayGrace) return;
+        if (!infer_missing(acts)) {
+          lose("the moves of tick " + std::to_string(tick) +
+               " did not all come and the next scans do not tell them (samples lost: the viewer fell behind the run)");
+          continue;
+        }
       }
       std::vector<Action> step(static_cast<size_t>(robots));
       for (int r = 0; r < robots; ++r) step[static_cast<size_t>(r)] = *acts[static_cast<size_t>(r)];
@@ -454,8 +522,9 @@ struct ViewApp::Impl {
       actions.erase({episode, tick});
       scan_poses.erase({episode, tick});
       ++tick;
-      next_scan_at.reset();
-      if (scan_poses.count({episode, tick + 1})) next_scan_at = Clock::now();
+      later_seen_at.reset();
+      if (const auto it = scan_poses.upper_bound({episode, tick}); it != scan_poses.end() && it->first.first == episode)
+        later_seen_at = Clock::now();
       if (!verify()) continue;
       emit();
     }
@@ -471,11 +540,19 @@ int ViewApp::port() const { return impl_->server ? impl_->server->port() : -1; }
 
 Status ViewApp::run(const std::atomic<bool>& stop) {
   Impl& s = *impl_;
+  s.open_scans(stop);
   std::deque<Event> batch;
-  // After the last episode, the agents' figures of it are still on their way: a moment for them.
-  std::optional<Clock::time_point> finish_at;
-  while (!stop.load() && !(finish_at && Clock::now() >= *finish_at)) {
-    if (s.finished && !finish_at) finish_at = Clock::now() + std::chrono::milliseconds(500);
+  // After the last episode, the agents' figures of it are still on their way, and the episode
+  // followed may still lack a late move: a moment for them (longer while that episode is open).
+  std::optional<Clock::time_point> finished_at;
+  auto done = [&] {
+    if (!finished_at) return false;
+    const auto waited = Clock::now() - *finished_at;
+    const bool open = s.following && !s.world.last().done;
+    return waited >= std::chrono::milliseconds(open ? 1500 : 500);
+  };
+  while (!stop.load() && !done()) {
+    if (s.finished && !finished_at) finished_at = Clock::now();
     {
       std::unique_lock<std::mutex> lock(s.mutex);
       s.woken.wait_for(lock, std::chrono::milliseconds(20), [&] { return !s.inbox.empty() || stop.load(); });
@@ -495,6 +572,16 @@ Status ViewApp::run(const std::atomic<bool>& stop) {
     s.advance();  // a missing action may have timed out
     if (!s.record_status.is_ok()) break;
   }
+  if (s.following && !s.world.last().done) {
+    std::string missing;
+    auto it = s.actions.find({s.episode, s.tick});
+    for (int r = 0; r < s.robots; ++r)
+      if (it == s.actions.end() || it->second.size() <= static_cast<size_t>(r) || !it->second[static_cast<size_t>(r)])
+        missing.append(" ").append(std::to_string(r));
+    std::fprintf(stderr, "mapless-view: stopped in env %d episode %u at tick %llu, waiting for the moves of robot(s)%s%s\n", s.options.env,
+                 s.episode, static_cast<unsigned long long>(s.tick), missing.empty() ? " (none)" : missing.c_str(),
+                 s.later_seen_at ? "" : " (and later scans)");
+  }
   Status closed = s.recorder ? s.recorder->close() : Status::ok();
   if (s.server) {
     const auto st = s.server->stats();
@@ -508,6 +595,7 @@ Status ViewApp::run(const std::atomic<bool>& stop) {
 
 ViewStats ViewApp::stats() const {
   ViewStats out = impl_->stats;
+  out.inferred_moves = impl_->inferred_moves;
   std::lock_guard<std::mutex> lock(impl_->mutex);
   out.rejected_samples = impl_->rejects.total();
   if (impl_->server) {

@@ -12,6 +12,11 @@
         </interfaceWhiteList>
         <!-- Participant ids probed at each initial peer: 4 by default, too few for 8 agents. -->
         <maxInitialPeersRange>40</maxInitialPeersRange>
+        <!-- Socket receive buffers of 4 MiB (the kernel caps them at net.core.rmem_max): a process
+             descheduled for a few ms on a loaded machine must not lose datagrams of a run at
+             thousands of ticks/s. The lockstep repairs its own losses; an observer (mapless-view)
+             cannot wait for repairs that come after the writer's history has moved on. -->
+        <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
     </transport_descriptors>
     <participant profile_name="mapless_udp_loopback">

@@ -32,8 +32,9 @@ wait_url() {  # LOG SCHEME
 
 case "$mode" in
   ws | page)
-    episodes=$([ "$mode" = ws ] && echo 3 || echo 8)
-    "$bin/mapless" launch --config "$experiment" --domain "$domain" --episodes "$episodes" --view 0 --tick-ms 10 \
+    # A run longer than any client needs (a loaded machine may take seconds to start a browser);
+    # stopped by a signal once the client is done, as a user stops it.
+    "$bin/mapless" launch --config "$experiment" --domain "$domain" --episodes 1000 --view 0 --tick-ms 10 \
       --out "$work/run" >"$work/launch.out" 2>"$work/launch.err" &
     launch=$!
     pids+=("$launch")
@@ -42,8 +43,12 @@ case "$mode" in
     else
       node "$node_dir/page_check.js" "$(wait_url "$work/launch.err" http)" 2 "$shot"
     fi
-    wait "$launch" || { echo "mapless launch failed:"; cat "$work/launch.err"; exit 1; }
-    grep "ticks and" "$work/launch.out"
+    kill -INT "$launch"
+    rc=0
+    wait "$launch" || rc=$?
+    [ "$rc" = 130 ] || { echo "mapless launch exited $rc on SIGINT, expected 130:"; cat "$work/launch.err"; exit 1; }
+    grep -q "ticks and .* 0 episodes lost" "$work/run/view.log" || { echo "the viewer lost episodes:"; cat "$work/run/view.log"; exit 1; }
+    grep "ticks and" "$work/run/view.log"
     ;;
   mcap)
     "$bin/mapless" launch --config "$src/tests/data/parity_2robots_loss25.pbtxt" --domain "$domain" --episodes 3 \

@@ -38,6 +38,8 @@ struct ViewOptions {
   double max_rate_hz = 30.0;
   /// Stop after this many episode summaries of the shown environment (0 = when stopped).
   std::int64_t episodes = 0;
+  /// How long to wait for every robot's agent to be discovered before watching anyway, ms.
+  int startup_timeout_ms = 30000;
   /// Stop when the simulator's summary says its last episode is over.
   bool stop_after_last = true;
   bool progress = true;
@@ -48,6 +50,7 @@ struct ViewStats {
   std::uint64_t ticks = 0;           // frames of the shown environment
   std::uint64_t episodes = 0;        // summaries of the shown environment
   std::uint64_t lost_episodes = 0;   // episodes it could not follow to the end
+  std::uint64_t inferred_moves = 0;  // moves that never came, found from the next tick's scans
   std::uint64_t live_frames = 0;     // frames sent to live clients
   std::uint64_t recorded_messages = 0;
   std::uint64_t rejected_samples = 0;
