@@ -48,6 +48,9 @@ struct EvalRecording {
       for (int r = 0; r < env.num_robots(); ++r) {
         const auto& traj = env.module(r).trajectory();
         frame.robots[static_cast<size_t>(r)].trajectory_m = traj.values().first(2 * static_cast<size_t>(traj.size()));
+        for (int j = 0; j < env.num_robots(); ++j) {
+          if (const auto got = env.module(r).received(j); !got.empty()) frame.robots[static_cast<size_t>(r)].received_m.emplace_back(j, got);
+        }
       }
       encoder.encode(frame, messages);
     } else {

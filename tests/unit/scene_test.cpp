@@ -86,6 +86,7 @@ TEST_F(SceneTest, RobotsPathsScansAndFramesFollowTheWorld) {
   Frame f = world_frame(world_, 3, 9, 1'500'000'000);
   const std::vector<float> traj = {0.f, 0.f, 0.2f, 0.f};
   f.robots[1].trajectory_m = traj;
+  f.robots[0].received_m.emplace_back(1, std::span<const float>(traj));
   enc.encode(f, out);
   foxglove::SceneUpdate scene;
   ASSERT_TRUE(scene.ParseFromString(on(out, SceneEncoder::kRobots).at(0).data));
@@ -107,6 +108,11 @@ TEST_F(SceneTest, RobotsPathsScansAndFramesFollowTheWorld) {
     EXPECT_EQ(by_id["path_" + std::to_string(r)]->lines(0).points_size(), world_.last().robots[static_cast<size_t>(r)].collided ? 1 : 2);
   }
   EXPECT_EQ(by_id["trajectory_1"]->spheres_size(), 2);
+  ASSERT_TRUE(by_id.count("received_0")) << "what robot 0 holds of robot 1's trajectory";
+  ASSERT_EQ(by_id["received_0"]->lines_size(), 1);
+  EXPECT_EQ(by_id["received_0"]->lines(0).points_size(), 2);
+  EXPECT_DOUBLE_EQ(by_id["received_0"]->lines(0).points(1).x(), 0.2f);
+  EXPECT_FALSE(by_id.count("received_1"));
   EXPECT_EQ(by_id["robot_0"]->timestamp().seconds(), 1);
   EXPECT_EQ(by_id["robot_0"]->timestamp().nanos(), 500'000'000);
   foxglove::LaserScan scan;

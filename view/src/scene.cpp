@@ -262,6 +262,30 @@ void SceneEncoder::encode(const Frame& frame, std::vector<EncodedMessage>& out) 
       }
     }
 
+    if (!rf.received_m.empty()) {
+      // What this robot holds of each teammate's trajectory, in the sender's colour: the loss
+      // model's work is visible as gaps between these and the senders' own paths.
+      auto* rx = scene.add_entities();
+      set_time(rx->mutable_timestamp(), t);
+      rx->set_frame_id("team");
+      rx->set_id("received_" + id);
+      meta(rx, "robot", id);
+      for (const auto& [sender, values] : rf.received_m) {
+        auto* l = rx->add_lines();
+        l->set_type(foxglove::LinePrimitive::LINE_STRIP);
+        l->mutable_pose()->mutable_orientation()->set_w(1);
+        l->set_thickness(0.02);
+        const double* sc = kPalette[sender % 8];
+        set_color(l->mutable_color(), sc[0], sc[1], sc[2], 0.5);
+        for (size_t i = 0; i + 1 < values.size(); i += 2) {
+          auto* pt = l->add_points();
+          pt->set_x(values[i]);
+          pt->set_y(values[i + 1]);
+          pt->set_z(0.03);
+        }
+      }
+    }
+
     foxglove::FrameTransform tf;
     set_time(tf.mutable_timestamp(), t);
     tf.set_parent_frame_id("team");
@@ -308,7 +332,7 @@ Frame world_frame(const World& world, int env, std::uint32_t episode, std::uint6
   f.exploration_rate = world.last().team_exploration_rate;
   for (int r = 0; r < world.num_robots(); ++r) {
     const RobotStep& rs = world.last().robots[static_cast<size_t>(r)];
-    f.robots.push_back({rs.pose, world.cell(r), {rs.scan.data(), rs.scan.size()}, {}});
+    f.robots.push_back({rs.pose, world.cell(r), {rs.scan.data(), rs.scan.size()}, {}, {}});
   }
   return f;
 }

@@ -57,6 +57,12 @@ class ExplorationModule {
   /// Moves the policy may choose: allowed_moves(zones()) with mask_collision_moves, else all four.
   std::uint8_t action_mask() const { return mask_moves_ ? allowed_moves(zones_) : std::uint8_t{0xF}; }
   const Trajectory& trajectory() const { return trajectory_; }
+  /// The latest trajectory vector received from robot `robot` (2k numbers, team frame, metres),
+  /// or empty if none came this episode or `robot` is this one.
+  std::span<const float> received(int robot) const {
+    if (robot < 0 || robot >= num_robots_ || robot == robot_index_ || !heard_[static_cast<size_t>(robot)]) return {};
+    return received_[static_cast<size_t>(robot)];
+  }
   int robot_index() const { return robot_index_; }
   int num_robots() const { return num_robots_; }
 

@@ -29,6 +29,8 @@ struct RobotFrame {
   std::span<const float> ranges_m;
   /// The trajectory vector it broadcast last (x0, y0, x1, y1, ... team frame, metres), or empty.
   std::span<const float> trajectory_m;
+  /// The teammates' trajectory vectors it holds, as received (after the loss model): sender, vector.
+  std::vector<std::pair<int, std::span<const float>>> received_m;
 };
 
 /// One environment at one tick.
