@@ -72,4 +72,4 @@ for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
 for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
 pids=()
 ls "$work"/tsan.* > /dev/null 2>&1 && fail "training: ThreadSanitizer reports:"
-echo "tsan: simulator and 2 agents (UDP and shared memory) and a training run with no ThreadSanitizer report"
+echo "tsan: simulator and 2 agents (UDP, with the viewer and a Foxglove client, and shared memory) and a training run with no ThreadSanitizer report"
