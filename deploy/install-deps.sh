@@ -24,6 +24,7 @@ packages=(
   libwebsocketpp-dev libasio-dev              # mapless-view's WebSocket and HTTP server (header-only)
   zlib1g-dev                                  # CRC32 of MCAP recordings
   chromium                                    # the view's page tested in a headless browser
+  cyclonedds-dev cyclonedds-tools             # another DDS implementation in the interoperability test
 )
 cross=no
 if [ "${1:-}" = "--aarch64" ]; then

@@ -195,6 +195,17 @@ add_test(NAME cli.json_read_by_an_independent_reader
 set_tests_properties(cli.json_read_by_an_independent_reader PROPERTIES LABELS dds TIMEOUT 180
   ENVIRONMENT MAPLESS_TEST_DOMAIN=45 PASS_REGULAR_EXPRESSION "json: eval and bench dds files read by Node.js, bench targets read both")
 
+# Another DDS implementation in a run: a peer on Cyclone DDS, generated from the same IDL by its idlc.
+find_package(CycloneDDS CONFIG REQUIRED)  # deploy/install-deps.sh: cyclonedds-dev, cyclonedds-tools
+enable_language(C)
+idlc_generate(TARGET mapless_cyclone_types FILES ${PROJECT_SOURCE_DIR}/idl/mapless_dds.idl)
+add_executable(mapless_cyclone_peer interop/cyclone_peer.c)
+target_link_libraries(mapless_cyclone_peer PRIVATE mapless_cyclone_types CycloneDDS::ddsc m)
+add_test(NAME interop.cyclone_dds_peer_reads_and_plays_a_robot
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interop/cyclone_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} $<TARGET_FILE:mapless_cyclone_peer>)
+set_tests_properties(interop.cyclone_dds_peer_reads_and_plays_a_robot PROPERTIES LABELS "interop;dds" ENVIRONMENT MAPLESS_TEST_DOMAIN=54
+  TIMEOUT 300 PASS_REGULAR_EXPRESSION "cyclone: a Cyclone DDS peer read the run field by field")
+
 # Recordings and live views read by clients we did not write (tests/node, pinned npm packages).
 add_test(NAME view.eval_mcap_read_by_mcap_core
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/view/mcap_eval_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/view_mcap_eval)

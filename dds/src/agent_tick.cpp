@@ -154,7 +154,7 @@ bool AgentApp::Impl::act(Env& env, int env_id, std::span<const float> state) {
   action_msg.robot_id(static_cast<std::uint16_t>(options.robot_id));
   action_msg.episode(env.episode);
   action_msg.tick(env.tick);
-  action_msg.action(static_cast<std::uint8_t>(a));
+  action_msg.move(static_cast<std::uint8_t>(a));
   action_writer->write(&action_msg);
   eprosima::fastrtps::rtps::Time_t now;
   eprosima::fastrtps::rtps::Time_t::now(now);

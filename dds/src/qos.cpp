@@ -92,6 +92,12 @@ fdds::DataWriterQos writer_qos(TopicKind kind) {
     reliable.times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, kLockstepHeartbeatMs * 1000000u);
     reliable.times.nackSupressionDuration = eprosima::fastrtps::Duration_t(0, kLockstepNackSuppressionMs * 1000000u);
   }
+  if (kind == TopicKind::kSummary || kind == TopicKind::kLinks) {
+    // Rare samples that end a run: readers that acknowledge only on a heartbeat (Cyclone DDS, say)
+    // must be asked well within the simulator's 2 s wait for the last summary, not after the
+    // default 3 s.
+    q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100 * 1000000u);
+  }
   return q;
 }
 

@@ -117,7 +117,7 @@ SampleFault check(const gen::Trajectory& s, const SampleLimits& l) {
 
 SampleFault check(const gen::Action& s, const SampleLimits& l) {
   if (auto f = ids(s.env_id(), s.robot_id(), l); f != SampleFault::kNone) return f;
-  if (s.action() >= 4) return SampleFault::kValue;
+  if (s.move() >= 4) return SampleFault::kValue;
   return SampleFault::kNone;
 }
 

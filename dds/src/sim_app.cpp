@@ -219,7 +219,7 @@ struct SimApp::Impl {
                       when == SampleFault::kNone && action_msg.tick() != now ? SampleFault::kFuture : when))
         continue;
       env.got[static_cast<size_t>(r)] = true;
-      env.actions[static_cast<size_t>(r)] = static_cast<mapless::Action>(action_msg.action());
+      env.actions[static_cast<size_t>(r)] = static_cast<mapless::Action>(action_msg.move());
       misses_in_a_row[static_cast<size_t>(e)][static_cast<size_t>(r)] = 0;
     }
   }

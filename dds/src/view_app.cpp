@@ -248,7 +248,7 @@ struct ViewApp::Impl {
           if (!rejects.ok(SampleTopic::kAction, check(a, limits)) || !rejects.on_own_topic(SampleTopic::kAction, a.robot_id(), robot))
             continue;
           if (a.env_id() != options.env) continue;
-          push(ActionEvent{robot, a.episode(), a.tick(), static_cast<Action>(a.action())});
+          push(ActionEvent{robot, a.episode(), a.tick(), static_cast<Action>(a.move())});
         }
         break;
       }

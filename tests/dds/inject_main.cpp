@@ -185,9 +185,9 @@ int main(int argc, char** argv) {
         }
         gen::Action a;
         a.robot_id(robot);
-        a.action(9);
+        a.move(9);
         write(action, a);  // no such move
-        a.action(0);
+        a.move(0);
         a.robot_id(kBadId);
         write(action, a);  // robot out of range
         a.robot_id(robot);

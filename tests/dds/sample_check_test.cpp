@@ -99,12 +99,12 @@ TEST(SampleCheck, TrajectorySizeAndValues) {
 TEST(SampleCheck, ActionMustBeAMove) {
   gen::Action a;
   for (std::uint8_t m = 0; m < 4; ++m) {
-    a.action(m);
+    a.move(m);
     EXPECT_EQ(check(a, limits()), SampleFault::kNone);
   }
-  a.action(4);
+  a.move(4);
   EXPECT_EQ(check(a, limits()), SampleFault::kValue);
-  a.action(255);
+  a.move(255);
   EXPECT_EQ(check(a, limits()), SampleFault::kValue) << "kStay is the simulator's own, never sent";
 }
 

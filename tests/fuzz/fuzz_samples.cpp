@@ -63,7 +63,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     case 3: {
       gen::Action s;
-      if (decode<gen::ActionPubSubType>(data, size, s) && check(s, l) == SampleFault::kNone && s.action() >= 4)
+      if (decode<gen::ActionPubSubType>(data, size, s) && check(s, l) == SampleFault::kNone && s.move() >= 4)
         __builtin_trap();
       break;
     }

@@ -12,9 +12,13 @@ function readRecord(file) {
   const starts = [...text.matchAll(/^start_cell_xy: (-?\d+)$/gm)].map((m) => Number(m[1]));
   const startCells = [];
   for (let i = 0; i + 1 < starts.length; i += 2) startCells.push([starts[i], starts[i + 1]]);
-  const steps = text.split(/^step \{$/m).slice(1).map((block) =>
+  const blocks = text.split(/^step \{$/m).slice(1);
+  const steps = blocks.map((block) =>
     [...block.matchAll(/robot \{[^}]*?cell_x: (-?\d+)\s+cell_y: (-?\d+)/g)].map((m) => [Number(m[1]), Number(m[2])]));
-  return { startCells, steps };
+  const actions = blocks.map((block) => [...block.matchAll(/robot \{\s*action: (\d+)/g)].map((m) => Number(m[1])));
+  const final = /^final_exploration_rate: ([0-9.e+-]+)$/m.exec(text);
+  const pathLengths = [...text.matchAll(/^path_length_m: ([0-9.e+-]+)$/gm)].map((m) => Number(m[1]));
+  return { startCells, steps, actions, finalRate: final ? Number(final[1]) : null, pathLengths };
 }
 
 // Every episode_<e>.pbtxt of a folder, by episode number.
