@@ -3,6 +3,7 @@ add_library(mapless_agent STATIC
   src/comm_module.cpp
   src/exploration_module.cpp
   src/policy_file.cpp
+  src/ros2_bridge.cpp
   src/trajectory.cpp
   src/zones.cpp
 )

@@ -6,6 +6,7 @@ add_library(mapless_cli STATIC
   bench_targets_command.cpp
   json_file.cpp
   export_command.cpp
+  export_scans_command.cpp
   optimum_command.cpp
   process_util.cpp
   render_command.cpp

@@ -17,7 +17,18 @@ add_custom_command(
   COMMENT "fastddsgen idl/mapless_dds.idl"
   VERBATIM)
 
-add_library(mapless_dds_types STATIC ${MAPLESS_DDS_GEN_SOURCES})
+# The ROS 2 messages of `mapless-agent --ros2` (idl/ros2_messages.idl, already in ROS 2's DDS spelling).
+set(MAPLESS_ROS2_IDL ${PROJECT_SOURCE_DIR}/idl/ros2_messages.idl)
+set(MAPLESS_ROS2_GEN_SOURCES ${MAPLESS_DDS_GEN}/ros2_messages.cxx ${MAPLESS_DDS_GEN}/ros2_messagesPubSubTypes.cxx)
+add_custom_command(
+  OUTPUT ${MAPLESS_ROS2_GEN_SOURCES} ${MAPLESS_DDS_GEN}/ros2_messages.h ${MAPLESS_DDS_GEN}/ros2_messagesPubSubTypes.h
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${MAPLESS_DDS_GEN}
+  COMMAND ${FASTDDSGEN} -replace -d ${MAPLESS_DDS_GEN} ${MAPLESS_ROS2_IDL}
+  DEPENDS ${MAPLESS_ROS2_IDL}
+  COMMENT "fastddsgen idl/ros2_messages.idl"
+  VERBATIM)
+
+add_library(mapless_dds_types STATIC ${MAPLESS_DDS_GEN_SOURCES} ${MAPLESS_ROS2_GEN_SOURCES})
 target_include_directories(mapless_dds_types PUBLIC ${MAPLESS_DDS_GEN})
 target_link_libraries(mapless_dds_types PUBLIC fastrtps fastcdr)
 
@@ -40,6 +51,7 @@ add_library(mapless_dds_agent STATIC
   src/agent_main.cpp
   src/agent_receive.cpp
   src/agent_tick.cpp
+  src/ros2_agent.cpp
   src/rollout_builder.cpp
 )
 target_link_libraries(mapless_dds_agent PUBLIC mapless_dds_core mapless_agent PRIVATE mapless_warnings)

@@ -17,6 +17,7 @@ add_executable(mapless_agent_tests
   unit/latency_test.cpp
   unit/policy_file_test.cpp
   unit/rng_test.cpp
+  unit/ros2_bridge_test.cpp
   unit/trajectory_test.cpp
   unit/zones_test.cpp
 )
@@ -205,6 +206,14 @@ add_test(NAME interop.cyclone_dds_peer_reads_and_plays_a_robot
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interop/cyclone_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} $<TARGET_FILE:mapless_cyclone_peer>)
 set_tests_properties(interop.cyclone_dds_peer_reads_and_plays_a_robot PROPERTIES LABELS "interop;dds" ENVIRONMENT MAPLESS_TEST_DOMAIN=54
   TIMEOUT 300 PASS_REGULAR_EXPRESSION "cyclone: a Cyclone DDS peer read the run field by field")
+# A ROS 2 robot played on Cyclone DDS with ROS 2's type names and QoS, driven by mapless-agent --ros2.
+idlc_generate(TARGET mapless_cyclone_ros2_types FILES ${PROJECT_SOURCE_DIR}/idl/ros2_messages.idl)
+add_executable(mapless_ros2_robot interop/ros2_robot.c)
+target_link_libraries(mapless_ros2_robot PRIVATE mapless_cyclone_ros2_types CycloneDDS::ddsc m)
+add_test(NAME interop.agent_drives_a_ros2_robot
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interop/ros2_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} $<TARGET_FILE:mapless_ros2_robot>)
+set_tests_properties(interop.agent_drives_a_ros2_robot PROPERTIES LABELS "interop;dds" ENVIRONMENT MAPLESS_TEST_DOMAIN=55
+  TIMEOUT 300 PASS_REGULAR_EXPRESSION "ros2: a ROS 2 robot on Cyclone DDS made the [0-9]+ moves of the in-process episode")
 
 # Recordings and live views read by clients we did not write (tests/node, pinned npm packages).
 add_test(NAME view.eval_mcap_read_by_mcap_core

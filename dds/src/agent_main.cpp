@@ -1,10 +1,12 @@
 #include "mapless/dds/agent_main.hpp"
 
+#include <cstdio>
 #include <iostream>
 #include <string>
 
 #include "mapless/dds/agent_app.hpp"
 #include "mapless/dds/process.hpp"
+#include "mapless/dds/ros2_agent.hpp"
 
 namespace mapless::dds {
 
@@ -29,7 +31,26 @@ int agent_main(int argc, char** argv, std::function<void(std::uint64_t)> after_d
       ->check(integer_in(0, 600000))
       ->type_name("MS");
   cli.add_flag("--verbose", o.progress, "print each episode's summary");
+  bool ros2 = false, cmd_vel = false;
+  std::string ros_namespace;
+  std::int64_t steps = 0;
+  cli.add_flag("--ros2", ros2,
+               "drive a ROS 2 robot: its laser on NS/scan and odometry on NS/odom, each move a goal on NS/goal_pose "
+               "(robot[K].ros2 of the experiment maps them onto the team frame)");
+  cli.add_option("--namespace", ros_namespace, "with --ros2: the robot's ROS 2 namespace")->type_name("NS");
+  cli.add_flag("--cmd-vel", cmd_vel, "with --ros2: send geometry_msgs/Twist on NS/cmd_vel instead of goal poses");
+  cli.add_option("--steps", steps, "with --ros2: stop after this many moves (0: when stopped)")
+      ->check(integer_in(0, 1000000000000LL))
+      ->capture_default_str();
   if (auto code = parse_command_line(cli, argc, argv)) return *code;
+  if (!ros2 && (cmd_vel || !ros_namespace.empty() || steps != 0)) {
+    std::cerr << "mapless-agent: --namespace, --cmd-vel and --steps need --ros2\n";
+    return 2;
+  }
+  if (ros2 && o.train) {
+    std::cerr << "mapless-agent: --ros2 drives a robot with a trained policy; --train is for the simulator\n";
+    return 2;
+  }
   // An agent reads no map (a robot has none): the experiment's map files need not exist here.
   auto common = read_process_options(process, MapFiles::kIgnore);
   if (!common.ok()) {
@@ -41,6 +62,37 @@ int agent_main(int argc, char** argv, std::function<void(std::uint64_t)> after_d
   o.seed = common->seed;
   o.exchange_timeout_ms = timeout.empty() ? common->experiment.config.comm().exchange_timeout_ms() : std::stoi(timeout);
   o.after_decision = std::move(after_decision);
+  if (ros2) {
+    Ros2AgentOptions r;
+    r.domain_id = o.domain_id;
+    r.profile = o.profile;
+    r.robot_id = o.robot_id;
+    r.ros_namespace = ros_namespace;
+    r.cmd_vel = cmd_vel;
+    r.policy = o.policy;
+    r.greedy = o.greedy;
+    r.seed = o.seed;
+    r.steps = steps;
+    r.progress = o.progress;
+    try {
+      Ros2AgentApp app(common->experiment, r);
+      std::fprintf(stderr, "mapless-agent %d: driving a ROS 2 robot: %s, %s -> %s\n", r.robot_id, app.topic("scan").c_str(),
+                   app.topic("odom").c_str(), app.topic(cmd_vel ? "cmd_vel" : "goal_pose").c_str());
+      const auto& stop = install_stop_handler();
+      if (auto s = app.run(stop); !s.is_ok()) {
+        std::cerr << "mapless-agent: " << s.message() << "\n";
+        return 1;
+      }
+      const auto st = app.stats();
+      std::fprintf(stderr, "mapless-agent %d: %llu moves, %llu goals reached, %llu timed out, %llu rejected samples\n", r.robot_id,
+                   static_cast<unsigned long long>(st.decisions), static_cast<unsigned long long>(st.goals_reached),
+                   static_cast<unsigned long long>(st.goals_timed_out), static_cast<unsigned long long>(st.rejected_samples));
+      return 0;
+    } catch (const BuildError& e) {
+      std::cerr << "mapless-agent: " << e.what() << "\n";
+      return 1;
+    }
+  }
   try {
     AgentApp app(common->experiment, o);
     const auto& stop = install_stop_handler();

@@ -114,7 +114,8 @@ void Participant::drop_data_of(const fdds::DataWriter* writer) {
 std::uint64_t Participant::transport_dropped() const { return loss_ ? loss_->dropped.load() : 0; }
 std::uint64_t Participant::transport_passed() const { return loss_ ? loss_->passed.load() : 0; }
 
-Participant::Participant(int domain_id, const Profile& profile, const std::string& name, const TransportLoss* loss)
+Participant::Participant(int domain_id, const Profile& profile, const std::string& name, const TransportLoss* loss,
+                         const std::string& user_data)
     : domain_id_(domain_id) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   {
@@ -129,6 +130,7 @@ Participant::Participant(int domain_id, const Profile& profile, const std::strin
                        "participant profile '" + profile.name + "' in " + profile.file)
                      .with_context(name));
   qos.name(name);
+  if (!user_data.empty()) qos.user_data().setValue(std::vector<eprosima::fastrtps::rtps::octet>(user_data.begin(), user_data.end()));
   if (!profile.security_dir.empty()) {
     auto props = security_properties(profile.security_dir, name);
     if (!props.ok()) throw BuildError(name + ": " + props.status().message());

@@ -29,7 +29,7 @@ check "mapless export-policy" --in --out
 check "mapless render" --config --record --png --cell-px "16"
 check "mapless optimum" --config --map
 check "mapless-sim" --config --envs --episodes --deadline-ms "2000" --records --domain --profile "udp_loopback" --observers --tick-ms
-check "mapless-agent" --config --robot-id --policy --greedy --train --exchange-timeout-ms
+check "mapless-agent" --config --robot-id --policy --greedy --train --exchange-timeout-ms --ros2 --namespace --cmd-vel --steps
 check "mapless-trainer" --config --envs --steps --out --resume
 check "mapless-view" --config --port "8765" --bind "127.0.0.1" --mcap --env --max-rate --client-queue --no-server --keep-going
 # Usage errors: exit 2, the program and the option named, on stderr.

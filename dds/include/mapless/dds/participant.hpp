@@ -76,7 +76,9 @@ class Participant {
  public:
   /// Throws BuildError naming the domain, profile and the call that failed. With `loss`, the
   /// profile's UDP transport is replaced by the test UDP transport (same whitelist, loopback).
-  Participant(int domain_id, const Profile& profile, const std::string& name, const TransportLoss* loss = nullptr);
+  /// `user_data`: the participant's USER_DATA QoS (ROS 2 participants carry "enclave=/;").
+  Participant(int domain_id, const Profile& profile, const std::string& name, const TransportLoss* loss = nullptr,
+              const std::string& user_data = "");
 
   /// With a TransportLoss: from now on, drop the DATA of `writer` at random. Counts below.
   void drop_data_of(const fdds::DataWriter* writer);
