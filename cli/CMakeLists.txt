@@ -7,6 +7,7 @@ add_library(mapless_cli STATIC
   json_file.cpp
   export_command.cpp
   export_scans_command.cpp
+  replay_command.cpp
   optimum_command.cpp
   process_util.cpp
   render_command.cpp

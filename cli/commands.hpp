@@ -29,6 +29,8 @@ int bench_targets_command(const std::vector<std::string>& args);
 int export_command(const std::vector<std::string>& args);
 /// `mapless export-scans --config E --out FILE`: the world's scan in every reachable cell of a map.
 int export_scans_command(const std::vector<std::string>& args);
+/// `mapless replay --config E --start X Y --moves FILE`: a lone robot's moves through the world.
+int replay_command(const std::vector<std::string>& args);
 
 /// `mapless render --config FILE --record EPISODE --png OUT`: a picture of a recorded episode.
 int render_command(const std::vector<std::string>& args);

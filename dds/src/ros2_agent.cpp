@@ -298,13 +298,13 @@ Status Ros2AgentApp::run(const std::atomic<bool>& stop) {
       }
       if (Clock::now() - sent >= timeout) break;
       if (s.twist_writer) {
-        // Straight towards the goal in the robot's frame, slowing over the last 5 cm.
-        const double speed = s.ros2.cmd_vel_speed_mps() * std::min(1.0, d / 0.05);
+        // Straight towards the goal in the robot's frame, slowing over the last 10 cm.
+        const double speed = s.ros2.cmd_vel_speed_mps() * std::min(1.0, d / 0.1);
         const double ux = (goal.x_m - s.odom->x_m) / d, uy = (goal.y_m - s.odom->y_m) / d;
         const double c = std::cos(s.odom->theta_rad), sn = std::sin(s.odom->theta_rad);
         s.publish_twist(speed * (c * ux + sn * uy), speed * (-sn * ux + c * uy));
       }
-      s.woken.wait_for(lock, std::chrono::milliseconds(s.twist_writer ? 20 : 100));
+      s.woken.wait_for(lock, std::chrono::milliseconds(s.twist_writer ? 10 : 100));
     }
     if (s.twist_writer) s.publish_twist(0.0, 0.0);
     const auto arrived = Clock::now();

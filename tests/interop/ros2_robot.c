@@ -1,7 +1,7 @@
 /* A ROS 2 robot played on Cyclone DDS (an implementation mapless does not use), with the ROS 2
  * type names and QoS of ROS 2's middlewares, for `mapless-agent --ros2`:
  *
- *   ros2_robot DOMAIN NAMESPACE SCANS START_X START_Y MOVES goal|cmd_vel OUT.jsonl
+ *   ros2_robot DOMAIN NAMESPACE SCANS START_X START_Y MOVES goal|cmd_vel OUT.jsonl [LASER]
  *
  * It runs a grid world of its own: 0.2 m cells, the reachable cells and their laser scans read
  * from SCANS (written by `mapless export-scans`: it mirrors mapless's laser), the robot starting
@@ -10,7 +10,10 @@
  * QoS) and nav_msgs/Odometry on rt/NS/odom (reliable, keep last 10). It executes
  * geometry_msgs/PoseStamped goals from rt/NS/goal_pose (a goal one cell away is driven to, into
  * a wall it is not), or integrates geometry_msgs/Twist from rt/NS/cmd_vel (a robot without a
- * planner; it stops at walls). Each move it makes is a JSON line in OUT; it stops after MOVES. */
+ * planner; it stops at walls, and, as base controllers do, when no command came for 100 ms). Each move it makes is a JSON line in OUT; it stops after MOVES.
+ * LASER is "mirror" (default: mapless's 360 beams, one per degree) or "lidar270": a 270-degree
+ * lidar of 1081 rays from -135 to +135 degrees, each reading the range of the nearest degree, so
+ * that the agent must resample and has no view behind it. */
 #include <inttypes.h>
 #include <math.h>
 #include <stdio.h>
@@ -94,10 +97,12 @@ static dds_qos_t* qos(int reliable, int depth) {
 }
 
 int main(int argc, char** argv) {
-  if (argc != 9 || (strcmp(argv[7], "goal") != 0 && strcmp(argv[7], "cmd_vel") != 0)) {
-    fprintf(stderr, "usage: ros2_robot DOMAIN NAMESPACE SCANS START_X START_Y MOVES goal|cmd_vel OUT.jsonl\n");
+  if ((argc != 9 && argc != 10) || (strcmp(argv[7], "goal") != 0 && strcmp(argv[7], "cmd_vel") != 0) ||
+      (argc == 10 && strcmp(argv[9], "mirror") != 0 && strcmp(argv[9], "lidar270") != 0)) {
+    fprintf(stderr, "usage: ros2_robot DOMAIN NAMESPACE SCANS START_X START_Y MOVES goal|cmd_vel OUT.jsonl [mirror|lidar270]\n");
     return 2;
   }
+  const int lidar270 = argc == 10 && strcmp(argv[9], "lidar270") == 0;
   const int domain = atoi(argv[1]);
   const char* ns = argv[2];
   load(argv[3]);
@@ -138,11 +143,13 @@ int main(int argc, char** argv) {
 
   int cx = sx, cy = sy, made = 0, refused = 0, linger = 100; /* loops after the last move: the agent sees it */
   double px = 0.0, py = 0.0, vx = 0.0, vy = 0.0; /* odometry frame: origin at the start cell */
+  dds_time_t commanded_at = 0;
   const double dt = 0.005;
   /* The laser's range: the longest range in the file (a beam that hits nothing reads it). */
   float range_max = 0.0f;
   for (size_t i = 0; i < (size_t)width * (size_t)height * BEAMS; ++i) range_max = scans[i] > range_max ? scans[i] : range_max;
   float ranges[BEAMS];
+  float lidar[1081];
   for (int loops = 0; (made < moves || linger-- > 0) && loops < 200000; ++loops) {
     /* Commands. */
     void* samples[16] = {NULL};
@@ -155,6 +162,7 @@ int main(int argc, char** argv) {
         const geometry_msgs_msg_dds__Twist_* t = samples[i];
         vx = t->linear.x; /* the robot never turns: its frame is the odometry frame */
         vy = t->linear.y;
+        commanded_at = dds_time();
       } else {
         const geometry_msgs_msg_dds__PoseStamped_* g = samples[i];
         const int tx = sx + (int)lround(g->pose.position.x / CELL_M), ty = sy + (int)lround(g->pose.position.y / CELL_M);
@@ -179,6 +187,7 @@ int main(int argc, char** argv) {
       }
     }
     if (n > 0) dds_return_loan(cmd_r, samples, n);
+    if (cmd_vel && dds_time() - commanded_at > DDS_MSECS(100)) vx = vy = 0.0;
     if (cmd_vel) {
       /* Drive; a new cell is a move, a wall ahead stops the robot. */
       const double nx = px + vx * dt, ny = py + vy * dt;
@@ -216,14 +225,26 @@ int main(int argc, char** argv) {
     memset(&s, 0, sizeof s);
     s.header.stamp = o.header.stamp;
     s.header.frame_id = "laser";
-    s.angle_min = 0.0f;
-    s.angle_increment = (float)(2.0 * M_PI / BEAMS);
-    s.angle_max = s.angle_increment * (BEAMS - 1);
     s.scan_time = 0.005f;
     s.range_min = 0.0f;
     s.range_max = range_max;
-    s.ranges._buffer = ranges;
-    s.ranges._length = s.ranges._maximum = BEAMS;
+    if (lidar270) {
+      for (int i = 0; i < 1081; ++i) {
+        const int deg = ((int)lround(-135.0 + i * 0.25) + 360) % 360;
+        lidar[i] = ranges[deg];
+      }
+      s.angle_min = (float)(-135.0 * M_PI / 180.0);
+      s.angle_increment = (float)(0.25 * M_PI / 180.0);
+      s.angle_max = (float)(135.0 * M_PI / 180.0);
+      s.ranges._buffer = lidar;
+      s.ranges._length = s.ranges._maximum = 1081;
+    } else {
+      s.angle_min = 0.0f;
+      s.angle_increment = (float)(2.0 * M_PI / BEAMS);
+      s.angle_max = s.angle_increment * (BEAMS - 1);
+      s.ranges._buffer = ranges;
+      s.ranges._length = s.ranges._maximum = BEAMS;
+    }
     s.ranges._release = false;
     rc = dds_write(scan_w, &s);
     if (rc < 0) die("dds_write scan", rc);

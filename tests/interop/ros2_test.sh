@@ -4,8 +4,11 @@
 # mapless's laser (`mapless export-scans`) and starts where episode 0 of `mapless eval` starts;
 # the agent, greedy, must make that episode's moves, one for one, taking the laser from rt/NS/scan
 # and the odometry from rt/NS/odom: once with goal poses on rt/NS/goal_pose, once with velocity
-# commands on rt/NS/cmd_vel.
-# Usage: ros2_test.sh BIN SRC ROBOT
+# commands on rt/NS/cmd_vel. Then the robot carries a 270-degree lidar of 1081 rays instead: the
+# agent resamples it, walks now and then into walls behind it that it cannot see, waits out those
+# goals and goes on; its moves, stepped through mapless's world (`mapless replay`), say what it
+# explored (LIDAR_MOVES of them, 60 by default).
+# Usage: [LIDAR_MOVES=N] ros2_test.sh BIN SRC ROBOT
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/../dds/lib.sh" "$@"
 robot=$3
@@ -21,19 +24,32 @@ record="$work/eval/episode_0.pbtxt"
 moves=$(grep -c '^step {' "$record")
 start=($(grep '^start_cell_xy:' "$record" | awk '{print $2}'))
 "$bin/mapless" export-scans --config "$cfg" --out "$work/scans.bin" > "$work/export.log" 2>&1 || fail "mapless export-scans failed"
-run() {  # run MODE NAMESPACE AGENT_FLAGS...
-  local mode=$1 ns=$2
-  shift 2
-  "$robot" "$domain" "$ns" "$work/scans.bin" "${start[0]}" "${start[1]}" "$moves" "$mode" "$work/$mode.jsonl" > "$work/robot_$mode.log" 2>&1 &
+drive() {  # drive CONFIG MODE LASER MOVES NAMESPACE AGENT_FLAGS...: the robot and the agent, until MOVES moves
+  local config=$1 mode=$2 laser=$3 n=$4 ns=$5
+  shift 5
+  "$robot" "$domain" "$ns" "$work/scans.bin" "${start[0]}" "${start[1]}" "$n" "$mode" "$work/$mode-$laser.jsonl" "$laser" \
+    > "$work/robot_$mode-$laser.log" 2>&1 &
   local r=$!
   pids+=($r)
-  timeout 120 "$bin/mapless-agent" --config "$cfg" --domain "$domain" --robot-id 0 --ros2 --greedy --steps "$moves" "$@" \
-    > "$work/agent_$mode.log" 2>&1 || fail "mapless-agent --ros2 $* failed"
-  wait "$r" || fail "the ROS 2 robot ($mode) failed"
-  grep "driving a ROS 2 robot" "$work/agent_$mode.log"
-  grep "goals reached" "$work/agent_$mode.log"
-  node "$src/tests/node/ros2_check.js" "$work/$mode.jsonl" "$record" "$mode" || fail "the moves differ"
+  timeout 120 "$bin/mapless-agent" --config "$config" --domain "$domain" --robot-id 0 --ros2 --greedy --steps "$n" "$@" \
+    > "$work/agent_$mode-$laser.log" 2>&1 || fail "mapless-agent --ros2 $* failed"
+  wait "$r" || fail "the ROS 2 robot ($mode, $laser) failed"
+  grep "driving a ROS 2 robot" "$work/agent_$mode-$laser.log"
+  grep "goals reached" "$work/agent_$mode-$laser.log"
 }
-run goal robot0 --namespace robot0
-run cmd_vel "" --cmd-vel
+drive "$cfg" goal mirror "$moves" robot0 --namespace robot0
+node "$src/tests/node/ros2_check.js" "$work/goal-mirror.jsonl" "$record" goal || fail "the moves differ"
+drive "$cfg" cmd_vel mirror "$moves" "" --cmd-vel
+node "$src/tests/node/ros2_check.js" "$work/cmd_vel-mirror.jsonl" "$record" cmd_vel || fail "the moves differ"
+# A laser that does not mirror ours: every move into a wall is a goal the agent waits out (here
+# for 300 ms: the same experiment with a shorter goal timeout).
+sed -e "s|\"\.\./\.\./|\"$src/|g" -e 's/goal_timeout_ms: [0-9]*/goal_timeout_ms: 300/' "$cfg" > "$work/short_timeout.pbtxt"
+lidar_moves=${LIDAR_MOVES:-60}
+drive "$work/short_timeout.pbtxt" goal lidar270 "$lidar_moves" robot0 --namespace robot0
+blocked=$(grep -c '"blocked":true' "$work/goal-lidar270.jsonl" || true)
+grep -q "$lidar_moves moves, $((lidar_moves - blocked)) goals reached, $blocked timed out" "$work/agent_goal-lidar270.log" ||
+  fail "the agent's goals reached and timed out do not match the $blocked moves into walls"
+sed -E 's/.*"move":([0-9]).*"blocked":(true|false).*/\1 \2/' "$work/goal-lidar270.jsonl" | awk '{print ($2 == "true") ? "stay" : $1}' \
+  > "$work/lidar270.moves"
+"$bin/mapless" replay --config "$cfg" --start "${start[0]}" "${start[1]}" --moves "$work/lidar270.moves" || fail "the moves do not replay"
 echo "ros2: a ROS 2 robot on Cyclone DDS made the $moves moves of the in-process episode, with goal poses and with velocity commands"
