@@ -43,7 +43,7 @@ int launch_command(const std::vector<std::string>& argv) {
                "shows progress, and prints each episode's figures and each link's loss.",
                "mapless launch");
   std::string config, out_arg, profile, security, seed, deadline, png, steps, mcap, tick_ms;
-  int view_port = -1;
+  int view_port = -1, observers = 0;
   int episodes = 10, envs_arg = 0, domain = 1 + static_cast<int>(::getpid() % 200);
   bool greedy = false, train = false;
   std::map<int, std::string> policy_of;
@@ -64,6 +64,11 @@ int launch_command(const std::vector<std::string>& argv) {
       ->check(integer_in(0, 65535))
       ->type_name("PORT");
   cli.add_option("--mcap", mcap, "also record environment 0 into this MCAP file (through mapless-view)")->type_name("OUT.mcap");
+  cli.add_option("--observers", observers,
+                 "readers of the scans besides the agents and the viewer (another DDS implementation, a logger) that the "
+                 "simulator waits for before its first tick")
+      ->check(integer_in(0, 64))
+      ->capture_default_str();
   cli.add_option("--tick-ms", tick_ms, "each tick lasts at least this long, in ms: a run slowed down to be watched")
       ->check(integer_in(0, 60000))
       ->type_name("MS");
@@ -164,7 +169,7 @@ int launch_command(const std::vector<std::string>& argv) {
     if (train) cmd = {(bin / "mapless-sim").string(), "--envs", std::to_string(envs), "--episodes", "0", "--quiet"};
     cmd.insert(cmd.end(), common.begin(), common.end());
     if (!deadline.empty()) cmd.insert(cmd.end(), {"--deadline-ms", deadline});
-    if (view) cmd.insert(cmd.end(), {"--observers", "1"});
+    if (view || observers > 0) cmd.insert(cmd.end(), {"--observers", std::to_string(observers + (view ? 1 : 0))});
     if (!tick_ms.empty()) cmd.insert(cmd.end(), {"--tick-ms", tick_ms});
     ok = start("sim", cmd);
   }
