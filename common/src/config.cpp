@@ -189,15 +189,15 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
   c.check("train.threads", e.train().threads(), '[', 0, 64, ']');
   for (int i = 0; i < e.robot_size(); ++i) {
     if (!e.robot(i).has_ros2()) continue;
-    const auto& r = e.robot(i).ros2();
+    const auto& ros = e.robot(i).ros2();
     const std::string at = "robot[" + std::to_string(i) + "].ros2.";
-    c.check(at + "odom_x_m", r.odom_x_m(), '[', -1e6, 1e6, ']');
-    c.check(at + "odom_y_m", r.odom_y_m(), '[', -1e6, 1e6, ']');
-    c.check(at + "odom_yaw_rad", r.odom_yaw_rad(), '[', -7, 7, ']');
-    c.check(at + "goal_tolerance_m", r.goal_tolerance_m(), '(', 0, 0.1, ']');
-    c.check(at + "goal_timeout_ms", r.goal_timeout_ms(), '[', 1, 600000, ']');
-    c.check(at + "cmd_vel_speed_mps", r.cmd_vel_speed_mps(), '(', 0, 2, ']');
-    if (r.goal_frame_id().empty()) c.fail(at + "goal_frame_id: empty");
+    c.check(at + "odom_x_m", ros.odom_x_m(), '[', -1e6, 1e6, ']');
+    c.check(at + "odom_y_m", ros.odom_y_m(), '[', -1e6, 1e6, ']');
+    c.check(at + "odom_yaw_rad", ros.odom_yaw_rad(), '[', -7, 7, ']');
+    c.check(at + "goal_tolerance_m", ros.goal_tolerance_m(), '(', 0, 0.1, ']');
+    c.check(at + "goal_timeout_ms", ros.goal_timeout_ms(), '[', 1, 600000, ']');
+    c.check(at + "cmd_vel_speed_mps", ros.cmd_vel_speed_mps(), '(', 0, 2, ']');
+    if (ros.goal_frame_id().empty()) c.fail(at + "goal_frame_id: empty");
   }
   return c.status(source);
 }
