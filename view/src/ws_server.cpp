@@ -128,8 +128,8 @@ struct FoxgloveServer::Impl {
           return;
         }
         c.subscriptions[static_cast<std::uint32_t>(id)] = static_cast<std::uint16_t>(channel);
-        if (const auto it = latched.find(static_cast<std::uint16_t>(channel)); it != latched.end())
-          enqueue(c, static_cast<std::uint32_t>(id), it->second);
+        if (const auto last = latched.find(static_cast<std::uint16_t>(channel)); last != latched.end())
+          enqueue(c, static_cast<std::uint32_t>(id), last->second);
       }
       pump();
     } else if (op == "unsubscribe") {
