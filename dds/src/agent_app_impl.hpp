@@ -96,13 +96,9 @@ struct AgentApp::Impl {
   // hop instead of two), under `mutex`; the run() thread only keeps the deadlines. Declared ahead
   // of the participant: its readers may call the listener until they are deleted.
   enum class Source { kScan, kTrajectory, kSummary, kFeedback, kPolicy };
-  struct Listener : fdds::DataReaderListener {
-    Listener(Impl* i, Source s, int f) : impl(i), source(s), from(f) {}
-    Impl* impl;
-    Source source;
-    int from;  // the sender, for trajectories
-    void on_data_available(fdds::DataReader* reader) override { impl->on_data(source, from, reader); }
-  };
+  // `robot`: the sender, for trajectories.
+  using Listener = ForwardingListener<Impl, Source>;
+  void take(Source source, int from, fdds::DataReader* reader) { on_data(source, from, reader); }
   std::mutex mutex;
   std::condition_variable woken;  // run() waits on it: finished, or a deadline moved
   bool running = false;  // decisions are taken (set by run() once the action writer is matched)

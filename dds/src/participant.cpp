@@ -77,7 +77,7 @@ Result<Profile> resolve_profile(const std::string& choice, const std::string& pr
   if (choice == "udp_loopback" || choice == "shm") {
     const std::string file = (std::filesystem::path(profile_dir) / (choice + ".xml")).string();
     if (!std::filesystem::exists(file)) return Status::not_found("DDS profile file " + file + " does not exist");
-    return Profile{file, "mapless_" + choice};
+    return Profile{file, "mapless_" + choice, {}};
   }
   const auto colon = choice.rfind(':');
   if (colon == std::string::npos || colon == 0 || colon + 1 == choice.size()) {
@@ -85,7 +85,7 @@ Result<Profile> resolve_profile(const std::string& choice, const std::string& pr
   }
   const std::string file = choice.substr(0, colon);
   if (!std::filesystem::exists(file)) return Status::not_found("DDS profile file " + file + " does not exist");
-  return Profile{file, choice.substr(colon + 1)};
+  return Profile{file, choice.substr(colon + 1), {}};
 }
 
 Status disable_intraprocess_delivery() {

@@ -65,13 +65,7 @@ std::string ros2_topic(const std::string& ros_namespace, const std::string& name
 
 struct Ros2AgentApp::Impl {
   enum class Source { kScan, kOdom, kTrajectory };
-  struct Listener : fdds::DataReaderListener {
-    Listener(Impl* i, Source s, int r) : impl(i), source(s), robot(r) {}
-    Impl* impl;
-    Source source;
-    int robot;
-    void on_data_available(fdds::DataReader* reader) override { impl->take(source, robot, reader); }
-  };
+  using Listener = ForwardingListener<Impl, Source>;
 
   ExperimentFile experiment;
   Ros2AgentOptions options;

@@ -84,13 +84,7 @@ std::uint64_t wall_ns() {
 
 struct ViewApp::Impl {
   enum class Source { kScan, kAction, kTrajectory, kSummary, kLinks };
-  struct Listener : fdds::DataReaderListener {
-    Listener(Impl* i, Source s, int r) : impl(i), source(s), robot(r) {}
-    Impl* impl;
-    Source source;
-    int robot;
-    void on_data_available(fdds::DataReader* reader) override { impl->take(source, robot, reader); }
-  };
+  using Listener = ForwardingListener<Impl, Source>;
 
   ExperimentFile experiment;
   ViewOptions options;

@@ -71,6 +71,18 @@ struct TransportLoss {
   std::uint64_t seed = 1;
 };
 
+/// A reader's listener that hands each "data available" to its owner: owner->take(source, robot,
+/// reader), on the middleware's receive thread. `robot` names whose topic the reader is on (-1:
+/// none). It must outlive the reader (keep it beside the Participant, destroyed after it).
+template <class Owner, class Source>
+struct ForwardingListener : fdds::DataReaderListener {
+  ForwardingListener(Owner* o, Source s, int r) : owner(o), source(s), robot(r) {}
+  Owner* owner;
+  Source source;
+  int robot;
+  void on_data_available(fdds::DataReader* reader) override { owner->take(source, robot, reader); }
+};
+
 /// Owns one DomainParticipant and everything created in it; deletes them all when destroyed.
 class Participant {
  public:
