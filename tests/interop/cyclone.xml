@@ -10,6 +10,11 @@
       </Interfaces>
       <AllowMulticast>false</AllowMulticast>
     </General>
+    <Internal>
+      <!-- 4 MiB socket receive buffers, as mapless's udp_loopback profile asks: a reader of a run
+           at thousands of ticks/s must not lose datagrams while it is descheduled. -->
+      <SocketReceiveBufferSize min="4MB"/>
+    </Internal>
     <Discovery>
       <ParticipantIndex>auto</ParticipantIndex>
       <MaxAutoParticipantIndex>40</MaxAutoParticipantIndex>

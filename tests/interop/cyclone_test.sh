@@ -24,7 +24,10 @@ fail() {
 
 # 1. Watching.
 "$peer" watch "$domain" 2 "$work/watch.jsonl" > "$work/peer.log" 2>&1 & p=$!; pids+=($p)
-timeout 120 "$bin/mapless" launch "${common[@]}" --episodes 3 --observers 1 --out "$work/run" > "$work/launch.log" 2>&1 ||
+# 10 ms ticks: a sample the peer loses is repaired within a heartbeat (50 ms), while the writers
+# still hold it (8 ticks). At full speed a loaded machine can lose one for good, as it can for any
+# reader that does not take part in the lockstep.
+timeout 120 "$bin/mapless" launch "${common[@]}" --episodes 3 --observers 1 --tick-ms 10 --out "$work/run" > "$work/launch.log" 2>&1 ||
   fail "mapless launch failed"
 wait "$p" || fail "the Cyclone peer failed"
 mv "$work/run/records" "$work/records"
