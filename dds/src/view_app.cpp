@@ -120,7 +120,6 @@ struct ViewApp::Impl {
   // When a scan of a later tick of this episode first arrived: the simulator has moved on, and
   // a move still missing for the current tick is late, lost to the viewer, or was never made.
   std::optional<Clock::time_point> later_seen_at;
-  std::uint64_t inferred_moves = 0;
   std::vector<std::vector<float>> trajectories;  // latest broadcast of each robot in this episode
   struct Link {
     bool any = false;
@@ -473,7 +472,7 @@ struct ViewApp::Impl {
       for (int r = 0; r < robots && fits; ++r) fits = same(*next->second[static_cast<size_t>(r)], trial.last().robots[static_cast<size_t>(r)].pose);
       if (!fits) continue;
       for (int r : unknown) acts[static_cast<size_t>(r)] = step[static_cast<size_t>(r)];
-      inferred_moves += unknown.size();
+      stats.inferred_moves += unknown.size();
       return true;
     }
     return false;
@@ -589,7 +588,6 @@ Status ViewApp::run(const std::atomic<bool>& stop) {
 
 ViewStats ViewApp::stats() const {
   ViewStats out = impl_->stats;
-  out.inferred_moves = impl_->inferred_moves;
   std::lock_guard<std::mutex> lock(impl_->mutex);
   out.rejected_samples = impl_->rejects.total();
   if (impl_->server) {
