@@ -4,6 +4,7 @@ add_library(mapless_cli STATIC
   launch_command.cpp
   bench_command.cpp
   bench_targets_command.cpp
+  bench_world_command.cpp
   json_file.cpp
   export_command.cpp
   export_scans_command.cpp

@@ -106,12 +106,14 @@ std::string first_error(const std::string& path) {
 
 int bench_command(const std::vector<std::string>& argv) {
   if (!argv.empty() && argv[0] == "targets") return bench_targets_command({argv.begin() + 1, argv.end()});
+  if (!argv.empty() && argv[0] == "world") return bench_world_command({argv.begin() + 1, argv.end()});
   if (argv.empty() || argv[0] != "dds") {
     const bool help = !argv.empty() && (argv[0] == "--help" || argv[0] == "-h");
     (help ? std::cout : std::cerr)
         << (help ? "" : "mapless bench: the benchmark to run is missing or unknown\n")
-        << "usage: mapless bench dds|targets [OPTIONS]   (mapless bench dds --help for its options)\n"
+        << "usage: mapless bench dds|world|targets [OPTIONS]   (mapless bench dds --help for its options)\n"
            "  dds      the DDS lockstep benchmark: a simulator and N agent processes for T ticks\n"
+           "  world    what a large map costs: mapless eval on open N x N maps, wall time and peak memory\n"
            "  targets  the benchmark suite's targets beside what a run measured (its JSON files)\n"
            "The in-process benchmarks are build/bin/mapless_core_bench, run by deploy/bench.sh.\n";
     return help ? 0 : 2;

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <map>
 #include <optional>
+#include <tuple>
 
 #include "commands.hpp"
 #include "json_file.hpp"
@@ -40,6 +41,31 @@ std::map<std::string, CoreRun> core_runs(const nlohmann::json& core) {
   return runs;
 }
 
+// A `mapless bench world --json` run: wall time and peak memory by map side (0: the reference
+// map); nullopt figures for a run that failed. Throws nlohmann::json::exception on another layout.
+struct WorldFigures {
+  bool ok = false;
+  double wall_s = 0, peak_rss_mb = 0;
+  int width = 0, height = 0;
+};
+std::map<int, WorldFigures> world_runs(const nlohmann::json& world) {
+  std::map<int, WorldFigures> runs;
+  if (!world.is_array()) throw nlohmann::json::type_error::create(302, "expected an array of runs", &world);
+  for (const auto& r : world) {
+    WorldFigures f;
+    f.ok = r.at("ok").get<bool>();
+    f.width = r.at("width").get<int>();
+    f.height = r.at("height").get<int>();
+    if (f.ok) {
+      f.wall_s = r.at("wall_s").get<double>();
+      f.peak_rss_mb = r.at("peak_rss_mb").get<double>();
+    }
+    const bool open = r.at("map").get<std::string>().find("open_") != std::string::npos && f.width == f.height;
+    runs[open ? f.width : 0] = f;
+  }
+  return runs;
+}
+
 // The ticks/s of each DDS run by (agents, profile); nullopt for a run that failed. Throws
 // nlohmann::json::exception on a layout that is not `mapless bench dds --json`'s.
 std::map<std::pair<int, std::string>, std::optional<double>> dds_runs(const nlohmann::json& dds) {
@@ -70,7 +96,8 @@ std::optional<TrainRun> train_of(const nlohmann::json& train) {
   return t;
 }
 
-std::optional<double> number(const std::map<std::string, CoreRun>& runs, const std::string& name, const std::string& key) {
+std::optional<double> number(const std::map<std::string, CoreRun>& runs, const std::string& name,
+                             const std::string& key) {
   const auto it = runs.find(name);
   if (it == runs.end()) return std::nullopt;
   const auto n = it->second.numbers.find(key);
@@ -96,14 +123,20 @@ std::string fmt(const char* f, double v) {
 int bench_targets_command(const std::vector<std::string>& argv) {
   CLI::App cli("Prints the benchmark suite's targets beside what one run measured (deploy/bench.sh calls it).",
                "mapless bench targets");
-  std::string core_path = "build/bench/core.json", dds_path = "build/bench/dds.json", train_path = "build/bench/train.json";
-  cli.add_option("--core", core_path, "Google Benchmark JSON of mapless_core_bench (--benchmark_out)")->capture_default_str();
+  std::string core_path = "build/bench/core.json", dds_path = "build/bench/dds.json",
+              train_path = "build/bench/train.json", world_path = "build/bench/world.json";
+  cli.add_option("--core", core_path, "Google Benchmark JSON of mapless_core_bench (--benchmark_out)")
+      ->capture_default_str();
   cli.add_option("--dds", dds_path, "JSON of mapless bench dds --json")->capture_default_str();
-  cli.add_option("--train", train_path, "JSON of mapless train --json (a run of at least 10 M env steps)")->capture_default_str();
+  cli.add_option("--train", train_path, "JSON of mapless train --json (a run of at least 10 M env steps)")
+      ->capture_default_str();
+  cli.add_option("--world", world_path, "JSON of mapless bench world --json")->capture_default_str();
   if (auto code = parse_command_line(cli, argv)) return *code;
   // A missing file leaves its rows "not measured"; a file that is there but unreadable is an error.
-  nlohmann::json core = nlohmann::json::object(), dds = nlohmann::json::array(), train = nlohmann::json::object();
-  for (auto [path, into] : {std::pair{&core_path, &core}, std::pair{&dds_path, &dds}, std::pair{&train_path, &train}}) {
+  nlohmann::json core = nlohmann::json::object(), dds = nlohmann::json::array(), train = nlohmann::json::object(),
+                 world = nlohmann::json::array();
+  for (auto [path, into] : {std::pair{&core_path, &core}, std::pair{&dds_path, &dds}, std::pair{&train_path, &train},
+                            std::pair{&world_path, &world}}) {
     if (!std::filesystem::exists(*path)) {
       std::cerr << "mapless bench targets: " << *path << " does not exist (its rows say not measured)\n";
       continue;
@@ -119,6 +152,7 @@ int bench_targets_command(const std::vector<std::string>& argv) {
   std::map<std::string, CoreRun> runs;
   std::map<std::pair<int, std::string>, std::optional<double>> dds_table;
   std::optional<TrainRun> train_run;
+  std::map<int, WorldFigures> world_table;
   const std::string* reading = &core_path;
   try {
     runs = core_runs(core);
@@ -126,6 +160,8 @@ int bench_targets_command(const std::vector<std::string>& argv) {
     dds_table = dds_runs(dds);
     reading = &train_path;
     train_run = train_of(train);
+    reading = &world_path;
+    world_table = world_runs(world);
   } catch (const nlohmann::json::exception& e) {
     std::cerr << "mapless bench targets: " << *reading << ": unexpected layout: " << e.what() << "\n";
     return 1;
@@ -140,6 +176,10 @@ int bench_targets_command(const std::vector<std::string>& argv) {
   };
   at_least("world step, 1 robot, 360 beams (reference map)", "BM_WorldStep/reference/1", "robot_steps_per_s", 1e6,
            "M robot-steps/s", 1.5);
+  // 3.87 M robot-steps/s (median of 5) was this benchmark on the 2-core development machine before
+  // the scan cache became lazy (docs/performance.md); within 10 % of it.
+  at_least("world step, 1 robot, reference map, against the whole-map cache before (3.87 M)",
+           "BM_WorldStep/reference/1", "robot_steps_per_s", 1e6, "M robot-steps/s", 3.48);
   {
     const std::string name = "BM_PolicyForward/208/1";
     const auto t = number(runs, name, "real_time");
@@ -161,7 +201,9 @@ int bench_targets_command(const std::vector<std::string>& argv) {
       row(what, "not measured", ">= 1.8 x", "");
     } else {
       const double ratio = *two / *one;
-      row(what, fmt("%.2f x", ratio) + " (" + fmt("%.0f", *one / 1e3) + " k -> " + fmt("%.0f", *two / 1e3) + " k env-steps/s)",
+      row(what,
+          fmt("%.2f x", ratio) + " (" + fmt("%.0f", *one / 1e3) + " k -> " + fmt("%.0f", *two / 1e3) +
+              " k env-steps/s)",
           ">= 1.8 x", ratio >= 1.8 ? "yes" : "**no**");
     }
   }
@@ -172,8 +214,9 @@ int bench_targets_command(const std::vector<std::string>& argv) {
     } else {
       const double minutes = train_run->wall_s * (1e8 / static_cast<double>(train_run->env_steps)) / 60.0;
       row(what,
-          fmt("%.1f min", minutes) + " (from " + fmt("%.0f", static_cast<double>(train_run->env_steps) / 1e6) + " M steps in " +
-              fmt("%.0f s", train_run->wall_s) + ", " + std::to_string(train_run->threads) + " threads, " + train_run->experiment + ")",
+          fmt("%.1f min", minutes) + " (from " + fmt("%.0f", static_cast<double>(train_run->env_steps) / 1e6) +
+              " M steps in " + fmt("%.0f s", train_run->wall_s) + ", " + std::to_string(train_run->threads) +
+              " threads, " + train_run->experiment + ")",
           "<= 10 min", minutes <= 10.0 ? "yes" : "**no**");
     }
   }
@@ -188,6 +231,22 @@ int bench_targets_command(const std::vector<std::string>& argv) {
     } else {
       const double tps = *found->second;
       row(what, fmt("%.0f ticks/s", tps), t, tps >= target ? "yes" : "**no**");
+    }
+  }
+  for (const auto& [side, wall_target, mb_target] : {std::tuple{1000, 1.0, 300.0}, std::tuple{4000, -1.0, 1024.0}}) {
+    const std::string what =
+        "mapless eval, one episode, open " + std::to_string(side) + " x " + std::to_string(side) + " map";
+    const std::string t =
+        (wall_target > 0 ? "< " + fmt("%.0f s", wall_target) + ", " : std::string()) + "< " + fmt("%.0f MB", mb_target);
+    const auto found = world_table.find(side);
+    if (found == world_table.end()) {
+      row(what, "not measured", t, "");
+    } else if (!found->second.ok) {
+      row(what, "failed (see the world table)", t, "**no**");
+    } else {
+      const auto& f = found->second;
+      const bool met = (wall_target <= 0 || f.wall_s < wall_target) && f.peak_rss_mb < mb_target;
+      row(what, fmt("%.2f s", f.wall_s) + ", " + fmt("%.0f MB", f.peak_rss_mb), t, met ? "yes" : "**no**");
     }
   }
   return 0;

@@ -22,6 +22,9 @@ int launch_command(const std::vector<std::string>& args);
 /// `mapless bench dds --config FILE [--agents N,...] [--ticks T] [...]`: the DDS lockstep benchmark.
 int bench_command(const std::vector<std::string>& args);
 
+/// `mapless bench world --config FILE [--sizes N,...]`: eval on large open maps, wall time and memory.
+int bench_world_command(const std::vector<std::string>& args);
+
 /// `mapless bench targets [--core FILE] [--dds FILE]`: the benchmark targets beside a run's figures.
 int bench_targets_command(const std::vector<std::string>& args);
 

@@ -118,7 +118,7 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
     maps = std::move(resolved).value();
   }
   const auto& world = experiment->config.world();
-  auto models = load_map_models(maps, world.laser_range_m(), world.exploration_radius_m());
+  auto models = load_world_maps(maps, world, false);
   if (!models.ok()) return fail(command, models.status().message(), 1);
   try {
     TeamEnv env(std::move(models).value(), experiment->config);

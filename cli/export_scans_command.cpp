@@ -36,7 +36,7 @@ int export_scans_command(const std::vector<std::string>& argv) {
     return 1;
   }
   const auto& world = experiment->config.world();
-  auto models = load_map_models({files.front()}, world.laser_range_m(), world.exploration_radius_m());
+  auto models = load_world_maps({files.front()}, world, false);
   if (!models.ok()) {
     std::cerr << "mapless export-scans: " << models.status().message() << "\n";
     return 1;

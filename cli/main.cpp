@@ -23,7 +23,7 @@ constexpr Command kCommands[] = {
     {"eval", eval, "evaluate the experiment's policies (or a baseline) and print the table"},
     {"random-walk", random_walk, "random-walk episodes in one process, one line each"},
     {"launch", mapless::cli::launch_command, "run the simulator, the agents (and the trainer) as processes over DDS"},
-    {"bench", mapless::cli::bench_command, "bench dds: the DDS lockstep benchmark; bench targets: the targets table"},
+    {"bench", mapless::cli::bench_command, "bench dds: the DDS lockstep benchmark; bench world: large maps; bench targets: the targets table"},
     {"export-policy", mapless::cli::export_command, "the actor of a checkpoint alone, for an agent on a robot's board"},
     {"export-scans", mapless::cli::export_scans_command, "the world's laser in every cell of a map, for another simulator to mirror"},
     {"replay", mapless::cli::replay_command, "a lone robot's moves made elsewhere, stepped through the world: what they explored"},

@@ -28,7 +28,7 @@ int optimum_command(const std::vector<std::string>& argv) {
   std::vector<std::string> maps = experiment->map_files;
   if (!map.empty()) maps = {map};
   const auto& world = experiment->config.world();
-  auto models = load_map_models(maps, world.laser_range_m(), world.exploration_radius_m());
+  auto models = load_world_maps(maps, world, false);
   if (!models.ok()) {
     std::cerr << "mapless optimum: " << models.status().message() << "\n";
     return 1;

@@ -22,7 +22,7 @@ Status render_record_file(const config::Experiment& experiment, const std::strin
     return Status::invalid_argument(record_path + ": not an episode record");
   }
   const auto& w = experiment.world();
-  auto maps = load_map_models({rec.map()}, w.laser_range_m(), w.exploration_radius_m());
+  auto maps = load_world_maps({rec.map()}, w, false);
   if (!maps.ok()) return maps.status().with_context(record_path);
   auto img = render_episode(maps.value(), experiment, rec, cell_px);
   if (!img.ok()) return img.status().with_context(record_path);

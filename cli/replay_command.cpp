@@ -38,7 +38,7 @@ int replay_command(const std::vector<std::string>& argv) {
   world_config.set_max_episode_steps(1000000);
   world_config.set_max_path_m(1e9);
   world_config.set_success_rate(1.0);
-  auto models = load_map_models({experiment->map_files.front()}, world_config.laser_range_m(), world_config.exploration_radius_m());
+  auto models = load_world_maps({experiment->map_files.front()}, world_config, false);
   if (!models.ok()) {
     std::cerr << "mapless replay: " << models.status().message() << "\n";
     return 1;

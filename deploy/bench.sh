@@ -3,8 +3,10 @@
 # JSON in build/bench/core.json), then the DDS lockstep (deploy/bench-dds.sh: 1, 2, 4 and 8 agents
 # on shared memory and loopback UDP; JSON in build/bench/dds.json), then a training run of the
 # reference experiment on every core (TRAIN_STEPS env steps, default 10,240,000 (20,000 updates of 512), about a minute here;
-# JSON in build/bench/train.json; TRAIN=0 skips it), then one table of the suite's targets beside
-# what was measured (mapless bench targets, which reads the three JSON files).
+# JSON in build/bench/train.json; TRAIN=0 skips it), then large maps (mapless bench world: mapless eval
+# on open 1,000 x 1,000 and 4,000 x 4,000 maps, wall time and peak memory; JSON in
+# build/bench/world.json; WORLD=0 skips it), then one table of the suite's targets beside what was
+# measured (mapless bench targets, which reads the four JSON files).
 # The repetitions of the in-process benchmarks are interleaved at random, so that a slow spell of
 # this shared machine does not fall on one benchmark alone (the thread ratio compares two).
 # Pass Google Benchmark options through, e.g. --benchmark_filter=WorldStep; DDS_TICKS sets the
@@ -37,5 +39,15 @@ if [ "${TRAIN:-1}" != 0 ]; then
 else
   train_json="(skipped: TRAIN=0)"
 fi
+world_json="$MAPLESS_BUILD/bench/world.json"
+if [ "${WORLD:-1}" != 0 ]; then
+  world_out="$(mktemp -d)"
+  "$MAPLESS_BUILD/bin/mapless" bench world --config "$MAPLESS_ROOT/deploy/experiments/reference.pbtxt" \
+    --out "$world_out" --json "$world_json" >&2
+  rm -rf "$world_out"
+  echo "JSON: $world_json" >&2
+else
+  world_json="(skipped: WORLD=0)"
+fi
 echo
-"$MAPLESS_BUILD/bin/mapless" bench targets --core "$out" --dds "$dds_json" --train "$train_json"
+"$MAPLESS_BUILD/bin/mapless" bench targets --core "$out" --dds "$dds_json" --train "$train_json" --world "$world_json"

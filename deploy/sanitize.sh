@@ -3,7 +3,8 @@
 #  1. clang with AddressSanitizer + UndefinedBehaviorSanitizer (and libFuzzer coverage): the unit
 #     tests and the DDS sample-check tests, then every fuzz target for MAPLESS_FUZZ_SECONDS each;
 #  2. ThreadSanitizer: the DDS participant and transport-loss tests, where Fast DDS's threads call into our code
-#     (the transport-loss filter, listeners), then the simulator, agents and trainer themselves, whose
+#     (the transport-loss filter, listeners), the map cache's tests (worlds on several threads building
+#     one map's cache), then the simulator, agents and trainer themselves, whose
 #     samples are handled on Fast DDS's receive threads (tests/dds/tsan_processes_test.sh).
 # Build trees: build-asan/ and build-tsan/ beside build/ (MAPLESS_BUILD's parent).
 set -euo pipefail
@@ -30,9 +31,11 @@ if [ ! -f "$tsan/CMakeCache.txt" ]; then
   CXX=clang++-14 cmake -S "$MAPLESS_ROOT" -B "$tsan" "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DMAPLESS_SANITIZE=thread > "$tsan.configure.log" || { cat "$tsan.configure.log"; exit 1; }
 fi
-cmake --build "$tsan" -j "$jobs" --target mapless_dds_tests mapless-sim mapless-agent mapless-trainer mapless-view
+cmake --build "$tsan" -j "$jobs" --target mapless_dds_tests mapless_map_cache_tests mapless-sim mapless-agent mapless-trainer mapless-view
 # Fast DDS is not instrumented: races inside it are its own; ours are reported.
 export TSAN_OPTIONS="halt_on_error=1 suppressions=$MAPLESS_ROOT/tests/tsan.supp"
 (cd "$tsan" && MAPLESS_TEST_DOMAIN=${MAPLESS_TSAN_DOMAIN:-40} ctest --output-on-failure -R "Profile|Participant|Sample|TransportLoss")
+# Worlds on several threads building one map's cache tiles at once.
+"$tsan/bin/mapless_map_cache_tests"
 MAPLESS_TEST_DOMAIN=$((${MAPLESS_TSAN_DOMAIN:-40} + 1)) "$MAPLESS_ROOT/tests/dds/tsan_processes_test.sh" "$tsan/bin" "$MAPLESS_ROOT"
 echo "sanitize: ASan+UBSan unit tests, fuzz targets, TSan DDS tests and TSan processes passed"

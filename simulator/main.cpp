@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
   o.progress = !quiet;
   try {
     const auto& world = common->experiment.config.world();
-    auto maps = value_or_throw(load_map_models(common->experiment.map_files, world.laser_range_m(), world.exploration_radius_m()));
+    auto maps = value_or_throw(load_world_maps(common->experiment.map_files, world, false));
     mapless::dds::SimApp app(common->experiment, std::move(maps), o);
     const auto& stop = mapless::dds::install_stop_handler();
     if (auto s = app.run(stop); !s.is_ok()) {

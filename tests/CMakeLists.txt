@@ -79,6 +79,7 @@ add_executable(mapless_unit_tests
   unit/frontier_test.cpp
   unit/grid_map_test.cpp
   unit/map_model_test.cpp
+  unit/map_cache_test.cpp
   unit/optimal_test.cpp
   unit/ppo_test.cpp
   unit/process_util_test.cpp
@@ -93,6 +94,10 @@ add_executable(mapless_unit_tests
 )
 target_link_libraries(mapless_unit_tests PRIVATE mapless_test_support mapless_cli GTest::gtest_main mapless_warnings PNG::PNG)
 gtest_discover_tests(mapless_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+# The map cache's tests alone, which share one map between threads: deploy/sanitize.sh runs this
+# binary under ThreadSanitizer (in CTest they run as part of mapless_unit_tests).
+add_executable(mapless_map_cache_tests unit/map_cache_test.cpp)
+target_link_libraries(mapless_map_cache_tests PRIVATE mapless_test_support GTest::gtest_main mapless_warnings)
 
 # The command-line tool as a user runs it.
 add_test(NAME cli.random_walk_reference

@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
   try {
     // The maps exactly as mapless-sim loads them, so that an episode's seed draws the same map and starts.
     const auto& world = common->experiment.config.world();
-    auto maps = value_or_throw(load_map_models(common->experiment.map_files, world.laser_range_m(), world.exploration_radius_m()));
+    auto maps = value_or_throw(load_world_maps(common->experiment.map_files, world, false));
     mapless::dds::ViewApp app(common->experiment, std::move(maps), o);
     if (app.port() >= 0) std::fprintf(stderr, "mapless-view: open http://%s:%d/ (Foxglove: ws://%s:%d)\n", o.bind.c_str(), app.port(), o.bind.c_str(), app.port());
     const auto& stop = mapless::dds::install_stop_handler();

@@ -114,6 +114,7 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
   c.check("world.success_rate", w.success_rate(), '(', 0, 1, ']');
   c.check("world.max_episode_steps", w.max_episode_steps(), '[', 1, 1000000, ']');
   c.check("world.max_path_m", w.max_path_m(), '[', 0, 100000, ']');
+  c.check("world.cache_mb", w.cache_mb(), '[', 16, 65536, ']');
 
   const auto& r = e.reward();
   switch (r.preset_case()) {

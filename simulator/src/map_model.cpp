@@ -1,11 +1,12 @@
 #include "mapless/simulator/map_model.hpp"
 
-#include "mapless/simulator/bresenham.hpp"
-
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <string>
+
+#include "mapless/simulator/bresenham.hpp"
 
 namespace mapless {
 namespace {
@@ -73,8 +74,36 @@ std::span<const RayTable::Crossing> RayTable::crossings(int dx, int dy) const {
   return {crossings_.data() + crossing_begin_[i], static_cast<size_t>(crossing_begin_[i + 1] - crossing_begin_[i])};
 }
 
-MapModel::MapModel(GridMap grid, std::shared_ptr<const RayTable> rays, double exploration_radius_m)
-    : grid_(std::move(grid)), rays_(std::move(rays)), exploration_radius_m_(exploration_radius_m) {
+struct MapModel::Tile {
+  // Cell (x % kTileSide, y % kTileSide) of the tile, row by row -> entry; -1: not reachable.
+  std::array<std::int16_t, kTileSide * kTileSide> entry{};
+  std::vector<float> scans;  // entry * kNumBeams
+  std::vector<std::uint32_t> coverage_begin;
+  std::vector<MaskWord> coverage;
+
+  std::size_t bytes() const {
+    return sizeof(Tile) + scans.capacity() * sizeof(float) + coverage_begin.capacity() * sizeof(std::uint32_t) +
+           coverage.capacity() * sizeof(MaskWord);
+  }
+};
+
+namespace {
+
+std::string mib(std::size_t bytes) {
+  const double m = static_cast<double>(bytes) / (1024.0 * 1024.0);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, m < 10 ? "%.1f" : "%.0f", m);
+  return buf;
+}
+
+}  // namespace
+
+MapModel::MapModel(GridMap grid, std::shared_ptr<const RayTable> rays, double exploration_radius_m,
+                   std::size_t cache_bytes)
+    : grid_(std::move(grid)),
+      rays_(std::move(rays)),
+      exploration_radius_m_(exploration_radius_m),
+      budget_bytes_(cache_bytes) {
   if (!rays_) throw BuildError(grid_.source + ": no ray table");
   if (!(exploration_radius_m >= 0.0 && exploration_radius_m <= rays_->range_m())) {
     throw BuildError(grid_.source + ": exploration radius " + std::to_string(exploration_radius_m) +
@@ -82,79 +111,200 @@ MapModel::MapModel(GridMap grid, std::shared_ptr<const RayTable> rays, double ex
   }
   const int n = grid_.num_cells();
   if (n <= 0 || static_cast<int>(grid_.occupied.size()) != n) throw BuildError(grid_.source + ": malformed grid");
+  tiles_x_ = (grid_.width + kTileSide - 1) / kTileSide;
+  tiles_y_ = (grid_.height + kTileSide - 1) / kTileSide;
+  const auto num_tiles = static_cast<std::size_t>(tiles_x_) * static_cast<std::size_t>(tiles_y_);
+  // Refused before anything of the map's size is allocated: grid, slots, reachable cells (at most
+  // every cell) and the tile table.
+  const std::size_t indexes = static_cast<std::size_t>(n) * (1 + 2 * sizeof(int)) + num_tiles * sizeof(void*);
+  if (indexes > budget_bytes_) {
+    throw BuildError(grid_.source + ": a grid of " + std::to_string(grid_.width) + " x " +
+                     std::to_string(grid_.height) + " cells needs " + mib(indexes) +
+                     " MiB for its indexes, more than world.cache_mb = " + mib(budget_bytes_) +
+                     " MiB allows; raise world.cache_mb (at most 65536) or use a smaller map");
+  }
 
-  // Largest 4-connected free component; ties go to the one found first (lowest index).
-  std::vector<int> component(static_cast<size_t>(n), -1);
-  std::vector<int> best, current, queue;
+  // Largest 4-connected free component; ties go to the one found first (lowest index). slot_
+  // marks the cells already searched (0) until the slots are known.
+  slot_.assign(static_cast<size_t>(n), -1);
+  std::vector<int> best, current;
   for (int start = 0; start < n; ++start) {
-    if (grid_.occupied[static_cast<size_t>(start)] || component[static_cast<size_t>(start)] >= 0) continue;
-    current.clear();
-    queue.assign(1, start);
-    component[static_cast<size_t>(start)] = start;
-    for (size_t q = 0; q < queue.size(); ++q) {
-      const int c = queue[q];
-      current.push_back(c);
+    if (grid_.occupied[static_cast<size_t>(start)] || slot_[static_cast<size_t>(start)] >= 0) continue;
+    current.assign(1, start);
+    slot_[static_cast<size_t>(start)] = 0;
+    for (size_t q = 0; q < current.size(); ++q) {
+      const int c = current[q];
       const int x = c % grid_.width, y = c / grid_.width;
       for (int a = 0; a < kNumActions; ++a) {
         const int nx = x + kActionDx[a], ny = y + kActionDy[a];
         if (!grid_.is_free(nx, ny)) continue;
         const int ni = grid_.index(nx, ny);
-        if (component[static_cast<size_t>(ni)] >= 0) continue;
-        component[static_cast<size_t>(ni)] = start;
-        queue.push_back(ni);
+        if (slot_[static_cast<size_t>(ni)] >= 0) continue;
+        slot_[static_cast<size_t>(ni)] = 0;
+        current.push_back(ni);
       }
     }
     if (current.size() > best.size()) best.swap(current);
   }
+  std::vector<int>().swap(current);
   std::sort(best.begin(), best.end());
   reachable_cells_ = std::move(best);
-  slot_.assign(static_cast<size_t>(n), -1);
-  for (size_t s = 0; s < reachable_cells_.size(); ++s) slot_[static_cast<size_t>(reachable_cells_[s])] = static_cast<int>(s);
+  reachable_cells_.shrink_to_fit();
+  std::fill(slot_.begin(), slot_.end(), -1);
+  for (size_t s = 0; s < reachable_cells_.size(); ++s)
+    slot_[static_cast<size_t>(reachable_cells_[s])] = static_cast<int>(s);
 
   words_per_row_ = (grid_.width + 63) / 64;
-  const float range = static_cast<float>(rays_->range_m());
-  const float radius = static_cast<float>(exploration_radius_m_);
-  scans_.assign(reachable_cells_.size() * kNumBeams, range);
-  coverage_begin_.assign(reachable_cells_.size() + 1, 0);
-  std::vector<std::uint64_t> bitmap(static_cast<size_t>(bitmap_words()), 0);
-  std::vector<int> touched;
-  for (size_t s = 0; s < reachable_cells_.size(); ++s) {
-    const int c = reachable_cells_[s];
-    const int x = c % grid_.width, y = c / grid_.width;
-    touched.clear();
-    auto mark = [&](int cx, int cy) {
-      if (slot_[static_cast<size_t>(grid_.index(cx, cy))] < 0) return;  // only reachable cells count
-      const int w = cy * words_per_row_ + cx / 64;
-      if (bitmap[static_cast<size_t>(w)] == 0) touched.push_back(w);
-      bitmap[static_cast<size_t>(w)] |= std::uint64_t{1} << (cx % 64);
-    };
-    mark(x, y);
-    for (int b = 0; b < kNumBeams; ++b) {
-      const auto offs = rays_->offsets(b);
-      const auto dist = rays_->distances_m(b);
-      for (size_t i = 0; i < offs.size(); ++i) {
-        const int cx = x + offs[i].x, cy = y + offs[i].y;
-        if (!grid_.is_free(cx, cy)) {
-          scans_[s * kNumBeams + static_cast<size_t>(b)] = dist[i];
-          break;
-        }
-        if (dist[i] <= radius) mark(cx, cy);
-      }
+  radius_cells_ = static_cast<int>(std::ceil(exploration_radius_m_ / kCellSizeM)) + 1;
+  tiles_ = std::make_unique<std::atomic<const Tile*>[]>(num_tiles);
+  for (std::size_t t = 0; t < num_tiles; ++t) tiles_[t].store(nullptr, std::memory_order_relaxed);
+  index_bytes_ = grid_.occupied.capacity() + slot_.capacity() * sizeof(int) +
+                 reachable_cells_.capacity() * sizeof(int) + num_tiles * sizeof(void*);
+  budget_bytes_ -= std::min(budget_bytes_, index_bytes_);
+  if (num_reachable() <= kEagerCells) {
+    for (int c : reachable_cells_) {
+      const int t = (c / grid_.width / kTileSide) * tiles_x_ + (c % grid_.width) / kTileSide;
+      if (tiles_[static_cast<size_t>(t)].load(std::memory_order_relaxed) == nullptr && tile_for(t) == nullptr) break;
     }
-    std::sort(touched.begin(), touched.end());
-    for (int w : touched) {
-      coverage_.push_back({w, bitmap[static_cast<size_t>(w)]});
-      bitmap[static_cast<size_t>(w)] = 0;
-    }
-    coverage_begin_[s + 1] = coverage_.size();
   }
 }
 
+MapModel::~MapModel() {
+  if (!tiles_) return;
+  const auto num_tiles = static_cast<std::size_t>(tiles_x_) * static_cast<std::size_t>(tiles_y_);
+  for (std::size_t t = 0; t < num_tiles; ++t) delete tiles_[t].load(std::memory_order_relaxed);
+}
+
+void MapModel::compute_cell(int x, int y, float* scan, std::vector<MaskWord>& out,
+                            std::vector<std::uint64_t>& window) const {
+  // Every cell within the radius lies in the window of rows y +- radius and of the words that
+  // hold columns x +- radius; its words come out row by row, so in ascending word order.
+  const int ylo = std::max(0, y - radius_cells_), yhi = std::min(grid_.height - 1, y + radius_cells_);
+  const int w0 = std::max(0, x - radius_cells_) / 64, w1 = std::min(grid_.width - 1, x + radius_cells_) / 64;
+  const int cols = w1 - w0 + 1;
+  window.assign(static_cast<size_t>((yhi - ylo + 1) * cols), 0);
+  auto mark = [&](int cx, int cy) {
+    if (slot_[static_cast<size_t>(grid_.index(cx, cy))] < 0) return;  // only reachable cells count
+    window[static_cast<size_t>((cy - ylo) * cols + (cx / 64 - w0))] |= std::uint64_t{1} << (cx % 64);
+  };
+  const float range = static_cast<float>(rays_->range_m());
+  const float radius = static_cast<float>(exploration_radius_m_);
+  mark(x, y);
+  for (int b = 0; b < kNumBeams; ++b) {
+    scan[b] = range;
+    const auto offs = rays_->offsets(b);
+    const auto dist = rays_->distances_m(b);
+    for (size_t i = 0; i < offs.size(); ++i) {
+      const int cx = x + offs[i].x, cy = y + offs[i].y;
+      if (!grid_.is_free(cx, cy)) {
+        scan[b] = dist[i];
+        break;
+      }
+      if (dist[i] <= radius) mark(cx, cy);
+    }
+  }
+  for (int r = 0; r <= yhi - ylo; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      const std::uint64_t bits = window[static_cast<size_t>(r * cols + c)];
+      if (bits != 0) out.push_back({(ylo + r) * words_per_row_ + w0 + c, bits});
+    }
+  }
+}
+
+std::unique_ptr<MapModel::Tile> MapModel::build_tile(int tile_index) const {
+  auto tile = std::make_unique<Tile>();
+  tile->entry.fill(-1);
+  const int tx = tile_index % tiles_x_ * kTileSide, ty = tile_index / tiles_x_ * kTileSide;
+  int entries = 0;
+  for (int dy = 0; dy < kTileSide; ++dy) {
+    for (int dx = 0; dx < kTileSide; ++dx) {
+      if (grid_.in_bounds(tx + dx, ty + dy) && is_reachable(grid_.index(tx + dx, ty + dy))) {
+        tile->entry[static_cast<size_t>(dy * kTileSide + dx)] = static_cast<std::int16_t>(entries++);
+      }
+    }
+  }
+  tile->scans.resize(static_cast<size_t>(entries) * kNumBeams);
+  tile->coverage_begin.reserve(static_cast<size_t>(entries) + 1);
+  tile->coverage_begin.push_back(0);
+  std::vector<std::uint64_t> window;
+  for (int dy = 0; dy < kTileSide; ++dy) {
+    for (int dx = 0; dx < kTileSide; ++dx) {
+      const int e = tile->entry[static_cast<size_t>(dy * kTileSide + dx)];
+      if (e < 0) continue;
+      compute_cell(tx + dx, ty + dy, tile->scans.data() + static_cast<size_t>(e) * kNumBeams, tile->coverage, window);
+      tile->coverage_begin.push_back(static_cast<std::uint32_t>(tile->coverage.size()));
+    }
+  }
+  tile->coverage.shrink_to_fit();
+  return tile;
+}
+
+const MapModel::Tile* MapModel::tile_for(int tile_index) const {
+  if (budget_spent_.load(std::memory_order_relaxed)) return nullptr;
+  std::lock_guard<std::mutex> lock(build_locks_[static_cast<size_t>(tile_index) % build_locks_.size()]);
+  if (const Tile* tile = tiles_[static_cast<size_t>(tile_index)].load(std::memory_order_acquire)) return tile;
+  if (budget_spent_.load(std::memory_order_relaxed)) return nullptr;
+  auto built = build_tile(tile_index);
+  const std::size_t bytes = built->bytes();
+  if (cached_bytes_.fetch_add(bytes, std::memory_order_relaxed) + bytes > budget_bytes_) {
+    cached_bytes_.fetch_sub(bytes, std::memory_order_relaxed);
+    budget_spent_.store(true, std::memory_order_relaxed);
+    return nullptr;
+  }
+  tiles_cached_.fetch_add(1, std::memory_order_relaxed);
+  const Tile* tile = built.release();
+  tiles_[static_cast<size_t>(tile_index)].store(tile, std::memory_order_release);
+  return tile;
+}
+
+CellView MapModel::cell(int cell_index, CellScratch& scratch) const {
+  const int x = cell_index % grid_.width, y = cell_index / grid_.width;
+  const int t = (y / kTileSide) * tiles_x_ + x / kTileSide;
+  const Tile* tile = tiles_[static_cast<size_t>(t)].load(std::memory_order_acquire);
+  if (tile == nullptr) tile = tile_for(t);
+  if (tile != nullptr) {
+    const auto e = static_cast<size_t>(tile->entry[static_cast<size_t>((y % kTileSide) * kTileSide + x % kTileSide)]);
+    const std::uint32_t begin = tile->coverage_begin[e], end = tile->coverage_begin[e + 1];
+    return {tile->scans.data() + e * kNumBeams, {tile->coverage.data() + begin, end - begin}};
+  }
+  uncached_lookups_.fetch_add(1, std::memory_order_relaxed);
+  scratch.coverage.clear();
+  compute_cell(x, y, scratch.scan.data(), scratch.coverage, scratch.window);
+  return {scratch.scan.data(), scratch.coverage};
+}
+
+std::array<float, kNumBeams> MapModel::static_scan(int cell_index) const {
+  CellScratch scratch;
+  const CellView v = cell(cell_index, scratch);
+  std::array<float, kNumBeams> out;
+  std::copy(v.scan_m, v.scan_m + kNumBeams, out.begin());
+  return out;
+}
+
+std::vector<MaskWord> MapModel::coverage(int cell_index) const {
+  CellScratch scratch;
+  const CellView v = cell(cell_index, scratch);
+  return {v.coverage.begin(), v.coverage.end()};
+}
+
+CacheStats MapModel::cache_stats() const {
+  CacheStats s;
+  s.budget_bytes = budget_bytes_ + index_bytes_;
+  s.index_bytes = index_bytes_;
+  s.cached_bytes = cached_bytes_.load(std::memory_order_relaxed);
+  s.tiles_cached = tiles_cached_.load(std::memory_order_relaxed);
+  s.tiles_total = static_cast<std::size_t>(tiles_x_) * static_cast<std::size_t>(tiles_y_);
+  s.uncached_lookups = uncached_lookups_.load(std::memory_order_relaxed);
+  return s;
+}
+
 Result<std::vector<std::shared_ptr<const MapModel>>> load_map_models(const std::vector<std::string>& paths,
-                                                                      double laser_range_m,
-                                                                      double exploration_radius_m, int symmetry) {
+                                                                     double laser_range_m, double exploration_radius_m,
+                                                                     int symmetry, int cache_mb) {
   const int copies = symmetry == config::MAP_SYMMETRY_ALL ? 8 : symmetry == config::MAP_SYMMETRY_FLIPS ? 4 : 1;
   if (paths.empty()) return Status::invalid_argument("no map given");
+  if (cache_mb < 1) return Status::invalid_argument("map cache budget " + std::to_string(cache_mb) + " MiB is below 1");
+  const std::size_t cache_bytes = static_cast<std::size_t>(cache_mb) << 20;
   std::shared_ptr<const RayTable> rays;
   std::vector<std::shared_ptr<const MapModel>> models;
   try {
@@ -170,7 +320,7 @@ Result<std::vector<std::shared_ptr<const MapModel>>> load_map_models(const std::
         });
         if (duplicate) continue;
         seen.push_back(g);
-        models.push_back(std::make_shared<const MapModel>(std::move(g), rays, exploration_radius_m));
+        models.push_back(std::make_shared<const MapModel>(std::move(g), rays, exploration_radius_m, cache_bytes));
       }
     }
   } catch (const BuildError& e) {
@@ -180,8 +330,10 @@ Result<std::vector<std::shared_ptr<const MapModel>>> load_map_models(const std::
 }
 
 Result<std::vector<std::shared_ptr<const MapModel>>> load_world_maps(const std::vector<std::string>& paths,
-                                                                      const config::WorldConfig& world) {
-  return load_map_models(paths, world.laser_range_m(), world.exploration_radius_m(), world.map_symmetry());
+                                                                     const config::WorldConfig& world,
+                                                                     bool with_symmetry) {
+  return load_map_models(paths, world.laser_range_m(), world.exploration_radius_m(),
+                         with_symmetry ? world.map_symmetry() : config::MAP_SYMMETRY_NONE, world.cache_mb());
 }
 
 }  // namespace mapless

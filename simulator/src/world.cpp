@@ -1,12 +1,11 @@
 #include "mapless/simulator/world.hpp"
 
-#include "mapless/simulator/bresenham.hpp"
-
 #include <algorithm>
 #include <bit>
 #include <cmath>
 #include <string>
 
+#include "mapless/simulator/bresenham.hpp"
 #include "mapless/simulator/reward.hpp"
 
 namespace mapless {
@@ -32,9 +31,11 @@ World::World(std::vector<std::shared_ptr<const MapModel>> maps, const config::Wo
   for (int b = 0; b < kNumBeams; ++b) max_ray_cells += maps_[0]->rays().offsets(b).size();
   scratch_cells_.reserve(max_ray_cells * static_cast<size_t>(num_robots_));
   stamp_.assign(max_cells, 0);
-  explored_.reserve(static_cast<size_t>(std::max_element(maps_.begin(), maps_.end(), [](const auto& a, const auto& b) {
-                                          return a->bitmap_words() < b->bitmap_words();
-                                        })->get()->bitmap_words()));
+  explored_.reserve(static_cast<size_t>(
+      std::max_element(maps_.begin(), maps_.end(),
+                       [](const auto& a, const auto& b) { return a->bitmap_words() < b->bitmap_words(); })
+          ->get()
+          ->bitmap_words()));
   visited_.assign(static_cast<size_t>(num_robots_), std::vector<std::uint8_t>(max_cells, 0));
   starts_.resize(static_cast<size_t>(num_robots_));
   cells_.resize(static_cast<size_t>(num_robots_));
@@ -43,6 +44,8 @@ World::World(std::vector<std::shared_ptr<const MapModel>> maps, const config::Wo
   seen_begin_.resize(static_cast<size_t>(num_robots_));
   seen_end_.resize(static_cast<size_t>(num_robots_));
   seen_slow_.resize(static_cast<size_t>(num_robots_));
+  scratch_.resize(static_cast<size_t>(num_robots_));
+  views_.resize(static_cast<size_t>(num_robots_));
   cut_.fill(kNoCut);
   cut_beams_.reserve(kNumBeams);
   result_.robots.resize(static_cast<size_t>(num_robots_));
@@ -50,7 +53,8 @@ World::World(std::vector<std::shared_ptr<const MapModel>> maps, const config::Wo
 
 const StepResult& World::reset(std::uint64_t seed) {
   rng_.reseed(seed);
-  const int map_index = maps_.size() > 1 ? static_cast<int>(rng_.uniform_int(static_cast<std::uint32_t>(maps_.size()))) : 0;
+  const int map_index =
+      maps_.size() > 1 ? static_cast<int>(rng_.uniform_int(static_cast<std::uint32_t>(maps_.size()))) : 0;
   const MapModel& m = *maps_[static_cast<size_t>(map_index)];
   const auto reachable = m.reachable_cells();
   std::vector<Cell>& starts = targets_;  // scratch until begin_episode
@@ -71,7 +75,8 @@ const StepResult& World::reset(std::uint64_t seed) {
 
 Status World::reset(std::uint64_t seed, int map_index, std::span<const Cell> starts) {
   if (map_index < 0 || map_index >= num_maps()) {
-    return Status::out_of_range("map index " + std::to_string(map_index) + " outside [0, " + std::to_string(num_maps()) + ")");
+    return Status::out_of_range("map index " + std::to_string(map_index) + " outside [0, " +
+                                std::to_string(num_maps()) + ")");
   }
   if (static_cast<int>(starts.size()) != num_robots_) {
     return Status::invalid_argument(std::to_string(starts.size()) + " start cells for " + std::to_string(num_robots_) +
@@ -81,8 +86,9 @@ Status World::reset(std::uint64_t seed, int map_index, std::span<const Cell> sta
   for (size_t i = 0; i < starts.size(); ++i) {
     const Cell c = starts[i];
     if (!m.grid().in_bounds(c.x, c.y) || !m.is_reachable(m.grid().index(c.x, c.y))) {
-      return Status::invalid_argument("start cell (" + std::to_string(c.x) + ", " + std::to_string(c.y) + ") of robot " +
-                                      std::to_string(i) + " is not a reachable free cell of " + m.grid().source);
+      return Status::invalid_argument("start cell (" + std::to_string(c.x) + ", " + std::to_string(c.y) +
+                                      ") of robot " + std::to_string(i) + " is not a reachable free cell of " +
+                                      m.grid().source);
     }
     if (std::find(starts.begin(), starts.begin() + static_cast<std::ptrdiff_t>(i), c) !=
         starts.begin() + static_cast<std::ptrdiff_t>(i)) {
@@ -147,6 +153,11 @@ bool World::is_explored(Cell c) const {
 void World::update_coverage() {
   const MapModel& m = map();
   const GridMap& g = m.grid();
+  // Each robot's static scan and coverage, for this step's coverage and senses.
+  for (int i = 0; i < num_robots_; ++i) {
+    const auto ui = static_cast<size_t>(i);
+    views_[ui] = m.cell(g.index(cells_[ui].x, cells_[ui].y), scratch_[ui]);
+  }
   const double radius_cells = m.exploration_radius_m() / kCellSizeM;
   const double near2 = radius_cells * radius_cells + 1e-9;
   scratch_cells_.clear();
@@ -164,14 +175,15 @@ void World::update_coverage() {
     seen_slow_[ui] = near_robot;
     int fresh = 0;
     if (!near_robot) {
-      for (const MaskWord& mw : m.coverage(g.index(c.x, c.y))) fresh += std::popcount(mw.bits & ~explored_[static_cast<size_t>(mw.word)]);
+      for (const MaskWord& mw : views_[ui].coverage)
+        fresh += std::popcount(mw.bits & ~explored_[static_cast<size_t>(mw.word)]);
     } else {
       // Another robot is close enough to stop rays inside the radius. What the robot sees is its
       // cached coverage less what the others hide: a cell on a beam beyond a robot is hidden
       // unless another beam reaches it before any robot and before the wall.
       epoch_ += 2;  // epoch_ - 1: considered; epoch_: hidden
       seen_begin_[ui] = scratch_cells_.size();
-      const auto scan = m.static_scan(g.index(c.x, c.y));
+      const auto scan = views_[ui].scan();
       for (int j = 0; j < num_robots_; ++j) {
         if (j == i) continue;
         const Cell o = cells_[static_cast<size_t>(j)];
@@ -202,7 +214,7 @@ void World::update_coverage() {
       }
       for (const int b : cut_beams_) cut_[static_cast<size_t>(b)] = kNoCut;
       cut_beams_.clear();
-      for (const MaskWord& mw : m.coverage(g.index(c.x, c.y))) {
+      for (const MaskWord& mw : views_[ui].coverage) {
         const int row = mw.word / m.words_per_row(), x0 = (mw.word % m.words_per_row()) * 64;
         for (std::uint64_t bits = mw.bits; bits != 0; bits &= bits - 1) {
           const int idx = row * g.width + x0 + std::countr_zero(bits);
@@ -224,7 +236,7 @@ void World::update_coverage() {
   for (int i = 0; i < num_robots_; ++i) {
     const auto ui = static_cast<size_t>(i);
     if (!seen_slow_[ui]) {
-      for (const MaskWord& mw : m.coverage(g.index(cells_[ui].x, cells_[ui].y))) {
+      for (const MaskWord& mw : views_[ui].coverage) {
         auto& word = explored_[static_cast<size_t>(mw.word)];
         team_new += std::popcount(mw.bits & ~word);
         word |= mw.bits;
@@ -258,7 +270,7 @@ void World::sense() {
     r.cell = c;
     const Pose& d = drift_[static_cast<size_t>(i)];
     r.pose = {(c.x - origin.x) * kCellSizeM + d.x_m, (c.y - origin.y) * kCellSizeM + d.y_m, 0.0};
-    const auto scan = m.static_scan(g.index(c.x, c.y));
+    const auto scan = views_[static_cast<size_t>(i)].scan();
     std::copy(scan.begin(), scan.end(), r.scan.begin());
     for (int j = 0; j < num_robots_; ++j) {
       if (j == i) continue;

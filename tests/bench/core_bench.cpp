@@ -44,21 +44,32 @@ config::WorldConfig world_of(int robots) {
   return w;
 }
 
-// World step with N robots taking random-walk moves; counts robot-steps.
+// World step with N robots taking random-walk moves; counts robot-steps. Maps over
+// MapModel::kEagerCells are cached lazily: every cell is asked for once first (not timed), so that
+// the steady step is measured, not the building of the cache (bench world measures a cold start).
 void BM_WorldStep(benchmark::State& state, std::vector<std::shared_ptr<const MapModel>> maps) {
   const int robots = static_cast<int>(state.range(0));
+  for (const auto& m : maps) {
+    if (m->cache_stats().uncached_lookups == 0 && m->num_reachable() > MapModel::kEagerCells) {
+      CellScratch scratch;
+      for (int c : m->reachable_cells()) benchmark::DoNotOptimize(m->cell(c, scratch).scan_m);
+    }
+  }
   World world(maps, world_of(robots), {});
   world.reset(1);
   const ZoneEncoder enc(config::ZoneConfig{});
   Rng rng(2);
   std::vector<Action> actions(static_cast<size_t>(robots));
   for (auto _ : state) {
-    for (int r = 0; r < robots; ++r) actions[static_cast<size_t>(r)] = random_walk_action(enc.encode(world.last().robots[static_cast<size_t>(r)].scan), rng);
+    for (int r = 0; r < robots; ++r)
+      actions[static_cast<size_t>(r)] =
+          random_walk_action(enc.encode(world.last().robots[static_cast<size_t>(r)].scan), rng);
     if (!world.step(actions).is_ok() || world.last().done) world.reset(rng.next_u64());
     benchmark::DoNotOptimize(world.last().team_exploration_rate);
   }
   state.SetItemsProcessed(state.iterations() * robots);
-  state.counters["robot_steps_per_s"] = benchmark::Counter(static_cast<double>(state.iterations() * robots), benchmark::Counter::kIsRate);
+  state.counters["robot_steps_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * robots), benchmark::Counter::kIsRate);
 }
 BENCHMARK_CAPTURE(BM_WorldStep, reference, reference_map())->Arg(1)->Arg(2)->Arg(8);
 BENCHMARK_CAPTURE(BM_WorldStep, room_40x25, room_map(40, 25))->Arg(1)->Arg(8);
@@ -173,7 +184,13 @@ void BM_PpoUpdate(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(learner.update(ro, 2.5e-4, rng, &pool).policy_loss);
   state.SetItemsProcessed(state.iterations() * 512);
 }
-BENCHMARK(BM_PpoUpdate)->ArgNames({"inputs", "threads"})->Args({108, 1})->Args({108, 2})->Args({208, 1})->Args({208, 2})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PpoUpdate)
+    ->ArgNames({"inputs", "threads"})
+    ->Args({108, 1})
+    ->Args({108, 2})
+    ->Args({208, 1})
+    ->Args({208, 2})
+    ->Unit(benchmark::kMillisecond);
 
 // End to end: in-process PPO training on the reference map (rollouts and updates), env steps,
 // against the number of environments stepped between updates (ppo.num_envs; the shipped
@@ -197,8 +214,14 @@ void BM_TrainReference(benchmark::State& state) {
 }
 BENCHMARK(BM_TrainReference)
     ->ArgNames({"envs", "threads"})
-    ->Args({1, 1})->Args({2, 1})->Args({4, 1})->Args({8, 1})->Args({16, 1})
-    ->Args({4, 2})->Args({8, 2})->Args({16, 2})
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->Args({4, 1})
+    ->Args({8, 1})
+    ->Args({16, 1})
+    ->Args({4, 2})
+    ->Args({8, 2})
+    ->Args({16, 2})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 

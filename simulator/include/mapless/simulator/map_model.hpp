@@ -1,11 +1,14 @@
 #pragma once
-// Everything about a map that does not change during an episode, computed once and shared by
-// every world on that map: Bresenham rays, the scan against walls of every free cell, and the
-// cells each free cell sees within the exploration radius (as bit masks).
+// Everything about a map that does not change during an episode, shared by every world on that
+// map: Bresenham rays, the scan against walls of free cells, and the cells each free cell sees
+// within the exploration radius (as bit masks), cached as robots first need them.
 
 #include <array>
+#include <atomic>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <span>
 #include <vector>
 
@@ -62,13 +65,54 @@ struct MaskWord {
   std::uint64_t bits;
 };
 
+/// The static scan and the coverage of one reachable cell, as MapModel::cell() gives them. The
+/// spans point into the map's cache, or into the caller's CellScratch.
+struct CellView {
+  const float* scan_m = nullptr;  // kNumBeams ranges, metres
+  std::span<const MaskWord> coverage;
+  std::span<const float, kNumBeams> scan() const { return std::span<const float, kNumBeams>(scan_m, kNumBeams); }
+};
+
+/// Room for one cell's scan and coverage when the map's cache has no room for it. One per robot
+/// of a world; never shared between threads.
+struct CellScratch {
+  std::array<float, kNumBeams> scan{};
+  std::vector<MaskWord> coverage;
+  std::vector<std::uint64_t> window;  // coverage bits around the cell while it is computed
+};
+
+/// What a map's cache holds and has done; the counts are read without stopping other threads.
+struct CacheStats {
+  std::size_t budget_bytes = 0;
+  std::size_t index_bytes = 0;   // grid, reachable cells and the tile table
+  std::size_t cached_bytes = 0;  // tiles of scans and coverage
+  std::size_t tiles_cached = 0;
+  std::size_t tiles_total = 0;
+  /// Cells computed at a step because the budget was spent.
+  std::size_t uncached_lookups = 0;
+};
+
 /// A map with its static caches. Robots live in the largest 4-connected free component
 /// (the reachable area): spawns are drawn from it and exploration rate counts its cells.
+///
+/// Scans against walls and coverage masks are cached per tile of kTileSide x kTileSide cells,
+/// built the first time any world asks for a cell of the tile, until the memory budget is spent;
+/// small maps are cached whole when built. Many threads may ask for cells at once.
 class MapModel {
  public:
-  /// Precomputes scans and coverage for every reachable cell. `rays` sets the laser range;
-  /// `exploration_radius_m` is in [0, rays->range_m()]. Throws BuildError on bad arguments.
-  MapModel(GridMap grid, std::shared_ptr<const RayTable> rays, double exploration_radius_m);
+  static constexpr int kTileSide = 8;
+  /// Maps with at most this many reachable cells are cached whole when built (well under a second).
+  static constexpr int kEagerCells = 20000;
+  static constexpr std::size_t kDefaultCacheBytes = std::size_t{256} << 20;
+
+  /// Builds the grid's indexes. `rays` sets the laser range; `exploration_radius_m` is in
+  /// [0, rays->range_m()]; `cache_bytes` bounds indexes and cache. Throws BuildError on bad
+  /// arguments, naming the map, and before allocating when the indexes would exceed the budget.
+  MapModel(GridMap grid, std::shared_ptr<const RayTable> rays, double exploration_radius_m,
+           std::size_t cache_bytes = kDefaultCacheBytes);
+  ~MapModel();
+  MapModel(const MapModel&) = delete;
+  MapModel& operator=(const MapModel&) = delete;
 
   const GridMap& grid() const { return grid_; }
   const RayTable& rays() const { return *rays_; }
@@ -80,44 +124,58 @@ class MapModel {
   std::span<const int> reachable_cells() const { return reachable_cells_; }
   bool is_reachable(int cell_index) const { return slot_[static_cast<size_t>(cell_index)] >= 0; }
 
-  /// Scan against the walls only from a reachable cell, in metres (laser range where nothing is hit).
-  std::span<const float, kNumBeams> static_scan(int cell_index) const {
-    return std::span<const float, kNumBeams>(scans_.data() + static_cast<size_t>(slot(cell_index)) * kNumBeams,
-                                             kNumBeams);
-  }
-  /// Reachable cells seen from a reachable cell within the exploration radius, walls only, as masks.
-  std::span<const MaskWord> coverage(int cell_index) const {
-    const auto s = static_cast<size_t>(slot(cell_index));
-    return {coverage_.data() + coverage_begin_[s], coverage_begin_[s + 1] - coverage_begin_[s]};
-  }
+  /// Scan (walls only, metres, laser range where nothing is hit) and coverage (reachable cells
+  /// seen within the exploration radius, walls only) of a reachable cell: from the cache, or
+  /// computed into `scratch` when the budget is spent. Valid while the model and `scratch` live.
+  CellView cell(int cell_index, CellScratch& scratch) const;
+
+  /// A copy of cell(cell_index).scan(), for tools and tests.
+  std::array<float, kNumBeams> static_scan(int cell_index) const;
+  /// A copy of cell(cell_index).coverage, for tools and tests.
+  std::vector<MaskWord> coverage(int cell_index) const;
+
   /// 64-bit words per map row in coverage bitmaps.
   int words_per_row() const { return words_per_row_; }
   /// Words in a whole-map coverage bitmap.
   int bitmap_words() const { return words_per_row_ * grid_.height; }
 
+  CacheStats cache_stats() const;
+
  private:
-  int slot(int cell_index) const { return slot_[static_cast<size_t>(cell_index)]; }
+  struct Tile;
+  const Tile* tile_for(int tile_index) const;
+  std::unique_ptr<Tile> build_tile(int tile_index) const;
+  // Scan and coverage of cell (x, y) into scan[kNumBeams] and appended to `out`.
+  void compute_cell(int x, int y, float* scan, std::vector<MaskWord>& out, std::vector<std::uint64_t>& window) const;
 
   GridMap grid_;
   std::shared_ptr<const RayTable> rays_;
   double exploration_radius_m_;
+  int radius_cells_ = 0;
   int words_per_row_ = 0;
+  int tiles_x_ = 0, tiles_y_ = 0;
   std::vector<int> slot_;             // grid index -> reachable slot, -1 elsewhere
   std::vector<int> reachable_cells_;  // slot -> grid index
-  std::vector<float> scans_;          // slot * kNumBeams
-  std::vector<size_t> coverage_begin_;
-  std::vector<MaskWord> coverage_;
+  std::size_t budget_bytes_ = 0;
+  std::size_t index_bytes_ = 0;
+  std::unique_ptr<std::atomic<const Tile*>[]> tiles_;
+  mutable std::array<std::mutex, 64> build_locks_;  // by tile index
+  mutable std::atomic<std::size_t> cached_bytes_{0};
+  mutable std::atomic<std::size_t> tiles_cached_{0};
+  mutable std::atomic<std::size_t> uncached_lookups_{0};
+  mutable std::atomic<bool> budget_spent_{false};
 };
 
 /// Loads every map and builds its model with one shared ray table; `symmetry` adds each map's
-/// mirror images (and rotations), identical copies once.
+/// mirror images (and rotations), identical copies once. `cache_mb` is each map's budget (MiB).
 Result<std::vector<std::shared_ptr<const MapModel>>> load_map_models(const std::vector<std::string>& paths,
-                                                                      double laser_range_m,
-                                                                      double exploration_radius_m,
-                                                                      int symmetry = 0);
+                                                                     double laser_range_m, double exploration_radius_m,
+                                                                     int symmetry = 0, int cache_mb = 256);
 
-/// Loads the maps of an experiment's world config (range, radius, symmetry) from `paths`.
+/// Loads the maps of an experiment's world config (range, radius, symmetry, cache) from `paths`;
+/// `with_symmetry` false leaves the maps as they are (evaluation).
 Result<std::vector<std::shared_ptr<const MapModel>>> load_world_maps(const std::vector<std::string>& paths,
-                                                                      const config::WorldConfig& world);
+                                                                     const config::WorldConfig& world,
+                                                                     bool with_symmetry = true);
 
 }  // namespace mapless

@@ -53,7 +53,9 @@ struct StepResult {
 };
 
 /// A world on one of several maps (one drawn per episode). Deterministic for a seed; step()
-/// allocates nothing. Many worlds may share the same MapModels and be stepped side by side.
+/// allocates nothing once the cells it visits are in the map's cache (maps cached whole when
+/// built: always). Many worlds may share the same MapModels and be stepped side by side, on
+/// different threads.
 class World {
  public:
   /// Throws BuildError if a map has fewer reachable cells than robots or configs disagree.
@@ -116,6 +118,8 @@ class World {
   std::uint32_t epoch_ = 0;
   std::vector<std::size_t> seen_begin_, seen_end_;  // per robot range in scratch_cells_, or empty
   std::vector<bool> seen_slow_;
+  std::vector<CellScratch> scratch_;  // per robot, for cells the map's cache has no room for
+  std::vector<CellView> views_;       // per robot: its cell's static scan and coverage this step
   // Per beam, the first step at which another robot cuts it (kNoCut: none); the beams touched.
   static constexpr std::uint16_t kNoCut = 0xFFFF;
   std::array<std::uint16_t, kNumBeams> cut_;
