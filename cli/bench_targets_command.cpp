@@ -78,6 +78,17 @@ std::map<std::pair<int, std::string>, std::optional<double>> dds_runs(const nloh
   return runs;
 }
 
+// The raw pattern's ticks/s of each DDS run by (agents, profile) (`mapless bench dds --raw`), where
+// it ran.
+std::map<std::pair<int, std::string>, double> dds_raw_runs(const nlohmann::json& dds) {
+  std::map<std::pair<int, std::string>, double> runs;
+  for (const auto& r : dds) {
+    if (r.contains("raw_ticks_per_s"))
+      runs[{r.at("agents").get<int>(), r.at("profile").get<std::string>()}] = r.at("raw_ticks_per_s").get<double>();
+  }
+  return runs;
+}
+
 // A training run's figures (`mapless train --json`); nullopt when the file was not there. Throws
 // nlohmann::json::exception on another layout.
 struct TrainRun {
@@ -151,6 +162,7 @@ int bench_targets_command(const std::vector<std::string>& argv) {
   // Both files are read into plain tables before anything is printed: a layout error names its file.
   std::map<std::string, CoreRun> runs;
   std::map<std::pair<int, std::string>, std::optional<double>> dds_table;
+  std::map<std::pair<int, std::string>, double> raw_table;
   std::optional<TrainRun> train_run;
   std::map<int, WorldFigures> world_table;
   const std::string* reading = &core_path;
@@ -158,6 +170,7 @@ int bench_targets_command(const std::vector<std::string>& argv) {
     runs = core_runs(core);
     reading = &dds_path;
     dds_table = dds_runs(dds);
+    raw_table = dds_raw_runs(dds);
     reading = &train_path;
     train_run = train_of(train);
     reading = &world_path;
@@ -231,6 +244,27 @@ int bench_targets_command(const std::vector<std::string>& argv) {
     } else {
       const double tps = *found->second;
       row(what, fmt("%.0f ticks/s", tps), t, tps >= target ? "yes" : "**no**");
+    }
+  }
+  // Against Fast DDS alone in the same pattern, measured right after each mapless run.
+  for (const char* profile : {"shm", "udp_loopback"}) {
+    for (const int agents : {1, 2, 4, 8}) {
+      const std::string what = std::string("DDS lockstep against Fast DDS alone (same pattern), ") +
+                               std::to_string(agents) + " agent(s), " +
+                               (std::string(profile) == "shm" ? "shared memory" : "loopback UDP");
+      const auto m = dds_table.find({agents, profile});
+      const auto r = raw_table.find({agents, profile});
+      if (m == dds_table.end() || r == raw_table.end()) {
+        row(what, "not measured", ">= 85 %", "");
+      } else if (!m->second || r->second <= 0) {
+        row(what, "failed (see the DDS table)", ">= 85 %", "**no**");
+      } else {
+        const double ratio = *m->second / r->second;
+        row(what,
+            fmt("%.0f %%", 100.0 * ratio) + " (" + fmt("%.0f", *m->second) + " / " + fmt("%.0f", r->second) +
+                " ticks/s)",
+            ">= 85 %", ratio >= 0.85 ? "yes" : "**no**");
+      }
     }
   }
   for (const auto& [side, wall_target, mb_target] : {std::tuple{1000, 1.0, 300.0}, std::tuple{4000, -1.0, 1024.0}}) {

@@ -3,7 +3,8 @@
 # shipped listening policy on the reference map; the one-robot policy when alone), 200-step
 # episodes, on shared memory and on loopback UDP. Prints a table of ticks/s, the p50/p99 tick
 # latency the simulator measured (publish observations, wait for every action, step), the cores the
-# processes kept busy and their CPU time per tick; JSON in
+# processes kept busy and their CPU time per tick, and after each run the same pattern with Fast DDS
+# alone (tests/bench/dds_pattern.cpp: no mapless code on the path) and mapless's share of it; JSON in
 # build/bench/dds.json, logs in build/bench/dds/.
 # Usage: deploy/bench-dds.sh [TICKS] [N...]   (default 3000 ticks, N = 1 2 4 8)
 set -euo pipefail
@@ -19,4 +20,4 @@ mkdir -p "$MAPLESS_BUILD/bench"
 "$MAPLESS_BUILD/bin/mapless" bench dds --config "$MAPLESS_ROOT/tests/data/eight_robots.pbtxt" \
   --agents "$(IFS=,; echo "${counts[*]}")" --ticks "$ticks" --episode-steps 200 \
   --one-robot-policy "$MAPLESS_ROOT/deploy/policies/reference/robot0.ckpt" \
-  --out "$MAPLESS_BUILD/bench/dds" --json "$MAPLESS_BUILD/bench/dds.json"
+  --out "$MAPLESS_BUILD/bench/dds" --json "$MAPLESS_BUILD/bench/dds.json" --raw

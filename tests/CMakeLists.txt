@@ -165,9 +165,16 @@ mapless_script_test(dds.parity_launch_vs_eval dds/parity_test.sh 10 300 "parity:
 add_test(NAME cli.bench_dds_measures_the_lockstep
   COMMAND mapless bench dds --config ${PROJECT_SOURCE_DIR}/tests/data/eight_robots.pbtxt --agents 1,2 --ticks 300
           --profiles udp_loopback --one-robot-policy ${PROJECT_SOURCE_DIR}/deploy/policies/reference/robot0.ckpt
-          --out ${CMAKE_CURRENT_BINARY_DIR}/bench_dds --json ${CMAKE_CURRENT_BINARY_DIR}/bench_dds/dds.json)
+          --out ${CMAKE_CURRENT_BINARY_DIR}/bench_dds --json ${CMAKE_CURRENT_BINARY_DIR}/bench_dds/dds.json --raw)
+# Each row ends with Fast DDS alone in the same pattern and mapless's share of it.
 set_tests_properties(cli.bench_dds_measures_the_lockstep PROPERTIES LABELS dds TIMEOUT 120
-  PASS_REGULAR_EXPRESSION "\\| 1 \\| udp_loopback \\| 300 \\| [0-9]+ \\| [0-9.]+ \\| [0-9.]+ \\|.*\\| 2 \\| udp_loopback \\| 300 \\| [0-9]+ \\|")
+  PASS_REGULAR_EXPRESSION "\\| 1 \\| udp_loopback \\| 300 \\| [0-9]+ \\| [0-9.]+ \\| [0-9.]+ \\|[^\n]*\\| [0-9]+ \\| [0-9]+ % \\|\n\\| 2 \\| udp_loopback \\| 300 \\| [0-9]+ \\|[^\n]*\\| [0-9]+ \\| [0-9]+ % \\|")
+# Large maps: eval on an open map written by the benchmark, as a process of its own.
+add_test(NAME cli.bench_world_runs_eval_on_an_open_map
+  COMMAND mapless bench world --config ${PROJECT_SOURCE_DIR}/deploy/experiments/reference.pbtxt --sizes 300
+          --out ${CMAKE_CURRENT_BINARY_DIR}/bench_world --json ${CMAKE_CURRENT_BINARY_DIR}/bench_world/world.json)
+set_tests_properties(cli.bench_world_runs_eval_on_an_open_map PROPERTIES LABELS cli TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "\\| reference.txt \\| 40 x 25 \\| 1 \\| [0-9.]+ \\| [0-9]+ \\|\n\\| open_300.txt \\| 300 x 300 \\| 1 \\| [0-9.]+ \\| [0-9]+ \\|")
 # With one robot the 208-input policy is refused by the agent: the table says so and the exit code is 1.
 add_test(NAME cli.bench_dds_reports_a_failing_agent
   COMMAND sh -c "$<TARGET_FILE:mapless> bench dds --config ${PROJECT_SOURCE_DIR}/tests/data/eight_robots.pbtxt --agents 1 --ticks 100 --profiles udp_loopback --out ${CMAKE_CURRENT_BINARY_DIR}/bench_dds_fail; echo exit=$?")
@@ -270,6 +277,10 @@ find_package(benchmark REQUIRED)
 add_executable(mapless_core_bench bench/core_bench.cpp)
 target_link_libraries(mapless_core_bench PRIVATE mapless_trainer benchmark::benchmark mapless_warnings)
 target_compile_definitions(mapless_core_bench PRIVATE MAPLESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Fast DDS alone in mapless's lockstep pattern (`mapless bench dds --raw` runs it beside mapless).
+add_executable(mapless_dds_pattern bench/dds_pattern.cpp)
+target_link_libraries(mapless_dds_pattern PRIVATE mapless_dds_types fastrtps mapless_warnings)
+target_compile_definitions(mapless_dds_pattern PRIVATE MAPLESS_DEFAULT_PROFILE_DIR="${PROJECT_SOURCE_DIR}/deploy/profiles")
 mapless_script_test(dds.parity_line_of_sight dds/parity_test.sh 44 300 "parity: 4 episodes identical"
   4 ${PROJECT_SOURCE_DIR}/tests/data/parity_2robots_los.pbtxt)
 mapless_script_test(dds.eight_agents_parity dds/parity_test.sh 11 300 "parity: 3 episodes identical"
