@@ -285,6 +285,12 @@ mapless_script_test(dds.parity_line_of_sight dds/parity_test.sh 44 300 "parity: 
   4 ${PROJECT_SOURCE_DIR}/tests/data/parity_2robots_los.pbtxt)
 mapless_script_test(dds.eight_agents_parity dds/parity_test.sh 11 300 "parity: 3 episodes identical"
   3 ${PROJECT_SOURCE_DIR}/tests/data/eight_robots.pbtxt)
+# Many environments per sample: 6 environments (batches of 6 per robot and tick), then 70 (two
+# batch parts per robot and tick, of 64 and 6).
+mapless_script_test(dds.batched_envs_parity dds/parity_test.sh 21 300 "parity: 12 episodes identical.*6 environment"
+  12 ${PROJECT_SOURCE_DIR}/tests/data/parity_2robots_loss25.pbtxt 6)
+mapless_script_test(dds.batched_parts_parity dds/parity_test.sh 22 300 "parity: 80 episodes identical.*70 environment"
+  80 ${PROJECT_SOURCE_DIR}/tests/data/parity_2robots_loss25.pbtxt 70)
 mapless_script_test(dds.agent_killed_and_restarted dds/agent_fault_test.sh 12 300 "faults: simulator survived the killed agent")
 mapless_script_test(dds.distributed_training_return_rises dds/train_test.sh 13 600 "distributed training: both robots' returns rose")
 mapless_script_test(dds.loss_measured_per_link dds/loss_measured_test.sh 14 600 "loss per link \\(model\\): within 2 points"

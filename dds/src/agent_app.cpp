@@ -71,31 +71,44 @@ AgentApp::Impl::Impl(const ExperimentFile& e, AgentOptions o)
   limits.envs = options.envs;
   limits.trajectory_values = 2 * e.config.exploration().trajectory_points();
   limits.max_tick = static_cast<std::uint64_t>(e.config.world().max_episode_steps());
+  // What a pass of advance() sends, per batch part: written together by flush().
+  for (int p = 0; p < batch_parts(options.envs); ++p) {
+    auto& t = tx_trajectories.emplace_back();
+    t.robot_id(static_cast<std::uint16_t>(k));
+    t.part(static_cast<std::uint16_t>(p));
+    t.trajectories().reserve(gen::kBatchEnvs);
+    auto& a = tx_actions.emplace_back();
+    a.robot_id(static_cast<std::uint16_t>(k));
+    a.part(static_cast<std::uint16_t>(p));
+    a.actions().reserve(gen::kBatchEnvs);
+  }
+  tx_trajectory_envs.assign(tx_trajectories.size(), 0);
+  tx_action_envs.assign(tx_actions.size(), 0);
   if (options.train) {
     rollout_steps = e.config.ppo().rollout_steps();
     for (auto& env : envs) env.wait_version = 0;  // the trainer's initial weights
   }
   // Everything a listener touches is set from here on: the readers deliver to their listeners
   // (on_data) from their creation. The participant owns them.
-  participant.reader(participant.topic<gen::LaserScanPubSubType>(topic_name(TopicKind::kScan, k)),
+  participant.reader(participant.topic<gen::LaserScanBatchPubSubType>(topic_name(TopicKind::kScan, k)),
                      reader_qos(TopicKind::kScan), listen(Source::kScan));
   trajectory_readers.assign(static_cast<size_t>(robots), nullptr);
   for (int j = 0; j < robots; ++j) {
     if (j == k) continue;
     trajectory_readers[static_cast<size_t>(j)] =
-        participant.reader(participant.topic<gen::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory, j)),
+        participant.reader(participant.topic<gen::TrajectoryBatchPubSubType>(topic_name(TopicKind::kTrajectory, j)),
                            reader_qos(TopicKind::kTrajectory), listen(Source::kTrajectory, j));
   }
   participant.reader(participant.topic<gen::EpisodeSummaryPubSubType>(topic_name(TopicKind::kSummary)),
                      reader_qos(TopicKind::kSummary), listen(Source::kSummary));
   trajectory_writer =
-      participant.writer(participant.topic<gen::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory, k)),
+      participant.writer(participant.topic<gen::TrajectoryBatchPubSubType>(topic_name(TopicKind::kTrajectory, k)),
                          writer_qos(TopicKind::kTrajectory));
   participant.drop_data_of(trajectory_writer);  // a no-op without transport loss
   links_writer = participant.writer(participant.topic<gen::LinkStatsPubSubType>(topic_name(TopicKind::kLinks, k)),
                                     writer_qos(TopicKind::kLinks));
   if (options.train) {
-    participant.reader(participant.topic<gen::StepFeedbackPubSubType>(topic_name(TopicKind::kFeedback, k)),
+    participant.reader(participant.topic<gen::StepFeedbackBatchPubSubType>(topic_name(TopicKind::kFeedback, k)),
                        reader_qos(TopicKind::kFeedback), listen(Source::kFeedback));
     participant.reader(participant.topic<gen::PolicyUpdatePubSubType>(topic_name(TopicKind::kPolicy)),
                        reader_qos(TopicKind::kPolicy), listen(Source::kPolicy));
@@ -144,7 +157,8 @@ void AgentApp::Impl::resend_if_unanswered() {
   int again = 0;
   for (auto& env : envs) {
     gen::Rollout* sent = env.rollout.last_sent();
-    if (policy.version() >= env.wait_version || sent == nullptr || static_cast<long>(sent->policy_version()) != policy.version())
+    if (policy.version() >= env.wait_version || sent == nullptr ||
+        static_cast<long>(sent->policy_version()) != policy.version())
       continue;
     rollout_writer->write(sent);
     ++rollouts_resent;
@@ -181,7 +195,6 @@ void AgentApp::Impl::report_if_stuck() {
                policy.version(), envs_text.c_str());
 }
 
-
 AgentApp::AgentApp(const ExperimentFile& experiment, AgentOptions options)
     : impl_(std::make_unique<Impl>(experiment, std::move(options))) {}
 
@@ -194,7 +207,7 @@ Status AgentApp::run(const std::atomic<bool>& stop) {
   if (a.robots > 1) a.wait_for_team(stop);
   try {
     a.action_writer = a.participant.writer(
-        a.participant.topic<gen::ActionPubSubType>(topic_name(TopicKind::kAction, a.options.robot_id)),
+        a.participant.topic<gen::ActionBatchPubSubType>(topic_name(TopicKind::kAction, a.options.robot_id)),
         writer_qos(TopicKind::kAction));
   } catch (const BuildError& e) {
     return Status::internal(e.what());
@@ -261,7 +274,8 @@ Status AgentApp::run(const std::atomic<bool>& stop) {
     if (a.rejects.total() > 0)
       std::fprintf(stderr, "mapless-agent %d: dropped samples: %s\n", a.options.robot_id, a.rejects.summary().c_str());
     std::fprintf(stderr, "mapless-agent %d: decision latency (last input in to action out) p50 %.1f us, p99 %.1f us\n",
-                 a.options.robot_id, a.stats.decision_latency_us.quantile(0.5), a.stats.decision_latency_us.quantile(0.99));
+                 a.options.robot_id, a.stats.decision_latency_us.quantile(0.5),
+                 a.stats.decision_latency_us.quantile(0.99));
     std::fprintf(stderr, "mapless-agent %d: %llu decisions, %llu rejected samples, %llu trajectories missing%s\n",
                  a.options.robot_id, static_cast<unsigned long long>(a.stats.decisions),
                  static_cast<unsigned long long>(a.stats.rejected_samples),

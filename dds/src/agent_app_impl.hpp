@@ -100,9 +100,9 @@ struct AgentApp::Impl {
   using Listener = ForwardingListener<Impl, Source>;
   void take(Source source, int from, fdds::DataReader* reader) { on_data(source, from, reader); }
   std::mutex mutex;
-  std::condition_variable woken;  // run() waits on it: finished, or a deadline moved
-  bool running = false;  // decisions are taken (set by run() once the action writer is matched)
-  bool closing = false;  // samples are left alone (run() returned, or the app is being deleted)
+  std::condition_variable woken;   // run() waits on it: finished, or a deadline moved
+  bool running = false;            // decisions are taken (set by run() once the action writer is matched)
+  bool closing = false;            // samples are left alone (run() returned, or the app is being deleted)
   std::deque<Listener> listeners;  // addresses stay put as listeners are added
   Participant participant;
   std::vector<fdds::DataReader*> trajectory_readers;  // per other robot (nullptr for this one)
@@ -136,8 +136,16 @@ struct AgentApp::Impl {
   SampleLimits limits;
   SampleRejects rejects;
   bool finished = false;
-  gen::Trajectory traj_msg;
-  gen::Action action_msg;
+  // What the ticks begun and decided in one pass of advance() send, per batch part; flush() writes
+  // each non-empty batch once (one trajectory and one action sample per part, whatever the envs).
+  std::vector<gen::TrajectoryBatch> tx_trajectories;
+  std::vector<gen::ActionBatch> tx_actions;
+  std::vector<std::uint64_t> tx_trajectory_envs, tx_action_envs;  // per part: the envs in the batch
+  // The next element of env `env`'s batch; a batch that has one of that env already is written
+  // first (a batch holds each env once).
+  gen::Trajectory& next_trajectory(int env);
+  gen::Action& next_action(int env);
+  std::uint64_t trajectory_seq = 0;
 
   Impl(const ExperimentFile& e, AgentOptions o);
 
@@ -145,7 +153,6 @@ struct AgentApp::Impl {
     std::lock_guard<std::mutex> lock(mutex);
     closing = true;  // the members below the participant go first; its readers must leave them be
   }
-
 
   // A new listener for a reader of `source` (from robot `from`), owned here.
   Listener* listen(Source source, int from = -1) { return &listeners.emplace_back(this, source, from); }
@@ -164,10 +171,10 @@ struct AgentApp::Impl {
 
   // Samples are taken into these, kept across drains so that their sequences keep their capacity
   // (a fresh local would allocate for each sample of a type with a sequence).
-  gen::LaserScan rx_scan;
-  gen::Trajectory rx_trajectory;
+  gen::LaserScanBatch rx_scan;
+  gen::TrajectoryBatch rx_trajectory;
   gen::EpisodeSummary rx_summary;
-  gen::StepFeedback rx_feedback;
+  gen::StepFeedbackBatch rx_feedback;
   gen::PolicyUpdate rx_policy;
 
   // A reader's samples, on its receive thread: taken, and the ticks they complete served at once.
@@ -213,8 +220,11 @@ struct AgentApp::Impl {
   // than an episode can be, is refused.
   SampleFault check_served(const Env& env, std::uint32_t episode, std::uint64_t tick) const;
 
-  // Begins and finishes every tick the samples in allow; true when any moved.
+  // Begins and finishes every tick the samples in allow, then writes what they send; true when any moved.
   bool advance();
+
+  // Writes the trajectory and action batches filled since the last flush.
+  void flush();
 
   // Starts serving the newest tick whose scan (with its pose) is in.
   bool begin_tick(Env& env);

@@ -18,64 +18,75 @@ constexpr auto kOk = eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
 // deadlock with that reader's receive thread, which holds the reader's lock while it calls us.
 void AgentApp::Impl::take_from(Source source, int from, fdds::DataReader* reader) {
   switch (source) {
-    case Source::kScan: return take_scans(reader);
-    case Source::kTrajectory: return take_trajectories(from, reader);
-    case Source::kSummary: return take_summaries(reader);
-    case Source::kFeedback: return take_feedback_samples(reader);
-    case Source::kPolicy: return take_policies(reader);
+    case Source::kScan:
+      return take_scans(reader);
+    case Source::kTrajectory:
+      return take_trajectories(from, reader);
+    case Source::kSummary:
+      return take_summaries(reader);
+    case Source::kFeedback:
+      return take_feedback_samples(reader);
+    case Source::kPolicy:
+      return take_policies(reader);
   }
 }
 
 void AgentApp::Impl::take_scans(fdds::DataReader* reader) {
   fdds::SampleInfo info;
-  gen::LaserScan& scan = rx_scan;
-  while (reader->take_next_sample(&scan, &info) == kOk) {
+  gen::LaserScanBatch& batch = rx_scan;
+  while (reader->take_next_sample(&batch, &info) == kOk) {
     if (!info.valid_data) continue;
-    if (!rejects.ok(SampleTopic::kScan, check(scan, limits))) continue;
-    if (!rejects.on_own_topic(SampleTopic::kScan, scan.robot_id(), options.robot_id)) continue;
-    Env& env = envs[scan.env_id()];
-    if (env.sim_known && scan.session() != env.sim_session) {
-      // Another simulator: followed from its first scan seen, unless it is one left before (the
-      // old simulator's last samples in flight must not switch the env back).
-      if (env.retired(scan.session())) {
-        rejects.ok(SampleTopic::kScan, SampleFault::kSession);
-        continue;
+    if (!rejects.ok(SampleTopic::kScan, check(batch, limits))) continue;
+    if (!rejects.on_own_topic(SampleTopic::kScan, batch.robot_id(), options.robot_id)) continue;
+    for (const gen::LaserScan& scan : batch.scans()) {
+      if (!rejects.ok(SampleTopic::kScan, check(scan, limits))) continue;
+      Env& env = envs[scan.env_id()];
+      if (env.sim_known && scan.session() != env.sim_session) {
+        // Another simulator: followed from its first scan seen, unless it is one left before (the
+        // old simulator's last samples in flight must not switch the env back).
+        if (env.retired(scan.session())) {
+          rejects.ok(SampleTopic::kScan, SampleFault::kSession);
+          continue;
+        }
+        env.retire(env.sim_session);
+        new_simulator(env, scan.env_id(), scan.session());
       }
-      env.retire(env.sim_session);
-      new_simulator(env, scan.env_id(), scan.session());
+      env.sim_known = true;
+      env.sim_session = scan.session();
+      if (!rejects.ok(SampleTopic::kScan, check_served(env, scan.episode(), scan.tick()))) continue;
+      env.scans.put(scan);
+      env.last_input_ns = std::max(env.last_input_ns, info.reception_timestamp.to_ns());
     }
-    env.sim_known = true;
-    env.sim_session = scan.session();
-    if (!rejects.ok(SampleTopic::kScan, check_served(env, scan.episode(), scan.tick()))) continue;
-    env.scans.put(scan);
-    env.last_input_ns = std::max(env.last_input_ns, info.reception_timestamp.to_ns());
   }
 }
 
 void AgentApp::Impl::take_trajectories(int j, fdds::DataReader* reader) {
   fdds::SampleInfo info;
-  gen::Trajectory& t = rx_trajectory;
-  while (reader->take_next_sample(&t, &info) == kOk) {
+  gen::TrajectoryBatch& batch = rx_trajectory;
+  while (reader->take_next_sample(&batch, &info) == kOk) {
     if (!info.valid_data) continue;
-    if (!rejects.ok(SampleTopic::kTrajectory, check(t, limits))) continue;
-    if (!rejects.on_own_topic(SampleTopic::kTrajectory, t.robot_id(), j)) continue;
-    Env& env = envs[t.env_id()];
-    // Late trajectories are normal (and the delay model wants them); only the far future is not.
-    if (env.served_any &&
-        check_time(t.episode(), t.tick(), env.served_episode, env.served_tick, limits) == SampleFault::kFuture) {
-      rejects.ok(SampleTopic::kTrajectory, SampleFault::kFuture);
-      continue;
+    if (!rejects.ok(SampleTopic::kTrajectory, check(batch, limits))) continue;
+    if (!rejects.on_own_topic(SampleTopic::kTrajectory, batch.robot_id(), j)) continue;
+    for (const gen::Trajectory& t : batch.trajectories()) {
+      if (!rejects.ok(SampleTopic::kTrajectory, check(t, limits))) continue;
+      Env& env = envs[t.env_id()];
+      // Late trajectories are normal (and the delay model wants them); only the far future is not.
+      if (env.served_any &&
+          check_time(t.episode(), t.tick(), env.served_episode, env.served_tick, limits) == SampleFault::kFuture) {
+        rejects.ok(SampleTopic::kTrajectory, SampleFault::kFuture);
+        continue;
+      }
+      auto& link = seen[t.robot_id()];
+      if (!link.any) link.first = t.seq();
+      link.any = true;
+      link.first = std::min(link.first, t.seq());
+      link.last = std::max(link.last, t.seq());
+      ++link.arrived;
+      env.silent[t.robot_id()] = false;  // it speaks again
+      if (env.awaiting && t.episode() == env.episode && t.tick() == env.tick)
+        env.inputs_ns = std::max(env.inputs_ns, info.reception_timestamp.to_ns());
+      env.inbox[t.robot_id()].put(t);
     }
-    auto& link = seen[t.robot_id()];
-    if (!link.any) link.first = t.seq();
-    link.any = true;
-    link.first = std::min(link.first, t.seq());
-    link.last = std::max(link.last, t.seq());
-    ++link.arrived;
-    env.silent[t.robot_id()] = false;  // it speaks again
-    if (env.awaiting && t.episode() == env.episode && t.tick() == env.tick)
-      env.inputs_ns = std::max(env.inputs_ns, info.reception_timestamp.to_ns());
-    env.inbox[t.robot_id()].put(t);
   }
 }
 
@@ -92,13 +103,15 @@ void AgentApp::Impl::take_summaries(fdds::DataReader* reader) {
 
 void AgentApp::Impl::take_feedback_samples(fdds::DataReader* reader) {
   fdds::SampleInfo info;
-  gen::StepFeedback& fb = rx_feedback;
-  while (reader->take_next_sample(&fb, &info) == kOk) {
+  gen::StepFeedbackBatch& batch = rx_feedback;
+  while (reader->take_next_sample(&batch, &info) == kOk) {
     if (!info.valid_data) continue;
-    if (!rejects.ok(SampleTopic::kFeedback, check(fb, limits))) continue;
-    if (!rejects.on_own_topic(SampleTopic::kFeedback, fb.robot_id(), options.robot_id)) continue;
-    Env& env = envs[fb.env_id()];
-    env.rollout.offer_feedback(fb);
+    if (!rejects.ok(SampleTopic::kFeedback, check(batch, limits))) continue;
+    if (!rejects.on_own_topic(SampleTopic::kFeedback, batch.robot_id(), options.robot_id)) continue;
+    for (const gen::StepFeedback& fb : batch.feedback()) {
+      if (!rejects.ok(SampleTopic::kFeedback, check(fb, limits))) continue;
+      envs[fb.env_id()].rollout.offer_feedback(fb);
+    }
   }
 }
 

@@ -20,7 +20,42 @@ bool AgentApp::Impl::advance() {
     }
     any = any || progressed;
   }
+  flush();
   return any;
+}
+
+void AgentApp::Impl::flush() {
+  // Trajectories first: the others wait for them; the simulator waits for the actions.
+  for (size_t p = 0; p < tx_trajectories.size(); ++p) {
+    auto& b = tx_trajectories[p];
+    if (b.trajectories().empty()) continue;
+    trajectory_writer->write(&b);  // best effort: a lost batch is what the receivers' timeout is for
+    b.trajectories().clear();
+    tx_trajectory_envs[p] = 0;
+  }
+  for (size_t p = 0; p < tx_actions.size(); ++p) {
+    auto& b = tx_actions[p];
+    if (b.actions().empty()) continue;
+    action_writer->write(&b);  // a failed write is a missed deadline, which the simulator counts
+    b.actions().clear();
+    tx_action_envs[p] = 0;
+  }
+}
+
+gen::Trajectory& AgentApp::Impl::next_trajectory(int env) {
+  const auto p = static_cast<size_t>(batch_part(env));
+  const std::uint64_t bit = std::uint64_t{1} << (env % gen::kBatchEnvs);
+  if ((tx_trajectory_envs[p] & bit) != 0) flush();
+  tx_trajectory_envs[p] |= bit;
+  return tx_trajectories[p].trajectories().emplace_back();
+}
+
+gen::Action& AgentApp::Impl::next_action(int env) {
+  const auto p = static_cast<size_t>(batch_part(env));
+  const std::uint64_t bit = std::uint64_t{1} << (env % gen::kBatchEnvs);
+  if ((tx_action_envs[p] & bit) != 0) flush();
+  tx_action_envs[p] |= bit;
+  return tx_actions[p].actions().emplace_back();
 }
 
 // Starts serving the newest tick whose scan (with its pose) is in.
@@ -48,14 +83,14 @@ bool AgentApp::Impl::begin_tick(Env& env) {
     env.module.step(ranges, pose);
   }
   const auto values = env.module.trajectory().values();
+  gen::Trajectory& traj_msg = next_trajectory(env.scan.env_id());
   traj_msg.env_id(env.scan.env_id());
   traj_msg.robot_id(static_cast<std::uint16_t>(options.robot_id));
   traj_msg.episode(env.episode);
   traj_msg.tick(env.tick);
-  traj_msg.seq(traj_msg.seq() + 1);
+  traj_msg.seq(++trajectory_seq);
   traj_msg.num_values(static_cast<std::uint16_t>(values.size()));
   std::copy(values.begin(), values.end(), traj_msg.values_m().begin());
-  trajectory_writer->write(&traj_msg);
   env.awaiting = true;
   env.exchange_deadline = AgentClock::now() + std::chrono::milliseconds(options.exchange_timeout_ms);
   const bool by_range = experiment.config.comm().max_range_m() > 0.0;
@@ -121,8 +156,7 @@ bool AgentApp::Impl::finish_tick(Env& env, int env_id) {
   }
   env.comm.release(env.tick, env.module);
   const auto state = env.module.state();
-  if (options.train && static_cast<int>(env.rollout.size()) == rollout_steps)
-    send_rollout(env, env_id, state);
+  if (options.train && static_cast<int>(env.rollout.size()) == rollout_steps) send_rollout(env, env_id, state);
   if (options.train && policy.version() < env.wait_version) {
     env.state_cache.assign(state.begin(), state.end());
     env.state_ready = true;  // still awaiting: act once the policy is in
@@ -150,12 +184,12 @@ bool AgentApp::Impl::act(Env& env, int env_id, std::span<const float> state) {
     env.rollout.record(state, static_cast<std::uint8_t>(a), mask,
                        static_cast<float>(logits[static_cast<size_t>(a)] - m - std::log(z)), env.episode, env.tick);
   }
+  gen::Action& action_msg = next_action(env_id);
   action_msg.env_id(static_cast<std::uint16_t>(env_id));
   action_msg.robot_id(static_cast<std::uint16_t>(options.robot_id));
   action_msg.episode(env.episode);
   action_msg.tick(env.tick);
   action_msg.move(static_cast<std::uint8_t>(a));
-  action_writer->write(&action_msg);
   eprosima::fastrtps::rtps::Time_t now;
   eprosima::fastrtps::rtps::Time_t::now(now);
   stats.decision_latency_us.add(static_cast<double>(now.to_ns() - env.inputs_ns) * 1e-3);
@@ -183,8 +217,6 @@ void AgentApp::Impl::drop_pending_transition(Env& env) {
 }
 
 // Drops the transitions the env collected (counted), and the wait for the last one's feedback.
-void AgentApp::Impl::drop_collected(Env& env) {
-  stats.transitions_dropped += env.rollout.drop_all();
-}
+void AgentApp::Impl::drop_collected(Env& env) { stats.transitions_dropped += env.rollout.drop_all(); }
 
 }  // namespace mapless::dds

@@ -36,6 +36,19 @@ void apply(Qos& q, TopicKind kind) {
   }
 }
 
+// Fast DDS keeps at most 10 instances (keys) per writer and reader by default: the 11th
+// environment's summaries (keyed by env) or poses would block the writer and be refused by the
+// reader. Instances are not limited (0 in Fast DDS 2.9); each keeps its history's depth (rollouts,
+// kept whole, the default 400 each). Called once the depth is final.
+template <class Qos>
+Qos with_limits(Qos q) {
+  q.resource_limits().max_instances = 0;
+  q.resource_limits().max_samples = 0;
+  q.resource_limits().max_samples_per_instance =
+      q.history().kind == fdds::KEEP_ALL_HISTORY_QOS ? 400 : q.history().depth;
+  return q;
+}
+
 }  // namespace
 
 const char* topic_name(TopicKind kind) {
@@ -63,8 +76,8 @@ const char* topic_name(TopicKind kind) {
 }
 
 bool per_robot(TopicKind kind) {
-  return kind == TopicKind::kTrajectory || kind == TopicKind::kAction || kind == TopicKind::kRollout || kind == TopicKind::kLinks ||
-         kind == TopicKind::kScan || kind == TopicKind::kFeedback;
+  return kind == TopicKind::kTrajectory || kind == TopicKind::kAction || kind == TopicKind::kRollout ||
+         kind == TopicKind::kLinks || kind == TopicKind::kScan || kind == TopicKind::kFeedback;
 }
 
 std::string topic_name(TopicKind kind, int robot) {
@@ -98,7 +111,7 @@ fdds::DataWriterQos writer_qos(TopicKind kind) {
     // default 3 s.
     q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100 * 1000000u);
   }
-  return q;
+  return with_limits(q);
 }
 
 fdds::DataReaderQos reader_qos(TopicKind kind) {
@@ -110,7 +123,7 @@ fdds::DataReaderQos reader_qos(TopicKind kind) {
   // The writer keeps the last update for late joiners; the reader keeps several, so that a burst of
   // other samples on the robot's key (a bad publisher) cannot push the real update out unread.
   if (kind == TopicKind::kPolicy) q.history().depth = 8;
-  return q;
+  return with_limits(q);
 }
 
 }  // namespace mapless::dds

@@ -27,7 +27,40 @@ SampleFault ids(std::uint16_t env, std::uint16_t robot, const SampleLimits& l) {
   return SampleFault::kNone;
 }
 
+static_assert(gen::kBatchEnvs >= 1 && gen::kBatchEnvs <= 64, "a batch's envs are tracked in one 64-bit mask");
+
+template <class Elements>
+SampleFault check_batch(std::uint16_t robot, std::uint16_t part, const Elements& elements, const SampleLimits& l) {
+  if (robot >= l.robots) return SampleFault::kRobotId;
+  if (elements.empty() || elements.size() > gen::kBatchEnvs) return SampleFault::kSize;
+  const int first = part * gen::kBatchEnvs;
+  if (first >= l.envs) return SampleFault::kEnvId;
+  std::uint64_t seen = 0;
+  for (const auto& e : elements) {
+    if (e.robot_id() != robot) return SampleFault::kRobotId;
+    const int env = e.env_id();
+    if (env < first || env >= first + gen::kBatchEnvs || env >= l.envs) return SampleFault::kEnvId;
+    const std::uint64_t bit = std::uint64_t{1} << (env - first);
+    if ((seen & bit) != 0) return SampleFault::kInconsistent;
+    seen |= bit;
+  }
+  return SampleFault::kNone;
+}
+
 }  // namespace
+
+SampleFault check(const gen::LaserScanBatch& s, const SampleLimits& l) {
+  return check_batch(s.robot_id(), s.part(), s.scans(), l);
+}
+SampleFault check(const gen::StepFeedbackBatch& s, const SampleLimits& l) {
+  return check_batch(s.robot_id(), s.part(), s.feedback(), l);
+}
+SampleFault check(const gen::ActionBatch& s, const SampleLimits& l) {
+  return check_batch(s.robot_id(), s.part(), s.actions(), l);
+}
+SampleFault check(const gen::TrajectoryBatch& s, const SampleLimits& l) {
+  return check_batch(s.robot_id(), s.part(), s.trajectories(), l);
+}
 
 const char* to_string(SampleFault f) {
   switch (f) {
@@ -129,7 +162,8 @@ SampleFault check(const gen::LinkStats& s, const SampleLimits& l) {
 
 SampleFault check(const gen::EpisodeSummary& s, const SampleLimits& l) {
   if (s.env_id() >= l.envs) return SampleFault::kEnvId;
-  if (s.path_length_m().size() != static_cast<size_t>(l.robots) || s.missed_deadlines().size() != static_cast<size_t>(l.robots))
+  if (s.path_length_m().size() != static_cast<size_t>(l.robots) ||
+      s.missed_deadlines().size() != static_cast<size_t>(l.robots))
     return SampleFault::kSize;
   for (float p : s.path_length_m())
     if (!std::isfinite(p)) return SampleFault::kNonFinite;

@@ -4,10 +4,10 @@
 
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
-#include <deque>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -79,11 +79,13 @@ struct SimApp::Impl {
   std::uint32_t next_episode = 0;
   std::vector<std::vector<int>> misses_in_a_row;
   std::vector<std::vector<std::uint32_t>> missed;
-  gen::LaserScan scan_msg;
+  // What a tick sends, per robot and batch part (robot * parts + part): filled by
+  // publish_observations(), written by flush_observations().
+  std::vector<gen::LaserScanBatch> scan_batches;
+  std::vector<gen::StepFeedbackBatch> feedback_batches;
   std::vector<std::uint32_t> in_sight;  // per robot, of the observations being published
   gen::Pose pose_msg;
-  gen::StepFeedback feedback_msg;
-  gen::Action action_msg;
+  gen::ActionBatch action_batch;
   SampleLimits limits;
   SampleRejects rejects{"mapless-sim"};
   std::uint64_t late_actions = 0;
@@ -96,10 +98,11 @@ struct SimApp::Impl {
         robots(e.config.world().num_robots()) {
     // A robot's scans and feedback on topics of its own: each agent receives only its robot's.
     for (int r = 0; r < robots; ++r) {
-      scan_writers.push_back(participant.writer(
-          participant.topic<gen::LaserScanPubSubType>(topic_name(TopicKind::kScan, r)), writer_qos(TopicKind::kScan)));
+      scan_writers.push_back(
+          participant.writer(participant.topic<gen::LaserScanBatchPubSubType>(topic_name(TopicKind::kScan, r)),
+                             writer_qos(TopicKind::kScan)));
       feedback_writers.push_back(
-          participant.writer(participant.topic<gen::StepFeedbackPubSubType>(topic_name(TopicKind::kFeedback, r)),
+          participant.writer(participant.topic<gen::StepFeedbackBatchPubSubType>(topic_name(TopicKind::kFeedback, r)),
                              writer_qos(TopicKind::kFeedback), &feedback_readers.emplace_back()));
     }
     pose_writer = participant.writer(participant.topic<gen::PosePubSubType>(topic_name(TopicKind::kPose)),
@@ -109,9 +112,9 @@ struct SimApp::Impl {
                            writer_qos(TopicKind::kSummary));
     for (int r = 0; r < robots; ++r) {
       // Created before the worlds exist: no actions are taken until ticking starts (see on_actions).
-      action_readers.push_back(participant.reader(
-          participant.topic<gen::ActionPubSubType>(topic_name(TopicKind::kAction, r)), reader_qos(TopicKind::kAction),
-          &listeners.emplace_back(this, r)));
+      action_readers.push_back(
+          participant.reader(participant.topic<gen::ActionBatchPubSubType>(topic_name(TopicKind::kAction, r)),
+                             reader_qos(TopicKind::kAction), &listeners.emplace_back(this, r)));
     }
     if (options.envs < 1 || options.envs > 1024)
       throw BuildError("--envs " + std::to_string(options.envs) + " is outside [1, 1024]");
@@ -122,6 +125,21 @@ struct SimApp::Impl {
       envs.back().got.assign(static_cast<size_t>(robots), false);
     }
     in_sight.assign(static_cast<size_t>(robots), 0);
+    // One scan batch and one feedback batch per robot and part, kept with their capacity.
+    const int parts = batch_parts(options.envs);
+    scan_batches.resize(static_cast<size_t>(robots * parts));
+    feedback_batches.resize(static_cast<size_t>(robots * parts));
+    for (int r = 0; r < robots; ++r) {
+      for (int p = 0; p < parts; ++p) {
+        const auto i = static_cast<size_t>(r * parts + p);
+        scan_batches[i].robot_id(static_cast<std::uint16_t>(r));
+        scan_batches[i].part(static_cast<std::uint16_t>(p));
+        scan_batches[i].scans().reserve(gen::kBatchEnvs);
+        feedback_batches[i].robot_id(static_cast<std::uint16_t>(r));
+        feedback_batches[i].part(static_cast<std::uint16_t>(p));
+        feedback_batches[i].feedback().reserve(gen::kBatchEnvs);
+      }
+    }
     limits.robots = robots;
     limits.envs = options.envs;
     limits.max_tick = static_cast<std::uint64_t>(e.config.world().max_episode_steps());
@@ -141,13 +159,16 @@ struct SimApp::Impl {
     record_start(env.record, env.world, env.seed);
   }
 
-  // Writes env e's scans (what the agents wait for: all of them first), then each robot's step
-  // feedback and pose. After the last step of an episode only the feedback.
-  bool publish_observations(int e) {
+  // Adds env e's scans and each robot's step feedback to the tick's batches, and writes its poses.
+  // After the last step of an episode only the feedback. flush_observations() writes the batches.
+  Status publish_observations(int e) {
     Env& env = envs[static_cast<size_t>(e)];
     const StepResult& res = env.world.last();
+    const int parts = batch_parts(options.envs);
+    const auto batch = [&](int r) { return static_cast<size_t>(r * parts + batch_part(e)); };
     for (int r = 0; r < robots && !res.done; ++r) {
       const RobotStep& rs = res.robots[static_cast<size_t>(r)];
+      gen::LaserScan& scan_msg = scan_batches[batch(r)].scans().emplace_back();
       scan_msg.session(session);
       scan_msg.env_id(static_cast<std::uint16_t>(e));
       scan_msg.robot_id(static_cast<std::uint16_t>(r));
@@ -161,12 +182,12 @@ struct SimApp::Impl {
       // Who this robot can reach by radio: the map decides, and only the simulator has it.
       in_sight[static_cast<size_t>(r)] = experiment.config.comm().line_of_sight() ? env.world.in_sight_mask(r) : 0;
       scan_msg.in_sight(in_sight[static_cast<size_t>(r)]);
-      if (!scan_writers[static_cast<size_t>(r)]->write(&scan_msg)) return false;
     }
     for (int r = 0; r < robots; ++r) {
       const RobotStep& rs = res.robots[static_cast<size_t>(r)];
       if (res.step > 0 && feedback_readers[static_cast<size_t>(r)].any()) {
         // A training agent that has its scan waits for this before it decides.
+        gen::StepFeedback& feedback_msg = feedback_batches[batch(r)].feedback().emplace_back();
         feedback_msg.env_id(static_cast<std::uint16_t>(e));
         feedback_msg.robot_id(static_cast<std::uint16_t>(r));
         feedback_msg.episode(env.episode);
@@ -176,7 +197,6 @@ struct SimApp::Impl {
         feedback_msg.truncated(res.truncated);
         feedback_msg.collided(rs.collided);
         feedback_msg.team_exploration_rate(static_cast<float>(res.team_exploration_rate));
-        if (!feedback_writers[static_cast<size_t>(r)]->write(&feedback_msg)) return false;
       }
       if (res.done || !pose_readers.any()) continue;  // the next episode's tick 0 follows
       pose_msg.session(session);
@@ -188,9 +208,35 @@ struct SimApp::Impl {
       pose_msg.y_m(rs.pose.y_m);
       pose_msg.theta_rad(rs.pose.theta_rad);
       pose_msg.in_sight(in_sight[static_cast<size_t>(r)]);
-      if (!pose_writer->write(&pose_msg)) return false;
+      if (auto st = check(pose_writer->write(&pose_msg, fdds::HANDLE_NIL),
+                          std::string("writing a pose on ") + topic_name(TopicKind::kPose));
+          !st.is_ok())
+        return st;
     }
-    return true;
+    return Status::ok();
+  }
+
+  // Writes the batches publish_observations() filled: every robot's scans first (what the agents
+  // wait for), then the feedback; one sample per robot and part whatever the number of envs.
+  Status flush_observations() {
+    Status status = Status::ok();
+    for (auto& b : scan_batches) {
+      if (b.scans().empty()) continue;
+      auto st = check(
+          scan_writers[static_cast<size_t>(b.robot_id())]->write(&b, fdds::HANDLE_NIL),
+          "writing " + std::to_string(b.scans().size()) + " scans on " + topic_name(TopicKind::kScan, b.robot_id()));
+      if (status.is_ok()) status = st;
+      b.scans().clear();
+    }
+    for (auto& b : feedback_batches) {
+      if (b.feedback().empty()) continue;
+      auto st = check(feedback_writers[static_cast<size_t>(b.robot_id())]->write(&b, fdds::HANDLE_NIL),
+                      "writing " + std::to_string(b.feedback().size()) + " step feedbacks on " +
+                          topic_name(TopicKind::kFeedback, b.robot_id()));
+      if (status.is_ok()) status = st;
+      b.feedback().clear();
+    }
+    return status;
   }
 
   // Takes every action sample waiting in robot `from`'s reader into the open tick. Only from that
@@ -198,29 +244,32 @@ struct SimApp::Impl {
   // receive thread, which holds the reader's lock while calling us.
   void take_actions(int from, fdds::DataReader* reader) {
     fdds::SampleInfo info;
-    while (reader->take_next_sample(&action_msg, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    while (reader->take_next_sample(&action_batch, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      if (!tick_open) {
-        ++late_actions;  // between ticks, or before the first: no tick can take it
-        continue;
+      if (!rejects.ok(SampleTopic::kAction, check(action_batch, limits))) continue;
+      if (!rejects.on_own_topic(SampleTopic::kAction, action_batch.robot_id(), from)) continue;
+      for (const gen::Action& action_msg : action_batch.actions()) {
+        if (!tick_open) {
+          ++late_actions;  // between ticks, or before the first: no tick can take it
+          continue;
+        }
+        if (!rejects.ok(SampleTopic::kAction, check(action_msg, limits))) continue;
+        const int e = action_msg.env_id(), r = action_msg.robot_id();
+        Env& env = envs[static_cast<size_t>(e)];
+        const auto now = static_cast<std::uint64_t>(env.world.last().step);
+        const auto when = check_time(action_msg.episode(), action_msg.tick(), env.episode, now, limits);
+        if (when == SampleFault::kStale) {
+          ++late_actions;  // after its deadline, or from an old episode: normal under load, not a fault
+          continue;
+        }
+        // An action for a tick not yet published cannot be real.
+        if (!rejects.ok(SampleTopic::kAction,
+                        when == SampleFault::kNone && action_msg.tick() != now ? SampleFault::kFuture : when))
+          continue;
+        env.got[static_cast<size_t>(r)] = true;
+        env.actions[static_cast<size_t>(r)] = static_cast<mapless::Action>(action_msg.move());
+        misses_in_a_row[static_cast<size_t>(e)][static_cast<size_t>(r)] = 0;
       }
-      if (!rejects.ok(SampleTopic::kAction, check(action_msg, limits))) continue;
-      if (!rejects.on_own_topic(SampleTopic::kAction, action_msg.robot_id(), from)) continue;
-      const int e = action_msg.env_id(), r = action_msg.robot_id();
-      Env& env = envs[static_cast<size_t>(e)];
-      const auto now = static_cast<std::uint64_t>(env.world.last().step);
-      const auto when = check_time(action_msg.episode(), action_msg.tick(), env.episode, now, limits);
-      if (when == SampleFault::kStale) {
-        ++late_actions;  // after its deadline, or from an old episode: normal under load, not a fault
-        continue;
-      }
-      // An action for a tick not yet published cannot be real.
-      if (!rejects.ok(SampleTopic::kAction,
-                      when == SampleFault::kNone && action_msg.tick() != now ? SampleFault::kFuture : when))
-        continue;
-      env.got[static_cast<size_t>(r)] = true;
-      env.actions[static_cast<size_t>(r)] = static_cast<mapless::Action>(action_msg.move());
-      misses_in_a_row[static_cast<size_t>(e)][static_cast<size_t>(r)] = 0;
     }
   }
 
@@ -229,7 +278,7 @@ struct SimApp::Impl {
   // With a tick period: the next tick is opened by run() at open_at instead of at once.
   bool open_pending = false;
   Clock::time_point open_at{};
-  bool done = false;       // the episode or tick count is reached (or stepping failed)
+  bool done = false;  // the episode or tick count is reached (or stepping failed)
   Status failure = Status::ok();
   Clock::time_point tick_t0, deadline, grace, t0, last_print, last_tick_end;
   std::uint64_t ticks = 0;
@@ -297,8 +346,9 @@ struct SimApp::Impl {
   Status open_tick() {
     tick_t0 = Clock::now();
     for (int e = 0; e < static_cast<int>(envs.size()); ++e) {
-      if (!publish_observations(e)) return Status::internal("mapless-sim: DDS write failed");
+      if (auto st = publish_observations(e); !st.is_ok()) return st.with_context("mapless-sim");
     }
+    if (auto st = flush_observations(); !st.is_ok()) return st.with_context("mapless-sim");
     for (auto& env : envs) {
       std::fill(env.got.begin(), env.got.end(), false);
       std::fill(env.actions.begin(), env.actions.end(), mapless::Action::kStay);
@@ -337,11 +387,16 @@ struct SimApp::Impl {
     ++ticks;
     last_tick_end = Clock::now();
     tick_us.push_back(static_cast<float>(std::chrono::duration<double, std::micro>(last_tick_end - tick_t0).count()));
-    // Feedback of this step (and, below, the next episode's first observations).
+    // Feedback of this step for the envs whose episode ended (the others' comes with their next
+    // observations); then their summaries and the next episodes' starts.
+    for (int e = 0; e < static_cast<int>(envs.size()); ++e) {
+      if (!envs[static_cast<size_t>(e)].world.last().done) continue;
+      if (auto st = publish_observations(e); !st.is_ok()) return st.with_context("mapless-sim");
+    }
+    if (auto st = flush_observations(); !st.is_ok()) return st.with_context("mapless-sim");
     for (int e = 0; e < static_cast<int>(envs.size()); ++e) {
       auto& env = envs[static_cast<size_t>(e)];
       if (!env.world.last().done) continue;
-      if (!publish_observations(e)) return Status::internal("mapless-sim: DDS write failed");  // final feedback
       if (auto st = finish_episode(e); !st.is_ok()) return st;
       if (done) return Status::ok();
       start_episode(env);
@@ -349,7 +404,8 @@ struct SimApp::Impl {
     const auto now = Clock::now();
     if (options.progress && std::chrono::duration<double>(now - last_print).count() > 10.0) {
       last_print = now;
-      std::fprintf(stderr, "mapless-sim: %llu ticks, %.0f ticks/s, %zu episodes\n", static_cast<unsigned long long>(ticks),
+      std::fprintf(stderr, "mapless-sim: %llu ticks, %.0f ticks/s, %zu episodes\n",
+                   static_cast<unsigned long long>(ticks),
                    static_cast<double>(ticks) / std::chrono::duration<double>(now - t0).count(), finished.size());
     }
     return Status::ok();
@@ -374,7 +430,8 @@ struct SimApp::Impl {
     std::fill(missed[static_cast<size_t>(e)].begin(), missed[static_cast<size_t>(e)].end(), 0);
     record_finish(env.record, res);
     if (!options.records_dir.empty()) {
-      const auto path = std::filesystem::path(options.records_dir) / ("episode_" + std::to_string(ep.episode) + ".pbtxt");
+      const auto path =
+          std::filesystem::path(options.records_dir) / ("episode_" + std::to_string(ep.episode) + ".pbtxt");
       if (auto w = write_record(env.record, path.string()); !w.is_ok()) return w.with_context("mapless-sim");
     }
     finished.push_back(ep);
@@ -389,7 +446,8 @@ struct SimApp::Impl {
     summary.collided(ep.collided);
     for (double p : ep.path_length_m) summary.path_length_m().push_back(static_cast<float>(p));
     for (auto m : ep.missed_deadlines) summary.missed_deadlines().push_back(m);
-    if (!summary_writer->write(&summary)) return Status::internal("mapless-sim: DDS write failed");
+    if (auto st = check(summary_writer->write(&summary, fdds::HANDLE_NIL), "writing an episode summary"); !st.is_ok())
+      return st.with_context("mapless-sim");
     if (options.progress) {
       double path = 0;
       for (double p : ep.path_length_m) path += p / static_cast<double>(ep.path_length_m.size());

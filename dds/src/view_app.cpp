@@ -77,7 +77,8 @@ using Event = std::variant<ScanEvent, ActionEvent, TrajectoryEvent, SummaryEvent
 
 std::uint64_t wall_ns() {
   return static_cast<std::uint64_t>(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count());
 }
 
 }  // namespace
@@ -125,7 +126,7 @@ struct ViewApp::Impl {
     bool any = false;
     std::uint64_t first = 0, last = 0, arrived = 0;
   };
-  std::vector<Link> links;  // per sender, as this viewer receives them
+  std::vector<Link> links;                               // per sender, as this viewer receives them
   std::map<std::pair<int, int>, LinkEvent> agent_links;  // (to, from): the receiving agent's figures
   bool links_dirty = false;
   Clock::time_point last_live{};
@@ -147,8 +148,8 @@ struct ViewApp::Impl {
         world(std::move(maps), e.config.world(), e.config.reward()),
         encoder(robots, options.env) {
     if (options.env < 0 || options.env >= options.envs)
-      throw BuildError("--env " + std::to_string(options.env) + " is outside [0, " + std::to_string(options.envs) + ") for --envs " +
-                       std::to_string(options.envs));
+      throw BuildError("--env " + std::to_string(options.env) + " is outside [0, " + std::to_string(options.envs) +
+                       ") for --envs " + std::to_string(options.envs));
     if (options.max_rate_hz <= 0) throw BuildError("--max-rate must be > 0 frames per second");
     limits.robots = robots;
     limits.envs = options.envs;
@@ -167,7 +168,9 @@ struct ViewApp::Impl {
       so.queue_messages = static_cast<std::size_t>(options.client_queue);
       so.latched_channels = {view::SceneEncoder::kMap};
       so.status = [this] {
-        return nlohmann::json{{"env", options.env}, {"ticks", status_ticks.load()}, {"episodes", status_episodes.load()},
+        return nlohmann::json{{"env", options.env},
+                              {"ticks", status_ticks.load()},
+                              {"episodes", status_episodes.load()},
                               {"lost_episodes", status_lost.load()}};
       };
       server = std::make_unique<view::FoxgloveServer>(encoder.channels(), so);
@@ -175,12 +178,13 @@ struct ViewApp::Impl {
     participant = std::make_unique<Participant>(options.domain_id, options.profile, "mapless-view");
     // The scan readers come last, in run(): see open_scans().
     for (int r = 0; r < robots; ++r) {
-      action_readers.push_back(participant->reader(participant->topic<gen::ActionPubSubType>(topic_name(TopicKind::kAction, r)),
-                                                   reader_qos(TopicKind::kAction), &listeners.emplace_back(this, Source::kAction, r)));
-      participant->reader(participant->topic<gen::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory, r)),
+      action_readers.push_back(
+          participant->reader(participant->topic<gen::ActionBatchPubSubType>(topic_name(TopicKind::kAction, r)),
+                              reader_qos(TopicKind::kAction), &listeners.emplace_back(this, Source::kAction, r)));
+      participant->reader(participant->topic<gen::TrajectoryBatchPubSubType>(topic_name(TopicKind::kTrajectory, r)),
                           reader_qos(TopicKind::kTrajectory), &listeners.emplace_back(this, Source::kTrajectory, r));
-      participant->reader(participant->topic<gen::LinkStatsPubSubType>(topic_name(TopicKind::kLinks, r)), reader_qos(TopicKind::kLinks),
-                          &listeners.emplace_back(this, Source::kLinks, r));
+      participant->reader(participant->topic<gen::LinkStatsPubSubType>(topic_name(TopicKind::kLinks, r)),
+                          reader_qos(TopicKind::kLinks), &listeners.emplace_back(this, Source::kLinks, r));
     }
     participant->reader(participant->topic<gen::EpisodeSummaryPubSubType>(topic_name(TopicKind::kSummary)),
                         reader_qos(TopicKind::kSummary), &listeners.emplace_back(this, Source::kSummary, -1));
@@ -203,11 +207,12 @@ struct ViewApp::Impl {
       if (!all) std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     if (!all && !stop.load())
-      std::fprintf(stderr, "mapless-view: not every agent was discovered within %d ms; watching anyway\n", options.startup_timeout_ms);
+      std::fprintf(stderr, "mapless-view: not every agent was discovered within %d ms; watching anyway\n",
+                   options.startup_timeout_ms);
     std::this_thread::sleep_for(std::chrono::milliseconds(250));
     for (int r = 0; r < robots; ++r)
-      participant->reader(participant->topic<gen::LaserScanPubSubType>(topic_name(TopicKind::kScan, r)), reader_qos(TopicKind::kScan),
-                          &listeners.emplace_back(this, Source::kScan, r));
+      participant->reader(participant->topic<gen::LaserScanBatchPubSubType>(topic_name(TopicKind::kScan, r)),
+                          reader_qos(TopicKind::kScan), &listeners.emplace_back(this, Source::kScan, r));
   }
 
   void push(Event e) {
@@ -223,38 +228,49 @@ struct ViewApp::Impl {
     fdds::SampleInfo info;
     switch (source) {
       case Source::kScan: {
-        gen::LaserScan s;
-        while (reader->take_next_sample(&s, &info) == kOk) {
+        gen::LaserScanBatch batch;
+        while (reader->take_next_sample(&batch, &info) == kOk) {
           if (!info.valid_data) continue;
           std::lock_guard<std::mutex> lock(mutex);
-          if (!rejects.ok(SampleTopic::kScan, check(s, limits)) || !rejects.on_own_topic(SampleTopic::kScan, s.robot_id(), robot)) continue;
-          if (s.env_id() != options.env) continue;
-          push(ScanEvent{robot, s.session(), s.episode(), s.tick(), s.episode_seed(), {s.x_m(), s.y_m(), s.theta_rad()}});
+          if (!rejects.ok(SampleTopic::kScan, check(batch, limits)) ||
+              !rejects.on_own_topic(SampleTopic::kScan, batch.robot_id(), robot))
+            continue;
+          for (const gen::LaserScan& s : batch.scans()) {
+            if (!rejects.ok(SampleTopic::kScan, check(s, limits)) || s.env_id() != options.env) continue;
+            push(ScanEvent{
+                robot, s.session(), s.episode(), s.tick(), s.episode_seed(), {s.x_m(), s.y_m(), s.theta_rad()}});
+          }
         }
         break;
       }
       case Source::kAction: {
-        gen::Action a;
-        while (reader->take_next_sample(&a, &info) == kOk) {
+        gen::ActionBatch batch;
+        while (reader->take_next_sample(&batch, &info) == kOk) {
           if (!info.valid_data) continue;
           std::lock_guard<std::mutex> lock(mutex);
-          if (!rejects.ok(SampleTopic::kAction, check(a, limits)) || !rejects.on_own_topic(SampleTopic::kAction, a.robot_id(), robot))
+          if (!rejects.ok(SampleTopic::kAction, check(batch, limits)) ||
+              !rejects.on_own_topic(SampleTopic::kAction, batch.robot_id(), robot))
             continue;
-          if (a.env_id() != options.env) continue;
-          push(ActionEvent{robot, a.episode(), a.tick(), static_cast<Action>(a.move())});
+          for (const gen::Action& a : batch.actions()) {
+            if (!rejects.ok(SampleTopic::kAction, check(a, limits)) || a.env_id() != options.env) continue;
+            push(ActionEvent{robot, a.episode(), a.tick(), static_cast<Action>(a.move())});
+          }
         }
         break;
       }
       case Source::kTrajectory: {
-        gen::Trajectory t;
-        while (reader->take_next_sample(&t, &info) == kOk) {
+        gen::TrajectoryBatch batch;
+        while (reader->take_next_sample(&batch, &info) == kOk) {
           if (!info.valid_data) continue;
           std::lock_guard<std::mutex> lock(mutex);
-          if (!rejects.ok(SampleTopic::kTrajectory, check(t, limits)) ||
-              !rejects.on_own_topic(SampleTopic::kTrajectory, t.robot_id(), robot))
+          if (!rejects.ok(SampleTopic::kTrajectory, check(batch, limits)) ||
+              !rejects.on_own_topic(SampleTopic::kTrajectory, batch.robot_id(), robot))
             continue;
-          push(TrajectoryEvent{robot, t.env_id(), t.episode(), t.seq(),
-                               std::vector<float>(t.values_m().begin(), t.values_m().begin() + t.num_values())});
+          for (const gen::Trajectory& t : batch.trajectories()) {
+            if (!rejects.ok(SampleTopic::kTrajectory, check(t, limits))) continue;
+            push(TrajectoryEvent{robot, t.env_id(), t.episode(), t.seq(),
+                                 std::vector<float>(t.values_m().begin(), t.values_m().begin() + t.num_values())});
+          }
         }
         break;
       }
@@ -264,8 +280,8 @@ struct ViewApp::Impl {
           if (!info.valid_data) continue;
           std::lock_guard<std::mutex> lock(mutex);
           if (!rejects.ok(SampleTopic::kSummary, check(s, limits))) continue;
-          push(SummaryEvent{s.env_id(), s.episode(), s.last(), s.steps(), s.exploration_rate(), s.success(), s.collided(),
-                            std::vector<double>(s.path_length_m().begin(), s.path_length_m().end()),
+          push(SummaryEvent{s.env_id(), s.episode(), s.last(), s.steps(), s.exploration_rate(), s.success(),
+                            s.collided(), std::vector<double>(s.path_length_m().begin(), s.path_length_m().end()),
                             std::vector<std::uint32_t>(s.missed_deadlines().begin(), s.missed_deadlines().end())});
         }
         break;
@@ -275,7 +291,8 @@ struct ViewApp::Impl {
         while (reader->take_next_sample(&l, &info) == kOk) {
           if (!info.valid_data) continue;
           std::lock_guard<std::mutex> lock(mutex);
-          if (!rejects.ok(SampleTopic::kLinks, check(l, limits)) || !rejects.on_own_topic(SampleTopic::kLinks, l.robot_id(), robot))
+          if (!rejects.ok(SampleTopic::kLinks, check(l, limits)) ||
+              !rejects.on_own_topic(SampleTopic::kLinks, l.robot_id(), robot))
             continue;
           push(LinkEvent{l.robot_id(), l.sender(), l.episode(), l.sent(), l.arrived(), l.decided(), l.let_through()});
         }
@@ -288,11 +305,14 @@ struct ViewApp::Impl {
   void lose(const std::string& why) {
     if (following && !world.last().done) status_lost = ++stats.lost_episodes;
     following = false;
-    std::fprintf(stderr, "mapless-view: stopped following env %d episode %u at tick %llu: %s; it resumes at the next episode\n",
+    std::fprintf(stderr,
+                 "mapless-view: stopped following env %d episode %u at tick %llu: %s; it resumes at the next episode\n",
                  options.env, episode, static_cast<unsigned long long>(tick), why.c_str());
   }
 
-  static bool same(const Pose& a, const Pose& b) { return a.x_m == b.x_m && a.y_m == b.y_m && a.theta_rad == b.theta_rad; }
+  static bool same(const Pose& a, const Pose& b) {
+    return a.x_m == b.x_m && a.y_m == b.y_m && a.theta_rad == b.theta_rad;
+  }
 
   // Checks the scans' poses of the current tick against the world's.
   bool verify() {
@@ -301,8 +321,9 @@ struct ViewApp::Impl {
     for (int r = 0; r < robots; ++r) {
       const auto& p = it->second[static_cast<size_t>(r)];
       if (p && !same(*p, world.last().robots[static_cast<size_t>(r)].pose)) {
-        lose(tick == 0 ? "its world starts elsewhere than the simulator's: check that both read the same experiment and maps"
-                       : "robot " + std::to_string(r) + "'s pose differs from the simulator's (a move it did not see)");
+        lose(tick == 0
+                 ? "its world starts elsewhere than the simulator's: check that both read the same experiment and maps"
+                 : "robot " + std::to_string(r) + "'s pose differs from the simulator's (a move it did not see)");
         return false;
       }
     }
@@ -310,7 +331,9 @@ struct ViewApp::Impl {
   }
 
   bool current(std::uint64_t s, std::uint32_t e) const { return following && s == session && e == episode; }
-  bool upcoming(std::uint64_t s, std::uint32_t e) const { return pending && s == pending->session && e == pending->episode; }
+  bool upcoming(std::uint64_t s, std::uint32_t e) const {
+    return pending && s == pending->session && e == pending->episode;
+  }
 
   // Starts following an episode from its seed; what was kept of other episodes goes.
   void begin(const Start& start) {
@@ -322,7 +345,8 @@ struct ViewApp::Impl {
     std::erase_if(actions, [&](const auto& kv) { return kv.first.first != episode; });
     std::erase_if(scan_poses, [&](const auto& kv) { return kv.first.first != episode; });
     later_seen_at.reset();
-    if (scan_poses.lower_bound({episode, 1}) != scan_poses.end() && scan_poses.lower_bound({episode, 1})->first.first == episode)
+    if (scan_poses.lower_bound({episode, 1}) != scan_poses.end() &&
+        scan_poses.lower_bound({episode, 1})->first.first == episode)
       later_seen_at = Clock::now();
     for (auto& t : trajectories) t.clear();
     if (verify()) emit();
@@ -362,7 +386,8 @@ struct ViewApp::Impl {
     l.first = std::min(l.first, t.seq);
     l.last = std::max(l.last, t.seq);
     ++l.arrived;
-    if (t.env == options.env && following && t.episode == episode) trajectories[static_cast<size_t>(t.robot)] = t.values;
+    if (t.env == options.env && following && t.episode == episode)
+      trajectories[static_cast<size_t>(t.robot)] = t.values;
   }
 
   void on(const LinkEvent& l) {
@@ -380,7 +405,11 @@ struct ViewApp::Impl {
     nlohmann::json list = nlohmann::json::array(), seen = nlohmann::json::array();
     std::uint32_t after = 0;
     for (const auto& [key, l] : agent_links) {
-      list.push_back({{"from", l.from}, {"to", l.to}, {"sent", l.sent}, {"arrived", l.arrived}, {"decided", l.decided},
+      list.push_back({{"from", l.from},
+                      {"to", l.to},
+                      {"sent", l.sent},
+                      {"arrived", l.arrived},
+                      {"decided", l.decided},
                       {"let_through", l.let_through}});
       after = std::max(after, l.episode);
     }
@@ -412,7 +441,8 @@ struct ViewApp::Impl {
       std::fprintf(stderr, "mapless-view: env %d episode %u: %llu steps, exploration rate %.3f%s\n", s.env, s.episode,
                    static_cast<unsigned long long>(s.steps), s.exploration_rate,
                    s.success ? ", success" : (s.collided ? ", collision" : ""));
-    if ((options.episodes > 0 && static_cast<std::int64_t>(stats.episodes) >= options.episodes) || (s.last && options.stop_after_last))
+    if ((options.episodes > 0 && static_cast<std::int64_t>(stats.episodes) >= options.episodes) ||
+        (s.last && options.stop_after_last))
       finished = true;
   }
 
@@ -429,11 +459,12 @@ struct ViewApp::Impl {
     status_ticks = ++stats.ticks;
     messages.clear();
     view::Frame f = view::world_frame(world, options.env, episode, wall_ns());
-    for (int r = 0; r < robots; ++r) f.robots[static_cast<size_t>(r)].trajectory_m = trajectories[static_cast<size_t>(r)];
+    for (int r = 0; r < robots; ++r)
+      f.robots[static_cast<size_t>(r)].trajectory_m = trajectories[static_cast<size_t>(r)];
     encoder.encode(f, messages);
     const auto now = Clock::now();
-    const bool due = tick == 0 || world.last().done ||
-                     now - last_live >= std::chrono::duration<double>(1.0 / options.max_rate_hz);
+    const bool due =
+        tick == 0 || world.last().done || now - last_live >= std::chrono::duration<double>(1.0 / options.max_rate_hz);
     if (due && server) {
       last_live = now;
       ++stats.live_frames;
@@ -469,7 +500,8 @@ struct ViewApp::Impl {
       World trial = world;
       if (!trial.step(step).is_ok() || trial.last().done) continue;  // scans of the next tick: it went on
       bool fits = true;
-      for (int r = 0; r < robots && fits; ++r) fits = same(*next->second[static_cast<size_t>(r)], trial.last().robots[static_cast<size_t>(r)].pose);
+      for (int r = 0; r < robots && fits; ++r)
+        fits = same(*next->second[static_cast<size_t>(r)], trial.last().robots[static_cast<size_t>(r)].pose);
       if (!fits) continue;
       for (int r : unknown) acts[static_cast<size_t>(r)] = step[static_cast<size_t>(r)];
       stats.inferred_moves += unknown.size();
@@ -524,7 +556,8 @@ struct ViewApp::Impl {
   }
 };
 
-ViewApp::ViewApp(const ExperimentFile& experiment, std::vector<std::shared_ptr<const MapModel>> maps, ViewOptions options)
+ViewApp::ViewApp(const ExperimentFile& experiment, std::vector<std::shared_ptr<const MapModel>> maps,
+                 ViewOptions options)
     : impl_(std::make_unique<Impl>(experiment, std::move(maps), std::move(options))) {}
 
 ViewApp::~ViewApp() = default;
@@ -571,9 +604,10 @@ Status ViewApp::run(const std::atomic<bool>& stop) {
     for (int r = 0; r < s.robots; ++r)
       if (it == s.actions.end() || it->second.size() <= static_cast<size_t>(r) || !it->second[static_cast<size_t>(r)])
         missing.append(" ").append(std::to_string(r));
-    std::fprintf(stderr, "mapless-view: stopped in env %d episode %u at tick %llu, waiting for the moves of robot(s)%s%s\n", s.options.env,
-                 s.episode, static_cast<unsigned long long>(s.tick), missing.empty() ? " (none)" : missing.c_str(),
-                 s.later_seen_at ? "" : " (and later scans)");
+    std::fprintf(stderr,
+                 "mapless-view: stopped in env %d episode %u at tick %llu, waiting for the moves of robot(s)%s%s\n",
+                 s.options.env, s.episode, static_cast<unsigned long long>(s.tick),
+                 missing.empty() ? " (none)" : missing.c_str(), s.later_seen_at ? "" : " (and later scans)");
   }
   Status closed = s.recorder ? s.recorder->close() : Status::ok();
   if (s.server) {

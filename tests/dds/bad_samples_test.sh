@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Bad samples: while a publisher floods every mapless topic with malformed and out-of-range
 # samples (NaN ranges and weights, robot and env ids out of range, far-future ticks, wrong sizes,
-# rollouts whose lengths disagree), (1) an evaluation over DDS still gives exactly the episodes of
+# rollouts whose lengths disagree, malformed batches), (1) an evaluation over DDS still gives exactly the episodes of
 # the in-process evaluation, and every process counts and logs what it dropped; (2) distributed
 # training still finishes, the trainer and the agents dropping the bad rollouts and updates.
 set -euo pipefail
@@ -29,6 +29,10 @@ for r in 0 1; do
   expect "$log" "dropped a bad scan sample: value out of its domain"
   expect "$log" "dropped a bad scan sample: robot id out of range"
   expect "$log" "dropped a bad scan sample: too far in the future"
+  # Batches that are malformed as a whole: empty, an env twice, an env outside the batch's part.
+  expect "$log" "dropped a bad scan sample: wrong size"
+  expect "$log" "dropped a bad scan sample: inconsistent lengths"
+  expect "$log" "dropped a bad scan sample: env id out of range"
   expect "$log" "dropped a bad trajectory sample: non-finite value"
   expect "$log" "dropped a bad trajectory sample: wrong size"
   expect "$log" "dropped a bad trajectory sample: too far in the future"

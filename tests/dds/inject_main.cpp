@@ -6,6 +6,7 @@
 #include <iostream>
 #include <limits>
 #include <thread>
+#include <type_traits>
 
 #include "mapless/dds/process.hpp"
 #include "mapless/dds/qos.hpp"
@@ -33,11 +34,14 @@ int main(int argc, char** argv) {
   std::string name = "mapless-inject", topics;
   bool spy = false;
   cli.add_option("--seconds", seconds, "how long to run, in s")->check(integer_in(1, 3600))->capture_default_str();
-  cli.add_option("--period-ms", period_ms, "time between rounds, in ms")->check(integer_in(1, 10000))->capture_default_str();
+  cli.add_option("--period-ms", period_ms, "time between rounds, in ms")
+      ->check(integer_in(1, 10000))
+      ->capture_default_str();
   cli.add_option("--name", name, "participant name (picks the DDS Security identity)")->capture_default_str();
   cli.add_option("--topics", topics, "topics to send on (or, with --spy, to read: trajectory or scan)");
   cli.add_flag("--spy", spy, "read instead of writing, and count what was read");
-  cli.add_option("--as-robot", as_robot_arg, "only robot K's per-robot topics (-1: every robot's)")->check(integer_in(-1, 1023));
+  cli.add_option("--as-robot", as_robot_arg, "only robot K's per-robot topics (-1: every robot's)")
+      ->check(integer_in(-1, 1023));
   if (auto code = parse_command_line(cli, argc, argv)) return *code;
   auto common = read_process_options(process);
   if (!common.ok()) {
@@ -74,36 +78,42 @@ int main(int argc, char** argv) {
         if (as_robot >= 0 && r != as_robot) continue;
         fdds::DataReader* reader =
             kind == TopicKind::kScan
-                ? p.reader(p.topic<gen::LaserScanPubSubType>(topic_name(kind, r)), reader_qos(kind))
-                : p.reader(p.topic<gen::TrajectoryPubSubType>(topic_name(kind, r)), reader_qos(kind));
+                ? p.reader(p.topic<gen::LaserScanBatchPubSubType>(topic_name(kind, r)), reader_qos(kind))
+                : p.reader(p.topic<gen::TrajectoryBatchPubSubType>(topic_name(kind, r)), reader_qos(kind));
         readers.emplace_back(r, reader);
       }
       const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
       long n = 0;
-      gen::Trajectory t;
-      gen::LaserScan scan;
+      gen::TrajectoryBatch t;
+      gen::LaserScanBatch scan;
       fdds::SampleInfo info;
-      // Counts the samples of robot r's reader that are real: valid, well-formed, robot r's.
-      auto drain = [&](auto& sample, fdds::DataReader* reader, int r) {
-        while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-          n += info.valid_data && check(sample, limits) == SampleFault::kNone && sample.robot_id() == r ? 1 : 0;
+      // Counts the samples of robot r's reader that are real: valid, well-formed, robot r's (one
+      // per environment of a batch).
+      auto drain = [&](auto& batch, const auto& elements, fdds::DataReader* reader, int r) {
+        while (reader->take_next_sample(&batch, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+          if (!info.valid_data || check(batch, limits) != SampleFault::kNone || batch.robot_id() != r) continue;
+          for (const auto& e : elements(batch)) n += check(e, limits) == SampleFault::kNone ? 1 : 0;
         }
       };
       while (!stop.load() && std::chrono::steady_clock::now() < until) {
         for (const auto& [r, reader] : readers) {
           if (kind == TopicKind::kScan) {
-            drain(scan, reader, r);
+            drain(
+                scan, [](const gen::LaserScanBatch& b) -> const auto& { return b.scans(); }, reader, r);
           } else {
-            drain(t, reader, r);
+            drain(
+                t, [](const gen::TrajectoryBatch& b) -> const auto& { return b.trajectories(); }, reader, r);
           }
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
       }
-      std::cout << "mapless_inject: received " << n << (kind == TopicKind::kScan ? " scans" : " trajectories") << std::endl;
+      std::cout << "mapless_inject: received " << n << (kind == TopicKind::kScan ? " scans" : " trajectories")
+                << std::endl;
       return 0;
     }
     // Writers on the chosen topics only (--topics scan,policy,...; all by default).
-    const std::string only = (topics.empty() ? std::string("scan,pose,trajectory,action,feedback,policy,rollout,links,summary") : topics);
+    const std::string only =
+        (topics.empty() ? std::string("scan,pose,trajectory,action,feedback,policy,rollout,links,summary") : topics);
     auto wants = [&](const char* t) {
       return ("," + only + ",").find(std::string(",") + t + ",") != std::string::npos;
     };
@@ -122,18 +132,47 @@ int main(int argc, char** argv) {
       }
       return out;
     };
-    const Writers scan = make(gen::LaserScanPubSubType{}, TopicKind::kScan, "scan");
+    const Writers scan = make(gen::LaserScanBatchPubSubType{}, TopicKind::kScan, "scan");
     const Writers pose = make(gen::PosePubSubType{}, TopicKind::kPose, "pose");
-    const Writers traj = make(gen::TrajectoryPubSubType{}, TopicKind::kTrajectory, "trajectory");
-    const Writers action = make(gen::ActionPubSubType{}, TopicKind::kAction, "action");
-    const Writers feedback = make(gen::StepFeedbackPubSubType{}, TopicKind::kFeedback, "feedback");
+    const Writers traj = make(gen::TrajectoryBatchPubSubType{}, TopicKind::kTrajectory, "trajectory");
+    const Writers action = make(gen::ActionBatchPubSubType{}, TopicKind::kAction, "action");
+    const Writers feedback = make(gen::StepFeedbackBatchPubSubType{}, TopicKind::kFeedback, "feedback");
     const Writers policy = make(gen::PolicyUpdatePubSubType{}, TopicKind::kPolicy, "policy");
     const Writers rollout = make(gen::RolloutPubSubType{}, TopicKind::kRollout, "rollout");
     const Writers links = make(gen::LinkStatsPubSubType{}, TopicKind::kLinks, "links");
     const Writers summary = make(gen::EpisodeSummaryPubSubType{}, TopicKind::kSummary, "summary");
     int round_robot = 0;  // the robot whose topics this round's samples go to
-    auto write = [&](const Writers& w, auto& sample) {
+    auto write_sample = [&](const Writers& w, auto& sample) {
       if (auto* x = w[static_cast<size_t>(round_robot)]) x->write(&sample);
+    };
+    // The lockstep's samples travel in batches (one per robot and tick): a bad element goes in a
+    // batch of its own, of the element's robot, so that the element's check is what refuses it.
+    gen::LaserScanBatch scan_batch;
+    gen::TrajectoryBatch traj_batch;
+    gen::ActionBatch action_batch;
+    gen::StepFeedbackBatch feedback_batch;
+    auto write = [&](const Writers& w, const auto& sample) {
+      using T = std::decay_t<decltype(sample)>;
+      if constexpr (std::is_same_v<T, gen::LaserScan>) {
+        scan_batch.robot_id(sample.robot_id());
+        scan_batch.scans({sample});
+        write_sample(w, scan_batch);
+      } else if constexpr (std::is_same_v<T, gen::Trajectory>) {
+        traj_batch.robot_id(sample.robot_id());
+        traj_batch.trajectories({sample});
+        write_sample(w, traj_batch);
+      } else if constexpr (std::is_same_v<T, gen::Action>) {
+        action_batch.robot_id(sample.robot_id());
+        action_batch.actions({sample});
+        write_sample(w, action_batch);
+      } else if constexpr (std::is_same_v<T, gen::StepFeedback>) {
+        feedback_batch.robot_id(sample.robot_id());
+        feedback_batch.feedback({sample});
+        write_sample(w, feedback_batch);
+      } else {
+        auto copy = sample;
+        write_sample(w, copy);
+      }
     };
     const auto t0 = std::chrono::steady_clock::now();
     const int values = 2 * common->experiment.config.exploration().trajectory_points();
@@ -159,6 +198,15 @@ int main(int argc, char** argv) {
         s.y_m(kNaN);
         write(scan, s);  // non-finite pose
         s.y_m(0.0);
+        scan_batch.robot_id(robot);
+        scan_batch.scans({});
+        write_sample(scan, scan_batch);  // an empty batch
+        scan_batch.scans({s, s});
+        write_sample(scan, scan_batch);  // the same env twice in one batch
+        scan_batch.part(1);
+        scan_batch.scans({s});
+        write_sample(scan, scan_batch);  // an env outside the batch's part
+        scan_batch.part(0);
         gen::Pose q;
         q.robot_id(robot);
         q.x_m(std::numeric_limits<double>::infinity());

@@ -2,24 +2,34 @@
 # Parity: an evaluation through `mapless launch` (a simulator process and one agent process per
 # robot, over DDS, with 25 % loss in the communication module) gives the same episodes, step for
 # step, as `mapless eval` in one process. This is the test that the distributed system is the
-# same system.
+# same system. With ENVS > 1 the simulator hosts that many environments, whose samples travel in
+# batches (one per robot and tick); the policies are then greedy (sampling draws from one stream
+# per robot in the order the decisions are made, which interleaves environments), and the episodes
+# that finish first are compared with the same episodes in one process.
+# usage: parity_test.sh DOMAIN WORK [EPISODES [CONFIG [ENVS]]]
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
 episodes="${3:-4}"
 cfg="${4:-$src/tests/data/parity_2robots_loss25.pbtxt}"
-"$bin/mapless" eval --config "$cfg" --episodes "$episodes" --records "$work/eval" > "$work/eval.txt"
-"$bin/mapless" launch --domain "$domain" --config "$cfg" --episodes "$episodes" --out "$work/launch" > "$work/launch.txt" 2> "$work/launch.err" || {
+envs="${5:-1}"
+mode=()
+[ "$envs" -gt 1 ] && mode=(--greedy)
+# Episode n has the same seed whatever the environment it runs in; with several environments the
+# run's episodes are those that finished first, among the first episodes + envs.
+"$bin/mapless" eval --config "$cfg" --episodes $((episodes + envs - 1)) "${mode[@]}" --records "$work/eval" > "$work/eval.txt"
+"$bin/mapless" launch --domain "$domain" --config "$cfg" --episodes "$episodes" --envs "$envs" "${mode[@]}" --out "$work/launch" > "$work/launch.txt" 2> "$work/launch.err" || {
   echo "mapless launch failed:"; cat "$work/launch.err"; tail -n 20 "$work/launch/"*.log; exit 1; }
-n_eval=$(ls "$work/eval" | wc -l)
 n_launch=$(ls "$work/launch/records" | wc -l)
-if [ "$n_eval" != "$episodes" ] || [ "$n_launch" != "$episodes" ]; then
-  echo "expected $episodes records, got $n_eval in-process and $n_launch distributed"; exit 1
+if [ "$n_launch" != "$episodes" ]; then
+  echo "expected $episodes records over DDS, got $n_launch"; exit 1
 fi
-if ! diff -r "$work/eval" "$work/launch/records" > "$work/diff.txt"; then
-  echo "the distributed episodes differ from the in-process ones:"; head -n 40 "$work/diff.txt"; exit 1
-fi
+for f in "$work/launch/records"/*; do
+  if ! diff "$work/eval/$(basename "$f")" "$f" > "$work/diff.txt"; then
+    echo "distributed $(basename "$f") differs from the in-process one:"; head -n 40 "$work/diff.txt"; exit 1
+  fi
+done
 grep -q "missed deadlines" "$work/launch.txt"
 if grep -v ", 0 missed deadlines" "$work/launch.txt" | grep -q "missed deadlines"; then
   echo "a robot missed a deadline:"; cat "$work/launch.txt"; exit 1
 fi
-echo "parity: $episodes episodes identical, step for step, in one process and over DDS"
+echo "parity: $episodes episodes identical, step for step, in one process and over DDS ($envs environment(s))"

@@ -37,6 +37,68 @@ gen::Rollout good_rollout(int state_size, int steps) {
   return r;
 }
 
+gen::Action action_of(int robot, int env) {
+  gen::Action a;
+  a.robot_id(static_cast<std::uint16_t>(robot));
+  a.env_id(static_cast<std::uint16_t>(env));
+  return a;
+}
+
+TEST(SampleCheck, BatchHoldsEachEnvOfItsPartOnceForItsRobot) {
+  SampleLimits l = limits();
+  gen::ActionBatch b;
+  b.robot_id(1);
+  b.actions({action_of(1, 0), action_of(1, 2), action_of(1, 1)});
+  EXPECT_EQ(check(b, l), SampleFault::kNone);
+  b.actions({});
+  EXPECT_EQ(check(b, l), SampleFault::kSize);  // empty
+  b.actions({action_of(1, 0), action_of(1, 0)});
+  EXPECT_EQ(check(b, l), SampleFault::kInconsistent);  // an env twice
+  b.actions({action_of(0, 0)});
+  EXPECT_EQ(check(b, l), SampleFault::kRobotId);  // another robot's element
+  b.actions({action_of(1, 3)});
+  EXPECT_EQ(check(b, l), SampleFault::kEnvId);  // beyond the experiment's envs
+  b.robot_id(2);
+  b.actions({action_of(2, 0)});
+  EXPECT_EQ(check(b, l), SampleFault::kRobotId);  // a robot the experiment has not
+  // Parts: envs 64..127 travel in part 1; an element of part 0 in it, or part 1 of 3 envs, is refused.
+  l.envs = 100;
+  gen::LaserScanBatch s;
+  s.robot_id(0);
+  s.part(1);
+  gen::LaserScan e;
+  e.robot_id(0);
+  e.env_id(70);
+  s.scans({e});
+  EXPECT_EQ(check(s, l), SampleFault::kNone);
+  e.env_id(3);
+  s.scans({e});
+  EXPECT_EQ(check(s, l), SampleFault::kEnvId);
+  l.envs = 3;
+  e.env_id(70);
+  s.scans({e});
+  EXPECT_EQ(check(s, l), SampleFault::kEnvId);
+  EXPECT_EQ(batch_part(63), 0);
+  EXPECT_EQ(batch_part(64), 1);
+  EXPECT_EQ(batch_parts(64), 1);
+  EXPECT_EQ(batch_parts(65), 2);
+}
+
+TEST(SampleCheck, BatchOfMoreThanItsBoundIsRefused) {
+  SampleLimits l = limits();
+  l.envs = 1024;
+  gen::TrajectoryBatch b;
+  b.robot_id(0);
+  std::vector<gen::Trajectory> many(static_cast<size_t>(gen::kBatchEnvs) + 1);
+  for (size_t i = 0; i < many.size(); ++i) many[i].env_id(static_cast<std::uint16_t>(i % gen::kBatchEnvs));
+  b.trajectories(many);
+  EXPECT_EQ(check(b, l), SampleFault::kSize);
+  gen::StepFeedbackBatch f;
+  f.robot_id(0);
+  f.feedback(std::vector<gen::StepFeedback>(1));
+  EXPECT_EQ(check(f, l), SampleFault::kNone);
+}
+
 TEST(SampleCheck, ScanIdsAndRanges) {
   gen::LaserScan s;
   s.ranges_m().fill(2.0f);

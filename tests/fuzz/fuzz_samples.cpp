@@ -27,6 +27,20 @@ bool decode(const std::uint8_t* data, std::size_t size, T& out) {
   }
 }
 
+// A batch that passed its check indexes the receiver's envs and robots safely: 1 to kBatchEnvs
+// elements of the batch's robot, each env in range and once.
+template <class Elements>
+void batch_usable(std::uint16_t robot, std::uint16_t part, const Elements& elements, const SampleLimits& l) {
+  if (robot >= l.robots || elements.empty() || elements.size() > gen::kBatchEnvs) __builtin_trap();
+  std::uint64_t seen = 0;
+  for (const auto& e : elements) {
+    if (e.robot_id() != robot || e.env_id() >= l.envs || batch_part(e.env_id()) != part) __builtin_trap();
+    const std::uint64_t bit = std::uint64_t{1} << (e.env_id() % gen::kBatchEnvs);
+    if ((seen & bit) != 0) __builtin_trap();
+    seen |= bit;
+  }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -36,7 +50,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   l.envs = 4;
   l.trajectory_values = 32;
   l.max_tick = 1000;
-  const std::uint8_t kind = data[0] % 7;
+  const std::uint8_t kind = data[0] % 11;
   ++data;
   --size;
   switch (kind) {
@@ -80,6 +94,30 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           s.params().size() != 20) {
         __builtin_trap();
       }
+      break;
+    }
+    case 6: {
+      gen::LaserScanBatch s;
+      if (decode<gen::LaserScanBatchPubSubType>(data, size, s) && check(s, l) == SampleFault::kNone)
+        batch_usable(s.robot_id(), s.part(), s.scans(), l);
+      break;
+    }
+    case 7: {
+      gen::TrajectoryBatch s;
+      if (decode<gen::TrajectoryBatchPubSubType>(data, size, s) && check(s, l) == SampleFault::kNone)
+        batch_usable(s.robot_id(), s.part(), s.trajectories(), l);
+      break;
+    }
+    case 8: {
+      gen::ActionBatch s;
+      if (decode<gen::ActionBatchPubSubType>(data, size, s) && check(s, l) == SampleFault::kNone)
+        batch_usable(s.robot_id(), s.part(), s.actions(), l);
+      break;
+    }
+    case 9: {
+      gen::StepFeedbackBatch s;
+      if (decode<gen::StepFeedbackBatchPubSubType>(data, size, s) && check(s, l) == SampleFault::kNone)
+        batch_usable(s.robot_id(), s.part(), s.feedback(), l);
       break;
     }
     default: {

@@ -2,7 +2,8 @@
  * idl/mapless_dds.idl by Cyclone's idlc, that joins a mapless run over loopback UDP.
  *
  *   cyclone_peer watch DOMAIN ROBOTS OUT.jsonl
- *       reads scans, poses, actions, trajectories, episode summaries and link figures and writes
+ *       reads scans, poses, actions, trajectories (the lockstep's in batches, one sample per robot
+ *       and tick for every environment), episode summaries and link figures and writes
  *       every sample as one JSON line (tests/node/cyclone_check.js compares them with the run's
  *       records); stops after the summary that says "last".
  *   cyclone_peer agent DOMAIN ROBOTS ROBOT TRAJECTORY_POINTS OUT.jsonl
@@ -100,26 +101,35 @@ static int drain(dds_entity_t rd, const char* kind, FILE* out) {
   for (int i = 0; i < n; ++i) {
     if (!infos[i].valid_data) continue;
     if (strcmp(kind, "scan") == 0) {
-      const mapless_msg_LaserScan* s = samples[i];
-      fprintf(out, "{\"topic\":\"scan\",\"env\":%u,\"robot\":%u,\"session\":%" PRIu64 ",\"episode\":%u,\"tick\":%" PRIu64
-              ",\"seed\":\"%" PRIu64 "\",\"x\":%.17g,\"y\":%.17g,\"theta\":%.17g,\"in_sight\":%u,\"ranges\":",
-              s->env_id, s->robot_id, s->session, s->episode, s->tick, s->episode_seed, s->x_m, s->y_m, s->theta_rad, s->in_sight);
-      floats(out, s->ranges_m, 360);
-      fputs("}\n", out);
+      const mapless_msg_LaserScanBatch* b = samples[i];
+      for (uint32_t j = 0; j < b->scans._length; ++j) {
+        const mapless_msg_LaserScan* s = &b->scans._buffer[j];
+        fprintf(out, "{\"topic\":\"scan\",\"env\":%u,\"robot\":%u,\"session\":%" PRIu64 ",\"episode\":%u,\"tick\":%" PRIu64
+                ",\"seed\":\"%" PRIu64 "\",\"x\":%.17g,\"y\":%.17g,\"theta\":%.17g,\"in_sight\":%u,\"ranges\":",
+                s->env_id, s->robot_id, s->session, s->episode, s->tick, s->episode_seed, s->x_m, s->y_m, s->theta_rad, s->in_sight);
+        floats(out, s->ranges_m, 360);
+        fputs("}\n", out);
+      }
     } else if (strcmp(kind, "pose") == 0) {
       const mapless_msg_Pose* s = samples[i];
       fprintf(out, "{\"topic\":\"pose\",\"env\":%u,\"robot\":%u,\"episode\":%u,\"tick\":%" PRIu64 ",\"x\":%.17g,\"y\":%.17g,\"theta\":%.17g}\n",
               s->env_id, s->robot_id, s->episode, s->tick, s->x_m, s->y_m, s->theta_rad);
     } else if (strcmp(kind, "action") == 0) {
-      const mapless_msg_Action* s = samples[i];
-      fprintf(out, "{\"topic\":\"action\",\"env\":%u,\"robot\":%u,\"episode\":%u,\"tick\":%" PRIu64 ",\"move\":%u,\"policy_version\":%u}\n",
-              s->env_id, s->robot_id, s->episode, s->tick, s->move, s->policy_version);
+      const mapless_msg_ActionBatch* b = samples[i];
+      for (uint32_t j = 0; j < b->actions._length; ++j) {
+        const mapless_msg_Action* s = &b->actions._buffer[j];
+        fprintf(out, "{\"topic\":\"action\",\"env\":%u,\"robot\":%u,\"episode\":%u,\"tick\":%" PRIu64 ",\"move\":%u,\"policy_version\":%u}\n",
+                s->env_id, s->robot_id, s->episode, s->tick, s->move, s->policy_version);
+      }
     } else if (strcmp(kind, "trajectory") == 0) {
-      const mapless_msg_Trajectory* s = samples[i];
-      fprintf(out, "{\"topic\":\"trajectory\",\"env\":%u,\"robot\":%u,\"episode\":%u,\"tick\":%" PRIu64 ",\"seq\":%" PRIu64 ",\"values\":",
-              s->env_id, s->robot_id, s->episode, s->tick, s->seq);
-      floats(out, s->values_m, s->num_values <= 128 ? s->num_values : 128);
-      fputs("}\n", out);
+      const mapless_msg_TrajectoryBatch* b = samples[i];
+      for (uint32_t j = 0; j < b->trajectories._length; ++j) {
+        const mapless_msg_Trajectory* s = &b->trajectories._buffer[j];
+        fprintf(out, "{\"topic\":\"trajectory\",\"env\":%u,\"robot\":%u,\"episode\":%u,\"tick\":%" PRIu64 ",\"seq\":%" PRIu64 ",\"values\":",
+                s->env_id, s->robot_id, s->episode, s->tick, s->seq);
+        floats(out, s->values_m, s->num_values <= 128 ? s->num_values : 128);
+        fputs("}\n", out);
+      }
     } else if (strcmp(kind, "episode_summary") == 0) {
       const mapless_msg_EpisodeSummary* s = samples[i];
       fprintf(out, "{\"topic\":\"episode_summary\",\"env\":%u,\"episode\":%u,\"last\":%s,\"steps\":%" PRIu64
@@ -161,8 +171,8 @@ static int watch(int domain, int robots, const char* path) {
   dds_entity_t pp = check(dds_create_participant((dds_domainid_t)domain, NULL, NULL), "dds_create_participant");
   dds_entity_t actions[MAX_ROBOTS], trajs[MAX_ROBOTS], links[MAX_ROBOTS], scans[MAX_ROBOTS];
   for (int r = 0; r < robots; ++r) {
-    actions[r] = reader(pp, &mapless_msg_Action_desc, "action", r);
-    trajs[r] = reader(pp, &mapless_msg_Trajectory_desc, "trajectory", r);
+    actions[r] = reader(pp, &mapless_msg_ActionBatch_desc, "action", r);
+    trajs[r] = reader(pp, &mapless_msg_TrajectoryBatch_desc, "trajectory", r);
     links[r] = reader(pp, &mapless_msg_LinkStats_desc, "links", r);
   }
   dds_entity_t summary = reader(pp, &mapless_msg_EpisodeSummary_desc, "episode_summary", -1);
@@ -171,7 +181,7 @@ static int watch(int domain, int robots, const char* path) {
    * come once every agent's action writer is matched, so that no move of the first tick is missed. */
   wait_matched(actions, robots, "action");
   dds_sleepfor(DDS_MSECS(250));
-  for (int r = 0; r < robots; ++r) scans[r] = reader(pp, &mapless_msg_LaserScan_desc, "scan", r);
+  for (int r = 0; r < robots; ++r) scans[r] = reader(pp, &mapless_msg_LaserScanBatch_desc, "scan", r);
   fprintf(stderr, "cyclone_peer: watching %d robot(s) in domain %d\n", robots, domain);
   int last = 0;
   for (int idle = 0; idle < 30000;) {
@@ -213,15 +223,15 @@ static int agent(int domain, int robots, int robot, int points, const char* path
     return 2;
   }
   dds_entity_t pp = check(dds_create_participant((dds_domainid_t)domain, NULL, NULL), "dds_create_participant");
-  dds_entity_t scan = reader(pp, &mapless_msg_LaserScan_desc, "scan", robot);
+  dds_entity_t scan = reader(pp, &mapless_msg_LaserScanBatch_desc, "scan", robot);
   dds_entity_t summary = reader(pp, &mapless_msg_EpisodeSummary_desc, "episode_summary", -1);
-  dds_entity_t traj = writer(pp, &mapless_msg_Trajectory_desc, "trajectory", robot);
+  dds_entity_t traj = writer(pp, &mapless_msg_TrajectoryBatch_desc, "trajectory", robot);
   /* It listens to the others' trajectories, as a mapless agent does (a policy of its own would use
    * them; this one only counts them): the mapless agents wait until their broadcasts are heard. */
   dds_entity_t others[MAX_ROBOTS];
   uint64_t heard = 0;
-  for (int r = 0; r < robots; ++r) others[r] = r == robot ? 0 : reader(pp, &mapless_msg_Trajectory_desc, "trajectory", r);
-  dds_entity_t act = writer(pp, &mapless_msg_Action_desc, "action", robot);
+  for (int r = 0; r < robots; ++r) others[r] = r == robot ? 0 : reader(pp, &mapless_msg_TrajectoryBatch_desc, "trajectory", r);
+  dds_entity_t act = writer(pp, &mapless_msg_ActionBatch_desc, "action", robot);
   /* The other agents must hear this robot's trajectories before the run starts (as mapless
    * agents wait for each other), and the simulator starts once this action writer is matched. */
   for (int waited = 0; matched_subscriptions(traj) < robots - 1; waited += 10) {
@@ -243,8 +253,12 @@ static int agent(int domain, int robots, int robot, int points, const char* path
     if (n < 0) die("dds_take", n);
     for (int i = 0; i < n; ++i) {
       if (!infos[i].valid_data) continue;
-      const mapless_msg_LaserScan* s = samples[i];
-      if (s->env_id != 0) continue;
+      /* One batch per tick; this robot plays environment 0 (the run has one). */
+      const mapless_msg_LaserScanBatch* batch = samples[i];
+      const mapless_msg_LaserScan* s = NULL;
+      for (uint32_t j = 0; j < batch->scans._length; ++j)
+        if (batch->scans._buffer[j].env_id == 0) s = &batch->scans._buffer[j];
+      if (s == NULL) continue;
       if (s->episode != episode || s->tick == 0) {
         episode = s->episode;
         held = 0;
@@ -264,16 +278,20 @@ static int agent(int domain, int robots, int robot, int points, const char* path
       t.seq = seq++;
       t.num_values = (uint16_t)(2 * points);
       memcpy(t.values_m, values, sizeof(float) * (size_t)(2 * points));
-      dds_return_t rc = dds_write(traj, &t);
+      /* Samples of the lockstep travel in batches, one per robot and tick: here of one element. */
+      mapless_msg_TrajectoryBatch tb = {.robot_id = (uint16_t)robot, .part = 0, .trajectories = {1, 1, &t, false}};
+      dds_return_t rc = dds_write(traj, &tb);
       if (rc < 0) die("dds_write trajectory", rc);
       /* A malformed trajectory every 10th tick: a NaN point, then another robot's id. */
       if (s->tick % 10 == 5) {
         mapless_msg_Trajectory b = t;
+        mapless_msg_TrajectoryBatch bb = {.robot_id = (uint16_t)robot, .part = 0, .trajectories = {1, 1, &b, false}};
         b.values_m[0] = NAN;
-        dds_write(traj, &b);
+        dds_write(traj, &bb);
         b = t;
         b.robot_id = (uint16_t)((robot + 1) % robots);
-        dds_write(traj, &b);
+        bb.robot_id = b.robot_id;
+        dds_write(traj, &bb);
         bad += 2;
       }
       /* The move: the direction (+x, -x, +y, -y: beams 0, 180, 90, 270) with the longest range. */
@@ -288,7 +306,8 @@ static int agent(int domain, int robots, int robot, int points, const char* path
       a.episode = s->episode;
       a.tick = s->tick;
       a.move = (uint8_t)best;
-      rc = dds_write(act, &a);
+      mapless_msg_ActionBatch ab = {.robot_id = (uint16_t)robot, .part = 0, .actions = {1, 1, &a, false}};
+      rc = dds_write(act, &ab);
       if (rc < 0) die("dds_write action", rc);
       ++answered;
       fprintf(out, "{\"topic\":\"sent\",\"episode\":%u,\"tick\":%" PRIu64 ",\"seq\":%" PRIu64 ",\"move\":%d}\n", s->episode, s->tick,
@@ -301,7 +320,7 @@ static int agent(int domain, int robots, int robot, int points, const char* path
       void* ts[TAKE] = {NULL};
       dds_sample_info_t ti[TAKE];
       dds_return_t k = dds_take(others[r], ts, ti, TAKE, TAKE);
-      for (int i = 0; i < k; ++i) heard += ti[i].valid_data;
+      for (int i = 0; i < k; ++i) heard += ti[i].valid_data ? ((const mapless_msg_TrajectoryBatch*)ts[i])->trajectories._length : 0;
       if (k > 0) dds_return_loan(others[r], ts, k);
     }
     if (drain(summary, "episode_summary", out)) last = 1;

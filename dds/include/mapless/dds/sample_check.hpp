@@ -30,7 +30,18 @@ enum class SampleFault : std::uint8_t {
 const char* to_string(SampleFault f);
 
 /// The topics whose samples are checked.
-enum class SampleTopic : std::uint8_t { kScan = 0, kPose, kTrajectory, kAction, kFeedback, kPolicy, kRollout, kLinks, kSummary, kCount };
+enum class SampleTopic : std::uint8_t {
+  kScan = 0,
+  kPose,
+  kTrajectory,
+  kAction,
+  kFeedback,
+  kPolicy,
+  kRollout,
+  kLinks,
+  kSummary,
+  kCount
+};
 
 /// The topic's DDS name part ("scan", "pose", ...).
 const char* to_string(SampleTopic t);
@@ -65,6 +76,19 @@ SampleFault check(const mapless::msg::EpisodeSummary& s, const SampleLimits& l);
 SampleFault check(const mapless::msg::PolicyUpdate& s, const SampleLimits& l, const std::vector<int>& sizes);
 /// A rollout of `steps` transitions of states of `state_size` numbers.
 SampleFault check(const mapless::msg::Rollout& s, const SampleLimits& l, int state_size, int steps);
+
+/// A batch of one robot's samples (idl/mapless_dds.idl): 1 to kBatchEnvs elements, each of the
+/// batch's robot (kRobotId), of an env within the batch's part and the experiment (kEnvId), no env
+/// twice (kInconsistent). The elements are checked one by one by the receiver, with the checks
+/// above: a bad element is dropped alone, a bad batch whole.
+SampleFault check(const mapless::msg::LaserScanBatch& s, const SampleLimits& l);
+SampleFault check(const mapless::msg::StepFeedbackBatch& s, const SampleLimits& l);
+SampleFault check(const mapless::msg::ActionBatch& s, const SampleLimits& l);
+SampleFault check(const mapless::msg::TrajectoryBatch& s, const SampleLimits& l);
+
+/// The batch part that holds environment `env`, and the number of parts for `envs` environments.
+inline int batch_part(int env) { return env / mapless::msg::kBatchEnvs; }
+inline int batch_parts(int envs) { return (envs + mapless::msg::kBatchEnvs - 1) / mapless::msg::kBatchEnvs; }
 
 /// Where the current tick of the receiver puts a sample's (episode, tick): kStale when older,
 /// kFuture when the tick is beyond max_tick or the episode more than max_episodes_ahead on.
