@@ -30,6 +30,7 @@ namespace fs = std::filesystem;
 
 struct Run {
   int agents = 0;
+  int envs = 1;  // environments the simulator hosts: an env step is one tick of one of them
   std::string profile;
   long ticks = 0;
   double ticks_per_s = 0, p50_us = 0, p99_us = 0;
@@ -43,16 +44,17 @@ struct Run {
   std::string raw_error;
 };
 
-// Comma-separated positive integers.
-Result<std::vector<int>> int_list(const std::string& text, const std::string& what) {
+// Comma-separated positive integers in [1, max].
+Result<std::vector<int>> int_list(const std::string& text, const std::string& what, int max = 16) {
   std::vector<int> out;
   std::stringstream ss(text);
   std::string item;
   while (std::getline(ss, item, ',')) {
     char* end = nullptr;
     const long v = std::strtol(item.c_str(), &end, 10);
-    if (item.empty() || *end != '\0' || v < 1 || v > 16)
-      return Status::invalid_argument("--" + what + " " + text + ": '" + item + "' is not a count in [1, 16]");
+    if (item.empty() || *end != '\0' || v < 1 || v > max)
+      return Status::invalid_argument("--" + what + " " + text + ": '" + item + "' is not a count in [1, " +
+                                      std::to_string(max) + "]");
     out.push_back(static_cast<int>(v));
   }
   if (out.empty()) return Status::invalid_argument("--" + what + " is empty");
@@ -131,10 +133,14 @@ int bench_command(const std::vector<std::string>& argv) {
       "--one-robot-policy names a policy for it.",
       "mapless bench dds");
   std::string config, agents_arg = "1,2,4,8", profiles_arg = "shm,udp_loopback", one_robot_policy,
-                      out_arg = "runs/bench-dds", json;
+                      out_arg = "runs/bench-dds", json, envs_arg = "1";
   int ticks = 3000, episode_steps = 0;
   cli.add_option("--config", config, "experiment file (Protobuf text format)")->required()->type_name("FILE");
   cli.add_option("--agents", agents_arg, "agent counts to run, comma-separated, each in [1, 16]")
+      ->capture_default_str();
+  cli.add_option("--envs", envs_arg,
+                 "environments the simulator hosts, comma-separated, each in [1, 1024]: each sample carries a robot's "
+                 "scans (actions, trajectories) of all of them; an env step is one tick of one environment")
       ->capture_default_str();
   cli.add_option("--ticks", ticks, "ticks per run")->check(integer_in(10, 100000000))->capture_default_str();
   cli.add_option("--profiles", profiles_arg, "transport profiles to run, comma-separated")->capture_default_str();
@@ -161,6 +167,11 @@ int bench_command(const std::vector<std::string>& argv) {
     return 1;
   }
   auto agents = int_list(agents_arg, "agents");
+  auto env_counts = int_list(envs_arg, "envs", 1024);
+  if (!env_counts.ok()) {
+    std::cerr << "mapless bench dds: " << env_counts.status().message() << "\n";
+    return 2;
+  }
   if (!agents.ok()) {
     std::cerr << "mapless bench dds: " << agents.status().message() << "\n";
     return 2;
@@ -260,63 +271,71 @@ int bench_command(const std::vector<std::string>& argv) {
         return 1;
       }
     }
-    for (const auto& profile : profiles) {
-      Run run;
-      run.agents = n;
-      run.profile = profile;
-      std::fprintf(stderr, "mapless bench dds: %d agent(s), %s, %lld ticks\n", n, profile.c_str(),
-                   static_cast<long long>(ticks));
-      const std::string tag = std::to_string(n) + "_" + fs::path(profile).stem().string();
-      const std::vector<std::string> common = {"--config",  cfg.string(), "--domain", std::to_string(domain++),
-                                               "--profile", profile};
-      std::vector<std::vector<std::string>> agent_cmds;
-      for (int r = 0; r < n; ++r) {
-        std::vector<std::string> cmd = {(bin / "mapless-agent").string(), "--robot-id", std::to_string(r), "--greedy"};
-        cmd.insert(cmd.end(), common.begin(), common.end());
-        agent_cmds.push_back(std::move(cmd));
-      }
-      std::vector<std::string> sim_cmd = {(bin / "mapless-sim").string(), "--ticks", std::to_string(ticks), "--quiet"};
-      sim_cmd.insert(sim_cmd.end(), common.begin(), common.end());
-      if (!run_processes(run, agent_cmds, sim_cmd, tag)) return 1;
-      if (raw) {
-        // Fast DDS alone in the same pattern, profile and tick count, right after.
-        std::fprintf(stderr, "mapless bench dds: %d agent(s), %s, %lld ticks, Fast DDS alone\n", n, profile.c_str(),
+    for (const int e : env_counts.value()) {
+      for (const auto& profile : profiles) {
+        Run run;
+        run.agents = n;
+        run.envs = e;
+        run.profile = profile;
+        std::fprintf(stderr, "mapless bench dds: %d agent(s), %d env(s), %s, %lld ticks\n", n, e, profile.c_str(),
                      static_cast<long long>(ticks));
-        const std::vector<std::string> raw_common = {
-            "--agents", std::to_string(n), "--domain", std::to_string(domain++), "--profile", profile};
-        std::vector<std::vector<std::string>> raw_agents;
+        const std::string tag = std::to_string(n) + "_" + std::to_string(e) + "_" + fs::path(profile).stem().string();
+        const std::vector<std::string> common = {"--config",  cfg.string(), "--domain", std::to_string(domain++),
+                                                 "--profile", profile,      "--envs",   std::to_string(e)};
+        std::vector<std::vector<std::string>> agent_cmds;
         for (int r = 0; r < n; ++r) {
-          std::vector<std::string> cmd = {pattern.string(), "agent", "--id", std::to_string(r)};
-          cmd.insert(cmd.end(), raw_common.begin(), raw_common.end());
-          raw_agents.push_back(std::move(cmd));
+          std::vector<std::string> cmd = {(bin / "mapless-agent").string(), "--robot-id", std::to_string(r),
+                                          "--greedy"};
+          cmd.insert(cmd.end(), common.begin(), common.end());
+          agent_cmds.push_back(std::move(cmd));
         }
-        std::vector<std::string> raw_sim = {pattern.string(), "sim", "--ticks", std::to_string(ticks)};
-        raw_sim.insert(raw_sim.end(), raw_common.begin(), raw_common.end());
-        Run r;
-        if (!run_processes(r, raw_agents, raw_sim, "raw_" + tag)) return 1;
-        run.raw_ticks_per_s = r.error.empty() ? r.ticks_per_s : -1;
-        run.raw_error = r.error;
-        if (!r.error.empty()) failed = true;
+        std::vector<std::string> sim_cmd = {(bin / "mapless-sim").string(), "--ticks", std::to_string(ticks),
+                                            "--quiet"};
+        sim_cmd.insert(sim_cmd.end(), common.begin(), common.end());
+        if (!run_processes(run, agent_cmds, sim_cmd, tag)) return 1;
+        if (raw) {
+          // Fast DDS alone in the same pattern, profile and tick count, right after.
+          std::fprintf(stderr, "mapless bench dds: %d agent(s), %s, %lld ticks, Fast DDS alone\n", n, profile.c_str(),
+                       static_cast<long long>(ticks));
+          // The pattern's batches hold one part (at most 64 envs).
+          const std::vector<std::string> raw_common = {
+              "--agents",  std::to_string(n), "--domain", std::to_string(domain++),
+              "--profile", profile,           "--envs",   std::to_string(std::min(e, 64))};
+          std::vector<std::vector<std::string>> raw_agents;
+          for (int r = 0; r < n; ++r) {
+            std::vector<std::string> cmd = {pattern.string(), "agent", "--id", std::to_string(r)};
+            cmd.insert(cmd.end(), raw_common.begin(), raw_common.end());
+            raw_agents.push_back(std::move(cmd));
+          }
+          std::vector<std::string> raw_sim = {pattern.string(), "sim", "--ticks", std::to_string(ticks)};
+          raw_sim.insert(raw_sim.end(), raw_common.begin(), raw_common.end());
+          Run r;
+          if (!run_processes(r, raw_agents, raw_sim, "raw_" + tag)) return 1;
+          run.raw_ticks_per_s = r.error.empty() ? r.ticks_per_s : -1;
+          run.raw_error = r.error;
+          if (!r.error.empty()) failed = true;
+        }
+        if (!run.error.empty()) failed = true;
+        runs.push_back(run);
       }
-      if (!run.error.empty()) failed = true;
-      runs.push_back(run);
     }
   }
   std::printf(
-      "| agents | profile | ticks | ticks/s | tick p50 (us) | tick p99 (us) | cores busy | CPU per tick (us) |%s\n"
-      "|---|---|---|---|---|---|---|---|%s\n",
+      "| agents | envs | profile | ticks | ticks/s | env-steps/s | tick p50 (us) | tick p99 (us) | cores busy | CPU "
+      "per tick (us) |%s\n"
+      "|---|---|---|---|---|---|---|---|---|---|%s\n",
       raw ? " Fast DDS alone (ticks/s) | mapless / Fast DDS alone |" : "", raw ? "---|---|" : "");
   for (const auto& r : runs) {
     if (r.error.empty()) {
-      std::printf("| %d | %s | %ld | %.0f | %.1f | %.1f | ", r.agents, r.profile.c_str(), r.ticks, r.ticks_per_s,
-                  r.p50_us, r.p99_us);
+      std::printf("| %d | %d | %s | %ld | %.0f | %.0f | %.1f | %.1f | ", r.agents, r.envs, r.profile.c_str(), r.ticks,
+                  r.ticks_per_s, r.ticks_per_s * r.envs, r.p50_us, r.p99_us);
       if (r.busy_cores >= 0) {
         std::printf("%.2f | %.0f |", r.busy_cores, r.cpu_per_tick_us);
       } else {
         std::printf("too short to measure | |");
       }
     } else {
-      std::printf("| %d | %s | failed: %s | | | | | |", r.agents, r.profile.c_str(), r.error.c_str());
+      std::printf("| %d | %d | %s | failed: %s | | | | | | |", r.agents, r.envs, r.profile.c_str(), r.error.c_str());
     }
     if (raw) {
       if (r.raw_ticks_per_s > 0) {
@@ -335,10 +354,13 @@ int bench_command(const std::vector<std::string>& argv) {
   if (!json.empty()) {
     nlohmann::json j = nlohmann::json::array();
     for (const auto& r : runs) {
-      nlohmann::json run = {{"agents", r.agents}, {"profile", r.profile}, {"ok", r.error.empty()}};
+      nlohmann::json run = {{"agents", r.agents}, {"envs", r.envs}, {"profile", r.profile}, {"ok", r.error.empty()}};
       if (r.error.empty()) {
-        run.update(
-            {{"ticks", r.ticks}, {"ticks_per_s", r.ticks_per_s}, {"tick_p50_us", r.p50_us}, {"tick_p99_us", r.p99_us}});
+        run.update({{"ticks", r.ticks},
+                    {"ticks_per_s", r.ticks_per_s},
+                    {"env_steps_per_s", r.ticks_per_s * r.envs},
+                    {"tick_p50_us", r.p50_us},
+                    {"tick_p99_us", r.p99_us}});
         // Negative: the run was too short to sample the CPU.
         if (r.busy_cores >= 0) run.update({{"busy_cores", r.busy_cores}, {"cpu_per_tick_us", r.cpu_per_tick_us}});
         if (r.raw_ticks_per_s > 0) run["raw_ticks_per_s"] = r.raw_ticks_per_s;

@@ -66,27 +66,29 @@ std::map<int, WorldFigures> world_runs(const nlohmann::json& world) {
   return runs;
 }
 
-// The ticks/s of each DDS run by (agents, profile); nullopt for a run that failed. Throws
-// nlohmann::json::exception on a layout that is not `mapless bench dds --json`'s.
-std::map<std::pair<int, std::string>, std::optional<double>> dds_runs(const nlohmann::json& dds) {
-  std::map<std::pair<int, std::string>, std::optional<double>> runs;
+// One DDS run's figures by (agents, profile) for runs of one environment, and env-steps/s by
+// (agents, envs, profile) for all; nullopt for a run that failed. Files written before runs had
+// environments count as one each. Throws nlohmann::json::exception on a layout that is not
+// `mapless bench dds --json`'s.
+struct DdsTables {
+  std::map<std::pair<int, std::string>, std::optional<double>> ticks;
+  std::map<std::tuple<int, int, std::string>, std::optional<double>> env_steps;
+  std::map<std::pair<int, std::string>, double> raw;  // `--raw`: Fast DDS alone, one environment
+};
+DdsTables dds_runs(const nlohmann::json& dds) {
+  DdsTables t;
   if (!dds.is_array()) throw nlohmann::json::type_error::create(302, "expected an array of runs", &dds);
   for (const auto& r : dds) {
-    const std::pair<int, std::string> key{r.at("agents").get<int>(), r.at("profile").get<std::string>()};
-    runs[key] = r.value("ok", false) ? std::optional<double>(r.value("ticks_per_s", 0.0)) : std::nullopt;
+    const int agents = r.at("agents").get<int>(), envs = r.value("envs", 1);
+    const std::string profile = r.at("profile").get<std::string>();
+    const bool ok = r.value("ok", false);
+    const double tps = r.value("ticks_per_s", 0.0);
+    t.env_steps[{agents, envs, profile}] = ok ? std::optional<double>(tps * envs) : std::nullopt;
+    if (envs != 1) continue;
+    t.ticks[{agents, profile}] = ok ? std::optional<double>(tps) : std::nullopt;
+    if (r.contains("raw_ticks_per_s")) t.raw[{agents, profile}] = r.at("raw_ticks_per_s").get<double>();
   }
-  return runs;
-}
-
-// The raw pattern's ticks/s of each DDS run by (agents, profile) (`mapless bench dds --raw`), where
-// it ran.
-std::map<std::pair<int, std::string>, double> dds_raw_runs(const nlohmann::json& dds) {
-  std::map<std::pair<int, std::string>, double> runs;
-  for (const auto& r : dds) {
-    if (r.contains("raw_ticks_per_s"))
-      runs[{r.at("agents").get<int>(), r.at("profile").get<std::string>()}] = r.at("raw_ticks_per_s").get<double>();
-  }
-  return runs;
+  return t;
 }
 
 // A training run's figures (`mapless train --json`); nullopt when the file was not there. Throws
@@ -135,19 +137,23 @@ int bench_targets_command(const std::vector<std::string>& argv) {
   CLI::App cli("Prints the benchmark suite's targets beside what one run measured (deploy/bench.sh calls it).",
                "mapless bench targets");
   std::string core_path = "build/bench/core.json", dds_path = "build/bench/dds.json",
-              train_path = "build/bench/train.json", world_path = "build/bench/world.json";
+              train_path = "build/bench/train.json", world_path = "build/bench/world.json",
+              dds_envs_path = "build/bench/dds_envs.json";
   cli.add_option("--core", core_path, "Google Benchmark JSON of mapless_core_bench (--benchmark_out)")
       ->capture_default_str();
   cli.add_option("--dds", dds_path, "JSON of mapless bench dds --json")->capture_default_str();
   cli.add_option("--train", train_path, "JSON of mapless train --json (a run of at least 10 M env steps)")
       ->capture_default_str();
   cli.add_option("--world", world_path, "JSON of mapless bench world --json")->capture_default_str();
+  cli.add_option("--dds-envs", dds_envs_path,
+                 "JSON of mapless bench dds --envs ... --json (many environments per sample)")
+      ->capture_default_str();
   if (auto code = parse_command_line(cli, argv)) return *code;
   // A missing file leaves its rows "not measured"; a file that is there but unreadable is an error.
   nlohmann::json core = nlohmann::json::object(), dds = nlohmann::json::array(), train = nlohmann::json::object(),
-                 world = nlohmann::json::array();
+                 world = nlohmann::json::array(), dds_envs = nlohmann::json::array();
   for (auto [path, into] : {std::pair{&core_path, &core}, std::pair{&dds_path, &dds}, std::pair{&train_path, &train},
-                            std::pair{&world_path, &world}}) {
+                            std::pair{&world_path, &world}, std::pair{&dds_envs_path, &dds_envs}}) {
     if (!std::filesystem::exists(*path)) {
       std::cerr << "mapless bench targets: " << *path << " does not exist (its rows say not measured)\n";
       continue;
@@ -161,16 +167,16 @@ int bench_targets_command(const std::vector<std::string>& argv) {
   }
   // Both files are read into plain tables before anything is printed: a layout error names its file.
   std::map<std::string, CoreRun> runs;
-  std::map<std::pair<int, std::string>, std::optional<double>> dds_table;
-  std::map<std::pair<int, std::string>, double> raw_table;
+  DdsTables dds_tables;
   std::optional<TrainRun> train_run;
   std::map<int, WorldFigures> world_table;
   const std::string* reading = &core_path;
   try {
     runs = core_runs(core);
     reading = &dds_path;
-    dds_table = dds_runs(dds);
-    raw_table = dds_raw_runs(dds);
+    dds_tables = dds_runs(dds);
+    reading = &dds_envs_path;
+    for (auto& [key, v] : dds_runs(dds_envs).env_steps) dds_tables.env_steps[key] = v;
     reading = &train_path;
     train_run = train_of(train);
     reading = &world_path;
@@ -233,6 +239,8 @@ int bench_targets_command(const std::vector<std::string>& argv) {
           "<= 10 min", minutes <= 10.0 ? "yes" : "**no**");
     }
   }
+  const auto& dds_table = dds_tables.ticks;
+  const auto& raw_table = dds_tables.raw;
   for (const auto& [agents, target] : {std::pair{2, 5000.0}, std::pair{8, 1500.0}}) {
     const std::string what = "DDS lockstep, " + std::to_string(agents) + " agents, shared memory";
     const std::string t = ">= " + fmt("%.0f", target) + " ticks/s";
@@ -244,6 +252,20 @@ int bench_targets_command(const std::vector<std::string>& argv) {
     } else {
       const double tps = *found->second;
       row(what, fmt("%.0f ticks/s", tps), t, tps >= target ? "yes" : "**no**");
+    }
+  }
+  // Many environments per sample: an env step is one tick of one environment.
+  for (const auto& [agents, envs, target] : {std::tuple{2, 32, 80000.0}, std::tuple{8, 16, 12000.0}}) {
+    const std::string what = "DDS lockstep, " + std::to_string(agents) + " agents, " + std::to_string(envs) +
+                             " environments per sample, shared memory";
+    const std::string t = ">= " + fmt("%.0f", target / 1000) + " k env-steps/s";
+    const auto found = dds_tables.env_steps.find({agents, envs, "shm"});
+    if (found == dds_tables.env_steps.end()) {
+      row(what, "not measured", t, "");
+    } else if (!found->second) {
+      row(what, "failed (see the DDS table)", t, "**no**");
+    } else {
+      row(what, fmt("%.1f k env-steps/s", *found->second / 1000), t, *found->second >= target ? "yes" : "**no**");
     }
   }
   // Against Fast DDS alone in the same pattern, measured right after each mapless run.

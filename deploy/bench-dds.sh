@@ -6,6 +6,8 @@
 # processes kept busy and their CPU time per tick, and after each run the same pattern with Fast DDS
 # alone (tests/bench/dds_pattern.cpp: no mapless code on the path) and mapless's share of it; JSON in
 # build/bench/dds.json, logs in build/bench/dds/.
+# Then 2 and 8 agents with 16 and 32 environments per sample (JSON in build/bench/dds_envs.json;
+# ENVS=0 skips it).
 # Usage: deploy/bench-dds.sh [TICKS] [N...]   (default 3000 ticks, N = 1 2 4 8)
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
@@ -21,3 +23,9 @@ mkdir -p "$MAPLESS_BUILD/bench"
   --agents "$(IFS=,; echo "${counts[*]}")" --ticks "$ticks" --episode-steps 200 \
   --one-robot-policy "$MAPLESS_ROOT/deploy/policies/reference/robot0.ckpt" \
   --out "$MAPLESS_BUILD/bench/dds" --json "$MAPLESS_BUILD/bench/dds.json" --raw
+# Many environments per sample: 2 and 8 agents with 16 and 32 environments, on shared memory.
+if [ "${ENVS:-1}" != 0 ]; then
+  "$MAPLESS_BUILD/bin/mapless" bench dds --config "$MAPLESS_ROOT/tests/data/eight_robots.pbtxt" \
+    --agents 2,8 --envs 16,32 --profiles shm --ticks "$ticks" --episode-steps 200 \
+    --out "$MAPLESS_BUILD/bench/dds_envs" --json "$MAPLESS_BUILD/bench/dds_envs.json" --raw
+fi

@@ -50,4 +50,5 @@ else
   world_json="(skipped: WORLD=0)"
 fi
 echo
-"$MAPLESS_BUILD/bin/mapless" bench targets --core "$out" --dds "$dds_json" --train "$train_json" --world "$world_json"
+"$MAPLESS_BUILD/bin/mapless" bench targets --core "$out" --dds "$dds_json" --train "$train_json" --world "$world_json" \
+  --dds-envs "${dds_json%dds.json}dds_envs.json"

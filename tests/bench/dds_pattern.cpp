@@ -6,8 +6,10 @@
 // opens the next tick when it has every action. Samples are handled in the readers' listeners, on
 // Fast DDS's receive threads, as mapless does. Nothing else happens: no world, no policy.
 //
-//   mapless_dds_pattern sim   --agents N --ticks T --domain D --profile P
-//   mapless_dds_pattern agent --agents N --id K    --domain D --profile P
+//   mapless_dds_pattern sim   --agents N [--envs E] --ticks T --domain D --profile P
+//   mapless_dds_pattern agent --agents N [--envs E] --id K    --domain D --profile P
+//
+// With E environments each sample is a batch of E elements (E <= 64: one part), as mapless sends.
 //
 // P is a transport profile as mapless takes it: shm, udp_loopback (deploy/profiles/, or the folder
 // MAPLESS_PROFILES names) or FILE.xml:PROFILE.
@@ -54,16 +56,16 @@ void on_signal(int) { g_stop.store(true); }
 
 struct Args {
   std::string role, profile_file, profile;
-  int agents = 1, id = 0, domain = 0;
+  int agents = 1, id = 0, domain = 0, envs = 1;
   long ticks = 1000;
 };
 
 [[noreturn]] void usage(const char* why) {
-  std::fprintf(
-      stderr,
-      "mapless_dds_pattern: %s\nusage: mapless_dds_pattern sim|agent --agents N [--id K] [--ticks T] --domain D "
-      "--profile shm|udp_loopback|FILE.xml:PROFILE\n",
-      why);
+  std::fprintf(stderr,
+               "mapless_dds_pattern: %s\nusage: mapless_dds_pattern sim|agent --agents N [--envs E] [--id K] [--ticks "
+               "T] --domain D "
+               "--profile shm|udp_loopback|FILE.xml:PROFILE\n",
+               why);
   std::exit(2);
 }
 
@@ -81,6 +83,8 @@ Args parse(int argc, char** argv) {
       a.agents = static_cast<int>(n);
     else if (k == "--id" && number && n >= 0 && n < 16)
       a.id = static_cast<int>(n);
+    else if (k == "--envs" && number && n >= 1 && n <= mapless::msg::kBatchEnvs)
+      a.envs = static_cast<int>(n);
     else if (k == "--ticks" && number && n >= 1)
       a.ticks = n;
     else if (k == "--domain" && number && n >= 0 && n <= 232)
@@ -183,8 +187,8 @@ struct Sim : fdds::DataReaderListener {
   std::vector<fdds::DataReader*> action_readers;
   std::mutex mutex;
   std::condition_variable woken;
-  mapless::msg::LaserScan scan;
-  mapless::msg::Action action;
+  mapless::msg::LaserScanBatch scan;
+  mapless::msg::ActionBatch action;
   std::uint64_t tick = 0;
   int got = 0;
   std::vector<bool> have;  // per robot: its action of the open tick is in
@@ -195,13 +199,15 @@ struct Sim : fdds::DataReaderListener {
   explicit Sim(const Args& a) : args(a), node(a, "pattern-sim") {
     for (int r = 0; r < a.agents; ++r) {
       scan_writers.push_back(node.pub->create_datawriter(
-          node.topic<mapless::msg::LaserScanPubSubType>(topic("scan", r)), lockstep_writer()));
+          node.topic<mapless::msg::LaserScanBatchPubSubType>(topic("scan", r)), lockstep_writer()));
       action_readers.push_back(node.sub->create_datareader(
-          node.topic<mapless::msg::ActionPubSubType>(topic("action", r)), lockstep_reader(), this));
+          node.topic<mapless::msg::ActionBatchPubSubType>(topic("action", r)), lockstep_reader(), this));
       if (scan_writers.back() == nullptr || action_readers.back() == nullptr) throw std::runtime_error("entities");
     }
     tick_us.reserve(static_cast<size_t>(a.ticks));
     have.assign(static_cast<size_t>(a.agents), false);
+    scan.scans().resize(static_cast<size_t>(a.envs));
+    for (int e = 0; e < a.envs; ++e) scan.scans()[static_cast<size_t>(e)].env_id(static_cast<std::uint16_t>(e));
   }
 
   // Under `mutex`.
@@ -213,7 +219,10 @@ struct Sim : fdds::DataReaderListener {
     }
     for (int r = 0; r < args.agents; ++r) {
       scan.robot_id(static_cast<std::uint16_t>(r));
-      scan.tick(tick);
+      for (auto& e : scan.scans()) {
+        e.robot_id(static_cast<std::uint16_t>(r));
+        e.tick(tick);
+      }
       scan_writers[static_cast<size_t>(r)]->write(&scan);
     }
   }
@@ -222,8 +231,8 @@ struct Sim : fdds::DataReaderListener {
     std::lock_guard<std::mutex> lock(mutex);
     fdds::SampleInfo info;
     while (reader->take_next_sample(&action, &info) == kOk) {
-      if (!info.valid_data || done || action.tick() != tick || action.robot_id() >= have.size() ||
-          have[action.robot_id()])
+      if (!info.valid_data || done || action.actions().empty() || action.actions()[0].tick() != tick ||
+          action.robot_id() >= have.size() || have[action.robot_id()])
         continue;
       have[action.robot_id()] = true;
       if (++got < args.agents) continue;
@@ -303,32 +312,41 @@ struct Agent {
   fdds::DataWriter* action_writer;
   std::vector<fdds::DataReader*> trajectory_readers;
   std::mutex mutex;
-  mapless::msg::LaserScan scan;
-  mapless::msg::Trajectory trajectory;
-  mapless::msg::Action action;
+  mapless::msg::LaserScanBatch scan;
+  mapless::msg::TrajectoryBatch trajectory;
+  mapless::msg::ActionBatch action;
   bool awaiting = false;
   std::uint64_t tick = 0;
   std::vector<std::uint64_t> heard;  // per sender: 1 + the newest tick received
   Clock::time_point began;
 
   explicit Agent(const Args& a) : args(a), node(a, "pattern-agent"), heard(static_cast<size_t>(a.agents), 0) {
-    scan_reader = node.sub->create_datareader(node.topic<mapless::msg::LaserScanPubSubType>(topic("scan", a.id)),
+    scan_reader = node.sub->create_datareader(node.topic<mapless::msg::LaserScanBatchPubSubType>(topic("scan", a.id)),
                                               lockstep_reader(), &listeners.emplace_back(this, -1));
-    action_writer = node.pub->create_datawriter(node.topic<mapless::msg::ActionPubSubType>(topic("action", a.id)),
+    action_writer = node.pub->create_datawriter(node.topic<mapless::msg::ActionBatchPubSubType>(topic("action", a.id)),
                                                 lockstep_writer());
     if (a.agents > 1) {
       trajectory_writer_ = node.pub->create_datawriter(
-          node.topic<mapless::msg::TrajectoryPubSubType>(topic("trajectory", a.id)), trajectory_writer());
+          node.topic<mapless::msg::TrajectoryBatchPubSubType>(topic("trajectory", a.id)), trajectory_writer());
       for (int j = 0; j < a.agents; ++j) {
         if (j == a.id) continue;
         trajectory_readers.push_back(
-            node.sub->create_datareader(node.topic<mapless::msg::TrajectoryPubSubType>(topic("trajectory", j)),
+            node.sub->create_datareader(node.topic<mapless::msg::TrajectoryBatchPubSubType>(topic("trajectory", j)),
                                         trajectory_reader(), &listeners.emplace_back(this, j)));
       }
     }
-    trajectory.num_values(100);
     trajectory.robot_id(static_cast<std::uint16_t>(a.id));
+    trajectory.trajectories().resize(static_cast<size_t>(a.envs));
     action.robot_id(static_cast<std::uint16_t>(a.id));
+    action.actions().resize(static_cast<size_t>(a.envs));
+    for (int e = 0; e < a.envs; ++e) {
+      auto& t = trajectory.trajectories()[static_cast<size_t>(e)];
+      t.env_id(static_cast<std::uint16_t>(e));
+      t.robot_id(static_cast<std::uint16_t>(a.id));
+      t.num_values(100);
+      action.actions()[static_cast<size_t>(e)].env_id(static_cast<std::uint16_t>(e));
+      action.actions()[static_cast<size_t>(e)].robot_id(static_cast<std::uint16_t>(a.id));
+    }
   }
 
   // Under `mutex`: acts when the others' trajectories of the open tick are in (or after 20 ms).
@@ -337,7 +355,7 @@ struct Agent {
     bool all = true;
     for (int j = 0; j < args.agents; ++j) all = all && (j == args.id || heard[static_cast<size_t>(j)] > tick);
     if (!all && !timed_out) return;
-    action.tick(tick);
+    for (auto& e : action.actions()) e.tick(tick);
     action_writer->write(&action);
     awaiting = false;
   }
@@ -349,24 +367,28 @@ struct Agent {
       while (reader->take_next_sample(&scan, &info) == kOk) {
         if (!info.valid_data) continue;
         // A resent scan of the tick already answered is answered again (the action may be lost).
-        tick = scan.tick();
+        if (scan.scans().empty()) continue;
+        tick = scan.scans()[0].tick();
         awaiting = true;
         began = Clock::now();
         if (trajectory_writer_ != nullptr) {
-          trajectory.tick(tick);
-          trajectory.seq(trajectory.seq() + 1);
+          for (auto& t : trajectory.trajectories()) {
+            t.tick(tick);
+            t.seq(t.seq() + 1);
+          }
           trajectory_writer_->write(&trajectory);
         }
       }
     } else {
       while (reader->take_next_sample(&trajectory_in, &info) == kOk) {
-        if (info.valid_data)
-          heard[static_cast<size_t>(from)] = std::max(heard[static_cast<size_t>(from)], trajectory_in.tick() + 1);
+        if (info.valid_data && !trajectory_in.trajectories().empty())
+          heard[static_cast<size_t>(from)] =
+              std::max(heard[static_cast<size_t>(from)], trajectory_in.trajectories()[0].tick() + 1);
       }
     }
     maybe_act(false);
   }
-  mapless::msg::Trajectory trajectory_in;
+  mapless::msg::TrajectoryBatch trajectory_in;
 
   int run() {
     while (!g_stop.load()) {
