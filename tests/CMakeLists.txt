@@ -168,7 +168,7 @@ add_test(NAME cli.bench_dds_measures_the_lockstep
           --out ${CMAKE_CURRENT_BINARY_DIR}/bench_dds --json ${CMAKE_CURRENT_BINARY_DIR}/bench_dds/dds.json --raw)
 # Each row ends with Fast DDS alone in the same pattern and mapless's share of it.
 set_tests_properties(cli.bench_dds_measures_the_lockstep PROPERTIES LABELS dds TIMEOUT 120
-  PASS_REGULAR_EXPRESSION "\\| 1 \\| udp_loopback \\| 300 \\| [0-9]+ \\| [0-9.]+ \\| [0-9.]+ \\|[^\n]*\\| [0-9]+ \\| [0-9]+ % \\|\n\\| 2 \\| udp_loopback \\| 300 \\| [0-9]+ \\|[^\n]*\\| [0-9]+ \\| [0-9]+ % \\|")
+  PASS_REGULAR_EXPRESSION "\\| 1 \\| 1 \\| udp_loopback \\| 300 \\| [0-9]+ \\| [0-9]+ \\| [0-9.]+ \\| [0-9.]+ \\|[^\n]*\\| [0-9]+ \\| [0-9]+ % \\|\n\\| 2 \\| 1 \\| udp_loopback \\| 300 \\| [0-9]+ \\|[^\n]*\\| [0-9]+ \\| [0-9]+ % \\|")
 # Large maps: eval on an open map written by the benchmark, as a process of its own.
 add_test(NAME cli.bench_world_runs_eval_on_an_open_map
   COMMAND mapless bench world --config ${PROJECT_SOURCE_DIR}/deploy/experiments/reference.pbtxt --sizes 300

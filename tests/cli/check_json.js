@@ -27,7 +27,8 @@ if (kind === 'eval') {
   if (r.agents !== Number(rest[0]) || r.profile !== 'udp_loopback') fail(`run ${JSON.stringify(r)}`);
   if (rest[1] === 'ok') {
     if (r.ok !== true) fail('run not ok');
-    for (const k of ['ticks', 'ticks_per_s', 'tick_p50_us', 'tick_p99_us']) if (num(r, k) <= 0) fail(`${k} <= 0`);
+    for (const k of ['ticks', 'ticks_per_s', 'env_steps_per_s', 'tick_p50_us', 'tick_p99_us']) if (num(r, k) <= 0) fail(`${k} <= 0`);
+    if (r.envs !== 1 || r.env_steps_per_s !== r.ticks_per_s * r.envs) fail(`envs ${r.envs}, env_steps_per_s ${r.env_steps_per_s}`);
     if (r.tick_p99_us < r.tick_p50_us) fail('p99 below p50');
     if ('busy_cores' in r && num(r, 'busy_cores') < 0) fail('busy_cores < 0');
   } else {
