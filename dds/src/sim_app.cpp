@@ -156,7 +156,9 @@ struct SimApp::Impl {
     env.episode = next_episode++;
     env.seed = hash_seed(options.seed, env.episode);
     env.world.reset(env.seed);
-    record_start(env.record, env.world, env.seed);
+    // Episodes are recorded only to be written (--records): at thousands of ticks a second the
+    // record of every step was the simulator's third cost (perf, 2 agents x 32 environments).
+    if (!options.records_dir.empty()) record_start(env.record, env.world, env.seed);
   }
 
   // Adds env e's scans and each robot's step feedback to the tick's batches, and writes its poses.
@@ -382,7 +384,7 @@ struct SimApp::Impl {
         }
       }
       if (auto st = env.world.step(env.actions); !st.is_ok()) return st.with_context("mapless-sim");
-      record_step(env.record, env.world.last(), env.actions);
+      if (!options.records_dir.empty()) record_step(env.record, env.world.last(), env.actions);
     }
     ++ticks;
     last_tick_end = Clock::now();
@@ -428,8 +430,8 @@ struct SimApp::Impl {
     }
     ep.missed_deadlines = missed[static_cast<size_t>(e)];
     std::fill(missed[static_cast<size_t>(e)].begin(), missed[static_cast<size_t>(e)].end(), 0);
-    record_finish(env.record, res);
     if (!options.records_dir.empty()) {
+      record_finish(env.record, res);
       const auto path =
           std::filesystem::path(options.records_dir) / ("episode_" + std::to_string(ep.episode) + ".pbtxt");
       if (auto w = write_record(env.record, path.string()); !w.is_ok()) return w.with_context("mapless-sim");
