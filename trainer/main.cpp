@@ -1,5 +1,6 @@
 // mapless-trainer: parse, load the experiment, build the trainer, update until done or a signal,
 // exit non-zero on failure.
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
@@ -43,6 +44,12 @@ int main(int argc, char** argv) {
     }
     std::printf("mapless-trainer: %llu rollouts received, %llu used, %llu stale\n", static_cast<unsigned long long>(app.rollouts_received()),
                 static_cast<unsigned long long>(app.rollouts_used()), static_cast<unsigned long long>(app.stale_rollouts()));
+    const auto updates = static_cast<double>(app.rollouts_used()) / std::max<size_t>(1, app.learning_robots().size()) /
+                         std::max(1, o.envs);
+    if (updates > 0)
+      std::printf("mapless-trainer: per update cycle, %.1f ms collecting the rollouts (the agents acting, the rollouts "
+                  "coming) and %.1f ms updating\n",
+                  1e3 * app.collecting_s() / updates, 1e3 * app.updating_s() / updates);
     std::printf("mapless-trainer: %lld env steps; %llu stale rollouts; %llu rejected samples%s%s\n", static_cast<long long>(app.env_steps()),
                 static_cast<unsigned long long>(app.stale_rollouts()), static_cast<unsigned long long>(app.rejected_samples()),
                 app.rejected_samples() ? ": " : "", app.rejected_summary().c_str());

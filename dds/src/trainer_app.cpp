@@ -14,6 +14,7 @@
 #include "mapless/trainer/checkpoint.hpp"
 #include "mapless/trainer/tensorboard.hpp"
 #include "mapless/trainer/trainer.hpp"
+#include "mapless/trainer/worker_pool.hpp"
 #include "mapless_ddsPubSubTypes.h"
 
 namespace mapless::dds {
@@ -51,6 +52,10 @@ struct TrainerApp::Impl {
   SampleRejects rejects{"mapless-trainer"};
   std::uint64_t stale_rollouts = 0;
   std::uint64_t rollouts_received = 0, rollouts_used = 0;
+  // The learner's threads, made once: a pool made for each update started its threads anew every
+  // time (ppo.learner_threads of them; the same count gives the same weights).
+  std::unique_ptr<WorkerPool> pool;
+  double collecting_s = 0, updating_s = 0;
   std::int64_t start_update = 0;
   std::uint64_t session = 0;
   Rng rng;
@@ -72,6 +77,7 @@ struct TrainerApp::Impl {
       robots.emplace(r, std::move(robot));
     }
     if (robots.empty()) throw BuildError(e.path + ": no robot learns (every robot[r].learn is false)");
+    pool = std::make_unique<WorkerPool>(resolve_learner_threads(cfg.ppo().learner_threads()));
     limits.robots = n;
     limits.envs = options.envs;
     // A session id the agents have not seen: this start's, whatever the seed.
@@ -174,7 +180,7 @@ struct TrainerApp::Impl {
     const double lr = ppo.anneal_lr() ? (1.0 - static_cast<double>(robot.round) / static_cast<double>(total_updates)) *
                                             ppo.learning_rate()
                                       : ppo.learning_rate();
-    const PpoStats st = robot.learner->update(ro, lr, rng);
+    const PpoStats st = robot.learner->update(ro, lr, rng, pool.get());
     rollouts_used += robot.pending.size();
     robot.pending.clear();
     ++robot.round;
@@ -229,6 +235,8 @@ std::string TrainerApp::rejected_summary() const { return impl_->rejects.summary
 std::uint64_t TrainerApp::stale_rollouts() const { return impl_->stale_rollouts; }
 std::uint64_t TrainerApp::rollouts_received() const { return impl_->rollouts_received; }
 std::uint64_t TrainerApp::rollouts_used() const { return impl_->rollouts_used; }
+double TrainerApp::collecting_s() const { return impl_->collecting_s; }
+double TrainerApp::updating_s() const { return impl_->updating_s; }
 std::int64_t TrainerApp::resumed_from_update() const { return impl_->start_update; }
 
 double TrainerApp::recent_return(int robot, int n) const {
@@ -287,7 +295,7 @@ Status TrainerApp::run(const std::atomic<bool>& stop) {
                  t.options.out_dir.c_str());
   }
   const auto t0 = std::chrono::steady_clock::now();
-  auto last_print = t0;
+  auto last_print = t0, last_update_end = t0;
   std::int64_t done_updates = t.start_update;
   gen::Rollout ro;
   fdds::SampleInfo info;
@@ -328,10 +336,14 @@ Status TrainerApp::run(const std::atomic<bool>& stop) {
     bool all_ready = true;
     for (auto& [r, robot] : t.robots) all_ready = all_ready && static_cast<int>(robot.pending.size()) == t.options.envs;
     if (all_ready) {
+      const auto ready = std::chrono::steady_clock::now();
+      t.collecting_s += std::chrono::duration<double>(ready - last_update_end).count();
       t.env_steps += batch;
       for (auto& [r, robot] : t.robots) {
         if (auto s = t.update(r, robot, updates_csv, tb.get()); !s.is_ok()) return s;
       }
+      last_update_end = std::chrono::steady_clock::now();
+      t.updating_s += std::chrono::duration<double>(last_update_end - ready).count();
       ++done_updates;
       if (done_updates % t.experiment.config.train().checkpoint_every_updates() == 0) {
         if (auto s = t.checkpoints(); !s.is_ok()) return s;

@@ -57,6 +57,11 @@ class TrainerApp {
   /// Well-formed rollouts received, and those of them used in an update.
   std::uint64_t rollouts_received() const;
   std::uint64_t rollouts_used() const;
+  /// Where an update cycle's wall time went, summed over the run (seconds): from one update's end
+  /// to the next round's last rollout in (the agents acting, and the rollouts coming), and the
+  /// updates themselves (every robot's).
+  double collecting_s() const;
+  double updating_s() const;
   /// The update the run started from (0, or the checkpoints' with resume).
   std::int64_t resumed_from_update() const;
 
