@@ -148,9 +148,7 @@ void AgentApp::Impl::new_simulator(Env& env, int env_id, std::uint64_t session) 
   env.served_any = false;
   env.awaiting = false;
   env.state_ready = false;
-  for (size_t i = 0; i < env.scans.kSlots; ++i) {
-    env.scans.used[i] = env.scans.used[i] && env.scans.samples[i].session() == session;
-  }
+  env.scans.forget_if([&](const gen::LaserScan& s, const TickKey&) { return s.session() != session; });
   for (auto& box : env.inbox) box.clear();
   std::fill(env.silent.begin(), env.silent.end(), false);
   if (options.train) drop_collected(env);

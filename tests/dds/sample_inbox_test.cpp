@@ -27,6 +27,34 @@ TEST(RecentSamples, GivenFreeSlotsWhenSamplesArriveThenEachIsFoundByItsTick) {
   EXPECT_EQ(inbox.at({1, 1}), nullptr);
 }
 
+TEST(RecentSamples, TicksOfTheSameResidueAreEachFoundAndForgottenAlone) {
+  // With 4 slots, ticks 1, 5 and 9 share a residue, and (1, 1) of the next episode too.
+  RecentSamples<Fake, 4> inbox;
+  inbox.put(at(0, 1, 1));
+  inbox.put(at(0, 5, 5));
+  inbox.put(at(0, 9, 9));
+  inbox.put(at(1, 1, 11));
+  for (const auto& [key, payload] : {std::pair{TickKey{0, 1}, 1}, {TickKey{0, 5}, 5}, {TickKey{0, 9}, 9}, {TickKey{1, 1}, 11}}) {
+    ASSERT_NE(inbox.at(key), nullptr);
+    EXPECT_EQ(inbox.at(key)->payload, payload);
+  }
+  EXPECT_EQ(inbox.at({0, 13}), nullptr);  // same residue, not in
+  EXPECT_EQ(inbox.at({0, 2}), nullptr);   // a residue with nothing in
+  inbox.put(at(1, 5, 15));                // full: (0, 1), the oldest, goes
+  EXPECT_EQ(inbox.at({0, 1}), nullptr);
+  EXPECT_EQ(inbox.at({1, 5})->payload, 15);
+  inbox.forget_up_to({0, 9});
+  EXPECT_EQ(inbox.at({0, 5}), nullptr);
+  EXPECT_EQ(inbox.at({0, 9}), nullptr);
+  EXPECT_EQ(inbox.at({1, 1})->payload, 11);
+  EXPECT_EQ(inbox.at({1, 5})->payload, 15);
+  inbox.forget_if([](const Fake& f, const TickKey&) { return f.payload == 11; });
+  EXPECT_EQ(inbox.at({1, 1}), nullptr);
+  EXPECT_EQ(inbox.at({1, 5})->payload, 15);
+  inbox.clear();
+  EXPECT_EQ(inbox.at({1, 5}), nullptr);
+}
+
 TEST(RecentSamples, ASecondSampleOfTheSameTickReplacesTheFirst) {
   RecentSamples<Fake, 4> inbox;
   inbox.put(at(2, 5, 1));
