@@ -78,7 +78,14 @@ int launch_command(const std::vector<std::string>& argv) {
   cli.add_option("--steps", steps, "with --train: environment steps to train for (default: train.total_steps)")
       ->check(integer_in(1, 1000000000000LL))
       ->type_name("N");
+  std::string train_json;
+  cli.add_option("--json", train_json, "with --train: the trainer's summary of the run as JSON (schema: docs/json.md)")
+      ->type_name("OUT");
   if (auto code = parse_command_line(cli, argv)) return *code;
+  if (!train_json.empty() && !train) {
+    std::cerr << "mapless launch: --json is the trainer's summary: it needs --train\n";
+    return 2;
+  }
   auto experiment = load_experiment(config);
   if (!experiment.ok()) {
     std::cerr << "mapless launch: " << experiment.status().message() << "\n";
@@ -158,6 +165,7 @@ int launch_command(const std::vector<std::string>& argv) {
   }
   if (ok && train) {
     std::vector<std::string> cmd = {(bin / "mapless-trainer").string(), "--envs", std::to_string(envs), "--out", out.string()};
+    if (!train_json.empty()) cmd.insert(cmd.end(), {"--json", fs::absolute(train_json).string()});
     cmd.insert(cmd.end(), common.begin(), common.end());
     if (!steps.empty()) cmd.insert(cmd.end(), {"--steps", steps});
     ok = start("trainer", cmd);

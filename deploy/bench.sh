@@ -3,7 +3,9 @@
 # JSON in build/bench/core.json), then the DDS lockstep (deploy/bench-dds.sh: 1, 2, 4 and 8 agents
 # on shared memory and loopback UDP; JSON in build/bench/dds.json), then a training run of the
 # reference experiment on every core (TRAIN_STEPS env steps, default 10,240,000 (20,000 updates of 512), about a minute here;
-# JSON in build/bench/train.json; TRAIN=0 skips it), then large maps (mapless bench world: mapless eval
+# JSON in build/bench/train.json; TRAIN=0 skips it), then the two-robot reference experiment
+# trained in one process and over DDS side by side (PAIR_STEPS env steps each, default 200,000;
+# TRAIN_PAIR=0 skips it), then large maps (mapless bench world: mapless eval
 # on open 1,000 x 1,000 and 4,000 x 4,000 maps, wall time and peak memory; JSON in
 # build/bench/world.json; WORLD=0 skips it), then one table of the suite's targets beside what was
 # measured (mapless bench targets, which reads the four JSON files).
@@ -39,6 +41,19 @@ if [ "${TRAIN:-1}" != 0 ]; then
 else
   train_json="(skipped: TRAIN=0)"
 fi
+# Distributed training beside in-process training of the same experiment (TRAIN_PAIR=0 skips it).
+pair_inproc="$MAPLESS_BUILD/bench/train_pair_inproc.json" pair_dds="$MAPLESS_BUILD/bench/train_pair_dds.json"
+if [ "${TRAIN_PAIR:-1}" != 0 ]; then
+  pair_cfg="$MAPLESS_ROOT/deploy/experiments/reference_2robots_both.pbtxt" pair_out="$(mktemp -d)"
+  "$MAPLESS_BUILD/bin/mapless" train --config "$pair_cfg" --steps "${PAIR_STEPS:-200000}" --out "$pair_out/inproc" \
+    --json "$pair_inproc" >&2
+  "$MAPLESS_BUILD/bin/mapless" launch --config "$pair_cfg" --train --envs 4 --steps "${PAIR_STEPS:-200000}" \
+    --out "$pair_out/dds" --json "$pair_dds" >&2
+  rm -rf "$pair_out"
+  echo "JSON: $pair_inproc, $pair_dds" >&2
+else
+  pair_inproc="(skipped: TRAIN_PAIR=0)" pair_dds="(skipped: TRAIN_PAIR=0)"
+fi
 world_json="$MAPLESS_BUILD/bench/world.json"
 if [ "${WORLD:-1}" != 0 ]; then
   world_out="$(mktemp -d)"
@@ -51,4 +66,4 @@ else
 fi
 echo
 "$MAPLESS_BUILD/bin/mapless" bench targets --core "$out" --dds "$dds_json" --train "$train_json" --world "$world_json" \
-  --dds-envs "${dds_json%dds.json}dds_envs.json"
+  --dds-envs "${dds_json%dds.json}dds_envs.json" --train-inproc "$pair_inproc" --train-dds "$pair_dds"

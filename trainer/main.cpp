@@ -2,7 +2,10 @@
 // exit non-zero on failure.
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "mapless/dds/process.hpp"
 #include "mapless/dds/trainer_app.hpp"
@@ -24,6 +27,8 @@ int main(int argc, char** argv) {
   cli.add_option("--out", o.out_dir, "folder of the checkpoints and metrics")->type_name("DIR");
   cli.add_flag("--resume", o.resume, "resume from the checkpoints in --out (weights, optimiser state, step)");
   cli.add_flag("--quiet", quiet, "no progress lines");
+  std::string json;
+  cli.add_option("--json", json, "also write a summary of the run as JSON (schema: docs/json.md)")->type_name("OUT");
   if (auto code = parse_command_line(cli, argc, argv)) return *code;
   auto common = mapless::dds::read_process_options(process);
   if (!common.ok()) {
@@ -56,6 +61,28 @@ int main(int argc, char** argv) {
     for (int r : app.learning_robots()) {
       std::printf("mapless-trainer: robot %d: mean return of the first 50 episodes %.2f, of the last 50 %.2f\n", r,
                   app.first_return(r, 50), app.recent_return(r, 50));
+    }
+    if (!json.empty()) {
+      // The training loop's wall time: from the first weights published to the last update.
+      const double wall_s = app.collecting_s() + app.updating_s();
+      const nlohmann::json j = {{"experiment", common->experiment.config.name()},
+                                {"env_steps", app.env_steps()},
+                                {"envs", o.envs},
+                                {"wall_s", wall_s},
+                                {"env_steps_per_s", wall_s > 0 ? static_cast<double>(app.env_steps()) / wall_s : 0.0},
+                                {"collecting_s", app.collecting_s()},
+                                {"updating_s", app.updating_s()},
+                                {"stale_rollouts", app.stale_rollouts()}};
+      // Written whole or not at all: FILE.partial, then renamed.
+      const std::string partial = json + ".partial";
+      std::ofstream f(partial);
+      f << j.dump(2) << "\n";
+      f.close();
+      std::error_code ec;
+      if (!f || (std::filesystem::rename(partial, json, ec), ec)) {
+        std::cerr << "mapless-trainer: cannot write " << json << "\n";
+        return 1;
+      }
     }
     return 0;
   } catch (const BuildError& e) {
