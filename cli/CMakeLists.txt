@@ -8,6 +8,7 @@ add_library(mapless_cli STATIC
   json_file.cpp
   export_command.cpp
   export_scans_command.cpp
+  generate_maps_command.cpp
   replay_command.cpp
   optimum_command.cpp
   process_util.cpp

@@ -32,6 +32,9 @@ int bench_targets_command(const std::vector<std::string>& args);
 int export_command(const std::vector<std::string>& args);
 /// `mapless export-scans --config E --out FILE`: the world's scan in every reachable cell of a map.
 int export_scans_command(const std::vector<std::string>& args);
+
+/// `mapless generate-maps --kind K --size WxH --count N --seed S --out DIR`: seeded buildings as ASCII maps.
+int generate_maps_command(const std::vector<std::string>& args);
 /// `mapless replay --config E --start X Y --moves FILE`: a lone robot's moves through the world.
 int replay_command(const std::vector<std::string>& args);
 

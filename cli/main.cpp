@@ -26,6 +26,7 @@ constexpr Command kCommands[] = {
     {"bench", mapless::cli::bench_command, "bench dds: the DDS lockstep benchmark; bench world: large maps; bench targets: the targets table"},
     {"export-policy", mapless::cli::export_command, "the actor of a checkpoint alone, for an agent on a robot's board"},
     {"export-scans", mapless::cli::export_scans_command, "the world's laser in every cell of a map, for another simulator to mirror"},
+    {"generate-maps", mapless::cli::generate_maps_command, "seeded buildings (rooms, corridors, halls) written as ASCII maps"},
     {"replay", mapless::cli::replay_command, "a lone robot's moves made elsewhere, stepped through the world: what they explored"},
     {"render", mapless::cli::render_command, "a picture of a recorded episode"},
     {"optimum", mapless::cli::optimum_command, "the shortest exploration of a small map, by exact search"},

@@ -1,5 +1,6 @@
 # mapless_simulator: maps, the grid world, the laser and the rewards. No middleware here.
 add_library(mapless_simulator STATIC
+  src/building.cpp
   src/grid_map.cpp
   src/map_model.cpp
   src/reward.cpp

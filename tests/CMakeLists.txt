@@ -80,6 +80,7 @@ add_executable(mapless_unit_tests
   unit/grid_map_test.cpp
   unit/map_model_test.cpp
   unit/map_cache_test.cpp
+  unit/building_test.cpp
   unit/optimal_test.cpp
   unit/ppo_test.cpp
   unit/process_util_test.cpp
@@ -171,6 +172,11 @@ add_test(NAME cli.bench_dds_measures_the_lockstep
 # Each row ends with Fast DDS alone in the same pattern and mapless's share of it.
 set_tests_properties(cli.bench_dds_measures_the_lockstep PROPERTIES LABELS dds TIMEOUT 120
   PASS_REGULAR_EXPRESSION "\\| 1 \\| 1 \\| udp_loopback \\| 300 \\| [0-9]+ \\| [0-9]+ \\| [0-9.]+ \\| [0-9.]+ \\|[^\n]*\\| [0-9]+ \\| [0-9]+ % \\|\n\\| 2 \\| 1 \\| udp_loopback \\| 300 \\| [0-9]+ \\|[^\n]*\\| [0-9]+ \\| [0-9]+ % \\|")
+# Generated buildings: a family written, each file loaded by eval; a bad kind refused by name.
+add_test(NAME cli.generate_maps_writes_buildings_eval_reads
+  COMMAND sh -c "$<TARGET_FILE:mapless> generate-maps --kind corridors --size 60x40 --seed 5 --count 2 --out ${CMAKE_CURRENT_BINARY_DIR}/buildings && $<TARGET_FILE:mapless> eval --config ${PROJECT_SOURCE_DIR}/deploy/experiments/reference.pbtxt --map ${CMAKE_CURRENT_BINARY_DIR}/buildings --episodes 2 --greedy && $<TARGET_FILE:mapless> generate-maps --kind castle --out ${CMAKE_CURRENT_BINARY_DIR}/buildings; echo exit=$?")
+set_tests_properties(cli.generate_maps_writes_buildings_eval_reads PROPERTIES LABELS cli TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "corridors_60x40_5.txt: 60 x 40 cells, [0-9]+ free.*corridors_60x40_6.txt: 60 x 40 cells.*2 episodes.*building kind 'castle': expected rooms, corridors or hall.*exit=2")
 # Large maps: eval on an open map written by the benchmark, as a process of its own.
 add_test(NAME cli.bench_world_runs_eval_on_an_open_map
   COMMAND mapless bench world --config ${PROJECT_SOURCE_DIR}/deploy/experiments/reference.pbtxt --sizes 300
