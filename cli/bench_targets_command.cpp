@@ -269,15 +269,15 @@ int bench_targets_command(const std::vector<std::string>& argv) {
       if (pair_inproc.empty() || pair_dds.empty()) {
         row(what, "not measured", ">= 50 %", "");
       } else {
-        const double in = pair_inproc.at("env_steps_per_s").get<double>(), dds = pair_dds.at("env_steps_per_s").get<double>();
+        const double in = pair_inproc.at("env_steps_per_s").get<double>(), over_dds = pair_dds.at("env_steps_per_s").get<double>();
         const std::string name = pair_dds.at("experiment").get<std::string>();
         if (pair_inproc.at("experiment").get<std::string>() != name) {
           row(what, "not comparable (two experiments)", ">= 50 %", "**no**");
         } else {
           row(what,
-              fmt("%.0f %%", in > 0 ? 100.0 * dds / in : 0.0) + " (" + fmt("%.1f", dds / 1e3) + " k against " +
+              fmt("%.0f %%", in > 0 ? 100.0 * over_dds / in : 0.0) + " (" + fmt("%.1f", over_dds / 1e3) + " k against " +
                   fmt("%.1f", in / 1e3) + " k env-steps/s, " + name + ")",
-              ">= 50 %", in > 0 && dds / in >= 0.5 ? "yes" : "**no**");
+              ">= 50 %", in > 0 && over_dds / in >= 0.5 ? "yes" : "**no**");
         }
       }
     } catch (const nlohmann::json::exception& e) {

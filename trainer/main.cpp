@@ -49,8 +49,8 @@ int main(int argc, char** argv) {
     }
     std::printf("mapless-trainer: %llu rollouts received, %llu used, %llu stale\n", static_cast<unsigned long long>(app.rollouts_received()),
                 static_cast<unsigned long long>(app.rollouts_used()), static_cast<unsigned long long>(app.stale_rollouts()));
-    const auto updates = static_cast<double>(app.rollouts_used()) / std::max<size_t>(1, app.learning_robots().size()) /
-                         std::max(1, o.envs);
+    const auto updates = static_cast<double>(app.rollouts_used()) /
+                         static_cast<double>(std::max<size_t>(1, app.learning_robots().size())) / std::max(1, o.envs);
     if (updates > 0)
       std::printf("mapless-trainer: per update cycle, %.1f ms collecting the rollouts (the agents acting, the rollouts "
                   "coming) and %.1f ms updating\n",

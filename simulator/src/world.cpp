@@ -259,7 +259,6 @@ void World::update_coverage() {
 
 void World::sense() {
   const MapModel& m = map();
-  const GridMap& g = m.grid();
   const auto range = static_cast<float>(world_config_.laser_range_m());
   const double noise = world_config_.range_noise_std_m();
   const double dropout = world_config_.beam_dropout();

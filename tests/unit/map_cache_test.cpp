@@ -87,13 +87,17 @@ TEST(MapCache, TileAndFallbackGiveTheSameScanAndCoverage) {
   for (int c : cached->reachable_cells()) {
     const auto a = cached->static_scan(c);
     ASSERT_EQ(a, starved->static_scan(c)) << "cell " << c;
-    if (c % 7 == 0) ASSERT_EQ(a, walked_scan(*cached, {c % 240, c / 240})) << "cell " << c;
+    if (c % 7 == 0) {
+      ASSERT_EQ(a, walked_scan(*cached, {c % 240, c / 240})) << "cell " << c;
+    }
     const auto ca = cached->coverage(c), cb = starved->coverage(c);
     ASSERT_EQ(ca.size(), cb.size()) << "cell " << c;
     for (size_t k = 0; k < ca.size(); ++k) {
       ASSERT_EQ(ca[k].word, cb[k].word);
       ASSERT_EQ(ca[k].bits, cb[k].bits);
-      if (k > 0) ASSERT_LT(ca[k - 1].word, ca[k].word);  // ascending words
+      if (k > 0) {
+        ASSERT_LT(ca[k - 1].word, ca[k].word);  // ascending words
+      }
     }
   }
   const CacheStats s = starved->cache_stats();
