@@ -114,61 +114,19 @@ class Builder {
   static constexpr int kCheckedCells = 40000;
 
   // Whether the `free` free cells are one 4-connected component.
-  bool connected(int free) {
-    int start = -1;
-    for (int c = 0; c < g_.num_cells() && start < 0; ++c) {
-      if (!g_.occupied[static_cast<size_t>(c)]) start = c;
-    }
-    if (start < 0) return free == 0;
-    seen_.assign(g_.occupied.size(), 0);
-    queue_.assign(1, start);
-    seen_[static_cast<size_t>(start)] = 1;
-    for (size_t q = 0; q < queue_.size(); ++q) {
-      const int c = queue_[q], cx = c % g_.width, cy = c / g_.width;
-      for (int a = 0; a < kNumActions; ++a) {
-        const int nx = cx + kActionDx[a], ny = cy + kActionDy[a];
-        if (!g_.is_free(nx, ny) || seen_[static_cast<size_t>(g_.index(nx, ny))]) continue;
-        seen_[static_cast<size_t>(g_.index(nx, ny))] = 1;
-        queue_.push_back(g_.index(nx, ny));
-      }
-    }
-    return static_cast<int>(queue_.size()) == free;
-  }
+  bool connected(int free) const { return static_cast<int>(largest_free_component(g_).size()) == free; }
 
   // Free cells outside the largest 4-connected component become wall: every free cell left is
   // reachable from every other.
   void fill_pockets() {
-    const int n = g_.num_cells();
-    std::vector<int> label(static_cast<size_t>(n), -1), queue;
-    int best = -1, best_size = 0, next = 0;
-    for (int start = 0; start < n; ++start) {
-      if (g_.occupied[static_cast<size_t>(start)] || label[static_cast<size_t>(start)] >= 0) continue;
-      queue.assign(1, start);
-      label[static_cast<size_t>(start)] = next;
-      for (size_t q = 0; q < queue.size(); ++q) {
-        const int c = queue[q], x = c % g_.width, y = c / g_.width;
-        for (int a = 0; a < kNumActions; ++a) {
-          const int nx = x + kActionDx[a], ny = y + kActionDy[a];
-          if (!g_.is_free(nx, ny) || label[static_cast<size_t>(g_.index(nx, ny))] >= 0) continue;
-          label[static_cast<size_t>(g_.index(nx, ny))] = next;
-          queue.push_back(g_.index(nx, ny));
-        }
-      }
-      if (static_cast<int>(queue.size()) > best_size) {
-        best_size = static_cast<int>(queue.size());
-        best = next;
-      }
-      ++next;
-    }
-    for (int c = 0; c < n; ++c) {
-      if (!g_.occupied[static_cast<size_t>(c)] && label[static_cast<size_t>(c)] != best)
-        g_.occupied[static_cast<size_t>(c)] = 1;
+    std::vector<std::uint8_t> keep(g_.occupied.size(), 0);
+    for (int c : largest_free_component(g_)) keep[static_cast<size_t>(c)] = 1;
+    for (size_t c = 0; c < keep.size(); ++c) {
+      if (!keep[c]) g_.occupied[c] = 1;
     }
   }
 
   BuildingSpec spec_;
-  std::vector<std::uint8_t> seen_;
-  std::vector<int> queue_;
   Rng rng_;
   Rooms rooms_;
   GridMap g_;

@@ -207,7 +207,8 @@ Result<GridMap> load_ros_map(const std::string& yaml_path) {
   } catch (const YAML::Exception& e) {
     return Status::invalid_argument(yaml_path + ": line " + std::to_string(e.mark.line + 1) + ": bad YAML: " + e.msg);
   }
-  if (!root.IsMap()) return Status::invalid_argument(yaml_path + ": expected a YAML mapping with image, resolution, origin");
+  if (!root.IsMap())
+    return Status::invalid_argument(yaml_path + ": expected a YAML mapping with image, resolution, origin");
 
   std::string image;
   double resolution = 0, occupied_thresh = 0.65, free_thresh = 0.196;
@@ -227,8 +228,7 @@ Result<GridMap> load_ros_map(const std::string& yaml_path) {
     if (root["free_thresh"]) free_thresh = root["free_thresh"].as<double>();
     if (root["mode"]) mode = root["mode"].as<std::string>();
   } catch (const YAML::Exception& e) {
-    return Status::invalid_argument(yaml_path + ": line " + std::to_string(e.mark.line + 1) +
-                                    ": wrong type: " + e.msg);
+    return Status::invalid_argument(yaml_path + ": line " + std::to_string(e.mark.line + 1) + ": wrong type: " + e.msg);
   }
   if (!(resolution > 0) || !std::isfinite(resolution)) {
     return yaml_error(yaml_path, "resolution", std::to_string(resolution) + " must be > 0");
@@ -257,15 +257,17 @@ Result<GridMap> load_ros_map(const std::string& yaml_path) {
     return yaml_error(yaml_path, "image", "image file '" + image_path.string() + "' does not exist");
   }
   const auto ext = image_path.extension().string();
-  Result<GreyImage> img = (ext == ".png" || ext == ".PNG") ? read_png(image_path.string()) : read_pgm(image_path.string());
+  Result<GreyImage> img =
+      (ext == ".png" || ext == ".PNG") ? read_png(image_path.string()) : read_pgm(image_path.string());
   if (!img.ok()) return img.status().with_context(yaml_path);
   const GreyImage& g = img.value();
 
   const long cells_w = (g.width + block - 1) / block;
   const long cells_h = (g.height + block - 1) / block;
   if (cells_w > kMaxMapSideCells || cells_h > kMaxMapSideCells) {
-    return Status::invalid_argument(yaml_path + ": map of " + std::to_string(cells_w) + " x " + std::to_string(cells_h) +
-                                    " cells is larger than " + std::to_string(kMaxMapSideCells) + " cells a side");
+    return Status::invalid_argument(yaml_path + ": map of " + std::to_string(cells_w) + " x " +
+                                    std::to_string(cells_h) + " cells is larger than " +
+                                    std::to_string(kMaxMapSideCells) + " cells a side");
   }
   GridMap map;
   map.width = static_cast<int>(cells_w);
@@ -323,6 +325,28 @@ GridMap transformed(const GridMap& map, int symmetry) {
     }
   }
   return out;
+}
+
+std::vector<int> largest_free_component(const GridMap& map) {
+  const int n = map.num_cells();
+  std::vector<std::uint8_t> searched(static_cast<size_t>(n), 0);
+  std::vector<int> best, current;
+  for (int start = 0; start < n; ++start) {
+    if (map.occupied[static_cast<size_t>(start)] || searched[static_cast<size_t>(start)]) continue;
+    current.assign(1, start);  // the component, and the search's queue
+    searched[static_cast<size_t>(start)] = 1;
+    for (size_t q = 0; q < current.size(); ++q) {
+      const int c = current[q], x = c % map.width, y = c / map.width;
+      for (int a = 0; a < kNumActions; ++a) {
+        const int nx = x + kActionDx[a], ny = y + kActionDy[a];
+        if (!map.is_free(nx, ny) || searched[static_cast<size_t>(map.index(nx, ny))]) continue;
+        searched[static_cast<size_t>(map.index(nx, ny))] = 1;
+        current.push_back(map.index(nx, ny));
+      }
+    }
+    if (current.size() > best.size()) best.swap(current);
+  }
+  return best;
 }
 
 std::string to_ascii(const GridMap& map) {

@@ -124,33 +124,11 @@ MapModel::MapModel(GridMap grid, std::shared_ptr<const RayTable> rays, double ex
                      " MiB allows; raise world.cache_mb (at most 65536) or use a smaller map");
   }
 
-  // Largest 4-connected free component; ties go to the one found first (lowest index). slot_
-  // marks the cells already searched (0) until the slots are known.
-  slot_.assign(static_cast<size_t>(n), -1);
-  std::vector<int> best, current;
-  for (int start = 0; start < n; ++start) {
-    if (grid_.occupied[static_cast<size_t>(start)] || slot_[static_cast<size_t>(start)] >= 0) continue;
-    current.assign(1, start);
-    slot_[static_cast<size_t>(start)] = 0;
-    for (size_t q = 0; q < current.size(); ++q) {
-      const int c = current[q];
-      const int x = c % grid_.width, y = c / grid_.width;
-      for (int a = 0; a < kNumActions; ++a) {
-        const int nx = x + kActionDx[a], ny = y + kActionDy[a];
-        if (!grid_.is_free(nx, ny)) continue;
-        const int ni = grid_.index(nx, ny);
-        if (slot_[static_cast<size_t>(ni)] >= 0) continue;
-        slot_[static_cast<size_t>(ni)] = 0;
-        current.push_back(ni);
-      }
-    }
-    if (current.size() > best.size()) best.swap(current);
-  }
-  std::vector<int>().swap(current);
+  std::vector<int> best = largest_free_component(grid_);
   std::sort(best.begin(), best.end());
   reachable_cells_ = std::move(best);
   reachable_cells_.shrink_to_fit();
-  std::fill(slot_.begin(), slot_.end(), -1);
+  slot_.assign(static_cast<size_t>(n), -1);
   for (size_t s = 0; s < reachable_cells_.size(); ++s)
     slot_[static_cast<size_t>(reachable_cells_[s])] = static_cast<int>(s);
 

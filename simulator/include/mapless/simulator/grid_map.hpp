@@ -49,6 +49,10 @@ Result<GridMap> load_map(const std::string& path);
 /// bit 2 swaps x and y (applied first). 0 is the identity. The source gets a " [symmetry k]" suffix.
 GridMap transformed(const GridMap& map, int symmetry);
 
+/// Grid indices of the largest 4-connected component of free cells, in search order (not sorted);
+/// ties go to the component found first from index 0. Empty when no cell is free.
+std::vector<int> largest_free_component(const GridMap& map);
+
 /// Renders a grid back to ASCII ('#' and '.'), top row first; the inverse of parse_ascii_map.
 std::string to_ascii(const GridMap& map);
 
