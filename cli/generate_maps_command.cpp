@@ -3,11 +3,11 @@
 // anyone can regenerate from the command line.
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 
 #include "commands.hpp"
 #include "mapless/common/command_line.hpp"
+#include "mapless/common/file.hpp"
 #include "mapless/simulator/building.hpp"
 
 namespace mapless::cli {
@@ -78,19 +78,8 @@ int generate_maps_command(const std::vector<std::string>& argv) {
     }
     const fs::path path = fs::path(out) / (kind_arg + "_" + std::to_string(spec.width) + "x" +
                                            std::to_string(spec.height) + "_" + std::to_string(s) + ".txt");
-    // Written whole or not at all.
-    const fs::path partial = path.string() + ".partial";
-    {
-      std::ofstream f(partial);
-      f << to_ascii(*grid);
-      if (!f) {
-        std::cerr << "mapless generate-maps: cannot write " << partial.string() << "\n";
-        return 1;
-      }
-    }
-    fs::rename(partial, path, ec);
-    if (ec) {
-      std::cerr << "mapless generate-maps: cannot write " << path.string() << ": " << ec.message() << "\n";
+    if (auto w = write_file_whole(path.string(), to_ascii(*grid)); !w.is_ok()) {
+      std::cerr << "mapless generate-maps: " << w.message() << "\n";
       return 1;
     }
     int free = 0;

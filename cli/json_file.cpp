@@ -1,29 +1,14 @@
 #include "json_file.hpp"
 
-#include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include "mapless/common/file.hpp"
 
 namespace mapless::cli {
 
 Status write_json_file(const std::string& path, const nlohmann::json& j) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << j.dump(2) << "\n";
-    if (!out) {
-      std::remove(tmp.c_str());
-      return Status::io_error("cannot write " + path);
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    return Status::io_error("cannot write " + path + ": " + ec.message());
-  }
-  return Status::ok();
+  return write_file_whole(path, j.dump(2) + "\n");
 }
 
 Result<nlohmann::json> read_json_file(const std::string& path) {

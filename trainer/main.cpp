@@ -2,25 +2,27 @@
 // exit non-zero on failure.
 #include <algorithm>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "mapless/common/file.hpp"
 #include "mapless/dds/process.hpp"
 #include "mapless/dds/trainer_app.hpp"
 
 int main(int argc, char** argv) {
   using namespace mapless;
-  CLI::App cli("The trainer process: collects the agents' rollouts over DDS, updates the learning robots' "
-               "networks with PPO and publishes the new weights.",
-               "mapless-trainer");
+  CLI::App cli(
+      "The trainer process: collects the agents' rollouts over DDS, updates the learning robots' "
+      "networks with PPO and publishes the new weights.",
+      "mapless-trainer");
   mapless::dds::ProcessArgs process;
   mapless::dds::add_process_options(cli, process);
   mapless::dds::TrainerOptions o;
   std::int64_t steps = 0;
   bool quiet = false;
-  cli.add_option("--envs", o.envs, "environments the simulator hosts")->check(integer_in(1, 1024))->capture_default_str();
+  cli.add_option("--envs", o.envs, "environments the simulator hosts")
+      ->check(integer_in(1, 1024))
+      ->capture_default_str();
   auto* steps_opt = cli.add_option("--steps", steps, "environment steps to train for (default: train.total_steps)")
                         ->check(integer_in(1, 1000000000000LL))
                         ->type_name("N");
@@ -47,17 +49,21 @@ int main(int argc, char** argv) {
       std::cerr << s.message() << "\n";
       return 1;
     }
-    std::printf("mapless-trainer: %llu rollouts received, %llu used, %llu stale\n", static_cast<unsigned long long>(app.rollouts_received()),
-                static_cast<unsigned long long>(app.rollouts_used()), static_cast<unsigned long long>(app.stale_rollouts()));
+    std::printf("mapless-trainer: %llu rollouts received, %llu used, %llu stale\n",
+                static_cast<unsigned long long>(app.rollouts_received()),
+                static_cast<unsigned long long>(app.rollouts_used()),
+                static_cast<unsigned long long>(app.stale_rollouts()));
     const auto updates = static_cast<double>(app.rollouts_used()) /
                          static_cast<double>(std::max<size_t>(1, app.learning_robots().size())) / std::max(1, o.envs);
     if (updates > 0)
-      std::printf("mapless-trainer: per update cycle, %.1f ms collecting the rollouts (the agents acting, the rollouts "
-                  "coming) and %.1f ms updating\n",
-                  1e3 * app.collecting_s() / updates, 1e3 * app.updating_s() / updates);
-    std::printf("mapless-trainer: %lld env steps; %llu stale rollouts; %llu rejected samples%s%s\n", static_cast<long long>(app.env_steps()),
-                static_cast<unsigned long long>(app.stale_rollouts()), static_cast<unsigned long long>(app.rejected_samples()),
-                app.rejected_samples() ? ": " : "", app.rejected_summary().c_str());
+      std::printf(
+          "mapless-trainer: per update cycle, %.1f ms collecting the rollouts (the agents acting, the rollouts "
+          "coming) and %.1f ms updating\n",
+          1e3 * app.collecting_s() / updates, 1e3 * app.updating_s() / updates);
+    std::printf("mapless-trainer: %lld env steps; %llu stale rollouts; %llu rejected samples%s%s\n",
+                static_cast<long long>(app.env_steps()), static_cast<unsigned long long>(app.stale_rollouts()),
+                static_cast<unsigned long long>(app.rejected_samples()), app.rejected_samples() ? ": " : "",
+                app.rejected_summary().c_str());
     for (int r : app.learning_robots()) {
       std::printf("mapless-trainer: robot %d: mean return of the first 50 episodes %.2f, of the last 50 %.2f\n", r,
                   app.first_return(r, 50), app.recent_return(r, 50));
@@ -73,14 +79,8 @@ int main(int argc, char** argv) {
                                 {"collecting_s", app.collecting_s()},
                                 {"updating_s", app.updating_s()},
                                 {"stale_rollouts", app.stale_rollouts()}};
-      // Written whole or not at all: FILE.partial, then renamed.
-      const std::string partial = json + ".partial";
-      std::ofstream f(partial);
-      f << j.dump(2) << "\n";
-      f.close();
-      std::error_code ec;
-      if (!f || (std::filesystem::rename(partial, json, ec), ec)) {
-        std::cerr << "mapless-trainer: cannot write " << json << "\n";
+      if (auto w = mapless::write_file_whole(json, j.dump(2) + "\n"); !w.is_ok()) {
+        std::cerr << "mapless-trainer: " << w.message() << "\n";
         return 1;
       }
     }
