@@ -10,6 +10,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "mapless/common/rng.hpp"
+
 namespace mapless {
 namespace {
 
@@ -103,7 +105,24 @@ Result<config::Experiment> parse_experiment(const std::string& text, const std::
 
 Status validate_experiment(const config::Experiment& e, const std::string& source) {
   RangeChecker c;
-  if (e.map_size() == 0) c.fail("map: at least one map file or folder is required");
+  if (e.map_size() == 0 && e.generated_maps_size() == 0) {
+    c.fail("map: at least one map file or folder (or a generated_maps family) is required");
+  }
+  for (int i = 0; i < e.generated_maps_size(); ++i) {
+    const auto& g = e.generated_maps(i);
+    const std::string at = "generated_maps[" + std::to_string(i) + "].";
+    c.check(at + "count", g.count(), '[', 1, 4096, ']');
+    c.check(at + "min_width", g.min_width(), '[', 20, 4096, ']');
+    c.check(at + "max_width", g.max_width(), '[', g.min_width(), 4096, ']');
+    c.check(at + "min_height", g.min_height(), '[', 15, 4096, ']');
+    c.check(at + "max_height", g.max_height(), '[', g.min_height(), 4096, ']');
+    for (int k = 0; k < g.kind_size(); ++k) {
+      if (g.kind(k) == config::BUILDING_KIND_UNSPECIFIED) {
+        c.fail(at + "kind[" + std::to_string(k) + "]: BUILDING_KIND_UNSPECIFIED is not a kind (BUILDING_ROOMS, "
+               "BUILDING_CORRIDORS or BUILDING_HALL)");
+      }
+    }
+  }
   const auto& w = e.world();
   c.check("world.num_robots", w.num_robots(), '[', 1, 16, ']');
   c.check("world.laser_range_m", w.laser_range_m(), '(', 0, 20, ']');
@@ -203,10 +222,40 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
   return c.status(source);
 }
 
+bool is_generated_map_name(const std::string& name) { return name.rfind(kGeneratedMapPrefix, 0) == 0; }
+
+std::string generated_map_name(const std::string& kind, int width, int height, std::uint64_t seed) {
+  return std::string(kGeneratedMapPrefix) + kind + "_" + std::to_string(width) + "x" + std::to_string(height) + "_" +
+         std::to_string(seed);
+}
+
+std::vector<std::string> generated_map_names(const config::GeneratedMaps& family) {
+  static const char* const kNames[] = {"", "rooms", "corridors", "hall"};
+  std::vector<int> kinds(family.kind().begin(), family.kind().end());
+  if (kinds.empty()) kinds = {config::BUILDING_ROOMS, config::BUILDING_CORRIDORS, config::BUILDING_HALL};
+  std::vector<std::string> names;
+  names.reserve(static_cast<size_t>(family.count()));
+  for (int i = 0; i < family.count(); ++i) {
+    const std::uint64_t seed = family.first_seed() + static_cast<std::uint64_t>(i);
+    // Kind and size follow from the building's own seed, so a family's building i is the same
+    // whatever its count.
+    Rng rng(hash_seed(seed, 0x6b696e64));
+    const auto kind = kinds[rng.uniform_int(static_cast<std::uint32_t>(kinds.size()))];
+    const int w = family.min_width() + static_cast<int>(rng.uniform_int(static_cast<std::uint32_t>(family.max_width() - family.min_width() + 1)));
+    const int h = family.min_height() + static_cast<int>(rng.uniform_int(static_cast<std::uint32_t>(family.max_height() - family.min_height() + 1)));
+    names.push_back(generated_map_name(kNames[kind], w, h, seed));
+  }
+  return names;
+}
+
 Result<std::vector<std::string>> resolve_map_paths(const std::vector<std::string>& entries, const std::string& base_dir,
                                                    const std::string& source) {
   std::vector<std::string> files;
   for (const auto& entry : entries) {
+    if (is_generated_map_name(entry)) {
+      files.push_back(entry);
+      continue;
+    }
     fs::path p(entry);
     if (p.is_relative() && !base_dir.empty()) p = fs::path(base_dir) / p;
     p = p.lexically_normal();
@@ -251,6 +300,10 @@ Result<ExperimentFile> load_experiment(const std::string& path, MapFiles map_fil
   auto maps = resolve_map_paths(entries, fs::path(path).parent_path().string(), path);
   if (!maps.ok()) return maps.status();
   file.map_files = std::move(maps).value();
+  for (const auto& family : file.config.generated_maps()) {
+    auto names = generated_map_names(family);
+    file.map_files.insert(file.map_files.end(), names.begin(), names.end());
+  }
   return file;
 }
 

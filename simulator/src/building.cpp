@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "mapless/common/config.hpp"
 #include "mapless/common/rng.hpp"
 
 namespace mapless {
@@ -169,6 +170,38 @@ Result<GridMap> generate_building(const BuildingSpec& spec, std::uint64_t seed) 
   g.source = std::string(to_string(spec.kind)) + " " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
              " seed " + std::to_string(seed);
   return g;
+}
+
+Result<GridMap> generate_named_building(const std::string& name) {
+  const auto bad = [&name](const std::string& why) {
+    return Status::invalid_argument("generated map '" + name + "': " + why +
+                                    " (expected generated:KIND_WxH_SEED, e.g. generated:rooms_100x60_7)");
+  };
+  if (!is_generated_map_name(name)) return bad("no 'generated:' prefix");
+  const std::string rest = name.substr(std::string(kGeneratedMapPrefix).size());
+  const auto u1 = rest.find('_');
+  const auto u2 = u1 == std::string::npos ? std::string::npos : rest.find('_', u1 + 1);
+  if (u2 == std::string::npos) return bad("missing '_'");
+  auto kind = building_kind(rest.substr(0, u1));
+  if (!kind.ok()) return bad(kind.status().message());
+  const std::string size = rest.substr(u1 + 1, u2 - u1 - 1), seed_text = rest.substr(u2 + 1);
+  const auto x = size.find('x');
+  const auto digits = [](const std::string& t) {
+    return !t.empty() && t.size() <= 19 && t.find_first_not_of("0123456789") == std::string::npos;
+  };
+  if (x == std::string::npos || !digits(size.substr(0, x)) || !digits(size.substr(x + 1)) || size.substr(0, x).size() > 6 ||
+      size.substr(x + 1).size() > 6) {
+    return bad("size '" + size + "' is not WxH");
+  }
+  if (!digits(seed_text)) return bad("seed '" + seed_text + "' is not a whole number");
+  BuildingSpec spec;
+  spec.kind = *kind;
+  spec.width = std::stoi(size.substr(0, x));
+  spec.height = std::stoi(size.substr(x + 1));
+  auto grid = generate_building(spec, std::stoull(seed_text));
+  if (!grid.ok()) return bad(grid.status().message());
+  grid->source = name;
+  return grid;
 }
 
 }  // namespace mapless

@@ -10,6 +10,9 @@
 #include <memory>
 #include <sstream>
 
+#include "mapless/common/config.hpp"
+#include "mapless/simulator/building.hpp"
+
 namespace mapless {
 namespace {
 
@@ -303,6 +306,7 @@ Result<GridMap> load_ros_map(const std::string& yaml_path) {
 }
 
 Result<GridMap> load_map(const std::string& path) {
+  if (is_generated_map_name(path)) return generate_named_building(path);
   const auto ext = fs::path(path).extension().string();
   if (ext == ".yaml" || ext == ".yml") return load_ros_map(path);
   return load_ascii_map(path);

@@ -104,5 +104,32 @@ TEST(Building, OutOfRangeSpecsAreRefusedByField) {
   EXPECT_EQ(*building_kind("corridors"), BuildingKind::kCorridors);
 }
 
+TEST(Building, AGeneratedNameStandsForTheBuildingOfItsSpecAndSeed) {
+  const auto named = generate_named_building("generated:corridors_64x40_12");
+  ASSERT_TRUE(named.ok()) << named.status().message();
+  const auto direct = generate_building(spec_of(BuildingKind::kCorridors, 64, 40), 12);
+  ASSERT_TRUE(direct.ok());
+  EXPECT_EQ(named->occupied, direct->occupied);
+  EXPECT_EQ(named->source, "generated:corridors_64x40_12");
+  // load_map takes the name where it takes a file path.
+  const auto loaded = load_map("generated:corridors_64x40_12");
+  ASSERT_TRUE(loaded.ok()) << loaded.status().message();
+  EXPECT_EQ(loaded->occupied, direct->occupied);
+}
+
+TEST(Building, ABadGeneratedNameSaysWhatIsWrong) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"generated:castle_40x30_1", "castle"},        {"generated:rooms_40x30", "missing '_'"},
+      {"generated:rooms_40by30_1", "not WxH"},       {"generated:rooms_40x30_-1", "not a whole number"},
+      {"generated:rooms_10x30_1", "width 10 cells"}, {"generated:rooms_40x30_1x", "not a whole number"},
+  };
+  for (const auto& [name, why] : cases) {
+    const auto r = generate_named_building(name);
+    ASSERT_FALSE(r.ok()) << name;
+    EXPECT_NE(r.status().message().find(name), std::string::npos) << r.status().message();
+    EXPECT_NE(r.status().message().find(why), std::string::npos) << r.status().message();
+  }
+}
+
 }  // namespace
 }  // namespace mapless

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 
 #include "test_maps.hpp"
@@ -106,6 +107,77 @@ TEST(Config, AProcessWithoutMapsDoesNotNeedTheMapFiles) {
   EXPECT_EQ(f->config.world().num_robots(), 2);
   write_file(dir + "/bad.pbtxt", "map: \"nowhere.txt\"\nworld { num_robots: 0 }\n");
   EXPECT_FALSE(load_experiment(dir + "/bad.pbtxt", MapFiles::kIgnore).ok());
+}
+
+TEST(Config, GeneratedFamilyNamesBuildingsBySeedWithinItsRanges) {
+  config::GeneratedMaps family;
+  family.set_count(40);
+  family.set_first_seed(500);
+  family.add_kind(config::BUILDING_ROOMS);
+  family.add_kind(config::BUILDING_HALL);
+  family.set_min_width(30);
+  family.set_max_width(33);
+  family.set_min_height(20);
+  family.set_max_height(21);
+  const auto names = generated_map_names(family);
+  ASSERT_EQ(names.size(), 40u);
+  EXPECT_EQ(names, generated_map_names(family));
+  int rooms = 0, halls = 0;
+  for (size_t i = 0; i < names.size(); ++i) {
+    ASSERT_TRUE(is_generated_map_name(names[i])) << names[i];
+    int w = 0, h = 0;
+    unsigned long long seed = 0;
+    char kind[16] = {};
+    ASSERT_EQ(std::sscanf(names[i].c_str(), "generated:%15[a-z]_%dx%d_%llu", kind, &w, &h, &seed), 4) << names[i];
+    EXPECT_EQ(seed, 500 + i);
+    EXPECT_GE(w, 30);
+    EXPECT_LE(w, 33);
+    EXPECT_GE(h, 20);
+    EXPECT_LE(h, 21);
+    rooms += std::string(kind) == "rooms";
+    halls += std::string(kind) == "hall";
+  }
+  EXPECT_EQ(rooms + halls, 40);
+  EXPECT_GT(rooms, 5);
+  EXPECT_GT(halls, 5);
+  // Building i does not depend on how many the family holds.
+  family.set_count(3);
+  const auto first = generated_map_names(family);
+  EXPECT_EQ(first, std::vector<std::string>(names.begin(), names.begin() + 3));
+}
+
+TEST(Config, GeneratedFamilyIsAddedAfterTheMapFilesAndChecked) {
+  const std::string dir = temp_dir();
+  write_file(dir + "/room.txt", "#####\n#...#\n#####\n");
+  write_file(dir + "/gen.pbtxt",
+             "map: \"room.txt\"\nmap: \"generated:hall_40x30_9\"\n"
+             "generated_maps { count: 2 first_seed: 70 kind: BUILDING_CORRIDORS }\n");
+  auto f = load_experiment(dir + "/gen.pbtxt");
+  ASSERT_TRUE(f.ok()) << f.status().message();
+  ASSERT_EQ(f->map_files.size(), 4u);
+  EXPECT_NE(f->map_files[0].find("room.txt"), std::string::npos);
+  EXPECT_EQ(f->map_files[1], "generated:hall_40x30_9");
+  EXPECT_EQ(f->map_files[2].rfind("generated:corridors_", 0), 0u) << f->map_files[2];
+  EXPECT_NE(f->map_files[3].find("_71"), std::string::npos) << f->map_files[3];
+  // A family alone is enough.
+  write_file(dir + "/only.pbtxt", "generated_maps { }\n");
+  auto only = load_experiment(dir + "/only.pbtxt");
+  ASSERT_TRUE(only.ok()) << only.status().message();
+  EXPECT_EQ(only->map_files.size(), 16u);
+
+  auto e = test::default_experiment();
+  auto* g = e.add_generated_maps();
+  g->set_count(0);
+  g->set_min_width(50);
+  g->set_max_width(40);
+  g->set_min_height(10);
+  g->add_kind(config::BUILDING_KIND_UNSPECIFIED);
+  const auto s = validate_experiment(e, "exp.pbtxt");
+  ASSERT_FALSE(s.is_ok());
+  EXPECT_TRUE(contains(s.message(), "generated_maps[0].count = 0 is out of range [1, 4096]")) << s.message();
+  EXPECT_TRUE(contains(s.message(), "generated_maps[0].max_width = 40 is out of range [50, 4096]")) << s.message();
+  EXPECT_TRUE(contains(s.message(), "generated_maps[0].min_height = 10 is out of range [15, 4096]")) << s.message();
+  EXPECT_TRUE(contains(s.message(), "generated_maps[0].kind[0]: BUILDING_KIND_UNSPECIFIED is not a kind")) << s.message();
 }
 
 TEST(Config, ShippedExperimentsLoad) {

@@ -1,6 +1,7 @@
 #pragma once
 // Loading and validating experiment files (Protobuf text format, schema idl/mapless_config.proto).
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -15,7 +16,8 @@ struct ExperimentFile {
   /// The file it was read from ("" when parsed from a string).
   std::string path;
   /// Every map file named by config.map, resolved against the file's folder and expanded
-  /// from folders (sorted), so that map i is the same file on every run.
+  /// from folders (sorted), then the names of the generated_maps families' buildings, so that
+  /// map i is the same map on every run.
   std::vector<std::string> map_files;
 };
 
@@ -34,7 +36,17 @@ enum class MapFiles { kResolve, kIgnore };
 /// Reads, parses, validates `path` and resolves its maps (relative to the file's folder).
 Result<ExperimentFile> load_experiment(const std::string& path, MapFiles maps = MapFiles::kResolve);
 
-/// Expands map entries (files or folders of .txt/.yaml maps) relative to `base_dir`.
+/// Map names of the building generator start with this: "generated:KIND_WxH_SEED".
+inline constexpr const char* kGeneratedMapPrefix = "generated:";
+/// Whether `name` names a generated building rather than a file.
+bool is_generated_map_name(const std::string& name);
+/// "generated:KIND_WxH_SEED" (sizes in cells; KIND rooms, corridors or hall).
+std::string generated_map_name(const std::string& kind, int width, int height, std::uint64_t seed);
+/// The names of a family's buildings, in seed order.
+std::vector<std::string> generated_map_names(const config::GeneratedMaps& family);
+
+/// Expands map entries (files or folders of .txt/.yaml maps) relative to `base_dir`; generated
+/// buildings' names pass as they are.
 Result<std::vector<std::string>> resolve_map_paths(const std::vector<std::string>& entries,
                                                    const std::string& base_dir, const std::string& source);
 

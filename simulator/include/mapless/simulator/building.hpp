@@ -39,4 +39,9 @@ struct BuildingSpec {
 /// or clutter closed off are filled. kInvalidArgument names the field that is out of its range.
 Result<GridMap> generate_building(const BuildingSpec& spec, std::uint64_t seed);
 
+/// The building a map name "generated:KIND_WxH_SEED" stands for (default doors and clutter), its
+/// source set to the name: what `mapless generate-maps --kind KIND --size WxH --seed SEED` writes.
+/// kInvalidArgument names the name and what in it is wrong.
+Result<GridMap> generate_named_building(const std::string& name);
+
 }  // namespace mapless

@@ -42,7 +42,8 @@ Result<GridMap> load_ascii_map(const std::string& path);
 /// is an obstacle if any pixel of its block is occupied or unknown (or outside the image).
 Result<GridMap> load_ros_map(const std::string& yaml_path);
 
-/// Loads either format, chosen by extension (.yaml/.yml: ROS map; anything else: ASCII).
+/// Loads either format, chosen by extension (.yaml/.yml: ROS map; anything else: ASCII), or
+/// generates the building a "generated:KIND_WxH_SEED" name stands for (generate_named_building).
 Result<GridMap> load_map(const std::string& path);
 
 /// One of the 8 symmetries of the square applied to `map`: bit 0 mirrors x, bit 1 mirrors y,
