@@ -88,6 +88,7 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
                command);
   std::string config, map, seed_arg, json, baseline, row, note, records, png, mcap;
   int episodes = random_walk ? 1 : 50;
+  int robots = 0;
   bool greedy = false, verbose = false;
   std::map<int, std::string> policies;
   cli.add_option("--config", config, "experiment file (Protobuf text format)")->required()->type_name("FILE");
@@ -97,6 +98,9 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
   cli.add_option("--records", records, "write every episode's record (Protobuf text) into this folder")->type_name("DIR");
   cli.add_option("--png", png, "write a picture of the first episode")->type_name("OUT.png");
   cli.add_option("--mcap", mcap, "record every episode, step by step, into an MCAP file (docs/watching.md)")->type_name("OUT.mcap");
+  cli.add_option("--robots", robots,
+                 "team size instead of world.num_robots: for baselines, or a policy for any team size (team.share_policy)")
+      ->check(integer_in(1, 16));
   cli.add_option("--row", row, "print one markdown row labelled LABEL instead of the table (deploy/results.sh)")->type_name("LABEL");
   cli.add_option("--note", note, "with --row: the row's note column")->type_name("TEXT");
   if (!random_walk) {
@@ -110,6 +114,16 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
   if (random_walk) baseline = "random";
   auto experiment = load_experiment(config);
   if (!experiment.ok()) return fail(command, experiment.status().message(), 1);
+  if (robots > 0) {
+    if (baseline.empty() && !experiment->config.team().share_policy()) {
+      return fail(command,
+                  "--robots " + std::to_string(robots) + ": " + config +
+                      " gives each robot a network of its own; a policy for any team size needs team { share_policy: true } "
+                      "(baselines take --robots with any experiment)",
+                  2);
+    }
+    experiment->config.mutable_world()->set_num_robots(robots);
+  }
   const std::uint64_t seed = seed_arg.empty() ? experiment->config.seed() : std::stoull(seed_arg);
   std::vector<std::string> maps = experiment->map_files;
   if (!map.empty()) {

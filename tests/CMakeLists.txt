@@ -177,6 +177,13 @@ add_test(NAME cli.generate_maps_writes_buildings_eval_reads
   COMMAND sh -c "$<TARGET_FILE:mapless> generate-maps --kind corridors --size 60x40 --seed 5 --count 2 --out ${CMAKE_CURRENT_BINARY_DIR}/buildings && $<TARGET_FILE:mapless> eval --config ${PROJECT_SOURCE_DIR}/deploy/experiments/reference.pbtxt --map ${CMAKE_CURRENT_BINARY_DIR}/buildings --episodes 2 --greedy && $<TARGET_FILE:mapless> generate-maps --kind castle --out ${CMAKE_CURRENT_BINARY_DIR}/buildings; echo exit=$?")
 set_tests_properties(cli.generate_maps_writes_buildings_eval_reads PROPERTIES LABELS cli TIMEOUT 120
   PASS_REGULAR_EXPRESSION "corridors_60x40_5.txt: 60 x 40 cells, [0-9]+ free.*corridors_60x40_6.txt: 60 x 40 cells.*2 episodes.*building kind 'castle': expected rooms, corridors or hall.*exit=2")
+# One network for any team size: trained with team.share_policy, evaluated with --robots 1, 2, 4 on
+# a generated building named in the experiment; --robots refused for one network per robot.
+add_test(NAME cli.shared_policy_runs_any_team_size
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/shared_team_test.sh $<TARGET_FILE_DIR:mapless> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/shared_team)
+set_tests_properties(cli.shared_policy_runs_any_team_size PROPERTIES LABELS cli TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "shared team: one checkpoint ran teams of 1, 2 and 4")
 # Large maps: eval on an open map written by the benchmark, as a process of its own.
 add_test(NAME cli.bench_world_runs_eval_on_an_open_map
   COMMAND mapless bench world --config ${PROJECT_SOURCE_DIR}/deploy/experiments/reference.pbtxt --sizes 300

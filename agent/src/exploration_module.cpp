@@ -9,13 +9,13 @@
 namespace mapless {
 
 ExplorationModule::ExplorationModule(const config::ExplorationConfig& config, int num_robots, int robot_index,
-                                     bool listen)
+                                     bool listen, bool others_when_alone)
     : encoder_(config.zones()),
       trajectory_(config.trajectory_points(), config.trajectory_method()),
       num_robots_(num_robots),
       robot_index_(robot_index),
       others_points_(others_points(config)),
-      listen_(listen && num_robots > 1),
+      listen_(listen && (num_robots > 1 || others_when_alone)),
       egocentric_(config.trajectory_frame() == config::TRAJECTORY_FRAME_EGOCENTRIC),
       mask_moves_(config.mask_collision_moves()) {
   if (num_robots < 1) throw BuildError("exploration module: num_robots must be >= 1");
@@ -29,7 +29,7 @@ ExplorationModule::ExplorationModule(const config::ExplorationConfig& config, in
   const size_t most_points = static_cast<size_t>(num_robots) * static_cast<size_t>(config.trajectory_points());
   merge_scratch_.points.reserve(most_points);
   merge_scratch_.table.reserve(std::max<size_t>(16, 4 * most_points));
-  state_.assign(static_cast<size_t>(mapless::state_size(config.trajectory_points(), others_points_, listen_ ? num_robots : 1)),
+  state_.assign(static_cast<size_t>(mapless::state_size(config.trajectory_points(), others_points_, listen_ ? 2 : 1)),
                 0.0f);
 }
 
@@ -85,6 +85,11 @@ std::span<const float> ExplorationModule::state() {
     }
   }
   return state_;
+}
+
+int robot_state_size(const config::Experiment& experiment, int robot, int num_robots) {
+  const bool others = robot_config(experiment, robot).listen() && (num_robots > 1 || experiment.team().share_policy());
+  return state_size(experiment.exploration().trajectory_points(), others_points(experiment.exploration()), others ? 2 : 1);
 }
 
 std::uint8_t allowed_moves(const Zones& zones) {

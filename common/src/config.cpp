@@ -188,6 +188,10 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
   for (int i = 0; i < p.network().hidden_size(); ++i) {
     c.check("ppo.network.hidden[" + std::to_string(i) + "]", p.network().hidden(i), '[', 1, 4096, ']');
   }
+  if (e.team().share_policy() && e.robot_size() > 1) {
+    c.fail("robot: " + std::to_string(e.robot_size()) +
+           " entries with team.share_policy (every robot takes robot[0]'s entry: give at most one)");
+  }
   if (e.robot_size() > w.num_robots()) {
     c.fail("robot: " + std::to_string(e.robot_size()) + " entries for world.num_robots = " + std::to_string(w.num_robots()));
   }
@@ -314,6 +318,7 @@ std::string resolve_experiment_path(const ExperimentFile& experiment, const std:
 }
 
 config::RobotConfig robot_config(const config::Experiment& experiment, int robot) {
+  if (experiment.team().share_policy()) robot = 0;
   return robot < experiment.robot_size() ? experiment.robot(robot) : config::RobotConfig{};
 }
 

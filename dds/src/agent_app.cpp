@@ -40,7 +40,7 @@ AgentApp::Impl::Impl(const ExperimentFile& e, AgentOptions o)
   const auto rc = robot_config(e.config, k);
   seen.resize(static_cast<size_t>(robots));
   for (int i = 0; i < options.envs; ++i) {
-    envs.emplace_back(ExplorationModule(e.config.exploration(), robots, k, rc.listen()),
+    envs.emplace_back(ExplorationModule(e.config.exploration(), robots, k, rc.listen(), e.config.team().share_policy()),
                       CommModule(e.config.comm(), e.config.seed(), robots, k));
     envs.back().will_arrive.assign(static_cast<size_t>(robots), false);
     envs.back().silent.assign(static_cast<size_t>(robots), false);

@@ -106,7 +106,8 @@ struct Ros2AgentApp::Impl {
         ros2(robot_config(e.config, options.robot_id).ros2()),
         robots(e.config.world().num_robots()),
         laser_range_m(e.config.world().laser_range_m()),
-        module(e.config.exploration(), robots, options.robot_id, robot_config(e.config, options.robot_id).listen()),
+        module(e.config.exploration(), robots, options.robot_id, robot_config(e.config, options.robot_id).listen(),
+               e.config.team().share_policy()),
         comm(e.config.comm(), e.config.seed(), robots, options.robot_id),
         rejects("mapless-agent " + std::to_string(options.robot_id)) {
     const int k = options.robot_id;

@@ -66,12 +66,15 @@ struct TrainerApp::Impl {
     total_steps = options.total_steps.value_or(cfg.train().total_steps());
     rng.reseed(hash_seed(options.seed, 0x7472616eULL));
     const int n = cfg.world().num_robots();
+    if (cfg.team().share_policy()) {
+      throw BuildError(e.path + ": team.share_policy: the distributed trainer trains one network per robot; train a "
+                       "shared network with `mapless train` (distributed evaluation runs it)");
+    }
     for (int r = 0; r < n; ++r) {
       const auto rc = robot_config(cfg, r);
       if (!rc.learn()) continue;
       Robot robot;
-      robot.state_size =
-          state_size(cfg.exploration().trajectory_points(), others_points(cfg.exploration()), rc.listen() ? n : 1);
+      robot.state_size = robot_state_size(cfg, r, n);
       robot.learner = build_learner(e, r, robot.state_size, options.seed, "");
       robot.episode_return.assign(static_cast<size_t>(options.envs), 0.0);
       robots.emplace(r, std::move(robot));

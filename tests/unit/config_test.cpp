@@ -180,6 +180,26 @@ TEST(Config, GeneratedFamilyIsAddedAfterTheMapFilesAndChecked) {
   EXPECT_TRUE(contains(s.message(), "generated_maps[0].kind[0]: BUILDING_KIND_UNSPECIFIED is not a kind")) << s.message();
 }
 
+TEST(Config, ASharedPolicyTakesRobotZerosEntryForEveryRobot) {
+  auto e = test::default_experiment();
+  e.mutable_world()->set_num_robots(3);
+  e.mutable_team()->set_share_policy(true);
+  auto* r0 = e.add_robot();
+  r0->set_policy("team.ckpt");
+  r0->set_listen(false);
+  ASSERT_TRUE(validate_experiment(e, "exp.pbtxt").is_ok());
+  for (int r = 0; r < 3; ++r) {
+    EXPECT_EQ(robot_config(e, r).policy(), "team.ckpt") << r;
+    EXPECT_FALSE(robot_config(e, r).listen()) << r;
+  }
+  e.add_robot()->set_policy("other.ckpt");
+  const auto s = validate_experiment(e, "exp.pbtxt");
+  ASSERT_FALSE(s.is_ok());
+  EXPECT_TRUE(contains(s.message(), "robot: 2 entries with team.share_policy")) << s.message();
+  e.mutable_team()->set_share_policy(false);
+  EXPECT_EQ(robot_config(e, 1).policy(), "other.ckpt");
+}
+
 TEST(Config, ShippedExperimentsLoad) {
   for (const auto& entry : std::filesystem::directory_iterator(test::source_path("deploy/experiments"))) {
     if (entry.path().extension() != ".pbtxt") continue;

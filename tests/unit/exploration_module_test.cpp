@@ -1,5 +1,6 @@
 #include "mapless/agent/exploration_module.hpp"
 #include "mapless/agent/mlp.hpp"
+#include "mapless/common/config.hpp"
 #include "mapless/common/status.hpp"
 
 #include <gtest/gtest.h>
@@ -58,6 +59,27 @@ TEST(ExplorationModule, OthersAreZeroUntilHeardAndResetForgetsThem) {
   m.reset(far_scan(), {0.0, 0.0, 0.0}, 1);
   s = m.state();
   for (size_t i = 12; i < s.size(); ++i) EXPECT_EQ(s[i], 0.0f);
+}
+
+TEST(ExplorationModule, ASharedPolicyGivesEveryTeamSizeTheSameInputs) {
+  config::Experiment e;
+  e.mutable_exploration()->set_trajectory_points(5);
+  // One network per robot: a lone robot has the one-robot state.
+  EXPECT_EQ(robot_state_size(e, 0, 1), 18);
+  EXPECT_EQ(robot_state_size(e, 0, 3), 28);
+  e.mutable_team()->set_share_policy(true);
+  for (int n : {1, 2, 4, 8}) EXPECT_EQ(robot_state_size(e, n - 1, n), 28) << n;
+  // Alone, the others' part of the state is there and zero.
+  ExplorationModule alone(e.exploration(), 1, 0, true, true);
+  ASSERT_EQ(alone.state_size(), 28);
+  alone.reset(far_scan(), Pose{1.0, 2.0}, 3);
+  alone.step(far_scan(), Pose{1.2, 2.0});
+  const auto s = alone.state();
+  EXPECT_FLOAT_EQ(s[8], 1.2f);
+  for (size_t i = 18; i < s.size(); ++i) EXPECT_EQ(s[i], 0.0f) << i;
+  // A robot that does not listen keeps the one-robot state.
+  e.add_robot()->set_listen(false);
+  EXPECT_EQ(robot_state_size(e, 3, 4), 18);
 }
 
 TEST(ExplorationModule, BadRobotIndexThrows) {

@@ -173,6 +173,48 @@ TEST(Trainer, WritesCheckpointsAndMetricsThatLoadBack) {
   EXPECT_EQ(tuned.learner(0).actor().params(), t.learner(0).actor().params());
 }
 
+TEST(Trainer, ASharedNetworkLearnsFromTheWholeTeamAndRunsAnyTeamSize) {
+  // Given two robots in a room of two rows that one network drives (team.share_policy),
+  auto exp = corridor_experiment();
+  exp.config.mutable_world()->set_num_robots(2);
+  exp.config.mutable_team()->set_share_policy(true);
+  exp.config.mutable_exploration()->set_mask_collision_moves(true);
+  const auto room = [] { return std::vector<std::shared_ptr<const MapModel>>{test::model_of("########\n#......#\n#......#\n########\n", 3.5, 0.0)}; };
+  TrainOptions opt;
+  opt.progress = false;
+  opt.out_dir = test::temp_dir();
+  Trainer t(exp, room(), opt);
+  EXPECT_EQ(&t.learner(0), &t.learner(1));
+  EXPECT_EQ(t.learner(0).actor().inputs(), 8 + 4 * 8);
+  // when it trains,
+  ASSERT_TRUE(t.run().is_ok());
+  double early = 0;
+  for (int i = 0; i < 50; ++i) early += t.episodes()[static_cast<size_t>(i)].success ? 1.0 / 50 : 0.0;
+  // then the team learns to cover the room, one checkpoint holds the network,
+  EXPECT_LT(early, 0.5);
+  EXPECT_GE(t.recent_success_rate(100), 0.8) << "early " << early;
+  EXPECT_TRUE(std::filesystem::exists(opt.out_dir + "/robot0.ckpt"));
+  EXPECT_FALSE(std::filesystem::exists(opt.out_dir + "/robot1.ckpt"));
+  // and that network, as the policy of a lone robot and of a team of three, takes their states.
+  for (int n : {1, 3}) {
+    auto other = exp;
+    other.config.mutable_world()->set_num_robots(n);
+    TeamEnv env(room(), other.config);
+    env.reset(5);
+    for (int r = 0; r < n; ++r) EXPECT_EQ(env.state_size(r), t.learner(0).actor().inputs()) << n;
+  }
+  // A second network's start is refused by name.
+  TrainOptions init = opt;
+  init.out_dir = "";
+  init.init[1] = opt.out_dir + "/robot0.ckpt";
+  try {
+    Trainer refused(exp, room(), init);
+    ADD_FAILURE() << "--init 1 was taken with a shared network";
+  } catch (const BuildError& e) {
+    EXPECT_TRUE(contains(e.what(), "one network, robot 0's")) << e.what();
+  }
+}
+
 TEST(Checkpoint, TruncatedWrongVersionAndWrongShapeAreRefused) {
   const auto dir = test::temp_dir();
   PpoLearner learner(20, config::PpoConfig{}, 1);

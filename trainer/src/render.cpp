@@ -63,12 +63,15 @@ Result<Image> render_episode(const std::vector<std::shared_ptr<const MapModel>>&
     if (maps[i]->grid().source == record.map()) map_index = static_cast<int>(i);
   }
   if (map_index < 0) return Status::not_found("the record's map " + record.map() + " is not among the experiment's maps");
-  World world(maps, experiment.world(), experiment.reward());
-  const int n = world.num_robots();
-  if (record.start_cell_xy_size() != 2 * n) {
-    return Status::invalid_argument("the record has " + std::to_string(record.start_cell_xy_size() / 2) + " robots, the experiment " +
-                                    std::to_string(n));
+  // The record says how many robots ran (`mapless eval --robots` changes the experiment's count).
+  const int n = record.start_cell_xy_size() / 2;
+  if (record.start_cell_xy_size() % 2 != 0 || n < 1 || n > 16) {
+    return Status::invalid_argument("the record has " + std::to_string(record.start_cell_xy_size()) +
+                                    " start coordinates: expected 2 per robot, for 1 to 16 robots");
   }
+  auto world_config = experiment.world();
+  world_config.set_num_robots(n);
+  World world(maps, world_config, experiment.reward());
   std::vector<Cell> starts;
   for (int r = 0; r < n; ++r) starts.push_back({record.start_cell_xy(2 * r), record.start_cell_xy(2 * r + 1)});
   if (auto s = world.reset(record.seed(), map_index, starts); !s.is_ok()) return s;

@@ -12,7 +12,8 @@ TeamEnv::TeamEnv(std::vector<std::shared_ptr<const MapModel>> maps, const config
     : world_(std::move(maps), experiment.world(), experiment.reward()), line_of_sight_(experiment.comm().line_of_sight()) {
   modules_.reserve(static_cast<size_t>(world_.num_robots()));
   for (int r = 0; r < world_.num_robots(); ++r) {
-    modules_.emplace_back(experiment.exploration(), world_.num_robots(), r, robot_config(experiment, r).listen());
+    modules_.emplace_back(experiment.exploration(), world_.num_robots(), r, robot_config(experiment, r).listen(),
+                          experiment.team().share_policy());
     comms_.emplace_back(experiment.comm(), experiment.seed(), world_.num_robots(), r);
   }
   states_.resize(modules_.size());

@@ -54,21 +54,25 @@ Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<c
   envs_.reserve(static_cast<size_t>(num_envs));
   for (int e = 0; e < num_envs; ++e) envs_.emplace_back(maps, cfg);
   const int robots = envs_[0].num_robots();
+  shared_ = cfg.team().share_policy();
   for (const auto& [robot, path] : options_.init) {
     if (robot < 0 || robot >= robots) {
       throw BuildError("--init " + std::to_string(robot) + "=" + path + ": robot index outside [0, " + std::to_string(robots) + ")");
     }
+    if (shared_ && robot != 0) {
+      throw BuildError("--init " + std::to_string(robot) + "=" + path + ": with team.share_policy the team has one network, robot 0's");
+    }
   }
   for (int r = 0; r < robots; ++r) {
-    const auto rc = robot_config(cfg, r);
+    learns_.push_back(robot_config(cfg, r).learn());
+    if (shared_ && r > 0) continue;
     const auto it = options_.init.find(r);
-    auto learner = build_learner(experiment_, r, envs_[0].state_size(r), seed_, it == options_.init.end() ? "" : it->second);
-    learns_.push_back(rc.learn());
-    learners_.push_back(std::move(learner));
+    learners_.push_back(build_learner(experiment_, r, envs_[0].state_size(r), seed_, it == options_.init.end() ? "" : it->second));
   }
   rollouts_.resize(static_cast<size_t>(robots));
   const int batch = cfg.ppo().rollout_steps() * num_envs;
   for (int r = 0; r < robots; ++r) rollouts_[static_cast<size_t>(r)].resize(envs_[0].state_size(r), batch);
+  if (shared_ && learns_[0]) shared_rollout_.resize(envs_[0].state_size(0), batch * robots);
   episode_counter_.assign(static_cast<size_t>(num_envs), 0);
   env_rngs_.resize(static_cast<size_t>(num_envs));
   for (int e = 0; e < num_envs; ++e) env_rngs_[static_cast<size_t>(e)].reseed(hash_seed(seed_, 0x73616d70ULL, static_cast<std::uint64_t>(e)));
@@ -143,7 +147,7 @@ double Trainer::recent_success_rate(int n) const {
 
 Status Trainer::write_checkpoints() const {
   if (options_.out_dir.empty()) return Status::ok();
-  for (int r = 0; r < num_robots(); ++r) {
+  for (int r = 0; r < static_cast<int>(learners_.size()); ++r) {
     if (!learns_[static_cast<size_t>(r)]) continue;
     const auto ckpt = make_checkpoint(*learners_[static_cast<size_t>(r)], r, experiment_.config, env_steps_, updates_);
     const auto path = (fs::path(options_.out_dir) / ("robot" + std::to_string(r) + ".ckpt")).string();
@@ -237,9 +241,9 @@ Status Trainer::run(const std::atomic<bool>* stop) {
     ++updates_;
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double sps = static_cast<double>(env_steps_) / std::max(elapsed, 1e-9);
+    // Advantages per robot (each its own stream of transitions), then one update per network.
     for (int r = 0; r < robots; ++r) {
       if (!learns_[static_cast<size_t>(r)]) continue;
-      auto& learner = *learners_[static_cast<size_t>(r)];
       auto& ro = rollouts_[static_cast<size_t>(r)];
       auto& o = obs[static_cast<size_t>(r)];
       o.resize(envs_[0].state_size(r), num_envs);
@@ -247,11 +251,16 @@ Status Trainer::run(const std::atomic<bool>* stop) {
         const auto s = envs_[static_cast<size_t>(e)].state(r);
         o.col(e) = Eigen::Map<const Eigen::VectorXf>(s.data(), static_cast<Eigen::Index>(s.size()));
       }
-      const Eigen::MatrixXf last_values = learner.critic().forward(o, critic_cache);
+      const Eigen::MatrixXf last_values = robot_learner(r).critic().forward(o, critic_cache);
       compute_gae(steps, num_envs, rewards_[static_cast<size_t>(r)], {ro.values.data(), static_cast<size_t>(batch)},
                   dones_[static_cast<size_t>(r)], {last_values.data(), static_cast<size_t>(num_envs)}, gamma, ppo.gae_lambda(),
                   {ro.advantages.data(), static_cast<size_t>(batch)}, {ro.returns.data(), static_cast<size_t>(batch)});
-      const PpoStats st = learner.update(ro, lr, rng_, pool_.get());
+      if (shared_) append_to_shared(r, ro, static_cast<int>(batch));
+    }
+    for (int r = 0; r < static_cast<int>(learners_.size()); ++r) {
+      if (!learns_[static_cast<size_t>(r)]) continue;
+      auto& learner = *learners_[static_cast<size_t>(r)];
+      const PpoStats st = learner.update(shared_ ? shared_rollout_ : rollouts_[static_cast<size_t>(r)], lr, rng_, pool_.get());
       if (updates_csv.is_open()) {
         updates_csv << updates_ << "," << env_steps_ << "," << r << "," << st.learning_rate << "," << st.policy_loss << ","
                     << st.value_loss << "," << st.entropy << "," << st.approx_kl << "," << st.clip_fraction << ","
@@ -290,6 +299,17 @@ Status Trainer::run(const std::atomic<bool>* stop) {
   return write_checkpoints();
 }
 
+void Trainer::append_to_shared(int robot, const Rollout& ro, int batch) {
+  const Eigen::Index at = static_cast<Eigen::Index>(robot) * batch;
+  shared_rollout_.states.middleCols(at, batch) = ro.states;
+  shared_rollout_.logprobs.segment(at, batch) = ro.logprobs;
+  shared_rollout_.values.segment(at, batch) = ro.values;
+  shared_rollout_.advantages.segment(at, batch) = ro.advantages;
+  shared_rollout_.returns.segment(at, batch) = ro.returns;
+  std::copy(ro.actions.begin(), ro.actions.end(), shared_rollout_.actions.begin() + at);
+  std::copy(ro.masks.begin(), ro.masks.end(), shared_rollout_.masks.begin() + at);
+}
+
 void Trainer::collect(Chunk& chunk, int steps) {
   const int num_envs = static_cast<int>(envs_.size());
   const int robots = num_robots();
@@ -304,7 +324,7 @@ void Trainer::collect(Chunk& chunk, int steps) {
         const auto s = envs_[static_cast<size_t>(chunk.begin + k)].state(r);
         o.col(k) = Eigen::Map<const Eigen::VectorXf>(s.data(), static_cast<Eigen::Index>(s.size()));
       }
-      const auto& learner = *learners_[ur];
+      const auto& learner = robot_learner(r);
       Eigen::MatrixXf& logits = chunk.logits[ur];
       logits = learner.actor().forward(o, chunk.actor_cache[ur]);
       for (int k = 0; k < n; ++k) {
@@ -346,7 +366,7 @@ void Trainer::collect(Chunk& chunk, int steps) {
         ep_return_[ue][ur] += reward;
         if (res.truncated && learns_[ur]) {
           // A time limit is not a terminal state: bootstrap from the value of where it stopped.
-          learners_[ur]->critic().forward_one(env.state(r), chunk.value_out, chunk.ws);
+          robot_learner(r).critic().forward_one(env.state(r), chunk.value_out, chunk.ws);
           reward += static_cast<float>(gamma * chunk.value_out[0]);
         }
         rewards_[ur][static_cast<size_t>(i)] = reward;

@@ -21,6 +21,10 @@ constexpr int state_size(int trajectory_points, int others_points, int num_robot
 static_assert(state_size(50, 50, 1) == 108, "one robot, k = 50: 108 inputs (section 7.1.3)");
 static_assert(state_size(50, 50, 2) == 208, "two robots, k = 50: 208 inputs (section 7.1.3)");
 
+/// Inputs of robot `robot`'s policy in a team of `num_robots` under `experiment`: what its
+/// ExplorationModule's state_size() is (listen, team.share_policy and the trajectory points).
+int robot_state_size(const config::Experiment& experiment, int robot, int num_robots);
+
 /// Bit a set when move a is allowed: its zone does not read collision (all four if every zone does).
 std::uint8_t allowed_moves(const Zones& zones);
 
@@ -36,8 +40,11 @@ void mask_logits(std::span<S> logits, std::uint8_t allowed) {
 class ExplorationModule {
  public:
   /// Throws BuildError on an invalid config or robot index. A module that does not `listen`
-  /// leaves the others' trajectories out of its state (the one-robot state).
-  ExplorationModule(const config::ExplorationConfig& config, int num_robots, int robot_index, bool listen = true);
+  /// leaves the others' trajectories out of its state (the one-robot state). A listening module
+  /// of a robot alone has them only with `others_when_alone` (zeros: team.share_policy, whose one
+  /// network serves every team size).
+  ExplorationModule(const config::ExplorationConfig& config, int num_robots, int robot_index, bool listen = true,
+                    bool others_when_alone = false);
 
   /// Starts an episode from the first scan and pose; forgets the others' trajectories.
   void reset(std::span<const float, kNumBeams> scan_m, const Pose& pose, std::uint64_t seed);

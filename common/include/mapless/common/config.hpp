@@ -54,7 +54,8 @@ Result<std::vector<std::string>> resolve_map_paths(const std::vector<std::string
 /// absolute paths stay as they are.
 std::string resolve_experiment_path(const ExperimentFile& experiment, const std::string& path);
 
-/// The configuration of robot `robot` (defaults when the experiment has no entry for it).
+/// The configuration of robot `robot` (defaults when the experiment has no entry for it; robot[0]'s
+/// for every robot with team.share_policy).
 config::RobotConfig robot_config(const config::Experiment& experiment, int robot);
 
 /// Points of the combined other-robots vector (others_points, or trajectory_points if 0).

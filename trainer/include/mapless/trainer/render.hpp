@@ -19,8 +19,8 @@ struct Image {
   std::vector<std::uint8_t> rgb;
 };
 
-/// Replays `record` in a world built from `maps` and `experiment` (the record's seed, map and start
-/// cells, then its actions) and draws the final state, `cell_px` pixels per cell. Fails if the
+/// Replays `record` in a world built from `maps` and `experiment` (the record's seed, map, team
+/// size and start cells, then its actions) and draws the final state, `cell_px` pixels per cell. Fails if the
 /// record's map is not among `maps` or a replayed step differs from the recorded one.
 Result<Image> render_episode(const std::vector<std::shared_ptr<const MapModel>>& maps, const config::Experiment& experiment,
                              const record::Episode& record, int cell_px = 16);

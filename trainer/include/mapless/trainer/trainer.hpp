@@ -1,5 +1,6 @@
 #pragma once
-// In-process PPO training: vectorized TeamEnvs, one network per robot, robots learning or fixed.
+// In-process PPO training: vectorized TeamEnvs, one network per robot (robots learning or fixed)
+// or one network for the whole team.
 
 #include <atomic>
 #include <cstdint>
@@ -59,8 +60,9 @@ class Trainer {
   /// Runs until total_steps or until `stop` becomes true; writes checkpoints and metrics.
   Status run(const std::atomic<bool>* stop = nullptr);
 
-  const PpoLearner& learner(int robot) const { return *learners_[static_cast<size_t>(robot)]; }
-  int num_robots() const { return static_cast<int>(learners_.size()); }
+  /// The network robot `robot` runs (the one shared network with team.share_policy).
+  const PpoLearner& learner(int robot) const { return *learners_[static_cast<size_t>(learner_index(robot))]; }
+  int num_robots() const { return static_cast<int>(learns_.size()); }
   const std::vector<EpisodeLog>& episodes() const { return episodes_; }
   std::int64_t env_steps() const { return env_steps_; }
   /// Mean of the last `n` episodes' exploration rate and success (for progress and tests).
@@ -73,7 +75,11 @@ class Trainer {
  private:
   struct Chunk;
   struct FinishedEpisode;
+  int learner_index(int robot) const { return shared_ ? 0 : robot; }
+  const PpoLearner& robot_learner(int robot) const { return *learners_[static_cast<size_t>(learner_index(robot))]; }
   Status write_checkpoints() const;
+  /// Copies robot `robot`'s rollout (advantages computed) into its block of shared_rollout_.
+  void append_to_shared(int robot, const Rollout& ro, int batch);
   /// Collects `steps` steps of the chunk's environments into the rollouts (on the chunk's thread).
   void collect(Chunk& chunk, int steps);
 
@@ -82,9 +88,13 @@ class Trainer {
   std::uint64_t seed_;
   std::int64_t total_steps_;
   std::vector<TeamEnv> envs_;
+  // One per robot, or one for the whole team (team.share_policy), which then learns from every
+  // robot's rollout at once (shared_rollout_: robot r's transitions in block r).
+  bool shared_ = false;
   std::vector<std::unique_ptr<PpoLearner>> learners_;
   std::vector<bool> learns_;
   std::vector<Rollout> rollouts_;
+  Rollout shared_rollout_;
   std::vector<std::int64_t> episode_counter_;
   std::vector<EpisodeLog> episodes_;
   std::int64_t env_steps_ = 0;
