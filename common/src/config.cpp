@@ -188,6 +188,20 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
   for (int i = 0; i < p.network().hidden_size(); ++i) {
     c.check("ppo.network.hidden[" + std::to_string(i) + "]", p.network().hidden(i), '[', 1, 4096, ']');
   }
+  c.check("team.min_robots", e.team().min_robots(), '[', 0, 16, ']');
+  c.check("team.max_robots", e.team().max_robots(), '[', 0, 16, ']');
+  {
+    const int lo = e.team().min_robots() > 0 ? e.team().min_robots() : w.num_robots();
+    const int hi = e.team().max_robots() > 0 ? e.team().max_robots() : w.num_robots();
+    if (lo > hi) {
+      c.fail("team: min_robots " + std::to_string(lo) + " > max_robots " + std::to_string(hi) +
+             " (0 stands for world.num_robots = " + std::to_string(w.num_robots()) + ")");
+    }
+    if ((lo != w.num_robots() || hi != w.num_robots()) && !e.team().share_policy()) {
+      c.fail("team: sizes " + std::to_string(lo) + " to " + std::to_string(hi) +
+             " need team.share_policy (one network for every team size)");
+    }
+  }
   if (e.team().share_policy() && e.robot_size() > 1) {
     c.fail("robot: " + std::to_string(e.robot_size()) +
            " entries with team.share_policy (every robot takes robot[0]'s entry: give at most one)");

@@ -200,6 +200,23 @@ TEST(Config, ASharedPolicyTakesRobotZerosEntryForEveryRobot) {
   EXPECT_EQ(robot_config(e, 1).policy(), "other.ckpt");
 }
 
+TEST(Config, TeamSizesOtherThanTheWorldsNeedASharedPolicy) {
+  auto e = test::default_experiment();
+  e.mutable_world()->set_num_robots(2);
+  e.mutable_team()->set_max_robots(4);
+  auto s = validate_experiment(e, "exp.pbtxt");
+  ASSERT_FALSE(s.is_ok());
+  EXPECT_TRUE(contains(s.message(), "team: sizes 2 to 4 need team.share_policy")) << s.message();
+  e.mutable_team()->set_share_policy(true);
+  EXPECT_TRUE(validate_experiment(e, "exp.pbtxt").is_ok());
+  e.mutable_team()->set_min_robots(5);
+  s = validate_experiment(e, "exp.pbtxt");
+  EXPECT_TRUE(contains(s.message(), "team: min_robots 5 > max_robots 4")) << s.message();
+  e.mutable_team()->set_min_robots(17);
+  s = validate_experiment(e, "exp.pbtxt");
+  EXPECT_TRUE(contains(s.message(), "team.min_robots = 17 is out of range [0, 16]")) << s.message();
+}
+
 TEST(Config, ShippedExperimentsLoad) {
   for (const auto& entry : std::filesystem::directory_iterator(test::source_path("deploy/experiments"))) {
     if (entry.path().extension() != ".pbtxt") continue;

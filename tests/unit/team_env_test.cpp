@@ -6,6 +6,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <set>
 
 #include "mapless/common/config.hpp"
 #include "test_maps.hpp"
@@ -104,6 +105,38 @@ TEST(TeamEnv, TwoRobotsSeeEachOthersTrajectoryInTheirState) {
 // Golden record: the random walk on the reference map, seed 1. Any change to the world, the laser,
 // the coverage, the rewards or the random streams shows up here. After an intended change, run
 // with MAPLESS_UPDATE_GOLDEN=1 and review the diff of tests/golden/.
+TEST(TeamEnv, TeamSizesAreDrawnPerEpisodeFromTheSeed) {
+  auto l = load("deploy/experiments/reference.pbtxt");
+  l.file.config.mutable_team()->set_share_policy(true);
+  TeamEnv env(l.maps, l.file.config, TeamSizes{1, 4});
+  EXPECT_EQ(env.max_robots(), 4);
+  std::set<int> seen;
+  for (std::uint64_t seed = 0; seed < 40; ++seed) {
+    env.reset(seed);
+    const int n = env.num_robots();
+    ASSERT_GE(n, 1);
+    ASSERT_LE(n, 4);
+    seen.insert(n);
+    for (int r = 0; r < n; ++r) EXPECT_EQ(env.state(r).size(), 208u);
+    // The same seed gives the same team and episode.
+    TeamEnv again(l.maps, l.file.config, TeamSizes{1, 4});
+    const auto a = random_walk_record(env, seed), b = random_walk_record(again, seed);
+    EXPECT_EQ(a.start_cell_xy_size(), 2 * n);
+    EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(a, b)) << seed;
+  }
+  EXPECT_EQ(seen, (std::set<int>{1, 2, 3, 4}));
+  // Start cells set the team size; a count outside the sizes is refused.
+  env.reset(3);
+  const std::vector<Cell> two = {env.world().start_cell(0), env.world().start_cell(0)};
+  ASSERT_TRUE(env.reset(9, 0, std::span<const Cell>(two).first(1)).is_ok());
+  EXPECT_EQ(env.num_robots(), 1);
+  const std::vector<Cell> five(5, env.world().start_cell(0));
+  const auto refused = env.reset(9, 0, five);
+  ASSERT_FALSE(refused.is_ok());
+  EXPECT_NE(refused.message().find("5 start cells for teams of 1 to 4 robots"), std::string::npos) << refused.message();
+  EXPECT_THROW(TeamEnv(l.maps, l.file.config, TeamSizes{3, 2}), BuildError);
+}
+
 TEST(Golden, RandomWalkOnTheReferenceMap) {
   auto l = load("deploy/experiments/reference.pbtxt");
   TeamEnv env(l.maps, l.file.config);

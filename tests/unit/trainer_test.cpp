@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <set>
 #include <fstream>
 
 #include "mapless/trainer/checkpoint.hpp"
@@ -213,6 +214,36 @@ TEST(Trainer, ASharedNetworkLearnsFromTheWholeTeamAndRunsAnyTeamSize) {
   } catch (const BuildError& e) {
     EXPECT_TRUE(contains(e.what(), "one network, robot 0's")) << e.what();
   }
+}
+
+TEST(Trainer, TeamSizesDrawnPerEpisodeAllTrainTheOneNetwork) {
+  // Given teams of 1 to 3 robots drawn per episode in a room of two rows, one shared network,
+  auto exp = corridor_experiment();
+  exp.config.mutable_team()->set_share_policy(true);
+  exp.config.mutable_team()->set_min_robots(1);
+  exp.config.mutable_team()->set_max_robots(3);
+  exp.config.mutable_exploration()->set_mask_collision_moves(true);
+  ASSERT_TRUE(validate_experiment(exp.config, "exp").is_ok());
+  TrainOptions opt;
+  opt.progress = false;
+  opt.out_dir = test::temp_dir();
+  Trainer t(exp, {test::model_of("########\n#......#\n#......#\n########\n", 3.5, 0.0)}, opt);
+  // when it trains,
+  ASSERT_TRUE(t.run().is_ok());
+  // then episodes of every size ran, each logged with its own team, and the team learned.
+  std::set<size_t> sizes;
+  for (const auto& e : t.episodes()) {
+    sizes.insert(e.path_length_m.size());
+    ASSERT_EQ(e.returns.size(), e.path_length_m.size());
+  }
+  EXPECT_EQ(sizes, (std::set<size_t>{1, 2, 3}));
+  double early = 0;
+  for (int i = 0; i < 50; ++i) early += t.episodes()[static_cast<size_t>(i)].success ? 1.0 / 50 : 0.0;
+  EXPECT_LT(early, 0.5);
+  EXPECT_GE(t.recent_success_rate(100), 0.8) << "early " << early;
+  const auto csv = test::read_file(opt.out_dir + "/episodes.csv");
+  EXPECT_TRUE(contains(csv, "return_2,path_length_m_2")) << csv.substr(0, 200);
+  EXPECT_TRUE(contains(csv, ",,\n")) << "a lone robot's row leaves the other slots empty";
 }
 
 TEST(Checkpoint, TruncatedWrongVersionAndWrongShapeAreRefused) {

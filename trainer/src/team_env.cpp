@@ -8,45 +8,65 @@
 
 namespace mapless {
 
-TeamEnv::TeamEnv(std::vector<std::shared_ptr<const MapModel>> maps, const config::Experiment& experiment)
-    : world_(std::move(maps), experiment.world(), experiment.reward()), line_of_sight_(experiment.comm().line_of_sight()) {
-  modules_.reserve(static_cast<size_t>(world_.num_robots()));
-  for (int r = 0; r < world_.num_robots(); ++r) {
-    modules_.emplace_back(experiment.exploration(), world_.num_robots(), r, robot_config(experiment, r).listen(),
-                          experiment.team().share_policy());
-    comms_.emplace_back(experiment.comm(), experiment.seed(), world_.num_robots(), r);
+TeamEnv::TeamEnv(std::vector<std::shared_ptr<const MapModel>> maps, const config::Experiment& experiment, TeamSizes sizes)
+    : line_of_sight_(experiment.comm().line_of_sight()) {
+  const int fixed = experiment.world().num_robots();
+  const int lo = sizes.min > 0 ? sizes.min : fixed, hi = sizes.max > 0 ? sizes.max : fixed;
+  if (lo < 1 || hi > 16 || lo > hi) {
+    throw BuildError("team sizes " + std::to_string(lo) + " to " + std::to_string(hi) + ": expected 1 <= min <= max <= 16");
   }
-  states_.resize(modules_.size());
+  min_robots_ = lo;
+  for (int n = lo; n <= hi; ++n) {
+    auto world = experiment.world();
+    world.set_num_robots(n);
+    std::unique_ptr<Team> team(new Team{World(maps, world, experiment.reward()), {}, {}, {}});
+    team->modules.reserve(static_cast<size_t>(n));
+    for (int r = 0; r < n; ++r) {
+      team->modules.emplace_back(experiment.exploration(), n, r, robot_config(experiment, r).listen(),
+                                 experiment.team().share_policy());
+      team->comms.emplace_back(experiment.comm(), experiment.seed(), n, r);
+    }
+    team->states.resize(static_cast<size_t>(n));
+    teams_.push_back(std::move(team));
+  }
+  team_ = teams_.back().get();
 }
 
 void TeamEnv::reset(std::uint64_t seed) {
-  world_.reset(seed);
+  if (teams_.size() > 1) team_ = teams_[hash_seed(seed, 0x7465616dULL) % teams_.size()].get();
+  team_->world.reset(seed);
   begin(seed);
 }
 
 Status TeamEnv::reset(std::uint64_t seed, int map_index, std::span<const Cell> starts) {
-  if (auto s = world_.reset(seed, map_index, starts); !s.is_ok()) return s;
+  const int n = static_cast<int>(starts.size());
+  if (n < min_robots_ || n > max_robots()) {
+    return Status::invalid_argument(std::to_string(n) + " start cells for teams of " + std::to_string(min_robots_) + " to " +
+                                    std::to_string(max_robots()) + " robots");
+  }
+  team_ = teams_[static_cast<size_t>(n - min_robots_)].get();
+  if (auto s = team_->world.reset(seed, map_index, starts); !s.is_ok()) return s;
   begin(seed);
   return Status::ok();
 }
 
 void TeamEnv::begin(std::uint64_t seed) {
-  for (auto& c : comms_) c.reset(episode_);
+  for (auto& c : team_->comms) c.reset(episode_);
   ++episode_;
-  const StepResult& res = world_.last();
+  const StepResult& res = team_->world.last();
   for (int r = 0; r < num_robots(); ++r) {
     const auto& rs = res.robots[static_cast<size_t>(r)];
-    modules_[static_cast<size_t>(r)].reset(rs.scan, rs.pose, hash_seed(seed, static_cast<std::uint64_t>(r)));
+    team_->modules[static_cast<size_t>(r)].reset(rs.scan, rs.pose, hash_seed(seed, static_cast<std::uint64_t>(r)));
   }
   exchange_and_assemble();
 }
 
 Status TeamEnv::step(std::span<const Action> actions) {
-  if (auto s = world_.step(actions); !s.is_ok()) return s;
-  const StepResult& res = world_.last();
+  if (auto s = team_->world.step(actions); !s.is_ok()) return s;
+  const StepResult& res = team_->world.last();
   for (int r = 0; r < num_robots(); ++r) {
     const auto& rs = res.robots[static_cast<size_t>(r)];
-    modules_[static_cast<size_t>(r)].step(rs.scan, rs.pose);
+    team_->modules[static_cast<size_t>(r)].step(rs.scan, rs.pose);
   }
   exchange_and_assemble();
   return Status::ok();
@@ -54,24 +74,25 @@ Status TeamEnv::step(std::span<const Action> actions) {
 
 void TeamEnv::exchange_and_assemble() {
   const int n = num_robots();
+  auto& modules = team_->modules;
   if (n > 1) {
-    const StepResult& res = world_.last();
+    const StepResult& res = team_->world.last();
     const auto tick = static_cast<std::uint64_t>(res.step);
     for (int to = 0; to < n; ++to) {
-      auto& comm = comms_[static_cast<size_t>(to)];
+      auto& comm = team_->comms[static_cast<size_t>(to)];
       const Pose& here = res.robots[static_cast<size_t>(to)].pose;
       for (int from = 0; from < n; ++from) {
         if (from == to) continue;
         const Pose& there = res.robots[static_cast<size_t>(from)].pose;
-        const bool sight = !line_of_sight_ || world_.line_of_sight(to, from);
+        const bool sight = !line_of_sight_ || team_->world.line_of_sight(to, from);
         if (comm.decide(from, tick, std::hypot(there.x_m - here.x_m, there.y_m - here.y_m), sight)) {
-          comm.accept(from, tick, modules_[static_cast<size_t>(from)].trajectory().values());
+          comm.accept(from, tick, modules[static_cast<size_t>(from)].trajectory().values());
         }
       }
-      comm.release(tick, modules_[static_cast<size_t>(to)]);
+      comm.release(tick, modules[static_cast<size_t>(to)]);
     }
   }
-  for (int r = 0; r < n; ++r) states_[static_cast<size_t>(r)] = modules_[static_cast<size_t>(r)].state();
+  for (int r = 0; r < n; ++r) team_->states[static_cast<size_t>(r)] = modules[static_cast<size_t>(r)].state();
 }
 
 void record_start(record::Episode& record, const World& world, std::uint64_t seed) {

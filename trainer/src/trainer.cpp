@@ -52,8 +52,10 @@ Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<c
   rng_.reseed(hash_seed(seed_, 0x7472616eULL));
   const int num_envs = cfg.ppo().num_envs();
   envs_.reserve(static_cast<size_t>(num_envs));
-  for (int e = 0; e < num_envs; ++e) envs_.emplace_back(maps, cfg);
-  const int robots = envs_[0].num_robots();
+  // Team sizes drawn per episode (team.min_robots/max_robots); robot slots up to the largest.
+  const TeamSizes sizes{cfg.team().min_robots(), cfg.team().max_robots()};
+  for (int e = 0; e < num_envs; ++e) envs_.emplace_back(maps, cfg, sizes);
+  const int robots = envs_[0].max_robots();
   shared_ = cfg.team().share_policy();
   for (const auto& [robot, path] : options_.init) {
     if (robot < 0 || robot >= robots) {
@@ -73,6 +75,7 @@ Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<c
   const int batch = cfg.ppo().rollout_steps() * num_envs;
   for (int r = 0; r < robots; ++r) rollouts_[static_cast<size_t>(r)].resize(envs_[0].state_size(r), batch);
   if (shared_ && learns_[0]) shared_rollout_.resize(envs_[0].state_size(0), batch * robots);
+  active_.assign(static_cast<size_t>(robots), std::vector<std::uint8_t>(static_cast<size_t>(batch), 1));
   episode_counter_.assign(static_cast<size_t>(num_envs), 0);
   env_rngs_.resize(static_cast<size_t>(num_envs));
   for (int e = 0; e < num_envs; ++e) env_rngs_[static_cast<size_t>(e)].reseed(hash_seed(seed_, 0x73616d70ULL, static_cast<std::uint64_t>(e)));
@@ -225,13 +228,19 @@ Status Trainer::run(const std::atomic<bool>* stop) {
       if (episodes_csv.is_open()) {
         episodes_csv << log.env_steps << "," << log.length << "," << log.exploration_rate << "," << log.success << ","
                      << log.collided;
-        for (int r = 0; r < robots; ++r) episodes_csv << "," << log.returns[static_cast<size_t>(r)] << "," << log.path_length_m[static_cast<size_t>(r)];
+        for (int r = 0; r < robots; ++r) {
+          if (r < static_cast<int>(log.path_length_m.size())) {
+            episodes_csv << "," << log.returns[static_cast<size_t>(r)] << "," << log.path_length_m[static_cast<size_t>(r)];
+          } else {
+            episodes_csv << ",,";  // not in this episode's team
+          }
+        }
         episodes_csv << "\n";
       }
       scalar("charts/exploration_rate", log.exploration_rate, log.env_steps);
       scalar("charts/episodic_length", log.length, log.env_steps);
       scalar("charts/success", log.success ? 1.0 : 0.0, log.env_steps);
-      for (int r = 0; r < robots; ++r) {
+      for (int r = 0; r < static_cast<int>(log.path_length_m.size()); ++r) {
         const std::string p = "robot" + std::to_string(r) + "/";
         scalar(p + "episodic_return", log.returns[static_cast<size_t>(r)], log.env_steps);
         scalar(p + "path_length_m", log.path_length_m[static_cast<size_t>(r)], log.env_steps);
@@ -248,15 +257,20 @@ Status Trainer::run(const std::atomic<bool>* stop) {
       auto& o = obs[static_cast<size_t>(r)];
       o.resize(envs_[0].state_size(r), num_envs);
       for (int e = 0; e < num_envs; ++e) {
-        const auto s = envs_[static_cast<size_t>(e)].state(r);
+        const auto& env = envs_[static_cast<size_t>(e)];
+        if (r >= env.num_robots()) {
+          o.col(e).setZero();  // not in this episode's team: its last transition was a done
+          continue;
+        }
+        const auto s = env.state(r);
         o.col(e) = Eigen::Map<const Eigen::VectorXf>(s.data(), static_cast<Eigen::Index>(s.size()));
       }
       const Eigen::MatrixXf last_values = robot_learner(r).critic().forward(o, critic_cache);
       compute_gae(steps, num_envs, rewards_[static_cast<size_t>(r)], {ro.values.data(), static_cast<size_t>(batch)},
                   dones_[static_cast<size_t>(r)], {last_values.data(), static_cast<size_t>(num_envs)}, gamma, ppo.gae_lambda(),
                   {ro.advantages.data(), static_cast<size_t>(batch)}, {ro.returns.data(), static_cast<size_t>(batch)});
-      if (shared_) append_to_shared(r, ro, static_cast<int>(batch));
     }
+    if (shared_ && learns_[0]) gather_shared(static_cast<int>(batch));
     for (int r = 0; r < static_cast<int>(learners_.size()); ++r) {
       if (!learns_[static_cast<size_t>(r)]) continue;
       auto& learner = *learners_[static_cast<size_t>(r)];
@@ -299,15 +313,25 @@ Status Trainer::run(const std::atomic<bool>* stop) {
   return write_checkpoints();
 }
 
-void Trainer::append_to_shared(int robot, const Rollout& ro, int batch) {
-  const Eigen::Index at = static_cast<Eigen::Index>(robot) * batch;
-  shared_rollout_.states.middleCols(at, batch) = ro.states;
-  shared_rollout_.logprobs.segment(at, batch) = ro.logprobs;
-  shared_rollout_.values.segment(at, batch) = ro.values;
-  shared_rollout_.advantages.segment(at, batch) = ro.advantages;
-  shared_rollout_.returns.segment(at, batch) = ro.returns;
-  std::copy(ro.actions.begin(), ro.actions.end(), shared_rollout_.actions.begin() + at);
-  std::copy(ro.masks.begin(), ro.masks.end(), shared_rollout_.masks.begin() + at);
+void Trainer::gather_shared(int batch) {
+  int total = 0;
+  for (const auto& a : active_) total += static_cast<int>(std::count(a.begin(), a.end(), std::uint8_t{1}));
+  if (total != shared_rollout_.size()) shared_rollout_.resize(static_cast<int>(shared_rollout_.states.rows()), total);
+  int at = 0;
+  for (size_t r = 0; r < rollouts_.size(); ++r) {
+    const Rollout& ro = rollouts_[r];
+    for (int i = 0; i < batch; ++i) {
+      if (!active_[r][static_cast<size_t>(i)]) continue;
+      shared_rollout_.states.col(at) = ro.states.col(i);
+      shared_rollout_.logprobs(at) = ro.logprobs(i);
+      shared_rollout_.values(at) = ro.values(i);
+      shared_rollout_.advantages(at) = ro.advantages(i);
+      shared_rollout_.returns(at) = ro.returns(i);
+      shared_rollout_.actions[static_cast<size_t>(at)] = ro.actions[static_cast<size_t>(i)];
+      shared_rollout_.masks[static_cast<size_t>(at)] = ro.masks[static_cast<size_t>(i)];
+      ++at;
+    }
+  }
 }
 
 void Trainer::collect(Chunk& chunk, int steps) {
@@ -321,7 +345,12 @@ void Trainer::collect(Chunk& chunk, int steps) {
       auto& o = chunk.obs[ur];
       o.resize(envs_[0].state_size(r), n);
       for (int k = 0; k < n; ++k) {
-        const auto s = envs_[static_cast<size_t>(chunk.begin + k)].state(r);
+        const auto& env = envs_[static_cast<size_t>(chunk.begin + k)];
+        if (r >= env.num_robots()) {
+          o.col(k).setZero();  // not in this episode's team
+          continue;
+        }
+        const auto s = env.state(r);
         o.col(k) = Eigen::Map<const Eigen::VectorXf>(s.data(), static_cast<Eigen::Index>(s.size()));
       }
       const auto& learner = robot_learner(r);
@@ -329,6 +358,7 @@ void Trainer::collect(Chunk& chunk, int steps) {
       logits = learner.actor().forward(o, chunk.actor_cache[ur]);
       for (int k = 0; k < n; ++k) {
         const int e = chunk.begin + k;
+        if (r >= envs_[static_cast<size_t>(e)].num_robots()) continue;
         const std::uint8_t allowed = envs_[static_cast<size_t>(e)].module(r).action_mask();
         if (allowed != 0xF) mask_logits<float>({logits.data() + static_cast<Eigen::Index>(k) * logits.rows(), static_cast<size_t>(logits.rows())}, allowed);
         if (learns_[ur]) rollouts_[ur].masks[static_cast<size_t>(t * num_envs + e)] = allowed;
@@ -337,6 +367,7 @@ void Trainer::collect(Chunk& chunk, int steps) {
       const Eigen::MatrixXf* values = learns_[ur] ? &learner.critic().forward(o, chunk.critic_cache[ur]) : nullptr;
       for (int k = 0; k < n; ++k) {
         const int e = chunk.begin + k;
+        if (r >= envs_[static_cast<size_t>(e)].num_robots()) continue;
         const std::span<const float> col(logits.data() + static_cast<Eigen::Index>(k) * logits.rows(), static_cast<size_t>(logits.rows()));
         const int a = sample_categorical<float>(col, env_rngs_[static_cast<size_t>(e)]);
         chunk.actions[static_cast<size_t>(k)][ur] = static_cast<Action>(a);
@@ -354,14 +385,28 @@ void Trainer::collect(Chunk& chunk, int steps) {
       const int e = chunk.begin + k;
       const auto ue = static_cast<size_t>(e);
       auto& env = envs_[ue];
-      if (auto s = env.step(chunk.actions[static_cast<size_t>(k)]); !s.is_ok()) {
+      const int team = env.num_robots();
+      if (auto s = env.step(std::span<const Action>(chunk.actions[static_cast<size_t>(k)]).first(static_cast<size_t>(team)));
+          !s.is_ok()) {
         chunk.status = s;
         return;
       }
       const StepResult& res = env.last();
       const int i = t * num_envs + e;
-      for (int r = 0; r < robots; ++r) {
+      for (int r = team; r < robots; ++r) {
+        // A slot outside this episode's team: an empty transition, cut off from its neighbours.
         const auto ur = static_cast<size_t>(r);
+        active_[ur][static_cast<size_t>(i)] = 0;
+        rewards_[ur][static_cast<size_t>(i)] = 0.0f;
+        dones_[ur][static_cast<size_t>(i)] = 1;
+        if (learns_[ur]) {
+          rollouts_[ur].values(i) = 0.0f;
+          rollouts_[ur].masks[static_cast<size_t>(i)] = 0xF;
+        }
+      }
+      for (int r = 0; r < team; ++r) {
+        const auto ur = static_cast<size_t>(r);
+        active_[ur][static_cast<size_t>(i)] = 1;
         float reward = static_cast<float>(res.robots[ur].reward);
         ep_return_[ue][ur] += reward;
         if (res.truncated && learns_[ur]) {
@@ -377,7 +422,7 @@ void Trainer::collect(Chunk& chunk, int steps) {
         f.t = t;
         f.env = e;
         f.log.exploration_rate = res.team_exploration_rate;
-        f.log.returns = ep_return_[ue];
+        f.log.returns.assign(ep_return_[ue].begin(), ep_return_[ue].begin() + team);
         f.log.length = res.step;
         f.log.success = res.success;
         for (const auto& rs : res.robots) {

@@ -16,39 +16,58 @@
 
 namespace mapless {
 
+/// The team sizes of a TeamEnv's episodes, in robots: [min, max], each 0 = world.num_robots.
+struct TeamSizes {
+  int min = 0;
+  int max = 0;
+};
+
 /// World + exploration modules, trajectories exchanged after every step through each robot's
 /// communication module (loss, range and delay of the experiment's `comm`; perfect by default).
 class TeamEnv {
  public:
-  /// Throws BuildError on inconsistent maps or config.
-  TeamEnv(std::vector<std::shared_ptr<const MapModel>> maps, const config::Experiment& experiment);
+  /// A team of world.num_robots, or of a size drawn per episode from `sizes` (in [1, 16]). Throws
+  /// BuildError on inconsistent maps, config or sizes.
+  TeamEnv(std::vector<std::shared_ptr<const MapModel>> maps, const config::Experiment& experiment, TeamSizes sizes = {});
 
-  /// Starts an episode; module r draws from hash_seed(seed, r).
+  /// Starts an episode, with a team size drawn from `seed` when there are several; module r draws
+  /// from hash_seed(seed, r).
   void reset(std::uint64_t seed);
-  /// Starts an episode on map `map_index` from given start cells (see World::reset).
+  /// Starts an episode on map `map_index` from given start cells (see World::reset), one per
+  /// robot: their count is the team size (kInvalidArgument outside the sizes).
   Status reset(std::uint64_t seed, int map_index, std::span<const Cell> starts);
   /// Steps every robot and refreshes their states; fails as World::step does.
   Status step(std::span<const Action> actions);
 
   /// State of robot r after the latest reset()/step().
-  std::span<const float> state(int robot) const { return states_[static_cast<size_t>(robot)]; }
-  int state_size(int robot) const { return modules_[static_cast<size_t>(robot)].state_size(); }
-  int num_robots() const { return world_.num_robots(); }
-  const StepResult& last() const { return world_.last(); }
-  const World& world() const { return world_; }
-  const ExplorationModule& module(int robot) const { return modules_[static_cast<size_t>(robot)]; }
-  const CommModule& comm(int robot) const { return comms_[static_cast<size_t>(robot)]; }
+  std::span<const float> state(int robot) const { return team_->states[static_cast<size_t>(robot)]; }
+  /// Inputs of robot r's policy, r < max_robots() (the same for every team size it is in).
+  int state_size(int robot) const { return teams_.back()->modules[static_cast<size_t>(robot)].state_size(); }
+  /// Robots of the current episode.
+  int num_robots() const { return team_->world.num_robots(); }
+  /// The largest team size of any episode.
+  int max_robots() const { return teams_.back()->world.num_robots(); }
+  const StepResult& last() const { return team_->world.last(); }
+  const World& world() const { return team_->world; }
+  const ExplorationModule& module(int robot) const { return team_->modules[static_cast<size_t>(robot)]; }
+  const CommModule& comm(int robot) const { return team_->comms[static_cast<size_t>(robot)]; }
   /// Episodes started so far (the loss model's episode counter).
   std::uint32_t episodes_started() const { return episode_; }
 
  private:
+  // One world and its robots' modules for each team size.
+  struct Team {
+    World world;
+    std::vector<ExplorationModule> modules;
+    std::vector<CommModule> comms;
+    std::vector<std::span<const float>> states;
+  };
   void begin(std::uint64_t seed);
   void exchange_and_assemble();
 
-  World world_;
-  std::vector<ExplorationModule> modules_;
-  std::vector<CommModule> comms_;
-  std::vector<std::span<const float>> states_;
+  std::vector<std::unique_ptr<Team>> teams_;  // sizes min..max
+  Team* team_ = nullptr;                      // the current episode's
+  int min_robots_ = 1;
   std::uint32_t episode_ = 0;
   bool line_of_sight_ = false;  // comm.line_of_sight: the world decides who sees whom
 };

@@ -78,8 +78,9 @@ class Trainer {
   int learner_index(int robot) const { return shared_ ? 0 : robot; }
   const PpoLearner& robot_learner(int robot) const { return *learners_[static_cast<size_t>(learner_index(robot))]; }
   Status write_checkpoints() const;
-  /// Copies robot `robot`'s rollout (advantages computed) into its block of shared_rollout_.
-  void append_to_shared(int robot, const Rollout& ro, int batch);
+  /// Gathers every robot slot's transitions of the rollout (advantages computed) that were in
+  /// their episode's team into shared_rollout_, slot by slot.
+  void gather_shared(int batch);
   /// Collects `steps` steps of the chunk's environments into the rollouts (on the chunk's thread).
   void collect(Chunk& chunk, int steps);
 
@@ -89,7 +90,7 @@ class Trainer {
   std::int64_t total_steps_;
   std::vector<TeamEnv> envs_;
   // One per robot, or one for the whole team (team.share_policy), which then learns from every
-  // robot's rollout at once (shared_rollout_: robot r's transitions in block r).
+  // robot's rollout at once (shared_rollout_).
   bool shared_ = false;
   std::vector<std::unique_ptr<PpoLearner>> learners_;
   std::vector<bool> learns_;
@@ -107,6 +108,9 @@ class Trainer {
   // Per robot, step-major (t * envs + e): the rewards (time-limit cuts bootstrapped) and dones.
   std::vector<std::vector<float>> rewards_;
   std::vector<std::vector<std::uint8_t>> dones_;
+  // Per robot slot, step-major: 1 where the slot was in its episode's team (team sizes drawn per
+  // episode leave the others out).
+  std::vector<std::vector<std::uint8_t>> active_;
   std::vector<std::unique_ptr<Chunk>> chunks_;  // one per thread, contiguous environments
   std::unique_ptr<WorkerPool> pool_;
 };
