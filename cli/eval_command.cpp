@@ -89,7 +89,7 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
   std::string config, map, seed_arg, json, baseline, row, note, records, png, mcap;
   int episodes = random_walk ? 1 : 50;
   int robots = 0;
-  bool greedy = false, verbose = false;
+  bool greedy = false, verbose = false, split_collisions = false;
   std::map<int, std::string> policies;
   cli.add_option("--config", config, "experiment file (Protobuf text format)")->required()->type_name("FILE");
   cli.add_option("--map", map, "map file or folder of maps instead of the experiment's")->type_name("PATH");
@@ -103,6 +103,8 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
       ->check(integer_in(1, 16));
   cli.add_option("--row", row, "print one markdown row labelled LABEL instead of the table (deploy/results.sh)")->type_name("LABEL");
   cli.add_option("--note", note, "with --row: the row's note column")->type_name("TEXT");
+  cli.add_flag("--split-collisions", split_collisions,
+               "with --row: two collision columns, episodes with a robot moving into an obstacle and into another robot");
   if (!random_walk) {
     cli.add_option("--json", json, "also write the summary as JSON (schema: docs/json.md)")->type_name("OUT");
     cli.add_option("--baseline", baseline, "a baseline instead of the policies")->check(CLI::IsMember({"random", "frontier"}));
@@ -203,7 +205,12 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
                     ep.exploration_rate, path, ep.steps, ep.success ? ", success" : (ep.collided ? ", collision" : ""));
       }
     }
-    if (!row.empty()) {
+    if (!row.empty() && split_collisions) {
+      // label | rate | path | success | walls | robots | note (deploy/sweeps/general.sh).
+      std::printf("| %s | %.3f ± %.3f | %.2f ± %.2f | %.2f | %.2f | %.2f | %s |\n", row.c_str(), s.exploration_rate.mean,
+                  s.exploration_rate.std, s.path_length_m.mean, s.path_length_m.std, s.success_rate, s.wall_collision_rate,
+                  s.robot_collision_rate, note.c_str());
+    } else if (!row.empty()) {
       // One markdown row for deploy/results.sh: label | rate | path | success | collisions | note.
       std::printf("| %s | %.3f ± %.3f | %.2f ± %.2f | %.2f | %.2f | %s |\n", row.c_str(), s.exploration_rate.mean,
                   s.exploration_rate.std, s.path_length_m.mean, s.path_length_m.std, s.success_rate, s.collision_rate,

@@ -326,13 +326,16 @@ Status World::step(std::span<const Action> actions) {
       // Staying is not a move: it cannot collide, but another robot moving here does (its target
       // is this robot's current cell).
       result_.robots[static_cast<size_t>(i)].collided = false;
+      result_.robots[static_cast<size_t>(i)].hit_robot = false;
       continue;
     }
-    bool hit = !g.is_free(t.x, t.y);
+    const bool wall = !g.is_free(t.x, t.y);
+    bool hit = wall;
     for (int j = 0; j < num_robots_ && !hit; ++j) {
       if (j != i) hit = t == cells_[static_cast<size_t>(j)] || t == targets_[static_cast<size_t>(j)];
     }
     result_.robots[static_cast<size_t>(i)].collided = hit;
+    result_.robots[static_cast<size_t>(i)].hit_robot = hit && !wall;
     any_collided = any_collided || hit;
   }
   bool path_exhausted = false;

@@ -11,7 +11,9 @@ function keys(o, want) {
   if (have !== w) fail(`keys ${have}, expected ${w}`);
 }
 if (kind === 'eval') {
-  keys(j, ['exploration_rate', 'path_length_m', 'success_rate', 'collision_rate', 'episodes', 'robots']);
+  keys(j, ['exploration_rate', 'path_length_m', 'success_rate', 'collision_rate', 'wall_collision_rate',
+           'robot_collision_rate', 'episodes', 'robots']);
+  if (num(j, 'wall_collision_rate') + num(j, 'robot_collision_rate') < num(j, 'collision_rate')) fail('walls + robots < collisions');
   keys(j.exploration_rate, ['mean', 'std']);
   keys(j.path_length_m, ['mean', 'std']);
   // The printed row: | rate mean | std | path mean | std | success | collisions |

@@ -39,6 +39,29 @@ TEST(Evaluate, SummarisesEveryEpisodeAndRepeatsForASeed) {
   EXPECT_EQ(json["robots"].get<int>(), 1);
 }
 
+TEST(Evaluate, CollisionsWithWallsAndWithRobotsAreCountedApart) {
+  const TeamPolicy west = [](const TeamEnv& env, std::span<Action> actions) {
+    for (int r = 0; r < env.num_robots(); ++r) actions[static_cast<size_t>(r)] = Action::kMinusX;
+  };
+  // One robot walking west in a room meets the wall.
+  auto one = test::default_experiment(1);
+  TeamEnv room({test::model_of(test::open_room(5, 3), 3.5, 0.0)}, one);
+  auto a = evaluate(room, west, 5, 1);
+  ASSERT_TRUE(a.ok());
+  EXPECT_EQ(a->collision_rate, 1.0);
+  EXPECT_EQ(a->wall_collision_rate, 1.0);
+  EXPECT_EQ(a->robot_collision_rate, 0.0);
+  // Two robots filling a corridor of two cells: the western one hits the wall, the other it.
+  TeamEnv corridor({test::model_of(test::open_room(2, 1), 3.5, 0.0)}, test::default_experiment(2));
+  auto b = evaluate(corridor, west, 3, 1);
+  ASSERT_TRUE(b.ok());
+  EXPECT_EQ(b->wall_collision_rate, 1.0);
+  EXPECT_EQ(b->robot_collision_rate, 1.0);
+  const auto json = nlohmann::json::parse(to_json(b.value()).dump());
+  EXPECT_EQ(json["wall_collision_rate"].get<double>(), 1.0);
+  EXPECT_EQ(json["robot_collision_rate"].get<double>(), 1.0);
+}
+
 TEST(NetworkPolicy, GreedyTakesTheLargestLogit) {
   auto e = test::default_experiment(1);
   TeamEnv env({test::model_of(test::open_room(10, 8), 3.5, 1.0)}, e);

@@ -64,6 +64,7 @@ TEST(World, GivenAWallWhenMovingIntoItThenCollisionAndTheRobotStays) {
   const Action a = kW;
   ASSERT_TRUE(f.world.step(std::span(&a, 1)).is_ok());
   EXPECT_TRUE(f.world.last().robots[0].collided);
+  EXPECT_FALSE(f.world.last().robots[0].hit_robot);
   EXPECT_EQ(f.world.cell(0), start);
   EXPECT_DOUBLE_EQ(f.world.last().robots[0].path_length_m, 0.0);
   EXPECT_TRUE(f.world.last().done);
@@ -77,7 +78,9 @@ TEST(World, MovingIntoAnotherRobotsCellIsACollisionEvenIfItMovesAway) {
   const Action a[] = {kE, kE};
   ASSERT_TRUE(f.world.step(a).is_ok());
   EXPECT_TRUE(f.world.last().robots[0].collided);
+  EXPECT_TRUE(f.world.last().robots[0].hit_robot);
   EXPECT_FALSE(f.world.last().robots[1].collided);
+  EXPECT_FALSE(f.world.last().robots[1].hit_robot);
   EXPECT_EQ(f.world.cell(0), (Cell{1, 1}));
   EXPECT_EQ(f.world.cell(1), (Cell{3, 1}));
 }
@@ -102,6 +105,8 @@ TEST(World, TwoRobotsAimingAtTheSameCellBothCollide) {
   ASSERT_TRUE(f.world.step(a).is_ok());
   EXPECT_TRUE(f.world.last().robots[0].collided);
   EXPECT_TRUE(f.world.last().robots[1].collided);
+  EXPECT_TRUE(f.world.last().robots[0].hit_robot);
+  EXPECT_TRUE(f.world.last().robots[1].hit_robot);
 }
 
 TEST(World, OtherRobotsStopBeams) {

@@ -41,7 +41,7 @@ Result<EvalSummary> evaluate(TeamEnv& env, const TeamPolicy& policy, int episode
   out.episodes = episodes;
   out.robots = env.num_robots();
   std::vector<double> rates, paths;
-  int successes = 0, collisions = 0;
+  int successes = 0, collisions = 0, walls = 0, robots = 0;
   for (int e = 0; e < episodes; ++e) {
     StepObserver on_step;
     if (observer) on_step = [&observer, e](const TeamEnv& watched) { observer(watched, e, nullptr); };
@@ -59,12 +59,16 @@ Result<EvalSummary> evaluate(TeamEnv& env, const TeamPolicy& policy, int episode
     paths.push_back(path);
     successes += s->success;
     collisions += s->collided;
+    walls += s->hit_wall;
+    robots += s->hit_robot;
     out.per_episode.push_back(std::move(s).value());
   }
   out.exploration_rate = mean_std(rates);
   out.path_length_m = mean_std(paths);
   out.success_rate = episodes > 0 ? static_cast<double>(successes) / episodes : 0.0;
   out.collision_rate = episodes > 0 ? static_cast<double>(collisions) / episodes : 0.0;
+  out.wall_collision_rate = episodes > 0 ? static_cast<double>(walls) / episodes : 0.0;
+  out.robot_collision_rate = episodes > 0 ? static_cast<double>(robots) / episodes : 0.0;
   return out;
 }
 
@@ -96,6 +100,8 @@ nlohmann::json to_json(const EvalSummary& s) {
       {"path_length_m", {{"mean", s.path_length_m.mean}, {"std", s.path_length_m.std}}},
       {"success_rate", s.success_rate},
       {"collision_rate", s.collision_rate},
+      {"wall_collision_rate", s.wall_collision_rate},
+      {"robot_collision_rate", s.robot_collision_rate},
       {"episodes", s.episodes},
       {"robots", s.robots},
   };

@@ -141,6 +141,8 @@ Result<EpisodeSummary> run_episode(TeamEnv& env, std::uint64_t seed, const TeamP
     for (const auto& rs : res.robots) {
       summary.total_reward += rs.reward;
       summary.collided = summary.collided || rs.collided;
+      summary.hit_wall = summary.hit_wall || (rs.collided && !rs.hit_robot);
+      summary.hit_robot = summary.hit_robot || rs.hit_robot;
     }
     if (record) record_step(*record, res, actions);
     if (observer) observer(env);

@@ -29,6 +29,8 @@ struct RobotStep {
   int new_cells = 0;
   /// The move hit an obstacle or another robot (or two robots wanted the same cell); it stayed.
   bool collided = false;
+  /// The collision was with another robot (its cell or its target), not with an obstacle.
+  bool hit_robot = false;
   /// The robot's cell is new to its own path.
   bool new_position = false;
   /// Length of the robot's path so far, metres.

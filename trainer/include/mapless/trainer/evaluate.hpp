@@ -26,6 +26,9 @@ struct EvalSummary {
   MeanStd path_length_m;
   double success_rate = 0.0;
   double collision_rate = 0.0;
+  /// Shares of episodes in which a robot moved into an obstacle, and into another robot.
+  double wall_collision_rate = 0.0;
+  double robot_collision_rate = 0.0;
   int episodes = 0;
   int robots = 0;
   std::vector<EpisodeSummary> per_episode;
@@ -48,7 +51,8 @@ Status write_record(const record::Episode& record, const std::string& path);
 TeamPolicy network_policy(std::vector<Mlp<float>> actors, bool greedy, std::uint64_t seed);
 
 /// The summary as JSON: {"exploration_rate": {"mean":..,"std":..}, "path_length_m": {...},
-/// "success_rate":.., "collision_rate":.., "episodes":.., "robots":..} (docs/json.md).
+/// "success_rate":.., "collision_rate":.., "wall_collision_rate":.., "robot_collision_rate":..,
+/// "episodes":.., "robots":..} (docs/json.md).
 nlohmann::json to_json(const EvalSummary& summary);
 
 }  // namespace mapless

@@ -82,6 +82,8 @@ struct EpisodeSummary {
   int steps = 0;
   bool success = false;
   bool collided = false;
+  bool hit_wall = false;   // a robot moved into an obstacle
+  bool hit_robot = false;  // a robot moved into another (or two into one cell)
   double total_reward = 0.0;  // summed over robots and steps
 };
 
