@@ -18,6 +18,7 @@ packages=(
   nlohmann-json3-dev                          # JSON written and read by the CLI and the benchmarks
   clang-14 libclang-rt-14-dev                 # fuzz targets (libFuzzer) and sanitizer builds
   openssl                                     # DDS Security certificates (deploy/security)
+  jq                                          # JSON figures into tables (deploy/sweeps/general.sh)
   systemd                                     # systemd-analyze verify of the robot's unit file
   gnuplot-nox                                 # plots of the measured results (deploy/plots.sh)
   nodejs                                      # tests with readers and clients we did not write (tests/node)

@@ -306,6 +306,9 @@ mapless_script_test(dds.parity_line_of_sight dds/parity_test.sh 44 300 "parity: 
   4 ${PROJECT_SOURCE_DIR}/tests/data/parity_2robots_los.pbtxt)
 mapless_script_test(dds.eight_agents_parity dds/parity_test.sh 11 300 "parity: 3 episodes identical"
   3 ${PROJECT_SOURCE_DIR}/tests/data/eight_robots.pbtxt)
+# One network for the team, teammate masks and a generated building, over DDS.
+mapless_script_test(dds.shared_team_parity dds/parity_test.sh 56 300 "parity: 3 episodes identical"
+  3 ${PROJECT_SOURCE_DIR}/tests/data/shared_team.pbtxt)
 # Many environments per sample: 6 environments (batches of 6 per robot and tick), then 70 (two
 # batch parts per robot and tick, of 64 and 6).
 mapless_script_test(dds.batched_envs_parity dds/parity_test.sh 21 300 "parity: 12 episodes identical.*6 environment"

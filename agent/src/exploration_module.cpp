@@ -1,6 +1,7 @@
 #include "mapless/agent/exploration_module.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "mapless/common/config.hpp"
@@ -17,7 +18,8 @@ ExplorationModule::ExplorationModule(const config::ExplorationConfig& config, in
       others_points_(others_points(config)),
       listen_(listen && (num_robots > 1 || others_when_alone)),
       egocentric_(config.trajectory_frame() == config::TRAJECTORY_FRAME_EGOCENTRIC),
-      mask_moves_(config.mask_collision_moves()) {
+      mask_moves_(config.mask_collision_moves()),
+      mask_teammates_(config.mask_teammate_moves()) {
   if (num_robots < 1) throw BuildError("exploration module: num_robots must be >= 1");
   if (robot_index < 0 || robot_index >= num_robots) {
     throw BuildError("exploration module: robot index " + std::to_string(robot_index) + " outside [0, " +
@@ -85,6 +87,29 @@ std::span<const float> ExplorationModule::state() {
     }
   }
   return state_;
+}
+
+std::uint8_t ExplorationModule::action_mask() const {
+  const std::uint8_t allowed = mask_moves_ ? allowed_moves(zones_) : std::uint8_t{0xF};
+  if (!mask_teammates_) return allowed;
+  const Point2 here = trajectory_.point(0);
+  std::uint8_t clear = allowed;
+  for (int a = 0; a < kNumActions; ++a) {
+    if (!((clear >> a) & 1u)) continue;
+    const float tx = here.x + static_cast<float>(kActionDx[a] * kCellSizeM);
+    const float ty = here.y + static_cast<float>(kActionDy[a] * kCellSizeM);
+    for (int j = 0; j < num_robots_; ++j) {
+      if (j == robot_index_ || !heard_[static_cast<size_t>(j)]) continue;
+      const auto& v = received_[static_cast<size_t>(j)];
+      // Within one cell (4-connected) of the teammate: its cell or one it can step into now.
+      // Cells are 0.2 m apart; 0.3 m leaves room for rounding and small pose drift.
+      if (std::abs(tx - v[0]) + std::abs(ty - v[1]) < 1.5f * static_cast<float>(kCellSizeM)) {
+        clear = static_cast<std::uint8_t>(clear & ~(1u << a));
+        break;
+      }
+    }
+  }
+  return clear ? clear : allowed;
 }
 
 int robot_state_size(const config::Experiment& experiment, int robot, int num_robots) {

@@ -62,6 +62,30 @@ TEST(Evaluate, CollisionsWithWallsAndWithRobotsAreCountedApart) {
   EXPECT_EQ(json["robot_collision_rate"].get<double>(), 1.0);
 }
 
+TEST(Evaluate, TeammateMasksKeepACrowdFromRunningIntoEachOther) {
+  // Given eight robots drawing moves uniformly (a network of zero weights) in a small room,
+  auto e = test::default_experiment(8);
+  e.mutable_world()->set_max_episode_steps(200);
+  e.mutable_exploration()->set_trajectory_points(8);
+  e.mutable_exploration()->set_mask_collision_moves(true);
+  const auto room = [] { return std::vector<std::shared_ptr<const MapModel>>{test::model_of(test::open_room(12, 8), 3.5, 0.4)}; };
+  const auto run = [&](bool mask_teammates) {
+    e.mutable_exploration()->set_mask_teammate_moves(mask_teammates);
+    TeamEnv env(room(), e);
+    std::vector<Mlp<float>> actors;
+    for (int r = 0; r < 8; ++r) actors.emplace_back(std::vector<int>{env.state_size(r), kNumActions});  // uniform
+    auto s = evaluate(env, network_policy(std::move(actors), false, 3), 30, 5);
+    EXPECT_TRUE(s.ok());
+    return s.value();
+  };
+  // when moves next to a teammate are masked, then no episode ends with robots colliding,
+  const auto masked = run(true);
+  EXPECT_EQ(masked.robot_collision_rate, 0.0);
+  EXPECT_EQ(masked.wall_collision_rate, 0.0);
+  // where without that mask most do.
+  EXPECT_GT(run(false).robot_collision_rate, 0.5);
+}
+
 TEST(NetworkPolicy, GreedyTakesTheLargestLogit) {
   auto e = test::default_experiment(1);
   TeamEnv env({test::model_of(test::open_room(10, 8), 3.5, 1.0)}, e);

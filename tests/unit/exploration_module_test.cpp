@@ -163,6 +163,38 @@ TEST(ActionMask, CollisionZonesAreMaskedUnlessEveryMoveIsBlocked) {
   for (int i = 0; i < 200; ++i) EXPECT_NE(sample_categorical<float>(logits, rng), 1);
 }
 
+TEST(ActionMask, MovesNextToATeammateAreMaskedUnlessNoneWouldBeLeft) {
+  config::ExplorationConfig c;
+  c.set_trajectory_points(4);
+  c.set_mask_teammate_moves(true);
+  ExplorationModule m(c, 3, 0);
+  m.reset(far_scan(), Pose{1.0, 1.0}, 1);
+  EXPECT_EQ(m.action_mask(), 0xF);  // no teammate heard yet
+  const auto at = [](float x, float y) { return std::vector<float>{x, y, 0, 0, 0, 0, 0, 0}; };
+  // A teammate two cells east: +x would aim at the cell it can step into.
+  m.receive(1, at(1.4f, 1.0f));
+  EXPECT_EQ(m.action_mask(), 0xF & ~(1u << static_cast<int>(Action::kPlusX)));
+  // Another diagonal to the north-west: -x and +y lead next to it.
+  m.receive(2, at(0.8f, 1.2f));
+  EXPECT_EQ(m.action_mask(), 1u << static_cast<int>(Action::kMinusY));
+  // Boxed in on every side: the moves the zones allow are kept.
+  m.receive(2, at(1.0f, 0.6f));
+  m.receive(1, at(1.0f, 1.4f));
+  ExplorationModule boxed(c, 5, 0);
+  boxed.reset(far_scan(), Pose{1.0, 1.0}, 1);
+  boxed.receive(1, at(1.4f, 1.0f));
+  boxed.receive(2, at(0.6f, 1.0f));
+  boxed.receive(3, at(1.0f, 1.4f));
+  boxed.receive(4, at(1.0f, 0.6f));
+  EXPECT_EQ(boxed.action_mask(), 0xF);
+  // Off by default.
+  c.set_mask_teammate_moves(false);
+  ExplorationModule off(c, 2, 0);
+  off.reset(far_scan(), Pose{1.0, 1.0}, 1);
+  off.receive(1, at(1.2f, 1.0f));
+  EXPECT_EQ(off.action_mask(), 0xF);
+}
+
 TEST(ActionMask, TheModuleMasksOnlyWhenConfigured) {
   config::ExplorationConfig c;
   LaserScan s;

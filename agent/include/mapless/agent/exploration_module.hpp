@@ -61,8 +61,10 @@ class ExplorationModule {
   int state_size() const { return static_cast<int>(state_.size()); }
 
   const Zones& zones() const { return zones_; }
-  /// Moves the policy may choose: allowed_moves(zones()) with mask_collision_moves, else all four.
-  std::uint8_t action_mask() const { return mask_moves_ ? allowed_moves(zones_) : std::uint8_t{0xF}; }
+  /// Moves the policy may choose: allowed_moves(zones()) with mask_collision_moves, else all four;
+  /// with mask_teammate_moves, less the moves into a cell within one cell (4-connected) of a
+  /// teammate's last received position, unless that leaves none.
+  std::uint8_t action_mask() const;
   const Trajectory& trajectory() const { return trajectory_; }
   /// The latest trajectory vector received from robot `robot` (2k numbers, team frame, metres),
   /// or empty if none came this episode or `robot` is this one.
@@ -82,6 +84,7 @@ class ExplorationModule {
   bool listen_;
   bool egocentric_;
   bool mask_moves_;
+  bool mask_teammates_;
   Rng rng_;
   Zones zones_{};
   std::vector<std::vector<float>> received_;  // per robot, 2k numbers
