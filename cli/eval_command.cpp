@@ -151,7 +151,9 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
       std::vector<Mlp<float>> actors;
       for (int r = 0; r < n; ++r) {
         std::string path;
-        if (const auto it = policies.find(r); it != policies.end()) {
+        // One network for the team: --policy 0=... is every robot's.
+        const int key = experiment->config.team().share_policy() ? 0 : r;
+        if (const auto it = policies.find(key); it != policies.end()) {
           path = it->second;
         } else if (!robot_config(experiment->config, r).policy().empty()) {
           path = resolve_experiment_path(experiment.value(), robot_config(experiment->config, r).policy());

@@ -30,7 +30,8 @@ constexpr int kRepublishMs = 2000;
 
 struct TrainerApp::Impl {
   struct Robot {
-    std::unique_ptr<PpoLearner> learner;
+    // The robot's network; with team.share_policy every robot holds the one network of robot 0.
+    std::shared_ptr<PpoLearner> learner;
     int state_size = 0;
     std::uint64_t round = 0;              // rollouts per env consumed so far
     std::map<int, gen::Rollout> pending;  // env -> rollout of the current round
@@ -41,6 +42,7 @@ struct TrainerApp::Impl {
 
   ExperimentFile experiment;
   TrainerOptions options;
+  bool shared = false;  // team.share_policy: one network learns from every robot's rollouts
   Participant participant;
   fdds::DataWriter* policy_writer;
   std::map<int, fdds::DataReader*> rollout_readers;  // per learning robot
@@ -66,16 +68,17 @@ struct TrainerApp::Impl {
     total_steps = options.total_steps.value_or(cfg.train().total_steps());
     rng.reseed(hash_seed(options.seed, 0x7472616eULL));
     const int n = cfg.world().num_robots();
-    if (cfg.team().share_policy()) {
-      throw BuildError(e.path + ": team.share_policy: the distributed trainer trains one network per robot; train a "
-                       "shared network with `mapless train` (distributed evaluation runs it)");
-    }
+    shared = cfg.team().share_policy();
     for (int r = 0; r < n; ++r) {
       const auto rc = robot_config(cfg, r);
       if (!rc.learn()) continue;
       Robot robot;
       robot.state_size = robot_state_size(cfg, r, n);
-      robot.learner = build_learner(e, r, robot.state_size, options.seed, "");
+      if (shared && !robots.empty()) {
+        robot.learner = robots.begin()->second.learner;
+      } else {
+        robot.learner = build_learner(e, r, robot.state_size, options.seed, "");
+      }
       robot.episode_return.assign(static_cast<size_t>(options.envs), 0.0);
       robots.emplace(r, std::move(robot));
     }
@@ -105,9 +108,11 @@ struct TrainerApp::Impl {
     if (options.out_dir.empty()) throw BuildError("--resume needs --out DIR, the folder of the checkpoints");
     std::optional<std::int64_t> updates_at, steps_at;
     for (auto& [r, robot] : robots) {
-      const std::string path = (fs::path(options.out_dir) / ("robot" + std::to_string(r) + ".ckpt")).string();
+      // A shared network has one checkpoint, robot0.ckpt, that every robot's round follows.
+      const int file = shared ? 0 : r;
+      const std::string path = (fs::path(options.out_dir) / ("robot" + std::to_string(file) + ".ckpt")).string();
       auto ckpt = value_or_throw(load_checkpoint(path));
-      throw_if_error(restore_learner(ckpt, path, *robot.learner));
+      if (!shared || r == robots.begin()->first) throw_if_error(restore_learner(ckpt, path, *robot.learner));
       if (updates_at && (*updates_at != ckpt.updates() || *steps_at != ckpt.env_steps())) {
         throw BuildError(path + ": at update " + std::to_string(ckpt.updates()) +
                          ", another robot's checkpoint at update " + std::to_string(*updates_at) +
@@ -135,11 +140,12 @@ struct TrainerApp::Impl {
     return policy_writer->write(&u);
   }
 
-  Status update(int r, Robot& robot, std::ofstream& updates_csv, TensorBoardWriter* tb) {
+  // The robot's round of rollouts as one Rollout with advantages and returns, from the critic that
+  // was current while they were taken.
+  void prepare(Robot& robot, Rollout& ro) {
     const auto& ppo = experiment.config.ppo();
     const int envs = options.envs, steps = ppo.rollout_steps(), size = robot.state_size;
     const int batch = envs * steps;
-    Rollout ro;
     ro.resize(size, batch);
     std::vector<float> rewards(static_cast<size_t>(batch));
     std::vector<std::uint8_t> dones(static_cast<size_t>(batch));
@@ -179,11 +185,60 @@ struct TrainerApp::Impl {
     compute_gae(steps, envs, rewards, {ro.values.data(), static_cast<size_t>(batch)}, dones,
                 {last.data(), static_cast<size_t>(envs)}, ppo.gamma(), ppo.gae_lambda(),
                 {ro.advantages.data(), static_cast<size_t>(batch)}, {ro.returns.data(), static_cast<size_t>(batch)});
-    const std::int64_t total_updates = std::max<std::int64_t>(1, total_steps / batch);
-    const double lr = ppo.anneal_lr() ? (1.0 - static_cast<double>(robot.round) / static_cast<double>(total_updates)) *
-                                            ppo.learning_rate()
-                                      : ppo.learning_rate();
-    const PpoStats st = robot.learner->update(ro, lr, rng, pool.get());
+  }
+
+  // The learning rate of the robot's next update (annealed over the run's updates).
+  double learning_rate(const Robot& robot) const {
+    const auto& ppo = experiment.config.ppo();
+    const std::int64_t total_updates = std::max<std::int64_t>(1, total_steps / (options.envs * ppo.rollout_steps()));
+    return ppo.anneal_lr() ? (1.0 - static_cast<double>(robot.round) / static_cast<double>(total_updates)) *
+                                 ppo.learning_rate()
+                           : ppo.learning_rate();
+  }
+
+  // Updates every learning robot's network from its complete round: one update per robot, or with
+  // a shared network one update over every robot's rollouts.
+  Status update_all(std::ofstream& updates_csv, TensorBoardWriter* tb) {
+    if (!shared) {
+      for (auto& [r, robot] : robots) {
+        Rollout ro;
+        prepare(robot, ro);
+        const PpoStats st = robot.learner->update(ro, learning_rate(robot), rng, pool.get());
+        if (auto s = finish(r, robot, st, updates_csv, tb); !s.is_ok()) return s;
+      }
+      return Status::ok();
+    }
+    std::vector<Rollout> parts(robots.size());
+    size_t k = 0;
+    int total = 0;
+    for (auto& [r, robot] : robots) {
+      prepare(robot, parts[k]);
+      total += parts[k++].size();
+    }
+    Robot& first = robots.begin()->second;
+    Rollout all;
+    all.resize(first.state_size, total);
+    int at = 0;
+    for (const auto& part : parts) {
+      const int n = part.size();
+      all.states.middleCols(at, n) = part.states;
+      all.logprobs.segment(at, n) = part.logprobs;
+      all.values.segment(at, n) = part.values;
+      all.advantages.segment(at, n) = part.advantages;
+      all.returns.segment(at, n) = part.returns;
+      std::copy(part.actions.begin(), part.actions.end(), all.actions.begin() + at);
+      std::copy(part.masks.begin(), part.masks.end(), all.masks.begin() + at);
+      at += n;
+    }
+    const PpoStats st = first.learner->update(all, learning_rate(first), rng, pool.get());
+    for (auto& [r, robot] : robots) {
+      if (auto s = finish(r, robot, st, updates_csv, tb); !s.is_ok()) return s;
+    }
+    return Status::ok();
+  }
+
+  // After the robot's network was updated: the next round, the new version sent, the figures logged.
+  Status finish(int r, Robot& robot, const PpoStats& st, std::ofstream& updates_csv, TensorBoardWriter* tb) {
     rollouts_used += robot.pending.size();
     robot.pending.clear();
     ++robot.round;
@@ -216,6 +271,7 @@ struct TrainerApp::Impl {
   Status checkpoints() {
     if (options.out_dir.empty()) return Status::ok();
     for (const auto& [r, robot] : robots) {
+      if (shared && r != robots.begin()->first) continue;  // one network, one checkpoint
       const auto ckpt =
           make_checkpoint(*robot.learner, r, experiment.config, env_steps, static_cast<std::int64_t>(robot.round));
       if (auto s =
@@ -342,9 +398,7 @@ Status TrainerApp::run(const std::atomic<bool>& stop) {
       const auto ready = std::chrono::steady_clock::now();
       t.collecting_s += std::chrono::duration<double>(ready - last_update_end).count();
       t.env_steps += batch;
-      for (auto& [r, robot] : t.robots) {
-        if (auto s = t.update(r, robot, updates_csv, tb.get()); !s.is_ok()) return s;
-      }
+      if (auto s = t.update_all(updates_csv, tb.get()); !s.is_ok()) return s;
       last_update_end = std::chrono::steady_clock::now();
       t.updating_s += std::chrono::duration<double>(last_update_end - ready).count();
       ++done_updates;

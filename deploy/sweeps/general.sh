@@ -79,4 +79,21 @@ config 3000 200 > "$work/large.pbtxt"
     done
   done
 } > "$out.tmp"
+# The README's rows: the settings of the general explorer's targets, mapless beside frontier.
+head="$MAPLESS_ROOT/docs/results/general_headline.md"
+{
+  echo "Measured by \`deploy/sweeps/general.sh $episodes\` on $(sweep_machine); the whole table, with the random walk"
+  echo "and every team size, is in [docs/experiments.md](docs/experiments.md#the-general-explorer-one-network-for-unseen-buildings-and-any-team-size)."
+  echo
+  echo "| map | robots | method | exploration rate | path per robot (m) | success | walls | robots | note |"
+  echo "|---|---|---|---|---|---|---|---|---|"
+  awk -F'|' '
+    function trim(s) { gsub(/^ +| +$/, "", s); return s }
+    { key = trim($2) "/" trim($3); m = trim($4) }
+    (key == "dungeon/test (32 maps)/1" || key == "test1/1" || key == "test2/1" || key == "held-out buildings, large (20)/4" ||
+     key == "office 100 x 60/4" || key == "reference/8" || key == "dungeon/test (32 maps)/8") &&
+    (m == "mapless general, greedy" || m == "frontier (Yamauchi)") { print }
+  ' "$out.tmp"
+} > "$head.tmp"
 sweep_publish general "$out"
+sweep_publish general-headline "$head"
