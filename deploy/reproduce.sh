@@ -7,6 +7,7 @@
 #   robots    teams of 1 to 8 robots on three kinds of map (deploy/sweeps/robots.sh)
 #   noise     laser noise, beam dropout and pose drift (deploy/sweeps/noise.sh)
 #   generalization  one-robot policies on maps seen and unseen (deploy/sweeps/generalization.sh)
+#   general   the general explorer, teams of 1 to 8 on unseen maps and by building size (deploy/sweeps/general.sh)
 #   pictures  episode pictures (deploy/pictures.sh)
 #   plots     the PNGs (deploy/plots.sh)
 # Usage: deploy/reproduce.sh [--quick] [EXPERIMENT...]   (default: all; --quick: few episodes,
@@ -18,11 +19,11 @@ chosen=()
 for a in "$@"; do
   case "$a" in
     --quick) quick=yes ;;
-    results|loss|dropout|robots|noise|generalization|pictures|plots) chosen+=("$a") ;;
-    *) echo "reproduce: unknown argument '$a' (experiments: results loss dropout robots noise generalization pictures plots; option --quick)" >&2; exit 2 ;;
+    results|loss|dropout|robots|noise|generalization|general|pictures|plots) chosen+=("$a") ;;
+    *) echo "reproduce: unknown argument '$a' (experiments: results loss dropout robots noise generalization general pictures plots; option --quick)" >&2; exit 2 ;;
   esac
 done
-[ ${#chosen[@]} -gt 0 ] || chosen=(results loss dropout robots noise generalization pictures plots)
+[ ${#chosen[@]} -gt 0 ] || chosen=(results loss dropout robots noise generalization general pictures plots)
 "$MAPLESS_ROOT/deploy/install-deps.sh" > /dev/null
 echo "reproduce: building" >&2
 mapless_build > /dev/null
@@ -39,6 +40,7 @@ for e in "${chosen[@]}"; do
     robots) "$S/sweeps/robots.sh" "$([ $quick = yes ] && echo 5 || echo 20)" ;;
     noise) "$S/sweeps/noise.sh" "$([ $quick = yes ] && echo 5 || echo 20)" ;;
     generalization) "$S/sweeps/generalization.sh" "$([ $quick = yes ] && echo 5 || echo 50)" ;;
+    general) "$S/sweeps/general.sh" "$([ $quick = yes ] && echo 5 || echo 50)" ;;
     pictures) "$S/pictures.sh" ;;
     plots) "$S/plots.sh" ;;
   esac
