@@ -220,15 +220,7 @@ struct TrainerApp::Impl {
     all.resize(first.state_size, total);
     int at = 0;
     for (const auto& part : parts) {
-      const int n = part.size();
-      all.states.middleCols(at, n) = part.states;
-      all.logprobs.segment(at, n) = part.logprobs;
-      all.values.segment(at, n) = part.values;
-      all.advantages.segment(at, n) = part.advantages;
-      all.returns.segment(at, n) = part.returns;
-      std::copy(part.actions.begin(), part.actions.end(), all.actions.begin() + at);
-      std::copy(part.masks.begin(), part.masks.end(), all.masks.begin() + at);
-      at += n;
+      for (int i = 0; i < part.size(); ++i) all.copy_from(part, i, at++);
     }
     const PpoStats st = first.learner->update(all, learning_rate(first), rng, pool.get());
     for (auto& [r, robot] : robots) {

@@ -321,15 +321,7 @@ void Trainer::gather_shared(int batch) {
   for (size_t r = 0; r < rollouts_.size(); ++r) {
     const Rollout& ro = rollouts_[r];
     for (int i = 0; i < batch; ++i) {
-      if (!active_[r][static_cast<size_t>(i)]) continue;
-      shared_rollout_.states.col(at) = ro.states.col(i);
-      shared_rollout_.logprobs(at) = ro.logprobs(i);
-      shared_rollout_.values(at) = ro.values(i);
-      shared_rollout_.advantages(at) = ro.advantages(i);
-      shared_rollout_.returns(at) = ro.returns(i);
-      shared_rollout_.actions[static_cast<size_t>(at)] = ro.actions[static_cast<size_t>(i)];
-      shared_rollout_.masks[static_cast<size_t>(at)] = ro.masks[static_cast<size_t>(i)];
-      ++at;
+      if (active_[r][static_cast<size_t>(i)]) shared_rollout_.copy_from(ro, i, at++);
     }
   }
 }

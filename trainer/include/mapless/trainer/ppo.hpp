@@ -173,6 +173,17 @@ struct Rollout {
     returns.resize(size);
   }
   int size() const { return static_cast<int>(actions.size()); }
+  /// Copies transition i of `from` (same state size) into slot j: what pooling several robots'
+  /// rollouts into one update takes.
+  void copy_from(const Rollout& from, int i, int j) {
+    states.col(j) = from.states.col(i);
+    actions[static_cast<size_t>(j)] = from.actions[static_cast<size_t>(i)];
+    masks[static_cast<size_t>(j)] = from.masks[static_cast<size_t>(i)];
+    logprobs(j) = from.logprobs(i);
+    values(j) = from.values(i);
+    advantages(j) = from.advantages(i);
+    returns(j) = from.returns(i);
+  }
 };
 
 /// Actor, critic and their optimiser for one robot.
