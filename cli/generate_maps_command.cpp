@@ -15,20 +15,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// "W" "x" "H", each a whole number.
-bool parse_size(const std::string& text, int& w, int& h) {
-  const auto x = text.find('x');
-  if (x == std::string::npos || x == 0 || x + 1 == text.size()) return false;
-  char* end = nullptr;
-  const long a = std::strtol(text.substr(0, x).c_str(), &end, 10);
-  if (*end != '\0') return false;
-  const long b = std::strtol(text.substr(x + 1).c_str(), &end, 10);
-  if (*end != '\0' || a <= 0 || b <= 0 || a > 100000 || b > 100000) return false;
-  w = static_cast<int>(a);
-  h = static_cast<int>(b);
-  return true;
-}
-
 }  // namespace
 
 int generate_maps_command(const std::vector<std::string>& argv) {
@@ -59,7 +45,7 @@ int generate_maps_command(const std::vector<std::string>& argv) {
     return 2;
   }
   spec.kind = *kind;
-  if (!parse_size(size_arg, spec.width, spec.height)) {
+  if (!parse_building_size(size_arg, spec.width, spec.height)) {
     std::cerr << "mapless generate-maps: --size " << size_arg << ": expected WxH, e.g. 100x60\n";
     return 2;
   }

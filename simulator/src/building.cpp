@@ -172,6 +172,17 @@ Result<GridMap> generate_building(const BuildingSpec& spec, std::uint64_t seed) 
   return g;
 }
 
+bool parse_building_size(const std::string& text, int& width, int& height) {
+  const auto whole = [](const std::string& t) {
+    return !t.empty() && t.size() <= 6 && t.find_first_not_of("0123456789") == std::string::npos;
+  };
+  const auto x = text.find('x');
+  if (x == std::string::npos || !whole(text.substr(0, x)) || !whole(text.substr(x + 1))) return false;
+  width = std::stoi(text.substr(0, x));
+  height = std::stoi(text.substr(x + 1));
+  return true;
+}
+
 Result<GridMap> generate_named_building(const std::string& name) {
   const auto bad = [&name](const std::string& why) {
     return Status::invalid_argument("generated map '" + name + "': " + why +
@@ -185,19 +196,12 @@ Result<GridMap> generate_named_building(const std::string& name) {
   auto kind = building_kind(rest.substr(0, u1));
   if (!kind.ok()) return bad(kind.status().message());
   const std::string size = rest.substr(u1 + 1, u2 - u1 - 1), seed_text = rest.substr(u2 + 1);
-  const auto x = size.find('x');
-  const auto digits = [](const std::string& t) {
-    return !t.empty() && t.size() <= 19 && t.find_first_not_of("0123456789") == std::string::npos;
-  };
-  if (x == std::string::npos || !digits(size.substr(0, x)) || !digits(size.substr(x + 1)) || size.substr(0, x).size() > 6 ||
-      size.substr(x + 1).size() > 6) {
-    return bad("size '" + size + "' is not WxH");
-  }
-  if (!digits(seed_text)) return bad("seed '" + seed_text + "' is not a whole number");
   BuildingSpec spec;
   spec.kind = *kind;
-  spec.width = std::stoi(size.substr(0, x));
-  spec.height = std::stoi(size.substr(x + 1));
+  if (!parse_building_size(size, spec.width, spec.height)) return bad("size '" + size + "' is not WxH");
+  if (seed_text.empty() || seed_text.size() > 19 || seed_text.find_first_not_of("0123456789") != std::string::npos) {
+    return bad("seed '" + seed_text + "' is not a whole number");
+  }
   auto grid = generate_building(spec, std::stoull(seed_text));
   if (!grid.ok()) return bad(grid.status().message());
   grid->source = name;

@@ -39,6 +39,10 @@ struct BuildingSpec {
 /// or clutter closed off are filled. kInvalidArgument names the field that is out of its range.
 Result<GridMap> generate_building(const BuildingSpec& spec, std::uint64_t seed);
 
+/// Parses "WxH" (whole numbers of up to 6 digits, nothing else) into width and height in cells;
+/// false if `text` is not of that form (the ranges are generate_building's to check).
+bool parse_building_size(const std::string& text, int& width, int& height);
+
 /// The building a map name "generated:KIND_WxH_SEED" stands for (default doors and clutter), its
 /// source set to the name: what `mapless generate-maps --kind KIND --size WxH --seed SEED` writes.
 /// kInvalidArgument names the name and what in it is wrong.
