@@ -26,3 +26,13 @@ cleanup() {
   [ -n "${KEEP:-}" ] || rm -rf "$work"
 }
 trap cleanup EXIT
+
+# Exits the test unless robot R's mean return rose by more than 0.5 from its first 50 episodes to
+# its last 50, as `mapless launch --train` printed them into OUT.
+return_rose() {  # return_rose OUT R
+  local line first last
+  line=$(grep "robot $2: mean return" "$1") || { echo "no return line for robot $2"; exit 1; }
+  first=$(echo "$line" | sed -E 's/.*first 50 episodes (-?[0-9.]+).*/\1/')
+  last=$(echo "$line" | sed -E 's/.*last 50 (-?[0-9.]+).*/\1/')
+  awk -v f="$first" -v l="$last" 'BEGIN { exit !(l > f + 0.5) }' || { echo "robot $2: return did not rise ($first -> $last)"; exit 1; }
+}

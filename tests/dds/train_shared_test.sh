@@ -8,12 +8,7 @@ cfg="$src/tests/data/train_shared_room.pbtxt"
 "$bin/mapless" launch --domain "$domain" --config "$cfg" --train --out "$work/run" > "$work/out.txt" 2> "$work/err.txt" || {
   echo "mapless launch --train failed:"; cat "$work/err.txt"; tail -n 20 "$work/run/"*.log; exit 1; }
 cat "$work/out.txt"
-for r in 0 1; do
-  line=$(grep "robot $r: mean return" "$work/out.txt") || { echo "no return line for robot $r"; exit 1; }
-  first=$(echo "$line" | sed -E 's/.*first 50 episodes (-?[0-9.]+).*/\1/')
-  last=$(echo "$line" | sed -E 's/.*last 50 (-?[0-9.]+).*/\1/')
-  awk -v f="$first" -v l="$last" 'BEGIN { exit !(l > f + 0.5) }' || { echo "robot $r: return did not rise ($first -> $last)"; exit 1; }
-done
+for r in 0 1; do return_rose "$work/out.txt" "$r"; done
 [ -s "$work/run/robot0.ckpt" ] || { echo "no checkpoint robot0.ckpt"; exit 1; }
 [ ! -e "$work/run/robot1.ckpt" ] || { echo "a shared network wrote a second checkpoint"; exit 1; }
 "$bin/mapless" eval --config "$cfg" --robots 3 --episodes 3 --policy 0="$work/run/robot0.ckpt" > "$work/eval.txt"

@@ -7,10 +7,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
   echo "mapless launch --train failed:"; cat "$work/err.txt"; tail -n 20 "$work/run/"*.log; exit 1; }
 cat "$work/out.txt"
 for r in 0 1; do
-  line=$(grep "robot $r: mean return" "$work/out.txt") || { echo "no return line for robot $r"; exit 1; }
-  first=$(echo "$line" | sed -E 's/.*first 50 episodes (-?[0-9.]+).*/\1/')
-  last=$(echo "$line" | sed -E 's/.*last 50 (-?[0-9.]+).*/\1/')
-  awk -v f="$first" -v l="$last" 'BEGIN { exit !(l > f + 0.5) }' || { echo "robot $r: return did not rise ($first -> $last)"; exit 1; }
+  return_rose "$work/out.txt" "$r"
   [ -s "$work/run/robot$r.ckpt" ] || { echo "no checkpoint for robot $r"; exit 1; }
 done
 # Rollouts end to end: every rollout the agents sent was received, but for at most one per env and
