@@ -62,11 +62,10 @@ int train_command(const std::vector<std::string>& argv) {
     Trainer trainer(experiment.value(), std::move(maps).value(), options);
     std::signal(SIGINT, request_stop);
     std::signal(SIGTERM, request_stop);
-    const auto& team = experiment->config.team();
     std::string robots = std::to_string(trainer.num_robots()) + " robot(s)";
-    const int lo = team.min_robots() > 0 ? team.min_robots() : experiment->config.world().num_robots();
+    const int lo = team_sizes(experiment->config).first;
     if (lo != trainer.num_robots()) robots = "teams of " + std::to_string(lo) + " to " + robots;
-    if (team.share_policy()) robots += ", one shared network";
+    if (experiment->config.team().share_policy()) robots += ", one shared network";
     std::fprintf(stderr, "mapless train: %s, %s, %d thread(s), writing to %s\n", experiment->config.name().c_str(),
                  robots.c_str(), trainer.threads(), options.out_dir.c_str());
     const auto t0 = std::chrono::steady_clock::now();

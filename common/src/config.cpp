@@ -191,8 +191,7 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
   c.check("team.min_robots", e.team().min_robots(), '[', 0, 16, ']');
   c.check("team.max_robots", e.team().max_robots(), '[', 0, 16, ']');
   {
-    const int lo = e.team().min_robots() > 0 ? e.team().min_robots() : w.num_robots();
-    const int hi = e.team().max_robots() > 0 ? e.team().max_robots() : w.num_robots();
+    const auto [lo, hi] = team_sizes(e);
     if (lo > hi) {
       c.fail("team: min_robots " + std::to_string(lo) + " > max_robots " + std::to_string(hi) +
              " (0 stands for world.num_robots = " + std::to_string(w.num_robots()) + ")");
@@ -329,6 +328,11 @@ std::string resolve_experiment_path(const ExperimentFile& experiment, const std:
   fs::path p(path);
   if (p.is_relative() && !experiment.path.empty()) p = fs::path(experiment.path).parent_path() / p;
   return p.lexically_normal().string();
+}
+
+std::pair<int, int> team_sizes(const config::Experiment& e) {
+  const int n = e.world().num_robots();
+  return {e.team().min_robots() > 0 ? e.team().min_robots() : n, e.team().max_robots() > 0 ? e.team().max_robots() : n};
 }
 
 config::RobotConfig robot_config(const config::Experiment& experiment, int robot) {

@@ -53,7 +53,8 @@ Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<c
   const int num_envs = cfg.ppo().num_envs();
   envs_.reserve(static_cast<size_t>(num_envs));
   // Team sizes drawn per episode (team.min_robots/max_robots); robot slots up to the largest.
-  const TeamSizes sizes{cfg.team().min_robots(), cfg.team().max_robots()};
+  const auto [min_robots, max_robots] = team_sizes(cfg);
+  const TeamSizes sizes{min_robots, max_robots};
   for (int e = 0; e < num_envs; ++e) envs_.emplace_back(maps, cfg, sizes);
   const int robots = envs_[0].max_robots();
   shared_ = cfg.team().share_policy();

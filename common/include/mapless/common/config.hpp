@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mapless/common/status.hpp"
@@ -57,6 +58,10 @@ std::string resolve_experiment_path(const ExperimentFile& experiment, const std:
 /// The configuration of robot `robot` (defaults when the experiment has no entry for it; robot[0]'s
 /// for every robot with team.share_policy).
 config::RobotConfig robot_config(const config::Experiment& experiment, int robot);
+
+/// Team sizes of training episodes, [min, max] robots: team.min_robots and max_robots, each 0
+/// standing for world.num_robots.
+std::pair<int, int> team_sizes(const config::Experiment& experiment);
 
 /// Points of the combined other-robots vector (others_points, or trajectory_points if 0).
 int others_points(const config::ExplorationConfig& exploration);
