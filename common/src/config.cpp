@@ -88,6 +88,8 @@ void check_exploration_reward(RangeChecker& c, const std::string& prefix, const 
   c.check(prefix + ".new_cell", r.new_cell(), '[', -1e6, 1e6, ']');
   c.check(prefix + ".new_position", r.new_position(), '[', -1e6, 1e6, ']');
   c.check(prefix + ".old_position", r.old_position(), '[', -1e6, 1e6, ']');
+  c.check(prefix + ".distance_per_m", r.distance_per_m(), '[', -1000, 0, ']');
+  c.check(prefix + ".teammate_position", r.teammate_position(), '[', -1e6, 1e6, ']');
 }
 
 }  // namespace

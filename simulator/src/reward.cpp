@@ -6,9 +6,12 @@ namespace {
 // The shared else-if chain of Listings 5.1, 7.1 and 7.2; `explored` and `cells` differ by preset.
 double exploration_chain(const config::ExplorationReward& r, const RewardFacts& f, bool explored, int cells) {
   if (f.collided) return r.collision();
-  if (f.success) return r.success();
-  if (explored) return r.new_cell() * cells;
-  return f.new_position ? r.new_position() : r.old_position();
+  const double distance = r.distance_per_m() * f.moved_m;
+  if (f.success) return r.success() + distance;
+  if (explored) return r.new_cell() * cells + distance;
+  if (!f.new_position) return r.old_position() + distance;
+  if (f.on_teammate_path && r.has_teammate_position()) return r.teammate_position() + distance;
+  return r.new_position() + distance;
 }
 
 }  // namespace

@@ -368,12 +368,19 @@ Status World::step(std::span<const Action> actions) {
 
   int sum_new = 0;
   for (const auto& r : result_.robots) sum_new += r.new_cells;
-  for (auto& r : result_.robots) {
+  for (int i = 0; i < num_robots_; ++i) {
+    RobotStep& r = result_.robots[static_cast<size_t>(i)];
     RewardFacts f;
     f.collided = r.collided;
     f.success = result_.success;
     f.out_of_steps = out_of_steps;
     f.new_position = r.new_position;
+    f.moved_m = r.collided || actions[static_cast<size_t>(i)] == Action::kStay ? 0.0 : kCellSizeM;
+    if (r.new_position) {
+      // No robot enters a cell another enters at the same step, so the others' visits are older.
+      const auto cell = static_cast<size_t>(g.index(cells_[static_cast<size_t>(i)].x, cells_[static_cast<size_t>(i)].y));
+      for (int j = 0; j < num_robots_ && !f.on_teammate_path; ++j) f.on_teammate_path = j != i && visited_[static_cast<size_t>(j)][cell] != 0;
+    }
     f.own_new_cells = r.new_cells;
     f.team_new_cells = result_.team_new_cells;
     f.sum_new_cells = sum_new;

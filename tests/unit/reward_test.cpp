@@ -49,6 +49,40 @@ TEST(Reward, CooperativeTeamPaysWhenAnyRobotExplores) {
   EXPECT_DOUBLE_EQ(compute_reward(c, facts(0, 0, 0, true)), -1.0);
 }
 
+TEST(Reward, DistanceCostIsAddedToEveryMoveButACollision) {
+  config::RewardConfig c;
+  c.mutable_exploration()->set_distance_per_m(-2.0);
+  RewardFacts f = facts(3, 3, 3);
+  f.moved_m = 0.2;
+  EXPECT_DOUBLE_EQ(compute_reward(c, f), 3.0 - 0.4);
+  f.success = true;
+  EXPECT_DOUBLE_EQ(compute_reward(c, f), 100.0 - 0.4);
+  f.collided = true;
+  EXPECT_DOUBLE_EQ(compute_reward(c, f), -100.0);
+  RewardFacts revisit = facts(0, 0, 0, false);
+  revisit.moved_m = 0.2;
+  EXPECT_DOUBLE_EQ(compute_reward(c, revisit), -5.0 - 0.4);
+  revisit.moved_m = 0.0;  // a stay costs nothing for distance
+  EXPECT_DOUBLE_EQ(compute_reward(c, revisit), -5.0);
+}
+
+TEST(Reward, TeammatePositionReplacesNewPositionOnlyWhenSet) {
+  config::RewardConfig c;
+  c.mutable_cooperative_individual();
+  RewardFacts f = facts(0, 0, 0, true);
+  f.on_teammate_path = true;
+  EXPECT_DOUBLE_EQ(compute_reward(c, f), -1.0);  // unset: new_position
+  c.mutable_cooperative_individual()->set_teammate_position(-3.0);
+  EXPECT_DOUBLE_EQ(compute_reward(c, f), -3.0);
+  f.on_teammate_path = false;
+  EXPECT_DOUBLE_EQ(compute_reward(c, f), -1.0);
+  f.on_teammate_path = true;
+  f.new_position = false;  // a revisit of its own path stays a revisit
+  EXPECT_DOUBLE_EQ(compute_reward(c, f), -5.0);
+  f.own_new_cells = f.sum_new_cells = 2;  // exploring comes first
+  EXPECT_DOUBLE_EQ(compute_reward(c, f), 2.0);
+}
+
 TEST(Reward, CollisionAvoidanceFollowsSection7121) {
   config::RewardConfig c;
   c.mutable_collision_avoidance();  // -1, +1, 0.01

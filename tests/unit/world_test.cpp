@@ -85,6 +85,28 @@ TEST(World, MovingIntoAnotherRobotsCellIsACollisionEvenIfItMovesAway) {
   EXPECT_EQ(f.world.cell(1), (Cell{3, 1}));
 }
 
+TEST(World, GivenATeammatesOldCellWhenEnteredWithoutExploringThenTheTeammateRewardAndTheDistanceCost) {
+  config::RewardConfig r;
+  // Listing 7.1: robot 0 is not paid for robot 1's new cells.
+  r.mutable_cooperative_individual()->set_teammate_position(-3.0);
+  r.mutable_cooperative_individual()->set_distance_per_m(-2.0);
+  // A corridor; each robot explores 2 cells either side of it.
+  Fixture f(test::open_room(30, 1), 2, 0.5, {}, r);
+  const Cell starts[] = {{1, 1}, {3, 1}};
+  ASSERT_TRUE(f.world.reset(1, 0, starts).is_ok());
+  const Action a[] = {kE, kE};
+  ASSERT_TRUE(f.world.step(a).is_ok());
+  // Robot 0 enters (2, 1): no teammate has been there and it sees nothing new.
+  EXPECT_EQ(f.world.last().robots[0].new_cells, 0);
+  EXPECT_DOUBLE_EQ(f.world.last().robots[0].reward, -1.0 - 0.4);
+  EXPECT_GT(f.world.last().robots[1].reward, 0.0);
+  ASSERT_TRUE(f.world.step(a).is_ok());
+  // Robot 0 enters (3, 1), robot 1's start.
+  EXPECT_EQ(f.world.last().robots[0].new_cells, 0);
+  EXPECT_DOUBLE_EQ(f.world.last().robots[0].reward, -3.0 - 0.4);
+  EXPECT_FALSE(f.world.last().done);
+}
+
 TEST(World, SwappingCellsIsACollisionForBoth) {
   Fixture f(test::open_room(6, 1), 2);
   const Cell starts[] = {{2, 1}, {3, 1}};

@@ -16,6 +16,10 @@ struct RewardFacts {
   bool out_of_steps = false;
   /// The robot's cell is new to its own path.
   bool new_position = false;
+  /// The robot's cell had been visited by another robot before this step.
+  bool on_teammate_path = false;
+  /// Metres the robot moved this step (0 for a collision or a stay).
+  double moved_m = 0.0;
   /// Cells this robot saw first at this step (several robots may count the same cell).
   int own_new_cells = 0;
   /// Cells the team saw first at this step (each counted once).
