@@ -275,8 +275,22 @@ struct TrainerApp::Impl {
   }
 };
 
+namespace {
+
+// Refused before any DDS entity exists: what the distributed trainer cannot train.
+const ExperimentFile& trainable(const ExperimentFile& e) {
+  if (e.config.team().centralized_critic()) {
+    // The team's state is the simulator's; the agents' rollouts carry each robot's own state.
+    throw BuildError(e.path + ": team.centralized_critic is for training in one process (mapless train); the distributed "
+                     "trainer's rollouts carry each robot's own state only");
+  }
+  return e;
+}
+
+}  // namespace
+
 TrainerApp::TrainerApp(const ExperimentFile& experiment, TrainerOptions options)
-    : impl_(std::make_unique<Impl>(experiment, std::move(options))) {}
+    : impl_(std::make_unique<Impl>(trainable(experiment), std::move(options))) {}
 
 TrainerApp::~TrainerApp() = default;
 

@@ -5,8 +5,9 @@
 #      exact optimum (`mapless optimum`);
 #   2. the general explorer fine-tuned from its shipped network for the same number of env steps
 #      with its own reward (the control), a distance cost, an overlap cost (teammate_position: a
-#      step onto a cell another robot has visited), and both; evaluated on the validation family of
-#      generated buildings (never a test map), teams of 1 and 4, beside frontier.
+#      step onto a cell another robot has visited), and with the reward unchanged but a centralised
+#      critic (team.centralized_critic); evaluated on the validation family of generated buildings
+#      (never a test map), teams of 1 and 4, beside frontier.
 # Writes docs/results/reward_shaping.md and docs/experiments.md's section between the
 # reward-shaping markers.
 # Usage: deploy/sweeps/reward_shaping.sh [EPISODES [FINE_TUNE_STEPS]]   (default 50, 10000000)
@@ -56,7 +57,7 @@ stats() {
   echo "(20 generated buildings, seeds 200000-200019), 3,000 steps and 200 m per robot. The control arm"
   echo "fine-tunes with the unchanged reward, so that the other arms are compared at the same training."
   echo
-  echo "| arm | reward change | robots | success | path per robot (m) | exploration rate | walls | robots |"
+  echo "| arm | change | robots | success | path per robot (m) | exploration rate | walls | robots |"
   echo "|---|---|---|---|---|---|---|---|"
   base="$work/general.pbtxt"
   sweep_experiment "$X/general.pbtxt" | sed -e "s|max_episode_steps: 3000|max_episode_steps: 3000\n  max_path_m: 200|" \
@@ -68,16 +69,20 @@ stats() {
     "$M" eval --config "$base" --map "$V" --robots "$n" --episodes "$episodes" --baseline frontier --json "$work/e.json" > /dev/null
     echo "| frontier (Yamauchi) | - | $n | $(stats "$work/e.json") |"
   done
-  for arm in "control|" "distance|distance_per_m: -2.5" "overlap|teammate_position: -3" \
-             "distance + overlap|distance_per_m: -2.5|teammate_position: -3"; do
-    name="${arm%%|*}" extra="${arm#*|}"
-    shaped "$base" "old_position: -5" "$extra" > "$work/arm.pbtxt"
+  # name|line after which to add|added lines (|-separated)
+  for arm in "control|old_position: -5|" "distance|old_position: -5|distance_per_m: -2.5" \
+             "overlap|old_position: -5|teammate_position: -3" "centralised critic|share_policy: true|centralized_critic: true"; do
+    name="${arm%%|*}" rest="${arm#*|}"
+    key="${rest%%|*}" extra="${rest#*|}"
+    shaped "$base" "$key" "$extra" > "$work/arm.pbtxt"
+    change="-"
+    [ -z "$extra" ] || change="\`${extra//|/\`, \`}\`"
     echo "  general, $name" >&2
     "$M" train --config "$work/arm.pbtxt" --steps "$steps" --out "$work/arm" --json "$work/t.json" > "$work/train.log"
     for n in 1 4; do
       "$M" eval --config "$work/arm.pbtxt" --policy 0="$work/arm/robot0.ckpt" --map "$V" --robots "$n" \
         --episodes "$episodes" --greedy --json "$work/e.json" > /dev/null
-      echo "| $name | ${extra:+\`${extra//|/\`, \`}\`}${extra:--} | $n | $(stats "$work/e.json") |"
+      echo "| $name | $change | $n | $(stats "$work/e.json") |"
     done
   done
 } > "$out.tmp"

@@ -269,6 +269,49 @@ TEST(PpoLearner, TheSameThreadCountGivesTheSameWeightsToTheBit) {
   }
 }
 
+TEST(PpoLearner, ACriticWithInputsOfItsOwnLearnsFromThem) {
+  // Given returns that only an input the actor does not see explains (critic_states = the state
+  // and one more number),
+  config::PpoConfig c;
+  c.set_learning_rate(3e-3);
+  Rng data(7);
+  PpoLearner central(6, c, 3, 7);
+  EXPECT_EQ(central.actor().inputs(), 6);
+  EXPECT_EQ(central.critic().inputs(), 7);
+  WorkerPool pool(2);
+  auto value_error = [&](const Rollout& ro) {
+    Mlp<float>::Cache cache;
+    const Eigen::MatrixXf v = central.critic().forward(ro.critic_states, cache);
+    return (v.row(0).transpose() - ro.returns).squaredNorm() / static_cast<float>(ro.size());
+  };
+  auto rollout = [&] {
+    Rollout ro = random_rollout(6, 256, data);
+    ro.critic_states.resize(7, 256);
+    ro.critic_states.topRows(6) = ro.states;
+    for (int j = 0; j < 256; ++j) {
+      const float hidden = static_cast<float>(data.normal());
+      ro.critic_states(6, j) = hidden;
+      ro.returns(j) = 3.0f * hidden;
+    }
+    return ro;
+  };
+  const Rollout test = rollout();
+  const float before = value_error(test);
+  // when it updates on such rollouts,
+  for (int u = 0; u < 30; ++u) {
+    const Rollout ro = rollout();
+    Rng r(static_cast<std::uint64_t>(u));
+    central.update(ro, 3e-3, r, &pool);
+  }
+  // then its critic predicts them from that input: a tenth of the error it started with.
+  EXPECT_LT(value_error(test), 0.1f * before) << before;
+  // A copied transition takes its critic inputs along.
+  Rollout pooled;
+  pooled.resize(6, 1, 7);
+  pooled.copy_from(test, 5, 0);
+  EXPECT_TRUE(pooled.critic_states.col(0) == test.critic_states.col(5));
+}
+
 TEST(PpoLearner, ShardsOverThreadsComputeTheUpdateOfOneThread) {
   // Given the same learner and rollout, when the minibatches are split into 2 or 3 shards instead
   // of 1, then the statistics and the weights after the update agree to float rounding: the shards'

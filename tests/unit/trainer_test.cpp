@@ -216,6 +216,52 @@ TEST(Trainer, ASharedNetworkLearnsFromTheWholeTeamAndRunsAnyTeamSize) {
   }
 }
 
+TEST(Trainer, ACentralisedCriticSeesTheTeamAndTheActorStaysDecentralised) {
+  // Given two robots of one network in a room of two rows, with team.centralized_critic,
+  auto exp = corridor_experiment();
+  exp.config.mutable_world()->set_num_robots(2);
+  exp.config.mutable_team()->set_share_policy(true);
+  exp.config.mutable_team()->set_centralized_critic(true);
+  exp.config.mutable_exploration()->set_mask_collision_moves(true);
+  const auto room = [] { return std::vector<std::shared_ptr<const MapModel>>{test::model_of("########\n#......#\n#......#\n########\n", 3.5, 0.0)}; };
+  TrainOptions opt;
+  opt.progress = false;
+  opt.out_dir = test::temp_dir();
+  Trainer t(exp, room(), opt);
+  // the actor takes the robot's state and the critic that state and the team's;
+  EXPECT_EQ(t.learner(0).actor().inputs(), 8 + 4 * 8);
+  EXPECT_EQ(t.learner(0).critic().inputs(), 8 + 4 * 8 + kTeamCriticFeatures);
+  // when it trains, the team learns to cover the room
+  ASSERT_TRUE(t.run().is_ok());
+  EXPECT_GE(t.recent_success_rate(100), 0.8);
+  // and the checkpoint's actor is a policy any robot runs without the team's state.
+  const auto ckpt = load_checkpoint(opt.out_dir + "/robot0.ckpt");
+  ASSERT_TRUE(ckpt.ok()) << ckpt.status().message();
+  EXPECT_EQ(ckpt->actor().sizes(0), 8 + 4 * 8);
+  EXPECT_EQ(ckpt->critic().sizes(0), 8 + 4 * 8 + kTeamCriticFeatures);
+  // Fine-tuning from a checkpoint without it widens the critic: the same values to start with.
+  TrainOptions plain_opt = opt;
+  plain_opt.out_dir = test::temp_dir();
+  auto plain = exp;
+  plain.config.mutable_team()->set_centralized_critic(false);
+  plain.config.mutable_train()->set_total_steps(512);
+  Trainer p(plain, room(), plain_opt);
+  ASSERT_TRUE(p.run().is_ok());
+  TrainOptions from = opt;
+  from.out_dir = "";
+  from.init[0] = plain_opt.out_dir + "/robot0.ckpt";
+  Trainer widened(exp, room(), from);
+  const auto narrow = load_checkpoint(plain_opt.out_dir + "/robot0.ckpt");
+  ASSERT_TRUE(narrow.ok());
+  Mlp<float> narrow_critic(std::vector<int>(narrow->critic().sizes().begin(), narrow->critic().sizes().end()));
+  ASSERT_TRUE(restore_network(narrow->critic(), "critic", narrow_critic).is_ok());
+  Eigen::MatrixXf x = Eigen::MatrixXf::Random(narrow_critic.inputs(), 3);
+  Eigen::MatrixXf wide_x(widened.learner(0).critic().inputs(), 3);
+  wide_x << x, Eigen::MatrixXf::Random(kTeamCriticFeatures, 3);
+  Mlp<float>::Cache a, b;
+  EXPECT_TRUE(narrow_critic.forward(x, a).isApprox(widened.learner(0).critic().forward(wide_x, b)));
+}
+
 TEST(Trainer, TeamSizesDrawnPerEpisodeAllTrainTheOneNetwork) {
   // Given teams of 1 to 3 robots drawn per episode in a room of two rows, one shared network,
   auto exp = corridor_experiment();

@@ -47,10 +47,11 @@ void Adam::step(Eigen::VectorXf& params, const Eigen::VectorXf& grad, double lr,
   params.segment(begin, size).array() -= step_size * m.array() / (v.array().sqrt() * denom_scale + static_cast<float>(eps_));
 }
 
-PpoLearner::PpoLearner(int state_size, const config::PpoConfig& config, std::uint64_t seed) : config_(config) {
+PpoLearner::PpoLearner(int state_size, const config::PpoConfig& config, std::uint64_t seed, int critic_inputs) : config_(config) {
   std::vector<int> sizes{state_size};
   for (int h : hidden_sizes(config)) sizes.push_back(h);
   std::vector<int> actor_sizes = sizes, critic_sizes = sizes;
+  if (critic_inputs > 0) critic_sizes.front() = critic_inputs;
   actor_sizes.push_back(kNumActions);
   critic_sizes.push_back(1);
   actor_ = Mlp<float>(actor_sizes);
@@ -102,6 +103,8 @@ PpoStats PpoLearner::update(const Rollout& ro, double lr, Rng& rng, WorkerPool* 
         Shard& sh = shards_[static_cast<size_t>(s)];
         const int c0 = mb * s / num_shards, cols = mb * (s + 1) / num_shards - c0;
         sh.states.resize(ro.states.rows(), cols);
+        const bool central = ro.critic_states.rows() > 0;
+        sh.critic_states.resize(ro.critic_states.rows(), central ? cols : 0);
         sh.old_lp.resize(cols);
         sh.adv = adv.segment(c0, cols);
         sh.ret.resize(cols);
@@ -110,6 +113,7 @@ PpoStats PpoLearner::update(const Rollout& ro, double lr, Rng& rng, WorkerPool* 
         for (int k = 0; k < cols; ++k) {
           const int j = order[static_cast<size_t>(start + c0 + k)];
           sh.states.col(k) = ro.states.col(j);
+          if (central) sh.critic_states.col(k) = ro.critic_states.col(j);
           sh.old_lp(k) = ro.logprobs(j);
           sh.ret(k) = ro.returns(j);
           sh.old_v(k) = ro.values(j);
@@ -125,7 +129,7 @@ PpoStats PpoLearner::update(const Rollout& ro, double lr, Rng& rng, WorkerPool* 
                                allowed);
           }
         }
-        sh.values = critic_.forward(sh.states, sh.critic_cache).row(0).transpose();
+        sh.values = critic_.forward(central ? sh.critic_states : sh.states, sh.critic_cache).row(0).transpose();
         const auto loss = ppo_loss<float>(sh.logits, sh.values, sh.actions, sh.old_lp, sh.adv, sh.ret, sh.old_v, shard_config, mb);
         actor_.backward(sh.actor_cache, loss.d_logits, sh.actor_grad);
         critic_.backward(sh.critic_cache, loss.d_values.transpose(), sh.critic_grad);

@@ -16,6 +16,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Robot r's centralised-critic input: its state, then the team's (team_critic_features).
+void central_input(const TeamEnv& env, int r, std::span<float> out) {
+  const auto s = env.state(r);
+  std::copy(s.begin(), s.end(), out.begin());
+  team_critic_features(env, r, out.subspan(s.size()));
+}
+
 }  // namespace
 
 // An episode that ended during a rollout, logged once the rollout is in (in step, then environment
@@ -31,6 +38,8 @@ struct Trainer::FinishedEpisode {
 struct Trainer::Chunk {
   int begin = 0, end = 0;  // its environments
   std::vector<Eigen::MatrixXf> obs, logits, logp;  // per robot: state x envs, actions x envs
+  std::vector<Eigen::MatrixXf> critic_obs;         // per robot, with a centralised critic
+  std::vector<float> critic_in;                    // one centralised-critic input
   std::vector<Mlp<float>::Cache> actor_cache, critic_cache;  // per robot
   Mlp<float>::Workspace ws;
   std::vector<float> value_out = std::vector<float>(1);
@@ -58,6 +67,8 @@ Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<c
   for (int e = 0; e < num_envs; ++e) envs_.emplace_back(maps, cfg, sizes);
   const int robots = envs_[0].max_robots();
   shared_ = cfg.team().share_policy();
+  central_ = cfg.team().centralized_critic();
+  auto critic_size = [&](int r) { return central_ ? envs_[0].state_size(r) + kTeamCriticFeatures : 0; };
   for (const auto& [robot, path] : options_.init) {
     if (robot < 0 || robot >= robots) {
       throw BuildError("--init " + std::to_string(robot) + "=" + path + ": robot index outside [0, " + std::to_string(robots) + ")");
@@ -70,12 +81,13 @@ Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<c
     learns_.push_back(robot_config(cfg, r).learn());
     if (shared_ && r > 0) continue;
     const auto it = options_.init.find(r);
-    learners_.push_back(build_learner(experiment_, r, envs_[0].state_size(r), seed_, it == options_.init.end() ? "" : it->second));
+    learners_.push_back(
+        build_learner(experiment_, r, envs_[0].state_size(r), seed_, it == options_.init.end() ? "" : it->second, critic_size(r)));
   }
   rollouts_.resize(static_cast<size_t>(robots));
   const int batch = cfg.ppo().rollout_steps() * num_envs;
-  for (int r = 0; r < robots; ++r) rollouts_[static_cast<size_t>(r)].resize(envs_[0].state_size(r), batch);
-  if (shared_ && learns_[0]) shared_rollout_.resize(envs_[0].state_size(0), batch * robots);
+  for (int r = 0; r < robots; ++r) rollouts_[static_cast<size_t>(r)].resize(envs_[0].state_size(r), batch, critic_size(r));
+  if (shared_ && learns_[0]) shared_rollout_.resize(envs_[0].state_size(0), batch * robots, critic_size(0));
   active_.assign(static_cast<size_t>(robots), std::vector<std::uint8_t>(static_cast<size_t>(batch), 1));
   episode_counter_.assign(static_cast<size_t>(num_envs), 0);
   env_rngs_.resize(static_cast<size_t>(num_envs));
@@ -90,6 +102,7 @@ Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<c
     chunk->begin = num_envs * c / chunks;
     chunk->end = num_envs * (c + 1) / chunks;
     chunk->obs.resize(static_cast<size_t>(robots));
+    chunk->critic_obs.resize(static_cast<size_t>(robots));
     chunk->logits.resize(static_cast<size_t>(robots));
     chunk->logp.resize(static_cast<size_t>(robots));
     chunk->actor_cache.resize(static_cast<size_t>(robots));
@@ -107,9 +120,10 @@ Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<c
 }
 
 std::unique_ptr<PpoLearner> build_learner(const ExperimentFile& experiment, int robot, int state_size, std::uint64_t seed,
-                                          const std::string& init_override) {
+                                          const std::string& init_override, int critic_inputs) {
   const auto rc = robot_config(experiment.config, robot);
-  auto learner = std::make_unique<PpoLearner>(state_size, experiment.config.ppo(), hash_seed(seed, 0x696e6974ULL, static_cast<std::uint64_t>(robot)));
+  auto learner = std::make_unique<PpoLearner>(state_size, experiment.config.ppo(),
+                                              hash_seed(seed, 0x696e6974ULL, static_cast<std::uint64_t>(robot)), critic_inputs);
   // A learning robot starts from the override or robot[r].init; a fixed one runs the override or robot[r].policy.
   std::string init = init_override;
   if (init.empty() && rc.learn() && !rc.init().empty()) init = resolve_experiment_path(experiment, rc.init());
@@ -256,11 +270,15 @@ Status Trainer::run(const std::atomic<bool>* stop) {
       if (!learns_[static_cast<size_t>(r)]) continue;
       auto& ro = rollouts_[static_cast<size_t>(r)];
       auto& o = obs[static_cast<size_t>(r)];
-      o.resize(envs_[0].state_size(r), num_envs);
+      o.resize(robot_learner(r).critic().inputs(), num_envs);
       for (int e = 0; e < num_envs; ++e) {
         const auto& env = envs_[static_cast<size_t>(e)];
         if (r >= env.num_robots()) {
           o.col(e).setZero();  // not in this episode's team: its last transition was a done
+          continue;
+        }
+        if (central_) {
+          central_input(env, r, {o.col(e).data(), static_cast<size_t>(o.rows())});
           continue;
         }
         const auto s = env.state(r);
@@ -357,7 +375,22 @@ void Trainer::collect(Chunk& chunk, int steps) {
         if (learns_[ur]) rollouts_[ur].masks[static_cast<size_t>(t * num_envs + e)] = allowed;
       }
       log_softmax_into<float>(logits, chunk.logp[ur]);
-      const Eigen::MatrixXf* values = learns_[ur] ? &learner.critic().forward(o, chunk.critic_cache[ur]) : nullptr;
+      const Eigen::MatrixXf* values = nullptr;
+      if (learns_[ur] && central_) {
+        Eigen::MatrixXf& co = chunk.critic_obs[ur];
+        co.resize(learner.critic().inputs(), n);
+        for (int k = 0; k < n; ++k) {
+          const auto& env = envs_[static_cast<size_t>(chunk.begin + k)];
+          if (r >= env.num_robots()) {
+            co.col(k).setZero();
+          } else {
+            central_input(env, r, {co.col(k).data(), static_cast<size_t>(co.rows())});
+          }
+        }
+        values = &learner.critic().forward(co, chunk.critic_cache[ur]);
+      } else if (learns_[ur]) {
+        values = &learner.critic().forward(o, chunk.critic_cache[ur]);
+      }
       for (int k = 0; k < n; ++k) {
         const int e = chunk.begin + k;
         if (r >= envs_[static_cast<size_t>(e)].num_robots()) continue;
@@ -368,6 +401,7 @@ void Trainer::collect(Chunk& chunk, int steps) {
           auto& ro = rollouts_[ur];
           const int i = t * num_envs + e;
           ro.states.col(i) = o.col(k);
+          if (central_) ro.critic_states.col(i) = chunk.critic_obs[ur].col(k);
           ro.actions[static_cast<size_t>(i)] = a;
           ro.logprobs(i) = chunk.logp[ur](a, k);
           ro.values(i) = (*values)(0, k);
@@ -404,7 +438,13 @@ void Trainer::collect(Chunk& chunk, int steps) {
         ep_return_[ue][ur] += reward;
         if (res.truncated && learns_[ur]) {
           // A time limit is not a terminal state: bootstrap from the value of where it stopped.
-          robot_learner(r).critic().forward_one(env.state(r), chunk.value_out, chunk.ws);
+          if (central_) {
+            chunk.critic_in.resize(static_cast<size_t>(robot_learner(r).critic().inputs()));
+            central_input(env, r, chunk.critic_in);
+            robot_learner(r).critic().forward_one(chunk.critic_in, chunk.value_out, chunk.ws);
+          } else {
+            robot_learner(r).critic().forward_one(env.state(r), chunk.value_out, chunk.ws);
+          }
           reward += static_cast<float>(gamma * chunk.value_out[0]);
         }
         rewards_[ur][static_cast<size_t>(i)] = reward;

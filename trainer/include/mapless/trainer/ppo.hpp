@@ -159,12 +159,16 @@ class Adam {
 /// One rollout of one robot: `size` transitions, states as columns.
 struct Rollout {
   Eigen::MatrixXf states;  // state_size x size
+  /// The critic's inputs, critic_size x size, when they are not the states (a centralised critic);
+  /// empty (0 rows) otherwise.
+  Eigen::MatrixXf critic_states;
   std::vector<int> actions;
   Eigen::VectorXf logprobs, values, advantages, returns;
   /// Allowed moves of each transition (bit a = move a); 0xF everywhere when nothing is masked.
   std::vector<std::uint8_t> masks;
-  void resize(int state_size, int size) {
+  void resize(int state_size, int size, int critic_size = 0) {
     states.resize(state_size, size);
+    critic_states.resize(critic_size, size);
     actions.resize(static_cast<size_t>(size));
     masks.assign(static_cast<size_t>(size), 0xF);
     logprobs.resize(size);
@@ -177,6 +181,7 @@ struct Rollout {
   /// rollouts into one update takes.
   void copy_from(const Rollout& from, int i, int j) {
     states.col(j) = from.states.col(i);
+    if (critic_states.rows() > 0) critic_states.col(j) = from.critic_states.col(i);
     actions[static_cast<size_t>(j)] = from.actions[static_cast<size_t>(i)];
     masks[static_cast<size_t>(j)] = from.masks[static_cast<size_t>(i)];
     logprobs(j) = from.logprobs(i);
@@ -189,8 +194,10 @@ struct Rollout {
 /// Actor, critic and their optimiser for one robot.
 class PpoLearner {
  public:
-  /// Networks of state_size inputs; orthogonal init drawn from `seed`. Throws on bad sizes.
-  PpoLearner(int state_size, const config::PpoConfig& config, std::uint64_t seed);
+  /// An actor of state_size inputs and a critic of critic_inputs (0: state_size; more for a
+  /// centralised critic, whose rollouts then carry critic_states); orthogonal init drawn from
+  /// `seed`. Throws on bad sizes.
+  PpoLearner(int state_size, const config::PpoConfig& config, std::uint64_t seed, int critic_inputs = 0);
 
   Mlp<float>& actor() { return actor_; }
   Mlp<float>& critic() { return critic_; }
@@ -218,7 +225,7 @@ class PpoLearner {
   std::pair<float, float> clip_scales(float actor_sq, float critic_sq) const;
   // One shard's share of a minibatch: its networks' passes, loss and gradients.
   struct Shard {
-    Eigen::MatrixXf states;
+    Eigen::MatrixXf states, critic_states;
     Eigen::VectorXf old_lp, adv, ret, old_v;
     std::vector<int> actions;
     Mlp<float>::Cache actor_cache, critic_cache;

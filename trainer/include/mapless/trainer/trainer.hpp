@@ -46,9 +46,10 @@ struct EpisodeLog {
 };
 
 /// The learner of robot `robot`: fresh (seeded from `seed`) or started from `init_override`,
-/// robot[r].init (learning robots) or robot[r].policy (fixed robots); throws BuildError.
+/// robot[r].init (learning robots) or robot[r].policy (fixed robots); throws BuildError. A critic
+/// of critic_inputs > state_size (centralised) starts from a checkpoint's narrower critic widened.
 std::unique_ptr<PpoLearner> build_learner(const ExperimentFile& experiment, int robot, int state_size, std::uint64_t seed,
-                                          const std::string& init_override);
+                                          const std::string& init_override, int critic_inputs = 0);
 
 /// Trains every learning robot's network with PPO in one process.
 class Trainer {
@@ -92,6 +93,8 @@ class Trainer {
   // One per robot, or one for the whole team (team.share_policy), which then learns from every
   // robot's rollout at once (shared_rollout_).
   bool shared_ = false;
+  // team.centralized_critic: the critic's inputs are the state and then kTeamCriticFeatures.
+  bool central_ = false;
   std::vector<std::unique_ptr<PpoLearner>> learners_;
   std::vector<bool> learns_;
   std::vector<Rollout> rollouts_;
