@@ -235,6 +235,20 @@ int bench_targets_command(const std::vector<std::string>& argv) {
     }
   }
   {
+    // No target of its own: the scaling row of the general explorer's network beside the reference's.
+    const std::string what = "in-process training, general explorer (16 envs, teams of 1-8), 2 threads against 1";
+    const auto one = number(runs, "BM_TrainGeneral/threads:1/iterations:3", "env_steps_per_s");
+    const auto two = number(runs, "BM_TrainGeneral/threads:2/iterations:3", "env_steps_per_s");
+    if (!one || !two || *one <= 0) {
+      row(what, "not measured", "(scaling row)", "");
+    } else {
+      row(what,
+          fmt("%.2f x", *two / *one) + " (" + fmt("%.0f", *one / 1e3) + " k -> " + fmt("%.0f", *two / 1e3) +
+              " k env-steps/s)",
+          "(scaling row)", "-");
+    }
+  }
+  {
     const std::string what = "100 M env steps of in-process training (projected)";
     if (!train_run || train_run->env_steps < 10'000'000) {
       row(what, train_run ? "not measured (the run had fewer than 10 M steps)" : "not measured", "<= 10 min", "");

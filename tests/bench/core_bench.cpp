@@ -225,6 +225,37 @@ BENCHMARK(BM_TrainReference)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 
+// The general explorer's training (deploy/experiments/general.pbtxt: one shared network of 208
+// inputs, teams of 1 to 8 drawn per episode, 16 envs) on the first 8 of its generated buildings
+// (20 x 15 to 120 x 80), fresh networks, against threads: 16 x 128 x 20 = 40,960 env steps each
+// time, rollouts and updates.
+void BM_TrainGeneral(benchmark::State& state) {
+  static const auto file = [] {
+    auto f = value_or_throw(load_experiment(source("deploy/experiments/general.pbtxt")));
+    f.config.clear_robot();
+    return f;
+  }();
+  static const auto maps = [] {
+    std::vector<std::string> generated;
+    for (const auto& m : file.map_files) {
+      if (is_generated_map_name(m) && generated.size() < 8) generated.push_back(m);
+    }
+    return value_or_throw(load_map_models(generated, file.config.world().laser_range_m(), file.config.world().exploration_radius_m()));
+  }();
+  TrainOptions opt;
+  opt.progress = false;
+  opt.threads = static_cast<int>(state.range(0));
+  opt.total_steps = 16 * 128 * 20;
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    Trainer t(file, maps, opt);
+    benchmark::DoNotOptimize(t.run().is_ok());
+    steps += t.env_steps();
+  }
+  state.counters["env_steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_TrainGeneral)->ArgNames({"threads"})->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(3);
+
 }  // namespace
 }  // namespace mapless
 
