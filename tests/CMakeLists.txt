@@ -318,6 +318,8 @@ mapless_script_test(dds.batched_parts_parity dds/parity_test.sh 22 300 "parity: 
 mapless_script_test(dds.agent_killed_and_restarted dds/agent_fault_test.sh 12 300 "faults: simulator survived the killed agent")
 mapless_script_test(dds.distributed_training_return_rises dds/train_test.sh 13 600 "distributed training: both robots' returns rose")
 mapless_script_test(dds.distributed_shared_training dds/train_shared_test.sh 57 600 "distributed shared training: both robots' returns rose")
+mapless_script_test(dds.distributed_centralised_critic dds/train_shared_test.sh 58 600
+  "distributed centralised critic: the critic takes [0-9]+ inputs" central)
 mapless_script_test(dds.loss_measured_per_link dds/loss_measured_test.sh 14 600 "loss per link \\(model\\): within 2 points"
   model 80)
 mapless_script_test(dds.transport_loss_measured_per_link dds/loss_measured_test.sh 15 900 "loss per link \\(transport\\): within 2 points"

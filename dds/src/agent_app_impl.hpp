@@ -159,6 +159,10 @@ struct AgentApp::Impl {
 
   // Whether robot j is in line of sight at the tick being served (the simulator's bits in the scan).
   static bool in_sight(const Env& env, int j) { return ((env.scan.in_sight() >> j) & 1u) != 0; }
+  // The team's state of the env's current scan (for the trainer's centralised critic).
+  static std::span<const float, gen::kTeamState> team_state(const Env& env) {
+    return std::span<const float, gen::kTeamState>(env.scan.team_state().data(), gen::kTeamState);
+  }
 
   // True when a scan of a later tick than the open one is in: the simulator has moved on.
   static bool moved_on(const Env& env) { return env.scans.any_after({env.episode, env.tick}); }

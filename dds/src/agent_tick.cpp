@@ -181,7 +181,7 @@ bool AgentApp::Impl::act(Env& env, int env_id, std::span<const float> state) {
     for (float v : logits) m = std::max(m, v);
     double z = 0;
     for (float v : logits) z += std::exp(static_cast<double>(v - m));
-    env.rollout.record(state, static_cast<std::uint8_t>(a), mask,
+    env.rollout.record(state, team_state(env), static_cast<std::uint8_t>(a), mask,
                        static_cast<float>(logits[static_cast<size_t>(a)] - m - std::log(z)), env.episode, env.tick);
   }
   gen::Action& action_msg = next_action(env_id);
@@ -205,7 +205,7 @@ bool AgentApp::Impl::act(Env& env, int env_id, std::span<const float> state) {
 // Sends the env's rollout (the state now is the one after its last transition).
 void AgentApp::Impl::send_rollout(Env& env, int env_id, std::span<const float> next_state) {
   auto& ro = env.rollout.finish(static_cast<std::uint16_t>(env_id), static_cast<std::uint16_t>(options.robot_id),
-                                static_cast<std::uint32_t>(std::max(0L, policy.version())), next_state);
+                                static_cast<std::uint32_t>(std::max(0L, policy.version())), next_state, team_state(env));
   rollout_writer->write(&ro);
   last_send = AgentClock::now();
   env.wait_version = policy.version() + 1;

@@ -1,10 +1,13 @@
 #include "mapless/dds/rollout_builder.hpp"
 
+#include <algorithm>
+
 namespace mapless::dds {
 
-void RolloutBuilder::record(std::span<const float> state, std::uint8_t action, std::uint8_t mask, float logprob,
-                            std::uint32_t episode, std::uint64_t tick) {
+void RolloutBuilder::record(std::span<const float> state, std::span<const float, msg::kTeamState> team_state, std::uint8_t action,
+                            std::uint8_t mask, float logprob, std::uint32_t episode, std::uint64_t tick) {
   rollout_.states().insert(rollout_.states().end(), state.begin(), state.end());
+  rollout_.team_states().insert(rollout_.team_states().end(), team_state.begin(), team_state.end());
   rollout_.actions().push_back(action);
   rollout_.masks().push_back(mask);
   rollout_.logprobs().push_back(logprob);
@@ -39,6 +42,7 @@ void RolloutBuilder::complete() {
 std::size_t RolloutBuilder::drop_pending(std::size_t state_size) {
   if (rollout_.actions().empty() || !awaiting_feedback_) return 0;
   rollout_.states().resize(rollout_.states().size() - state_size);
+  rollout_.team_states().resize(rollout_.team_states().size() - msg::kTeamState);
   rollout_.actions().pop_back();
   rollout_.masks().pop_back();
   rollout_.logprobs().pop_back();
@@ -54,7 +58,8 @@ std::size_t RolloutBuilder::drop_all() {
 }
 
 msg::Rollout& RolloutBuilder::finish(std::uint16_t env_id, std::uint16_t robot_id, std::uint32_t policy_version,
-                                           std::span<const float> next_state) {
+                                           std::span<const float> next_state,
+                                           std::span<const float, msg::kTeamState> next_team_state) {
   rollout_.env_id(env_id);
   rollout_.robot_id(robot_id);
   rollout_.seq(rollouts_finished_++);
@@ -62,6 +67,7 @@ msg::Rollout& RolloutBuilder::finish(std::uint16_t env_id, std::uint16_t robot_i
   rollout_.state_size(static_cast<std::uint16_t>(next_state.size()));
   rollout_.steps(static_cast<std::uint32_t>(rollout_.actions().size()));
   rollout_.next_state().assign(next_state.begin(), next_state.end());
+  std::copy(next_team_state.begin(), next_team_state.end(), rollout_.next_team_state().begin());
   sent_ = rollout_;
   has_sent_ = true;
   clear_transitions();
@@ -71,6 +77,7 @@ msg::Rollout& RolloutBuilder::finish(std::uint16_t env_id, std::uint16_t robot_i
 void RolloutBuilder::clear_transitions() {
   // Their capacity stays: the next rollout fills them again without allocating.
   rollout_.states().clear();
+  rollout_.team_states().clear();
   rollout_.actions().clear();
   rollout_.masks().clear();
   rollout_.logprobs().clear();

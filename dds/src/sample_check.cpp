@@ -125,6 +125,9 @@ SampleFault check(const gen::LaserScan& s, const SampleLimits& l) {
   }
   if (!std::isfinite(s.x_m()) || !std::isfinite(s.y_m()) || !std::isfinite(s.theta_rad()))
     return SampleFault::kNonFinite;
+  for (float v : s.team_state()) {
+    if (!std::isfinite(v)) return SampleFault::kNonFinite;
+  }
   if (s.tick() > l.max_tick) return SampleFault::kFuture;  // beyond any episode
   return SampleFault::kNone;
 }
@@ -199,7 +202,8 @@ SampleFault check(const gen::Rollout& s, const SampleLimits& l, int state_size, 
   if (s.state_size() != state_size || s.steps() != static_cast<std::uint32_t>(steps)) return SampleFault::kSize;
   const size_t n = s.steps(), size = s.state_size();
   if (s.states().size() != n * size || s.actions().size() != n || s.masks().size() != n || s.logprobs().size() != n ||
-      s.rewards().size() != n || s.dones().size() != n || s.next_state().size() != size) {
+      s.rewards().size() != n || s.dones().size() != n || s.next_state().size() != size ||
+      s.team_states().size() != n * gen::kTeamState) {
     return SampleFault::kInconsistent;
   }
   for (auto a : s.actions()) {
@@ -211,8 +215,12 @@ SampleFault check(const gen::Rollout& s, const SampleLimits& l, int state_size, 
   for (auto m : s.masks()) {
     if (m > 15) return SampleFault::kValue;  // a bit per move
   }
-  if (!all_finite(s.states()) || !all_finite(s.logprobs()) || !all_finite(s.rewards()) || !all_finite(s.next_state())) {
+  if (!all_finite(s.states()) || !all_finite(s.logprobs()) || !all_finite(s.rewards()) || !all_finite(s.next_state()) ||
+      !all_finite(s.team_states())) {
     return SampleFault::kNonFinite;
+  }
+  for (float v : s.next_team_state()) {
+    if (!std::isfinite(v)) return SampleFault::kNonFinite;
   }
   for (float lp : s.logprobs()) {
     if (lp > 0.0f) return SampleFault::kValue;  // a log-probability

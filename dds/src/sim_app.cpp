@@ -2,6 +2,7 @@
 
 #include <google/protobuf/text_format.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -25,6 +26,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 namespace gen = mapless::msg;  // the types generated from idl/mapless_dds.idl
+static_assert(gen::kTeamState == kTeamStateFeatures, "a scan's team_state holds the world's team_state_features");
+static_assert(std::tuple_size_v<std::remove_reference_t<decltype(std::declval<gen::LaserScan&>().team_state())>> == gen::kTeamState,
+              "the IDL's team_state array has kTeamState numbers");
 
 }  // namespace
 
@@ -184,6 +188,7 @@ struct SimApp::Impl {
       // Who this robot can reach by radio: the map decides, and only the simulator has it.
       in_sight[static_cast<size_t>(r)] = experiment.config.comm().line_of_sight() ? env.world.in_sight_mask(r) : 0;
       scan_msg.in_sight(in_sight[static_cast<size_t>(r)]);
+      team_state_features(env.world, r, scan_msg.team_state());
     }
     for (int r = 0; r < robots; ++r) {
       const RobotStep& rs = res.robots[static_cast<size_t>(r)];

@@ -33,6 +33,7 @@ struct TrainerApp::Impl {
     // The robot's network; with team.share_policy every robot holds the one network of robot 0.
     std::shared_ptr<PpoLearner> learner;
     int state_size = 0;
+    int critic_size = 0;  // with a centralised critic: state_size + kTeamStateFeatures
     std::uint64_t round = 0;              // rollouts per env consumed so far
     std::map<int, gen::Rollout> pending;  // env -> rollout of the current round
     std::vector<double> episode_return;   // per env, running
@@ -43,6 +44,7 @@ struct TrainerApp::Impl {
   ExperimentFile experiment;
   TrainerOptions options;
   bool shared = false;  // team.share_policy: one network learns from every robot's rollouts
+  bool central = false;  // team.centralized_critic: critics see each transition's team state too
   Participant participant;
   fdds::DataWriter* policy_writer;
   std::map<int, fdds::DataReader*> rollout_readers;  // per learning robot
@@ -69,15 +71,17 @@ struct TrainerApp::Impl {
     rng.reseed(hash_seed(options.seed, 0x7472616eULL));
     const int n = cfg.world().num_robots();
     shared = cfg.team().share_policy();
+    central = cfg.team().centralized_critic();
     for (int r = 0; r < n; ++r) {
       const auto rc = robot_config(cfg, r);
       if (!rc.learn()) continue;
       Robot robot;
       robot.state_size = robot_state_size(cfg, r, n);
+      robot.critic_size = central ? robot.state_size + kTeamStateFeatures : 0;
       if (shared && !robots.empty()) {
         robot.learner = robots.begin()->second.learner;
       } else {
-        robot.learner = build_learner(e, r, robot.state_size, options.seed, "");
+        robot.learner = build_learner(e, r, robot.state_size, options.seed, "", robot.critic_size);
       }
       robot.episode_return.assign(static_cast<size_t>(options.envs), 0.0);
       robots.emplace(r, std::move(robot));
@@ -146,15 +150,20 @@ struct TrainerApp::Impl {
     const auto& ppo = experiment.config.ppo();
     const int envs = options.envs, steps = ppo.rollout_steps(), size = robot.state_size;
     const int batch = envs * steps;
-    ro.resize(size, batch);
+    ro.resize(size, batch, robot.critic_size);
     std::vector<float> rewards(static_cast<size_t>(batch));
     std::vector<std::uint8_t> dones(static_cast<size_t>(batch));
-    Eigen::MatrixXf next(size, envs);
+    Eigen::MatrixXf next(central ? robot.critic_size : size, envs);
+    constexpr int kTeam = kTeamStateFeatures;
     for (int e = 0; e < envs; ++e) {
       const gen::Rollout& in = robot.pending.at(e);
       for (int t = 0; t < steps; ++t) {
         const int i = t * envs + e;  // step-major, as compute_gae expects
         ro.states.col(i) = Eigen::Map<const Eigen::VectorXf>(in.states().data() + static_cast<size_t>(t) * size, size);
+        if (central) {
+          ro.critic_states.col(i) << ro.states.col(i),
+              Eigen::Map<const Eigen::VectorXf>(in.team_states().data() + static_cast<size_t>(t) * kTeam, kTeam);
+        }
         ro.actions[static_cast<size_t>(i)] = in.actions()[static_cast<size_t>(t)] % kNumActions;
         ro.masks[static_cast<size_t>(i)] = in.masks()[static_cast<size_t>(t)];
         ro.logprobs(i) = in.logprobs()[static_cast<size_t>(t)];
@@ -167,11 +176,12 @@ struct TrainerApp::Impl {
           ret = 0.0;
         }
       }
-      next.col(e) = Eigen::Map<const Eigen::VectorXf>(in.next_state().data(), size);
+      next.col(e).head(size) = Eigen::Map<const Eigen::VectorXf>(in.next_state().data(), size);
+      if (central) next.col(e).tail(kTeam) = Eigen::Map<const Eigen::VectorXf>(in.next_team_state().data(), kTeam);
     }
     // Values of the critic that was current while these transitions were taken.
     Mlp<float>::Cache cache;
-    ro.values = robot.learner->critic().forward(ro.states, cache).row(0).transpose();
+    ro.values = robot.learner->critic().forward(central ? ro.critic_states : ro.states, cache).row(0).transpose();
     // A time limit is not a terminal state. The state where the cut happened never reached the
     // agent (the simulator starts the next episode instead), so the bootstrap uses the value of the
     // last state before it, one step earlier.
@@ -217,7 +227,7 @@ struct TrainerApp::Impl {
     }
     Robot& first = robots.begin()->second;
     Rollout all;
-    all.resize(first.state_size, total);
+    all.resize(first.state_size, total, first.critic_size);
     int at = 0;
     for (const auto& part : parts) {
       for (int i = 0; i < part.size(); ++i) all.copy_from(part, i, at++);
@@ -275,22 +285,8 @@ struct TrainerApp::Impl {
   }
 };
 
-namespace {
-
-// Refused before any DDS entity exists: what the distributed trainer cannot train.
-const ExperimentFile& trainable(const ExperimentFile& e) {
-  if (e.config.team().centralized_critic()) {
-    // The team's state is the simulator's; the agents' rollouts carry each robot's own state.
-    throw BuildError(e.path + ": team.centralized_critic is for training in one process (mapless train); the distributed "
-                     "trainer's rollouts carry each robot's own state only");
-  }
-  return e;
-}
-
-}  // namespace
-
 TrainerApp::TrainerApp(const ExperimentFile& experiment, TrainerOptions options)
-    : impl_(std::make_unique<Impl>(trainable(experiment), std::move(options))) {}
+    : impl_(std::make_unique<Impl>(experiment, std::move(options))) {}
 
 TrainerApp::~TrainerApp() = default;
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "mapless/simulator/bresenham.hpp"
@@ -387,6 +388,26 @@ Status World::step(std::span<const Action> actions) {
     r.reward = compute_reward(reward_config_, f);
   }
   return Status::ok();
+}
+
+void team_state_features(const World& world, int robot, std::span<float> out) {
+  const StepResult& res = world.last();
+  const int n = world.num_robots();
+  const Cell me = world.cell(robot);
+  double nearest_m = n > 1 ? std::numeric_limits<double>::infinity() : 0.0, sum_m = 0.0;
+  for (int j = 0; j < n; ++j) {
+    if (j == robot) continue;
+    const Cell c = world.cell(j);
+    const double d = std::hypot(c.x - me.x, c.y - me.y) * kCellSizeM;
+    nearest_m = std::min(nearest_m, d);
+    sum_m += d;
+  }
+  const int max_steps = world.world_config().max_episode_steps();
+  out[0] = static_cast<float>(res.team_exploration_rate);
+  out[1] = max_steps > 0 ? static_cast<float>(res.step) / static_cast<float>(max_steps) : 0.0f;
+  out[2] = static_cast<float>(n) / 16.0f;
+  out[3] = static_cast<float>(nearest_m / 10.0);
+  out[4] = n > 1 ? static_cast<float>(sum_m / (n - 1) / 10.0) : 0.0f;
 }
 
 }  // namespace mapless

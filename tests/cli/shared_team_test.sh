@@ -2,8 +2,7 @@
 # One network for any team size: `mapless train` with team.share_policy writes one checkpoint that
 # `mapless eval --robots N` runs for teams of 1, 2 and 4 on a generated building (named, not a
 # file), whose record renders; --robots with an experiment of one network per robot is refused by
-# name, and baselines take it with any experiment; the distributed trainer refuses a centralised
-# critic by name.
+# name, and baselines take it with any experiment.
 # usage: shared_team_test.sh BIN_DIR SOURCE_DIR WORK_DIR
 set -euo pipefail
 bin="$1" src="$2" work="$3"
@@ -39,10 +38,4 @@ grep -q "share_policy" "$work/refused.txt" || { cat "$work/refused.txt"; exit 1;
 "$bin/mapless" eval --config "$src/deploy/experiments/reference_2robots_both.pbtxt" --robots 4 --episodes 2 \
   --baseline frontier > "$work/frontier.txt"
 grep -q "4 robot(s), 2 episodes, frontier baseline" "$work/frontier.txt" || { cat "$work/frontier.txt"; exit 1; }
-# A centralised critic is trained in one process; the distributed trainer refuses it by name.
-sed 's|^team { share_policy: true }|team { share_policy: true centralized_critic: true }|' "$work/shared.pbtxt" > "$work/central.pbtxt"
-if "$bin/mapless-trainer" --config "$work/central.pbtxt" --out "$work/dist" > "$work/central.txt" 2>&1; then
-  echo "the distributed trainer took team.centralized_critic"; exit 1
-fi
-grep -q "team.centralized_critic is for training in one process" "$work/central.txt" || { cat "$work/central.txt"; exit 1; }
 echo "shared team: one checkpoint ran teams of 1, 2 and 4 on a generated building"

@@ -2,6 +2,8 @@
 // of policy updates.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <vector>
 
 #include "mapless/dds/policy_versions.hpp"
@@ -21,10 +23,12 @@ msg::StepFeedback feedback(std::uint32_t episode, std::uint64_t tick, float rewa
 }
 
 const std::vector<float> kState = {1.f, 2.f, 3.f};
+const std::array<float, 5> kTeam = {0.1f, 0.2f, 0.3f, 0.4f, 0.5f};
+const std::array<float, 5> kNextTeam = {0.6f, 0.7f, 0.8f, 0.9f, 1.0f};
 
 TEST(RolloutBuilder, GivenATransitionWhenTheNextTicksFeedbackArrivesThenItIsCompleted) {
   RolloutBuilder b;
-  b.record(kState, 2, 0b1011, -0.7f, 4, 10);
+  b.record(kState, kTeam, 2, 0b1011, -0.7f, 4, 10);
   EXPECT_TRUE(b.awaiting_feedback());
   b.offer_feedback(feedback(4, 10, 9.f));  // the same tick's: not this transition's
   EXPECT_TRUE(b.awaiting_feedback());
@@ -43,24 +47,24 @@ TEST(RolloutBuilder, GivenATransitionWhenTheNextTicksFeedbackArrivesThenItIsComp
 TEST(RolloutBuilder, FeedbackThatCameFirstCompletesTheTransitionRecordedLate) {
   RolloutBuilder b;
   b.offer_feedback(feedback(0, 6, 2.f, true));  // the simulator moved on before the action was taken
-  b.record(kState, 1, 0xf, -1.f, 0, 5);
+  b.record(kState, kTeam, 1, 0xf, -1.f, 0, 5);
   EXPECT_FALSE(b.awaiting_feedback());
   EXPECT_EQ(b.current().dones(), std::vector<std::uint8_t>{1});
   // Used once: the next transition waits for its own.
-  b.record(kState, 1, 0xf, -1.f, 0, 6);
+  b.record(kState, kTeam, 1, 0xf, -1.f, 0, 6);
   EXPECT_TRUE(b.awaiting_feedback());
 }
 
 TEST(RolloutBuilder, ACutByTheStepLimitIsMarkedForBootstrapping) {
   RolloutBuilder b;
-  b.record(kState, 0, 0xf, -1.f, 1, 999);
+  b.record(kState, kTeam, 0, 0xf, -1.f, 1, 999);
   b.offer_feedback(feedback(1, 1000, 0.f, true, true));
   EXPECT_EQ(b.current().dones(), std::vector<std::uint8_t>{2});
 }
 
 TEST(RolloutBuilder, FeedbackComesWithTheNextTickOrTheNextEpisodesFirst) {
   RolloutBuilder b;
-  b.record(kState, 0, 0xf, -1.f, 3, 7);
+  b.record(kState, kTeam, 0, 0xf, -1.f, 3, 7);
   EXPECT_TRUE(b.feedback_comes_with(3, 8));
   EXPECT_TRUE(b.feedback_comes_with(4, 0));
   EXPECT_FALSE(b.feedback_comes_with(3, 9));
@@ -70,16 +74,17 @@ TEST(RolloutBuilder, FeedbackComesWithTheNextTickOrTheNextEpisodesFirst) {
 
 TEST(RolloutBuilder, DroppingThePendingTransitionOrAll) {
   RolloutBuilder b;
-  b.record(kState, 0, 0xf, -1.f, 0, 0);
+  b.record(kState, kTeam, 0, 0xf, -1.f, 0, 0);
   b.offer_feedback(feedback(0, 1, 1.f));
   const std::vector<float> second = {4.f, 5.f, 6.f};
-  b.record(second, 3, 0xf, -2.f, 0, 1);
+  b.record(second, kTeam, 3, 0xf, -2.f, 0, 1);
   EXPECT_EQ(b.drop_pending(kState.size()), 1u);
   EXPECT_FALSE(b.awaiting_feedback());
   EXPECT_EQ(b.size(), 1u);
   EXPECT_EQ(b.current().states(), kState);  // the second state went with its transition
+  EXPECT_EQ(b.current().team_states().size(), kTeam.size());  // and its team state
   EXPECT_EQ(b.drop_pending(kState.size()), 0u);  // nothing waits
-  b.record(kState, 0, 0xf, -1.f, 0, 2);
+  b.record(kState, kTeam, 0, 0xf, -1.f, 0, 2);
   EXPECT_EQ(b.drop_all(), 2u);
   EXPECT_EQ(b.size(), 0u);
   EXPECT_FALSE(b.awaiting_feedback());
@@ -91,11 +96,11 @@ TEST(RolloutBuilder, FinishNumbersTheRolloutKeepsItAndStartsAfresh) {
   RolloutBuilder b;
   EXPECT_EQ(b.last_sent(), nullptr);
   for (std::uint64_t t = 0; t < 2; ++t) {
-    b.record(kState, 1, 0xf, -1.f, 0, t);
+    b.record(kState, kTeam, 1, 0xf, -1.f, 0, t);
     b.offer_feedback(feedback(0, t + 1, 0.5f));
   }
   const std::vector<float> next = {7.f, 8.f, 9.f};
-  const auto& ro = b.finish(3, 1, 12, next);
+  const auto& ro = b.finish(3, 1, 12, next, kNextTeam);
   EXPECT_EQ(ro.env_id(), 3);
   EXPECT_EQ(ro.robot_id(), 1);
   EXPECT_EQ(ro.seq(), 0u);
@@ -103,14 +108,17 @@ TEST(RolloutBuilder, FinishNumbersTheRolloutKeepsItAndStartsAfresh) {
   EXPECT_EQ(ro.state_size(), 3);
   EXPECT_EQ(ro.steps(), 2u);
   EXPECT_EQ(ro.next_state(), next);
+  // The team's state of each transition's scan, and of the next state's, for a centralised critic.
+  EXPECT_EQ(ro.team_states(), (std::vector<float>{0.1f, 0.2f, 0.3f, 0.4f, 0.5f, 0.1f, 0.2f, 0.3f, 0.4f, 0.5f}));
+  EXPECT_TRUE(std::equal(kNextTeam.begin(), kNextTeam.end(), ro.next_team_state().begin()));
   EXPECT_EQ(ro.actions().size(), 2u);
   ASSERT_NE(b.last_sent(), nullptr);
   EXPECT_EQ(b.last_sent()->steps(), 2u);
   EXPECT_EQ(b.size(), 0u);
   EXPECT_EQ(b.rollouts_finished(), 1u);
-  b.record(kState, 1, 0xf, -1.f, 0, 2);
+  b.record(kState, kTeam, 1, 0xf, -1.f, 0, 2);
   b.offer_feedback(feedback(0, 3, 0.5f));
-  EXPECT_EQ(b.finish(3, 1, 13, next).seq(), 1u);
+  EXPECT_EQ(b.finish(3, 1, 13, next, kNextTeam).seq(), 1u);
   EXPECT_EQ(b.last_sent()->steps(), 1u);
   b.forget_sent();
   EXPECT_EQ(b.last_sent(), nullptr);

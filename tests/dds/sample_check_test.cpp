@@ -34,6 +34,7 @@ gen::Rollout good_rollout(int state_size, int steps) {
   r.rewards(std::vector<float>(static_cast<size_t>(steps), 0.1f));
   r.dones(std::vector<std::uint8_t>(static_cast<size_t>(steps), 0));
   r.next_state(std::vector<float>(static_cast<size_t>(state_size), 0.0f));
+  r.team_states(std::vector<float>(static_cast<size_t>(steps * gen::kTeamState), 0.25f));
   return r;
 }
 
@@ -131,6 +132,10 @@ TEST(SampleCheck, ScanPoseMustBeFinite) {
   s.y_m(0.0);
   s.theta_rad(std::numeric_limits<double>::infinity());
   EXPECT_EQ(check(s, limits()), SampleFault::kNonFinite);
+  // So does the team's state it passes on to the trainer.
+  s.theta_rad(0.0);
+  s.team_state()[2] = kInf;
+  EXPECT_EQ(check(s, limits()), SampleFault::kNonFinite);
 }
 
 TEST(SampleCheck, PoseCoordinatesMustBeFinite) {
@@ -210,7 +215,16 @@ TEST(SampleCheck, RolloutLengthsMustAgree) {
   r.next_state().clear();
   EXPECT_EQ(check(r, limits(), 3, 4), SampleFault::kInconsistent);
   r = good_rollout(3, 4);
+  r.team_states().pop_back();
+  EXPECT_EQ(check(r, limits(), 3, 4), SampleFault::kInconsistent) << "a team state per transition";
+  r = good_rollout(3, 4);
   r.rewards()[2] = kNaN;
+  EXPECT_EQ(check(r, limits(), 3, 4), SampleFault::kNonFinite);
+  r = good_rollout(3, 4);
+  r.team_states()[1] = kNaN;
+  EXPECT_EQ(check(r, limits(), 3, 4), SampleFault::kNonFinite);
+  r = good_rollout(3, 4);
+  r.next_team_state()[4] = kNaN;
   EXPECT_EQ(check(r, limits(), 3, 4), SampleFault::kNonFinite);
   r = good_rollout(3, 4);
   r.actions()[0] = 7;

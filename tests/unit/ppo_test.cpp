@@ -305,6 +305,10 @@ TEST(PpoLearner, ACriticWithInputsOfItsOwnLearnsFromThem) {
   }
   // then its critic predicts them from that input: a tenth of the error it started with.
   EXPECT_LT(value_error(test), 0.1f * before) << before;
+  // A rollout without the critic's inputs is refused, not read past its end.
+  Rollout plain = random_rollout(6, 64, data);
+  Rng r(1);
+  EXPECT_THROW(central.update(plain, 3e-3, r, &pool), std::logic_error);
   // A copied transition takes its critic inputs along.
   Rollout pooled;
   pooled.resize(6, 1, 7);

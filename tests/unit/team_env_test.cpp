@@ -137,7 +137,7 @@ TEST(TeamEnv, TeamSizesAreDrawnPerEpisodeFromTheSeed) {
   EXPECT_THROW(TeamEnv(l.maps, l.file.config, TeamSizes{3, 2}), BuildError);
 }
 
-TEST(TeamEnv, TeamCriticFeaturesAreTheTeamsProgressAndSpread) {
+TEST(TeamEnv, TeamStateFeaturesAreTheTeamsProgressAndSpread) {
   // Given two robots 3 cells apart on an open floor,
   config::Experiment c;
   c.mutable_world()->set_num_robots(2);
@@ -147,8 +147,8 @@ TEST(TeamEnv, TeamCriticFeaturesAreTheTeamsProgressAndSpread) {
   TeamEnv env(maps, c, TeamSizes{1, 2});
   const Cell starts[] = {{2, 2}, {5, 2}};
   ASSERT_TRUE(env.reset(1, 0, starts).is_ok());
-  std::vector<float> f(kTeamCriticFeatures);
-  team_critic_features(env, 0, f);
+  std::vector<float> f(kTeamStateFeatures);
+  team_state_features(env.world(), 0, f);
   // then the features are the team's rate, no steps used, 2 of 16 robots and 0.6 m to the other;
   EXPECT_FLOAT_EQ(f[0], static_cast<float>(env.last().team_exploration_rate));
   EXPECT_GT(f[0], 0.0f);
@@ -159,12 +159,12 @@ TEST(TeamEnv, TeamCriticFeaturesAreTheTeamsProgressAndSpread) {
   // after a step apart, time and distance move;
   const Action apart[] = {Action::kMinusX, Action::kPlusX};
   ASSERT_TRUE(env.step(apart).is_ok());
-  team_critic_features(env, 1, f);
+  team_state_features(env.world(), 1, f);
   EXPECT_FLOAT_EQ(f[1], 1.0f / 40.0f);
   EXPECT_FLOAT_EQ(f[3], 0.1f);
   // and a lone robot has no teammate to be near.
   ASSERT_TRUE(env.reset(1, 0, std::span<const Cell>(starts).first(1)).is_ok());
-  team_critic_features(env, 0, f);
+  team_state_features(env.world(), 0, f);
   EXPECT_FLOAT_EQ(f[2], 1.0f / 16.0f);
   EXPECT_FLOAT_EQ(f[3], 0.0f);
   EXPECT_FLOAT_EQ(f[4], 0.0f);

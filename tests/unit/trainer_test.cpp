@@ -230,7 +230,7 @@ TEST(Trainer, ACentralisedCriticSeesTheTeamAndTheActorStaysDecentralised) {
   Trainer t(exp, room(), opt);
   // the actor takes the robot's state and the critic that state and the team's;
   EXPECT_EQ(t.learner(0).actor().inputs(), 8 + 4 * 8);
-  EXPECT_EQ(t.learner(0).critic().inputs(), 8 + 4 * 8 + kTeamCriticFeatures);
+  EXPECT_EQ(t.learner(0).critic().inputs(), 8 + 4 * 8 + kTeamStateFeatures);
   // when it trains, the team learns to cover the room
   ASSERT_TRUE(t.run().is_ok());
   EXPECT_GE(t.recent_success_rate(100), 0.8);
@@ -238,7 +238,7 @@ TEST(Trainer, ACentralisedCriticSeesTheTeamAndTheActorStaysDecentralised) {
   const auto ckpt = load_checkpoint(opt.out_dir + "/robot0.ckpt");
   ASSERT_TRUE(ckpt.ok()) << ckpt.status().message();
   EXPECT_EQ(ckpt->actor().sizes(0), 8 + 4 * 8);
-  EXPECT_EQ(ckpt->critic().sizes(0), 8 + 4 * 8 + kTeamCriticFeatures);
+  EXPECT_EQ(ckpt->critic().sizes(0), 8 + 4 * 8 + kTeamStateFeatures);
   // Fine-tuning from a checkpoint without it widens the critic: the same values to start with.
   TrainOptions plain_opt = opt;
   plain_opt.out_dir = test::temp_dir();
@@ -257,39 +257,44 @@ TEST(Trainer, ACentralisedCriticSeesTheTeamAndTheActorStaysDecentralised) {
   ASSERT_TRUE(restore_network(narrow->critic(), "critic", narrow_critic).is_ok());
   Eigen::MatrixXf x = Eigen::MatrixXf::Random(narrow_critic.inputs(), 3);
   Eigen::MatrixXf wide_x(widened.learner(0).critic().inputs(), 3);
-  wide_x << x, Eigen::MatrixXf::Random(kTeamCriticFeatures, 3);
+  wide_x << x, Eigen::MatrixXf::Random(kTeamStateFeatures, 3);
   Mlp<float>::Cache a, b;
   EXPECT_TRUE(narrow_critic.forward(x, a).isApprox(widened.learner(0).critic().forward(wide_x, b)));
 }
 
 TEST(Trainer, TeamSizesDrawnPerEpisodeAllTrainTheOneNetwork) {
-  // Given teams of 1 to 3 robots drawn per episode in a room of two rows, one shared network,
-  auto exp = corridor_experiment();
-  exp.config.mutable_team()->set_share_policy(true);
-  exp.config.mutable_team()->set_min_robots(1);
-  exp.config.mutable_team()->set_max_robots(3);
-  exp.config.mutable_exploration()->set_mask_collision_moves(true);
-  ASSERT_TRUE(validate_experiment(exp.config, "exp").is_ok());
-  TrainOptions opt;
-  opt.progress = false;
-  opt.out_dir = test::temp_dir();
-  Trainer t(exp, {test::model_of("########\n#......#\n#......#\n########\n", 3.5, 0.0)}, opt);
-  // when it trains,
-  ASSERT_TRUE(t.run().is_ok());
-  // then episodes of every size ran, each logged with its own team, and the team learned.
-  std::set<size_t> sizes;
-  for (const auto& e : t.episodes()) {
-    sizes.insert(e.path_length_m.size());
-    ASSERT_EQ(e.returns.size(), e.path_length_m.size());
+  // With and without a centralised critic (whose pooled rollout changes size with the teams).
+  for (const bool central : {false, true}) {
+    SCOPED_TRACE(central ? "centralised critic" : "own-state critic");
+    // Given teams of 1 to 3 robots drawn per episode in a room of two rows, one shared network,
+    auto exp = corridor_experiment();
+    exp.config.mutable_team()->set_share_policy(true);
+    exp.config.mutable_team()->set_min_robots(1);
+    exp.config.mutable_team()->set_max_robots(3);
+    exp.config.mutable_team()->set_centralized_critic(central);
+    exp.config.mutable_exploration()->set_mask_collision_moves(true);
+    ASSERT_TRUE(validate_experiment(exp.config, "exp").is_ok());
+    TrainOptions opt;
+    opt.progress = false;
+    opt.out_dir = test::temp_dir();
+    Trainer t(exp, {test::model_of("########\n#......#\n#......#\n########\n", 3.5, 0.0)}, opt);
+    // when it trains,
+    ASSERT_TRUE(t.run().is_ok());
+    // then episodes of every size ran, each logged with its own team, and the team learned.
+    std::set<size_t> sizes;
+    for (const auto& e : t.episodes()) {
+      sizes.insert(e.path_length_m.size());
+      ASSERT_EQ(e.returns.size(), e.path_length_m.size());
+    }
+    EXPECT_EQ(sizes, (std::set<size_t>{1, 2, 3}));
+    double early = 0;
+    for (int i = 0; i < 50; ++i) early += t.episodes()[static_cast<size_t>(i)].success ? 1.0 / 50 : 0.0;
+    EXPECT_LT(early, 0.5);
+    EXPECT_GE(t.recent_success_rate(100), 0.8) << "early " << early;
+    const auto csv = test::read_file(opt.out_dir + "/episodes.csv");
+    EXPECT_TRUE(contains(csv, "return_2,path_length_m_2")) << csv.substr(0, 200);
+    EXPECT_TRUE(contains(csv, ",,\n")) << "a lone robot's row leaves the other slots empty";
   }
-  EXPECT_EQ(sizes, (std::set<size_t>{1, 2, 3}));
-  double early = 0;
-  for (int i = 0; i < 50; ++i) early += t.episodes()[static_cast<size_t>(i)].success ? 1.0 / 50 : 0.0;
-  EXPECT_LT(early, 0.5);
-  EXPECT_GE(t.recent_success_rate(100), 0.8) << "early " << early;
-  const auto csv = test::read_file(opt.out_dir + "/episodes.csv");
-  EXPECT_TRUE(contains(csv, "return_2,path_length_m_2")) << csv.substr(0, 200);
-  EXPECT_TRUE(contains(csv, ",,\n")) << "a lone robot's row leaves the other slots empty";
 }
 
 TEST(Checkpoint, TruncatedWrongVersionAndWrongShapeAreRefused) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <memory>
 #include <numeric>
+#include <stdexcept>
+#include <string>
 
 #include "mapless/common/types.hpp"
 
@@ -73,6 +75,15 @@ std::pair<float, float> PpoLearner::clip_scales(float actor_sq, float critic_sq)
 }
 
 PpoStats PpoLearner::update(const Rollout& ro, double lr, Rng& rng, WorkerPool* pool) {
+  // A rollout of other shapes would be read past its ends (Eigen does not check in release builds).
+  const Eigen::Index critic_rows = ro.critic_states.rows() > 0 ? ro.critic_states.rows() : ro.states.rows();
+  if (ro.states.rows() != actor_.inputs() || critic_rows != critic_.inputs() || ro.states.cols() != ro.size() ||
+      (ro.critic_states.rows() > 0 && ro.critic_states.cols() != ro.size())) {
+    throw std::logic_error("PpoLearner::update: a rollout of " + std::to_string(ro.states.rows()) + " x " +
+                           std::to_string(ro.states.cols()) + " states and " + std::to_string(ro.critic_states.rows()) +
+                           " critic inputs for an actor of " + std::to_string(actor_.inputs()) + " and a critic of " +
+                           std::to_string(critic_.inputs()) + " inputs");
+  }
   const int n = ro.size();
   const int mb = std::max(1, n / config_.num_minibatches());
   std::vector<int> order(static_cast<size_t>(n));

@@ -1,8 +1,6 @@
 #include "mapless/trainer/team_env.hpp"
 
-#include <algorithm>
 #include <cmath>
-#include <limits>
 #include <memory>
 
 #include "mapless/common/config.hpp"
@@ -166,27 +164,6 @@ TeamPolicy random_walk_policy(std::uint64_t seed, int num_robots) {
       actions[static_cast<size_t>(r)] = random_walk_action(env.module(r).zones(), (*rngs)[static_cast<size_t>(r)]);
     }
   };
-}
-
-void team_critic_features(const TeamEnv& env, int robot, std::span<float> out) {
-  const World& world = env.world();
-  const StepResult& res = world.last();
-  const int n = world.num_robots();
-  const Cell me = world.cell(robot);
-  double nearest_m = n > 1 ? std::numeric_limits<double>::infinity() : 0.0, sum_m = 0.0;
-  for (int j = 0; j < n; ++j) {
-    if (j == robot) continue;
-    const Cell c = world.cell(j);
-    const double d = std::hypot(c.x - me.x, c.y - me.y) * kCellSizeM;
-    nearest_m = std::min(nearest_m, d);
-    sum_m += d;
-  }
-  const int max_steps = world.world_config().max_episode_steps();
-  out[0] = static_cast<float>(res.team_exploration_rate);
-  out[1] = max_steps > 0 ? static_cast<float>(res.step) / static_cast<float>(max_steps) : 0.0f;
-  out[2] = static_cast<float>(n) / 16.0f;
-  out[3] = static_cast<float>(nearest_m / 10.0);
-  out[4] = n > 1 ? static_cast<float>(sum_m / (n - 1) / 10.0) : 0.0f;
 }
 
 }  // namespace mapless

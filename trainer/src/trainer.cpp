@@ -16,11 +16,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Robot r's centralised-critic input: its state, then the team's (team_critic_features).
+// Robot r's centralised-critic input: its state, then the team's (team_state_features).
 void central_input(const TeamEnv& env, int r, std::span<float> out) {
   const auto s = env.state(r);
   std::copy(s.begin(), s.end(), out.begin());
-  team_critic_features(env, r, out.subspan(s.size()));
+  team_state_features(env.world(), r, out.subspan(s.size()));
 }
 
 }  // namespace
@@ -68,7 +68,7 @@ Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<c
   const int robots = envs_[0].max_robots();
   shared_ = cfg.team().share_policy();
   central_ = cfg.team().centralized_critic();
-  auto critic_size = [&](int r) { return central_ ? envs_[0].state_size(r) + kTeamCriticFeatures : 0; };
+  auto critic_size = [&](int r) { return central_ ? envs_[0].state_size(r) + kTeamStateFeatures : 0; };
   for (const auto& [robot, path] : options_.init) {
     if (robot < 0 || robot >= robots) {
       throw BuildError("--init " + std::to_string(robot) + "=" + path + ": robot index outside [0, " + std::to_string(robots) + ")");
@@ -335,7 +335,9 @@ Status Trainer::run(const std::atomic<bool>* stop) {
 void Trainer::gather_shared(int batch) {
   int total = 0;
   for (const auto& a : active_) total += static_cast<int>(std::count(a.begin(), a.end(), std::uint8_t{1}));
-  if (total != shared_rollout_.size()) shared_rollout_.resize(static_cast<int>(shared_rollout_.states.rows()), total);
+  if (total != shared_rollout_.size()) {
+    shared_rollout_.resize(static_cast<int>(shared_rollout_.states.rows()), total, static_cast<int>(shared_rollout_.critic_states.rows()));
+  }
   int at = 0;
   for (size_t r = 0; r < rollouts_.size(); ++r) {
     const Rollout& ro = rollouts_[r];

@@ -14,10 +14,11 @@ namespace mapless::dds {
 /// The transitions of one environment's current rollout, and the last rollout sent.
 class RolloutBuilder {
  public:
-  /// Records a transition taken at (episode, tick); it waits for that step's feedback, which may
-  /// already be in (offer_feedback() before record()).
-  void record(std::span<const float> state, std::uint8_t action, std::uint8_t mask, float logprob, std::uint32_t episode,
-              std::uint64_t tick);
+  /// Records a transition taken at (episode, tick), with the team's state of its scan (for a
+  /// centralised critic); it waits for that step's feedback, which may already be in
+  /// (offer_feedback() before record()).
+  void record(std::span<const float> state, std::span<const float, msg::kTeamState> team_state, std::uint8_t action,
+              std::uint8_t mask, float logprob, std::uint32_t episode, std::uint64_t tick);
 
   /// Keeps the latest feedback of the simulator and completes the waiting transition with it if
   /// it is that transition's (the feedback of tick t arrives with tick t + 1).
@@ -40,11 +41,12 @@ class RolloutBuilder {
   /// Forgets every transition of the current rollout; returns how many.
   std::size_t drop_all();
 
-  /// Closes the current rollout (the state after its last transition is `next_state`) and returns
+  /// Closes the current rollout (the state after its last transition is `next_state`, with the
+  /// team's state `next_team_state`) and returns
   /// it (to be written: DDS writers take a mutable sample), numbered with this environment's next
   /// sequence number; it is kept as the last sent, and the next rollout starts empty.
   msg::Rollout& finish(std::uint16_t env_id, std::uint16_t robot_id, std::uint32_t policy_version,
-                             std::span<const float> next_state);
+                             std::span<const float> next_state, std::span<const float, msg::kTeamState> next_team_state);
 
   /// The last rollout finish() returned, to send again; nullptr when there is none (or it was
   /// forgotten).

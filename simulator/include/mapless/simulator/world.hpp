@@ -129,4 +129,15 @@ class World {
   StepResult result_;
 };
 
+/// Numbers of the team's state that the simulator gives a robot each step for a centralised critic
+/// (team_state_features).
+inline constexpr int kTeamStateFeatures = 5;
+
+/// The team's state as the simulator knows it, for robot `robot`, into `out` (kTeamStateFeatures
+/// numbers): the team's exploration rate, the share of max_episode_steps used, the team size over
+/// 16, and the true distances from this robot to its nearest teammate and to its teammates on
+/// average, in units of 10 m (both 0 when it is alone). Training-time information for a
+/// centralised critic (team.centralized_critic): no robot's policy sees it.
+void team_state_features(const World& world, int robot, std::span<float> out);
+
 }  // namespace mapless

@@ -217,6 +217,8 @@ class PpoLearner {
   /// shard, side by side, then the shards' gradients summed in shard order, clipped, and one Adam
   /// step. The same thread count gives the same result to the bit; another count sums in another
   /// order (and multiplies smaller matrices), so its weights differ in the last bits.
+  /// The rollout must fit the networks (states of the actor's inputs, critic_states of the
+  /// critic's when they differ): std::logic_error otherwise, a programming error.
   PpoStats update(const Rollout& rollout, double lr, Rng& rng, WorkerPool* pool = nullptr);
 
  private:

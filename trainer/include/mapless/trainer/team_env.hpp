@@ -72,17 +72,6 @@ class TeamEnv {
   bool line_of_sight_ = false;  // comm.line_of_sight: the world decides who sees whom
 };
 
-/// Numbers of the team's state that a centralised critic sees after a robot's own state
-/// (team.centralized_critic; see team_critic_features).
-constexpr int kTeamCriticFeatures = 5;
-
-/// The team's state as the simulator knows it, for robot `robot`'s centralised critic, into `out`
-/// (kTeamCriticFeatures numbers): the team's exploration rate, the share of max_episode_steps used,
-/// the team size over 16, and the true distances from this robot to its nearest teammate and to
-/// its teammates on average, in units of 10 m (both 0 when it is alone). Training-time information:
-/// no robot's policy sees it.
-void team_critic_features(const TeamEnv& env, int robot, std::span<float> out);
-
 /// Chooses every robot's action from the env's current states.
 using TeamPolicy = std::function<void(const TeamEnv& env, std::span<Action> actions)>;
 

@@ -93,7 +93,7 @@ class Trainer {
   // One per robot, or one for the whole team (team.share_policy), which then learns from every
   // robot's rollout at once (shared_rollout_).
   bool shared_ = false;
-  // team.centralized_critic: the critic's inputs are the state and then kTeamCriticFeatures.
+  // team.centralized_critic: the critic's inputs are the state and then kTeamStateFeatures.
   bool central_ = false;
   std::vector<std::unique_ptr<PpoLearner>> learners_;
   std::vector<bool> learns_;
