@@ -108,6 +108,8 @@ static int drain(dds_entity_t rd, const char* kind, FILE* out) {
                 ",\"seed\":\"%" PRIu64 "\",\"x\":%.17g,\"y\":%.17g,\"theta\":%.17g,\"in_sight\":%u,\"ranges\":",
                 s->env_id, s->robot_id, s->session, s->episode, s->tick, s->episode_seed, s->x_m, s->y_m, s->theta_rad, s->in_sight);
         floats(out, s->ranges_m, 360);
+        fputs(",\"team_state\":", out);
+        floats(out, s->team_state, 5);
         fputs("}\n", out);
       }
     } else if (strcmp(kind, "pose") == 0) {

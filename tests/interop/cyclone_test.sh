@@ -4,7 +4,7 @@
 #  1. It watches a `mapless launch` run (the simulator and two mapless agents; --observers 1 makes
 #     the simulator wait for it before the first tick): every scan, pose, move,
 #     trajectory and episode summary it reads equals, field by field, the same episodes in one
-#     process (`mapless eval --mcap`) and the simulator's records.
+#     process (`mapless eval --mcap`) and the simulator's records (a scan's team state too).
 #  2. It plays robot 1 of a run with one mapless agent: that agent takes its trajectories through
 #     its communication module (the loss model decides on each, as from a mapless agent), and
 #     drops and counts the malformed ones it sends; the simulator waits for no deadline of it.
@@ -34,7 +34,7 @@ mv "$work/run/records" "$work/records"
 "$bin/mapless" eval --config "$cfg" --episodes 3 --records "$work/eval_records" --mcap "$work/eval.mcap" > "$work/eval.log" 2>&1 ||
   fail "mapless eval failed"
 diff -r "$work/records" "$work/eval_records" > /dev/null || fail "the run and the in-process episodes differ"
-node "$src/tests/node/cyclone_check.js" "$work/watch.jsonl" "$work/eval.mcap" "$work/records" || fail "what Cyclone read differs"
+node "$src/tests/node/cyclone_check.js" "$work/watch.jsonl" "$work/eval.mcap" "$work/records" "$cfg" || fail "what Cyclone read differs"
 pids=()
 
 # 2. Playing robot 1.

@@ -1,8 +1,9 @@
 // Compares what a Cyclone DDS peer read of a mapless run (tests/interop/cyclone_peer.c, one JSON
 // line per sample) with the same episodes recorded in one process (`mapless eval --mcap`, whose
 // episodes are the run's, step for step) and with the simulator's episode records: scans (every
-// range), poses, moves, trajectories and episode summaries, field by field.
-// Usage: node cyclone_check.js WATCH.jsonl EVAL.mcap RECORDS_DIR
+// range, and the team state each carries for a centralised critic, computed here again from the
+// records' cells and rates), poses, moves, trajectories and episode summaries, field by field.
+// Usage: node cyclone_check.js WATCH.jsonl EVAL.mcap RECORDS_DIR EXPERIMENT.pbtxt
 "use strict";
 const fs = require("fs");
 const { McapIndexedReader } = require("@mcap/core");
@@ -51,13 +52,41 @@ async function frames(file) {
   return out;
 }
 
+// The team state of a scan (team_state_features in simulator/src/world.cpp): the team's exploration
+// rate, the share of max_episode_steps used, the team size / 16, and the distances to the nearest
+// teammate and to the teammates on average in units of 10 m, from the record's cells after the
+// scan's tick (the start cells at tick 0, where the record has no rate to compare).
+function checkTeamState(s, rec, maxSteps) {
+  const where = `scan robot ${s.robot} episode ${s.episode} tick ${s.tick}`;
+  if (!rec) fail(`${where}: no record`);
+  if (!Array.isArray(s.team_state) || s.team_state.length !== 5) fail(`${where}: no team state of 5 numbers`);
+  const cells = s.tick === 0 ? rec.startCells : rec.steps[s.tick - 1];
+  if (!cells || !cells[s.robot]) fail(`${where}: the record has no cells at this tick`);
+  const [x, y] = cells[s.robot];
+  const d = cells.filter((_, j) => j !== s.robot).map(([cx, cy]) => (Math.hypot(cx - x, cy - y) * 0.2) / 10);
+  const want = [
+    s.tick === 0 ? s.team_state[0] : rec.rates[s.tick - 1],
+    s.tick / maxSteps,
+    cells.length / 16,
+    d.length ? Math.min(...d) : 0,
+    d.length ? d.reduce((a, b) => a + b, 0) / d.length : 0,
+  ];
+  want.forEach((w, i) => {
+    if (w === null || w === undefined || Math.abs(Math.fround(w) - s.team_state[i]) > 1e-6 * Math.max(1, Math.abs(w)))
+      fail(`${where}: team_state[${i}] ${s.team_state[i]}, from the record ${w}`);
+  });
+}
+
 const near = (a, b) => Math.abs(a - b) <= 1e-9 * Math.max(1, Math.abs(a), Math.abs(b));
 // Angles compared on the circle (the quaternion gives them back within (-pi, pi]).
 const sameAngle = (a, b) => Math.abs(Math.atan2(Math.sin(a - b), Math.cos(a - b))) <= 1e-9;
 
 async function main() {
-  const [watchFile, mcapFile, recordsDir] = process.argv.slice(2);
-  if (!watchFile || !mcapFile || !recordsDir) fail("usage: node cyclone_check.js WATCH.jsonl EVAL.mcap RECORDS_DIR");
+  const [watchFile, mcapFile, recordsDir, experimentFile] = process.argv.slice(2);
+  if (!watchFile || !mcapFile || !recordsDir || !experimentFile)
+    fail("usage: node cyclone_check.js WATCH.jsonl EVAL.mcap RECORDS_DIR EXPERIMENT.pbtxt");
+  const maxSteps = Number((/max_episode_steps: (\d+)/.exec(fs.readFileSync(experimentFile, "utf8")) || [])[1]);
+  if (!(maxSteps > 0)) fail(`${experimentFile}: no max_episode_steps`);
   const lines = fs.readFileSync(watchFile, "utf8").split("\n").filter(Boolean).map((l) => JSON.parse(l));
   const eval_ = await frames(mcapFile);
   const records = readRecords(recordsDir);
@@ -81,6 +110,7 @@ async function main() {
         for (let b = 0; b < 360; ++b)
           if (Math.fround(s.ranges[b]) !== Math.fround(ranges[b]))
             fail(`scan robot ${s.robot} episode ${s.episode} tick ${s.tick} beam ${b}: ${s.ranges[b]} m, in process ${ranges[b]} m`);
+        checkTeamState(s, records.get(s.episode), maxSteps);
       }
     } else if (s.topic === "action") {
       const rec = records.get(s.episode);

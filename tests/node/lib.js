@@ -16,9 +16,14 @@ function readRecord(file) {
   const steps = blocks.map((block) =>
     [...block.matchAll(/robot \{[^}]*?cell_x: (-?\d+)\s+cell_y: (-?\d+)/g)].map((m) => [Number(m[1]), Number(m[2])]));
   const actions = blocks.map((block) => [...block.matchAll(/robot \{\s*action: (\d+)/g)].map((m) => Number(m[1])));
+  // The team's exploration rate after each step (the step's own line, after its robots).
+  const rates = blocks.map((block) => {
+    const m = /^\s*team_exploration_rate: ([0-9.e+-]+)$/m.exec(block);
+    return m ? Number(m[1]) : null;
+  });
   const final = /^final_exploration_rate: ([0-9.e+-]+)$/m.exec(text);
   const pathLengths = [...text.matchAll(/^path_length_m: ([0-9.e+-]+)$/gm)].map((m) => Number(m[1]));
-  return { startCells, steps, actions, finalRate: final ? Number(final[1]) : null, pathLengths };
+  return { startCells, steps, actions, rates, finalRate: final ? Number(final[1]) : null, pathLengths };
 }
 
 // Every episode_<e>.pbtxt of a folder, by episode number.
