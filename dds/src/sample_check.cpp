@@ -125,9 +125,7 @@ SampleFault check(const gen::LaserScan& s, const SampleLimits& l) {
   }
   if (!std::isfinite(s.x_m()) || !std::isfinite(s.y_m()) || !std::isfinite(s.theta_rad()))
     return SampleFault::kNonFinite;
-  for (float v : s.team_state()) {
-    if (!std::isfinite(v)) return SampleFault::kNonFinite;
-  }
+  if (!all_finite(s.team_state())) return SampleFault::kNonFinite;
   if (s.tick() > l.max_tick) return SampleFault::kFuture;  // beyond any episode
   return SampleFault::kNone;
 }
@@ -216,11 +214,8 @@ SampleFault check(const gen::Rollout& s, const SampleLimits& l, int state_size, 
     if (m > 15) return SampleFault::kValue;  // a bit per move
   }
   if (!all_finite(s.states()) || !all_finite(s.logprobs()) || !all_finite(s.rewards()) || !all_finite(s.next_state()) ||
-      !all_finite(s.team_states())) {
+      !all_finite(s.team_states()) || !all_finite(s.next_team_state())) {
     return SampleFault::kNonFinite;
-  }
-  for (float v : s.next_team_state()) {
-    if (!std::isfinite(v)) return SampleFault::kNonFinite;
   }
   for (float lp : s.logprobs()) {
     if (lp > 0.0f) return SampleFault::kValue;  // a log-probability
