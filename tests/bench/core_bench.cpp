@@ -192,6 +192,19 @@ BENCHMARK(BM_PpoUpdate)
     ->Args({208, 2})
     ->Unit(benchmark::kMillisecond);
 
+// Trains a fresh Trainer from `file` on the maps that `maps` gives (called inside the timed loop)
+// once per iteration; reports env steps per second.
+template <class Maps>
+void run_training(benchmark::State& state, const ExperimentFile& file, const Maps& maps, const TrainOptions& opt) {
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    Trainer t(file, maps(), opt);
+    benchmark::DoNotOptimize(t.run().is_ok());
+    steps += t.env_steps();
+  }
+  state.counters["env_steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+}
+
 // End to end: in-process PPO training on the reference map (rollouts and updates), env steps,
 // against the number of environments stepped between updates (ppo.num_envs; the shipped
 // experiments use 4), and against threads (train.threads). The same 51,200 env steps each time:
@@ -204,13 +217,7 @@ void BM_TrainReference(benchmark::State& state) {
   opt.progress = false;
   opt.threads = static_cast<int>(state.range(1));
   opt.total_steps = 128 * 4 * 100;
-  std::int64_t steps = 0;
-  for (auto _ : state) {
-    Trainer t(file, reference_map(), opt);
-    benchmark::DoNotOptimize(t.run().is_ok());
-    steps += t.env_steps();
-  }
-  state.counters["env_steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+  run_training(state, file, [] { return reference_map(); }, opt);
 }
 BENCHMARK(BM_TrainReference)
     ->ArgNames({"envs", "threads"})
@@ -246,13 +253,7 @@ void BM_TrainGeneral(benchmark::State& state) {
   opt.progress = false;
   opt.threads = static_cast<int>(state.range(0));
   opt.total_steps = 16 * 128 * 20;
-  std::int64_t steps = 0;
-  for (auto _ : state) {
-    Trainer t(file, maps, opt);
-    benchmark::DoNotOptimize(t.run().is_ok());
-    steps += t.env_steps();
-  }
-  state.counters["env_steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+  run_training(state, file, [] { return maps; }, opt);
 }
 BENCHMARK(BM_TrainGeneral)->ArgNames({"threads"})->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(3);
 
