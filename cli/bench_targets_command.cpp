@@ -219,35 +219,20 @@ int bench_targets_command(const std::vector<std::string>& argv) {
   }
   at_least("in-process PPO training, end to end (4 envs, 1 thread)", "BM_TrainReference/envs:4/threads:1/iterations:3",
            "env_steps_per_s", 1e3, "k env-steps/s", 100);
-  {
-    // Measured in the same run: the ratio says more than either figure on a machine of its own.
-    const std::string what = "in-process training, reference experiment (4 envs), 2 threads against 1";
-    const auto one = number(runs, "BM_TrainReference/envs:4/threads:1/iterations:3", "env_steps_per_s");
-    const auto two = number(runs, "BM_TrainReference/envs:4/threads:2/iterations:3", "env_steps_per_s");
-    if (!one || !two || *one <= 0) {
-      row(what, "not measured", ">= 1.8 x", "");
-    } else {
-      const double ratio = *two / *one;
-      row(what,
-          fmt("%.2f x", ratio) + " (" + fmt("%.0f", *one / 1e3) + " k -> " + fmt("%.0f", *two / 1e3) +
-              " k env-steps/s)",
-          ">= 1.8 x", ratio >= 1.8 ? "yes" : "**no**");
-    }
-  }
-  {
-    // No target of its own: the scaling row of the general explorer's network beside the reference's.
-    const std::string what = "in-process training, general explorer (16 envs, teams of 1-8), 2 threads against 1";
-    const auto one = number(runs, "BM_TrainGeneral/threads:1/iterations:3", "env_steps_per_s");
-    const auto two = number(runs, "BM_TrainGeneral/threads:2/iterations:3", "env_steps_per_s");
-    if (!one || !two || *one <= 0) {
-      row(what, "not measured", "(scaling row)", "");
-    } else {
-      row(what,
-          fmt("%.2f x", *two / *one) + " (" + fmt("%.0f", *one / 1e3) + " k -> " + fmt("%.0f", *two / 1e3) +
-              " k env-steps/s)",
-          "(scaling row)", "-");
-    }
-  }
+  // 2 threads against 1, measured in the same run: the ratio says more than either figure on a
+  // machine of its own. A target of 0 prints a scaling row, with no target of its own.
+  auto thread_ratio = [&](const std::string& what, const std::string& bench, double target) {
+    const std::string t = target > 0 ? ">= " + fmt("%g", target) + " x" : "(scaling row)";
+    const auto one = number(runs, bench + "/threads:1/iterations:3", "env_steps_per_s");
+    const auto two = number(runs, bench + "/threads:2/iterations:3", "env_steps_per_s");
+    if (!one || !two || *one <= 0) return row(what, "not measured", t, "");
+    const double ratio = *two / *one;
+    row(what,
+        fmt("%.2f x", ratio) + " (" + fmt("%.0f", *one / 1e3) + " k -> " + fmt("%.0f", *two / 1e3) + " k env-steps/s)", t,
+        target <= 0 ? "-" : ratio >= target ? "yes" : "**no**");
+  };
+  thread_ratio("in-process training, reference experiment (4 envs), 2 threads against 1", "BM_TrainReference/envs:4", 1.8);
+  thread_ratio("in-process training, general explorer (16 envs, teams of 1-8), 2 threads against 1", "BM_TrainGeneral", 0);
   {
     const std::string what = "100 M env steps of in-process training (projected)";
     if (!train_run || train_run->env_steps < 10'000'000) {
