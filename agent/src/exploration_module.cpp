@@ -19,8 +19,15 @@ ExplorationModule::ExplorationModule(const config::ExplorationConfig& config, in
       listen_(listen && (num_robots > 1 || others_when_alone)),
       egocentric_(config.trajectory_frame() == config::TRAJECTORY_FRAME_EGOCENTRIC),
       mask_moves_(config.mask_collision_moves()),
-      mask_teammates_(config.mask_teammate_moves()) {
+      mask_teammates_(config.mask_teammate_moves()),
+      range_sectors_(config.range_sectors()),
+      sector_range_m_(static_cast<float>(config.sector_range_m())) {
   if (num_robots < 1) throw BuildError("exploration module: num_robots must be >= 1");
+  if (range_sectors_ < 0 || range_sectors_ > kNumBeams || (range_sectors_ > 0 && kNumBeams % range_sectors_ != 0) ||
+      !(sector_range_m_ > 0.0f)) {
+    throw BuildError("exploration module: range_sectors " + std::to_string(range_sectors_) +
+                     " must be 0 or divide 360, and sector_range_m must be > 0");
+  }
   if (robot_index < 0 || robot_index >= num_robots) {
     throw BuildError("exploration module: robot index " + std::to_string(robot_index) + " outside [0, " +
                      std::to_string(num_robots) + ")");
@@ -31,13 +38,15 @@ ExplorationModule::ExplorationModule(const config::ExplorationConfig& config, in
   const size_t most_points = static_cast<size_t>(num_robots) * static_cast<size_t>(config.trajectory_points());
   merge_scratch_.points.reserve(most_points);
   merge_scratch_.table.reserve(std::max<size_t>(16, 4 * most_points));
-  state_.assign(static_cast<size_t>(mapless::state_size(config.trajectory_points(), others_points_, listen_ ? 2 : 1)),
+  state_.assign(static_cast<size_t>(mapless::state_size(config.trajectory_points(), others_points_, listen_ ? 2 : 1,
+                                                                 range_sectors_)),
                 0.0f);
 }
 
 void ExplorationModule::reset(std::span<const float, kNumBeams> scan, const Pose& pose, std::uint64_t seed) {
   rng_.reseed(seed);
   zones_ = encoder_.encode(scan);
+  encode_sectors(scan, sector_range_m_, std::span<float>(sectors_.data(), static_cast<size_t>(range_sectors_)));
   trajectory_.reset({static_cast<float>(pose.x_m), static_cast<float>(pose.y_m)});
   for (auto& r : received_) std::fill(r.begin(), r.end(), 0.0f);
   std::fill(heard_.begin(), heard_.end(), false);
@@ -45,6 +54,7 @@ void ExplorationModule::reset(std::span<const float, kNumBeams> scan, const Pose
 
 void ExplorationModule::step(std::span<const float, kNumBeams> scan, const Pose& pose) {
   zones_ = encoder_.encode(scan);
+  encode_sectors(scan, sector_range_m_, std::span<float>(sectors_.data(), static_cast<size_t>(range_sectors_)));
   trajectory_.push({static_cast<float>(pose.x_m), static_cast<float>(pose.y_m)}, rng_);
 }
 
@@ -86,6 +96,7 @@ std::span<const float> ExplorationModule::state() {
       }
     }
   }
+  std::copy_n(sectors_.begin(), range_sectors_, state_.end() - range_sectors_);
   return state_;
 }
 
@@ -114,7 +125,8 @@ std::uint8_t ExplorationModule::action_mask() const {
 
 int robot_state_size(const config::Experiment& experiment, int robot, int num_robots) {
   const bool others = robot_config(experiment, robot).listen() && (num_robots > 1 || experiment.team().share_policy());
-  return state_size(experiment.exploration().trajectory_points(), others_points(experiment.exploration()), others ? 2 : 1);
+  const auto& x = experiment.exploration();
+  return state_size(x.trajectory_points(), others_points(x), others ? 2 : 1, x.range_sectors());
 }
 
 std::uint8_t allowed_moves(const Zones& zones) {

@@ -1,5 +1,8 @@
 #include "mapless/agent/zones.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace mapless {
 
 ZoneEncoder::ZoneEncoder(const config::ZoneConfig& config)
@@ -25,6 +28,21 @@ Zones ZoneEncoder::encode(std::span<const float, kNumBeams> ranges) const {
                                                      : ZoneStatus::kSafe;
   }
   return zones;
+}
+
+void encode_sectors(std::span<const float, kNumBeams> ranges, float range_m, std::span<float> out) {
+  const int n = static_cast<int>(out.size());
+  if (n == 0) return;
+  const int width = kNumBeams / n;
+  for (int s = 0; s < n; ++s) {
+    float nearest = range_m;
+    const int first = s * width - width / 2;
+    for (int k = 0; k < width; ++k) {
+      const float r = ranges[static_cast<size_t>((first + k + kNumBeams) % kNumBeams)];
+      if (std::isfinite(r)) nearest = std::min(nearest, std::max(r, 0.0f));
+    }
+    out[static_cast<size_t>(s)] = nearest / range_m;
+  }
 }
 
 }  // namespace mapless

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "mapless/common/rng.hpp"
+#include "mapless/common/types.hpp"
 
 namespace mapless {
 namespace {
@@ -165,6 +166,11 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
   c.check("exploration.zones.k_l", z.k_l(), '[', 1, 45, ']');
   c.check("exploration.trajectory_points", x.trajectory_points(), '[', 2, 1000, ']');
   c.check("exploration.others_points", x.others_points(), '[', 0, 1000, ']');
+  if (x.range_sectors() != 0 && (x.range_sectors() < 4 || x.range_sectors() > kNumBeams || kNumBeams % x.range_sectors() != 0)) {
+    c.fail("exploration.range_sectors = " + std::to_string(x.range_sectors()) +
+           ": must be 0 (none) or a divisor of 360 from 4 to 360 (4, 6, 8, 12, 24, 36, 72, ...)");
+  }
+  c.check("exploration.sector_range_m", x.sector_range_m(), '(', 0, w.laser_range_m(), ']');
   if (x.trajectory_method() == config::TRAJECTORY_METHOD_UNSPECIFIED) {
     c.fail("exploration.trajectory_method = TRAJECTORY_METHOD_UNSPECIFIED: choose DROP_RANDOM, FIFO or MERGE_LAST");
   }

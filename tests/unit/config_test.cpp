@@ -63,6 +63,22 @@ TEST(Config, ContradictorySettingsAreRefused) {
   EXPECT_TRUE(contains(s.message(), "exploration.zones.d1_m = 0.5")) << s.message();
 }
 
+TEST(Config, RangeSectorsMustSplitTheScanWithinTheLaserRange) {
+  auto e = test::default_experiment();
+  e.mutable_exploration()->set_range_sectors(24);
+  e.mutable_exploration()->set_sector_range_m(3.5);
+  EXPECT_TRUE(validate_experiment(e, "exp.pbtxt").is_ok());
+  e.mutable_exploration()->set_range_sectors(16);  // 22.5 beams each
+  e.mutable_exploration()->set_sector_range_m(5.0);
+  auto s = validate_experiment(e, "exp.pbtxt");
+  EXPECT_TRUE(contains(s.message(), "exploration.range_sectors = 16: must be 0 (none) or a divisor of 360")) << s.message();
+  EXPECT_TRUE(contains(s.message(), "exploration.sector_range_m = 5 is out of range (0, 3.5]")) << s.message();
+  e.mutable_exploration()->set_range_sectors(2);
+  e.mutable_exploration()->set_sector_range_m(1.0);
+  s = validate_experiment(e, "exp.pbtxt");
+  EXPECT_TRUE(contains(s.message(), "exploration.range_sectors = 2")) << s.message();
+}
+
 TEST(Config, NoMapIsRefused) {
   config::Experiment e;
   const auto s = validate_experiment(e, "exp.pbtxt");

@@ -82,6 +82,45 @@ TEST(ExplorationModule, ASharedPolicyGivesEveryTeamSizeTheSameInputs) {
   EXPECT_EQ(robot_state_size(e, 3, 4), 18);
 }
 
+TEST(ExplorationModule, RangeSectorsComeLastSoANarrowerNetworkWidensToThem) {
+  config::Experiment e;
+  auto& x = *e.mutable_exploration();
+  x.set_trajectory_points(2);
+  x.set_range_sectors(4);
+  x.set_sector_range_m(2.0);
+  EXPECT_EQ(robot_state_size(e, 0, 1), 8 + 4 + 4);
+  EXPECT_EQ(robot_state_size(e, 0, 2), 8 + 4 + 4 + 4);
+  ExplorationModule m(x, 2, 0);
+  ASSERT_EQ(m.state_size(), 20);
+  auto scan = far_scan();
+  scan[90] = 0.5f;  // sector 1 (+y)
+  m.reset(far_scan(), {0.0, 0.0, 0.0}, 1);
+  m.step(scan, {0.2, 0.0, 0.0});
+  const float other[] = {1.0f, 1.2f, 0.8f, 1.2f};
+  m.receive(1, other);
+  const auto s = m.state();
+  EXPECT_FLOAT_EQ(s[8], 0.2f);  // own trajectory where it was
+  for (int i = 0; i < 4; ++i) EXPECT_FLOAT_EQ(s[12 + static_cast<size_t>(i)], other[i]);
+  EXPECT_FLOAT_EQ(s[16], 1.0f);
+  EXPECT_FLOAT_EQ(s[17], 0.25f);
+  EXPECT_FLOAT_EQ(s[18], 1.0f);
+  EXPECT_FLOAT_EQ(s[19], 1.0f);
+  // The sectors follow each scan, from the reset on.
+  m.reset(scan, {0.0, 0.0, 0.0}, 1);
+  EXPECT_FLOAT_EQ(m.state()[17], 0.25f);
+  m.step(far_scan(), {0.0, 0.2, 0.0});
+  EXPECT_FLOAT_EQ(m.state()[17], 1.0f);
+}
+
+TEST(ExplorationModule, RangeSectorsThatDoNotSplitTheScanAreRefused) {
+  config::ExplorationConfig c;
+  c.set_range_sectors(7);
+  EXPECT_THROW(ExplorationModule(c, 1, 0), BuildError);
+  c.set_range_sectors(8);
+  c.set_sector_range_m(0.0);
+  EXPECT_THROW(ExplorationModule(c, 1, 0), BuildError);
+}
+
 TEST(ExplorationModule, BadRobotIndexThrows) {
   config::ExplorationConfig c;
   EXPECT_THROW(ExplorationModule(c, 2, 2), BuildError);

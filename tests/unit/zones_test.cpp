@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <limits>
+
 namespace mapless {
 namespace {
 
@@ -74,6 +77,44 @@ TEST(Zones, EachZoneIsIndependent) {
   const auto z = enc.encode(s);
   EXPECT_EQ(z[2], ZoneStatus::kCollision);
   for (int i : {0, 3, 4, 5, 6, 7}) EXPECT_EQ(z[static_cast<size_t>(i)], ZoneStatus::kSafe) << i;
+}
+
+TEST(Sectors, EachSectorReadsItsNearestReturnOverTheRange) {
+  LaserScan scan;
+  scan.fill(10.0f);  // beyond the range: reads 1
+  scan[0] = 1.75f;     // sector 0 of 4 holds beams 315..44
+  scan[44] = 0.7f;
+  scan[45] = 0.35f;    // sector 1 holds 45..134
+  scan[270] = std::numeric_limits<float>::quiet_NaN();  // no return
+  scan[300] = std::numeric_limits<float>::infinity();
+  float out[4];
+  encode_sectors(scan, 3.5f, out);
+  EXPECT_FLOAT_EQ(out[0], 0.2f);
+  EXPECT_FLOAT_EQ(out[1], 0.1f);
+  EXPECT_FLOAT_EQ(out[2], 1.0f);
+  EXPECT_FLOAT_EQ(out[3], 1.0f);
+}
+
+TEST(Sectors, EightSectorsAreCentredLikeTheZones) {
+  for (int beam : {0, 22, 23, 89, 180, 337, 338, 359}) {
+    LaserScan scan;
+    scan.fill(3.5f);
+    scan[static_cast<size_t>(beam)] = 0.0f;
+    float out[8];
+    encode_sectors(scan, 3.5f, out);
+    for (int s = 0; s < 8; ++s) EXPECT_FLOAT_EQ(out[s], s == zone_of_beam(beam) ? 0.0f : 1.0f) << beam << " " << s;
+  }
+}
+
+TEST(Sectors, NegativeRangesReadZeroAndOneSectorPerBeamIsTheScan) {
+  LaserScan scan;
+  for (int b = 0; b < kNumBeams; ++b) scan[static_cast<size_t>(b)] = 0.01f * static_cast<float>(b);
+  scan[7] = -1.0f;
+  std::array<float, kNumBeams> out{};
+  encode_sectors(scan, 3.5f, out);
+  EXPECT_FLOAT_EQ(out[7], 0.0f);
+  EXPECT_FLOAT_EQ(out[100], 1.0f / 3.5f);
+  EXPECT_FLOAT_EQ(out[359], 1.0f);  // 3.59 m, then clamped
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // The exploration module of one robot (section 5.2): zones, own trajectory, others' trajectories,
 // and the state vector the policy reads. Plain C++, no middleware.
 
+#include <array>
 #include <span>
 #include <vector>
 
@@ -13,10 +14,10 @@
 
 namespace mapless {
 
-/// Numbers in the state of a robot: 8 zones, 2k own trajectory, and 2 k_others for the others'
-/// trajectories when the team has more than one robot.
-constexpr int state_size(int trajectory_points, int others_points, int num_robots) {
-  return kNumZones + 2 * trajectory_points + (num_robots > 1 ? 2 * others_points : 0);
+/// Numbers in the state of a robot: 8 zones, 2k own trajectory, 2 k_others for the others'
+/// trajectories when the team has more than one robot, and the range sectors (none by default).
+constexpr int state_size(int trajectory_points, int others_points, int num_robots, int range_sectors = 0) {
+  return kNumZones + 2 * trajectory_points + (num_robots > 1 ? 2 * others_points : 0) + range_sectors;
 }
 static_assert(state_size(50, 50, 1) == 108, "one robot, k = 50: 108 inputs (section 7.1.3)");
 static_assert(state_size(50, 50, 2) == 208, "two robots, k = 50: 208 inputs (section 7.1.3)");
@@ -54,8 +55,9 @@ class ExplorationModule {
   /// another size is cut or zero-padded. Robots never heard from contribute nothing.
   void receive(int robot, std::span<const float> trajectory);
 
-  /// The state: zones (1..4) | own trajectory | others (if more than one robot), trajectory points
-  /// in the team frame or, with TRAJECTORY_FRAME_EGOCENTRIC, relative to the current position.
+  /// The state: zones (1..4) | own trajectory | others (if more than one robot) | range sectors
+  /// (0..1, with exploration.range_sectors), trajectory points in the team frame or, with
+  /// TRAJECTORY_FRAME_EGOCENTRIC, relative to the current position.
   /// Draws random numbers (when merging many robots' trajectories): call it once per step.
   std::span<const float> state();
   int state_size() const { return static_cast<int>(state_.size()); }
@@ -87,6 +89,9 @@ class ExplorationModule {
   bool mask_teammates_;
   Rng rng_;
   Zones zones_{};
+  int range_sectors_;
+  float sector_range_m_;
+  std::array<float, kNumBeams> sectors_{};  // the first range_sectors_ are the scan's sectors
   std::vector<std::vector<float>> received_;  // per robot, 2k numbers
   std::vector<bool> heard_;
   std::vector<std::span<const float>> others_view_;

@@ -32,4 +32,10 @@ class ZoneEncoder {
   int k_l_;
 };
 
+/// Writes the nearest return of each of out.size() sectors of the scan (sector s holds the
+/// 360 / out.size() beams centred on 360 / out.size() * s degrees, as zone s does with 8) over
+/// `range_m`: 0 = a return at the robot, 1 = none nearer than range_m (NaN and infinite ranges
+/// count as no return). out.size() must divide kNumBeams.
+void encode_sectors(std::span<const float, kNumBeams> ranges_m, float range_m, std::span<float> out);
+
 }  // namespace mapless
