@@ -10,6 +10,8 @@
 #   general   the general explorer, teams of 1 to 8 on unseen maps and by building size (deploy/sweeps/general.sh)
 #   shaping   reward shaping and a centralised critic, trained per arm (deploy/sweeps/reward_shaping.sh; about
 #             40 min here, so only when named: not part of the default set)
+#   observation  range sectors for the general explorer, trained per arm (deploy/sweeps/observation.sh;
+#             about 35 min here, only when named)
 #   pictures  episode pictures (deploy/pictures.sh)
 #   plots     the PNGs (deploy/plots.sh)
 # Usage: deploy/reproduce.sh [--quick] [EXPERIMENT...]   (default: all; --quick: few episodes,
@@ -21,8 +23,8 @@ chosen=()
 for a in "$@"; do
   case "$a" in
     --quick) quick=yes ;;
-    results|loss|dropout|robots|noise|generalization|general|shaping|pictures|plots) chosen+=("$a") ;;
-    *) echo "reproduce: unknown argument '$a' (experiments: results loss dropout robots noise generalization general shaping pictures plots; option --quick)" >&2; exit 2 ;;
+    results|loss|dropout|robots|noise|generalization|general|shaping|observation|pictures|plots) chosen+=("$a") ;;
+    *) echo "reproduce: unknown argument '$a' (experiments: results loss dropout robots noise generalization general shaping observation pictures plots; option --quick)" >&2; exit 2 ;;
   esac
 done
 [ ${#chosen[@]} -gt 0 ] || chosen=(results loss dropout robots noise generalization general pictures plots)
@@ -44,6 +46,7 @@ for e in "${chosen[@]}"; do
     generalization) "$S/sweeps/generalization.sh" "$([ $quick = yes ] && echo 5 || echo 50)" ;;
     general) "$S/sweeps/general.sh" "$([ $quick = yes ] && echo 5 || echo 50)" ;;
     shaping) if [ $quick = yes ]; then "$S/sweeps/reward_shaping.sh" 5 1000000; else "$S/sweeps/reward_shaping.sh" 50 10000000; fi ;;
+    observation) if [ $quick = yes ]; then "$S/sweeps/observation.sh" 5 1000000; else "$S/sweeps/observation.sh" 50 10000000; fi ;;
     pictures) "$S/pictures.sh" ;;
     plots) "$S/plots.sh" ;;
   esac

@@ -47,3 +47,17 @@ sweep_publish() {  # sweep_publish NAME OUT
   done
   [ $found = 1 ] || { echo "sweep_publish: no page has the markers <!-- $name:begin -->" >&2; return 1; }
 }
+
+# The experiment FILE (paths made absolute) with the |-separated lines EXTRA added, at its
+# indentation, after its line KEY (leading spaces aside): an arm of an ablation.
+sweep_add_lines() {  # sweep_add_lines FILE KEY EXTRA
+  sweep_experiment "$1" | awk -v key="$2" -v extra="$3" '
+    { print; line = $0; ind = $0; sub(/^ +/, "", line); sub(/[^ ].*$/, "", ind) }
+    line == key { n = split(extra, add, "|"); for (i = 1; i <= n; i++) if (add[i] != "") print ind add[i] }'
+}
+
+# "success | path mean ± std | rate | walls | robots" of one `mapless eval --json` summary: the
+# columns of an ablation's table.
+sweep_eval_stats() {  # sweep_eval_stats JSON
+  jq -r '"\(.success_rate * 1000 | round / 1000) | \(.path_length_m.mean * 100 | round / 100) ± \(.path_length_m.std * 100 | round / 100) | \(.exploration_rate.mean * 1000 | round / 1000) | \(.wall_collision_rate * 100 | round)% | \(.robot_collision_rate * 100 | round)%"' "$1"
+}

@@ -18,19 +18,6 @@ sweep_begin reward_shaping 50 "${1:-}"
 steps="${2:-10000000}"
 V="$MAPS/generated/validation"
 
-# shaped FILE BLOCK_LAST_LINE EXTRA: the experiment with EXTRA lines after the reward block's
-# old_position line, paths absolute.
-shaped() {
-  sweep_experiment "$1" | awk -v key="$2" -v extra="$3" '
-    { print; line = $0; ind = $0; sub(/^ +/, "", line); sub(/[^ ].*$/, "", ind) }
-    line == key { n = split(extra, add, "|"); for (i = 1; i <= n; i++) if (add[i] != "") print ind add[i] }'
-}
-
-# stats JSON: "success | path mean ± std | rate" of one `mapless eval --json` summary.
-stats() {
-  jq -r '"\(.success_rate * 1000 | round / 1000) | \(.path_length_m.mean * 100 | round / 100) ± \(.path_length_m.std * 100 | round / 100) | \(.exploration_rate.mean * 1000 | round / 1000) | \(.wall_collision_rate * 100 | round)% | \(.robot_collision_rate * 100 | round)%"' "$1"
-}
-
 {
   echo "Measured by \`deploy/sweeps/reward_shaping.sh $episodes $steps\` on $(sweep_machine); $episodes episodes per row, greedy."
   echo
@@ -42,13 +29,13 @@ stats() {
   for cost in 0 -2.5 -5; do
     extra=""
     [ "$cost" = 0 ] || extra="distance_per_m: $cost"
-    shaped "$X/simple_maze.pbtxt" "old_position: -5" "$extra" | sed '/^ *policy:/d' > "$work/maze.pbtxt"
+    sweep_add_lines "$X/simple_maze.pbtxt" "old_position: -5" "$extra" | sed '/^ *policy:/d' > "$work/maze.pbtxt"
     for seed in 1 2 3; do
       echo "  simple maze, distance_per_m $cost, seed $seed" >&2
       "$M" train --config "$work/maze.pbtxt" --seed "$seed" --out "$work/maze_${cost}_$seed" > "$work/train.log"
       "$M" eval --config "$work/maze.pbtxt" --policy 0="$work/maze_${cost}_$seed/robot0.ckpt" --episodes "$episodes" \
         --greedy --json "$work/e.json" > /dev/null
-      echo "| $cost | $seed | $(stats "$work/e.json") |"
+      echo "| $cost | $seed | $(sweep_eval_stats "$work/e.json") |"
     done
   done
   echo
@@ -65,16 +52,16 @@ stats() {
   for n in 1 4; do
     "$M" eval --config "$base" --policy 0="$MAPLESS_ROOT/deploy/policies/general/robot0.ckpt" --map "$V" --robots "$n" \
       --episodes "$episodes" --greedy --json "$work/e.json" > /dev/null
-    echo "| shipped (not fine-tuned) | - | $n | $(stats "$work/e.json") |"
+    echo "| shipped (not fine-tuned) | - | $n | $(sweep_eval_stats "$work/e.json") |"
     "$M" eval --config "$base" --map "$V" --robots "$n" --episodes "$episodes" --baseline frontier --json "$work/e.json" > /dev/null
-    echo "| frontier (Yamauchi) | - | $n | $(stats "$work/e.json") |"
+    echo "| frontier (Yamauchi) | - | $n | $(sweep_eval_stats "$work/e.json") |"
   done
   # name|line after which to add|added lines (|-separated)
   for arm in "control|old_position: -5|" "distance|old_position: -5|distance_per_m: -2.5" \
              "overlap|old_position: -5|teammate_position: -3" "centralised critic|share_policy: true|centralized_critic: true"; do
     name="${arm%%|*}" rest="${arm#*|}"
     key="${rest%%|*}" extra="${rest#*|}"
-    shaped "$base" "$key" "$extra" > "$work/arm.pbtxt"
+    sweep_add_lines "$base" "$key" "$extra" > "$work/arm.pbtxt"
     change="-"
     [ -z "$extra" ] || change="\`${extra//|/\`, \`}\`"
     echo "  general, $name" >&2
@@ -82,7 +69,7 @@ stats() {
     for n in 1 4; do
       "$M" eval --config "$work/arm.pbtxt" --policy 0="$work/arm/robot0.ckpt" --map "$V" --robots "$n" \
         --episodes "$episodes" --greedy --json "$work/e.json" > /dev/null
-      echo "| $name | $change | $n | $(stats "$work/e.json") |"
+      echo "| $name | $change | $n | $(sweep_eval_stats "$work/e.json") |"
     done
   done
 } > "$out.tmp"
