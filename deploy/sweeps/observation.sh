@@ -40,8 +40,9 @@ V="$MAPS/generated/validation"
     [ -z "$extra" ] || change="\`${extra//|/\`, \`}\`"
     echo "  general, $name" >&2
     "$M" train --config "$work/arm.pbtxt" --steps "$steps" --out "$work/arm" --json "$work/t.json" > "$work/train.log"
-    inputs=$(protoc --decode=mapless.checkpoint.Checkpoint -I"$MAPLESS_ROOT/idl" "$MAPLESS_ROOT/idl/mapless_checkpoint.proto" \
-      < "$work/arm/robot0.ckpt" | awk '$0 == "actor {" { inside = 1; next } inside && /sizes:/ { print $2; exit }')
+    protoc --decode=mapless.checkpoint.Checkpoint -I"$MAPLESS_ROOT/idl" "$MAPLESS_ROOT/idl/mapless_checkpoint.proto" \
+      < "$work/arm/robot0.ckpt" > "$work/ckpt.txt"
+    inputs=$(awk '$0 == "actor {" { inside = 1; next } inside && /sizes:/ && !done { print $2; done = 1 }' "$work/ckpt.txt")
     for n in 1 4; do
       "$M" eval --config "$work/arm.pbtxt" --policy 0="$work/arm/robot0.ckpt" --map "$V" --robots "$n" \
         --episodes "$episodes" --greedy --json "$work/e.json" > /dev/null
