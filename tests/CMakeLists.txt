@@ -14,6 +14,7 @@ endfunction()
 add_executable(mapless_agent_tests
   unit/command_line_test.cpp
   unit/exploration_module_test.cpp
+  unit/gru_test.cpp
   unit/latency_test.cpp
   unit/policy_file_test.cpp
   unit/rng_test.cpp
