@@ -54,6 +54,24 @@ Result<checkpoint::Checkpoint> parse_checkpoint(const std::string& bytes, const 
                                       std::to_string(net->params_size()) + " (truncated or corrupt)");
     }
   }
+  if (c.has_actor_core()) {
+    const auto& core = c.actor_core();
+    if (core.sizes_size() != 2 || core.sizes(0) < 1 || core.sizes(1) < 1 || core.sizes(0) > 1 << 20 || core.sizes(1) > 4096) {
+      return Status::invalid_argument(path + ": recurrent core sizes " + sizes_text(core.sizes()) +
+                                      " are not valid (expected inputs-hidden)");
+    }
+    const long in = core.sizes(0), hd = core.sizes(1);
+    if (core.params_size() != 3 * hd * (in + hd + 2)) {
+      return Status::invalid_argument(path + ": recurrent core " + sizes_text(core.sizes()) + " needs " +
+                                      std::to_string(3 * hd * (in + hd + 2)) + " parameters, the file has " +
+                                      std::to_string(core.params_size()) + " (truncated or corrupt)");
+    }
+    if (c.actor().sizes(0) != in + hd) {
+      return Status::invalid_argument(path + ": the actor takes " + std::to_string(c.actor().sizes(0)) +
+                                      " inputs, its recurrent core gives it " + std::to_string(in) + " + " +
+                                      std::to_string(hd) + " (corrupt)");
+    }
+  }
   return c;
 }
 
@@ -62,6 +80,7 @@ checkpoint::Checkpoint actor_only(const checkpoint::Checkpoint& ckpt) {
   out.set_schema_version(ckpt.schema_version());
   out.set_robot(ckpt.robot());
   *out.mutable_actor() = ckpt.actor();
+  if (ckpt.has_actor_core()) *out.mutable_actor_core() = ckpt.actor_core();
   if (ckpt.has_experiment()) *out.mutable_experiment() = ckpt.experiment();
   out.set_env_steps(ckpt.env_steps());
   out.set_updates(ckpt.updates());
@@ -103,6 +122,11 @@ Result<Mlp<float>> load_actor(const std::string& path, int state_size) {
 }
 
 Result<Mlp<float>> actor_of(const checkpoint::Checkpoint& ckpt, const std::string& path, int state_size) {
+  if (ckpt.has_actor_core()) {
+    return Status::invalid_argument(path + ": a recurrent policy (a GRU core of " + std::to_string(ckpt.actor_core().sizes(1)) +
+                                    " states): this program runs feedforward policies only; `mapless train` and "
+                                    "`mapless eval` run it");
+  }
   const std::vector<int> sizes(ckpt.actor().sizes().begin(), ckpt.actor().sizes().end());
   if (sizes.front() != state_size) {
     return Status::invalid_argument(path + ": the policy takes " + std::to_string(sizes.front()) +
@@ -110,6 +134,39 @@ Result<Mlp<float>> actor_of(const checkpoint::Checkpoint& ckpt, const std::strin
   }
   Mlp<float> actor(sizes);
   if (auto s = restore_network(ckpt.actor(), path + ": actor", actor); !s.is_ok()) return s;
+  return actor;
+}
+
+Status restore_core(const checkpoint::Network& net, const std::string& what, Gru<float>& gru) {
+  const std::vector<int> sizes(net.sizes().begin(), net.sizes().end());
+  if (sizes != std::vector<int>{gru.inputs(), gru.hidden()} || net.params_size() != gru.num_params()) {
+    return Status::invalid_argument(what + " has shape " + sizes_text(sizes) + ", expected " +
+                                    sizes_text(std::vector<int>{gru.inputs(), gru.hidden()}));
+  }
+  std::copy(net.params().begin(), net.params().end(), gru.params().data());
+  return Status::ok();
+}
+
+Result<Actor> load_policy(const std::string& path, int state_size) {
+  auto ckpt = load_checkpoint(path);
+  if (!ckpt.ok()) return ckpt.status();
+  return policy_of(ckpt.value(), path, state_size);
+}
+
+Result<Actor> policy_of(const checkpoint::Checkpoint& ckpt, const std::string& path, int state_size) {
+  if (!ckpt.has_actor_core()) {
+    auto head = actor_of(ckpt, path, state_size);
+    if (!head.ok()) return head.status();
+    return Actor{std::move(head.value()), {}};
+  }
+  const int inputs = ckpt.actor_core().sizes(0), hidden = ckpt.actor_core().sizes(1);
+  if (inputs != state_size) {
+    return Status::invalid_argument(path + ": the policy takes " + std::to_string(inputs) + " inputs, the robot's state has " +
+                                    std::to_string(state_size));
+  }
+  Actor actor{Mlp<float>(std::vector<int>(ckpt.actor().sizes().begin(), ckpt.actor().sizes().end())), Gru<float>(inputs, hidden)};
+  if (auto s = restore_network(ckpt.actor(), path + ": actor", actor.head); !s.is_ok()) return s;
+  if (auto s = restore_core(ckpt.actor_core(), path + ": recurrent core", actor.core); !s.is_ok()) return s;
   return actor;
 }
 

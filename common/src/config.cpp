@@ -196,6 +196,7 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
   for (int i = 0; i < p.network().hidden_size(); ++i) {
     c.check("ppo.network.hidden[" + std::to_string(i) + "]", p.network().hidden(i), '[', 1, 4096, ']');
   }
+  c.check("ppo.network.gru_hidden", p.network().gru_hidden(), '[', 0, 256, ']');
   c.check("team.min_robots", e.team().min_robots(), '[', 0, 16, ']');
   c.check("team.max_robots", e.team().max_robots(), '[', 0, 16, ']');
   {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <thread>
 #include <vector>
@@ -47,6 +48,20 @@ TEST(Mlp, BackwardMatchesCentralFiniteDifferences) {
     worst = std::max(worst, rel_err(grad(i), (up - down) / (2 * h)));
   }
   EXPECT_LT(worst, 1e-6);
+  // And with respect to the inputs, for a layer below it.
+  MatrixD d_x;
+  mlp.forward(x, cache);
+  mlp.backward(cache, w, grad, &d_x);
+  double worst_x = 0;
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    MatrixD xp = x, xm = x;
+    xp(i) += h;
+    xm(i) -= h;
+    const double up = (mlp.forward(xp, cache).array() * w.array()).sum();
+    const double down = (mlp.forward(xm, cache).array() * w.array()).sum();
+    worst_x = std::max(worst_x, rel_err(d_x(i), (up - down) / (2 * h)));
+  }
+  EXPECT_LT(worst_x, 1e-6);
 }
 
 TEST(Mlp, OrthogonalInitHasOrthonormalRowsOrColumnsScaledByGain) {
@@ -345,6 +360,112 @@ TEST(PpoLearner, ShardsOverThreadsComputeTheUpdateOfOneThread) {
               1e-3 * (one.critic().params() - PpoLearner(108, c, 11).critic().params()).norm())
         << threads;
   }
+}
+
+// A task that takes memory: an episode of kCueSteps steps shows a cue (+1 or -1) at its first
+// step only; at its last step (phase 1) move 0 after +1, move 1 after -1 earns 1, anything else 0.
+// A feedforward actor cannot see the cue at the last step (half right at best); a recurrent one
+// can carry it. Returns the share of the last `tail` episodes that earned the reward.
+double train_on_the_cue_task(PpoLearner& learner, int updates, int tail) {
+  constexpr int kCueSteps = 4, kEnvs = 8, kSteps = 16;
+  Rng env_rng(11), act_rng(12), update_rng(13);
+  Rollout ro;
+  ro.resize(2, kSteps * kEnvs);
+  const int hd = learner.core().hidden();
+  ro.sequences = kEnvs;
+  ro.core_h0 = Eigen::MatrixXf::Zero(hd, kEnvs);
+  Eigen::MatrixXf h = Eigen::MatrixXf::Zero(hd, kEnvs);
+  std::vector<int> step_of(kEnvs, 0);
+  std::vector<float> cue(kEnvs);
+  for (auto& c : cue) c = env_rng.uniform01() < 0.5 ? 1.0f : -1.0f;
+  std::vector<float> rewards(static_cast<size_t>(kSteps * kEnvs));
+  std::vector<std::uint8_t> dones(rewards.size());
+  std::vector<int> results;
+  Gru<float>::Workspace core_ws;
+  Mlp<float>::Workspace ws;
+  std::vector<float> logits(kNumActions), value(1), in;
+  for (int u = 0; u < updates; ++u) {
+    ro.core_h0 = h;
+    for (int t = 0; t < kSteps; ++t) {
+      for (int e = 0; e < kEnvs; ++e) {
+        const int i = t * kEnvs + e, k = step_of[static_cast<size_t>(e)];
+        const float state[2] = {k == 0 ? cue[static_cast<size_t>(e)] : 0.0f, k == kCueSteps - 1 ? 1.0f : 0.0f};
+        ro.states(0, i) = state[0];
+        ro.states(1, i) = state[1];
+        ro.starts[static_cast<size_t>(i)] = k == 0;
+        in.assign(state, state + 2);
+        if (hd > 0) {
+          auto hc = h.col(e);
+          if (k == 0) hc.setZero();
+          learner.core().step_one({state, 2}, {hc.data(), static_cast<size_t>(hd)}, core_ws);
+          in.insert(in.end(), hc.data(), hc.data() + hd);
+        }
+        learner.actor().forward_one(in, logits, ws);
+        learner.critic().forward_one({state, 2}, value, ws);
+        const int a = sample_categorical<float>(logits, act_rng);
+        const float m = *std::max_element(logits.begin(), logits.end());
+        float z = 0;
+        for (float l : logits) z += std::exp(l - m);
+        ro.actions[static_cast<size_t>(i)] = a;
+        ro.logprobs(i) = logits[static_cast<size_t>(a)] - m - std::log(z);
+        ro.values(i) = value[0];
+        const bool last = k == kCueSteps - 1;
+        const bool right = a == (cue[static_cast<size_t>(e)] > 0 ? 0 : 1);
+        rewards[static_cast<size_t>(i)] = last && right ? 1.0f : 0.0f;
+        dones[static_cast<size_t>(i)] = last;
+        if (last) {
+          results.push_back(right);
+          cue[static_cast<size_t>(e)] = env_rng.uniform01() < 0.5 ? 1.0f : -1.0f;
+        }
+        step_of[static_cast<size_t>(e)] = last ? 0 : k + 1;
+      }
+    }
+    std::vector<float> last_values(kEnvs, 0.0f);
+    for (int e = 0; e < kEnvs; ++e) {
+      const int k = step_of[static_cast<size_t>(e)];
+      const float state[2] = {k == 0 ? cue[static_cast<size_t>(e)] : 0.0f, k == kCueSteps - 1 ? 1.0f : 0.0f};
+      learner.critic().forward_one({state, 2}, value, ws);
+      last_values[static_cast<size_t>(e)] = value[0];
+    }
+    compute_gae(kSteps, kEnvs, rewards, {ro.values.data(), rewards.size()}, dones, last_values, 0.99, 0.95,
+                {ro.advantages.data(), rewards.size()}, {ro.returns.data(), rewards.size()});
+    learner.update(ro, learner.config().learning_rate(), update_rng);
+  }
+  double right = 0;
+  for (size_t i = results.size() - static_cast<size_t>(tail); i < results.size(); ++i) right += results[i];
+  return right / tail;
+}
+
+config::PpoConfig cue_task_config(int gru_hidden) {
+  config::PpoConfig c;
+  c.set_learning_rate(3e-3);
+  c.set_num_minibatches(2);
+  c.mutable_network()->add_hidden(16);
+  c.mutable_network()->set_gru_hidden(gru_hidden);
+  return c;
+}
+
+TEST(PpoLearner, ARecurrentActorLearnsWhatOnlyMemoryTells) {
+  PpoLearner feedforward(2, cue_task_config(0), 5);
+  PpoLearner recurrent(2, cue_task_config(8), 5);
+  ASSERT_TRUE(recurrent.recurrent());
+  EXPECT_EQ(recurrent.actor().inputs(), 2 + 8);
+  EXPECT_EQ(recurrent.state_size(), 2);
+  const double ff = train_on_the_cue_task(feedforward, 150, 200);
+  const double rec = train_on_the_cue_task(recurrent, 150, 200);
+  EXPECT_LT(ff, 0.7) << "a feedforward actor cannot know the cue at the last step";
+  EXPECT_GT(rec, 0.9) << "feedforward " << ff;
+}
+
+TEST(PpoLearner, ARecurrentUpdateRefusesARolloutWithoutItsSequences) {
+  PpoLearner recurrent(2, cue_task_config(4), 5);
+  Rollout ro;
+  ro.resize(2, 8);
+  Rng rng(1);
+  EXPECT_THROW(recurrent.update(ro, 1e-3, rng), std::logic_error);  // no sequences
+  ro.sequences = 3;                                                  // 8 transitions do not split in 3
+  ro.core_h0 = Eigen::MatrixXf::Zero(4, 3);
+  EXPECT_THROW(recurrent.update(ro, 1e-3, rng), std::logic_error);
 }
 
 TEST(WorkerPool, RunsBothTasksEveryTimeOnTwoThreadsOrInOrderOnOne) {

@@ -20,6 +20,13 @@ void to_proto(const Mlp<float>& mlp, checkpoint::Network* net) {
   net->mutable_params()->Add(mlp.params().data(), mlp.params().data() + mlp.num_params());
 }
 
+void to_proto(const Gru<float>& gru, checkpoint::Network* net) {
+  net->Clear();
+  net->add_sizes(gru.inputs());
+  net->add_sizes(gru.hidden());
+  net->mutable_params()->Add(gru.params().data(), gru.params().data() + gru.num_params());
+}
+
 void to_proto(const Adam& adam, checkpoint::AdamState* st) {
   st->mutable_m()->Add(adam.m().data(), adam.m().data() + adam.m().size());
   st->mutable_v()->Add(adam.v().data(), adam.v().data() + adam.v().size());
@@ -76,6 +83,10 @@ checkpoint::Checkpoint make_checkpoint(const PpoLearner& learner, int robot, con
   to_proto(learner.critic(), c.mutable_critic());
   to_proto(learner.actor_adam(), c.mutable_actor_adam());
   to_proto(learner.critic_adam(), c.mutable_critic_adam());
+  if (learner.recurrent()) {
+    to_proto(learner.core(), c.mutable_actor_core());
+    to_proto(learner.core_adam(), c.mutable_actor_core_adam());
+  }
   c.set_adam_steps(learner.adam_steps());
   *c.mutable_experiment() = experiment;
   c.set_env_steps(env_steps);
@@ -96,6 +107,13 @@ Status restore_learner(const checkpoint::Checkpoint& ckpt, const std::string& pa
   }
   if (auto s = restore_network(ckpt.actor(), path + ": actor", learner.actor()); !s.is_ok()) return s;
   if (auto s = restore_network(ckpt.critic(), path + ": critic", learner.critic()); !s.is_ok()) return s;
+  if (ckpt.has_actor_core() != learner.recurrent()) {
+    return Status::invalid_argument(path + (ckpt.has_actor_core() ? ": a recurrent policy, the experiment's actor is feedforward"
+                                                                  : ": a feedforward policy, the experiment's actor is recurrent"));
+  }
+  if (learner.recurrent()) {
+    if (auto s = restore_core(ckpt.actor_core(), path + ": recurrent core", learner.core()); !s.is_ok()) return s;
+  }
   auto restore_adam = [](const checkpoint::AdamState& st, Adam& adam) {
     if (st.m_size() != adam.m().size() || st.v_size() != adam.v().size()) return false;
     std::copy(st.m().begin(), st.m().end(), adam.m().data());
@@ -105,6 +123,9 @@ Status restore_learner(const checkpoint::Checkpoint& ckpt, const std::string& pa
   if (ckpt.has_actor_adam() && ckpt.has_critic_adam()) {
     if (!restore_adam(ckpt.actor_adam(), learner.actor_adam()) || !restore_adam(ckpt.critic_adam(), learner.critic_adam())) {
       return Status::invalid_argument(path + ": optimiser state does not match the networks");
+    }
+    if (learner.recurrent() && !restore_adam(ckpt.actor_core_adam(), learner.core_adam())) {
+      return Status::invalid_argument(path + ": optimiser state does not match the recurrent core");
     }
     learner.set_adam_steps(ckpt.adam_steps());
   }

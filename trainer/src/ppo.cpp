@@ -49,11 +49,14 @@ void Adam::step(Eigen::VectorXf& params, const Eigen::VectorXf& grad, double lr,
   params.segment(begin, size).array() -= step_size * m.array() / (v.array().sqrt() * denom_scale + static_cast<float>(eps_));
 }
 
-PpoLearner::PpoLearner(int state_size, const config::PpoConfig& config, std::uint64_t seed, int critic_inputs) : config_(config) {
+PpoLearner::PpoLearner(int state_size, const config::PpoConfig& config, std::uint64_t seed, int critic_inputs)
+    : config_(config), state_size_(state_size) {
   std::vector<int> sizes{state_size};
   for (int h : hidden_sizes(config)) sizes.push_back(h);
   std::vector<int> actor_sizes = sizes, critic_sizes = sizes;
   if (critic_inputs > 0) critic_sizes.front() = critic_inputs;
+  const int core_size = config.network().gru_hidden();
+  if (core_size > 0) actor_sizes.front() = state_size + core_size;
   actor_sizes.push_back(kNumActions);
   critic_sizes.push_back(1);
   actor_ = Mlp<float>(actor_sizes);
@@ -63,6 +66,12 @@ PpoLearner::PpoLearner(int state_size, const config::PpoConfig& config, std::uin
   critic_.init_orthogonal(rng, std::sqrt(2.0), 1.0);
   actor_adam_ = Adam(actor_.num_params(), config.adam_eps());
   critic_adam_ = Adam(critic_.num_params(), config.adam_eps());
+  if (core_size > 0) {
+    // Drawn after both MLPs, so that a feedforward learner of the same seed starts the same.
+    core_ = Gru<float>(state_size, core_size);
+    core_.init_uniform(rng);
+    core_adam_ = Adam(core_.num_params(), config.adam_eps());
+  }
 }
 
 std::pair<float, float> PpoLearner::clip_scales(float actor_sq, float critic_sq) const {
@@ -77,13 +86,14 @@ std::pair<float, float> PpoLearner::clip_scales(float actor_sq, float critic_sq)
 PpoStats PpoLearner::update(const Rollout& ro, double lr, Rng& rng, WorkerPool* pool) {
   // A rollout of other shapes would be read past its ends (Eigen does not check in release builds).
   const Eigen::Index critic_rows = ro.critic_states.rows() > 0 ? ro.critic_states.rows() : ro.states.rows();
-  if (ro.states.rows() != actor_.inputs() || critic_rows != critic_.inputs() || ro.states.cols() != ro.size() ||
+  if (ro.states.rows() != state_size_ || critic_rows != critic_.inputs() || ro.states.cols() != ro.size() ||
       (ro.critic_states.rows() > 0 && ro.critic_states.cols() != ro.size())) {
     throw std::logic_error("PpoLearner::update: a rollout of " + std::to_string(ro.states.rows()) + " x " +
                            std::to_string(ro.states.cols()) + " states and " + std::to_string(ro.critic_states.rows()) +
-                           " critic inputs for an actor of " + std::to_string(actor_.inputs()) + " and a critic of " +
+                           " critic inputs for an actor of " + std::to_string(state_size_) + " and a critic of " +
                            std::to_string(critic_.inputs()) + " inputs");
   }
+  if (recurrent()) return update_recurrent(ro, lr, rng);
   const int n = ro.size();
   const int mb = std::max(1, n / config_.num_minibatches());
   std::vector<int> order(static_cast<size_t>(n));
@@ -191,6 +201,114 @@ PpoStats PpoLearner::update(const Rollout& ro, double lr, Rng& rng, WorkerPool* 
         total.clip_fraction += sh.stats.clip_fraction;
       }
       total.grad_norm += norm;
+      ++batches;
+    }
+  }
+  if (batches > 0) {
+    total.policy_loss /= batches;
+    total.value_loss /= batches;
+    total.entropy /= batches;
+    total.approx_kl /= batches;
+    total.clip_fraction /= batches;
+    total.grad_norm /= batches;
+  }
+  total.learning_rate = lr;
+  return total;
+}
+
+PpoStats PpoLearner::update_recurrent(const Rollout& ro, double lr, Rng& rng) {
+  const int n = ro.size(), seqs = ro.sequences, hd = core_.hidden();
+  if (seqs < 1 || n % seqs != 0 || ro.core_h0.rows() != hd || ro.core_h0.cols() != seqs ||
+      ro.starts.size() != static_cast<size_t>(n) || ro.active.size() != static_cast<size_t>(n)) {
+    throw std::logic_error("PpoLearner::update: a recurrent actor needs a rollout of whole sequences (" + std::to_string(n) +
+                           " transitions in " + std::to_string(seqs) + " sequences, core states " +
+                           std::to_string(ro.core_h0.rows()) + " x " + std::to_string(ro.core_h0.cols()) + ")");
+  }
+  const int steps = n / seqs;
+  const int per_mb = std::max(1, seqs / config_.num_minibatches());
+  const bool central = ro.critic_states.rows() > 0;
+  std::vector<int> order(static_cast<size_t>(seqs));
+  std::iota(order.begin(), order.end(), 0);
+  PpoStats total;
+  int batches = 0;
+  Eigen::MatrixXf x, h0, head_in, critic_in, d_head_in, d_core_out, logits;
+  std::vector<std::uint8_t> starts;
+  std::vector<int> cols, actions;
+  Eigen::VectorXf old_lp, adv, ret, old_v, values, actor_grad, core_grad, critic_grad;
+  Gru<float>::Cache core_cache;
+  Mlp<float>::Cache actor_cache, critic_cache;
+  for (int epoch = 0; epoch < config_.update_epochs(); ++epoch) {
+    for (int i = seqs - 1; i > 0; --i) std::swap(order[static_cast<size_t>(i)], order[rng.uniform_int(static_cast<std::uint32_t>(i + 1))]);
+    for (int first = 0; first + per_mb <= seqs; first += per_mb) {
+      // The minibatch's sequences side by side, step-major, as the core runs them.
+      const int m = per_mb, width = steps * m;
+      x.resize(state_size_, width);
+      h0.resize(hd, m);
+      starts.resize(static_cast<size_t>(width));
+      cols.clear();
+      for (int j = 0; j < m; ++j) h0.col(j) = ro.core_h0.col(order[static_cast<size_t>(first + j)]);
+      for (int t = 0; t < steps; ++t) {
+        for (int j = 0; j < m; ++j) {
+          const int i = t * seqs + order[static_cast<size_t>(first + j)], c = t * m + j;
+          x.col(c) = ro.states.col(i);
+          starts[static_cast<size_t>(c)] = ro.starts[static_cast<size_t>(i)];
+          if (ro.active[static_cast<size_t>(i)]) cols.push_back(c);
+        }
+      }
+      const Eigen::MatrixXf& core_out = core_.forward(x, h0, starts, core_cache);
+      // The loss counts the active transitions alone.
+      const int k = static_cast<int>(cols.size());
+      if (k == 0) continue;
+      head_in.resize(state_size_ + hd, k);
+      critic_in.resize(critic_.inputs(), k);
+      old_lp.resize(k);
+      adv.resize(k);
+      ret.resize(k);
+      old_v.resize(k);
+      actions.resize(static_cast<size_t>(k));
+      for (int a = 0; a < k; ++a) {
+        const int c = cols[static_cast<size_t>(a)], t = c / m, j = c % m;
+        const int i = t * seqs + order[static_cast<size_t>(first + j)];
+        head_in.col(a).head(state_size_) = x.col(c);
+        head_in.col(a).tail(hd) = core_out.col(c);
+        critic_in.col(a) = central ? ro.critic_states.col(i) : ro.states.col(i);
+        old_lp(a) = ro.logprobs(i);
+        adv(a) = ro.advantages(i);
+        ret(a) = ro.returns(i);
+        old_v(a) = ro.values(i);
+        actions[static_cast<size_t>(a)] = ro.actions[static_cast<size_t>(i)];
+      }
+      logits = actor_.forward(head_in, actor_cache);
+      for (int a = 0; a < k; ++a) {
+        const int c = cols[static_cast<size_t>(a)], t = c / m, j = c % m;
+        const std::uint8_t allowed = ro.masks[static_cast<size_t>(t * seqs + order[static_cast<size_t>(first + j)])];
+        if (allowed != 0xF) {
+          mask_logits<float>({logits.data() + static_cast<Eigen::Index>(a) * logits.rows(), static_cast<size_t>(logits.rows())}, allowed);
+        }
+      }
+      values = critic_.forward(critic_in, critic_cache).row(0).transpose();
+      const auto loss = ppo_loss<float>(logits, values, actions, old_lp, adv, ret, old_v, config_);
+      actor_.backward(actor_cache, loss.d_logits, actor_grad, &d_head_in);
+      critic_.backward(critic_cache, loss.d_values.transpose(), critic_grad);
+      d_core_out = Eigen::MatrixXf::Zero(hd, width);
+      for (int a = 0; a < k; ++a) d_core_out.col(cols[static_cast<size_t>(a)]) = d_head_in.col(a).tail(hd);
+      core_.backward(core_cache, d_core_out, core_grad);
+      // The core is part of the actor: clipped with it.
+      const float actor_sq = actor_grad.squaredNorm() + core_grad.squaredNorm(), critic_sq = critic_grad.squaredNorm();
+      const auto [actor_scale, critic_scale] = clip_scales(actor_sq, critic_sq);
+      actor_grad *= actor_scale;
+      core_grad *= actor_scale;
+      critic_grad *= critic_scale;
+      ++adam_steps_;
+      actor_adam_.step(actor_.params(), actor_grad, lr, adam_steps_);
+      core_adam_.step(core_.params(), core_grad, lr, adam_steps_);
+      critic_adam_.step(critic_.params(), critic_grad, lr, adam_steps_);
+      total.policy_loss += loss.stats.policy_loss;
+      total.value_loss += loss.stats.value_loss;
+      total.entropy += loss.stats.entropy;
+      total.approx_kl += loss.stats.approx_kl;
+      total.clip_fraction += loss.stats.clip_fraction;
+      total.grad_norm += std::sqrt(static_cast<double>(actor_sq + critic_sq));
       ++batches;
     }
   }

@@ -42,6 +42,8 @@ struct Trainer::Chunk {
   std::vector<float> critic_in;                    // one centralised-critic input
   std::vector<Mlp<float>::Cache> actor_cache, critic_cache;  // per robot
   Mlp<float>::Workspace ws;
+  Eigen::MatrixXf head_in;  // a recurrent actor's inputs: state, then the core's state
+  Gru<float>::Workspace core_ws;
   std::vector<float> value_out = std::vector<float>(1);
   std::vector<std::vector<Action>> actions;  // per environment of the chunk
   std::vector<FinishedEpisode> finished;
@@ -88,6 +90,18 @@ Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<c
   const int batch = cfg.ppo().rollout_steps() * num_envs;
   for (int r = 0; r < robots; ++r) rollouts_[static_cast<size_t>(r)].resize(envs_[0].state_size(r), batch, critic_size(r));
   if (shared_ && learns_[0]) shared_rollout_.resize(envs_[0].state_size(0), batch * robots, critic_size(0));
+  // A recurrent actor carries a state per robot and environment; its rollouts are sequences.
+  const int core_size = learners_[0]->core().hidden();
+  if (core_size > 0) {
+    core_state_.assign(static_cast<size_t>(robots), Eigen::MatrixXf::Zero(core_size, num_envs));
+    for (auto& ro : rollouts_) {
+      ro.sequences = num_envs;
+      ro.core_h0 = Eigen::MatrixXf::Zero(core_size, num_envs);
+    }
+    shared_rollout_.sequences = robots * num_envs;
+    shared_rollout_.core_h0 = Eigen::MatrixXf::Zero(core_size, robots * num_envs);
+  }
+  episode_start_.assign(static_cast<size_t>(num_envs), 1);
   active_.assign(static_cast<size_t>(robots), std::vector<std::uint8_t>(static_cast<size_t>(batch), 1));
   episode_counter_.assign(static_cast<size_t>(num_envs), 0);
   env_rngs_.resize(static_cast<size_t>(num_envs));
@@ -135,8 +149,15 @@ std::unique_ptr<PpoLearner> build_learner(const ExperimentFile& experiment, int 
   if (!init.empty()) {
     auto ckpt = load_checkpoint(init);
     if (!ckpt.ok()) throw BuildError("robot " + std::to_string(robot) + ": " + ckpt.status().message());
-    // Fine-tuning keeps the networks; a fresh optimiser starts with the new run.
+    // Fine-tuning keeps the networks; a fresh optimiser starts with the new run. A feedforward
+    // actor widens into a recurrent one's head (the core's state comes last, with zero weights),
+    // which then starts as that actor did.
+    if (ckpt->has_actor_core() && !learner->recurrent()) {
+      throw BuildError("robot " + std::to_string(robot) + ": " + init + ": a recurrent policy, the experiment's actor is feedforward "
+                       "(ppo.network.gru_hidden)");
+    }
     throw_if_error(restore_network_widening(ckpt->actor(), init + ": actor", learner->actor()));
+    if (ckpt->has_actor_core()) throw_if_error(restore_core(ckpt->actor_core(), init + ": recurrent core", learner->core()));
     if (ckpt->has_critic()) {
       throw_if_error(restore_network_widening(ckpt->critic(), init + ": critic", learner->critic()));
     } else if (rc.learn()) {
@@ -333,6 +354,20 @@ Status Trainer::run(const std::atomic<bool>* stop) {
 }
 
 void Trainer::gather_shared(int batch) {
+  if (!core_state_.empty()) {
+    // Sequences keep every slot in place (inactive ones are left out of the loss): robot r's
+    // environment e is sequence r * envs + e.
+    const int envs = static_cast<int>(envs_.size()), robots = static_cast<int>(rollouts_.size());
+    for (int r = 0; r < robots; ++r) {
+      const Rollout& ro = rollouts_[static_cast<size_t>(r)];
+      shared_rollout_.core_h0.middleCols(static_cast<Eigen::Index>(r) * envs, envs) = ro.core_h0;
+      for (int i = 0; i < batch; ++i) {
+        const int t = i / envs, e = i % envs;
+        shared_rollout_.copy_from(ro, i, t * robots * envs + r * envs + e);
+      }
+    }
+    return;
+  }
   int total = 0;
   for (const auto& a : active_) total += static_cast<int>(std::count(a.begin(), a.end(), std::uint8_t{1}));
   if (total != shared_rollout_.size()) {
@@ -368,7 +403,27 @@ void Trainer::collect(Chunk& chunk, int steps) {
       }
       const auto& learner = robot_learner(r);
       Eigen::MatrixXf& logits = chunk.logits[ur];
-      logits = learner.actor().forward(o, chunk.actor_cache[ur]);
+      if (learner.recurrent()) {
+        // The core reads the state first; its state, zeroed at an episode's first step, goes on.
+        const int hd = learner.core().hidden();
+        chunk.head_in.resize(o.rows() + hd, n);
+        for (int k = 0; k < n; ++k) {
+          const int e = chunk.begin + k;
+          auto h = core_state_[ur].col(e);
+          const int i = t * num_envs + e;
+          if (learns_[ur]) {
+            if (t == 0) rollouts_[ur].core_h0.col(e) = h;
+            rollouts_[ur].starts[static_cast<size_t>(i)] = episode_start_[static_cast<size_t>(e)];
+          }
+          if (episode_start_[static_cast<size_t>(e)]) h.setZero();
+          learner.core().step_one({o.col(k).data(), static_cast<size_t>(o.rows())}, {h.data(), static_cast<size_t>(hd)}, chunk.core_ws);
+          chunk.head_in.col(k).head(o.rows()) = o.col(k);
+          chunk.head_in.col(k).tail(hd) = h;
+        }
+        logits = learner.actor().forward(chunk.head_in, chunk.actor_cache[ur]);
+      } else {
+        logits = learner.actor().forward(o, chunk.actor_cache[ur]);
+      }
       for (int k = 0; k < n; ++k) {
         const int e = chunk.begin + k;
         if (r >= envs_[static_cast<size_t>(e)].num_robots()) continue;
@@ -429,6 +484,7 @@ void Trainer::collect(Chunk& chunk, int steps) {
         rewards_[ur][static_cast<size_t>(i)] = 0.0f;
         dones_[ur][static_cast<size_t>(i)] = 1;
         if (learns_[ur]) {
+          rollouts_[ur].active[static_cast<size_t>(i)] = 0;
           rollouts_[ur].values(i) = 0.0f;
           rollouts_[ur].masks[static_cast<size_t>(i)] = 0xF;
         }
@@ -436,6 +492,7 @@ void Trainer::collect(Chunk& chunk, int steps) {
       for (int r = 0; r < team; ++r) {
         const auto ur = static_cast<size_t>(r);
         active_[ur][static_cast<size_t>(i)] = 1;
+        if (learns_[ur]) rollouts_[ur].active[static_cast<size_t>(i)] = 1;
         float reward = static_cast<float>(res.robots[ur].reward);
         ep_return_[ue][ur] += reward;
         if (res.truncated && learns_[ur]) {
@@ -468,6 +525,7 @@ void Trainer::collect(Chunk& chunk, int steps) {
         std::fill(ep_return_[ue].begin(), ep_return_[ue].end(), 0.0);
         env.reset(hash_seed(seed_, static_cast<std::uint64_t>(e), static_cast<std::uint64_t>(++episode_counter_[ue])));
       }
+      episode_start_[ue] = res.done ? 1 : 0;
     }
   }
 }

@@ -110,8 +110,9 @@ class Mlp {
   }
 
   /// Gradient of sum(d_out .* output) with respect to the parameters, written to `grad`
-  /// (num_params), for the batch of the last forward() that filled `cache`.
-  void backward(const Cache& cache, const Eigen::Ref<const Matrix>& d_out, Vector& grad) const {
+  /// (num_params), for the batch of the last forward() that filled `cache`; with respect to the
+  /// inputs too, into *d_in (inputs x batch), when given (a layer below to train).
+  void backward(const Cache& cache, const Eigen::Ref<const Matrix>& d_out, Vector& grad, Matrix* d_in = nullptr) const {
     grad.resize(num_params());
     Matrix delta = d_out;
     for (int l = num_layers() - 1; l >= 0; --l) {
@@ -121,6 +122,8 @@ class Mlp {
       if (l > 0) {
         Matrix back = weight(l).transpose() * delta;
         delta = back.array() * (S(1) - in.array().square());
+      } else if (d_in) {
+        d_in->noalias() = weight(0).transpose() * delta;
       }
     }
   }

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "mapless/agent/actor.hpp"
 #include "mapless/agent/mlp.hpp"
 #include "mapless/common/status.hpp"
 #include "mapless_checkpoint.pb.h"
@@ -32,9 +33,18 @@ Status restore_network(const checkpoint::Network& net, const std::string& what, 
 Status restore_network_widening(const checkpoint::Network& net, const std::string& what, Mlp<float>& mlp);
 
 /// Loads the actor of a checkpoint for a robot whose state has `state_size` numbers; refuses a
-/// policy of another input size, naming both sizes.
+/// policy of another input size, naming both sizes, and a recurrent one (see load_policy).
 Result<Mlp<float>> load_actor(const std::string& path, int state_size);
-/// The actor of a loaded checkpoint, with the same check as load_actor.
+/// The actor of a loaded checkpoint, with the same checks as load_actor.
 Result<Mlp<float>> actor_of(const checkpoint::Checkpoint& ckpt, const std::string& path, int state_size);
+
+/// Loads the actor of a checkpoint, feedforward or recurrent, for a robot whose state has
+/// `state_size` numbers; refuses a policy of another input size, naming both sizes.
+Result<Actor> load_policy(const std::string& path, int state_size);
+/// The actor of a loaded checkpoint, with the same check as load_policy.
+Result<Actor> policy_of(const checkpoint::Checkpoint& ckpt, const std::string& path, int state_size);
+
+/// Copies the checkpoint's recurrent core into `gru`; refuses another shape.
+Status restore_core(const checkpoint::Network& net, const std::string& what, Gru<float>& gru);
 
 }  // namespace mapless

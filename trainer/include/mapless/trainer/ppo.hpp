@@ -7,6 +7,7 @@
 #include <span>
 #include <vector>
 
+#include "mapless/agent/actor.hpp"
 #include "mapless/agent/exploration_module.hpp"
 #include "mapless/agent/mlp.hpp"
 #include "mapless/common/rng.hpp"
@@ -166,7 +167,16 @@ struct Rollout {
   Eigen::VectorXf logprobs, values, advantages, returns;
   /// Allowed moves of each transition (bit a = move a); 0xF everywhere when nothing is masked.
   std::vector<std::uint8_t> masks;
+  /// For a recurrent actor: the rollout is `sequences` sequences of size() / sequences steps,
+  /// transition t * sequences + s; starts[i] = 1 where an episode began (the core's state zeroed
+  /// before that step), core_h0 (core size x sequences) the core's states before step 0, and
+  /// active[i] = 0 for a slot outside its episode's team (left out of the loss).
+  int sequences = 0;
+  std::vector<std::uint8_t> starts, active;
+  Eigen::MatrixXf core_h0;
   void resize(int state_size, int size, int critic_size = 0) {
+    starts.assign(static_cast<size_t>(size), 0);
+    active.assign(static_cast<size_t>(size), 1);
     states.resize(state_size, size);
     critic_states.resize(critic_size, size);
     actions.resize(static_cast<size_t>(size));
@@ -188,6 +198,8 @@ struct Rollout {
     values(j) = from.values(i);
     advantages(j) = from.advantages(i);
     returns(j) = from.returns(i);
+    starts[static_cast<size_t>(j)] = from.starts[static_cast<size_t>(i)];
+    active[static_cast<size_t>(j)] = from.active[static_cast<size_t>(i)];
   }
 };
 
@@ -196,8 +208,18 @@ class PpoLearner {
  public:
   /// An actor of state_size inputs and a critic of critic_inputs (0: state_size; more for a
   /// centralised critic, whose rollouts then carry critic_states); orthogonal init drawn from
-  /// `seed`. Throws on bad sizes.
+  /// `seed`. With config.network().gru_hidden() > 0 the actor is recurrent: a GRU core over the
+  /// state and an MLP over the state and the core's state. Throws on bad sizes.
   PpoLearner(int state_size, const config::PpoConfig& config, std::uint64_t seed, int critic_inputs = 0);
+
+  /// Numbers of the robot's state the actor reads (actor().inputs() less the core's state).
+  int state_size() const { return state_size_; }
+  bool recurrent() const { return core_.hidden() > 0; }
+  /// The recurrent core (hidden() == 0 when the actor is feedforward).
+  Gru<float>& core() { return core_; }
+  const Gru<float>& core() const { return core_; }
+  Adam& core_adam() { return core_adam_; }
+  const Adam& core_adam() const { return core_adam_; }
 
   Mlp<float>& actor() { return actor_; }
   Mlp<float>& critic() { return critic_; }
@@ -219,6 +241,8 @@ class PpoLearner {
   /// order (and multiplies smaller matrices), so its weights differ in the last bits.
   /// The rollout must fit the networks (states of the actor's inputs, critic_states of the
   /// critic's when they differ): std::logic_error otherwise, a programming error.
+  /// A recurrent actor's update takes minibatches of whole sequences (the rollout's `sequences`),
+  /// runs the core over each and backpropagates through it; it runs on the calling thread.
   PpoStats update(const Rollout& rollout, double lr, Rng& rng, WorkerPool* pool = nullptr);
 
  private:
@@ -236,9 +260,13 @@ class PpoLearner {
     PpoStats stats;
   };
 
+  PpoStats update_recurrent(const Rollout& rollout, double lr, Rng& rng);
+
   config::PpoConfig config_;
+  int state_size_ = 0;
   Mlp<float> actor_, critic_;
-  Adam actor_adam_, critic_adam_;
+  Gru<float> core_;
+  Adam actor_adam_, critic_adam_, core_adam_;
   long adam_steps_ = 0;
   std::vector<Shard> shards_;
   std::vector<std::pair<float, float>> slice_sq_;  // per parameter slice: squared gradient norms

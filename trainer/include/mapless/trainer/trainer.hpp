@@ -114,6 +114,10 @@ class Trainer {
   // Per robot slot, step-major: 1 where the slot was in its episode's team (team sizes drawn per
   // episode leave the others out).
   std::vector<std::vector<std::uint8_t>> active_;
+  // With a recurrent actor: per robot slot, the core's state in each environment (core size x
+  // envs), and per environment, 1 until its episode's first step has been decided.
+  std::vector<Eigen::MatrixXf> core_state_;
+  std::vector<std::uint8_t> episode_start_;
   std::vector<std::unique_ptr<Chunk>> chunks_;  // one per thread, contiguous environments
   std::unique_ptr<WorkerPool> pool_;
 };
