@@ -148,7 +148,7 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
       policy = frontier_policy(experiment->config.world(), seed);
       method = "frontier baseline";
     } else {
-      std::vector<Mlp<float>> actors;
+      std::vector<Actor> actors;
       for (int r = 0; r < n; ++r) {
         std::string path;
         // One network for the team: --policy 0=... is every robot's.
@@ -162,7 +162,7 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
                           "].policy in the experiment or pass --policy " + std::to_string(r) + "=CHECKPOINT",
                       1);
         }
-        auto actor = load_actor(path, env.state_size(r));
+        auto actor = load_policy(path, env.state_size(r));
         if (!actor.ok()) return fail(command, "robot " + std::to_string(r) + ": " + actor.status().message(), 1);
         actors.push_back(std::move(actor).value());
       }

@@ -72,6 +72,11 @@ struct TrainerApp::Impl {
     const int n = cfg.world().num_robots();
     shared = cfg.team().share_policy();
     central = cfg.team().centralized_critic();
+    if (cfg.ppo().network().gru_hidden() > 0) {
+      throw BuildError(e.path + ": ppo.network.gru_hidden = " + std::to_string(cfg.ppo().network().gru_hidden()) +
+                       ": the distributed trainer and agents do not carry a recurrent actor's state yet; train it with "
+                       "`mapless train`");
+    }
     for (int r = 0; r < n; ++r) {
       const auto rc = robot_config(cfg, r);
       if (!rc.learn()) continue;

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <vector>
 
@@ -43,12 +44,13 @@ TEST(BusyCores, TooShortARunIsNotMeasured) {
 TEST(CpuSeconds, CountsThisProcessAndRefusesAMissingOne) {
   const double before = cpu_seconds(::getpid());
   ASSERT_GE(before, 0.0);
-  // Busy for about 50 ms of CPU.
+  // Busy for 50 ms of CPU as std::clock counts it (not of wall time: on a loaded machine that can
+  // be far less CPU), then the /proc reading must have seen most of it.
   volatile double x = 0;
-  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(50);
-  while (std::chrono::steady_clock::now() < until) x = x + std::sqrt(x + 1.0);
+  const std::clock_t start = std::clock();
+  while (static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC < 0.05) x = x + std::sqrt(x + 1.0);
   const double after = cpu_seconds(::getpid());
-  EXPECT_GT(after - before, 0.02);
+  EXPECT_GT(after - before, 0.03);
   EXPECT_LT(cpu_seconds(-1), 0.0);
 }
 

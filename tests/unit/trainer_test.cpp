@@ -6,7 +6,9 @@
 #include <set>
 #include <fstream>
 
+#include "mapless/agent/policy_file.hpp"
 #include "mapless/trainer/checkpoint.hpp"
+#include "mapless/trainer/evaluate.hpp"
 #include "mapless/trainer/tensorboard.hpp"
 #include "test_maps.hpp"
 
@@ -172,6 +174,85 @@ TEST(Trainer, WritesCheckpointsAndMetricsThatLoadBack) {
   again.init[0] = path;
   Trainer tuned(exp, corridor_map(), again);
   EXPECT_EQ(tuned.learner(0).actor().params(), t.learner(0).actor().params());
+}
+
+TEST(Trainer, ARecurrentActorSolvesTheCorridorAndItsCheckpointRunsInEvaluation) {
+  // Given the corridor experiment with a GRU core under the actor,
+  auto exp = corridor_experiment();
+  exp.config.mutable_ppo()->mutable_network()->set_gru_hidden(8);
+  TrainOptions opt;
+  opt.progress = false;
+  opt.out_dir = test::temp_dir();
+  // when it trains for the feedforward test's budget,
+  Trainer t(exp, corridor_map(), opt);
+  ASSERT_TRUE(t.learner(0).recurrent());
+  ASSERT_TRUE(t.run().is_ok());
+  // then it sweeps the corridor as the feedforward actor does,
+  EXPECT_GE(t.recent_success_rate(100), 0.9);
+  // its checkpoint holds the core, and it runs as well in an evaluation that carries the core's state
+  const auto path = opt.out_dir + "/robot0.ckpt";
+  const int state = t.learner(0).state_size();
+  auto actor = load_policy(path, state);
+  ASSERT_TRUE(actor.ok()) << actor.status().message();
+  ASSERT_TRUE(actor->recurrent());
+  EXPECT_EQ(actor->core.params(), t.learner(0).core().params());
+  EXPECT_EQ(actor->head.params(), t.learner(0).actor().params());
+  TeamEnv env(corridor_map(), exp.config);
+  // (sampled as in training, and greedy): an evaluation that did not zero it at each episode's start
+  // as training does, or training that did not, would not see the policy that was trained,
+  for (bool greedy : {false, true}) {
+    auto summary = evaluate(env, network_policy(std::vector<Actor>{actor.value()}, greedy, 1), 50, 7);
+    ASSERT_TRUE(summary.ok()) << summary.status().message();
+    EXPECT_GE(summary->success_rate, 0.9) << (greedy ? "greedy" : "sampling");
+  }
+  // programs that run feedforward policies only refuse it by name,
+  auto ff = load_actor(path, state);
+  ASSERT_FALSE(ff.ok());
+  EXPECT_TRUE(contains(ff.status().message(), "a recurrent policy (a GRU core of 8 states)")) << ff.status().message();
+  // and training resumes from it only into a recurrent learner.
+  auto ckpt = load_checkpoint(path);
+  ASSERT_TRUE(ckpt.ok());
+  PpoLearner again(state, exp.config.ppo(), 99);
+  ASSERT_TRUE(restore_learner(ckpt.value(), path, again).is_ok());
+  EXPECT_EQ(again.core().params(), t.learner(0).core().params());
+  EXPECT_EQ(again.core_adam().m(), t.learner(0).core_adam().m());
+  PpoLearner feedforward(state, corridor_experiment().config.ppo(), 99);
+  const auto refused = restore_learner(ckpt.value(), path, feedforward);
+  EXPECT_TRUE(contains(refused.message(), "a recurrent policy, the experiment's actor is feedforward")) << refused.message();
+}
+
+TEST(Trainer, AFeedforwardActorWidensIntoARecurrentOneThatStartsDecidingAsItDid) {
+  auto exp = corridor_experiment();
+  exp.config.mutable_train()->set_total_steps(1024);
+  TrainOptions opt;
+  opt.progress = false;
+  opt.out_dir = test::temp_dir();
+  Trainer ff(exp, corridor_map(), opt);
+  ASSERT_TRUE(ff.run().is_ok());
+  auto rec = exp;
+  rec.config.mutable_ppo()->mutable_network()->set_gru_hidden(6);
+  TrainOptions init;
+  init.progress = false;
+  init.init[0] = opt.out_dir + "/robot0.ckpt";
+  Trainer tuned(rec, corridor_map(), init);
+  const auto& head = tuned.learner(0).actor();
+  const int state = ff.learner(0).actor().inputs();
+  ASSERT_EQ(head.inputs(), state + 6);
+  EXPECT_EQ(Eigen::MatrixXf(head.weight(0).leftCols(state)), Eigen::MatrixXf(ff.learner(0).actor().weight(0)));
+  EXPECT_TRUE(head.weight(0).rightCols(6).isZero(0));
+  // Whatever the core's state, the logits are the feedforward actor's.
+  Actor widened{head, tuned.learner(0).core()};
+  Actor::Workspace ws;
+  Mlp<float>::Workspace ff_ws;
+  Rng rng(4);
+  std::vector<float> s(static_cast<size_t>(state)), h(6), logits(kNumActions), ff_logits(kNumActions);
+  for (int trial = 0; trial < 5; ++trial) {
+    for (auto& v : s) v = static_cast<float>(rng.normal());
+    widened.decide(s, h, logits, ws);
+    ff.learner(0).actor().forward_one(s, ff_logits, ff_ws);
+    for (int a = 0; a < kNumActions; ++a) EXPECT_FLOAT_EQ(logits[static_cast<size_t>(a)], ff_logits[static_cast<size_t>(a)]);
+    EXPECT_GT(Eigen::Map<Eigen::VectorXf>(h.data(), 6).norm(), 0.0f);  // the core runs all the same
+  }
 }
 
 TEST(Trainer, ASharedNetworkLearnsFromTheWholeTeamAndRunsAnyTeamSize) {

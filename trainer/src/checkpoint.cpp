@@ -105,12 +105,12 @@ Status restore_learner(const checkpoint::Checkpoint& ckpt, const std::string& pa
     return Status::invalid_argument(path + ": an inference-only policy (the actor alone, no critic or optimiser state): "
                                            "it can act, but training cannot start from it");
   }
-  if (auto s = restore_network(ckpt.actor(), path + ": actor", learner.actor()); !s.is_ok()) return s;
-  if (auto s = restore_network(ckpt.critic(), path + ": critic", learner.critic()); !s.is_ok()) return s;
   if (ckpt.has_actor_core() != learner.recurrent()) {
     return Status::invalid_argument(path + (ckpt.has_actor_core() ? ": a recurrent policy, the experiment's actor is feedforward"
                                                                   : ": a feedforward policy, the experiment's actor is recurrent"));
   }
+  if (auto s = restore_network(ckpt.actor(), path + ": actor", learner.actor()); !s.is_ok()) return s;
+  if (auto s = restore_network(ckpt.critic(), path + ": critic", learner.critic()); !s.is_ok()) return s;
   if (learner.recurrent()) {
     if (auto s = restore_core(ckpt.actor_core(), path + ": recurrent core", learner.core()); !s.is_ok()) return s;
   }

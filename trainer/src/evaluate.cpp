@@ -73,20 +73,37 @@ Result<EvalSummary> evaluate(TeamEnv& env, const TeamPolicy& policy, int episode
 }
 
 TeamPolicy network_policy(std::vector<Mlp<float>> actors, bool greedy, std::uint64_t seed) {
+  std::vector<Actor> team;
+  team.reserve(actors.size());
+  for (auto& a : actors) team.push_back(Actor{std::move(a), {}});
+  return network_policy(std::move(team), greedy, seed);
+}
+
+TeamPolicy network_policy(std::vector<Actor> actors, bool greedy, std::uint64_t seed) {
   struct State {
-    std::vector<Mlp<float>> actors;
-    std::vector<Mlp<float>::Workspace> ws;
+    std::vector<Actor> actors;
+    std::vector<Actor::Workspace> ws;
+    std::vector<std::vector<float>> core;  // per robot: a recurrent actor's state
     std::vector<Rng> rngs;
     std::vector<float> logits = std::vector<float>(kNumActions);
+    std::uint32_t episode = 0;  // env.episodes_started() when the cores were last zeroed
   };
   auto st = std::make_shared<State>();
   st->actors = std::move(actors);
   st->ws.resize(st->actors.size());
-  for (size_t r = 0; r < st->actors.size(); ++r) st->rngs.emplace_back(hash_seed(seed, 0x706f6c69ULL, r));
+  for (size_t r = 0; r < st->actors.size(); ++r) {
+    st->rngs.emplace_back(hash_seed(seed, 0x706f6c69ULL, r));
+    st->core.emplace_back(static_cast<size_t>(st->actors[r].core_size()), 0.0f);
+  }
   return [st, greedy](const TeamEnv& env, std::span<Action> actions) {
+    if (env.episodes_started() != st->episode) {
+      // A new episode: every recurrent actor starts from a zero state, as in training.
+      st->episode = env.episodes_started();
+      for (auto& h : st->core) std::fill(h.begin(), h.end(), 0.0f);
+    }
     for (int r = 0; r < env.num_robots(); ++r) {
       const auto ur = static_cast<size_t>(r);
-      st->actors[ur].forward_one(env.state(r), st->logits, st->ws[ur]);
+      st->actors[ur].decide(env.state(r), st->core[ur], st->logits, st->ws[ur]);
       mask_logits<float>(st->logits, env.module(r).action_mask());
       const int a = greedy ? argmax<float>(st->logits) : sample_categorical<float>(st->logits, st->rngs[ur]);
       actions[ur] = static_cast<Action>(a);

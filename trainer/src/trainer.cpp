@@ -523,9 +523,12 @@ void Trainer::collect(Chunk& chunk, int steps) {
         }
         chunk.finished.push_back(std::move(f));
         std::fill(ep_return_[ue].begin(), ep_return_[ue].end(), 0.0);
+      }
+      // Read before the reset, which replaces what `res` refers to.
+      episode_start_[ue] = res.done ? 1 : 0;
+      if (res.done) {
         env.reset(hash_seed(seed_, static_cast<std::uint64_t>(e), static_cast<std::uint64_t>(++episode_counter_[ue])));
       }
-      episode_start_[ue] = res.done ? 1 : 0;
     }
   }
 }

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "mapless/agent/actor.hpp"
 #include "mapless/agent/mlp.hpp"
 #include "mapless/trainer/team_env.hpp"
 
@@ -49,6 +50,9 @@ Status write_record(const record::Episode& record, const std::string& path);
 /// A team policy from one actor network per robot: sampling from its categorical distribution
 /// (as in training) or, with `greedy`, the most likely move.
 TeamPolicy network_policy(std::vector<Mlp<float>> actors, bool greedy, std::uint64_t seed);
+/// The same for actors that may be recurrent: each robot's core state starts at zero with every
+/// episode (as in training) and is carried from one decision to the next.
+TeamPolicy network_policy(std::vector<Actor> actors, bool greedy, std::uint64_t seed);
 
 /// The summary as JSON: {"exploration_rate": {"mean":..,"std":..}, "path_length_m": {...},
 /// "success_rate":.., "collision_rate":.., "wall_collision_rate":.., "robot_collision_rate":..,
