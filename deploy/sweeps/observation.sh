@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# Richer laser observations for the general explorer, measured as an ablation: the general
-# explorer fine-tuned from its shipped network for the same number of env steps with its own
-# state (the control) and with range sectors appended to it (exploration.range_sectors: the
-# nearest return of each of N sectors of the scan over 3.5 m; the shipped network widens to them
-# with zero weights, so every arm starts from the same policy). Evaluated on the validation family
-# of generated buildings (never a test map), teams of 1 and 4, beside frontier.
+# What the general explorer observes and remembers, measured as an ablation: the general explorer
+# fine-tuned from its shipped network for the same number of env steps with its own state and
+# network (the control), with range sectors appended to the state (exploration.range_sectors: the
+# nearest return of each of N sectors of the scan over 3.5 m), and with a recurrent core under its
+# actor (ppo.network.gru_hidden: a GRU whose state the actor reads beside the robot's state). The
+# shipped network widens to the new inputs with zero weights, so every arm starts from the same
+# policy. Evaluated on the validation family of generated buildings (never a test map), teams of 1
+# and 4, beside frontier.
 # Writes docs/results/observation.md and docs/experiments.md's section between the observation
 # markers.
 # Usage: deploy/sweeps/observation.sh [EPISODES [FINE_TUNE_STEPS]]   (default 50, 10000000)
@@ -21,32 +23,36 @@ V="$MAPS/generated/validation"
   echo "The general explorer fine-tuned from \`deploy/policies/general/robot0.ckpt\` for $steps env steps per arm"
   echo "(teams of 1 to 8, the general experiment's maps and seed), evaluated on the validation family"
   echo "(20 generated buildings, seeds 200000-200019), 3,000 steps and 200 m per robot. The control arm"
-  echo "fine-tunes with the unchanged state, so that the other arms are compared at the same training."
+  echo "fine-tunes with the unchanged state and network, so that the other arms are compared at the same training."
   echo
-  echo "| arm | change | inputs | robots | success | path per robot (m) | exploration rate | walls | robots |"
-  echo "|---|---|---|---|---|---|---|---|---|"
+  echo "| arm | change | actor inputs | training (min) | robots | success | path per robot (m) | exploration rate | walls | robots |"
+  echo "|---|---|---|---|---|---|---|---|---|---|"
   base="$work/general.pbtxt"
   sweep_experiment "$X/general.pbtxt" | sed -e "s|max_episode_steps: 3000|max_episode_steps: 3000\n  max_path_m: 200|" \
     -e "s|^\( *\)init: .*|\1init: \"$MAPLESS_ROOT/deploy/policies/general/robot0.ckpt\"|" -e '/^ *policy:/d' > "$base"
   for n in 1 4; do
     "$M" eval --config "$base" --map "$V" --robots "$n" --episodes "$episodes" --baseline frontier --json "$work/e.json" > /dev/null
-    echo "| frontier (Yamauchi) | - | - | $n | $(sweep_eval_stats "$work/e.json") |"
+    echo "| frontier (Yamauchi) | - | - | - | $n | $(sweep_eval_stats "$work/e.json") |"
   done
-  # name|added lines (|-separated), after mask_teammate_moves
-  for arm in "control|" "24 sectors|range_sectors: 24" "72 sectors|range_sectors: 72"; do
-    name="${arm%%|*}" extra="${arm#*|}"
-    sweep_add_lines "$base" "mask_teammate_moves: true" "$extra" > "$work/arm.pbtxt"
+  # name|line after which to add|added lines (|-separated)
+  for arm in "control|num_envs: 16|" "24 sectors|mask_teammate_moves: true|range_sectors: 24" \
+             "72 sectors|mask_teammate_moves: true|range_sectors: 72" "GRU core of 32|num_envs: 16|network { gru_hidden: 32 }"; do
+    name="${arm%%|*}" rest="${arm#*|}"
+    key="${rest%%|*}" extra="${rest#*|}"
+    sweep_add_lines "$base" "$key" "$extra" > "$work/arm.pbtxt"
     change="-"
     [ -z "$extra" ] || change="\`${extra//|/\`, \`}\`"
     echo "  general, $name" >&2
+    t0=$SECONDS
     "$M" train --config "$work/arm.pbtxt" --steps "$steps" --out "$work/arm" --json "$work/t.json" > "$work/train.log"
+    minutes=$(awk -v s=$((SECONDS - t0)) 'BEGIN { printf "%.1f", s / 60 }')
     protoc --decode=mapless.checkpoint.Checkpoint -I"$MAPLESS_ROOT/idl" "$MAPLESS_ROOT/idl/mapless_checkpoint.proto" \
       < "$work/arm/robot0.ckpt" > "$work/ckpt.txt"
     inputs=$(awk '$0 == "actor {" { inside = 1; next } inside && /sizes:/ && !done { print $2; done = 1 }' "$work/ckpt.txt")
     for n in 1 4; do
       "$M" eval --config "$work/arm.pbtxt" --policy 0="$work/arm/robot0.ckpt" --map "$V" --robots "$n" \
         --episodes "$episodes" --greedy --json "$work/e.json" > /dev/null
-      echo "| $name | $change | ${inputs:-?} | $n | $(sweep_eval_stats "$work/e.json") |"
+      echo "| $name | $change | ${inputs:-?} | $minutes | $n | $(sweep_eval_stats "$work/e.json") |"
     done
   done
 } > "$out.tmp"
