@@ -316,6 +316,10 @@ mapless_script_test(dds.batched_envs_parity dds/parity_test.sh 21 300 "parity: 1
   12 ${PROJECT_SOURCE_DIR}/tests/data/parity_2robots_loss25.pbtxt 6)
 mapless_script_test(dds.batched_parts_parity dds/parity_test.sh 22 300 "parity: 80 episodes identical.*70 environment"
   80 ${PROJECT_SOURCE_DIR}/tests/data/parity_2robots_loss25.pbtxt 70)
+# A recurrent actor (a GRU core) with range sectors, trained in one process: the same episodes over
+# DDS, one environment per agent and three in batches.
+mapless_script_test(dds.recurrent_parity dds/recurrent_parity_test.sh 59 300 "parity: 4 episodes identical" 4)
+mapless_script_test(dds.recurrent_batched_parity dds/recurrent_parity_test.sh 60 300 "parity: 9 episodes identical.*3 environment" 9 3)
 mapless_script_test(dds.agent_killed_and_restarted dds/agent_fault_test.sh 12 300 "faults: simulator survived the killed agent")
 mapless_script_test(dds.distributed_training_return_rises dds/train_test.sh 13 600 "distributed training: both robots' returns rose")
 mapless_script_test(dds.distributed_shared_training dds/train_shared_test.sh 57 600 "distributed shared training: both robots' returns rose")

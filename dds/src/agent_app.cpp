@@ -65,7 +65,17 @@ AgentApp::Impl::Impl(const ExperimentFile& e, AgentOptions o)
     }
     path = resolve_experiment_path(e, rc.policy());
   }
-  if (!path.empty()) actor = value_or_throw(load_actor(path, envs[0].module.state_size()));
+  if (options.train && e.config.ppo().network().gru_hidden() > 0) {
+    throw BuildError(e.path + ": ppo.network.gru_hidden = " + std::to_string(e.config.ppo().network().gru_hidden()) +
+                     ": the distributed trainer and agents do not train a recurrent actor yet; train it with `mapless train`");
+  }
+  if (!path.empty()) {
+    Actor loaded = value_or_throw(load_policy(path, envs[0].module.state_size()));
+    actor = std::move(loaded.head);
+    core = std::move(loaded.core);
+  }
+  for (auto& env : envs) env.core_state.assign(static_cast<size_t>(core.hidden()), 0.0f);
+  head_in.assign(static_cast<size_t>(actor.inputs()), 0.0f);
   rng.reseed(hash_seed(options.seed, 0x706f6c69ULL, static_cast<std::uint64_t>(k)));
   limits.robots = robots;
   limits.envs = options.envs;

@@ -21,6 +21,7 @@
 
 #include "mapless/agent/comm_module.hpp"
 #include "mapless/agent/exploration_module.hpp"
+#include "mapless/agent/gru.hpp"
 #include "mapless/agent/mlp.hpp"
 #include "mapless/dds/agent_app.hpp"
 #include "mapless/dds/policy_versions.hpp"
@@ -87,6 +88,8 @@ struct AgentApp::Impl {
     std::int64_t last_input_ns = 0;
     std::int64_t inputs_ns = 0;
     std::vector<float> state_cache;
+    // A recurrent actor's state in this environment: zeroed when an episode starts, carried on.
+    std::vector<float> core_state;
   };
 
   ExperimentFile experiment;
@@ -124,6 +127,10 @@ struct AgentApp::Impl {
   std::vector<Env> envs;
   Mlp<float> actor;
   Mlp<float>::Workspace ws;
+  // A recurrent actor's core (hidden() == 0: none); `actor` then reads the state and its state.
+  Gru<float> core;
+  Gru<float>::Workspace core_ws;
+  std::vector<float> head_in;
   std::vector<float> logits = std::vector<float>(kNumActions);
   // Per sender: the trajectory sequence numbers seen over DDS (first, last, how many arrived).
   struct LinkSeen {

@@ -78,6 +78,7 @@ bool AgentApp::Impl::begin_tick(Env& env) {
   if (env.tick == 0 || joining) {
     env.module.reset(ranges, pose, hash_seed(env.scan.episode_seed(), static_cast<std::uint64_t>(options.robot_id)));
     env.comm.reset(env.episode);
+    std::fill(env.core_state.begin(), env.core_state.end(), 0.0f);
     for (auto& box : env.inbox) box.forget_before_episode(env.episode);
   } else {
     env.module.step(ranges, pose);
@@ -172,7 +173,15 @@ bool AgentApp::Impl::finish_tick(Env& env, int env_id) {
 
 // Runs the policy on `state` and publishes the action; in training, records the transition.
 bool AgentApp::Impl::act(Env& env, int env_id, std::span<const float> state) {
-  actor.forward_one(state, logits, ws);
+  if (core.hidden() > 0) {
+    // The core reads the state, then the actor reads the state and the core's new state.
+    core.step_one(state, env.core_state, core_ws);
+    std::copy(state.begin(), state.end(), head_in.begin());
+    std::copy(env.core_state.begin(), env.core_state.end(), head_in.begin() + static_cast<std::ptrdiff_t>(state.size()));
+    actor.forward_one(head_in, logits, ws);
+  } else {
+    actor.forward_one(state, logits, ws);
+  }
   const std::uint8_t mask = env.module.action_mask();
   mask_logits<float>(logits, mask);
   const int a = options.greedy ? argmax<float>(logits) : sample_categorical<float>(logits, rng);

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Parity of a recurrent actor: a team of two sharing one network with a GRU core under its actor
+# (ppo.network.gru_hidden) and range sectors in its state (exploration.range_sectors), trained
+# briefly in one process, then evaluated through `mapless launch` (a simulator and an agent per
+# robot over DDS, 25 % loss in the communication module) and by `mapless eval` in one process: the
+# same episodes, step for step. Each agent carries the core's state per environment and zeroes it
+# when an episode starts, as the in-process evaluation (and training) does.
+# usage: recurrent_parity_test.sh BIN SRC [EPISODES [ENVS]]   (ENVS > 1: batched samples, greedy)
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
+episodes="${3:-4}"
+experiment() {  # experiment ROBOT_BLOCK
+  cat <<PBTXT
+name: "recurrent_parity"
+map: "$src/simulator/maps/seed/reference.txt"
+world {
+  num_robots: 2
+  exploration_radius_m: 2.0
+  success_rate: 0.93
+  max_episode_steps: 200
+}
+exploration {
+  trajectory_points: 20
+  mask_collision_moves: true
+  range_sectors: 24
+}
+team { share_policy: true }
+comm { bernoulli { p: 0.25 } }
+ppo {
+  rollout_steps: 64
+  num_envs: 4
+  network { hidden: 32 gru_hidden: 16 }
+}
+$1
+seed: 9
+PBTXT
+}
+experiment "" > "$work/train.pbtxt"
+"$bin/mapless" train --config "$work/train.pbtxt" --steps 8192 --out "$work/run" > "$work/train.txt" 2>&1 || { cat "$work/train.txt"; exit 1; }
+experiment "robot { policy: \"$work/run/robot0.ckpt\" }" > "$work/eval.pbtxt"
+# The distributed trainer refuses it by name (it does not carry the core's state yet).
+if "$bin/mapless" launch --domain "$domain" --config "$work/train.pbtxt" --train --steps 1000 --out "$work/dist" \
+  > "$work/dist.txt" 2>&1; then
+  echo "the distributed trainer accepted a recurrent actor"; exit 1
+fi
+grep -q "gru_hidden = 16: the distributed trainer and agents do not train a recurrent actor yet" "$work/dist.txt" "$work/dist/"*.log 2>/dev/null || {
+  echo "no clear refusal of distributed recurrent training:"; cat "$work/dist.txt"; exit 1; }
+"$src/tests/dds/parity_test.sh" "$bin" "$src" "$episodes" "$work/eval.pbtxt" "${4:-1}"
