@@ -221,10 +221,10 @@ int bench_targets_command(const std::vector<std::string>& argv) {
            "env_steps_per_s", 1e3, "k env-steps/s", 100);
   // 2 threads against 1, measured in the same run: the ratio says more than either figure on a
   // machine of its own. A target of 0 prints a scaling row, with no target of its own.
-  auto thread_ratio = [&](const std::string& what, const std::string& bench, double target) {
+  auto thread_ratio = [&](const std::string& what, const std::string& bench, double target, const std::string& suffix = "") {
     const std::string t = target > 0 ? ">= " + fmt("%g", target) + " x" : "(scaling row)";
-    const auto one = number(runs, bench + "/threads:1/iterations:3", "env_steps_per_s");
-    const auto two = number(runs, bench + "/threads:2/iterations:3", "env_steps_per_s");
+    const auto one = number(runs, bench + "/threads:1" + suffix + "/iterations:3", "env_steps_per_s");
+    const auto two = number(runs, bench + "/threads:2" + suffix + "/iterations:3", "env_steps_per_s");
     if (!one || !two || *one <= 0) return row(what, "not measured", t, "");
     const double ratio = *two / *one;
     row(what,
@@ -232,7 +232,34 @@ int bench_targets_command(const std::vector<std::string>& argv) {
         target <= 0 ? "-" : ratio >= target ? "yes" : "**no**");
   };
   thread_ratio("in-process training, reference experiment (4 envs), 2 threads against 1", "BM_TrainReference/envs:4", 1.8);
-  thread_ratio("in-process training, general explorer (16 envs, teams of 1-8), 2 threads against 1", "BM_TrainGeneral", 0);
+  thread_ratio("in-process training, general explorer (16 envs, teams of 1-8), 2 threads against 1", "BM_TrainGeneral", 0,
+               "/core:0");
+  {
+    // A recurrent actor's cost: its training speed against the feedforward actor's, and one
+    // decision's time and the actor's size (what a board runs).
+    const auto ff = number(runs, "BM_TrainGeneral/threads:2/core:0/iterations:3", "env_steps_per_s");
+    const auto rec = number(runs, "BM_TrainGeneral/threads:2/core:32/iterations:3", "env_steps_per_s");
+    const std::string what = "in-process training, general explorer, GRU core of 32 against feedforward, 2 threads";
+    if (!ff || !rec || *ff <= 0) {
+      row(what, "not measured", "(cost row)", "");
+    } else {
+      row(what, fmt("%.2f x", *rec / *ff) + " (" + fmt("%.1f", *rec / 1e3) + " k env-steps/s)", "(cost row)", "-");
+    }
+    for (const int core : {0, 32, 64}) {
+      const std::string name = "BM_ActorDecide/core:" + std::to_string(core);
+      const std::string label = core == 0 ? "actor decision, 208 inputs, feedforward"
+                                          : "actor decision, 208 inputs, GRU core of " + std::to_string(core);
+      const auto t = number(runs, name, "real_time");
+      const auto params = number(runs, name, "params");
+      if (!t || !params) {
+        row(label, "not measured", "(cost row)", "");
+        continue;
+      }
+      const double us = *t * ns_per(runs.at(name).time_unit) / 1e3;
+      row(label, fmt("%.2f us", us) + ", " + fmt("%.0f", *params) + " parameters (" + fmt("%.0f", *params * 4 / 1024) + " KiB)",
+          "(cost row)", "-");
+    }
+  }
   {
     const std::string what = "100 M env steps of in-process training (projected)";
     if (!train_run || train_run->env_steps < 10'000'000) {

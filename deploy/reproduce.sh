@@ -10,8 +10,8 @@
 #   general   the general explorer, teams of 1 to 8 on unseen maps and by building size (deploy/sweeps/general.sh)
 #   shaping   reward shaping and a centralised critic, trained per arm (deploy/sweeps/reward_shaping.sh; about
 #             40 min here, so only when named: not part of the default set)
-#   observation  range sectors for the general explorer, trained per arm (deploy/sweeps/observation.sh;
-#             about 35 min here, only when named)
+#   observation  range sectors and a recurrent core for the general explorer, trained per arm
+#             (deploy/sweeps/observation.sh; about an hour here, only when named)
 #   pictures  episode pictures (deploy/pictures.sh)
 #   plots     the PNGs (deploy/plots.sh)
 # Usage: deploy/reproduce.sh [--quick] [EXPERIMENT...]   (default: all; --quick: few episodes,

@@ -163,6 +163,26 @@ void BM_PolicyForward(benchmark::State& state) {
 }
 BENCHMARK(BM_PolicyForward)->Args({108, 1})->Args({208, 1})->Args({108, 512})->Args({208, 512});
 
+// One decision of the general explorer's actor (208 inputs, 64-64 hidden, 4 outputs) as an agent
+// makes it (Actor::decide, allocation-free): feedforward (core 0) or with a GRU core of 32 or 64
+// states under it, which also reads the state and carries its own.
+void BM_ActorDecide(benchmark::State& state) {
+  const int inputs = 208, core = static_cast<int>(state.range(0));
+  Actor actor{Mlp<float>({inputs + core, 64, 64, 4}), core > 0 ? Gru<float>(inputs, core) : Gru<float>()};
+  Rng rng(1);
+  actor.head.init_orthogonal(rng, std::sqrt(2.0), 0.01);
+  if (core > 0) actor.core.init_uniform(rng);
+  Eigen::VectorXf x = Eigen::VectorXf::Random(inputs);
+  std::vector<float> h(static_cast<size_t>(core), 0.0f), logits(4);
+  Actor::Workspace ws;
+  for (auto _ : state) {
+    actor.decide({x.data(), static_cast<size_t>(inputs)}, h, logits, ws);
+    benchmark::DoNotOptimize(logits.data());
+  }
+  state.counters["params"] = static_cast<double>(actor.head.num_params() + actor.core.num_params());
+}
+BENCHMARK(BM_ActorDecide)->ArgNames({"core"})->Arg(0)->Arg(32)->Arg(64);
+
 // One PPO update of a 512-transition rollout: 4 epochs x 4 minibatches of 128, actor and critic,
 // each minibatch in one shard per thread.
 void BM_PpoUpdate(benchmark::State& state) {
@@ -253,9 +273,18 @@ void BM_TrainGeneral(benchmark::State& state) {
   opt.progress = false;
   opt.threads = static_cast<int>(state.range(0));
   opt.total_steps = 16 * 128 * 20;
-  run_training(state, file, [] { return maps; }, opt);
+  auto with_core = file;
+  with_core.config.mutable_ppo()->mutable_network()->set_gru_hidden(static_cast<int>(state.range(1)));
+  run_training(state, with_core, [] { return maps; }, opt);
 }
-BENCHMARK(BM_TrainGeneral)->ArgNames({"threads"})->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(3);
+// core: the GRU states of a recurrent actor (ppo.network.gru_hidden; 0 = feedforward).
+BENCHMARK(BM_TrainGeneral)
+    ->ArgNames({"threads", "core"})
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({2, 32})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 
 }  // namespace
 }  // namespace mapless

@@ -29,11 +29,13 @@ check dds "$work/dds_fail.json" 1 failed
 check train "$work/train.json" "$(grep -E '^trained ' "$work/train.txt")"
 
 # bench targets on Google Benchmark's JSON (one quick benchmark) and ours.
-"$bin/mapless_core_bench" --benchmark_filter='BM_PolicyForward/208/1$' --benchmark_min_time=0.05 \
+"$bin/mapless_core_bench" --benchmark_filter='BM_PolicyForward/208/1$|BM_ActorDecide' --benchmark_min_time=0.05 \
   --benchmark_out="$work/core.json" --benchmark_out_format=json > /dev/null
 check core "$work/core.json"
 "$bin/mapless" bench targets --core "$work/core.json" --dds "$work/dds_ok.json" --train "$work/train.json" > "$work/targets.txt"
 grep -E '^\| policy forward, 208 inputs, batch 1 \| [0-9.]+ us \| <= 2 us \| (yes|\*\*no\*\*) \|$' "$work/targets.txt"
+grep -E '^\| actor decision, 208 inputs, GRU core of 32 \| [0-9.]+ us, 43076 parameters \(168 KiB\) \| \(cost row\) \| - \|$' "$work/targets.txt"
+grep -E '^\| actor decision, 208 inputs, feedforward \| [0-9.]+ us, 17796 parameters' "$work/targets.txt"
 grep -E '^\| world step, 1 robot.* \| not measured \|' "$work/targets.txt"
 grep -E '^\| DDS lockstep, 8 agents, shared memory \| not measured \|' "$work/targets.txt"
 grep -E '^\| 100 M env steps .* \| not measured \(the run had fewer than 10 M steps\) \|' "$work/targets.txt"
