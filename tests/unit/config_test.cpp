@@ -73,6 +73,10 @@ TEST(Config, RangeSectorsMustSplitTheScanWithinTheLaserRange) {
   auto s = validate_experiment(e, "exp.pbtxt");
   EXPECT_TRUE(contains(s.message(), "exploration.range_sectors = 16: must be 0 (none) or a divisor of 360")) << s.message();
   EXPECT_TRUE(contains(s.message(), "exploration.sector_range_m = 5 is out of range (0, 3.5]")) << s.message();
+  e.mutable_ppo()->mutable_network()->set_gru_hidden(257);
+  s = validate_experiment(e, "exp.pbtxt");
+  EXPECT_TRUE(contains(s.message(), "ppo.network.gru_hidden = 257 is out of range [0, 256]")) << s.message();
+  e.mutable_ppo()->mutable_network()->set_gru_hidden(64);
   e.mutable_exploration()->set_range_sectors(2);
   e.mutable_exploration()->set_sector_range_m(1.0);
   s = validate_experiment(e, "exp.pbtxt");

@@ -62,6 +62,69 @@ TEST(PolicyFile, OtherSchemaVersionIsRefused) {
       << again.status().message();
 }
 
+// The shipped reference actor made the head of a recurrent actor with a core of 3 states.
+checkpoint::Checkpoint recurrent_checkpoint() {
+  auto c = parse_checkpoint(bytes_of(kReference), "ok.ckpt").value();
+  Mlp<float> head({108 + 3, 64, 64, 4});
+  Rng rng(1);
+  head.init_orthogonal(rng, 1.0, 1.0);
+  Gru<float> core(108, 3);
+  core.init_uniform(rng);
+  auto* actor = c.mutable_actor();
+  actor->clear_sizes();
+  for (int s : head.sizes()) actor->add_sizes(s);
+  actor->clear_params();
+  actor->mutable_params()->Add(head.params().data(), head.params().data() + head.num_params());
+  c.clear_critic();
+  auto* net = c.mutable_actor_core();
+  net->add_sizes(108);
+  net->add_sizes(3);
+  net->mutable_params()->Add(core.params().data(), core.params().data() + core.num_params());
+  return c;
+}
+
+TEST(PolicyFile, ARecurrentPolicyLoadsWithItsCoreAndFeedforwardReadersRefuseIt) {
+  const auto c = parse_checkpoint(recurrent_checkpoint().SerializeAsString(), "gru.ckpt");
+  ASSERT_TRUE(c.ok()) << c.status().message();
+  auto actor = policy_of(c.value(), "gru.ckpt", 108);
+  ASSERT_TRUE(actor.ok()) << actor.status().message();
+  EXPECT_TRUE(actor->recurrent());
+  EXPECT_EQ(actor->state_size(), 108);
+  EXPECT_EQ(actor->core_size(), 3);
+  // It carries its state: the same state twice gives other logits the second time.
+  std::vector<float> state(108, 0.5f), h(3, 0.0f), first(4), second(4);
+  Actor::Workspace ws;
+  actor->decide(state, h, first, ws);
+  actor->decide(state, h, second, ws);
+  EXPECT_NE(first, second);
+  EXPECT_FALSE(policy_of(c.value(), "gru.ckpt", 208).ok());
+  const auto ff = actor_of(c.value(), "gru.ckpt", 108);
+  ASSERT_FALSE(ff.ok());
+  EXPECT_TRUE(contains(ff.status().message(), "gru.ckpt: a recurrent policy (a GRU core of 3 states)")) << ff.status().message();
+  // The actor alone keeps the core.
+  EXPECT_TRUE(actor_only(c.value()).has_actor_core());
+}
+
+TEST(PolicyFile, ACorruptRecurrentCoreIsRefusedByName) {
+  auto short_core = recurrent_checkpoint();
+  short_core.mutable_actor_core()->mutable_params()->RemoveLast();
+  auto r = parse_checkpoint(short_core.SerializeAsString(), "short.ckpt");
+  ASSERT_FALSE(r.ok());
+  EXPECT_TRUE(contains(r.status().message(), "short.ckpt: recurrent core 108-3 needs 1017 parameters, the file has 1016"))
+      << r.status().message();
+  auto bad_sizes = recurrent_checkpoint();
+  bad_sizes.mutable_actor_core()->add_sizes(7);
+  r = parse_checkpoint(bad_sizes.SerializeAsString(), "sizes.ckpt");
+  ASSERT_FALSE(r.ok());
+  EXPECT_TRUE(contains(r.status().message(), "recurrent core sizes 108-3-7 are not valid")) << r.status().message();
+  auto wrong_head = recurrent_checkpoint();
+  wrong_head.mutable_actor_core()->set_sizes(1, 2);
+  wrong_head.mutable_actor_core()->mutable_params()->Truncate(3 * 2 * (108 + 2 + 2));
+  r = parse_checkpoint(wrong_head.SerializeAsString(), "head.ckpt");
+  ASSERT_FALSE(r.ok());
+  EXPECT_TRUE(contains(r.status().message(), "the actor takes 111 inputs, its recurrent core gives it 108 + 2")) << r.status().message();
+}
+
 TEST(PolicyFile, WideningKeepsTheOutputsForZeroExtraInputs) {
   auto c = load_checkpoint(kReference);
   ASSERT_TRUE(c.ok());
