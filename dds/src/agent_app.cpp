@@ -57,7 +57,7 @@ AgentApp::Impl::Impl(const ExperimentFile& e, AgentOptions o)
       sizes.push_back(h);
     }
     sizes.push_back(kNumActions);
-    actor = Mlp<float>(sizes);
+    actor.head = Mlp<float>(sizes);
   } else if (path.empty()) {
     if (rc.policy().empty()) {
       throw BuildError("robot " + std::to_string(k) + " has no policy: set robot[" + std::to_string(k) +
@@ -69,13 +69,9 @@ AgentApp::Impl::Impl(const ExperimentFile& e, AgentOptions o)
     throw BuildError(e.path + ": ppo.network.gru_hidden = " + std::to_string(e.config.ppo().network().gru_hidden()) +
                      ": the distributed trainer and agents do not train a recurrent actor yet; train it with `mapless train`");
   }
-  if (!path.empty()) {
-    Actor loaded = value_or_throw(load_policy(path, envs[0].module.state_size()));
-    actor = std::move(loaded.head);
-    core = std::move(loaded.core);
-  }
-  for (auto& env : envs) env.core_state.assign(static_cast<size_t>(core.hidden()), 0.0f);
-  head_in.assign(static_cast<size_t>(actor.inputs()), 0.0f);
+  if (!path.empty()) actor = value_or_throw(load_policy(path, envs[0].module.state_size()));
+  for (auto& env : envs) env.core_state.assign(static_cast<size_t>(actor.core_size()), 0.0f);
+  ws.input.assign(static_cast<size_t>(actor.head.inputs()), 0.0f);  // sized once: the decisions allocate nothing
   rng.reseed(hash_seed(options.seed, 0x706f6c69ULL, static_cast<std::uint64_t>(k)));
   limits.robots = robots;
   limits.envs = options.envs;

@@ -21,7 +21,7 @@
 
 #include "mapless/agent/comm_module.hpp"
 #include "mapless/agent/exploration_module.hpp"
-#include "mapless/agent/gru.hpp"
+#include "mapless/agent/actor.hpp"
 #include "mapless/agent/mlp.hpp"
 #include "mapless/dds/agent_app.hpp"
 #include "mapless/dds/policy_versions.hpp"
@@ -125,12 +125,9 @@ struct AgentApp::Impl {
   int rollout_steps = 0;
   int robots;
   std::vector<Env> envs;
-  Mlp<float> actor;
-  Mlp<float>::Workspace ws;
-  // A recurrent actor's core (hidden() == 0: none); `actor` then reads the state and its state.
-  Gru<float> core;
-  Gru<float>::Workspace core_ws;
-  std::vector<float> head_in;
+  // The policy: its head alone, or with a recurrent core whose state each Env carries.
+  Actor actor;
+  Actor::Workspace ws;
   std::vector<float> logits = std::vector<float>(kNumActions);
   // Per sender: the trajectory sequence numbers seen over DDS (first, last, how many arrived).
   struct LinkSeen {

@@ -122,7 +122,7 @@ void AgentApp::Impl::take_policies(fdds::DataReader* reader) {
     if (!info.valid_data) continue;
     if (!rejects.ok(SampleTopic::kPolicy, check(update, limits, {}))) continue;
     if (update.robot_id() != options.robot_id) continue;
-    if (!rejects.ok(SampleTopic::kPolicy, check(update, limits, actor.sizes()),
+    if (!rejects.ok(SampleTopic::kPolicy, check(update, limits, actor.head.sizes()),
                     "expected the shape of robot " + std::to_string(options.robot_id) + "'s actor")) {
       continue;
     }
@@ -137,7 +137,7 @@ void AgentApp::Impl::take_policies(fdds::DataReader* reader) {
                  "version " + std::to_string(update.version()) + " after " + std::to_string(in_use));
       continue;
     }
-    std::copy(update.params().begin(), update.params().end(), actor.params().data());
+    std::copy(update.params().begin(), update.params().end(), actor.head.params().data());
     if (verdict == PolicyVersions::Verdict::kNewSession) resync_with_trainer();
   }
 }

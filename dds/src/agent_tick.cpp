@@ -173,15 +173,7 @@ bool AgentApp::Impl::finish_tick(Env& env, int env_id) {
 
 // Runs the policy on `state` and publishes the action; in training, records the transition.
 bool AgentApp::Impl::act(Env& env, int env_id, std::span<const float> state) {
-  if (core.hidden() > 0) {
-    // The core reads the state, then the actor reads the state and the core's new state.
-    core.step_one(state, env.core_state, core_ws);
-    std::copy(state.begin(), state.end(), head_in.begin());
-    std::copy(env.core_state.begin(), env.core_state.end(), head_in.begin() + static_cast<std::ptrdiff_t>(state.size()));
-    actor.forward_one(head_in, logits, ws);
-  } else {
-    actor.forward_one(state, logits, ws);
-  }
+  actor.decide(state, env.core_state, logits, ws);
   const std::uint8_t mask = env.module.action_mask();
   mask_logits<float>(logits, mask);
   const int a = options.greedy ? argmax<float>(logits) : sample_categorical<float>(logits, rng);

@@ -94,6 +94,36 @@ TEST(Trainer, SameSeedAndThreadCountGiveIdenticalCheckpoints) {
   }
 }
 
+TEST(Trainer, ARecurrentActorTrainsTheSameToTheBitWhateverTheThreads) {
+  // Given a recurrent actor (its update runs on one thread; the rollouts are collected in chunks
+  // whose per-environment results do not depend on the chunking), when trained twice on one
+  // thread and once on two, then every run ends with the same core, actor, critic and episodes.
+  auto exp = corridor_experiment();
+  exp.config.mutable_train()->set_total_steps(4096);
+  exp.config.mutable_ppo()->mutable_network()->set_gru_hidden(8);
+  std::vector<std::unique_ptr<Trainer>> runs;
+  for (int threads : {1, 1, 2}) {
+    TrainOptions opt;
+    opt.progress = false;
+    opt.threads = threads;
+    runs.push_back(std::make_unique<Trainer>(exp, corridor_map(), opt));
+    ASSERT_TRUE(runs.back()->run().is_ok());
+  }
+  for (size_t k = 1; k < runs.size(); ++k) {
+    const auto& a = *runs[0];
+    const auto& b = *runs[k];
+    EXPECT_TRUE(a.learner(0).core().params() == b.learner(0).core().params()) << k;
+    EXPECT_TRUE(a.learner(0).actor().params() == b.learner(0).actor().params()) << k;
+    EXPECT_TRUE(a.learner(0).critic().params() == b.learner(0).critic().params()) << k;
+    EXPECT_TRUE(a.learner(0).core_adam().v() == b.learner(0).core_adam().v()) << k;
+    ASSERT_EQ(a.episodes().size(), b.episodes().size()) << k;
+    for (size_t i = 0; i < a.episodes().size(); ++i) EXPECT_EQ(a.episodes()[i].returns, b.episodes()[i].returns);
+  }
+  // And it learned something: the core moved from its initialisation.
+  const PpoLearner fresh(runs[0]->learner(0).state_size(), exp.config.ppo(), hash_seed(exp.config.seed(), 0x696e6974ULL, 0));
+  EXPECT_FALSE(fresh.core().params() == runs[0]->learner(0).core().params());
+}
+
 TEST(Trainer, TheFirstRolloutDoesNotDependOnTheThreadCount) {
   // Given 4 environments, when one rollout is collected on 1, 2 or 4 threads (chunks of 4, 2 and 1
   // environments), then the episodes it ends are the same: each environment samples from its own
