@@ -28,8 +28,7 @@ V="$MAPS/generated/validation"
   echo "| arm | change | actor inputs | training (min) | robots | success | path per robot (m) | exploration rate | walls | robots |"
   echo "|---|---|---|---|---|---|---|---|---|---|"
   base="$work/general.pbtxt"
-  sweep_experiment "$X/general.pbtxt" | sed -e "s|max_episode_steps: 3000|max_episode_steps: 3000\n  max_path_m: 200|" \
-    -e "s|^\( *\)init: .*|\1init: \"$MAPLESS_ROOT/deploy/policies/general/robot0.ckpt\"|" -e '/^ *policy:/d' > "$base"
+  sweep_general_finetune > "$base"
   for n in 1 4; do
     "$M" eval --config "$base" --map "$V" --robots "$n" --episodes "$episodes" --baseline frontier --json "$work/e.json" > /dev/null
     echo "| frontier (Yamauchi) | - | - | - | $n | $(sweep_eval_stats "$work/e.json") |"

@@ -9,6 +9,23 @@
 #include "mapless/common/types.hpp"
 
 namespace mapless {
+namespace {
+
+// The figures of an update: the sums over its `batches` minibatches made means.
+PpoStats averaged(PpoStats total, int batches, double lr) {
+  if (batches > 0) {
+    total.policy_loss /= batches;
+    total.value_loss /= batches;
+    total.entropy /= batches;
+    total.approx_kl /= batches;
+    total.clip_fraction /= batches;
+    total.grad_norm /= batches;
+  }
+  total.learning_rate = lr;
+  return total;
+}
+
+}  // namespace
 
 std::vector<int> hidden_sizes(const config::PpoConfig& config) {
   if (config.network().hidden_size() == 0) return {64, 64};
@@ -204,16 +221,7 @@ PpoStats PpoLearner::update(const Rollout& ro, double lr, Rng& rng, WorkerPool* 
       ++batches;
     }
   }
-  if (batches > 0) {
-    total.policy_loss /= batches;
-    total.value_loss /= batches;
-    total.entropy /= batches;
-    total.approx_kl /= batches;
-    total.clip_fraction /= batches;
-    total.grad_norm /= batches;
-  }
-  total.learning_rate = lr;
-  return total;
+  return averaged(total, batches, lr);
 }
 
 PpoStats PpoLearner::update_recurrent(const Rollout& ro, double lr, Rng& rng) {
@@ -312,16 +320,7 @@ PpoStats PpoLearner::update_recurrent(const Rollout& ro, double lr, Rng& rng) {
       ++batches;
     }
   }
-  if (batches > 0) {
-    total.policy_loss /= batches;
-    total.value_loss /= batches;
-    total.entropy /= batches;
-    total.approx_kl /= batches;
-    total.clip_fraction /= batches;
-    total.grad_norm /= batches;
-  }
-  total.learning_rate = lr;
-  return total;
+  return averaged(total, batches, lr);
 }
 
 }  // namespace mapless
