@@ -468,6 +468,73 @@ TEST(PpoLearner, ARecurrentUpdateRefusesARolloutWithoutItsSequences) {
   EXPECT_THROW(recurrent.update(ro, 1e-3, rng), std::logic_error);
 }
 
+// A random rollout of `sequences` whole sequences of `steps` steps for a core of `hidden` states:
+// random starting states, an episode start every few steps, every fifth transition inactive.
+Rollout random_recurrent_rollout(int state_size, int hidden, int sequences, int steps, Rng& rng) {
+  Rollout ro = random_rollout(state_size, sequences * steps, rng);
+  ro.sequences = sequences;
+  ro.core_h0.resize(hidden, sequences);
+  for (Eigen::Index i = 0; i < ro.core_h0.size(); ++i) ro.core_h0(i) = static_cast<float>(0.3 * rng.normal());
+  ro.starts.resize(static_cast<size_t>(ro.size()));
+  ro.active.resize(static_cast<size_t>(ro.size()));
+  for (int i = 0; i < ro.size(); ++i) {
+    ro.starts[static_cast<size_t>(i)] = rng.uniform_int(7) == 0 ? 1 : 0;
+    ro.active[static_cast<size_t>(i)] = i % 5 == 4 ? 0 : 1;
+  }
+  return ro;
+}
+
+TEST(PpoLearner, ARecurrentUpdateSplitOverThreadsComputesTheUpdateOfOneThread) {
+  // Given a recurrent learner and a rollout of 12 sequences (minibatches of 6), when the update
+  // runs on 1, 2, 3 and 4 threads (shards of whole sequences: 6, 3, 2 and 1 or 2 per thread), then
+  // the statistics and the weights of the core, the actor and the critic agree to float rounding,
+  // and the same thread count gives the same weights to the bit.
+  config::PpoConfig c = cue_task_config(8);
+  Rng data(9);
+  const Rollout ro = random_recurrent_rollout(6, 8, 12, 16, data);
+  const PpoLearner start(6, c, 3);
+  PpoLearner one(6, c, 3);
+  WorkerPool p1(1);
+  Rng r1(200);
+  const PpoStats s1 = one.update(ro, 1e-3, r1, &p1);
+  const double core_moved = (one.core().params() - start.core().params()).norm();
+  const double actor_moved = (one.actor().params() - start.actor().params()).norm();
+  const double critic_moved = (one.critic().params() - start.critic().params()).norm();
+  ASSERT_GT(core_moved, 0.0);
+  for (int threads : {2, 3, 4}) {
+    PpoLearner many(6, c, 3), again(6, c, 3);
+    WorkerPool pn(threads);
+    Rng rn(200), ra(200);
+    const PpoStats sn = many.update(ro, 1e-3, rn, &pn);
+    again.update(ro, 1e-3, ra, &pn);
+    EXPECT_NEAR(sn.policy_loss, s1.policy_loss, 1e-5 * std::abs(s1.policy_loss) + 1e-7) << threads;
+    EXPECT_NEAR(sn.value_loss, s1.value_loss, 1e-5 * s1.value_loss) << threads;
+    EXPECT_NEAR(sn.entropy, s1.entropy, 1e-5 * s1.entropy) << threads;
+    EXPECT_NEAR(sn.grad_norm, s1.grad_norm, 1e-4 * s1.grad_norm) << threads;
+    EXPECT_LT((many.core().params() - one.core().params()).norm(), 1e-3 * core_moved) << threads;
+    EXPECT_LT((many.actor().params() - one.actor().params()).norm(), 1e-3 * actor_moved) << threads;
+    EXPECT_LT((many.critic().params() - one.critic().params()).norm(), 1e-3 * critic_moved) << threads;
+    EXPECT_TRUE(again.core().params() == many.core().params()) << threads;
+    EXPECT_TRUE(again.actor().params() == many.actor().params()) << threads;
+  }
+}
+
+TEST(PpoLearner, ARecurrentUpdateOfNoActiveTransitionLeavesTheWeights) {
+  // Given a rollout whose transitions are all inactive (robots out of the episode), when updated
+  // on two threads, then no weight moves.
+  config::PpoConfig c = cue_task_config(4);
+  Rng data(4);
+  Rollout ro = random_recurrent_rollout(2, 4, 4, 8, data);
+  std::fill(ro.active.begin(), ro.active.end(), 0);
+  PpoLearner learner(2, c, 1);
+  const PpoLearner start(2, c, 1);
+  WorkerPool pool(2);
+  Rng rng(1);
+  learner.update(ro, 1e-3, rng, &pool);
+  EXPECT_TRUE(learner.core().params() == start.core().params());
+  EXPECT_TRUE(learner.actor().params() == start.actor().params());
+}
+
 TEST(WorkerPool, RunsBothTasksEveryTimeOnTwoThreadsOrInOrderOnOne) {
   for (int threads : {1, 2}) {
     WorkerPool pair(threads);

@@ -94,23 +94,23 @@ TEST(Trainer, SameSeedAndThreadCountGiveIdenticalCheckpoints) {
   }
 }
 
-TEST(Trainer, ARecurrentActorTrainsTheSameToTheBitWhateverTheThreads) {
-  // Given a recurrent actor (its update runs on one thread; the rollouts are collected in chunks
-  // whose per-environment results do not depend on the chunking), when trained twice on one
-  // thread and once on two, then every run ends with the same core, actor, critic and episodes.
+TEST(Trainer, ARecurrentActorTrainsTheSameToTheBitOnTheSameThreads) {
+  // Given a recurrent actor, when trained twice on one thread and twice on two (the update split
+  // into shards of whole sequences), then the runs on the same thread count end with the same
+  // core, actor, critic and episodes.
   auto exp = corridor_experiment();
   exp.config.mutable_train()->set_total_steps(4096);
   exp.config.mutable_ppo()->mutable_network()->set_gru_hidden(8);
   std::vector<std::unique_ptr<Trainer>> runs;
-  for (int threads : {1, 1, 2}) {
+  for (int threads : {1, 1, 2, 2}) {
     TrainOptions opt;
     opt.progress = false;
     opt.threads = threads;
     runs.push_back(std::make_unique<Trainer>(exp, corridor_map(), opt));
     ASSERT_TRUE(runs.back()->run().is_ok());
   }
-  for (size_t k = 1; k < runs.size(); ++k) {
-    const auto& a = *runs[0];
+  for (size_t k = 1; k < runs.size(); k += 2) {
+    const auto& a = *runs[k - 1];
     const auto& b = *runs[k];
     EXPECT_TRUE(a.learner(0).core().params() == b.learner(0).core().params()) << k;
     EXPECT_TRUE(a.learner(0).actor().params() == b.learner(0).actor().params()) << k;

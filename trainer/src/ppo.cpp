@@ -110,7 +110,12 @@ PpoStats PpoLearner::update(const Rollout& ro, double lr, Rng& rng, WorkerPool* 
                            " critic inputs for an actor of " + std::to_string(state_size_) + " and a critic of " +
                            std::to_string(critic_.inputs()) + " inputs");
   }
-  if (recurrent()) return update_recurrent(ro, lr, rng);
+  std::unique_ptr<WorkerPool> own_pool;
+  if (pool == nullptr) {
+    own_pool = std::make_unique<WorkerPool>(resolve_learner_threads(config_.learner_threads()));
+    pool = own_pool.get();
+  }
+  if (recurrent()) return update_recurrent(ro, lr, rng, *pool);
   const int n = ro.size();
   const int mb = std::max(1, n / config_.num_minibatches());
   std::vector<int> order(static_cast<size_t>(n));
@@ -118,11 +123,6 @@ PpoStats PpoLearner::update(const Rollout& ro, double lr, Rng& rng, WorkerPool* 
   PpoStats total;
   int batches = 0;
   Eigen::VectorXf adv;
-  std::unique_ptr<WorkerPool> own_pool;
-  if (pool == nullptr) {
-    own_pool = std::make_unique<WorkerPool>(resolve_learner_threads(config_.learner_threads()));
-    pool = own_pool.get();
-  }
   const int num_shards = std::min(pool->threads(), mb);
   shards_.resize(static_cast<size_t>(num_shards));
   // The shards see advantages normalised over the whole minibatch.
@@ -224,7 +224,7 @@ PpoStats PpoLearner::update(const Rollout& ro, double lr, Rng& rng, WorkerPool* 
   return averaged(total, batches, lr);
 }
 
-PpoStats PpoLearner::update_recurrent(const Rollout& ro, double lr, Rng& rng) {
+PpoStats PpoLearner::update_recurrent(const Rollout& ro, double lr, Rng& rng, WorkerPool& pool) {
   const int n = ro.size(), seqs = ro.sequences, hd = core_.hidden();
   if (seqs < 1 || n % seqs != 0 || ro.core_h0.rows() != hd || ro.core_h0.cols() != seqs ||
       ro.starts.size() != static_cast<size_t>(n) || ro.active.size() != static_cast<size_t>(n)) {
@@ -235,87 +235,132 @@ PpoStats PpoLearner::update_recurrent(const Rollout& ro, double lr, Rng& rng) {
   const int steps = n / seqs;
   const int per_mb = std::max(1, seqs / config_.num_minibatches());
   const bool central = ro.critic_states.rows() > 0;
+  const int num_shards = std::min(pool.threads(), per_mb);
+  shards_.resize(static_cast<size_t>(num_shards));
+  // Advantages are normalised over the whole minibatch, before it is split.
+  config::PpoConfig shard_config = config_;
+  shard_config.set_norm_adv(false);
+  // Shard s takes the minibatch's sequences [first_seq(s), first_seq(s + 1)).
+  auto first_seq = [&](int s) { return per_mb * s / num_shards; };
   std::vector<int> order(static_cast<size_t>(seqs));
   std::iota(order.begin(), order.end(), 0);
   PpoStats total;
   int batches = 0;
-  Eigen::MatrixXf x, h0, head_in, critic_in, d_head_in, d_core_out, logits;
-  std::vector<std::uint8_t> starts;
-  std::vector<int> cols, actions;
-  Eigen::VectorXf old_lp, adv, ret, old_v, values, actor_grad, core_grad, critic_grad;
-  Gru<float>::Cache core_cache;
-  Mlp<float>::Cache actor_cache, critic_cache;
+  Eigen::VectorXf adv;
   for (int epoch = 0; epoch < config_.update_epochs(); ++epoch) {
     for (int i = seqs - 1; i > 0; --i) std::swap(order[static_cast<size_t>(i)], order[rng.uniform_int(static_cast<std::uint32_t>(i + 1))]);
     for (int first = 0; first + per_mb <= seqs; first += per_mb) {
-      // The minibatch's sequences side by side, step-major, as the core runs them.
-      const int m = per_mb, width = steps * m;
-      x.resize(state_size_, width);
-      h0.resize(hd, m);
-      starts.resize(static_cast<size_t>(width));
-      cols.clear();
-      for (int j = 0; j < m; ++j) h0.col(j) = ro.core_h0.col(order[static_cast<size_t>(first + j)]);
-      for (int t = 0; t < steps; ++t) {
-        for (int j = 0; j < m; ++j) {
-          const int i = t * seqs + order[static_cast<size_t>(first + j)], c = t * m + j;
-          x.col(c) = ro.states.col(i);
-          starts[static_cast<size_t>(c)] = ro.starts[static_cast<size_t>(i)];
-          if (ro.active[static_cast<size_t>(i)]) cols.push_back(c);
+      // The transitions the loss counts (the active ones), shard by shard: their columns in the
+      // shard's step-major block and their indices in the rollout.
+      int counted = 0;
+      for (int s = 0; s < num_shards; ++s) {
+        Shard& sh = shards_[static_cast<size_t>(s)];
+        const int j0 = first_seq(s), m = first_seq(s + 1) - j0;
+        sh.cols.clear();
+        sh.rows.clear();
+        sh.adv_offset = counted;
+        for (int t = 0; t < steps; ++t) {
+          for (int j = 0; j < m; ++j) {
+            const int i = t * seqs + order[static_cast<size_t>(first + j0 + j)];
+            if (!ro.active[static_cast<size_t>(i)]) continue;
+            sh.cols.push_back(t * m + j);
+            sh.rows.push_back(i);
+          }
         }
+        counted += static_cast<int>(sh.rows.size());
       }
-      const Eigen::MatrixXf& core_out = core_.forward(x, h0, starts, core_cache);
-      // The loss counts the active transitions alone.
-      const int k = static_cast<int>(cols.size());
-      if (k == 0) continue;
-      head_in.resize(state_size_ + hd, k);
-      critic_in.resize(critic_.inputs(), k);
-      old_lp.resize(k);
-      adv.resize(k);
-      ret.resize(k);
-      old_v.resize(k);
-      actions.resize(static_cast<size_t>(k));
-      for (int a = 0; a < k; ++a) {
-        const int c = cols[static_cast<size_t>(a)], t = c / m, j = c % m;
-        const int i = t * seqs + order[static_cast<size_t>(first + j)];
-        head_in.col(a).head(state_size_) = x.col(c);
-        head_in.col(a).tail(hd) = core_out.col(c);
-        critic_in.col(a) = central ? ro.critic_states.col(i) : ro.states.col(i);
-        old_lp(a) = ro.logprobs(i);
-        adv(a) = ro.advantages(i);
-        ret(a) = ro.returns(i);
-        old_v(a) = ro.values(i);
-        actions[static_cast<size_t>(a)] = ro.actions[static_cast<size_t>(i)];
+      if (counted == 0) continue;
+      adv.resize(counted);
+      for (const Shard& sh : shards_) {
+        for (size_t a = 0; a < sh.rows.size(); ++a) adv(sh.adv_offset + static_cast<int>(a)) = ro.advantages(sh.rows[a]);
       }
-      logits = actor_.forward(head_in, actor_cache);
-      for (int a = 0; a < k; ++a) {
-        const int c = cols[static_cast<size_t>(a)], t = c / m, j = c % m;
-        const std::uint8_t allowed = ro.masks[static_cast<size_t>(t * seqs + order[static_cast<size_t>(first + j)])];
-        if (allowed != 0xF) {
-          mask_logits<float>({logits.data() + static_cast<Eigen::Index>(a) * logits.rows(), static_cast<size_t>(logits.rows())}, allowed);
+      if (config_.norm_adv()) normalize_advantages<float>(adv);
+      // Each shard runs the core over its sequences, both networks over its counted transitions,
+      // the loss as its share of the minibatch's, and all three backward passes.
+      pool.run_each([&](int s) {
+        if (s >= num_shards) return;
+        Shard& sh = shards_[static_cast<size_t>(s)];
+        const int j0 = first_seq(s), m = first_seq(s + 1) - j0, width = steps * m;
+        const int k = static_cast<int>(sh.rows.size());
+        sh.stats = PpoStats{};
+        if (k == 0) {
+          sh.actor_grad.setZero(actor_.num_params());
+          sh.core_grad.setZero(core_.num_params());
+          sh.critic_grad.setZero(critic_.num_params());
+          return;
         }
+        sh.states.resize(state_size_, width);
+        sh.h0.resize(hd, m);
+        sh.starts.resize(static_cast<size_t>(width));
+        for (int j = 0; j < m; ++j) sh.h0.col(j) = ro.core_h0.col(order[static_cast<size_t>(first + j0 + j)]);
+        for (int t = 0; t < steps; ++t) {
+          for (int j = 0; j < m; ++j) {
+            const int i = t * seqs + order[static_cast<size_t>(first + j0 + j)], c = t * m + j;
+            sh.states.col(c) = ro.states.col(i);
+            sh.starts[static_cast<size_t>(c)] = ro.starts[static_cast<size_t>(i)];
+          }
+        }
+        const Eigen::MatrixXf& core_out = core_.forward(sh.states, sh.h0, sh.starts, sh.core_cache);
+        sh.head_in.resize(state_size_ + hd, k);
+        sh.critic_states.resize(critic_.inputs(), k);
+        sh.old_lp.resize(k);
+        sh.adv = adv.segment(sh.adv_offset, k);
+        sh.ret.resize(k);
+        sh.old_v.resize(k);
+        sh.actions.resize(static_cast<size_t>(k));
+        for (int a = 0; a < k; ++a) {
+          const int c = sh.cols[static_cast<size_t>(a)], i = sh.rows[static_cast<size_t>(a)];
+          sh.head_in.col(a).head(state_size_) = sh.states.col(c);
+          sh.head_in.col(a).tail(hd) = core_out.col(c);
+          sh.critic_states.col(a) = central ? ro.critic_states.col(i) : ro.states.col(i);
+          sh.old_lp(a) = ro.logprobs(i);
+          sh.ret(a) = ro.returns(i);
+          sh.old_v(a) = ro.values(i);
+          sh.actions[static_cast<size_t>(a)] = ro.actions[static_cast<size_t>(i)];
+        }
+        sh.logits = actor_.forward(sh.head_in, sh.actor_cache);
+        for (int a = 0; a < k; ++a) {
+          const std::uint8_t allowed = ro.masks[static_cast<size_t>(sh.rows[static_cast<size_t>(a)])];
+          if (allowed != 0xF) {
+            mask_logits<float>({sh.logits.data() + static_cast<Eigen::Index>(a) * sh.logits.rows(), static_cast<size_t>(sh.logits.rows())},
+                               allowed);
+          }
+        }
+        sh.values = critic_.forward(sh.critic_states, sh.critic_cache).row(0).transpose();
+        const auto loss = ppo_loss<float>(sh.logits, sh.values, sh.actions, sh.old_lp, sh.adv, sh.ret, sh.old_v, shard_config, counted);
+        actor_.backward(sh.actor_cache, loss.d_logits, sh.actor_grad, &sh.d_head_in);
+        critic_.backward(sh.critic_cache, loss.d_values.transpose(), sh.critic_grad);
+        sh.d_core_out.setZero(hd, width);
+        for (int a = 0; a < k; ++a) sh.d_core_out.col(sh.cols[static_cast<size_t>(a)]) = sh.d_head_in.col(a).tail(hd);
+        core_.backward(sh.core_cache, sh.d_core_out, sh.core_grad);
+        sh.stats = loss.stats;
+      });
+      // The minibatch's gradient: the shards' summed in shard order (the same sums whatever the
+      // timing), then clipped, the core with the actor it is part of.
+      actor_grad_ = shards_[0].actor_grad;
+      core_grad_ = shards_[0].core_grad;
+      critic_grad_ = shards_[0].critic_grad;
+      for (int s = 1; s < num_shards; ++s) {
+        actor_grad_ += shards_[static_cast<size_t>(s)].actor_grad;
+        core_grad_ += shards_[static_cast<size_t>(s)].core_grad;
+        critic_grad_ += shards_[static_cast<size_t>(s)].critic_grad;
       }
-      values = critic_.forward(critic_in, critic_cache).row(0).transpose();
-      const auto loss = ppo_loss<float>(logits, values, actions, old_lp, adv, ret, old_v, config_);
-      actor_.backward(actor_cache, loss.d_logits, actor_grad, &d_head_in);
-      critic_.backward(critic_cache, loss.d_values.transpose(), critic_grad);
-      d_core_out = Eigen::MatrixXf::Zero(hd, width);
-      for (int a = 0; a < k; ++a) d_core_out.col(cols[static_cast<size_t>(a)]) = d_head_in.col(a).tail(hd);
-      core_.backward(core_cache, d_core_out, core_grad);
-      // The core is part of the actor: clipped with it.
-      const float actor_sq = actor_grad.squaredNorm() + core_grad.squaredNorm(), critic_sq = critic_grad.squaredNorm();
-      const auto [actor_scale, critic_scale] = clip_scales(actor_sq, critic_sq);
-      actor_grad *= actor_scale;
-      core_grad *= actor_scale;
-      critic_grad *= critic_scale;
+      const float actor_sq = actor_grad_.squaredNorm() + core_grad_.squaredNorm(), critic_sq = critic_grad_.squaredNorm();
+      const std::pair<float, float> scales = clip_scales(actor_sq, critic_sq);
+      actor_grad_ *= scales.first;
+      core_grad_ *= scales.first;
+      critic_grad_ *= scales.second;
       ++adam_steps_;
-      actor_adam_.step(actor_.params(), actor_grad, lr, adam_steps_);
-      core_adam_.step(core_.params(), core_grad, lr, adam_steps_);
-      critic_adam_.step(critic_.params(), critic_grad, lr, adam_steps_);
-      total.policy_loss += loss.stats.policy_loss;
-      total.value_loss += loss.stats.value_loss;
-      total.entropy += loss.stats.entropy;
-      total.approx_kl += loss.stats.approx_kl;
-      total.clip_fraction += loss.stats.clip_fraction;
+      actor_adam_.step(actor_.params(), actor_grad_, lr, adam_steps_);
+      core_adam_.step(core_.params(), core_grad_, lr, adam_steps_);
+      critic_adam_.step(critic_.params(), critic_grad_, lr, adam_steps_);
+      for (const Shard& sh : shards_) {
+        total.policy_loss += sh.stats.policy_loss;
+        total.value_loss += sh.stats.value_loss;
+        total.entropy += sh.stats.entropy;
+        total.approx_kl += sh.stats.approx_kl;
+        total.clip_fraction += sh.stats.clip_fraction;
+      }
       total.grad_norm += std::sqrt(static_cast<double>(actor_sq + critic_sq));
       ++batches;
     }

@@ -242,7 +242,8 @@ class PpoLearner {
   /// The rollout must fit the networks (states of the actor's inputs, critic_states of the
   /// critic's when they differ): std::logic_error otherwise, a programming error.
   /// A recurrent actor's update takes minibatches of whole sequences (the rollout's `sequences`),
-  /// runs the core over each and backpropagates through it; it runs on the calling thread.
+  /// runs the core over each and backpropagates through it; its shards are whole sequences, the
+  /// minibatch's split over the threads as evenly as they divide.
   PpoStats update(const Rollout& rollout, double lr, Rng& rng, WorkerPool* pool = nullptr);
 
  private:
@@ -258,9 +259,16 @@ class PpoLearner {
     Eigen::MatrixXf logits;
     Eigen::VectorXf values, actor_grad, critic_grad;
     PpoStats stats;
+    // A recurrent update's shard: whole sequences, `states` step-major as the core runs them.
+    Eigen::MatrixXf h0, head_in, d_head_in, d_core_out;
+    std::vector<std::uint8_t> starts;
+    std::vector<int> cols, rows;  // counted transitions: column in `states`, index in the rollout
+    int adv_offset = 0;           // where the counted transitions' advantages start in the minibatch's
+    Gru<float>::Cache core_cache;
+    Eigen::VectorXf core_grad;
   };
 
-  PpoStats update_recurrent(const Rollout& rollout, double lr, Rng& rng);
+  PpoStats update_recurrent(const Rollout& rollout, double lr, Rng& rng, WorkerPool& pool);
 
   config::PpoConfig config_;
   int state_size_ = 0;
@@ -270,7 +278,7 @@ class PpoLearner {
   long adam_steps_ = 0;
   std::vector<Shard> shards_;
   std::vector<std::pair<float, float>> slice_sq_;  // per parameter slice: squared gradient norms
-  Eigen::VectorXf actor_grad_, critic_grad_;
+  Eigen::VectorXf actor_grad_, critic_grad_, core_grad_;
 };
 
 }  // namespace mapless
