@@ -234,6 +234,7 @@ int bench_targets_command(const std::vector<std::string>& argv) {
   thread_ratio("in-process training, reference experiment (4 envs), 2 threads against 1", "BM_TrainReference/envs:4", 1.8);
   thread_ratio("in-process training, general explorer (16 envs, teams of 1-8), 2 threads against 1", "BM_TrainGeneral", 0,
                "/core:0");
+  thread_ratio("in-process training, general explorer, GRU core of 32, 2 threads against 1", "BM_TrainGeneral", 0, "/core:32");
   {
     // A recurrent actor's cost: its training speed against the feedforward actor's, and one
     // decision's time and the actor's size (what a board runs).

@@ -48,8 +48,11 @@ AgentApp::Impl::Impl(const ExperimentFile& e, AgentOptions o)
   }
   std::string path = options.policy;
   if (path.empty() && options.train) {
-    // Training: the trainer's weights arrive as policy updates; start from a network of the right shape.
-    std::vector<int> sizes{envs[0].module.state_size()};
+    // Training: the trainer's weights arrive as policy updates; start from a network of the right
+    // shape (a recurrent actor's head reads the state and the core's state).
+    const int state_size = envs[0].module.state_size(), core = e.config.ppo().network().gru_hidden();
+    std::vector<int> sizes{state_size + core};
+    if (core > 0) actor.core = Gru<float>(state_size, core);
     config::PpoConfig ppo = e.config.ppo();
     for (int h : ppo.network().hidden_size()
                      ? std::vector<int>(ppo.network().hidden().begin(), ppo.network().hidden().end())
@@ -65,12 +68,11 @@ AgentApp::Impl::Impl(const ExperimentFile& e, AgentOptions o)
     }
     path = resolve_experiment_path(e, rc.policy());
   }
-  if (options.train && e.config.ppo().network().gru_hidden() > 0) {
-    throw BuildError(e.path + ": ppo.network.gru_hidden = " + std::to_string(e.config.ppo().network().gru_hidden()) +
-                     ": the distributed trainer and agents do not train a recurrent actor yet; train it with `mapless train`");
-  }
   if (!path.empty()) actor = value_or_throw(load_policy(path, envs[0].module.state_size()));
-  for (auto& env : envs) env.core_state.assign(static_cast<size_t>(actor.core_size()), 0.0f);
+  for (auto& env : envs) {
+    env.core_state.assign(static_cast<size_t>(actor.core_size()), 0.0f);
+    env.core_before.assign(static_cast<size_t>(actor.core_size()), 0.0f);
+  }
   ws.input.assign(static_cast<size_t>(actor.head.inputs()), 0.0f);  // sized once: the decisions allocate nothing
   rng.reseed(hash_seed(options.seed, 0x706f6c69ULL, static_cast<std::uint64_t>(k)));
   limits.robots = robots;

@@ -90,6 +90,11 @@ struct AgentApp::Impl {
     std::vector<float> state_cache;
     // A recurrent actor's state in this environment: zeroed when an episode starts, carried on.
     std::vector<float> core_state;
+    // Training a recurrent actor: its state before the last decision (restored when that
+    // transition is dropped, so that the state follows the recorded transitions alone), and
+    // whether it was zeroed since the last recorded transition.
+    std::vector<float> core_before;
+    bool core_started = false;
   };
 
   ExperimentFile experiment;

@@ -122,8 +122,9 @@ void AgentApp::Impl::take_policies(fdds::DataReader* reader) {
     if (!info.valid_data) continue;
     if (!rejects.ok(SampleTopic::kPolicy, check(update, limits, {}))) continue;
     if (update.robot_id() != options.robot_id) continue;
-    if (!rejects.ok(SampleTopic::kPolicy, check(update, limits, actor.head.sizes()),
-                    "expected the shape of robot " + std::to_string(options.robot_id) + "'s actor")) {
+    if (!rejects.ok(SampleTopic::kPolicy, check(update, limits, actor.head.sizes(), static_cast<size_t>(actor.core.num_params())),
+                    "expected the shape of robot " + std::to_string(options.robot_id) + "'s actor" +
+                        (actor.recurrent() ? " and its core of " + std::to_string(actor.core.num_params()) + " parameters" : ""))) {
       continue;
     }
     // A new trainer session (a restarted trainer, resumed from its checkpoint) sets the version
@@ -138,6 +139,7 @@ void AgentApp::Impl::take_policies(fdds::DataReader* reader) {
       continue;
     }
     std::copy(update.params().begin(), update.params().end(), actor.head.params().data());
+    std::copy(update.core_params().begin(), update.core_params().end(), actor.core.params().data());
     if (verdict == PolicyVersions::Verdict::kNewSession) resync_with_trainer();
   }
 }

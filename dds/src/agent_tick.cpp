@@ -79,6 +79,8 @@ bool AgentApp::Impl::begin_tick(Env& env) {
     env.module.reset(ranges, pose, hash_seed(env.scan.episode_seed(), static_cast<std::uint64_t>(options.robot_id)));
     env.comm.reset(env.episode);
     std::fill(env.core_state.begin(), env.core_state.end(), 0.0f);
+    std::fill(env.core_before.begin(), env.core_before.end(), 0.0f);
+    env.core_started = true;
     for (auto& box : env.inbox) box.forget_before_episode(env.episode);
   } else {
     env.module.step(ranges, pose);
@@ -173,6 +175,7 @@ bool AgentApp::Impl::finish_tick(Env& env, int env_id) {
 
 // Runs the policy on `state` and publishes the action; in training, records the transition.
 bool AgentApp::Impl::act(Env& env, int env_id, std::span<const float> state) {
+  if (options.train) env.core_before.assign(env.core_state.begin(), env.core_state.end());
   actor.decide(state, env.core_state, logits, ws);
   const std::uint8_t mask = env.module.action_mask();
   mask_logits<float>(logits, mask);
@@ -183,7 +186,9 @@ bool AgentApp::Impl::act(Env& env, int env_id, std::span<const float> state) {
     double z = 0;
     for (float v : logits) z += std::exp(static_cast<double>(v - m));
     env.rollout.record(state, team_state(env), static_cast<std::uint8_t>(a), mask,
-                       static_cast<float>(logits[static_cast<size_t>(a)] - m - std::log(z)), env.episode, env.tick);
+                       static_cast<float>(logits[static_cast<size_t>(a)] - m - std::log(z)), env.episode, env.tick,
+                       env.core_started ? 1 : 0, env.core_before);
+    env.core_started = false;
   }
   gen::Action& action_msg = next_action(env_id);
   action_msg.env_id(static_cast<std::uint16_t>(env_id));
@@ -214,7 +219,10 @@ void AgentApp::Impl::send_rollout(Env& env, int env_id, std::span<const float> n
 
 // Forgets the last recorded transition, whose feedback will not come.
 void AgentApp::Impl::drop_pending_transition(Env& env) {
-  stats.transitions_dropped += env.rollout.drop_pending(static_cast<size_t>(env.module.state_size()));
+  const std::size_t dropped = env.rollout.drop_pending(static_cast<size_t>(env.module.state_size()));
+  // The trainer replays the core over the recorded transitions alone: undo this one's step.
+  if (dropped > 0) env.core_state = env.core_before;
+  stats.transitions_dropped += dropped;
 }
 
 // Drops the transitions the env collected (counted), and the wait for the last one's feedback.

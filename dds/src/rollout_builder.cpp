@@ -5,7 +5,10 @@
 namespace mapless::dds {
 
 void RolloutBuilder::record(std::span<const float> state, std::span<const float, msg::kTeamState> team_state, std::uint8_t action,
-                            std::uint8_t mask, float logprob, std::uint32_t episode, std::uint64_t tick) {
+                            std::uint8_t mask, float logprob, std::uint32_t episode, std::uint64_t tick, std::uint8_t start,
+                            std::span<const float> core_before) {
+  if (rollout_.actions().empty()) rollout_.core_h0().assign(core_before.begin(), core_before.end());
+  rollout_.starts().push_back(start);
   rollout_.states().insert(rollout_.states().end(), state.begin(), state.end());
   rollout_.team_states().insert(rollout_.team_states().end(), team_state.begin(), team_state.end());
   rollout_.actions().push_back(action);
@@ -46,6 +49,7 @@ std::size_t RolloutBuilder::drop_pending(std::size_t state_size) {
   rollout_.actions().pop_back();
   rollout_.masks().pop_back();
   rollout_.logprobs().pop_back();
+  rollout_.starts().pop_back();
   awaiting_feedback_ = false;
   return 1;
 }
@@ -83,6 +87,8 @@ void RolloutBuilder::clear_transitions() {
   rollout_.logprobs().clear();
   rollout_.rewards().clear();
   rollout_.dones().clear();
+  rollout_.starts().clear();
+  rollout_.core_h0().clear();
 }
 
 }  // namespace mapless::dds

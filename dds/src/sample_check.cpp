@@ -180,9 +180,10 @@ SampleFault check(const gen::StepFeedback& s, const SampleLimits& l) {
   return SampleFault::kNone;
 }
 
-SampleFault check(const gen::PolicyUpdate& s, const SampleLimits& l, const std::vector<int>& sizes) {
+SampleFault check(const gen::PolicyUpdate& s, const SampleLimits& l, const std::vector<int>& sizes, std::size_t core_params) {
   if (s.robot_id() >= l.robots) return SampleFault::kRobotId;
   if (!sizes.empty()) {
+    if (s.core_params().size() != core_params) return SampleFault::kSize;
     if (s.sizes().size() != sizes.size()) return SampleFault::kSize;
     size_t params = 0;
     for (size_t i = 0; i < sizes.size(); ++i) {
@@ -191,18 +192,22 @@ SampleFault check(const gen::PolicyUpdate& s, const SampleLimits& l, const std::
     }
     if (s.params().size() != params) return SampleFault::kSize;
   }
-  if (!all_finite(s.params())) return SampleFault::kNonFinite;
+  if (!all_finite(s.params()) || !all_finite(s.core_params())) return SampleFault::kNonFinite;
   return SampleFault::kNone;
 }
 
-SampleFault check(const gen::Rollout& s, const SampleLimits& l, int state_size, int steps) {
+SampleFault check(const gen::Rollout& s, const SampleLimits& l, int state_size, int steps, int core_hidden) {
   if (auto f = ids(s.env_id(), s.robot_id(), l); f != SampleFault::kNone) return f;
   if (s.state_size() != state_size || s.steps() != static_cast<std::uint32_t>(steps)) return SampleFault::kSize;
   const size_t n = s.steps(), size = s.state_size();
   if (s.states().size() != n * size || s.actions().size() != n || s.masks().size() != n || s.logprobs().size() != n ||
       s.rewards().size() != n || s.dones().size() != n || s.next_state().size() != size ||
-      s.team_states().size() != n * gen::kTeamState) {
+      s.team_states().size() != n * gen::kTeamState || s.starts().size() != n ||
+      s.core_h0().size() != static_cast<size_t>(core_hidden)) {
     return SampleFault::kInconsistent;
+  }
+  for (auto b : s.starts()) {
+    if (b > 1) return SampleFault::kValue;
   }
   for (auto a : s.actions()) {
     if (a >= 4) return SampleFault::kValue;
@@ -214,7 +219,7 @@ SampleFault check(const gen::Rollout& s, const SampleLimits& l, int state_size, 
     if (m > 15) return SampleFault::kValue;  // a bit per move
   }
   if (!all_finite(s.states()) || !all_finite(s.logprobs()) || !all_finite(s.rewards()) || !all_finite(s.next_state()) ||
-      !all_finite(s.team_states()) || !all_finite(s.next_team_state())) {
+      !all_finite(s.team_states()) || !all_finite(s.next_team_state()) || !all_finite(s.core_h0())) {
     return SampleFault::kNonFinite;
   }
   for (float lp : s.logprobs()) {

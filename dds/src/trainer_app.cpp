@@ -56,6 +56,10 @@ struct TrainerApp::Impl {
   SampleRejects rejects{"mapless-trainer"};
   std::uint64_t stale_rollouts = 0;
   std::uint64_t rollouts_received = 0, rollouts_used = 0;
+  // The largest difference between a used rollout's log-probabilities (the agent's) and the
+  // learner's for the same actions before its update: float rounding when both ran the same
+  // actor over the same states (and a recurrent core over the same sequences).
+  double max_logprob_gap = 0;
   // The learner's threads, made once: a pool made for each update started its threads anew every
   // time (ppo.learner_threads of them; the same count gives the same weights).
   std::unique_ptr<WorkerPool> pool;
@@ -72,11 +76,6 @@ struct TrainerApp::Impl {
     const int n = cfg.world().num_robots();
     shared = cfg.team().share_policy();
     central = cfg.team().centralized_critic();
-    if (cfg.ppo().network().gru_hidden() > 0) {
-      throw BuildError(e.path + ": ppo.network.gru_hidden = " + std::to_string(cfg.ppo().network().gru_hidden()) +
-                       ": the distributed trainer and agents do not carry a recurrent actor's state yet; train it with "
-                       "`mapless train`");
-    }
     for (int r = 0; r < n; ++r) {
       const auto rc = robot_config(cfg, r);
       if (!rc.learn()) continue;
@@ -146,6 +145,8 @@ struct TrainerApp::Impl {
     u.version(version);
     u.sizes().assign(actor.sizes().begin(), actor.sizes().end());
     u.params().assign(actor.params().data(), actor.params().data() + actor.num_params());
+    const auto& core = robots.at(r).learner->core();
+    u.core_params().assign(core.params().data(), core.params().data() + core.num_params());
     return policy_writer->write(&u);
   }
 
@@ -156,6 +157,12 @@ struct TrainerApp::Impl {
     const int envs = options.envs, steps = ppo.rollout_steps(), size = robot.state_size;
     const int batch = envs * steps;
     ro.resize(size, batch, robot.critic_size);
+    const int hd = robot.learner->core().hidden();
+    if (hd > 0) {
+      // One sequence per environment, already step-major; the core state each began from.
+      ro.sequences = envs;
+      ro.core_h0.resize(hd, envs);
+    }
     std::vector<float> rewards(static_cast<size_t>(batch));
     std::vector<std::uint8_t> dones(static_cast<size_t>(batch));
     Eigen::MatrixXf next(central ? robot.critic_size : size, envs);
@@ -172,6 +179,7 @@ struct TrainerApp::Impl {
         ro.actions[static_cast<size_t>(i)] = in.actions()[static_cast<size_t>(t)] % kNumActions;
         ro.masks[static_cast<size_t>(i)] = in.masks()[static_cast<size_t>(t)];
         ro.logprobs(i) = in.logprobs()[static_cast<size_t>(t)];
+        ro.starts[static_cast<size_t>(i)] = in.starts()[static_cast<size_t>(t)];
         rewards[static_cast<size_t>(i)] = in.rewards()[static_cast<size_t>(t)];
         dones[static_cast<size_t>(i)] = in.dones()[static_cast<size_t>(t)];
         auto& ret = robot.episode_return[static_cast<size_t>(e)];
@@ -181,6 +189,7 @@ struct TrainerApp::Impl {
           ret = 0.0;
         }
       }
+      if (hd > 0) ro.core_h0.col(e) = Eigen::Map<const Eigen::VectorXf>(in.core_h0().data(), hd);
       next.col(e).head(size) = Eigen::Map<const Eigen::VectorXf>(in.next_state().data(), size);
       if (central) next.col(e).tail(kTeam) = Eigen::Map<const Eigen::VectorXf>(in.next_team_state().data(), kTeam);
     }
@@ -200,6 +209,8 @@ struct TrainerApp::Impl {
     compute_gae(steps, envs, rewards, {ro.values.data(), static_cast<size_t>(batch)}, dones,
                 {last.data(), static_cast<size_t>(envs)}, ppo.gamma(), ppo.gae_lambda(),
                 {ro.advantages.data(), static_cast<size_t>(batch)}, {ro.returns.data(), static_cast<size_t>(batch)});
+    const Eigen::VectorXf relearned = robot.learner->action_logprobs(ro);
+    max_logprob_gap = std::max(max_logprob_gap, static_cast<double>((relearned - ro.logprobs).cwiseAbs().maxCoeff()));
   }
 
   // The learning rate of the robot's next update (annealed over the run's updates).
@@ -233,9 +244,22 @@ struct TrainerApp::Impl {
     Robot& first = robots.begin()->second;
     Rollout all;
     all.resize(first.state_size, total, first.critic_size);
-    int at = 0;
-    for (const auto& part : parts) {
-      for (int i = 0; i < part.size(); ++i) all.copy_from(part, i, at++);
+    if (first.learner->recurrent()) {
+      // A recurrent update takes whole sequences, step-major: robot k's env e is sequence
+      // k * envs + e, its step t slot t * (robots * envs) + k * envs + e.
+      const int envs = options.envs, seqs = static_cast<int>(parts.size()) * envs;
+      all.sequences = seqs;
+      all.core_h0.resize(first.learner->core().hidden(), seqs);
+      for (size_t p = 0; p < parts.size(); ++p) {
+        const int k = static_cast<int>(p);
+        all.core_h0.middleCols(k * envs, envs) = parts[p].core_h0;
+        for (int i = 0; i < parts[p].size(); ++i) all.copy_from(parts[p], i, (i / envs) * seqs + k * envs + i % envs);
+      }
+    } else {
+      int at = 0;
+      for (const auto& part : parts) {
+        for (int i = 0; i < part.size(); ++i) all.copy_from(part, i, at++);
+      }
     }
     const PpoStats st = first.learner->update(all, learning_rate(first), rng, pool.get());
     for (auto& [r, robot] : robots) {
@@ -299,6 +323,7 @@ std::int64_t TrainerApp::env_steps() const { return impl_->env_steps; }
 std::uint64_t TrainerApp::rejected_samples() const { return impl_->rejects.total(); }
 std::string TrainerApp::rejected_summary() const { return impl_->rejects.summary(); }
 std::uint64_t TrainerApp::stale_rollouts() const { return impl_->stale_rollouts; }
+double TrainerApp::max_logprob_gap() const { return impl_->max_logprob_gap; }
 std::uint64_t TrainerApp::rollouts_received() const { return impl_->rollouts_received; }
 std::uint64_t TrainerApp::rollouts_used() const { return impl_->rollouts_used; }
 double TrainerApp::collecting_s() const { return impl_->collecting_s; }
@@ -380,7 +405,8 @@ Status TrainerApp::run(const std::atomic<bool>& stop) {
         }
         auto& robot = it->second;
         if (!t.rejects.ok(SampleTopic::kRollout,
-                          check(ro, t.limits, robot.state_size, t.experiment.config.ppo().rollout_steps()),
+                          check(ro, t.limits, robot.state_size, t.experiment.config.ppo().rollout_steps(),
+                                robot.learner->core().hidden()),
                           "robot " + std::to_string(ro.robot_id()) + ", env " + std::to_string(ro.env_id()))) {
           continue;
         }

@@ -282,6 +282,7 @@ BENCHMARK(BM_TrainGeneral)
     ->ArgNames({"threads", "core"})
     ->Args({1, 0})
     ->Args({2, 0})
+    ->Args({1, 32})
     ->Args({2, 32})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);

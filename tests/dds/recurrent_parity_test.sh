@@ -38,11 +38,4 @@ PBTXT
 experiment "" > "$work/train.pbtxt"
 "$bin/mapless" train --config "$work/train.pbtxt" --steps 8192 --out "$work/run" > "$work/train.txt" 2>&1 || { cat "$work/train.txt"; exit 1; }
 experiment "robot { policy: \"$work/run/robot0.ckpt\" }" > "$work/eval.pbtxt"
-# The distributed trainer refuses it by name (it does not carry the core's state yet).
-if "$bin/mapless" launch --domain "$domain" --config "$work/train.pbtxt" --train --steps 1000 --out "$work/dist" \
-  > "$work/dist.txt" 2>&1; then
-  echo "the distributed trainer accepted a recurrent actor"; exit 1
-fi
-grep -q "gru_hidden = 16: the distributed trainer and agents do not train a recurrent actor yet" "$work/dist.txt" "$work/dist/"*.log 2>/dev/null || {
-  echo "no clear refusal of distributed recurrent training:"; cat "$work/dist.txt"; exit 1; }
 "$src/tests/dds/parity_test.sh" "$bin" "$src" "$episodes" "$work/eval.pbtxt" "${4:-1}"

@@ -35,6 +35,7 @@ gen::Rollout good_rollout(int state_size, int steps) {
   r.dones(std::vector<std::uint8_t>(static_cast<size_t>(steps), 0));
   r.next_state(std::vector<float>(static_cast<size_t>(state_size), 0.0f));
   r.team_states(std::vector<float>(static_cast<size_t>(steps * gen::kTeamState), 0.25f));
+  r.starts(std::vector<std::uint8_t>(static_cast<size_t>(steps), 0));
   return r;
 }
 
@@ -199,6 +200,42 @@ TEST(SampleCheck, PolicyShapeAndWeights) {
   EXPECT_EQ(check(u, limits(), sizes), SampleFault::kSize);
   u.robot_id(5);
   EXPECT_EQ(check(u, limits(), sizes), SampleFault::kRobotId);
+}
+
+TEST(SampleCheck, ARecurrentPolicyCarriesItsCore) {
+  // Given an agent whose actor has a core of 6 parameters, a policy must bring exactly those, and
+  // finite; a feedforward agent refuses a policy that brings a core.
+  const std::vector<int> sizes{3, 2, 4};
+  gen::PolicyUpdate u;
+  u.robot_id(1);
+  u.sizes({3, 2, 4});
+  u.params(std::vector<float>(20, 0.1f));
+  u.core_params(std::vector<float>(6, 0.2f));
+  EXPECT_EQ(check(u, limits(), sizes, 6), SampleFault::kNone);
+  EXPECT_EQ(check(u, limits(), sizes), SampleFault::kSize) << "a core for a feedforward actor";
+  EXPECT_EQ(check(u, limits(), sizes, 7), SampleFault::kSize);
+  u.core_params()[3] = kInf;
+  EXPECT_EQ(check(u, limits(), sizes, 6), SampleFault::kNonFinite);
+  EXPECT_EQ(check(u, limits(), {}), SampleFault::kNonFinite) << "the shape-free check looks at the core too";
+}
+
+TEST(SampleCheck, ARecurrentRolloutCarriesItsStartsAndCoreState) {
+  // Given a rollout of a core of 2 states: its core state before step 0 must be 2 finite numbers,
+  // its starts one per transition, each 0 or 1.
+  auto r = good_rollout(3, 4);
+  r.core_h0({0.5f, -0.5f});
+  r.starts()[2] = 1;
+  EXPECT_EQ(check(r, limits(), 3, 4, 2), SampleFault::kNone);
+  EXPECT_EQ(check(r, limits(), 3, 4), SampleFault::kInconsistent) << "a core state for a feedforward actor";
+  EXPECT_EQ(check(r, limits(), 3, 4, 3), SampleFault::kInconsistent);
+  r.starts()[2] = 2;
+  EXPECT_EQ(check(r, limits(), 3, 4, 2), SampleFault::kValue);
+  r.starts()[2] = 1;
+  r.starts().pop_back();
+  EXPECT_EQ(check(r, limits(), 3, 4, 2), SampleFault::kInconsistent);
+  r.starts().push_back(0);
+  r.core_h0()[1] = kNaN;
+  EXPECT_EQ(check(r, limits(), 3, 4, 2), SampleFault::kNonFinite);
 }
 
 TEST(SampleCheck, RolloutLengthsMustAgree) {

@@ -5,16 +5,28 @@
 # third argument, with a centralised critic (team.centralized_critic): the simulator's team state
 # reaches the trainer through the agents' rollouts, and the checkpoint's critic takes the state
 # and kTeamStateFeatures (5) more inputs while its actor takes the state alone (read by protoc).
+# With "recurrent", a recurrent actor (a GRU core of 8 states; 3 environments per agent, so that
+# the trainer pools sequences of two robots and three environments): the agents carry the core's
+# state and send it with their rollouts, the trainer replays those sequences into the agents'
+# log-probabilities (to 1e-3), the checkpoint holds the trained core, and it runs in one process.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
 cfg="$src/tests/data/train_shared_room.pbtxt"
+launch_args=()
+if [ "${3:-}" = recurrent ]; then
+  sed -e 's|  network { hidden: 32 hidden: 32 }|  network { hidden: 32 hidden: 32 gru_hidden: 8 }|' \
+    -e 's|"\.\./\.\./|"'"$src"'/|' "$cfg" > "$work/recurrent.pbtxt"
+  grep -q "gru_hidden: 8" "$work/recurrent.pbtxt" || { echo "no recurrent core in the experiment"; exit 1; }
+  cfg="$work/recurrent.pbtxt"
+  launch_args=(--envs 3)
+fi
 if [ "${3:-}" = central ]; then
   sed -e 's|^team { share_policy: true }|team { share_policy: true centralized_critic: true }|' \
     -e 's|"\.\./\.\./|"'"$src"'/|' "$cfg" > "$work/central.pbtxt"
   grep -q "centralized_critic: true" "$work/central.pbtxt" || { echo "no centralised critic in the experiment"; exit 1; }
   cfg="$work/central.pbtxt"
 fi
-"$bin/mapless" launch --domain "$domain" --config "$cfg" --train --out "$work/run" > "$work/out.txt" 2> "$work/err.txt" || {
+"$bin/mapless" launch --domain "$domain" --config "$cfg" --train "${launch_args[@]}" --out "$work/run" > "$work/out.txt" 2> "$work/err.txt" || {
   echo "mapless launch --train failed:"; cat "$work/err.txt"; tail -n 20 "$work/run/"*.log; exit 1; }
 cat "$work/out.txt"
 for r in 0 1; do return_rose "$work/out.txt" "$r"; done
@@ -29,5 +41,14 @@ if [ "${3:-}" = central ]; then
   actor=$(inputs actor) critic=$(inputs critic)
   [ -n "$actor" ] && [ "$critic" = $((actor + 5)) ] || { echo "actor $actor inputs, critic $critic: expected actor + 5"; exit 1; }
   echo "distributed centralised critic: the critic takes $critic inputs, the actor $actor"
+fi
+if [ "${3:-}" = recurrent ]; then
+  gap=$(sed -nE "s/.*log-probabilities and the learner's differ by at most ([-0-9.e+]+).*/\1/p" "$work/out.txt" "$work/run/"*.log | head -n 1)
+  [ -n "$gap" ] || { echo "the trainer printed no log-probability gap"; exit 1; }
+  awk -v g="$gap" 'BEGIN { exit !(g < 1e-3) }' || { echo "the agents' and the learner's log-probabilities differ by $gap"; exit 1; }
+  protoc --decode=mapless.checkpoint.Checkpoint -I"$src/idl" "$src/idl/mapless_checkpoint.proto" < "$work/run/robot0.ckpt" \
+    > "$work/ckpt.txt"
+  grep -q "^actor_core {" "$work/ckpt.txt" || { echo "the checkpoint has no recurrent core"; exit 1; }
+  echo "distributed recurrent training: both robots' returns rose; the learner replays the agents' sequences to $gap"
 fi
 echo "distributed shared training: both robots' returns rose; one checkpoint runs a team of three"

@@ -362,11 +362,29 @@ TEST(PpoLearner, ShardsOverThreadsComputeTheUpdateOfOneThread) {
   }
 }
 
+// A random rollout of `sequences` whole sequences of `steps` steps for a core of `hidden` states:
+// random starting states, an episode start every few steps, every fifth transition inactive.
+Rollout random_recurrent_rollout(int state_size, int hidden, int sequences, int steps, Rng& rng) {
+  Rollout ro = random_rollout(state_size, sequences * steps, rng);
+  ro.sequences = sequences;
+  ro.core_h0.resize(hidden, sequences);
+  for (Eigen::Index i = 0; i < ro.core_h0.size(); ++i) ro.core_h0(i) = static_cast<float>(0.3 * rng.normal());
+  ro.starts.resize(static_cast<size_t>(ro.size()));
+  ro.active.resize(static_cast<size_t>(ro.size()));
+  for (int i = 0; i < ro.size(); ++i) {
+    ro.starts[static_cast<size_t>(i)] = rng.uniform_int(7) == 0 ? 1 : 0;
+    ro.active[static_cast<size_t>(i)] = i % 5 == 4 ? 0 : 1;
+  }
+  return ro;
+}
+
 // A task that takes memory: an episode of kCueSteps steps shows a cue (+1 or -1) at its first
 // step only; at its last step (phase 1) move 0 after +1, move 1 after -1 earns 1, anything else 0.
 // A feedforward actor cannot see the cue at the last step (half right at best); a recurrent one
 // can carry it. Returns the share of the last `tail` episodes that earned the reward.
-double train_on_the_cue_task(PpoLearner& learner, int updates, int tail) {
+// With `logprob_gap`, also the largest difference between the log-probabilities recorded while
+// acting step by step and the learner's action_logprobs() of the rollout before each update.
+double train_on_the_cue_task(PpoLearner& learner, int updates, int tail, double* logprob_gap = nullptr) {
   constexpr int kCueSteps = 4, kEnvs = 8, kSteps = 16;
   Rng env_rng(11), act_rng(12), update_rng(13);
   Rollout ro;
@@ -429,6 +447,9 @@ double train_on_the_cue_task(PpoLearner& learner, int updates, int tail) {
     }
     compute_gae(kSteps, kEnvs, rewards, {ro.values.data(), rewards.size()}, dones, last_values, 0.99, 0.95,
                 {ro.advantages.data(), rewards.size()}, {ro.returns.data(), rewards.size()});
+    if (logprob_gap != nullptr) {
+      *logprob_gap = std::max(*logprob_gap, static_cast<double>((learner.action_logprobs(ro) - ro.logprobs).cwiseAbs().maxCoeff()));
+    }
     learner.update(ro, learner.config().learning_rate(), update_rng);
   }
   double right = 0;
@@ -451,10 +472,32 @@ TEST(PpoLearner, ARecurrentActorLearnsWhatOnlyMemoryTells) {
   ASSERT_TRUE(recurrent.recurrent());
   EXPECT_EQ(recurrent.actor().inputs(), 2 + 8);
   EXPECT_EQ(recurrent.state_size(), 2);
-  const double ff = train_on_the_cue_task(feedforward, 150, 200);
-  const double rec = train_on_the_cue_task(recurrent, 150, 200);
+  double ff_gap = 0, rec_gap = 0;
+  const double ff = train_on_the_cue_task(feedforward, 150, 200, &ff_gap);
+  const double rec = train_on_the_cue_task(recurrent, 150, 200, &rec_gap);
   EXPECT_LT(ff, 0.7) << "a feedforward actor cannot know the cue at the last step";
   EXPECT_GT(rec, 0.9) << "feedforward " << ff;
+  // The learner replays the rollout's sequences (from their core states, zeroed at the episode
+  // starts) into the decisions that were taken step by step.
+  EXPECT_LT(ff_gap, 1e-4);
+  EXPECT_LT(rec_gap, 1e-4);
+}
+
+TEST(PpoLearner, ActionLogprobsReplayTheSequencesFromTheirStarts) {
+  // Given a recurrent rollout taken step by step, when its starts are lost, then the replayed
+  // log-probabilities no longer match: the check sees the core's state.
+  PpoLearner recurrent(2, cue_task_config(8), 5);
+  Rng rng(3);
+  recurrent.core().init_uniform(rng);
+  double gap = 0;
+  train_on_the_cue_task(recurrent, 1, 1, &gap);
+  EXPECT_LT(gap, 1e-4);
+  Rollout ro = random_recurrent_rollout(2, 8, 4, 6, rng);
+  const Eigen::VectorXf with_starts = recurrent.action_logprobs(ro);
+  std::fill(ro.starts.begin(), ro.starts.end(), 0);
+  EXPECT_GT((recurrent.action_logprobs(ro) - with_starts).cwiseAbs().maxCoeff(), 1e-3);
+  ro.sequences = 5;  // 24 transitions do not split in 5 sequences
+  EXPECT_THROW(recurrent.action_logprobs(ro), std::logic_error);
 }
 
 TEST(PpoLearner, ARecurrentUpdateRefusesARolloutWithoutItsSequences) {
@@ -466,22 +509,6 @@ TEST(PpoLearner, ARecurrentUpdateRefusesARolloutWithoutItsSequences) {
   ro.sequences = 3;                                                  // 8 transitions do not split in 3
   ro.core_h0 = Eigen::MatrixXf::Zero(4, 3);
   EXPECT_THROW(recurrent.update(ro, 1e-3, rng), std::logic_error);
-}
-
-// A random rollout of `sequences` whole sequences of `steps` steps for a core of `hidden` states:
-// random starting states, an episode start every few steps, every fifth transition inactive.
-Rollout random_recurrent_rollout(int state_size, int hidden, int sequences, int steps, Rng& rng) {
-  Rollout ro = random_rollout(state_size, sequences * steps, rng);
-  ro.sequences = sequences;
-  ro.core_h0.resize(hidden, sequences);
-  for (Eigen::Index i = 0; i < ro.core_h0.size(); ++i) ro.core_h0(i) = static_cast<float>(0.3 * rng.normal());
-  ro.starts.resize(static_cast<size_t>(ro.size()));
-  ro.active.resize(static_cast<size_t>(ro.size()));
-  for (int i = 0; i < ro.size(); ++i) {
-    ro.starts[static_cast<size_t>(i)] = rng.uniform_int(7) == 0 ? 1 : 0;
-    ro.active[static_cast<size_t>(i)] = i % 5 == 4 ? 0 : 1;
-  }
-  return ro;
 }
 
 TEST(PpoLearner, ARecurrentUpdateSplitOverThreadsComputesTheUpdateOfOneThread) {

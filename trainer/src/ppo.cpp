@@ -224,6 +224,40 @@ PpoStats PpoLearner::update(const Rollout& ro, double lr, Rng& rng, WorkerPool* 
   return averaged(total, batches, lr);
 }
 
+Eigen::VectorXf PpoLearner::action_logprobs(const Rollout& ro) const {
+  const int n = ro.size();
+  if (ro.states.rows() != state_size_ || ro.states.cols() != n) {
+    throw std::logic_error("PpoLearner::action_logprobs: a rollout of " + std::to_string(ro.states.rows()) +
+                           "-number states for an actor of " + std::to_string(state_size_));
+  }
+  Mlp<float>::Cache cache;
+  Eigen::MatrixXf logits;
+  if (recurrent()) {
+    const int seqs = ro.sequences, hd = core_.hidden();
+    if (seqs < 1 || n % seqs != 0 || ro.core_h0.rows() != hd || ro.core_h0.cols() != seqs ||
+        ro.starts.size() != static_cast<size_t>(n)) {
+      throw std::logic_error("PpoLearner::action_logprobs: a recurrent actor needs a rollout of whole sequences");
+    }
+    // The rollout is step-major (t * sequences + s), as the core runs its batches.
+    Gru<float>::Cache core_cache;
+    const Eigen::MatrixXf& h = core_.forward(ro.states, ro.core_h0, ro.starts, core_cache);
+    Eigen::MatrixXf in(state_size_ + hd, n);
+    in.topRows(state_size_) = ro.states;
+    in.bottomRows(hd) = h;
+    logits = actor_.forward(in, cache);
+  } else {
+    logits = actor_.forward(ro.states, cache);
+  }
+  for (int i = 0; i < n; ++i) {
+    const std::uint8_t allowed = ro.masks[static_cast<size_t>(i)];
+    if (allowed != 0xF) mask_logits<float>({logits.data() + static_cast<Eigen::Index>(i) * logits.rows(), static_cast<size_t>(logits.rows())}, allowed);
+  }
+  const Eigen::MatrixXf logp = log_softmax<float>(logits);
+  Eigen::VectorXf out(n);
+  for (int i = 0; i < n; ++i) out(i) = logp(ro.actions[static_cast<size_t>(i)], i);
+  return out;
+}
+
 PpoStats PpoLearner::update_recurrent(const Rollout& ro, double lr, Rng& rng, WorkerPool& pool) {
   const int n = ro.size(), seqs = ro.sequences, hd = core_.hidden();
   if (seqs < 1 || n % seqs != 0 || ro.core_h0.rows() != hd || ro.core_h0.cols() != seqs ||

@@ -16,9 +16,12 @@ class RolloutBuilder {
  public:
   /// Records a transition taken at (episode, tick), with the team's state of its scan (for a
   /// centralised critic); it waits for that step's feedback, which may already be in
-  /// (offer_feedback() before record()).
+  /// (offer_feedback() before record()). A recurrent actor also gives `start` (1 when its core
+  /// state was zeroed, an episode's start, since the transition before) and `core_before`, its core
+  /// state before this decision: kept as the rollout's core_h0 when this is its first transition.
   void record(std::span<const float> state, std::span<const float, msg::kTeamState> team_state, std::uint8_t action,
-              std::uint8_t mask, float logprob, std::uint32_t episode, std::uint64_t tick);
+              std::uint8_t mask, float logprob, std::uint32_t episode, std::uint64_t tick, std::uint8_t start = 0,
+              std::span<const float> core_before = {});
 
   /// Keeps the latest feedback of the simulator and completes the waiting transition with it if
   /// it is that transition's (the feedback of tick t arrives with tick t + 1).

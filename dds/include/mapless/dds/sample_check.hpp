@@ -73,9 +73,10 @@ SampleFault check(const mapless::msg::LinkStats& s, const SampleLimits& l);
 /// An episode summary: env in range, one path length (finite) and one missed-deadline count per robot.
 SampleFault check(const mapless::msg::EpisodeSummary& s, const SampleLimits& l);
 /// A policy update for one of the robots, with the shape `sizes` it must have (empty: any).
-SampleFault check(const mapless::msg::PolicyUpdate& s, const SampleLimits& l, const std::vector<int>& sizes);
+SampleFault check(const mapless::msg::PolicyUpdate& s, const SampleLimits& l, const std::vector<int>& sizes,
+                  std::size_t core_params = 0);
 /// A rollout of `steps` transitions of states of `state_size` numbers.
-SampleFault check(const mapless::msg::Rollout& s, const SampleLimits& l, int state_size, int steps);
+SampleFault check(const mapless::msg::Rollout& s, const SampleLimits& l, int state_size, int steps, int core_hidden = 0);
 
 /// A batch of one robot's samples (idl/mapless_dds.idl): 1 to kBatchEnvs elements, each of the
 /// batch's robot (kRobotId), of an env within the batch's part and the experiment (kEnvId), no env

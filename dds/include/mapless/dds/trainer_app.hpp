@@ -54,6 +54,11 @@ class TrainerApp {
   std::string rejected_summary() const;
   /// Rollouts acted by an older policy than the current round's: not used.
   std::uint64_t stale_rollouts() const;
+  /// The largest difference, over every used rollout, between the log-probability of an action as
+  /// its agent computed it and as the learner computes it before the update: float rounding
+  /// (about 1e-5) when the agents ran the trainer's actor, and a recurrent core over the sequences
+  /// the trainer replays.
+  double max_logprob_gap() const;
   /// Well-formed rollouts received, and those of them used in an update.
   std::uint64_t rollouts_received() const;
   std::uint64_t rollouts_used() const;

@@ -246,6 +246,13 @@ class PpoLearner {
   /// minibatch's split over the threads as evenly as they divide.
   PpoStats update(const Rollout& rollout, double lr, Rng& rng, WorkerPool* pool = nullptr);
 
+  /// The log-probability of each transition's action under the actor now, its moves masked as in
+  /// the rollout; a recurrent actor runs its core over the rollout's sequences from core_h0,
+  /// zeroed at the starts. Before an update these are the rollout's own logprobs, to float
+  /// rounding, when the rollout was taken with these weights and its sequences were kept whole.
+  /// A rollout that does not fit: std::logic_error, as update().
+  Eigen::VectorXf action_logprobs(const Rollout& rollout) const;
+
  private:
   // The factors (actor, critic) that clip the gradients of these squared norms to max_grad_norm:
   // per network, or by their joint norm (clip_grad_per_network false).
