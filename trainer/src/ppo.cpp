@@ -100,6 +100,21 @@ std::pair<float, float> PpoLearner::clip_scales(float actor_sq, float critic_sq)
   return {scale(global), scale(global)};
 }
 
+void PpoLearner::Shard::take_targets(const Rollout& ro, int i, int k) {
+  old_lp(k) = ro.logprobs(i);
+  ret(k) = ro.returns(i);
+  old_v(k) = ro.values(i);
+  actions[static_cast<size_t>(k)] = ro.actions[static_cast<size_t>(i)];
+}
+
+void PpoLearner::Shard::mask_as(const Rollout& ro, int i, int k) {
+  // Masked moves keep probability 0 in the loss as in the rollout; the gradient with respect to
+  // the masked logits is the gradient with respect to the logits.
+  const std::uint8_t allowed = ro.masks[static_cast<size_t>(i)];
+  if (allowed == 0xF) return;
+  mask_logits<float>({logits.data() + static_cast<Eigen::Index>(k) * logits.rows(), static_cast<size_t>(logits.rows())}, allowed);
+}
+
 PpoStats PpoLearner::update(const Rollout& ro, double lr, Rng& rng, WorkerPool* pool) {
   // A rollout of other shapes would be read past its ends (Eigen does not check in release builds).
   const Eigen::Index critic_rows = ro.critic_states.rows() > 0 ? ro.critic_states.rows() : ro.states.rows();
@@ -152,21 +167,10 @@ PpoStats PpoLearner::update(const Rollout& ro, double lr, Rng& rng, WorkerPool* 
           const int j = order[static_cast<size_t>(start + c0 + k)];
           sh.states.col(k) = ro.states.col(j);
           if (central) sh.critic_states.col(k) = ro.critic_states.col(j);
-          sh.old_lp(k) = ro.logprobs(j);
-          sh.ret(k) = ro.returns(j);
-          sh.old_v(k) = ro.values(j);
-          sh.actions[static_cast<size_t>(k)] = ro.actions[static_cast<size_t>(j)];
+          sh.take_targets(ro, j, k);
         }
-        // Masked moves keep probability 0 in the loss as in the rollout; the gradient with respect
-        // to the masked logits is the gradient with respect to the logits.
         sh.logits = actor_.forward(sh.states, sh.actor_cache);
-        for (int k = 0; k < cols; ++k) {
-          const std::uint8_t allowed = ro.masks[static_cast<size_t>(order[static_cast<size_t>(start + c0 + k)])];
-          if (allowed != 0xF) {
-            mask_logits<float>({sh.logits.data() + static_cast<Eigen::Index>(k) * sh.logits.rows(), static_cast<size_t>(sh.logits.rows())},
-                               allowed);
-          }
-        }
+        for (int k = 0; k < cols; ++k) sh.mask_as(ro, order[static_cast<size_t>(start + c0 + k)], k);
         sh.values = critic_.forward(central ? sh.critic_states : sh.states, sh.critic_cache).row(0).transpose();
         const auto loss = ppo_loss<float>(sh.logits, sh.values, sh.actions, sh.old_lp, sh.adv, sh.ret, sh.old_v, shard_config, mb);
         actor_.backward(sh.actor_cache, loss.d_logits, sh.actor_grad);
@@ -347,19 +351,10 @@ PpoStats PpoLearner::update_recurrent(const Rollout& ro, double lr, Rng& rng, Wo
           sh.head_in.col(a).head(state_size_) = sh.states.col(c);
           sh.head_in.col(a).tail(hd) = core_out.col(c);
           sh.critic_states.col(a) = central ? ro.critic_states.col(i) : ro.states.col(i);
-          sh.old_lp(a) = ro.logprobs(i);
-          sh.ret(a) = ro.returns(i);
-          sh.old_v(a) = ro.values(i);
-          sh.actions[static_cast<size_t>(a)] = ro.actions[static_cast<size_t>(i)];
+          sh.take_targets(ro, i, a);
         }
         sh.logits = actor_.forward(sh.head_in, sh.actor_cache);
-        for (int a = 0; a < k; ++a) {
-          const std::uint8_t allowed = ro.masks[static_cast<size_t>(sh.rows[static_cast<size_t>(a)])];
-          if (allowed != 0xF) {
-            mask_logits<float>({sh.logits.data() + static_cast<Eigen::Index>(a) * sh.logits.rows(), static_cast<size_t>(sh.logits.rows())},
-                               allowed);
-          }
-        }
+        for (int a = 0; a < k; ++a) sh.mask_as(ro, sh.rows[static_cast<size_t>(a)], a);
         sh.values = critic_.forward(sh.critic_states, sh.critic_cache).row(0).transpose();
         const auto loss = ppo_loss<float>(sh.logits, sh.values, sh.actions, sh.old_lp, sh.adv, sh.ret, sh.old_v, shard_config, counted);
         actor_.backward(sh.actor_cache, loss.d_logits, sh.actor_grad, &sh.d_head_in);

@@ -273,6 +273,10 @@ class PpoLearner {
     int adv_offset = 0;           // where the counted transitions' advantages start in the minibatch's
     Gru<float>::Cache core_cache;
     Eigen::VectorXf core_grad;
+    // Slot k of the shard takes transition i's old log-probability, return, old value and action.
+    void take_targets(const Rollout& ro, int i, int k);
+    // Masks slot k's logits as transition i's moves were masked.
+    void mask_as(const Rollout& ro, int i, int k);
   };
 
   PpoStats update_recurrent(const Rollout& rollout, double lr, Rng& rng, WorkerPool& pool);
