@@ -25,6 +25,18 @@ PpoStats averaged(PpoStats total, int batches, double lr) {
   return total;
 }
 
+// Adds the shards' loss figures of one minibatch (each its share of the minibatch's) to `total`.
+template <class Shards>
+void add_losses(const Shards& shards, PpoStats& total) {
+  for (const auto& sh : shards) {
+    total.policy_loss += sh.stats.policy_loss;
+    total.value_loss += sh.stats.value_loss;
+    total.entropy += sh.stats.entropy;
+    total.approx_kl += sh.stats.approx_kl;
+    total.clip_fraction += sh.stats.clip_fraction;
+  }
+}
+
 }  // namespace
 
 std::vector<int> hidden_sizes(const config::PpoConfig& config) {
@@ -214,13 +226,7 @@ PpoStats PpoLearner::update(const Rollout& ro, double lr, Rng& rng, WorkerPool* 
         actor_adam_.step(actor_.params(), actor_grad_, lr, adam_steps_, a0, an);
         critic_adam_.step(critic_.params(), critic_grad_, lr, adam_steps_, c0, cn);
       });
-      for (const auto& sh : shards_) {
-        total.policy_loss += sh.stats.policy_loss;
-        total.value_loss += sh.stats.value_loss;
-        total.entropy += sh.stats.entropy;
-        total.approx_kl += sh.stats.approx_kl;
-        total.clip_fraction += sh.stats.clip_fraction;
-      }
+      add_losses(shards_, total);
       total.grad_norm += norm;
       ++batches;
     }
@@ -383,13 +389,7 @@ PpoStats PpoLearner::update_recurrent(const Rollout& ro, double lr, Rng& rng, Wo
       actor_adam_.step(actor_.params(), actor_grad_, lr, adam_steps_);
       core_adam_.step(core_.params(), core_grad_, lr, adam_steps_);
       critic_adam_.step(critic_.params(), critic_grad_, lr, adam_steps_);
-      for (const Shard& sh : shards_) {
-        total.policy_loss += sh.stats.policy_loss;
-        total.value_loss += sh.stats.value_loss;
-        total.entropy += sh.stats.entropy;
-        total.approx_kl += sh.stats.approx_kl;
-        total.clip_fraction += sh.stats.clip_fraction;
-      }
+      add_losses(shards_, total);
       total.grad_norm += std::sqrt(static_cast<double>(actor_sq + critic_sq));
       ++batches;
     }
