@@ -139,7 +139,8 @@ int bench_targets_command(const std::vector<std::string>& argv) {
   std::string core_path = "build/bench/core.json", dds_path = "build/bench/dds.json",
               train_path = "build/bench/train.json", world_path = "build/bench/world.json",
               dds_envs_path = "build/bench/dds_envs.json", pair_inproc_path = "build/bench/train_pair_inproc.json",
-              pair_dds_path = "build/bench/train_pair_dds.json";
+              pair_dds_path = "build/bench/train_pair_dds.json", lag_inproc_path = "build/bench/train_lag_inproc.json",
+              lag_dds_path = "build/bench/train_lag_dds.json";
   cli.add_option("--core", core_path, "Google Benchmark JSON of mapless_core_bench (--benchmark_out)")
       ->capture_default_str();
   cli.add_option("--dds", dds_path, "JSON of mapless bench dds --json")->capture_default_str();
@@ -151,6 +152,12 @@ int bench_targets_command(const std::vector<std::string>& argv) {
       ->capture_default_str();
   cli.add_option("--train-dds", pair_dds_path, "JSON of mapless launch --train --json of the same experiment")
       ->capture_default_str();
+  cli.add_option("--train-lag-inproc", lag_inproc_path,
+                 "JSON of mapless train --json of the experiment trained over DDS with policy lag beside it (--train-lag-dds)")
+      ->capture_default_str();
+  cli.add_option("--train-lag-dds", lag_dds_path,
+                 "JSON of mapless launch --train --json of the same experiment with train.policy_lag 1")
+      ->capture_default_str();
   cli.add_option("--dds-envs", dds_envs_path,
                  "JSON of mapless bench dds --envs ... --json (many environments per sample)")
       ->capture_default_str();
@@ -158,10 +165,12 @@ int bench_targets_command(const std::vector<std::string>& argv) {
   // A missing file leaves its rows "not measured"; a file that is there but unreadable is an error.
   nlohmann::json core = nlohmann::json::object(), dds = nlohmann::json::array(), train = nlohmann::json::object(),
                  world = nlohmann::json::array(), dds_envs = nlohmann::json::array(),
-                 pair_inproc = nlohmann::json::object(), pair_dds = nlohmann::json::object();
+                 pair_inproc = nlohmann::json::object(), pair_dds = nlohmann::json::object(),
+                 lag_inproc = nlohmann::json::object(), lag_dds = nlohmann::json::object();
   for (auto [path, into] : {std::pair{&core_path, &core}, std::pair{&dds_path, &dds}, std::pair{&train_path, &train},
                             std::pair{&world_path, &world}, std::pair{&dds_envs_path, &dds_envs},
-                            std::pair{&pair_inproc_path, &pair_inproc}, std::pair{&pair_dds_path, &pair_dds}}) {
+                            std::pair{&pair_inproc_path, &pair_inproc}, std::pair{&pair_dds_path, &pair_dds},
+                            std::pair{&lag_inproc_path, &lag_inproc}, std::pair{&lag_dds_path, &lag_dds}}) {
     if (!std::filesystem::exists(*path)) {
       std::cerr << "mapless bench targets: " << *path << " does not exist (its rows say not measured)\n";
       continue;
@@ -289,29 +298,30 @@ int bench_targets_command(const std::vector<std::string>& argv) {
       row(what, fmt("%.0f ticks/s", tps), t, tps >= target ? "yes" : "**no**");
     }
   }
-  {
-    // Side by side on one machine: the same experiment trained in one process and over DDS.
-    const std::string what = "distributed training against in-process training, same experiment, side by side";
+  // Side by side on one machine: the same experiment trained in one process and over DDS.
+  auto side_by_side = [&](const std::string& what, const nlohmann::json& inproc, const nlohmann::json& over,
+                          const std::string& paths) {
     try {
-      if (pair_inproc.empty() || pair_dds.empty()) {
-        row(what, "not measured", ">= 50 %", "");
-      } else {
-        const double in = pair_inproc.at("env_steps_per_s").get<double>(), over_dds = pair_dds.at("env_steps_per_s").get<double>();
-        const std::string name = pair_dds.at("experiment").get<std::string>();
-        if (pair_inproc.at("experiment").get<std::string>() != name) {
-          row(what, "not comparable (two experiments)", ">= 50 %", "**no**");
-        } else {
-          row(what,
-              fmt("%.0f %%", in > 0 ? 100.0 * over_dds / in : 0.0) + " (" + fmt("%.1f", over_dds / 1e3) + " k against " +
-                  fmt("%.1f", in / 1e3) + " k env-steps/s, " + name + ")",
-              ">= 50 %", in > 0 && over_dds / in >= 0.5 ? "yes" : "**no**");
-        }
-      }
+      if (inproc.empty() || over.empty()) return row(what, "not measured", ">= 50 %", ""), true;
+      const double in = inproc.at("env_steps_per_s").get<double>(), over_dds = over.at("env_steps_per_s").get<double>();
+      const std::string name = over.at("experiment").get<std::string>();
+      if (inproc.at("experiment").get<std::string>() != name) return row(what, "not comparable (two experiments)", ">= 50 %", "**no**"), true;
+      row(what,
+          fmt("%.0f %%", in > 0 ? 100.0 * over_dds / in : 0.0) + " (" + fmt("%.1f", over_dds / 1e3) + " k against " +
+              fmt("%.1f", in / 1e3) + " k env-steps/s, " + name + ", " + std::to_string(over.at("envs").get<int>()) +
+              " environments)",
+          ">= 50 %", in > 0 && over_dds / in >= 0.5 ? "yes" : "**no**");
+      return true;
     } catch (const nlohmann::json::exception& e) {
-      std::cerr << "mapless bench targets: " << pair_dds_path << " or " << pair_inproc_path << ": unexpected layout: " << e.what()
-                << "\n";
-      return 1;
+      std::cerr << "mapless bench targets: " << paths << ": unexpected layout: " << e.what() << "\n";
+      return false;
     }
+  };
+  if (!side_by_side("distributed training against in-process training, same experiment, side by side", pair_inproc,
+                    pair_dds, pair_dds_path + " or " + pair_inproc_path) ||
+      !side_by_side("the same with train.policy_lag 1 (collecting and updating overlap)", lag_inproc, lag_dds,
+                    lag_dds_path + " or " + lag_inproc_path)) {
+    return 1;
   }
   // Many environments per sample: an env step is one tick of one environment.
   for (const auto& [agents, envs, target] : {std::tuple{2, 32, 80000.0}, std::tuple{8, 16, 12000.0}}) {

@@ -43,16 +43,27 @@ else
 fi
 # Distributed training beside in-process training of the same experiment (TRAIN_PAIR=0 skips it).
 pair_inproc="$MAPLESS_BUILD/bench/train_pair_inproc.json" pair_dds="$MAPLESS_BUILD/bench/train_pair_dds.json"
+lag_inproc="$MAPLESS_BUILD/bench/train_lag_inproc.json" lag_dds="$MAPLESS_BUILD/bench/train_lag_dds.json"
 if [ "${TRAIN_PAIR:-1}" != 0 ]; then
   pair_cfg="$MAPLESS_ROOT/deploy/experiments/reference_2robots_both.pbtxt" pair_out="$(mktemp -d)"
   "$MAPLESS_BUILD/bin/mapless" train --config "$pair_cfg" --steps "${PAIR_STEPS:-200000}" --out "$pair_out/inproc" \
     --json "$pair_inproc" >&2
   "$MAPLESS_BUILD/bin/mapless" launch --config "$pair_cfg" --train --envs 4 --steps "${PAIR_STEPS:-200000}" \
     --out "$pair_out/dds" --json "$pair_dds" >&2
+  # The same experiment with 16 environments on both sides and the agents acting on while the
+  # trainer updates (train.policy_lag 1): what distributed training can do here.
+  lag_cfg="$pair_out/reference_2robots_both_lag.pbtxt"
+  sed -e "s|\"\.\./\.\./|\"$MAPLESS_ROOT/|g" -e "s|\"\.\./policies|\"$MAPLESS_ROOT/deploy/policies|g" \
+    -e 's|^train {|ppo { num_envs: 16 }\ntrain {\n  policy_lag: 1|' "$pair_cfg" > "$lag_cfg"
+  "$MAPLESS_BUILD/bin/mapless" train --config "$lag_cfg" --steps "${PAIR_STEPS:-200000}" --out "$pair_out/lag_inproc" \
+    --json "$lag_inproc" >&2
+  "$MAPLESS_BUILD/bin/mapless" launch --config "$lag_cfg" --train --envs 16 --steps "${PAIR_STEPS:-200000}" \
+    --out "$pair_out/lag_dds" --json "$lag_dds" >&2
   rm -rf "$pair_out"
-  echo "JSON: $pair_inproc, $pair_dds" >&2
+  echo "JSON: $pair_inproc, $pair_dds, $lag_inproc, $lag_dds" >&2
 else
   pair_inproc="(skipped: TRAIN_PAIR=0)" pair_dds="(skipped: TRAIN_PAIR=0)"
+  lag_inproc="(skipped: TRAIN_PAIR=0)" lag_dds="(skipped: TRAIN_PAIR=0)"
 fi
 world_json="$MAPLESS_BUILD/bench/world.json"
 if [ "${WORLD:-1}" != 0 ]; then
@@ -66,4 +77,5 @@ else
 fi
 echo
 "$MAPLESS_BUILD/bin/mapless" bench targets --core "$out" --dds "$dds_json" --train "$train_json" --world "$world_json" \
-  --dds-envs "${dds_json%dds.json}dds_envs.json" --train-inproc "$pair_inproc" --train-dds "$pair_dds"
+  --dds-envs "${dds_json%dds.json}dds_envs.json" --train-inproc "$pair_inproc" --train-dds "$pair_dds" \
+  --train-lag-inproc "$lag_inproc" --train-lag-dds "$lag_dds"

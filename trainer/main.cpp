@@ -53,9 +53,8 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(app.rollouts_received()),
                 static_cast<unsigned long long>(app.rollouts_used()),
                 static_cast<unsigned long long>(app.stale_rollouts()));
-    if (app.rollouts_used() > 0)
-      std::printf("mapless-trainer: the agents' log-probabilities and the learner's differ by at most %.2g\n",
-                  app.max_logprob_gap());
+    if (const auto gap = app.max_logprob_gap())
+      std::printf("mapless-trainer: the agents' log-probabilities and the learner's differ by at most %.2g\n", *gap);
     const auto updates = static_cast<double>(app.rollouts_used()) /
                          static_cast<double>(std::max<size_t>(1, app.learning_robots().size())) / std::max(1, o.envs);
     if (updates > 0)
@@ -74,15 +73,15 @@ int main(int argc, char** argv) {
     if (!json.empty()) {
       // The training loop's wall time: from the first weights published to the last update.
       const double wall_s = app.collecting_s() + app.updating_s();
-      const nlohmann::json j = {{"experiment", common->experiment.config.name()},
+      nlohmann::json j = {{"experiment", common->experiment.config.name()},
                                 {"env_steps", app.env_steps()},
                                 {"envs", o.envs},
                                 {"wall_s", wall_s},
                                 {"env_steps_per_s", wall_s > 0 ? static_cast<double>(app.env_steps()) / wall_s : 0.0},
                                 {"collecting_s", app.collecting_s()},
                                 {"updating_s", app.updating_s()},
-                                {"stale_rollouts", app.stale_rollouts()},
-                                {"max_logprob_gap", app.max_logprob_gap()}};
+                                {"stale_rollouts", app.stale_rollouts()}};
+      if (const auto gap = app.max_logprob_gap()) j["max_logprob_gap"] = *gap;
       if (auto w = mapless::write_file_whole(json, j.dump(2) + "\n"); !w.is_ok()) {
         std::cerr << "mapless-trainer: " << w.message() << "\n";
         return 1;

@@ -232,6 +232,7 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
   c.check("comm.exchange_timeout_ms", cm.exchange_timeout_ms(), '[', 0, 600000, ']');
   c.check("train.total_steps", static_cast<double>(e.train().total_steps()), '[', 1, 1e12, ']');
   c.check("train.checkpoint_every_updates", e.train().checkpoint_every_updates(), '[', 1, 1e9, ']');
+  c.check("train.policy_lag", e.train().policy_lag(), '[', 0, 1, ']');
   c.check("train.threads", e.train().threads(), '[', 0, 64, ']');
   for (int i = 0; i < e.robot_size(); ++i) {
     if (!e.robot(i).has_ros2()) continue;

@@ -94,6 +94,7 @@ AgentApp::Impl::Impl(const ExperimentFile& e, AgentOptions o)
   tx_action_envs.assign(tx_actions.size(), 0);
   if (options.train) {
     rollout_steps = e.config.ppo().rollout_steps();
+    policy_lag = e.config.train().policy_lag();
     for (auto& env : envs) env.wait_version = 0;  // the trainer's initial weights
   }
   // Everything a listener touches is set from here on: the readers deliver to their listeners
@@ -164,10 +165,11 @@ void AgentApp::Impl::resend_if_unanswered() {
   if (!options.train || AgentClock::now() - last_send < std::chrono::milliseconds(kResendAfterMs)) return;
   int again = 0;
   for (auto& env : envs) {
-    gen::Rollout* sent = env.rollout.last_sent();
-    if (policy.version() >= env.wait_version || sent == nullptr ||
-        static_cast<long>(sent->policy_version()) != policy.version())
-      continue;
+    // The trainer waits for the round of the version in use (with policy lag, the rollout sent
+    // before the last).
+    if (policy.version() >= env.wait_version || policy.version() < 0) continue;
+    gen::Rollout* sent = env.rollout.sent_for(static_cast<std::uint32_t>(policy.version()));
+    if (sent == nullptr) continue;
     rollout_writer->write(sent);
     ++rollouts_resent;
     ++again;
@@ -289,7 +291,8 @@ Status AgentApp::run(const std::atomic<bool>& stop) {
                  static_cast<unsigned long long>(a.stats.rejected_samples),
                  static_cast<unsigned long long>(a.stats.trajectories_missing),
                  a.options.train ? (", " + std::to_string(a.stats.transitions_dropped) + " transitions dropped, " +
-                                    std::to_string(a.stats.ticks_skipped) + " ticks skipped, policy version " +
+                                    std::to_string(a.stats.ticks_skipped) + " ticks skipped, " +
+                                    std::to_string(a.stats.lagged_decisions) + " decisions with the previous weights, policy version " +
                                     std::to_string(a.policy.version()) + ", " + std::to_string(a.rollouts_sent()) +
                                     " rollouts sent, " + std::to_string(a.rollouts_resent) + " sent again")
                                        .c_str()

@@ -82,6 +82,9 @@ struct AgentApp::Impl {
     // of the rollout it sent). Per env: envs whose transitions were dropped fill their rollouts
     // later, and must go on acting until they do.
     long wait_version = -1;
+    // Training: the round of the rollout being collected (its policy_version): the trainer's
+    // version when the agent joined its session, one more for each rollout sent.
+    long next_round = 0;
     bool state_ready = false;
     // Reception times (system clock, ns) of the newest scan taken, and of the newest input
     // of the tick being served: the start of its decision latency.
@@ -128,6 +131,7 @@ struct AgentApp::Impl {
   bool stuck_reported = false;
   std::uint64_t rollouts_resent = 0;
   int rollout_steps = 0;
+  int policy_lag = 0;  // train.policy_lag: rounds an env may collect ahead of the policy it waits for
   int robots;
   std::vector<Env> envs;
   // The policy: its head alone, or with a recurrent core whose state each Env carries.

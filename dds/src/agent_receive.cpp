@@ -140,7 +140,12 @@ void AgentApp::Impl::take_policies(fdds::DataReader* reader) {
     }
     std::copy(update.params().begin(), update.params().end(), actor.head.params().data());
     std::copy(update.core_params().begin(), update.core_params().end(), actor.core.params().data());
-    if (verdict == PolicyVersions::Verdict::kNewSession) resync_with_trainer();
+    if (verdict == PolicyVersions::Verdict::kNewSession) {
+      resync_with_trainer();
+    } else if (in_use < 0) {
+      // The first weights of the run: the trainer's round is their version.
+      for (auto& env : envs) env.next_round = policy.version();
+    }
   }
 }
 
@@ -165,6 +170,7 @@ void AgentApp::Impl::resync_with_trainer() {
     drop_collected(env);
     env.rollout.forget_sent();
     env.wait_version = policy.version();
+    env.next_round = policy.version();
   }
   std::fprintf(stderr, "mapless-agent %d: a new trainer session: now at policy version %ld\n", options.robot_id,
                policy.version());

@@ -175,7 +175,10 @@ bool AgentApp::Impl::finish_tick(Env& env, int env_id) {
 
 // Runs the policy on `state` and publishes the action; in training, records the transition.
 bool AgentApp::Impl::act(Env& env, int env_id, std::span<const float> state) {
-  if (options.train) env.core_before.assign(env.core_state.begin(), env.core_state.end());
+  if (options.train) {
+    env.core_before.assign(env.core_state.begin(), env.core_state.end());
+    if (policy.version() < env.next_round) ++stats.lagged_decisions;  // the trainer is still updating
+  }
   actor.decide(state, env.core_state, logits, ws);
   const std::uint8_t mask = env.module.action_mask();
   mask_logits<float>(logits, mask);
@@ -211,10 +214,12 @@ bool AgentApp::Impl::act(Env& env, int env_id, std::span<const float> state) {
 // Sends the env's rollout (the state now is the one after its last transition).
 void AgentApp::Impl::send_rollout(Env& env, int env_id, std::span<const float> next_state) {
   auto& ro = env.rollout.finish(static_cast<std::uint16_t>(env_id), static_cast<std::uint16_t>(options.robot_id),
-                                static_cast<std::uint32_t>(std::max(0L, policy.version())), next_state, team_state(env));
+                                static_cast<std::uint32_t>(env.next_round), next_state, team_state(env));
   rollout_writer->write(&ro);
   last_send = AgentClock::now();
-  env.wait_version = policy.version() + 1;
+  // The next round's transitions wait for this round's update, or (policy lag) the one before.
+  ++env.next_round;
+  env.wait_version = env.next_round - policy_lag;
 }
 
 // Forgets the last recorded transition, whose feedback will not come.

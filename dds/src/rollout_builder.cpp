@@ -66,16 +66,18 @@ msg::Rollout& RolloutBuilder::finish(std::uint16_t env_id, std::uint16_t robot_i
                                            std::span<const float, msg::kTeamState> next_team_state) {
   rollout_.env_id(env_id);
   rollout_.robot_id(robot_id);
-  rollout_.seq(rollouts_finished_++);
+  rollout_.seq(rollouts_finished_);
   rollout_.policy_version(policy_version);
   rollout_.state_size(static_cast<std::uint16_t>(next_state.size()));
   rollout_.steps(static_cast<std::uint32_t>(rollout_.actions().size()));
   rollout_.next_state().assign(next_state.begin(), next_state.end());
   std::copy(next_team_state.begin(), next_team_state.end(), rollout_.next_team_state().begin());
-  sent_ = rollout_;
-  has_sent_ = true;
+  msg::Rollout& kept = sent_[rollouts_finished_ % 2];
+  ++rollouts_finished_;
+  kept_ = std::min<std::uint64_t>(kept_ + 1, 2);
+  kept = rollout_;
   clear_transitions();
-  return sent_;
+  return kept;
 }
 
 void RolloutBuilder::clear_transitions() {

@@ -36,6 +36,7 @@ struct TrainerApp::Impl {
     int critic_size = 0;  // with a centralised critic: state_size + kTeamStateFeatures
     std::uint64_t round = 0;              // rollouts per env consumed so far
     std::map<int, gen::Rollout> pending;  // env -> rollout of the current round
+    std::map<int, gen::Rollout> ahead;    // env -> rollout of the next round (policy lag)
     std::vector<double> episode_return;   // per env, running
     std::vector<double> finished_returns;
     std::chrono::steady_clock::time_point published_at{};  // of the current version
@@ -45,6 +46,7 @@ struct TrainerApp::Impl {
   TrainerOptions options;
   bool shared = false;  // team.share_policy: one network learns from every robot's rollouts
   bool central = false;  // team.centralized_critic: critics see each transition's team state too
+  int policy_lag = 0;    // train.policy_lag: rounds an agent may collect ahead of its weights
   Participant participant;
   fdds::DataWriter* policy_writer;
   std::map<int, fdds::DataReader*> rollout_readers;  // per learning robot
@@ -76,6 +78,7 @@ struct TrainerApp::Impl {
     const int n = cfg.world().num_robots();
     shared = cfg.team().share_policy();
     central = cfg.team().centralized_critic();
+    policy_lag = cfg.train().policy_lag();
     for (int r = 0; r < n; ++r) {
       const auto rc = robot_config(cfg, r);
       if (!rc.learn()) continue;
@@ -150,9 +153,24 @@ struct TrainerApp::Impl {
     return policy_writer->write(&u);
   }
 
+  // Every learning robot's round made a Rollout (in robots' order), side by side on the learner's
+  // threads: the robots' rollouts and critics are apart (a shared network is only read).
+  void prepare_all(std::vector<Rollout>& parts) {
+    std::vector<Robot*> rs;
+    for (auto& [r, robot] : robots) rs.push_back(&robot);
+    parts.resize(rs.size());
+    std::vector<double> gaps(rs.size(), 0.0);
+    const size_t step = static_cast<size_t>(pool->threads());
+    pool->run_each([&](int s) {
+      for (size_t k = static_cast<size_t>(s); k < rs.size(); k += step) gaps[k] = prepare(*rs[k], parts[k]);
+    });
+    for (double g : gaps) max_logprob_gap = std::max(max_logprob_gap, g);
+  }
+
   // The robot's round of rollouts as one Rollout with advantages and returns, from the critic that
-  // was current while they were taken.
-  void prepare(Robot& robot, Rollout& ro) {
+  // was current while they were taken. Returns the largest difference between the agent's
+  // log-probabilities and the learner's (0 with policy lag, where they may differ by design).
+  double prepare(Robot& robot, Rollout& ro) {
     const auto& ppo = experiment.config.ppo();
     const int envs = options.envs, steps = ppo.rollout_steps(), size = robot.state_size;
     const int batch = envs * steps;
@@ -209,8 +227,8 @@ struct TrainerApp::Impl {
     compute_gae(steps, envs, rewards, {ro.values.data(), static_cast<size_t>(batch)}, dones,
                 {last.data(), static_cast<size_t>(envs)}, ppo.gamma(), ppo.gae_lambda(),
                 {ro.advantages.data(), static_cast<size_t>(batch)}, {ro.returns.data(), static_cast<size_t>(batch)});
-    const Eigen::VectorXf relearned = robot.learner->action_logprobs(ro);
-    max_logprob_gap = std::max(max_logprob_gap, static_cast<double>((relearned - ro.logprobs).cwiseAbs().maxCoeff()));
+    if (policy_lag > 0) return 0.0;  // some transitions were acted by the weights before these
+    return static_cast<double>((robot.learner->action_logprobs(ro) - ro.logprobs).cwiseAbs().maxCoeff());
   }
 
   // The learning rate of the robot's next update (annealed over the run's updates).
@@ -225,22 +243,18 @@ struct TrainerApp::Impl {
   // Updates every learning robot's network from its complete round: one update per robot, or with
   // a shared network one update over every robot's rollouts.
   Status update_all(std::ofstream& updates_csv, TensorBoardWriter* tb) {
+    std::vector<Rollout> parts;
+    prepare_all(parts);
     if (!shared) {
+      size_t k = 0;
       for (auto& [r, robot] : robots) {
-        Rollout ro;
-        prepare(robot, ro);
-        const PpoStats st = robot.learner->update(ro, learning_rate(robot), rng, pool.get());
+        const PpoStats st = robot.learner->update(parts[k++], learning_rate(robot), rng, pool.get());
         if (auto s = finish(r, robot, st, updates_csv, tb); !s.is_ok()) return s;
       }
       return Status::ok();
     }
-    std::vector<Rollout> parts(robots.size());
-    size_t k = 0;
     int total = 0;
-    for (auto& [r, robot] : robots) {
-      prepare(robot, parts[k]);
-      total += parts[k++].size();
-    }
+    for (const auto& part : parts) total += part.size();
     Robot& first = robots.begin()->second;
     Rollout all;
     all.resize(first.state_size, total, first.critic_size);
@@ -271,7 +285,8 @@ struct TrainerApp::Impl {
   // After the robot's network was updated: the next round, the new version sent, the figures logged.
   Status finish(int r, Robot& robot, const PpoStats& st, std::ofstream& updates_csv, TensorBoardWriter* tb) {
     rollouts_used += robot.pending.size();
-    robot.pending.clear();
+    robot.pending = std::move(robot.ahead);
+    robot.ahead.clear();
     ++robot.round;
     if (!publish(r, static_cast<std::uint32_t>(robot.round)))
       return Status::internal("mapless-trainer: DDS write failed");
@@ -323,7 +338,10 @@ std::int64_t TrainerApp::env_steps() const { return impl_->env_steps; }
 std::uint64_t TrainerApp::rejected_samples() const { return impl_->rejects.total(); }
 std::string TrainerApp::rejected_summary() const { return impl_->rejects.summary(); }
 std::uint64_t TrainerApp::stale_rollouts() const { return impl_->stale_rollouts; }
-double TrainerApp::max_logprob_gap() const { return impl_->max_logprob_gap; }
+std::optional<double> TrainerApp::max_logprob_gap() const {
+  if (impl_->policy_lag > 0 || impl_->rollouts_used == 0) return std::nullopt;
+  return impl_->max_logprob_gap;
+}
 std::uint64_t TrainerApp::rollouts_received() const { return impl_->rollouts_received; }
 std::uint64_t TrainerApp::rollouts_used() const { return impl_->rollouts_used; }
 double TrainerApp::collecting_s() const { return impl_->collecting_s; }
@@ -417,12 +435,14 @@ Status TrainerApp::run(const std::atomic<bool>& stop) {
           ++t.stale_rollouts;
           continue;
         }
-        if (!t.rejects.ok(
-                SampleTopic::kRollout, ro.policy_version() == robot.round ? SampleFault::kNone : SampleFault::kFuture,
-                "policy version " + std::to_string(ro.policy_version()) + " while at " + std::to_string(robot.round))) {
+        // With policy lag an agent may send the next round's rollout before this round is complete.
+        const bool ahead = t.policy_lag > 0 && ro.policy_version() == robot.round + 1;
+        if (!t.rejects.ok(SampleTopic::kRollout,
+                          ro.policy_version() == robot.round || ahead ? SampleFault::kNone : SampleFault::kFuture,
+                          "policy version " + std::to_string(ro.policy_version()) + " while at " + std::to_string(robot.round))) {
           continue;
         }
-        robot.pending[ro.env_id()] = ro;
+        (ahead ? robot.ahead : robot.pending)[ro.env_id()] = ro;
       }
     }
     bool all_ready = true;

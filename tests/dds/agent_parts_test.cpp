@@ -124,6 +124,47 @@ TEST(RolloutBuilder, FinishNumbersTheRolloutKeepsItAndStartsAfresh) {
   EXPECT_EQ(b.last_sent(), nullptr);
 }
 
+TEST(RolloutBuilder, KeepsTheLastTwoRolloutsToSendAgainByRound) {
+  // With policy lag the trainer may still wait for the rollout sent before the last.
+  RolloutBuilder b;
+  const std::vector<float> next = {7.f, 8.f, 9.f};
+  for (std::uint32_t round = 4; round < 7; ++round) {
+    b.record(kState, kTeam, 1, 0xf, -1.f, 0, round);
+    b.offer_feedback(feedback(0, round + 1, 0.5f));
+    b.finish(3, 1, round, next, kNextTeam);
+  }
+  EXPECT_EQ(b.sent_for(4), nullptr) << "only two are kept";
+  ASSERT_NE(b.sent_for(5), nullptr);
+  EXPECT_EQ(b.sent_for(5)->policy_version(), 5u);
+  EXPECT_EQ(b.sent_for(5)->seq(), 1u);
+  ASSERT_NE(b.sent_for(6), nullptr);
+  EXPECT_EQ(b.sent_for(6)->seq(), 2u);
+  EXPECT_EQ(b.last_sent(), b.sent_for(6));
+  b.forget_sent();
+  EXPECT_EQ(b.sent_for(5), nullptr);
+  EXPECT_EQ(b.sent_for(6), nullptr);
+}
+
+TEST(RolloutBuilder, ARecurrentRolloutKeepsItsFirstCoreStateAndItsStarts) {
+  // Given a recurrent actor's transitions, the rollout's core_h0 is the state before its first
+  // decision (a dropped first transition gives way to the next one's), and starts has one flag
+  // per kept transition.
+  RolloutBuilder b;
+  const std::vector<float> h_first = {0.5f, -0.5f}, h_second = {0.25f, 0.75f}, h_third = {1.f, 1.f};
+  b.record(kState, kTeam, 1, 0xf, -1.f, 0, 0, 1, h_first);
+  EXPECT_EQ(b.drop_pending(kState.size()), 1u);
+  b.record(kState, kTeam, 1, 0xf, -1.f, 0, 1, 0, h_second);
+  b.offer_feedback(feedback(0, 2, 0.5f));
+  b.record(kState, kTeam, 2, 0xf, -1.f, 0, 2, 1, h_third);
+  b.offer_feedback(feedback(0, 3, 0.5f));
+  const std::vector<float> next = {7.f, 8.f, 9.f};
+  const auto& ro = b.finish(0, 0, 0, next, kNextTeam);
+  EXPECT_EQ(ro.core_h0(), h_second);
+  EXPECT_EQ(ro.starts(), (std::vector<std::uint8_t>{0, 1}));
+  EXPECT_TRUE(b.current().core_h0().empty());
+  EXPECT_TRUE(b.current().starts().empty());
+}
+
 TEST(PolicyVersions, VersionsGrowWithinASessionAndANewSessionIsTakenWhateverItsNumber) {
   using V = PolicyVersions::Verdict;
   PolicyVersions p;

@@ -5,6 +5,9 @@
 # third argument, with a centralised critic (team.centralized_critic): the simulator's team state
 # reaches the trainer through the agents' rollouts, and the checkpoint's critic takes the state
 # and kTeamStateFeatures (5) more inputs while its actor takes the state alone (read by protoc).
+# With "lag", train.policy_lag 1 (3 environments per agent): the agents act on while the trainer
+# updates (each takes decisions with the weights before its round's), and returns still rise.
+# Without it, no agent ever does.
 # With "recurrent", a recurrent actor (a GRU core of 8 states; 3 environments per agent, so that
 # the trainer pools sequences of two robots and three environments): the agents carry the core's
 # state and send it with their rollouts, the trainer replays those sequences into the agents'
@@ -18,6 +21,13 @@ if [ "${3:-}" = recurrent ]; then
     -e 's|"\.\./\.\./|"'"$src"'/|' "$cfg" > "$work/recurrent.pbtxt"
   grep -q "gru_hidden: 8" "$work/recurrent.pbtxt" || { echo "no recurrent core in the experiment"; exit 1; }
   cfg="$work/recurrent.pbtxt"
+  launch_args=(--envs 3)
+fi
+if [ "${3:-}" = lag ]; then
+  # train.policy_lag 1: the agents act on with the weights they have while the trainer updates.
+  sed -e 's|^train {|train {\n  policy_lag: 1|' -e 's|"\.\./\.\./|"'"$src"'/|' "$cfg" > "$work/lag.pbtxt"
+  grep -q "policy_lag: 1" "$work/lag.pbtxt" || { echo "no policy lag in the experiment"; exit 1; }
+  cfg="$work/lag.pbtxt"
   launch_args=(--envs 3)
 fi
 if [ "${3:-}" = central ]; then
@@ -50,5 +60,20 @@ if [ "${3:-}" = recurrent ]; then
     > "$work/ckpt.txt"
   grep -q "^actor_core {" "$work/ckpt.txt" || { echo "the checkpoint has no recurrent core"; exit 1; }
   echo "distributed recurrent training: both robots' returns rose; the learner replays the agents' sequences to $gap"
+fi
+lagged() {  # the decisions agent R took with the weights before its round's, as its log says
+  sed -nE 's/.* ([0-9]+) decisions with the previous weights.*/\1/p' "$work/run/agent$1.log" | tail -n 1
+}
+if [ "${3:-}" = lag ]; then
+  for r in 0 1; do
+    n=$(lagged "$r")
+    [ -n "$n" ] && [ "$n" -gt 0 ] || { echo "agent $r never acted while the trainer updated ($n)"; exit 1; }
+  done
+  grep -q "differ by at most" "$work/out.txt" "$work/run/trainer.log" && { echo "a log-probability gap reported with policy lag"; exit 1; }
+  echo "distributed training with policy lag: both robots' returns rose; agent 0 took $(lagged 0) decisions while the trainer updated"
+else
+  for r in 0 1; do
+    [ "$(lagged "$r")" = 0 ] || { echo "agent $r acted with old weights without policy lag ($(lagged "$r"))"; exit 1; }
+  done
 fi
 echo "distributed shared training: both robots' returns rose; one checkpoint runs a team of three"

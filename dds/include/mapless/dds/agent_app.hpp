@@ -49,6 +49,7 @@ struct AgentStats {
   std::uint64_t trajectories_missing = 0;  // let through by the loss model, never arrived in time
   std::uint64_t transitions_dropped = 0;   // training: actions the simulator never applied
   std::uint64_t ticks_skipped = 0;         // training: ticks the simulator left while the policy was awaited
+  std::uint64_t lagged_decisions = 0;      // training with policy lag: decisions by the weights before the round's
   /// From the reception of the last input a decision needed (its scan or another robot's
   /// trajectory) to its action written, microseconds.
   LatencyHistogram decision_latency_us;

@@ -53,9 +53,18 @@ class RolloutBuilder {
 
   /// The last rollout finish() returned, to send again; nullptr when there is none (or it was
   /// forgotten).
-  msg::Rollout* last_sent() { return has_sent_ ? &sent_ : nullptr; }
-  const msg::Rollout* last_sent() const { return has_sent_ ? &sent_ : nullptr; }
-  void forget_sent() { has_sent_ = false; }
+  msg::Rollout* last_sent() { return kept_ > 0 ? &sent_[newest()] : nullptr; }
+  const msg::Rollout* last_sent() const { return kept_ > 0 ? &sent_[newest()] : nullptr; }
+  /// Of the last two rollouts finish() returned, the one for `round` (its policy_version), to send
+  /// again; nullptr when neither is.
+  msg::Rollout* sent_for(std::uint32_t round) {
+    for (std::uint64_t k = 0; k < kept_; ++k) {
+      msg::Rollout& r = sent_[(rollouts_finished_ - 1 - k) % 2];
+      if (r.policy_version() == round) return &r;
+    }
+    return nullptr;
+  }
+  void forget_sent() { kept_ = 0; }
 
   /// Rollouts finished so far.
   std::uint64_t rollouts_finished() const { return rollouts_finished_; }
@@ -74,8 +83,10 @@ class RolloutBuilder {
   msg::StepFeedback feedback_;
   bool feedback_buffered_ = false;
   std::uint64_t rollouts_finished_ = 0;
-  msg::Rollout sent_;
-  bool has_sent_ = false;
+  std::size_t newest() const { return static_cast<std::size_t>((rollouts_finished_ - 1) % 2); }
+
+  msg::Rollout sent_[2];  // the last two finished, the newest at newest()
+  std::uint64_t kept_ = 0;  // how many of them are kept (0 to 2)
 };
 
 }  // namespace mapless::dds

@@ -57,8 +57,9 @@ class TrainerApp {
   /// The largest difference, over every used rollout, between the log-probability of an action as
   /// its agent computed it and as the learner computes it before the update: float rounding
   /// (about 1e-5) when the agents ran the trainer's actor, and a recurrent core over the sequences
-  /// the trainer replays.
-  double max_logprob_gap() const;
+  /// the trainer replays. None with policy lag (a transition may come from the weights before) or
+  /// before any rollout was used.
+  std::optional<double> max_logprob_gap() const;
   /// Well-formed rollouts received, and those of them used in an update.
   std::uint64_t rollouts_received() const;
   std::uint64_t rollouts_used() const;
