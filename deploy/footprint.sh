@@ -60,9 +60,27 @@ run() {  # run LABEL STACK_KIB MALLOC_ARENA_MAX('' = glibc's default) AGENT_COMM
 }
 run "x86-64, glibc defaults (8 MiB stacks, malloc arenas per thread)" 8192 "" "$bin/mapless-agent"
 run "x86-64, the unit's LimitSTACK=1M and MALLOC_ARENA_MAX=1" 1024 1 "$bin/mapless-agent"
+qemu_ok=0
 if [ -x "$xbuild/bin/mapless-agent" ] && [ -f "$xbuild/tests/libmapless_qemu_shim.so" ]; then
+  qemu_ok=1
   # Emulated: the latency is qemu's, not a board's; the memory figures include the emulator.
   run "aarch64 under qemu-user (emulated)" 1024 1 qemu-aarch64-static -E "LD_PRELOAD=$xbuild/tests/libmapless_qemu_shim.so" "$xbuild/bin/mapless-agent"
+fi
+# A recurrent actor (ppo.network.gru_hidden 32 under the same MLP) on the same run: fine-tuned
+# briefly from the reference policy here, since what it costs does not depend on what it learned.
+sed -e "s|\"\.\./\.\./|\"$MAPLESS_ROOT/|g" -e "s|\"\.\./policies|\"$MAPLESS_ROOT/deploy/policies|g" \
+  -e 's|^\( *\)policy: \(.*\)|\1init: \2|' "$cfg" > "$work/recurrent.pbtxt"
+printf 'ppo { network { gru_hidden: 32 } }\n' >> "$work/recurrent.pbtxt"
+"$bin/mapless" train --config "$work/recurrent.pbtxt" --steps 8192 --out "$work/recurrent" > "$work/train.log" 2>&1 ||
+  { echo "footprint: training the recurrent actor failed:"; cat "$work/train.log"; exit 1; }
+rec="$work/recurrent/robot0.ckpt"
+echo "| policy file of the same actor with a GRU core of 32 (training checkpoint) | $(( $(stat -c %s "$rec") / 1024 )) KiB |"
+"$bin/mapless" export-policy --in "$rec" --out "$work/recurrent.policy" > /dev/null
+echo "| the same, actor only (\`mapless export-policy\`) | $(( $(stat -c %s "$work/recurrent.policy") / 1024 )) KiB |"
+run "GRU core of 32, x86-64, the unit's LimitSTACK=1M and MALLOC_ARENA_MAX=1" 1024 1 "$bin/mapless-agent" --policy "$rec"
+if [ "$qemu_ok" = 1 ]; then
+  run "GRU core of 32, aarch64 under qemu-user (emulated)" 1024 1 qemu-aarch64-static -E "LD_PRELOAD=$xbuild/tests/libmapless_qemu_shim.so" \
+    "$xbuild/bin/mapless-agent" --policy "$rec"
 fi
 echo
 echo "footprint: $episodes episodes of the 1-robot reference run per row, $(nproc) cores, $(uname -m), $(date -u +%Y-%m-%d)"

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The agent process's decision loop allocates nothing of its own after start-up: a counted agent
 # (malloc interposed, tests/support/counting_allocator.cpp) serves the 1-robot reference run and
-# robot 1 of a 2-robot run with 25 % loss; after its first 200 decisions, no allocation in any of
+# robot 1 of a 2-robot run with 25 % loss, and a recurrent actor's 1-robot run; after its first 200 decisions, no allocation in any of
 # its threads (decisions are taken on Fast DDS's receive threads) comes from mapless code (nor from
 # a library other than Fast DDS). What Fast DDS allocates receiving and writing is printed (it is
 # the middleware's, not ours to remove).
@@ -37,4 +37,16 @@ cfg="$src/tests/data/parity_2robots_loss25.pbtxt"
 timeout 120 "$bin/mapless-sim" --config "$cfg" --domain "$domain" --episodes 10 > "$work/sim2.log" 2>&1 || { cat "$work/sim2.log"; exit 1; }
 wait "$a" || { echo "the counted agent failed:"; cat "$work/two.log"; exit 1; }
 check "$work/two.log" "2 robots, 25 % loss"
+# 1 robot with a recurrent actor (a GRU core of 16, fine-tuned briefly from the reference policy):
+# the core's state and its scratch are sized once too.
+sed -e 's|"\.\./\.\./|"'"$src"'/|g' -e 's|"\.\./policies|"'"$src"'/deploy/policies|g' -e 's|^\( *\)policy: \(.*\)|\1init: \2|' \
+  "$src/deploy/experiments/reference.pbtxt" > "$work/recurrent.pbtxt"
+printf 'ppo { network { gru_hidden: 16 } }\n' >> "$work/recurrent.pbtxt"
+"$bin/mapless" train --config "$work/recurrent.pbtxt" --steps 4096 --out "$work/rec" > "$work/train.log" 2>&1 || { cat "$work/train.log"; exit 1; }
+cfg="$src/deploy/experiments/reference.pbtxt"
+"$bin/mapless_agent_counted" --config "$cfg" --domain "$domain" --robot-id 0 --greedy --policy "$work/rec/robot0.ckpt" \
+  > "$work/rec.log" 2>&1 & a=$!; pids+=($a)
+timeout 120 "$bin/mapless-sim" --config "$cfg" --domain "$domain" --episodes 10 > "$work/sim3.log" 2>&1 || { cat "$work/sim3.log"; exit 1; }
+wait "$a" || { echo "the counted agent failed:"; cat "$work/rec.log"; exit 1; }
+check "$work/rec.log" "1 robot, recurrent actor"
 echo "allocations: the decision loop of mapless-agent allocates nothing of its own after start-up"
