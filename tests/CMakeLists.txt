@@ -164,6 +164,8 @@ mapless_script_test(dds.security_keeps_intruders_out dds/security_test.sh 34 600
 mapless_script_test(dds.simulator_restarted_agents_follow dds/sim_restart_test.sh 36 300 "simulator restart: the agents followed")
 mapless_script_test(dds.soak_memory_flat_counts_add_up dds/soak_test.sh 37 900 "soak: [0-9]+ episodes")
 mapless_script_test(dds.agent_killed_mid_training_rejoins dds/train_fault_test.sh 38 600 "training faults: the restarted agent got the latest weights")
+mapless_script_test(dds.agent_killed_mid_training_rejoins_with_policy_lag dds/train_fault_test.sh 63 600
+  "training faults: the restarted agent got the latest weights" lag)
 mapless_script_test(deploy.robot_unit_runs_an_agent deploy/robot_unit_test.sh 42 300 "robot unit: .*played 3 episodes|SKIPPED")
 mapless_script_test(dds.parity_launch_vs_eval dds/parity_test.sh 10 300 "parity: 4 episodes identical" 4)
 add_test(NAME cli.bench_dds_measures_the_lockstep

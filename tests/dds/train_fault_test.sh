@@ -1,11 +1,18 @@
 #!/usr/bin/env bash
 # Faults during training: an agent SIGKILLed mid-run and restarted gets the latest weights (the
 # policy topic is transient-local) and training goes on to the end; the surviving agent drops the
-# transitions the simulator never applied instead of waiting for their feedback forever.
+# transitions the simulator never applied instead of waiting for their feedback forever. With "lag"
+# as the third argument, the same with train.policy_lag 1.
 set -euo pipefail
 default_domain="$((120 + $$ % 30))"
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
 cfg="$src/tests/data/train_2robots_room.pbtxt"
+if [ "${3:-}" = lag ]; then
+  # train.policy_lag 1: the restarted agent joins a trainer that may hold the next round's rollouts.
+  sed -e 's|^train {|train {\n  policy_lag: 1|' -e 's|"\.\./\.\./|"'"$src"'/|' "$cfg" > "$work/lag.pbtxt"
+  grep -q "policy_lag: 1" "$work/lag.pbtxt" || { echo "no policy lag in the experiment"; exit 1; }
+  cfg="$work/lag.pbtxt"
+fi
 common=(--config "$cfg" --domain "$domain" --envs 2)
 # 625 updates of 2 envs x 64 steps: long enough, at several thousand env steps a second, for the
 # agent to be killed and restarted well before the end.
