@@ -249,7 +249,7 @@ target_link_libraries(mapless_ros2_robot PRIVATE mapless_cyclone_ros2_types Cycl
 add_test(NAME interop.agent_drives_a_ros2_robot
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interop/ros2_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} $<TARGET_FILE:mapless_ros2_robot>)
 set_tests_properties(interop.agent_drives_a_ros2_robot PROPERTIES LABELS "interop;dds" ENVIRONMENT MAPLESS_TEST_DOMAIN=55
-  TIMEOUT 300 PASS_REGULAR_EXPRESSION "ros2: a ROS 2 robot on Cyclone DDS made the [0-9]+ moves of the in-process episode")
+  TIMEOUT 300 PASS_REGULAR_EXPRESSION "ros2: a ROS 2 robot on Cyclone DDS made the [0-9]+ moves of the in-process episode.*and the [0-9]+ of a recurrent actor's")
 
 # Recordings and live views read by clients we did not write (tests/node, pinned npm packages).
 add_test(NAME view.eval_mcap_read_by_mcap_core

@@ -11,6 +11,7 @@
 #include <optional>
 #include <vector>
 
+#include "mapless/agent/actor.hpp"
 #include "mapless/agent/comm_module.hpp"
 #include "mapless/agent/exploration_module.hpp"
 #include "mapless/agent/mlp.hpp"
@@ -74,8 +75,9 @@ struct Ros2AgentApp::Impl {
   double laser_range_m;
   ExplorationModule module;
   CommModule comm;
-  Mlp<float> actor;
-  Mlp<float>::Workspace ws;
+  Actor actor;
+  Actor::Workspace ws;
+  std::vector<float> core_state;  // a recurrent actor's state: zeroed at the first decision, carried on
   std::vector<float> logits = std::vector<float>(kNumActions);
   Rng rng;
   SampleLimits limits;
@@ -121,7 +123,9 @@ struct Ros2AgentApp::Impl {
                          "].policy in the experiment or pass --policy CHECKPOINT");
       path = resolve_experiment_path(e, robot_config(e.config, k).policy());
     }
-    actor = value_or_throw(load_actor(path, module.state_size()));
+    actor = value_or_throw(load_policy(path, module.state_size()));
+    core_state.assign(static_cast<size_t>(actor.core_size()), 0.0f);
+    ws.input.assign(static_cast<size_t>(actor.head.inputs()), 0.0f);  // sized once: the decisions allocate nothing
     rng.reseed(hash_seed(options.seed, 0x706f6c69ULL, static_cast<std::uint64_t>(k)));
     limits.robots = robots;
     limits.envs = 1;
@@ -228,6 +232,7 @@ struct Ros2AgentApp::Impl {
     if (stats.decisions == 0) {
       comm.reset(0);
       module.reset(ranges, here, hash_seed(hash_seed(options.seed, 0), static_cast<std::uint64_t>(options.robot_id)));
+      std::fill(core_state.begin(), core_state.end(), 0.0f);
     } else {
       module.step(ranges, here);
     }
@@ -245,7 +250,7 @@ struct Ros2AgentApp::Impl {
     }
     const auto state = module.state();
     lock.unlock();
-    actor.forward_one(state, logits, ws);
+    actor.decide(state, core_state, logits, ws);
     mask_logits<float>(logits, module.action_mask());
     const int a = options.greedy ? argmax<float>(logits) : sample_categorical<float>(logits, rng);
     lock.lock();

@@ -52,4 +52,17 @@ grep -q "$lidar_moves moves, $((lidar_moves - blocked)) goals reached, $blocked 
 sed -E 's/.*"move":([0-9]).*"blocked":(true|false).*/\1 \2/' "$work/goal-lidar270.jsonl" | awk '{print ($2 == "true") ? "stay" : $1}' \
   > "$work/lidar270.moves"
 "$bin/mapless" replay --config "$cfg" --start "${start[0]}" "${start[1]}" --moves "$work/lidar270.moves" || fail "the moves do not replay"
-echo "ros2: a ROS 2 robot on Cyclone DDS made the $moves moves of the in-process episode, with goal poses and with velocity commands"
+# A recurrent actor (a GRU core of 16, fine-tuned briefly from the reference policy): the agent
+# carries the core's state from one goal to the next, and makes the in-process episode's moves.
+sed -e "s|\"\.\./\.\./|\"$src/|g" -e 's|^\( *\)policy: \(.*\)|\1init: \2|' "$cfg" > "$work/recurrent.pbtxt"
+printf 'ppo { network { gru_hidden: 16 } }\n' >> "$work/recurrent.pbtxt"
+"$bin/mapless" train --config "$work/recurrent.pbtxt" --steps 4096 --out "$work/rec" > "$work/train.log" 2>&1 || fail "training the recurrent actor failed"
+"$bin/mapless" eval --config "$cfg" --policy 0="$work/rec/robot0.ckpt" --episodes 1 --greedy --records "$work/rec_eval" \
+  > "$work/rec_eval.log" 2>&1 || fail "mapless eval of the recurrent actor failed"
+rec_record="$work/rec_eval/episode_0.pbtxt"
+rec_moves=$(grep -c '^step {' "$rec_record")
+[ "$(grep '^start_cell_xy:' "$rec_record" | awk '{print $2}' | tr '\n' ' ')" = "${start[0]} ${start[1]} " ] ||
+  fail "the recurrent actor's episode starts elsewhere"
+drive "$cfg" goal mirror "$rec_moves" robot0 --namespace robot0 --policy "$work/rec/robot0.ckpt"
+node "$src/tests/node/ros2_check.js" "$work/goal-mirror.jsonl" "$rec_record" goal || fail "the recurrent actor's moves differ"
+echo "ros2: a ROS 2 robot on Cyclone DDS made the $moves moves of the in-process episode, with goal poses and with velocity commands, and the $rec_moves of a recurrent actor's"
