@@ -21,12 +21,16 @@ ExplorationModule::ExplorationModule(const config::ExplorationConfig& config, in
       mask_moves_(config.mask_collision_moves()),
       mask_teammates_(config.mask_teammate_moves()),
       range_sectors_(config.range_sectors()),
-      sector_range_m_(static_cast<float>(config.sector_range_m())) {
+      sector_range_m_(static_cast<float>(config.sector_range_m())),
+      teammate_positions_(listen_ ? config.teammate_positions() : 0) {
   if (num_robots < 1) throw BuildError("exploration module: num_robots must be >= 1");
   if (range_sectors_ < 0 || range_sectors_ > kNumBeams || (range_sectors_ > 0 && kNumBeams % range_sectors_ != 0) ||
       !(sector_range_m_ > 0.0f)) {
     throw BuildError("exploration module: range_sectors " + std::to_string(range_sectors_) +
                      " must be 0 or divide 360, and sector_range_m must be > 0");
+  }
+  if (teammate_positions_ < 0 || teammate_positions_ > 7) {
+    throw BuildError("exploration module: teammate_positions " + std::to_string(teammate_positions_) + " outside [0, 7]");
   }
   if (robot_index < 0 || robot_index >= num_robots) {
     throw BuildError("exploration module: robot index " + std::to_string(robot_index) + " outside [0, " +
@@ -35,11 +39,12 @@ ExplorationModule::ExplorationModule(const config::ExplorationConfig& config, in
   received_.assign(static_cast<size_t>(num_robots), std::vector<float>(2 * static_cast<size_t>(config.trajectory_points()), 0.0f));
   heard_.assign(static_cast<size_t>(num_robots), false);
   others_view_.reserve(static_cast<size_t>(num_robots));
+  nearest_.reserve(static_cast<size_t>(num_robots));
   const size_t most_points = static_cast<size_t>(num_robots) * static_cast<size_t>(config.trajectory_points());
   merge_scratch_.points.reserve(most_points);
   merge_scratch_.table.reserve(std::max<size_t>(16, 4 * most_points));
   state_.assign(static_cast<size_t>(mapless::state_size(config.trajectory_points(), others_points_, listen_ ? 2 : 1,
-                                                                 range_sectors_)),
+                                                                 range_sectors_, teammate_positions_)),
                 0.0f);
 }
 
@@ -96,7 +101,26 @@ std::span<const float> ExplorationModule::state() {
       }
     }
   }
-  std::copy_n(sectors_.begin(), range_sectors_, state_.end() - range_sectors_);
+  const auto mates = state_.end() - 2 * teammate_positions_;
+  std::copy_n(sectors_.begin(), range_sectors_, mates - range_sectors_);
+  if (teammate_positions_ > 0) {
+    // Nearest first; equally near ones by robot index, so that the order never depends on timing.
+    nearest_.clear();
+    for (int j = 0; j < num_robots_; ++j) {
+      if (j == robot_index_ || !heard_[static_cast<size_t>(j)]) continue;
+      const auto& v = received_[static_cast<size_t>(j)];
+      const float dx = v[0] - here.x, dy = v[1] - here.y;
+      nearest_.emplace_back(dx * dx + dy * dy, j);
+    }
+    std::sort(nearest_.begin(), nearest_.end());
+    std::fill(mates, state_.end(), 0.0f);
+    const size_t n = std::min(nearest_.size(), static_cast<size_t>(teammate_positions_));
+    for (size_t i = 0; i < n; ++i) {
+      const auto& v = received_[static_cast<size_t>(nearest_[i].second)];
+      mates[static_cast<std::ptrdiff_t>(2 * i)] = egocentric_ ? v[0] - here.x : v[0];
+      mates[static_cast<std::ptrdiff_t>(2 * i + 1)] = egocentric_ ? v[1] - here.y : v[1];
+    }
+  }
   return state_;
 }
 
@@ -126,7 +150,8 @@ std::uint8_t ExplorationModule::action_mask() const {
 int robot_state_size(const config::Experiment& experiment, int robot, int num_robots) {
   const bool others = robot_config(experiment, robot).listen() && (num_robots > 1 || experiment.team().share_policy());
   const auto& x = experiment.exploration();
-  return state_size(x.trajectory_points(), others_points(x), others ? 2 : 1, x.range_sectors());
+  return state_size(x.trajectory_points(), others_points(x), others ? 2 : 1, x.range_sectors(),
+                    others ? x.teammate_positions() : 0);
 }
 
 std::uint8_t allowed_moves(const Zones& zones) {

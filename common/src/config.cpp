@@ -171,6 +171,7 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
            ": must be 0 (none) or a divisor of 360 from 4 to 360 (4, 6, 8, 12, 24, 36, 72, ...)");
   }
   c.check("exploration.sector_range_m", x.sector_range_m(), '(', 0, w.laser_range_m(), ']');
+  c.check("exploration.teammate_positions", x.teammate_positions(), '[', 0, 7, ']');
   if (x.trajectory_method() == config::TRAJECTORY_METHOD_UNSPECIFIED) {
     c.fail("exploration.trajectory_method = TRAJECTORY_METHOD_UNSPECIFIED: choose DROP_RANDOM, FIFO or MERGE_LAST");
   }

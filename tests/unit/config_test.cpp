@@ -77,6 +77,10 @@ TEST(Config, RangeSectorsMustSplitTheScanWithinTheLaserRange) {
   s = validate_experiment(e, "exp.pbtxt");
   EXPECT_TRUE(contains(s.message(), "ppo.network.gru_hidden = 257 is out of range [0, 256]")) << s.message();
   e.mutable_ppo()->mutable_network()->set_gru_hidden(64);
+  e.mutable_exploration()->set_teammate_positions(9);
+  s = validate_experiment(e, "exp.pbtxt");
+  EXPECT_TRUE(contains(s.message(), "exploration.teammate_positions = 9 is out of range [0, 7]")) << s.message();
+  e.mutable_exploration()->set_teammate_positions(2);
   e.mutable_train()->set_policy_lag(2);
   s = validate_experiment(e, "exp.pbtxt");
   EXPECT_TRUE(contains(s.message(), "train.policy_lag = 2 is out of range [0, 1]")) << s.message();

@@ -112,6 +112,52 @@ TEST(ExplorationModule, RangeSectorsComeLastSoANarrowerNetworkWidensToThem) {
   EXPECT_FLOAT_EQ(m.state()[17], 1.0f);
 }
 
+TEST(ExplorationModule, TeammatePositionsComeLastNearestFirst) {
+  // Given robot 0 of 4 with 2 teammate positions after 4 range sectors, egocentric: when robots 3
+  // and 1 are heard (robot 2 never), then the state ends with robot 1's then robot 3's newest
+  // point relative to robot 0 (nearest first), after the sectors; with one heard, the second slot
+  // is zeros; a robot that does not listen has none.
+  config::Experiment e;
+  auto& x = *e.mutable_exploration();
+  x.set_trajectory_points(2);
+  x.set_range_sectors(4);
+  x.set_teammate_positions(2);
+  x.set_trajectory_frame(config::TRAJECTORY_FRAME_EGOCENTRIC);
+  EXPECT_EQ(robot_state_size(e, 0, 1), 8 + 4 + 4) << "alone, no teammates";
+  EXPECT_EQ(robot_state_size(e, 0, 4), 8 + 4 + 4 + 4 + 4);
+  ExplorationModule m(x, 4, 0);
+  ASSERT_EQ(m.state_size(), 24);
+  m.reset(far_scan(), {1.0, 1.0, 0.0}, 1);
+  const float far_one[] = {3.0f, 1.0f, 2.8f, 1.0f};   // robot 3: 2 m away
+  const float near_one[] = {1.0f, 1.4f, 1.0f, 1.6f};  // robot 1: 0.4 m away
+  m.receive(3, far_one);
+  auto s = m.state();
+  EXPECT_FLOAT_EQ(s[20], 2.0f);
+  EXPECT_FLOAT_EQ(s[21], 0.0f);
+  EXPECT_EQ(s[22], 0.0f);
+  EXPECT_EQ(s[23], 0.0f);
+  EXPECT_FLOAT_EQ(s[16], 1.0f) << "the sectors stay where they were";
+  m.receive(1, near_one);
+  s = m.state();
+  EXPECT_FLOAT_EQ(s[20], 0.0f);
+  EXPECT_NEAR(s[21], 0.4f, 1e-6);
+  EXPECT_FLOAT_EQ(s[22], 2.0f);
+  EXPECT_FLOAT_EQ(s[23], 0.0f);
+  // In the team frame, the positions themselves.
+  x.set_trajectory_frame(config::TRAJECTORY_FRAME_TEAM);
+  ExplorationModule team(x, 4, 0);
+  team.reset(far_scan(), {1.0, 1.0, 0.0}, 1);
+  team.receive(3, far_one);
+  EXPECT_FLOAT_EQ(team.state()[20], 3.0f);
+  EXPECT_FLOAT_EQ(team.state()[21], 1.0f);
+  // A new episode forgets who was heard.
+  team.reset(far_scan(), {1.0, 1.0, 0.0}, 2);
+  EXPECT_EQ(team.state()[20], 0.0f);
+  EXPECT_EQ(ExplorationModule(x, 4, 0, false).state_size(), 8 + 4 + 4) << "not listening: none";
+  x.set_teammate_positions(8);
+  EXPECT_THROW(ExplorationModule(x, 4, 0), BuildError);
+}
+
 TEST(ExplorationModule, RangeSectorsThatDoNotSplitTheScanAreRefused) {
   config::ExplorationConfig c;
   c.set_range_sectors(7);

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "mapless/agent/trajectory.hpp"
@@ -15,9 +16,12 @@
 namespace mapless {
 
 /// Numbers in the state of a robot: 8 zones, 2k own trajectory, 2 k_others for the others'
-/// trajectories when the team has more than one robot, and the range sectors (none by default).
-constexpr int state_size(int trajectory_points, int others_points, int num_robots, int range_sectors = 0) {
-  return kNumZones + 2 * trajectory_points + (num_robots > 1 ? 2 * others_points : 0) + range_sectors;
+/// trajectories when the team has more than one robot, the range sectors, and 2 per teammate
+/// position when the team has more than one robot (none of the last two by default).
+constexpr int state_size(int trajectory_points, int others_points, int num_robots, int range_sectors = 0,
+                         int teammate_positions = 0) {
+  return kNumZones + 2 * trajectory_points + (num_robots > 1 ? 2 * others_points + 2 * teammate_positions : 0) +
+         range_sectors;
 }
 static_assert(state_size(50, 50, 1) == 108, "one robot, k = 50: 108 inputs (section 7.1.3)");
 static_assert(state_size(50, 50, 2) == 208, "two robots, k = 50: 208 inputs (section 7.1.3)");
@@ -56,8 +60,10 @@ class ExplorationModule {
   void receive(int robot, std::span<const float> trajectory);
 
   /// The state: zones (1..4) | own trajectory | others (if more than one robot) | range sectors
-  /// (0..1, with exploration.range_sectors), trajectory points in the team frame or, with
-  /// TRAJECTORY_FRAME_EGOCENTRIC, relative to the current position.
+  /// (0..1, with exploration.range_sectors) | the nearest teammates' last received positions
+  /// (with exploration.teammate_positions, if more than one robot), trajectory points and
+  /// positions in the team frame or, with TRAJECTORY_FRAME_EGOCENTRIC, relative to the current
+  /// position.
   /// Draws random numbers (when merging many robots' trajectories): call it once per step.
   std::span<const float> state();
   int state_size() const { return static_cast<int>(state_.size()); }
@@ -91,6 +97,8 @@ class ExplorationModule {
   Zones zones_{};
   int range_sectors_;
   float sector_range_m_;
+  int teammate_positions_;  // inputs for this many teammates' positions (0 when not listening)
+  std::vector<std::pair<float, int>> nearest_;  // scratch: (squared distance, robot) of the heard
   std::array<float, kNumBeams> sectors_{};  // the first range_sectors_ are the scan's sectors
   std::vector<std::vector<float>> received_;  // per robot, 2k numbers
   std::vector<bool> heard_;
