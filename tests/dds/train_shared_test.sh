@@ -16,26 +16,25 @@ set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
 cfg="$src/tests/data/train_shared_room.pbtxt"
 launch_args=()
-if [ "${3:-}" = recurrent ]; then
-  sed -e 's|  network { hidden: 32 hidden: 32 }|  network { hidden: 32 hidden: 32 gru_hidden: 8 }|' \
-    -e 's|"\.\./\.\./|"'"$src"'/|' "$cfg" > "$work/recurrent.pbtxt"
-  grep -q "gru_hidden: 8" "$work/recurrent.pbtxt" || { echo "no recurrent core in the experiment"; exit 1; }
-  cfg="$work/recurrent.pbtxt"
-  launch_args=(--envs 3)
-fi
-if [ "${3:-}" = lag ]; then
-  # train.policy_lag 1: the agents act on with the weights they have while the trainer updates.
-  sed -e 's|^train {|train {\n  policy_lag: 1|' -e 's|"\.\./\.\./|"'"$src"'/|' "$cfg" > "$work/lag.pbtxt"
-  grep -q "policy_lag: 1" "$work/lag.pbtxt" || { echo "no policy lag in the experiment"; exit 1; }
-  cfg="$work/lag.pbtxt"
-  launch_args=(--envs 3)
-fi
-if [ "${3:-}" = central ]; then
-  sed -e 's|^team { share_policy: true }|team { share_policy: true centralized_critic: true }|' \
-    -e 's|"\.\./\.\./|"'"$src"'/|' "$cfg" > "$work/central.pbtxt"
-  grep -q "centralized_critic: true" "$work/central.pbtxt" || { echo "no centralised critic in the experiment"; exit 1; }
-  cfg="$work/central.pbtxt"
-fi
+# variant NAME SED_EXPRESSION MUST_CONTAIN: the experiment changed by the expression (its paths made
+# absolute) as $work/NAME.pbtxt, which must then contain MUST_CONTAIN; cfg becomes it.
+variant() {
+  sed -e "$2" -e 's|"\.\./\.\./|"'"$src"'/|' "$cfg" > "$work/$1.pbtxt"
+  grep -q "$3" "$work/$1.pbtxt" || { echo "no $3 in the $1 experiment"; exit 1; }
+  cfg="$work/$1.pbtxt"
+}
+case "${3:-}" in
+  recurrent)
+    variant recurrent 's|  network { hidden: 32 hidden: 32 }|  network { hidden: 32 hidden: 32 gru_hidden: 8 }|' "gru_hidden: 8"
+    launch_args=(--envs 3) ;;
+  lag)
+    # train.policy_lag 1: the agents act on with the weights they have while the trainer updates.
+    variant lag 's|^train {|train {\n  policy_lag: 1|' "policy_lag: 1"
+    launch_args=(--envs 3) ;;
+  central)
+    variant central 's|^team { share_policy: true }|team { share_policy: true centralized_critic: true }|' \
+      "centralized_critic: true" ;;
+esac
 "$bin/mapless" launch --domain "$domain" --config "$cfg" --train "${launch_args[@]}" --out "$work/run" > "$work/out.txt" 2> "$work/err.txt" || {
   echo "mapless launch --train failed:"; cat "$work/err.txt"; tail -n 20 "$work/run/"*.log; exit 1; }
 cat "$work/out.txt"

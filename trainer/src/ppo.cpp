@@ -37,6 +37,12 @@ void add_losses(const Shards& shards, PpoStats& total) {
   }
 }
 
+// Masks column k of `logits` (the logits of one transition) to the moves in `allowed`.
+void mask_column(Eigen::MatrixXf& logits, Eigen::Index k, std::uint8_t allowed) {
+  if (allowed == 0xF) return;
+  mask_logits<float>({logits.data() + k * logits.rows(), static_cast<size_t>(logits.rows())}, allowed);
+}
+
 }  // namespace
 
 std::vector<int> hidden_sizes(const config::PpoConfig& config) {
@@ -122,9 +128,7 @@ void PpoLearner::Shard::take_targets(const Rollout& ro, int i, int k) {
 void PpoLearner::Shard::mask_as(const Rollout& ro, int i, int k) {
   // Masked moves keep probability 0 in the loss as in the rollout; the gradient with respect to
   // the masked logits is the gradient with respect to the logits.
-  const std::uint8_t allowed = ro.masks[static_cast<size_t>(i)];
-  if (allowed == 0xF) return;
-  mask_logits<float>({logits.data() + static_cast<Eigen::Index>(k) * logits.rows(), static_cast<size_t>(logits.rows())}, allowed);
+  mask_column(logits, k, ro.masks[static_cast<size_t>(i)]);
 }
 
 PpoStats PpoLearner::update(const Rollout& ro, double lr, Rng& rng, WorkerPool* pool) {
@@ -258,10 +262,7 @@ Eigen::VectorXf PpoLearner::action_logprobs(const Rollout& ro) const {
   } else {
     logits = actor_.forward(ro.states, cache);
   }
-  for (int i = 0; i < n; ++i) {
-    const std::uint8_t allowed = ro.masks[static_cast<size_t>(i)];
-    if (allowed != 0xF) mask_logits<float>({logits.data() + static_cast<Eigen::Index>(i) * logits.rows(), static_cast<size_t>(logits.rows())}, allowed);
-  }
+  for (int i = 0; i < n; ++i) mask_column(logits, i, ro.masks[static_cast<size_t>(i)]);
   const Eigen::MatrixXf logp = log_softmax<float>(logits);
   Eigen::VectorXf out(n);
   for (int i = 0; i < n; ++i) out(i) = logp(ro.actions[static_cast<size_t>(i)], i);
