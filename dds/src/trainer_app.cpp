@@ -40,6 +40,9 @@ struct TrainerApp::Impl {
     std::vector<double> episode_return;   // per env, running
     std::vector<double> finished_returns;
     std::chrono::steady_clock::time_point published_at{};  // of the current version
+    // The minibatch order of this robot's updates (robots of their own networks): its own, so that
+    // the weights do not depend on which robot's update ran first or on which thread.
+    Rng rng;
   };
 
   ExperimentFile experiment;
@@ -91,6 +94,7 @@ struct TrainerApp::Impl {
         robot.learner = build_learner(e, r, robot.state_size, options.seed, "", robot.critic_size);
       }
       robot.episode_return.assign(static_cast<size_t>(options.envs), 0.0);
+      robot.rng.reseed(hash_seed(options.seed, 0x7472616eULL + static_cast<std::uint64_t>(r)));  // robot 0: the shared network's (rng)
       robots.emplace(r, std::move(robot));
     }
     if (robots.empty()) throw BuildError(e.path + ": no robot learns (every robot[r].learn is false)");
@@ -246,10 +250,22 @@ struct TrainerApp::Impl {
     std::vector<Rollout> parts;
     prepare_all(parts);
     if (!shared) {
+      // Each robot's update by itself, side by side (update_each), from its own generator.
+      std::vector<PpoLearner*> learners;
+      std::vector<const Rollout*> rollouts;
+      std::vector<double> lrs;
+      std::vector<Rng*> rngs;
       size_t k = 0;
       for (auto& [r, robot] : robots) {
-        const PpoStats st = robot.learner->update(parts[k++], learning_rate(robot), rng, pool.get());
-        if (auto s = finish(r, robot, st, updates_csv, tb); !s.is_ok()) return s;
+        learners.push_back(robot.learner.get());
+        rollouts.push_back(&parts[k++]);
+        lrs.push_back(learning_rate(robot));
+        rngs.push_back(&robot.rng);
+      }
+      const std::vector<PpoStats> stats = update_each(learners, rollouts, lrs, rngs, *pool);
+      k = 0;
+      for (auto& [r, robot] : robots) {
+        if (auto s = finish(r, robot, stats[k++], updates_csv, tb); !s.is_ok()) return s;
       }
       return Status::ok();
     }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <thread>
 #include <vector>
 
@@ -364,6 +365,69 @@ TEST(PpoLearner, ShardsOverThreadsComputeTheUpdateOfOneThread) {
 
 // A random rollout of `sequences` whole sequences of `steps` steps for a core of `hidden` states:
 // random starting states, an episode start every few steps, every fifth transition inactive.
+TEST(PpoLearner, LearnersUpdatedSideBySideGetTheWeightsEachGetsAlone) {
+  // Given three learners of their own networks and a rollout and generator each, when update_each
+  // runs them side by side on pools of 1, 2 and 3 threads, then each learner's weights, Adam
+  // moments and statistics are those of the same learner updated alone on one thread.
+  config::PpoConfig c;
+  Rng data(9);
+  std::vector<Rollout> rollouts;
+  for (int k = 0; k < 3; ++k) rollouts.push_back(random_rollout(108, 256, data));
+  const std::vector<double> lrs{2.5e-4, 1e-4, 5e-4};
+  std::vector<std::unique_ptr<PpoLearner>> alone;
+  std::vector<PpoStats> alone_stats;
+  WorkerPool one(1);
+  for (int k = 0; k < 3; ++k) {
+    alone.push_back(std::make_unique<PpoLearner>(108, c, 20 + static_cast<std::uint64_t>(k)));
+    Rng r(40 + static_cast<std::uint64_t>(k));
+    alone_stats.push_back(alone.back()->update(rollouts[static_cast<size_t>(k)], lrs[static_cast<size_t>(k)], r, &one));
+  }
+  for (int threads : {1, 2, 3}) {
+    std::vector<std::unique_ptr<PpoLearner>> side;
+    std::vector<Rng> rngs;
+    std::vector<PpoLearner*> learners;
+    std::vector<const Rollout*> ros;
+    std::vector<Rng*> rng_ptrs;
+    for (int k = 0; k < 3; ++k) {
+      side.push_back(std::make_unique<PpoLearner>(108, c, 20 + static_cast<std::uint64_t>(k)));
+      rngs.emplace_back(40 + static_cast<std::uint64_t>(k));
+    }
+    for (int k = 0; k < 3; ++k) {
+      learners.push_back(side[static_cast<size_t>(k)].get());
+      ros.push_back(&rollouts[static_cast<size_t>(k)]);
+      rng_ptrs.push_back(&rngs[static_cast<size_t>(k)]);
+    }
+    WorkerPool pool(threads);
+    const std::vector<PpoStats> stats = update_each(learners, ros, lrs, rng_ptrs, pool);
+    ASSERT_EQ(stats.size(), 3u);
+    for (size_t k = 0; k < 3; ++k) {
+      EXPECT_TRUE(side[k]->actor().params() == alone[k]->actor().params()) << threads << " threads, learner " << k;
+      EXPECT_TRUE(side[k]->critic().params() == alone[k]->critic().params()) << threads << " threads, learner " << k;
+      EXPECT_TRUE(side[k]->actor_adam().v() == alone[k]->actor_adam().v()) << threads << " threads, learner " << k;
+      EXPECT_EQ(stats[k].policy_loss, alone_stats[k].policy_loss);
+      EXPECT_EQ(stats[k].learning_rate, alone_stats[k].learning_rate);
+    }
+  }
+  // The learners differ from each other: a mix-up of rollouts or rates would show.
+  EXPECT_FALSE(alone[0]->actor().params() == alone[1]->actor().params());
+}
+
+TEST(PpoLearner, UpdateEachRefusesSpansOfDifferentLengthsAndPassesOnAnUpdatesError) {
+  config::PpoConfig c;
+  PpoLearner a(108, c, 1), b(108, c, 2);
+  Rng data(3), ra(1), rb(2);
+  const Rollout good = random_rollout(108, 64, data), wrong = random_rollout(50, 64, data);
+  WorkerPool pool(2);
+  std::vector<PpoLearner*> learners{&a, &b};
+  std::vector<const Rollout*> one_rollout{&good};
+  std::vector<double> lrs{1e-4, 1e-4};
+  std::vector<Rng*> rngs{&ra, &rb};
+  EXPECT_THROW(update_each(learners, one_rollout, lrs, rngs, pool), std::logic_error);
+  // A rollout that does not fit its learner, on a helper thread: the caller gets update()'s error.
+  std::vector<const Rollout*> mixed{&good, &wrong};
+  EXPECT_THROW(update_each(learners, mixed, lrs, rngs, pool), std::logic_error);
+}
+
 Rollout random_recurrent_rollout(int state_size, int hidden, int sequences, int steps, Rng& rng) {
   Rollout ro = random_rollout(state_size, sequences * steps, rng);
   ro.sequences = sequences;

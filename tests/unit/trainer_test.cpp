@@ -94,6 +94,32 @@ TEST(Trainer, SameSeedAndThreadCountGiveIdenticalCheckpoints) {
   }
 }
 
+TEST(Trainer, RobotsOfTheirOwnNetworksTrainTheSameOnAnyThreadCount) {
+  // Given two robots that each learn a network of their own, when trained on 1, 2 and 3 threads,
+  // then every run ends with the same weights to the bit: the rollouts do not depend on the
+  // threads, and each robot's update runs alone on one thread from its own random stream.
+  auto exp = corridor_experiment();
+  exp.config.mutable_world()->set_num_robots(2);
+  exp.config.mutable_train()->set_total_steps(2048);
+  const auto room = [] { return std::vector<std::shared_ptr<const MapModel>>{test::model_of("########\n#......#\n#......#\n########\n", 3.5, 0.0)}; };
+  std::vector<std::unique_ptr<Trainer>> runs;
+  for (int threads : {1, 2, 3}) {
+    TrainOptions opt;
+    opt.progress = false;
+    opt.threads = threads;
+    runs.push_back(std::make_unique<Trainer>(exp, room(), opt));
+    ASSERT_TRUE(runs.back()->run().is_ok());
+  }
+  for (size_t i = 1; i < runs.size(); ++i) {
+    for (int r = 0; r < 2; ++r) {
+      EXPECT_TRUE(runs[i]->learner(r).actor().params() == runs[0]->learner(r).actor().params()) << i << ", robot " << r;
+      EXPECT_TRUE(runs[i]->learner(r).critic().params() == runs[0]->learner(r).critic().params()) << i << ", robot " << r;
+    }
+  }
+  // Two networks, trained apart.
+  EXPECT_FALSE(runs[0]->learner(0).actor().params() == runs[0]->learner(1).actor().params());
+}
+
 TEST(Trainer, ARecurrentActorTrainsTheSameToTheBitOnTheSameThreads) {
   // Given a recurrent actor, when trained twice on one thread and twice on two (the update split
   // into shards of whole sequences), then the runs on the same thread count end with the same

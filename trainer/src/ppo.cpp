@@ -1,6 +1,7 @@
 #include "mapless/trainer/ppo.hpp"
 
 #include <algorithm>
+#include <exception>
 #include <memory>
 #include <numeric>
 #include <stdexcept>
@@ -396,6 +397,35 @@ PpoStats PpoLearner::update_recurrent(const Rollout& ro, double lr, Rng& rng, Wo
     }
   }
   return averaged(total, batches, lr);
+}
+
+std::vector<PpoStats> update_each(std::span<PpoLearner* const> learners, std::span<const Rollout* const> rollouts,
+                                  std::span<const double> lrs, std::span<Rng* const> rngs, WorkerPool& pool) {
+  const size_t n = learners.size();
+  if (rollouts.size() != n || lrs.size() != n || rngs.size() != n) {
+    throw std::logic_error("update_each: " + std::to_string(n) + " learners, " + std::to_string(rollouts.size()) +
+                           " rollouts, " + std::to_string(lrs.size()) + " learning rates, " +
+                           std::to_string(rngs.size()) + " generators");
+  }
+  std::vector<PpoStats> stats(n);
+  const size_t threads = static_cast<size_t>(pool.threads());
+  if (n < 2 || threads < 2) {
+    for (size_t k = 0; k < n; ++k) stats[k] = learners[k]->update(*rollouts[k], lrs[k], *rngs[k], &pool);
+    return stats;
+  }
+  std::vector<std::exception_ptr> errors(threads);
+  pool.run_each([&](int t) {
+    WorkerPool alone(1);
+    try {
+      for (size_t k = static_cast<size_t>(t); k < n; k += threads)
+        stats[k] = learners[k]->update(*rollouts[k], lrs[k], *rngs[k], &alone);
+    } catch (...) {
+      errors[static_cast<size_t>(t)] = std::current_exception();  // a pool's task may not throw
+    }
+  });
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  return stats;
 }
 
 }  // namespace mapless

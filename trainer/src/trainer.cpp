@@ -60,7 +60,6 @@ Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<c
   seed_ = options_.seed.value_or(cfg.seed());
   total_steps_ = options_.total_steps.value_or(cfg.train().total_steps());
   if (total_steps_ < 1) throw BuildError("--steps must be >= 1");
-  rng_.reseed(hash_seed(seed_, 0x7472616eULL));
   const int num_envs = cfg.ppo().num_envs();
   envs_.reserve(static_cast<size_t>(num_envs));
   // Team sizes drawn per episode (team.min_robots/max_robots); robot slots up to the largest.
@@ -68,6 +67,8 @@ Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<c
   const TeamSizes sizes{min_robots, max_robots};
   for (int e = 0; e < num_envs; ++e) envs_.emplace_back(maps, cfg, sizes);
   const int robots = envs_[0].max_robots();
+  rngs_.resize(static_cast<size_t>(robots));
+  for (int r = 0; r < robots; ++r) rngs_[static_cast<size_t>(r)].reseed(hash_seed(seed_, 0x7472616eULL + static_cast<std::uint64_t>(r)));
   shared_ = cfg.team().share_policy();
   central_ = cfg.team().centralized_critic();
   auto critic_size = [&](int r) { return central_ ? envs_[0].state_size(r) + kTeamStateFeatures : 0; };
@@ -311,10 +312,22 @@ Status Trainer::run(const std::atomic<bool>* stop) {
                   {ro.advantages.data(), static_cast<size_t>(batch)}, {ro.returns.data(), static_cast<size_t>(batch)});
     }
     if (shared_ && learns_[0]) gather_shared(static_cast<int>(batch));
+    std::vector<PpoLearner*> learning;
+    std::vector<const Rollout*> rollouts;
+    std::vector<Rng*> rngs;
+    std::vector<int> ids;
     for (int r = 0; r < static_cast<int>(learners_.size()); ++r) {
       if (!learns_[static_cast<size_t>(r)]) continue;
-      auto& learner = *learners_[static_cast<size_t>(r)];
-      const PpoStats st = learner.update(shared_ ? shared_rollout_ : rollouts_[static_cast<size_t>(r)], lr, rng_, pool_.get());
+      learning.push_back(learners_[static_cast<size_t>(r)].get());
+      rollouts.push_back(shared_ ? &shared_rollout_ : &rollouts_[static_cast<size_t>(r)]);
+      rngs.push_back(&rngs_[static_cast<size_t>(r)]);
+      ids.push_back(r);
+    }
+    const std::vector<double> lrs(learning.size(), lr);
+    const std::vector<PpoStats> stats = update_each(learning, rollouts, lrs, rngs, *pool_);
+    for (size_t k = 0; k < ids.size(); ++k) {
+      const int r = ids[k];
+      const PpoStats& st = stats[k];
       if (updates_csv.is_open()) {
         updates_csv << updates_ << "," << env_steps_ << "," << r << "," << st.learning_rate << "," << st.policy_loss << ","
                     << st.value_loss << "," << st.entropy << "," << st.approx_kl << "," << st.clip_fraction << ","

@@ -292,4 +292,13 @@ class PpoLearner {
   Eigen::VectorXf actor_grad_, critic_grad_, core_grad_;
 };
 
+/// One update of several learners of their own networks: learners[k] from rollouts[k], learning
+/// rate lrs[k], minibatch order from rngs[k]. Two or more update side by side on the threads of
+/// `pool`, one learner per thread at a time and each on that thread alone: no learner's minibatch
+/// then waits for a thread that other work holds (a busy machine; measured in docs/performance.md).
+/// Their weights are the same whatever the pool's size. A single learner is split over the pool,
+/// as update() does. The spans have one entry per learner; update()'s errors are passed on.
+std::vector<PpoStats> update_each(std::span<PpoLearner* const> learners, std::span<const Rollout* const> rollouts,
+                                  std::span<const double> lrs, std::span<Rng* const> rngs, WorkerPool& pool);
+
 }  // namespace mapless

@@ -103,7 +103,9 @@ class Trainer {
   std::vector<EpisodeLog> episodes_;
   std::int64_t env_steps_ = 0;
   std::int64_t updates_ = 0;
-  Rng rng_;  // the updates' minibatch shuffles
+  // The updates' minibatch shuffles, per robot (robot 0's for a shared network): robots of their
+  // own networks update side by side (update_each), each from its own stream.
+  std::vector<Rng> rngs_;
   // Per environment: its sampling stream (so that a rollout does not depend on how the
   // environments are split over threads), and its robots' running episode returns.
   std::vector<Rng> env_rngs_;
