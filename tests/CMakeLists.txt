@@ -329,6 +329,8 @@ mapless_script_test(dds.distributed_centralised_critic dds/train_shared_test.sh 
   "distributed centralised critic: the critic takes [0-9]+ inputs" central)
 mapless_script_test(dds.distributed_recurrent_training dds/train_shared_test.sh 61 600
   "distributed recurrent training: both robots' returns rose" recurrent)
+mapless_script_test(dds.distributed_recurrent_training_with_late_moves dds/train_shared_test.sh 64 600
+  "late moves: the agents dropped [0-9]+ transitions" late)
 mapless_script_test(dds.distributed_training_with_policy_lag dds/train_shared_test.sh 62 600
   "distributed training with policy lag: both robots' returns rose" lag)
 mapless_script_test(dds.loss_measured_per_link dds/loss_measured_test.sh 14 600 "loss per link \\(model\\): within 2 points"

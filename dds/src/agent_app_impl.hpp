@@ -257,6 +257,7 @@ struct AgentApp::Impl {
 
   // Forgets the last recorded transition, whose feedback will not come.
   void drop_pending_transition(Env& env);
+  void undo_dropped(Env& env, std::size_t dropped);
 
   // Drops the transitions the env collected (counted), and the wait for the last one's feedback.
   void drop_collected(Env& env);

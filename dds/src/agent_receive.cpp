@@ -110,7 +110,8 @@ void AgentApp::Impl::take_feedback_samples(fdds::DataReader* reader) {
     if (!rejects.on_own_topic(SampleTopic::kFeedback, batch.robot_id(), options.robot_id)) continue;
     for (const gen::StepFeedback& fb : batch.feedback()) {
       if (!rejects.ok(SampleTopic::kFeedback, check(fb, limits))) continue;
-      envs[fb.env_id()].rollout.offer_feedback(fb);
+      Env& env = envs[fb.env_id()];
+      undo_dropped(env, env.rollout.offer_feedback(fb));  // dropped: the simulator moved on without its move
     }
   }
 }

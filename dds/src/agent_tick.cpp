@@ -188,10 +188,11 @@ bool AgentApp::Impl::act(Env& env, int env_id, std::span<const float> state) {
     for (float v : logits) m = std::max(m, v);
     double z = 0;
     for (float v : logits) z += std::exp(static_cast<double>(v - m));
-    env.rollout.record(state, team_state(env), static_cast<std::uint8_t>(a), mask,
-                       static_cast<float>(logits[static_cast<size_t>(a)] - m - std::log(z)), env.episode, env.tick,
-                       env.core_started ? 1 : 0, env.core_before);
+    const std::size_t dropped = env.rollout.record(state, team_state(env), static_cast<std::uint8_t>(a), mask,
+                                                   static_cast<float>(logits[static_cast<size_t>(a)] - m - std::log(z)),
+                                                   env.episode, env.tick, env.core_started ? 1 : 0, env.core_before);
     env.core_started = false;
+    undo_dropped(env, dropped);
   }
   gen::Action& action_msg = next_action(env_id);
   action_msg.env_id(static_cast<std::uint16_t>(env_id));
@@ -223,9 +224,11 @@ void AgentApp::Impl::send_rollout(Env& env, int env_id, std::span<const float> n
 }
 
 // Forgets the last recorded transition, whose feedback will not come.
-void AgentApp::Impl::drop_pending_transition(Env& env) {
-  const std::size_t dropped = env.rollout.drop_pending(static_cast<size_t>(env.module.state_size()));
-  // The trainer replays the core over the recorded transitions alone: undo this one's step.
+void AgentApp::Impl::drop_pending_transition(Env& env) { undo_dropped(env, env.rollout.drop_pending()); }
+
+// After the rollout dropped its last `dropped` (0 or 1) transitions: counted, and their decision's
+// step of the core undone, since the trainer replays the core over the recorded transitions alone.
+void AgentApp::Impl::undo_dropped(Env& env, std::size_t dropped) {
   if (dropped > 0) env.core_state = env.core_before;
   stats.transitions_dropped += dropped;
 }

@@ -4,11 +4,13 @@
 
 namespace mapless::dds {
 
-void RolloutBuilder::record(std::span<const float> state, std::span<const float, msg::kTeamState> team_state, std::uint8_t action,
-                            std::uint8_t mask, float logprob, std::uint32_t episode, std::uint64_t tick, std::uint8_t start,
-                            std::span<const float> core_before) {
+std::size_t RolloutBuilder::record(std::span<const float> state, std::span<const float, msg::kTeamState> team_state,
+                                   std::uint8_t action, std::uint8_t mask, float logprob, std::uint32_t episode,
+                                   std::uint64_t tick, std::uint8_t start, std::span<const float> core_before) {
   if (rollout_.actions().empty()) rollout_.core_h0().assign(core_before.begin(), core_before.end());
-  rollout_.starts().push_back(start);
+  rollout_.starts().push_back(carry_start_ ? 1 : start);
+  carry_start_ = false;
+  state_size_ = state.size();
   rollout_.states().insert(rollout_.states().end(), state.begin(), state.end());
   rollout_.team_states().insert(rollout_.team_states().end(), team_state.begin(), team_state.end());
   rollout_.actions().push_back(action);
@@ -17,47 +19,61 @@ void RolloutBuilder::record(std::span<const float> state, std::span<const float,
   awaiting_feedback_ = true;
   feedback_episode_ = episode;
   feedback_tick_ = tick;
-  complete();  // already in when the simulator moved on before this tick's scan came
+  return complete();  // already in when the simulator moved on before this tick's scan came
 }
 
-void RolloutBuilder::offer_feedback(const msg::StepFeedback& feedback) {
+std::size_t RolloutBuilder::offer_feedback(const msg::StepFeedback& feedback) {
   // Kept even when no transition waits for it yet: an action taken late (after a wait for the
-  // policy) is recorded after the simulator already sent that step's feedback.
+  // policy) is recorded after the simulator already sent that step's feedback, which then says
+  // the robot stayed.
   feedback_ = feedback;
   feedback_buffered_ = true;
-  complete();
+  return complete();
 }
 
 bool RolloutBuilder::feedback_comes_with(std::uint32_t episode, std::uint64_t tick) const {
   return (episode == feedback_episode_ && tick == feedback_tick_ + 1) || (episode == feedback_episode_ + 1 && tick == 0);
 }
 
-void RolloutBuilder::complete() {
-  if (!awaiting_feedback_ || !feedback_buffered_) return;
-  if (feedback_.episode() != feedback_episode_ || feedback_.tick() != feedback_tick_ + 1) return;
+std::size_t RolloutBuilder::complete() {
+  if (!awaiting_feedback_ || !feedback_buffered_) return 0;
+  if (feedback_.episode() != feedback_episode_ || feedback_.tick() != feedback_tick_ + 1) return 0;
+  if (feedback_.move() != rollout_.actions().back()) {
+    // The simulator moved on without this action: its reward and next state are another move's.
+    pop_transition();
+    feedback_buffered_ = false;
+    return 1;
+  }
   rollout_.rewards().push_back(feedback_.reward());
   // 2 marks a cut by the step limit or the path budget: the trainer bootstraps it.
   rollout_.dones().push_back(feedback_.truncated() ? 2 : feedback_.done() ? 1 : 0);
   awaiting_feedback_ = false;
   feedback_buffered_ = false;
+  return 0;
 }
 
-std::size_t RolloutBuilder::drop_pending(std::size_t state_size) {
+std::size_t RolloutBuilder::drop_pending() {
   if (rollout_.actions().empty() || !awaiting_feedback_) return 0;
-  rollout_.states().resize(rollout_.states().size() - state_size);
+  pop_transition();
+  return 1;
+}
+
+void RolloutBuilder::pop_transition() {
+  rollout_.states().resize(rollout_.states().size() - state_size_);
   rollout_.team_states().resize(rollout_.team_states().size() - msg::kTeamState);
   rollout_.actions().pop_back();
   rollout_.masks().pop_back();
   rollout_.logprobs().pop_back();
+  carry_start_ = rollout_.starts().back() != 0;
   rollout_.starts().pop_back();
   awaiting_feedback_ = false;
-  return 1;
 }
 
 std::size_t RolloutBuilder::drop_all() {
   const std::size_t n = rollout_.actions().size();
   clear_transitions();
   awaiting_feedback_ = false;
+  carry_start_ = false;
   return n;
 }
 

@@ -177,6 +177,7 @@ SampleFault check(const gen::StepFeedback& s, const SampleLimits& l) {
   if (auto f = ids(s.env_id(), s.robot_id(), l); f != SampleFault::kNone) return f;
   if (!std::isfinite(s.reward()) || !std::isfinite(s.team_exploration_rate())) return SampleFault::kNonFinite;
   if (s.tick() > l.max_tick) return SampleFault::kFuture;  // beyond any episode
+  if (s.move() >= 4 && s.move() != 255) return SampleFault::kValue;  // a move, or 255: stayed for want of one
   return SampleFault::kNone;
 }
 

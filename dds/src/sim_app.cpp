@@ -204,6 +204,7 @@ struct SimApp::Impl {
         feedback_msg.truncated(res.truncated);
         feedback_msg.collided(rs.collided);
         feedback_msg.team_exploration_rate(static_cast<float>(res.team_exploration_rate));
+        feedback_msg.move(static_cast<std::uint8_t>(env.actions[static_cast<size_t>(r)]));  // still this step's
       }
       if (res.done || !pose_readers.any()) continue;  // the next episode's tick 0 follows
       pose_msg.session(session);

@@ -12,8 +12,11 @@
 namespace mapless::dds {
 namespace {
 
-msg::StepFeedback feedback(std::uint32_t episode, std::uint64_t tick, float reward, bool done = false, bool truncated = false) {
+// The simulator's feedback for the step to `tick`, in which it applied `move` (255: the robot stayed).
+msg::StepFeedback feedback(std::uint32_t episode, std::uint64_t tick, float reward, std::uint8_t move, bool done = false,
+                           bool truncated = false) {
   msg::StepFeedback f;
+  f.move(move);
   f.episode(episode);
   f.tick(tick);
   f.reward(reward);
@@ -28,12 +31,12 @@ const std::array<float, 5> kNextTeam = {0.6f, 0.7f, 0.8f, 0.9f, 1.0f};
 
 TEST(RolloutBuilder, GivenATransitionWhenTheNextTicksFeedbackArrivesThenItIsCompleted) {
   RolloutBuilder b;
-  b.record(kState, kTeam, 2, 0b1011, -0.7f, 4, 10);
+  EXPECT_EQ(b.record(kState, kTeam, 2, 0b1011, -0.7f, 4, 10), 0u);
   EXPECT_TRUE(b.awaiting_feedback());
-  b.offer_feedback(feedback(4, 10, 9.f));  // the same tick's: not this transition's
+  EXPECT_EQ(b.offer_feedback(feedback(4, 10, 9.f, 2)), 0u);  // the same tick's: not this transition's
   EXPECT_TRUE(b.awaiting_feedback());
   EXPECT_TRUE(b.current().rewards().empty());
-  b.offer_feedback(feedback(4, 11, 1.5f));
+  EXPECT_EQ(b.offer_feedback(feedback(4, 11, 1.5f, 2)), 0u);
   EXPECT_FALSE(b.awaiting_feedback());
   ASSERT_EQ(b.size(), 1u);
   EXPECT_EQ(b.current().states(), kState);
@@ -46,25 +49,67 @@ TEST(RolloutBuilder, GivenATransitionWhenTheNextTicksFeedbackArrivesThenItIsComp
 
 TEST(RolloutBuilder, FeedbackThatCameFirstCompletesTheTransitionRecordedLate) {
   RolloutBuilder b;
-  b.offer_feedback(feedback(0, 6, 2.f, true));  // the simulator moved on before the action was taken
-  b.record(kState, kTeam, 1, 0xf, -1.f, 0, 5);
+  EXPECT_EQ(b.offer_feedback(feedback(0, 6, 2.f, 1, true)), 0u);  // in before the transition is recorded
+  EXPECT_EQ(b.record(kState, kTeam, 1, 0xf, -1.f, 0, 5), 0u);
   EXPECT_FALSE(b.awaiting_feedback());
   EXPECT_EQ(b.current().dones(), std::vector<std::uint8_t>{1});
   // Used once: the next transition waits for its own.
-  b.record(kState, kTeam, 1, 0xf, -1.f, 0, 6);
+  EXPECT_EQ(b.record(kState, kTeam, 1, 0xf, -1.f, 0, 6), 0u);
   EXPECT_TRUE(b.awaiting_feedback());
+}
+
+TEST(RolloutBuilder, ATransitionWhoseMoveTheSimulatorDidNotApplyIsDropped) {
+  // Given a transition waiting for its feedback, when the feedback says the robot stayed (its
+  // action came after the deadline) or made another move, then the transition is dropped, not
+  // completed with another move's reward; the one before it stays.
+  for (const std::uint8_t applied : {std::uint8_t{255}, std::uint8_t{0}}) {
+    RolloutBuilder b;
+    EXPECT_EQ(b.record(kState, kTeam, 2, 0xf, -1.f, 0, 0), 0u);
+    EXPECT_EQ(b.offer_feedback(feedback(0, 1, 1.f, 2)), 0u);
+    const std::vector<float> second = {4.f, 5.f, 6.f};
+    EXPECT_EQ(b.record(second, kTeam, 3, 0xf, -2.f, 0, 1), 0u);
+    EXPECT_EQ(b.offer_feedback(feedback(0, 2, 7.f, applied)), 1u) << int{applied};
+    EXPECT_FALSE(b.awaiting_feedback());
+    ASSERT_EQ(b.size(), 1u);
+    EXPECT_EQ(b.current().states(), kState);
+    EXPECT_EQ(b.current().rewards(), std::vector<float>{1.f});
+    EXPECT_EQ(b.current().team_states().size(), kTeam.size());
+  }
+  // And when that feedback was in before the late transition was recorded, record() drops it.
+  RolloutBuilder b;
+  EXPECT_EQ(b.offer_feedback(feedback(0, 6, 2.f, 255)), 0u);
+  EXPECT_EQ(b.record(kState, kTeam, 1, 0xf, -1.f, 0, 5), 1u);
+  EXPECT_EQ(b.size(), 0u);
+  EXPECT_FALSE(b.awaiting_feedback());
+}
+
+TEST(RolloutBuilder, ADroppedTransitionAfterAZeroedCorePassesTheZeroingOn) {
+  // Given a recurrent actor's first transition of an episode (its core zeroed before it), when it
+  // is dropped, then the next transition recorded is the one after the zeroing, as the trainer
+  // must replay it; a drop of a transition without one passes nothing on.
+  const std::vector<float> zero = {0.f, 0.f};
+  RolloutBuilder b;
+  EXPECT_EQ(b.record(kState, kTeam, 1, 0xf, -1.f, 0, 0, 1, zero), 0u);
+  EXPECT_EQ(b.drop_pending(), 1u);
+  EXPECT_EQ(b.record(kState, kTeam, 1, 0xf, -1.f, 0, 1, 0, zero), 0u);
+  EXPECT_EQ(b.current().starts(), std::vector<std::uint8_t>{1});
+  EXPECT_EQ(b.offer_feedback(feedback(0, 2, 0.5f, 1)), 0u);
+  EXPECT_EQ(b.record(kState, kTeam, 2, 0xf, -1.f, 0, 2), 0u);
+  EXPECT_EQ(b.offer_feedback(feedback(0, 3, 0.5f, 255)), 1u);
+  EXPECT_EQ(b.record(kState, kTeam, 2, 0xf, -1.f, 0, 3), 0u);
+  EXPECT_EQ(b.current().starts(), (std::vector<std::uint8_t>{1, 0}));
 }
 
 TEST(RolloutBuilder, ACutByTheStepLimitIsMarkedForBootstrapping) {
   RolloutBuilder b;
-  b.record(kState, kTeam, 0, 0xf, -1.f, 1, 999);
-  b.offer_feedback(feedback(1, 1000, 0.f, true, true));
+  EXPECT_EQ(b.record(kState, kTeam, 0, 0xf, -1.f, 1, 999), 0u);
+  EXPECT_EQ(b.offer_feedback(feedback(1, 1000, 0.f, 0, true, true)), 0u);
   EXPECT_EQ(b.current().dones(), std::vector<std::uint8_t>{2});
 }
 
 TEST(RolloutBuilder, FeedbackComesWithTheNextTickOrTheNextEpisodesFirst) {
   RolloutBuilder b;
-  b.record(kState, kTeam, 0, 0xf, -1.f, 3, 7);
+  EXPECT_EQ(b.record(kState, kTeam, 0, 0xf, -1.f, 3, 7), 0u);
   EXPECT_TRUE(b.feedback_comes_with(3, 8));
   EXPECT_TRUE(b.feedback_comes_with(4, 0));
   EXPECT_FALSE(b.feedback_comes_with(3, 9));
@@ -74,17 +119,17 @@ TEST(RolloutBuilder, FeedbackComesWithTheNextTickOrTheNextEpisodesFirst) {
 
 TEST(RolloutBuilder, DroppingThePendingTransitionOrAll) {
   RolloutBuilder b;
-  b.record(kState, kTeam, 0, 0xf, -1.f, 0, 0);
-  b.offer_feedback(feedback(0, 1, 1.f));
+  EXPECT_EQ(b.record(kState, kTeam, 0, 0xf, -1.f, 0, 0), 0u);
+  EXPECT_EQ(b.offer_feedback(feedback(0, 1, 1.f, 0)), 0u);
   const std::vector<float> second = {4.f, 5.f, 6.f};
-  b.record(second, kTeam, 3, 0xf, -2.f, 0, 1);
-  EXPECT_EQ(b.drop_pending(kState.size()), 1u);
+  EXPECT_EQ(b.record(second, kTeam, 3, 0xf, -2.f, 0, 1), 0u);
+  EXPECT_EQ(b.drop_pending(), 1u);
   EXPECT_FALSE(b.awaiting_feedback());
   EXPECT_EQ(b.size(), 1u);
   EXPECT_EQ(b.current().states(), kState);  // the second state went with its transition
   EXPECT_EQ(b.current().team_states().size(), kTeam.size());  // and its team state
-  EXPECT_EQ(b.drop_pending(kState.size()), 0u);  // nothing waits
-  b.record(kState, kTeam, 0, 0xf, -1.f, 0, 2);
+  EXPECT_EQ(b.drop_pending(), 0u);  // nothing waits
+  EXPECT_EQ(b.record(kState, kTeam, 0, 0xf, -1.f, 0, 2), 0u);
   EXPECT_EQ(b.drop_all(), 2u);
   EXPECT_EQ(b.size(), 0u);
   EXPECT_FALSE(b.awaiting_feedback());
@@ -96,8 +141,8 @@ TEST(RolloutBuilder, FinishNumbersTheRolloutKeepsItAndStartsAfresh) {
   RolloutBuilder b;
   EXPECT_EQ(b.last_sent(), nullptr);
   for (std::uint64_t t = 0; t < 2; ++t) {
-    b.record(kState, kTeam, 1, 0xf, -1.f, 0, t);
-    b.offer_feedback(feedback(0, t + 1, 0.5f));
+    EXPECT_EQ(b.record(kState, kTeam, 1, 0xf, -1.f, 0, t), 0u);
+    EXPECT_EQ(b.offer_feedback(feedback(0, t + 1, 0.5f, 1)), 0u);
   }
   const std::vector<float> next = {7.f, 8.f, 9.f};
   const auto& ro = b.finish(3, 1, 12, next, kNextTeam);
@@ -116,8 +161,8 @@ TEST(RolloutBuilder, FinishNumbersTheRolloutKeepsItAndStartsAfresh) {
   EXPECT_EQ(b.last_sent()->steps(), 2u);
   EXPECT_EQ(b.size(), 0u);
   EXPECT_EQ(b.rollouts_finished(), 1u);
-  b.record(kState, kTeam, 1, 0xf, -1.f, 0, 2);
-  b.offer_feedback(feedback(0, 3, 0.5f));
+  EXPECT_EQ(b.record(kState, kTeam, 1, 0xf, -1.f, 0, 2), 0u);
+  EXPECT_EQ(b.offer_feedback(feedback(0, 3, 0.5f, 1)), 0u);
   EXPECT_EQ(b.finish(3, 1, 13, next, kNextTeam).seq(), 1u);
   EXPECT_EQ(b.last_sent()->steps(), 1u);
   b.forget_sent();
@@ -129,8 +174,8 @@ TEST(RolloutBuilder, KeepsTheLastTwoRolloutsToSendAgainByRound) {
   RolloutBuilder b;
   const std::vector<float> next = {7.f, 8.f, 9.f};
   for (std::uint32_t round = 4; round < 7; ++round) {
-    b.record(kState, kTeam, 1, 0xf, -1.f, 0, round);
-    b.offer_feedback(feedback(0, round + 1, 0.5f));
+    EXPECT_EQ(b.record(kState, kTeam, 1, 0xf, -1.f, 0, round), 0u);
+    EXPECT_EQ(b.offer_feedback(feedback(0, round + 1, 0.5f, 1)), 0u);
     b.finish(3, 1, round, next, kNextTeam);
   }
   EXPECT_EQ(b.sent_for(4), nullptr) << "only two are kept";
@@ -147,20 +192,20 @@ TEST(RolloutBuilder, KeepsTheLastTwoRolloutsToSendAgainByRound) {
 
 TEST(RolloutBuilder, ARecurrentRolloutKeepsItsFirstCoreStateAndItsStarts) {
   // Given a recurrent actor's transitions, the rollout's core_h0 is the state before its first
-  // decision (a dropped first transition gives way to the next one's), and starts has one flag
-  // per kept transition.
+  // decision (a dropped first transition gives way to the next one's, and passes its zeroing on),
+  // and starts has one flag per kept transition.
   RolloutBuilder b;
   const std::vector<float> h_first = {0.5f, -0.5f}, h_second = {0.25f, 0.75f}, h_third = {1.f, 1.f};
-  b.record(kState, kTeam, 1, 0xf, -1.f, 0, 0, 1, h_first);
-  EXPECT_EQ(b.drop_pending(kState.size()), 1u);
-  b.record(kState, kTeam, 1, 0xf, -1.f, 0, 1, 0, h_second);
-  b.offer_feedback(feedback(0, 2, 0.5f));
-  b.record(kState, kTeam, 2, 0xf, -1.f, 0, 2, 1, h_third);
-  b.offer_feedback(feedback(0, 3, 0.5f));
+  EXPECT_EQ(b.record(kState, kTeam, 1, 0xf, -1.f, 0, 0, 1, h_first), 0u);
+  EXPECT_EQ(b.drop_pending(), 1u);
+  EXPECT_EQ(b.record(kState, kTeam, 1, 0xf, -1.f, 0, 1, 0, h_second), 0u);
+  EXPECT_EQ(b.offer_feedback(feedback(0, 2, 0.5f, 1)), 0u);
+  EXPECT_EQ(b.record(kState, kTeam, 2, 0xf, -1.f, 0, 2, 1, h_third), 0u);
+  EXPECT_EQ(b.offer_feedback(feedback(0, 3, 0.5f, 2)), 0u);
   const std::vector<float> next = {7.f, 8.f, 9.f};
   const auto& ro = b.finish(0, 0, 0, next, kNextTeam);
   EXPECT_EQ(ro.core_h0(), h_second);
-  EXPECT_EQ(ro.starts(), (std::vector<std::uint8_t>{0, 1}));
+  EXPECT_EQ(ro.starts(), (std::vector<std::uint8_t>{1, 1}));
   EXPECT_TRUE(b.current().core_h0().empty());
   EXPECT_TRUE(b.current().starts().empty());
 }

@@ -183,6 +183,18 @@ TEST(SampleCheck, FeedbackRewardMustBeFinite) {
   EXPECT_EQ(check(f, limits()), SampleFault::kNonFinite);
 }
 
+TEST(SampleCheck, FeedbackMoveIsAMoveOrAStayForWantOfOne) {
+  gen::StepFeedback f;
+  for (int m : {0, 1, 2, 3, 255}) {
+    f.move(static_cast<std::uint8_t>(m));
+    EXPECT_EQ(check(f, limits()), SampleFault::kNone) << m;
+  }
+  for (int m : {4, 7, 254}) {
+    f.move(static_cast<std::uint8_t>(m));
+    EXPECT_EQ(check(f, limits()), SampleFault::kValue) << m;
+  }
+}
+
 TEST(SampleCheck, PolicyShapeAndWeights) {
   const std::vector<int> sizes{3, 2, 4};  // (3+1)*2 + (2+1)*4 = 20 parameters
   gen::PolicyUpdate u;

@@ -12,6 +12,9 @@
 # the trainer pools sequences of two robots and three environments): the agents carry the core's
 # state and send it with their rollouts, the trainer replays those sequences into the agents'
 # log-probabilities (to 1e-3), the checkpoint holds the trained core, and it runs in one process.
+# With "late", the same with a simulator deadline of 1 ms: actions come late, the simulator moves
+# on without them, and the agents drop those transitions (the feedback says the robot stayed) and
+# undo their decision's step of the core; the replay must still match (without the undo: 0.31).
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
 cfg="$src/tests/data/train_shared_room.pbtxt"
@@ -24,9 +27,10 @@ variant() {
   cfg="$work/$1.pbtxt"
 }
 case "${3:-}" in
-  recurrent)
+  recurrent | late)
     variant recurrent 's|  network { hidden: 32 hidden: 32 }|  network { hidden: 32 hidden: 32 gru_hidden: 8 }|' "gru_hidden: 8"
-    launch_args=(--envs 3) ;;
+    launch_args=(--envs 3)
+    [ "$3" = late ] && launch_args+=(--deadline-ms 1) ;;
   lag)
     # train.policy_lag 1: the agents act on with the weights they have while the trainer updates.
     variant lag 's|^train {|train {\n  policy_lag: 1|' "policy_lag: 1"
@@ -51,7 +55,7 @@ if [ "${3:-}" = central ]; then
   [ -n "$actor" ] && [ "$critic" = $((actor + 5)) ] || { echo "actor $actor inputs, critic $critic: expected actor + 5"; exit 1; }
   echo "distributed centralised critic: the critic takes $critic inputs, the actor $actor"
 fi
-if [ "${3:-}" = recurrent ]; then
+if [ "${3:-}" = recurrent ] || [ "${3:-}" = late ]; then
   gap=$(sed -nE "s/.*log-probabilities and the learner's differ by at most ([-0-9.e+]+).*/\1/p" "$work/out.txt" "$work/run/"*.log | head -n 1)
   [ -n "$gap" ] || { echo "the trainer printed no log-probability gap"; exit 1; }
   awk -v g="$gap" 'BEGIN { exit !(g < 1e-3) }' || { echo "the agents' and the learner's log-probabilities differ by $gap"; exit 1; }
@@ -59,6 +63,16 @@ if [ "${3:-}" = recurrent ]; then
     > "$work/ckpt.txt"
   grep -q "^actor_core {" "$work/ckpt.txt" || { echo "the checkpoint has no recurrent core"; exit 1; }
   echo "distributed recurrent training: both robots' returns rose; the learner replays the agents' sequences to $gap"
+fi
+if [ "${3:-}" = late ]; then
+  dropped=0
+  for r in 0 1; do
+    d=$(sed -nE 's/.* ([0-9]+) transitions dropped.*/\1/p' "$work/run/agent$r.log" | tail -n 1)
+    [ -n "$d" ] || { echo "agent $r reports no dropped transitions"; exit 1; }
+    dropped=$((dropped + d))
+  done
+  [ "$dropped" -gt 0 ] || { echo "no transition was dropped with a deadline of 1 ms: the late moves were not exercised"; exit 1; }
+  echo "late moves: the agents dropped $dropped transitions the simulator did not apply; the replay still matches to $gap"
 fi
 lagged() {  # the decisions agent R took with the weights before its round's, as its log says
   sed -nE 's/.* ([0-9]+) decisions with the previous weights.*/\1/p' "$work/run/agent$1.log" | tail -n 1

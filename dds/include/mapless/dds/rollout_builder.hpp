@@ -19,13 +19,19 @@ class RolloutBuilder {
   /// (offer_feedback() before record()). A recurrent actor also gives `start` (1 when its core
   /// state was zeroed, an episode's start, since the transition before) and `core_before`, its core
   /// state before this decision: kept as the rollout's core_h0 when this is its first transition.
-  void record(std::span<const float> state, std::span<const float, msg::kTeamState> team_state, std::uint8_t action,
+  /// Returns the transitions dropped (0 or 1): this one, when the feedback already in says that the
+  /// simulator did not apply `action` (it moved on without it), as offer_feedback() does.
+  [[nodiscard]] std::size_t record(std::span<const float> state, std::span<const float, msg::kTeamState> team_state, std::uint8_t action,
               std::uint8_t mask, float logprob, std::uint32_t episode, std::uint64_t tick, std::uint8_t start = 0,
               std::span<const float> core_before = {});
 
   /// Keeps the latest feedback of the simulator and completes the waiting transition with it if
-  /// it is that transition's (the feedback of tick t arrives with tick t + 1).
-  void offer_feedback(const msg::StepFeedback& feedback);
+  /// it is that transition's (the feedback of tick t arrives with tick t + 1). When the feedback
+  /// says the simulator applied another move than the transition's (255: the action came after
+  /// the deadline and the robot stayed), that transition never happened and is dropped instead.
+  /// Returns the transitions dropped (0 or 1); the caller undoes what the decision changed (a
+  /// recurrent core's step).
+  [[nodiscard]] std::size_t offer_feedback(const msg::StepFeedback& feedback);
 
   /// True while the last transition waits for its feedback.
   bool awaiting_feedback() const { return awaiting_feedback_; }
@@ -38,8 +44,8 @@ class RolloutBuilder {
   std::size_t size() const { return rollout_.actions().size(); }
 
   /// Forgets the waiting transition (its feedback will not come); returns how many were dropped
-  /// (0 or 1). `state_size` is the length of each recorded state.
-  std::size_t drop_pending(std::size_t state_size);
+  /// (0 or 1). A core zeroed before it counts as zeroed before the next transition recorded.
+  std::size_t drop_pending();
 
   /// Forgets every transition of the current rollout; returns how many.
   std::size_t drop_all();
@@ -73,8 +79,10 @@ class RolloutBuilder {
   const msg::Rollout& current() const { return rollout_; }
 
  private:
-  void complete();
+  std::size_t complete();
   void clear_transitions();
+  // Forgets the last transition; a core zeroed before it is marked zeroed before the next.
+  void pop_transition();
 
   msg::Rollout rollout_;
   bool awaiting_feedback_ = false;
@@ -82,6 +90,8 @@ class RolloutBuilder {
   std::uint64_t feedback_tick_ = 0;
   msg::StepFeedback feedback_;
   bool feedback_buffered_ = false;
+  std::size_t state_size_ = 0;  // of the recorded states
+  bool carry_start_ = false;    // a dropped transition's start passes to the next one recorded
   std::uint64_t rollouts_finished_ = 0;
   std::size_t newest() const { return static_cast<std::size_t>((rollouts_finished_ - 1) % 2); }
 
