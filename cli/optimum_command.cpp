@@ -15,10 +15,12 @@ int optimum_command(const std::vector<std::string>& argv) {
                "search over every start cell.",
                "mapless optimum");
   std::string config, map, row, note;
+  bool cells = false;
   cli.add_option("--config", config, "experiment file (its success_rate and laser)")->required()->type_name("FILE");
   cli.add_option("--map", map, "map file instead of the experiment's first")->type_name("PATH");
   cli.add_option("--row", row, "print one markdown row labelled LABEL (deploy/results.sh)")->type_name("LABEL");
   cli.add_option("--note", note, "with --row: the row's note column")->type_name("TEXT");
+  cli.add_flag("--cells", cells, "also one line per start cell: its x and y (cells), steps and metres");
   if (auto code = parse_command_line(cli, argv)) return *code;
   auto experiment = load_experiment(config);
   if (!experiment.ok()) {
@@ -42,6 +44,14 @@ int optimum_command(const std::vector<std::string>& argv) {
   std::vector<double> metres;
   for (int s : steps.value()) metres.push_back(s * kCellSizeM);
   const auto ms = mean_std(metres);
+  if (cells) {
+    const auto reachable = model.reachable_cells();
+    const int width = model.grid().width;
+    for (size_t i = 0; i < reachable.size(); ++i) {
+      std::printf("cell %d %d: %d steps, %.2f m\n", reachable[i] % width, reachable[i] / width, steps.value()[i],
+                  metres[i]);
+    }
+  }
   if (!row.empty()) {
     std::printf("| %s | %.3f | %.2f ± %.2f | 1.00 | 0.00 | %s |\n", row.c_str(), world.success_rate(), ms.mean, ms.std,
                 note.c_str());

@@ -143,6 +143,11 @@ add_test(NAME cli.optimum_simple_maze
   COMMAND mapless optimum --config ${PROJECT_SOURCE_DIR}/deploy/experiments/simple_maze.pbtxt)
 set_tests_properties(cli.optimum_simple_maze PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "over all 30 start cells: mean 4\\.96 m")
+# Per start cell (--cells): from (6, 6) the shortest exploration is the longest, 27 steps.
+add_test(NAME cli.optimum_simple_maze_per_cell
+  COMMAND mapless optimum --config ${PROJECT_SOURCE_DIR}/deploy/experiments/simple_maze.pbtxt --cells)
+set_tests_properties(cli.optimum_simple_maze_per_cell PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "cell 6 6: 27 steps, 5\\.40 m.*max 5\\.40 m")
 
 # DDS tests: real participants on the loopback UDP and shared-memory profiles.
 add_executable(mapless_dds_tests dds/participant_test.cpp dds/sample_check_test.cpp dds/sample_inbox_test.cpp dds/agent_parts_test.cpp)
