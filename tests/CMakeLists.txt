@@ -165,6 +165,10 @@ mapless_script_test(dds.domains_do_not_see_each_other dds/domain_isolation_test.
 mapless_script_test(dds.trainer_killed_resumes_from_its_checkpoint dds/train_resume_test.sh 33 600 "trainer resume: killed after update 60")
 mapless_script_test(dds.simulator_killed_mid_training_restarts dds/train_sim_restart_test.sh 47 600
   "training through a simulator restart: killed after update [0-9]+ of 160, all 160 updates once each, 1280 rollouts used")
+mapless_script_test(dds.trainer_killed_resumes_with_policy_lag dds/train_resume_test.sh 65 600
+  "trainer resume: killed after update 60" lag)
+mapless_script_test(dds.simulator_killed_mid_training_restarts_with_policy_lag dds/train_sim_restart_test.sh 66 600
+  "training through a simulator restart: killed after update [0-9]+ of 160, all 160 updates once each, 1280 rollouts used" lag)
 mapless_script_test(dds.security_keeps_intruders_out dds/security_test.sh 34 600 "security: intruders without a valid certificate read 0 trajectories")
 mapless_script_test(dds.simulator_restarted_agents_follow dds/sim_restart_test.sh 36 300 "simulator restart: the agents followed")
 mapless_script_test(dds.soak_memory_flat_counts_add_up dds/soak_test.sh 37 900 "soak: [0-9]+ episodes")

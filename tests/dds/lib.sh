@@ -36,3 +36,24 @@ return_rose() {  # return_rose OUT R
   last=$(echo "$line" | sed -E 's/.*last 50 (-?[0-9.]+).*/\1/')
   awk -v f="$first" -v l="$last" 'BEGIN { exit !(l > f + 0.5) }' || { echo "robot $2: return did not rise ($first -> $last)"; exit 1; }
 }
+
+# With "lag" as the test's third argument: cfg becomes its experiment with train.policy_lag 1 (the
+# agents act on while the trainer updates), written to $work/lag.pbtxt with its paths made absolute.
+with_policy_lag_if_asked() {  # with_policy_lag_if_asked "${3:-}"
+  [ "$1" = lag ] || return 0
+  sed -e 's|^train {|train {\n  policy_lag: 1|' -e 's|"\.\./\.\./|"'"$src"'/|' "$cfg" > "$work/lag.pbtxt"
+  grep -q "policy_lag: 1" "$work/lag.pbtxt" || { echo "no policy lag in the experiment"; exit 1; }
+  cfg="$work/lag.pbtxt"
+}
+
+# With "lag" (the test's third argument, as FIRST): exits the test unless every agent log LOG says
+# it took decisions with the weights before its round's, which only policy lag allows.
+acted_with_lag_if_asked() {  # acted_with_lag_if_asked "${3:-}" LOG...
+  [ "$1" = lag ] || return 0
+  shift
+  local log n
+  for log in "$@"; do
+    n=$(sed -nE 's/.* ([0-9]+) decisions with the previous weights.*/\1/p' "$log" | tail -n 1)
+    [ -n "$n" ] && [ "$n" -gt 0 ] || { echo "$(basename "$log"): no decision with the previous weights under policy lag ($n)"; exit 1; }
+  done
+}

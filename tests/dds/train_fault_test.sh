@@ -7,12 +7,8 @@ set -euo pipefail
 default_domain="$((120 + $$ % 30))"
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
 cfg="$src/tests/data/train_2robots_room.pbtxt"
-if [ "${3:-}" = lag ]; then
-  # train.policy_lag 1: the restarted agent joins a trainer that may hold the next round's rollouts.
-  sed -e 's|^train {|train {\n  policy_lag: 1|' -e 's|"\.\./\.\./|"'"$src"'/|' "$cfg" > "$work/lag.pbtxt"
-  grep -q "policy_lag: 1" "$work/lag.pbtxt" || { echo "no policy lag in the experiment"; exit 1; }
-  cfg="$work/lag.pbtxt"
-fi
+# With policy lag the restarted agent joins a trainer that may hold the next round's rollouts.
+with_policy_lag_if_asked "${3:-}"
 common=(--config "$cfg" --domain "$domain" --envs 2)
 # 625 updates of 2 envs x 64 steps: long enough, at several thousand env steps a second, for the
 # agent to be killed and restarted well before the end.
@@ -39,4 +35,5 @@ sleep 1
 cat "$work/a0.log" "$work/a1b.log" | grep decisions || true
 version=$(sed -nE 's/.*policy version ([0-9]+).*/\1/p' "$work/a1b.log" | tail -1)
 [ "${version:-0}" -gt 1 ] || { echo "the restarted agent did not get new weights"; cat "$work/a1b.log"; exit 1; }
+acted_with_lag_if_asked "${3:-}" "$work/a0.log" "$work/a1b.log"
 echo "training faults: the restarted agent got the latest weights (version $version) and training finished"

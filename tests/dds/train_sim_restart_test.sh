@@ -4,18 +4,20 @@
 # every environment and drops the transitions the old one will never give feedback for; training
 # goes on to its total. No update is lost and no rollout counted twice: each robot's updates are
 # 1, 2, ... once each, update n having trained exactly n x 4 envs x 64 steps, and the trainer used
-# exactly one rollout per robot, environment and update.
+# exactly one rollout per robot, environment and update. With "lag" as the third argument, the
+# same with train.policy_lag 1.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
 cfg="$src/tests/data/train_2robots_room.pbtxt"
+with_policy_lag_if_asked "${3:-}"  # "lag": with train.policy_lag 1
 envs=4
 common=(--config "$cfg" --domain "$domain" --envs "$envs")
 steps=40960  # 160 updates of 4 envs x 64 steps (updates.csv is written in bursts: the kill comes after one)
 updates=$((steps / (envs * 64)))
 "$bin/mapless-trainer" "${common[@]}" --steps "$steps" --out "$work/run" > "$work/trainer.log" 2>&1 & trainer=$!; pids+=($trainer)
 "$bin/mapless-sim" "${common[@]}" --deadline-ms 500 --quiet > "$work/sim1.log" 2>&1 & sim=$!; pids+=($sim)
-"$bin/mapless-agent" "${common[@]}" --robot-id 0 --train > "$work/a0.log" 2>&1 & a0=$!; pids+=($a0)
-"$bin/mapless-agent" "${common[@]}" --robot-id 1 --train > "$work/a1.log" 2>&1 & a1=$!; pids+=($a1)
+"$bin/mapless-agent" "${common[@]}" --robot-id 0 --train --verbose > "$work/a0.log" 2>&1 & a0=$!; pids+=($a0)
+"$bin/mapless-agent" "${common[@]}" --robot-id 1 --train --verbose > "$work/a1.log" 2>&1 & a1=$!; pids+=($a1)
 rows() { if [ -f "$work/run/updates.csv" ]; then wc -l < "$work/run/updates.csv"; else echo 0; fi; }
 # Past update 10 (1 header line + 2 robots x 10 rows), well before the end.
 for _ in $(seq 1200); do [ "$(rows)" -ge 21 ] && break; sleep 0.02; done
@@ -37,6 +39,7 @@ for r in 0 1; do
   n=$(grep -c "a new simulator session" "$work/a$r.log" || true)
   [ "$n" = "$envs" ] || { echo "agent $r noticed the new simulator in $n of $envs environments:"; cat "$work/a$r.log"; exit 1; }
 done
+acted_with_lag_if_asked "${3:-}" "$work/a0.log" "$work/a1.log"
 # Every update once per robot, in order, each with exactly its share of env steps.
 awk -F, -v envs="$envs" -v updates="$updates" '
   NR > 1 { n[$3]++; if ($1 != n[$3]) { print "robot " $3 ": update " $1 " where " n[$3] " was due"; bad = 1 }
