@@ -1,12 +1,14 @@
 // `mapless bench targets`: the benchmark suite's targets beside what one run measured, from the
 // JSON files of that run (Google Benchmark's --benchmark_out of mapless_core_bench, and
 // `mapless bench dds --json`). A target whose benchmark is not in the files says so.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <map>
 #include <optional>
 #include <tuple>
+#include <vector>
 
 #include "commands.hpp"
 #include "json_file.hpp"
@@ -74,6 +76,12 @@ struct DdsTables {
   std::map<std::pair<int, std::string>, std::optional<double>> ticks;
   std::map<std::tuple<int, int, std::string>, std::optional<double>> env_steps;
   std::map<std::pair<int, std::string>, double> raw;  // `--raw`: Fast DDS alone, one environment
+  // By (agents, envs, profile), where the run measured them (0 where not): Fast DDS alone's
+  // ticks/s, the cores the processes kept busy, their CPU per tick, the median tick.
+  struct Load {
+    double raw_ticks_per_s = 0, busy_cores = 0, cpu_per_tick_us = 0, tick_p50_us = 0;
+  };
+  std::map<std::tuple<int, int, std::string>, Load> load;
 };
 DdsTables dds_runs(const nlohmann::json& dds) {
   DdsTables t;
@@ -84,6 +92,8 @@ DdsTables dds_runs(const nlohmann::json& dds) {
     const bool ok = r.value("ok", false);
     const double tps = r.value("ticks_per_s", 0.0);
     t.env_steps[{agents, envs, profile}] = ok ? std::optional<double>(tps * envs) : std::nullopt;
+    t.load[{agents, envs, profile}] = {r.value("raw_ticks_per_s", 0.0), r.value("busy_cores", 0.0),
+                                       r.value("cpu_per_tick_us", 0.0), r.value("tick_p50_us", 0.0)};
     if (envs != 1) continue;
     t.ticks[{agents, profile}] = ok ? std::optional<double>(tps) : std::nullopt;
     if (r.contains("raw_ticks_per_s")) t.raw[{agents, profile}] = r.at("raw_ticks_per_s").get<double>();
@@ -193,7 +203,9 @@ int bench_targets_command(const std::vector<std::string>& argv) {
     reading = &dds_path;
     dds_tables = dds_runs(dds);
     reading = &dds_envs_path;
-    for (auto& [key, v] : dds_runs(dds_envs).env_steps) dds_tables.env_steps[key] = v;
+    const DdsTables with_envs = dds_runs(dds_envs);
+    for (auto& [key, v] : with_envs.env_steps) dds_tables.env_steps[key] = v;
+    for (auto& [key, v] : with_envs.load) dds_tables.load[key] = v;
     reading = &train_path;
     train_run = train_of(train);
     reading = &world_path;
@@ -203,6 +215,8 @@ int bench_targets_command(const std::vector<std::string>& argv) {
     return 1;
   }
   std::printf("| what | measured | target | met |\n|---|---|---|---|\n");
+  // For each target missed, what this run measured that explains it: printed after the table.
+  std::vector<std::string> why;
   auto at_least = [&](const std::string& what, const std::string& name, const std::string& key, double scale,
                       const std::string& unit, double target) {
     const auto v = number(runs, name, key);
@@ -239,6 +253,14 @@ int bench_targets_command(const std::vector<std::string>& argv) {
     row(what,
         fmt("%.2f x", ratio) + " (" + fmt("%.0f", *one / 1e3) + " k -> " + fmt("%.0f", *two / 1e3) + " k env-steps/s)", t,
         target <= 0 ? "-" : ratio >= target ? "yes" : "**no**");
+    if (target <= 0 || ratio >= target) return;
+    const auto loop1 = number(runs, "BM_IndependentLoops/threads:1/real_time", "loops_per_s");
+    const auto loop2 = number(runs, "BM_IndependentLoops/threads:2/real_time", "loops_per_s");
+    why.push_back(what + ": " +
+                  (loop1 && loop2 && *loop1 > 0
+                       ? "two threads of a loop that shares nothing (BM_IndependentLoops) ran at " +
+                             fmt("%.2f x", *loop2 / *loop1) + " one in this run, the most two threads get here"
+                       : std::string("BM_IndependentLoops, the machine's own two-thread ceiling, was not in this run")));
   };
   thread_ratio("in-process training, reference experiment (4 envs), 2 threads against 1", "BM_TrainReference/envs:4", 1.8);
   thread_ratio("in-process training, general explorer (16 envs, teams of 1-8), 2 threads against 1", "BM_TrainGeneral", 0,
@@ -296,6 +318,13 @@ int bench_targets_command(const std::vector<std::string>& argv) {
     } else {
       const double tps = *found->second;
       row(what, fmt("%.0f ticks/s", tps), t, tps >= target ? "yes" : "**no**");
+      const auto raw = raw_table.find({agents, "shm"});
+      if (tps < target) {
+        why.push_back(what + ": " +
+                      (raw != raw_table.end() ? "Fast DDS alone, the same exchange right after, ran at " +
+                                                    fmt("%.0f ticks/s", raw->second)
+                                              : std::string("Fast DDS alone was not run (--raw)")));
+      }
     }
   }
   // Side by side on one machine: the same experiment trained in one process and over DDS.
@@ -311,6 +340,13 @@ int bench_targets_command(const std::vector<std::string>& argv) {
               fmt("%.1f", in / 1e3) + " k env-steps/s, " + name + ", " + std::to_string(over.at("envs").get<int>()) +
               " environments)",
           ">= 50 %", in > 0 && over_dds / in >= 0.5 ? "yes" : "**no**");
+      if (in > 0 && over_dds / in < 0.5 && over.contains("collecting_s") && over.contains("updating_s")) {
+        why.push_back(what + ": of the trainer's " + fmt("%.1f s", over.at("wall_s").get<double>()) + ", " +
+                      fmt("%.1f s", over.at("collecting_s").get<double>()) + " waiting for rollouts and " +
+                      fmt("%.1f s", over.at("updating_s").get<double>()) +
+                      " updating; one process trained the same steps in " +
+                      fmt("%.1f s", inproc.at("wall_s").get<double>()));
+      }
       return true;
     } catch (const nlohmann::json::exception& e) {
       std::cerr << "mapless bench targets: " << paths << ": unexpected layout: " << e.what() << "\n";
@@ -335,9 +371,18 @@ int bench_targets_command(const std::vector<std::string>& argv) {
       row(what, "failed (see the DDS table)", t, "**no**");
     } else {
       row(what, fmt("%.1f k env-steps/s", *found->second / 1000), t, *found->second >= target ? "yes" : "**no**");
+      const auto& l = dds_tables.load[{agents, envs, "shm"}];
+      if (*found->second < target && l.raw_ticks_per_s > 0 && l.busy_cores > 0) {
+        why.push_back(what + ": Fast DDS alone, the same batches right after, ran at " +
+                      fmt("%.1f k env-steps/s", l.raw_ticks_per_s * envs / 1000) + "; mapless kept " +
+                      fmt("%.2f", l.busy_cores) + " cores busy at " + fmt("%.0f us", l.cpu_per_tick_us) +
+                      " of CPU per tick, " + fmt("%.1f us", l.cpu_per_tick_us / (agents * envs)) +
+                      " per robot and environment");
+      }
     }
   }
   // Against Fast DDS alone in the same pattern, measured right after each mapless run.
+  std::vector<double> shares;
   for (const char* profile : {"shm", "udp_loopback"}) {
     for (const int agents : {1, 2, 4, 8}) {
       const std::string what = std::string("DDS lockstep against Fast DDS alone (same pattern), ") +
@@ -355,8 +400,22 @@ int bench_targets_command(const std::vector<std::string>& argv) {
             fmt("%.0f %%", 100.0 * ratio) + " (" + fmt("%.0f", *m->second) + " / " + fmt("%.0f", r->second) +
                 " ticks/s)",
             ">= 85 %", ratio >= 0.85 ? "yes" : "**no**");
+        shares.push_back(ratio);
+        const auto& l = dds_tables.load[{agents, 1, profile}];
+        if (ratio < 0.85 && l.busy_cores > 0) {
+          why.push_back(what + ": a tick took " + fmt("%.0f us", 1e6 / *m->second) + " on average (median " +
+                        fmt("%.0f us", l.tick_p50_us) + ") against the pattern's " + fmt("%.0f us", 1e6 / r->second) +
+                        "; mapless kept " + fmt("%.2f", l.busy_cores) +
+                        " cores busy at " + fmt("%.0f us", l.cpu_per_tick_us) +
+                        " of CPU per tick (the pattern steps no world and runs no policy)");
+        }
       }
     }
+  }
+  if (shares.size() > 1 && *std::min_element(shares.begin(), shares.end()) < 0.85) {
+    const auto [lo, hi] = std::minmax_element(shares.begin(), shares.end());
+    why.push_back("DDS lockstep against Fast DDS alone: this run's shares go from " + fmt("%.0f %%", 100 * *lo) +
+                  " to " + fmt("%.0f %%", 100 * *hi) + " over agent counts and profiles");
   }
   for (const auto& [side, wall_target, mb_target] : {std::tuple{1000, 1.0, 300.0}, std::tuple{4000, -1.0, 1024.0}}) {
     const std::string what =
@@ -373,6 +432,10 @@ int bench_targets_command(const std::vector<std::string>& argv) {
       const bool met = (wall_target <= 0 || f.wall_s < wall_target) && f.peak_rss_mb < mb_target;
       row(what, fmt("%.2f s", f.wall_s) + ", " + fmt("%.0f MB", f.peak_rss_mb), t, met ? "yes" : "**no**");
     }
+  }
+  if (!why.empty()) {
+    std::printf("\nWhere a target is missed, what this run measured:\n");
+    for (const auto& w : why) std::printf("- %s\n", w.c_str());
   }
   return 0;
 }

@@ -8,7 +8,8 @@
 # TRAIN_PAIR=0 skips it), then large maps (mapless bench world: mapless eval
 # on open 1,000 x 1,000 and 4,000 x 4,000 maps, wall time and peak memory; JSON in
 # build/bench/world.json; WORLD=0 skips it), then one table of the suite's targets beside what was
-# measured (mapless bench targets, which reads the four JSON files).
+# measured and, for each target missed, what the same run measured about it (mapless bench
+# targets, which reads the JSON files).
 # The repetitions of the in-process benchmarks are interleaved at random, so that a slow spell of
 # this shared machine does not fall on one benchmark alone (the thread ratio compares two).
 # Pass Google Benchmark options through, e.g. --benchmark_filter=WorldStep; DDS_TICKS sets the

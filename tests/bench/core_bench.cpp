@@ -212,6 +212,32 @@ BENCHMARK(BM_PpoUpdate)
     ->Args({208, 2})
     ->Unit(benchmark::kMillisecond);
 
+// The machine's own ceiling for threads: the same floating-point loop on each of the pool's
+// threads, sharing nothing (each its own accumulators in registers), against one thread. No
+// training ratio of two threads can beat this one's on the same machine.
+void BM_IndependentLoops(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  WorkerPool pool(threads);
+  constexpr int kSteps = 1 << 20;
+  std::vector<double> sink(static_cast<size_t>(threads));
+  for (auto _ : state) {
+    pool.run_each([&](int t) {
+      double a[8];
+      for (int k = 0; k < 8; ++k) a[k] = 1.0 + 0.01 * (k + t);
+      for (int i = 0; i < kSteps; ++i) {
+        for (double& x : a) x = x * 0.9999999 + 1e-7;
+      }
+      double sum = 0;
+      for (double x : a) sum += x;
+      sink[static_cast<size_t>(t)] = sum;
+    });
+    benchmark::DoNotOptimize(sink.data());
+  }
+  state.counters["loops_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * threads, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_IndependentLoops)->ArgNames({"threads"})->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
 // Trains a fresh Trainer from `file` on the maps that `maps` gives (called inside the timed loop)
 // once per iteration; reports env steps per second.
 template <class Maps>

@@ -39,6 +39,23 @@ grep -E '^\| actor decision, 208 inputs, feedforward \| [0-9.]+ us, 17796 parame
 grep -E '^\| world step, 1 robot.* \| not measured \|' "$work/targets.txt"
 grep -E '^\| DDS lockstep, 8 agents, shared memory \| not measured \|' "$work/targets.txt"
 grep -E '^\| 100 M env steps .* \| not measured \(the run had fewer than 10 M steps\) \|' "$work/targets.txt"
+# A missed target says, after the table, what the same run measured about it: the machine's own
+# two-thread ceiling beside a 2-thread ratio below 1.8, Fast DDS alone with the same batches beside
+# 8 agents of 16 environments below 12 k env-steps/s.
+cat > "$work/miss_core.json" <<'JSON'
+{"benchmarks": [
+ {"run_name": "BM_TrainReference/envs:4/threads:1/iterations:3", "run_type": "iteration", "env_steps_per_s": 100000},
+ {"run_name": "BM_TrainReference/envs:4/threads:2/iterations:3", "run_type": "iteration", "env_steps_per_s": 150000},
+ {"run_name": "BM_IndependentLoops/threads:1/real_time", "run_type": "iteration", "loops_per_s": 1000},
+ {"run_name": "BM_IndependentLoops/threads:2/real_time", "run_type": "iteration", "loops_per_s": 1620}]}
+JSON
+echo '[{"agents": 8, "envs": 16, "profile": "shm", "ok": true, "ticks": 3000, "ticks_per_s": 400, "raw_ticks_per_s": 1250,
+  "busy_cores": 1.6, "cpu_per_tick_us": 4000}]' > "$work/miss_envs.json"
+"$bin/mapless" bench targets --core "$work/miss_core.json" --dds-envs "$work/miss_envs.json" --dds "$work/dds_ok.json" \
+  > "$work/miss.txt"
+grep -E '^\| in-process training, reference experiment \(4 envs\), 2 threads against 1 \| 1.50 x .* \*\*no\*\* \|$' "$work/miss.txt"
+grep -F -- "- in-process training, reference experiment (4 envs), 2 threads against 1: two threads of a loop that shares nothing (BM_IndependentLoops) ran at 1.62 x one" "$work/miss.txt"
+grep -F -- "- DDS lockstep, 8 agents, 16 environments per sample, shared memory: Fast DDS alone, the same batches right after, ran at 20.0 k env-steps/s; mapless kept 1.60 cores busy at 4000 us of CPU per tick, 31.2 us per robot and environment" "$work/miss.txt"
 head -c 40 "$work/core.json" > "$work/truncated.json"
 if "$bin/mapless" bench targets --core "$work/truncated.json" --dds "$work/dds_ok.json" 2> "$work/err.txt"; then
   echo "json: a truncated file was taken as valid"; exit 1
