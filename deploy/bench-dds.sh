@@ -6,14 +6,18 @@
 # processes kept busy and their CPU time per tick, and after each run the same pattern with Fast DDS
 # alone (tests/bench/dds_pattern.cpp: no mapless code on the path) and mapless's share of it; JSON in
 # build/bench/dds.json, logs in build/bench/dds/.
-# Then 2 and 8 agents with 16 and 32 environments per sample (JSON in build/bench/dds_envs.json;
-# ENVS=0 skips it).
-# Usage: deploy/bench-dds.sh [TICKS] [N...]   (default 3000 ticks, N = 1 2 4 8)
+# Then 2 and 8 agents with 16 and 32 environments per sample (ENVS_TICKS ticks, default 3000; JSON
+# in build/bench/dds_envs.json; ENVS=0 skips it).
+# Usage: deploy/bench-dds.sh [TICKS] [N...]   (default 30000 ticks, N = 1 2 4 8)
+# 30,000 ticks, not fewer: Fast DDS alone runs its first few thousand ticks of one agent at 2.5 to 4
+# times its steady rate (measured at 3,000 ticks: 25,476 ticks/s; at 30,000: 10,102; at 100,000:
+# 10,423), where mapless's rate does not change with the length, so a short run understates
+# mapless's share.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 "$MAPLESS_ROOT/deploy/install-deps.sh" >/dev/null
 mapless_build >/dev/null
-ticks="${1:-3000}"
+ticks="${1:-30000}"
 shift || true
 counts=("$@")
 [ ${#counts[@]} -gt 0 ] || counts=(1 2 4 8)
@@ -26,6 +30,6 @@ mkdir -p "$MAPLESS_BUILD/bench"
 # Many environments per sample: 2 and 8 agents with 16 and 32 environments, on shared memory.
 if [ "${ENVS:-1}" != 0 ]; then
   "$MAPLESS_BUILD/bin/mapless" bench dds --config "$MAPLESS_ROOT/tests/data/eight_robots.pbtxt" \
-    --agents 2,8 --envs 16,32 --profiles shm --ticks "$ticks" --episode-steps 200 \
+    --agents 2,8 --envs 16,32 --profiles shm --ticks "${ENVS_TICKS:-3000}" --episode-steps 200 \
     --out "$MAPLESS_BUILD/bench/dds_envs" --json "$MAPLESS_BUILD/bench/dds_envs.json" --raw
 fi

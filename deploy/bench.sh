@@ -13,7 +13,8 @@
 # The repetitions of the in-process benchmarks are interleaved at random, so that a slow spell of
 # this shared machine does not fall on one benchmark alone (the thread ratio compares two).
 # Pass Google Benchmark options through, e.g. --benchmark_filter=WorldStep; DDS_TICKS sets the
-# DDS run length (default 3000), DDS=0 skips it.
+# DDS run length (default 30000; ENVS_TICKS that of the runs with many environments, 3000), DDS=0
+# skips it.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 "$MAPLESS_ROOT/deploy/install-deps.sh"
@@ -27,7 +28,7 @@ echo "machine: $(nproc) cores, $(lscpu | sed -n 's/^Model name: *//p' | head -1)
 echo "JSON: $out" >&2
 dds_json="$MAPLESS_BUILD/bench/dds.json"
 if [ "${DDS:-1}" != 0 ]; then
-  "$MAPLESS_ROOT/deploy/bench-dds.sh" "${DDS_TICKS:-3000}"
+  "$MAPLESS_ROOT/deploy/bench-dds.sh" "${DDS_TICKS:-30000}"
   echo "JSON: $dds_json" >&2
 else
   dds_json="(skipped: DDS=0)"  # not an older run's file
