@@ -8,6 +8,13 @@ std::size_t RolloutBuilder::record(std::span<const float> state, std::span<const
                                    std::uint8_t action, std::uint8_t mask, float logprob, std::uint32_t episode,
                                    std::uint64_t tick, std::uint8_t start, std::span<const float> core_before) {
   if (rollout_.actions().empty()) rollout_.core_h0().assign(core_before.begin(), core_before.end());
+  if (open_episode_ && *open_episode_ != episode && !rollout_.dones().empty() &&
+      rollout_.dones().size() == rollout_.actions().size()) {
+    // The transition that ended the last one's episode was dropped: that episode was cut there, and
+    // the trainer must not carry returns over into this one.
+    rollout_.dones().back() = 2;
+    open_episode_.reset();
+  }
   rollout_.starts().push_back(carry_start_ ? 1 : start);
   carry_start_ = false;
   state_size_ = state.size();
@@ -47,6 +54,7 @@ std::size_t RolloutBuilder::complete() {
   rollout_.rewards().push_back(feedback_.reward());
   // 2 marks a cut by the step limit or the path budget: the trainer bootstraps it.
   rollout_.dones().push_back(feedback_.truncated() ? 2 : feedback_.done() ? 1 : 0);
+  open_episode_ = feedback_.done() ? std::nullopt : std::optional<std::uint32_t>(feedback_episode_);
   awaiting_feedback_ = false;
   feedback_buffered_ = false;
   return 0;
@@ -74,6 +82,7 @@ std::size_t RolloutBuilder::drop_all() {
   clear_transitions();
   awaiting_feedback_ = false;
   carry_start_ = false;
+  open_episode_.reset();
   return n;
 }
 
@@ -107,6 +116,7 @@ void RolloutBuilder::clear_transitions() {
   rollout_.dones().clear();
   rollout_.starts().clear();
   rollout_.core_h0().clear();
+  open_episode_.reset();
 }
 
 }  // namespace mapless::dds

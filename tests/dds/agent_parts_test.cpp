@@ -83,6 +83,27 @@ TEST(RolloutBuilder, ATransitionWhoseMoveTheSimulatorDidNotApplyIsDropped) {
   EXPECT_FALSE(b.awaiting_feedback());
 }
 
+TEST(RolloutBuilder, AnEpisodeWhoseLastTransitionWasDroppedEndsInACut) {
+  // Given a kept transition of episode 0 and the one after it dropped (the robot stayed: its action
+  // came late, and that step ended the episode), when the next transition recorded is of episode
+  // 1, then the kept one is marked as a cut (2, bootstrapped by the trainer) rather than running on
+  // into episode 1; a drop within an episode marks nothing.
+  RolloutBuilder b;
+  EXPECT_EQ(b.record(kState, kTeam, 1, 0xf, -1.f, 0, 7), 0u);
+  EXPECT_EQ(b.offer_feedback(feedback(0, 8, 0.5f, 1)), 0u);
+  EXPECT_EQ(b.record(kState, kTeam, 2, 0xf, -1.f, 0, 8), 0u);
+  EXPECT_EQ(b.offer_feedback(feedback(0, 9, 0.5f, 255)), 1u);  // dropped within episode 0
+  EXPECT_EQ(b.record(kState, kTeam, 2, 0xf, -1.f, 0, 9), 0u);
+  EXPECT_EQ(b.current().dones(), std::vector<std::uint8_t>{0});
+  EXPECT_EQ(b.offer_feedback(feedback(0, 10, 9.f, 255, true)), 1u);  // the step that ended it, dropped
+  EXPECT_EQ(b.record(kState, kTeam, 3, 0xf, -1.f, 1, 0), 0u);
+  EXPECT_EQ(b.current().dones(), std::vector<std::uint8_t>{2});
+  // An episode that ended in a kept transition needs no mark.
+  EXPECT_EQ(b.offer_feedback(feedback(1, 1, 0.f, 3, true)), 0u);
+  EXPECT_EQ(b.record(kState, kTeam, 3, 0xf, -1.f, 2, 0), 0u);
+  EXPECT_EQ(b.current().dones(), (std::vector<std::uint8_t>{2, 1}));
+}
+
 TEST(RolloutBuilder, ADroppedTransitionAfterAZeroedCorePassesTheZeroingOn) {
   // Given a recurrent actor's first transition of an episode (its core zeroed before it), when it
   // is dropped, then the next transition recorded is the one after the zeroing, as the trainer

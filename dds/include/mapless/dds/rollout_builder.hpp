@@ -5,6 +5,7 @@
 // the agent writes what finish() returns.
 
 #include <cstdint>
+#include <optional>
 #include <span>
 
 #include "mapless_dds.h"
@@ -20,7 +21,9 @@ class RolloutBuilder {
   /// state was zeroed, an episode's start, since the transition before) and `core_before`, its core
   /// state before this decision: kept as the rollout's core_h0 when this is its first transition.
   /// Returns the transitions dropped (0 or 1): this one, when the feedback already in says that the
-  /// simulator did not apply `action` (it moved on without it), as offer_feedback() does.
+  /// simulator did not apply `action` (it moved on without it), as offer_feedback() does. When the
+  /// last transition kept is of another episode and did not end it (the one that did was dropped),
+  /// it is marked as a cut (done 2), so that no return flows from one episode into the next.
   [[nodiscard]] std::size_t record(std::span<const float> state, std::span<const float, msg::kTeamState> team_state, std::uint8_t action,
               std::uint8_t mask, float logprob, std::uint32_t episode, std::uint64_t tick, std::uint8_t start = 0,
               std::span<const float> core_before = {});
@@ -92,6 +95,8 @@ class RolloutBuilder {
   bool feedback_buffered_ = false;
   std::size_t state_size_ = 0;  // of the recorded states
   bool carry_start_ = false;    // a dropped transition's start passes to the next one recorded
+  // The episode of the last transition kept, while that transition did not end it.
+  std::optional<std::uint32_t> open_episode_;
   std::uint64_t rollouts_finished_ = 0;
   std::size_t newest() const { return static_cast<std::size_t>((rollouts_finished_ - 1) % 2); }
 
