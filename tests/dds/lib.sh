@@ -46,6 +46,12 @@ with_policy_lag_if_asked() {  # with_policy_lag_if_asked "${3:-}"
   cfg="$work/lag.pbtxt"
 }
 
+# The last count an agent's log LOG gives before WHAT in its summary line ("transitions dropped",
+# "decisions with the previous weights"); empty when the log has none.
+agent_count() {  # agent_count LOG WHAT
+  sed -nE "s/.* ([0-9]+) $2.*/\1/p" "$1" | tail -n 1
+}
+
 # With "lag" (the test's third argument, as FIRST): exits the test unless every agent log LOG says
 # it took decisions with the weights before its round's, which only policy lag allows.
 acted_with_lag_if_asked() {  # acted_with_lag_if_asked "${3:-}" LOG...
@@ -53,7 +59,7 @@ acted_with_lag_if_asked() {  # acted_with_lag_if_asked "${3:-}" LOG...
   shift
   local log n
   for log in "$@"; do
-    n=$(sed -nE 's/.* ([0-9]+) decisions with the previous weights.*/\1/p' "$log" | tail -n 1)
+    n=$(agent_count "$log" "decisions with the previous weights")
     [ -n "$n" ] && [ "$n" -gt 0 ] || { echo "$(basename "$log"): no decision with the previous weights under policy lag ($n)"; exit 1; }
   done
 }

@@ -67,7 +67,7 @@ fi
 if [ "${3:-}" = late ]; then
   dropped=0
   for r in 0 1; do
-    d=$(sed -nE 's/.* ([0-9]+) transitions dropped.*/\1/p' "$work/run/agent$r.log" | tail -n 1)
+    d=$(agent_count "$work/run/agent$r.log" "transitions dropped")
     [ -n "$d" ] || { echo "agent $r reports no dropped transitions"; exit 1; }
     dropped=$((dropped + d))
   done
@@ -75,7 +75,7 @@ if [ "${3:-}" = late ]; then
   echo "late moves: the agents dropped $dropped transitions the simulator did not apply; the replay still matches to $gap"
 fi
 lagged() {  # the decisions agent R took with the weights before its round's, as its log says
-  sed -nE 's/.* ([0-9]+) decisions with the previous weights.*/\1/p' "$work/run/agent$1.log" | tail -n 1
+  agent_count "$work/run/agent$1.log" "decisions with the previous weights"
 }
 if [ "${3:-}" = lag ]; then
   for r in 0 1; do
