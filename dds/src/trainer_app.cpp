@@ -37,6 +37,16 @@ struct TrainerApp::Impl {
     std::uint64_t round = 0;              // rollouts per env consumed so far
     std::map<int, gen::Rollout> pending;  // env -> rollout of the current round
     std::map<int, gen::Rollout> ahead;    // env -> rollout of the next round (policy lag)
+    // Rollouts of used rounds, kept for their buffers: a rollout received is swapped into one, so
+    // that receiving neither allocates nor copies once warm (fresh buffers each round were page
+    // faults and copies, about 8 % of a distributed run's CPU).
+    std::vector<gen::Rollout> spare;
+    // The round as one Rollout, and what making it takes, kept between rounds for the same reason.
+    Rollout part;
+    Mlp<float>::Cache value_cache, next_cache;  // apart: each keeps its batch's size
+    std::vector<float> rewards;
+    std::vector<std::uint8_t> dones;
+    Eigen::MatrixXf next;
     std::vector<double> episode_return;   // per env, running
     std::vector<double> finished_returns;
     std::chrono::steady_clock::time_point published_at{};  // of the current version
@@ -70,6 +80,7 @@ struct TrainerApp::Impl {
   std::unique_ptr<WorkerPool> pool;
   double collecting_s = 0, updating_s = 0;
   std::int64_t start_update = 0;
+  Rollout all;  // a shared network's update over every robot's round, kept for its buffers
   std::uint64_t session = 0;
   Rng rng;
 
@@ -159,14 +170,13 @@ struct TrainerApp::Impl {
 
   // Every learning robot's round made a Rollout (in robots' order), side by side on the learner's
   // threads: the robots' rollouts and critics are apart (a shared network is only read).
-  void prepare_all(std::vector<Rollout>& parts) {
+  void prepare_all() {
     std::vector<Robot*> rs;
     for (auto& [r, robot] : robots) rs.push_back(&robot);
-    parts.resize(rs.size());
     std::vector<double> gaps(rs.size(), 0.0);
     const size_t step = static_cast<size_t>(pool->threads());
     pool->run_each([&](int s) {
-      for (size_t k = static_cast<size_t>(s); k < rs.size(); k += step) gaps[k] = prepare(*rs[k], parts[k]);
+      for (size_t k = static_cast<size_t>(s); k < rs.size(); k += step) gaps[k] = prepare(*rs[k], rs[k]->part);
     });
     for (double g : gaps) max_logprob_gap = std::max(max_logprob_gap, g);
   }
@@ -185,9 +195,12 @@ struct TrainerApp::Impl {
       ro.sequences = envs;
       ro.core_h0.resize(hd, envs);
     }
-    std::vector<float> rewards(static_cast<size_t>(batch));
-    std::vector<std::uint8_t> dones(static_cast<size_t>(batch));
-    Eigen::MatrixXf next(central ? robot.critic_size : size, envs);
+    std::vector<float>& rewards = robot.rewards;
+    std::vector<std::uint8_t>& dones = robot.dones;
+    rewards.resize(static_cast<size_t>(batch));
+    dones.resize(static_cast<size_t>(batch));
+    Eigen::MatrixXf& next = robot.next;
+    next.resize(central ? robot.critic_size : size, envs);
     constexpr int kTeam = kTeamStateFeatures;
     for (int e = 0; e < envs; ++e) {
       const gen::Rollout& in = robot.pending.at(e);
@@ -216,7 +229,7 @@ struct TrainerApp::Impl {
       if (central) next.col(e).tail(kTeam) = Eigen::Map<const Eigen::VectorXf>(in.next_team_state().data(), kTeam);
     }
     // Values of the critic that was current while these transitions were taken.
-    Mlp<float>::Cache cache;
+    Mlp<float>::Cache& cache = robot.value_cache;
     ro.values = robot.learner->critic().forward(central ? ro.critic_states : ro.states, cache).row(0).transpose();
     // A time limit is not a terminal state. The state where the cut happened never reached the
     // agent (the simulator starts the next episode instead), so the bootstrap uses the value of the
@@ -227,7 +240,7 @@ struct TrainerApp::Impl {
         dones[static_cast<size_t>(i)] = 1;
       }
     }
-    const Eigen::MatrixXf last = robot.learner->critic().forward(next, cache);
+    const Eigen::MatrixXf& last = robot.learner->critic().forward(next, robot.next_cache);
     compute_gae(steps, envs, rewards, {ro.values.data(), static_cast<size_t>(batch)}, dones,
                 {last.data(), static_cast<size_t>(envs)}, ppo.gamma(), ppo.gae_lambda(),
                 {ro.advantages.data(), static_cast<size_t>(batch)}, {ro.returns.data(), static_cast<size_t>(batch)});
@@ -247,8 +260,7 @@ struct TrainerApp::Impl {
   // Updates every learning robot's network from its complete round: one update per robot, or with
   // a shared network one update over every robot's rollouts.
   Status update_all(std::ofstream& updates_csv, TensorBoardWriter* tb) {
-    std::vector<Rollout> parts;
-    prepare_all(parts);
+    prepare_all();
     if (!shared) {
       // Each robot's update by itself, side by side (update_each), from its own generator.
       std::vector<PpoLearner*> learners;
@@ -258,7 +270,7 @@ struct TrainerApp::Impl {
       size_t k = 0;
       for (auto& [r, robot] : robots) {
         learners.push_back(robot.learner.get());
-        rollouts.push_back(&parts[k++]);
+        rollouts.push_back(&robot.part);
         lrs.push_back(learning_rate(robot));
         rngs.push_back(&robot.rng);
       }
@@ -269,10 +281,11 @@ struct TrainerApp::Impl {
       }
       return Status::ok();
     }
+    std::vector<const Rollout*> parts;
+    for (const auto& [r, robot] : robots) parts.push_back(&robot.part);
     int total = 0;
-    for (const auto& part : parts) total += part.size();
+    for (const Rollout* part : parts) total += part->size();
     Robot& first = robots.begin()->second;
-    Rollout all;
     all.resize(first.state_size, total, first.critic_size);
     if (first.learner->recurrent()) {
       // A recurrent update takes whole sequences, step-major: robot k's env e is sequence
@@ -282,13 +295,13 @@ struct TrainerApp::Impl {
       all.core_h0.resize(first.learner->core().hidden(), seqs);
       for (size_t p = 0; p < parts.size(); ++p) {
         const int k = static_cast<int>(p);
-        all.core_h0.middleCols(k * envs, envs) = parts[p].core_h0;
-        for (int i = 0; i < parts[p].size(); ++i) all.copy_from(parts[p], i, (i / envs) * seqs + k * envs + i % envs);
+        all.core_h0.middleCols(k * envs, envs) = parts[p]->core_h0;
+        for (int i = 0; i < parts[p]->size(); ++i) all.copy_from(*parts[p], i, (i / envs) * seqs + k * envs + i % envs);
       }
     } else {
       int at = 0;
-      for (const auto& part : parts) {
-        for (int i = 0; i < part.size(); ++i) all.copy_from(part, i, at++);
+      for (const Rollout* part : parts) {
+        for (int i = 0; i < part->size(); ++i) all.copy_from(*part, i, at++);
       }
     }
     const PpoStats st = first.learner->update(all, learning_rate(first), rng, pool.get());
@@ -301,8 +314,9 @@ struct TrainerApp::Impl {
   // After the robot's network was updated: the next round, the new version sent, the figures logged.
   Status finish(int r, Robot& robot, const PpoStats& st, std::ofstream& updates_csv, TensorBoardWriter* tb) {
     rollouts_used += robot.pending.size();
-    robot.pending = std::move(robot.ahead);
-    robot.ahead.clear();
+    for (auto& [e, used] : robot.pending) robot.spare.push_back(std::move(used));
+    robot.pending.clear();
+    std::swap(robot.pending, robot.ahead);
     ++robot.round;
     if (!publish(r, static_cast<std::uint32_t>(robot.round)))
       return Status::internal("mapless-trainer: DDS write failed");
@@ -458,7 +472,13 @@ Status TrainerApp::run(const std::atomic<bool>& stop) {
                           "policy version " + std::to_string(ro.policy_version()) + " while at " + std::to_string(robot.round))) {
           continue;
         }
-        (ahead ? robot.ahead : robot.pending)[ro.env_id()] = ro;
+        auto [slot, fresh] = (ahead ? robot.ahead : robot.pending).try_emplace(ro.env_id());
+        if (fresh && !robot.spare.empty()) {
+          slot->second = std::move(robot.spare.back());
+          robot.spare.pop_back();
+        }
+        // The slot's old buffers go to `ro`, for the next sample to be read into.
+        std::swap(slot->second, ro);
       }
     }
     bool all_ready = true;
