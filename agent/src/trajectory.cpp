@@ -129,19 +129,24 @@ void merge_others(std::span<const std::span<const float>> others, int k_out, Rng
       }
     }
   }
-  // Keep a uniform random subset of k_out points in their order (selection sampling).
+  // Keep a uniform random subset of k_out points in their order (selection sampling). The draws
+  // come from a copy of the generator, handed back after: with `rng` itself the compiler stored
+  // its state to memory as one vector after each draw and read it back as four words before the
+  // next, a store-forwarding stall per point that was three quarters of this function's time.
   const size_t n = points.size();
   size_t needed = std::min(n, static_cast<size_t>(k_out));
   size_t written = 0;
+  Rng draws = rng;
   for (size_t i = 0; i < n && needed > 0; ++i) {
     const size_t remaining = n - i;
-    if (rng.uniform_int(static_cast<std::uint32_t>(remaining)) < needed) {
+    if (draws.uniform_int(static_cast<std::uint32_t>(remaining)) < needed) {
       out[2 * written] = points[i].x;
       out[2 * written + 1] = points[i].y;
       ++written;
       --needed;
     }
   }
+  rng = draws;
 }
 
 }  // namespace mapless

@@ -125,7 +125,8 @@ void BM_TrajectoryPush(benchmark::State& state) {
 }
 BENCHMARK(BM_TrajectoryPush)->Arg(config::DROP_RANDOM)->Arg(config::FIFO)->Arg(config::MERGE_LAST);
 
-// State assembly of robot 0 with N robots (zones, own trajectory, the others merged).
+// State assembly of robot 0 with N robots (zones, own trajectory, the others merged), each other
+// robot with a path of its own (50 points no other robot has, as in a team that spreads out).
 void BM_StateAssembly(benchmark::State& state) {
   const int robots = static_cast<int>(state.range(0));
   config::ExplorationConfig c;
@@ -135,8 +136,10 @@ void BM_StateAssembly(benchmark::State& state) {
   m.reset(scan, {}, 1);
   std::vector<float> other(100);
   Rng rng(1);
-  for (auto& v : other) v = static_cast<float>(rng.uniform01() * 8);
-  for (int j = 1; j < robots; ++j) m.receive(j, other);
+  for (int j = 1; j < robots; ++j) {
+    for (auto& v : other) v = static_cast<float>(rng.uniform01() * 8);
+    m.receive(j, other);
+  }
   for (auto _ : state) benchmark::DoNotOptimize(m.state().data());
 }
 BENCHMARK(BM_StateAssembly)->Arg(1)->Arg(2)->Arg(8);
