@@ -14,7 +14,7 @@ common=(--config "$cfg" --domain "$domain" --profile shm)
 "$bin/mapless-sim" "${common[@]}" --envs 2 > "$work/sim.log" 2>&1 & sim=$!; pids+=($sim)
 # Running: the agents have made decisions and the trainer has updated at least once.
 for _ in $(seq 600); do [ -s "$work/run/updates.csv" ] && [ "$(wc -l < "$work/run/updates.csv")" -ge 3 ] && break; sleep 0.05; done
-[ "$(wc -l < "$work/run/updates.csv" 2>/dev/null || echo 0)" -ge 3 ] || { echo "training did not start"; tail -n 5 "$work"/*.log; exit 1; }
+[ "$(wc -l 2>/dev/null < "$work/run/updates.csv" || echo 0)" -ge 3 ] || { echo "training did not start"; tail -n 5 "$work"/*.log; exit 1; }
 [ -n "$(shm_list | comm -13 "$work/shm.before" -)" ] || { echo "no shared-memory segment in use: is the shm profile in effect?"; exit 1; }
 kill -TERM "$sim"
 kill -INT "$a0"

@@ -15,8 +15,8 @@ steps=20000  # 156 updates of 2 envs x 64 steps; checkpoints every 50
 "$bin/mapless-agent" "${common[@]}" --robot-id 0 --train --verbose > "$work/a0.log" 2>&1 & a0=$!; pids+=($a0)
 "$bin/mapless-agent" "${common[@]}" --robot-id 1 --train --verbose > "$work/a1.log" 2>&1 & a1=$!; pids+=($a1)
 # Past the first checkpoint (update 50: 1 header line + 2 robots x 50 rows), well before the end.
-for _ in $(seq 1200); do [ "$(wc -l < "$work/run/updates.csv" 2>/dev/null || echo 0)" -ge 121 ] && break; sleep 0.05; done
-[ "$(wc -l < "$work/run/updates.csv" 2>/dev/null || echo 0)" -ge 121 ] || { echo "training did not reach update 60"; tail -n 5 "$work"/*.log; exit 1; }
+for _ in $(seq 1200); do [ "$(wc -l 2>/dev/null < "$work/run/updates.csv" || echo 0)" -ge 121 ] && break; sleep 0.05; done
+[ "$(wc -l 2>/dev/null < "$work/run/updates.csv" || echo 0)" -ge 121 ] || { echo "training did not reach update 60"; tail -n 5 "$work"/*.log; exit 1; }
 kill -9 "$trainer"
 wait "$trainer" 2>/dev/null || true
 "$bin/mapless-trainer" "${common[@]}" --steps "$steps" --out "$work/run" --resume > "$work/trainer2.log" 2>&1 & trainer=$!; pids+=($trainer)
