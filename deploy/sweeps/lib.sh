@@ -49,10 +49,12 @@ sweep_publish() {  # sweep_publish NAME OUT
 }
 
 # The experiment FILE (paths made absolute) with the |-separated lines EXTRA added, at its
-# indentation, after its line KEY (leading spaces aside): an arm of an ablation.
-sweep_add_lines() {  # sweep_add_lines FILE KEY EXTRA
+# indentation, after its line KEY (leading spaces aside), or in its place when KEY is ~LINE: an
+# arm of an ablation.
+sweep_add_lines() {  # sweep_add_lines FILE KEY EXTRA   (KEY ~LINE: EXTRA replaces LINE)
   sweep_experiment "$1" | awk -v key="$2" -v extra="$3" '
-    { print; line = $0; ind = $0; sub(/^ +/, "", line); sub(/[^ ].*$/, "", ind) }
+    BEGIN { replace = substr(key, 1, 1) == "~"; if (replace) key = substr(key, 2) }
+    { line = $0; ind = $0; sub(/^ +/, "", line); sub(/[^ ].*$/, "", ind); if (!(replace && line == key)) print }
     line == key { n = split(extra, add, "|"); for (i = 1; i <= n; i++) if (add[i] != "") print ind add[i] }'
 }
 

@@ -4,7 +4,9 @@
 # network (the control), with range sectors appended to the state (exploration.range_sectors: the
 # nearest return of each of N sectors of the scan over 3.5 m), and with a recurrent core under its
 # actor (ppo.network.gru_hidden: a GRU whose state the actor reads beside the robot's state), and
-# with the 7 nearest teammates' last heard positions in the state (exploration.teammate_positions). The
+# with the 7 nearest teammates' last heard positions in the state (exploration.teammate_positions),
+# and with each path kept by MERGE_LAST instead of DROP_RANDOM (the newest positions as they are,
+# the start, and the older path merged pairwise: a memory of the whole path at a coarser grain). The
 # shipped network widens to the new inputs with zero weights, so every arm starts from the same
 # policy. Evaluated on the validation family of generated buildings (never a test map), teams of 1
 # and 4, beside frontier.
@@ -37,7 +39,8 @@ V="$MAPS/generated/validation"
   # name|line after which to add|added lines (|-separated)
   for arm in "control|num_envs: 16|" "24 sectors|mask_teammate_moves: true|range_sectors: 24" \
              "72 sectors|mask_teammate_moves: true|range_sectors: 72" "GRU core of 32|num_envs: 16|network { gru_hidden: 32 }" \
-             "teammates' positions|mask_teammate_moves: true|teammate_positions: 7"; do
+             "teammates' positions|mask_teammate_moves: true|teammate_positions: 7" \
+             "merge-last memory|~trajectory_method: DROP_RANDOM|trajectory_method: MERGE_LAST"; do
     name="${arm%%|*}" rest="${arm#*|}"
     key="${rest%%|*}" extra="${rest#*|}"
     sweep_add_lines "$base" "$key" "$extra" > "$work/arm.pbtxt"
