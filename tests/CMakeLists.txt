@@ -230,6 +230,11 @@ set_tests_properties(cli.render_writes_a_png PROPERTIES LABELS cli PASS_REGULAR_
 add_test(NAME cli.help_on_every_command COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/help_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(cli.help_on_every_command PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "help: every command and subcommand lists its options")
+# Every arm of the fine-tuning ablations makes a valid experiment, changed as the arm says.
+add_test(NAME cli.sweep_arms_make_valid_experiments
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_arms_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin ${CMAKE_CURRENT_BINARY_DIR}/sweep_arms)
+set_tests_properties(cli.sweep_arms_make_valid_experiments PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "sweep arms: [0-9]+ arms of 2 ablations make valid experiments")
 # docs/configuration.md is what the schema's comments give (deploy/config-doc.sh regenerates it).
 add_test(NAME cli.configuration_reference_is_current
   COMMAND mapless_config_doc --desc ${CMAKE_BINARY_DIR}/idl/mapless_config.desc --check ${PROJECT_SOURCE_DIR}/docs/configuration.md)
