@@ -58,6 +58,17 @@ sweep_add_lines() {  # sweep_add_lines FILE KEY EXTRA   (KEY ~LINE: EXTRA replac
     line == key { n = split(extra, add, "|"); for (i = 1; i <= n; i++) if (add[i] != "") print ind add[i] }'
 }
 
+# An ablation's arm NAME|KEY|EXTRA of the experiment BASE (sweep_add_lines KEY EXTRA) written to
+# OUT; sets name, key, extra, and change: the added lines as an ablation's table shows them.
+sweep_arm() {  # sweep_arm BASE ARM OUT
+  name="${2%%|*}"
+  local rest="${2#*|}"
+  key="${rest%%|*}" extra="${rest#*|}"
+  change="-"
+  [ -z "$extra" ] || change="\`${extra//|/\`, \`}\`"
+  sweep_add_lines "$1" "$key" "$extra" > "$3"
+}
+
 # "success | path mean ± std | rate | walls | robots" of one `mapless eval --json` summary: the
 # columns of an ablation's table.
 sweep_eval_stats() {  # sweep_eval_stats JSON

@@ -36,16 +36,12 @@ V="$MAPS/generated/validation"
     "$M" eval --config "$base" --map "$V" --robots "$n" --episodes "$episodes" --baseline frontier --json "$work/e.json" > /dev/null
     echo "| frontier (Yamauchi) | - | - | - | $n | $(sweep_eval_stats "$work/e.json") |"
   done
-  # name|line after which to add|added lines (|-separated)
+  # name|line after which to add (~line: in whose place)|added lines (|-separated): sweep_arm
   for arm in "control|num_envs: 16|" "24 sectors|mask_teammate_moves: true|range_sectors: 24" \
              "72 sectors|mask_teammate_moves: true|range_sectors: 72" "GRU core of 32|num_envs: 16|network { gru_hidden: 32 }" \
              "teammates' positions|mask_teammate_moves: true|teammate_positions: 7" \
              "merge-last memory|~trajectory_method: DROP_RANDOM|trajectory_method: MERGE_LAST"; do
-    name="${arm%%|*}" rest="${arm#*|}"
-    key="${rest%%|*}" extra="${rest#*|}"
-    sweep_add_lines "$base" "$key" "$extra" > "$work/arm.pbtxt"
-    change="-"
-    [ -z "$extra" ] || change="\`${extra//|/\`, \`}\`"
+    sweep_arm "$base" "$arm" "$work/arm.pbtxt"
     echo "  general, $name" >&2
     t0=$SECONDS
     "$M" train --config "$work/arm.pbtxt" --steps "$steps" --out "$work/arm" --json "$work/t.json" > "$work/train.log"

@@ -55,14 +55,10 @@ V="$MAPS/generated/validation"
     "$M" eval --config "$base" --map "$V" --robots "$n" --episodes "$episodes" --baseline frontier --json "$work/e.json" > /dev/null
     echo "| frontier (Yamauchi) | - | $n | $(sweep_eval_stats "$work/e.json") |"
   done
-  # name|line after which to add|added lines (|-separated)
+  # name|line after which to add (~line: in whose place)|added lines (|-separated): sweep_arm
   for arm in "control|old_position: -5|" "distance|old_position: -5|distance_per_m: -2.5" \
              "overlap|old_position: -5|teammate_position: -3" "centralised critic|share_policy: true|centralized_critic: true"; do
-    name="${arm%%|*}" rest="${arm#*|}"
-    key="${rest%%|*}" extra="${rest#*|}"
-    sweep_add_lines "$base" "$key" "$extra" > "$work/arm.pbtxt"
-    change="-"
-    [ -z "$extra" ] || change="\`${extra//|/\`, \`}\`"
+    sweep_arm "$base" "$arm" "$work/arm.pbtxt"
     echo "  general, $name" >&2
     "$M" train --config "$work/arm.pbtxt" --steps "$steps" --out "$work/arm" --json "$work/t.json" > "$work/train.log"
     for n in 1 4; do

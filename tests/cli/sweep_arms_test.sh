@@ -8,7 +8,6 @@ set -euo pipefail
 root="$1" bin="$2" work="$3"
 rm -rf "$work"
 mkdir -p "$work"
-export MAPLESS_BUILD="${bin%/bin}"
 source "$root/deploy/common.sh"
 source "$root/deploy/sweeps/lib.sh"
 X="$root/deploy/experiments"
@@ -20,10 +19,8 @@ for script in observation reward_shaping; do
     grep -o '"[^"]*|[^"]*|[^"]*"' | tr -d '"')
   [ "${#list[@]}" -gt 0 ] || { echo "FAIL: no arms found in $script.sh"; exit 1; }
   for arm in "${list[@]}"; do
-    name="${arm%%|*}" rest="${arm#*|}"
-    key="${rest%%|*}" extra="${rest#*|}"
     f="$work/arm.pbtxt"
-    sweep_add_lines "$work/base.pbtxt" "$key" "$extra" > "$f"
+    sweep_arm "$work/base.pbtxt" "$arm" "$f"  # as the sweeps make it: sets name, key, extra
     if [ "${key:0:1}" = "~" ]; then
       line="${key:1}"
       [ "$(grep -cxF -- "$line" <(sed 's/^ *//' "$f"))" = 0 ] || { echo "FAIL: $script, $name: '$line' still there"; exit 1; }
