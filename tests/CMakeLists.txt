@@ -83,6 +83,7 @@ add_executable(mapless_unit_tests
   unit/map_cache_test.cpp
   unit/building_test.cpp
   unit/optimal_test.cpp
+  unit/point_encoder_test.cpp
   unit/ppo_test.cpp
   unit/process_util_test.cpp
   unit/trainer_test.cpp

@@ -154,6 +154,14 @@ int robot_state_size(const config::Experiment& experiment, int robot, int num_ro
                     others ? x.teammate_positions() : 0);
 }
 
+std::vector<PointSet> robot_point_sets(const config::Experiment& experiment, int robot, int num_robots) {
+  const bool others = robot_config(experiment, robot).listen() && (num_robots > 1 || experiment.team().share_policy());
+  const auto& x = experiment.exploration();
+  std::vector<PointSet> sets{{kNumZones, x.trajectory_points()}};
+  if (others) sets.push_back({kNumZones + 2 * x.trajectory_points(), others_points(x)});
+  return sets;
+}
+
 std::uint8_t allowed_moves(const Zones& zones) {
   std::uint8_t allowed = 0;
   for (int a = 0; a < kNumActions; ++a) {

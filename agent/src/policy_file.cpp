@@ -72,6 +72,36 @@ Result<checkpoint::Checkpoint> parse_checkpoint(const std::string& bytes, const 
                                       std::to_string(hd) + " (corrupt)");
     }
   }
+  if (c.has_actor_points()) {
+    const auto& pe = c.actor_points();
+    const auto& phi = pe.phi();
+    if (c.has_actor_core()) {
+      return Status::invalid_argument(path + ": both a recurrent core and a point encoder (not supported together)");
+    }
+    if (phi.sizes_size() != 3 || phi.sizes(0) != 2 || phi.sizes(1) < 1 || phi.sizes(1) > 4096 || phi.sizes(2) < 1 ||
+        phi.sizes(2) > 4096) {
+      return Status::invalid_argument(path + ": point encoder sizes " + sizes_text(phi.sizes()) +
+                                      " are not valid (expected 2-hidden-features)");
+    }
+    const long h = phi.sizes(1), f = phi.sizes(2), expected = h * 3 + f * (h + 1);
+    if (phi.params_size() != expected) {
+      return Status::invalid_argument(path + ": point encoder " + sizes_text(phi.sizes()) + " needs " + std::to_string(expected) +
+                                      " parameters, the file has " + std::to_string(phi.params_size()) + " (truncated or corrupt)");
+    }
+    const int sets = pe.set_offset_size();
+    if (sets < 1 || sets > 4 || pe.set_points_size() != sets) {
+      return Status::invalid_argument(path + ": point encoder has " + std::to_string(sets) + " set offsets and " +
+                                      std::to_string(pe.set_points_size()) + " set sizes (expected 1 to 4 of each, as many)");
+    }
+    const long state = c.actor().sizes(0) - f * sets;
+    for (int k = 0; k < sets; ++k) {
+      if (pe.set_offset(k) < 0 || pe.set_points(k) < 1 || pe.set_offset(k) + 2L * pe.set_points(k) > state) {
+        return Status::invalid_argument(path + ": point set " + std::to_string(k) + " (" + std::to_string(pe.set_points(k)) +
+                                        " points from number " + std::to_string(pe.set_offset(k)) +
+                                        ") does not lie in the actor's state of " + std::to_string(state) + " numbers");
+      }
+    }
+  }
   return c;
 }
 
@@ -81,6 +111,7 @@ checkpoint::Checkpoint actor_only(const checkpoint::Checkpoint& ckpt) {
   out.set_robot(ckpt.robot());
   *out.mutable_actor() = ckpt.actor();
   if (ckpt.has_actor_core()) *out.mutable_actor_core() = ckpt.actor_core();
+  if (ckpt.has_actor_points()) *out.mutable_actor_points() = ckpt.actor_points();
   if (ckpt.has_experiment()) *out.mutable_experiment() = ckpt.experiment();
   out.set_env_steps(ckpt.env_steps());
   out.set_updates(ckpt.updates());
@@ -127,6 +158,11 @@ Result<Mlp<float>> actor_of(const checkpoint::Checkpoint& ckpt, const std::strin
                                     " states): this program runs feedforward policies only; `mapless train` and "
                                     "`mapless eval` run it");
   }
+  if (ckpt.has_actor_points()) {
+    return Status::invalid_argument(path + ": a policy with a point encoder (" + std::to_string(ckpt.actor_points().phi().sizes(2)) +
+                                    " features per point set): this program runs plain MLP policies only; `mapless train` and "
+                                    "`mapless eval` run it");
+  }
   const std::vector<int> sizes(ckpt.actor().sizes().begin(), ckpt.actor().sizes().end());
   if (sizes.front() != state_size) {
     return Status::invalid_argument(path + ": the policy takes " + std::to_string(sizes.front()) +
@@ -153,18 +189,51 @@ Result<Actor> load_policy(const std::string& path, int state_size) {
   return policy_of(ckpt.value(), path, state_size);
 }
 
+PointEncoder<float> point_encoder_of(const checkpoint::PointEncoder& pe) {
+  std::vector<PointSet> sets;
+  for (int k = 0; k < pe.set_offset_size() && k < pe.set_points_size(); ++k) sets.push_back({pe.set_offset(k), pe.set_points(k)});
+  const int hidden = pe.phi().sizes_size() == 3 ? pe.phi().sizes(1) : 0, features = pe.phi().sizes_size() == 3 ? pe.phi().sizes(2) : 0;
+  return PointEncoder<float>(std::move(sets), hidden, features);
+}
+
+Status restore_points(const checkpoint::PointEncoder& pe, const std::string& what, PointEncoder<float>& points) {
+  std::vector<PointSet> sets;
+  for (int k = 0; k < pe.set_offset_size() && k < pe.set_points_size(); ++k) sets.push_back({pe.set_offset(k), pe.set_points(k)});
+  auto sets_text = [](const std::vector<PointSet>& v) {
+    std::string t;
+    for (const PointSet& p : v) t += (t.empty() ? "" : ", ") + std::to_string(p.points) + " at " + std::to_string(p.offset);
+    return t;
+  };
+  if (sets != points.sets()) {
+    return Status::invalid_argument(what + " reads point sets " + sets_text(sets) + ", expected " + sets_text(points.sets()));
+  }
+  return restore_network(pe.phi(), what, points.phi());
+}
+
 Result<Actor> policy_of(const checkpoint::Checkpoint& ckpt, const std::string& path, int state_size) {
+  if (ckpt.has_actor_points()) {
+    const int f = ckpt.actor_points().phi().sizes(2) * ckpt.actor_points().set_offset_size();
+    if (ckpt.actor().sizes(0) - f != state_size) {
+      return Status::invalid_argument(path + ": the policy takes " + std::to_string(ckpt.actor().sizes(0) - f) +
+                                      " inputs, the robot's state has " + std::to_string(state_size));
+    }
+    Actor actor{Mlp<float>(std::vector<int>(ckpt.actor().sizes().begin(), ckpt.actor().sizes().end())), {},
+                point_encoder_of(ckpt.actor_points())};
+    if (auto s = restore_network(ckpt.actor(), path + ": actor", actor.head); !s.is_ok()) return s;
+    if (auto s = restore_points(ckpt.actor_points(), path + ": point encoder", actor.points); !s.is_ok()) return s;
+    return actor;
+  }
   if (!ckpt.has_actor_core()) {
     auto head = actor_of(ckpt, path, state_size);
     if (!head.ok()) return head.status();
-    return Actor{std::move(head.value()), {}};
+    return Actor{std::move(head.value()), {}, {}};
   }
   const int inputs = ckpt.actor_core().sizes(0), hidden = ckpt.actor_core().sizes(1);
   if (inputs != state_size) {
     return Status::invalid_argument(path + ": the policy takes " + std::to_string(inputs) + " inputs, the robot's state has " +
                                     std::to_string(state_size));
   }
-  Actor actor{Mlp<float>(std::vector<int>(ckpt.actor().sizes().begin(), ckpt.actor().sizes().end())), Gru<float>(inputs, hidden)};
+  Actor actor{Mlp<float>(std::vector<int>(ckpt.actor().sizes().begin(), ckpt.actor().sizes().end())), Gru<float>(inputs, hidden), {}};
   if (auto s = restore_network(ckpt.actor(), path + ": actor", actor.head); !s.is_ok()) return s;
   if (auto s = restore_core(ckpt.actor_core(), path + ": recurrent core", actor.core); !s.is_ok()) return s;
   return actor;

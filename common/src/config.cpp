@@ -198,6 +198,11 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
     c.check("ppo.network.hidden[" + std::to_string(i) + "]", p.network().hidden(i), '[', 1, 4096, ']');
   }
   c.check("ppo.network.gru_hidden", p.network().gru_hidden(), '[', 0, 256, ']');
+  c.check("ppo.network.point_features", p.network().point_features(), '[', 0, 64, ']');
+  c.check("ppo.network.point_hidden", p.network().point_hidden(), '[', 1, 256, ']');
+  if (p.network().point_features() > 0 && p.network().gru_hidden() > 0) {
+    c.fail("ppo.network: point_features and gru_hidden cannot be used together (the recurrent update has no point encoder)");
+  }
   c.check("team.min_robots", e.team().min_robots(), '[', 0, 16, ']');
   c.check("team.max_robots", e.team().max_robots(), '[', 0, 16, ']');
   {

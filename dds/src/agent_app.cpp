@@ -51,8 +51,11 @@ AgentApp::Impl::Impl(const ExperimentFile& e, AgentOptions o)
     // Training: the trainer's weights arrive as policy updates; start from a network of the right
     // shape (a recurrent actor's head reads the state and the core's state).
     const int state_size = envs[0].module.state_size(), core = e.config.ppo().network().gru_hidden();
-    std::vector<int> sizes{state_size + core};
     if (core > 0) actor.core = Gru<float>(state_size, core);
+    if (const auto& net = e.config.ppo().network(); net.point_features() > 0) {
+      actor.points = PointEncoder<float>(robot_point_sets(e.config, k, robots), net.point_hidden(), net.point_features());
+    }
+    std::vector<int> sizes{state_size + core + actor.points.outputs()};
     config::PpoConfig ppo = e.config.ppo();
     for (int h : ppo.network().hidden_size()
                      ? std::vector<int>(ppo.network().hidden().begin(), ppo.network().hidden().end())

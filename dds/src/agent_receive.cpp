@@ -123,9 +123,12 @@ void AgentApp::Impl::take_policies(fdds::DataReader* reader) {
     if (!info.valid_data) continue;
     if (!rejects.ok(SampleTopic::kPolicy, check(update, limits, {}))) continue;
     if (update.robot_id() != options.robot_id) continue;
-    if (!rejects.ok(SampleTopic::kPolicy, check(update, limits, actor.head.sizes(), static_cast<size_t>(actor.core.num_params())),
+    if (!rejects.ok(SampleTopic::kPolicy,
+                    check(update, limits, actor.head.sizes(), static_cast<size_t>(actor.core.num_params()),
+                          static_cast<size_t>(actor.points.num_params())),
                     "expected the shape of robot " + std::to_string(options.robot_id) + "'s actor" +
-                        (actor.recurrent() ? " and its core of " + std::to_string(actor.core.num_params()) + " parameters" : ""))) {
+                        (actor.recurrent() ? " and its core of " + std::to_string(actor.core.num_params()) + " parameters" : "") +
+                        (actor.points.empty() ? "" : " and its point encoder of " + std::to_string(actor.points.num_params()) + " parameters"))) {
       continue;
     }
     // A new trainer session (a restarted trainer, resumed from its checkpoint) sets the version
@@ -141,6 +144,7 @@ void AgentApp::Impl::take_policies(fdds::DataReader* reader) {
     }
     std::copy(update.params().begin(), update.params().end(), actor.head.params().data());
     std::copy(update.core_params().begin(), update.core_params().end(), actor.core.params().data());
+    std::copy(update.points_params().begin(), update.points_params().end(), actor.points.params().data());
     if (verdict == PolicyVersions::Verdict::kNewSession) {
       resync_with_trainer();
     } else if (in_use < 0) {

@@ -181,10 +181,11 @@ SampleFault check(const gen::StepFeedback& s, const SampleLimits& l) {
   return SampleFault::kNone;
 }
 
-SampleFault check(const gen::PolicyUpdate& s, const SampleLimits& l, const std::vector<int>& sizes, std::size_t core_params) {
+SampleFault check(const gen::PolicyUpdate& s, const SampleLimits& l, const std::vector<int>& sizes, std::size_t core_params,
+                  std::size_t points_params) {
   if (s.robot_id() >= l.robots) return SampleFault::kRobotId;
   if (!sizes.empty()) {
-    if (s.core_params().size() != core_params) return SampleFault::kSize;
+    if (s.core_params().size() != core_params || s.points_params().size() != points_params) return SampleFault::kSize;
     if (s.sizes().size() != sizes.size()) return SampleFault::kSize;
     size_t params = 0;
     for (size_t i = 0; i < sizes.size(); ++i) {
@@ -193,7 +194,7 @@ SampleFault check(const gen::PolicyUpdate& s, const SampleLimits& l, const std::
     }
     if (s.params().size() != params) return SampleFault::kSize;
   }
-  if (!all_finite(s.params()) || !all_finite(s.core_params())) return SampleFault::kNonFinite;
+  if (!all_finite(s.params()) || !all_finite(s.core_params()) || !all_finite(s.points_params())) return SampleFault::kNonFinite;
   return SampleFault::kNone;
 }
 

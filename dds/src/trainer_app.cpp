@@ -165,6 +165,8 @@ struct TrainerApp::Impl {
     u.params().assign(actor.params().data(), actor.params().data() + actor.num_params());
     const auto& core = robots.at(r).learner->core();
     u.core_params().assign(core.params().data(), core.params().data() + core.num_params());
+    const auto& points = robots.at(r).learner->points();
+    u.points_params().assign(points.params().data(), points.params().data() + points.num_params());
     return policy_writer->write(&u);
   }
 

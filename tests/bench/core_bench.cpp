@@ -171,7 +171,7 @@ BENCHMARK(BM_PolicyForward)->Args({108, 1})->Args({208, 1})->Args({108, 512})->A
 // states under it, which also reads the state and carries its own.
 void BM_ActorDecide(benchmark::State& state) {
   const int inputs = 208, core = static_cast<int>(state.range(0));
-  Actor actor{Mlp<float>({inputs + core, 64, 64, 4}), core > 0 ? Gru<float>(inputs, core) : Gru<float>()};
+  Actor actor{Mlp<float>({inputs + core, 64, 64, 4}), core > 0 ? Gru<float>(inputs, core) : Gru<float>(), {}};
   Rng rng(1);
   actor.head.init_orthogonal(rng, std::sqrt(2.0), 0.01);
   if (core > 0) actor.core.init_uniform(rng);

@@ -125,6 +125,85 @@ TEST(PolicyFile, ACorruptRecurrentCoreIsRefusedByName) {
   EXPECT_TRUE(contains(r.status().message(), "the actor takes 111 inputs, its recurrent core gives it 108 + 2")) << r.status().message();
 }
 
+// The shipped reference actor made the head of an actor with a point encoder of 2 features over
+// its 50 trajectory points (numbers 8 to 107 of its state).
+checkpoint::Checkpoint points_checkpoint() {
+  auto c = parse_checkpoint(bytes_of(kReference), "ok.ckpt").value();
+  Mlp<float> head({108 + 2, 64, 64, 4});
+  Rng rng(2);
+  head.init_orthogonal(rng, 1.0, 1.0);
+  PointEncoder<float> points({{8, 50}}, 5, 2);
+  points.init_orthogonal(rng);
+  auto* actor = c.mutable_actor();
+  actor->clear_sizes();
+  for (int s : head.sizes()) actor->add_sizes(s);
+  actor->clear_params();
+  actor->mutable_params()->Add(head.params().data(), head.params().data() + head.num_params());
+  c.clear_critic();
+  auto* pe = c.mutable_actor_points();
+  for (int s : points.phi().sizes()) pe->mutable_phi()->add_sizes(s);
+  pe->mutable_phi()->mutable_params()->Add(points.params().data(), points.params().data() + points.num_params());
+  pe->add_set_offset(8);
+  pe->add_set_points(50);
+  return c;
+}
+
+TEST(PolicyFile, APointEncoderPolicyLoadsWithItsEncoderAndMlpOnlyReadersRefuseIt) {
+  const auto c = parse_checkpoint(points_checkpoint().SerializeAsString(), "points.ckpt");
+  ASSERT_TRUE(c.ok()) << c.status().message();
+  auto actor = policy_of(c.value(), "points.ckpt", 108);
+  ASSERT_TRUE(actor.ok()) << actor.status().message();
+  EXPECT_FALSE(actor->recurrent());
+  EXPECT_EQ(actor->state_size(), 108);
+  EXPECT_EQ(actor->points.outputs(), 2);
+  // Its decisions read the points through the encoder: moving every point moves the logits even
+  // with the head's weights on the raw points zeroed.
+  actor->head.weight(0).middleCols(8, 100).setZero();
+  std::vector<float> state(108, 0.5f), first(4), second(4);
+  Actor::Workspace ws;
+  actor->decide(state, {}, first, ws);
+  for (int i = 8; i < 108; ++i) state[static_cast<size_t>(i)] = -3.0f;
+  actor->decide(state, {}, second, ws);
+  EXPECT_NE(first, second);
+  const auto other = policy_of(c.value(), "points.ckpt", 208);
+  ASSERT_FALSE(other.ok());
+  EXPECT_TRUE(contains(other.status().message(), "takes 108 inputs, the robot's state has 208")) << other.status().message();
+  const auto mlp = actor_of(c.value(), "points.ckpt", 108);
+  ASSERT_FALSE(mlp.ok());
+  EXPECT_TRUE(contains(mlp.status().message(), "points.ckpt: a policy with a point encoder (2 features per point set)"))
+      << mlp.status().message();
+  EXPECT_TRUE(actor_only(c.value()).has_actor_points());
+}
+
+TEST(PolicyFile, ACorruptPointEncoderIsRefusedByName) {
+  auto short_phi = points_checkpoint();
+  short_phi.mutable_actor_points()->mutable_phi()->mutable_params()->RemoveLast();
+  auto r = parse_checkpoint(short_phi.SerializeAsString(), "short.ckpt");
+  ASSERT_FALSE(r.ok());
+  EXPECT_TRUE(contains(r.status().message(), "short.ckpt: point encoder 2-5-2 needs 27 parameters, the file has 26"))
+      << r.status().message();
+  auto bad_sizes = points_checkpoint();
+  bad_sizes.mutable_actor_points()->mutable_phi()->set_sizes(0, 3);
+  r = parse_checkpoint(bad_sizes.SerializeAsString(), "sizes.ckpt");
+  ASSERT_FALSE(r.ok());
+  EXPECT_TRUE(contains(r.status().message(), "point encoder sizes 3-5-2 are not valid")) << r.status().message();
+  auto outside = points_checkpoint();
+  outside.mutable_actor_points()->set_set_points(0, 51);
+  r = parse_checkpoint(outside.SerializeAsString(), "outside.ckpt");
+  ASSERT_FALSE(r.ok());
+  EXPECT_TRUE(contains(r.status().message(), "point set 0 (51 points from number 8) does not lie in the actor's state of 108"))
+      << r.status().message();
+  auto unpaired = points_checkpoint();
+  unpaired.mutable_actor_points()->add_set_offset(60);
+  r = parse_checkpoint(unpaired.SerializeAsString(), "unpaired.ckpt");
+  ASSERT_FALSE(r.ok());
+  EXPECT_TRUE(contains(r.status().message(), "2 set offsets and 1 set sizes")) << r.status().message();
+  auto both = points_checkpoint();
+  both.mutable_actor_core()->add_sizes(108);
+  r = parse_checkpoint(both.SerializeAsString(), "both.ckpt");
+  ASSERT_FALSE(r.ok());
+}
+
 TEST(PolicyFile, WideningKeepsTheOutputsForZeroExtraInputs) {
   auto c = load_checkpoint(kReference);
   ASSERT_TRUE(c.ok());

@@ -297,7 +297,7 @@ TEST(Trainer, AFeedforwardActorWidensIntoARecurrentOneThatStartsDecidingAsItDid)
   EXPECT_EQ(Eigen::MatrixXf(head.weight(0).leftCols(state)), Eigen::MatrixXf(ff.learner(0).actor().weight(0)));
   EXPECT_TRUE(head.weight(0).rightCols(6).isZero(0));
   // Whatever the core's state, the logits are the feedforward actor's.
-  Actor widened{head, tuned.learner(0).core()};
+  Actor widened{head, tuned.learner(0).core(), {}};
   Actor::Workspace ws;
   Mlp<float>::Workspace ff_ws;
   Rng rng(4);
@@ -309,6 +309,68 @@ TEST(Trainer, AFeedforwardActorWidensIntoARecurrentOneThatStartsDecidingAsItDid)
     for (int a = 0; a < kNumActions; ++a) EXPECT_FLOAT_EQ(logits[static_cast<size_t>(a)], ff_logits[static_cast<size_t>(a)]);
     EXPECT_GT(Eigen::Map<Eigen::VectorXf>(h.data(), 6).norm(), 0.0f);  // the core runs all the same
   }
+}
+
+TEST(Trainer, AnActorWidensIntoOneWithAPointEncoderThatStartsDecidingAsItDidAndItsCheckpointActsTheSame) {
+  // Given a feedforward actor trained on the corridor,
+  auto exp = corridor_experiment();
+  exp.config.mutable_train()->set_total_steps(1024);
+  TrainOptions opt;
+  opt.progress = false;
+  opt.out_dir = test::temp_dir();
+  Trainer ff(exp, corridor_map(), opt);
+  ASSERT_TRUE(ff.run().is_ok());
+  // when an experiment with a point encoder of 3 features starts from it,
+  auto pts = exp;
+  pts.config.mutable_ppo()->mutable_network()->set_point_features(3);
+  pts.config.mutable_ppo()->mutable_network()->set_point_hidden(8);
+  TrainOptions init;
+  init.progress = false;
+  init.out_dir = test::temp_dir();
+  init.init[0] = opt.out_dir + "/robot0.ckpt";
+  Trainer tuned(pts, corridor_map(), init);
+  const int state = ff.learner(0).actor().inputs();
+  const auto& head = tuned.learner(0).actor();
+  ASSERT_EQ(head.inputs(), state + 3);
+  ASSERT_EQ(tuned.learner(0).points().sets(), (std::vector<PointSet>{{kNumZones, pts.config.exploration().trajectory_points()}}));
+  EXPECT_TRUE(head.weight(0).rightCols(3).isZero(0));
+  // then whatever the points, its logits are the feedforward actor's,
+  Actor widened{head, {}, tuned.learner(0).points()};
+  Actor::Workspace ws;
+  Mlp<float>::Workspace ff_ws;
+  Rng rng(4);
+  std::vector<float> s(static_cast<size_t>(state)), logits(kNumActions), ff_logits(kNumActions);
+  for (int trial = 0; trial < 5; ++trial) {
+    for (auto& v : s) v = static_cast<float>(rng.normal());
+    widened.decide(s, {}, logits, ws);
+    ff.learner(0).actor().forward_one(s, ff_logits, ff_ws);
+    for (int a = 0; a < kNumActions; ++a) EXPECT_FLOAT_EQ(logits[static_cast<size_t>(a)], ff_logits[static_cast<size_t>(a)]);
+  }
+  // and once trained, its checkpoint holds the encoder and acts as the learner does.
+  ASSERT_TRUE(tuned.run().is_ok());
+  const auto ckpt = load_checkpoint(init.out_dir + "/robot0.ckpt");
+  ASSERT_TRUE(ckpt.ok()) << ckpt.status().message();
+  ASSERT_TRUE(ckpt->has_actor_points());
+  ASSERT_TRUE(ckpt->has_actor_points_adam());
+  auto loaded = policy_of(ckpt.value(), "robot0.ckpt", state);
+  ASSERT_TRUE(loaded.ok()) << loaded.status().message();
+  EXPECT_EQ(loaded->points.params(), tuned.learner(0).points().params());
+  EXPECT_GT((tuned.learner(0).points().params() - widened.points.params()).norm(), 0.0f);  // it trained the encoder
+  Actor trained{tuned.learner(0).actor(), {}, tuned.learner(0).points()};
+  std::vector<float> again(kNumActions);
+  loaded->decide(s, {}, logits, ws);
+  trained.decide(s, {}, again, ws);
+  EXPECT_EQ(logits, again);
+  // A learner restored from it takes the encoder and its optimiser state back; one without an
+  // encoder refuses it by name.
+  PpoLearner back(state, pts.config.ppo(), 9, 0, tuned.learner(0).points().sets());
+  ASSERT_TRUE(restore_learner(ckpt.value(), "robot0.ckpt", back).is_ok());
+  EXPECT_EQ(back.points().params(), tuned.learner(0).points().params());
+  EXPECT_EQ(back.points_adam().m(), tuned.learner(0).points_adam().m());
+  PpoLearner plain(state, exp.config.ppo(), 9);
+  const Status refused = restore_learner(ckpt.value(), "robot0.ckpt", plain);
+  EXPECT_NE(refused.message().find("robot0.ckpt: a policy with a point encoder, the experiment's actor has none"), std::string::npos)
+      << refused.message();
 }
 
 TEST(Trainer, ASharedNetworkLearnsFromTheWholeTeamAndRunsAnyTeamSize) {

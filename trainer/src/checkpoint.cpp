@@ -27,6 +27,15 @@ void to_proto(const Gru<float>& gru, checkpoint::Network* net) {
   net->mutable_params()->Add(gru.params().data(), gru.params().data() + gru.num_params());
 }
 
+void to_proto(const PointEncoder<float>& points, checkpoint::PointEncoder* pe) {
+  pe->Clear();
+  to_proto(points.phi(), pe->mutable_phi());
+  for (const PointSet& s : points.sets()) {
+    pe->add_set_offset(s.offset);
+    pe->add_set_points(s.points);
+  }
+}
+
 void to_proto(const Adam& adam, checkpoint::AdamState* st) {
   st->mutable_m()->Add(adam.m().data(), adam.m().data() + adam.m().size());
   st->mutable_v()->Add(adam.v().data(), adam.v().data() + adam.v().size());
@@ -87,6 +96,10 @@ checkpoint::Checkpoint make_checkpoint(const PpoLearner& learner, int robot, con
     to_proto(learner.core(), c.mutable_actor_core());
     to_proto(learner.core_adam(), c.mutable_actor_core_adam());
   }
+  if (!learner.points().empty()) {
+    to_proto(learner.points(), c.mutable_actor_points());
+    to_proto(learner.points_adam(), c.mutable_actor_points_adam());
+  }
   c.set_adam_steps(learner.adam_steps());
   *c.mutable_experiment() = experiment;
   c.set_env_steps(env_steps);
@@ -109,7 +122,14 @@ Status restore_learner(const checkpoint::Checkpoint& ckpt, const std::string& pa
     return Status::invalid_argument(path + (ckpt.has_actor_core() ? ": a recurrent policy, the experiment's actor is feedforward"
                                                                   : ": a feedforward policy, the experiment's actor is recurrent"));
   }
+  if (ckpt.has_actor_points() == learner.points().empty()) {
+    return Status::invalid_argument(path + (ckpt.has_actor_points() ? ": a policy with a point encoder, the experiment's actor has none"
+                                                                    : ": a policy without a point encoder, the experiment's actor has one"));
+  }
   if (auto s = restore_network(ckpt.actor(), path + ": actor", learner.actor()); !s.is_ok()) return s;
+  if (!learner.points().empty()) {
+    if (auto s = restore_points(ckpt.actor_points(), path + ": point encoder", learner.points()); !s.is_ok()) return s;
+  }
   if (auto s = restore_network(ckpt.critic(), path + ": critic", learner.critic()); !s.is_ok()) return s;
   if (learner.recurrent()) {
     if (auto s = restore_core(ckpt.actor_core(), path + ": recurrent core", learner.core()); !s.is_ok()) return s;
@@ -126,6 +146,9 @@ Status restore_learner(const checkpoint::Checkpoint& ckpt, const std::string& pa
     }
     if (learner.recurrent() && !restore_adam(ckpt.actor_core_adam(), learner.core_adam())) {
       return Status::invalid_argument(path + ": optimiser state does not match the recurrent core");
+    }
+    if (!learner.points().empty() && !restore_adam(ckpt.actor_points_adam(), learner.points_adam())) {
+      return Status::invalid_argument(path + ": optimiser state does not match the point encoder");
     }
     learner.set_adam_steps(ckpt.adam_steps());
   }

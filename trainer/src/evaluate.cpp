@@ -75,7 +75,7 @@ Result<EvalSummary> evaluate(TeamEnv& env, const TeamPolicy& policy, int episode
 TeamPolicy network_policy(std::vector<Mlp<float>> actors, bool greedy, std::uint64_t seed) {
   std::vector<Actor> team;
   team.reserve(actors.size());
-  for (auto& a : actors) team.push_back(Actor{std::move(a), {}});
+  for (auto& a : actors) team.push_back(Actor{std::move(a), {}, {}});
   return network_policy(std::move(team), greedy, seed);
 }
 

@@ -85,14 +85,26 @@ void Adam::step(Eigen::VectorXf& params, const Eigen::VectorXf& grad, double lr,
   params.segment(begin, size).array() -= step_size * m.array() / (v.array().sqrt() * denom_scale + static_cast<float>(eps_));
 }
 
-PpoLearner::PpoLearner(int state_size, const config::PpoConfig& config, std::uint64_t seed, int critic_inputs)
+PpoLearner::PpoLearner(int state_size, const config::PpoConfig& config, std::uint64_t seed, int critic_inputs,
+                       std::vector<PointSet> point_sets)
     : config_(config), state_size_(state_size) {
+  const int point_features = config.network().point_features();
+  if (point_features > 0) {
+    if (point_sets.empty()) throw BuildError("ppo.network.point_features: the learner was given no trajectory points to encode");
+    if (config.network().gru_hidden() > 0) throw BuildError("ppo.network: point_features and gru_hidden cannot be used together");
+    points_ = PointEncoder<float>(std::move(point_sets), config.network().point_hidden(), point_features);
+    if (points_.reads_up_to() > state_size) {
+      throw BuildError("ppo.network.point_features: point sets up to number " + std::to_string(points_.reads_up_to()) +
+                       " of a state of " + std::to_string(state_size));
+    }
+  }
   std::vector<int> sizes{state_size};
   for (int h : hidden_sizes(config)) sizes.push_back(h);
   std::vector<int> actor_sizes = sizes, critic_sizes = sizes;
   if (critic_inputs > 0) critic_sizes.front() = critic_inputs;
   const int core_size = config.network().gru_hidden();
   if (core_size > 0) actor_sizes.front() = state_size + core_size;
+  actor_sizes.front() += points_.outputs();
   actor_sizes.push_back(kNumActions);
   critic_sizes.push_back(1);
   actor_ = Mlp<float>(actor_sizes);
@@ -108,6 +120,22 @@ PpoLearner::PpoLearner(int state_size, const config::PpoConfig& config, std::uin
     core_.init_uniform(rng);
     core_adam_ = Adam(core_.num_params(), config.adam_eps());
   }
+  if (!points_.empty()) {
+    // Drawn after both MLPs too.
+    points_.init_orthogonal(rng);
+    points_adam_ = Adam(points_.num_params(), config.adam_eps());
+  }
+}
+
+const Eigen::MatrixXf& PpoLearner::feedforward_logits(const Eigen::Ref<const Eigen::MatrixXf>& states, Mlp<float>::Cache& head_cache,
+                                                      PointEncoder<float>::Cache& points_cache, Eigen::MatrixXf& head_in) const {
+  if (recurrent()) throw std::logic_error("PpoLearner::feedforward_logits: a recurrent actor");
+  if (points_.empty()) return actor_.forward(states, head_cache);
+  const Eigen::MatrixXf& f = points_.forward(states, points_cache);
+  head_in.resize(states.rows() + f.rows(), states.cols());
+  head_in.topRows(states.rows()) = states;
+  head_in.bottomRows(f.rows()) = f;
+  return actor_.forward(head_in, head_cache);
 }
 
 std::pair<float, float> PpoLearner::clip_scales(float actor_sq, float critic_sq) const {
@@ -186,33 +214,44 @@ PpoStats PpoLearner::update(const Rollout& ro, double lr, Rng& rng, WorkerPool* 
           if (central) sh.critic_states.col(k) = ro.critic_states.col(j);
           sh.take_targets(ro, j, k);
         }
-        sh.logits = actor_.forward(sh.states, sh.actor_cache);
+        sh.logits = feedforward_logits(sh.states, sh.actor_cache, sh.points_cache, sh.head_in);
         for (int k = 0; k < cols; ++k) sh.mask_as(ro, order[static_cast<size_t>(start + c0 + k)], k);
         sh.values = critic_.forward(central ? sh.critic_states : sh.states, sh.critic_cache).row(0).transpose();
         const auto loss = ppo_loss<float>(sh.logits, sh.values, sh.actions, sh.old_lp, sh.adv, sh.ret, sh.old_v, shard_config, mb);
-        actor_.backward(sh.actor_cache, loss.d_logits, sh.actor_grad);
+        if (points_.empty()) {
+          actor_.backward(sh.actor_cache, loss.d_logits, sh.actor_grad);
+        } else {
+          actor_.backward(sh.actor_cache, loss.d_logits, sh.actor_grad, &sh.d_head_in);
+          points_.backward(sh.points_cache, sh.d_head_in.bottomRows(points_.outputs()), sh.points_grad);
+        }
         critic_.backward(sh.critic_cache, loss.d_values.transpose(), sh.critic_grad);
         sh.stats = loss.stats;
       });
       // The minibatch's gradient, slice by slice of the parameters: the shards' summed in shard
       // order, clipped, and the Adam step, each thread on its slice.
       const int slices = pool->threads();
-      const Eigen::Index na = actor_.num_params(), nc = critic_.num_params();
+      const Eigen::Index na = actor_.num_params(), nc = critic_.num_params(), np = points_.num_params();
       actor_grad_.resize(na);
       critic_grad_.resize(nc);
+      points_grad_.resize(np);
       slice_sq_.assign(static_cast<size_t>(slices), {0.0f, 0.0f});
       pool->run_each([&](int s) {
         const Eigen::Index a0 = na * s / slices, an = na * (s + 1) / slices - a0;
         const Eigen::Index c0 = nc * s / slices, cn = nc * (s + 1) / slices - c0;
+        const Eigen::Index p0 = np * s / slices, pn = np * (s + 1) / slices - p0;
         auto ga = actor_grad_.segment(a0, an);
         auto gc = critic_grad_.segment(c0, cn);
+        auto gp = points_grad_.segment(p0, pn);
         ga = shards_[0].actor_grad.segment(a0, an);
         gc = shards_[0].critic_grad.segment(c0, cn);
+        if (pn > 0) gp = shards_[0].points_grad.segment(p0, pn);
         for (int k = 1; k < num_shards; ++k) {
           ga += shards_[static_cast<size_t>(k)].actor_grad.segment(a0, an);
           gc += shards_[static_cast<size_t>(k)].critic_grad.segment(c0, cn);
+          if (pn > 0) gp += shards_[static_cast<size_t>(k)].points_grad.segment(p0, pn);
         }
-        slice_sq_[static_cast<size_t>(s)] = {ga.squaredNorm(), gc.squaredNorm()};
+        // The point encoder is part of the actor: its gradient is clipped with the actor's.
+        slice_sq_[static_cast<size_t>(s)] = {ga.squaredNorm() + gp.squaredNorm(), gc.squaredNorm()};
       });
       float actor_sq = 0, critic_sq = 0;
       for (const auto& [a, c] : slice_sq_) {
@@ -226,10 +265,15 @@ PpoStats PpoLearner::update(const Rollout& ro, double lr, Rng& rng, WorkerPool* 
       pool->run_each([&](int s) {
         const Eigen::Index a0 = na * s / slices, an = na * (s + 1) / slices - a0;
         const Eigen::Index c0 = nc * s / slices, cn = nc * (s + 1) / slices - c0;
+        const Eigen::Index p0 = np * s / slices, pn = np * (s + 1) / slices - p0;
         if (actor_scale != 1.0f) actor_grad_.segment(a0, an) *= actor_scale;
         if (critic_scale != 1.0f) critic_grad_.segment(c0, cn) *= critic_scale;
         actor_adam_.step(actor_.params(), actor_grad_, lr, adam_steps_, a0, an);
         critic_adam_.step(critic_.params(), critic_grad_, lr, adam_steps_, c0, cn);
+        if (pn > 0) {
+          if (actor_scale != 1.0f) points_grad_.segment(p0, pn) *= actor_scale;
+          points_adam_.step(points_.params(), points_grad_, lr, adam_steps_, p0, pn);
+        }
       });
       add_losses(shards_, total);
       total.grad_norm += norm;
@@ -261,7 +305,9 @@ Eigen::VectorXf PpoLearner::action_logprobs(const Rollout& ro) const {
     in.bottomRows(hd) = h;
     logits = actor_.forward(in, cache);
   } else {
-    logits = actor_.forward(ro.states, cache);
+    PointEncoder<float>::Cache points_cache;
+    Eigen::MatrixXf head_in;
+    logits = feedforward_logits(ro.states, cache, points_cache, head_in);
   }
   for (int i = 0; i < n; ++i) mask_column(logits, i, ro.masks[static_cast<size_t>(i)]);
   const Eigen::MatrixXf logp = log_softmax<float>(logits);

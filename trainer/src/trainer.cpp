@@ -41,6 +41,7 @@ struct Trainer::Chunk {
   std::vector<Eigen::MatrixXf> critic_obs;         // per robot, with a centralised critic
   std::vector<float> critic_in;                    // one centralised-critic input
   std::vector<Mlp<float>::Cache> actor_cache, critic_cache;  // per robot
+  std::vector<PointEncoder<float>::Cache> points_cache;       // per robot, with a point encoder
   Mlp<float>::Workspace ws;
   Eigen::MatrixXf head_in;  // a recurrent actor's inputs: state, then the core's state
   Gru<float>::Workspace core_ws;
@@ -121,6 +122,7 @@ Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<c
     chunk->logits.resize(static_cast<size_t>(robots));
     chunk->logp.resize(static_cast<size_t>(robots));
     chunk->actor_cache.resize(static_cast<size_t>(robots));
+    chunk->points_cache.resize(static_cast<size_t>(robots));
     chunk->critic_cache.resize(static_cast<size_t>(robots));
     chunk->actions.assign(static_cast<size_t>(chunk->end - chunk->begin), std::vector<Action>(static_cast<size_t>(robots)));
     chunks_.push_back(std::move(chunk));
@@ -137,8 +139,9 @@ Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<c
 std::unique_ptr<PpoLearner> build_learner(const ExperimentFile& experiment, int robot, int state_size, std::uint64_t seed,
                                           const std::string& init_override, int critic_inputs) {
   const auto rc = robot_config(experiment.config, robot);
-  auto learner = std::make_unique<PpoLearner>(state_size, experiment.config.ppo(),
-                                              hash_seed(seed, 0x696e6974ULL, static_cast<std::uint64_t>(robot)), critic_inputs);
+  auto learner = std::make_unique<PpoLearner>(
+      state_size, experiment.config.ppo(), hash_seed(seed, 0x696e6974ULL, static_cast<std::uint64_t>(robot)), critic_inputs,
+      robot_point_sets(experiment.config, robot, experiment.config.world().num_robots()));
   // A learning robot starts from the override or robot[r].init; a fixed one runs the override or robot[r].policy.
   std::string init = init_override;
   if (init.empty() && rc.learn() && !rc.init().empty()) init = resolve_experiment_path(experiment, rc.init());
@@ -152,13 +155,24 @@ std::unique_ptr<PpoLearner> build_learner(const ExperimentFile& experiment, int 
     if (!ckpt.ok()) throw BuildError("robot " + std::to_string(robot) + ": " + ckpt.status().message());
     // Fine-tuning keeps the networks; a fresh optimiser starts with the new run. A feedforward
     // actor widens into a recurrent one's head (the core's state comes last, with zero weights),
-    // which then starts as that actor did.
+    // which then starts as that actor did; so does an actor without a point encoder into one with
+    // (the features come last, with zero weights).
     if (ckpt->has_actor_core() && !learner->recurrent()) {
       throw BuildError("robot " + std::to_string(robot) + ": " + init + ": a recurrent policy, the experiment's actor is feedforward "
                        "(ppo.network.gru_hidden)");
     }
+    if (ckpt->has_actor_points() && learner->points().empty()) {
+      throw BuildError("robot " + std::to_string(robot) + ": " + init + ": a policy with a point encoder, the experiment's actor "
+                       "has none (ppo.network.point_features)");
+    }
+    if (ckpt->has_actor_points() && ckpt->actor().sizes(0) != learner->actor().inputs()) {
+      throw BuildError("robot " + std::to_string(robot) + ": " + init + ": a policy with a point encoder whose actor takes " +
+                       std::to_string(ckpt->actor().sizes(0)) + " inputs, the experiment's " +
+                       std::to_string(learner->actor().inputs()) + " (only an actor without one widens)");
+    }
     throw_if_error(restore_network_widening(ckpt->actor(), init + ": actor", learner->actor()));
     if (ckpt->has_actor_core()) throw_if_error(restore_core(ckpt->actor_core(), init + ": recurrent core", learner->core()));
+    if (ckpt->has_actor_points()) throw_if_error(restore_points(ckpt->actor_points(), init + ": point encoder", learner->points()));
     if (ckpt->has_critic()) {
       throw_if_error(restore_network_widening(ckpt->critic(), init + ": critic", learner->critic()));
     } else if (rc.learn()) {
@@ -435,7 +449,7 @@ void Trainer::collect(Chunk& chunk, int steps) {
         }
         logits = learner.actor().forward(chunk.head_in, chunk.actor_cache[ur]);
       } else {
-        logits = learner.actor().forward(o, chunk.actor_cache[ur]);
+        logits = learner.feedforward_logits(o, chunk.actor_cache[ur], chunk.points_cache[ur], chunk.head_in);
       }
       for (int k = 0; k < n; ++k) {
         const int e = chunk.begin + k;

@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "mapless/agent/point_encoder.hpp"
 #include "mapless/agent/trajectory.hpp"
 #include "mapless/agent/zones.hpp"
 #include "mapless/common/rng.hpp"
@@ -29,6 +30,9 @@ static_assert(state_size(50, 50, 2) == 208, "two robots, k = 50: 208 inputs (sec
 /// Inputs of robot `robot`'s policy in a team of `num_robots` under `experiment`: what its
 /// ExplorationModule's state_size() is (listen, team.share_policy and the trajectory points).
 int robot_state_size(const config::Experiment& experiment, int robot, int num_robots);
+/// Where robot `robot`'s state holds trajectory points, for a point encoder: its own points, then
+/// the others' when its state has them (as robot_state_size decides).
+std::vector<PointSet> robot_point_sets(const config::Experiment& experiment, int robot, int num_robots);
 
 /// Bit a set when move a is allowed: its zone does not read collision (all four if every zone does).
 std::uint8_t allowed_moves(const Zones& zones);

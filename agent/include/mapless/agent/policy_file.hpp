@@ -33,16 +33,23 @@ Status restore_network(const checkpoint::Network& net, const std::string& what, 
 Status restore_network_widening(const checkpoint::Network& net, const std::string& what, Mlp<float>& mlp);
 
 /// Loads the actor of a checkpoint for a robot whose state has `state_size` numbers; refuses a
-/// policy of another input size, naming both sizes, and a recurrent one (see load_policy).
+/// policy of another input size, naming both sizes, and a recurrent one or one with a point encoder
+/// (see load_policy).
 Result<Mlp<float>> load_actor(const std::string& path, int state_size);
 /// The actor of a loaded checkpoint, with the same checks as load_actor.
 Result<Mlp<float>> actor_of(const checkpoint::Checkpoint& ckpt, const std::string& path, int state_size);
 
-/// Loads the actor of a checkpoint, feedforward or recurrent, for a robot whose state has
+/// Loads the actor of a checkpoint, feedforward, recurrent or with a point encoder, for a robot whose state has
 /// `state_size` numbers; refuses a policy of another input size, naming both sizes.
 Result<Actor> load_policy(const std::string& path, int state_size);
 /// The actor of a loaded checkpoint, with the same check as load_policy.
 Result<Actor> policy_of(const checkpoint::Checkpoint& ckpt, const std::string& path, int state_size);
+
+/// The point encoder of a checkpoint's sizes and point sets (zero weights), for parse_checkpoint's
+/// checked checkpoints.
+PointEncoder<float> point_encoder_of(const checkpoint::PointEncoder& pe);
+/// Copies the checkpoint's point encoder into `points`; refuses other point sets or sizes.
+Status restore_points(const checkpoint::PointEncoder& pe, const std::string& what, PointEncoder<float>& points);
 
 /// Copies the checkpoint's recurrent core into `gru`; refuses another shape.
 Status restore_core(const checkpoint::Network& net, const std::string& what, Gru<float>& gru);

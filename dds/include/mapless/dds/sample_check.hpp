@@ -74,7 +74,7 @@ SampleFault check(const mapless::msg::LinkStats& s, const SampleLimits& l);
 SampleFault check(const mapless::msg::EpisodeSummary& s, const SampleLimits& l);
 /// A policy update for one of the robots, with the shape `sizes` it must have (empty: any).
 SampleFault check(const mapless::msg::PolicyUpdate& s, const SampleLimits& l, const std::vector<int>& sizes,
-                  std::size_t core_params = 0);
+                  std::size_t core_params = 0, std::size_t points_params = 0);
 /// A rollout of `steps` transitions of states of `state_size` numbers.
 SampleFault check(const mapless::msg::Rollout& s, const SampleLimits& l, int state_size, int steps, int core_hidden = 0);
 

@@ -10,6 +10,7 @@
 #include "mapless/agent/actor.hpp"
 #include "mapless/agent/exploration_module.hpp"
 #include "mapless/agent/mlp.hpp"
+#include "mapless/agent/point_encoder.hpp"
 #include "mapless/common/rng.hpp"
 #include "mapless/trainer/worker_pool.hpp"
 #include "mapless_config.pb.h"
@@ -209,8 +210,12 @@ class PpoLearner {
   /// An actor of state_size inputs and a critic of critic_inputs (0: state_size; more for a
   /// centralised critic, whose rollouts then carry critic_states); orthogonal init drawn from
   /// `seed`. With config.network().gru_hidden() > 0 the actor is recurrent: a GRU core over the
-  /// state and an MLP over the state and the core's state. Throws on bad sizes.
-  PpoLearner(int state_size, const config::PpoConfig& config, std::uint64_t seed, int critic_inputs = 0);
+  /// state and an MLP over the state and the core's state. With config.network().point_features()
+  /// > 0 a point encoder pools the trajectory points at `point_sets` of the state (see
+  /// robot_point_sets) and the actor's MLP reads its features after the state. Throws BuildError
+  /// on bad sizes, and on a point encoder without point sets or with a recurrent core.
+  PpoLearner(int state_size, const config::PpoConfig& config, std::uint64_t seed, int critic_inputs = 0,
+             std::vector<PointSet> point_sets = {});
 
   /// Numbers of the robot's state the actor reads (actor().inputs() less the core's state).
   int state_size() const { return state_size_; }
@@ -220,6 +225,18 @@ class PpoLearner {
   const Gru<float>& core() const { return core_; }
   Adam& core_adam() { return core_adam_; }
   const Adam& core_adam() const { return core_adam_; }
+  /// The point encoder (empty() when the actor has none).
+  PointEncoder<float>& points() { return points_; }
+  const PointEncoder<float>& points() const { return points_; }
+  Adam& points_adam() { return points_adam_; }
+  const Adam& points_adam() const { return points_adam_; }
+
+  /// The logits (kNumActions x batch) of a feedforward actor for a batch of states (state_size()
+  /// x batch): its MLP over the states and, with a point encoder, their point features after them.
+  /// The caches and `head_in` are scratch, kept for a backward pass. A recurrent actor:
+  /// std::logic_error (its logits need the core's states).
+  const Eigen::MatrixXf& feedforward_logits(const Eigen::Ref<const Eigen::MatrixXf>& states, Mlp<float>::Cache& head_cache,
+                                            PointEncoder<float>::Cache& points_cache, Eigen::MatrixXf& head_in) const;
 
   Mlp<float>& actor() { return actor_; }
   Mlp<float>& critic() { return critic_; }
@@ -273,6 +290,8 @@ class PpoLearner {
     int adv_offset = 0;           // where the counted transitions' advantages start in the minibatch's
     Gru<float>::Cache core_cache;
     Eigen::VectorXf core_grad;
+    PointEncoder<float>::Cache points_cache;
+    Eigen::VectorXf points_grad;
     // Slot k of the shard takes transition i's old log-probability, return, old value and action.
     void take_targets(const Rollout& ro, int i, int k);
     // Masks slot k's logits as transition i's moves were masked.
@@ -285,11 +304,12 @@ class PpoLearner {
   int state_size_ = 0;
   Mlp<float> actor_, critic_;
   Gru<float> core_;
-  Adam actor_adam_, critic_adam_, core_adam_;
+  PointEncoder<float> points_;
+  Adam actor_adam_, critic_adam_, core_adam_, points_adam_;
   long adam_steps_ = 0;
   std::vector<Shard> shards_;
   std::vector<std::pair<float, float>> slice_sq_;  // per parameter slice: squared gradient norms
-  Eigen::VectorXf actor_grad_, critic_grad_, core_grad_;
+  Eigen::VectorXf actor_grad_, critic_grad_, core_grad_, points_grad_;
 };
 
 /// One update of several learners of their own networks: learners[k] from rollouts[k], learning
