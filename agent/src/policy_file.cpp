@@ -78,12 +78,11 @@ Result<checkpoint::Checkpoint> parse_checkpoint(const std::string& bytes, const 
     if (c.has_actor_core()) {
       return Status::invalid_argument(path + ": both a recurrent core and a point encoder (not supported together)");
     }
-    if (phi.sizes_size() != 3 || phi.sizes(0) != 2 || phi.sizes(1) < 1 || phi.sizes(1) > 4096 || phi.sizes(2) < 1 ||
-        phi.sizes(2) > 4096) {
+    if (phi.sizes_size() != 2 || phi.sizes(0) != 2 || phi.sizes(1) < 1 || phi.sizes(1) > 4096) {
       return Status::invalid_argument(path + ": point encoder sizes " + sizes_text(phi.sizes()) +
-                                      " are not valid (expected 2-hidden-features)");
+                                      " are not valid (expected 2-features)");
     }
-    const long h = phi.sizes(1), f = phi.sizes(2), expected = h * 3 + f * (h + 1);
+    const long f = phi.sizes(1), expected = 3 * f;
     if (phi.params_size() != expected) {
       return Status::invalid_argument(path + ": point encoder " + sizes_text(phi.sizes()) + " needs " + std::to_string(expected) +
                                       " parameters, the file has " + std::to_string(phi.params_size()) + " (truncated or corrupt)");
@@ -159,7 +158,7 @@ Result<Mlp<float>> actor_of(const checkpoint::Checkpoint& ckpt, const std::strin
                                     "`mapless eval` run it");
   }
   if (ckpt.has_actor_points()) {
-    return Status::invalid_argument(path + ": a policy with a point encoder (" + std::to_string(ckpt.actor_points().phi().sizes(2)) +
+    return Status::invalid_argument(path + ": a policy with a point encoder (" + std::to_string(ckpt.actor_points().phi().sizes(1)) +
                                     " features per point set): this program runs plain MLP policies only; `mapless train` and "
                                     "`mapless eval` run it");
   }
@@ -192,8 +191,7 @@ Result<Actor> load_policy(const std::string& path, int state_size) {
 PointEncoder<float> point_encoder_of(const checkpoint::PointEncoder& pe) {
   std::vector<PointSet> sets;
   for (int k = 0; k < pe.set_offset_size() && k < pe.set_points_size(); ++k) sets.push_back({pe.set_offset(k), pe.set_points(k)});
-  const int hidden = pe.phi().sizes_size() == 3 ? pe.phi().sizes(1) : 0, features = pe.phi().sizes_size() == 3 ? pe.phi().sizes(2) : 0;
-  return PointEncoder<float>(std::move(sets), hidden, features);
+  return PointEncoder<float>(std::move(sets), pe.phi().sizes_size() == 2 ? pe.phi().sizes(1) : 0);
 }
 
 Status restore_points(const checkpoint::PointEncoder& pe, const std::string& what, PointEncoder<float>& points) {
@@ -212,7 +210,7 @@ Status restore_points(const checkpoint::PointEncoder& pe, const std::string& wha
 
 Result<Actor> policy_of(const checkpoint::Checkpoint& ckpt, const std::string& path, int state_size) {
   if (ckpt.has_actor_points()) {
-    const int f = ckpt.actor_points().phi().sizes(2) * ckpt.actor_points().set_offset_size();
+    const int f = ckpt.actor_points().phi().sizes(1) * ckpt.actor_points().set_offset_size();
     if (ckpt.actor().sizes(0) - f != state_size) {
       return Status::invalid_argument(path + ": the policy takes " + std::to_string(ckpt.actor().sizes(0) - f) +
                                       " inputs, the robot's state has " + std::to_string(state_size));

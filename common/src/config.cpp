@@ -199,7 +199,6 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
   }
   c.check("ppo.network.gru_hidden", p.network().gru_hidden(), '[', 0, 256, ']');
   c.check("ppo.network.point_features", p.network().point_features(), '[', 0, 64, ']');
-  c.check("ppo.network.point_hidden", p.network().point_hidden(), '[', 1, 256, ']');
   if (p.network().point_features() > 0 && p.network().gru_hidden() > 0) {
     c.fail("ppo.network: point_features and gru_hidden cannot be used together (the recurrent update has no point encoder)");
   }

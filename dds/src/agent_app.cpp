@@ -53,7 +53,7 @@ AgentApp::Impl::Impl(const ExperimentFile& e, AgentOptions o)
     const int state_size = envs[0].module.state_size(), core = e.config.ppo().network().gru_hidden();
     if (core > 0) actor.core = Gru<float>(state_size, core);
     if (const auto& net = e.config.ppo().network(); net.point_features() > 0) {
-      actor.points = PointEncoder<float>(robot_point_sets(e.config, k, robots), net.point_hidden(), net.point_features());
+      actor.points = PointEncoder<float>(robot_point_sets(e.config, k, robots), net.point_features());
     }
     std::vector<int> sizes{state_size + core + actor.points.outputs()};
     config::PpoConfig ppo = e.config.ppo();

@@ -78,13 +78,10 @@ TEST(Config, RangeSectorsMustSplitTheScanWithinTheLaserRange) {
   EXPECT_TRUE(contains(s.message(), "ppo.network.gru_hidden = 257 is out of range [0, 256]")) << s.message();
   e.mutable_ppo()->mutable_network()->set_gru_hidden(64);
   e.mutable_ppo()->mutable_network()->set_point_features(65);
-  e.mutable_ppo()->mutable_network()->set_point_hidden(0);
   s = validate_experiment(e, "exp.pbtxt");
   EXPECT_TRUE(contains(s.message(), "ppo.network.point_features = 65 is out of range [0, 64]")) << s.message();
-  EXPECT_TRUE(contains(s.message(), "ppo.network.point_hidden = 0 is out of range [1, 256]")) << s.message();
   EXPECT_TRUE(contains(s.message(), "ppo.network: point_features and gru_hidden cannot be used together")) << s.message();
   e.mutable_ppo()->mutable_network()->set_point_features(0);
-  e.mutable_ppo()->mutable_network()->set_point_hidden(32);
   e.mutable_exploration()->set_teammate_positions(9);
   s = validate_experiment(e, "exp.pbtxt");
   EXPECT_TRUE(contains(s.message(), "exploration.teammate_positions = 9 is out of range [0, 7]")) << s.message();

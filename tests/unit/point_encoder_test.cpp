@@ -32,7 +32,7 @@ constexpr int kState = 3 + 8 + 10 + 2;
 
 TEST(PointEncoder, BackwardMatchesCentralFiniteDifferences) {
   Rng rng(1);
-  PointEncoder<double> enc(two_sets(), 6, 3);
+  PointEncoder<double> enc(two_sets(), 3);
   enc.init_orthogonal(rng);
   for (int i = 0; i < enc.num_params(); ++i) enc.params()(i) += 0.1 * rng.normal();  // non-zero biases too
   const MatrixD x = random_matrix(kState, 4, rng, 10.0);                               // points of metres
@@ -61,7 +61,7 @@ TEST(PointEncoder, TheActorsWholeLossGradientThroughHeadAndEncoderMatchesFiniteD
   // The PPO loss of a minibatch through an MLP head over [state | point features], as
   // PpoLearner::update computes it: d loss / d encoder parameters from the head's input gradient.
   Rng rng(2);
-  PointEncoder<double> enc(two_sets(), 5, 2);
+  PointEncoder<double> enc(two_sets(), 2);
   enc.init_orthogonal(rng);
   Mlp<double> head({kState + enc.outputs(), 7, kNumActions});
   head.init_orthogonal(rng, std::sqrt(2.0), 1.0);
@@ -111,7 +111,7 @@ TEST(PointEncoder, TheActorsWholeLossGradientThroughHeadAndEncoderMatchesFiniteD
 
 TEST(PointEncoder, FeaturesDoNotDependOnTheOrderOfPointsWithinASetButOnWhichSetHoldsThem) {
   Rng rng(3);
-  PointEncoder<double> enc(two_sets(), 8, 4);
+  PointEncoder<double> enc(two_sets(), 4);
   enc.init_orthogonal(rng);
   const MatrixD x = random_matrix(kState, 1, rng, 5.0);
   PointEncoder<double>::Cache cache;
@@ -137,12 +137,12 @@ TEST(PointEncoder, FeaturesDoNotDependOnTheOrderOfPointsWithinASetButOnWhichSetH
 }
 
 TEST(PointEncoder, RefusesBadShapesWithAMessage) {
-  EXPECT_THROW(PointEncoder<float>({}, 8, 4), BuildError);
-  EXPECT_THROW(PointEncoder<float>({{0, 0}}, 8, 4), BuildError);
-  EXPECT_THROW(PointEncoder<float>({{-1, 2}}, 8, 4), BuildError);
-  EXPECT_THROW(PointEncoder<float>({{0, 2}}, 0, 4), BuildError);
-  EXPECT_THROW(PointEncoder<float>({{0, 2}}, 8, 0), BuildError);
-  PointEncoder<float> enc({{2, 3}}, 4, 2);
+  EXPECT_THROW(PointEncoder<float>({}, 4), BuildError);
+  EXPECT_THROW(PointEncoder<float>({{0, 0}}, 4), BuildError);
+  EXPECT_THROW(PointEncoder<float>({{-1, 2}}, 4), BuildError);
+  EXPECT_THROW(PointEncoder<float>({{0, 2}}, 0), BuildError);
+  EXPECT_THROW(PointEncoder<float>({{0, 2}, {4, 1}, {6, 1}, {8, 1}, {10, 1}}, 4), BuildError);
+  PointEncoder<float> enc({{2, 3}}, 2);
   EXPECT_EQ(enc.reads_up_to(), 8);
   EXPECT_EQ(enc.outputs(), 2);
   PointEncoder<float>::Cache cache;
@@ -156,7 +156,6 @@ TEST(PointEncoder, AnActorsDecisionIsTheLearnersBatchedLogitsAndTheUpdateTrainsT
   // the others' 50 points,
   config::PpoConfig c;
   c.mutable_network()->set_point_features(8);
-  c.mutable_network()->set_point_hidden(16);
   const std::vector<PointSet> sets{{8, 50}, {108, 50}};
   PpoLearner learner(208, c, 7, 0, sets);
   ASSERT_EQ(learner.actor().inputs(), 208 + 16);

@@ -132,7 +132,7 @@ checkpoint::Checkpoint points_checkpoint() {
   Mlp<float> head({108 + 2, 64, 64, 4});
   Rng rng(2);
   head.init_orthogonal(rng, 1.0, 1.0);
-  PointEncoder<float> points({{8, 50}}, 5, 2);
+  PointEncoder<float> points({{8, 50}}, 2);
   points.init_orthogonal(rng);
   auto* actor = c.mutable_actor();
   actor->clear_sizes();
@@ -180,13 +180,13 @@ TEST(PolicyFile, ACorruptPointEncoderIsRefusedByName) {
   short_phi.mutable_actor_points()->mutable_phi()->mutable_params()->RemoveLast();
   auto r = parse_checkpoint(short_phi.SerializeAsString(), "short.ckpt");
   ASSERT_FALSE(r.ok());
-  EXPECT_TRUE(contains(r.status().message(), "short.ckpt: point encoder 2-5-2 needs 27 parameters, the file has 26"))
+  EXPECT_TRUE(contains(r.status().message(), "short.ckpt: point encoder 2-2 needs 6 parameters, the file has 5"))
       << r.status().message();
   auto bad_sizes = points_checkpoint();
   bad_sizes.mutable_actor_points()->mutable_phi()->set_sizes(0, 3);
   r = parse_checkpoint(bad_sizes.SerializeAsString(), "sizes.ckpt");
   ASSERT_FALSE(r.ok());
-  EXPECT_TRUE(contains(r.status().message(), "point encoder sizes 3-5-2 are not valid")) << r.status().message();
+  EXPECT_TRUE(contains(r.status().message(), "point encoder sizes 3-2 are not valid")) << r.status().message();
   auto outside = points_checkpoint();
   outside.mutable_actor_points()->set_set_points(0, 51);
   r = parse_checkpoint(outside.SerializeAsString(), "outside.ckpt");

@@ -323,7 +323,6 @@ TEST(Trainer, AnActorWidensIntoOneWithAPointEncoderThatStartsDecidingAsItDidAndI
   // when an experiment with a point encoder of 3 features starts from it,
   auto pts = exp;
   pts.config.mutable_ppo()->mutable_network()->set_point_features(3);
-  pts.config.mutable_ppo()->mutable_network()->set_point_hidden(8);
   TrainOptions init;
   init.progress = false;
   init.out_dir = test::temp_dir();

@@ -92,7 +92,7 @@ PpoLearner::PpoLearner(int state_size, const config::PpoConfig& config, std::uin
   if (point_features > 0) {
     if (point_sets.empty()) throw BuildError("ppo.network.point_features: the learner was given no trajectory points to encode");
     if (config.network().gru_hidden() > 0) throw BuildError("ppo.network: point_features and gru_hidden cannot be used together");
-    points_ = PointEncoder<float>(std::move(point_sets), config.network().point_hidden(), point_features);
+    points_ = PointEncoder<float>(std::move(point_sets), point_features);
     if (points_.reads_up_to() > state_size) {
       throw BuildError("ppo.network.point_features: point sets up to number " + std::to_string(points_.reads_up_to()) +
                        " of a state of " + std::to_string(state_size));

@@ -1,10 +1,12 @@
 #pragma once
 // A permutation-invariant encoder of the trajectory points in a robot's state (deep sets, Zaheer
-// et al. 2017): one small MLP, phi, reads each point (x, y) on its own, and the mean of its outputs
-// over a set of points is that set's features. The robot's own points and the others' merged
-// points are two sets, each pooled on its own, through the same phi. So the features do not depend
-// on the order of the points, and more points cost a pass of phi each, not a wider first layer.
-// Exact backward pass through phi. Templated on the scalar, as Mlp.
+// et al. 2017): one layer of tanh units, phi, reads each point (x, y) on its own, and the mean of
+// its outputs over a set of points is that set's features. The robot's own points and the others'
+// merged points are two sets, each pooled on its own, through the same phi. So the features do not
+// depend on the order of the points, and more points cost a pass of phi each, not a wider first
+// layer. One layer, because phi runs once per point: a second would cost its width squared per
+// point (measured: 22 times slower training with 32-16 units than without an encoder). Exact
+// backward pass. Templated on the scalar, as Mlp.
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -40,23 +42,23 @@ class PointEncoder {
 
   /// What forward() keeps for backward().
   struct Cache {
-    typename Mlp<S>::Cache phi;
     Matrix x;    // 2 x (batch * points per sample): every point, sample by sample
+    Matrix t;    // features x (batch * points): phi's outputs
+    Matrix d;    // backward()'s scratch, as t
     Matrix out;  // outputs() x batch
   };
 
   PointEncoder() = default;
   /// An encoder of the sets `sets` (each with points >= 1; at most 4 sets) through a phi of
-  /// `hidden` tanh units and `features` linear outputs per set, both >= 1; zero weights.
-  /// BuildError otherwise.
-  PointEncoder(std::vector<PointSet> sets, int hidden, int features) : sets_(std::move(sets)) {
+  /// `features` tanh units, >= 1; zero weights. BuildError otherwise.
+  PointEncoder(std::vector<PointSet> sets, int features) : sets_(std::move(sets)) {
     if (sets_.empty() || sets_.size() > 4) throw BuildError("point encoder: needs 1 to 4 point sets");
     for (const PointSet& s : sets_) {
       if (s.points < 1 || s.offset < 0) throw BuildError("point encoder: a set needs >= 1 point at an offset >= 0");
       points_ += s.points;
     }
-    if (hidden < 1 || features < 1) throw BuildError("point encoder: hidden and features must be >= 1");
-    phi_ = Mlp<S>({2, hidden, features});
+    if (features < 1) throw BuildError("point encoder: features must be >= 1");
+    phi_ = Mlp<S>({2, features});
   }
 
   bool empty() const { return sets_.empty(); }
@@ -67,18 +69,22 @@ class PointEncoder {
     for (const PointSet& s : sets_) end = std::max(end, s.offset + 2 * s.points);
     return end;
   }
-  int hidden() const { return empty() ? 0 : phi_.sizes()[1]; }
   int features() const { return empty() ? 0 : phi_.outputs(); }
   /// Features of all sets: features() per set, in the order of sets().
   int outputs() const { return features() * static_cast<int>(sets_.size()); }
   int num_params() const { return empty() ? 0 : phi_.num_params(); }
+  /// phi's weights and biases, as a one-layer Mlp (whose own forward() is linear: tanh is applied here).
   Mlp<S>& phi() { return phi_; }
   const Mlp<S>& phi() const { return phi_; }
   Vector& params() { return phi_.params(); }
   const Vector& params() const { return phi_.params(); }
 
-  /// Orthogonal weights (gain sqrt 2 for the hidden layer, 1 for the features), zero biases.
-  void init_orthogonal(Rng& rng) { phi_.init_orthogonal(rng, std::sqrt(2.0), 1.0); }
+  /// Orthogonal weights of gain sqrt 2, zero biases; then each unit's bias spread in [-1, 1], so
+  /// that the units cut the plane along lines that do not all pass through the robot.
+  void init_orthogonal(Rng& rng) {
+    phi_.init_orthogonal(rng, std::sqrt(2.0), std::sqrt(2.0));
+    for (Eigen::Index i = 0; i < phi_.bias(0).size(); ++i) phi_.bias(0)(i) = static_cast<S>(2.0 * rng.uniform01() - 1.0);
+  }
 
   /// The features (outputs() x batch) of a batch of states (state numbers x batch), kept in
   /// `cache`. States shorter than reads_up_to(): std::logic_error.
@@ -96,7 +102,13 @@ class PointEncoder {
         }
       }
     }
-    const Matrix& y = phi_.forward(cache.x, cache.phi);
+    const auto w = phi_.weight(0);
+    cache.t.resize(features(), cache.x.cols());
+    cache.t.noalias() = w.col(0) * cache.x.row(0);
+    cache.t.noalias() += w.col(1) * cache.x.row(1);
+    cache.t.colwise() += phi_.bias(0);
+    cache.t = cache.t.array().tanh().matrix();
+    const Matrix& y = cache.t;
     const int f = features();
     cache.out.resize(outputs(), batch);
     for (Eigen::Index b = 0; b < batch; ++b) {
@@ -113,19 +125,24 @@ class PointEncoder {
   /// Gradient of sum(d_out .* features) with respect to phi's parameters, written to `grad`
   /// (num_params), for the batch of the last forward() that filled `cache`. (No gradient flows
   /// into the states: they are observations.)
-  void backward(const Cache& cache, const Eigen::Ref<const Matrix>& d_out, Vector& grad) const {
+  void backward(Cache& cache, const Eigen::Ref<const Matrix>& d_out, Vector& grad) const {
     const Eigen::Index batch = d_out.cols();
     const int f = features();
-    Matrix d_y(f, batch * points_);
+    Matrix& d = cache.d;  // d loss / d (W x + b) of every point
+    d.resize(f, batch * points_);
     for (Eigen::Index b = 0; b < batch; ++b) {
       Eigen::Index c = b * points_;
       for (size_t k = 0; k < sets_.size(); ++k) {
         const int n = sets_[k].points;
-        d_y.middleCols(c, n) = (d_out.col(b).segment(static_cast<Eigen::Index>(k) * f, f) / static_cast<S>(n)).replicate(1, n);
+        d.middleCols(c, n) = (d_out.col(b).segment(static_cast<Eigen::Index>(k) * f, f) / static_cast<S>(n)).replicate(1, n);
         c += n;
       }
     }
-    phi_.backward(cache.phi, d_y, grad);
+    d.array() *= S(1) - cache.t.array().square();
+    grad.resize(num_params());
+    Eigen::Map<Matrix> g_w(grad.data(), f, 2);
+    g_w.noalias() = d * cache.x.transpose();
+    grad.tail(f) = d.rowwise().sum();
   }
 
  private:
