@@ -337,6 +337,7 @@ mapless_script_test(dds.batched_parts_parity dds/parity_test.sh 22 300 "parity: 
 # DDS, one environment per agent and three in batches.
 mapless_script_test(dds.recurrent_parity dds/recurrent_parity_test.sh 59 300 "parity: 4 episodes identical" 4)
 mapless_script_test(dds.recurrent_batched_parity dds/recurrent_parity_test.sh 60 300 "parity: 9 episodes identical.*3 environment" 9 3)
+mapless_script_test(dds.point_encoder_parity dds/recurrent_parity_test.sh 68 300 "parity: 4 episodes identical" 4 1 points)
 mapless_script_test(dds.agent_killed_and_restarted dds/agent_fault_test.sh 12 300 "faults: simulator survived the killed agent")
 mapless_script_test(dds.distributed_training_return_rises dds/train_test.sh 13 600 "distributed training: both robots' returns rose")
 mapless_script_test(dds.distributed_shared_training dds/train_shared_test.sh 57 600 "distributed shared training: both robots' returns rose")
@@ -346,6 +347,8 @@ mapless_script_test(dds.distributed_recurrent_training dds/train_shared_test.sh 
   "distributed recurrent training: both robots' returns rose" recurrent)
 mapless_script_test(dds.distributed_recurrent_training_with_late_moves dds/train_shared_test.sh 64 600
   "late moves: the agents dropped [0-9]+ transitions" late)
+mapless_script_test(dds.distributed_point_encoder_training dds/train_shared_test.sh 67 600
+  "distributed point-encoder training: both robots' returns rose" points)
 mapless_script_test(dds.distributed_training_with_policy_lag dds/train_shared_test.sh 62 600
   "distributed training with policy lag: both robots' returns rose" lag)
 mapless_script_test(dds.loss_measured_per_link dds/loss_measured_test.sh 14 600 "loss per link \\(model\\): within 2 points"

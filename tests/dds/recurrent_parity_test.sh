@@ -5,10 +5,14 @@
 # robot over DDS, 25 % loss in the communication module) and by `mapless eval` in one process: the
 # same episodes, step for step. Each agent carries the core's state per environment and zeroes it
 # when an episode starts, as the in-process evaluation (and training) does.
-# usage: recurrent_parity_test.sh BIN SRC [EPISODES [ENVS]]   (ENVS > 1: batched samples, greedy)
+# With "points" as the fifth argument, the actor has a point encoder (ppo.network.point_features)
+# instead of the core: each agent's decisions pool the points as the in-process ones do.
+# usage: recurrent_parity_test.sh BIN SRC [EPISODES [ENVS [points]]]   (ENVS > 1: batched samples, greedy)
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
 episodes="${3:-4}"
+network="network { hidden: 32 gru_hidden: 16 }"
+[ "${5:-}" = points ] && network="network { hidden: 32 point_features: 8 }"
 experiment() {  # experiment ROBOT_BLOCK
   cat <<PBTXT
 name: "recurrent_parity"
@@ -29,7 +33,7 @@ comm { bernoulli { p: 0.25 } }
 ppo {
   rollout_steps: 64
   num_envs: 4
-  network { hidden: 32 gru_hidden: 16 }
+  $network
 }
 $1
 seed: 9

@@ -12,6 +12,9 @@
 # the trainer pools sequences of two robots and three environments): the agents carry the core's
 # state and send it with their rollouts, the trainer replays those sequences into the agents'
 # log-probabilities (to 1e-3), the checkpoint holds the trained core, and it runs in one process.
+# With "points", an actor with a point encoder (ppo.network.point_features 4): the trainer's policy
+# updates carry the encoder's weights, the agents' log-probabilities are the learner's (to 1e-3; an
+# encoder left at its first weights would not be), and the checkpoint holds the trained encoder.
 # With "late", the same with a simulator deadline of 1 ms: actions come late, the simulator moves
 # on without them, and the agents drop those transitions (the feedback says the robot stayed) and
 # undo their decision's step of the core; the replay must still match (without the undo: 0.31).
@@ -31,6 +34,8 @@ case "${3:-}" in
     variant recurrent 's|  network { hidden: 32 hidden: 32 }|  network { hidden: 32 hidden: 32 gru_hidden: 8 }|' "gru_hidden: 8"
     launch_args=(--envs 3)
     [ "$3" = late ] && launch_args+=(--deadline-ms 1) ;;
+  points)
+    variant points 's|  network { hidden: 32 hidden: 32 }|  network { hidden: 32 hidden: 32 point_features: 4 }|' "point_features: 4" ;;
   lag)
     # train.policy_lag 1: the agents act on with the weights they have while the trainer updates.
     variant lag 's|^train {|train {\n  policy_lag: 1|' "policy_lag: 1"
@@ -63,6 +68,15 @@ if [ "${3:-}" = recurrent ] || [ "${3:-}" = late ]; then
     > "$work/ckpt.txt"
   grep -q "^actor_core {" "$work/ckpt.txt" || { echo "the checkpoint has no recurrent core"; exit 1; }
   echo "distributed recurrent training: both robots' returns rose; the learner replays the agents' sequences to $gap"
+fi
+if [ "${3:-}" = points ]; then
+  gap=$(sed -nE "s/.*log-probabilities and the learner's differ by at most ([-0-9.e+]+).*/\1/p" "$work/out.txt" "$work/run/"*.log | head -n 1)
+  [ -n "$gap" ] || { echo "the trainer printed no log-probability gap"; exit 1; }
+  awk -v g="$gap" 'BEGIN { exit !(g < 1e-3) }' || { echo "the agents' and the learner's log-probabilities differ by $gap"; exit 1; }
+  protoc --decode=mapless.checkpoint.Checkpoint -I"$src/idl" "$src/idl/mapless_checkpoint.proto" < "$work/run/robot0.ckpt" \
+    > "$work/ckpt.txt"
+  grep -q "^actor_points {" "$work/ckpt.txt" || { echo "the checkpoint has no point encoder"; exit 1; }
+  echo "distributed point-encoder training: both robots' returns rose; the agents' log-probabilities are the learner's to $gap"
 fi
 if [ "${3:-}" = late ]; then
   dropped=0
