@@ -267,30 +267,37 @@ int bench_targets_command(const std::vector<std::string>& argv) {
                "/core:0");
   thread_ratio("in-process training, general explorer, GRU core of 32, 2 threads against 1", "BM_TrainGeneral", 0, "/core:32");
   {
-    // A recurrent actor's cost: its training speed against the feedforward actor's, and one
-    // decision's time and the actor's size (what a board runs).
+    // A recurrent actor's and a point encoder's cost: their training speed against the feedforward
+    // actor's, and one decision's time and the actor's size (what a board runs).
     const auto ff = number(runs, "BM_TrainGeneral/threads:2/core:0/iterations:3", "env_steps_per_s");
-    const auto rec = number(runs, "BM_TrainGeneral/threads:2/core:32/iterations:3", "env_steps_per_s");
-    const std::string what = "in-process training, general explorer, GRU core of 32 against feedforward, 2 threads";
-    if (!ff || !rec || *ff <= 0) {
-      row(what, "not measured", "(cost row)", "");
-    } else {
-      row(what, fmt("%.2f x", *rec / *ff) + " (" + fmt("%.1f", *rec / 1e3) + " k env-steps/s)", "(cost row)", "-");
-    }
-    for (const int core : {0, 32, 64}) {
-      const std::string name = "BM_ActorDecide/core:" + std::to_string(core);
-      const std::string label = core == 0 ? "actor decision, 208 inputs, feedforward"
-                                          : "actor decision, 208 inputs, GRU core of " + std::to_string(core);
+    auto cost_row = [&](const std::string& name, const std::string& what) {
+      const auto other = number(runs, name, "env_steps_per_s");
+      if (!ff || !other || *ff <= 0) {
+        row(what, "not measured", "(cost row)", "");
+      } else {
+        row(what, fmt("%.2f x", *other / *ff) + " (" + fmt("%.1f", *other / 1e3) + " k env-steps/s)", "(cost row)", "-");
+      }
+    };
+    cost_row("BM_TrainGeneral/threads:2/core:32/iterations:3", "in-process training, general explorer, GRU core of 32 against feedforward, 2 threads");
+    cost_row("BM_TrainGeneralPoints/threads:2/points:16/iterations:3",
+             "in-process training, general explorer, point encoder of 16 against feedforward, 2 threads");
+    // One decision's time and the actor's size: what a board runs.
+    auto decision_row = [&](const std::string& name, const std::string& label) {
       const auto t = number(runs, name, "real_time");
       const auto params = number(runs, name, "params");
       if (!t || !params) {
         row(label, "not measured", "(cost row)", "");
-        continue;
+        return;
       }
       const double us = *t * ns_per(runs.at(name).time_unit) / 1e3;
       row(label, fmt("%.2f us", us) + ", " + fmt("%.0f", *params) + " parameters (" + fmt("%.0f", *params * 4 / 1024) + " KiB)",
           "(cost row)", "-");
+    };
+    for (const int core : {0, 32, 64}) {
+      decision_row("BM_ActorDecide/core:" + std::to_string(core),
+                   core == 0 ? "actor decision, 208 inputs, feedforward" : "actor decision, 208 inputs, GRU core of " + std::to_string(core));
     }
+    decision_row("BM_ActorDecidePoints/points:16", "actor decision, 208 inputs, point encoder of 16");
   }
   {
     const std::string what = "100 M env steps of in-process training (projected)";

@@ -2,6 +2,8 @@
 // forward, PPO update, end-to-end training. Run by deploy/bench.sh; figures in docs/performance.md.
 #include <benchmark/benchmark.h>
 
+#include <functional>
+
 #include <memory>
 
 #include "mapless/agent/exploration_module.hpp"
@@ -186,6 +188,25 @@ void BM_ActorDecide(benchmark::State& state) {
 }
 BENCHMARK(BM_ActorDecide)->ArgNames({"core"})->Arg(0)->Arg(32)->Arg(64);
 
+// The same decision with a point encoder of `points` tanh units (ppo.network.point_features) over
+// the state's two sets of 50 trajectory points: the MLP then reads the state and 2 x points features.
+void BM_ActorDecidePoints(benchmark::State& state) {
+  const int inputs = 208, features = static_cast<int>(state.range(0));
+  Actor actor{Mlp<float>({inputs + 2 * features, 64, 64, 4}), {}, PointEncoder<float>({{8, 50}, {108, 50}}, features)};
+  Rng rng(1);
+  actor.head.init_orthogonal(rng, std::sqrt(2.0), 0.01);
+  actor.points.init_orthogonal(rng);
+  Eigen::VectorXf x = Eigen::VectorXf::Random(inputs);
+  std::vector<float> logits(4);
+  Actor::Workspace ws;
+  for (auto _ : state) {
+    actor.decide({x.data(), static_cast<size_t>(inputs)}, {}, logits, ws);
+    benchmark::DoNotOptimize(logits.data());
+  }
+  state.counters["params"] = static_cast<double>(actor.head.num_params() + actor.points.num_params());
+}
+BENCHMARK(BM_ActorDecidePoints)->ArgNames({"points"})->Arg(16);
+
 // One PPO update of a 512-transition rollout: 4 epochs x 4 minibatches of 128, actor and critic,
 // each minibatch in one shard per thread.
 void BM_PpoUpdate(benchmark::State& state) {
@@ -285,7 +306,9 @@ BENCHMARK(BM_TrainReference)
 // inputs, teams of 1 to 8 drawn per episode, 16 envs) on the first 8 of its generated buildings
 // (20 x 15 to 120 x 80), fresh networks, against threads: 16 x 128 x 20 = 40,960 env steps each
 // time, rollouts and updates.
-void BM_TrainGeneral(benchmark::State& state) {
+// The general experiment with `network` set in its ppo.network, trained `threads` threads from
+// fresh networks for 40,960 env steps on the first 8 of its generated buildings.
+void train_general(benchmark::State& state, int threads, const std::function<void(config::NetworkConfig&)>& network) {
   static const auto file = [] {
     auto f = value_or_throw(load_experiment(source("deploy/experiments/general.pbtxt")));
     f.config.clear_robot();
@@ -300,11 +323,16 @@ void BM_TrainGeneral(benchmark::State& state) {
   }();
   TrainOptions opt;
   opt.progress = false;
-  opt.threads = static_cast<int>(state.range(0));
+  opt.threads = threads;
   opt.total_steps = 16 * 128 * 20;
-  auto with_core = file;
-  with_core.config.mutable_ppo()->mutable_network()->set_gru_hidden(static_cast<int>(state.range(1)));
-  run_training(state, with_core, [] { return maps; }, opt);
+  auto changed = file;
+  network(*changed.config.mutable_ppo()->mutable_network());
+  run_training(state, changed, [] { return maps; }, opt);
+}
+
+void BM_TrainGeneral(benchmark::State& state) {
+  train_general(state, static_cast<int>(state.range(0)),
+                [&](config::NetworkConfig& n) { n.set_gru_hidden(static_cast<int>(state.range(1))); });
 }
 // core: the GRU states of a recurrent actor (ppo.network.gru_hidden; 0 = feedforward).
 BENCHMARK(BM_TrainGeneral)
@@ -315,6 +343,13 @@ BENCHMARK(BM_TrainGeneral)
     ->Args({2, 32})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
+
+// The same with a point encoder of `points` tanh units (ppo.network.point_features).
+void BM_TrainGeneralPoints(benchmark::State& state) {
+  train_general(state, static_cast<int>(state.range(0)),
+                [&](config::NetworkConfig& n) { n.set_point_features(static_cast<int>(state.range(1))); });
+}
+BENCHMARK(BM_TrainGeneralPoints)->ArgNames({"threads", "points"})->Args({2, 16})->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace
 }  // namespace mapless

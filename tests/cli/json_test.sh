@@ -36,6 +36,8 @@ check core "$work/core.json"
 grep -E '^\| policy forward, 208 inputs, batch 1 \| [0-9.]+ us \| <= 2 us \| (yes|\*\*no\*\*) \|$' "$work/targets.txt"
 grep -E '^\| actor decision, 208 inputs, GRU core of 32 \| [0-9.]+ us, 43076 parameters \(168 KiB\) \| \(cost row\) \| - \|$' "$work/targets.txt"
 grep -E '^\| actor decision, 208 inputs, feedforward \| [0-9.]+ us, 17796 parameters' "$work/targets.txt"
+grep -E '^\| actor decision, 208 inputs, point encoder of 16 \| [0-9.]+ us, 19892 parameters \(78 KiB\) \| \(cost row\) \| - \|$' \
+  "$work/targets.txt"
 grep -E '^\| world step, 1 robot.* \| not measured \|' "$work/targets.txt"
 grep -E '^\| DDS lockstep, 8 agents, shared memory \| not measured \|' "$work/targets.txt"
 grep -E '^\| 100 M env steps .* \| not measured \(the run had fewer than 10 M steps\) \|' "$work/targets.txt"
