@@ -66,21 +66,27 @@ if [ -x "$xbuild/bin/mapless-agent" ] && [ -f "$xbuild/tests/libmapless_qemu_shi
   # Emulated: the latency is qemu's, not a board's; the memory figures include the emulator.
   run "aarch64 under qemu-user (emulated)" 1024 1 qemu-aarch64-static -E "LD_PRELOAD=$xbuild/tests/libmapless_qemu_shim.so" "$xbuild/bin/mapless-agent"
 fi
-# A recurrent actor (ppo.network.gru_hidden 32 under the same MLP) on the same run: fine-tuned
-# briefly from the reference policy here, since what it costs does not depend on what it learned.
-sed -e "s|\"\.\./\.\./|\"$MAPLESS_ROOT/|g" -e "s|\"\.\./policies|\"$MAPLESS_ROOT/deploy/policies|g" \
-  -e 's|^\( *\)policy: \(.*\)|\1init: \2|' "$cfg" > "$work/recurrent.pbtxt"
-printf 'ppo { network { gru_hidden: 32 } }\n' >> "$work/recurrent.pbtxt"
-"$bin/mapless" train --config "$work/recurrent.pbtxt" --steps 8192 --out "$work/recurrent" > "$work/train.log" 2>&1 ||
-  { echo "footprint: training the recurrent actor failed:"; cat "$work/train.log"; exit 1; }
-rec="$work/recurrent/robot0.ckpt"
-echo "| policy file of the same actor with a GRU core of 32 (training checkpoint) | $(( $(stat -c %s "$rec") / 1024 )) KiB |"
-"$bin/mapless" export-policy --in "$rec" --out "$work/recurrent.policy" > /dev/null
-echo "| the same, actor only (\`mapless export-policy\`) | $(( $(stat -c %s "$work/recurrent.policy") / 1024 )) KiB |"
-run "GRU core of 32, x86-64, the unit's LimitSTACK=1M and MALLOC_ARENA_MAX=1" 1024 1 "$bin/mapless-agent" --policy "$rec"
-if [ "$qemu_ok" = 1 ]; then
-  run "GRU core of 32, aarch64 under qemu-user (emulated)" 1024 1 qemu-aarch64-static -E "LD_PRELOAD=$xbuild/tests/libmapless_qemu_shim.so" \
-    "$xbuild/bin/mapless-agent" --policy "$rec"
-fi
+# Other actors on the same run, each fine-tuned briefly from the reference policy here, since what
+# they cost does not depend on what they learned: LABEL NETWORK (the experiment's ppo.network).
+other_actor() {
+  local label="$1" network="$2" name
+  name=$(echo "$label" | tr -c 'a-z0-9\n' '_')
+  sed -e "s|\"\.\./\.\./|\"$MAPLESS_ROOT/|g" -e "s|\"\.\./policies|\"$MAPLESS_ROOT/deploy/policies|g" \
+    -e 's|^\( *\)policy: \(.*\)|\1init: \2|' "$cfg" > "$work/$name.pbtxt"
+  printf 'ppo { network { %s } }\n' "$network" >> "$work/$name.pbtxt"
+  "$bin/mapless" train --config "$work/$name.pbtxt" --steps 8192 --out "$work/$name" > "$work/train.log" 2>&1 ||
+    { echo "footprint: training the actor with a $label failed:"; cat "$work/train.log"; exit 1; }
+  local policy="$work/$name/robot0.ckpt"
+  echo "| policy file of the same actor with a $label (training checkpoint) | $(( $(stat -c %s "$policy") / 1024 )) KiB |"
+  "$bin/mapless" export-policy --in "$policy" --out "$work/$name.policy" > /dev/null
+  echo "| the same, actor only (\`mapless export-policy\`) | $(( $(stat -c %s "$work/$name.policy") / 1024 )) KiB |"
+  run "$label, x86-64, the unit's LimitSTACK=1M and MALLOC_ARENA_MAX=1" 1024 1 "$bin/mapless-agent" --policy "$policy"
+  if [ "$qemu_ok" = 1 ]; then
+    run "$label, aarch64 under qemu-user (emulated)" 1024 1 qemu-aarch64-static -E "LD_PRELOAD=$xbuild/tests/libmapless_qemu_shim.so" \
+      "$xbuild/bin/mapless-agent" --policy "$policy"
+  fi
+}
+other_actor "GRU core of 32" "gru_hidden: 32"
+other_actor "point encoder of 16" "point_features: 16"
 echo
 echo "footprint: $episodes episodes of the 1-robot reference run per row, $(nproc) cores, $(uname -m), $(date -u +%Y-%m-%d)"

@@ -49,4 +49,13 @@ cfg="$src/deploy/experiments/reference.pbtxt"
 timeout 120 "$bin/mapless-sim" --config "$cfg" --domain "$domain" --episodes 10 > "$work/sim3.log" 2>&1 || { cat "$work/sim3.log"; exit 1; }
 wait "$a" || { echo "the counted agent failed:"; cat "$work/rec.log"; exit 1; }
 check "$work/rec.log" "1 robot, recurrent actor"
+# The same with a point encoder of 8 (its caches are sized once too).
+sed -e 's|gru_hidden: 16|point_features: 8|' "$work/recurrent.pbtxt" > "$work/points.pbtxt"
+grep -q "point_features: 8" "$work/points.pbtxt" || { echo "no point encoder in the experiment"; exit 1; }
+"$bin/mapless" train --config "$work/points.pbtxt" --steps 4096 --out "$work/pts" > "$work/train.log" 2>&1 || { cat "$work/train.log"; exit 1; }
+"$bin/mapless_agent_counted" --config "$cfg" --domain "$domain" --robot-id 0 --greedy --policy "$work/pts/robot0.ckpt" \
+  > "$work/pts.log" 2>&1 & a=$!; pids+=($a)
+timeout 120 "$bin/mapless-sim" --config "$cfg" --domain "$domain" --episodes 10 > "$work/sim4.log" 2>&1 || { cat "$work/sim4.log"; exit 1; }
+wait "$a" || { echo "the counted agent failed:"; cat "$work/pts.log"; exit 1; }
+check "$work/pts.log" "1 robot, point encoder"
 echo "allocations: the decision loop of mapless-agent allocates nothing of its own after start-up"
