@@ -6,7 +6,9 @@
 # actor (ppo.network.gru_hidden: a GRU whose state the actor reads beside the robot's state), and
 # with the 7 nearest teammates' last heard positions in the state (exploration.teammate_positions),
 # and with each path kept by MERGE_LAST instead of DROP_RANDOM (the newest positions as they are,
-# the start, and the older path merged pairwise: a memory of the whole path at a coarser grain). The
+# the start, and the older path merged pairwise: a memory of the whole path at a coarser grain), and
+# with a point encoder (ppo.network.point_features: features pooled from the trajectory points,
+# whatever their order, read after the state). The
 # shipped network widens to the new inputs with zero weights, so every arm starts from the same
 # policy. Evaluated on the validation family of generated buildings (never a test map), teams of 1
 # and 4, beside frontier.
@@ -40,7 +42,8 @@ V="$MAPS/generated/validation"
   for arm in "control|num_envs: 16|" "24 sectors|mask_teammate_moves: true|range_sectors: 24" \
              "72 sectors|mask_teammate_moves: true|range_sectors: 72" "GRU core of 32|num_envs: 16|network { gru_hidden: 32 }" \
              "teammates' positions|mask_teammate_moves: true|teammate_positions: 7" \
-             "merge-last memory|~trajectory_method: DROP_RANDOM|trajectory_method: MERGE_LAST"; do
+             "merge-last memory|~trajectory_method: DROP_RANDOM|trajectory_method: MERGE_LAST" \
+             "point encoder of 16|num_envs: 16|network { point_features: 16 }"; do
     sweep_arm "$base" "$arm" "$work/arm.pbtxt"
     echo "  general, $name" >&2
     t0=$SECONDS
