@@ -44,7 +44,7 @@ class PointEncoder {
   struct Cache {
     Matrix x;    // 2 x (batch * points per sample): every point, sample by sample
     Matrix t;    // features x (batch * points): phi's outputs
-    Matrix d;    // backward()'s scratch, as t
+    Matrix d;    // backward()'s scratch: features x points of one set
     Matrix out;  // outputs() x batch
   };
 
@@ -96,10 +96,9 @@ class PointEncoder {
     for (Eigen::Index b = 0; b < batch; ++b) {
       Eigen::Index c = b * points_;
       for (const PointSet& s : sets_) {
-        for (int p = 0; p < s.points; ++p, ++c) {
-          cache.x(0, c) = states(s.offset + 2 * p, b) * inv_scale;
-          cache.x(1, c) = states(s.offset + 2 * p + 1, b) * inv_scale;
-        }
+        // A set's points are (x, y) pairs in a row of the state's column: a 2 x points block.
+        cache.x.middleCols(c, s.points) = Eigen::Map<const Matrix>(states.col(b).data() + s.offset, 2, s.points) * inv_scale;
+        c += s.points;
       }
     }
     const auto w = phi_.weight(0);
@@ -128,21 +127,24 @@ class PointEncoder {
   void backward(Cache& cache, const Eigen::Ref<const Matrix>& d_out, Vector& grad) const {
     const Eigen::Index batch = d_out.cols();
     const int f = features();
-    Matrix& d = cache.d;  // d loss / d (W x + b) of every point
-    d.resize(f, batch * points_);
+    grad.setZero(num_params());
+    Eigen::Map<Matrix> g_w(grad.data(), f, 2);
+    auto g_b = grad.tail(f);
+    // Every point of a set shares its set's d features / n, so the sums over the set's points
+    // are taken first, in one pass over (1 - t^2) per set: d (W x + b) is never stored whole.
+    Matrix& u = cache.d;
     for (Eigen::Index b = 0; b < batch; ++b) {
       Eigen::Index c = b * points_;
       for (size_t k = 0; k < sets_.size(); ++k) {
         const int n = sets_[k].points;
-        d.middleCols(c, n) = (d_out.col(b).segment(static_cast<Eigen::Index>(k) * f, f) / static_cast<S>(n)).replicate(1, n);
+        u = (S(1) - cache.t.middleCols(c, n).array().square()).matrix();
+        const Vector share = d_out.col(b).segment(static_cast<Eigen::Index>(k) * f, f) / static_cast<S>(n);
+        g_b += share.cwiseProduct(u.rowwise().sum());
+        g_w.col(0) += share.cwiseProduct(u * cache.x.row(0).segment(c, n).transpose());
+        g_w.col(1) += share.cwiseProduct(u * cache.x.row(1).segment(c, n).transpose());
         c += n;
       }
     }
-    d.array() *= S(1) - cache.t.array().square();
-    grad.resize(num_params());
-    Eigen::Map<Matrix> g_w(grad.data(), f, 2);
-    g_w.noalias() = d * cache.x.transpose();
-    grad.tail(f) = d.rowwise().sum();
   }
 
  private:
