@@ -60,22 +60,22 @@ if [ "${3:-}" = central ]; then
   [ -n "$actor" ] && [ "$critic" = $((actor + 5)) ] || { echo "actor $actor inputs, critic $critic: expected actor + 5"; exit 1; }
   echo "distributed centralised critic: the critic takes $critic inputs, the actor $actor"
 fi
-if [ "${3:-}" = recurrent ] || [ "${3:-}" = late ]; then
+# The agents' log-probabilities against the learner's (below 1e-3, into $gap), and the checkpoint
+# holding SECTION: logprobs_match SECTION WHAT.
+logprobs_match() {
   gap=$(sed -nE "s/.*log-probabilities and the learner's differ by at most ([-0-9.e+]+).*/\1/p" "$work/out.txt" "$work/run/"*.log | head -n 1)
   [ -n "$gap" ] || { echo "the trainer printed no log-probability gap"; exit 1; }
   awk -v g="$gap" 'BEGIN { exit !(g < 1e-3) }' || { echo "the agents' and the learner's log-probabilities differ by $gap"; exit 1; }
   protoc --decode=mapless.checkpoint.Checkpoint -I"$src/idl" "$src/idl/mapless_checkpoint.proto" < "$work/run/robot0.ckpt" \
     > "$work/ckpt.txt"
-  grep -q "^actor_core {" "$work/ckpt.txt" || { echo "the checkpoint has no recurrent core"; exit 1; }
+  grep -q "^$1 {" "$work/ckpt.txt" || { echo "the checkpoint has no $2"; exit 1; }
+}
+if [ "${3:-}" = recurrent ] || [ "${3:-}" = late ]; then
+  logprobs_match actor_core "recurrent core"
   echo "distributed recurrent training: both robots' returns rose; the learner replays the agents' sequences to $gap"
 fi
 if [ "${3:-}" = points ]; then
-  gap=$(sed -nE "s/.*log-probabilities and the learner's differ by at most ([-0-9.e+]+).*/\1/p" "$work/out.txt" "$work/run/"*.log | head -n 1)
-  [ -n "$gap" ] || { echo "the trainer printed no log-probability gap"; exit 1; }
-  awk -v g="$gap" 'BEGIN { exit !(g < 1e-3) }' || { echo "the agents' and the learner's log-probabilities differ by $gap"; exit 1; }
-  protoc --decode=mapless.checkpoint.Checkpoint -I"$src/idl" "$src/idl/mapless_checkpoint.proto" < "$work/run/robot0.ckpt" \
-    > "$work/ckpt.txt"
-  grep -q "^actor_points {" "$work/ckpt.txt" || { echo "the checkpoint has no point encoder"; exit 1; }
+  logprobs_match actor_points "point encoder"
   echo "distributed point-encoder training: both robots' returns rose; the agents' log-probabilities are the learner's to $gap"
 fi
 if [ "${3:-}" = late ]; then

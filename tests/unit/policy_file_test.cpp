@@ -62,20 +62,27 @@ TEST(PolicyFile, OtherSchemaVersionIsRefused) {
       << again.status().message();
 }
 
-// The shipped reference actor made the head of a recurrent actor with a core of 3 states.
-checkpoint::Checkpoint recurrent_checkpoint() {
+// The shipped reference checkpoint, inference-only, with its actor replaced by a random MLP of
+// `inputs` inputs (64-64 hidden, as shipped).
+checkpoint::Checkpoint reference_with_head(int inputs, Rng& rng) {
   auto c = parse_checkpoint(bytes_of(kReference), "ok.ckpt").value();
-  Mlp<float> head({108 + 3, 64, 64, 4});
-  Rng rng(1);
+  Mlp<float> head({inputs, 64, 64, 4});
   head.init_orthogonal(rng, 1.0, 1.0);
-  Gru<float> core(108, 3);
-  core.init_uniform(rng);
   auto* actor = c.mutable_actor();
   actor->clear_sizes();
   for (int s : head.sizes()) actor->add_sizes(s);
   actor->clear_params();
   actor->mutable_params()->Add(head.params().data(), head.params().data() + head.num_params());
   c.clear_critic();
+  return c;
+}
+
+// The shipped reference actor made the head of a recurrent actor with a core of 3 states.
+checkpoint::Checkpoint recurrent_checkpoint() {
+  Rng rng(1);
+  auto c = reference_with_head(108 + 3, rng);
+  Gru<float> core(108, 3);
+  core.init_uniform(rng);
   auto* net = c.mutable_actor_core();
   net->add_sizes(108);
   net->add_sizes(3);
@@ -128,18 +135,10 @@ TEST(PolicyFile, ACorruptRecurrentCoreIsRefusedByName) {
 // The shipped reference actor made the head of an actor with a point encoder of 2 features over
 // its 50 trajectory points (numbers 8 to 107 of its state).
 checkpoint::Checkpoint points_checkpoint() {
-  auto c = parse_checkpoint(bytes_of(kReference), "ok.ckpt").value();
-  Mlp<float> head({108 + 2, 64, 64, 4});
   Rng rng(2);
-  head.init_orthogonal(rng, 1.0, 1.0);
+  auto c = reference_with_head(108 + 2, rng);
   PointEncoder<float> points({{8, 50}}, 2);
   points.init_orthogonal(rng);
-  auto* actor = c.mutable_actor();
-  actor->clear_sizes();
-  for (int s : head.sizes()) actor->add_sizes(s);
-  actor->clear_params();
-  actor->mutable_params()->Add(head.params().data(), head.params().data() + head.num_params());
-  c.clear_critic();
   auto* pe = c.mutable_actor_points();
   for (int s : points.phi().sizes()) pe->mutable_phi()->add_sizes(s);
   pe->mutable_phi()->mutable_params()->Add(points.params().data(), points.params().data() + points.num_params());

@@ -22,8 +22,7 @@
 
 namespace mapless {
 
-/// Where the point sets lie in a state vector: `points` (x, y) pairs from `offset` on. A set of 0
-/// points is absent.
+/// Where a set of points lies in a state vector: `points` (x, y) pairs from number `offset` on.
 struct PointSet {
   int offset = 0;
   int points = 0;
@@ -96,7 +95,7 @@ class PointEncoder {
     for (Eigen::Index b = 0; b < batch; ++b) {
       Eigen::Index c = b * points_;
       for (const PointSet& s : sets_) {
-        // A set's points are (x, y) pairs in a row of the state's column: a 2 x points block.
+        // A set's points lie one after the other in the state's column: read as a 2 x points block.
         cache.x.middleCols(c, s.points) = Eigen::Map<const Matrix>(states.col(b).data() + s.offset, 2, s.points) * inv_scale;
         c += s.points;
       }
