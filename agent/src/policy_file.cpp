@@ -188,15 +188,22 @@ Result<Actor> load_policy(const std::string& path, int state_size) {
   return policy_of(ckpt.value(), path, state_size);
 }
 
-PointEncoder<float> point_encoder_of(const checkpoint::PointEncoder& pe) {
+namespace {
+// The point sets a checkpoint's encoder reads.
+std::vector<PointSet> point_sets_of(const checkpoint::PointEncoder& pe) {
   std::vector<PointSet> sets;
   for (int k = 0; k < pe.set_offset_size() && k < pe.set_points_size(); ++k) sets.push_back({pe.set_offset(k), pe.set_points(k)});
+  return sets;
+}
+}  // namespace
+
+PointEncoder<float> point_encoder_of(const checkpoint::PointEncoder& pe) {
+  std::vector<PointSet> sets = point_sets_of(pe);
   return PointEncoder<float>(std::move(sets), pe.phi().sizes_size() == 2 ? pe.phi().sizes(1) : 0);
 }
 
 Status restore_points(const checkpoint::PointEncoder& pe, const std::string& what, PointEncoder<float>& points) {
-  std::vector<PointSet> sets;
-  for (int k = 0; k < pe.set_offset_size() && k < pe.set_points_size(); ++k) sets.push_back({pe.set_offset(k), pe.set_points(k)});
+  const std::vector<PointSet> sets = point_sets_of(pe);
   auto sets_text = [](const std::vector<PointSet>& v) {
     std::string t;
     for (const PointSet& p : v) t += (t.empty() ? "" : ", ") + std::to_string(p.points) + " at " + std::to_string(p.offset);
