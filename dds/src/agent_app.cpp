@@ -120,8 +120,6 @@ AgentApp::Impl::Impl(const ExperimentFile& e, AgentOptions o)
   links_writer = participant.writer(participant.topic<gen::LinkStatsPubSubType>(topic_name(TopicKind::kLinks, k)),
                                     writer_qos(TopicKind::kLinks));
   if (options.train) {
-    participant.reader(participant.topic<gen::StepFeedbackBatchPubSubType>(topic_name(TopicKind::kFeedback, k)),
-                       reader_qos(TopicKind::kFeedback), listen(Source::kFeedback));
     participant.reader(participant.topic<gen::PolicyUpdatePubSubType>(topic_name(TopicKind::kPolicy)),
                        reader_qos(TopicKind::kPolicy), listen(Source::kPolicy));
     rollout_writer = participant.writer(participant.topic<gen::RolloutPubSubType>(topic_name(TopicKind::kRollout, k)),

@@ -2,7 +2,7 @@
 // The agent process's inside (private to dds/src): one environment's view of the robot, the DDS
 // entities, and the steps of a tick. Split by concern over the sources of dds/src/:
 //   agent_app.cpp      building the entities, the run() loop, resends, the end-of-run summary;
-//   agent_receive.cpp  taking samples from the readers (scans, trajectories, feedback, policies);
+//   agent_receive.cpp  taking samples from the readers (scans with feedback, trajectories, policies);
 //   agent_tick.cpp     the tick: begin (own scan in), finish (the others' trajectories in), act.
 // The plain pieces they use are unit-tested on their own: RecentSamples (the inbox of received
 // samples), RolloutBuilder (rollout collection) and PolicyVersions (policy updates).
@@ -106,7 +106,7 @@ struct AgentApp::Impl {
   // Samples are handled where they arrive, on Fast DDS's receive threads (one thread hand-off per
   // hop instead of two), under `mutex`; the run() thread only keeps the deadlines. Declared ahead
   // of the participant: its readers may call the listener until they are deleted.
-  enum class Source { kScan, kTrajectory, kSummary, kFeedback, kPolicy };
+  enum class Source { kScan, kTrajectory, kSummary, kPolicy };
   // `robot`: the sender, for trajectories.
   using Listener = ForwardingListener<Impl, Source>;
   void take(Source source, int from, fdds::DataReader* reader) { on_data(source, from, reader); }
@@ -191,7 +191,6 @@ struct AgentApp::Impl {
   gen::LaserScanBatch rx_scan;
   gen::TrajectoryBatch rx_trajectory;
   gen::EpisodeSummary rx_summary;
-  gen::StepFeedbackBatch rx_feedback;
   gen::PolicyUpdate rx_policy;
 
   // A reader's samples, on its receive thread: taken, and the ticks they complete served at once.
@@ -221,7 +220,8 @@ struct AgentApp::Impl {
 
   void take_summaries(fdds::DataReader* reader);
 
-  void take_feedback_samples(fdds::DataReader* reader);
+  // Training: offers a scan batch's step feedback to the rollouts of its environments.
+  void take_feedback(const gen::LaserScanBatch& batch);
 
   void take_policies(fdds::DataReader* reader);
 

@@ -24,8 +24,6 @@ void AgentApp::Impl::take_from(Source source, int from, fdds::DataReader* reader
       return take_trajectories(from, reader);
     case Source::kSummary:
       return take_summaries(reader);
-    case Source::kFeedback:
-      return take_feedback_samples(reader);
     case Source::kPolicy:
       return take_policies(reader);
   }
@@ -38,6 +36,7 @@ void AgentApp::Impl::take_scans(fdds::DataReader* reader) {
     if (!info.valid_data) continue;
     if (!rejects.ok(SampleTopic::kScan, check(batch, limits))) continue;
     if (!rejects.on_own_topic(SampleTopic::kScan, batch.robot_id(), options.robot_id)) continue;
+    bool old_session = false;
     for (const gen::LaserScan& scan : batch.scans()) {
       if (!rejects.ok(SampleTopic::kScan, check(scan, limits))) continue;
       Env& env = envs[scan.env_id()];
@@ -46,6 +45,7 @@ void AgentApp::Impl::take_scans(fdds::DataReader* reader) {
         // old simulator's last samples in flight must not switch the env back).
         if (env.retired(scan.session())) {
           rejects.ok(SampleTopic::kScan, SampleFault::kSession);
+          old_session = true;
           continue;
         }
         env.retire(env.sim_session);
@@ -57,6 +57,10 @@ void AgentApp::Impl::take_scans(fdds::DataReader* reader) {
       env.scans.put(scan);
       env.last_input_ns = std::max(env.last_input_ns, info.reception_timestamp.to_ns());
     }
+    // After the scans, which tell a new simulator's session: the feedback completes the
+    // transitions of the step that led to them, before the tick they begin is decided. An old
+    // simulator's feedback would complete the new one's transitions of the same ticks.
+    if (options.train && !old_session) take_feedback(batch);
   }
 }
 
@@ -101,18 +105,11 @@ void AgentApp::Impl::take_summaries(fdds::DataReader* reader) {
   }
 }
 
-void AgentApp::Impl::take_feedback_samples(fdds::DataReader* reader) {
-  fdds::SampleInfo info;
-  gen::StepFeedbackBatch& batch = rx_feedback;
-  while (reader->take_next_sample(&batch, &info) == kOk) {
-    if (!info.valid_data) continue;
-    if (!rejects.ok(SampleTopic::kFeedback, check(batch, limits))) continue;
-    if (!rejects.on_own_topic(SampleTopic::kFeedback, batch.robot_id(), options.robot_id)) continue;
-    for (const gen::StepFeedback& fb : batch.feedback()) {
-      if (!rejects.ok(SampleTopic::kFeedback, check(fb, limits))) continue;
-      Env& env = envs[fb.env_id()];
-      undo_dropped(env, env.rollout.offer_feedback(fb));  // dropped: the simulator moved on without its move
-    }
+void AgentApp::Impl::take_feedback(const gen::LaserScanBatch& batch) {
+  for (const gen::StepFeedback& fb : batch.feedback()) {
+    if (!rejects.ok(SampleTopic::kFeedback, check(fb, limits))) continue;
+    Env& env = envs[fb.env_id()];
+    undo_dropped(env, env.rollout.offer_feedback(fb));  // dropped: the simulator moved on without its move
   }
 }
 

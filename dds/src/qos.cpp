@@ -57,8 +57,6 @@ const char* topic_name(TopicKind kind) {
       return "mapless/scan";
     case TopicKind::kPose:
       return "mapless/pose";
-    case TopicKind::kFeedback:
-      return "mapless/feedback";
     case TopicKind::kAction:
       return "mapless/action";
     case TopicKind::kTrajectory:
@@ -77,7 +75,7 @@ const char* topic_name(TopicKind kind) {
 
 bool per_robot(TopicKind kind) {
   return kind == TopicKind::kTrajectory || kind == TopicKind::kAction || kind == TopicKind::kRollout ||
-         kind == TopicKind::kLinks || kind == TopicKind::kScan || kind == TopicKind::kFeedback;
+         kind == TopicKind::kLinks || kind == TopicKind::kScan;
 }
 
 std::string topic_name(TopicKind kind, int robot) {
@@ -86,8 +84,7 @@ std::string topic_name(TopicKind kind, int robot) {
 }
 
 bool lockstep(TopicKind kind) {
-  return kind == TopicKind::kScan || kind == TopicKind::kPose || kind == TopicKind::kFeedback ||
-         kind == TopicKind::kAction;
+  return kind == TopicKind::kScan || kind == TopicKind::kPose || kind == TopicKind::kAction;
 }
 
 fdds::DataWriterQos writer_qos(TopicKind kind) {

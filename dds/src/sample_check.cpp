@@ -29,12 +29,12 @@ SampleFault ids(std::uint16_t env, std::uint16_t robot, const SampleLimits& l) {
 
 static_assert(gen::kBatchEnvs >= 1 && gen::kBatchEnvs <= 64, "a batch's envs are tracked in one 64-bit mask");
 
+// The elements of one sequence of a batch (which may be empty): each of the batch's robot, of an
+// env within the batch's part and the experiment, no env twice.
 template <class Elements>
-SampleFault check_batch(std::uint16_t robot, std::uint16_t part, const Elements& elements, const SampleLimits& l) {
-  if (robot >= l.robots) return SampleFault::kRobotId;
-  if (elements.empty() || elements.size() > gen::kBatchEnvs) return SampleFault::kSize;
+SampleFault check_elements(std::uint16_t robot, std::uint16_t part, const Elements& elements, const SampleLimits& l) {
+  if (elements.size() > gen::kBatchEnvs) return SampleFault::kSize;
   const int first = part * gen::kBatchEnvs;
-  if (first >= l.envs) return SampleFault::kEnvId;
   std::uint64_t seen = 0;
   for (const auto& e : elements) {
     if (e.robot_id() != robot) return SampleFault::kRobotId;
@@ -47,13 +47,26 @@ SampleFault check_batch(std::uint16_t robot, std::uint16_t part, const Elements&
   return SampleFault::kNone;
 }
 
+SampleFault check_header(std::uint16_t robot, std::uint16_t part, const SampleLimits& l) {
+  if (robot >= l.robots) return SampleFault::kRobotId;
+  if (part * gen::kBatchEnvs >= l.envs) return SampleFault::kEnvId;
+  return SampleFault::kNone;
+}
+
+template <class Elements>
+SampleFault check_batch(std::uint16_t robot, std::uint16_t part, const Elements& elements, const SampleLimits& l) {
+  if (auto f = check_header(robot, part, l); f != SampleFault::kNone) return f;
+  if (elements.empty()) return SampleFault::kSize;
+  return check_elements(robot, part, elements, l);
+}
+
 }  // namespace
 
 SampleFault check(const gen::LaserScanBatch& s, const SampleLimits& l) {
-  return check_batch(s.robot_id(), s.part(), s.scans(), l);
-}
-SampleFault check(const gen::StepFeedbackBatch& s, const SampleLimits& l) {
-  return check_batch(s.robot_id(), s.part(), s.feedback(), l);
+  if (auto f = check_header(s.robot_id(), s.part(), l); f != SampleFault::kNone) return f;
+  if (s.scans().empty() && s.feedback().empty()) return SampleFault::kSize;
+  if (auto f = check_elements(s.robot_id(), s.part(), s.scans(), l); f != SampleFault::kNone) return f;
+  return check_elements(s.robot_id(), s.part(), s.feedback(), l);
 }
 SampleFault check(const gen::ActionBatch& s, const SampleLimits& l) {
   return check_batch(s.robot_id(), s.part(), s.actions(), l);

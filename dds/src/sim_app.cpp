@@ -60,9 +60,8 @@ struct SimApp::Impl {
   bool closing = false;           // actions are left alone (run() returned, or the app is being deleted)
   std::deque<Listener> listeners;
   // How many readers a writer has, kept by its listener (on Fast DDS's discovery thread): the
-  // poses and the step feedback are written only when someone reads them (the agents read the
-  // feedback in training only; the poses are for observers). Both topics are volatile, so a
-  // sample written with no reader matched would reach no one anyway.
+  // poses are written only when someone reads them (they are for observers). The topic is
+  // volatile, so a sample written with no reader matched would reach no one anyway.
   struct Readers : fdds::DataWriterListener {
     std::atomic<int> matched{0};
     void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
@@ -70,12 +69,10 @@ struct SimApp::Impl {
     }
     bool any() const { return matched.load(std::memory_order_relaxed) > 0; }
   };
-  std::deque<Readers> feedback_readers;  // per robot
   Readers pose_readers;
   Participant participant;
   std::vector<fdds::DataWriter*> scan_writers;  // per robot
   fdds::DataWriter* pose_writer;
-  std::vector<fdds::DataWriter*> feedback_writers;  // per robot
   fdds::DataWriter* summary_writer;
   std::vector<fdds::DataReader*> action_readers;  // per robot
   std::vector<Env> envs;
@@ -83,10 +80,9 @@ struct SimApp::Impl {
   std::uint32_t next_episode = 0;
   std::vector<std::vector<int>> misses_in_a_row;
   std::vector<std::vector<std::uint32_t>> missed;
-  // What a tick sends, per robot and batch part (robot * parts + part): filled by
-  // publish_observations(), written by flush_observations().
+  // What a tick sends, per robot and batch part (robot * parts + part): scans and step feedback,
+  // filled by publish_observations(), written by flush_observations().
   std::vector<gen::LaserScanBatch> scan_batches;
-  std::vector<gen::StepFeedbackBatch> feedback_batches;
   std::vector<std::uint32_t> in_sight;  // per robot, of the observations being published
   gen::Pose pose_msg;
   gen::ActionBatch action_batch;
@@ -100,14 +96,11 @@ struct SimApp::Impl {
         options(std::move(o)),
         participant(options.domain_id, options.profile, "mapless-sim"),
         robots(e.config.world().num_robots()) {
-    // A robot's scans and feedback on topics of its own: each agent receives only its robot's.
+    // A robot's scans and feedback on a topic of its own: each agent receives only its robot's.
     for (int r = 0; r < robots; ++r) {
       scan_writers.push_back(
           participant.writer(participant.topic<gen::LaserScanBatchPubSubType>(topic_name(TopicKind::kScan, r)),
                              writer_qos(TopicKind::kScan)));
-      feedback_writers.push_back(
-          participant.writer(participant.topic<gen::StepFeedbackBatchPubSubType>(topic_name(TopicKind::kFeedback, r)),
-                             writer_qos(TopicKind::kFeedback), &feedback_readers.emplace_back()));
     }
     pose_writer = participant.writer(participant.topic<gen::PosePubSubType>(topic_name(TopicKind::kPose)),
                                      writer_qos(TopicKind::kPose), &pose_readers);
@@ -129,19 +122,16 @@ struct SimApp::Impl {
       envs.back().got.assign(static_cast<size_t>(robots), false);
     }
     in_sight.assign(static_cast<size_t>(robots), 0);
-    // One scan batch and one feedback batch per robot and part, kept with their capacity.
+    // One batch per robot and part, kept with its capacity.
     const int parts = batch_parts(options.envs);
     scan_batches.resize(static_cast<size_t>(robots * parts));
-    feedback_batches.resize(static_cast<size_t>(robots * parts));
     for (int r = 0; r < robots; ++r) {
       for (int p = 0; p < parts; ++p) {
         const auto i = static_cast<size_t>(r * parts + p);
         scan_batches[i].robot_id(static_cast<std::uint16_t>(r));
         scan_batches[i].part(static_cast<std::uint16_t>(p));
         scan_batches[i].scans().reserve(gen::kBatchEnvs);
-        feedback_batches[i].robot_id(static_cast<std::uint16_t>(r));
-        feedback_batches[i].part(static_cast<std::uint16_t>(p));
-        feedback_batches[i].feedback().reserve(gen::kBatchEnvs);
+        scan_batches[i].feedback().reserve(gen::kBatchEnvs);
       }
     }
     limits.robots = robots;
@@ -166,7 +156,8 @@ struct SimApp::Impl {
   }
 
   // Adds env e's scans and each robot's step feedback to the tick's batches, and writes its poses.
-  // After the last step of an episode only the feedback. flush_observations() writes the batches.
+  // After the last step of an episode only the feedback, which goes out with the next episode's
+  // first scans (or before the run's last summary). flush_observations() writes the batches.
   Status publish_observations(int e) {
     Env& env = envs[static_cast<size_t>(e)];
     const StepResult& res = env.world.last();
@@ -192,9 +183,10 @@ struct SimApp::Impl {
     }
     for (int r = 0; r < robots; ++r) {
       const RobotStep& rs = res.robots[static_cast<size_t>(r)];
-      if (res.step > 0 && feedback_readers[static_cast<size_t>(r)].any()) {
-        // A training agent that has its scan waits for this before it decides.
-        gen::StepFeedback& feedback_msg = feedback_batches[batch(r)].feedback().emplace_back();
+      if (res.step > 0) {
+        // A training agent needs it before it decides on the scan it comes with; an agent that
+        // does not train ignores it (its two dozen bytes cost less than a topic of their own).
+        gen::StepFeedback& feedback_msg = scan_batches[batch(r)].feedback().emplace_back();
         feedback_msg.env_id(static_cast<std::uint16_t>(e));
         feedback_msg.robot_id(static_cast<std::uint16_t>(r));
         feedback_msg.episode(env.episode);
@@ -224,24 +216,18 @@ struct SimApp::Impl {
     return Status::ok();
   }
 
-  // Writes the batches publish_observations() filled: every robot's scans first (what the agents
-  // wait for), then the feedback; one sample per robot and part whatever the number of envs.
+  // Writes the batches publish_observations() filled, one sample per robot and part whatever the
+  // number of envs: a robot's scans with the feedback of the step that led to them.
   Status flush_observations() {
     Status status = Status::ok();
     for (auto& b : scan_batches) {
-      if (b.scans().empty()) continue;
-      auto st = check(
-          scan_writers[static_cast<size_t>(b.robot_id())]->write(&b, fdds::HANDLE_NIL),
-          "writing " + std::to_string(b.scans().size()) + " scans on " + topic_name(TopicKind::kScan, b.robot_id()));
+      if (b.scans().empty() && b.feedback().empty()) continue;
+      auto st = check(scan_writers[static_cast<size_t>(b.robot_id())]->write(&b, fdds::HANDLE_NIL),
+                      "writing " + std::to_string(b.scans().size()) + " scans and " +
+                          std::to_string(b.feedback().size()) + " step feedbacks on " +
+                          topic_name(TopicKind::kScan, b.robot_id()));
       if (status.is_ok()) status = st;
       b.scans().clear();
-    }
-    for (auto& b : feedback_batches) {
-      if (b.feedback().empty()) continue;
-      auto st = check(feedback_writers[static_cast<size_t>(b.robot_id())]->write(&b, fdds::HANDLE_NIL),
-                      "writing " + std::to_string(b.feedback().size()) + " step feedbacks on " +
-                          topic_name(TopicKind::kFeedback, b.robot_id()));
-      if (status.is_ok()) status = st;
       b.feedback().clear();
     }
     return status;
@@ -334,7 +320,11 @@ struct SimApp::Impl {
       failure = st;
       done = true;
     }
-    if (!done && options.ticks > 0 && static_cast<std::int64_t>(ticks) >= options.ticks) done = true;
+    if (!done && options.ticks > 0 && static_cast<std::int64_t>(ticks) >= options.ticks) {
+      done = true;
+      // The feedback of episodes that ended on this last tick would otherwise wait for a next tick.
+      if (auto st = flush_observations(); !st.is_ok()) failure = st.with_context("mapless-sim");
+    }
     if (!done && options.tick_period_ms > 0) {
       open_pending = true;
       open_at = tick_t0 + std::chrono::milliseconds(options.tick_period_ms);
@@ -396,12 +386,18 @@ struct SimApp::Impl {
     last_tick_end = Clock::now();
     tick_us.push_back(static_cast<float>(std::chrono::duration<double, std::micro>(last_tick_end - tick_t0).count()));
     // Feedback of this step for the envs whose episode ended (the others' comes with their next
-    // observations); then their summaries and the next episodes' starts.
+    // observations), then their summaries and the next episodes' starts. That feedback goes out
+    // with the next tick's scans, one write per robot and tick, unless this tick ends the run: then
+    // before the last summary, so that a training agent completes its last transitions.
+    std::int64_t ended = 0;
     for (int e = 0; e < static_cast<int>(envs.size()); ++e) {
       if (!envs[static_cast<size_t>(e)].world.last().done) continue;
+      ++ended;
       if (auto st = publish_observations(e); !st.is_ok()) return st.with_context("mapless-sim");
     }
-    if (auto st = flush_observations(); !st.is_ok()) return st.with_context("mapless-sim");
+    if (options.episodes > 0 && static_cast<std::int64_t>(finished.size()) + ended >= options.episodes) {
+      if (auto st = flush_observations(); !st.is_ok()) return st.with_context("mapless-sim");
+    }
     for (int e = 0; e < static_cast<int>(envs.size()); ++e) {
       auto& env = envs[static_cast<size_t>(e)];
       if (!env.world.last().done) continue;

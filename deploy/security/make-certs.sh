@@ -107,11 +107,11 @@ XML
   # The simulator owns the world's outputs; agents act and share trajectories; only the trainer
   # publishes weights. Extra identities may only listen to episode summaries.
   # Robots publish on topics of their own (mapless/trajectory/<k>, ...): a robot may write only its
-  # own; its scans and feedback come on its own topics too (mapless/scan/<k>, ...), read by it alone.
-  grant mapless-sim "scan/* pose feedback/* episode_summary" "action/*"
+  # own; its scans (with the step feedback) come on its own topic too (mapless/scan/<k>), read by it alone.
+  grant mapless-sim "scan/* pose episode_summary" "action/*"
   grant mapless-trainer "policy" "rollout/*"
   for ((k = 0; k < robots; k++)); do
-    grant "mapless-agent-$k" "trajectory/$k action/$k rollout/$k links/$k" "scan/$k feedback/$k episode_summary trajectory/* policy"
+    grant "mapless-agent-$k" "trajectory/$k action/$k rollout/$k links/$k" "scan/$k episode_summary trajectory/* policy"
   done
   # The viewer only reads.
   grant mapless-view "" "scan/* action/* trajectory/* links/* episode_summary"

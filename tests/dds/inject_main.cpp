@@ -132,11 +132,16 @@ int main(int argc, char** argv) {
       }
       return out;
     };
-    const Writers scan = make(gen::LaserScanBatchPubSubType{}, TopicKind::kScan, "scan");
+    // The step feedback travels in the scan batches ("feedback": batches of feedback alone), on
+    // the same writers: a participant has one topic of a name.
+    const Writers scan_topic =
+        make(gen::LaserScanBatchPubSubType{}, TopicKind::kScan, wants("scan") ? "scan" : "feedback");
+    const Writers none(static_cast<size_t>(robots), nullptr);
+    const Writers& scan = wants("scan") ? scan_topic : none;
+    const Writers& feedback = wants("feedback") ? scan_topic : none;
     const Writers pose = make(gen::PosePubSubType{}, TopicKind::kPose, "pose");
     const Writers traj = make(gen::TrajectoryBatchPubSubType{}, TopicKind::kTrajectory, "trajectory");
     const Writers action = make(gen::ActionBatchPubSubType{}, TopicKind::kAction, "action");
-    const Writers feedback = make(gen::StepFeedbackBatchPubSubType{}, TopicKind::kFeedback, "feedback");
     const Writers policy = make(gen::PolicyUpdatePubSubType{}, TopicKind::kPolicy, "policy");
     const Writers rollout = make(gen::RolloutPubSubType{}, TopicKind::kRollout, "rollout");
     const Writers links = make(gen::LinkStatsPubSubType{}, TopicKind::kLinks, "links");
@@ -150,7 +155,7 @@ int main(int argc, char** argv) {
     gen::LaserScanBatch scan_batch;
     gen::TrajectoryBatch traj_batch;
     gen::ActionBatch action_batch;
-    gen::StepFeedbackBatch feedback_batch;
+    gen::LaserScanBatch feedback_batch;
     auto write = [&](const Writers& w, const auto& sample) {
       using T = std::decay_t<decltype(sample)>;
       if constexpr (std::is_same_v<T, gen::LaserScan>) {
@@ -245,6 +250,10 @@ int main(int argc, char** argv) {
         f.robot_id(robot);
         f.reward(kNaN);
         write(feedback, f);  // non-finite reward
+        f.reward(0.0f);
+        feedback_batch.robot_id(robot);
+        feedback_batch.feedback({f, f});
+        write_sample(feedback, feedback_batch);  // the same env's feedback twice in one batch
         gen::PolicyUpdate u;
         u.robot_id(robot);
         u.version(kFarEpisode);

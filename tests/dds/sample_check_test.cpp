@@ -95,10 +95,38 @@ TEST(SampleCheck, BatchOfMoreThanItsBoundIsRefused) {
   for (size_t i = 0; i < many.size(); ++i) many[i].env_id(static_cast<std::uint16_t>(i % gen::kBatchEnvs));
   b.trajectories(many);
   EXPECT_EQ(check(b, l), SampleFault::kSize);
-  gen::StepFeedbackBatch f;
+}
+
+TEST(SampleCheck, ScanBatchCarriesFeedbackCheckedLikeItsScans) {
+  SampleLimits l = limits();
+  gen::LaserScanBatch b;
+  b.robot_id(1);
+  EXPECT_EQ(check(b, l), SampleFault::kSize);  // neither scans nor feedback
+  gen::StepFeedback f;
+  f.robot_id(1);
+  f.env_id(2);
+  b.feedback({f});
+  EXPECT_EQ(check(b, l), SampleFault::kNone);  // feedback alone: the step that ended an episode
+  gen::LaserScan scan;
+  scan.robot_id(1);
+  scan.env_id(2);
+  b.scans({scan});
+  EXPECT_EQ(check(b, l), SampleFault::kNone);  // a scan and the feedback of the step to it, same env
+  b.feedback({f, f});
+  EXPECT_EQ(check(b, l), SampleFault::kInconsistent);  // one env's feedback twice
   f.robot_id(0);
-  f.feedback(std::vector<gen::StepFeedback>(1));
-  EXPECT_EQ(check(f, l), SampleFault::kNone);
+  b.feedback({f});
+  EXPECT_EQ(check(b, l), SampleFault::kRobotId);  // another robot's feedback
+  f.robot_id(1);
+  f.env_id(3);
+  b.feedback({f});
+  EXPECT_EQ(check(b, l), SampleFault::kEnvId);  // beyond the experiment's envs
+  l.envs = 1024;
+  f.env_id(0);
+  std::vector<gen::StepFeedback> many(static_cast<size_t>(gen::kBatchEnvs) + 1, f);
+  for (size_t i = 0; i < many.size(); ++i) many[i].env_id(static_cast<std::uint16_t>(i % gen::kBatchEnvs));
+  b.feedback(many);
+  EXPECT_EQ(check(b, l), SampleFault::kSize);
 }
 
 TEST(SampleCheck, ScanIdsAndRanges) {

@@ -30,8 +30,9 @@ bool decode(const std::uint8_t* data, std::size_t size, T& out) {
 // A batch that passed its check indexes the receiver's envs and robots safely: 1 to kBatchEnvs
 // elements of the batch's robot, each env in range and once.
 template <class Elements>
-void batch_usable(std::uint16_t robot, std::uint16_t part, const Elements& elements, const SampleLimits& l) {
-  if (robot >= l.robots || elements.empty() || elements.size() > gen::kBatchEnvs) __builtin_trap();
+void batch_usable(std::uint16_t robot, std::uint16_t part, const Elements& elements, const SampleLimits& l,
+                  bool may_be_empty = false) {
+  if (robot >= l.robots || (elements.empty() && !may_be_empty) || elements.size() > gen::kBatchEnvs) __builtin_trap();
   std::uint64_t seen = 0;
   for (const auto& e : elements) {
     if (e.robot_id() != robot || e.env_id() >= l.envs || batch_part(e.env_id()) != part) __builtin_trap();
@@ -98,8 +99,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     case 6: {
       gen::LaserScanBatch s;
-      if (decode<gen::LaserScanBatchPubSubType>(data, size, s) && check(s, l) == SampleFault::kNone)
-        batch_usable(s.robot_id(), s.part(), s.scans(), l);
+      if (decode<gen::LaserScanBatchPubSubType>(data, size, s) && check(s, l) == SampleFault::kNone) {
+        if (s.scans().empty() && s.feedback().empty()) __builtin_trap();
+        batch_usable(s.robot_id(), s.part(), s.scans(), l, true);
+        batch_usable(s.robot_id(), s.part(), s.feedback(), l, true);
+      }
       break;
     }
     case 7: {
@@ -115,9 +119,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       break;
     }
     case 9: {
-      gen::StepFeedbackBatch s;
-      if (decode<gen::StepFeedbackBatchPubSubType>(data, size, s) && check(s, l) == SampleFault::kNone)
-        batch_usable(s.robot_id(), s.part(), s.feedback(), l);
+      // A scan batch's step feedback, element by element, as a training agent takes it.
+      gen::LaserScanBatch s;
+      if (decode<gen::LaserScanBatchPubSubType>(data, size, s) && check(s, l) == SampleFault::kNone) {
+        for (const auto& f : s.feedback()) {
+          if (check(f, l) == SampleFault::kNone && !std::isfinite(f.reward())) __builtin_trap();
+        }
+      }
       break;
     }
     default: {

@@ -9,7 +9,7 @@
 namespace mapless::dds {
 
 /// The kinds of topic mapless publishes.
-enum class TopicKind { kScan, kPose, kFeedback, kAction, kTrajectory, kRollout, kPolicy, kSummary, kLinks };
+enum class TopicKind { kScan, kPose, kAction, kTrajectory, kRollout, kPolicy, kSummary, kLinks };
 
 /// Topic name of each kind ("mapless/scan", ...).
 const char* topic_name(TopicKind kind);
@@ -20,7 +20,7 @@ const char* topic_name(TopicKind kind);
 std::string topic_name(TopicKind kind, int robot);
 /// True for the kinds that have a topic per robot.
 bool per_robot(TopicKind kind);
-/// True for the topics of the simulator's tick: scans, poses, feedback, actions.
+/// True for the topics of the simulator's tick: scans (with the step feedback), poses, actions.
 bool lockstep(TopicKind kind);
 
 /// Heartbeat period of the lockstep topics' writers (ms): the longest a lost sample waits for repair.
@@ -29,7 +29,7 @@ inline constexpr unsigned kLockstepHeartbeatMs = 50;
 inline constexpr unsigned kLockstepNackSuppressionMs = 10;
 
 /// Writer and reader QoS of each kind:
-/// - scans, poses, feedback, actions: reliable, volatile, keep-last 8 per key (the lockstep must not
+/// - scans (with the step feedback), poses, actions: reliable, volatile, keep-last 8 per key (the lockstep must not
 ///   lose a tick, and a late reader gains nothing from old ticks);
 /// - trajectories: best-effort, writer keep-last 1 (a lost one is not resent: that is the
 ///   experiment), reader keep-last 16 per sender (an unread one is not overwritten by the next);
@@ -37,7 +37,7 @@ inline constexpr unsigned kLockstepNackSuppressionMs = 10;
 /// - policy updates: reliable, transient-local, keep-last 1 (a late or restarted agent gets the latest);
 /// - episode summaries: reliable, transient-local, keep-last 64;
 /// - link figures: reliable, transient-local, keep-last 1 per link (an observer wants the latest).
-/// The lockstep topics (scans, poses, feedback, actions) also heartbeat every
+/// The lockstep topics (scans, poses, actions) also heartbeat every
 /// kLockstepHeartbeatMs instead of on nearly every write, and suppress NACKs for
 /// kLockstepNackSuppressionMs after a send (see qos.cpp: each default wakes the event thread per write).
 eprosima::fastdds::dds::DataWriterQos writer_qos(TopicKind kind);

@@ -81,9 +81,9 @@ SampleFault check(const mapless::msg::Rollout& s, const SampleLimits& l, int sta
 /// A batch of one robot's samples (idl/mapless_dds.idl): 1 to kBatchEnvs elements, each of the
 /// batch's robot (kRobotId), of an env within the batch's part and the experiment (kEnvId), no env
 /// twice (kInconsistent). The elements are checked one by one by the receiver, with the checks
-/// above: a bad element is dropped alone, a bad batch whole.
+/// above: a bad element is dropped alone, a bad batch whole. A scan batch holds up to kBatchEnvs
+/// scans and up to kBatchEnvs step feedbacks, each sequence checked so, one of them not empty.
 SampleFault check(const mapless::msg::LaserScanBatch& s, const SampleLimits& l);
-SampleFault check(const mapless::msg::StepFeedbackBatch& s, const SampleLimits& l);
 SampleFault check(const mapless::msg::ActionBatch& s, const SampleLimits& l);
 SampleFault check(const mapless::msg::TrajectoryBatch& s, const SampleLimits& l);
 
