@@ -44,6 +44,7 @@ class PointEncoder {
     Matrix x;    // 2 x (batch * points per sample): every point, sample by sample
     Matrix t;    // features x (batch * points): phi's outputs
     Matrix d;    // backward()'s scratch: features x points of one set
+    Vector share, ux;  // backward()'s scratch: features each (kept, so that it allocates once)
     Matrix out;  // outputs() x batch
   };
 
@@ -137,10 +138,14 @@ class PointEncoder {
       for (size_t k = 0; k < sets_.size(); ++k) {
         const int n = sets_[k].points;
         u = (S(1) - cache.t.middleCols(c, n).array().square()).matrix();
-        const Vector share = d_out.col(b).segment(static_cast<Eigen::Index>(k) * f, f) / static_cast<S>(n);
+        Vector& share = cache.share;
+        Vector& ux = cache.ux;
+        share = d_out.col(b).segment(static_cast<Eigen::Index>(k) * f, f) / static_cast<S>(n);
         g_b += share.cwiseProduct(u.rowwise().sum());
-        g_w.col(0) += share.cwiseProduct(u * cache.x.row(0).segment(c, n).transpose());
-        g_w.col(1) += share.cwiseProduct(u * cache.x.row(1).segment(c, n).transpose());
+        ux.noalias() = u * cache.x.row(0).segment(c, n).transpose();
+        g_w.col(0) += share.cwiseProduct(ux);
+        ux.noalias() = u * cache.x.row(1).segment(c, n).transpose();
+        g_w.col(1) += share.cwiseProduct(ux);
         c += n;
       }
     }
