@@ -161,6 +161,13 @@ int bench_command(const std::vector<std::string>& argv) {
       "after each run, the same pattern with Fast DDS alone (mapless_dds_pattern: no mapless code on the path), "
       "and mapless's share of its ticks/s");
   if (auto code = parse_command_line(cli, {argv.begin() + 1, argv.end()})) return *code;
+  // One domain per run, counted up from the first: MAPLESS_DOMAIN, else one drawn from the pid.
+  const auto first_domain = default_domain(100 + static_cast<int>(::getpid() % 100));
+  if (!first_domain.ok()) {
+    std::cerr << "mapless bench dds: " << first_domain.status().message() << "\n";
+    return 2;
+  }
+  int domain = *first_domain;
   auto experiment = load_experiment(config);
   if (!experiment.ok()) {
     std::cerr << "mapless bench dds: " << experiment.status().message() << "\n";
@@ -187,6 +194,12 @@ int bench_command(const std::vector<std::string>& argv) {
     std::cerr << "mapless bench dds: --profiles is empty\n";
     return 2;
   }
+  const auto domains_needed = static_cast<long long>(agents->size() * env_counts->size() * profiles.size() * (raw ? 2 : 1));
+  if (domain + domains_needed - 1 > 232) {
+    std::cerr << "mapless bench dds: " << domains_needed << " runs from DDS domain " << domain
+              << " go past the last domain, 232: set MAPLESS_DOMAIN lower\n";
+    return 2;
+  }
   const fs::path out = out_arg;
   std::error_code ec;
   fs::create_directories(out, ec);
@@ -196,7 +209,6 @@ int bench_command(const std::vector<std::string>& argv) {
   }
   const fs::path bin = bin_dir();
   std::vector<Run> runs;
-  int domain = 100 + static_cast<int>(::getpid() % 100);
   bool failed = false;
   // Runs agent processes and a simulator until the simulator ends; its log gives the figures.
   // Meanwhile the CPU time of them all, every 20 ms, on the clock the simulator stamps its ticking

@@ -44,13 +44,14 @@ int launch_command(const std::vector<std::string>& argv) {
                "mapless launch");
   std::string config, out_arg, profile, security, seed, deadline, png, steps, mcap, tick_ms;
   int view_port = -1, observers = 0;
-  int episodes = 10, envs_arg = 0, domain = 1 + static_cast<int>(::getpid() % 200);
+  int episodes = 10, envs_arg = 0, domain = 0;
   bool greedy = false, train = false;
   std::map<int, std::string> policy_of;
   cli.add_option("--config", config, "experiment file (Protobuf text format)")->required()->type_name("FILE");
   cli.add_option("--episodes", episodes, "episodes to run (evaluation)")->check(integer_in(1, 1000000000))->capture_default_str();
   cli.add_option("--out", out_arg, "folder of the logs, records and picture (default: runs/NAME-launch)")->type_name("DIR");
-  cli.add_option("--domain", domain, "DDS domain id (default: one drawn from the process id)")->check(integer_in(0, 232));
+  cli.add_option("--domain", domain, "DDS domain id (default: MAPLESS_DOMAIN, else one drawn from the process id)")
+      ->check(integer_in(0, 232));
   cli.add_option("--profile", profile, "transport profile: udp_loopback (default), shm, or FILE.xml:PROFILE")->type_name("P");
   cli.add_option("--security", security, "DDS Security folder (deploy/security/make-certs.sh)")->type_name("DIR");
   cli.add_option("--seed", seed, "random seed (default: the experiment's)")->check(unsigned_integer())->type_name("S");
@@ -82,6 +83,14 @@ int launch_command(const std::vector<std::string>& argv) {
   cli.add_option("--json", train_json, "with --train: the trainer's summary of the run as JSON (schema: docs/json.md)")
       ->type_name("OUT");
   if (auto code = parse_command_line(cli, argv)) return *code;
+  if (cli.count("--domain") == 0) {
+    const auto d = default_domain(1 + static_cast<int>(::getpid() % 200));
+    if (!d.ok()) {
+      std::cerr << "mapless launch: " << d.status().message() << "\n";
+      return 2;
+    }
+    domain = *d;
+  }
   if (!train_json.empty() && !train) {
     std::cerr << "mapless launch: --json is the trainer's summary: it needs --train\n";
     return 2;

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <climits>
 #include <cstdlib>
@@ -26,6 +27,17 @@ std::filesystem::path bin_dir() {
   if (n <= 0) return std::filesystem::current_path();
   buf[n] = '\0';
   return std::filesystem::path(buf).parent_path();
+}
+
+Result<int> default_domain(int fallback) {
+  const char* v = std::getenv("MAPLESS_DOMAIN");
+  if (v == nullptr || *v == '\0') return fallback;
+  char* end = nullptr;
+  errno = 0;
+  const long d = std::strtol(v, &end, 10);
+  if (errno != 0 || *end != '\0' || d < 0 || d > 232)
+    return Status::invalid_argument(std::string("MAPLESS_DOMAIN=") + v + ": expected a DDS domain id in [0, 232]");
+  return static_cast<int>(d);
 }
 
 Result<pid_t> spawn(const std::vector<std::string>& argv, const std::string& log) {

@@ -23,6 +23,11 @@ struct Child {
 /// MAPLESS_BIN_DIR when set.
 std::filesystem::path bin_dir();
 
+/// The first DDS domain the tool's runs use: MAPLESS_DOMAIN when set (an integer in [0, 232],
+/// else a Status naming the variable and its value), otherwise `fallback` (a domain drawn from the
+/// process id, so that runs started side by side rarely meet).
+Result<int> default_domain(int fallback);
+
 /// Starts `argv` with stdout and stderr to the file `log` and stdin from /dev/null.
 Result<pid_t> spawn(const std::vector<std::string>& argv, const std::string& log);
 

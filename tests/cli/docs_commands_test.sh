@@ -11,6 +11,9 @@ rm -rf "$work" && mkdir -p "$work"
 for d in deploy simulator tests docs idl; do ln -s "$src/$d" "$work/$d"; done
 ln -s "$build" "$work/build"
 export MAPLESS_BIN_DIR="$build/bin"
+# The commands' `mapless launch` and `bench dds` runs take their DDS domains from here instead of
+# from their process ids, which could draw a domain that a DDS test running beside this one uses.
+export MAPLESS_DOMAIN=210
 
 shorten() {
   sed -E -e 's/--steps ([0-9]+)/--steps \1@steps/; s/--episodes ([0-9]+)/--episodes \1@episodes/; s/--ticks ([0-9]+)/--ticks \1@ticks/' <<<"$1" |

@@ -4,6 +4,7 @@
 # usage: help_test.sh BIN
 set -uo pipefail
 bin="$1"
+src="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 fail=0
 check() {  # check "PROGRAM WORDS" EXPECTED...
   local cmd="$1"
@@ -54,6 +55,9 @@ usage_error "mapless-agent: --robot-id is required" mapless-agent --config x
 usage_error "mapless-trainer: The following argument was not expected: stray" mapless-trainer --config x stray
 usage_error "mapless-view: --port: '70000': expected an integer in [0, 65535]" mapless-view --config x --port 70000
 usage_error "mapless launch: --policy: 'zero=a': expected ROBOT=CHECKPOINT" mapless launch --config x --policy zero=a
+MAPLESS_DOMAIN=abc usage_error "MAPLESS_DOMAIN=abc: expected a DDS domain id in [0, 232]" mapless launch --config x
+MAPLESS_DOMAIN=233 usage_error "MAPLESS_DOMAIN=233: expected a DDS domain id in [0, 232]" mapless bench dds --config x
+MAPLESS_DOMAIN=232 usage_error "go past the last domain, 232: set MAPLESS_DOMAIN lower" mapless bench dds --config "$src/tests/data/eight_robots.pbtxt" --agents 1,2
 usage_error "mapless bench: the benchmark to run is missing or unknown" mapless bench nope
 if [ $fail -ne 0 ]; then exit 1; fi
 echo "help: every command and subcommand lists its options"

@@ -9,6 +9,8 @@ bin="$1" src="$2" work="$3"
 rm -rf "$work" && mkdir -p "$work"
 command -v node >/dev/null || { echo "json: node is missing (deploy/install-deps.sh installs nodejs)"; exit 1; }
 check() { node "$src/tests/cli/check_json.js" "$@"; }
+# bench dds's domains from 70 on, none of them a DDS test's (not drawn from the process id).
+export MAPLESS_DOMAIN=70
 
 # eval: the table's figures and the file's are the same numbers.
 "$bin/mapless" eval --config "$src/deploy/experiments/reference.pbtxt" --episodes 4 --greedy --json "$work/eval.json" > "$work/eval.txt"
