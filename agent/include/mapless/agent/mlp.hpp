@@ -28,6 +28,9 @@ class Mlp {
   /// Activations kept by forward() for backward(): layer inputs and the output.
   struct Cache {
     std::vector<Matrix> a;  // a[0] = input (in x batch), a[l] = output of layer l
+    // backward()'s deltas, d[l] = gradient at layer l's output (outputs of l x batch): kept so
+    // that a batch of the size of the last allocates nothing (fresh pages fault on every update).
+    std::vector<Matrix> d;
   };
 
   /// Scratch for single-sample forward passes, allocated once.
@@ -111,17 +114,22 @@ class Mlp {
 
   /// Gradient of sum(d_out .* output) with respect to the parameters, written to `grad`
   /// (num_params), for the batch of the last forward() that filled `cache`; with respect to the
-  /// inputs too, into *d_in (inputs x batch), when given (a layer below to train).
-  void backward(const Cache& cache, const Eigen::Ref<const Matrix>& d_out, Vector& grad, Matrix* d_in = nullptr) const {
+  /// inputs too, into *d_in (inputs x batch), when given (a layer below to train). Allocates
+  /// nothing once `cache` has seen a batch of this size.
+  void backward(Cache& cache, const Eigen::Ref<const Matrix>& d_out, Vector& grad, Matrix* d_in = nullptr) const {
     grad.resize(num_params());
-    Matrix delta = d_out;
+    cache.d.resize(static_cast<size_t>(num_layers()));
+    cache.d.back() = d_out;
     for (int l = num_layers() - 1; l >= 0; --l) {
       const Matrix& in = cache.a[static_cast<size_t>(l)];
+      const Matrix& delta = cache.d[static_cast<size_t>(l)];
       MatrixMap(grad.data() + w_offset_[l], sizes_[l + 1], sizes_[l]).noalias() = delta * in.transpose();
       VectorMap(grad.data() + b_offset_[l], sizes_[l + 1]) = delta.rowwise().sum();
       if (l > 0) {
-        Matrix back = weight(l).transpose() * delta;
-        delta = back.array() * (S(1) - in.array().square());
+        Matrix& below = cache.d[static_cast<size_t>(l) - 1];
+        below.resize(sizes_[l], delta.cols());
+        below.noalias() = weight(l).transpose() * delta;
+        below.array() *= S(1) - in.array().square();
       } else if (d_in) {
         d_in->noalias() = weight(0).transpose() * delta;
       }
