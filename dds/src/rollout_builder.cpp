@@ -1,6 +1,7 @@
 #include "mapless/dds/rollout_builder.hpp"
 
 #include <algorithm>
+#include <utility>
 
 namespace mapless::dds {
 
@@ -100,7 +101,9 @@ msg::Rollout& RolloutBuilder::finish(std::uint16_t env_id, std::uint16_t robot_i
   msg::Rollout& kept = sent_[rollouts_finished_ % 2];
   ++rollouts_finished_;
   kept_ = std::min<std::uint64_t>(kept_ + 1, 2);
-  kept = rollout_;
+  // Swapped, not copied: the rollout being built takes the buffers of the one two rollouts back,
+  // which clear_transitions() empties with their capacity kept.
+  std::swap(kept, rollout_);
   clear_transitions();
   return kept;
 }
