@@ -150,7 +150,8 @@ int bench_targets_command(const std::vector<std::string>& argv) {
               train_path = "build/bench/train.json", world_path = "build/bench/world.json",
               dds_envs_path = "build/bench/dds_envs.json", pair_inproc_path = "build/bench/train_pair_inproc.json",
               pair_dds_path = "build/bench/train_pair_dds.json", lag_inproc_path = "build/bench/train_lag_inproc.json",
-              lag_dds_path = "build/bench/train_lag_dds.json";
+              lag_dds_path = "build/bench/train_lag_dds.json", wide_inproc_path = "build/bench/train_wide_inproc.json",
+              wide_dds_path = "build/bench/train_wide_dds.json";
   cli.add_option("--core", core_path, "Google Benchmark JSON of mapless_core_bench (--benchmark_out)")
       ->capture_default_str();
   cli.add_option("--dds", dds_path, "JSON of mapless bench dds --json")->capture_default_str();
@@ -168,6 +169,12 @@ int bench_targets_command(const std::vector<std::string>& argv) {
   cli.add_option("--train-lag-dds", lag_dds_path,
                  "JSON of mapless launch --train --json of the same experiment with train.policy_lag 1")
       ->capture_default_str();
+  cli.add_option("--train-wide-inproc", wide_inproc_path,
+                 "JSON of mapless train --json of the policy-lag experiment with 64 environments (--train-wide-dds)")
+      ->capture_default_str();
+  cli.add_option("--train-wide-dds", wide_dds_path,
+                 "JSON of mapless launch --train --profile shm --json of the same experiment with 64 environments")
+      ->capture_default_str();
   cli.add_option("--dds-envs", dds_envs_path,
                  "JSON of mapless bench dds --envs ... --json (many environments per sample)")
       ->capture_default_str();
@@ -176,11 +183,13 @@ int bench_targets_command(const std::vector<std::string>& argv) {
   nlohmann::json core = nlohmann::json::object(), dds = nlohmann::json::array(), train = nlohmann::json::object(),
                  world = nlohmann::json::array(), dds_envs = nlohmann::json::array(),
                  pair_inproc = nlohmann::json::object(), pair_dds = nlohmann::json::object(),
-                 lag_inproc = nlohmann::json::object(), lag_dds = nlohmann::json::object();
+                 lag_inproc = nlohmann::json::object(), lag_dds = nlohmann::json::object(),
+                 wide_inproc = nlohmann::json::object(), wide_dds = nlohmann::json::object();
   for (auto [path, into] : {std::pair{&core_path, &core}, std::pair{&dds_path, &dds}, std::pair{&train_path, &train},
                             std::pair{&world_path, &world}, std::pair{&dds_envs_path, &dds_envs},
                             std::pair{&pair_inproc_path, &pair_inproc}, std::pair{&pair_dds_path, &pair_dds},
-                            std::pair{&lag_inproc_path, &lag_inproc}, std::pair{&lag_dds_path, &lag_dds}}) {
+                            std::pair{&lag_inproc_path, &lag_inproc}, std::pair{&lag_dds_path, &lag_dds},
+                            std::pair{&wide_inproc_path, &wide_inproc}, std::pair{&wide_dds_path, &wide_dds}}) {
     if (!std::filesystem::exists(*path)) {
       std::cerr << "mapless bench targets: " << *path << " does not exist (its rows say not measured)\n";
       continue;
@@ -363,7 +372,9 @@ int bench_targets_command(const std::vector<std::string>& argv) {
   if (!side_by_side("distributed training against in-process training, same experiment, side by side", pair_inproc,
                     pair_dds, pair_dds_path + " or " + pair_inproc_path) ||
       !side_by_side("the same with train.policy_lag 1 (collecting and updating overlap)", lag_inproc, lag_dds,
-                    lag_dds_path + " or " + lag_inproc_path)) {
+                    lag_dds_path + " or " + lag_inproc_path) ||
+      !side_by_side("the same with 64 environments per sample, over shared memory", wide_inproc, wide_dds,
+                    wide_dds_path + " or " + wide_inproc_path)) {
     return 1;
   }
   // Many environments per sample: an env step is one tick of one environment.

@@ -46,6 +46,7 @@ fi
 # Distributed training beside in-process training of the same experiment (TRAIN_PAIR=0 skips it).
 pair_inproc="$MAPLESS_BUILD/bench/train_pair_inproc.json" pair_dds="$MAPLESS_BUILD/bench/train_pair_dds.json"
 lag_inproc="$MAPLESS_BUILD/bench/train_lag_inproc.json" lag_dds="$MAPLESS_BUILD/bench/train_lag_dds.json"
+wide_inproc="$MAPLESS_BUILD/bench/train_wide_inproc.json" wide_dds="$MAPLESS_BUILD/bench/train_wide_dds.json"
 if [ "${TRAIN_PAIR:-1}" != 0 ]; then
   pair_cfg="$MAPLESS_ROOT/deploy/experiments/reference_2robots_both.pbtxt" pair_out="$(mktemp -d)"
   "$MAPLESS_BUILD/bin/mapless" train --config "$pair_cfg" --steps "${PAIR_STEPS:-200000}" --out "$pair_out/inproc" \
@@ -61,11 +62,20 @@ if [ "${TRAIN_PAIR:-1}" != 0 ]; then
     --json "$lag_inproc" >&2
   "$MAPLESS_BUILD/bin/mapless" launch --config "$lag_cfg" --train --envs 16 --steps "${PAIR_STEPS:-200000}" \
     --out "$pair_out/lag_dds" --json "$lag_dds" >&2
+  # And with 64 environments per sample over shared memory: a tick's fixed costs spread over four
+  # times the environments.
+  wide_cfg="$pair_out/reference_2robots_both_wide.pbtxt"
+  sed -e 's|num_envs: 16|num_envs: 64|' "$lag_cfg" > "$wide_cfg"
+  "$MAPLESS_BUILD/bin/mapless" train --config "$wide_cfg" --steps "${WIDE_STEPS:-400000}" --out "$pair_out/wide_inproc" \
+    --json "$wide_inproc" >&2
+  "$MAPLESS_BUILD/bin/mapless" launch --config "$wide_cfg" --train --envs 64 --steps "${WIDE_STEPS:-400000}" \
+    --profile shm --out "$pair_out/wide_dds" --json "$wide_dds" >&2
   rm -rf "$pair_out"
-  echo "JSON: $pair_inproc, $pair_dds, $lag_inproc, $lag_dds" >&2
+  echo "JSON: $pair_inproc, $pair_dds, $lag_inproc, $lag_dds, $wide_inproc, $wide_dds" >&2
 else
   pair_inproc="(skipped: TRAIN_PAIR=0)" pair_dds="(skipped: TRAIN_PAIR=0)"
   lag_inproc="(skipped: TRAIN_PAIR=0)" lag_dds="(skipped: TRAIN_PAIR=0)"
+  wide_inproc="(skipped: TRAIN_PAIR=0)" wide_dds="(skipped: TRAIN_PAIR=0)"
 fi
 world_json="$MAPLESS_BUILD/bench/world.json"
 if [ "${WORLD:-1}" != 0 ]; then
@@ -80,4 +90,4 @@ fi
 echo
 "$MAPLESS_BUILD/bin/mapless" bench targets --core "$out" --dds "$dds_json" --train "$train_json" --world "$world_json" \
   --dds-envs "${dds_json%dds.json}dds_envs.json" --train-inproc "$pair_inproc" --train-dds "$pair_dds" \
-  --train-lag-inproc "$lag_inproc" --train-lag-dds "$lag_dds"
+  --train-lag-inproc "$lag_inproc" --train-lag-dds "$lag_dds" --train-wide-inproc "$wide_inproc" --train-wide-dds "$wide_dds"

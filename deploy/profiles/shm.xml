@@ -6,7 +6,13 @@
       <transport_descriptor>
         <transport_id>mapless_shm</transport_id>
         <type>SHM</type>
-        <segment_size>4194304</segment_size>
+        <!-- Each participant's segment, 16 MiB: a training round of 64 environments writes 64
+             rollouts of about 106 KB each (6.8 MB) at once; a 4 MiB segment overflowed, its
+             messages were dropped and repaired later, and training ran 20-40 % slower than over
+             loopback UDP. Each process touches all of its segment: a run of 8 agents, the
+             simulator and the trainer holds 160 MiB of /dev/shm (a container's default of 64 MiB
+             is too small: docker run shm-size 256m). -->
+        <segment_size>16777216</segment_size>
       </transport_descriptor>
     </transport_descriptors>
     <participant profile_name="mapless_shm">
