@@ -195,9 +195,9 @@ int bench_command(const std::vector<std::string>& argv) {
     return 2;
   }
   const auto domains_needed = static_cast<long long>(agents->size() * env_counts->size() * profiles.size() * (raw ? 2 : 1));
-  if (domain + domains_needed - 1 > 232) {
+  if (domain + domains_needed - 1 > kLastDdsDomain) {
     std::cerr << "mapless bench dds: " << domains_needed << " runs from DDS domain " << domain
-              << " go past the last domain, 232: set MAPLESS_DOMAIN lower\n";
+              << " go past the last domain, " << kLastDdsDomain << ": set MAPLESS_DOMAIN lower\n";
     return 2;
   }
   const fs::path out = out_arg;

@@ -51,7 +51,7 @@ int launch_command(const std::vector<std::string>& argv) {
   cli.add_option("--episodes", episodes, "episodes to run (evaluation)")->check(integer_in(1, 1000000000))->capture_default_str();
   cli.add_option("--out", out_arg, "folder of the logs, records and picture (default: runs/NAME-launch)")->type_name("DIR");
   cli.add_option("--domain", domain, "DDS domain id (default: MAPLESS_DOMAIN, else one drawn from the process id)")
-      ->check(integer_in(0, 232));
+      ->check(integer_in(0, kLastDdsDomain));
   cli.add_option("--profile", profile, "transport profile: udp_loopback (default), shm, or FILE.xml:PROFILE")->type_name("P");
   cli.add_option("--security", security, "DDS Security folder (deploy/security/make-certs.sh)")->type_name("DIR");
   cli.add_option("--seed", seed, "random seed (default: the experiment's)")->check(unsigned_integer())->type_name("S");

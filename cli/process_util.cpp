@@ -16,6 +16,8 @@
 #include <string>
 #include <thread>
 
+#include "mapless/common/command_line.hpp"
+
 extern char** environ;
 
 namespace mapless::cli {
@@ -35,8 +37,9 @@ Result<int> default_domain(int fallback) {
   char* end = nullptr;
   errno = 0;
   const long d = std::strtol(v, &end, 10);
-  if (errno != 0 || *end != '\0' || d < 0 || d > 232)
-    return Status::invalid_argument(std::string("MAPLESS_DOMAIN=") + v + ": expected a DDS domain id in [0, 232]");
+  if (errno != 0 || *end != '\0' || d < 0 || d > kLastDdsDomain)
+    return Status::invalid_argument(std::string("MAPLESS_DOMAIN=") + v + ": expected a DDS domain id in [0, " +
+                                    std::to_string(kLastDdsDomain) + "]");
   return static_cast<int>(d);
 }
 

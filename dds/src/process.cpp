@@ -13,7 +13,7 @@ extern "C" void on_signal(int) { g_stop.store(true); }
 
 void add_process_options(CLI::App& app, ProcessArgs& args) {
   app.add_option("--config", args.config, "experiment file (Protobuf text format)")->required()->type_name("FILE");
-  app.add_option("--domain", args.domain, "DDS domain id")->check(integer_in(0, 232))->capture_default_str();
+  app.add_option("--domain", args.domain, "DDS domain id")->check(integer_in(0, kLastDdsDomain))->capture_default_str();
   app.add_option("--profile", args.profile,
                  "transport profile: udp_loopback, shm, or FILE.xml:PROFILE (a Fast DDS XML profile)")
       ->capture_default_str()

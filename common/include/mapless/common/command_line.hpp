@@ -21,6 +21,10 @@ std::optional<int> parse_command_line(CLI::App& app, const std::vector<std::stri
 /// The same for a main's `argc`/`argv` (argv[0] is the program).
 std::optional<int> parse_command_line(CLI::App& app, int argc, const char* const* argv);
 
+/// The highest DDS domain id a `--domain` takes: RTPS maps domain d to UDP ports from
+/// 7400 + 250 d, and 232 is the last whose ports stay below 65536.
+inline constexpr int kLastDdsDomain = 232;
+
 /// A validator for an integer option in [lo, hi]; its error names the range and the value given.
 CLI::Validator integer_in(std::int64_t lo, std::int64_t hi);
 
