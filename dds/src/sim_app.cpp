@@ -209,7 +209,7 @@ struct SimApp::Impl {
       pose_msg.theta_rad(rs.pose.theta_rad);
       pose_msg.in_sight(in_sight[static_cast<size_t>(r)]);
       if (auto st = check(pose_writer->write(&pose_msg, fdds::HANDLE_NIL),
-                          std::string("writing a pose on ") + topic_name(TopicKind::kPose));
+                          [] { return std::string("writing a pose on ") + topic_name(TopicKind::kPose); });
           !st.is_ok())
         return st;
     }
@@ -222,10 +222,10 @@ struct SimApp::Impl {
     Status status = Status::ok();
     for (auto& b : scan_batches) {
       if (b.scans().empty() && b.feedback().empty()) continue;
-      auto st = check(scan_writers[static_cast<size_t>(b.robot_id())]->write(&b, fdds::HANDLE_NIL),
-                      "writing " + std::to_string(b.scans().size()) + " scans and " +
-                          std::to_string(b.feedback().size()) + " step feedbacks on " +
-                          topic_name(TopicKind::kScan, b.robot_id()));
+      auto st = check(scan_writers[static_cast<size_t>(b.robot_id())]->write(&b, fdds::HANDLE_NIL), [&b] {
+        return "writing " + std::to_string(b.scans().size()) + " scans and " + std::to_string(b.feedback().size()) +
+               " step feedbacks on " + topic_name(TopicKind::kScan, b.robot_id());
+      });
       if (status.is_ok()) status = st;
       b.scans().clear();
       b.feedback().clear();

@@ -123,6 +123,25 @@ TEST(Profile, UnknownChoicesAndMissingFilesAreNamed) {
             std::string::npos);
 }
 
+TEST(Check, AFailedReturnCodeNamesWhatFailedAndItsCode) {
+  using eprosima::fastrtps::types::ReturnCode_t;
+  EXPECT_TRUE(check(ReturnCode_t::RETCODE_OK, "writing a scan").is_ok());
+  const Status eager = check(ReturnCode_t::RETCODE_TIMEOUT, "writing a scan");
+  EXPECT_FALSE(eager.is_ok());
+  EXPECT_NE(eager.message().find("writing a scan failed (Fast DDS return code 10)"), std::string::npos) << eager.message();
+  // The lazy form makes its description only when the call failed, and says the same.
+  int made = 0;
+  auto what = [&made] {
+    ++made;
+    return std::string("writing a scan");
+  };
+  EXPECT_TRUE(check(ReturnCode_t::RETCODE_OK, what).is_ok());
+  EXPECT_EQ(made, 0);
+  const Status lazy = check(ReturnCode_t::RETCODE_TIMEOUT, what);
+  EXPECT_EQ(made, 1);
+  EXPECT_EQ(lazy.message(), eager.message());
+}
+
 TEST(Participant, AMissingParticipantProfileThrowsWithItsName) {
   auto profile = resolve_profile("udp_loopback", default_profile_dir());
   ASSERT_TRUE(profile.ok());

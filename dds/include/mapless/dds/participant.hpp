@@ -12,10 +12,11 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
-#include <map>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -27,6 +28,14 @@ namespace fdds = eprosima::fastdds::dds;
 
 /// Status of a Fast DDS return code; `what` names the call.
 Status check(const eprosima::fastrtps::types::ReturnCode_t& rc, const std::string& what);
+
+/// The same, with the description made by `what()` only when Fast DDS failed: for the writes of
+/// every tick, whose description would otherwise be built for nothing.
+template <class What, class = std::enable_if_t<std::is_invocable_r_v<std::string, What&>>>
+Status check(const eprosima::fastrtps::types::ReturnCode_t& rc, What&& what) {
+  if (rc == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) return Status::ok();
+  return check(rc, std::string(what()));
+}
 
 /// The pointer, or an error naming `what` when Fast DDS returned nullptr.
 template <class T>
