@@ -108,7 +108,16 @@ void merge_others(std::span<const std::span<const float>> others, int k_out, Rng
   size_t slots = 16;
   while (slots < 2 * total) slots *= 2;
   auto& table = scratch.table;
-  table.assign(slots, 0);
+  auto& stamp = scratch.stamp;
+  if (table.size() < slots) {
+    table.assign(slots, 0);
+    stamp.assign(slots, 0);
+  }
+  if (++scratch.call == 0) {  // wrapped: stamps of 4 billion calls back would look current
+    std::fill(stamp.begin(), stamp.end(), 0u);
+    scratch.call = 1;
+  }
+  const std::uint32_t now = scratch.call;
   auto& points = scratch.points;
   points.clear();
   for (const auto& v : others) {
@@ -120,8 +129,9 @@ void merge_others(std::span<const std::span<const float>> others, int k_out, Rng
         continue;
       }
       for (size_t h = point_hash(p) & (slots - 1);; h = (h + 1) & (slots - 1)) {
-        if (table[h] == 0) {
+        if (stamp[h] != now) {
           points.push_back(p);
+          stamp[h] = now;
           table[h] = static_cast<std::uint32_t>(points.size());
           break;
         }

@@ -207,6 +207,30 @@ TEST(MergeOthers, SameResultAndDrawsAsTheDefinitionOnCrowdedGrids) {
   }
 }
 
+TEST(MergeOthers, TheTableStaysRightWhenItsCallCounterWraps) {
+  // Given a scratch with stamps of call 1 in its table and a call counter about to wrap, when the
+  // call after the wrap merges what call 1 merged, right after a call that left the same points
+  // in `points` through a smaller table (other slots), then its result is still the definition's:
+  // a stale stamp taken as current would find its old point there and drop it as a duplicate.
+  const std::vector<float> a = {0.2f, 0.2f, 0.4f, 0.2f, 0.6f, 0.2f}, b = {0.4f, 0.2f, 0.8f, 0.2f, 1.0f, 0.2f};
+  const std::vector<float> c = {1.2f, 0.4f, 1.4f, 0.4f}, d = {1.6f, 0.4f, 1.2f, 0.4f};
+  const std::vector<float> empty(40, 0.0f);  // 20 empty slots: a table of 64 slots, no points
+  const std::span<const float> first[] = {a, b}, second[] = {c, d}, padded[] = {c, d, empty};
+  MergeScratch scratch;
+  Rng warm(1);
+  std::vector<float> out(8, -1.0f);
+  merge_others(padded, 4, warm, out, scratch);  // call 1: stamps in 64 slots
+  merge_others(first, 4, warm, out, scratch);   // call 2
+  scratch.call = 0xFFFFFFFDu;
+  const std::span<const std::span<const float>> order[] = {first, second, padded, first, second};
+  for (size_t k = 0; k < std::size(order); ++k) {  // calls 0xFFFFFFFE, 0xFFFFFFFF, then 1 to 3
+    Rng x(k), y(k);
+    std::fill(out.begin(), out.end(), -1.0f);
+    merge_others(order[k], 4, x, out, scratch);
+    ASSERT_EQ(out, merged_by_definition(order[k], 4, y)) << "call " << scratch.call << ", merge " << k;
+  }
+}
+
 TEST(MergeOthers, NotANumberEqualsNothingAsInTheDefinition) {
   const float nan = std::nanf("");
   const std::vector<float> a = {nan, 1, 2, 2}, b = {nan, 1, 2, 2};

@@ -66,8 +66,12 @@ class Trajectory {
 
 /// Working memory of merge_others(), kept between calls so that merging allocates nothing once warm.
 struct MergeScratch {
-  std::vector<Point2> points;         // the distinct points, in order
-  std::vector<std::uint32_t> table;   // hash table of 1 + index into `points`, 0 = empty
+  std::vector<Point2> points;  // the distinct points, in order
+  // Open-addressing hash table: slot h holds 1 + an index into `points` when stamp[h] == call and
+  // is empty otherwise, so that a call empties the table by counting instead of clearing it (4 kB
+  // per call with 8 robots, 5 % of an agent's CPU).
+  std::vector<std::uint32_t> table, stamp;
+  std::uint32_t call = 0;
 };
 
 /// Combines the other robots' trajectory vectors into one of `k_out` points (2 k_out numbers):
