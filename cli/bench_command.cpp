@@ -208,6 +208,13 @@ int bench_command(const std::vector<std::string>& argv) {
     return 1;
   }
   const fs::path bin = bin_dir();
+  // A signal stops the run in progress, its processes with it, and the benchmark.
+  stop_on_signals();
+  auto failed_or_stopped = [] {
+    if (!stop_requested()) return 1;
+    std::cerr << "mapless bench dds: stopped by a signal\n";
+    return 130;
+  };
   std::vector<Run> runs;
   bool failed = false;
   // Runs agent processes and a simulator until the simulator ends; its log gives the figures.
@@ -245,7 +252,7 @@ int bench_command(const std::vector<std::string>& argv) {
         sample.cpu_s += last_cpu[i];
       }
       cpu.push_back(sample);
-      if (reap(children) < n) break;
+      if (reap(children) < n || stop_requested()) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     for (const auto& c : children) {
@@ -256,6 +263,7 @@ int bench_command(const std::vector<std::string>& argv) {
     }
     stop_all(sim_child, 5000);
     stop_all(children, 5000);
+    if (stop_requested()) return false;
     if (run.error.empty() && !parse_sim_log(sim_log, run)) run.error = "no tick figures in " + sim_log;
     if (run.error.empty() && run.ticks_per_s > 0) {
       run.busy_cores = busy_cores(cpu, run.ticking_from_s, run.ticking_to_s);
@@ -304,7 +312,7 @@ int bench_command(const std::vector<std::string>& argv) {
         std::vector<std::string> sim_cmd = {(bin / "mapless-sim").string(), "--ticks", std::to_string(ticks),
                                             "--quiet"};
         sim_cmd.insert(sim_cmd.end(), common.begin(), common.end());
-        if (!run_processes(run, agent_cmds, sim_cmd, tag)) return 1;
+        if (!run_processes(run, agent_cmds, sim_cmd, tag)) return failed_or_stopped();
         if (raw) {
           // Fast DDS alone in the same pattern, profile and tick count, right after.
           std::fprintf(stderr, "mapless bench dds: %d agent(s), %s, %lld ticks, Fast DDS alone\n", n, profile.c_str(),
@@ -322,7 +330,7 @@ int bench_command(const std::vector<std::string>& argv) {
           std::vector<std::string> raw_sim = {pattern.string(), "sim", "--ticks", std::to_string(ticks)};
           raw_sim.insert(raw_sim.end(), raw_common.begin(), raw_common.end());
           Run r;
-          if (!run_processes(r, raw_agents, raw_sim, "raw_" + tag)) return 1;
+          if (!run_processes(r, raw_agents, raw_sim, "raw_" + tag)) return failed_or_stopped();
           run.raw_ticks_per_s = r.error.empty() ? r.ticks_per_s : -1;
           run.raw_error = r.error;
           if (!r.error.empty()) failed = true;

@@ -1,11 +1,9 @@
 #include <fcntl.h>
-#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
-#include <csignal>
 #include <optional>
 #include <climits>
 #include <cstdio>
@@ -25,8 +23,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::atomic<bool> g_stop{false};
-extern "C" void on_launch_signal(int) { g_stop.store(true); }
 
 int count_episodes(const std::string& log) {
   std::ifstream in(log);
@@ -122,8 +118,7 @@ int launch_command(const std::vector<std::string>& argv) {
   if (!seed.empty()) common.insert(common.end(), {"--seed", seed});
   if (!security.empty()) common.insert(common.end(), {"--security", fs::absolute(security).string()});
 
-  std::signal(SIGINT, on_launch_signal);
-  std::signal(SIGTERM, on_launch_signal);
+  stop_on_signals();
   std::vector<Child> children;
   auto start = [&](const std::string& child_name, std::vector<std::string> cmd) -> bool {
     auto pid = spawn(cmd, (out / (child_name + ".log")).string());
@@ -205,7 +200,7 @@ int launch_command(const std::vector<std::string>& argv) {
       if (w == c.pid) {
         c.running = false;
         const bool clean = WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0;
-        if (!clean && !g_stop.load()) {
+        if (!clean && !stop_requested()) {
           std::fprintf(stderr, "mapless launch: %s stopped with %s (see %s)\n", c.name.c_str(), describe(c.status).c_str(),
                        (out / (c.name + ".log")).string().c_str());
           failed = true;
@@ -224,7 +219,7 @@ int launch_command(const std::vector<std::string>& argv) {
     // Stop everything on a signal, on a failure, or when the agents outlive the simulator.
     // Training ends with the trainer: the simulator and the agents are then stopped at once.
     const bool linger = sim_done_at && std::chrono::steady_clock::now() - *sim_done_at > std::chrono::seconds(train ? 0 : 10);
-    if (g_stop.load() || failed || linger) {
+    if (stop_requested() || failed || linger) {
       stop_all(children, 5000);
       break;
     }
@@ -237,7 +232,7 @@ int launch_command(const std::vector<std::string>& argv) {
     while (std::getline(tin, tline)) {
       if (tline.find("env steps;") != std::string::npos || tline.find("mean return") != std::string::npos) std::printf("%s\n", tline.c_str());
     }
-    if (g_stop.load()) return 130;
+    if (stop_requested()) return 130;
     if (!failed) std::printf("checkpoints and metrics in %s\n", out.string().c_str());
     return failed ? 1 : 0;
   }
@@ -259,7 +254,7 @@ int launch_command(const std::vector<std::string>& argv) {
       if (line.find("ticks and") != std::string::npos || line.find("recorded ") != std::string::npos) std::printf("%s\n", line.c_str());
     }
   }
-  if (g_stop.load()) {
+  if (stop_requested()) {
     std::fprintf(stderr, "mapless launch: stopped by a signal\n");
     return 130;
   }

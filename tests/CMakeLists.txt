@@ -161,6 +161,8 @@ target_link_libraries(mapless_inject PRIVATE mapless_dds mapless_warnings)
 mapless_script_test(dds.bad_samples_dropped_counted_and_harmless dds/bad_samples_test.sh 19 600 "bad samples: all dropped")
 # Serial: it compares /dev/shm before and after, which another shared-memory test would disturb.
 mapless_script_test(dds.signals_stop_cleanly_and_free_shared_memory dds/signal_test.sh 32 300 "signals: 4 processes stopped cleanly")
+mapless_script_test(dds.tools_stop_their_processes_on_a_signal dds/tool_signal_test.sh 69 300
+  "tool signals: bench dds and launch stopped with their processes")
 set_tests_properties(dds.signals_stop_cleanly_and_free_shared_memory PROPERTIES RUN_SERIAL TRUE)
 mapless_script_test(dds.domains_do_not_see_each_other dds/domain_isolation_test.sh 30 300 "domain isolation: runs in domains")
 mapless_script_test(dds.trainer_killed_resumes_from_its_checkpoint dds/train_resume_test.sh 33 600 "trainer resume: killed after update 60")
