@@ -9,6 +9,7 @@
 #include "json_file.hpp"
 #include "mapless/common/command_line.hpp"
 #include "mapless/common/config.hpp"
+#include "mapless/trainer/ppo.hpp"
 #include "mapless/trainer/trainer.hpp"
 
 namespace mapless::cli {
@@ -21,6 +22,7 @@ extern "C" void request_stop(int) { g_stop.store(true); }
 }  // namespace
 
 int train_command(const std::vector<std::string>& argv) {
+  keep_freed_memory();  // best effort: updates then reuse warm pages (see ppo.hpp)
   CLI::App cli("Trains every learning robot's policy with PPO in one process; writes checkpoints, CSV metrics "
                "and TensorBoard files into --out.",
                "mapless train");

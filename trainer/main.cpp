@@ -8,9 +8,11 @@
 #include "mapless/common/file.hpp"
 #include "mapless/dds/process.hpp"
 #include "mapless/dds/trainer_app.hpp"
+#include "mapless/trainer/ppo.hpp"
 
 int main(int argc, char** argv) {
   using namespace mapless;
+  keep_freed_memory();  // best effort: updates then reuse warm pages (see ppo.hpp)
   CLI::App cli(
       "The trainer process: collects the agents' rollouts over DDS, updates the learning robots' "
       "networks with PPO and publishes the new weights.",

@@ -354,4 +354,12 @@ BENCHMARK(BM_TrainGeneralPoints)->ArgNames({"threads", "points"})->Args({2, 16})
 }  // namespace
 }  // namespace mapless
 
-BENCHMARK_MAIN();
+// The training benchmarks run as `mapless train` does, with the allocator keeping freed memory.
+int main(int argc, char** argv) {
+  mapless::keep_freed_memory();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

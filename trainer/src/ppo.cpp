@@ -9,6 +9,10 @@
 
 #include "mapless/common/types.hpp"
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 namespace mapless {
 namespace {
 
@@ -472,6 +476,15 @@ std::vector<PpoStats> update_each(std::span<PpoLearner* const> learners, std::sp
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);
   return stats;
+}
+
+bool keep_freed_memory() {
+#if defined(__GLIBC__)
+  // Fixed thresholds also turn off glibc's own adjustment of them.
+  return mallopt(M_TRIM_THRESHOLD, 256 << 20) == 1 && mallopt(M_MMAP_THRESHOLD, 32 << 20) == 1;
+#else
+  return false;
+#endif
 }
 
 }  // namespace mapless

@@ -321,4 +321,11 @@ class PpoLearner {
 std::vector<PpoStats> update_each(std::span<PpoLearner* const> learners, std::span<const Rollout* const> rollouts,
                                   std::span<const double> lrs, std::span<Rng* const> rngs, WorkerPool& pool);
 
+/// Asks the C library's allocator to keep freed memory for reuse rather than hand it back to the
+/// system (glibc: the trim threshold raised to 256 MiB and the mmap threshold to 32 MiB), so that
+/// the temporaries of every update, Eigen's matrix-product buffers among them, reuse warm pages
+/// instead of faulting in new ones. Call first thing in a process that trains; true when the
+/// allocator took both settings (false elsewhere than glibc: nothing changes).
+bool keep_freed_memory();
+
 }  // namespace mapless
