@@ -21,6 +21,7 @@
 #include "json_file.hpp"
 #include "mapless/common/command_line.hpp"
 #include "mapless/common/config.hpp"
+#include "mapless/common/stop_signal.hpp"
 #include "process_util.hpp"
 
 namespace mapless::cli {
@@ -209,9 +210,9 @@ int bench_command(const std::vector<std::string>& argv) {
   }
   const fs::path bin = bin_dir();
   // A signal stops the run in progress, its processes with it, and the benchmark.
-  stop_on_signals();
-  auto failed_or_stopped = [] {
-    if (!stop_requested()) return 1;
+  const auto& stop = install_stop_handler();
+  auto failed_or_stopped = [&stop] {
+    if (!stop.load()) return 1;
     std::cerr << "mapless bench dds: stopped by a signal\n";
     return 130;
   };
@@ -252,7 +253,7 @@ int bench_command(const std::vector<std::string>& argv) {
         sample.cpu_s += last_cpu[i];
       }
       cpu.push_back(sample);
-      if (reap(children) < n || stop_requested()) break;
+      if (reap(children) < n || stop.load()) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     for (const auto& c : children) {
@@ -263,7 +264,7 @@ int bench_command(const std::vector<std::string>& argv) {
     }
     stop_all(sim_child, 5000);
     stop_all(children, 5000);
-    if (stop_requested()) return false;
+    if (stop.load()) return false;
     if (run.error.empty() && !parse_sim_log(sim_log, run)) run.error = "no tick figures in " + sim_log;
     if (run.error.empty() && run.ticks_per_s > 0) {
       run.busy_cores = busy_cores(cpu, run.ticking_from_s, run.ticking_to_s);

@@ -17,6 +17,7 @@
 #include "process_util.hpp"
 #include "mapless/common/command_line.hpp"
 #include "mapless/common/config.hpp"
+#include "mapless/common/stop_signal.hpp"
 
 namespace mapless::cli {
 namespace {
@@ -118,7 +119,7 @@ int launch_command(const std::vector<std::string>& argv) {
   if (!seed.empty()) common.insert(common.end(), {"--seed", seed});
   if (!security.empty()) common.insert(common.end(), {"--security", fs::absolute(security).string()});
 
-  stop_on_signals();
+  const auto& stop = install_stop_handler();
   std::vector<Child> children;
   auto start = [&](const std::string& child_name, std::vector<std::string> cmd) -> bool {
     auto pid = spawn(cmd, (out / (child_name + ".log")).string());
@@ -200,7 +201,7 @@ int launch_command(const std::vector<std::string>& argv) {
       if (w == c.pid) {
         c.running = false;
         const bool clean = WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0;
-        if (!clean && !stop_requested()) {
+        if (!clean && !stop.load()) {
           std::fprintf(stderr, "mapless launch: %s stopped with %s (see %s)\n", c.name.c_str(), describe(c.status).c_str(),
                        (out / (c.name + ".log")).string().c_str());
           failed = true;
@@ -219,7 +220,7 @@ int launch_command(const std::vector<std::string>& argv) {
     // Stop everything on a signal, on a failure, or when the agents outlive the simulator.
     // Training ends with the trainer: the simulator and the agents are then stopped at once.
     const bool linger = sim_done_at && std::chrono::steady_clock::now() - *sim_done_at > std::chrono::seconds(train ? 0 : 10);
-    if (stop_requested() || failed || linger) {
+    if (stop.load() || failed || linger) {
       stop_all(children, 5000);
       break;
     }
@@ -232,7 +233,7 @@ int launch_command(const std::vector<std::string>& argv) {
     while (std::getline(tin, tline)) {
       if (tline.find("env steps;") != std::string::npos || tline.find("mean return") != std::string::npos) std::printf("%s\n", tline.c_str());
     }
-    if (stop_requested()) return 130;
+    if (stop.load()) return 130;
     if (!failed) std::printf("checkpoints and metrics in %s\n", out.string().c_str());
     return failed ? 1 : 0;
   }
@@ -254,7 +255,7 @@ int launch_command(const std::vector<std::string>& argv) {
       if (line.find("ticks and") != std::string::npos || line.find("recorded ") != std::string::npos) std::printf("%s\n", line.c_str());
     }
   }
-  if (stop_requested()) {
+  if (stop.load()) {
     std::fprintf(stderr, "mapless launch: stopped by a signal\n");
     return 130;
   }

@@ -6,11 +6,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <climits>
-#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -32,18 +30,6 @@ std::filesystem::path bin_dir() {
   buf[n] = '\0';
   return std::filesystem::path(buf).parent_path();
 }
-
-namespace {
-std::atomic<bool> g_stop_requested{false};
-extern "C" void on_stop_signal(int) { g_stop_requested.store(true); }
-}  // namespace
-
-void stop_on_signals() {
-  std::signal(SIGINT, on_stop_signal);
-  std::signal(SIGTERM, on_stop_signal);
-}
-
-bool stop_requested() { return g_stop_requested.load(); }
 
 Result<int> default_domain(int fallback) {
   const char* v = std::getenv("MAPLESS_DOMAIN");

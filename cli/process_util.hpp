@@ -28,13 +28,6 @@ std::filesystem::path bin_dir();
 /// process id, so that runs started side by side rarely meet).
 Result<int> default_domain(int fallback);
 
-/// Makes SIGINT and SIGTERM only ask the tool to stop (stop_requested() then says so), so that a
-/// tool running child processes stops them itself instead of leaving them running.
-void stop_on_signals();
-
-/// True once SIGINT or SIGTERM came after stop_on_signals().
-bool stop_requested();
-
 /// Starts `argv` with stdout and stderr to the file `log` and stdin from /dev/null.
 Result<pid_t> spawn(const std::vector<std::string>& argv, const std::string& log);
 

@@ -1,7 +1,5 @@
 #include <algorithm>
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <iostream>
 
@@ -9,17 +7,11 @@
 #include "json_file.hpp"
 #include "mapless/common/command_line.hpp"
 #include "mapless/common/config.hpp"
+#include "mapless/common/stop_signal.hpp"
 #include "mapless/trainer/ppo.hpp"
 #include "mapless/trainer/trainer.hpp"
 
 namespace mapless::cli {
-namespace {
-
-std::atomic<bool> g_stop{false};
-
-extern "C" void request_stop(int) { g_stop.store(true); }
-
-}  // namespace
 
 int train_command(const std::vector<std::string>& argv) {
   keep_freed_memory();  // best effort: updates then reuse warm pages (see ppo.hpp)
@@ -62,8 +54,7 @@ int train_command(const std::vector<std::string>& argv) {
   }
   try {
     Trainer trainer(experiment.value(), std::move(maps).value(), options);
-    std::signal(SIGINT, request_stop);
-    std::signal(SIGTERM, request_stop);
+    const auto& stop = install_stop_handler();
     std::string robots = std::to_string(trainer.num_robots()) + " robot(s)";
     const int lo = team_sizes(experiment->config).first;
     if (lo != trainer.num_robots()) robots = "teams of " + std::to_string(lo) + " to " + robots;
@@ -71,7 +62,7 @@ int train_command(const std::vector<std::string>& argv) {
     std::fprintf(stderr, "mapless train: %s, %s, %d thread(s), writing to %s\n", experiment->config.name().c_str(),
                  robots.c_str(), trainer.threads(), options.out_dir.c_str());
     const auto t0 = std::chrono::steady_clock::now();
-    const Status s = trainer.run(&g_stop);
+    const Status s = trainer.run(&stop);
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!s.is_ok()) {
       std::cerr << "mapless train: " << s.message() << "\n";
@@ -89,13 +80,13 @@ int train_command(const std::vector<std::string>& argv) {
                                 {"env_steps_per_s", static_cast<double>(trainer.env_steps()) / std::max(wall_s, 1e-9)},
                                 {"exploration_rate_last_100", trainer.recent_exploration_rate(100)},
                                 {"success_rate_last_100", trainer.recent_success_rate(100)},
-                                {"stopped", g_stop.load()}};
+                                {"stopped", stop.load()}};
       if (auto w = write_json_file(json, j); !w.is_ok()) {
         std::cerr << "mapless train: " << w.message() << "\n";
         return 1;
       }
     }
-    return g_stop.load() ? 130 : 0;
+    return stop.load() ? 130 : 0;
   } catch (const BuildError& e) {
     std::cerr << "mapless train: " << e.what() << "\n";
     return 1;

@@ -1,15 +1,6 @@
 #include "mapless/dds/process.hpp"
 
-#include <csignal>
-
 namespace mapless::dds {
-namespace {
-
-std::atomic<bool> g_stop{false};
-
-extern "C" void on_signal(int) { g_stop.store(true); }
-
-}  // namespace
 
 void add_process_options(CLI::App& app, ProcessArgs& args) {
   app.add_option("--config", args.config, "experiment file (Protobuf text format)")->required()->type_name("FILE");
@@ -40,12 +31,6 @@ Result<ProcessOptions> read_process_options(const ProcessArgs& args, MapFiles ma
   }
   o.seed = args.seed.empty() ? o.experiment.config.seed() : std::stoull(args.seed);
   return o;
-}
-
-const std::atomic<bool>& install_stop_handler() {
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-  return g_stop;
 }
 
 }  // namespace mapless::dds

@@ -10,6 +10,7 @@
 
 #include "mapless/common/command_line.hpp"
 #include "mapless/common/config.hpp"
+#include "mapless/common/stop_signal.hpp"
 #include "mapless/dds/participant.hpp"
 
 namespace mapless::dds {
@@ -38,7 +39,7 @@ void add_process_options(CLI::App& app, ProcessArgs& args);
 /// maps resolved unless `maps` says a process never reads them).
 Result<ProcessOptions> read_process_options(const ProcessArgs& args, MapFiles maps = MapFiles::kResolve);
 
-/// Installs SIGINT and SIGTERM handlers that set the returned flag, and nothing else.
-const std::atomic<bool>& install_stop_handler();
+/// The process's stop flag (mapless/common/stop_signal.hpp), for the DDS mains.
+using mapless::install_stop_handler;
 
 }  // namespace mapless::dds
