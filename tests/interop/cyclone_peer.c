@@ -196,9 +196,17 @@ static int watch(int domain, int robots, const char* path) {
     drain(pose, "pose", out);
     if (drain(summary, "episode_summary", out)) last = 1;
     if (last) {
-      /* The agents' last link figures follow the last summary. */
+      /* The agents' last link figures follow the last summary, and samples of the other topics
+       * written before it may arrive after it (topics are not ordered against each other; on a
+       * loaded machine the last tick's actions came after it): every reader once more. */
       dds_sleepfor(DDS_MSECS(500));
-      for (int r = 0; r < robots; ++r) drain(links[r], "links", out);
+      for (int r = 0; r < robots; ++r) {
+        drain(scans[r], "scan", out);
+        drain(actions[r], "action", out);
+        drain(trajs[r], "trajectory", out);
+        drain(links[r], "links", out);
+      }
+      drain(pose, "pose", out);
       break;
     }
     dds_sleepfor(DDS_MSECS(1));
