@@ -282,8 +282,23 @@ Status Ros2AgentApp::run(const std::atomic<bool>& stop) {
   Impl& s = *impl_;
   const auto timeout = std::chrono::milliseconds(s.ros2.goal_timeout_ms());
   std::unique_lock<std::mutex> lock(s.mutex);
-  // The robot is heard from (a scan and its odometry) before the first move.
+  // The robot is heard from (a scan and its odometry) before the first move,
   while (!stop.load() && !(s.scan_at && s.odom)) s.woken.wait_for(lock, std::chrono::milliseconds(50));
+  // and hears us: hearing its writers does not mean its reader of our commands has matched yet,
+  // and a command written before that match is lost (volatile), a move the robot never makes.
+  fdds::DataWriter* command = s.goal_writer ? s.goal_writer : s.twist_writer;
+  const auto heard = Clock::now();
+  bool told = false;
+  for (fdds::PublicationMatchedStatus m; command && !stop.load();) {
+    command->get_publication_matched_status(m);
+    if (m.current_count >= 1) break;
+    if (!told && Clock::now() - heard > std::chrono::seconds(2)) {
+      told = true;
+      std::fprintf(stderr, "mapless-agent %d: the robot publishes but nothing reads %s yet; waiting\n", s.options.robot_id,
+                   command->get_topic()->get_name().c_str());
+    }
+    s.woken.wait_for(lock, std::chrono::milliseconds(5));
+  }
   while (!stop.load() && (s.options.steps == 0 || static_cast<std::int64_t>(s.stats.decisions) < s.options.steps)) {
     const Pose goal = s.decide(lock);
     if (s.goal_writer) s.publish_goal(goal);
