@@ -126,6 +126,8 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
     }
     experiment->config.mutable_world()->set_num_robots(robots);
   }
+  // The baselines decide every cell: macro moves are the learned policy's.
+  if (!baseline.empty()) experiment->config.mutable_exploration()->set_move_cells(1);
   const std::uint64_t seed = seed_arg.empty() ? experiment->config.seed() : std::stoull(seed_arg);
   std::vector<std::string> maps = experiment->map_files;
   if (!map.empty()) {

@@ -97,6 +97,10 @@ int launch_command(const std::vector<std::string>& argv) {
     std::cerr << "mapless launch: " << experiment.status().message() << "\n";
     return 1;
   }
+  if (auto s = check_runs_over_dds(experiment->config, experiment->path); !s.is_ok()) {
+    std::cerr << "mapless launch: " << s.message() << "\n";
+    return 1;
+  }
   const int envs = envs_arg > 0 ? envs_arg : train ? experiment->config.ppo().num_envs() : 1;
   const int robots = experiment->config.world().num_robots();
   for (const auto& [r, path] : policy_of) {

@@ -225,6 +225,11 @@ add_test(NAME cli.train_refuses_an_inference_policy
           --init 0=${CMAKE_CURRENT_BINARY_DIR}/reference_actor.policy --out ${CMAKE_CURRENT_BINARY_DIR}/train_from_actor)
 set_tests_properties(cli.train_refuses_an_inference_policy PROPERTIES LABELS cli DEPENDS cli.export_policy_acts_like_the_checkpoint
   PASS_REGULAR_EXPRESSION "an inference-only policy")
+# Macro moves run in one process: mapless eval runs them; mapless launch and the simulator refuse them.
+add_test(NAME cli.macro_moves_run_in_one_process_only
+  COMMAND sh -c "$<TARGET_FILE:mapless> eval --config ${PROJECT_SOURCE_DIR}/tests/data/macro_moves.pbtxt --episodes 2 --greedy; echo eval=$?; $<TARGET_FILE:mapless> launch --config ${PROJECT_SOURCE_DIR}/tests/data/macro_moves.pbtxt --episodes 1 --out ${CMAKE_CURRENT_BINARY_DIR}/macro_launch; echo launch=$?; $<TARGET_FILE:mapless-sim> --config ${PROJECT_SOURCE_DIR}/tests/data/macro_moves.pbtxt; echo sim=$?")
+set_tests_properties(cli.macro_moves_run_in_one_process_only PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "macro_moves: 1 robot\\(s\\), 2 episodes, policy, greedy.*eval=0.*macro_moves.pbtxt: exploration.move_cells = 2: macro moves run in one process only.*launch=1.*exploration.move_cells = 2: macro moves run in one process only.*sim=[1-9]")
 add_test(NAME cli.render_writes_a_png
   COMMAND sh -c "$<TARGET_FILE:mapless> eval --config ${PROJECT_SOURCE_DIR}/deploy/experiments/simple_room.pbtxt --episodes 1 --png ${CMAKE_CURRENT_BINARY_DIR}/render_test.png && head -c 8 ${CMAKE_CURRENT_BINARY_DIR}/render_test.png | od -An -c")
 set_tests_properties(cli.render_writes_a_png PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "P   N   G")

@@ -106,6 +106,15 @@ Result<config::Experiment> parse_experiment(const std::string& text, const std::
   return experiment;
 }
 
+Status check_runs_over_dds(const config::Experiment& experiment, const std::string& source) {
+  if (const int cells = experiment.exploration().move_cells(); cells > 1) {
+    return Status::failed_precondition(source + ": exploration.move_cells = " + std::to_string(cells) +
+                                       ": macro moves run in one process only (mapless train, mapless eval); the DDS "
+                                       "simulator steps every robot one cell per tick (use 1)");
+  }
+  return Status::ok();
+}
+
 Status validate_experiment(const config::Experiment& e, const std::string& source) {
   RangeChecker c;
   if (e.map_size() == 0 && e.generated_maps_size() == 0) {
@@ -172,6 +181,7 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
   }
   c.check("exploration.sector_range_m", x.sector_range_m(), '(', 0, w.laser_range_m(), ']');
   c.check("exploration.teammate_positions", x.teammate_positions(), '[', 0, 7, ']');
+  c.check("exploration.move_cells", x.move_cells(), '[', 1, 8, ']');
   if (x.trajectory_method() == config::TRAJECTORY_METHOD_UNSPECIFIED) {
     c.fail("exploration.trajectory_method = TRAJECTORY_METHOD_UNSPECIFIED: choose DROP_RANDOM, FIFO or MERGE_LAST");
   }

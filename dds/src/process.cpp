@@ -21,6 +21,7 @@ Result<ProcessOptions> read_process_options(const ProcessArgs& args, MapFiles ma
   auto experiment = load_experiment(args.config, maps);
   if (!experiment.ok()) return experiment.status();
   o.experiment = std::move(experiment).value();
+  if (auto s = check_runs_over_dds(o.experiment.config, o.experiment.path); !s.is_ok()) return s;
   o.domain_id = args.domain;
   auto profile = resolve_profile(args.profile, default_profile_dir());
   if (!profile.ok()) return profile.status();

@@ -96,6 +96,18 @@ TEST(Config, RangeSectorsMustSplitTheScanWithinTheLaserRange) {
   EXPECT_TRUE(contains(s.message(), "exploration.range_sectors = 2")) << s.message();
 }
 
+TEST(Config, MoveCellsMustBeFromOneToEight) {
+  auto e = test::default_experiment();
+  EXPECT_EQ(e.exploration().move_cells(), 1);  // the dissertation's one cell per decision
+  e.mutable_exploration()->set_move_cells(8);
+  EXPECT_TRUE(validate_experiment(e, "exp.pbtxt").is_ok());
+  for (const int bad : {0, 9, -1}) {
+    e.mutable_exploration()->set_move_cells(bad);
+    const auto s = validate_experiment(e, "exp.pbtxt");
+    EXPECT_TRUE(contains(s.message(), "exploration.move_cells = " + std::to_string(bad) + " is out of range [1, 8]")) << s.message();
+  }
+}
+
 TEST(Config, NoMapIsRefused) {
   config::Experiment e;
   const auto s = validate_experiment(e, "exp.pbtxt");

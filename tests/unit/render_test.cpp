@@ -32,5 +32,24 @@ TEST(Render, ReplaysARecordAndDrawsWallsExploredCellsAndPaths) {
   EXPECT_FALSE(render_episode(maps, e, rec, 8).ok());
 }
 
+TEST(Render, AnEpisodeOfMacroMovesIsRecordedWorldStepByWorldStepAndReplays) {
+  // Given decisions of up to 4 cells in a corridor,
+  auto e = test::default_experiment(1);
+  e.mutable_exploration()->set_move_cells(4);
+  std::vector<std::shared_ptr<const MapModel>> maps{test::model_of(test::open_room(40, 3))};
+  TeamEnv env(maps, e);
+  record::Episode rec;
+  // when a random walk's episode is recorded,
+  auto summary = run_episode(env, 4, random_walk_policy(4, 1), &rec);
+  ASSERT_TRUE(summary.ok());
+  // then the record holds every world step, more than the decisions, and replays.
+  EXPECT_EQ(rec.step_size(), summary->steps);
+  int moves = 0;
+  for (int t = 1; t < rec.step_size(); ++t) moves += rec.step(t).robot(0).action() == rec.step(t - 1).robot(0).action() ? 0 : 1;
+  EXPECT_LT(moves + 1, rec.step_size());  // some decisions moved more than one cell
+  auto img = render_episode(maps, e, rec, 8);
+  EXPECT_TRUE(img.ok()) << img.status().message();
+}
+
 }  // namespace
 }  // namespace mapless

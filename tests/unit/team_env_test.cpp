@@ -170,6 +170,101 @@ TEST(TeamEnv, TeamStateFeaturesAreTheTeamsProgressAndSpread) {
   EXPECT_FLOAT_EQ(f[4], 0.0f);
 }
 
+// A corridor 40 cells long and 3 wide, for macro moves: a robot sees a part of it at a time.
+config::Experiment corridor_experiment(int move_cells) {
+  config::Experiment c;
+  c.mutable_world()->set_num_robots(1);
+  c.mutable_exploration()->set_move_cells(move_cells);
+  return c;
+}
+
+TEST(TeamEnv, AMacroMoveIsItsCellsSteppedOneByOne) {
+  // Given the same robot in the same corridor, deciding every cell and every three cells,
+  const std::vector<std::shared_ptr<const MapModel>> maps{test::model_of(test::open_room(40, 3))};
+  TeamEnv one(maps, corridor_experiment(1)), three(maps, corridor_experiment(3));
+  EXPECT_EQ(three.move_cells(), 3);
+  const Cell start[] = {{2, 2}};
+  ASSERT_TRUE(one.reset(5, 0, start).is_ok());
+  ASSERT_TRUE(three.reset(5, 0, start).is_ok());
+  EXPECT_EQ(three.last().step, 0);
+  const Action east[] = {Action::kPlusX};
+  // when one decision moves it east three cells and the other env takes three single steps,
+  ASSERT_TRUE(three.step(east).is_ok());
+  double reward = 0.0;
+  int new_cells = 0, team_new_cells = 0;
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_TRUE(one.step(east).is_ok());
+    reward += one.last().robots[0].reward;
+    new_cells += one.last().robots[0].new_cells;
+    team_new_cells += one.last().team_new_cells;
+  }
+  // then both stand in the same cell after three world steps, with the same path and state, and the
+  // decision's reward and new cells are the three steps' summed.
+  const auto& m = three.last();
+  EXPECT_EQ(m.step, 3);
+  EXPECT_EQ(m.robots[0].cell.x, 5);
+  EXPECT_EQ(m.robots[0].cell.x, one.last().robots[0].cell.x);
+  EXPECT_NEAR(m.robots[0].path_length_m, 0.6, 1e-9);
+  EXPECT_DOUBLE_EQ(m.robots[0].reward, reward);
+  EXPECT_EQ(m.robots[0].new_cells, new_cells);
+  EXPECT_GT(new_cells, 0);
+  EXPECT_EQ(m.team_new_cells, team_new_cells);
+  EXPECT_DOUBLE_EQ(m.team_exploration_rate, one.last().team_exploration_rate);
+  EXPECT_FALSE(m.done);
+  EXPECT_EQ(std::vector<float>(three.state(0).begin(), three.state(0).end()),
+            std::vector<float>(one.state(0).begin(), one.state(0).end()));
+}
+
+TEST(TeamEnv, AMacroMoveStopsBeforeAWallItWouldHit) {
+  // Given a robot 7 cells from the corridor's east wall, deciding up to 8 cells at a time,
+  const std::vector<std::shared_ptr<const MapModel>> maps{test::model_of(test::open_room(40, 3))};
+  TeamEnv env(maps, corridor_experiment(8));
+  const Cell start[] = {{33, 2}};
+  ASSERT_TRUE(env.reset(1, 0, start).is_ok());
+  // when it decides to go east,
+  const Action east[] = {Action::kPlusX};
+  ASSERT_TRUE(env.step(east).is_ok());
+  // then it stops in the last cell before the wall, after 7 steps, without a collision;
+  EXPECT_EQ(env.last().step, 7);
+  EXPECT_EQ(env.last().robots[0].cell.x, 40);
+  EXPECT_FALSE(env.last().robots[0].collided);
+  EXPECT_FALSE(env.last().done);
+  // and a decision to go on east is the policy's: it hits the wall and ends the episode.
+  ASSERT_TRUE(env.step(east).is_ok());
+  EXPECT_EQ(env.last().step, 8);
+  EXPECT_TRUE(env.last().robots[0].collided);
+  EXPECT_TRUE(env.last().done);
+}
+
+TEST(TeamEnv, AMacroMoveEndsWithTheEpisode) {
+  // Given a step limit of 2 and macro moves of 3 cells,
+  auto c = corridor_experiment(3);
+  c.mutable_world()->set_max_episode_steps(2);
+  const std::vector<std::shared_ptr<const MapModel>> maps{test::model_of(test::open_room(40, 3))};
+  TeamEnv env(maps, c);
+  const Cell start[] = {{2, 2}};
+  ASSERT_TRUE(env.reset(1, 0, start).is_ok());
+  // when the robot decides once,
+  const Action east[] = {Action::kPlusX};
+  ASSERT_TRUE(env.step(east).is_ok());
+  // then the move stops at the limit: the episode is cut after 2 steps, 2 cells on.
+  EXPECT_EQ(env.last().step, 2);
+  EXPECT_TRUE(env.last().done);
+  EXPECT_TRUE(env.last().truncated);
+  EXPECT_EQ(env.last().robots[0].cell.x, 4);
+  // A reset starts the next episode's summary afresh.
+  ASSERT_TRUE(env.reset(2, 0, start).is_ok());
+  EXPECT_EQ(env.last().step, 0);
+  EXPECT_FALSE(env.last().done);
+  EXPECT_DOUBLE_EQ(env.last().robots[0].reward, 0.0);
+}
+
+TEST(TeamEnv, MoveCellsOutsideOneToEightAreRefused) {
+  const std::vector<std::shared_ptr<const MapModel>> maps{test::model_of(test::open_room(10, 3))};
+  EXPECT_THROW(TeamEnv(maps, corridor_experiment(0)), BuildError);
+  EXPECT_THROW(TeamEnv(maps, corridor_experiment(9)), BuildError);
+}
+
 TEST(Golden, RandomWalkOnTheReferenceMap) {
   auto l = load("deploy/experiments/reference.pbtxt");
   TeamEnv env(l.maps, l.file.config);

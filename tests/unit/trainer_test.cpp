@@ -194,6 +194,30 @@ TEST(Trainer, EpisodesAreLoggedInStepOrderWhateverTheThreads) {
   for (size_t i = 1; i < t.episodes().size(); ++i) EXPECT_LT(t.episodes()[i - 1].env_steps, t.episodes()[i].env_steps);
 }
 
+TEST(Trainer, MacroMovesSweepTheCorridorInFewerDecisions) {
+  // Given the corridor with decisions of up to 6 cells (a move stops before the wall it would hit),
+  auto exp = corridor_experiment();
+  exp.config.mutable_exploration()->set_move_cells(6);
+  exp.config.mutable_train()->set_total_steps(8192);
+  TrainOptions opt;
+  opt.progress = false;
+  Trainer t(exp, corridor_map(), opt);
+  // when it trains on a seventh of the budget the one-cell robot needs,
+  ASSERT_TRUE(t.run().is_ok());
+  // then it sweeps the corridor: end to end at least, 5 world steps.
+  EXPECT_GE(t.recent_success_rate(100), 0.9);
+  EXPECT_GE(t.episodes().back().length, 5);
+  // Same seed, same training.
+  Trainer u(exp, corridor_map(), opt);
+  ASSERT_TRUE(u.run().is_ok());
+  EXPECT_EQ(t.learner(0).actor().params(), u.learner(0).actor().params());
+  // Deciding every cell, the same budget does not suffice.
+  exp.config.mutable_exploration()->set_move_cells(1);
+  Trainer one(exp, corridor_map(), opt);
+  ASSERT_TRUE(one.run().is_ok());
+  EXPECT_LT(one.recent_success_rate(100), 0.5) << "macro " << t.recent_success_rate(100);
+}
+
 TEST(Trainer, WritesCheckpointsAndMetricsThatLoadBack) {
   auto exp = corridor_experiment();
   exp.config.mutable_train()->set_total_steps(1024);

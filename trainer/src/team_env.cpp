@@ -9,7 +9,10 @@
 namespace mapless {
 
 TeamEnv::TeamEnv(std::vector<std::shared_ptr<const MapModel>> maps, const config::Experiment& experiment, TeamSizes sizes)
-    : line_of_sight_(experiment.comm().line_of_sight()) {
+    : line_of_sight_(experiment.comm().line_of_sight()), move_cells_(experiment.exploration().move_cells()) {
+  if (move_cells_ < 1 || move_cells_ > 8) {
+    throw BuildError("exploration.move_cells = " + std::to_string(move_cells_) + ": expected 1 to 8 cells per decision");
+  }
   const int fixed = experiment.world().num_robots();
   const int lo = sizes.min > 0 ? sizes.min : fixed, hi = sizes.max > 0 ? sizes.max : fixed;
   if (lo < 1 || hi > 16 || lo > hi) {
@@ -59,9 +62,37 @@ void TeamEnv::begin(std::uint64_t seed) {
     team_->modules[static_cast<size_t>(r)].reset(rs.scan, rs.pose, hash_seed(seed, static_cast<std::uint64_t>(r)));
   }
   exchange_and_assemble();
+  if (move_cells_ > 1) macro_ = res;
 }
 
-Status TeamEnv::step(std::span<const Action> actions) {
+Status TeamEnv::step(std::span<const Action> actions, const std::function<void(const StepResult&)>& each_step) {
+  if (auto s = advance(actions); !s.is_ok()) return s;
+  if (each_step) each_step(team_->world.last());
+  if (move_cells_ == 1) return Status::ok();
+  macro_ = team_->world.last();
+  for (int i = 1; i < move_cells_ && !macro_.done && repeatable(actions); ++i) {
+    if (auto s = advance(actions); !s.is_ok()) return s;
+    if (each_step) each_step(team_->world.last());
+    // Sums of the macro move's steps; everything else (scans, poses, cells, path, step, rate and
+    // how the episode stands) is the latest step's.
+    macro_sums_ = macro_.robots;  // copies into kept storage: no allocation once warm
+    const int team_new_cells = macro_.team_new_cells;
+    macro_ = team_->world.last();
+    macro_.team_new_cells += team_new_cells;
+    for (size_t r = 0; r < macro_sums_.size(); ++r) {
+      auto& now = macro_.robots[r];
+      const auto& was = macro_sums_[r];
+      now.reward += was.reward;
+      now.new_cells += was.new_cells;
+      now.collided = now.collided || was.collided;
+      now.hit_robot = now.hit_robot || was.hit_robot;
+      now.new_position = now.new_position || was.new_position;
+    }
+  }
+  return Status::ok();
+}
+
+Status TeamEnv::advance(std::span<const Action> actions) {
   if (auto s = team_->world.step(actions); !s.is_ok()) return s;
   const StepResult& res = team_->world.last();
   for (int r = 0; r < num_robots(); ++r) {
@@ -70,6 +101,20 @@ Status TeamEnv::step(std::span<const Action> actions) {
   }
   exchange_and_assemble();
   return Status::ok();
+}
+
+bool TeamEnv::repeatable(std::span<const Action> actions) const {
+  for (int r = 0; r < num_robots(); ++r) {
+    const auto a = actions[static_cast<size_t>(r)];
+    if (a == Action::kStay) continue;
+    const auto& m = team_->modules[static_cast<size_t>(r)];
+    const auto i = static_cast<unsigned>(a);
+    // A repeat is not the policy's choice: it never goes where a decision could not have gone
+    // (the masks), nor on into a wall or robot that the decision did not see ahead.
+    if (m.zones()[static_cast<size_t>(kActionZone[i])] == ZoneStatus::kCollision) return false;
+    if (!((m.action_mask() >> i) & 1u)) return false;
+  }
+  return true;
 }
 
 void TeamEnv::exchange_and_assemble() {
@@ -136,7 +181,9 @@ Result<EpisodeSummary> run_episode(TeamEnv& env, std::uint64_t seed, const TeamP
   if (record) record_start(*record, env.world(), seed);
   while (!env.last().done) {
     policy(env, actions);
-    if (auto s = env.step(actions); !s.is_ok()) return s;
+    // A record keeps every world step, so that it replays (a macro move is several).
+    const auto each_step = [&](const StepResult& step) { record_step(*record, step, actions); };
+    if (auto s = record ? env.step(actions, each_step) : env.step(actions); !s.is_ok()) return s;
     const StepResult& res = env.last();
     for (const auto& rs : res.robots) {
       summary.total_reward += rs.reward;
@@ -144,7 +191,6 @@ Result<EpisodeSummary> run_episode(TeamEnv& env, std::uint64_t seed, const TeamP
       summary.hit_wall = summary.hit_wall || (rs.collided && !rs.hit_robot);
       summary.hit_robot = summary.hit_robot || rs.hit_robot;
     }
-    if (record) record_step(*record, res, actions);
     if (observer) observer(env);
   }
   const StepResult& res = env.last();

@@ -30,6 +30,12 @@ Result<config::Experiment> parse_experiment(const std::string& text, const std::
 /// each offending field, its value and the allowed range.
 Status validate_experiment(const config::Experiment& experiment, const std::string& source);
 
+/// ok, or kFailedPrecondition naming `source` and the field when the experiment asks for what only
+/// the in-process system runs: macro moves (exploration.move_cells > 1), which the DDS simulator
+/// does not make (it steps every robot one cell per tick). The DDS processes and `mapless launch`
+/// call it after loading.
+Status check_runs_over_dds(const config::Experiment& experiment, const std::string& source);
+
 /// Whether load_experiment resolves the maps: a process that never reads a map (an agent on a
 /// robot, which has none) leaves map_files empty and does not need the files.
 enum class MapFiles { kResolve, kIgnore };

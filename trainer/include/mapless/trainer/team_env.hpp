@@ -36,8 +36,13 @@ class TeamEnv {
   /// Starts an episode on map `map_index` from given start cells (see World::reset), one per
   /// robot: their count is the team size (kInvalidArgument outside the sizes).
   Status reset(std::uint64_t seed, int map_index, std::span<const Cell> starts);
-  /// Steps every robot and refreshes their states; fails as World::step does.
-  Status step(std::span<const Action> actions);
+  /// Steps every robot and refreshes their states; fails as World::step does. With
+  /// exploration.move_cells > 1, one step is a macro move: the same actions repeated for up to
+  /// move_cells world steps, stopped early after the step that ends the episode or after which a
+  /// robot's repeated move is no longer allowed (see move_allowed); last() then sums the steps'
+  /// rewards and new cells and ORs their collisions. `each_step`, when set, is called with every
+  /// world step's own outcome (an episode record replays world steps).
+  Status step(std::span<const Action> actions, const std::function<void(const StepResult&)>& each_step = {});
 
   /// State of robot r after the latest reset()/step().
   std::span<const float> state(int robot) const { return team_->states[static_cast<size_t>(robot)]; }
@@ -47,7 +52,10 @@ class TeamEnv {
   int num_robots() const { return team_->world.num_robots(); }
   /// The largest team size of any episode.
   int max_robots() const { return teams_.back()->world.num_robots(); }
-  const StepResult& last() const { return team_->world.last(); }
+  /// The outcome of the latest reset()/step() (a macro move's, summed: see step()).
+  const StepResult& last() const { return move_cells_ > 1 ? macro_ : team_->world.last(); }
+  /// World steps a decision may take (exploration.move_cells).
+  int move_cells() const { return move_cells_; }
   const World& world() const { return team_->world; }
   const ExplorationModule& module(int robot) const { return team_->modules[static_cast<size_t>(robot)]; }
   const CommModule& comm(int robot) const { return team_->comms[static_cast<size_t>(robot)]; }
@@ -63,6 +71,8 @@ class TeamEnv {
     std::vector<std::span<const float>> states;
   };
   void begin(std::uint64_t seed);
+  Status advance(std::span<const Action> actions);
+  bool repeatable(std::span<const Action> actions) const;
   void exchange_and_assemble();
 
   std::vector<std::unique_ptr<Team>> teams_;  // sizes min..max
@@ -70,6 +80,9 @@ class TeamEnv {
   int min_robots_ = 1;
   std::uint32_t episode_ = 0;
   bool line_of_sight_ = false;  // comm.line_of_sight: the world decides who sees whom
+  int move_cells_ = 1;          // exploration.move_cells
+  StepResult macro_;            // the latest macro move, summed (move_cells_ > 1 only)
+  std::vector<RobotStep> macro_sums_;  // scratch of step()
 };
 
 /// Chooses every robot's action from the env's current states.
