@@ -13,6 +13,11 @@
              simulator and the trainer holds 160 MiB of /dev/shm (a container's default of 64 MiB
              is too small: docker run shm-size 256m). -->
         <segment_size>16777216</segment_size>
+        <!-- Messages up to 1 MiB go whole: without this, Fast DDS 2.9 sent a 64-environment scan
+             batch (92 KB) or a rollout (106 KB) as DATA_FRAG fragments that the reader copied
+             back together. Measured on the 64-environment training pair: 2.5 % less CPU, about
+             3 % faster (three interleaved pairs). -->
+        <maxMessageSize>1048576</maxMessageSize>
       </transport_descriptor>
     </transport_descriptors>
     <participant profile_name="mapless_shm">

@@ -8,7 +8,8 @@
 # and with each path kept by MERGE_LAST instead of DROP_RANDOM (the newest positions as they are,
 # the start, and the older path merged pairwise: a memory of the whole path at a coarser grain), and
 # with a point encoder (ppo.network.point_features: features pooled from the trajectory points,
-# whatever their order, read after the state). The
+# whatever their order, read after the state), and with macro moves (exploration.move_cells: each
+# decision moves up to 2 or 3 cells, so that gamma reaches further in cells). The
 # shipped network widens to the new inputs with zero weights, so every arm starts from the same
 # policy. Evaluated on the validation family of generated buildings (never a test map), teams of 1
 # and 4, beside frontier.
@@ -43,7 +44,9 @@ V="$MAPS/generated/validation"
              "72 sectors|mask_teammate_moves: true|range_sectors: 72" "GRU core of 32|num_envs: 16|network { gru_hidden: 32 }" \
              "teammates' positions|mask_teammate_moves: true|teammate_positions: 7" \
              "merge-last memory|~trajectory_method: DROP_RANDOM|trajectory_method: MERGE_LAST" \
-             "point encoder of 16|num_envs: 16|network { point_features: 16 }"; do
+             "point encoder of 16|num_envs: 16|network { point_features: 16 }" \
+             "macro moves of 2 cells|mask_teammate_moves: true|move_cells: 2" \
+             "macro moves of 3 cells|mask_teammate_moves: true|move_cells: 3"; do
     sweep_arm "$base" "$arm" "$work/arm.pbtxt"
     echo "  general, $name" >&2
     t0=$SECONDS
