@@ -39,7 +39,8 @@ class TeamEnv {
   /// Steps every robot and refreshes their states; fails as World::step does. With
   /// exploration.move_cells > 1, one step is a macro move: the same actions repeated for up to
   /// move_cells world steps, stopped early after the step that ends the episode or after which a
-  /// robot's repeated move is no longer allowed (see move_allowed); last() then sums the steps'
+  /// robot's repeated move would go into a zone that reads collision or a masked move (the
+  /// module's action_mask); last() then sums the steps'
   /// rewards and new cells and ORs their collisions. `each_step`, when set, is called with every
   /// world step's own outcome (an episode record replays world steps).
   Status step(std::span<const Action> actions, const std::function<void(const StepResult&)>& each_step = {});
