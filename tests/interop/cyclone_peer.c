@@ -153,6 +153,18 @@ static int drain(dds_entity_t rd, const char* kind, FILE* out) {
 }
 
 /* Waits until every reader in `rds` has a matched writer (mapless's processes discovered). */
+/* Drains every robot's scan, action, trajectory and link readers, then the pose reader. */
+static void drain_robots(const dds_entity_t* scans, const dds_entity_t* actions, const dds_entity_t* trajs,
+                         const dds_entity_t* links, int robots, dds_entity_t pose, FILE* out) {
+  for (int r = 0; r < robots; ++r) {
+    drain(scans[r], "scan", out);
+    drain(actions[r], "action", out);
+    drain(trajs[r], "trajectory", out);
+    drain(links[r], "links", out);
+  }
+  drain(pose, "pose", out);
+}
+
 static void wait_matched(const dds_entity_t* rds, int n, const char* what) {
   for (int waited = 0; waited < 30000; waited += 10) {
     int all = 1;
@@ -187,26 +199,14 @@ static int watch(int domain, int robots, const char* path) {
   fprintf(stderr, "cyclone_peer: watching %d robot(s) in domain %d\n", robots, domain);
   int last = 0;
   for (int idle = 0; idle < 30000;) {
-    for (int r = 0; r < robots; ++r) {
-      drain(scans[r], "scan", out);
-      drain(actions[r], "action", out);
-      drain(trajs[r], "trajectory", out);
-      drain(links[r], "links", out);
-    }
-    drain(pose, "pose", out);
+    drain_robots(scans, actions, trajs, links, robots, pose, out);
     if (drain(summary, "episode_summary", out)) last = 1;
     if (last) {
       /* The agents' last link figures follow the last summary, and samples of the other topics
        * written before it may arrive after it (topics are not ordered against each other; on a
        * loaded machine the last tick's actions came after it): every reader once more. */
       dds_sleepfor(DDS_MSECS(500));
-      for (int r = 0; r < robots; ++r) {
-        drain(scans[r], "scan", out);
-        drain(actions[r], "action", out);
-        drain(trajs[r], "trajectory", out);
-        drain(links[r], "links", out);
-      }
-      drain(pose, "pose", out);
+      drain_robots(scans, actions, trajs, links, robots, pose, out);
       break;
     }
     dds_sleepfor(DDS_MSECS(1));
