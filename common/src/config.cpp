@@ -112,6 +112,11 @@ Status check_runs_over_dds(const config::Experiment& experiment, const std::stri
                                        ": macro moves run in one process only (mapless train, mapless eval); the DDS "
                                        "simulator steps every robot one cell per tick (use 1)");
   }
+  if (experiment.ppo().teacher() != config::TEACHER_NONE) {
+    return Status::failed_precondition(source + ": ppo.teacher = " + config::Teacher_Name(experiment.ppo().teacher()) +
+                                       ": a teacher runs in one process only (mapless train); the DDS agents see no "
+                                       "map to run it on (use TEACHER_NONE)");
+  }
   return Status::ok();
 }
 
@@ -199,6 +204,10 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
   c.check("ppo.gae_lambda", p.gae_lambda(), '[', 0, 1, ']');
   c.check("ppo.adam_eps", p.adam_eps(), '(', 0, 1, ')');
   c.check("ppo.max_grad_norm", p.max_grad_norm(), '[', 0, 1000, ']');
+  c.check("ppo.teacher_coef", p.teacher_coef(), '[', 0, 100, ']');
+  if (p.teacher_coef() > 0 && p.teacher() == config::TEACHER_NONE) {
+    c.fail("ppo.teacher_coef = " + std::to_string(p.teacher_coef()) + " needs a ppo.teacher (TEACHER_FRONTIER)");
+  }
   if ((static_cast<long>(p.rollout_steps()) * p.num_envs()) % p.num_minibatches() != 0) {
     c.fail("ppo.num_minibatches = " + std::to_string(p.num_minibatches()) + " does not divide rollout_steps * num_envs = " +
            std::to_string(static_cast<long>(p.rollout_steps()) * p.num_envs()));

@@ -108,6 +108,24 @@ TEST(Config, MoveCellsMustBeFromOneToEight) {
   }
 }
 
+TEST(Config, ATeacherWeightNeedsATeacherAndARange) {
+  auto e = test::default_experiment();
+  EXPECT_EQ(e.ppo().teacher(), config::TEACHER_NONE);  // PPO alone by default
+  EXPECT_EQ(e.ppo().teacher_coef(), 0.0);
+  e.mutable_ppo()->set_teacher_coef(1.0);
+  auto s = validate_experiment(e, "exp.pbtxt");
+  EXPECT_TRUE(contains(s.message(), "ppo.teacher_coef = 1.000000 needs a ppo.teacher")) << s.message();
+  e.mutable_ppo()->set_teacher(config::TEACHER_FRONTIER);
+  EXPECT_TRUE(validate_experiment(e, "exp.pbtxt").is_ok());
+  e.mutable_ppo()->set_teacher_coef(101);
+  s = validate_experiment(e, "exp.pbtxt");
+  EXPECT_TRUE(contains(s.message(), "ppo.teacher_coef = 101 is out of range [0, 100]")) << s.message();
+  // The DDS processes have no map to run a teacher on.
+  e.mutable_ppo()->set_teacher_coef(1.0);
+  s = check_runs_over_dds(e, "exp.pbtxt");
+  EXPECT_TRUE(contains(s.message(), "exp.pbtxt: ppo.teacher = TEACHER_FRONTIER: a teacher runs in one process only")) << s.message();
+}
+
 TEST(Config, NoMapIsRefused) {
   config::Experiment e;
   const auto s = validate_experiment(e, "exp.pbtxt");

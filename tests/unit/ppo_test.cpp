@@ -97,6 +97,7 @@ struct PpoProblem {
   MatrixD states;
   std::vector<int> actions;
   VectorD old_logprob, adv, ret, old_v;
+  std::vector<std::int8_t> teacher;  // empty: no teacher
   config::PpoConfig cfg;
 
   explicit PpoProblem(std::uint64_t seed, int n = 16) {
@@ -133,7 +134,7 @@ struct PpoProblem {
     Mlp<double>::Cache c;
     const MatrixD logits = actor.forward(states, c);
     const VectorD values = critic.forward(states, c).row(0).transpose();
-    return ppo_loss<double>(logits, values, actions, old_logprob, adv, ret, old_v, cfg).loss;
+    return ppo_loss<double>(logits, values, actions, old_logprob, adv, ret, old_v, cfg, 0, teacher).loss;
   }
 };
 
@@ -165,6 +166,61 @@ TEST(PpoLoss, GradientMatchesCentralFiniteDifferences) {
     }
     EXPECT_LT(worst, 1e-6) << "clip_vloss " << clip_vloss;
   }
+}
+
+TEST(PpoLoss, ATeachersCrossEntropyAddsToTheLossWithItsGradient) {
+  // Given a minibatch where a teacher labels most transitions (-1: no label),
+  PpoProblem p(6);
+  Rng rng(17);
+  p.teacher.resize(p.actions.size());
+  for (auto& t : p.teacher) t = static_cast<std::int8_t>(static_cast<int>(rng.uniform_int(5)) - 1);
+  p.cfg.set_teacher_coef(2.0);
+  Mlp<double>::Cache ca, cc;
+  const MatrixD logits = p.actor.forward(p.states, ca);
+  const VectorD values = p.critic.forward(p.states, cc).row(0).transpose();
+  // when the loss is computed with and without the teacher,
+  const auto with = ppo_loss<double>(logits, values, p.actions, p.old_logprob, p.adv, p.ret, p.old_v, p.cfg, 0, p.teacher);
+  const auto without = ppo_loss<double>(logits, values, p.actions, p.old_logprob, p.adv, p.ret, p.old_v, p.cfg);
+  // then it gains teacher_coef times the mean cross-entropy of the labelled moves,
+  const MatrixD logp = log_softmax<double>(logits);
+  double ce = 0, agree = 0;
+  int labelled = 0;
+  for (size_t i = 0; i < p.teacher.size(); ++i) {
+    if (p.teacher[i] < 0) continue;
+    ++labelled;
+    ce -= logp(p.teacher[i], static_cast<Eigen::Index>(i));
+    Eigen::Index best = 0;
+    logp.col(static_cast<Eigen::Index>(i)).maxCoeff(&best);
+    agree += best == p.teacher[i] ? 1 : 0;
+  }
+  ASSERT_GT(labelled, 4);
+  ASSERT_LT(labelled, 16);
+  const double n = static_cast<double>(p.teacher.size());
+  EXPECT_NEAR(with.loss - without.loss, 2.0 * ce / n, 1e-12);
+  EXPECT_NEAR(with.stats.teacher_loss, ce / n, 1e-12);
+  EXPECT_NEAR(with.stats.teacher_agreement, agree / n, 1e-12);
+  EXPECT_EQ(without.stats.teacher_loss, 0.0);
+  EXPECT_EQ(with.stats.policy_loss, without.stats.policy_loss);
+  // and its gradient is the loss's (central finite differences over the actor's parameters).
+  VectorD ga;
+  p.actor.backward(ca, with.d_logits, ga);
+  const double h = 1e-6;
+  double worst = 0;
+  for (int i = 0; i < p.actor.num_params(); ++i) {
+    const double keep = p.actor.params()(i);
+    p.actor.params()(i) = keep + h;
+    const double up = p.loss();
+    p.actor.params()(i) = keep - h;
+    const double down = p.loss();
+    p.actor.params()(i) = keep;
+    worst = std::max(worst, rel_err(ga(i), (up - down) / (2 * h)));
+  }
+  EXPECT_LT(worst, 1e-6);
+  // A teacher_coef of 0 ignores the labels.
+  p.cfg.set_teacher_coef(0.0);
+  const auto off = ppo_loss<double>(logits, values, p.actions, p.old_logprob, p.adv, p.ret, p.old_v, p.cfg, 0, p.teacher);
+  EXPECT_EQ(off.loss, without.loss);
+  EXPECT_EQ(off.d_logits, without.d_logits);
 }
 
 TEST(PpoLoss, AtRatioOneThePolicyLossIsMinusTheMeanAdvantage) {

@@ -218,6 +218,56 @@ TEST(Trainer, MacroMovesSweepTheCorridorInFewerDecisions) {
   EXPECT_LT(one.recent_success_rate(100), 0.5) << "macro " << t.recent_success_rate(100);
 }
 
+TEST(Trainer, AFrontierTeacherTeachesTheCorridorOnABudgetPpoAloneMisses) {
+  // Given a corridor explored within a cell of the robot (the frontier explorer's map needs a
+  // radius to know a cell free), with the frontier explorer as a teacher,
+  auto exp = corridor_experiment();
+  exp.config.mutable_world()->set_exploration_radius_m(0.2);
+  const std::vector<std::shared_ptr<const MapModel>> maps{test::model_of("##########\n#........#\n##########\n", 3.5, 0.2)};
+  exp.config.mutable_train()->set_total_steps(8192);
+  exp.config.mutable_ppo()->set_teacher(config::TEACHER_FRONTIER);
+  exp.config.mutable_ppo()->set_teacher_coef(5.0);
+  TrainOptions opt;
+  opt.progress = false;
+  // the greedy policy's episodes after training on a budget with which PPO alone does not learn it:
+  const auto greedy = [&](const Trainer& t) {
+    TeamEnv env(maps, exp.config);
+    auto s = evaluate(env, network_policy(std::vector<Mlp<float>>{t.learner(0).actor()}, true, 3), 50, 9);
+    EXPECT_TRUE(s.ok());
+    return s.value();
+  };
+  Trainer t(exp, maps, opt);
+  ASSERT_TRUE(t.run().is_ok());
+  // when it learns with the teacher, the robot sweeps the corridor without touching a wall,
+  const auto taught = greedy(t);
+  EXPECT_GE(taught.success_rate, 0.9);
+  EXPECT_EQ(taught.wall_collision_rate, 0.0);
+  // the same seed trains the same weights,
+  Trainer u(exp, maps, opt);
+  ASSERT_TRUE(u.run().is_ok());
+  EXPECT_EQ(t.learner(0).actor().params(), u.learner(0).actor().params());
+  // and without the teacher it does not.
+  exp.config.mutable_ppo()->set_teacher_coef(0.0);
+  exp.config.mutable_ppo()->set_teacher(config::TEACHER_NONE);
+  Trainer alone(exp, maps, opt);
+  ASSERT_TRUE(alone.run().is_ok());
+  EXPECT_LT(greedy(alone).success_rate, 0.6) << "taught " << taught.success_rate;
+}
+
+TEST(Trainer, ATeacherRefusesMacroMoves) {
+  auto exp = corridor_experiment();
+  exp.config.mutable_ppo()->set_teacher(config::TEACHER_FRONTIER);
+  exp.config.mutable_exploration()->set_move_cells(2);
+  TrainOptions opt;
+  opt.progress = false;
+  try {
+    Trainer t(exp, corridor_map(), opt);
+    FAIL() << "built";
+  } catch (const BuildError& e) {
+    EXPECT_TRUE(contains(e.what(), "ppo.teacher with exploration.move_cells = 2")) << e.what();
+  }
+}
+
 TEST(Trainer, WritesCheckpointsAndMetricsThatLoadBack) {
   auto exp = corridor_experiment();
   exp.config.mutable_train()->set_total_steps(1024);

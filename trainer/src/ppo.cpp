@@ -24,6 +24,8 @@ PpoStats averaged(PpoStats total, int batches, double lr) {
     total.entropy /= batches;
     total.approx_kl /= batches;
     total.clip_fraction /= batches;
+    total.teacher_loss /= batches;
+    total.teacher_agreement /= batches;
     total.grad_norm /= batches;
   }
   total.learning_rate = lr;
@@ -39,6 +41,8 @@ void add_losses(const Shards& shards, PpoStats& total) {
     total.entropy += sh.stats.entropy;
     total.approx_kl += sh.stats.approx_kl;
     total.clip_fraction += sh.stats.clip_fraction;
+    total.teacher_loss += sh.stats.teacher_loss;
+    total.teacher_agreement += sh.stats.teacher_agreement;
   }
 }
 
@@ -156,6 +160,12 @@ void PpoLearner::Shard::take_targets(const Rollout& ro, int i, int k) {
   ret(k) = ro.returns(i);
   old_v(k) = ro.values(i);
   actions[static_cast<size_t>(k)] = ro.actions[static_cast<size_t>(i)];
+  if (ro.teacher.empty()) {
+    teacher.clear();
+  } else {
+    if (teacher.size() != actions.size()) teacher.assign(actions.size(), -1);
+    teacher[static_cast<size_t>(k)] = ro.teacher[static_cast<size_t>(i)];
+  }
 }
 
 void PpoLearner::Shard::mask_as(const Rollout& ro, int i, int k) {
@@ -221,7 +231,7 @@ PpoStats PpoLearner::update(const Rollout& ro, double lr, Rng& rng, WorkerPool* 
         sh.logits = feedforward_logits(sh.states, sh.actor_cache, sh.points_cache, sh.head_in);
         for (int k = 0; k < cols; ++k) sh.mask_as(ro, order[static_cast<size_t>(start + c0 + k)], k);
         sh.values = critic_.forward(central ? sh.critic_states : sh.states, sh.critic_cache).row(0).transpose();
-        const auto loss = ppo_loss<float>(sh.logits, sh.values, sh.actions, sh.old_lp, sh.adv, sh.ret, sh.old_v, shard_config, mb);
+        const auto loss = ppo_loss<float>(sh.logits, sh.values, sh.actions, sh.old_lp, sh.adv, sh.ret, sh.old_v, shard_config, mb, sh.teacher);
         if (points_.empty()) {
           actor_.backward(sh.actor_cache, loss.d_logits, sh.actor_grad);
         } else {
@@ -414,7 +424,7 @@ PpoStats PpoLearner::update_recurrent(const Rollout& ro, double lr, Rng& rng, Wo
         sh.logits = actor_.forward(sh.head_in, sh.actor_cache);
         for (int a = 0; a < k; ++a) sh.mask_as(ro, sh.rows[static_cast<size_t>(a)], a);
         sh.values = critic_.forward(sh.critic_states, sh.critic_cache).row(0).transpose();
-        const auto loss = ppo_loss<float>(sh.logits, sh.values, sh.actions, sh.old_lp, sh.adv, sh.ret, sh.old_v, shard_config, counted);
+        const auto loss = ppo_loss<float>(sh.logits, sh.values, sh.actions, sh.old_lp, sh.adv, sh.ret, sh.old_v, shard_config, counted, sh.teacher);
         actor_.backward(sh.actor_cache, loss.d_logits, sh.actor_grad, &sh.d_head_in);
         critic_.backward(sh.critic_cache, loss.d_values.transpose(), sh.critic_grad);
         sh.d_core_out.setZero(hd, width);

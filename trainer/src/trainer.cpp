@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "mapless/trainer/checkpoint.hpp"
+#include "mapless/trainer/frontier.hpp"
 #include "mapless/trainer/tensorboard.hpp"
 
 namespace mapless {
@@ -47,6 +48,7 @@ struct Trainer::Chunk {
   Gru<float>::Workspace core_ws;
   std::vector<float> value_out = std::vector<float>(1);
   std::vector<std::vector<Action>> actions;  // per environment of the chunk
+  std::vector<std::vector<Action>> teacher;  // the teacher's moves, per environment of the chunk
   std::vector<FinishedEpisode> finished;
   Status status = Status::ok();
 };
@@ -91,6 +93,14 @@ Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<c
   rollouts_.resize(static_cast<size_t>(robots));
   const int batch = cfg.ppo().rollout_steps() * num_envs;
   for (int r = 0; r < robots; ++r) rollouts_[static_cast<size_t>(r)].resize(envs_[0].state_size(r), batch, critic_size(r));
+  if (cfg.ppo().teacher() != config::TEACHER_NONE) {
+    if (cfg.exploration().move_cells() > 1) {
+      throw BuildError("ppo.teacher with exploration.move_cells = " + std::to_string(cfg.exploration().move_cells()) +
+                       ": the teacher decides one cell at a time (use move_cells 1)");
+    }
+    teachers_.resize(static_cast<size_t>(num_envs));
+    for (auto& ro : rollouts_) ro.teacher.assign(static_cast<size_t>(batch), -1);
+  }
   if (shared_ && learns_[0]) shared_rollout_.resize(envs_[0].state_size(0), batch * robots, critic_size(0));
   // A recurrent actor carries a state per robot and environment; its rollouts are sequences.
   const int core_size = learners_[0]->core().hidden();
@@ -125,6 +135,7 @@ Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<c
     chunk->points_cache.resize(static_cast<size_t>(robots));
     chunk->critic_cache.resize(static_cast<size_t>(robots));
     chunk->actions.assign(static_cast<size_t>(chunk->end - chunk->begin), std::vector<Action>(static_cast<size_t>(robots)));
+    if (!teachers_.empty()) chunk->teacher = chunk->actions;
     chunks_.push_back(std::move(chunk));
   }
   // The same threads run the updates, a shard of each minibatch on each.
@@ -354,6 +365,10 @@ Status Trainer::run(const std::atomic<bool>* stop) {
       scalar(p + "approx_kl", st.approx_kl, env_steps_);
       scalar(p + "clip_fraction", st.clip_fraction, env_steps_);
       scalar(p + "learning_rate", st.learning_rate, env_steps_);
+      if (!teachers_.empty()) {
+        scalar(p + "teacher_loss", st.teacher_loss, env_steps_);
+        scalar(p + "teacher_agreement", st.teacher_agreement, env_steps_);
+      }
     }
     scalar("charts/steps_per_second", sps, env_steps_);
     if (tb) {
@@ -414,7 +429,23 @@ void Trainer::collect(Chunk& chunk, int steps) {
   const int robots = num_robots();
   const int n = chunk.end - chunk.begin;
   const double gamma = experiment_.config.ppo().gamma();
+  const auto& world_cfg = experiment_.config.world();
   for (int t = 0; t < steps; ++t) {
+    for (int k = 0; k < n && !teachers_.empty(); ++k) {
+      // The teacher maps what the robots saw on the learner's own path and says where it would go.
+      const int e = chunk.begin + k;
+      const TeamEnv& env = envs_[static_cast<size_t>(e)];
+      auto& planner = teachers_[static_cast<size_t>(e)];
+      if (env.last().step == 0) {
+        const GridMap& g = env.world().map().grid();
+        if (!planner || planner->width() != g.width || planner->height() != g.height) {
+          planner = std::make_unique<FrontierPlanner>(g.width, g.height, world_cfg.laser_range_m(), world_cfg.exploration_radius_m(),
+                                                      robots, hash_seed(seed_, 0x74656163ULL, static_cast<std::uint64_t>(e)));
+        }
+        planner->reset();
+      }
+      planner->act(env.last(), std::span<Action>(chunk.teacher[static_cast<size_t>(k)]).first(static_cast<size_t>(env.num_robots())));
+    }
     for (int r = 0; r < robots; ++r) {
       const auto ur = static_cast<size_t>(r);
       auto& o = chunk.obs[ur];
@@ -457,6 +488,11 @@ void Trainer::collect(Chunk& chunk, int steps) {
         const std::uint8_t allowed = envs_[static_cast<size_t>(e)].module(r).action_mask();
         if (allowed != 0xF) mask_logits<float>({logits.data() + static_cast<Eigen::Index>(k) * logits.rows(), static_cast<size_t>(logits.rows())}, allowed);
         if (learns_[ur]) rollouts_[ur].masks[static_cast<size_t>(t * num_envs + e)] = allowed;
+        if (learns_[ur] && !teachers_.empty()) {
+          // A teacher's move the actor may not make (a masked one) teaches nothing.
+          const int a = static_cast<int>(chunk.teacher[static_cast<size_t>(k)][ur]);
+          rollouts_[ur].teacher[static_cast<size_t>(t * num_envs + e)] = static_cast<std::int8_t>(((allowed >> a) & 1) ? a : -1);
+        }
       }
       log_softmax_into<float>(logits, chunk.logp[ur]);
       const Eigen::MatrixXf* values = nullptr;
@@ -514,6 +550,7 @@ void Trainer::collect(Chunk& chunk, int steps) {
           rollouts_[ur].active[static_cast<size_t>(i)] = 0;
           rollouts_[ur].values(i) = 0.0f;
           rollouts_[ur].masks[static_cast<size_t>(i)] = 0xF;
+          if (!rollouts_[ur].teacher.empty()) rollouts_[ur].teacher[static_cast<size_t>(i)] = -1;
         }
       }
       for (int r = 0; r < team; ++r) {

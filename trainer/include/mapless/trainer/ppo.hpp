@@ -29,6 +29,11 @@ struct PpoStats {
   double clip_fraction = 0.0;
   double learning_rate = 0.0;
   double grad_norm = 0.0;  // before clipping
+  /// With a teacher (ppo.teacher): the cross-entropy of its moves and the share of transitions
+  /// whose most likely move is the teacher's, each summed over the labelled transitions and
+  /// divided by all of them.
+  double teacher_loss = 0.0;
+  double teacher_agreement = 0.0;
 };
 
 /// The PPO loss of a minibatch and its gradient with respect to the network outputs.
@@ -57,7 +62,9 @@ void normalize_advantages(Eigen::Matrix<S, Eigen::Dynamic, 1>& adv) {
 /// minibatch: `logits` (actions x n) and `values` (n) from the current networks; the rest from
 /// the rollout. Advantages are normalised here if config.norm_adv(). With `batch_n` > 0 the n
 /// samples are a shard of a minibatch of batch_n: means, statistics and gradients are then its
-/// share of the minibatch's (sum the shards' to get the minibatch's).
+/// share of the minibatch's (sum the shards' to get the minibatch's). With config.teacher_coef()
+/// > 0, `teacher` holds the teacher's move of each sample (-1: none) and the loss gains
+/// teacher_coef * -log p(teacher's move).
 template <class S>
 PpoLoss<S> ppo_loss(const Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>& logits,
                     const Eigen::Matrix<S, Eigen::Dynamic, 1>& values, std::span<const int> actions,
@@ -65,7 +72,7 @@ PpoLoss<S> ppo_loss(const Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>& logi
                     const Eigen::Matrix<S, Eigen::Dynamic, 1>& advantages,
                     const Eigen::Matrix<S, Eigen::Dynamic, 1>& returns,
                     const Eigen::Matrix<S, Eigen::Dynamic, 1>& old_values, const config::PpoConfig& config,
-                    Eigen::Index batch_n = 0) {
+                    Eigen::Index batch_n = 0, std::span<const std::int8_t> teacher = {}) {
   using Vector = Eigen::Matrix<S, Eigen::Dynamic, 1>;
   const Eigen::Index n = logits.cols();
   const S inv_n = S(1) / static_cast<S>(batch_n > 0 ? batch_n : n);
@@ -77,7 +84,8 @@ PpoLoss<S> ppo_loss(const Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>& logi
   Vector adv = advantages;
   if (config.norm_adv()) normalize_advantages<S>(adv);
   const auto logp = log_softmax<S>(logits);
-  S pg = 0, ent = 0, vl = 0, kl = 0, clipped = 0;
+  S pg = 0, ent = 0, vl = 0, kl = 0, clipped = 0, tl = 0, agree = 0;
+  const S tc = teacher.empty() ? S(0) : static_cast<S>(config.teacher_coef());
   for (Eigen::Index i = 0; i < n; ++i) {
     const int a = actions[static_cast<size_t>(i)];
     const auto p = logp.col(i).array().exp();
@@ -103,6 +111,15 @@ PpoLoss<S> ppo_loss(const Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>& logi
       const S pj = p(j);
       out.d_logits(j, i) = d_logp * ((j == a ? S(1) : S(0)) - pj) + ec * inv_n * pj * (logp(j, i) + h);
     }
+    if (tc > 0 && teacher[static_cast<size_t>(i)] >= 0 && std::isfinite(logp(teacher[static_cast<size_t>(i)], i))) {
+      // d(-logp_t)/d z_j = p_j - [j == t].
+      const int te = teacher[static_cast<size_t>(i)];
+      tl -= logp(te, i);
+      Eigen::Index best = 0;
+      logp.col(i).maxCoeff(&best);
+      if (best == te) agree += 1;
+      for (Eigen::Index j = 0; j < logits.rows(); ++j) out.d_logits(j, i) += tc * inv_n * (p(j) - (j == te ? S(1) : S(0)));
+    }
     // Value loss 0.5 * max((v - R)^2, (v_old + clip(v - v_old) - R)^2), or 0.5 (v - R)^2.
     const S v = values(i), r = returns(i);
     const S u = (v - r) * (v - r);
@@ -124,8 +141,10 @@ PpoLoss<S> ppo_loss(const Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>& logi
   out.stats.value_loss = static_cast<double>(vl * inv_n);
   out.stats.approx_kl = static_cast<double>(kl * inv_n);
   out.stats.clip_fraction = static_cast<double>(clipped * inv_n);
+  out.stats.teacher_loss = static_cast<double>(tl * inv_n);
+  out.stats.teacher_agreement = static_cast<double>(agree * inv_n);
   out.loss = pg * inv_n - static_cast<S>(config.entropy_coef()) * ent * inv_n +
-             static_cast<S>(config.value_coef()) * vl * inv_n;
+             static_cast<S>(config.value_coef()) * vl * inv_n + tc * tl * inv_n;
   return out;
 }
 
@@ -168,6 +187,9 @@ struct Rollout {
   Eigen::VectorXf logprobs, values, advantages, returns;
   /// Allowed moves of each transition (bit a = move a); 0xF everywhere when nothing is masked.
   std::vector<std::uint8_t> masks;
+  /// The teacher's move of each transition (ppo.teacher), -1 where it has none; empty without a
+  /// teacher.
+  std::vector<std::int8_t> teacher;
   /// For a recurrent actor: the rollout is `sequences` sequences of size() / sequences steps,
   /// transition t * sequences + s; starts[i] = 1 where an episode began (the core's state zeroed
   /// before that step), core_h0 (core size x sequences) the core's states before step 0, and
@@ -182,6 +204,7 @@ struct Rollout {
     critic_states.resize(critic_size, size);
     actions.resize(static_cast<size_t>(size));
     masks.assign(static_cast<size_t>(size), 0xF);
+    if (!teacher.empty()) teacher.assign(static_cast<size_t>(size), -1);
     logprobs.resize(size);
     values.resize(size);
     advantages.resize(size);
@@ -195,6 +218,10 @@ struct Rollout {
     if (critic_states.rows() > 0) critic_states.col(j) = from.critic_states.col(i);
     actions[static_cast<size_t>(j)] = from.actions[static_cast<size_t>(i)];
     masks[static_cast<size_t>(j)] = from.masks[static_cast<size_t>(i)];
+    if (!from.teacher.empty()) {
+      teacher.resize(static_cast<size_t>(size()), -1);
+      teacher[static_cast<size_t>(j)] = from.teacher[static_cast<size_t>(i)];
+    }
     logprobs(j) = from.logprobs(i);
     values(j) = from.values(i);
     advantages(j) = from.advantages(i);
@@ -279,6 +306,7 @@ class PpoLearner {
     Eigen::MatrixXf states, critic_states;
     Eigen::VectorXf old_lp, adv, ret, old_v;
     std::vector<int> actions;
+    std::vector<std::int8_t> teacher;  // empty without a teacher
     Mlp<float>::Cache actor_cache, critic_cache;
     Eigen::MatrixXf logits;
     Eigen::VectorXf values, actor_grad, critic_grad;

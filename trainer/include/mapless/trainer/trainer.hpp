@@ -18,6 +18,8 @@
 
 namespace mapless {
 
+class FrontierPlanner;
+
 /// What `mapless train` was asked beyond the experiment file.
 struct TrainOptions {
   /// Folder for checkpoints and metrics; "" writes nothing.
@@ -120,6 +122,8 @@ class Trainer {
   // envs), and per environment, 1 until its episode's first step has been decided.
   std::vector<Eigen::MatrixXf> core_state_;
   std::vector<std::uint8_t> episode_start_;
+  // With ppo.teacher: per environment, the teacher's planner (a grid of that episode's map).
+  std::vector<std::unique_ptr<FrontierPlanner>> teachers_;
   std::vector<std::unique_ptr<Chunk>> chunks_;  // one per thread, contiguous environments
   std::unique_ptr<WorkerPool> pool_;
 };
