@@ -33,5 +33,40 @@ TEST(Optimal, RadiusSeesAroundTheRobot) {
   EXPECT_FALSE(optimal_exploration_steps(*test::model_of(test::open_room(9, 9)), {1, 1}, 1.0).ok());  // 81 cells
 }
 
+TEST(OptimalSearch, ItsFirstMovesWalkAShortestTourFromAnyState) {
+  // Given the six-cell corridor, radius 0 (slot s is cell x = s + 1 of row 1),
+  const auto m = test::model_of("########\n#......#\n########\n", 3.5, 0.0);
+  auto search = OptimalSearch::make(*m, 1.0);
+  ASSERT_TRUE(search.ok());
+  // when the robot starts at x = 3, the shorter tour goes west first (2 west, 5 east),
+  auto a = search->from({3, 1}, 0);
+  ASSERT_TRUE(a.ok());
+  EXPECT_EQ(a->steps, 7);
+  EXPECT_EQ(a->move, static_cast<int>(Action::kMinusX));
+  // and following the answers, each a step shorter, reaches every cell in that many moves.
+  Cell at{3, 1};
+  std::uint64_t explored = 0;
+  int moves = 0;
+  for (int remaining = a->steps; remaining > 0; --remaining) {
+    explored |= std::uint64_t{1} << (at.x - 1);
+    const auto step = search->from(at, explored);
+    ASSERT_TRUE(step.ok());
+    EXPECT_EQ(step->steps, remaining);
+    at.x += kActionDx[step->move];
+    ++moves;
+  }
+  explored |= std::uint64_t{1} << (at.x - 1);
+  EXPECT_EQ(explored, 0x3Fu);
+  EXPECT_EQ(moves, 7);
+  // Once everything is explored there is no move; from half explored (the west end walked), the
+  // rest is a walk east.
+  EXPECT_EQ(search->from({6, 1}, 0x3F)->move, -1);
+  EXPECT_EQ(search->from({6, 1}, 0x3F)->steps, 0);
+  EXPECT_EQ(search->from({1, 1}, 0x07)->steps, 5);
+  EXPECT_EQ(search->from({1, 1}, 0x07)->move, static_cast<int>(Action::kPlusX));
+  EXPECT_FALSE(search->from({0, 0}, 0).ok());  // a wall
+  EXPECT_FALSE(OptimalSearch::make(*test::model_of(test::open_room(9, 9)), 1.0).ok());  // 81 cells
+}
+
 }  // namespace
 }  // namespace mapless

@@ -254,6 +254,53 @@ TEST(Trainer, AFrontierTeacherTeachesTheCorridorOnABudgetPpoAloneMisses) {
   EXPECT_LT(greedy(alone).success_rate, 0.6) << "taught " << taught.success_rate;
 }
 
+TEST(Trainer, TheExactSearchAsTeacherTeachesTheCorridorOnABudgetPpoAloneMisses) {
+  // Given the corridor (every cell must be stood on) with the exact search as the teacher,
+  auto exp = corridor_experiment();
+  exp.config.mutable_train()->set_total_steps(8192);
+  exp.config.mutable_ppo()->set_teacher(config::TEACHER_OPTIMAL);
+  exp.config.mutable_ppo()->set_teacher_coef(5.0);
+  TrainOptions opt;
+  opt.progress = false;
+  const auto greedy = [&](const Trainer& t) {
+    TeamEnv env(corridor_map(), exp.config);
+    auto s = evaluate(env, network_policy(std::vector<Mlp<float>>{t.learner(0).actor()}, true, 3), 50, 9);
+    EXPECT_TRUE(s.ok());
+    return s.value();
+  };
+  Trainer t(exp, corridor_map(), opt);
+  ASSERT_TRUE(t.run().is_ok());
+  // when it learns with the teacher, the greedy robot sweeps the corridor without touching a wall,
+  const auto taught = greedy(t);
+  EXPECT_GE(taught.success_rate, 0.9);
+  EXPECT_EQ(taught.wall_collision_rate, 0.0);
+  // and without the teacher it does not.
+  exp.config.mutable_ppo()->set_teacher_coef(0.0);
+  exp.config.mutable_ppo()->set_teacher(config::TEACHER_NONE);
+  Trainer alone(exp, corridor_map(), opt);
+  ASSERT_TRUE(alone.run().is_ok());
+  EXPECT_LT(greedy(alone).success_rate, 0.6) << "taught " << taught.success_rate;
+}
+
+TEST(Trainer, TheExactSearchTeachesOneRobotOnSmallMapsOnly) {
+  TrainOptions opt;
+  opt.progress = false;
+  auto exp = corridor_experiment();
+  exp.config.mutable_ppo()->set_teacher(config::TEACHER_OPTIMAL);
+  exp.config.mutable_ppo()->set_teacher_coef(1.0);
+  const auto refused = [&](const ExperimentFile& e, const std::vector<std::shared_ptr<const MapModel>>& maps) -> std::string {
+    try {
+      Trainer t(e, maps, opt);
+    } catch (const BuildError& err) {
+      return err.what();
+    }
+    return "built";
+  };
+  EXPECT_TRUE(contains(refused(exp, {test::model_of(test::open_room(9, 9))}), "81 reachable cells; the exact search handles at most 64"));
+  exp.config.mutable_world()->set_num_robots(2);
+  EXPECT_TRUE(contains(refused(exp, corridor_map()), "ppo.teacher = TEACHER_OPTIMAL: the exact search is for one robot"));
+}
+
 TEST(Trainer, ATeacherRefusesMacroMoves) {
   auto exp = corridor_experiment();
   exp.config.mutable_ppo()->set_teacher(config::TEACHER_FRONTIER);

@@ -10,6 +10,7 @@
 
 #include "mapless/trainer/checkpoint.hpp"
 #include "mapless/trainer/frontier.hpp"
+#include "mapless/trainer/optimal.hpp"
 #include "mapless/trainer/tensorboard.hpp"
 
 namespace mapless {
@@ -99,6 +100,19 @@ Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<c
                        ": the teacher decides one cell at a time (use move_cells 1)");
     }
     teachers_.resize(static_cast<size_t>(num_envs));
+    if (cfg.ppo().teacher() == config::TEACHER_OPTIMAL) {
+      if (robots > 1) {
+        throw BuildError("ppo.teacher = TEACHER_OPTIMAL: the exact search is for one robot (the experiment has teams of up to " +
+                         std::to_string(robots) + ")");
+      }
+      optimal_.resize(static_cast<size_t>(num_envs));
+      for (auto& per_map : optimal_) {
+        for (const auto& m : maps) {
+          // The rate the episode must reach: the search's tours end where a successful episode does.
+          per_map.push_back(value_or_throw(OptimalSearch::make(*m, cfg.world().success_rate())));
+        }
+      }
+    }
     for (auto& ro : rollouts_) ro.teacher.assign(static_cast<size_t>(batch), -1);
   }
   if (shared_ && learns_[0]) shared_rollout_.resize(envs_[0].state_size(0), batch * robots, critic_size(0));
@@ -431,7 +445,19 @@ void Trainer::collect(Chunk& chunk, int steps) {
   const double gamma = experiment_.config.ppo().gamma();
   const auto& world_cfg = experiment_.config.world();
   for (int t = 0; t < steps; ++t) {
-    for (int k = 0; k < n && !teachers_.empty(); ++k) {
+    for (int k = 0; k < n && !optimal_.empty(); ++k) {
+      // The exact search from where the robot stands with what it has explored (remembered per state).
+      const int e = chunk.begin + k;
+      const TeamEnv& env = envs_[static_cast<size_t>(e)];
+      OptimalSearch& search = optimal_[static_cast<size_t>(e)][static_cast<size_t>(env.world().map_index())];
+      auto answer = search.from(env.last().robots[0].cell, search.explored_slots(env.world()));
+      if (!answer.ok()) {
+        chunk.status = answer.status();
+        return;
+      }
+      chunk.teacher[static_cast<size_t>(k)][0] = static_cast<Action>(answer->move < 0 ? kNumActions : answer->move);
+    }
+    for (int k = 0; k < n && optimal_.empty() && !teachers_.empty(); ++k) {
       // The teacher maps what the robots saw on the learner's own path and says where it would go.
       const int e = chunk.begin + k;
       const TeamEnv& env = envs_[static_cast<size_t>(e)];
@@ -490,8 +516,10 @@ void Trainer::collect(Chunk& chunk, int steps) {
         if (learns_[ur]) rollouts_[ur].masks[static_cast<size_t>(t * num_envs + e)] = allowed;
         if (learns_[ur] && !teachers_.empty()) {
           // A teacher's move the actor may not make (a masked one) teaches nothing.
+          // kNumActions: the teacher has no move (the exact search when the rate is reached).
           const int a = static_cast<int>(chunk.teacher[static_cast<size_t>(k)][ur]);
-          rollouts_[ur].teacher[static_cast<size_t>(t * num_envs + e)] = static_cast<std::int8_t>(((allowed >> a) & 1) ? a : -1);
+          rollouts_[ur].teacher[static_cast<size_t>(t * num_envs + e)] =
+              static_cast<std::int8_t>(a < kNumActions && ((allowed >> a) & 1) ? a : -1);
         }
       }
       log_softmax_into<float>(logits, chunk.logp[ur]);

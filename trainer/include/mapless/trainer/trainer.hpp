@@ -19,6 +19,7 @@
 namespace mapless {
 
 class FrontierPlanner;
+class OptimalSearch;
 
 /// What `mapless train` was asked beyond the experiment file.
 struct TrainOptions {
@@ -124,6 +125,8 @@ class Trainer {
   std::vector<std::uint8_t> episode_start_;
   // With ppo.teacher: per environment, the teacher's planner (a grid of that episode's map).
   std::vector<std::unique_ptr<FrontierPlanner>> teachers_;
+  // With TEACHER_OPTIMAL: per environment, the exact search of each map (index as the world's).
+  std::vector<std::vector<OptimalSearch>> optimal_;
   std::vector<std::unique_ptr<Chunk>> chunks_;  // one per thread, contiguous environments
   std::unique_ptr<WorkerPool> pool_;
 };
