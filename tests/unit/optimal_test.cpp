@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "mapless/trainer/team_env.hpp"
 #include "test_maps.hpp"
 
 namespace mapless {
@@ -66,6 +67,37 @@ TEST(OptimalSearch, ItsFirstMovesWalkAShortestTourFromAnyState) {
   EXPECT_EQ(search->from({1, 1}, 0x07)->move, static_cast<int>(Action::kPlusX));
   EXPECT_FALSE(search->from({0, 0}, 0).ok());  // a wall
   EXPECT_FALSE(OptimalSearch::make(*test::model_of(test::open_room(9, 9)), 1.0).ok());  // 81 cells
+}
+
+TEST(OptimalSearch, ItsMovesInAWorldReachTheRateInTheFewestSteps) {
+  // Given a world on a small maze explored within a cell of the robot, from every start cell,
+  const std::string maze = "#######\n#..#..#\n#.##..#\n#.....#\n#######\n";
+  const auto m = test::model_of(maze, 3.5, 0.2);
+  auto e = test::default_experiment();
+  e.mutable_world()->set_exploration_radius_m(0.2);
+  e.mutable_world()->set_success_rate(1.0);
+  e.mutable_world()->set_max_episode_steps(200);
+  TeamEnv env({m}, e);
+  auto search = OptimalSearch::make(*m, 1.0);
+  ASSERT_TRUE(search.ok());
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    env.reset(seed);
+    const Cell start = env.last().robots[0].cell;
+    const int fewest = optimal_exploration_steps(*m, start, 1.0).value();
+    // when the robot makes the search's move from the world's state each step,
+    int steps = 0;
+    while (!env.last().done && steps < 200) {
+      const auto a = search->from(env.last().robots[0].cell, search->explored_slots(env.world()));
+      ASSERT_TRUE(a.ok());
+      ASSERT_GE(a->move, 0);
+      const Action move = static_cast<Action>(a->move);
+      ASSERT_TRUE(env.step(std::span<const Action>(&move, 1)).is_ok());
+      ++steps;
+    }
+    // then the episode succeeds in the fewest steps from its start.
+    EXPECT_TRUE(env.last().success) << "seed " << seed;
+    EXPECT_EQ(steps, fewest) << "seed " << seed;
+  }
 }
 
 }  // namespace

@@ -252,7 +252,8 @@ Status Trainer::run(const std::atomic<bool>* stop) {
     episodes_csv << "env_steps,episode_length,exploration_rate,success,collided";
     for (int r = 0; r < robots; ++r) episodes_csv << ",return_" << r << ",path_length_m_" << r;
     episodes_csv << "\n";
-    updates_csv << "update,env_steps,robot,learning_rate,policy_loss,value_loss,entropy,approx_kl,clip_fraction,grad_norm,sps\n";
+    updates_csv << "update,env_steps,robot,learning_rate,policy_loss,value_loss,entropy,approx_kl,clip_fraction,grad_norm,sps"
+                << (teachers_.empty() ? "\n" : ",teacher_loss,teacher_agreement\n");
   }
   std::unique_ptr<TensorBoardWriter> tb;
   if (!options_.out_dir.empty()) {
@@ -370,7 +371,9 @@ Status Trainer::run(const std::atomic<bool>* stop) {
       if (updates_csv.is_open()) {
         updates_csv << updates_ << "," << env_steps_ << "," << r << "," << st.learning_rate << "," << st.policy_loss << ","
                     << st.value_loss << "," << st.entropy << "," << st.approx_kl << "," << st.clip_fraction << ","
-                    << st.grad_norm << "," << sps << "\n";
+                    << st.grad_norm << "," << sps;
+        if (!teachers_.empty()) updates_csv << "," << st.teacher_loss << "," << st.teacher_agreement;
+        updates_csv << "\n";
       }
       const std::string p = "robot" + std::to_string(r) + "/";
       scalar(p + "policy_loss", st.policy_loss, env_steps_);
