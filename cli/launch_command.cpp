@@ -97,7 +97,9 @@ int launch_command(const std::vector<std::string>& argv) {
     std::cerr << "mapless launch: " << experiment.status().message() << "\n";
     return 1;
   }
-  if (auto s = check_runs_over_dds(experiment->config, experiment->path); !s.is_ok()) {
+  if (auto s = train ? check_trains_over_dds(experiment->config, experiment->path)
+                     : check_runs_over_dds(experiment->config, experiment->path);
+      !s.is_ok()) {
     std::cerr << "mapless launch: " << s.message() << "\n";
     return 1;
   }

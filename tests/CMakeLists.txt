@@ -229,7 +229,7 @@ set_tests_properties(cli.train_refuses_an_inference_policy PROPERTIES LABELS cli
 add_test(NAME cli.a_teacher_trains_in_one_process_only
   COMMAND sh -c "$<TARGET_FILE:mapless> train --config ${PROJECT_SOURCE_DIR}/tests/data/teacher.pbtxt --steps 256 --out ${CMAKE_CURRENT_BINARY_DIR}/teacher_train; echo train=$?; $<TARGET_FILE:mapless> launch --config ${PROJECT_SOURCE_DIR}/tests/data/teacher.pbtxt --train --steps 256 --out ${CMAKE_CURRENT_BINARY_DIR}/teacher_launch; echo launch=$?; $<TARGET_FILE:mapless-trainer> --config ${PROJECT_SOURCE_DIR}/tests/data/teacher.pbtxt; echo trainer=$?")
 set_tests_properties(cli.a_teacher_trains_in_one_process_only PROPERTIES LABELS cli
-  PASS_REGULAR_EXPRESSION "trained 256 env steps.*train=0.*teacher.pbtxt: ppo.teacher = TEACHER_FRONTIER: a teacher runs in one process only.*launch=1.*ppo.teacher = TEACHER_FRONTIER: a teacher runs in one process only.*trainer=[1-9]")
+  PASS_REGULAR_EXPRESSION "trained 256 env steps.*train=0.*teacher.pbtxt: ppo.teacher = TEACHER_FRONTIER: a teacher trains in one process only.*launch=1.*ppo.teacher = TEACHER_FRONTIER: a teacher trains in one process only.*trainer=[1-9]")
 add_test(NAME cli.macro_moves_run_in_one_process_only
   COMMAND sh -c "$<TARGET_FILE:mapless> eval --config ${PROJECT_SOURCE_DIR}/tests/data/macro_moves.pbtxt --episodes 2 --greedy; echo eval=$?; $<TARGET_FILE:mapless> launch --config ${PROJECT_SOURCE_DIR}/tests/data/macro_moves.pbtxt --episodes 1 --out ${CMAKE_CURRENT_BINARY_DIR}/macro_launch; echo launch=$?; $<TARGET_FILE:mapless-sim> --config ${PROJECT_SOURCE_DIR}/tests/data/macro_moves.pbtxt; echo sim=$?")
 set_tests_properties(cli.macro_moves_run_in_one_process_only PROPERTIES LABELS cli

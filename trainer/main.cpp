@@ -39,6 +39,10 @@ int main(int argc, char** argv) {
     std::cerr << "mapless-trainer: " << common.status().message() << "\n";
     return 2;
   }
+  if (auto s = mapless::check_trains_over_dds(common->experiment.config, common->experiment.path); !s.is_ok()) {
+    std::cerr << "mapless-trainer: " << s.message() << "\n";
+    return 2;
+  }
   o.domain_id = common->domain_id;
   o.profile = common->profile;
   o.seed = common->seed;

@@ -112,9 +112,14 @@ Status check_runs_over_dds(const config::Experiment& experiment, const std::stri
                                        ": macro moves run in one process only (mapless train, mapless eval); the DDS "
                                        "simulator steps every robot one cell per tick (use 1)");
   }
+  return Status::ok();
+}
+
+Status check_trains_over_dds(const config::Experiment& experiment, const std::string& source) {
+  if (auto s = check_runs_over_dds(experiment, source); !s.is_ok()) return s;
   if (experiment.ppo().teacher() != config::TEACHER_NONE) {
     return Status::failed_precondition(source + ": ppo.teacher = " + config::Teacher_Name(experiment.ppo().teacher()) +
-                                       ": a teacher runs in one process only (mapless train); the DDS agents see no "
+                                       ": a teacher trains in one process only (mapless train); the DDS agents see no "
                                        "map to run it on (use TEACHER_NONE)");
   }
   return Status::ok();

@@ -122,8 +122,10 @@ TEST(Config, ATeacherWeightNeedsATeacherAndARange) {
   EXPECT_TRUE(contains(s.message(), "ppo.teacher_coef = 101 is out of range [0, 100]")) << s.message();
   // The DDS processes have no map to run a teacher on.
   e.mutable_ppo()->set_teacher_coef(1.0);
-  s = check_runs_over_dds(e, "exp.pbtxt");
-  EXPECT_TRUE(contains(s.message(), "exp.pbtxt: ppo.teacher = TEACHER_FRONTIER: a teacher runs in one process only")) << s.message();
+  s = check_trains_over_dds(e, "exp.pbtxt");
+  EXPECT_TRUE(contains(s.message(), "exp.pbtxt: ppo.teacher = TEACHER_FRONTIER: a teacher trains in one process only")) << s.message();
+  // Evaluating its policy over DDS needs no teacher.
+  EXPECT_TRUE(check_runs_over_dds(e, "exp.pbtxt").is_ok());
 }
 
 TEST(Config, NoMapIsRefused) {

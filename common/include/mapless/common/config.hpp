@@ -36,6 +36,10 @@ Status validate_experiment(const config::Experiment& experiment, const std::stri
 /// call it after loading.
 Status check_runs_over_dds(const config::Experiment& experiment, const std::string& source);
 
+/// check_runs_over_dds, and what distributed training cannot do: a teacher (ppo.teacher), which
+/// needs the map. Names `source` and the field.
+Status check_trains_over_dds(const config::Experiment& experiment, const std::string& source);
+
 /// Whether load_experiment resolves the maps: a process that never reads a map (an agent on a
 /// robot, which has none) leaves map_files empty and does not need the files.
 enum class MapFiles { kResolve, kIgnore };
