@@ -218,6 +218,14 @@ TEST(Trainer, MacroMovesSweepTheCorridorInFewerDecisions) {
   EXPECT_LT(one.recent_success_rate(100), 0.5) << "macro " << t.recent_success_rate(100);
 }
 
+// 50 greedy episodes of robot 0's network after training.
+EvalSummary greedy_run(const Trainer& t, const std::vector<std::shared_ptr<const MapModel>>& maps, const config::Experiment& e) {
+  TeamEnv env(maps, e);
+  auto s = evaluate(env, network_policy(std::vector<Mlp<float>>{t.learner(0).actor()}, true, 3), 50, 9);
+  EXPECT_TRUE(s.ok()) << s.status().message();
+  return s.ok() ? s.value() : EvalSummary{};
+}
+
 TEST(Trainer, AFrontierTeacherTeachesTheCorridorOnABudgetPpoAloneMisses) {
   // Given a corridor explored within a cell of the robot (the frontier explorer's map needs a
   // radius to know a cell free), with the frontier explorer as a teacher,
@@ -229,17 +237,11 @@ TEST(Trainer, AFrontierTeacherTeachesTheCorridorOnABudgetPpoAloneMisses) {
   exp.config.mutable_ppo()->set_teacher_coef(5.0);
   TrainOptions opt;
   opt.progress = false;
-  // the greedy policy's episodes after training on a budget with which PPO alone does not learn it:
-  const auto greedy = [&](const Trainer& t) {
-    TeamEnv env(maps, exp.config);
-    auto s = evaluate(env, network_policy(std::vector<Mlp<float>>{t.learner(0).actor()}, true, 3), 50, 9);
-    EXPECT_TRUE(s.ok());
-    return s.value();
-  };
+  // trained on a budget with which PPO alone does not learn it,
   Trainer t(exp, maps, opt);
   ASSERT_TRUE(t.run().is_ok());
   // when it learns with the teacher, the robot sweeps the corridor without touching a wall,
-  const auto taught = greedy(t);
+  const auto taught = greedy_run(t, maps, exp.config);
   EXPECT_GE(taught.success_rate, 0.9);
   EXPECT_EQ(taught.wall_collision_rate, 0.0);
   // the same seed trains the same weights,
@@ -251,7 +253,7 @@ TEST(Trainer, AFrontierTeacherTeachesTheCorridorOnABudgetPpoAloneMisses) {
   exp.config.mutable_ppo()->set_teacher(config::TEACHER_NONE);
   Trainer alone(exp, maps, opt);
   ASSERT_TRUE(alone.run().is_ok());
-  EXPECT_LT(greedy(alone).success_rate, 0.6) << "taught " << taught.success_rate;
+  EXPECT_LT(greedy_run(alone, maps, exp.config).success_rate, 0.6) << "taught " << taught.success_rate;
 }
 
 TEST(Trainer, TheExactSearchAsTeacherTeachesTheCorridorOnABudgetPpoAloneMisses) {
@@ -262,16 +264,10 @@ TEST(Trainer, TheExactSearchAsTeacherTeachesTheCorridorOnABudgetPpoAloneMisses) 
   exp.config.mutable_ppo()->set_teacher_coef(5.0);
   TrainOptions opt;
   opt.progress = false;
-  const auto greedy = [&](const Trainer& t) {
-    TeamEnv env(corridor_map(), exp.config);
-    auto s = evaluate(env, network_policy(std::vector<Mlp<float>>{t.learner(0).actor()}, true, 3), 50, 9);
-    EXPECT_TRUE(s.ok());
-    return s.value();
-  };
   Trainer t(exp, corridor_map(), opt);
   ASSERT_TRUE(t.run().is_ok());
   // when it learns with the teacher, the greedy robot sweeps the corridor without touching a wall,
-  const auto taught = greedy(t);
+  const auto taught = greedy_run(t, corridor_map(), exp.config);
   EXPECT_GE(taught.success_rate, 0.9);
   EXPECT_EQ(taught.wall_collision_rate, 0.0);
   // and without the teacher it does not.
@@ -279,7 +275,7 @@ TEST(Trainer, TheExactSearchAsTeacherTeachesTheCorridorOnABudgetPpoAloneMisses) 
   exp.config.mutable_ppo()->set_teacher(config::TEACHER_NONE);
   Trainer alone(exp, corridor_map(), opt);
   ASSERT_TRUE(alone.run().is_ok());
-  EXPECT_LT(greedy(alone).success_rate, 0.6) << "taught " << taught.success_rate;
+  EXPECT_LT(greedy_run(alone, corridor_map(), exp.config).success_rate, 0.6) << "taught " << taught.success_rate;
 }
 
 TEST(Trainer, TheExactSearchTeachesOneRobotOnSmallMapsOnly) {
