@@ -123,7 +123,8 @@ class Trainer {
   // envs), and per environment, 1 until its episode's first step has been decided.
   std::vector<Eigen::MatrixXf> core_state_;
   std::vector<std::uint8_t> episode_start_;
-  // With ppo.teacher: per environment, the teacher's planner (a grid of that episode's map).
+  // With ppo.teacher (and only then not empty): per environment, the frontier teacher's planner
+  // (a grid of that episode's map; left empty with TEACHER_OPTIMAL).
   std::vector<std::unique_ptr<FrontierPlanner>> teachers_;
   // With TEACHER_OPTIMAL: per environment, the exact search of each map (index as the world's).
   std::vector<std::vector<OptimalSearch>> optimal_;
