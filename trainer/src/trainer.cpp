@@ -276,6 +276,7 @@ Status Trainer::run(const std::atomic<bool>* stop) {
   const auto t0 = std::chrono::steady_clock::now();
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   auto last_print = t0;
+  double agreement = 0.0;  // the teacher's share of the last update (robot 0's network), for the progress line
 
   for (std::int64_t update = 0; update < total_updates; ++update) {
     if (stop && stop->load()) break;
@@ -365,6 +366,7 @@ Status Trainer::run(const std::atomic<bool>* stop) {
     }
     const std::vector<double> lrs(learning.size(), lr);
     const std::vector<PpoStats> stats = update_each(learning, rollouts, lrs, rngs, *pool_);
+    if (!stats.empty()) agreement = stats[0].teacher_agreement;
     for (size_t k = 0; k < ids.size(); ++k) {
       const int r = ids[k];
       const PpoStats& st = stats[k];
@@ -402,9 +404,11 @@ Status Trainer::run(const std::atomic<bool>* stop) {
       double ret = 0;
       const int k = std::min<int>(20, static_cast<int>(episodes_.size()));
       for (int i = 0; i < k; ++i) ret += episodes_[episodes_.size() - 1 - static_cast<size_t>(i)].returns[0] / k;
-      std::fprintf(stderr, "%ssteps %lld/%lld  %.0f steps/s  ETA %.0f s  episodes %zu  return(20) %.1f  rate(20) %.3f  success(20) %.2f%s",
+      char teacher[48] = "";
+      if (!teachers_.empty()) std::snprintf(teacher, sizeof teacher, "  teacher's move %.2f", agreement);
+      std::fprintf(stderr, "%ssteps %lld/%lld  %.0f steps/s  ETA %.0f s  episodes %zu  return(20) %.1f  rate(20) %.3f  success(20) %.2f%s%s",
                    tty ? "\r" : "", static_cast<long long>(env_steps_), static_cast<long long>(total_updates * batch), sps, eta,
-                   episodes_.size(), ret, recent_exploration_rate(20), recent_success_rate(20), tty ? "   " : "\n");
+                   episodes_.size(), ret, recent_exploration_rate(20), recent_success_rate(20), teacher, tty ? "   " : "\n");
       std::fflush(stderr);
     }
   }
