@@ -213,7 +213,10 @@ TEST(PpoLoss, ATeachersCrossEntropyAddsToTheLossWithItsGradient) {
     p.actor.params()(i) = keep - h;
     const double down = p.loss();
     p.actor.params()(i) = keep;
-    worst = std::max(worst, rel_err(ga(i), (up - down) / (2 * h)));
+    // Relative to at least 1e-3: the loss is near 3 here, so a difference quotient carries about
+    // 3e-10 of rounding, which a parameter with a tiny gradient would read as a large relative error.
+    const double fd = (up - down) / (2 * h);
+    worst = std::max(worst, std::abs(ga(i) - fd) / std::max({1e-3, std::abs(ga(i)), std::abs(fd)}));
   }
   EXPECT_LT(worst, 1e-6);
   // A teacher_coef of 0 ignores the labels.
