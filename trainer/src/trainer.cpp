@@ -99,7 +99,7 @@ Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<c
       throw BuildError("ppo.teacher with exploration.move_cells = " + std::to_string(cfg.exploration().move_cells()) +
                        ": the teacher decides one cell at a time (use move_cells 1)");
     }
-    teachers_.resize(static_cast<size_t>(num_envs));
+    if (cfg.ppo().teacher() == config::TEACHER_FRONTIER) teachers_.resize(static_cast<size_t>(num_envs));
     if (cfg.ppo().teacher() == config::TEACHER_OPTIMAL) {
       if (robots > 1) {
         throw BuildError("ppo.teacher = TEACHER_OPTIMAL: the exact search is for one robot (the experiment has teams of up to " +
@@ -149,7 +149,7 @@ Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<c
     chunk->points_cache.resize(static_cast<size_t>(robots));
     chunk->critic_cache.resize(static_cast<size_t>(robots));
     chunk->actions.assign(static_cast<size_t>(chunk->end - chunk->begin), std::vector<Action>(static_cast<size_t>(robots)));
-    if (!teachers_.empty()) chunk->teacher = chunk->actions;
+    if (teaching()) chunk->teacher = chunk->actions;
     chunks_.push_back(std::move(chunk));
   }
   // The same threads run the updates, a shard of each minibatch on each.
@@ -253,7 +253,7 @@ Status Trainer::run(const std::atomic<bool>* stop) {
     for (int r = 0; r < robots; ++r) episodes_csv << ",return_" << r << ",path_length_m_" << r;
     episodes_csv << "\n";
     updates_csv << "update,env_steps,robot,learning_rate,policy_loss,value_loss,entropy,approx_kl,clip_fraction,grad_norm,sps"
-                << (teachers_.empty() ? "\n" : ",teacher_loss,teacher_agreement\n");
+                << (teaching() ? ",teacher_loss,teacher_agreement\n" : "\n");
   }
   std::unique_ptr<TensorBoardWriter> tb;
   if (!options_.out_dir.empty()) {
@@ -374,7 +374,7 @@ Status Trainer::run(const std::atomic<bool>* stop) {
         updates_csv << updates_ << "," << env_steps_ << "," << r << "," << st.learning_rate << "," << st.policy_loss << ","
                     << st.value_loss << "," << st.entropy << "," << st.approx_kl << "," << st.clip_fraction << ","
                     << st.grad_norm << "," << sps;
-        if (!teachers_.empty()) updates_csv << "," << st.teacher_loss << "," << st.teacher_agreement;
+        if (teaching()) updates_csv << "," << st.teacher_loss << "," << st.teacher_agreement;
         updates_csv << "\n";
       }
       const std::string p = "robot" + std::to_string(r) + "/";
@@ -384,7 +384,7 @@ Status Trainer::run(const std::atomic<bool>* stop) {
       scalar(p + "approx_kl", st.approx_kl, env_steps_);
       scalar(p + "clip_fraction", st.clip_fraction, env_steps_);
       scalar(p + "learning_rate", st.learning_rate, env_steps_);
-      if (!teachers_.empty()) {
+      if (teaching()) {
         scalar(p + "teacher_loss", st.teacher_loss, env_steps_);
         scalar(p + "teacher_agreement", st.teacher_agreement, env_steps_);
       }
@@ -405,7 +405,7 @@ Status Trainer::run(const std::atomic<bool>* stop) {
       const int k = std::min<int>(20, static_cast<int>(episodes_.size()));
       for (int i = 0; i < k; ++i) ret += episodes_[episodes_.size() - 1 - static_cast<size_t>(i)].returns[0] / k;
       char teacher[48] = "";
-      if (!teachers_.empty()) std::snprintf(teacher, sizeof teacher, "  teacher's move %.2f", agreement);
+      if (teaching()) std::snprintf(teacher, sizeof teacher, "  teacher's move %.2f", agreement);
       std::fprintf(stderr, "%ssteps %lld/%lld  %.0f steps/s  ETA %.0f s  episodes %zu  return(20) %.1f  rate(20) %.3f  success(20) %.2f%s%s",
                    tty ? "\r" : "", static_cast<long long>(env_steps_), static_cast<long long>(total_updates * batch), sps, eta,
                    episodes_.size(), ret, recent_exploration_rate(20), recent_success_rate(20), teacher, tty ? "   " : "\n");
@@ -464,7 +464,7 @@ void Trainer::collect(Chunk& chunk, int steps) {
       }
       chunk.teacher[static_cast<size_t>(k)][0] = static_cast<Action>(answer->move < 0 ? kNumActions : answer->move);
     }
-    for (int k = 0; k < n && optimal_.empty() && !teachers_.empty(); ++k) {
+    for (int k = 0; k < n && !teachers_.empty(); ++k) {
       // The teacher maps what the robots saw on the learner's own path and says where it would go.
       const int e = chunk.begin + k;
       const TeamEnv& env = envs_[static_cast<size_t>(e)];
@@ -521,7 +521,7 @@ void Trainer::collect(Chunk& chunk, int steps) {
         const std::uint8_t allowed = envs_[static_cast<size_t>(e)].module(r).action_mask();
         if (allowed != 0xF) mask_logits<float>({logits.data() + static_cast<Eigen::Index>(k) * logits.rows(), static_cast<size_t>(logits.rows())}, allowed);
         if (learns_[ur]) rollouts_[ur].masks[static_cast<size_t>(t * num_envs + e)] = allowed;
-        if (learns_[ur] && !teachers_.empty()) {
+        if (learns_[ur] && teaching()) {
           // A teacher's move the actor may not make (a masked one) teaches nothing.
           // kNumActions: the teacher has no move (the exact search when the rate is reached).
           const int a = static_cast<int>(chunk.teacher[static_cast<size_t>(k)][ur]);

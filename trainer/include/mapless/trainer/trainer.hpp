@@ -80,6 +80,8 @@ class Trainer {
   struct Chunk;
   struct FinishedEpisode;
   int learner_index(int robot) const { return shared_ ? 0 : robot; }
+  /// A teacher labels the transitions (ppo.teacher).
+  bool teaching() const { return experiment_.config.ppo().teacher() != config::TEACHER_NONE; }
   const PpoLearner& robot_learner(int robot) const { return *learners_[static_cast<size_t>(learner_index(robot))]; }
   Status write_checkpoints() const;
   /// Gathers every robot slot's transitions of the rollout (advantages computed) that were in
@@ -123,8 +125,7 @@ class Trainer {
   // envs), and per environment, 1 until its episode's first step has been decided.
   std::vector<Eigen::MatrixXf> core_state_;
   std::vector<std::uint8_t> episode_start_;
-  // With ppo.teacher (and only then not empty): per environment, the frontier teacher's planner
-  // (a grid of that episode's map; left empty with TEACHER_OPTIMAL).
+  // With TEACHER_FRONTIER: per environment, the teacher's planner (a grid of that episode's map).
   std::vector<std::unique_ptr<FrontierPlanner>> teachers_;
   // With TEACHER_OPTIMAL: per environment, the exact search of each map (index as the world's).
   std::vector<std::vector<OptimalSearch>> optimal_;
