@@ -218,6 +218,16 @@ TEST(Trainer, MacroMovesSweepTheCorridorInFewerDecisions) {
   EXPECT_LT(one.recent_success_rate(100), 0.5) << "macro " << t.recent_success_rate(100);
 }
 
+// What building a Trainer throws (BuildError's message), or "built".
+std::string build_error(const ExperimentFile& e, const std::vector<std::shared_ptr<const MapModel>>& maps, const TrainOptions& opt) {
+  try {
+    Trainer t(e, maps, opt);
+  } catch (const BuildError& err) {
+    return err.what();
+  }
+  return "built";
+}
+
 // 50 greedy episodes of robot 0's network after training.
 EvalSummary greedy_run(const Trainer& t, const std::vector<std::shared_ptr<const MapModel>>& maps, const config::Experiment& e) {
   TeamEnv env(maps, e);
@@ -284,17 +294,9 @@ TEST(Trainer, TheExactSearchTeachesOneRobotOnSmallMapsOnly) {
   auto exp = corridor_experiment();
   exp.config.mutable_ppo()->set_teacher(config::TEACHER_OPTIMAL);
   exp.config.mutable_ppo()->set_teacher_coef(1.0);
-  const auto refused = [&](const ExperimentFile& e, const std::vector<std::shared_ptr<const MapModel>>& maps) -> std::string {
-    try {
-      Trainer t(e, maps, opt);
-    } catch (const BuildError& err) {
-      return err.what();
-    }
-    return "built";
-  };
-  EXPECT_TRUE(contains(refused(exp, {test::model_of(test::open_room(9, 9))}), "81 reachable cells; the exact search handles at most 64"));
+  EXPECT_TRUE(contains(build_error(exp, {test::model_of(test::open_room(9, 9))}, opt), "81 reachable cells; the exact search handles at most 64"));
   exp.config.mutable_world()->set_num_robots(2);
-  EXPECT_TRUE(contains(refused(exp, corridor_map()), "ppo.teacher = TEACHER_OPTIMAL: the exact search is for one robot"));
+  EXPECT_TRUE(contains(build_error(exp, corridor_map(), opt), "ppo.teacher = TEACHER_OPTIMAL: the exact search is for one robot"));
 }
 
 TEST(Trainer, ATeacherRefusesMacroMoves) {
@@ -303,12 +305,8 @@ TEST(Trainer, ATeacherRefusesMacroMoves) {
   exp.config.mutable_exploration()->set_move_cells(2);
   TrainOptions opt;
   opt.progress = false;
-  try {
-    Trainer t(exp, corridor_map(), opt);
-    FAIL() << "built";
-  } catch (const BuildError& e) {
-    EXPECT_TRUE(contains(e.what(), "ppo.teacher with exploration.move_cells = 2")) << e.what();
-  }
+  const std::string error = build_error(exp, corridor_map(), opt);
+  EXPECT_TRUE(contains(error, "ppo.teacher with exploration.move_cells = 2")) << error;
 }
 
 TEST(Trainer, WritesCheckpointsAndMetricsThatLoadBack) {
@@ -655,12 +653,8 @@ TEST(Trainer, AFixedRobotWithoutPolicyIsRefused) {
   exp.config.add_robot()->set_learn(false);
   TrainOptions opt;
   opt.progress = false;
-  try {
-    Trainer t(exp, corridor_map(), opt);
-    FAIL() << "expected BuildError";
-  } catch (const BuildError& e) {
-    EXPECT_TRUE(contains(e.what(), "robot 1 does not learn but has no policy")) << e.what();
-  }
+  const std::string error = build_error(exp, corridor_map(), opt);
+  EXPECT_TRUE(contains(error, "robot 1 does not learn but has no policy")) << error;
 }
 
 }  // namespace
