@@ -3,11 +3,14 @@
 # size) for teams of 1, 2, 4 and 8 robots on maps it was not trained on (dungeon/test, test1, test2,
 # the 100 x 60 office, the held-out generated buildings) and on the reference map, beside the
 # frontier and random-walk baselines with the same starts and budgets; then success and path
-# against the frontier explorer by building size, so that the method's limit shows.
+# against the frontier explorer by building size, so that the method's limit shows; then the
+# general explorer's targets beside what the run measured (with the simple maze's shipped policy
+# against `mapless optimum`), each met or by how much missed.
 # Collisions are counted apart: episodes in which a robot moved into an obstacle, and into another
 # robot (an episode ends at its first collision).
-# Writes docs/results/general.md and the sections of the README and docs/experiments.md between
-# the general markers.
+# Writes docs/results/general.md, general_headline.md and general_targets.md, and the sections of
+# the README and docs/experiments.md between the general, general-headline and general-targets
+# markers.
 # Usage: deploy/sweeps/general.sh [EPISODES]   (default 50)
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/../common.sh"
@@ -95,5 +98,59 @@ head="$MAPLESS_ROOT/docs/results/general_headline.md"
     (m == "mapless general, greedy" || m == "frontier (Yamauchi)") { print }
   ' "$out.tmp"
 } > "$head.tmp"
+# The general explorer's targets beside what this sweep measured (the rows above, and the simple
+# maze's shipped policy against `mapless optimum`): met, or by how much missed.
+targets="$MAPLESS_ROOT/docs/results/general_targets.md"
+maze_cfg="$work/maze.pbtxt"
+sweep_experiment "$X/simple_maze.pbtxt" > "$maze_cfg"
+"$M" eval --config "$maze_cfg" --episodes "$episodes" --greedy --json "$work/maze.json" > /dev/null
+maze_m=$(jq -r '.path_length_m.mean' "$work/maze.json")
+optimum_m=$("$M" optimum --config "$maze_cfg" | sed -n 's/.*: mean \([0-9.]*\) m .*/\1/p')
+[ -n "$optimum_m" ] || { echo "general.sh: mapless optimum printed no mean path" >&2; exit 1; }
+{
+  echo "The targets of the general explorer beside what this run measured ($episodes episodes per row, the"
+  echo "rows above; frontier on the same starts and budgets). Path ratio: path per robot over frontier's."
+  echo
+  echo "| setting | target | mapless | frontier (Yamauchi) | met |"
+  echo "|---|---|---|---|---|"
+  awk -F'|' -v maze_m="$maze_m" -v optimum_m="$optimum_m" -v episodes="$episodes" '
+    function trim(s) { gsub(/^ +| +$/, "", s); return s }
+    function num(s) { s = trim(s); sub(/ .*/, "", s); return s + 0 }
+    function r2(x) { return sprintf("%.2f", x) }
+    { key = trim($2) "/" trim($3); m = trim($4) }
+    m == "mapless general, greedy" { ms[key] = num($7); mp[key] = num($6); mc[key] = num($8) + num($9) }
+    m == "frontier (Yamauchi)" { fs[key] = num($7); fp[key] = num($6); fc[key] = num($8) + num($9) }
+    # success >= s and path <= ratio x frontier
+    function explore(label, key, s, ratio,   miss, q) {
+      q = fp[key] > 0 ? mp[key] / fp[key] : 0
+      miss = ""
+      if (ms[key] < s) miss = "success " r2(s - ms[key]) " short"
+      if (ratio > 0 && q > ratio) miss = miss (miss == "" ? "" : "; ") "path " r2(q) " x frontier, not " ratio
+      printf "| %s | success >= %.2f%s | %s, %s m%s | %s, %s m | %s |\n", label, s, (ratio > 0 ? ", path <= " ratio " x frontier" : ""),
+             r2(ms[key]), r2(mp[key]), (ratio > 0 ? " (" r2(q) " x frontier)" : ""), r2(fs[key]), r2(fp[key]),
+             (miss == "" ? "yes" : "**no**: " miss)
+    }
+    function collide(label, key,   c) {
+      c = mc[key]
+      printf "| %s | <= 5 %% of episodes end in a collision | %d %% | %d %% | %s |\n", label, c * 100 + 0.5, fc[key] * 100 + 0.5,
+             (c <= 0.05 ? "yes" : "**no**: " sprintf("%d", (c - 0.05) * 100 + 0.5) " points over")
+    }
+    END {
+      explore("dungeon/test (32 maps), 1 robot", "dungeon/test (32 maps)/1", 0.97, 1.3)
+      explore("test1, 1 robot", "test1/1", 0.97, 1.3)
+      explore("test2, 1 robot", "test2/1", 0.97, 1.3)
+      explore("held-out buildings of 100 x 60 to 120 x 80, 4 robots", "held-out buildings, large (20)/4", 0.90, 1.5)
+      explore("office 100 x 60, 4 robots", "office 100 x 60/4", 0.90, 0)
+      collide("reference, 8 robots", "reference/8")
+      collide("dungeon/test, 8 robots", "dungeon/test (32 maps)/8")
+      print "| one network for every team size 1-8 | yes | every mapless row above: deploy/policies/general/robot0.ckpt | - | yes |"
+      limit = optimum_m * 1.03
+      printf "| simple maze, its own shipped policy (`mapless optimum`: %s m) | path <= %s m (3 %% over the optimum) | %s m (%s x the optimum) | - | %s |\n",
+             r2(optimum_m), r2(limit), r2(maze_m), r2(maze_m / optimum_m),
+             (maze_m <= limit ? "yes" : "**no**: " r2(maze_m - limit) " m over")
+    }
+  ' "$out.tmp"
+} > "$targets.tmp"
 sweep_publish general "$out"
 sweep_publish general-headline "$head"
+sweep_publish general-targets "$targets"
