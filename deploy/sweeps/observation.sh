@@ -26,7 +26,7 @@ V="$MAPS/generated/validation"
 {
   echo "Measured by \`deploy/sweeps/observation.sh $episodes $steps\` on $(sweep_machine); $episodes episodes per row, greedy."
   echo
-  echo "The general explorer fine-tuned from \`deploy/policies/general/robot0.ckpt\` for $steps env steps per arm"
+  echo "The general explorer fine-tuned from \`deploy/policies/general_64/robot0.ckpt\` (the network shipped before 2026-12-22) for $steps env steps per arm"
   echo "(teams of 1 to 8, the general experiment's maps and seed), evaluated on the validation family"
   echo "(20 generated buildings, seeds 200000-200019), 3,000 steps and 200 m per robot. The control arm"
   echo "fine-tunes with the unchanged state and network, so that the other arms are compared at the same training."

@@ -39,7 +39,7 @@ V="$MAPS/generated/validation"
     done
   done
   echo
-  echo "**The general explorer, fine-tuned** from \`deploy/policies/general/robot0.ckpt\` for $steps env steps per arm"
+  echo "**The general explorer, fine-tuned** from \`deploy/policies/general_64/robot0.ckpt\` (the network shipped before 2026-12-22) for $steps env steps per arm"
   echo "(teams of 1 to 8, the general experiment's maps and seed), evaluated on the validation family"
   echo "(20 generated buildings, seeds 200000-200019), 3,000 steps and 200 m per robot. The control arm"
   echo "fine-tunes with the unchanged reward, so that the other arms are compared at the same training."
@@ -49,9 +49,9 @@ V="$MAPS/generated/validation"
   base="$work/general.pbtxt"
   sweep_general_finetune > "$base"
   for n in 1 4; do
-    "$M" eval --config "$base" --policy 0="$MAPLESS_ROOT/deploy/policies/general/robot0.ckpt" --map "$V" --robots "$n" \
+    "$M" eval --config "$base" --policy 0="$MAPLESS_ROOT/deploy/policies/general_64/robot0.ckpt" --map "$V" --robots "$n" \
       --episodes "$episodes" --greedy --json "$work/e.json" > /dev/null
-    echo "| shipped (not fine-tuned) | - | $n | $(sweep_eval_stats "$work/e.json") |"
+    echo "| general_64, before 2026-12-22 (not fine-tuned) | - | $n | $(sweep_eval_stats "$work/e.json") |"
     "$M" eval --config "$base" --map "$V" --robots "$n" --episodes "$episodes" --baseline frontier --json "$work/e.json" > /dev/null
     echo "| frontier (Yamauchi) | - | $n | $(sweep_eval_stats "$work/e.json") |"
   done
