@@ -33,7 +33,7 @@ abs "$X/reference_general.pbtxt" > "$work/general.pbtxt"
 picture test1_general "$work/general.pbtxt" --greedy --map "$MAPLESS_ROOT/simulator/maps/seed/test1.txt"
 # The general explorer and the frontier explorer, one robot, on a held-out building of 100 x 60
 # cells with the general sweep's budget (3,000 steps, 200 m): where its path goes.
-abs "$X/general.pbtxt" | sed -e "s|max_episode_steps: 3000|max_episode_steps: 3000\n  max_path_m: 200|" > "$work/general_large.pbtxt"
+abs "$X/general.pbtxt" | sweep_budget 3000 200 > "$work/general_large.pbtxt"
 large="$MAPLESS_ROOT/simulator/maps/generated/test/large/corridors_100x60_100010.txt"
 picture large_general "$work/general_large.pbtxt" --greedy --map "$large"
 picture large_frontier "$work/general_large.pbtxt" --baseline frontier --map "$large"

@@ -19,7 +19,7 @@ sweep_begin general 50 "$@"
 G="$MAPS/generated"
 
 config() {  # config STEPS MAX_PATH_M > file: the general experiment with this budget, paths absolute
-  sweep_experiment "$X/general.pbtxt" | sed -e "s|max_episode_steps: 3000|max_episode_steps: $1\n  max_path_m: $2|"
+  sweep_experiment "$X/general.pbtxt" | sweep_budget "$1" "$2"
 }
 
 # row LABEL N MAP CFG: the general policy, frontier and the random walk.

@@ -75,10 +75,16 @@ sweep_eval_stats() {  # sweep_eval_stats JSON
   jq -r '"\(.success_rate * 1000 | round / 1000) | \(.path_length_m.mean * 100 | round / 100) ± \(.path_length_m.std * 100 | round / 100) | \(.exploration_rate.mean * 1000 | round / 1000) | \(.wall_collision_rate * 100 | round)% | \(.robot_collision_rate * 100 | round)%"' "$1"
 }
 
+# An experiment (on stdin) whose episodes of 3,000 steps get STEPS steps and a path budget of
+# PATH_M metres per robot: the budgets of the general explorer's tables.
+sweep_budget() {  # sweep_budget STEPS PATH_M < FILE
+  sed -e "s|max_episode_steps: 3000|max_episode_steps: $1\n  max_path_m: $2|"
+}
+
 # The general experiment as the ablations fine-tune it: from the network shipped before 2026-12-22
 # (general_64.pbtxt, which they were measured against), with a 200 m path
 # budget per robot (the validation family's buildings are up to 120 x 80), no policy to write over.
 sweep_general_finetune() {
-  sweep_experiment "$X/general_64.pbtxt" | sed -e "s|max_episode_steps: 3000|max_episode_steps: 3000\n  max_path_m: 200|" \
+  sweep_experiment "$X/general_64.pbtxt" | sweep_budget 3000 200 | sed \
     -e "s|^\( *\)init: .*|\1init: \"$MAPLESS_ROOT/deploy/policies/general_64/robot0.ckpt\"|" -e '/^ *policy:/d'
 }
