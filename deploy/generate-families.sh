@@ -9,6 +9,8 @@
 #   validation_wide: 100 buildings of the same sizes, seeds 200100-200199: a second validation
 #                    family, five times as wide, for telling apart designs whose gap on 20
 #                    buildings is within their noise
+#   validation_small: 100 buildings of 36 x 24 to 48 x 30 cells, seeds 200300-200399: the size of
+#                    dungeon/test, test1 and test2, for choosing on one robot in a small map
 # Training families (deploy/experiments/general.pbtxt) take seeds below 100000.
 # usage: deploy/generate-families.sh [OUT_DIR]
 set -euo pipefail
@@ -33,4 +35,5 @@ family test/large 100000 20 100x60 110x70 120x80 104x64 116x76
 family test/small 100100 20 40x30 60x40 80x50 50x36 70x44
 family validation 200000 20 40x30 60x40 80x50 100x60 120x80
 family validation_wide 200100 100 40x30 60x40 80x50 100x60 120x80
+family validation_small 200300 100 40x25 40x30 36x24 44x28 48x30
 echo "wrote $(find "$out" -name '*.txt' | wc -l) buildings under $out"
