@@ -287,7 +287,15 @@ Result<std::vector<std::shared_ptr<const MapModel>>> load_map_models(const std::
   std::vector<std::shared_ptr<const MapModel>> models;
   try {
     rays = std::make_shared<const RayTable>(laser_range_m);
+    // A path listed again is drawn as often again; it shares the models (and caches) of its first.
+    std::vector<std::pair<std::string, std::pair<std::size_t, std::size_t>>> loaded;  // path, [begin, end)
     for (const auto& path : paths) {
+      const auto again = std::find_if(loaded.begin(), loaded.end(), [&](const auto& l) { return l.first == path; });
+      if (again != loaded.end()) {
+        for (std::size_t i = again->second.first; i < again->second.second; ++i) models.push_back(models[i]);
+        continue;
+      }
+      const std::size_t first_model = models.size();
       auto grid = load_map(path);
       if (!grid.ok()) return grid.status();
       std::vector<GridMap> seen;
@@ -300,6 +308,7 @@ Result<std::vector<std::shared_ptr<const MapModel>>> load_map_models(const std::
         seen.push_back(g);
         models.push_back(std::make_shared<const MapModel>(std::move(g), rays, exploration_radius_m, cache_bytes));
       }
+      loaded.emplace_back(path, std::make_pair(first_model, models.size()));
     }
   } catch (const BuildError& e) {
     return Status::invalid_argument(e.what());

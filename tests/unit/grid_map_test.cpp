@@ -269,5 +269,21 @@ TEST(GridMapSymmetry, MirrorsAndTurnsKeepCellsAndFormEightCopies) {
   EXPECT_EQ(sym_models->size(), 2u);  // itself and its transpose
 }
 
+TEST(MapModel, AMapListedAgainIsDrawnAgainAndBuiltOnce) {
+  const auto dir = test::temp_dir();
+  test::write_file(dir + "/a.txt", "#####\n#...#\n#####\n");
+  test::write_file(dir + "/b.txt", "######\n#....#\n######\n");
+  // Given a.txt listed twice around b.txt, with its transpose (symmetry): a's two models come twice.
+  auto models = load_map_models({dir + "/a.txt", dir + "/b.txt", dir + "/a.txt"}, 3.5, 2.0, config::MAP_SYMMETRY_ALL);
+  ASSERT_TRUE(models.ok()) << models.status().message();
+  ASSERT_EQ(models->size(), 6u);
+  const auto& m = models.value();
+  EXPECT_EQ(m[4], m[0]);  // the same objects: one cache for both entries
+  EXPECT_EQ(m[5], m[1]);
+  EXPECT_NE(m[2], m[0]);
+  EXPECT_EQ(m[0]->num_reachable(), 3);
+  EXPECT_EQ(m[2]->num_reachable(), 4);
+}
+
 }  // namespace
 }  // namespace mapless

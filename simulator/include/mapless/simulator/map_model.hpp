@@ -168,6 +168,7 @@ class MapModel {
 
 /// Loads every map and builds its model with one shared ray table; `symmetry` adds each map's
 /// mirror images (and rotations), identical copies once. `cache_mb` is each map's budget (MiB).
+/// A path given k times gives its models k times (drawn k times as often), built and cached once.
 Result<std::vector<std::shared_ptr<const MapModel>>> load_map_models(const std::vector<std::string>& paths,
                                                                      double laser_range_m, double exploration_radius_m,
                                                                      int symmetry = 0, int cache_mb = 256);
