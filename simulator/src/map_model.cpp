@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <numbers>
 #include <string>
 
@@ -288,10 +289,9 @@ Result<std::vector<std::shared_ptr<const MapModel>>> load_map_models(const std::
   try {
     rays = std::make_shared<const RayTable>(laser_range_m);
     // A path listed again is drawn as often again; it shares the models (and caches) of its first.
-    std::vector<std::pair<std::string, std::pair<std::size_t, std::size_t>>> loaded;  // path, [begin, end)
+    std::map<std::string, std::pair<std::size_t, std::size_t>> loaded;  // path -> its models [begin, end)
     for (const auto& path : paths) {
-      const auto again = std::find_if(loaded.begin(), loaded.end(), [&](const auto& l) { return l.first == path; });
-      if (again != loaded.end()) {
+      if (const auto again = loaded.find(path); again != loaded.end()) {
         for (std::size_t i = again->second.first; i < again->second.second; ++i) models.push_back(models[i]);
         continue;
       }
@@ -308,7 +308,7 @@ Result<std::vector<std::shared_ptr<const MapModel>>> load_map_models(const std::
         seen.push_back(g);
         models.push_back(std::make_shared<const MapModel>(std::move(g), rays, exploration_radius_m, cache_bytes));
       }
-      loaded.emplace_back(path, std::make_pair(first_model, models.size()));
+      loaded.emplace(path, std::make_pair(first_model, models.size()));
     }
   } catch (const BuildError& e) {
     return Status::invalid_argument(e.what());
