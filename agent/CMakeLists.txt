@@ -2,8 +2,10 @@
 add_library(mapless_agent STATIC
   src/comm_module.cpp
   src/exploration_module.cpp
+  src/openings_explorer.cpp
   src/policy_file.cpp
   src/ros2_bridge.cpp
+  src/seen_memory.cpp
   src/trajectory.cpp
   src/zones.cpp
 )

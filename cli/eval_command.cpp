@@ -12,6 +12,7 @@
 #include "mapless/trainer/checkpoint.hpp"
 #include "mapless/trainer/evaluate.hpp"
 #include "mapless/trainer/frontier.hpp"
+#include "mapless/trainer/openings_policy.hpp"
 #include "mapless/view/mcap_writer.hpp"
 #include "mapless/view/scene.hpp"
 
@@ -107,7 +108,7 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
                "with --row: two collision columns, episodes with a robot moving into an obstacle and into another robot");
   if (!random_walk) {
     cli.add_option("--json", json, "also write the summary as JSON (schema: docs/json.md)")->type_name("OUT");
-    cli.add_option("--baseline", baseline, "a baseline instead of the policies")->check(CLI::IsMember({"random", "frontier"}));
+    cli.add_option("--baseline", baseline, "a baseline instead of the policies")->check(CLI::IsMember({"random", "frontier", "openings"}));
     cli.add_flag("--greedy", greedy, "take the most likely move instead of sampling");
     add_robot_paths(cli, "--policy", policies, "policy of robot ROBOT instead of the experiment's (repeatable)");
     cli.add_flag("--verbose", verbose, "one line per episode too");
@@ -128,6 +129,7 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
   }
   // The baselines decide every cell: macro moves are the learned policy's.
   if (!baseline.empty()) experiment->config.mutable_exploration()->set_move_cells(1);
+  if (baseline == "openings") prepare_openings_experiment(experiment->config);
   const std::uint64_t seed = seed_arg.empty() ? experiment->config.seed() : std::stoull(seed_arg);
   std::vector<std::string> maps = experiment->map_files;
   if (!map.empty()) {
@@ -149,6 +151,9 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
     } else if (baseline == "frontier") {
       policy = frontier_policy(experiment->config.world(), seed);
       method = "frontier baseline";
+    } else if (baseline == "openings") {
+      policy = openings_policy(seed);
+      method = "openings explorer (map-free, hand-made)";
     } else {
       std::vector<Actor> actors;
       for (int r = 0; r < n; ++r) {

@@ -19,6 +19,7 @@ add_executable(mapless_agent_tests
   unit/policy_file_test.cpp
   unit/rng_test.cpp
   unit/ros2_bridge_test.cpp
+  unit/seen_memory_test.cpp
   unit/trajectory_test.cpp
   unit/zones_test.cpp
 )
@@ -82,6 +83,7 @@ add_executable(mapless_unit_tests
   unit/map_model_test.cpp
   unit/map_cache_test.cpp
   unit/building_test.cpp
+  unit/openings_test.cpp
   unit/optimal_test.cpp
   unit/point_encoder_test.cpp
   unit/ppo_test.cpp
@@ -132,6 +134,10 @@ add_test(NAME cli.eval_trained_policy
           --policy 0=${CMAKE_CURRENT_BINARY_DIR}/cli_train/robot0.ckpt --json ${CMAKE_CURRENT_BINARY_DIR}/cli_eval.json)
 set_tests_properties(cli.eval_trained_policy PROPERTIES LABELS cli DEPENDS cli.train_writes_checkpoints
   PASS_REGULAR_EXPRESSION "simple_maze: 1 robot\\(s\\), 3 episodes, policy, sampling.*\\| [01]\\.[0-9]+ \\|")
+add_test(NAME cli.eval_openings_baseline
+  COMMAND mapless eval --config ${PROJECT_SOURCE_DIR}/deploy/experiments/reference.pbtxt --episodes 3 --robots 2 --baseline openings)
+set_tests_properties(cli.eval_openings_baseline PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "2 robot\\(s\\), 3 episodes, openings explorer \\(map-free, hand-made\\).*\\| 0\\.[0-9]+ \\|")
 add_test(NAME cli.eval_without_policy_is_refused
   COMMAND mapless eval --config ${PROJECT_SOURCE_DIR}/tests/data/no_policy.pbtxt --episodes 1)
 set_tests_properties(cli.eval_without_policy_is_refused PROPERTIES LABELS cli

@@ -3,6 +3,7 @@ add_library(mapless_trainer STATIC
   src/checkpoint.cpp
   src/evaluate.cpp
   src/frontier.cpp
+  src/openings_policy.cpp
   src/optimal.cpp
   src/ppo.cpp
   src/worker_pool.cpp

@@ -53,6 +53,10 @@ void ExplorationModule::reset(std::span<const float, kNumBeams> scan, const Pose
   zones_ = encoder_.encode(scan);
   encode_sectors(scan, sector_range_m_, std::span<float>(sectors_.data(), static_cast<size_t>(range_sectors_)));
   trajectory_.reset({static_cast<float>(pose.x_m), static_cast<float>(pose.y_m)});
+  if (seen_) {
+    seen_->reset();
+    seen_->observe(scan, {static_cast<float>(pose.x_m), static_cast<float>(pose.y_m)});
+  }
   for (auto& r : received_) std::fill(r.begin(), r.end(), 0.0f);
   std::fill(heard_.begin(), heard_.end(), false);
 }
@@ -61,14 +65,32 @@ void ExplorationModule::step(std::span<const float, kNumBeams> scan, const Pose&
   zones_ = encoder_.encode(scan);
   encode_sectors(scan, sector_range_m_, std::span<float>(sectors_.data(), static_cast<size_t>(range_sectors_)));
   trajectory_.push({static_cast<float>(pose.x_m), static_cast<float>(pose.y_m)}, rng_);
+  if (seen_) seen_->observe(scan, {static_cast<float>(pose.x_m), static_cast<float>(pose.y_m)});
 }
 
-void ExplorationModule::receive(int robot, std::span<const float> trajectory) {
+void ExplorationModule::receive(int robot, std::span<const float> message) {
   if (robot < 0 || robot >= num_robots_ || robot == robot_index_) return;
   auto& r = received_[static_cast<size_t>(robot)];
   std::fill(r.begin(), r.end(), 0.0f);
-  std::copy_n(trajectory.begin(), std::min(trajectory.size(), r.size()), r.begin());
+  const auto trajectory = message.first(std::min(message.size(), static_cast<size_t>(trajectory_.capacity()) * 2));
+  std::copy(trajectory.begin(), trajectory.end(), r.begin());
   heard_[static_cast<size_t>(robot)] = true;
+  if (seen_ && message.size() > trajectory.size()) {
+    if (!seen_->merge(message.subspan(trajectory.size()))) ++rejected_;
+  }
+}
+
+void ExplorationModule::enable_seen_memory(const config::SeenConfig& config, double radius_m) {
+  seen_.emplace(config, radius_m);
+  message_.assign(2 * static_cast<size_t>(trajectory_.capacity()) + static_cast<size_t>(seen_->message_size()), 0.0f);
+}
+
+std::span<const float> ExplorationModule::message() {
+  const auto own = trajectory_.values();
+  if (!seen_) return own;
+  std::copy(own.begin(), own.end(), message_.begin());
+  seen_->write_message(std::span<float>(message_).subspan(own.size()));
+  return message_;
 }
 
 std::span<const float> ExplorationModule::state() {

@@ -112,6 +112,11 @@ Status check_runs_over_dds(const config::Experiment& experiment, const std::stri
                                        ": macro moves run in one process only (mapless train, mapless eval); the DDS "
                                        "simulator steps every robot one cell per tick (use 1)");
   }
+  if (const int k = experiment.exploration().seen().viewpoints(); k > 0) {
+    return Status::failed_precondition(source + ": exploration.seen.viewpoints = " + std::to_string(k) +
+                                       ": the memory of what was seen runs in one process only for now (mapless eval, "
+                                       "mapless train); the DDS samples do not carry it yet (use 0)");
+  }
   return Status::ok();
 }
 
@@ -192,6 +197,18 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
   c.check("exploration.sector_range_m", x.sector_range_m(), '(', 0, w.laser_range_m(), ']');
   c.check("exploration.teammate_positions", x.teammate_positions(), '[', 0, 7, ']');
   c.check("exploration.move_cells", x.move_cells(), '[', 1, 8, ']');
+  const auto& seen = x.seen();
+  c.check("exploration.seen.viewpoints", seen.viewpoints(), '[', 0, 256, ']');
+  if (seen.sectors() < 4 || seen.sectors() > kNumBeams || kNumBeams % seen.sectors() != 0) {
+    c.fail("exploration.seen.sectors = " + std::to_string(seen.sectors()) +
+           ": must be a divisor of 360 from 4 to 360 (4, 6, 8, 12, 24, 36, 72, ...)");
+  }
+  c.check("exploration.seen.sector_quantile", seen.sector_quantile(), '[', 0, 1, ']');
+  c.check("exploration.seen.min_gain_m2", seen.min_gain_m2(), '[', 0, 100, ']');
+  c.check("exploration.seen.openings", seen.openings(), '[', 0, 256, ']');
+  c.check("exploration.seen.opening_merge_m", seen.opening_merge_m(), '[', 0, 10, ']');
+  c.check("exploration.seen.opening_radius_m", seen.opening_radius_m(), '(', 0, 10, ']');
+  c.check("exploration.seen.min_unseen_share", seen.min_unseen_share(), '[', 0, 1, ']');
   if (x.trajectory_method() == config::TRAJECTORY_METHOD_UNSPECIFIED) {
     c.fail("exploration.trajectory_method = TRAJECTORY_METHOD_UNSPECIFIED: choose DROP_RANDOM, FIFO or MERGE_LAST");
   }

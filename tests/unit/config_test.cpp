@@ -128,6 +128,22 @@ TEST(Config, ATeacherWeightNeedsATeacherAndARange) {
   EXPECT_TRUE(check_runs_over_dds(e, "exp.pbtxt").is_ok());
 }
 
+TEST(Config, TheMemoryOfWhatWasSeenIsCheckedByFieldAndKeptToOneProcess) {
+  auto e = test::default_experiment();
+  e.mutable_exploration()->mutable_seen()->set_viewpoints(300);
+  auto s = validate_experiment(e, "exp.pbtxt");
+  EXPECT_TRUE(contains(s.message(), "exploration.seen.viewpoints = 300 is out of range [0, 256]")) << s.message();
+  e.mutable_exploration()->mutable_seen()->set_viewpoints(32);
+  e.mutable_exploration()->mutable_seen()->set_sectors(7);
+  s = validate_experiment(e, "exp.pbtxt");
+  EXPECT_TRUE(contains(s.message(), "exploration.seen.sectors = 7: must be a divisor of 360")) << s.message();
+  e.mutable_exploration()->mutable_seen()->set_sectors(24);
+  EXPECT_TRUE(validate_experiment(e, "exp.pbtxt").is_ok());
+  s = check_runs_over_dds(e, "exp.pbtxt");
+  EXPECT_TRUE(contains(s.message(), "exp.pbtxt: exploration.seen.viewpoints = 32: the memory of what was seen runs in one "
+                                    "process only")) << s.message();
+}
+
 TEST(Config, NoMapIsRefused) {
   config::Experiment e;
   const auto s = validate_experiment(e, "exp.pbtxt");

@@ -22,11 +22,14 @@ TeamEnv::TeamEnv(std::vector<std::shared_ptr<const MapModel>> maps, const config
   for (int n = lo; n <= hi; ++n) {
     auto world = experiment.world();
     world.set_num_robots(n);
-    std::unique_ptr<Team> team(new Team{World(maps, world, experiment.reward()), {}, {}, {}});
+    std::unique_ptr<Team> team(new Team{World(maps, world, experiment.reward()), {}, {}, {}, {}});
     team->modules.reserve(static_cast<size_t>(n));
     for (int r = 0; r < n; ++r) {
       team->modules.emplace_back(experiment.exploration(), n, r, robot_config(experiment, r).listen(),
                                  experiment.team().share_policy());
+      if (experiment.exploration().seen().viewpoints() > 0) {
+        team->modules.back().enable_seen_memory(experiment.exploration().seen(), experiment.world().exploration_radius_m());
+      }
       team->comms.emplace_back(experiment.comm(), experiment.seed(), n, r);
     }
     team->states.resize(static_cast<size_t>(n));
@@ -123,6 +126,10 @@ void TeamEnv::exchange_and_assemble() {
   if (n > 1) {
     const StepResult& res = team_->world.last();
     const auto tick = static_cast<std::uint64_t>(res.step);
+    // Each robot's message once per tick: its trajectory, and its memory of what was seen if any.
+    auto& sent = team_->sent;
+    sent.resize(static_cast<size_t>(n));
+    for (int r = 0; r < n; ++r) sent[static_cast<size_t>(r)] = modules[static_cast<size_t>(r)].message();
     for (int to = 0; to < n; ++to) {
       auto& comm = team_->comms[static_cast<size_t>(to)];
       const Pose& here = res.robots[static_cast<size_t>(to)].pose;
@@ -131,7 +138,7 @@ void TeamEnv::exchange_and_assemble() {
         const Pose& there = res.robots[static_cast<size_t>(from)].pose;
         const bool sight = !line_of_sight_ || team_->world.line_of_sight(to, from);
         if (comm.decide(from, tick, std::hypot(there.x_m - here.x_m, there.y_m - here.y_m), sight)) {
-          comm.accept(from, tick, modules[static_cast<size_t>(from)].trajectory().values());
+          comm.accept(from, tick, sent[static_cast<size_t>(from)]);
         }
       }
       comm.release(tick, modules[static_cast<size_t>(to)]);

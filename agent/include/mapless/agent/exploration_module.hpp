@@ -3,11 +3,13 @@
 // and the state vector the policy reads. Plain C++, no middleware.
 
 #include <array>
+#include <optional>
 #include <span>
 #include <utility>
 #include <vector>
 
 #include "mapless/agent/point_encoder.hpp"
+#include "mapless/agent/seen_memory.hpp"
 #include "mapless/agent/trajectory.hpp"
 #include "mapless/agent/zones.hpp"
 #include "mapless/common/rng.hpp"
@@ -59,9 +61,22 @@ class ExplorationModule {
   void reset(std::span<const float, kNumBeams> scan_m, const Pose& pose, std::uint64_t seed);
   /// Takes the scan and pose after a step: re-encodes the zones and adds the pose to the trajectory.
   void step(std::span<const float, kNumBeams> scan_m, const Pose& pose);
-  /// Stores the latest trajectory vector received from robot `robot` (not this one); a vector of
-  /// another size is cut or zero-padded. Robots never heard from contribute nothing.
-  void receive(int robot, std::span<const float> trajectory);
+  /// Stores the latest message received from robot `robot` (not this one): its trajectory vector
+  /// (a vector of another size is cut or zero-padded) and, with a memory of what was seen, the
+  /// memory's message after it, merged into this robot's memory. Robots never heard from
+  /// contribute nothing.
+  void receive(int robot, std::span<const float> message);
+
+  /// Gives the module a memory of what was seen (exploration.seen, viewpoints > 0), which every
+  /// reset() empties and every reset() and step() feeds with the scan; `radius_m` is the world's
+  /// exploration radius. Throws BuildError on a config outside its ranges.
+  void enable_seen_memory(const config::SeenConfig& config, double radius_m);
+  /// The memory of what was seen, or null without one.
+  const SeenMemory* seen_memory() const { return seen_ ? &*seen_ : nullptr; }
+  /// What this robot broadcasts: its trajectory vector, then its memory's message when it has one.
+  std::span<const float> message();
+  /// Malformed memory messages received (and not merged) since construction.
+  std::uint64_t rejected_messages() const { return rejected_; }
 
   /// The state: zones (1..4) | own trajectory | others (if more than one robot) | range sectors
   /// (0..1, with exploration.range_sectors) | the nearest teammates' last received positions
@@ -109,6 +124,9 @@ class ExplorationModule {
   std::vector<std::span<const float>> others_view_;
   MergeScratch merge_scratch_;
   std::vector<float> state_;
+  std::optional<SeenMemory> seen_;
+  std::vector<float> message_;  // trajectory | memory, with a memory only
+  std::uint64_t rejected_ = 0;
 };
 
 /// The random-walk baseline (section 6.3): a uniformly drawn move among those whose zone is not

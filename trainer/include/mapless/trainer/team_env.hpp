@@ -70,6 +70,7 @@ class TeamEnv {
     std::vector<ExplorationModule> modules;
     std::vector<CommModule> comms;
     std::vector<std::span<const float>> states;
+    std::vector<std::span<const float>> sent;  // each robot's message of this tick
   };
   void begin(std::uint64_t seed);
   Status advance(std::span<const Action> actions);

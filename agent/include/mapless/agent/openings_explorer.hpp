@@ -1,0 +1,108 @@
+#pragma once
+// The hand-made map-free explorer: it reads a robot's memory of what was seen (SeenMemory), picks
+// an opening to go to, and walks there along the graph of viewpoints (a route known to be free)
+// and, locally, straight at the next point on that route with the moves the mask allows. No grid
+// is built. It calibrates what the memory holds: the learned explorer has the same information.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "mapless/agent/seen_memory.hpp"
+#include "mapless/common/rng.hpp"
+#include "mapless/common/types.hpp"
+
+namespace mapless {
+
+/// A route through the memory: the points to walk through, in order, ending at the goal.
+struct Route {
+  std::vector<Point2> points;
+  float length_m = 0.0f;
+};
+
+/// Routes without a map: the viewpoints of a memory are places, and two are connected when one's
+/// polygon holds the other's position (the straight line between them was seen free); an opening
+/// is reached from its anchor. Shortest routes by Dijkstra over those few nodes.
+class ViewpointRouter {
+ public:
+  /// `clearance_m`: a position must lie this far inside a polygon to count as reachable from it.
+  explicit ViewpointRouter(float clearance_m = 0.2f) : clearance_m_(clearance_m) {}
+  /// Shortest distances from `here` to every viewpoint and opening of `memory`; `scan_m` (the
+  /// current scan at `here`) links `here` to what is in its line of sight.
+  void plan(const SeenMemory& memory, Point2 here, std::span<const float, kNumBeams> scan_m);
+  /// Distance along the graph to opening o (infinity when no route is known).
+  float opening_distance_m(int o) const { return dist_[static_cast<size_t>(viewpoints_ + o)]; }
+  /// The route to opening o: the nodes to walk through after `here`, the opening last (empty when
+  /// none is known).
+  Route route_to_opening(const SeenMemory& memory, int o) const;
+
+ private:
+  float clearance_m_;
+  int viewpoints_ = 0;
+  std::vector<float> dist_;
+  std::vector<int> parent_;  // -1: from here
+  std::vector<bool> done_;
+};
+
+/// Whether the straight line from `here` to `p` is free by the scan taken at `here`: the beam
+/// towards p and its two neighbours reach past p (by `margin_m`).
+bool in_line_of_sight(std::span<const float, kNumBeams> scan_m, Point2 here, Point2 p, float margin_m = 0.1f);
+
+/// Settings of the hand-made explorer.
+struct OpeningsExplorerConfig {
+  /// An opening nearer to a teammate's last heard position than to this robot costs this much
+  /// more, metres (so robots spread over the openings).
+  float teammate_penalty_m = 6.0f;
+  /// Each square metre of an opening's utility is worth this many metres of route.
+  float utility_weight_m_per_m2 = 0.0f;
+  /// A target whose distance has not shrunk for this many decisions is given up for a while.
+  int patience = 25;
+  /// Decisions for which a given-up opening is not chosen again.
+  int ban_steps = 300;
+};
+
+/// One robot's hand-made explorer.
+class OpeningsExplorer {
+ public:
+  explicit OpeningsExplorer(OpeningsExplorerConfig config = {});
+  /// Forgets its target (a new episode).
+  void reset();
+  /// The next move: towards the cheapest opening of `memory` (route length, plus the teammate
+  /// penalty, less the utility's worth) along its route; `allowed` is the action mask (bit a set:
+  /// move a allowed), `teammates` the teammates' last heard positions. A random allowed move when
+  /// no opening is left or none can be reached.
+  Action act(const SeenMemory& memory, Point2 here, std::span<const float, kNumBeams> scan_m, std::uint8_t allowed,
+             std::span<const Point2> teammates, Rng& rng);
+  /// The current goal (an opening's position) and whether there is one, for pictures and tests.
+  bool has_goal() const { return has_goal_; }
+  Point2 goal() const { return goal_; }
+
+ private:
+  OpeningsExplorerConfig config_;
+  ViewpointRouter router_;
+  bool has_goal_ = false;
+  Point2 goal_{};
+  // The leg being walked: a straight line from leg_start_ to waypoint_, kept until reached.
+  bool committed_ = false;
+  Point2 leg_start_{}, waypoint_{};
+  Route route_;     // the route being walked
+  size_t leg_ = 0;  // the index of waypoint_ in route_
+  float best_distance_m_ = 0.0f;
+  int stalled_ = 0;
+  int step_ = 0;
+  struct Ban {
+    Point2 at;
+    int until;
+  };
+  std::vector<Ban> bans_;
+};
+
+/// The move among `allowed` that brings `here` nearer to `to` and keeps it nearest the straight
+/// line from `from` to `to` (the cells a laser beam crossed); kStay when no allowed move gets nearer.
+Action follow_line(Point2 from, Point2 to, Point2 here, std::uint8_t allowed);
+
+/// The move among `allowed` that goes most directly towards `target` from `here` (the larger axis
+/// first); ties to the lower action index.
+Action move_towards(Point2 here, Point2 target, std::uint8_t allowed);
+
+}  // namespace mapless

@@ -1,0 +1,100 @@
+#pragma once
+// A bounded memory of what was seen, with no map: K viewpoints (a position and the scan compressed
+// to S sector ranges, a star-shaped polygon) whose union answers "was this point seen?", and the
+// openings on the edge of that union where the laser saw free space go on. Every set has a fixed
+// capacity, so the memory's size and its message do not depend on the building's area. Plain C++.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "mapless/agent/trajectory.hpp"
+#include "mapless/common/types.hpp"
+#include "mapless_config.pb.h"
+
+namespace mapless {
+
+/// A point past the edge of the seen region that the laser saw free: somewhere to go.
+struct Opening {
+  /// Where it is, team frame, metres.
+  Point2 position;
+  /// Where the robot stood when its laser saw it: the straight line from there to `position` is free.
+  Point2 anchor;
+  /// Unseen area of the disc of seen.opening_radius_m around it, square metres.
+  float utility_m2 = 0.0f;
+};
+
+/// The memory of one robot: its own viewpoints and openings and those its teammates sent.
+class SeenMemory {
+ public:
+  /// `radius_m`: the distance within which the laser's rays count as seen (the world's
+  /// exploration radius). Throws BuildError on a config outside its ranges (config.viewpoints > 0).
+  SeenMemory(const config::SeenConfig& config, double radius_m);
+
+  /// Forgets everything (a new episode).
+  void reset();
+  /// Takes a scan at `position` (team frame, metres): keeps it as a viewpoint by the keep rule
+  /// (it adds at least min_gain_m2 of unseen area, or it covers an open opening; when full it
+  /// replaces the viewpoint that the others cover most, if it adds more than that one does alone),
+  /// finds the scan's openings, and drops the openings now seen or worth too little. Returns
+  /// whether the scan was kept.
+  bool observe(std::span<const float, kNumBeams> scan_m, Point2 position);
+  /// Whether `p` lies inside the polygon of a kept viewpoint.
+  bool seen(Point2 p) const;
+  /// Area of the polygon that no kept viewpoint covers, m^2 (sampled): what keeping it would add.
+  /// `ranges` are S bytes (seen.sectors) as compress() writes them.
+  float unseen_area_m2(Point2 position, std::span<const std::uint8_t> ranges) const;
+
+  /// Compresses a scan into S bytes: each sector's sector_quantile of its beams' ranges, cut at
+  /// the radius, over the radius in 255 steps.
+  void compress(std::span<const float, kNumBeams> scan_m, std::span<std::uint8_t> out) const;
+
+  int capacity() const { return capacity_; }
+  int sectors() const { return sectors_; }
+  int viewpoint_count() const { return static_cast<int>(positions_.size()); }
+  Point2 viewpoint(int i) const { return positions_[static_cast<size_t>(i)]; }
+  /// Range of sector s of viewpoint i, metres.
+  float sector_range_m(int i, int s) const;
+  /// Range of viewpoint i's polygon in the direction of `p`, metres (the sector p falls in).
+  float range_towards_m(int i, Point2 p) const;
+  std::span<const Opening> openings() const { return openings_; }
+  int opening_capacity() const { return opening_capacity_; }
+  float radius_m() const { return radius_m_; }
+
+  /// Floats of the message this memory broadcasts (fixed: it depends on the config only).
+  int message_size() const { return 2 + capacity_ * (2 + sectors_) + opening_capacity_ * 5; }
+  /// Bytes of that message on a wire that packs it: positions as 16-bit centimetres, ranges and
+  /// utilities as bytes, two 16-bit counts.
+  int message_bytes() const { return 4 + capacity_ * (4 + sectors_) + opening_capacity_ * 9; }
+  /// Writes the message: viewpoint count, K x (x, y, S ranges), opening count, M x (x, y,
+  /// anchor x, anchor y, utility); unused slots zero. `out` holds message_size() floats.
+  void write_message(std::span<float> out) const;
+  /// Merges a teammate's message: its viewpoints go through the keep rule (ones already kept are
+  /// skipped), its openings through the opening rules. Returns false (and merges nothing) when
+  /// the message is malformed: another size, counts out of range, a range over 255 or a value
+  /// that is not finite.
+  bool merge(std::span<const float> message);
+
+ private:
+  bool keep(Point2 position, std::span<const std::uint8_t> ranges);
+  void consider_opening(const Opening& o);
+  // Unseen share of the disc around p (0..1) and its unseen area.
+  float unseen_share(Point2 p, float* area_m2) const;
+  void refresh_openings();
+  int sector_of(float dx, float dy) const;
+  bool inside(int i, Point2 p, float margin_m) const;
+  bool inside_polygon(Point2 v, std::span<const std::uint8_t> ranges, Point2 p, float margin_m) const;
+  // Area of viewpoint i (or the candidate when i < 0) covered by no other kept viewpoint.
+  float unique_area_m2(int i) const;
+
+  int capacity_, sectors_, opening_capacity_;
+  float quantile_, min_gain_m2_, merge_m_, opening_radius_m_, min_share_;
+  float radius_m_;
+  std::vector<Point2> positions_;
+  std::vector<std::uint8_t> ranges_;  // S per kept viewpoint
+  std::vector<Opening> openings_;
+  std::vector<std::uint8_t> scratch_ranges_;
+  mutable std::vector<float> scratch_beams_;  // compress()'s working copy of a sector's beams
+};
+
+}  // namespace mapless

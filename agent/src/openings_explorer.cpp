@@ -1,0 +1,236 @@
+#include "mapless/agent/openings_explorer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace mapless {
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+float distance(Point2 a, Point2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+}  // namespace
+
+bool in_line_of_sight(std::span<const float, kNumBeams> scan_m, Point2 here, Point2 p, float margin_m) {
+  const float d = distance(here, p);
+  if (d < 1e-3f) return true;
+  float deg = std::atan2(p.y - here.y, p.x - here.x) * (180.0f / std::numbers::pi_v<float>);
+  if (deg < 0.0f) deg += 360.0f;
+  const int b = static_cast<int>(std::lround(deg)) % kNumBeams;
+  for (int k = -1; k <= 1; ++k) {
+    const float r = scan_m[static_cast<size_t>((b + k + kNumBeams) % kNumBeams)];
+    // A beam with no return (NaN) says nothing about what lies past its range.
+    if (!(r >= d + margin_m)) return false;
+  }
+  return true;
+}
+
+void ViewpointRouter::plan(const SeenMemory& memory, Point2 here, std::span<const float, kNumBeams> scan_m) {
+  viewpoints_ = memory.viewpoint_count();
+  const auto openings = memory.openings();
+  const size_t n = static_cast<size_t>(viewpoints_) + openings.size();
+  dist_.assign(n, kInf);
+  parent_.assign(n, -1);
+  done_.assign(n, false);
+  // A viewpoint is reachable from `here` when here lies well inside its polygon (the line between
+  // them was seen free from there) or the current scan sees it; an opening when the scan does.
+  for (int i = 0; i < viewpoints_; ++i) {
+    const Point2 v = memory.viewpoint(i);
+    const float d = distance(here, v);
+    if (d <= memory.range_towards_m(i, here) - clearance_m_ || in_line_of_sight(scan_m, here, v))
+      dist_[static_cast<size_t>(i)] = d;
+  }
+  for (size_t o = 0; o < openings.size(); ++o) {
+    if (in_line_of_sight(scan_m, here, openings[o].position)) {
+      dist_[static_cast<size_t>(viewpoints_) + o] = distance(here, openings[o].position);
+    }
+  }
+  // Dijkstra over the viewpoints (a few dozen nodes: the quadratic form is the fast one).
+  for (;;) {
+    int best = -1;
+    for (int i = 0; i < viewpoints_; ++i) {
+      if (!done_[static_cast<size_t>(i)] && dist_[static_cast<size_t>(i)] < kInf &&
+          (best < 0 || dist_[static_cast<size_t>(i)] < dist_[static_cast<size_t>(best)])) {
+        best = i;
+      }
+    }
+    if (best < 0) break;
+    done_[static_cast<size_t>(best)] = true;
+    const Point2 vb = memory.viewpoint(best);
+    const float db = dist_[static_cast<size_t>(best)];
+    for (int j = 0; j < viewpoints_; ++j) {
+      if (done_[static_cast<size_t>(j)]) continue;
+      const Point2 vj = memory.viewpoint(j);
+      const float d = distance(vb, vj);
+      if (db + d >= dist_[static_cast<size_t>(j)]) continue;
+      if (d <= memory.range_towards_m(best, vj) - clearance_m_ || d <= memory.range_towards_m(j, vb) - clearance_m_) {
+        dist_[static_cast<size_t>(j)] = db + d;
+        parent_[static_cast<size_t>(j)] = best;
+      }
+    }
+    for (size_t o = 0; o < openings.size(); ++o) {
+      // From the viewpoint to the opening's anchor, then along the beam that saw the opening.
+      const Point2 a = openings[o].anchor;
+      const float da = distance(vb, a);
+      const float d = db + da + distance(a, openings[o].position);
+      const size_t k = static_cast<size_t>(viewpoints_) + o;
+      if (d < dist_[k] && da <= memory.range_towards_m(best, a) - clearance_m_ + 1e-3f) {
+        dist_[k] = d;
+        parent_[k] = best;
+      }
+    }
+  }
+}
+
+Route ViewpointRouter::route_to_opening(const SeenMemory& memory, int o) const {
+  Route route;
+  const size_t k = static_cast<size_t>(viewpoints_ + o);
+  if (k >= dist_.size() || !(dist_[k] < kInf)) return route;
+  const Opening& target = memory.openings()[static_cast<size_t>(o)];
+  route.length_m = dist_[k];
+  route.points.push_back(target.position);
+  if (parent_[k] >= 0) route.points.push_back(target.anchor);
+  for (int v = parent_[k]; v >= 0; v = parent_[static_cast<size_t>(v)]) route.points.push_back(memory.viewpoint(v));
+  std::reverse(route.points.begin(), route.points.end());
+  return route;
+}
+
+Action move_towards(Point2 here, Point2 target, std::uint8_t allowed) {
+  const float dx = target.x - here.x, dy = target.y - here.y;
+  const Action x_move = dx >= 0 ? Action::kPlusX : Action::kMinusX;
+  const Action y_move = dy >= 0 ? Action::kPlusY : Action::kMinusY;
+  const Action x_back = dx >= 0 ? Action::kMinusX : Action::kPlusX;
+  const Action y_back = dy >= 0 ? Action::kMinusY : Action::kPlusY;
+  // Along the larger axis first; then the other; then sideways away from the target.
+  const bool x_first = std::abs(dx) >= std::abs(dy);
+  const Action order[kNumActions] = {x_first ? x_move : y_move, x_first ? y_move : x_move, x_first ? y_back : x_back,
+                                     x_first ? x_back : y_back};
+  for (const Action a : order) {
+    if ((allowed >> static_cast<unsigned>(a)) & 1u) return a;
+  }
+  return order[0];
+}
+
+OpeningsExplorer::OpeningsExplorer(OpeningsExplorerConfig config) : config_(config) {}
+
+void OpeningsExplorer::reset() {
+  has_goal_ = false;
+  stalled_ = 0;
+  step_ = 0;
+  bans_.clear();
+}
+
+Action OpeningsExplorer::act(const SeenMemory& memory, Point2 here, std::span<const float, kNumBeams> scan_m,
+                             std::uint8_t allowed, std::span<const Point2> teammates, Rng& rng) {
+  ++step_;
+  std::erase_if(bans_, [&](const Ban& b) { return b.until <= step_; });
+  router_.plan(memory, here, scan_m);
+  const auto openings = memory.openings();
+  int best = -1;
+  float best_cost = kInf;
+  for (size_t o = 0; o < openings.size(); ++o) {
+    const Point2 p = openings[o].position;
+    bool banned = false;
+    for (const Ban& b : bans_) banned = banned || distance(b.at, p) < 0.5f;
+    const float d = router_.opening_distance_m(static_cast<int>(o));
+    if (banned || !(d < kInf)) continue;
+    float cost = d - config_.utility_weight_m_per_m2 * openings[o].utility_m2;
+    const float mine = distance(here, p);
+    for (const Point2 t : teammates) {
+      if (distance(t, p) < mine) {
+        cost += config_.teammate_penalty_m;
+        break;
+      }
+    }
+    // Keep to the goal in hand unless another is clearly cheaper: no dithering between two.
+    if (has_goal_ && distance(goal_, p) < 0.5f) cost -= 3.0f;
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = static_cast<int>(o);
+    }
+  }
+  if (best < 0) {
+    has_goal_ = false;
+    std::array<Action, kNumActions> open{};
+    std::uint32_t n = 0;
+    for (int a = 0; a < kNumActions; ++a) {
+      if ((allowed >> a) & 1u) open[n++] = static_cast<Action>(a);
+    }
+    return n > 0 ? open[rng.uniform_int(n)] : static_cast<Action>(rng.uniform_int(kNumActions));
+  }
+  const Point2 goal = openings[static_cast<size_t>(best)].position;
+  const float d = router_.opening_distance_m(best);
+  if (!has_goal_ || distance(goal, goal_) > 0.5f) {
+    best_distance_m_ = d;
+    stalled_ = 0;
+  } else if (d < best_distance_m_ - 0.05f) {
+    best_distance_m_ = d;
+    stalled_ = 0;
+  } else if (++stalled_ > config_.patience) {
+    // No progress: the route is not what the memory says (a gap too narrow, a teammate in the way).
+    bans_.push_back({goal, step_ + config_.ban_steps});
+    has_goal_ = false;
+    return move_towards(here, goal, allowed);
+  }
+  if (!has_goal_ || distance(goal, goal_) > 0.5f) committed_ = false;
+  has_goal_ = true;
+  goal_ = goal;
+  if (committed_ && distance(here, waypoint_) < 0.15f) {
+    // The next leg of the route: from this point to the next, a line the memory knows is free.
+    if (++leg_ < route_.points.size()) {
+      leg_start_ = waypoint_;
+      waypoint_ = route_.points[leg_];
+    } else {
+      committed_ = false;
+    }
+  }
+  if (!committed_) {
+    route_ = router_.route_to_opening(memory, best);
+    // The furthest point of the route that the current scan sees straight ahead (string pulling),
+    // else the first, which lies inside a polygon that holds here (its line was seen free).
+    leg_ = 0;
+    for (size_t i = route_.points.size(); i-- > 0;) {
+      if (in_line_of_sight(scan_m, here, route_.points[i])) {
+        leg_ = i;
+        break;
+      }
+    }
+    waypoint_ = route_.points[leg_];
+    leg_start_ = here;
+    committed_ = true;
+  }
+  // Along the straight line from where this leg started: the cells the laser saw free.
+  const Action a = follow_line(leg_start_, waypoint_, here, allowed);
+  if (a == Action::kStay) {
+    committed_ = false;
+    return move_towards(here, waypoint_, allowed);
+  }
+  return a;
+}
+
+Action follow_line(Point2 from, Point2 to, Point2 here, std::uint8_t allowed) {
+  const float lx = to.x - from.x, ly = to.y - from.y;
+  const float len = std::hypot(lx, ly);
+  const float now = distance(here, to);
+  Action best = Action::kStay;
+  float best_off = kInf, best_left = kInf;
+  for (int a = 0; a < kNumActions; ++a) {
+    if (!((allowed >> a) & 1u)) continue;
+    const Point2 next{here.x + static_cast<float>(kActionDx[a] * kCellSizeM),
+                      here.y + static_cast<float>(kActionDy[a] * kCellSizeM)};
+    const float left = distance(next, to);
+    if (left >= now - 1e-4f) continue;
+    const float off = len > 1e-4f ? std::abs((next.x - from.x) * ly - (next.y - from.y) * lx) / len : 0.0f;
+    if (off < best_off - 1e-4f || (off < best_off + 1e-4f && left < best_left)) {
+      best = static_cast<Action>(a);
+      best_off = off;
+      best_left = left;
+    }
+  }
+  return best;
+}
+
+}  // namespace mapless

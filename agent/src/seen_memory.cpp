@@ -1,0 +1,344 @@
+#include "mapless/agent/seen_memory.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "mapless/common/status.hpp"
+
+namespace mapless {
+namespace {
+
+constexpr float kPi = std::numbers::pi_v<float>;
+// A point this close outside a polygon still counts as inside it (quantisation of the ranges).
+constexpr float kInsideMarginM = 0.05f;
+// Sampling of polygons and discs for areas: radial and grid steps, metres.
+constexpr float kSampleStepM = 0.2f;
+// A beam that goes on this far past the radius saw free space beyond the seen region.
+constexpr float kOpeningBeyondM = 0.2f;
+// Openings sit this far past the radius, along the middle beam of their run.
+constexpr float kOpeningPlaceM = 0.3f;
+// Runs of far beams shorter than this are gaps a robot could not pass; longer ones are cut into
+// pieces of at most kMaxRunBeams, an opening each.
+constexpr int kMinRunBeams = 5;
+constexpr int kMaxRunBeams = 30;
+
+std::string range_text(const char* field, double v, const char* range) {
+  return std::string("exploration.seen.") + field + " = " + std::to_string(v) + ": expected " + range;
+}
+
+}  // namespace
+
+SeenMemory::SeenMemory(const config::SeenConfig& config, double radius_m)
+    : capacity_(config.viewpoints()),
+      sectors_(config.sectors()),
+      opening_capacity_(config.openings()),
+      quantile_(static_cast<float>(config.sector_quantile())),
+      min_gain_m2_(static_cast<float>(config.min_gain_m2())),
+      merge_m_(static_cast<float>(config.opening_merge_m())),
+      opening_radius_m_(static_cast<float>(config.opening_radius_m())),
+      min_share_(static_cast<float>(config.min_unseen_share())),
+      radius_m_(static_cast<float>(radius_m)) {
+  if (capacity_ < 1 || capacity_ > 256) throw BuildError(range_text("viewpoints", capacity_, "1 to 256 for a memory"));
+  if (sectors_ < 4 || sectors_ > kNumBeams || kNumBeams % sectors_ != 0) {
+    throw BuildError(range_text("sectors", sectors_, "a divisor of 360 from 4 to 360"));
+  }
+  if (opening_capacity_ < 0 || opening_capacity_ > 256)
+    throw BuildError(range_text("openings", opening_capacity_, "0 to 256"));
+  if (!(quantile_ >= 0.0f && quantile_ <= 1.0f)) throw BuildError(range_text("sector_quantile", quantile_, "[0, 1]"));
+  if (!(min_gain_m2_ >= 0.0f && min_gain_m2_ <= 100.0f))
+    throw BuildError(range_text("min_gain_m2", min_gain_m2_, "[0, 100]"));
+  if (!(merge_m_ >= 0.0f && merge_m_ <= 10.0f)) throw BuildError(range_text("opening_merge_m", merge_m_, "[0, 10]"));
+  if (!(opening_radius_m_ > 0.0f && opening_radius_m_ <= 10.0f)) {
+    throw BuildError(range_text("opening_radius_m", opening_radius_m_, "(0, 10]"));
+  }
+  if (!(min_share_ >= 0.0f && min_share_ <= 1.0f))
+    throw BuildError(range_text("min_unseen_share", min_share_, "[0, 1]"));
+  if (!(radius_m_ > 0.0f)) throw BuildError("seen memory: the exploration radius must be > 0 m");
+  positions_.reserve(static_cast<size_t>(capacity_));
+  ranges_.reserve(static_cast<size_t>(capacity_ * sectors_));
+  openings_.reserve(static_cast<size_t>(opening_capacity_));
+  scratch_ranges_.resize(static_cast<size_t>(sectors_));
+  scratch_beams_.reserve(kNumBeams);
+}
+
+void SeenMemory::reset() {
+  positions_.clear();
+  ranges_.clear();
+  openings_.clear();
+}
+
+void SeenMemory::compress(std::span<const float, kNumBeams> scan_m, std::span<std::uint8_t> out) const {
+  const int per = kNumBeams / sectors_;
+  for (int s = 0; s < sectors_; ++s) {
+    auto& beams = scratch_beams_;
+    beams.clear();
+    for (int k = 0; k < per; ++k) {
+      // Sector s is centred on beam s * per, as the zones are.
+      const int b = ((s * per - per / 2 + k) % kNumBeams + kNumBeams) % kNumBeams;
+      const float r = scan_m[static_cast<size_t>(b)];
+      beams.push_back(std::isfinite(r) ? std::min(r, radius_m_) : radius_m_);
+    }
+    const auto q = static_cast<size_t>(std::lround(quantile_ * static_cast<float>(per - 1)));
+    std::nth_element(beams.begin(), beams.begin() + static_cast<std::ptrdiff_t>(q), beams.end());
+    const float r = std::max(0.0f, beams[q]);
+    out[static_cast<size_t>(s)] = static_cast<std::uint8_t>(std::clamp(std::lround(r / radius_m_ * 255.0f), 0L, 255L));
+  }
+}
+
+float SeenMemory::sector_range_m(int i, int s) const {
+  return static_cast<float>(ranges_[static_cast<size_t>(i * sectors_ + s)]) / 255.0f * radius_m_;
+}
+
+int SeenMemory::sector_of(float dx, float dy) const {
+  float deg = std::atan2(dy, dx) * (180.0f / kPi);
+  if (deg < 0.0f) deg += 360.0f;
+  const float width = 360.0f / static_cast<float>(sectors_);
+  return static_cast<int>((deg + 0.5f * width) / width) % sectors_;
+}
+
+float SeenMemory::range_towards_m(int i, Point2 p) const {
+  const Point2 v = positions_[static_cast<size_t>(i)];
+  return sector_range_m(i, sector_of(p.x - v.x, p.y - v.y));
+}
+
+bool SeenMemory::inside_polygon(Point2 v, std::span<const std::uint8_t> ranges, Point2 p, float margin_m) const {
+  const float dx = p.x - v.x, dy = p.y - v.y;
+  const float d2 = dx * dx + dy * dy;
+  const float reach = radius_m_ + margin_m;
+  if (d2 > reach * reach) return false;
+  if (d2 < 1e-6f) return true;
+  const float r = static_cast<float>(ranges[static_cast<size_t>(sector_of(dx, dy))]) / 255.0f * radius_m_ + margin_m;
+  return d2 <= r * r;
+}
+
+bool SeenMemory::inside(int i, Point2 p, float margin_m) const {
+  return inside_polygon(
+      positions_[static_cast<size_t>(i)],
+      std::span<const std::uint8_t>(ranges_).subspan(static_cast<size_t>(i * sectors_), static_cast<size_t>(sectors_)),
+      p, margin_m);
+}
+
+bool SeenMemory::seen(Point2 p) const {
+  for (int i = 0; i < viewpoint_count(); ++i) {
+    if (inside(i, p, kInsideMarginM)) return true;
+  }
+  return false;
+}
+
+float SeenMemory::unseen_area_m2(Point2 position, std::span<const std::uint8_t> ranges) const {
+  // Two rays per sector, at a quarter of its width either side of its centre, sampled every
+  // kSampleStepM; each sample stands for its ring segment's area.
+  const float width = 2.0f * kPi / static_cast<float>(sectors_);
+  float area = 0.0f;
+  for (int s = 0; s < sectors_; ++s) {
+    const float range = static_cast<float>(ranges[static_cast<size_t>(s)]) / 255.0f * radius_m_;
+    for (const float off : {-0.25f, 0.25f}) {
+      const float a = (static_cast<float>(s) + off) * width;
+      const float c = std::cos(a), sn = std::sin(a);
+      for (float r = 0.5f * kSampleStepM; r <= range; r += kSampleStepM) {
+        if (!seen({position.x + r * c, position.y + r * sn})) area += r * kSampleStepM * 0.5f * width;
+      }
+    }
+  }
+  return area;
+}
+
+float SeenMemory::unique_area_m2(int i) const {
+  const float width = 2.0f * kPi / static_cast<float>(sectors_);
+  const Point2 v = positions_[static_cast<size_t>(i)];
+  float area = 0.0f;
+  for (int s = 0; s < sectors_; ++s) {
+    const float range = sector_range_m(i, s);
+    for (const float off : {-0.25f, 0.25f}) {
+      const float a = (static_cast<float>(s) + off) * width;
+      const float c = std::cos(a), sn = std::sin(a);
+      for (float r = 0.5f * kSampleStepM; r <= range; r += kSampleStepM) {
+        const Point2 p{v.x + r * c, v.y + r * sn};
+        bool covered = false;
+        for (int j = 0; j < viewpoint_count() && !covered; ++j) covered = j != i && inside(j, p, kInsideMarginM);
+        if (!covered) area += r * kSampleStepM * 0.5f * width;
+      }
+    }
+  }
+  return area;
+}
+
+bool SeenMemory::keep(Point2 position, std::span<const std::uint8_t> ranges) {
+  const float gain = unseen_area_m2(position, ranges);
+  // A scan that adds little is still worth keeping if it closes an opening.
+  bool covers_opening = false;
+  for (const auto& o : openings_)
+    covers_opening = covers_opening || inside_polygon(position, ranges, o.position, kInsideMarginM);
+  if (gain < min_gain_m2_ && !covers_opening) return false;
+  if (viewpoint_count() < capacity_) {
+    positions_.push_back(position);
+    ranges_.insert(ranges_.end(), ranges.begin(), ranges.end());
+    return true;
+  }
+  // Full: the viewpoint that the others cover most goes, if the new one adds more than it does.
+  int worst = -1;
+  float worst_area = 0.0f;
+  for (int i = 0; i < viewpoint_count(); ++i) {
+    const float a = unique_area_m2(i);
+    if (worst < 0 || a < worst_area) {
+      worst = i;
+      worst_area = a;
+    }
+  }
+  if (!(gain > worst_area) && !covers_opening) return false;
+  positions_[static_cast<size_t>(worst)] = position;
+  std::copy(ranges.begin(), ranges.end(), ranges_.begin() + static_cast<std::ptrdiff_t>(worst * sectors_));
+  return true;
+}
+
+float SeenMemory::unseen_share(Point2 p, float* area_m2) const {
+  int total = 0, unseen = 0;
+  const int n = static_cast<int>(std::floor(opening_radius_m_ / kSampleStepM));
+  const float r2 = opening_radius_m_ * opening_radius_m_;
+  for (int iy = -n; iy <= n; ++iy) {
+    for (int ix = -n; ix <= n; ++ix) {
+      const float dx = static_cast<float>(ix) * kSampleStepM, dy = static_cast<float>(iy) * kSampleStepM;
+      if (dx * dx + dy * dy > r2) continue;
+      ++total;
+      if (!seen({p.x + dx, p.y + dy})) ++unseen;
+    }
+  }
+  if (area_m2) *area_m2 = static_cast<float>(unseen) * kSampleStepM * kSampleStepM;
+  return total > 0 ? static_cast<float>(unseen) / static_cast<float>(total) : 0.0f;
+}
+
+void SeenMemory::refresh_openings() {
+  auto out = openings_.begin();
+  for (auto& o : openings_) {
+    if (seen(o.position)) continue;  // closed: covered by a viewpoint
+    float area = 0.0f;
+    if (unseen_share(o.position, &area) < min_share_) continue;  // suppressed: little unseen behind it
+    o.utility_m2 = area;
+    *out++ = o;
+  }
+  openings_.erase(out, openings_.end());
+}
+
+void SeenMemory::consider_opening(const Opening& o) {
+  if (opening_capacity_ == 0 || seen(o.position)) return;
+  for (const auto& k : openings_) {
+    const float dx = k.position.x - o.position.x, dy = k.position.y - o.position.y;
+    if (dx * dx + dy * dy < merge_m_ * merge_m_) return;
+  }
+  float area = 0.0f;
+  if (unseen_share(o.position, &area) < min_share_) return;
+  Opening kept = o;
+  kept.utility_m2 = area;
+  if (static_cast<int>(openings_.size()) < opening_capacity_) {
+    openings_.push_back(kept);
+    return;
+  }
+  auto worst = std::min_element(openings_.begin(), openings_.end(),
+                                [](const Opening& a, const Opening& b) { return a.utility_m2 < b.utility_m2; });
+  if (worst->utility_m2 < kept.utility_m2) *worst = kept;
+}
+
+bool SeenMemory::observe(std::span<const float, kNumBeams> scan_m, Point2 position) {
+  compress(scan_m, scratch_ranges_);
+  const bool kept = keep(position, scratch_ranges_);
+  if (kept) refresh_openings();
+  // Runs of beams that go on past the radius: free space beyond the seen region.
+  const float far = radius_m_ + kOpeningBeyondM;
+  const auto is_far = [&](int b) {
+    const float r = scan_m[static_cast<size_t>((b % kNumBeams + kNumBeams) % kNumBeams)];
+    return !std::isfinite(r) || r > far;
+  };
+  int start = 0;
+  while (start < kNumBeams && is_far(start)) ++start;
+  const bool all_far = start == kNumBeams;
+  if (all_far) start = 0;
+  for (int b = start; b < start + kNumBeams;) {
+    if (!all_far && !is_far(b)) {
+      ++b;
+      continue;
+    }
+    int len = 0;
+    while (len < kNumBeams && b + len < start + kNumBeams && (all_far || is_far(b + len))) ++len;
+    if (len >= kMinRunBeams) {
+      const int pieces = (len + kMaxRunBeams - 1) / kMaxRunBeams;
+      for (int p = 0; p < pieces; ++p) {
+        const int a = b + p * len / pieces, e = b + (p + 1) * len / pieces;
+        if (e - a < kMinRunBeams) continue;
+        const int mid = ((a + e) / 2) % kNumBeams;
+        const float r = scan_m[static_cast<size_t>(mid)];
+        const float d = std::min(radius_m_ + kOpeningPlaceM, std::isfinite(r) ? r - 0.1f : radius_m_ + kOpeningPlaceM);
+        const float ang = static_cast<float>(mid) * (kPi / 180.0f);
+        consider_opening({{position.x + d * std::cos(ang), position.y + d * std::sin(ang)}, position, 0.0f});
+      }
+    }
+    b += len;
+  }
+  return kept;
+}
+
+void SeenMemory::write_message(std::span<float> out) const {
+  std::fill(out.begin(), out.end(), 0.0f);
+  size_t k = 0;
+  out[k++] = static_cast<float>(viewpoint_count());
+  for (int i = 0; i < capacity_; ++i) {
+    if (i < viewpoint_count()) {
+      out[k] = positions_[static_cast<size_t>(i)].x;
+      out[k + 1] = positions_[static_cast<size_t>(i)].y;
+      for (int s = 0; s < sectors_; ++s)
+        out[k + 2 + static_cast<size_t>(s)] = ranges_[static_cast<size_t>(i * sectors_ + s)];
+    }
+    k += 2 + static_cast<size_t>(sectors_);
+  }
+  out[k++] = static_cast<float>(openings_.size());
+  for (int i = 0; i < opening_capacity_; ++i) {
+    if (i < static_cast<int>(openings_.size())) {
+      const auto& o = openings_[static_cast<size_t>(i)];
+      out[k] = o.position.x;
+      out[k + 1] = o.position.y;
+      out[k + 2] = o.anchor.x;
+      out[k + 3] = o.anchor.y;
+      out[k + 4] = o.utility_m2;
+    }
+    k += 5;
+  }
+}
+
+bool SeenMemory::merge(std::span<const float> m) {
+  if (static_cast<int>(m.size()) != message_size()) return false;
+  for (const float v : m) {
+    if (!std::isfinite(v)) return false;
+  }
+  const float nv = m[0];
+  const auto vstride = 2 + static_cast<size_t>(sectors_);
+  const size_t obase = 1 + static_cast<size_t>(capacity_) * vstride;
+  const float no = m[obase];
+  if (nv < 0 || nv > static_cast<float>(capacity_) || nv != std::floor(nv)) return false;
+  if (no < 0 || no > static_cast<float>(opening_capacity_) || no != std::floor(no)) return false;
+  for (int i = 0; i < static_cast<int>(nv); ++i) {
+    for (int s = 0; s < sectors_; ++s) {
+      const float r = m[1 + static_cast<size_t>(i) * vstride + 2 + static_cast<size_t>(s)];
+      if (r < 0.0f || r > 255.0f || r != std::floor(r)) return false;
+    }
+  }
+  bool any = false;
+  for (int i = 0; i < static_cast<int>(nv); ++i) {
+    const size_t k = 1 + static_cast<size_t>(i) * vstride;
+    const Point2 p{m[k], m[k + 1]};
+    bool known = false;
+    for (const auto& q : positions_) known = known || (std::abs(q.x - p.x) + std::abs(q.y - p.y) < 1e-3f);
+    if (known) continue;
+    for (int s = 0; s < sectors_; ++s)
+      scratch_ranges_[static_cast<size_t>(s)] = static_cast<std::uint8_t>(m[k + 2 + static_cast<size_t>(s)]);
+    any = keep(p, scratch_ranges_) || any;
+  }
+  if (any) refresh_openings();
+  for (int i = 0; i < static_cast<int>(no); ++i) {
+    const size_t k = obase + 1 + 5 * static_cast<size_t>(i);
+    consider_opening({{m[k], m[k + 1]}, {m[k + 2], m[k + 3]}, 0.0f});
+  }
+  return true;
+}
+
+}  // namespace mapless

@@ -1,0 +1,249 @@
+#include "mapless/agent/seen_memory.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "mapless/agent/exploration_module.hpp"
+#include "mapless/agent/openings_explorer.hpp"
+#include "mapless/common/status.hpp"
+
+namespace mapless {
+namespace {
+
+constexpr double kRadiusM = 2.0;
+
+config::SeenConfig memory_config(int viewpoints = 32) {
+  config::SeenConfig c;
+  c.set_viewpoints(viewpoints);
+  return c;
+}
+
+// A scan whose every beam reads `range_m`.
+LaserScan ring(float range_m) {
+  LaserScan s;
+  s.fill(range_m);
+  return s;
+}
+
+// A scan in a corridor along x: walls 0.5 m either side, open along +x and -x (3.5 m: nothing).
+LaserScan corridor() {
+  LaserScan s;
+  for (int b = 0; b < kNumBeams; ++b) {
+    const double a = b * std::acos(-1.0) / 180.0;
+    const double sn = std::abs(std::sin(a));
+    s[static_cast<size_t>(b)] = sn < 1e-9 ? 3.5f : static_cast<float>(std::min(3.5, 0.5 / sn));
+  }
+  return s;
+}
+
+TEST(SeenMemory, APointIsSeenInsideAPolygonAndNotOutsideIt) {
+  SeenMemory m(memory_config(), kRadiusM);
+  m.observe(ring(1.0f), {0.0f, 0.0f});  // a round room of 1 m radius
+  EXPECT_TRUE(m.seen({0.5f, 0.0f}));
+  EXPECT_TRUE(m.seen({0.0f, -0.9f}));
+  EXPECT_FALSE(m.seen({1.5f, 0.0f})) << "behind the wall";
+  SeenMemory open(memory_config(), kRadiusM);
+  open.observe(ring(3.5f), {1.0f, 1.0f});  // open space: seen up to the radius
+  EXPECT_TRUE(open.seen({2.9f, 1.0f}));
+  EXPECT_FALSE(open.seen({3.3f, 1.0f})) << "past the 2 m radius";
+}
+
+TEST(SeenMemory, CompressionByMinimumHidesADoorAndAHigherQuantileShowsIt) {
+  // Walls at 1 m, a door of 5 beams (0..4 degrees) through which the laser sees 3.5 m.
+  LaserScan s = ring(1.0f);
+  for (int b = 0; b <= 4; ++b) s[static_cast<size_t>(b)] = 3.5f;
+  std::vector<std::uint8_t> out(24);
+  SeenMemory by_min(memory_config(), kRadiusM);
+  by_min.compress(s, out);
+  EXPECT_EQ(out[0], 128) << "1 m of the 2 m radius: the door is hidden";
+  EXPECT_EQ(out[1], 128);
+  auto q = memory_config();
+  q.set_sector_quantile(1.0);
+  SeenMemory by_max(q, kRadiusM);
+  by_max.compress(s, out);
+  EXPECT_EQ(out[0], 255) << "the radius through the door";
+  EXPECT_EQ(out[1], 128);
+}
+
+TEST(SeenMemory, KeepsAScanThatAddsAreaAndNotOneThatAddsNothing) {
+  SeenMemory m(memory_config(), kRadiusM);
+  EXPECT_TRUE(m.observe(ring(3.5f), {0.0f, 0.0f}));
+  EXPECT_FALSE(m.observe(ring(3.5f), {0.0f, 0.0f})) << "the same place again";
+  EXPECT_FALSE(m.observe(ring(3.5f), {0.2f, 0.0f})) << "one cell on: about 0.8 m^2 new, under min_gain_m2";
+  EXPECT_TRUE(m.observe(ring(3.5f), {5.0f, 0.0f})) << "a new place";
+  EXPECT_EQ(m.viewpoint_count(), 2);
+}
+
+TEST(SeenMemory, WhenFullTheViewpointTheOthersCoverMostIsDropped) {
+  SeenMemory m(memory_config(2), kRadiusM);
+  ASSERT_TRUE(m.observe(ring(0.5f), {0.0f, 0.0f}));  // A: a small room
+  ASSERT_TRUE(m.observe(ring(3.5f), {0.3f, 0.0f}));  // B: open, covers all of A
+  ASSERT_TRUE(m.observe(ring(3.5f), {6.0f, 0.0f}));  // C: a new place, memory full
+  ASSERT_EQ(m.viewpoint_count(), 2);
+  std::vector<Point2> kept = {m.viewpoint(0), m.viewpoint(1)};
+  EXPECT_NE(kept[0], (Point2{0.0f, 0.0f}));
+  EXPECT_NE(kept[1], (Point2{0.0f, 0.0f})) << "A, covered by B, went";
+  EXPECT_TRUE(m.seen({0.0f, 0.4f})) << "what A saw is still seen, through B";
+  EXPECT_FALSE(m.observe(ring(0.4f), {6.0f, 0.5f})) << "full, and it adds nothing: not kept";
+}
+
+TEST(SeenMemory, AnOpeningLiesWhereTheLaserSawFreeSpaceGoOnAndClosesWhenSeen) {
+  SeenMemory m(memory_config(), kRadiusM);
+  m.observe(corridor(), {0.0f, 0.0f});
+  ASSERT_EQ(m.openings().size(), 2u) << "one at each end of the corridor";
+  bool east = false, west = false;
+  for (const auto& o : m.openings()) {
+    east = east || (o.position.x > 2.0f && std::abs(o.position.y) < 0.1f);
+    west = west || (o.position.x < -2.0f && std::abs(o.position.y) < 0.1f);
+    EXPECT_EQ(o.anchor, (Point2{0.0f, 0.0f}));
+    EXPECT_GT(o.utility_m2, 0.5f);
+    EXPECT_FALSE(m.seen(o.position));
+  }
+  EXPECT_TRUE(east && west);
+  // Walking east: the scan from 2 m on covers the east opening, which closes; a new one lies further on.
+  m.observe(corridor(), {2.0f, 0.0f});
+  for (const auto& o : m.openings()) {
+    EXPECT_FALSE(o.position.x > 2.0f && o.position.x < 2.6f) << "the east opening closed";
+  }
+  bool further = false;
+  for (const auto& o : m.openings()) further = further || o.position.x > 4.0f;
+  EXPECT_TRUE(further);
+}
+
+TEST(SeenMemory, AnOpeningInsideTheSeenRegionIsSuppressed) {
+  SeenMemory m(memory_config(), kRadiusM);
+  m.observe(ring(3.5f), {2.5f, 0.0f});  // the east end of the corridor already seen
+  m.observe(corridor(), {0.0f, 0.0f});
+  bool west = false;
+  for (const auto& o : m.openings()) {
+    EXPECT_GT(std::hypot(o.position.x - 2.3f, o.position.y), 0.5f)
+        << "no opening at the corridor's east end: it was seen";
+    west = west || (o.position.x < -2.0f && std::abs(o.position.y) < 0.1f);
+  }
+  EXPECT_TRUE(west) << "the west end was not seen";
+}
+
+TEST(SeenMemory, AnOpeningWithLittleUnseenAroundItIsSuppressed) {
+  auto c = memory_config();
+  c.set_min_unseen_share(0.9);  // demand an opening with almost nothing seen around it
+  SeenMemory m(c, kRadiusM);
+  m.observe(corridor(), {0.0f, 0.0f});
+  EXPECT_TRUE(m.openings().empty()) << "the disc around each end overlaps the seen corridor";
+}
+
+TEST(SeenMemory, AMergedMessageGivesTheTeammatesSeenRegionAndOpenings) {
+  SeenMemory a(memory_config(), kRadiusM), b(memory_config(), kRadiusM);
+  a.observe(corridor(), {0.0f, 0.0f});
+  a.observe(ring(1.0f), {-3.0f, 0.0f});
+  std::vector<float> msg(static_cast<size_t>(a.message_size()));
+  a.write_message(msg);
+  ASSERT_TRUE(b.merge(msg));
+  EXPECT_EQ(b.viewpoint_count(), a.viewpoint_count());
+  EXPECT_EQ(b.openings().size(), a.openings().size());
+  for (float x = -4.0f; x <= 4.0f; x += 0.3f) {
+    for (float y = -1.0f; y <= 1.0f; y += 0.3f) EXPECT_EQ(b.seen({x, y}), a.seen({x, y})) << x << "," << y;
+  }
+  // The same message again (a teammate repeats itself every tick) adds nothing.
+  ASSERT_TRUE(b.merge(msg));
+  EXPECT_EQ(b.viewpoint_count(), a.viewpoint_count());
+  EXPECT_EQ(b.openings().size(), a.openings().size());
+}
+
+TEST(SeenMemory, AMalformedMessageIsRefusedAndChangesNothing) {
+  SeenMemory a(memory_config(), kRadiusM), b(memory_config(), kRadiusM);
+  a.observe(corridor(), {0.0f, 0.0f});
+  std::vector<float> msg(static_cast<size_t>(a.message_size()));
+  a.write_message(msg);
+  auto bad = msg;
+  bad.pop_back();
+  EXPECT_FALSE(b.merge(bad)) << "short";
+  bad = msg;
+  bad[0] = 33;  // more viewpoints than the capacity
+  EXPECT_FALSE(b.merge(bad));
+  bad = msg;
+  bad[3] = 256;  // a range over 255
+  EXPECT_FALSE(b.merge(bad));
+  bad = msg;
+  bad[1] = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_FALSE(b.merge(bad));
+  EXPECT_EQ(b.viewpoint_count(), 0);
+  EXPECT_TRUE(b.openings().empty());
+}
+
+TEST(SeenMemory, MessageSizeIsFixedByTheConfigAndStaysUnderTwoKilobytes) {
+  SeenMemory m(memory_config(32), kRadiusM);
+  EXPECT_EQ(m.message_size(), 2 + 32 * 26 + 32 * 5);
+  EXPECT_EQ(m.message_bytes(), 4 + 32 * 28 + 32 * 9);
+  EXPECT_LE(m.message_bytes() + 50 * 2 * 4, 2048) << "with a 50-point trajectory of floats";
+}
+
+TEST(SeenMemory, AConfigOutsideItsRangesIsRefusedByName) {
+  auto c = memory_config();
+  c.set_sectors(7);
+  try {
+    SeenMemory m(c, kRadiusM);
+    FAIL() << "7 sectors accepted";
+  } catch (const BuildError& e) {
+    EXPECT_NE(std::string(e.what()).find("exploration.seen.sectors"), std::string::npos) << e.what();
+  }
+  c = memory_config();
+  c.set_sector_quantile(1.5);
+  EXPECT_THROW(SeenMemory(c, kRadiusM), BuildError);
+}
+
+TEST(ExplorationModuleMemory, TheMessageCarriesTheMemoryAndTheStateDoesNotChange) {
+  config::ExplorationConfig x;
+  ExplorationModule plain(x, 2, 0), with(x, 2, 0), mate(x, 2, 1);
+  with.enable_seen_memory(memory_config(), kRadiusM);
+  mate.enable_seen_memory(memory_config(), kRadiusM);
+  const LaserScan s = corridor();
+  for (auto* m : {&plain, &with}) m->reset(s, Pose{}, 1);
+  mate.reset(ring(3.5f), Pose{5.0, 0.0, 0.0}, 2);
+  EXPECT_EQ(with.message().size(), plain.message().size() + static_cast<size_t>(with.seen_memory()->message_size()));
+  EXPECT_EQ(plain.seen_memory(), nullptr);
+  with.receive(1, mate.message());
+  plain.receive(1, mate.message());
+  EXPECT_TRUE(with.seen_memory()->seen({5.5f, 0.0f})) << "the teammate's viewpoint merged";
+  const auto a = plain.state(), b = with.state();
+  EXPECT_EQ(std::vector<float>(a.begin(), a.end()), std::vector<float>(b.begin(), b.end()));
+  EXPECT_EQ(with.received(1)[0], 5.0f) << "the trajectory part as before";
+  auto garbled = std::vector<float>(mate.message().begin(), mate.message().end());
+  garbled[100 + 1] = std::numeric_limits<float>::infinity();
+  with.receive(1, garbled);
+  EXPECT_EQ(with.rejected_messages(), 1u);
+}
+
+TEST(ViewpointRouter, ARouteGoesThroughViewpointsThatSeeEachOther) {
+  // A: a corridor scan at the origin; B: open at 1.5 m east; the opening east of B.
+  SeenMemory m(memory_config(), kRadiusM);
+  m.observe(corridor(), {0.0f, 0.0f});
+  m.observe(ring(3.5f), {1.6f, 0.0f});
+  int far = -1;
+  for (size_t o = 0; o < m.openings().size(); ++o) {
+    if (m.openings()[o].position.x > 3.0f) far = static_cast<int>(o);
+  }
+  ASSERT_GE(far, 0);
+  ViewpointRouter router;
+  // From the west end, with a scan that sees nothing (all beams 0.1 m): only the memory links.
+  const Point2 here{-1.0f, 0.0f};
+  router.plan(m, here, ring(0.1f));
+  const Route r = router.route_to_opening(m, far);
+  ASSERT_GE(r.points.size(), 2u);
+  EXPECT_EQ(r.points.back(), m.openings()[static_cast<size_t>(far)].position);
+  EXPECT_GT(r.length_m, 4.0f);
+  EXPECT_LT(r.length_m, 5.5f);
+}
+
+TEST(OpeningsExplorer, FollowLineStaysOnTheStraightLine) {
+  // From (0, 0) to (1, 0.4): +x first, then +y once the line has risen by half a cell.
+  EXPECT_EQ(follow_line({0, 0}, {1.0f, 0.4f}, {0, 0}, 0xF), Action::kPlusX);
+  EXPECT_EQ(follow_line({0, 0}, {1.0f, 0.4f}, {0.6f, 0.0f}, 0xF), Action::kPlusY);
+  EXPECT_EQ(follow_line({0, 0}, {1.0f, 0.0f}, {0.4f, 0.0f}, 0xE), Action::kStay) << "+x masked: no move gets nearer";
+  EXPECT_EQ(move_towards({0, 0}, {1.0f, 0.4f}, 0xE), Action::kPlusY);
+}
+
+}  // namespace
+}  // namespace mapless
