@@ -12,7 +12,8 @@ function keys(o, want) {
 }
 if (kind === 'eval') {
   keys(j, ['exploration_rate', 'path_length_m', 'success_rate', 'collision_rate', 'wall_collision_rate',
-           'robot_collision_rate', 'episodes', 'robots']);
+           'robot_collision_rate', 'episodes', 'robots', 'message_bytes_per_robot_per_tick']);
+  if (j.message_bytes_per_robot_per_tick !== 0) fail(`a robot alone sends nothing, not ${j.message_bytes_per_robot_per_tick} bytes`);
   if (num(j, 'wall_collision_rate') + num(j, 'robot_collision_rate') < num(j, 'collision_rate')) fail('walls + robots < collisions');
   keys(j.exploration_rate, ['mean', 'std']);
   keys(j.path_length_m, ['mean', 'std']);

@@ -40,6 +40,7 @@ Result<EvalSummary> evaluate(TeamEnv& env, const TeamPolicy& policy, int episode
   EvalSummary out;
   out.episodes = episodes;
   out.robots = env.num_robots();
+  out.message_bytes = env.num_robots() > 1 ? env.module(0).message_bytes() : 0;
   std::vector<double> rates, paths;
   int successes = 0, collisions = 0, walls = 0, robots = 0;
   for (int e = 0; e < episodes; ++e) {
@@ -121,6 +122,7 @@ nlohmann::json to_json(const EvalSummary& s) {
       {"robot_collision_rate", s.robot_collision_rate},
       {"episodes", s.episodes},
       {"robots", s.robots},
+      {"message_bytes_per_robot_per_tick", s.message_bytes},
   };
 }
 

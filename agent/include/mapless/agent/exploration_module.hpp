@@ -75,6 +75,11 @@ class ExplorationModule {
   const SeenMemory* seen_memory() const { return seen_ ? &*seen_ : nullptr; }
   /// What this robot broadcasts: its trajectory vector, then its memory's message when it has one.
   std::span<const float> message();
+  /// Bytes of message() on the wire: the trajectory as 32-bit floats, and the memory packed
+  /// (SeenMemory::message_bytes).
+  int message_bytes() const {
+    return 8 * trajectory_.capacity() + (seen_ ? seen_->message_bytes() : 0);
+  }
   /// Malformed memory messages received (and not merged) since construction.
   std::uint64_t rejected_messages() const { return rejected_; }
 

@@ -32,6 +32,9 @@ struct EvalSummary {
   double robot_collision_rate = 0.0;
   int episodes = 0;
   int robots = 0;
+  /// Bytes each robot broadcasts per tick (its trajectory as 32-bit floats, and its memory of what
+  /// was seen packed as SeenMemory::message_bytes says); 0 for a robot alone, which sends nothing.
+  int message_bytes = 0;
   std::vector<EpisodeSummary> per_episode;
 };
 
@@ -56,7 +59,7 @@ TeamPolicy network_policy(std::vector<Actor> actors, bool greedy, std::uint64_t 
 
 /// The summary as JSON: {"exploration_rate": {"mean":..,"std":..}, "path_length_m": {...},
 /// "success_rate":.., "collision_rate":.., "wall_collision_rate":.., "robot_collision_rate":..,
-/// "episodes":.., "robots":..} (docs/json.md).
+/// "episodes":.., "robots":.., "message_bytes_per_robot_per_tick":..} (docs/json.md).
 nlohmann::json to_json(const EvalSummary& summary);
 
 }  // namespace mapless
