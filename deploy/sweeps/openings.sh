@@ -8,11 +8,14 @@
 # 3. the test maps of the general explorer's targets, for the record (chosen on nothing here).
 # Designs are chosen on parts 1 and 2 only (validation buildings).
 # Writes docs/results/openings.md and the section of docs/experiments.md between the openings markers.
-# Usage: deploy/sweeps/openings.sh [EPISODES]   (default 100)
+# Usage: deploy/sweeps/openings.sh [EPISODES [LARGE_EPISODES]]   (default 100; LARGE_EPISODES, for the office and
+# the large held-out buildings, default EPISODES: the memory's rules cost about a millisecond per robot per
+# step there, measured in docs/experiments.md)
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/../common.sh"
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
-sweep_begin openings 100 "$@"
+sweep_begin openings 100 "${1:-}"
+large_episodes="${2:-$episodes}"
 G="$MAPS/generated"
 VAL="$G/validation_small"
 
@@ -70,14 +73,18 @@ config 3000 200 > "$work/large.pbtxt"
   echo
   echo "| map | robots | method | success | path per robot (m) | exploration rate | walls | robots hit |"
   echo "|---|---|---|---|---|---|---|---|"
+  echo "Episodes per row: $episodes; the office and the large held-out buildings: $large_episodes."
+  echo
   for spec in "dungeon/test (32 maps)|$MAPS/dungeon/test|small|1" "test1|$MAPS/seed/test1.txt|small|1" \
               "test2|$MAPS/seed/test2.txt|small|1" "reference|$MAPS/seed/reference.txt|small|8" \
               "dungeon/test (32 maps)|$MAPS/dungeon/test|small|8" "office 100 x 60|$MAPS/large/office_100x60.txt|large|4" \
               "held-out buildings, large (20)|$G/test/large|large|4"; do
     IFS='|' read -r label map budget n <<< "$spec"
     echo "  $label, $n robot(s)" >&2
+    count="$episodes"
+    [ "$budget" = large ] && count="$large_episodes"
     for b in openings frontier; do
-      "$M" eval --config "$work/$budget.pbtxt" --map "$map" --robots "$n" --episodes "$episodes" --baseline "$b" --json "$work/t.json" > /dev/null
+      "$M" eval --config "$work/$budget.pbtxt" --map "$map" --robots "$n" --episodes "$count" --baseline "$b" --json "$work/t.json" > /dev/null
       name="openings (map-free, hand-made)"
       [ "$b" = frontier ] && name="frontier (Yamauchi)"
       echo "| $label | $n | $name | $(stats "$work/t.json") |"
