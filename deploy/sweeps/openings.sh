@@ -9,8 +9,8 @@
 # Designs are chosen on parts 1 and 2 only (validation buildings).
 # Writes docs/results/openings.md and the section of docs/experiments.md between the openings markers.
 # Usage: deploy/sweeps/openings.sh [EPISODES [LARGE_EPISODES]]   (default 100; LARGE_EPISODES, for the office and
-# the large held-out buildings, default EPISODES: the memory's rules cost about a millisecond per robot per
-# step there, measured in docs/experiments.md)
+# the large held-out buildings, default EPISODES: there the memory's rules, with three teammates' memories
+# to merge, cost milliseconds per robot per step, against microseconds for the frontier explorer)
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/../common.sh"
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
@@ -71,10 +71,10 @@ config 3000 200 > "$work/large.pbtxt"
   echo "**The test maps** of the general explorer's targets (K = 32; the general network's rows are in"
   echo "[its table](#the-general-explorer-one-network-for-unseen-buildings-and-any-team-size)):"
   echo
-  echo "| map | robots | method | success | path per robot (m) | exploration rate | walls | robots hit |"
-  echo "|---|---|---|---|---|---|---|---|"
   echo "Episodes per row: $episodes; the office and the large held-out buildings: $large_episodes."
   echo
+  echo "| map | robots | method | success | path per robot (m) | exploration rate | walls | robots hit |"
+  echo "|---|---|---|---|---|---|---|---|"
   for spec in "dungeon/test (32 maps)|$MAPS/dungeon/test|small|1" "test1|$MAPS/seed/test1.txt|small|1" \
               "test2|$MAPS/seed/test2.txt|small|1" "reference|$MAPS/seed/reference.txt|small|8" \
               "dungeon/test (32 maps)|$MAPS/dungeon/test|small|8" "office 100 x 60|$MAPS/large/office_100x60.txt|large|4" \
