@@ -118,15 +118,18 @@ OpeningsExplorer::OpeningsExplorer(OpeningsExplorerConfig config) : config_(conf
 
 void OpeningsExplorer::reset() {
   has_goal_ = false;
+  committed_ = false;
   stalled_ = 0;
   step_ = 0;
   bans_.clear();
+  blocked_.clear();
 }
 
 Action OpeningsExplorer::act(const SeenMemory& memory, Point2 here, std::span<const float, kNumBeams> scan_m,
                              std::uint8_t allowed, std::span<const Point2> teammates, Rng& rng) {
   ++step_;
   std::erase_if(bans_, [&](const Ban& b) { return b.until <= step_; });
+  std::erase_if(blocked_, [&](const Ban& b) { return b.until <= step_; });
   router_.plan(memory, here, scan_m);
   const auto openings = memory.openings();
   int best = -1;
@@ -146,7 +149,7 @@ Action OpeningsExplorer::act(const SeenMemory& memory, Point2 here, std::span<co
       }
     }
     // Keep to the goal in hand unless another is clearly cheaper: no dithering between two.
-    if (has_goal_ && distance(goal_, p) < 0.5f) cost -= 3.0f;
+    if (has_goal_ && distance(goal_, p) < 0.5f) cost -= config_.goal_bonus_m;
     if (cost < best_cost) {
       best_cost = cost;
       best = static_cast<int>(o);
@@ -193,44 +196,83 @@ Action OpeningsExplorer::act(const SeenMemory& memory, Point2 here, std::span<co
     // else the first, which lies inside a polygon that holds here (its line was seen free).
     leg_ = 0;
     for (size_t i = route_.points.size(); i-- > 0;) {
-      if (in_line_of_sight(scan_m, here, route_.points[i])) {
+      bool blocked = false;
+      for (const Ban& b : blocked_) blocked = blocked || distance(b.at, route_.points[i]) < 0.1f;
+      if (!blocked && in_line_of_sight(scan_m, here, route_.points[i])) {
         leg_ = i;
         break;
       }
     }
+    // A route point where the robot already stands is passed.
+    while (leg_ + 1 < route_.points.size() && distance(here, route_.points[leg_]) < 0.15f) ++leg_;
     waypoint_ = route_.points[leg_];
     leg_start_ = here;
     committed_ = true;
   }
-  // Along the straight line from where this leg started: the cells the laser saw free.
-  const Action a = follow_line(leg_start_, waypoint_, here, allowed);
+  // Through the cells the current scan shows free, towards the free cell nearest the waypoint.
+  const Action a = local_.toward(scan_m, here, waypoint_, allowed);
   if (a == Action::kStay) {
+    // The line the laser saw is not one a robot can walk (a corner it cannot cut): no shortcut to
+    // this point for a while; the route's own legs remain.
+    blocked_.push_back({waypoint_, step_ + config_.ban_steps / 6});
     committed_ = false;
     return move_towards(here, waypoint_, allowed);
   }
   return a;
 }
 
-Action follow_line(Point2 from, Point2 to, Point2 here, std::uint8_t allowed) {
-  const float lx = to.x - from.x, ly = to.y - from.y;
-  const float len = std::hypot(lx, ly);
-  const float now = distance(here, to);
-  Action best = Action::kStay;
-  float best_off = kInf, best_left = kInf;
-  for (int a = 0; a < kNumActions; ++a) {
-    if (!((allowed >> a) & 1u)) continue;
-    const Point2 next{here.x + static_cast<float>(kActionDx[a] * kCellSizeM),
-                      here.y + static_cast<float>(kActionDy[a] * kCellSizeM)};
-    const float left = distance(next, to);
-    if (left >= now - 1e-4f) continue;
-    const float off = len > 1e-4f ? std::abs((next.x - from.x) * ly - (next.y - from.y) * lx) / len : 0.0f;
-    if (off < best_off - 1e-4f || (off < best_off + 1e-4f && left < best_left)) {
-      best = static_cast<Action>(a);
-      best_off = off;
-      best_left = left;
+LocalPlanner::LocalPlanner(int half_cells) : half_(half_cells), side_(2 * half_cells + 1) {
+  free_.resize(static_cast<size_t>(side_ * side_));
+  parent_.resize(static_cast<size_t>(side_ * side_));
+  queue_.reserve(static_cast<size_t>(side_ * side_));
+}
+
+Action LocalPlanner::toward(std::span<const float, kNumBeams> scan_m, Point2 here, Point2 target,
+                            std::uint8_t allowed) {
+  // A cell is free when the beams towards its centre (and their neighbours) reach past it: what
+  // the current scan shows, nothing remembered.
+  for (int y = -half_; y <= half_; ++y) {
+    for (int x = -half_; x <= half_; ++x) {
+      const Point2 c{static_cast<float>(x * kCellSizeM), static_cast<float>(y * kCellSizeM)};
+      free_[static_cast<size_t>(index(x, y))] = (x == 0 && y == 0) || in_line_of_sight(scan_m, {0.0f, 0.0f}, c, 0.1f);
     }
   }
-  return best;
+  std::fill(parent_.begin(), parent_.end(), -1);
+  queue_.clear();
+  const int start = index(0, 0);
+  parent_[static_cast<size_t>(start)] = start;
+  queue_.push_back(start);
+  const Point2 goal{target.x - here.x, target.y - here.y};
+  int best = start;
+  float best_d = std::hypot(goal.x, goal.y);
+  for (size_t q = 0; q < queue_.size(); ++q) {
+    const int i = queue_[q];
+    const int x = i % side_ - half_, y = i / side_ - half_;
+    const float d =
+        std::hypot(static_cast<float>(x * kCellSizeM) - goal.x, static_cast<float>(y * kCellSizeM) - goal.y);
+    if (d < best_d - 1e-4f) {
+      best_d = d;
+      best = i;
+    }
+    for (int a = 0; a < kNumActions; ++a) {
+      // The first move must be one the mask allows; after it, any free cell.
+      if (i == start && !((allowed >> a) & 1u)) continue;
+      const int nx = x + kActionDx[a], ny = y + kActionDy[a];
+      if (nx < -half_ || ny < -half_ || nx > half_ || ny > half_) continue;
+      const int n = index(nx, ny);
+      if (parent_[static_cast<size_t>(n)] >= 0 || !free_[static_cast<size_t>(n)]) continue;
+      parent_[static_cast<size_t>(n)] = i;
+      queue_.push_back(n);
+    }
+  }
+  if (best == start) return Action::kStay;
+  int step = best;
+  while (parent_[static_cast<size_t>(step)] != start) step = parent_[static_cast<size_t>(step)];
+  const int dx = step % side_ - half_, dy = step / side_ - half_;
+  for (int a = 0; a < kNumActions; ++a) {
+    if (kActionDx[a] == dx && kActionDy[a] == dy) return static_cast<Action>(a);
+  }
+  return Action::kStay;
 }
 
 }  // namespace mapless

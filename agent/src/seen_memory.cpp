@@ -23,6 +23,24 @@ constexpr float kOpeningPlaceM = 0.3f;
 // pieces of at most kMaxRunBeams, an opening each.
 constexpr int kMinRunBeams = 5;
 constexpr int kMaxRunBeams = 30;
+// Adjacent beams whose ranges differ by more than this pass an edge that hides something, metres.
+constexpr float kJumpM = 0.6f;
+constexpr int kJumpBeams = 3;
+
+// atan2 in degrees, [0, 360), within 1e-3 degrees (a polynomial on the octant): the sector of a
+// point is asked for millions of times per episode, and libm's atan2f was a fifth of the time.
+float angle_deg(float dy, float dx) {
+  const float ax = std::abs(dx), ay = std::abs(dy);
+  const float mx = std::max(ax, ay), mn = std::min(ax, ay);
+  if (mx == 0.0f) return 0.0f;
+  const float a = mn / mx, q = a * a;
+  float r = ((-0.0464964749f * q + 0.15931422f) * q - 0.327622764f) * q * a + a;
+  if (ay > ax) r = 0.5f * kPi - r;
+  if (dx < 0.0f) r = kPi - r;
+  float deg = r * (180.0f / kPi);
+  if (dy < 0.0f) deg = 360.0f - deg;
+  return deg >= 360.0f ? deg - 360.0f : deg;
+}
 
 std::string range_text(const char* field, double v, const char* range) {
   return std::string("exploration.seen.") + field + " = " + std::to_string(v) + ": expected " + range;
@@ -59,6 +77,9 @@ SeenMemory::SeenMemory(const config::SeenConfig& config, double radius_m)
   positions_.reserve(static_cast<size_t>(capacity_));
   ranges_.reserve(static_cast<size_t>(capacity_ * sectors_));
   openings_.reserve(static_cast<size_t>(opening_capacity_));
+  unique_valid_.reserve(static_cast<size_t>(capacity_));
+  unique_m2_.reserve(static_cast<size_t>(capacity_));
+  scratch_near_.reserve(static_cast<size_t>(capacity_));
   scratch_ranges_.resize(static_cast<size_t>(sectors_));
   scratch_beams_.reserve(kNumBeams);
 }
@@ -66,6 +87,8 @@ SeenMemory::SeenMemory(const config::SeenConfig& config, double radius_m)
 void SeenMemory::reset() {
   positions_.clear();
   ranges_.clear();
+  unique_valid_.clear();
+  unique_m2_.clear();
   openings_.clear();
 }
 
@@ -92,8 +115,7 @@ float SeenMemory::sector_range_m(int i, int s) const {
 }
 
 int SeenMemory::sector_of(float dx, float dy) const {
-  float deg = std::atan2(dy, dx) * (180.0f / kPi);
-  if (deg < 0.0f) deg += 360.0f;
+  const float deg = angle_deg(dy, dx);
   const float width = 360.0f / static_cast<float>(sectors_);
   return static_cast<int>((deg + 0.5f * width) / width) % sectors_;
 }
@@ -146,8 +168,17 @@ float SeenMemory::unseen_area_m2(Point2 position, std::span<const std::uint8_t> 
 }
 
 float SeenMemory::unique_area_m2(int i) const {
+  if (unique_valid_[static_cast<size_t>(i)]) return unique_m2_[static_cast<size_t>(i)];
   const float width = 2.0f * kPi / static_cast<float>(sectors_);
   const Point2 v = positions_[static_cast<size_t>(i)];
+  // Only viewpoints within twice the radius can cover any of this one's polygon.
+  auto& near = scratch_near_;
+  near.clear();
+  const float reach = 2.0f * radius_m_ + 2.0f * kInsideMarginM;
+  for (int j = 0; j < viewpoint_count(); ++j) {
+    const Point2 w = positions_[static_cast<size_t>(j)];
+    if (j != i && (w.x - v.x) * (w.x - v.x) + (w.y - v.y) * (w.y - v.y) <= reach * reach) near.push_back(j);
+  }
   float area = 0.0f;
   for (int s = 0; s < sectors_; ++s) {
     const float range = sector_range_m(i, s);
@@ -157,12 +188,24 @@ float SeenMemory::unique_area_m2(int i) const {
       for (float r = 0.5f * kSampleStepM; r <= range; r += kSampleStepM) {
         const Point2 p{v.x + r * c, v.y + r * sn};
         bool covered = false;
-        for (int j = 0; j < viewpoint_count() && !covered; ++j) covered = j != i && inside(j, p, kInsideMarginM);
+        for (size_t k = 0; k < near.size() && !covered; ++k) covered = inside(near[k], p, kInsideMarginM);
         if (!covered) area += r * kSampleStepM * 0.5f * width;
       }
     }
   }
+  unique_m2_[static_cast<size_t>(i)] = area;
+  unique_valid_[static_cast<size_t>(i)] = true;
   return area;
+}
+
+void SeenMemory::changed(Point2 at) {
+  // A viewpoint added or replaced at `at` changes the own areas of those that can overlap it.
+  const float reach = 2.0f * radius_m_ + 2.0f * kInsideMarginM;
+  for (int j = 0; j < viewpoint_count(); ++j) {
+    const Point2 w = positions_[static_cast<size_t>(j)];
+    if ((w.x - at.x) * (w.x - at.x) + (w.y - at.y) * (w.y - at.y) <= reach * reach)
+      unique_valid_[static_cast<size_t>(j)] = false;
+  }
 }
 
 bool SeenMemory::keep(Point2 position, std::span<const std::uint8_t> ranges) {
@@ -175,6 +218,9 @@ bool SeenMemory::keep(Point2 position, std::span<const std::uint8_t> ranges) {
   if (viewpoint_count() < capacity_) {
     positions_.push_back(position);
     ranges_.insert(ranges_.end(), ranges.begin(), ranges.end());
+    unique_valid_.push_back(false);
+    unique_m2_.push_back(0.0f);
+    changed(position);
     return true;
   }
   // Full: the viewpoint that the others cover most goes, if the new one adds more than it does.
@@ -188,8 +234,11 @@ bool SeenMemory::keep(Point2 position, std::span<const std::uint8_t> ranges) {
     }
   }
   if (!(gain > worst_area) && !covers_opening) return false;
+  const Point2 gone = positions_[static_cast<size_t>(worst)];
   positions_[static_cast<size_t>(worst)] = position;
   std::copy(ranges.begin(), ranges.end(), ranges_.begin() + static_cast<std::ptrdiff_t>(worst * sectors_));
+  changed(gone);
+  changed(position);
   return true;
 }
 
@@ -274,6 +323,29 @@ bool SeenMemory::observe(std::span<const float, kNumBeams> scan_m, Point2 positi
       }
     }
     b += len;
+  }
+  // Depth jumps: where a beam passes an edge (a door frame, a corner) that hides what lies beside
+  // it, the space just past the edge along the longer beam was seen free but what it leads to was
+  // not: a room behind a door that is shallower than the radius has no run of far beams.
+  for (int b = 0; b < kNumBeams; ++b) {
+    const int c = (b + 1) % kNumBeams;
+    const float rb = scan_m[static_cast<size_t>(b)], rc = scan_m[static_cast<size_t>(c)];
+    const float near = std::min(rb, rc),
+                far_r = std::isfinite(rb) && std::isfinite(rc) ? std::max(rb, rc) : radius_m_ + 1.0f;
+    if (!(near < radius_m_) || !(far_r - near > kJumpM)) continue;
+    const int along = rb > rc ? b : c;
+    // The far side must hold for kJumpBeams beams: a lone long beam slips through a diagonal
+    // gap between two wall cells, which no robot passes.
+    const int dir = rb > rc ? -1 : 1;
+    bool wide = true;
+    for (int k = 1; k < kJumpBeams && wide; ++k) {
+      const float r = scan_m[static_cast<size_t>(((along + dir * k) % kNumBeams + kNumBeams) % kNumBeams)];
+      wide = !std::isfinite(r) || r > near + kJumpM;
+    }
+    if (!wide) continue;
+    const float d = std::min(near + kOpeningPlaceM, far_r - 0.1f);
+    const float ang = static_cast<float>(along) * (kPi / 180.0f);
+    consider_opening({{position.x + d * std::cos(ang), position.y + d * std::sin(ang)}, position, 0.0f});
   }
   return kept;
 }

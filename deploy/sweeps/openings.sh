@@ -21,7 +21,7 @@ VAL="$G/validation_small"
 
 config() {  # config STEPS MAX_PATH_M [SEEN_FIELDS] > file: the general experiment with this budget and memory
   sweep_experiment "$X/general.pbtxt" | sweep_budget "$1" "$2" |
-    sed -e "s|^exploration {|exploration {\n  seen { ${3:-viewpoints: 32} }|"
+    sed -e "s|^exploration {|exploration {\n  seen { ${3:-} }|"
 }
 
 # stats JSON: success | path | rate | walls | robots
@@ -44,7 +44,7 @@ config 3000 200 > "$work/large.pbtxt"
   echo "|---|---|---|---|---|---|---|---|---|---|---|"
   for n in 1 4; do
     "$M" eval --config "$work/small.pbtxt" --map "$VAL" --robots "$n" --episodes "$episodes" --baseline frontier --json "$work/f.json" > /dev/null
-    for k in 4 8 16 32 64 128 256; do
+    for k in 4 8 16 32 48 64 128 256; do
       echo "  memory curve: $n robot(s), K = $k" >&2
       config 1000 60 "viewpoints: $k" > "$work/k.pbtxt"
       # The bytes of a team's message, whatever the team size of the row.
@@ -54,7 +54,7 @@ config 3000 200 > "$work/large.pbtxt"
     done
   done
   echo
-  echo "**The compression of a sector** (one robot, K = 32): the q-quantile of its beams' ranges"
+  echo "**The compression of a sector** (one robot, K = 48): the q-quantile of its beams' ranges"
   echo "(\`exploration.seen.sector_quantile\`; 0 = the nearest return) and the number of sectors:"
   echo
   echo "| sectors | quantile | bytes per robot per tick | success | path per robot (m) | exploration rate | walls | robots hit |"
@@ -62,13 +62,13 @@ config 3000 200 > "$work/large.pbtxt"
   for spec in "24 0" "24 0.25" "24 0.5" "12 0" "72 0"; do
     read -r s q <<< "$spec"
     echo "  compression: $s sectors, quantile $q" >&2
-    config 1000 60 "viewpoints: 32 sectors: $s sector_quantile: $q" > "$work/c.pbtxt"
+    config 1000 60 "viewpoints: 48 sectors: $s sector_quantile: $q" > "$work/c.pbtxt"
     "$M" eval --config "$work/c.pbtxt" --map "$VAL" --robots 2 --episodes 1 --baseline openings --json "$work/b.json" > /dev/null
     "$M" eval --config "$work/c.pbtxt" --map "$VAL" --robots 1 --episodes "$episodes" --baseline openings --json "$work/o.json" > /dev/null
     echo "| $s | $q | $(jq -r '.message_bytes_per_robot_per_tick' "$work/b.json") | $(stats "$work/o.json") |"
   done
   echo
-  echo "**The test maps** of the general explorer's targets (K = 32; the general network's rows are in"
+  echo "**The test maps** of the general explorer's targets (K = 48, the default; the general network's rows are in"
   echo "[its table](#the-general-explorer-one-network-for-unseen-buildings-and-any-team-size)):"
   echo
   echo "Episodes per row: $episodes; the office and the large held-out buildings: $large_episodes."

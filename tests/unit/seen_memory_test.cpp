@@ -113,6 +113,25 @@ TEST(SeenMemory, AnOpeningLiesWhereTheLaserSawFreeSpaceGoOnAndClosesWhenSeen) {
   EXPECT_TRUE(further);
 }
 
+TEST(SeenMemory, ADoorIntoARoomShallowerThanTheRadiusGivesAnOpeningPastItsFrame) {
+  // Walls at 1 m; a door of 10 beams (0..9 degrees) onto a room whose far wall is 1.8 m away:
+  // no beam goes past the radius, but the door's frame hides the room's sides.
+  LaserScan s = ring(1.0f);
+  for (int b = 0; b <= 9; ++b) s[static_cast<size_t>(b)] = 1.8f;
+  SeenMemory m(memory_config(), kRadiusM);
+  m.observe(s, {0.0f, 0.0f});
+  bool past_frame = false;
+  for (const auto& o : m.openings())
+    past_frame = past_frame || (o.position.x > 1.0f && o.position.x < 1.8f && std::abs(o.position.y) < 0.4f);
+  EXPECT_TRUE(past_frame);
+  // A lone long beam (a diagonal gap between two wall cells) makes none.
+  LaserScan leak = ring(1.0f);
+  leak[40] = 3.5f;
+  SeenMemory n(memory_config(), kRadiusM);
+  n.observe(leak, {0.0f, 0.0f});
+  EXPECT_TRUE(n.openings().empty());
+}
+
 TEST(SeenMemory, AnOpeningInsideTheSeenRegionIsSuppressed) {
   SeenMemory m(memory_config(), kRadiusM);
   m.observe(ring(3.5f), {2.5f, 0.0f});  // the east end of the corridor already seen
@@ -237,11 +256,23 @@ TEST(ViewpointRouter, ARouteGoesThroughViewpointsThatSeeEachOther) {
   EXPECT_LT(r.length_m, 5.5f);
 }
 
-TEST(OpeningsExplorer, FollowLineStaysOnTheStraightLine) {
-  // From (0, 0) to (1, 0.4): +x first, then +y once the line has risen by half a cell.
-  EXPECT_EQ(follow_line({0, 0}, {1.0f, 0.4f}, {0, 0}, 0xF), Action::kPlusX);
-  EXPECT_EQ(follow_line({0, 0}, {1.0f, 0.4f}, {0.6f, 0.0f}, 0xF), Action::kPlusY);
-  EXPECT_EQ(follow_line({0, 0}, {1.0f, 0.0f}, {0.4f, 0.0f}, 0xE), Action::kStay) << "+x masked: no move gets nearer";
+TEST(LocalPlanner, GivenAWallBetweenThenItGoesRoundThroughTheFreeCells) {
+  // A wall in the next cell east, from y = -0.1 m to +1 m, open below; the target 1 m east. No move
+  // is masked, but the cell east is the wall and the cells past it are not seen free.
+  LaserScan s = ring(3.5f);
+  for (int b = 0; b < kNumBeams; ++b) {
+    const double a = b * std::acos(-1.0) / 180.0;
+    const double c = std::cos(a), sn = std::sin(a);
+    if (c > 1e-6) {
+      const double y_at = 0.2 * sn / c;  // where the beam crosses x = 0.2
+      if (y_at >= -0.1 && y_at <= 1.0) s[static_cast<size_t>(b)] = static_cast<float>(0.2 / c);
+    }
+  }
+  LocalPlanner planner;
+  EXPECT_EQ(planner.toward(s, {0, 0}, {1.0f, 0.0f}, 0xF), Action::kMinusY) << "round the wall's lower end";
+  EXPECT_EQ(planner.toward(ring(3.5f), {0, 0}, {1.0f, 0.0f}, 0xF), Action::kPlusX) << "nothing in the way";
+  EXPECT_EQ(planner.toward(ring(3.5f), {0, 0}, {1.0f, 0.0f}, 0x2), Action::kMinusX) << "only -x allowed: round it";
+  EXPECT_EQ(planner.toward(ring(0.1f), {0, 0}, {1.0f, 0.0f}, 0xF), Action::kStay) << "boxed in: nothing free";
   EXPECT_EQ(move_towards({0, 0}, {1.0f, 0.4f}, 0xE), Action::kPlusY);
 }
 

@@ -48,15 +48,35 @@ class ViewpointRouter {
 /// towards p and its two neighbours reach past p (by `margin_m`).
 bool in_line_of_sight(std::span<const float, kNumBeams> scan_m, Point2 here, Point2 p, float margin_m = 0.1f);
 
+/// Moves without a map: a breadth-first search over the cells that the current scan shows free
+/// (the beams towards a cell's centre reach past it), in a window of (2 half + 1)^2 cells around
+/// the robot, rebuilt at every decision and then forgotten.
+class LocalPlanner {
+ public:
+  explicit LocalPlanner(int half_cells = 18);
+  /// The first move of a shortest 4-connected path to the free cell nearest `target` (team
+  /// frame, metres; the robot at `here`), its first move among `allowed`; kStay when no reachable
+  /// cell is nearer than where the robot stands.
+  Action toward(std::span<const float, kNumBeams> scan_m, Point2 here, Point2 target, std::uint8_t allowed);
+
+ private:
+  int index(int x, int y) const { return (y + half_) * side_ + (x + half_); }
+  int half_, side_;
+  std::vector<bool> free_;
+  std::vector<int> parent_, queue_;
+};
+
 /// Settings of the hand-made explorer.
 struct OpeningsExplorerConfig {
   /// An opening nearer to a teammate's last heard position than to this robot costs this much
   /// more, metres (so robots spread over the openings).
   float teammate_penalty_m = 6.0f;
+  /// The opening being walked to costs this much less, metres (so it does not dither between two).
+  float goal_bonus_m = 3.0f;
   /// Each square metre of an opening's utility is worth this many metres of route.
-  float utility_weight_m_per_m2 = 0.0f;
+  float utility_weight_m_per_m2 = 1.0f;
   /// A target whose distance has not shrunk for this many decisions is given up for a while.
-  int patience = 25;
+  int patience = 10;
   /// Decisions for which a given-up opening is not chosen again.
   int ban_steps = 300;
 };
@@ -80,6 +100,7 @@ class OpeningsExplorer {
  private:
   OpeningsExplorerConfig config_;
   ViewpointRouter router_;
+  LocalPlanner local_;
   bool has_goal_ = false;
   Point2 goal_{};
   // The leg being walked: a straight line from leg_start_ to waypoint_, kept until reached.
@@ -94,12 +115,9 @@ class OpeningsExplorer {
     Point2 at;
     int until;
   };
-  std::vector<Ban> bans_;
+  std::vector<Ban> bans_;     // goals given up
+  std::vector<Ban> blocked_;  // route points whose straight line from where the robot stood was blocked
 };
-
-/// The move among `allowed` that brings `here` nearer to `to` and keeps it nearest the straight
-/// line from `from` to `to` (the cells a laser beam crossed); kStay when no allowed move gets nearer.
-Action follow_line(Point2 from, Point2 to, Point2 here, std::uint8_t allowed);
 
 /// The move among `allowed` that goes most directly towards `target` from `here` (the larger axis
 /// first); ties to the lower action index.

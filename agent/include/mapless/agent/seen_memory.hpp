@@ -84,8 +84,10 @@ class SeenMemory {
   int sector_of(float dx, float dy) const;
   bool inside(int i, Point2 p, float margin_m) const;
   bool inside_polygon(Point2 v, std::span<const std::uint8_t> ranges, Point2 p, float margin_m) const;
-  // Area of viewpoint i (or the candidate when i < 0) covered by no other kept viewpoint.
+  // Area of viewpoint i covered by no other kept viewpoint, m^2 (cached).
   float unique_area_m2(int i) const;
+  // Marks the cached own areas of the viewpoints that can overlap a polygon at `at` as stale.
+  void changed(Point2 at);
 
   int capacity_, sectors_, opening_capacity_;
   float quantile_, min_gain_m2_, merge_m_, opening_radius_m_, min_share_;
@@ -93,6 +95,11 @@ class SeenMemory {
   std::vector<Point2> positions_;
   std::vector<std::uint8_t> ranges_;  // S per kept viewpoint
   std::vector<Opening> openings_;
+  // Each kept viewpoint's area that no other covers (unique_area_m2), cached until a viewpoint
+  // near it changes.
+  mutable std::vector<bool> unique_valid_;
+  mutable std::vector<float> unique_m2_;
+  mutable std::vector<int> scratch_near_;
   std::vector<std::uint8_t> scratch_ranges_;
   mutable std::vector<float> scratch_beams_;  // compress()'s working copy of a sector's beams
 };

@@ -12,7 +12,7 @@
 namespace mapless {
 
 /// Viewpoints of the memory the hand-made explorer gets when the experiment sets none.
-inline constexpr int kOpeningsDefaultViewpoints = 32;
+inline constexpr int kOpeningsDefaultViewpoints = 48;
 
 /// Readies an experiment for the hand-made explorer: a memory of what was seen of
 /// kOpeningsDefaultViewpoints viewpoints where exploration.seen has none, and moves into a zone
