@@ -138,6 +138,15 @@ add_test(NAME cli.eval_openings_baseline
   COMMAND mapless eval --config ${PROJECT_SOURCE_DIR}/deploy/experiments/reference.pbtxt --episodes 3 --robots 2 --baseline openings)
 set_tests_properties(cli.eval_openings_baseline PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "2 robot\\(s\\), 3 episodes, openings explorer \\(map-free, hand-made\\).*\\| 0\\.[0-9]+ \\|")
+add_test(NAME cli.eval_openings_with_the_experiments_memory
+  COMMAND mapless eval --config ${PROJECT_SOURCE_DIR}/tests/data/seen_memory.pbtxt --episodes 2 --baseline openings
+          --json ${CMAKE_CURRENT_BINARY_DIR}/cli_openings.json)
+set_tests_properties(cli.eval_openings_with_the_experiments_memory PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "seen_memory: 2 robot\\(s\\), 2 episodes, openings explorer")
+add_test(NAME cli.agent_refuses_a_memory_its_samples_cannot_carry
+  COMMAND mapless-agent --config ${PROJECT_SOURCE_DIR}/tests/data/seen_memory.pbtxt --robot-id 0)
+set_tests_properties(cli.agent_refuses_a_memory_its_samples_cannot_carry PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "exploration.seen.viewpoints = 16: the memory of what was seen runs in one process only")
 add_test(NAME cli.eval_without_policy_is_refused
   COMMAND mapless eval --config ${PROJECT_SOURCE_DIR}/tests/data/no_policy.pbtxt --episodes 1)
 set_tests_properties(cli.eval_without_policy_is_refused PROPERTIES LABELS cli
