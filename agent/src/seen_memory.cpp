@@ -52,6 +52,7 @@ SeenMemory::SeenMemory(const config::SeenConfig& config, double radius_m)
     : capacity_(config.viewpoints()),
       sectors_(config.sectors()),
       opening_capacity_(config.openings()),
+      broadcast_(config.broadcast_viewpoints() > 0 ? config.broadcast_viewpoints() : config.viewpoints()),
       quantile_(static_cast<float>(config.sector_quantile())),
       min_gain_m2_(static_cast<float>(config.min_gain_m2())),
       merge_m_(static_cast<float>(config.opening_merge_m())),
@@ -61,6 +62,9 @@ SeenMemory::SeenMemory(const config::SeenConfig& config, double radius_m)
   if (capacity_ < 1 || capacity_ > 256) throw BuildError(range_text("viewpoints", capacity_, "1 to 256 for a memory"));
   if (sectors_ < 4 || sectors_ > kNumBeams || kNumBeams % sectors_ != 0) {
     throw BuildError(range_text("sectors", sectors_, "a divisor of 360 from 4 to 360"));
+  }
+  if (config.broadcast_viewpoints() < 0 || broadcast_ > capacity_) {
+    throw BuildError(range_text("broadcast_viewpoints", config.broadcast_viewpoints(), "0 (all) to seen.viewpoints"));
   }
   if (opening_capacity_ < 0 || opening_capacity_ > 256)
     throw BuildError(range_text("openings", opening_capacity_, "0 to 256"));
@@ -87,6 +91,7 @@ SeenMemory::SeenMemory(const config::SeenConfig& config, double radius_m)
 void SeenMemory::reset() {
   positions_.clear();
   ranges_.clear();
+  cursor_ = 0;
   unique_valid_.clear();
   unique_m2_.clear();
   openings_.clear();
@@ -350,12 +355,15 @@ bool SeenMemory::observe(std::span<const float, kNumBeams> scan_m, Point2 positi
   return kept;
 }
 
-void SeenMemory::write_message(std::span<float> out) const {
+void SeenMemory::write_message(std::span<float> out) {
   std::fill(out.begin(), out.end(), 0.0f);
   size_t k = 0;
-  out[k++] = static_cast<float>(viewpoint_count());
-  for (int i = 0; i < capacity_; ++i) {
-    if (i < viewpoint_count()) {
+  const int n = std::min(viewpoint_count(), broadcast_);
+  if (cursor_ >= viewpoint_count()) cursor_ = 0;
+  out[k++] = static_cast<float>(n);
+  for (int j = 0; j < broadcast_; ++j) {
+    if (j < n) {
+      const int i = (cursor_ + j) % viewpoint_count();
       out[k] = positions_[static_cast<size_t>(i)].x;
       out[k + 1] = positions_[static_cast<size_t>(i)].y;
       for (int s = 0; s < sectors_; ++s)
@@ -363,6 +371,7 @@ void SeenMemory::write_message(std::span<float> out) const {
     }
     k += 2 + static_cast<size_t>(sectors_);
   }
+  if (viewpoint_count() > 0) cursor_ = (cursor_ + n) % viewpoint_count();
   out[k++] = static_cast<float>(openings_.size());
   for (int i = 0; i < opening_capacity_; ++i) {
     if (i < static_cast<int>(openings_.size())) {
@@ -384,9 +393,9 @@ bool SeenMemory::merge(std::span<const float> m) {
   }
   const float nv = m[0];
   const auto vstride = 2 + static_cast<size_t>(sectors_);
-  const size_t obase = 1 + static_cast<size_t>(capacity_) * vstride;
+  const size_t obase = 1 + static_cast<size_t>(broadcast_) * vstride;
   const float no = m[obase];
-  if (nv < 0 || nv > static_cast<float>(capacity_) || nv != std::floor(nv)) return false;
+  if (nv < 0 || nv > static_cast<float>(broadcast_) || nv != std::floor(nv)) return false;
   if (no < 0 || no > static_cast<float>(opening_capacity_) || no != std::floor(no)) return false;
   for (int i = 0; i < static_cast<int>(nv); ++i) {
     for (int s = 0; s < sectors_; ++s) {

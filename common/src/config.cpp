@@ -209,6 +209,7 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
   c.check("exploration.seen.opening_merge_m", seen.opening_merge_m(), '[', 0, 10, ']');
   c.check("exploration.seen.opening_radius_m", seen.opening_radius_m(), '(', 0, 10, ']');
   c.check("exploration.seen.min_unseen_share", seen.min_unseen_share(), '[', 0, 1, ']');
+  c.check("exploration.seen.broadcast_viewpoints", seen.broadcast_viewpoints(), '[', 0, seen.viewpoints(), ']');
   if (x.trajectory_method() == config::TRAJECTORY_METHOD_UNSPECIFIED) {
     c.fail("exploration.trajectory_method = TRAJECTORY_METHOD_UNSPECIFIED: choose DROP_RANDOM, FIFO or MERGE_LAST");
   }

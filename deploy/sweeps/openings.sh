@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The memory of what was seen and the hand-made map-free explorer that reads it
 # (`mapless eval --baseline openings`), beside the frontier explorer on the same starts and budgets:
-# 1. the memory curve: success and path against the memory's size (viewpoints K from 4 to 256),
-#    with the bytes each robot broadcasts per tick, on the small validation family (one robot and
-#    four robots);
+# 1. the memory curve: success and path against the memory's size (viewpoints K from 4 to 256,
+#    all of them in every message, and K of 64 to 256 sending 48 a message in turn), with the bytes
+#    each robot broadcasts per tick, on the small validation family (one robot and four robots) and,
+#    for the sizes that matter there, on the wide validation family (30 episodes a row);
 # 2. how a sector's beams become its range (the compression), on the same family;
 # 3. the test maps of the general explorer's targets, for the record (chosen on nothing here).
 # Designs are chosen on parts 1 and 2 only (validation buildings).
@@ -32,29 +33,44 @@ ratio() { awk -v a="$1" -v b="$2" 'BEGIN { if (b > 0) printf "%.2f", a / b; else
 config 1000 60 > "$work/small.pbtxt"
 config 3000 200 > "$work/large.pbtxt"
 {
-  echo "Measured by \`deploy/sweeps/openings.sh $episodes\` ($episodes episodes per row, seed 1) on $(sweep_machine)."
+  echo "Measured by \`deploy/sweeps/openings.sh $episodes $large_episodes\` ($episodes episodes per row, seed 1) on $(sweep_machine)."
   echo "The small validation family (\`simulator/maps/generated/validation_small\`, 100 buildings of 36 x 24 to"
   echo "48 x 30 cells), 1,000 steps and 60 m per robot, the frontier explorer on the same starts. Path ratio:"
   echo "the hand-made explorer's path per robot over frontier's. Bytes: what each robot broadcasts per tick"
   echo "in a team (its 50-point trajectory as floats and the memory packed: \`message_bytes_per_robot_per_tick\`)."
   echo
-  echo "**The memory curve** (24 sectors by their nearest return, 32 openings):"
+  echo "**The memory curve** (24 sectors by their nearest return, 32 openings; the wide validation family,"
+  echo "100 buildings of 20 x 15 to 120 x 80 cells, with 3,000 steps and 200 m per robot and 30 episodes a row):"
   echo
   echo "| robots | viewpoints K | bytes per robot per tick | success | path per robot (m) | exploration rate | walls | robots hit | frontier success | frontier path (m) | path ratio |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|"
+  curve_row() {  # curve_row FAMILY N K B EPISODES CFG_BUDGET...
+    local family="$1" n="$2" k="$3" b="$4" count="$5"
+    shift 5
+    echo "  memory curve: ${family##*/}, $n robot(s), K = $k, $b a message" >&2
+    config "$@" "viewpoints: $k broadcast_viewpoints: $b" > "$work/k.pbtxt"
+    # The bytes of a team's message, whatever the team size of the row.
+    "$M" eval --config "$work/k.pbtxt" --map "$family" --robots 2 --episodes 1 --baseline openings --json "$work/b.json" > /dev/null
+    "$M" eval --config "$work/k.pbtxt" --map "$family" --robots "$n" --episodes "$count" --baseline openings --json "$work/o.json" > /dev/null
+    echo "| ${family##*/} | $n | $k | $b | $(jq -r '.message_bytes_per_robot_per_tick' "$work/b.json") | $(stats "$work/o.json") | $(jq -r '.success_rate' "$work/f.json") | $(path_of "$work/f.json" | xargs printf '%.2f') | $(ratio "$(path_of "$work/o.json")" "$(path_of "$work/f.json")") |"
+  }
+  echo "| family | robots | viewpoints K | sent a tick | bytes per robot per tick | success | path per robot (m) | exploration rate | walls | robots hit | frontier success | frontier path (m) | path ratio |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
   for n in 1 4; do
     "$M" eval --config "$work/small.pbtxt" --map "$VAL" --robots "$n" --episodes "$episodes" --baseline frontier --json "$work/f.json" > /dev/null
-    for k in 4 8 16 32 48 64 128 256; do
-      echo "  memory curve: $n robot(s), K = $k" >&2
-      config 1000 60 "viewpoints: $k" > "$work/k.pbtxt"
-      # The bytes of a team's message, whatever the team size of the row.
-      "$M" eval --config "$work/k.pbtxt" --map "$VAL" --robots 2 --episodes 1 --baseline openings --json "$work/b.json" > /dev/null
-      "$M" eval --config "$work/k.pbtxt" --map "$VAL" --robots "$n" --episodes "$episodes" --baseline openings --json "$work/o.json" > /dev/null
-      echo "| $n | $k | $(jq -r '.message_bytes_per_robot_per_tick' "$work/b.json") | $(stats "$work/o.json") | $(jq -r '.success_rate' "$work/f.json") | $(path_of "$work/f.json" | xargs printf '%.2f') | $(ratio "$(path_of "$work/o.json")" "$(path_of "$work/f.json")") |"
+    for k in 4 8 16 32 48 64 128 256; do curve_row "$VAL" "$n" "$k" "$k" "$episodes" 1000 60; done
+    for k in 64 128 256; do curve_row "$VAL" "$n" "$k" 48 "$episodes" 1000 60; done
+  done
+  wide_episodes=30
+  for n in 1 4; do
+    "$M" eval --config "$work/large.pbtxt" --map "$G/validation_wide" --robots "$n" --episodes "$wide_episodes" --baseline frontier --json "$work/f.json" > /dev/null
+    for kb in "48 48" "128 128" "128 48"; do
+      read -r k b <<< "$kb"
+      curve_row "$G/validation_wide" "$n" "$k" "$b" "$wide_episodes" 3000 200
     done
   done
   echo
-  echo "**The compression of a sector** (one robot, K = 48): the q-quantile of its beams' ranges"
+  echo "**The compression of a sector** (one robot, K = 48, all sent): the q-quantile of its beams' ranges"
   echo "(\`exploration.seen.sector_quantile\`; 0 = the nearest return) and the number of sectors:"
   echo
   echo "| sectors | quantile | bytes per robot per tick | success | path per robot (m) | exploration rate | walls | robots hit |"
@@ -68,7 +84,7 @@ config 3000 200 > "$work/large.pbtxt"
     echo "| $s | $q | $(jq -r '.message_bytes_per_robot_per_tick' "$work/b.json") | $(stats "$work/o.json") |"
   done
   echo
-  echo "**The test maps** of the general explorer's targets (K = 48, the default; the general network's rows are in"
+  echo "**The test maps** of the general explorer's targets (the default memory: K = 128, 48 sent a tick; the general network's rows are in"
   echo "[its table](#the-general-explorer-one-network-for-unseen-buildings-and-any-team-size)):"
   echo
   echo "Episodes per row: $episodes; the office and the large held-out buildings: $large_episodes."

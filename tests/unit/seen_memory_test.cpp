@@ -171,6 +171,24 @@ TEST(SeenMemory, AMergedMessageGivesTheTeammatesSeenRegionAndOpenings) {
   EXPECT_EQ(b.openings().size(), a.openings().size());
 }
 
+TEST(SeenMemory, AMemoryLargerThanItsMessageSendsItsViewpointsInTurn) {
+  auto c = memory_config(8);
+  c.set_broadcast_viewpoints(4);
+  SeenMemory a(c, kRadiusM), b(c, kRadiusM);
+  for (int i = 0; i < 6; ++i) ASSERT_TRUE(a.observe(ring(3.5f), {5.0f * static_cast<float>(i), 0.0f}));
+  EXPECT_EQ(a.message_size(), 2 + 4 * 26 + 32 * 5) << "4 viewpoints a message, not 8";
+  std::vector<float> msg(static_cast<size_t>(a.message_size()));
+  a.write_message(msg);
+  ASSERT_TRUE(b.merge(msg));
+  EXPECT_EQ(b.viewpoint_count(), 4) << "the first message: 4 of the 6";
+  a.write_message(msg);
+  ASSERT_TRUE(b.merge(msg));
+  EXPECT_EQ(b.viewpoint_count(), 6) << "the next one brings the other 2";
+  auto bad = memory_config(8);
+  bad.set_broadcast_viewpoints(9);
+  EXPECT_THROW(SeenMemory(bad, kRadiusM), BuildError);
+}
+
 TEST(SeenMemory, AMalformedMessageIsRefusedAndChangesNothing) {
   SeenMemory a(memory_config(), kRadiusM), b(memory_config(), kRadiusM);
   a.observe(corridor(), {0.0f, 0.0f});

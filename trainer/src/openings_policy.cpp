@@ -9,7 +9,10 @@ namespace mapless {
 
 void prepare_openings_experiment(config::Experiment& experiment) {
   auto* x = experiment.mutable_exploration();
-  if (x->seen().viewpoints() == 0) x->mutable_seen()->set_viewpoints(kOpeningsDefaultViewpoints);
+  if (x->seen().viewpoints() == 0) {
+    x->mutable_seen()->set_viewpoints(kOpeningsDefaultViewpoints);
+    x->mutable_seen()->set_broadcast_viewpoints(kOpeningsDefaultBroadcast);
+  }
   x->set_mask_collision_moves(true);
   x->set_mask_teammate_moves(true);
 }

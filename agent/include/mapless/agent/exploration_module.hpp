@@ -73,7 +73,8 @@ class ExplorationModule {
   void enable_seen_memory(const config::SeenConfig& config, double radius_m);
   /// The memory of what was seen, or null without one.
   const SeenMemory* seen_memory() const { return seen_ ? &*seen_ : nullptr; }
-  /// What this robot broadcasts: its trajectory vector, then its memory's message when it has one.
+  /// What this robot broadcasts: its trajectory vector, then its memory's message when it has one
+  /// (which carries the memory's next viewpoints in turn: call it once a tick).
   std::span<const float> message();
   /// Bytes of message() on the wire: the trajectory as 32-bit floats, and the memory packed
   /// (SeenMemory::message_bytes).

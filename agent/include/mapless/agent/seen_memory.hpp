@@ -61,14 +61,17 @@ class SeenMemory {
   int opening_capacity() const { return opening_capacity_; }
   float radius_m() const { return radius_m_; }
 
+  /// Viewpoints a message carries: seen.broadcast_viewpoints, or all K.
+  int broadcast_capacity() const { return broadcast_; }
   /// Floats of the message this memory broadcasts (fixed: it depends on the config only).
-  int message_size() const { return 2 + capacity_ * (2 + sectors_) + opening_capacity_ * 5; }
+  int message_size() const { return 2 + broadcast_ * (2 + sectors_) + opening_capacity_ * 5; }
   /// Bytes of that message on a wire that packs it: positions as 16-bit centimetres, ranges and
   /// utilities as bytes, two 16-bit counts.
-  int message_bytes() const { return 4 + capacity_ * (4 + sectors_) + opening_capacity_ * 9; }
-  /// Writes the message: viewpoint count, K x (x, y, S ranges), opening count, M x (x, y,
-  /// anchor x, anchor y, utility); unused slots zero. `out` holds message_size() floats.
-  void write_message(std::span<float> out) const;
+  int message_bytes() const { return 4 + broadcast_ * (4 + sectors_) + opening_capacity_ * 9; }
+  /// Writes the next message: viewpoint count, B x (x, y, S ranges), opening count, M x (x, y,
+  /// anchor x, anchor y, utility); unused slots zero. `out` holds message_size() floats. When more
+  /// than B viewpoints are kept, each call sends the next B of them in turn (call it once a tick).
+  void write_message(std::span<float> out);
   /// Merges a teammate's message: its viewpoints go through the keep rule (ones already kept are
   /// skipped), its openings through the opening rules. Returns false (and merges nothing) when
   /// the message is malformed: another size, counts out of range, a range over 255 or a value
@@ -89,7 +92,8 @@ class SeenMemory {
   // Marks the cached own areas of the viewpoints that can overlap a polygon at `at` as stale.
   void changed(Point2 at);
 
-  int capacity_, sectors_, opening_capacity_;
+  int capacity_, sectors_, opening_capacity_, broadcast_;
+  int cursor_ = 0;  // the first kept viewpoint of the next message
   float quantile_, min_gain_m2_, merge_m_, opening_radius_m_, min_share_;
   float radius_m_;
   std::vector<Point2> positions_;

@@ -11,11 +11,14 @@
 
 namespace mapless {
 
-/// Viewpoints of the memory the hand-made explorer gets when the experiment sets none.
-inline constexpr int kOpeningsDefaultViewpoints = 48;
+/// The memory the hand-made explorer gets when the experiment sets none: this many viewpoints,
+/// kOpeningsDefaultBroadcast of them in each tick's message (2,036 bytes with the trajectory).
+inline constexpr int kOpeningsDefaultViewpoints = 128;
+inline constexpr int kOpeningsDefaultBroadcast = 48;
 
 /// Readies an experiment for the hand-made explorer: a memory of what was seen of
-/// kOpeningsDefaultViewpoints viewpoints where exploration.seen has none, and moves into a zone
+/// kOpeningsDefaultViewpoints viewpoints (kOpeningsDefaultBroadcast a message) where
+/// exploration.seen has none, and moves into a zone
 /// that reads collision or next to a teammate's last heard position masked (its rule, whatever
 /// the experiment's policy does).
 void prepare_openings_experiment(config::Experiment& experiment);
