@@ -42,8 +42,6 @@ config 3000 200 > "$work/large.pbtxt"
   echo "**The memory curve** (24 sectors by their nearest return, 32 openings; the wide validation family,"
   echo "100 buildings of 20 x 15 to 120 x 80 cells, with 3,000 steps and 200 m per robot and 30 episodes a row):"
   echo
-  echo "| robots | viewpoints K | bytes per robot per tick | success | path per robot (m) | exploration rate | walls | robots hit | frontier success | frontier path (m) | path ratio |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|"
   curve_row() {  # curve_row FAMILY N K B EPISODES CFG_BUDGET...
     local family="$1" n="$2" k="$3" b="$4" count="$5"
     shift 5
@@ -52,7 +50,7 @@ config 3000 200 > "$work/large.pbtxt"
     # The bytes of a team's message, whatever the team size of the row.
     "$M" eval --config "$work/k.pbtxt" --map "$family" --robots 2 --episodes 1 --baseline openings --json "$work/b.json" > /dev/null
     "$M" eval --config "$work/k.pbtxt" --map "$family" --robots "$n" --episodes "$count" --baseline openings --json "$work/o.json" > /dev/null
-    echo "| ${family##*/} | $n | $k | $b | $(jq -r '.message_bytes_per_robot_per_tick' "$work/b.json") | $(stats "$work/o.json") | $(jq -r '.success_rate' "$work/f.json") | $(path_of "$work/f.json" | xargs printf '%.2f') | $(ratio "$(path_of "$work/o.json")" "$(path_of "$work/f.json")") |"
+    echo "| ${family##*/} | $n | $k | $b | $(jq -r '.message_bytes_per_robot_per_tick' "$work/b.json") | $(stats "$work/o.json") | $(jq -r '.success_rate * 1000 | round / 1000' "$work/f.json") | $(path_of "$work/f.json" | xargs printf '%.2f') | $(ratio "$(path_of "$work/o.json")" "$(path_of "$work/f.json")") |"
   }
   echo "| family | robots | viewpoints K | sent a tick | bytes per robot per tick | success | path per robot (m) | exploration rate | walls | robots hit | frontier success | frontier path (m) | path ratio |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
