@@ -184,7 +184,6 @@ Action OpeningsExplorer::act(const SeenMemory& memory, Point2 here, std::span<co
   if (committed_ && distance(here, waypoint_) < 0.15f) {
     // The next leg of the route: from this point to the next, a line the memory knows is free.
     if (++leg_ < route_.points.size()) {
-      leg_start_ = waypoint_;
       waypoint_ = route_.points[leg_];
     } else {
       committed_ = false;
@@ -206,7 +205,6 @@ Action OpeningsExplorer::act(const SeenMemory& memory, Point2 here, std::span<co
     // A route point where the robot already stands is passed.
     while (leg_ + 1 < route_.points.size() && distance(here, route_.points[leg_]) < 0.15f) ++leg_;
     waypoint_ = route_.points[leg_];
-    leg_start_ = here;
     committed_ = true;
   }
   // Through the cells the current scan shows free, towards the free cell nearest the waypoint.

@@ -154,7 +154,8 @@ bool SeenMemory::seen(Point2 p) const {
   return false;
 }
 
-float SeenMemory::unseen_area_m2(Point2 position, std::span<const std::uint8_t> ranges) const {
+template <class Covered>
+float SeenMemory::uncovered_area_m2(Point2 v, std::span<const std::uint8_t> ranges, const Covered& covered) const {
   // Two rays per sector, at a quarter of its width either side of its centre, sampled every
   // kSampleStepM; each sample stands for its ring segment's area.
   const float width = 2.0f * kPi / static_cast<float>(sectors_);
@@ -165,16 +166,19 @@ float SeenMemory::unseen_area_m2(Point2 position, std::span<const std::uint8_t> 
       const float a = (static_cast<float>(s) + off) * width;
       const float c = std::cos(a), sn = std::sin(a);
       for (float r = 0.5f * kSampleStepM; r <= range; r += kSampleStepM) {
-        if (!seen({position.x + r * c, position.y + r * sn})) area += r * kSampleStepM * 0.5f * width;
+        if (!covered(Point2{v.x + r * c, v.y + r * sn})) area += r * kSampleStepM * 0.5f * width;
       }
     }
   }
   return area;
 }
 
+float SeenMemory::unseen_area_m2(Point2 position, std::span<const std::uint8_t> ranges) const {
+  return uncovered_area_m2(position, ranges, [this](Point2 p) { return seen(p); });
+}
+
 float SeenMemory::unique_area_m2(int i) const {
   if (unique_valid_[static_cast<size_t>(i)]) return unique_m2_[static_cast<size_t>(i)];
-  const float width = 2.0f * kPi / static_cast<float>(sectors_);
   const Point2 v = positions_[static_cast<size_t>(i)];
   // Only viewpoints within twice the radius can cover any of this one's polygon.
   auto& near = scratch_near_;
@@ -184,20 +188,14 @@ float SeenMemory::unique_area_m2(int i) const {
     const Point2 w = positions_[static_cast<size_t>(j)];
     if (j != i && (w.x - v.x) * (w.x - v.x) + (w.y - v.y) * (w.y - v.y) <= reach * reach) near.push_back(j);
   }
-  float area = 0.0f;
-  for (int s = 0; s < sectors_; ++s) {
-    const float range = sector_range_m(i, s);
-    for (const float off : {-0.25f, 0.25f}) {
-      const float a = (static_cast<float>(s) + off) * width;
-      const float c = std::cos(a), sn = std::sin(a);
-      for (float r = 0.5f * kSampleStepM; r <= range; r += kSampleStepM) {
-        const Point2 p{v.x + r * c, v.y + r * sn};
-        bool covered = false;
-        for (size_t k = 0; k < near.size() && !covered; ++k) covered = inside(near[k], p, kInsideMarginM);
-        if (!covered) area += r * kSampleStepM * 0.5f * width;
-      }
+  const auto ranges =
+      std::span<const std::uint8_t>(ranges_).subspan(static_cast<size_t>(i * sectors_), static_cast<size_t>(sectors_));
+  const float area = uncovered_area_m2(v, ranges, [&](Point2 p) {
+    for (const int k : near) {
+      if (inside(k, p, kInsideMarginM)) return true;
     }
-  }
+    return false;
+  });
   unique_m2_[static_cast<size_t>(i)] = area;
   unique_valid_[static_cast<size_t>(i)] = true;
   return area;

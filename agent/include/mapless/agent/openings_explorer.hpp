@@ -1,8 +1,9 @@
 #pragma once
 // The hand-made map-free explorer: it reads a robot's memory of what was seen (SeenMemory), picks
 // an opening to go to, and walks there along the graph of viewpoints (a route known to be free)
-// and, locally, straight at the next point on that route with the moves the mask allows. No grid
-// is built. It calibrates what the memory holds: the learned explorer has the same information.
+// and, locally, through the cells its current scan shows free towards the next point of that
+// route, with the moves the mask allows. No grid is kept. It calibrates what the memory holds: the learned explorer has
+// the same information.
 
 #include <cstdint>
 #include <span>
@@ -103,9 +104,9 @@ class OpeningsExplorer {
   LocalPlanner local_;
   bool has_goal_ = false;
   Point2 goal_{};
-  // The leg being walked: a straight line from leg_start_ to waypoint_, kept until reached.
+  // The route point being walked to (by the local planner), kept until reached.
   bool committed_ = false;
-  Point2 leg_start_{}, waypoint_{};
+  Point2 waypoint_{};
   Route route_;     // the route being walked
   size_t leg_ = 0;  // the index of waypoint_ in route_
   float best_distance_m_ = 0.0f;

@@ -87,6 +87,9 @@ class SeenMemory {
   int sector_of(float dx, float dy) const;
   bool inside(int i, Point2 p, float margin_m) const;
   bool inside_polygon(Point2 v, std::span<const std::uint8_t> ranges, Point2 p, float margin_m) const;
+  // Sampled area of the polygon at v with these ranges where `covered` (a point) is false, m^2.
+  template <class Covered>
+  float uncovered_area_m2(Point2 v, std::span<const std::uint8_t> ranges, const Covered& covered) const;
   // Area of viewpoint i covered by no other kept viewpoint, m^2 (cached).
   float unique_area_m2(int i) const;
   // Marks the cached own areas of the viewpoints that can overlap a polygon at `at` as stale.
