@@ -53,6 +53,9 @@ int launch_command(const std::vector<std::string>& argv) {
   cli.add_option("--security", security, "DDS Security folder (deploy/security/make-certs.sh)")->type_name("DIR");
   cli.add_option("--seed", seed, "random seed (default: the experiment's)")->check(unsigned_integer())->type_name("S");
   cli.add_flag("--greedy", greedy, "the agents take the most likely move instead of sampling");
+  std::string baseline;
+  cli.add_option("--baseline", baseline, "the agents drive by a baseline instead of the policies: openings (hand-made, map-free)")
+      ->check(CLI::IsMember({"openings"}));
   add_robot_paths(cli, "--policy", policy_of, "policy of robot ROBOT instead of the experiment's (repeatable)");
   cli.add_option("--deadline-ms", deadline, "how long a tick waits for the agents' actions, in ms (default 2000)")
       ->check(integer_in(1, 600000))
@@ -87,6 +90,10 @@ int launch_command(const std::vector<std::string>& argv) {
       return 2;
     }
     domain = *d;
+  }
+  if (!baseline.empty() && (train || !policy_of.empty())) {
+    std::cerr << "mapless launch: --baseline " << baseline << " drives the robots by hand-made rules: not with --train or --policy\n";
+    return 2;
   }
   if (!train_json.empty() && !train) {
     std::cerr << "mapless launch: --json is the trainer's summary: it needs --train\n";
@@ -172,6 +179,7 @@ int launch_command(const std::vector<std::string>& argv) {
     if (train && robot_config(experiment->config, r).learn()) cmd.push_back("--train");
     if (policy_of.count(r)) cmd.insert(cmd.end(), {"--policy", policy_of[r]});
     if (greedy) cmd.push_back("--greedy");
+    if (!baseline.empty()) cmd.insert(cmd.end(), {"--baseline", baseline});
     ok = start("agent" + std::to_string(r), cmd);
   }
   if (ok && train) {

@@ -53,6 +53,7 @@ add_library(mapless_dds_agent STATIC
   src/agent_tick.cpp
   src/ros2_agent.cpp
   src/rollout_builder.cpp
+  src/seen_wire.cpp
 )
 target_link_libraries(mapless_dds_agent PUBLIC mapless_dds_core mapless_agent PRIVATE mapless_warnings)
 

@@ -144,9 +144,13 @@ add_test(NAME cli.eval_openings_with_the_experiments_memory
 set_tests_properties(cli.eval_openings_with_the_experiments_memory PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "seen_memory: 2 robot\\(s\\), 2 episodes, openings explorer")
 add_test(NAME cli.agent_refuses_a_memory_its_samples_cannot_carry
-  COMMAND mapless-agent --config ${PROJECT_SOURCE_DIR}/tests/data/seen_memory.pbtxt --robot-id 0)
+  COMMAND mapless-agent --config ${PROJECT_SOURCE_DIR}/tests/data/seen_memory_wide.pbtxt --robot-id 0 --baseline openings)
 set_tests_properties(cli.agent_refuses_a_memory_its_samples_cannot_carry PROPERTIES LABELS cli
-  PASS_REGULAR_EXPRESSION "exploration.seen.viewpoints = 16: the memory of what was seen runs in one process only")
+  PASS_REGULAR_EXPRESSION "exploration.seen.viewpoints = 128: a DDS trajectory carries a memory of at most 64 viewpoints a message")
+add_test(NAME cli.agent_baseline_takes_no_policy
+  COMMAND mapless-agent --config ${PROJECT_SOURCE_DIR}/tests/data/seen_memory.pbtxt --robot-id 0 --baseline openings --train)
+set_tests_properties(cli.agent_baseline_takes_no_policy PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "--baseline openings drives a simulated robot by hand-made rules: not with --ros2, --train or --policy")
 add_test(NAME cli.eval_without_policy_is_refused
   COMMAND mapless eval --config ${PROJECT_SOURCE_DIR}/tests/data/no_policy.pbtxt --episodes 1)
 set_tests_properties(cli.eval_without_policy_is_refused PROPERTIES LABELS cli
@@ -359,6 +363,14 @@ mapless_script_test(dds.batched_envs_parity dds/parity_test.sh 21 300 "parity: 1
   12 ${PROJECT_SOURCE_DIR}/tests/data/parity_2robots_loss25.pbtxt 6)
 mapless_script_test(dds.batched_parts_parity dds/parity_test.sh 22 300 "parity: 80 episodes identical.*70 environment"
   80 ${PROJECT_SOURCE_DIR}/tests/data/parity_2robots_loss25.pbtxt 70)
+# The hand-made explorer, whose memory of what was seen travels in the trajectory samples: with
+# 25 % loss, and in batches of 6 environments.
+mapless_script_test(dds.openings_parity dds/parity_test.sh 73 300 "parity: 4 episodes identical.*openings"
+  4 ${PROJECT_SOURCE_DIR}/tests/data/parity_2robots_loss25.pbtxt 1 openings)
+mapless_script_test(dds.openings_batched_parity dds/parity_test.sh 74 300 "parity: 12 episodes identical.*6 environment.*openings"
+  12 ${PROJECT_SOURCE_DIR}/tests/data/parity_2robots_loss25.pbtxt 6 openings)
+mapless_script_test(dds.openings_eight_agents_parity dds/parity_test.sh 75 300 "parity: 3 episodes identical.*openings"
+  3 ${PROJECT_SOURCE_DIR}/tests/data/eight_robots.pbtxt 1 openings)
 # A recurrent actor (a GRU core) with range sectors, trained in one process: the same episodes over
 # DDS, one environment per agent and three in batches.
 mapless_script_test(dds.recurrent_parity dds/recurrent_parity_test.sh 59 300 "parity: 4 episodes identical" 4)

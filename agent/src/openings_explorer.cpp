@@ -5,6 +5,8 @@
 #include <limits>
 #include <numbers>
 
+#include "mapless/common/status.hpp"
+
 namespace mapless {
 namespace {
 
@@ -271,6 +273,29 @@ Action LocalPlanner::toward(std::span<const float, kNumBeams> scan_m, Point2 her
     if (kActionDx[a] == dx && kActionDy[a] == dy) return static_cast<Action>(a);
   }
   return Action::kStay;
+}
+
+void prepare_openings_experiment(config::Experiment& experiment) {
+  auto* x = experiment.mutable_exploration();
+  if (x->seen().viewpoints() == 0) {
+    x->mutable_seen()->set_viewpoints(kOpeningsDefaultViewpoints);
+    x->mutable_seen()->set_broadcast_viewpoints(kOpeningsDefaultBroadcast);
+  }
+  x->set_mask_collision_moves(true);
+  x->set_mask_teammate_moves(true);
+}
+
+OpeningsRobot::OpeningsRobot(std::uint64_t seed, int robot, OpeningsExplorerConfig config)
+    : explorer(config), rng(hash_seed(seed, 0x4f50454eULL, static_cast<std::uint64_t>(robot))) {}
+
+Action OpeningsRobot::act(const ExplorationModule& module, std::span<const float, kNumBeams> scan_m) {
+  const SeenMemory* memory = module.seen_memory();
+  if (memory == nullptr) throw BuildError("the openings explorer needs exploration.seen.viewpoints > 0");
+  mates.clear();
+  for (int j = 0; j < module.num_robots(); ++j) {
+    if (const auto got = module.received(j); got.size() >= 2) mates.push_back({got[0], got[1]});
+  }
+  return explorer.act(*memory, module.trajectory().point(0), scan_m, module.action_mask(), mates, rng);
 }
 
 }  // namespace mapless

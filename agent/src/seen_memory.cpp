@@ -353,6 +353,19 @@ bool SeenMemory::observe(std::span<const float, kNumBeams> scan_m, Point2 positi
   return kept;
 }
 
+std::int16_t seen_position_to_wire(float m) {
+  const float steps = std::round(m / kSeenPositionStepM);
+  if (!(steps > -32767.0f)) return -32767;  // NaN as well: a position is finite where it is made
+  if (steps > 32767.0f) return 32767;
+  return static_cast<std::int16_t>(steps);
+}
+
+std::uint8_t SeenMemory::utility_to_wire(float utility_m2) const {
+  const float disc_m2 = 3.14159265f * opening_radius_m_ * opening_radius_m_;
+  const float v = std::round(255.0f * utility_m2 / disc_m2);
+  return static_cast<std::uint8_t>(std::clamp(v, 0.0f, 255.0f));
+}
+
 void SeenMemory::write_message(std::span<float> out) {
   std::fill(out.begin(), out.end(), 0.0f);
   size_t k = 0;
@@ -362,8 +375,8 @@ void SeenMemory::write_message(std::span<float> out) {
   for (int j = 0; j < broadcast_; ++j) {
     if (j < n) {
       const int i = (cursor_ + j) % viewpoint_count();
-      out[k] = positions_[static_cast<size_t>(i)].x;
-      out[k + 1] = positions_[static_cast<size_t>(i)].y;
+      out[k] = seen_position_from_wire(seen_position_to_wire(positions_[static_cast<size_t>(i)].x));
+      out[k + 1] = seen_position_from_wire(seen_position_to_wire(positions_[static_cast<size_t>(i)].y));
       for (int s = 0; s < sectors_; ++s)
         out[k + 2 + static_cast<size_t>(s)] = ranges_[static_cast<size_t>(i * sectors_ + s)];
     }
@@ -374,11 +387,11 @@ void SeenMemory::write_message(std::span<float> out) {
   for (int i = 0; i < opening_capacity_; ++i) {
     if (i < static_cast<int>(openings_.size())) {
       const auto& o = openings_[static_cast<size_t>(i)];
-      out[k] = o.position.x;
-      out[k + 1] = o.position.y;
-      out[k + 2] = o.anchor.x;
-      out[k + 3] = o.anchor.y;
-      out[k + 4] = o.utility_m2;
+      out[k] = seen_position_from_wire(seen_position_to_wire(o.position.x));
+      out[k + 1] = seen_position_from_wire(seen_position_to_wire(o.position.y));
+      out[k + 2] = seen_position_from_wire(seen_position_to_wire(o.anchor.x));
+      out[k + 3] = seen_position_from_wire(seen_position_to_wire(o.anchor.y));
+      out[k + 4] = utility_to_wire(o.utility_m2);
     }
     k += 5;
   }
@@ -400,6 +413,10 @@ bool SeenMemory::merge(std::span<const float> m) {
       const float r = m[1 + static_cast<size_t>(i) * vstride + 2 + static_cast<size_t>(s)];
       if (r < 0.0f || r > 255.0f || r != std::floor(r)) return false;
     }
+  }
+  for (int i = 0; i < static_cast<int>(no); ++i) {
+    const float u = m[obase + 1 + 5 * static_cast<size_t>(i) + 4];
+    if (u < 0.0f || u > 255.0f || u != std::floor(u)) return false;
   }
   bool any = false;
   for (int i = 0; i < static_cast<int>(nv); ++i) {

@@ -112,11 +112,6 @@ Status check_runs_over_dds(const config::Experiment& experiment, const std::stri
                                        ": macro moves run in one process only (mapless train, mapless eval); the DDS "
                                        "simulator steps every robot one cell per tick (use 1)");
   }
-  if (const int k = experiment.exploration().seen().viewpoints(); k > 0) {
-    return Status::failed_precondition(source + ": exploration.seen.viewpoints = " + std::to_string(k) +
-                                       ": the memory of what was seen runs in one process only for now (mapless eval, "
-                                       "mapless train); the DDS samples do not carry it yet (use 0)");
-  }
   return Status::ok();
 }
 

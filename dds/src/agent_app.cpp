@@ -9,6 +9,7 @@
 #include "agent_app_impl.hpp"
 #include "mapless/agent/policy_file.hpp"
 #include "mapless/dds/qos.hpp"
+#include "mapless/dds/seen_wire.hpp"
 
 namespace mapless::dds {
 
@@ -19,29 +20,47 @@ std::optional<TransportLoss> transport_loss_of(const ExperimentFile& e, const Ag
                        hash_seed(e.config.seed(), 0x7472616e73ULL, static_cast<std::uint64_t>(o.robot_id))};
 }
 
-AgentApp::Impl::Impl(const ExperimentFile& e, AgentOptions o)
-    : experiment(e),
+namespace {
+
+// The experiment as this agent runs it: readied for the hand-made explorer with --baseline openings.
+ExperimentFile as_run(ExperimentFile e, const AgentOptions& o) {
+  if (o.openings) {
+    if (o.train) throw BuildError("--baseline openings drives robots with hand-made rules: there is nothing to train");
+    prepare_openings_experiment(e.config);
+  }
+  return e;
+}
+
+}  // namespace
+
+AgentApp::Impl::Impl(const ExperimentFile& experiment_file, AgentOptions o)
+    : experiment(as_run(experiment_file, o)),
       options(std::move(o)),
-      transport_loss(transport_loss_of(e, options)),
+      transport_loss(transport_loss_of(experiment, options)),
       participant(options.domain_id, options.profile, "mapless-agent-" + std::to_string(options.robot_id),
                   transport_loss ? &*transport_loss : nullptr),
-      robots(e.config.world().num_robots()),
+      robots(experiment.config.world().num_robots()),
       rejects("mapless-agent " + std::to_string(options.robot_id)) {
   const int k = options.robot_id;
   if (k < 0 || k >= robots) {
     throw BuildError("--robot-id " + std::to_string(k) + " is outside [0, " + std::to_string(robots) +
                      ") for world.num_robots = " + std::to_string(robots));
   }
-  if (e.config.exploration().trajectory_points() * 2 > gen::kMaxTrajectoryValues) {
-    throw BuildError("exploration.trajectory_points = " + std::to_string(e.config.exploration().trajectory_points()) +
+  if (experiment.config.exploration().trajectory_points() * 2 > gen::kMaxTrajectoryValues) {
+    throw BuildError("exploration.trajectory_points = " + std::to_string(experiment.config.exploration().trajectory_points()) +
                      ": the DDS trajectory message holds at most " + std::to_string(gen::kMaxTrajectoryValues / 2) +
                      " points");
   }
-  const auto rc = robot_config(e.config, k);
+  check_seen_fits(experiment.config.exploration(), experiment.path);
+  const auto rc = robot_config(experiment.config, k);
   seen.resize(static_cast<size_t>(robots));
   for (int i = 0; i < options.envs; ++i) {
-    envs.emplace_back(ExplorationModule(e.config.exploration(), robots, k, rc.listen(), e.config.team().share_policy()),
-                      CommModule(e.config.comm(), e.config.seed(), robots, k));
+    envs.emplace_back(ExplorationModule(experiment.config.exploration(), robots, k, rc.listen(), experiment.config.team().share_policy()),
+                      CommModule(experiment.config.comm(), experiment.config.seed(), robots, k));
+    if (experiment.config.exploration().seen().viewpoints() > 0) {
+      envs.back().module.enable_seen_memory(experiment.config.exploration().seen(),
+                                            experiment.config.world().exploration_radius_m());
+    }
     envs.back().will_arrive.assign(static_cast<size_t>(robots), false);
     envs.back().silent.assign(static_cast<size_t>(robots), false);
     envs.back().inbox.resize(static_cast<size_t>(robots));
@@ -50,13 +69,13 @@ AgentApp::Impl::Impl(const ExperimentFile& e, AgentOptions o)
   if (path.empty() && options.train) {
     // Training: the trainer's weights arrive as policy updates; start from a network of the right
     // shape (a recurrent actor's head reads the state and the core's state).
-    const int state_size = envs[0].module.state_size(), core = e.config.ppo().network().gru_hidden();
+    const int state_size = envs[0].module.state_size(), core = experiment.config.ppo().network().gru_hidden();
     if (core > 0) actor.core = Gru<float>(state_size, core);
-    if (const auto& net = e.config.ppo().network(); net.point_features() > 0) {
-      actor.points = PointEncoder<float>(robot_point_sets(e.config, k, robots), net.point_features());
+    if (const auto& net = experiment.config.ppo().network(); net.point_features() > 0) {
+      actor.points = PointEncoder<float>(robot_point_sets(experiment.config, k, robots), net.point_features());
     }
     std::vector<int> sizes{state_size + core + actor.points.outputs()};
-    config::PpoConfig ppo = e.config.ppo();
+    config::PpoConfig ppo = experiment.config.ppo();
     for (int h : ppo.network().hidden_size()
                      ? std::vector<int>(ppo.network().hidden().begin(), ppo.network().hidden().end())
                      : std::vector<int>{64, 64}) {
@@ -64,24 +83,29 @@ AgentApp::Impl::Impl(const ExperimentFile& e, AgentOptions o)
     }
     sizes.push_back(kNumActions);
     actor.head = Mlp<float>(sizes);
-  } else if (path.empty()) {
+  } else if (path.empty() && !options.openings) {
     if (rc.policy().empty()) {
       throw BuildError("robot " + std::to_string(k) + " has no policy: set robot[" + std::to_string(k) +
                        "].policy in the experiment or pass --policy CHECKPOINT");
     }
-    path = resolve_experiment_path(e, rc.policy());
+    path = resolve_experiment_path(experiment, rc.policy());
   }
   if (!path.empty()) actor = value_or_throw(load_policy(path, envs[0].module.state_size()));
   for (auto& env : envs) {
     env.core_state.assign(static_cast<size_t>(actor.core_size()), 0.0f);
     env.core_before.assign(static_cast<size_t>(actor.core_size()), 0.0f);
   }
-  ws.input.assign(static_cast<size_t>(actor.head.inputs()), 0.0f);  // sized once: the decisions allocate nothing
+  // Sized once: the decisions allocate nothing. The hand-made explorer has no network.
+  if (!options.openings) ws.input.assign(static_cast<size_t>(actor.head.inputs()), 0.0f);
   rng.reseed(hash_seed(options.seed, 0x706f6c69ULL, static_cast<std::uint64_t>(k)));
   limits.robots = robots;
   limits.envs = options.envs;
-  limits.trajectory_values = 2 * e.config.exploration().trajectory_points();
-  limits.max_tick = static_cast<std::uint64_t>(e.config.world().max_episode_steps());
+  limits.trajectory_values = 2 * experiment.config.exploration().trajectory_points();
+  limit_seen(limits, experiment.config.exploration());
+  if (const SeenMemory* m = envs[0].module.seen_memory()) {
+    rx_message.assign(static_cast<size_t>(limits.trajectory_values + m->message_size()), 0.0f);
+  }
+  limits.max_tick = static_cast<std::uint64_t>(experiment.config.world().max_episode_steps());
   // What a pass of advance() sends, per batch part: written together by flush().
   for (int p = 0; p < batch_parts(options.envs); ++p) {
     auto& t = tx_trajectories.emplace_back();
@@ -96,8 +120,8 @@ AgentApp::Impl::Impl(const ExperimentFile& e, AgentOptions o)
   tx_trajectory_envs.assign(tx_trajectories.size(), 0);
   tx_action_envs.assign(tx_actions.size(), 0);
   if (options.train) {
-    rollout_steps = e.config.ppo().rollout_steps();
-    policy_lag = e.config.train().policy_lag();
+    rollout_steps = experiment.config.ppo().rollout_steps();
+    policy_lag = experiment.config.train().policy_lag();
     for (auto& env : envs) env.wait_version = 0;  // the trainer's initial weights
   }
   // Everything a listener touches is set from here on: the readers deliver to their listeners

@@ -22,6 +22,7 @@
 #include "mapless/agent/comm_module.hpp"
 #include "mapless/agent/exploration_module.hpp"
 #include "mapless/agent/actor.hpp"
+#include "mapless/agent/openings_explorer.hpp"
 #include "mapless/agent/mlp.hpp"
 #include "mapless/dds/agent_app.hpp"
 #include "mapless/dds/policy_versions.hpp"
@@ -98,6 +99,8 @@ struct AgentApp::Impl {
     // whether it was zeroed since the last recorded transition.
     std::vector<float> core_before;
     bool core_started = false;
+    // With --baseline openings: the hand-made explorer of this episode.
+    std::optional<OpeningsRobot> explorer;
   };
 
   ExperimentFile experiment;
@@ -158,6 +161,8 @@ struct AgentApp::Impl {
   // first (a batch holds each env once).
   gen::Trajectory& next_trajectory(int env);
   gen::Action& next_action(int env);
+  // A received trajectory (and its memory) as the message the communication module carries.
+  std::span<const float> received_message(const Env& env, const gen::Trajectory& t);
   std::uint64_t trajectory_seq = 0;
 
   Impl(const ExperimentFile& e, AgentOptions o);
@@ -190,6 +195,9 @@ struct AgentApp::Impl {
   // (a fresh local would allocate for each sample of a type with a sequence).
   gen::LaserScanBatch rx_scan;
   gen::TrajectoryBatch rx_trajectory;
+  // A received trajectory with its memory of what was seen, as the message the communication
+  // module carries (ExplorationModule::message()).
+  std::vector<float> rx_message;
   gen::EpisodeSummary rx_summary;
   gen::PolicyUpdate rx_policy;
 

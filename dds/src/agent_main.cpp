@@ -24,6 +24,10 @@ int agent_main(int argc, char** argv, std::function<void(std::uint64_t)> after_d
       ->capture_default_str();
   cli.add_option("--policy", o.policy, "checkpoint or exported policy (default: the robot's policy in the experiment)")
       ->type_name("CHECKPOINT");
+  std::string baseline;
+  cli.add_option("--baseline", baseline,
+                 "drive the robot with a baseline instead of a policy: openings, the hand-made map-free explorer")
+      ->check(CLI::IsMember({"openings"}));
   cli.add_flag("--greedy", o.greedy, "take the most likely move instead of sampling");
   cli.add_flag("--train", o.train, "collect rollouts for mapless-trainer and take its weights");
   cli.add_option("--exchange-timeout-ms", timeout,
@@ -45,6 +49,12 @@ int agent_main(int argc, char** argv, std::function<void(std::uint64_t)> after_d
   if (auto code = parse_command_line(cli, argc, argv)) return *code;
   if (!ros2 && (cmd_vel || !ros_namespace.empty() || steps != 0)) {
     std::cerr << "mapless-agent: --namespace, --cmd-vel and --steps need --ros2\n";
+    return 2;
+  }
+  o.openings = baseline == "openings";
+  if (o.openings && (ros2 || o.train || !o.policy.empty())) {
+    std::cerr << "mapless-agent: --baseline openings drives a simulated robot by hand-made rules: not with --ros2, --train "
+                 "or --policy\n";
     return 2;
   }
   if (ros2 && o.train) {

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "agent_app_impl.hpp"
+#include "mapless/dds/seen_wire.hpp"
 
 namespace mapless::dds {
 
@@ -82,10 +83,14 @@ bool AgentApp::Impl::begin_tick(Env& env) {
     std::fill(env.core_before.begin(), env.core_before.end(), 0.0f);
     env.core_started = true;
     for (auto& box : env.inbox) box.forget_before_episode(env.episode);
+    if (options.openings) env.explorer.emplace(options.seed, options.robot_id);
   } else {
     env.module.step(ranges, pose);
   }
-  const auto values = env.module.trajectory().values();
+  // The trajectory, then the memory of what was seen when the experiment keeps one (message()
+  // moves the memory's turn of viewpoints on: once a tick, as in one process).
+  const auto message = env.module.message();
+  const auto values = message.first(env.module.trajectory().values().size());
   gen::Trajectory& traj_msg = next_trajectory(env.scan.env_id());
   traj_msg.env_id(env.scan.env_id());
   traj_msg.robot_id(static_cast<std::uint16_t>(options.robot_id));
@@ -94,6 +99,10 @@ bool AgentApp::Impl::begin_tick(Env& env) {
   traj_msg.seq(++trajectory_seq);
   traj_msg.num_values(static_cast<std::uint16_t>(values.size()));
   std::copy(values.begin(), values.end(), traj_msg.values_m().begin());
+  if (const SeenMemory* memory = env.module.seen_memory()) {
+    traj_msg.seen().resize(1);
+    pack_seen(*memory, message.subspan(values.size()), traj_msg.seen()[0]);
+  }
   env.awaiting = true;
   env.exchange_deadline = AgentClock::now() + std::chrono::milliseconds(options.exchange_timeout_ms);
   const bool by_range = experiment.config.comm().max_range_m() > 0.0;
@@ -155,7 +164,7 @@ bool AgentApp::Impl::finish_tick(Env& env, int env_id) {
       env.silent[static_cast<size_t>(j)] = true;
       continue;
     }
-    env.comm.accept(j, env.tick, std::span<const float>(it->values_m().data(), it->num_values()));
+    env.comm.accept(j, env.tick, received_message(env, *it));
   }
   env.comm.release(env.tick, env.module);
   const auto state = env.module.state();
@@ -173,16 +182,32 @@ bool AgentApp::Impl::finish_tick(Env& env, int env_id) {
   return act(env, env_id, state);
 }
 
+// What robot t.robot_id() sent, as its exploration module's message: the trajectory, then its
+// memory of what was seen unpacked (when this experiment keeps one; the sample check made sure
+// the sample carries one that fits).
+std::span<const float> AgentApp::Impl::received_message(const Env& env, const gen::Trajectory& t) {
+  const SeenMemory* memory = env.module.seen_memory();
+  if (memory == nullptr) return std::span<const float>(t.values_m().data(), t.num_values());
+  std::copy(t.values_m().begin(), t.values_m().begin() + t.num_values(), rx_message.begin());
+  unpack_seen(*memory, t.seen()[0], std::span<float>(rx_message).subspan(t.num_values()));
+  return rx_message;
+}
+
 // Runs the policy on `state` and publishes the action; in training, records the transition.
 bool AgentApp::Impl::act(Env& env, int env_id, std::span<const float> state) {
   if (options.train) {
     env.core_before.assign(env.core_state.begin(), env.core_state.end());
     if (policy.version() < env.next_round) ++stats.lagged_decisions;  // the trainer is still updating
   }
-  actor.decide(state, env.core_state, logits, ws);
   const std::uint8_t mask = env.module.action_mask();
-  mask_logits<float>(logits, mask);
-  const int a = options.greedy ? argmax<float>(logits) : sample_categorical<float>(logits, rng);
+  int a = 0;
+  if (env.explorer) {
+    a = static_cast<int>(env.explorer->act(env.module, std::span<const float, kNumBeams>(env.scan.ranges_m().data(), kNumBeams)));
+  } else {
+    actor.decide(state, env.core_state, logits, ws);
+    mask_logits<float>(logits, mask);
+    a = options.greedy ? argmax<float>(logits) : sample_categorical<float>(logits, rng);
+  }
   if (options.train) {
     float m = logits[0];
     for (float v : logits) m = std::max(m, v);

@@ -159,7 +159,25 @@ SampleFault check(const gen::Trajectory& s, const SampleLimits& l) {
   }
   if (!all_finite(s.values_m().begin(), s.values_m().begin() + s.num_values())) return SampleFault::kNonFinite;
   if (s.tick() > l.max_tick) return SampleFault::kFuture;  // beyond any episode
+  if (l.seen_sectors >= 0 && s.seen().empty() != (l.seen_sectors == 0)) return SampleFault::kInconsistent;
+  if (!s.seen().empty()) {
+    const gen::SeenMemory& m = s.seen()[0];
+    if (m.sectors() < 4 || m.sectors() > gen::kMaxSeenSectors || 360 % m.sectors() != 0) return SampleFault::kValue;
+    if (l.seen_sectors > 0 && m.sectors() != l.seen_sectors) return SampleFault::kSize;
+    if (m.viewpoint_xy().size() % 2 != 0) return SampleFault::kInconsistent;
+    const size_t n = m.viewpoint_xy().size() / 2;
+    if (n > static_cast<size_t>(l.seen_viewpoints) || m.openings().size() > static_cast<size_t>(l.seen_openings))
+      return SampleFault::kSize;
+    if (m.viewpoint_ranges().size() != n * m.sectors()) return SampleFault::kInconsistent;
+  }
   return SampleFault::kNone;
+}
+
+void limit_seen(SampleLimits& l, const config::ExplorationConfig& x) {
+  const auto& seen = x.seen();
+  l.seen_sectors = seen.viewpoints() > 0 ? seen.sectors() : 0;
+  l.seen_viewpoints = seen.broadcast_viewpoints() > 0 ? seen.broadcast_viewpoints() : seen.viewpoints();
+  l.seen_openings = seen.openings();
 }
 
 SampleFault check(const gen::Action& s, const SampleLimits& l) {

@@ -4,10 +4,15 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <string>
 #include <vector>
 
+#include "mapless/common/status.hpp"
 #include "mapless/dds/policy_versions.hpp"
 #include "mapless/dds/rollout_builder.hpp"
+#include "mapless/dds/sample_check.hpp"
+#include "mapless/dds/seen_wire.hpp"
 
 namespace mapless::dds {
 namespace {
@@ -245,6 +250,67 @@ TEST(PolicyVersions, VersionsGrowWithinASessionAndANewSessionIsTakenWhateverItsN
   EXPECT_EQ(p.version(), 1);
   EXPECT_EQ(p.offer(9, 1), V::kRepeat);
   EXPECT_EQ(p.offer(7, 4), V::kNewSession);  // sessions are told apart by id, not by order
+}
+
+// A scan in a corridor along x, walls 0.5 m either side: openings along +x and -x.
+LaserScan corridor_scan() {
+  LaserScan s;
+  for (int b = 0; b < kNumBeams; ++b) {
+    const double sn = std::abs(std::sin(b * std::acos(-1.0) / 180.0));
+    s[static_cast<size_t>(b)] = sn < 1e-9 ? 3.5f : static_cast<float>(std::min(3.5, 0.5 / sn));
+  }
+  return s;
+}
+
+TEST(SeenWire, AMemoryPackedIntoATrajectoryUnpacksToTheSameMessage) {
+  // Given a memory with viewpoints and openings at positions off the wire's 2.5 cm steps
+  config::ExplorationConfig x;
+  x.mutable_seen()->set_viewpoints(8);
+  x.mutable_seen()->set_broadcast_viewpoints(3);
+  SeenMemory memory(x.seen(), 2.0);
+  const LaserScan scan = corridor_scan();
+  for (int i = 0; i < 6; ++i) memory.observe(scan, {0.1234f + 1.7f * static_cast<float>(i), -0.0371f});
+  ASSERT_GE(memory.viewpoint_count(), 4);
+  ASSERT_GE(memory.openings().size(), 1u);
+  std::vector<float> message(static_cast<size_t>(memory.message_size()));
+  std::vector<float> back(message.size(), -1.0f);
+  for (int turn = 0; turn < 3; ++turn) {
+    memory.write_message(message);
+    // When it is packed into a trajectory sample and unpacked
+    msg::Trajectory t;
+    t.num_values(10);
+    t.seen().resize(1);
+    pack_seen(memory, message, t.seen()[0]);
+    SampleLimits limits;
+    limits.trajectory_values = 10;
+    limit_seen(limits, x);
+    ASSERT_EQ(check(t, limits), SampleFault::kNone);
+    unpack_seen(memory, t.seen()[0], back);
+    // Then the numbers are those of the message, one for one, and its size is what the memory
+    // says it sends: 3 viewpoints of 4 + 24 bytes, the openings of 9
+    EXPECT_EQ(back, message) << "turn " << turn;
+    EXPECT_EQ(t.seen()[0].viewpoint_xy().size(), 6u);
+    EXPECT_EQ(t.seen()[0].openings().size(), static_cast<size_t>(message[1 + 3 * 26]));
+  }
+  EXPECT_EQ(memory.message_bytes(), 4 + 3 * (4 + 24) + 32 * 9);
+}
+
+TEST(SeenWire, AnAgentRefusesAMemoryTheSampleCannotCarry) {
+  config::ExplorationConfig x;
+  x.mutable_seen()->set_viewpoints(128);
+  EXPECT_THROW(check_seen_fits(x, "e.pbtxt"), BuildError);
+  x.mutable_seen()->set_broadcast_viewpoints(64);
+  EXPECT_NO_THROW(check_seen_fits(x, "e.pbtxt"));
+  x.mutable_seen()->set_sectors(72);
+  try {
+    check_seen_fits(x, "e.pbtxt");
+    FAIL() << "72 sectors fit no sample";
+  } catch (const BuildError& e) {
+    EXPECT_NE(std::string(e.what()).find("e.pbtxt: exploration.seen.sectors = 72"), std::string::npos) << e.what();
+  }
+  x.mutable_seen()->set_sectors(24);
+  x.mutable_seen()->set_openings(65);
+  EXPECT_THROW(check_seen_fits(x, "e.pbtxt"), BuildError);
 }
 
 }  // namespace

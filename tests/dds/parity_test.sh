@@ -5,8 +5,10 @@
 # same system. With ENVS > 1 the simulator hosts that many environments, whose samples travel in
 # batches (one per robot and tick); the policies are then greedy (sampling draws from one stream
 # per robot in the order the decisions are made, which interleaves environments), and the episodes
-# that finish first are compared with the same episodes in one process.
-# usage: parity_test.sh DOMAIN WORK [EPISODES [CONFIG [ENVS]]]
+# that finish first are compared with the same episodes in one process. With BASELINE (openings)
+# both drive the robots by that baseline: the hand-made explorer, whose memories of what was seen
+# travel in the trajectory samples, through the same loss.
+# usage: parity_test.sh DOMAIN WORK [EPISODES [CONFIG [ENVS [BASELINE]]]]
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
 episodes="${3:-4}"
@@ -14,6 +16,7 @@ cfg="${4:-$src/tests/data/parity_2robots_loss25.pbtxt}"
 envs="${5:-1}"
 mode=()
 [ "$envs" -gt 1 ] && mode=(--greedy)
+[ -n "${6:-}" ] && mode+=(--baseline "$6")
 # Episode n has the same seed whatever the environment it runs in; with several environments the
 # run's episodes are those that finished first, among the first episodes + envs.
 "$bin/mapless" eval --config "$cfg" --episodes $((episodes + envs - 1)) "${mode[@]}" --records "$work/eval" > "$work/eval.txt"
@@ -32,4 +35,4 @@ grep -q "missed deadlines" "$work/launch.txt"
 if grep -v ", 0 missed deadlines" "$work/launch.txt" | grep -q "missed deadlines"; then
   echo "a robot missed a deadline:"; cat "$work/launch.txt"; exit 1
 fi
-echo "parity: $episodes episodes identical, step for step, in one process and over DDS ($envs environment(s))"
+echo "parity: $episodes episodes identical, step for step, in one process and over DDS ($envs environment(s)${6:+, $6})"

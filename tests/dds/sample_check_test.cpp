@@ -192,6 +192,50 @@ TEST(SampleCheck, TrajectorySizeAndValues) {
   EXPECT_EQ(check(t, limits()), SampleFault::kFuture) << "beyond any episode (max_tick 100)";
 }
 
+// A trajectory sample that carries a memory of `viewpoints` viewpoints of `sectors` sectors and
+// `openings` openings.
+gen::Trajectory with_memory(int sectors, int viewpoints, int openings) {
+  gen::Trajectory t;
+  t.num_values(10);
+  gen::SeenMemory m;
+  m.sectors(static_cast<std::uint8_t>(sectors));
+  m.viewpoint_xy(std::vector<std::int16_t>(2 * static_cast<size_t>(viewpoints), 40));
+  m.viewpoint_ranges(std::vector<std::uint8_t>(static_cast<size_t>(viewpoints * sectors), 200));
+  m.openings(std::vector<gen::SeenOpening>(static_cast<size_t>(openings)));
+  t.seen({m});
+  return t;
+}
+
+TEST(SampleCheck, TrajectoryCarriesTheExperimentsMemoryOfWhatWasSeen) {
+  SampleLimits l = limits();
+  config::ExplorationConfig x;
+  x.mutable_seen()->set_viewpoints(16);
+  x.mutable_seen()->set_broadcast_viewpoints(4);
+  x.mutable_seen()->set_openings(2);
+  limit_seen(l, x);  // 24 sectors (the default), 4 viewpoints a message, 2 openings
+  EXPECT_EQ(check(with_memory(24, 4, 2), l), SampleFault::kNone);
+  EXPECT_EQ(check(with_memory(24, 0, 0), l), SampleFault::kNone) << "nothing seen yet";
+  gen::Trajectory none;
+  none.num_values(10);
+  EXPECT_EQ(check(none, l), SampleFault::kInconsistent) << "the experiment keeps a memory: it must come";
+  EXPECT_EQ(check(with_memory(12, 2, 0), l), SampleFault::kSize) << "another number of sectors";
+  EXPECT_EQ(check(with_memory(7, 2, 0), l), SampleFault::kValue) << "no divisor of 360";
+  EXPECT_EQ(check(with_memory(72, 1, 0), l), SampleFault::kValue) << "more sectors than the wire's bound";
+  EXPECT_EQ(check(with_memory(24, 5, 0), l), SampleFault::kSize) << "more viewpoints than a message sends";
+  EXPECT_EQ(check(with_memory(24, 1, 3), l), SampleFault::kSize) << "more openings than the memory holds";
+  gen::Trajectory odd = with_memory(24, 2, 0);
+  odd.seen()[0].viewpoint_xy().pop_back();
+  EXPECT_EQ(check(odd, l), SampleFault::kInconsistent) << "half a position";
+  gen::Trajectory short_ranges = with_memory(24, 2, 0);
+  short_ranges.seen()[0].viewpoint_ranges().pop_back();
+  EXPECT_EQ(check(short_ranges, l), SampleFault::kInconsistent) << "a range missing";
+  // An experiment without a memory takes none.
+  SampleLimits without = limits();
+  limit_seen(without, config::ExplorationConfig());
+  EXPECT_EQ(check(none, without), SampleFault::kNone);
+  EXPECT_EQ(check(with_memory(24, 1, 0), without), SampleFault::kInconsistent);
+}
+
 TEST(SampleCheck, ActionMustBeAMove) {
   gen::Action a;
   for (std::uint8_t m = 0; m < 4; ++m) {

@@ -9,6 +9,7 @@
 #include <span>
 #include <vector>
 
+#include "mapless/agent/exploration_module.hpp"
 #include "mapless/agent/seen_memory.hpp"
 #include "mapless/common/rng.hpp"
 #include "mapless/common/types.hpp"
@@ -118,6 +119,29 @@ class OpeningsExplorer {
   };
   std::vector<Ban> bans_;     // goals given up
   std::vector<Ban> blocked_;  // route points whose straight line from where the robot stood was blocked
+};
+
+/// The memory the hand-made explorer gets when the experiment sets none: this many viewpoints,
+/// kOpeningsDefaultBroadcast of them in each tick's message (2,036 bytes with the trajectory).
+inline constexpr int kOpeningsDefaultViewpoints = 128;
+inline constexpr int kOpeningsDefaultBroadcast = 48;
+
+/// Readies an experiment for the hand-made explorer: a memory of what was seen of
+/// kOpeningsDefaultViewpoints viewpoints (kOpeningsDefaultBroadcast a message) where
+/// exploration.seen has none, and moves into a zone that reads collision or next to a teammate's
+/// last heard position masked (its rule, whatever the experiment's policy does).
+void prepare_openings_experiment(config::Experiment& experiment);
+
+/// The explorer's rule in an episode for robot `robot`: a fresh explorer and its random stream of
+/// `seed`, in one process (`mapless eval --baseline openings`) and in a DDS agent alike.
+struct OpeningsRobot {
+  OpeningsExplorer explorer;
+  Rng rng;
+  std::vector<Point2> mates;  // scratch: the teammates' last heard positions
+  OpeningsRobot(std::uint64_t seed, int robot, OpeningsExplorerConfig config = {});
+  /// The next move of the robot whose exploration module is `module` (it must keep a memory:
+  /// prepare_openings_experiment) and whose current scan is `scan_m`.
+  Action act(const ExplorationModule& module, std::span<const float, kNumBeams> scan_m);
 };
 
 /// The move among `allowed` that goes most directly towards `target` from `here` (the larger axis

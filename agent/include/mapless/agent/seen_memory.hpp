@@ -24,6 +24,17 @@ struct Opening {
   float utility_m2 = 0.0f;
 };
 
+/// The fixed point of a memory's message, as it travels packed (the DDS Trajectory's SeenMemory):
+/// positions in steps of kSeenPositionStepM as 16-bit integers (+-819 m: a 4096-cell map at
+/// 0.2 m a cell), an opening's utility as the unseen share of its disc in 255 steps. The message
+/// of write_message() holds these values already, so a teammate merges the same numbers in one
+/// process and over DDS.
+inline constexpr float kSeenPositionStepM = 0.025f;
+/// A position (metres) in position steps, rounded to the nearest and held within 16 bits.
+std::int16_t seen_position_to_wire(float m);
+/// The position (metres) of a value in position steps.
+inline float seen_position_from_wire(std::int16_t steps) { return static_cast<float>(steps) * kSeenPositionStepM; }
+
 /// The memory of one robot: its own viewpoints and openings and those its teammates sent.
 class SeenMemory {
  public:
@@ -59,17 +70,19 @@ class SeenMemory {
   float range_towards_m(int i, Point2 p) const;
   std::span<const Opening> openings() const { return openings_; }
   int opening_capacity() const { return opening_capacity_; }
+  /// An opening's utility (m^2) as the wire's byte: its unseen share of the disc, 0 to 255.
+  std::uint8_t utility_to_wire(float utility_m2) const;
   float radius_m() const { return radius_m_; }
 
   /// Viewpoints a message carries: seen.broadcast_viewpoints, or all K.
   int broadcast_capacity() const { return broadcast_; }
   /// Floats of the message this memory broadcasts (fixed: it depends on the config only).
   int message_size() const { return 2 + broadcast_ * (2 + sectors_) + opening_capacity_ * 5; }
-  /// Bytes of that message on a wire that packs it: positions as 16-bit centimetres, ranges and
-  /// utilities as bytes, two 16-bit counts.
+  /// Bytes of that message on a wire that packs it: positions as 16-bit position steps, ranges
+  /// and utilities as bytes, two 16-bit counts.
   int message_bytes() const { return 4 + broadcast_ * (4 + sectors_) + opening_capacity_ * 9; }
   /// Writes the next message: viewpoint count, B x (x, y, S ranges), opening count, M x (x, y,
-  /// anchor x, anchor y, utility); unused slots zero. `out` holds message_size() floats. When more
+  /// anchor x, anchor y, utility byte); unused slots zero; positions on the wire's fixed point. `out` holds message_size() floats. When more
   /// than B viewpoints are kept, each call sends the next B of them in turn (call it once a tick).
   void write_message(std::span<float> out);
   /// Merges a teammate's message: its viewpoints go through the keep rule (ones already kept are

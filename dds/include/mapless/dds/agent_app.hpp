@@ -25,6 +25,9 @@ struct AgentOptions {
   int envs = 1;
   /// Checkpoint of the policy; "" takes robot[robot_id].policy of the experiment.
   std::string policy;
+  /// Drive the robot with the hand-made map-free explorer (OpeningsRobot) instead of a policy:
+  /// the experiment readied by prepare_openings_experiment, as `mapless eval --baseline openings`.
+  bool openings = false;
   bool greedy = false;
   /// Training: send a rollout every ppo.rollout_steps decisions per environment, act with the
   /// weights the trainer publishes (waiting for each new version after a rollout).

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <string>
 
+#include "mapless_config.pb.h"
 #include "mapless_dds.h"
 
 namespace mapless::dds {
@@ -52,6 +53,12 @@ struct SampleLimits {
   int envs = 1;
   /// Numbers in a trajectory vector: 2 x exploration.trajectory_points.
   int trajectory_values = 0;
+  /// The memory of what was seen a trajectory carries (limit_seen): its sectors (0: the experiment
+  /// keeps none, so none may come; -1: any consistent one), at most this many viewpoints and
+  /// openings.
+  int seen_sectors = -1;
+  int seen_viewpoints = mapless::msg::kMaxSeenViewpoints;
+  int seen_openings = mapless::msg::kMaxSeenOpenings;
   /// Ticks of an episode: a later tick cannot be real (world.max_episode_steps).
   std::uint64_t max_tick = 1u << 20;
   /// Episode numbers further than this ahead of the receiver's are refused. Episodes of one env
@@ -60,11 +67,17 @@ struct SampleLimits {
   std::uint32_t max_episodes_ahead = 1u << 24;
 };
 
+/// Sets the limits of the memory of what was seen from the experiment's exploration.seen.
+void limit_seen(SampleLimits& l, const config::ExplorationConfig& exploration);
+
 /// Checks of each sample kind; kNone means the sample may be used. They look only at the sample
 /// and the limits (a tick beyond max_tick is kFuture); what the receiver knows of time (the
 /// current tick) is checked by it with check_time().
 SampleFault check(const mapless::msg::LaserScan& s, const SampleLimits& l);
 SampleFault check(const mapless::msg::Pose& s, const SampleLimits& l);
+/// A trajectory: its length the experiment's; its memory of what was seen there when the
+/// experiment keeps one and absent otherwise (kInconsistent), with the experiment's sectors and
+/// within its counts (kSize), one range per viewpoint and sector (kInconsistent).
 SampleFault check(const mapless::msg::Trajectory& s, const SampleLimits& l);
 SampleFault check(const mapless::msg::Action& s, const SampleLimits& l);
 SampleFault check(const mapless::msg::StepFeedback& s, const SampleLimits& l);

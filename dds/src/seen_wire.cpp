@@ -1,0 +1,87 @@
+#include "mapless/dds/seen_wire.hpp"
+
+#include <algorithm>
+#include <cstdint>
+#include <string>
+
+#include "mapless/common/status.hpp"
+
+namespace mapless::dds {
+
+namespace gen = mapless::msg;
+
+void check_seen_fits(const config::ExplorationConfig& x, const std::string& source) {
+  const auto& seen = x.seen();
+  if (seen.viewpoints() == 0) return;
+  const int sent = seen.broadcast_viewpoints() > 0 ? seen.broadcast_viewpoints() : seen.viewpoints();
+  const auto refuse = [&source](const std::string& what, int value, int most, const std::string& how) {
+    throw BuildError(source + ": " + what + " = " + std::to_string(value) + ": a DDS trajectory carries a memory of at most " +
+                     std::to_string(most) + " " + how);
+  };
+  if (sent > gen::kMaxSeenViewpoints) {
+    refuse(seen.broadcast_viewpoints() > 0 ? "exploration.seen.broadcast_viewpoints" : "exploration.seen.viewpoints", sent,
+           gen::kMaxSeenViewpoints, "viewpoints a message (set seen.broadcast_viewpoints to send the kept ones in turn)");
+  }
+  if (seen.sectors() > gen::kMaxSeenSectors)
+    refuse("exploration.seen.sectors", seen.sectors(), gen::kMaxSeenSectors, "sectors a viewpoint");
+  if (seen.openings() > gen::kMaxSeenOpenings)
+    refuse("exploration.seen.openings", seen.openings(), gen::kMaxSeenOpenings, "openings");
+}
+
+// The message's layout (SeenMemory::write_message): viewpoint count, B x (x, y, S ranges),
+// opening count, M x (x, y, anchor x, anchor y, utility byte).
+void pack_seen(const SeenMemory& memory, std::span<const float> m, gen::SeenMemory& out) {
+  const int s = memory.sectors();
+  const auto stride = 2 + static_cast<size_t>(s);
+  const auto n = static_cast<size_t>(m[0]);
+  const size_t obase = 1 + static_cast<size_t>(memory.broadcast_capacity()) * stride;
+  const auto no = static_cast<size_t>(m[obase]);
+  out.sectors(static_cast<std::uint8_t>(s));
+  out.viewpoint_xy().resize(2 * n);
+  out.viewpoint_ranges().resize(n * static_cast<size_t>(s));
+  for (size_t i = 0; i < n; ++i) {
+    const size_t k = 1 + i * stride;
+    out.viewpoint_xy()[2 * i] = seen_position_to_wire(m[k]);
+    out.viewpoint_xy()[2 * i + 1] = seen_position_to_wire(m[k + 1]);
+    for (size_t j = 0; j < static_cast<size_t>(s); ++j)
+      out.viewpoint_ranges()[i * static_cast<size_t>(s) + j] = static_cast<std::uint8_t>(m[k + 2 + j]);
+  }
+  out.openings().resize(no);
+  for (size_t i = 0; i < no; ++i) {
+    const size_t k = obase + 1 + 5 * i;
+    auto& o = out.openings()[i];
+    o.x(seen_position_to_wire(m[k]));
+    o.y(seen_position_to_wire(m[k + 1]));
+    o.anchor_x(seen_position_to_wire(m[k + 2]));
+    o.anchor_y(seen_position_to_wire(m[k + 3]));
+    o.unseen(static_cast<std::uint8_t>(m[k + 4]));
+  }
+}
+
+void unpack_seen(const SeenMemory& memory, const gen::SeenMemory& in, std::span<float> out) {
+  std::fill(out.begin(), out.end(), 0.0f);
+  const int s = memory.sectors();
+  const auto stride = 2 + static_cast<size_t>(s);
+  const size_t n = in.viewpoint_xy().size() / 2;
+  out[0] = static_cast<float>(n);
+  for (size_t i = 0; i < n; ++i) {
+    const size_t k = 1 + i * stride;
+    out[k] = seen_position_from_wire(in.viewpoint_xy()[2 * i]);
+    out[k + 1] = seen_position_from_wire(in.viewpoint_xy()[2 * i + 1]);
+    for (size_t j = 0; j < static_cast<size_t>(s); ++j)
+      out[k + 2 + j] = static_cast<float>(in.viewpoint_ranges()[i * static_cast<size_t>(s) + j]);
+  }
+  const size_t obase = 1 + static_cast<size_t>(memory.broadcast_capacity()) * stride;
+  out[obase] = static_cast<float>(in.openings().size());
+  for (size_t i = 0; i < in.openings().size(); ++i) {
+    const size_t k = obase + 1 + 5 * i;
+    const auto& o = in.openings()[i];
+    out[k] = seen_position_from_wire(o.x());
+    out[k + 1] = seen_position_from_wire(o.y());
+    out[k + 2] = seen_position_from_wire(o.anchor_x());
+    out[k + 3] = seen_position_from_wire(o.anchor_y());
+    out[k + 4] = static_cast<float>(o.unseen());
+  }
+}
+
+}  // namespace mapless::dds
