@@ -150,7 +150,7 @@ set_tests_properties(cli.agent_refuses_a_memory_its_samples_cannot_carry PROPERT
 add_test(NAME cli.agent_baseline_takes_no_policy
   COMMAND mapless-agent --config ${PROJECT_SOURCE_DIR}/tests/data/seen_memory.pbtxt --robot-id 0 --baseline openings --train)
 set_tests_properties(cli.agent_baseline_takes_no_policy PROPERTIES LABELS cli
-  PASS_REGULAR_EXPRESSION "--baseline openings drives a simulated robot by hand-made rules: not with --ros2, --train or --policy")
+  PASS_REGULAR_EXPRESSION "--baseline openings drives the robot by hand-made rules: not with --train or --policy")
 add_test(NAME cli.eval_without_policy_is_refused
   COMMAND mapless eval --config ${PROJECT_SOURCE_DIR}/tests/data/no_policy.pbtxt --episodes 1)
 set_tests_properties(cli.eval_without_policy_is_refused PROPERTIES LABELS cli
@@ -294,7 +294,7 @@ target_link_libraries(mapless_ros2_robot PRIVATE mapless_cyclone_ros2_types Cycl
 add_test(NAME interop.agent_drives_a_ros2_robot
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interop/ros2_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} $<TARGET_FILE:mapless_ros2_robot>)
 set_tests_properties(interop.agent_drives_a_ros2_robot PROPERTIES LABELS "interop;dds" ENVIRONMENT MAPLESS_TEST_DOMAIN=55
-  TIMEOUT 300 PASS_REGULAR_EXPRESSION "ros2: a ROS 2 robot on Cyclone DDS made the [0-9]+ moves of the in-process episode.*and the [0-9]+ of a recurrent actor's")
+  TIMEOUT 300 PASS_REGULAR_EXPRESSION "ros2: a ROS 2 robot on Cyclone DDS made the [0-9]+ moves of the in-process episode.*the [0-9]+ of a recurrent actor's and the [0-9]+ of the hand-made explorer's")
 
 # Recordings and live views read by clients we did not write (tests/node, pinned npm packages).
 add_test(NAME view.eval_mcap_read_by_mcap_core

@@ -52,9 +52,8 @@ int agent_main(int argc, char** argv, std::function<void(std::uint64_t)> after_d
     return 2;
   }
   o.openings = baseline == "openings";
-  if (o.openings && (ros2 || o.train || !o.policy.empty())) {
-    std::cerr << "mapless-agent: --baseline openings drives a simulated robot by hand-made rules: not with --ros2, --train "
-                 "or --policy\n";
+  if (o.openings && (o.train || !o.policy.empty())) {
+    std::cerr << "mapless-agent: --baseline openings drives the robot by hand-made rules: not with --train or --policy\n";
     return 2;
   }
   if (ros2 && o.train) {
@@ -81,6 +80,7 @@ int agent_main(int argc, char** argv, std::function<void(std::uint64_t)> after_d
     r.cmd_vel = cmd_vel;
     r.policy = o.policy;
     r.greedy = o.greedy;
+    r.openings = o.openings;
     r.seed = o.seed;
     r.steps = steps;
     r.progress = o.progress;

@@ -15,10 +15,12 @@
 #include "mapless/agent/comm_module.hpp"
 #include "mapless/agent/exploration_module.hpp"
 #include "mapless/agent/mlp.hpp"
+#include "mapless/agent/openings_explorer.hpp"
 #include "mapless/agent/policy_file.hpp"
 #include "mapless/agent/ros2_bridge.hpp"
 #include "mapless/common/rng.hpp"
 #include "mapless/dds/qos.hpp"
+#include "mapless/dds/seen_wire.hpp"
 #include "mapless/dds/sample_check.hpp"
 #include "mapless_ddsPubSubTypes.h"
 #include "ros2_messagesPubSubTypes.h"
@@ -64,6 +66,16 @@ std::string ros2_topic(const std::string& ros_namespace, const std::string& name
   return "rt/" + (ns.empty() ? std::string() : ns + "/") + name;
 }
 
+namespace {
+
+// The experiment as this agent runs it: readied for the hand-made explorer with --baseline openings.
+ExperimentFile as_run(ExperimentFile e, const Ros2AgentOptions& o) {
+  if (o.openings) prepare_openings_experiment(e.config);
+  return e;
+}
+
+}  // namespace
+
 struct Ros2AgentApp::Impl {
   enum class Source { kScan, kOdom, kTrajectory };
   using Listener = ForwardingListener<Impl, Source>;
@@ -81,6 +93,9 @@ struct Ros2AgentApp::Impl {
   std::vector<float> logits = std::vector<float>(kNumActions);
   Rng rng;
   SampleLimits limits;
+  // With --baseline openings: the hand-made explorer instead of the actor.
+  std::optional<OpeningsRobot> explorer;
+  std::vector<float> rx_message;  // a teammate's trajectory and memory, as the module's message
 
   std::mutex mutex;  // guards what the listeners fill and the module's inbox (comm)
   std::condition_variable woken;
@@ -102,34 +117,46 @@ struct Ros2AgentApp::Impl {
   fdds::DataWriter* trajectory_writer = nullptr;
   gen::Trajectory tx_trajectory;
 
-  Impl(const ExperimentFile& e, Ros2AgentOptions o)
-      : experiment(e),
+  Impl(const ExperimentFile& file, Ros2AgentOptions o)
+      : experiment(as_run(file, o)),
         options(std::move(o)),
-        ros2(robot_config(e.config, options.robot_id).ros2()),
-        robots(e.config.world().num_robots()),
-        laser_range_m(e.config.world().laser_range_m()),
-        module(e.config.exploration(), robots, options.robot_id, robot_config(e.config, options.robot_id).listen(),
-               e.config.team().share_policy()),
-        comm(e.config.comm(), e.config.seed(), robots, options.robot_id),
+        ros2(robot_config(experiment.config, options.robot_id).ros2()),
+        robots(experiment.config.world().num_robots()),
+        laser_range_m(experiment.config.world().laser_range_m()),
+        module(experiment.config.exploration(), robots, options.robot_id, robot_config(experiment.config, options.robot_id).listen(),
+               experiment.config.team().share_policy()),
+        comm(experiment.config.comm(), experiment.config.seed(), robots, options.robot_id),
         rejects("mapless-agent " + std::to_string(options.robot_id)) {
     const int k = options.robot_id;
     if (k < 0 || k >= robots)
       throw BuildError("--robot-id " + std::to_string(k) + " is outside [0, " + std::to_string(robots) + ") for world.num_robots = " +
                        std::to_string(robots));
+    check_seen_fits(experiment.config.exploration(), experiment.path);
+    if (const auto& seen = experiment.config.exploration().seen(); seen.viewpoints() > 0) {
+      module.enable_seen_memory(seen, experiment.config.world().exploration_radius_m());
+      rx_message.assign(static_cast<size_t>(2 * experiment.config.exploration().trajectory_points() +
+                                            module.seen_memory()->message_size()),
+                        0.0f);
+    }
     std::string path = options.policy;
-    if (path.empty()) {
-      if (robot_config(e.config, k).policy().empty())
+    if (options.openings) {
+      // The hand-made explorer: no policy to load (it starts at the first decision).
+    } else if (path.empty()) {
+      if (robot_config(experiment.config, k).policy().empty())
         throw BuildError("robot " + std::to_string(k) + " has no policy: set robot[" + std::to_string(k) +
                          "].policy in the experiment or pass --policy CHECKPOINT");
-      path = resolve_experiment_path(e, robot_config(e.config, k).policy());
+      path = resolve_experiment_path(experiment, robot_config(experiment.config, k).policy());
     }
-    actor = value_or_throw(load_policy(path, module.state_size()));
-    core_state.assign(static_cast<size_t>(actor.core_size()), 0.0f);
-    ws.input.assign(static_cast<size_t>(actor.head.inputs()), 0.0f);  // sized once: the decisions allocate nothing
+    if (!options.openings) {
+      actor = value_or_throw(load_policy(path, module.state_size()));
+      core_state.assign(static_cast<size_t>(actor.core_size()), 0.0f);
+      ws.input.assign(static_cast<size_t>(actor.head.inputs()), 0.0f);  // sized once: the decisions allocate nothing
+    }
     rng.reseed(hash_seed(options.seed, 0x706f6c69ULL, static_cast<std::uint64_t>(k)));
     limits.robots = robots;
     limits.envs = 1;
-    limits.trajectory_values = 2 * e.config.exploration().trajectory_points();
+    limits.trajectory_values = 2 * experiment.config.exploration().trajectory_points();
+    limit_seen(limits, experiment.config.exploration());
     limits.max_tick = ~std::uint64_t{0} >> 1;  // a ROS 2 run has no episode length
     // ROS 2 participants carry their security enclave in USER_DATA.
     participant = std::make_unique<Participant>(options.domain_id, options.profile, "mapless-agent-" + std::to_string(k), nullptr,
@@ -196,8 +223,14 @@ struct Ros2AgentApp::Impl {
           continue;
         // The loss model decides once per sender and tick, on the distance to its newest point.
         const Pose theirs{t.values_m()[0], t.values_m()[1], 0.0};
-        if (comm.decide(robot, t.tick(), distance_m(team_now, theirs)))
+        if (!comm.decide(robot, t.tick(), distance_m(team_now, theirs))) continue;
+        if (const SeenMemory* memory = module.seen_memory()) {
+          std::copy(t.values_m().begin(), t.values_m().begin() + t.num_values(), rx_message.begin());
+          unpack_seen(*memory, t.seen()[0], std::span<float>(rx_message).subspan(t.num_values()));
+          comm.accept(robot, t.tick(), rx_message);
+        } else {
           comm.accept(robot, t.tick(), std::span<const float>(t.values_m().data(), t.num_values()));
+        }
       }
     }
     woken.notify_all();
@@ -230,6 +263,7 @@ struct Ros2AgentApp::Impl {
     const Pose here = cell_centre(cell);
     const LaserScan ranges = resample_scan(scan, raw.theta_rad, laser_range_m);
     if (stats.decisions == 0) {
+      if (options.openings) explorer.emplace(options.seed, options.robot_id);
       comm.reset(0);
       module.reset(ranges, here, hash_seed(hash_seed(options.seed, 0), static_cast<std::uint64_t>(options.robot_id)));
       std::fill(core_state.begin(), core_state.end(), 0.0f);
@@ -237,8 +271,10 @@ struct Ros2AgentApp::Impl {
       module.step(ranges, here);
     }
     comm.release(~std::uint64_t{0}, module);  // no shared tick on a ROS 2 robot: what came is in
+    // The trajectory, then the memory of what was seen when the experiment keeps one.
+    const auto message = module.message();
     if (trajectory_writer) {
-      const auto values = module.trajectory().values();
+      const auto values = message.first(module.trajectory().values().size());
       tx_trajectory.env_id(0);
       tx_trajectory.robot_id(static_cast<std::uint16_t>(options.robot_id));
       tx_trajectory.episode(0);
@@ -246,14 +282,23 @@ struct Ros2AgentApp::Impl {
       tx_trajectory.seq(trajectory_seq++);
       tx_trajectory.num_values(static_cast<std::uint16_t>(values.size()));
       std::copy(values.begin(), values.end(), tx_trajectory.values_m().begin());
+      if (const SeenMemory* memory = module.seen_memory()) {
+        tx_trajectory.seen().resize(1);
+        pack_seen(*memory, message.subspan(values.size()), tx_trajectory.seen()[0]);
+      }
       trajectory_writer->write(&tx_trajectory);
     }
-    const auto state = module.state();
-    lock.unlock();
-    actor.decide(state, core_state, logits, ws);
-    mask_logits<float>(logits, module.action_mask());
-    const int a = options.greedy ? argmax<float>(logits) : sample_categorical<float>(logits, rng);
-    lock.lock();
+    int a = 0;
+    if (explorer) {
+      a = static_cast<int>(explorer->act(module, ranges));
+    } else {
+      const auto state = module.state();
+      lock.unlock();
+      actor.decide(state, core_state, logits, ws);
+      mask_logits<float>(logits, module.action_mask());
+      a = options.greedy ? argmax<float>(logits) : sample_categorical<float>(logits, rng);
+      lock.lock();
+    }
     ++stats.decisions;
     Pose goal = team_to_odom(cell_centre(neighbour(cell, static_cast<Action>(a))), ros2);
     goal.theta_rad = odom->theta_rad;  // the robot keeps its heading

@@ -7,7 +7,8 @@
 # commands on rt/NS/cmd_vel. Then the robot carries a 270-degree lidar of 1081 rays instead: the
 # agent resamples it, walks now and then into walls behind it that it cannot see, waits out those
 # goals and goes on; its moves, stepped through mapless's world (`mapless replay`), say what it
-# explored (LIDAR_MOVES of them, 60 by default).
+# explored (LIDAR_MOVES of them, 60 by default). A recurrent actor and the hand-made explorer
+# make their in-process episodes' moves too.
 # Usage: [LIDAR_MOVES=N] ros2_test.sh BIN SRC ROBOT
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/../dds/lib.sh" "$@"
@@ -65,4 +66,12 @@ rec_moves=$(grep -c '^step {' "$rec_record")
   fail "the recurrent actor's episode starts elsewhere"
 drive "$cfg" goal mirror "$rec_moves" robot0 --namespace robot0 --policy "$work/rec/robot0.ckpt"
 node "$src/tests/node/ros2_check.js" "$work/goal-mirror.jsonl" "$rec_record" goal || fail "the recurrent actor's moves differ"
-echo "ros2: a ROS 2 robot on Cyclone DDS made the $moves moves of the in-process episode, with goal poses and with velocity commands, and the $rec_moves of a recurrent actor's"
+# The hand-made map-free explorer (--baseline openings, its memory of what was seen built from the
+# ROS 2 laser) makes the moves of its in-process episode too.
+"$bin/mapless" eval --config "$cfg" --baseline openings --episodes 1 --records "$work/op_eval" > "$work/op_eval.log" 2>&1 ||
+  fail "mapless eval --baseline openings failed"
+op_record="$work/op_eval/episode_0.pbtxt"
+op_moves=$(grep -c '^step {' "$op_record")
+drive "$cfg" goal mirror "$op_moves" robot0 --namespace robot0 --baseline openings
+node "$src/tests/node/ros2_check.js" "$work/goal-mirror.jsonl" "$op_record" goal || fail "the hand-made explorer's moves differ"
+echo "ros2: a ROS 2 robot on Cyclone DDS made the $moves moves of the in-process episode, with goal poses and with velocity commands, the $rec_moves of a recurrent actor's and the $op_moves of the hand-made explorer's"

@@ -28,6 +28,9 @@ struct Ros2AgentOptions {
   bool cmd_vel = false;
   std::string policy;
   bool greedy = false;
+  /// Drive by the hand-made map-free explorer (OpeningsRobot) instead of a policy; the experiment
+  /// must keep a memory of what was seen (exploration.seen).
+  bool openings = false;
   /// The experiment's seed by default: the first decision's module starts as episode 0 of
   /// `mapless eval` does (the same seed gives the same moves on the same scans).
   std::uint64_t seed = 1;
