@@ -286,7 +286,7 @@ target_link_libraries(mapless_cyclone_peer PRIVATE mapless_cyclone_types Cyclone
 add_test(NAME interop.cyclone_dds_peer_reads_and_plays_a_robot
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interop/cyclone_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR} $<TARGET_FILE:mapless_cyclone_peer>)
 set_tests_properties(interop.cyclone_dds_peer_reads_and_plays_a_robot PROPERTIES LABELS "interop;dds" ENVIRONMENT MAPLESS_TEST_DOMAIN=54
-  TIMEOUT 300 PASS_REGULAR_EXPRESSION "cyclone: a Cyclone DDS peer read the run field by field")
+  TIMEOUT 300 PASS_REGULAR_EXPRESSION "cyclone: a Cyclone DDS peer read the run field by field.*read the hand-made explorer.s memories of what was seen and sent its own")
 # A ROS 2 robot played on Cyclone DDS with ROS 2's type names and QoS, driven by mapless-agent --ros2.
 idlc_generate(TARGET mapless_cyclone_ros2_types FILES ${PROJECT_SOURCE_DIR}/idl/ros2_messages.idl)
 add_executable(mapless_ros2_robot interop/ros2_robot.c)

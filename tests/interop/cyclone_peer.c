@@ -6,10 +6,13 @@
  *       and tick for every environment), episode summaries and link figures and writes
  *       every sample as one JSON line (tests/node/cyclone_check.js compares them with the run's
  *       records); stops after the summary that says "last".
- *   cyclone_peer agent DOMAIN ROBOTS ROBOT TRAJECTORY_POINTS OUT.jsonl
+ *   cyclone_peer agent DOMAIN ROBOTS ROBOT TRAJECTORY_POINTS OUT.jsonl [SECTORS RADIUS_M]
  *       plays robot ROBOT: takes its scans, answers each with a move (the free direction with the
  *       longest beam) and broadcasts its trajectory as mapless agents do, plus malformed
- *       trajectories now and then (a NaN point, another robot's id); stops after "last".
+ *       trajectories now and then (a NaN point, another robot's id); stops after "last". With
+ *       SECTORS, each trajectory carries a memory of what was seen too: one viewpoint, where the
+ *       robot stands, its scan as SECTORS ranges (each sector's nearest return within RADIUS_M),
+ *       and now and then a malformed one (a range missing).
  *
  * Discovery and transport come from CYCLONEDDS_URI (tests/interop/cyclone.xml: loopback only,
  * unicast peers, no multicast). QoS: as mapless's (dds/src/qos.cpp, docs/interoperability.md). */
@@ -130,6 +133,20 @@ static int drain(dds_entity_t rd, const char* kind, FILE* out) {
         fprintf(out, "{\"topic\":\"trajectory\",\"env\":%u,\"robot\":%u,\"episode\":%u,\"tick\":%" PRIu64 ",\"seq\":%" PRIu64 ",\"values\":",
                 s->env_id, s->robot_id, s->episode, s->tick, s->seq);
         floats(out, s->values_m, s->num_values <= 128 ? s->num_values : 128);
+        if (s->seen._length == 1) {
+          /* The memory of what was seen, as the wire has it (positions in 2.5 cm steps). */
+          const mapless_msg_SeenMemory* m = &s->seen._buffer[0];
+          fprintf(out, ",\"seen\":{\"sectors\":%u,\"xy\":[", m->sectors);
+          for (uint32_t k = 0; k < m->viewpoint_xy._length; ++k) fprintf(out, "%s%d", k ? "," : "", m->viewpoint_xy._buffer[k]);
+          fputs("],\"ranges\":[", out);
+          for (uint32_t k = 0; k < m->viewpoint_ranges._length; ++k) fprintf(out, "%s%u", k ? "," : "", m->viewpoint_ranges._buffer[k]);
+          fputs("],\"openings\":[", out);
+          for (uint32_t k = 0; k < m->openings._length; ++k) {
+            const mapless_msg_SeenOpening* o = &m->openings._buffer[k];
+            fprintf(out, "%s[%d,%d,%d,%d,%u]", k ? "," : "", o->x, o->y, o->anchor_x, o->anchor_y, o->unseen);
+          }
+          fputs("]}", out);
+        }
         fputs("}\n", out);
       }
     } else if (strcmp(kind, "episode_summary") == 0) {
@@ -222,7 +239,10 @@ static int watch(int domain, int robots, const char* path) {
   return 0;
 }
 
-static int agent(int domain, int robots, int robot, int points, const char* path) {
+/* The wire's position steps (2.5 cm) of a coordinate in metres. */
+static int16_t steps_of(double m) { return (int16_t)lround(m / 0.025); }
+
+static int agent(int domain, int robots, int robot, int points, const char* path, int sectors, double radius_m) {
   FILE* out = fopen(path, "w");
   if (!out) {
     perror(path);
@@ -288,6 +308,28 @@ static int agent(int domain, int robots, int robot, int points, const char* path
       t.seq = seq++;
       t.num_values = (uint16_t)(2 * points);
       memcpy(t.values_m, values, sizeof(float) * (size_t)(2 * points));
+      /* The memory: one viewpoint here, each sector's nearest return within the radius in 255 steps. */
+      mapless_msg_SeenMemory mem;
+      int16_t xy[2];
+      uint8_t ranges[36];
+      if (sectors > 0) {
+        memset(&mem, 0, sizeof mem);
+        xy[0] = steps_of(s->x_m);
+        xy[1] = steps_of(s->y_m);
+        const int per = 360 / sectors;
+        for (int k = 0; k < sectors; ++k) {
+          double r = radius_m;
+          for (int j = 0; j < per; ++j) {
+            const double b = s->ranges_m[((k * per - per / 2 + j) % 360 + 360) % 360];
+            if (isfinite(b) && b < r) r = b;
+          }
+          ranges[k] = (uint8_t)lround(r / radius_m * 255.0);
+        }
+        mem.sectors = (uint8_t)sectors;
+        mem.viewpoint_xy = (dds_sequence_short){2, 2, xy, false};
+        mem.viewpoint_ranges = (dds_sequence_octet){(uint32_t)sectors, (uint32_t)sectors, ranges, false};
+        t.seen = (dds_sequence_mapless_msg_SeenMemory){1, 1, &mem, false};
+      }
       /* Samples of the lockstep travel in batches, one per robot and tick: here of one element. */
       mapless_msg_TrajectoryBatch tb = {.robot_id = (uint16_t)robot, .part = 0, .trajectories = {1, 1, &t, false}};
       dds_return_t rc = dds_write(traj, &tb);
@@ -303,6 +345,16 @@ static int agent(int domain, int robots, int robot, int points, const char* path
         bb.robot_id = b.robot_id;
         dds_write(traj, &bb);
         bad += 2;
+        if (sectors > 0) {
+          /* A memory with a range missing: its lengths disagree. */
+          mapless_msg_SeenMemory short_mem = mem;
+          short_mem.viewpoint_ranges._length = (uint32_t)sectors - 1;
+          b = t;
+          b.seen = (dds_sequence_mapless_msg_SeenMemory){1, 1, &short_mem, false};
+          bb.robot_id = (uint16_t)robot;
+          dds_write(traj, &bb);
+          ++bad;
+        }
       }
       /* The move: the direction (+x, -x, +y, -y: beams 0, 180, 90, 270) with the longest range. */
       const int beam[4] = {0, 180, 90, 270};
@@ -350,9 +402,16 @@ static int agent(int domain, int robots, int robot, int points, const char* path
 
 int main(int argc, char** argv) {
   if (argc == 5 && strcmp(argv[1], "watch") == 0) return watch(atoi(argv[2]), atoi(argv[3]), argv[4]);
-  if (argc == 7 && strcmp(argv[1], "agent") == 0) return agent(atoi(argv[2]), atoi(argv[3]), atoi(argv[4]), atoi(argv[5]), argv[6]);
+  if ((argc == 7 || argc == 9) && strcmp(argv[1], "agent") == 0) {
+    const int sectors = argc == 9 ? atoi(argv[7]) : 0;
+    if (sectors < 0 || sectors > 36 || (sectors > 0 && 360 % sectors != 0)) {
+      fprintf(stderr, "cyclone_peer: bad sectors %d\n", sectors);
+      return 2;
+    }
+    return agent(atoi(argv[2]), atoi(argv[3]), atoi(argv[4]), atoi(argv[5]), argv[6], sectors, argc == 9 ? atof(argv[8]) : 1.0);
+  }
   fprintf(stderr,
           "usage: cyclone_peer watch DOMAIN ROBOTS OUT.jsonl\n"
-          "       cyclone_peer agent DOMAIN ROBOTS ROBOT TRAJECTORY_POINTS OUT.jsonl\n");
+          "       cyclone_peer agent DOMAIN ROBOTS ROBOT TRAJECTORY_POINTS OUT.jsonl [SECTORS RADIUS_M]\n");
   return 2;
 }

@@ -8,6 +8,10 @@
 #  2. It plays robot 1 of a run with one mapless agent: that agent takes its trajectories through
 #     its communication module (the loss model decides on each, as from a mapless agent), and
 #     drops and counts the malformed ones it sends; the simulator waits for no deadline of it.
+#  3. It watches a run of the hand-made explorer (`--baseline openings`): each trajectory carries a
+#     memory of what was seen within its bounds, the first tick's equal to the robot's pose and scan.
+#  4. It plays robot 1 beside a mapless agent of the hand-made explorer, sending memories of its
+#     own, and malformed ones that the agent drops and counts.
 # A change to the IDL or to the QoS that breaks the wire fails here.
 # Usage: cyclone_test.sh BIN SRC PEER
 set -euo pipefail
@@ -56,4 +60,28 @@ grep -q "dropped a bad trajectory sample: robot id out of range, robot 0 on robo
 grep -q "dropped samples: trajectory/non-finite value: [1-9]" "$work/agent0.log" || fail "agent 0 did not count the NaN trajectories"
 [ "$(grep -c '^mapless-sim: episode' "$work/sim.log" || true)" -ge 3 ] || fail "the run with the Cyclone robot did not finish 3 episodes"
 grep -q "[1-9][0-9]* missed deadlines" "$work/sim.log" && fail "the Cyclone robot missed deadlines"
-echo "cyclone: a Cyclone DDS peer read the run field by field; as robot 1 its $sent trajectories went through agent 0's loss model and its malformed ones were dropped and counted"
+
+# 3. Watching the hand-made explorer, whose trajectories carry its memory of what was seen
+#    (prepared as `--baseline openings` prepares it: 24 sectors, 48 viewpoints a message, 32 openings).
+"$peer" watch "$domain" 2 "$work/seen.jsonl" > "$work/peer.log" 2>&1 & p=$!; pids+=($p)
+timeout 120 "$bin/mapless" launch "${common[@]}" --baseline openings --episodes 2 --observers 1 --tick-ms 10 --out "$work/seen_run" \
+  > "$work/seen_launch.log" 2>&1 || fail "mapless launch --baseline openings failed"
+wait "$p" || fail "the Cyclone peer failed watching the hand-made explorer"
+radius=$(sed -n 's/.*exploration_radius_m: *\([0-9.]*\).*/\1/p' "$cfg")
+node "$src/tests/node/cyclone_seen_check.js" "$work/seen.jsonl" 24 48 32 "$radius" || fail "the memories Cyclone read are wrong"
+pids=()
+
+# 4. Playing robot 1 beside a mapless agent driven by the hand-made explorer: Cyclone's memories
+#    (one viewpoint each) are taken, and the malformed ones (a range missing) dropped and counted.
+"$bin/mapless-agent" "${common[@]}" --robot-id 0 --baseline openings --verbose > "$work/seen_agent0.log" 2>&1 & a=$!; pids+=($a)
+"$peer" agent "$domain" 2 1 50 "$work/seen_robot1.jsonl" 24 "$radius" > "$work/peer.log" 2>&1 & p=$!; pids+=($p)
+timeout 120 "$bin/mapless-sim" "${common[@]}" --episodes 2 > "$work/seen_sim.log" 2>&1 || fail "the simulator failed with the Cyclone robot and its memory"
+wait "$p" || fail "the Cyclone robot with a memory failed"
+wait "$a" || fail "agent 0 (hand-made explorer) failed"
+grep -q "dropped a bad trajectory sample: inconsistent lengths" "$work/seen_agent0.log" ||
+  fail "agent 0 did not drop the memory with a range missing"
+grep -q "dropped samples: .*trajectory/inconsistent lengths: [1-9]" "$work/seen_agent0.log" || fail "agent 0 did not count the malformed memories"
+line=$(grep "link 1->0:" "$work/seen_agent0.log") || fail "agent 0 reports no link from robot 1"
+[[ "$line" =~ let\ ([0-9]+)\ of ]] && [ "${BASH_REMATCH[1]}" -gt 0 ] || fail "no memory of robot 1 went through agent 0's loss model"
+grep -q "[1-9][0-9]* missed deadlines" "$work/seen_sim.log" && fail "a robot missed deadlines with memories"
+echo "cyclone: a Cyclone DDS peer read the run field by field; as robot 1 its $sent trajectories went through agent 0's loss model and its malformed ones were dropped and counted; it read the hand-made explorer's memories of what was seen and sent its own"
