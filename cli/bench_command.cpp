@@ -43,7 +43,30 @@ struct Run {
   // --raw: Fast DDS alone in the same pattern (tests/bench/dds_pattern.cpp); negative when not run.
   double raw_ticks_per_s = -1;
   std::string raw_error;
+  // What each robot sent a tick, serialized: its trajectory, and its memory of what was seen when
+  // the experiment keeps one (from the agents' logs; negative when none said).
+  double bytes_per_robot_tick = -1;
+  long most_bytes = -1;  // the largest trajectory one sent
 };
+
+// The agents' "sent N trajectories in B bytes, ... at most M" lines: bytes per trajectory over all
+// of them, and the largest.
+void read_trajectory_bytes(const std::vector<std::string>& agent_logs, Run& run) {
+  unsigned long long sent = 0, bytes = 0;
+  for (const auto& path : agent_logs) {
+    std::ifstream in(path);
+    for (std::string line; std::getline(in, line);) {
+      unsigned long long n = 0, b = 0, most = 0;
+      if (std::sscanf(line.c_str(), "mapless-agent %*d: sent %llu trajectories in %llu bytes, %*f bytes a tick, at most %llu", &n,
+                      &b, &most) == 3) {
+        sent += n;
+        bytes += b;
+        run.most_bytes = std::max(run.most_bytes, static_cast<long>(most));
+      }
+    }
+  }
+  if (sent > 0) run.bytes_per_robot_tick = static_cast<double>(bytes) / static_cast<double>(sent);
+}
 
 // Comma-separated positive integers in [1, max].
 Result<std::vector<int>> int_list(const std::string& text, const std::string& what, int max = 16) {
@@ -156,6 +179,11 @@ int bench_command(const std::vector<std::string>& argv) {
       ->capture_default_str()
       ->type_name("DIR");
   cli.add_option("--json", json, "also write the runs as JSON (schema: docs/json.md)")->type_name("OUT");
+  std::string baseline;
+  cli.add_option("--baseline", baseline,
+                 "the agents drive by a baseline instead of the policies: openings (the hand-made explorer, whose "
+                 "trajectories carry its memory of what was seen)")
+      ->check(CLI::IsMember({"openings"}));
   bool raw = false;
   cli.add_flag(
       "--raw", raw,
@@ -306,7 +334,8 @@ int bench_command(const std::vector<std::string>& argv) {
         std::vector<std::vector<std::string>> agent_cmds;
         for (int r = 0; r < n; ++r) {
           std::vector<std::string> cmd = {(bin / "mapless-agent").string(), "--robot-id", std::to_string(r),
-                                          "--greedy"};
+                                          "--greedy", "--verbose"};
+          if (!baseline.empty()) cmd.insert(cmd.end(), {"--baseline", baseline});
           cmd.insert(cmd.end(), common.begin(), common.end());
           agent_cmds.push_back(std::move(cmd));
         }
@@ -314,6 +343,11 @@ int bench_command(const std::vector<std::string>& argv) {
                                             "--quiet"};
         sim_cmd.insert(sim_cmd.end(), common.begin(), common.end());
         if (!run_processes(run, agent_cmds, sim_cmd, tag)) return failed_or_stopped();
+        {
+          std::vector<std::string> logs;
+          for (int r = 0; r < n; ++r) logs.push_back((out / ("agent" + std::to_string(r) + "_" + tag + ".log")).string());
+          read_trajectory_bytes(logs, run);
+        }
         if (raw) {
           // Fast DDS alone in the same pattern, profile and tick count, right after.
           std::fprintf(stderr, "mapless bench dds: %d agent(s), %s, %lld ticks, Fast DDS alone\n", n, profile.c_str(),
@@ -343,8 +377,8 @@ int bench_command(const std::vector<std::string>& argv) {
   }
   std::printf(
       "| agents | envs | profile | ticks | ticks/s | env-steps/s | tick p50 (us) | tick p99 (us) | cores busy | CPU "
-      "per tick (us) |%s\n"
-      "|---|---|---|---|---|---|---|---|---|---|%s\n",
+      "per tick (us) | bytes a robot sent a tick (mean, most) |%s\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|%s\n",
       raw ? " Fast DDS alone (ticks/s) | mapless / Fast DDS alone |" : "", raw ? "---|---|" : "");
   for (const auto& r : runs) {
     if (r.error.empty()) {
@@ -355,8 +389,13 @@ int bench_command(const std::vector<std::string>& argv) {
       } else {
         std::printf("too short to measure | |");
       }
+      if (r.bytes_per_robot_tick >= 0) {
+        std::printf(" %.0f, %ld |", r.bytes_per_robot_tick, r.most_bytes);
+      } else {
+        std::printf(" |");
+      }
     } else {
-      std::printf("| %d | %d | %s | failed: %s | | | | | | |", r.agents, r.envs, r.profile.c_str(), r.error.c_str());
+      std::printf("| %d | %d | %s | failed: %s | | | | | | | |", r.agents, r.envs, r.profile.c_str(), r.error.c_str());
     }
     if (raw) {
       if (r.raw_ticks_per_s > 0) {
@@ -385,6 +424,8 @@ int bench_command(const std::vector<std::string>& argv) {
         // Negative: the run was too short to sample the CPU.
         if (r.busy_cores >= 0) run.update({{"busy_cores", r.busy_cores}, {"cpu_per_tick_us", r.cpu_per_tick_us}});
         if (r.raw_ticks_per_s > 0) run["raw_ticks_per_s"] = r.raw_ticks_per_s;
+        if (r.bytes_per_robot_tick >= 0)
+          run.update({{"bytes_per_robot_tick", r.bytes_per_robot_tick}, {"most_bytes_per_robot_tick", r.most_bytes}});
         if (!r.raw_error.empty()) run["raw_error"] = r.raw_error;
       } else {
         run["error"] = r.error;

@@ -119,6 +119,27 @@ std::optional<TrainRun> train_of(const nlohmann::json& train) {
   return t;
 }
 
+// The bytes a robot sent a tick over the runs of a `mapless bench dds --json` file: the mean of
+// the runs' means and the largest sample; nullopt when no run has them. Throws
+// nlohmann::json::exception on another layout.
+struct TrajectoryBytes {
+  double mean = 0, most = 0;
+};
+std::optional<TrajectoryBytes> trajectory_bytes(const nlohmann::json& dds) {
+  if (!dds.is_array()) throw nlohmann::json::type_error::create(302, "expected an array of runs", &dds);
+  TrajectoryBytes b;
+  int n = 0;
+  for (const auto& r : dds) {
+    if (!r.value("ok", false) || !r.contains("bytes_per_robot_tick")) continue;
+    b.mean += r.at("bytes_per_robot_tick").get<double>();
+    b.most = std::max(b.most, r.at("most_bytes_per_robot_tick").get<double>());
+    ++n;
+  }
+  if (n == 0) return std::nullopt;
+  b.mean /= n;
+  return b;
+}
+
 std::optional<double> number(const std::map<std::string, CoreRun>& runs, const std::string& name,
                              const std::string& key) {
   const auto it = runs.find(name);
@@ -151,7 +172,7 @@ int bench_targets_command(const std::vector<std::string>& argv) {
               dds_envs_path = "build/bench/dds_envs.json", pair_inproc_path = "build/bench/train_pair_inproc.json",
               pair_dds_path = "build/bench/train_pair_dds.json", lag_inproc_path = "build/bench/train_lag_inproc.json",
               lag_dds_path = "build/bench/train_lag_dds.json", wide_inproc_path = "build/bench/train_wide_inproc.json",
-              wide_dds_path = "build/bench/train_wide_dds.json";
+              wide_dds_path = "build/bench/train_wide_dds.json", dds_memory_path = "build/bench/dds_memory.json";
   cli.add_option("--core", core_path, "Google Benchmark JSON of mapless_core_bench (--benchmark_out)")
       ->capture_default_str();
   cli.add_option("--dds", dds_path, "JSON of mapless bench dds --json")->capture_default_str();
@@ -178,18 +199,23 @@ int bench_targets_command(const std::vector<std::string>& argv) {
   cli.add_option("--dds-envs", dds_envs_path,
                  "JSON of mapless bench dds --envs ... --json (many environments per sample)")
       ->capture_default_str();
+  cli.add_option("--dds-memory", dds_memory_path,
+                 "JSON of mapless bench dds --baseline openings --json (trajectories with the memory of what was seen)")
+      ->capture_default_str();
   if (auto code = parse_command_line(cli, argv)) return *code;
   // A missing file leaves its rows "not measured"; a file that is there but unreadable is an error.
   nlohmann::json core = nlohmann::json::object(), dds = nlohmann::json::array(), train = nlohmann::json::object(),
                  world = nlohmann::json::array(), dds_envs = nlohmann::json::array(),
                  pair_inproc = nlohmann::json::object(), pair_dds = nlohmann::json::object(),
                  lag_inproc = nlohmann::json::object(), lag_dds = nlohmann::json::object(),
-                 wide_inproc = nlohmann::json::object(), wide_dds = nlohmann::json::object();
+                 wide_inproc = nlohmann::json::object(), wide_dds = nlohmann::json::object(),
+                 dds_memory = nlohmann::json::array();
   for (auto [path, into] : {std::pair{&core_path, &core}, std::pair{&dds_path, &dds}, std::pair{&train_path, &train},
                             std::pair{&world_path, &world}, std::pair{&dds_envs_path, &dds_envs},
                             std::pair{&pair_inproc_path, &pair_inproc}, std::pair{&pair_dds_path, &pair_dds},
                             std::pair{&lag_inproc_path, &lag_inproc}, std::pair{&lag_dds_path, &lag_dds},
-                            std::pair{&wide_inproc_path, &wide_inproc}, std::pair{&wide_dds_path, &wide_dds}}) {
+                            std::pair{&wide_inproc_path, &wide_inproc}, std::pair{&wide_dds_path, &wide_dds},
+                            std::pair{&dds_memory_path, &dds_memory}}) {
     if (!std::filesystem::exists(*path)) {
       std::cerr << "mapless bench targets: " << *path << " does not exist (its rows say not measured)\n";
       continue;
@@ -206,6 +232,7 @@ int bench_targets_command(const std::vector<std::string>& argv) {
   DdsTables dds_tables;
   std::optional<TrainRun> train_run;
   std::map<int, WorldFigures> world_table;
+  std::optional<TrajectoryBytes> bytes_without, bytes_with;
   const std::string* reading = &core_path;
   try {
     runs = core_runs(core);
@@ -219,6 +246,9 @@ int bench_targets_command(const std::vector<std::string>& argv) {
     train_run = train_of(train);
     reading = &world_path;
     world_table = world_runs(world);
+    reading = &dds_memory_path;
+    bytes_without = trajectory_bytes(dds);
+    bytes_with = trajectory_bytes(dds_memory);
   } catch (const nlohmann::json::exception& e) {
     std::cerr << "mapless bench targets: " << *reading << ": unexpected layout: " << e.what() << "\n";
     return 1;
@@ -449,6 +479,19 @@ int bench_targets_command(const std::vector<std::string>& argv) {
       const auto& f = found->second;
       const bool met = (wall_target <= 0 || f.wall_s < wall_target) && f.peak_rss_mb < mb_target;
       row(what, fmt("%.2f s", f.wall_s) + ", " + fmt("%.0f MB", f.peak_rss_mb), t, met ? "yes" : "**no**");
+    }
+  }
+  // What a robot sends a tick on its trajectory topic, serialized: the trajectory alone (the
+  // lockstep runs), and with the hand-made explorer's memory of what was seen.
+  for (const auto& [what, bytes] : {std::pair{std::string("bytes a robot sends a tick, trajectory alone (most)"), bytes_without},
+                                    std::pair{std::string("bytes a robot sends a tick, with the memory of what was seen (most)"),
+                                              bytes_with}}) {
+    if (!bytes) {
+      row(what, "not measured", "<= 2048 B", "");
+    } else {
+      row(what, fmt("%.0f B", bytes->most) + " (mean " + fmt("%.0f B", bytes->mean) + ")", "<= 2048 B",
+          bytes->most <= 2048 ? "yes" : "**no**");
+      if (bytes->most > 2048) why.push_back(what + ": the largest trajectory sample held " + fmt("%.0f B", bytes->most));
     }
   }
   if (!why.empty()) {

@@ -360,12 +360,6 @@ std::int16_t seen_position_to_wire(float m) {
   return static_cast<std::int16_t>(steps);
 }
 
-std::uint8_t SeenMemory::utility_to_wire(float utility_m2) const {
-  const float disc_m2 = 3.14159265f * opening_radius_m_ * opening_radius_m_;
-  const float v = std::round(255.0f * utility_m2 / disc_m2);
-  return static_cast<std::uint8_t>(std::clamp(v, 0.0f, 255.0f));
-}
-
 void SeenMemory::write_message(std::span<float> out) {
   std::fill(out.begin(), out.end(), 0.0f);
   size_t k = 0;
@@ -391,9 +385,8 @@ void SeenMemory::write_message(std::span<float> out) {
       out[k + 1] = seen_position_from_wire(seen_position_to_wire(o.position.y));
       out[k + 2] = seen_position_from_wire(seen_position_to_wire(o.anchor.x));
       out[k + 3] = seen_position_from_wire(seen_position_to_wire(o.anchor.y));
-      out[k + 4] = utility_to_wire(o.utility_m2);
     }
-    k += 5;
+    k += 4;
   }
 }
 
@@ -414,10 +407,6 @@ bool SeenMemory::merge(std::span<const float> m) {
       if (r < 0.0f || r > 255.0f || r != std::floor(r)) return false;
     }
   }
-  for (int i = 0; i < static_cast<int>(no); ++i) {
-    const float u = m[obase + 1 + 5 * static_cast<size_t>(i) + 4];
-    if (u < 0.0f || u > 255.0f || u != std::floor(u)) return false;
-  }
   bool any = false;
   for (int i = 0; i < static_cast<int>(nv); ++i) {
     const size_t k = 1 + static_cast<size_t>(i) * vstride;
@@ -431,7 +420,7 @@ bool SeenMemory::merge(std::span<const float> m) {
   }
   if (any) refresh_openings();
   for (int i = 0; i < static_cast<int>(no); ++i) {
-    const size_t k = obase + 1 + 5 * static_cast<size_t>(i);
+    const size_t k = obase + 1 + 4 * static_cast<size_t>(i);
     consider_opening({{m[k], m[k + 1]}, {m[k + 2], m[k + 3]}, 0.0f});
   }
   return true;

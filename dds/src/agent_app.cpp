@@ -117,6 +117,7 @@ AgentApp::Impl::Impl(const ExperimentFile& experiment_file, AgentOptions o)
     a.part(static_cast<std::uint16_t>(p));
     a.actions().reserve(gen::kBatchEnvs);
   }
+  spare_trajectories.reserve(static_cast<size_t>(gen::kBatchEnvs) * tx_trajectories.size());
   tx_trajectory_envs.assign(tx_trajectories.size(), 0);
   tx_action_envs.assign(tx_actions.size(), 0);
   if (options.train) {
@@ -308,6 +309,14 @@ Status AgentApp::run(const std::atomic<bool>& stop) {
     a.stats.rejected_samples = a.rejects.total();
     if (a.rejects.total() > 0)
       std::fprintf(stderr, "mapless-agent %d: dropped samples: %s\n", a.options.robot_id, a.rejects.summary().c_str());
+    if (a.stats.trajectories_sent > 0) {
+      std::fprintf(stderr,
+                   "mapless-agent %d: sent %llu trajectories in %llu bytes, %.0f bytes a tick, at most %llu (serialized)\n",
+                   a.options.robot_id, static_cast<unsigned long long>(a.stats.trajectories_sent),
+                   static_cast<unsigned long long>(a.stats.trajectory_bytes),
+                   static_cast<double>(a.stats.trajectory_bytes) / static_cast<double>(a.stats.trajectories_sent),
+                   static_cast<unsigned long long>(a.stats.trajectory_max_bytes));
+    }
     std::fprintf(stderr, "mapless-agent %d: decision latency (last input in to action out) p50 %.1f us, p99 %.1f us\n",
                  a.options.robot_id, a.stats.decision_latency_us.quantile(0.5),
                  a.stats.decision_latency_us.quantile(0.99));

@@ -155,6 +155,9 @@ struct AgentApp::Impl {
   // What the ticks begun and decided in one pass of advance() send, per batch part; flush() writes
   // each non-empty batch once (one trajectory and one action sample per part, whatever the envs).
   std::vector<gen::TrajectoryBatch> tx_trajectories;
+  // Trajectory elements written and kept for reuse, with the storage of their sequences (a fresh
+  // element would allocate it again each tick).
+  std::vector<gen::Trajectory> spare_trajectories;
   std::vector<gen::ActionBatch> tx_actions;
   std::vector<std::uint64_t> tx_trajectory_envs, tx_action_envs;  // per part: the envs in the batch
   // The next element of env `env`'s batch; a batch that has one of that env already is written

@@ -30,7 +30,13 @@ void AgentApp::Impl::flush() {
   for (size_t p = 0; p < tx_trajectories.size(); ++p) {
     auto& b = tx_trajectories[p];
     if (b.trajectories().empty()) continue;
+    stats.trajectories_sent += b.trajectories().size();
+    stats.trajectory_bytes += gen::TrajectoryBatch::getCdrSerializedSize(b);
+    for (const auto& t : b.trajectories())
+      stats.trajectory_max_bytes = std::max<std::uint64_t>(stats.trajectory_max_bytes, gen::Trajectory::getCdrSerializedSize(t));
     trajectory_writer->write(&b);  // best effort: a lost batch is what the receivers' timeout is for
+    // The elements go back to the pool with their sequences' storage: the next ticks reuse it.
+    for (auto& t : b.trajectories()) spare_trajectories.push_back(std::move(t));
     b.trajectories().clear();
     tx_trajectory_envs[p] = 0;
   }
@@ -48,7 +54,11 @@ gen::Trajectory& AgentApp::Impl::next_trajectory(int env) {
   const std::uint64_t bit = std::uint64_t{1} << (env % gen::kBatchEnvs);
   if ((tx_trajectory_envs[p] & bit) != 0) flush();
   tx_trajectory_envs[p] |= bit;
-  return tx_trajectories[p].trajectories().emplace_back();
+  auto& batch = tx_trajectories[p].trajectories();
+  if (spare_trajectories.empty()) return batch.emplace_back();
+  batch.push_back(std::move(spare_trajectories.back()));
+  spare_trajectories.pop_back();
+  return batch.back();
 }
 
 gen::Action& AgentApp::Impl::next_action(int env) {
@@ -97,8 +107,7 @@ bool AgentApp::Impl::begin_tick(Env& env) {
   traj_msg.episode(env.episode);
   traj_msg.tick(env.tick);
   traj_msg.seq(++trajectory_seq);
-  traj_msg.num_values(static_cast<std::uint16_t>(values.size()));
-  std::copy(values.begin(), values.end(), traj_msg.values_m().begin());
+  traj_msg.values_m().assign(values.begin(), values.end());
   if (const SeenMemory* memory = env.module.seen_memory()) {
     traj_msg.seen().resize(1);
     pack_seen(*memory, message.subspan(values.size()), traj_msg.seen()[0]);
@@ -152,7 +161,7 @@ bool AgentApp::Impl::finish_tick(Env& env, int env_id) {
     bool deliver = env.will_arrive[static_cast<size_t>(j)];
     if (by_range) {
       double dist = 0.0;
-      if (it != nullptr && it->num_values() >= 2)
+      if (it != nullptr && it->values_m().size() >= 2)
         dist = std::hypot(it->values_m()[0] - env.scan.x_m(), it->values_m()[1] - env.scan.y_m());
       deliver = env.comm.decide(j, env.tick, dist, in_sight(env, j));
     }
@@ -187,9 +196,9 @@ bool AgentApp::Impl::finish_tick(Env& env, int env_id) {
 // the sample carries one that fits).
 std::span<const float> AgentApp::Impl::received_message(const Env& env, const gen::Trajectory& t) {
   const SeenMemory* memory = env.module.seen_memory();
-  if (memory == nullptr) return std::span<const float>(t.values_m().data(), t.num_values());
-  std::copy(t.values_m().begin(), t.values_m().begin() + t.num_values(), rx_message.begin());
-  unpack_seen(*memory, t.seen()[0], std::span<float>(rx_message).subspan(t.num_values()));
+  if (memory == nullptr) return t.values_m();
+  std::copy(t.values_m().begin(), t.values_m().end(), rx_message.begin());
+  unpack_seen(*memory, t.seen()[0], std::span<float>(rx_message).subspan(t.values_m().size()));
   return rx_message;
 }
 

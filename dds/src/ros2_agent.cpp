@@ -225,11 +225,11 @@ struct Ros2AgentApp::Impl {
         const Pose theirs{t.values_m()[0], t.values_m()[1], 0.0};
         if (!comm.decide(robot, t.tick(), distance_m(team_now, theirs))) continue;
         if (const SeenMemory* memory = module.seen_memory()) {
-          std::copy(t.values_m().begin(), t.values_m().begin() + t.num_values(), rx_message.begin());
-          unpack_seen(*memory, t.seen()[0], std::span<float>(rx_message).subspan(t.num_values()));
+          std::copy(t.values_m().begin(), t.values_m().end(), rx_message.begin());
+          unpack_seen(*memory, t.seen()[0], std::span<float>(rx_message).subspan(t.values_m().size()));
           comm.accept(robot, t.tick(), rx_message);
         } else {
-          comm.accept(robot, t.tick(), std::span<const float>(t.values_m().data(), t.num_values()));
+          comm.accept(robot, t.tick(), t.values_m());
         }
       }
     }
@@ -280,8 +280,7 @@ struct Ros2AgentApp::Impl {
       tx_trajectory.episode(0);
       tx_trajectory.tick(stats.decisions);
       tx_trajectory.seq(trajectory_seq++);
-      tx_trajectory.num_values(static_cast<std::uint16_t>(values.size()));
-      std::copy(values.begin(), values.end(), tx_trajectory.values_m().begin());
+      tx_trajectory.values_m().assign(values.begin(), values.end());
       if (const SeenMemory* memory = module.seen_memory()) {
         tx_trajectory.seen().resize(1);
         pack_seen(*memory, message.subspan(values.size()), tx_trajectory.seen()[0]);

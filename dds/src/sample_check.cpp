@@ -153,11 +153,11 @@ SampleFault check(const gen::Pose& s, const SampleLimits& l) {
 
 SampleFault check(const gen::Trajectory& s, const SampleLimits& l) {
   if (auto f = ids(s.env_id(), s.robot_id(), l); f != SampleFault::kNone) return f;
-  if (s.num_values() > gen::kMaxTrajectoryValues || s.num_values() % 2 != 0 ||
-      (l.trajectory_values > 0 && s.num_values() != l.trajectory_values)) {
+  const size_t n = s.values_m().size();
+  if (n > gen::kMaxTrajectoryValues || n % 2 != 0 || (l.trajectory_values > 0 && n != static_cast<size_t>(l.trajectory_values))) {
     return SampleFault::kSize;
   }
-  if (!all_finite(s.values_m().begin(), s.values_m().begin() + s.num_values())) return SampleFault::kNonFinite;
+  if (!all_finite(s.values_m())) return SampleFault::kNonFinite;
   if (s.tick() > l.max_tick) return SampleFault::kFuture;  // beyond any episode
   if (l.seen_sectors >= 0 && s.seen().empty() != (l.seen_sectors == 0)) return SampleFault::kInconsistent;
   if (!s.seen().empty()) {
@@ -165,10 +165,12 @@ SampleFault check(const gen::Trajectory& s, const SampleLimits& l) {
     if (m.sectors() < 4 || m.sectors() > gen::kMaxSeenSectors || 360 % m.sectors() != 0) return SampleFault::kValue;
     if (l.seen_sectors > 0 && m.sectors() != l.seen_sectors) return SampleFault::kSize;
     if (m.viewpoint_xy().size() % 2 != 0) return SampleFault::kInconsistent;
-    const size_t n = m.viewpoint_xy().size() / 2;
-    if (n > static_cast<size_t>(l.seen_viewpoints) || m.openings().size() > static_cast<size_t>(l.seen_openings))
+    const size_t viewpoints = m.viewpoint_xy().size() / 2;
+    if (m.opening_xy().size() % 4 != 0) return SampleFault::kInconsistent;
+    const size_t no = m.opening_xy().size() / 4;
+    if (viewpoints > static_cast<size_t>(l.seen_viewpoints) || no > static_cast<size_t>(l.seen_openings))
       return SampleFault::kSize;
-    if (m.viewpoint_ranges().size() != n * m.sectors()) return SampleFault::kInconsistent;
+    if (m.viewpoint_ranges().size() != viewpoints * m.sectors()) return SampleFault::kInconsistent;
   }
   return SampleFault::kNone;
 }

@@ -29,7 +29,7 @@ void check_seen_fits(const config::ExplorationConfig& x, const std::string& sour
 }
 
 // The message's layout (SeenMemory::write_message): viewpoint count, B x (x, y, S ranges),
-// opening count, M x (x, y, anchor x, anchor y, utility byte).
+// opening count, M x (x, y, anchor x, anchor y).
 void pack_seen(const SeenMemory& memory, std::span<const float> m, gen::SeenMemory& out) {
   const int s = memory.sectors();
   const auto stride = 2 + static_cast<size_t>(s);
@@ -46,16 +46,8 @@ void pack_seen(const SeenMemory& memory, std::span<const float> m, gen::SeenMemo
     for (size_t j = 0; j < static_cast<size_t>(s); ++j)
       out.viewpoint_ranges()[i * static_cast<size_t>(s) + j] = static_cast<std::uint8_t>(m[k + 2 + j]);
   }
-  out.openings().resize(no);
-  for (size_t i = 0; i < no; ++i) {
-    const size_t k = obase + 1 + 5 * i;
-    auto& o = out.openings()[i];
-    o.x(seen_position_to_wire(m[k]));
-    o.y(seen_position_to_wire(m[k + 1]));
-    o.anchor_x(seen_position_to_wire(m[k + 2]));
-    o.anchor_y(seen_position_to_wire(m[k + 3]));
-    o.unseen(static_cast<std::uint8_t>(m[k + 4]));
-  }
+  out.opening_xy().resize(4 * no);
+  for (size_t i = 0; i < 4 * no; ++i) out.opening_xy()[i] = seen_position_to_wire(m[obase + 1 + i]);
 }
 
 void unpack_seen(const SeenMemory& memory, const gen::SeenMemory& in, std::span<float> out) {
@@ -72,16 +64,8 @@ void unpack_seen(const SeenMemory& memory, const gen::SeenMemory& in, std::span<
       out[k + 2 + j] = static_cast<float>(in.viewpoint_ranges()[i * static_cast<size_t>(s) + j]);
   }
   const size_t obase = 1 + static_cast<size_t>(memory.broadcast_capacity()) * stride;
-  out[obase] = static_cast<float>(in.openings().size());
-  for (size_t i = 0; i < in.openings().size(); ++i) {
-    const size_t k = obase + 1 + 5 * i;
-    const auto& o = in.openings()[i];
-    out[k] = seen_position_from_wire(o.x());
-    out[k + 1] = seen_position_from_wire(o.y());
-    out[k + 2] = seen_position_from_wire(o.anchor_x());
-    out[k + 3] = seen_position_from_wire(o.anchor_y());
-    out[k + 4] = static_cast<float>(o.unseen());
-  }
+  out[obase] = static_cast<float>(in.opening_xy().size() / 4);
+  for (size_t i = 0; i < in.opening_xy().size(); ++i) out[obase + 1 + i] = seen_position_from_wire(in.opening_xy()[i]);
 }
 
 }  // namespace mapless::dds

@@ -268,8 +268,7 @@ struct ViewApp::Impl {
             continue;
           for (const gen::Trajectory& t : batch.trajectories()) {
             if (!rejects.ok(SampleTopic::kTrajectory, check(t, limits))) continue;
-            push(TrajectoryEvent{robot, t.env_id(), t.episode(), t.seq(),
-                                 std::vector<float>(t.values_m().begin(), t.values_m().begin() + t.num_values())});
+            push(TrajectoryEvent{robot, t.env_id(), t.episode(), t.seq(), t.values_m()});
           }
         }
         break;

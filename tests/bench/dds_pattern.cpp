@@ -343,7 +343,7 @@ struct Agent {
       auto& t = trajectory.trajectories()[static_cast<size_t>(e)];
       t.env_id(static_cast<std::uint16_t>(e));
       t.robot_id(static_cast<std::uint16_t>(a.id));
-      t.num_values(100);
+      t.values_m().assign(100, 0.0f);
       action.actions()[static_cast<size_t>(e)].env_id(static_cast<std::uint16_t>(e));
       action.actions()[static_cast<size_t>(e)].robot_id(static_cast<std::uint16_t>(a.id));
     }

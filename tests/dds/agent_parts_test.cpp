@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "mapless/common/status.hpp"
+#include "mapless/agent/openings_explorer.hpp"
 #include "mapless/dds/policy_versions.hpp"
 #include "mapless/dds/rollout_builder.hpp"
 #include "mapless/dds/sample_check.hpp"
@@ -278,7 +279,7 @@ TEST(SeenWire, AMemoryPackedIntoATrajectoryUnpacksToTheSameMessage) {
     memory.write_message(message);
     // When it is packed into a trajectory sample and unpacked
     msg::Trajectory t;
-    t.num_values(10);
+    t.values_m().assign(10, 0.0f);
     t.seen().resize(1);
     pack_seen(memory, message, t.seen()[0]);
     SampleLimits limits;
@@ -287,12 +288,34 @@ TEST(SeenWire, AMemoryPackedIntoATrajectoryUnpacksToTheSameMessage) {
     ASSERT_EQ(check(t, limits), SampleFault::kNone);
     unpack_seen(memory, t.seen()[0], back);
     // Then the numbers are those of the message, one for one, and its size is what the memory
-    // says it sends: 3 viewpoints of 4 + 24 bytes, the openings of 9
+    // says it sends: 3 viewpoints of 4 + 24 bytes, the openings of 8
     EXPECT_EQ(back, message) << "turn " << turn;
     EXPECT_EQ(t.seen()[0].viewpoint_xy().size(), 6u);
-    EXPECT_EQ(t.seen()[0].openings().size(), static_cast<size_t>(message[1 + 3 * 26]));
+    EXPECT_EQ(t.seen()[0].opening_xy().size(), 4 * static_cast<size_t>(message[1 + 3 * 26]));
   }
-  EXPECT_EQ(memory.message_bytes(), 4 + 3 * (4 + 24) + 32 * 9);
+  EXPECT_EQ(memory.message_bytes(), 4 + 3 * (4 + 24) + 32 * 8);
+}
+
+TEST(SeenWire, TheHandMadeExplorersFullMessageFitsInTwoKilobytes) {
+  // Given the hand-made explorer's default memory, all of a message's slots used (48 viewpoints of
+  // 24 sectors, 32 openings), beside a trajectory of 50 points
+  config::Experiment e;
+  e.mutable_exploration()->set_trajectory_points(50);
+  prepare_openings_experiment(e);
+  SeenMemory memory(e.exploration().seen(), 2.0);
+  const int b = memory.broadcast_capacity(), s = memory.sectors(), m = memory.opening_capacity();
+  std::vector<float> message(static_cast<size_t>(memory.message_size()), 0.0f);
+  message[0] = static_cast<float>(b);
+  message[1 + static_cast<size_t>(b) * static_cast<size_t>(2 + s)] = static_cast<float>(m);
+  msg::Trajectory t;
+  t.values_m().assign(100, 1.0f);
+  t.seen().resize(1);
+  pack_seen(memory, message, t.seen()[0]);
+  // Then the serialized sample is at most 2 KB
+  const size_t bytes = msg::Trajectory::getCdrSerializedSize(t);
+  EXPECT_EQ(t.seen()[0].viewpoint_ranges().size(), 48u * 24u);
+  EXPECT_EQ(t.seen()[0].opening_xy().size(), 32u * 4u);
+  EXPECT_LE(bytes, 2048u) << "a full message serializes to " << bytes << " bytes";
 }
 
 TEST(SeenWire, AnAgentRefusesAMemoryTheSampleCannotCarry) {

@@ -221,13 +221,13 @@ int main(int argc, char** argv) {
         write(pose, q);  // env out of range
         gen::Trajectory t;
         t.robot_id(robot);
-        t.num_values(static_cast<std::uint16_t>(values));
+        t.values_m().assign(static_cast<size_t>(values), 0.0f);
         t.values_m()[0] = kNaN;
         write(traj, t);  // non-finite point
         t.values_m()[0] = 0.0f;
-        t.num_values(static_cast<std::uint16_t>(values + 2));
+        t.values_m().resize(static_cast<size_t>(values + 2));
         write(traj, t);  // wrong size
-        t.num_values(static_cast<std::uint16_t>(values));
+        t.values_m().resize(static_cast<size_t>(values));
         t.tick(kFarTick);
         write(traj, t);  // far future
         if (robots > 1) {

@@ -49,8 +49,7 @@ TEST_P(ProfileTest, TwoParticipantsExchangeATrajectory) {
   sent.env_id(1);
   sent.robot_id(3);
   sent.tick(42);
-  sent.num_values(4);
-  sent.values_m()[0] = 0.2f;
+  sent.values_m() = {0.2f, 0.0f, 0.0f, 0.0f};
   sent.values_m()[3] = -1.4f;
   // Discovery takes a moment: keep writing until the reader has it.
   mapless::msg::Trajectory got;
@@ -93,7 +92,7 @@ TEST(TransportLoss, DropsAboutHalfAndCountsEveryDatagram) {
   }
   a.drop_data_of(writer);
   mapless::msg::Trajectory t;
-  t.num_values(2);
+  t.values_m() = {0.0f, 0.0f};
   int got = 0;
   fdds::SampleInfo info;
   for (int i = 0; i < 400; ++i) {

@@ -176,17 +176,20 @@ TEST(SampleCheck, PoseCoordinatesMustBeFinite) {
 
 TEST(SampleCheck, TrajectorySizeAndValues) {
   gen::Trajectory t;
-  t.num_values(10);
+  t.values_m().assign(10, 0.0f);
   EXPECT_EQ(check(t, limits()), SampleFault::kNone);
-  t.num_values(12);
+  t.values_m().assign(12, 0.0f);
   EXPECT_EQ(check(t, limits()), SampleFault::kSize) << "not the experiment's size";
-  t.num_values(200);
-  EXPECT_EQ(check(t, limits()), SampleFault::kSize) << "beyond the wire array";
-  t.num_values(10);
+  t.values_m().assign(9, 0.0f);
+  EXPECT_EQ(check(t, limits()), SampleFault::kSize) << "half a point";
+  SampleLimits any = limits();
+  any.trajectory_values = 0;
+  t.values_m().assign(200, 0.0f);
+  EXPECT_EQ(check(t, any), SampleFault::kSize) << "beyond the wire's bound, whatever the experiment";
+  t.values_m().assign(10, 0.0f);
   t.values_m()[9] = kNaN;
   EXPECT_EQ(check(t, limits()), SampleFault::kNonFinite);
   t.values_m()[9] = 0.0f;
-  t.values_m()[10] = kNaN;  // past num_values: not used, not checked
   EXPECT_EQ(check(t, limits()), SampleFault::kNone);
   t.tick(101);
   EXPECT_EQ(check(t, limits()), SampleFault::kFuture) << "beyond any episode (max_tick 100)";
@@ -196,12 +199,12 @@ TEST(SampleCheck, TrajectorySizeAndValues) {
 // `openings` openings.
 gen::Trajectory with_memory(int sectors, int viewpoints, int openings) {
   gen::Trajectory t;
-  t.num_values(10);
+  t.values_m().assign(10, 0.0f);
   gen::SeenMemory m;
   m.sectors(static_cast<std::uint8_t>(sectors));
   m.viewpoint_xy(std::vector<std::int16_t>(2 * static_cast<size_t>(viewpoints), 40));
   m.viewpoint_ranges(std::vector<std::uint8_t>(static_cast<size_t>(viewpoints * sectors), 200));
-  m.openings(std::vector<gen::SeenOpening>(static_cast<size_t>(openings)));
+  m.opening_xy(std::vector<std::int16_t>(4 * static_cast<size_t>(openings), -8));
   t.seen({m});
   return t;
 }
@@ -216,7 +219,7 @@ TEST(SampleCheck, TrajectoryCarriesTheExperimentsMemoryOfWhatWasSeen) {
   EXPECT_EQ(check(with_memory(24, 4, 2), l), SampleFault::kNone);
   EXPECT_EQ(check(with_memory(24, 0, 0), l), SampleFault::kNone) << "nothing seen yet";
   gen::Trajectory none;
-  none.num_values(10);
+  none.values_m().assign(10, 0.0f);
   EXPECT_EQ(check(none, l), SampleFault::kInconsistent) << "the experiment keeps a memory: it must come";
   EXPECT_EQ(check(with_memory(12, 2, 0), l), SampleFault::kSize) << "another number of sectors";
   EXPECT_EQ(check(with_memory(7, 2, 0), l), SampleFault::kValue) << "no divisor of 360";
@@ -229,6 +232,9 @@ TEST(SampleCheck, TrajectoryCarriesTheExperimentsMemoryOfWhatWasSeen) {
   gen::Trajectory short_ranges = with_memory(24, 2, 0);
   short_ranges.seen()[0].viewpoint_ranges().pop_back();
   EXPECT_EQ(check(short_ranges, l), SampleFault::kInconsistent) << "a range missing";
+  gen::Trajectory short_opening = with_memory(24, 2, 2);
+  short_opening.seen()[0].opening_xy().pop_back();
+  EXPECT_EQ(check(short_opening, l), SampleFault::kInconsistent) << "an opening's anchor half missing";
   // An experiment without a memory takes none.
   SampleLimits without = limits();
   limit_seen(without, config::ExplorationConfig());

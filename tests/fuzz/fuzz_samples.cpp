@@ -72,7 +72,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     case 2: {
       gen::Trajectory s;
-      if (decode<gen::TrajectoryPubSubType>(data, size, s) && check(s, l) == SampleFault::kNone && s.num_values() != 32)
+      if (decode<gen::TrajectoryPubSubType>(data, size, s) && check(s, l) == SampleFault::kNone && s.values_m().size() != 32)
         __builtin_trap();
       break;
     }

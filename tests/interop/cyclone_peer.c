@@ -132,7 +132,7 @@ static int drain(dds_entity_t rd, const char* kind, FILE* out) {
         const mapless_msg_Trajectory* s = &b->trajectories._buffer[j];
         fprintf(out, "{\"topic\":\"trajectory\",\"env\":%u,\"robot\":%u,\"episode\":%u,\"tick\":%" PRIu64 ",\"seq\":%" PRIu64 ",\"values\":",
                 s->env_id, s->robot_id, s->episode, s->tick, s->seq);
-        floats(out, s->values_m, s->num_values <= 128 ? s->num_values : 128);
+        floats(out, s->values_m._buffer, s->values_m._length <= 128 ? s->values_m._length : 128);
         if (s->seen._length == 1) {
           /* The memory of what was seen, as the wire has it (positions in 2.5 cm steps). */
           const mapless_msg_SeenMemory* m = &s->seen._buffer[0];
@@ -140,11 +140,8 @@ static int drain(dds_entity_t rd, const char* kind, FILE* out) {
           for (uint32_t k = 0; k < m->viewpoint_xy._length; ++k) fprintf(out, "%s%d", k ? "," : "", m->viewpoint_xy._buffer[k]);
           fputs("],\"ranges\":[", out);
           for (uint32_t k = 0; k < m->viewpoint_ranges._length; ++k) fprintf(out, "%s%u", k ? "," : "", m->viewpoint_ranges._buffer[k]);
-          fputs("],\"openings\":[", out);
-          for (uint32_t k = 0; k < m->openings._length; ++k) {
-            const mapless_msg_SeenOpening* o = &m->openings._buffer[k];
-            fprintf(out, "%s[%d,%d,%d,%d,%u]", k ? "," : "", o->x, o->y, o->anchor_x, o->anchor_y, o->unseen);
-          }
+          fputs("],\"opening_xy\":[", out);
+          for (uint32_t k = 0; k < m->opening_xy._length; ++k) fprintf(out, "%s%d", k ? "," : "", m->opening_xy._buffer[k]);
           fputs("]}", out);
         }
         fputs("}\n", out);
@@ -306,8 +303,7 @@ static int agent(int domain, int robots, int robot, int points, const char* path
       t.episode = s->episode;
       t.tick = s->tick;
       t.seq = seq++;
-      t.num_values = (uint16_t)(2 * points);
-      memcpy(t.values_m, values, sizeof(float) * (size_t)(2 * points));
+      t.values_m = (dds_sequence_float){(uint32_t)(2 * points), (uint32_t)(2 * points), values, false};
       /* The memory: one viewpoint here, each sector's nearest return within the radius in 255 steps. */
       mapless_msg_SeenMemory mem;
       int16_t xy[2];
@@ -338,7 +334,10 @@ static int agent(int domain, int robots, int robot, int points, const char* path
       if (s->tick % 10 == 5) {
         mapless_msg_Trajectory b = t;
         mapless_msg_TrajectoryBatch bb = {.robot_id = (uint16_t)robot, .part = 0, .trajectories = {1, 1, &b, false}};
-        b.values_m[0] = NAN;
+        float bad_values[128];
+        memcpy(bad_values, values, sizeof(float) * (size_t)(2 * points));
+        bad_values[0] = NAN;
+        b.values_m._buffer = bad_values;
         dds_write(traj, &bb);
         b = t;
         b.robot_id = (uint16_t)((robot + 1) % robots);

@@ -47,10 +47,11 @@ for (const t of lines) {
   if (n > B) fail(`${where}: ${n} viewpoints, a message sends at most ${B}`);
   if (m.ranges.length !== n * S) fail(`${where}: ${m.ranges.length} ranges for ${n} viewpoints of ${S} sectors`);
   if (m.ranges.some((r) => r < 0 || r > 255)) fail(`${where}: a range outside 0-255`);
-  if (m.openings.length > M) fail(`${where}: ${m.openings.length} openings, the memory holds ${M}`);
-  for (const o of m.openings) if (o.length !== 5 || o[4] < 0 || o[4] > 255) fail(`${where}: a malformed opening ${JSON.stringify(o)}`);
+  if (m.opening_xy.length % 4 !== 0) fail(`${where}: ${m.opening_xy.length} opening coordinates, not 4 an opening`);
+  const openings = m.opening_xy.length / 4;
+  if (openings > M) fail(`${where}: ${openings} openings, the memory holds ${M}`);
   most = Math.max(most, n);
-  if (m.openings.length > 0) ++withOpenings;
+  if (openings > 0) ++withOpenings;
   if (t.tick !== 0) continue;
   const scan = scans.get(`${t.robot}/${t.episode}/0`);
   if (!scan) fail(`${where}: no scan of that tick was read`);

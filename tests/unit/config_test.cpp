@@ -128,7 +128,7 @@ TEST(Config, ATeacherWeightNeedsATeacherAndARange) {
   EXPECT_TRUE(check_runs_over_dds(e, "exp.pbtxt").is_ok());
 }
 
-TEST(Config, TheMemoryOfWhatWasSeenIsCheckedByFieldAndKeptToOneProcess) {
+TEST(Config, TheMemoryOfWhatWasSeenIsCheckedByFieldAndRunsOverDds) {
   auto e = test::default_experiment();
   e.mutable_exploration()->mutable_seen()->set_viewpoints(300);
   auto s = validate_experiment(e, "exp.pbtxt");
@@ -139,9 +139,8 @@ TEST(Config, TheMemoryOfWhatWasSeenIsCheckedByFieldAndKeptToOneProcess) {
   EXPECT_TRUE(contains(s.message(), "exploration.seen.sectors = 7: must be a divisor of 360")) << s.message();
   e.mutable_exploration()->mutable_seen()->set_sectors(24);
   EXPECT_TRUE(validate_experiment(e, "exp.pbtxt").is_ok());
-  s = check_runs_over_dds(e, "exp.pbtxt");
-  EXPECT_TRUE(contains(s.message(), "exp.pbtxt: exploration.seen.viewpoints = 32: the memory of what was seen runs in one "
-                                    "process only")) << s.message();
+  // The DDS samples carry it (an agent checks that a message fits: SeenWire tests).
+  EXPECT_TRUE(check_runs_over_dds(e, "exp.pbtxt").is_ok());
 }
 
 TEST(Config, NoMapIsRefused) {

@@ -176,7 +176,7 @@ TEST(SeenMemory, AMemoryLargerThanItsMessageSendsItsViewpointsInTurn) {
   c.set_broadcast_viewpoints(4);
   SeenMemory a(c, kRadiusM), b(c, kRadiusM);
   for (int i = 0; i < 6; ++i) ASSERT_TRUE(a.observe(ring(3.5f), {5.0f * static_cast<float>(i), 0.0f}));
-  EXPECT_EQ(a.message_size(), 2 + 4 * 26 + 32 * 5) << "4 viewpoints a message, not 8";
+  EXPECT_EQ(a.message_size(), 2 + 4 * 26 + 32 * 4) << "4 viewpoints a message, not 8";
   std::vector<float> msg(static_cast<size_t>(a.message_size()));
   a.write_message(msg);
   ASSERT_TRUE(b.merge(msg));
@@ -212,8 +212,8 @@ TEST(SeenMemory, AMalformedMessageIsRefusedAndChangesNothing) {
 
 TEST(SeenMemory, MessageSizeIsFixedByTheConfigAndStaysUnderTwoKilobytes) {
   SeenMemory m(memory_config(32), kRadiusM);
-  EXPECT_EQ(m.message_size(), 2 + 32 * 26 + 32 * 5);
-  EXPECT_EQ(m.message_bytes(), 4 + 32 * 28 + 32 * 9);
+  EXPECT_EQ(m.message_size(), 2 + 32 * 26 + 32 * 4);
+  EXPECT_EQ(m.message_bytes(), 4 + 32 * 28 + 32 * 8);
   EXPECT_LE(m.message_bytes() + 50 * 2 * 4, 2048) << "with a 50-point trajectory of floats";
 }
 

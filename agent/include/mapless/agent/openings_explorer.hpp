@@ -122,7 +122,7 @@ class OpeningsExplorer {
 };
 
 /// The memory the hand-made explorer gets when the experiment sets none: this many viewpoints,
-/// kOpeningsDefaultBroadcast of them in each tick's message (2,036 bytes with the trajectory).
+/// kOpeningsDefaultBroadcast of them in each tick's message (2,004 bytes with the trajectory, packed).
 inline constexpr int kOpeningsDefaultViewpoints = 128;
 inline constexpr int kOpeningsDefaultBroadcast = 48;
 

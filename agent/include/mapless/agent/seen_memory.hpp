@@ -26,7 +26,7 @@ struct Opening {
 
 /// The fixed point of a memory's message, as it travels packed (the DDS Trajectory's SeenMemory):
 /// positions in steps of kSeenPositionStepM as 16-bit integers (+-819 m: a 4096-cell map at
-/// 0.2 m a cell), an opening's utility as the unseen share of its disc in 255 steps. The message
+/// 0.2 m a cell), sector ranges as bytes. The message
 /// of write_message() holds these values already, so a teammate merges the same numbers in one
 /// process and over DDS.
 inline constexpr float kSeenPositionStepM = 0.025f;
@@ -70,19 +70,19 @@ class SeenMemory {
   float range_towards_m(int i, Point2 p) const;
   std::span<const Opening> openings() const { return openings_; }
   int opening_capacity() const { return opening_capacity_; }
-  /// An opening's utility (m^2) as the wire's byte: its unseen share of the disc, 0 to 255.
-  std::uint8_t utility_to_wire(float utility_m2) const;
   float radius_m() const { return radius_m_; }
 
   /// Viewpoints a message carries: seen.broadcast_viewpoints, or all K.
   int broadcast_capacity() const { return broadcast_; }
   /// Floats of the message this memory broadcasts (fixed: it depends on the config only).
-  int message_size() const { return 2 + broadcast_ * (2 + sectors_) + opening_capacity_ * 5; }
+  int message_size() const { return 2 + broadcast_ * (2 + sectors_) + opening_capacity_ * 4; }
   /// Bytes of that message on a wire that packs it: positions as 16-bit position steps, ranges
-  /// and utilities as bytes, two 16-bit counts.
-  int message_bytes() const { return 4 + broadcast_ * (4 + sectors_) + opening_capacity_ * 9; }
+  /// as bytes, two 16-bit counts. (A DDS Trajectory adds its sequences' lengths and alignment:
+  /// `mapless bench dds` measures it.)
+  int message_bytes() const { return 4 + broadcast_ * (4 + sectors_) + opening_capacity_ * 8; }
   /// Writes the next message: viewpoint count, B x (x, y, S ranges), opening count, M x (x, y,
-  /// anchor x, anchor y, utility byte); unused slots zero; positions on the wire's fixed point. `out` holds message_size() floats. When more
+  /// anchor x, anchor y); unused slots zero; positions on the wire's fixed point. (An opening's
+  /// utility is not sent: a teammate weighs it against its own memory.) `out` holds message_size() floats. When more
   /// than B viewpoints are kept, each call sends the next B of them in turn (call it once a tick).
   void write_message(std::span<float> out);
   /// Merges a teammate's message: its viewpoints go through the keep rule (ones already kept are

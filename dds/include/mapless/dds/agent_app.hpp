@@ -53,6 +53,13 @@ struct AgentStats {
   std::uint64_t transitions_dropped = 0;   // training: actions the simulator never applied
   std::uint64_t ticks_skipped = 0;         // training: ticks the simulator left while the policy was awaited
   std::uint64_t lagged_decisions = 0;      // training with policy lag: decisions by the weights before the round's
+  /// Trajectories this agent sent (one per environment and tick, with the memory of what was seen
+  /// when the experiment keeps one) and the bytes of their serialized batches (CDR payloads; the
+  /// RTPS and transport headers not counted).
+  std::uint64_t trajectories_sent = 0;
+  std::uint64_t trajectory_bytes = 0;
+  /// The largest trajectory element sent, serialized (with its memory), bytes.
+  std::uint64_t trajectory_max_bytes = 0;
   /// From the reception of the last input a decision needed (its scan or another robot's
   /// trajectory) to its action written, microseconds.
   LatencyHistogram decision_latency_us;
