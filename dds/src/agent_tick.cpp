@@ -31,9 +31,11 @@ void AgentApp::Impl::flush() {
     auto& b = tx_trajectories[p];
     if (b.trajectories().empty()) continue;
     stats.trajectories_sent += b.trajectories().size();
-    stats.trajectory_bytes += gen::TrajectoryBatch::getCdrSerializedSize(b);
-    for (const auto& t : b.trajectories())
-      stats.trajectory_max_bytes = std::max<std::uint64_t>(stats.trajectory_max_bytes, gen::Trajectory::getCdrSerializedSize(t));
+    for (const auto& t : b.trajectories()) {
+      const std::uint64_t bytes = gen::Trajectory::getCdrSerializedSize(t);
+      stats.trajectory_bytes += bytes;
+      stats.trajectory_max_bytes = std::max(stats.trajectory_max_bytes, bytes);
+    }
     trajectory_writer->write(&b);  // best effort: a lost batch is what the receivers' timeout is for
     // The elements go back to the pool with their sequences' storage: the next ticks reuse it.
     for (auto& t : b.trajectories()) spare_trajectories.push_back(std::move(t));

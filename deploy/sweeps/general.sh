@@ -8,9 +8,8 @@
 # against `mapless optimum`), each met or by how much missed.
 # Collisions are counted apart: episodes in which a robot moved into an obstacle, and into another
 # robot (an episode ends at its first collision).
-# Writes docs/results/general.md, general_headline.md and general_targets.md, and the sections of
-# the README and docs/experiments.md between the general, general-headline and general-targets
-# markers.
+# Writes docs/results/general.md and general_targets.md, and the sections of the README and
+# docs/experiments.md between the general and general-targets markers.
 # Usage: deploy/sweeps/general.sh [EPISODES]   (default 50)
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/../common.sh"
@@ -82,22 +81,6 @@ config 3000 200 > "$work/large.pbtxt"
     done
   done
 } > "$out.tmp"
-# The README's rows: the settings of the general explorer's targets, mapless beside frontier.
-head="$MAPLESS_ROOT/docs/results/general_headline.md"
-{
-  echo "Measured by \`deploy/sweeps/general.sh $episodes\` on $(sweep_machine); the whole table, with the random walk"
-  echo "and every team size, is in [docs/experiments.md](docs/experiments.md#the-general-explorer-one-network-for-unseen-buildings-and-any-team-size)."
-  echo
-  echo "| map | robots | method | exploration rate | path per robot (m) | success | walls | robots | note |"
-  echo "|---|---|---|---|---|---|---|---|---|"
-  awk -F'|' '
-    function trim(s) { gsub(/^ +| +$/, "", s); return s }
-    { key = trim($2) "/" trim($3); m = trim($4) }
-    (key == "dungeon/test (32 maps)/1" || key == "test1/1" || key == "test2/1" || key == "held-out buildings, large (20)/4" ||
-     key == "office 100 x 60/4" || key == "reference/8" || key == "dungeon/test (32 maps)/8") &&
-    (m == "mapless general, greedy" || m == "frontier (Yamauchi)") { print }
-  ' "$out.tmp"
-} > "$head.tmp"
 # The general explorer's targets beside what this sweep measured (the rows above, and the simple
 # maze's shipped policy against `mapless optimum`): met, or by how much missed.
 targets="$MAPLESS_ROOT/docs/results/general_targets.md"
@@ -108,8 +91,9 @@ maze_m=$(jq -r '.path_length_m.mean' "$work/maze.json")
 optimum_m=$("$M" optimum --config "$maze_cfg" | sed -n 's/.*: mean \([0-9.]*\) m .*/\1/p')
 [ -n "$optimum_m" ] || { echo "general.sh: mapless optimum printed no mean path" >&2; exit 1; }
 {
-  echo "The targets of the general explorer beside what this run measured ($episodes episodes per row, the"
-  echo "rows above; frontier on the same starts and budgets). Path ratio: path per robot over frontier's."
+  echo "Measured by \`deploy/sweeps/general.sh $episodes\` on $(sweep_machine): the general explorer's targets beside"
+  echo "what the run measured ($episodes episodes per row, rows of the whole table in docs/experiments.md; frontier"
+  echo "on the same starts and budgets). Path ratio: path per robot over frontier's."
   echo
   echo "| setting | target | mapless | frontier (Yamauchi) | met |"
   echo "|---|---|---|---|---|"
@@ -152,5 +136,4 @@ optimum_m=$("$M" optimum --config "$maze_cfg" | sed -n 's/.*: mean \([0-9.]*\) m
   ' "$out.tmp"
 } > "$targets.tmp"
 sweep_publish general "$out"
-sweep_publish general-headline "$head"
 sweep_publish general-targets "$targets"

@@ -54,8 +54,8 @@ struct AgentStats {
   std::uint64_t ticks_skipped = 0;         // training: ticks the simulator left while the policy was awaited
   std::uint64_t lagged_decisions = 0;      // training with policy lag: decisions by the weights before the round's
   /// Trajectories this agent sent (one per environment and tick, with the memory of what was seen
-  /// when the experiment keeps one) and the bytes of their serialized batches (CDR payloads; the
-  /// RTPS and transport headers not counted).
+  /// when the experiment keeps one) and their bytes, serialized (CDR; the batch's 12 bytes a
+  /// sample and the RTPS and transport headers not counted).
   std::uint64_t trajectories_sent = 0;
   std::uint64_t trajectory_bytes = 0;
   /// The largest trajectory element sent, serialized (with its memory), bytes.
