@@ -3,6 +3,7 @@
 #include <png.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -236,11 +237,10 @@ Result<GridMap> load_ros_map(const std::string& yaml_path) {
   if (!(resolution > 0) || !std::isfinite(resolution)) {
     return yaml_error(yaml_path, "resolution", std::to_string(resolution) + " must be > 0");
   }
-  const double ratio = kCellSizeM / resolution;
-  const long block = std::lround(ratio);
-  if (block < 1 || std::abs(ratio - static_cast<double>(block)) > 1e-6 * ratio) {
+  if (resolution < kMinMapResolutionM || resolution > kMaxMapResolutionM) {
     return yaml_error(yaml_path, "resolution",
-                      std::to_string(resolution) + " m does not divide the 0.2 m cell size into whole pixels");
+                      std::to_string(resolution) + " m per pixel is outside [" + std::to_string(kMinMapResolutionM) + ", " +
+                          std::to_string(kMaxMapResolutionM) + "]");
   }
   if (negate != 0 && negate != 1) return yaml_error(yaml_path, "negate", "expected 0 or 1");
   if (!(occupied_thresh >= 0 && occupied_thresh <= 1)) {
@@ -249,8 +249,8 @@ Result<GridMap> load_ros_map(const std::string& yaml_path) {
   if (!(free_thresh >= 0 && free_thresh <= occupied_thresh)) {
     return yaml_error(yaml_path, "free_thresh", "expected a value in [0, occupied_thresh]");
   }
-  if (mode != "trinary" && mode != "scale") {
-    return yaml_error(yaml_path, "mode", "'" + mode + "' is not supported (expected trinary or scale)");
+  if (mode != "trinary" && mode != "scale" && mode != "raw") {
+    return yaml_error(yaml_path, "mode", "'" + mode + "' is not a map_server mode (expected trinary, scale or raw)");
   }
 
   fs::path image_path(image);
@@ -265,42 +265,53 @@ Result<GridMap> load_ros_map(const std::string& yaml_path) {
   if (!img.ok()) return img.status().with_context(yaml_path);
   const GreyImage& g = img.value();
 
-  const long cells_w = (g.width + block - 1) / block;
-  const long cells_h = (g.height + block - 1) / block;
+  // The grid covers the image from its top-left corner; a last column or row of cells may reach
+  // past the image (what lies there is unknown).
+  const double cells_per_pixel = resolution / kCellSizeM;
+  const auto cells_for = [&](int pixels) { return static_cast<long>(std::ceil(pixels * cells_per_pixel - 1e-9)); };
+  const long cells_w = cells_for(g.width), cells_h = cells_for(g.height);
   if (cells_w > kMaxMapSideCells || cells_h > kMaxMapSideCells) {
     return Status::invalid_argument(yaml_path + ": map of " + std::to_string(cells_w) + " x " +
                                     std::to_string(cells_h) + " cells is larger than " +
                                     std::to_string(kMaxMapSideCells) + " cells a side");
   }
+  // What a pixel says, by the map_server mode: free, or not (occupied, unknown, or a probability
+  // between the thresholds: a robot does not go where the map does not say free).
+  const auto pixel_free = [&](std::uint8_t v) {
+    if (mode == "raw") return v <= 100 && v / 100.0 < free_thresh;  // 0-100 occupancy, above: unknown
+    const double p = negate ? v / 255.0 : (255.0 - v) / 255.0;
+    return p < free_thresh;
+  };
   GridMap map;
   map.width = static_cast<int>(cells_w);
   map.height = static_cast<int>(cells_h);
   map.source = yaml_path;
   map.occupied.assign(static_cast<size_t>(map.num_cells()), 0);
-  int free_cells = 0;
-  for (int cy = 0; cy < map.height; ++cy) {
-    for (int cx = 0; cx < map.width; ++cx) {
-      // Cell row cy counts from the bottom; image rows count from the top.
-      const long top_row = static_cast<long>(map.height - 1 - cy) * block;
-      bool blocked = false;
-      for (long py = top_row; py < top_row + block && !blocked; ++py) {
-        for (long px = static_cast<long>(cx) * block; px < static_cast<long>(cx + 1) * block; ++px) {
-          if (py >= g.height || px >= g.width) {
-            blocked = true;  // outside the image: unknown
-            break;
-          }
-          const double v = g.pixels[static_cast<size_t>(py * g.width + px)];
-          const double p = negate ? v / 255.0 : (255.0 - v) / 255.0;
-          if (!(p < free_thresh)) {  // occupied or unknown
-            blocked = true;
-            break;
-          }
-        }
-      }
-      map.occupied[static_cast<size_t>(map.index(cx, cy))] = blocked ? 1 : 0;
-      free_cells += blocked ? 0 : 1;
+  // Cell column cx from the image's left, cell row ct from its top (the grid's row height-1-ct).
+  const auto cell_of = [&](long px, long py) { return map.index(static_cast<int>(px), static_cast<int>(map.height - 1 - py)); };
+  // A pixel that is not free blocks the cell its centre lies in (pixels finer than a cell: a
+  // speck blocks one cell, not the cells it straddles) and every cell whose centre it holds
+  // (pixels coarser than a cell). A wall of pixels joined by their sides so stays a wall of cells
+  // joined by their sides, with no corner a beam could slip through.
+  for (long py = 0; py < g.height; ++py) {
+    for (long px = 0; px < g.width; ++px) {
+      if (pixel_free(g.pixels[static_cast<size_t>(py * g.width + px)])) continue;
+      const auto cx = static_cast<long>(std::floor((px + 0.5) * cells_per_pixel));
+      const auto ct = static_cast<long>(std::floor((py + 0.5) * cells_per_pixel));
+      map.occupied[static_cast<size_t>(cell_of(cx, ct))] = 1;
     }
   }
+  for (long ct = 0; ct < cells_h; ++ct) {
+    for (long cx = 0; cx < cells_w; ++cx) {
+      const auto px = static_cast<long>(std::floor((cx + 0.5) / cells_per_pixel));
+      const auto py = static_cast<long>(std::floor((ct + 0.5) / cells_per_pixel));
+      // A centre past the image is unknown.
+      if (px >= g.width || py >= g.height || !pixel_free(g.pixels[static_cast<size_t>(py * g.width + px)]))
+        map.occupied[static_cast<size_t>(cell_of(cx, ct))] = 1;
+    }
+  }
+  int free_cells = 0;
+  for (const auto o : map.occupied) free_cells += o == 0 ? 1 : 0;
   if (free_cells == 0) return Status::invalid_argument(yaml_path + ": no free cell in the map image");
   return map;
 }

@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 #include <png.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include "test_maps.hpp"
 
@@ -140,7 +143,7 @@ TEST(RosMap, ErrorsNameFileAndField) {
     std::string yaml, expect;
   };
   const std::vector<Case> cases = {
-      {"image: m.png\nresolution: 0.03\norigin: [0, 0, 0]\n", "field 'resolution': 0.030000 m does not divide"},
+      {"image: m.png\nresolution: 5\norigin: [0, 0, 0]\n", "field 'resolution': 5.000000 m per pixel is outside [0.001000, 2.000000]"},
       {"image: m.png\norigin: [0, 0, 0]\n", "field 'resolution': missing"},
       {"resolution: 0.1\norigin: [0, 0, 0]\n", "field 'image': missing"},
       {"image: gone.png\nresolution: 0.1\norigin: [0, 0, 0]\n", "field 'image': image file"},
@@ -148,7 +151,7 @@ TEST(RosMap, ErrorsNameFileAndField) {
       {"image: m.png\nresolution: zero\norigin: [0, 0, 0]\n", "wrong type"},
       {"image: m.png\nresolution: 0.1\norigin: [0, 0, 0]\nnegate: 2\n", "field 'negate'"},
       {"image: m.png\nresolution: 0.1\norigin: [0, 0, 0]\nfree_thresh: 0.9\n", "field 'free_thresh'"},
-      {"image: m.png\nresolution: 0.1\norigin: [0, 0, 0]\nmode: raw\n", "field 'mode'"},
+      {"image: m.png\nresolution: 0.1\norigin: [0, 0, 0]\nmode: fancy\n", "field 'mode': 'fancy' is not a map_server mode"},
       {"image: [m.png\n", "bad YAML"},
       {"- just\n- a list\n", "expected a YAML mapping"},
   };
@@ -160,6 +163,138 @@ TEST(RosMap, ErrorsNameFileAndField) {
     EXPECT_TRUE(contains(m.status().message(), path)) << m.status().message();
     EXPECT_TRUE(contains(m.status().message(), cases[i].expect)) << m.status().message();
   }
+}
+
+// A binary PGM of w x h pixels, 254 (free) unless `occupied(px, py)` (row py from the top).
+template <class Occupied>
+void write_pgm(const std::string& path, int w, int h, const Occupied& occupied) {
+  std::string data = "P5\n" + std::to_string(w) + " " + std::to_string(h) + "\n255\n";
+  for (int py = 0; py < h; ++py) {
+    for (int px = 0; px < w; ++px) data.push_back(static_cast<char>(occupied(px, py) ? 0 : 254));
+  }
+  write_file(path, data);
+}
+
+// The free cells reached from the free cell (x, y) through free cells, 4- or 8-connected.
+std::vector<std::uint8_t> reached(const GridMap& m, int x, int y, bool eight) {
+  std::vector<std::uint8_t> seen(m.occupied.size(), 0);
+  std::vector<std::pair<int, int>> todo = {{x, y}};
+  seen[static_cast<size_t>(m.index(x, y))] = 1;
+  while (!todo.empty()) {
+    const auto [cx, cy] = todo.back();
+    todo.pop_back();
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if ((dx == 0 && dy == 0) || (!eight && dx != 0 && dy != 0)) continue;
+        const int nx = cx + dx, ny = cy + dy;
+        if (!m.is_free(nx, ny) || seen[static_cast<size_t>(m.index(nx, ny))]) continue;
+        seen[static_cast<size_t>(m.index(nx, ny))] = 1;
+        todo.push_back({nx, ny});
+      }
+    }
+  }
+  return seen;
+}
+
+// A free cell whose centre lies at least `margin_m` from x = wall_m, on the side `right`, and the
+// column of cells it is in.
+std::optional<std::pair<int, int>> free_cell_beside(const GridMap& m, double wall_m, double margin_m, bool right) {
+  for (int y = 1; y + 1 < m.height; ++y) {
+    for (int x = 0; x < m.width; ++x) {
+      const double c = (x + 0.5) * kCellSizeM;
+      if (m.is_free(x, y) && (right ? c > wall_m + margin_m : c < wall_m - margin_m)) return std::make_pair(x, y);
+    }
+  }
+  return std::nullopt;
+}
+
+const double kResolutionsM[] = {0.01, 0.025, 0.03, 0.05, 0.07, 0.2, 0.5};
+
+TEST(RosMap, AWallOnePixelThickBlocksARobotAndABeamAtAnyResolution) {
+  const auto dir = temp_dir();
+  for (const double r : kResolutionsM) {
+    // Given a room of 6 m x 4 m (walls of one pixel at its edge) cut in two by a straight wall of
+    // one pixel at x = 3.013 m, off the cells' edges, and a square room of 4 m cut along its
+    // diagonal by a staircase of pixels one pixel thick
+    const int w = static_cast<int>(std::lround(6.0 / r)), h = static_cast<int>(std::lround(4.0 / r));
+    const int wall = static_cast<int>(3.013 / r);
+    write_pgm(dir + "/straight.pgm", w, h,
+              [&](int px, int py) { return px == 0 || py == 0 || px == w - 1 || py == h - 1 || px == wall; });
+    const int n = static_cast<int>(std::lround(4.0 / r));
+    write_pgm(dir + "/diagonal.pgm", n, n, [&](int px, int py) {
+      return px == 0 || py == 0 || px == n - 1 || py == n - 1 || px == py || px == py + 1;
+    });
+    const std::string res = "resolution: " + std::to_string(r) + "\norigin: [0, 0, 0]\n";
+    write_file(dir + "/straight.yaml", "image: straight.pgm\n" + res);
+    write_file(dir + "/diagonal.yaml", "image: diagonal.pgm\n" + res);
+    // When they are read onto the 0.2 m grid
+    auto straight = load_map(dir + "/straight.yaml");
+    auto diagonal = load_map(dir + "/diagonal.yaml");
+    ASSERT_TRUE(straight.ok()) << straight.status().message();
+    ASSERT_TRUE(diagonal.ok()) << diagonal.status().message();
+    // Then no free cell on one side reaches one on the other, even through a corner (where a beam
+    // could slip between two blocked cells)
+    const double wall_m = (wall + 0.5) * r;
+    const auto left = free_cell_beside(*straight, wall_m, r + kCellSizeM, false);
+    const auto right = free_cell_beside(*straight, wall_m, r + kCellSizeM, true);
+    ASSERT_TRUE(left && right) << r << " m per pixel: the wall leaves a side with no free cell";
+    EXPECT_FALSE(reached(*straight, left->first, left->second, true)[static_cast<size_t>(straight->index(right->first, right->second))])
+        << r << " m per pixel: the straight wall has a gap";
+    // Below the diagonal (x > y in metres) and above it.
+    std::optional<std::pair<int, int>> below, above;
+    for (int y = 0; y < diagonal->height; ++y) {
+      for (int x = 0; x < diagonal->width; ++x) {
+        if (!diagonal->is_free(x, y)) continue;
+        const double cx = (x + 0.5) * kCellSizeM, cy_top = (diagonal->height - 1 - y + 0.5) * kCellSizeM;
+        if (cx - cy_top > 2 * r + 0.3 && !below) below = std::make_pair(x, y);
+        if (cy_top - cx > 2 * r + 0.3 && !above) above = std::make_pair(x, y);
+      }
+    }
+    ASSERT_TRUE(below && above) << r << " m per pixel: the diagonal leaves a side with no free cell";
+    EXPECT_FALSE(reached(*diagonal, below->first, below->second, true)[static_cast<size_t>(diagonal->index(above->first, above->second))])
+        << r << " m per pixel: the diagonal wall has a gap";
+  }
+}
+
+TEST(RosMap, AnIsolatedPixelDoesNotCloseADoorAtAnyResolution) {
+  const auto dir = temp_dir();
+  for (const double r : kResolutionsM) {
+    // Given a room of 6 m x 4 m cut in two by a wall 0.1 m thick (at least a pixel) at x = 3.013 m,
+    // with a door of 0.6 m (at least 3 pixels) in it, and a speck of one pixel in the door's middle
+    const int w = static_cast<int>(std::lround(6.0 / r)), h = static_cast<int>(std::lround(4.0 / r));
+    const int wall = static_cast<int>(3.013 / r), thick = std::max(1, static_cast<int>(std::lround(0.1 / r)));
+    const int door = std::max(3, static_cast<int>(std::ceil(0.6 / r - 1e-9)));
+    const int door_top = static_cast<int>(1.717 / r), speck = door_top + door / 2;
+    const auto in_wall = [&](int px, int py) {
+      return px >= wall && px < wall + thick && (py < door_top || py >= door_top + door || py == speck);
+    };
+    write_pgm(dir + "/door.pgm", w, h,
+              [&](int px, int py) { return px == 0 || py == 0 || px == w - 1 || py == h - 1 || in_wall(px, py); });
+    write_file(dir + "/door.yaml", "image: door.pgm\nresolution: " + std::to_string(r) + "\norigin: [0, 0, 0]\n");
+    // When it is read onto the 0.2 m grid
+    auto m = load_map(dir + "/door.yaml");
+    ASSERT_TRUE(m.ok()) << m.status().message();
+    // Then a robot (moving to the four neighbours) still goes through the door
+    const double wall_m = wall * r, far_m = thick * r + r + kCellSizeM;
+    const auto left = free_cell_beside(*m, wall_m, far_m, false);
+    const auto right = free_cell_beside(*m, wall_m + thick * r, far_m, true);
+    ASSERT_TRUE(left && right) << r << " m per pixel";
+    EXPECT_TRUE(reached(*m, left->first, left->second, false)[static_cast<size_t>(m->index(right->first, right->second))])
+        << r << " m per pixel: the speck closed a door of " << door * r << " m";
+  }
+}
+
+TEST(RosMap, RawModeReadsOccupancyPercentAndUnknownAbove) {
+  const auto dir = temp_dir();
+  // 0 free, 100 occupied, 255 unknown, 10: a probability of 0.1, under free_thresh (0.196)
+  write_file(dir + "/raw.pgm", std::string("P5\n4 1\n255\n") + std::string("\x00\x64\xff\x0a", 4));
+  write_file(dir + "/raw.yaml", "image: raw.pgm\nresolution: 0.2\norigin: [0, 0, 0]\nmode: raw\n");
+  auto m = load_map(dir + "/raw.yaml");
+  ASSERT_TRUE(m.ok()) << m.status().message();
+  EXPECT_TRUE(m->is_free(0, 0));
+  EXPECT_FALSE(m->is_free(1, 0));
+  EXPECT_FALSE(m->is_free(2, 0));
+  EXPECT_TRUE(m->is_free(3, 0));
 }
 
 TEST(RosMap, CorruptOrTruncatedImagesAreRefused) {
@@ -200,6 +335,11 @@ TEST(ShippedMaps, EveryMapLoadsWithTheDocumentedSize) {
     }
   }
   EXPECT_EQ(dungeon, 96);
+  // Nav2's warehouse, 1006 x 1674 pixels of 0.03 m (30.18 m x 50.22 m): 151 x 252 cells.
+  auto warehouse = load_map(test::source_path("simulator/maps/nav2/warehouse.yaml"));
+  ASSERT_TRUE(warehouse.ok()) << warehouse.status().message();
+  EXPECT_EQ(warehouse->width, 151);
+  EXPECT_EQ(warehouse->height, 252);
   // The large office of the robot-count experiment: 100 x 60, one connected free space (every
   // free cell reachable from every other, or a team could be split by a wall).
   auto office = load_map(test::source_path("simulator/maps/large/office_100x60.txt"));

@@ -13,6 +13,9 @@ namespace mapless {
 
 /// Largest width or height accepted, in cells (a guard against absurd files).
 inline constexpr int kMaxMapSideCells = 4096;
+/// The pixel sizes a ROS map may have, metres.
+inline constexpr double kMinMapResolutionM = 0.001;
+inline constexpr double kMaxMapResolutionM = 2.0;
 
 /// A grid of kCellSizeM cells; cell (x, y) has x the column and y the row from the bottom.
 struct GridMap {
@@ -38,8 +41,12 @@ Result<GridMap> parse_ascii_map(std::string_view text, const std::string& source
 Result<GridMap> load_ascii_map(const std::string& path);
 
 /// Reads a ROS map_server map: YAML (image, resolution, origin, negate, occupied_thresh,
-/// free_thresh, mode) and its PGM or PNG image. Pixels are grouped into kCellSizeM blocks; a cell
-/// is an obstacle if any pixel of its block is occupied or unknown (or outside the image).
+/// free_thresh, mode: trinary, scale or raw) and its PGM or PNG image, of any pixel size in
+/// [kMinMapResolutionM, kMaxMapResolutionM]. The kCellSizeM grid covers the image from its
+/// top-left corner. A pixel is free when the mode's value says so (below free_thresh); any other
+/// pixel (occupied, unknown, between the thresholds) blocks the cell its centre lies in and every
+/// cell whose centre it holds. A cell whose centre lies past the image is an obstacle. With pixels
+/// that divide the cell, that is: a cell is an obstacle if any pixel of its block is not free.
 Result<GridMap> load_ros_map(const std::string& yaml_path);
 
 /// Loads either format, chosen by extension (.yaml/.yml: ROS map; anything else: ASCII), or
