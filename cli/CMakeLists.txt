@@ -6,6 +6,7 @@ add_library(mapless_cli STATIC
   bench_targets_command.cpp
   bench_world_command.cpp
   json_file.cpp
+  map_info_command.cpp
   export_command.cpp
   export_scans_command.cpp
   generate_maps_command.cpp

@@ -38,6 +38,9 @@ int generate_maps_command(const std::vector<std::string>& args);
 /// `mapless replay --config E --start X Y --moves FILE`: a lone robot's moves through the world.
 int replay_command(const std::vector<std::string>& args);
 
+/// `mapless map-info MAP [--png OUT.png]`: how a map is read onto the grid, its areas, warnings.
+int map_info_command(const std::vector<std::string>& args);
+
 /// `mapless render --config FILE --record EPISODE --png OUT`: a picture of a recorded episode.
 int render_command(const std::vector<std::string>& args);
 

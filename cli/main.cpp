@@ -29,6 +29,7 @@ constexpr Command kCommands[] = {
     {"generate-maps", mapless::cli::generate_maps_command, "seeded buildings (rooms, corridors, halls) written as ASCII maps"},
     {"replay", mapless::cli::replay_command, "a lone robot's moves made elsewhere, stepped through the world: what they explored"},
     {"render", mapless::cli::render_command, "a picture of a recorded episode"},
+    {"map-info", mapless::cli::map_info_command, "how a map is read onto the 0.2 m grid, its areas and warnings, a picture"},
     {"optimum", mapless::cli::optimum_command, "the shortest exploration of a small map, by exact search"},
 };
 

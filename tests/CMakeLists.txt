@@ -151,6 +151,14 @@ add_test(NAME cli.agent_baseline_takes_no_policy
   COMMAND mapless-agent --config ${PROJECT_SOURCE_DIR}/tests/data/seen_memory.pbtxt --robot-id 0 --baseline openings --train)
 set_tests_properties(cli.agent_baseline_takes_no_policy PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "--baseline openings drives the robot by hand-made rules: not with --train or --policy")
+add_test(NAME cli.map_info_previews_the_warehouse
+  COMMAND mapless map-info ${PROJECT_SOURCE_DIR}/simulator/maps/nav2/warehouse.yaml --png ${CMAKE_CURRENT_BINARY_DIR}/warehouse_grid.png)
+set_tests_properties(cli.map_info_previews_the_warehouse PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "1006 x 1674 pixels of 0.03 m, trinary mode.*resampled onto 151 x 252 cells.*grid: 151 x 252 cells \\(30.2 m x 50.4 m\\).*reachable: [0-9]+ cells.*warning: .*runs to the map's edge.*wrote .*warehouse_grid.png")
+add_test(NAME cli.map_info_names_a_missing_map
+  COMMAND mapless map-info ${CMAKE_CURRENT_BINARY_DIR}/no_such_map.yaml)
+set_tests_properties(cli.map_info_names_a_missing_map PROPERTIES LABELS cli WILL_FAIL FALSE
+  PASS_REGULAR_EXPRESSION "mapless map-info: .*no_such_map.yaml: cannot open map YAML file")
 add_test(NAME cli.eval_without_policy_is_refused
   COMMAND mapless eval --config ${PROJECT_SOURCE_DIR}/tests/data/no_policy.pbtxt --episodes 1)
 set_tests_properties(cli.eval_without_policy_is_refused PROPERTIES LABELS cli

@@ -165,6 +165,7 @@ Result<GridMap> parse_ascii_map(std::string_view text, const std::string& source
   map.width = static_cast<int>(width);
   map.height = static_cast<int>(rows.size());
   map.source = source;
+  map.how_read = "an ASCII grid, one character per 0.2 m cell";
   map.occupied.assign(static_cast<size_t>(map.num_cells()), 1);
   int free_cells = 0;
   for (size_t r = 0; r < rows.size(); ++r) {
@@ -286,6 +287,18 @@ Result<GridMap> load_ros_map(const std::string& yaml_path) {
   map.width = static_cast<int>(cells_w);
   map.height = static_cast<int>(cells_h);
   map.source = yaml_path;
+  {
+    const double k = kCellSizeM / resolution;
+    const bool divides = std::abs(k - std::round(k)) < 1e-6 * k && std::round(k) >= 1;
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "a ROS map: %d x %d pixels of %g m, %s mode%s, free below %g; %s onto %ld x %ld cells of 0.2 m, "
+                  "each pixel that is not free (occupied, unknown or between the thresholds) blocking %s",
+                  g.width, g.height, resolution, mode.c_str(), negate && mode != "raw" ? ", negated" : "", free_thresh,
+                  divides ? "read in blocks of pixels" : "resampled", cells_w, cells_h,
+                  divides ? "its cell" : "the cell its centre lies in and the cells whose centres it holds");
+    map.how_read = text;
+  }
   map.occupied.assign(static_cast<size_t>(map.num_cells()), 0);
   // Cell column cx from the image's left, cell row ct from its top (the grid's row height-1-ct).
   const auto cell_of = [&](long px, long py) { return map.index(static_cast<int>(px), static_cast<int>(map.height - 1 - py)); };
@@ -362,6 +375,51 @@ std::vector<int> largest_free_component(const GridMap& map) {
     if (current.size() > best.size()) best.swap(current);
   }
   return best;
+}
+
+MapSummary summarize_map(const GridMap& map) {
+  MapSummary s;
+  const std::vector<int> reachable = largest_free_component(map);
+  s.reachable_cells = static_cast<int>(reachable.size());
+  for (const int c : reachable) {
+    const int x = c % map.width, y = c / map.width;
+    if (x == 0 || y == 0 || x == map.width - 1 || y == map.height - 1) ++s.reachable_on_edge;
+  }
+  std::vector<std::uint8_t> searched(map.occupied.size(), 0);
+  std::vector<int> queue;
+  for (int start = 0; start < map.num_cells(); ++start) {
+    if (map.occupied[static_cast<size_t>(start)]) continue;
+    ++s.free_cells;
+    if (searched[static_cast<size_t>(start)]) continue;
+    ++s.components;
+    queue.assign(1, start);
+    searched[static_cast<size_t>(start)] = 1;
+    for (size_t q = 0; q < queue.size(); ++q) {
+      const int x = queue[q] % map.width, y = queue[q] / map.width;
+      for (int a = 0; a < kNumActions; ++a) {
+        const int nx = x + kActionDx[a], ny = y + kActionDy[a];
+        if (!map.is_free(nx, ny) || searched[static_cast<size_t>(map.index(nx, ny))]) continue;
+        searched[static_cast<size_t>(map.index(nx, ny))] = 1;
+        queue.push_back(map.index(nx, ny));
+      }
+    }
+  }
+  return s;
+}
+
+std::vector<std::string> map_warnings(const GridMap& map, const MapSummary& s) {
+  std::vector<std::string> out;
+  if (s.reachable_on_edge > 0) {
+    out.push_back(map.source + ": the reachable area runs to the map's edge (" + std::to_string(s.reachable_on_edge) +
+                  " cells on it): the building may be open to its outside, through a hole in a wall or past the "
+                  "image, and the exploration rate would count what lies outside");
+  }
+  if (map.num_cells() > 0 && s.reachable_cells > 0.9 * map.num_cells()) {
+    out.push_back(map.source + ": the reachable area fills " +
+                  std::to_string(static_cast<int>(100.0 * s.reachable_cells / map.num_cells())) +
+                  " % of the map: is this the outside of a building rather than its inside?");
+  }
+  return out;
 }
 
 std::string to_ascii(const GridMap& map) {

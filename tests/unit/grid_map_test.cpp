@@ -297,6 +297,32 @@ TEST(RosMap, RawModeReadsOccupancyPercentAndUnknownAbove) {
   EXPECT_TRUE(m->is_free(3, 0));
 }
 
+TEST(MapSummary, CountsTheReachableAreaItsPocketsAndWhereItRunsToTheEdge) {
+  // Given a closed room with a walled-off pocket, the same room with a hole in its outer wall, and a
+  // map with hardly a wall
+  auto closed = parse_ascii_map("######\n#..#.#\n#..###\n######\n", "closed");
+  auto open = parse_ascii_map("######\n#..#.#\n#.....\n######\n", "open");
+  auto field = parse_ascii_map("....\n....\n....\n...#\n", "field");
+  ASSERT_TRUE(closed.ok() && open.ok() && field.ok());
+  // When they are summarised
+  const MapSummary c = summarize_map(*closed), o = summarize_map(*open), f = summarize_map(*field);
+  // Then the closed room has 4 reachable cells of 5 free in 2 parts and no warning
+  EXPECT_EQ(c.free_cells, 5);
+  EXPECT_EQ(c.reachable_cells, 4);
+  EXPECT_EQ(c.components, 2);
+  EXPECT_EQ(c.reachable_on_edge, 0);
+  EXPECT_TRUE(map_warnings(*closed, c).empty());
+  // the open one runs to its edge, and says so
+  EXPECT_EQ(o.reachable_on_edge, 1);
+  const auto ow = map_warnings(*open, o);
+  ASSERT_EQ(ow.size(), 1u);
+  EXPECT_TRUE(contains(ow[0], "open: the reachable area runs to the map's edge (1 cells on it)")) << ow[0];
+  // and the field is nearly all reachable (15 of 16 cells) as well
+  const auto fw = map_warnings(*field, f);
+  ASSERT_EQ(fw.size(), 2u);
+  EXPECT_TRUE(contains(fw[1], "fills 93 % of the map")) << fw[1];
+}
+
 TEST(RosMap, CorruptOrTruncatedImagesAreRefused) {
   const auto dir = temp_dir();
   write_file(dir + "/bad.png", "this is not a png");

@@ -25,6 +25,9 @@ struct GridMap {
   std::vector<std::uint8_t> occupied;
   /// Where the map came from, for messages.
   std::string source;
+  /// How the loader read it onto the grid ("an ASCII grid", a ROS map's pixels and rule), for a
+  /// user's preview (`mapless map-info`).
+  std::string how_read;
 
   bool in_bounds(int x, int y) const { return x >= 0 && y >= 0 && x < width && y < height; }
   /// Outside the map counts as obstacle.
@@ -60,6 +63,25 @@ GridMap transformed(const GridMap& map, int symmetry);
 /// Grid indices of the largest 4-connected component of free cells, in search order (not sorted);
 /// ties go to the component found first from index 0. Empty when no cell is free.
 std::vector<int> largest_free_component(const GridMap& map);
+
+/// What a map gives the robots, and what a user should check before a run.
+struct MapSummary {
+  int free_cells = 0;
+  /// Cells of the largest 4-connected free component: where robots start, what the exploration
+  /// rate counts.
+  int reachable_cells = 0;
+  /// 4-connected free components (the reachable one and the pockets robots never reach).
+  int components = 0;
+  /// Reachable cells on the grid's outermost rows and columns: a building closed by its walls has
+  /// none; a map whose free space runs to its edge (a SLAM map with a hole in a wall, say) may have
+  /// the outside as its reachable area.
+  int reachable_on_edge = 0;
+};
+MapSummary summarize_map(const GridMap& map);
+
+/// The warnings a map deserves (empty when none): its reachable area touches the map's edge, or
+/// fills nearly all of it (over 90 %), either of which suggests an outside rather than a building.
+std::vector<std::string> map_warnings(const GridMap& map, const MapSummary& summary);
 
 /// Renders a grid back to ASCII ('#' and '.'), top row first; the inverse of parse_ascii_map.
 std::string to_ascii(const GridMap& map);
