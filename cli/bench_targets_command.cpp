@@ -332,9 +332,9 @@ int bench_targets_command(const std::vector<std::string>& argv) {
       row(label, fmt("%.2f us", us) + ", " + fmt("%.0f", *params) + " parameters (" + fmt("%.0f", *params * 4 / 1024) + " KiB)",
           "(cost row)", "-");
     };
-    for (const int core : {0, 32, 64}) {
-      decision_row("BM_ActorDecide/core:" + std::to_string(core),
-                   core == 0 ? "actor decision, 208 inputs, feedforward" : "actor decision, 208 inputs, GRU core of " + std::to_string(core));
+    for (const int gru : {0, 32, 64}) {
+      decision_row("BM_ActorDecide/core:" + std::to_string(gru),
+                   gru == 0 ? "actor decision, 208 inputs, feedforward" : "actor decision, 208 inputs, GRU core of " + std::to_string(gru));
     }
     decision_row("BM_ActorDecidePoints/points:16", "actor decision, 208 inputs, point encoder of 16");
   }

@@ -309,15 +309,15 @@ Result<GridMap> load_ros_map(const std::string& yaml_path) {
   for (long py = 0; py < g.height; ++py) {
     for (long px = 0; px < g.width; ++px) {
       if (pixel_free(g.pixels[static_cast<size_t>(py * g.width + px)])) continue;
-      const auto cx = static_cast<long>(std::floor((px + 0.5) * cells_per_pixel));
-      const auto ct = static_cast<long>(std::floor((py + 0.5) * cells_per_pixel));
+      const auto cx = static_cast<long>(std::floor((static_cast<double>(px) + 0.5) * cells_per_pixel));
+      const auto ct = static_cast<long>(std::floor((static_cast<double>(py) + 0.5) * cells_per_pixel));
       map.occupied[static_cast<size_t>(cell_of(cx, ct))] = 1;
     }
   }
   for (long ct = 0; ct < cells_h; ++ct) {
     for (long cx = 0; cx < cells_w; ++cx) {
-      const auto px = static_cast<long>(std::floor((cx + 0.5) / cells_per_pixel));
-      const auto py = static_cast<long>(std::floor((ct + 0.5) / cells_per_pixel));
+      const auto px = static_cast<long>(std::floor((static_cast<double>(cx) + 0.5) / cells_per_pixel));
+      const auto py = static_cast<long>(std::floor((static_cast<double>(ct) + 0.5) / cells_per_pixel));
       // A centre past the image is unknown.
       if (px >= g.width || py >= g.height || !pixel_free(g.pixels[static_cast<size_t>(py * g.width + px)]))
         map.occupied[static_cast<size_t>(cell_of(cx, ct))] = 1;
