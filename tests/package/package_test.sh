@@ -41,12 +41,15 @@ contents)
   fi
   if grep -E '\.csv$|tfevents|/CMakeFiles' "$work/full.txt"; then echo "FAIL: build or training leftovers in the full package"; fail=1; fi
   # The unit starts the installed agent.
-  dpkg-deb --fsys-tarfile "$agent" | tar -xO ./usr/lib/systemd/system/mapless-agent@.service | grep -q '^ExecStart=/usr/bin/mapless-agent ' ||
+  # Read whole before grep: `grep -q` leaves at its first match, and under pipefail the writer it
+  # leaves behind (SIGPIPE) would fail the test at random.
+  unit=$(dpkg-deb --fsys-tarfile "$agent" | tar -xO ./usr/lib/systemd/system/mapless-agent@.service)
+  grep -q '^ExecStart=/usr/bin/mapless-agent ' <<< "$unit" ||
     { echo "FAIL: the packaged unit does not start /usr/bin/mapless-agent"; fail=1; }
   [ "$(dpkg-deb -f "$agent" Package)" = mapless-agent ] || { echo "FAIL: agent package name"; fail=1; }
   [ "$(dpkg-deb -f "$agent" Architecture)" = amd64 ] || { echo "FAIL: agent package architecture"; fail=1; }
-  dpkg-deb -f "$agent" Depends | grep -q libfastrtps2.9 || { echo "FAIL: the agent package does not depend on Fast DDS"; fail=1; }
-  dpkg-deb -f "$full" Conflicts | grep -q mapless-agent || { echo "FAIL: mapless does not conflict with mapless-agent"; fail=1; }
+  grep -q libfastrtps2.9 <<< "$(dpkg-deb -f "$agent" Depends)" || { echo "FAIL: the agent package does not depend on Fast DDS"; fail=1; }
+  grep -q mapless-agent <<< "$(dpkg-deb -f "$full" Conflicts)" || { echo "FAIL: mapless does not conflict with mapless-agent"; fail=1; }
   [ $fail = 0 ] || exit 1
   echo "package: contents as listed ($(wc -l < "$work/full.txt") paths in mapless, $(wc -l < "$work/agent.txt") in mapless-agent)"
   ;;
