@@ -2,6 +2,8 @@
 // was read onto the 0.2 m grid, its size, its free and reachable area, the warnings it deserves,
 // and a picture of the grid.
 #include <cstdio>
+#include <filesystem>
+#include <optional>
 #include <iostream>
 
 #include "commands.hpp"
@@ -13,8 +15,10 @@ namespace mapless::cli {
 namespace {
 
 // The grid, `cell_px` pixels a cell, top row first: obstacles dark, the reachable area white, the
-// free pockets robots never reach light grey, and reachable cells on the map's edge red.
-Image grid_picture(const GridMap& map, int cell_px) {
+// free pockets robots never reach light grey, and reachable cells on the map's edge red. Over a
+// ROS map's image (`source`, when given), each cell's colour is laid half over the source pixels it
+// covers, so that what was read shows against what was drawn.
+Image grid_picture(const GridMap& map, int cell_px, const MapImage* source) {
   Image img;
   img.width = map.width * cell_px;
   img.height = map.height * cell_px;
@@ -36,10 +40,22 @@ Image grid_picture(const GridMap& map, int cell_px) {
       for (int py = 0; py < cell_px; ++py) {
         const int row = (map.height - 1 - y) * cell_px + py;
         for (int px = 0; px < cell_px; ++px) {
-          const size_t at = (static_cast<size_t>(row) * static_cast<size_t>(img.width) + static_cast<size_t>(x * cell_px + px)) * 3;
+          const int col = x * cell_px + px;
+          const size_t at = (static_cast<size_t>(row) * static_cast<size_t>(img.width) + static_cast<size_t>(col)) * 3;
           img.rgb[at] = r;
           img.rgb[at + 1] = g;
           img.rgb[at + 2] = b;
+          if (source == nullptr) continue;
+          // The source pixel under this picture pixel (the grid covers the image from its top-left).
+          const double m_per_px = kCellSizeM / cell_px;
+          const auto sx = static_cast<long>((col + 0.5) * m_per_px / source->resolution_m);
+          const auto sy = static_cast<long>((row + 0.5) * m_per_px / source->resolution_m);
+          const int grey = sx < source->width && sy < source->height
+                               ? source->pixels[static_cast<size_t>(sy * source->width + sx)]
+                               : 128;  // past the image
+          img.rgb[at] = static_cast<std::uint8_t>((r + grey) / 2);
+          img.rgb[at + 1] = static_cast<std::uint8_t>((g + grey) / 2);
+          img.rgb[at + 2] = static_cast<std::uint8_t>((b + grey) / 2);
         }
       }
     }
@@ -59,7 +75,8 @@ int map_info_command(const std::vector<std::string>& argv) {
   int cell_px = 4;
   cli.add_option("map", path, "the map")->required()->type_name("MAP");
   cli.add_option("--png", png, "also write the grid as a picture: obstacles dark, the reachable area white, "
-                               "free pockets grey, reachable cells on the map's edge red")
+                               "free pockets grey, reachable cells on the map's edge red; a ROS map's image "
+                               "shows through, half and half")
       ->type_name("OUT.png");
   cli.add_option("--cell-px", cell_px, "pixels per 0.2 m cell of the picture")->check(integer_in(1, 64))->capture_default_str();
   if (auto code = parse_command_line(cli, argv)) return *code;
@@ -81,7 +98,16 @@ int map_info_command(const std::vector<std::string>& argv) {
   for (const auto& w : warnings) std::printf("warning: %s\n", w.c_str());
   if (warnings.empty()) std::printf("no warning: the reachable area is closed by walls inside the map\n");
   if (!png.empty()) {
-    if (auto st = write_png(grid_picture(*map, cell_px), png); !st.is_ok()) {
+    std::optional<MapImage> source;
+    if (const auto ext = std::filesystem::path(path).extension(); ext == ".yaml" || ext == ".yml") {
+      auto image = load_ros_map_image(path);
+      if (!image.ok()) {
+        std::cerr << "mapless map-info: " << image.status().message() << "\n";
+        return 1;
+      }
+      source = std::move(image).value();
+    }
+    if (auto st = write_png(grid_picture(*map, cell_px, source ? &*source : nullptr), png); !st.is_ok()) {
       std::cerr << "mapless map-info: " << st.message() << "\n";
       return 1;
     }

@@ -203,7 +203,17 @@ Result<GridMap> load_ascii_map(const std::string& path) {
   return parse_ascii_map(text.value(), path);
 }
 
-Result<GridMap> load_ros_map(const std::string& yaml_path) {
+namespace {
+
+// A map_server YAML file read and checked, with its image.
+struct RosMapFile {
+  GreyImage image;
+  double resolution = 0, free_thresh = 0.196;
+  int negate = 0;
+  std::string mode = "trinary";
+};
+
+Result<RosMapFile> read_ros_map_file(const std::string& yaml_path) {
   YAML::Node root;
   try {
     root = YAML::LoadFile(yaml_path);
@@ -264,7 +274,35 @@ Result<GridMap> load_ros_map(const std::string& yaml_path) {
   Result<GreyImage> img =
       (ext == ".png" || ext == ".PNG") ? read_png(image_path.string()) : read_pgm(image_path.string());
   if (!img.ok()) return img.status().with_context(yaml_path);
-  const GreyImage& g = img.value();
+  RosMapFile f;
+  f.image = std::move(img).value();
+  f.resolution = resolution;
+  f.free_thresh = free_thresh;
+  f.negate = negate;
+  f.mode = mode;
+  return f;
+}
+
+}  // namespace
+
+Result<MapImage> load_ros_map_image(const std::string& yaml_path) {
+  auto f = read_ros_map_file(yaml_path);
+  if (!f.ok()) return f.status();
+  MapImage m;
+  m.width = f->image.width;
+  m.height = f->image.height;
+  m.resolution_m = f->resolution;
+  m.pixels = std::move(f->image.pixels);
+  return m;
+}
+
+Result<GridMap> load_ros_map(const std::string& yaml_path) {
+  auto file = read_ros_map_file(yaml_path);
+  if (!file.ok()) return file.status();
+  const GreyImage& g = file->image;
+  const double resolution = file->resolution, free_thresh = file->free_thresh;
+  const int negate = file->negate;
+  const std::string& mode = file->mode;
 
   // The grid covers the image from its top-left corner; a last column or row of cells may reach
   // past the image (what lies there is unknown).
@@ -290,7 +328,7 @@ Result<GridMap> load_ros_map(const std::string& yaml_path) {
   {
     const double k = kCellSizeM / resolution;
     const bool divides = std::abs(k - std::round(k)) < 1e-6 * k && std::round(k) >= 1;
-    char text[320];
+    char text[640];
     std::snprintf(text, sizeof text,
                   "a ROS map: %d x %d pixels of %g m, %s mode%s, free below %g; %s onto %ld x %ld cells of 0.2 m, "
                   "each pixel that is not free (occupied, unknown or between the thresholds) blocking %s",

@@ -106,6 +106,20 @@ TEST(RosMap, GroupsPixelsIntoCellsAndAnyBadPixelBlocks) {
   EXPECT_FALSE(m->is_free(1, 0));  // bottom-right: unknown pixel
 }
 
+TEST(RosMap, ItsImageReadsAsTheFileHoldsIt) {
+  const auto dir = temp_dir();
+  write_png(dir + "/m.png", 4, 4, two_by_two_pixels());
+  write_file(dir + "/m.yaml", kYaml);
+  auto img = load_ros_map_image(dir + "/m.yaml");
+  ASSERT_TRUE(img.ok()) << img.status().message();
+  EXPECT_EQ(img->width, 4);
+  EXPECT_EQ(img->height, 4);
+  EXPECT_DOUBLE_EQ(img->resolution_m, 0.1);
+  EXPECT_EQ(img->pixels, two_by_two_pixels());
+  write_file(dir + "/bad.yaml", "image: m.png\nresolution: 0.1\norigin: [0, 0]\n");
+  EXPECT_FALSE(load_ros_map_image(dir + "/bad.yaml").ok()) << "the same checks as the map's";
+}
+
 TEST(RosMap, NegateInvertsTheScale) {
   const auto dir = temp_dir();
   std::vector<std::uint8_t> px(4, 0);  // black, which is free when negated

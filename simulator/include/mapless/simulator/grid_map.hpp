@@ -52,6 +52,15 @@ Result<GridMap> load_ascii_map(const std::string& path);
 /// that divide the cell, that is: a cell is an obstacle if any pixel of its block is not free.
 Result<GridMap> load_ros_map(const std::string& yaml_path);
 
+/// A ROS map's image as its file holds it (grey values, row 0 at the top), for pictures.
+struct MapImage {
+  int width = 0, height = 0;
+  double resolution_m = 0;
+  std::vector<std::uint8_t> pixels;
+};
+/// Reads and checks a ROS map's YAML and its image, as load_ros_map does, without the grid.
+Result<MapImage> load_ros_map_image(const std::string& yaml_path);
+
 /// Loads either format, chosen by extension (.yaml/.yml: ROS map; anything else: ASCII), or
 /// generates the building a "generated:KIND_WxH_SEED" name stands for (generate_named_building).
 Result<GridMap> load_map(const std::string& path);
