@@ -164,8 +164,6 @@ struct AgentApp::Impl {
   // first (a batch holds each env once).
   gen::Trajectory& next_trajectory(int env);
   gen::Action& next_action(int env);
-  // A received trajectory (and its memory) as the message the communication module carries.
-  std::span<const float> received_message(const Env& env, const gen::Trajectory& t);
   std::uint64_t trajectory_seq = 0;
 
   Impl(const ExperimentFile& e, AgentOptions o);

@@ -99,21 +99,13 @@ bool AgentApp::Impl::begin_tick(Env& env) {
   } else {
     env.module.step(ranges, pose);
   }
-  // The trajectory, then the memory of what was seen when the experiment keeps one (message()
-  // moves the memory's turn of viewpoints on: once a tick, as in one process).
-  const auto message = env.module.message();
-  const auto values = message.first(env.module.trajectory().values().size());
   gen::Trajectory& traj_msg = next_trajectory(env.scan.env_id());
   traj_msg.env_id(env.scan.env_id());
   traj_msg.robot_id(static_cast<std::uint16_t>(options.robot_id));
   traj_msg.episode(env.episode);
   traj_msg.tick(env.tick);
   traj_msg.seq(++trajectory_seq);
-  traj_msg.values_m().assign(values.begin(), values.end());
-  if (const SeenMemory* memory = env.module.seen_memory()) {
-    traj_msg.seen().resize(1);
-    pack_seen(*memory, message.subspan(values.size()), traj_msg.seen()[0]);
-  }
+  write_message(env.module, traj_msg);  // the trajectory, then the memory when the experiment keeps one
   env.awaiting = true;
   env.exchange_deadline = AgentClock::now() + std::chrono::milliseconds(options.exchange_timeout_ms);
   const bool by_range = experiment.config.comm().max_range_m() > 0.0;
@@ -175,7 +167,7 @@ bool AgentApp::Impl::finish_tick(Env& env, int env_id) {
       env.silent[static_cast<size_t>(j)] = true;
       continue;
     }
-    env.comm.accept(j, env.tick, received_message(env, *it));
+    env.comm.accept(j, env.tick, read_message(env.module, *it, rx_message));
   }
   env.comm.release(env.tick, env.module);
   const auto state = env.module.state();
@@ -191,17 +183,6 @@ bool AgentApp::Impl::finish_tick(Env& env, int env_id) {
     return true;
   }
   return act(env, env_id, state);
-}
-
-// What robot t.robot_id() sent, as its exploration module's message: the trajectory, then its
-// memory of what was seen unpacked (when this experiment keeps one; the sample check made sure
-// the sample carries one that fits).
-std::span<const float> AgentApp::Impl::received_message(const Env& env, const gen::Trajectory& t) {
-  const SeenMemory* memory = env.module.seen_memory();
-  if (memory == nullptr) return t.values_m();
-  std::copy(t.values_m().begin(), t.values_m().end(), rx_message.begin());
-  unpack_seen(*memory, t.seen()[0], std::span<float>(rx_message).subspan(t.values_m().size()));
-  return rx_message;
 }
 
 // Runs the policy on `state` and publishes the action; in training, records the transition.

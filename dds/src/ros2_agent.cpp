@@ -224,13 +224,7 @@ struct Ros2AgentApp::Impl {
         // The loss model decides once per sender and tick, on the distance to its newest point.
         const Pose theirs{t.values_m()[0], t.values_m()[1], 0.0};
         if (!comm.decide(robot, t.tick(), distance_m(team_now, theirs))) continue;
-        if (const SeenMemory* memory = module.seen_memory()) {
-          std::copy(t.values_m().begin(), t.values_m().end(), rx_message.begin());
-          unpack_seen(*memory, t.seen()[0], std::span<float>(rx_message).subspan(t.values_m().size()));
-          comm.accept(robot, t.tick(), rx_message);
-        } else {
-          comm.accept(robot, t.tick(), t.values_m());
-        }
+        comm.accept(robot, t.tick(), read_message(module, t, rx_message));
       }
     }
     woken.notify_all();
@@ -271,20 +265,13 @@ struct Ros2AgentApp::Impl {
       module.step(ranges, here);
     }
     comm.release(~std::uint64_t{0}, module);  // no shared tick on a ROS 2 robot: what came is in
-    // The trajectory, then the memory of what was seen when the experiment keeps one.
-    const auto message = module.message();
     if (trajectory_writer) {
-      const auto values = message.first(module.trajectory().values().size());
       tx_trajectory.env_id(0);
       tx_trajectory.robot_id(static_cast<std::uint16_t>(options.robot_id));
       tx_trajectory.episode(0);
       tx_trajectory.tick(stats.decisions);
       tx_trajectory.seq(trajectory_seq++);
-      tx_trajectory.values_m().assign(values.begin(), values.end());
-      if (const SeenMemory* memory = module.seen_memory()) {
-        tx_trajectory.seen().resize(1);
-        pack_seen(*memory, message.subspan(values.size()), tx_trajectory.seen()[0]);
-      }
+      write_message(module, tx_trajectory);  // the trajectory, then the memory when the experiment keeps one
       trajectory_writer->write(&tx_trajectory);
     }
     int a = 0;

@@ -68,4 +68,22 @@ void unpack_seen(const SeenMemory& memory, const gen::SeenMemory& in, std::span<
   for (size_t i = 0; i < in.opening_xy().size(); ++i) out[obase + 1 + i] = seen_position_from_wire(in.opening_xy()[i]);
 }
 
+void write_message(ExplorationModule& module, gen::Trajectory& out) {
+  const auto message = module.message();
+  const auto values = message.first(module.trajectory().values().size());
+  out.values_m().assign(values.begin(), values.end());
+  if (const SeenMemory* memory = module.seen_memory()) {
+    out.seen().resize(1);
+    pack_seen(*memory, message.subspan(values.size()), out.seen()[0]);
+  }
+}
+
+std::span<const float> read_message(const ExplorationModule& module, const gen::Trajectory& t, std::vector<float>& scratch) {
+  const SeenMemory* memory = module.seen_memory();
+  if (memory == nullptr) return t.values_m();
+  std::copy(t.values_m().begin(), t.values_m().end(), scratch.begin());
+  unpack_seen(*memory, t.seen()[0], std::span<float>(scratch).subspan(t.values_m().size()));
+  return scratch;
+}
+
 }  // namespace mapless::dds

@@ -316,8 +316,9 @@ Result<GridMap> load_ros_map(const std::string& yaml_path) {
   }
   // What a pixel says, by the map_server mode: free, or not (occupied, unknown, or a probability
   // between the thresholds: a robot does not go where the map does not say free).
+  const bool raw = mode == "raw";
   const auto pixel_free = [&](std::uint8_t v) {
-    if (mode == "raw") return v <= 100 && v / 100.0 < free_thresh;  // 0-100 occupancy, above: unknown
+    if (raw) return v <= 100 && v / 100.0 < free_thresh;  // 0-100 occupancy, above: unknown
     const double p = negate ? v / 255.0 : (255.0 - v) / 255.0;
     return p < free_thresh;
   };
@@ -393,10 +394,15 @@ GridMap transformed(const GridMap& map, int symmetry) {
   return out;
 }
 
-std::vector<int> largest_free_component(const GridMap& map) {
+namespace {
+
+// Calls `visit` with each 4-connected component of free cells (grid indices, in search order),
+// searching from index 0 up.
+template <class Visit>
+void for_each_free_component(const GridMap& map, const Visit& visit) {
   const int n = map.num_cells();
   std::vector<std::uint8_t> searched(static_cast<size_t>(n), 0);
-  std::vector<int> best, current;
+  std::vector<int> current;
   for (int start = 0; start < n; ++start) {
     if (map.occupied[static_cast<size_t>(start)] || searched[static_cast<size_t>(start)]) continue;
     current.assign(1, start);  // the component, and the search's queue
@@ -410,38 +416,33 @@ std::vector<int> largest_free_component(const GridMap& map) {
         current.push_back(map.index(nx, ny));
       }
     }
-    if (current.size() > best.size()) best.swap(current);
+    visit(current);
   }
+}
+
+}  // namespace
+
+std::vector<int> largest_free_component(const GridMap& map) {
+  std::vector<int> best;
+  for_each_free_component(map, [&best](std::vector<int>& component) {
+    if (component.size() > best.size()) best.swap(component);
+  });
   return best;
 }
 
 MapSummary summarize_map(const GridMap& map) {
   MapSummary s;
-  const std::vector<int> reachable = largest_free_component(map);
-  s.reachable_cells = static_cast<int>(reachable.size());
-  for (const int c : reachable) {
-    const int x = c % map.width, y = c / map.width;
-    if (x == 0 || y == 0 || x == map.width - 1 || y == map.height - 1) ++s.reachable_on_edge;
-  }
-  std::vector<std::uint8_t> searched(map.occupied.size(), 0);
-  std::vector<int> queue;
-  for (int start = 0; start < map.num_cells(); ++start) {
-    if (map.occupied[static_cast<size_t>(start)]) continue;
-    ++s.free_cells;
-    if (searched[static_cast<size_t>(start)]) continue;
+  for_each_free_component(map, [&](const std::vector<int>& component) {
     ++s.components;
-    queue.assign(1, start);
-    searched[static_cast<size_t>(start)] = 1;
-    for (size_t q = 0; q < queue.size(); ++q) {
-      const int x = queue[q] % map.width, y = queue[q] / map.width;
-      for (int a = 0; a < kNumActions; ++a) {
-        const int nx = x + kActionDx[a], ny = y + kActionDy[a];
-        if (!map.is_free(nx, ny) || searched[static_cast<size_t>(map.index(nx, ny))]) continue;
-        searched[static_cast<size_t>(map.index(nx, ny))] = 1;
-        queue.push_back(map.index(nx, ny));
-      }
+    s.free_cells += static_cast<int>(component.size());
+    if (static_cast<int>(component.size()) <= s.reachable_cells) return;  // ties to the first, as largest_free_component
+    s.reachable_cells = static_cast<int>(component.size());
+    s.reachable_on_edge = 0;
+    for (const int c : component) {
+      const int x = c % map.width, y = c / map.width;
+      if (x == 0 || y == 0 || x == map.width - 1 || y == map.height - 1) ++s.reachable_on_edge;
     }
-  }
+  });
   return s;
 }
 

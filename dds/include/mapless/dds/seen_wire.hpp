@@ -7,6 +7,7 @@
 #include <span>
 #include <string>
 
+#include "mapless/agent/exploration_module.hpp"
 #include "mapless/agent/seen_memory.hpp"
 #include "mapless_dds.h"
 
@@ -24,5 +25,16 @@ void pack_seen(const SeenMemory& memory, std::span<const float> memory_message, 
 /// Writes `in` (a sample that passed check(Trajectory) with this experiment's limits) as the
 /// memory part of a message into `out` (SeenMemory::message_size() floats).
 void unpack_seen(const SeenMemory& memory, const mapless::msg::SeenMemory& in, std::span<float> out);
+
+/// Writes the module's message (ExplorationModule::message(), which moves its memory's turn of
+/// viewpoints on: once a tick) into a trajectory sample: the trajectory in values_m, the memory of
+/// what was seen in seen (one, or none when the module keeps no memory).
+void write_message(ExplorationModule& module, mapless::msg::Trajectory& out);
+
+/// What a received trajectory sample (checked with this experiment's limits) carries as the
+/// module's message: values_m alone, or followed by its memory unpacked, in `scratch` (sized to
+/// the trajectory and SeenMemory::message_size()).
+std::span<const float> read_message(const ExplorationModule& module, const mapless::msg::Trajectory& t,
+                                    std::vector<float>& scratch);
 
 }  // namespace mapless::dds
