@@ -279,6 +279,16 @@ int bench_targets_command(const std::vector<std::string>& argv) {
       row("policy forward, 208 inputs, batch 1", fmt("%.2f us", us), "<= 2 us", us <= 2 ? "yes" : "**no**");
     }
   }
+  for (const auto& [name, what] : {std::pair{"BM_LoadWarehouseMap/cleaned:0", "load Nav2's warehouse map (0.03 m, 1006 x 1674 pixels)"},
+                                   std::pair{"BM_LoadWarehouseMap/cleaned:1", "load Nav2's warehouse map, specks and gaps cleaned"}}) {
+    const auto t = number(runs, name, "real_time");
+    if (!t) {
+      row(what, "not measured", "< 1 s", "");
+      continue;
+    }
+    const double ms = *t * ns_per(runs.at(name).time_unit) / 1e6;
+    row(what, fmt("%.1f ms", ms), "< 1 s", ms < 1000 ? "yes" : "**no**");
+  }
   at_least("in-process PPO training, end to end (4 envs, 1 thread)", "BM_TrainReference/envs:4/threads:1/iterations:3",
            "env_steps_per_s", 1e3, "k env-steps/s", 100);
   // 2 threads against 1, measured in the same run: the ratio says more than either figure on a

@@ -138,8 +138,10 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
     maps = std::move(resolved).value();
   }
   const auto& world = experiment->config.world();
-  auto models = load_world_maps(maps, world, false);
+  std::vector<std::string> map_notes;
+  auto models = load_world_maps(maps, world, false, &map_notes);
   if (!models.ok()) return fail(command, models.status().message(), 1);
+  for (const auto& line : map_notes) std::cerr << command << ": " << line << "\n";
   try {
     TeamEnv env(std::move(models).value(), experiment->config);
     const int n = env.num_robots();

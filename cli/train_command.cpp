@@ -47,11 +47,13 @@ int train_command(const std::vector<std::string>& argv) {
   if (!seed.empty()) options.seed = std::stoull(seed);
   if (threads_opt->count() > 0) options.threads = threads;
   const auto& world = experiment->config.world();
-  auto maps = load_world_maps(experiment->map_files, world);
+  std::vector<std::string> map_notes;
+  auto maps = load_world_maps(experiment->map_files, world, true, &map_notes);
   if (!maps.ok()) {
     std::cerr << "mapless train: " << maps.status().message() << "\n";
     return 1;
   }
+  for (const auto& note : map_notes) std::cerr << "mapless train: " << note << "\n";
   try {
     Trainer trainer(experiment.value(), std::move(maps).value(), options);
     const auto& stop = install_stop_handler();

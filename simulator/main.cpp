@@ -47,7 +47,9 @@ int main(int argc, char** argv) {
   o.progress = !quiet;
   try {
     const auto& world = common->experiment.config.world();
-    auto maps = value_or_throw(load_world_maps(common->experiment.map_files, world, false));
+    std::vector<std::string> map_notes;
+    auto maps = value_or_throw(load_world_maps(common->experiment.map_files, world, false, &map_notes));
+    for (const auto& note : map_notes) std::cerr << "mapless-sim: " << note << "\n";
     mapless::dds::SimApp app(common->experiment, std::move(maps), o);
     const auto& stop = mapless::dds::install_stop_handler();
     if (auto s = app.run(stop); !s.is_ok()) {

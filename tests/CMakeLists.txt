@@ -155,6 +155,16 @@ add_test(NAME cli.map_info_previews_the_warehouse
   COMMAND mapless map-info ${PROJECT_SOURCE_DIR}/simulator/maps/nav2/warehouse.yaml --png ${CMAKE_CURRENT_BINARY_DIR}/warehouse_grid.png)
 set_tests_properties(cli.map_info_previews_the_warehouse PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "1006 x 1674 pixels of 0.03 m, trinary mode.*resampled onto 151 x 252 cells.*grid: 151 x 252 cells \\(30.2 m x 50.4 m\\).*reachable: [0-9]+ cells.*warning: .*runs to the map's edge.*wrote .*warehouse_grid.png")
+add_test(NAME cli.map_info_cleans_a_map_and_says_what_changed
+  COMMAND mapless map-info ${PROJECT_SOURCE_DIR}/simulator/maps/nav2/warehouse.yaml --remove-specks 0.01 --close-gaps 0.3
+          --png ${CMAKE_CURRENT_BINARY_DIR}/warehouse_cleaned.png)
+set_tests_properties(cli.map_info_cleans_a_map_and_says_what_changed PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "map frame: the grid's bottom-left corner at \\(-15.100, -25.180\\) m.*reading: removed [1-9][0-9]* speck\\(s\\) below 0.01 m\\^2 \\([0-9]+ pixel\\(s\\)\\): [1-9][0-9]* cell\\(s\\) turned free.*reading: closed gaps up to 0.3 m \\(10 pixels\\) in walls: [0-9]+ pixel\\(s\\) made obstacle")
+add_test(NAME cli.eval_warns_of_a_map_open_to_its_edge
+  COMMAND mapless eval --config ${PROJECT_SOURCE_DIR}/deploy/experiments/general.pbtxt --baseline random --episodes 1
+          --map ${PROJECT_SOURCE_DIR}/simulator/maps/nav2/warehouse.yaml)
+set_tests_properties(cli.eval_warns_of_a_map_open_to_its_edge PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "mapless eval: warning: .*warehouse.yaml: the reachable area runs to the map's edge")
 add_test(NAME cli.map_info_names_a_missing_map
   COMMAND mapless map-info ${CMAKE_CURRENT_BINARY_DIR}/no_such_map.yaml)
 set_tests_properties(cli.map_info_names_a_missing_map PROPERTIES LABELS cli WILL_FAIL FALSE

@@ -156,6 +156,8 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
   c.check("world.max_episode_steps", w.max_episode_steps(), '[', 1, 1000000, ']');
   c.check("world.max_path_m", w.max_path_m(), '[', 0, 100000, ']');
   c.check("world.cache_mb", w.cache_mb(), '[', 16, 65536, ']');
+  c.check("world.map_reading.remove_specks_below_m2", w.map_reading().remove_specks_below_m2(), '[', 0, 10, ']');
+  c.check("world.map_reading.close_gaps_up_to_m", w.map_reading().close_gaps_up_to_m(), '[', 0, 2, ']');
 
   const auto& r = e.reward();
   switch (r.preset_case()) {

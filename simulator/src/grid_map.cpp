@@ -208,7 +208,8 @@ namespace {
 // A map_server YAML file read and checked, with its image.
 struct RosMapFile {
   GreyImage image;
-  double resolution = 0, free_thresh = 0.196;
+  double resolution = 0, free_thresh = 0.196, occupied_thresh = 0.65;
+  double origin_x = 0, origin_y = 0, origin_yaw = 0;
   int negate = 0;
   std::string mode = "trinary";
 };
@@ -227,6 +228,7 @@ Result<RosMapFile> read_ros_map_file(const std::string& yaml_path) {
 
   std::string image;
   double resolution = 0, occupied_thresh = 0.65, free_thresh = 0.196;
+  double origin_xyz[3] = {0, 0, 0};
   int negate = 0;
   std::string mode = "trinary";
   try {
@@ -237,7 +239,7 @@ Result<RosMapFile> read_ros_map_file(const std::string& yaml_path) {
     if (!root["origin"]) return yaml_error(yaml_path, "origin", "missing (expected [x, y, yaw])");
     const auto origin = root["origin"];
     if (!origin.IsSequence() || origin.size() != 3) return yaml_error(yaml_path, "origin", "expected [x, y, yaw]");
-    for (const auto& v : origin) (void)v.as<double>();
+    for (std::size_t i = 0; i < 3; ++i) origin_xyz[i] = origin[i].as<double>();
     if (root["negate"]) negate = root["negate"].as<int>();
     if (root["occupied_thresh"]) occupied_thresh = root["occupied_thresh"].as<double>();
     if (root["free_thresh"]) free_thresh = root["free_thresh"].as<double>();
@@ -252,6 +254,11 @@ Result<RosMapFile> read_ros_map_file(const std::string& yaml_path) {
     return yaml_error(yaml_path, "resolution",
                       std::to_string(resolution) + " m per pixel is outside [" + std::to_string(kMinMapResolutionM) + ", " +
                           std::to_string(kMaxMapResolutionM) + "]");
+  }
+  for (const double v : origin_xyz) {
+    if (!std::isfinite(v) || std::abs(v) > 1e6) {
+      return yaml_error(yaml_path, "origin", "expected finite [x, y, yaw] within 1e6 (metres, radians)");
+    }
   }
   if (negate != 0 && negate != 1) return yaml_error(yaml_path, "negate", "expected 0 or 1");
   if (!(occupied_thresh >= 0 && occupied_thresh <= 1)) {
@@ -278,9 +285,139 @@ Result<RosMapFile> read_ros_map_file(const std::string& yaml_path) {
   f.image = std::move(img).value();
   f.resolution = resolution;
   f.free_thresh = free_thresh;
+  f.occupied_thresh = occupied_thresh;
+  f.origin_x = origin_xyz[0];
+  f.origin_y = origin_xyz[1];
+  f.origin_yaw = origin_xyz[2];
   f.negate = negate;
   f.mode = mode;
   return f;
+}
+
+// Puts an image's blocked pixels (1 = not free, row 0 at the top) on `map`'s grid, which covers
+// the image from its top-left corner: a blocked pixel blocks the cell its centre lies in (pixels
+// finer than a cell: a speck blocks one cell, not the cells it straddles) and every cell whose
+// centre it holds (pixels coarser than a cell). A wall of pixels joined by their sides so stays a
+// wall of cells joined by their sides, with no corner a beam could slip through. A cell whose
+// centre lies past the image is an obstacle (what lies there is unknown).
+void put_on_grid(const std::vector<std::uint8_t>& blocked, int img_w, int img_h, double cells_per_pixel, GridMap& map) {
+  map.occupied.assign(static_cast<size_t>(map.num_cells()), 0);
+  // Cell column cx from the image's left, cell row ct from its top (the grid's row height-1-ct).
+  const auto cell_of = [&](long px, long py) { return map.index(static_cast<int>(px), static_cast<int>(map.height - 1 - py)); };
+  for (long py = 0; py < img_h; ++py) {
+    for (long px = 0; px < img_w; ++px) {
+      if (!blocked[static_cast<size_t>(py * img_w + px)]) continue;
+      const auto cx = static_cast<long>(std::floor((static_cast<double>(px) + 0.5) * cells_per_pixel));
+      const auto ct = static_cast<long>(std::floor((static_cast<double>(py) + 0.5) * cells_per_pixel));
+      map.occupied[static_cast<size_t>(cell_of(cx, ct))] = 1;
+    }
+  }
+  for (long ct = 0; ct < map.height; ++ct) {
+    for (long cx = 0; cx < map.width; ++cx) {
+      const auto px = static_cast<long>(std::floor((static_cast<double>(cx) + 0.5) / cells_per_pixel));
+      const auto py = static_cast<long>(std::floor((static_cast<double>(ct) + 0.5) / cells_per_pixel));
+      if (px >= img_w || py >= img_h || blocked[static_cast<size_t>(py * img_w + px)])
+        map.occupied[static_cast<size_t>(cell_of(cx, ct))] = 1;
+    }
+  }
+}
+
+// Pixels that are 1 in `in` or within `r` pixels of one along both axes (a dilation by a square
+// of 2r+1 pixels a side); outside the image counts as 0. Two passes of sliding counts.
+std::vector<std::uint8_t> dilate_square(const std::vector<std::uint8_t>& in, int w, int h, int r) {
+  std::vector<std::uint8_t> across(in.size(), 0), out(in.size(), 0);
+  for (int y = 0; y < h; ++y) {
+    const std::uint8_t* row = &in[static_cast<size_t>(y) * static_cast<size_t>(w)];
+    int count = 0;
+    for (int x = 0; x < std::min(r, w); ++x) count += row[x];
+    for (int x = 0; x < w; ++x) {
+      if (x + r < w) count += row[x + r];
+      if (x - r - 1 >= 0) count -= row[x - r - 1];
+      across[static_cast<size_t>(y) * static_cast<size_t>(w) + static_cast<size_t>(x)] = count > 0 ? 1 : 0;
+    }
+  }
+  std::vector<int> count(static_cast<size_t>(w), 0);
+  const auto at = [w](int x, int y) { return static_cast<size_t>(y) * static_cast<size_t>(w) + static_cast<size_t>(x); };
+  for (int y = 0; y < std::min(r, h); ++y)
+    for (int x = 0; x < w; ++x) count[static_cast<size_t>(x)] += across[at(x, y)];
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      if (y + r < h) count[static_cast<size_t>(x)] += across[at(x, y + r)];
+      if (y - r - 1 >= 0) count[static_cast<size_t>(x)] -= across[at(x, y - r - 1)];
+      out[at(x, y)] = count[static_cast<size_t>(x)] > 0 ? 1 : 0;
+    }
+  }
+  return out;
+}
+
+// The cleaning of MapReading on an image's blocked pixels, with what it changed on the grid.
+struct Cleaning {
+  int specks = 0;
+  long speck_pixels = 0;
+  long closed_pixels = 0;
+};
+
+// Frees each 8-connected group of blocked pixels of fewer than `max_pixels` pixels.
+void remove_specks(std::vector<std::uint8_t>& blocked, int w, int h, long max_pixels, Cleaning& done) {
+  std::vector<std::uint8_t> searched(blocked.size(), 0);
+  std::vector<long> group;
+  for (long start = 0; start < static_cast<long>(blocked.size()); ++start) {
+    if (!blocked[static_cast<size_t>(start)] || searched[static_cast<size_t>(start)]) continue;
+    group.assign(1, start);
+    searched[static_cast<size_t>(start)] = 1;
+    for (size_t q = 0; q < group.size(); ++q) {
+      const long x = group[q] % w, y = group[q] / w;
+      for (long dy = -1; dy <= 1; ++dy) {
+        for (long dx = -1; dx <= 1; ++dx) {
+          const long nx = x + dx, ny = y + dy;
+          if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+          const long n = ny * w + nx;
+          if (!blocked[static_cast<size_t>(n)] || searched[static_cast<size_t>(n)]) continue;
+          searched[static_cast<size_t>(n)] = 1;
+          group.push_back(n);
+        }
+      }
+    }
+    if (static_cast<long>(group.size()) >= max_pixels) continue;
+    ++done.specks;
+    done.speck_pixels += static_cast<long>(group.size());
+    for (const long p : group) blocked[static_cast<size_t>(p)] = 0;
+  }
+}
+
+// Closes gaps of up to 2r pixels between blocked pixels: a dilation then an erosion by a square of
+// 2r+1 pixels, outside the image counting as blocked for the erosion (so nothing near the edge
+// reopens).
+void close_gaps(std::vector<std::uint8_t>& blocked, int w, int h, int r, Cleaning& done) {
+  std::vector<std::uint8_t> open = dilate_square(blocked, w, h, r);
+  for (auto& v : open) v = v ? 0 : 1;  // free after the dilation
+  const std::vector<std::uint8_t> reopened = dilate_square(open, w, h, r);
+  for (size_t i = 0; i < blocked.size(); ++i) {
+    if (blocked[i] || reopened[i]) continue;
+    blocked[i] = 1;
+    ++done.closed_pixels;
+  }
+}
+
+std::string cells_changed_note(const GridMap& before, const GridMap& after, const char* turned,
+                               std::vector<int>& cleaned) {
+  int changed = 0;
+  int first = -1;
+  for (int i = 0; i < before.num_cells(); ++i) {
+    if (before.occupied[static_cast<size_t>(i)] == after.occupied[static_cast<size_t>(i)]) continue;
+    if (first < 0) first = i;
+    ++changed;
+    cleaned.push_back(i);
+  }
+  if (changed == 0) return "no cell changed";
+  return std::to_string(changed) + " cell(s) turned " + turned + ", the first at cell (" +
+         std::to_string(first % before.width) + ", " + std::to_string(first / before.width) + ")";
+}
+
+std::string format_g(const char* format, double v) {
+  char text[64];
+  std::snprintf(text, sizeof text, format, v);
+  return text;
 }
 
 }  // namespace
@@ -296,11 +433,22 @@ Result<MapImage> load_ros_map_image(const std::string& yaml_path) {
   return m;
 }
 
-Result<GridMap> load_ros_map(const std::string& yaml_path) {
+Result<GridMap> load_ros_map(const std::string& yaml_path, const MapReading& reading) {
+  if (!(reading.remove_specks_below_m2 >= 0 && reading.remove_specks_below_m2 <= kMaxSpeckAreaM2)) {
+    return Status::invalid_argument(yaml_path + ": map reading: remove_specks_below_m2 " +
+                                    format_g("%g", reading.remove_specks_below_m2) + " is outside [0, " +
+                                    format_g("%g", kMaxSpeckAreaM2) + "] m^2");
+  }
+  if (!(reading.close_gaps_up_to_m >= 0 && reading.close_gaps_up_to_m <= kMaxClosedGapM)) {
+    return Status::invalid_argument(yaml_path + ": map reading: close_gaps_up_to_m " +
+                                    format_g("%g", reading.close_gaps_up_to_m) + " is outside [0, " +
+                                    format_g("%g", kMaxClosedGapM) + "] m");
+  }
   auto file = read_ros_map_file(yaml_path);
   if (!file.ok()) return file.status();
   const GreyImage& g = file->image;
   const double resolution = file->resolution, free_thresh = file->free_thresh;
+  const double occupied_thresh = file->occupied_thresh;
   const int negate = file->negate;
   const std::string& mode = file->mode;
 
@@ -314,14 +462,29 @@ Result<GridMap> load_ros_map(const std::string& yaml_path) {
                                     std::to_string(cells_h) + " cells is larger than " +
                                     std::to_string(kMaxMapSideCells) + " cells a side");
   }
-  // What a pixel says, by the map_server mode: free, or not (occupied, unknown, or a probability
-  // between the thresholds: a robot does not go where the map does not say free).
+  // What a pixel says, by the map_server mode: free, occupied, or unknown (in trinary and scale
+  // mode an occupancy between the thresholds, which scale mode gives as a probability; in raw mode
+  // a value over 100). A robot does not go where the map does not say free, unless the user reads
+  // unknown space as free.
   const bool raw = mode == "raw";
-  const auto pixel_free = [&](std::uint8_t v) {
-    if (raw) return v <= 100 && v / 100.0 < free_thresh;  // 0-100 occupancy, above: unknown
+  enum class Says { kFree, kOccupied, kUnknown };
+  const auto says = [&](std::uint8_t v) {
+    if (raw) {
+      if (v > 100) return Says::kUnknown;
+      return v / 100.0 < free_thresh ? Says::kFree : Says::kOccupied;
+    }
     const double p = negate ? v / 255.0 : (255.0 - v) / 255.0;
-    return p < free_thresh;
+    if (p < free_thresh) return Says::kFree;
+    return p > occupied_thresh ? Says::kOccupied : Says::kUnknown;
   };
+  std::vector<std::uint8_t> blocked(g.pixels.size(), 0);
+  long unknown_pixels = 0;
+  for (size_t i = 0; i < g.pixels.size(); ++i) {
+    const Says s = says(g.pixels[i]);
+    if (s == Says::kUnknown) ++unknown_pixels;
+    blocked[i] = s == Says::kOccupied || (s == Says::kUnknown && !reading.unknown_is_free) ? 1 : 0;
+  }
+
   GridMap map;
   map.width = static_cast<int>(cells_w);
   map.height = static_cast<int>(cells_h);
@@ -329,38 +492,50 @@ Result<GridMap> load_ros_map(const std::string& yaml_path) {
   {
     const double k = kCellSizeM / resolution;
     const bool divides = std::abs(k - std::round(k)) < 1e-6 * k && std::round(k) >= 1;
-    char text[640];
+    char text[700];
     std::snprintf(text, sizeof text,
                   "a ROS map: %d x %d pixels of %g m, %s mode%s, free below %g; %s onto %ld x %ld cells of 0.2 m, "
-                  "each pixel that is not free (occupied, unknown or between the thresholds) blocking %s",
+                  "each pixel that is not free (occupied, %sbetween the thresholds) blocking %s",
                   g.width, g.height, resolution, mode.c_str(), negate && mode != "raw" ? ", negated" : "", free_thresh,
                   divides ? "read in blocks of pixels" : "resampled", cells_w, cells_h,
+                  reading.unknown_is_free ? "" : "unknown or ",
                   divides ? "its cell" : "the cell its centre lies in and the cells whose centres it holds");
     map.how_read = text;
   }
-  map.occupied.assign(static_cast<size_t>(map.num_cells()), 0);
-  // Cell column cx from the image's left, cell row ct from its top (the grid's row height-1-ct).
-  const auto cell_of = [&](long px, long py) { return map.index(static_cast<int>(px), static_cast<int>(map.height - 1 - py)); };
-  // A pixel that is not free blocks the cell its centre lies in (pixels finer than a cell: a
-  // speck blocks one cell, not the cells it straddles) and every cell whose centre it holds
-  // (pixels coarser than a cell). A wall of pixels joined by their sides so stays a wall of cells
-  // joined by their sides, with no corner a beam could slip through.
-  for (long py = 0; py < g.height; ++py) {
-    for (long px = 0; px < g.width; ++px) {
-      if (pixel_free(g.pixels[static_cast<size_t>(py * g.width + px)])) continue;
-      const auto cx = static_cast<long>(std::floor((static_cast<double>(px) + 0.5) * cells_per_pixel));
-      const auto ct = static_cast<long>(std::floor((static_cast<double>(py) + 0.5) * cells_per_pixel));
-      map.occupied[static_cast<size_t>(cell_of(cx, ct))] = 1;
-    }
+  // map_server's origin is the image's bottom-left corner; the grid's bottom row reaches below it
+  // by what the cells overrun the image, in the image's frame, which the yaw turns.
+  {
+    const double below_m = static_cast<double>(cells_h) * kCellSizeM - g.height * resolution;
+    const double c = std::cos(file->origin_yaw), s = std::sin(file->origin_yaw);
+    map.origin_x_m = file->origin_x + s * below_m;
+    map.origin_y_m = file->origin_y - c * below_m;
+    map.origin_yaw_rad = file->origin_yaw;
   }
-  for (long ct = 0; ct < cells_h; ++ct) {
-    for (long cx = 0; cx < cells_w; ++cx) {
-      const auto px = static_cast<long>(std::floor((static_cast<double>(cx) + 0.5) / cells_per_pixel));
-      const auto py = static_cast<long>(std::floor((static_cast<double>(ct) + 0.5) / cells_per_pixel));
-      // A centre past the image is unknown.
-      if (px >= g.width || py >= g.height || !pixel_free(g.pixels[static_cast<size_t>(py * g.width + px)]))
-        map.occupied[static_cast<size_t>(cell_of(cx, ct))] = 1;
-    }
+  put_on_grid(blocked, g.width, g.height, cells_per_pixel, map);
+  if (reading.unknown_is_free && unknown_pixels > 0) {
+    map.cleaning.push_back("read " + std::to_string(unknown_pixels) + " unknown pixel(s) as free (unknown_is_free)");
+  }
+  Cleaning done;
+  if (reading.remove_specks_below_m2 > 0) {
+    const auto max_pixels = static_cast<long>(std::ceil(reading.remove_specks_below_m2 / (resolution * resolution) - 1e-9));
+    remove_specks(blocked, g.width, g.height, max_pixels, done);
+    GridMap after = map;
+    put_on_grid(blocked, g.width, g.height, cells_per_pixel, after);
+    map.cleaning.push_back("removed " + std::to_string(done.specks) + " speck(s) below " +
+                           format_g("%g", reading.remove_specks_below_m2) + " m^2 (" +
+                           std::to_string(done.speck_pixels) + " pixel(s)): " +
+                           cells_changed_note(map, after, "free", map.cleaned_cells));
+    map.occupied = std::move(after.occupied);
+  }
+  if (reading.close_gaps_up_to_m > 0) {
+    const int r = std::max(1, static_cast<int>(std::ceil(reading.close_gaps_up_to_m / (2 * resolution) - 1e-9)));
+    close_gaps(blocked, g.width, g.height, r, done);
+    GridMap after = map;
+    put_on_grid(blocked, g.width, g.height, cells_per_pixel, after);
+    map.cleaning.push_back("closed gaps up to " + format_g("%g", reading.close_gaps_up_to_m) + " m (" +
+                           std::to_string(2 * r) + " pixels) in walls: " + std::to_string(done.closed_pixels) +
+                           " pixel(s) made obstacle, " + cells_changed_note(map, after, "obstacle", map.cleaned_cells));
+    map.occupied = std::move(after.occupied);
   }
   int free_cells = 0;
   for (const auto o : map.occupied) free_cells += o == 0 ? 1 : 0;
@@ -368,10 +543,23 @@ Result<GridMap> load_ros_map(const std::string& yaml_path) {
   return map;
 }
 
-Result<GridMap> load_map(const std::string& path) {
+MapFramePoint cell_centre_in_map_frame(const GridMap& map, Cell cell) {
+  const double lx = (cell.x + 0.5) * kCellSizeM, ly = (cell.y + 0.5) * kCellSizeM;
+  const double c = std::cos(map.origin_yaw_rad), s = std::sin(map.origin_yaw_rad);
+  return {map.origin_x_m + c * lx - s * ly, map.origin_y_m + s * lx + c * ly};
+}
+
+Cell map_frame_to_cell(const GridMap& map, double x_m, double y_m) {
+  const double dx = x_m - map.origin_x_m, dy = y_m - map.origin_y_m;
+  const double c = std::cos(map.origin_yaw_rad), s = std::sin(map.origin_yaw_rad);
+  const double lx = c * dx + s * dy, ly = -s * dx + c * dy;
+  return {static_cast<int>(std::floor(lx / kCellSizeM)), static_cast<int>(std::floor(ly / kCellSizeM))};
+}
+
+Result<GridMap> load_map(const std::string& path, const MapReading& reading) {
   if (is_generated_map_name(path)) return generate_named_building(path);
   const auto ext = fs::path(path).extension().string();
-  if (ext == ".yaml" || ext == ".yml") return load_ros_map(path);
+  if (ext == ".yaml" || ext == ".yml") return load_ros_map(path, reading);
   return load_ascii_map(path);
 }
 

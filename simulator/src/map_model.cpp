@@ -279,7 +279,9 @@ CacheStats MapModel::cache_stats() const {
 
 Result<std::vector<std::shared_ptr<const MapModel>>> load_map_models(const std::vector<std::string>& paths,
                                                                      double laser_range_m, double exploration_radius_m,
-                                                                     int symmetry, int cache_mb) {
+                                                                     int symmetry, int cache_mb,
+                                                                     const MapReading& reading,
+                                                                     std::vector<std::string>* notes) {
   const int copies = symmetry == config::MAP_SYMMETRY_ALL ? 8 : symmetry == config::MAP_SYMMETRY_FLIPS ? 4 : 1;
   if (paths.empty()) return Status::invalid_argument("no map given");
   if (cache_mb < 1) return Status::invalid_argument("map cache budget " + std::to_string(cache_mb) + " MiB is below 1");
@@ -296,8 +298,12 @@ Result<std::vector<std::shared_ptr<const MapModel>>> load_map_models(const std::
         continue;
       }
       const std::size_t first_model = models.size();
-      auto grid = load_map(path);
+      auto grid = load_map(path, reading);
       if (!grid.ok()) return grid.status();
+      if (notes != nullptr) {
+        for (const auto& c : grid->cleaning) notes->push_back(grid->source + ": " + c);
+        for (auto& w : map_warnings(*grid, summarize_map(*grid))) notes->push_back("warning: " + std::move(w));
+      }
       std::vector<GridMap> seen;
       for (int k = 0; k < copies; ++k) {
         GridMap g = transformed(grid.value(), k);
@@ -318,9 +324,19 @@ Result<std::vector<std::shared_ptr<const MapModel>>> load_map_models(const std::
 
 Result<std::vector<std::shared_ptr<const MapModel>>> load_world_maps(const std::vector<std::string>& paths,
                                                                      const config::WorldConfig& world,
-                                                                     bool with_symmetry) {
+                                                                     bool with_symmetry,
+                                                                     std::vector<std::string>* notes) {
   return load_map_models(paths, world.laser_range_m(), world.exploration_radius_m(),
-                         with_symmetry ? world.map_symmetry() : config::MAP_SYMMETRY_NONE, world.cache_mb());
+                         with_symmetry ? world.map_symmetry() : config::MAP_SYMMETRY_NONE, world.cache_mb(),
+                         map_reading_of(world), notes);
+}
+
+MapReading map_reading_of(const config::WorldConfig& world) {
+  MapReading r;
+  r.unknown_is_free = world.map_reading().unknown_is_free();
+  r.remove_specks_below_m2 = world.map_reading().remove_specks_below_m2();
+  r.close_gaps_up_to_m = world.map_reading().close_gaps_up_to_m();
+  return r;
 }
 
 }  // namespace mapless

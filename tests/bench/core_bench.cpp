@@ -105,6 +105,20 @@ void BM_LaserCastUncached(benchmark::State& state) {
 }
 BENCHMARK(BM_LaserCastUncached);
 
+// Reading Nav2's warehouse (1006 x 1674 pixels of 0.03 m) onto the grid, as `mapless eval --map`
+// does before a run: the YAML, the image, the resampling; with arg 1 also the cleaning (specks
+// below 0.01 m^2, gaps up to 0.3 m).
+void BM_LoadWarehouseMap(benchmark::State& state) {
+  MapReading reading;
+  if (state.range(0) != 0) {
+    reading.remove_specks_below_m2 = 0.01;
+    reading.close_gaps_up_to_m = 0.3;
+  }
+  const std::string path = source("simulator/maps/nav2/warehouse.yaml");
+  for (auto _ : state) benchmark::DoNotOptimize(value_or_throw(load_map(path, reading)));
+}
+BENCHMARK(BM_LoadWarehouseMap)->ArgNames({"cleaned"})->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 void BM_ZoneEncoding(benchmark::State& state) {
   auto maps = reference_map();
   const auto scan = maps[0]->static_scan(maps[0]->reachable_cells()[100]);

@@ -53,6 +53,17 @@ TEST(Config, OutOfRangeNamesFileFieldValueAndRange) {
   EXPECT_TRUE(contains(s.message(), "exploration.zones.k_l = 46 is out of range [1, 45]")) << s.message();
 }
 
+TEST(Config, AMapReadingOutOfRangeNamesItsField) {
+  auto e = test::default_experiment();
+  e.mutable_world()->mutable_map_reading()->set_close_gaps_up_to_m(2.5);
+  e.mutable_world()->mutable_map_reading()->set_remove_specks_below_m2(-0.1);
+  const auto s = validate_experiment(e, "exp.pbtxt");
+  ASSERT_FALSE(s.is_ok());
+  EXPECT_TRUE(contains(s.message(), "world.map_reading.close_gaps_up_to_m = 2.5 is out of range [0, 2]")) << s.message();
+  EXPECT_TRUE(contains(s.message(), "world.map_reading.remove_specks_below_m2 = -0.1 is out of range [0, 10]"))
+      << s.message();
+}
+
 TEST(Config, ContradictorySettingsAreRefused) {
   auto e = test::default_experiment();
   e.mutable_world()->set_exploration_radius_m(4.0);  // beyond the 3.5 m laser

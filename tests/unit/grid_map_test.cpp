@@ -311,6 +311,164 @@ TEST(RosMap, RawModeReadsOccupancyPercentAndUnknownAbove) {
   EXPECT_TRUE(m->is_free(3, 0));
 }
 
+TEST(RosMap, UnknownSpaceIsAnObstacleUnlessTheReadingSaysFree) {
+  // Given the 2 x 2 cell map whose bottom-right cell holds one unknown pixel, and a raw map
+  const auto dir = temp_dir();
+  write_png(dir + "/m.png", 4, 4, two_by_two_pixels());
+  write_file(dir + "/m.yaml", kYaml);
+  write_file(dir + "/raw.pgm", std::string("P5\n3 1\n255\n") + std::string("\x00\x64\xff", 3));
+  write_file(dir + "/raw.yaml", "image: raw.pgm\nresolution: 0.2\norigin: [0, 0, 0]\nmode: raw\n");
+  // When they are read by default and with unknown space free
+  MapReading unknown_free;
+  unknown_free.unknown_is_free = true;
+  auto by_default = load_map(dir + "/m.yaml");
+  auto as_free = load_map(dir + "/m.yaml", unknown_free);
+  auto raw = load_map(dir + "/raw.yaml", unknown_free);
+  ASSERT_TRUE(by_default.ok() && as_free.ok() && raw.ok());
+  // Then the unknown cell is an obstacle by default and free when asked, the occupied one stays
+  // blocked, and the reading says what it did
+  EXPECT_FALSE(by_default->is_free(1, 0));
+  EXPECT_TRUE(by_default->cleaning.empty());
+  EXPECT_TRUE(as_free->is_free(1, 0));
+  EXPECT_FALSE(as_free->is_free(1, 1));
+  ASSERT_EQ(as_free->cleaning.size(), 1u);
+  EXPECT_TRUE(contains(as_free->cleaning[0], "read 1 unknown pixel(s) as free")) << as_free->cleaning[0];
+  EXPECT_TRUE(raw->is_free(0, 0));
+  EXPECT_FALSE(raw->is_free(1, 0));  // 100: occupied
+  EXPECT_TRUE(raw->is_free(2, 0));   // 255: unknown, read as free
+}
+
+TEST(RosMap, SpecksBelowTheAreaAreRemovedAndEachChangeReported) {
+  // Given a closed room of 4 m x 4 m at 0.05 m per pixel (walls of one pixel) with a speck of
+  // 2 x 2 pixels (0.01 m^2) in its free space, off the cells' edges
+  const auto dir = temp_dir();
+  const int n = 80;
+  write_pgm(dir + "/specks.pgm", n, n, [&](int px, int py) {
+    return px == 0 || py == 0 || px == n - 1 || py == n - 1 || ((px == 41 || px == 42) && (py == 41 || py == 42));
+  });
+  write_file(dir + "/specks.yaml", "image: specks.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n");
+  // When it is read as it is, and with specks below 0.02 m^2 removed
+  MapReading clean;
+  clean.remove_specks_below_m2 = 0.02;
+  auto dirty = load_map(dir + "/specks.yaml");
+  auto cleaned = load_map(dir + "/specks.yaml", clean);
+  ASSERT_TRUE(dirty.ok() && cleaned.ok());
+  // Then the speck blocks its cell (10, 9) as it is, and not once removed; the walls, one group of
+  // more pixels, stay; and the change is reported with the cell it freed
+  const int speck_cell = dirty->index(10, 9);
+  EXPECT_FALSE(dirty->is_free(10, 9));
+  EXPECT_TRUE(cleaned->is_free(10, 9));
+  for (int i = 0; i < dirty->num_cells(); ++i) {
+    if (i == speck_cell) continue;
+    EXPECT_EQ(dirty->occupied[static_cast<size_t>(i)], cleaned->occupied[static_cast<size_t>(i)]) << i;
+  }
+  ASSERT_EQ(cleaned->cleaning.size(), 1u);
+  EXPECT_TRUE(contains(cleaned->cleaning[0], "removed 1 speck(s) below 0.02 m^2 (4 pixel(s)): 1 cell(s) turned free, "
+                                             "the first at cell (10, 9)"))
+      << cleaned->cleaning[0];
+  EXPECT_EQ(cleaned->cleaned_cells, std::vector<int>{speck_cell});
+  // A speck as large as the threshold stays.
+  clean.remove_specks_below_m2 = 0.01;
+  auto kept = load_map(dir + "/specks.yaml", clean);
+  ASSERT_TRUE(kept.ok());
+  EXPECT_FALSE(kept->is_free(10, 9));
+}
+
+TEST(RosMap, AGapInAWallIsClosedUpToTheWidthAndADoorStaysOpen) {
+  const auto dir = temp_dir();
+  for (const double r : {0.025, 0.03, 0.05}) {
+    // Given a building of 6 m x 4 m inside an image with 0.8 m of free space around it (walls of
+    // one pixel), a hole of 0.5 m in its left wall, and an inner wall with a door of 1.2 m
+    const int w = static_cast<int>(std::lround(7.6 / r)), h = static_cast<int>(std::lround(5.6 / r));
+    const int left = static_cast<int>(0.813 / r), right = static_cast<int>(6.813 / r);
+    const int top = static_cast<int>(0.813 / r), bottom = static_cast<int>(4.813 / r);
+    const int inner = static_cast<int>(3.813 / r);
+    const int hole = static_cast<int>(2.317 / r), hole_px = static_cast<int>(std::lround(0.5 / r));
+    const int door = static_cast<int>(2.817 / r), door_px = static_cast<int>(std::lround(1.2 / r));
+    write_pgm(dir + "/leak.pgm", w, h, [&](int px, int py) {
+      const bool inside_y = py >= top && py <= bottom, inside_x = px >= left && px <= right;
+      if ((py == top || py == bottom) && inside_x) return true;
+      if (px == right && inside_y) return true;
+      if (px == left && inside_y) return py < hole || py >= hole + hole_px;
+      if (px == inner && inside_y) return py < door || py >= door + door_px;
+      return false;
+    });
+    write_file(dir + "/leak.yaml", "image: leak.pgm\nresolution: " + std::to_string(r) + "\norigin: [0, 0, 0]\n");
+    // When it is read as it is, and with gaps up to 0.6 m closed
+    MapReading clean;
+    clean.close_gaps_up_to_m = 0.6;
+    auto leaky = load_map(dir + "/leak.yaml");
+    auto closed = load_map(dir + "/leak.yaml", clean);
+    ASSERT_TRUE(leaky.ok() && closed.ok()) << r;
+    // Then as it is the building is open to the outside (warned); closed, it is not, the door of
+    // 1.2 m still joins its two rooms, and the closing is reported
+    const MapSummary before = summarize_map(*leaky), after = summarize_map(*closed);
+    EXPECT_GT(before.reachable_on_edge, 0) << r << " m per pixel: the hole did not open the building";
+    EXPECT_FALSE(map_warnings(*leaky, before).empty()) << r;
+    EXPECT_EQ(after.reachable_on_edge, 0) << r << " m per pixel: the hole was not closed";
+    const Cell west = map_frame_to_cell(*closed, 2.3, 2.8), east = map_frame_to_cell(*closed, 5.3, 2.8);
+    ASSERT_TRUE(closed->is_free(west.x, west.y) && closed->is_free(east.x, east.y)) << r;
+    EXPECT_TRUE(reached(*closed, west.x, west.y, false)[static_cast<size_t>(closed->index(east.x, east.y))])
+        << r << " m per pixel: the closing shut the door of 1.2 m";
+    ASSERT_EQ(closed->cleaning.size(), 1u) << r;
+    EXPECT_TRUE(contains(closed->cleaning[0], "closed gaps up to 0.6 m")) << closed->cleaning[0];
+    EXPECT_FALSE(closed->cleaned_cells.empty()) << r;
+    for (const int c : closed->cleaned_cells) EXPECT_FALSE(closed->is_free(c % closed->width, c / closed->width));
+  }
+}
+
+TEST(RosMap, TheGridKnowsWhereItLiesInTheMapFrame) {
+  // Given an image of 5 x 3 pixels of 0.1 m (a grid of 3 x 2 cells, whose bottom row reaches 0.1 m
+  // below the image) with its bottom-left corner at (1, 2) in the map frame, unturned and turned
+  // a quarter turn
+  const auto dir = temp_dir();
+  write_png(dir + "/m.png", 5, 3, std::vector<std::uint8_t>(15, 254));
+  write_file(dir + "/flat.yaml", "image: m.png\nresolution: 0.1\norigin: [1.0, 2.0, 0.0]\n");
+  write_file(dir + "/turned.yaml", "image: m.png\nresolution: 0.1\norigin: [1.0, 2.0, 1.5707963267948966]\n");
+  auto flat = load_map(dir + "/flat.yaml");
+  auto turned = load_map(dir + "/turned.yaml");
+  ASSERT_TRUE(flat.ok() && turned.ok());
+  // Then the grid's corner lies 0.1 m below the image's (turned with it), a cell's centre is where
+  // the origin and yaw put it, and each cell's centre maps back to that cell
+  EXPECT_NEAR(flat->origin_x_m, 1.0, 1e-9);
+  EXPECT_NEAR(flat->origin_y_m, 1.9, 1e-9);
+  EXPECT_NEAR(turned->origin_x_m, 1.1, 1e-9);
+  EXPECT_NEAR(turned->origin_y_m, 2.0, 1e-9);
+  const MapFramePoint a = cell_centre_in_map_frame(*flat, {2, 1}), b = cell_centre_in_map_frame(*turned, {2, 1});
+  EXPECT_NEAR(a.x_m, 1.5, 1e-9);
+  EXPECT_NEAR(a.y_m, 2.2, 1e-9);
+  EXPECT_NEAR(b.x_m, 1.1 - 0.3, 1e-9);
+  EXPECT_NEAR(b.y_m, 2.0 + 0.5, 1e-9);
+  for (const GridMap* m : {&*flat, &*turned}) {
+    for (int y = 0; y < m->height; ++y) {
+      for (int x = 0; x < m->width; ++x) {
+        const MapFramePoint p = cell_centre_in_map_frame(*m, {x, y});
+        EXPECT_EQ(map_frame_to_cell(*m, p.x_m, p.y_m), (Cell{x, y}));
+      }
+    }
+  }
+  // An ASCII grid lies at the map frame's origin.
+  auto ascii = parse_ascii_map("..\n..\n", "inline");
+  ASSERT_TRUE(ascii.ok());
+  EXPECT_EQ(map_frame_to_cell(*ascii, 0.3, 0.1), (Cell{1, 0}));
+}
+
+TEST(RosMap, AReadingOutsideItsRangeIsRefusedByName) {
+  const auto dir = temp_dir();
+  write_png(dir + "/m.png", 4, 4, two_by_two_pixels());
+  write_file(dir + "/m.yaml", kYaml);
+  MapReading bad;
+  bad.close_gaps_up_to_m = 3.0;
+  auto m = load_map(dir + "/m.yaml", bad);
+  ASSERT_FALSE(m.ok());
+  EXPECT_TRUE(contains(m.status().message(), "close_gaps_up_to_m 3 is outside [0, 2] m")) << m.status().message();
+  bad = {};
+  bad.remove_specks_below_m2 = -1;
+  m = load_map(dir + "/m.yaml", bad);
+  ASSERT_FALSE(m.ok());
+  EXPECT_TRUE(contains(m.status().message(), "remove_specks_below_m2 -1 is outside [0, 10] m^2")) << m.status().message();
+}
+
 TEST(MapSummary, CountsTheReachableAreaItsPocketsAndWhereItRunsToTheEdge) {
   // Given a closed room with a walled-off pocket, the same room with a hole in its outer wall, and a
   // map with hardly a wall

@@ -28,6 +28,17 @@ struct GridMap {
   /// How the loader read it onto the grid ("an ASCII grid", a ROS map's pixels and rule), for a
   /// user's preview (`mapless map-info`).
   std::string how_read;
+  /// What the reading's cleaning changed (MapReading), one line each, for the user: empty when
+  /// nothing was asked or nothing changed.
+  std::vector<std::string> cleaning;
+  /// Cells whose value the cleaning changed (grid indices), for a preview.
+  std::vector<int> cleaned_cells;
+  /// Where the grid lies in the map's own frame (a ROS map's `origin`): the map-frame position of
+  /// the grid's bottom-left corner, metres, and the grid's rotation there, radians counterclockwise.
+  /// Zero for ASCII grids and generated buildings.
+  double origin_x_m = 0.0;
+  double origin_y_m = 0.0;
+  double origin_yaw_rad = 0.0;
 
   bool in_bounds(int x, int y) const { return x >= 0 && y >= 0 && x < width && y < height; }
   /// Outside the map counts as obstacle.
@@ -35,6 +46,34 @@ struct GridMap {
   int index(int x, int y) const { return y * width + x; }
   int num_cells() const { return width * height; }
 };
+
+/// How a ROS map's pixels are read beyond what its YAML says: what a user sets for a noisy SLAM map.
+/// Every field off by default; the experiment's world.map_reading fills it.
+struct MapReading {
+  /// Unknown pixels (between free_thresh and occupied_thresh; raw values over 100) read as free
+  /// instead of obstacle.
+  bool unknown_is_free = false;
+  /// Groups of pixels that are not free (8-connected) with an area below this, m^2, read as free:
+  /// the specks of a SLAM map. 0 = off.
+  double remove_specks_below_m2 = 0.0;
+  /// Gaps up to this wide between pixels that are not free, metres, are closed (a morphological
+  /// closing by a square): the holes in a SLAM map's walls. It closes doors as narrow too. 0 = off.
+  double close_gaps_up_to_m = 0.0;
+  bool any() const { return unknown_is_free || remove_specks_below_m2 > 0 || close_gaps_up_to_m > 0; }
+};
+/// Largest values a MapReading takes.
+inline constexpr double kMaxSpeckAreaM2 = 10.0;
+inline constexpr double kMaxClosedGapM = 2.0;
+
+/// A position in a map's own frame, metres.
+struct MapFramePoint {
+  double x_m = 0.0;
+  double y_m = 0.0;
+};
+/// The map-frame position of a cell's centre, by the grid's origin.
+MapFramePoint cell_centre_in_map_frame(const GridMap& map, Cell cell);
+/// The cell holding a map-frame position (metres); it may lie outside the grid (check in_bounds).
+Cell map_frame_to_cell(const GridMap& map, double x_m, double y_m);
 
 /// Parses an ASCII grid: '#' obstacle, '.' free, one text line per row, the first line the top.
 /// Errors name `source`, the line and column, and what was expected.
@@ -50,7 +89,11 @@ Result<GridMap> load_ascii_map(const std::string& path);
 /// pixel (occupied, unknown, between the thresholds) blocks the cell its centre lies in and every
 /// cell whose centre it holds. A cell whose centre lies past the image is an obstacle. With pixels
 /// that divide the cell, that is: a cell is an obstacle if any pixel of its block is not free.
-Result<GridMap> load_ros_map(const std::string& yaml_path);
+/// `origin` [x, y, yaw] is the map-frame pose of the image's bottom-left corner, as map_server
+/// means it; the grid's bottom-left corner lies below it by what the last row of cells reaches past
+/// the image, turned by yaw. `reading` may read unknown space as free and clean the image (specks,
+/// gaps in walls) before it is put on the grid; each change is reported in `cleaning`.
+Result<GridMap> load_ros_map(const std::string& yaml_path, const MapReading& reading = {});
 
 /// A ROS map's image as its file holds it (grey values, row 0 at the top), for pictures.
 struct MapImage {
@@ -63,7 +106,8 @@ Result<MapImage> load_ros_map_image(const std::string& yaml_path);
 
 /// Loads either format, chosen by extension (.yaml/.yml: ROS map; anything else: ASCII), or
 /// generates the building a "generated:KIND_WxH_SEED" name stands for (generate_named_building).
-Result<GridMap> load_map(const std::string& path);
+/// `reading` applies to ROS maps only.
+Result<GridMap> load_map(const std::string& path, const MapReading& reading = {});
 
 /// One of the 8 symmetries of the square applied to `map`: bit 0 mirrors x, bit 1 mirrors y,
 /// bit 2 swaps x and y (applied first). 0 is the identity. The source gets a " [symmetry k]" suffix.

@@ -169,14 +169,23 @@ class MapModel {
 /// Loads every map and builds its model with one shared ray table; `symmetry` adds each map's
 /// mirror images (and rotations), identical copies once. `cache_mb` is each map's budget (MiB).
 /// A path given k times gives its models k times (drawn k times as often), built and cached once.
+/// `reading` applies to ROS maps; `notes`, when given, gains each map's warnings (map_warnings) and
+/// what its reading changed, one line each, for the caller to show.
 Result<std::vector<std::shared_ptr<const MapModel>>> load_map_models(const std::vector<std::string>& paths,
                                                                      double laser_range_m, double exploration_radius_m,
-                                                                     int symmetry = 0, int cache_mb = 256);
+                                                                     int symmetry = 0, int cache_mb = 256,
+                                                                     const MapReading& reading = {},
+                                                                     std::vector<std::string>* notes = nullptr);
 
-/// Loads the maps of an experiment's world config (range, radius, symmetry, cache) from `paths`;
-/// `with_symmetry` false leaves the maps as they are (evaluation).
+/// The MapReading an experiment's world.map_reading asks for.
+MapReading map_reading_of(const config::WorldConfig& world);
+
+/// Loads the maps of an experiment's world config (range, radius, symmetry, cache, reading) from
+/// `paths`; `with_symmetry` false leaves the maps as they are (evaluation). `notes` as for
+/// load_map_models.
 Result<std::vector<std::shared_ptr<const MapModel>>> load_world_maps(const std::vector<std::string>& paths,
                                                                      const config::WorldConfig& world,
-                                                                     bool with_symmetry = true);
+                                                                     bool with_symmetry = true,
+                                                                     std::vector<std::string>* notes = nullptr);
 
 }  // namespace mapless
