@@ -164,7 +164,12 @@ add_test(NAME cli.eval_warns_of_a_map_open_to_its_edge
   COMMAND mapless eval --config ${PROJECT_SOURCE_DIR}/deploy/experiments/general.pbtxt --baseline random --episodes 1
           --map ${PROJECT_SOURCE_DIR}/simulator/maps/nav2/warehouse.yaml)
 set_tests_properties(cli.eval_warns_of_a_map_open_to_its_edge PROPERTIES LABELS cli
-  PASS_REGULAR_EXPRESSION "mapless eval: warning: .*warehouse.yaml: the reachable area runs to the map's edge")
+  PASS_REGULAR_EXPRESSION "mapless eval: warning: .*warehouse.yaml: the reachable area runs to the map's edge.*random walk.*\\| 0\\.[0-9]+ \\|")
+add_test(NAME cli.eval_reads_a_map_as_the_experiment_says
+  COMMAND mapless eval --config ${PROJECT_SOURCE_DIR}/tests/data/warehouse_cleaned.pbtxt --baseline random --episodes 1)
+set_tests_properties(cli.eval_reads_a_map_as_the_experiment_says PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "mapless eval: .*warehouse.yaml: removed [1-9][0-9]* speck.*mapless eval: .*warehouse.yaml: closed gaps up to 0.9 m.*random walk.*\\| 0\\.[0-9]+ \\|"
+  FAIL_REGULAR_EXPRESSION "runs to the map's edge")
 add_test(NAME cli.map_info_names_a_missing_map
   COMMAND mapless map-info ${CMAKE_CURRENT_BINARY_DIR}/no_such_map.yaml)
 set_tests_properties(cli.map_info_names_a_missing_map PROPERTIES LABELS cli WILL_FAIL FALSE
