@@ -104,6 +104,13 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
       ->check(integer_in(1, 16));
   cli.add_option("--row", row, "print one markdown row labelled LABEL instead of the table (deploy/results.sh)")->type_name("LABEL");
   cli.add_option("--note", note, "with --row: the row's note column")->type_name("TEXT");
+  std::string avoidance = "on";
+  cli.add_option("--teammate-avoidance", avoidance,
+                 "baselines: on, a robot never moves into or next to a teammate's last heard position (the rule of "
+                 "exploration.mask_teammate_moves, from what its module received); off, the random walk and frontier "
+                 "as they were before (the openings explorer always avoids)")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
   cli.add_flag("--split-collisions", split_collisions,
                "with --row: two collision columns, episodes with a robot moving into an obstacle and into another robot");
   if (!random_walk) {
@@ -147,12 +154,13 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
     const int n = env.num_robots();
     TeamPolicy policy;
     std::string method;
+    const bool avoid = avoidance == "on";
     if (baseline == "random") {
-      policy = random_walk_policy(seed, n);
-      method = "random walk";
+      policy = random_walk_policy(seed, n, avoid);
+      method = avoid ? "random walk, teammate avoidance" : "random walk";
     } else if (baseline == "frontier") {
-      policy = frontier_policy(experiment->config.world(), seed);
-      method = "frontier baseline";
+      policy = frontier_policy(experiment->config.world(), seed, avoid);
+      method = avoid ? "frontier baseline, teammate avoidance" : "frontier baseline";
     } else if (baseline == "openings") {
       policy = openings_policy(seed);
       method = "openings explorer (map-free, hand-made)";

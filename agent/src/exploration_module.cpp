@@ -149,10 +149,14 @@ std::span<const float> ExplorationModule::state() {
 std::uint8_t ExplorationModule::action_mask() const {
   const std::uint8_t allowed = mask_moves_ ? allowed_moves(zones_) : std::uint8_t{0xF};
   if (!mask_teammates_) return allowed;
+  const auto clear = static_cast<std::uint8_t>(allowed & teammate_clear_moves());
+  return clear ? clear : allowed;
+}
+
+std::uint8_t ExplorationModule::teammate_clear_moves() const {
   const Point2 here = trajectory_.point(0);
-  std::uint8_t clear = allowed;
+  std::uint8_t clear = 0xF;
   for (int a = 0; a < kNumActions; ++a) {
-    if (!((clear >> a) & 1u)) continue;
     const float tx = here.x + static_cast<float>(kActionDx[a] * kCellSizeM);
     const float ty = here.y + static_cast<float>(kActionDy[a] * kCellSizeM);
     for (int j = 0; j < num_robots_; ++j) {
@@ -166,7 +170,7 @@ std::uint8_t ExplorationModule::action_mask() const {
       }
     }
   }
-  return clear ? clear : allowed;
+  return clear;
 }
 
 int robot_state_size(const config::Experiment& experiment, int robot, int num_robots) {
@@ -192,12 +196,15 @@ std::uint8_t allowed_moves(const Zones& zones) {
   return allowed ? allowed : std::uint8_t{0xF};
 }
 
-Action random_walk_action(const Zones& zones, Rng& rng) {
-  std::array<Action, kNumActions> open{};
-  std::uint32_t n = 0;
+Action random_walk_action(const Zones& zones, Rng& rng, std::uint8_t clear) {
+  std::array<Action, kNumActions> open{}, open_and_clear{};
+  std::uint32_t n = 0, m = 0;
   for (int a = 0; a < kNumActions; ++a) {
-    if (zones[static_cast<size_t>(kActionZone[a])] != ZoneStatus::kCollision) open[n++] = static_cast<Action>(a);
+    if (zones[static_cast<size_t>(kActionZone[a])] == ZoneStatus::kCollision) continue;
+    open[n++] = static_cast<Action>(a);
+    if ((clear >> a) & 1u) open_and_clear[m++] = static_cast<Action>(a);
   }
+  if (m > 0) return open_and_clear[rng.uniform_int(m)];
   if (n == 0) return static_cast<Action>(rng.uniform_int(kNumActions));
   return open[rng.uniform_int(n)];
 }

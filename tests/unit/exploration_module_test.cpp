@@ -272,12 +272,34 @@ TEST(ActionMask, MovesNextToATeammateAreMaskedUnlessNoneWouldBeLeft) {
   boxed.receive(3, at(1.0f, 1.4f));
   boxed.receive(4, at(1.0f, 0.6f));
   EXPECT_EQ(boxed.action_mask(), 0xF);
-  // Off by default.
+  EXPECT_EQ(boxed.teammate_clear_moves(), 0);  // what the baselines read: nothing is clear
+  // Off by default, but the rule stays there for the baselines.
   c.set_mask_teammate_moves(false);
   ExplorationModule off(c, 2, 0);
   off.reset(far_scan(), Pose{1.0, 1.0}, 1);
   off.receive(1, at(1.2f, 1.0f));
   EXPECT_EQ(off.action_mask(), 0xF);
+  EXPECT_EQ(off.teammate_clear_moves(), 0xF & ~(1u << static_cast<int>(Action::kPlusX)));
+}
+
+TEST(RandomWalk, DrawsOnlyAmongTheMovesTeammateAvoidanceLeaves) {
+  Zones open{};
+  open.fill(ZoneStatus::kSafe);
+  Zones west_wall = open;
+  west_wall[static_cast<size_t>(kActionZone[static_cast<int>(Action::kMinusX)])] = ZoneStatus::kCollision;
+  Rng rng(3), same(3), plain(3);
+  int counts[kNumActions] = {};
+  for (int i = 0; i < 400; ++i) {
+    // Given +x and +y next to a teammate, and -x into a wall
+    const auto clear = static_cast<std::uint8_t>(0xF & ~(1u << 0) & ~(1u << 2));
+    const Action a = random_walk_action(west_wall, rng, clear);
+    ++counts[static_cast<int>(a)];
+    // With every move clear it draws as the dissertation's walk.
+    EXPECT_EQ(random_walk_action(west_wall, same), random_walk_action(west_wall, plain, 0xF));
+  }
+  // Then only -y is drawn; with nothing clear, the moves the zones allow.
+  EXPECT_EQ(counts[static_cast<int>(Action::kMinusY)], 400);
+  for (int i = 0; i < 100; ++i) EXPECT_NE(random_walk_action(west_wall, rng, 0), Action::kMinusX);
 }
 
 TEST(ActionMask, TheModuleMasksOnlyWhenConfigured) {

@@ -106,5 +106,52 @@ TEST(Frontier, TwoRobotsShareTheMapAndSplitTheWork) {
   EXPECT_LT(path_two, 0.8 * path_one);  // each robot walks clearly less than a lone robot
 }
 
+// Eight robots of the reference map, seeds 0 to 19: the robot collisions of the frontier team, and
+// (with avoidance) every move a robot made that went into or next to a position it had heard of a
+// teammate while a move clear of them and of the walls was open to it.
+struct TeamRun {
+  int robot_collisions = 0;
+  int moves_next_to_a_teammate = 0;
+  int successes = 0;
+};
+TeamRun eight_frontier_robots(bool avoid) {
+  auto e = test::default_experiment(8);
+  e.mutable_world()->set_success_rate(0.93);
+  e.mutable_world()->set_max_path_m(60);
+  auto maps = load_map_models({test::source_path("simulator/maps/seed/reference.txt")}, 3.5, 2.0);
+  if (!maps.ok()) throw std::runtime_error(maps.status().message());
+  TeamEnv env(maps.value(), e);
+  TeamRun out;
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    TeamPolicy frontier = frontier_policy(e.world(), seed, avoid);
+    TeamPolicy checked = [&](const TeamEnv& en, std::span<Action> actions) {
+      frontier(en, actions);
+      for (int r = 0; r < en.num_robots(); ++r) {
+        const std::uint8_t clear = en.module(r).teammate_clear_moves();
+        const std::uint8_t open = static_cast<std::uint8_t>(clear & allowed_moves(en.module(r).zones()));
+        const int a = static_cast<int>(actions[static_cast<size_t>(r)]);
+        if (open != 0 && !((clear >> a) & 1u)) ++out.moves_next_to_a_teammate;
+      }
+    };
+    auto s = run_episode(env, seed, checked);
+    if (!s.ok()) throw std::runtime_error(s.status().message());
+    out.robot_collisions += s->hit_robot ? 1 : 0;
+    out.successes += s->success ? 1 : 0;
+  }
+  return out;
+}
+
+TEST(Frontier, TeammateAvoidanceKeepsEightRobotsApart) {
+  // Given eight frontier robots on the reference map, with and without teammate avoidance
+  const TeamRun with = eight_frontier_robots(true), without = eight_frontier_robots(false);
+  // Then with it no robot ever moves into or next to a teammate's heard position while it had a
+  // clear move, and none collides; without it some episodes end in a robot collision
+  EXPECT_EQ(with.moves_next_to_a_teammate, 0);
+  EXPECT_EQ(with.robot_collisions, 0);
+  EXPECT_GT(without.robot_collisions, 0);
+  EXPECT_GT(without.moves_next_to_a_teammate, 0);
+  EXPECT_GE(with.successes, 18) << "the team should still finish";
+}
+
 }  // namespace
 }  // namespace mapless

@@ -80,7 +80,7 @@ bool FrontierPlanner::is_frontier(int i) const {
   return false;
 }
 
-void FrontierPlanner::act(const StepResult& state, std::span<Action> actions) {
+void FrontierPlanner::act(const StepResult& state, std::span<Action> actions, const HeardPositions* heard) {
   const int n = static_cast<int>(state.robots.size());
   if (!origin_known_) {
     // The team frame's origin: robot 0's cell at the start, where its pose is 0 (no drift yet).
@@ -103,8 +103,25 @@ void FrontierPlanner::act(const StepResult& state, std::span<Action> actions) {
     queue_.push_back(start);
     seen_[static_cast<size_t>(start)] = epoch_;
     parent_[static_cast<size_t>(start)] = -1;
-    for (int o = 0; o < n; ++o) {
-      if (o != r) seen_[static_cast<size_t>(index(believed_[static_cast<size_t>(o)].x, believed_[static_cast<size_t>(o)].y))] = epoch_;
+    std::uint8_t clear = 0xF;  // the moves that keep out of what robot r heard of its teammates
+    if (heard == nullptr) {
+      for (int o = 0; o < n; ++o) {
+        if (o != r) seen_[static_cast<size_t>(index(believed_[static_cast<size_t>(o)].x, believed_[static_cast<size_t>(o)].y))] = epoch_;
+      }
+    } else {
+      for (const Pose& p : (*heard)[static_cast<size_t>(r)]) {
+        const int hx = origin_.x + static_cast<int>(std::lround(p.x_m / kCellSizeM));
+        const int hy = origin_.y + static_cast<int>(std::lround(p.y_m / kCellSizeM));
+        for (int a = -1; a < kNumActions; ++a) {
+          const int x = hx + (a < 0 ? 0 : kActionDx[static_cast<size_t>(a)]);
+          const int y = hy + (a < 0 ? 0 : kActionDy[static_cast<size_t>(a)]);
+          if (in(x, y) && index(x, y) != start) seen_[static_cast<size_t>(index(x, y))] = epoch_;
+        }
+      }
+      for (int a = 0; a < kNumActions; ++a) {
+        const int x = c.x + kActionDx[static_cast<size_t>(a)], y = c.y + kActionDy[static_cast<size_t>(a)];
+        if (in(x, y) && seen_[static_cast<size_t>(index(x, y))] == epoch_) clear = static_cast<std::uint8_t>(clear & ~(1u << a));
+      }
     }
     int goal = -1;
     for (size_t q = 0; q < queue_.size() && goal < 0; ++q) {
@@ -137,7 +154,7 @@ void FrontierPlanner::act(const StepResult& state, std::span<Action> actions) {
     if (goal < 0) {
       // Nothing left to reach: a move that does not hit anything the scan shows.
       const ZoneEncoder enc(config::ZoneConfig{});
-      actions[static_cast<size_t>(r)] = random_walk_action(enc.encode(state.robots[static_cast<size_t>(r)].scan), rng_);
+      actions[static_cast<size_t>(r)] = random_walk_action(enc.encode(state.robots[static_cast<size_t>(r)].scan), rng_, clear);
       continue;
     }
     int step = goal;
@@ -149,9 +166,10 @@ void FrontierPlanner::act(const StepResult& state, std::span<Action> actions) {
   }
 }
 
-TeamPolicy frontier_policy(const config::WorldConfig& world, std::uint64_t seed) {
+TeamPolicy frontier_policy(const config::WorldConfig& world, std::uint64_t seed, bool avoid_teammates) {
   auto planner = std::make_shared<std::unique_ptr<FrontierPlanner>>();
-  return [planner, world, seed](const TeamEnv& env, std::span<Action> actions) {
+  auto heard = std::make_shared<HeardPositions>();
+  return [planner, heard, world, seed, avoid_teammates](const TeamEnv& env, std::span<Action> actions) {
     auto& p = *planner;
     if (env.last().step == 0) {
       // A new episode, perhaps on another map: a fresh grid of that map's size.
@@ -162,7 +180,18 @@ TeamPolicy frontier_policy(const config::WorldConfig& world, std::uint64_t seed)
       }
       p->reset();
     }
-    p->act(env.last(), actions);
+    if (!avoid_teammates) return p->act(env.last(), actions);
+    const int n = env.num_robots();
+    heard->resize(static_cast<size_t>(n));
+    for (int r = 0; r < n; ++r) {
+      auto& mine = (*heard)[static_cast<size_t>(r)];
+      mine.clear();
+      for (int j = 0; j < n; ++j) {
+        const auto v = env.module(r).received(j);
+        if (v.size() >= 2) mine.push_back({v[0], v[1], 0.0});
+      }
+    }
+    p->act(env.last(), actions, heard.get());
   };
 }
 

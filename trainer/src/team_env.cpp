@@ -209,12 +209,14 @@ Result<EpisodeSummary> run_episode(TeamEnv& env, std::uint64_t seed, const TeamP
   return summary;
 }
 
-TeamPolicy random_walk_policy(std::uint64_t seed, int num_robots) {
+TeamPolicy random_walk_policy(std::uint64_t seed, int num_robots, bool avoid_teammates) {
   auto rngs = std::make_shared<std::vector<Rng>>();
   for (int r = 0; r < num_robots; ++r) rngs->emplace_back(hash_seed(seed, 0x52574c4bULL, static_cast<std::uint64_t>(r)));
-  return [rngs](const TeamEnv& env, std::span<Action> actions) {
+  return [rngs, avoid_teammates](const TeamEnv& env, std::span<Action> actions) {
     for (int r = 0; r < env.num_robots(); ++r) {
-      actions[static_cast<size_t>(r)] = random_walk_action(env.module(r).zones(), (*rngs)[static_cast<size_t>(r)]);
+      const ExplorationModule& m = env.module(r);
+      actions[static_cast<size_t>(r)] =
+          random_walk_action(m.zones(), (*rngs)[static_cast<size_t>(r)], avoid_teammates ? m.teammate_clear_moves() : 0xF);
     }
   };
 }

@@ -98,6 +98,10 @@ class ExplorationModule {
   /// with mask_teammate_moves, less the moves into a cell within one cell (4-connected) of a
   /// teammate's last received position, unless that leaves none.
   std::uint8_t action_mask() const;
+  /// The moves (bit a = action a) that do not go into a cell within one cell (4-connected) of a
+  /// teammate's last received position: mask_teammate_moves's rule, for baselines too. 0xF when no
+  /// teammate was heard; may be 0.
+  std::uint8_t teammate_clear_moves() const;
   const Trajectory& trajectory() const { return trajectory_; }
   /// The latest trajectory vector received from robot `robot` (2k numbers, team frame, metres),
   /// or empty if none came this episode or `robot` is this one.
@@ -136,7 +140,8 @@ class ExplorationModule {
 };
 
 /// The random-walk baseline (section 6.3): a uniformly drawn move among those whose zone is not
-/// collision; any move if all are.
-Action random_walk_action(const Zones& zones, Rng& rng);
+/// collision and that `clear` allows (bit a = action a; teammate avoidance), else among those whose
+/// zone is not collision, else any move. With `clear` 0xF it draws as the dissertation's walk.
+Action random_walk_action(const Zones& zones, Rng& rng, std::uint8_t clear = 0xF);
 
 }  // namespace mapless

@@ -2,7 +2,9 @@
 // Frontier-based exploration (Yamauchi 1997), the classic map-based baseline: the team builds one
 // shared occupancy grid from its scans and poses, and each robot follows a shortest 4-connected
 // path through known free cells to the nearest frontier (a known free cell next to an unknown one)
-// that no robot before it has claimed.
+// that no robot before it has claimed. With teammate avoidance (the baselines' default) a robot
+// never steps into, or next to, a teammate's last heard position (mask_teammate_moves's rule, from
+// what its exploration module received through the communication module).
 
 #include <cstdint>
 #include <memory>
@@ -13,6 +15,10 @@
 
 namespace mapless {
 
+/// What each robot last heard of its teammates' positions, team frame, metres: heard[r] lists
+/// robot r's (teammate avoidance).
+using HeardPositions = std::vector<std::vector<Pose>>;
+
 /// The shared occupancy grid and planner of a frontier team.
 class FrontierPlanner {
  public:
@@ -22,8 +28,12 @@ class FrontierPlanner {
 
   /// Forgets the map (at the start of an episode).
   void reset();
-  /// Adds robot scans to the map and picks each robot's move.
-  void act(const StepResult& state, std::span<Action> actions);
+  /// Adds robot scans to the map and picks each robot's move. Without `heard` a robot's search
+  /// goes around its teammates' true cells (the shared map's perfect knowledge); with it, around
+  /// every cell within one cell (4-connected) of the positions robot r heard, `heard[r]`, so that
+  /// it never steps into or next to them (a robot hemmed in walks at random among the moves they
+  /// leave, as the random walk does).
+  void act(const StepResult& state, std::span<Action> actions, const HeardPositions* heard = nullptr);
 
   enum : std::uint8_t { kUnknown = 0, kFree = 1, kOccupied = 2 };
   std::uint8_t cell(int x, int y) const { return grid_[static_cast<size_t>(y * width_ + x)]; }
@@ -57,7 +67,8 @@ class FrontierPlanner {
   std::uint32_t epoch_ = 0;
 };
 
-/// A TeamPolicy running a FrontierPlanner, with a fresh grid of the map's size at each new episode.
-TeamPolicy frontier_policy(const config::WorldConfig& world, std::uint64_t seed);
+/// A TeamPolicy running a FrontierPlanner, with a fresh grid of the map's size at each new episode;
+/// `avoid_teammates` gives it what each robot's exploration module last received of its teammates.
+TeamPolicy frontier_policy(const config::WorldConfig& world, std::uint64_t seed, bool avoid_teammates = false);
 
 }  // namespace mapless

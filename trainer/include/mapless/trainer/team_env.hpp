@@ -118,6 +118,7 @@ Result<EpisodeSummary> run_episode(TeamEnv& env, std::uint64_t seed, const TeamP
                                    record::Episode* record = nullptr, const StepObserver& observer = {});
 
 /// The random-walk team policy: each robot draws from random_walk_action with its own stream.
-TeamPolicy random_walk_policy(std::uint64_t seed, int num_robots);
+/// With `avoid_teammates`, a robot draws among the moves its module's teammate_clear_moves() leaves.
+TeamPolicy random_walk_policy(std::uint64_t seed, int num_robots, bool avoid_teammates = false);
 
 }  // namespace mapless
