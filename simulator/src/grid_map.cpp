@@ -489,6 +489,7 @@ Result<GridMap> load_ros_map(const std::string& yaml_path, const MapReading& rea
   map.width = static_cast<int>(cells_w);
   map.height = static_cast<int>(cells_h);
   map.source = yaml_path;
+  map.from_image = true;
   {
     const double k = kCellSizeM / resolution;
     const bool divides = std::abs(k - std::round(k)) < 1e-6 * k && std::round(k) >= 1;
@@ -641,7 +642,7 @@ std::vector<std::string> map_warnings(const GridMap& map, const MapSummary& s) {
                   " cells on it): the building may be open to its outside, through a hole in a wall or past the "
                   "image, and the exploration rate would count what lies outside");
   }
-  if (map.num_cells() > 0 && s.reachable_cells > 0.9 * map.num_cells()) {
+  if (map.from_image && map.num_cells() > 0 && s.reachable_cells > 0.9 * map.num_cells()) {
     out.push_back(map.source + ": the reachable area fills " +
                   std::to_string(static_cast<int>(100.0 * s.reachable_cells / map.num_cells())) +
                   " % of the map: is this the outside of a building rather than its inside?");

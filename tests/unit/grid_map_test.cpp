@@ -489,8 +489,12 @@ TEST(MapSummary, CountsTheReachableAreaItsPocketsAndWhereItRunsToTheEdge) {
   const auto ow = map_warnings(*open, o);
   ASSERT_EQ(ow.size(), 1u);
   EXPECT_TRUE(contains(ow[0], "open: the reachable area runs to the map's edge (1 cells on it)")) << ow[0];
-  // and the field is nearly all reachable (15 of 16 cells) as well
-  const auto fw = map_warnings(*field, f);
+  // and the field is nearly all reachable (15 of 16 cells) as well: a warning for a map read from
+  // an image, whose outside may be free space, not for a hall drawn cell by cell
+  EXPECT_EQ(map_warnings(*field, f).size(), 1u);
+  GridMap image = field.value();
+  image.from_image = true;
+  const auto fw = map_warnings(image, f);
   ASSERT_EQ(fw.size(), 2u);
   EXPECT_TRUE(contains(fw[1], "fills 93 % of the map")) << fw[1];
 }

@@ -28,6 +28,8 @@ struct GridMap {
   /// How the loader read it onto the grid ("an ASCII grid", a ROS map's pixels and rule), for a
   /// user's preview (`mapless map-info`).
   std::string how_read;
+  /// Read from an image (a ROS map), whose outside may be free space, rather than drawn cell by cell.
+  bool from_image = false;
   /// What the reading's cleaning changed (MapReading), one line each, for the user: empty when
   /// nothing was asked or nothing changed.
   std::vector<std::string> cleaning;
@@ -132,8 +134,9 @@ struct MapSummary {
 };
 MapSummary summarize_map(const GridMap& map);
 
-/// The warnings a map deserves (empty when none): its reachable area touches the map's edge, or
-/// fills nearly all of it (over 90 %), either of which suggests an outside rather than a building.
+/// The warnings a map deserves (empty when none): its reachable area touches the map's edge, or,
+/// for a map read from an image, fills nearly all of it (over 90 %), either of which suggests an
+/// outside rather than a building (an open hall drawn cell by cell may fill 93 %).
 std::vector<std::string> map_warnings(const GridMap& map, const MapSummary& summary);
 
 /// Renders a grid back to ASCII ('#' and '.'), top row first; the inverse of parse_ascii_map.
