@@ -111,6 +111,14 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
                  "as they were before (the openings explorer always avoids)")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
+  std::string assignment = "nearest";
+  cli.add_option("--frontier-assignment", assignment,
+                 "--baseline frontier: how the team shares its frontiers: nearest (each robot the nearest one no robot "
+                 "before it claimed, Yamauchi's), minpos (the frontier where it ranks best among the robots by "
+                 "distance, Bautin et al. 2012) or utility (utility discounted near assigned targets, Burgard et al. "
+                 "2005)")
+      ->check(CLI::IsMember({"nearest", "minpos", "utility"}))
+      ->capture_default_str();
   cli.add_flag("--split-collisions", split_collisions,
                "with --row: two collision columns, episodes with a robot moving into an obstacle and into another robot");
   if (!random_walk) {
@@ -159,8 +167,12 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
       policy = random_walk_policy(seed, n, avoid);
       method = avoid ? "random walk, teammate avoidance" : "random walk";
     } else if (baseline == "frontier") {
-      policy = frontier_policy(experiment->config.world(), seed, avoid);
-      method = avoid ? "frontier baseline, teammate avoidance" : "frontier baseline";
+      const FrontierAssignment a = assignment == "minpos"    ? FrontierAssignment::kMinPos
+                                   : assignment == "utility" ? FrontierAssignment::kUtilityDiscount
+                                                             : FrontierAssignment::kNearest;
+      policy = frontier_policy(experiment->config.world(), seed, avoid, a);
+      method = std::string("frontier baseline") + (a == FrontierAssignment::kNearest ? "" : ", " + assignment) +
+               (avoid ? ", teammate avoidance" : "");
     } else if (baseline == "openings") {
       policy = openings_policy(seed);
       method = "openings explorer (map-free, hand-made)";
@@ -244,6 +256,13 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
       std::printf("|---|---|---|---|---|---|\n");
       std::printf("| %.3f | %.3f | %.2f | %.2f | %.2f | %.2f |\n", s.exploration_rate.mean, s.exploration_rate.std,
                   s.path_length_m.mean, s.path_length_m.std, s.success_rate, s.collision_rate);
+      std::printf("steps per episode %.1f (std %.1f); to finish, over the successful episodes (the makespan): ",
+                  s.steps.mean, s.steps.std);
+      if (s.success_rate > 0) {
+        std::printf("%.1f (std %.1f)\n", s.makespan_steps.mean, s.makespan_steps.std);
+      } else {
+        std::printf("none succeeded\n");
+      }
     }
     if (!json.empty()) {
       if (auto w = write_json_file(json, to_json(s)); !w.is_ok()) return fail(command, w.message(), 1);

@@ -12,11 +12,16 @@ function keys(o, want) {
 }
 if (kind === 'eval') {
   keys(j, ['exploration_rate', 'path_length_m', 'success_rate', 'collision_rate', 'wall_collision_rate',
-           'robot_collision_rate', 'episodes', 'robots', 'message_bytes_per_robot_per_tick']);
+           'robot_collision_rate', 'steps', 'makespan_steps', 'episodes', 'robots', 'message_bytes_per_robot_per_tick']);
   if (j.message_bytes_per_robot_per_tick !== 0) fail(`a robot alone sends nothing, not ${j.message_bytes_per_robot_per_tick} bytes`);
   if (num(j, 'wall_collision_rate') + num(j, 'robot_collision_rate') < num(j, 'collision_rate')) fail('walls + robots < collisions');
   keys(j.exploration_rate, ['mean', 'std']);
   keys(j.path_length_m, ['mean', 'std']);
+  keys(j.steps, ['mean', 'std']);
+  keys(j.makespan_steps, ['mean', 'std']);
+  if (num(j.steps, 'mean') <= 0) fail('an episode of no steps');
+  if (num(j, 'success_rate') === 0 ? num(j.makespan_steps, 'mean') !== 0 : num(j.makespan_steps, 'mean') <= 0)
+    fail(`makespan ${j.makespan_steps.mean} with success ${j.success_rate}`);
   // The printed row: | rate mean | std | path mean | std | success | collisions |
   const cells = rest[0].split('|').map(s => s.trim()).filter(s => s.length);
   const want = [[num(j.exploration_rate, 'mean'), 3], [num(j.exploration_rate, 'std'), 3], [num(j.path_length_m, 'mean'), 2],

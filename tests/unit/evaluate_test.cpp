@@ -37,6 +37,15 @@ TEST(Evaluate, SummarisesEveryEpisodeAndRepeatsForASeed) {
   EXPECT_EQ(json["collision_rate"].get<double>(), 0.0);
   EXPECT_EQ(json["episodes"].get<int>(), 7);
   EXPECT_EQ(json["robots"].get<int>(), 1);
+  // Steps of every episode, and the makespan of the successful ones alone.
+  std::vector<double> steps, finished;
+  for (const auto& ep : a->per_episode) {
+    steps.push_back(ep.steps);
+    if (ep.success) finished.push_back(ep.steps);
+  }
+  EXPECT_DOUBLE_EQ(json["steps"]["mean"].get<double>(), mean_std(steps).mean);
+  EXPECT_GT(a->steps.mean, 0.0);
+  EXPECT_DOUBLE_EQ(json["makespan_steps"]["mean"].get<double>(), mean_std(finished).mean);
 }
 
 TEST(Evaluate, CollisionsWithWallsAndWithRobotsAreCountedApart) {

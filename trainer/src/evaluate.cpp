@@ -41,7 +41,7 @@ Result<EvalSummary> evaluate(TeamEnv& env, const TeamPolicy& policy, int episode
   out.episodes = episodes;
   out.robots = env.num_robots();
   out.message_bytes = env.num_robots() > 1 ? env.module(0).message_bytes() : 0;
-  std::vector<double> rates, paths;
+  std::vector<double> rates, paths, steps, makespans;
   int successes = 0, collisions = 0, walls = 0, robots = 0;
   for (int e = 0; e < episodes; ++e) {
     StepObserver on_step;
@@ -58,6 +58,8 @@ Result<EvalSummary> evaluate(TeamEnv& env, const TeamPolicy& policy, int episode
     double path = 0.0;
     for (double p : s->path_length_m) path += p / static_cast<double>(s->path_length_m.size());
     paths.push_back(path);
+    steps.push_back(s->steps);
+    if (s->success) makespans.push_back(s->steps);
     successes += s->success;
     collisions += s->collided;
     walls += s->hit_wall;
@@ -66,6 +68,8 @@ Result<EvalSummary> evaluate(TeamEnv& env, const TeamPolicy& policy, int episode
   }
   out.exploration_rate = mean_std(rates);
   out.path_length_m = mean_std(paths);
+  out.steps = mean_std(steps);
+  out.makespan_steps = mean_std(makespans);
   out.success_rate = episodes > 0 ? static_cast<double>(successes) / episodes : 0.0;
   out.collision_rate = episodes > 0 ? static_cast<double>(collisions) / episodes : 0.0;
   out.wall_collision_rate = episodes > 0 ? static_cast<double>(walls) / episodes : 0.0;
@@ -120,6 +124,8 @@ nlohmann::json to_json(const EvalSummary& s) {
       {"collision_rate", s.collision_rate},
       {"wall_collision_rate", s.wall_collision_rate},
       {"robot_collision_rate", s.robot_collision_rate},
+      {"steps", {{"mean", s.steps.mean}, {"std", s.steps.std}}},
+      {"makespan_steps", {{"mean", s.makespan_steps.mean}, {"std", s.makespan_steps.std}}},
       {"episodes", s.episodes},
       {"robots", s.robots},
       {"message_bytes_per_robot_per_tick", s.message_bytes},

@@ -8,7 +8,7 @@
 namespace mapless {
 
 FrontierPlanner::FrontierPlanner(int width, int height, double laser_range_m, double known_radius_m, int robots,
-                                 std::uint64_t seed)
+                                 std::uint64_t seed, FrontierAssignment assignment)
     : width_(width),
       height_(height),
       rays_(laser_range_m),
@@ -18,7 +18,8 @@ FrontierPlanner::FrontierPlanner(int width, int height, double laser_range_m, do
       evidence_(static_cast<size_t>(width * height), 0),
       parent_(static_cast<size_t>(width * height), -1),
       claimed_(static_cast<size_t>(robots), -1),
-      seen_(static_cast<size_t>(width * height), 0) {
+      seen_(static_cast<size_t>(width * height), 0),
+      assignment_(assignment) {
   queue_.reserve(static_cast<size_t>(width * height));
 }
 
@@ -80,6 +81,32 @@ bool FrontierPlanner::is_frontier(int i) const {
   return false;
 }
 
+std::uint8_t FrontierPlanner::block_teammates(int r, int start, const HeardPositions* heard) {
+  const int n = static_cast<int>(believed_.size());
+  std::uint8_t clear = 0xF;  // the moves that keep out of what robot r heard of its teammates
+  if (heard == nullptr) {
+    for (int o = 0; o < n; ++o) {
+      if (o != r) seen_[static_cast<size_t>(index(believed_[static_cast<size_t>(o)].x, believed_[static_cast<size_t>(o)].y))] = epoch_;
+    }
+    return clear;
+  }
+  for (const Pose& p : (*heard)[static_cast<size_t>(r)]) {
+    const int hx = origin_.x + static_cast<int>(std::lround(p.x_m / kCellSizeM));
+    const int hy = origin_.y + static_cast<int>(std::lround(p.y_m / kCellSizeM));
+    for (int a = -1; a < kNumActions; ++a) {
+      const int x = hx + (a < 0 ? 0 : kActionDx[static_cast<size_t>(a)]);
+      const int y = hy + (a < 0 ? 0 : kActionDy[static_cast<size_t>(a)]);
+      if (in(x, y) && index(x, y) != start) seen_[static_cast<size_t>(index(x, y))] = epoch_;
+    }
+  }
+  const int cx = start % width_, cy = start / width_;
+  for (int a = 0; a < kNumActions; ++a) {
+    const int x = cx + kActionDx[static_cast<size_t>(a)], y = cy + kActionDy[static_cast<size_t>(a)];
+    if (in(x, y) && seen_[static_cast<size_t>(index(x, y))] == epoch_) clear = static_cast<std::uint8_t>(clear & ~(1u << a));
+  }
+  return clear;
+}
+
 void FrontierPlanner::act(const StepResult& state, std::span<Action> actions, const HeardPositions* heard) {
   const int n = static_cast<int>(state.robots.size());
   if (!origin_known_) {
@@ -93,6 +120,7 @@ void FrontierPlanner::act(const StepResult& state, std::span<Action> actions, co
   for (int r = 0; r < n; ++r) believed_[static_cast<size_t>(r)] = believed_cell(state.robots[static_cast<size_t>(r)]);
   for (int r = 0; r < n; ++r) integrate(state.robots[static_cast<size_t>(r)], believed_[static_cast<size_t>(r)]);
   for (const Cell& b : believed_) mark(index(b.x, b.y), -kEvidenceMax);
+  if (assignment_ != FrontierAssignment::kNearest) return act_coordinated(state, actions, heard);
   std::fill(claimed_.begin(), claimed_.end(), -1);
   for (int r = 0; r < n; ++r) {
     const Cell c = believed_[static_cast<size_t>(r)];
@@ -103,26 +131,7 @@ void FrontierPlanner::act(const StepResult& state, std::span<Action> actions, co
     queue_.push_back(start);
     seen_[static_cast<size_t>(start)] = epoch_;
     parent_[static_cast<size_t>(start)] = -1;
-    std::uint8_t clear = 0xF;  // the moves that keep out of what robot r heard of its teammates
-    if (heard == nullptr) {
-      for (int o = 0; o < n; ++o) {
-        if (o != r) seen_[static_cast<size_t>(index(believed_[static_cast<size_t>(o)].x, believed_[static_cast<size_t>(o)].y))] = epoch_;
-      }
-    } else {
-      for (const Pose& p : (*heard)[static_cast<size_t>(r)]) {
-        const int hx = origin_.x + static_cast<int>(std::lround(p.x_m / kCellSizeM));
-        const int hy = origin_.y + static_cast<int>(std::lround(p.y_m / kCellSizeM));
-        for (int a = -1; a < kNumActions; ++a) {
-          const int x = hx + (a < 0 ? 0 : kActionDx[static_cast<size_t>(a)]);
-          const int y = hy + (a < 0 ? 0 : kActionDy[static_cast<size_t>(a)]);
-          if (in(x, y) && index(x, y) != start) seen_[static_cast<size_t>(index(x, y))] = epoch_;
-        }
-      }
-      for (int a = 0; a < kNumActions; ++a) {
-        const int x = c.x + kActionDx[static_cast<size_t>(a)], y = c.y + kActionDy[static_cast<size_t>(a)];
-        if (in(x, y) && seen_[static_cast<size_t>(index(x, y))] == epoch_) clear = static_cast<std::uint8_t>(clear & ~(1u << a));
-      }
-    }
+    const std::uint8_t clear = block_teammates(r, start, heard);
     int goal = -1;
     for (size_t q = 0; q < queue_.size() && goal < 0; ++q) {
       const int i = queue_[q];
@@ -166,17 +175,125 @@ void FrontierPlanner::act(const StepResult& state, std::span<Action> actions, co
   }
 }
 
-TeamPolicy frontier_policy(const config::WorldConfig& world, std::uint64_t seed, bool avoid_teammates) {
+void FrontierPlanner::act_coordinated(const StepResult& state, std::span<Action> actions, const HeardPositions* heard) {
+  const int n = static_cast<int>(state.robots.size());
+  const auto cells = static_cast<size_t>(width_ * height_);
+  distance_.assign(cells * static_cast<size_t>(n), -1);
+  parents_.resize(cells * static_cast<size_t>(n));
+  clear_.assign(static_cast<size_t>(n), 0xF);
+  // A full breadth-first search from each robot through known free cells, around its teammates.
+  for (int r = 0; r < n; ++r) {
+    int* dist = &distance_[cells * static_cast<size_t>(r)];
+    int* parent = &parents_[cells * static_cast<size_t>(r)];
+    const Cell c = believed_[static_cast<size_t>(r)];
+    const int start = index(c.x, c.y);
+    ++epoch_;
+    queue_.clear();
+    queue_.push_back(start);
+    seen_[static_cast<size_t>(start)] = epoch_;
+    parent[start] = -1;
+    dist[start] = 0;
+    clear_[static_cast<size_t>(r)] = block_teammates(r, start, heard);
+    for (size_t q = 0; q < queue_.size(); ++q) {
+      const int i = queue_[q], x = i % width_, y = i / width_;
+      for (int a = 0; a < kNumActions; ++a) {
+        const int nx = x + kActionDx[static_cast<size_t>(a)], ny = y + kActionDy[static_cast<size_t>(a)];
+        if (!in(nx, ny)) continue;
+        const int ni = index(nx, ny);
+        if (seen_[static_cast<size_t>(ni)] == epoch_ || grid_[static_cast<size_t>(ni)] != kFree) continue;
+        seen_[static_cast<size_t>(ni)] = epoch_;
+        parent[ni] = i;
+        dist[ni] = dist[i] + 1;
+        queue_.push_back(ni);
+      }
+    }
+  }
+  frontiers_.clear();
+  for (int i = 0; i < width_ * height_; ++i) {
+    if (is_frontier(i)) frontiers_.push_back(i);
+  }
+  const auto d = [&](int r, int f) { return distance_[cells * static_cast<size_t>(r) + static_cast<size_t>(f)]; };
+  goals_.assign(static_cast<size_t>(n), -1);
+  if (assignment_ == FrontierAssignment::kMinPos) {
+    for (int r = 0; r < n; ++r) {
+      int best_rank = n, best_distance = 0;
+      for (const int f : frontiers_) {
+        const int mine = d(r, f);
+        if (mine <= 0) continue;  // unreachable, or where it stands
+        int rank = 0;
+        for (int o = 0; o < n; ++o) {
+          const int theirs = d(o, f);
+          if (o != r && theirs >= 0 && (theirs < mine || (theirs == mine && o < r))) ++rank;
+        }
+        if (rank < best_rank || (rank == best_rank && mine < best_distance)) {
+          best_rank = rank;
+          best_distance = mine;
+          goals_[static_cast<size_t>(r)] = f;
+        }
+      }
+    }
+  } else {
+    utility_.assign(frontiers_.size(), 1.0);
+    const double range_cells = rays_.range_m() / kCellSizeM;
+    for (int assigned = 0; assigned < n; ++assigned) {
+      int best_r = -1;
+      size_t best_k = 0;
+      double best = -1e300;
+      for (int r = 0; r < n; ++r) {
+        if (goals_[static_cast<size_t>(r)] >= 0) continue;
+        for (size_t k = 0; k < frontiers_.size(); ++k) {
+          const int dist = d(r, frontiers_[k]);
+          if (dist <= 0) continue;
+          const double value = utility_[k] - dist / range_cells;
+          if (value > best) {
+            best = value;
+            best_r = r;
+            best_k = k;
+          }
+        }
+      }
+      if (best_r < 0) break;
+      const int g = frontiers_[best_k];
+      goals_[static_cast<size_t>(best_r)] = g;
+      for (size_t k = 0; k < frontiers_.size(); ++k) {
+        const double dx = frontiers_[k] % width_ - g % width_, dy = frontiers_[k] / width_ - g / width_;
+        const double near = std::sqrt(dx * dx + dy * dy);
+        if (near < range_cells) utility_[k] = std::max(0.0, utility_[k] - (1.0 - near / range_cells));
+      }
+    }
+  }
+  for (int r = 0; r < n; ++r) {
+    const int goal = goals_[static_cast<size_t>(r)];
+    if (goal < 0) {
+      const ZoneEncoder enc(config::ZoneConfig{});
+      actions[static_cast<size_t>(r)] =
+          random_walk_action(enc.encode(state.robots[static_cast<size_t>(r)].scan), rng_, clear_[static_cast<size_t>(r)]);
+      continue;
+    }
+    const int* parent = &parents_[cells * static_cast<size_t>(r)];
+    const Cell c = believed_[static_cast<size_t>(r)];
+    const int start = index(c.x, c.y);
+    int step = goal;
+    while (parent[step] != start) step = parent[step];
+    const int dx = step % width_ - c.x, dy = step / width_ - c.y;
+    for (int a = 0; a < kNumActions; ++a) {
+      if (kActionDx[static_cast<size_t>(a)] == dx && kActionDy[static_cast<size_t>(a)] == dy) actions[static_cast<size_t>(r)] = static_cast<Action>(a);
+    }
+  }
+}
+
+TeamPolicy frontier_policy(const config::WorldConfig& world, std::uint64_t seed, bool avoid_teammates,
+                           FrontierAssignment assignment) {
   auto planner = std::make_shared<std::unique_ptr<FrontierPlanner>>();
   auto heard = std::make_shared<HeardPositions>();
-  return [planner, heard, world, seed, avoid_teammates](const TeamEnv& env, std::span<Action> actions) {
+  return [planner, heard, world, seed, avoid_teammates, assignment](const TeamEnv& env, std::span<Action> actions) {
     auto& p = *planner;
     if (env.last().step == 0) {
       // A new episode, perhaps on another map: a fresh grid of that map's size.
       const GridMap& g = env.world().map().grid();
       if (!p || p->width() != g.width || p->height() != g.height) {
         p = std::make_unique<FrontierPlanner>(g.width, g.height, world.laser_range_m(), world.exploration_radius_m(),
-                                              world.num_robots(), seed);
+                                              world.num_robots(), seed, assignment);
       }
       p->reset();
     }

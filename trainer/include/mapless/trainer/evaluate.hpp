@@ -30,6 +30,10 @@ struct EvalSummary {
   /// Shares of episodes in which a robot moved into an obstacle, and into another robot.
   double wall_collision_rate = 0.0;
   double robot_collision_rate = 0.0;
+  /// World steps (ticks) per episode, and of the successful episodes alone: the team's makespan,
+  /// the ticks it took to finish (zeros when none succeeded).
+  MeanStd steps;
+  MeanStd makespan_steps;
   int episodes = 0;
   int robots = 0;
   /// Bytes each robot broadcasts per tick (its trajectory as 32-bit floats, and its memory of what
@@ -59,7 +63,8 @@ TeamPolicy network_policy(std::vector<Actor> actors, bool greedy, std::uint64_t 
 
 /// The summary as JSON: {"exploration_rate": {"mean":..,"std":..}, "path_length_m": {...},
 /// "success_rate":.., "collision_rate":.., "wall_collision_rate":.., "robot_collision_rate":..,
-/// "episodes":.., "robots":.., "message_bytes_per_robot_per_tick":..} (docs/json.md).
+/// "steps": {...}, "makespan_steps": {...}, "episodes":.., "robots":..,
+/// "message_bytes_per_robot_per_tick":..} (docs/json.md).
 nlohmann::json to_json(const EvalSummary& summary);
 
 }  // namespace mapless

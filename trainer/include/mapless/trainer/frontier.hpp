@@ -19,12 +19,29 @@ namespace mapless {
 /// robot r's (teammate avoidance).
 using HeardPositions = std::vector<std::vector<Pose>>;
 
+/// How a frontier team shares out its frontiers.
+enum class FrontierAssignment {
+  /// Yamauchi's explorer as the tables before 2026-12-24 ran it: robot by robot, the nearest
+  /// frontier no robot before it has claimed (none within 1 m of a claimed one).
+  kNearest,
+  /// MinPos (Bautin, Simonin and Charpillet, 2012): each robot takes the frontier where it ranks
+  /// best, its rank being the number of teammates nearer to it by wavefront distance through known
+  /// free cells; ties go to the nearer frontier.
+  kMinPos,
+  /// The utility discount of Burgard, Moors, Stachniss and Schneider (2005): frontiers start at
+  /// utility 1; repeatedly the robot and frontier of best utility minus travel cost (distance over
+  /// the laser range) are paired, and the utility of every frontier within the laser range of the
+  /// one assigned drops by 1 - d / range.
+  kUtilityDiscount,
+};
+
 /// The shared occupancy grid and planner of a frontier team.
 class FrontierPlanner {
  public:
   /// A grid of width x height cells (the map's size; nothing of its content), the laser range
   /// and the radius within which a scanned cell counts as known (the exploration radius).
-  FrontierPlanner(int width, int height, double laser_range_m, double known_radius_m, int robots, std::uint64_t seed);
+  FrontierPlanner(int width, int height, double laser_range_m, double known_radius_m, int robots, std::uint64_t seed,
+                  FrontierAssignment assignment = FrontierAssignment::kNearest);
 
   /// Forgets the map (at the start of an episode).
   void reset();
@@ -52,6 +69,11 @@ class FrontierPlanner {
   int index(int x, int y) const { return y * width_ + x; }
   bool in(int x, int y) const { return x >= 0 && y >= 0 && x < width_ && y < height_; }
   bool is_frontier(int i) const;
+  // Marks (seen_ == epoch_) the cells robot r's search goes around: its teammates' true cells, or
+  // the cells within one cell of what it heard of them; returns the moves that keep out of those.
+  std::uint8_t block_teammates(int r, int start, const HeardPositions* heard);
+  // MinPos or the utility discount: a full search from every robot, then the assignment.
+  void act_coordinated(const StepResult& state, std::span<Action> actions, const HeardPositions* heard);
 
   int width_, height_;
   RayTable rays_;
@@ -65,10 +87,16 @@ class FrontierPlanner {
   bool origin_known_ = false;
   std::vector<std::uint32_t> seen_;
   std::uint32_t epoch_ = 0;
+  FrontierAssignment assignment_;
+  // act_coordinated's searches: per robot, each cell's distance in moves (-1 unreached) and parent.
+  std::vector<int> distance_, parents_, frontiers_, goals_;
+  std::vector<std::uint8_t> clear_;
+  std::vector<double> utility_;
 };
 
 /// A TeamPolicy running a FrontierPlanner, with a fresh grid of the map's size at each new episode;
 /// `avoid_teammates` gives it what each robot's exploration module last received of its teammates.
-TeamPolicy frontier_policy(const config::WorldConfig& world, std::uint64_t seed, bool avoid_teammates = false);
+TeamPolicy frontier_policy(const config::WorldConfig& world, std::uint64_t seed, bool avoid_teammates = false,
+                           FrontierAssignment assignment = FrontierAssignment::kNearest);
 
 }  // namespace mapless
