@@ -46,6 +46,42 @@ TEST(Frontier, GivenAKnownDeadEndWhenAFrontierLiesBehindThenTheRobotTurnsToIt) {
   EXPECT_EQ(planner.cell(5, 1), FrontierPlanner::kUnknown);   // beyond the known radius
 }
 
+TEST(Frontier, MinPosAndTheUtilityDiscountSendTwoRobotsInACorridorDifferentWays) {
+  // Given a corridor 3 cells high and 30 long, robot 0 at x = 14 and robot 1 beside it at x = 15
+  // in its middle row, each knowing 1 m around it: frontiers at both ends of what they know
+  auto e = test::default_experiment(2);
+  e.mutable_world()->set_exploration_radius_m(1.0);
+  TeamEnv env({test::model_of(test::open_room(30, 3), 3.5, 1.0)}, e);
+  const Cell starts[2] = {{14, 2}, {15, 2}};
+  ASSERT_TRUE(env.reset(1, 0, starts).is_ok());
+  for (const auto a : {FrontierAssignment::kMinPos, FrontierAssignment::kUtilityDiscount}) {
+    FrontierPlanner planner(32, 5, 3.5, 1.0, 2, 1, a);
+    Action moves[2];
+    // When the team plans
+    planner.act(env.world().last(), moves);
+    // Then each robot heads for the end it is nearer to: robot 0 west, robot 1 east
+    EXPECT_EQ(moves[0], Action::kMinusX) << static_cast<int>(a);
+    EXPECT_EQ(moves[1], Action::kPlusX) << static_cast<int>(a);
+  }
+}
+
+TEST(Frontier, MinPosLeavesAFrontierToTheRobotNearerToIt) {
+  // Given a corridor 3 cells high, robot 0 at x = 16 and robot 1 at x = 10, each knowing 1 m
+  // around it (x 5 to 21): robot 0 is 5 cells from the east frontier (x = 21) and 11 from the
+  // west (x = 5), robot 1 5 from the west and 11 from the east
+  auto e = test::default_experiment(2);
+  e.mutable_world()->set_exploration_radius_m(1.0);
+  TeamEnv env({test::model_of(test::open_room(30, 3), 3.5, 1.0)}, e);
+  const Cell starts[2] = {{16, 2}, {10, 2}};
+  ASSERT_TRUE(env.reset(1, 0, starts).is_ok());
+  FrontierPlanner planner(32, 5, 3.5, 1.0, 2, 1, FrontierAssignment::kMinPos);
+  Action moves[2];
+  planner.act(env.world().last(), moves);
+  // Then robot 0 goes east and robot 1 west, each to the frontier where no teammate is nearer
+  EXPECT_EQ(moves[0], Action::kPlusX);
+  EXPECT_EQ(moves[1], Action::kMinusX);
+}
+
 TEST(Frontier, NoisyAndDroppedBeamsDoNotClearWalls) {
   // Given a noisy laser (5 cm, 25 % of beams dropped): a grid that trusted every beam marked walls
   // free where a long or dropped beam seemed to pass them, and walked into them in every episode.
@@ -114,7 +150,7 @@ struct TeamRun {
   int moves_next_to_a_teammate = 0;
   int successes = 0;
 };
-TeamRun eight_frontier_robots(bool avoid) {
+TeamRun eight_frontier_robots(bool avoid, FrontierAssignment assignment = FrontierAssignment::kNearest) {
   auto e = test::default_experiment(8);
   e.mutable_world()->set_success_rate(0.93);
   e.mutable_world()->set_max_path_m(60);
@@ -123,7 +159,7 @@ TeamRun eight_frontier_robots(bool avoid) {
   TeamEnv env(maps.value(), e);
   TeamRun out;
   for (std::uint64_t seed = 0; seed < 20; ++seed) {
-    TeamPolicy frontier = frontier_policy(e.world(), seed, avoid);
+    TeamPolicy frontier = frontier_policy(e.world(), seed, avoid, assignment);
     TeamPolicy checked = [&](const TeamEnv& en, std::span<Action> actions) {
       frontier(en, actions);
       for (int r = 0; r < en.num_robots(); ++r) {
@@ -151,6 +187,13 @@ TEST(Frontier, TeammateAvoidanceKeepsEightRobotsApart) {
   EXPECT_GT(without.robot_collisions, 0);
   EXPECT_GT(without.moves_next_to_a_teammate, 0);
   EXPECT_GE(with.successes, 18) << "the team should still finish";
+  // And so with the coordinated assignments
+  for (const auto a : {FrontierAssignment::kMinPos, FrontierAssignment::kUtilityDiscount}) {
+    const TeamRun coordinated = eight_frontier_robots(true, a);
+    EXPECT_EQ(coordinated.moves_next_to_a_teammate, 0) << static_cast<int>(a);
+    EXPECT_EQ(coordinated.robot_collisions, 0) << static_cast<int>(a);
+    EXPECT_GE(coordinated.successes, 18) << static_cast<int>(a);
+  }
 }
 
 }  // namespace
