@@ -111,10 +111,10 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
                  "as they were before (the openings explorer always avoids)")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
-  std::string assignment = "nearest";
+  std::string assignment = "utility";
   cli.add_option("--frontier-assignment", assignment,
                  "--baseline frontier: how the team shares its frontiers: nearest (each robot the nearest one no robot "
-                 "before it claimed, Yamauchi's), minpos (the frontier where it ranks best among the robots by "
+                 "before it claimed, as the tables before 2026-12-24 ran it), minpos (the frontier where it ranks best among the robots by "
                  "distance, Bautin et al. 2012) or utility (utility discounted near assigned targets, Burgard et al. "
                  "2005)")
       ->check(CLI::IsMember({"nearest", "minpos", "utility"}))

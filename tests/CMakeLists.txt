@@ -170,10 +170,10 @@ add_test(NAME cli.eval_reads_a_map_as_the_experiment_says
 set_tests_properties(cli.eval_reads_a_map_as_the_experiment_says PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "mapless eval: .*warehouse.yaml: removed [1-9][0-9]* speck.*mapless eval: .*warehouse.yaml: closed gaps up to 0.9 m.*random walk.*\\| 0\\.[0-9]+ \\|"
   FAIL_REGULAR_EXPRESSION "runs to the map's edge")
-add_test(NAME cli.eval_baselines_avoid_teammates_by_default
+add_test(NAME cli.eval_baselines_avoid_teammates_and_coordinate_by_default
   COMMAND mapless eval --config ${PROJECT_SOURCE_DIR}/deploy/experiments/reference.pbtxt --robots 4 --episodes 2 --baseline frontier)
-set_tests_properties(cli.eval_baselines_avoid_teammates_by_default PROPERTIES LABELS cli
-  PASS_REGULAR_EXPRESSION "4 robot\\(s\\), 2 episodes, frontier baseline, teammate avoidance")
+set_tests_properties(cli.eval_baselines_avoid_teammates_and_coordinate_by_default PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "4 robot\\(s\\), 2 episodes, frontier baseline, utility, teammate avoidance.*steps per episode [0-9.]+ \\(std [0-9.]+\\); to finish")
 add_test(NAME cli.map_info_names_a_missing_map
   COMMAND mapless map-info ${CMAKE_CURRENT_BINARY_DIR}/no_such_map.yaml)
 set_tests_properties(cli.map_info_names_a_missing_map PROPERTIES LABELS cli WILL_FAIL FALSE

@@ -2,7 +2,7 @@
 # Teammate avoidance of the baselines: the frontier explorer and the random walk with
 # `--teammate-avoidance off` (as every table before 2026-12-24 measured them: nothing keeps a robot
 # out of its teammates' cells) and `on` (the default: never into or next to a teammate's last heard
-# position), on the general explorer's settings and budgets (deploy/sweeps/general.sh), same starts.
+# position), frontier with its nearest-unclaimed rule as before, on the general explorer's settings and budgets (deploy/sweeps/general.sh), same starts.
 # Writes docs/results/avoidance.md and the section of docs/evaluation.md between the
 # teammate-avoidance markers.
 # Usage: deploy/sweeps/avoidance.sh [EPISODES]   (default 50)
@@ -31,7 +31,7 @@ sweep_experiment "$X/general.pbtxt" | sweep_budget 3000 200 > "$work/large.pbtxt
       [ "$b" = random ] && name="random walk"
       for avoid in off on; do
         "$M" eval --config "$work/$budget.pbtxt" --map "$map" --robots "$n" --episodes "$episodes" --baseline "$b" \
-          --teammate-avoidance "$avoid" --split-collisions --row "$label | $n | $name, avoidance $avoid" --note ""
+          --frontier-assignment nearest --teammate-avoidance "$avoid" --split-collisions --row "$label | $n | $name, avoidance $avoid" --note ""
       done
     done
   done
