@@ -119,6 +119,24 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
                  "2005)")
       ->check(CLI::IsMember({"nearest", "minpos", "utility"}))
       ->capture_default_str();
+  std::string frontier_maps = "shared";
+  MapSharingOptions sharing;
+  cli.add_option("--frontier-maps", frontier_maps,
+                 "--baseline frontier: shared (one grid the whole team writes, free and never lost), sent (each robot "
+                 "its own grid, from its scans and the map updates its teammates send through the communication "
+                 "module, with the experiment's loss and delay) or own (each its own grid, nothing sent)")
+      ->check(CLI::IsMember({"shared", "sent", "own"}))
+      ->capture_default_str();
+  cli.add_option("--map-history", sharing.history_ticks,
+                 "--frontier-maps sent: a message also carries the sender's scans of this many ticks before (more bytes, "
+                 "fewer updates lost)")
+      ->check(integer_in(0, 16))
+      ->capture_default_str();
+  cli.add_option("--map-keyframe-ticks", sharing.keyframe_ticks,
+                 "--frontier-maps sent: every this many ticks a message also carries the sender's whole grid, 2 bits a "
+                 "cell, healing what was lost; 0 = never")
+      ->check(integer_in(0, 100000))
+      ->capture_default_str();
   cli.add_flag("--split-collisions", split_collisions,
                "with --row: two collision columns, episodes with a robot moving into an obstacle and into another robot");
   if (!random_walk) {
@@ -162,6 +180,7 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
     const int n = env.num_robots();
     TeamPolicy policy;
     std::string method;
+    std::unique_ptr<FrontierMapSharing> map_sharing;  // outlives `policy`, which refers to it
     const bool avoid = avoidance == "on";
     if (baseline == "random") {
       policy = random_walk_policy(seed, n, avoid);
@@ -170,9 +189,18 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
       const FrontierAssignment a = assignment == "minpos"    ? FrontierAssignment::kMinPos
                                    : assignment == "utility" ? FrontierAssignment::kUtilityDiscount
                                                              : FrontierAssignment::kNearest;
-      policy = frontier_policy(experiment->config.world(), seed, avoid, a);
       method = std::string("frontier baseline") + (a == FrontierAssignment::kNearest ? "" : ", " + assignment) +
                (avoid ? ", teammate avoidance" : "");
+      if (frontier_maps == "shared") {
+        policy = frontier_policy(experiment->config.world(), seed, avoid, a);
+      } else {
+        sharing.share = frontier_maps == "sent";
+        map_sharing = std::make_unique<FrontierMapSharing>(experiment->config.world(), seed, avoid, a, sharing);
+        policy = map_sharing->policy();
+        method += sharing.share ? ", maps sent (history " + std::to_string(sharing.history_ticks) + ", keyframe every " +
+                                      std::to_string(sharing.keyframe_ticks) + " ticks)"
+                                : ", maps not shared";
+      }
     } else if (baseline == "openings") {
       policy = openings_policy(seed);
       method = "openings explorer (map-free, hand-made)";
@@ -227,6 +255,10 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
     }
     if (!summary.ok()) return fail(command, summary.status().message(), 1);
     const auto& s = summary.value();
+    // What a frontier robot's map updates cost, beside the trajectory every robot sends.
+    const double map_bytes = map_sharing && map_sharing->robot_ticks() > 0
+                                 ? static_cast<double>(map_sharing->bytes_sent()) / static_cast<double>(map_sharing->robot_ticks())
+                                 : 0.0;
     if (random_walk || verbose) {
       for (size_t e = 0; e < s.per_episode.size(); ++e) {
         const auto& ep = s.per_episode[e];
@@ -264,8 +296,17 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
         std::printf("none succeeded\n");
       }
     }
+    if (map_sharing && row.empty()) {
+      std::printf("bytes a robot sent a tick: %d of trajectory, %.0f of map updates (mean; the largest message %d)\n",
+                  s.message_bytes, map_bytes, map_sharing->most_bytes());
+    }
     if (!json.empty()) {
-      if (auto w = write_json_file(json, to_json(s)); !w.is_ok()) return fail(command, w.message(), 1);
+      nlohmann::json j = to_json(s);
+      if (map_sharing) {
+        j["map_bytes_per_robot_per_tick"] = map_bytes;
+        j["map_message_most_bytes"] = map_sharing->most_bytes();
+      }
+      if (auto w = write_json_file(json, j); !w.is_ok()) return fail(command, w.message(), 1);
     }
   } catch (const BuildError& e) {
     return fail(command, e.what(), 1);

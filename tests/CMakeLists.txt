@@ -174,6 +174,11 @@ add_test(NAME cli.eval_baselines_avoid_teammates_and_coordinate_by_default
   COMMAND mapless eval --config ${PROJECT_SOURCE_DIR}/deploy/experiments/reference.pbtxt --robots 4 --episodes 2 --baseline frontier)
 set_tests_properties(cli.eval_baselines_avoid_teammates_and_coordinate_by_default PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "4 robot\\(s\\), 2 episodes, frontier baseline, utility, teammate avoidance.*steps per episode [0-9.]+ \\(std [0-9.]+\\); to finish")
+add_test(NAME cli.eval_frontier_robots_send_their_maps_and_count_the_bytes
+  COMMAND mapless eval --config ${PROJECT_SOURCE_DIR}/tests/data/parity_2robots_loss25.pbtxt --episodes 2 --baseline frontier
+          --frontier-maps sent --map-history 1 --map-keyframe-ticks 20)
+set_tests_properties(cli.eval_frontier_robots_send_their_maps_and_count_the_bytes PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "frontier baseline, utility, teammate avoidance, maps sent \\(history 1, keyframe every 20 ticks\\).*bytes a robot sent a tick: [0-9]+ of trajectory, [0-9]+ of map updates \\(mean; the largest message [0-9]+\\)")
 add_test(NAME cli.map_info_names_a_missing_map
   COMMAND mapless map-info ${CMAKE_CURRENT_BINARY_DIR}/no_such_map.yaml)
 set_tests_properties(cli.map_info_names_a_missing_map PROPERTIES LABELS cli WILL_FAIL FALSE

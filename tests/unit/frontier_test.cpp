@@ -65,6 +65,27 @@ TEST(Frontier, MinPosAndTheUtilityDiscountSendTwoRobotsInACorridorDifferentWays)
   }
 }
 
+TEST(Frontier, ARobotAloneGoesWhereTheNearestRuleSendsItWhateverTheAssignment) {
+  // Given one robot on the reference map, seeds 0 to 9
+  auto maps = load_map_models({test::source_path("simulator/maps/seed/reference.txt")}, 3.5, 2.0);
+  ASSERT_TRUE(maps.ok());
+  const auto e = reference_experiment();
+  TeamEnv env(maps.value(), e);
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    auto nearest = run_episode(env, seed, frontier_policy(e.world(), seed, true, FrontierAssignment::kNearest));
+    ASSERT_TRUE(nearest.ok());
+    for (const auto a : {FrontierAssignment::kMinPos, FrontierAssignment::kUtilityDiscount}) {
+      // When it explores by MinPos or the utility discount
+      auto other = run_episode(env, seed, frontier_policy(e.world(), seed, true, a));
+      ASSERT_TRUE(other.ok());
+      // Then its episode is the nearest rule's: no teammate to share with, the same ties
+      EXPECT_EQ(other->steps, nearest->steps) << seed;
+      EXPECT_EQ(other->path_length_m, nearest->path_length_m) << seed;
+      EXPECT_EQ(other->exploration_rate, nearest->exploration_rate) << seed;
+    }
+  }
+}
+
 TEST(Frontier, MinPosLeavesAFrontierToTheRobotNearerToIt) {
   // Given a corridor 3 cells high, robot 0 at x = 16 and robot 1 at x = 10, each knowing 1 m
   // around it (x 5 to 21): robot 0 is 5 cells from the east frontier (x = 21) and 11 from the
@@ -194,6 +215,142 @@ TEST(Frontier, TeammateAvoidanceKeepsEightRobotsApart) {
     EXPECT_EQ(coordinated.robot_collisions, 0) << static_cast<int>(a);
     EXPECT_GE(coordinated.successes, 18) << static_cast<int>(a);
   }
+}
+
+// Four robots on the reference map, the experiment `e`: the moves of frontier_policy (one shared
+// grid) and of a FrontierMapSharing team, step by step, for seeds 0 to 7.
+struct SharedAgainstSent {
+  int steps = 0, differing_moves = 0, differing_episodes = 0;
+};
+SharedAgainstSent shared_against_sent(const config::Experiment& e, FrontierAssignment a, bool avoid) {
+  auto maps = load_map_models({test::source_path("simulator/maps/seed/reference.txt")}, 3.5, 2.0);
+  if (!maps.ok()) throw std::runtime_error(maps.status().message());
+  TeamEnv one(maps.value(), e), two(maps.value(), e);
+  SharedAgainstSent out;
+  for (std::uint64_t seed = 0; seed < 8; ++seed) {
+    std::vector<std::vector<Action>> shared_moves, sent_moves;
+    const auto logging = [](TeamPolicy p, std::vector<std::vector<Action>>& log) {
+      return TeamPolicy([p, &log](const TeamEnv& env, std::span<Action> actions) {
+        p(env, actions);
+        log.emplace_back(actions.begin(), actions.end());
+      });
+    };
+    FrontierMapSharing sharing(e.world(), seed, avoid, a, MapSharingOptions{});
+    auto s1 = run_episode(one, seed, logging(frontier_policy(e.world(), seed, avoid, a), shared_moves));
+    auto s2 = run_episode(two, seed, logging(sharing.policy(), sent_moves));
+    if (!s1.ok() || !s2.ok()) throw std::runtime_error("episode failed");
+    out.steps += static_cast<int>(shared_moves.size());
+    const size_t common = std::min(shared_moves.size(), sent_moves.size());
+    for (size_t t = 0; t < common; ++t) out.differing_moves += shared_moves[t] != sent_moves[t] ? 1 : 0;
+    const bool same = shared_moves == sent_moves && s1->exploration_rate == s2->exploration_rate &&
+                      s1->path_length_m == s2->path_length_m && s1->steps == s2->steps;
+    out.differing_episodes += same ? 0 : 1;
+  }
+  return out;
+}
+
+config::Experiment four_on_reference() {
+  auto e = test::default_experiment(4);
+  e.mutable_world()->set_success_rate(0.93);
+  e.mutable_world()->set_max_path_m(60);
+  return e;
+}
+
+TEST(FrontierMapSharing, WithNothingLostItIsTheSharedGridStepForStep) {
+  // Given four frontier robots that each keep their own grid and send their scans, with no loss
+  for (const auto a : {FrontierAssignment::kNearest, FrontierAssignment::kUtilityDiscount}) {
+    for (const bool avoid : {false, true}) {
+      // When they explore beside a team writing one shared grid, on the same seeds
+      const SharedAgainstSent r = shared_against_sent(four_on_reference(), a, avoid);
+      // Then every move of every step is the same
+      EXPECT_GT(r.steps, 40);
+      EXPECT_EQ(r.differing_moves, 0) << static_cast<int>(a) << " avoid " << avoid;
+      EXPECT_EQ(r.differing_episodes, 0) << static_cast<int>(a) << " avoid " << avoid;
+    }
+  }
+  // and with half the messages lost they are not (the test can tell)
+  auto lossy = four_on_reference();
+  lossy.mutable_comm()->mutable_bernoulli()->set_p(0.5);
+  EXPECT_GT(shared_against_sent(lossy, FrontierAssignment::kUtilityDiscount, true).differing_moves, 0);
+}
+
+TEST(FrontierMapSharing, ALostUpdateHealsByTheHistoryAndTheKeyframes) {
+  // Given two robots on the reference map whose messages are lost half of the time
+  auto e = test::default_experiment(2);
+  e.mutable_world()->set_max_path_m(60);
+  e.mutable_comm()->mutable_bernoulli()->set_p(0.5);
+  auto maps = load_map_models({test::source_path("simulator/maps/seed/reference.txt")}, 3.5, 2.0);
+  ASSERT_TRUE(maps.ok());
+  for (const int history : {0, 3}) {
+    TeamEnv env(maps.value(), e);
+    MapSharingOptions o;
+    o.history_ticks = history;
+    o.keyframe_ticks = 10;
+    FrontierMapSharing team(e.world(), 1, true, FrontierAssignment::kUtilityDiscount, o);
+    TeamPolicy p = team.policy();
+    env.reset(3);
+    std::vector<Action> actions(2);
+    int gaps = 0, heard_through_history = 0, checked_keyframes = 0;
+    std::vector<std::uint8_t> sender_before;
+    for (int t = 0; t < 40 && !env.last().done; ++t) {
+      const auto tick = static_cast<std::int64_t>(env.last().step);
+      const std::int64_t before = t > 0 ? team.taken_tick(1, 0) : -1;
+      if (t > 0) {
+        const auto st = team.replica(0).states();
+        sender_before.assign(st.begin(), st.end());  // robot 0's grid as its keyframe will carry it
+      }
+      p(env, actions);
+      const std::int64_t after = team.taken_tick(1, 0);
+      // When robot 0's message of this tick arrives, robot 1 has taken every update of robot 0 up
+      // to it; if the last `history` were lost too, the history made them good.
+      if (env.delivered(1, 0)) {
+        EXPECT_EQ(after, tick);
+        if (tick - before > 1 && tick - before <= history + 1) ++heard_through_history;
+        if (tick - before > history + 1) ++gaps;
+        // A keyframe fills every cell robot 0 knew and robot 1 did not: robot 1 then knows all of it
+        if (tick > 0 && tick % 10 == 0) {
+          const auto mine = team.replica(1).states();
+          for (size_t c = 0; c < mine.size(); ++c) {
+            if (sender_before[c] != FrontierPlanner::kUnknown) {
+              ASSERT_NE(mine[c], FrontierPlanner::kUnknown) << c;
+            }
+          }
+          ++checked_keyframes;
+        }
+      } else {
+        EXPECT_EQ(after, before);  // nothing arrived
+      }
+      ASSERT_TRUE(env.step(actions).is_ok());
+    }
+    EXPECT_GT(checked_keyframes, 0) << history;
+    if (history == 0) {
+      EXPECT_GT(gaps, 0) << "with no history a lost message leaves a gap";
+    } else {
+      EXPECT_GT(heard_through_history, 0) << "the history made lost updates good";
+    }
+    // Bytes: (history + 1) updates a message at most, a keyframe every 10 ticks.
+    EXPECT_LE(team.most_bytes(), map_message_bytes(history + 1, env.world().map().grid().num_cells()));
+    EXPECT_GE(team.most_bytes(), map_message_bytes(1, 0));
+  }
+}
+
+TEST(FrontierMapSharing, SharingNothingEachRobotMapsAlone) {
+  // Given two robots that send no map updates
+  auto e = test::default_experiment(2);
+  e.mutable_world()->set_max_path_m(60);
+  auto maps = load_map_models({test::source_path("simulator/maps/seed/reference.txt")}, 3.5, 2.0);
+  ASSERT_TRUE(maps.ok());
+  TeamEnv env(maps.value(), e);
+  MapSharingOptions o;
+  o.share = false;
+  FrontierMapSharing team(e.world(), 1, true, FrontierAssignment::kUtilityDiscount, o);
+  auto s = run_episode(env, 5, team.policy());
+  ASSERT_TRUE(s.ok());
+  // Then nothing was sent, and neither robot took the other's updates
+  EXPECT_EQ(team.bytes_sent(), 0u);
+  EXPECT_EQ(team.taken_tick(0, 1), -1);
+  EXPECT_EQ(team.taken_tick(1, 0), -1);
+  EXPECT_GT(s->exploration_rate, 0.5);
 }
 
 }  // namespace

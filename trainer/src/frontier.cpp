@@ -29,11 +29,11 @@ void FrontierPlanner::reset() {
   origin_known_ = false;
 }
 
-Cell FrontierPlanner::believed_cell(const RobotStep& robot) const {
+Cell FrontierPlanner::believed_cell(const Pose& pose) const {
   // The planner localises by the pose it is given, as the agents do; with pose drift its map and
   // its moves are those of a robot that thinks it is elsewhere.
-  const int x = origin_.x + static_cast<int>(std::lround(robot.pose.x_m / kCellSizeM));
-  const int y = origin_.y + static_cast<int>(std::lround(robot.pose.y_m / kCellSizeM));
+  const int x = origin_.x + static_cast<int>(std::lround(pose.x_m / kCellSizeM));
+  const int y = origin_.y + static_cast<int>(std::lround(pose.y_m / kCellSizeM));
   return {std::clamp(x, 0, width_ - 1), std::clamp(y, 0, height_ - 1)};
 }
 
@@ -43,7 +43,7 @@ void FrontierPlanner::mark(int i, int evidence) {
   grid_[static_cast<size_t>(i)] = e > 0 ? kOccupied : kFree;
 }
 
-void FrontierPlanner::integrate(const RobotStep& robot, Cell c) {
+void FrontierPlanner::integrate(const LaserScan& scan, Cell c) {
   // An occupancy grid by evidence, as a frontier explorer on a real laser keeps one: a beam's end
   // adds kHitEvidence to its cell, each cell it crossed loses 1; a cell is occupied while its
   // evidence is positive. A noisy or dropped beam that seems to pass a wall clears it by 1 only,
@@ -52,7 +52,7 @@ void FrontierPlanner::integrate(const RobotStep& robot, Cell c) {
   // beams that cross it once it has moved on.
   mark(index(c.x, c.y), -kEvidenceMax);
   for (int b = 0; b < kNumBeams; ++b) {
-    const float range = robot.scan[static_cast<size_t>(b)];
+    const float range = scan[static_cast<size_t>(b)];
     // A reading within kHitMarginM of the maximum is no hit: noise pulls "nothing there" below it.
     const bool hit = range < static_cast<float>(rays_.range_m()) - kHitMarginM;
     const auto offs = rays_.offsets(b);
@@ -86,7 +86,7 @@ std::uint8_t FrontierPlanner::block_teammates(int r, int start, const HeardPosit
   std::uint8_t clear = 0xF;  // the moves that keep out of what robot r heard of its teammates
   if (heard == nullptr) {
     for (int o = 0; o < n; ++o) {
-      if (o != r) seen_[static_cast<size_t>(index(believed_[static_cast<size_t>(o)].x, believed_[static_cast<size_t>(o)].y))] = epoch_;
+      if (o != r && known_[static_cast<size_t>(o)]) seen_[static_cast<size_t>(index(believed_[static_cast<size_t>(o)].x, believed_[static_cast<size_t>(o)].y))] = epoch_;
     }
     return clear;
   }
@@ -107,22 +107,44 @@ std::uint8_t FrontierPlanner::block_teammates(int r, int start, const HeardPosit
   return clear;
 }
 
+void FrontierPlanner::anchor(const StepResult& state) {
+  if (origin_known_) return;
+  // The team frame's origin: robot 0's cell at the start, where its pose is 0 (no drift yet).
+  const RobotStep& r0 = state.robots.front();
+  origin_ = {r0.cell.x - static_cast<int>(std::lround(r0.pose.x_m / kCellSizeM)),
+             r0.cell.y - static_cast<int>(std::lround(r0.pose.y_m / kCellSizeM))};
+  origin_known_ = true;
+}
+
+void FrontierPlanner::add_scan(const Pose& pose, const LaserScan& scan) { integrate(scan, believed_cell(pose)); }
+
 void FrontierPlanner::act(const StepResult& state, std::span<Action> actions, const HeardPositions* heard) {
-  const int n = static_cast<int>(state.robots.size());
-  if (!origin_known_) {
-    // The team frame's origin: robot 0's cell at the start, where its pose is 0 (no drift yet).
-    const RobotStep& r0 = state.robots.front();
-    origin_ = {r0.cell.x - static_cast<int>(std::lround(r0.pose.x_m / kCellSizeM)),
-               r0.cell.y - static_cast<int>(std::lround(r0.pose.y_m / kCellSizeM))};
-    origin_known_ = true;
+  const auto n = state.robots.size();
+  anchor(state);
+  poses_.resize(n);
+  scans_.resize(n);
+  for (size_t r = 0; r < n; ++r) {
+    poses_[r] = state.robots[r].pose;
+    scans_[r] = &state.robots[r].scan;
   }
+  for (size_t r = 0; r < n; ++r) add_scan(poses_[r], *scans_[r]);
+  all_known_.assign(n, 1);
+  plan(poses_, scans_, all_known_, actions, heard);
+}
+
+void FrontierPlanner::plan(std::span<const Pose> poses, std::span<const LaserScan* const> scans,
+                           std::span<const std::uint8_t> known, std::span<Action> actions, const HeardPositions* heard) {
+  const int n = static_cast<int>(poses.size());
+  known_.assign(known.begin(), known.end());
   believed_.resize(static_cast<size_t>(n));
-  for (int r = 0; r < n; ++r) believed_[static_cast<size_t>(r)] = believed_cell(state.robots[static_cast<size_t>(r)]);
-  for (int r = 0; r < n; ++r) integrate(state.robots[static_cast<size_t>(r)], believed_[static_cast<size_t>(r)]);
-  for (const Cell& b : believed_) mark(index(b.x, b.y), -kEvidenceMax);
-  if (assignment_ != FrontierAssignment::kNearest) return act_coordinated(state, actions, heard);
+  for (int r = 0; r < n; ++r) believed_[static_cast<size_t>(r)] = believed_cell(poses[static_cast<size_t>(r)]);
+  for (int r = 0; r < n; ++r) {
+    if (known_[static_cast<size_t>(r)]) mark(index(believed_[static_cast<size_t>(r)].x, believed_[static_cast<size_t>(r)].y), -kEvidenceMax);
+  }
+  if (assignment_ != FrontierAssignment::kNearest) return act_coordinated(scans, actions, heard);
   std::fill(claimed_.begin(), claimed_.end(), -1);
   for (int r = 0; r < n; ++r) {
+    if (!known_[static_cast<size_t>(r)]) continue;
     const Cell c = believed_[static_cast<size_t>(r)];
     const int start = index(c.x, c.y);
     // Breadth-first search through known free cells, around the other robots.
@@ -163,7 +185,7 @@ void FrontierPlanner::act(const StepResult& state, std::span<Action> actions, co
     if (goal < 0) {
       // Nothing left to reach: a move that does not hit anything the scan shows.
       const ZoneEncoder enc(config::ZoneConfig{});
-      actions[static_cast<size_t>(r)] = random_walk_action(enc.encode(state.robots[static_cast<size_t>(r)].scan), rng_, clear);
+      actions[static_cast<size_t>(r)] = random_walk_action(enc.encode(*scans[static_cast<size_t>(r)]), rng_, clear);
       continue;
     }
     int step = goal;
@@ -175,14 +197,21 @@ void FrontierPlanner::act(const StepResult& state, std::span<Action> actions, co
   }
 }
 
-void FrontierPlanner::act_coordinated(const StepResult& state, std::span<Action> actions, const HeardPositions* heard) {
-  const int n = static_cast<int>(state.robots.size());
+void FrontierPlanner::act_coordinated(std::span<const LaserScan* const> scans, std::span<Action> actions,
+                                      const HeardPositions* heard) {
+  const int n = static_cast<int>(scans.size());
   const auto cells = static_cast<size_t>(width_ * height_);
   distance_.assign(cells * static_cast<size_t>(n), -1);
   parents_.resize(cells * static_cast<size_t>(n));
   clear_.assign(static_cast<size_t>(n), 0xF);
-  // A full breadth-first search from each robot through known free cells, around its teammates.
+  visits_.clear();
+  visit_begin_.assign(static_cast<size_t>(n) + 1, 0);
+  // A full breadth-first search from each robot through known free cells, around its teammates;
+  // its frontiers are then taken in the order the search reached them, so that a robot alone goes
+  // where the nearest rule sends it.
   for (int r = 0; r < n; ++r) {
+    visit_begin_[static_cast<size_t>(r)] = visits_.size();
+    if (!known_[static_cast<size_t>(r)]) continue;
     int* dist = &distance_[cells * static_cast<size_t>(r)];
     int* parent = &parents_[cells * static_cast<size_t>(r)];
     const Cell c = believed_[static_cast<size_t>(r)];
@@ -207,19 +236,29 @@ void FrontierPlanner::act_coordinated(const StepResult& state, std::span<Action>
         queue_.push_back(ni);
       }
     }
+    for (size_t q = 1; q < queue_.size(); ++q) {
+      if (is_frontier(queue_[q])) visits_.push_back(queue_[q]);
+    }
   }
+  visit_begin_[static_cast<size_t>(n)] = visits_.size();
+  const auto frontiers_of = [&](int r) {
+    return std::span<const int>(visits_.data() + visit_begin_[static_cast<size_t>(r)],
+                                visit_begin_[static_cast<size_t>(r) + 1] - visit_begin_[static_cast<size_t>(r)]);
+  };
   frontiers_.clear();
   for (int i = 0; i < width_ * height_; ++i) {
     if (is_frontier(i)) frontiers_.push_back(i);
   }
+  frontier_slot_.assign(cells, -1);
+  for (size_t k = 0; k < frontiers_.size(); ++k) frontier_slot_[static_cast<size_t>(frontiers_[k])] = static_cast<int>(k);
   const auto d = [&](int r, int f) { return distance_[cells * static_cast<size_t>(r) + static_cast<size_t>(f)]; };
   goals_.assign(static_cast<size_t>(n), -1);
   if (assignment_ == FrontierAssignment::kMinPos) {
     for (int r = 0; r < n; ++r) {
+      if (!known_[static_cast<size_t>(r)]) continue;
       int best_rank = n, best_distance = 0;
-      for (const int f : frontiers_) {
+      for (const int f : frontiers_of(r)) {
         const int mine = d(r, f);
-        if (mine <= 0) continue;  // unreachable, or where it stands
         int rank = 0;
         for (int o = 0; o < n; ++o) {
           const int theirs = d(o, f);
@@ -240,10 +279,10 @@ void FrontierPlanner::act_coordinated(const StepResult& state, std::span<Action>
       size_t best_k = 0;
       double best = -1e300;
       for (int r = 0; r < n; ++r) {
-        if (goals_[static_cast<size_t>(r)] >= 0) continue;
-        for (size_t k = 0; k < frontiers_.size(); ++k) {
-          const int dist = d(r, frontiers_[k]);
-          if (dist <= 0) continue;
+        if (goals_[static_cast<size_t>(r)] >= 0 || !known_[static_cast<size_t>(r)]) continue;
+        for (const int f : frontiers_of(r)) {
+          const auto k = static_cast<size_t>(frontier_slot_[static_cast<size_t>(f)]);
+          const int dist = d(r, f);
           const double value = utility_[k] - dist / range_cells;
           if (value > best) {
             best = value;
@@ -263,11 +302,12 @@ void FrontierPlanner::act_coordinated(const StepResult& state, std::span<Action>
     }
   }
   for (int r = 0; r < n; ++r) {
+    if (!known_[static_cast<size_t>(r)]) continue;
     const int goal = goals_[static_cast<size_t>(r)];
     if (goal < 0) {
       const ZoneEncoder enc(config::ZoneConfig{});
       actions[static_cast<size_t>(r)] =
-          random_walk_action(enc.encode(state.robots[static_cast<size_t>(r)].scan), rng_, clear_[static_cast<size_t>(r)]);
+          random_walk_action(enc.encode(*scans[static_cast<size_t>(r)]), rng_, clear_[static_cast<size_t>(r)]);
       continue;
     }
     const int* parent = &parents_[cells * static_cast<size_t>(r)];
@@ -279,6 +319,161 @@ void FrontierPlanner::act_coordinated(const StepResult& state, std::span<Action>
     for (int a = 0; a < kNumActions; ++a) {
       if (kActionDx[static_cast<size_t>(a)] == dx && kActionDy[static_cast<size_t>(a)] == dy) actions[static_cast<size_t>(r)] = static_cast<Action>(a);
     }
+  }
+}
+
+int FrontierPlanner::fill_unknown(std::span<const std::uint8_t> states) {
+  int filled = 0;
+  for (size_t i = 0; i < grid_.size() && i < states.size(); ++i) {
+    if (grid_[i] != kUnknown || states[i] == kUnknown) continue;
+    evidence_[i] = states[i] == kOccupied ? std::int8_t{1} : std::int8_t{-1};
+    grid_[i] = states[i];
+    ++filled;
+  }
+  return filled;
+}
+
+int map_message_bytes(int updates, int keyframe_cells) {
+  return 2 + updates * kMapUpdateBytes + (keyframe_cells > 0 ? 4 + (keyframe_cells + 3) / 4 : 0);
+}
+
+FrontierMapSharing::FrontierMapSharing(const config::WorldConfig& world, std::uint64_t seed, bool avoid_teammates,
+                                       FrontierAssignment assignment, MapSharingOptions options)
+    : world_(world), seed_(seed), avoid_(avoid_teammates), assignment_(assignment), options_(options) {
+  if (options_.history_ticks < 0 || options_.history_ticks > 16) {
+    throw BuildError("frontier map sharing: history_ticks " + std::to_string(options_.history_ticks) + " outside [0, 16]");
+  }
+  if (options_.keyframe_ticks < 0 || options_.keyframe_ticks > 100000) {
+    throw BuildError("frontier map sharing: keyframe_ticks " + std::to_string(options_.keyframe_ticks) +
+                     " outside [0, 100000]");
+  }
+}
+
+TeamPolicy FrontierMapSharing::policy() {
+  return [this](const TeamEnv& env, std::span<Action> actions) { act(env, actions); };
+}
+
+void FrontierMapSharing::begin_episode(const TeamEnv& env) {
+  const int n = env.num_robots();
+  const GridMap& g = env.world().map().grid();
+  robots_.resize(static_cast<size_t>(n));
+  for (auto& r : robots_) {
+    // Every replica draws as the shared planner does (the same seed), so that with nothing lost
+    // their random moves agree too.
+    if (!r.planner || r.planner->width() != g.width || r.planner->height() != g.height) {
+      r.planner = std::make_unique<FrontierPlanner>(g.width, g.height, world_.laser_range_m(),
+                                                    world_.exploration_radius_m(), world_.num_robots(), seed_, assignment_);
+    }
+    r.planner->reset();
+    r.planner->anchor(env.last());
+    r.history.clear();
+    r.inbox.clear();
+    r.taken.assign(static_cast<size_t>(n), -1);
+    r.poses.assign(static_cast<size_t>(n), Pose{});
+    r.scans.assign(static_cast<size_t>(n), LaserScan{});
+    r.known.assign(static_cast<size_t>(n), 0);
+  }
+}
+
+void FrontierMapSharing::act(const TeamEnv& env, std::span<Action> actions) {
+  const int n = env.num_robots();
+  const auto tick = static_cast<std::int64_t>(env.last().step);
+  if (tick == 0 || static_cast<int>(robots_.size()) != n) begin_episode(env);
+  // Each robot's update of this tick, and its message: its latest updates and, on a keyframe tick,
+  // its grid as it stood before this tick.
+  for (int j = 0; j < n; ++j) {
+    auto& me = robots_[static_cast<size_t>(j)];
+    auto u = std::make_shared<Update>();
+    u->tick = tick;
+    u->pose = env.last().robots[static_cast<size_t>(j)].pose;
+    u->scan = env.last().robots[static_cast<size_t>(j)].scan;
+    me.history.push_back(std::move(u));
+    if (static_cast<int>(me.history.size()) > options_.history_ticks + 1) me.history.erase(me.history.begin());
+  }
+  if (options_.share && n > 1) {
+    for (int j = 0; j < n; ++j) {
+      auto& me = robots_[static_cast<size_t>(j)];
+      std::shared_ptr<const std::vector<std::uint8_t>> keyframe;
+      if (options_.keyframe_ticks > 0 && tick > 0 && tick % options_.keyframe_ticks == 0) {
+        const auto st = me.planner->states();
+        keyframe = std::make_shared<const std::vector<std::uint8_t>>(st.begin(), st.end());
+      }
+      const int bytes = map_message_bytes(static_cast<int>(me.history.size()), keyframe ? static_cast<int>(keyframe->size()) : 0);
+      bytes_sent_ += static_cast<std::uint64_t>(bytes);
+      most_bytes_ = std::max(most_bytes_, bytes);
+      for (int to = 0; to < n; ++to) {
+        if (to == j || !env.delivered(to, j)) continue;
+        Message m;
+        m.due = static_cast<std::uint64_t>(tick) + static_cast<std::uint64_t>(env.comm(to).delay_ticks());
+        m.from = j;
+        m.updates = me.history;
+        m.keyframe = keyframe;
+        robots_[static_cast<size_t>(to)].inbox.push_back(std::move(m));
+      }
+    }
+  }
+  robot_ticks_ += static_cast<std::uint64_t>(n);
+  if (avoid_) {
+    heard_.resize(static_cast<size_t>(n));
+    for (int r = 0; r < n; ++r) {
+      auto& mine = heard_[static_cast<size_t>(r)];
+      mine.clear();
+      for (int j = 0; j < n; ++j) {
+        const auto v = env.module(r).received(j);
+        if (v.size() >= 2) mine.push_back({v[0], v[1], 0.0});
+      }
+    }
+  }
+  scratch_actions_.resize(static_cast<size_t>(n));
+  for (int r = 0; r < n; ++r) {
+    auto& me = robots_[static_cast<size_t>(r)];
+    // What reaches robot r by this tick, taken in the order of (tick, sender): its own update and
+    // every teammate's it has not taken yet. With nothing lost or late that is this tick's scans
+    // in robot order, as the shared grid takes them.
+    order_.clear();
+    taking_.clear();
+    const auto take = [&](int from, const std::shared_ptr<const Update>& u) {
+      if (u->tick <= me.taken[static_cast<size_t>(from)]) return;
+      for (const auto& [t, f] : order_) {
+        if (t == u->tick && f == from) return;  // already in this tick's list
+      }
+      order_.emplace_back(u->tick, from);
+      taking_.push_back(u.get());
+    };
+    take(r, me.history.back());
+    std::vector<std::shared_ptr<const std::vector<std::uint8_t>>> keyframes;
+    size_t kept = 0;
+    for (size_t m = 0; m < me.inbox.size(); ++m) {
+      Message& msg = me.inbox[m];
+      if (msg.due > static_cast<std::uint64_t>(tick)) {
+        if (kept != m) me.inbox[kept] = std::move(msg);
+        ++kept;
+        continue;
+      }
+      for (const auto& u : msg.updates) take(msg.from, u);
+      if (msg.keyframe) keyframes.push_back(msg.keyframe);
+    }
+    me.inbox.resize(kept);
+    std::vector<size_t> idx(order_.size());
+    for (size_t k = 0; k < idx.size(); ++k) idx[k] = k;
+    std::sort(idx.begin(), idx.end(), [&](size_t a, size_t b) { return order_[a] < order_[b]; });
+    for (const size_t k : idx) {
+      const auto [t, from] = order_[k];
+      const Update& u = *taking_[k];
+      me.planner->add_scan(u.pose, u.scan);
+      auto& taken = me.taken[static_cast<size_t>(from)];
+      if (t > taken) {
+        taken = t;
+        me.poses[static_cast<size_t>(from)] = u.pose;
+        me.scans[static_cast<size_t>(from)] = u.scan;
+        me.known[static_cast<size_t>(from)] = 1;
+      }
+    }
+    for (const auto& k : keyframes) me.planner->fill_unknown(*k);
+    scan_ptrs_.resize(static_cast<size_t>(n));
+    for (int j = 0; j < n; ++j) scan_ptrs_[static_cast<size_t>(j)] = &me.scans[static_cast<size_t>(j)];
+    me.planner->plan(me.poses, scan_ptrs_, me.known, scratch_actions_, avoid_ ? &heard_ : nullptr);
+    actions[static_cast<size_t>(r)] = scratch_actions_[static_cast<size_t>(r)];
   }
 }
 

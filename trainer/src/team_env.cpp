@@ -22,7 +22,7 @@ TeamEnv::TeamEnv(std::vector<std::shared_ptr<const MapModel>> maps, const config
   for (int n = lo; n <= hi; ++n) {
     auto world = experiment.world();
     world.set_num_robots(n);
-    std::unique_ptr<Team> team(new Team{World(maps, world, experiment.reward()), {}, {}, {}, {}});
+    std::unique_ptr<Team> team(new Team{World(maps, world, experiment.reward()), {}, {}, {}, {}, {}});
     team->modules.reserve(static_cast<size_t>(n));
     for (int r = 0; r < n; ++r) {
       team->modules.emplace_back(experiment.exploration(), n, r, robot_config(experiment, r).listen(),
@@ -123,6 +123,7 @@ bool TeamEnv::repeatable(std::span<const Action> actions) const {
 void TeamEnv::exchange_and_assemble() {
   const int n = num_robots();
   auto& modules = team_->modules;
+  team_->delivered.assign(static_cast<size_t>(n * n), 0);
   if (n > 1) {
     const StepResult& res = team_->world.last();
     const auto tick = static_cast<std::uint64_t>(res.step);
@@ -138,6 +139,7 @@ void TeamEnv::exchange_and_assemble() {
         const Pose& there = res.robots[static_cast<size_t>(from)].pose;
         const bool sight = !line_of_sight_ || team_->world.line_of_sight(to, from);
         if (comm.decide(from, tick, std::hypot(there.x_m - here.x_m, there.y_m - here.y_m), sight)) {
+          team_->delivered[static_cast<size_t>(to * n + from)] = 1;
           comm.accept(from, tick, sent[static_cast<size_t>(from)]);
         }
       }

@@ -54,6 +54,8 @@ class CommModule {
 
   const LossModel& loss() const { return loss_; }
   int self() const { return self_; }
+  /// Ticks a message is held before it reaches the module (comm.delay_ticks).
+  int delay_ticks() const { return delay_; }
 
  private:
   struct Pending {

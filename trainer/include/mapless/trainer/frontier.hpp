@@ -52,20 +52,37 @@ class FrontierPlanner {
   /// leave, as the random walk does).
   void act(const StepResult& state, std::span<Action> actions, const HeardPositions* heard = nullptr);
 
+  // One robot's own replica of the team's planner, fed by what reaches it (FrontierMapSharing):
+  /// Anchors the team frame at the episode's first tick (robot 0's start cell); later calls do
+  /// nothing.
+  void anchor(const StepResult& state);
+  /// Adds one robot's scan, taken at `pose` (team frame), to the grid.
+  void add_scan(const Pose& pose, const LaserScan& scan);
+  /// Picks the moves of the robots `known` marks (1), from their poses and scans as last known,
+  /// after marking their cells free; the others are neither planned nor searched around. act() is
+  /// add_scan of every robot, then plan with all known.
+  void plan(std::span<const Pose> poses, std::span<const LaserScan* const> scans, std::span<const std::uint8_t> known,
+            std::span<Action> actions, const HeardPositions* heard = nullptr);
+  /// Fills the cells this grid does not know from a teammate's cell states (kUnknown, kFree,
+  /// kOccupied, one per cell), with the weakest evidence; returns the cells filled.
+  int fill_unknown(std::span<const std::uint8_t> states);
+  /// The grid's cell states, one per cell (index y * width + x).
+  std::span<const std::uint8_t> states() const { return grid_; }
+
   enum : std::uint8_t { kUnknown = 0, kFree = 1, kOccupied = 2 };
   std::uint8_t cell(int x, int y) const { return grid_[static_cast<size_t>(y * width_ + x)]; }
   int width() const { return width_; }
   int height() const { return height_; }
 
  private:
-  void integrate(const RobotStep& robot, Cell at);
+  void integrate(const LaserScan& scan, Cell at);
   // Adds evidence (+ occupied, - free) to cell i and updates its state.
   void mark(int i, int evidence);
   static constexpr int kEvidenceMax = 20;
   static constexpr int kHitEvidence = 3;
   static constexpr float kHitMarginM = 0.1f;
   // Where a robot thinks it is: the team frame's origin plus its given pose, in cells.
-  Cell believed_cell(const RobotStep& robot) const;
+  Cell believed_cell(const Pose& pose) const;
   int index(int x, int y) const { return y * width_ + x; }
   bool in(int x, int y) const { return x >= 0 && y >= 0 && x < width_ && y < height_; }
   bool is_frontier(int i) const;
@@ -73,7 +90,7 @@ class FrontierPlanner {
   // the cells within one cell of what it heard of them; returns the moves that keep out of those.
   std::uint8_t block_teammates(int r, int start, const HeardPositions* heard);
   // MinPos or the utility discount: a full search from every robot, then the assignment.
-  void act_coordinated(const StepResult& state, std::span<Action> actions, const HeardPositions* heard);
+  void act_coordinated(std::span<const LaserScan* const> scans, std::span<Action> actions, const HeardPositions* heard);
 
   int width_, height_;
   RayTable rays_;
@@ -92,6 +109,94 @@ class FrontierPlanner {
   std::vector<int> distance_, parents_, frontiers_, goals_;
   std::vector<std::uint8_t> clear_;
   std::vector<double> utility_;
+  std::vector<int> visits_, frontier_slot_;  // each robot's frontiers in search order; a frontier's index
+  std::vector<size_t> visit_begin_;          // per robot, where its frontiers begin in visits_
+  std::vector<std::uint8_t> known_, all_known_;  // plan()'s robots, and act()'s (all)
+  std::vector<Pose> poses_;
+  std::vector<const LaserScan*> scans_;
+};
+
+/// How frontier robots that keep their own grids share them (FrontierMapSharing).
+struct MapSharingOptions {
+  /// Each robot sends its map updates: off, each maps and plans alone (frontier sharing nothing).
+  bool share = true;
+  /// A message carries its sender's scans of this many ticks before the current one as well (each
+  /// with its tick, a sequence number), so that a lost message is made good by any of the next
+  /// `history_ticks`. Range [0, 16].
+  int history_ticks = 2;
+  /// Every this many ticks a message also carries the sender's whole grid, 2 bits a cell, which
+  /// fills what the receiver does not know yet: what longer losses took heals. 0 = never. Range
+  /// [0, 100000].
+  int keyframe_ticks = 50;
+};
+
+/// Bytes of one map update on the wire: its tick (4), the pose it was taken at (x, y: 8) and the
+/// scan (kNumBeams float32 ranges).
+inline constexpr int kMapUpdateBytes = 4 + 8 + 4 * kNumBeams;
+/// Bytes of a message carrying `updates` updates and, when `keyframe_cells` > 0, a keyframe of that
+/// many cells (a 4-byte cell count, then 2 bits a cell): a 2-byte update count first.
+int map_message_bytes(int updates, int keyframe_cells);
+
+/// A frontier team whose robots each keep their own grid, from their own scans and from the map
+/// updates (scans, with the pose and tick they were taken at) their teammates send through the
+/// communication module: a message reaches a robot when the module let that tick's trajectory
+/// through (one message carries both), after the module's delay. Each robot runs its own replica
+/// of the team's planner on what it knows (its teammates' last known poses and scans, avoidance by
+/// what its module heard) and takes its own move. With no loss and no delay every replica is the
+/// shared grid of frontier_policy, and the team moves as that team does.
+class FrontierMapSharing {
+ public:
+  FrontierMapSharing(const config::WorldConfig& world, std::uint64_t seed, bool avoid_teammates,
+                     FrontierAssignment assignment, MapSharingOptions options);
+  /// The team's policy (it keeps this object's state; the object must outlive it).
+  TeamPolicy policy();
+  /// Bytes the robots' messages held, summed over every robot and tick so far, and those ticks
+  /// times robots: their ratio is the bytes a robot sent a tick.
+  std::uint64_t bytes_sent() const { return bytes_sent_; }
+  std::uint64_t robot_ticks() const { return robot_ticks_; }
+  /// The largest message sent so far, bytes.
+  int most_bytes() const { return most_bytes_; }
+  /// Robot r's replica (its grid), and the latest tick of robot j's updates it has taken (-1: none).
+  const FrontierPlanner& replica(int r) const { return *robots_[static_cast<size_t>(r)].planner; }
+  std::int64_t taken_tick(int r, int j) const { return robots_[static_cast<size_t>(r)].taken[static_cast<size_t>(j)]; }
+
+ private:
+  struct Update {
+    std::int64_t tick = 0;
+    Pose pose;
+    LaserScan scan{};
+  };
+  struct Message {
+    std::uint64_t due = 0;
+    int from = 0;
+    std::vector<std::shared_ptr<const Update>> updates;
+    std::shared_ptr<const std::vector<std::uint8_t>> keyframe;
+  };
+  struct Robot {
+    std::unique_ptr<FrontierPlanner> planner;
+    std::vector<std::shared_ptr<const Update>> history;  // its own latest updates, oldest first
+    std::vector<Message> inbox;
+    std::vector<std::int64_t> taken;  // per teammate, the latest tick taken
+    std::vector<Pose> poses;          // per teammate, as last known
+    std::vector<LaserScan> scans;
+    std::vector<std::uint8_t> known;
+  };
+  void act(const TeamEnv& env, std::span<Action> actions);
+  void begin_episode(const TeamEnv& env);
+
+  config::WorldConfig world_;
+  std::uint64_t seed_;
+  bool avoid_;
+  FrontierAssignment assignment_;
+  MapSharingOptions options_;
+  std::vector<Robot> robots_;
+  HeardPositions heard_;
+  std::vector<std::pair<std::int64_t, int>> order_;  // scratch: (tick, sender) to take
+  std::vector<const Update*> taking_;
+  std::vector<Action> scratch_actions_;
+  std::vector<const LaserScan*> scan_ptrs_;
+  std::uint64_t bytes_sent_ = 0, robot_ticks_ = 0;
+  int most_bytes_ = 0;
 };
 
 /// A TeamPolicy running a FrontierPlanner, with a fresh grid of the map's size at each new episode;

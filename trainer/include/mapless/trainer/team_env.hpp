@@ -60,6 +60,12 @@ class TeamEnv {
   const World& world() const { return team_->world; }
   const ExplorationModule& module(int robot) const { return team_->modules[static_cast<size_t>(robot)]; }
   const CommModule& comm(int robot) const { return team_->comms[static_cast<size_t>(robot)]; }
+  /// Whether the message robot `from` sent at the latest tick reaches robot `to` (after its comm
+  /// module's delay): the loss model's one decision for that link and tick, which anything else a
+  /// robot sends in the same message (a frontier robot's map updates) shares. True for to == from.
+  bool delivered(int to, int from) const {
+    return to == from || team_->delivered[static_cast<size_t>(to * num_robots() + from)] != 0;
+  }
   /// Episodes started so far (the loss model's episode counter).
   std::uint32_t episodes_started() const { return episode_; }
 
@@ -71,6 +77,7 @@ class TeamEnv {
     std::vector<CommModule> comms;
     std::vector<std::span<const float>> states;
     std::vector<std::span<const float>> sent;  // each robot's message of this tick
+    std::vector<std::uint8_t> delivered;       // [to * n + from] of this tick
   };
   void begin(std::uint64_t seed);
   Status advance(std::span<const Action> actions);
