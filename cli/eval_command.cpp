@@ -107,8 +107,8 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
   std::string avoidance = "on";
   cli.add_option("--teammate-avoidance", avoidance,
                  "baselines: on, a robot never moves into or next to a teammate's last heard position (the rule of "
-                 "exploration.mask_teammate_moves, from what its module received); off, the random walk and frontier "
-                 "as they were before (the openings explorer always avoids)")
+                 "exploration.mask_teammate_moves, from what its module received); off, the random walk as before, "
+                 "and frontier too with --frontier-assignment nearest (the openings explorer always avoids)")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
   std::string assignment = "utility";

@@ -4,6 +4,8 @@
 #   dropout.png   the same for policies trained with and without message dropout (deploy/sweeps/dropout.sh)
 #   robots.png    path per robot and exploration rate against team size (deploy/sweeps/robots.sh)
 #   noise.png     path per robot against range noise, beam dropout and pose drift (deploy/sweeps/noise.sh)
+#   strategies.png  four robots' exploration rate and path against message loss, per strategy
+#                 (deploy/sweeps/strategies.sh)
 #   training.png  exploration rate, return, path length and entropy of a training run's CSV files
 #                 (default deploy/policies/reference_masked, written by `mapless train --out`)
 # Every point comes from those files; nothing is typed here. Usage: deploy/plots.sh [TRAINING_DIR]
@@ -103,6 +105,30 @@ do for [k in "range dropout drift"] {
 unset multiplot
 GP
   echo "plots: $R/noise.png" >&2
+fi
+
+if [ -f "$R/strategies.md" ]; then
+  # Rows with a Bernoulli loss ("25 %"), by map, team size and strategy: loss, rate, path.
+  cells "$R/strategies.md" | awk -F'\t' -v OFS='\t' -v d="$work" '$3 ~ /^[0-9]+ %$/ {
+      m = ($1 ~ /office/) ? "office" : ($1 ~ /dungeon/) ? "dungeon" : "large"; s = $4; gsub(/[^a-z]+/, "_", s)
+      l = $3; sub(/ %/, "", l); print l, $5, $6 > (d "/strategies_" m "_" $2 "_" s ".tsv") }'
+  plots=""
+  for m in dungeon office large; do
+    [ -f "$work/strategies_${m}_4_mapless_general.tsv" ] && plots="$plots $m"
+  done
+  if [ -n "$plots" ]; then
+    gnuplot <<GP
+set terminal pngcairo noenhanced size 1400,900 font ",11"; set grid; set key inside bottom left font ",9"; set datafile separator "\t"
+set xtics 0,25,100; set xrange [0:90]
+set output "$R/strategies.png"
+set multiplot layout 2,$(echo $plots | wc -w) title "Four robots under message loss, strategy by strategy (deploy/sweeps/strategies.sh)"
+set xlabel "messages lost (%)"
+$(for m in $plots; do echo "set title '$m'; set ylabel 'team exploration rate'; set yrange [*:*]; plot for [s in 'mapless_general frontier_one_shared_grid frontier_maps_sent frontier_nothing_shared'] '$work/strategies_${m}_4_'.s.'.tsv' using 1:2 with linespoints lw 2 title s"; done)
+$(for m in $plots; do echo "set title '$m'; set ylabel 'path per robot (m)'; set yrange [0:*]; plot for [s in 'mapless_general frontier_one_shared_grid frontier_maps_sent frontier_nothing_shared'] '$work/strategies_${m}_4_'.s.'.tsv' using 1:3 with linespoints lw 2 title s"; done)
+unset multiplot
+GP
+    echo "plots: $R/strategies.png" >&2
+  fi
 fi
 
 if [ -f "$train_dir/episodes.csv" ] && [ -f "$train_dir/updates.csv" ]; then
