@@ -2,7 +2,7 @@
 # The general explorer: the one shipped network of deploy/experiments/general.pbtxt (teams of any
 # size) for teams of 1, 2, 4 and 8 robots on maps it was not trained on (dungeon/test, test1, test2,
 # the 100 x 60 office, the held-out generated buildings) and on the reference map, beside the
-# frontier and random-walk baselines with the same starts and budgets; then success and path
+# frontier, hand-made and random-walk baselines with the same starts and budgets; then success and path
 # against the frontier explorer by building size, so that the method's limit shows; then the
 # general explorer's targets beside what the run measured (with the simple maze's shipped policy
 # against `mapless optimum`), each met or by how much missed.
@@ -21,7 +21,8 @@ config() {  # config STEPS MAX_PATH_M > file: the general experiment with this b
   sweep_experiment "$X/general.pbtxt" | sweep_budget "$1" "$2"
 }
 
-# row LABEL N MAP CFG: the general policy, frontier and the random walk.
+# row LABEL N MAP CFG: the general policy, frontier (its defaults: teammate avoidance and the utility
+# discount), the hand-made map-free explorer and the random walk.
 rows() {
   local label="$1" n="$2" map="$3" cfg="$4"
   echo "  $label, $n robot(s)" >&2
@@ -29,6 +30,8 @@ rows() {
     --row "$label | $n | mapless general, greedy" --note ""
   "$M" eval --config "$cfg" --map "$map" --robots "$n" --episodes "$episodes" --baseline frontier --split-collisions \
     --row "$label | $n | frontier (Yamauchi)" --note ""
+  "$M" eval --config "$cfg" --map "$map" --robots "$n" --episodes "$episodes" --baseline openings --split-collisions \
+    --row "$label | $n | openings (map-free, hand-made)" --note ""
   "$M" eval --config "$cfg" --map "$map" --robots "$n" --episodes "$episodes" --baseline random --split-collisions \
     --row "$label | $n | random walk" --note ""
 }
