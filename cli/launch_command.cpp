@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <optional>
 #include <climits>
@@ -54,8 +55,19 @@ int launch_command(const std::vector<std::string>& argv) {
   cli.add_option("--seed", seed, "random seed (default: the experiment's)")->check(unsigned_integer())->type_name("S");
   cli.add_flag("--greedy", greedy, "the agents take the most likely move instead of sampling");
   std::string baseline;
-  cli.add_option("--baseline", baseline, "the agents drive by a baseline instead of the policies: openings (hand-made, map-free)")
-      ->check(CLI::IsMember({"openings"}));
+  cli.add_option("--baseline", baseline,
+                 "the agents drive by a baseline instead of the policies: openings (hand-made, map-free) or frontier (each "
+                 "agent its own grid, map updates sent through the communication module)")
+      ->check(CLI::IsMember({"openings", "frontier"}));
+  // --baseline frontier's options, passed on to each agent as given (mapless-agent checks them).
+  std::array<std::pair<std::string, std::string>, 5> frontier_args{{{"--frontier-assignment", ""},
+                                                                    {"--frontier-maps", ""},
+                                                                    {"--map-history", ""},
+                                                                    {"--map-keyframe-ticks", ""},
+                                                                    {"--teammate-avoidance", ""}}};
+  for (auto& [option, value] : frontier_args) {
+    cli.add_option(option, value, "--baseline frontier: mapless-agent's " + option)->type_name("V");
+  }
   add_robot_paths(cli, "--policy", policy_of, "policy of robot ROBOT instead of the experiment's (repeatable)");
   cli.add_option("--deadline-ms", deadline, "how long a tick waits for the agents' actions, in ms (default 2000)")
       ->check(integer_in(1, 600000))
@@ -94,6 +106,12 @@ int launch_command(const std::vector<std::string>& argv) {
   if (!baseline.empty() && (train || !policy_of.empty())) {
     std::cerr << "mapless launch: --baseline " << baseline << " drives the robots by hand-made rules: not with --train or --policy\n";
     return 2;
+  }
+  for (const auto& [option, value] : frontier_args) {
+    if (!value.empty() && baseline != "frontier") {
+      std::cerr << "mapless launch: " << option << " is an option of --baseline frontier\n";
+      return 2;
+    }
   }
   if (!train_json.empty() && !train) {
     std::cerr << "mapless launch: --json is the trainer's summary: it needs --train\n";
@@ -180,6 +198,9 @@ int launch_command(const std::vector<std::string>& argv) {
     if (policy_of.count(r)) cmd.insert(cmd.end(), {"--policy", policy_of[r]});
     if (greedy) cmd.push_back("--greedy");
     if (!baseline.empty()) cmd.insert(cmd.end(), {"--baseline", baseline});
+    for (const auto& [option, value] : frontier_args) {
+      if (!value.empty()) cmd.insert(cmd.end(), {option, value});
+    }
     ok = start("agent" + std::to_string(r), cmd);
   }
   if (ok && train) {

@@ -56,6 +56,14 @@ add_library(mapless_dds_agent STATIC
   src/seen_wire.cpp
 )
 target_link_libraries(mapless_dds_agent PUBLIC mapless_dds_core mapless_agent PRIVATE mapless_warnings)
+target_sources(mapless_dds_agent PRIVATE src/agent_frontier.cpp)
+if(NOT MAPLESS_AGENT_ONLY)
+  # The frontier baseline's robot (mapless-agent --baseline frontier) keeps a grid: the trainer's
+  # FrontierRobot, left out of an inference-only build for a board.
+  target_sources(mapless_dds_agent PRIVATE src/map_wire.cpp)
+  target_link_libraries(mapless_dds_agent PUBLIC mapless_trainer)
+  target_compile_definitions(mapless_dds_agent PUBLIC MAPLESS_AGENT_FRONTIER=1)
+endif()
 
 # Thin mains of the processes live in their folders; targets are declared here, once the shell exists.
 add_executable(mapless-agent ${PROJECT_SOURCE_DIR}/agent/main.cpp)

@@ -147,6 +147,14 @@ add_test(NAME cli.agent_refuses_a_memory_its_samples_cannot_carry
   COMMAND mapless-agent --config ${PROJECT_SOURCE_DIR}/tests/data/seen_memory_wide.pbtxt --robot-id 0 --baseline openings)
 set_tests_properties(cli.agent_refuses_a_memory_its_samples_cannot_carry PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "exploration.seen.viewpoints = 128: a DDS trajectory carries a memory of at most 64 viewpoints a message")
+add_test(NAME cli.agent_frontier_options_need_the_frontier_baseline
+  COMMAND mapless-agent --config ${PROJECT_SOURCE_DIR}/tests/data/parity_2robots_loss25.pbtxt --robot-id 0 --map-history 3)
+set_tests_properties(cli.agent_frontier_options_need_the_frontier_baseline PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "--map-history is an option of --baseline frontier")
+add_test(NAME cli.launch_frontier_options_need_the_frontier_baseline
+  COMMAND mapless launch --config ${PROJECT_SOURCE_DIR}/tests/data/parity_2robots_loss25.pbtxt --frontier-maps own)
+set_tests_properties(cli.launch_frontier_options_need_the_frontier_baseline PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "--frontier-maps is an option of --baseline frontier")
 add_test(NAME cli.agent_baseline_takes_no_policy
   COMMAND mapless-agent --config ${PROJECT_SOURCE_DIR}/tests/data/seen_memory.pbtxt --robot-id 0 --baseline openings --train)
 set_tests_properties(cli.agent_baseline_takes_no_policy PROPERTIES LABELS cli
@@ -403,6 +411,14 @@ mapless_script_test(dds.openings_batched_parity dds/parity_test.sh 74 300 "parit
   12 ${PROJECT_SOURCE_DIR}/tests/data/parity_2robots_loss25.pbtxt 6 openings)
 mapless_script_test(dds.openings_eight_agents_parity dds/parity_test.sh 75 300 "parity: 3 episodes identical.*openings"
   3 ${PROJECT_SOURCE_DIR}/tests/data/eight_robots.pbtxt 1 openings)
+# The frontier agents (mapless-agent --baseline frontier) against `mapless eval --baseline frontier
+# --frontier-maps sent`: two robots at 25 % loss; four in the office with a tick of delay, one tick
+# of history and a keyframe every 20 ticks (dropping one map message in seven, or misreading a
+# keyframe's cells, made both records differ).
+mapless_script_test(dds.frontier_parity dds/parity_test.sh 76 300 "parity: 4 episodes identical.*frontier"
+  4 ${PROJECT_SOURCE_DIR}/tests/data/parity_2robots_loss25.pbtxt 1 frontier)
+mapless_script_test(dds.frontier_team_parity dds/parity_test.sh 77 300 "parity: 2 episodes identical.*frontier"
+  2 ${PROJECT_SOURCE_DIR}/tests/data/frontier_4robots_delay.pbtxt 1 frontier "--map-history 1 --map-keyframe-ticks 20")
 # A recurrent actor (a GRU core) with range sectors, trained in one process: the same episodes over
 # DDS, one environment per agent and three in batches.
 mapless_script_test(dds.recurrent_parity dds/recurrent_parity_test.sh 59 300 "parity: 4 episodes identical" 4)

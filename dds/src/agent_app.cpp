@@ -28,6 +28,11 @@ ExperimentFile as_run(ExperimentFile e, const AgentOptions& o) {
     if (o.train) throw BuildError("--baseline openings drives robots with hand-made rules: there is nothing to train");
     prepare_openings_experiment(e.config);
   }
+  if (o.frontier.on) {
+    if (o.train) throw BuildError("--baseline frontier drives robots with hand-made rules: there is nothing to train");
+    if (!agent_has_frontier()) throw BuildError("--baseline frontier: this mapless-agent is an inference-only build (MAPLESS_AGENT_ONLY) without it");
+    if (o.openings) throw BuildError("--baseline: one baseline at a time");
+  }
   return e;
 }
 
@@ -64,7 +69,11 @@ AgentApp::Impl::Impl(const ExperimentFile& experiment_file, AgentOptions o)
     envs.back().will_arrive.assign(static_cast<size_t>(robots), false);
     envs.back().silent.assign(static_cast<size_t>(robots), false);
     envs.back().inbox.resize(static_cast<size_t>(robots));
+#ifdef MAPLESS_AGENT_FRONTIER
+    if (options.frontier.on) envs.back().map_inbox.resize(static_cast<size_t>(robots));
+#endif
   }
+  sends_maps = options.frontier.on && options.frontier.share && robots > 1;
   std::string path = options.policy;
   if (path.empty() && options.train) {
     // Training: the trainer's weights arrive as policy updates; start from a network of the right
@@ -83,7 +92,7 @@ AgentApp::Impl::Impl(const ExperimentFile& experiment_file, AgentOptions o)
     }
     sizes.push_back(kNumActions);
     actor.head = Mlp<float>(sizes);
-  } else if (path.empty() && !options.openings) {
+  } else if (path.empty() && !options.openings && !options.frontier.on) {
     if (rc.policy().empty()) {
       throw BuildError("robot " + std::to_string(k) + " has no policy: set robot[" + std::to_string(k) +
                        "].policy in the experiment or pass --policy CHECKPOINT");
@@ -96,7 +105,7 @@ AgentApp::Impl::Impl(const ExperimentFile& experiment_file, AgentOptions o)
     env.core_before.assign(static_cast<size_t>(actor.core_size()), 0.0f);
   }
   // Sized once: the decisions allocate nothing. The hand-made explorer has no network.
-  if (!options.openings) ws.input.assign(static_cast<size_t>(actor.head.inputs()), 0.0f);
+  if (!options.openings && !options.frontier.on) ws.input.assign(static_cast<size_t>(actor.head.inputs()), 0.0f);
   rng.reseed(hash_seed(options.seed, 0x706f6c69ULL, static_cast<std::uint64_t>(k)));
   limits.robots = robots;
   limits.envs = options.envs;
@@ -136,6 +145,17 @@ AgentApp::Impl::Impl(const ExperimentFile& experiment_file, AgentOptions o)
         participant.reader(participant.topic<gen::TrajectoryBatchPubSubType>(topic_name(TopicKind::kTrajectory, j)),
                            reader_qos(TopicKind::kTrajectory), listen(Source::kTrajectory, j));
   }
+  if (sends_maps) {
+    map_readers.assign(static_cast<size_t>(robots), nullptr);
+    for (int j = 0; j < robots; ++j) {
+      if (j == k) continue;
+      map_readers[static_cast<size_t>(j)] =
+          participant.reader(participant.topic<gen::MapUpdatesPubSubType>(topic_name(TopicKind::kMapUpdates, j)),
+                             reader_qos(TopicKind::kMapUpdates), listen(Source::kMapUpdates, j));
+    }
+    map_writer = participant.writer(participant.topic<gen::MapUpdatesPubSubType>(topic_name(TopicKind::kMapUpdates, k)),
+                                    writer_qos(TopicKind::kMapUpdates));
+  }
   participant.reader(participant.topic<gen::EpisodeSummaryPubSubType>(topic_name(TopicKind::kSummary)),
                      reader_qos(TopicKind::kSummary), listen(Source::kSummary));
   trajectory_writer =
@@ -169,15 +189,21 @@ void AgentApp::Impl::wait_for_team(const std::atomic<bool>& stop) {
   const auto until = AgentClock::now() + std::chrono::milliseconds(options.startup_timeout_ms);
   while (!stop.load() && AgentClock::now() < until) {
     bool all = true;
-    for (auto* reader : trajectory_readers) {
-      if (reader == nullptr) continue;
-      fdds::SubscriptionMatchedStatus heard;
-      reader->get_subscription_matched_status(heard);
-      all = all && heard.current_count >= 1;
+    for (const auto& readers : {trajectory_readers, map_readers}) {
+      for (auto* reader : readers) {
+        if (reader == nullptr) continue;
+        fdds::SubscriptionMatchedStatus heard;
+        reader->get_subscription_matched_status(heard);
+        all = all && heard.current_count >= 1;
+      }
     }
-    fdds::PublicationMatchedStatus heard_by;
-    trajectory_writer->get_publication_matched_status(heard_by);
-    if (all && heard_by.current_count >= robots - 1) return;
+    for (auto* writer : {trajectory_writer, map_writer}) {
+      if (writer == nullptr) continue;
+      fdds::PublicationMatchedStatus heard_by;
+      writer->get_publication_matched_status(heard_by);
+      all = all && heard_by.current_count >= robots - 1;
+    }
+    if (all) return;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   std::fprintf(stderr, "mapless-agent %d: not every other agent was discovered within %d ms; starting anyway\n",
@@ -271,10 +297,12 @@ Status AgentApp::run(const std::atomic<bool>& stop) {
       a.advance();
       a.resend_if_unanswered();
       a.report_if_stuck();
+      if (!a.fatal.empty()) break;
     }
     a.running = false;
     a.closing = true;  // the counts below stay as they are
   }
+  if (!a.fatal.empty()) return Status::invalid_argument(a.fatal);
   // The link figures written after the last summary are for observers: let them arrive before
   // this writer goes (bounded: a viewer that left must not hold the agent).
   (void)a.links_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
@@ -316,6 +344,16 @@ Status AgentApp::run(const std::atomic<bool>& stop) {
                    static_cast<unsigned long long>(a.stats.trajectory_bytes),
                    static_cast<double>(a.stats.trajectory_bytes) / static_cast<double>(a.stats.trajectories_sent),
                    static_cast<unsigned long long>(a.stats.trajectory_max_bytes));
+    }
+    if (a.stats.map_updates_sent > 0) {
+      std::fprintf(stderr,
+                   "mapless-agent %d: sent %llu map updates in %llu bytes, %.0f bytes a tick, at most %llu (serialized); "
+                   "%llu let through but missing\n",
+                   a.options.robot_id, static_cast<unsigned long long>(a.stats.map_updates_sent),
+                   static_cast<unsigned long long>(a.stats.map_bytes),
+                   static_cast<double>(a.stats.map_bytes) / static_cast<double>(a.stats.map_updates_sent),
+                   static_cast<unsigned long long>(a.stats.map_max_bytes),
+                   static_cast<unsigned long long>(a.stats.map_updates_missing));
     }
     std::fprintf(stderr, "mapless-agent %d: decision latency (last input in to action out) p50 %.1f us, p99 %.1f us\n",
                  a.options.robot_id, a.stats.decision_latency_us.quantile(0.5),

@@ -30,6 +30,9 @@
 #include "mapless/dds/sample_check.hpp"
 #include "mapless/dds/sample_inbox.hpp"
 #include "mapless_ddsPubSubTypes.h"
+#ifdef MAPLESS_AGENT_FRONTIER
+#include "mapless/trainer/frontier.hpp"
+#endif
 
 namespace mapless::dds {
 
@@ -101,6 +104,13 @@ struct AgentApp::Impl {
     bool core_started = false;
     // With --baseline openings: the hand-made explorer of this episode.
     std::optional<OpeningsRobot> explorer;
+#ifdef MAPLESS_AGENT_FRONTIER
+    // With --baseline frontier: the robot (kept across episodes, as one process keeps it), the
+    // grid size of this episode, and the others' map updates by (episode, tick), per sender.
+    std::optional<FrontierRobot> frontier;
+    std::uint32_t grid_cells = 0;
+    std::vector<RecentSamples<gen::MapUpdates, 16>> map_inbox;
+#endif
   };
 
   ExperimentFile experiment;
@@ -109,7 +119,7 @@ struct AgentApp::Impl {
   // Samples are handled where they arrive, on Fast DDS's receive threads (one thread hand-off per
   // hop instead of two), under `mutex`; the run() thread only keeps the deadlines. Declared ahead
   // of the participant: its readers may call the listener until they are deleted.
-  enum class Source { kScan, kTrajectory, kSummary, kPolicy };
+  enum class Source { kScan, kTrajectory, kSummary, kPolicy, kMapUpdates };
   // `robot`: the sender, for trajectories.
   using Listener = ForwardingListener<Impl, Source>;
   void take(Source source, int from, fdds::DataReader* reader) { on_data(source, from, reader); }
@@ -124,6 +134,14 @@ struct AgentApp::Impl {
   fdds::DataWriter* action_writer = nullptr;
   fdds::DataWriter* rollout_writer = nullptr;
   fdds::DataWriter* links_writer = nullptr;
+  // The frontier baseline's map updates: readers per other robot (nullptr for this one), writer.
+  std::vector<fdds::DataReader*> map_readers;
+  fdds::DataWriter* map_writer = nullptr;
+  bool sends_maps = false;  // --baseline frontier with maps sent, in a team
+  gen::MapUpdates tx_map, rx_map;
+  std::vector<Pose> heard_scratch;  // what the module heard of the teammates (frontier_move)
+  // A fault that ends the run (a grid too large for a keyframe), reported by run().
+  std::string fatal;
   gen::LinkStats tx_links;
   // Training: the version of the actor in use (-1 before the trainer's first) and its trainer session.
   PolicyVersions policy;
@@ -228,6 +246,17 @@ struct AgentApp::Impl {
   void take_trajectories(int j, fdds::DataReader* reader);
 
   void take_summaries(fdds::DataReader* reader);
+
+  void take_map_updates(int j, fdds::DataReader* reader);
+
+  // The frontier baseline, at the start of an episode (the scan's grid) and at each tick: the
+  // robot's message sent (begin_frontier_tick), the others' taken as the loss model lets them
+  // through (deliver_map), the move (frontier_move).
+  void begin_frontier_episode(Env& env);
+  void begin_frontier_tick(Env& env, std::span<const float, kNumBeams> ranges, const Pose& pose);
+  void deliver_map(Env& env, int j);
+  bool map_arrived(const Env& env, int j) const;
+  int frontier_move(Env& env);
 
   // Training: offers a scan batch's step feedback to the rollouts of its environments.
   void take_feedback(const gen::LaserScanBatch& batch);

@@ -26,8 +26,29 @@ int agent_main(int argc, char** argv, std::function<void(std::uint64_t)> after_d
       ->type_name("CHECKPOINT");
   std::string baseline;
   cli.add_option("--baseline", baseline,
-                 "drive the robot with a baseline instead of a policy: openings, the hand-made map-free explorer")
-      ->check(CLI::IsMember({"openings"}));
+                 "drive the robot with a baseline instead of a policy: openings, the hand-made map-free explorer; frontier, "
+                 "the map-based explorer keeping its own grid (mapless eval --baseline frontier --frontier-maps sent)")
+      ->check(CLI::IsMember({"openings", "frontier"}));
+  FrontierAgentOptions& f = o.frontier;
+  std::string maps = "sent", avoidance = "on";
+  cli.add_option("--frontier-assignment", f.assignment, "--baseline frontier: nearest, minpos or utility (as mapless eval)")
+      ->check(CLI::IsMember({"nearest", "minpos", "utility"}))
+      ->capture_default_str();
+  cli.add_option("--frontier-maps", maps,
+                 "--baseline frontier: sent (map updates to the teammates on mapless/map_updates/K, through the "
+                 "communication module's loss and delay) or own (nothing sent)")
+      ->check(CLI::IsMember({"sent", "own"}))
+      ->capture_default_str();
+  cli.add_option("--map-history", f.history_ticks, "--frontier-maps sent: ticks of earlier scans a message carries again")
+      ->check(integer_in(0, 16))
+      ->capture_default_str();
+  cli.add_option("--map-keyframe-ticks", f.keyframe_ticks,
+                 "--frontier-maps sent: ticks between keyframes (the whole grid, 2 bits a cell); 0 = never")
+      ->check(integer_in(0, 100000))
+      ->capture_default_str();
+  cli.add_option("--teammate-avoidance", avoidance, "--baseline frontier: keep out of and from beside teammates' heard positions")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
   cli.add_flag("--greedy", o.greedy, "take the most likely move instead of sampling");
   cli.add_flag("--train", o.train, "collect rollouts for mapless-trainer and take its weights");
   cli.add_option("--exchange-timeout-ms", timeout,
@@ -52,8 +73,25 @@ int agent_main(int argc, char** argv, std::function<void(std::uint64_t)> after_d
     return 2;
   }
   o.openings = baseline == "openings";
-  if (o.openings && (o.train || !o.policy.empty())) {
-    std::cerr << "mapless-agent: --baseline openings drives the robot by hand-made rules: not with --train or --policy\n";
+  f.on = baseline == "frontier";
+  f.share = maps == "sent";
+  f.avoid_teammates = avoidance == "on";
+  if (!baseline.empty() && (o.train || !o.policy.empty())) {
+    std::cerr << "mapless-agent: --baseline " << baseline << " drives the robot by hand-made rules: not with --train or --policy\n";
+    return 2;
+  }
+  for (const char* name : {"--frontier-assignment", "--frontier-maps", "--map-history", "--map-keyframe-ticks", "--teammate-avoidance"}) {
+    if (!f.on && cli.count(name) > 0) {
+      std::cerr << "mapless-agent: " << name << " is an option of --baseline frontier\n";
+      return 2;
+    }
+  }
+  if (f.on && !agent_has_frontier()) {
+    std::cerr << "mapless-agent: --baseline frontier: this is an inference-only build (MAPLESS_AGENT_ONLY), without the frontier baseline\n";
+    return 2;
+  }
+  if (f.on && ros2) {
+    std::cerr << "mapless-agent: --baseline frontier needs the simulator's grid: not with --ros2\n";
     return 2;
   }
   if (ros2 && o.train) {

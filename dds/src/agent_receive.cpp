@@ -26,6 +26,8 @@ void AgentApp::Impl::take_from(Source source, int from, fdds::DataReader* reader
       return take_summaries(reader);
     case Source::kPolicy:
       return take_policies(reader);
+    case Source::kMapUpdates:
+      return take_map_updates(from, reader);
   }
 }
 

@@ -96,9 +96,11 @@ bool AgentApp::Impl::begin_tick(Env& env) {
     env.core_started = true;
     for (auto& box : env.inbox) box.forget_before_episode(env.episode);
     if (options.openings) env.explorer.emplace(options.seed, options.robot_id);
+    if (options.frontier.on) begin_frontier_episode(env);
   } else {
     env.module.step(ranges, pose);
   }
+  if (options.frontier.on) begin_frontier_tick(env, ranges, pose);
   gen::Trajectory& traj_msg = next_trajectory(env.scan.env_id());
   traj_msg.env_id(env.scan.env_id());
   traj_msg.robot_id(static_cast<std::uint16_t>(options.robot_id));
@@ -145,7 +147,7 @@ bool AgentApp::Impl::finish_tick(Env& env, int env_id) {
   for (int j = 0; j < robots && complete; ++j) {
     if (j == options.robot_id || !env.will_arrive[static_cast<size_t>(j)] || env.silent[static_cast<size_t>(j)])
       continue;
-    complete = env.inbox[static_cast<size_t>(j)].at(key) != nullptr;
+    complete = env.inbox[static_cast<size_t>(j)].at(key) != nullptr && (!sends_maps || map_arrived(env, j));
   }
   if (!complete && AgentClock::now() < env.exchange_deadline) return false;
   const bool by_range = experiment.config.comm().max_range_m() > 0.0;
@@ -168,6 +170,7 @@ bool AgentApp::Impl::finish_tick(Env& env, int env_id) {
       continue;
     }
     env.comm.accept(j, env.tick, read_message(env.module, *it, rx_message));
+    if (options.frontier.on) deliver_map(env, j);
   }
   env.comm.release(env.tick, env.module);
   const auto state = env.module.state();
@@ -195,6 +198,8 @@ bool AgentApp::Impl::act(Env& env, int env_id, std::span<const float> state) {
   int a = 0;
   if (env.explorer) {
     a = static_cast<int>(env.explorer->act(env.module, std::span<const float, kNumBeams>(env.scan.ranges_m().data(), kNumBeams)));
+  } else if (options.frontier.on) {
+    a = frontier_move(env);
   } else {
     actor.decide(state, env.core_state, logits, ws);
     mask_logits<float>(logits, mask);

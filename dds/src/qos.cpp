@@ -16,6 +16,13 @@ void apply(Qos& q, TopicKind kind) {
       q.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
       q.history().depth = 1;
       break;
+    case TopicKind::kMapUpdates:
+      // As the trajectories they go with; their samples run from 1.5 to 41 KB: buffers of the
+      // size each sample needs, not of the largest a sample may be.
+      q.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+      q.history().depth = 1;
+      q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+      break;
     case TopicKind::kRollout:
       q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
       break;
@@ -69,13 +76,15 @@ const char* topic_name(TopicKind kind) {
       return "mapless/episode_summary";
     case TopicKind::kLinks:
       return "mapless/links";
+    case TopicKind::kMapUpdates:
+      return "mapless/map_updates";
   }
   return "mapless/unknown";
 }
 
 bool per_robot(TopicKind kind) {
   return kind == TopicKind::kTrajectory || kind == TopicKind::kAction || kind == TopicKind::kRollout ||
-         kind == TopicKind::kLinks || kind == TopicKind::kScan;
+         kind == TopicKind::kLinks || kind == TopicKind::kScan || kind == TopicKind::kMapUpdates;
 }
 
 std::string topic_name(TopicKind kind, int robot) {
@@ -116,7 +125,7 @@ fdds::DataReaderQos reader_qos(TopicKind kind) {
   apply(q, kind);
   // A reader busy elsewhere must not lose a trajectory to the sender's next one: the writer keeps
   // one, the reader a few per sender.
-  if (kind == TopicKind::kTrajectory) q.history().depth = 16;
+  if (kind == TopicKind::kTrajectory || kind == TopicKind::kMapUpdates) q.history().depth = 16;
   // The writer keeps the last update for late joiners; the reader keeps several, so that a burst of
   // other samples on the robot's key (a bad publisher) cannot push the real update out unread.
   if (kind == TopicKind::kPolicy) q.history().depth = 8;

@@ -123,6 +123,8 @@ const char* to_string(SampleTopic t) {
       return "links";
     case SampleTopic::kSummary:
       return "episode_summary";
+    case SampleTopic::kMapUpdates:
+      return "map_updates";
     case SampleTopic::kCount:
       break;
   }
@@ -171,6 +173,28 @@ SampleFault check(const gen::Trajectory& s, const SampleLimits& l) {
     if (viewpoints > static_cast<size_t>(l.seen_viewpoints) || no > static_cast<size_t>(l.seen_openings))
       return SampleFault::kSize;
     if (m.viewpoint_ranges().size() != viewpoints * m.sectors()) return SampleFault::kInconsistent;
+  }
+  return SampleFault::kNone;
+}
+
+SampleFault check(const gen::MapUpdates& s, const SampleLimits& l, int scans, std::uint32_t grid_cells) {
+  if (auto f = ids(s.env_id(), s.robot_id(), l); f != SampleFault::kNone) return f;
+  if (s.tick() > l.max_tick) return SampleFault::kFuture;  // beyond any episode
+  if (s.scans().size() > static_cast<size_t>(scans)) return SampleFault::kSize;
+  for (size_t k = 0; k < s.scans().size(); ++k) {
+    const gen::MapScan& m = s.scans()[k];
+    if (m.tick() > s.tick() || (k > 0 && m.tick() <= s.scans()[k - 1].tick())) return SampleFault::kInconsistent;
+    if (!std::isfinite(m.x_m()) || !std::isfinite(m.y_m())) return SampleFault::kNonFinite;
+    for (float r : m.ranges_m()) {
+      if (!std::isfinite(r)) return SampleFault::kNonFinite;
+      if (r < 0.0f) return SampleFault::kValue;
+    }
+  }
+  if (s.keyframe_cells() == 0 && s.keyframe().empty()) return SampleFault::kNone;
+  if (s.keyframe_cells() != grid_cells) return SampleFault::kSize;
+  if (s.keyframe().size() != (static_cast<size_t>(s.keyframe_cells()) + 3) / 4) return SampleFault::kInconsistent;
+  for (size_t i = 0; i < s.keyframe_cells(); ++i) {
+    if (((s.keyframe()[i / 4] >> (2 * (i % 4))) & 3u) == 3u) return SampleFault::kValue;
   }
   return SampleFault::kNone;
 }

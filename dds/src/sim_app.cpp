@@ -18,6 +18,7 @@
 #include "mapless/dds/qos.hpp"
 #include "mapless/dds/sample_check.hpp"
 #include "mapless/trainer/evaluate.hpp"
+#include "mapless/trainer/frontier.hpp"
 #include "mapless/trainer/team_env.hpp"
 #include "mapless_ddsPubSubTypes.h"
 
@@ -41,6 +42,7 @@ struct SimApp::Impl {
     std::vector<mapless::Action> actions;
     std::vector<bool> got;
     record::Episode record;
+    Cell frame_origin{};  // where the team frame's origin lies on the episode's grid
   };
 
   ExperimentFile experiment;
@@ -163,6 +165,11 @@ struct SimApp::Impl {
     const StepResult& res = env.world.last();
     const int parts = batch_parts(options.envs);
     const auto batch = [&](int r) { return static_cast<size_t>(r * parts + batch_part(e)); };
+    if (res.step == 0) env.frame_origin = team_frame_origin(res);
+    const GridMap& grid = env.world.map().grid();
+    // A grid too large for the sample's 16 bits reads as none (0 x 0): a frontier agent refuses it.
+    const bool fits = grid.width <= 65535 && grid.height <= 65535 && std::abs(env.frame_origin.x) <= 32767 &&
+                      std::abs(env.frame_origin.y) <= 32767;
     for (int r = 0; r < robots && !res.done; ++r) {
       const RobotStep& rs = res.robots[static_cast<size_t>(r)];
       gen::LaserScan& scan_msg = scan_batches[batch(r)].scans().emplace_back();
@@ -180,6 +187,10 @@ struct SimApp::Impl {
       in_sight[static_cast<size_t>(r)] = experiment.config.comm().line_of_sight() ? env.world.in_sight_mask(r) : 0;
       scan_msg.in_sight(in_sight[static_cast<size_t>(r)]);
       team_state_features(env.world, r, scan_msg.team_state());
+      scan_msg.map_width_cells(fits ? static_cast<std::uint16_t>(grid.width) : 0);
+      scan_msg.map_height_cells(fits ? static_cast<std::uint16_t>(grid.height) : 0);
+      scan_msg.origin_x_cells(fits ? static_cast<std::int16_t>(env.frame_origin.x) : 0);
+      scan_msg.origin_y_cells(fits ? static_cast<std::int16_t>(env.frame_origin.y) : 0);
     }
     for (int r = 0; r < robots; ++r) {
       const RobotStep& rs = res.robots[static_cast<size_t>(r)];

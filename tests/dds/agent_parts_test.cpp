@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -13,6 +15,7 @@
 #include "mapless/dds/policy_versions.hpp"
 #include "mapless/dds/rollout_builder.hpp"
 #include "mapless/dds/sample_check.hpp"
+#include "mapless/dds/map_wire.hpp"
 #include "mapless/dds/seen_wire.hpp"
 
 namespace mapless::dds {
@@ -261,6 +264,71 @@ LaserScan corridor_scan() {
     s[static_cast<size_t>(b)] = sn < 1e-9 ? 3.5f : static_cast<float>(std::min(3.5, 0.5 / sn));
   }
   return s;
+}
+
+TEST(MapWire, AFrontierRobotsMessageUnpacksToTheSameUpdatesAndKeyframe) {
+  // Given a message of three updates and a keyframe of 4 x 3 + 1 cells (not a multiple of 4)
+  MapMessage m;
+  for (int k = 0; k < 3; ++k) {
+    auto u = std::make_shared<MapUpdate>();
+    u->tick = 10 + k;
+    u->x_m = static_cast<float>(1.3 + k);
+    u->y_m = static_cast<float>(-0.7 * k);
+    for (int b = 0; b < kNumBeams; ++b) u->scan[static_cast<size_t>(b)] = 0.01f * static_cast<float>(b + k);
+    m.updates.push_back(u);
+  }
+  auto states = std::make_shared<std::vector<std::uint8_t>>();
+  for (int i = 0; i < 13; ++i) states->push_back(static_cast<std::uint8_t>((i * 7) % 3));
+  m.keyframe = states;
+  // When it is packed into a sample and read back
+  mapless::msg::MapUpdates sample;
+  sample.env_id(0);
+  sample.robot_id(1);
+  sample.tick(12);
+  pack_map(m, sample);
+  const MapMessage back = unpack_map(sample);
+  // Then every tick, pose, range and cell is the same, the keyframe in 2 bits a cell
+  EXPECT_EQ(sample.keyframe().size(), 4u);
+  ASSERT_EQ(back.updates.size(), 3u);
+  for (size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(back.updates[k]->tick, m.updates[k]->tick);
+    EXPECT_EQ(back.updates[k]->x_m, m.updates[k]->x_m);
+    EXPECT_EQ(back.updates[k]->y_m, m.updates[k]->y_m);
+    EXPECT_EQ(back.updates[k]->scan, m.updates[k]->scan);
+  }
+  ASSERT_TRUE(back.keyframe);
+  EXPECT_EQ(*back.keyframe, *states);
+  // and a sample the robot could have sent passes the receiver's check, for its grid only
+  SampleLimits l;
+  l.robots = 2;
+  l.max_tick = 100;
+  EXPECT_EQ(check(sample, l, 3, 13), SampleFault::kNone);
+  EXPECT_EQ(check(sample, l, 3, 14), SampleFault::kSize);   // another grid
+  EXPECT_EQ(check(sample, l, 2, 13), SampleFault::kSize);   // more history than the experiment sends
+  mapless::msg::MapUpdates bad = sample;
+  bad.keyframe()[3] = 0xFF;  // a cell of state 3 (the padding is cells 13 to 15)
+  EXPECT_EQ(check(bad, l, 3, 13), SampleFault::kValue);
+  bad = sample;
+  bad.keyframe().pop_back();
+  EXPECT_EQ(check(bad, l, 3, 13), SampleFault::kInconsistent);
+  bad = sample;
+  bad.scans()[1].tick(10);  // not after the one before
+  EXPECT_EQ(check(bad, l, 3, 13), SampleFault::kInconsistent);
+  bad = sample;
+  bad.scans()[2].tick(13);  // after the sample's own tick
+  EXPECT_EQ(check(bad, l, 3, 13), SampleFault::kInconsistent);
+  bad = sample;
+  bad.scans()[0].ranges_m()[5] = std::nanf("");
+  EXPECT_EQ(check(bad, l, 3, 13), SampleFault::kNonFinite);
+  bad = sample;
+  bad.scans()[0].ranges_m()[5] = -1.0f;
+  EXPECT_EQ(check(bad, l, 3, 13), SampleFault::kValue);
+  bad = sample;
+  bad.scans()[0].y_m(std::numeric_limits<float>::infinity());
+  EXPECT_EQ(check(bad, l, 3, 13), SampleFault::kNonFinite);
+  bad = sample;
+  bad.robot_id(2);
+  EXPECT_EQ(check(bad, l, 3, 13), SampleFault::kRobotId);
 }
 
 TEST(SeenWire, AMemoryPackedIntoATrajectoryUnpacksToTheSameMessage) {

@@ -7,8 +7,9 @@
 # per robot in the order the decisions are made, which interleaves environments), and the episodes
 # that finish first are compared with the same episodes in one process. With BASELINE (openings)
 # both drive the robots by that baseline: the hand-made explorer, whose memories of what was seen
-# travel in the trajectory samples, through the same loss.
-# usage: parity_test.sh DOMAIN WORK [EPISODES [CONFIG [ENVS [BASELINE]]]]
+# travel in the trajectory samples, through the same loss; or frontier, each agent keeping its own
+# grid and sending its map updates on their own topic, taken through the same loss and delay.
+# usage: parity_test.sh BIN SRC [EPISODES [CONFIG [ENVS [BASELINE [OPTIONS]]]]]
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
 episodes="${3:-4}"
@@ -17,9 +18,14 @@ envs="${5:-1}"
 mode=()
 [ "$envs" -gt 1 ] && mode=(--greedy)
 [ -n "${6:-}" ] && mode+=(--baseline "$6")
+# Further options of both runs (the baseline's), as one word: "--map-history 0".
+[ -n "${7:-}" ] && read -r -a extra <<< "$7" && mode+=("${extra[@]}")
+# The frontier agents keep their own grids and send their map updates: in one process, maps sent.
+eval_mode=("${mode[@]}")
+[ "${6:-}" = frontier ] && eval_mode+=(--frontier-maps sent)
 # Episode n has the same seed whatever the environment it runs in; with several environments the
 # run's episodes are those that finished first, among the first episodes + envs.
-"$bin/mapless" eval --config "$cfg" --episodes $((episodes + envs - 1)) "${mode[@]}" --records "$work/eval" > "$work/eval.txt"
+"$bin/mapless" eval --config "$cfg" --episodes $((episodes + envs - 1)) "${eval_mode[@]}" --records "$work/eval" > "$work/eval.txt"
 "$bin/mapless" launch --domain "$domain" --config "$cfg" --episodes "$episodes" --envs "$envs" "${mode[@]}" --out "$work/launch" > "$work/launch.txt" 2> "$work/launch.err" || {
   echo "mapless launch failed:"; cat "$work/launch.err"; tail -n 20 "$work/launch/"*.log; exit 1; }
 n_launch=$(ls "$work/launch/records" | wc -l)

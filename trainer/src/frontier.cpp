@@ -108,11 +108,11 @@ std::uint8_t FrontierPlanner::block_teammates(int r, int start, const HeardPosit
 }
 
 void FrontierPlanner::anchor(const StepResult& state) {
-  if (origin_known_) return;
-  // The team frame's origin: robot 0's cell at the start, where its pose is 0 (no drift yet).
-  const RobotStep& r0 = state.robots.front();
-  origin_ = {r0.cell.x - static_cast<int>(std::lround(r0.pose.x_m / kCellSizeM)),
-             r0.cell.y - static_cast<int>(std::lround(r0.pose.y_m / kCellSizeM))};
+  if (!origin_known_) anchor_at(team_frame_origin(state));
+}
+
+void FrontierPlanner::anchor_at(Cell origin) {
+  origin_ = origin;
   origin_known_ = true;
 }
 
@@ -182,19 +182,23 @@ void FrontierPlanner::plan(std::span<const Pose> poses, std::span<const LaserSca
       }
     }
     claimed_[static_cast<size_t>(r)] = goal;
-    if (goal < 0) {
-      // Nothing left to reach: a move that does not hit anything the scan shows.
-      const ZoneEncoder enc(config::ZoneConfig{});
-      actions[static_cast<size_t>(r)] = random_walk_action(enc.encode(*scans[static_cast<size_t>(r)]), rng_, clear);
-      continue;
-    }
-    int step = goal;
-    while (parent_[static_cast<size_t>(step)] != start) step = parent_[static_cast<size_t>(step)];
-    const int dx = step % width_ - c.x, dy = step / width_ - c.y;
-    for (int a = 0; a < kNumActions; ++a) {
-      if (kActionDx[a] == dx && kActionDy[a] == dy) actions[static_cast<size_t>(r)] = static_cast<Action>(a);
-    }
+    actions[static_cast<size_t>(r)] = first_move(parent_.data(), start, goal, *scans[static_cast<size_t>(r)], clear);
   }
+}
+
+Action FrontierPlanner::first_move(const int* parent, int start, int goal, const LaserScan& scan, std::uint8_t clear) {
+  if (goal < 0) {
+    // Nothing left to reach: a move that does not hit anything the scan shows.
+    const ZoneEncoder enc(config::ZoneConfig{});
+    return random_walk_action(enc.encode(scan), rng_, clear);
+  }
+  int step = goal;
+  while (parent[step] != start) step = parent[step];
+  const int dx = step % width_ - start % width_, dy = step / width_ - start / width_;
+  for (int a = 0; a < kNumActions; ++a) {
+    if (kActionDx[static_cast<size_t>(a)] == dx && kActionDy[static_cast<size_t>(a)] == dy) return static_cast<Action>(a);
+  }
+  return Action{};  // unreachable: a parent chain's first cell is next to its start
 }
 
 void FrontierPlanner::act_coordinated(std::span<const LaserScan* const> scans, std::span<Action> actions,
@@ -303,22 +307,10 @@ void FrontierPlanner::act_coordinated(std::span<const LaserScan* const> scans, s
   }
   for (int r = 0; r < n; ++r) {
     if (!known_[static_cast<size_t>(r)]) continue;
-    const int goal = goals_[static_cast<size_t>(r)];
-    if (goal < 0) {
-      const ZoneEncoder enc(config::ZoneConfig{});
-      actions[static_cast<size_t>(r)] =
-          random_walk_action(enc.encode(*scans[static_cast<size_t>(r)]), rng_, clear_[static_cast<size_t>(r)]);
-      continue;
-    }
-    const int* parent = &parents_[cells * static_cast<size_t>(r)];
     const Cell c = believed_[static_cast<size_t>(r)];
-    const int start = index(c.x, c.y);
-    int step = goal;
-    while (parent[step] != start) step = parent[step];
-    const int dx = step % width_ - c.x, dy = step / width_ - c.y;
-    for (int a = 0; a < kNumActions; ++a) {
-      if (kActionDx[static_cast<size_t>(a)] == dx && kActionDy[static_cast<size_t>(a)] == dy) actions[static_cast<size_t>(r)] = static_cast<Action>(a);
-    }
+    actions[static_cast<size_t>(r)] = first_move(&parents_[cells * static_cast<size_t>(r)], index(c.x, c.y),
+                                                 goals_[static_cast<size_t>(r)], *scans[static_cast<size_t>(r)],
+                                                 clear_[static_cast<size_t>(r)]);
   }
 }
 
@@ -337,143 +329,194 @@ int map_message_bytes(int updates, int keyframe_cells) {
   return 2 + updates * kMapUpdateBytes + (keyframe_cells > 0 ? 4 + (keyframe_cells + 3) / 4 : 0);
 }
 
+Cell team_frame_origin(const StepResult& first) {
+  const RobotStep& r0 = first.robots.front();
+  return {r0.cell.x - static_cast<int>(std::lround(r0.pose.x_m / kCellSizeM)),
+          r0.cell.y - static_cast<int>(std::lround(r0.pose.y_m / kCellSizeM))};
+}
+
+void heard_positions(const ExplorationModule& module, std::vector<Pose>& out) {
+  out.clear();
+  for (int j = 0; j < module.num_robots(); ++j) {
+    const auto v = module.received(j);
+    if (v.size() >= 2) out.push_back({v[0], v[1], 0.0});
+  }
+}
+
+namespace {
+void check_sharing_options(const MapSharingOptions& o) {
+  if (o.history_ticks < 0 || o.history_ticks > 16) {
+    throw BuildError("frontier map sharing: history_ticks " + std::to_string(o.history_ticks) + " outside [0, 16]");
+  }
+  if (o.keyframe_ticks < 0 || o.keyframe_ticks > 100000) {
+    throw BuildError("frontier map sharing: keyframe_ticks " + std::to_string(o.keyframe_ticks) + " outside [0, 100000]");
+  }
+}
+}  // namespace
+
+FrontierRobot::FrontierRobot(const config::WorldConfig& world, std::uint64_t seed, int robot, bool avoid_teammates,
+                             FrontierAssignment assignment, MapSharingOptions options)
+    : laser_range_m_(world.laser_range_m()),
+      known_radius_m_(world.exploration_radius_m()),
+      team_size_(world.num_robots()),
+      seed_(seed),
+      robot_(robot),
+      avoid_(avoid_teammates),
+      assignment_(assignment),
+      options_(options) {
+  check_sharing_options(options_);
+}
+
+void FrontierRobot::begin_episode(int width, int height, Cell origin, int robots) {
+  // Every replica draws as the shared planner does (the same seed), so that with nothing lost
+  // their random moves agree too.
+  if (!planner_ || planner_->width() != width || planner_->height() != height) {
+    planner_ = std::make_unique<FrontierPlanner>(width, height, laser_range_m_, known_radius_m_, team_size_, seed_, assignment_);
+  }
+  planner_->reset();
+  planner_->anchor_at(origin);
+  robots_ = robots;
+  history_.clear();
+  inbox_.clear();
+  taken_.assign(static_cast<size_t>(robots), -1);
+  poses_.assign(static_cast<size_t>(robots), Pose{});
+  scans_.assign(static_cast<size_t>(robots), LaserScan{});
+  known_.assign(static_cast<size_t>(robots), 0);
+  heard_.assign(static_cast<size_t>(robots), {});
+}
+
+const MapMessage& FrontierRobot::observe(std::int64_t tick, const Pose& pose, const LaserScan& scan) {
+  auto u = std::make_shared<MapUpdate>();
+  u->tick = tick;
+  u->x_m = static_cast<float>(pose.x_m);
+  u->y_m = static_cast<float>(pose.y_m);
+  u->scan = scan;
+  history_.push_back(std::move(u));
+  if (static_cast<int>(history_.size()) > options_.history_ticks + 1) history_.erase(history_.begin());
+  sent_.updates.clear();
+  sent_.keyframe.reset();
+  if (!options_.share || robots_ < 2) return sent_;
+  sent_.updates = history_;
+  if (options_.keyframe_ticks > 0 && tick > 0 && tick % options_.keyframe_ticks == 0) {
+    const auto st = planner_->states();  // before this tick's scans: act() takes them
+    sent_.keyframe = std::make_shared<const std::vector<std::uint8_t>>(st.begin(), st.end());
+  }
+  return sent_;
+}
+
+void FrontierRobot::receive(int from, const MapMessage& message, std::uint64_t due_tick) {
+  inbox_.push_back({due_tick, from, message});
+}
+
+Action FrontierRobot::act(std::int64_t tick, std::span<const Pose> heard) {
+  // What reaches this robot by this tick, taken in the order of (tick, sender): its own update and
+  // every teammate's it has not taken yet. With nothing lost or late that is this tick's scans in
+  // robot order, as the shared grid takes them.
+  order_.clear();
+  taking_.clear();
+  keyframes_.clear();
+  const auto take = [&](int from, const std::shared_ptr<const MapUpdate>& u) {
+    if (u->tick <= taken_[static_cast<size_t>(from)]) return;
+    for (const auto& [t, f] : order_) {
+      if (t == u->tick && f == from) return;  // already in this tick's list
+    }
+    order_.emplace_back(u->tick, from);
+    taking_.push_back(u);
+  };
+  if (!history_.empty()) take(robot_, history_.back());
+  size_t kept = 0;
+  for (size_t m = 0; m < inbox_.size(); ++m) {
+    Pending& p = inbox_[m];
+    if (p.due > static_cast<std::uint64_t>(tick)) {
+      if (kept != m) inbox_[kept] = std::move(p);
+      ++kept;
+      continue;
+    }
+    for (const auto& u : p.message.updates) take(p.from, u);
+    if (p.message.keyframe) keyframes_.push_back(p.message.keyframe);
+  }
+  inbox_.resize(kept);
+  sorted_.resize(order_.size());
+  for (size_t k = 0; k < sorted_.size(); ++k) sorted_[k] = k;
+  std::sort(sorted_.begin(), sorted_.end(), [&](size_t a, size_t b) { return order_[a] < order_[b]; });
+  for (const size_t k : sorted_) {
+    const auto [t, from] = order_[k];
+    const MapUpdate& u = *taking_[k];
+    planner_->add_scan(u.pose(), u.scan);
+    auto& taken = taken_[static_cast<size_t>(from)];
+    if (t > taken) {
+      taken = t;
+      poses_[static_cast<size_t>(from)] = u.pose();
+      scans_[static_cast<size_t>(from)] = u.scan;
+      known_[static_cast<size_t>(from)] = 1;
+    }
+  }
+  taking_.clear();
+  for (const auto& k : keyframes_) planner_->fill_unknown(*k);
+  keyframes_.clear();
+  const int n = robots_;
+  if (avoid_) {
+    // For itself, what its module heard; in a teammate's place, the others as this robot knows them.
+    for (int r = 0; r < n; ++r) {
+      auto& h = heard_[static_cast<size_t>(r)];
+      h.clear();
+      if (r == robot_) {
+        h.assign(heard.begin(), heard.end());
+        continue;
+      }
+      for (int j = 0; j < n; ++j) {
+        if (j != r && known_[static_cast<size_t>(j)]) h.push_back(poses_[static_cast<size_t>(j)]);
+      }
+    }
+  }
+  scan_ptrs_.resize(static_cast<size_t>(n));
+  for (int j = 0; j < n; ++j) scan_ptrs_[static_cast<size_t>(j)] = &scans_[static_cast<size_t>(j)];
+  actions_.assign(static_cast<size_t>(n), Action{});
+  planner_->plan(poses_, scan_ptrs_, known_, actions_, avoid_ ? &heard_ : nullptr);
+  return actions_[static_cast<size_t>(robot_)];
+}
+
 FrontierMapSharing::FrontierMapSharing(const config::WorldConfig& world, std::uint64_t seed, bool avoid_teammates,
                                        FrontierAssignment assignment, MapSharingOptions options)
     : world_(world), seed_(seed), avoid_(avoid_teammates), assignment_(assignment), options_(options) {
-  if (options_.history_ticks < 0 || options_.history_ticks > 16) {
-    throw BuildError("frontier map sharing: history_ticks " + std::to_string(options_.history_ticks) + " outside [0, 16]");
-  }
-  if (options_.keyframe_ticks < 0 || options_.keyframe_ticks > 100000) {
-    throw BuildError("frontier map sharing: keyframe_ticks " + std::to_string(options_.keyframe_ticks) +
-                     " outside [0, 100000]");
-  }
+  check_sharing_options(options_);
 }
 
 TeamPolicy FrontierMapSharing::policy() {
   return [this](const TeamEnv& env, std::span<Action> actions) { act(env, actions); };
 }
 
-void FrontierMapSharing::begin_episode(const TeamEnv& env) {
-  const int n = env.num_robots();
-  const GridMap& g = env.world().map().grid();
-  robots_.resize(static_cast<size_t>(n));
-  for (auto& r : robots_) {
-    // Every replica draws as the shared planner does (the same seed), so that with nothing lost
-    // their random moves agree too.
-    if (!r.planner || r.planner->width() != g.width || r.planner->height() != g.height) {
-      r.planner = std::make_unique<FrontierPlanner>(g.width, g.height, world_.laser_range_m(),
-                                                    world_.exploration_radius_m(), world_.num_robots(), seed_, assignment_);
-    }
-    r.planner->reset();
-    r.planner->anchor(env.last());
-    r.history.clear();
-    r.inbox.clear();
-    r.taken.assign(static_cast<size_t>(n), -1);
-    r.poses.assign(static_cast<size_t>(n), Pose{});
-    r.scans.assign(static_cast<size_t>(n), LaserScan{});
-    r.known.assign(static_cast<size_t>(n), 0);
-  }
-}
-
 void FrontierMapSharing::act(const TeamEnv& env, std::span<Action> actions) {
   const int n = env.num_robots();
   const auto tick = static_cast<std::int64_t>(env.last().step);
-  if (tick == 0 || static_cast<int>(robots_.size()) != n) begin_episode(env);
-  // Each robot's update of this tick, and its message: its latest updates and, on a keyframe tick,
-  // its grid as it stood before this tick.
-  for (int j = 0; j < n; ++j) {
-    auto& me = robots_[static_cast<size_t>(j)];
-    auto u = std::make_shared<Update>();
-    u->tick = tick;
-    u->pose = env.last().robots[static_cast<size_t>(j)].pose;
-    u->scan = env.last().robots[static_cast<size_t>(j)].scan;
-    me.history.push_back(std::move(u));
-    if (static_cast<int>(me.history.size()) > options_.history_ticks + 1) me.history.erase(me.history.begin());
+  if (tick == 0 || static_cast<int>(robots_.size()) != n) {
+    const GridMap& g = env.world().map().grid();
+    while (static_cast<int>(robots_.size()) < n) {
+      robots_.emplace_back(world_, seed_, static_cast<int>(robots_.size()), avoid_, assignment_, options_);
+    }
+    robots_.erase(robots_.begin() + n, robots_.end());
+    const Cell origin = team_frame_origin(env.last());
+    for (auto& r : robots_) r.begin_episode(g.width, g.height, origin, n);
   }
-  if (options_.share && n > 1) {
-    for (int j = 0; j < n; ++j) {
-      auto& me = robots_[static_cast<size_t>(j)];
-      std::shared_ptr<const std::vector<std::uint8_t>> keyframe;
-      if (options_.keyframe_ticks > 0 && tick > 0 && tick % options_.keyframe_ticks == 0) {
-        const auto st = me.planner->states();
-        keyframe = std::make_shared<const std::vector<std::uint8_t>>(st.begin(), st.end());
-      }
-      const int bytes = map_message_bytes(static_cast<int>(me.history.size()), keyframe ? static_cast<int>(keyframe->size()) : 0);
-      bytes_sent_ += static_cast<std::uint64_t>(bytes);
-      most_bytes_ = std::max(most_bytes_, bytes);
-      for (int to = 0; to < n; ++to) {
-        if (to == j || !env.delivered(to, j)) continue;
-        Message m;
-        m.due = static_cast<std::uint64_t>(tick) + static_cast<std::uint64_t>(env.comm(to).delay_ticks());
-        m.from = j;
-        m.updates = me.history;
-        m.keyframe = keyframe;
-        robots_[static_cast<size_t>(to)].inbox.push_back(std::move(m));
-      }
+  // Every robot's message of this tick first (a keyframe is its grid before this tick), then the
+  // deliveries, then the moves.
+  for (int j = 0; j < n; ++j) {
+    const RobotStep& rs = env.last().robots[static_cast<size_t>(j)];
+    const MapMessage& m = robots_[static_cast<size_t>(j)].observe(tick, rs.pose, rs.scan);
+    if (m.updates.empty()) continue;
+    const int bytes = m.bytes();
+    bytes_sent_ += static_cast<std::uint64_t>(bytes);
+    most_bytes_ = std::max(most_bytes_, bytes);
+    for (int to = 0; to < n; ++to) {
+      if (to == j || !env.delivered(to, j)) continue;
+      robots_[static_cast<size_t>(to)].receive(
+          j, m, static_cast<std::uint64_t>(tick) + static_cast<std::uint64_t>(env.comm(to).delay_ticks()));
     }
   }
   robot_ticks_ += static_cast<std::uint64_t>(n);
-  if (avoid_) {
-    heard_.resize(static_cast<size_t>(n));
-    for (int r = 0; r < n; ++r) {
-      auto& mine = heard_[static_cast<size_t>(r)];
-      mine.clear();
-      for (int j = 0; j < n; ++j) {
-        const auto v = env.module(r).received(j);
-        if (v.size() >= 2) mine.push_back({v[0], v[1], 0.0});
-      }
-    }
-  }
-  scratch_actions_.resize(static_cast<size_t>(n));
   for (int r = 0; r < n; ++r) {
-    auto& me = robots_[static_cast<size_t>(r)];
-    // What reaches robot r by this tick, taken in the order of (tick, sender): its own update and
-    // every teammate's it has not taken yet. With nothing lost or late that is this tick's scans
-    // in robot order, as the shared grid takes them.
-    order_.clear();
-    taking_.clear();
-    const auto take = [&](int from, const std::shared_ptr<const Update>& u) {
-      if (u->tick <= me.taken[static_cast<size_t>(from)]) return;
-      for (const auto& [t, f] : order_) {
-        if (t == u->tick && f == from) return;  // already in this tick's list
-      }
-      order_.emplace_back(u->tick, from);
-      taking_.push_back(u.get());
-    };
-    take(r, me.history.back());
-    std::vector<std::shared_ptr<const std::vector<std::uint8_t>>> keyframes;
-    size_t kept = 0;
-    for (size_t m = 0; m < me.inbox.size(); ++m) {
-      Message& msg = me.inbox[m];
-      if (msg.due > static_cast<std::uint64_t>(tick)) {
-        if (kept != m) me.inbox[kept] = std::move(msg);
-        ++kept;
-        continue;
-      }
-      for (const auto& u : msg.updates) take(msg.from, u);
-      if (msg.keyframe) keyframes.push_back(msg.keyframe);
-    }
-    me.inbox.resize(kept);
-    std::vector<size_t> idx(order_.size());
-    for (size_t k = 0; k < idx.size(); ++k) idx[k] = k;
-    std::sort(idx.begin(), idx.end(), [&](size_t a, size_t b) { return order_[a] < order_[b]; });
-    for (const size_t k : idx) {
-      const auto [t, from] = order_[k];
-      const Update& u = *taking_[k];
-      me.planner->add_scan(u.pose, u.scan);
-      auto& taken = me.taken[static_cast<size_t>(from)];
-      if (t > taken) {
-        taken = t;
-        me.poses[static_cast<size_t>(from)] = u.pose;
-        me.scans[static_cast<size_t>(from)] = u.scan;
-        me.known[static_cast<size_t>(from)] = 1;
-      }
-    }
-    for (const auto& k : keyframes) me.planner->fill_unknown(*k);
-    scan_ptrs_.resize(static_cast<size_t>(n));
-    for (int j = 0; j < n; ++j) scan_ptrs_[static_cast<size_t>(j)] = &me.scans[static_cast<size_t>(j)];
-    me.planner->plan(me.poses, scan_ptrs_, me.known, scratch_actions_, avoid_ ? &heard_ : nullptr);
-    actions[static_cast<size_t>(r)] = scratch_actions_[static_cast<size_t>(r)];
+    if (avoid_) heard_positions(env.module(r), heard_);
+    actions[static_cast<size_t>(r)] = robots_[static_cast<size_t>(r)].act(tick, heard_);
   }
 }
 
@@ -495,14 +538,7 @@ TeamPolicy frontier_policy(const config::WorldConfig& world, std::uint64_t seed,
     if (!avoid_teammates) return p->act(env.last(), actions);
     const int n = env.num_robots();
     heard->resize(static_cast<size_t>(n));
-    for (int r = 0; r < n; ++r) {
-      auto& mine = (*heard)[static_cast<size_t>(r)];
-      mine.clear();
-      for (int j = 0; j < n; ++j) {
-        const auto v = env.module(r).received(j);
-        if (v.size() >= 2) mine.push_back({v[0], v[1], 0.0});
-      }
-    }
+    for (int r = 0; r < n; ++r) heard_positions(env.module(r), (*heard)[static_cast<size_t>(r)]);
     p->act(env.last(), actions, heard.get());
   };
 }

@@ -16,6 +16,26 @@
 
 namespace mapless::dds {
 
+/// The frontier baseline's robot (`mapless-agent --baseline frontier`): the trainer's FrontierRobot,
+/// its map updates sent on mapless/map_updates/K through the same loss as the trajectories; what
+/// `mapless eval --baseline frontier --frontier-maps sent|own` runs in one process. Not in an
+/// inference-only build (MAPLESS_AGENT_ONLY).
+struct FrontierAgentOptions {
+  bool on = false;
+  /// nearest, minpos or utility (FrontierAssignment).
+  std::string assignment = "utility";
+  /// Send map updates (maps sent); off: each robot maps alone (nothing shared).
+  bool share = true;
+  /// MapSharingOptions: ticks of history a message carries again, ticks between keyframes.
+  int history_ticks = 2;
+  int keyframe_ticks = 50;
+  /// Keep out of, and from beside, teammates' heard positions.
+  bool avoid_teammates = true;
+};
+
+/// True when this build's agent has the frontier baseline.
+bool agent_has_frontier();
+
 /// How an agent process runs.
 struct AgentOptions {
   int domain_id = 0;
@@ -28,6 +48,8 @@ struct AgentOptions {
   /// Drive the robot with the hand-made map-free explorer (OpeningsRobot) instead of a policy:
   /// the experiment readied by prepare_openings_experiment, as `mapless eval --baseline openings`.
   bool openings = false;
+  /// Drive the robot with the frontier baseline instead of a policy.
+  FrontierAgentOptions frontier;
   bool greedy = false;
   /// Training: send a rollout every ppo.rollout_steps decisions per environment, act with the
   /// weights the trainer publishes (waiting for each new version after a rollout).
@@ -60,6 +82,12 @@ struct AgentStats {
   std::uint64_t trajectory_bytes = 0;
   /// The largest trajectory element sent, serialized (with its memory), bytes.
   std::uint64_t trajectory_max_bytes = 0;
+  /// The frontier baseline: map update samples sent, their bytes (serialized) and the largest; map
+  /// updates the loss model let through whose sample did not arrive in time.
+  std::uint64_t map_updates_sent = 0;
+  std::uint64_t map_bytes = 0;
+  std::uint64_t map_max_bytes = 0;
+  std::uint64_t map_updates_missing = 0;
   /// From the reception of the last input a decision needed (its scan or another robot's
   /// trajectory) to its action written, microseconds.
   LatencyHistogram decision_latency_us;

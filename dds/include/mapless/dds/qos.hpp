@@ -9,7 +9,7 @@
 namespace mapless::dds {
 
 /// The kinds of topic mapless publishes.
-enum class TopicKind { kScan, kPose, kAction, kTrajectory, kRollout, kPolicy, kSummary, kLinks };
+enum class TopicKind { kScan, kPose, kAction, kTrajectory, kRollout, kPolicy, kSummary, kLinks, kMapUpdates };
 
 /// Topic name of each kind ("mapless/scan", ...).
 const char* topic_name(TopicKind kind);

@@ -41,6 +41,7 @@ enum class SampleTopic : std::uint8_t {
   kRollout,
   kLinks,
   kSummary,
+  kMapUpdates,
   kCount
 };
 
@@ -80,6 +81,11 @@ SampleFault check(const mapless::msg::Pose& s, const SampleLimits& l);
 /// within its counts (kSize), one range per viewpoint and sector (kInconsistent).
 SampleFault check(const mapless::msg::Trajectory& s, const SampleLimits& l);
 SampleFault check(const mapless::msg::Action& s, const SampleLimits& l);
+/// A frontier robot's map updates: at most `scans` scans (kSize), each of a tick no later than the
+/// sample's and after the one before (kInconsistent), ranges finite (kNonFinite) and not negative
+/// (kValue), positions finite; a keyframe of `grid_cells` cells (kSize) in one byte per 4 cells
+/// (kInconsistent), no cell of state 3 (kValue).
+SampleFault check(const mapless::msg::MapUpdates& s, const SampleLimits& l, int scans, std::uint32_t grid_cells);
 SampleFault check(const mapless::msg::StepFeedback& s, const SampleLimits& l);
 /// Link figures: both robots in range and distinct, let_through <= decided, arrived <= sent.
 SampleFault check(const mapless::msg::LinkStats& s, const SampleLimits& l);

@@ -10,6 +10,7 @@
 #include <memory>
 #include <vector>
 
+#include "mapless/agent/exploration_module.hpp"
 #include "mapless/simulator/map_model.hpp"
 #include "mapless/trainer/team_env.hpp"
 
@@ -56,6 +57,9 @@ class FrontierPlanner {
   /// Anchors the team frame at the episode's first tick (robot 0's start cell); later calls do
   /// nothing.
   void anchor(const StepResult& state);
+  /// Anchors the team frame at grid cell `origin` (team_frame_origin of the episode's first tick),
+  /// as anchor() does; for a robot that learns it from the simulator.
+  void anchor_at(Cell origin);
   /// Adds one robot's scan, taken at `pose` (team frame), to the grid.
   void add_scan(const Pose& pose, const LaserScan& scan);
   /// Picks the moves of the robots `known` marks (1), from their poses and scans as last known,
@@ -86,6 +90,9 @@ class FrontierPlanner {
   int index(int x, int y) const { return y * width_ + x; }
   bool in(int x, int y) const { return x >= 0 && y >= 0 && x < width_ && y < height_; }
   bool is_frontier(int i) const;
+  // The first move of the path from `start` to `goal` that `parent` (per cell) holds, or with no
+  // goal (-1) a random-walk move the scan and `clear` allow.
+  Action first_move(const int* parent, int start, int goal, const LaserScan& scan, std::uint8_t clear);
   // Marks (seen_ == epoch_) the cells robot r's search goes around: its teammates' true cells, or
   // the cells within one cell of what it heard of them; returns the moves that keep out of those.
   std::uint8_t block_teammates(int r, int start, const HeardPositions* heard);
@@ -137,13 +144,100 @@ inline constexpr int kMapUpdateBytes = 4 + 8 + 4 * kNumBeams;
 /// many cells (a 4-byte cell count, then 2 bits a cell): a 2-byte update count first.
 int map_message_bytes(int updates, int keyframe_cells);
 
-/// A frontier team whose robots each keep their own grid, from their own scans and from the map
-/// updates (scans, with the pose and tick they were taken at) their teammates send through the
-/// communication module: a message reaches a robot when the module let that tick's trajectory
-/// through (one message carries both), after the module's delay. Each robot runs its own replica
-/// of the team's planner on what it knows (its teammates' last known poses and scans, avoidance by
-/// what its module heard) and takes its own move. With no loss and no delay every replica is the
-/// shared grid of frontier_policy, and the team moves as that team does.
+/// Where the team frame's origin (robot 0's start, where its pose is 0) lies on the map's grid,
+/// from an episode's first tick.
+Cell team_frame_origin(const StepResult& first);
+
+/// The positions robot `module`'s exploration module last received of its teammates (the first
+/// point of each heard trajectory, team frame, metres), in robot order, into `out`.
+void heard_positions(const ExplorationModule& module, std::vector<Pose>& out);
+
+/// One map update: a robot's scan, where it was taken (team frame, metres, as the 32-bit floats
+/// it travels as) and its tick.
+struct MapUpdate {
+  std::int64_t tick = 0;
+  float x_m = 0.0f, y_m = 0.0f;
+  LaserScan scan{};
+  Pose pose() const { return {x_m, y_m, 0.0}; }
+};
+
+/// What a frontier robot sends in a tick: its latest updates, oldest first, and on a keyframe tick
+/// its grid's cell states (FrontierPlanner::states, index y * width + x) as they stood before the
+/// tick. Parts are shared, not copied, between the robots a message reaches.
+struct MapMessage {
+  std::vector<std::shared_ptr<const MapUpdate>> updates;
+  std::shared_ptr<const std::vector<std::uint8_t>> keyframe;
+  /// Bytes on the wire (map_message_bytes).
+  int bytes() const {
+    return map_message_bytes(static_cast<int>(updates.size()), keyframe ? static_cast<int>(keyframe->size()) : 0);
+  }
+};
+
+/// One robot of a frontier team that keeps its own grid, from its own scans and from the map
+/// updates its teammates send; it runs its own replica of the team's planner on what it knows (its
+/// teammates' last known poses and scans) and takes its own move. In a teammate's place the replica
+/// plans around the poses this robot knows of the others; for itself, around what its exploration
+/// module heard. The same code runs a robot of FrontierMapSharing in one process and a DDS agent's
+/// robot (`mapless-agent --baseline frontier`).
+class FrontierRobot {
+ public:
+  /// Robot `robot` of the team; throws BuildError when `options` lie outside their ranges.
+  FrontierRobot(const config::WorldConfig& world, std::uint64_t seed, int robot, bool avoid_teammates,
+                FrontierAssignment assignment, MapSharingOptions options);
+  /// Starts an episode on a grid of width x height cells whose team-frame origin is cell `origin`,
+  /// in a team of `robots`; what arrived for the last episode is dropped. The replica's random
+  /// stream goes on from the last episode's (a new grid size starts it afresh from the seed).
+  void begin_episode(int width, int height, Cell origin, int robots);
+  /// Takes this robot's own scan of `tick`, taken at `pose`, and returns what it sends this tick:
+  /// no updates when it does not share (MapSharingOptions::share off).
+  const MapMessage& observe(std::int64_t tick, const Pose& pose, const LaserScan& scan);
+  /// A teammate's message, taken at the first act() of a tick >= `due_tick`.
+  void receive(int from, const MapMessage& message, std::uint64_t due_tick);
+  /// Takes what has arrived by `tick` (with this robot's own update of observe()), in the order of
+  /// (tick, sender), and picks this robot's move; `heard` is what its exploration module last
+  /// received of its teammates' positions (heard_positions; used with teammate avoidance).
+  Action act(std::int64_t tick, std::span<const Pose> heard);
+
+  const FrontierPlanner& planner() const { return *planner_; }
+  /// The latest tick of robot j's updates taken (-1: none this episode).
+  std::int64_t taken_tick(int j) const { return taken_[static_cast<size_t>(j)]; }
+  bool sharing() const { return options_.share; }
+
+ private:
+  struct Pending {
+    std::uint64_t due = 0;
+    int from = 0;
+    MapMessage message;
+  };
+  double laser_range_m_, known_radius_m_;
+  int team_size_;  // world.num_robots (the planner's claims)
+  std::uint64_t seed_;
+  int robot_;
+  bool avoid_;
+  FrontierAssignment assignment_;
+  MapSharingOptions options_;
+  std::unique_ptr<FrontierPlanner> planner_;
+  int robots_ = 0;
+  std::vector<std::shared_ptr<const MapUpdate>> history_;  // its own latest updates, oldest first
+  MapMessage sent_;
+  std::vector<Pending> inbox_;
+  std::vector<std::int64_t> taken_;  // per robot, the latest tick taken
+  std::vector<Pose> poses_;          // per robot, as last known
+  std::vector<LaserScan> scans_;
+  std::vector<std::uint8_t> known_;
+  HeardPositions heard_;
+  std::vector<std::pair<std::int64_t, int>> order_;  // scratch: (tick, sender) to take
+  std::vector<std::shared_ptr<const MapUpdate>> taking_;
+  std::vector<size_t> sorted_;
+  std::vector<std::shared_ptr<const std::vector<std::uint8_t>>> keyframes_;
+  std::vector<Action> actions_;
+  std::vector<const LaserScan*> scan_ptrs_;
+};
+
+/// A frontier team in one process whose robots are FrontierRobots: a robot's message reaches a
+/// teammate when the communication module let that tick's trajectory through (one message carries
+/// both), after the module's delay. With no loss and no delay every replica is the shared grid of
+/// frontier_policy, and the team moves as that team does.
 class FrontierMapSharing {
  public:
   FrontierMapSharing(const config::WorldConfig& world, std::uint64_t seed, bool avoid_teammates,
@@ -157,44 +251,19 @@ class FrontierMapSharing {
   /// The largest message sent so far, bytes.
   int most_bytes() const { return most_bytes_; }
   /// Robot r's replica (its grid), and the latest tick of robot j's updates it has taken (-1: none).
-  const FrontierPlanner& replica(int r) const { return *robots_[static_cast<size_t>(r)].planner; }
-  std::int64_t taken_tick(int r, int j) const { return robots_[static_cast<size_t>(r)].taken[static_cast<size_t>(j)]; }
+  const FrontierPlanner& replica(int r) const { return robots_[static_cast<size_t>(r)].planner(); }
+  std::int64_t taken_tick(int r, int j) const { return robots_[static_cast<size_t>(r)].taken_tick(j); }
 
  private:
-  struct Update {
-    std::int64_t tick = 0;
-    Pose pose;
-    LaserScan scan{};
-  };
-  struct Message {
-    std::uint64_t due = 0;
-    int from = 0;
-    std::vector<std::shared_ptr<const Update>> updates;
-    std::shared_ptr<const std::vector<std::uint8_t>> keyframe;
-  };
-  struct Robot {
-    std::unique_ptr<FrontierPlanner> planner;
-    std::vector<std::shared_ptr<const Update>> history;  // its own latest updates, oldest first
-    std::vector<Message> inbox;
-    std::vector<std::int64_t> taken;  // per teammate, the latest tick taken
-    std::vector<Pose> poses;          // per teammate, as last known
-    std::vector<LaserScan> scans;
-    std::vector<std::uint8_t> known;
-  };
   void act(const TeamEnv& env, std::span<Action> actions);
-  void begin_episode(const TeamEnv& env);
 
   config::WorldConfig world_;
   std::uint64_t seed_;
   bool avoid_;
   FrontierAssignment assignment_;
   MapSharingOptions options_;
-  std::vector<Robot> robots_;
-  HeardPositions heard_;
-  std::vector<std::pair<std::int64_t, int>> order_;  // scratch: (tick, sender) to take
-  std::vector<const Update*> taking_;
-  std::vector<Action> scratch_actions_;
-  std::vector<const LaserScan*> scan_ptrs_;
+  std::vector<FrontierRobot> robots_;
+  std::vector<Pose> heard_;
   std::uint64_t bytes_sent_ = 0, robot_ticks_ = 0;
   int most_bytes_ = 0;
 };
