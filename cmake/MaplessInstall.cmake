@@ -83,6 +83,9 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(_mapless_agent_depends "libfastrtps2.9, libfastcdr1, libprotobuf32, libstdc++6, libc6")
 set(CPACK_DEBIAN_AGENT_PACKAGE_DEPENDS "${_mapless_agent_depends}")
 set(CPACK_DEBIAN_FULL_PACKAGE_DEPENDS "${_mapless_agent_depends}, libpng16-16, libyaml-cpp0.7, zlib1g")
+# The Python module (python/) is in the full package: it is the core compiled in, for the same
+# researchers; it needs Debian's Python and numpy, which a machine that only simulates can do without.
+set(CPACK_DEBIAN_FULL_PACKAGE_RECOMMENDS "python3, python3-numpy")
 # The full package has the agent's files too: it takes the agent package's place.
 set(CPACK_DEBIAN_FULL_PACKAGE_CONFLICTS mapless-agent)
 set(CPACK_DEBIAN_FULL_PACKAGE_REPLACES mapless-agent)

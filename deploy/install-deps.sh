@@ -26,6 +26,7 @@ packages=(
   zlib1g-dev                                  # CRC32 of MCAP recordings
   chromium                                    # the view's page tested in a headless browser
   cyclonedds-dev cyclonedds-tools             # another DDS implementation in the interoperability test
+  pybind11-dev python3-dev python3-numpy      # the Python module (python/) and its numpy arrays
 )
 cross=no
 if [ "${1:-}" = "--aarch64" ]; then

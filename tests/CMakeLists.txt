@@ -448,3 +448,13 @@ set_tests_properties(dds.discovery_server_profile PROPERTIES RUN_SERIAL TRUE)
 if(MAPLESS_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# The Python module (python/): the PettingZoo Parallel API's rules, episodes equal to mapless eval's
+# records, the batched environment, policy files and bad input, under Debian's interpreter.
+if(MAPLESS_PYTHON_BUILT)
+  add_test(NAME python.module COMMAND ${MAPLESS_PYTHON_EXECUTABLE} -m unittest -v test_mapless
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.module PROPERTIES LABELS python TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MAPLESS_BIN=${CMAKE_BINARY_DIR}/bin;MAPLESS_ROOT=${PROJECT_SOURCE_DIR}"
+    PASS_REGULAR_EXPRESSION "Ran [0-9]+ tests.*OK")
+endif()

@@ -32,7 +32,10 @@ contents)
     /usr/share/mapless/simulator/maps/seed/reference.txt /usr/lib/systemd/system/mapless-agent@.service \
     /usr/share/mapless/deploy/robot/agent.env /usr/lib/cmake/mapless/maplessConfig.cmake \
     /usr/lib/libmapless_simulator.a /usr/include/mapless/simulator/world.hpp /usr/include/mapless/proto/mapless_config.pb.h \
-    /usr/share/doc/mapless/README.md /usr/share/doc/mapless/docs/configuration.md
+    /usr/share/doc/mapless/README.md /usr/share/doc/mapless/docs/configuration.md \
+    /usr/lib/python3/dist-packages/mapless/__init__.py /usr/lib/python3/dist-packages/mapless/spaces.py
+  grep -qE '^/usr/lib/python3/dist-packages/mapless/_mapless\.cpython-[0-9]+-.*\.so$' "$work/full.txt" ||
+    { echo "FAIL: full package lacks the Python module's core (_mapless)"; fail=1; }
   has agent /usr/bin/mapless-agent /usr/lib/systemd/system/mapless-agent@.service \
     /usr/share/mapless/deploy/robot/agent.env /usr/share/mapless/deploy/profiles/udp_loopback.xml
   # The agent package is the agent alone.
@@ -87,6 +90,17 @@ consumer)
     { cat "$work/consumer_configure.log"; exit 1; }
   cmake --build "$work/consumer_build" > "$work/consumer_build.log" 2>&1 || { cat "$work/consumer_build.log"; exit 1; }
   "$work/consumer_build/walk" "$prefix/share/mapless/simulator/maps/seed/reference.txt"
+  # The installed Python module, where this build has it: imported from the prefix, a team stepped.
+  if [ -f "$prefix/lib/python3/dist-packages/mapless/__init__.py" ]; then
+    PYTHONPATH="$prefix/lib/python3/dist-packages" /usr/bin/python3 -c "
+import mapless
+env = mapless.ParallelEnv('$prefix/share/mapless/deploy/experiments/reference.pbtxt', robots=2, seed=1)
+obs, infos = env.reset()
+obs, rewards, *_ = env.step({a: 0 for a in env.agents})
+assert mapless.__file__.startswith('$prefix'), mapless.__file__
+print('package: the installed Python module stepped', len(rewards), 'robots')
+"
+  fi
   echo "package: an outside project found mapless in $prefix and ran the world library"
   ;;
 *) echo "usage: package_test.sh build|contents|agent|consumer BIN SRC BUILD WORK" >&2; exit 2 ;;

@@ -93,6 +93,11 @@ Result<Image> render_episode(const std::vector<std::shared_ptr<const MapModel>>&
     }
   }
 
+  return render_world(world, paths, cell_px);
+}
+
+Image render_world(const World& world, std::span<const std::vector<Cell>> paths, int cell_px) {
+  const int n = world.num_robots();
   const GridMap& g = world.map().grid();
   const int margin = cell_px * 2;
   Image img;
@@ -111,7 +116,9 @@ Result<Image> render_episode(const std::vector<std::shared_ptr<const MapModel>>&
   };
   for (int r = 0; r < n; ++r) {
     const Rgb col = kRobot[static_cast<size_t>(r) % kRobot.size()];
-    const auto& p = paths[static_cast<size_t>(r)];
+    // Without a path, the robot's cell alone.
+    const std::vector<Cell> here{world.cell(r)};
+    const auto& p = static_cast<size_t>(r) < paths.size() && !paths[static_cast<size_t>(r)].empty() ? paths[static_cast<size_t>(r)] : here;
     for (size_t i = 1; i < p.size(); ++i) {
       const auto [x0, y0] = centre(p[i - 1]);
       const auto [x1, y1] = centre(p[i]);

@@ -2,6 +2,7 @@
 // Pictures of episodes like the dissertation's figures 7.12-7.18: obstacles, explored cells, each
 // robot's path in its own colour, start (ring) and end (disc) marks, and a 1 m scale bar.
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,11 @@ struct Image {
 /// record's map is not among `maps` or a replayed step differs from the recorded one.
 Result<Image> render_episode(const std::vector<std::shared_ptr<const MapModel>>& maps, const config::Experiment& experiment,
                              const record::Episode& record, int cell_px = 16);
+
+/// Draws `world` as it stands: obstacles, explored cells, and robot r's path `paths[r]` (cells,
+/// oldest first; its current cell alone when there is none) with its start and end marks,
+/// `cell_px` pixels per cell, and the 1 m scale bar below.
+Image render_world(const World& world, std::span<const std::vector<Cell>> paths, int cell_px = 16);
 
 /// Writes an image as PNG.
 Status write_png(const Image& image, const std::string& path);
