@@ -169,6 +169,7 @@ int bench_targets_command(const std::vector<std::string>& argv) {
                "mapless bench targets");
   std::string core_path = "build/bench/core.json", dds_path = "build/bench/dds.json",
               train_path = "build/bench/train.json", world_path = "build/bench/world.json",
+              python_path = "build/bench/python.json",
               dds_envs_path = "build/bench/dds_envs.json", pair_inproc_path = "build/bench/train_pair_inproc.json",
               pair_dds_path = "build/bench/train_pair_dds.json", lag_inproc_path = "build/bench/train_lag_inproc.json",
               lag_dds_path = "build/bench/train_lag_dds.json", wide_inproc_path = "build/bench/train_wide_inproc.json",
@@ -199,6 +200,8 @@ int bench_targets_command(const std::vector<std::string>& argv) {
   cli.add_option("--dds-envs", dds_envs_path,
                  "JSON of mapless bench dds --envs ... --json (many environments per sample)")
       ->capture_default_str();
+  cli.add_option("--python", python_path, "JSON of deploy/bench-python.py (VectorEnv from Python and in C++)")
+      ->capture_default_str();
   cli.add_option("--dds-memory", dds_memory_path,
                  "JSON of mapless bench dds --baseline openings --json (trajectories with the memory of what was seen)")
       ->capture_default_str();
@@ -209,13 +212,13 @@ int bench_targets_command(const std::vector<std::string>& argv) {
                  pair_inproc = nlohmann::json::object(), pair_dds = nlohmann::json::object(),
                  lag_inproc = nlohmann::json::object(), lag_dds = nlohmann::json::object(),
                  wide_inproc = nlohmann::json::object(), wide_dds = nlohmann::json::object(),
-                 dds_memory = nlohmann::json::array();
+                 dds_memory = nlohmann::json::array(), python = nlohmann::json::object();
   for (auto [path, into] : {std::pair{&core_path, &core}, std::pair{&dds_path, &dds}, std::pair{&train_path, &train},
                             std::pair{&world_path, &world}, std::pair{&dds_envs_path, &dds_envs},
                             std::pair{&pair_inproc_path, &pair_inproc}, std::pair{&pair_dds_path, &pair_dds},
                             std::pair{&lag_inproc_path, &lag_inproc}, std::pair{&lag_dds_path, &lag_dds},
                             std::pair{&wide_inproc_path, &wide_inproc}, std::pair{&wide_dds_path, &wide_dds},
-                            std::pair{&dds_memory_path, &dds_memory}}) {
+                            std::pair{&dds_memory_path, &dds_memory}, std::pair{&python_path, &python}}) {
     if (!std::filesystem::exists(*path)) {
       std::cerr << "mapless bench targets: " << *path << " does not exist (its rows say not measured)\n";
       continue;
@@ -263,6 +266,18 @@ int bench_targets_command(const std::vector<std::string>& argv) {
     if (!v) return row(what, "not measured", t, "");
     row(what, fmt("%.2f", *v / scale) + " " + unit, t, *v / scale >= target ? "yes" : "**no**");
   };
+  {
+    // VectorEnv stepped from Python against the same loop in C++, measured in one run.
+    const std::string what = "Python VectorEnv, 64 environments, random legal moves, against the same loop in C++";
+    if (!python.contains("ratio") || !python["ratio"].is_number()) {
+      row(what, "not measured", ">= 70 %", "");
+    } else {
+      const double r = python["ratio"].get<double>();
+      row(what, fmt("%.0f %%", 100 * r) + fmt(" (%.0f", python.value("python_env_steps_per_s", 0.0) / 1e3) +
+                    fmt(" against %.0f k env-steps/s)", python.value("cpp_env_steps_per_s", 0.0) / 1e3),
+          ">= 70 %", r >= 0.7 ? "yes" : "**no**");
+    }
+  }
   at_least("world step, 1 robot, 360 beams (reference map)", "BM_WorldStep/reference/1", "robot_steps_per_s", 1e6,
            "M robot-steps/s", 1.5);
   // 3.87 M robot-steps/s (median of 5) was this benchmark on the 2-core development machine before

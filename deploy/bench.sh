@@ -7,7 +7,8 @@
 # trained in one process and over DDS side by side (PAIR_STEPS env steps each, default 200,000;
 # TRAIN_PAIR=0 skips it), then large maps (mapless bench world: mapless eval
 # on open 1,000 x 1,000 and 4,000 x 4,000 maps, wall time and peak memory; JSON in
-# build/bench/world.json; WORLD=0 skips it), then one table of the suite's targets beside what was
+# build/bench/world.json; WORLD=0 skips it), then the Python module's VectorEnv against the same
+# loop in C++ (deploy/bench-python.py; JSON in build/bench/python.json; PYTHON=0 skips it), then one table of the suite's targets beside what was
 # measured and, for each target missed, what the same run measured about it (mapless bench
 # targets, which reads the JSON files).
 # The repetitions of the in-process benchmarks are interleaved at random, so that a slow spell of
@@ -87,7 +88,15 @@ if [ "${WORLD:-1}" != 0 ]; then
 else
   world_json="(skipped: WORLD=0)"
 fi
+# The Python module's VectorEnv against the same loop in C++, in one run (PYTHON=0 skips it).
+python_json="$MAPLESS_BUILD/bench/python.json"
+if [ "${PYTHON:-1}" != 0 ] && [ -f "$MAPLESS_BUILD/python/mapless/__init__.py" ]; then
+  PYTHONPATH="$MAPLESS_BUILD/python" /usr/bin/python3 "$MAPLESS_ROOT/deploy/bench-python.py" "$python_json"
+  echo "JSON: $python_json" >&2
+else
+  python_json="(skipped: PYTHON=0 or no Python module in this build)"
+fi
 echo
-"$MAPLESS_BUILD/bin/mapless" bench targets --core "$out" --dds "$dds_json" --train "$train_json" --world "$world_json" \
+"$MAPLESS_BUILD/bin/mapless" bench targets --core "$out" --dds "$dds_json" --train "$train_json" --world "$world_json" --python "$python_json" \
   --dds-envs "${dds_json%dds.json}dds_envs.json" --train-inproc "$pair_inproc" --train-dds "$pair_dds" \
   --train-lag-inproc "$lag_inproc" --train-lag-dds "$lag_dds" --train-wide-inproc "$wide_inproc" --train-wide-dds "$wide_dds"

@@ -22,7 +22,8 @@ endif()
 set(MAPLESS_PYTHON_BUILT ON PARENT_SCOPE)
 set(MAPLESS_PYTHON_EXECUTABLE ${Python_EXECUTABLE} PARENT_SCOPE)
 
-pybind11_add_module(_mapless MODULE src/bindings.cpp)
+# NO_EXTRAS: no link-time optimisation of the binding (its core is in the static libraries).
+pybind11_add_module(_mapless MODULE NO_EXTRAS src/bindings.cpp)
 target_link_libraries(_mapless PRIVATE mapless_trainer mapless_warnings)
 # pybind11's own headers trip -Wshadow and -Wconversion: they are included as system headers.
 target_compile_options(_mapless PRIVATE -Wno-shadow -Wno-conversion)

@@ -236,6 +236,41 @@ class Vector {
     read_actions(actions, {num_envs(), robots_}, actions_);
     {
       py::gil_scoped_release release;
+      step_all();
+    }
+    for (const Status& s : status_) check_ok(s);
+  }
+
+  // `steps` steps of every environment with uniformly drawn legal moves, drawn here: the work of a
+  // Python loop of step() without Python (the benchmark's C++ side). Returns the env steps taken.
+  std::uint64_t step_random(int steps, std::uint64_t seed) {
+    if (steps < 0) throw std::invalid_argument("steps = " + std::to_string(steps) + ": expected >= 0");
+    {
+      py::gil_scoped_release release;
+      Rng rng(seed);
+      for (int t = 0; t < steps; ++t) {
+        for (size_t i = 0; i < actions_.size(); ++i) {
+          const std::int8_t* m = &masks_[i * kNumActions];
+          int allowed[kNumActions], n = 0;
+          for (int a = 0; a < kNumActions; ++a) {
+            if (m[a] != 0) allowed[n++] = a;
+          }
+          actions_[i] = static_cast<Action>(n > 0 ? allowed[rng.uniform_int(static_cast<std::uint32_t>(n))] : 0);
+        }
+        step_all();
+        for (const Status& s : status_) {
+          if (!s.is_ok()) {
+            py::gil_scoped_acquire acquire;
+            check_ok(s);
+          }
+        }
+      }
+    }
+    return static_cast<std::uint64_t>(steps) * envs_.size();
+  }
+
+ private:
+  void step_all() {
       parallel([&](int e) {
         TeamEnv& env = *envs_[static_cast<size_t>(e)];
         const auto R = static_cast<size_t>(robots_);
@@ -254,10 +289,9 @@ class Vector {
           write_observations(e, obs_);
         }
       });
-    }
-    for (const Status& s : status_) check_ok(s);
   }
 
+ public:
   int num_envs() const { return static_cast<int>(envs_.size()); }
   int robots() const { return robots_; }
   int state_size() const { return state_; }
@@ -405,6 +439,7 @@ PYBIND11_MODULE(_mapless, m) {
            py::arg("num_envs"), py::arg("robots") = 0, py::arg("map") = py::none(), py::arg("seed") = 0, py::arg("threads") = 1)
       .def("reset", &Vector::reset, py::arg("seed") = py::none())
       .def("step", &Vector::step, py::arg("actions"))
+      .def("step_random", &Vector::step_random, py::arg("steps"), py::arg("seed") = 1)
       .def_property_readonly("num_envs", &Vector::num_envs)
       .def_property_readonly("robots", &Vector::robots)
       .def_property_readonly("state_size", &Vector::state_size)
