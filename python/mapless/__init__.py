@@ -213,6 +213,29 @@ class Policy:
         with a point encoder (an env's observation_space(agent).shape[0])."""
         return Policy(_mapless.Policy(str(path), int(state_size or 0)))
 
+    @staticmethod
+    def save_mlp(path, layers, robot=0, experiment=None):
+        """Writes an MLP trained elsewhere (PyTorch, say) as a checkpoint the agents and `mapless
+        eval --policy` run: `layers` is [(W, b), ...], W of shape (outputs, inputs) as
+        torch.nn.Linear holds it, tanh between layers, 4 outputs (the moves' logits); `experiment`
+        (a file) is recorded in it. Feedforward actors only. Returns the loaded Policy."""
+        sizes, params = [], []
+        for k, (w, b) in enumerate(layers):
+            w, b = np.asarray(w, dtype=np.float32), np.asarray(b, dtype=np.float32)
+            if w.ndim != 2 or b.shape != (w.shape[0],):
+                raise ValueError(f"layer {k}: W of shape (outputs, inputs) and b of shape (outputs,) expected, got {w.shape} and {b.shape}")
+            if sizes and sizes[-1] != w.shape[1]:
+                raise ValueError(f"layer {k}: {w.shape[1]} inputs after a layer of {sizes[-1]} outputs")
+            if not sizes:
+                sizes.append(w.shape[1])
+            sizes.append(w.shape[0])
+            params.append(w.flatten(order="F"))
+            params.append(b)
+        if not sizes:
+            raise ValueError("layers: at least one (W, b)")
+        _mapless.save_actor(str(path), sizes, np.concatenate(params), int(robot), None if experiment is None else str(experiment))
+        return Policy.load(path)
+
     @property
     def state_size(self):
         return self._p.state_size

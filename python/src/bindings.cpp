@@ -6,6 +6,7 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -16,6 +17,7 @@
 #include "mapless/common/config.hpp"
 #include "mapless/common/rng.hpp"
 #include "mapless/simulator/map_model.hpp"
+#include "mapless/trainer/checkpoint.hpp"
 #include "mapless/trainer/render.hpp"
 #include "mapless/trainer/team_env.hpp"
 #include "mapless/trainer/worker_pool.hpp"
@@ -411,6 +413,40 @@ class Policy {
   std::vector<float> core_, logits_;
 };
 
+// Writes an inference-only checkpoint (an actor, no critic) of an MLP given as layer sizes and flat
+// parameters (checkpoint.proto's layout: per layer its weights, outputs x inputs column-major, then
+// biases; tanh between layers), with the experiment it is for when `experiment` names one.
+void save_actor(const std::string& path, const std::vector<int>& sizes, const py::array_t<float, py::array::c_style | py::array::forcecast>& params,
+                int robot, const std::optional<std::string>& experiment) {
+  if (sizes.size() < 2) throw std::invalid_argument("sizes: at least the inputs and the outputs");
+  if (sizes.back() != kNumActions) {
+    throw std::invalid_argument("sizes: the actor has " + std::to_string(kNumActions) + " outputs (the moves), not " +
+                                std::to_string(sizes.back()));
+  }
+  size_t expected = 0;
+  for (size_t l = 0; l + 1 < sizes.size(); ++l) {
+    if (sizes[l] < 1 || sizes[l + 1] < 1) throw std::invalid_argument("sizes: every layer has at least one unit");
+    expected += static_cast<size_t>(sizes[l]) * static_cast<size_t>(sizes[l + 1]) + static_cast<size_t>(sizes[l + 1]);
+  }
+  if (params.ndim() != 1 || static_cast<size_t>(params.size()) != expected) {
+    throw std::invalid_argument("params: " + std::to_string(expected) + " numbers for these sizes, got " + std::to_string(params.size()));
+  }
+  for (py::ssize_t i = 0; i < params.size(); ++i) {
+    if (!std::isfinite(params.data()[i])) throw std::invalid_argument("params: a NaN or infinite number at index " + std::to_string(i));
+  }
+  checkpoint::Checkpoint ckpt;
+  ckpt.set_schema_version(kCheckpointSchemaVersion);
+  ckpt.set_robot(robot);
+  for (int n : sizes) ckpt.mutable_actor()->add_sizes(n);
+  ckpt.mutable_actor()->mutable_params()->Add(params.data(), params.data() + params.size());
+  if (experiment) {
+    auto e = load_experiment(*experiment, MapFiles::kIgnore);
+    if (!e.ok()) throw std::invalid_argument(e.status().message());
+    *ckpt.mutable_experiment() = e->config;
+  }
+  check_ok(save_checkpoint(ckpt, path));
+}
+
 }  // namespace
 }  // namespace mapless
 
@@ -459,4 +495,6 @@ PYBIND11_MODULE(_mapless, m) {
       .def("reset", &Policy::reset)
       .def("logits", &Policy::logits, py::arg("state"))
       .def("act", &Policy::act, py::arg("state"), py::arg("mask") = py::none());
+  m.def("save_actor", &save_actor, py::arg("path"), py::arg("sizes"), py::arg("params"), py::arg("robot") = 0,
+        py::arg("experiment") = py::none());
 }

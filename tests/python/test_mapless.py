@@ -212,6 +212,36 @@ class Vectorised(unittest.TestCase):
         self.assertTrue(all(np.array_equal(x, y) for x, y in zip(a, b)))
 
 
+class PolicyFiles(unittest.TestCase):
+    def test_an_mlp_trained_elsewhere_is_saved_as_a_checkpoint_that_acts_as_its_forward(self):
+        # Given an MLP of 208 inputs, 64 and 32 tanh units and 4 logits, as torch.nn.Linear holds it
+        rng = np.random.default_rng(4)
+        shapes = [(64, 208), (32, 64), (4, 32)]
+        layers = [(rng.normal(0, 0.3, s).astype(np.float32), rng.normal(0, 0.1, s[0]).astype(np.float32)) for s in shapes]
+        with tempfile.TemporaryDirectory() as folder:
+            path = os.path.join(folder, "robot0.ckpt")
+            # When it is saved as a checkpoint and loaded back as the agents load one
+            policy = mapless.Policy.save_mlp(path, layers, experiment=LOSSY)
+            self.assertEqual(policy.state_size, 208)
+            # Then its logits are the network's forward (tanh between layers) on any state
+            for _ in range(20):
+                x = rng.normal(0, 1, 208).astype(np.float32)
+                h = x
+                for k, (w, b) in enumerate(layers):
+                    h = w.astype(np.float64) @ h + b
+                    if k < len(layers) - 1:
+                        h = np.tanh(h)
+                np.testing.assert_allclose(policy.logits(x), h, rtol=1e-5, atol=1e-5)
+            # and `mapless eval` runs it as robot 1's policy
+            out = subprocess.run([os.path.join(BIN, "mapless"), "eval", "--config", LOSSY, "--episodes", "1",
+                                  "--policy", f"1={path}"], capture_output=True, text=True)
+            self.assertEqual(out.returncode, 0, out.stderr)
+            with self.assertRaisesRegex(ValueError, "4 outputs"):
+                mapless.Policy.save_mlp(path, layers[:2])
+            with self.assertRaisesRegex(ValueError, "layer 1: 63 inputs"):
+                mapless.Policy.save_mlp(path, [layers[0], (np.zeros((4, 63)), np.zeros(4))])
+
+
 class BadInput(unittest.TestCase):
     def test_a_missing_or_malformed_experiment_file_is_named(self):
         with self.assertRaisesRegex(ValueError, "no_such_file.pbtxt"):
