@@ -10,6 +10,7 @@ MAPLESS_ROOT set.
 import os
 import re
 import subprocess
+import sys
 import tempfile
 import unittest
 
@@ -240,6 +241,25 @@ class PolicyFiles(unittest.TestCase):
                 mapless.Policy.save_mlp(path, layers[:2])
             with self.assertRaisesRegex(ValueError, "layer 1: 63 inputs"):
                 mapless.Policy.save_mlp(path, [layers[0], (np.zeros((4, 63)), np.zeros(4))])
+
+
+class Readme(unittest.TestCase):
+    def test_the_readmes_python_snippet_runs_as_written(self):
+        # Every fenced python block after a line "<!-- runnable-python -->" in README.md and docs/,
+        # run from the repository's root by this interpreter.
+        blocks = []
+        for page in [os.path.join(ROOT, "README.md")] + sorted(
+                os.path.join(ROOT, "docs", f) for f in os.listdir(os.path.join(ROOT, "docs")) if f.endswith(".md")):
+            with open(page) as f:
+                blocks += re.findall(r"<!-- runnable-python -->\n```python\n(.*?)```", f.read(), re.S)
+        self.assertGreaterEqual(len(blocks), 1)
+        for code in blocks:
+            out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=120,
+                                 env=dict(os.environ))
+            self.assertEqual(out.returncode, 0, out.stderr)
+            rate, steps = out.stdout.split()
+            self.assertGreater(float(rate), 0.0)
+            self.assertGreater(int(steps), 0)
 
 
 class BadInput(unittest.TestCase):
