@@ -327,6 +327,12 @@ Status AgentApp::run(const std::atomic<bool>& stop) {
           sent ? 100.0 * (1.0 - static_cast<double>(l.arrived) / static_cast<double>(sent)) : 0.0,
           static_cast<unsigned long long>(delivered), static_cast<unsigned long long>(decided),
           decided ? 100.0 * (1.0 - static_cast<double>(delivered) / static_cast<double>(decided)) : 0.0);
+      if (l.arrived > 0) {
+        std::fprintf(stderr, "mapless-agent %d: link %d->%d carried %llu bytes, %.0f a tick (serialized%s)\n",
+                     a.options.robot_id, j, a.options.robot_id, static_cast<unsigned long long>(l.bytes),
+                     static_cast<double>(l.bytes) / static_cast<double>(l.arrived),
+                     a.sends_maps ? ": trajectories and map updates" : "");
+      }
     }
     if (a.experiment.config.comm().transport_loss() > 0.0) {
       const auto d = a.participant.transport_dropped(), p = a.participant.transport_passed();

@@ -163,6 +163,7 @@ struct AgentApp::Impl {
   struct LinkSeen {
     bool any = false;
     std::uint64_t first = 0, last = 0, arrived = 0;
+    std::uint64_t bytes = 0;  // of the samples that arrived (trajectories, map updates), serialized
   };
   std::vector<LinkSeen> seen;
   Rng rng;

@@ -107,6 +107,7 @@ void AgentApp::Impl::take_map_updates(int j, fdds::DataReader* reader) {
       rejects.ok(SampleTopic::kMapUpdates, SampleFault::kFuture);
       continue;
     }
+    seen[static_cast<size_t>(j)].bytes += gen::MapUpdates::getCdrSerializedSize(m);
     env.map_inbox[static_cast<size_t>(j)].put(m);
   }
 }

@@ -88,6 +88,7 @@ void AgentApp::Impl::take_trajectories(int j, fdds::DataReader* reader) {
       link.first = std::min(link.first, t.seq());
       link.last = std::max(link.last, t.seq());
       ++link.arrived;
+      link.bytes += gen::Trajectory::getCdrSerializedSize(t);
       env.silent[t.robot_id()] = false;  // it speaks again
       if (env.awaiting && t.episode() == env.episode && t.tick() == env.tick)
         env.inputs_ns = std::max(env.inputs_ns, info.reception_timestamp.to_ns());
@@ -207,6 +208,7 @@ void AgentApp::Impl::publish_link_stats(std::uint32_t episode) {
     tx_links.arrived(l.arrived);
     tx_links.decided(decided);
     tx_links.let_through(delivered);
+    tx_links.bytes_arrived(l.bytes);
     links_writer->write(&tx_links);  // for observers only: a failed write costs the run nothing
   }
 }

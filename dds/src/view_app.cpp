@@ -71,7 +71,7 @@ struct SummaryEvent {
 struct LinkEvent {
   int to, from;
   std::uint32_t episode;
-  std::uint64_t sent, arrived, decided, let_through;
+  std::uint64_t sent, arrived, decided, let_through, bytes_arrived;
 };
 using Event = std::variant<ScanEvent, ActionEvent, TrajectoryEvent, SummaryEvent, LinkEvent>;
 
@@ -293,7 +293,8 @@ struct ViewApp::Impl {
           if (!rejects.ok(SampleTopic::kLinks, check(l, limits)) ||
               !rejects.on_own_topic(SampleTopic::kLinks, l.robot_id(), robot))
             continue;
-          push(LinkEvent{l.robot_id(), l.sender(), l.episode(), l.sent(), l.arrived(), l.decided(), l.let_through()});
+          push(LinkEvent{l.robot_id(), l.sender(), l.episode(), l.sent(), l.arrived(), l.decided(), l.let_through(),
+                         l.bytes_arrived()});
         }
         break;
       }
@@ -409,7 +410,8 @@ struct ViewApp::Impl {
                       {"sent", l.sent},
                       {"arrived", l.arrived},
                       {"decided", l.decided},
-                      {"let_through", l.let_through}});
+                      {"let_through", l.let_through},
+                      {"bytes_arrived", l.bytes_arrived}});
       after = std::max(after, l.episode);
     }
     for (int r = 0; r < robots; ++r) {

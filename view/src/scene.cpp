@@ -116,7 +116,8 @@ SceneEncoder::SceneEncoder(int num_robots, int env_filter) : num_robots_(num_rob
                {"sent", {{"type", "integer"}}},
                {"arrived", {{"type", "integer"}}},
                {"decided", {{"type", "integer"}}},
-               {"let_through", {{"type", "integer"}}}}}}}}}}}}));
+               {"let_through", {{"type", "integer"}}},
+               {"bytes_arrived", {{"type", "integer"}}}}}}}}}}}}));
   for (int r = 0; r < num_robots; ++r) channels_.push_back(protobuf_channel("/robot_" + std::to_string(r) + "/scan", "foxglove.LaserScan"));
 }
 
