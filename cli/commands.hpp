@@ -30,6 +30,8 @@ int bench_targets_command(const std::vector<std::string>& args);
 
 /// `mapless export-policy --in CHECKPOINT --out POLICY`: the actor alone, for inference.
 int export_command(const std::vector<std::string>& args);
+/// `mapless export --policy CHECKPOINT --onnx OUT`: the actor as an ONNX model.
+int export_onnx_command(const std::vector<std::string>& args);
 /// `mapless export-scans --config E --out FILE`: the world's scan in every reachable cell of a map.
 int export_scans_command(const std::vector<std::string>& args);
 

@@ -24,6 +24,7 @@ constexpr Command kCommands[] = {
     {"random-walk", random_walk, "random-walk episodes in one process, one line each"},
     {"launch", mapless::cli::launch_command, "run the simulator, the agents (and the trainer) as processes over DDS"},
     {"bench", mapless::cli::bench_command, "bench dds: the DDS lockstep benchmark; bench world: large maps; bench targets: the targets table"},
+    {"export", mapless::cli::export_onnx_command, "the actor of a checkpoint as an ONNX model (--onnx), for ONNX Runtime or TensorRT"},
     {"export-policy", mapless::cli::export_command, "the actor of a checkpoint alone, for an agent on a robot's board"},
     {"export-scans", mapless::cli::export_scans_command, "the world's laser in every cell of a map, for another simulator to mirror"},
     {"generate-maps", mapless::cli::generate_maps_command, "seeded buildings (rooms, corridors, halls) written as ASCII maps"},

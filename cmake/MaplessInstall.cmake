@@ -41,7 +41,7 @@ else()
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs COMPONENT full)
 
   # The core libraries, their headers (and the generated Protobuf ones) and the package config.
-  set(_mapless_core mapless_proto mapless_common mapless_simulator mapless_agent mapless_trainer)
+  set(_mapless_core mapless_proto mapless_onnx_proto mapless_common mapless_simulator mapless_agent mapless_trainer)
   install(TARGETS ${_mapless_core} mapless_cli11 mapless_warnings EXPORT maplessTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT full)
   foreach(folder common simulator agent trainer)

@@ -27,6 +27,7 @@ packages=(
   chromium                                    # the view's page tested in a headless browser
   cyclonedds-dev cyclonedds-tools             # another DDS implementation in the interoperability test
   pybind11-dev python3-dev python3-numpy      # the Python module (python/) and its numpy arrays
+  python3-onnx                                # ONNX's checker, on the models of mapless export --onnx
 )
 cross=no
 if [ "${1:-}" = "--aarch64" ]; then
@@ -70,7 +71,9 @@ fi
 node_dir="$(cd "$(dirname "$0")/.." && pwd)/tests/node"
 if [ ! -f "$node_dir/node_modules/.package-lock.json" ] || [ "$node_dir/package-lock.json" -nt "$node_dir/node_modules/.package-lock.json" ]; then
   echo "install-deps: npm ci in tests/node"
-  (cd "$node_dir" && npm ci --no-audit --no-fund --loglevel=error)
+  # --ignore-scripts: onnxruntime-node's install script would fetch GPU builds from outside npm;
+  # its CPU build is in the package.
+  (cd "$node_dir" && npm ci --ignore-scripts --no-audit --no-fund --loglevel=error)
 else
   echo "install-deps: tests/node modules present"
 fi

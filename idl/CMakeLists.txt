@@ -45,3 +45,15 @@ if(NOT MAPLESS_AGENT_ONLY)
   target_include_directories(mapless_foxglove_proto PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>)
   target_link_libraries(mapless_foxglove_proto PUBLIC protobuf::libprotobuf)
 endif()
+
+# ONNX's model format (idl/onnx/onnx.proto, vendored): policies written as ONNX models.
+if(NOT MAPLESS_AGENT_ONLY)
+  add_library(mapless_onnx_proto STATIC)
+  target_sources(mapless_onnx_proto PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/onnx/onnx.proto)
+  protobuf_generate(TARGET mapless_onnx_proto
+    PROTOS ${CMAKE_CURRENT_SOURCE_DIR}/onnx/onnx.proto
+    IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
+    PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
+  target_include_directories(mapless_onnx_proto PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>)
+  target_link_libraries(mapless_onnx_proto PUBLIC protobuf::libprotobuf)
+endif()

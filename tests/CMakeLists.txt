@@ -83,6 +83,7 @@ add_executable(mapless_unit_tests
   unit/map_model_test.cpp
   unit/map_cache_test.cpp
   unit/building_test.cpp
+  unit/onnx_export_test.cpp
   unit/openings_test.cpp
   unit/optimal_test.cpp
   unit/point_encoder_test.cpp
@@ -97,7 +98,7 @@ add_executable(mapless_unit_tests
   unit/mcap_writer_test.cpp
   unit/scene_test.cpp
 )
-target_link_libraries(mapless_unit_tests PRIVATE mapless_test_support mapless_cli GTest::gtest_main mapless_warnings PNG::PNG)
+target_link_libraries(mapless_unit_tests PRIVATE mapless_test_support mapless_cli GTest::gtest_main mapless_warnings PNG::PNG mapless_onnx_proto)
 gtest_discover_tests(mapless_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 # The map cache's tests alone, which share one map between threads: deploy/sanitize.sh runs this
 # binary under ThreadSanitizer (in CTest they run as part of mapless_unit_tests).

@@ -262,6 +262,49 @@ class Readme(unittest.TestCase):
             self.assertGreater(int(steps), 0)
 
 
+class Onnx(unittest.TestCase):
+    def test_the_exported_actor_is_a_valid_model_that_onnx_runtime_runs_as_our_forward(self):
+        import json
+        import onnx
+        node_dir = os.path.join(ROOT, "tests", "node")
+        env = mapless.ParallelEnv(LOSSY, seed=21)
+        for robot, ckpt in ((0, "deploy/policies/reference/robot0.ckpt"), (1, "deploy/policies/reference_2robots/robot1.ckpt")):
+            with tempfile.TemporaryDirectory() as folder:
+                model = os.path.join(folder, "actor.onnx")
+                # Given a shipped policy exported as ONNX
+                subprocess.run([os.path.join(BIN, "mapless"), "export", "--policy", os.path.join(ROOT, ckpt), "--onnx", model],
+                               check=True, stdout=subprocess.DEVNULL)
+                # Then ONNX's own checker finds it valid, shapes inferred
+                onnx.checker.check_model(onnx.load(model), full_check=True)
+                # and, on 1,000 states of episodes at 25 % loss, ONNX Runtime gives our forward's logits
+                policy = mapless.Policy.load(os.path.join(ROOT, ckpt))
+                agent = env.possible_agents[robot]
+                states, logits = [], []
+                rng = np.random.default_rng(robot)
+                observations, infos = env.reset()
+                while len(states) < 1000:
+                    if not env.agents:
+                        observations, infos = env.reset()
+                    states.append(observations[agent].astype(float).tolist())
+                    logits.append(policy.logits(observations[agent]).astype(float).tolist())
+                    actions = {a: env.action_space(a).sample(infos[a]["action_mask"]) for a in env.agents}
+                    observations, _, _, _, infos = env.step(actions)
+                cases = os.path.join(folder, "cases.json")
+                with open(cases, "w") as f:
+                    json.dump({"inputs": policy.state_size, "states": sum(states, []), "logits": sum(logits, [])}, f)
+                out = subprocess.run(["node", os.path.join(node_dir, "onnx_check.js"), model, cases], capture_output=True, text=True,
+                                     cwd=node_dir)
+                self.assertEqual(out.returncode, 0, out.stdout + out.stderr)
+                self.assertIn("1000 states", out.stdout)
+        # A missing policy file is named, and nothing is written
+        with tempfile.TemporaryDirectory() as folder:
+            out = subprocess.run([os.path.join(BIN, "mapless"), "export", "--policy", "/nonexistent.ckpt", "--onnx",
+                                  os.path.join(folder, "x.onnx")], capture_output=True, text=True)
+            self.assertNotEqual(out.returncode, 0)
+            self.assertIn("/nonexistent.ckpt", out.stderr)
+            self.assertFalse(os.path.exists(os.path.join(folder, "x.onnx")))
+
+
 class BadInput(unittest.TestCase):
     def test_a_missing_or_malformed_experiment_file_is_named(self):
         with self.assertRaisesRegex(ValueError, "no_such_file.pbtxt"):
