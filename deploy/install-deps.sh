@@ -28,6 +28,7 @@ packages=(
   cyclonedds-dev cyclonedds-tools             # another DDS implementation in the interoperability test
   pybind11-dev python3-dev python3-numpy      # the Python module (python/) and its numpy arrays
   python3-onnx                                # ONNX's checker, on the models of mapless export --onnx
+  python3-torch libopenblas0-pthread          # the PyTorch PPO example (examples/python), torch on OpenBLAS
 )
 cross=no
 if [ "${1:-}" = "--aarch64" ]; then

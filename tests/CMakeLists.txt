@@ -458,4 +458,9 @@ if(MAPLESS_PYTHON_BUILT)
   set_tests_properties(python.module PROPERTIES LABELS python TIMEOUT 300
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MAPLESS_BIN=${CMAKE_BINARY_DIR}/bin;MAPLESS_ROOT=${PROJECT_SOURCE_DIR}"
     PASS_REGULAR_EXPRESSION "Ran [0-9]+ tests.*OK")
+  add_test(NAME python.ppo_example_learns_the_simple_room COMMAND ${MAPLESS_PYTHON_EXECUTABLE} -m unittest -v test_ppo_example
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.ppo_example_learns_the_simple_room PROPERTIES LABELS python TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MAPLESS_BIN=${CMAKE_BINARY_DIR}/bin;MAPLESS_ROOT=${PROJECT_SOURCE_DIR}"
+    PASS_REGULAR_EXPRESSION "Ran 1 test.*OK")
 endif()
