@@ -277,6 +277,15 @@ int bench_targets_command(const std::vector<std::string>& argv) {
                     fmt(" against %.0f k env-steps/s)", python.value("cpp_env_steps_per_s", 0.0) / 1e3),
           ">= 70 %", r >= 0.7 ? "yes" : "**no**");
     }
+    const std::string ppo = "PyTorch PPO example on VectorEnv, against the same PPO on a numpy world (simple room)";
+    if (!python.contains("ppo_speedup") || !python["ppo_speedup"].is_number()) {
+      row(ppo, "not measured", ">= 10 x", "");
+    } else {
+      const double x = python["ppo_speedup"].get<double>();
+      row(ppo, fmt("%.1f x", x) + fmt(" (%.0f", python.value("ppo_env_steps_per_s", 0.0)) +
+                   fmt(" against %.0f env-steps/s)", python.value("ppo_anchor_env_steps_per_s", 0.0)),
+          ">= 10 x", x >= 10 ? "yes" : "**no**");
+    }
   }
   at_least("world step, 1 robot, 360 beams (reference map)", "BM_WorldStep/reference/1", "robot_steps_per_s", 1e6,
            "M robot-steps/s", 1.5);

@@ -26,7 +26,7 @@ from torch import nn
 import mapless
 
 
-def parse_args():
+def parse_args(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--config", default="deploy/experiments/simple_room.pbtxt", help="experiment file")
     p.add_argument("--robots", type=int, default=None, help="team size (default: the experiment's)")
@@ -47,7 +47,7 @@ def parse_args():
     p.add_argument("--threads", type=int, default=1, help="threads stepping the environments")
     p.add_argument("--eval-episodes", type=int, default=50, help="greedy episodes at the end")
     p.add_argument("--out", default=None, help="where to write the actor as a mapless checkpoint")
-    a = p.parse_args()
+    a = p.parse_args(argv)
     if a.steps <= 0 or a.envs <= 0 or a.rollout <= 0 or a.minibatches <= 0:
         p.error("--steps, --envs, --rollout and --minibatches must be positive")
     return a
@@ -70,11 +70,11 @@ def masked(logits, mask):
     return logits - 1e8 * (1.0 - mask)
 
 
-def main():
-    a = parse_args()
+def train(env, a, log=print):
+    """PPO on `env` (mapless.VectorEnv, or anything with its reset/step and arrays) for a.steps
+    environment steps; returns (actor, env-steps/s)."""
     torch.manual_seed(a.seed)
     torch.set_num_threads(1)
-    env = mapless.VectorEnv(a.config, num_envs=a.envs, robots=a.robots, seed=a.seed, threads=a.threads)
     E, R, S = env.num_envs, env.num_robots, env.single_observation_space.shape[1]
     N = E * R  # samples per step
     actor, critic = mlp(S, a.hidden, mapless.NUM_ACTIONS, 0.01), mlp(S, a.hidden, 1, 1.0)
@@ -157,9 +157,19 @@ def main():
         if (update + 1) % max(1, updates // 10) == 0 or update + 1 == updates:
             done_steps = (update + 1) * T * N
             recent = successes[-50:]
-            print(f"steps {done_steps}  {done_steps / (time.time() - start):.0f} env-steps/s  episodes {episodes}  "
-                  f"success(50) {np.mean(recent) if recent else 0:.2f}  return(50) {np.mean(returns[-50:]) if returns else 0:.1f}",
-                  flush=True)
+            log(f"steps {done_steps}  {done_steps / (time.time() - start):.0f} env-steps/s  episodes {episodes}  "
+                f"success(50) {np.mean(recent) if recent else 0:.2f}  return(50) {np.mean(returns[-50:]) if returns else 0:.1f}")
+    train_time = time.time() - start
+    return actor, updates * T * N / train_time
+
+
+def main():
+    a = parse_args()
+    env = mapless.VectorEnv(a.config, num_envs=a.envs, robots=a.robots, seed=a.seed, threads=a.threads)
+    E, R, S = env.num_envs, env.num_robots, env.single_observation_space.shape[1]
+    N = E * R
+    start = time.time()
+    actor, rate = train(env, a, log=lambda line: print(line, flush=True))
     train_time = time.time() - start
     # Greedy evaluation: the most likely allowed move, as `mapless eval --greedy` takes it.
     env.reset(seed=a.seed + 1000)
@@ -176,7 +186,7 @@ def main():
             wins += bool(infos["success"][e])
         if ended >= a.eval_episodes:
             break
-    print(f"trained {updates * T * N} env steps in {train_time:.1f} s ({updates * T * N / train_time:.0f} env-steps/s); "
+    print(f"trained {a.steps // (a.rollout * N) * a.rollout * N} env steps in {train_time:.1f} s ({rate:.0f} env-steps/s); "
           f"greedy evaluation: success {wins / max(1, ended):.2f} over {ended} episodes")
     if a.out:
         linears = [m for m in actor if isinstance(m, nn.Linear)]
