@@ -244,6 +244,15 @@ class Policy:
         """Zeroes a recurrent actor's state (at the start of an episode, as the agents do)."""
         self._p.reset()
 
+    @property
+    def recurrent(self):
+        return self._p.recurrent
+
+    @property
+    def core_state(self):
+        """A recurrent actor's state (a copy), from which the next decision starts."""
+        return self._p.core_state
+
     def logits(self, observation):
         return self._p.logits(np.asarray(observation, dtype=np.float32))
 

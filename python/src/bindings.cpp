@@ -385,6 +385,8 @@ class Policy {
   }
   int state_size() const { return actor_.state_size(); }
   bool recurrent() const { return actor_.recurrent(); }
+  // A recurrent actor's state (its GRU's), as the next decision starts from it.
+  py::array_t<float> core_state() const { return py::array_t<float>(static_cast<py::ssize_t>(core_.size()), core_.data()); }
   void reset() { std::fill(core_.begin(), core_.end(), 0.0f); }
   py::array_t<float> logits(const py::array_t<float, py::array::c_style | py::array::forcecast>& state) {
     if (state.ndim() != 1 || state.shape(0) != actor_.state_size()) {
@@ -492,6 +494,7 @@ PYBIND11_MODULE(_mapless, m) {
       .def(py::init<const std::string&, int>(), py::arg("path"), py::arg("state_size") = 0)
       .def_property_readonly("state_size", &Policy::state_size)
       .def_property_readonly("recurrent", &Policy::recurrent)
+      .def_property_readonly("core_state", &Policy::core_state)
       .def("reset", &Policy::reset)
       .def("logits", &Policy::logits, py::arg("state"))
       .def("act", &Policy::act, py::arg("state"), py::arg("mask") = py::none());

@@ -262,41 +262,80 @@ class Readme(unittest.TestCase):
             self.assertGreater(int(steps), 0)
 
 
+ROOM = os.path.join(ROOT, "deploy", "experiments", "simple_room.pbtxt")
+
+
+def trained_briefly(folder, network):
+    """A checkpoint of `mapless train` on the simple room after two updates, with ppo.network
+    `network` (a recurrent core, a point encoder)."""
+    with open(ROOM) as f:
+        text = f.read().replace('"../../', '"' + ROOT + "/").replace('"../policies', '"' + ROOT + "/deploy/policies")
+    config = os.path.join(folder, "brief.pbtxt")
+    with open(config, "w") as f:
+        f.write(text + "\nppo { network { " + network + " } }\n")
+    subprocess.run([os.path.join(BIN, "mapless"), "train", "--config", config, "--steps", "1024", "--out", folder],
+                   check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    return os.path.join(folder, "robot0.ckpt")
+
+
 class Onnx(unittest.TestCase):
-    def test_the_exported_actor_is_a_valid_model_that_onnx_runtime_runs_as_our_forward(self):
+    def check_with_onnx_runtime(self, ckpt, config, agent_index, folder):
         import json
         import onnx
+        model = os.path.join(folder, "actor.onnx")
+        # Given a policy exported as ONNX
+        subprocess.run([os.path.join(BIN, "mapless"), "export", "--policy", ckpt, "--onnx", model], check=True,
+                       stdout=subprocess.DEVNULL)
+        # Then ONNX's own checker finds it valid, shapes inferred
+        onnx.checker.check_model(onnx.load(model), full_check=True)
+        # and, on 1,000 states of episodes, ONNX Runtime gives our forward's logits (and core states)
+        env = mapless.ParallelEnv(config, seed=21)
+        agent = env.possible_agents[agent_index]
+        policy = mapless.Policy.load(ckpt, env.observation_space(agent).shape[0])
+        cases = {"inputs": policy.state_size, "states": [], "logits": []}
+        if policy.recurrent:
+            cases.update({"hidden": len(policy.core_state), "h": [], "h_next": []})
+        rng = np.random.default_rng(agent_index)
+        observations, infos = env.reset()
+        policy.reset()
+        while len(cases["logits"]) < 4000:
+            if not env.agents:
+                observations, infos = env.reset()
+                policy.reset()
+            cases["states"] += observations[agent].astype(float).tolist()
+            if policy.recurrent:
+                cases["h"] += policy.core_state.astype(float).tolist()
+            cases["logits"] += policy.logits(observations[agent]).astype(float).tolist()
+            if policy.recurrent:
+                cases["h_next"] += policy.core_state.astype(float).tolist()
+            # Seeded draws, so that the states, and the figure, are the same every run.
+            actions = {a: int(rng.choice(np.flatnonzero(infos[a]["action_mask"]))) for a in env.agents}
+            observations, _, _, _, infos = env.step(actions)
+        path = os.path.join(folder, "cases.json")
+        with open(path, "w") as f:
+            json.dump(cases, f)
         node_dir = os.path.join(ROOT, "tests", "node")
-        env = mapless.ParallelEnv(LOSSY, seed=21)
+        out = subprocess.run(["node", os.path.join(node_dir, "onnx_check.js"), model, path], capture_output=True, text=True,
+                             cwd=node_dir)
+        self.assertEqual(out.returncode, 0, out.stdout + out.stderr)
+        self.assertIn("1000 states", out.stdout)
+        print(os.path.basename(os.path.dirname(ckpt)) + ": " + out.stdout.strip())
+        return out.stdout
+
+    def test_the_shipped_policies_exported_run_in_onnx_runtime_as_our_forward(self):
         for robot, ckpt in ((0, "deploy/policies/reference/robot0.ckpt"), (1, "deploy/policies/reference_2robots/robot1.ckpt")):
             with tempfile.TemporaryDirectory() as folder:
-                model = os.path.join(folder, "actor.onnx")
-                # Given a shipped policy exported as ONNX
-                subprocess.run([os.path.join(BIN, "mapless"), "export", "--policy", os.path.join(ROOT, ckpt), "--onnx", model],
-                               check=True, stdout=subprocess.DEVNULL)
-                # Then ONNX's own checker finds it valid, shapes inferred
-                onnx.checker.check_model(onnx.load(model), full_check=True)
-                # and, on 1,000 states of episodes at 25 % loss, ONNX Runtime gives our forward's logits
-                policy = mapless.Policy.load(os.path.join(ROOT, ckpt))
-                agent = env.possible_agents[robot]
-                states, logits = [], []
-                rng = np.random.default_rng(robot)
-                observations, infos = env.reset()
-                while len(states) < 1000:
-                    if not env.agents:
-                        observations, infos = env.reset()
-                    states.append(observations[agent].astype(float).tolist())
-                    logits.append(policy.logits(observations[agent]).astype(float).tolist())
-                    actions = {a: env.action_space(a).sample(infos[a]["action_mask"]) for a in env.agents}
-                    observations, _, _, _, infos = env.step(actions)
-                cases = os.path.join(folder, "cases.json")
-                with open(cases, "w") as f:
-                    json.dump({"inputs": policy.state_size, "states": sum(states, []), "logits": sum(logits, [])}, f)
-                out = subprocess.run(["node", os.path.join(node_dir, "onnx_check.js"), model, cases], capture_output=True, text=True,
-                                     cwd=node_dir)
-                self.assertEqual(out.returncode, 0, out.stdout + out.stderr)
-                self.assertIn("1000 states", out.stdout)
-        # A missing policy file is named, and nothing is written
+                self.check_with_onnx_runtime(os.path.join(ROOT, ckpt), LOSSY, robot, folder)
+
+    def test_a_recurrent_actor_and_one_with_a_point_encoder_run_in_onnx_runtime_as_our_forward(self):
+        for network in ("gru_hidden: 8", "point_features: 8"):
+            with tempfile.TemporaryDirectory() as folder:
+                ckpt = trained_briefly(folder, network)
+                out = self.check_with_onnx_runtime(ckpt, ROOM, 0, folder)
+                if "gru" in network:
+                    self.assertIn("a core of 8", out)
+
+    def test_a_missing_policy_file_is_named_and_nothing_is_written(self):
         with tempfile.TemporaryDirectory() as folder:
             out = subprocess.run([os.path.join(BIN, "mapless"), "export", "--policy", "/nonexistent.ckpt", "--onnx",
                                   os.path.join(folder, "x.onnx")], capture_output=True, text=True)

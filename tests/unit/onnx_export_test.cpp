@@ -1,5 +1,5 @@
-// The ONNX export's refusals (its models are checked against ONNX's checker and ONNX Runtime in
-// tests/python/test_mapless.py).
+// The ONNX export's layout and refusals (its models, feedforward, recurrent and with a point
+// encoder, are checked against ONNX's checker and ONNX Runtime in tests/python/test_mapless.py).
 #include "mapless/trainer/onnx_export.hpp"
 
 #include <gtest/gtest.h>
@@ -32,12 +32,12 @@ TEST(OnnxExport, AFeedforwardActorIsTwoGemmsAroundATanhWithRowMajorWeights) {
   EXPECT_FLOAT_EQ(w0.float_data(3), 0.01f * 1);  // row 1, column 0
 }
 
-TEST(OnnxExport, RecurrentActorsAndShortParametersAreRefusedByName) {
+TEST(OnnxExport, MalformedCoresAndShortParametersAreRefusedByName) {
   auto c = two_layers();
   c.mutable_actor_core()->add_sizes(3);
   auto r = actor_onnx(c, "gru.ckpt");
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.status().message().find("gru.ckpt: a recurrent actor"), std::string::npos) << r.status().message();
+  EXPECT_NE(r.status().message().find("gru.ckpt: the recurrent core's sizes"), std::string::npos) << r.status().message();
   auto d = two_layers();
   d.mutable_actor()->mutable_params()->RemoveLast();
   r = actor_onnx(d, "short.ckpt");

@@ -15,8 +15,10 @@ inline constexpr int kOnnxIrVersion = 8;
 
 /// The serialized ONNX model of `ckpt`'s actor: input "state" [batch, inputs] float32, output
 /// "logits" [batch, 4] (the moves' logits before any mask: the agents then mask the moves their
-/// zones forbid and take the largest, or sample). Feedforward actors only: kInvalidArgument, naming
-/// `path`, for a recurrent core or a point encoder, which the export does not write yet.
+/// zones forbid and take the largest, or sample). A recurrent actor also takes "h" [batch, hidden]
+/// (zeros at an episode's start) and gives "h_next", its GRU as ONNX's GRU (linear_before_reset);
+/// a point encoder is Slice, Reshape, MatMul, Tanh and ReduceMean per point set.
+/// kInvalidArgument, naming `path`, for shapes that disagree.
 Result<std::string> actor_onnx(const checkpoint::Checkpoint& ckpt, const std::string& path);
 
 }  // namespace mapless
