@@ -328,8 +328,8 @@ Status AgentApp::run(const std::atomic<bool>& stop) {
           static_cast<unsigned long long>(delivered), static_cast<unsigned long long>(decided),
           decided ? 100.0 * (1.0 - static_cast<double>(delivered) / static_cast<double>(decided)) : 0.0);
       if (l.arrived > 0) {
-        std::fprintf(stderr, "mapless-agent %d: link %d->%d carried %llu bytes, %.0f a tick (serialized%s)\n",
-                     a.options.robot_id, j, a.options.robot_id, static_cast<unsigned long long>(l.bytes),
+        std::fprintf(stderr, "mapless-agent %d: from robot %d, %llu bytes arrived, %.0f a tick (serialized%s)\n",
+                     a.options.robot_id, j, static_cast<unsigned long long>(l.bytes),
                      static_cast<double>(l.bytes) / static_cast<double>(l.arrived),
                      a.sends_maps ? ": trajectories and map updates" : "");
       }

@@ -172,8 +172,7 @@ def main():
     actor, rate = train(env, a, log=lambda line: print(line, flush=True))
     train_time = time.time() - start
     # Greedy evaluation: the most likely allowed move, as `mapless eval --greedy` takes it.
-    env.reset(seed=a.seed + 1000)
-    o, infos = env.reset()
+    o, infos = env.reset(seed=a.seed + 1000)
     ended, wins = 0, 0
     for _ in range(100_000):
         with torch.no_grad():

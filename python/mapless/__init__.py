@@ -53,7 +53,10 @@ class ParallelEnv:
         if robots is not None and (not isinstance(robots, (int, np.integer)) or isinstance(robots, bool)):
             raise TypeError(f"robots must be an integer, got {type(robots).__name__}")
         self.render_mode = render_mode
-        self._team = _mapless.Team(str(config), int(robots or 0), None if map is None else str(map), int(seed or 0))
+        if seed is not None and (not isinstance(seed, (int, np.integer)) or seed < 0):
+            raise ValueError(f"seed {seed!r}: expected an integer >= 0")
+        self._team = _mapless.Team(str(config), int(robots or 0), None if map is None else str(map),
+                                   None if seed is None else int(seed))
         n = self._team.robots
         self.possible_agents = [_agent_name(r) for r in range(n)]
         self._index = {a: r for r, a in enumerate(self.possible_agents)}
@@ -177,8 +180,10 @@ class VectorEnv:
     """
 
     def __init__(self, config, num_envs=64, robots=None, map=None, seed=None, threads=1):
+        if seed is not None and (not isinstance(seed, (int, np.integer)) or seed < 0):
+            raise ValueError(f"seed {seed!r}: expected an integer >= 0")
         self._v = _mapless.Vector(str(config), int(num_envs), int(robots or 0), None if map is None else str(map),
-                                  int(seed or 0), int(threads))
+                                  None if seed is None else int(seed), int(threads))
         self.num_envs = self._v.num_envs
         self.num_robots = self._v.robots
         self.single_observation_space = box(-np.inf, np.inf, (self.num_robots, self._v.state_size), np.float32)
@@ -190,6 +195,10 @@ class VectorEnv:
                 "exploration_rate": self._v.exploration_rates(), "success": self._v.successes()}
 
     def reset(self, seed=None, options=None):
+        """Every environment's next episode (with `seed`: episode 0 of that seed's streams, on fresh
+        teams); returns (observations, infos)."""
+        if seed is not None and (not isinstance(seed, (int, np.integer)) or seed < 0):
+            raise ValueError(f"seed {seed!r}: expected an integer >= 0")
         self._v.reset(None if seed is None else int(seed))
         return self._v.observations(), self._infos()
 

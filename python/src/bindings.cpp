@@ -95,11 +95,11 @@ void check_ok(const Status& s) {
 // One team environment (ParallelEnv's core).
 class Team {
  public:
-  Team(const std::string& path, int robots, const std::optional<std::string>& map, std::uint64_t seed)
-      : loaded_(load(path, robots, map)), env_(std::make_unique<TeamEnv>(loaded_.maps, loaded_.config)), seed_(seed) {
-    // The default seed: the experiment's, as `mapless eval` takes it.
-    if (seed_ == 0) seed_ = loaded_.config.seed();
-  }
+  // `seed` none: the experiment's, as `mapless eval` takes it.
+  Team(const std::string& path, int robots, const std::optional<std::string>& map, std::optional<std::uint64_t> seed)
+      : loaded_(load(path, robots, map)),
+        env_(std::make_unique<TeamEnv>(loaded_.maps, loaded_.config)),
+        seed_(seed.value_or(loaded_.config.seed())) {}
 
   // Episode k of stream `seed` (as `mapless eval --seed`: its episode k has hash_seed(seed, k)). A
   // seed starts the stream afresh: a new team, whose loss models count episodes from 0 again.
@@ -196,8 +196,9 @@ class Team {
 // final_observations, and the returned observations are the next episode's first.
 class Vector {
  public:
-  Vector(const std::string& path, int num_envs, int robots, const std::optional<std::string>& map, std::uint64_t seed, int threads)
-      : loaded_(load(path, robots, map)), pool_(check_threads(threads)), seed_(seed == 0 ? loaded_.config.seed() : seed) {
+  Vector(const std::string& path, int num_envs, int robots, const std::optional<std::string>& map,
+         std::optional<std::uint64_t> seed, int threads)
+      : loaded_(load(path, robots, map)), pool_(check_threads(threads)), seed_(seed.value_or(loaded_.config.seed())) {
     if (num_envs < 1 || num_envs > 4096) throw std::invalid_argument("num_envs = " + std::to_string(num_envs) + ": expected 1 to 4096");
     for (int e = 0; e < num_envs; ++e) envs_.push_back(std::make_unique<TeamEnv>(loaded_.maps, loaded_.config));
     robots_ = envs_[0]->num_robots();
@@ -222,11 +223,14 @@ class Vector {
     status_.resize(E);
   }
 
+  // Every environment's next episode; with `seed`, episode 0 of that seed's streams, on fresh teams
+  // (their loss models count episodes from 0 again, so a seed gives the same batch).
   void reset(std::optional<std::uint64_t> seed) {
-    if (seed) seed_ = *seed;
-    // Fresh teams: their loss models count episodes from 0 again, so a seed gives the same batch.
-    for (auto& env : envs_) env = std::make_unique<TeamEnv>(loaded_.maps, loaded_.config);
-    std::fill(episode_.begin(), episode_.end(), 0);
+    if (seed) {
+      seed_ = *seed;
+      for (auto& env : envs_) env = std::make_unique<TeamEnv>(loaded_.maps, loaded_.config);
+      std::fill(episode_.begin(), episode_.end(), 0);
+    }
     std::fill(terminations_.begin(), terminations_.end(), 0);
     std::fill(truncations_.begin(), truncations_.end(), 0);
     std::fill(rewards_.begin(), rewards_.end(), 0.0f);
@@ -459,8 +463,8 @@ PYBIND11_MODULE(_mapless, m) {
   m.attr("NUM_BEAMS") = kNumBeams;
   m.attr("CELL_SIZE_M") = kCellSizeM;
   py::class_<Team>(m, "Team")
-      .def(py::init<const std::string&, int, const std::optional<std::string>&, std::uint64_t>(), py::arg("config"),
-           py::arg("robots") = 0, py::arg("map") = py::none(), py::arg("seed") = 0)
+      .def(py::init<const std::string&, int, const std::optional<std::string>&, std::optional<std::uint64_t>>(),
+           py::arg("config"), py::arg("robots") = 0, py::arg("map") = py::none(), py::arg("seed") = py::none())
       .def("reset", &Team::reset, py::arg("seed") = py::none())
       .def("step", &Team::step, py::arg("actions"))
       .def_property_readonly("robots", &Team::robots)
@@ -473,8 +477,9 @@ PYBIND11_MODULE(_mapless, m) {
       .def("team", &Team::team)
       .def("render", &Team::render, py::arg("cell_px") = 8);
   py::class_<Vector>(m, "Vector")
-      .def(py::init<const std::string&, int, int, const std::optional<std::string>&, std::uint64_t, int>(), py::arg("config"),
-           py::arg("num_envs"), py::arg("robots") = 0, py::arg("map") = py::none(), py::arg("seed") = 0, py::arg("threads") = 1)
+      .def(py::init<const std::string&, int, int, const std::optional<std::string>&, std::optional<std::uint64_t>, int>(),
+           py::arg("config"), py::arg("num_envs"), py::arg("robots") = 0, py::arg("map") = py::none(),
+           py::arg("seed") = py::none(), py::arg("threads") = 1)
       .def("reset", &Vector::reset, py::arg("seed") = py::none())
       .def("step", &Vector::step, py::arg("actions"))
       .def("step_random", &Vector::step_random, py::arg("steps"), py::arg("seed") = 1)
