@@ -27,6 +27,11 @@ def _agent_name(r):
     return f"robot_{r}"
 
 
+def _check_seed(seed):
+    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0):
+        raise ValueError(f"seed {seed!r}: expected an integer >= 0 (or None: the experiment's)")
+
+
 class ParallelEnv:
     """A team of robots in one world, with PettingZoo's Parallel API.
 
@@ -53,8 +58,7 @@ class ParallelEnv:
         if robots is not None and (not isinstance(robots, (int, np.integer)) or isinstance(robots, bool)):
             raise TypeError(f"robots must be an integer, got {type(robots).__name__}")
         self.render_mode = render_mode
-        if seed is not None and (not isinstance(seed, (int, np.integer)) or seed < 0):
-            raise ValueError(f"seed {seed!r}: expected an integer >= 0")
+        _check_seed(seed)
         self._team = _mapless.Team(str(config), int(robots or 0), None if map is None else str(map),
                                    None if seed is None else int(seed))
         n = self._team.robots
@@ -104,8 +108,7 @@ class ParallelEnv:
     def reset(self, seed=None, options=None):
         """Starts the next episode (with `seed`, episode 0 of that seed's stream); returns
         (observations, infos)."""
-        if seed is not None and (not isinstance(seed, (int, np.integer)) or seed < 0):
-            raise ValueError(f"seed {seed!r}: expected an integer >= 0")
+        _check_seed(seed)
         if options is not None and not isinstance(options, dict):
             raise TypeError("options must be a dict or None")
         self._team.reset(None if seed is None else int(seed))
@@ -180,8 +183,7 @@ class VectorEnv:
     """
 
     def __init__(self, config, num_envs=64, robots=None, map=None, seed=None, threads=1):
-        if seed is not None and (not isinstance(seed, (int, np.integer)) or seed < 0):
-            raise ValueError(f"seed {seed!r}: expected an integer >= 0")
+        _check_seed(seed)
         self._v = _mapless.Vector(str(config), int(num_envs), int(robots or 0), None if map is None else str(map),
                                   None if seed is None else int(seed), int(threads))
         self.num_envs = self._v.num_envs
@@ -197,8 +199,7 @@ class VectorEnv:
     def reset(self, seed=None, options=None):
         """Every environment's next episode (with `seed`: episode 0 of that seed's streams, on fresh
         teams); returns (observations, infos)."""
-        if seed is not None and (not isinstance(seed, (int, np.integer)) or seed < 0):
-            raise ValueError(f"seed {seed!r}: expected an integer >= 0")
+        _check_seed(seed)
         self._v.reset(None if seed is None else int(seed))
         return self._v.observations(), self._infos()
 

@@ -374,6 +374,8 @@ class BadInput(unittest.TestCase):
             env.step({"robot_0": 4, "robot_1": 0})
         with self.assertRaisesRegex(ValueError, "a move 0 to 3 expected"):
             env.step({"robot_0": 1.5, "robot_1": 0})
+        with self.assertRaisesRegex(ValueError, "seed -1"):
+            env.reset(seed=-1)
         env.step({"robot_0": 0, "robot_1": 0})  # still usable
 
     def test_wrong_action_arrays_are_named(self):
