@@ -141,7 +141,7 @@ class ParallelEnv:
         team = self._team.team()
         observations = self._observations()
         infos = self._infos()
-        rewards = {a: float(self._team.robot(r)["reward"]) for a, r in self._index.items()}
+        rewards = {a: float(infos[a]["reward"]) for a in self.possible_agents}
         ended = team["done"]
         terminations = {a: bool(ended and not team["truncated"]) for a in self.possible_agents}
         truncations = {a: bool(team["truncated"]) for a in self.possible_agents}

@@ -88,6 +88,11 @@ void read_actions(const py::array& a, const std::vector<py::ssize_t>& shape, std
   }
 }
 
+// The moves `bits` allows (bit a = move a) as kNumActions numbers, 1 = allowed, into `out`.
+void write_mask(std::uint8_t bits, std::int8_t* out) {
+  for (int a = 0; a < kNumActions; ++a) out[a] = static_cast<std::int8_t>((bits >> a) & 1u);
+}
+
 void check_ok(const Status& s) {
   if (!s.is_ok()) throw std::runtime_error(s.message());
 }
@@ -135,9 +140,8 @@ class Team {
     return py::array_t<float>(static_cast<py::ssize_t>(s.size()), s.data());
   }
   py::array_t<std::int8_t> mask(int r) const {
-    const std::uint8_t m = env_->module(check_robot(r)).action_mask();
     py::array_t<std::int8_t> out(kNumActions);
-    for (int a = 0; a < kNumActions; ++a) out.mutable_at(a) = static_cast<std::int8_t>((m >> a) & 1u);
+    write_mask(env_->module(check_robot(r)).action_mask(), out.mutable_data());
     return out;
   }
   py::dict robot(int r) const {
@@ -341,9 +345,7 @@ class Vector {
     for (int r = 0; r < robots_; ++r) {
       const auto s = env.state(r);
       std::copy(s.begin(), s.end(), into.begin() + static_cast<std::ptrdiff_t>((static_cast<size_t>(e) * R + static_cast<size_t>(r)) * S));
-      const std::uint8_t m = env.module(r).action_mask();
-      for (int a = 0; a < kNumActions; ++a)
-        masks_[(static_cast<size_t>(e) * R + static_cast<size_t>(r)) * kNumActions + static_cast<size_t>(a)] = static_cast<std::int8_t>((m >> a) & 1u);
+      write_mask(env.module(r).action_mask(), &masks_[(static_cast<size_t>(e) * R + static_cast<size_t>(r)) * kNumActions]);
     }
   }
   template <class F>

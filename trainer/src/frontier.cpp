@@ -414,7 +414,6 @@ Action FrontierRobot::act(std::int64_t tick, std::span<const Pose> heard) {
   // robot order, as the shared grid takes them.
   order_.clear();
   taking_.clear();
-  keyframes_.clear();
   const auto take = [&](int from, const std::shared_ptr<const MapUpdate>& u) {
     if (u->tick <= taken_[static_cast<size_t>(from)]) return;
     for (const auto& [t, f] : order_) {
