@@ -48,12 +48,14 @@ int train_command(const std::vector<std::string>& argv) {
   if (threads_opt->count() > 0) options.threads = threads;
   const auto& world = experiment->config.world();
   std::vector<std::string> map_notes;
+  const auto load_t0 = std::chrono::steady_clock::now();
   auto maps = load_world_maps(experiment->map_files, world, true, &map_notes);
   if (!maps.ok()) {
     std::cerr << "mapless train: " << maps.status().message() << "\n";
     return 1;
   }
   for (const auto& note : map_notes) std::cerr << "mapless train: " << note << "\n";
+  const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - load_t0).count();
   try {
     Trainer trainer(experiment.value(), std::move(maps).value(), options);
     const auto& stop = install_stop_handler();
@@ -73,12 +75,17 @@ int train_command(const std::vector<std::string>& argv) {
     std::printf("trained %lld env steps, %zu episodes; last 100 episodes: exploration rate %.3f, success %.2f; checkpoints in %s\n",
                 static_cast<long long>(trainer.env_steps()), trainer.episodes().size(), trainer.recent_exploration_rate(100),
                 trainer.recent_success_rate(100), options.out_dir.c_str());
+    std::printf("time: %.1f s loading the maps, %.1f s collecting rollouts, %.1f s updating the networks, %.1f s in all\n",
+                load_s, trainer.collect_seconds(), trainer.update_seconds(), load_s + wall_s);
     if (!json.empty()) {
       const nlohmann::json j = {{"experiment", experiment->config.name()},
                                 {"env_steps", trainer.env_steps()},
                                 {"episodes", trainer.episodes().size()},
                                 {"threads", trainer.threads()},
                                 {"wall_s", wall_s},
+                                {"load_s", load_s},
+                                {"collecting_s", trainer.collect_seconds()},
+                                {"updating_s", trainer.update_seconds()},
                                 {"env_steps_per_s", static_cast<double>(trainer.env_steps()) / std::max(wall_s, 1e-9)},
                                 {"exploration_rate_last_100", trainer.recent_exploration_rate(100)},
                                 {"success_rate_last_100", trainer.recent_success_rate(100)},

@@ -39,7 +39,11 @@ struct Trainer::FinishedEpisode {
 // allocates nothing after the first rollout.
 struct Trainer::Chunk {
   int begin = 0, end = 0;  // its environments
-  std::vector<Eigen::MatrixXf> obs, logits, logp;  // per robot: state x envs, actions x envs
+  std::vector<Eigen::MatrixXf> obs, logits, logp;  // per robot: state x columns, actions x columns
+  // Per robot: the chunk's environments (offsets from `begin`) of its columns in obs, logits and
+  // logp. A feedforward actor runs only the environments whose team has the robot; a recurrent
+  // one every environment, its core stepping on in the others as before.
+  std::vector<std::vector<int>> columns;
   std::vector<Eigen::MatrixXf> critic_obs;         // per robot, with a centralised critic
   std::vector<float> critic_in;                    // one centralised-critic input
   std::vector<Mlp<float>::Cache> actor_cache, critic_cache;  // per robot
@@ -142,6 +146,7 @@ Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<c
     chunk->begin = num_envs * c / chunks;
     chunk->end = num_envs * (c + 1) / chunks;
     chunk->obs.resize(static_cast<size_t>(robots));
+    chunk->columns.resize(static_cast<size_t>(robots));
     chunk->critic_obs.resize(static_cast<size_t>(robots));
     chunk->logits.resize(static_cast<size_t>(robots));
     chunk->logp.resize(static_cast<size_t>(robots));
@@ -285,10 +290,12 @@ Status Trainer::run(const std::atomic<bool>* stop) {
     // Each chunk of environments collects its part of the rollout on a thread of its own: the
     // environments are independent and the networks are only read until the update.
     const std::int64_t base = env_steps_;
+    const auto collect_t0 = std::chrono::steady_clock::now();
     pool_->run_each([&](int c) {
       if (c < static_cast<int>(chunks_.size())) collect(*chunks_[static_cast<size_t>(c)], steps);
     });
     env_steps_ = base + batch;
+    collect_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - collect_t0).count();
     for (const auto& chunk : chunks_) {
       if (!chunk->status.is_ok()) return chunk->status;
     }
@@ -328,6 +335,7 @@ Status Trainer::run(const std::atomic<bool>* stop) {
     ++updates_;
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double sps = static_cast<double>(env_steps_) / std::max(elapsed, 1e-9);
+    const auto update_t0 = std::chrono::steady_clock::now();
     // Advantages per robot (each its own stream of transitions), then one update per network.
     for (int r = 0; r < robots; ++r) {
       if (!learns_[static_cast<size_t>(r)]) continue;
@@ -366,6 +374,7 @@ Status Trainer::run(const std::atomic<bool>* stop) {
     }
     const std::vector<double> lrs(learning.size(), lr);
     const std::vector<PpoStats> stats = update_each(learning, rollouts, lrs, rngs, *pool_);
+    update_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - update_t0).count();
     if (!stats.empty()) agreement = stats[0].teacher_agreement;
     for (size_t k = 0; k < ids.size(); ++k) {
       const int r = ids[k];
@@ -481,25 +490,34 @@ void Trainer::collect(Chunk& chunk, int steps) {
     }
     for (int r = 0; r < robots; ++r) {
       const auto ur = static_cast<size_t>(r);
-      auto& o = chunk.obs[ur];
-      o.resize(envs_[0].state_size(r), n);
+      const auto& learner = robot_learner(r);
+      // Each column is a matrix-vector product of its own (Mlp::kFewColumns), so leaving out the
+      // slots outside their episode's team changes no other column's numbers.
+      std::vector<int>& columns = chunk.columns[ur];
+      columns.clear();
       for (int k = 0; k < n; ++k) {
-        const auto& env = envs_[static_cast<size_t>(chunk.begin + k)];
+        if (learner.recurrent() || r < envs_[static_cast<size_t>(chunk.begin + k)].num_robots()) columns.push_back(k);
+      }
+      if (columns.empty()) continue;
+      const int m = static_cast<int>(columns.size());
+      auto& o = chunk.obs[ur];
+      o.resize(envs_[0].state_size(r), m);
+      for (int j = 0; j < m; ++j) {
+        const auto& env = envs_[static_cast<size_t>(chunk.begin + columns[static_cast<size_t>(j)])];
         if (r >= env.num_robots()) {
-          o.col(k).setZero();  // not in this episode's team
+          o.col(j).setZero();  // not in this episode's team
           continue;
         }
         const auto s = env.state(r);
-        o.col(k) = Eigen::Map<const Eigen::VectorXf>(s.data(), static_cast<Eigen::Index>(s.size()));
+        o.col(j) = Eigen::Map<const Eigen::VectorXf>(s.data(), static_cast<Eigen::Index>(s.size()));
       }
-      const auto& learner = robot_learner(r);
       Eigen::MatrixXf& logits = chunk.logits[ur];
       if (learner.recurrent()) {
         // The core reads the state first; its state, zeroed at an episode's first step, goes on.
         const int hd = learner.core().hidden();
-        chunk.head_in.resize(o.rows() + hd, n);
-        for (int k = 0; k < n; ++k) {
-          const int e = chunk.begin + k;
+        chunk.head_in.resize(o.rows() + hd, m);
+        for (int j = 0; j < m; ++j) {
+          const int e = chunk.begin + columns[static_cast<size_t>(j)];
           auto h = core_state_[ur].col(e);
           const int i = t * num_envs + e;
           if (learns_[ur]) {
@@ -507,19 +525,20 @@ void Trainer::collect(Chunk& chunk, int steps) {
             rollouts_[ur].starts[static_cast<size_t>(i)] = episode_start_[static_cast<size_t>(e)];
           }
           if (episode_start_[static_cast<size_t>(e)]) h.setZero();
-          learner.core().step_one({o.col(k).data(), static_cast<size_t>(o.rows())}, {h.data(), static_cast<size_t>(hd)}, chunk.core_ws);
-          chunk.head_in.col(k).head(o.rows()) = o.col(k);
-          chunk.head_in.col(k).tail(hd) = h;
+          learner.core().step_one({o.col(j).data(), static_cast<size_t>(o.rows())}, {h.data(), static_cast<size_t>(hd)}, chunk.core_ws);
+          chunk.head_in.col(j).head(o.rows()) = o.col(j);
+          chunk.head_in.col(j).tail(hd) = h;
         }
         logits = learner.actor().forward(chunk.head_in, chunk.actor_cache[ur]);
       } else {
         logits = learner.feedforward_logits(o, chunk.actor_cache[ur], chunk.points_cache[ur], chunk.head_in);
       }
-      for (int k = 0; k < n; ++k) {
+      for (int j = 0; j < m; ++j) {
+        const int k = columns[static_cast<size_t>(j)];
         const int e = chunk.begin + k;
         if (r >= envs_[static_cast<size_t>(e)].num_robots()) continue;
         const std::uint8_t allowed = envs_[static_cast<size_t>(e)].module(r).action_mask();
-        if (allowed != 0xF) mask_logits<float>({logits.data() + static_cast<Eigen::Index>(k) * logits.rows(), static_cast<size_t>(logits.rows())}, allowed);
+        if (allowed != 0xF) mask_logits<float>({logits.data() + static_cast<Eigen::Index>(j) * logits.rows(), static_cast<size_t>(logits.rows())}, allowed);
         if (learns_[ur]) rollouts_[ur].masks[static_cast<size_t>(t * num_envs + e)] = allowed;
         if (learns_[ur] && teaching()) {
           // A teacher's move the actor may not make (a masked one) teaches nothing.
@@ -533,33 +552,34 @@ void Trainer::collect(Chunk& chunk, int steps) {
       const Eigen::MatrixXf* values = nullptr;
       if (learns_[ur] && central_) {
         Eigen::MatrixXf& co = chunk.critic_obs[ur];
-        co.resize(learner.critic().inputs(), n);
-        for (int k = 0; k < n; ++k) {
-          const auto& env = envs_[static_cast<size_t>(chunk.begin + k)];
+        co.resize(learner.critic().inputs(), m);
+        for (int j = 0; j < m; ++j) {
+          const auto& env = envs_[static_cast<size_t>(chunk.begin + columns[static_cast<size_t>(j)])];
           if (r >= env.num_robots()) {
-            co.col(k).setZero();
+            co.col(j).setZero();
           } else {
-            central_input(env, r, {co.col(k).data(), static_cast<size_t>(co.rows())});
+            central_input(env, r, {co.col(j).data(), static_cast<size_t>(co.rows())});
           }
         }
         values = &learner.critic().forward(co, chunk.critic_cache[ur]);
       } else if (learns_[ur]) {
         values = &learner.critic().forward(o, chunk.critic_cache[ur]);
       }
-      for (int k = 0; k < n; ++k) {
+      for (int j = 0; j < m; ++j) {
+        const int k = columns[static_cast<size_t>(j)];
         const int e = chunk.begin + k;
         if (r >= envs_[static_cast<size_t>(e)].num_robots()) continue;
-        const std::span<const float> col(logits.data() + static_cast<Eigen::Index>(k) * logits.rows(), static_cast<size_t>(logits.rows()));
+        const std::span<const float> col(logits.data() + static_cast<Eigen::Index>(j) * logits.rows(), static_cast<size_t>(logits.rows()));
         const int a = sample_categorical<float>(col, env_rngs_[static_cast<size_t>(e)]);
         chunk.actions[static_cast<size_t>(k)][ur] = static_cast<Action>(a);
         if (learns_[ur]) {
           auto& ro = rollouts_[ur];
           const int i = t * num_envs + e;
-          ro.states.col(i) = o.col(k);
-          if (central_) ro.critic_states.col(i) = chunk.critic_obs[ur].col(k);
+          ro.states.col(i) = o.col(j);
+          if (central_) ro.critic_states.col(i) = chunk.critic_obs[ur].col(j);
           ro.actions[static_cast<size_t>(i)] = a;
-          ro.logprobs(i) = chunk.logp[ur](a, k);
-          ro.values(i) = (*values)(0, k);
+          ro.logprobs(i) = chunk.logp[ur](a, j);
+          ro.values(i) = (*values)(0, j);
         }
       }
     }

@@ -75,6 +75,10 @@ class Trainer {
   /// Threads collecting the rollouts (at most one per environment) and running the updates
   /// (train.threads resolved).
   int threads() const { return pool_->threads(); }
+  /// Wall-clock seconds run() spent collecting rollouts and updating the networks (GAE, the
+  /// shared rollout's gathering and the PPO updates), summed over its updates.
+  double collect_seconds() const { return collect_s_; }
+  double update_seconds() const { return update_s_; }
 
  private:
   struct Chunk;
@@ -108,6 +112,7 @@ class Trainer {
   std::vector<EpisodeLog> episodes_;
   std::int64_t env_steps_ = 0;
   std::int64_t updates_ = 0;
+  double collect_s_ = 0.0, update_s_ = 0.0;
   // The updates' minibatch shuffles, per robot (robot 0's for a shared network): robots of their
   // own networks update side by side (update_each), each from its own stream.
   std::vector<Rng> rngs_;
