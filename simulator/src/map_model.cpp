@@ -1,11 +1,13 @@
 #include "mapless/simulator/map_model.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <numbers>
 #include <string>
+#include <thread>
 
 #include "mapless/simulator/bresenham.hpp"
 
@@ -287,23 +289,36 @@ Result<std::vector<std::shared_ptr<const MapModel>>> load_map_models(const std::
   if (cache_mb < 1) return Status::invalid_argument("map cache budget " + std::to_string(cache_mb) + " MiB is below 1");
   const std::size_t cache_bytes = static_cast<std::size_t>(cache_mb) << 20;
   std::shared_ptr<const RayTable> rays;
-  std::vector<std::shared_ptr<const MapModel>> models;
   try {
     rays = std::make_shared<const RayTable>(laser_range_m);
-    // A path listed again is drawn as often again; it shares the models (and caches) of its first.
-    std::map<std::string, std::pair<std::size_t, std::size_t>> loaded;  // path -> its models [begin, end)
-    for (const auto& path : paths) {
-      if (const auto again = loaded.find(path); again != loaded.end()) {
-        for (std::size_t i = again->second.first; i < again->second.second; ++i) models.push_back(models[i]);
-        continue;
-      }
-      const std::size_t first_model = models.size();
-      auto grid = load_map(path, reading);
-      if (!grid.ok()) return grid.status();
-      if (notes != nullptr) {
-        for (const auto& c : grid->cleaning) notes->push_back(grid->source + ": " + c);
-        for (auto& w : map_warnings(*grid, summarize_map(*grid))) notes->push_back("warning: " + std::move(w));
-      }
+  } catch (const BuildError& e) {
+    return Status::invalid_argument(e.what());
+  }
+  // A path listed again is drawn as often again; it shares the models (and caches) of its first.
+  std::vector<std::string> unique;
+  std::map<std::string, std::size_t> first;  // path -> index in `unique`
+  for (const auto& path : paths) {
+    if (first.emplace(path, unique.size()).second) unique.push_back(path);
+  }
+  // Each map is read and its caches built on its own, on every core: the 1,088 maps of the
+  // general explorer took 29 s on one. The results are put together in the paths' order, so the
+  // models, the notes and the first error are those of a loop over the paths.
+  struct Loaded {
+    std::vector<std::shared_ptr<const MapModel>> models;
+    std::vector<std::string> notes;
+    Status status = Status::ok();
+  };
+  std::vector<Loaded> loaded(unique.size());
+  auto load_one = [&](std::size_t i) {
+    Loaded& out = loaded[i];
+    auto grid = load_map(unique[i], reading);
+    if (!grid.ok()) {
+      out.status = grid.status();
+      return;
+    }
+    for (const auto& c : grid->cleaning) out.notes.push_back(grid->source + ": " + c);
+    for (auto& w : map_warnings(*grid, summarize_map(*grid))) out.notes.push_back("warning: " + std::move(w));
+    try {
       std::vector<GridMap> seen;
       for (int k = 0; k < copies; ++k) {
         GridMap g = transformed(grid.value(), k);
@@ -312,12 +327,42 @@ Result<std::vector<std::shared_ptr<const MapModel>>> load_map_models(const std::
         });
         if (duplicate) continue;
         seen.push_back(g);
-        models.push_back(std::make_shared<const MapModel>(std::move(g), rays, exploration_radius_m, cache_bytes));
+        out.models.push_back(std::make_shared<const MapModel>(std::move(g), rays, exploration_radius_m, cache_bytes));
       }
-      loaded.emplace(path, std::make_pair(first_model, models.size()));
+    } catch (const BuildError& e) {
+      out.status = Status::invalid_argument(e.what());
+    } catch (const std::bad_alloc&) {
+      out.status = Status::internal(unique[i] + ": out of memory building its model");
     }
-  } catch (const BuildError& e) {
-    return Status::invalid_argument(e.what());
+  };
+  const std::size_t workers =
+      std::min<std::size_t>(unique.size(), std::max(1u, std::min(std::thread::hardware_concurrency(), 16u)));
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false};
+  auto work = [&] {
+    // Every index taken is loaded, so a failure stops only the maps after it.
+    while (!failed.load()) {
+      const std::size_t i = next.fetch_add(1);
+      if (i >= unique.size()) break;
+      load_one(i);
+      if (!loaded[i].status.is_ok()) failed.store(true);
+    }
+  };
+  std::vector<std::thread> threads;
+  for (std::size_t w = 1; w < workers; ++w) threads.emplace_back(work);
+  work();
+  for (auto& t : threads) t.join();
+  // The first failure in the paths' order: every map before it was loaded.
+  for (std::size_t i = 0; i < unique.size(); ++i) {
+    if (!loaded[i].status.is_ok()) return loaded[i].status;
+  }
+  std::vector<std::shared_ptr<const MapModel>> models;
+  for (const auto& path : paths) {
+    const Loaded& l = loaded[first.at(path)];
+    models.insert(models.end(), l.models.begin(), l.models.end());
+  }
+  if (notes != nullptr) {
+    for (const auto& l : loaded) notes->insert(notes->end(), l.notes.begin(), l.notes.end());
   }
   return models;
 }

@@ -137,5 +137,41 @@ TEST(MapModel, BadArgumentsThrowWithContext) {
   EXPECT_FALSE(bad.ok());
 }
 
+TEST(MapModel, ManyMapsLoadOnEveryCoreInTheOrderOfTheirPaths) {
+  // Given a list of maps with one listed twice, when loaded together (on several threads), then
+  // the models come in the paths' order, the repeated one shares its first's model, and each is
+  // the map loaded alone.
+  std::vector<std::string> paths;
+  for (int seed = 1; seed <= 12; ++seed) paths.push_back("generated:rooms_40x30_" + std::to_string(seed));
+  paths.push_back(test::source_path("simulator/maps/seed/simple_room.txt"));
+  paths.push_back(paths[3]);
+  auto maps = load_map_models(paths, 3.5, 2.0);
+  ASSERT_TRUE(maps.ok()) << maps.status().message();
+  ASSERT_EQ(maps->size(), paths.size());
+  for (size_t i = 0; i < paths.size(); ++i) {
+    auto alone = load_map_models({paths[i]}, 3.5, 2.0);
+    ASSERT_TRUE(alone.ok());
+    EXPECT_EQ((*maps)[i]->grid().source, (*alone)[0]->grid().source) << i;
+    EXPECT_EQ((*maps)[i]->grid().occupied, (*alone)[0]->grid().occupied) << i;
+    EXPECT_EQ((*maps)[i]->num_reachable(), (*alone)[0]->num_reachable()) << i;
+  }
+  EXPECT_EQ((*maps)[13].get(), (*maps)[3].get());
+  EXPECT_EQ((*maps)[12]->num_reachable(), 187);
+}
+
+TEST(MapModel, OfManyMapsTheFirstBadOneInOrderIsReported) {
+  // Given good maps with two bad paths among them, when loaded together, then the error names the
+  // first bad path in the list, whichever thread met which first.
+  std::vector<std::string> paths;
+  for (int seed = 1; seed <= 8; ++seed) paths.push_back("generated:rooms_40x30_" + std::to_string(seed));
+  paths.insert(paths.begin() + 5, "/nonexistent/second.txt");
+  paths.insert(paths.begin() + 2, "/nonexistent/first.txt");
+  for (int run = 0; run < 5; ++run) {
+    auto bad = load_map_models(paths, 3.5, 2.0);
+    ASSERT_FALSE(bad.ok());
+    EXPECT_NE(bad.status().message().find("/nonexistent/first.txt"), std::string::npos) << bad.status().message();
+  }
+}
+
 }  // namespace
 }  // namespace mapless
