@@ -81,8 +81,10 @@ std::uint32_t coordinate_bits(float v) {
   return b;
 }
 
-std::uint32_t point_hash(Point2 p) {
-  std::uint64_t h = (static_cast<std::uint64_t>(coordinate_bits(p.x)) << 32) | coordinate_bits(p.y);
+// The point's coordinate bits as one key (equal points, equal keys).
+std::uint64_t point_key(Point2 p) { return (static_cast<std::uint64_t>(coordinate_bits(p.x)) << 32) | coordinate_bits(p.y); }
+
+std::uint32_t key_hash(std::uint64_t h) {
   h ^= h >> 33;
   h *= 0xff51afd7ed558ccdULL;
   h ^= h >> 33;
@@ -100,21 +102,17 @@ void merge_others(std::span<const std::span<const float>> others, int k_out, Rng
     std::copy_n(v.begin(), std::min(v.size(), want), out.begin());
     return;
   }
-  // Duplicates are found with an open-addressing table of indices into `points` (0 = empty), at
-  // most half full: linear in the points, where comparing each with those kept was quadratic (4 %
-  // of all CPU time with 8 agents).
+  // Duplicates are found with an open-addressing table of the points' keys, at most half full:
+  // linear in the points, where comparing each with those kept was quadratic (4 % of all CPU
+  // time with 8 agents).
   size_t total = 0;
   for (const auto& v : others) total += v.size() / 2;
   size_t slots = 16;
   while (slots < 2 * total) slots *= 2;
   auto& table = scratch.table;
-  auto& stamp = scratch.stamp;
-  if (table.size() < slots) {
-    table.assign(slots, 0);
-    stamp.assign(slots, 0);
-  }
+  if (table.size() < slots) table.assign(slots, {});
   if (++scratch.call == 0) {  // wrapped: stamps of 4 billion calls back would look current
-    std::fill(stamp.begin(), stamp.end(), 0u);
+    for (auto& slot : table) slot.stamp = 0;
     scratch.call = 1;
   }
   const std::uint32_t now = scratch.call;
@@ -128,14 +126,16 @@ void merge_others(std::span<const std::span<const float>> others, int k_out, Rng
         points.push_back(p);
         continue;
       }
-      for (size_t h = point_hash(p) & (slots - 1);; h = (h + 1) & (slots - 1)) {
-        if (stamp[h] != now) {
+      // -0 and +0 have one key (coordinate_bits), so equal keys are exactly equal points.
+      const std::uint64_t key = point_key(p);
+      for (size_t h = key_hash(key) & (slots - 1);; h = (h + 1) & (slots - 1)) {
+        MergeScratch::Slot& slot = table[h];
+        if (slot.stamp != now) {
           points.push_back(p);
-          stamp[h] = now;
-          table[h] = static_cast<std::uint32_t>(points.size());
+          slot = {key, now};
           break;
         }
-        if (points[table[h] - 1] == p) break;
+        if (slot.key == key) break;
       }
     }
   }
@@ -147,14 +147,16 @@ void merge_others(std::span<const std::span<const float>> others, int k_out, Rng
   size_t needed = std::min(n, static_cast<size_t>(k_out));
   size_t written = 0;
   Rng draws = rng;
+  // Each point is written at the next free place and kept by counting it, without a branch: the
+  // draws are random, and a mispredicted branch per point was a fifth of this function's time. A
+  // point not kept is overwritten by the next one kept; the loop ends with the last one kept.
   for (size_t i = 0; i < n && needed > 0; ++i) {
     const size_t remaining = n - i;
-    if (draws.uniform_int(static_cast<std::uint32_t>(remaining)) < needed) {
-      out[2 * written] = points[i].x;
-      out[2 * written + 1] = points[i].y;
-      ++written;
-      --needed;
-    }
+    const size_t keep = draws.uniform_int(static_cast<std::uint32_t>(remaining)) < needed ? 1 : 0;
+    out[2 * written] = points[i].x;
+    out[2 * written + 1] = points[i].y;
+    written += keep;
+    needed -= keep;
   }
   rng = draws;
 }

@@ -1,6 +1,7 @@
 #include "mapless/agent/zones.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace mapless {
@@ -34,12 +35,26 @@ void encode_sectors(std::span<const float, kNumBeams> ranges, float range_m, std
   const int n = static_cast<int>(out.size());
   if (n == 0) return;
   const int width = kNumBeams / n;
+  // Each beam's part in its sector's minimum first (range_m where it has no finite return; zero
+  // for a negative one, and +0 for -0, so that the minimum does not depend on the order), then
+  // the minima over contiguous runs of beams: no modulo per beam, and the compiler vectorises both.
+  std::array<float, kNumBeams> clean;
+  for (int b = 0; b < kNumBeams; ++b) {
+    const float r = ranges[static_cast<size_t>(b)];
+    clean[static_cast<size_t>(b)] = std::isfinite(r) ? (r > 0.0f ? r : 0.0f) : range_m;
+  }
+  auto nearest_of = [&](int first, int count, float nearest) {
+    for (int k = 0; k < count; ++k) nearest = std::min(nearest, clean[static_cast<size_t>(first + k)]);
+    return nearest;
+  };
   for (int s = 0; s < n; ++s) {
-    float nearest = range_m;
     const int first = s * width - width / 2;
-    for (int k = 0; k < width; ++k) {
-      const float r = ranges[static_cast<size_t>((first + k + kNumBeams) % kNumBeams)];
-      if (std::isfinite(r)) nearest = std::min(nearest, std::max(r, 0.0f));
+    float nearest = range_m;
+    if (first < 0) {  // sector 0 is centred on beam 0: it starts at the scan's end
+      nearest = nearest_of(first + kNumBeams, -first, nearest);
+      nearest = nearest_of(0, width + first, nearest);
+    } else {
+      nearest = nearest_of(first, width, nearest);
     }
     out[static_cast<size_t>(s)] = nearest / range_m;
   }

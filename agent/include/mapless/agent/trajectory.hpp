@@ -67,10 +67,14 @@ class Trajectory {
 /// Working memory of merge_others(), kept between calls so that merging allocates nothing once warm.
 struct MergeScratch {
   std::vector<Point2> points;  // the distinct points, in order
-  // Open-addressing hash table: slot h holds 1 + an index into `points` when stamp[h] == call and
-  // is empty otherwise, so that a call empties the table by counting instead of clearing it (4 kB
-  // per call with 8 robots, 5 % of an agent's CPU).
-  std::vector<std::uint32_t> table, stamp;
+  // Open-addressing hash table of the points' coordinate bits: a slot is taken when its stamp is
+  // the call's, so that a call empties the table by counting instead of clearing it (4 kB per
+  // call with 8 robots, 5 % of an agent's CPU). Key and stamp share a slot: one cache line a probe.
+  struct Slot {
+    std::uint64_t key = 0;
+    std::uint32_t stamp = 0;
+  };
+  std::vector<Slot> table;
   std::uint32_t call = 0;
 };
 
