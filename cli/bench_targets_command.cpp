@@ -108,6 +108,8 @@ struct TrainRun {
   std::int64_t env_steps = 0;
   double wall_s = 0;
   int threads = 0;
+  // Loading the maps, collecting and updating, seconds; absent (0) in files written before them.
+  double load_s = 0, collecting_s = 0, updating_s = 0;
 };
 std::optional<TrainRun> train_of(const nlohmann::json& train) {
   if (train.is_object() && train.empty()) return std::nullopt;
@@ -116,6 +118,9 @@ std::optional<TrainRun> train_of(const nlohmann::json& train) {
   t.env_steps = train.at("env_steps").get<std::int64_t>();
   t.wall_s = train.at("wall_s").get<double>();
   t.threads = train.at("threads").get<int>();
+  t.load_s = train.value("load_s", 0.0);
+  t.collecting_s = train.value("collecting_s", 0.0);
+  t.updating_s = train.value("updating_s", 0.0);
   return t;
 }
 
@@ -173,13 +178,17 @@ int bench_targets_command(const std::vector<std::string>& argv) {
               dds_envs_path = "build/bench/dds_envs.json", pair_inproc_path = "build/bench/train_pair_inproc.json",
               pair_dds_path = "build/bench/train_pair_dds.json", lag_inproc_path = "build/bench/train_lag_inproc.json",
               lag_dds_path = "build/bench/train_lag_dds.json", wide_inproc_path = "build/bench/train_wide_inproc.json",
-              wide_dds_path = "build/bench/train_wide_dds.json", dds_memory_path = "build/bench/dds_memory.json";
+              wide_dds_path = "build/bench/train_wide_dds.json", dds_memory_path = "build/bench/dds_memory.json",
+              general_path = "build/bench/train_general.json";
   cli.add_option("--core", core_path, "Google Benchmark JSON of mapless_core_bench (--benchmark_out)")
       ->capture_default_str();
   cli.add_option("--dds", dds_path, "JSON of mapless bench dds --json")->capture_default_str();
   cli.add_option("--train", train_path, "JSON of mapless train --json (a run of at least 10 M env steps)")
       ->capture_default_str();
   cli.add_option("--world", world_path, "JSON of mapless bench world --json")->capture_default_str();
+  cli.add_option("--train-general", general_path,
+                 "JSON of mapless train --json of deploy/experiments/general.pbtxt (a run of at least 4 M env steps)")
+      ->capture_default_str();
   cli.add_option("--train-inproc", pair_inproc_path,
                  "JSON of mapless train --json of the experiment trained over DDS beside it (--train-dds)")
       ->capture_default_str();
@@ -212,13 +221,15 @@ int bench_targets_command(const std::vector<std::string>& argv) {
                  pair_inproc = nlohmann::json::object(), pair_dds = nlohmann::json::object(),
                  lag_inproc = nlohmann::json::object(), lag_dds = nlohmann::json::object(),
                  wide_inproc = nlohmann::json::object(), wide_dds = nlohmann::json::object(),
-                 dds_memory = nlohmann::json::array(), python = nlohmann::json::object();
+                 dds_memory = nlohmann::json::array(), python = nlohmann::json::object(),
+                 general = nlohmann::json::object();
   for (auto [path, into] : {std::pair{&core_path, &core}, std::pair{&dds_path, &dds}, std::pair{&train_path, &train},
                             std::pair{&world_path, &world}, std::pair{&dds_envs_path, &dds_envs},
                             std::pair{&pair_inproc_path, &pair_inproc}, std::pair{&pair_dds_path, &pair_dds},
                             std::pair{&lag_inproc_path, &lag_inproc}, std::pair{&lag_dds_path, &lag_dds},
                             std::pair{&wide_inproc_path, &wide_inproc}, std::pair{&wide_dds_path, &wide_dds},
-                            std::pair{&dds_memory_path, &dds_memory}, std::pair{&python_path, &python}}) {
+                            std::pair{&dds_memory_path, &dds_memory}, std::pair{&python_path, &python},
+                            std::pair{&general_path, &general}}) {
     if (!std::filesystem::exists(*path)) {
       std::cerr << "mapless bench targets: " << *path << " does not exist (its rows say not measured)\n";
       continue;
@@ -233,7 +244,7 @@ int bench_targets_command(const std::vector<std::string>& argv) {
   // Both files are read into plain tables before anything is printed: a layout error names its file.
   std::map<std::string, CoreRun> runs;
   DdsTables dds_tables;
-  std::optional<TrainRun> train_run;
+  std::optional<TrainRun> train_run, general_run;
   std::map<int, WorldFigures> world_table;
   std::optional<TrajectoryBytes> bytes_without, bytes_with;
   const std::string* reading = &core_path;
@@ -247,6 +258,8 @@ int bench_targets_command(const std::vector<std::string>& argv) {
     for (auto& [key, v] : with_envs.load) dds_tables.load[key] = v;
     reading = &train_path;
     train_run = train_of(train);
+    reading = &general_path;
+    general_run = train_of(general);
     reading = &world_path;
     world_table = world_runs(world);
     reading = &dds_memory_path;
@@ -383,6 +396,33 @@ int bench_targets_command(const std::vector<std::string>& argv) {
               " M steps in " + fmt("%.0f s", train_run->wall_s) + ", " + std::to_string(train_run->threads) +
               " threads, " + train_run->experiment + ")",
           "<= 10 min", minutes <= 10.0 ? "yes" : "**no**");
+    }
+  }
+  {
+    // The general explorer's whole run: loading once, then collecting and updating scaled to its
+    // total_steps (the experiment's; 90 M in the shipped file).
+    const std::string what = "training the general explorer (deploy/experiments/general.pbtxt), 90 M env steps (projected)";
+    if (!general_run || general_run->env_steps < 4'000'000 || general_run->experiment != "general") {
+      row(what,
+          !general_run                              ? "not measured"
+          : general_run->experiment != "general"    ? "not measured (the run was of " + general_run->experiment + ")"
+                                                    : "not measured (the run had fewer than 4 M steps)",
+          "<= 25 min", "");
+    } else {
+      const double scale = 9e7 / static_cast<double>(general_run->env_steps);
+      const double minutes = (general_run->load_s + general_run->wall_s * scale) / 60.0;
+      row(what,
+          fmt("%.1f min", minutes) + " (loading " + fmt("%.1f", general_run->load_s / 60.0) + ", collecting " +
+              fmt("%.1f", general_run->collecting_s * scale / 60.0) + ", updating " +
+              fmt("%.1f", general_run->updating_s * scale / 60.0) + " min; from " +
+              fmt("%.0f", static_cast<double>(general_run->env_steps) / 1e6) + " M steps, " +
+              std::to_string(general_run->threads) + " threads)",
+          "<= 25 min", minutes <= 25.0 ? "yes" : "**no**");
+      if (minutes > 25.0) {
+        why.push_back(what + ": " + fmt("%.0f %%", 100.0 * general_run->updating_s / std::max(general_run->wall_s, 1e-9)) +
+                      " of the loop is PPO's update, whose matrix products already run at Eigen's blocked-product speed "
+                      "(docs/performance.md)");
+      }
     }
   }
   const auto& dds_table = dds_tables.ticks;

@@ -3,7 +3,10 @@
 # JSON in build/bench/core.json), then the DDS lockstep (deploy/bench-dds.sh: 1, 2, 4 and 8 agents
 # on shared memory and loopback UDP; JSON in build/bench/dds.json), then a training run of the
 # reference experiment on every core (TRAIN_STEPS env steps, default 10,240,000 (20,000 updates of 512), about a minute here;
-# JSON in build/bench/train.json; TRAIN=0 skips it), then the two-robot reference experiment
+# JSON in build/bench/train.json; TRAIN=0 skips it), then the general explorer's training
+# (deploy/experiments/general.pbtxt on every core, GENERAL_STEPS env steps, default 6,000,000,
+# about 3 minutes here, projected to its 90 M; JSON in build/bench/train_general.json; GENERAL=0
+# skips it), then the two-robot reference experiment
 # trained in one process and over DDS side by side (PAIR_STEPS env steps each, default 200,000;
 # TRAIN_PAIR=0 skips it), then large maps (mapless bench world: mapless eval
 # on open 1,000 x 1,000 and 4,000 x 4,000 maps, wall time and peak memory; JSON in
@@ -43,6 +46,16 @@ if [ "${TRAIN:-1}" != 0 ]; then
   echo "JSON: $train_json" >&2
 else
   train_json="(skipped: TRAIN=0)"
+fi
+general_json="$MAPLESS_BUILD/bench/train_general.json"
+if [ "${GENERAL:-1}" != 0 ]; then
+  general_out="$(mktemp -d)"
+  "$MAPLESS_BUILD/bin/mapless" train --config "$MAPLESS_ROOT/deploy/experiments/general.pbtxt" \
+    --steps "${GENERAL_STEPS:-6000000}" --out "$general_out" --json "$general_json" >&2
+  rm -rf "$general_out"
+  echo "JSON: $general_json" >&2
+else
+  general_json="(skipped: GENERAL=0)"
 fi
 # Distributed training beside in-process training of the same experiment (TRAIN_PAIR=0 skips it).
 pair_inproc="$MAPLESS_BUILD/bench/train_pair_inproc.json" pair_dds="$MAPLESS_BUILD/bench/train_pair_dds.json"
@@ -97,6 +110,6 @@ else
   python_json="(skipped: PYTHON=0 or no Python module in this build)"
 fi
 echo
-"$MAPLESS_BUILD/bin/mapless" bench targets --core "$out" --dds "$dds_json" --train "$train_json" --world "$world_json" --python "$python_json" \
+"$MAPLESS_BUILD/bin/mapless" bench targets --core "$out" --dds "$dds_json" --train "$train_json" --train-general "$general_json" --world "$world_json" --python "$python_json" \
   --dds-envs "${dds_json%dds.json}dds_envs.json" --train-inproc "$pair_inproc" --train-dds "$pair_dds" \
   --train-lag-inproc "$lag_inproc" --train-lag-dds "$lag_dds" --train-wide-inproc "$wide_inproc" --train-wide-dds "$wide_dds"

@@ -44,8 +44,11 @@ if (kind === 'eval') {
     if ('ticks_per_s' in r) fail('a failed run has figures');
   }
 } else if (kind === 'train') {
-  keys(j, ['experiment', 'env_steps', 'episodes', 'threads', 'wall_s', 'env_steps_per_s', 'exploration_rate_last_100',
-           'success_rate_last_100', 'stopped']);
+  keys(j, ['experiment', 'env_steps', 'episodes', 'threads', 'wall_s', 'env_steps_per_s', 'load_s', 'collecting_s',
+           'updating_s', 'exploration_rate_last_100', 'success_rate_last_100', 'stopped']);
+  // Collecting and updating are parts of the loop's wall time.
+  if (!(num(j, 'load_s') > 0) || num(j, 'collecting_s') <= 0 || num(j, 'updating_s') <= 0 ||
+      j.collecting_s + j.updating_s > j.wall_s) fail(`time split ${j.load_s} / ${j.collecting_s} / ${j.updating_s} of ${j.wall_s}`);
   // The printed line: "trained N env steps, M episodes; last 100 episodes: exploration rate R, success S; ..."
   const m = /^trained (\d+) env steps, (\d+) episodes; last 100 episodes: exploration rate ([0-9.]+), success ([0-9.]+);/.exec(rest[0]);
   if (!m) fail(`no summary line: ${rest[0]}`);

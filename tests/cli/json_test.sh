@@ -43,6 +43,20 @@ grep -E '^\| actor decision, 208 inputs, point encoder of 16 \| [0-9.]+ us, 1989
 grep -E '^\| world step, 1 robot.* \| not measured \|' "$work/targets.txt"
 grep -E '^\| DDS lockstep, 8 agents, shared memory \| not measured \|' "$work/targets.txt"
 grep -E '^\| 100 M env steps .* \| not measured \(the run had fewer than 10 M steps\) \|' "$work/targets.txt"
+grep -E '^\| training the general explorer .* \| not measured \|' "$work/targets.txt"
+# The general explorer's run projected to its 90 M steps: loading once, the loop scaled by 15.
+echo '{"experiment": "general", "env_steps": 6000000, "wall_s": 80, "threads": 2, "load_s": 12, "collecting_s": 60,
+  "updating_s": 18}' > "$work/general_fast.json"
+"$bin/mapless" bench targets --core "$work/core.json" --train-general "$work/general_fast.json" > "$work/general.txt"
+grep -F '| training the general explorer (deploy/experiments/general.pbtxt), 90 M env steps (projected) | 20.2 min (loading 0.2, collecting 15.0, updating 4.5 min; from 6 M steps, 2 threads) | <= 25 min | yes |' "$work/general.txt"
+echo '{"experiment": "general", "env_steps": 6000000, "wall_s": 120, "threads": 2, "load_s": 12, "collecting_s": 50,
+  "updating_s": 66}' > "$work/general_slow.json"
+"$bin/mapless" bench targets --core "$work/core.json" --train-general "$work/general_slow.json" > "$work/general.txt"
+grep -E '^\| training the general explorer .* \| 30.2 min .* \| \*\*no\*\* \|$' "$work/general.txt"
+grep -F -- "- training the general explorer (deploy/experiments/general.pbtxt), 90 M env steps (projected): 55 % of the loop is PPO's update" "$work/general.txt"
+echo '{"experiment": "reference", "env_steps": 6000000, "wall_s": 120, "threads": 2}' > "$work/general_other.json"
+"$bin/mapless" bench targets --core "$work/core.json" --train-general "$work/general_other.json" > "$work/general.txt"
+grep -F '| not measured (the run was of reference) |' "$work/general.txt"
 # A missed target says, after the table, what the same run measured about it: the machine's own
 # two-thread ceiling beside a 2-thread ratio below 1.8, Fast DDS alone with the same batches beside
 # 8 agents of 16 environments below 12 k env-steps/s.

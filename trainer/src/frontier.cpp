@@ -210,6 +210,13 @@ void FrontierPlanner::act_coordinated(std::span<const LaserScan* const> scans, s
   clear_.assign(static_cast<size_t>(n), 0xF);
   visits_.clear();
   visit_begin_.assign(static_cast<size_t>(n) + 1, 0);
+  // The frontier cells, found once: the robots' searches below look them up.
+  frontiers_.clear();
+  for (int i = 0; i < width_ * height_; ++i) {
+    if (is_frontier(i)) frontiers_.push_back(i);
+  }
+  frontier_slot_.assign(cells, -1);
+  for (size_t k = 0; k < frontiers_.size(); ++k) frontier_slot_[static_cast<size_t>(frontiers_[k])] = static_cast<int>(k);
   // A full breadth-first search from each robot through known free cells, around its teammates;
   // its frontiers are then taken in the order the search reached them, so that a robot alone goes
   // where the nearest rule sends it.
@@ -241,7 +248,7 @@ void FrontierPlanner::act_coordinated(std::span<const LaserScan* const> scans, s
       }
     }
     for (size_t q = 1; q < queue_.size(); ++q) {
-      if (is_frontier(queue_[q])) visits_.push_back(queue_[q]);
+      if (frontier_slot_[static_cast<size_t>(queue_[q])] >= 0) visits_.push_back(queue_[q]);
     }
   }
   visit_begin_[static_cast<size_t>(n)] = visits_.size();
@@ -249,12 +256,6 @@ void FrontierPlanner::act_coordinated(std::span<const LaserScan* const> scans, s
     return std::span<const int>(visits_.data() + visit_begin_[static_cast<size_t>(r)],
                                 visit_begin_[static_cast<size_t>(r) + 1] - visit_begin_[static_cast<size_t>(r)]);
   };
-  frontiers_.clear();
-  for (int i = 0; i < width_ * height_; ++i) {
-    if (is_frontier(i)) frontiers_.push_back(i);
-  }
-  frontier_slot_.assign(cells, -1);
-  for (size_t k = 0; k < frontiers_.size(); ++k) frontier_slot_[static_cast<size_t>(frontiers_[k])] = static_cast<int>(k);
   const auto d = [&](int r, int f) { return distance_[cells * static_cast<size_t>(r) + static_cast<size_t>(f)]; };
   goals_.assign(static_cast<size_t>(n), -1);
   if (assignment_ == FrontierAssignment::kMinPos) {

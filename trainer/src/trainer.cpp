@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -139,8 +140,11 @@ Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<c
   ep_return_.assign(static_cast<size_t>(num_envs), std::vector<double>(static_cast<size_t>(robots), 0.0));
   rewards_.assign(static_cast<size_t>(robots), std::vector<float>(static_cast<size_t>(batch)));
   dones_.assign(static_cast<size_t>(robots), std::vector<std::uint8_t>(static_cast<size_t>(batch)));
-  // Contiguous chunks of environments, as even as they divide, one per thread.
-  const int chunks = std::min(threads, num_envs);
+  // Contiguous chunks of environments, as even as they divide: four per thread, each thread taking
+  // the next chunk left when it is done with one, so that a thread whose chunk has the larger
+  // teams does not leave the other waiting (a rollout does not depend on the chunks: each
+  // environment samples from its own stream and each column of a forward pass is its own).
+  const int chunks = threads == 1 ? 1 : std::min(4 * threads, num_envs);
   for (int c = 0; c < chunks; ++c) {
     auto chunk = std::make_unique<Chunk>();
     chunk->begin = num_envs * c / chunks;
@@ -291,8 +295,9 @@ Status Trainer::run(const std::atomic<bool>* stop) {
     // environments are independent and the networks are only read until the update.
     const std::int64_t base = env_steps_;
     const auto collect_t0 = std::chrono::steady_clock::now();
-    pool_->run_each([&](int c) {
-      if (c < static_cast<int>(chunks_.size())) collect(*chunks_[static_cast<size_t>(c)], steps);
+    std::atomic<std::size_t> next_chunk{0};
+    pool_->run_each([&](int) {
+      for (std::size_t c = next_chunk.fetch_add(1); c < chunks_.size(); c = next_chunk.fetch_add(1)) collect(*chunks_[c], steps);
     });
     env_steps_ = base + batch;
     collect_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - collect_t0).count();

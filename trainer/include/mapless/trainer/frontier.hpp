@@ -94,7 +94,8 @@ class FrontierPlanner {
   // goal (-1) a random-walk move the scan and `clear` allow.
   Action first_move(const int* parent, int start, int goal, const LaserScan& scan, std::uint8_t clear);
   // Marks (seen_ == epoch_) the cells robot r's search goes around: its teammates' true cells, or
-  // the cells within one cell of what it heard of them; returns the moves that keep out of those.
+  // the cells within one cell of what it heard of them; returns the moves that keep out of those
+  // (ExplorationModule::teammate_clear_moves's rule, on the planner's grid).
   std::uint8_t block_teammates(int r, int start, const HeardPositions* heard);
   // MinPos or the utility discount: a full search from every robot, then the assignment.
   void act_coordinated(std::span<const LaserScan* const> scans, std::span<Action> actions, const HeardPositions* heard);

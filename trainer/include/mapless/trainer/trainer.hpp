@@ -134,7 +134,7 @@ class Trainer {
   std::vector<std::unique_ptr<FrontierPlanner>> teachers_;
   // With TEACHER_OPTIMAL: per environment, the exact search of each map (index as the world's).
   std::vector<std::vector<OptimalSearch>> optimal_;
-  std::vector<std::unique_ptr<Chunk>> chunks_;  // one per thread, contiguous environments
+  std::vector<std::unique_ptr<Chunk>> chunks_;  // contiguous environments, four per thread
   std::unique_ptr<WorkerPool> pool_;
 };
 
