@@ -31,10 +31,13 @@ picture reference_2robots_all_lost "$work/ref2_lost.pbtxt" --greedy
 picture reference_2robots_frontier "$work/ref2.pbtxt" --baseline frontier
 abs "$X/reference_general.pbtxt" > "$work/general.pbtxt"
 picture test1_general "$work/general.pbtxt" --greedy --map "$MAPLESS_ROOT/simulator/maps/seed/test1.txt"
-# The general explorer and the frontier explorer, one robot, on a held-out building of 100 x 60
-# cells with the general sweep's budget (3,000 steps, 200 m): where its path goes.
+# The general explorer, the frontier explorer and the hand-made explorer, one robot, on a
+# held-out building of 100 x 60 cells with the general sweep's budget (3,000 steps, 200 m): where
+# their paths go.
 abs "$X/general.pbtxt" | sweep_budget 3000 200 > "$work/general_large.pbtxt"
 large="$MAPLESS_ROOT/simulator/maps/generated/test/large/corridors_100x60_100010.txt"
 picture large_general "$work/general_large.pbtxt" --greedy --map "$large"
 picture large_frontier "$work/general_large.pbtxt" --baseline frontier --map "$large"
+# The hand-made explorer reading the memory of what was seen, on the same start and budget.
+picture large_openings "$work/general_large.pbtxt" --baseline openings --map "$large"
 echo "pictures: docs/results/episode_*.png" >&2

@@ -11,23 +11,33 @@ namespace mapless {
 namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr float kLocalMarginM = 0.1f;  // how far past a window cell its beams must reach
 
 float distance(Point2 a, Point2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
 
-}  // namespace
-
-bool in_line_of_sight(std::span<const float, kNumBeams> scan_m, Point2 here, Point2 p, float margin_m) {
-  const float d = distance(here, p);
-  if (d < 1e-3f) return true;
+// The beam that points from `here` at p.
+int beam_towards(Point2 here, Point2 p) {
   float deg = std::atan2(p.y - here.y, p.x - here.x) * (180.0f / std::numbers::pi_v<float>);
   if (deg < 0.0f) deg += 360.0f;
-  const int b = static_cast<int>(std::lround(deg)) % kNumBeams;
+  return static_cast<int>(std::lround(deg)) % kNumBeams;
+}
+
+// Whether the beam b and its two neighbours all reach past d + margin_m.
+bool beams_reach(std::span<const float, kNumBeams> scan_m, int b, float d, float margin_m) {
   for (int k = -1; k <= 1; ++k) {
     const float r = scan_m[static_cast<size_t>((b + k + kNumBeams) % kNumBeams)];
     // A beam with no return (NaN) says nothing about what lies past its range.
     if (!(r >= d + margin_m)) return false;
   }
   return true;
+}
+
+}  // namespace
+
+bool in_line_of_sight(std::span<const float, kNumBeams> scan_m, Point2 here, Point2 p, float margin_m) {
+  const float d = distance(here, p);
+  if (d < 1e-3f) return true;
+  return beams_reach(scan_m, beam_towards(here, p), d, margin_m);
 }
 
 void ViewpointRouter::plan(const SeenMemory& memory, Point2 here, std::span<const float, kNumBeams> scan_m) {
@@ -222,6 +232,15 @@ Action OpeningsExplorer::act(const SeenMemory& memory, Point2 here, std::span<co
 }
 
 LocalPlanner::LocalPlanner(int half_cells) : half_(half_cells), side_(2 * half_cells + 1) {
+  beam_.resize(static_cast<size_t>(side_ * side_));
+  distance_m_.resize(static_cast<size_t>(side_ * side_));
+  for (int y = -half_; y <= half_; ++y) {
+    for (int x = -half_; x <= half_; ++x) {
+      const Point2 c{static_cast<float>(x * kCellSizeM), static_cast<float>(y * kCellSizeM)};
+      beam_[static_cast<size_t>(index(x, y))] = beam_towards({0.0f, 0.0f}, c);
+      distance_m_[static_cast<size_t>(index(x, y))] = distance({0.0f, 0.0f}, c);
+    }
+  }
   free_.resize(static_cast<size_t>(side_ * side_));
   parent_.resize(static_cast<size_t>(side_ * side_));
   queue_.reserve(static_cast<size_t>(side_ * side_));
@@ -231,11 +250,10 @@ Action LocalPlanner::toward(std::span<const float, kNumBeams> scan_m, Point2 her
                             std::uint8_t allowed) {
   // A cell is free when the beams towards its centre (and their neighbours) reach past it: what
   // the current scan shows, nothing remembered.
-  for (int y = -half_; y <= half_; ++y) {
-    for (int x = -half_; x <= half_; ++x) {
-      const Point2 c{static_cast<float>(x * kCellSizeM), static_cast<float>(y * kCellSizeM)};
-      free_[static_cast<size_t>(index(x, y))] = (x == 0 && y == 0) || in_line_of_sight(scan_m, {0.0f, 0.0f}, c, 0.1f);
-    }
+  // (in_line_of_sight() from the robot's cell, with each cell's beam and distance looked up.)
+  for (int i = 0; i < side_ * side_; ++i) {
+    const auto u = static_cast<size_t>(i);
+    free_[u] = i == index(0, 0) || beams_reach(scan_m, beam_[u], distance_m_[u], kLocalMarginM);
   }
   std::fill(parent_.begin(), parent_.end(), -1);
   queue_.clear();

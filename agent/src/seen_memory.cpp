@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <string>
 
@@ -26,9 +27,24 @@ constexpr int kMaxRunBeams = 30;
 // Adjacent beams whose ranges differ by more than this pass an edge that hides something, metres.
 constexpr float kJumpM = 0.6f;
 constexpr int kJumpBeams = 3;
+// Slots of the table of teammates' viewpoints the keep rule refused (a power of two).
+constexpr size_t kRejectedSlots = 1024;
 
 // atan2 in degrees, [0, 360), within 1e-3 degrees (a polynomial on the octant): the sector of a
 // point is asked for millions of times per episode, and libm's atan2f was a fifth of the time.
+// A slot of the refused viewpoints' table for a position (its coordinates' bits, hashed).
+size_t position_slot(Point2 p) {
+  std::uint32_t x, y;
+  const float px = p.x + 0.0f, py = p.y + 0.0f;  // -0 as +0
+  std::memcpy(&x, &px, sizeof x);
+  std::memcpy(&y, &py, sizeof y);
+  std::uint64_t h = (static_cast<std::uint64_t>(x) << 32) | y;
+  h ^= h >> 33;
+  h *= 0xff51afd7ed558ccdULL;
+  h ^= h >> 33;
+  return static_cast<size_t>(h) & (kRejectedSlots - 1);
+}
+
 float angle_deg(float dy, float dx) {
   const float ax = std::abs(dx), ay = std::abs(dy);
   const float mx = std::max(ax, ay), mn = std::min(ax, ay);
@@ -84,11 +100,14 @@ SeenMemory::SeenMemory(const config::SeenConfig& config, double radius_m)
   unique_valid_.reserve(static_cast<size_t>(capacity_));
   unique_m2_.reserve(static_cast<size_t>(capacity_));
   scratch_near_.reserve(static_cast<size_t>(capacity_));
+  rejected_.assign(kRejectedSlots, {});
+  rejected_ranges_.assign(kRejectedSlots * static_cast<size_t>(sectors_), 0);
   scratch_ranges_.resize(static_cast<size_t>(sectors_));
   scratch_beams_.reserve(kNumBeams);
 }
 
 void SeenMemory::reset() {
+  ++version_;
   positions_.clear();
   ranges_.clear();
   cursor_ = 0;
@@ -173,8 +192,34 @@ float SeenMemory::uncovered_area_m2(Point2 v, std::span<const std::uint8_t> rang
   return area;
 }
 
+void SeenMemory::near_viewpoints(Point2 at, float reach_m, std::vector<int>& out) const {
+  auto& by_distance = scratch_by_distance_;
+  by_distance.clear();
+  for (int j = 0; j < viewpoint_count(); ++j) {
+    const Point2 w = positions_[static_cast<size_t>(j)];
+    const float d2 = (w.x - at.x) * (w.x - at.x) + (w.y - at.y) * (w.y - at.y);
+    if (d2 <= reach_m * reach_m) by_distance.emplace_back(d2, j);
+  }
+  // Nearest first: the points asked about lie around `at`, so the nearest viewpoints are the
+  // likeliest to hold them and a "seen" is answered after fewer polygons (the answer is the same
+  // in any order).
+  std::sort(by_distance.begin(), by_distance.end());
+  out.clear();
+  for (const auto& [d2, j] : by_distance) out.push_back(j);
+}
+
+bool SeenMemory::seen_among(Point2 p, std::span<const int> candidates) const {
+  for (const int i : candidates) {
+    if (inside(i, p, kInsideMarginM)) return true;
+  }
+  return false;
+}
+
 float SeenMemory::unseen_area_m2(Point2 position, std::span<const std::uint8_t> ranges) const {
-  return uncovered_area_m2(position, ranges, [this](Point2 p) { return seen(p); });
+  // Its samples lie within the radius of `position`, and a viewpoint covers only points within
+  // the radius and the margin of its own: the others need not be asked.
+  near_viewpoints(position, 2.0f * radius_m_ + 2.0f * kInsideMarginM, scratch_near_);
+  return uncovered_area_m2(position, ranges, [this](Point2 p) { return seen_among(p, scratch_near_); });
 }
 
 float SeenMemory::unique_area_m2(int i) const {
@@ -182,20 +227,11 @@ float SeenMemory::unique_area_m2(int i) const {
   const Point2 v = positions_[static_cast<size_t>(i)];
   // Only viewpoints within twice the radius can cover any of this one's polygon.
   auto& near = scratch_near_;
-  near.clear();
-  const float reach = 2.0f * radius_m_ + 2.0f * kInsideMarginM;
-  for (int j = 0; j < viewpoint_count(); ++j) {
-    const Point2 w = positions_[static_cast<size_t>(j)];
-    if (j != i && (w.x - v.x) * (w.x - v.x) + (w.y - v.y) * (w.y - v.y) <= reach * reach) near.push_back(j);
-  }
+  near_viewpoints(v, 2.0f * radius_m_ + 2.0f * kInsideMarginM, near);
+  near.erase(std::remove(near.begin(), near.end(), i), near.end());
   const auto ranges =
       std::span<const std::uint8_t>(ranges_).subspan(static_cast<size_t>(i * sectors_), static_cast<size_t>(sectors_));
-  const float area = uncovered_area_m2(v, ranges, [&](Point2 p) {
-    for (const int k : near) {
-      if (inside(k, p, kInsideMarginM)) return true;
-    }
-    return false;
-  });
+  const float area = uncovered_area_m2(v, ranges, [&](Point2 p) { return seen_among(p, near); });
   unique_m2_[static_cast<size_t>(i)] = area;
   unique_valid_[static_cast<size_t>(i)] = true;
   return area;
@@ -224,6 +260,7 @@ bool SeenMemory::keep(Point2 position, std::span<const std::uint8_t> ranges) {
     unique_valid_.push_back(false);
     unique_m2_.push_back(0.0f);
     changed(position);
+    ++version_;
     return true;
   }
   // Full: the viewpoint that the others cover most goes, if the new one adds more than it does.
@@ -242,6 +279,7 @@ bool SeenMemory::keep(Point2 position, std::span<const std::uint8_t> ranges) {
   std::copy(ranges.begin(), ranges.end(), ranges_.begin() + static_cast<std::ptrdiff_t>(worst * sectors_));
   changed(gone);
   changed(position);
+  ++version_;
   return true;
 }
 
@@ -249,12 +287,14 @@ float SeenMemory::unseen_share(Point2 p, float* area_m2) const {
   int total = 0, unseen = 0;
   const int n = static_cast<int>(std::floor(opening_radius_m_ / kSampleStepM));
   const float r2 = opening_radius_m_ * opening_radius_m_;
+  // The samples lie within the disc: only viewpoints that reach into it can cover them.
+  near_viewpoints(p, opening_radius_m_ + radius_m_ + 2.0f * kInsideMarginM, scratch_near_);
   for (int iy = -n; iy <= n; ++iy) {
     for (int ix = -n; ix <= n; ++ix) {
       const float dx = static_cast<float>(ix) * kSampleStepM, dy = static_cast<float>(iy) * kSampleStepM;
       if (dx * dx + dy * dy > r2) continue;
       ++total;
-      if (!seen({p.x + dx, p.y + dy})) ++unseen;
+      if (!seen_among({p.x + dx, p.y + dy}, scratch_near_)) ++unseen;
     }
   }
   if (area_m2) *area_m2 = static_cast<float>(unseen) * kSampleStepM * kSampleStepM;
@@ -270,6 +310,7 @@ void SeenMemory::refresh_openings() {
     o.utility_m2 = area;
     *out++ = o;
   }
+  if (out != openings_.end()) ++version_;
   openings_.erase(out, openings_.end());
 }
 
@@ -285,11 +326,15 @@ void SeenMemory::consider_opening(const Opening& o) {
   kept.utility_m2 = area;
   if (static_cast<int>(openings_.size()) < opening_capacity_) {
     openings_.push_back(kept);
+    ++version_;
     return;
   }
   auto worst = std::min_element(openings_.begin(), openings_.end(),
                                 [](const Opening& a, const Opening& b) { return a.utility_m2 < b.utility_m2; });
-  if (worst->utility_m2 < kept.utility_m2) *worst = kept;
+  if (worst->utility_m2 < kept.utility_m2) {
+    *worst = kept;
+    ++version_;
+  }
 }
 
 bool SeenMemory::observe(std::span<const float, kNumBeams> scan_m, Point2 position) {
@@ -416,7 +461,22 @@ bool SeenMemory::merge(std::span<const float> m) {
     if (known) continue;
     for (int s = 0; s < sectors_; ++s)
       scratch_ranges_[static_cast<size_t>(s)] = static_cast<std::uint8_t>(m[k + 2 + static_cast<size_t>(s)]);
-    any = keep(p, scratch_ranges_) || any;
+    // A teammate sends its viewpoints again and again; one refused while nothing the keep rule
+    // reads has changed is refused again, without sampling its polygon.
+    const size_t slot = position_slot(p);
+    Rejected& r = rejected_[slot];
+    const auto stored = std::span<std::uint8_t>(rejected_ranges_).subspan(slot * static_cast<size_t>(sectors_),
+                                                                         static_cast<size_t>(sectors_));
+    if (r.version == version_ && r.position.x == p.x && r.position.y == p.y &&
+        std::equal(stored.begin(), stored.end(), scratch_ranges_.begin())) {
+      continue;
+    }
+    if (keep(p, scratch_ranges_)) {
+      any = true;
+    } else {
+      r = {p, version_};
+      std::copy_n(scratch_ranges_.begin(), sectors_, stored.begin());
+    }
   }
   if (any) refresh_openings();
   for (int i = 0; i < static_cast<int>(no); ++i) {

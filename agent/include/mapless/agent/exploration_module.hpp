@@ -100,7 +100,8 @@ class ExplorationModule {
   std::uint8_t action_mask() const;
   /// The moves (bit a = action a) that do not go into a cell within one cell (4-connected) of a
   /// teammate's last received position: mask_teammate_moves's rule, for baselines too. 0xF when no
-  /// teammate was heard; may be 0.
+  /// teammate was heard; may be 0. FrontierPlanner::block_teammates applies the same rule on the
+  /// frontier explorer's grid.
   std::uint8_t teammate_clear_moves() const;
   const Trajectory& trajectory() const { return trajectory_; }
   /// The latest trajectory vector received from robot `robot` (2k numbers, team frame, metres),

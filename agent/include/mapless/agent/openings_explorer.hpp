@@ -64,6 +64,10 @@ class LocalPlanner {
  private:
   int index(int x, int y) const { return (y + half_) * side_ + (x + half_); }
   int half_, side_;
+  // Per cell of the window: the beam that points at its centre and the distance to it, as
+  // in_line_of_sight() computes them from the robot's cell (the same for every scan).
+  std::vector<int> beam_;
+  std::vector<float> distance_m_;
   std::vector<bool> free_;
   std::vector<int> parent_, queue_;
 };

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "mapless/agent/trajectory.hpp"
@@ -98,6 +99,11 @@ class SeenMemory {
   float unseen_share(Point2 p, float* area_m2) const;
   void refresh_openings();
   int sector_of(float dx, float dy) const;
+  // The kept viewpoints within reach_m of `at`, in order, into `out`.
+  void near_viewpoints(Point2 at, float reach_m, std::vector<int>& out) const;
+  // seen(p) asked of `candidates` only: the same answer when they hold every viewpoint within the
+  // radius and the margin of p.
+  bool seen_among(Point2 p, std::span<const int> candidates) const;
   bool inside(int i, Point2 p, float margin_m) const;
   bool inside_polygon(Point2 v, std::span<const std::uint8_t> ranges, Point2 p, float margin_m) const;
   // Sampled area of the polygon at v with these ranges where `covered` (a point) is false, m^2.
@@ -120,6 +126,18 @@ class SeenMemory {
   mutable std::vector<bool> unique_valid_;
   mutable std::vector<float> unique_m2_;
   mutable std::vector<int> scratch_near_;
+  mutable std::vector<std::pair<float, int>> scratch_by_distance_;
+  // Counts the changes of what the keep rule reads (the viewpoints and the openings' positions):
+  // a teammate's viewpoint refused at one count is refused again at the same count.
+  std::uint64_t version_ = 1;
+  // Teammates' viewpoints refused by the keep rule, by a hash of their position (one per slot,
+  // the newest), each with its ranges (S bytes a slot in rejected_ranges_) and the count then.
+  struct Rejected {
+    Point2 position;
+    std::uint64_t version = 0;  // 0: empty
+  };
+  std::vector<Rejected> rejected_;
+  std::vector<std::uint8_t> rejected_ranges_;
   std::vector<std::uint8_t> scratch_ranges_;
   mutable std::vector<float> scratch_beams_;  // compress()'s working copy of a sector's beams
 };
