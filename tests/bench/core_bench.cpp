@@ -250,6 +250,22 @@ BENCHMARK(BM_PpoUpdate)
     ->Args({208, 2})
     ->Unit(benchmark::kMillisecond);
 
+// The general explorer's largest matrix product in PPO's update, on one thread: a first layer
+// (64 x 232 weights) times one shard's minibatch of states (232 x 940: 7,500 transitions in 4
+// minibatches over 2 threads). Its multiply-adds a second bound how fast the update can run here.
+void BM_UpdateProduct(benchmark::State& state) {
+  const Eigen::MatrixXf w = Eigen::MatrixXf::Random(64, 232), x = Eigen::MatrixXf::Random(232, 940);
+  Eigen::MatrixXf y(64, 940);
+  for (auto _ : state) {
+    y.noalias() = w * x;
+    benchmark::DoNotOptimize(y.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["gmac_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * 64.0 * 232.0 * 940.0 / 1e9, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_UpdateProduct)->Unit(benchmark::kMicrosecond);
+
 // The machine's own ceiling for threads: the same floating-point loop on each of the pool's
 // threads, sharing nothing (each its own accumulators in registers), against one thread. No
 // training ratio of two threads can beat this one's on the same machine.
