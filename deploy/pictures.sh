@@ -20,7 +20,7 @@ MAPLESS_TEST_DOMAIN=${MAPLESS_TEST_DOMAIN:-60} "$MAPLESS_ROOT/tests/view/live_te
 picture() {  # picture NAME CONFIG [EVAL ARGS...]
   local name="$1" cfg="$2"; shift 2
   "$M" eval --config "$cfg" --episodes 1 --png "$R/episode_$name.png" "$@" > "$work/$name.txt"
-  tail -1 "$work/$name.txt" | awk -F'|' -v n="$name" '{ printf "  %s: exploration rate %s, path per robot %s m\n", n, $2, $4 }' >&2
+  grep -E '^\| [0-9.]+ \|' "$work/$name.txt" | awk -F'|' -v n="$name" '{ printf "  %s: exploration rate%s, path per robot%sm\n", n, $2, $4 }' >&2
 }
 abs "$X/reference_masked.pbtxt" > "$work/ref1.pbtxt"
 picture reference_1robot "$work/ref1.pbtxt" --greedy
