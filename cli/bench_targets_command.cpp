@@ -420,8 +420,7 @@ int bench_targets_command(const std::vector<std::string>& argv) {
           "<= 25 min", minutes <= 25.0 ? "yes" : "**no**");
       if (minutes > 25.0) {
         why.push_back(what + ": " + fmt("%.0f %%", 100.0 * general_run->updating_s / std::max(general_run->wall_s, 1e-9)) +
-                      " of the loop is PPO's update, whose matrix products already run at Eigen's blocked-product speed "
-                      "(docs/performance.md)");
+                      " of the loop is PPO's update, bound by its matrix products (docs/performance.md)");
       }
     }
   }
