@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <numbers>
 #include <string>
 
@@ -32,19 +31,6 @@ constexpr size_t kRejectedSlots = 1024;
 
 // atan2 in degrees, [0, 360), within 1e-3 degrees (a polynomial on the octant): the sector of a
 // point is asked for millions of times per episode, and libm's atan2f was a fifth of the time.
-// A slot of the refused viewpoints' table for a position (its coordinates' bits, hashed).
-size_t position_slot(Point2 p) {
-  std::uint32_t x, y;
-  const float px = p.x + 0.0f, py = p.y + 0.0f;  // -0 as +0
-  std::memcpy(&x, &px, sizeof x);
-  std::memcpy(&y, &py, sizeof y);
-  std::uint64_t h = (static_cast<std::uint64_t>(x) << 32) | y;
-  h ^= h >> 33;
-  h *= 0xff51afd7ed558ccdULL;
-  h ^= h >> 33;
-  return static_cast<size_t>(h) & (kRejectedSlots - 1);
-}
-
 float angle_deg(float dy, float dx) {
   const float ax = std::abs(dx), ay = std::abs(dy);
   const float mx = std::max(ax, ay), mn = std::min(ax, ay);
@@ -100,6 +86,7 @@ SeenMemory::SeenMemory(const config::SeenConfig& config, double radius_m)
   unique_valid_.reserve(static_cast<size_t>(capacity_));
   unique_m2_.reserve(static_cast<size_t>(capacity_));
   scratch_near_.reserve(static_cast<size_t>(capacity_));
+  scratch_by_distance_.reserve(static_cast<size_t>(capacity_));
   rejected_.assign(kRejectedSlots, {});
   rejected_ranges_.assign(kRejectedSlots * static_cast<size_t>(sectors_), 0);
   scratch_ranges_.resize(static_cast<size_t>(sectors_));
@@ -463,7 +450,7 @@ bool SeenMemory::merge(std::span<const float> m) {
       scratch_ranges_[static_cast<size_t>(s)] = static_cast<std::uint8_t>(m[k + 2 + static_cast<size_t>(s)]);
     // A teammate sends its viewpoints again and again; one refused while nothing the keep rule
     // reads has changed is refused again, without sampling its polygon.
-    const size_t slot = position_slot(p);
+    const size_t slot = point_hash(p) & (kRejectedSlots - 1);
     Rejected& r = rejected_[slot];
     const auto stored = std::span<std::uint8_t>(rejected_ranges_).subspan(slot * static_cast<size_t>(sectors_),
                                                                          static_cast<size_t>(sectors_));

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <string>
 
 #include "mapless/common/status.hpp"
@@ -71,28 +70,6 @@ void Trajectory::push(Point2 p, Rng& rng) {
   }
 }
 
-namespace {
-
-// Bits of a coordinate for hashing, with -0 as +0 (they compare equal).
-std::uint32_t coordinate_bits(float v) {
-  v += 0.0f;
-  std::uint32_t b;
-  std::memcpy(&b, &v, sizeof b);
-  return b;
-}
-
-// The point's coordinate bits as one key (equal points, equal keys).
-std::uint64_t point_key(Point2 p) { return (static_cast<std::uint64_t>(coordinate_bits(p.x)) << 32) | coordinate_bits(p.y); }
-
-std::uint32_t key_hash(std::uint64_t h) {
-  h ^= h >> 33;
-  h *= 0xff51afd7ed558ccdULL;
-  h ^= h >> 33;
-  return static_cast<std::uint32_t>(h);
-}
-
-}  // namespace
-
 void merge_others(std::span<const std::span<const float>> others, int k_out, Rng& rng, std::span<float> out,
                   MergeScratch& scratch) {
   std::fill(out.begin(), out.end(), 0.0f);
@@ -126,9 +103,9 @@ void merge_others(std::span<const std::span<const float>> others, int k_out, Rng
         points.push_back(p);
         continue;
       }
-      // -0 and +0 have one key (coordinate_bits), so equal keys are exactly equal points.
+      // -0 and +0 have one key, so equal keys are exactly equal points.
       const std::uint64_t key = point_key(p);
-      for (size_t h = key_hash(key) & (slots - 1);; h = (h + 1) & (slots - 1)) {
+      for (size_t h = point_hash(p) & (slots - 1);; h = (h + 1) & (slots - 1)) {
         MergeScratch::Slot& slot = table[h];
         if (slot.stamp != now) {
           points.push_back(p);

@@ -291,8 +291,8 @@ Status Trainer::run(const std::atomic<bool>* stop) {
     if (stop && stop->load()) break;
     const double lr = ppo.anneal_lr() ? (1.0 - static_cast<double>(update) / static_cast<double>(total_updates)) * ppo.learning_rate()
                                       : ppo.learning_rate();
-    // Each chunk of environments collects its part of the rollout on a thread of its own: the
-    // environments are independent and the networks are only read until the update.
+    // The threads collect the rollout chunk after chunk of environments: the environments are
+    // independent and the networks are only read until the update.
     const std::int64_t base = env_steps_;
     const auto collect_t0 = std::chrono::steady_clock::now();
     std::atomic<std::size_t> next_chunk{0};
@@ -496,8 +496,8 @@ void Trainer::collect(Chunk& chunk, int steps) {
     for (int r = 0; r < robots; ++r) {
       const auto ur = static_cast<size_t>(r);
       const auto& learner = robot_learner(r);
-      // Each column is a matrix-vector product of its own (Mlp::kFewColumns), so leaving out the
-      // slots outside their episode's team changes no other column's numbers.
+      // An MLP's few columns are each a matrix-vector product of its own (Mlp::kFewColumns), so
+      // leaving out the slots outside their episode's team changes no other column's numbers.
       std::vector<int>& columns = chunk.columns[ur];
       columns.clear();
       for (int k = 0; k < n; ++k) {

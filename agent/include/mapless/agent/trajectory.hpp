@@ -1,6 +1,7 @@
 #pragma once
 // Fixed-size trajectory vectors (section 5.2.1): the robot's own path and the others' combined.
 
+#include <bit>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -16,6 +17,22 @@ struct Point2 {
   float y = 0.0f;
   friend bool operator==(const Point2&, const Point2&) = default;
 };
+
+/// The point's coordinate bits as one 64-bit key: equal points (-0 and +0 alike), equal keys, and
+/// for points that are not NaN the converse too. (Inline: the state assembly asks it for every
+/// point, and a library's exported function is not inlined.)
+inline std::uint64_t point_key(Point2 p) {
+  const auto x = std::bit_cast<std::uint32_t>(p.x + 0.0f), y = std::bit_cast<std::uint32_t>(p.y + 0.0f);  // -0 as +0
+  return (static_cast<std::uint64_t>(x) << 32) | y;
+}
+/// A hash of point_key(p), for tables of points.
+inline std::uint32_t point_hash(Point2 p) {
+  std::uint64_t h = point_key(p);
+  h ^= h >> 33;
+  h *= 0xff51afd7ed558ccdULL;
+  h ^= h >> 33;
+  return static_cast<std::uint32_t>(h);
+}
 
 /// The robot's own trajectory as k points, newest first, flattened to 2k numbers with zeros where
 /// empty. Once more than k positions are known it is kept at k points by one of three methods:
