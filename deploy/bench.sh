@@ -37,26 +37,24 @@ if [ "${DDS:-1}" != 0 ]; then
 else
   dds_json="(skipped: DDS=0)"  # not an older run's file
 fi
-train_json="$MAPLESS_BUILD/bench/train.json"
-if [ "${TRAIN:-1}" != 0 ]; then
-  train_out="$(mktemp -d)"
-  "$MAPLESS_BUILD/bin/mapless" train --config "$MAPLESS_ROOT/deploy/experiments/reference.pbtxt" \
-    --steps "${TRAIN_STEPS:-10240000}" --out "$train_out" --json "$train_json" >&2
-  rm -rf "$train_out"
-  echo "JSON: $train_json" >&2
-else
-  train_json="(skipped: TRAIN=0)"
-fi
-general_json="$MAPLESS_BUILD/bench/train_general.json"
-if [ "${GENERAL:-1}" != 0 ]; then
-  general_out="$(mktemp -d)"
-  "$MAPLESS_BUILD/bin/mapless" train --config "$MAPLESS_ROOT/deploy/experiments/general.pbtxt" \
-    --steps "${GENERAL_STEPS:-6000000}" --out "$general_out" --json "$general_json" >&2
-  rm -rf "$general_out"
-  echo "JSON: $general_json" >&2
-else
-  general_json="(skipped: GENERAL=0)"
-fi
+# bench_train VAR SWITCH EXPERIMENT STEPS JSON: a training run of the experiment into JSON, unless
+# the switch is 0; VAR names the JSON for bench targets (a word that is no file when skipped).
+bench_train() {
+  local -n json_var="$1"
+  if [ "$2" != 0 ]; then
+    local out
+    out="$(mktemp -d)"
+    "$MAPLESS_BUILD/bin/mapless" train --config "$MAPLESS_ROOT/deploy/experiments/$3" --steps "$4" --out "$out" \
+      --json "$5" >&2
+    rm -rf "$out"
+    echo "JSON: $5" >&2
+    json_var="$5"
+  else
+    json_var="(skipped)"  # not an older run's file
+  fi
+}
+bench_train train_json "${TRAIN:-1}" reference.pbtxt "${TRAIN_STEPS:-10240000}" "$MAPLESS_BUILD/bench/train.json"
+bench_train general_json "${GENERAL:-1}" general.pbtxt "${GENERAL_STEPS:-6000000}" "$MAPLESS_BUILD/bench/train_general.json"
 # Distributed training beside in-process training of the same experiment (TRAIN_PAIR=0 skips it).
 pair_inproc="$MAPLESS_BUILD/bench/train_pair_inproc.json" pair_dds="$MAPLESS_BUILD/bench/train_pair_dds.json"
 lag_inproc="$MAPLESS_BUILD/bench/train_lag_inproc.json" lag_dds="$MAPLESS_BUILD/bench/train_lag_dds.json"
