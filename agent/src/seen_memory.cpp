@@ -195,9 +195,15 @@ void SeenMemory::near_viewpoints(Point2 at, float reach_m, std::vector<int>& out
   for (const auto& [d2, j] : by_distance) out.push_back(j);
 }
 
-bool SeenMemory::seen_among(Point2 p, std::span<const int> candidates) const {
-  for (const int i : candidates) {
-    if (inside(i, p, kInsideMarginM)) return true;
+bool SeenMemory::seen_among(Point2 p, std::span<const int> candidates, size_t& hint) const {
+  // The points are asked in order along rays and rows, so the viewpoint that held the last one is
+  // the likeliest to hold this one: it is asked first.
+  if (hint < candidates.size() && inside(candidates[hint], p, kInsideMarginM)) return true;
+  for (size_t k = 0; k < candidates.size(); ++k) {
+    if (k != hint && inside(candidates[k], p, kInsideMarginM)) {
+      hint = k;
+      return true;
+    }
   }
   return false;
 }
@@ -206,7 +212,8 @@ float SeenMemory::unseen_area_m2(Point2 position, std::span<const std::uint8_t> 
   // Its samples lie within the radius of `position`, and a viewpoint covers only points within
   // the radius and the margin of its own: the others need not be asked.
   near_viewpoints(position, 2.0f * radius_m_ + 2.0f * kInsideMarginM, scratch_near_);
-  return uncovered_area_m2(position, ranges, [this](Point2 p) { return seen_among(p, scratch_near_); });
+  size_t hint = 0;
+  return uncovered_area_m2(position, ranges, [&](Point2 p) { return seen_among(p, scratch_near_, hint); });
 }
 
 float SeenMemory::unique_area_m2(int i) const {
@@ -218,7 +225,8 @@ float SeenMemory::unique_area_m2(int i) const {
   near.erase(std::remove(near.begin(), near.end(), i), near.end());
   const auto ranges =
       std::span<const std::uint8_t>(ranges_).subspan(static_cast<size_t>(i * sectors_), static_cast<size_t>(sectors_));
-  const float area = uncovered_area_m2(v, ranges, [&](Point2 p) { return seen_among(p, near); });
+  size_t hint = 0;
+  const float area = uncovered_area_m2(v, ranges, [&](Point2 p) { return seen_among(p, near, hint); });
   unique_m2_[static_cast<size_t>(i)] = area;
   unique_valid_[static_cast<size_t>(i)] = true;
   return area;
@@ -276,12 +284,13 @@ float SeenMemory::unseen_share(Point2 p, float* area_m2) const {
   const float r2 = opening_radius_m_ * opening_radius_m_;
   // The samples lie within the disc: only viewpoints that reach into it can cover them.
   near_viewpoints(p, opening_radius_m_ + radius_m_ + 2.0f * kInsideMarginM, scratch_near_);
+  size_t hint = 0;
   for (int iy = -n; iy <= n; ++iy) {
     for (int ix = -n; ix <= n; ++ix) {
       const float dx = static_cast<float>(ix) * kSampleStepM, dy = static_cast<float>(iy) * kSampleStepM;
       if (dx * dx + dy * dy > r2) continue;
       ++total;
-      if (!seen_among({p.x + dx, p.y + dy}, scratch_near_)) ++unseen;
+      if (!seen_among({p.x + dx, p.y + dy}, scratch_near_, hint)) ++unseen;
     }
   }
   if (area_m2) *area_m2 = static_cast<float>(unseen) * kSampleStepM * kSampleStepM;

@@ -37,7 +37,7 @@ void encode_sectors(std::span<const float, kNumBeams> ranges, float range_m, std
   const int width = kNumBeams / n;
   // Each beam's part in its sector's minimum first (range_m where it has no finite return; zero
   // for a negative one, and +0 for -0, so that the minimum does not depend on the order), then
-  // the minima over contiguous runs of beams: no modulo per beam, and the compiler vectorises both.
+  // the minima over contiguous runs of beams: no modulo and no branch per beam.
   std::array<float, kNumBeams> clean;
   for (int b = 0; b < kNumBeams; ++b) {
     const float r = ranges[static_cast<size_t>(b)];

@@ -7,6 +7,7 @@
 #include <map>
 #include <numbers>
 #include <string>
+#include <system_error>
 #include <thread>
 
 #include "mapless/simulator/bresenham.hpp"
@@ -311,14 +312,14 @@ Result<std::vector<std::shared_ptr<const MapModel>>> load_map_models(const std::
   std::vector<Loaded> loaded(unique.size());
   auto load_one = [&](std::size_t i) {
     Loaded& out = loaded[i];
-    auto grid = load_map(unique[i], reading);
-    if (!grid.ok()) {
-      out.status = grid.status();
-      return;
-    }
-    for (const auto& c : grid->cleaning) out.notes.push_back(grid->source + ": " + c);
-    for (auto& w : map_warnings(*grid, summarize_map(*grid))) out.notes.push_back("warning: " + std::move(w));
     try {
+      auto grid = load_map(unique[i], reading);
+      if (!grid.ok()) {
+        out.status = grid.status();
+        return;
+      }
+      for (const auto& c : grid->cleaning) out.notes.push_back(grid->source + ": " + c);
+      for (auto& w : map_warnings(*grid, summarize_map(*grid))) out.notes.push_back("warning: " + std::move(w));
       std::vector<GridMap> seen;
       for (int k = 0; k < copies; ++k) {
         GridMap g = transformed(grid.value(), k);
@@ -333,6 +334,8 @@ Result<std::vector<std::shared_ptr<const MapModel>>> load_map_models(const std::
       out.status = Status::invalid_argument(e.what());
     } catch (const std::bad_alloc&) {
       out.status = Status::internal(unique[i] + ": out of memory building its model");
+    } catch (const std::exception& e) {  // on a worker thread, an exception would end the process
+      out.status = Status::internal(unique[i] + ": " + e.what());
     }
   };
   const std::size_t workers =
@@ -349,7 +352,13 @@ Result<std::vector<std::shared_ptr<const MapModel>>> load_map_models(const std::
     }
   };
   std::vector<std::thread> threads;
-  for (std::size_t w = 1; w < workers; ++w) threads.emplace_back(work);
+  for (std::size_t w = 1; w < workers; ++w) {
+    try {
+      threads.emplace_back(work);
+    } catch (const std::system_error&) {
+      break;  // no more threads to be had: the ones running share the maps
+    }
+  }
   work();
   for (auto& t : threads) t.join();
   // The first failure in the paths' order: every map before it was loaded.

@@ -102,8 +102,8 @@ class SeenMemory {
   // The kept viewpoints within reach_m of `at`, in order, into `out`.
   void near_viewpoints(Point2 at, float reach_m, std::vector<int>& out) const;
   // seen(p) asked of `candidates` only: the same answer when they hold every viewpoint within the
-  // radius and the margin of p.
-  bool seen_among(Point2 p, std::span<const int> candidates) const;
+  // radius and the margin of p. candidates[hint] is asked first; `hint` becomes the one that held p.
+  bool seen_among(Point2 p, std::span<const int> candidates, size_t& hint) const;
   bool inside(int i, Point2 p, float margin_m) const;
   bool inside_polygon(Point2 v, std::span<const std::uint8_t> ranges, Point2 p, float margin_m) const;
   // Sampled area of the polygon at v with these ranges where `covered` (a point) is false, m^2.
