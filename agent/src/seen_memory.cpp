@@ -97,6 +97,8 @@ void SeenMemory::reset() {
   ++version_;
   positions_.clear();
   ranges_.clear();
+  min_range_.clear();
+  max_range_.clear();
   cursor_ = 0;
   unique_valid_.clear();
   unique_m2_.clear();
@@ -147,6 +149,15 @@ bool SeenMemory::inside_polygon(Point2 v, std::span<const std::uint8_t> ranges, 
 }
 
 bool SeenMemory::inside(int i, Point2 p, float margin_m) const {
+  // The same answer as the polygon's, by its smallest and largest range first (the same
+  // arithmetic as inside_polygon's, so no point near an edge is answered otherwise).
+  const auto u = static_cast<size_t>(i);
+  const float dx = p.x - positions_[u].x, dy = p.y - positions_[u].y;
+  const float d2 = dx * dx + dy * dy;
+  const float lo = static_cast<float>(min_range_[u]) / 255.0f * radius_m_ + margin_m;
+  if (d2 <= lo * lo) return true;
+  const float hi = static_cast<float>(max_range_[u]) / 255.0f * radius_m_ + margin_m;
+  if (d2 > hi * hi) return false;
   return inside_polygon(
       positions_[static_cast<size_t>(i)],
       std::span<const std::uint8_t>(ranges_).subspan(static_cast<size_t>(i * sectors_), static_cast<size_t>(sectors_)),
@@ -243,7 +254,11 @@ void SeenMemory::changed(Point2 at) {
 }
 
 bool SeenMemory::keep(Point2 position, std::span<const std::uint8_t> ranges) {
-  const float gain = unseen_area_m2(position, ranges);
+  return keep_with_gain(position, ranges, unseen_area_m2(position, ranges));
+}
+
+bool SeenMemory::keep_with_gain(Point2 position, std::span<const std::uint8_t> ranges, float gain) {
+  const auto [lo, hi] = std::minmax_element(ranges.begin(), ranges.end());
   // A scan that adds little is still worth keeping if it closes an opening.
   bool covers_opening = false;
   for (const auto& o : openings_)
@@ -252,6 +267,8 @@ bool SeenMemory::keep(Point2 position, std::span<const std::uint8_t> ranges) {
   if (viewpoint_count() < capacity_) {
     positions_.push_back(position);
     ranges_.insert(ranges_.end(), ranges.begin(), ranges.end());
+    min_range_.push_back(*lo);
+    max_range_.push_back(*hi);
     unique_valid_.push_back(false);
     unique_m2_.push_back(0.0f);
     changed(position);
@@ -272,6 +289,8 @@ bool SeenMemory::keep(Point2 position, std::span<const std::uint8_t> ranges) {
   const Point2 gone = positions_[static_cast<size_t>(worst)];
   positions_[static_cast<size_t>(worst)] = position;
   std::copy(ranges.begin(), ranges.end(), ranges_.begin() + static_cast<std::ptrdiff_t>(worst * sectors_));
+  min_range_[static_cast<size_t>(worst)] = *lo;
+  max_range_[static_cast<size_t>(worst)] = *hi;
   changed(gone);
   changed(position);
   ++version_;
@@ -306,7 +325,6 @@ void SeenMemory::refresh_openings() {
     o.utility_m2 = area;
     *out++ = o;
   }
-  if (out != openings_.end()) ++version_;
   openings_.erase(out, openings_.end());
 }
 
@@ -322,15 +340,11 @@ void SeenMemory::consider_opening(const Opening& o) {
   kept.utility_m2 = area;
   if (static_cast<int>(openings_.size()) < opening_capacity_) {
     openings_.push_back(kept);
-    ++version_;
     return;
   }
   auto worst = std::min_element(openings_.begin(), openings_.end(),
                                 [](const Opening& a, const Opening& b) { return a.utility_m2 < b.utility_m2; });
-  if (worst->utility_m2 < kept.utility_m2) {
-    *worst = kept;
-    ++version_;
-  }
+  if (worst->utility_m2 < kept.utility_m2) *worst = kept;
 }
 
 bool SeenMemory::observe(std::span<const float, kNumBeams> scan_m, Point2 position) {
@@ -457,20 +471,19 @@ bool SeenMemory::merge(std::span<const float> m) {
     if (known) continue;
     for (int s = 0; s < sectors_; ++s)
       scratch_ranges_[static_cast<size_t>(s)] = static_cast<std::uint8_t>(m[k + 2 + static_cast<size_t>(s)]);
-    // A teammate sends its viewpoints again and again; one refused while nothing the keep rule
-    // reads has changed is refused again, without sampling its polygon.
+    // A teammate sends its viewpoints again and again; one refused while the kept viewpoints have
+    // not changed adds the same unseen area as then, without sampling its polygon again.
     const size_t slot = point_hash(p) & (kRejectedSlots - 1);
     Rejected& r = rejected_[slot];
     const auto stored = std::span<std::uint8_t>(rejected_ranges_).subspan(slot * static_cast<size_t>(sectors_),
                                                                          static_cast<size_t>(sectors_));
-    if (r.version == version_ && r.position.x == p.x && r.position.y == p.y &&
-        std::equal(stored.begin(), stored.end(), scratch_ranges_.begin())) {
-      continue;
-    }
-    if (keep(p, scratch_ranges_)) {
+    const bool again = r.version == version_ && r.position.x == p.x && r.position.y == p.y &&
+                       std::equal(stored.begin(), stored.end(), scratch_ranges_.begin());
+    const float gain = again ? r.gain_m2 : unseen_area_m2(p, scratch_ranges_);
+    if (keep_with_gain(p, scratch_ranges_, gain)) {
       any = true;
     } else {
-      r = {p, version_};
+      r = {p, version_, gain};
       std::copy_n(scratch_ranges_.begin(), sectors_, stored.begin());
     }
   }

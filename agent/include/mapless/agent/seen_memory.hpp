@@ -94,6 +94,8 @@ class SeenMemory {
 
  private:
   bool keep(Point2 position, std::span<const std::uint8_t> ranges);
+  // keep() with the polygon's unseen area already known (`gain_m2`, as unseen_area_m2 gives it).
+  bool keep_with_gain(Point2 position, std::span<const std::uint8_t> ranges, float gain_m2);
   void consider_opening(const Opening& o);
   // Unseen share of the disc around p (0..1) and its unseen area.
   float unseen_share(Point2 p, float* area_m2) const;
@@ -120,6 +122,9 @@ class SeenMemory {
   float radius_m_;
   std::vector<Point2> positions_;
   std::vector<std::uint8_t> ranges_;  // S per kept viewpoint
+  // Per kept viewpoint, its smallest and largest sector range (bytes): a point nearer than the
+  // one is inside its polygon and one further than the other is not, with no sector to find.
+  std::vector<std::uint8_t> min_range_, max_range_;
   std::vector<Opening> openings_;
   // Each kept viewpoint's area that no other covers (unique_area_m2), cached until a viewpoint
   // near it changes.
@@ -127,14 +132,15 @@ class SeenMemory {
   mutable std::vector<float> unique_m2_;
   mutable std::vector<int> scratch_near_;
   mutable std::vector<std::pair<float, int>> scratch_by_distance_;
-  // Counts the changes of what the keep rule reads (the viewpoints and the openings' positions):
-  // a teammate's viewpoint refused at one count is refused again at the same count.
+  // Counts the changes of the kept viewpoints: a polygon's unseen area is the same at the same count.
   std::uint64_t version_ = 1;
   // Teammates' viewpoints refused by the keep rule, by a hash of their position (one per slot,
-  // the newest), each with its ranges (S bytes a slot in rejected_ranges_) and the count then.
+  // the newest), each with its ranges (S bytes a slot in rejected_ranges_), the count then and its
+  // unseen area then (the openings it might cover are asked again: they change more often).
   struct Rejected {
     Point2 position;
     std::uint64_t version = 0;  // 0: empty
+    float gain_m2 = 0.0f;
   };
   std::vector<Rejected> rejected_;
   std::vector<std::uint8_t> rejected_ranges_;
