@@ -15,6 +15,7 @@ add_library(mapless_cli STATIC
   process_util.cpp
   render_command.cpp
   train_command.cpp
+  train_openings_command.cpp
 )
 target_include_directories(mapless_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mapless_cli PUBLIC mapless_trainer mapless_view nlohmann_json::nlohmann_json PRIVATE mapless_warnings)

@@ -52,4 +52,8 @@ Status render_record_file(const config::Experiment& experiment, const std::strin
 /// `mapless train --config FILE [--out DIR] [--steps N] [--seed S] [--init ROBOT=CHECKPOINT]...`
 int train_command(const std::vector<std::string>& args);
 
+/// `mapless train-openings --config FILE --out POLICY [--steps N] [...]`: the map-free explorer's learned
+/// choice of opening.
+int train_openings_command(const std::vector<std::string>& args);
+
 }  // namespace mapless::cli

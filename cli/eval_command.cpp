@@ -13,6 +13,7 @@
 #include "mapless/trainer/evaluate.hpp"
 #include "mapless/trainer/frontier.hpp"
 #include "mapless/trainer/openings_policy.hpp"
+#include <optional>
 #include "mapless/view/mcap_writer.hpp"
 #include "mapless/view/scene.hpp"
 
@@ -87,7 +88,7 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
                            : "Evaluates the experiment's policies (or a baseline) over N episodes in one process and prints "
                              "the table: exploration rate, path length per robot, success and collision rates.",
                command);
-  std::string config, map, seed_arg, json, baseline, row, note, records, png, mcap;
+  std::string config, map, seed_arg, json, baseline, row, note, records, png, mcap, openings_policy_path;
   int episodes = random_walk ? 1 : 50;
   int robots = 0;
   bool greedy = false, verbose = false, split_collisions = false;
@@ -142,6 +143,10 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
   if (!random_walk) {
     cli.add_option("--json", json, "also write the summary as JSON (schema: docs/json.md)")->type_name("OUT");
     cli.add_option("--baseline", baseline, "a baseline instead of the policies")->check(CLI::IsMember({"random", "frontier", "openings"}));
+    cli.add_option("--openings-policy", openings_policy_path,
+                   "--baseline openings: each robot's opening chosen by this learned policy (mapless train-openings), "
+                   "its most likely choice with --greedy, else drawn")
+        ->type_name("FILE");
     cli.add_flag("--greedy", greedy, "take the most likely move instead of sampling");
     add_robot_paths(cli, "--policy", policies, "policy of robot ROBOT instead of the experiment's (repeatable)");
     cli.add_flag("--verbose", verbose, "one line per episode too");
@@ -163,6 +168,24 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
   // The baselines decide every cell: macro moves are the learned policy's.
   if (!baseline.empty()) experiment->config.mutable_exploration()->set_move_cells(1);
   if (baseline == "openings") prepare_openings_experiment(experiment->config);
+  std::optional<OpeningScorer> opening_scorer;
+  if (!openings_policy_path.empty()) {
+    if (baseline != "openings") {
+      std::cerr << "mapless eval: --openings-policy goes with --baseline openings\n";
+      return 2;
+    }
+    auto p = load_opening_policy(openings_policy_path);
+    if (!p.ok()) {
+      std::cerr << "mapless eval: " << p.status().message() << "\n";
+      return 1;
+    }
+    auto s = OpeningScorer::from_proto(p.value(), openings_policy_path);
+    if (!s.ok()) {
+      std::cerr << "mapless eval: " << s.status().message() << "\n";
+      return 1;
+    }
+    opening_scorer = std::move(s).value();
+  }
   const std::uint64_t seed = seed_arg.empty() ? experiment->config.seed() : std::stoull(seed_arg);
   std::vector<std::string> maps = experiment->map_files;
   if (!map.empty()) {
@@ -201,6 +224,9 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
                                       std::to_string(sharing.keyframe_ticks) + " ticks)"
                                 : ", maps not shared";
       }
+    } else if (baseline == "openings" && !openings_policy_path.empty()) {
+      policy = learned_openings_policy(seed, *opening_scorer, greedy);
+      method = std::string("openings explorer (map-free, learned choice of opening") + (greedy ? ", greedy)" : ", sampling)");
     } else if (baseline == "openings") {
       policy = openings_policy(seed);
       method = "openings explorer (map-free, hand-made)";

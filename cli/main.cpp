@@ -20,6 +20,8 @@ int eval(const std::vector<std::string>& a) { return mapless::cli::eval_command(
 
 constexpr Command kCommands[] = {
     {"train", mapless::cli::train_command, "train every learning robot's policy with PPO in one process"},
+    {"train-openings", mapless::cli::train_openings_command,
+     "train the map-free explorer's choice of opening (a pointer over its openings) with PPO"},
     {"eval", eval, "evaluate the experiment's policies (or a baseline) and print the table"},
     {"random-walk", random_walk, "random-walk episodes in one process, one line each"},
     {"launch", mapless::cli::launch_command, "run the simulator, the agents (and the trainer) as processes over DDS"},

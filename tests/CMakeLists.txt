@@ -84,6 +84,7 @@ add_executable(mapless_unit_tests
   unit/map_cache_test.cpp
   unit/building_test.cpp
   unit/onnx_export_test.cpp
+  unit/opening_scorer_test.cpp
   unit/openings_test.cpp
   unit/optimal_test.cpp
   unit/point_encoder_test.cpp

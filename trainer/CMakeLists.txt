@@ -4,6 +4,7 @@ add_library(mapless_trainer STATIC
   src/evaluate.cpp
   src/frontier.cpp
   src/onnx_export.cpp
+  src/opening_trainer.cpp
   src/openings_policy.cpp
   src/optimal.cpp
   src/ppo.cpp

@@ -139,35 +139,73 @@ void OpeningsExplorer::reset() {
 
 Action OpeningsExplorer::act(const SeenMemory& memory, Point2 here, std::span<const float, kNumBeams> scan_m,
                              std::uint8_t allowed, std::span<const Point2> teammates, Rng& rng) {
+  candidates(memory, here, scan_m, teammates);
+  return walk(memory, here, scan_m, allowed, cheapest(), rng);
+}
+
+int OpeningsExplorer::cheapest() const {
+  int best = -1;
+  float best_cost = kInf;
+  for (size_t c = 0; c < candidates_.size(); ++c) {
+    if (candidates_[c].cost_m < best_cost) {
+      best_cost = candidates_[c].cost_m;
+      best = static_cast<int>(c);
+    }
+  }
+  return best;
+}
+
+std::span<const OpeningCandidate> OpeningsExplorer::candidates(const SeenMemory& memory, Point2 here,
+                                                               std::span<const float, kNumBeams> scan_m,
+                                                               std::span<const Point2> teammates) {
   ++step_;
   std::erase_if(bans_, [&](const Ban& b) { return b.until <= step_; });
   std::erase_if(blocked_, [&](const Ban& b) { return b.until <= step_; });
   router_.plan(memory, here, scan_m);
+  // The recent heading: from where the robot stood kHeadingDecisions decisions ago.
+  const Point2 before = step_ > kHeadingDecisions ? past_[static_cast<size_t>(step_ % kHeadingDecisions)] : here;
+  past_[static_cast<size_t>(step_ % kHeadingDecisions)] = here;
+  const float hx = here.x - before.x, hy = here.y - before.y, hn = std::hypot(hx, hy);
   const auto openings = memory.openings();
-  int best = -1;
-  float best_cost = kInf;
+  candidates_.clear();
   for (size_t o = 0; o < openings.size(); ++o) {
     const Point2 p = openings[o].position;
     bool banned = false;
     for (const Ban& b : bans_) banned = banned || distance(b.at, p) < 0.5f;
     const float d = router_.opening_distance_m(static_cast<int>(o));
     if (banned || !(d < kInf)) continue;
-    float cost = d - config_.utility_weight_m_per_m2 * openings[o].utility_m2;
+    OpeningCandidate c;
+    c.opening = static_cast<int>(o);
     const float mine = distance(here, p);
+    bool mate_nearer = false;
+    float mate_m = 10.0f;
     for (const Point2 t : teammates) {
-      if (distance(t, p) < mine) {
-        cost += config_.teammate_penalty_m;
-        break;
-      }
+      const float dt = distance(t, p);
+      mate_nearer = mate_nearer || dt < mine;
+      mate_m = std::min(mate_m, dt);
     }
     // Keep to the goal in hand unless another is clearly cheaper: no dithering between two.
-    if (has_goal_ && distance(goal_, p) < 0.5f) cost -= config_.goal_bonus_m;
-    if (cost < best_cost) {
-      best_cost = cost;
-      best = static_cast<int>(o);
+    const bool goal = has_goal_ && distance(goal_, p) < 0.5f;
+    c.cost_m = d - config_.utility_weight_m_per_m2 * openings[o].utility_m2;
+    if (mate_nearer) c.cost_m += config_.teammate_penalty_m;
+    if (goal) c.cost_m -= config_.goal_bonus_m;
+    int near = 0;
+    for (size_t k = 0; k < openings.size(); ++k) {
+      const float dx = openings[k].position.x - p.x, dy = openings[k].position.y - p.y;
+      near += k != o && dx * dx + dy * dy < 4.0f ? 1 : 0;
     }
+    const float align = hn > 1e-3f && mine > 1e-3f ? ((p.x - here.x) * hx + (p.y - here.y) * hy) / (hn * mine) : 0.0f;
+    c.features = {d / 10.0f,          openings[o].utility_m2, mate_nearer ? 1.0f : 0.0f, goal ? 1.0f : 0.0f,
+                  mine / 10.0f,       mate_m / 10.0f,         align,                     static_cast<float>(near) / 8.0f};
+    candidates_.push_back(c);
   }
-  if (best < 0) {
+  return candidates_;
+}
+
+Action OpeningsExplorer::walk(const SeenMemory& memory, Point2 here, std::span<const float, kNumBeams> scan_m,
+                              std::uint8_t allowed, int choice, Rng& rng) {
+  const auto openings = memory.openings();
+  if (choice < 0 || choice >= static_cast<int>(candidates_.size())) {
     has_goal_ = false;
     std::array<Action, kNumActions> open{};
     std::uint32_t n = 0;
@@ -176,6 +214,7 @@ Action OpeningsExplorer::act(const SeenMemory& memory, Point2 here, std::span<co
     }
     return n > 0 ? open[rng.uniform_int(n)] : static_cast<Action>(rng.uniform_int(kNumActions));
   }
+  const int best = candidates_[static_cast<size_t>(choice)].opening;
   const Point2 goal = openings[static_cast<size_t>(best)].position;
   const float d = router_.opening_distance_m(best);
   if (!has_goal_ || distance(goal, goal_) > 0.5f) {
@@ -306,14 +345,33 @@ void prepare_openings_experiment(config::Experiment& experiment) {
 OpeningsRobot::OpeningsRobot(std::uint64_t seed, int robot, OpeningsExplorerConfig config)
     : explorer(config), rng(hash_seed(seed, 0x4f50454eULL, static_cast<std::uint64_t>(robot))) {}
 
-Action OpeningsRobot::act(const ExplorationModule& module, std::span<const float, kNumBeams> scan_m) {
+namespace {
+
+const SeenMemory& memory_of(const ExplorationModule& module) {
   const SeenMemory* memory = module.seen_memory();
   if (memory == nullptr) throw BuildError("the openings explorer needs exploration.seen.viewpoints > 0");
+  return *memory;
+}
+
+}  // namespace
+
+std::span<const OpeningCandidate> OpeningsRobot::candidates(const ExplorationModule& module,
+                                                            std::span<const float, kNumBeams> scan_m) {
+  const SeenMemory& memory = memory_of(module);
   mates.clear();
   for (int j = 0; j < module.num_robots(); ++j) {
     if (const auto got = module.received(j); got.size() >= 2) mates.push_back({got[0], got[1]});
   }
-  return explorer.act(*memory, module.trajectory().point(0), scan_m, module.action_mask(), mates, rng);
+  return explorer.candidates(memory, module.trajectory().point(0), scan_m, mates);
+}
+
+Action OpeningsRobot::walk(const ExplorationModule& module, std::span<const float, kNumBeams> scan_m, int choice) {
+  return explorer.walk(memory_of(module), module.trajectory().point(0), scan_m, module.action_mask(), choice, rng);
+}
+
+Action OpeningsRobot::act(const ExplorationModule& module, std::span<const float, kNumBeams> scan_m) {
+  candidates(module, scan_m);
+  return walk(module, scan_m, explorer.cheapest());
 }
 
 }  // namespace mapless

@@ -5,6 +5,7 @@
 // route, with the moves the mask allows. No grid is kept. It calibrates what the memory holds: the learned explorer has
 // the same information.
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -87,6 +88,23 @@ struct OpeningsExplorerConfig {
   int ban_steps = 300;
 };
 
+/// Numbers a learned choice reads of each opening (OpeningCandidate::features): route length / 10 m,
+/// utility (m^2), 1 when a teammate is nearer it, 1 when it is the goal in hand, straight distance
+/// / 10 m, the nearest teammate's distance to it / 10 m (1 past 10 m or none heard), the cosine
+/// between the way to it and the robot's recent heading (0 when it has not moved), and the other
+/// openings within 2 m of it / 8.
+inline constexpr int kOpeningFeatures = 8;
+
+/// An opening the explorer may go to now: reachable along the router's graph and not given up.
+struct OpeningCandidate {
+  /// Its index in the memory's openings().
+  int opening = 0;
+  /// The hand rule's cost, metres: route length, plus the teammate penalty, less the utility's
+  /// worth and the goal bonus.
+  float cost_m = 0.0f;
+  std::array<float, kOpeningFeatures> features{};
+};
+
 /// One robot's hand-made explorer.
 class OpeningsExplorer {
  public:
@@ -99,6 +117,17 @@ class OpeningsExplorer {
   /// no opening is left or none can be reached.
   Action act(const SeenMemory& memory, Point2 here, std::span<const float, kNumBeams> scan_m, std::uint8_t allowed,
              std::span<const Point2> teammates, Rng& rng);
+  /// act() in two halves, for a choice made elsewhere (a learned one). First: plans the routes from
+  /// `here` and lists the openings that may be chosen now, in the memory's order. Once a decision.
+  std::span<const OpeningCandidate> candidates(const SeenMemory& memory, Point2 here,
+                                               std::span<const float, kNumBeams> scan_m,
+                                               std::span<const Point2> teammates);
+  /// Then: the next move towards candidates()[choice] along its route, or a random allowed move
+  /// when `choice` < 0 (no candidate).
+  Action walk(const SeenMemory& memory, Point2 here, std::span<const float, kNumBeams> scan_m, std::uint8_t allowed,
+              int choice, Rng& rng);
+  /// The hand rule's choice among candidates(): the cheapest (the first on ties), -1 when none.
+  int cheapest() const;
   /// The current goal (an opening's position) and whether there is one, for pictures and tests.
   bool has_goal() const { return has_goal_; }
   Point2 goal() const { return goal_; }
@@ -123,6 +152,10 @@ class OpeningsExplorer {
   };
   std::vector<Ban> bans_;     // goals given up
   std::vector<Ban> blocked_;  // route points whose straight line from where the robot stood was blocked
+  std::vector<OpeningCandidate> candidates_;
+  // Where the robot stood at the last kHeadingDecisions decisions (a ring), for its heading.
+  static constexpr int kHeadingDecisions = 8;
+  std::array<Point2, kHeadingDecisions> past_{};
 };
 
 /// The memory the hand-made explorer gets when the experiment sets none: this many viewpoints,
@@ -146,6 +179,9 @@ struct OpeningsRobot {
   /// The next move of the robot whose exploration module is `module` (it must keep a memory:
   /// prepare_openings_experiment) and whose current scan is `scan_m`.
   Action act(const ExplorationModule& module, std::span<const float, kNumBeams> scan_m);
+  /// act() in two halves, for a choice made elsewhere (OpeningsExplorer::candidates and walk).
+  std::span<const OpeningCandidate> candidates(const ExplorationModule& module, std::span<const float, kNumBeams> scan_m);
+  Action walk(const ExplorationModule& module, std::span<const float, kNumBeams> scan_m, int choice);
 };
 
 /// The move among `allowed` that goes most directly towards `target` from `here` (the larger axis

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 
+#include "mapless/agent/opening_scorer.hpp"
 #include "mapless/agent/openings_explorer.hpp"
 #include "mapless/trainer/team_env.hpp"
 
@@ -14,5 +15,9 @@ namespace mapless {
 /// The env's modules must have a memory (prepare_openings_experiment); throws BuildError at the
 /// first decision otherwise.
 TeamPolicy openings_policy(std::uint64_t seed, OpeningsExplorerConfig config = {});
+/// The same with each robot's opening chosen by `scorer` (a learned choice): its most likely
+/// candidate with `greedy`, else a draw from its softmax with the robot's own stream.
+TeamPolicy learned_openings_policy(std::uint64_t seed, const OpeningScorer& scorer, bool greedy,
+                                   OpeningsExplorerConfig config = {});
 
 }  // namespace mapless

@@ -1,0 +1,75 @@
+#pragma once
+// A learned choice of where to go next for the map-free explorer: a pointer over the openings of
+// its memory of what was seen, as graph-based learned explorers choose among nodes. Each opening
+// the explorer may go to (OpeningCandidate) gets a logit from its features, a linear part plus a
+// small tanh network, and the choice is the softmax over them; the route to it is the router's.
+// With the hand rule's weights in the linear part (teacher()) the most likely choice is the hand
+// rule's. Plain C++ and Eigen.
+
+#include <Eigen/Dense>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "mapless/agent/mlp.hpp"
+#include "mapless/agent/openings_explorer.hpp"
+#include "mapless/common/rng.hpp"
+#include "mapless/common/status.hpp"
+#include "mapless_checkpoint.pb.h"
+
+namespace mapless {
+
+class OpeningScorer {
+ public:
+  using Matrix = Eigen::MatrixXf;
+  using Vector = Eigen::VectorXf;
+
+  /// A scorer with `hidden` tanh units (>= 1, BuildError otherwise); zero weights.
+  explicit OpeningScorer(int hidden = 16);
+  /// The hand rule of `config` as logits: -cost / temperature_m (> 0; the cost in metres), with a
+  /// network of `hidden` units whose output weights are zero. Its most likely choice is
+  /// OpeningsExplorer::cheapest()'s.
+  static OpeningScorer teacher(const OpeningsExplorerConfig& config, float temperature_m, int hidden = 16);
+
+  int hidden() const { return net_.sizes()[1]; }
+  /// Linear weights, then the network's parameters.
+  int num_params() const { return kOpeningFeatures + net_.num_params(); }
+  Vector params() const;
+  /// Sets every parameter (num_params() of them; std::logic_error otherwise).
+  void set_params(const Vector& params);
+  /// Hidden weights drawn orthogonal (gain 1), the output weights left at zero: the logits stay
+  /// the linear part's until training moves them.
+  void init_hidden(Rng& rng);
+
+  /// Logits of `candidates` into `out` (resized; allocation-free once it has the size).
+  void logits(std::span<const OpeningCandidate> candidates, std::vector<float>& out) const;
+  /// The index of the most likely candidate (the first on ties), or a draw from the softmax; -1
+  /// when there is none.
+  int choose(std::span<const OpeningCandidate> candidates, bool greedy, Rng& rng) const;
+
+  /// What forward() keeps for backward().
+  struct Cache {
+    Mlp<float>::Cache net;
+    Matrix ones;
+  };
+  /// Logits (one per column) of a batch of features (kOpeningFeatures x columns).
+  Vector forward(const Matrix& features, Cache& cache) const;
+  /// Gradient of sum(d_logits .* logits) with respect to params(), for the last forward().
+  void backward(Cache& cache, const Vector& d_logits, Vector& grad) const;
+
+  /// As a message (linear and net; critic and env_steps left to the caller).
+  checkpoint::OpeningPolicy to_proto() const;
+  /// From a message; errors name `path` and what is wrong.
+  static Result<OpeningScorer> from_proto(const checkpoint::OpeningPolicy& p, const std::string& path);
+
+ private:
+  Vector linear_;
+  Mlp<float> net_;
+  mutable Mlp<float>::Workspace ws_;
+  mutable std::vector<float> scratch_;
+};
+
+/// Reads an opening policy file (text format); errors name the file and the field.
+Result<checkpoint::OpeningPolicy> load_opening_policy(const std::string& path);
+
+}  // namespace mapless
