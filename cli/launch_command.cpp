@@ -59,6 +59,10 @@ int launch_command(const std::vector<std::string>& argv) {
                  "the agents drive by a baseline instead of the policies: openings (hand-made, map-free) or frontier (each "
                  "agent its own grid, map updates sent through the communication module)")
       ->check(CLI::IsMember({"openings", "frontier"}));
+  std::string opening_policy;
+  cli.add_option("--openings-policy", opening_policy,
+                 "--baseline openings: each agent's opening chosen by this learned policy (mapless train-openings)")
+      ->type_name("FILE");
   // --baseline frontier's options, passed on to each agent as given (mapless-agent checks them).
   std::array<std::pair<std::string, std::string>, 5> frontier_args{{{"--frontier-assignment", ""},
                                                                     {"--frontier-maps", ""},
@@ -105,6 +109,10 @@ int launch_command(const std::vector<std::string>& argv) {
   }
   if (!baseline.empty() && (train || !policy_of.empty())) {
     std::cerr << "mapless launch: --baseline " << baseline << " drives the robots by hand-made rules: not with --train or --policy\n";
+    return 2;
+  }
+  if (!opening_policy.empty() && baseline != "openings") {
+    std::cerr << "mapless launch: --openings-policy goes with --baseline openings\n";
     return 2;
   }
   for (const auto& [option, value] : frontier_args) {
@@ -198,6 +206,7 @@ int launch_command(const std::vector<std::string>& argv) {
     if (policy_of.count(r)) cmd.insert(cmd.end(), {"--policy", policy_of[r]});
     if (greedy) cmd.push_back("--greedy");
     if (!baseline.empty()) cmd.insert(cmd.end(), {"--baseline", baseline});
+    if (!opening_policy.empty()) cmd.insert(cmd.end(), {"--openings-policy", fs::absolute(opening_policy).string()});
     for (const auto& [option, value] : frontier_args) {
       if (!value.empty()) cmd.insert(cmd.end(), {option, value});
     }

@@ -23,7 +23,7 @@ int train_openings_command(const std::vector<std::string>& argv) {
   OpeningTrainConfig t;
   cli.add_option("--config", config, "experiment file: maps, world, team sizes, communication")->required()->type_name("FILE");
   cli.add_option("--out", out, "the opening policy to write (text format)")->required()->type_name("FILE");
-  cli.add_option("--steps", t.env_steps, "team steps to train for, all environments together")
+  cli.add_option("--steps", t.env_steps, "team steps to train for, all environments together (rounded up to whole updates of --envs x 256)")
       ->check(integer_in(1, 1000000000000LL))
       ->type_name("N")
       ->capture_default_str();

@@ -145,6 +145,27 @@ add_test(NAME cli.eval_openings_with_the_experiments_memory
           --json ${CMAKE_CURRENT_BINARY_DIR}/cli_openings.json)
 set_tests_properties(cli.eval_openings_with_the_experiments_memory PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "seen_memory: 2 robot\\(s\\), 2 episodes, openings explorer")
+# The learned choice of opening: trained briefly from the hand rule, then evaluated from its file.
+add_test(NAME cli.train_openings_writes_a_policy
+  COMMAND mapless train-openings --config ${PROJECT_SOURCE_DIR}/tests/data/seen_memory.pbtxt --steps 400 --envs 2
+          --out ${CMAKE_CURRENT_BINARY_DIR}/cli_opening_policy.pbtxt)
+set_tests_properties(cli.train_openings_writes_a_policy PROPERTIES LABELS cli FIXTURES_SETUP mapless_opening_policy
+  PASS_REGULAR_EXPRESSION "trained 512 team steps in .*policy in .*cli_opening_policy.pbtxt")
+add_test(NAME cli.eval_openings_with_a_learned_choice
+  COMMAND mapless eval --config ${PROJECT_SOURCE_DIR}/tests/data/seen_memory.pbtxt --episodes 2 --baseline openings --greedy
+          --openings-policy ${CMAKE_CURRENT_BINARY_DIR}/cli_opening_policy.pbtxt)
+set_tests_properties(cli.eval_openings_with_a_learned_choice PROPERTIES LABELS cli FIXTURES_REQUIRED mapless_opening_policy
+  PASS_REGULAR_EXPRESSION "seen_memory: 2 robot\\(s\\), 2 episodes, openings explorer \\(map-free, learned choice of opening, greedy\\).*\\| 0\\.[0-9]+ \\|")
+add_test(NAME cli.eval_names_a_missing_opening_policy
+  COMMAND mapless eval --config ${PROJECT_SOURCE_DIR}/tests/data/seen_memory.pbtxt --episodes 1 --baseline openings
+          --openings-policy /nonexistent/opening.pbtxt)
+set_tests_properties(cli.eval_names_a_missing_opening_policy PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "/nonexistent/opening.pbtxt: cannot open the opening policy")
+add_test(NAME cli.eval_refuses_an_opening_policy_without_the_openings_explorer
+  COMMAND mapless eval --config ${PROJECT_SOURCE_DIR}/tests/data/seen_memory.pbtxt --episodes 1 --baseline random
+          --openings-policy /nonexistent/opening.pbtxt)
+set_tests_properties(cli.eval_refuses_an_opening_policy_without_the_openings_explorer PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "--openings-policy goes with --baseline openings")
 add_test(NAME cli.agent_refuses_a_memory_its_samples_cannot_carry
   COMMAND mapless-agent --config ${PROJECT_SOURCE_DIR}/tests/data/seen_memory_wide.pbtxt --robot-id 0 --baseline openings)
 set_tests_properties(cli.agent_refuses_a_memory_its_samples_cannot_carry PROPERTIES LABELS cli
@@ -411,6 +432,12 @@ mapless_script_test(dds.openings_parity dds/parity_test.sh 73 300 "parity: 4 epi
   4 ${PROJECT_SOURCE_DIR}/tests/data/parity_2robots_loss25.pbtxt 1 openings)
 mapless_script_test(dds.openings_batched_parity dds/parity_test.sh 74 300 "parity: 12 episodes identical.*6 environment.*openings"
   12 ${PROJECT_SOURCE_DIR}/tests/data/parity_2robots_loss25.pbtxt 6 openings)
+# The learned choice of opening (cli.train_openings_writes_a_policy's file), its choices drawn
+# from each robot's stream in both.
+mapless_script_test(dds.openings_learned_parity dds/parity_test.sh 78 300 "parity: 4 episodes identical.*openings"
+  4 ${PROJECT_SOURCE_DIR}/tests/data/parity_2robots_loss25.pbtxt 1 openings
+  "--openings-policy ${CMAKE_CURRENT_BINARY_DIR}/cli_opening_policy.pbtxt")
+set_tests_properties(dds.openings_learned_parity PROPERTIES FIXTURES_REQUIRED mapless_opening_policy)
 mapless_script_test(dds.openings_eight_agents_parity dds/parity_test.sh 75 300 "parity: 3 episodes identical.*openings"
   3 ${PROJECT_SOURCE_DIR}/tests/data/eight_robots.pbtxt 1 openings)
 # The frontier agents (mapless-agent --baseline frontier) against `mapless eval --baseline frontier

@@ -100,6 +100,10 @@ AgentApp::Impl::Impl(const ExperimentFile& experiment_file, AgentOptions o)
     path = resolve_experiment_path(experiment, rc.policy());
   }
   if (!path.empty()) actor = value_or_throw(load_policy(path, envs[0].module.state_size()));
+  if (!options.opening_policy.empty()) {
+    const auto file = value_or_throw(load_opening_policy(options.opening_policy));
+    opening_scorer.emplace(value_or_throw(OpeningScorer::from_proto(file, options.opening_policy)));
+  }
   for (auto& env : envs) {
     env.core_state.assign(static_cast<size_t>(actor.core_size()), 0.0f);
     env.core_before.assign(static_cast<size_t>(actor.core_size()), 0.0f);

@@ -22,6 +22,7 @@
 #include "mapless/agent/comm_module.hpp"
 #include "mapless/agent/exploration_module.hpp"
 #include "mapless/agent/actor.hpp"
+#include "mapless/agent/opening_scorer.hpp"
 #include "mapless/agent/openings_explorer.hpp"
 #include "mapless/agent/mlp.hpp"
 #include "mapless/dds/agent_app.hpp"
@@ -104,6 +105,8 @@ struct AgentApp::Impl {
     bool core_started = false;
     // With --baseline openings: the hand-made explorer of this episode.
     std::optional<OpeningsRobot> explorer;
+    // With --openings-policy: the stream of this episode's choices of opening.
+    Rng choice_rng{1};
 #ifdef MAPLESS_AGENT_FRONTIER
     // With --baseline frontier: the robot (kept across episodes, as one process keeps it), the
     // grid size of this episode, and the others' map updates by (episode, tick), per sender.
@@ -157,6 +160,8 @@ struct AgentApp::Impl {
   std::vector<Env> envs;
   // The policy: its head alone, or with a recurrent core whose state each Env carries.
   Actor actor;
+  // With --openings-policy: the learned choice of opening.
+  std::optional<OpeningScorer> opening_scorer;
   Actor::Workspace ws;
   std::vector<float> logits = std::vector<float>(kNumActions);
   // Per sender: the trajectory sequence numbers seen over DDS (first, last, how many arrived).

@@ -29,6 +29,10 @@ int agent_main(int argc, char** argv, std::function<void(std::uint64_t)> after_d
                  "drive the robot with a baseline instead of a policy: openings, the hand-made map-free explorer; frontier, "
                  "the map-based explorer keeping its own grid (mapless eval --baseline frontier --frontier-maps sent)")
       ->check(CLI::IsMember({"openings", "frontier"}));
+  cli.add_option("--openings-policy", o.opening_policy,
+                 "--baseline openings: the opening chosen by this learned policy (mapless train-openings), its most "
+                 "likely choice with --greedy, else drawn")
+      ->type_name("FILE");
   FrontierAgentOptions& f = o.frontier;
   std::string maps = "sent", avoidance = "on";
   cli.add_option("--frontier-assignment", f.assignment, "--baseline frontier: nearest, minpos or utility (as mapless eval)")
@@ -73,6 +77,14 @@ int agent_main(int argc, char** argv, std::function<void(std::uint64_t)> after_d
     return 2;
   }
   o.openings = baseline == "openings";
+  if (!o.opening_policy.empty() && !o.openings) {
+    std::cerr << "mapless-agent: --openings-policy goes with --baseline openings\n";
+    return 2;
+  }
+  if (!o.opening_policy.empty() && ros2) {
+    std::cerr << "mapless-agent: --openings-policy drives a simulated robot: not with --ros2\n";
+    return 2;
+  }
   f.on = baseline == "frontier";
   f.share = maps == "sent";
   f.avoid_teammates = avoidance == "on";

@@ -95,7 +95,10 @@ bool AgentApp::Impl::begin_tick(Env& env) {
     std::fill(env.core_before.begin(), env.core_before.end(), 0.0f);
     env.core_started = true;
     for (auto& box : env.inbox) box.forget_before_episode(env.episode);
-    if (options.openings) env.explorer.emplace(options.seed, options.robot_id);
+    if (options.openings) {
+      env.explorer.emplace(options.seed, options.robot_id);
+      env.choice_rng = Rng(hash_seed(options.seed, 0x43484f53ULL, static_cast<std::uint64_t>(options.robot_id)));
+    }
     if (options.frontier.on) begin_frontier_episode(env);
   } else {
     env.module.step(ranges, pose);
@@ -196,7 +199,12 @@ bool AgentApp::Impl::act(Env& env, int env_id, std::span<const float> state) {
   }
   const std::uint8_t mask = env.module.action_mask();
   int a = 0;
-  if (env.explorer) {
+  if (env.explorer && opening_scorer) {
+    // The learned choice of opening (the same stream as mapless eval --openings-policy).
+    const std::span<const float, kNumBeams> scan(env.scan.ranges_m().data(), kNumBeams);
+    const auto candidates = env.explorer->candidates(env.module, scan);
+    a = static_cast<int>(env.explorer->walk(env.module, scan, opening_scorer->choose(candidates, options.greedy, env.choice_rng)));
+  } else if (env.explorer) {
     a = static_cast<int>(env.explorer->act(env.module, std::span<const float, kNumBeams>(env.scan.ranges_m().data(), kNumBeams)));
   } else if (options.frontier.on) {
     a = frontier_move(env);

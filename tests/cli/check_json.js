@@ -1,5 +1,5 @@
 // Reads a JSON file that mapless wrote with Node.js's own parser and checks it against the schema
-// of docs/json.md. usage: node check_json.js eval FILE "TABLE ROW" | dds FILE AGENTS ok|failed | train FILE "LINE" | core FILE
+// of docs/json.md. usage: node check_json.js eval FILE "TABLE ROW" | dds FILE AGENTS ok|failed | train FILE "LINE" | train-openings FILE "LINE" | core FILE
 'use strict';
 const fs = require('fs');
 const [kind, file, ...rest] = process.argv.slice(2);
@@ -56,6 +56,15 @@ if (kind === 'eval') {
   if (num(j, 'exploration_rate_last_100').toFixed(3) !== m[3]) fail('exploration rate differs from the printed one');
   if (j.threads !== 2 || j.stopped !== false || j.experiment !== 'simple_maze') fail(`run ${JSON.stringify(j)}`);
   if (!(num(j, 'wall_s') > 0) || Math.abs(j.env_steps_per_s - j.env_steps / j.wall_s) > 1e-6 * j.env_steps_per_s) fail('rate is not steps / wall time');
+} else if (kind === 'train-openings') {
+  keys(j, ['experiment', 'env_steps', 'wall_s', 'exploration_rate_last_update', 'success_rate_last_update', 'stopped']);
+  // "trained N team steps in W s; last update: explored R, path P m, success S; policy in FILE"
+  const m = /^trained (\d+) team steps in ([0-9.]+) s; last update: explored ([0-9.]+), path [0-9.]+ m, success ([0-9.]+);/.exec(rest[0]);
+  if (!m) fail(`no summary line: ${rest[0]}`);
+  if (j.env_steps !== Number(m[1])) fail(`steps ${j.env_steps}, printed ${m[1]}`);
+  if (num(j, 'exploration_rate_last_update').toFixed(3) !== m[3] || num(j, 'success_rate_last_update').toFixed(2) !== m[4])
+    fail('figures differ from the printed ones');
+  if (!(num(j, 'wall_s') > 0) || j.stopped !== false || j.experiment !== 'seen_memory') fail(`run ${JSON.stringify(j)}`);
 } else if (kind === 'core') {
   const b = (j.benchmarks || []).find(b => b.name.startsWith('BM_PolicyForward/208/1'));
   if (!b) fail('no BM_PolicyForward/208/1');

@@ -30,6 +30,11 @@ check dds "$work/dds_fail.json" 1 failed
   --json "$work/train.json" > "$work/train.txt" 2>&1
 check train "$work/train.json" "$(grep -E '^trained ' "$work/train.txt")"
 
+# train-openings --json: a short run's summary.
+"$bin/mapless" train-openings --config "$src/tests/data/seen_memory.pbtxt" --steps 1024 --envs 2 --out "$work/choice.pbtxt" \
+  --json "$work/train_openings.json" > "$work/train_openings.txt" 2>&1
+check train-openings "$work/train_openings.json" "$(grep -E '^trained ' "$work/train_openings.txt")"
+
 # bench targets on Google Benchmark's JSON (one quick benchmark) and ours.
 "$bin/mapless_core_bench" --benchmark_filter='BM_PolicyForward/208/1$|BM_ActorDecide' --benchmark_min_time=0.05 \
   --benchmark_out="$work/core.json" --benchmark_out_format=json > /dev/null

@@ -48,6 +48,9 @@ struct AgentOptions {
   /// Drive the robot with the hand-made map-free explorer (OpeningsRobot) instead of a policy:
   /// the experiment readied by prepare_openings_experiment, as `mapless eval --baseline openings`.
   bool openings = false;
+  /// With `openings`: the learned choice of opening of this policy file (mapless train-openings),
+  /// as `mapless eval --openings-policy`; "" keeps the hand rule.
+  std::string opening_policy;
   /// Drive the robot with the frontier baseline instead of a policy.
   FrontierAgentOptions frontier;
   bool greedy = false;
