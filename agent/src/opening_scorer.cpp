@@ -31,6 +31,7 @@ class ParseErrors : public google::protobuf::io::ErrorCollector {
 OpeningScorer::OpeningScorer(int hidden) : linear_(Vector::Zero(kOpeningFeatures)) {
   if (hidden < 1) throw BuildError("opening scorer: hidden units must be >= 1");
   net_ = Mlp<float>({kOpeningFeatures, hidden, 1});
+  scratch_.reserve(256);  // seen.openings is at most 256: choose() allocates nothing
 }
 
 OpeningScorer OpeningScorer::teacher(const OpeningsExplorerConfig& config, float temperature_m, int hidden) {

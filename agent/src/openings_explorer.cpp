@@ -40,6 +40,13 @@ bool in_line_of_sight(std::span<const float, kNumBeams> scan_m, Point2 here, Poi
   return beams_reach(scan_m, beam_towards(here, p), d, margin_m);
 }
 
+ViewpointRouter::ViewpointRouter(float clearance_m) : clearance_m_(clearance_m) {
+  // Nodes: at most 256 viewpoints and 256 openings (the memory's ranges).
+  dist_.reserve(512);
+  parent_.reserve(512);
+  done_.reserve(512);
+}
+
 void ViewpointRouter::plan(const SeenMemory& memory, Point2 here, std::span<const float, kNumBeams> scan_m) {
   viewpoints_ = memory.viewpoint_count();
   const auto openings = memory.openings();
@@ -99,15 +106,21 @@ void ViewpointRouter::plan(const SeenMemory& memory, Point2 here, std::span<cons
 
 Route ViewpointRouter::route_to_opening(const SeenMemory& memory, int o) const {
   Route route;
+  route_to_opening(memory, o, route);
+  return route;
+}
+
+void ViewpointRouter::route_to_opening(const SeenMemory& memory, int o, Route& route) const {
+  route.points.clear();
+  route.length_m = 0.0f;
   const size_t k = static_cast<size_t>(viewpoints_ + o);
-  if (k >= dist_.size() || !(dist_[k] < kInf)) return route;
+  if (k >= dist_.size() || !(dist_[k] < kInf)) return;
   const Opening& target = memory.openings()[static_cast<size_t>(o)];
   route.length_m = dist_[k];
   route.points.push_back(target.position);
   if (parent_[k] >= 0) route.points.push_back(target.anchor);
   for (int v = parent_[k]; v >= 0; v = parent_[static_cast<size_t>(v)]) route.points.push_back(memory.viewpoint(v));
   std::reverse(route.points.begin(), route.points.end());
-  return route;
 }
 
 Action move_towards(Point2 here, Point2 target, std::uint8_t allowed) {
@@ -126,7 +139,14 @@ Action move_towards(Point2 here, Point2 target, std::uint8_t allowed) {
   return order[0];
 }
 
-OpeningsExplorer::OpeningsExplorer(OpeningsExplorerConfig config) : config_(config) {}
+OpeningsExplorer::OpeningsExplorer(OpeningsExplorerConfig config) : config_(config) {
+  // Sized ahead, so that decisions do not allocate (a route holds at most every viewpoint, the
+  // anchor and the opening; bans last a few hundred decisions).
+  route_.points.reserve(256 + 2);  // seen.viewpoints is at most 256
+  bans_.reserve(64);
+  blocked_.reserve(64);
+  candidates_.reserve(256);
+}
 
 void OpeningsExplorer::reset() {
   has_goal_ = false;
@@ -135,6 +155,8 @@ void OpeningsExplorer::reset() {
   step_ = 0;
   bans_.clear();
   blocked_.clear();
+  candidates_.clear();
+  past_ = {};
 }
 
 Action OpeningsExplorer::act(const SeenMemory& memory, Point2 here, std::span<const float, kNumBeams> scan_m,
@@ -241,7 +263,7 @@ Action OpeningsExplorer::walk(const SeenMemory& memory, Point2 here, std::span<c
     }
   }
   if (!committed_) {
-    route_ = router_.route_to_opening(memory, best);
+    router_.route_to_opening(memory, best, route_);
     // The furthest point of the route that the current scan sees straight ahead (string pulling),
     // else the first, which lies inside a polygon that holds here (its line was seen free).
     leg_ = 0;
@@ -343,7 +365,14 @@ void prepare_openings_experiment(config::Experiment& experiment) {
 }
 
 OpeningsRobot::OpeningsRobot(std::uint64_t seed, int robot, OpeningsExplorerConfig config)
-    : explorer(config), rng(hash_seed(seed, 0x4f50454eULL, static_cast<std::uint64_t>(robot))) {}
+    : explorer(config), rng(hash_seed(seed, 0x4f50454eULL, static_cast<std::uint64_t>(robot))) {
+  mates.reserve(16);
+}
+
+void OpeningsRobot::reset(std::uint64_t seed, int robot) {
+  explorer.reset();
+  rng = Rng(hash_seed(seed, 0x4f50454eULL, static_cast<std::uint64_t>(robot)));
+}
 
 namespace {
 

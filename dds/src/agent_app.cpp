@@ -36,6 +36,18 @@ ExperimentFile as_run(ExperimentFile e, const AgentOptions& o) {
   return e;
 }
 
+// Sizes a trajectory sample (its values, and its memory of what was seen when `l` allows one)
+// for the largest that a sample checked against `l` may carry, so that filling it allocates nothing.
+void reserve_sample(gen::Trajectory& t, const SampleLimits& l) {
+  t.values_m().reserve(static_cast<size_t>(l.trajectory_values));
+  if (l.seen_sectors <= 0) return;
+  t.seen().resize(1);
+  auto& m = t.seen()[0];
+  m.viewpoint_xy().reserve(static_cast<size_t>(2 * l.seen_viewpoints));
+  m.viewpoint_ranges().reserve(static_cast<size_t>(l.seen_viewpoints * l.seen_sectors));
+  m.opening_xy().reserve(static_cast<size_t>(4 * l.seen_openings));
+}
+
 }  // namespace
 
 AgentApp::Impl::Impl(const ExperimentFile& experiment_file, AgentOptions o)
@@ -115,6 +127,16 @@ AgentApp::Impl::Impl(const ExperimentFile& experiment_file, AgentOptions o)
   limits.envs = options.envs;
   limits.trajectory_values = 2 * experiment.config.exploration().trajectory_points();
   limit_seen(limits, experiment.config.exploration());
+  // Trajectories are received into rx_trajectory, copied into the inbox's slots, and packed into
+  // the samples sent: each is sized here for the largest a checked sample may carry, so that none
+  // of that allocates as the memories grow or as the slots are first filled.
+  for (auto& env : envs) {
+    for (auto& box : env.inbox) {
+      for (auto& sample : box.samples) reserve_sample(sample, limits);
+    }
+  }
+  rx_trajectory.trajectories().resize(static_cast<size_t>(std::min<int>(options.envs, gen::kBatchEnvs)));
+  for (auto& t : rx_trajectory.trajectories()) reserve_sample(t, limits);
   if (const SeenMemory* m = envs[0].module.seen_memory()) {
     rx_message.assign(static_cast<size_t>(limits.trajectory_values + m->message_size()), 0.0f);
   }
@@ -131,6 +153,7 @@ AgentApp::Impl::Impl(const ExperimentFile& experiment_file, AgentOptions o)
     a.actions().reserve(gen::kBatchEnvs);
   }
   spare_trajectories.reserve(static_cast<size_t>(gen::kBatchEnvs) * tx_trajectories.size());
+  for (int e = 0; e < options.envs; ++e) reserve_sample(spare_trajectories.emplace_back(), limits);
   tx_trajectory_envs.assign(tx_trajectories.size(), 0);
   tx_action_envs.assign(tx_actions.size(), 0);
   if (options.train) {

@@ -96,7 +96,11 @@ bool AgentApp::Impl::begin_tick(Env& env) {
     env.core_started = true;
     for (auto& box : env.inbox) box.forget_before_episode(env.episode);
     if (options.openings) {
-      env.explorer.emplace(options.seed, options.robot_id);
+      if (env.explorer) {
+        env.explorer->reset(options.seed, options.robot_id);
+      } else {
+        env.explorer.emplace(options.seed, options.robot_id);
+      }
       env.choice_rng = Rng(hash_seed(options.seed, 0x43484f53ULL, static_cast<std::uint64_t>(options.robot_id)));
     }
     if (options.frontier.on) begin_frontier_episode(env);

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The agent process's decision loop allocates nothing of its own after start-up: a counted agent
 # (malloc interposed, tests/support/counting_allocator.cpp) serves the 1-robot reference run and
-# robot 1 of a 2-robot run with 25 % loss, and a recurrent actor's 1-robot run; after its first 200 decisions, no allocation in any of
+# robot 1 of a 2-robot run with 25 % loss, the same driven by the map-free explorer (hand rule and
+# learned choice of opening), and a recurrent actor's 1-robot run; after its first 200 decisions, no allocation in any of
 # its threads (decisions are taken on Fast DDS's receive threads) comes from mapless code (nor from
 # a library other than Fast DDS). What Fast DDS allocates receiving and writing is printed (it is
 # the middleware's, not ours to remove).
@@ -37,6 +38,20 @@ cfg="$src/tests/data/parity_2robots_loss25.pbtxt"
 timeout 120 "$bin/mapless-sim" --config "$cfg" --domain "$domain" --episodes 10 > "$work/sim2.log" 2>&1 || { cat "$work/sim2.log"; exit 1; }
 wait "$a" || { echo "the counted agent failed:"; cat "$work/two.log"; exit 1; }
 check "$work/two.log" "2 robots, 25 % loss"
+# 2 robots driven by the hand-made map-free explorer, whose memories of what was seen travel in
+# the trajectory samples through 25 % loss: robot 1 counted, with the hand rule and with a learned
+# choice of opening (trained briefly here: what a decision costs does not depend on what it learned).
+"$bin/mapless" train-openings --config "$cfg" --steps 512 --envs 2 --out "$work/choice.pbtxt" > "$work/choice.log" 2>&1 ||
+  { cat "$work/choice.log"; exit 1; }
+for choice in "" "--openings-policy $work/choice.pbtxt"; do
+  # shellcheck disable=SC2086
+  "$bin/mapless-agent" --config "$cfg" --domain "$domain" --robot-id 0 --baseline openings > "$work/o0.log" 2>&1 & pids+=($!)
+  # shellcheck disable=SC2086
+  "$bin/mapless_agent_counted" --config "$cfg" --domain "$domain" --robot-id 1 --baseline openings $choice > "$work/o1.log" 2>&1 & a=$!; pids+=($a)
+  timeout 120 "$bin/mapless-sim" --config "$cfg" --domain "$domain" --episodes 20 > "$work/simo.log" 2>&1 || { cat "$work/simo.log"; exit 1; }
+  wait "$a" || { echo "the counted agent failed:"; cat "$work/o1.log"; exit 1; }
+  check "$work/o1.log" "openings explorer${choice:+, learned choice}, 2 robots, 25 % loss"
+done
 # 1 robot with a recurrent actor (a GRU core of 16, fine-tuned briefly from the reference policy):
 # the core's state and its scratch are sized once too.
 sed -e 's|"\.\./\.\./|"'"$src"'/|g' -e 's|"\.\./policies|"'"$src"'/deploy/policies|g' -e 's|^\( *\)policy: \(.*\)|\1init: \2|' \

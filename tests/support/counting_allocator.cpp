@@ -44,6 +44,21 @@ bool is_runtime(const char* file) { return std::strstr(file, "/libc.so") || std:
 
 bool is_middleware(const char* file) { return std::strstr(file, "/libfastrtps.so") || std::strstr(file, "/libfastcdr.so"); }
 
+// Whether frames [from, n) come from Fast DDS's reader history computing a sample's key: it
+// deserializes the sample with our generated code into a key object of its own, whose sequences
+// grow with the samples (the middleware's memory, not ours to size).
+bool keyed_by_middleware(void* const* frames, int from, int n) {
+  Dl_info info;
+  int j = from;
+  while (j < n && dladdr(frames[j], &info) && info.dli_fbase == own_base) ++j;
+  // The first few frames of the middleware that called our code (a local function may come first).
+  for (int k = j; k < n && k < j + 3; ++k) {
+    if (!dladdr(frames[k], &info) || !info.dli_fname || !is_middleware(info.dli_fname)) return false;
+    if (info.dli_sname && std::strstr(info.dli_sname, "DataReaderHistory")) return true;
+  }
+  return false;
+}
+
 void attribute() {
   void* frames[32];
   const int n = backtrace(frames, 32);
@@ -57,8 +72,10 @@ void attribute() {
   const bool here = counting;  // this thread's own count, else the process-wide one
   if (i >= n || !dladdr(frames[i], &info) || !info.dli_fname) {
     here ? ++counts.other : ++everywhere_other;
-  } else if (info.dli_fbase == own_base) {
+  } else if (info.dli_fbase == own_base && !keyed_by_middleware(frames, i + 1, n)) {
     here ? ++counts.own : ++everywhere_own;
+  } else if (info.dli_fbase == own_base) {
+    here ? ++counts.middleware : ++everywhere_middleware;
   } else if (is_middleware(info.dli_fname)) {
     here ? ++counts.middleware : ++everywhere_middleware;
   } else {

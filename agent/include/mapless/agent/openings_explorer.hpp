@@ -29,7 +29,7 @@ struct Route {
 class ViewpointRouter {
  public:
   /// `clearance_m`: a position must lie this far inside a polygon to count as reachable from it.
-  explicit ViewpointRouter(float clearance_m = 0.2f) : clearance_m_(clearance_m) {}
+  explicit ViewpointRouter(float clearance_m = 0.2f);
   /// Shortest distances from `here` to every viewpoint and opening of `memory`; `scan_m` (the
   /// current scan at `here`) links `here` to what is in its line of sight.
   void plan(const SeenMemory& memory, Point2 here, std::span<const float, kNumBeams> scan_m);
@@ -38,6 +38,8 @@ class ViewpointRouter {
   /// The route to opening o: the nodes to walk through after `here`, the opening last (empty when
   /// none is known).
   Route route_to_opening(const SeenMemory& memory, int o) const;
+  /// The same into `route` (its capacity reused: no allocation once it has held a long route).
+  void route_to_opening(const SeenMemory& memory, int o, Route& route) const;
 
  private:
   float clearance_m_;
@@ -176,6 +178,8 @@ struct OpeningsRobot {
   Rng rng;
   std::vector<Point2> mates;  // scratch: the teammates' last heard positions
   OpeningsRobot(std::uint64_t seed, int robot, OpeningsExplorerConfig config = {});
+  /// Starts an episode as a fresh OpeningsRobot(seed, robot) would, reusing what it has allocated.
+  void reset(std::uint64_t seed, int robot);
   /// The next move of the robot whose exploration module is `module` (it must keep a memory:
   /// prepare_openings_experiment) and whose current scan is `scan_m`.
   Action act(const ExplorationModule& module, std::span<const float, kNumBeams> scan_m);
