@@ -35,6 +35,10 @@ int train_openings_command(const std::vector<std::string>& argv) {
   cli.add_option("--temperature-m", t.temperature_m, "the teacher's: logits = -cost / temperature")
       ->check(CLI::Range(1e-3, 100.0))
       ->capture_default_str();
+  cli.add_option("--decision-steps", t.decision_steps,
+                 "a choice at most every this many steps: in between the robot keeps its opening while it is there")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
   cli.add_option("--entropy-coef", t.entropy_coef, "entropy bonus of the choice")->check(CLI::Range(0.0, 1.0))->capture_default_str();
   cli.add_option("--seed", seed, "random seed (default: the experiment's)")->check(unsigned_integer())->type_name("S");
   cli.add_option("--json", json, "also write a summary of the run as JSON (schema: docs/json.md)")->type_name("OUT");

@@ -4,6 +4,7 @@
 #include <google/protobuf/text_format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -45,6 +46,11 @@ OpeningScorer OpeningScorer::teacher(const OpeningsExplorerConfig& config, float
   return s;
 }
 
+void OpeningScorer::set_decision_steps(int steps) {
+  if (steps < 1 || steps > 1000) throw BuildError("opening scorer: decision_steps must be in [1, 1000]");
+  decision_steps_ = steps;
+}
+
 OpeningScorer::Vector OpeningScorer::params() const {
   Vector p(num_params());
   p.head(kOpeningFeatures) = linear_;
@@ -69,11 +75,12 @@ void OpeningScorer::init_hidden(Rng& rng) {
 
 void OpeningScorer::logits(std::span<const OpeningCandidate> candidates, std::vector<float>& out) const {
   out.resize(candidates.size());
-  float net_out = 0.0f;
+  // One output; a whole packet's room, since Eigen may store it as one.
+  std::array<float, 16> net_out{};
   for (size_t c = 0; c < candidates.size(); ++c) {
     const auto& f = candidates[c].features;
-    net_.forward_one(f, std::span<float>(&net_out, 1), ws_);
-    out[c] = linear_.dot(Eigen::Map<const Vector>(f.data(), kOpeningFeatures)) + net_out;
+    net_.forward_one(f, std::span<float>(net_out.data(), 1), ws_);
+    out[c] = linear_.dot(Eigen::Map<const Vector>(f.data(), kOpeningFeatures)) + net_out[0];
   }
 }
 
@@ -108,6 +115,7 @@ void OpeningScorer::backward(Cache& cache, const Vector& d_logits, Vector& grad)
 checkpoint::OpeningPolicy OpeningScorer::to_proto() const {
   checkpoint::OpeningPolicy p;
   p.set_schema_version(kCheckpointSchemaVersion);
+  p.set_decision_steps(decision_steps_);
   for (Eigen::Index i = 0; i < linear_.size(); ++i) p.add_linear(linear_(i));
   for (const int s : net_.sizes()) p.mutable_net()->add_sizes(s);
   for (Eigen::Index i = 0; i < net_.params().size(); ++i) p.mutable_net()->add_params(net_.params()(i));
@@ -128,7 +136,12 @@ Result<OpeningScorer> OpeningScorer::from_proto(const checkpoint::OpeningPolicy&
     return Status::invalid_argument(path + ": net.sizes must be {" + std::to_string(kOpeningFeatures) +
                                     ", hidden in [1, 4096], 1}");
   }
+  if (p.decision_steps() < 1 || p.decision_steps() > 1000) {
+    return Status::invalid_argument(path + ": decision_steps = " + std::to_string(p.decision_steps()) +
+                                    ": expected 1 to 1000");
+  }
   OpeningScorer s(n.sizes(1));
+  s.decision_steps_ = p.decision_steps();
   if (n.params_size() != s.net_.num_params()) {
     return Status::invalid_argument(path + ": net has " + std::to_string(n.params_size()) + " parameters, expected " +
                                     std::to_string(s.net_.num_params()) + " for its sizes");

@@ -107,6 +107,7 @@ struct AgentApp::Impl {
     std::optional<OpeningsRobot> explorer;
     // With --openings-policy: the stream of this episode's choices of opening.
     Rng choice_rng{1};
+    ChoicePacing pacing;
 #ifdef MAPLESS_AGENT_FRONTIER
     // With --baseline frontier: the robot (kept across episodes, as one process keeps it), the
     // grid size of this episode, and the others' map updates by (episode, tick), per sender.

@@ -102,6 +102,7 @@ bool AgentApp::Impl::begin_tick(Env& env) {
         env.explorer.emplace(options.seed, options.robot_id);
       }
       env.choice_rng = Rng(hash_seed(options.seed, 0x43484f53ULL, static_cast<std::uint64_t>(options.robot_id)));
+      env.pacing = ChoicePacing(opening_scorer ? opening_scorer->decision_steps() : 1);
     }
     if (options.frontier.on) begin_frontier_episode(env);
   } else {
@@ -207,7 +208,12 @@ bool AgentApp::Impl::act(Env& env, int env_id, std::span<const float> state) {
     // The learned choice of opening (the same stream as mapless eval --openings-policy).
     const std::span<const float, kNumBeams> scan(env.scan.ranges_m().data(), kNumBeams);
     const auto candidates = env.explorer->candidates(env.module, scan);
-    a = static_cast<int>(env.explorer->walk(env.module, scan, opening_scorer->choose(candidates, options.greedy, env.choice_rng)));
+    int choice = env.pacing.keep(candidates);
+    if (choice < 0) {
+      choice = opening_scorer->choose(candidates, options.greedy, env.choice_rng);
+      if (choice >= 0) env.pacing.chose();
+    }
+    a = static_cast<int>(env.explorer->walk(env.module, scan, choice));
   } else if (env.explorer) {
     a = static_cast<int>(env.explorer->act(env.module, std::span<const float, kNumBeams>(env.scan.ranges_m().data(), kNumBeams)));
   } else if (options.frontier.on) {

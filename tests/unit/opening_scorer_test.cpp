@@ -144,6 +144,26 @@ TEST(OpeningScorer, GivenAnotherScorerThenTheTeamWalksOtherwise) {
   EXPECT_TRUE(differs);
 }
 
+TEST(ChoicePacing, KeepsTheGoalInHandForItsPeriodAndChoosesWhenItIsGone) {
+  ChoicePacing pacing(3);
+  std::vector<OpeningCandidate> c(3);
+  EXPECT_EQ(pacing.keep(c), -1) << "an episode's first step chooses";
+  pacing.chose();
+  c[1].features[3] = 1.0f;  // candidate 1 is the goal now
+  EXPECT_EQ(pacing.keep(c), 1);
+  EXPECT_EQ(pacing.keep(c), 1);
+  EXPECT_EQ(pacing.keep(c), -1) << "3 steps after the choice";
+  pacing.chose();
+  c[1].features[3] = 0.0f;  // reached or closed: no candidate is the goal
+  EXPECT_EQ(pacing.keep(c), -1);
+  ChoicePacing every(1);
+  every.chose();
+  c[2].features[3] = 1.0f;
+  EXPECT_EQ(every.keep(c), -1) << "period 1 chooses every step";
+  pacing.reset();
+  EXPECT_EQ(pacing.keep(c), -1) << "a new episode chooses";
+}
+
 TEST(OpeningPolicyFile, ARoundTripKeepsEveryWeight) {
   Rng rng(6);
   const OpeningScorer s = random_scorer(rng);
@@ -173,6 +193,9 @@ TEST(OpeningPolicyFile, EachBadFieldIsNamed) {
   p = good;
   p.mutable_net()->add_params(0.0f);
   expect_error(p, "net has");
+  p = good;
+  p.set_decision_steps(0);
+  expect_error(p, "decision_steps = 0");
   p = good;
   p.set_linear(2, std::nanf(""));
   expect_error(p, "not finite");

@@ -21,6 +21,7 @@ struct Decision {
   float logp = 0.0f, value = 0.0f, reward = 0.0f;
   bool done = false;
   int robot = 0;
+  int steps = 0;  // world steps until the robot's next choice (or the episode's end)
   float advantage = 0.0f, ret = 0.0f;
 };
 
@@ -32,6 +33,8 @@ struct Slot {
   std::uint64_t seed = 0;
   int episode = 0;
   std::vector<int> last;  // per robot: its latest decision in `decisions`, -1 none
+  std::vector<ChoicePacing> pacing;  // per robot
+  int decision_steps = 1;
   OpeningScorer scorer;
   Mlp<float> critic;
   Mlp<float>::Workspace critic_ws;
@@ -52,9 +55,11 @@ void start_episode(Slot& s) {
   s.robots.clear();
   for (int r = 0; r < s.env->num_robots(); ++r) s.robots.emplace_back(seed, r);
   s.last.assign(static_cast<size_t>(s.env->num_robots()), -1);
+  s.pacing.assign(static_cast<size_t>(s.env->num_robots()), ChoicePacing(s.decision_steps));
 }
 
 void collect(Slot& s, const OpeningTrainConfig& cfg) {
+  const auto gamma = static_cast<float>(cfg.gamma);
   s.features.clear();
   s.value_in.clear();
   s.decisions.clear();
@@ -73,8 +78,9 @@ void collect(Slot& s, const OpeningTrainConfig& cfg) {
       path_before[static_cast<size_t>(r)] = env.last().robots[static_cast<size_t>(r)].path_length_m;
       OpeningsRobot& robot = s.robots[static_cast<size_t>(r)];
       const auto cands = robot.candidates(env.module(r), scan);
-      int choice = -1;
-      if (!cands.empty()) {
+      int choice = s.pacing[static_cast<size_t>(r)].keep(cands);
+      if (choice < 0 && !cands.empty()) {
+        s.pacing[static_cast<size_t>(r)].chose();
         s.scorer.logits(cands, s.logits);
         const float m = *std::max_element(s.logits.begin(), s.logits.end());
         double total = 0.0;
@@ -97,9 +103,9 @@ void collect(Slot& s, const OpeningTrainConfig& cfg) {
         const auto vf = opening_value_features(cands, *env.module(r).seen_memory(), env.last().step,
                                                static_cast<int>(robot.mates.size()));
         s.value_in.insert(s.value_in.end(), vf.begin(), vf.end());
-        float v = 0.0f;
-        s.critic.forward_one(vf, std::span<float>(&v, 1), s.critic_ws);
-        d.value = v;
+        std::array<float, 16> v{};  // one output, a packet's room
+        s.critic.forward_one(vf, std::span<float>(v.data(), 1), s.critic_ws);
+        d.value = v[0];
         s.last[static_cast<size_t>(r)] = static_cast<int>(s.decisions.size());
         s.decisions.push_back(d);
       }
@@ -114,8 +120,11 @@ void collect(Slot& s, const OpeningTrainConfig& cfg) {
       const auto& rs = out.robots[static_cast<size_t>(r)];
       const float walked = static_cast<float>(rs.path_length_m - path_before[static_cast<size_t>(r)]);
       if (const int k = s.last[static_cast<size_t>(r)]; k >= 0) {
-        s.decisions[static_cast<size_t>(k)].reward +=
-            cfg.cell_reward * static_cast<float>(rs.new_cells) - cfg.metre_cost * walked;
+        // A choice's reward: its steps' rewards, discounted from the step it was made.
+        Decision& d = s.decisions[static_cast<size_t>(k)];
+        d.reward += std::pow(gamma, static_cast<float>(d.steps)) *
+                    (cfg.cell_reward * static_cast<float>(rs.new_cells) - cfg.metre_cost * walked);
+        ++d.steps;
       }
     }
     if (out.done) {
@@ -151,8 +160,10 @@ void advantages(Slot& s, double gamma, double lambda) {
       next_adv = s.decisions[static_cast<size_t>(nx)].advantage;
     }
     const float nonterminal = d.done ? 0.0f : 1.0f;
-    const float delta = d.reward + static_cast<float>(gamma) * next_value * nonterminal - d.value;
-    d.advantage = delta + static_cast<float>(gamma * lambda) * nonterminal * (nx >= 0 ? next_adv : 0.0f);
+    // The next choice comes d.steps world steps later: discounted by as many steps.
+    const auto k = static_cast<float>(std::max(1, d.steps));
+    const float delta = d.reward + std::pow(static_cast<float>(gamma), k) * next_value * nonterminal - d.value;
+    d.advantage = delta + std::pow(static_cast<float>(gamma * lambda), k) * nonterminal * (nx >= 0 ? next_adv : 0.0f);
     d.ret = d.advantage + d.value;
     after = i;
   }
@@ -169,6 +180,7 @@ Status check(const OpeningTrainConfig& c) {
   if (!(c.gamma > 0.0 && c.gamma < 1.0) || !(c.lambda >= 0.0 && c.lambda <= 1.0)) return bad("gamma in (0, 1), lambda in [0, 1]");
   if (!(c.temperature_m > 0.0f)) return bad("--temperature-m must be > 0");
   if (c.hidden < 1 || c.hidden > 4096) return bad("--hidden must be in [1, 4096]");
+  if (c.decision_steps < 1 || c.decision_steps > 1000) return bad("--decision-steps must be in [1, 1000]");
   if (!(c.cell_reward >= 0.0f) || !(c.metre_cost >= 0.0f)) return bad("--cell-reward and --metre-cost must be >= 0");
   return Status::ok();
 }
@@ -229,6 +241,7 @@ Result<checkpoint::OpeningPolicy> train_opening_scorer(std::vector<std::shared_p
   const auto [min_robots, max_robots] = team_sizes(experiment);
   Rng learner_rng(hash_seed(cfg.seed, 0x4c524e52ULL));
   OpeningScorer scorer = OpeningScorer::teacher(OpeningsExplorerConfig{}, cfg.temperature_m, cfg.hidden);
+  scorer.set_decision_steps(cfg.decision_steps);
   scorer.init_hidden(learner_rng);
   Mlp<float> critic({kOpeningValueFeatures, cfg.hidden, 1});
   critic.init_orthogonal(learner_rng, std::sqrt(2.0), 1.0);
@@ -239,6 +252,7 @@ Result<checkpoint::OpeningPolicy> train_opening_scorer(std::vector<std::shared_p
       s.env = std::make_unique<TeamEnv>(maps, experiment, TeamSizes{min_robots, max_robots});
       s.seed = hash_seed(cfg.seed, 0x534c4f54ULL, static_cast<std::uint64_t>(e));
       s.rng = Rng(hash_seed(s.seed, 0x43484f53ULL));
+      s.decision_steps = cfg.decision_steps;
       start_episode(s);
     }
   } catch (const BuildError& e) {

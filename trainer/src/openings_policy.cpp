@@ -27,6 +27,7 @@ TeamPolicy learned_openings_policy(std::uint64_t seed, const OpeningScorer& scor
   struct Team {
     std::vector<OpeningsRobot> robots;
     std::vector<Rng> choice_rngs;
+    std::vector<ChoicePacing> pacing;
     OpeningScorer scorer;
   };
   auto team = std::make_shared<Team>();
@@ -36,6 +37,7 @@ TeamPolicy learned_openings_policy(std::uint64_t seed, const OpeningScorer& scor
     if (env.last().step == 0 || static_cast<int>(team->robots.size()) != n) {
       team->robots.clear();
       team->choice_rngs.clear();
+      team->pacing.assign(static_cast<size_t>(n), ChoicePacing(team->scorer.decision_steps()));
       for (int r = 0; r < n; ++r) {
         team->robots.emplace_back(seed, r, config);
         team->choice_rngs.emplace_back(hash_seed(seed, 0x43484f53ULL, static_cast<std::uint64_t>(r)));
@@ -45,7 +47,12 @@ TeamPolicy learned_openings_policy(std::uint64_t seed, const OpeningScorer& scor
       const auto& scan = env.last().robots[static_cast<size_t>(r)].scan;
       OpeningsRobot& robot = team->robots[static_cast<size_t>(r)];
       const auto cands = robot.candidates(env.module(r), scan);
-      const int choice = team->scorer.choose(cands, greedy, team->choice_rngs[static_cast<size_t>(r)]);
+      ChoicePacing& pacing = team->pacing[static_cast<size_t>(r)];
+      int choice = pacing.keep(cands);
+      if (choice < 0) {
+        choice = team->scorer.choose(cands, greedy, team->choice_rngs[static_cast<size_t>(r)]);
+        if (choice >= 0) pacing.chose();
+      }
       actions[static_cast<size_t>(r)] = robot.walk(env.module(r), scan, choice);
     }
   };

@@ -32,6 +32,9 @@ class OpeningScorer {
   static OpeningScorer teacher(const OpeningsExplorerConfig& config, float temperature_m, int hidden = 16);
 
   int hidden() const { return net_.sizes()[1]; }
+  /// Steps between choices (ChoicePacing), >= 1.
+  int decision_steps() const { return decision_steps_; }
+  void set_decision_steps(int steps);
   /// Linear weights, then the network's parameters.
   int num_params() const { return kOpeningFeatures + net_.num_params(); }
   Vector params() const;
@@ -65,8 +68,36 @@ class OpeningScorer {
  private:
   Vector linear_;
   Mlp<float> net_;
+  int decision_steps_ = 1;
   mutable Mlp<float>::Workspace ws_;
   mutable std::vector<float> scratch_;
+};
+
+/// When a learned choice of opening is made: at an episode's first step, when the opening in hand
+/// is no longer among the candidates (reached, closed, given up) and `period` steps after the last
+/// choice; in between the robot keeps the opening in hand (the candidate that is the explorer's
+/// goal). With period 1, every step.
+class ChoicePacing {
+ public:
+  explicit ChoicePacing(int period = 1) : period_(period < 1 ? 1 : period), since_(period_) {}
+  /// A new episode: the next step chooses.
+  void reset() { since_ = period_; }
+  /// The candidate to keep this step, or -1 when a choice is due (then call chose() if one is made).
+  int keep(std::span<const OpeningCandidate> candidates) {
+    if (since_ < period_) {
+      for (size_t c = 0; c < candidates.size(); ++c) {
+        if (candidates[c].features[3] > 0.5f) {
+          ++since_;
+          return static_cast<int>(c);
+        }
+      }
+    }
+    return -1;
+  }
+  void chose() { since_ = 1; }
+
+ private:
+  int period_, since_;
 };
 
 /// Reads an opening policy file (text format); errors name the file and the field.

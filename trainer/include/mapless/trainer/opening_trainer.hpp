@@ -55,6 +55,7 @@ struct OpeningTrainConfig {
   float metre_cost = 0.5f;      // per metre walked
   float temperature_m = 0.5f;   // the teacher's: logits are -cost / temperature
   int hidden = 16;              // the scorer's and the critic's tanh units
+  int decision_steps = 1;       // steps between choices (ChoicePacing)
   std::uint64_t seed = 1;
 };
 
