@@ -84,19 +84,27 @@ void OpeningScorer::logits(std::span<const OpeningCandidate> candidates, std::ve
   }
 }
 
-int OpeningScorer::choose(std::span<const OpeningCandidate> candidates, bool greedy, Rng& rng) const {
+int OpeningScorer::choose(std::span<const OpeningCandidate> candidates, bool greedy, Rng& rng, float* logp) const {
   if (candidates.empty()) return -1;
   logits(candidates, scratch_);
   const auto& l = scratch_;
   const float m = *std::max_element(l.begin(), l.end());
-  if (greedy) return static_cast<int>(std::max_element(l.begin(), l.end()) - l.begin());
   double total = 0.0;
   for (const float v : l) total += std::exp(static_cast<double>(v - m));
-  double u = rng.uniform01() * total;
-  for (size_t c = 0; c < l.size(); ++c) {
-    if ((u -= std::exp(static_cast<double>(l[c] - m))) < 0.0) return static_cast<int>(c);
+  int c = static_cast<int>(l.size()) - 1;
+  if (greedy) {
+    c = static_cast<int>(std::max_element(l.begin(), l.end()) - l.begin());
+  } else {
+    double u = rng.uniform01() * total;
+    for (size_t k = 0; k < l.size(); ++k) {
+      if ((u -= std::exp(static_cast<double>(l[k] - m))) < 0.0) {
+        c = static_cast<int>(k);
+        break;
+      }
+    }
   }
-  return static_cast<int>(l.size()) - 1;
+  if (logp != nullptr) *logp = l[static_cast<size_t>(c)] - m - static_cast<float>(std::log(total));
+  return c;
 }
 
 OpeningScorer::Vector OpeningScorer::forward(const Matrix& features, Cache& cache) const {

@@ -38,7 +38,6 @@ struct Slot {
   OpeningScorer scorer;
   Mlp<float> critic;
   Mlp<float>::Workspace critic_ws;
-  std::vector<float> logits;
   std::vector<float> features;  // kOpeningFeatures a candidate
   std::vector<float> value_in;  // kOpeningValueFeatures a decision
   std::vector<Decision> decisions;
@@ -81,24 +80,14 @@ void collect(Slot& s, const OpeningTrainConfig& cfg) {
       int choice = s.pacing[static_cast<size_t>(r)].keep(cands);
       if (choice < 0 && !cands.empty()) {
         s.pacing[static_cast<size_t>(r)].chose();
-        s.scorer.logits(cands, s.logits);
-        const float m = *std::max_element(s.logits.begin(), s.logits.end());
-        double total = 0.0;
-        for (const float v : s.logits) total += std::exp(static_cast<double>(v - m));
-        double u = s.rng.uniform01() * total;
-        choice = static_cast<int>(cands.size()) - 1;
-        for (size_t c = 0; c < cands.size(); ++c) {
-          if ((u -= std::exp(static_cast<double>(s.logits[c] - m))) < 0.0) {
-            choice = static_cast<int>(c);
-            break;
-          }
-        }
+        float logp = 0.0f;
+        choice = s.scorer.choose(cands, false, s.rng, &logp);
         Decision d;
         d.col = static_cast<int>(s.features.size() / kOpeningFeatures);
         d.n = static_cast<int>(cands.size());
         d.chosen = choice;
         d.robot = r;
-        d.logp = s.logits[static_cast<size_t>(choice)] - m - static_cast<float>(std::log(total));
+        d.logp = logp;
         for (const auto& c : cands) s.features.insert(s.features.end(), c.features.begin(), c.features.end());
         const auto vf = opening_value_features(cands, *env.module(r).seen_memory(), env.last().step,
                                                static_cast<int>(robot.mates.size()));

@@ -47,8 +47,10 @@ class OpeningScorer {
   /// Logits of `candidates` into `out` (resized; allocation-free once it has the size).
   void logits(std::span<const OpeningCandidate> candidates, std::vector<float>& out) const;
   /// The index of the most likely candidate (the first on ties), or a draw from the softmax; -1
-  /// when there is none.
-  int choose(std::span<const OpeningCandidate> candidates, bool greedy, Rng& rng) const;
+  /// when there is none. With `logp`, the log-probability of the choice under the softmax.
+  int choose(std::span<const OpeningCandidate> candidates, bool greedy, Rng& rng, float* logp = nullptr) const;
+  /// The logits of the last choose() (one per candidate).
+  std::span<const float> last_logits() const { return scratch_; }
 
   /// What forward() keeps for backward().
   struct Cache {
