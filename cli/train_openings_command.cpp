@@ -31,6 +31,8 @@ int train_openings_command(const std::vector<std::string>& argv) {
   cli.add_option("--threads", t.threads, "threads stepping them")->check(integer_in(1, 64))->capture_default_str();
   cli.add_option("--learning-rate", t.learning_rate, "Adam's, annealed to 0")->check(CLI::Range(1e-7, 0.5))->capture_default_str();
   cli.add_option("--cell-reward", t.cell_reward, "reward per newly seen cell")->check(CLI::Range(0.0, 100.0))->capture_default_str();
+  cli.add_flag("--team-cells", t.team_cells,
+               "reward the cells the whole team saw first, shared out over its robots, instead of each robot's own");
   cli.add_option("--metre-cost", t.metre_cost, "cost per metre walked")->check(CLI::Range(0.0, 100.0))->capture_default_str();
   cli.add_option("--temperature-m", t.temperature_m, "the teacher's: logits = -cost / temperature")
       ->check(CLI::Range(1e-3, 100.0))

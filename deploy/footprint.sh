@@ -88,5 +88,15 @@ other_actor() {
 }
 other_actor "GRU core of 32" "gru_hidden: 32"
 other_actor "point encoder of 16" "point_features: 16"
+# The map-free explorer with the shipped learned choice of opening: its memory, router and walking
+# and a pointer over its openings, on the same 1-robot run.
+choice="$MAPLESS_ROOT/deploy/policies/openings/choice.pbtxt"
+echo "| policy file openings/choice.pbtxt (the learned choice of opening, text format) | $(( $(stat -c %s "$choice") / 1024 )) KiB |"
+run "map-free explorer, learned choice of opening, x86-64, the unit's LimitSTACK=1M and MALLOC_ARENA_MAX=1" 1024 1 \
+  "$bin/mapless-agent" --baseline openings --openings-policy "$choice"
+if [ "$qemu_ok" = 1 ]; then
+  run "map-free explorer, learned choice of opening, aarch64 under qemu-user (emulated)" 1024 1 qemu-aarch64-static \
+    -E "LD_PRELOAD=$xbuild/tests/libmapless_qemu_shim.so" "$xbuild/bin/mapless-agent" --baseline openings --openings-policy "$choice"
+fi
 echo
 echo "footprint: $episodes episodes of the 1-robot reference run per row, $(nproc) cores, $(uname -m), $(date -u +%Y-%m-%d)"

@@ -20,7 +20,7 @@ check() {  # check "PROGRAM WORDS" EXPECTED...
 }
 check "mapless" train eval launch bench export-policy render optimum random-walk
 check "mapless train" --config --steps --out --seed --init
-check "mapless train-openings" --config --out --steps "2000000" --envs --threads --cell-reward --metre-cost --temperature-m
+check "mapless train-openings" --config --out --steps "2000000" --envs --threads --cell-reward --metre-cost --temperature-m --decision-steps --team-cells
 check "mapless eval" --config --episodes "50" --baseline --greedy --policy --json --map --mcap --openings-policy
 check "mapless random-walk" --config --episodes
 check "mapless launch" --config --episodes "10" --train --envs --profile --policy --view --mcap --tick-ms --observers

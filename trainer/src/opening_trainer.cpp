@@ -111,8 +111,9 @@ void collect(Slot& s, const OpeningTrainConfig& cfg) {
       if (const int k = s.last[static_cast<size_t>(r)]; k >= 0) {
         // A choice's reward: its steps' rewards, discounted from the step it was made.
         Decision& d = s.decisions[static_cast<size_t>(k)];
-        d.reward += std::pow(gamma, static_cast<float>(d.steps)) *
-                    (cfg.cell_reward * static_cast<float>(rs.new_cells) - cfg.metre_cost * walked);
+        const float cells = cfg.team_cells ? static_cast<float>(out.team_new_cells) / static_cast<float>(n)
+                                           : static_cast<float>(rs.new_cells);
+        d.reward += std::pow(gamma, static_cast<float>(d.steps)) * (cfg.cell_reward * cells - cfg.metre_cost * walked);
         ++d.steps;
       }
     }

@@ -52,6 +52,7 @@ struct OpeningTrainConfig {
   double value_coef = 0.5;
   double max_grad_norm = 0.5;
   float cell_reward = 0.1f;     // per newly seen cell
+  bool team_cells = false;      // the team's new cells, shared out over its robots, instead of the robot's own
   float metre_cost = 0.5f;      // per metre walked
   float temperature_m = 0.5f;   // the teacher's: logits are -cost / temperature
   int hidden = 16;              // the scorer's and the critic's tanh units
