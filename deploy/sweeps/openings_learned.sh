@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The map-free explorer's learned choice of opening (`mapless train-openings`) beside the hand rule
 # it starts from and the frontier explorer, on the same starts and budgets (3,000 steps and 200 m a
-# robot, the experiment openings_learned.pbtxt): the validation families only, where it is chosen.
+# robot, the experiment openings_learned.pbtxt): the validation families, where it is chosen, then
+# the test maps for the record.
 # Writes docs/results/openings_learned.md and the section of docs/experiments.md between the
 # openings_learned markers.
 # Usage: deploy/sweeps/openings_learned.sh [EPISODES [POLICY]]   (default 50 episodes a row; POLICY
@@ -15,6 +16,17 @@ G="$MAPS/generated"
 sweep_experiment "$X/openings_learned.pbtxt" > "$work/x.pbtxt"
 path_of() { jq -r '.path_length_m.mean' "$1"; }
 ratio() { awk -v a="$1" -v b="$2" 'BEGIN { if (b > 0) printf "%.2f", a / b; else print "-" }'; }
+row() {  # row LABEL MAP ROBOTS: the hand rule, the learned choice and frontier on the same starts
+  local label="$1" map="$2" n="$3"
+  echo "  $label, $n robot(s)" >&2
+  "$M" eval --config "$work/x.pbtxt" --map "$map" --robots "$n" --episodes "$episodes" --baseline frontier --json "$work/f.json" > /dev/null
+  "$M" eval --config "$work/x.pbtxt" --map "$map" --robots "$n" --episodes "$episodes" --baseline openings --json "$work/h.json" > /dev/null
+  "$M" eval --config "$work/x.pbtxt" --map "$map" --robots "$n" --episodes "$episodes" --baseline openings --greedy \
+    --openings-policy "$policy" --json "$work/l.json" > /dev/null
+  echo "| $label | $n | openings, hand rule | $(sweep_eval_stats "$work/h.json") | $(ratio "$(path_of "$work/h.json")" "$(path_of "$work/f.json")") |"
+  echo "| $label | $n | openings, learned choice (greedy) | $(sweep_eval_stats "$work/l.json") | $(ratio "$(path_of "$work/l.json")" "$(path_of "$work/f.json")") |"
+  echo "| $label | $n | frontier (Yamauchi) | $(sweep_eval_stats "$work/f.json") | 1.00 |"
+}
 {
   echo "Measured by \`deploy/sweeps/openings_learned.sh $episodes\` ($episodes episodes per row, seed 1) on $(sweep_machine),"
   echo "with the policy \`${policy#"$MAPLESS_ROOT"/}\` ($(sed -n 's/^env_steps: //p' "$policy") team steps of training)."
@@ -25,14 +37,17 @@ ratio() { awk -v a="$1" -v b="$2" 'BEGIN { if (b > 0) printf "%.2f", a / b; else
   for spec in "validation (20 buildings, 100 x 60 to 120 x 80)|$G/validation|4" "validation|$G/validation|1" \
               "validation_small (100 buildings, 36 x 24 to 48 x 30)|$G/validation_small|1" "validation_small|$G/validation_small|4"; do
     IFS='|' read -r label map n <<< "$spec"
-    echo "  $label, $n robot(s)" >&2
-    "$M" eval --config "$work/x.pbtxt" --map "$map" --robots "$n" --episodes "$episodes" --baseline frontier --json "$work/f.json" > /dev/null
-    "$M" eval --config "$work/x.pbtxt" --map "$map" --robots "$n" --episodes "$episodes" --baseline openings --json "$work/h.json" > /dev/null
-    "$M" eval --config "$work/x.pbtxt" --map "$map" --robots "$n" --episodes "$episodes" --baseline openings --greedy \
-      --openings-policy "$policy" --json "$work/l.json" > /dev/null
-    echo "| $label | $n | openings, hand rule | $(sweep_eval_stats "$work/h.json") | $(ratio "$(path_of "$work/h.json")" "$(path_of "$work/f.json")") |"
-    echo "| $label | $n | openings, learned choice (greedy) | $(sweep_eval_stats "$work/l.json") | $(ratio "$(path_of "$work/l.json")" "$(path_of "$work/f.json")") |"
-    echo "| $label | $n | frontier (Yamauchi) | $(sweep_eval_stats "$work/f.json") | 1.00 |"
+    row "$label" "$map" "$n"
+  done
+  echo
+  echo "**The test maps**, for the record (chosen on nothing here; the same budgets):"
+  echo
+  echo "| map | robots | method | success | path per robot (m) | exploration rate | walls | robots hit | path ratio |"
+  echo "|---|---|---|---|---|---|---|---|---|"
+  for spec in "dungeon/test (32 maps)|$MAPS/dungeon/test|1" "test1|$MAPS/seed/test1.txt|1" "test2|$MAPS/seed/test2.txt|1" \
+              "office 100 x 60|$MAPS/large/office_100x60.txt|4" "held-out buildings, large (20)|$G/test/large|4"; do
+    IFS='|' read -r label map n <<< "$spec"
+    row "$label" "$map" "$n"
   done
 } > "$out.tmp"
 sweep_publish openings_learned "$out"
