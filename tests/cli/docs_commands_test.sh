@@ -44,8 +44,9 @@ for page in "$src/README.md" "$src/CONTRIBUTING.md" "$src"/docs/*.md; do
          cmd="$(shorten "$cmd")"
          commands=$((commands + 1))
          log="$work/command_$commands.log"
+         t0=$SECONDS
          if (cd "$work" && timeout 300 bash -c "$cmd") > "$log" 2>&1; then
-           echo "ok: $rel:$n: $cmd"
+           echo "ok ($((SECONDS - t0)) s): $rel:$n: $cmd"
          else
            echo "FAIL: $rel:$n: $cmd (exit $?); its output:"; tail -20 "$log"; failed=1
          fi ;;
