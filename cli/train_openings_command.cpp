@@ -1,5 +1,8 @@
 #include <google/protobuf/text_format.h>
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -61,17 +64,29 @@ int train_openings_command(const std::vector<std::string>& argv) {
   for (const auto& note : notes) std::cerr << "mapless train-openings: " << note << "\n";
   const auto& stop = install_stop_handler();
   OpeningTrainProgress last;
+  // As mapless train does: one line rewritten twice a second on a terminal, else a line every 10 s
+  // (and the last update's) for a log.
+  const bool tty = isatty(fileno(stderr)) != 0;
+  const auto train_t0 = std::chrono::steady_clock::now();
+  auto last_print = train_t0 - std::chrono::hours(1);
   auto policy = train_opening_scorer(
       std::move(maps).value(), experiment->config, t,
       [&](const OpeningTrainProgress& p) {
         last = p;
+        const auto now = std::chrono::steady_clock::now();
+        if (std::chrono::duration<double>(now - last_print).count() < (tty ? 0.5 : 10.0) && p.update < p.updates) return;
+        last_print = now;
+        const double sps = static_cast<double>(p.env_steps) / std::max(1e-9, std::chrono::duration<double>(now - train_t0).count());
+        const double eta_s = static_cast<double>(p.updates - p.update) * static_cast<double>(p.env_steps) / std::max(1, p.update) / std::max(sps, 1e-9);
         std::fprintf(stderr,
-                     "update %d/%d: %lld steps; %d episodes: explored %.3f, path %.1f m, success %.2f; reward %.3f a "
-                     "decision, entropy %.2f\n",
-                     p.update, p.updates, p.env_steps, p.episodes, p.exploration_rate, p.path_length_m, p.success_rate,
-                     p.mean_reward, p.entropy);
+                     "%supdate %d/%d  %lld steps  %.0f steps/s  ETA %.0f s  last update's %d episodes: explored %.3f, "
+                     "path %.1f m, success %.2f; reward %.3f a decision, entropy %.2f%s",
+                     tty ? "\r" : "", p.update, p.updates, p.env_steps, sps, eta_s, p.episodes, p.exploration_rate,
+                     p.path_length_m, p.success_rate, p.mean_reward, p.entropy, tty ? "   " : "\n");
+        std::fflush(stderr);
       },
       &stop);
+  if (tty) std::fputs("\n", stderr);
   if (!policy.ok()) {
     std::cerr << "mapless train-openings: " << policy.status().message() << "\n";
     return 1;

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
-#include <numeric>
 
 #include "mapless/agent/openings_explorer.hpp"
 #include "mapless/common/config.hpp"
@@ -34,7 +32,6 @@ struct Slot {
   int episode = 0;
   std::vector<int> last;  // per robot: its latest decision in `decisions`, -1 none
   std::vector<ChoicePacing> pacing;  // per robot
-  int decision_steps = 1;
   OpeningScorer scorer;
   Mlp<float> critic;
   Mlp<float>::Workspace critic_ws;
@@ -48,13 +45,13 @@ struct Slot {
 
 std::uint64_t episode_seed(const Slot& s) { return hash_seed(s.seed, 0x4f504e54ULL, static_cast<std::uint64_t>(s.episode)); }
 
-void start_episode(Slot& s) {
+void start_episode(Slot& s, const OpeningTrainConfig& cfg) {
   const std::uint64_t seed = episode_seed(s);
   s.env->reset(seed);
   s.robots.clear();
   for (int r = 0; r < s.env->num_robots(); ++r) s.robots.emplace_back(seed, r);
   s.last.assign(static_cast<size_t>(s.env->num_robots()), -1);
-  s.pacing.assign(static_cast<size_t>(s.env->num_robots()), ChoicePacing(s.decision_steps));
+  s.pacing.assign(static_cast<size_t>(s.env->num_robots()), ChoicePacing(cfg.decision_steps));
 }
 
 void collect(Slot& s, const OpeningTrainConfig& cfg) {
@@ -77,15 +74,14 @@ void collect(Slot& s, const OpeningTrainConfig& cfg) {
       path_before[static_cast<size_t>(r)] = env.last().robots[static_cast<size_t>(r)].path_length_m;
       OpeningsRobot& robot = s.robots[static_cast<size_t>(r)];
       const auto cands = robot.candidates(env.module(r), scan);
-      int choice = s.pacing[static_cast<size_t>(r)].keep(cands);
-      if (choice < 0 && !cands.empty()) {
-        s.pacing[static_cast<size_t>(r)].chose();
+      const int choice = s.pacing[static_cast<size_t>(r)].pick(cands, [&] {
+        if (cands.empty()) return -1;
         float logp = 0.0f;
-        choice = s.scorer.choose(cands, false, s.rng, &logp);
+        const int c = s.scorer.choose(cands, false, s.rng, &logp);
         Decision d;
         d.col = static_cast<int>(s.features.size() / kOpeningFeatures);
         d.n = static_cast<int>(cands.size());
-        d.chosen = choice;
+        d.chosen = c;
         d.robot = r;
         d.logp = logp;
         for (const auto& c : cands) s.features.insert(s.features.end(), c.features.begin(), c.features.end());
@@ -97,7 +93,8 @@ void collect(Slot& s, const OpeningTrainConfig& cfg) {
         d.value = v[0];
         s.last[static_cast<size_t>(r)] = static_cast<int>(s.decisions.size());
         s.decisions.push_back(d);
-      }
+        return c;
+      });
       actions[static_cast<size_t>(r)] = robot.walk(env.module(r), scan, choice);
     }
     if (Status st = env.step(actions); !st.is_ok()) {
@@ -128,7 +125,7 @@ void collect(Slot& s, const OpeningTrainConfig& cfg) {
       s.path_m += path / n;
       s.successes += out.success ? 1.0 : 0.0;
       ++s.episode;
-      start_episode(s);
+      start_episode(s, cfg);
     }
   }
 }
@@ -242,8 +239,7 @@ Result<checkpoint::OpeningPolicy> train_opening_scorer(std::vector<std::shared_p
       s.env = std::make_unique<TeamEnv>(maps, experiment, TeamSizes{min_robots, max_robots});
       s.seed = hash_seed(cfg.seed, 0x534c4f54ULL, static_cast<std::uint64_t>(e));
       s.rng = Rng(hash_seed(s.seed, 0x43484f53ULL));
-      s.decision_steps = cfg.decision_steps;
-      start_episode(s);
+      start_episode(s, cfg);
     }
   } catch (const BuildError& e) {
     return Status::invalid_argument(std::string("train-openings: ") + e.what());

@@ -47,12 +47,8 @@ TeamPolicy learned_openings_policy(std::uint64_t seed, const OpeningScorer& scor
       const auto& scan = env.last().robots[static_cast<size_t>(r)].scan;
       OpeningsRobot& robot = team->robots[static_cast<size_t>(r)];
       const auto cands = robot.candidates(env.module(r), scan);
-      ChoicePacing& pacing = team->pacing[static_cast<size_t>(r)];
-      int choice = pacing.keep(cands);
-      if (choice < 0) {
-        choice = team->scorer.choose(cands, greedy, team->choice_rngs[static_cast<size_t>(r)]);
-        if (choice >= 0) pacing.chose();
-      }
+      const int choice = team->pacing[static_cast<size_t>(r)].pick(
+          cands, [&] { return team->scorer.choose(cands, greedy, team->choice_rngs[static_cast<size_t>(r)]); });
       actions[static_cast<size_t>(r)] = robot.walk(env.module(r), scan, choice);
     }
   };

@@ -97,6 +97,15 @@ class ChoicePacing {
     return -1;
   }
   void chose() { since_ = 1; }
+  /// The candidate to walk to this step: the one in hand while it is kept, else `choose()`'s, and
+  /// then the period starts again (not when `choose()` returns -1: no candidate).
+  template <class Choose>
+  int pick(std::span<const OpeningCandidate> candidates, Choose&& choose) {
+    if (const int kept = keep(candidates); kept >= 0) return kept;
+    const int c = choose();
+    if (c >= 0) chose();
+    return c;
+  }
 
  private:
   int period_, since_;

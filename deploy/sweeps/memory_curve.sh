@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# The memory curve of both map-free explorers: success and path ratio (path per robot over the
+# frontier explorer's, on the same starts) against the memory's size, viewpoints K from 4 to 256,
+# every viewpoint in every message, with the bytes each robot broadcasts per tick. The hand rule
+# (`--baseline openings`) and the shipped learned choice of opening (`--openings-policy`, greedy) on
+# the experiment openings_learned.pbtxt (3,000 steps and 200 m a robot), the validation families
+# only: the small one (100 buildings of 36 x 24 to 48 x 30) and the wide one (20 buildings of
+# 100 x 60 to 120 x 80), one robot and four.
+# Writes docs/results/memory_curve.md and the section of docs/experiments.md between the
+# memory_curve markers.
+# Usage: deploy/sweeps/memory_curve.sh [EPISODES [POLICY]]   (default 50 episodes a row; POLICY
+# default deploy/policies/openings/choice.pbtxt)
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/../common.sh"
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+sweep_begin memory_curve 50 "${1:-}"
+policy="${2:-$MAPLESS_ROOT/deploy/policies/openings/choice.pbtxt}"
+G="$MAPS/generated"
+path_of() { jq -r '.path_length_m.mean' "$1"; }
+ratio() { awk -v a="$1" -v b="$2" 'BEGIN { if (b > 0) printf "%.2f", a / b; else print "-" }'; }
+success_of() { jq -r '.success_rate * 100 | round / 100' "$1"; }
+{
+  echo "Measured by \`deploy/sweeps/memory_curve.sh $episodes\` ($episodes episodes per row, seed 1) on $(sweep_machine),"
+  echo "with the policy \`${policy#"$MAPLESS_ROOT"/}\` (trained with K = 128, 48 sent a tick). Budgets: 3,000 steps and"
+  echo "200 m per robot. Every row sends all K viewpoints a tick (with the 50-point trajectory and 32 openings: the bytes"
+  echo "column, \`message_bytes_per_robot_per_tick\`). Ratio: path per robot over frontier's on the same starts."
+  echo
+  echo "| family | robots | viewpoints K | bytes per robot per tick | hand rule: success | path (m) | ratio | learned choice: success | path (m) | ratio |"
+  echo "|---|---|---|---|---|---|---|---|---|---|"
+  for spec in "validation_small|1" "validation_small|4" "validation|1" "validation|4"; do
+    IFS='|' read -r family n <<< "$spec"
+    sweep_experiment "$X/openings_learned.pbtxt" > "$work/f.pbtxt"
+    echo "  $family, $n robot(s): frontier" >&2
+    "$M" eval --config "$work/f.pbtxt" --map "$G/$family" --robots "$n" --episodes "$episodes" --baseline frontier --json "$work/f.json" > /dev/null
+    for k in 4 8 16 32 64 128 256; do
+      echo "  $family, $n robot(s), K = $k" >&2
+      sweep_experiment "$X/openings_learned.pbtxt" |
+        sed -e "s|^exploration {|exploration {\n  seen { viewpoints: $k broadcast_viewpoints: $k }|" > "$work/k.pbtxt"
+      # The bytes of a team's message, whatever the team size of the row.
+      "$M" eval --config "$work/k.pbtxt" --map "$G/$family" --robots 2 --episodes 1 --baseline openings --json "$work/b.json" > /dev/null
+      "$M" eval --config "$work/k.pbtxt" --map "$G/$family" --robots "$n" --episodes "$episodes" --baseline openings --json "$work/h.json" > /dev/null
+      "$M" eval --config "$work/k.pbtxt" --map "$G/$family" --robots "$n" --episodes "$episodes" --baseline openings --greedy \
+        --openings-policy "$policy" --json "$work/l.json" > /dev/null
+      echo "| $family | $n | $k | $(jq -r '.message_bytes_per_robot_per_tick' "$work/b.json") | $(success_of "$work/h.json") | $(path_of "$work/h.json" | xargs printf '%.1f') | $(ratio "$(path_of "$work/h.json")" "$(path_of "$work/f.json")") | $(success_of "$work/l.json") | $(path_of "$work/l.json" | xargs printf '%.1f') | $(ratio "$(path_of "$work/l.json")" "$(path_of "$work/f.json")") |"
+    done
+    echo "| $family | $n | frontier (full shared map) | - | $(success_of "$work/f.json") | $(path_of "$work/f.json" | xargs printf '%.1f') | 1.00 | | | |"
+  done
+} > "$out.tmp"
+sweep_publish memory_curve "$out"
