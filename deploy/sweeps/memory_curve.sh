@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The memory curve of both map-free explorers: success and path ratio (path per robot over the
 # frontier explorer's, on the same starts) against the memory's size, viewpoints K from 4 to 256,
-# every viewpoint in every message, with the bytes each robot broadcasts per tick. The hand rule
+# every viewpoint in every message (and in teams K = 128 and 256 sending 48 a tick), with the bytes
+# each robot broadcasts per tick. The hand rule
 # (`--baseline openings`) and the shipped learned choice of opening (`--openings-policy`, greedy) on
 # the experiment openings_learned.pbtxt (3,000 steps and 200 m a robot), the validation families
 # only: the small one (100 buildings of 36 x 24 to 48 x 30) and the wide one (20 buildings of
@@ -22,7 +23,7 @@ success_of() { jq -r '.success_rate * 100 | round / 100' "$1"; }
 {
   echo "Measured by \`deploy/sweeps/memory_curve.sh $episodes\` ($episodes episodes per row, seed 1) on $(sweep_machine),"
   echo "with the policy \`${policy#"$MAPLESS_ROOT"/}\` (trained with K = 128, 48 sent a tick). Budgets: 3,000 steps and"
-  echo "200 m per robot. Every row sends all K viewpoints a tick (with the 50-point trajectory and 32 openings: the bytes"
+  echo "200 m per robot. Every row sends all K viewpoints a tick unless it says otherwise (with the 50-point trajectory and 32 openings: the bytes"
   echo "column, \`message_bytes_per_robot_per_tick\`). Ratio: path per robot over frontier's on the same starts."
   echo
   echo "| family | robots | viewpoints K | bytes per robot per tick | hand rule: success | path (m) | ratio | learned choice: success | path (m) | ratio |"
@@ -32,16 +33,21 @@ success_of() { jq -r '.success_rate * 100 | round / 100' "$1"; }
     sweep_experiment "$X/openings_learned.pbtxt" > "$work/f.pbtxt"
     echo "  $family, $n robot(s): frontier" >&2
     "$M" eval --config "$work/f.pbtxt" --map "$G/$family" --robots "$n" --episodes "$episodes" --baseline frontier --json "$work/f.json" > /dev/null
-    for k in 4 8 16 32 64 128 256; do
-      echo "  $family, $n robot(s), K = $k" >&2
-      sweep_experiment "$X/openings_learned.pbtxt" |
-        sed -e "s|^exploration {|exploration {\n  seen { viewpoints: $k broadcast_viewpoints: $k }|" > "$work/k.pbtxt"
+    sizes="4/4 8/8 16/16 32/32 64/64 128/128 256/256"
+    # In a team, the two largest memories also sending 48 viewpoints a tick, in turn (one robot sends nothing).
+    [ "$n" -gt 1 ] && sizes="$sizes 128/48 256/48"
+    for kb in $sizes; do
+      k="${kb%/*}" b="${kb#*/}"
+      echo "  $family, $n robot(s), K = $k, $b sent a tick" >&2
+      # The experiment's own seen block gives way to this one.
+      sweep_experiment "$X/openings_learned.pbtxt" | sed -e '/^  seen {/,/^  }/d' |
+        sed -e "s|^exploration {|exploration {\n  seen { viewpoints: $k broadcast_viewpoints: $b }|" > "$work/k.pbtxt"
       # The bytes of a team's message, whatever the team size of the row.
       "$M" eval --config "$work/k.pbtxt" --map "$G/$family" --robots 2 --episodes 1 --baseline openings --json "$work/b.json" > /dev/null
       "$M" eval --config "$work/k.pbtxt" --map "$G/$family" --robots "$n" --episodes "$episodes" --baseline openings --json "$work/h.json" > /dev/null
       "$M" eval --config "$work/k.pbtxt" --map "$G/$family" --robots "$n" --episodes "$episodes" --baseline openings --greedy \
         --openings-policy "$policy" --json "$work/l.json" > /dev/null
-      echo "| $family | $n | $k | $(jq -r '.message_bytes_per_robot_per_tick' "$work/b.json") | $(success_of "$work/h.json") | $(path_of "$work/h.json" | xargs printf '%.1f') | $(ratio "$(path_of "$work/h.json")" "$(path_of "$work/f.json")") | $(success_of "$work/l.json") | $(path_of "$work/l.json" | xargs printf '%.1f') | $(ratio "$(path_of "$work/l.json")" "$(path_of "$work/f.json")") |"
+      echo "| $family | $n | $k$([ "$b" = "$k" ] || echo ", $b sent") | $(jq -r '.message_bytes_per_robot_per_tick' "$work/b.json") | $(success_of "$work/h.json") | $(path_of "$work/h.json" | xargs printf '%.1f') | $(ratio "$(path_of "$work/h.json")" "$(path_of "$work/f.json")") | $(success_of "$work/l.json") | $(path_of "$work/l.json" | xargs printf '%.1f') | $(ratio "$(path_of "$work/l.json")" "$(path_of "$work/f.json")") |"
     done
     echo "| $family | $n | frontier (full shared map) | - | $(success_of "$work/f.json") | $(path_of "$work/f.json" | xargs printf '%.1f') | 1.00 | | | |"
   done
