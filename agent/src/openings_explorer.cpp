@@ -41,10 +41,11 @@ bool in_line_of_sight(std::span<const float, kNumBeams> scan_m, Point2 here, Poi
 }
 
 ViewpointRouter::ViewpointRouter(float clearance_m) : clearance_m_(clearance_m) {
-  // Nodes: at most 256 viewpoints and 256 openings (the memory's ranges).
-  dist_.reserve(512);
-  parent_.reserve(512);
-  done_.reserve(512);
+  // Nodes: at most every viewpoint and opening a memory may keep.
+  constexpr size_t kNodes = kMaxSeenMemoryViewpoints + kMaxSeenMemoryOpenings;
+  dist_.reserve(kNodes);
+  parent_.reserve(kNodes);
+  done_.reserve(kNodes);
 }
 
 void ViewpointRouter::plan(const SeenMemory& memory, Point2 here, std::span<const float, kNumBeams> scan_m) {
@@ -142,10 +143,10 @@ Action move_towards(Point2 here, Point2 target, std::uint8_t allowed) {
 OpeningsExplorer::OpeningsExplorer(OpeningsExplorerConfig config) : config_(config) {
   // Sized ahead, so that decisions do not allocate (a route holds at most every viewpoint, the
   // anchor and the opening; bans last a few hundred decisions).
-  route_.points.reserve(256 + 2);  // seen.viewpoints is at most 256
+  route_.points.reserve(kMaxSeenMemoryViewpoints + 2);
   bans_.reserve(64);
   blocked_.reserve(64);
-  candidates_.reserve(256);
+  candidates_.reserve(kMaxSeenMemoryOpenings);
 }
 
 void OpeningsExplorer::reset() {

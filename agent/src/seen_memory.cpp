@@ -61,15 +61,16 @@ SeenMemory::SeenMemory(const config::SeenConfig& config, double radius_m)
       opening_radius_m_(static_cast<float>(config.opening_radius_m())),
       min_share_(static_cast<float>(config.min_unseen_share())),
       radius_m_(static_cast<float>(radius_m)) {
-  if (capacity_ < 1 || capacity_ > 256) throw BuildError(range_text("viewpoints", capacity_, "1 to 256 for a memory"));
+  if (capacity_ < 1 || capacity_ > kMaxSeenMemoryViewpoints)
+    throw BuildError(range_text("viewpoints", capacity_, ("1 to " + std::to_string(kMaxSeenMemoryViewpoints) + " for a memory").c_str()));
   if (sectors_ < 4 || sectors_ > kNumBeams || kNumBeams % sectors_ != 0) {
     throw BuildError(range_text("sectors", sectors_, "a divisor of 360 from 4 to 360"));
   }
   if (config.broadcast_viewpoints() < 0 || broadcast_ > capacity_) {
     throw BuildError(range_text("broadcast_viewpoints", config.broadcast_viewpoints(), "0 (all) to seen.viewpoints"));
   }
-  if (opening_capacity_ < 0 || opening_capacity_ > 256)
-    throw BuildError(range_text("openings", opening_capacity_, "0 to 256"));
+  if (opening_capacity_ < 0 || opening_capacity_ > kMaxSeenMemoryOpenings)
+    throw BuildError(range_text("openings", opening_capacity_, ("0 to " + std::to_string(kMaxSeenMemoryOpenings)).c_str()));
   if (!(quantile_ >= 0.0f && quantile_ <= 1.0f)) throw BuildError(range_text("sector_quantile", quantile_, "[0, 1]"));
   if (!(min_gain_m2_ >= 0.0f && min_gain_m2_ <= 100.0f))
     throw BuildError(range_text("min_gain_m2", min_gain_m2_, "[0, 100]"));

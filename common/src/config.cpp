@@ -195,7 +195,7 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
   c.check("exploration.teammate_positions", x.teammate_positions(), '[', 0, 7, ']');
   c.check("exploration.move_cells", x.move_cells(), '[', 1, 8, ']');
   const auto& seen = x.seen();
-  c.check("exploration.seen.viewpoints", seen.viewpoints(), '[', 0, 256, ']');
+  c.check("exploration.seen.viewpoints", seen.viewpoints(), '[', 0, 1024, ']');  // kMaxSeenMemoryViewpoints
   if (seen.sectors() < 4 || seen.sectors() > kNumBeams || kNumBeams % seen.sectors() != 0) {
     c.fail("exploration.seen.sectors = " + std::to_string(seen.sectors()) +
            ": must be a divisor of 360 from 4 to 360 (4, 6, 8, 12, 24, 36, 72, ...)");

@@ -1,9 +1,8 @@
 #!/usr/bin/env bash
 # The memory curve of both map-free explorers: success and path ratio (path per robot over the
-# frontier explorer's, on the same starts) against the memory's size, viewpoints K from 4 to 256,
-# every viewpoint in every message (and in teams K = 128 and 256 sending 48 a tick), with the bytes
-# each robot broadcasts per tick. The hand rule
-# (`--baseline openings`) and the shipped learned choice of opening (`--openings-policy`, greedy) on
+# frontier explorer's, on the same starts) against the memory's size, viewpoints K from 4 to 512,
+# every viewpoint in every message (and in teams K = 128 to 1,024 sending 48 a tick), with the
+# bytes each robot broadcasts per tick. The hand rule (`--baseline openings`) and the shipped learned choice of opening (`--openings-policy`, greedy) on
 # the experiment openings_learned.pbtxt (3,000 steps and 200 m a robot), the validation families
 # only: the small one (100 buildings of 36 x 24 to 48 x 30) and the wide one (20 buildings of
 # 100 x 60 to 120 x 80), one robot and four.
@@ -22,7 +21,7 @@ ratio() { awk -v a="$1" -v b="$2" 'BEGIN { if (b > 0) printf "%.2f", a / b; else
 success_of() { jq -r '.success_rate * 100 | round / 100' "$1"; }
 {
   echo "Measured by \`deploy/sweeps/memory_curve.sh $episodes\` ($episodes episodes per row, seed 1) on $(sweep_machine),"
-  echo "with the policy \`${policy#"$MAPLESS_ROOT"/}\` (trained with K = 128, 48 sent a tick). Budgets: 3,000 steps and"
+  echo "with the policy \`${policy#"$MAPLESS_ROOT"/}\` (trained with K = 128, 48 sent a tick; the experiment now keeps 512). Budgets: 3,000 steps and"
   echo "200 m per robot. Every row sends all K viewpoints a tick unless it says otherwise (with the 50-point trajectory and 32 openings: the bytes"
   echo "column, \`message_bytes_per_robot_per_tick\`). Ratio: path per robot over frontier's on the same starts."
   echo
@@ -33,9 +32,9 @@ success_of() { jq -r '.success_rate * 100 | round / 100' "$1"; }
     sweep_experiment "$X/openings_learned.pbtxt" > "$work/f.pbtxt"
     echo "  $family, $n robot(s): frontier" >&2
     "$M" eval --config "$work/f.pbtxt" --map "$G/$family" --robots "$n" --episodes "$episodes" --baseline frontier --json "$work/f.json" > /dev/null
-    sizes="4/4 8/8 16/16 32/32 64/64 128/128 256/256"
-    # In a team, the two largest memories also sending 48 viewpoints a tick, in turn (one robot sends nothing).
-    [ "$n" -gt 1 ] && sizes="$sizes 128/48 256/48"
+    sizes="4/4 8/8 16/16 32/32 64/64 128/128 256/256 512/512"
+    # In a team, the largest memories also sending 48 viewpoints a tick, in turn (one robot sends nothing).
+    [ "$n" -gt 1 ] && sizes="$sizes 128/48 256/48 512/48 1024/48"
     for kb in $sizes; do
       k="${kb%/*}" b="${kb#*/}"
       echo "  $family, $n robot(s), K = $k, $b sent a tick" >&2

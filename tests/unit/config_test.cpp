@@ -141,9 +141,9 @@ TEST(Config, ATeacherWeightNeedsATeacherAndARange) {
 
 TEST(Config, TheMemoryOfWhatWasSeenIsCheckedByFieldAndRunsOverDds) {
   auto e = test::default_experiment();
-  e.mutable_exploration()->mutable_seen()->set_viewpoints(300);
+  e.mutable_exploration()->mutable_seen()->set_viewpoints(1100);
   auto s = validate_experiment(e, "exp.pbtxt");
-  EXPECT_TRUE(contains(s.message(), "exploration.seen.viewpoints = 300 is out of range [0, 256]")) << s.message();
+  EXPECT_TRUE(contains(s.message(), "exploration.seen.viewpoints = 1100 is out of range [0, 1024]")) << s.message();
   e.mutable_exploration()->mutable_seen()->set_viewpoints(32);
   e.mutable_exploration()->mutable_seen()->set_sectors(7);
   s = validate_experiment(e, "exp.pbtxt");
