@@ -77,11 +77,11 @@ void collect(Slot& s, const OpeningTrainConfig& cfg) {
       const int choice = s.pacing[static_cast<size_t>(r)].pick(cands, [&] {
         if (cands.empty()) return -1;
         float logp = 0.0f;
-        const int c = s.scorer.choose(cands, false, s.rng, &logp);
+        const int chosen = s.scorer.choose(cands, false, s.rng, &logp);
         Decision d;
         d.col = static_cast<int>(s.features.size() / kOpeningFeatures);
         d.n = static_cast<int>(cands.size());
-        d.chosen = c;
+        d.chosen = chosen;
         d.robot = r;
         d.logp = logp;
         for (const auto& c : cands) s.features.insert(s.features.end(), c.features.begin(), c.features.end());
@@ -93,7 +93,7 @@ void collect(Slot& s, const OpeningTrainConfig& cfg) {
         d.value = v[0];
         s.last[static_cast<size_t>(r)] = static_cast<int>(s.decisions.size());
         s.decisions.push_back(d);
-        return c;
+        return chosen;
       });
       actions[static_cast<size_t>(r)] = robot.walk(env.module(r), scan, choice);
     }

@@ -36,11 +36,11 @@ std::int16_t seen_position_to_wire(float m);
 /// The position (metres) of a value in position steps.
 inline float seen_position_from_wire(std::int16_t steps) { return static_cast<float>(steps) * kSeenPositionStepM; }
 
-/// The memory of one robot: its own viewpoints and openings and those its teammates sent.
 /// The most viewpoints and openings a memory may keep (exploration.seen.viewpoints, .openings).
 inline constexpr int kMaxSeenMemoryViewpoints = 1024;
 inline constexpr int kMaxSeenMemoryOpenings = 256;
 
+/// The memory of one robot: its own viewpoints and openings and those its teammates sent.
 class SeenMemory {
  public:
   /// `radius_m`: the distance within which the laser's rays count as seen (the world's
