@@ -75,6 +75,12 @@ sweep_eval_stats() {  # sweep_eval_stats JSON
   jq -r '"\(.success_rate * 1000 | round / 1000) | \(.path_length_m.mean * 100 | round / 100) ± \(.path_length_m.std * 100 | round / 100) | \(.exploration_rate.mean * 1000 | round / 1000) | \(.wall_collision_rate * 100 | round)% | \(.robot_collision_rate * 100 | round)%"' "$1"
 }
 
+# The mean path per robot (m) of one `mapless eval --json` summary.
+sweep_path_of() { jq -r '.path_length_m.mean' "$1"; }
+
+# A over B to 2 decimals ("-" when B is not positive): a path ratio.
+sweep_ratio() { awk -v a="$1" -v b="$2" 'BEGIN { if (b > 0) printf "%.2f", a / b; else print "-" }'; }
+
 # An experiment (on stdin) whose episodes of 3,000 steps get STEPS steps and a path budget of
 # PATH_M metres per robot: the budgets of the general explorer's tables.
 sweep_budget() {  # sweep_budget STEPS PATH_M < FILE

@@ -2,8 +2,8 @@
 # The memory curve of both map-free explorers: success and path ratio (path per robot over the
 # frontier explorer's, on the same starts) against the memory's size, viewpoints K from 4 to 512,
 # every viewpoint in every message (and in teams K = 128 to 1,024 sending 48 a tick), with the
-# bytes each robot broadcasts per tick. The hand rule (`--baseline openings`) and the shipped learned choice of opening (`--openings-policy`, greedy) on
-# the experiment openings_learned.pbtxt (3,000 steps and 200 m a robot), the validation families
+# bytes each robot broadcasts per tick. The hand rule (`--baseline openings`) and the shipped
+# learned choice of opening (`--openings-policy`, greedy) on the experiment openings_learned.pbtxt (3,000 steps and 200 m a robot), the validation families
 # only: the small one (100 buildings of 36 x 24 to 48 x 30) and the wide one (20 buildings of
 # 100 x 60 to 120 x 80), one robot and four.
 # Writes docs/results/memory_curve.md and the section of docs/experiments.md between the
@@ -16,9 +16,9 @@ source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 sweep_begin memory_curve 50 "${1:-}"
 policy="${2:-$MAPLESS_ROOT/deploy/policies/openings/choice.pbtxt}"
 G="$MAPS/generated"
-path_of() { jq -r '.path_length_m.mean' "$1"; }
-ratio() { awk -v a="$1" -v b="$2" 'BEGIN { if (b > 0) printf "%.2f", a / b; else print "-" }'; }
 success_of() { jq -r '.success_rate * 100 | round / 100' "$1"; }
+sweep_experiment "$X/openings_learned.pbtxt" > "$work/f.pbtxt"
+declare -A bytes  # K/B: the bytes of a team's message, whatever the family and team size of the row
 {
   echo "Measured by \`deploy/sweeps/memory_curve.sh $episodes\` ($episodes episodes per row, seed 1) on $(sweep_machine),"
   echo "with the policy \`${policy#"$MAPLESS_ROOT"/}\` (trained with K = 128, 48 sent a tick; the experiment now keeps 512). Budgets: 3,000 steps and"
@@ -29,7 +29,6 @@ success_of() { jq -r '.success_rate * 100 | round / 100' "$1"; }
   echo "|---|---|---|---|---|---|---|---|---|---|"
   for spec in "validation_small|1" "validation_small|4" "validation|1" "validation|4"; do
     IFS='|' read -r family n <<< "$spec"
-    sweep_experiment "$X/openings_learned.pbtxt" > "$work/f.pbtxt"
     echo "  $family, $n robot(s): frontier" >&2
     "$M" eval --config "$work/f.pbtxt" --map "$G/$family" --robots "$n" --episodes "$episodes" --baseline frontier --json "$work/f.json" > /dev/null
     sizes="4/4 8/8 16/16 32/32 64/64 128/128 256/256 512/512"
@@ -41,14 +40,16 @@ success_of() { jq -r '.success_rate * 100 | round / 100' "$1"; }
       # The experiment's own seen block gives way to this one.
       sweep_experiment "$X/openings_learned.pbtxt" | sed -e '/^  seen {/,/^  }/d' |
         sed -e "s|^exploration {|exploration {\n  seen { viewpoints: $k broadcast_viewpoints: $b }|" > "$work/k.pbtxt"
-      # The bytes of a team's message, whatever the team size of the row.
-      "$M" eval --config "$work/k.pbtxt" --map "$G/$family" --robots 2 --episodes 1 --baseline openings --json "$work/b.json" > /dev/null
+      if [ -z "${bytes[$kb]:-}" ]; then
+        "$M" eval --config "$work/k.pbtxt" --map "$G/$family" --robots 2 --episodes 1 --baseline openings --json "$work/b.json" > /dev/null
+        bytes[$kb]="$(jq -r '.message_bytes_per_robot_per_tick' "$work/b.json")"
+      fi
       "$M" eval --config "$work/k.pbtxt" --map "$G/$family" --robots "$n" --episodes "$episodes" --baseline openings --json "$work/h.json" > /dev/null
       "$M" eval --config "$work/k.pbtxt" --map "$G/$family" --robots "$n" --episodes "$episodes" --baseline openings --greedy \
         --openings-policy "$policy" --json "$work/l.json" > /dev/null
-      echo "| $family | $n | $k$([ "$b" = "$k" ] || echo ", $b sent") | $(jq -r '.message_bytes_per_robot_per_tick' "$work/b.json") | $(success_of "$work/h.json") | $(path_of "$work/h.json" | xargs printf '%.1f') | $(ratio "$(path_of "$work/h.json")" "$(path_of "$work/f.json")") | $(success_of "$work/l.json") | $(path_of "$work/l.json" | xargs printf '%.1f') | $(ratio "$(path_of "$work/l.json")" "$(path_of "$work/f.json")") |"
+      echo "| $family | $n | $k$([ "$b" = "$k" ] || echo ", $b sent") | ${bytes[$kb]} | $(success_of "$work/h.json") | $(sweep_path_of "$work/h.json" | xargs printf '%.1f') | $(sweep_ratio "$(sweep_path_of "$work/h.json")" "$(sweep_path_of "$work/f.json")") | $(success_of "$work/l.json") | $(sweep_path_of "$work/l.json" | xargs printf '%.1f') | $(sweep_ratio "$(sweep_path_of "$work/l.json")" "$(sweep_path_of "$work/f.json")") |"
     done
-    echo "| $family | $n | frontier (full shared map) | - | $(success_of "$work/f.json") | $(path_of "$work/f.json" | xargs printf '%.1f') | 1.00 | | | |"
+    echo "| $family | $n | frontier (full shared map) | - | $(success_of "$work/f.json") | $(sweep_path_of "$work/f.json" | xargs printf '%.1f') | 1.00 | | | |"
   done
 } > "$out.tmp"
 sweep_publish memory_curve "$out"

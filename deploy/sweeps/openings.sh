@@ -27,8 +27,6 @@ config() {  # config STEPS MAX_PATH_M [SEEN_FIELDS] > file: the general experime
 
 # stats JSON: success | path | rate | walls | robots
 stats() { sweep_eval_stats "$1"; }
-path_of() { jq -r '.path_length_m.mean' "$1"; }
-ratio() { awk -v a="$1" -v b="$2" 'BEGIN { if (b > 0) printf "%.2f", a / b; else print "-" }'; }
 
 config 1000 60 > "$work/small.pbtxt"
 config 3000 200 > "$work/large.pbtxt"
@@ -50,7 +48,7 @@ config 3000 200 > "$work/large.pbtxt"
     # The bytes of a team's message, whatever the team size of the row.
     "$M" eval --config "$work/k.pbtxt" --map "$family" --robots 2 --episodes 1 --baseline openings --json "$work/b.json" > /dev/null
     "$M" eval --config "$work/k.pbtxt" --map "$family" --robots "$n" --episodes "$count" --baseline openings --json "$work/o.json" > /dev/null
-    echo "| ${family##*/} | $n | $k | $b | $(jq -r '.message_bytes_per_robot_per_tick' "$work/b.json") | $(stats "$work/o.json") | $(jq -r '.success_rate * 1000 | round / 1000' "$work/f.json") | $(path_of "$work/f.json" | xargs printf '%.2f') | $(ratio "$(path_of "$work/o.json")" "$(path_of "$work/f.json")") |"
+    echo "| ${family##*/} | $n | $k | $b | $(jq -r '.message_bytes_per_robot_per_tick' "$work/b.json") | $(stats "$work/o.json") | $(jq -r '.success_rate * 1000 | round / 1000' "$work/f.json") | $(sweep_path_of "$work/f.json" | xargs printf '%.2f') | $(sweep_ratio "$(sweep_path_of "$work/o.json")" "$(sweep_path_of "$work/f.json")") |"
   }
   echo "| family | robots | viewpoints K | sent a tick | bytes per robot per tick | success | path per robot (m) | exploration rate | walls | robots hit | frontier success | frontier path (m) | path ratio |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"

@@ -14,8 +14,6 @@ sweep_begin openings_learned 50 "${1:-}"
 policy="${2:-$MAPLESS_ROOT/deploy/policies/openings/choice.pbtxt}"
 G="$MAPS/generated"
 sweep_experiment "$X/openings_learned.pbtxt" > "$work/x.pbtxt"
-path_of() { jq -r '.path_length_m.mean' "$1"; }
-ratio() { awk -v a="$1" -v b="$2" 'BEGIN { if (b > 0) printf "%.2f", a / b; else print "-" }'; }
 row() {  # row LABEL MAP ROBOTS: the hand rule, the learned choice and frontier on the same starts
   local label="$1" map="$2" n="$3"
   echo "  $label, $n robot(s)" >&2
@@ -23,8 +21,8 @@ row() {  # row LABEL MAP ROBOTS: the hand rule, the learned choice and frontier 
   "$M" eval --config "$work/x.pbtxt" --map "$map" --robots "$n" --episodes "$episodes" --baseline openings --json "$work/h.json" > /dev/null
   "$M" eval --config "$work/x.pbtxt" --map "$map" --robots "$n" --episodes "$episodes" --baseline openings --greedy \
     --openings-policy "$policy" --json "$work/l.json" > /dev/null
-  echo "| $label | $n | openings, hand rule | $(sweep_eval_stats "$work/h.json") | $(ratio "$(path_of "$work/h.json")" "$(path_of "$work/f.json")") |"
-  echo "| $label | $n | openings, learned choice (greedy) | $(sweep_eval_stats "$work/l.json") | $(ratio "$(path_of "$work/l.json")" "$(path_of "$work/f.json")") |"
+  echo "| $label | $n | openings, hand rule | $(sweep_eval_stats "$work/h.json") | $(sweep_ratio "$(sweep_path_of "$work/h.json")" "$(sweep_path_of "$work/f.json")") |"
+  echo "| $label | $n | openings, learned choice (greedy) | $(sweep_eval_stats "$work/l.json") | $(sweep_ratio "$(sweep_path_of "$work/l.json")" "$(sweep_path_of "$work/f.json")") |"
   echo "| $label | $n | frontier (Yamauchi) | $(sweep_eval_stats "$work/f.json") | 1.00 |"
 }
 {
