@@ -28,6 +28,10 @@ constexpr float kJumpM = 0.6f;
 constexpr int kJumpBeams = 3;
 // Slots of the table of teammates' viewpoints the keep rule refused (a power of two).
 constexpr size_t kRejectedSlots = 1024;
+// Slots of the table of teammates' openings refused (a power of two).
+constexpr size_t kRefusedOpeningSlots = 1024;
+// Changes of the kept viewpoints remembered (changed_near_since): a few a tick for each teammate.
+constexpr size_t kChangeLog = 256;
 
 // atan2 in degrees, [0, 360), within 1e-3 degrees (a polynomial on the octant): the sector of a
 // point is asked for millions of times per episode, and libm's atan2f was a fifth of the time.
@@ -90,12 +94,16 @@ SeenMemory::SeenMemory(const config::SeenConfig& config, double radius_m)
   scratch_by_distance_.reserve(static_cast<size_t>(capacity_));
   rejected_.assign(kRejectedSlots, {});
   rejected_ranges_.assign(kRejectedSlots * static_cast<size_t>(sectors_), 0);
+  changes_.assign(kChangeLog, {});
+  opening_checked_.reserve(static_cast<size_t>(opening_capacity_));
+  refused_openings_.assign(kRefusedOpeningSlots, {});
   scratch_ranges_.resize(static_cast<size_t>(sectors_));
   scratch_beams_.reserve(kNumBeams);
 }
 
 void SeenMemory::reset() {
   ++version_;
+  reset_version_ = version_;
   positions_.clear();
   ranges_.clear();
   min_range_.clear();
@@ -104,6 +112,7 @@ void SeenMemory::reset() {
   unique_valid_.clear();
   unique_m2_.clear();
   openings_.clear();
+  opening_checked_.clear();
 }
 
 void SeenMemory::compress(std::span<const float, kNumBeams> scan_m, std::span<std::uint8_t> out) const {
@@ -245,6 +254,9 @@ float SeenMemory::unique_area_m2(int i) const {
 }
 
 void SeenMemory::changed(Point2 at) {
+  // Called just before the change's ++version_: it is logged with the version it makes.
+  changes_[static_cast<size_t>(changes_written_ % kChangeLog)] = {at, version_ + 1};
+  ++changes_written_;
   // A viewpoint added or replaced at `at` changes the own areas of those that can overlap it.
   const float reach = 2.0f * radius_m_ + 2.0f * kInsideMarginM;
   for (int j = 0; j < viewpoint_count(); ++j) {
@@ -252,6 +264,19 @@ void SeenMemory::changed(Point2 at) {
     if ((w.x - at.x) * (w.x - at.x) + (w.y - at.y) * (w.y - at.y) <= reach * reach)
       unique_valid_[static_cast<size_t>(j)] = false;
   }
+}
+
+bool SeenMemory::changed_near_since(Point2 p, float reach_m, std::uint64_t since) const {
+  if (since < reset_version_) return true;
+  if (since >= version_) return false;
+  const std::uint64_t n = std::min<std::uint64_t>(changes_written_, kChangeLog);
+  for (std::uint64_t k = 0; k < n; ++k) {
+    const Change& c = changes_[static_cast<size_t>((changes_written_ - 1 - k) % kChangeLog)];
+    if (c.version <= since) return false;
+    if ((c.at.x - p.x) * (c.at.x - p.x) + (c.at.y - p.y) * (c.at.y - p.y) <= reach_m * reach_m) return true;
+  }
+  // Every change since `since` was asked only if the log never wrapped.
+  return changes_written_ > kChangeLog;
 }
 
 bool SeenMemory::keep(Point2 position, std::span<const std::uint8_t> ranges) {
@@ -318,34 +343,58 @@ float SeenMemory::unseen_share(Point2 p, float* area_m2) const {
 }
 
 void SeenMemory::refresh_openings() {
-  auto out = openings_.begin();
-  for (auto& o : openings_) {
-    if (seen(o.position)) continue;  // closed: covered by a viewpoint
-    float area = 0.0f;
-    if (unseen_share(o.position, &area) < min_share_) continue;  // suppressed: little unseen behind it
-    o.utility_m2 = area;
-    *out++ = o;
+  // An opening's seen test and unseen share read only the viewpoints within this reach of it:
+  // where none of those changed since it was last asked, the answers are the same as then.
+  const float reach = opening_radius_m_ + radius_m_ + 2.0f * kInsideMarginM;
+  size_t out = 0;
+  for (size_t i = 0; i < openings_.size(); ++i) {
+    Opening o = openings_[i];
+    if (changed_near_since(o.position, reach, opening_checked_[i])) {
+      if (seen(o.position)) continue;  // closed: covered by a viewpoint
+      float area = 0.0f;
+      if (unseen_share(o.position, &area) < min_share_) continue;  // suppressed: little unseen behind it
+      o.utility_m2 = area;
+    }
+    openings_[out] = o;
+    opening_checked_[out] = version_;
+    ++out;
   }
-  openings_.erase(out, openings_.end());
+  openings_.resize(out);
+  opening_checked_.resize(out);
 }
 
 void SeenMemory::consider_opening(const Opening& o) {
-  if (opening_capacity_ == 0 || seen(o.position)) return;
+  if (opening_capacity_ == 0) return;
+  // The cheap refusal first (either refusal alone decides, so their order changes nothing).
   for (const auto& k : openings_) {
     const float dx = k.position.x - o.position.x, dy = k.position.y - o.position.y;
     if (dx * dx + dy * dy < merge_m_ * merge_m_) return;
   }
+  // Teammates send their openings every tick: one refused as seen or as worth too little is
+  // refused again while no viewpoint near it changes, without sampling its disc.
+  const float reach = opening_radius_m_ + radius_m_ + 2.0f * kInsideMarginM;
+  RefusedOpening& refused = refused_openings_[point_hash(o.position) & (kRefusedOpeningSlots - 1)];
+  if (refused.version != 0 && refused.position.x == o.position.x && refused.position.y == o.position.y &&
+      !changed_near_since(o.position, reach, refused.version))
+    return;
   float area = 0.0f;
-  if (unseen_share(o.position, &area) < min_share_) return;
+  if (seen(o.position) || unseen_share(o.position, &area) < min_share_) {
+    refused = {o.position, version_};
+    return;
+  }
   Opening kept = o;
   kept.utility_m2 = area;
   if (static_cast<int>(openings_.size()) < opening_capacity_) {
     openings_.push_back(kept);
+    opening_checked_.push_back(version_);
     return;
   }
   auto worst = std::min_element(openings_.begin(), openings_.end(),
                                 [](const Opening& a, const Opening& b) { return a.utility_m2 < b.utility_m2; });
-  if (worst->utility_m2 < kept.utility_m2) *worst = kept;
+  if (worst->utility_m2 < kept.utility_m2) {
+    *worst = kept;
+    opening_checked_[static_cast<size_t>(worst - openings_.begin())] = version_;
+  }
 }
 
 bool SeenMemory::observe(std::span<const float, kNumBeams> scan_m, Point2 position) {
@@ -467,19 +516,21 @@ bool SeenMemory::merge(std::span<const float> m) {
   for (int i = 0; i < static_cast<int>(nv); ++i) {
     const size_t k = 1 + static_cast<size_t>(i) * vstride;
     const Point2 p{m[k], m[k + 1]};
-    bool known = false;
-    for (const auto& q : positions_) known = known || (std::abs(q.x - p.x) + std::abs(q.y - p.y) < 1e-3f);
-    if (known) continue;
+    // Counted without a branch, so that the loop over the kept viewpoints vectorises.
+    int known = 0;
+    for (const auto& q : positions_) known += std::abs(q.x - p.x) + std::abs(q.y - p.y) < 1e-3f ? 1 : 0;
+    if (known > 0) continue;
     for (int s = 0; s < sectors_; ++s)
       scratch_ranges_[static_cast<size_t>(s)] = static_cast<std::uint8_t>(m[k + 2 + static_cast<size_t>(s)]);
-    // A teammate sends its viewpoints again and again; one refused while the kept viewpoints have
-    // not changed adds the same unseen area as then, without sampling its polygon again.
+    // A teammate sends its viewpoints again and again; one refused while no kept viewpoint near
+    // it has changed adds the same unseen area as then, without sampling its polygon again.
     const size_t slot = point_hash(p) & (kRejectedSlots - 1);
     Rejected& r = rejected_[slot];
     const auto stored = std::span<std::uint8_t>(rejected_ranges_).subspan(slot * static_cast<size_t>(sectors_),
                                                                          static_cast<size_t>(sectors_));
-    const bool again = r.version == version_ && r.position.x == p.x && r.position.y == p.y &&
-                       std::equal(stored.begin(), stored.end(), scratch_ranges_.begin());
+    const bool again = r.version != 0 && r.position.x == p.x && r.position.y == p.y &&
+                       std::equal(stored.begin(), stored.end(), scratch_ranges_.begin()) &&
+                       !changed_near_since(p, 2.0f * radius_m_ + 2.0f * kInsideMarginM, r.version);
     const float gain = again ? r.gain_m2 : unseen_area_m2(p, scratch_ranges_);
     if (keep_with_gain(p, scratch_ranges_, gain)) {
       any = true;

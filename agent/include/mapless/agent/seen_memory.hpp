@@ -117,8 +117,13 @@ class SeenMemory {
   float uncovered_area_m2(Point2 v, std::span<const std::uint8_t> ranges, const Covered& covered) const;
   // Area of viewpoint i covered by no other kept viewpoint, m^2 (cached).
   float unique_area_m2(int i) const;
-  // Marks the cached own areas of the viewpoints that can overlap a polygon at `at` as stale.
+  // Marks the cached own areas of the viewpoints that can overlap a polygon at `at` as stale, and
+  // logs the change (changed_near_since).
   void changed(Point2 at);
+  // Whether a kept viewpoint within reach_m of `p` was added or replaced after version `since`
+  // (true when the log no longer reaches back that far): what a polygon's unseen area or an
+  // opening's share asked at `since` depends on is then the same.
+  bool changed_near_since(Point2 p, float reach_m, std::uint64_t since) const;
 
   int capacity_, sectors_, opening_capacity_, broadcast_;
   int cursor_ = 0;  // the first kept viewpoint of the next message
@@ -139,8 +144,8 @@ class SeenMemory {
   // Counts the changes of the kept viewpoints: a polygon's unseen area is the same at the same count.
   std::uint64_t version_ = 1;
   // Teammates' viewpoints refused by the keep rule, by a hash of their position (one per slot,
-  // the newest), each with its ranges (S bytes a slot in rejected_ranges_), the count then and its
-  // unseen area then (the openings it might cover are asked again: they change more often).
+  // the newest), each with its ranges (S bytes a slot in rejected_ranges_), the version then and
+  // its unseen area then (the openings it might cover are asked again: they change more often).
   struct Rejected {
     Point2 position;
     std::uint64_t version = 0;  // 0: empty
@@ -148,6 +153,24 @@ class SeenMemory {
   };
   std::vector<Rejected> rejected_;
   std::vector<std::uint8_t> rejected_ranges_;
+  // Where the kept viewpoints changed, newest last in a ring: each change's position and the
+  // version it made. The version of the last reset() is where the log begins.
+  struct Change {
+    Point2 at;
+    std::uint64_t version = 0;
+  };
+  std::vector<Change> changes_;
+  std::uint64_t changes_written_ = 0;
+  std::uint64_t reset_version_ = 1;
+  // Per kept opening, the version at which its seen test and unseen share were last taken.
+  std::vector<std::uint64_t> opening_checked_;
+  // Teammates' openings refused as seen or as worth too little, by a hash of their position, with
+  // the version then (0: empty).
+  struct RefusedOpening {
+    Point2 position;
+    std::uint64_t version = 0;
+  };
+  std::vector<RefusedOpening> refused_openings_;
   std::vector<std::uint8_t> scratch_ranges_;
   mutable std::vector<float> scratch_beams_;  // compress()'s working copy of a sector's beams
 };
