@@ -156,6 +156,11 @@ add_test(NAME cli.eval_openings_with_a_learned_choice
           --openings-policy ${CMAKE_CURRENT_BINARY_DIR}/cli_opening_policy.pbtxt)
 set_tests_properties(cli.eval_openings_with_a_learned_choice PROPERTIES LABELS cli FIXTURES_REQUIRED mapless_opening_policy
   PASS_REGULAR_EXPRESSION "seen_memory: 2 robot\\(s\\), 2 episodes, openings explorer \\(map-free, learned choice of opening, greedy\\).*\\| 0\\.[0-9]+ \\|")
+# Policies that read the memory of what was seen, trained briefly (for the DDS parity test).
+add_test(NAME cli.train_a_policy_that_reads_the_memory
+  COMMAND mapless train --config ${PROJECT_SOURCE_DIR}/tests/data/memory_policy.pbtxt --out ${CMAKE_CURRENT_BINARY_DIR}/memory_policy)
+set_tests_properties(cli.train_a_policy_that_reads_the_memory PROPERTIES LABELS cli FIXTURES_SETUP mapless_memory_policy
+  PASS_REGULAR_EXPRESSION "trained 1024 env steps")
 add_test(NAME cli.eval_names_a_missing_opening_policy
   COMMAND mapless eval --config ${PROJECT_SOURCE_DIR}/tests/data/seen_memory.pbtxt --episodes 1 --baseline openings
           --openings-policy /nonexistent/opening.pbtxt)
@@ -438,6 +443,12 @@ mapless_script_test(dds.openings_learned_parity dds/parity_test.sh 78 300 "parit
   4 ${PROJECT_SOURCE_DIR}/tests/data/parity_2robots_loss25.pbtxt 1 openings
   "--openings-policy ${CMAKE_CURRENT_BINARY_DIR}/cli_opening_policy.pbtxt")
 set_tests_properties(dds.openings_learned_parity PROPERTIES FIXTURES_REQUIRED mapless_opening_policy)
+# Policies whose states read the memory, over DDS: the memories travel in the trajectory
+# samples through the loss, and each agent's state is the one in one process.
+mapless_script_test(dds.memory_policy_parity dds/parity_test.sh 79 300 "parity: 4 episodes identical"
+  4 ${PROJECT_SOURCE_DIR}/tests/data/memory_policy.pbtxt 1 -
+  "--policy 0=${CMAKE_CURRENT_BINARY_DIR}/memory_policy/robot0.ckpt --policy 1=${CMAKE_CURRENT_BINARY_DIR}/memory_policy/robot1.ckpt")
+set_tests_properties(dds.memory_policy_parity PROPERTIES FIXTURES_REQUIRED mapless_memory_policy)
 mapless_script_test(dds.openings_eight_agents_parity dds/parity_test.sh 75 300 "parity: 3 episodes identical.*openings"
   3 ${PROJECT_SOURCE_DIR}/tests/data/eight_robots.pbtxt 1 openings)
 # The frontier agents (mapless-agent --baseline frontier) against `mapless eval --baseline frontier

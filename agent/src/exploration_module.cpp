@@ -81,7 +81,18 @@ void ExplorationModule::receive(int robot, std::span<const float> message) {
 }
 
 void ExplorationModule::enable_seen_memory(const config::SeenConfig& config, double radius_m) {
+  if (config.state_openings() < 0 || config.state_openings() > config.openings() || config.state_viewpoints() < 0 ||
+      config.state_viewpoints() > std::min(config.viewpoints(), 256)) {
+    throw BuildError("exploration module: seen.state_openings " + std::to_string(config.state_openings()) + " outside [0, " +
+                     std::to_string(config.openings()) + "] or seen.state_viewpoints " + std::to_string(config.state_viewpoints()) +
+                     " outside [0, " + std::to_string(std::min(config.viewpoints(), 256)) + "]");
+  }
   seen_.emplace(config, radius_m);
+  state_.resize(state_.size() - 2 * static_cast<size_t>(state_openings_ + state_viewpoints_) +
+                2 * static_cast<size_t>(config.state_openings() + config.state_viewpoints()));
+  state_openings_ = config.state_openings();
+  state_viewpoints_ = config.state_viewpoints();
+  by_distance_.reserve(static_cast<size_t>(std::max(config.openings(), config.viewpoints())));
   message_.assign(2 * static_cast<size_t>(trajectory_.capacity()) + static_cast<size_t>(seen_->message_size()), 0.0f);
 }
 
@@ -123,7 +134,8 @@ std::span<const float> ExplorationModule::state() {
       }
     }
   }
-  const auto mates = state_.end() - 2 * teammate_positions_;
+  const auto memory = state_.end() - 2 * (state_openings_ + state_viewpoints_);
+  const auto mates = memory - 2 * teammate_positions_;
   std::copy_n(sectors_.begin(), range_sectors_, mates - range_sectors_);
   if (teammate_positions_ > 0) {
     // Nearest first; equally near ones by robot index, so that the order never depends on timing.
@@ -135,7 +147,7 @@ std::span<const float> ExplorationModule::state() {
       nearest_.emplace_back(dx * dx + dy * dy, j);
     }
     std::sort(nearest_.begin(), nearest_.end());
-    std::fill(mates, state_.end(), 0.0f);
+    std::fill(mates, memory, 0.0f);
     const size_t n = std::min(nearest_.size(), static_cast<size_t>(teammate_positions_));
     for (size_t i = 0; i < n; ++i) {
       const auto& v = received_[static_cast<size_t>(nearest_[i].second)];
@@ -143,7 +155,33 @@ std::span<const float> ExplorationModule::state() {
       mates[static_cast<std::ptrdiff_t>(2 * i + 1)] = egocentric_ ? v[1] - here.y : v[1];
     }
   }
+  if (seen_) write_memory_points(std::span<float>(&*memory, state_.end() - memory), here);
   return state_;
+}
+
+void ExplorationModule::write_memory_points(std::span<float> out, Point2 here) {
+  std::fill(out.begin(), out.end(), 0.0f);
+  // The nearest `count` of `n` points, nearest first; equally near ones by index, so that the
+  // order never depends on anything but the memory.
+  const auto nearest = [&](int n, int count, auto point_of, std::span<float> dst) {
+    by_distance_.clear();
+    for (int i = 0; i < n; ++i) {
+      const Point2 p = point_of(i);
+      by_distance_.emplace_back((p.x - here.x) * (p.x - here.x) + (p.y - here.y) * (p.y - here.y), i);
+    }
+    const size_t m = std::min(by_distance_.size(), static_cast<size_t>(count));
+    std::partial_sort(by_distance_.begin(), by_distance_.begin() + static_cast<std::ptrdiff_t>(m), by_distance_.end());
+    for (size_t k = 0; k < m; ++k) {
+      const Point2 p = point_of(by_distance_[k].second);
+      dst[2 * k] = egocentric_ ? p.x - here.x : p.x;
+      dst[2 * k + 1] = egocentric_ ? p.y - here.y : p.y;
+    }
+  };
+  const auto openings = seen_->openings();
+  nearest(static_cast<int>(openings.size()), state_openings_,
+          [&](int i) { return openings[static_cast<size_t>(i)].position; }, out.first(2 * static_cast<size_t>(state_openings_)));
+  nearest(seen_->viewpoint_count(), state_viewpoints_, [&](int i) { return seen_->viewpoint(i); },
+          out.subspan(2 * static_cast<size_t>(state_openings_)));
 }
 
 std::uint8_t ExplorationModule::action_mask() const {
@@ -176,8 +214,9 @@ std::uint8_t ExplorationModule::teammate_clear_moves() const {
 int robot_state_size(const config::Experiment& experiment, int robot, int num_robots) {
   const bool others = robot_config(experiment, robot).listen() && (num_robots > 1 || experiment.team().share_policy());
   const auto& x = experiment.exploration();
+  const int memory = x.seen().viewpoints() > 0 ? x.seen().state_openings() + x.seen().state_viewpoints() : 0;
   return state_size(x.trajectory_points(), others_points(x), others ? 2 : 1, x.range_sectors(),
-                    others ? x.teammate_positions() : 0);
+                    others ? x.teammate_positions() : 0, memory);
 }
 
 std::vector<PointSet> robot_point_sets(const config::Experiment& experiment, int robot, int num_robots) {
@@ -185,6 +224,13 @@ std::vector<PointSet> robot_point_sets(const config::Experiment& experiment, int
   const auto& x = experiment.exploration();
   std::vector<PointSet> sets{{kNumZones, x.trajectory_points()}};
   if (others) sets.push_back({kNumZones + 2 * x.trajectory_points(), others_points(x)});
+  if (x.seen().viewpoints() > 0) {
+    const auto& m = x.seen();
+    int at = robot_state_size(experiment, robot, num_robots) - 2 * (m.state_openings() + m.state_viewpoints());
+    if (m.state_openings() > 0) sets.push_back({at, m.state_openings()});
+    at += 2 * m.state_openings();
+    if (m.state_viewpoints() > 0) sets.push_back({at, m.state_viewpoints()});
+  }
   return sets;
 }
 

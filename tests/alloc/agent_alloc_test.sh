@@ -2,7 +2,8 @@
 # The agent process's decision loop allocates nothing of its own after start-up: a counted agent
 # (malloc interposed, tests/support/counting_allocator.cpp) serves the 1-robot reference run and
 # robot 1 of a 2-robot run with 25 % loss, the same driven by the map-free explorer (hand rule and
-# learned choice of opening), and a recurrent actor's 1-robot run; after its first 200 decisions, no allocation in any of
+# learned choice of opening), a recurrent actor's 1-robot run, a point encoder's, and 2 robots whose
+# policies read the memory of what was seen; after its first 200 decisions, no allocation in any of
 # its threads (decisions are taken on Fast DDS's receive threads) comes from mapless code (nor from
 # a library other than Fast DDS). What Fast DDS allocates receiving and writing is printed (it is
 # the middleware's, not ours to remove).
@@ -73,4 +74,14 @@ grep -q "point_features: 8" "$work/points.pbtxt" || { echo "no point encoder in 
 timeout 120 "$bin/mapless-sim" --config "$cfg" --domain "$domain" --episodes 10 > "$work/sim4.log" 2>&1 || { cat "$work/sim4.log"; exit 1; }
 wait "$a" || { echo "the counted agent failed:"; cat "$work/pts.log"; exit 1; }
 check "$work/pts.log" "1 robot, point encoder"
+# 2 robots whose policies read the memory of what was seen (its nearest openings and viewpoints end
+# the state; trained briefly here), 25 % loss: robot 1 counted.
+cfg="$src/tests/data/memory_policy.pbtxt"
+"$bin/mapless" train --config "$cfg" --out "$work/mem" > "$work/train.log" 2>&1 || { cat "$work/train.log"; exit 1; }
+"$bin/mapless-agent" --config "$cfg" --domain "$domain" --robot-id 0 --policy "$work/mem/robot0.ckpt" > "$work/m0.log" 2>&1 & pids+=($!)
+"$bin/mapless_agent_counted" --config "$cfg" --domain "$domain" --robot-id 1 --policy "$work/mem/robot1.ckpt" \
+  > "$work/mem.log" 2>&1 & a=$!; pids+=($a)
+timeout 120 "$bin/mapless-sim" --config "$cfg" --domain "$domain" --episodes 8 > "$work/sim5.log" 2>&1 || { cat "$work/sim5.log"; exit 1; }
+wait "$a" || { echo "the counted agent failed:"; cat "$work/mem.log"; exit 1; }
+check "$work/mem.log" "2 robots, policies that read the memory, 25 % loss"
 echo "allocations: the decision loop of mapless-agent allocates nothing of its own after start-up"

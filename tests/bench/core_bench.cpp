@@ -336,9 +336,9 @@ BENCHMARK(BM_TrainReference)
 // inputs, teams of 1 to 8 drawn per episode, 16 envs) on the first 8 of its generated buildings
 // (20 x 15 to 120 x 80), fresh networks, against threads: 16 x 128 x 20 = 40,960 env steps each
 // time, rollouts and updates.
-// The general experiment with `network` set in its ppo.network, trained `threads` threads from
-// fresh networks for 40,960 env steps on the first 8 of its generated buildings.
-void train_general(benchmark::State& state, int threads, const std::function<void(config::NetworkConfig&)>& network) {
+// The general experiment changed by `change`, trained `threads` threads from fresh networks for
+// 40,960 env steps on the first 8 of its generated buildings.
+void train_general(benchmark::State& state, int threads, const std::function<void(config::Experiment&)>& change) {
   static const auto file = [] {
     auto f = value_or_throw(load_experiment(source("deploy/experiments/general.pbtxt")));
     f.config.clear_robot();
@@ -356,13 +356,14 @@ void train_general(benchmark::State& state, int threads, const std::function<voi
   opt.threads = threads;
   opt.total_steps = 16 * 128 * 20;
   auto changed = file;
-  network(*changed.config.mutable_ppo()->mutable_network());
+  change(changed.config);
   run_training(state, changed, [] { return maps; }, opt);
 }
 
 void BM_TrainGeneral(benchmark::State& state) {
-  train_general(state, static_cast<int>(state.range(0)),
-                [&](config::NetworkConfig& n) { n.set_gru_hidden(static_cast<int>(state.range(1))); });
+  train_general(state, static_cast<int>(state.range(0)), [&](config::Experiment& e) {
+    e.mutable_ppo()->mutable_network()->set_gru_hidden(static_cast<int>(state.range(1)));
+  });
 }
 // core: the GRU states of a recurrent actor (ppo.network.gru_hidden; 0 = feedforward).
 BENCHMARK(BM_TrainGeneral)
@@ -376,10 +377,33 @@ BENCHMARK(BM_TrainGeneral)
 
 // The same with a point encoder of `points` tanh units (ppo.network.point_features).
 void BM_TrainGeneralPoints(benchmark::State& state) {
-  train_general(state, static_cast<int>(state.range(0)),
-                [&](config::NetworkConfig& n) { n.set_point_features(static_cast<int>(state.range(1))); });
+  train_general(state, static_cast<int>(state.range(0)), [&](config::Experiment& e) {
+    e.mutable_ppo()->mutable_network()->set_point_features(static_cast<int>(state.range(1)));
+  });
 }
 BENCHMARK(BM_TrainGeneralPoints)->ArgNames({"threads", "points"})->Args({2, 16})->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The same with a memory of what was seen of `viewpoints` (48 of them in each message, 32
+// openings), its 16 nearest openings and 16 nearest viewpoints in the state: what the memory's
+// keep, opening and merge rules cost in training (viewpoints 0: no memory, the general state).
+void BM_TrainGeneralMemory(benchmark::State& state) {
+  const int k = static_cast<int>(state.range(1));
+  train_general(state, static_cast<int>(state.range(0)), [&](config::Experiment& e) {
+    if (k == 0) return;
+    auto* seen = e.mutable_exploration()->mutable_seen();
+    seen->set_viewpoints(k);
+    seen->set_broadcast_viewpoints(std::min(k, 48));
+    seen->set_state_openings(16);
+    seen->set_state_viewpoints(16);
+  });
+}
+BENCHMARK(BM_TrainGeneralMemory)
+    ->ArgNames({"threads", "viewpoints"})
+    ->Args({2, 0})
+    ->Args({2, 32})
+    ->Args({2, 128})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 }  // namespace
 }  // namespace mapless

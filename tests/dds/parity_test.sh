@@ -9,7 +9,8 @@
 # both drive the robots by that baseline: the hand-made explorer, whose memories of what was seen
 # travel in the trajectory samples, through the same loss; or frontier, each agent keeping its own
 # grid and sending its map updates on their own topic, taken through the same loss and delay.
-# usage: parity_test.sh BIN SRC [EPISODES [CONFIG [ENVS [BASELINE [OPTIONS]]]]]
+# usage: parity_test.sh BIN SRC [EPISODES [CONFIG [ENVS [BASELINE [OPTIONS]]]]] (BASELINE - for none,
+# when OPTIONS follow)
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" "$@"
 episodes="${3:-4}"
@@ -17,12 +18,14 @@ cfg="${4:-$src/tests/data/parity_2robots_loss25.pbtxt}"
 envs="${5:-1}"
 mode=()
 [ "$envs" -gt 1 ] && mode=(--greedy)
-[ -n "${6:-}" ] && mode+=(--baseline "$6")
+baseline="${6:-}"
+[ "$baseline" = - ] && baseline=""
+[ -n "$baseline" ] && mode+=(--baseline "$baseline")
 # Further options of both runs (the baseline's), as one word: "--map-history 0".
 [ -n "${7:-}" ] && read -r -a extra <<< "$7" && mode+=("${extra[@]}")
 # The frontier agents keep their own grids and send their map updates: in one process, maps sent.
 eval_mode=("${mode[@]}")
-[ "${6:-}" = frontier ] && eval_mode+=(--frontier-maps sent)
+[ "$baseline" = frontier ] && eval_mode+=(--frontier-maps sent)
 # Episode n has the same seed whatever the environment it runs in; with several environments the
 # run's episodes are those that finished first, among the first episodes + envs.
 "$bin/mapless" eval --config "$cfg" --episodes $((episodes + envs - 1)) "${eval_mode[@]}" --records "$work/eval" > "$work/eval.txt"
@@ -41,4 +44,4 @@ grep -q "missed deadlines" "$work/launch.txt"
 if grep -v ", 0 missed deadlines" "$work/launch.txt" | grep -q "missed deadlines"; then
   echo "a robot missed a deadline:"; cat "$work/launch.txt"; exit 1
 fi
-echo "parity: $episodes episodes identical, step for step, in one process and over DDS ($envs environment(s)${6:+, $6})"
+echo "parity: $episodes episodes identical, step for step, in one process and over DDS ($envs environment(s)${baseline:+, $baseline})"

@@ -150,6 +150,21 @@ TEST(Config, TheMemoryOfWhatWasSeenIsCheckedByFieldAndRunsOverDds) {
   EXPECT_TRUE(contains(s.message(), "exploration.seen.sectors = 7: must be a divisor of 360")) << s.message();
   e.mutable_exploration()->mutable_seen()->set_sectors(24);
   EXPECT_TRUE(validate_experiment(e, "exp.pbtxt").is_ok());
+  // The state reads at most the memory's openings and viewpoints, and only with a memory.
+  e.mutable_exploration()->mutable_seen()->set_state_openings(33);
+  s = validate_experiment(e, "exp.pbtxt");
+  EXPECT_TRUE(contains(s.message(), "exploration.seen.state_openings = 33 is out of range [0, 32]")) << s.message();
+  e.mutable_exploration()->mutable_seen()->set_state_openings(8);
+  e.mutable_exploration()->mutable_seen()->set_state_viewpoints(40);
+  s = validate_experiment(e, "exp.pbtxt");
+  EXPECT_TRUE(contains(s.message(), "exploration.seen.state_viewpoints = 40 is out of range [0, 32]")) << s.message();
+  e.mutable_exploration()->mutable_seen()->set_state_viewpoints(16);
+  EXPECT_TRUE(validate_experiment(e, "exp.pbtxt").is_ok());
+  e.mutable_exploration()->mutable_seen()->set_viewpoints(0);
+  e.mutable_exploration()->mutable_seen()->set_broadcast_viewpoints(0);
+  s = validate_experiment(e, "exp.pbtxt");
+  EXPECT_TRUE(contains(s.message(), "read a memory: set exploration.seen.viewpoints > 0")) << s.message();
+  e.mutable_exploration()->mutable_seen()->set_viewpoints(32);
   // The DDS samples carry it (an agent checks that a message fits: SeenWire tests).
   EXPECT_TRUE(check_runs_over_dds(e, "exp.pbtxt").is_ok());
 }

@@ -253,6 +253,75 @@ TEST(ExplorationModuleMemory, TheMessageCarriesTheMemoryAndTheStateDoesNotChange
   EXPECT_EQ(with.rejected_messages(), 1u);
 }
 
+TEST(ExplorationModuleMemory, GivenStateOpeningsAndViewpointsThenTheStateEndsWithTheNearestOfEachEgocentric) {
+  // Given a robot that walked a corridor, remembering 3 viewpoints with openings at both ends,
+  config::ExplorationConfig x;
+  x.set_trajectory_frame(config::TRAJECTORY_FRAME_EGOCENTRIC);
+  config::SeenConfig seen = memory_config();
+  seen.set_min_gain_m2(0.5);
+  seen.set_state_openings(3);
+  seen.set_state_viewpoints(4);
+  ExplorationModule plain(x, 1, 0), with(x, 1, 0);
+  with.enable_seen_memory(seen, kRadiusM);
+  const LaserScan s = corridor();
+  plain.reset(s, Pose{}, 1);
+  with.reset(s, Pose{}, 1);
+  for (const double at : {1.5, 3.0}) {
+    plain.step(s, Pose{at, 0.0, 0.0});
+    with.step(s, Pose{at, 0.0, 0.0});
+  }
+  const SeenMemory& m = *with.seen_memory();
+  ASSERT_EQ(m.viewpoint_count(), 3);
+  ASSERT_EQ(m.openings().size(), 2u);
+  // when the state is read,
+  const auto a = plain.state();
+  const auto b = with.state();
+  // then it is the state without the memory, then 3 openings and 4 viewpoints (2 numbers each),
+  ASSERT_EQ(b.size(), a.size() + 14);
+  EXPECT_EQ(std::vector<float>(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(a.size())), std::vector<float>(a.begin(), a.end()));
+  config::Experiment e;
+  *e.mutable_exploration() = x;
+  *e.mutable_exploration()->mutable_seen() = seen;
+  e.mutable_world()->set_num_robots(1);
+  EXPECT_EQ(robot_state_size(e, 0, 1), static_cast<int>(b.size()));
+  const auto tail = b.subspan(a.size());
+  // the openings nearest the robot (at x = 3 m) first, relative to it, the third slot empty,
+  const Point2 near_end = m.openings()[0].position.x > m.openings()[1].position.x ? m.openings()[0].position : m.openings()[1].position;
+  const Point2 far_end = near_end == m.openings()[0].position ? m.openings()[1].position : m.openings()[0].position;
+  EXPECT_FLOAT_EQ(tail[0], near_end.x - 3.0f);
+  EXPECT_FLOAT_EQ(tail[1], near_end.y);
+  EXPECT_FLOAT_EQ(tail[2], far_end.x - 3.0f);
+  EXPECT_GT(tail[0], 0.0f) << "the east end lies ahead";
+  EXPECT_LT(tail[2], -2.0f) << "the west end lies behind";
+  EXPECT_EQ(tail[4], 0.0f);
+  EXPECT_EQ(tail[5], 0.0f);
+  // then the viewpoints, nearest first: where the robot stands, 1.5 m back, 3 m back, one empty.
+  const std::vector<float> viewpoints(tail.begin() + 6, tail.end());
+  EXPECT_EQ(viewpoints, (std::vector<float>{0.0f, 0.0f, -1.5f, 0.0f, -3.0f, 0.0f, 0.0f, 0.0f}));
+  // The point sets a point encoder reads lie where those numbers are.
+  const auto sets = robot_point_sets(e, 0, 1);
+  ASSERT_EQ(sets.size(), 3u);
+  EXPECT_EQ(sets[1], (PointSet{static_cast<int>(a.size()), 3}));
+  EXPECT_EQ(sets[2], (PointSet{static_cast<int>(a.size()) + 6, 4}));
+}
+
+TEST(ExplorationModuleMemory, TheMemorysPointsInTheTeamFrameAndOutOfRangeCountsAreRefused) {
+  config::ExplorationConfig x;  // team frame
+  config::SeenConfig seen = memory_config(8);
+  seen.set_state_viewpoints(2);
+  ExplorationModule with(x, 2, 0);
+  with.enable_seen_memory(seen, kRadiusM);
+  with.reset(corridor(), Pose{4.0, 2.0, 0.0}, 1);
+  const auto b = with.state();
+  EXPECT_EQ(std::vector<float>(b.end() - 4, b.end()), (std::vector<float>{4.0f, 2.0f, 0.0f, 0.0f}));
+  seen.set_state_viewpoints(9);
+  ExplorationModule too_many(x, 2, 0);
+  EXPECT_THROW(too_many.enable_seen_memory(seen, kRadiusM), BuildError);
+  seen.set_state_viewpoints(0);
+  seen.set_state_openings(33);
+  EXPECT_THROW(too_many.enable_seen_memory(seen, kRadiusM), BuildError);
+}
+
 TEST(ViewpointRouter, ARouteGoesThroughViewpointsThatSeeEachOther) {
   // A: a corridor scan at the origin; B: open at 1.5 m east; the opening east of B.
   SeenMemory m(memory_config(), kRadiusM);

@@ -529,6 +529,43 @@ TEST(Trainer, ASharedNetworkLearnsFromTheWholeTeamAndRunsAnyTeamSize) {
   }
 }
 
+TEST(Trainer, APolicyWidensIntoOneThatReadsTheMemoryAndLearnsFromIt) {
+  // Given a policy trained on the corridor without a memory of what was seen,
+  auto exp = corridor_experiment();
+  exp.config.mutable_world()->set_exploration_radius_m(1.0);
+  exp.config.mutable_train()->set_total_steps(1024);
+  TrainOptions opt;
+  opt.progress = false;
+  opt.out_dir = test::temp_dir();
+  Trainer plain(exp, corridor_map(), opt);
+  ASSERT_TRUE(plain.run().is_ok());
+  // when an experiment whose state reads the memory's 2 nearest openings and 3 nearest viewpoints starts from it,
+  auto with = exp;
+  auto* seen = with.config.mutable_exploration()->mutable_seen();
+  seen->set_viewpoints(8);
+  seen->set_min_gain_m2(0.0);  // the corridor is narrow: every scan is kept
+  seen->set_state_openings(2);
+  seen->set_state_viewpoints(3);
+  TrainOptions init;
+  init.progress = false;
+  init.out_dir = test::temp_dir();
+  init.init[0] = opt.out_dir + "/robot0.ckpt";
+  Trainer tuned(with, corridor_map(), init);
+  const int state = plain.learner(0).actor().inputs();
+  // then actor and critic read 10 more numbers, with zero weights to start with (it decides as before),
+  ASSERT_EQ(tuned.learner(0).actor().inputs(), state + 10);
+  ASSERT_EQ(tuned.learner(0).critic().inputs(), state + 10);
+  EXPECT_TRUE(tuned.learner(0).actor().weight(0).rightCols(10).isZero(0));
+  EXPECT_EQ(tuned.learner(0).actor().weight(0).leftCols(state), plain.learner(0).actor().weight(0));
+  // and training moves those weights: the memory's points reach the networks.
+  ASSERT_TRUE(tuned.run().is_ok());
+  EXPECT_GT(tuned.learner(0).actor().weight(0).rightCols(10).norm(), 0.0f);
+  EXPECT_GT(tuned.learner(0).critic().weight(0).rightCols(10).norm(), 0.0f);
+  const auto ckpt = load_checkpoint(init.out_dir + "/robot0.ckpt");
+  ASSERT_TRUE(ckpt.ok()) << ckpt.status().message();
+  EXPECT_EQ(ckpt->actor().sizes(0), state + 10);
+}
+
 TEST(Trainer, ACentralisedCriticSeesTheTeamAndTheActorStaysDecentralised) {
   // Given two robots of one network in a room of two rows, with team.centralized_critic,
   auto exp = corridor_experiment();

@@ -19,12 +19,13 @@
 namespace mapless {
 
 /// Numbers in the state of a robot: 8 zones, 2k own trajectory, 2 k_others for the others'
-/// trajectories when the team has more than one robot, the range sectors, and 2 per teammate
-/// position when the team has more than one robot (none of the last two by default).
+/// trajectories when the team has more than one robot, the range sectors, 2 per teammate
+/// position when the team has more than one robot, and 2 per point of the memory of what was
+/// seen (exploration.seen.state_openings + state_viewpoints; none of the last three by default).
 constexpr int state_size(int trajectory_points, int others_points, int num_robots, int range_sectors = 0,
-                         int teammate_positions = 0) {
+                         int teammate_positions = 0, int memory_points = 0) {
   return kNumZones + 2 * trajectory_points + (num_robots > 1 ? 2 * others_points + 2 * teammate_positions : 0) +
-         range_sectors;
+         range_sectors + 2 * memory_points;
 }
 static_assert(state_size(50, 50, 1) == 108, "one robot, k = 50: 108 inputs (section 7.1.3)");
 static_assert(state_size(50, 50, 2) == 208, "two robots, k = 50: 208 inputs (section 7.1.3)");
@@ -32,8 +33,9 @@ static_assert(state_size(50, 50, 2) == 208, "two robots, k = 50: 208 inputs (sec
 /// Inputs of robot `robot`'s policy in a team of `num_robots` under `experiment`: what its
 /// ExplorationModule's state_size() is (listen, team.share_policy and the trajectory points).
 int robot_state_size(const config::Experiment& experiment, int robot, int num_robots);
-/// Where robot `robot`'s state holds trajectory points, for a point encoder: its own points, then
-/// the others' when its state has them (as robot_state_size decides).
+/// Where robot `robot`'s state holds points, for a point encoder: its own trajectory points, then
+/// the others' when its state has them (as robot_state_size decides), then the memory's openings
+/// and viewpoints when the state reads them (exploration.seen.state_openings, state_viewpoints).
 std::vector<PointSet> robot_point_sets(const config::Experiment& experiment, int robot, int num_robots);
 
 /// Bit a set when move a is allowed: its zone does not read collision (all four if every zone does).
@@ -69,7 +71,8 @@ class ExplorationModule {
 
   /// Gives the module a memory of what was seen (exploration.seen, viewpoints > 0), which every
   /// reset() empties and every reset() and step() feeds with the scan; `radius_m` is the world's
-  /// exploration radius. Throws BuildError on a config outside its ranges.
+  /// exploration radius. The state then grows by the memory's points it reads (seen.state_openings,
+  /// state_viewpoints). Throws BuildError on a config outside its ranges.
   void enable_seen_memory(const config::SeenConfig& config, double radius_m);
   /// The memory of what was seen, or null without one.
   const SeenMemory* seen_memory() const { return seen_ ? &*seen_ : nullptr; }
@@ -86,9 +89,10 @@ class ExplorationModule {
 
   /// The state: zones (1..4) | own trajectory | others (if more than one robot) | range sectors
   /// (0..1, with exploration.range_sectors) | the nearest teammates' last received positions
-  /// (with exploration.teammate_positions, if more than one robot), trajectory points and
-  /// positions in the team frame or, with TRAJECTORY_FRAME_EGOCENTRIC, relative to the current
-  /// position.
+  /// (with exploration.teammate_positions, if more than one robot) | the memory's nearest
+  /// openings, then its nearest viewpoints (with seen.state_openings, state_viewpoints; nearest
+  /// first, zeros where it has fewer); trajectory points and positions in the team frame or, with
+  /// TRAJECTORY_FRAME_EGOCENTRIC, relative to the current position.
   /// Draws random numbers (when merging many robots' trajectories): call it once per step.
   std::span<const float> state();
   int state_size() const { return static_cast<int>(state_.size()); }
@@ -128,6 +132,8 @@ class ExplorationModule {
   int range_sectors_;
   float sector_range_m_;
   int teammate_positions_;  // inputs for this many teammates' positions (0 when not listening)
+  // Writes the memory's nearest openings and viewpoints into the state's last numbers `out`.
+  void write_memory_points(std::span<float> out, Point2 here);
   std::vector<std::pair<float, int>> nearest_;  // scratch: (squared distance, robot) of the heard
   std::array<float, kNumBeams> sectors_{};  // the first range_sectors_ are the scan's sectors
   std::vector<std::vector<float>> received_;  // per robot, 2k numbers
@@ -136,6 +142,8 @@ class ExplorationModule {
   MergeScratch merge_scratch_;
   std::vector<float> state_;
   std::optional<SeenMemory> seen_;
+  int state_openings_ = 0, state_viewpoints_ = 0;  // the memory's points in the state
+  std::vector<std::pair<float, int>> by_distance_;  // scratch: (squared distance, index) of the memory's points
   std::vector<float> message_;  // trajectory | memory, with a memory only
   std::uint64_t rejected_ = 0;
 };
