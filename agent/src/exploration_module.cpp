@@ -155,7 +155,7 @@ std::span<const float> ExplorationModule::state() {
       mates[static_cast<std::ptrdiff_t>(2 * i + 1)] = egocentric_ ? v[1] - here.y : v[1];
     }
   }
-  if (seen_) write_memory_points(std::span<float>(&*memory, state_.end() - memory), here);
+  if (seen_) write_memory_points(std::span<float>(state_).last(2 * static_cast<size_t>(state_openings_ + state_viewpoints_)), here);
   return state_;
 }
 
