@@ -11,7 +11,6 @@ set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/../common.sh"
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 sweep_begin general_memory 50 "${1:-}"
-G="$MAPS/generated"
 sweep_experiment "$X/general_memory.pbtxt" > "$work/memory.pbtxt"
 # The control: the same fine-tuning with no memory.
 awk '/^  seen \{/ { skip = 1; next } skip && /^  \}/ { skip = 0; next } !skip' "$work/memory.pbtxt" > "$work/plain.pbtxt"
@@ -49,10 +48,6 @@ row() {  # row LABEL MAP ROBOTS
   echo
   echo "| family | robots | method | success | path per robot (m) | exploration rate | walls | robots hit | path ratio |"
   echo "|---|---|---|---|---|---|---|---|---|"
-  for spec in "validation (20 buildings, 100 x 60 to 120 x 80)|$G/validation|4" "validation|$G/validation|1" \
-              "validation_small (100 buildings, 36 x 24 to 48 x 30)|$G/validation_small|1" "validation_small|$G/validation_small|4"; do
-    IFS='|' read -r label map n <<< "$spec"
-    row "$label" "$map" "$n"
-  done
+  sweep_validation_rows row
 } > "$out.tmp"
 sweep_publish general_memory "$out"

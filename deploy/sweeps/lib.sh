@@ -75,6 +75,17 @@ sweep_eval_stats() {  # sweep_eval_stats JSON
   jq -r '"\(.success_rate * 1000 | round / 1000) | \(.path_length_m.mean * 100 | round / 100) ± \(.path_length_m.std * 100 | round / 100) | \(.exploration_rate.mean * 1000 | round / 1000) | \(.wall_collision_rate * 100 | round)% | \(.robot_collision_rate * 100 | round)%"' "$1"
 }
 
+# Calls ROW LABEL MAP ROBOTS for each of the four validation rows of the map-free tables: the large
+# validation buildings with 4 robots and with 1, the small ones with 1 and with 4.
+sweep_validation_rows() {  # sweep_validation_rows ROW
+  local g="$MAPLESS_ROOT/simulator/maps/generated" spec label map n
+  for spec in "validation (20 buildings, 100 x 60 to 120 x 80)|$g/validation|4" "validation|$g/validation|1" \
+              "validation_small (100 buildings, 36 x 24 to 48 x 30)|$g/validation_small|1" "validation_small|$g/validation_small|4"; do
+    IFS='|' read -r label map n <<< "$spec"
+    "$1" "$label" "$map" "$n"
+  done
+}
+
 # The mean path per robot (m) of one `mapless eval --json` summary.
 sweep_path_of() { jq -r '.path_length_m.mean' "$1"; }
 

@@ -32,11 +32,7 @@ row() {  # row LABEL MAP ROBOTS: the hand rule, the learned choice and frontier 
   echo
   echo "| family | robots | method | success | path per robot (m) | exploration rate | walls | robots hit | path ratio |"
   echo "|---|---|---|---|---|---|---|---|---|"
-  for spec in "validation (20 buildings, 100 x 60 to 120 x 80)|$G/validation|4" "validation|$G/validation|1" \
-              "validation_small (100 buildings, 36 x 24 to 48 x 30)|$G/validation_small|1" "validation_small|$G/validation_small|4"; do
-    IFS='|' read -r label map n <<< "$spec"
-    row "$label" "$map" "$n"
-  done
+  sweep_validation_rows row
   echo
   echo "**The test maps**, for the record (chosen on nothing here; the same budgets):"
   echo
