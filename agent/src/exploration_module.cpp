@@ -170,7 +170,10 @@ void ExplorationModule::write_memory_points(std::span<float> out, Point2 here) {
       by_distance_.emplace_back((p.x - here.x) * (p.x - here.x) + (p.y - here.y) * (p.y - here.y), i);
     }
     const size_t m = std::min(by_distance_.size(), static_cast<size_t>(count));
-    std::partial_sort(by_distance_.begin(), by_distance_.begin() + static_cast<std::ptrdiff_t>(m), by_distance_.end());
+    // The pairs are all distinct, so selecting then sorting gives the order a full sort would.
+    const auto end = by_distance_.begin() + static_cast<std::ptrdiff_t>(m);
+    if (m < by_distance_.size()) std::nth_element(by_distance_.begin(), end, by_distance_.end());
+    std::sort(by_distance_.begin(), end);
     for (size_t k = 0; k < m; ++k) {
       const Point2 p = point_of(by_distance_[k].second);
       dst[2 * k] = egocentric_ ? p.x - here.x : p.x;

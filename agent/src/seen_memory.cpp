@@ -1,6 +1,7 @@
 #include "mapless/agent/seen_memory.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -497,21 +498,25 @@ void SeenMemory::write_message(std::span<float> out) {
 
 bool SeenMemory::merge(std::span<const float> m) {
   if (static_cast<int>(m.size()) != message_size()) return false;
-  for (const float v : m) {
-    if (!std::isfinite(v)) return false;
-  }
+  // Every value finite: counted over the whole message without a branch (the exponent's bits all
+  // set is an infinity or a NaN), so that the check vectorises; it runs on every message heard.
+  std::uint32_t not_finite = 0;
+  for (const float v : m) not_finite |= (std::bit_cast<std::uint32_t>(v) & 0x7f800000u) == 0x7f800000u ? 1u : 0u;
+  if (not_finite) return false;
   const float nv = m[0];
   const auto vstride = 2 + static_cast<size_t>(sectors_);
   const size_t obase = 1 + static_cast<size_t>(broadcast_) * vstride;
   const float no = m[obase];
   if (nv < 0 || nv > static_cast<float>(broadcast_) || nv != std::floor(nv)) return false;
   if (no < 0 || no > static_cast<float>(opening_capacity_) || no != std::floor(no)) return false;
+  std::uint32_t bad_range = 0;
   for (int i = 0; i < static_cast<int>(nv); ++i) {
     for (int s = 0; s < sectors_; ++s) {
       const float r = m[1 + static_cast<size_t>(i) * vstride + 2 + static_cast<size_t>(s)];
-      if (r < 0.0f || r > 255.0f || r != std::floor(r)) return false;
+      bad_range |= r >= 0.0f && r <= 255.0f && r == std::floor(r) ? 0u : 1u;
     }
   }
+  if (bad_range) return false;
   bool any = false;
   for (int i = 0; i < static_cast<int>(nv); ++i) {
     const size_t k = 1 + static_cast<size_t>(i) * vstride;

@@ -206,6 +206,18 @@ TEST(SeenMemory, AMalformedMessageIsRefusedAndChangesNothing) {
   bad = msg;
   bad[1] = std::numeric_limits<float>::quiet_NaN();
   EXPECT_FALSE(b.merge(bad));
+  // Each check on its own, wherever in the message: a range below 0 or between two steps, an
+  // infinity of either sign, a NaN among the openings.
+  for (const auto& [at, v] : std::vector<std::pair<size_t, float>>{{4, -1.0f},
+                                                                   {3 + 23, 12.5f},
+                                                                   {2, std::numeric_limits<float>::infinity()},
+                                                                   {msg.size() - 1, -std::numeric_limits<float>::infinity()},
+                                                                   {msg.size() - 2, std::numeric_limits<float>::quiet_NaN()}}) {
+    bad = msg;
+    bad[at] = v;
+    EXPECT_FALSE(b.merge(bad)) << "value " << v << " at " << at;
+  }
+  EXPECT_TRUE(SeenMemory(memory_config(), kRadiusM).merge(msg)) << "the message itself is well formed";
   EXPECT_EQ(b.viewpoint_count(), 0);
   EXPECT_TRUE(b.openings().empty());
 }
