@@ -82,10 +82,10 @@ void ExplorationModule::receive(int robot, std::span<const float> message) {
 
 void ExplorationModule::enable_seen_memory(const config::SeenConfig& config, double radius_m) {
   if (config.state_openings() < 0 || config.state_openings() > config.openings() || config.state_viewpoints() < 0 ||
-      config.state_viewpoints() > std::min(config.viewpoints(), 256)) {
+      config.state_viewpoints() > std::min(config.viewpoints(), kMaxStateViewpoints)) {
     throw BuildError("exploration module: seen.state_openings " + std::to_string(config.state_openings()) + " outside [0, " +
                      std::to_string(config.openings()) + "] or seen.state_viewpoints " + std::to_string(config.state_viewpoints()) +
-                     " outside [0, " + std::to_string(std::min(config.viewpoints(), 256)) + "]");
+                     " outside [0, " + std::to_string(std::min(config.viewpoints(), kMaxStateViewpoints)) + "]");
   }
   seen_.emplace(config, radius_m);
   state_.resize(state_.size() - 2 * static_cast<size_t>(state_openings_ + state_viewpoints_) +

@@ -233,7 +233,7 @@ bool SeenMemory::seen_among(Point2 p, std::span<const int> candidates, size_t& h
 float SeenMemory::unseen_area_m2(Point2 position, std::span<const std::uint8_t> ranges) const {
   // Its samples lie within the radius of `position`, and a viewpoint covers only points within
   // the radius and the margin of its own: the others need not be asked.
-  near_viewpoints(position, 2.0f * radius_m_ + 2.0f * kInsideMarginM, scratch_near_);
+  near_viewpoints(position, polygon_reach_m(), scratch_near_);
   size_t hint = 0;
   return uncovered_area_m2(position, ranges, [&](Point2 p) { return seen_among(p, scratch_near_, hint); });
 }
@@ -243,7 +243,7 @@ float SeenMemory::unique_area_m2(int i) const {
   const Point2 v = positions_[static_cast<size_t>(i)];
   // Only viewpoints within twice the radius can cover any of this one's polygon.
   auto& near = scratch_near_;
-  near_viewpoints(v, 2.0f * radius_m_ + 2.0f * kInsideMarginM, near);
+  near_viewpoints(v, polygon_reach_m(), near);
   near.erase(std::remove(near.begin(), near.end(), i), near.end());
   const auto ranges =
       std::span<const std::uint8_t>(ranges_).subspan(static_cast<size_t>(i * sectors_), static_cast<size_t>(sectors_));
@@ -259,13 +259,17 @@ void SeenMemory::changed(Point2 at) {
   changes_[static_cast<size_t>(changes_written_ % kChangeLog)] = {at, version_ + 1};
   ++changes_written_;
   // A viewpoint added or replaced at `at` changes the own areas of those that can overlap it.
-  const float reach = 2.0f * radius_m_ + 2.0f * kInsideMarginM;
+  const float reach = polygon_reach_m();
   for (int j = 0; j < viewpoint_count(); ++j) {
     const Point2 w = positions_[static_cast<size_t>(j)];
     if ((w.x - at.x) * (w.x - at.x) + (w.y - at.y) * (w.y - at.y) <= reach * reach)
       unique_valid_[static_cast<size_t>(j)] = false;
   }
 }
+
+float SeenMemory::polygon_reach_m() const { return 2.0f * radius_m_ + 2.0f * kInsideMarginM; }
+
+float SeenMemory::opening_reach_m() const { return opening_radius_m_ + radius_m_ + 2.0f * kInsideMarginM; }
 
 bool SeenMemory::changed_near_since(Point2 p, float reach_m, std::uint64_t since) const {
   if (since < reset_version_) return true;
@@ -329,7 +333,7 @@ float SeenMemory::unseen_share(Point2 p, float* area_m2) const {
   const int n = static_cast<int>(std::floor(opening_radius_m_ / kSampleStepM));
   const float r2 = opening_radius_m_ * opening_radius_m_;
   // The samples lie within the disc: only viewpoints that reach into it can cover them.
-  near_viewpoints(p, opening_radius_m_ + radius_m_ + 2.0f * kInsideMarginM, scratch_near_);
+  near_viewpoints(p, opening_reach_m(), scratch_near_);
   size_t hint = 0;
   for (int iy = -n; iy <= n; ++iy) {
     for (int ix = -n; ix <= n; ++ix) {
@@ -346,7 +350,7 @@ float SeenMemory::unseen_share(Point2 p, float* area_m2) const {
 void SeenMemory::refresh_openings() {
   // An opening's seen test and unseen share read only the viewpoints within this reach of it:
   // where none of those changed since it was last asked, the answers are the same as then.
-  const float reach = opening_radius_m_ + radius_m_ + 2.0f * kInsideMarginM;
+  const float reach = opening_reach_m();
   size_t out = 0;
   for (size_t i = 0; i < openings_.size(); ++i) {
     Opening o = openings_[i];
@@ -373,7 +377,7 @@ void SeenMemory::consider_opening(const Opening& o) {
   }
   // Teammates send their openings every tick: one refused as seen or as worth too little is
   // refused again while no viewpoint near it changes, without sampling its disc.
-  const float reach = opening_radius_m_ + radius_m_ + 2.0f * kInsideMarginM;
+  const float reach = opening_reach_m();
   RefusedOpening& refused = refused_openings_[point_hash(o.position) & (kRefusedOpeningSlots - 1)];
   if (refused.version != 0 && refused.position.x == o.position.x && refused.position.y == o.position.y &&
       !changed_near_since(o.position, reach, refused.version))
@@ -535,7 +539,7 @@ bool SeenMemory::merge(std::span<const float> m) {
                                                                          static_cast<size_t>(sectors_));
     const bool again = r.version != 0 && r.position.x == p.x && r.position.y == p.y &&
                        std::equal(stored.begin(), stored.end(), scratch_ranges_.begin()) &&
-                       !changed_near_since(p, 2.0f * radius_m_ + 2.0f * kInsideMarginM, r.version);
+                       !changed_near_since(p, polygon_reach_m(), r.version);
     const float gain = again ? r.gain_m2 : unseen_area_m2(p, scratch_ranges_);
     if (keep_with_gain(p, scratch_ranges_, gain)) {
       any = true;

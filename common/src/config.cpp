@@ -208,7 +208,7 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
   c.check("exploration.seen.min_unseen_share", seen.min_unseen_share(), '[', 0, 1, ']');
   c.check("exploration.seen.broadcast_viewpoints", seen.broadcast_viewpoints(), '[', 0, seen.viewpoints(), ']');
   c.check("exploration.seen.state_openings", seen.state_openings(), '[', 0, seen.openings(), ']');
-  c.check("exploration.seen.state_viewpoints", seen.state_viewpoints(), '[', 0, std::min(seen.viewpoints(), 256), ']');
+  c.check("exploration.seen.state_viewpoints", seen.state_viewpoints(), '[', 0, std::min(seen.viewpoints(), 256), ']');  // kMaxStateViewpoints
   if (seen.viewpoints() == 0 && (seen.state_openings() > 0 || seen.state_viewpoints() > 0)) {
     c.fail("exploration.seen.state_openings = " + std::to_string(seen.state_openings()) + " and state_viewpoints = " +
            std::to_string(seen.state_viewpoints()) + " read a memory: set exploration.seen.viewpoints > 0");

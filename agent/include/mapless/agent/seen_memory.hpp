@@ -39,6 +39,8 @@ inline float seen_position_from_wire(std::int16_t steps) { return static_cast<fl
 /// The most viewpoints and openings a memory may keep (exploration.seen.viewpoints, .openings).
 inline constexpr int kMaxSeenMemoryViewpoints = 1024;
 inline constexpr int kMaxSeenMemoryOpenings = 256;
+/// The most of a memory's viewpoints a policy's state may read (exploration.seen.state_viewpoints).
+inline constexpr int kMaxStateViewpoints = 256;
 
 /// The memory of one robot: its own viewpoints and openings and those its teammates sent.
 class SeenMemory {
@@ -124,6 +126,11 @@ class SeenMemory {
   // (true when the log no longer reaches back that far): what a polygon's unseen area or an
   // opening's share asked at `since` depends on is then the same.
   bool changed_near_since(Point2 p, float reach_m, std::uint64_t since) const;
+  // How far from a point the viewpoints lie that can cover any of a polygon's samples around it
+  // (twice the radius and the margin), and any of an opening's disc (its radius, the radius and
+  // the margin), metres: what those answers read, and so what a cached answer depends on.
+  float polygon_reach_m() const;
+  float opening_reach_m() const;
 
   int capacity_, sectors_, opening_capacity_, broadcast_;
   int cursor_ = 0;  // the first kept viewpoint of the next message
