@@ -33,6 +33,9 @@ constexpr size_t kRejectedSlots = 1024;
 constexpr size_t kRefusedOpeningSlots = 1024;
 // Changes of the kept viewpoints remembered (changed_near_since): a few a tick for each teammate.
 constexpr size_t kChangeLog = 256;
+// Rounding allowance of the tests of which polygons can reach a point, metres: a polygon left out
+// by them must be one that could not answer "inside", however the sample's sums round.
+constexpr float kReachSlackM = 0.01f;
 
 // atan2 in degrees, [0, 360), within 1e-3 degrees (a polynomial on the octant): the sector of a
 // point is asked for millions of times per episode, and libm's atan2f was a fifth of the time.
@@ -89,7 +92,7 @@ SeenMemory::SeenMemory(const config::SeenConfig& config, double radius_m)
   positions_.reserve(static_cast<size_t>(capacity_));
   ranges_.reserve(static_cast<size_t>(capacity_ * sectors_));
   openings_.reserve(static_cast<size_t>(opening_capacity_));
-  unique_valid_.reserve(static_cast<size_t>(capacity_));
+  unique_state_.reserve(static_cast<size_t>(capacity_));
   unique_m2_.reserve(static_cast<size_t>(capacity_));
   scratch_near_.reserve(static_cast<size_t>(capacity_));
   scratch_by_distance_.reserve(static_cast<size_t>(capacity_));
@@ -100,6 +103,15 @@ SeenMemory::SeenMemory(const config::SeenConfig& config, double radius_m)
   refused_openings_.assign(kRefusedOpeningSlots, {});
   scratch_ranges_.resize(static_cast<size_t>(sectors_));
   scratch_beams_.reserve(kNumBeams);
+  const float width = 2.0f * kPi / static_cast<float>(sectors_);
+  for (int s = 0; s < sectors_; ++s) {
+    for (const float off : {-0.25f, 0.25f}) {
+      const float a = (static_cast<float>(s) + off) * width;
+      ray_dirs_.push_back({std::cos(a), std::sin(a)});
+    }
+  }
+  // Accumulated as the sampling loops once accumulated them, so the samples lie where they did.
+  for (float r = 0.5f * kSampleStepM; r <= radius_m_; r += kSampleStepM) sample_r_.push_back(r);
 }
 
 void SeenMemory::reset() {
@@ -110,7 +122,7 @@ void SeenMemory::reset() {
   min_range_.clear();
   max_range_.clear();
   cursor_ = 0;
-  unique_valid_.clear();
+  unique_state_.clear();
   unique_m2_.clear();
   openings_.clear();
   opening_checked_.clear();
@@ -184,30 +196,31 @@ bool SeenMemory::seen(Point2 p) const {
 
 template <class Covered>
 float SeenMemory::uncovered_area_m2(Point2 v, std::span<const std::uint8_t> ranges, const Covered& covered) const {
-  // Two rays per sector, at a quarter of its width either side of its centre, sampled every
-  // kSampleStepM; each sample stands for its ring segment's area.
+  // Two rays per sector, at a quarter of its width either side of its centre (ray_dirs_), sampled
+  // every kSampleStepM; each sample stands for its ring segment's area.
   const float width = 2.0f * kPi / static_cast<float>(sectors_);
   float area = 0.0f;
   for (int s = 0; s < sectors_; ++s) {
     const float range = static_cast<float>(ranges[static_cast<size_t>(s)]) / 255.0f * radius_m_;
-    for (const float off : {-0.25f, 0.25f}) {
-      const float a = (static_cast<float>(s) + off) * width;
-      const float c = std::cos(a), sn = std::sin(a);
-      for (float r = 0.5f * kSampleStepM; r <= range; r += kSampleStepM) {
-        if (!covered(Point2{v.x + r * c, v.y + r * sn})) area += r * kSampleStepM * 0.5f * width;
+    for (int side = 0; side < 2; ++side) {
+      const Point2 d = ray_dirs_[static_cast<size_t>(2 * s + side)];
+      for (size_t k = 0; k < sample_r_.size() && sample_r_[k] <= range; ++k) {
+        const float r = sample_r_[k];
+        if (!covered(Point2{v.x + r * d.x, v.y + r * d.y})) area += r * kSampleStepM * 0.5f * width;
       }
     }
   }
   return area;
 }
 
-void SeenMemory::near_viewpoints(Point2 at, float reach_m, std::vector<int>& out) const {
+void SeenMemory::near_viewpoints(Point2 at, float extent_m, std::vector<int>& out) const {
   auto& by_distance = scratch_by_distance_;
   by_distance.clear();
   for (int j = 0; j < viewpoint_count(); ++j) {
     const Point2 w = positions_[static_cast<size_t>(j)];
     const float d2 = (w.x - at.x) * (w.x - at.x) + (w.y - at.y) * (w.y - at.y);
-    if (d2 <= reach_m * reach_m) by_distance.emplace_back(d2, j);
+    const float reach = extent_m + reach_m(j);
+    if (d2 <= reach * reach) by_distance.emplace_back(d2, j);
   }
   // Nearest first: the points asked about lie around `at`, so the nearest viewpoints are the
   // likeliest to hold them and a "seen" is answered after fewer polygons (the answer is the same
@@ -215,6 +228,10 @@ void SeenMemory::near_viewpoints(Point2 at, float reach_m, std::vector<int>& out
   std::sort(by_distance.begin(), by_distance.end());
   out.clear();
   for (const auto& [d2, j] : by_distance) out.push_back(j);
+}
+
+float SeenMemory::reach_m(int j) const {
+  return static_cast<float>(max_range_[static_cast<size_t>(j)]) / 255.0f * radius_m_ + kInsideMarginM + kReachSlackM;
 }
 
 bool SeenMemory::seen_among(Point2 p, std::span<const int> candidates, size_t& hint) const {
@@ -231,39 +248,72 @@ bool SeenMemory::seen_among(Point2 p, std::span<const int> candidates, size_t& h
 }
 
 float SeenMemory::unseen_area_m2(Point2 position, std::span<const std::uint8_t> ranges) const {
-  // Its samples lie within the radius of `position`, and a viewpoint covers only points within
-  // the radius and the margin of its own: the others need not be asked.
-  near_viewpoints(position, polygon_reach_m(), scratch_near_);
+  // Its samples lie within its largest range of `position`, and a viewpoint covers only points
+  // within its own largest range and the margin: the others need not be asked.
+  near_viewpoints(position, static_cast<float>(*std::max_element(ranges.begin(), ranges.end())) / 255.0f * radius_m_,
+                  scratch_near_);
   size_t hint = 0;
   return uncovered_area_m2(position, ranges, [&](Point2 p) { return seen_among(p, scratch_near_, hint); });
 }
 
 float SeenMemory::unique_area_m2(int i) const {
-  if (unique_valid_[static_cast<size_t>(i)]) return unique_m2_[static_cast<size_t>(i)];
+  if (unique_state_[static_cast<size_t>(i)] == kUniqueExact) return unique_m2_[static_cast<size_t>(i)];
   const Point2 v = positions_[static_cast<size_t>(i)];
-  // Only viewpoints within twice the radius can cover any of this one's polygon.
+  // Only viewpoints whose polygons reach into this one's can cover any of it.
   auto& near = scratch_near_;
-  near_viewpoints(v, polygon_reach_m(), near);
+  near_viewpoints(v, static_cast<float>(max_range_[static_cast<size_t>(i)]) / 255.0f * radius_m_, near);
   near.erase(std::remove(near.begin(), near.end(), i), near.end());
   const auto ranges =
       std::span<const std::uint8_t>(ranges_).subspan(static_cast<size_t>(i * sectors_), static_cast<size_t>(sectors_));
   size_t hint = 0;
   const float area = uncovered_area_m2(v, ranges, [&](Point2 p) { return seen_among(p, near, hint); });
   unique_m2_[static_cast<size_t>(i)] = area;
-  unique_valid_[static_cast<size_t>(i)] = true;
+  unique_state_[static_cast<size_t>(i)] = kUniqueExact;
   return area;
 }
 
-void SeenMemory::changed(Point2 at) {
+bool SeenMemory::fully_covered(int i) const {
+  const auto u = static_cast<size_t>(i);
+  if (unique_state_[u] == kUniqueExact) return unique_m2_[u] == 0.0f;
+  if (unique_state_[u] == kUniquePositive) return false;
+  const Point2 v = positions_[u];
+  auto& near = scratch_near_;
+  near_viewpoints(v, static_cast<float>(max_range_[u]) / 255.0f * radius_m_, near);
+  near.erase(std::remove(near.begin(), near.end(), i), near.end());
+  // The samples of unique_area_m2, each with a positive share of the area: the area is 0 exactly
+  // when every one is covered. Outermost first along each ray, where the uncovered ones lie.
+  size_t hint = 0;
+  for (int s = 0; s < sectors_; ++s) {
+    const float range = static_cast<float>(ranges_[u * static_cast<size_t>(sectors_) + static_cast<size_t>(s)]) / 255.0f * radius_m_;
+    const auto samples = static_cast<int>(std::upper_bound(sample_r_.begin(), sample_r_.end(), range) - sample_r_.begin());
+    for (int side = 0; side < 2; ++side) {
+      const Point2 d = ray_dirs_[static_cast<size_t>(2 * s + side)];
+      for (int k = samples - 1; k >= 0; --k) {
+        const float r = sample_r_[static_cast<size_t>(k)];
+        if (!seen_among(Point2{v.x + r * d.x, v.y + r * d.y}, near, hint)) {
+          unique_state_[u] = kUniquePositive;
+          return false;
+        }
+      }
+    }
+  }
+  unique_m2_[u] = 0.0f;
+  unique_state_[u] = kUniqueExact;
+  return true;
+}
+
+void SeenMemory::changed(Point2 at, std::uint8_t max_range) {
   // Called just before the change's ++version_: it is logged with the version it makes.
   changes_[static_cast<size_t>(changes_written_ % kChangeLog)] = {at, version_ + 1};
   ++changes_written_;
-  // A viewpoint added or replaced at `at` changes the own areas of those that can overlap it.
-  const float reach = polygon_reach_m();
+  // A polygon added or removed at `at` changes the own areas of those it can overlap: those whose
+  // largest range and its own reach each other (the same test as unique_area_m2's neighbours).
+  const float extent = static_cast<float>(max_range) / 255.0f * radius_m_;
   for (int j = 0; j < viewpoint_count(); ++j) {
     const Point2 w = positions_[static_cast<size_t>(j)];
+    const float reach = extent + reach_m(j);
     if ((w.x - at.x) * (w.x - at.x) + (w.y - at.y) * (w.y - at.y) <= reach * reach)
-      unique_valid_[static_cast<size_t>(j)] = false;
+      unique_state_[static_cast<size_t>(j)] = kUniqueStale;
   }
 }
 
@@ -300,30 +350,38 @@ bool SeenMemory::keep_with_gain(Point2 position, std::span<const std::uint8_t> r
     ranges_.insert(ranges_.end(), ranges.begin(), ranges.end());
     min_range_.push_back(*lo);
     max_range_.push_back(*hi);
-    unique_valid_.push_back(false);
+    unique_state_.push_back(kUniqueStale);
     unique_m2_.push_back(0.0f);
-    changed(position);
+    changed(position, *hi);
     ++version_;
     return true;
   }
-  // Full: the viewpoint that the others cover most goes, if the new one adds more than it does.
+  // Full: the viewpoint that the others cover most goes (the first of the most covered), if the
+  // new one adds more than it does. Most often some viewpoint is covered whole: the first such is
+  // the one, found without the exact areas of those before it.
   int worst = -1;
   float worst_area = 0.0f;
-  for (int i = 0; i < viewpoint_count(); ++i) {
-    const float a = unique_area_m2(i);
-    if (worst < 0 || a < worst_area) {
-      worst = i;
-      worst_area = a;
+  for (int i = 0; i < viewpoint_count() && worst < 0; ++i) {
+    if (fully_covered(i)) worst = i;
+  }
+  if (worst < 0) {
+    for (int i = 0; i < viewpoint_count(); ++i) {
+      const float a = unique_area_m2(i);
+      if (worst < 0 || a < worst_area) {
+        worst = i;
+        worst_area = a;
+      }
     }
   }
   if (!(gain > worst_area) && !covers_opening) return false;
   const Point2 gone = positions_[static_cast<size_t>(worst)];
+  const std::uint8_t gone_max = max_range_[static_cast<size_t>(worst)];
   positions_[static_cast<size_t>(worst)] = position;
   std::copy(ranges.begin(), ranges.end(), ranges_.begin() + static_cast<std::ptrdiff_t>(worst * sectors_));
   min_range_[static_cast<size_t>(worst)] = *lo;
   max_range_[static_cast<size_t>(worst)] = *hi;
-  changed(gone);
-  changed(position);
+  changed(gone, gone_max);
+  changed(position, *hi);
   ++version_;
   return true;
 }
@@ -333,7 +391,7 @@ float SeenMemory::unseen_share(Point2 p, float* area_m2) const {
   const int n = static_cast<int>(std::floor(opening_radius_m_ / kSampleStepM));
   const float r2 = opening_radius_m_ * opening_radius_m_;
   // The samples lie within the disc: only viewpoints that reach into it can cover them.
-  near_viewpoints(p, opening_reach_m(), scratch_near_);
+  near_viewpoints(p, opening_radius_m_, scratch_near_);
   size_t hint = 0;
   for (int iy = -n; iy <= n; ++iy) {
     for (int ix = -n; ix <= n; ++ix) {

@@ -107,8 +107,12 @@ class SeenMemory {
   float unseen_share(Point2 p, float* area_m2) const;
   void refresh_openings();
   int sector_of(float dx, float dy) const;
-  // The kept viewpoints within reach_m of `at`, in order, into `out`.
-  void near_viewpoints(Point2 at, float reach_m, std::vector<int>& out) const;
+  // The kept viewpoints whose polygons (with the margin) can reach a point within extent_m of
+  // `at`, nearest first, into `out`.
+  void near_viewpoints(Point2 at, float extent_m, std::vector<int>& out) const;
+  // How far from its position viewpoint j can answer "inside": its largest range, the margin and
+  // a rounding allowance, metres.
+  float reach_m(int j) const;
   // seen(p) asked of `candidates` only: the same answer when they hold every viewpoint within the
   // radius and the margin of p. candidates[hint] is asked first; `hint` becomes the one that held p.
   bool seen_among(Point2 p, std::span<const int> candidates, size_t& hint) const;
@@ -119,9 +123,12 @@ class SeenMemory {
   float uncovered_area_m2(Point2 v, std::span<const std::uint8_t> ranges, const Covered& covered) const;
   // Area of viewpoint i covered by no other kept viewpoint, m^2 (cached).
   float unique_area_m2(int i) const;
-  // Marks the cached own areas of the viewpoints that can overlap a polygon at `at` as stale, and
-  // logs the change (changed_near_since).
-  void changed(Point2 at);
+  // Whether unique_area_m2(i) is 0 (every sample of it covered by another), stopping at the first
+  // sample that is not; cached as unique_area_m2 is.
+  bool fully_covered(int i) const;
+  // Marks the cached own areas of the viewpoints that can overlap a polygon at `at` whose largest
+  // range is `max_range` (a byte) as stale, and logs the change (changed_near_since).
+  void changed(Point2 at, std::uint8_t max_range);
   // Whether a kept viewpoint within reach_m of `p` was added or replaced after version `since`
   // (true when the log no longer reaches back that far): what a polygon's unseen area or an
   // opening's share asked at `since` depends on is then the same.
@@ -144,7 +151,9 @@ class SeenMemory {
   std::vector<Opening> openings_;
   // Each kept viewpoint's area that no other covers (unique_area_m2), cached until a viewpoint
   // near it changes.
-  mutable std::vector<bool> unique_valid_;
+  // kUniqueExact: unique_m2_ holds it; kUniquePositive: above 0, not computed (fully_covered).
+  static constexpr std::uint8_t kUniqueStale = 0, kUniqueExact = 1, kUniquePositive = 2;
+  mutable std::vector<std::uint8_t> unique_state_;
   mutable std::vector<float> unique_m2_;
   mutable std::vector<int> scratch_near_;
   mutable std::vector<std::pair<float, int>> scratch_by_distance_;
@@ -180,6 +189,8 @@ class SeenMemory {
   std::vector<RefusedOpening> refused_openings_;
   std::vector<std::uint8_t> scratch_ranges_;
   mutable std::vector<float> scratch_beams_;  // compress()'s working copy of a sector's beams
+  std::vector<float> sample_r_;   // the sampled radii along a ray, up to the radius, metres
+  std::vector<Point2> ray_dirs_;  // the sampled rays' directions, two per sector (uncovered_area_m2)
 };
 
 }  // namespace mapless
