@@ -172,8 +172,9 @@ bool SeenMemory::inside_polygon(Point2 v, std::span<const std::uint8_t> ranges, 
 }
 
 bool SeenMemory::inside(int i, Point2 p, float margin_m) const {
-  // The same answer as the polygon's, by its smallest and largest range first (the same
-  // arithmetic as inside_polygon's, so no point near an edge is answered otherwise).
+  // The same answer as the polygon's, by its smallest and largest range first, with the same
+  // arithmetic as inside_polygon's, so no point near an edge is answered otherwise (past the
+  // largest range inside_polygon's reach test and its test at the centre decide nothing more).
   const auto u = static_cast<size_t>(i);
   const float dx = p.x - positions_[u].x, dy = p.y - positions_[u].y;
   const float d2 = dx * dx + dy * dy;
@@ -181,10 +182,10 @@ bool SeenMemory::inside(int i, Point2 p, float margin_m) const {
   if (d2 <= lo * lo) return true;
   const float hi = static_cast<float>(max_range_[u]) / 255.0f * radius_m_ + margin_m;
   if (d2 > hi * hi) return false;
-  return inside_polygon(
-      positions_[static_cast<size_t>(i)],
-      std::span<const std::uint8_t>(ranges_).subspan(static_cast<size_t>(i * sectors_), static_cast<size_t>(sectors_)),
-      p, margin_m);
+  const float r =
+      static_cast<float>(ranges_[u * static_cast<size_t>(sectors_) + static_cast<size_t>(sector_of(dx, dy))]) / 255.0f * radius_m_ +
+      margin_m;
+  return d2 <= r * r;
 }
 
 bool SeenMemory::seen(Point2 p) const {
@@ -229,6 +230,8 @@ void SeenMemory::near_viewpoints(Point2 at, float extent_m, std::vector<int>& ou
   out.clear();
   for (const auto& [d2, j] : by_distance) out.push_back(j);
 }
+
+float SeenMemory::range_m(std::uint8_t range) const { return static_cast<float>(range) / 255.0f * radius_m_; }
 
 float SeenMemory::reach_m(int j) const {
   return static_cast<float>(max_range_[static_cast<size_t>(j)]) / 255.0f * radius_m_ + kInsideMarginM + kReachSlackM;
@@ -304,11 +307,11 @@ bool SeenMemory::fully_covered(int i) const {
 
 void SeenMemory::changed(Point2 at, std::uint8_t max_range) {
   // Called just before the change's ++version_: it is logged with the version it makes.
-  changes_[static_cast<size_t>(changes_written_ % kChangeLog)] = {at, version_ + 1};
+  const float extent = static_cast<float>(max_range) / 255.0f * radius_m_;
+  changes_[static_cast<size_t>(changes_written_ % kChangeLog)] = {at, extent + kInsideMarginM + kReachSlackM, version_ + 1};
   ++changes_written_;
   // A polygon added or removed at `at` changes the own areas of those it can overlap: those whose
   // largest range and its own reach each other (the same test as unique_area_m2's neighbours).
-  const float extent = static_cast<float>(max_range) / 255.0f * radius_m_;
   for (int j = 0; j < viewpoint_count(); ++j) {
     const Point2 w = positions_[static_cast<size_t>(j)];
     const float reach = extent + reach_m(j);
@@ -317,18 +320,15 @@ void SeenMemory::changed(Point2 at, std::uint8_t max_range) {
   }
 }
 
-float SeenMemory::polygon_reach_m() const { return 2.0f * radius_m_ + 2.0f * kInsideMarginM; }
-
-float SeenMemory::opening_reach_m() const { return opening_radius_m_ + radius_m_ + 2.0f * kInsideMarginM; }
-
-bool SeenMemory::changed_near_since(Point2 p, float reach_m, std::uint64_t since) const {
+bool SeenMemory::changed_near_since(Point2 p, float extent_m, std::uint64_t since) const {
   if (since < reset_version_) return true;
   if (since >= version_) return false;
   const std::uint64_t n = std::min<std::uint64_t>(changes_written_, kChangeLog);
   for (std::uint64_t k = 0; k < n; ++k) {
     const Change& c = changes_[static_cast<size_t>((changes_written_ - 1 - k) % kChangeLog)];
     if (c.version <= since) return false;
-    if ((c.at.x - p.x) * (c.at.x - p.x) + (c.at.y - p.y) * (c.at.y - p.y) <= reach_m * reach_m) return true;
+    const float reach = extent_m + c.reach_m;
+    if ((c.at.x - p.x) * (c.at.x - p.x) + (c.at.y - p.y) * (c.at.y - p.y) <= reach * reach) return true;
   }
   // Every change since `since` was asked only if the log never wrapped.
   return changes_written_ > kChangeLog;
@@ -406,9 +406,9 @@ float SeenMemory::unseen_share(Point2 p, float* area_m2) const {
 }
 
 void SeenMemory::refresh_openings() {
-  // An opening's seen test and unseen share read only the viewpoints within this reach of it:
+  // An opening's seen test and unseen share read only the viewpoints that reach into its disc:
   // where none of those changed since it was last asked, the answers are the same as then.
-  const float reach = opening_reach_m();
+  const float reach = opening_radius_m_;
   size_t out = 0;
   for (size_t i = 0; i < openings_.size(); ++i) {
     Opening o = openings_[i];
@@ -435,7 +435,7 @@ void SeenMemory::consider_opening(const Opening& o) {
   }
   // Teammates send their openings every tick: one refused as seen or as worth too little is
   // refused again while no viewpoint near it changes, without sampling its disc.
-  const float reach = opening_reach_m();
+  const float reach = opening_radius_m_;
   RefusedOpening& refused = refused_openings_[point_hash(o.position) & (kRefusedOpeningSlots - 1)];
   if (refused.version != 0 && refused.position.x == o.position.x && refused.position.y == o.position.y &&
       !changed_near_since(o.position, reach, refused.version))
@@ -597,7 +597,7 @@ bool SeenMemory::merge(std::span<const float> m) {
                                                                          static_cast<size_t>(sectors_));
     const bool again = r.version != 0 && r.position.x == p.x && r.position.y == p.y &&
                        std::equal(stored.begin(), stored.end(), scratch_ranges_.begin()) &&
-                       !changed_near_since(p, polygon_reach_m(), r.version);
+                       !changed_near_since(p, range_m(*std::max_element(stored.begin(), stored.end())), r.version);
     const float gain = again ? r.gain_m2 : unseen_area_m2(p, scratch_ranges_);
     if (keep_with_gain(p, scratch_ranges_, gain)) {
       any = true;

@@ -129,15 +129,12 @@ class SeenMemory {
   // Marks the cached own areas of the viewpoints that can overlap a polygon at `at` whose largest
   // range is `max_range` (a byte) as stale, and logs the change (changed_near_since).
   void changed(Point2 at, std::uint8_t max_range);
-  // Whether a kept viewpoint within reach_m of `p` was added or replaced after version `since`
-  // (true when the log no longer reaches back that far): what a polygon's unseen area or an
-  // opening's share asked at `since` depends on is then the same.
-  bool changed_near_since(Point2 p, float reach_m, std::uint64_t since) const;
-  // How far from a point the viewpoints lie that can cover any of a polygon's samples around it
-  // (twice the radius and the margin), and any of an opening's disc (its radius, the radius and
-  // the margin), metres: what those answers read, and so what a cached answer depends on.
-  float polygon_reach_m() const;
-  float opening_reach_m() const;
+  // Whether a kept viewpoint whose polygon can reach within extent_m of `p` was added or removed
+  // after version `since` (true when the log no longer reaches back that far): what a polygon's
+  // unseen area or an opening's share asked at `since` depends on is otherwise the same.
+  bool changed_near_since(Point2 p, float extent_m, std::uint64_t since) const;
+  // A sector range byte in metres.
+  float range_m(std::uint8_t range) const;
 
   int capacity_, sectors_, opening_capacity_, broadcast_;
   int cursor_ = 0;  // the first kept viewpoint of the next message
@@ -173,6 +170,7 @@ class SeenMemory {
   // version it made. The version of the last reset() is where the log begins.
   struct Change {
     Point2 at;
+    float reach_m = 0.0f;  // how far from `at` the polygon could answer "inside" (reach_m(j))
     std::uint64_t version = 0;
   };
   std::vector<Change> changes_;
