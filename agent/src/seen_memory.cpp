@@ -42,14 +42,24 @@ constexpr float kReachSlackM = 0.01f;
 float angle_deg(float dy, float dx) {
   const float ax = std::abs(dx), ay = std::abs(dy);
   const float mx = std::max(ax, ay), mn = std::min(ax, ay);
-  if (mx == 0.0f) return 0.0f;
-  const float a = mn / mx, q = a * a;
+  // At the origin a = 0 gives 0 degrees with no branch (loops over samples vectorise).
+  const float a = mx > 0.0f ? mn / mx : 0.0f, q = a * a;
   float r = ((-0.0464964749f * q + 0.15931422f) * q - 0.327622764f) * q * a + a;
   if (ay > ax) r = 0.5f * kPi - r;
   if (dx < 0.0f) r = kPi - r;
   float deg = r * (180.0f / kPi);
   if (dy < 0.0f) deg = 360.0f - deg;
   return deg >= 360.0f ? deg - 360.0f : deg;
+}
+
+// The sector of direction (dx, dy) among `sectors` centred on 0, 360/sectors ... degrees. deg is
+// in [0, 360), so the quotient is at most `sectors` and one subtraction wraps it: no modulo, so
+// that the loops over samples (cover_samples) vectorise with the same arithmetic.
+inline int sector_at(float dx, float dy, int sectors) {
+  const float deg = angle_deg(dy, dx);
+  const float width = 360.0f / static_cast<float>(sectors);
+  const int s = static_cast<int>((deg + 0.5f * width) / width);
+  return s >= sectors ? s - sectors : s;
 }
 
 std::string range_text(const char* field, double v, const char* range) {
@@ -103,6 +113,7 @@ SeenMemory::SeenMemory(const config::SeenConfig& config, double radius_m)
   refused_openings_.assign(kRefusedOpeningSlots, {});
   scratch_ranges_.resize(static_cast<size_t>(sectors_));
   scratch_beams_.reserve(kNumBeams);
+  samples_.range_m.resize(static_cast<size_t>(sectors_));
   const float width = 2.0f * kPi / static_cast<float>(sectors_);
   for (int s = 0; s < sectors_; ++s) {
     for (const float off : {-0.25f, 0.25f}) {
@@ -150,11 +161,7 @@ float SeenMemory::sector_range_m(int i, int s) const {
   return static_cast<float>(ranges_[static_cast<size_t>(i * sectors_ + s)]) / 255.0f * radius_m_;
 }
 
-int SeenMemory::sector_of(float dx, float dy) const {
-  const float deg = angle_deg(dy, dx);
-  const float width = 360.0f / static_cast<float>(sectors_);
-  return static_cast<int>((deg + 0.5f * width) / width) % sectors_;
-}
+int SeenMemory::sector_of(float dx, float dy) const { return sector_at(dx, dy, sectors_); }
 
 float SeenMemory::range_towards_m(int i, Point2 p) const {
   const Point2 v = positions_[static_cast<size_t>(i)];
@@ -195,21 +202,88 @@ bool SeenMemory::seen(Point2 p) const {
   return false;
 }
 
-template <class Covered>
-float SeenMemory::uncovered_area_m2(Point2 v, std::span<const std::uint8_t> ranges, const Covered& covered) const {
+void SeenMemory::polygon_samples(Point2 v, std::span<const std::uint8_t> ranges) const {
   // Two rays per sector, at a quarter of its width either side of its centre (ray_dirs_), sampled
-  // every kSampleStepM; each sample stands for its ring segment's area.
-  const float width = 2.0f * kPi / static_cast<float>(sectors_);
-  float area = 0.0f;
+  // every kSampleStepM along them (sample_r_).
+  auto& q = samples_;
+  q.x.clear();
+  q.y.clear();
+  q.r.clear();
   for (int s = 0; s < sectors_; ++s) {
     const float range = static_cast<float>(ranges[static_cast<size_t>(s)]) / 255.0f * radius_m_;
     for (int side = 0; side < 2; ++side) {
       const Point2 d = ray_dirs_[static_cast<size_t>(2 * s + side)];
       for (size_t k = 0; k < sample_r_.size() && sample_r_[k] <= range; ++k) {
         const float r = sample_r_[k];
-        if (!covered(Point2{v.x + r * d.x, v.y + r * d.y})) area += r * kSampleStepM * 0.5f * width;
+        q.x.push_back(v.x + r * d.x);
+        q.y.push_back(v.y + r * d.y);
+        q.r.push_back(r);
       }
     }
+  }
+}
+
+size_t SeenMemory::cover_samples(std::span<const int> candidates) const {
+  auto& q = samples_;
+  const size_t n = q.x.size();
+  q.covered.assign(n, 0);
+  q.open.resize(n);
+  q.ox.resize(n);
+  q.oy.resize(n);
+  q.in.resize(n);
+  for (size_t k = 0; k < n; ++k) {
+    q.open[k] = static_cast<int>(k);
+    q.ox[k] = q.x[k];
+    q.oy[k] = q.y[k];
+  }
+  size_t open = n;
+  // Polygon by polygon over the samples not yet covered: the same point test as inside()'s, each
+  // sample at once, with no branch (which polygon covers a sample does not change whether one does).
+  const int sectors = sectors_;
+  for (const int j : candidates) {
+    if (open == 0) break;
+    const auto u = static_cast<size_t>(j);
+    const float px = positions_[u].x, py = positions_[u].y;
+    const float lo = static_cast<float>(min_range_[u]) / 255.0f * radius_m_ + kInsideMarginM;
+    const float hi = static_cast<float>(max_range_[u]) / 255.0f * radius_m_ + kInsideMarginM;
+    const float lo2 = lo * lo, hi2 = hi * hi;
+    float* rm = q.range_m.data();
+    for (int s = 0; s < sectors; ++s)
+      rm[s] = static_cast<float>(ranges_[u * static_cast<size_t>(sectors) + static_cast<size_t>(s)]) / 255.0f * radius_m_ +
+              kInsideMarginM;
+    const float* ox = q.ox.data();
+    const float* oy = q.oy.data();
+    std::int32_t* in = q.in.data();
+    for (size_t k = 0; k < open; ++k) {
+      const float dx = ox[k] - px, dy = oy[k] - py;
+      const float d2 = dx * dx + dy * dy;
+      const float r = rm[sector_at(dx, dy, sectors)];
+      in[k] = (d2 <= lo2) | ((d2 <= hi2) & (d2 <= r * r));
+    }
+    size_t kept = 0;
+    for (size_t k = 0; k < open; ++k) {
+      if (in[k]) {
+        q.covered[static_cast<size_t>(q.open[k])] = 1;
+      } else {
+        q.open[kept] = q.open[k];
+        q.ox[kept] = q.ox[k];
+        q.oy[kept] = q.oy[k];
+        ++kept;
+      }
+    }
+    open = kept;
+  }
+  return open;
+}
+
+float SeenMemory::uncovered_area_m2(std::span<const int> candidates) const {
+  cover_samples(candidates);
+  // Each uncovered sample stands for its ring segment's area, added in the samples' order.
+  const float width = 2.0f * kPi / static_cast<float>(sectors_);
+  float area = 0.0f;
+  for (size_t k = 0; k < samples_.r.size(); ++k) {
+    const float r = samples_.r[k];
+    if (!samples_.covered[k]) area += r * kSampleStepM * 0.5f * width;
   }
   return area;
 }
@@ -237,26 +311,13 @@ float SeenMemory::reach_m(int j) const {
   return static_cast<float>(max_range_[static_cast<size_t>(j)]) / 255.0f * radius_m_ + kInsideMarginM + kReachSlackM;
 }
 
-bool SeenMemory::seen_among(Point2 p, std::span<const int> candidates, size_t& hint) const {
-  // The points are asked in order along rays and rows, so the viewpoint that held the last one is
-  // the likeliest to hold this one: it is asked first.
-  if (hint < candidates.size() && inside(candidates[hint], p, kInsideMarginM)) return true;
-  for (size_t k = 0; k < candidates.size(); ++k) {
-    if (k != hint && inside(candidates[k], p, kInsideMarginM)) {
-      hint = k;
-      return true;
-    }
-  }
-  return false;
-}
-
 float SeenMemory::unseen_area_m2(Point2 position, std::span<const std::uint8_t> ranges) const {
   // Its samples lie within its largest range of `position`, and a viewpoint covers only points
   // within its own largest range and the margin: the others need not be asked.
   near_viewpoints(position, static_cast<float>(*std::max_element(ranges.begin(), ranges.end())) / 255.0f * radius_m_,
                   scratch_near_);
-  size_t hint = 0;
-  return uncovered_area_m2(position, ranges, [&](Point2 p) { return seen_among(p, scratch_near_, hint); });
+  polygon_samples(position, ranges);
+  return uncovered_area_m2(scratch_near_);
 }
 
 float SeenMemory::unique_area_m2(int i) const {
@@ -268,8 +329,8 @@ float SeenMemory::unique_area_m2(int i) const {
   near.erase(std::remove(near.begin(), near.end(), i), near.end());
   const auto ranges =
       std::span<const std::uint8_t>(ranges_).subspan(static_cast<size_t>(i * sectors_), static_cast<size_t>(sectors_));
-  size_t hint = 0;
-  const float area = uncovered_area_m2(v, ranges, [&](Point2 p) { return seen_among(p, near, hint); });
+  polygon_samples(v, ranges);
+  const float area = uncovered_area_m2(near);
   unique_m2_[static_cast<size_t>(i)] = area;
   unique_state_[static_cast<size_t>(i)] = kUniqueExact;
   return area;
@@ -284,21 +345,12 @@ bool SeenMemory::fully_covered(int i) const {
   near_viewpoints(v, static_cast<float>(max_range_[u]) / 255.0f * radius_m_, near);
   near.erase(std::remove(near.begin(), near.end(), i), near.end());
   // The samples of unique_area_m2, each with a positive share of the area: the area is 0 exactly
-  // when every one is covered. Outermost first along each ray, where the uncovered ones lie.
-  size_t hint = 0;
-  for (int s = 0; s < sectors_; ++s) {
-    const float range = static_cast<float>(ranges_[u * static_cast<size_t>(sectors_) + static_cast<size_t>(s)]) / 255.0f * radius_m_;
-    const auto samples = static_cast<int>(std::upper_bound(sample_r_.begin(), sample_r_.end(), range) - sample_r_.begin());
-    for (int side = 0; side < 2; ++side) {
-      const Point2 d = ray_dirs_[static_cast<size_t>(2 * s + side)];
-      for (int k = samples - 1; k >= 0; --k) {
-        const float r = sample_r_[static_cast<size_t>(k)];
-        if (!seen_among(Point2{v.x + r * d.x, v.y + r * d.y}, near, hint)) {
-          unique_state_[u] = kUniquePositive;
-          return false;
-        }
-      }
-    }
+  // when every one is covered.
+  polygon_samples(v, std::span<const std::uint8_t>(ranges_).subspan(u * static_cast<size_t>(sectors_),
+                                                                    static_cast<size_t>(sectors_)));
+  if (cover_samples(near) > 0) {
+    unique_state_[u] = kUniquePositive;
+    return false;
   }
   unique_m2_[u] = 0.0f;
   unique_state_[u] = kUniqueExact;
@@ -387,20 +439,23 @@ bool SeenMemory::keep_with_gain(Point2 position, std::span<const std::uint8_t> r
 }
 
 float SeenMemory::unseen_share(Point2 p, float* area_m2) const {
-  int total = 0, unseen = 0;
   const int n = static_cast<int>(std::floor(opening_radius_m_ / kSampleStepM));
   const float r2 = opening_radius_m_ * opening_radius_m_;
   // The samples lie within the disc: only viewpoints that reach into it can cover them.
   near_viewpoints(p, opening_radius_m_, scratch_near_);
-  size_t hint = 0;
+  auto& q = samples_;
+  q.x.clear();
+  q.y.clear();
   for (int iy = -n; iy <= n; ++iy) {
     for (int ix = -n; ix <= n; ++ix) {
       const float dx = static_cast<float>(ix) * kSampleStepM, dy = static_cast<float>(iy) * kSampleStepM;
       if (dx * dx + dy * dy > r2) continue;
-      ++total;
-      if (!seen_among({p.x + dx, p.y + dy}, scratch_near_, hint)) ++unseen;
+      q.x.push_back(p.x + dx);
+      q.y.push_back(p.y + dy);
     }
   }
+  const auto total = static_cast<int>(q.x.size());
+  const auto unseen = static_cast<int>(cover_samples(scratch_near_));
   if (area_m2) *area_m2 = static_cast<float>(unseen) * kSampleStepM * kSampleStepM;
   return total > 0 ? static_cast<float>(unseen) / static_cast<float>(total) : 0.0f;
 }

@@ -113,14 +113,15 @@ class SeenMemory {
   // How far from its position viewpoint j can answer "inside": its largest range, the margin and
   // a rounding allowance, metres.
   float reach_m(int j) const;
-  // seen(p) asked of `candidates` only: the same answer when they hold every viewpoint within the
-  // radius and the margin of p. candidates[hint] is asked first; `hint` becomes the one that held p.
-  bool seen_among(Point2 p, std::span<const int> candidates, size_t& hint) const;
   bool inside(int i, Point2 p, float margin_m) const;
   bool inside_polygon(Point2 v, std::span<const std::uint8_t> ranges, Point2 p, float margin_m) const;
-  // Sampled area of the polygon at v with these ranges where `covered` (a point) is false, m^2.
-  template <class Covered>
-  float uncovered_area_m2(Point2 v, std::span<const std::uint8_t> ranges, const Covered& covered) const;
+  // The samples of the polygon at v with these ranges into samples_ (their points and radii).
+  void polygon_samples(Point2 v, std::span<const std::uint8_t> ranges) const;
+  // Marks which of samples_' points some polygon of `candidates` holds (the test of inside());
+  // returns how many none holds.
+  size_t cover_samples(std::span<const int> candidates) const;
+  // The sampled area of samples_' polygon that no polygon of `candidates` holds, m^2.
+  float uncovered_area_m2(std::span<const int> candidates) const;
   // Area of viewpoint i covered by no other kept viewpoint, m^2 (cached).
   float unique_area_m2(int i) const;
   // Whether unique_area_m2(i) is 0 (every sample of it covered by another), stopping at the first
@@ -187,6 +188,16 @@ class SeenMemory {
   std::vector<RefusedOpening> refused_openings_;
   std::vector<std::uint8_t> scratch_ranges_;
   mutable std::vector<float> scratch_beams_;  // compress()'s working copy of a sector's beams
+  // The points of one area question (a polygon's or an opening disc's samples) and the working
+  // arrays of cover_samples: the samples still open, packed, and each one's answer.
+  struct Samples {
+    std::vector<float> x, y, r;
+    std::vector<std::uint8_t> covered;
+    std::vector<std::int32_t> in;
+    std::vector<int> open;
+    std::vector<float> ox, oy, range_m;
+  };
+  mutable Samples samples_;
   std::vector<float> sample_r_;   // the sampled radii along a ray, up to the radius, metres
   std::vector<Point2> ray_dirs_;  // the sampled rays' directions, two per sector (uncovered_area_m2)
 };
