@@ -202,7 +202,7 @@ bool SeenMemory::seen(Point2 p) const {
   return false;
 }
 
-void SeenMemory::polygon_samples(Point2 v, std::span<const std::uint8_t> ranges) const {
+void SeenMemory::polygon_samples(Point2 v, std::span<const std::uint8_t> ranges, bool outermost_only) const {
   // Two rays per sector, at a quarter of its width either side of its centre (ray_dirs_), sampled
   // every kSampleStepM along them (sample_r_).
   auto& q = samples_;
@@ -213,7 +213,11 @@ void SeenMemory::polygon_samples(Point2 v, std::span<const std::uint8_t> ranges)
     const float range = static_cast<float>(ranges[static_cast<size_t>(s)]) / 255.0f * radius_m_;
     for (int side = 0; side < 2; ++side) {
       const Point2 d = ray_dirs_[static_cast<size_t>(2 * s + side)];
-      for (size_t k = 0; k < sample_r_.size() && sample_r_[k] <= range; ++k) {
+      size_t k = 0;
+      if (outermost_only) {
+        while (k + 1 < sample_r_.size() && sample_r_[k + 1] <= range) ++k;
+      }
+      for (; k < sample_r_.size() && sample_r_[k] <= range; ++k) {
         const float r = sample_r_[k];
         q.x.push_back(v.x + r * d.x);
         q.y.push_back(v.y + r * d.y);
@@ -345,10 +349,17 @@ bool SeenMemory::fully_covered(int i) const {
   near_viewpoints(v, static_cast<float>(max_range_[u]) / 255.0f * radius_m_, near);
   near.erase(std::remove(near.begin(), near.end(), i), near.end());
   // The samples of unique_area_m2, each with a positive share of the area: the area is 0 exactly
-  // when every one is covered.
-  polygon_samples(v, std::span<const std::uint8_t>(ranges_).subspan(u * static_cast<size_t>(sectors_),
-                                                                    static_cast<size_t>(sectors_)));
-  if (cover_samples(near) > 0) {
+  // when every one is covered. The outermost of each ray first: where one is left uncovered,
+  // it is most often one of those.
+  const auto ranges =
+      std::span<const std::uint8_t>(ranges_).subspan(u * static_cast<size_t>(sectors_), static_cast<size_t>(sectors_));
+  polygon_samples(v, ranges, true);
+  bool covered = cover_samples(near) == 0;
+  if (covered) {
+    polygon_samples(v, ranges);
+    covered = cover_samples(near) == 0;
+  }
+  if (!covered) {
     unique_state_[u] = kUniquePositive;
     return false;
   }

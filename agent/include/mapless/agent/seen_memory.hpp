@@ -115,8 +115,9 @@ class SeenMemory {
   float reach_m(int j) const;
   bool inside(int i, Point2 p, float margin_m) const;
   bool inside_polygon(Point2 v, std::span<const std::uint8_t> ranges, Point2 p, float margin_m) const;
-  // The samples of the polygon at v with these ranges into samples_ (their points and radii).
-  void polygon_samples(Point2 v, std::span<const std::uint8_t> ranges) const;
+  // The samples of the polygon at v with these ranges into samples_ (their points and radii); with
+  // outermost_only, only the last sample of each ray.
+  void polygon_samples(Point2 v, std::span<const std::uint8_t> ranges, bool outermost_only = false) const;
   // Marks which of samples_' points some polygon of `candidates` holds (the test of inside());
   // returns how many none holds.
   size_t cover_samples(std::span<const int> candidates) const;
