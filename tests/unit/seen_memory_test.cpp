@@ -90,6 +90,34 @@ TEST(SeenMemory, WhenFullTheViewpointTheOthersCoverMostIsDropped) {
   EXPECT_FALSE(m.observe(ring(0.4f), {6.0f, 0.5f})) << "full, and it adds nothing: not kept";
 }
 
+TEST(SeenMemory, WhenFullTheFirstOfTheViewpointsCoveredWholeIsDroppedThenTheNext) {
+  SeenMemory m(memory_config(3), kRadiusM);
+  ASSERT_TRUE(m.observe(ring(0.5f), {0.0f, 0.0f}));  // A: a small room
+  ASSERT_TRUE(m.observe(ring(0.5f), {1.0f, 0.0f}));  // B: another beside it
+  ASSERT_TRUE(m.observe(ring(3.5f), {0.5f, 0.0f}));  // C: open, covers all of A and of B
+  ASSERT_EQ(m.viewpoint_count(), 3);
+  ASSERT_TRUE(m.observe(ring(3.5f), {10.0f, 0.0f}));  // D: full; A and B are covered whole
+  EXPECT_EQ(m.viewpoint(0), (Point2{10.0f, 0.0f})) << "A, the first covered whole, went";
+  EXPECT_EQ(m.viewpoint(1), (Point2{1.0f, 0.0f}));
+  ASSERT_TRUE(m.observe(ring(3.5f), {20.0f, 0.0f}));  // E: B is the one covered whole now
+  EXPECT_EQ(m.viewpoint(1), (Point2{20.0f, 0.0f})) << "B went";
+  EXPECT_EQ(m.viewpoint(2), (Point2{0.5f, 0.0f})) << "C, which covers them, stays";
+}
+
+TEST(SeenMemory, WhenFullAndNoneIsCoveredWholeTheOneWithTheLeastOwnAreaIsDropped) {
+  SeenMemory m(memory_config(3), kRadiusM);
+  ASSERT_TRUE(m.observe(ring(3.5f), {0.0f, 0.0f}));   // A: open
+  ASSERT_TRUE(m.observe(ring(1.5f), {1.0f, 0.0f}));   // B: a room mostly inside A's disc
+  ASSERT_TRUE(m.observe(ring(3.5f), {10.0f, 0.0f}));  // C: far, all its own
+  ASSERT_EQ(m.viewpoint_count(), 3);
+  EXPECT_FALSE(m.seen({3.3f, 0.0f})) << "B reaches past A but not this far";
+  ASSERT_TRUE(m.observe(ring(3.5f), {20.0f, 0.0f}));  // D: full, none covered whole
+  EXPECT_EQ(m.viewpoint(0), (Point2{0.0f, 0.0f}));
+  EXPECT_EQ(m.viewpoint(1), (Point2{20.0f, 0.0f})) << "B, with the least area of its own, went";
+  EXPECT_EQ(m.viewpoint(2), (Point2{10.0f, 0.0f}));
+  EXPECT_FALSE(m.seen({2.4f, 0.0f})) << "what only B saw is no longer seen";
+}
+
 TEST(SeenMemory, AnOpeningLiesWhereTheLaserSawFreeSpaceGoOnAndClosesWhenSeen) {
   SeenMemory m(memory_config(), kRadiusM);
   m.observe(corridor(), {0.0f, 0.0f});
