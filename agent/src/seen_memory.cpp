@@ -106,6 +106,8 @@ SeenMemory::SeenMemory(const config::SeenConfig& config, double radius_m)
   unique_m2_.reserve(static_cast<size_t>(capacity_));
   scratch_near_.reserve(static_cast<size_t>(capacity_));
   scratch_by_distance_.reserve(static_cast<size_t>(capacity_));
+  scratch_d2_.reserve(static_cast<size_t>(capacity_));
+  scratch_reaches_.reserve(static_cast<size_t>(capacity_));
   rejected_.assign(kRejectedSlots, {});
   rejected_ranges_.assign(kRejectedSlots * static_cast<size_t>(sectors_), 0);
   changes_.assign(kChangeLog, {});
@@ -295,11 +297,23 @@ float SeenMemory::uncovered_area_m2(std::span<const int> candidates) const {
 void SeenMemory::near_viewpoints(Point2 at, float extent_m, std::vector<int>& out) const {
   auto& by_distance = scratch_by_distance_;
   by_distance.clear();
-  for (int j = 0; j < viewpoint_count(); ++j) {
-    const Point2 w = positions_[static_cast<size_t>(j)];
-    const float d2 = (w.x - at.x) * (w.x - at.x) + (w.y - at.y) * (w.y - at.y);
-    const float reach = extent_m + reach_m(j);
-    if (d2 <= reach * reach) by_distance.emplace_back(d2, j);
+  // Every viewpoint's distance and reach first, in a loop with no branch (it vectorises), then
+  // the ones that reach.
+  const auto n = static_cast<size_t>(viewpoint_count());
+  scratch_d2_.resize(n);
+  scratch_reaches_.resize(n);
+  float* d2s = scratch_d2_.data();
+  std::int32_t* reaches = scratch_reaches_.data();
+  const Point2* w = positions_.data();
+  const std::uint8_t* hi = max_range_.data();
+  for (size_t j = 0; j < n; ++j) {
+    const float d2 = (w[j].x - at.x) * (w[j].x - at.x) + (w[j].y - at.y) * (w[j].y - at.y);
+    const float reach = extent_m + (static_cast<float>(hi[j]) / 255.0f * radius_m_ + kInsideMarginM + kReachSlackM);
+    d2s[j] = d2;
+    reaches[j] = d2 <= reach * reach;
+  }
+  for (size_t j = 0; j < n; ++j) {
+    if (reaches[j]) by_distance.emplace_back(d2s[j], static_cast<int>(j));
   }
   // Nearest first: the points asked about lie around `at`, so the nearest viewpoints are the
   // likeliest to hold them and a "seen" is answered after fewer polygons (the answer is the same

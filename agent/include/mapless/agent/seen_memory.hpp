@@ -156,6 +156,8 @@ class SeenMemory {
   mutable std::vector<float> unique_m2_;
   mutable std::vector<int> scratch_near_;
   mutable std::vector<std::pair<float, int>> scratch_by_distance_;
+  mutable std::vector<float> scratch_d2_;              // near_viewpoints' distances, m^2
+  mutable std::vector<std::int32_t> scratch_reaches_;  // and whether each reaches
   // Counts the changes of the kept viewpoints: a polygon's unseen area is the same at the same count.
   std::uint64_t version_ = 1;
   // Teammates' viewpoints refused by the keep rule, by a hash of their position (one per slot,
