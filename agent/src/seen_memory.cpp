@@ -80,7 +80,8 @@ SeenMemory::SeenMemory(const config::SeenConfig& config, double radius_m)
       min_share_(static_cast<float>(config.min_unseen_share())),
       radius_m_(static_cast<float>(radius_m)) {
   if (capacity_ < 1 || capacity_ > kMaxSeenMemoryViewpoints)
-    throw BuildError(range_text("viewpoints", capacity_, ("1 to " + std::to_string(kMaxSeenMemoryViewpoints) + " for a memory").c_str()));
+    throw BuildError(range_text("viewpoints", capacity_,
+                                ("1 to " + std::to_string(kMaxSeenMemoryViewpoints) + " for a memory").c_str()));
   if (sectors_ < 4 || sectors_ > kNumBeams || kNumBeams % sectors_ != 0) {
     throw BuildError(range_text("sectors", sectors_, "a divisor of 360 from 4 to 360"));
   }
@@ -88,7 +89,8 @@ SeenMemory::SeenMemory(const config::SeenConfig& config, double radius_m)
     throw BuildError(range_text("broadcast_viewpoints", config.broadcast_viewpoints(), "0 (all) to seen.viewpoints"));
   }
   if (opening_capacity_ < 0 || opening_capacity_ > kMaxSeenMemoryOpenings)
-    throw BuildError(range_text("openings", opening_capacity_, ("0 to " + std::to_string(kMaxSeenMemoryOpenings)).c_str()));
+    throw BuildError(
+        range_text("openings", opening_capacity_, ("0 to " + std::to_string(kMaxSeenMemoryOpenings)).c_str()));
   if (!(quantile_ >= 0.0f && quantile_ <= 1.0f)) throw BuildError(range_text("sector_quantile", quantile_, "[0, 1]"));
   if (!(min_gain_m2_ >= 0.0f && min_gain_m2_ <= 100.0f))
     throw BuildError(range_text("min_gain_m2", min_gain_m2_, "[0, 100]"));
@@ -192,7 +194,8 @@ bool SeenMemory::inside(int i, Point2 p, float margin_m) const {
   const float hi = static_cast<float>(max_range_[u]) / 255.0f * radius_m_ + margin_m;
   if (d2 > hi * hi) return false;
   const float r =
-      static_cast<float>(ranges_[u * static_cast<size_t>(sectors_) + static_cast<size_t>(sector_of(dx, dy))]) / 255.0f * radius_m_ +
+      static_cast<float>(ranges_[u * static_cast<size_t>(sectors_) + static_cast<size_t>(sector_of(dx, dy))]) / 255.0f *
+          radius_m_ +
       margin_m;
   return d2 <= r * r;
 }
@@ -255,8 +258,9 @@ size_t SeenMemory::cover_samples(std::span<const int> candidates) const {
     const float lo2 = lo * lo, hi2 = hi * hi;
     float* rm = q.range_m.data();
     for (int s = 0; s < sectors; ++s)
-      rm[s] = static_cast<float>(ranges_[u * static_cast<size_t>(sectors) + static_cast<size_t>(s)]) / 255.0f * radius_m_ +
-              kInsideMarginM;
+      rm[s] =
+          static_cast<float>(ranges_[u * static_cast<size_t>(sectors) + static_cast<size_t>(s)]) / 255.0f * radius_m_ +
+          kInsideMarginM;
     const float* ox = q.ox.data();
     const float* oy = q.oy.data();
     std::int32_t* in = q.in.data();
@@ -385,7 +389,8 @@ bool SeenMemory::fully_covered(int i) const {
 void SeenMemory::changed(Point2 at, std::uint8_t max_range) {
   // Called just before the change's ++version_: it is logged with the version it makes.
   const float extent = static_cast<float>(max_range) / 255.0f * radius_m_;
-  changes_[static_cast<size_t>(changes_written_ % kChangeLog)] = {at, extent + kInsideMarginM + kReachSlackM, version_ + 1};
+  changes_[static_cast<size_t>(changes_written_ % kChangeLog)] = {at, extent + kInsideMarginM + kReachSlackM,
+                                                                  version_ + 1};
   ++changes_written_;
   // A polygon added or removed at `at` changes the own areas of those it can overlap: those whose
   // largest range and its own reach each other (the same test as unique_area_m2's neighbours).
@@ -673,8 +678,8 @@ bool SeenMemory::merge(std::span<const float> m) {
     // it has changed adds the same unseen area as then, without sampling its polygon again.
     const size_t slot = point_hash(p) & (kRejectedSlots - 1);
     Rejected& r = rejected_[slot];
-    const auto stored = std::span<std::uint8_t>(rejected_ranges_).subspan(slot * static_cast<size_t>(sectors_),
-                                                                         static_cast<size_t>(sectors_));
+    const auto stored = std::span<std::uint8_t>(rejected_ranges_)
+                            .subspan(slot * static_cast<size_t>(sectors_), static_cast<size_t>(sectors_));
     const bool again = r.version != 0 && r.position.x == p.x && r.position.y == p.y &&
                        std::equal(stored.begin(), stored.end(), scratch_ranges_.begin()) &&
                        !changed_near_since(p, range_m(*std::max_element(stored.begin(), stored.end())), r.version);

@@ -236,11 +236,12 @@ TEST(SeenMemory, AMalformedMessageIsRefusedAndChangesNothing) {
   EXPECT_FALSE(b.merge(bad));
   // Each check on its own, wherever in the message: a range below 0 or between two steps, an
   // infinity of either sign, a NaN among the openings.
-  for (const auto& [at, v] : std::vector<std::pair<size_t, float>>{{4, -1.0f},
-                                                                   {3 + 23, 12.5f},
-                                                                   {2, std::numeric_limits<float>::infinity()},
-                                                                   {msg.size() - 1, -std::numeric_limits<float>::infinity()},
-                                                                   {msg.size() - 2, std::numeric_limits<float>::quiet_NaN()}}) {
+  for (const auto& [at, v] :
+       std::vector<std::pair<size_t, float>>{{4, -1.0f},
+                                             {3 + 23, 12.5f},
+                                             {2, std::numeric_limits<float>::infinity()},
+                                             {msg.size() - 1, -std::numeric_limits<float>::infinity()},
+                                             {msg.size() - 2, std::numeric_limits<float>::quiet_NaN()}}) {
     bad = msg;
     bad[at] = v;
     EXPECT_FALSE(b.merge(bad)) << "value " << v << " at " << at;
@@ -318,7 +319,8 @@ TEST(ExplorationModuleMemory, GivenStateOpeningsAndViewpointsThenTheStateEndsWit
   const auto b = with.state();
   // then it is the state without the memory, then 3 openings and 4 viewpoints (2 numbers each),
   ASSERT_EQ(b.size(), a.size() + 14);
-  EXPECT_EQ(std::vector<float>(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(a.size())), std::vector<float>(a.begin(), a.end()));
+  EXPECT_EQ(std::vector<float>(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(a.size())),
+            std::vector<float>(a.begin(), a.end()));
   config::Experiment e;
   *e.mutable_exploration() = x;
   *e.mutable_exploration()->mutable_seen() = seen;
@@ -326,7 +328,8 @@ TEST(ExplorationModuleMemory, GivenStateOpeningsAndViewpointsThenTheStateEndsWit
   EXPECT_EQ(robot_state_size(e, 0, 1), static_cast<int>(b.size()));
   const auto tail = b.subspan(a.size());
   // the openings nearest the robot (at x = 3 m) first, relative to it, the third slot empty,
-  const Point2 near_end = m.openings()[0].position.x > m.openings()[1].position.x ? m.openings()[0].position : m.openings()[1].position;
+  const Point2 near_end =
+      m.openings()[0].position.x > m.openings()[1].position.x ? m.openings()[0].position : m.openings()[1].position;
   const Point2 far_end = near_end == m.openings()[0].position ? m.openings()[1].position : m.openings()[0].position;
   EXPECT_FLOAT_EQ(tail[0], near_end.x - 3.0f);
   EXPECT_FLOAT_EQ(tail[1], near_end.y);
