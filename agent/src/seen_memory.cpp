@@ -127,6 +127,15 @@ SeenMemory::SeenMemory(const config::SeenConfig& config, double radius_m)
   }
   // Accumulated as the sampling loops once accumulated them, so the samples lie where they did.
   for (float r = 0.5f * kSampleStepM; r <= radius_m_; r += kSampleStepM) sample_r_.push_back(r);
+  // Room for the most samples a question has (a polygon's or an opening's disc), so that no
+  // question allocates once the memory is built.
+  const int disc_side = 2 * static_cast<int>(std::floor(opening_radius_m_ / kSampleStepM)) + 1;
+  const size_t most =
+      std::max(2 * static_cast<size_t>(sectors_) * sample_r_.size(), static_cast<size_t>(disc_side * disc_side));
+  for (auto* v : {&samples_.x, &samples_.y, &samples_.r, &samples_.ox, &samples_.oy}) v->reserve(most);
+  samples_.covered.reserve(most);
+  samples_.in.reserve(most);
+  samples_.open.reserve(most);
 }
 
 void SeenMemory::reset() {
