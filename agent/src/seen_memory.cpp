@@ -170,9 +170,7 @@ void SeenMemory::compress(std::span<const float, kNumBeams> scan_m, std::span<st
   }
 }
 
-float SeenMemory::sector_range_m(int i, int s) const {
-  return static_cast<float>(ranges_[static_cast<size_t>(i * sectors_ + s)]) / 255.0f * radius_m_;
-}
+float SeenMemory::sector_range_m(int i, int s) const { return range_m(ranges_[static_cast<size_t>(i * sectors_ + s)]); }
 
 int SeenMemory::sector_of(float dx, float dy) const { return sector_at(dx, dy, sectors_); }
 
@@ -187,7 +185,7 @@ bool SeenMemory::inside_polygon(Point2 v, std::span<const std::uint8_t> ranges, 
   const float reach = radius_m_ + margin_m;
   if (d2 > reach * reach) return false;
   if (d2 < 1e-6f) return true;
-  const float r = static_cast<float>(ranges[static_cast<size_t>(sector_of(dx, dy))]) / 255.0f * radius_m_ + margin_m;
+  const float r = range_m(ranges[static_cast<size_t>(sector_of(dx, dy))]) + margin_m;
   return d2 <= r * r;
 }
 
@@ -198,14 +196,11 @@ bool SeenMemory::inside(int i, Point2 p, float margin_m) const {
   const auto u = static_cast<size_t>(i);
   const float dx = p.x - positions_[u].x, dy = p.y - positions_[u].y;
   const float d2 = dx * dx + dy * dy;
-  const float lo = static_cast<float>(min_range_[u]) / 255.0f * radius_m_ + margin_m;
+  const float lo = range_m(min_range_[u]) + margin_m;
   if (d2 <= lo * lo) return true;
-  const float hi = static_cast<float>(max_range_[u]) / 255.0f * radius_m_ + margin_m;
+  const float hi = range_m(max_range_[u]) + margin_m;
   if (d2 > hi * hi) return false;
-  const float r =
-      static_cast<float>(ranges_[u * static_cast<size_t>(sectors_) + static_cast<size_t>(sector_of(dx, dy))]) / 255.0f *
-          radius_m_ +
-      margin_m;
+  const float r = sector_range_m(i, sector_of(dx, dy)) + margin_m;
   return d2 <= r * r;
 }
 
@@ -224,7 +219,7 @@ void SeenMemory::polygon_samples(Point2 v, std::span<const std::uint8_t> ranges,
   q.y.clear();
   q.r.clear();
   for (int s = 0; s < sectors_; ++s) {
-    const float range = static_cast<float>(ranges[static_cast<size_t>(s)]) / 255.0f * radius_m_;
+    const float range = range_m(ranges[static_cast<size_t>(s)]);
     for (int side = 0; side < 2; ++side) {
       const Point2 d = ray_dirs_[static_cast<size_t>(2 * s + side)];
       size_t k = 0;
@@ -262,14 +257,12 @@ size_t SeenMemory::cover_samples(std::span<const int> candidates) const {
     if (open == 0) break;
     const auto u = static_cast<size_t>(j);
     const float px = positions_[u].x, py = positions_[u].y;
-    const float lo = static_cast<float>(min_range_[u]) / 255.0f * radius_m_ + kInsideMarginM;
-    const float hi = static_cast<float>(max_range_[u]) / 255.0f * radius_m_ + kInsideMarginM;
+    const float lo = range_m(min_range_[u]) + kInsideMarginM;
+    const float hi = range_m(max_range_[u]) + kInsideMarginM;
     const float lo2 = lo * lo, hi2 = hi * hi;
     float* rm = q.range_m.data();
     for (int s = 0; s < sectors; ++s)
-      rm[s] =
-          static_cast<float>(ranges_[u * static_cast<size_t>(sectors) + static_cast<size_t>(s)]) / 255.0f * radius_m_ +
-          kInsideMarginM;
+      rm[s] = range_m(ranges_[u * static_cast<size_t>(sectors) + static_cast<size_t>(s)]) + kInsideMarginM;
     const float* ox = q.ox.data();
     const float* oy = q.oy.data();
     std::int32_t* in = q.in.data();
@@ -321,7 +314,7 @@ void SeenMemory::near_viewpoints(Point2 at, float extent_m, std::vector<int>& ou
   const std::uint8_t* hi = max_range_.data();
   for (size_t j = 0; j < n; ++j) {
     const float d2 = (w[j].x - at.x) * (w[j].x - at.x) + (w[j].y - at.y) * (w[j].y - at.y);
-    const float reach = extent_m + (static_cast<float>(hi[j]) / 255.0f * radius_m_ + kInsideMarginM + kReachSlackM);
+    const float reach = extent_m + (range_m(hi[j]) + kInsideMarginM + kReachSlackM);
     d2s[j] = d2;
     reaches[j] = d2 <= reach * reach;
   }
@@ -339,14 +332,13 @@ void SeenMemory::near_viewpoints(Point2 at, float extent_m, std::vector<int>& ou
 float SeenMemory::range_m(std::uint8_t range) const { return static_cast<float>(range) / 255.0f * radius_m_; }
 
 float SeenMemory::reach_m(int j) const {
-  return static_cast<float>(max_range_[static_cast<size_t>(j)]) / 255.0f * radius_m_ + kInsideMarginM + kReachSlackM;
+  return range_m(max_range_[static_cast<size_t>(j)]) + kInsideMarginM + kReachSlackM;
 }
 
 float SeenMemory::unseen_area_m2(Point2 position, std::span<const std::uint8_t> ranges) const {
   // Its samples lie within its largest range of `position`, and a viewpoint covers only points
   // within its own largest range and the margin: the others need not be asked.
-  near_viewpoints(position, static_cast<float>(*std::max_element(ranges.begin(), ranges.end())) / 255.0f * radius_m_,
-                  scratch_near_);
+  near_viewpoints(position, range_m(*std::max_element(ranges.begin(), ranges.end())), scratch_near_);
   polygon_samples(position, ranges);
   return uncovered_area_m2(scratch_near_);
 }
@@ -354,10 +346,7 @@ float SeenMemory::unseen_area_m2(Point2 position, std::span<const std::uint8_t> 
 float SeenMemory::unique_area_m2(int i) const {
   if (unique_state_[static_cast<size_t>(i)] == kUniqueExact) return unique_m2_[static_cast<size_t>(i)];
   const Point2 v = positions_[static_cast<size_t>(i)];
-  // Only viewpoints whose polygons reach into this one's can cover any of it.
-  auto& near = scratch_near_;
-  near_viewpoints(v, static_cast<float>(max_range_[static_cast<size_t>(i)]) / 255.0f * radius_m_, near);
-  near.erase(std::remove(near.begin(), near.end(), i), near.end());
+  const auto& near = others_near(i);
   const auto ranges =
       std::span<const std::uint8_t>(ranges_).subspan(static_cast<size_t>(i * sectors_), static_cast<size_t>(sectors_));
   polygon_samples(v, ranges);
@@ -367,14 +356,19 @@ float SeenMemory::unique_area_m2(int i) const {
   return area;
 }
 
+const std::vector<int>& SeenMemory::others_near(int i) const {
+  // Only viewpoints whose polygons reach into this one's can cover any of it.
+  near_viewpoints(positions_[static_cast<size_t>(i)], range_m(max_range_[static_cast<size_t>(i)]), scratch_near_);
+  scratch_near_.erase(std::remove(scratch_near_.begin(), scratch_near_.end(), i), scratch_near_.end());
+  return scratch_near_;
+}
+
 bool SeenMemory::fully_covered(int i) const {
   const auto u = static_cast<size_t>(i);
   if (unique_state_[u] == kUniqueExact) return unique_m2_[u] == 0.0f;
   if (unique_state_[u] == kUniquePositive) return false;
   const Point2 v = positions_[u];
-  auto& near = scratch_near_;
-  near_viewpoints(v, static_cast<float>(max_range_[u]) / 255.0f * radius_m_, near);
-  near.erase(std::remove(near.begin(), near.end(), i), near.end());
+  const auto& near = others_near(i);
   // The samples of unique_area_m2, each with a positive share of the area: the area is 0 exactly
   // when every one is covered. The outermost of each ray first: where one is left uncovered,
   // it is most often one of those.
@@ -397,7 +391,7 @@ bool SeenMemory::fully_covered(int i) const {
 
 void SeenMemory::changed(Point2 at, std::uint8_t max_range) {
   // Called just before the change's ++version_: it is logged with the version it makes.
-  const float extent = static_cast<float>(max_range) / 255.0f * radius_m_;
+  const float extent = range_m(max_range);
   changes_[static_cast<size_t>(changes_written_ % kChangeLog)] = {at, extent + kInsideMarginM + kReachSlackM,
                                                                   version_ + 1};
   ++changes_written_;

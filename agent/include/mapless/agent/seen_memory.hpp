@@ -123,6 +123,9 @@ class SeenMemory {
   size_t cover_samples(std::span<const int> candidates) const;
   // The sampled area of samples_' polygon that no polygon of `candidates` holds, m^2.
   float uncovered_area_m2(std::span<const int> candidates) const;
+  // The other kept viewpoints whose polygons can reach into viewpoint i's, nearest first (in
+  // scratch_near_).
+  const std::vector<int>& others_near(int i) const;
   // Area of viewpoint i covered by no other kept viewpoint, m^2 (cached).
   float unique_area_m2(int i) const;
   // Whether unique_area_m2(i) is 0 (every sample of it covered by another), stopping at the first
