@@ -2,6 +2,7 @@
 // JSON files of that run (Google Benchmark's --benchmark_out of mapless_core_bench, and
 // `mapless bench dds --json`). A target whose benchmark is not in the files says so.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -174,12 +175,13 @@ int bench_targets_command(const std::vector<std::string>& argv) {
                "mapless bench targets");
   std::string core_path = "build/bench/core.json", dds_path = "build/bench/dds.json",
               train_path = "build/bench/train.json", world_path = "build/bench/world.json",
-              python_path = "build/bench/python.json",
-              dds_envs_path = "build/bench/dds_envs.json", pair_inproc_path = "build/bench/train_pair_inproc.json",
+              python_path = "build/bench/python.json", dds_envs_path = "build/bench/dds_envs.json",
+              pair_inproc_path = "build/bench/train_pair_inproc.json",
               pair_dds_path = "build/bench/train_pair_dds.json", lag_inproc_path = "build/bench/train_lag_inproc.json",
               lag_dds_path = "build/bench/train_lag_dds.json", wide_inproc_path = "build/bench/train_wide_inproc.json",
               wide_dds_path = "build/bench/train_wide_dds.json", dds_memory_path = "build/bench/dds_memory.json",
-              general_path = "build/bench/train_general.json";
+              general_path = "build/bench/train_general.json",
+              general_memory_path = "build/bench/train_general_memory.json";
   cli.add_option("--core", core_path, "Google Benchmark JSON of mapless_core_bench (--benchmark_out)")
       ->capture_default_str();
   cli.add_option("--dds", dds_path, "JSON of mapless bench dds --json")->capture_default_str();
@@ -189,13 +191,18 @@ int bench_targets_command(const std::vector<std::string>& argv) {
   cli.add_option("--train-general", general_path,
                  "JSON of mapless train --json of deploy/experiments/general.pbtxt (a run of at least 4 M env steps)")
       ->capture_default_str();
+  cli.add_option(
+         "--train-general-memory", general_memory_path,
+         "JSON of mapless train --json of deploy/experiments/general_memory.pbtxt (a run of at least 0.5 M env steps)")
+      ->capture_default_str();
   cli.add_option("--train-inproc", pair_inproc_path,
                  "JSON of mapless train --json of the experiment trained over DDS beside it (--train-dds)")
       ->capture_default_str();
   cli.add_option("--train-dds", pair_dds_path, "JSON of mapless launch --train --json of the same experiment")
       ->capture_default_str();
-  cli.add_option("--train-lag-inproc", lag_inproc_path,
-                 "JSON of mapless train --json of the experiment trained over DDS with policy lag beside it (--train-lag-dds)")
+  cli.add_option(
+         "--train-lag-inproc", lag_inproc_path,
+         "JSON of mapless train --json of the experiment trained over DDS with policy lag beside it (--train-lag-dds)")
       ->capture_default_str();
   cli.add_option("--train-lag-dds", lag_dds_path,
                  "JSON of mapless launch --train --json of the same experiment with train.policy_lag 1")
@@ -222,14 +229,14 @@ int bench_targets_command(const std::vector<std::string>& argv) {
                  lag_inproc = nlohmann::json::object(), lag_dds = nlohmann::json::object(),
                  wide_inproc = nlohmann::json::object(), wide_dds = nlohmann::json::object(),
                  dds_memory = nlohmann::json::array(), python = nlohmann::json::object(),
-                 general = nlohmann::json::object();
+                 general = nlohmann::json::object(), general_memory = nlohmann::json::object();
   for (auto [path, into] : {std::pair{&core_path, &core}, std::pair{&dds_path, &dds}, std::pair{&train_path, &train},
                             std::pair{&world_path, &world}, std::pair{&dds_envs_path, &dds_envs},
                             std::pair{&pair_inproc_path, &pair_inproc}, std::pair{&pair_dds_path, &pair_dds},
                             std::pair{&lag_inproc_path, &lag_inproc}, std::pair{&lag_dds_path, &lag_dds},
                             std::pair{&wide_inproc_path, &wide_inproc}, std::pair{&wide_dds_path, &wide_dds},
                             std::pair{&dds_memory_path, &dds_memory}, std::pair{&python_path, &python},
-                            std::pair{&general_path, &general}}) {
+                            std::pair{&general_path, &general}, std::pair{&general_memory_path, &general_memory}}) {
     if (!std::filesystem::exists(*path)) {
       std::cerr << "mapless bench targets: " << *path << " does not exist (its rows say not measured)\n";
       continue;
@@ -244,7 +251,7 @@ int bench_targets_command(const std::vector<std::string>& argv) {
   // Both files are read into plain tables before anything is printed: a layout error names its file.
   std::map<std::string, CoreRun> runs;
   DdsTables dds_tables;
-  std::optional<TrainRun> train_run, general_run;
+  std::optional<TrainRun> train_run, general_run, general_memory_run;
   std::map<int, WorldFigures> world_table;
   std::optional<TrajectoryBytes> bytes_without, bytes_with;
   const std::string* reading = &core_path;
@@ -260,6 +267,8 @@ int bench_targets_command(const std::vector<std::string>& argv) {
     train_run = train_of(train);
     reading = &general_path;
     general_run = train_of(general);
+    reading = &general_memory_path;
+    general_memory_run = train_of(general_memory);
     reading = &world_path;
     world_table = world_runs(world);
     reading = &dds_memory_path;
@@ -286,8 +295,9 @@ int bench_targets_command(const std::vector<std::string>& argv) {
       row(what, "not measured", ">= 70 %", "");
     } else {
       const double r = python["ratio"].get<double>();
-      row(what, fmt("%.0f %%", 100 * r) + fmt(" (%.0f", python.value("python_env_steps_per_s", 0.0) / 1e3) +
-                    fmt(" against %.0f k env-steps/s)", python.value("cpp_env_steps_per_s", 0.0) / 1e3),
+      row(what,
+          fmt("%.0f %%", 100 * r) + fmt(" (%.0f", python.value("python_env_steps_per_s", 0.0) / 1e3) +
+              fmt(" against %.0f k env-steps/s)", python.value("cpp_env_steps_per_s", 0.0) / 1e3),
           ">= 70 %", r >= 0.7 ? "yes" : "**no**");
     }
     const std::string ppo = "PyTorch PPO example on VectorEnv, against the same PPO on a numpy world (simple room)";
@@ -295,8 +305,9 @@ int bench_targets_command(const std::vector<std::string>& argv) {
       row(ppo, "not measured", ">= 10 x", "");
     } else {
       const double x = python["ppo_speedup"].get<double>();
-      row(ppo, fmt("%.1f x", x) + fmt(" (%.0f", python.value("ppo_env_steps_per_s", 0.0)) +
-                   fmt(" against %.0f env-steps/s)", python.value("ppo_anchor_env_steps_per_s", 0.0)),
+      row(ppo,
+          fmt("%.1f x", x) + fmt(" (%.0f", python.value("ppo_env_steps_per_s", 0.0)) +
+              fmt(" against %.0f env-steps/s)", python.value("ppo_anchor_env_steps_per_s", 0.0)),
           ">= 10 x", x >= 10 ? "yes" : "**no**");
     }
   }
@@ -316,8 +327,9 @@ int bench_targets_command(const std::vector<std::string>& argv) {
       row("policy forward, 208 inputs, batch 1", fmt("%.2f us", us), "<= 2 us", us <= 2 ? "yes" : "**no**");
     }
   }
-  for (const auto& [name, what] : {std::pair{"BM_LoadWarehouseMap/cleaned:0", "load Nav2's warehouse map (0.03 m, 1006 x 1674 pixels)"},
-                                   std::pair{"BM_LoadWarehouseMap/cleaned:1", "load Nav2's warehouse map, specks and gaps cleaned"}}) {
+  for (const auto& [name, what] :
+       {std::pair{"BM_LoadWarehouseMap/cleaned:0", "load Nav2's warehouse map (0.03 m, 1006 x 1674 pixels)"},
+        std::pair{"BM_LoadWarehouseMap/cleaned:1", "load Nav2's warehouse map, specks and gaps cleaned"}}) {
     const auto t = number(runs, name, "real_time");
     if (!t) {
       row(what, "not measured", "< 1 s", "");
@@ -330,28 +342,35 @@ int bench_targets_command(const std::vector<std::string>& argv) {
            "env_steps_per_s", 1e3, "k env-steps/s", 100);
   // 2 threads against 1, measured in the same run: the ratio says more than either figure on a
   // machine of its own. A target of 0 prints a scaling row, with no target of its own.
-  auto thread_ratio = [&](const std::string& what, const std::string& bench, double target, const std::string& suffix = "") {
+  auto thread_ratio = [&](const std::string& what, const std::string& bench, double target,
+                          const std::string& suffix = "") {
     const std::string t = target > 0 ? ">= " + fmt("%g", target) + " x" : "(scaling row)";
     const auto one = number(runs, bench + "/threads:1" + suffix + "/iterations:3", "env_steps_per_s");
     const auto two = number(runs, bench + "/threads:2" + suffix + "/iterations:3", "env_steps_per_s");
     if (!one || !two || *one <= 0) return row(what, "not measured", t, "");
     const double ratio = *two / *one;
     row(what,
-        fmt("%.2f x", ratio) + " (" + fmt("%.0f", *one / 1e3) + " k -> " + fmt("%.0f", *two / 1e3) + " k env-steps/s)", t,
-        target <= 0 ? "-" : ratio >= target ? "yes" : "**no**");
+        fmt("%.2f x", ratio) + " (" + fmt("%.0f", *one / 1e3) + " k -> " + fmt("%.0f", *two / 1e3) + " k env-steps/s)",
+        t,
+        target <= 0       ? "-"
+        : ratio >= target ? "yes"
+                          : "**no**");
     if (target <= 0 || ratio >= target) return;
     const auto loop1 = number(runs, "BM_IndependentLoops/threads:1/real_time", "loops_per_s");
     const auto loop2 = number(runs, "BM_IndependentLoops/threads:2/real_time", "loops_per_s");
-    why.push_back(what + ": " +
-                  (loop1 && loop2 && *loop1 > 0
-                       ? "two threads of a loop that shares nothing (BM_IndependentLoops) ran at " +
-                             fmt("%.2f x", *loop2 / *loop1) + " one in this run, the most two threads get here"
-                       : std::string("BM_IndependentLoops, the machine's own two-thread ceiling, was not in this run")));
+    why.push_back(
+        what + ": " +
+        (loop1 && loop2 && *loop1 > 0
+             ? "two threads of a loop that shares nothing (BM_IndependentLoops) ran at " +
+                   fmt("%.2f x", *loop2 / *loop1) + " one in this run, the most two threads get here"
+             : std::string("BM_IndependentLoops, the machine's own two-thread ceiling, was not in this run")));
   };
-  thread_ratio("in-process training, reference experiment (4 envs), 2 threads against 1", "BM_TrainReference/envs:4", 1.8);
-  thread_ratio("in-process training, general explorer (16 envs, teams of 1-8), 2 threads against 1", "BM_TrainGeneral", 0,
-               "/core:0");
-  thread_ratio("in-process training, general explorer, GRU core of 32, 2 threads against 1", "BM_TrainGeneral", 0, "/core:32");
+  thread_ratio("in-process training, reference experiment (4 envs), 2 threads against 1", "BM_TrainReference/envs:4",
+               1.8);
+  thread_ratio("in-process training, general explorer (16 envs, teams of 1-8), 2 threads against 1", "BM_TrainGeneral",
+               0, "/core:0");
+  thread_ratio("in-process training, general explorer, GRU core of 32, 2 threads against 1", "BM_TrainGeneral", 0,
+               "/core:32");
   {
     // A recurrent actor's and a point encoder's cost: their training speed against the feedforward
     // actor's, and one decision's time and the actor's size (what a board runs).
@@ -361,10 +380,12 @@ int bench_targets_command(const std::vector<std::string>& argv) {
       if (!ff || !other || *ff <= 0) {
         row(what, "not measured", "(cost row)", "");
       } else {
-        row(what, fmt("%.2f x", *other / *ff) + " (" + fmt("%.1f", *other / 1e3) + " k env-steps/s)", "(cost row)", "-");
+        row(what, fmt("%.2f x", *other / *ff) + " (" + fmt("%.1f", *other / 1e3) + " k env-steps/s)", "(cost row)",
+            "-");
       }
     };
-    cost_row("BM_TrainGeneral/threads:2/core:32/iterations:3", "in-process training, general explorer, GRU core of 32 against feedforward, 2 threads");
+    cost_row("BM_TrainGeneral/threads:2/core:32/iterations:3",
+             "in-process training, general explorer, GRU core of 32 against feedforward, 2 threads");
     cost_row("BM_TrainGeneralPoints/threads:2/points:16/iterations:3",
              "in-process training, general explorer, point encoder of 16 against feedforward, 2 threads");
     // One decision's time and the actor's size: what a board runs.
@@ -376,12 +397,15 @@ int bench_targets_command(const std::vector<std::string>& argv) {
         return;
       }
       const double us = *t * ns_per(runs.at(name).time_unit) / 1e3;
-      row(label, fmt("%.2f us", us) + ", " + fmt("%.0f", *params) + " parameters (" + fmt("%.0f", *params * 4 / 1024) + " KiB)",
+      row(label,
+          fmt("%.2f us", us) + ", " + fmt("%.0f", *params) + " parameters (" + fmt("%.0f", *params * 4 / 1024) +
+              " KiB)",
           "(cost row)", "-");
     };
     for (const int gru : {0, 32, 64}) {
       decision_row("BM_ActorDecide/core:" + std::to_string(gru),
-                   gru == 0 ? "actor decision, 208 inputs, feedforward" : "actor decision, 208 inputs, GRU core of " + std::to_string(gru));
+                   gru == 0 ? "actor decision, 208 inputs, feedforward"
+                            : "actor decision, 208 inputs, GRU core of " + std::to_string(gru));
     }
     decision_row("BM_ActorDecidePoints/points:16", "actor decision, 208 inputs, point encoder of 16");
   }
@@ -398,32 +422,46 @@ int bench_targets_command(const std::vector<std::string>& argv) {
           "<= 10 min", minutes <= 10.0 ? "yes" : "**no**");
     }
   }
-  {
-    // The general explorer's whole run: loading once, then collecting and updating scaled to its
-    // total_steps (the experiment's; 90 M in the shipped file).
-    const std::string what = "training the general explorer (deploy/experiments/general.pbtxt), 90 M env steps (projected)";
-    if (!general_run || general_run->env_steps < 4'000'000 || general_run->experiment != "general") {
+  // A general explorer's whole run: loading once, then collecting and updating scaled to the
+  // general recipe's 90 M env steps (total_steps of deploy/experiments/general.pbtxt).
+  const auto general_row = [&](const std::string& what, const std::optional<TrainRun>& run,
+                               const std::string& experiment, std::int64_t least_steps) {
+    const std::string least = fmt("%g", static_cast<double>(least_steps) / 1e6) + " M";
+    if (!run || run->env_steps < least_steps || run->experiment != experiment) {
       row(what,
-          !general_run                              ? "not measured"
-          : general_run->experiment != "general"    ? "not measured (the run was of " + general_run->experiment + ")"
-                                                    : "not measured (the run had fewer than 4 M steps)",
+          !run                            ? "not measured"
+          : run->experiment != experiment ? "not measured (the run was of " + run->experiment + ")"
+                                          : "not measured (the run had fewer than " + least + " steps)",
           "<= 25 min", "");
-    } else {
-      const double scale = 9e7 / static_cast<double>(general_run->env_steps);
-      const double minutes = (general_run->load_s + general_run->wall_s * scale) / 60.0;
-      row(what,
-          fmt("%.1f min", minutes) + " (loading " + fmt("%.1f", general_run->load_s / 60.0) + ", collecting " +
-              fmt("%.1f", general_run->collecting_s * scale / 60.0) + ", updating " +
-              fmt("%.1f", general_run->updating_s * scale / 60.0) + " min; from " +
-              fmt("%.0f", static_cast<double>(general_run->env_steps) / 1e6) + " M steps, " +
-              std::to_string(general_run->threads) + " threads)",
-          "<= 25 min", minutes <= 25.0 ? "yes" : "**no**");
-      if (minutes > 25.0) {
-        why.push_back(what + ": " + fmt("%.0f %%", 100.0 * general_run->updating_s / std::max(general_run->wall_s, 1e-9)) +
-                      " of the loop is PPO's update, bound by its matrix products (docs/performance.md)");
-      }
+      return;
     }
-  }
+    const double scale = 9e7 / static_cast<double>(run->env_steps);
+    const double minutes = (run->load_s + run->wall_s * scale) / 60.0;
+    row(what,
+        fmt("%.1f min", minutes) + " (loading " + fmt("%.1f", run->load_s / 60.0) + ", collecting " +
+            fmt("%.1f", run->collecting_s * scale / 60.0) + ", updating " +
+            fmt("%.1f", run->updating_s * scale / 60.0) + " min; from " +
+            fmt("%g", std::round(static_cast<double>(run->env_steps) / 1e5) / 10.0) + " M steps, " +
+            std::to_string(run->threads) + " threads)",
+        "<= 25 min", minutes <= 25.0 ? "yes" : "**no**");
+    if (minutes <= 25.0) return;
+    if (run->updating_s >= run->collecting_s) {
+      why.push_back(what + ": " + fmt("%.0f %%", 100.0 * run->updating_s / std::max(run->wall_s, 1e-9)) +
+                    " of the loop is PPO's update, bound by its matrix products (docs/performance.md)");
+    } else {
+      why.push_back(what + ": " + fmt("%.0f %%", 100.0 * run->collecting_s / std::max(run->wall_s, 1e-9)) +
+                    " of the loop is collecting the rollouts" +
+                    (experiment == "general_memory"
+                         ? " (the memory's keep, opening and merge rules, docs/performance.md)"
+                         : std::string()));
+    }
+  };
+  general_row("training the general explorer (deploy/experiments/general.pbtxt), 90 M env steps (projected)",
+              general_run, "general", 4'000'000);
+  general_row(
+      "training the general explorer with the memory of what was seen (deploy/experiments/general_memory.pbtxt), "
+      "90 M env steps (projected)",
+      general_memory_run, "general_memory", 500'000);
   const auto& dds_table = dds_tables.ticks;
   const auto& raw_table = dds_tables.raw;
   for (const auto& [agents, target] : {std::pair{2, 5000.0}, std::pair{8, 1500.0}}) {
@@ -440,9 +478,9 @@ int bench_targets_command(const std::vector<std::string>& argv) {
       const auto raw = raw_table.find({agents, "shm"});
       if (tps < target) {
         why.push_back(what + ": " +
-                      (raw != raw_table.end() ? "Fast DDS alone, the same exchange right after, ran at " +
-                                                    fmt("%.0f ticks/s", raw->second)
-                                              : std::string("Fast DDS alone was not run (--raw)")));
+                      (raw != raw_table.end()
+                           ? "Fast DDS alone, the same exchange right after, ran at " + fmt("%.0f ticks/s", raw->second)
+                           : std::string("Fast DDS alone was not run (--raw)")));
       }
     }
   }
@@ -453,7 +491,8 @@ int bench_targets_command(const std::vector<std::string>& argv) {
       if (inproc.empty() || over.empty()) return row(what, "not measured", ">= 50 %", ""), true;
       const double in = inproc.at("env_steps_per_s").get<double>(), over_dds = over.at("env_steps_per_s").get<double>();
       const std::string name = over.at("experiment").get<std::string>();
-      if (inproc.at("experiment").get<std::string>() != name) return row(what, "not comparable (two experiments)", ">= 50 %", "**no**"), true;
+      if (inproc.at("experiment").get<std::string>() != name)
+        return row(what, "not comparable (two experiments)", ">= 50 %", "**no**"), true;
       row(what,
           fmt("%.0f %%", in > 0 ? 100.0 * over_dds / in : 0.0) + " (" + fmt("%.1f", over_dds / 1e3) + " k against " +
               fmt("%.1f", in / 1e3) + " k env-steps/s, " + name + ", " + std::to_string(over.at("envs").get<int>()) +
@@ -526,8 +565,8 @@ int bench_targets_command(const std::vector<std::string>& argv) {
         if (ratio < 0.85 && l.busy_cores > 0) {
           why.push_back(what + ": a tick took " + fmt("%.0f us", 1e6 / *m->second) + " on average (median " +
                         fmt("%.0f us", l.tick_p50_us) + ") against the pattern's " + fmt("%.0f us", 1e6 / r->second) +
-                        "; mapless kept " + fmt("%.2f", l.busy_cores) +
-                        " cores busy at " + fmt("%.0f us", l.cpu_per_tick_us) +
+                        "; mapless kept " + fmt("%.2f", l.busy_cores) + " cores busy at " +
+                        fmt("%.0f us", l.cpu_per_tick_us) +
                         " of CPU per tick (the pattern steps no world and runs no policy)");
         }
       }
@@ -556,15 +595,16 @@ int bench_targets_command(const std::vector<std::string>& argv) {
   }
   // What a robot sends a tick on its trajectory topic, serialized: the trajectory alone (the
   // lockstep runs), and with the hand-made explorer's memory of what was seen.
-  for (const auto& [what, bytes] : {std::pair{std::string("bytes a robot sends a tick, trajectory alone (most)"), bytes_without},
-                                    std::pair{std::string("bytes a robot sends a tick, with the memory of what was seen (most)"),
-                                              bytes_with}}) {
+  for (const auto& [what, bytes] :
+       {std::pair{std::string("bytes a robot sends a tick, trajectory alone (most)"), bytes_without},
+        std::pair{std::string("bytes a robot sends a tick, with the memory of what was seen (most)"), bytes_with}}) {
     if (!bytes) {
       row(what, "not measured", "<= 2048 B", "");
     } else {
       row(what, fmt("%.0f B", bytes->most) + " (mean " + fmt("%.0f B", bytes->mean) + ")", "<= 2048 B",
           bytes->most <= 2048 ? "yes" : "**no**");
-      if (bytes->most > 2048) why.push_back(what + ": the largest trajectory sample held " + fmt("%.0f B", bytes->most));
+      if (bytes->most > 2048)
+        why.push_back(what + ": the largest trajectory sample held " + fmt("%.0f B", bytes->most));
     }
   }
   if (!why.empty()) {

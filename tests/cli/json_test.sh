@@ -62,6 +62,16 @@ grep -F -- "- training the general explorer (deploy/experiments/general.pbtxt), 
 echo '{"experiment": "reference", "env_steps": 6000000, "wall_s": 120, "threads": 2}' > "$work/general_other.json"
 "$bin/mapless" bench targets --core "$work/core.json" --train-general "$work/general_other.json" > "$work/general.txt"
 grep -F '| not measured (the run was of reference) |' "$work/general.txt"
+# With the memory: the same projection from a shorter run, and a miss blamed on collecting.
+echo '{"experiment": "general_memory", "env_steps": 1000000, "wall_s": 120, "threads": 2, "load_s": 15, "collecting_s": 110,
+  "updating_s": 9}' > "$work/general_memory.json"
+"$bin/mapless" bench targets --core "$work/core.json" --train-general-memory "$work/general_memory.json" > "$work/general.txt"
+grep -F '| training the general explorer with the memory of what was seen (deploy/experiments/general_memory.pbtxt), 90 M env steps (projected) | 180.2 min (loading 0.2, collecting 165.0, updating 13.5 min; from 1 M steps, 2 threads) | <= 25 min | **no** |' "$work/general.txt"
+grep -F -- "- training the general explorer with the memory of what was seen (deploy/experiments/general_memory.pbtxt), 90 M env steps (projected): 92 % of the loop is collecting the rollouts (the memory's" "$work/general.txt"
+grep -E '^\| training the general explorer \(deploy/experiments/general.pbtxt\).* \| not measured \|' "$work/general.txt"
+echo '{"experiment": "general_memory", "env_steps": 400000, "wall_s": 50, "threads": 2}' > "$work/general_memory_short.json"
+"$bin/mapless" bench targets --core "$work/core.json" --train-general-memory "$work/general_memory_short.json" > "$work/general.txt"
+grep -F '| not measured (the run had fewer than 0.5 M steps) |' "$work/general.txt"
 # A missed target says, after the table, what the same run measured about it: the machine's own
 # two-thread ceiling beside a 2-thread ratio below 1.8, Fast DDS alone with the same batches beside
 # 8 agents of 16 environments below 12 k env-steps/s.
