@@ -124,6 +124,16 @@ void ViewpointRouter::route_to_opening(const SeenMemory& memory, int o, Route& r
   std::reverse(route.points.begin(), route.points.end());
 }
 
+void ViewpointRouter::route_to_viewpoint(const SeenMemory& memory, int i, Point2 beyond, Route& route) const {
+  route.points.clear();
+  route.length_m = 0.0f;
+  if (i < 0 || i >= viewpoints_ || !(dist_[static_cast<size_t>(i)] < kInf)) return;
+  route.length_m = dist_[static_cast<size_t>(i)] + distance(memory.viewpoint(i), beyond);
+  route.points.push_back(beyond);
+  for (int v = i; v >= 0; v = parent_[static_cast<size_t>(v)]) route.points.push_back(memory.viewpoint(v));
+  std::reverse(route.points.begin(), route.points.end());
+}
+
 Action move_towards(Point2 here, Point2 target, std::uint8_t allowed) {
   const float dx = target.x - here.x, dy = target.y - here.y;
   const Action x_move = dx >= 0 ? Action::kPlusX : Action::kMinusX;
@@ -146,6 +156,8 @@ OpeningsExplorer::OpeningsExplorer(OpeningsExplorerConfig config) : config_(conf
   route_.points.reserve(kMaxSeenMemoryViewpoints + 2);
   bans_.reserve(64);
   blocked_.reserve(64);
+  // An edge is given up at most once a decision, for ban_steps decisions.
+  edge_bans_.reserve(static_cast<size_t>(std::max(config_.ban_steps, 0)) + 1);
   candidates_.reserve(kMaxSeenMemoryOpenings);
 }
 
@@ -153,11 +165,16 @@ void OpeningsExplorer::reset() {
   has_goal_ = false;
   committed_ = false;
   stalled_ = 0;
+  tracking_ = false;
   step_ = 0;
   bans_.clear();
   blocked_.clear();
+  edge_bans_.clear();
   candidates_.clear();
   past_ = {};
+  has_edge_ = false;
+  edge_viewpoint_ = -1;
+  edge_stalled_ = 0;
 }
 
 Action OpeningsExplorer::act(const SeenMemory& memory, Point2 here, std::span<const float, kNumBeams> scan_m,
@@ -184,6 +201,7 @@ std::span<const OpeningCandidate> OpeningsExplorer::candidates(const SeenMemory&
   ++step_;
   std::erase_if(bans_, [&](const Ban& b) { return b.until <= step_; });
   std::erase_if(blocked_, [&](const Ban& b) { return b.until <= step_; });
+  std::erase_if(edge_bans_, [&](const Ban& b) { return b.until <= step_; });
   router_.plan(memory, here, scan_m);
   // The recent heading: from where the robot stood kHeadingDecisions decisions ago.
   const Point2 before = step_ > kHeadingDecisions ? past_[static_cast<size_t>(step_ % kHeadingDecisions)] : here;
@@ -218,8 +236,14 @@ std::span<const OpeningCandidate> OpeningsExplorer::candidates(const SeenMemory&
       near += k != o && dx * dx + dy * dy < 4.0f ? 1 : 0;
     }
     const float align = hn > 1e-3f && mine > 1e-3f ? ((p.x - here.x) * hx + (p.y - here.y) * hy) / (hn * mine) : 0.0f;
-    c.features = {d / 10.0f,          openings[o].utility_m2, mate_nearer ? 1.0f : 0.0f, goal ? 1.0f : 0.0f,
-                  mine / 10.0f,       mate_m / 10.0f,         align,                     static_cast<float>(near) / 8.0f};
+    c.features = {d / 10.0f,
+                  openings[o].utility_m2,
+                  mate_nearer ? 1.0f : 0.0f,
+                  goal ? 1.0f : 0.0f,
+                  mine / 10.0f,
+                  mate_m / 10.0f,
+                  align,
+                  static_cast<float>(near) / 8.0f};
     candidates_.push_back(c);
   }
   return candidates_;
@@ -229,7 +253,38 @@ Action OpeningsExplorer::walk(const SeenMemory& memory, Point2 here, std::span<c
                               std::uint8_t allowed, int choice, Rng& rng) {
   const auto openings = memory.openings();
   if (choice < 0 || choice >= static_cast<int>(candidates_.size())) {
+    if (has_goal_) committed_ = false;
     has_goal_ = false;
+    if (config_.edge_fallback && (has_edge_ || pick_edge(memory))) {
+      const float d =
+          router_.viewpoint_distance_m(edge_viewpoint_) + distance(memory.viewpoint(edge_viewpoint_), edge_);
+      if (d < edge_best_m_ - 0.05f) {
+        edge_best_m_ = d;
+        edge_stalled_ = 0;
+      }
+      if (!(d < kInf) || memory.seen(edge_tip_) || ++edge_stalled_ > config_.patience ||
+          distance(here, edge_) < 0.15f) {
+        // Reached, seen on the way, or no progress: this edge is done; the next one next time.
+        edge_bans_.push_back({edge_tip_, step_ + config_.ban_steps});
+        has_edge_ = false;
+        committed_ = false;
+      } else {
+        if (!committed_) {
+          router_.route_to_viewpoint(memory, edge_viewpoint_, edge_, route_);
+          leg_ = 0;
+          for (size_t i = route_.points.size(); i-- > 0;) {
+            if (in_line_of_sight(scan_m, here, route_.points[i])) {
+              leg_ = i;
+              break;
+            }
+          }
+          while (leg_ + 1 < route_.points.size() && distance(here, route_.points[leg_]) < 0.15f) ++leg_;
+          waypoint_ = route_.points[leg_];
+          committed_ = true;
+        }
+        return walk_route(here, scan_m, allowed);
+      }
+    }
     std::array<Action, kNumActions> open{};
     std::uint32_t n = 0;
     for (int a = 0; a < kNumActions; ++a) {
@@ -237,10 +292,15 @@ Action OpeningsExplorer::walk(const SeenMemory& memory, Point2 here, std::span<c
     }
     return n > 0 ? open[rng.uniform_int(n)] : static_cast<Action>(rng.uniform_int(kNumActions));
   }
+  if (has_edge_) committed_ = false;
+  has_edge_ = false;
   const int best = candidates_[static_cast<size_t>(choice)].opening;
   const Point2 goal = openings[static_cast<size_t>(best)].position;
   const float d = router_.opening_distance_m(best);
-  if (!has_goal_ || distance(goal, goal_) > 0.5f) {
+  // The count of decisions without progress goes on while the goal is the same, even across a
+  // decision with no opening to go to (where a route is lost for a step and found again).
+  if (!tracking_ || distance(goal, goal_) > 0.5f) {
+    tracking_ = true;
     best_distance_m_ = d;
     stalled_ = 0;
   } else if (d < best_distance_m_ - 0.05f) {
@@ -250,6 +310,7 @@ Action OpeningsExplorer::walk(const SeenMemory& memory, Point2 here, std::span<c
     // No progress: the route is not what the memory says (a gap too narrow, a teammate in the way).
     bans_.push_back({goal, step_ + config_.ban_steps});
     has_goal_ = false;
+    tracking_ = false;
     return move_towards(here, goal, allowed);
   }
   if (!has_goal_ || distance(goal, goal_) > 0.5f) committed_ = false;
@@ -290,6 +351,52 @@ Action OpeningsExplorer::walk(const SeenMemory& memory, Point2 here, std::span<c
     committed_ = false;
     return move_towards(here, waypoint_, allowed);
   }
+  return a;
+}
+
+bool OpeningsExplorer::pick_edge(const SeenMemory& memory) {
+  // The nearest tip, along the graph, of a sector that the laser saw free up to the radius and
+  // that no kept polygon holds: where the seen region ends in free space.
+  const float radius = memory.radius_m();
+  const int sectors = memory.sectors();
+  float best = kInf;
+  for (int i = 0; i < memory.viewpoint_count(); ++i) {
+    const float di = router_.viewpoint_distance_m(i);
+    if (!(di < kInf)) continue;
+    const Point2 v = memory.viewpoint(i);
+    for (int s = 0; s < sectors; ++s) {
+      if (memory.sector_range_m(i, s) < radius - 0.05f) continue;
+      const float ang = 2.0f * std::numbers::pi_v<float> * static_cast<float>(s) / static_cast<float>(sectors);
+      const float r = radius + 0.3f;
+      const Point2 tip{v.x + r * std::cos(ang), v.y + r * std::sin(ang)};
+      const float d = di + r;
+      if (d >= best) continue;
+      bool banned = false;
+      for (const Ban& b : edge_bans_) banned = banned || distance(b.at, tip) < 0.5f;
+      if (banned || memory.seen(tip)) continue;
+      best = d;
+      // Walked to: radius short of the tip, inside what the sector saw free.
+      edge_ = {v.x + (radius - 0.2f) * std::cos(ang), v.y + (radius - 0.2f) * std::sin(ang)};
+      edge_tip_ = tip;
+      edge_viewpoint_ = i;
+    }
+  }
+  if (!(best < kInf)) return false;
+  has_edge_ = true;
+  edge_best_m_ = kInf;
+  edge_stalled_ = 0;
+  committed_ = false;
+  return true;
+}
+
+Action OpeningsExplorer::walk_route(Point2 here, std::span<const float, kNumBeams> scan_m, std::uint8_t allowed) {
+  if (committed_ && distance(here, waypoint_) < 0.15f) {
+    if (++leg_ < route_.points.size()) {
+      waypoint_ = route_.points[leg_];
+    }
+  }
+  const Action a = local_.toward(scan_m, here, waypoint_, allowed);
+  if (a == Action::kStay) return move_towards(here, waypoint_, allowed);
   return a;
 }
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -384,6 +385,59 @@ TEST(ViewpointRouter, ARouteGoesThroughViewpointsThatSeeEachOther) {
   EXPECT_EQ(r.points.back(), m.openings()[static_cast<size_t>(far)].position);
   EXPECT_GT(r.length_m, 4.0f);
   EXPECT_LT(r.length_m, 5.5f);
+}
+
+// A room of 1 m radius whose sector east (beams -7..7 degrees) sees free space up to 2.1 m: past
+// the radius, but not far enough past it for an opening, and ramped in steps under the depth-jump
+// threshold so that no edge hides anything either. The memory then holds no opening.
+LaserScan room_open_east() {
+  LaserScan s = ring(1.0f);
+  for (int k = -10; k <= 10; ++k) {
+    const int a = std::abs(k);
+    const float r = a <= 7 ? 2.1f : a == 8 ? 1.7f : a == 9 ? 1.3f : 1.0f;
+    s[static_cast<size_t>((k + kNumBeams) % kNumBeams)] = r;
+  }
+  return s;
+}
+
+// The moves the hand-made explorer makes from the origin with `memory` and the scan, one fresh
+// explorer per random stream.
+std::vector<Action> first_moves(const SeenMemory& memory, const LaserScan& scan, bool edge_fallback) {
+  std::vector<Action> moves;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    OpeningsExplorerConfig c;
+    c.edge_fallback = edge_fallback;
+    OpeningsExplorer explorer(c);
+    Rng rng(seed);
+    moves.push_back(explorer.act(memory, {0.0f, 0.0f}, scan, 0xF, {}, rng));
+    EXPECT_FALSE(explorer.has_goal()) << "no opening to go to";
+  }
+  return moves;
+}
+
+TEST(OpeningsExplorer, GivenNoOpeningWhenASectorSawFreeToTheRadiusThenItWalksToThatEdge) {
+  SeenMemory m(memory_config(), kRadiusM);
+  const LaserScan scan = room_open_east();
+  m.observe(scan, {0.0f, 0.0f});
+  ASSERT_EQ(m.viewpoint_count(), 1);
+  ASSERT_TRUE(m.openings().empty());
+  ASSERT_FALSE(m.seen({2.3f, 0.0f})) << "past the edge: not seen";
+  for (const Action a : first_moves(m, scan, true)) EXPECT_EQ(a, Action::kPlusX) << "east, to the edge";
+  // Without the fallback, as before: a random allowed move.
+  const auto random = first_moves(m, scan, false);
+  EXPECT_NE(std::count(random.begin(), random.end(), Action::kPlusX), 20);
+}
+
+TEST(OpeningsExplorer, GivenTheEdgeSeenFromBeyondThenNoEdgeIsLeftAndItWalksAtRandom) {
+  SeenMemory m(memory_config(), kRadiusM);
+  const LaserScan scan = room_open_east();
+  m.observe(scan, {0.0f, 0.0f});
+  m.observe(ring(1.0f), {2.3f, 0.0f});  // a closed room past the edge: its tip is seen now
+  ASSERT_EQ(m.viewpoint_count(), 2);
+  ASSERT_TRUE(m.openings().empty());
+  ASSERT_TRUE(m.seen({2.3f, 0.0f}));
+  const auto moves = first_moves(m, scan, true);
+  EXPECT_NE(std::count(moves.begin(), moves.end(), Action::kPlusX), 20) << "nothing left to walk to";
 }
 
 TEST(LocalPlanner, GivenAWallBetweenThenItGoesRoundThroughTheFreeCells) {

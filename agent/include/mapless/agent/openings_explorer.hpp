@@ -40,6 +40,11 @@ class ViewpointRouter {
   Route route_to_opening(const SeenMemory& memory, int o) const;
   /// The same into `route` (its capacity reused: no allocation once it has held a long route).
   void route_to_opening(const SeenMemory& memory, int o, Route& route) const;
+  /// Distance along the graph to viewpoint i (infinity when no route is known).
+  float viewpoint_distance_m(int i) const { return dist_[static_cast<size_t>(i)]; }
+  /// The route to viewpoint i and on to `beyond` (a point its polygon saw the way to), into
+  /// `route`: empty when no route to i is known.
+  void route_to_viewpoint(const SeenMemory& memory, int i, Point2 beyond, Route& route) const;
 
  private:
   float clearance_m_;
@@ -88,6 +93,10 @@ struct OpeningsExplorerConfig {
   int patience = 10;
   /// Decisions for which a given-up opening is not chosen again.
   int ban_steps = 300;
+  /// With no opening to go to: walk to the nearest edge of the seen region that the laser saw
+  /// free up to the radius (a sector of a kept viewpoint that reaches it, its tip unseen), instead
+  /// of a random walk.
+  bool edge_fallback = true;
 };
 
 /// Numbers a learned choice reads of each opening (OpeningCandidate::features): route length / 10 m,
@@ -147,6 +156,7 @@ class OpeningsExplorer {
   size_t leg_ = 0;  // the index of waypoint_ in route_
   float best_distance_m_ = 0.0f;
   int stalled_ = 0;
+  bool tracking_ = false;  // stalled_ counts for goal_ (kept across a decision with no candidate)
   int step_ = 0;
   struct Ban {
     Point2 at;
@@ -155,6 +165,17 @@ class OpeningsExplorer {
   std::vector<Ban> bans_;     // goals given up
   std::vector<Ban> blocked_;  // route points whose straight line from where the robot stood was blocked
   std::vector<OpeningCandidate> candidates_;
+  // With no opening: the edge of the seen region being walked to (edge_fallback).
+  bool has_edge_ = false;
+  Point2 edge_{}, edge_tip_{};
+  int edge_viewpoint_ = -1;
+  float edge_best_m_ = 0.0f;
+  int edge_stalled_ = 0;
+  std::vector<Ban> edge_bans_;  // edges reached, seen or given up
+  // Picks the edge to walk to (the router planned from here); false when none is left.
+  bool pick_edge(const SeenMemory& memory);
+  // The next move along route_ (from waypoint_ at leg_ on), by the local planner.
+  Action walk_route(Point2 here, std::span<const float, kNumBeams> scan_m, std::uint8_t allowed);
   // Where the robot stood at the last kHeadingDecisions decisions (a ring), for its heading.
   static constexpr int kHeadingDecisions = 8;
   std::array<Point2, kHeadingDecisions> past_{};
@@ -184,7 +205,8 @@ struct OpeningsRobot {
   /// prepare_openings_experiment) and whose current scan is `scan_m`.
   Action act(const ExplorationModule& module, std::span<const float, kNumBeams> scan_m);
   /// act() in two halves, for a choice made elsewhere (OpeningsExplorer::candidates and walk).
-  std::span<const OpeningCandidate> candidates(const ExplorationModule& module, std::span<const float, kNumBeams> scan_m);
+  std::span<const OpeningCandidate> candidates(const ExplorationModule& module,
+                                               std::span<const float, kNumBeams> scan_m);
   Action walk(const ExplorationModule& module, std::span<const float, kNumBeams> scan_m, int choice);
 };
 
