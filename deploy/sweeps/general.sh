@@ -8,8 +8,8 @@
 # against `mapless optimum`), each met or by how much missed.
 # Collisions are counted apart: episodes in which a robot moved into an obstacle, and into another
 # robot (an episode ends at its first collision).
-# Writes docs/results/general.md and general_targets.md, and the sections of the README and
-# docs/experiments.md between the general and general-targets markers.
+# Writes docs/results/general.md and general_targets.md, and the sections of docs/experiments.md
+# between the general and general-targets markers.
 # Usage: deploy/sweeps/general.sh [EPISODES]   (default 50)
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/../common.sh"

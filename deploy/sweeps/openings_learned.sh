@@ -54,25 +54,27 @@ row() {  # row LABEL MAP ROBOTS [KEY]: the hand rule, the learned choice and fro
 # The memory's targets beside what this run measured: met (by the learned choice) or by how much
 # missed, with the hand rule and frontier on the same starts.
 targets="$MAPLESS_ROOT/docs/results/memory_targets.md"
-stat() {  # stat KEY METHOD: "success, path m (ratio x frontier)" of that row
-  jq -rn --slurpfile m "$work/$1_$2.json" --slurpfile f "$work/$1_f.json" \
-    '"\($m[0].success_rate * 100 | round / 100), \($m[0].path_length_m.mean * 100 | round / 100) m" +
-     (if $f[0].path_length_m.mean > 0 then " (\($m[0].path_length_m.mean / $f[0].path_length_m.mean * 100 | round / 100) x)" else "" end)'
+# jq: a number to 2 decimals ("1.00", "12.20").
+f2='def f2: (. * 100 | round) as $x | "\($x / 100 | floor).\($x % 100 | tostring | if length < 2 then "0" + . else . end)";'
+stat() {  # stat KEY METHOD: "success, path m (ratio x)" of that row
+  jq -rn --slurpfile m "$work/$1_$2.json" --slurpfile f "$work/$1_f.json" "$f2"'
+    "\($m[0].success_rate | f2), \($m[0].path_length_m.mean | f2) m" +
+     (if $f[0].path_length_m.mean > 0 then " (\($m[0].path_length_m.mean / $f[0].path_length_m.mean | f2) x)" else "" end)'
 }
 explore() {  # explore LABEL KEY SUCCESS RATIO: success >= SUCCESS and path <= RATIO x frontier's
   local label="$1" key="$2" s="$3" ratio="$4" met
-  met=$(jq -rn --slurpfile m "$work/${key}_l.json" --slurpfile f "$work/${key}_f.json" --argjson s "$s" --argjson r "$ratio" '
+  met=$(jq -rn --slurpfile m "$work/${key}_l.json" --slurpfile f "$work/${key}_f.json" --argjson s "$s" --argjson r "$ratio" "$f2"'
     ($m[0].success_rate) as $ms | ($m[0].path_length_m.mean / $f[0].path_length_m.mean) as $q |
-    [ (if $ms < $s - 1e-9 then "success \(($s - $ms) * 100 | round / 100) short" else empty end),
-      (if $q > $r then "path \($q * 100 | round / 100) x frontier, not \($r)" else empty end) ] |
+    [ (if $ms < $s - 1e-9 then "success \($s - $ms | f2) short" else empty end),
+      (if $q > $r then "path \($q | f2) x frontier, not \($r)" else empty end) ] |
     if length == 0 then "yes" else "**no**: " + join("; ") end')
-  echo "| $label | success >= $s, path <= $ratio x frontier | $(stat "$key" l) | $(stat "$key" h) | $(stat "$key" f | sed 's/ (1 x)//') | $met |"
+  echo "| $label | success >= $s, path <= $ratio x frontier | $(stat "$key" l) | $(stat "$key" h) | $(stat "$key" f | sed 's/ (1.00 x)//') | $met |"
 }
 collide() {  # collide LABEL KEY: at most 2 % of episodes end in a collision
   local label="$1" key="$2"
-  jq -rn --slurpfile l "$work/${key}_l.json" --slurpfile h "$work/${key}_h.json" --slurpfile f "$work/${key}_f.json" --arg label "$label" '
+  jq -rn --slurpfile l "$work/${key}_l.json" --slurpfile h "$work/${key}_h.json" --slurpfile f "$work/${key}_f.json" --arg what "$label" '
     def pct(x): "\(x.collision_rate * 100 | round) %";
-    "| \($label) | <= 2 % of episodes end in a collision | \(pct($l[0])) | \(pct($h[0])) | \(pct($f[0])) | " +
+    "| \($what) | <= 2 % of episodes end in a collision | \(pct($l[0])) | \(pct($h[0])) | \(pct($f[0])) | " +
     (if $l[0].collision_rate <= 0.02 then "yes" else "**no**: \(($l[0].collision_rate - 0.02) * 100 | round) points over" end) + " |"'
 }
 {
@@ -91,7 +93,7 @@ collide() {  # collide LABEL KEY: at most 2 % of episodes end in a collision
   collide "dungeon/test, 8 robots" dungeon8
   jq -rn --slurpfile l "$work/office4_l.json" --slurpfile f "$work/office4_f.json" '
     ($l[0].message_bytes_per_robot_per_tick) as $b |
-    "| bytes a robot sends a tick, everything broadcast (4 robots) | <= 2 KB (2,048 bytes) | \($b) | \($b) | a shared map, free | " +
+    "| bytes a robot sends a tick: trajectory and memory (4 robots, office) | <= 2 KB (2,048 bytes) | \($b) | \($b) | a shared map, free | " +
     (if $b <= 2048 then "yes" else "**no**: \($b - 2048) bytes over" end) + " |"'
 } > "$targets.tmp"
 sweep_publish openings_learned "$out"

@@ -124,8 +124,9 @@ class OpeningsExplorer {
   void reset();
   /// The next move: towards the cheapest opening of `memory` (route length, plus the teammate
   /// penalty, less the utility's worth) along its route; `allowed` is the action mask (bit a set:
-  /// move a allowed), `teammates` the teammates' last heard positions. A random allowed move when
-  /// no opening is left or none can be reached.
+  /// move a allowed), `teammates` the teammates' last heard positions. With no opening to go to,
+  /// towards the nearest edge of the seen region (edge_fallback); a random allowed move when none
+  /// is left either.
   Action act(const SeenMemory& memory, Point2 here, std::span<const float, kNumBeams> scan_m, std::uint8_t allowed,
              std::span<const Point2> teammates, Rng& rng);
   /// act() in two halves, for a choice made elsewhere (a learned one). First: plans the routes from
@@ -133,8 +134,8 @@ class OpeningsExplorer {
   std::span<const OpeningCandidate> candidates(const SeenMemory& memory, Point2 here,
                                                std::span<const float, kNumBeams> scan_m,
                                                std::span<const Point2> teammates);
-  /// Then: the next move towards candidates()[choice] along its route, or a random allowed move
-  /// when `choice` < 0 (no candidate).
+  /// Then: the next move towards candidates()[choice] along its route, or when `choice` < 0 (no
+  /// candidate) towards the nearest edge of the seen region, else a random allowed move.
   Action walk(const SeenMemory& memory, Point2 here, std::span<const float, kNumBeams> scan_m, std::uint8_t allowed,
               int choice, Rng& rng);
   /// The hand rule's choice among candidates(): the cheapest (the first on ties), -1 when none.
