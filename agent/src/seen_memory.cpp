@@ -329,8 +329,6 @@ void SeenMemory::near_viewpoints(Point2 at, float extent_m, std::vector<int>& ou
   for (const auto& [d2, j] : by_distance) out.push_back(j);
 }
 
-float SeenMemory::range_m(std::uint8_t range) const { return static_cast<float>(range) / 255.0f * radius_m_; }
-
 float SeenMemory::reach_m(int j) const {
   return range_m(max_range_[static_cast<size_t>(j)]) + kInsideMarginM + kReachSlackM;
 }

@@ -138,8 +138,8 @@ class SeenMemory {
   // after version `since` (true when the log no longer reaches back that far): what a polygon's
   // unseen area or an opening's share asked at `since` depends on is otherwise the same.
   bool changed_near_since(Point2 p, float extent_m, std::uint64_t since) const;
-  // A sector range byte in metres.
-  float range_m(std::uint8_t range) const;
+  // A sector range byte in metres (inline: asked in the loops over every kept viewpoint).
+  float range_m(std::uint8_t range) const { return static_cast<float>(range) / 255.0f * radius_m_; }
 
   int capacity_, sectors_, opening_capacity_, broadcast_;
   int cursor_ = 0;  // the first kept viewpoint of the next message
