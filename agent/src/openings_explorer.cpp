@@ -271,16 +271,7 @@ Action OpeningsExplorer::walk(const SeenMemory& memory, Point2 here, std::span<c
       } else {
         if (!committed_) {
           router_.route_to_viewpoint(memory, edge_viewpoint_, edge_, route_);
-          leg_ = 0;
-          for (size_t i = route_.points.size(); i-- > 0;) {
-            if (in_line_of_sight(scan_m, here, route_.points[i])) {
-              leg_ = i;
-              break;
-            }
-          }
-          while (leg_ + 1 < route_.points.size() && distance(here, route_.points[leg_]) < 0.15f) ++leg_;
-          waypoint_ = route_.points[leg_];
-          committed_ = true;
+          start_route(here, scan_m, false);
         }
         return walk_route(here, scan_m, allowed);
       }
@@ -326,21 +317,7 @@ Action OpeningsExplorer::walk(const SeenMemory& memory, Point2 here, std::span<c
   }
   if (!committed_) {
     router_.route_to_opening(memory, best, route_);
-    // The furthest point of the route that the current scan sees straight ahead (string pulling),
-    // else the first, which lies inside a polygon that holds here (its line was seen free).
-    leg_ = 0;
-    for (size_t i = route_.points.size(); i-- > 0;) {
-      bool blocked = false;
-      for (const Ban& b : blocked_) blocked = blocked || distance(b.at, route_.points[i]) < 0.1f;
-      if (!blocked && in_line_of_sight(scan_m, here, route_.points[i])) {
-        leg_ = i;
-        break;
-      }
-    }
-    // A route point where the robot already stands is passed.
-    while (leg_ + 1 < route_.points.size() && distance(here, route_.points[leg_]) < 0.15f) ++leg_;
-    waypoint_ = route_.points[leg_];
-    committed_ = true;
+    start_route(here, scan_m, true);
   }
   // Through the cells the current scan shows free, towards the free cell nearest the waypoint.
   const Action a = local_.toward(scan_m, here, waypoint_, allowed);
@@ -352,6 +329,26 @@ Action OpeningsExplorer::walk(const SeenMemory& memory, Point2 here, std::span<c
     return move_towards(here, waypoint_, allowed);
   }
   return a;
+}
+
+void OpeningsExplorer::start_route(Point2 here, std::span<const float, kNumBeams> scan_m, bool skip_blocked) {
+  // The furthest point of the route that the current scan sees straight ahead (string pulling),
+  // else the first, which lies inside a polygon that holds here (its line was seen free).
+  leg_ = 0;
+  for (size_t i = route_.points.size(); i-- > 0;) {
+    bool blocked = false;
+    if (skip_blocked) {
+      for (const Ban& b : blocked_) blocked = blocked || distance(b.at, route_.points[i]) < 0.1f;
+    }
+    if (!blocked && in_line_of_sight(scan_m, here, route_.points[i])) {
+      leg_ = i;
+      break;
+    }
+  }
+  // A route point where the robot already stands is passed.
+  while (leg_ + 1 < route_.points.size() && distance(here, route_.points[leg_]) < 0.15f) ++leg_;
+  waypoint_ = route_.points[leg_];
+  committed_ = true;
 }
 
 bool OpeningsExplorer::pick_edge(const SeenMemory& memory) {

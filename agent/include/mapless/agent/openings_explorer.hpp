@@ -175,6 +175,9 @@ class OpeningsExplorer {
   std::vector<Ban> edge_bans_;  // edges reached, seen or given up
   // Picks the edge to walk to (the router planned from here); false when none is left.
   bool pick_edge(const SeenMemory& memory);
+  // Starts walking route_ (not empty): its first leg from here, waypoint_ and leg_ set; with
+  // skip_blocked, past the points whose straight line was found blocked.
+  void start_route(Point2 here, std::span<const float, kNumBeams> scan_m, bool skip_blocked);
   // The next move along route_ (from waypoint_ at leg_ on), by the local planner.
   Action walk_route(Point2 here, std::span<const float, kNumBeams> scan_m, std::uint8_t allowed);
   // Where the robot stood at the last kHeadingDecisions decisions (a ring), for its heading.
