@@ -48,7 +48,8 @@ ViewpointRouter::ViewpointRouter(float clearance_m) : clearance_m_(clearance_m) 
   done_.reserve(kNodes);
 }
 
-void ViewpointRouter::plan(const SeenMemory& memory, Point2 here, std::span<const float, kNumBeams> scan_m) {
+void ViewpointRouter::plan(const SeenMemory& memory, Point2 here, std::span<const float, kNumBeams> scan_m,
+                           std::span<const Point2> walked) {
   viewpoints_ = memory.viewpoint_count();
   const auto openings = memory.openings();
   const size_t n = static_cast<size_t>(viewpoints_) + openings.size();
@@ -62,6 +63,22 @@ void ViewpointRouter::plan(const SeenMemory& memory, Point2 here, std::span<cons
     const float d = distance(here, v);
     if (d <= memory.range_towards_m(i, here) - clearance_m_ || in_line_of_sight(scan_m, here, v))
       dist_[static_cast<size_t>(i)] = d;
+  }
+  // And from where the robot stood a few decisions ago (walked[k], k + 1 moves back along a path
+  // it walked): near a doorway, the polygons that hold here may lead nowhere while those holding
+  // the cell behind it lead on, and the goal would flicker from one decision to the next.
+  walked_.assign(walked.begin(), walked.end());
+  for (size_t k = 0; k < walked_.size(); ++k) {
+    const float back = static_cast<float>(k + 1) * kCellSizeM;
+    for (int i = 0; i < viewpoints_; ++i) {
+      const Point2 v = memory.viewpoint(i);
+      const float d = back + distance(walked_[k], v);
+      if (d < dist_[static_cast<size_t>(i)] &&
+          distance(walked_[k], v) <= memory.range_towards_m(i, walked_[k]) - clearance_m_) {
+        dist_[static_cast<size_t>(i)] = d;
+        parent_[static_cast<size_t>(i)] = -2 - static_cast<int>(k);
+      }
+    }
   }
   for (size_t o = 0; o < openings.size(); ++o) {
     if (in_line_of_sight(scan_m, here, openings[o].position)) {
@@ -120,7 +137,9 @@ void ViewpointRouter::route_to_opening(const SeenMemory& memory, int o, Route& r
   route.length_m = dist_[k];
   route.points.push_back(target.position);
   if (parent_[k] >= 0) route.points.push_back(target.anchor);
-  for (int v = parent_[k]; v >= 0; v = parent_[static_cast<size_t>(v)]) route.points.push_back(memory.viewpoint(v));
+  int v = parent_[k];
+  for (; v >= 0; v = parent_[static_cast<size_t>(v)]) route.points.push_back(memory.viewpoint(v));
+  if (v <= -2) route.points.push_back(walked_[static_cast<size_t>(-2 - v)]);
   std::reverse(route.points.begin(), route.points.end());
 }
 
@@ -130,7 +149,9 @@ void ViewpointRouter::route_to_viewpoint(const SeenMemory& memory, int i, Point2
   if (i < 0 || i >= viewpoints_ || !(dist_[static_cast<size_t>(i)] < kInf)) return;
   route.length_m = dist_[static_cast<size_t>(i)] + distance(memory.viewpoint(i), beyond);
   route.points.push_back(beyond);
-  for (int v = i; v >= 0; v = parent_[static_cast<size_t>(v)]) route.points.push_back(memory.viewpoint(v));
+  int v = i;
+  for (; v >= 0; v = parent_[static_cast<size_t>(v)]) route.points.push_back(memory.viewpoint(v));
+  if (v <= -2) route.points.push_back(walked_[static_cast<size_t>(-2 - v)]);
   std::reverse(route.points.begin(), route.points.end());
 }
 
@@ -175,6 +196,7 @@ void OpeningsExplorer::reset() {
   has_edge_ = false;
   edge_viewpoint_ = -1;
   edge_stalled_ = 0;
+  recent_.clear();
 }
 
 Action OpeningsExplorer::act(const SeenMemory& memory, Point2 here, std::span<const float, kNumBeams> scan_m,
@@ -202,7 +224,13 @@ std::span<const OpeningCandidate> OpeningsExplorer::candidates(const SeenMemory&
   std::erase_if(bans_, [&](const Ban& b) { return b.until <= step_; });
   std::erase_if(blocked_, [&](const Ban& b) { return b.until <= step_; });
   std::erase_if(edge_bans_, [&](const Ban& b) { return b.until <= step_; });
-  router_.plan(memory, here, scan_m);
+  if (config_.stuck_decisions > 0) give_up_when_stuck(here);
+  // Where it stood the decisions before, the latest first.
+  const int back = config_.walked_seeds ? std::min(step_ - 1, kHeadingDecisions - 1) : 0;
+  std::array<Point2, kHeadingDecisions> walked{};
+  for (int k = 0; k < back; ++k)
+    walked[static_cast<size_t>(k)] = past_[static_cast<size_t>((step_ - 1 - k) % kHeadingDecisions)];
+  router_.plan(memory, here, scan_m, std::span<const Point2>(walked.data(), static_cast<size_t>(std::max(back, 0))));
   // The recent heading: from where the robot stood kHeadingDecisions decisions ago.
   const Point2 before = step_ > kHeadingDecisions ? past_[static_cast<size_t>(step_ % kHeadingDecisions)] : here;
   past_[static_cast<size_t>(step_ % kHeadingDecisions)] = here;
@@ -351,6 +379,38 @@ void OpeningsExplorer::start_route(Point2 here, std::span<const float, kNumBeams
   committed_ = true;
 }
 
+void OpeningsExplorer::give_up_when_stuck(Point2 here) {
+  // Four moves and no stay: a robot that stood on at most three cells over the last
+  // stuck_decisions decisions is going back and forth (between two goals whose routes each look
+  // shorter from where the other leads, between a goal and an edge, or against a wall), whatever
+  // each goal's distance says. Every target it held in that time is given up.
+  const size_t window = static_cast<size_t>(config_.stuck_decisions);
+  if (recent_.size() != window) recent_.assign(window, Recent{});
+  recent_[static_cast<size_t>(step_) % window] = {true, here, has_goal_, goal_, has_edge_, edge_tip_};
+  std::array<Point2, 4> cells{};
+  size_t distinct = 0;
+  for (const Recent& r : recent_) {
+    if (!r.full) return;  // not a full window yet
+    bool known = false;
+    for (size_t k = 0; k < distinct; ++k) known = known || distance(cells[k], r.at) < 0.05f;
+    if (known) continue;
+    if (distinct == cells.size()) return;
+    cells[distinct++] = r.at;
+  }
+  const auto ban = [&](std::vector<Ban>& bans, Point2 p) {
+    for (const Ban& b : bans) {
+      if (distance(b.at, p) < 0.05f) return;
+    }
+    bans.push_back({p, step_ + config_.ban_steps});
+  };
+  for (const Recent& r : recent_) {
+    if (r.goal) ban(bans_, r.goal_at);
+    if (r.edge) ban(edge_bans_, r.edge_at);
+  }
+  has_goal_ = has_edge_ = tracking_ = committed_ = false;
+  recent_.assign(window, Recent{});
+}
+
 bool OpeningsExplorer::pick_edge(const SeenMemory& memory) {
   // The nearest tip, along the graph, of a sector that the laser saw free up to the radius and
   // that no kept polygon holds: where the seen region ends in free space.
@@ -376,6 +436,29 @@ bool OpeningsExplorer::pick_edge(const SeenMemory& memory) {
       edge_ = {v.x + (radius - 0.2f) * std::cos(ang), v.y + (radius - 0.2f) * std::sin(ang)};
       edge_tip_ = tip;
       edge_viewpoint_ = i;
+    }
+  }
+  if (!(best < kInf) && config_.bridge_fallback) {
+    // No edge either: an opening the graph does not reach (the team's memory holds it, but no
+    // chain of polygons leads there from here, say through a doorway the sectors' minima hide).
+    // Walked to from the reachable viewpoint nearest it, the last stretch by the local planner on
+    // the current scan; given up, like an edge, when no progress is made.
+    const auto openings = memory.openings();
+    for (size_t o = 0; o < openings.size(); ++o) {
+      const Point2 p = openings[o].position;
+      if (router_.opening_distance_m(static_cast<int>(o)) < kInf) continue;
+      bool banned = false;
+      for (const Ban& b : bans_) banned = banned || distance(b.at, p) < 0.5f;
+      for (const Ban& b : edge_bans_) banned = banned || distance(b.at, p) < 0.5f;
+      if (banned) continue;
+      for (int i = 0; i < memory.viewpoint_count(); ++i) {
+        const float d = router_.viewpoint_distance_m(i) + distance(memory.viewpoint(i), p);
+        if (d < best) {
+          best = d;
+          edge_ = edge_tip_ = p;
+          edge_viewpoint_ = i;
+        }
+      }
     }
   }
   if (!(best < kInf)) return false;

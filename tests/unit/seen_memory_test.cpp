@@ -387,6 +387,26 @@ TEST(ViewpointRouter, ARouteGoesThroughViewpointsThatSeeEachOther) {
   EXPECT_LT(r.length_m, 5.5f);
 }
 
+TEST(ViewpointRouter, GivenHereOutsideEveryPolygonThenTheRouteStartsWhereTheRobotStoodBefore) {
+  // The corridor's viewpoint at the origin; the robot 1.9 m west of it, not well inside its
+  // polygon (2 m deep there, 0.2 m clearance), with a scan that sees nothing; a move ago it stood
+  // 1.7 m west, inside.
+  SeenMemory m(memory_config(), kRadiusM);
+  m.observe(corridor(), {0.0f, 0.0f});
+  ASSERT_FALSE(m.openings().empty());
+  const Point2 here{-1.9f, 0.0f};
+  ViewpointRouter router;
+  router.plan(m, here, ring(0.1f));
+  EXPECT_FALSE(router.viewpoint_distance_m(0) < std::numeric_limits<float>::infinity()) << "no link from here";
+  const Point2 before[] = {{-1.7f, 0.0f}};
+  router.plan(m, here, ring(0.1f), before);
+  EXPECT_NEAR(router.viewpoint_distance_m(0), 0.2f + 1.7f, 1e-4f) << "one move back, then to the viewpoint";
+  const Route r = router.route_to_opening(m, 0);
+  ASSERT_GE(r.points.size(), 3u);
+  EXPECT_EQ(r.points.front(), before[0]);
+  EXPECT_EQ(r.points[1], m.viewpoint(0));
+}
+
 // A room of 1 m radius whose sector east (beams -7..7 degrees) sees free space up to 2.1 m: past
 // the radius, but not far enough past it for an opening, and ramped in steps under the depth-jump
 // threshold so that no edge hides anything either. The memory then holds no opening.
@@ -438,6 +458,59 @@ TEST(OpeningsExplorer, GivenTheEdgeSeenFromBeyondThenNoEdgeIsLeftAndItWalksAtRan
   ASSERT_TRUE(m.seen({2.3f, 0.0f}));
   const auto moves = first_moves(m, scan, true);
   EXPECT_NE(std::count(moves.begin(), moves.end(), Action::kPlusX), 20) << "nothing left to walk to";
+}
+
+TEST(OpeningsExplorer, GivenOpeningsNoRouteReachesThenItWalksTowardsTheNearestFromWhereItCan) {
+  // A closed room at the origin (no opening, no edge) and, 5 m east, a corridor a teammate saw:
+  // its openings lie along the corridor, and no chain of polygons links the room to it.
+  SeenMemory m(memory_config(), kRadiusM);
+  m.observe(ring(1.0f), {0.0f, 0.0f});
+  m.observe(corridor(), {5.0f, 0.0f});
+  ASSERT_EQ(m.viewpoint_count(), 2);
+  ASSERT_FALSE(m.openings().empty());
+  OpeningsExplorerConfig c;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    OpeningsExplorer explorer(c);
+    Rng rng(seed);
+    ASSERT_TRUE(explorer.candidates(m, {0.0f, 0.0f}, ring(1.0f), {}).empty()) << "none reachable";
+    EXPECT_EQ(explorer.walk(m, {0.0f, 0.0f}, ring(1.0f), 0xF, -1, rng), Action::kPlusX) << "east, towards them";
+  }
+  // Without the fallback, as before: a random allowed move.
+  c.bridge_fallback = false;
+  int east = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    OpeningsExplorer explorer(c);
+    Rng rng(seed);
+    east += explorer.act(m, {0.0f, 0.0f}, ring(1.0f), 0xF, {}, rng) == Action::kPlusX ? 1 : 0;
+  }
+  EXPECT_LT(east, 20);
+}
+
+TEST(OpeningsExplorer, GivenTwoGoalsTakenInTurnWhileGoingBackAndForthThenBothAreGivenUp) {
+  // A corridor with openings at both ends; the choice alternates between them as the robot goes
+  // back and forth between two cells, so neither goal ever stalls on its own.
+  SeenMemory m(memory_config(), kRadiusM);
+  const LaserScan scan = corridor();
+  m.observe(scan, {0.0f, 0.0f});
+  for (const int window : {0, 20}) {
+    OpeningsExplorerConfig c;
+    c.stuck_decisions = window;
+    OpeningsExplorer explorer(c);
+    Rng rng(1);
+    size_t last = 0;
+    for (int d = 0; d < 40; ++d) {
+      const Point2 here{d % 2 == 0 ? 0.0f : 0.2f, 0.0f};
+      const auto cands = explorer.candidates(m, here, scan, {});
+      last = cands.size();
+      if (cands.size() < 2) break;
+      explorer.walk(m, here, scan, 0xF, d % 2, rng);
+    }
+    if (window == 0) {
+      EXPECT_GE(last, 2u) << "never given up without the rule";
+    } else {
+      EXPECT_EQ(last, 0u) << "both goals given up after " << window << " decisions on two cells";
+    }
+  }
 }
 
 TEST(LocalPlanner, GivenAWallBetweenThenItGoesRoundThroughTheFreeCells) {

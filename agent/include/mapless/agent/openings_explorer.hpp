@@ -32,7 +32,10 @@ class ViewpointRouter {
   explicit ViewpointRouter(float clearance_m = 0.2f);
   /// Shortest distances from `here` to every viewpoint and opening of `memory`; `scan_m` (the
   /// current scan at `here`) links `here` to what is in its line of sight.
-  void plan(const SeenMemory& memory, Point2 here, std::span<const float, kNumBeams> scan_m);
+  /// `walked` (optional): where the robot stood before, walked[k] k + 1 moves back along its path;
+  /// the viewpoints whose polygons hold those points are reached through them.
+  void plan(const SeenMemory& memory, Point2 here, std::span<const float, kNumBeams> scan_m,
+            std::span<const Point2> walked = {});
   /// Distance along the graph to opening o (infinity when no route is known).
   float opening_distance_m(int o) const { return dist_[static_cast<size_t>(viewpoints_ + o)]; }
   /// The route to opening o: the nodes to walk through after `here`, the opening last (empty when
@@ -50,7 +53,8 @@ class ViewpointRouter {
   float clearance_m_;
   int viewpoints_ = 0;
   std::vector<float> dist_;
-  std::vector<int> parent_;  // -1: from here
+  std::vector<int> parent_;  // -1: from here; -2 - k: from walked_[k]
+  std::vector<Point2> walked_;
   std::vector<bool> done_;
 };
 
@@ -97,6 +101,14 @@ struct OpeningsExplorerConfig {
   /// free up to the radius (a sector of a kept viewpoint that reaches it, its tip unseen), instead
   /// of a random walk.
   bool edge_fallback = true;
+  /// A robot that stood on at most three cells over this many decisions (back and forth) gives up
+  /// its goal (opening or edge) for ban_steps; 0: never.
+  int stuck_decisions = 20;
+  /// With no opening the graph reaches and no edge: walk towards the opening nearest a reachable
+  /// viewpoint (straight from there), instead of a random walk.
+  bool bridge_fallback = true;
+  /// Routes start from where the robot stood at its last few decisions too, not only from here.
+  bool walked_seeds = true;
 };
 
 /// Numbers a learned choice reads of each opening (OpeningCandidate::features): route length / 10 m,
@@ -125,7 +137,8 @@ class OpeningsExplorer {
   /// The next move: towards the cheapest opening of `memory` (route length, plus the teammate
   /// penalty, less the utility's worth) along its route; `allowed` is the action mask (bit a set:
   /// move a allowed), `teammates` the teammates' last heard positions. With no opening to go to,
-  /// towards the nearest edge of the seen region (edge_fallback); a random allowed move when none
+  /// towards the nearest edge of the seen region (edge_fallback), else towards the opening no
+  /// route reaches nearest a viewpoint one does (bridge_fallback); a random allowed move when none
   /// is left either.
   Action act(const SeenMemory& memory, Point2 here, std::span<const float, kNumBeams> scan_m, std::uint8_t allowed,
              std::span<const Point2> teammates, Rng& rng);
@@ -135,7 +148,8 @@ class OpeningsExplorer {
                                                std::span<const float, kNumBeams> scan_m,
                                                std::span<const Point2> teammates);
   /// Then: the next move towards candidates()[choice] along its route, or when `choice` < 0 (no
-  /// candidate) towards the nearest edge of the seen region, else a random allowed move.
+  /// candidate) towards the nearest edge of the seen region or an opening no route reaches (as
+  /// act()), else a random allowed move.
   Action walk(const SeenMemory& memory, Point2 here, std::span<const float, kNumBeams> scan_m, std::uint8_t allowed,
               int choice, Rng& rng);
   /// The hand rule's choice among candidates(): the cheapest (the first on ties), -1 when none.
@@ -183,6 +197,18 @@ class OpeningsExplorer {
   // Where the robot stood at the last kHeadingDecisions decisions (a ring), for its heading.
   static constexpr int kHeadingDecisions = 8;
   std::array<Point2, kHeadingDecisions> past_{};
+  // Where it stood at the last stuck_decisions decisions and what it was going to (a ring).
+  struct Recent {
+    bool full = false;  // false: not yet a decision
+    Point2 at{};
+    bool goal = false;
+    Point2 goal_at{};
+    bool edge = false;
+    Point2 edge_at{};
+  };
+  std::vector<Recent> recent_;
+  // Gives up the goal in hand when the robot has been going back and forth.
+  void give_up_when_stuck(Point2 here);
 };
 
 /// The memory the hand-made explorer gets when the experiment sets none: this many viewpoints,
