@@ -11,6 +11,8 @@
 #                    buildings is within their noise
 #   validation_small: 100 buildings of 36 x 24 to 48 x 30 cells, seeds 200300-200399: the size of
 #                    dungeon/test, test1 and test2, for choosing on one robot in a small map
+#   validation_large: 40 buildings of 100 x 60 to 120 x 80 cells (test/large's sizes), seeds
+#                    200400-200439, for choosing on a team in a large building
 # Training families (deploy/experiments/general.pbtxt) take seeds below 100000.
 # usage: deploy/generate-families.sh [OUT_DIR]
 set -euo pipefail
@@ -36,4 +38,5 @@ family test/small 100100 20 40x30 60x40 80x50 50x36 70x44
 family validation 200000 20 40x30 60x40 80x50 100x60 120x80
 family validation_wide 200100 100 40x30 60x40 80x50 100x60 120x80
 family validation_small 200300 100 40x25 40x30 36x24 44x28 48x30
+family validation_large 200400 40 100x60 110x70 120x80 104x64 116x76
 echo "wrote $(find "$out" -name '*.txt' | wc -l) buildings under $out"

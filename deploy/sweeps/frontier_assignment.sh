@@ -2,7 +2,7 @@
 # How a frontier team shares out its frontiers: the nearest one no robot before has claimed
 # (Yamauchi's rule as our tables ran it), MinPos (Bautin et al. 2012) and the utility discount
 # (Burgard et al. 2005), all with teammate avoidance, 4 and 8 robots, on the same starts. The
-# default is chosen on the validation family of generated buildings (100 x 60 to 120 x 80, never
+# default is chosen on the validation family of generated buildings (40 x 30 to 120 x 80, never
 # tested on); dungeon/test, the office and the held-out large buildings are reported beside it.
 # Columns: exploration rate, path per robot, success, collisions (walls, robots), ticks per episode,
 # and the makespan (ticks to finish, over the successful episodes).

@@ -79,8 +79,9 @@ sweep_eval_stats() {  # sweep_eval_stats JSON
 # validation buildings with 4 robots and with 1, the small ones with 1 and with 4.
 sweep_validation_rows() {  # sweep_validation_rows ROW
   local g="$MAPLESS_ROOT/simulator/maps/generated" spec label map n
-  for spec in "validation (20 buildings, 100 x 60 to 120 x 80)|$g/validation|4" "validation|$g/validation|1" \
-              "validation_small (100 buildings, 36 x 24 to 48 x 30)|$g/validation_small|1" "validation_small|$g/validation_small|4"; do
+  for spec in "validation (20 buildings, 40 x 30 to 120 x 80)|$g/validation|4" "validation|$g/validation|1" \
+              "validation_small (100 buildings, 36 x 24 to 48 x 30)|$g/validation_small|1" "validation_small|$g/validation_small|4" \
+              "validation_large (40 buildings, 100 x 60 to 120 x 80)|$g/validation_large|4"; do
     IFS='|' read -r label map n <<< "$spec"
     "$1" "$label" "$map" "$n"
   done

@@ -5,7 +5,7 @@
 # bytes each robot broadcasts per tick. The hand rule (`--baseline openings`) and the shipped
 # learned choice of opening (`--openings-policy`, greedy) on the experiment openings_learned.pbtxt (3,000 steps and 200 m a robot), the validation families
 # only: the small one (100 buildings of 36 x 24 to 48 x 30) and the wide one (20 buildings of
-# 100 x 60 to 120 x 80), one robot and four.
+# 40 x 30 to 120 x 80), one robot and four.
 # Writes docs/results/memory_curve.md and the section of docs/experiments.md between the
 # memory_curve markers.
 # Usage: deploy/sweeps/memory_curve.sh [EPISODES [POLICY]]   (default 50 episodes a row; POLICY
