@@ -291,7 +291,7 @@ set_tests_properties(cli.shared_policy_runs_any_team_size PROPERTIES LABELS cli 
 add_test(NAME cli.generated_families_are_reproducible
   COMMAND sh -c "MAPLESS_BUILD=${PROJECT_BINARY_DIR} bash ${PROJECT_SOURCE_DIR}/deploy/generate-families.sh ${CMAKE_CURRENT_BINARY_DIR}/families && diff -r ${PROJECT_SOURCE_DIR}/simulator/maps/generated ${CMAKE_CURRENT_BINARY_DIR}/families && echo families-equal")
 set_tests_properties(cli.generated_families_are_reproducible PROPERTIES LABELS cli TIMEOUT 300
-  PASS_REGULAR_EXPRESSION "wrote 260 buildings.*families-equal")
+  PASS_REGULAR_EXPRESSION "wrote 300 buildings.*families-equal")
 # Large maps: eval on an open map written by the benchmark, as a process of its own.
 add_test(NAME cli.bench_world_runs_eval_on_an_open_map
   COMMAND mapless bench world --config ${PROJECT_SOURCE_DIR}/deploy/experiments/reference.pbtxt --sizes 300
