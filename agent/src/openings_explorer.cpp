@@ -137,10 +137,7 @@ void ViewpointRouter::route_to_opening(const SeenMemory& memory, int o, Route& r
   route.length_m = dist_[k];
   route.points.push_back(target.position);
   if (parent_[k] >= 0) route.points.push_back(target.anchor);
-  int v = parent_[k];
-  for (; v >= 0; v = parent_[static_cast<size_t>(v)]) route.points.push_back(memory.viewpoint(v));
-  if (v <= -2) route.points.push_back(walked_[static_cast<size_t>(-2 - v)]);
-  std::reverse(route.points.begin(), route.points.end());
+  push_chain(memory, parent_[k], route);
 }
 
 void ViewpointRouter::route_to_viewpoint(const SeenMemory& memory, int i, Point2 beyond, Route& route) const {
@@ -149,7 +146,10 @@ void ViewpointRouter::route_to_viewpoint(const SeenMemory& memory, int i, Point2
   if (i < 0 || i >= viewpoints_ || !(dist_[static_cast<size_t>(i)] < kInf)) return;
   route.length_m = dist_[static_cast<size_t>(i)] + distance(memory.viewpoint(i), beyond);
   route.points.push_back(beyond);
-  int v = i;
+  push_chain(memory, i, route);
+}
+
+void ViewpointRouter::push_chain(const SeenMemory& memory, int v, Route& route) const {
   for (; v >= 0; v = parent_[static_cast<size_t>(v)]) route.points.push_back(memory.viewpoint(v));
   if (v <= -2) route.points.push_back(walked_[static_cast<size_t>(-2 - v)]);
   std::reverse(route.points.begin(), route.points.end());
@@ -230,7 +230,7 @@ std::span<const OpeningCandidate> OpeningsExplorer::candidates(const SeenMemory&
   std::array<Point2, kHeadingDecisions> walked{};
   for (int k = 0; k < back; ++k)
     walked[static_cast<size_t>(k)] = past_[static_cast<size_t>((step_ - 1 - k) % kHeadingDecisions)];
-  router_.plan(memory, here, scan_m, std::span<const Point2>(walked.data(), static_cast<size_t>(std::max(back, 0))));
+  router_.plan(memory, here, scan_m, std::span<const Point2>(walked.data(), static_cast<size_t>(back)));
   // The recent heading: from where the robot stood kHeadingDecisions decisions ago.
   const Point2 before = step_ > kHeadingDecisions ? past_[static_cast<size_t>(step_ % kHeadingDecisions)] : here;
   past_[static_cast<size_t>(step_ % kHeadingDecisions)] = here;
@@ -239,10 +239,8 @@ std::span<const OpeningCandidate> OpeningsExplorer::candidates(const SeenMemory&
   candidates_.clear();
   for (size_t o = 0; o < openings.size(); ++o) {
     const Point2 p = openings[o].position;
-    bool banned = false;
-    for (const Ban& b : bans_) banned = banned || distance(b.at, p) < 0.5f;
     const float d = router_.opening_distance_m(static_cast<int>(o));
-    if (banned || !(d < kInf)) continue;
+    if (near_any(bans_, p, 0.5f) || !(d < kInf)) continue;
     OpeningCandidate c;
     c.opening = static_cast<int>(o);
     const float mine = distance(here, p);
@@ -359,15 +357,19 @@ Action OpeningsExplorer::walk(const SeenMemory& memory, Point2 here, std::span<c
   return a;
 }
 
+bool OpeningsExplorer::near_any(const std::vector<Ban>& bans, Point2 p, float within_m) {
+  for (const Ban& b : bans) {
+    if (distance(b.at, p) < within_m) return true;
+  }
+  return false;
+}
+
 void OpeningsExplorer::start_route(Point2 here, std::span<const float, kNumBeams> scan_m, bool skip_blocked) {
   // The furthest point of the route that the current scan sees straight ahead (string pulling),
   // else the first, which lies inside a polygon that holds here (its line was seen free).
   leg_ = 0;
   for (size_t i = route_.points.size(); i-- > 0;) {
-    bool blocked = false;
-    if (skip_blocked) {
-      for (const Ban& b : blocked_) blocked = blocked || distance(b.at, route_.points[i]) < 0.1f;
-    }
+    const bool blocked = skip_blocked && near_any(blocked_, route_.points[i], 0.1f);
     if (!blocked && in_line_of_sight(scan_m, here, route_.points[i])) {
       leg_ = i;
       break;
@@ -398,10 +400,7 @@ void OpeningsExplorer::give_up_when_stuck(Point2 here) {
     cells[distinct++] = r.at;
   }
   const auto ban = [&](std::vector<Ban>& bans, Point2 p) {
-    for (const Ban& b : bans) {
-      if (distance(b.at, p) < 0.05f) return;
-    }
-    bans.push_back({p, step_ + config_.ban_steps});
+    if (!near_any(bans, p, 0.05f)) bans.push_back({p, step_ + config_.ban_steps});
   };
   for (const Recent& r : recent_) {
     if (r.goal) ban(bans_, r.goal_at);
@@ -428,9 +427,7 @@ bool OpeningsExplorer::pick_edge(const SeenMemory& memory) {
       const Point2 tip{v.x + r * std::cos(ang), v.y + r * std::sin(ang)};
       const float d = di + r;
       if (d >= best) continue;
-      bool banned = false;
-      for (const Ban& b : edge_bans_) banned = banned || distance(b.at, tip) < 0.5f;
-      if (banned || memory.seen(tip)) continue;
+      if (near_any(edge_bans_, tip, 0.5f) || memory.seen(tip)) continue;
       best = d;
       // Walked to: radius short of the tip, inside what the sector saw free.
       edge_ = {v.x + (radius - 0.2f) * std::cos(ang), v.y + (radius - 0.2f) * std::sin(ang)};
@@ -447,10 +444,7 @@ bool OpeningsExplorer::pick_edge(const SeenMemory& memory) {
     for (size_t o = 0; o < openings.size(); ++o) {
       const Point2 p = openings[o].position;
       if (router_.opening_distance_m(static_cast<int>(o)) < kInf) continue;
-      bool banned = false;
-      for (const Ban& b : bans_) banned = banned || distance(b.at, p) < 0.5f;
-      for (const Ban& b : edge_bans_) banned = banned || distance(b.at, p) < 0.5f;
-      if (banned) continue;
+      if (near_any(bans_, p, 0.5f) || near_any(edge_bans_, p, 0.5f)) continue;
       for (int i = 0; i < memory.viewpoint_count(); ++i) {
         const float d = router_.viewpoint_distance_m(i) + distance(memory.viewpoint(i), p);
         if (d < best) {

@@ -56,6 +56,9 @@ class ViewpointRouter {
   std::vector<int> parent_;  // -1: from here; -2 - k: from walked_[k]
   std::vector<Point2> walked_;
   std::vector<bool> done_;
+  // Appends viewpoint v and its parents back to where the route starts (here or a walked
+  // point), then turns route.points round: the route from its start to what was pushed first.
+  void push_chain(const SeenMemory& memory, int v, Route& route) const;
 };
 
 /// Whether the straight line from `here` to `p` is free by the scan taken at `here`: the beam
@@ -177,6 +180,8 @@ class OpeningsExplorer {
     Point2 at;
     int until;
   };
+  // Whether a ban lies within within_m of p.
+  static bool near_any(const std::vector<Ban>& bans, Point2 p, float within_m);
   std::vector<Ban> bans_;     // goals given up
   std::vector<Ban> blocked_;  // route points whose straight line from where the robot stood was blocked
   std::vector<OpeningCandidate> candidates_;
