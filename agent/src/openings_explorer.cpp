@@ -421,7 +421,7 @@ bool OpeningsExplorer::pick_edge(const SeenMemory& memory) {
     if (!(di < kInf)) continue;
     const Point2 v = memory.viewpoint(i);
     for (int s = 0; s < sectors; ++s) {
-      if (memory.sector_range_m(i, s) < radius - 0.05f) continue;
+      if (!memory.free_beyond(i, s)) continue;
       const float ang = 2.0f * std::numbers::pi_v<float> * static_cast<float>(s) / static_cast<float>(sectors);
       const float r = radius + 0.3f;
       const Point2 tip{v.x + r * std::cos(ang), v.y + r * std::sin(ang)};

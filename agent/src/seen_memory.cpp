@@ -78,6 +78,7 @@ SeenMemory::SeenMemory(const config::SeenConfig& config, double radius_m)
       merge_m_(static_cast<float>(config.opening_merge_m())),
       opening_radius_m_(static_cast<float>(config.opening_radius_m())),
       min_share_(static_cast<float>(config.min_unseen_share())),
+      free_beyond_m_(static_cast<float>(config.free_beyond_m())),
       radius_m_(static_cast<float>(radius_m)) {
   if (capacity_ < 1 || capacity_ > kMaxSeenMemoryViewpoints)
     throw BuildError(range_text("viewpoints", capacity_,
@@ -100,6 +101,8 @@ SeenMemory::SeenMemory(const config::SeenConfig& config, double radius_m)
   }
   if (!(min_share_ >= 0.0f && min_share_ <= 1.0f))
     throw BuildError(range_text("min_unseen_share", min_share_, "[0, 1]"));
+  if (!(free_beyond_m_ >= 0.0f && free_beyond_m_ <= 10.0f))
+    throw BuildError(range_text("free_beyond_m", free_beyond_m_, "[0, 10]"));
   if (!(radius_m_ > 0.0f)) throw BuildError("seen memory: the exploration radius must be > 0 m");
   positions_.reserve(static_cast<size_t>(capacity_));
   ranges_.reserve(static_cast<size_t>(capacity_ * sectors_));
@@ -154,6 +157,7 @@ void SeenMemory::reset() {
 
 void SeenMemory::compress(std::span<const float, kNumBeams> scan_m, std::span<std::uint8_t> out) const {
   const int per = kNumBeams / sectors_;
+  const float far = radius_m_ + free_beyond_m_;
   for (int s = 0; s < sectors_; ++s) {
     auto& beams = scratch_beams_;
     beams.clear();
@@ -161,16 +165,25 @@ void SeenMemory::compress(std::span<const float, kNumBeams> scan_m, std::span<st
       // Sector s is centred on beam s * per, as the zones are.
       const int b = ((s * per - per / 2 + k) % kNumBeams + kNumBeams) % kNumBeams;
       const float r = scan_m[static_cast<size_t>(b)];
-      beams.push_back(std::isfinite(r) ? std::min(r, radius_m_) : radius_m_);
+      beams.push_back(std::isfinite(r) ? std::min(r, far) : far);
     }
     const auto q = static_cast<size_t>(std::lround(quantile_ * static_cast<float>(per - 1)));
     std::nth_element(beams.begin(), beams.begin() + static_cast<std::ptrdiff_t>(q), beams.end());
-    const float r = std::max(0.0f, beams[q]);
-    out[static_cast<size_t>(s)] = static_cast<std::uint8_t>(std::clamp(std::lround(r / radius_m_ * 255.0f), 0L, 255L));
+    // The quantile of the beams cut at the radius is this one cut there: one pass answers both
+    // how far the polygon goes and whether the sector saw free space past its edge.
+    const float reach = std::max(0.0f, beams[q]);
+    const float r = std::min(reach, radius_m_);
+    const long top = free_beyond_m_ > 0.0f && reach < far ? 254L : 255L;
+    out[static_cast<size_t>(s)] = static_cast<std::uint8_t>(std::clamp(std::lround(r / radius_m_ * 255.0f), 0L, top));
   }
 }
 
 float SeenMemory::sector_range_m(int i, int s) const { return range_m(ranges_[static_cast<size_t>(i * sectors_ + s)]); }
+
+bool SeenMemory::free_beyond(int i, int s) const {
+  const std::uint8_t b = ranges_[static_cast<size_t>(i * sectors_ + s)];
+  return free_beyond_m_ > 0.0f ? b == 255 : range_m(b) >= radius_m_ - 0.05f;
+}
 
 int SeenMemory::sector_of(float dx, float dy) const { return sector_at(dx, dy, sectors_); }
 

@@ -45,7 +45,8 @@ class CollectErrors : public google::protobuf::io::ErrorCollector {
     size_t end = colon;
     while (end > 0 && before[end - 1] == ' ') --end;
     size_t start = end;
-    while (start > 0 && (std::isalnum(static_cast<unsigned char>(before[start - 1])) || before[start - 1] == '_')) --start;
+    while (start > 0 && (std::isalnum(static_cast<unsigned char>(before[start - 1])) || before[start - 1] == '_'))
+      --start;
     return before.substr(start, end - start);
   }
 
@@ -140,7 +141,8 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
     c.check(at + "max_height", g.max_height(), '[', g.min_height(), 4096, ']');
     for (int k = 0; k < g.kind_size(); ++k) {
       if (g.kind(k) == config::BUILDING_KIND_UNSPECIFIED) {
-        c.fail(at + "kind[" + std::to_string(k) + "]: BUILDING_KIND_UNSPECIFIED is not a kind (BUILDING_ROOMS, "
+        c.fail(at + "kind[" + std::to_string(k) +
+               "]: BUILDING_KIND_UNSPECIFIED is not a kind (BUILDING_ROOMS, "
                "BUILDING_CORRIDORS or BUILDING_HALL)");
       }
     }
@@ -187,7 +189,8 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
   c.check("exploration.zones.k_l", z.k_l(), '[', 1, 45, ']');
   c.check("exploration.trajectory_points", x.trajectory_points(), '[', 2, 1000, ']');
   c.check("exploration.others_points", x.others_points(), '[', 0, 1000, ']');
-  if (x.range_sectors() != 0 && (x.range_sectors() < 4 || x.range_sectors() > kNumBeams || kNumBeams % x.range_sectors() != 0)) {
+  if (x.range_sectors() != 0 &&
+      (x.range_sectors() < 4 || x.range_sectors() > kNumBeams || kNumBeams % x.range_sectors() != 0)) {
     c.fail("exploration.range_sectors = " + std::to_string(x.range_sectors()) +
            ": must be 0 (none) or a divisor of 360 from 4 to 360 (4, 6, 8, 12, 24, 36, 72, ...)");
   }
@@ -206,9 +209,11 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
   c.check("exploration.seen.opening_merge_m", seen.opening_merge_m(), '[', 0, 10, ']');
   c.check("exploration.seen.opening_radius_m", seen.opening_radius_m(), '(', 0, 10, ']');
   c.check("exploration.seen.min_unseen_share", seen.min_unseen_share(), '[', 0, 1, ']');
+  c.check("exploration.seen.free_beyond_m", seen.free_beyond_m(), '[', 0, 10, ']');
   c.check("exploration.seen.broadcast_viewpoints", seen.broadcast_viewpoints(), '[', 0, seen.viewpoints(), ']');
   c.check("exploration.seen.state_openings", seen.state_openings(), '[', 0, seen.openings(), ']');
-  c.check("exploration.seen.state_viewpoints", seen.state_viewpoints(), '[', 0, std::min(seen.viewpoints(), 256), ']');  // kMaxStateViewpoints
+  c.check("exploration.seen.state_viewpoints", seen.state_viewpoints(), '[', 0, std::min(seen.viewpoints(), 256),
+          ']');  // kMaxStateViewpoints
   if (seen.viewpoints() == 0 && (seen.state_openings() > 0 || seen.state_viewpoints() > 0)) {
     c.fail("exploration.seen.state_openings = " + std::to_string(seen.state_openings()) + " and state_viewpoints = " +
            std::to_string(seen.state_viewpoints()) + " read a memory: set exploration.seen.viewpoints > 0");
@@ -235,7 +240,8 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
     c.fail("ppo.teacher_coef = " + std::to_string(p.teacher_coef()) + " needs a ppo.teacher (TEACHER_FRONTIER)");
   }
   if ((static_cast<long>(p.rollout_steps()) * p.num_envs()) % p.num_minibatches() != 0) {
-    c.fail("ppo.num_minibatches = " + std::to_string(p.num_minibatches()) + " does not divide rollout_steps * num_envs = " +
+    c.fail("ppo.num_minibatches = " + std::to_string(p.num_minibatches()) +
+           " does not divide rollout_steps * num_envs = " +
            std::to_string(static_cast<long>(p.rollout_steps()) * p.num_envs()));
   }
   if (p.network().hidden_size() > 8) c.fail("ppo.network.hidden: at most 8 hidden layers");
@@ -245,7 +251,9 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
   c.check("ppo.network.gru_hidden", p.network().gru_hidden(), '[', 0, 256, ']');
   c.check("ppo.network.point_features", p.network().point_features(), '[', 0, 64, ']');
   if (p.network().point_features() > 0 && p.network().gru_hidden() > 0) {
-    c.fail("ppo.network: point_features and gru_hidden cannot be used together (the recurrent update has no point encoder)");
+    c.fail(
+        "ppo.network: point_features and gru_hidden cannot be used together (the recurrent update has no point "
+        "encoder)");
   }
   c.check("team.min_robots", e.team().min_robots(), '[', 0, 16, ']');
   c.check("team.max_robots", e.team().max_robots(), '[', 0, 16, ']');
@@ -265,7 +273,8 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
            " entries with team.share_policy (every robot takes robot[0]'s entry: give at most one)");
   }
   if (e.robot_size() > w.num_robots()) {
-    c.fail("robot: " + std::to_string(e.robot_size()) + " entries for world.num_robots = " + std::to_string(w.num_robots()));
+    c.fail("robot: " + std::to_string(e.robot_size()) +
+           " entries for world.num_robots = " + std::to_string(w.num_robots()));
   }
   const auto& cm = e.comm();
   if (cm.has_bernoulli()) c.check("comm.bernoulli.p", cm.bernoulli().p(), '[', 0, 1, ']');
@@ -318,8 +327,12 @@ std::vector<std::string> generated_map_names(const config::GeneratedMaps& family
     // whatever its count.
     Rng rng(hash_seed(seed, 0x6b696e64));
     const auto kind = kinds[rng.uniform_int(static_cast<std::uint32_t>(kinds.size()))];
-    const int w = family.min_width() + static_cast<int>(rng.uniform_int(static_cast<std::uint32_t>(family.max_width() - family.min_width() + 1)));
-    const int h = family.min_height() + static_cast<int>(rng.uniform_int(static_cast<std::uint32_t>(family.max_height() - family.min_height() + 1)));
+    const int w =
+        family.min_width() +
+        static_cast<int>(rng.uniform_int(static_cast<std::uint32_t>(family.max_width() - family.min_width() + 1)));
+    const int h =
+        family.min_height() +
+        static_cast<int>(rng.uniform_int(static_cast<std::uint32_t>(family.max_height() - family.min_height() + 1)));
     names.push_back(generated_map_name(kNames[kind], w, h, seed));
   }
   return names;
@@ -341,7 +354,8 @@ Result<std::vector<std::string>> resolve_map_paths(const std::vector<std::string
       std::vector<std::string> found;
       for (const auto& f : fs::directory_iterator(p, ec)) {
         const auto ext = f.path().extension().string();
-        if (f.is_regular_file() && (ext == ".txt" || ext == ".yaml" || ext == ".yml")) found.push_back(f.path().string());
+        if (f.is_regular_file() && (ext == ".txt" || ext == ".yaml" || ext == ".yml"))
+          found.push_back(f.path().string());
       }
       if (ec) return Status::io_error(source + ": map folder '" + p.string() + "': " + ec.message());
       if (found.empty()) {

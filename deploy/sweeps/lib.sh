@@ -75,8 +75,9 @@ sweep_eval_stats() {  # sweep_eval_stats JSON
   jq -r '"\(.success_rate * 1000 | round / 1000) | \(.path_length_m.mean * 100 | round / 100) ± \(.path_length_m.std * 100 | round / 100) | \(.exploration_rate.mean * 1000 | round / 1000) | \(.wall_collision_rate * 100 | round)% | \(.robot_collision_rate * 100 | round)%"' "$1"
 }
 
-# Calls ROW LABEL MAP ROBOTS for each of the four validation rows of the map-free tables: the large
-# validation buildings with 4 robots and with 1, the small ones with 1 and with 4.
+# Calls ROW LABEL MAP ROBOTS for each of the five validation rows of the map-free tables: the
+# validation family (40 x 30 to 120 x 80) with 4 robots and with 1, the small buildings with 1 and
+# with 4, and the large ones (100 x 60 to 120 x 80) with 4.
 sweep_validation_rows() {  # sweep_validation_rows ROW
   local g="$MAPLESS_ROOT/simulator/maps/generated" spec label map n
   for spec in "validation (20 buildings, 40 x 30 to 120 x 80)|$g/validation|4" "validation|$g/validation|1" \

@@ -407,14 +407,15 @@ TEST(ViewpointRouter, GivenHereOutsideEveryPolygonThenTheRouteStartsWhereTheRobo
   EXPECT_EQ(r.points[1], m.viewpoint(0));
 }
 
-// A room of 1 m radius whose sector east (beams -7..7 degrees) sees free space up to 2.1 m: past
-// the radius, but not far enough past it for an opening, and ramped in steps under the depth-jump
-// threshold so that no edge hides anything either. The memory then holds no opening.
-LaserScan room_open_east() {
+// A room of 1 m radius whose sector east (beams -7..7 degrees) sees free space up to `far_m`
+// (2.6 m: past the radius by more than seen.free_beyond_m), ramped down to the room's wall in steps
+// under the depth-jump threshold so that no edge hides anything. Up to 2.2 m (the radius and
+// kOpeningBeyondM) it gives no opening.
+LaserScan room_open_east(float far_m = 2.6f) {
   LaserScan s = ring(1.0f);
-  for (int k = -10; k <= 10; ++k) {
+  for (int k = -11; k <= 11; ++k) {
     const int a = std::abs(k);
-    const float r = a <= 7 ? 2.1f : a == 8 ? 1.7f : a == 9 ? 1.3f : 1.0f;
+    const float r = a <= 7 ? far_m : std::max(1.0f, std::min(far_m, 1.0f + 0.4f * static_cast<float>(11 - a)));
     s[static_cast<size_t>((k + kNumBeams) % kNumBeams)] = r;
   }
   return s;
@@ -436,7 +437,10 @@ std::vector<Action> first_moves(const SeenMemory& memory, const LaserScan& scan,
 }
 
 TEST(OpeningsExplorer, GivenNoOpeningWhenASectorSawFreeToTheRadiusThenItWalksToThatEdge) {
-  SeenMemory m(memory_config(), kRadiusM);
+  // A memory that keeps no openings: the run of far beams east gives none.
+  auto none = memory_config();
+  none.set_openings(0);
+  SeenMemory m(none, kRadiusM);
   const LaserScan scan = room_open_east();
   m.observe(scan, {0.0f, 0.0f});
   ASSERT_EQ(m.viewpoint_count(), 1);
@@ -448,8 +452,49 @@ TEST(OpeningsExplorer, GivenNoOpeningWhenASectorSawFreeToTheRadiusThenItWalksToT
   EXPECT_NE(std::count(random.begin(), random.end(), Action::kPlusX), 20);
 }
 
+TEST(OpeningsExplorer, GivenAWallJustPastTheRadiusThenThatSectorIsNoEdge) {
+  // The east sector sees free space to 2.1 m: the polygon reaches the 2 m radius, but a wall stands
+  // 0.1 m past it, under seen.free_beyond_m (0.5 m).
+  const LaserScan scan = room_open_east(2.1f);
+  auto beyond = memory_config();
+  beyond.set_free_beyond_m(0.5);
+  SeenMemory m(beyond, kRadiusM);
+  m.observe(scan, {0.0f, 0.0f});
+  ASSERT_EQ(m.viewpoint_count(), 1);
+  ASSERT_TRUE(m.openings().empty());
+  EXPECT_NEAR(m.sector_range_m(0, 0), kRadiusM, 0.01) << "seen up to the radius";
+  EXPECT_FALSE(m.free_beyond(0, 0));
+  const auto moves = first_moves(m, scan, true);
+  EXPECT_NE(std::count(moves.begin(), moves.end(), Action::kPlusX), 20) << "no edge: a random move";
+  // With free_beyond_m 0 (the default), every sector that reaches the radius is an edge.
+  SeenMemory m0(memory_config(), kRadiusM);
+  m0.observe(scan, {0.0f, 0.0f});
+  EXPECT_TRUE(m0.free_beyond(0, 0));
+  for (const Action a : first_moves(m0, scan, true)) EXPECT_EQ(a, Action::kPlusX) << "east, to the edge";
+}
+
+TEST(SeenMemory, OnlyASectorThatSawFreeSpacePastTheRadiusReadsTheTopByte) {
+  std::vector<std::uint8_t> out(24);
+  auto beyond = memory_config();
+  beyond.set_free_beyond_m(0.5);
+  SeenMemory m(beyond, kRadiusM);
+  m.compress(ring(2.4f), out);
+  EXPECT_EQ(out[0], 254) << "0.4 m past the radius: one step short";
+  m.compress(ring(2.5f), out);
+  EXPECT_EQ(out[0], 255) << "0.5 m past it";
+  m.compress(ring(std::numeric_limits<float>::infinity()), out);
+  EXPECT_EQ(out[0], 255) << "no return";
+  m.compress(ring(1.0f), out);
+  EXPECT_EQ(out[0], 128) << "inside the radius, as before";
+  SeenMemory m0(memory_config(), kRadiusM);
+  m0.compress(ring(2.0f), out);
+  EXPECT_EQ(out[0], 255) << "with 0 (the default), the radius itself";
+}
+
 TEST(OpeningsExplorer, GivenTheEdgeSeenFromBeyondThenNoEdgeIsLeftAndItWalksAtRandom) {
-  SeenMemory m(memory_config(), kRadiusM);
+  auto none = memory_config();
+  none.set_openings(0);
+  SeenMemory m(none, kRadiusM);
   const LaserScan scan = room_open_east();
   m.observe(scan, {0.0f, 0.0f});
   m.observe(ring(1.0f), {2.3f, 0.0f});  // a closed room past the edge: its tip is seen now

@@ -64,7 +64,8 @@ class SeenMemory {
   float unseen_area_m2(Point2 position, std::span<const std::uint8_t> ranges) const;
 
   /// Compresses a scan into S bytes: each sector's sector_quantile of its beams' ranges, cut at
-  /// the radius, over the radius in 255 steps.
+  /// the radius, over the radius in 255 steps; 255 only when that quantile reaches
+  /// seen.free_beyond_m past the radius (254 at most otherwise), with free_beyond_m > 0.
   void compress(std::span<const float, kNumBeams> scan_m, std::span<std::uint8_t> out) const;
 
   int capacity() const { return capacity_; }
@@ -73,6 +74,9 @@ class SeenMemory {
   Point2 viewpoint(int i) const { return positions_[static_cast<size_t>(i)]; }
   /// Range of sector s of viewpoint i, metres.
   float sector_range_m(int i, int s) const;
+  /// Whether sector s of viewpoint i saw free space go on past the radius: its top byte with
+  /// seen.free_beyond_m > 0, a range within 5 cm of the radius with 0.
+  bool free_beyond(int i, int s) const;
   /// Range of viewpoint i's polygon in the direction of `p`, metres (the sector p falls in).
   float range_towards_m(int i, Point2 p) const;
   std::span<const Opening> openings() const { return openings_; }
@@ -143,7 +147,7 @@ class SeenMemory {
 
   int capacity_, sectors_, opening_capacity_, broadcast_;
   int cursor_ = 0;  // the first kept viewpoint of the next message
-  float quantile_, min_gain_m2_, merge_m_, opening_radius_m_, min_share_;
+  float quantile_, min_gain_m2_, merge_m_, opening_radius_m_, min_share_, free_beyond_m_;
   float radius_m_;
   std::vector<Point2> positions_;
   std::vector<std::uint8_t> ranges_;  // S per kept viewpoint
