@@ -4,7 +4,9 @@
 # greedy; it sends its trajectory), frontier with one shared grid (free and never lost: what every
 # table before 2026-12-24 compared with), frontier robots that keep their own grids and send their
 # scans through the communication module (`--frontier-maps sent`, history 2, a keyframe every 50
-# ticks), and frontier robots that share nothing but what avoidance hears (`--frontier-maps own`).
+# ticks), frontier robots that share nothing but what avoidance hears (`--frontier-maps own`), and
+# the hand-made map-free explorer (`--baseline openings`), whose memory's messages go through the
+# same loss as its trajectory.
 # Every frontier team shares out its frontiers by the utility discount and avoids its teammates'
 # last heard positions. 2, 4 and 8 robots on dungeon/test, the 100 x 60 office and the held-out
 # large buildings; Bernoulli loss 0 to 90 %, one burst setting (Gilbert-Elliott, 0.05 to bad, 0.3
@@ -33,8 +35,9 @@ row() {  # row JSON MAP N LOSS STRATEGY
   echo "strategy) on $(sweep_machine). Budgets as in the general explorer's table (dungeon/test 1,000 steps and 60 m"
   echo "per robot; the office and the large buildings 3,000 steps and 200 m). Walls, robots: shares of episodes"
   echo "that ended with a robot moving into an obstacle, into another robot. Makespan: ticks to finish, over"
-  echo "the successful episodes. Bytes: what a robot sent a tick, mean (its trajectory, 400 B, and for"
-  echo "frontier robots sending maps their updates); the shared grid's cost is not counted, it is free."
+  echo "the successful episodes. Bytes: what a robot sent a tick, mean (its trajectory, 400 B, for frontier"
+  echo "robots sending maps their updates, for the openings explorer its memory's message); the shared grid's"
+  echo "cost is not counted, it is free."
   echo
   echo "| map | robots | loss | strategy | exploration rate | path per robot (m) | success | walls | robots | makespan | bytes a robot sent a tick |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|"
@@ -51,6 +54,7 @@ row() {  # row JSON MAP N LOSS STRATEGY
         run --baseline frontier --frontier-maps shared && row "$work/e.json" "$label" "$n" "$loss" "frontier, one shared grid"
         run --baseline frontier --frontier-maps sent && row "$work/e.json" "$label" "$n" "$loss" "frontier, maps sent"
         run --baseline frontier --frontier-maps own && row "$work/e.json" "$label" "$n" "$loss" "frontier, nothing shared"
+        run --baseline openings && row "$work/e.json" "$label" "$n" "$loss" "openings, memory sent"
       done
     done
   done
