@@ -271,6 +271,14 @@ TEST(SeenMemory, AConfigOutsideItsRangesIsRefusedByName) {
   c = memory_config();
   c.set_sector_quantile(1.5);
   EXPECT_THROW(SeenMemory(c, kRadiusM), BuildError);
+  c = memory_config();
+  c.set_free_beyond_m(-0.5);
+  try {
+    SeenMemory m(c, kRadiusM);
+    FAIL() << "a negative free_beyond_m accepted";
+  } catch (const BuildError& e) {
+    EXPECT_NE(std::string(e.what()).find("exploration.seen.free_beyond_m"), std::string::npos) << e.what();
+  }
 }
 
 TEST(ExplorationModuleMemory, TheMessageCarriesTheMemoryAndTheStateDoesNotChange) {
