@@ -117,14 +117,15 @@ if [ -f "$R/strategies.md" ]; then
     [ -f "$work/strategies_${m}_4_mapless_general.tsv" ] && plots="$plots $m"
   done
   if [ -n "$plots" ]; then
+    strategies="'mapless_general frontier_one_shared_grid frontier_maps_sent frontier_nothing_shared openings_memory_sent'"
     gnuplot <<GP
 set terminal pngcairo noenhanced size 1400,900 font ",11"; set grid; set key inside bottom left font ",9"; set datafile separator "\t"
 set xtics 0,25,100; set xrange [0:90]
 set output "$R/strategies.png"
 set multiplot layout 2,$(echo $plots | wc -w) title "Four robots under message loss, strategy by strategy (deploy/sweeps/strategies.sh)"
 set xlabel "messages lost (%)"
-$(for m in $plots; do echo "set title '$m'; set ylabel 'team exploration rate'; set yrange [*:*]; plot for [s in 'mapless_general frontier_one_shared_grid frontier_maps_sent frontier_nothing_shared openings_memory_sent'] '$work/strategies_${m}_4_'.s.'.tsv' using 1:2 with linespoints lw 2 title s"; done)
-$(for m in $plots; do echo "set title '$m'; set ylabel 'path per robot (m)'; set yrange [0:*]; plot for [s in 'mapless_general frontier_one_shared_grid frontier_maps_sent frontier_nothing_shared openings_memory_sent'] '$work/strategies_${m}_4_'.s.'.tsv' using 1:3 with linespoints lw 2 title s"; done)
+$(for m in $plots; do echo "set title '$m'; set ylabel 'team exploration rate'; set yrange [*:*]; plot for [s in $strategies] '$work/strategies_${m}_4_'.s.'.tsv' using 1:2 with linespoints lw 2 title s"; done)
+$(for m in $plots; do echo "set title '$m'; set ylabel 'path per robot (m)'; set yrange [0:*]; plot for [s in $strategies] '$work/strategies_${m}_4_'.s.'.tsv' using 1:3 with linespoints lw 2 title s"; done)
 unset multiplot
 GP
     echo "plots: $R/strategies.png" >&2

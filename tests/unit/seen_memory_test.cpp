@@ -260,25 +260,23 @@ TEST(SeenMemory, MessageSizeIsFixedByTheConfigAndStaysUnderTwoKilobytes) {
 }
 
 TEST(SeenMemory, AConfigOutsideItsRangesIsRefusedByName) {
+  const auto refused_naming = [](const config::SeenConfig& c, const std::string& field) {
+    try {
+      SeenMemory m(c, kRadiusM);
+      ADD_FAILURE() << field << " out of range accepted";
+    } catch (const BuildError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
   auto c = memory_config();
   c.set_sectors(7);
-  try {
-    SeenMemory m(c, kRadiusM);
-    FAIL() << "7 sectors accepted";
-  } catch (const BuildError& e) {
-    EXPECT_NE(std::string(e.what()).find("exploration.seen.sectors"), std::string::npos) << e.what();
-  }
+  refused_naming(c, "exploration.seen.sectors");
   c = memory_config();
   c.set_sector_quantile(1.5);
   EXPECT_THROW(SeenMemory(c, kRadiusM), BuildError);
   c = memory_config();
   c.set_free_beyond_m(-0.5);
-  try {
-    SeenMemory m(c, kRadiusM);
-    FAIL() << "a negative free_beyond_m accepted";
-  } catch (const BuildError& e) {
-    EXPECT_NE(std::string(e.what()).find("exploration.seen.free_beyond_m"), std::string::npos) << e.what();
-  }
+  refused_naming(c, "exploration.seen.free_beyond_m");
 }
 
 TEST(ExplorationModuleMemory, TheMessageCarriesTheMemoryAndTheStateDoesNotChange) {
