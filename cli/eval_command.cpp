@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "commands.hpp"
 #include "json_file.hpp"
@@ -13,7 +14,6 @@
 #include "mapless/trainer/evaluate.hpp"
 #include "mapless/trainer/frontier.hpp"
 #include "mapless/trainer/openings_policy.hpp"
-#include <optional>
 #include "mapless/view/mcap_writer.hpp"
 #include "mapless/view/scene.hpp"
 
@@ -51,7 +51,8 @@ struct EvalRecording {
         const auto& traj = env.module(r).trajectory();
         frame.robots[static_cast<size_t>(r)].trajectory_m = traj.values().first(2 * static_cast<size_t>(traj.size()));
         for (int j = 0; j < env.num_robots(); ++j) {
-          if (const auto got = env.module(r).received(j); !got.empty()) frame.robots[static_cast<size_t>(r)].received_m.emplace_back(j, got);
+          if (const auto got = env.module(r).received(j); !got.empty())
+            frame.robots[static_cast<size_t>(r)].received_m.emplace_back(j, got);
         }
       }
       encoder.encode(frame, messages);
@@ -70,8 +71,12 @@ struct EvalRecording {
           if (from == to) continue;
           const auto& loss = env.comm(to).loss();
           // In one process every trajectory sent arrives; the loss model decides the rest.
-          links.push_back({{"from", from}, {"to", to}, {"sent", loss.decided(from, to)}, {"arrived", loss.decided(from, to)},
-                           {"decided", loss.decided(from, to)}, {"let_through", loss.delivered_count(from, to)}});
+          links.push_back({{"from", from},
+                           {"to", to},
+                           {"sent", loss.decided(from, to)},
+                           {"arrived", loss.decided(from, to)},
+                           {"decided", loss.decided(from, to)},
+                           {"let_through", loss.delivered_count(from, to)}});
         }
       }
       encoder.encode_links({{"episode", episode}, {"links", links}}, steps * kStepNs, messages);
@@ -84,10 +89,12 @@ struct EvalRecording {
 
 int eval_command(const std::vector<std::string>& argv, bool random_walk) {
   const std::string command = random_walk ? "mapless random-walk" : "mapless eval";
-  CLI::App cli(random_walk ? "Runs random-walk episodes in one process and prints each episode's exploration rate and path length."
-                           : "Evaluates the experiment's policies (or a baseline) over N episodes in one process and prints "
-                             "the table: exploration rate, path length per robot, success and collision rates.",
-               command);
+  CLI::App cli(
+      random_walk
+          ? "Runs random-walk episodes in one process and prints each episode's exploration rate and path length."
+          : "Evaluates the experiment's policies (or a baseline) over N episodes in one process and prints "
+            "the table: exploration rate, path length per robot, success and collision rates.",
+      command);
   std::string config, map, seed_arg, json, baseline, row, note, records, png, mcap, openings_policy_path;
   int episodes = random_walk ? 1 : 50;
   int robots = 0;
@@ -96,14 +103,20 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
   cli.add_option("--config", config, "experiment file (Protobuf text format)")->required()->type_name("FILE");
   cli.add_option("--map", map, "map file or folder of maps instead of the experiment's")->type_name("PATH");
   cli.add_option("--episodes", episodes, "episodes to run")->check(integer_in(1, 1000000))->capture_default_str();
-  cli.add_option("--seed", seed_arg, "random seed (default: the experiment's)")->check(unsigned_integer())->type_name("S");
-  cli.add_option("--records", records, "write every episode's record (Protobuf text) into this folder")->type_name("DIR");
+  cli.add_option("--seed", seed_arg, "random seed (default: the experiment's)")
+      ->check(unsigned_integer())
+      ->type_name("S");
+  cli.add_option("--records", records, "write every episode's record (Protobuf text) into this folder")
+      ->type_name("DIR");
   cli.add_option("--png", png, "write a picture of the first episode")->type_name("OUT.png");
-  cli.add_option("--mcap", mcap, "record every episode, step by step, into an MCAP file (docs/watching.md)")->type_name("OUT.mcap");
-  cli.add_option("--robots", robots,
-                 "team size instead of world.num_robots: for baselines, or a policy for any team size (team.share_policy)")
+  cli.add_option("--mcap", mcap, "record every episode, step by step, into an MCAP file (docs/watching.md)")
+      ->type_name("OUT.mcap");
+  cli.add_option(
+         "--robots", robots,
+         "team size instead of world.num_robots: for baselines, or a policy for any team size (team.share_policy)")
       ->check(integer_in(1, 16));
-  cli.add_option("--row", row, "print one markdown row labelled LABEL instead of the table (deploy/results.sh)")->type_name("LABEL");
+  cli.add_option("--row", row, "print one markdown row labelled LABEL instead of the table (deploy/results.sh)")
+      ->type_name("LABEL");
   cli.add_option("--note", note, "with --row: the row's note column")->type_name("TEXT");
   std::string avoidance = "on";
   cli.add_option("--teammate-avoidance", avoidance,
@@ -115,7 +128,8 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
   std::string assignment = "utility";
   cli.add_option("--frontier-assignment", assignment,
                  "--baseline frontier: how the team shares its frontiers: nearest (each robot the nearest one no robot "
-                 "before it claimed, as the tables before 2026-12-24 ran it), minpos (the frontier where it ranks best among the robots by "
+                 "before it claimed, as the tables before 2026-12-24 ran it), minpos (the frontier where it ranks best "
+                 "among the robots by "
                  "distance, Bautin et al. 2012) or utility (utility discounted near assigned targets, Burgard et al. "
                  "2005)")
       ->check(CLI::IsMember({"nearest", "minpos", "utility"}))
@@ -128,9 +142,10 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
                  "module, with the experiment's loss and delay) or own (each its own grid, nothing sent)")
       ->check(CLI::IsMember({"shared", "sent", "own"}))
       ->capture_default_str();
-  cli.add_option("--map-history", sharing.history_ticks,
-                 "--frontier-maps sent: a message also carries the sender's scans of this many ticks before (more bytes, "
-                 "fewer updates lost)")
+  cli.add_option(
+         "--map-history", sharing.history_ticks,
+         "--frontier-maps sent: a message also carries the sender's scans of this many ticks before (more bytes, "
+         "fewer updates lost)")
       ->check(integer_in(0, 16))
       ->capture_default_str();
   cli.add_option("--map-keyframe-ticks", sharing.keyframe_ticks,
@@ -138,11 +153,13 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
                  "cell, healing what was lost; 0 = never")
       ->check(integer_in(0, 100000))
       ->capture_default_str();
-  cli.add_flag("--split-collisions", split_collisions,
-               "with --row: two collision columns, episodes with a robot moving into an obstacle and into another robot");
+  cli.add_flag(
+      "--split-collisions", split_collisions,
+      "with --row: two collision columns, episodes with a robot moving into an obstacle and into another robot");
   if (!random_walk) {
     cli.add_option("--json", json, "also write the summary as JSON (schema: docs/json.md)")->type_name("OUT");
-    cli.add_option("--baseline", baseline, "a baseline instead of the policies")->check(CLI::IsMember({"random", "frontier", "openings"}));
+    cli.add_option("--baseline", baseline, "a baseline instead of the policies")
+        ->check(CLI::IsMember({"random", "frontier", "openings"}));
     cli.add_option("--openings-policy", openings_policy_path,
                    "--baseline openings: each robot's opening chosen by this learned policy (mapless train-openings), "
                    "its most likely choice with --greedy, else drawn")
@@ -157,11 +174,12 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
   if (!experiment.ok()) return fail(command, experiment.status().message(), 1);
   if (robots > 0) {
     if (baseline.empty() && !experiment->config.team().share_policy()) {
-      return fail(command,
-                  "--robots " + std::to_string(robots) + ": " + config +
-                      " gives each robot a network of its own; a policy for any team size needs team { share_policy: true } "
-                      "(baselines take --robots with any experiment)",
-                  2);
+      return fail(
+          command,
+          "--robots " + std::to_string(robots) + ": " + config +
+              " gives each robot a network of its own; a policy for any team size needs team { share_policy: true } "
+              "(baselines take --robots with any experiment)",
+          2);
     }
     experiment->config.mutable_world()->set_num_robots(robots);
   }
@@ -220,13 +238,14 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
         sharing.share = frontier_maps == "sent";
         map_sharing = std::make_unique<FrontierMapSharing>(experiment->config.world(), seed, avoid, a, sharing);
         policy = map_sharing->policy();
-        method += sharing.share ? ", maps sent (history " + std::to_string(sharing.history_ticks) + ", keyframe every " +
-                                      std::to_string(sharing.keyframe_ticks) + " ticks)"
+        method += sharing.share ? ", maps sent (history " + std::to_string(sharing.history_ticks) +
+                                      ", keyframe every " + std::to_string(sharing.keyframe_ticks) + " ticks)"
                                 : ", maps not shared";
       }
     } else if (baseline == "openings" && !openings_policy_path.empty()) {
       policy = learned_openings_policy(seed, *opening_scorer, greedy);
-      method = std::string("openings explorer (map-free, learned choice of opening") + (greedy ? ", greedy)" : ", sampling)");
+      method = std::string("openings explorer (map-free, learned choice of opening") +
+               (greedy ? ", greedy)" : ", sampling)");
     } else if (baseline == "openings") {
       policy = openings_policy(seed);
       method = "openings explorer (map-free, hand-made)";
@@ -241,7 +260,8 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
         } else if (!robot_config(experiment->config, r).policy().empty()) {
           path = resolve_experiment_path(experiment.value(), robot_config(experiment->config, r).policy());
         } else {
-          return fail(command, "robot " + std::to_string(r) + " has no policy: set robot[" + std::to_string(r) +
+          return fail(command,
+                      "robot " + std::to_string(r) + " has no policy: set robot[" + std::to_string(r) +
                           "].policy in the experiment or pass --policy " + std::to_string(r) + "=CHECKPOINT",
                       1);
         }
@@ -275,16 +295,18 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
                      static_cast<unsigned long long>(recording->writer.message_count()), episodes, mcap.c_str());
     }
     if (summary.ok() && !png.empty()) {
-      const auto s = render_record_file(experiment->config, (std::filesystem::path(records) / "episode_0.pbtxt").string(), png, 16);
+      const auto s = render_record_file(experiment->config,
+                                        (std::filesystem::path(records) / "episode_0.pbtxt").string(), png, 16);
       if (!tmp_records.empty()) std::filesystem::remove_all(tmp_records);
       if (!s.is_ok()) return fail(command, s.message(), 1);
     }
     if (!summary.ok()) return fail(command, summary.status().message(), 1);
     const auto& s = summary.value();
     // What a frontier robot's map updates cost, beside the trajectory every robot sends.
-    const double map_bytes = map_sharing && map_sharing->robot_ticks() > 0
-                                 ? static_cast<double>(map_sharing->bytes_sent()) / static_cast<double>(map_sharing->robot_ticks())
-                                 : 0.0;
+    const double map_bytes =
+        map_sharing && map_sharing->robot_ticks() > 0
+            ? static_cast<double>(map_sharing->bytes_sent()) / static_cast<double>(map_sharing->robot_ticks())
+            : 0.0;
     if (random_walk || verbose) {
       for (size_t e = 0; e < s.per_episode.size(); ++e) {
         const auto& ep = s.per_episode[e];
@@ -296,17 +318,18 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
     }
     if (!row.empty() && split_collisions) {
       // label | rate | path | success | walls | robots | note (deploy/sweeps/general.sh).
-      std::printf("| %s | %.3f ± %.3f | %.2f ± %.2f | %.2f | %.2f | %.2f | %s |\n", row.c_str(), s.exploration_rate.mean,
-                  s.exploration_rate.std, s.path_length_m.mean, s.path_length_m.std, s.success_rate, s.wall_collision_rate,
-                  s.robot_collision_rate, note.c_str());
+      std::printf("| %s | %.3f ± %.3f | %.2f ± %.2f | %.2f | %.2f | %.2f | %s |\n", row.c_str(),
+                  s.exploration_rate.mean, s.exploration_rate.std, s.path_length_m.mean, s.path_length_m.std,
+                  s.success_rate, s.wall_collision_rate, s.robot_collision_rate, note.c_str());
     } else if (!row.empty()) {
       // One markdown row for deploy/results.sh: label | rate | path | success | collisions | note.
       std::printf("| %s | %.3f ± %.3f | %.2f ± %.2f | %.2f | %.2f | %s |\n", row.c_str(), s.exploration_rate.mean,
                   s.exploration_rate.std, s.path_length_m.mean, s.path_length_m.std, s.success_rate, s.collision_rate,
                   note.c_str());
     } else if (random_walk) {
-      std::printf("random walk over %d episode(s): exploration rate %.3f (std %.3f), path length per robot %.2f m (std %.2f)\n",
-                  s.episodes, s.exploration_rate.mean, s.exploration_rate.std, s.path_length_m.mean, s.path_length_m.std);
+      std::printf(
+          "random walk over %d episode(s): exploration rate %.3f (std %.3f), path length per robot %.2f m (std %.2f)\n",
+          s.episodes, s.exploration_rate.mean, s.exploration_rate.std, s.path_length_m.mean, s.path_length_m.std);
     } else {
       std::printf("%s: %d robot(s), %d episodes, %s, seed %llu\n", experiment->config.name().c_str(), n, s.episodes,
                   method.c_str(), static_cast<unsigned long long>(seed));

@@ -15,14 +15,16 @@ namespace mapless::cli {
 
 int train_command(const std::vector<std::string>& argv) {
   keep_freed_memory();  // best effort: updates then reuse warm pages (see ppo.hpp)
-  CLI::App cli("Trains every learning robot's policy with PPO in one process; writes checkpoints, CSV metrics "
-               "and TensorBoard files into --out.",
-               "mapless train");
+  CLI::App cli(
+      "Trains every learning robot's policy with PPO in one process; writes checkpoints, CSV metrics "
+      "and TensorBoard files into --out.",
+      "mapless train");
   std::string config, seed;
   TrainOptions options;
   std::int64_t steps = 0;
   cli.add_option("--config", config, "experiment file (Protobuf text format)")->required()->type_name("FILE");
-  cli.add_option("--out", options.out_dir, "folder of the checkpoints and metrics (default: runs/NAME)")->type_name("DIR");
+  cli.add_option("--out", options.out_dir, "folder of the checkpoints and metrics (default: runs/NAME)")
+      ->type_name("DIR");
   auto* steps_opt = cli.add_option("--steps", steps, "environment steps to train for (default: train.total_steps)")
                         ->check(integer_in(1, 1000000000000LL))
                         ->type_name("N");
@@ -31,9 +33,10 @@ int train_command(const std::vector<std::string>& argv) {
   std::string json;
   cli.add_option("--json", json, "also write a summary of the run as JSON (schema: docs/json.md)")->type_name("OUT");
   int threads = 0;
-  auto* threads_opt = cli.add_option("--threads", threads, "threads collecting the rollouts; 0: every core (default: train.threads)")
-                          ->check(integer_in(0, 64))
-                          ->type_name("N");
+  auto* threads_opt =
+      cli.add_option("--threads", threads, "threads collecting the rollouts; 0: every core (default: train.threads)")
+          ->check(integer_in(0, 64))
+          ->type_name("N");
   if (auto code = parse_command_line(cli, argv)) return *code;
   auto experiment = load_experiment(config);
   if (!experiment.ok()) {
@@ -72,11 +75,14 @@ int train_command(const std::vector<std::string>& argv) {
       std::cerr << "mapless train: " << s.message() << "\n";
       return 1;
     }
-    std::printf("trained %lld env steps, %zu episodes; last 100 episodes: exploration rate %.3f, success %.2f; checkpoints in %s\n",
-                static_cast<long long>(trainer.env_steps()), trainer.episodes().size(), trainer.recent_exploration_rate(100),
-                trainer.recent_success_rate(100), options.out_dir.c_str());
-    std::printf("time: %.1f s loading the maps, %.1f s collecting rollouts, %.1f s updating the networks, %.1f s in all\n",
-                load_s, trainer.collect_seconds(), trainer.update_seconds(), load_s + wall_s);
+    std::printf(
+        "trained %lld env steps, %zu episodes; last 100 episodes: exploration rate %.3f, success %.2f; checkpoints in "
+        "%s\n",
+        static_cast<long long>(trainer.env_steps()), trainer.episodes().size(), trainer.recent_exploration_rate(100),
+        trainer.recent_success_rate(100), options.out_dir.c_str());
+    std::printf(
+        "time: %.1f s loading the maps, %.1f s collecting rollouts, %.1f s updating the networks, %.1f s in all\n",
+        load_s, trainer.collect_seconds(), trainer.update_seconds(), load_s + wall_s);
     if (!json.empty()) {
       const nlohmann::json j = {{"experiment", experiment->config.name()},
                                 {"env_steps", trainer.env_steps()},

@@ -44,7 +44,8 @@ Result<checkpoint::Checkpoint> parse_checkpoint(const std::string& bytes, const 
     long expected = 0;
     for (int l = 0; l + 1 < net->sizes_size(); ++l) {
       if (net->sizes(l) < 1 || net->sizes(l + 1) < 1 || net->sizes(l) > 1 << 20) {
-        return Status::invalid_argument(path + ": " + which + " layer sizes " + sizes_text(net->sizes()) + " are not valid");
+        return Status::invalid_argument(path + ": " + which + " layer sizes " + sizes_text(net->sizes()) +
+                                        " are not valid");
       }
       expected += static_cast<long>(net->sizes(l + 1)) * (net->sizes(l) + 1);
     }
@@ -56,7 +57,8 @@ Result<checkpoint::Checkpoint> parse_checkpoint(const std::string& bytes, const 
   }
   if (c.has_actor_core()) {
     const auto& core = c.actor_core();
-    if (core.sizes_size() != 2 || core.sizes(0) < 1 || core.sizes(1) < 1 || core.sizes(0) > 1 << 20 || core.sizes(1) > 4096) {
+    if (core.sizes_size() != 2 || core.sizes(0) < 1 || core.sizes(1) < 1 || core.sizes(0) > 1 << 20 ||
+        core.sizes(1) > 4096) {
       return Status::invalid_argument(path + ": recurrent core sizes " + sizes_text(core.sizes()) +
                                       " are not valid (expected inputs-hidden)");
     }
@@ -84,20 +86,23 @@ Result<checkpoint::Checkpoint> parse_checkpoint(const std::string& bytes, const 
     }
     const long f = phi.sizes(1), expected = 3 * f;
     if (phi.params_size() != expected) {
-      return Status::invalid_argument(path + ": point encoder " + sizes_text(phi.sizes()) + " needs " + std::to_string(expected) +
-                                      " parameters, the file has " + std::to_string(phi.params_size()) + " (truncated or corrupt)");
+      return Status::invalid_argument(path + ": point encoder " + sizes_text(phi.sizes()) + " needs " +
+                                      std::to_string(expected) + " parameters, the file has " +
+                                      std::to_string(phi.params_size()) + " (truncated or corrupt)");
     }
     const int sets = pe.set_offset_size();
     if (sets < 1 || sets > 4 || pe.set_points_size() != sets) {
       return Status::invalid_argument(path + ": point encoder has " + std::to_string(sets) + " set offsets and " +
-                                      std::to_string(pe.set_points_size()) + " set sizes (expected 1 to 4 of each, as many)");
+                                      std::to_string(pe.set_points_size()) +
+                                      " set sizes (expected 1 to 4 of each, as many)");
     }
     const long state = c.actor().sizes(0) - f * sets;
     for (int k = 0; k < sets; ++k) {
       if (pe.set_offset(k) < 0 || pe.set_points(k) < 1 || pe.set_offset(k) + 2L * pe.set_points(k) > state) {
-        return Status::invalid_argument(path + ": point set " + std::to_string(k) + " (" + std::to_string(pe.set_points(k)) +
-                                        " points from number " + std::to_string(pe.set_offset(k)) +
-                                        ") does not lie in the actor's state of " + std::to_string(state) + " numbers");
+        return Status::invalid_argument(path + ": point set " + std::to_string(k) + " (" +
+                                        std::to_string(pe.set_points(k)) + " points from number " +
+                                        std::to_string(pe.set_offset(k)) + ") does not lie in the actor's state of " +
+                                        std::to_string(state) + " numbers");
       }
     }
   }
@@ -132,7 +137,8 @@ Status restore_network_widening(const checkpoint::Network& net, const std::strin
   const int narrow = sizes.front();
   sizes.front() = mlp.inputs();
   if (sizes != mlp.sizes()) {
-    return Status::invalid_argument(what + " has shape " + sizes_text(net.sizes()) + ", expected " + sizes_text(mlp.sizes()));
+    return Status::invalid_argument(what + " has shape " + sizes_text(net.sizes()) + ", expected " +
+                                    sizes_text(mlp.sizes()));
   }
   Mlp<float> small(std::vector<int>(net.sizes().begin(), net.sizes().end()));
   std::copy(net.params().begin(), net.params().end(), small.params().data());
@@ -153,14 +159,16 @@ Result<Mlp<float>> load_actor(const std::string& path, int state_size) {
 
 Result<Mlp<float>> actor_of(const checkpoint::Checkpoint& ckpt, const std::string& path, int state_size) {
   if (ckpt.has_actor_core()) {
-    return Status::invalid_argument(path + ": a recurrent policy (a GRU core of " + std::to_string(ckpt.actor_core().sizes(1)) +
+    return Status::invalid_argument(path + ": a recurrent policy (a GRU core of " +
+                                    std::to_string(ckpt.actor_core().sizes(1)) +
                                     " states): this program runs feedforward policies only; `mapless train` and "
                                     "`mapless eval` run it");
   }
   if (ckpt.has_actor_points()) {
-    return Status::invalid_argument(path + ": a policy with a point encoder (" + std::to_string(ckpt.actor_points().phi().sizes(1)) +
-                                    " features per point set): this program runs plain MLP policies only; `mapless train` and "
-                                    "`mapless eval` run it");
+    return Status::invalid_argument(
+        path + ": a policy with a point encoder (" + std::to_string(ckpt.actor_points().phi().sizes(1)) +
+        " features per point set): this program runs plain MLP policies only; `mapless train` and "
+        "`mapless eval` run it");
   }
   const std::vector<int> sizes(ckpt.actor().sizes().begin(), ckpt.actor().sizes().end());
   if (sizes.front() != state_size) {
@@ -192,7 +200,8 @@ namespace {
 // The point sets a checkpoint's encoder reads.
 std::vector<PointSet> point_sets_of(const checkpoint::PointEncoder& pe) {
   std::vector<PointSet> sets;
-  for (int k = 0; k < pe.set_offset_size() && k < pe.set_points_size(); ++k) sets.push_back({pe.set_offset(k), pe.set_points(k)});
+  for (int k = 0; k < pe.set_offset_size() && k < pe.set_points_size(); ++k)
+    sets.push_back({pe.set_offset(k), pe.set_points(k)});
   return sets;
 }
 }  // namespace
@@ -206,11 +215,13 @@ Status restore_points(const checkpoint::PointEncoder& pe, const std::string& wha
   const std::vector<PointSet> sets = point_sets_of(pe);
   auto sets_text = [](const std::vector<PointSet>& v) {
     std::string t;
-    for (const PointSet& p : v) t += (t.empty() ? "" : ", ") + std::to_string(p.points) + " at " + std::to_string(p.offset);
+    for (const PointSet& p : v)
+      t += (t.empty() ? "" : ", ") + std::to_string(p.points) + " at " + std::to_string(p.offset);
     return t;
   };
   if (sets != points.sets()) {
-    return Status::invalid_argument(what + " reads point sets " + sets_text(sets) + ", expected " + sets_text(points.sets()));
+    return Status::invalid_argument(what + " reads point sets " + sets_text(sets) + ", expected " +
+                                    sets_text(points.sets()));
   }
   return restore_network(pe.phi(), what, points.phi());
 }
@@ -222,7 +233,8 @@ Result<Actor> policy_of(const checkpoint::Checkpoint& ckpt, const std::string& p
       return Status::invalid_argument(path + ": the policy takes " + std::to_string(ckpt.actor().sizes(0) - f) +
                                       " inputs, the robot's state has " + std::to_string(state_size));
     }
-    Actor actor{Mlp<float>(std::vector<int>(ckpt.actor().sizes().begin(), ckpt.actor().sizes().end())), {},
+    Actor actor{Mlp<float>(std::vector<int>(ckpt.actor().sizes().begin(), ckpt.actor().sizes().end())),
+                {},
                 point_encoder_of(ckpt.actor_points())};
     if (auto s = restore_network(ckpt.actor(), path + ": actor", actor.head); !s.is_ok()) return s;
     if (auto s = restore_points(ckpt.actor_points(), path + ": point encoder", actor.points); !s.is_ok()) return s;
@@ -235,10 +247,12 @@ Result<Actor> policy_of(const checkpoint::Checkpoint& ckpt, const std::string& p
   }
   const int inputs = ckpt.actor_core().sizes(0), hidden = ckpt.actor_core().sizes(1);
   if (inputs != state_size) {
-    return Status::invalid_argument(path + ": the policy takes " + std::to_string(inputs) + " inputs, the robot's state has " +
-                                    std::to_string(state_size));
+    return Status::invalid_argument(path + ": the policy takes " + std::to_string(inputs) +
+                                    " inputs, the robot's state has " + std::to_string(state_size));
   }
-  Actor actor{Mlp<float>(std::vector<int>(ckpt.actor().sizes().begin(), ckpt.actor().sizes().end())), Gru<float>(inputs, hidden), {}};
+  Actor actor{Mlp<float>(std::vector<int>(ckpt.actor().sizes().begin(), ckpt.actor().sizes().end())),
+              Gru<float>(inputs, hidden),
+              {}};
   if (auto s = restore_network(ckpt.actor(), path + ": actor", actor.head); !s.is_ok()) return s;
   if (auto s = restore_core(ckpt.actor_core(), path + ": recurrent core", actor.core); !s.is_ok()) return s;
   return actor;

@@ -30,7 +30,9 @@ ExperimentFile as_run(ExperimentFile e, const AgentOptions& o) {
   }
   if (o.frontier.on) {
     if (o.train) throw BuildError("--baseline frontier drives robots with hand-made rules: there is nothing to train");
-    if (!agent_has_frontier()) throw BuildError("--baseline frontier: this mapless-agent is an inference-only build (MAPLESS_AGENT_ONLY) without it");
+    if (!agent_has_frontier())
+      throw BuildError(
+          "--baseline frontier: this mapless-agent is an inference-only build (MAPLESS_AGENT_ONLY) without it");
     if (o.openings) throw BuildError("--baseline: one baseline at a time");
   }
   return e;
@@ -64,15 +66,16 @@ AgentApp::Impl::Impl(const ExperimentFile& experiment_file, AgentOptions o)
                      ") for world.num_robots = " + std::to_string(robots));
   }
   if (experiment.config.exploration().trajectory_points() * 2 > gen::kMaxTrajectoryValues) {
-    throw BuildError("exploration.trajectory_points = " + std::to_string(experiment.config.exploration().trajectory_points()) +
-                     ": the DDS trajectory message holds at most " + std::to_string(gen::kMaxTrajectoryValues / 2) +
-                     " points");
+    throw BuildError(
+        "exploration.trajectory_points = " + std::to_string(experiment.config.exploration().trajectory_points()) +
+        ": the DDS trajectory message holds at most " + std::to_string(gen::kMaxTrajectoryValues / 2) + " points");
   }
   check_seen_fits(experiment.config.exploration(), experiment.path);
   const auto rc = robot_config(experiment.config, k);
   seen.resize(static_cast<size_t>(robots));
   for (int i = 0; i < options.envs; ++i) {
-    envs.emplace_back(ExplorationModule(experiment.config.exploration(), robots, k, rc.listen(), experiment.config.team().share_policy()),
+    envs.emplace_back(ExplorationModule(experiment.config.exploration(), robots, k, rc.listen(),
+                                        experiment.config.team().share_policy()),
                       CommModule(experiment.config.comm(), experiment.config.seed(), robots, k));
     if (experiment.config.exploration().seen().viewpoints() > 0) {
       envs.back().module.enable_seen_memory(experiment.config.exploration().seen(),
@@ -371,22 +374,24 @@ Status AgentApp::run(const std::atomic<bool>& stop) {
     if (a.rejects.total() > 0)
       std::fprintf(stderr, "mapless-agent %d: dropped samples: %s\n", a.options.robot_id, a.rejects.summary().c_str());
     if (a.stats.trajectories_sent > 0) {
-      std::fprintf(stderr,
-                   "mapless-agent %d: sent %llu trajectories in %llu bytes, %.0f bytes a tick, at most %llu (serialized)\n",
-                   a.options.robot_id, static_cast<unsigned long long>(a.stats.trajectories_sent),
-                   static_cast<unsigned long long>(a.stats.trajectory_bytes),
-                   static_cast<double>(a.stats.trajectory_bytes) / static_cast<double>(a.stats.trajectories_sent),
-                   static_cast<unsigned long long>(a.stats.trajectory_max_bytes));
+      std::fprintf(
+          stderr,
+          "mapless-agent %d: sent %llu trajectories in %llu bytes, %.0f bytes a tick, at most %llu (serialized)\n",
+          a.options.robot_id, static_cast<unsigned long long>(a.stats.trajectories_sent),
+          static_cast<unsigned long long>(a.stats.trajectory_bytes),
+          static_cast<double>(a.stats.trajectory_bytes) / static_cast<double>(a.stats.trajectories_sent),
+          static_cast<unsigned long long>(a.stats.trajectory_max_bytes));
     }
     if (a.stats.map_updates_sent > 0) {
-      std::fprintf(stderr,
-                   "mapless-agent %d: sent %llu map updates in %llu bytes, %.0f bytes a tick, at most %llu (serialized); "
-                   "%llu let through but missing\n",
-                   a.options.robot_id, static_cast<unsigned long long>(a.stats.map_updates_sent),
-                   static_cast<unsigned long long>(a.stats.map_bytes),
-                   static_cast<double>(a.stats.map_bytes) / static_cast<double>(a.stats.map_updates_sent),
-                   static_cast<unsigned long long>(a.stats.map_max_bytes),
-                   static_cast<unsigned long long>(a.stats.map_updates_missing));
+      std::fprintf(
+          stderr,
+          "mapless-agent %d: sent %llu map updates in %llu bytes, %.0f bytes a tick, at most %llu (serialized); "
+          "%llu let through but missing\n",
+          a.options.robot_id, static_cast<unsigned long long>(a.stats.map_updates_sent),
+          static_cast<unsigned long long>(a.stats.map_bytes),
+          static_cast<double>(a.stats.map_bytes) / static_cast<double>(a.stats.map_updates_sent),
+          static_cast<unsigned long long>(a.stats.map_max_bytes),
+          static_cast<unsigned long long>(a.stats.map_updates_missing));
     }
     std::fprintf(stderr, "mapless-agent %d: decision latency (last input in to action out) p50 %.1f us, p99 %.1f us\n",
                  a.options.robot_id, a.stats.decision_latency_us.quantile(0.5),
@@ -397,7 +402,8 @@ Status AgentApp::run(const std::atomic<bool>& stop) {
                  static_cast<unsigned long long>(a.stats.trajectories_missing),
                  a.options.train ? (", " + std::to_string(a.stats.transitions_dropped) + " transitions dropped, " +
                                     std::to_string(a.stats.ticks_skipped) + " ticks skipped, " +
-                                    std::to_string(a.stats.lagged_decisions) + " decisions with the previous weights, policy version " +
+                                    std::to_string(a.stats.lagged_decisions) +
+                                    " decisions with the previous weights, policy version " +
                                     std::to_string(a.policy.version()) + ", " + std::to_string(a.rollouts_sent()) +
                                     " rollouts sent, " + std::to_string(a.rollouts_resent) + " sent again")
                                        .c_str()

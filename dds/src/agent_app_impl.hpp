@@ -19,12 +19,12 @@
 #include <string>
 #include <vector>
 
+#include "mapless/agent/actor.hpp"
 #include "mapless/agent/comm_module.hpp"
 #include "mapless/agent/exploration_module.hpp"
-#include "mapless/agent/actor.hpp"
+#include "mapless/agent/mlp.hpp"
 #include "mapless/agent/opening_scorer.hpp"
 #include "mapless/agent/openings_explorer.hpp"
-#include "mapless/agent/mlp.hpp"
 #include "mapless/dds/agent_app.hpp"
 #include "mapless/dds/policy_versions.hpp"
 #include "mapless/dds/rollout_builder.hpp"

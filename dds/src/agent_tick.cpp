@@ -208,10 +208,12 @@ bool AgentApp::Impl::act(Env& env, int env_id, std::span<const float> state) {
     // The learned choice of opening (the same stream as mapless eval --openings-policy).
     const std::span<const float, kNumBeams> scan(env.scan.ranges_m().data(), kNumBeams);
     const auto candidates = env.explorer->candidates(env.module, scan);
-    const int choice = env.pacing.pick(candidates, [&] { return opening_scorer->choose(candidates, options.greedy, env.choice_rng); });
+    const int choice =
+        env.pacing.pick(candidates, [&] { return opening_scorer->choose(candidates, options.greedy, env.choice_rng); });
     a = static_cast<int>(env.explorer->walk(env.module, scan, choice));
   } else if (env.explorer) {
-    a = static_cast<int>(env.explorer->act(env.module, std::span<const float, kNumBeams>(env.scan.ranges_m().data(), kNumBeams)));
+    a = static_cast<int>(
+        env.explorer->act(env.module, std::span<const float, kNumBeams>(env.scan.ranges_m().data(), kNumBeams)));
   } else if (options.frontier.on) {
     a = frontier_move(env);
   } else {

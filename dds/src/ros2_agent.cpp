@@ -20,8 +20,8 @@
 #include "mapless/agent/ros2_bridge.hpp"
 #include "mapless/common/rng.hpp"
 #include "mapless/dds/qos.hpp"
-#include "mapless/dds/seen_wire.hpp"
 #include "mapless/dds/sample_check.hpp"
+#include "mapless/dds/seen_wire.hpp"
 #include "mapless_ddsPubSubTypes.h"
 #include "ros2_messagesPubSubTypes.h"
 
@@ -123,14 +123,14 @@ struct Ros2AgentApp::Impl {
         ros2(robot_config(experiment.config, options.robot_id).ros2()),
         robots(experiment.config.world().num_robots()),
         laser_range_m(experiment.config.world().laser_range_m()),
-        module(experiment.config.exploration(), robots, options.robot_id, robot_config(experiment.config, options.robot_id).listen(),
-               experiment.config.team().share_policy()),
+        module(experiment.config.exploration(), robots, options.robot_id,
+               robot_config(experiment.config, options.robot_id).listen(), experiment.config.team().share_policy()),
         comm(experiment.config.comm(), experiment.config.seed(), robots, options.robot_id),
         rejects("mapless-agent " + std::to_string(options.robot_id)) {
     const int k = options.robot_id;
     if (k < 0 || k >= robots)
-      throw BuildError("--robot-id " + std::to_string(k) + " is outside [0, " + std::to_string(robots) + ") for world.num_robots = " +
-                       std::to_string(robots));
+      throw BuildError("--robot-id " + std::to_string(k) + " is outside [0, " + std::to_string(robots) +
+                       ") for world.num_robots = " + std::to_string(robots));
     check_seen_fits(experiment.config.exploration(), experiment.path);
     if (const auto& seen = experiment.config.exploration().seen(); seen.viewpoints() > 0) {
       module.enable_seen_memory(seen, experiment.config.world().exploration_radius_m());
@@ -159,19 +159,20 @@ struct Ros2AgentApp::Impl {
     limit_seen(limits, experiment.config.exploration());
     limits.max_tick = ~std::uint64_t{0} >> 1;  // a ROS 2 run has no episode length
     // ROS 2 participants carry their security enclave in USER_DATA.
-    participant = std::make_unique<Participant>(options.domain_id, options.profile, "mapless-agent-" + std::to_string(k), nullptr,
-                                                "enclave=/;");
+    participant = std::make_unique<Participant>(options.domain_id, options.profile,
+                                                "mapless-agent-" + std::to_string(k), nullptr, "enclave=/;");
     participant->reader(participant->topic<sensor::LaserScan_PubSubType>(ros2_topic(options.ros_namespace, "scan")),
                         sensor_data_reader(), &listeners.emplace_back(this, Source::kScan, -1));
     // Best effort takes odometry from a reliable publisher as well as from a best-effort one.
     participant->reader(participant->topic<nav::Odometry_PubSubType>(ros2_topic(options.ros_namespace, "odom")),
                         sensor_data_reader(), &listeners.emplace_back(this, Source::kOdom, -1));
     if (options.cmd_vel) {
-      twist_writer = participant->writer(participant->topic<geo::Twist_PubSubType>(ros2_topic(options.ros_namespace, "cmd_vel")),
-                                         default_writer());
+      twist_writer = participant->writer(
+          participant->topic<geo::Twist_PubSubType>(ros2_topic(options.ros_namespace, "cmd_vel")), default_writer());
     } else {
-      goal_writer = participant->writer(participant->topic<geo::PoseStamped_PubSubType>(ros2_topic(options.ros_namespace, "goal_pose")),
-                                        default_writer());
+      goal_writer = participant->writer(
+          participant->topic<geo::PoseStamped_PubSubType>(ros2_topic(options.ros_namespace, "goal_pose")),
+          default_writer());
     }
     for (int j = 0; j < robots; ++j) {
       if (j == k) continue;
@@ -179,8 +180,9 @@ struct Ros2AgentApp::Impl {
                           reader_qos(TopicKind::kTrajectory), &listeners.emplace_back(this, Source::kTrajectory, j));
     }
     if (robots > 1)
-      trajectory_writer = participant->writer(participant->topic<gen::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory, k)),
-                                              writer_qos(TopicKind::kTrajectory));
+      trajectory_writer =
+          participant->writer(participant->topic<gen::TrajectoryPubSubType>(topic_name(TopicKind::kTrajectory, k)),
+                              writer_qos(TopicKind::kTrajectory));
   }
 
   void take(Source source, int robot, fdds::DataReader* reader) {
@@ -191,9 +193,10 @@ struct Ros2AgentApp::Impl {
         if (!info.valid_data) continue;
         std::lock_guard<std::mutex> lock(mutex);
         const bool ok = !s.ranges().empty() && s.ranges().size() <= 100000 && std::isfinite(s.angle_min()) &&
-                        std::isfinite(s.angle_increment()) && s.angle_increment() != 0.0f && std::isfinite(s.range_max());
-        if (!rejects.ok(SampleTopic::kScan, ok ? SampleFault::kNone : SampleFault::kValue, "sensor_msgs/LaserScan on " +
-                                                                                               ros2_topic(options.ros_namespace, "scan")))
+                        std::isfinite(s.angle_increment()) && s.angle_increment() != 0.0f &&
+                        std::isfinite(s.range_max());
+        if (!rejects.ok(SampleTopic::kScan, ok ? SampleFault::kNone : SampleFault::kValue,
+                        "sensor_msgs/LaserScan on " + ros2_topic(options.ros_namespace, "scan")))
           continue;
         scan_ranges.assign(s.ranges().begin(), s.ranges().end());
         scan = {scan_ranges, s.angle_min(), s.angle_increment(), s.range_min(), s.range_max()};
@@ -205,8 +208,8 @@ struct Ros2AgentApp::Impl {
         if (!info.valid_data) continue;
         const auto& p = o.pose().pose();
         std::lock_guard<std::mutex> lock(mutex);
-        const bool ok = std::isfinite(p.position().x()) && std::isfinite(p.position().y()) && std::isfinite(p.orientation().z()) &&
-                        std::isfinite(p.orientation().w());
+        const bool ok = std::isfinite(p.position().x()) && std::isfinite(p.position().y()) &&
+                        std::isfinite(p.orientation().z()) && std::isfinite(p.orientation().w());
         if (!rejects.ok(SampleTopic::kPose, ok ? SampleFault::kNone : SampleFault::kNonFinite,
                         "nav_msgs/Odometry on " + ros2_topic(options.ros_namespace, "odom")))
           continue;
@@ -219,7 +222,8 @@ struct Ros2AgentApp::Impl {
       while (reader->take_next_sample(&t, &info) == kOk) {
         if (!info.valid_data) continue;
         std::lock_guard<std::mutex> lock(mutex);
-        if (!rejects.ok(SampleTopic::kTrajectory, check(t, limits)) || !rejects.on_own_topic(SampleTopic::kTrajectory, t.robot_id(), robot))
+        if (!rejects.ok(SampleTopic::kTrajectory, check(t, limits)) ||
+            !rejects.on_own_topic(SampleTopic::kTrajectory, t.robot_id(), robot))
           continue;
         // The loss model decides once per sender and tick, on the distance to its newest point.
         const Pose theirs{t.values_m()[0], t.values_m()[1], 0.0};
@@ -234,7 +238,8 @@ struct Ros2AgentApp::Impl {
     geo::PoseStamped_ g;
     const auto now = std::chrono::system_clock::now().time_since_epoch();
     g.header().stamp().sec(static_cast<std::int32_t>(std::chrono::duration_cast<std::chrono::seconds>(now).count()));
-    g.header().stamp().nanosec(static_cast<std::uint32_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(now).count() % 1000000000));
+    g.header().stamp().nanosec(
+        static_cast<std::uint32_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(now).count() % 1000000000));
     g.header().frame_id(ros2.goal_frame_id());
     g.pose().position().x(goal_odom.x_m);
     g.pose().position().y(goal_odom.y_m);
@@ -300,7 +305,9 @@ Ros2AgentApp::Ros2AgentApp(const ExperimentFile& experiment, Ros2AgentOptions op
 
 Ros2AgentApp::~Ros2AgentApp() = default;
 
-std::string Ros2AgentApp::topic(const std::string& name) const { return ros2_topic(impl_->options.ros_namespace, name); }
+std::string Ros2AgentApp::topic(const std::string& name) const {
+  return ros2_topic(impl_->options.ros_namespace, name);
+}
 
 Ros2AgentStats Ros2AgentApp::stats() const {
   std::lock_guard<std::mutex> lock(impl_->mutex);
@@ -325,8 +332,8 @@ Status Ros2AgentApp::run(const std::atomic<bool>& stop) {
     if (m.current_count >= 1) break;
     if (!told && Clock::now() - heard > std::chrono::seconds(2)) {
       told = true;
-      std::fprintf(stderr, "mapless-agent %d: the robot publishes but nothing reads %s yet; waiting\n", s.options.robot_id,
-                   command->get_topic()->get_name().c_str());
+      std::fprintf(stderr, "mapless-agent %d: the robot publishes but nothing reads %s yet; waiting\n",
+                   s.options.robot_id, command->get_topic()->get_name().c_str());
     }
     s.woken.wait_for(lock, std::chrono::milliseconds(5));
   }
@@ -358,8 +365,8 @@ Status Ros2AgentApp::run(const std::atomic<bool>& stop) {
       ++s.stats.goals_reached;
     } else if (!stop.load()) {
       ++s.stats.goals_timed_out;
-      std::fprintf(stderr, "mapless-agent %d: goal %llu not reached within %d ms; deciding from where the robot is\n", s.options.robot_id,
-                   static_cast<unsigned long long>(s.stats.decisions), s.ros2.goal_timeout_ms());
+      std::fprintf(stderr, "mapless-agent %d: goal %llu not reached within %d ms; deciding from where the robot is\n",
+                   s.options.robot_id, static_cast<unsigned long long>(s.stats.decisions), s.ros2.goal_timeout_ms());
     }
     if (s.options.steps > 0 && static_cast<std::int64_t>(s.stats.decisions) >= s.options.steps) break;
     // The next decision takes a scan from after the move.

@@ -41,7 +41,8 @@ Loaded load(const std::string& path, int robots, const std::optional<std::string
   out.config = e->config;
   out.name = e->config.name();
   if (robots != 0) {
-    if (robots < 1 || robots > 16) throw std::invalid_argument("robots = " + std::to_string(robots) + ": expected 1 to 16");
+    if (robots < 1 || robots > 16)
+      throw std::invalid_argument("robots = " + std::to_string(robots) + ": expected 1 to 16");
     out.config.mutable_world()->set_num_robots(robots);
   }
   std::vector<std::string> paths = e->map_files;
@@ -59,8 +60,8 @@ Loaded load(const std::string& path, int robots, const std::optional<std::string
 // The moves of an (n,) or (envs, n) array of integers, checked: shape and range.
 void read_actions(const py::array& a, const std::vector<py::ssize_t>& shape, std::vector<Action>& out) {
   if (a.ndim() != static_cast<py::ssize_t>(shape.size())) {
-    throw std::invalid_argument("actions: an array of " + std::to_string(shape.size()) + " dimension(s) expected, got " +
-                                std::to_string(a.ndim()));
+    throw std::invalid_argument("actions: an array of " + std::to_string(shape.size()) +
+                                " dimension(s) expected, got " + std::to_string(a.ndim()));
   }
   for (size_t d = 0; d < shape.size(); ++d) {
     if (a.shape(static_cast<py::ssize_t>(d)) != shape[d]) {
@@ -169,7 +170,8 @@ class Team {
     return d;
   }
   py::array_t<std::uint8_t> render(int cell_px) const {
-    if (cell_px < 1 || cell_px > 64) throw std::invalid_argument("cell_px = " + std::to_string(cell_px) + ": expected 1 to 64");
+    if (cell_px < 1 || cell_px > 64)
+      throw std::invalid_argument("cell_px = " + std::to_string(cell_px) + ": expected 1 to 64");
     const Image img = render_world(env_->world(), paths_, cell_px);
     py::array_t<std::uint8_t> out({img.height, img.width, 3});
     std::copy(img.rgb.begin(), img.rgb.end(), out.mutable_data());
@@ -181,7 +183,8 @@ class Team {
  private:
   int check_robot(int r) const {
     if (r < 0 || r >= env_->num_robots()) {
-      throw std::out_of_range("robot " + std::to_string(r) + " is outside [0, " + std::to_string(env_->num_robots()) + ")");
+      throw std::out_of_range("robot " + std::to_string(r) + " is outside [0, " + std::to_string(env_->num_robots()) +
+                              ")");
     }
     return r;
   }
@@ -203,14 +206,16 @@ class Vector {
   Vector(const std::string& path, int num_envs, int robots, const std::optional<std::string>& map,
          std::optional<std::uint64_t> seed, int threads)
       : loaded_(load(path, robots, map)), pool_(check_threads(threads)), seed_(seed.value_or(loaded_.config.seed())) {
-    if (num_envs < 1 || num_envs > 4096) throw std::invalid_argument("num_envs = " + std::to_string(num_envs) + ": expected 1 to 4096");
+    if (num_envs < 1 || num_envs > 4096)
+      throw std::invalid_argument("num_envs = " + std::to_string(num_envs) + ": expected 1 to 4096");
     for (int e = 0; e < num_envs; ++e) envs_.push_back(std::make_unique<TeamEnv>(loaded_.maps, loaded_.config));
     robots_ = envs_[0]->num_robots();
     state_ = envs_[0]->state_size(0);
     for (int r = 1; r < robots_; ++r) {
       if (envs_[0]->state_size(r) != state_) {
         throw std::invalid_argument("the robots' states differ in size (" + std::to_string(state_) + " and " +
-                                    std::to_string(envs_[0]->state_size(r)) + " numbers): VectorEnv needs one size; use ParallelEnv");
+                                    std::to_string(envs_[0]->state_size(r)) +
+                                    " numbers): VectorEnv needs one size; use ParallelEnv");
       }
     }
     const auto E = static_cast<size_t>(num_envs), R = static_cast<size_t>(robots_), S = static_cast<size_t>(state_);
@@ -281,24 +286,27 @@ class Vector {
 
  private:
   void step_all() {
-      parallel([&](int e) {
-        TeamEnv& env = *envs_[static_cast<size_t>(e)];
-        const auto R = static_cast<size_t>(robots_);
-        status_[static_cast<size_t>(e)] = env.step(std::span<const Action>(actions_.data() + static_cast<size_t>(e) * R, R));
-        if (!status_[static_cast<size_t>(e)].is_ok()) return;
-        const StepResult& res = env.last();
-        for (int r = 0; r < robots_; ++r) rewards_[static_cast<size_t>(e) * R + static_cast<size_t>(r)] = static_cast<float>(res.robots[static_cast<size_t>(r)].reward);
-        terminations_[static_cast<size_t>(e)] = res.done && !res.truncated;
-        truncations_[static_cast<size_t>(e)] = res.truncated;
-        successes_[static_cast<size_t>(e)] = res.success;
-        exploration_[static_cast<size_t>(e)] = res.team_exploration_rate;
-        if (res.done) {
-          write_observations(e, final_obs_);
-          begin(e);
-        } else {
-          write_observations(e, obs_);
-        }
-      });
+    parallel([&](int e) {
+      TeamEnv& env = *envs_[static_cast<size_t>(e)];
+      const auto R = static_cast<size_t>(robots_);
+      status_[static_cast<size_t>(e)] =
+          env.step(std::span<const Action>(actions_.data() + static_cast<size_t>(e) * R, R));
+      if (!status_[static_cast<size_t>(e)].is_ok()) return;
+      const StepResult& res = env.last();
+      for (int r = 0; r < robots_; ++r)
+        rewards_[static_cast<size_t>(e) * R + static_cast<size_t>(r)] =
+            static_cast<float>(res.robots[static_cast<size_t>(r)].reward);
+      terminations_[static_cast<size_t>(e)] = res.done && !res.truncated;
+      truncations_[static_cast<size_t>(e)] = res.truncated;
+      successes_[static_cast<size_t>(e)] = res.success;
+      exploration_[static_cast<size_t>(e)] = res.team_exploration_rate;
+      if (res.done) {
+        write_observations(e, final_obs_);
+        begin(e);
+      } else {
+        write_observations(e, obs_);
+      }
+    });
   }
 
  public:
@@ -319,7 +327,8 @@ class Vector {
 
  private:
   static int check_threads(int threads) {
-    if (threads < 1 || threads > 256) throw std::invalid_argument("threads = " + std::to_string(threads) + ": expected 1 to 256");
+    if (threads < 1 || threads > 256)
+      throw std::invalid_argument("threads = " + std::to_string(threads) + ": expected 1 to 256");
     return threads;
   }
   template <class T>
@@ -344,8 +353,10 @@ class Vector {
     const auto R = static_cast<size_t>(robots_), S = static_cast<size_t>(state_);
     for (int r = 0; r < robots_; ++r) {
       const auto s = env.state(r);
-      std::copy(s.begin(), s.end(), into.begin() + static_cast<std::ptrdiff_t>((static_cast<size_t>(e) * R + static_cast<size_t>(r)) * S));
-      write_mask(env.module(r).action_mask(), &masks_[(static_cast<size_t>(e) * R + static_cast<size_t>(r)) * kNumActions]);
+      std::copy(s.begin(), s.end(),
+                into.begin() + static_cast<std::ptrdiff_t>((static_cast<size_t>(e) * R + static_cast<size_t>(r)) * S));
+      write_mask(env.module(r).action_mask(),
+                 &masks_[(static_cast<size_t>(e) * R + static_cast<size_t>(r)) * kNumActions]);
     }
   }
   template <class F>
@@ -392,12 +403,15 @@ class Policy {
   int state_size() const { return actor_.state_size(); }
   bool recurrent() const { return actor_.recurrent(); }
   // A recurrent actor's state (its GRU's), as the next decision starts from it.
-  py::array_t<float> core_state() const { return py::array_t<float>(static_cast<py::ssize_t>(core_.size()), core_.data()); }
+  py::array_t<float> core_state() const {
+    return py::array_t<float>(static_cast<py::ssize_t>(core_.size()), core_.data());
+  }
   void reset() { std::fill(core_.begin(), core_.end(), 0.0f); }
   py::array_t<float> logits(const py::array_t<float, py::array::c_style | py::array::forcecast>& state) {
     if (state.ndim() != 1 || state.shape(0) != actor_.state_size()) {
-      throw std::invalid_argument("state: " + std::to_string(actor_.state_size()) + " numbers expected, got shape (" +
-                                  (state.ndim() == 1 ? std::to_string(state.shape(0)) : std::to_string(state.ndim()) + " dims") + ")");
+      throw std::invalid_argument(
+          "state: " + std::to_string(actor_.state_size()) + " numbers expected, got shape (" +
+          (state.ndim() == 1 ? std::to_string(state.shape(0)) : std::to_string(state.ndim()) + " dims") + ")");
     }
     actor_.decide(std::span<const float>(state.data(), static_cast<size_t>(state.shape(0))), core_, logits_, ws_);
     return py::array_t<float>(kNumActions, logits_.data());
@@ -407,7 +421,8 @@ class Policy {
     logits(state);
     if (mask) {
       const auto m = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(*mask);
-      if (!m || m.ndim() != 1 || m.shape(0) != kNumActions) throw std::invalid_argument("mask: 4 numbers expected (1 = allowed)");
+      if (!m || m.ndim() != 1 || m.shape(0) != kNumActions)
+        throw std::invalid_argument("mask: 4 numbers expected (1 = allowed)");
       std::uint8_t bits = 0;
       for (int a = 0; a < kNumActions; ++a) bits = static_cast<std::uint8_t>(bits | ((m.at(a) != 0 ? 1u : 0u) << a));
       mask_logits<float>(logits_, bits);
@@ -424,8 +439,9 @@ class Policy {
 // Writes an inference-only checkpoint (an actor, no critic) of an MLP given as layer sizes and flat
 // parameters (checkpoint.proto's layout: per layer its weights, outputs x inputs column-major, then
 // biases; tanh between layers), with the experiment it is for when `experiment` names one.
-void save_actor(const std::string& path, const std::vector<int>& sizes, const py::array_t<float, py::array::c_style | py::array::forcecast>& params,
-                int robot, const std::optional<std::string>& experiment) {
+void save_actor(const std::string& path, const std::vector<int>& sizes,
+                const py::array_t<float, py::array::c_style | py::array::forcecast>& params, int robot,
+                const std::optional<std::string>& experiment) {
   if (sizes.size() < 2) throw std::invalid_argument("sizes: at least the inputs and the outputs");
   if (sizes.back() != kNumActions) {
     throw std::invalid_argument("sizes: the actor has " + std::to_string(kNumActions) + " outputs (the moves), not " +
@@ -437,10 +453,12 @@ void save_actor(const std::string& path, const std::vector<int>& sizes, const py
     expected += static_cast<size_t>(sizes[l]) * static_cast<size_t>(sizes[l + 1]) + static_cast<size_t>(sizes[l + 1]);
   }
   if (params.ndim() != 1 || static_cast<size_t>(params.size()) != expected) {
-    throw std::invalid_argument("params: " + std::to_string(expected) + " numbers for these sizes, got " + std::to_string(params.size()));
+    throw std::invalid_argument("params: " + std::to_string(expected) + " numbers for these sizes, got " +
+                                std::to_string(params.size()));
   }
   for (py::ssize_t i = 0; i < params.size(); ++i) {
-    if (!std::isfinite(params.data()[i])) throw std::invalid_argument("params: a NaN or infinite number at index " + std::to_string(i));
+    if (!std::isfinite(params.data()[i]))
+      throw std::invalid_argument("params: a NaN or infinite number at index " + std::to_string(i));
   }
   checkpoint::Checkpoint ckpt;
   ckpt.set_schema_version(kCheckpointSchemaVersion);
@@ -479,7 +497,8 @@ PYBIND11_MODULE(_mapless, m) {
       .def("team", &Team::team)
       .def("render", &Team::render, py::arg("cell_px") = 8);
   py::class_<Vector>(m, "Vector")
-      .def(py::init<const std::string&, int, int, const std::optional<std::string>&, std::optional<std::uint64_t>, int>(),
+      .def(py::init<const std::string&, int, int, const std::optional<std::string>&, std::optional<std::uint64_t>,
+                    int>(),
            py::arg("config"), py::arg("num_envs"), py::arg("robots") = 0, py::arg("map") = py::none(),
            py::arg("seed") = py::none(), py::arg("threads") = 1)
       .def("reset", &Vector::reset, py::arg("seed") = py::none())

@@ -13,7 +13,9 @@ namespace {
 using test::temp_dir;
 using test::write_file;
 
-bool contains(const std::string& haystack, const std::string& needle) { return haystack.find(needle) != std::string::npos; }
+bool contains(const std::string& haystack, const std::string& needle) {
+  return haystack.find(needle) != std::string::npos;
+}
 
 TEST(Config, DefaultsLiveInTheSchema) {
   config::Experiment e;
@@ -59,14 +61,15 @@ TEST(Config, AMapReadingOutOfRangeNamesItsField) {
   e.mutable_world()->mutable_map_reading()->set_remove_specks_below_m2(-0.1);
   const auto s = validate_experiment(e, "exp.pbtxt");
   ASSERT_FALSE(s.is_ok());
-  EXPECT_TRUE(contains(s.message(), "world.map_reading.close_gaps_up_to_m = 2.5 is out of range [0, 2]")) << s.message();
+  EXPECT_TRUE(contains(s.message(), "world.map_reading.close_gaps_up_to_m = 2.5 is out of range [0, 2]"))
+      << s.message();
   EXPECT_TRUE(contains(s.message(), "world.map_reading.remove_specks_below_m2 = -0.1 is out of range [0, 10]"))
       << s.message();
 }
 
 TEST(Config, ContradictorySettingsAreRefused) {
   auto e = test::default_experiment();
-  e.mutable_world()->set_exploration_radius_m(4.0);  // beyond the 3.5 m laser
+  e.mutable_world()->set_exploration_radius_m(4.0);         // beyond the 3.5 m laser
   e.mutable_exploration()->mutable_zones()->set_d1_m(0.5);  // above d2
   const auto s = validate_experiment(e, "exp.pbtxt");
   ASSERT_FALSE(s.is_ok());
@@ -82,7 +85,8 @@ TEST(Config, RangeSectorsMustSplitTheScanWithinTheLaserRange) {
   e.mutable_exploration()->set_range_sectors(16);  // 22.5 beams each
   e.mutable_exploration()->set_sector_range_m(5.0);
   auto s = validate_experiment(e, "exp.pbtxt");
-  EXPECT_TRUE(contains(s.message(), "exploration.range_sectors = 16: must be 0 (none) or a divisor of 360")) << s.message();
+  EXPECT_TRUE(contains(s.message(), "exploration.range_sectors = 16: must be 0 (none) or a divisor of 360"))
+      << s.message();
   EXPECT_TRUE(contains(s.message(), "exploration.sector_range_m = 5 is out of range (0, 3.5]")) << s.message();
   e.mutable_ppo()->mutable_network()->set_gru_hidden(257);
   s = validate_experiment(e, "exp.pbtxt");
@@ -91,7 +95,8 @@ TEST(Config, RangeSectorsMustSplitTheScanWithinTheLaserRange) {
   e.mutable_ppo()->mutable_network()->set_point_features(65);
   s = validate_experiment(e, "exp.pbtxt");
   EXPECT_TRUE(contains(s.message(), "ppo.network.point_features = 65 is out of range [0, 64]")) << s.message();
-  EXPECT_TRUE(contains(s.message(), "ppo.network: point_features and gru_hidden cannot be used together")) << s.message();
+  EXPECT_TRUE(contains(s.message(), "ppo.network: point_features and gru_hidden cannot be used together"))
+      << s.message();
   e.mutable_ppo()->mutable_network()->set_point_features(0);
   e.mutable_exploration()->set_teammate_positions(9);
   s = validate_experiment(e, "exp.pbtxt");
@@ -115,7 +120,8 @@ TEST(Config, MoveCellsMustBeFromOneToEight) {
   for (const int bad : {0, 9, -1}) {
     e.mutable_exploration()->set_move_cells(bad);
     const auto s = validate_experiment(e, "exp.pbtxt");
-    EXPECT_TRUE(contains(s.message(), "exploration.move_cells = " + std::to_string(bad) + " is out of range [1, 8]")) << s.message();
+    EXPECT_TRUE(contains(s.message(), "exploration.move_cells = " + std::to_string(bad) + " is out of range [1, 8]"))
+        << s.message();
   }
 }
 
@@ -134,7 +140,8 @@ TEST(Config, ATeacherWeightNeedsATeacherAndARange) {
   // The DDS processes have no map to run a teacher on.
   e.mutable_ppo()->set_teacher_coef(1.0);
   s = check_trains_over_dds(e, "exp.pbtxt");
-  EXPECT_TRUE(contains(s.message(), "exp.pbtxt: ppo.teacher = TEACHER_FRONTIER: a teacher trains in one process only")) << s.message();
+  EXPECT_TRUE(contains(s.message(), "exp.pbtxt: ppo.teacher = TEACHER_FRONTIER: a teacher trains in one process only"))
+      << s.message();
   // Evaluating its policy over DDS needs no teacher.
   EXPECT_TRUE(check_runs_over_dds(e, "exp.pbtxt").is_ok());
 }
@@ -283,7 +290,8 @@ TEST(Config, GeneratedFamilyIsAddedAfterTheMapFilesAndChecked) {
   EXPECT_TRUE(contains(s.message(), "generated_maps[0].count = 0 is out of range [1, 4096]")) << s.message();
   EXPECT_TRUE(contains(s.message(), "generated_maps[0].max_width = 40 is out of range [50, 4096]")) << s.message();
   EXPECT_TRUE(contains(s.message(), "generated_maps[0].min_height = 10 is out of range [15, 4096]")) << s.message();
-  EXPECT_TRUE(contains(s.message(), "generated_maps[0].kind[0]: BUILDING_KIND_UNSPECIFIED is not a kind")) << s.message();
+  EXPECT_TRUE(contains(s.message(), "generated_maps[0].kind[0]: BUILDING_KIND_UNSPECIFIED is not a kind"))
+      << s.message();
 }
 
 TEST(Config, ASharedPolicyTakesRobotZerosEntryForEveryRobot) {

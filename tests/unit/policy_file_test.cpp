@@ -107,7 +107,8 @@ TEST(PolicyFile, ARecurrentPolicyLoadsWithItsCoreAndFeedforwardReadersRefuseIt) 
   EXPECT_FALSE(policy_of(c.value(), "gru.ckpt", 208).ok());
   const auto ff = actor_of(c.value(), "gru.ckpt", 108);
   ASSERT_FALSE(ff.ok());
-  EXPECT_TRUE(contains(ff.status().message(), "gru.ckpt: a recurrent policy (a GRU core of 3 states)")) << ff.status().message();
+  EXPECT_TRUE(contains(ff.status().message(), "gru.ckpt: a recurrent policy (a GRU core of 3 states)"))
+      << ff.status().message();
   // The actor alone keeps the core.
   EXPECT_TRUE(actor_only(c.value()).has_actor_core());
 }
@@ -117,7 +118,8 @@ TEST(PolicyFile, ACorruptRecurrentCoreIsRefusedByName) {
   short_core.mutable_actor_core()->mutable_params()->RemoveLast();
   auto r = parse_checkpoint(short_core.SerializeAsString(), "short.ckpt");
   ASSERT_FALSE(r.ok());
-  EXPECT_TRUE(contains(r.status().message(), "short.ckpt: recurrent core 108-3 needs 1017 parameters, the file has 1016"))
+  EXPECT_TRUE(
+      contains(r.status().message(), "short.ckpt: recurrent core 108-3 needs 1017 parameters, the file has 1016"))
       << r.status().message();
   auto bad_sizes = recurrent_checkpoint();
   bad_sizes.mutable_actor_core()->add_sizes(7);
@@ -129,7 +131,8 @@ TEST(PolicyFile, ACorruptRecurrentCoreIsRefusedByName) {
   wrong_head.mutable_actor_core()->mutable_params()->Truncate(3 * 2 * (108 + 2 + 2));
   r = parse_checkpoint(wrong_head.SerializeAsString(), "head.ckpt");
   ASSERT_FALSE(r.ok());
-  EXPECT_TRUE(contains(r.status().message(), "the actor takes 111 inputs, its recurrent core gives it 108 + 2")) << r.status().message();
+  EXPECT_TRUE(contains(r.status().message(), "the actor takes 111 inputs, its recurrent core gives it 108 + 2"))
+      << r.status().message();
 }
 
 // The shipped reference actor made the head of an actor with a point encoder of 2 features over
@@ -166,7 +169,8 @@ TEST(PolicyFile, APointEncoderPolicyLoadsWithItsEncoderAndMlpOnlyReadersRefuseIt
   EXPECT_NE(first, second);
   const auto other = policy_of(c.value(), "points.ckpt", 208);
   ASSERT_FALSE(other.ok());
-  EXPECT_TRUE(contains(other.status().message(), "takes 108 inputs, the robot's state has 208")) << other.status().message();
+  EXPECT_TRUE(contains(other.status().message(), "takes 108 inputs, the robot's state has 208"))
+      << other.status().message();
   const auto mlp = actor_of(c.value(), "points.ckpt", 108);
   ASSERT_FALSE(mlp.ok());
   EXPECT_TRUE(contains(mlp.status().message(), "points.ckpt: a policy with a point encoder (2 features per point set)"))
@@ -190,7 +194,8 @@ TEST(PolicyFile, ACorruptPointEncoderIsRefusedByName) {
   outside.mutable_actor_points()->set_set_points(0, 51);
   r = parse_checkpoint(outside.SerializeAsString(), "outside.ckpt");
   ASSERT_FALSE(r.ok());
-  EXPECT_TRUE(contains(r.status().message(), "point set 0 (51 points from number 8) does not lie in the actor's state of 108"))
+  EXPECT_TRUE(
+      contains(r.status().message(), "point set 0 (51 points from number 8) does not lie in the actor's state of 108"))
       << r.status().message();
   auto unpaired = points_checkpoint();
   unpaired.mutable_actor_points()->add_set_offset(60);
@@ -211,11 +216,13 @@ TEST(PolicyFile, WideningKeepsTheOutputsForZeroExtraInputs) {
   Mlp<float> wide({208, 64, 64, 4});
   ASSERT_TRUE(restore_network_widening(c->actor(), "actor", wide).is_ok());
   std::vector<float> x(108), xw(208, 0.0f), out(4), outw(4);
-  for (int i = 0; i < 108; ++i) xw[static_cast<size_t>(i)] = x[static_cast<size_t>(i)] = 0.01f * static_cast<float>(i % 37);
+  for (int i = 0; i < 108; ++i)
+    xw[static_cast<size_t>(i)] = x[static_cast<size_t>(i)] = 0.01f * static_cast<float>(i % 37);
   Mlp<float>::Workspace ws;
   narrow->forward_one(x, out, ws);
   wide.forward_one(xw, outw, ws);
-  for (int a = 0; a < 4; ++a) EXPECT_NEAR(out[static_cast<size_t>(a)], outw[static_cast<size_t>(a)], 1e-5);  // sums in another order
+  for (int a = 0; a < 4; ++a)
+    EXPECT_NEAR(out[static_cast<size_t>(a)], outw[static_cast<size_t>(a)], 1e-5);  // sums in another order
   Mlp<float> other({100, 64, 64, 4});
   EXPECT_FALSE(restore_network(c->actor(), "actor", other).is_ok());
 }

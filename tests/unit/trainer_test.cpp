@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <set>
 #include <fstream>
+#include <set>
 
 #include "mapless/agent/policy_file.hpp"
 #include "mapless/trainer/checkpoint.hpp"
@@ -15,7 +15,9 @@
 namespace mapless {
 namespace {
 
-bool contains(const std::string& haystack, const std::string& needle) { return haystack.find(needle) != std::string::npos; }
+bool contains(const std::string& haystack, const std::string& needle) {
+  return haystack.find(needle) != std::string::npos;
+}
 
 // A corridor of 6 cells that counts as explored only where the robot has stood: the robot must
 // learn to walk to one end and back to the other without touching a wall.
@@ -39,7 +41,9 @@ ExperimentFile corridor_experiment() {
   return f;
 }
 
-std::vector<std::shared_ptr<const MapModel>> corridor_map() { return {test::model_of("########\n#......#\n########\n", 3.5, 0.0)}; }
+std::vector<std::shared_ptr<const MapModel>> corridor_map() {
+  return {test::model_of("########\n#......#\n########\n", 3.5, 0.0)};
+}
 
 TEST(Trainer, PpoSolvesAShortCorridorWithinAFixedBudget) {
   TrainOptions opt;
@@ -101,7 +105,10 @@ TEST(Trainer, RobotsOfTheirOwnNetworksTrainTheSameOnAnyThreadCount) {
   auto exp = corridor_experiment();
   exp.config.mutable_world()->set_num_robots(2);
   exp.config.mutable_train()->set_total_steps(2048);
-  const auto room = [] { return std::vector<std::shared_ptr<const MapModel>>{test::model_of("########\n#......#\n#......#\n########\n", 3.5, 0.0)}; };
+  const auto room = [] {
+    return std::vector<std::shared_ptr<const MapModel>>{
+        test::model_of("########\n#......#\n#......#\n########\n", 3.5, 0.0)};
+  };
   std::vector<std::unique_ptr<Trainer>> runs;
   for (int threads : {1, 2, 3}) {
     TrainOptions opt;
@@ -113,7 +120,8 @@ TEST(Trainer, RobotsOfTheirOwnNetworksTrainTheSameOnAnyThreadCount) {
   for (size_t i = 1; i < runs.size(); ++i) {
     for (int r = 0; r < 2; ++r) {
       EXPECT_TRUE(runs[i]->learner(r).actor().params() == runs[0]->learner(r).actor().params()) << i << ", robot " << r;
-      EXPECT_TRUE(runs[i]->learner(r).critic().params() == runs[0]->learner(r).critic().params()) << i << ", robot " << r;
+      EXPECT_TRUE(runs[i]->learner(r).critic().params() == runs[0]->learner(r).critic().params())
+          << i << ", robot " << r;
     }
   }
   // Two networks, trained apart.
@@ -146,7 +154,8 @@ TEST(Trainer, ARecurrentActorTrainsTheSameToTheBitOnTheSameThreads) {
     for (size_t i = 0; i < a.episodes().size(); ++i) EXPECT_EQ(a.episodes()[i].returns, b.episodes()[i].returns);
   }
   // And it learned something: the core moved from its initialisation.
-  const PpoLearner fresh(runs[0]->learner(0).state_size(), exp.config.ppo(), hash_seed(exp.config.seed(), 0x696e6974ULL, 0));
+  const PpoLearner fresh(runs[0]->learner(0).state_size(), exp.config.ppo(),
+                         hash_seed(exp.config.seed(), 0x696e6974ULL, 0));
   EXPECT_FALSE(fresh.core().params() == runs[0]->learner(0).core().params());
 }
 
@@ -219,7 +228,8 @@ TEST(Trainer, MacroMovesSweepTheCorridorInFewerDecisions) {
 }
 
 // What building a Trainer throws (BuildError's message), or "built".
-std::string build_error(const ExperimentFile& e, const std::vector<std::shared_ptr<const MapModel>>& maps, const TrainOptions& opt) {
+std::string build_error(const ExperimentFile& e, const std::vector<std::shared_ptr<const MapModel>>& maps,
+                        const TrainOptions& opt) {
   try {
     Trainer t(e, maps, opt);
   } catch (const BuildError& err) {
@@ -229,7 +239,8 @@ std::string build_error(const ExperimentFile& e, const std::vector<std::shared_p
 }
 
 // 50 greedy episodes of robot 0's network after training.
-EvalSummary greedy_run(const Trainer& t, const std::vector<std::shared_ptr<const MapModel>>& maps, const config::Experiment& e) {
+EvalSummary greedy_run(const Trainer& t, const std::vector<std::shared_ptr<const MapModel>>& maps,
+                       const config::Experiment& e) {
   TeamEnv env(maps, e);
   auto s = evaluate(env, network_policy(std::vector<Mlp<float>>{t.learner(0).actor()}, true, 3), 50, 9);
   EXPECT_TRUE(s.ok()) << s.status().message();
@@ -241,7 +252,8 @@ TEST(Trainer, AFrontierTeacherTeachesTheCorridorOnABudgetPpoAloneMisses) {
   // radius to know a cell free), with the frontier explorer as a teacher,
   auto exp = corridor_experiment();
   exp.config.mutable_world()->set_exploration_radius_m(0.2);
-  const std::vector<std::shared_ptr<const MapModel>> maps{test::model_of("##########\n#........#\n##########\n", 3.5, 0.2)};
+  const std::vector<std::shared_ptr<const MapModel>> maps{
+      test::model_of("##########\n#........#\n##########\n", 3.5, 0.2)};
   exp.config.mutable_train()->set_total_steps(8192);
   exp.config.mutable_ppo()->set_teacher(config::TEACHER_FRONTIER);
   exp.config.mutable_ppo()->set_teacher_coef(5.0);
@@ -294,9 +306,11 @@ TEST(Trainer, TheExactSearchTeachesOneRobotOnSmallMapsOnly) {
   auto exp = corridor_experiment();
   exp.config.mutable_ppo()->set_teacher(config::TEACHER_OPTIMAL);
   exp.config.mutable_ppo()->set_teacher_coef(1.0);
-  EXPECT_TRUE(contains(build_error(exp, {test::model_of(test::open_room(9, 9))}, opt), "81 reachable cells; the exact search handles at most 64"));
+  EXPECT_TRUE(contains(build_error(exp, {test::model_of(test::open_room(9, 9))}, opt),
+                       "81 reachable cells; the exact search handles at most 64"));
   exp.config.mutable_world()->set_num_robots(2);
-  EXPECT_TRUE(contains(build_error(exp, corridor_map(), opt), "ppo.teacher = TEACHER_OPTIMAL: the exact search is for one robot"));
+  EXPECT_TRUE(contains(build_error(exp, corridor_map(), opt),
+                       "ppo.teacher = TEACHER_OPTIMAL: the exact search is for one robot"));
 }
 
 TEST(Trainer, ATeacherRefusesMacroMoves) {
@@ -389,7 +403,8 @@ TEST(Trainer, ARecurrentActorSolvesTheCorridorAndItsCheckpointRunsInEvaluation) 
   EXPECT_EQ(again.core_adam().m(), t.learner(0).core_adam().m());
   PpoLearner feedforward(state, corridor_experiment().config.ppo(), 99);
   const auto refused = restore_learner(ckpt.value(), path, feedforward);
-  EXPECT_TRUE(contains(refused.message(), "a recurrent policy, the experiment's actor is feedforward")) << refused.message();
+  EXPECT_TRUE(contains(refused.message(), "a recurrent policy, the experiment's actor is feedforward"))
+      << refused.message();
 }
 
 TEST(Trainer, AFeedforwardActorWidensIntoARecurrentOneThatStartsDecidingAsItDid) {
@@ -421,7 +436,8 @@ TEST(Trainer, AFeedforwardActorWidensIntoARecurrentOneThatStartsDecidingAsItDid)
     for (auto& v : s) v = static_cast<float>(rng.normal());
     widened.decide(s, h, logits, ws);
     ff.learner(0).actor().forward_one(s, ff_logits, ff_ws);
-    for (int a = 0; a < kNumActions; ++a) EXPECT_FLOAT_EQ(logits[static_cast<size_t>(a)], ff_logits[static_cast<size_t>(a)]);
+    for (int a = 0; a < kNumActions; ++a)
+      EXPECT_FLOAT_EQ(logits[static_cast<size_t>(a)], ff_logits[static_cast<size_t>(a)]);
     EXPECT_GT(Eigen::Map<Eigen::VectorXf>(h.data(), 6).norm(), 0.0f);  // the core runs all the same
   }
 }
@@ -446,7 +462,8 @@ TEST(Trainer, AnActorWidensIntoOneWithAPointEncoderThatStartsDecidingAsItDidAndI
   const int state = ff.learner(0).actor().inputs();
   const auto& head = tuned.learner(0).actor();
   ASSERT_EQ(head.inputs(), state + 3);
-  ASSERT_EQ(tuned.learner(0).points().sets(), (std::vector<PointSet>{{kNumZones, pts.config.exploration().trajectory_points()}}));
+  ASSERT_EQ(tuned.learner(0).points().sets(),
+            (std::vector<PointSet>{{kNumZones, pts.config.exploration().trajectory_points()}}));
   EXPECT_TRUE(head.weight(0).rightCols(3).isZero(0));
   // then whatever the points, its logits are the feedforward actor's,
   Actor widened{head, {}, tuned.learner(0).points()};
@@ -458,7 +475,8 @@ TEST(Trainer, AnActorWidensIntoOneWithAPointEncoderThatStartsDecidingAsItDidAndI
     for (auto& v : s) v = static_cast<float>(rng.normal());
     widened.decide(s, {}, logits, ws);
     ff.learner(0).actor().forward_one(s, ff_logits, ff_ws);
-    for (int a = 0; a < kNumActions; ++a) EXPECT_FLOAT_EQ(logits[static_cast<size_t>(a)], ff_logits[static_cast<size_t>(a)]);
+    for (int a = 0; a < kNumActions; ++a)
+      EXPECT_FLOAT_EQ(logits[static_cast<size_t>(a)], ff_logits[static_cast<size_t>(a)]);
   }
   // and once trained, its checkpoint holds the encoder and acts as the learner does.
   ASSERT_TRUE(tuned.run().is_ok());
@@ -483,7 +501,8 @@ TEST(Trainer, AnActorWidensIntoOneWithAPointEncoderThatStartsDecidingAsItDidAndI
   EXPECT_EQ(back.points_adam().m(), tuned.learner(0).points_adam().m());
   PpoLearner plain(state, exp.config.ppo(), 9);
   const Status refused = restore_learner(ckpt.value(), "robot0.ckpt", plain);
-  EXPECT_NE(refused.message().find("robot0.ckpt: a policy with a point encoder, the experiment's actor has none"), std::string::npos)
+  EXPECT_NE(refused.message().find("robot0.ckpt: a policy with a point encoder, the experiment's actor has none"),
+            std::string::npos)
       << refused.message();
 }
 
@@ -493,7 +512,10 @@ TEST(Trainer, ASharedNetworkLearnsFromTheWholeTeamAndRunsAnyTeamSize) {
   exp.config.mutable_world()->set_num_robots(2);
   exp.config.mutable_team()->set_share_policy(true);
   exp.config.mutable_exploration()->set_mask_collision_moves(true);
-  const auto room = [] { return std::vector<std::shared_ptr<const MapModel>>{test::model_of("########\n#......#\n#......#\n########\n", 3.5, 0.0)}; };
+  const auto room = [] {
+    return std::vector<std::shared_ptr<const MapModel>>{
+        test::model_of("########\n#......#\n#......#\n########\n", 3.5, 0.0)};
+  };
   TrainOptions opt;
   opt.progress = false;
   opt.out_dir = test::temp_dir();
@@ -573,7 +595,10 @@ TEST(Trainer, ACentralisedCriticSeesTheTeamAndTheActorStaysDecentralised) {
   exp.config.mutable_team()->set_share_policy(true);
   exp.config.mutable_team()->set_centralized_critic(true);
   exp.config.mutable_exploration()->set_mask_collision_moves(true);
-  const auto room = [] { return std::vector<std::shared_ptr<const MapModel>>{test::model_of("########\n#......#\n#......#\n########\n", 3.5, 0.0)}; };
+  const auto room = [] {
+    return std::vector<std::shared_ptr<const MapModel>>{
+        test::model_of("########\n#......#\n#......#\n########\n", 3.5, 0.0)};
+  };
   TrainOptions opt;
   opt.progress = false;
   opt.out_dir = test::temp_dir();
@@ -714,11 +739,14 @@ TEST(Checkpoint, AOneRobotPolicyWidensToAListeningRobotWithTheSameOutputs) {
   single.actor().forward_one(std::span<const float>(x.data(), 108), a, w1);
   wide.actor().forward_one(x, b, w2);
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(a[static_cast<size_t>(i)], b[static_cast<size_t>(i)], 1e-5);
-  PpoLearner other_hidden(208, [] {
-    config::PpoConfig c;
-    c.mutable_network()->add_hidden(32);
-    return c;
-  }(), 4);
+  PpoLearner other_hidden(
+      208,
+      [] {
+        config::PpoConfig c;
+        c.mutable_network()->add_hidden(32);
+        return c;
+      }(),
+      4);
   EXPECT_FALSE(restore_network_widening(ckpt.actor(), "actor", other_hidden.actor()).is_ok());
 }
 

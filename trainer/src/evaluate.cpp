@@ -3,9 +3,9 @@
 #include <google/protobuf/text_format.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <cstdio>
 #include <memory>
 
 namespace mapless {
@@ -46,8 +46,8 @@ Result<EvalSummary> evaluate(TeamEnv& env, const TeamPolicy& policy, int episode
   for (int e = 0; e < episodes; ++e) {
     StepObserver on_step;
     if (observer) on_step = [&observer, e](const TeamEnv& watched) { observer(watched, e, nullptr); };
-    auto s = run_episode(env, hash_seed(seed, static_cast<std::uint64_t>(e)), policy, records_dir.empty() ? nullptr : &record,
-                         on_step);
+    auto s = run_episode(env, hash_seed(seed, static_cast<std::uint64_t>(e)), policy,
+                         records_dir.empty() ? nullptr : &record, on_step);
     if (!s.ok()) return s.status().with_context("episode " + std::to_string(e + 1));
     if (observer) observer(env, e, &s.value());
     if (!records_dir.empty()) {

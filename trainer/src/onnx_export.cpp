@@ -75,9 +75,11 @@ Result<std::string> actor_onnx(const checkpoint::Checkpoint& ckpt, const std::st
   if (ckpt.has_actor_core()) {
     // The GRU (PyTorch's form, gates r, z, n) as ONNX's GRU with linear_before_reset (gates z, r, h).
     const auto& core = ckpt.actor_core();
-    if (core.sizes_size() != 2) return Status::invalid_argument(path + ": the recurrent core's sizes are not {inputs, hidden}");
+    if (core.sizes_size() != 2)
+      return Status::invalid_argument(path + ": the recurrent core's sizes are not {inputs, hidden}");
     const int in = core.sizes(0), hd = core.sizes(1);
-    if (core.params_size() != 3 * hd * (in + hd + 2)) return Status::invalid_argument(path + ": the recurrent core's parameters disagree with its sizes");
+    if (core.params_size() != 3 * hd * (in + hd + 2))
+      return Status::invalid_argument(path + ": the recurrent core's parameters disagree with its sizes");
     tensor_value(g->add_input(), "state", in);
     tensor_value(g->add_input(), "h", hd);
     const auto param = [&](int offset, int rows, int row, int col) { return core.params(offset + col * rows + row); };
@@ -156,7 +158,8 @@ Result<std::string> actor_onnx(const checkpoint::Checkpoint& ckpt, const std::st
     tensor_value(g->add_input(), "state", net.sizes(0));
   }
   if (head_in != 0 && head_in != net.sizes(0)) {
-    return Status::invalid_argument(path + ": the actor's " + std::to_string(net.sizes(0)) + " inputs are not its state's, core's and features'");
+    return Status::invalid_argument(path + ": the actor's " + std::to_string(net.sizes(0)) +
+                                    " inputs are not its state's, core's and features'");
   }
   std::string x = "state";
   if (head_inputs.size() > 1) {
@@ -180,7 +183,9 @@ Result<std::string> actor_onnx(const checkpoint::Checkpoint& ckpt, const std::st
     // The checkpoint holds W (outputs x inputs) column-major; ONNX's initializers are row-major.
     onnx::TensorProto* w = floats(g, w_name, {out, in});
     for (int o = 0; o < out; ++o) {
-      for (int i = 0; i < in; ++i) w->add_float_data(net.params(static_cast<int>(at + static_cast<size_t>(i) * static_cast<size_t>(out) + static_cast<size_t>(o))));
+      for (int i = 0; i < in; ++i)
+        w->add_float_data(net.params(
+            static_cast<int>(at + static_cast<size_t>(i) * static_cast<size_t>(out) + static_cast<size_t>(o))));
     }
     at += weights;
     onnx::TensorProto* b = floats(g, b_name, {out});

@@ -66,7 +66,8 @@ void compute_gae(int steps, int envs, std::span<const float> rewards, std::span<
     double gae = 0.0;
     for (int t = steps - 1; t >= 0; --t) {
       const auto i = static_cast<size_t>(t) * static_cast<size_t>(envs) + static_cast<size_t>(e);
-      const double next_value = t == steps - 1 ? last_values[static_cast<size_t>(e)] : values[i + static_cast<size_t>(envs)];
+      const double next_value =
+          t == steps - 1 ? last_values[static_cast<size_t>(e)] : values[i + static_cast<size_t>(envs)];
       const double nonterminal = dones[i] ? 0.0 : 1.0;
       const double delta = rewards[i] + gamma * next_value * nonterminal - values[i];
       gae = delta + gamma * lambda * nonterminal * gae;
@@ -80,7 +81,8 @@ void Adam::step(Eigen::VectorXf& params, const Eigen::VectorXf& grad, double lr,
   step(params, grad, lr, t, 0, params.size());
 }
 
-void Adam::step(Eigen::VectorXf& params, const Eigen::VectorXf& grad, double lr, long t, Eigen::Index begin, Eigen::Index size) {
+void Adam::step(Eigen::VectorXf& params, const Eigen::VectorXf& grad, double lr, long t, Eigen::Index begin,
+                Eigen::Index size) {
   const auto b1 = static_cast<float>(beta1_), b2 = static_cast<float>(beta2_);
   auto m = m_.segment(begin, size), v = v_.segment(begin, size);
   const auto g = grad.segment(begin, size);
@@ -90,7 +92,8 @@ void Adam::step(Eigen::VectorXf& params, const Eigen::VectorXf& grad, double lr,
   const double bc2 = 1.0 - std::pow(beta2_, static_cast<double>(t));
   const auto step_size = static_cast<float>(lr / bc1);
   const auto denom_scale = static_cast<float>(1.0 / std::sqrt(bc2));
-  params.segment(begin, size).array() -= step_size * m.array() / (v.array().sqrt() * denom_scale + static_cast<float>(eps_));
+  params.segment(begin, size).array() -=
+      step_size * m.array() / (v.array().sqrt() * denom_scale + static_cast<float>(eps_));
 }
 
 PpoLearner::PpoLearner(int state_size, const config::PpoConfig& config, std::uint64_t seed, int critic_inputs,
@@ -98,8 +101,10 @@ PpoLearner::PpoLearner(int state_size, const config::PpoConfig& config, std::uin
     : config_(config), state_size_(state_size) {
   const int point_features = config.network().point_features();
   if (point_features > 0) {
-    if (point_sets.empty()) throw BuildError("ppo.network.point_features: the learner was given no trajectory points to encode");
-    if (config.network().gru_hidden() > 0) throw BuildError("ppo.network: point_features and gru_hidden cannot be used together");
+    if (point_sets.empty())
+      throw BuildError("ppo.network.point_features: the learner was given no trajectory points to encode");
+    if (config.network().gru_hidden() > 0)
+      throw BuildError("ppo.network: point_features and gru_hidden cannot be used together");
     points_ = PointEncoder<float>(std::move(point_sets), point_features);
     if (points_.reads_up_to() > state_size) {
       throw BuildError("ppo.network.point_features: point sets up to number " + std::to_string(points_.reads_up_to()) +
@@ -135,8 +140,10 @@ PpoLearner::PpoLearner(int state_size, const config::PpoConfig& config, std::uin
   }
 }
 
-const Eigen::MatrixXf& PpoLearner::feedforward_logits(const Eigen::Ref<const Eigen::MatrixXf>& states, Mlp<float>::Cache& head_cache,
-                                                      PointEncoder<float>::Cache& points_cache, Eigen::MatrixXf& head_in) const {
+const Eigen::MatrixXf& PpoLearner::feedforward_logits(const Eigen::Ref<const Eigen::MatrixXf>& states,
+                                                      Mlp<float>::Cache& head_cache,
+                                                      PointEncoder<float>::Cache& points_cache,
+                                                      Eigen::MatrixXf& head_in) const {
   if (recurrent()) throw std::logic_error("PpoLearner::feedforward_logits: a recurrent actor");
   if (points_.empty()) return actor_.forward(states, head_cache);
   const Eigen::MatrixXf& f = points_.forward(states, points_cache);
@@ -203,7 +210,8 @@ PpoStats PpoLearner::update(const Rollout& ro, double lr, Rng& rng, WorkerPool* 
   config::PpoConfig shard_config = config_;
   shard_config.set_norm_adv(false);
   for (int epoch = 0; epoch < config_.update_epochs(); ++epoch) {
-    for (int i = n - 1; i > 0; --i) std::swap(order[static_cast<size_t>(i)], order[rng.uniform_int(static_cast<std::uint32_t>(i + 1))]);
+    for (int i = n - 1; i > 0; --i)
+      std::swap(order[static_cast<size_t>(i)], order[rng.uniform_int(static_cast<std::uint32_t>(i + 1))]);
     for (int start = 0; start + mb <= n; start += mb) {
       adv.resize(mb);
       for (int k = 0; k < mb; ++k) adv(k) = ro.advantages(order[static_cast<size_t>(start + k)]);
@@ -231,7 +239,8 @@ PpoStats PpoLearner::update(const Rollout& ro, double lr, Rng& rng, WorkerPool* 
         sh.logits = feedforward_logits(sh.states, sh.actor_cache, sh.points_cache, sh.head_in);
         for (int k = 0; k < cols; ++k) sh.mask_as(ro, order[static_cast<size_t>(start + c0 + k)], k);
         sh.values = critic_.forward(central ? sh.critic_states : sh.states, sh.critic_cache).row(0).transpose();
-        const auto loss = ppo_loss<float>(sh.logits, sh.values, sh.actions, sh.old_lp, sh.adv, sh.ret, sh.old_v, shard_config, mb, sh.teacher);
+        const auto loss = ppo_loss<float>(sh.logits, sh.values, sh.actions, sh.old_lp, sh.adv, sh.ret, sh.old_v,
+                                          shard_config, mb, sh.teacher);
         if (points_.empty()) {
           actor_.backward(sh.actor_cache, loss.d_logits, sh.actor_grad);
         } else {
@@ -334,8 +343,8 @@ PpoStats PpoLearner::update_recurrent(const Rollout& ro, double lr, Rng& rng, Wo
   const int n = ro.size(), seqs = ro.sequences, hd = core_.hidden();
   if (seqs < 1 || n % seqs != 0 || ro.core_h0.rows() != hd || ro.core_h0.cols() != seqs ||
       ro.starts.size() != static_cast<size_t>(n) || ro.active.size() != static_cast<size_t>(n)) {
-    throw std::logic_error("PpoLearner::update: a recurrent actor needs a rollout of whole sequences (" + std::to_string(n) +
-                           " transitions in " + std::to_string(seqs) + " sequences, core states " +
+    throw std::logic_error("PpoLearner::update: a recurrent actor needs a rollout of whole sequences (" +
+                           std::to_string(n) + " transitions in " + std::to_string(seqs) + " sequences, core states " +
                            std::to_string(ro.core_h0.rows()) + " x " + std::to_string(ro.core_h0.cols()) + ")");
   }
   const int steps = n / seqs;
@@ -354,7 +363,8 @@ PpoStats PpoLearner::update_recurrent(const Rollout& ro, double lr, Rng& rng, Wo
   int batches = 0;
   Eigen::VectorXf adv;
   for (int epoch = 0; epoch < config_.update_epochs(); ++epoch) {
-    for (int i = seqs - 1; i > 0; --i) std::swap(order[static_cast<size_t>(i)], order[rng.uniform_int(static_cast<std::uint32_t>(i + 1))]);
+    for (int i = seqs - 1; i > 0; --i)
+      std::swap(order[static_cast<size_t>(i)], order[rng.uniform_int(static_cast<std::uint32_t>(i + 1))]);
     for (int first = 0; first + per_mb <= seqs; first += per_mb) {
       // The transitions the loss counts (the active ones), shard by shard: their columns in the
       // shard's step-major block and their indices in the rollout.
@@ -378,7 +388,8 @@ PpoStats PpoLearner::update_recurrent(const Rollout& ro, double lr, Rng& rng, Wo
       if (counted == 0) continue;
       adv.resize(counted);
       for (const Shard& sh : shards_) {
-        for (size_t a = 0; a < sh.rows.size(); ++a) adv(sh.adv_offset + static_cast<int>(a)) = ro.advantages(sh.rows[a]);
+        for (size_t a = 0; a < sh.rows.size(); ++a)
+          adv(sh.adv_offset + static_cast<int>(a)) = ro.advantages(sh.rows[a]);
       }
       if (config_.norm_adv()) normalize_advantages<float>(adv);
       // Each shard runs the core over its sequences, both networks over its counted transitions,
@@ -424,7 +435,8 @@ PpoStats PpoLearner::update_recurrent(const Rollout& ro, double lr, Rng& rng, Wo
         sh.logits = actor_.forward(sh.head_in, sh.actor_cache);
         for (int a = 0; a < k; ++a) sh.mask_as(ro, sh.rows[static_cast<size_t>(a)], a);
         sh.values = critic_.forward(sh.critic_states, sh.critic_cache).row(0).transpose();
-        const auto loss = ppo_loss<float>(sh.logits, sh.values, sh.actions, sh.old_lp, sh.adv, sh.ret, sh.old_v, shard_config, counted, sh.teacher);
+        const auto loss = ppo_loss<float>(sh.logits, sh.values, sh.actions, sh.old_lp, sh.adv, sh.ret, sh.old_v,
+                                          shard_config, counted, sh.teacher);
         actor_.backward(sh.actor_cache, loss.d_logits, sh.actor_grad, &sh.d_head_in);
         critic_.backward(sh.critic_cache, loss.d_values.transpose(), sh.critic_grad);
         sh.d_core_out.setZero(hd, width);
@@ -442,7 +454,8 @@ PpoStats PpoLearner::update_recurrent(const Rollout& ro, double lr, Rng& rng, Wo
         core_grad_ += shards_[static_cast<size_t>(s)].core_grad;
         critic_grad_ += shards_[static_cast<size_t>(s)].critic_grad;
       }
-      const float actor_sq = actor_grad_.squaredNorm() + core_grad_.squaredNorm(), critic_sq = critic_grad_.squaredNorm();
+      const float actor_sq = actor_grad_.squaredNorm() + core_grad_.squaredNorm(),
+                  critic_sq = critic_grad_.squaredNorm();
       const std::pair<float, float> scales = clip_scales(actor_sq, critic_sq);
       actor_grad_ *= scales.first;
       core_grad_ *= scales.first;

@@ -39,16 +39,16 @@ struct Trainer::FinishedEpisode {
 // What one thread needs to collect its environments' part of a rollout, sized once: the step loop
 // allocates nothing after the first rollout.
 struct Trainer::Chunk {
-  int begin = 0, end = 0;  // its environments
+  int begin = 0, end = 0;                          // its environments
   std::vector<Eigen::MatrixXf> obs, logits, logp;  // per robot: state x columns, actions x columns
   // Per robot: the chunk's environments (offsets from `begin`) of its columns in obs, logits and
   // logp. A feedforward actor runs only the environments whose team has the robot; a recurrent
   // one every environment, its core stepping on in the others as before.
   std::vector<std::vector<int>> columns;
-  std::vector<Eigen::MatrixXf> critic_obs;         // per robot, with a centralised critic
-  std::vector<float> critic_in;                    // one centralised-critic input
+  std::vector<Eigen::MatrixXf> critic_obs;                   // per robot, with a centralised critic
+  std::vector<float> critic_in;                              // one centralised-critic input
   std::vector<Mlp<float>::Cache> actor_cache, critic_cache;  // per robot
-  std::vector<PointEncoder<float>::Cache> points_cache;       // per robot, with a point encoder
+  std::vector<PointEncoder<float>::Cache> points_cache;      // per robot, with a point encoder
   Mlp<float>::Workspace ws;
   Eigen::MatrixXf head_in;  // a recurrent actor's inputs: state, then the core's state
   Gru<float>::Workspace core_ws;
@@ -61,7 +61,8 @@ struct Trainer::Chunk {
 
 Trainer::~Trainer() = default;
 
-Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<const MapModel>> maps, TrainOptions options)
+Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<const MapModel>> maps,
+                 TrainOptions options)
     : experiment_(experiment), options_(std::move(options)) {
   const int threads = resolve_train_threads(options_.threads.value_or(experiment_.config.train().threads()));
   if (threads < 1 || threads > 64) throw BuildError("--threads " + std::to_string(threads) + ": expected [0, 64]");
@@ -77,28 +78,32 @@ Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<c
   for (int e = 0; e < num_envs; ++e) envs_.emplace_back(maps, cfg, sizes);
   const int robots = envs_[0].max_robots();
   rngs_.resize(static_cast<size_t>(robots));
-  for (int r = 0; r < robots; ++r) rngs_[static_cast<size_t>(r)].reseed(hash_seed(seed_, 0x7472616eULL + static_cast<std::uint64_t>(r)));
+  for (int r = 0; r < robots; ++r)
+    rngs_[static_cast<size_t>(r)].reseed(hash_seed(seed_, 0x7472616eULL + static_cast<std::uint64_t>(r)));
   shared_ = cfg.team().share_policy();
   central_ = cfg.team().centralized_critic();
   auto critic_size = [&](int r) { return central_ ? envs_[0].state_size(r) + kTeamStateFeatures : 0; };
   for (const auto& [robot, path] : options_.init) {
     if (robot < 0 || robot >= robots) {
-      throw BuildError("--init " + std::to_string(robot) + "=" + path + ": robot index outside [0, " + std::to_string(robots) + ")");
+      throw BuildError("--init " + std::to_string(robot) + "=" + path + ": robot index outside [0, " +
+                       std::to_string(robots) + ")");
     }
     if (shared_ && robot != 0) {
-      throw BuildError("--init " + std::to_string(robot) + "=" + path + ": with team.share_policy the team has one network, robot 0's");
+      throw BuildError("--init " + std::to_string(robot) + "=" + path +
+                       ": with team.share_policy the team has one network, robot 0's");
     }
   }
   for (int r = 0; r < robots; ++r) {
     learns_.push_back(robot_config(cfg, r).learn());
     if (shared_ && r > 0) continue;
     const auto it = options_.init.find(r);
-    learners_.push_back(
-        build_learner(experiment_, r, envs_[0].state_size(r), seed_, it == options_.init.end() ? "" : it->second, critic_size(r)));
+    learners_.push_back(build_learner(experiment_, r, envs_[0].state_size(r), seed_,
+                                      it == options_.init.end() ? "" : it->second, critic_size(r)));
   }
   rollouts_.resize(static_cast<size_t>(robots));
   const int batch = cfg.ppo().rollout_steps() * num_envs;
-  for (int r = 0; r < robots; ++r) rollouts_[static_cast<size_t>(r)].resize(envs_[0].state_size(r), batch, critic_size(r));
+  for (int r = 0; r < robots; ++r)
+    rollouts_[static_cast<size_t>(r)].resize(envs_[0].state_size(r), batch, critic_size(r));
   if (cfg.ppo().teacher() != config::TEACHER_NONE) {
     if (cfg.exploration().move_cells() > 1) {
       throw BuildError("ppo.teacher with exploration.move_cells = " + std::to_string(cfg.exploration().move_cells()) +
@@ -107,8 +112,9 @@ Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<c
     if (cfg.ppo().teacher() == config::TEACHER_FRONTIER) teachers_.resize(static_cast<size_t>(num_envs));
     if (cfg.ppo().teacher() == config::TEACHER_OPTIMAL) {
       if (robots > 1) {
-        throw BuildError("ppo.teacher = TEACHER_OPTIMAL: the exact search is for one robot (the experiment has teams of up to " +
-                         std::to_string(robots) + ")");
+        throw BuildError(
+            "ppo.teacher = TEACHER_OPTIMAL: the exact search is for one robot (the experiment has teams of up to " +
+            std::to_string(robots) + ")");
       }
       optimal_.resize(static_cast<size_t>(num_envs));
       for (auto& per_map : optimal_) {
@@ -136,7 +142,8 @@ Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<c
   active_.assign(static_cast<size_t>(robots), std::vector<std::uint8_t>(static_cast<size_t>(batch), 1));
   episode_counter_.assign(static_cast<size_t>(num_envs), 0);
   env_rngs_.resize(static_cast<size_t>(num_envs));
-  for (int e = 0; e < num_envs; ++e) env_rngs_[static_cast<size_t>(e)].reseed(hash_seed(seed_, 0x73616d70ULL, static_cast<std::uint64_t>(e)));
+  for (int e = 0; e < num_envs; ++e)
+    env_rngs_[static_cast<size_t>(e)].reseed(hash_seed(seed_, 0x73616d70ULL, static_cast<std::uint64_t>(e)));
   ep_return_.assign(static_cast<size_t>(num_envs), std::vector<double>(static_cast<size_t>(robots), 0.0));
   rewards_.assign(static_cast<size_t>(robots), std::vector<float>(static_cast<size_t>(batch)));
   dones_.assign(static_cast<size_t>(robots), std::vector<std::uint8_t>(static_cast<size_t>(batch)));
@@ -157,7 +164,8 @@ Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<c
     chunk->actor_cache.resize(static_cast<size_t>(robots));
     chunk->points_cache.resize(static_cast<size_t>(robots));
     chunk->critic_cache.resize(static_cast<size_t>(robots));
-    chunk->actions.assign(static_cast<size_t>(chunk->end - chunk->begin), std::vector<Action>(static_cast<size_t>(robots)));
+    chunk->actions.assign(static_cast<size_t>(chunk->end - chunk->begin),
+                          std::vector<Action>(static_cast<size_t>(robots)));
     if (teaching()) chunk->teacher = chunk->actions;
     chunks_.push_back(std::move(chunk));
   }
@@ -170,19 +178,19 @@ Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<c
   }
 }
 
-std::unique_ptr<PpoLearner> build_learner(const ExperimentFile& experiment, int robot, int state_size, std::uint64_t seed,
-                                          const std::string& init_override, int critic_inputs) {
+std::unique_ptr<PpoLearner> build_learner(const ExperimentFile& experiment, int robot, int state_size,
+                                          std::uint64_t seed, const std::string& init_override, int critic_inputs) {
   const auto rc = robot_config(experiment.config, robot);
   auto learner = std::make_unique<PpoLearner>(
-      state_size, experiment.config.ppo(), hash_seed(seed, 0x696e6974ULL, static_cast<std::uint64_t>(robot)), critic_inputs,
-      robot_point_sets(experiment.config, robot, experiment.config.world().num_robots()));
+      state_size, experiment.config.ppo(), hash_seed(seed, 0x696e6974ULL, static_cast<std::uint64_t>(robot)),
+      critic_inputs, robot_point_sets(experiment.config, robot, experiment.config.world().num_robots()));
   // A learning robot starts from the override or robot[r].init; a fixed one runs the override or robot[r].policy.
   std::string init = init_override;
   if (init.empty() && rc.learn() && !rc.init().empty()) init = resolve_experiment_path(experiment, rc.init());
   if (init.empty() && !rc.learn() && !rc.policy().empty()) init = resolve_experiment_path(experiment, rc.policy());
   if (!rc.learn() && init.empty()) {
-    throw BuildError("robot " + std::to_string(robot) + " does not learn but has no policy (robot[" + std::to_string(robot) +
-                     "].policy or --init " + std::to_string(robot) + "=CHECKPOINT)");
+    throw BuildError("robot " + std::to_string(robot) + " does not learn but has no policy (robot[" +
+                     std::to_string(robot) + "].policy or --init " + std::to_string(robot) + "=CHECKPOINT)");
   }
   if (!init.empty()) {
     auto ckpt = load_checkpoint(init);
@@ -192,26 +200,32 @@ std::unique_ptr<PpoLearner> build_learner(const ExperimentFile& experiment, int 
     // which then starts as that actor did; so does an actor without a point encoder into one with
     // (the features come last, with zero weights).
     if (ckpt->has_actor_core() && !learner->recurrent()) {
-      throw BuildError("robot " + std::to_string(robot) + ": " + init + ": a recurrent policy, the experiment's actor is feedforward "
+      throw BuildError("robot " + std::to_string(robot) + ": " + init +
+                       ": a recurrent policy, the experiment's actor is feedforward "
                        "(ppo.network.gru_hidden)");
     }
     if (ckpt->has_actor_points() && learner->points().empty()) {
-      throw BuildError("robot " + std::to_string(robot) + ": " + init + ": a policy with a point encoder, the experiment's actor "
+      throw BuildError("robot " + std::to_string(robot) + ": " + init +
+                       ": a policy with a point encoder, the experiment's actor "
                        "has none (ppo.network.point_features)");
     }
     if (ckpt->has_actor_points() && ckpt->actor().sizes(0) != learner->actor().inputs()) {
-      throw BuildError("robot " + std::to_string(robot) + ": " + init + ": a policy with a point encoder whose actor takes " +
-                       std::to_string(ckpt->actor().sizes(0)) + " inputs, the experiment's " +
-                       std::to_string(learner->actor().inputs()) + " (only an actor without one widens)");
+      throw BuildError("robot " + std::to_string(robot) + ": " + init +
+                       ": a policy with a point encoder whose actor takes " + std::to_string(ckpt->actor().sizes(0)) +
+                       " inputs, the experiment's " + std::to_string(learner->actor().inputs()) +
+                       " (only an actor without one widens)");
     }
     throw_if_error(restore_network_widening(ckpt->actor(), init + ": actor", learner->actor()));
-    if (ckpt->has_actor_core()) throw_if_error(restore_core(ckpt->actor_core(), init + ": recurrent core", learner->core()));
-    if (ckpt->has_actor_points()) throw_if_error(restore_points(ckpt->actor_points(), init + ": point encoder", learner->points()));
+    if (ckpt->has_actor_core())
+      throw_if_error(restore_core(ckpt->actor_core(), init + ": recurrent core", learner->core()));
+    if (ckpt->has_actor_points())
+      throw_if_error(restore_points(ckpt->actor_points(), init + ": point encoder", learner->points()));
     if (ckpt->has_critic()) {
       throw_if_error(restore_network_widening(ckpt->critic(), init + ": critic", learner->critic()));
     } else if (rc.learn()) {
-      throw BuildError("robot " + std::to_string(robot) + ": " + init +
-                       ": an inference-only policy (the actor alone): a learning robot needs a checkpoint with its critic");
+      throw BuildError(
+          "robot " + std::to_string(robot) + ": " + init +
+          ": an inference-only policy (the actor alone): a learning robot needs a checkpoint with its critic");
     }
   }
   return learner;
@@ -261,8 +275,9 @@ Status Trainer::run(const std::atomic<bool>* stop) {
     episodes_csv << "env_steps,episode_length,exploration_rate,success,collided";
     for (int r = 0; r < robots; ++r) episodes_csv << ",return_" << r << ",path_length_m_" << r;
     episodes_csv << "\n";
-    updates_csv << "update,env_steps,robot,learning_rate,policy_loss,value_loss,entropy,approx_kl,clip_fraction,grad_norm,sps"
-                << (teaching() ? ",teacher_loss,teacher_agreement\n" : "\n");
+    updates_csv
+        << "update,env_steps,robot,learning_rate,policy_loss,value_loss,entropy,approx_kl,clip_fraction,grad_norm,sps"
+        << (teaching() ? ",teacher_loss,teacher_agreement\n" : "\n");
   }
   std::unique_ptr<TensorBoardWriter> tb;
   if (!options_.out_dir.empty()) {
@@ -281,7 +296,8 @@ Status Trainer::run(const std::atomic<bool>* stop) {
   std::vector<Eigen::MatrixXf> obs(static_cast<size_t>(robots));
   Mlp<float>::Cache critic_cache;
 
-  for (int e = 0; e < num_envs; ++e) envs_[static_cast<size_t>(e)].reset(hash_seed(seed_, static_cast<std::uint64_t>(e), 0));
+  for (int e = 0; e < num_envs; ++e)
+    envs_[static_cast<size_t>(e)].reset(hash_seed(seed_, static_cast<std::uint64_t>(e), 0));
   const auto t0 = std::chrono::steady_clock::now();
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   auto last_print = t0;
@@ -289,15 +305,17 @@ Status Trainer::run(const std::atomic<bool>* stop) {
 
   for (std::int64_t update = 0; update < total_updates; ++update) {
     if (stop && stop->load()) break;
-    const double lr = ppo.anneal_lr() ? (1.0 - static_cast<double>(update) / static_cast<double>(total_updates)) * ppo.learning_rate()
-                                      : ppo.learning_rate();
+    const double lr =
+        ppo.anneal_lr() ? (1.0 - static_cast<double>(update) / static_cast<double>(total_updates)) * ppo.learning_rate()
+                        : ppo.learning_rate();
     // The threads collect the rollout chunk after chunk of environments: the environments are
     // independent and the networks are only read until the update.
     const std::int64_t base = env_steps_;
     const auto collect_t0 = std::chrono::steady_clock::now();
     std::atomic<std::size_t> next_chunk{0};
     pool_->run_each([&](int) {
-      for (std::size_t c = next_chunk.fetch_add(1); c < chunks_.size(); c = next_chunk.fetch_add(1)) collect(*chunks_[c], steps);
+      for (std::size_t c = next_chunk.fetch_add(1); c < chunks_.size(); c = next_chunk.fetch_add(1))
+        collect(*chunks_[c], steps);
     });
     env_steps_ = base + batch;
     collect_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - collect_t0).count();
@@ -310,8 +328,9 @@ Status Trainer::run(const std::atomic<bool>* stop) {
       for (auto& f : chunk->finished) finished.push_back(std::move(f));
       chunk->finished.clear();
     }
-    std::stable_sort(finished.begin(), finished.end(),
-                     [](const FinishedEpisode& x, const FinishedEpisode& y) { return x.t != y.t ? x.t < y.t : x.env < y.env; });
+    std::stable_sort(finished.begin(), finished.end(), [](const FinishedEpisode& x, const FinishedEpisode& y) {
+      return x.t != y.t ? x.t < y.t : x.env < y.env;
+    });
     for (auto& f : finished) {
       EpisodeLog& log = f.log;
       log.env_steps = base + static_cast<std::int64_t>(f.t) * num_envs + f.env + 1;
@@ -320,7 +339,8 @@ Status Trainer::run(const std::atomic<bool>* stop) {
                      << log.collided;
         for (int r = 0; r < robots; ++r) {
           if (r < static_cast<int>(log.path_length_m.size())) {
-            episodes_csv << "," << log.returns[static_cast<size_t>(r)] << "," << log.path_length_m[static_cast<size_t>(r)];
+            episodes_csv << "," << log.returns[static_cast<size_t>(r)] << ","
+                         << log.path_length_m[static_cast<size_t>(r)];
           } else {
             episodes_csv << ",,";  // not in this episode's team
           }
@@ -362,8 +382,9 @@ Status Trainer::run(const std::atomic<bool>* stop) {
       }
       const Eigen::MatrixXf last_values = robot_learner(r).critic().forward(o, critic_cache);
       compute_gae(steps, num_envs, rewards_[static_cast<size_t>(r)], {ro.values.data(), static_cast<size_t>(batch)},
-                  dones_[static_cast<size_t>(r)], {last_values.data(), static_cast<size_t>(num_envs)}, gamma, ppo.gae_lambda(),
-                  {ro.advantages.data(), static_cast<size_t>(batch)}, {ro.returns.data(), static_cast<size_t>(batch)});
+                  dones_[static_cast<size_t>(r)], {last_values.data(), static_cast<size_t>(num_envs)}, gamma,
+                  ppo.gae_lambda(), {ro.advantages.data(), static_cast<size_t>(batch)},
+                  {ro.returns.data(), static_cast<size_t>(batch)});
     }
     if (shared_ && learns_[0]) gather_shared(static_cast<int>(batch));
     std::vector<PpoLearner*> learning;
@@ -385,9 +406,9 @@ Status Trainer::run(const std::atomic<bool>* stop) {
       const int r = ids[k];
       const PpoStats& st = stats[k];
       if (updates_csv.is_open()) {
-        updates_csv << updates_ << "," << env_steps_ << "," << r << "," << st.learning_rate << "," << st.policy_loss << ","
-                    << st.value_loss << "," << st.entropy << "," << st.approx_kl << "," << st.clip_fraction << ","
-                    << st.grad_norm << "," << sps;
+        updates_csv << updates_ << "," << env_steps_ << "," << r << "," << st.learning_rate << "," << st.policy_loss
+                    << "," << st.value_loss << "," << st.entropy << "," << st.approx_kl << "," << st.clip_fraction
+                    << "," << st.grad_norm << "," << sps;
         if (teaching()) updates_csv << "," << st.teacher_loss << "," << st.teacher_agreement;
         updates_csv << "\n";
       }
@@ -412,17 +433,22 @@ Status Trainer::run(const std::atomic<bool>* stop) {
       if (auto s = write_checkpoints(); !s.is_ok()) return s;
     }
     const auto now = std::chrono::steady_clock::now();
-    if (options_.progress && (std::chrono::duration<double>(now - last_print).count() > (tty ? 0.5 : 10.0) || update + 1 == total_updates)) {
+    if (options_.progress &&
+        (std::chrono::duration<double>(now - last_print).count() > (tty ? 0.5 : 10.0) || update + 1 == total_updates)) {
       last_print = now;
-      const double eta = (static_cast<double>(total_updates * batch) - static_cast<double>(env_steps_)) / std::max(sps, 1e-9);
+      const double eta =
+          (static_cast<double>(total_updates * batch) - static_cast<double>(env_steps_)) / std::max(sps, 1e-9);
       double ret = 0;
       const int k = std::min<int>(20, static_cast<int>(episodes_.size()));
       for (int i = 0; i < k; ++i) ret += episodes_[episodes_.size() - 1 - static_cast<size_t>(i)].returns[0] / k;
       char teacher[48] = "";
       if (teaching()) std::snprintf(teacher, sizeof teacher, "  teacher's move %.2f", agreement);
-      std::fprintf(stderr, "%ssteps %lld/%lld  %.0f steps/s  ETA %.0f s  episodes %zu  return(20) %.1f  rate(20) %.3f  success(20) %.2f%s%s",
-                   tty ? "\r" : "", static_cast<long long>(env_steps_), static_cast<long long>(total_updates * batch), sps, eta,
-                   episodes_.size(), ret, recent_exploration_rate(20), recent_success_rate(20), teacher, tty ? "   " : "\n");
+      std::fprintf(stderr,
+                   "%ssteps %lld/%lld  %.0f steps/s  ETA %.0f s  episodes %zu  return(20) %.1f  rate(20) %.3f  "
+                   "success(20) %.2f%s%s",
+                   tty ? "\r" : "", static_cast<long long>(env_steps_), static_cast<long long>(total_updates * batch),
+                   sps, eta, episodes_.size(), ret, recent_exploration_rate(20), recent_success_rate(20), teacher,
+                   tty ? "   " : "\n");
       std::fflush(stderr);
     }
   }
@@ -448,7 +474,8 @@ void Trainer::gather_shared(int batch) {
   int total = 0;
   for (const auto& a : active_) total += static_cast<int>(std::count(a.begin(), a.end(), std::uint8_t{1}));
   if (total != shared_rollout_.size()) {
-    shared_rollout_.resize(static_cast<int>(shared_rollout_.states.rows()), total, static_cast<int>(shared_rollout_.critic_states.rows()));
+    shared_rollout_.resize(static_cast<int>(shared_rollout_.states.rows()), total,
+                           static_cast<int>(shared_rollout_.critic_states.rows()));
   }
   int at = 0;
   for (size_t r = 0; r < rollouts_.size(); ++r) {
@@ -486,12 +513,15 @@ void Trainer::collect(Chunk& chunk, int steps) {
       if (env.last().step == 0) {
         const GridMap& g = env.world().map().grid();
         if (!planner || planner->width() != g.width || planner->height() != g.height) {
-          planner = std::make_unique<FrontierPlanner>(g.width, g.height, world_cfg.laser_range_m(), world_cfg.exploration_radius_m(),
-                                                      robots, hash_seed(seed_, 0x74656163ULL, static_cast<std::uint64_t>(e)));
+          planner = std::make_unique<FrontierPlanner>(g.width, g.height, world_cfg.laser_range_m(),
+                                                      world_cfg.exploration_radius_m(), robots,
+                                                      hash_seed(seed_, 0x74656163ULL, static_cast<std::uint64_t>(e)));
         }
         planner->reset();
       }
-      planner->act(env.last(), std::span<Action>(chunk.teacher[static_cast<size_t>(k)]).first(static_cast<size_t>(env.num_robots())));
+      planner->act(
+          env.last(),
+          std::span<Action>(chunk.teacher[static_cast<size_t>(k)]).first(static_cast<size_t>(env.num_robots())));
     }
     for (int r = 0; r < robots; ++r) {
       const auto ur = static_cast<size_t>(r);
@@ -530,7 +560,8 @@ void Trainer::collect(Chunk& chunk, int steps) {
             rollouts_[ur].starts[static_cast<size_t>(i)] = episode_start_[static_cast<size_t>(e)];
           }
           if (episode_start_[static_cast<size_t>(e)]) h.setZero();
-          learner.core().step_one({o.col(j).data(), static_cast<size_t>(o.rows())}, {h.data(), static_cast<size_t>(hd)}, chunk.core_ws);
+          learner.core().step_one({o.col(j).data(), static_cast<size_t>(o.rows())}, {h.data(), static_cast<size_t>(hd)},
+                                  chunk.core_ws);
           chunk.head_in.col(j).head(o.rows()) = o.col(j);
           chunk.head_in.col(j).tail(hd) = h;
         }
@@ -543,7 +574,10 @@ void Trainer::collect(Chunk& chunk, int steps) {
         const int e = chunk.begin + k;
         if (r >= envs_[static_cast<size_t>(e)].num_robots()) continue;
         const std::uint8_t allowed = envs_[static_cast<size_t>(e)].module(r).action_mask();
-        if (allowed != 0xF) mask_logits<float>({logits.data() + static_cast<Eigen::Index>(j) * logits.rows(), static_cast<size_t>(logits.rows())}, allowed);
+        if (allowed != 0xF)
+          mask_logits<float>(
+              {logits.data() + static_cast<Eigen::Index>(j) * logits.rows(), static_cast<size_t>(logits.rows())},
+              allowed);
         if (learns_[ur]) rollouts_[ur].masks[static_cast<size_t>(t * num_envs + e)] = allowed;
         if (learns_[ur] && teaching()) {
           // A teacher's move the actor may not make (a masked one) teaches nothing.
@@ -574,7 +608,8 @@ void Trainer::collect(Chunk& chunk, int steps) {
         const int k = columns[static_cast<size_t>(j)];
         const int e = chunk.begin + k;
         if (r >= envs_[static_cast<size_t>(e)].num_robots()) continue;
-        const std::span<const float> col(logits.data() + static_cast<Eigen::Index>(j) * logits.rows(), static_cast<size_t>(logits.rows()));
+        const std::span<const float> col(logits.data() + static_cast<Eigen::Index>(j) * logits.rows(),
+                                         static_cast<size_t>(logits.rows()));
         const int a = sample_categorical<float>(col, env_rngs_[static_cast<size_t>(e)]);
         chunk.actions[static_cast<size_t>(k)][ur] = static_cast<Action>(a);
         if (learns_[ur]) {
@@ -593,7 +628,8 @@ void Trainer::collect(Chunk& chunk, int steps) {
       const auto ue = static_cast<size_t>(e);
       auto& env = envs_[ue];
       const int team = env.num_robots();
-      if (auto s = env.step(std::span<const Action>(chunk.actions[static_cast<size_t>(k)]).first(static_cast<size_t>(team)));
+      if (auto s =
+              env.step(std::span<const Action>(chunk.actions[static_cast<size_t>(k)]).first(static_cast<size_t>(team)));
           !s.is_ok()) {
         chunk.status = s;
         return;

@@ -1,8 +1,8 @@
 #pragma once
 // Evaluation: N episodes from random distinct starts, summarised as in tables 7.5 / 7.9.
 
-#include <nlohmann/json.hpp>
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 

@@ -117,8 +117,8 @@ class FrontierPlanner {
   std::vector<int> distance_, parents_, frontiers_, goals_;
   std::vector<std::uint8_t> clear_;
   std::vector<double> utility_;
-  std::vector<int> visits_, frontier_slot_;  // each robot's frontiers in search order; a frontier's index
-  std::vector<size_t> visit_begin_;          // per robot, where its frontiers begin in visits_
+  std::vector<int> visits_, frontier_slot_;      // each robot's frontiers in search order; a frontier's index
+  std::vector<size_t> visit_begin_;              // per robot, where its frontiers begin in visits_
   std::vector<std::uint8_t> known_, all_known_;  // plan()'s robots, and act()'s (all)
   std::vector<Pose> poses_;
   std::vector<const LaserScan*> scans_;

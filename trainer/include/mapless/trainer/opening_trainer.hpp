@@ -51,12 +51,12 @@ struct OpeningTrainConfig {
   double entropy_coef = 0.0;
   double value_coef = 0.5;
   double max_grad_norm = 0.5;
-  float cell_reward = 0.1f;     // per newly seen cell
-  bool team_cells = false;      // the team's new cells, shared out over its robots, instead of the robot's own
-  float metre_cost = 0.5f;      // per metre walked
-  float temperature_m = 0.5f;   // the teacher's: logits are -cost / temperature
-  int hidden = 16;              // the scorer's and the critic's tanh units
-  int decision_steps = 1;       // steps between choices (ChoicePacing)
+  float cell_reward = 0.1f;    // per newly seen cell
+  bool team_cells = false;     // the team's new cells, shared out over its robots, instead of the robot's own
+  float metre_cost = 0.5f;     // per metre walked
+  float temperature_m = 0.5f;  // the teacher's: logits are -cost / temperature
+  int hidden = 16;             // the scorer's and the critic's tanh units
+  int decision_steps = 1;      // steps between choices (ChoicePacing)
   std::uint64_t seed = 1;
 };
 
@@ -64,10 +64,10 @@ struct OpeningTrainConfig {
 struct OpeningTrainProgress {
   long long env_steps = 0;
   int update = 0, updates = 0;
-  int episodes = 0;  // finished during this update's rollout
+  int episodes = 0;                                                        // finished during this update's rollout
   double exploration_rate = 0.0, path_length_m = 0.0, success_rate = 0.0;  // over those episodes
-  double mean_reward = 0.0;  // per decision
-  double entropy = 0.0;      // of the choice, nats, mean over decisions
+  double mean_reward = 0.0;                                                // per decision
+  double entropy = 0.0;                                                    // of the choice, nats, mean over decisions
 };
 
 /// Trains a scorer from the teacher on the experiment's maps (team sizes as team.min_robots and
@@ -75,9 +75,8 @@ struct OpeningTrainProgress {
 /// experiment is readied with prepare_openings_experiment. `progress`, when set, is called after
 /// every update; a set `stop` ends the run after the update in hand (the scorer so far is returned).
 /// Fails on a config out of range (each setting named).
-Result<checkpoint::OpeningPolicy> train_opening_scorer(std::vector<std::shared_ptr<const MapModel>> maps,
-                                                       config::Experiment experiment, const OpeningTrainConfig& config,
-                                                       const std::function<void(const OpeningTrainProgress&)>& progress = {},
-                                                       const std::atomic<bool>* stop = nullptr);
+Result<checkpoint::OpeningPolicy> train_opening_scorer(
+    std::vector<std::shared_ptr<const MapModel>> maps, config::Experiment experiment, const OpeningTrainConfig& config,
+    const std::function<void(const OpeningTrainProgress&)>& progress = {}, const std::atomic<bool>* stop = nullptr);
 
 }  // namespace mapless

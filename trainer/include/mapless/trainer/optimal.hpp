@@ -42,7 +42,9 @@ class OptimalSearch {
     bool operator==(const Key&) const = default;
   };
   struct KeyHash {
-    size_t operator()(const Key& k) const { return std::hash<std::uint64_t>{}(k.seen * 0x9E3779B97F4A7C15ULL ^ static_cast<std::uint64_t>(k.slot)); }
+    size_t operator()(const Key& k) const {
+      return std::hash<std::uint64_t>{}(k.seen * 0x9E3779B97F4A7C15ULL ^ static_cast<std::uint64_t>(k.slot));
+    }
   };
   const MapModel* map_;
   int need_;

@@ -118,7 +118,8 @@ PpoLoss<S> ppo_loss(const Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>& logi
       Eigen::Index best = 0;
       logp.col(i).maxCoeff(&best);
       if (best == te) agree += 1;
-      for (Eigen::Index j = 0; j < logits.rows(); ++j) out.d_logits(j, i) += tc * inv_n * (p(j) - (j == te ? S(1) : S(0)));
+      for (Eigen::Index j = 0; j < logits.rows(); ++j)
+        out.d_logits(j, i) += tc * inv_n * (p(j) - (j == te ? S(1) : S(0)));
     }
     // Value loss 0.5 * max((v - R)^2, (v_old + clip(v - v_old) - R)^2), or 0.5 (v - R)^2.
     const S v = values(i), r = returns(i);
@@ -160,12 +161,14 @@ void compute_gae(int steps, int envs, std::span<const float> rewards, std::span<
 class Adam {
  public:
   Adam() = default;
-  Adam(int num_params, double eps) : m_(Eigen::VectorXf::Zero(num_params)), v_(Eigen::VectorXf::Zero(num_params)), eps_(eps) {}
+  Adam(int num_params, double eps)
+      : m_(Eigen::VectorXf::Zero(num_params)), v_(Eigen::VectorXf::Zero(num_params)), eps_(eps) {}
   /// One step with learning rate `lr` and step count `t` (>= 1, shared by every Adam of a learner).
   void step(Eigen::VectorXf& params, const Eigen::VectorXf& grad, double lr, long t);
   /// The same for the parameters [begin, begin + size) alone (the rest untouched): slices of one
   /// step, done apart, give the whole step's values.
-  void step(Eigen::VectorXf& params, const Eigen::VectorXf& grad, double lr, long t, Eigen::Index begin, Eigen::Index size);
+  void step(Eigen::VectorXf& params, const Eigen::VectorXf& grad, double lr, long t, Eigen::Index begin,
+            Eigen::Index size);
   Eigen::VectorXf& m() { return m_; }
   Eigen::VectorXf& v() { return v_; }
   const Eigen::VectorXf& m() const { return m_; }
@@ -262,8 +265,9 @@ class PpoLearner {
   /// x batch): its MLP over the states and, with a point encoder, their point features after them.
   /// The caches and `head_in` are scratch, kept for a backward pass. A recurrent actor:
   /// std::logic_error (its logits need the core's states).
-  const Eigen::MatrixXf& feedforward_logits(const Eigen::Ref<const Eigen::MatrixXf>& states, Mlp<float>::Cache& head_cache,
-                                            PointEncoder<float>::Cache& points_cache, Eigen::MatrixXf& head_in) const;
+  const Eigen::MatrixXf& feedforward_logits(const Eigen::Ref<const Eigen::MatrixXf>& states,
+                                            Mlp<float>::Cache& head_cache, PointEncoder<float>::Cache& points_cache,
+                                            Eigen::MatrixXf& head_in) const;
 
   Mlp<float>& actor() { return actor_; }
   Mlp<float>& critic() { return critic_; }

@@ -23,8 +23,8 @@ struct Image {
 /// Replays `record` in a world built from `maps` and `experiment` (the record's seed, map, team
 /// size and start cells, then its actions) and draws the final state, `cell_px` pixels per cell. Fails if the
 /// record's map is not among `maps` or a replayed step differs from the recorded one.
-Result<Image> render_episode(const std::vector<std::shared_ptr<const MapModel>>& maps, const config::Experiment& experiment,
-                             const record::Episode& record, int cell_px = 16);
+Result<Image> render_episode(const std::vector<std::shared_ptr<const MapModel>>& maps,
+                             const config::Experiment& experiment, const record::Episode& record, int cell_px = 16);
 
 /// Draws `world` as it stands: obstacles, explored cells, and robot r's path `paths[r]` (cells,
 /// oldest first; its current cell alone when there is none) with its start and end marks,

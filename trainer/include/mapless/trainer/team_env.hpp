@@ -28,7 +28,8 @@ class TeamEnv {
  public:
   /// A team of world.num_robots, or of a size drawn per episode from `sizes` (in [1, 16]). Throws
   /// BuildError on inconsistent maps, config or sizes.
-  TeamEnv(std::vector<std::shared_ptr<const MapModel>> maps, const config::Experiment& experiment, TeamSizes sizes = {});
+  TeamEnv(std::vector<std::shared_ptr<const MapModel>> maps, const config::Experiment& experiment,
+          TeamSizes sizes = {});
 
   /// Starts an episode, with a team size drawn from `seed` when there are several; module r draws
   /// from hash_seed(seed, r).
@@ -88,9 +89,9 @@ class TeamEnv {
   Team* team_ = nullptr;                      // the current episode's
   int min_robots_ = 1;
   std::uint32_t episode_ = 0;
-  bool line_of_sight_ = false;  // comm.line_of_sight: the world decides who sees whom
-  int move_cells_ = 1;          // exploration.move_cells
-  StepResult macro_;            // the latest macro move, summed (move_cells_ > 1 only)
+  bool line_of_sight_ = false;         // comm.line_of_sight: the world decides who sees whom
+  int move_cells_ = 1;                 // exploration.move_cells
+  StepResult macro_;                   // the latest macro move, summed (move_cells_ > 1 only)
   std::vector<RobotStep> macro_sums_;  // scratch of step()
 };
 
@@ -104,8 +105,8 @@ struct EpisodeSummary {
   int steps = 0;
   bool success = false;
   bool collided = false;
-  bool hit_wall = false;   // a robot moved into an obstacle
-  bool hit_robot = false;  // a robot moved into another (or two into one cell)
+  bool hit_wall = false;      // a robot moved into an obstacle
+  bool hit_robot = false;     // a robot moved into another (or two into one cell)
   double total_reward = 0.0;  // summed over robots and steps
 };
 

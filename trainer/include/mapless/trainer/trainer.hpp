@@ -51,8 +51,8 @@ struct EpisodeLog {
 /// The learner of robot `robot`: fresh (seeded from `seed`) or started from `init_override`,
 /// robot[r].init (learning robots) or robot[r].policy (fixed robots); throws BuildError. A critic
 /// of critic_inputs > state_size (centralised) starts from a checkpoint's narrower critic widened.
-std::unique_ptr<PpoLearner> build_learner(const ExperimentFile& experiment, int robot, int state_size, std::uint64_t seed,
-                                          const std::string& init_override, int critic_inputs = 0);
+std::unique_ptr<PpoLearner> build_learner(const ExperimentFile& experiment, int robot, int state_size,
+                                          std::uint64_t seed, const std::string& init_override, int critic_inputs = 0);
 
 /// Trains every learning robot's network with PPO in one process.
 class Trainer {
