@@ -2,6 +2,7 @@
 add_library(mapless_agent STATIC
   src/comm_module.cpp
   src/exploration_module.cpp
+  src/opening_action.cpp
   src/opening_scorer.cpp
   src/openings_explorer.cpp
   src/policy_file.cpp

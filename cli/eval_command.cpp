@@ -267,9 +267,20 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
         }
         auto actor = load_policy(path, env.state_size(r));
         if (!actor.ok()) return fail(command, "robot " + std::to_string(r) + ": " + actor.status().message(), 1);
+        if (actor->head.sizes().back() > policy_actions(experiment->config)) {
+          return fail(
+              command,
+              "robot " + std::to_string(r) + ": " + path + ": a policy with the opening action (" +
+                  std::to_string(actor->head.sizes().back()) +
+                  " outputs): run it with an experiment that sets exploration.seen.opening_action (and its memory)",
+              1);
+        }
         actors.push_back(std::move(actor).value());
       }
-      policy = network_policy(std::move(actors), greedy, seed);
+      auto choice = load_opening_choice(experiment.value());
+      if (!choice.ok()) return fail(command, choice.status().message(), 1);
+      policy = network_policy(std::move(actors), greedy, seed, choice->has_value() ? &**choice : nullptr,
+                              experiment->config.exploration().seen().opening_action_steps());
       method = greedy ? "policy, greedy" : "policy, sampling";
     }
     // A picture needs the first episode's record: keep records in a temporary folder if none was asked.

@@ -95,6 +95,8 @@ int train_command(const std::vector<std::string>& argv) {
                                 {"env_steps_per_s", static_cast<double>(trainer.env_steps()) / std::max(wall_s, 1e-9)},
                                 {"exploration_rate_last_100", trainer.recent_exploration_rate(100)},
                                 {"success_rate_last_100", trainer.recent_success_rate(100)},
+                                {"opening_action_share", trainer.opening_action_share()},
+                                {"opening_action_share_last_rollout", trainer.last_opening_action_share()},
                                 {"stopped", stop.load()}};
       if (auto w = write_json_file(json, j); !w.is_ok()) {
         std::cerr << "mapless train: " << w.message() << "\n";

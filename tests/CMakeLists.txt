@@ -161,6 +161,20 @@ add_test(NAME cli.train_a_policy_that_reads_the_memory
   COMMAND mapless train --config ${PROJECT_SOURCE_DIR}/tests/data/memory_policy.pbtxt --out ${CMAKE_CURRENT_BINARY_DIR}/memory_policy)
 set_tests_properties(cli.train_a_policy_that_reads_the_memory PROPERTIES LABELS cli FIXTURES_SETUP mapless_memory_policy
   PASS_REGULAR_EXPRESSION "trained 1024 env steps")
+# Policies with the opening action, trained briefly (for the DDS parity test); an experiment
+# without the action refuses them by name.
+add_test(NAME cli.train_a_policy_with_the_opening_action
+  COMMAND mapless train --config ${PROJECT_SOURCE_DIR}/tests/data/opening_action_policy.pbtxt
+          --out ${CMAKE_CURRENT_BINARY_DIR}/opening_action_policy --json ${CMAKE_CURRENT_BINARY_DIR}/opening_action_policy.json)
+set_tests_properties(cli.train_a_policy_with_the_opening_action PROPERTIES LABELS cli FIXTURES_SETUP mapless_opening_action_policy
+  PASS_REGULAR_EXPRESSION "trained 1024 env steps")
+add_test(NAME cli.eval_refuses_the_opening_action_where_the_experiment_has_none
+  COMMAND mapless eval --config ${PROJECT_SOURCE_DIR}/tests/data/memory_policy.pbtxt --episodes 1
+          --policy 0=${CMAKE_CURRENT_BINARY_DIR}/opening_action_policy/robot0.ckpt
+          --policy 1=${CMAKE_CURRENT_BINARY_DIR}/opening_action_policy/robot1.ckpt)
+set_tests_properties(cli.eval_refuses_the_opening_action_where_the_experiment_has_none PROPERTIES LABELS cli
+  FIXTURES_REQUIRED mapless_opening_action_policy
+  PASS_REGULAR_EXPRESSION "robot0.ckpt: a policy with the opening action \\(5 outputs\\): run it with an experiment that sets exploration.seen.opening_action")
 add_test(NAME cli.eval_names_a_missing_opening_policy
   COMMAND mapless eval --config ${PROJECT_SOURCE_DIR}/tests/data/seen_memory.pbtxt --episodes 1 --baseline openings
           --openings-policy /nonexistent/opening.pbtxt)
@@ -449,6 +463,12 @@ mapless_script_test(dds.memory_policy_parity dds/parity_test.sh 79 300 "parity: 
   4 ${PROJECT_SOURCE_DIR}/tests/data/memory_policy.pbtxt 1 -
   "--policy 0=${CMAKE_CURRENT_BINARY_DIR}/memory_policy/robot0.ckpt --policy 1=${CMAKE_CURRENT_BINARY_DIR}/memory_policy/robot1.ckpt")
 set_tests_properties(dds.memory_policy_parity PROPERTIES FIXTURES_REQUIRED mapless_memory_policy)
+# Policies with the opening action over DDS: each agent hands its steps to its own explorer as
+# `mapless eval` does.
+mapless_script_test(dds.opening_action_parity dds/parity_test.sh 80 300 "parity: 4 episodes identical"
+  4 ${PROJECT_SOURCE_DIR}/tests/data/opening_action_policy.pbtxt 1 -
+  "--policy 0=${CMAKE_CURRENT_BINARY_DIR}/opening_action_policy/robot0.ckpt --policy 1=${CMAKE_CURRENT_BINARY_DIR}/opening_action_policy/robot1.ckpt")
+set_tests_properties(dds.opening_action_parity PROPERTIES FIXTURES_REQUIRED mapless_opening_action_policy)
 mapless_script_test(dds.openings_eight_agents_parity dds/parity_test.sh 75 300 "parity: 3 episodes identical.*openings"
   3 ${PROJECT_SOURCE_DIR}/tests/data/eight_robots.pbtxt 1 openings)
 # The frontier agents (mapless-agent --baseline frontier) against `mapless eval --baseline frontier

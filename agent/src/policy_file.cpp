@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "mapless/common/types.hpp"
+
 namespace mapless {
 namespace {
 
@@ -54,6 +56,12 @@ Result<checkpoint::Checkpoint> parse_checkpoint(const std::string& bytes, const 
                                       std::to_string(expected) + " parameters, the file has " +
                                       std::to_string(net->params_size()) + " (truncated or corrupt)");
     }
+  }
+  if (const int outputs = c.actor().sizes(c.actor().sizes_size() - 1);
+      outputs != kNumActions && outputs != kNumActions + 1) {
+    return Status::invalid_argument(path + ": the actor gives " + std::to_string(outputs) + " outputs, expected " +
+                                    std::to_string(kNumActions) + " (the moves) or " + std::to_string(kNumActions + 1) +
+                                    " (and the opening action)");
   }
   if (c.has_actor_core()) {
     const auto& core = c.actor_core();
@@ -133,9 +141,12 @@ Status restore_network(const checkpoint::Network& net, const std::string& what, 
 
 Status restore_network_widening(const checkpoint::Network& net, const std::string& what, Mlp<float>& mlp) {
   std::vector<int> sizes(net.sizes().begin(), net.sizes().end());
-  if (sizes.empty() || sizes.front() >= mlp.inputs()) return restore_network(net, what, mlp);
-  const int narrow = sizes.front();
-  sizes.front() = mlp.inputs();
+  if (sizes.size() < 2 || (sizes.front() >= mlp.inputs() && sizes.back() >= mlp.sizes().back())) {
+    return restore_network(net, what, mlp);
+  }
+  const int narrow = sizes.front(), fewer = sizes.back();
+  sizes.front() = std::max(narrow, mlp.inputs());
+  sizes.back() = std::max(fewer, mlp.sizes().back());
   if (sizes != mlp.sizes()) {
     return Status::invalid_argument(what + " has shape " + sizes_text(net.sizes()) + ", expected " +
                                     sizes_text(mlp.sizes()));
@@ -143,10 +154,10 @@ Status restore_network_widening(const checkpoint::Network& net, const std::strin
   Mlp<float> small(std::vector<int>(net.sizes().begin(), net.sizes().end()));
   std::copy(net.params().begin(), net.params().end(), small.params().data());
   mlp.params().setZero();
-  mlp.weight(0).leftCols(narrow) = small.weight(0);
   for (int l = 0; l < mlp.num_layers(); ++l) {
-    if (l > 0) mlp.weight(l) = small.weight(l);
-    mlp.bias(l) = small.bias(l);
+    // The new inputs' columns and the new outputs' rows stay zero.
+    mlp.weight(l).topLeftCorner(small.weight(l).rows(), small.weight(l).cols()) = small.weight(l);
+    mlp.bias(l).head(small.bias(l).size()) = small.bias(l);
   }
   return Status::ok();
 }

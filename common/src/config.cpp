@@ -218,6 +218,15 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
     c.fail("exploration.seen.state_openings = " + std::to_string(seen.state_openings()) + " and state_viewpoints = " +
            std::to_string(seen.state_viewpoints()) + " read a memory: set exploration.seen.viewpoints > 0");
   }
+  c.check("exploration.seen.opening_action_steps", seen.opening_action_steps(), '[', 1, 1000, ']');
+  if (seen.viewpoints() == 0 && seen.opening_action()) {
+    c.fail(
+        "exploration.seen.opening_action = true walks to the memory's openings: set exploration.seen.viewpoints > 0");
+  }
+  if (!seen.opening_choice().empty() && !seen.opening_action()) {
+    c.fail("exploration.seen.opening_choice = \"" + seen.opening_choice() +
+           "\" chooses for the opening action: set exploration.seen.opening_action = true");
+  }
   if (x.trajectory_method() == config::TRAJECTORY_METHOD_UNSPECIFIED) {
     c.fail("exploration.trajectory_method = TRAJECTORY_METHOD_UNSPECIFIED: choose DROP_RANDOM, FIFO or MERGE_LAST");
   }

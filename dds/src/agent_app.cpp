@@ -28,6 +28,11 @@ ExperimentFile as_run(ExperimentFile e, const AgentOptions& o) {
     if (o.train) throw BuildError("--baseline openings drives robots with hand-made rules: there is nothing to train");
     prepare_openings_experiment(e.config);
   }
+  if (o.train && e.config.exploration().seen().opening_action()) {
+    throw BuildError(
+        "exploration.seen.opening_action: training over DDS does not take the opening action; `mapless train` "
+        "does (its policy then runs in this agent)");
+  }
   if (o.frontier.on) {
     if (o.train) throw BuildError("--baseline frontier drives robots with hand-made rules: there is nothing to train");
     if (!agent_has_frontier())
@@ -115,6 +120,16 @@ AgentApp::Impl::Impl(const ExperimentFile& experiment_file, AgentOptions o)
     path = resolve_experiment_path(experiment, rc.policy());
   }
   if (!path.empty()) actor = value_or_throw(load_policy(path, envs[0].module.state_size()));
+  if (!path.empty() && actor.head.sizes().back() > kNumActions) {
+    if (!experiment.config.exploration().seen().opening_action()) {
+      throw BuildError(
+          path + ": a policy with the opening action (" + std::to_string(actor.head.sizes().back()) +
+          " outputs): run it with an experiment that sets exploration.seen.opening_action (and its memory)");
+    }
+    opening_action = true;
+    opening_choice = value_or_throw(load_opening_choice(experiment));
+    logits.assign(static_cast<size_t>(kActionsWithOpening), 0.0f);
+  }
   if (!options.opening_policy.empty()) {
     const auto file = value_or_throw(load_opening_policy(options.opening_policy));
     opening_scorer.emplace(value_or_throw(OpeningScorer::from_proto(file, options.opening_policy)));

@@ -23,6 +23,7 @@
 #include "mapless/agent/comm_module.hpp"
 #include "mapless/agent/exploration_module.hpp"
 #include "mapless/agent/mlp.hpp"
+#include "mapless/agent/opening_action.hpp"
 #include "mapless/agent/opening_scorer.hpp"
 #include "mapless/agent/openings_explorer.hpp"
 #include "mapless/dds/agent_app.hpp"
@@ -108,6 +109,9 @@ struct AgentApp::Impl {
     // With --openings-policy: the stream of this episode's choices of opening.
     Rng choice_rng{1};
     ChoicePacing pacing;
+    // A policy with the opening action (exploration.seen.opening_action): the explorer it hands
+    // steps to, this episode's.
+    std::optional<OpeningActionRobot> opening;
 #ifdef MAPLESS_AGENT_FRONTIER
     // With --baseline frontier: the robot (kept across episodes, as one process keeps it), the
     // grid size of this episode, and the others' map updates by (episode, tick), per sender.
@@ -163,6 +167,9 @@ struct AgentApp::Impl {
   Actor actor;
   // With --openings-policy: the learned choice of opening.
   std::optional<OpeningScorer> opening_scorer;
+  // A policy with the opening action: whether it has one, and the choice it goes to (none: the hand rule's).
+  bool opening_action = false;
+  std::optional<OpeningScorer> opening_choice;
   Actor::Workspace ws;
   std::vector<float> logits = std::vector<float>(kNumActions);
   // Per sender: the trajectory sequence numbers seen over DDS (first, last, how many arrived).

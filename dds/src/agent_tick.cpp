@@ -104,6 +104,15 @@ bool AgentApp::Impl::begin_tick(Env& env) {
       env.choice_rng = Rng(hash_seed(options.seed, 0x43484f53ULL, static_cast<std::uint64_t>(options.robot_id)));
       env.pacing = ChoicePacing(opening_scorer ? opening_scorer->decision_steps() : 1);
     }
+    if (opening_action) {
+      // As `mapless eval` starts each episode's explorers.
+      if (env.opening) {
+        env.opening->reset(options.seed, options.robot_id);
+      } else {
+        env.opening.emplace(options.seed, options.robot_id, opening_choice ? &*opening_choice : nullptr,
+                            experiment.config.exploration().seen().opening_action_steps());
+      }
+    }
     if (options.frontier.on) begin_frontier_episode(env);
   } else {
     env.module.step(ranges, pose);
@@ -218,8 +227,11 @@ bool AgentApp::Impl::act(Env& env, int env_id, std::span<const float> state) {
     a = frontier_move(env);
   } else {
     actor.decide(state, env.core_state, logits, ws);
-    mask_logits<float>(logits, mask);
+    mask_logits<float>(logits, env.opening ? env.opening->mask(mask) : mask);
     a = options.greedy ? argmax<float>(logits) : sample_categorical<float>(logits, rng);
+    if (env.opening)
+      a = static_cast<int>(
+          env.opening->move(a, env.module, std::span<const float, kNumBeams>(env.scan.ranges_m().data(), kNumBeams)));
   }
   if (options.train) {
     float m = logits[0];

@@ -149,6 +149,10 @@ struct Ros2AgentApp::Impl {
     }
     if (!options.openings) {
       actor = value_or_throw(load_policy(path, module.state_size()));
+      if (actor.head.sizes().back() != kNumActions) {
+        throw BuildError(path + ": a policy with the opening action (" + std::to_string(actor.head.sizes().back()) +
+                         " outputs): the ROS 2 agent runs policies of the four moves; mapless-agent runs it");
+      }
       core_state.assign(static_cast<size_t>(actor.core_size()), 0.0f);
       ws.input.assign(static_cast<size_t>(actor.head.inputs()), 0.0f);  // sized once: the decisions allocate nothing
     }

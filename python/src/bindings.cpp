@@ -396,6 +396,11 @@ class Policy {
     }
     auto actor = load_policy(path, size);
     if (!actor.ok()) throw std::invalid_argument(actor.status().message());
+    if (actor->head.sizes().back() != kNumActions) {
+      throw std::invalid_argument(
+          path + ": a policy with the opening action (" + std::to_string(actor->head.sizes().back()) +
+          " outputs): Policy runs policies of the four moves; `mapless eval` and mapless-agent run it");
+    }
     actor_ = std::move(actor).value();
     core_.assign(static_cast<size_t>(actor_.core_size()), 0.0f);
     logits_.assign(kNumActions, 0.0f);

@@ -174,6 +174,23 @@ TEST(Config, TheMemoryOfWhatWasSeenIsCheckedByFieldAndRunsOverDds) {
   e.mutable_exploration()->mutable_seen()->set_viewpoints(32);
   // The DDS samples carry it (an agent checks that a message fits: SeenWire tests).
   EXPECT_TRUE(check_runs_over_dds(e, "exp.pbtxt").is_ok());
+  // The opening action walks to the memory's openings, and its choice goes with it.
+  e.mutable_exploration()->mutable_seen()->set_opening_choice("choice.pbtxt");
+  s = validate_experiment(e, "exp.pbtxt");
+  EXPECT_TRUE(contains(s.message(),
+                       "exploration.seen.opening_choice = \"choice.pbtxt\" chooses for the opening action: set "
+                       "exploration.seen.opening_action = true"))
+      << s.message();
+  e.mutable_exploration()->mutable_seen()->set_opening_action(true);
+  EXPECT_TRUE(validate_experiment(e, "exp.pbtxt").is_ok());
+  e.mutable_exploration()->mutable_seen()->set_viewpoints(0);
+  e.mutable_exploration()->mutable_seen()->set_state_openings(0);
+  e.mutable_exploration()->mutable_seen()->set_state_viewpoints(0);
+  s = validate_experiment(e, "exp.pbtxt");
+  EXPECT_TRUE(contains(s.message(),
+                       "exploration.seen.opening_action = true walks to the memory's openings: set "
+                       "exploration.seen.viewpoints > 0"))
+      << s.message();
 }
 
 TEST(Config, NoMapIsRefused) {

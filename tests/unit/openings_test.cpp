@@ -2,6 +2,7 @@
 // and the hand-made map-free explorer that reads it (`mapless eval --baseline openings`).
 #include <gtest/gtest.h>
 
+#include "mapless/agent/opening_action.hpp"
 #include "mapless/trainer/evaluate.hpp"
 #include "mapless/trainer/openings_policy.hpp"
 #include "test_maps.hpp"
@@ -96,6 +97,91 @@ TEST(OpeningsExplorer, TheSameSeedGivesTheSameEpisodes) {
     EXPECT_EQ(a.per_episode[i].steps, b.per_episode[i].steps);
     EXPECT_EQ(a.per_episode[i].path_length_m, b.per_episode[i].path_length_m);
   }
+}
+
+// An actor with the opening action whose logits are its biases alone: `opening` for the opening
+// action, 0 for the moves (so that the first move, +x, wins among them).
+Actor bias_actor(int state_size, float opening) {
+  Mlp<float> head({state_size, 8, kActionsWithOpening});
+  head.params().setZero();
+  head.bias(1)(kOpeningAction) = opening;
+  return Actor{std::move(head), {}, {}};
+}
+
+// Ten episodes of `policy` on the reference map with two robots and the hand-made explorer's memory.
+EvalSummary on_reference(const std::function<TeamPolicy(int state_size)>& policy, std::uint64_t seed) {
+  auto e = test::default_experiment(2);
+  e.clear_map();
+  e.mutable_world()->set_success_rate(0.93);
+  e.mutable_world()->set_max_path_m(60);
+  prepare_openings_experiment(e);
+  e.mutable_exploration()->mutable_seen()->set_opening_action(true);
+  auto maps = load_map_models({test::source_path("simulator/maps/seed/reference.txt")}, 3.5, 2.0);
+  if (!maps.ok()) throw std::runtime_error(maps.status().message());
+  TeamEnv env(maps.value(), e);
+  auto s = evaluate(env, policy(env.state_size(0)), 10, seed);
+  if (!s.ok()) throw std::runtime_error(s.status().message());
+  return s.value();
+}
+
+void expect_same_episodes(const EvalSummary& a, const EvalSummary& b) {
+  ASSERT_EQ(a.per_episode.size(), b.per_episode.size());
+  for (size_t i = 0; i < a.per_episode.size(); ++i) {
+    EXPECT_EQ(a.per_episode[i].steps, b.per_episode[i].steps) << "episode " << i;
+    EXPECT_EQ(a.per_episode[i].path_length_m, b.per_episode[i].path_length_m) << "episode " << i;
+    EXPECT_EQ(a.per_episode[i].exploration_rate, b.per_episode[i].exploration_rate) << "episode " << i;
+  }
+}
+
+TEST(OpeningAction, GivenAPolicyThatAlwaysTakesItThenItsRobotsWalkAsTheHandMadeExplorer) {
+  // Given the hand-made explorer's episodes,
+  const auto hand = on_reference([](int) { return openings_policy(4); }, 4);
+  // when a network whose opening action always wins runs the same starts, greedily,
+  const auto net = on_reference(
+      [](int n) {
+        return network_policy(std::vector<Actor>{bias_actor(n, 100.0f), bias_actor(n, 100.0f)}, true, 4);
+      },
+      4);
+  // then every episode is the same, step for step: the action is the explorer's move.
+  expect_same_episodes(hand, net);
+  EXPECT_GT(hand.exploration_rate.mean, 0.5);
+}
+
+TEST(OpeningAction, GivenAPolicyThatNeverTakesItThenItMovesAsTheSameNetworkWithoutIt) {
+  // Given a network with the opening action that always loses (masked at -100),
+  const auto with = on_reference(
+      [](int n) {
+        return network_policy(std::vector<Actor>{bias_actor(n, -100.0f), bias_actor(n, -100.0f)}, true, 4);
+      },
+      4);
+  // when the same moves' network without it runs the same starts,
+  const auto without = on_reference(
+      [](int n) {
+        Mlp<float> head({n, 8, kNumActions});
+        head.params().setZero();
+        return network_policy(std::vector<Actor>{Actor{head, {}, {}}, Actor{head, {}, {}}}, true, 4);
+      },
+      4);
+  // then the episodes are the same.
+  expect_same_episodes(with, without);
+}
+
+TEST(OpeningAction, TheMovesStandForThemselvesAndTheMaskAllowsTheOpeningActionAlways) {
+  EXPECT_EQ(policy_mask(0x5, kNumActions), 0x5);
+  EXPECT_EQ(policy_mask(0x5, kActionsWithOpening), 0x15);
+  EXPECT_EQ(policy_mask(0x0, kActionsWithOpening), 0x10);
+  EXPECT_EQ(full_mask(kNumActions), 0xF);
+  EXPECT_EQ(full_mask(kActionsWithOpening), 0x1F);
+  auto e = test::default_experiment(1);
+  prepare_openings_experiment(e);
+  TeamEnv env({test::model_of(test::open_room(20, 10))}, e);
+  env.reset(1);
+  OpeningActions actions(1, 1, nullptr);
+  for (int a = 0; a < kNumActions; ++a) {
+    EXPECT_EQ(actions.move(0, a, env.module(0), env.last().robots[0].scan), static_cast<Action>(a));
+  }
+  const Action opening = actions.move(0, kOpeningAction, env.module(0), env.last().robots[0].scan);
+  EXPECT_TRUE((env.module(0).action_mask() >> static_cast<unsigned>(opening)) & 1u) << "a move the mask allows";
 }
 
 }  // namespace

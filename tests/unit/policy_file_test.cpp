@@ -227,6 +227,45 @@ TEST(PolicyFile, WideningKeepsTheOutputsForZeroExtraInputs) {
   EXPECT_FALSE(restore_network(c->actor(), "actor", other).is_ok());
 }
 
+TEST(PolicyFile, WideningToTheOpeningActionKeepsTheMovesAndStartsItAtZero) {
+  auto c = load_checkpoint(kReference);
+  ASSERT_TRUE(c.ok());
+  auto narrow = actor_of(c.value(), kReference, 108);
+  ASSERT_TRUE(narrow.ok());
+  // Wider in both: 100 more inputs and the fifth output.
+  Mlp<float> wide({208, 64, 64, 5});
+  wide.params().setConstant(3.0f);  // every number it keeps is written
+  ASSERT_TRUE(restore_network_widening(c->actor(), "actor", wide).is_ok());
+  std::vector<float> x(108), xw(208, 0.0f), out(4), outw(5);
+  for (int i = 0; i < 108; ++i)
+    xw[static_cast<size_t>(i)] = x[static_cast<size_t>(i)] = 0.01f * static_cast<float>(i % 37);
+  Mlp<float>::Workspace ws;
+  narrow->forward_one(x, out, ws);
+  wide.forward_one(xw, outw, ws);
+  for (int a = 0; a < 4; ++a) EXPECT_NEAR(out[static_cast<size_t>(a)], outw[static_cast<size_t>(a)], 1e-5);
+  EXPECT_EQ(outw[4], 0.0f);
+  // A network with more outputs than the one it is restored into is refused.
+  Mlp<float> fewer({108, 64, 64, 3});
+  EXPECT_FALSE(restore_network_widening(c->actor(), "actor", fewer).is_ok());
+}
+
+TEST(PolicyFile, AnActorOfOtherThanFourOrFiveOutputsIsRefusedByName) {
+  Rng rng(2);
+  auto c = reference_with_head(108, rng);
+  Mlp<float> head({108, 64, 64, 6});
+  auto* actor = c.mutable_actor();
+  actor->clear_sizes();
+  for (int s : head.sizes()) actor->add_sizes(s);
+  actor->clear_params();
+  actor->mutable_params()->Add(head.params().data(), head.params().data() + head.num_params());
+  std::string bytes;
+  ASSERT_TRUE(c.SerializeToString(&bytes));
+  const auto parsed = parse_checkpoint(bytes, "six.ckpt");
+  ASSERT_FALSE(parsed.ok());
+  EXPECT_TRUE(contains(parsed.status().message(), "six.ckpt: the actor gives 6 outputs, expected 4 (the moves) or 5"))
+      << parsed.status().message();
+}
+
 TEST(PolicyFile, TheActorAloneActsTheSameInASixthOfTheBytes) {
   auto c = load_checkpoint(kReference);
   ASSERT_TRUE(c.ok());

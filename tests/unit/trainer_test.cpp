@@ -588,6 +588,78 @@ TEST(Trainer, APolicyWidensIntoOneThatReadsTheMemoryAndLearnsFromIt) {
   EXPECT_EQ(ckpt->actor().sizes(0), state + 10);
 }
 
+TEST(Trainer, APolicyWidensIntoOneWithTheOpeningActionThatStartsDecidingAsItDidAndLearnsWhenToTakeIt) {
+  // Given a policy trained on the corridor with a memory of what was seen,
+  auto exp = corridor_experiment();
+  exp.config.mutable_world()->set_exploration_radius_m(1.0);
+  exp.config.mutable_train()->set_total_steps(1024);
+  auto* seen = exp.config.mutable_exploration()->mutable_seen();
+  seen->set_viewpoints(8);
+  seen->set_min_gain_m2(0.0);
+  exp.config.mutable_exploration()->set_mask_collision_moves(true);
+  TrainOptions opt;
+  opt.progress = false;
+  opt.out_dir = test::temp_dir();
+  Trainer plain(exp, corridor_map(), opt);
+  ASSERT_TRUE(plain.run().is_ok());
+  EXPECT_EQ(plain.opening_action_share(), 0.0);
+  // when the same experiment with the opening action starts from it,
+  auto with = exp;
+  with.config.mutable_exploration()->mutable_seen()->set_opening_action(true);
+  with.config.mutable_train()->set_total_steps(4096);
+  TrainOptions init;
+  init.progress = false;
+  init.out_dir = test::temp_dir();
+  init.init[0] = opt.out_dir + "/robot0.ckpt";
+  Trainer tuned(with, corridor_map(), init);
+  // then its actor has a fifth output, zero to start with, and the moves' outputs as they were,
+  const auto& head = tuned.learner(0).actor();
+  const int last = head.num_layers() - 1;
+  ASSERT_EQ(head.sizes().back(), kActionsWithOpening);
+  EXPECT_TRUE(head.weight(last).row(kOpeningAction).isZero(0));
+  EXPECT_EQ(head.bias(last)(kOpeningAction), 0.0f);
+  EXPECT_EQ(Eigen::MatrixXf(head.weight(last).topRows(kNumActions)),
+            Eigen::MatrixXf(plain.learner(0).actor().weight(last)));
+  // its robots take the opening action in some steps, and training moves its weights,
+  ASSERT_TRUE(tuned.run().is_ok());
+  EXPECT_GT(tuned.opening_action_share(), 0.0);
+  EXPECT_LT(tuned.opening_action_share(), 1.0);
+  EXPECT_GT(tuned.learner(0).actor().weight(last).row(kOpeningAction).norm(), 0.0f);
+  // and its checkpoint holds five outputs, which an experiment without the action refuses by name.
+  const auto ckpt = load_checkpoint(init.out_dir + "/robot0.ckpt");
+  ASSERT_TRUE(ckpt.ok()) << ckpt.status().message();
+  EXPECT_EQ(ckpt->actor().sizes(ckpt->actor().sizes_size() - 1), kActionsWithOpening);
+  TrainOptions back;
+  back.progress = false;
+  back.init[0] = init.out_dir + "/robot0.ckpt";
+  try {
+    Trainer refused(exp, corridor_map(), back);
+    ADD_FAILURE() << "a policy with the opening action was taken by an experiment without it";
+  } catch (const BuildError& e) {
+    EXPECT_TRUE(contains(e.what(), "a policy of 5 outputs (the opening action)")) << e.what();
+    EXPECT_TRUE(contains(e.what(), "exploration.seen.opening_action")) << e.what();
+  }
+}
+
+TEST(Trainer, TheOpeningActionTrainsTheSameToTheBitWithTheSameSeed) {
+  auto exp = corridor_experiment();
+  exp.config.mutable_world()->set_exploration_radius_m(1.0);
+  exp.config.mutable_train()->set_total_steps(2048);
+  auto* seen = exp.config.mutable_exploration()->mutable_seen();
+  seen->set_viewpoints(8);
+  seen->set_opening_action(true);
+  auto train = [&] {
+    TrainOptions opt;
+    opt.progress = false;
+    Trainer t(exp, corridor_map(), opt);
+    EXPECT_TRUE(t.run().is_ok());
+    return std::pair{Eigen::VectorXf(t.learner(0).actor().params()), t.opening_action_share()};
+  };
+  const auto a = train(), b = train();
+  EXPECT_EQ(a.first, b.first);
+  EXPECT_EQ(a.second, b.second);
+}
+
 TEST(Trainer, ACentralisedCriticSeesTheTeamAndTheActorStaysDecentralised) {
   // Given two robots of one network in a room of two rows, with team.centralized_critic,
   auto exp = corridor_experiment();

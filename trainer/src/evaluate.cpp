@@ -84,34 +84,49 @@ TeamPolicy network_policy(std::vector<Mlp<float>> actors, bool greedy, std::uint
   return network_policy(std::move(team), greedy, seed);
 }
 
-TeamPolicy network_policy(std::vector<Actor> actors, bool greedy, std::uint64_t seed) {
+TeamPolicy network_policy(std::vector<Actor> actors, bool greedy, std::uint64_t seed,
+                          const OpeningScorer* opening_choice, int opening_steps) {
   struct State {
     std::vector<Actor> actors;
     std::vector<Actor::Workspace> ws;
     std::vector<std::vector<float>> core;  // per robot: a recurrent actor's state
     std::vector<Rng> rngs;
-    std::vector<float> logits = std::vector<float>(kNumActions);
+    std::vector<float> logits;
     std::uint32_t episode = 0;  // env.episodes_started() when the cores were last zeroed
+    bool opening = false;       // an actor has the opening action
+    OpeningActions openings;
   };
   auto st = std::make_shared<State>();
   st->actors = std::move(actors);
   st->ws.resize(st->actors.size());
+  int outputs = kNumActions;
   for (size_t r = 0; r < st->actors.size(); ++r) {
     st->rngs.emplace_back(hash_seed(seed, 0x706f6c69ULL, r));
     st->core.emplace_back(static_cast<size_t>(st->actors[r].core_size()), 0.0f);
+    outputs = std::max(outputs, st->actors[r].head.sizes().back());
   }
-  return [st, greedy](const TeamEnv& env, std::span<Action> actions) {
+  st->logits.resize(static_cast<size_t>(outputs));
+  st->opening = outputs > kNumActions;
+  if (st->opening)
+    st->openings = OpeningActions(static_cast<int>(st->actors.size()), seed, opening_choice, opening_steps);
+  return [st, greedy, seed](const TeamEnv& env, std::span<Action> actions) {
     if (env.episodes_started() != st->episode) {
       // A new episode: every recurrent actor starts from a zero state, as in training.
       st->episode = env.episodes_started();
       for (auto& h : st->core) std::fill(h.begin(), h.end(), 0.0f);
+      // Each episode's explorers start as the hand-made explorer's do (openings_policy).
+      if (st->opening) st->openings.reset(seed);
     }
     for (int r = 0; r < env.num_robots(); ++r) {
       const auto ur = static_cast<size_t>(r);
-      st->actors[ur].decide(env.state(r), st->core[ur], st->logits, st->ws[ur]);
-      mask_logits<float>(st->logits, env.module(r).action_mask());
-      const int a = greedy ? argmax<float>(st->logits) : sample_categorical<float>(st->logits, st->rngs[ur]);
-      actions[ur] = static_cast<Action>(a);
+      const int n = st->actors[ur].head.sizes().back();
+      const std::span<float> logits(st->logits.data(), static_cast<size_t>(n));
+      st->actors[ur].decide(env.state(r), st->core[ur], logits, st->ws[ur]);
+      const std::uint8_t moves = env.module(r).action_mask();
+      mask_logits<float>(logits, n > kNumActions ? st->openings.mask(r, moves) : moves);
+      const int a = greedy ? argmax<float>(logits) : sample_categorical<float>(logits, st->rngs[ur]);
+      actions[ur] =
+          st->opening ? st->openings.move(r, a, env.module(r), env.last().robots[ur].scan) : static_cast<Action>(a);
     }
   };
 }

@@ -57,13 +57,17 @@ void int_attribute(onnx::NodeProto* n, const std::string& name, std::int64_t v) 
 
 Result<std::string> actor_onnx(const checkpoint::Checkpoint& ckpt, const std::string& path) {
   const auto& net = ckpt.actor();
-  if (net.sizes_size() < 2 || net.sizes(net.sizes_size() - 1) != kNumActions) {
-    return Status::invalid_argument(path + ": the actor has no layers of " + std::to_string(kNumActions) + " outputs");
+  const int outputs = net.sizes_size() < 2 ? 0 : net.sizes(net.sizes_size() - 1);
+  if (outputs != kNumActions && outputs != kNumActions + 1) {
+    return Status::invalid_argument(path + ": the actor has no layers of " + std::to_string(kNumActions) +
+                                    " outputs (or " + std::to_string(kNumActions + 1) + " with the opening action)");
   }
   onnx::ModelProto model;
   model.set_ir_version(kOnnxIrVersion);
   model.set_producer_name("mapless");
-  model.set_doc_string("the actor of " + path + ": logits of the moves +x, -x, +y, -y");
+  model.set_doc_string(
+      "the actor of " + path + ": logits of the moves +x, -x, +y, -y" +
+      (outputs > kNumActions ? std::string(", then of the opening action (the map-free explorer's move)") : ""));
   auto* opset = model.add_opset_import();
   opset->set_domain("");
   opset->set_version(kOnnxOpset);
@@ -107,12 +111,12 @@ Result<std::string> actor_onnx(const checkpoint::Checkpoint& ckpt, const std::st
     int_attribute(gru, "hidden_size", hd);
     int_attribute(gru, "linear_before_reset", 1);
     node(g, "Squeeze", {"gru_h1", "axis0"}, {"h_next"});
-    tensor_value(g->add_output(), "logits", kNumActions);
+    tensor_value(g->add_output(), "logits", outputs);
     tensor_value(g->add_output(), "h_next", hd);
     head_inputs.push_back("h_next");
     head_in = in + hd;
   } else {
-    tensor_value(g->add_output(), "logits", kNumActions);
+    tensor_value(g->add_output(), "logits", outputs);
   }
   if (ckpt.has_actor_points()) {
     // Deep sets: each set's points (x, y) / kPointScale_m through phi's tanh units, averaged.

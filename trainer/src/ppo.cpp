@@ -48,7 +48,8 @@ void add_losses(const Shards& shards, PpoStats& total) {
 
 // Masks column k of `logits` (the logits of one transition) to the moves in `allowed`.
 void mask_column(Eigen::MatrixXf& logits, Eigen::Index k, std::uint8_t allowed) {
-  if (allowed == 0xF) return;
+  const unsigned every = (1u << logits.rows()) - 1u;
+  if ((allowed & every) == every) return;
   mask_logits<float>({logits.data() + k * logits.rows(), static_cast<size_t>(logits.rows())}, allowed);
 }
 
@@ -97,8 +98,12 @@ void Adam::step(Eigen::VectorXf& params, const Eigen::VectorXf& grad, double lr,
 }
 
 PpoLearner::PpoLearner(int state_size, const config::PpoConfig& config, std::uint64_t seed, int critic_inputs,
-                       std::vector<PointSet> point_sets)
+                       std::vector<PointSet> point_sets, int actions)
     : config_(config), state_size_(state_size) {
+  if (actions != kNumActions && actions != kNumActions + 1) {
+    throw BuildError("an actor of " + std::to_string(actions) + " outputs: " + std::to_string(kNumActions) +
+                     " moves, or one more for the opening action");
+  }
   const int point_features = config.network().point_features();
   if (point_features > 0) {
     if (point_sets.empty())
@@ -118,7 +123,7 @@ PpoLearner::PpoLearner(int state_size, const config::PpoConfig& config, std::uin
   const int core_size = config.network().gru_hidden();
   if (core_size > 0) actor_sizes.front() = state_size + core_size;
   actor_sizes.front() += points_.outputs();
-  actor_sizes.push_back(kNumActions);
+  actor_sizes.push_back(actions);
   critic_sizes.push_back(1);
   actor_ = Mlp<float>(actor_sizes);
   critic_ = Mlp<float>(critic_sizes);

@@ -56,6 +56,7 @@ struct Trainer::Chunk {
   std::vector<std::vector<Action>> actions;  // per environment of the chunk
   std::vector<std::vector<Action>> teacher;  // the teacher's moves, per environment of the chunk
   std::vector<FinishedEpisode> finished;
+  std::int64_t robot_steps = 0, opening_steps = 0;  // this rollout's; with the opening action
   Status status = Status::ok();
 };
 
@@ -99,6 +100,13 @@ Trainer::Trainer(const ExperimentFile& experiment, std::vector<std::shared_ptr<c
     const auto it = options_.init.find(r);
     learners_.push_back(build_learner(experiment_, r, envs_[0].state_size(r), seed_,
                                       it == options_.init.end() ? "" : it->second, critic_size(r)));
+  }
+  actions_ = policy_actions(cfg);
+  if (actions_ > kNumActions) {
+    opening_choice_ = value_or_throw(load_opening_choice(experiment_));
+    const OpeningScorer* choice = opening_choice_ ? &*opening_choice_ : nullptr;
+    const int steps = cfg.exploration().seen().opening_action_steps();
+    for (int e = 0; e < num_envs; ++e) opening_actions_.emplace_back(robots, seed_, choice, steps);
   }
   rollouts_.resize(static_cast<size_t>(robots));
   const int batch = cfg.ppo().rollout_steps() * num_envs;
@@ -183,7 +191,8 @@ std::unique_ptr<PpoLearner> build_learner(const ExperimentFile& experiment, int 
   const auto rc = robot_config(experiment.config, robot);
   auto learner = std::make_unique<PpoLearner>(
       state_size, experiment.config.ppo(), hash_seed(seed, 0x696e6974ULL, static_cast<std::uint64_t>(robot)),
-      critic_inputs, robot_point_sets(experiment.config, robot, experiment.config.world().num_robots()));
+      critic_inputs, robot_point_sets(experiment.config, robot, experiment.config.world().num_robots()),
+      policy_actions(experiment.config));
   // A learning robot starts from the override or robot[r].init; a fixed one runs the override or robot[r].policy.
   std::string init = init_override;
   if (init.empty() && rc.learn() && !rc.init().empty()) init = resolve_experiment_path(experiment, rc.init());
@@ -214,6 +223,12 @@ std::unique_ptr<PpoLearner> build_learner(const ExperimentFile& experiment, int 
                        ": a policy with a point encoder whose actor takes " + std::to_string(ckpt->actor().sizes(0)) +
                        " inputs, the experiment's " + std::to_string(learner->actor().inputs()) +
                        " (only an actor without one widens)");
+    }
+    if (const int outputs = ckpt->actor().sizes(ckpt->actor().sizes_size() - 1);
+        outputs > learner->actor().sizes().back()) {
+      throw BuildError("robot " + std::to_string(robot) + ": " + init + ": a policy of " + std::to_string(outputs) +
+                       " outputs (the opening action), the experiment's actor has " +
+                       std::to_string(learner->actor().sizes().back()) + " (exploration.seen.opening_action)");
     }
     throw_if_error(restore_network_widening(ckpt->actor(), init + ": actor", learner->actor()));
     if (ckpt->has_actor_core())
@@ -296,8 +311,11 @@ Status Trainer::run(const std::atomic<bool>* stop) {
   std::vector<Eigen::MatrixXf> obs(static_cast<size_t>(robots));
   Mlp<float>::Cache critic_cache;
 
-  for (int e = 0; e < num_envs; ++e)
+  for (int e = 0; e < num_envs; ++e) {
     envs_[static_cast<size_t>(e)].reset(hash_seed(seed_, static_cast<std::uint64_t>(e), 0));
+    if (!opening_actions_.empty())
+      opening_actions_[static_cast<size_t>(e)].reset(hash_seed(seed_, static_cast<std::uint64_t>(e), 0));
+  }
   const auto t0 = std::chrono::steady_clock::now();
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   auto last_print = t0;
@@ -319,9 +337,17 @@ Status Trainer::run(const std::atomic<bool>* stop) {
     });
     env_steps_ = base + batch;
     collect_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - collect_t0).count();
-    for (const auto& chunk : chunks_) {
+    std::int64_t rollout_robot_steps = 0, rollout_opening_steps = 0;
+    for (auto& chunk : chunks_) {
       if (!chunk->status.is_ok()) return chunk->status;
+      rollout_robot_steps += chunk->robot_steps;
+      rollout_opening_steps += chunk->opening_steps;
+      chunk->robot_steps = chunk->opening_steps = 0;
     }
+    robot_steps_ += rollout_robot_steps;
+    opening_steps_ += rollout_opening_steps;
+    last_opening_share_ =
+        rollout_robot_steps > 0 ? static_cast<double>(rollout_opening_steps) / rollout_robot_steps : 0.0;
     // The episodes that ended, logged in step, then environment order.
     finished.clear();
     for (auto& chunk : chunks_) {
@@ -443,6 +469,7 @@ Status Trainer::run(const std::atomic<bool>* stop) {
       for (int i = 0; i < k; ++i) ret += episodes_[episodes_.size() - 1 - static_cast<size_t>(i)].returns[0] / k;
       char teacher[48] = "";
       if (teaching()) std::snprintf(teacher, sizeof teacher, "  teacher's move %.2f", agreement);
+      if (actions_ > kNumActions) std::snprintf(teacher, sizeof teacher, "  opening action %.2f", last_opening_share_);
       std::fprintf(stderr,
                    "%ssteps %lld/%lld  %.0f steps/s  ETA %.0f s  episodes %zu  return(20) %.1f  rate(20) %.3f  "
                    "success(20) %.2f%s%s",
@@ -573,8 +600,10 @@ void Trainer::collect(Chunk& chunk, int steps) {
         const int k = columns[static_cast<size_t>(j)];
         const int e = chunk.begin + k;
         if (r >= envs_[static_cast<size_t>(e)].num_robots()) continue;
-        const std::uint8_t allowed = envs_[static_cast<size_t>(e)].module(r).action_mask();
-        if (allowed != 0xF)
+        const std::uint8_t moves = envs_[static_cast<size_t>(e)].module(r).action_mask();
+        const std::uint8_t allowed =
+            opening_actions_.empty() ? moves : opening_actions_[static_cast<size_t>(e)].mask(r, moves);
+        if (allowed != full_mask(actions_))
           mask_logits<float>(
               {logits.data() + static_cast<Eigen::Index>(j) * logits.rows(), static_cast<size_t>(logits.rows())},
               allowed);
@@ -628,6 +657,17 @@ void Trainer::collect(Chunk& chunk, int steps) {
       const auto ue = static_cast<size_t>(e);
       auto& env = envs_[ue];
       const int team = env.num_robots();
+      if (!opening_actions_.empty()) {
+        // The opening action is the explorer's move; the rollout keeps the action the actor took.
+        auto& acts = chunk.actions[static_cast<size_t>(k)];
+        for (int r = 0; r < team; ++r) {
+          const auto ur = static_cast<size_t>(r);
+          chunk.opening_steps += static_cast<int>(acts[ur]) == kOpeningAction ? 1 : 0;
+          ++chunk.robot_steps;
+          acts[ur] =
+              opening_actions_[ue].move(r, static_cast<int>(acts[ur]), env.module(r), env.last().robots[ur].scan);
+        }
+      }
       if (auto s =
               env.step(std::span<const Action>(chunk.actions[static_cast<size_t>(k)]).first(static_cast<size_t>(team)));
           !s.is_ok()) {
@@ -687,7 +727,10 @@ void Trainer::collect(Chunk& chunk, int steps) {
       // Read before the reset, which replaces what `res` refers to.
       episode_start_[ue] = res.done ? 1 : 0;
       if (res.done) {
-        env.reset(hash_seed(seed_, static_cast<std::uint64_t>(e), static_cast<std::uint64_t>(++episode_counter_[ue])));
+        const std::uint64_t episode_seed =
+            hash_seed(seed_, static_cast<std::uint64_t>(e), static_cast<std::uint64_t>(++episode_counter_[ue]));
+        env.reset(episode_seed);
+        if (!opening_actions_.empty()) opening_actions_[ue].reset(episode_seed);
       }
     }
   }

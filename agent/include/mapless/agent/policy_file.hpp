@@ -27,9 +27,10 @@ checkpoint::Checkpoint actor_only(const checkpoint::Checkpoint& ckpt);
 /// Copies a network of the checkpoint into `mlp`; refuses another shape.
 Status restore_network(const checkpoint::Network& net, const std::string& what, Mlp<float>& mlp);
 
-/// As restore_network, but a network with fewer inputs than `mlp` (and otherwise the same
-/// shape) is accepted: its first-layer weights fill the first inputs and the others get zero
-/// weights, so the widened network computes the same outputs while the extra inputs start unused.
+/// As restore_network, but a network with fewer inputs or fewer outputs than `mlp` (and otherwise
+/// the same shape) is accepted: its weights fill the first inputs and outputs and the others get
+/// zero weights and biases, so the widened network computes the same outputs while the extra inputs
+/// start unused and each extra output starts at 0 (an actor's opening action).
 Status restore_network_widening(const checkpoint::Network& net, const std::string& what, Mlp<float>& mlp);
 
 /// Loads the actor of a checkpoint for a robot whose state has `state_size` numbers; refuses a

@@ -8,6 +8,7 @@
 
 #include "mapless/agent/actor.hpp"
 #include "mapless/agent/mlp.hpp"
+#include "mapless/agent/opening_action.hpp"
 #include "mapless/trainer/team_env.hpp"
 
 namespace mapless {
@@ -58,8 +59,12 @@ Status write_record(const record::Episode& record, const std::string& path);
 /// (as in training) or, with `greedy`, the most likely move.
 TeamPolicy network_policy(std::vector<Mlp<float>> actors, bool greedy, std::uint64_t seed);
 /// The same for actors that may be recurrent: each robot's core state starts at zero with every
-/// episode (as in training) and is carried from one decision to the next.
-TeamPolicy network_policy(std::vector<Actor> actors, bool greedy, std::uint64_t seed);
+/// episode (as in training) and is carried from one decision to the next. An actor of
+/// kActionsWithOpening outputs takes the opening action too: the move of the map-free explorer
+/// going to `opening_choice`'s opening (nullptr: the hand rule's), lasting `opening_steps` steps
+/// once taken, as in training; its robots must keep a memory (exploration.seen.viewpoints > 0).
+TeamPolicy network_policy(std::vector<Actor> actors, bool greedy, std::uint64_t seed,
+                          const OpeningScorer* opening_choice = nullptr, int opening_steps = 1);
 
 /// The summary as JSON: {"exploration_rate": {"mean":..,"std":..}, "path_length_m": {...},
 /// "success_rate":.., "collision_rate":.., "wall_collision_rate":.., "robot_collision_rate":..,

@@ -243,9 +243,11 @@ class PpoLearner {
   /// state and an MLP over the state and the core's state. With config.network().point_features()
   /// > 0 a point encoder pools the trajectory points at `point_sets` of the state (see
   /// robot_point_sets) and the actor's MLP reads its features after the state. Throws BuildError
-  /// on bad sizes, and on a point encoder without point sets or with a recurrent core.
+  /// on bad sizes, and on a point encoder without point sets or with a recurrent core. The actor
+  /// has `actions` outputs: kNumActions moves, or one more for the opening action
+  /// (exploration.seen.opening_action).
   PpoLearner(int state_size, const config::PpoConfig& config, std::uint64_t seed, int critic_inputs = 0,
-             std::vector<PointSet> point_sets = {});
+             std::vector<PointSet> point_sets = {}, int actions = kNumActions);
 
   /// Numbers of the robot's state the actor reads (actor().inputs() less the core's state).
   int state_size() const { return state_size_; }

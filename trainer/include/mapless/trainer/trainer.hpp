@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "mapless/agent/opening_action.hpp"
 #include "mapless/common/config.hpp"
 #include "mapless/trainer/ppo.hpp"
 #include "mapless/trainer/team_env.hpp"
@@ -78,6 +79,12 @@ class Trainer {
   /// Wall-clock seconds run() spent collecting rollouts and updating the networks (GAE, the
   /// shared rollout's gathering and the PPO updates), summed over its updates.
   double collect_seconds() const { return collect_s_; }
+  /// With the opening action (exploration.seen.opening_action): the share of robot steps that
+  /// took it, over the run and over the last rollout; 0 without.
+  double opening_action_share() const {
+    return robot_steps_ > 0 ? static_cast<double>(opening_steps_) / static_cast<double>(robot_steps_) : 0.0;
+  }
+  double last_opening_action_share() const { return last_opening_share_; }
   double update_seconds() const { return update_s_; }
 
  private:
@@ -99,6 +106,11 @@ class Trainer {
   std::uint64_t seed_;
   std::int64_t total_steps_;
   std::vector<TeamEnv> envs_;
+  // exploration.seen.opening_action: the actor's outputs (kNumActions, or one more) and, per
+  // environment, the moves its opening action stands for.
+  int actions_ = kNumActions;
+  std::optional<OpeningScorer> opening_choice_;
+  std::vector<OpeningActions> opening_actions_;
   // One per robot, or one for the whole team (team.share_policy), which then learns from every
   // robot's rollout at once (shared_rollout_).
   bool shared_ = false;
@@ -113,6 +125,8 @@ class Trainer {
   std::int64_t env_steps_ = 0;
   std::int64_t updates_ = 0;
   double collect_s_ = 0.0, update_s_ = 0.0;
+  std::int64_t robot_steps_ = 0, opening_steps_ = 0;
+  double last_opening_share_ = 0.0;
   // The updates' minibatch shuffles, per robot (robot 0's for a shared network): robots of their
   // own networks update side by side (update_each), each from its own stream.
   std::vector<Rng> rngs_;
