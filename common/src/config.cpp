@@ -219,6 +219,7 @@ Status validate_experiment(const config::Experiment& e, const std::string& sourc
            std::to_string(seen.state_viewpoints()) + " read a memory: set exploration.seen.viewpoints > 0");
   }
   c.check("exploration.seen.opening_action_steps", seen.opening_action_steps(), '[', 1, 1000, ']');
+  c.check("exploration.seen.opening_action_bias", seen.opening_action_bias(), '[', -20, 20, ']');
   if (seen.viewpoints() == 0 && seen.opening_action()) {
     c.fail(
         "exploration.seen.opening_action = true walks to the memory's openings: set exploration.seen.viewpoints > 0");

@@ -45,7 +45,30 @@ TEST(OnnxExport, MalformedCoresAndShortParametersAreRefusedByName) {
   EXPECT_NE(r.status().message().find("short.ckpt"), std::string::npos);
   auto e = two_layers();
   e.mutable_actor()->set_sizes(2, 5);
-  EXPECT_FALSE(actor_onnx(e, "five.ckpt").ok());
+  EXPECT_FALSE(actor_onnx(e, "five.ckpt").ok());  // 5 outputs, the parameters of 4
+  auto six = two_layers();
+  six.mutable_actor()->set_sizes(2, 6);
+  for (int i = 0; i < 2 * 2 + 2; ++i) six.mutable_actor()->add_params(0.0f);
+  r = actor_onnx(six, "six.ckpt");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("six.ckpt: the actor has no layers of 4 outputs (or 5 with the opening action)"),
+            std::string::npos)
+      << r.status().message();
+}
+
+TEST(OnnxExport, AnActorWithTheOpeningActionGivesFiveLogits) {
+  auto c = two_layers();
+  c.mutable_actor()->set_sizes(2, 5);
+  for (int i = 0; i < 2 + 1; ++i) c.mutable_actor()->add_params(0.0f);  // the fifth output's weights and bias
+  auto model = actor_onnx(c, "five.ckpt");
+  ASSERT_TRUE(model.ok()) << model.status().message();
+  onnx::ModelProto m;
+  ASSERT_TRUE(m.ParseFromString(model.value()));
+  ASSERT_EQ(m.graph().output_size(), 1);
+  const auto& shape = m.graph().output(0).type().tensor_type().shape();
+  ASSERT_GE(shape.dim_size(), 1);
+  EXPECT_EQ(shape.dim(shape.dim_size() - 1).dim_value(), 5);
+  EXPECT_NE(m.doc_string().find("opening action"), std::string::npos);
 }
 
 }  // namespace

@@ -208,14 +208,18 @@ TEST(PolicyFile, ACorruptPointEncoderIsRefusedByName) {
   ASSERT_FALSE(r.ok());
 }
 
-TEST(PolicyFile, WideningKeepsTheOutputsForZeroExtraInputs) {
+// The reference actor widened into one of 208 inputs (100 more, given zeros) and `outputs`
+// outputs, its numbers set to 3 before: its moves' outputs are checked against the reference's on
+// the same state, and every output is returned.
+std::vector<float> widened_outputs(int outputs) {
   auto c = load_checkpoint(kReference);
-  ASSERT_TRUE(c.ok());
+  EXPECT_TRUE(c.ok());
   auto narrow = actor_of(c.value(), kReference, 108);
-  ASSERT_TRUE(narrow.ok());
-  Mlp<float> wide({208, 64, 64, 4});
-  ASSERT_TRUE(restore_network_widening(c->actor(), "actor", wide).is_ok());
-  std::vector<float> x(108), xw(208, 0.0f), out(4), outw(4);
+  EXPECT_TRUE(narrow.ok());
+  Mlp<float> wide({208, 64, 64, outputs});
+  wide.params().setConstant(3.0f);  // every number it keeps is written
+  EXPECT_TRUE(restore_network_widening(c->actor(), "actor", wide).is_ok());
+  std::vector<float> x(108), xw(208, 0.0f), out(4), outw(static_cast<size_t>(outputs));
   for (int i = 0; i < 108; ++i)
     xw[static_cast<size_t>(i)] = x[static_cast<size_t>(i)] = 0.01f * static_cast<float>(i % 37);
   Mlp<float>::Workspace ws;
@@ -223,28 +227,23 @@ TEST(PolicyFile, WideningKeepsTheOutputsForZeroExtraInputs) {
   wide.forward_one(xw, outw, ws);
   for (int a = 0; a < 4; ++a)
     EXPECT_NEAR(out[static_cast<size_t>(a)], outw[static_cast<size_t>(a)], 1e-5);  // sums in another order
+  return outw;
+}
+
+TEST(PolicyFile, WideningKeepsTheOutputsForZeroExtraInputs) {
+  widened_outputs(4);
+  auto c = load_checkpoint(kReference);
+  ASSERT_TRUE(c.ok());
   Mlp<float> other({100, 64, 64, 4});
   EXPECT_FALSE(restore_network(c->actor(), "actor", other).is_ok());
 }
 
 TEST(PolicyFile, WideningToTheOpeningActionKeepsTheMovesAndStartsItAtZero) {
+  // Wider in both: 100 more inputs and the fifth output, which starts at 0.
+  EXPECT_EQ(widened_outputs(5)[4], 0.0f);
+  // A network with more outputs than the one it is restored into is refused.
   auto c = load_checkpoint(kReference);
   ASSERT_TRUE(c.ok());
-  auto narrow = actor_of(c.value(), kReference, 108);
-  ASSERT_TRUE(narrow.ok());
-  // Wider in both: 100 more inputs and the fifth output.
-  Mlp<float> wide({208, 64, 64, 5});
-  wide.params().setConstant(3.0f);  // every number it keeps is written
-  ASSERT_TRUE(restore_network_widening(c->actor(), "actor", wide).is_ok());
-  std::vector<float> x(108), xw(208, 0.0f), out(4), outw(5);
-  for (int i = 0; i < 108; ++i)
-    xw[static_cast<size_t>(i)] = x[static_cast<size_t>(i)] = 0.01f * static_cast<float>(i % 37);
-  Mlp<float>::Workspace ws;
-  narrow->forward_one(x, out, ws);
-  wide.forward_one(xw, outw, ws);
-  for (int a = 0; a < 4; ++a) EXPECT_NEAR(out[static_cast<size_t>(a)], outw[static_cast<size_t>(a)], 1e-5);
-  EXPECT_EQ(outw[4], 0.0f);
-  // A network with more outputs than the one it is restored into is refused.
   Mlp<float> fewer({108, 64, 64, 3});
   EXPECT_FALSE(restore_network_widening(c->actor(), "actor", fewer).is_ok());
 }

@@ -588,14 +588,19 @@ TEST(Trainer, APolicyWidensIntoOneThatReadsTheMemoryAndLearnsFromIt) {
   EXPECT_EQ(ckpt->actor().sizes(0), state + 10);
 }
 
-TEST(Trainer, APolicyWidensIntoOneWithTheOpeningActionThatStartsDecidingAsItDidAndLearnsWhenToTakeIt) {
-  // Given a policy trained on the corridor with a memory of what was seen,
+// The corridor seen from 1 m with a memory of 8 viewpoints, trained for `steps` env steps.
+ExperimentFile corridor_with_memory(int steps) {
   auto exp = corridor_experiment();
   exp.config.mutable_world()->set_exploration_radius_m(1.0);
-  exp.config.mutable_train()->set_total_steps(1024);
-  auto* seen = exp.config.mutable_exploration()->mutable_seen();
-  seen->set_viewpoints(8);
-  seen->set_min_gain_m2(0.0);
+  exp.config.mutable_train()->set_total_steps(steps);
+  exp.config.mutable_exploration()->mutable_seen()->set_viewpoints(8);
+  return exp;
+}
+
+TEST(Trainer, APolicyWidensIntoOneWithTheOpeningActionThatStartsDecidingAsItDidAndLearnsWhenToTakeIt) {
+  // Given a policy trained on the corridor with a memory of what was seen,
+  auto exp = corridor_with_memory(1024);
+  exp.config.mutable_exploration()->mutable_seen()->set_min_gain_m2(0.0);
   exp.config.mutable_exploration()->set_mask_collision_moves(true);
   TrainOptions opt;
   opt.progress = false;
@@ -625,6 +630,15 @@ TEST(Trainer, APolicyWidensIntoOneWithTheOpeningActionThatStartsDecidingAsItDidA
   EXPECT_GT(tuned.opening_action_share(), 0.0);
   EXPECT_LT(tuned.opening_action_share(), 1.0);
   EXPECT_GT(tuned.learner(0).actor().weight(last).row(kOpeningAction).norm(), 0.0f);
+  // A bias set in the experiment starts the new output there.
+  auto biased = with;
+  biased.config.mutable_exploration()->mutable_seen()->set_opening_action_bias(2.5);
+  TrainOptions again = init;
+  again.out_dir = test::temp_dir();
+  again.init[0] = opt.out_dir + "/robot0.ckpt";
+  Trainer started(biased, corridor_map(), again);
+  EXPECT_EQ(started.learner(0).actor().bias(last)(kOpeningAction), 2.5f);
+  EXPECT_TRUE(started.learner(0).actor().weight(last).row(kOpeningAction).isZero(0));
   // and its checkpoint holds five outputs, which an experiment without the action refuses by name.
   const auto ckpt = load_checkpoint(init.out_dir + "/robot0.ckpt");
   ASSERT_TRUE(ckpt.ok()) << ckpt.status().message();
@@ -642,12 +656,8 @@ TEST(Trainer, APolicyWidensIntoOneWithTheOpeningActionThatStartsDecidingAsItDidA
 }
 
 TEST(Trainer, TheOpeningActionTrainsTheSameToTheBitWithTheSameSeed) {
-  auto exp = corridor_experiment();
-  exp.config.mutable_world()->set_exploration_radius_m(1.0);
-  exp.config.mutable_train()->set_total_steps(2048);
-  auto* seen = exp.config.mutable_exploration()->mutable_seen();
-  seen->set_viewpoints(8);
-  seen->set_opening_action(true);
+  auto exp = corridor_with_memory(2048);
+  exp.config.mutable_exploration()->mutable_seen()->set_opening_action(true);
   auto train = [&] {
     TrainOptions opt;
     opt.progress = false;

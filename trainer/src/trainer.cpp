@@ -231,6 +231,12 @@ std::unique_ptr<PpoLearner> build_learner(const ExperimentFile& experiment, int 
                        std::to_string(learner->actor().sizes().back()) + " (exploration.seen.opening_action)");
     }
     throw_if_error(restore_network_widening(ckpt->actor(), init + ": actor", learner->actor()));
+    if (ckpt->actor().sizes(ckpt->actor().sizes_size() - 1) < learner->actor().sizes().back()) {
+      // Widened to the opening action: its bias as the experiment starts it.
+      auto& head = learner->actor();
+      head.bias(head.num_layers() - 1)(kOpeningAction) =
+          static_cast<float>(experiment.config.exploration().seen().opening_action_bias());
+    }
     if (ckpt->has_actor_core())
       throw_if_error(restore_core(ckpt->actor_core(), init + ": recurrent core", learner->core()));
     if (ckpt->has_actor_points())
