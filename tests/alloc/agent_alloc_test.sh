@@ -84,4 +84,13 @@ cfg="$src/tests/data/memory_policy.pbtxt"
 timeout 120 "$bin/mapless-sim" --config "$cfg" --domain "$domain" --episodes 8 > "$work/sim5.log" 2>&1 || { cat "$work/sim5.log"; exit 1; }
 wait "$a" || { echo "the counted agent failed:"; cat "$work/mem.log"; exit 1; }
 check "$work/mem.log" "2 robots, policies that read the memory, 25 % loss"
+# The same with the opening action (its steps handed to each robot's own explorer).
+cfg="$src/tests/data/opening_action_policy.pbtxt"
+"$bin/mapless" train --config "$cfg" --out "$work/opa" > "$work/train.log" 2>&1 || { cat "$work/train.log"; exit 1; }
+"$bin/mapless-agent" --config "$cfg" --domain "$domain" --robot-id 0 --policy "$work/opa/robot0.ckpt" > "$work/a0.log" 2>&1 & pids+=($!)
+"$bin/mapless_agent_counted" --config "$cfg" --domain "$domain" --robot-id 1 --policy "$work/opa/robot1.ckpt" \
+  > "$work/opa.log" 2>&1 & a=$!; pids+=($a)
+timeout 120 "$bin/mapless-sim" --config "$cfg" --domain "$domain" --episodes 16 > "$work/sim6.log" 2>&1 || { cat "$work/sim6.log"; exit 1; }
+wait "$a" || { echo "the counted agent failed:"; cat "$work/opa.log"; exit 1; }
+check "$work/opa.log" "2 robots, policies with the opening action, 25 % loss"
 echo "allocations: the decision loop of mapless-agent allocates nothing of its own after start-up"
