@@ -45,7 +45,12 @@ if (kind === 'eval') {
   }
 } else if (kind === 'train') {
   keys(j, ['experiment', 'env_steps', 'episodes', 'threads', 'wall_s', 'env_steps_per_s', 'load_s', 'collecting_s',
-           'updating_s', 'exploration_rate_last_100', 'success_rate_last_100', 'stopped']);
+           'updating_s', 'exploration_rate_last_100', 'success_rate_last_100', 'opening_action_share',
+           'opening_action_share_last_rollout', 'stopped']);
+  // An experiment without the opening action: no step was the explorer's.
+  if (num(j, 'opening_action_share') !== 0 || num(j, 'opening_action_share_last_rollout') !== 0) {
+    fail(`opening action shares ${j.opening_action_share} / ${j.opening_action_share_last_rollout} without the action`);
+  }
   // Collecting and updating are parts of the loop's wall time.
   if (!(num(j, 'load_s') > 0) || num(j, 'collecting_s') <= 0 || num(j, 'updating_s') <= 0 ||
       j.collecting_s + j.updating_s > j.wall_s) fail(`time split ${j.load_s} / ${j.collecting_s} / ${j.updating_s} of ${j.wall_s}`);
