@@ -74,23 +74,21 @@ grep -q "point_features: 8" "$work/points.pbtxt" || { echo "no point encoder in 
 timeout 120 "$bin/mapless-sim" --config "$cfg" --domain "$domain" --episodes 10 > "$work/sim4.log" 2>&1 || { cat "$work/sim4.log"; exit 1; }
 wait "$a" || { echo "the counted agent failed:"; cat "$work/pts.log"; exit 1; }
 check "$work/pts.log" "1 robot, point encoder"
-# 2 robots whose policies read the memory of what was seen (its nearest openings and viewpoints end
-# the state; trained briefly here), 25 % loss: robot 1 counted.
-cfg="$src/tests/data/memory_policy.pbtxt"
-"$bin/mapless" train --config "$cfg" --out "$work/mem" > "$work/train.log" 2>&1 || { cat "$work/train.log"; exit 1; }
-"$bin/mapless-agent" --config "$cfg" --domain "$domain" --robot-id 0 --policy "$work/mem/robot0.ckpt" > "$work/m0.log" 2>&1 & pids+=($!)
-"$bin/mapless_agent_counted" --config "$cfg" --domain "$domain" --robot-id 1 --policy "$work/mem/robot1.ckpt" \
-  > "$work/mem.log" 2>&1 & a=$!; pids+=($a)
-timeout 120 "$bin/mapless-sim" --config "$cfg" --domain "$domain" --episodes 8 > "$work/sim5.log" 2>&1 || { cat "$work/sim5.log"; exit 1; }
-wait "$a" || { echo "the counted agent failed:"; cat "$work/mem.log"; exit 1; }
-check "$work/mem.log" "2 robots, policies that read the memory, 25 % loss"
+# Two robots trained briefly here on experiment CFG (into DIR), run over DDS for EPISODES episodes
+# with robot 1 counted.
+two_trained_robots() {  # two_trained_robots CFG DIR EPISODES LABEL
+  local cfg="$1" dir="$work/$2"
+  "$bin/mapless" train --config "$cfg" --out "$dir" > "$work/train.log" 2>&1 || { cat "$work/train.log"; exit 1; }
+  "$bin/mapless-agent" --config "$cfg" --domain "$domain" --robot-id 0 --policy "$dir/robot0.ckpt" > "$dir.0.log" 2>&1 & pids+=($!)
+  "$bin/mapless_agent_counted" --config "$cfg" --domain "$domain" --robot-id 1 --policy "$dir/robot1.ckpt" \
+    > "$dir.log" 2>&1 & a=$!; pids+=($a)
+  timeout 120 "$bin/mapless-sim" --config "$cfg" --domain "$domain" --episodes "$3" > "$dir.sim.log" 2>&1 || { cat "$dir.sim.log"; exit 1; }
+  wait "$a" || { echo "the counted agent failed:"; cat "$dir.log"; exit 1; }
+  check "$dir.log" "$4"
+}
+# Policies that read the memory of what was seen (its nearest openings and viewpoints end the
+# state), 25 % loss.
+two_trained_robots "$src/tests/data/memory_policy.pbtxt" mem 8 "2 robots, policies that read the memory, 25 % loss"
 # The same with the opening action (its steps handed to each robot's own explorer).
-cfg="$src/tests/data/opening_action_policy.pbtxt"
-"$bin/mapless" train --config "$cfg" --out "$work/opa" > "$work/train.log" 2>&1 || { cat "$work/train.log"; exit 1; }
-"$bin/mapless-agent" --config "$cfg" --domain "$domain" --robot-id 0 --policy "$work/opa/robot0.ckpt" > "$work/a0.log" 2>&1 & pids+=($!)
-"$bin/mapless_agent_counted" --config "$cfg" --domain "$domain" --robot-id 1 --policy "$work/opa/robot1.ckpt" \
-  > "$work/opa.log" 2>&1 & a=$!; pids+=($a)
-timeout 120 "$bin/mapless-sim" --config "$cfg" --domain "$domain" --episodes 16 > "$work/sim6.log" 2>&1 || { cat "$work/sim6.log"; exit 1; }
-wait "$a" || { echo "the counted agent failed:"; cat "$work/opa.log"; exit 1; }
-check "$work/opa.log" "2 robots, policies with the opening action, 25 % loss"
+two_trained_robots "$src/tests/data/opening_action_policy.pbtxt" opa 16 "2 robots, policies with the opening action, 25 % loss"
 echo "allocations: the decision loop of mapless-agent allocates nothing of its own after start-up"
