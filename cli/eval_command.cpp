@@ -222,6 +222,7 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
     TeamPolicy policy;
     std::string method;
     std::unique_ptr<FrontierMapSharing> map_sharing;  // outlives `policy`, which refers to it
+    std::shared_ptr<OpeningActionTally> opening_tally;  // with the opening action: what it moved
     const bool avoid = avoidance == "on";
     if (baseline == "random") {
       policy = random_walk_policy(seed, n, avoid);
@@ -279,8 +280,9 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
       }
       auto choice = load_opening_choice(experiment.value());
       if (!choice.ok()) return fail(command, choice.status().message(), 1);
+      if (policy_actions(experiment->config) > kNumActions) opening_tally = std::make_shared<OpeningActionTally>();
       policy = network_policy(std::move(actors), greedy, seed, choice->has_value() ? &**choice : nullptr,
-                              experiment->config.exploration().seen().opening_action_steps());
+                              experiment->config.exploration().seen().opening_action_steps(), opening_tally);
       method = greedy ? "policy, greedy" : "policy, sampling";
     }
     // A picture needs the first episode's record: keep records in a temporary folder if none was asked.
@@ -356,12 +358,17 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
         std::printf("none succeeded\n");
       }
     }
+    if (opening_tally && row.empty()) {
+      std::printf("the opening action (the map-free explorer's move) made %.1f %% of the robots' steps\n",
+                  100.0 * opening_tally->share());
+    }
     if (map_sharing && row.empty()) {
       std::printf("bytes a robot sent a tick: %d of trajectory, %.0f of map updates (mean; the largest message %d)\n",
                   s.message_bytes, map_bytes, map_sharing->most_bytes());
     }
     if (!json.empty()) {
       nlohmann::json j = to_json(s);
+      if (opening_tally) j["opening_action_share"] = opening_tally->share();
       if (map_sharing) {
         j["map_bytes_per_robot_per_tick"] = map_bytes;
         j["map_message_most_bytes"] = map_sharing->most_bytes();

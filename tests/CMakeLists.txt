@@ -175,6 +175,18 @@ add_test(NAME cli.eval_refuses_the_opening_action_where_the_experiment_has_none
 set_tests_properties(cli.eval_refuses_the_opening_action_where_the_experiment_has_none PROPERTIES LABELS cli
   FIXTURES_REQUIRED mapless_opening_action_policy
   PASS_REGULAR_EXPRESSION "robot0.ckpt: a policy with the opening action \\(5 outputs\\): run it with an experiment that sets exploration.seen.opening_action")
+add_test(NAME cli.eval_reports_the_share_of_the_opening_action
+  COMMAND mapless eval --config ${PROJECT_SOURCE_DIR}/tests/data/opening_action_policy.pbtxt --episodes 2 --greedy
+          --policy 0=${CMAKE_CURRENT_BINARY_DIR}/opening_action_policy/robot0.ckpt
+          --policy 1=${CMAKE_CURRENT_BINARY_DIR}/opening_action_policy/robot1.ckpt)
+set_tests_properties(cli.eval_reports_the_share_of_the_opening_action PROPERTIES LABELS cli
+  FIXTURES_REQUIRED mapless_opening_action_policy
+  PASS_REGULAR_EXPRESSION "the opening action \\(the map-free explorer's move\\) made [0-9]+\\.[0-9] % of the robots' steps")
+add_test(NAME cli.launch_refuses_to_train_the_opening_action_over_dds
+  COMMAND mapless launch --config ${PROJECT_SOURCE_DIR}/tests/data/opening_action_policy.pbtxt --train --steps 256
+          --out ${CMAKE_CURRENT_BINARY_DIR}/opening_action_launch)
+set_tests_properties(cli.launch_refuses_to_train_the_opening_action_over_dds PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "opening_action_policy.pbtxt: exploration.seen.opening_action: training over DDS does not take the opening action; `mapless train` does")
 add_test(NAME cli.eval_names_a_missing_opening_policy
   COMMAND mapless eval --config ${PROJECT_SOURCE_DIR}/tests/data/seen_memory.pbtxt --episodes 1 --baseline openings
           --openings-policy /nonexistent/opening.pbtxt)
@@ -231,7 +243,7 @@ set_tests_properties(cli.eval_frontier_robots_send_their_maps_and_count_the_byte
   PASS_REGULAR_EXPRESSION "frontier baseline, utility, teammate avoidance, maps sent \\(history 1, keyframe every 20 ticks\\).*bytes a robot sent a tick: [0-9]+ of trajectory, [0-9]+ of map updates \\(mean; the largest message [0-9]+\\)")
 add_test(NAME cli.map_info_names_a_missing_map
   COMMAND mapless map-info ${CMAKE_CURRENT_BINARY_DIR}/no_such_map.yaml)
-set_tests_properties(cli.map_info_names_a_missing_map PROPERTIES LABELS cli WILL_FAIL FALSE
+set_tests_properties(cli.map_info_names_a_missing_map PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "mapless map-info: .*no_such_map.yaml: cannot open map YAML file")
 add_test(NAME cli.eval_without_policy_is_refused
   COMMAND mapless eval --config ${PROJECT_SOURCE_DIR}/tests/data/no_policy.pbtxt --episodes 1)

@@ -123,6 +123,11 @@ Status check_trains_over_dds(const config::Experiment& experiment, const std::st
                                        ": a teacher trains in one process only (mapless train); the DDS agents see no "
                                        "map to run it on (use TEACHER_NONE)");
   }
+  if (experiment.exploration().seen().opening_action()) {
+    return Status::failed_precondition(source +
+                                       ": exploration.seen.opening_action: training over DDS does not take the opening "
+                                       "action; `mapless train` does (its policy then runs in mapless-agent)");
+  }
   return Status::ok();
 }
 

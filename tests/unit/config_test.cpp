@@ -183,6 +183,12 @@ TEST(Config, TheMemoryOfWhatWasSeenIsCheckedByFieldAndRunsOverDds) {
       << s.message();
   e.mutable_exploration()->mutable_seen()->set_opening_action(true);
   EXPECT_TRUE(validate_experiment(e, "exp.pbtxt").is_ok());
+  // Its policy runs over DDS; it trains in one process only.
+  EXPECT_TRUE(check_runs_over_dds(e, "exp.pbtxt").is_ok());
+  s = check_trains_over_dds(e, "exp.pbtxt");
+  EXPECT_TRUE(contains(s.message(),
+                       "exp.pbtxt: exploration.seen.opening_action: training over DDS does not take the opening action"))
+      << s.message();
   e.mutable_exploration()->mutable_seen()->set_viewpoints(0);
   e.mutable_exploration()->mutable_seen()->set_state_openings(0);
   e.mutable_exploration()->mutable_seen()->set_state_viewpoints(0);

@@ -137,23 +137,36 @@ TEST(OpeningAction, GivenAPolicyThatAlwaysTakesItThenItsRobotsWalkAsTheHandMadeE
   // Given the hand-made explorer's episodes,
   const auto hand = on_reference([](int) { return openings_policy(4); }, 4);
   // when a network whose opening action always wins runs the same starts, greedily,
+  auto tally = std::make_shared<OpeningActionTally>();
   const auto net = on_reference(
-      [](int n) {
-        return network_policy(std::vector<Actor>{bias_actor(n, 100.0f), bias_actor(n, 100.0f)}, true, 4);
+      [&tally](int n) {
+        return network_policy(std::vector<Actor>{bias_actor(n, 100.0f), bias_actor(n, 100.0f)}, true, 4, nullptr, 1,
+                              tally);
       },
       4);
-  // then every episode is the same, step for step: the action is the explorer's move.
+  // then every episode is the same, step for step: the action is the explorer's move,
   expect_same_episodes(hand, net);
   EXPECT_GT(hand.exploration_rate.mean, 0.5);
+  // and the tally counts every robot step of every episode as the action's.
+  std::int64_t robot_steps = 0;
+  for (const auto& e : net.per_episode) robot_steps += 2 * e.steps;
+  EXPECT_EQ(tally->robot_steps, robot_steps);
+  EXPECT_EQ(tally->opening_steps, robot_steps);
+  EXPECT_EQ(tally->share(), 1.0);
 }
 
 TEST(OpeningAction, GivenAPolicyThatNeverTakesItThenItMovesAsTheSameNetworkWithoutIt) {
   // Given a network with the opening action that always loses (masked at -100),
+  auto tally = std::make_shared<OpeningActionTally>();
   const auto with = on_reference(
-      [](int n) {
-        return network_policy(std::vector<Actor>{bias_actor(n, -100.0f), bias_actor(n, -100.0f)}, true, 4);
+      [&tally](int n) {
+        return network_policy(std::vector<Actor>{bias_actor(n, -100.0f), bias_actor(n, -100.0f)}, true, 4, nullptr, 1,
+                              tally);
       },
       4);
+  EXPECT_GT(tally->robot_steps, 0);
+  EXPECT_EQ(tally->opening_steps, 0);
+  EXPECT_EQ(tally->share(), 0.0);
   // when the same moves' network without it runs the same starts,
   const auto without = on_reference(
       [](int n) {

@@ -85,7 +85,8 @@ TeamPolicy network_policy(std::vector<Mlp<float>> actors, bool greedy, std::uint
 }
 
 TeamPolicy network_policy(std::vector<Actor> actors, bool greedy, std::uint64_t seed,
-                          const OpeningScorer* opening_choice, int opening_steps) {
+                          const OpeningScorer* opening_choice, int opening_steps,
+                          std::shared_ptr<OpeningActionTally> tally) {
   struct State {
     std::vector<Actor> actors;
     std::vector<Actor::Workspace> ws;
@@ -109,7 +110,7 @@ TeamPolicy network_policy(std::vector<Actor> actors, bool greedy, std::uint64_t 
   st->opening = outputs > kNumActions;
   if (st->opening)
     st->openings = OpeningActions(static_cast<int>(st->actors.size()), seed, opening_choice, opening_steps);
-  return [st, greedy, seed](const TeamEnv& env, std::span<Action> actions) {
+  return [st, greedy, seed, tally](const TeamEnv& env, std::span<Action> actions) {
     if (env.episodes_started() != st->episode) {
       // A new episode: every recurrent actor starts from a zero state, as in training.
       st->episode = env.episodes_started();
@@ -125,6 +126,10 @@ TeamPolicy network_policy(std::vector<Actor> actors, bool greedy, std::uint64_t 
       const std::uint8_t moves = env.module(r).action_mask();
       mask_logits<float>(logits, n > kNumActions ? st->openings.mask(r, moves) : moves);
       const int a = greedy ? argmax<float>(logits) : sample_categorical<float>(logits, st->rngs[ur]);
+      if (tally) {
+        ++tally->robot_steps;
+        tally->opening_steps += a == kOpeningAction ? 1 : 0;
+      }
       actions[ur] =
           st->opening ? st->openings.move(r, a, env.module(r), env.last().robots[ur].scan) : static_cast<Action>(a);
     }

@@ -37,7 +37,7 @@ Status validate_experiment(const config::Experiment& experiment, const std::stri
 Status check_runs_over_dds(const config::Experiment& experiment, const std::string& source);
 
 /// check_runs_over_dds, and what distributed training cannot do: a teacher (ppo.teacher), which
-/// needs the map. Names `source` and the field.
+/// needs the map, and the opening action (exploration.seen.opening_action). Names `source` and the field.
 Status check_trains_over_dds(const config::Experiment& experiment, const std::string& source);
 
 /// Whether load_experiment resolves the maps: a process that never reads a map (an agent on a

@@ -2,6 +2,7 @@
 // Evaluation: N episodes from random distinct starts, summarised as in tables 7.5 / 7.9.
 
 #include <cstdint>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -55,6 +56,15 @@ Result<EvalSummary> evaluate(TeamEnv& env, const TeamPolicy& policy, int episode
 /// Writes a record as text to `path`.
 Status write_record(const record::Episode& record, const std::string& path);
 
+/// The robot steps a network policy decided and those its opening action moved (the steps it
+/// was taken and the steps it lasted), over every episode it ran.
+struct OpeningActionTally {
+  std::int64_t robot_steps = 0;
+  std::int64_t opening_steps = 0;
+  /// opening_steps / robot_steps, 0 before any step.
+  double share() const { return robot_steps > 0 ? static_cast<double>(opening_steps) / static_cast<double>(robot_steps) : 0.0; }
+};
+
 /// A team policy from one actor network per robot: sampling from its categorical distribution
 /// (as in training) or, with `greedy`, the most likely move.
 TeamPolicy network_policy(std::vector<Mlp<float>> actors, bool greedy, std::uint64_t seed);
@@ -63,8 +73,10 @@ TeamPolicy network_policy(std::vector<Mlp<float>> actors, bool greedy, std::uint
 /// kActionsWithOpening outputs takes the opening action too: the move of the map-free explorer
 /// going to `opening_choice`'s opening (nullptr: the hand rule's), lasting `opening_steps` steps
 /// once taken, as in training; its robots must keep a memory (exploration.seen.viewpoints > 0).
+/// With `tally`, every robot step it decides is counted there, and those the opening action moved.
 TeamPolicy network_policy(std::vector<Actor> actors, bool greedy, std::uint64_t seed,
-                          const OpeningScorer* opening_choice = nullptr, int opening_steps = 1);
+                          const OpeningScorer* opening_choice = nullptr, int opening_steps = 1,
+                          std::shared_ptr<OpeningActionTally> tally = nullptr);
 
 /// The summary as JSON: {"exploration_rate": {"mean":..,"std":..}, "path_length_m": {...},
 /// "success_rate":.., "collision_rate":.., "wall_collision_rate":.., "robot_collision_rate":..,
