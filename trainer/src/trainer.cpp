@@ -224,14 +224,14 @@ std::unique_ptr<PpoLearner> build_learner(const ExperimentFile& experiment, int 
                        " inputs, the experiment's " + std::to_string(learner->actor().inputs()) +
                        " (only an actor without one widens)");
     }
-    if (const int outputs = ckpt->actor().sizes(ckpt->actor().sizes_size() - 1);
-        outputs > learner->actor().sizes().back()) {
+    const int outputs = ckpt->actor().sizes(ckpt->actor().sizes_size() - 1);
+    if (outputs > learner->actor().sizes().back()) {
       throw BuildError("robot " + std::to_string(robot) + ": " + init + ": a policy of " + std::to_string(outputs) +
                        " outputs (the opening action), the experiment's actor has " +
                        std::to_string(learner->actor().sizes().back()) + " (exploration.seen.opening_action)");
     }
     throw_if_error(restore_network_widening(ckpt->actor(), init + ": actor", learner->actor()));
-    if (ckpt->actor().sizes(ckpt->actor().sizes_size() - 1) < learner->actor().sizes().back()) {
+    if (outputs < learner->actor().sizes().back()) {
       // Widened to the opening action: its bias as the experiment starts it.
       auto& head = learner->actor();
       head.bias(head.num_layers() - 1)(kOpeningAction) =
