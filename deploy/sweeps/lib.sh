@@ -88,6 +88,20 @@ sweep_validation_rows() {  # sweep_validation_rows ROW
   done
 }
 
+# Calls ROW LABEL MAP ROBOTS KEY for each test map of the map-free tables, KEY naming the row for
+# the memory's targets table: dungeon/test, test1 and test2 alone, the office and the held-out
+# large buildings with 4 robots, the reference map and dungeon/test with 8.
+sweep_test_rows() {  # sweep_test_rows ROW
+  local m="$MAPLESS_ROOT/simulator/maps" spec label map n key
+  for spec in "dungeon/test (32 maps)|$m/dungeon/test|1|dungeon1" "test1|$m/seed/test1.txt|1|test1" \
+              "test2|$m/seed/test2.txt|1|test2" "office 100 x 60|$m/large/office_100x60.txt|4|office4" \
+              "held-out buildings, large (20)|$m/generated/test/large|4|large4" "reference|$m/seed/reference.txt|8|reference8" \
+              "dungeon/test (32 maps)|$m/dungeon/test|8|dungeon8"; do
+    IFS='|' read -r label map n key <<< "$spec"
+    "$1" "$label" "$map" "$n" "$key"
+  done
+}
+
 # The mean path per robot (m) of one `mapless eval --json` summary.
 sweep_path_of() { jq -r '.path_length_m.mean' "$1"; }
 

@@ -13,7 +13,6 @@ source "$(dirname "${BASH_SOURCE[0]}")/../common.sh"
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 sweep_begin openings_learned 50 "${1:-}"
 policy="${2:-$MAPLESS_ROOT/deploy/policies/openings/choice.pbtxt}"
-G="$MAPS/generated"
 sweep_experiment "$X/openings_learned.pbtxt" > "$work/x.pbtxt"
 row() {  # row LABEL MAP ROBOTS [KEY]: the hand rule, the learned choice and frontier on the same starts
   local label="$1" map="$2" n="$3" key="${4:-}"
@@ -42,13 +41,7 @@ row() {  # row LABEL MAP ROBOTS [KEY]: the hand rule, the learned choice and fro
   echo
   echo "| map | robots | method | success | path per robot (m) | exploration rate | walls | robots hit | path ratio |"
   echo "|---|---|---|---|---|---|---|---|---|"
-  for spec in "dungeon/test (32 maps)|$MAPS/dungeon/test|1|dungeon1" "test1|$MAPS/seed/test1.txt|1|test1" \
-              "test2|$MAPS/seed/test2.txt|1|test2" "office 100 x 60|$MAPS/large/office_100x60.txt|4|office4" \
-              "held-out buildings, large (20)|$G/test/large|4|large4" "reference|$MAPS/seed/reference.txt|8|reference8" \
-              "dungeon/test (32 maps)|$MAPS/dungeon/test|8|dungeon8"; do
-    IFS='|' read -r label map n key <<< "$spec"
-    row "$label" "$map" "$n" "$key"
-  done
+  sweep_test_rows row
 } > "$out.tmp"
 
 # The memory's targets beside what this run measured: met (by the learned choice) or by how much
