@@ -44,6 +44,7 @@ ViewpointRouter::ViewpointRouter(float clearance_m) : clearance_m_(clearance_m) 
   // Nodes: at most every viewpoint and opening a memory may keep.
   constexpr size_t kNodes = kMaxSeenMemoryViewpoints + kMaxSeenMemoryOpenings;
   dist_.reserve(kNodes);
+  reach_m_.reserve(kMaxSeenMemoryViewpoints);
   parent_.reserve(kNodes);
   done_.reserve(kNodes);
 }
@@ -56,25 +57,31 @@ void ViewpointRouter::plan(const SeenMemory& memory, Point2 here, std::span<cons
   dist_.assign(n, kInf);
   parent_.assign(n, -1);
   done_.assign(n, false);
+  // Whether p, d metres from viewpoint i, lies well inside its polygon. The largest range first:
+  // the same answer, without the sector's angle for the many far apart (range_towards_m(i, p) is
+  // never above max_range_m(i), and subtracting the clearance keeps the order).
+  reach_m_.resize(static_cast<size_t>(viewpoints_));
+  for (int i = 0; i < viewpoints_; ++i) reach_m_[static_cast<size_t>(i)] = memory.max_range_m(i) - clearance_m_;
+  const auto holds = [&](int i, Point2 p, float d) {
+    return d <= reach_m_[static_cast<size_t>(i)] && d <= memory.range_towards_m(i, p) - clearance_m_;
+  };
   // A viewpoint is reachable from `here` when here lies well inside its polygon (the line between
   // them was seen free from there) or the current scan sees it; an opening when the scan does.
   for (int i = 0; i < viewpoints_; ++i) {
     const Point2 v = memory.viewpoint(i);
     const float d = distance(here, v);
-    if (d <= memory.range_towards_m(i, here) - clearance_m_ || in_line_of_sight(scan_m, here, v))
-      dist_[static_cast<size_t>(i)] = d;
+    if (holds(i, here, d) || in_line_of_sight(scan_m, here, v)) dist_[static_cast<size_t>(i)] = d;
   }
   // And from where the robot stood a few decisions ago (walked[k], k + 1 moves back along a path
   // it walked): near a doorway, the polygons that hold here may lead nowhere while those holding
   // the cell behind it lead on, and the goal would flicker from one decision to the next.
   walked_.assign(walked.begin(), walked.end());
   for (size_t k = 0; k < walked_.size(); ++k) {
-    const float back = static_cast<float>(k + 1) * kCellSizeM;
+    const float back = static_cast<float>(static_cast<double>(k + 1) * kCellSizeM);
     for (int i = 0; i < viewpoints_; ++i) {
       const Point2 v = memory.viewpoint(i);
       const float d = back + distance(walked_[k], v);
-      if (d < dist_[static_cast<size_t>(i)] &&
-          distance(walked_[k], v) <= memory.range_towards_m(i, walked_[k]) - clearance_m_) {
+      if (d < dist_[static_cast<size_t>(i)] && holds(i, walked_[k], distance(walked_[k], v))) {
         dist_[static_cast<size_t>(i)] = d;
         parent_[static_cast<size_t>(i)] = -2 - static_cast<int>(k);
       }
@@ -98,12 +105,18 @@ void ViewpointRouter::plan(const SeenMemory& memory, Point2 here, std::span<cons
     done_[static_cast<size_t>(best)] = true;
     const Point2 vb = memory.viewpoint(best);
     const float db = dist_[static_cast<size_t>(best)];
+    const float reach_b = reach_m_[static_cast<size_t>(best)];
     for (int j = 0; j < viewpoints_; ++j) {
       if (done_[static_cast<size_t>(j)]) continue;
       const Point2 vj = memory.viewpoint(j);
+      // Too far apart for either polygon to hold the other's position, by the squared distance
+      // (a centimetre to spare for its rounding against distance()'s): no edge.
+      const float reach = std::max(reach_b, reach_m_[static_cast<size_t>(j)]) + 0.01f;
+      const float dx = vj.x - vb.x, dy = vj.y - vb.y;
+      if (reach < 0.0f || dx * dx + dy * dy > reach * reach) continue;
       const float d = distance(vb, vj);
       if (db + d >= dist_[static_cast<size_t>(j)]) continue;
-      if (d <= memory.range_towards_m(best, vj) - clearance_m_ || d <= memory.range_towards_m(j, vb) - clearance_m_) {
+      if (holds(best, vj, d) || holds(j, vb, d)) {
         dist_[static_cast<size_t>(j)] = db + d;
         parent_[static_cast<size_t>(j)] = best;
       }
@@ -114,7 +127,7 @@ void ViewpointRouter::plan(const SeenMemory& memory, Point2 here, std::span<cons
       const float da = distance(vb, a);
       const float d = db + da + distance(a, openings[o].position);
       const size_t k = static_cast<size_t>(viewpoints_) + o;
-      if (d < dist_[k] && da <= memory.range_towards_m(best, a) - clearance_m_ + 1e-3f) {
+      if (d < dist_[k] && da <= reach_b + 1e-3f && da <= memory.range_towards_m(best, a) - clearance_m_ + 1e-3f) {
         dist_[k] = d;
         parent_[k] = best;
       }

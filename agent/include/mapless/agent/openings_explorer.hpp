@@ -53,6 +53,7 @@ class ViewpointRouter {
   float clearance_m_;
   int viewpoints_ = 0;
   std::vector<float> dist_;
+  std::vector<float> reach_m_;  // per viewpoint: its largest range less the clearance
   std::vector<int> parent_;  // -1: from here; -2 - k: from walked_[k]
   std::vector<Point2> walked_;
   std::vector<bool> done_;

@@ -79,6 +79,8 @@ class SeenMemory {
   bool free_beyond(int i, int s) const;
   /// Range of viewpoint i's polygon in the direction of `p`, metres (the sector p falls in).
   float range_towards_m(int i, Point2 p) const;
+  /// Largest range of viewpoint i's polygon, metres: no range_towards_m(i, p) is larger.
+  float max_range_m(int i) const { return range_m(max_range_[static_cast<size_t>(i)]); }
   std::span<const Opening> openings() const { return openings_; }
   int opening_capacity() const { return opening_capacity_; }
   float radius_m() const { return radius_m_; }
