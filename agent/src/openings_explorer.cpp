@@ -12,6 +12,7 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr float kLocalMarginM = 0.1f;  // how far past a window cell its beams must reach
+constexpr float kSightMarginM = 0.1f;  // the router's line of sight: in_line_of_sight's default
 
 float distance(Point2 a, Point2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
 
@@ -32,6 +33,14 @@ bool beams_reach(std::span<const float, kNumBeams> scan_m, int b, float d, float
   return true;
 }
 
+// Whether b lies farther than reach_m from a for certain: by the squared distance, with a
+// centimetre to spare for its rounding against distance()'s (true for any b when reach_m < 0).
+bool beyond(Point2 a, Point2 b, float reach_m) {
+  const float r = reach_m + 0.01f;
+  const float dx = b.x - a.x, dy = b.y - a.y;
+  return r < 0.0f || dx * dx + dy * dy > r * r;
+}
+
 }  // namespace
 
 bool in_line_of_sight(std::span<const float, kNumBeams> scan_m, Point2 here, Point2 p, float margin_m) {
@@ -45,6 +54,9 @@ ViewpointRouter::ViewpointRouter(float clearance_m) : clearance_m_(clearance_m) 
   constexpr size_t kNodes = kMaxSeenMemoryViewpoints + kMaxSeenMemoryOpenings;
   dist_.reserve(kNodes);
   reach_m_.reserve(kMaxSeenMemoryViewpoints);
+  by_x_.reserve(kMaxSeenMemoryViewpoints);
+  heap_.reserve(kMaxSeenMemoryViewpoints);
+  heap_at_.reserve(kMaxSeenMemoryViewpoints);
   parent_.reserve(kNodes);
   done_.reserve(kNodes);
 }
@@ -67,10 +79,18 @@ void ViewpointRouter::plan(const SeenMemory& memory, Point2 here, std::span<cons
   };
   // A viewpoint is reachable from `here` when here lies well inside its polygon (the line between
   // them was seen free from there) or the current scan sees it; an opening when the scan does.
+  // (No beam sees farther than the longest: past it and past the polygon's reach, neither holds.)
+  float sight_m = 0.0f;
+  for (const float r : scan_m) {
+    if (!std::isnan(r)) sight_m = std::max(sight_m, r);
+  }
+  // (Nor when within a millimetre, which in_line_of_sight always accepts.)
+  sight_m = std::max(sight_m - kSightMarginM, 0.0f);
   for (int i = 0; i < viewpoints_; ++i) {
     const Point2 v = memory.viewpoint(i);
+    if (beyond(here, v, std::max(reach_m_[static_cast<size_t>(i)], sight_m))) continue;
     const float d = distance(here, v);
-    if (holds(i, here, d) || in_line_of_sight(scan_m, here, v)) dist_[static_cast<size_t>(i)] = d;
+    if (holds(i, here, d) || in_line_of_sight(scan_m, here, v, kSightMarginM)) dist_[static_cast<size_t>(i)] = d;
   }
   // And from where the robot stood a few decisions ago (walked[k], k + 1 moves back along a path
   // it walked): near a doorway, the polygons that hold here may lead nowhere while those holding
@@ -80,6 +100,7 @@ void ViewpointRouter::plan(const SeenMemory& memory, Point2 here, std::span<cons
     const float back = static_cast<float>(static_cast<double>(k + 1) * kCellSizeM);
     for (int i = 0; i < viewpoints_; ++i) {
       const Point2 v = memory.viewpoint(i);
+      if (beyond(walked_[k], v, reach_m_[static_cast<size_t>(i)])) continue;
       const float d = back + distance(walked_[k], v);
       if (d < dist_[static_cast<size_t>(i)] && holds(i, walked_[k], distance(walked_[k], v))) {
         dist_[static_cast<size_t>(i)] = d;
@@ -92,38 +113,48 @@ void ViewpointRouter::plan(const SeenMemory& memory, Point2 here, std::span<cons
       dist_[static_cast<size_t>(viewpoints_) + o] = distance(here, openings[o].position);
     }
   }
-  // Dijkstra over the viewpoints (a few dozen nodes: the quadratic form is the fast one).
-  for (;;) {
-    int best = -1;
-    for (int i = 0; i < viewpoints_; ++i) {
-      if (!done_[static_cast<size_t>(i)] && dist_[static_cast<size_t>(i)] < kInf &&
-          (best < 0 || dist_[static_cast<size_t>(i)] < dist_[static_cast<size_t>(best)])) {
-        best = i;
-      }
-    }
-    if (best < 0) break;
+  // Dijkstra over the viewpoints, the nearest unsettled one first (the lowest index among equals),
+  // each settled one relaxing the viewpoints within its reach or theirs (by x, then exactly).
+  float reach_max = -kInf;
+  by_x_.clear();
+  heap_.clear();
+  heap_at_.assign(static_cast<size_t>(viewpoints_), -1);
+  for (int i = 0; i < viewpoints_; ++i) {
+    reach_max = std::max(reach_max, reach_m_[static_cast<size_t>(i)]);
+    by_x_.emplace_back(memory.viewpoint(i).x, i);
+    if (dist_[static_cast<size_t>(i)] < kInf) heap_update(i);
+  }
+  std::sort(by_x_.begin(), by_x_.end());
+  while (!heap_.empty()) {
+    const int best = heap_pop();
     done_[static_cast<size_t>(best)] = true;
     const Point2 vb = memory.viewpoint(best);
     const float db = dist_[static_cast<size_t>(best)];
     const float reach_b = reach_m_[static_cast<size_t>(best)];
-    for (int j = 0; j < viewpoints_; ++j) {
+    // Every viewpoint that may be linked lies within this of vb along x (and a little more, for
+    // the rounding of the differences below).
+    const float window = std::max(reach_b, reach_max) + 0.02f;
+    if (window < 0.0f) continue;
+    auto first = std::lower_bound(by_x_.begin(), by_x_.end(), std::pair<float, int>(vb.x - window, -1));
+    for (auto it = first; it != by_x_.end() && it->first <= vb.x + window; ++it) {
+      const int j = it->second;
       if (done_[static_cast<size_t>(j)]) continue;
       const Point2 vj = memory.viewpoint(j);
       // Too far apart for either polygon to hold the other's position, by the squared distance
       // (a centimetre to spare for its rounding against distance()'s): no edge.
-      const float reach = std::max(reach_b, reach_m_[static_cast<size_t>(j)]) + 0.01f;
-      const float dx = vj.x - vb.x, dy = vj.y - vb.y;
-      if (reach < 0.0f || dx * dx + dy * dy > reach * reach) continue;
+      if (beyond(vb, vj, std::max(reach_b, reach_m_[static_cast<size_t>(j)]))) continue;
       const float d = distance(vb, vj);
       if (db + d >= dist_[static_cast<size_t>(j)]) continue;
       if (holds(best, vj, d) || holds(j, vb, d)) {
         dist_[static_cast<size_t>(j)] = db + d;
         parent_[static_cast<size_t>(j)] = best;
+        heap_update(j);
       }
     }
     for (size_t o = 0; o < openings.size(); ++o) {
       // From the viewpoint to the opening's anchor, then along the beam that saw the opening.
       const Point2 a = openings[o].anchor;
+      if (beyond(vb, a, reach_b + 1e-3f)) continue;
       const float da = distance(vb, a);
       const float d = db + da + distance(a, openings[o].position);
       const size_t k = static_cast<size_t>(viewpoints_) + o;
@@ -133,6 +164,47 @@ void ViewpointRouter::plan(const SeenMemory& memory, Point2 here, std::span<cons
       }
     }
   }
+}
+
+void ViewpointRouter::heap_update(int i) {
+  // Inserted if absent, then moved up: its distance only ever falls.
+  int at = heap_at_[static_cast<size_t>(i)];
+  if (at < 0) {
+    at = static_cast<int>(heap_.size());
+    heap_.push_back(i);
+  }
+  while (at > 0) {
+    const int up = (at - 1) / 2;
+    if (!heap_before(i, heap_[static_cast<size_t>(up)])) break;
+    heap_[static_cast<size_t>(at)] = heap_[static_cast<size_t>(up)];
+    heap_at_[static_cast<size_t>(heap_[static_cast<size_t>(at)])] = at;
+    at = up;
+  }
+  heap_[static_cast<size_t>(at)] = i;
+  heap_at_[static_cast<size_t>(i)] = at;
+}
+
+int ViewpointRouter::heap_pop() {
+  const int top = heap_.front();
+  heap_at_[static_cast<size_t>(top)] = -1;
+  const int last = heap_.back();
+  heap_.pop_back();
+  if (heap_.empty()) return top;
+  const int size = static_cast<int>(heap_.size());
+  int at = 0;
+  for (;;) {
+    int child = 2 * at + 1;
+    if (child >= size) break;
+    if (child + 1 < size && heap_before(heap_[static_cast<size_t>(child + 1)], heap_[static_cast<size_t>(child)]))
+      ++child;
+    if (!heap_before(heap_[static_cast<size_t>(child)], last)) break;
+    heap_[static_cast<size_t>(at)] = heap_[static_cast<size_t>(child)];
+    heap_at_[static_cast<size_t>(heap_[static_cast<size_t>(at)])] = at;
+    at = child;
+  }
+  heap_[static_cast<size_t>(at)] = last;
+  heap_at_[static_cast<size_t>(last)] = at;
+  return top;
 }
 
 Route ViewpointRouter::route_to_opening(const SeenMemory& memory, int o) const {

@@ -57,6 +57,16 @@ class ViewpointRouter {
   std::vector<int> parent_;  // -1: from here; -2 - k: from walked_[k]
   std::vector<Point2> walked_;
   std::vector<bool> done_;
+  // The viewpoints by x (then index), for the neighbours within reach; Dijkstra's queue, a binary
+  // heap of viewpoints by (distance, index), and each one's place in it (-1: not in it).
+  std::vector<std::pair<float, int>> by_x_;
+  std::vector<int> heap_, heap_at_;
+  void heap_update(int i);
+  int heap_pop();
+  bool heap_before(int a, int b) const {
+    const float da = dist_[static_cast<size_t>(a)], db = dist_[static_cast<size_t>(b)];
+    return da < db || (da == db && a < b);
+  }
   // Appends viewpoint v and its parents back to where the route starts (here or a walked
   // point), then turns route.points round: the route from its start to what was pushed first.
   void push_chain(const SeenMemory& memory, int v, Route& route) const;
