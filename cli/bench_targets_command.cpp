@@ -181,7 +181,8 @@ int bench_targets_command(const std::vector<std::string>& argv) {
               lag_dds_path = "build/bench/train_lag_dds.json", wide_inproc_path = "build/bench/train_wide_inproc.json",
               wide_dds_path = "build/bench/train_wide_dds.json", dds_memory_path = "build/bench/dds_memory.json",
               general_path = "build/bench/train_general.json",
-              general_memory_path = "build/bench/train_general_memory.json";
+              general_memory_path = "build/bench/train_general_memory.json",
+              general_opening_path = "build/bench/train_general_opening.json";
   cli.add_option("--core", core_path, "Google Benchmark JSON of mapless_core_bench (--benchmark_out)")
       ->capture_default_str();
   cli.add_option("--dds", dds_path, "JSON of mapless bench dds --json")->capture_default_str();
@@ -194,6 +195,10 @@ int bench_targets_command(const std::vector<std::string>& argv) {
   cli.add_option(
          "--train-general-memory", general_memory_path,
          "JSON of mapless train --json of deploy/experiments/general_memory.pbtxt (a run of at least 0.5 M env steps)")
+      ->capture_default_str();
+  cli.add_option("--train-general-opening", general_opening_path,
+                 "JSON of mapless train --json of deploy/experiments/general_opening.pbtxt, the fine-tuning of the "
+                 "shipped network with the opening action (a run of at least 0.5 M env steps)")
       ->capture_default_str();
   cli.add_option("--train-inproc", pair_inproc_path,
                  "JSON of mapless train --json of the experiment trained over DDS beside it (--train-dds)")
@@ -229,14 +234,16 @@ int bench_targets_command(const std::vector<std::string>& argv) {
                  lag_inproc = nlohmann::json::object(), lag_dds = nlohmann::json::object(),
                  wide_inproc = nlohmann::json::object(), wide_dds = nlohmann::json::object(),
                  dds_memory = nlohmann::json::array(), python = nlohmann::json::object(),
-                 general = nlohmann::json::object(), general_memory = nlohmann::json::object();
+                 general = nlohmann::json::object(), general_memory = nlohmann::json::object(),
+                 general_opening = nlohmann::json::object();
   for (auto [path, into] : {std::pair{&core_path, &core}, std::pair{&dds_path, &dds}, std::pair{&train_path, &train},
                             std::pair{&world_path, &world}, std::pair{&dds_envs_path, &dds_envs},
                             std::pair{&pair_inproc_path, &pair_inproc}, std::pair{&pair_dds_path, &pair_dds},
                             std::pair{&lag_inproc_path, &lag_inproc}, std::pair{&lag_dds_path, &lag_dds},
                             std::pair{&wide_inproc_path, &wide_inproc}, std::pair{&wide_dds_path, &wide_dds},
                             std::pair{&dds_memory_path, &dds_memory}, std::pair{&python_path, &python},
-                            std::pair{&general_path, &general}, std::pair{&general_memory_path, &general_memory}}) {
+                            std::pair{&general_path, &general}, std::pair{&general_memory_path, &general_memory},
+                            std::pair{&general_opening_path, &general_opening}}) {
     if (!std::filesystem::exists(*path)) {
       std::cerr << "mapless bench targets: " << *path << " does not exist (its rows say not measured)\n";
       continue;
@@ -251,7 +258,7 @@ int bench_targets_command(const std::vector<std::string>& argv) {
   // Both files are read into plain tables before anything is printed: a layout error names its file.
   std::map<std::string, CoreRun> runs;
   DdsTables dds_tables;
-  std::optional<TrainRun> train_run, general_run, general_memory_run;
+  std::optional<TrainRun> train_run, general_run, general_memory_run, general_opening_run;
   std::map<int, WorldFigures> world_table;
   std::optional<TrajectoryBytes> bytes_without, bytes_with;
   const std::string* reading = &core_path;
@@ -269,6 +276,8 @@ int bench_targets_command(const std::vector<std::string>& argv) {
     general_run = train_of(general);
     reading = &general_memory_path;
     general_memory_run = train_of(general_memory);
+    reading = &general_opening_path;
+    general_opening_run = train_of(general_opening);
     reading = &world_path;
     world_table = world_runs(world);
     reading = &dds_memory_path;
@@ -462,6 +471,38 @@ int bench_targets_command(const std::vector<std::string>& argv) {
       "training the general explorer with the memory of what was seen (deploy/experiments/general_memory.pbtxt), "
       "90 M env steps (projected)",
       general_memory_run, "general_memory", 500'000);
+  {
+    // The shipped network with the opening action, its whole recipe: the general explorer's 90 M
+    // steps (projected as above), then general_opening.pbtxt's fine-tuning of it, 1 M steps.
+    const std::string what =
+        "training the shipped network with the opening action, its whole recipe: general.pbtxt's 90 M env steps "
+        "(projected), then general_opening.pbtxt's 1 M";
+    const auto usable = [](const std::optional<TrainRun>& run, const std::string& experiment, std::int64_t least) {
+      return run && run->experiment == experiment && run->env_steps >= least;
+    };
+    if (!usable(general_run, "general", 4'000'000) || !usable(general_opening_run, "general_opening", 500'000)) {
+      row(what,
+          !usable(general_run, "general", 4'000'000) ? "not measured (no usable run of general.pbtxt)"
+                                                     : "not measured (no run of general_opening.pbtxt of 0.5 M steps)",
+          "<= 25 min", "");
+    } else {
+      const double general_min =
+          (general_run->load_s + general_run->wall_s * 9e7 / static_cast<double>(general_run->env_steps)) / 60.0;
+      const double opening_min =
+          (general_opening_run->load_s +
+           general_opening_run->wall_s * 1e6 / static_cast<double>(general_opening_run->env_steps)) /
+          60.0;
+      const double minutes = general_min + opening_min;
+      row(what,
+          fmt("%.1f min", minutes) + " (the general explorer " + fmt("%.1f", general_min) +
+              ", the opening action's fine-tuning " + fmt("%.1f", opening_min) + " min)",
+          "<= 25 min", minutes <= 25.0 ? "yes" : "**no**");
+      if (minutes > 25.0) {
+        why.push_back(what + ": the general explorer's run alone is " + fmt("%.1f", general_min) + " of its " +
+                      fmt("%.1f", minutes) + " min");
+      }
+    }
+  }
   const auto& dds_table = dds_tables.ticks;
   const auto& raw_table = dds_tables.raw;
   for (const auto& [agents, target] : {std::pair{2, 5000.0}, std::pair{8, 1500.0}}) {

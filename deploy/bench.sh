@@ -8,7 +8,11 @@
 # about 3 minutes here, projected to its 90 M; JSON in build/bench/train_general.json; GENERAL=0
 # skips it), then the same with the memory of what was seen (deploy/experiments/general_memory.pbtxt,
 # GENERAL_MEMORY_STEPS env steps, default 1,000,000, about 2.5 minutes here, projected to the same
-# 90 M; JSON in build/bench/train_general_memory.json; GENERAL_MEMORY=0 skips it), then the two-robot reference experiment
+# 90 M; JSON in build/bench/train_general_memory.json; GENERAL_MEMORY=0 skips it), then the
+# shipped network's fine-tuning with the opening action (deploy/experiments/general_opening.pbtxt,
+# GENERAL_OPENING_STEPS env steps, default its 1,000,000, about 4.5 minutes here, added to the general
+# run's projection: the shipped network's whole recipe; JSON in build/bench/train_general_opening.json;
+# GENERAL_OPENING=0 skips it), then the two-robot reference experiment
 # trained in one process and over DDS side by side (PAIR_STEPS env steps each, default 200,000;
 # TRAIN_PAIR=0 skips it), then large maps (mapless bench world: mapless eval
 # on open 1,000 x 1,000 and 4,000 x 4,000 maps, wall time and peak memory; JSON in
@@ -59,6 +63,8 @@ bench_train train_json "${TRAIN:-1}" reference.pbtxt "${TRAIN_STEPS:-10240000}" 
 bench_train general_json "${GENERAL:-1}" general.pbtxt "${GENERAL_STEPS:-6000000}" "$MAPLESS_BUILD/bench/train_general.json"
 bench_train general_memory_json "${GENERAL_MEMORY:-1}" general_memory.pbtxt "${GENERAL_MEMORY_STEPS:-1000000}" \
   "$MAPLESS_BUILD/bench/train_general_memory.json"
+bench_train general_opening_json "${GENERAL_OPENING:-1}" general_opening.pbtxt "${GENERAL_OPENING_STEPS:-1000000}" \
+  "$MAPLESS_BUILD/bench/train_general_opening.json"
 # Distributed training beside in-process training of the same experiment (TRAIN_PAIR=0 skips it).
 pair_inproc="$MAPLESS_BUILD/bench/train_pair_inproc.json" pair_dds="$MAPLESS_BUILD/bench/train_pair_dds.json"
 lag_inproc="$MAPLESS_BUILD/bench/train_lag_inproc.json" lag_dds="$MAPLESS_BUILD/bench/train_lag_dds.json"
@@ -112,6 +118,6 @@ else
   python_json="(skipped: PYTHON=0 or no Python module in this build)"
 fi
 echo
-"$MAPLESS_BUILD/bin/mapless" bench targets --core "$out" --dds "$dds_json" --train "$train_json" --train-general "$general_json" --train-general-memory "$general_memory_json" --world "$world_json" --python "$python_json" \
+"$MAPLESS_BUILD/bin/mapless" bench targets --core "$out" --dds "$dds_json" --train "$train_json" --train-general "$general_json" --train-general-memory "$general_memory_json" --train-general-opening "$general_opening_json" --world "$world_json" --python "$python_json" \
   --dds-envs "${dds_json%dds.json}dds_envs.json" --train-inproc "$pair_inproc" --train-dds "$pair_dds" \
   --train-lag-inproc "$lag_inproc" --train-lag-dds "$lag_dds" --train-wide-inproc "$wide_inproc" --train-wide-dds "$wide_dds"

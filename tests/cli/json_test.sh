@@ -58,6 +58,21 @@ echo '{"experiment": "general", "env_steps": 6000000, "wall_s": 120, "threads": 
   "updating_s": 66}' > "$work/general_slow.json"
 "$bin/mapless" bench targets --core "$work/core.json" --train-general "$work/general_slow.json" > "$work/general.txt"
 grep -E '^\| training the general explorer .* \| 30.2 min .* \| \*\*no\*\* \|$' "$work/general.txt"
+# The shipped network with the opening action: the general run projected, then its fine-tuning's
+# 1 M steps (loading once); missing, that row is not measured.
+opening_row="| training the shipped network with the opening action, its whole recipe: general.pbtxt's 90 M env steps (projected), then general_opening.pbtxt's 1 M"
+echo '{"experiment": "general_opening", "env_steps": 1000000, "wall_s": 240, "threads": 2, "load_s": 12, "collecting_s": 225,
+  "updating_s": 15}' > "$work/general_opening.json"
+"$bin/mapless" bench targets --core "$work/core.json" --train-general "$work/general_fast.json" \
+  --train-general-opening "$work/general_opening.json" > "$work/opening.txt"
+grep -F "$opening_row | 24.4 min (the general explorer 20.2, the opening action's fine-tuning 4.2 min) | <= 25 min | yes |" "$work/opening.txt"
+"$bin/mapless" bench targets --core "$work/core.json" --train-general "$work/general_slow.json" \
+  --train-general-opening "$work/general_opening.json" > "$work/opening.txt"
+grep -F "$opening_row | 34.4 min (the general explorer 30.2, the opening action's fine-tuning 4.2 min) | <= 25 min | **no** |" "$work/opening.txt"
+grep -F -- "- ${opening_row#| }: the general explorer's run alone is 30.2 of its 34.4 min" "$work/opening.txt"
+"$bin/mapless" bench targets --core "$work/core.json" --train-general "$work/general_slow.json" \
+  --train-general-opening "$work/nonexistent.json" > "$work/opening.txt" 2> /dev/null
+grep -F "$opening_row | not measured (no run of general_opening.pbtxt of 0.5 M steps) | <= 25 min |" "$work/opening.txt"
 grep -F -- "- training the general explorer (deploy/experiments/general.pbtxt), 90 M env steps (projected): 55 % of the loop is PPO's update" "$work/general.txt"
 echo '{"experiment": "reference", "env_steps": 6000000, "wall_s": 120, "threads": 2}' > "$work/general_other.json"
 "$bin/mapless" bench targets --core "$work/core.json" --train-general "$work/general_other.json" > "$work/general.txt"
