@@ -98,5 +98,25 @@ if [ "$qemu_ok" = 1 ]; then
   run "map-free explorer, learned choice of opening, aarch64 under qemu-user (emulated)" 1024 1 qemu-aarch64-static \
     -E "LD_PRELOAD=$xbuild/tests/libmapless_qemu_shim.so" "$xbuild/bin/mapless-agent" --baseline openings --openings-policy "$choice"
 fi
+# The general network with the memory of what was seen in its state and the opening action
+# (general_opening.pbtxt on the reference map alone): its own decisions and, when it hands a step
+# over, the map-free explorer's with the learned choice.
+awk -v root="$MAPLESS_ROOT" '
+  /^map: / { if (!done) print "map: \"" root "/simulator/maps/seed/reference.txt\""; done = 1; next }
+  /^generated_maps \{/ { skip = 1; next }
+  skip && /^\}/ { skip = 0; next }
+  skip { next }
+  { gsub(/"\.\.\/policies/, "\"" root "/deploy/policies"); print }' "$MAPLESS_ROOT/deploy/experiments/general_opening.pbtxt" > "$work/opening.pbtxt"
+policy="$MAPLESS_ROOT/deploy/policies/general_opening/robot0.ckpt"
+echo "| policy file general_opening/robot0.ckpt (the general network reading the memory, with the opening action; training checkpoint) | $(( $(stat -c %s "$policy") / 1024 )) KiB |"
+"$bin/mapless" export-policy --in "$policy" --out "$work/opening.policy" > /dev/null
+echo "| the same, actor only (\`mapless export-policy\`) | $(( $(stat -c %s "$work/opening.policy") / 1024 )) KiB |"
+reference_cfg="$cfg" cfg="$work/opening.pbtxt"
+run "general network with the memory and the opening action, x86-64, the unit's LimitSTACK=1M and MALLOC_ARENA_MAX=1" 1024 1 "$bin/mapless-agent"
+if [ "$qemu_ok" = 1 ]; then
+  run "general network with the memory and the opening action, aarch64 under qemu-user (emulated)" 1024 1 qemu-aarch64-static \
+    -E "LD_PRELOAD=$xbuild/tests/libmapless_qemu_shim.so" "$xbuild/bin/mapless-agent"
+fi
+cfg="$reference_cfg"
 echo
 echo "footprint: $episodes episodes of the 1-robot reference run per row, $(nproc) cores, $(uname -m), $(date -u +%Y-%m-%d)"
