@@ -5,7 +5,8 @@
 # bytes each robot broadcasts per tick. The hand rule (`--baseline openings`) and the shipped
 # learned choice of opening (`--openings-policy`, greedy) on the experiment openings_learned.pbtxt (3,000 steps and 200 m a robot), the validation families
 # only: the small one (100 buildings of 36 x 24 to 48 x 30) and the wide one (20 buildings of
-# 40 x 30 to 120 x 80), one robot and four.
+# 40 x 30 to 120 x 80), one robot and four, and the large one (40 buildings of 100 x 60 to
+# 120 x 80) with four.
 # Writes docs/results/memory_curve.md and the section of docs/experiments.md between the
 # memory_curve markers.
 # Usage: deploy/sweeps/memory_curve.sh [EPISODES [POLICY]]   (default 50 episodes a row; POLICY
@@ -27,7 +28,7 @@ declare -A bytes  # K/B: the bytes of a team's message, whatever the family and 
   echo
   echo "| family | robots | viewpoints K | bytes per robot per tick | hand rule: success | path (m) | ratio | learned choice: success | path (m) | ratio |"
   echo "|---|---|---|---|---|---|---|---|---|---|"
-  for spec in "validation_small|1" "validation_small|4" "validation|1" "validation|4"; do
+  for spec in "validation_small|1" "validation_small|4" "validation|1" "validation|4" "validation_large|4"; do
     IFS='|' read -r family n <<< "$spec"
     echo "  $family, $n robot(s): frontier" >&2
     "$M" eval --config "$work/f.pbtxt" --map "$G/$family" --robots "$n" --episodes "$episodes" --baseline frontier --json "$work/f.json" > /dev/null
