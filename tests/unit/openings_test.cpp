@@ -2,7 +2,13 @@
 // and the hand-made map-free explorer that reads it (`mapless eval --baseline openings`).
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+#include <span>
+#include <vector>
+
 #include "mapless/agent/opening_action.hpp"
+#include "mapless/agent/openings_explorer.hpp"
 #include "mapless/trainer/evaluate.hpp"
 #include "mapless/trainer/openings_policy.hpp"
 #include "test_maps.hpp"
@@ -87,6 +93,106 @@ TEST(OpeningsExplorer, GivenTwoRobotsThenTheyNeverCollideWithEachOther) {
   const auto s = openings_on("simulator/maps/seed/reference.txt", 2, 2);
   EXPECT_EQ(s.robot_collision_rate, 0.0);
   EXPECT_EQ(s.wall_collision_rate, 0.0);
+}
+
+// The router's distances as the plain quadratic Dijkstra computes them: every pair of viewpoints
+// asked for an edge, the nearest unsettled viewpoint found by a linear search (the lowest index
+// among equals). The router skips pairs and points out of reach; it must give the same floats.
+std::vector<float> plain_router_distances(const SeenMemory& m, Point2 here, std::span<const float, kNumBeams> scan,
+                                          std::span<const Point2> walked, float clearance_m = 0.2f) {
+  const auto dist = [](Point2 a, Point2 b) { return std::hypot(a.x - b.x, a.y - b.y); };
+  const int v = m.viewpoint_count();
+  const auto openings = m.openings();
+  std::vector<float> d(static_cast<size_t>(v) + openings.size(), std::numeric_limits<float>::infinity());
+  std::vector<bool> done(d.size(), false);
+  for (int i = 0; i < v; ++i) {
+    const float di = dist(here, m.viewpoint(i));
+    if (di <= m.range_towards_m(i, here) - clearance_m || in_line_of_sight(scan, here, m.viewpoint(i)))
+      d[static_cast<size_t>(i)] = di;
+  }
+  for (size_t k = 0; k < walked.size(); ++k) {
+    const float back = static_cast<float>(static_cast<double>(k + 1) * kCellSizeM);
+    for (int i = 0; i < v; ++i) {
+      const float dw = dist(walked[k], m.viewpoint(i));
+      if (back + dw < d[static_cast<size_t>(i)] && dw <= m.range_towards_m(i, walked[k]) - clearance_m)
+        d[static_cast<size_t>(i)] = back + dw;
+    }
+  }
+  for (size_t o = 0; o < openings.size(); ++o) {
+    if (in_line_of_sight(scan, here, openings[o].position)) d[static_cast<size_t>(v) + o] = dist(here, openings[o].position);
+  }
+  for (;;) {
+    int b = -1;
+    for (int i = 0; i < v; ++i) {
+      const auto u = static_cast<size_t>(i);
+      if (!done[u] && d[u] < std::numeric_limits<float>::infinity() && (b < 0 || d[u] < d[static_cast<size_t>(b)])) b = i;
+    }
+    if (b < 0) break;
+    done[static_cast<size_t>(b)] = true;
+    const Point2 vb = m.viewpoint(b);
+    const float db = d[static_cast<size_t>(b)];
+    for (int j = 0; j < v; ++j) {
+      const auto u = static_cast<size_t>(j);
+      if (done[u]) continue;
+      const float dj = dist(vb, m.viewpoint(j));
+      if (db + dj >= d[u]) continue;
+      if (dj <= m.range_towards_m(b, m.viewpoint(j)) - clearance_m || dj <= m.range_towards_m(j, vb) - clearance_m)
+        d[u] = db + dj;
+    }
+    for (size_t o = 0; o < openings.size(); ++o) {
+      const Point2 a = openings[o].anchor;
+      const float da = dist(vb, a);
+      const float to = db + da + dist(a, openings[o].position);
+      const size_t k = static_cast<size_t>(v) + o;
+      if (to < d[k] && da <= m.range_towards_m(b, a) - clearance_m + 1e-3f) d[k] = to;
+    }
+  }
+  return d;
+}
+
+TEST(ViewpointRouter, ItsDistancesAreThePlainDijkstrasToTheBitOnAWalkedMemory) {
+  // Given memories of 256 viewpoints filled by two robots of the hand-made explorer in the
+  // 100 x 60 office (their own scans and each other's messages),
+  auto e = test::default_experiment(2);
+  e.clear_map();
+  prepare_openings_experiment(e);
+  e.mutable_exploration()->mutable_seen()->set_viewpoints(256);
+  auto maps = load_map_models({test::source_path("simulator/maps/large/office_100x60.txt")}, 3.5, 2.0);
+  ASSERT_TRUE(maps.ok()) << maps.status().message();
+  TeamEnv env(maps.value(), e);
+  env.reset(5);
+  const TeamPolicy policy = openings_policy(5);
+  std::vector<Action> actions(2);
+  ViewpointRouter router;
+  int checked = 0, linked = 0;
+  for (int t = 0; t < 400 && !env.last().done; ++t) {
+    policy(env, actions);
+    ASSERT_TRUE(env.step(actions).ok());
+    if (t % 20 != 19) continue;
+    // when the router plans from each robot's position, its scan and a few points it walked before,
+    for (int r = 0; r < 2; ++r) {
+      const SeenMemory& m = *env.module(r).seen_memory();
+      const auto& traj = env.module(r).trajectory();
+      const Point2 here = traj.point(0);
+      std::vector<Point2> walked;
+      for (int k = 1; k < std::min(traj.size(), 4); ++k) walked.push_back(traj.point(k));
+      const auto scan = std::span<const float, kNumBeams>(env.last().robots[static_cast<size_t>(r)].scan);
+      router.plan(m, here, scan, walked);
+      // then every viewpoint's and opening's distance is the plain search's, float for float.
+      const auto want = plain_router_distances(m, here, scan, walked);
+      for (int i = 0; i < m.viewpoint_count(); ++i) {
+        EXPECT_EQ(router.viewpoint_distance_m(i), want[static_cast<size_t>(i)]) << "step " << t << ", viewpoint " << i;
+        linked += router.viewpoint_distance_m(i) < std::numeric_limits<float>::infinity() ? 1 : 0;
+      }
+      for (size_t o = 0; o < m.openings().size(); ++o) {
+        EXPECT_EQ(router.opening_distance_m(static_cast<int>(o)), want[static_cast<size_t>(m.viewpoint_count()) + o])
+            << "step " << t << ", opening " << o;
+      }
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 40) << "the episode ended before 400 steps";
+  EXPECT_GT(linked, 1000) << "routes were found, not only infinities compared";
 }
 
 TEST(OpeningsExplorer, TheSameSeedGivesTheSameEpisodes) {
