@@ -236,14 +236,14 @@ int bench_targets_command(const std::vector<std::string>& argv) {
                  dds_memory = nlohmann::json::array(), python = nlohmann::json::object(),
                  general = nlohmann::json::object(), general_memory = nlohmann::json::object(),
                  general_opening = nlohmann::json::object();
-  for (auto [path, into] : {std::pair{&core_path, &core}, std::pair{&dds_path, &dds}, std::pair{&train_path, &train},
-                            std::pair{&world_path, &world}, std::pair{&dds_envs_path, &dds_envs},
-                            std::pair{&pair_inproc_path, &pair_inproc}, std::pair{&pair_dds_path, &pair_dds},
-                            std::pair{&lag_inproc_path, &lag_inproc}, std::pair{&lag_dds_path, &lag_dds},
-                            std::pair{&wide_inproc_path, &wide_inproc}, std::pair{&wide_dds_path, &wide_dds},
-                            std::pair{&dds_memory_path, &dds_memory}, std::pair{&python_path, &python},
-                            std::pair{&general_path, &general}, std::pair{&general_memory_path, &general_memory},
-                            std::pair{&general_opening_path, &general_opening}}) {
+  for (auto [path, into] :
+       {std::pair{&core_path, &core}, std::pair{&dds_path, &dds}, std::pair{&train_path, &train},
+        std::pair{&world_path, &world}, std::pair{&dds_envs_path, &dds_envs},
+        std::pair{&pair_inproc_path, &pair_inproc}, std::pair{&pair_dds_path, &pair_dds},
+        std::pair{&lag_inproc_path, &lag_inproc}, std::pair{&lag_dds_path, &lag_dds},
+        std::pair{&wide_inproc_path, &wide_inproc}, std::pair{&wide_dds_path, &wide_dds},
+        std::pair{&dds_memory_path, &dds_memory}, std::pair{&python_path, &python}, std::pair{&general_path, &general},
+        std::pair{&general_memory_path, &general_memory}, std::pair{&general_opening_path, &general_opening}}) {
     if (!std::filesystem::exists(*path)) {
       std::cerr << "mapless bench targets: " << *path << " does not exist (its rows say not measured)\n";
       continue;

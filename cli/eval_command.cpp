@@ -221,7 +221,7 @@ int eval_command(const std::vector<std::string>& argv, bool random_walk) {
     const int n = env.num_robots();
     TeamPolicy policy;
     std::string method;
-    std::unique_ptr<FrontierMapSharing> map_sharing;  // outlives `policy`, which refers to it
+    std::unique_ptr<FrontierMapSharing> map_sharing;    // outlives `policy`, which refers to it
     std::shared_ptr<OpeningActionTally> opening_tally;  // with the opening action: what it moved
     const bool avoid = avoidance == "on";
     if (baseline == "random") {

@@ -186,8 +186,8 @@ TEST(Config, TheMemoryOfWhatWasSeenIsCheckedByFieldAndRunsOverDds) {
   // Its policy runs over DDS; it trains in one process only.
   EXPECT_TRUE(check_runs_over_dds(e, "exp.pbtxt").is_ok());
   s = check_trains_over_dds(e, "exp.pbtxt");
-  EXPECT_TRUE(contains(s.message(),
-                       "exp.pbtxt: exploration.seen.opening_action: training over DDS does not take the opening action"))
+  EXPECT_TRUE(contains(
+      s.message(), "exp.pbtxt: exploration.seen.opening_action: training over DDS does not take the opening action"))
       << s.message();
   e.mutable_exploration()->mutable_seen()->set_viewpoints(0);
   e.mutable_exploration()->mutable_seen()->set_state_openings(0);

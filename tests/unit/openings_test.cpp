@@ -119,13 +119,15 @@ std::vector<float> plain_router_distances(const SeenMemory& m, Point2 here, std:
     }
   }
   for (size_t o = 0; o < openings.size(); ++o) {
-    if (in_line_of_sight(scan, here, openings[o].position)) d[static_cast<size_t>(v) + o] = dist(here, openings[o].position);
+    if (in_line_of_sight(scan, here, openings[o].position))
+      d[static_cast<size_t>(v) + o] = dist(here, openings[o].position);
   }
   for (;;) {
     int b = -1;
     for (int i = 0; i < v; ++i) {
       const auto u = static_cast<size_t>(i);
-      if (!done[u] && d[u] < std::numeric_limits<float>::infinity() && (b < 0 || d[u] < d[static_cast<size_t>(b)])) b = i;
+      if (!done[u] && d[u] < std::numeric_limits<float>::infinity() && (b < 0 || d[u] < d[static_cast<size_t>(b)]))
+        b = i;
     }
     if (b < 0) break;
     done[static_cast<size_t>(b)] = true;

@@ -352,8 +352,9 @@ Status Trainer::run(const std::atomic<bool>* stop) {
     }
     robot_steps_ += rollout_robot_steps;
     opening_steps_ += rollout_opening_steps;
-    last_opening_share_ =
-        rollout_robot_steps > 0 ? static_cast<double>(rollout_opening_steps) / static_cast<double>(rollout_robot_steps) : 0.0;
+    last_opening_share_ = rollout_robot_steps > 0
+                              ? static_cast<double>(rollout_opening_steps) / static_cast<double>(rollout_robot_steps)
+                              : 0.0;
     // The episodes that ended, logged in step, then environment order.
     finished.clear();
     for (auto& chunk : chunks_) {

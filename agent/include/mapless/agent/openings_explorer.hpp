@@ -54,7 +54,7 @@ class ViewpointRouter {
   int viewpoints_ = 0;
   std::vector<float> dist_;
   std::vector<float> reach_m_;  // per viewpoint: its largest range less the clearance
-  std::vector<int> parent_;  // -1: from here; -2 - k: from walked_[k]
+  std::vector<int> parent_;     // -1: from here; -2 - k: from walked_[k]
   std::vector<Point2> walked_;
   std::vector<bool> done_;
   // The viewpoints by x (then index), for the neighbours within reach; Dijkstra's queue, a binary

@@ -62,7 +62,9 @@ struct OpeningActionTally {
   std::int64_t robot_steps = 0;
   std::int64_t opening_steps = 0;
   /// opening_steps / robot_steps, 0 before any step.
-  double share() const { return robot_steps > 0 ? static_cast<double>(opening_steps) / static_cast<double>(robot_steps) : 0.0; }
+  double share() const {
+    return robot_steps > 0 ? static_cast<double>(opening_steps) / static_cast<double>(robot_steps) : 0.0;
+  }
 };
 
 /// A team policy from one actor network per robot: sampling from its categorical distribution
