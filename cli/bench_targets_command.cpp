@@ -433,10 +433,18 @@ int bench_targets_command(const std::vector<std::string>& argv) {
   }
   // A general explorer's whole run: loading once, then collecting and updating scaled to the
   // general recipe's 90 M env steps (total_steps of deploy/experiments/general.pbtxt).
+  // A run of `experiment` of at least `least_steps` steps, to project from.
+  const auto usable = [](const std::optional<TrainRun>& run, const std::string& experiment, std::int64_t least_steps) {
+    return run && run->experiment == experiment && run->env_steps >= least_steps;
+  };
+  // Minutes of a whole run of `steps` env steps: loading once, the loop scaled from the run's.
+  const auto projected_min = [](const TrainRun& run, double steps) {
+    return (run.load_s + run.wall_s * (steps / static_cast<double>(run.env_steps))) / 60.0;
+  };
   const auto general_row = [&](const std::string& what, const std::optional<TrainRun>& run,
                                const std::string& experiment, std::int64_t least_steps) {
     const std::string least = fmt("%g", static_cast<double>(least_steps) / 1e6) + " M";
-    if (!run || run->env_steps < least_steps || run->experiment != experiment) {
+    if (!usable(run, experiment, least_steps)) {
       row(what,
           !run                            ? "not measured"
           : run->experiment != experiment ? "not measured (the run was of " + run->experiment + ")"
@@ -445,7 +453,7 @@ int bench_targets_command(const std::vector<std::string>& argv) {
       return;
     }
     const double scale = 9e7 / static_cast<double>(run->env_steps);
-    const double minutes = (run->load_s + run->wall_s * scale) / 60.0;
+    const double minutes = projected_min(*run, 9e7);
     row(what,
         fmt("%.1f min", minutes) + " (loading " + fmt("%.1f", run->load_s / 60.0) + ", collecting " +
             fmt("%.1f", run->collecting_s * scale / 60.0) + ", updating " +
@@ -477,21 +485,14 @@ int bench_targets_command(const std::vector<std::string>& argv) {
     const std::string what =
         "training the shipped network with the opening action, its whole recipe: general.pbtxt's 90 M env steps "
         "(projected), then general_opening.pbtxt's 1 M";
-    const auto usable = [](const std::optional<TrainRun>& run, const std::string& experiment, std::int64_t least) {
-      return run && run->experiment == experiment && run->env_steps >= least;
-    };
     if (!usable(general_run, "general", 4'000'000) || !usable(general_opening_run, "general_opening", 500'000)) {
       row(what,
           !usable(general_run, "general", 4'000'000) ? "not measured (no usable run of general.pbtxt)"
                                                      : "not measured (no run of general_opening.pbtxt of 0.5 M steps)",
           "<= 25 min", "");
     } else {
-      const double general_min =
-          (general_run->load_s + general_run->wall_s * 9e7 / static_cast<double>(general_run->env_steps)) / 60.0;
-      const double opening_min =
-          (general_opening_run->load_s +
-           general_opening_run->wall_s * 1e6 / static_cast<double>(general_opening_run->env_steps)) /
-          60.0;
+      const double general_min = projected_min(*general_run, 9e7);
+      const double opening_min = projected_min(*general_opening_run, 1e6);
       const double minutes = general_min + opening_min;
       row(what,
           fmt("%.1f min", minutes) + " (the general explorer " + fmt("%.1f", general_min) +

@@ -125,15 +125,15 @@ void ViewpointRouter::plan(const SeenMemory& memory, Point2 here, std::span<cons
     if (dist_[static_cast<size_t>(i)] < kInf) heap_update(i);
   }
   std::sort(by_x_.begin(), by_x_.end());
+  // Every viewpoint that may be linked to one lies within this of it along x (and a little more,
+  // for the rounding of the differences below).
+  const float window = reach_max + 0.02f;
   while (!heap_.empty()) {
     const int best = heap_pop();
     done_[static_cast<size_t>(best)] = true;
     const Point2 vb = memory.viewpoint(best);
     const float db = dist_[static_cast<size_t>(best)];
     const float reach_b = reach_m_[static_cast<size_t>(best)];
-    // Every viewpoint that may be linked lies within this of vb along x (and a little more, for
-    // the rounding of the differences below).
-    const float window = std::max(reach_b, reach_max) + 0.02f;
     if (window < 0.0f) continue;
     auto first = std::lower_bound(by_x_.begin(), by_x_.end(), std::pair<float, int>(vb.x - window, -1));
     for (auto it = first; it != by_x_.end() && it->first <= vb.x + window; ++it) {

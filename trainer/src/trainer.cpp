@@ -343,18 +343,15 @@ Status Trainer::run(const std::atomic<bool>* stop) {
     });
     env_steps_ = base + batch;
     collect_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - collect_t0).count();
-    std::int64_t rollout_robot_steps = 0, rollout_opening_steps = 0;
+    last_opening_tally_ = {};
     for (auto& chunk : chunks_) {
       if (!chunk->status.is_ok()) return chunk->status;
-      rollout_robot_steps += chunk->robot_steps;
-      rollout_opening_steps += chunk->opening_steps;
+      last_opening_tally_.robot_steps += chunk->robot_steps;
+      last_opening_tally_.opening_steps += chunk->opening_steps;
       chunk->robot_steps = chunk->opening_steps = 0;
     }
-    robot_steps_ += rollout_robot_steps;
-    opening_steps_ += rollout_opening_steps;
-    last_opening_share_ = rollout_robot_steps > 0
-                              ? static_cast<double>(rollout_opening_steps) / static_cast<double>(rollout_robot_steps)
-                              : 0.0;
+    opening_tally_.robot_steps += last_opening_tally_.robot_steps;
+    opening_tally_.opening_steps += last_opening_tally_.opening_steps;
     // The episodes that ended, logged in step, then environment order.
     finished.clear();
     for (auto& chunk : chunks_) {
@@ -476,7 +473,8 @@ Status Trainer::run(const std::atomic<bool>* stop) {
       for (int i = 0; i < k; ++i) ret += episodes_[episodes_.size() - 1 - static_cast<size_t>(i)].returns[0] / k;
       char teacher[48] = "";
       if (teaching()) std::snprintf(teacher, sizeof teacher, "  teacher's move %.2f", agreement);
-      if (actions_ > kNumActions) std::snprintf(teacher, sizeof teacher, "  opening action %.2f", last_opening_share_);
+      if (actions_ > kNumActions)
+        std::snprintf(teacher, sizeof teacher, "  opening action %.2f", last_opening_tally_.share());
       std::fprintf(stderr,
                    "%ssteps %lld/%lld  %.0f steps/s  ETA %.0f s  episodes %zu  return(20) %.1f  rate(20) %.3f  "
                    "success(20) %.2f%s%s",

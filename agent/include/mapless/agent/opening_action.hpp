@@ -71,6 +71,17 @@ class OpeningActionRobot {
   int left_ = 0;  // steps of the opening action under way still to come
 };
 
+/// The robot steps a policy with the opening action decided and those its opening action moved (the steps it
+/// was taken and the steps it lasted), over every episode it ran.
+struct OpeningActionTally {
+  std::int64_t robot_steps = 0;
+  std::int64_t opening_steps = 0;
+  /// opening_steps / robot_steps, 0 before any step.
+  double share() const {
+    return robot_steps > 0 ? static_cast<double>(opening_steps) / static_cast<double>(robot_steps) : 0.0;
+  }
+};
+
 /// The OpeningActionRobot of each robot of a team of `robots`.
 class OpeningActions {
  public:

@@ -56,17 +56,6 @@ Result<EvalSummary> evaluate(TeamEnv& env, const TeamPolicy& policy, int episode
 /// Writes a record as text to `path`.
 Status write_record(const record::Episode& record, const std::string& path);
 
-/// The robot steps a network policy decided and those its opening action moved (the steps it
-/// was taken and the steps it lasted), over every episode it ran.
-struct OpeningActionTally {
-  std::int64_t robot_steps = 0;
-  std::int64_t opening_steps = 0;
-  /// opening_steps / robot_steps, 0 before any step.
-  double share() const {
-    return robot_steps > 0 ? static_cast<double>(opening_steps) / static_cast<double>(robot_steps) : 0.0;
-  }
-};
-
 /// A team policy from one actor network per robot: sampling from its categorical distribution
 /// (as in training) or, with `greedy`, the most likely move.
 TeamPolicy network_policy(std::vector<Mlp<float>> actors, bool greedy, std::uint64_t seed);

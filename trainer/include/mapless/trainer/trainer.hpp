@@ -81,10 +81,8 @@ class Trainer {
   double collect_seconds() const { return collect_s_; }
   /// With the opening action (exploration.seen.opening_action): the share of robot steps that
   /// took it, over the run and over the last rollout; 0 without.
-  double opening_action_share() const {
-    return robot_steps_ > 0 ? static_cast<double>(opening_steps_) / static_cast<double>(robot_steps_) : 0.0;
-  }
-  double last_opening_action_share() const { return last_opening_share_; }
+  double opening_action_share() const { return opening_tally_.share(); }
+  double last_opening_action_share() const { return last_opening_tally_.share(); }
   double update_seconds() const { return update_s_; }
 
  private:
@@ -125,8 +123,7 @@ class Trainer {
   std::int64_t env_steps_ = 0;
   std::int64_t updates_ = 0;
   double collect_s_ = 0.0, update_s_ = 0.0;
-  std::int64_t robot_steps_ = 0, opening_steps_ = 0;
-  double last_opening_share_ = 0.0;
+  OpeningActionTally opening_tally_, last_opening_tally_;  // over the run, over the last rollout
   // The updates' minibatch shuffles, per robot (robot 0's for a shared network): robots of their
   // own networks update side by side (update_each), each from its own stream.
   std::vector<Rng> rngs_;
